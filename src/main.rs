@@ -1,0 +1,36 @@
+//! The `hexa` binary: parse arguments, dispatch to a subcommand, map the outcome to an exit code.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use cli::Exit;
+use std::process::ExitCode;
+
+/// Write, check and run hybrid automata that steer a six-legged robot.
+#[derive(Parser)]
+#[command(name = "hexa", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { Exit::Usage as u8 } else { 0 });
+        }
+    };
+    let result: anyhow::Result<Exit> = match cli.command {};
+    match result {
+        Ok(exit) => ExitCode::from(exit as u8),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(Exit::Usage as u8)
+        }
+    }
+}

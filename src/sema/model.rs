@@ -1,0 +1,456 @@
+//! The checked automaton: every name resolved to an index, every expression typed.
+//!
+//! This is what `sema` hands to the compiler (`ir`), the behaviour graph and the checker
+//! (`analysis`). It holds no source text and no pest types; spans point into the file it came from.
+
+use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
+
+macro_rules! id_type {
+    ($($(#[$m:meta])* $name:ident),* $(,)?) => {$(
+        $(#[$m])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name(pub u32);
+        impl $name {
+            pub fn index(self) -> usize { self.0 as usize }
+        }
+    )*};
+}
+
+id_type!(
+    /// Index into `Model::params`.
+    ParamId,
+    /// Index into `Model::inputs`.
+    InputId,
+    /// Index into `Model::outputs`.
+    OutputId,
+    /// Index into `Model::vars`.
+    VarId,
+    /// Index into `Model::lets`.
+    LetId,
+    /// Index into `Model::guards`.
+    GuardId,
+    /// Index into `Model::behaviours`.
+    BehaviourId,
+    /// Index into `Model::edges`.
+    EdgeId,
+    /// Index into `Model::entries`: one per `entry(...)` written in the file.
+    EntryId,
+);
+
+/// A value of one of the three types.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Vec2([f64; 2]),
+    Bool(bool),
+}
+
+impl Value {
+    pub fn ty(&self) -> Type {
+        match self {
+            Value::Real(_) => Type::Real,
+            Value::Vec2(_) => Type::Vec2,
+            Value::Bool(_) => Type::Bool,
+        }
+    }
+}
+
+/// The ports of LANGUAGE.md.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Port {
+    RobotReference,
+    RobotPosition,
+    RobotHeading,
+    ScenarioGoal,
+    SensorDetected,
+    SensorObstacle,
+    SensorNearest,
+    RobotReferenceVelocity,
+}
+
+/// Whether the automaton reads or writes a port.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Direction {
+    In,
+    Out,
+}
+
+impl Port {
+    pub const ALL: [Port; 8] = [
+        Port::RobotReference,
+        Port::RobotPosition,
+        Port::RobotHeading,
+        Port::ScenarioGoal,
+        Port::SensorDetected,
+        Port::SensorObstacle,
+        Port::SensorNearest,
+        Port::RobotReferenceVelocity,
+    ];
+
+    /// The port's name as written in a `.ha` file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Port::RobotReference => "robot.reference",
+            Port::RobotPosition => "robot.position",
+            Port::RobotHeading => "robot.heading",
+            Port::ScenarioGoal => "scenario.goal",
+            Port::SensorDetected => "sensor.detected",
+            Port::SensorObstacle => "sensor.obstacle",
+            Port::SensorNearest => "sensor.nearest",
+            Port::RobotReferenceVelocity => "robot.reference_velocity",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Port> {
+        Port::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    pub fn ty(self) -> Type {
+        match self {
+            Port::RobotHeading => Type::Real,
+            Port::SensorDetected => Type::Bool,
+            _ => Type::Vec2,
+        }
+    }
+
+    pub fn direction(self) -> Direction {
+        match self {
+            Port::RobotReferenceVelocity => Direction::Out,
+            _ => Direction::In,
+        }
+    }
+}
+
+/// A checked range: per component `[lo, hi]`, evaluated from parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Range {
+    Real { lo: f64, hi: f64 },
+    Vec2 { x: [f64; 2], y: [f64; 2] },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamInfo {
+    pub name: String,
+    pub ty: Type,
+    /// The value after `--set` overrides.
+    pub value: Value,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputInfo {
+    pub name: String,
+    pub ty: Type,
+    pub port: Port,
+    pub range: Option<Range>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputInfo {
+    pub name: String,
+    pub ty: Type,
+    pub port: Port,
+    pub default: Option<TExpr>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct VarInfo {
+    pub name: String,
+    pub ty: Type,
+    pub init: TExpr,
+    pub range: Option<Range>,
+    pub span: Span,
+}
+
+/// A `let` definition. `Model::lets` is in dependency order: a definition only refers to earlier
+/// ones.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LetInfo {
+    pub name: String,
+    pub value: TExpr,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuardInfo {
+    pub name: String,
+    pub value: TExpr,
+    pub span: Span,
+}
+
+/// One `entry(EXPR)` occurrence: hidden state captured when a behaviour is entered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EntryInfo {
+    pub expr: TExpr,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flow {
+    pub var: VarId,
+    pub value: TExpr,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BehaviourInfo {
+    pub name: String,
+    /// The `der` lines; a variable with none has a zero flow here.
+    pub flows: Vec<Flow>,
+    /// One entry per output, in `Model::outputs` order: the behaviour's own line, else the
+    /// output's default. `None` only when neither exists (sema reports `missing-output`).
+    pub outputs: Vec<Option<TExpr>>,
+    pub invariants: Vec<TExpr>,
+    pub span: Span,
+    /// The span of the name in `behaviour NAME`.
+    pub name_span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reset {
+    pub var: VarId,
+    pub value: TExpr,
+    pub span: Span,
+}
+
+/// Where an edge leaves from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Source {
+    /// `any`: every behaviour except the target.
+    Any,
+    Behaviour(BehaviourId),
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeInfo {
+    pub source: Source,
+    pub target: BehaviourId,
+    pub guard: TExpr,
+    pub resets: Vec<Reset>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RequireInfo {
+    pub cond: TExpr,
+    pub message: String,
+    pub span: Span,
+}
+
+/// A checked automaton.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub name: String,
+    pub params: Vec<ParamInfo>,
+    pub requires: Vec<RequireInfo>,
+    pub inputs: Vec<InputInfo>,
+    pub outputs: Vec<OutputInfo>,
+    pub vars: Vec<VarInfo>,
+    pub lets: Vec<LetInfo>,
+    pub guards: Vec<GuardInfo>,
+    pub entries: Vec<EntryInfo>,
+    pub behaviours: Vec<BehaviourInfo>,
+    pub initial: BehaviourId,
+    pub initial_resets: Vec<Reset>,
+    /// Every edge in file order.
+    pub edges: Vec<EdgeInfo>,
+}
+
+impl Model {
+    /// The edges tried from `b`, in file order, `any` edges included (but not an `any` edge whose
+    /// target is `b`).
+    pub fn edges_from(&self, b: BehaviourId) -> impl Iterator<Item = (EdgeId, &EdgeInfo)> {
+        self.edges
+            .iter()
+            .enumerate()
+            .filter(move |(_, e)| match e.source {
+                Source::Any => e.target != b,
+                Source::Behaviour(s) => s == b,
+            })
+            .map(|(i, e)| (EdgeId(i as u32), e))
+    }
+
+    /// The input bound to `port`, if any.
+    pub fn input_for(&self, port: Port) -> Option<InputId> {
+        self.inputs
+            .iter()
+            .position(|i| i.port == port)
+            .map(|i| InputId(i as u32))
+    }
+
+    /// The output bound to `port`, if any.
+    pub fn output_for(&self, port: Port) -> Option<OutputId> {
+        self.outputs
+            .iter()
+            .position(|o| o.port == port)
+            .map(|o| OutputId(o as u32))
+    }
+
+    /// An automaton that writes `robot.reference_velocity` drives the hexapod.
+    pub fn drives_robot(&self) -> bool {
+        self.output_for(Port::RobotReferenceVelocity).is_some()
+    }
+
+    pub fn behaviour_named(&self, name: &str) -> Option<BehaviourId> {
+        self.behaviours
+            .iter()
+            .position(|b| b.name == name)
+            .map(|i| BehaviourId(i as u32))
+    }
+
+    /// A human name for an edge: `source -> target`.
+    pub fn edge_label(&self, e: EdgeId) -> String {
+        let edge = &self.edges[e.index()];
+        let src = match edge.source {
+            Source::Any => "any",
+            Source::Behaviour(b) => &self.behaviours[b.index()].name,
+        };
+        format!("{} -> {}", src, self.behaviours[edge.target.index()].name)
+    }
+}
+
+/// The built-in functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Func {
+    Abs,
+    Sqrt,
+    Exp,
+    Ln,
+    Sin,
+    Cos,
+    Tan,
+    Atan2,
+    Min,
+    Max,
+    Clamp,
+    Sign,
+    Norm,
+    Dot,
+    Cross,
+    Dist,
+    Unit,
+    Angle,
+    Rotate,
+}
+
+impl Func {
+    pub const ALL: [Func; 19] = [
+        Func::Abs,
+        Func::Sqrt,
+        Func::Exp,
+        Func::Ln,
+        Func::Sin,
+        Func::Cos,
+        Func::Tan,
+        Func::Atan2,
+        Func::Min,
+        Func::Max,
+        Func::Clamp,
+        Func::Sign,
+        Func::Norm,
+        Func::Dot,
+        Func::Cross,
+        Func::Dist,
+        Func::Unit,
+        Func::Angle,
+        Func::Rotate,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Abs => "abs",
+            Func::Sqrt => "sqrt",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Atan2 => "atan2",
+            Func::Min => "min",
+            Func::Max => "max",
+            Func::Clamp => "clamp",
+            Func::Sign => "sign",
+            Func::Norm => "norm",
+            Func::Dot => "dot",
+            Func::Cross => "cross",
+            Func::Dist => "dist",
+            Func::Unit => "unit",
+            Func::Angle => "angle",
+            Func::Rotate => "rotate",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Argument types and result type.
+    pub fn signature(self) -> (&'static [Type], Type) {
+        use Type::*;
+        match self {
+            Func::Abs | Func::Sqrt | Func::Exp | Func::Ln | Func::Sin | Func::Cos | Func::Tan
+            | Func::Sign => (&[Real], Real),
+            Func::Atan2 | Func::Min | Func::Max => (&[Real, Real], Real),
+            Func::Clamp => (&[Real, Real, Real], Real),
+            Func::Norm | Func::Angle => (&[Vec2], Real),
+            Func::Dot | Func::Cross | Func::Dist => (&[Vec2, Vec2], Real),
+            Func::Unit => (&[Vec2], Vec2),
+            Func::Rotate => (&[Vec2, Real], Vec2),
+        }
+    }
+}
+
+/// A typed expression.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TExpr {
+    pub kind: TExprKind,
+    pub ty: Type,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum TExprKind {
+    /// A literal (numbers, `true`, `false`, `pi`).
+    Const(Value),
+    Param(ParamId),
+    Input(InputId),
+    Var(VarId),
+    Let(LetId),
+    Guard(GuardId),
+    /// `t`: the time since the run began, s.
+    Time,
+    /// `dwell`: the time since the current behaviour was entered, s.
+    Dwell,
+    /// `entry(EXPR)`; the expression itself is `Model::entries[id].expr`.
+    Entry(EntryId),
+    Vec2(Box<TExpr>, Box<TExpr>),
+    Field(Box<TExpr>, Axis),
+    Unary(UnaryOp, Box<TExpr>),
+    Binary(BinaryOp, Box<TExpr>, Box<TExpr>),
+    /// |lhs − rhs| < tol, on reals.
+    Within(Box<TExpr>, Box<TExpr>, Box<TExpr>),
+    Call(Func, Vec<TExpr>),
+}
+
+impl TExpr {
+    /// Calls `f` on this expression and every sub-expression, pre-order (not through names).
+    pub fn walk<'a>(&'a self, f: &mut impl FnMut(&'a TExpr)) {
+        f(self);
+        match &self.kind {
+            TExprKind::Vec2(a, b) | TExprKind::Binary(_, a, b) => {
+                a.walk(f);
+                b.walk(f);
+            }
+            TExprKind::Field(a, _) | TExprKind::Unary(_, a) => a.walk(f),
+            TExprKind::Within(a, b, c) => {
+                a.walk(f);
+                b.walk(f);
+                c.walk(f);
+            }
+            TExprKind::Call(_, args) => args.iter().for_each(|a| a.walk(f)),
+            _ => {}
+        }
+    }
+}

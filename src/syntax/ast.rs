@@ -1,0 +1,327 @@
+//! The untyped syntax tree of a `.ha` file, as the parser builds it.
+//!
+//! Every node keeps the byte span it came from; lines and columns are computed only when a
+//! diagnostic is rendered. Nothing here knows about pest.
+
+use std::fmt;
+
+/// A half-open byte range `start..end` into the source text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, PartialOrd, Ord)]
+pub struct Span {
+    pub start: u32,
+    pub end: u32,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Span {
+        Span {
+            start: start as u32,
+            end: end as u32,
+        }
+    }
+    /// The smallest span that covers both.
+    pub fn to(self, other: Span) -> Span {
+        Span {
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
+    }
+    pub fn range(self) -> std::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+}
+
+/// A name as written, with its span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+/// A whole file: `automaton NAME` and the items in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct File {
+    pub name: Ident,
+    pub items: Vec<Item>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Item {
+    Param(Param),
+    Require(Require),
+    Input(Input),
+    Output(Output),
+    Var(Var),
+    Let(Let),
+    Guard(GuardDef),
+    Behaviour(Behaviour),
+    Initial(Initial),
+    Edge(Edge),
+}
+
+impl Item {
+    /// The span of the whole item.
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Param(x) => x.span,
+            Item::Require(x) => x.span,
+            Item::Input(x) => x.span,
+            Item::Output(x) => x.span,
+            Item::Var(x) => x.span,
+            Item::Let(x) => x.span,
+            Item::Guard(x) => x.span,
+            Item::Behaviour(x) => x.span,
+            Item::Initial(x) => x.span,
+            Item::Edge(x) => x.span,
+        }
+    }
+}
+
+/// The three value types of the language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Type {
+    Real,
+    Vec2,
+    Bool,
+}
+
+impl fmt::Display for Type {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Type::Real => "real",
+            Type::Vec2 => "vec2",
+            Type::Bool => "bool",
+        })
+    }
+}
+
+/// A type as written, with its span.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TypeAnn {
+    pub ty: Type,
+    pub span: Span,
+}
+
+/// `param NAME [: TYPE] = EXPR`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub name: Ident,
+    pub ty: Option<TypeAnn>,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `require EXPR, "message"`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Require {
+    pub cond: Expr,
+    /// The message with its escapes resolved.
+    pub message: String,
+    pub span: Span,
+}
+
+/// A port as written: `robot.reference`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortRef {
+    pub path: String,
+    pub span: Span,
+}
+
+/// A declared range: `[lo, hi]` (a real, or each component of a vec2) or `[xlo, xhi] [ylo, yhi]`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RangeSpec {
+    Scalar { lo: Expr, hi: Expr, span: Span },
+    Vec2 { x: (Expr, Expr), y: (Expr, Expr), span: Span },
+}
+
+impl RangeSpec {
+    pub fn span(&self) -> Span {
+        match self {
+            RangeSpec::Scalar { span, .. } | RangeSpec::Vec2 { span, .. } => *span,
+        }
+    }
+}
+
+/// `input NAME: TYPE from PORT [in RANGE]`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    pub name: Ident,
+    pub ty: TypeAnn,
+    pub port: PortRef,
+    pub range: Option<RangeSpec>,
+    pub span: Span,
+}
+
+/// `output NAME: TYPE to PORT [= EXPR]`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Output {
+    pub name: Ident,
+    pub ty: TypeAnn,
+    pub port: PortRef,
+    pub default: Option<Expr>,
+    pub span: Span,
+}
+
+/// `var NAME: TYPE = EXPR [in RANGE]`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Var {
+    pub name: Ident,
+    pub ty: TypeAnn,
+    pub init: Expr,
+    pub range: Option<RangeSpec>,
+    pub span: Span,
+}
+
+/// `let NAME = EXPR`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Let {
+    pub name: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `guard NAME = EXPR`
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuardDef {
+    pub name: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `behaviour NAME { LINE* }`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Behaviour {
+    pub name: Ident,
+    pub lines: Vec<BehaviourLine>,
+    pub span: Span,
+}
+
+/// One line inside a behaviour's braces.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BehaviourLine {
+    /// `der VAR = EXPR`
+    Der { var: Ident, value: Expr, span: Span },
+    /// `OUTPUT = EXPR`
+    Set { output: Ident, value: Expr, span: Span },
+    /// `invariant EXPR`
+    Invariant { cond: Expr, span: Span },
+}
+
+/// `initial NAME [do ASSIGNMENTS]`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Initial {
+    pub target: Ident,
+    pub resets: Vec<Assign>,
+    pub span: Span,
+}
+
+/// The source of an edge: a behaviour, or `any`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EdgeSource {
+    Any(Span),
+    Named(Ident),
+}
+
+impl EdgeSource {
+    pub fn span(&self) -> Span {
+        match self {
+            EdgeSource::Any(s) => *s,
+            EdgeSource::Named(i) => i.span,
+        }
+    }
+}
+
+/// `SOURCE -> TARGET when EXPR [do ASSIGNMENTS]`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Edge {
+    pub source: EdgeSource,
+    pub target: Ident,
+    pub guard: Expr,
+    pub resets: Vec<Assign>,
+    pub span: Span,
+}
+
+/// `VAR := EXPR`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assign {
+    pub var: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+/// `.x` or `.y`
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    X,
+    Y,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum UnaryOp {
+    Neg,
+    Not,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BinaryOp {
+    Or,
+    And,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+impl BinaryOp {
+    /// The operator as written in a `.ha` file.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinaryOp::Or => "or",
+            BinaryOp::And => "and",
+            BinaryOp::Lt => "<",
+            BinaryOp::Le => "<=",
+            BinaryOp::Gt => ">",
+            BinaryOp::Ge => ">=",
+            BinaryOp::Eq => "==",
+            BinaryOp::Ne => "!=",
+            BinaryOp::Add => "+",
+            BinaryOp::Sub => "-",
+            BinaryOp::Mul => "*",
+            BinaryOp::Div => "/",
+            BinaryOp::Pow => "^",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExprKind {
+    /// A number literal (all numbers are reals).
+    Number(f64),
+    /// `true` or `false`.
+    Bool(bool),
+    /// `[a, b]`
+    Vec2(Box<Expr>, Box<Expr>),
+    /// A name: a declaration, or a built-in (`pi`, `t`, `dwell`), resolved by `sema`.
+    Name(Ident),
+    /// `f(args)`: a function, or `entry(EXPR)`, resolved by `sema`.
+    Call { func: Ident, args: Vec<Expr> },
+    /// `base.x` / `base.y`
+    Field { base: Box<Expr>, axis: Axis },
+    Unary { op: UnaryOp, operand: Box<Expr> },
+    Binary { op: BinaryOp, lhs: Box<Expr>, rhs: Box<Expr> },
+    /// `lhs == rhs within tol`: the fat comparison |lhs − rhs| < tol.
+    Within { lhs: Box<Expr>, rhs: Box<Expr>, tol: Box<Expr> },
+}

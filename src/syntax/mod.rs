@@ -1,0 +1,3 @@
+//! `syntax`: the `.ha` text to the tree of `ast`, through the pest grammar in `grammar/hexa.pest`.
+
+pub mod ast;
