@@ -9,3 +9,5 @@
 pub mod diag;
 pub mod sema;
 pub mod syntax;
+pub mod exec;
+pub mod ir;

@@ -1,0 +1,813 @@
+//! `exec`: runs a compiled automaton with the semantics of LANGUAGE.md "Execution".
+//!
+//! Edges are tried in file order at every instant (with `any` edges), resets are evaluated on the
+//! state before the edge, at most `max_jumps` jumps happen at one instant; `der` variables are
+//! integrated with RK4; a guard that becomes true within a step has its crossing located by
+//! bisection to `event_tol`, and the rest of the step flows in the new behaviour, so the output
+//! grid stays on multiples of `dt`. Two detectors watch the switching: `chattering` and `zeno`.
+//!
+//! The environment is a [`Plant`]: it provides the inputs (ports) and is advanced with the
+//! outputs. A closed automaton runs with [`NoPlant`]. Nothing here does I/O: records and events go
+//! to an [`Observer`].
+
+mod detect;
+
+pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
+
+use crate::ir::{vm, Compiled, NameValue, SiteContext};
+use crate::sema::model::*;
+use crate::syntax::ast::Span;
+use detect::{Chatter, Zeno};
+
+/// The values of every input port, as a plant senses them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Readings {
+    /// `robot.reference`: X̃, global frame, m.
+    pub reference_global: [f64; 2],
+    /// `robot.position`: the CoG, global frame, m.
+    pub position_global: [f64; 2],
+    /// `robot.heading`: θ from the global Y axis, counter-clockwise, rad.
+    pub heading_rad: f64,
+    /// `scenario.goal`, global frame, m.
+    pub goal_global: [f64; 2],
+    /// `sensor.detected`.
+    pub detected: bool,
+    /// `sensor.obstacle`, global frame, m.
+    pub obstacle_global: [f64; 2],
+    /// `sensor.nearest`, global frame, m.
+    pub nearest_global: [f64; 2],
+}
+
+impl Default for Readings {
+    fn default() -> Self {
+        Readings {
+            reference_global: [0.0; 2],
+            position_global: [0.0; 2],
+            heading_rad: 0.0,
+            goal_global: [0.0; 2],
+            detected: false,
+            obstacle_global: [1e9, 1e9],
+            nearest_global: [1e9, 1e9],
+        }
+    }
+}
+
+/// What the automaton sends to its environment.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Command {
+    /// `robot.reference_velocity`: dX̃/dt, global frame, m/s.
+    pub reference_velocity: Option<[f64; 2]>,
+}
+
+/// The environment an automaton runs in.
+pub trait Plant {
+    type State: Clone;
+    /// Senses the inputs at `state` (the sensor's memory lives in the state).
+    fn sense(&self, state: &mut Self::State) -> Readings;
+    /// The state `dt_s` later under a command held constant over the interval.
+    fn advance(&self, state: &Self::State, dt_s: f64, command: &Command) -> Result<Self::State, String>;
+}
+
+/// The environment of a closed automaton: no ports.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoPlant;
+
+impl Plant for NoPlant {
+    type State = ();
+    fn sense(&self, _: &mut ()) -> Readings {
+        Readings::default()
+    }
+    fn advance(&self, _: &(), _: f64, _: &Command) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Run options (LANGUAGE.md "Execution" names and defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// The control and output step, s.
+    pub dt_s: f64,
+    /// The time limit, s.
+    pub until_s: f64,
+    pub max_jumps: u32,
+    /// Crossing times are located to this, s.
+    pub event_tol_s: f64,
+    /// A backstop: more events than this within one step stop the run.
+    pub max_events_per_step: u32,
+    pub chatter: ChatterOptions,
+    pub zeno: ZenoOptions,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            dt_s: 0.01,
+            until_s: 60.0,
+            max_jumps: 64,
+            event_tol_s: 1e-9,
+            max_events_per_step: 100_000,
+            chatter: ChatterOptions::default(),
+            zeno: ZenoOptions::default(),
+        }
+    }
+}
+
+/// A transition that fired.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transition {
+    pub t_s: f64,
+    pub edge: EdgeId,
+    pub from: BehaviourId,
+    pub to: BehaviourId,
+}
+
+/// Something the run reports as it goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    Transition(Transition),
+    Chattering(ChatterFinding),
+    Zeno(ZenoFinding),
+    /// A value left its declared range (reported once per name).
+    OutOfRange { t_s: f64, name: String, value: Value },
+}
+
+/// One row of the trace: the state at a multiple of `dt`.
+#[derive(Debug)]
+pub struct Record<'a, S> {
+    pub t_s: f64,
+    pub behaviour: BehaviourId,
+    /// The frame's state part (inputs, variables, entry values, t, dwell); see `Compiled::layout`.
+    pub frame: &'a [f64],
+    /// The command sent during the step that starts here.
+    pub command: Command,
+    pub plant: &'a S,
+}
+
+/// Receives the trace and the events as the run goes (the CLI writes them to files).
+pub trait Observer<S> {
+    fn record(&mut self, _record: &Record<'_, S>) {}
+    fn event(&mut self, _event: &Event) {}
+}
+
+/// An observer that keeps nothing.
+pub struct Discard;
+impl<S> Observer<S> for Discard {}
+
+/// Why a run stopped early with an error.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExecError {
+    /// An output, guard, invariant, flow or reset evaluated to NaN or an infinity.
+    NonFinite {
+        t_s: f64,
+        behaviour: BehaviourId,
+        span: Span,
+        context: String,
+        /// The names the expression reads, with their values as text.
+        values: Vec<(String, String)>,
+    },
+    /// More than `max_jumps` jumps at one instant.
+    InstantaneousCycle {
+        t_s: f64,
+        edges: Vec<EdgeId>,
+        cycle: Vec<BehaviourId>,
+    },
+    /// An invariant failed with no edge enabled.
+    Blocked {
+        t_s: f64,
+        behaviour: BehaviourId,
+        span: Span,
+    },
+    /// Too many events within one step.
+    EventFlood { t_s: f64, count: u32 },
+    /// The plant (the robot model) refused a step.
+    Plant { t_s: f64, message: String },
+}
+
+impl ExecError {
+    pub fn t_s(&self) -> f64 {
+        match self {
+            ExecError::NonFinite { t_s, .. }
+            | ExecError::InstantaneousCycle { t_s, .. }
+            | ExecError::Blocked { t_s, .. }
+            | ExecError::EventFlood { t_s, .. }
+            | ExecError::Plant { t_s, .. } => *t_s,
+        }
+    }
+
+    /// The error code, as in LANGUAGE.md's table where one applies.
+    pub fn code(&self) -> &'static str {
+        match self {
+            ExecError::NonFinite { .. } => "undefined-value",
+            ExecError::InstantaneousCycle { .. } => "instantaneous-cycle",
+            ExecError::Blocked { .. } => "blocked",
+            ExecError::EventFlood { .. } => "event-flood",
+            ExecError::Plant { .. } => "robot",
+        }
+    }
+
+    /// A one-paragraph message in the language of the file.
+    pub fn message(&self, model: &Model) -> String {
+        let bname = |b: &BehaviourId| model.behaviours[b.index()].name.as_str();
+        match self {
+            ExecError::NonFinite {
+                t_s,
+                behaviour,
+                context,
+                values,
+                ..
+            } => {
+                let vals: Vec<String> = values.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                format!(
+                    "{context} is not a finite number at t = {t_s:.6} s in behaviour `{}`{}",
+                    bname(behaviour),
+                    if vals.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" (with {})", vals.join(", "))
+                    }
+                )
+            }
+            ExecError::InstantaneousCycle { t_s, cycle, .. } => {
+                let names: Vec<&str> = cycle.iter().map(bname).collect();
+                format!(
+                    "instantaneous cycle at t = {t_s:.6} s: {} switch at one instant without end",
+                    names.join(" -> ")
+                )
+            }
+            ExecError::Blocked { t_s, behaviour, .. } => format!(
+                "blocked at t = {t_s:.6} s: the invariant of `{}` fails and no edge is enabled",
+                bname(behaviour)
+            ),
+            ExecError::EventFlood { t_s, count } => format!(
+                "{count} events within one step at t = {t_s:.6} s; the switching does not settle"
+            ),
+            ExecError::Plant { t_s, message } => format!("the robot model failed at t = {t_s:.6} s: {message}"),
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum End {
+    /// The time limit was reached.
+    TimeLimit,
+    /// A behaviour with no outgoing edges and all outputs and flows zero.
+    AtRest(BehaviourId),
+    /// The Zeno detector stopped the run at its estimate of the accumulation point.
+    Zeno(ZenoFinding),
+    /// The chattering detector stopped the run.
+    Chattering(ChatterFinding),
+    Error(ExecError),
+}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    pub end: End,
+    pub t_end_s: f64,
+    pub steps: u64,
+    /// How often each edge fired, by `EdgeId`.
+    pub switches: Vec<u64>,
+    /// The behaviours in the order they were entered, with the entry time.
+    pub sequence: Vec<(BehaviourId, f64)>,
+    pub chattering: Vec<ChatterFinding>,
+    pub zeno: Option<ZenoFinding>,
+    pub events: u64,
+}
+
+/// The executor: a compiled automaton, its plant and the run's state.
+pub struct Executor<'m, P: Plant> {
+    model: &'m Model,
+    code: &'m Compiled,
+    plant: &'m P,
+    options: Options,
+    frame: Vec<f64>,
+    plant_state: P::State,
+    behaviour: BehaviourId,
+    t: f64,
+    dwell: f64,
+    /// Contiguous slots of the variables.
+    vars: std::ops::Range<usize>,
+    scratch: Scratch,
+    chatter: Chatter,
+    zeno: Zeno,
+    /// After a detector warned, events are taken at step ends only, which bounds the work.
+    sampled: bool,
+    summary: Summary,
+    out_of_range_reported: Vec<bool>,
+}
+
+#[derive(Default)]
+struct Scratch {
+    /// The variables at the start of the interval being flowed.
+    y0: Vec<f64>,
+    /// An RK4 stage.
+    y: Vec<f64>,
+    k: [Vec<f64>; 4],
+    /// The variables at the end of the last flow.
+    y_end: Vec<f64>,
+}
+
+impl<'m, P: Plant> Executor<'m, P> {
+    /// Prepares a run: senses, sets the variables, enters the initial behaviour.
+    pub fn new(
+        model: &'m Model,
+        code: &'m Compiled,
+        plant: &'m P,
+        plant_state: P::State,
+        options: Options,
+    ) -> Result<Self, ExecError> {
+        let vstart = code.layout.var.first().copied().unwrap_or(code.layout.time) as usize;
+        let vend = code.layout.entry.first().copied().unwrap_or(code.layout.time) as usize;
+        let n = vend - vstart;
+        let mut ex = Executor {
+            model,
+            code,
+            plant,
+            options,
+            frame: vec![0.0; code.frame_len],
+            plant_state,
+            behaviour: code.initial,
+            t: 0.0,
+            dwell: 0.0,
+            vars: vstart..vend,
+            scratch: Scratch {
+                y0: vec![0.0; n],
+                y: vec![0.0; n],
+                k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
+                y_end: vec![0.0; n],
+            },
+            chatter: Chatter::new(options.chatter, options.dt_s),
+            zeno: Zeno::new(options.zeno),
+            sampled: false,
+            summary: Summary {
+                end: End::TimeLimit,
+                t_end_s: 0.0,
+                steps: 0,
+                switches: vec![0; model.edges.len()],
+                sequence: vec![(code.initial, 0.0)],
+                chattering: Vec::new(),
+                zeno: None,
+                events: 0,
+            },
+            out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
+        };
+        ex.sense();
+        ex.set_clock();
+        ex.run_code(|c| &c.var_init)?;
+        ex.run_code(|c| &c.initial_resets)?;
+        ex.run_code(|c| &c.entry_capture)?;
+        Ok(ex)
+    }
+
+    pub fn behaviour(&self) -> BehaviourId {
+        self.behaviour
+    }
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+    pub fn frame(&self) -> &[f64] {
+        &self.frame[..self.code.layout.state_len as usize]
+    }
+    pub fn plant_state(&self) -> &P::State {
+        &self.plant_state
+    }
+
+    fn set_clock(&mut self) {
+        self.frame[self.code.layout.time as usize] = self.t;
+        self.frame[self.code.layout.dwell as usize] = self.dwell;
+    }
+
+    fn sense(&mut self) {
+        let r = self.plant.sense(&mut self.plant_state);
+        write_inputs(self.model, self.code, &r, &mut self.frame);
+    }
+
+    fn trap(&self, trap: vm::Trap) -> ExecError {
+        let site = &self.code.sites[trap.site as usize];
+        let model = self.model;
+        let context = match site.context {
+            SiteContext::Guard(e) => {
+                let named = match &model.edges[e.index()].guard.kind {
+                    TExprKind::Guard(g) => format!(" (`{}`)", model.guards[g.index()].name),
+                    _ => String::new(),
+                };
+                format!("the guard{named} of edge `{}`", model.edge_label(e))
+            }
+            SiteContext::Output(b, o) => format!(
+                "output `{}` of behaviour `{}`",
+                model.outputs[o.index()].name,
+                model.behaviours[b.index()].name
+            ),
+            SiteContext::Flow(b, v) => format!(
+                "`der {}` in behaviour `{}`",
+                model.vars[v.index()].name,
+                model.behaviours[b.index()].name
+            ),
+            SiteContext::Invariant(b) => {
+                format!("the invariant of behaviour `{}`", model.behaviours[b.index()].name)
+            }
+            SiteContext::Reset(e, v) => format!(
+                "the reset of `{}`{}",
+                model.vars[v.index()].name,
+                match e {
+                    Some(e) => format!(" on edge `{}`", model.edge_label(e)),
+                    None => " at `initial`".into(),
+                }
+            ),
+            SiteContext::Entry(_) => "an `entry(...)` value".into(),
+            SiteContext::Init(v) => format!("the initial value of `{}`", model.vars[v.index()].name),
+        };
+        let values = site
+            .names
+            .iter()
+            .map(|nv| match nv {
+                NameValue::Slot { name, slot, width } => {
+                    let s = *slot as usize;
+                    let v = if *width == 2 {
+                        format!("[{}, {}]", self.frame[s], self.frame[s + 1])
+                    } else {
+                        format!("{}", self.frame[s])
+                    };
+                    (name.clone(), v)
+                }
+                NameValue::Const { name, value } => (name.clone(), fmt_value(value)),
+            })
+            .collect();
+        ExecError::NonFinite {
+            t_s: self.t,
+            behaviour: self.behaviour,
+            span: site.span,
+            context,
+            values,
+        }
+    }
+
+    fn run_code(&mut self, pick: impl Fn(&'m Compiled) -> &'m crate::ir::Code) -> Result<(), ExecError> {
+        let code = pick(self.code);
+        code.run(&mut self.frame).map_err(|t| self.trap(t))
+    }
+
+    /// The first enabled edge of the current behaviour at the current frame.
+    fn enabled(&mut self) -> Result<Option<EdgeId>, ExecError> {
+        let b = &self.code.behaviours[self.behaviour.index()];
+        b.guards.run(&mut self.frame).map_err(|t| self.trap(t))?;
+        let k = self.frame[b.fired as usize];
+        Ok(if k < 0.0 { None } else { Some(b.edges[k as usize]) })
+    }
+
+    fn fire(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
+        let from = self.behaviour;
+        let edge = &self.code.edges[e.index()];
+        edge.resets.run(&mut self.frame).map_err(|t| self.trap(t))?;
+        self.behaviour = edge.target;
+        self.dwell = 0.0;
+        self.set_clock();
+        self.run_code(|c| &c.entry_capture)?;
+        self.summary.switches[e.index()] += 1;
+        self.summary.events += 1;
+        self.summary.sequence.push((edge.target, self.t));
+        let tr = Transition {
+            t_s: self.t,
+            edge: e,
+            from,
+            to: edge.target,
+        };
+        obs.event(&Event::Transition(tr.clone()));
+        if let Some(f) = self.chatter.observe(self.model, &tr) {
+            self.summary.chattering.push(f.clone());
+            obs.event(&Event::Chattering(f.clone()));
+            match self.options.chatter.action {
+                DetectorAction::Stop => return Err(self.stop(End::Chattering(f))),
+                DetectorAction::Warn => self.sampled = true,
+            }
+        }
+        if let Some(f) = self.zeno.observe(self.model, &tr) {
+            self.summary.zeno = Some(f.clone());
+            obs.event(&Event::Zeno(f.clone()));
+            match self.options.zeno.action {
+                DetectorAction::Stop => return Err(self.stop(End::Zeno(f))),
+                DetectorAction::Warn => self.sampled = true,
+            }
+        }
+        Ok(())
+    }
+
+    /// Marks the run ended by a detector and unwinds.
+    fn stop(&mut self, end: End) -> Halt {
+        self.summary.end = end;
+        Halt::Detector
+    }
+
+    /// The discrete phase at the current instant: fire edges until none is enabled.
+    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
+        let mut fired: Vec<EdgeId> = Vec::new();
+        let mut jumps = 0u32;
+        while let Some(e) = self.enabled()? {
+            if jumps >= self.options.max_jumps {
+                fired.push(e);
+                return Err(self.cycle_error(&fired).into());
+            }
+            self.fire(e, obs)?;
+            if jumps < 2 * self.options.max_jumps {
+                fired.push(e);
+            }
+            jumps += 1;
+        }
+        Ok(())
+    }
+
+    fn cycle_error(&self, fired: &[EdgeId]) -> ExecError {
+        // The cycle: the shortest repeating tail of the edges fired.
+        let n = fired.len();
+        let mut period = n;
+        for p in 1..=n / 2 {
+            if (0..p).all(|i| fired[n - 1 - i] == fired[n - 1 - i - p]) {
+                period = p;
+                break;
+            }
+        }
+        let edges: Vec<EdgeId> = fired[n - period..].to_vec();
+        let mut cycle: Vec<BehaviourId> = edges
+            .iter()
+            .map(|e| match self.model.edges[e.index()].source {
+                Source::Behaviour(b) => b,
+                Source::Any => self.behaviour,
+            })
+            .collect();
+        if let Some(last) = edges.last() {
+            cycle.push(self.model.edges[last.index()].target);
+        }
+        ExecError::InstantaneousCycle {
+            t_s: self.t,
+            edges,
+            cycle,
+        }
+    }
+
+    /// The command the current behaviour sends, and whether it is at rest.
+    fn command(&mut self) -> Result<(Command, bool), ExecError> {
+        let b = &self.code.behaviours[self.behaviour.index()];
+        b.flows.run(&mut self.frame).map_err(|t| self.trap(t))?;
+        let mut cmd = Command::default();
+        let mut zero = true;
+        for (oi, out) in b.outputs.iter().enumerate() {
+            let s = out.slot as usize;
+            let w = out.width as usize;
+            zero &= self.frame[s..s + w].iter().all(|x| *x == 0.0);
+            if self.model.outputs[oi].port == Port::RobotReferenceVelocity {
+                cmd.reference_velocity = Some([self.frame[s], self.frame[s + 1]]);
+            }
+        }
+        for d in b.ders.iter().flatten() {
+            let s = d.slot as usize;
+            zero &= self.frame[s..s + d.width as usize].iter().all(|x| *x == 0.0);
+        }
+        let at_rest = zero && b.edges.is_empty();
+        Ok((cmd, at_rest))
+    }
+
+    /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
+    fn deriv(&mut self, y: &[f64], t: f64, dwell: f64, which: usize) -> Result<(), ExecError> {
+        self.frame[self.vars.clone()].copy_from_slice(y);
+        self.frame[self.code.layout.time as usize] = t;
+        self.frame[self.code.layout.dwell as usize] = dwell;
+        let b = &self.code.behaviours[self.behaviour.index()];
+        b.flows.run(&mut self.frame).map_err(|tr| self.trap(tr))?;
+        let vstart = self.vars.start;
+        let k = &mut self.scratch.k[which];
+        k.iter_mut().for_each(|x| *x = 0.0);
+        for (vi, d) in b.ders.iter().enumerate() {
+            if let Some(d) = d {
+                let at = self.code.layout.var[vi] as usize - vstart;
+                for w in 0..d.width as usize {
+                    k[at + w] = self.frame[d.slot as usize + w];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
+    /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
+    /// state (sensed), without committing `t`.
+    fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64, cmd: &Command) -> Result<P::State, ExecError> {
+        let n = self.vars.len();
+        if n > 0 {
+            let mut y = std::mem::take(&mut self.scratch.y);
+            let y0 = std::mem::take(&mut self.scratch.y0);
+            let stages = [(0.0, 0.5), (0.5, 0.5), (0.5, 1.0)];
+            self.deriv(&y0, t0, dwell0, 0)?;
+            for (stage, &(_, c_next)) in stages.iter().enumerate() {
+                for i in 0..n {
+                    y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
+                }
+                self.deriv(&y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
+            }
+            let k = &self.scratch.k;
+            for i in 0..n {
+                self.scratch.y_end[i] = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+            }
+            self.scratch.y0 = y0;
+            self.scratch.y = y;
+        }
+        let mut s1 = self
+            .plant
+            .advance(s0, h, cmd)
+            .map_err(|message| ExecError::Plant { t_s: t0 + h, message })?;
+        self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
+        self.frame[self.code.layout.time as usize] = t0 + h;
+        self.frame[self.code.layout.dwell as usize] = dwell0 + h;
+        let r = self.plant.sense(&mut s1);
+        write_inputs(self.model, self.code, &r, &mut self.frame);
+        Ok(s1)
+    }
+
+    /// Runs to the end, handing records and events to `obs`.
+    pub fn run(mut self, obs: &mut impl Observer<P::State>) -> Summary {
+        let end = self.run_inner(obs);
+        match end {
+            Ok(end) => self.summary.end = end,
+            Err(Halt::Detector) => {}
+            Err(Halt::Error(e)) => self.summary.end = End::Error(e),
+        }
+        self.summary.t_end_s = self.t;
+        self.summary
+    }
+
+    fn record(&mut self, cmd: Command, obs: &mut impl Observer<P::State>) {
+        self.check_ranges(obs);
+        obs.record(&Record {
+            t_s: self.t,
+            behaviour: self.behaviour,
+            frame: &self.frame[..self.code.layout.state_len as usize],
+            command: cmd,
+            plant: &self.plant_state,
+        });
+    }
+
+    fn check_ranges(&mut self, obs: &mut impl Observer<P::State>) {
+        let model = self.model;
+        let ranged = model
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (x.range, self.code.layout.input[i], x.ty, &x.name))
+            .chain(
+                model
+                    .vars
+                    .iter()
+                    .enumerate()
+                    .map(|(i, x)| (x.range, self.code.layout.var[i], x.ty, &x.name)),
+            );
+        for (k, (range, slot, ty, name)) in ranged.enumerate() {
+            let Some(range) = range else { continue };
+            if self.out_of_range_reported[k] {
+                continue;
+            }
+            let s = slot as usize;
+            let (inside, value) = match (range, ty) {
+                (Range::Real { lo, hi }, _) => {
+                    let x = self.frame[s];
+                    (x >= lo && x <= hi, Value::Real(x))
+                }
+                (Range::Vec2 { x, y }, _) => {
+                    let (a, b) = (self.frame[s], self.frame[s + 1]);
+                    (a >= x[0] && a <= x[1] && b >= y[0] && b <= y[1], Value::Vec2([a, b]))
+                }
+            };
+            if !inside {
+                self.out_of_range_reported[k] = true;
+                obs.event(&Event::OutOfRange {
+                    t_s: self.t,
+                    name: name.clone(),
+                    value,
+                });
+            }
+        }
+    }
+
+    fn run_inner(&mut self, obs: &mut impl Observer<P::State>) -> Result<End, Halt> {
+        let dt = self.options.dt_s;
+        let until = self.options.until_s;
+        let tol = self.options.event_tol_s;
+        let mut step: u64 = 0;
+        self.settle(obs)?;
+        let (mut cmd, mut at_rest) = self.command()?;
+        self.record(cmd, obs);
+        loop {
+            if at_rest {
+                return Ok(End::AtRest(self.behaviour));
+            }
+            let t_next = ((step + 1) as f64 * dt).min(until);
+            if self.t >= until - 1e-12 {
+                return Ok(End::TimeLimit);
+            }
+            let mut events_in_step = 0u32;
+            // Flow to the next grid point, splitting the interval at located events.
+            while self.t < t_next - 1e-12 {
+                let h = t_next - self.t;
+                let s0 = self.plant_state.clone();
+                let (t0, dwell0) = (self.t, self.dwell);
+                self.scratch.y0.copy_from_slice(&self.frame[self.vars.clone()]);
+                let mut s_hi = self.flow(&s0, t0, dwell0, h, &cmd)?;
+                let mut h_hi = h;
+                if !self.sampled && self.enabled()?.is_some() {
+                    // Locate the crossing: no guard holds at lo, one holds at hi.
+                    let mut lo = 0.0;
+                    while h_hi - lo > tol {
+                        let mid = 0.5 * (lo + h_hi);
+                        self.flow(&s0, t0, dwell0, mid, &cmd)?;
+                        if self.enabled()?.is_some() {
+                            h_hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    // Leave the frame at the located state.
+                    s_hi = self.flow(&s0, t0, dwell0, h_hi, &cmd)?;
+                }
+                self.plant_state = s_hi;
+                self.t = t0 + h_hi;
+                self.dwell = dwell0 + h_hi;
+                self.set_clock();
+                // Invariants at the new state: a failure with no edge enabled blocks.
+                let b = &self.code.behaviours[self.behaviour.index()];
+                b.invariant.run(&mut self.frame).map_err(|t| self.trap(t))?;
+                let holds = self.frame[b.holds as usize] != 0.0;
+                let before = self.summary.events;
+                if !holds && self.enabled()?.is_none() {
+                    let span = self.model.behaviours[self.behaviour.index()]
+                        .invariants
+                        .first()
+                        .map_or(Span::default(), |i| i.span);
+                    return Err(ExecError::Blocked {
+                        t_s: self.t,
+                        behaviour: self.behaviour,
+                        span,
+                    }
+                    .into());
+                }
+                self.settle(obs)?;
+                events_in_step += (self.summary.events - before) as u32;
+                if events_in_step > self.options.max_events_per_step {
+                    return Err(ExecError::EventFlood {
+                        t_s: self.t,
+                        count: events_in_step,
+                    }
+                    .into());
+                }
+                (cmd, at_rest) = self.command()?;
+                if at_rest {
+                    break;
+                }
+            }
+            step += 1;
+            self.t = t_next.max(self.t);
+            self.summary.steps = step;
+            self.record(cmd, obs);
+        }
+    }
+}
+
+/// Why the inner loop unwinds: an error, or a detector that ended the run (the end is in the
+/// summary already).
+#[derive(Debug)]
+enum Halt {
+    Error(ExecError),
+    Detector,
+}
+
+impl From<ExecError> for Halt {
+    fn from(e: ExecError) -> Halt {
+        Halt::Error(e)
+    }
+}
+
+fn write_inputs(model: &Model, code: &Compiled, r: &Readings, frame: &mut [f64]) {
+    for (i, input) in model.inputs.iter().enumerate() {
+        let s = code.layout.input[i] as usize;
+        let v2 = |frame: &mut [f64], v: [f64; 2]| {
+            frame[s] = v[0];
+            frame[s + 1] = v[1];
+        };
+        match input.port {
+            Port::RobotReference => v2(frame, r.reference_global),
+            Port::RobotPosition => v2(frame, r.position_global),
+            Port::RobotHeading => frame[s] = r.heading_rad,
+            Port::ScenarioGoal => v2(frame, r.goal_global),
+            Port::SensorDetected => frame[s] = if r.detected { 1.0 } else { 0.0 },
+            Port::SensorObstacle => v2(frame, r.obstacle_global),
+            Port::SensorNearest => v2(frame, r.nearest_global),
+            Port::RobotReferenceVelocity => {}
+        }
+    }
+}
+
+pub fn fmt_value(v: &Value) -> String {
+    match v {
+        Value::Real(x) => format!("{x}"),
+        Value::Bool(b) => format!("{b}"),
+        Value::Vec2([x, y]) => format!("[{x}, {y}]"),
+    }
+}

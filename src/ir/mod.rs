@@ -1,0 +1,788 @@
+//! `ir`: a checked `Model` lowered to register code for the executor and the checker.
+//!
+//! Every input, variable, `entry(...)` value, `t` and `dwell` gets a fixed slot in a flat `f64`
+//! frame; parameters are folded in as constants; `let`s and named guards are inlined with common
+//! subexpressions shared, so a step does no name look-up and no allocation. Per behaviour there
+//! are three programs: `guards` (which edge fires first), `flows` (outputs and `der` values) and
+//! `invariant`; per edge one `resets` program. Non-finite values trap at a *site* that names the
+//! expression, so the executor can report it.
+
+pub mod vm;
+
+use crate::sema::model::*;
+use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
+use std::collections::HashMap;
+use vm::{Op, Slot};
+
+/// Where each piece of state lives in the frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    /// First slot of each input (two slots for a vec2).
+    pub input: Vec<Slot>,
+    /// First slot of each variable.
+    pub var: Vec<Slot>,
+    /// First slot of each captured `entry(...)` value.
+    pub entry: Vec<Slot>,
+    /// `t`, s.
+    pub time: Slot,
+    /// `dwell`, s.
+    pub dwell: Slot,
+    /// Slots below this hold state; temporaries follow.
+    pub state_len: u32,
+}
+
+/// A value a program produced: its first slot and its width (1, or 2 for a vec2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Out {
+    pub slot: Slot,
+    pub width: u8,
+}
+
+/// A straight-line (with forward jumps) piece of code.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Code {
+    pub ops: Vec<Op>,
+}
+
+impl Code {
+    pub fn run(&self, frame: &mut [f64]) -> Result<(), vm::Trap> {
+        vm::run(&self.ops, frame)
+    }
+}
+
+/// What a trap site is part of, for the error message.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SiteContext {
+    Guard(EdgeId),
+    Output(BehaviourId, OutputId),
+    Flow(BehaviourId, VarId),
+    Invariant(BehaviourId),
+    Reset(Option<EdgeId>, VarId),
+    Entry(EntryId),
+    Init(VarId),
+}
+
+/// A name an expression reads, and where its value is, for error messages.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NameValue {
+    Slot { name: String, slot: Slot, width: u8 },
+    Const { name: String, value: Value },
+}
+
+/// An expression that can trap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Site {
+    pub span: Span,
+    pub context: SiteContext,
+    /// The names the whole expression reads (through `let`s and guards, to the leaves).
+    pub names: Vec<NameValue>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CBehaviour {
+    /// The edges tried from this behaviour, in file order.
+    pub edges: Vec<EdgeId>,
+    /// Writes into `fired` the position in `edges` of the first edge whose guard holds, or −1.
+    pub guards: Code,
+    pub fired: Slot,
+    /// Computes every output and every `der` value.
+    pub flows: Code,
+    pub outputs: Vec<Out>,
+    /// One per variable, `None` when this behaviour has no `der` for it (a zero flow).
+    pub ders: Vec<Option<Out>>,
+    /// Writes 1 into `holds` when every invariant holds (relaxed by `inv_tol`).
+    pub invariant: Code,
+    pub holds: Slot,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CEdge {
+    pub target: BehaviourId,
+    /// Evaluates every reset on the state before the edge, then writes the variables.
+    pub resets: Code,
+}
+
+/// The executable form of a model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compiled {
+    pub layout: Layout,
+    /// Length of the frame every program runs on.
+    pub frame_len: usize,
+    pub sites: Vec<Site>,
+    pub behaviours: Vec<CBehaviour>,
+    pub edges: Vec<CEdge>,
+    /// Writes the initial value of every variable.
+    pub var_init: Code,
+    /// The `initial ... do` resets.
+    pub initial_resets: Code,
+    /// Captures every `entry(...)` value into its slot (run on entering a behaviour).
+    pub entry_capture: Code,
+    pub initial: BehaviourId,
+}
+
+/// Options that change the code.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompileOptions {
+    /// How far an invariant may be violated before it fails (LANGUAGE.md: `inv_tol`).
+    pub inv_tol: f64,
+}
+
+impl Default for CompileOptions {
+    fn default() -> Self {
+        CompileOptions { inv_tol: 1e-6 }
+    }
+}
+
+fn width(ty: Type) -> u8 {
+    match ty {
+        Type::Vec2 => 2,
+        _ => 1,
+    }
+}
+
+/// Lowers a checked model. Compilation cannot fail on a model `sema` accepted.
+pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
+    let mut next = 0u32;
+    let mut alloc = |ty: Type| {
+        let s = next;
+        next += width(ty) as u32;
+        s
+    };
+    let input = model.inputs.iter().map(|i| alloc(i.ty)).collect();
+    let var = model.vars.iter().map(|v| alloc(v.ty)).collect();
+    let entry = model.entries.iter().map(|e| alloc(e.expr.ty)).collect();
+    let time = alloc(Type::Real);
+    let dwell = alloc(Type::Real);
+    let layout = Layout {
+        input,
+        var,
+        entry,
+        time,
+        dwell,
+        state_len: next,
+    };
+    let mut cx = Ctx {
+        model,
+        layout: &layout,
+        sites: Vec::new(),
+        frame_len: layout.state_len as usize,
+    };
+
+    let mut behaviours = Vec::with_capacity(model.behaviours.len());
+    for (bi, b) in model.behaviours.iter().enumerate() {
+        let bid = BehaviourId(bi as u32);
+        let edges: Vec<EdgeId> = model.edges_from(bid).map(|(e, _)| e).collect();
+
+        // guards
+        let mut p = cx.program(0.0);
+        let fired = p.temp(1);
+        let mut patch = Vec::new();
+        for (k, &e) in edges.iter().enumerate() {
+            p.ops.push(Op::Const(fired, k as f64));
+            let site_cx = SiteContext::Guard(e);
+            let guard = &model.edges[e.index()].guard;
+            p.site_context = Some((site_cx, guard.span, guard));
+            let v = p.lower(guard);
+            match v {
+                V::K(Value::Bool(true)) => {
+                    patch.push(p.ops.len());
+                    let one = p.slot_of(V::K(Value::Bool(true)));
+                    p.ops.push(Op::JumpIfTrue(one, 0));
+                }
+                V::K(_) => {}
+                V::S(s) => {
+                    patch.push(p.ops.len());
+                    p.ops.push(Op::JumpIfTrue(s, 0));
+                }
+            }
+        }
+        p.ops.push(Op::Const(fired, -1.0));
+        let end = p.ops.len() as u32;
+        for i in patch {
+            if let Op::JumpIfTrue(s, _) = p.ops[i] {
+                p.ops[i] = Op::JumpIfTrue(s, end);
+            }
+        }
+        let guards = p.finish();
+
+        // flows and outputs
+        let mut p = cx.program(0.0);
+        let mut outputs = Vec::with_capacity(model.outputs.len());
+        for (oi, o) in b.outputs.iter().enumerate() {
+            let oid = OutputId(oi as u32);
+            let expr = o
+                .as_ref()
+                .or(model.outputs[oi].default.as_ref())
+                .expect("sema guarantees every output has a value or a default");
+            p.site_context = Some((SiteContext::Output(bid, oid), expr.span, expr));
+            let v = p.lower(expr);
+            let out = p.materialize(v, expr.ty);
+            outputs.push(out);
+        }
+        let mut ders = vec![None; model.vars.len()];
+        for flow in &b.flows {
+            p.site_context = Some((SiteContext::Flow(bid, flow.var), flow.value.span, &flow.value));
+            let v = p.lower(&flow.value);
+            ders[flow.var.index()] = Some(p.materialize(v, flow.value.ty));
+        }
+        let flows = p.finish();
+
+        // invariants, relaxed
+        let mut p = cx.program(options.inv_tol);
+        let holds = p.temp(1);
+        p.ops.push(Op::Const(holds, 1.0));
+        let mut patch = Vec::new();
+        for inv in &b.invariants {
+            p.site_context = Some((SiteContext::Invariant(bid), inv.span, inv));
+            let v = p.lower(inv);
+            let s = p.slot_of(v);
+            p.ops.push(Op::Copy(holds, s));
+            patch.push(p.ops.len());
+            p.ops.push(Op::JumpIfFalse(holds, 0));
+        }
+        let end = p.ops.len() as u32;
+        for i in patch {
+            if let Op::JumpIfFalse(s, _) = p.ops[i] {
+                p.ops[i] = Op::JumpIfFalse(s, end);
+            }
+        }
+        let invariant = p.finish();
+
+        behaviours.push(CBehaviour {
+            edges,
+            guards,
+            fired,
+            flows,
+            outputs,
+            ders,
+            invariant,
+            holds,
+        });
+    }
+
+    let edges = model
+        .edges
+        .iter()
+        .enumerate()
+        .map(|(ei, e)| CEdge {
+            target: e.target,
+            resets: cx.resets(&e.resets, Some(EdgeId(ei as u32))),
+        })
+        .collect();
+    let initial_resets = cx.resets(&model.initial_resets, None);
+
+    let mut p = cx.program(0.0);
+    let mut writes = Vec::new();
+    for (vi, v) in model.vars.iter().enumerate() {
+        p.site_context = Some((SiteContext::Init(VarId(vi as u32)), v.init.span, &v.init));
+        let val = p.lower(&v.init);
+        let out = p.materialize(val, v.ty);
+        writes.push((layout.var[vi], out));
+    }
+    for (dst, out) in writes {
+        for k in 0..out.width as u32 {
+            p.ops.push(Op::Copy(dst + k, out.slot + k));
+        }
+    }
+    let var_init = p.finish();
+
+    let mut p = cx.program(0.0);
+    let mut writes = Vec::new();
+    for (ei, e) in model.entries.iter().enumerate() {
+        p.site_context = Some((SiteContext::Entry(EntryId(ei as u32)), e.span, &e.expr));
+        let val = p.lower(&e.expr);
+        let out = p.materialize(val, e.expr.ty);
+        writes.push((layout.entry[ei], out));
+    }
+    for (dst, out) in writes {
+        for k in 0..out.width as u32 {
+            p.ops.push(Op::Copy(dst + k, out.slot + k));
+        }
+    }
+    let entry_capture = p.finish();
+
+    let frame_len = cx.frame_len;
+    let sites = cx.sites;
+    Compiled {
+        layout,
+        frame_len,
+        sites,
+        behaviours,
+        edges,
+        var_init,
+        initial_resets,
+        entry_capture,
+        initial: model.initial,
+    }
+}
+
+struct Ctx<'m> {
+    model: &'m Model,
+    layout: &'m Layout,
+    sites: Vec<Site>,
+    frame_len: usize,
+}
+
+impl<'m> Ctx<'m> {
+    fn program<'c>(&'c mut self, tol: f64) -> Prog<'c, 'm> {
+        let next = self.layout.state_len;
+        Prog {
+            cx: self,
+            ops: Vec::new(),
+            next,
+            cse: HashMap::new(),
+            names: HashMap::new(),
+            tol,
+            site_context: None,
+            site_of: HashMap::new(),
+        }
+    }
+
+    fn resets(&mut self, resets: &'m [Reset], edge: Option<EdgeId>) -> Code {
+        let layout = self.layout;
+        let mut p = self.program(0.0);
+        let mut writes = Vec::new();
+        for r in resets {
+            p.site_context = Some((SiteContext::Reset(edge, r.var), r.value.span, &r.value));
+            let v = p.lower(&r.value);
+            let out = p.materialize(v, r.value.ty);
+            writes.push((layout.var[r.var.index()], out));
+        }
+        for (dst, out) in writes {
+            for k in 0..out.width as u32 {
+                p.ops.push(Op::Copy(dst + k, out.slot + k));
+            }
+        }
+        p.finish()
+    }
+}
+
+/// A value during lowering: known at compile time, or in a slot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum V {
+    K(Value),
+    S(Slot),
+}
+
+/// A key for sharing common subexpressions: an op tag and its operands.
+type Key = (u8, u32, u32, u32, u64);
+
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum NameKey {
+    Let(u32),
+    Guard(u32),
+}
+
+struct Prog<'c, 'm> {
+    cx: &'c mut Ctx<'m>,
+    ops: Vec<Op>,
+    next: u32,
+    cse: HashMap<Key, Slot>,
+    names: HashMap<NameKey, V>,
+    /// Tolerance applied to ordering comparisons (invariants only).
+    tol: f64,
+    /// The top-level expression being lowered, for trap sites.
+    site_context: Option<(SiteContext, Span, &'m TExpr)>,
+    site_of: HashMap<(u32, u32, u8), u32>,
+}
+
+// Op tags for CSE keys.
+const T_CONST: u8 = 0;
+
+impl<'c, 'm> Prog<'c, 'm> {
+    fn finish(self) -> Code {
+        self.cx.frame_len = self.cx.frame_len.max(self.next as usize);
+        Code { ops: self.ops }
+    }
+
+    fn temp(&mut self, w: u8) -> Slot {
+        let s = self.next;
+        self.next += w as u32;
+        s
+    }
+
+    /// A slot holding `v` (constants are loaded once per program).
+    fn slot_of(&mut self, v: V) -> Slot {
+        match v {
+            V::S(s) => s,
+            V::K(k) => {
+                let (x, y) = match k {
+                    Value::Real(x) => (x, None),
+                    Value::Bool(b) => (if b { 1.0 } else { 0.0 }, None),
+                    Value::Vec2([x, y]) => (x, Some(y)),
+                };
+                let key = (T_CONST, y.is_some() as u32, y.map_or(0, |y| y.to_bits() as u32), (y.map_or(0, |y| y.to_bits() >> 32)) as u32, x.to_bits());
+                if let Some(&s) = self.cse.get(&key) {
+                    return s;
+                }
+                let s = self.temp(if y.is_some() { 2 } else { 1 });
+                self.ops.push(Op::Const(s, x));
+                if let Some(y) = y {
+                    self.ops.push(Op::Const(s + 1, y));
+                }
+                self.cse.insert(key, s);
+                s
+            }
+        }
+    }
+
+    /// Puts `v` in a slot of its own type width, for a result the executor reads.
+    fn materialize(&mut self, v: V, ty: Type) -> Out {
+        let slot = self.slot_of(v);
+        let w = width(ty);
+        let site = self.site(None);
+        self.ops.push(Op::CheckFinite(slot, w, site));
+        Out { slot, width: w }
+    }
+
+    /// The trap site for the expression being lowered (one per top-level expression and span).
+    fn site(&mut self, span: Option<Span>) -> u32 {
+        let (context, top_span, expr) = self.site_context.expect("a site context is set before lowering");
+        let span = span.unwrap_or(top_span);
+        let ctx_key = match context {
+            SiteContext::Guard(e) => (0, e.0),
+            SiteContext::Output(b, o) => (1, b.0 * 65536 + o.0),
+            SiteContext::Flow(b, v) => (2, b.0 * 65536 + v.0),
+            SiteContext::Invariant(b) => (3, b.0),
+            SiteContext::Reset(e, v) => (4, e.map_or(u32::MAX, |e| e.0) ^ (v.0 << 20)),
+            SiteContext::Entry(e) => (5, e.0),
+            SiteContext::Init(v) => (6, v.0),
+        };
+        let key = (span.start, span.end, ctx_key.0);
+        if let Some(&s) = self.site_of.get(&key) {
+            if self.cx.sites[s as usize].context == context {
+                return s;
+            }
+        }
+        let names = names_of(self.cx.model, self.cx.layout, expr);
+        let id = self.cx.sites.len() as u32;
+        self.cx.sites.push(Site {
+            span,
+            context,
+            names,
+        });
+        self.site_of.insert(key, id);
+        let _ = ctx_key.1;
+        id
+    }
+
+    /// Emits `make(dst)` reading `args`, sharing an identical earlier op, or folds it when every
+    /// argument is a constant.
+    fn emit(&mut self, tag: u8, args: &[V], out_ty: Type, make: impl Fn(Slot, &[Slot]) -> Op) -> V {
+        let w = width(out_ty);
+        if args.iter().all(|a| matches!(a, V::K(_))) {
+            // Fold by running the op on a scratch frame: the same semantics as at run time.
+            let mut frame = [0.0f64; 16];
+            let mut slots = [0u32; 4];
+            let mut at = 0u32;
+            for (i, a) in args.iter().enumerate() {
+                slots[i] = at;
+                match a {
+                    V::K(Value::Real(x)) => {
+                        frame[at as usize] = *x;
+                        at += 1;
+                    }
+                    V::K(Value::Bool(b)) => {
+                        frame[at as usize] = if *b { 1.0 } else { 0.0 };
+                        at += 1;
+                    }
+                    V::K(Value::Vec2([x, y])) => {
+                        frame[at as usize] = *x;
+                        frame[at as usize + 1] = *y;
+                        at += 2;
+                    }
+                    V::S(_) => unreachable!(),
+                }
+            }
+            let d = at;
+            if vm::run(&[make(d, &slots[..args.len()])], &mut frame).is_ok() {
+                let r = frame[d as usize];
+                return V::K(match out_ty {
+                    Type::Real => Value::Real(r),
+                    Type::Bool => Value::Bool(r != 0.0),
+                    Type::Vec2 => Value::Vec2([r, frame[d as usize + 1]]),
+                });
+            }
+        }
+        let slots: Vec<Slot> = args.iter().map(|a| self.slot_of(*a)).collect();
+        let key = (
+            tag,
+            slots.first().copied().unwrap_or(0),
+            slots.get(1).copied().unwrap_or(0),
+            slots.get(2).copied().unwrap_or(0),
+            slots.get(3).copied().unwrap_or(0) as u64,
+        );
+        if let Some(&s) = self.cse.get(&key) {
+            return V::S(s);
+        }
+        let d = self.temp(w);
+        self.ops.push(make(d, &slots));
+        self.cse.insert(key, d);
+        V::S(d)
+    }
+
+    /// Lowers a branch that may not run: what it computes is not shared with what follows.
+    fn branch(&mut self, e: &'m TExpr) -> V {
+        let cse = self.cse.clone();
+        let names = self.names.clone();
+        let v = self.lower(e);
+        self.cse = cse;
+        self.names = names;
+        v
+    }
+
+    fn lower(&mut self, e: &'m TExpr) -> V {
+        let model = self.cx.model;
+        let layout = self.cx.layout;
+        match &e.kind {
+            TExprKind::Const(v) => V::K(*v),
+            TExprKind::Param(p) => V::K(model.params[p.index()].value),
+            TExprKind::Input(i) => V::S(layout.input[i.index()]),
+            TExprKind::Var(v) => V::S(layout.var[v.index()]),
+            TExprKind::Entry(x) => V::S(layout.entry[x.index()]),
+            TExprKind::Time => V::S(layout.time),
+            TExprKind::Dwell => V::S(layout.dwell),
+            TExprKind::Let(l) => {
+                let key = NameKey::Let(l.0);
+                if let Some(v) = self.names.get(&key) {
+                    return *v;
+                }
+                let v = self.lower(&model.lets[l.index()].value);
+                self.names.insert(key, v);
+                v
+            }
+            TExprKind::Guard(g) => {
+                let key = NameKey::Guard(g.0);
+                if let Some(v) = self.names.get(&key) {
+                    return *v;
+                }
+                let v = self.lower(&model.guards[g.index()].value);
+                self.names.insert(key, v);
+                v
+            }
+            TExprKind::Vec2(a, b) => {
+                let (x, y) = (self.lower(a), self.lower(b));
+                if let (V::K(Value::Real(x)), V::K(Value::Real(y))) = (x, y) {
+                    return V::K(Value::Vec2([x, y]));
+                }
+                let (sx, sy) = (self.slot_of(x), self.slot_of(y));
+                let key = (1, sx, sy, 0, 0);
+                if let Some(&s) = self.cse.get(&key) {
+                    return V::S(s);
+                }
+                let d = self.temp(2);
+                self.ops.push(Op::Copy(d, sx));
+                self.ops.push(Op::Copy(d + 1, sy));
+                self.cse.insert(key, d);
+                V::S(d)
+            }
+            TExprKind::Field(a, axis) => {
+                let k = match axis {
+                    Axis::X => 0,
+                    Axis::Y => 1,
+                };
+                match self.lower(a) {
+                    V::K(Value::Vec2(v)) => V::K(Value::Real(v[k])),
+                    V::K(_) => unreachable!("sema types `.x` on vec2 only"),
+                    V::S(s) => V::S(s + k as u32),
+                }
+            }
+            TExprKind::Unary(op, a) => {
+                let v = self.lower(a);
+                match (op, a.ty) {
+                    (UnaryOp::Neg, Type::Vec2) => self.emit(2, &[v], Type::Vec2, |d, s| Op::Neg2(d, s[0])),
+                    (UnaryOp::Neg, _) => self.emit(3, &[v], Type::Real, |d, s| Op::Neg(d, s[0])),
+                    (UnaryOp::Not, _) => self.emit(4, &[v], Type::Bool, |d, s| Op::Not(d, s[0])),
+                }
+            }
+            TExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
+            TExprKind::Within(a, b, t) => {
+                let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
+                let site = self.site(Some(e.span));
+                self.emit(5, &[x, y, w], Type::Bool, |d, s| Op::Within(d, s[0], s[1], s[2], site))
+            }
+            TExprKind::Call(f, args) => {
+                let vals: Vec<V> = args.iter().map(|a| self.lower(a)).collect();
+                let (_, ret) = f.signature();
+                let tag = 40 + *f as u8;
+                macro_rules! f1 {
+                    ($op:ident) => {
+                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0]))
+                    };
+                }
+                macro_rules! f2 {
+                    ($op:ident) => {
+                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0], s[1]))
+                    };
+                }
+                match f {
+                    Func::Abs => f1!(Abs),
+                    Func::Sqrt => f1!(Sqrt),
+                    Func::Exp => f1!(Exp),
+                    Func::Ln => f1!(Ln),
+                    Func::Sin => f1!(Sin),
+                    Func::Cos => f1!(Cos),
+                    Func::Tan => f1!(Tan),
+                    Func::Sign => f1!(Sign),
+                    Func::Atan2 => f2!(Atan2),
+                    Func::Min => f2!(Min),
+                    Func::Max => f2!(Max),
+                    Func::Clamp => self.emit(tag, &vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2])),
+                    Func::Norm => f1!(Norm),
+                    Func::Dot => f2!(Dot),
+                    Func::Cross => f2!(Cross),
+                    Func::Dist => f2!(Dist),
+                    Func::Unit => f1!(Unit),
+                    Func::Angle => f1!(Angle),
+                    Func::Rotate => f2!(Rotate),
+                }
+            }
+        }
+    }
+
+    fn binary(&mut self, op: BinaryOp, a: &'m TExpr, b: &'m TExpr, span: Span) -> V {
+        use BinaryOp::*;
+        match op {
+            And | Or => {
+                let l = self.lower(a);
+                match (op, l) {
+                    (And, V::K(Value::Bool(false))) => return V::K(Value::Bool(false)),
+                    (Or, V::K(Value::Bool(true))) => return V::K(Value::Bool(true)),
+                    (_, V::K(_)) => return self.branch(b),
+                    _ => {}
+                }
+                let V::S(ls) = l else { unreachable!() };
+                // d = l; if (d is decided) skip; d = r
+                let d = self.temp(1);
+                self.ops.push(Op::Copy(d, ls));
+                let jump_at = self.ops.len();
+                self.ops.push(Op::JumpIfFalse(d, 0));
+                let r = self.branch(b);
+                let rs = self.slot_of(r);
+                self.ops.push(Op::Copy(d, rs));
+                let end = self.ops.len() as u32;
+                self.ops[jump_at] = if op == And {
+                    Op::JumpIfFalse(d, end)
+                } else {
+                    Op::JumpIfTrue(d, end)
+                };
+                V::S(d)
+            }
+            _ => {
+                let (l, r) = (self.lower(a), self.lower(b));
+                let vecs = (a.ty == Type::Vec2, b.ty == Type::Vec2);
+                let tol = self.tol;
+                match op {
+                    Add if vecs.0 => self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1])),
+                    Sub if vecs.0 => self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1])),
+                    Mul if vecs.1 => self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
+                    Mul if vecs.0 => self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
+                    Div if vecs.0 => self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1])),
+                    Add => self.emit(14, &[l, r], Type::Real, |d, s| Op::Add(d, s[0], s[1])),
+                    Sub => self.emit(15, &[l, r], Type::Real, |d, s| Op::Sub(d, s[0], s[1])),
+                    Mul => self.emit(16, &[l, r], Type::Real, |d, s| Op::Mul(d, s[0], s[1])),
+                    Div => self.emit(17, &[l, r], Type::Real, |d, s| Op::Div(d, s[0], s[1])),
+                    Pow => self.emit(18, &[l, r], Type::Real, |d, s| Op::Pow(d, s[0], s[1])),
+                    Lt | Le | Gt | Ge | Eq | Ne => {
+                        let site = self.site(Some(span));
+                        let tag = 20 + op as u8;
+                        self.emit(tag, &[l, r], Type::Bool, move |d, s| match op {
+                            Lt => Op::Lt(d, s[0], s[1], tol, site),
+                            Le => Op::Le(d, s[0], s[1], tol, site),
+                            Gt => Op::Gt(d, s[0], s[1], tol, site),
+                            Ge => Op::Ge(d, s[0], s[1], tol, site),
+                            Eq => Op::Eq(d, s[0], s[1], site),
+                            _ => Op::Ne(d, s[0], s[1], site),
+                        })
+                    }
+                    And | Or => unreachable!(),
+                }
+            }
+        }
+    }
+}
+
+/// The leaf names an expression reads, following `let`s and guards, each once.
+fn names_of(model: &Model, layout: &Layout, e: &TExpr) -> Vec<NameValue> {
+    let mut out = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    fn go(
+        model: &Model,
+        layout: &Layout,
+        e: &TExpr,
+        out: &mut Vec<NameValue>,
+        seen: &mut std::collections::HashSet<(u8, u32)>,
+    ) {
+        e.walk(&mut |x| {
+            let (key, nv) = match &x.kind {
+                TExprKind::Param(p) => (
+                    (0, p.0),
+                    Some(NameValue::Const {
+                        name: model.params[p.index()].name.clone(),
+                        value: model.params[p.index()].value,
+                    }),
+                ),
+                TExprKind::Input(i) => (
+                    (1, i.0),
+                    Some(NameValue::Slot {
+                        name: model.inputs[i.index()].name.clone(),
+                        slot: layout.input[i.index()],
+                        width: width(model.inputs[i.index()].ty),
+                    }),
+                ),
+                TExprKind::Var(v) => (
+                    (2, v.0),
+                    Some(NameValue::Slot {
+                        name: model.vars[v.index()].name.clone(),
+                        slot: layout.var[v.index()],
+                        width: width(model.vars[v.index()].ty),
+                    }),
+                ),
+                TExprKind::Entry(n) => (
+                    (3, n.0),
+                    Some(NameValue::Slot {
+                        name: format!("entry#{}", n.0 + 1),
+                        slot: layout.entry[n.index()],
+                        width: width(model.entries[n.index()].expr.ty),
+                    }),
+                ),
+                TExprKind::Time => (
+                    (4, 0),
+                    Some(NameValue::Slot {
+                        name: "t".into(),
+                        slot: layout.time,
+                        width: 1,
+                    }),
+                ),
+                TExprKind::Dwell => (
+                    (4, 1),
+                    Some(NameValue::Slot {
+                        name: "dwell".into(),
+                        slot: layout.dwell,
+                        width: 1,
+                    }),
+                ),
+                TExprKind::Let(l) => {
+                    if seen.insert((5, l.0)) {
+                        go(model, layout, &model.lets[l.index()].value, out, seen);
+                    }
+                    ((9, 0), None)
+                }
+                TExprKind::Guard(g) => {
+                    if seen.insert((6, g.0)) {
+                        go(model, layout, &model.guards[g.index()].value, out, seen);
+                    }
+                    ((9, 0), None)
+                }
+                _ => ((9, 0), None),
+            };
+            if let Some(nv) = nv {
+                if seen.insert(key) {
+                    out.push(nv);
+                }
+            }
+        });
+    }
+    go(model, layout, e, &mut out, &mut seen);
+    out
+}

@@ -1,0 +1,231 @@
+//! The register machine that runs compiled code: a flat slice of `f64` slots and a list of ops.
+//!
+//! Booleans are 0.0 and 1.0; a vec2 takes two consecutive slots (x, then y). An op reads and
+//! writes slots by index; the compiler guarantees every index is inside the frame, so a run does
+//! no allocation and no name look-up.
+
+/// A slot index into the frame.
+pub type Slot = u32;
+
+/// Why a run of code stopped early.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trap {
+    /// Index into `Compiled::sites`: the expression that produced the non-finite value.
+    pub site: u32,
+}
+
+/// One instruction. `d` is the destination slot; vec2 destinations write `d` and `d + 1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Op {
+    Const(Slot, f64),
+    Copy(Slot, Slot),
+    Add(Slot, Slot, Slot),
+    Sub(Slot, Slot, Slot),
+    Mul(Slot, Slot, Slot),
+    Div(Slot, Slot, Slot),
+    Pow(Slot, Slot, Slot),
+    Neg(Slot, Slot),
+    Add2(Slot, Slot, Slot),
+    Sub2(Slot, Slot, Slot),
+    /// d = s * v (real times vec2).
+    Scale2(Slot, Slot, Slot),
+    /// d = v / s.
+    Div2(Slot, Slot, Slot),
+    Neg2(Slot, Slot),
+    Not(Slot, Slot),
+    /// Comparisons: d = (a op b + tol), trapping at `site` when an operand is not finite.
+    /// `tol` relaxes invariants (`inv_tol`); it is 0 in guards.
+    Lt(Slot, Slot, Slot, f64, u32),
+    Le(Slot, Slot, Slot, f64, u32),
+    Gt(Slot, Slot, Slot, f64, u32),
+    Ge(Slot, Slot, Slot, f64, u32),
+    Eq(Slot, Slot, Slot, u32),
+    Ne(Slot, Slot, Slot, u32),
+    /// d = |a − b| < tol (slots a, b, tol).
+    Within(Slot, Slot, Slot, Slot, u32),
+    /// Jump to op index when the slot is 0 / is not 0.
+    JumpIfFalse(Slot, u32),
+    JumpIfTrue(Slot, u32),
+    Abs(Slot, Slot),
+    Sqrt(Slot, Slot),
+    Exp(Slot, Slot),
+    Ln(Slot, Slot),
+    Sin(Slot, Slot),
+    Cos(Slot, Slot),
+    Tan(Slot, Slot),
+    Sign(Slot, Slot),
+    Atan2(Slot, Slot, Slot),
+    Min(Slot, Slot, Slot),
+    Max(Slot, Slot, Slot),
+    Clamp(Slot, Slot, Slot, Slot),
+    Norm(Slot, Slot),
+    Dot(Slot, Slot, Slot),
+    Cross(Slot, Slot, Slot),
+    Dist(Slot, Slot, Slot),
+    Unit(Slot, Slot),
+    Angle(Slot, Slot),
+    Rotate(Slot, Slot, Slot),
+    /// Trap at `site` unless the `n` slots from `a` are finite.
+    CheckFinite(Slot, u8, u32),
+}
+
+#[inline(always)]
+fn b(x: bool) -> f64 {
+    if x {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// Runs `code` on `frame`. Returns a trap when a checked value is NaN or infinite.
+pub fn run(code: &[Op], frame: &mut [f64]) -> Result<(), Trap> {
+    let mut pc = 0usize;
+    let f = frame;
+    macro_rules! r {
+        ($s:expr) => {
+            f[$s as usize]
+        };
+    }
+    macro_rules! cmp {
+        ($d:expr, $a:expr, $b:expr, $site:expr, $e:expr) => {{
+            let (x, y) = (r!($a), r!($b));
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(Trap { site: $site });
+            }
+            r!($d) = b($e(x, y));
+        }};
+    }
+    while pc < code.len() {
+        match code[pc] {
+            Op::Const(d, v) => r!(d) = v,
+            Op::Copy(d, a) => r!(d) = r!(a),
+            Op::Add(d, a, c) => r!(d) = r!(a) + r!(c),
+            Op::Sub(d, a, c) => r!(d) = r!(a) - r!(c),
+            Op::Mul(d, a, c) => r!(d) = r!(a) * r!(c),
+            Op::Div(d, a, c) => r!(d) = r!(a) / r!(c),
+            Op::Pow(d, a, c) => {
+                let (x, y) = (r!(a), r!(c));
+                r!(d) = if y == 2.0 { x * x } else { x.powf(y) };
+            }
+            Op::Neg(d, a) => r!(d) = -r!(a),
+            Op::Add2(d, a, c) => {
+                let (x, y) = (r!(a) + r!(c), r!(a + 1) + r!(c + 1));
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::Sub2(d, a, c) => {
+                let (x, y) = (r!(a) - r!(c), r!(a + 1) - r!(c + 1));
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::Scale2(d, s, v) => {
+                let k = r!(s);
+                let (x, y) = (k * r!(v), k * r!(v + 1));
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::Div2(d, v, s) => {
+                let k = r!(s);
+                let (x, y) = (r!(v) / k, r!(v + 1) / k);
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::Neg2(d, a) => {
+                let (x, y) = (-r!(a), -r!(a + 1));
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::Not(d, a) => r!(d) = b(r!(a) == 0.0),
+            Op::Lt(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x < y + tol),
+            Op::Le(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x <= y + tol),
+            Op::Gt(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x > y - tol),
+            Op::Ge(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x >= y - tol),
+            Op::Eq(d, a, c, site) => cmp!(d, a, c, site, |x: f64, y: f64| x == y),
+            Op::Ne(d, a, c, site) => cmp!(d, a, c, site, |x: f64, y: f64| x != y),
+            Op::Within(d, a, c, t, site) => {
+                let (x, y, w) = (r!(a), r!(c), r!(t));
+                if !(x.is_finite() && y.is_finite() && w.is_finite()) {
+                    return Err(Trap { site });
+                }
+                r!(d) = b((x - y).abs() < w);
+            }
+            Op::JumpIfFalse(c, to) => {
+                if r!(c) == 0.0 {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::JumpIfTrue(c, to) => {
+                if r!(c) != 0.0 {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::Abs(d, a) => r!(d) = r!(a).abs(),
+            Op::Sqrt(d, a) => r!(d) = r!(a).sqrt(),
+            Op::Exp(d, a) => r!(d) = r!(a).exp(),
+            Op::Ln(d, a) => r!(d) = r!(a).ln(),
+            Op::Sin(d, a) => r!(d) = r!(a).sin(),
+            Op::Cos(d, a) => r!(d) = r!(a).cos(),
+            Op::Tan(d, a) => r!(d) = r!(a).tan(),
+            Op::Sign(d, a) => {
+                let x = r!(a);
+                r!(d) = if x > 0.0 {
+                    1.0
+                } else if x < 0.0 {
+                    -1.0
+                } else {
+                    x // 0, -0 or NaN
+                };
+            }
+            Op::Atan2(d, y, x) => r!(d) = r!(y).atan2(r!(x)),
+            Op::Min(d, a, c) => r!(d) = min_nan(r!(a), r!(c)),
+            Op::Max(d, a, c) => r!(d) = max_nan(r!(a), r!(c)),
+            Op::Clamp(d, x, lo, hi) => r!(d) = max_nan(r!(lo), min_nan(r!(x), r!(hi))),
+            Op::Norm(d, v) => r!(d) = r!(v).hypot(r!(v + 1)),
+            Op::Dot(d, a, c) => r!(d) = r!(a) * r!(c) + r!(a + 1) * r!(c + 1),
+            Op::Cross(d, a, c) => r!(d) = r!(a) * r!(c + 1) - r!(a + 1) * r!(c),
+            Op::Dist(d, a, c) => r!(d) = (r!(a) - r!(c)).hypot(r!(a + 1) - r!(c + 1)),
+            Op::Unit(d, v) => {
+                let (x, y) = (r!(v), r!(v + 1));
+                let n = x.hypot(y);
+                r!(d) = x / n;
+                r!(d + 1) = y / n;
+            }
+            Op::Angle(d, v) => r!(d) = r!(v + 1).atan2(r!(v)),
+            Op::Rotate(d, v, a) => {
+                let (s, c) = r!(a).sin_cos();
+                let (x, y) = (r!(v), r!(v + 1));
+                r!(d) = c * x - s * y;
+                r!(d + 1) = s * x + c * y;
+            }
+            Op::CheckFinite(a, n, site) => {
+                for k in 0..n as u32 {
+                    if !r!(a + k).is_finite() {
+                        return Err(Trap { site });
+                    }
+                }
+            }
+        }
+        pc += 1;
+    }
+    Ok(())
+}
+
+/// `min` that passes a NaN on instead of hiding it (f64::min drops NaN operands).
+fn min_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.min(b)
+    }
+}
+
+fn max_nan(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
