@@ -7,7 +7,7 @@
 //! plain-data diagnostic every phase reports. Only the binary does I/O.
 
 pub mod diag;
-pub mod sema;
-pub mod syntax;
 pub mod exec;
 pub mod ir;
+pub mod sema;
+pub mod syntax;

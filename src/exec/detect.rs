@@ -57,10 +57,18 @@ impl ChatterFinding {
             .iter()
             .map(|b| model.behaviours[b.index()].name.as_str())
             .collect();
-        let edges: Vec<String> = self.edges.iter().map(|e| format!("`{}`", model.edge_label(*e))).collect();
+        let edges: Vec<String> = self
+            .edges
+            .iter()
+            .map(|e| format!("`{}`", model.edge_label(*e)))
+            .collect();
         format!(
             "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
-            names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(" and "),
+            names
+                .iter()
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(" and "),
             self.count,
             self.first_t_s,
             self.rate_per_s,
@@ -179,7 +187,11 @@ pub struct ZenoFinding {
 
 impl ZenoFinding {
     pub fn describe(&self, model: &Model) -> String {
-        let edges: Vec<String> = self.edges.iter().map(|e| format!("`{}`", model.edge_label(*e))).collect();
+        let edges: Vec<String> = self
+            .edges
+            .iter()
+            .map(|e| format!("`{}`", model.edge_label(*e)))
+            .collect();
         format!(
             "zeno: switching intervals shrink by a factor {:.4} per switch on {}; the switching times accumulate at t ≈ {:.6} s",
             self.ratio,
@@ -250,7 +262,11 @@ impl Zeno {
         }
         if self.ratios.len() >= self.options.ratios {
             let lo = self.ratios.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = self.ratios.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let hi = self
+                .ratios
+                .iter()
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max);
             if hi - lo <= self.options.spread {
                 let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
                 self.reported = true;

@@ -65,7 +65,12 @@ pub trait Plant {
     /// Senses the inputs at `state` (the sensor's memory lives in the state).
     fn sense(&self, state: &mut Self::State) -> Readings;
     /// The state `dt_s` later under a command held constant over the interval.
-    fn advance(&self, state: &Self::State, dt_s: f64, command: &Command) -> Result<Self::State, String>;
+    fn advance(
+        &self,
+        state: &Self::State,
+        dt_s: f64,
+        command: &Command,
+    ) -> Result<Self::State, String>;
 }
 
 /// The environment of a closed automaton: no ports.
@@ -128,7 +133,11 @@ pub enum Event {
     Chattering(ChatterFinding),
     Zeno(ZenoFinding),
     /// A value left its declared range (reported once per name).
-    OutOfRange { t_s: f64, name: String, value: Value },
+    OutOfRange {
+        t_s: f64,
+        name: String,
+        value: Value,
+    },
 }
 
 /// One row of the trace: the state at a multiple of `dt`.
@@ -241,7 +250,9 @@ impl ExecError {
             ExecError::EventFlood { t_s, count } => format!(
                 "{count} events within one step at t = {t_s:.6} s; the switching does not settle"
             ),
-            ExecError::Plant { t_s, message } => format!("the robot model failed at t = {t_s:.6} s: {message}"),
+            ExecError::Plant { t_s, message } => {
+                format!("the robot model failed at t = {t_s:.6} s: {message}")
+            }
         }
     }
 }
@@ -318,7 +329,12 @@ impl<'m, P: Plant> Executor<'m, P> {
         options: Options,
     ) -> Result<Self, ExecError> {
         let vstart = code.layout.var.first().copied().unwrap_or(code.layout.time) as usize;
-        let vend = code.layout.entry.first().copied().unwrap_or(code.layout.time) as usize;
+        let vend = code
+            .layout
+            .entry
+            .first()
+            .copied()
+            .unwrap_or(code.layout.time) as usize;
         let n = vend - vstart;
         let mut ex = Executor {
             model,
@@ -405,7 +421,10 @@ impl<'m, P: Plant> Executor<'m, P> {
                 model.behaviours[b.index()].name
             ),
             SiteContext::Invariant(b) => {
-                format!("the invariant of behaviour `{}`", model.behaviours[b.index()].name)
+                format!(
+                    "the invariant of behaviour `{}`",
+                    model.behaviours[b.index()].name
+                )
             }
             SiteContext::Reset(e, v) => format!(
                 "the reset of `{}`{}",
@@ -416,7 +435,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 }
             ),
             SiteContext::Entry(_) => "an `entry(...)` value".into(),
-            SiteContext::Init(v) => format!("the initial value of `{}`", model.vars[v.index()].name),
+            SiteContext::Init(v) => {
+                format!("the initial value of `{}`", model.vars[v.index()].name)
+            }
         };
         let values = site
             .names
@@ -443,7 +464,10 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    fn run_code(&mut self, pick: impl Fn(&'m Compiled) -> &'m crate::ir::Code) -> Result<(), ExecError> {
+    fn run_code(
+        &mut self,
+        pick: impl Fn(&'m Compiled) -> &'m crate::ir::Code,
+    ) -> Result<(), ExecError> {
         let code = pick(self.code);
         code.run(&mut self.frame).map_err(|t| self.trap(t))
     }
@@ -453,7 +477,11 @@ impl<'m, P: Plant> Executor<'m, P> {
         let b = &self.code.behaviours[self.behaviour.index()];
         b.guards.run(&mut self.frame).map_err(|t| self.trap(t))?;
         let k = self.frame[b.fired as usize];
-        Ok(if k < 0.0 { None } else { Some(b.edges[k as usize]) })
+        Ok(if k < 0.0 {
+            None
+        } else {
+            Some(b.edges[k as usize])
+        })
     }
 
     fn fire(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
@@ -561,7 +589,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
         for d in b.ders.iter().flatten() {
             let s = d.slot as usize;
-            zero &= self.frame[s..s + d.width as usize].iter().all(|x| *x == 0.0);
+            zero &= self.frame[s..s + d.width as usize]
+                .iter()
+                .all(|x| *x == 0.0);
         }
         let at_rest = zero && b.edges.is_empty();
         Ok((cmd, at_rest))
@@ -591,7 +621,14 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
-    fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64, cmd: &Command) -> Result<P::State, ExecError> {
+    fn flow(
+        &mut self,
+        s0: &P::State,
+        t0: f64,
+        dwell0: f64,
+        h: f64,
+        cmd: &Command,
+    ) -> Result<P::State, ExecError> {
         let n = self.vars.len();
         if n > 0 {
             let mut y = std::mem::take(&mut self.scratch.y);
@@ -606,7 +643,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
             let k = &self.scratch.k;
             for i in 0..n {
-                self.scratch.y_end[i] = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                self.scratch.y_end[i] =
+                    y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
             }
             self.scratch.y0 = y0;
             self.scratch.y = y;
@@ -614,7 +652,10 @@ impl<'m, P: Plant> Executor<'m, P> {
         let mut s1 = self
             .plant
             .advance(s0, h, cmd)
-            .map_err(|message| ExecError::Plant { t_s: t0 + h, message })?;
+            .map_err(|message| ExecError::Plant {
+                t_s: t0 + h,
+                message,
+            })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
         self.frame[self.code.layout.dwell as usize] = dwell0 + h;
@@ -673,7 +714,10 @@ impl<'m, P: Plant> Executor<'m, P> {
                 }
                 (Range::Vec2 { x, y }, _) => {
                     let (a, b) = (self.frame[s], self.frame[s + 1]);
-                    (a >= x[0] && a <= x[1] && b >= y[0] && b <= y[1], Value::Vec2([a, b]))
+                    (
+                        a >= x[0] && a <= x[1] && b >= y[0] && b <= y[1],
+                        Value::Vec2([a, b]),
+                    )
                 }
             };
             if !inside {
@@ -709,7 +753,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 let h = t_next - self.t;
                 let s0 = self.plant_state.clone();
                 let (t0, dwell0) = (self.t, self.dwell);
-                self.scratch.y0.copy_from_slice(&self.frame[self.vars.clone()]);
+                self.scratch
+                    .y0
+                    .copy_from_slice(&self.frame[self.vars.clone()]);
                 let mut s_hi = self.flow(&s0, t0, dwell0, h, &cmd)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {

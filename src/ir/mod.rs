@@ -98,6 +98,9 @@ pub struct CBehaviour {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CEdge {
     pub target: BehaviourId,
+    /// The guard alone, for the checker: writes its value to `guard_out`.
+    pub guard: Code,
+    pub guard_out: Slot,
     /// Evaluates every reset on the state before the edge, then writes the variables.
     pub resets: Code,
 }
@@ -221,7 +224,11 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         }
         let mut ders = vec![None; model.vars.len()];
         for flow in &b.flows {
-            p.site_context = Some((SiteContext::Flow(bid, flow.var), flow.value.span, &flow.value));
+            p.site_context = Some((
+                SiteContext::Flow(bid, flow.var),
+                flow.value.span,
+                &flow.value,
+            ));
             let v = p.lower(&flow.value);
             ders[flow.var.index()] = Some(p.materialize(v, flow.value.ty));
         }
@@ -264,9 +271,19 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         .edges
         .iter()
         .enumerate()
-        .map(|(ei, e)| CEdge {
-            target: e.target,
-            resets: cx.resets(&e.resets, Some(EdgeId(ei as u32))),
+        .map(|(ei, e)| {
+            let id = EdgeId(ei as u32);
+            let mut p = cx.program(0.0);
+            p.site_context = Some((SiteContext::Guard(id), e.guard.span, &e.guard));
+            let v = p.lower(&e.guard);
+            let guard_out = p.slot_of(v);
+            let guard = p.finish();
+            CEdge {
+                target: e.target,
+                guard,
+                guard_out,
+                resets: cx.resets(&e.resets, Some(id)),
+            }
         })
         .collect();
     let initial_resets = cx.resets(&model.initial_resets, None);
@@ -411,7 +428,13 @@ impl<'c, 'm> Prog<'c, 'm> {
                     Value::Bool(b) => (if b { 1.0 } else { 0.0 }, None),
                     Value::Vec2([x, y]) => (x, Some(y)),
                 };
-                let key = (T_CONST, y.is_some() as u32, y.map_or(0, |y| y.to_bits() as u32), (y.map_or(0, |y| y.to_bits() >> 32)) as u32, x.to_bits());
+                let key = (
+                    T_CONST,
+                    y.is_some() as u32,
+                    y.map_or(0, |y| y.to_bits() as u32),
+                    (y.map_or(0, |y| y.to_bits() >> 32)) as u32,
+                    x.to_bits(),
+                );
                 if let Some(&s) = self.cse.get(&key) {
                     return s;
                 }
@@ -437,7 +460,9 @@ impl<'c, 'm> Prog<'c, 'm> {
 
     /// The trap site for the expression being lowered (one per top-level expression and span).
     fn site(&mut self, span: Option<Span>) -> u32 {
-        let (context, top_span, expr) = self.site_context.expect("a site context is set before lowering");
+        let (context, top_span, expr) = self
+            .site_context
+            .expect("a site context is set before lowering");
         let span = span.unwrap_or(top_span);
         let ctx_key = match context {
             SiteContext::Guard(e) => (0, e.0),
@@ -590,7 +615,9 @@ impl<'c, 'm> Prog<'c, 'm> {
             TExprKind::Unary(op, a) => {
                 let v = self.lower(a);
                 match (op, a.ty) {
-                    (UnaryOp::Neg, Type::Vec2) => self.emit(2, &[v], Type::Vec2, |d, s| Op::Neg2(d, s[0])),
+                    (UnaryOp::Neg, Type::Vec2) => {
+                        self.emit(2, &[v], Type::Vec2, |d, s| Op::Neg2(d, s[0]))
+                    }
                     (UnaryOp::Neg, _) => self.emit(3, &[v], Type::Real, |d, s| Op::Neg(d, s[0])),
                     (UnaryOp::Not, _) => self.emit(4, &[v], Type::Bool, |d, s| Op::Not(d, s[0])),
                 }
@@ -599,7 +626,9 @@ impl<'c, 'm> Prog<'c, 'm> {
             TExprKind::Within(a, b, t) => {
                 let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
                 let site = self.site(Some(e.span));
-                self.emit(5, &[x, y, w], Type::Bool, |d, s| Op::Within(d, s[0], s[1], s[2], site))
+                self.emit(5, &[x, y, w], Type::Bool, |d, s| {
+                    Op::Within(d, s[0], s[1], s[2], site)
+                })
             }
             TExprKind::Call(f, args) => {
                 let vals: Vec<V> = args.iter().map(|a| self.lower(a)).collect();
@@ -627,7 +656,9 @@ impl<'c, 'm> Prog<'c, 'm> {
                     Func::Atan2 => f2!(Atan2),
                     Func::Min => f2!(Min),
                     Func::Max => f2!(Max),
-                    Func::Clamp => self.emit(tag, &vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2])),
+                    Func::Clamp => {
+                        self.emit(tag, &vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2]))
+                    }
                     Func::Norm => f1!(Norm),
                     Func::Dot => f2!(Dot),
                     Func::Cross => f2!(Cross),
@@ -659,7 +690,11 @@ impl<'c, 'm> Prog<'c, 'm> {
                 self.ops.push(Op::JumpIfFalse(d, 0));
                 let r = self.branch(b);
                 let rs = self.slot_of(r);
-                self.ops.push(Op::Copy(d, rs));
+                self.ops.push(if op == And {
+                    Op::And(d, d, rs)
+                } else {
+                    Op::Or(d, d, rs)
+                });
                 let end = self.ops.len() as u32;
                 self.ops[jump_at] = if op == And {
                     Op::JumpIfFalse(d, end)
@@ -673,11 +708,21 @@ impl<'c, 'm> Prog<'c, 'm> {
                 let vecs = (a.ty == Type::Vec2, b.ty == Type::Vec2);
                 let tol = self.tol;
                 match op {
-                    Add if vecs.0 => self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1])),
-                    Sub if vecs.0 => self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1])),
-                    Mul if vecs.1 => self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
-                    Mul if vecs.0 => self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
-                    Div if vecs.0 => self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1])),
+                    Add if vecs.0 => {
+                        self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1]))
+                    }
+                    Sub if vecs.0 => {
+                        self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1]))
+                    }
+                    Mul if vecs.1 => {
+                        self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
+                    }
+                    Mul if vecs.0 => {
+                        self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
+                    }
+                    Div if vecs.0 => {
+                        self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1]))
+                    }
                     Add => self.emit(14, &[l, r], Type::Real, |d, s| Op::Add(d, s[0], s[1])),
                     Sub => self.emit(15, &[l, r], Type::Real, |d, s| Op::Sub(d, s[0], s[1])),
                     Mul => self.emit(16, &[l, r], Type::Real, |d, s| Op::Mul(d, s[0], s[1])),

@@ -33,6 +33,10 @@ pub enum Op {
     Div2(Slot, Slot, Slot),
     Neg2(Slot, Slot),
     Not(Slot, Slot),
+    /// d = a and b / a or b, after a short-circuit jump did not skip the right side (in exact
+    /// arithmetic `a` is then known; a three-valued interpreter needs both).
+    And(Slot, Slot, Slot),
+    Or(Slot, Slot, Slot),
     /// Comparisons: d = (a op b + tol), trapping at `site` when an operand is not finite.
     /// `tol` relaxes invariants (`inv_tol`); it is 0 in guards.
     Lt(Slot, Slot, Slot, f64, u32),
@@ -137,6 +141,8 @@ pub fn run(code: &[Op], frame: &mut [f64]) -> Result<(), Trap> {
                 r!(d + 1) = y;
             }
             Op::Not(d, a) => r!(d) = b(r!(a) == 0.0),
+            Op::And(d, a, c) => r!(d) = b(r!(a) != 0.0 && r!(c) != 0.0),
+            Op::Or(d, a, c) => r!(d) = b(r!(a) != 0.0 || r!(c) != 0.0),
             Op::Lt(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x < y + tol),
             Op::Le(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x <= y + tol),
             Op::Gt(d, a, c, tol, site) => cmp!(d, a, c, site, |x: f64, y: f64| x > y - tol),
