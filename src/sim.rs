@@ -1,0 +1,122 @@
+//! `sim`: a robot run. Couples a compiled automaton to the hexapod (`robot`) in a world of
+//! obstacles (`world`) as the executor's `Plant`.
+//!
+//! Each step: sense (the reference point X̃ of Eq. 24, the CoG, θ, the goal, the sensor ports),
+//! step the automaton, turn its reference velocity dX̃ into (v, ω) by Eq. 27 (corrected order,
+//! NOTES.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
+
+use crate::exec::{Command, Plant, Readings};
+use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
+use crate::world::map::ObstacleMap;
+use crate::world::scenario::Scenario;
+use crate::world::sensor::Sensor;
+use nalgebra::Vector2;
+
+/// The robot, its world and the goal.
+pub struct RobotPlant {
+    pub robot: Robot,
+    pub map: ObstacleMap,
+    pub goal_global: [f64; 2],
+    sensor: Sensor,
+}
+
+/// The plant's state: the hexapod's, the sensor's memory, and the last command after limiting.
+#[derive(Debug, Clone)]
+pub struct PlantState {
+    pub robot: RobotState,
+    pub sensor: Sensor,
+    /// The (v, ω) sent to the hexapod during the step that ended here, m/s and rad/s.
+    pub v_mps: f64,
+    pub omega_radps: f64,
+    /// Whether the limiter changed the command.
+    pub limited: bool,
+}
+
+impl RobotPlant {
+    /// Builds the robot and the map a scenario describes.
+    pub fn from_scenario(s: &Scenario) -> Result<RobotPlant, RobotError> {
+        let mut config = RobotConfig::default();
+        let g = &mut config.geometry;
+        let r = &s.robot;
+        for (dst, src) in [
+            (&mut g.a_m, r.a),
+            (&mut g.b_m, r.b),
+            (&mut g.h_m, r.h),
+            (&mut g.l1_m, r.l1),
+            (&mut g.l2_m, r.l2),
+            (&mut g.l3_m, r.l3),
+            (&mut g.d_m, r.d),
+        ] {
+            if let Some(v) = src {
+                *dst = v;
+            }
+        }
+        config.duty_factor = r.gait.duty();
+        config.cycle_time_s = r.cycle_time;
+        config.reference_offset_m = r.reference_offset;
+        if let Some(h) = r.step_height {
+            config.step_height_m = h;
+        }
+        Ok(RobotPlant {
+            robot: Robot::new(config)?,
+            map: ObstacleMap::from_scenario(s),
+            goal_global: s.goal_global,
+            sensor: Sensor::new(s.sensor),
+        })
+    }
+
+    /// The state at the scenario's start pose, feet at their home footholds.
+    pub fn initial_state(&self, s: &Scenario) -> Result<PlantState, RobotError> {
+        let p = s.robot.start;
+        Ok(PlantState {
+            robot: self.robot.initial_state(Pose::new(p.x, p.y, p.theta))?,
+            sensor: self.sensor.clone(),
+            v_mps: 0.0,
+            omega_radps: 0.0,
+            limited: false,
+        })
+    }
+
+    /// The reference point X̃ (Eq. 24), global frame, m.
+    pub fn reference_global(&self, state: &PlantState) -> [f64; 2] {
+        let r = unicycle::reference_point(&state.robot.pose, self.robot.reference_offset_m());
+        [r.x, r.y]
+    }
+}
+
+impl Plant for RobotPlant {
+    type State = PlantState;
+
+    fn sense(&self, state: &mut PlantState) -> Readings {
+        let pose = state.robot.pose;
+        let cog = [pose.x_m, pose.y_m];
+        let r = state.sensor.sense(&self.map, cog, pose.theta_rad);
+        Readings {
+            reference_global: self.reference_global(state),
+            position_global: cog,
+            heading_rad: pose.theta_rad,
+            goal_global: self.goal_global,
+            detected: r.detected,
+            obstacle_global: r.obstacle_global,
+            nearest_global: r.nearest_global,
+        }
+    }
+
+    fn advance(&self, state: &PlantState, dt_s: f64, command: &Command) -> Result<PlantState, String> {
+        let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
+        let theta = state.robot.pose.theta_rad;
+        let (v, omega) = unicycle::unicycle_from_reference(theta, self.robot.reference_offset_m(), Vector2::new(vx, vy));
+        let lim = self.robot.limit(v, omega);
+        let robot = self
+            .robot
+            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)
+            .map_err(|e| e.to_string())?;
+        Ok(PlantState {
+            robot,
+            sensor: state.sensor.clone(),
+            v_mps: lim.v_mps,
+            omega_radps: lim.omega_radps,
+            limited: lim.limited,
+        })
+    }
+}
