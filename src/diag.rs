@@ -4,6 +4,9 @@
 //! (`render_human` through codespan-reporting, `render_json` as one JSON object per line).
 
 use crate::syntax::ast::Span;
+use codespan_reporting::diagnostic as cs;
+use codespan_reporting::files::SimpleFile;
+use codespan_reporting::term;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
@@ -89,4 +92,108 @@ impl Diagnostic {
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
+}
+
+/// Renders findings as rustc does: `error[code]: message`, ` --> file:line:column`, the source
+/// line with a caret under the span, then notes and help. ANSI colours when `color`.
+pub fn render_human(diags: &[Diagnostic], file_name: &str, source: &str, color: bool) -> String {
+    let file = SimpleFile::new(file_name, source);
+    let config = term::Config {
+        chars: term::Chars::ascii(),
+        ..term::Config::default()
+    };
+    let mut out = String::new();
+    for d in diags {
+        let cd = to_codespan(d, source.len());
+        if color {
+            let mut buf = term::termcolor::Buffer::ansi();
+            if term::emit_to_write_style(&mut buf, &config, &file, &cd).is_ok() {
+                out.push_str(&String::from_utf8_lossy(buf.as_slice()));
+            }
+        } else if let Ok(s) = term::emit_into_string(&config, &file, &cd) {
+            out.push_str(&s);
+        }
+    }
+    out
+}
+
+fn clamp_span(span: Span, len: usize) -> std::ops::Range<usize> {
+    let start = (span.start as usize).min(len);
+    let end = (span.end as usize).clamp(start, len);
+    start..end
+}
+
+fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
+    let severity = match d.severity {
+        Severity::Error => cs::Severity::Error,
+        Severity::Warning => cs::Severity::Warning,
+    };
+    let mut primary = cs::Label::primary((), clamp_span(d.span, len));
+    if let Some(l) = &d.label {
+        primary = primary.with_message(l);
+    }
+    let mut labels = vec![primary];
+    labels.extend(
+        d.secondary
+            .iter()
+            .map(|l| cs::Label::secondary((), clamp_span(l.span, len)).with_message(&l.message)),
+    );
+    let mut notes: Vec<String> = d.notes.iter().map(|n| format!("note: {n}")).collect();
+    if let Some(h) = &d.help {
+        notes.push(format!("help: {h}"));
+    }
+    cs::Diagnostic::new(severity)
+        .with_code(d.code)
+        .with_message(&d.message)
+        .with_labels(labels)
+        .with_notes(notes)
+}
+
+/// The 1-based line and column (in characters) of byte `offset` in `source`.
+pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &source[..offset];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = source[line_start..offset].chars().count() + 1;
+    (line, column)
+}
+
+/// Renders findings for machines: one JSON object per finding and line, with `code`, `severity`,
+/// `message`, `file`, `line`, `column`, `end_line`, `end_column` (1-based, columns in
+/// characters, the end exclusive), `label`, `notes`, `help` and the secondary `labels`.
+pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> String {
+    let mut out = String::new();
+    for d in diags {
+        let (line, column) = line_col(source, d.span.start as usize);
+        let (end_line, end_column) = line_col(source, d.span.end as usize);
+        let labels: Vec<serde_json::Value> = d
+            .secondary
+            .iter()
+            .map(|l| {
+                let (line, column) = line_col(source, l.span.start as usize);
+                serde_json::json!({"line": line, "column": column, "message": l.message})
+            })
+            .collect();
+        let obj = serde_json::json!({
+            "code": d.code,
+            "severity": d.severity.as_str(),
+            "message": d.message,
+            "file": file_name,
+            "line": line,
+            "column": column,
+            "end_line": end_line,
+            "end_column": end_column,
+            "label": d.label,
+            "notes": d.notes,
+            "help": d.help,
+            "labels": labels,
+        });
+        out.push_str(&obj.to_string());
+        out.push('\n');
+    }
+    out
 }

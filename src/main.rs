@@ -15,7 +15,10 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    Check(cli::check::CheckArgs),
+    Graph(cli::graph::GraphArgs),
+}
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -25,7 +28,10 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { Exit::Usage as u8 } else { 0 });
         }
     };
-    let result: anyhow::Result<Exit> = match cli.command {};
+    let result: anyhow::Result<Exit> = match cli.command {
+        Command::Check(args) => cli::check::run(args),
+        Command::Graph(args) => cli::graph::run(args),
+    };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),
         Err(e) => {

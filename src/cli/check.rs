@@ -1,0 +1,117 @@
+//! `hexa check`: read each file, run the front end (`hexa::load`), print the findings, and decide
+//! the exit code.
+
+use super::{read_source, Exit, Source};
+use clap::{Args, ValueEnum};
+use hexa::diag::{render_human, render_json};
+use hexa::sema::MALFORMED_CODES;
+use hexa::Override;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// As rustc prints them, to stderr.
+    Human,
+    /// One JSON object per finding and line, to stdout.
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Deny {
+    /// Treat warnings as errors.
+    Warnings,
+}
+
+/// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 a file cannot be read, parsed or typed."
+)]
+pub struct CheckArgs {
+    /// The `.ha` files to check.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Override a parameter: `NAME=VALUE`, VALUE a real or `[x, y]` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    pub set: Vec<Override>,
+    /// How to print findings.
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+    /// `--deny warnings` makes every warning an error.
+    #[arg(long, value_enum, value_name = "warnings")]
+    pub deny: Option<Deny>,
+}
+
+pub(super) fn parse_override(s: &str) -> Result<Override, String> {
+    s.parse()
+}
+
+pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
+    let color = args.format == Format::Human && std::io::stderr().is_terminal();
+    let mut exit = Exit::Ok;
+    let (mut out, mut err) = (String::new(), String::new());
+    for path in &args.files {
+        let name = path.display().to_string();
+        let src = match read_source(path) {
+            Source::Text(s) => s,
+            Source::Problem(msg) => {
+                match args.format {
+                    Format::Human => err.push_str(&format!("error: {msg}\n")),
+                    Format::Json => out.push_str(&format!(
+                        "{}\n",
+                        serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
+                            "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
+                    )),
+                }
+                exit = exit.max(Exit::Usage);
+                continue;
+            }
+        };
+        let mut loaded = hexa::load(&src, &args.set);
+        if args.deny.is_some() {
+            for d in &mut loaded.diagnostics {
+                if !d.is_error() {
+                    d.severity = hexa::diag::Severity::Error;
+                    d.notes
+                        .push("`--deny warnings` makes this warning an error".into());
+                }
+            }
+        }
+        let errors = loaded.diagnostics.iter().filter(|d| d.is_error()).count();
+        let warnings = loaded.diagnostics.len() - errors;
+        let malformed = loaded.model.is_none()
+            || loaded
+                .diagnostics
+                .iter()
+                .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+        exit = exit.max(if malformed {
+            Exit::Usage
+        } else if errors > 0 {
+            Exit::Findings
+        } else {
+            Exit::Ok
+        });
+        match args.format {
+            Format::Human => {
+                err.push_str(&render_human(&loaded.diagnostics, &name, &src, color));
+                if errors + warnings > 0 {
+                    err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
+                }
+            }
+            Format::Json => out.push_str(&render_json(&loaded.diagnostics, &name, &src)),
+        }
+    }
+    std::io::stdout().write_all(out.as_bytes())?;
+    std::io::stderr().write_all(err.as_bytes())?;
+    Ok(exit)
+}
+
+fn summary(errors: usize, warnings: usize) -> String {
+    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
+    match (errors, warnings) {
+        (0, w) => plural(w, "warning"),
+        (e, 0) => plural(e, "error"),
+        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
+    }
+}

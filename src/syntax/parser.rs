@@ -1,0 +1,422 @@
+//! The pest parser and its error recovery: runs the grammar item by item, turns pest's failures
+//! into diagnostics that speak the language of the file, and skips to the next item to go on.
+
+use super::ast::{File, Item, Span};
+use super::build;
+use crate::diag::Diagnostic;
+use pest::Parser;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "grammar/hexa.pest"]
+pub(super) struct HexaParser;
+
+/// Parses `src`, recovering after each syntax error at the next line that starts an item.
+pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Diagnostic>) {
+    let mut diags = Vec::new();
+    if src.trim().is_empty() {
+        let d = Diagnostic::error("syntax", Span::new(0, src.len()), "the file is empty")
+            .with_help("a `.ha` file begins with `automaton NAME`");
+        return (None, vec![d]);
+    }
+
+    // The header.
+    let (name, mut pos) = match HexaParser::parse(Rule::header, src) {
+        Ok(mut pairs) => {
+            let header = pairs.next().expect("header rule yields a pair");
+            let end = header.as_span().end();
+            let ident = header
+                .into_inner()
+                .find(|p| p.as_rule() == Rule::ident)
+                .expect("header has a name");
+            (Some(build::build_ident(ident, 0)), end)
+        }
+        Err(e) => {
+            let at = error_pos(&e);
+            let found = found_at(src, at);
+            let msg = if at == first_token(src) {
+                format!("expected `automaton NAME` at the start of the file, found {found}")
+            } else {
+                format!("expected the automaton's name after `automaton`, found {found}")
+            };
+            diags.push(
+                Diagnostic::error("syntax", token_span(src, at), msg)
+                    .with_help("a `.ha` file begins with `automaton NAME`"),
+            );
+            // Go on with the items, so that their errors are reported too.
+            let start = first_token(src);
+            (None, recover_from(src, start, at).unwrap_or(src.len()))
+        }
+    };
+
+    let mut items: Vec<Item> = Vec::new();
+    loop {
+        if diags.len() >= max_errors {
+            break;
+        }
+        // The longest run of items from `pos`; `last` is where its last item starts.
+        let mut last = pos;
+        let rest = &src[pos..];
+        match HexaParser::parse(Rule::items, rest) {
+            Ok(mut pairs) => {
+                let run = pairs.next().expect("items rule yields a pair");
+                let end = pos + run.as_span().end();
+                for pair in run.into_inner() {
+                    last = pos + pair.as_span().start();
+                    match build::build_item(pair, pos) {
+                        Ok(item) => items.push(item),
+                        Err(d) => diags.push(d),
+                    }
+                }
+                pos = end;
+            }
+            Err(e) => {
+                // `items` accepts the empty run, so this should not happen; report it anyway.
+                let at = pos + error_pos(&e);
+                diags.push(Diagnostic::error(
+                    "syntax",
+                    token_span(src, at),
+                    "this item could not be read",
+                ));
+                break;
+            }
+        }
+        if HexaParser::parse(Rule::end, &src[pos..]).is_ok() {
+            break;
+        }
+        // Something that is not an item stops the run at `stop`. Parsing on to the end of the
+        // file from the last good item finds the furthest point pest reached, and what it
+        // expected there (the error may continue that item, as in `when x < 0 and`).
+        let stop = pos + first_token(&src[pos..]);
+        match HexaParser::parse(Rule::items_eoi, &src[last..]) {
+            Ok(_) => {
+                diags.push(Diagnostic::error(
+                    "syntax",
+                    token_span(src, stop),
+                    "this item could not be read",
+                ));
+                break;
+            }
+            Err(e) => {
+                let at = (last + error_pos(&e)).max(stop);
+                let positives = match &e.variant {
+                    pest::error::ErrorVariant::ParsingError { positives, .. } => positives.clone(),
+                    pest::error::ErrorVariant::CustomError { .. } => Vec::new(),
+                };
+                let context = if starts_item(&src[stop..]) || last == stop {
+                    stop
+                } else {
+                    last
+                };
+                diags.push(syntax_error(src, context, at, &positives));
+                match recover_from(src, stop, at) {
+                    Some(next) => pos = next,
+                    None => break,
+                }
+            }
+        }
+    }
+    (name.map(|name| File { name, items }), diags)
+}
+
+fn error_pos(e: &pest::error::Error<Rule>) -> usize {
+    match e.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    }
+}
+
+/// The offset of the first token at or after the start (past blanks and comments).
+fn first_token(src: &str) -> usize {
+    let bytes = src.as_bytes();
+    let mut i = 0;
+    loop {
+        while i < bytes.len() && bytes[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        if bytes[i..].starts_with(b"//") {
+            while i < bytes.len() && bytes[i] != b'\n' {
+                i += 1;
+            }
+        } else {
+            return i;
+        }
+    }
+}
+
+/// The span of the token that starts at `at` (a name, a number, or one character).
+fn token_span(src: &str, at: usize) -> Span {
+    let rest = &src[at..];
+    let mut chars = rest.char_indices();
+    let Some((_, c)) = chars.next() else {
+        return Span::new(at, at);
+    };
+    let len = if c.is_ascii_alphanumeric() || c == '_' || c == '.' {
+        rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+            .unwrap_or(rest.len())
+            .max(1)
+    } else {
+        for op in ["->", ":=", "<=", ">=", "==", "!="] {
+            if rest.starts_with(op) {
+                return Span::new(at, at + 2);
+            }
+        }
+        c.len_utf8()
+    };
+    Span::new(at, at + len)
+}
+
+/// What the parser found at `at`, for a message: "`wen`", "the end of the file".
+fn found_at(src: &str, at: usize) -> String {
+    let span = token_span(src, at);
+    if span.start == span.end {
+        return "the end of the file".to_string();
+    }
+    let text = &src[span.range()];
+    if text.chars().all(|c| c.is_ascii_graphic()) {
+        format!("`{text}`")
+    } else {
+        format!("{text:?}")
+    }
+}
+
+const ITEM_KEYWORDS: [&str; 10] = [
+    "automaton",
+    "param",
+    "require",
+    "input",
+    "output",
+    "var",
+    "let",
+    "guard",
+    "behaviour",
+    "initial",
+];
+
+const KEYWORDS: [&str; 24] = [
+    "automaton",
+    "param",
+    "require",
+    "input",
+    "output",
+    "var",
+    "let",
+    "guard",
+    "behaviour",
+    "initial",
+    "any",
+    "when",
+    "do",
+    "der",
+    "invariant",
+    "from",
+    "to",
+    "in",
+    "within",
+    "and",
+    "or",
+    "not",
+    "true",
+    "false",
+];
+
+/// Whether the line starting at `line` begins an item: an item keyword, `any`, or `NAME ->`.
+fn starts_item(line: &str) -> bool {
+    let line = line.trim_start_matches([' ', '\t']);
+    let word_end = line
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(line.len());
+    let word = &line[..word_end];
+    if word.is_empty() {
+        return false;
+    }
+    if ITEM_KEYWORDS.contains(&word) || word == "any" {
+        return true;
+    }
+    line[word_end..].trim_start().starts_with("->")
+}
+
+/// Where to go on after an error at `at` in the item that starts at `item_start`: the first line
+/// after the item's start, not before the error's line, that starts an item.
+fn recover_from(src: &str, item_start: usize, at: usize) -> Option<usize> {
+    let at = at.min(src.len());
+    let error_line = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    let mut line = src[item_start..].find('\n').map(|i| item_start + i + 1)?;
+    loop {
+        if line >= error_line && line > item_start && starts_item(&src[line..]) {
+            return Some(line);
+        }
+        line = line + src[line..].find('\n')? + 1;
+    }
+}
+
+/// The word of the item that starts at `item_start`, to give the message its context.
+fn item_kind(src: &str, item_start: usize) -> &'static str {
+    let rest = &src[item_start..];
+    let word_end = rest
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(rest.len());
+    let word = &rest[..word_end];
+    match word {
+        "param" => "param",
+        "require" => "require",
+        "input" => "input",
+        "output" => "output",
+        "var" => "var",
+        "let" => "let",
+        "guard" => "guard",
+        "behaviour" => "behaviour",
+        "initial" => "initial",
+        "automaton" => "automaton",
+        _ if rest[word_end..].trim_start().starts_with("->") || word == "any" => "edge",
+        _ => "",
+    }
+}
+
+/// How a rule is called in a message.
+fn describe(rule: Rule) -> &'static str {
+    match rule {
+        Rule::ident | Rule::name => "a name",
+        Rule::number => "a number",
+        Rule::string | Rule::string_body => "a message in double quotes",
+        Rule::expr
+        | Rule::and_expr
+        | Rule::not_expr
+        | Rule::cmp_expr
+        | Rule::sum
+        | Rule::product
+        | Rule::unary
+        | Rule::power
+        | Rule::postfix
+        | Rule::vec_lit
+        | Rule::call
+        | Rule::paren => "an expression",
+        Rule::kw_automaton => "`automaton`",
+        Rule::kw_param => "`param`",
+        Rule::kw_require => "`require`",
+        Rule::kw_input => "`input`",
+        Rule::kw_output => "`output`",
+        Rule::kw_var => "`var`",
+        Rule::kw_let => "`let`",
+        Rule::kw_guard => "`guard`",
+        Rule::kw_behaviour => "`behaviour`",
+        Rule::kw_initial => "`initial`",
+        Rule::kw_any => "`any`",
+        Rule::kw_when => "`when`",
+        Rule::kw_do => "`do`",
+        Rule::kw_der => "`der`",
+        Rule::kw_invariant => "`invariant`",
+        Rule::kw_from => "`from`",
+        Rule::kw_to => "`to`",
+        Rule::kw_in => "`in`",
+        Rule::kw_within => "`within`",
+        Rule::kw_and => "`and`",
+        Rule::kw_or => "`or`",
+        Rule::kw_not => "`not`",
+        Rule::kw_true => "`true`",
+        Rule::kw_false => "`false`",
+        Rule::equals => "`=`",
+        Rule::colon => "`:`",
+        Rule::comma => "`,`",
+        Rule::arrow => "`->`",
+        Rule::walrus => "`:=`",
+        Rule::lbrace => "`{`",
+        Rule::rbrace => "`}`",
+        Rule::lparen => "`(`",
+        Rule::rparen => "`)`",
+        Rule::lbracket => "`[`",
+        Rule::rbracket => "`]`",
+        Rule::type_name => "a type (`real`, `vec2` or `bool`)",
+        Rule::port => "a port such as `robot.reference`",
+        Rule::cmp_op => "a comparison",
+        Rule::add_op => "`+` or `-`",
+        Rule::mul_op => "`*` or `/`",
+        Rule::pow_op => "`^`",
+        Rule::neg => "`-`",
+        Rule::field | Rule::axis => "`.x` or `.y`",
+        Rule::range | Rule::interval => "a range `in [lo, hi]`",
+        Rule::der_line | Rule::invariant_line | Rule::set_line => {
+            "a behaviour line (`der VAR = ...`, `OUTPUT = ...` or `invariant ...`)"
+        }
+        Rule::assignments | Rule::assignment => "an assignment `VAR := EXPR`",
+        Rule::param_item
+        | Rule::require_item
+        | Rule::input_item
+        | Rule::output_item
+        | Rule::var_item
+        | Rule::let_item
+        | Rule::guard_item
+        | Rule::behaviour_item
+        | Rule::initial_item
+        | Rule::edge_item
+        | Rule::edge_source
+        | Rule::items_eoi
+        | Rule::items
+        | Rule::header => "an item",
+        Rule::keyword => "a keyword",
+        Rule::EOI | Rule::end => "the end of the file",
+        _ => "something else",
+    }
+}
+
+/// Joins descriptions: "A", "A or B", "A, B or C".
+fn one_of(mut words: Vec<&'static str>) -> String {
+    words.dedup();
+    let mut seen = Vec::new();
+    for w in words {
+        if !seen.contains(&w) {
+            seen.push(w);
+        }
+    }
+    match seen.len() {
+        0 => "something else".to_string(),
+        1 => seen[0].to_string(),
+        n => format!("{} or {}", seen[..n - 1].join(", "), seen[n - 1]),
+    }
+}
+
+/// The diagnostic for a failure at `at` in the item starting at `item_start`.
+fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> Diagnostic {
+    let span = token_span(src, at);
+    let found = found_at(src, at);
+    let kind = item_kind(src, item_start);
+    let only = |r: Rule| positives.len() == 1 && positives[0] == r;
+    let has = |r: Rule| positives.contains(&r);
+    let found_word = &src[span.range()];
+
+    let mut help = None;
+    let expected = if at == item_start || has(Rule::EOI) && positives.len() == 1 {
+        help = Some(
+            "an item is `param`, `require`, `input`, `output`, `var`, `let`, `guard`, \
+             `behaviour`, `initial` or an edge `SOURCE -> TARGET when EXPR`",
+        );
+        "an item".to_string()
+    } else if kind == "edge" && only(Rule::kw_when) {
+        "`when` after the edge's target".to_string()
+    } else if kind == "edge" && only(Rule::arrow) {
+        "`->` after the edge's source".to_string()
+    } else if kind == "edge" && (has(Rule::ident) || has(Rule::name)) && !has(Rule::expr) {
+        "the edge's target behaviour after `->`".to_string()
+    } else if kind == "behaviour" && has(Rule::rbrace) {
+        "a behaviour line (`der VAR = ...`, `OUTPUT = ...` or `invariant ...`) or `}`".to_string()
+    } else if kind == "require" && only(Rule::comma) {
+        "`,` and a message after the requirement".to_string()
+    } else if (kind == "input" && only(Rule::kw_from)) || (kind == "output" && only(Rule::kw_to)) {
+        format!("{} and a port after the type", describe(positives[0]))
+    } else {
+        let mut words: Vec<&'static str> = positives.iter().map(|r| describe(*r)).collect();
+        words.sort_by_key(|w| w.starts_with('`'));
+        one_of(words)
+    };
+    if KEYWORDS.contains(&found_word) && (has(Rule::ident) || has(Rule::name)) {
+        help = Some("keywords cannot be used as names");
+    }
+    let mut d = Diagnostic::error(
+        "syntax",
+        span,
+        format!("expected {expected}, found {found}"),
+    );
+    if let Some(h) = help {
+        d = d.with_help(h);
+    }
+    d
+}
