@@ -20,10 +20,36 @@ pub struct Loaded {
     pub diagnostics: Vec<diag::Diagnostic>,
 }
 
+/// What a check came to, for the exit code: 0, 1 or 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Outcome {
+    /// No finding is an error.
+    Clean,
+    /// A finding is an error, but the file is well-formed.
+    Findings,
+    /// The file could not be parsed or typed: no model.
+    Malformed,
+}
+
 impl Loaded {
     /// Whether some finding is an error.
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(|d| d.is_error())
+    }
+
+    /// The outcome; with `deny_warnings`, warnings count as errors.
+    pub fn outcome(&self, deny_warnings: bool) -> Outcome {
+        if self.model.is_none() {
+            Outcome::Malformed
+        } else if self
+            .diagnostics
+            .iter()
+            .any(|d| d.is_error() || deny_warnings)
+        {
+            Outcome::Findings
+        } else {
+            Outcome::Clean
+        }
     }
 }
 

@@ -4,7 +4,6 @@
 use super::{read_source, Exit, Source};
 use clap::{Args, ValueEnum};
 use hexa::diag::{render_human, render_json};
-use hexa::sema::MALFORMED_CODES;
 use hexa::Override;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -69,7 +68,9 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             }
         };
         let mut loaded = hexa::load(&src, &args.set);
-        if args.deny.is_some() {
+        let deny = args.deny.is_some();
+        exit = exit.max(Exit::from(loaded.outcome(deny)));
+        if deny {
             for d in &mut loaded.diagnostics {
                 if !d.is_error() {
                     d.severity = hexa::diag::Severity::Error;
@@ -80,18 +81,6 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         }
         let errors = loaded.diagnostics.iter().filter(|d| d.is_error()).count();
         let warnings = loaded.diagnostics.len() - errors;
-        let malformed = loaded.model.is_none()
-            || loaded
-                .diagnostics
-                .iter()
-                .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
-        exit = exit.max(if malformed {
-            Exit::Usage
-        } else if errors > 0 {
-            Exit::Findings
-        } else {
-            Exit::Ok
-        });
         match args.format {
             Format::Human => {
                 err.push_str(&render_human(&loaded.diagnostics, &name, &src, color));

@@ -15,6 +15,16 @@ pub enum Exit {
     Usage = 2,
 }
 
+impl From<hexa::Outcome> for Exit {
+    fn from(o: hexa::Outcome) -> Exit {
+        match o {
+            hexa::Outcome::Clean => Exit::Ok,
+            hexa::Outcome::Findings => Exit::Findings,
+            hexa::Outcome::Malformed => Exit::Usage,
+        }
+    }
+}
+
 /// A `.ha` file as read from disk, or why it could not be.
 pub(crate) enum Source {
     Text(String),

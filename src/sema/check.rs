@@ -341,9 +341,9 @@ impl<'a> Checker<'a> {
                 continue;
             }
             let (first_name, first_span) = name(first);
-            let mut path: Vec<String> = members
-                .iter()
-                .map(|&m| format!("`{}`", name(m).0))
+            let mut path: Vec<String> = cycle_path(deps, &members)
+                .into_iter()
+                .map(|m| format!("`{}`", name(m).0))
                 .collect();
             path.push(format!("`{first_name}`"));
             let mut d = Diagnostic::error(
@@ -1172,11 +1172,12 @@ impl<'a> Checker<'a> {
 
     fn unknown(&mut self, name: &Ident, what: &str) {
         let candidates = self.scope.keys().copied().chain(["t", "dwell", "pi"]);
-        let mut d = Diagnostic::error(
-            "unknown-name",
-            name.span,
-            format!("there is no {what} named `{}`", name.name),
-        );
+        let message = if what.is_empty() {
+            format!("there is no `{}` in this automaton", name.name)
+        } else {
+            format!("there is no {what} named `{}`", name.name)
+        };
+        let mut d = Diagnostic::error("unknown-name", name.span, message);
         if let Some(s) = closest(&name.name, candidates) {
             d = d.with_help(format!("did you mean `{s}`?"));
         }
@@ -1401,7 +1402,7 @@ impl<'a> Checker<'a> {
                     format!("`{}` is a function; call it: `{}(...)`", i.name, i.name),
                 ));
             } else {
-                self.unknown(i, "name");
+                self.unknown(i, "");
             }
             return None;
         };
@@ -1581,6 +1582,33 @@ impl<'a> Checker<'a> {
             span,
         })
     }
+}
+
+/// A path `first, ..., x` inside the cycle `members` (sorted, `first = members[0]`) whose last
+/// node depends on `first` again.
+fn cycle_path(deps: &[Vec<usize>], members: &[usize]) -> Vec<usize> {
+    let first = members[0];
+    let mut prev: HashMap<usize, usize> = HashMap::new();
+    let mut queue = std::collections::VecDeque::from([first]);
+    while let Some(n) = queue.pop_front() {
+        for &d in &deps[n] {
+            if d == first {
+                let mut path = vec![n];
+                let mut cur = n;
+                while cur != first {
+                    cur = prev[&cur];
+                    path.push(cur);
+                }
+                path.reverse();
+                return path;
+            }
+            if members.binary_search(&d).is_ok() && !prev.contains_key(&d) && d != first {
+                prev.insert(d, n);
+                queue.push_back(d);
+            }
+        }
+    }
+    members.to_vec()
 }
 
 fn range_exprs(r: &ast::RangeSpec) -> impl Iterator<Item = &Expr> {

@@ -18,9 +18,42 @@ struct Built {
     depth: u32,
 }
 
+/// The span of a pair, without the blanks and comments pest lets a rule end with (a rule ending
+/// in `x?` or `x*` keeps the blanks skipped before the absent `x`).
 fn span_of(pair: &P<'_>, base: usize) -> Span {
     let s = pair.as_span();
-    Span::new(base + s.start(), base + s.end())
+    let len = content_len(pair.as_str());
+    Span::new(base + s.start(), base + s.start() + len)
+}
+
+/// The length of `text` without trailing blanks and `//` comments.
+fn content_len(text: &str) -> usize {
+    let mut t = text.trim_end();
+    loop {
+        let line_start = t.rfind('\n').map_or(0, |i| i + 1);
+        let line = &t[line_start..];
+        match comment_start(line) {
+            Some(c) => t = t[..line_start + c].trim_end(),
+            None => return t.len(),
+        }
+    }
+}
+
+/// Where a `//` comment starts in `line`, outside string literals.
+fn comment_start(line: &str) -> Option<usize> {
+    let bytes = line.as_bytes();
+    let mut in_string = false;
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' if in_string => i += 1,
+            b'"' => in_string = !in_string,
+            b'/' if !in_string && bytes.get(i + 1) == Some(&b'/') => return Some(i),
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }
 
 fn node(kind: ExprKind, span: Span, depth: u32) -> Res<Built> {

@@ -403,10 +403,60 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
     } else if (kind == "input" && only(Rule::kw_from)) || (kind == "output" && only(Rule::kw_to)) {
         format!("{} and a port after the type", describe(positives[0]))
     } else {
-        let mut words: Vec<&'static str> = positives.iter().map(|r| describe(*r)).collect();
-        words.sort_by_key(|w| w.starts_with('`'));
+        let item_like = |r: &Rule| {
+            describe(*r) == "an item"
+                || matches!(
+                    r,
+                    Rule::EOI
+                        | Rule::kw_param
+                        | Rule::kw_require
+                        | Rule::kw_input
+                        | Rule::kw_output
+                        | Rule::kw_var
+                        | Rule::kw_let
+                        | Rule::kw_guard
+                        | Rule::kw_behaviour
+                        | Rule::kw_initial
+                        | Rule::kw_any
+                )
+        };
+        let operator_like = |r: &Rule| {
+            matches!(
+                r,
+                Rule::cmp_op
+                    | Rule::add_op
+                    | Rule::mul_op
+                    | Rule::pow_op
+                    | Rule::field
+                    | Rule::kw_and
+                    | Rule::kw_or
+                    | Rule::kw_within
+                    | Rule::kw_do
+                    | Rule::lparen
+            )
+        };
+        let items = positives.iter().any(item_like);
+        let operators = positives.iter().any(operator_like);
+        let rest: Vec<&'static str> = positives
+            .iter()
+            .filter(|r| !item_like(r) && !operator_like(r))
+            .map(|r| describe(*r))
+            .collect();
+        let mut words = rest;
+        if operators {
+            words.push("an operator");
+        }
+        if items {
+            words.push("a new item");
+        }
         one_of(words)
     };
+    if found_word == "->" && at != item_start {
+        help = Some(
+            "an edge's source stands at the start of an item: did the line before end with an \
+             operator, such as a trailing `and`?",
+        );
+    }
     if KEYWORDS.contains(&found_word) && (has(Rule::ident) || has(Rule::name)) {
         help = Some("keywords cannot be used as names");
     }
