@@ -106,7 +106,12 @@ impl Chatter {
         if self.reported {
             return None;
         }
-        let close = tr.t_s - self.last_t <= self.window_s;
+        let gap = tr.t_s - self.last_t;
+        if gap <= 0.0 {
+            // Jumps at one instant are the instantaneous-cycle rule's business.
+            return None;
+        }
+        let close = gap <= self.window_s;
         self.last_t = tr.t_s;
         if !close {
             self.run = 1;

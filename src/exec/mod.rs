@@ -226,9 +226,14 @@ impl ExecError {
                 ..
             } => {
                 let vals: Vec<String> = values.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                let b = format!("`{}`", bname(behaviour));
                 format!(
-                    "{context} is not a finite number at t = {t_s:.6} s in behaviour `{}`{}",
-                    bname(behaviour),
+                    "{context} is not a finite number at t = {t_s:.6} s{}{}",
+                    if context.contains(&b) {
+                        String::new()
+                    } else {
+                        format!(" in behaviour {b}")
+                    },
                     if vals.is_empty() {
                         String::new()
                     } else {

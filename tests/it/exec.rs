@@ -1,0 +1,267 @@
+//! The compiler and the executor on closed automata: closed forms, convergence order, the traps.
+
+use hexa::exec::{
+    DetectorAction, End, Event, ExecError, Executor, NoPlant, Observer, Options, Record, Summary,
+};
+use hexa::ir::{compile, CompileOptions, Compiled};
+use hexa::sema::model::Model;
+
+pub fn model_of(src: &str) -> Model {
+    let loaded = hexa::load(src, &[]);
+    let errors: Vec<_> = loaded.diagnostics.iter().filter(|d| d.is_error()).collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+    loaded.model.expect("a model")
+}
+
+fn automaton(name: &str) -> String {
+    let path = format!("{}/automata/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(path).expect("automaton file")
+}
+
+/// Keeps the transition times and the value of slot `slot` at every record.
+#[derive(Default)]
+struct Keep {
+    transitions: Vec<(f64, String)>,
+    samples: Vec<(f64, f64)>,
+    slot: usize,
+    model: Option<Model>,
+}
+
+impl Observer<()> for Keep {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        self.samples.push((r.t_s, r.frame[self.slot]));
+    }
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(t) = e {
+            let label = self
+                .model
+                .as_ref()
+                .map(|m| m.edge_label(t.edge))
+                .unwrap_or_default();
+            self.transitions.push((t.t_s, label));
+        }
+    }
+}
+
+fn run(model: &Model, code: &Compiled, options: Options, keep: &mut Keep) -> Summary {
+    let ex = Executor::new(model, code, &NoPlant, (), options).expect("start");
+    ex.run(keep)
+}
+
+fn var_slot(model: &Model, code: &Compiled, name: &str) -> usize {
+    let i = model.vars.iter().position(|v| v.name == name).expect("var");
+    code.layout.var[i] as usize
+}
+
+#[test]
+fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
+    let model = model_of(&automaton("bouncing_ball.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        slot: var_slot(&model, &code, "h"),
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let summary = run(&model, &code, Options::default(), &mut keep);
+    let (g, e, h0) = (9.81f64, 0.8f64, 1.0f64);
+    let t1 = (2.0 * h0 / g).sqrt();
+    let v1 = g * t1;
+    let mut expected = t1;
+    assert!(keep.transitions.len() >= 8, "{:?}", keep.transitions);
+    for (k, (t, label)) in keep.transitions.iter().enumerate() {
+        assert_eq!(label, "fall -> fall");
+        assert!(
+            (t - expected).abs() < 1e-6,
+            "bounce {k}: {t} s against the closed form {expected} s"
+        );
+        expected += 2.0 * e.powi(k as i32 + 1) * v1 / g;
+    }
+    // The run ends cleanly at the accumulation point, t1 + 2 e v1 / (g (1 − e)).
+    let accumulation = t1 + 2.0 * e * v1 / (g * (1.0 - e));
+    match &summary.end {
+        End::Zeno(z) => assert!(
+            (z.accumulation_t_s - accumulation).abs() < 1e-6,
+            "estimated {} s, closed form {accumulation} s",
+            z.accumulation_t_s
+        ),
+        other => panic!("expected a zeno end, got {other:?}"),
+    }
+    assert!(
+        summary.events < 100,
+        "no flood of events: {}",
+        summary.events
+    );
+    // Between bounces the height follows h0 − g t²/2 until the first impact.
+    for (t, h) in keep.samples.iter().filter(|(t, _)| *t < t1) {
+        assert!((h - (h0 - 0.5 * g * t * t)).abs() < 1e-9, "h({t}) = {h}");
+    }
+}
+
+#[test]
+fn thermostat_follows_its_exponentials_and_is_not_called_chattering() {
+    let model = model_of(&automaton("thermostat.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        slot: var_slot(&model, &code, "x"),
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let options = Options {
+        until_s: 200.0,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut keep);
+    assert_eq!(summary.end, End::TimeLimit);
+    assert!(summary.chattering.is_empty(), "{:?}", summary.chattering);
+    assert!(summary.zeno.is_none());
+    let (k, h, a, lo, hi, x0) = (0.1f64, 30.0f64, 10.0f64, 19.0f64, 21.0f64, 18.0f64);
+    // Heating from x0 to hi, then cooling from hi to lo, then heating from lo to hi, ...
+    let t_heat0 = ((h - x0) / (h - hi)).ln() / k;
+    let t_cool = ((hi - a) / (lo - a)).ln() / k;
+    let t_heat = ((h - lo) / (h - hi)).ln() / k;
+    let mut expected = t_heat0;
+    for (i, (t, label)) in keep.transitions.iter().enumerate() {
+        assert!(
+            (t - expected).abs() < 1e-6,
+            "switch {i} ({label}) at {t}, expected {expected}"
+        );
+        expected += if i % 2 == 0 { t_cool } else { t_heat };
+    }
+    assert!(keep.transitions.len() > 20);
+    // The first heating phase, sampled on the grid: x(t) = h − (h − x0) e^(−k t).
+    for (t, x) in keep.samples.iter().filter(|(t, _)| *t <= t_heat0) {
+        let exact = h - (h - x0) * (-k * t).exp();
+        assert!((x - exact).abs() < 1e-9, "x({t}) = {x}, exact {exact}");
+    }
+}
+
+#[test]
+fn rk4_converges_with_fourth_order() {
+    // A harmonic oscillator: x(t) = cos t.
+    let model = model_of(
+        "automaton osc\nvar x: real = 1\nvar y: real = 0\nbehaviour run { der x = y\n der y = -x }\ninitial run\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let slot = var_slot(&model, &code, "x");
+    let err = |dt: f64| {
+        let mut keep = Keep {
+            slot,
+            ..Keep::default()
+        };
+        let options = Options {
+            dt_s: dt,
+            until_s: 2.0,
+            ..Options::default()
+        };
+        run(&model, &code, options, &mut keep);
+        let (t, x) = *keep.samples.last().unwrap();
+        assert!((t - 2.0).abs() < 1e-9);
+        (x - t.cos()).abs()
+    };
+    let (e1, e2, e3) = (err(0.2), err(0.1), err(0.05));
+    let order1 = (e1 / e2).log2();
+    let order2 = (e2 / e3).log2();
+    assert!(
+        (order1 - 4.0).abs() < 0.3,
+        "observed order {order1} ({e1} / {e2})"
+    );
+    assert!(
+        (order2 - 4.0).abs() < 0.3,
+        "observed order {order2} ({e2} / {e3})"
+    );
+}
+
+#[test]
+fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_values() {
+    let model = model_of(
+        "automaton trap\nvar x: real = 2\nbehaviour sink { der x = -1\n invariant x >= -10 }\nbehaviour bad { der x = ln(x - 1) }\ninitial sink\nsink -> bad when x <= 0.5\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep::default();
+    let summary = run(&model, &code, Options::default(), &mut keep);
+    let End::Error(e) = &summary.end else {
+        panic!("expected an error, got {:?}", summary.end)
+    };
+    let msg = e.message(&model);
+    assert!(matches!(e, ExecError::NonFinite { .. }), "{e:?}");
+    assert!(msg.contains("der x") && msg.contains("`bad`"), "{msg}");
+    assert!(
+        msg.contains("x = 0.4999") || msg.contains("x = 0.5"),
+        "{msg}"
+    );
+    assert!((e.t_s() - 1.5).abs() < 1e-6, "{msg}");
+    // Rows up to the failure were recorded.
+    assert!(keep.samples.len() >= 150);
+}
+
+#[test]
+fn max_jumps_stops_an_instantaneous_cycle_and_names_it() {
+    let model = model_of(
+        "automaton ping\nvar x: real = 0\nbehaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when x > 0.5\nb -> a when x > 0.5\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e @ ExecError::InstantaneousCycle { cycle, edges, t_s }) = &summary.end else {
+        panic!("expected an instantaneous cycle, got {:?}", summary.end)
+    };
+    assert_eq!(edges.len(), 2);
+    assert_eq!(cycle.len(), 3);
+    assert!((t_s - 0.5).abs() < 1e-6);
+    let msg = e.message(&model);
+    assert!(
+        msg.contains("a -> b -> a") || msg.contains("b -> a -> b"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn an_invariant_that_fails_with_no_edge_enabled_blocks() {
+    let model = model_of(
+        "automaton fall\nvar h: real = 1\nbehaviour down { der h = -1\n invariant h >= 0 }\ninitial down\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(ExecError::Blocked { t_s, .. }) = &summary.end else {
+        panic!("expected blocked, got {:?}", summary.end)
+    };
+    // Relaxed by inv_tol = 1e-6: it fails on the first grid point past h = −1e-6.
+    assert!((t_s - 1.01).abs() < 1e-9, "{t_s}");
+}
+
+#[test]
+fn a_rest_behaviour_ends_the_run() {
+    let model = model_of(
+        "automaton stop\nvar x: real = 0\nbehaviour go { der x = 1 }\nbehaviour done { der x = 0 }\ninitial go\ngo -> done when x >= 0.25\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    assert_eq!(
+        summary.end,
+        End::AtRest(model.behaviour_named("done").unwrap())
+    );
+    assert!((summary.t_end_s - 0.25).abs() < 1e-6, "{}", summary.t_end_s);
+}
+
+#[test]
+fn sign_flow_chatters_and_the_detector_stops_it() {
+    // x' = −sign(x) written as two behaviours: the textbook sliding mode at x = 0.
+    let model = model_of(
+        "automaton sign\nvar x: real = 1\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 }\ninitial pos\npos -> neg when x < 0\nneg -> pos when x > 0\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Chattering(f) = &summary.end else {
+        panic!("expected chattering, got {:?}", summary.end)
+    };
+    assert_eq!(f.behaviours.len(), 2);
+    assert!((f.first_t_s - 1.0).abs() < 1e-6, "{}", f.first_t_s);
+    assert!(summary.events <= 100);
+    // With `warn` the run goes on, switching once a step at most.
+    let mut options = Options::default();
+    options.chatter.action = DetectorAction::Warn;
+    options.until_s = 3.0;
+    let summary = run(&model, &code, options, &mut Keep::default());
+    assert_eq!(summary.end, End::TimeLimit);
+    assert_eq!(summary.chattering.len(), 1);
+    assert!(summary.events < 50 + 250, "{}", summary.events);
+}
