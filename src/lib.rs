@@ -7,5 +7,6 @@
 //! plain-data diagnostic every phase reports. Only the binary does I/O.
 
 pub mod diag;
+pub mod robot;
 pub mod sema;
 pub mod syntax;

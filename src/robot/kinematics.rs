@@ -1,0 +1,322 @@
+//! One leg's kinematics in its own leg frame: forward kinematics (Eq. 2), the paper's geometric
+//! inverse kinematics (Eq. 3–10), joint limits, and the error a failed inverse reports.
+//!
+//! The leg frame Σ_L has its origin at the hip (the coxa joint), z up, and y along the leg's home
+//! direction (outward from the body); α turns the leg from +y towards +x, as Eq. 2 implies
+//! (x = c sin α, y = c cos α). The coxa is horizontal, so the knee sits at the hip's height and the
+//! angle φ of Eq. 10 is identically zero: nothing divides by l₁, and l₁ = 0 (Table 1) is ordinary.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+use std::fmt;
+
+/// The three link lengths of one leg (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegDims {
+    /// Coxa length l₁ (m), ≥ 0.
+    pub l1_m: f64,
+    /// Femur length l₂ (m), > 0.
+    pub l2_m: f64,
+    /// Tibia length l₃ (m), > 0.
+    pub l3_m: f64,
+}
+
+impl LegDims {
+    /// The lengths of Table 1: l₁ = 0, l₂ = 0.05, l₃ = 0.1 m.
+    pub const TABLE_1: LegDims = LegDims {
+        l1_m: 0.0,
+        l2_m: 0.05,
+        l3_m: 0.1,
+    };
+}
+
+/// A closed interval of joint angle (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct JointRange {
+    /// Lower bound (rad).
+    pub min_rad: f64,
+    /// Upper bound (rad).
+    pub max_rad: f64,
+}
+
+impl JointRange {
+    fn contains(&self, q: f64) -> bool {
+        q >= self.min_rad && q <= self.max_rad
+    }
+}
+
+/// Joint limits of every leg (rad). The paper gives none; the defaults keep the leg off the
+/// straight-knee and folded singularities (sin γ = 0, Eq. 13a) and α within ±1.3 rad of home.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct JointLimits {
+    /// Coxa angle α (rad).
+    pub alpha: JointRange,
+    /// Femur angle β (rad).
+    pub beta: JointRange,
+    /// Tibia angle γ (rad).
+    pub gamma: JointRange,
+}
+
+impl Default for JointLimits {
+    fn default() -> Self {
+        JointLimits {
+            alpha: JointRange {
+                min_rad: -1.3,
+                max_rad: 1.3,
+            },
+            beta: JointRange {
+                min_rad: -1.5,
+                max_rad: 1.5,
+            },
+            gamma: JointRange {
+                min_rad: 0.05,
+                max_rad: PI - 0.05,
+            },
+        }
+    }
+}
+
+impl JointLimits {
+    /// No limits at all (every angle accepted).
+    pub const NONE: JointLimits = JointLimits {
+        alpha: JointRange {
+            min_rad: f64::NEG_INFINITY,
+            max_rad: f64::INFINITY,
+        },
+        beta: JointRange {
+            min_rad: f64::NEG_INFINITY,
+            max_rad: f64::INFINITY,
+        },
+        gamma: JointRange {
+            min_rad: f64::NEG_INFINITY,
+            max_rad: f64::INFINITY,
+        },
+    };
+
+    /// The first joint of `q` = (α, β, γ) outside its range, if any.
+    pub fn violation(&self, q: &Vector3<f64>) -> Option<IkFailure> {
+        let ranges = [
+            (Joint::Alpha, self.alpha),
+            (Joint::Beta, self.beta),
+            (Joint::Gamma, self.gamma),
+        ];
+        for (k, (joint, range)) in ranges.into_iter().enumerate() {
+            if !range.contains(q[k]) {
+                return Some(IkFailure::JointLimit {
+                    joint,
+                    value_rad: q[k],
+                    min_rad: range.min_rad,
+                    max_rad: range.max_rad,
+                });
+            }
+        }
+        None
+    }
+
+    /// Whether every bound is finite-or-infinite and ordered (min ≤ max, no NaN).
+    pub fn is_valid(&self) -> bool {
+        [self.alpha, self.beta, self.gamma]
+            .iter()
+            .all(|r| r.min_rad <= r.max_rad)
+    }
+}
+
+/// A joint of a leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Joint {
+    /// The coxa (hip) angle α.
+    Alpha,
+    /// The femur (knee) angle β.
+    Beta,
+    /// The tibia (ankle) angle γ.
+    Gamma,
+}
+
+impl fmt::Display for Joint {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Joint::Alpha => "alpha (coxa)",
+            Joint::Beta => "beta (femur)",
+            Joint::Gamma => "gamma (tibia)",
+        })
+    }
+}
+
+/// Why an inverse kinematics failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IkFailure {
+    /// The knee-to-foot distance l′ is outside [|l₂ − l₃|, l₂ + l₃].
+    OutOfReach {
+        /// Knee-to-foot distance l′ (m).
+        distance_m: f64,
+        /// Smallest reachable distance |l₂ − l₃| (m).
+        min_m: f64,
+        /// Largest reachable distance l₂ + l₃ (m).
+        max_m: f64,
+    },
+    /// The foot is on the vertical axis of the hip, where α is undefined (Eq. 13b).
+    OnHipAxis,
+    /// The solution exists but a joint is past its limit.
+    JointLimit {
+        /// Which joint.
+        joint: Joint,
+        /// Its angle (rad).
+        value_rad: f64,
+        /// Lower limit (rad).
+        min_rad: f64,
+        /// Upper limit (rad).
+        max_rad: f64,
+    },
+    /// The target has a NaN or infinite coordinate.
+    NonFinite,
+}
+
+impl fmt::Display for IkFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            IkFailure::OutOfReach {
+                distance_m,
+                min_m,
+                max_m,
+            } => write!(
+                f,
+                "out of reach: knee-to-foot distance {distance_m:.6} m is outside [{min_m:.6}, {max_m:.6}] m"
+            ),
+            IkFailure::OnHipAxis => {
+                f.write_str("on the hip's vertical axis, where the coxa angle is undefined")
+            }
+            IkFailure::JointLimit {
+                joint,
+                value_rad,
+                min_rad,
+                max_rad,
+            } => write!(
+                f,
+                "joint {joint} would be {value_rad:.6} rad, outside its limits [{min_rad:.6}, {max_rad:.6}] rad"
+            ),
+            IkFailure::NonFinite => f.write_str("the target is not finite"),
+        }
+    }
+}
+
+/// A failed inverse kinematics: which leg (1–6, if known), the target in the leg frame, and why.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{}target ({:.6}, {:.6}, {:.6}) m in the leg frame: {reason}",
+    leg.map(|n| format!("leg {n}: ")).unwrap_or_default(), target_leg_m[0], target_leg_m[1], target_leg_m[2])]
+pub struct IkError {
+    /// The leg number, 1–6, when the call concerned a leg of the robot.
+    pub leg: Option<usize>,
+    /// The requested foot position in the leg frame (m).
+    pub target_leg_m: [f64; 3],
+    /// Why it failed.
+    pub reason: IkFailure,
+}
+
+/// The horizontal reach c = l₃ cos(γ − β) + l₂ cos β + l₁ of Eq. 2 (m).
+#[inline]
+pub fn radial_reach_m(dims: &LegDims, q: &Vector3<f64>) -> f64 {
+    dims.l3_m * (q[2] - q[1]).cos() + dims.l2_m * q[1].cos() + dims.l1_m
+}
+
+/// Forward kinematics, Eq. 2: the foot tip in the leg frame (m) from q = (α, β, γ) (rad).
+#[inline]
+pub fn fk_leg(dims: &LegDims, q: &Vector3<f64>) -> Vector3<f64> {
+    let (sa, ca) = q[0].sin_cos();
+    let (sb, cb) = q[1].sin_cos();
+    let (sgb, cgb) = (q[2] - q[1]).sin_cos();
+    let c = dims.l3_m * cgb + dims.l2_m * cb + dims.l1_m;
+    Vector3::new(c * sa, c * ca, dims.l2_m * sb - dims.l3_m * sgb)
+}
+
+/// Inverse kinematics, Eq. 3–10, in the leg frame: q = (α, β, γ) (rad) with the knee up, such that
+/// `fk_leg(dims, &q) == foot_leg_m`. Fails with the reason when the target is out of reach, on the
+/// hip axis, not finite, or past a joint limit; never returns NaN.
+#[inline]
+pub fn ik_leg(
+    dims: &LegDims,
+    limits: &JointLimits,
+    foot_leg_m: &Vector3<f64>,
+) -> Result<Vector3<f64>, IkError> {
+    let fail = |reason| IkError {
+        leg: None,
+        target_leg_m: [foot_leg_m[0], foot_leg_m[1], foot_leg_m[2]],
+        reason,
+    };
+    if !(foot_leg_m[0].is_finite() && foot_leg_m[1].is_finite() && foot_leg_m[2].is_finite()) {
+        return Err(fail(IkFailure::NonFinite));
+    }
+    let (l2, l3) = (dims.l2_m, dims.l3_m);
+    // First loop closure (Eq. 3–4): the hip-to-foot vector gives α.
+    let r = foot_leg_m[0].hypot(foot_leg_m[1]);
+    if r < 1e-12 {
+        return Err(fail(IkFailure::OnHipAxis));
+    }
+    let alpha = foot_leg_m[0].atan2(foot_leg_m[1]);
+    // Second and third closures (Eq. 5–6): knee-to-foot vector in the leg's vertical plane,
+    // u along the leg (horizontal), w vertical; the coxa is horizontal so h' = -w and φ = 0.
+    let u = r - dims.l1_m;
+    let w = foot_leg_m[2];
+    let lp = u.hypot(w);
+    let (min_m, max_m) = ((l2 - l3).abs(), l2 + l3);
+    let tol = 1e-12 * max_m;
+    if lp > max_m + tol || lp < min_m - tol || lp < 1e-12 {
+        return Err(fail(IkFailure::OutOfReach {
+            distance_m: lp,
+            min_m,
+            max_m,
+        }));
+    }
+    // Fourth closure (Eq. 7a, 7b), clamped against rounding at the reach boundary.
+    let psi1 = ((l2 * l2 + l3 * l3 - lp * lp) / (2.0 * l2 * l3))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let psi2 = ((l2 * l2 + lp * lp - l3 * l3) / (2.0 * l2 * lp))
+        .clamp(-1.0, 1.0)
+        .acos();
+    // Eq. 10: ρ is the depression of the knee-to-foot line below the horizontal.
+    let rho = (-w).atan2(u);
+    let beta = psi2 - rho; // Eq. 8 with φ = 0
+    let gamma = PI - psi1; // Eq. 9
+    let q = Vector3::new(alpha, beta, gamma);
+    if let Some(reason) = limits.violation(&q) {
+        return Err(fail(reason));
+    }
+    Ok(q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn home_pose_of_table_1_round_trips() {
+        let foot = Vector3::new(0.0, 0.05, -0.07);
+        let q = ik_leg(&LegDims::TABLE_1, &JointLimits::default(), &foot).unwrap();
+        assert!((fk_leg(&LegDims::TABLE_1, &q) - foot).norm() < 1e-12);
+        assert!(q[0].abs() < 1e-15);
+    }
+
+    #[test]
+    fn out_of_reach_names_the_distance() {
+        let foot = Vector3::new(0.0, 0.2, -0.07);
+        let e = ik_leg(&LegDims::TABLE_1, &JointLimits::NONE, &foot).unwrap_err();
+        assert!(
+            matches!(e.reason, IkFailure::OutOfReach { max_m, .. } if (max_m - 0.15).abs() < 1e-15)
+        );
+        assert!(e.to_string().contains("out of reach"), "{e}");
+    }
+
+    #[test]
+    fn coxa_offset_is_honoured() {
+        let dims = LegDims {
+            l1_m: 0.02,
+            l2_m: 0.05,
+            l3_m: 0.1,
+        };
+        let foot = Vector3::new(0.03, 0.06, -0.06);
+        let q = ik_leg(&dims, &JointLimits::NONE, &foot).unwrap();
+        assert!((fk_leg(&dims, &q) - foot).norm() < 1e-12);
+    }
+}
