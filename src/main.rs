@@ -15,7 +15,12 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// One leg's kinematics: forward, inverse, Jacobian.
+    Leg(cli::leg::LegArgs),
+    /// A gait's schedule (Fig. 4), as a table and as SVG.
+    Gait(cli::gait::GaitArgs),
+}
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -25,7 +30,10 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { Exit::Usage as u8 } else { 0 });
         }
     };
-    let result: anyhow::Result<Exit> = match cli.command {};
+    let result: anyhow::Result<Exit> = match cli.command {
+        Command::Leg(args) => cli::leg::run(args),
+        Command::Gait(args) => cli::gait::run(args),
+    };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),
         Err(e) => {

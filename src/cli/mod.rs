@@ -1,6 +1,9 @@
 //! The command-line interface: one module per subcommand, each handing the work to the library.
 //! Only this part of hexa prints, reads files and decides exit codes.
 
+pub mod gait;
+pub mod leg;
+
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Exit {

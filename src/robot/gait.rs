@@ -3,9 +3,13 @@
 //!
 //! Each leg's cycle starts with support (η T) and ends with transfer ((1 − η) T). The legs start their
 //! cycles in the order 1, 2, 3, 6, 5, 4 (front-left, front-right, middle-right, rear-right, rear-left,
-//! middle-left: clockwise around the body), the k-th of them k (1 − η) cycles after the first. This one
-//! rule gives the three presets of Fig. 4: tripod, {1, 3, 5} against {2, 4, 6}; diagonal, the pairs
-//! {1, 6}, {2, 5}, {3, 4} (each leaves four feet around the CoG); wave, one leg at a time.
+//! middle-left: clockwise around the body), the k-th of them k (1 − η₀) cycles after the first, where
+//! η₀ is the preset at or below η. This gives the three presets of Fig. 4: tripod, {1, 3, 5} against
+//! {2, 4, 6}; diagonal, the pairs {1, 6}, {2, 5}, {3, 4} (each pair leaves four feet around the CoG);
+//! wave, one leg at a time. A duty factor between presets keeps the grouping of the preset below it:
+//! the groups' transfers (1 − η ≤ 1 − η₀) then never overlap, so a whole tripod (or four feet) is
+//! always down. (Staggering by k (1 − η) instead lets three or four legs of mixed groups swing at
+//! once for some η, e.g. η = 0.57, leaving fewer than three feet down.)
 
 use super::geometry::LEGS;
 use std::fmt::Write as _;
@@ -80,23 +84,26 @@ pub struct Gait {
 }
 
 impl Gait {
-    /// A gait of duty factor η; an error outside 1/2 ≤ η ≤ 5/6.
+    /// A gait of duty factor η; an error outside 1/2 ≤ η ≤ 5/6 (a rounding error of 1e-12 is
+    /// forgiven and clamped).
     pub fn new(duty: f64) -> Result<Gait, GaitError> {
         let tol = 1e-12;
         if !(duty >= DUTY_MIN - tol && duty <= DUTY_MAX + tol) {
             return Err(GaitError { duty });
         }
         let duty = duty.clamp(DUTY_MIN, DUTY_MAX);
+        let base = if duty >= DUTY_MAX {
+            DUTY_MAX
+        } else if duty >= 2.0 / 3.0 {
+            2.0 / 3.0
+        } else {
+            DUTY_MIN
+        };
+        // Offsets in twelfths of a cycle, exactly: 6, 4 or 2 twelfths between successive legs.
+        let step_twelfths = (12.0 * (1.0 - base)).round() as usize;
         let mut offset = [0.0; LEGS];
         for (k, &leg) in ORDER.iter().enumerate() {
-            let o = (k as f64 * (1.0 - duty)).rem_euclid(1.0);
-            // Snap to a twelfth when rounding put it a hair off one (the presets' slot edges).
-            let twelfths = (o * 12.0).round();
-            offset[leg] = if (o * 12.0 - twelfths).abs() < 1e-9 {
-                (twelfths / 12.0).rem_euclid(1.0)
-            } else {
-                o
-            };
+            offset[leg] = ((k * step_twelfths) % SLOTS) as f64 / SLOTS as f64;
         }
         Ok(Gait { duty, offset })
     }

@@ -1,0 +1,51 @@
+//! `hexa gait tripod|diagonal|wave`: the 12-slot schedule of Fig. 4 as a table, and as an SVG file.
+
+use super::Exit;
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use hexa::robot::gait::{schedule_svg, schedule_table};
+use hexa::robot::{Gait, GaitPreset};
+use std::path::PathBuf;
+
+/// The gait schedule of Fig. 4.
+#[derive(Args)]
+#[command(
+    after_help = "Example:\n  hexa gait tripod\n  hexa gait wave --svg wave.svg\n  hexa gait diagonal --duty 0.75"
+)]
+pub struct GaitArgs {
+    /// The gait preset.
+    gait: Preset,
+    /// Duty factor eta, 1/2 <= eta <= 5/6, instead of the preset's.
+    #[arg(long, value_name = "ETA")]
+    duty: Option<f64>,
+    /// Also write the schedule as an SVG diagram to FILE.
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Preset {
+    /// eta = 1/2.
+    Tripod,
+    /// eta = 2/3.
+    Diagonal,
+    /// eta = 5/6.
+    Wave,
+}
+
+/// Runs `hexa gait`.
+pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
+    let preset = match args.gait {
+        Preset::Tripod => GaitPreset::Tripod,
+        Preset::Diagonal => GaitPreset::Diagonal,
+        Preset::Wave => GaitPreset::Wave,
+    };
+    let gait = Gait::new(args.duty.unwrap_or(preset.duty()))?;
+    print!("{}", schedule_table(&gait));
+    if let Some(path) = args.svg {
+        std::fs::write(&path, schedule_svg(&gait))
+            .with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(Exit::Ok)
+}
