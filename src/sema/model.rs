@@ -390,13 +390,7 @@ impl Func {
     pub fn signature(self) -> (&'static [Type], Type) {
         use Type::*;
         match self {
-            Func::Abs
-            | Func::Sqrt
-            | Func::Exp
-            | Func::Ln
-            | Func::Sin
-            | Func::Cos
-            | Func::Tan
+            Func::Abs | Func::Sqrt | Func::Exp | Func::Ln | Func::Sin | Func::Cos | Func::Tan
             | Func::Sign => (&[Real], Real),
             Func::Atan2 | Func::Min | Func::Max => (&[Real, Real], Real),
             Func::Clamp => (&[Real, Real, Real], Real),

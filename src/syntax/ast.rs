@@ -130,16 +130,8 @@ pub struct PortRef {
 /// A declared range: `[lo, hi]` (a real, or each component of a vec2) or `[xlo, xhi] [ylo, yhi]`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RangeSpec {
-    Scalar {
-        lo: Expr,
-        hi: Expr,
-        span: Span,
-    },
-    Vec2 {
-        x: (Expr, Expr),
-        y: (Expr, Expr),
-        span: Span,
-    },
+    Scalar { lo: Expr, hi: Expr, span: Span },
+    Vec2 { x: (Expr, Expr), y: (Expr, Expr), span: Span },
 }
 
 impl RangeSpec {
@@ -210,11 +202,7 @@ pub enum BehaviourLine {
     /// `der VAR = EXPR`
     Der { var: Ident, value: Expr, span: Span },
     /// `OUTPUT = EXPR`
-    Set {
-        output: Ident,
-        value: Expr,
-        span: Span,
-    },
+    Set { output: Ident, value: Expr, span: Span },
     /// `invariant EXPR`
     Invariant { cond: Expr, span: Span },
 }
@@ -329,28 +317,11 @@ pub enum ExprKind {
     /// A name: a declaration, or a built-in (`pi`, `t`, `dwell`), resolved by `sema`.
     Name(Ident),
     /// `f(args)`: a function, or `entry(EXPR)`, resolved by `sema`.
-    Call {
-        func: Ident,
-        args: Vec<Expr>,
-    },
+    Call { func: Ident, args: Vec<Expr> },
     /// `base.x` / `base.y`
-    Field {
-        base: Box<Expr>,
-        axis: Axis,
-    },
-    Unary {
-        op: UnaryOp,
-        operand: Box<Expr>,
-    },
-    Binary {
-        op: BinaryOp,
-        lhs: Box<Expr>,
-        rhs: Box<Expr>,
-    },
+    Field { base: Box<Expr>, axis: Axis },
+    Unary { op: UnaryOp, operand: Box<Expr> },
+    Binary { op: BinaryOp, lhs: Box<Expr>, rhs: Box<Expr> },
     /// `lhs == rhs within tol`: the fat comparison |lhs − rhs| < tol.
-    Within {
-        lhs: Box<Expr>,
-        rhs: Box<Expr>,
-        tol: Box<Expr>,
-    },
+    Within { lhs: Box<Expr>, rhs: Box<Expr>, tol: Box<Expr> },
 }
