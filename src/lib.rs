@@ -10,6 +10,7 @@ pub mod diag;
 pub mod exec;
 pub mod graph;
 pub mod ir;
+pub mod robot;
 pub mod sema;
 pub mod syntax;
 

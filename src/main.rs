@@ -18,6 +18,10 @@ struct Cli {
 enum Command {
     Check(cli::check::CheckArgs),
     Graph(cli::graph::GraphArgs),
+    /// One leg's kinematics: forward, inverse, Jacobian.
+    Leg(cli::leg::LegArgs),
+    /// A gait's schedule (Fig. 4), as a table and as SVG.
+    Gait(cli::gait::GaitArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +35,8 @@ fn main() -> ExitCode {
     let result: anyhow::Result<Exit> = match cli.command {
         Command::Check(args) => cli::check::run(args),
         Command::Graph(args) => cli::graph::run(args),
+        Command::Leg(args) => cli::leg::run(args),
+        Command::Gait(args) => cli::gait::run(args),
     };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),

@@ -3,6 +3,8 @@
 
 pub mod check;
 pub mod graph;
+pub mod gait;
+pub mod leg;
 
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
