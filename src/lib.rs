@@ -9,3 +9,4 @@
 pub mod diag;
 pub mod sema;
 pub mod syntax;
+pub mod world;

@@ -1,0 +1,15 @@
+//! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
+//! spatial index (`map`), and the range sensor with its small memory (`sensor`).
+//!
+//! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
+
+pub mod map;
+pub mod scenario;
+pub mod sensor;
+
+pub use map::ObstacleMap;
+pub use scenario::{
+    Gait, ParamValue, Pose, RobotSpec, Scenario, ScenarioError, ScenarioErrorKind, SensorModel,
+    SensorSpec, Wall,
+};
+pub use sensor::{Reading, Sensor, FAR_DISTANCE};
