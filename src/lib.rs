@@ -7,6 +7,7 @@
 //! plain-data diagnostic every phase reports. Only the binary does I/O.
 
 pub mod diag;
+pub mod plot;
 pub mod sema;
 pub mod syntax;
 pub mod world;
