@@ -1,1 +1,2 @@
 //! The integration tests, one binary with a module per area.
+mod world;
