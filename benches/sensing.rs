@@ -1,0 +1,101 @@
+//! One `Sensor::sense` call through the R-tree against the same reading by a linear scan
+//! (`Sensor::sense_linear`) over the same points, on maps of 100, 10,000 and 100,000 random
+//! points at a constant density of 100 points per m² (so about 79 points lie within the
+//! default 0.5 m range). Queries cycle through 1,024 random CoG positions inside the map.
+//!
+//! `cargo bench --bench sensing`; the ratio is linear_scan / rtree at equal `n`.
+
+use divan::Bencher;
+use hexa::world::{ObstacleMap, Sensor, SensorModel, SensorSpec};
+
+fn main() {
+    divan::main();
+}
+
+const SIZES: [usize; 3] = [100, 10_000, 100_000];
+
+/// SplitMix64: a deterministic stream of uniform numbers in [0, 1).
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / (u64::MAX as f64 + 1.0)
+    }
+}
+
+struct Setup {
+    points: Vec<[f64; 2]>,
+    map: ObstacleMap,
+    queries: Vec<[f64; 2]>,
+}
+
+fn setup(n: usize) -> Setup {
+    let side = (n as f64 / 100.0).sqrt();
+    let mut rng = Rng(n as u64);
+    let points: Vec<[f64; 2]> = (0..n)
+        .map(|_| [side * rng.next(), side * rng.next()])
+        .collect();
+    let queries = (0..1024)
+        .map(|_| [side * rng.next(), side * rng.next()])
+        .collect();
+    Setup {
+        map: ObstacleMap::new(points.clone()),
+        points,
+        queries,
+    }
+}
+
+fn spec(model: SensorModel) -> SensorSpec {
+    SensorSpec {
+        model,
+        ..SensorSpec::default()
+    }
+}
+
+#[divan::bench(args = SIZES)]
+fn rtree_nearest(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let mut sensor = Sensor::new(spec(SensorModel::Nearest));
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) % s.queries.len();
+        sensor.sense(&s.map, s.queries[i], 0.3)
+    });
+}
+
+#[divan::bench(args = SIZES)]
+fn linear_scan_nearest(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let mut sensor = Sensor::new(spec(SensorModel::Nearest));
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) % s.queries.len();
+        sensor.sense_linear(&s.points, s.queries[i], 0.3)
+    });
+}
+
+#[divan::bench(args = SIZES)]
+fn rtree_weighted(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let mut sensor = Sensor::new(spec(SensorModel::Weighted));
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) % s.queries.len();
+        sensor.sense(&s.map, s.queries[i], 0.3)
+    });
+}
+
+#[divan::bench(args = SIZES)]
+fn linear_scan_weighted(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let mut sensor = Sensor::new(spec(SensorModel::Weighted));
+    let mut i = 0;
+    bencher.bench_local(|| {
+        i = (i + 1) % s.queries.len();
+        sensor.sense_linear(&s.points, s.queries[i], 0.3)
+    });
+}
