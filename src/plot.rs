@@ -13,6 +13,9 @@ use std::fmt::Write as _;
 /// Values beyond this magnitude are not drawn (their differences could overflow).
 const HUGE: f64 = 1e150;
 
+/// A white outline behind label text, so that labels stay readable over paths.
+const HALO: &str = r#"stroke="white" stroke-width="3" paint-order="stroke""#;
+
 /// A path sampled in time with the behaviour active at each sample.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct BehaviourPath {
@@ -434,7 +437,8 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         width: pw,
         height: ph,
     };
-    let legend_left = frame.left + pw + 25.0;
+    // Room on the right for labels that run past the plot area, then the legend.
+    let legend_left = frame.left + pw + 140.0;
     let total_w = legend_left + 230.0;
     let used: Vec<usize> = {
         let mut u: Vec<usize> = plot
@@ -479,7 +483,7 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         if d_o > 0.0 {
             let _ = writeln!(
                 svg,
-                r##"<circle cx="{cx}" cy="{cy}" r="{}" fill="none" stroke="#999" stroke-width="0.8" stroke-dasharray="3 3"/>"##,
+                r##"<circle cx="{cx}" cy="{cy}" r="{}" fill="none" stroke="#aaa" stroke-width="0.7" stroke-dasharray="3 3"/>"##,
                 n(d_o * scale)
             );
         }
@@ -491,13 +495,18 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
     let _ = writeln!(svg, "</g>");
     draw_path(&mut svg, &frame, &plot.reference_path, "reference", true);
     draw_path(&mut svg, &frame, &plot.cog_path, "cog", false);
+    let mut labels = String::new();
     for (p, label) in plot.transitions.iter().filter(|(p, _)| usable2(*p)) {
         let (x, y) = (frame.px(p[0]), frame.py(p[1]));
         let _ = writeln!(
             svg,
-            r##"<g class="transition"><circle cx="{}" cy="{}" r="4" fill="white" stroke="black" stroke-width="1.5"/><text x="{}" y="{}" font-size="10">{}</text></g>"##,
+            r##"<circle class="transition" cx="{}" cy="{}" r="4" fill="white" stroke="black" stroke-width="1.5"/>"##,
             n(x),
-            n(y),
+            n(y)
+        );
+        let _ = writeln!(
+            labels,
+            r#"<text x="{}" y="{}" font-size="10" {HALO}>{}</text>"#,
             n(x + 6.0),
             n(y - 6.0),
             esc(label)
@@ -510,13 +519,17 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         );
         let _ = writeln!(
             svg,
-            r##"<g class="start"><path d="M {} {} L {} {} L {} {} Z" fill="black"/><text x="{}" y="{}" font-size="11">start</text></g>"##,
+            r##"<path class="start" d="M {} {} L {} {} L {} {} Z" fill="black"/>"##,
             n(x),
             n(y - 7.0),
             n(x - 6.0),
             n(y + 5.0),
             n(x + 6.0),
-            n(y + 5.0),
+            n(y + 5.0)
+        );
+        let _ = writeln!(
+            labels,
+            r#"<text x="{}" y="{}" font-size="11" {HALO}>start</text>"#,
             n(x + 9.0),
             n(y + 14.0)
         );
@@ -525,14 +538,20 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         let (x, y) = (frame.px(plot.goal_global[0]), frame.py(plot.goal_global[1]));
         let _ = writeln!(
             svg,
-            r##"<g class="goal"><rect x="{}" y="{}" width="10" height="10" fill="#2e8b57" stroke="black"/><text x="{}" y="{}" font-size="11">goal</text></g>"##,
+            r##"<rect class="goal" x="{}" y="{}" width="10" height="10" fill="#2e8b57" stroke="black"/>"##,
             n(x - 5.0),
-            n(y - 5.0),
+            n(y - 5.0)
+        );
+        let _ = writeln!(
+            labels,
+            r#"<text x="{}" y="{}" font-size="11" {HALO}>goal</text>"#,
             n(x + 9.0),
             n(y - 7.0)
         );
     }
     let _ = writeln!(svg, "</g>");
+    // Labels go over everything and are not clipped to the plot area.
+    svg.push_str(&labels);
 
     // Legend.
     let mut y = frame.top + 14.0;

@@ -307,6 +307,19 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+impl ScenarioError {
+    /// The error as a diagnostic with code `scenario`, for the CLI's renderers.
+    pub fn to_diagnostic(&self) -> crate::diag::Diagnostic {
+        let span = crate::syntax::ast::Span::new(self.span.start, self.span.end);
+        let diagnostic = crate::diag::Diagnostic::error("scenario", span, self.message.clone());
+        if self.key_path.is_empty() {
+            diagnostic
+        } else {
+            diagnostic.with_label(format!("`{}`", self.key_path))
+        }
+    }
+}
+
 /// 1-based line and column (in characters) of a byte offset.
 fn line_column(src: &str, offset: usize) -> (usize, usize) {
     let mut offset = offset.min(src.len());

@@ -996,3 +996,18 @@ fn series_plot_survives_degenerate_input() {
         goal_distance: &flat[..5],
     }));
 }
+
+#[test]
+fn scenario_errors_become_diagnostics() {
+    let src = format!("{HEAD}[robot]\ngaits = 1\n");
+    let e = Scenario::from_toml(&src).unwrap_err();
+    let d = e.to_diagnostic();
+    assert_eq!(d.code, "scenario");
+    assert!(d.is_error());
+    assert_eq!(
+        (d.span.start as usize, d.span.end as usize),
+        (e.span.start, e.span.end)
+    );
+    assert_eq!(&src[e.span.clone()], "gaits");
+    assert_eq!(d.label.as_deref(), Some("`robot.gaits`"));
+}
