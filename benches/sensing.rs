@@ -3,6 +3,9 @@
 //! points at a constant density of 100 points per m² (so about 79 points lie within the
 //! default 0.5 m range). Queries cycle through 1,024 random CoG positions inside the map.
 //!
+//! `rtree_walk_*` sense along a straight walk at 0.5 mm per call (a run at 0.05 m/s and
+//! dt = 0.01 s), as the executor does, so consecutive queries touch the same tree nodes.
+//!
 //! `cargo bench --bench sensing`; the ratio is linear_scan / rtree at equal `n`.
 
 use divan::Bencher;
@@ -97,5 +100,18 @@ fn linear_scan_weighted(bencher: Bencher, n: usize) {
     bencher.bench_local(|| {
         i = (i + 1) % s.queries.len();
         sensor.sense_linear(&s.points, s.queries[i], 0.3)
+    });
+}
+
+#[divan::bench(args = SIZES)]
+fn rtree_walk_nearest(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let side = (n as f64 / 100.0).sqrt();
+    let mut sensor = Sensor::new(spec(SensorModel::Nearest));
+    let mut step = 0u64;
+    bencher.bench_local(|| {
+        step += 1;
+        let d = (step as f64 * 5e-4) % side;
+        sensor.sense(&s.map, [d, 0.5 * side], 0.3)
     });
 }

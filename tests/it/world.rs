@@ -1011,3 +1011,31 @@ fn scenario_errors_become_diagnostics() {
     assert_eq!(&src[e.span.clone()], "gaits");
     assert_eq!(d.label.as_deref(), Some("`robot.gaits`"));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Any text, and any one-character edit of a valid file, gives a scenario or an error
+    /// whose position lies inside the text; never a panic.
+    #[test]
+    fn scenario_parsing_never_panics(
+        junk in "\\PC{0,80}",
+        at in 0usize..2000,
+        with in prop::sample::select(vec!["", "=", "[", "]", "\"", "-", "nan", "\n", "{", "é", "[[walls]]\n", "0"]),
+    ) {
+        for src in [junk.clone(), {
+            let mut s = SIM1_TOML.to_string();
+            let mut i = at % s.len();
+            while !s.is_char_boundary(i) { i -= 1; }
+            let end = s[i..].chars().next().map_or(i, |c| i + c.len_utf8());
+            s.replace_range(i..end, with);
+            s
+        }] {
+            if let Err(e) = Scenario::from_toml(&src) {
+                prop_assert!(e.line >= 1 && e.column >= 1);
+                prop_assert!(e.line <= src.lines().count().max(1) + 1, "{}", e);
+                prop_assert!(e.span.start <= src.len());
+            }
+        }
+    }
+}
