@@ -675,14 +675,14 @@ impl Scenario {
             .unwrap_or(DEFAULT_DURATION);
         let dt = root.number("dt", positive)?.unwrap_or(DEFAULT_DT);
         if dt > duration {
-            let span = root
+            let (key, span) = root
                 .get("dt")
                 .or_else(|| root.get("duration"))
-                .map_or(0..0, |(_, v)| v.span());
+                .map_or(("dt".to_string(), 0..0), |(k, v)| (k, v.span()));
             return Err(ctx.err(
                 ScenarioErrorKind::BadValue,
                 span,
-                "dt",
+                &key,
                 format!("`dt` ({dt} s) must not exceed `duration` ({duration} s)"),
             ));
         }

@@ -348,6 +348,13 @@ fn bad_values() {
         "dt",
     );
     expect_error(
+        &format!("{HEAD}duration = 0.001\n"),
+        ScenarioErrorKind::BadValue,
+        3,
+        12,
+        "duration",
+    );
+    expect_error(
         &format!("{HEAD}[[walls]]\nfrom = [0, 0]\nto = [1, 0]\nspacing = 0\n"),
         ScenarioErrorKind::BadValue,
         6,
