@@ -10,9 +10,12 @@ pub mod diag;
 pub mod exec;
 pub mod graph;
 pub mod ir;
+pub mod plot;
 pub mod robot;
 pub mod sema;
+pub mod sim;
 pub mod syntax;
+pub mod world;
 
 pub use sema::Override;
 

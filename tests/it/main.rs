@@ -2,3 +2,4 @@
 mod exec;
 mod front;
 mod robot;
+mod world;
