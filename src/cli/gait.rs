@@ -4,7 +4,7 @@ use super::Exit;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use hexa::robot::gait::{schedule_svg, schedule_table};
-use hexa::robot::{Gait, GaitPreset};
+use hexa::robot::{Gait, GaitPreset, Robot, RobotConfig};
 use std::path::PathBuf;
 
 /// The gait schedule of Fig. 4.
@@ -40,8 +40,22 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         Preset::Diagonal => GaitPreset::Diagonal,
         Preset::Wave => GaitPreset::Wave,
     };
-    let gait = Gait::new(args.duty.unwrap_or(preset.duty()))?;
+    let duty = args.duty.unwrap_or(preset.duty());
+    let gait = Gait::new(duty)?;
     print!("{}", schedule_table(&gait));
+    // What this gait allows the robot of Table 1 (T = 1 s), as `Robot::limit` enforces it.
+    let robot = Robot::new(RobotConfig {
+        duty_factor: duty,
+        ..RobotConfig::default()
+    })?;
+    println!(
+        "Table 1, T = {} s: workspace radius {:.4} m, stride <= {:.4} m, v <= {:.4} m/s, omega <= {:.4} rad/s",
+        robot.cycle_time_s(),
+        robot.workspace_radius_m(),
+        robot.stride_max_m(),
+        robot.max_speed_mps(),
+        robot.max_omega_radps()
+    );
     if let Some(path) = args.svg {
         std::fs::write(&path, schedule_svg(&gait))
             .with_context(|| format!("writing {}", path.display()))?;

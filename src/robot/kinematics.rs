@@ -277,7 +277,13 @@ pub fn ik_leg(
         .acos();
     // Eq. 10: ρ is the depression of the knee-to-foot line below the horizontal.
     let rho = (-w).atan2(u);
-    let beta = psi2 - rho; // Eq. 8 with φ = 0
+    // Eq. 8 with φ = 0, wrapped into (−π, π] (ρ is near ±π when the foot is inside the coxa).
+    let mut beta = psi2 - rho;
+    if beta > PI {
+        beta -= 2.0 * PI;
+    } else if beta <= -PI {
+        beta += 2.0 * PI;
+    }
     let gamma = PI - psi1; // Eq. 9
     let q = Vector3::new(alpha, beta, gamma);
     if let Some(reason) = limits.violation(&q) {
@@ -317,6 +323,20 @@ mod tests {
         };
         let foot = Vector3::new(0.03, 0.06, -0.06);
         let q = ik_leg(&dims, &JointLimits::NONE, &foot).unwrap();
+        assert!((fk_leg(&dims, &q) - foot).norm() < 1e-12);
+    }
+
+    #[test]
+    fn beta_is_wrapped_when_the_foot_is_inside_the_coxa() {
+        // r < l₁: the knee-to-foot line points back towards the hip, ρ ≈ −π.
+        let dims = LegDims {
+            l1_m: 0.02,
+            l2_m: 0.05,
+            l3_m: 0.06,
+        };
+        let foot = Vector3::new(0.0, 0.005, 0.001);
+        let q = ik_leg(&dims, &JointLimits::NONE, &foot).unwrap();
+        assert!(q[1] > -PI && q[1] <= PI, "{q:?}");
         assert!((fk_leg(&dims, &q) - foot).norm() < 1e-12);
     }
 }

@@ -287,30 +287,45 @@ fn reference_point_follows_its_commanded_velocity() {
 
 #[test]
 fn stances_are_centred_on_home_and_the_walk_is_stable() {
-    let robot = Robot::table_1();
-    let (v, w) = (0.8 * robot.max_speed_mps(), 0.0);
-    let dt = 0.005;
-    let mut s = robot.initial_state(Pose::default()).unwrap();
-    let h = robot.body_height_m();
-    while s.time_s < 3.0 {
-        s = robot.step(&s, dt, v, w).unwrap();
-        assert!(s.stability_margin_m > 0.0, "t = {}", s.time_s);
-        assert!(!s.limits.command);
-        if s.time_s > 1.0 {
-            for i in 0..LEGS {
-                if let LegPhase::Support { progress } =
-                    robot.gait().phase(i, s.time_s, robot.cycle_time_s())
-                {
-                    if (progress - 0.5).abs() < 1e-6 {
-                        let off = s.pose.to_body(&s.feet_global[i], h) - robot.leg(i).home_body;
-                        assert!(off.norm() < 1e-9, "leg {}: {off:?}", i + 1);
+    for duty in [0.5, 2.0 / 3.0, 5.0 / 6.0] {
+        let robot = robot_with(duty);
+        for (v, w) in [
+            (0.8 * robot.max_speed_mps(), 0.0),
+            (0.4 * robot.max_speed_mps(), 0.4 * robot.max_omega_radps()),
+            (0.0, -0.8 * robot.max_omega_radps()),
+        ] {
+            let dt = 1.0 / 240.0; // a twelfth of the cycle is 20 steps
+            let mut s = robot.initial_state(Pose::new(0.2, 0.1, -0.3)).unwrap();
+            let start = s.pose;
+            let h = robot.body_height_m();
+            let mut centred = 0;
+            while s.time_s < 3.0 {
+                s = robot.step(&s, dt, v, w).unwrap();
+                assert!(s.stability_margin_m > 0.0, "t = {}", s.time_s);
+                assert!(!s.limits.command);
+                if s.time_s < 1.0 {
+                    continue;
+                }
+                for i in 0..LEGS {
+                    if let LegPhase::Support { progress } =
+                        robot.gait().phase(i, s.time_s, robot.cycle_time_s())
+                    {
+                        // Mid-stance (steps land on it: every stance starts and ends on a slot edge).
+                        if (progress - 0.5).abs() < 1e-6 {
+                            let off = s.pose.to_body(&s.feet_global[i], h) - robot.leg(i).home_body;
+                            assert!(off.norm() < 1e-9, "leg {}: {off:?}", i + 1);
+                            centred += 1;
+                        }
                     }
                 }
             }
+            assert!(centred >= 12, "{centred}");
+            // It went where it was told: the arc of (v, ω) from the start.
+            let want = advance(&start, v, w, s.time_s);
+            assert!((s.pose.position() - want.position()).norm() < 1e-9);
+            assert!((s.pose.theta_rad - want.theta_rad).abs() < 1e-9);
         }
     }
-    // It went where it was told: straight ahead along +Y at v.
-    assert!((s.pose.y_m - v * s.time_s).abs() < 1e-9 && s.pose.x_m.abs() < 1e-12);
 }
 
 #[test]
