@@ -10,6 +10,9 @@ use nalgebra::Vector3;
 
 /// Forward and inverse kinematics and the Jacobian of one leg.
 #[derive(Args)]
+#[command(
+    after_help = "Frames: the leg frame of Eq. 2 (origin at the hip, y outward, z up), or with --leg N\nthe body frame (origin at the CoG, y forward, x right). Legs: 1 front-left, 2 front-right,\n3 middle-right, 4 middle-left, 5 rear-left, 6 rear-right.\n\nExample:\n  hexa leg fk --angles 0,0.63,2.11\n  hexa leg ik --foot 0,0.05,-0.07 --lengths 0,0.05,0.1 --json\n  hexa leg jacobian --angles 0.1,0.6,2.1"
+)]
 pub struct LegArgs {
     #[command(subcommand)]
     command: LegCommand,
