@@ -20,6 +20,8 @@ enum Command {
     Graph(cli::graph::GraphArgs),
     /// One leg's kinematics: forward, inverse, Jacobian.
     Leg(cli::leg::LegArgs),
+    /// Run an automaton, on its own or driving the hexapod through a scenario.
+    Run(Box<cli::run::RunArgs>),
     /// A gait's schedule (Fig. 4), as a table and as SVG.
     Gait(cli::gait::GaitArgs),
 }
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Check(args) => cli::check::run(args),
         Command::Graph(args) => cli::graph::run(args),
         Command::Leg(args) => cli::leg::run(args),
+        Command::Run(args) => cli::run::run(*args),
         Command::Gait(args) => cli::gait::run(args),
     };
     match result {

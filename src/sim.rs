@@ -102,11 +102,18 @@ impl Plant for RobotPlant {
         }
     }
 
-    fn advance(&self, state: &PlantState, dt_s: f64, command: &Command) -> Result<PlantState, String> {
+    fn advance(
+        &self,
+        state: &PlantState,
+        dt_s: f64,
+        command: &Command,
+    ) -> Result<PlantState, String> {
         let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
-        let (v, omega) = unicycle::unicycle_from_reference(theta, self.robot.reference_offset_m(), Vector2::new(vx, vy));
-        let lim = self.robot.limit(v, omega);
+        // Eq. 27 (corrected order), then the gait's bounds on (v, ω).
+        let lim = self
+            .robot
+            .command_from_reference(theta, Vector2::new(vx, vy));
         let robot = self
             .robot
             .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)

@@ -2,9 +2,10 @@
 //! Only this part of hexa prints, reads files and decides exit codes.
 
 pub mod check;
-pub mod graph;
 pub mod gait;
+pub mod graph;
 pub mod leg;
+pub mod run;
 
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]

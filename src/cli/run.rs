@@ -11,8 +11,9 @@ use hexa::exec::{
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
-use hexa::sema::model::{Model, Port, Type, Value};
+use hexa::sema::model::{Model, Port, Value};
 use hexa::sim::{PlantState, RobotPlant};
+use hexa::syntax::ast::Type;
 use hexa::world::scenario::{ParamValue, Scenario};
 use hexa::Override;
 use std::fs::File;
@@ -129,7 +130,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             match Scenario::from_toml(&text) {
                 Ok(s) => Some(s),
                 Err(e) => {
-                    eprint!("{}", render_human(&[e.to_diagnostic()], &shown, &text, color()));
+                    eprint!(
+                        "{}",
+                        render_human(&[e.to_diagnostic()], &shown, &text, color())
+                    );
                     return Ok(Exit::Usage);
                 }
             }
@@ -171,15 +175,28 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
 
-    let code = compile(&model, CompileOptions { inv_tol: args.inv_tol });
+    let code = compile(
+        &model,
+        CompileOptions {
+            inv_tol: args.inv_tol,
+        },
+    );
     let uses_ports = !model.inputs.is_empty() || !model.outputs.is_empty();
     let scenario = match scenario {
         Some(s) => Some(s),
         None if uses_ports => Some(Scenario::default_sim1()),
         None => None,
     };
-    let dt = positive("dt", args.dt.or(scenario.as_ref().map(|s| s.dt)).unwrap_or(0.01))?;
-    let until = positive("until", args.until.or(scenario.as_ref().map(|s| s.duration)).unwrap_or(60.0))?;
+    let dt = positive(
+        "dt",
+        args.dt.or(scenario.as_ref().map(|s| s.dt)).unwrap_or(0.01),
+    )?;
+    let until = positive(
+        "until",
+        args.until
+            .or(scenario.as_ref().map(|s| s.duration))
+            .unwrap_or(60.0),
+    )?;
     let mut options = Options {
         dt_s: dt,
         until_s: until,
@@ -199,7 +216,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     let wall = Instant::now();
     let summary = match &scenario {
         Some(s) if uses_ports => {
-            let plant = RobotPlant::from_scenario(s).map_err(|e| anyhow::anyhow!("scenario `{}`: {e}", s.name))?;
+            let plant = RobotPlant::from_scenario(s)
+                .map_err(|e| anyhow::anyhow!("scenario `{}`: {e}", s.name))?;
             if dt > plant.robot.max_dt_s() {
                 bail!(
                     "dt = {dt} s is longer than this gait allows ({} s, half its shorter phase); use --dt",
@@ -218,7 +236,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             });
             match Executor::new(&model, &code, &plant, state, options) {
                 Ok(ex) => {
-                    let mut ro = RobotObs { inner: &mut obs, plant: &plant };
+                    let mut ro = RobotObs {
+                        inner: &mut obs,
+                        plant: &plant,
+                    };
                     ex.run(&mut ro)
                 }
                 Err(e) => bail!("{}", e.message(&model)),
@@ -248,10 +269,14 @@ fn color() -> bool {
 }
 
 fn param(model: &Model, name: &str) -> Option<f64> {
-    model.params.iter().find(|p| p.name == name).and_then(|p| match p.value {
-        Value::Real(x) => Some(x),
-        _ => None,
-    })
+    model
+        .params
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(|p| match p.value {
+            Value::Real(x) => Some(x),
+            _ => None,
+        })
 }
 
 /// What a robot run draws and reports besides the trace.
@@ -306,13 +331,19 @@ struct RunObserver<'a> {
 }
 
 fn create(path: &Path) -> anyhow::Result<BufWriter<File>> {
-    Ok(BufWriter::new(
-        File::create(path).with_context(|| format!("cannot write `{}`", path.display()))?,
-    ))
+    Ok(BufWriter::new(File::create(path).with_context(|| {
+        format!("cannot write `{}`", path.display())
+    })?))
 }
 
 impl<'a> RunObserver<'a> {
-    fn new(args: &RunArgs, model: &'a Model, code: &'a Compiled, src: &'a str, until_s: f64) -> anyhow::Result<Self> {
+    fn new(
+        args: &RunArgs,
+        model: &'a Model,
+        code: &'a Compiled,
+        src: &'a str,
+        until_s: f64,
+    ) -> anyhow::Result<Self> {
         let trace = match &args.out {
             Some(p) => Some(csv::Writer::from_writer(create(p)?)),
             None => None,
@@ -396,7 +427,10 @@ impl<'a> RunObserver<'a> {
         if self.records % 64 != 0 {
             return;
         }
-        if self.progress.is_none() && self.progress_allowed && self.started.elapsed().as_secs_f64() > 1.0 {
+        if self.progress.is_none()
+            && self.progress_allowed
+            && self.started.elapsed().as_secs_f64() > 1.0
+        {
             let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64);
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
@@ -427,7 +461,9 @@ impl<'a> RunObserver<'a> {
                 let text = self.src.get(guard.span.range()).unwrap_or("").to_string();
                 if self.robot.is_some() {
                     let label = format!("{} -> {}", bname(tr.from), bname(tr.to));
-                    self.stats.transitions.push((self.stats.last_reference, label));
+                    self.stats
+                        .transitions
+                        .push((self.stats.last_reference, label));
                 }
                 serde_json::json!({"t": tr.t_s, "event": "transition", "edge": m.edge_label(tr.edge),
                     "from": bname(tr.from), "to": bname(tr.to), "guard": text})
@@ -445,7 +481,10 @@ impl<'a> RunObserver<'a> {
                     "accumulation_t": z.accumulation_t_s, "ratio": z.ratio, "events": z.events})
             }
             Event::OutOfRange { t_s, name, value } => {
-                let msg = format!("`{name}` = {} left its declared range at t = {t_s:.6} s", hexa::exec::fmt_value(value));
+                let msg = format!(
+                    "`{name}` = {} left its declared range at t = {t_s:.6} s",
+                    hexa::exec::fmt_value(value)
+                );
                 self.findings.push(format!("warning: {msg}"));
                 serde_json::json!({"t": t_s, "event": "out-of-range", "name": name, "message": msg})
             }
@@ -460,21 +499,32 @@ impl<'a> RunObserver<'a> {
         let end = match &summary.end {
             End::Error(e) => serde_json::json!({"t": e.t_s(), "event": "error", "code": e.code(),
                 "message": e.message(self.model)}),
-            other => serde_json::json!({"t": summary.t_end_s, "event": "end", "reason": end_text(self.model, other)}),
+            other => {
+                serde_json::json!({"t": summary.t_end_s, "event": "end", "reason": end_text(self.model, other)})
+            }
         };
         self.write_event(end);
         if let Some(w) = &mut self.events {
             w.flush().context("cannot write the events")?;
         }
         if let Some(t) = &mut self.trace {
-            t.flush()
-                .with_context(|| format!("cannot write `{}`", self.trace_path.as_ref().unwrap().display()))?;
+            t.flush().with_context(|| {
+                format!(
+                    "cannot write `{}`",
+                    self.trace_path.as_ref().unwrap().display()
+                )
+            })?;
         }
         if let Some(e) = &self.io_error {
             bail!("writing the run's files failed: {e}");
         }
         if let Some(view) = &self.robot {
-            let behaviours: Vec<String> = self.model.behaviours.iter().map(|b| b.name.clone()).collect();
+            let behaviours: Vec<String> = self
+                .model
+                .behaviours
+                .iter()
+                .map(|b| b.name.clone())
+                .collect();
             if let Some(p) = &self.plot {
                 let svg = plot::trajectory_svg(&TrajectoryPlot {
                     title: view.title.clone(),
@@ -487,7 +537,8 @@ impl<'a> RunObserver<'a> {
                     goal_global: view.goal,
                     transitions: self.stats.transitions.clone(),
                 });
-                std::fs::write(p, svg).with_context(|| format!("cannot write `{}`", p.display()))?;
+                std::fs::write(p, svg)
+                    .with_context(|| format!("cannot write `{}`", p.display()))?;
             }
             if let Some(p) = &self.plot_series {
                 let svg = plot::series_svg(&SeriesPlot {
@@ -497,10 +548,14 @@ impl<'a> RunObserver<'a> {
                     angular_velocity: &self.stats.omega,
                     goal_distance: &self.stats.goal_distance,
                 });
-                std::fs::write(p, svg).with_context(|| format!("cannot write `{}`", p.display()))?;
+                std::fs::write(p, svg)
+                    .with_context(|| format!("cannot write `{}`", p.display()))?;
             }
         } else if self.plot.is_some() || self.plot_series.is_some() {
-            eprintln!("note: `{}` drives no robot; --plot and --plot-series draw robot runs only", self.model.name);
+            eprintln!(
+                "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
+                self.model.name
+            );
         }
         Ok(())
     }
@@ -511,7 +566,10 @@ impl<'a> RunObserver<'a> {
         let mut h = String::new();
         let end = end_text(m, &s.end);
         h.push_str(&format!("run of `{}`: {end}\n", m.name));
-        h.push_str(&format!("  simulated time   {:.3} s in {} steps\n", s.t_end_s, s.steps));
+        h.push_str(&format!(
+            "  simulated time   {:.3} s in {} steps\n",
+            s.t_end_s, s.steps
+        ));
         h.push_str(&format!("  behaviours       {seq}\n"));
         let mut switches = serde_json::Map::new();
         for (i, n) in s.switches.iter().enumerate() {
@@ -534,22 +592,33 @@ impl<'a> RunObserver<'a> {
             let st = &self.stats;
             let (rate, leg, joint, t) = st.fastest_joint;
             let joint_name = ["α", "β", "γ"][joint.min(2)];
-            h.push_str(&format!("  path length      {:.3} m (CoG)\n", st.path_length_m));
+            h.push_str(&format!(
+                "  path length      {:.3} m (CoG)\n",
+                st.path_length_m
+            ));
             h.push_str(&format!(
                 "  closest approach {} (reference point), {} (CoG) to any obstacle\n",
                 metres(st.closest_reference_m),
                 metres(st.closest_cog_m)
             ));
-            h.push_str(&format!("  lowest margin    {} (static stability)\n", metres(st.lowest_margin_m)));
+            h.push_str(&format!(
+                "  lowest margin    {} (static stability)\n",
+                metres(st.lowest_margin_m)
+            ));
             h.push_str(&format!(
                 "  fastest joint    {rate:.3} rad/s (leg {}, {joint_name}) at t = {t:.2} s\n",
                 leg + 1
             ));
             if st.limited_steps > 0 {
-                h.push_str(&format!("  limited          {} steps had (v, ω) limited by the gait\n", st.limited_steps));
+                h.push_str(&format!(
+                    "  limited          {} steps had (v, ω) limited by the gait\n",
+                    st.limited_steps
+                ));
             }
             if let Some(d) = st.goal_distance.last() {
-                h.push_str(&format!("  goal distance    {d:.4} m at the end (reference point)\n"));
+                h.push_str(&format!(
+                    "  goal distance    {d:.4} m at the end (reference point)\n"
+                ));
             }
             json["path_length_m"] = finite(st.path_length_m);
             json["closest_reference_m"] = finite(st.closest_reference_m);
@@ -606,7 +675,10 @@ fn end_text(m: &Model, end: &End) -> String {
     match end {
         End::TimeLimit => "time limit".into(),
         End::AtRest(b) => format!("arrived: at rest in `{}`", m.behaviours[b.index()].name),
-        End::Zeno(z) => format!("zeno: stopped at t = {:.6} s, accumulation at t ≈ {:.6} s", z.last_t_s, z.accumulation_t_s),
+        End::Zeno(z) => format!(
+            "zeno: stopped at t = {:.6} s, accumulation at t ≈ {:.6} s",
+            z.last_t_s, z.accumulation_t_s
+        ),
         End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
         End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
     }
@@ -614,7 +686,10 @@ fn end_text(m: &Model, end: &End) -> String {
 
 /// The behaviour sequence with repeats folded: `a → b ×3 → (c ⇄ d) ×40`.
 fn compress(m: &Model, seq: &[(hexa::sema::model::BehaviourId, f64)]) -> String {
-    let names: Vec<&str> = seq.iter().map(|(b, _)| m.behaviours[b.index()].name.as_str()).collect();
+    let names: Vec<&str> = seq
+        .iter()
+        .map(|(b, _)| m.behaviours[b.index()].name.as_str())
+        .collect();
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
     while i < names.len() {
@@ -634,7 +709,12 @@ fn compress(m: &Model, seq: &[(hexa::sema::model::BehaviourId, f64)]) -> String 
             k += 1;
         }
         if k - i >= 6 {
-            parts.push(format!("({} ⇄ {}) ×{}", names[i], names[i + 1], (k - i) / 2));
+            parts.push(format!(
+                "({} ⇄ {}) ×{}",
+                names[i],
+                names[i + 1],
+                (k - i) / 2
+            ));
             i += ((k - i) / 2) * 2;
             continue;
         }
@@ -650,7 +730,8 @@ impl Observer<()> for RunObserver<'_> {
         if self.trace.is_some() {
             self.row.clear();
             self.row.push(fmt(r.t_s));
-            self.row.push(self.model.behaviours[r.behaviour.index()].name.clone());
+            self.row
+                .push(self.model.behaviours[r.behaviour.index()].name.clone());
             self.push_vars(r.frame);
             self.write_row(|me| {
                 let mut h = vec!["t".to_string(), "behaviour".to_string()];
@@ -710,7 +791,8 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
         s.v.push(st.v_mps);
         s.omega.push(st.omega_radps);
         let g = self.plant.goal_global;
-        s.goal_distance.push((g[0] - reference[0]).hypot(g[1] - reference[1]));
+        s.goal_distance
+            .push((g[0] - reference[0]).hypot(g[1] - reference[1]));
         if o.trace.is_some() {
             let velocity = command_velocity(&r.command);
             o.row.clear();
@@ -718,7 +800,17 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
                 o.row.push(fmt(x));
             }
             o.row.push(o.model.behaviours[b].name.clone());
-            for x in [reference[0], reference[1], cog[0], cog[1], pose.theta_rad, st.v_mps, st.omega_radps, velocity[0], velocity[1]] {
+            for x in [
+                reference[0],
+                reference[1],
+                cog[0],
+                cog[1],
+                pose.theta_rad,
+                st.v_mps,
+                st.omega_radps,
+                velocity[0],
+                velocity[1],
+            ] {
                 o.row.push(fmt(x));
             }
             for leg in 0..6 {
@@ -727,7 +819,11 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
                 for x in [f.x, f.y, f.z] {
                     o.row.push(fmt(x));
                 }
-                o.row.push(if st.robot.contacts[leg] { "1".into() } else { "0".into() });
+                o.row.push(if st.robot.contacts[leg] {
+                    "1".into()
+                } else {
+                    "0".into()
+                });
                 for x in [q.x, q.y, q.z] {
                     o.row.push(fmt(x));
                 }
@@ -736,13 +832,25 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
             o.push_vars(r.frame);
             o.write_row(|me| {
                 let mut h: Vec<String> = [
-                    "t", "behaviour", "ref_x", "ref_y", "cog_x", "cog_y", "theta", "v", "omega", "ref_vx", "ref_vy",
+                    "t",
+                    "behaviour",
+                    "ref_x",
+                    "ref_y",
+                    "cog_x",
+                    "cog_y",
+                    "theta",
+                    "v",
+                    "omega",
+                    "ref_vx",
+                    "ref_vy",
                 ]
                 .iter()
                 .map(|s| s.to_string())
                 .collect();
                 for leg in 1..=6 {
-                    for c in ["foot_x", "foot_y", "foot_z", "contact", "alpha", "beta", "gamma"] {
+                    for c in [
+                        "foot_x", "foot_y", "foot_z", "contact", "alpha", "beta", "gamma",
+                    ] {
                         h.push(format!("leg{leg}_{c}"));
                     }
                 }

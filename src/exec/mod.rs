@@ -333,13 +333,10 @@ impl<'m, P: Plant> Executor<'m, P> {
         plant_state: P::State,
         options: Options,
     ) -> Result<Self, ExecError> {
-        let vstart = code.layout.var.first().copied().unwrap_or(code.layout.time) as usize;
-        let vend = code
-            .layout
-            .entry
-            .first()
-            .copied()
-            .unwrap_or(code.layout.time) as usize;
+        let (vstart, vend) = (
+            code.layout.vars.start as usize,
+            code.layout.vars.end as usize,
+        );
         let n = vend - vstart;
         let mut ex = Executor {
             model,

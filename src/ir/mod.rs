@@ -29,6 +29,8 @@ pub struct Layout {
     pub dwell: Slot,
     /// Slots below this hold state; temporaries follow.
     pub state_len: u32,
+    /// The variables' slots, contiguous.
+    pub vars: std::ops::Range<u32>,
 }
 
 /// A value a program produced: its first slot and its width (1, or 2 for a vec2).
@@ -151,11 +153,14 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         next += width(ty) as u32;
         s
     };
-    let input = model.inputs.iter().map(|i| alloc(i.ty)).collect();
-    let var = model.vars.iter().map(|v| alloc(v.ty)).collect();
+    let input: Vec<Slot> = model.inputs.iter().map(|i| alloc(i.ty)).collect();
+    let var: Vec<Slot> = model.vars.iter().map(|v| alloc(v.ty)).collect();
     let entry = model.entries.iter().map(|e| alloc(e.expr.ty)).collect();
     let time = alloc(Type::Real);
     let dwell = alloc(Type::Real);
+    let vars_start = var.first().copied().unwrap_or(0);
+    let vars_len: u32 = model.vars.iter().map(|v| width(v.ty) as u32).sum();
+    let vars = vars_start..vars_start + vars_len;
     let layout = Layout {
         input,
         var,
@@ -163,6 +168,7 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         time,
         dwell,
         state_len: next,
+        vars,
     };
     let mut cx = Ctx {
         model,
