@@ -90,9 +90,13 @@ impl Plant for RobotPlant {
     fn sense(&self, state: &mut PlantState) -> Readings {
         let pose = state.robot.pose;
         let cog = [pose.x_m, pose.y_m];
-        let r = state.sensor.sense(&self.map, cog, pose.theta_rad);
+        let reference = self.reference_global(state);
+        // In range of the CoG, ranked from the reference point (see `world::sensor`).
+        let r = state
+            .sensor
+            .sense_at(&self.map, cog, pose.theta_rad, reference);
         Readings {
-            reference_global: self.reference_global(state),
+            reference_global: reference,
             position_global: cog,
             heading_rad: pose.theta_rad,
             goal_global: self.goal_global,

@@ -684,7 +684,8 @@ fn end_text(m: &Model, end: &End) -> String {
     }
 }
 
-/// The behaviour sequence with repeats folded: `a → b ×3 → (c ⇄ d) ×40`.
+/// The behaviour sequence with repeats folded (`a ×3 → (b → c) ×40 → d`) and, past 24 parts,
+/// its middle elided.
 fn compress(m: &Model, seq: &[(hexa::sema::model::BehaviourId, f64)]) -> String {
     let names: Vec<&str> = seq
         .iter()
@@ -692,34 +693,35 @@ fn compress(m: &Model, seq: &[(hexa::sema::model::BehaviourId, f64)]) -> String 
         .collect();
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
-    while i < names.len() {
-        // Same behaviour again (a self-loop).
-        let mut j = i + 1;
-        while j < names.len() && names[j] == names[i] {
-            j += 1;
-        }
-        if j - i > 1 {
-            parts.push(format!("{} ×{}", names[i], j - i));
-            i = j;
-            continue;
-        }
-        // A two-behaviour alternation.
-        let mut k = i + 2;
-        while k < names.len() && names[k] == names[k - 2] && names[i] != names[i + 1] {
-            k += 1;
-        }
-        if k - i >= 6 {
-            parts.push(format!(
-                "({} ⇄ {}) ×{}",
-                names[i],
-                names[i + 1],
-                (k - i) / 2
-            ));
-            i += ((k - i) / 2) * 2;
-            continue;
+    'outer: while i < names.len() {
+        // The shortest period p (1 to 4) that repeats at least three times from here.
+        for p in 1..=4usize {
+            let mut reps = 1;
+            while i + (reps + 1) * p <= names.len()
+                && names[i + reps * p..i + (reps + 1) * p] == names[i..i + p]
+            {
+                reps += 1;
+            }
+            if reps >= 3 || (p == 1 && reps >= 2) {
+                let unit = names[i..i + p].join(" → ");
+                parts.push(if p == 1 {
+                    format!("{unit} ×{reps}")
+                } else {
+                    format!("({unit}) ×{reps}")
+                });
+                i += reps * p;
+                continue 'outer;
+            }
         }
         parts.push(names[i].to_string());
         i += 1;
+    }
+    if parts.len() > 24 {
+        let n = parts.len();
+        let mut short: Vec<String> = parts[..12].to_vec();
+        short.push(format!("… {} more …", n - 20));
+        short.extend_from_slice(&parts[n - 8..]);
+        parts = short;
     }
     parts.join(" → ")
 }

@@ -26,6 +26,16 @@
 //! CoG: cog − 10⁹ (−sin θ, cos θ), or (0, −10⁹) if the pose is not finite.
 //!
 //! `sense` does not allocate: it folds the R-tree's within-distance iterator in one pass.
+//!
+//! # Focus
+//!
+//! `sense_at` keeps the range around the CoG (where the sensor sits) but ranks and weights the
+//! points in range by their distance from a *focus* point: a robot run uses the reference point
+//! X̃, because the controllers and the safety distance d_O are defined on |X̃ − X_O| (the paper's
+//! nomenclature: "the minimum allowed distance between the reference point and the point
+//! obstacle"). Along a wall, the point nearest the CoG is not the one nearest X̃, which sits
+//! L ahead; ranking by the CoG would hide the wall points X̃ is closest to. `sense` is
+//! `sense_at` with the CoG as its own focus.
 
 use super::map::ObstacleMap;
 use super::scenario::{SensorModel, SensorSpec};
@@ -168,7 +178,20 @@ impl Sensor {
     /// Reads the sensor at CoG position `cog_global` (m) and heading `heading` (θ, rad, from the
     /// global Y axis, counter-clockwise), through the map's spatial index.
     pub fn sense(&mut self, map: &ObstacleMap, cog_global: [f64; 2], heading: f64) -> Reading {
-        let mut fold = Fold::new(&self.spec, cog_global, heading);
+        self.sense_at(map, cog_global, heading, cog_global)
+    }
+
+    /// Reads the sensor at CoG position `cog_global` (m): the points within range of the CoG,
+    /// ranked and weighted by their distance from `focus_global` (m, global frame); see the module
+    /// docs.
+    pub fn sense_at(
+        &mut self,
+        map: &ObstacleMap,
+        cog_global: [f64; 2],
+        heading: f64,
+        focus_global: [f64; 2],
+    ) -> Reading {
+        let mut fold = Fold::new(&self.spec, focus_global, heading);
         let range = if self.spec.range.is_finite() {
             self.spec.range
         } else {
