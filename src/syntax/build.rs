@@ -10,7 +10,8 @@ use crate::diag::Diagnostic;
 use pest::iterators::Pair;
 
 type P<'i> = Pair<'i, Rule>;
-type Res<T> = Result<T, Diagnostic>;
+/// A builder's result: the node, or the (boxed, to keep results small) syntax error.
+type Res<T> = Result<T, Box<Diagnostic>>;
 
 /// An expression with the depth of its tree.
 struct Built {
@@ -58,12 +59,14 @@ fn comment_start(line: &str) -> Option<usize> {
 
 fn node(kind: ExprKind, span: Span, depth: u32) -> Res<Built> {
     if depth > MAX_EXPR_DEPTH {
-        return Err(Diagnostic::error(
-            "syntax",
-            span,
-            format!("this expression nests more than {MAX_EXPR_DEPTH} levels deep"),
-        )
-        .with_help("name parts of it with `let`"));
+        return Err(Box::new(
+            Diagnostic::error(
+                "syntax",
+                span,
+                format!("this expression nests more than {MAX_EXPR_DEPTH} levels deep"),
+            )
+            .with_help("name parts of it with `let`"),
+        ));
     }
     Ok(Built {
         expr: Expr { kind, span },
@@ -485,13 +488,15 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         let kw = span_of(&next(&mut it), base);
         let tol = build_sum(next(&mut it), base)?;
         if op != BinaryOp::Eq {
-            return Err(Diagnostic::error(
-                "syntax",
-                kw,
-                format!("`within` goes only with `==`, not with `{}`", op.symbol()),
-            )
-            .with_secondary(op_span, "this comparison")
-            .with_help("the fat comparison is `A == B within D`, which holds when |A − B| < D"));
+            return Err(Box::new(
+                Diagnostic::error(
+                    "syntax",
+                    kw,
+                    format!("`within` goes only with `==`, not with `{}`", op.symbol()),
+                )
+                .with_secondary(op_span, "this comparison")
+                .with_help("the fat comparison is `A == B within D`, which holds when |A − B| < D"),
+            ));
         }
         within = Some(tol);
     }
@@ -499,7 +504,8 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         return Err(
             Diagnostic::error("syntax", span_of(&extra, base), "comparisons do not chain")
                 .with_secondary(op_span, "after this comparison")
-                .with_help("write `a < b and b < c`"),
+                .with_help("write `a < b and b < c`")
+                .into(),
         );
     }
     match within {
@@ -626,11 +632,11 @@ fn build_number(pair: P<'_>, base: usize) -> Res<Built> {
     let text: String = pair.as_str().chars().filter(|c| *c != '_').collect();
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => node(ExprKind::Number(v), span, 1),
-        _ => Err(Diagnostic::error(
+        _ => Err(Box::new(Diagnostic::error(
             "syntax",
             span,
             format!("the number `{}` is too large", pair.as_str()),
-        )),
+        ))),
     }
 }
 

@@ -64,7 +64,7 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
                     last = pos + pair.as_span().start();
                     match build::build_item(pair, pos) {
                         Ok(item) => items.push(item),
-                        Err(d) => diags.push(d),
+                        Err(d) => diags.push(*d),
                     }
                 }
                 pos = end;

@@ -498,3 +498,275 @@ mod props {
         }
     }
 }
+
+// ---- the commands ---------------------------------------------------------------------------------
+
+fn hexa(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().expect("exited"),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str, bytes: &[u8]) -> String {
+    let dir = std::env::temp_dir().join(format!("hexa-front-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn front_check_exit_codes_follow_the_findings() {
+    let (code, _, err) = hexa(&["check", "automata/navigation.ha", "automata/thermostat.ha"]);
+    assert_eq!((code, err.as_str()), (0, ""));
+    // An error finding in a well-formed file: 1.
+    assert_eq!(hexa(&["check", "tests/ui/require.ha"]).0, 1);
+    // A malformed file: 2, and the worst file decides.
+    assert_eq!(
+        hexa(&["check", "automata/navigation.ha", "tests/ui/type_errors.ha"]).0,
+        2
+    );
+    // Warnings alone: 0, or 1 with `--deny warnings`.
+    assert_eq!(hexa(&["check", "tests/ui/unused.ha"]).0, 0);
+    let (code, _, err) = hexa(&["check", "tests/ui/unused.ha", "--deny", "warnings"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("error[unused]"), "{err}");
+}
+
+#[test]
+fn front_check_set_overrides_parameters_and_rejects_unknown_ones() {
+    assert_eq!(
+        hexa(&["check", "tests/ui/require.ha", "--set", "c=0.5"]).0,
+        0
+    );
+    let (code, _, err) = hexa(&["check", "automata/navigation.ha", "--set", "v0=0.01"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("error[require]: obstacle avoidance must not outrun"),
+        "{err}"
+    );
+    let (code, _, err) = hexa(&["check", "automata/navigation.ha", "--set", "vo=0.01"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no parameter `vo`") && err.contains("did you mean `v0`?"),
+        "{err}"
+    );
+    // A value that is no real, vec2 or bool is a command-line error.
+    assert_eq!(
+        hexa(&["check", "automata/navigation.ha", "--set", "v0=fast"]).0,
+        2
+    );
+}
+
+#[test]
+fn front_check_human_output_is_rustc_like() {
+    let (_, out, err) = hexa(&["check", "tests/ui/missing_output.ha"]);
+    assert!(out.is_empty());
+    assert!(
+        err.starts_with(
+            "error[missing-output]: the behaviour `still` sets no value for the output `u`\n"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains(" --> tests/ui/missing_output.ha:8:11\n"),
+        "{err}"
+    );
+    assert!(err.contains("^^^^^"), "{err}");
+    assert!(err.contains("= help: add `u = ...`"), "{err}");
+}
+
+#[test]
+fn front_check_json_is_one_object_per_finding_and_line() {
+    let (code, out, _) = hexa(&[
+        "check",
+        "--format",
+        "json",
+        "tests/ui/unused.ha",
+        "tests/ui/cycle.ha",
+    ]);
+    assert_eq!(code, 2);
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(lines.len() >= 6);
+    for v in &lines {
+        for key in [
+            "code",
+            "severity",
+            "message",
+            "file",
+            "line",
+            "column",
+            "end_line",
+            "end_column",
+            "notes",
+        ] {
+            assert!(v.get(key).is_some(), "{key} missing in {v}");
+        }
+    }
+    let spare = lines
+        .iter()
+        .find(|v| v["message"] == "the parameter `spare` is never used")
+        .unwrap();
+    assert_eq!(
+        (spare["line"].as_u64(), spare["column"].as_u64()),
+        (Some(5), Some(7))
+    );
+    assert_eq!(
+        (spare["end_line"].as_u64(), spare["end_column"].as_u64()),
+        (Some(5), Some(12))
+    );
+    assert_eq!(spare["severity"], "warning");
+}
+
+#[test]
+fn front_unreadable_input_gets_its_own_message_and_exit_2() {
+    let missing = hexa(&["check", "no/such/file.ha"]);
+    assert_eq!(missing.0, 2);
+    assert!(missing.2.contains("no such file"), "{}", missing.2);
+    let dir = hexa(&["check", "automata"]);
+    assert_eq!(dir.0, 2);
+    assert!(dir.2.contains("is a directory"), "{}", dir.2);
+    let binary = scratch("binary.ha", b"automaton a\n\xff\xfe\n");
+    let binary = hexa(&["check", &binary]);
+    assert_eq!(binary.0, 2);
+    assert!(
+        binary.2.contains("not UTF-8") && binary.2.contains("offset 12"),
+        "{}",
+        binary.2
+    );
+    let empty = scratch("empty.ha", b"");
+    let empty = hexa(&["check", &empty]);
+    assert_eq!(empty.0, 2);
+    assert!(empty.2.contains("is empty"), "{}", empty.2);
+    // A wrong command line is 2 as well.
+    assert_eq!(
+        hexa(&["check", "--format", "xml", "automata/navigation.ha"]).0,
+        2
+    );
+    assert_eq!(hexa(&["check"]).0, 2);
+}
+
+#[test]
+fn front_help_has_an_example_for_each_command() {
+    for cmd in ["check", "graph"] {
+        let (code, out, _) = hexa(&[cmd, "--help"]);
+        assert_eq!(code, 0);
+        assert!(
+            out.contains("Examples:") && out.contains(&format!("hexa {cmd} automata/")),
+            "{out}"
+        );
+    }
+}
+
+#[test]
+fn front_graph_dot_marks_initial_and_labels_edges_by_guard() {
+    let (code, dot, _) = hexa(&["graph", "automata/navigation.ha"]);
+    assert_eq!(code, 0);
+    assert!(dot.starts_with("digraph navigation {"));
+    assert!(
+        dot.contains("b0 [label=\"goal_attraction\", peripheries=2];"),
+        "{dot}"
+    );
+    assert!(dot.contains("__start -> b0"), "{dot}");
+    // Named guards by name, the rest as written; `any` expands to every other behaviour.
+    assert!(dot.contains("b0 -> b1 [label=\"too_close\"];"), "{dot}");
+    assert!(dot.contains("b1 -> b3 [label=\"on_boundary\"];"), "{dot}");
+    assert!(
+        dot.contains("[label=\"on_boundary and blocked and dot(u_cw, u_ga) > 0\"]"),
+        "{dot}"
+    );
+    assert_eq!(dot.matches("any: at_goal").count(), 4);
+    let (_, dot, _) = hexa(&["graph", "automata/bouncing_ball.ha"]);
+    assert!(
+        dot.contains("b0 -> b0 [label=\"h <= 0 and v < 0\\ndo v := -e * v\"];"),
+        "{dot}"
+    );
+}
+
+#[test]
+fn front_graph_json_lists_behaviours_edges_and_reachability() {
+    let (code, json, _) = hexa(&["graph", "--format", "json", "tests/ui/unreachable.ha"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["initial"], "start");
+    let reach: Vec<bool> = v["behaviours"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["reachable"].as_bool().unwrap())
+        .collect();
+    assert_eq!(reach, [true, true, false, false]);
+    assert_eq!(v["edges"][0]["guard"], "x > 1");
+    let (code, _, err) = hexa(&["graph", "tests/ui/cycle.ha"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("error[cycle]"));
+}
+
+#[test]
+fn front_graph_reachability_follows_any_edges() {
+    let src = "automaton a\nvar x: real = 0\nbehaviour s { der x = 1 }\nbehaviour u { }\nbehaviour w { }\ninitial s\nany -> u when x > 1\n";
+    let loaded = hexa::load(src, &[]);
+    let m = loaded.model.unwrap();
+    let g = hexa::graph::BehaviourGraph::new(&m);
+    assert_eq!(g.reachable, [true, true, false]);
+    assert_eq!(g.graph.edge_count(), 2);
+    let codes: Vec<_> = loaded.diagnostics.iter().map(|d| d.code).collect();
+    assert_eq!(codes, ["unreachable-behaviour"]);
+}
+
+#[test]
+fn front_printed_guards_parse_back_to_the_same_tree() {
+    let m = load_clean("tests/ui/syntax_clean.ha");
+    for l in &m.lets {
+        let text = m.expr_text(&l.value);
+        let src = format!("automaton a\nlet e = {text}\n");
+        let (file, diags) = hexa::syntax::parse(&src);
+        assert!(diags.is_empty(), "{text}: {diags:?}");
+        let hexa::syntax::ast::Item::Let(reparsed) = &file.unwrap().items[0] else {
+            panic!()
+        };
+        let orig_src = std::fs::read_to_string("tests/ui/syntax_clean.ha").unwrap();
+        let (orig, _) = hexa::syntax::parse(&orig_src);
+        let orig = orig.unwrap();
+        let original = orig
+            .items
+            .iter()
+            .find_map(|i| match i {
+                hexa::syntax::ast::Item::Let(x) if x.name.name == l.name => Some(x),
+                _ => None,
+            })
+            .unwrap();
+        assert_eq!(strip(&reparsed.value), strip(&original.value), "{text}");
+    }
+}
+
+/// The tree without spans, for comparing shapes.
+fn strip(e: &hexa::syntax::ast::Expr) -> String {
+    use hexa::syntax::ast::ExprKind::*;
+    match &e.kind {
+        Number(x) => format!("{x}"),
+        Bool(b) => format!("{b}"),
+        Vec2(a, b) => format!("[{} {}]", strip(a), strip(b)),
+        Name(i) => i.name.clone(),
+        Call { func, args } => format!(
+            "{}({})",
+            func.name,
+            args.iter().map(strip).collect::<Vec<_>>().join(" ")
+        ),
+        Field { base, axis } => format!("({}.{axis:?})", strip(base)),
+        Unary { op, operand } => format!("({op:?} {})", strip(operand)),
+        Binary { op, lhs, rhs } => format!("({op:?} {} {})", strip(lhs), strip(rhs)),
+        Within { lhs, rhs, tol } => {
+            format!("(within {} {} {})", strip(lhs), strip(rhs), strip(tol))
+        }
+    }
+}
