@@ -69,6 +69,9 @@ pub(super) struct Checker<'a> {
     /// Per definition (ast index): its id in the model's dependency order, and its type.
     let_id: Vec<Option<(LetId, Type)>>,
     guard_id: Vec<Option<(GuardId, Type)>>,
+    /// Per definition and guard (model ids): its value takes an `entry(...)`, directly or not.
+    let_entry: Vec<bool>,
+    guard_entry: Vec<bool>,
     entries: Vec<EntryInfo>,
     /// Inside `entry(...)` now.
     in_entry: bool,
@@ -96,6 +99,8 @@ impl<'a> Checker<'a> {
             param_val: Vec::new(),
             let_id: Vec::new(),
             guard_id: Vec::new(),
+            let_entry: Vec::new(),
+            guard_entry: Vec::new(),
             entries: Vec::new(),
             in_entry: false,
         }
@@ -526,6 +531,7 @@ impl<'a> Checker<'a> {
                 let l = self.lets[i];
                 let value = self.expr(&l.value, Ctx::Run);
                 if let Some(value) = value {
+                    self.let_entry.push(self.takes_entry(&value));
                     self.let_id[i] = Some((LetId(let_out.len() as u32), value.ty));
                     let_out.push(Some(LetInfo {
                         name: l.name.name.clone(),
@@ -552,6 +558,7 @@ impl<'a> Checker<'a> {
                     );
                     continue;
                 }
+                self.guard_entry.push(self.takes_entry(&value));
                 self.guard_id[i - nl] = Some((GuardId(guard_out.len() as u32), value.ty));
                 guard_out.push(Some(GuardInfo {
                     name: g.name.name.clone(),
@@ -561,6 +568,18 @@ impl<'a> Checker<'a> {
             }
         }
         (let_out, guard_out)
+    }
+
+    /// Whether `e` takes an `entry(...)`, itself or through the definitions it names.
+    fn takes_entry(&self, e: &TExpr) -> bool {
+        let mut found = false;
+        e.walk(&mut |x| match x.kind {
+            TExprKind::Entry(_) => found = true,
+            TExprKind::Let(l) => found |= self.let_entry[l.index()],
+            TExprKind::Guard(g) => found |= self.guard_entry[g.index()],
+            _ => {}
+        });
+        found
     }
 
     // ---- ports ----------------------------------------------------------------------------------
@@ -1013,6 +1032,17 @@ impl<'a> Checker<'a> {
                 continue;
             }
             let Some(te) = te else { continue };
+            if ctx == Ctx::Initial && self.takes_entry(&te) {
+                self.error(
+                    Diagnostic::error(
+                        "context",
+                        a.value.span,
+                        "this value takes an `entry(...)`, which has no meaning in `initial`",
+                    )
+                    .with_note("the resets of `initial` run before any behaviour is entered"),
+                );
+                continue;
+            }
             let vty = self.vars[id.index()].ty.ty;
             if let Some(te) = self.expect_type(&te, vty, || {
                 format!("the value assigned to `{}`", a.var.name)

@@ -8,11 +8,13 @@
 mod check;
 pub mod eval;
 pub mod model;
+mod order;
 pub mod print;
 
 use crate::diag::Diagnostic;
 use crate::syntax::ast;
 use model::{Model, Value};
+pub use order::Definition;
 use std::fmt;
 use std::str::FromStr;
 
@@ -102,4 +104,72 @@ fn parse_value(s: &str) -> Option<Value> {
 /// `require`s. Returns the model unless the file is malformed, and every finding.
 pub fn check(file: &ast::File, overrides: &[Override]) -> (Option<Model>, Vec<Diagnostic>) {
     check::Checker::new(file, overrides).run()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn overrides_parse_reals_vectors_and_bools() {
+        let o: Override = "v0=0.01".parse().unwrap();
+        assert_eq!(
+            o,
+            Override {
+                name: "v0".into(),
+                value: Value::Real(0.01)
+            }
+        );
+        let o: Override = "goal=[1, -2.5]".parse().unwrap();
+        assert_eq!(o.value, Value::Vec2([1.0, -2.5]));
+        assert_eq!(
+            "zeta=10_000".parse::<Override>().unwrap().value,
+            Value::Real(1e4)
+        );
+        assert_eq!(
+            "f=true".parse::<Override>().unwrap().value,
+            Value::Bool(true)
+        );
+    }
+
+    #[test]
+    fn overrides_reject_what_is_not_a_value() {
+        for bad in [
+            "v0",
+            "=1",
+            "v0=",
+            "v0=fast",
+            "v0=inf",
+            "v0=NaN",
+            "1x=2",
+            "g=[1]",
+            "g=[1,2,3]",
+        ] {
+            assert!(bad.parse::<Override>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn const_evaluation_follows_the_language() {
+        let src = "automaton a\nparam a = 2 ^ 3 ^ 2\nparam b = -2 ^ 2\nparam c = norm(rotate([3, 4], pi / 2))\nparam d: vec2 = 2 * [1, 2] / 4\n";
+        let (file, d) = crate::syntax::parse(src);
+        assert!(d.is_empty());
+        let (_, diags) = check(&file.unwrap(), &[]);
+        // Only `missing-initial` and `unused`: the values are right if the model were built.
+        assert!(diags
+            .iter()
+            .all(|d| d.code == "missing-initial" || d.code == "unused"));
+        let src = format!(
+            "{src}var x: real = a + b + c\nvar y: vec2 = d\nbehaviour m {{ }}\ninitial m\n"
+        );
+        let (file, _) = crate::syntax::parse(&src);
+        let (model, _) = check(&file.unwrap(), &[]);
+        let m = model.unwrap();
+        let vals: Vec<Value> = m.params.iter().map(|p| p.value).collect();
+        assert_eq!(vals[0], Value::Real(512.0));
+        assert_eq!(vals[1], Value::Real(-4.0));
+        let Value::Real(c) = vals[2] else { panic!() };
+        assert!((c - 5.0).abs() < 1e-12);
+        assert_eq!(vals[3], Value::Vec2([0.5, 1.0]));
+    }
 }

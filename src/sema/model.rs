@@ -165,7 +165,8 @@ pub struct VarInfo {
 }
 
 /// A `let` definition. `Model::lets` is in dependency order: a definition only refers to earlier
-/// ones.
+/// ones (directly or through named guards). `Model::definition_order` interleaves definitions and
+/// guards for evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LetInfo {
     pub name: String,
@@ -173,6 +174,7 @@ pub struct LetInfo {
     pub span: Span,
 }
 
+/// A named guard. `Model::guards` is in dependency order, like `Model::lets`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GuardInfo {
     pub name: String,

@@ -72,3 +72,25 @@ fn check_bracket_depth(src: &str) -> Option<Diagnostic> {
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bracket_depth_ignores_comments_and_strings() {
+        let deep = "(".repeat(MAX_BRACKET_DEPTH + 1);
+        assert!(check_bracket_depth(&format!("// {deep}\nrequire 1 < 2, \"{deep}\"")).is_none());
+        let d = check_bracket_depth(&format!("x = {deep}")).unwrap();
+        assert_eq!(d.span.start as usize, 4 + MAX_BRACKET_DEPTH);
+    }
+
+    #[test]
+    fn spans_do_not_take_trailing_blanks_or_comments() {
+        let src = "automaton a\ninitial b   // start here\n\nb -> b when true\n";
+        let (file, d) = parse(src);
+        assert!(d.is_empty(), "{d:?}");
+        let item = &file.unwrap().items[0];
+        assert_eq!(&src[item.span().range()], "initial b");
+    }
+}

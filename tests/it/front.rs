@@ -405,52 +405,57 @@ mod props {
         v
     }
 
-    /// Deletes, duplicates or swaps tokens or lines.
+    /// Applies edits to `src`: each `(op, i, j)` deletes, duplicates or swaps lines (ops 0 to 2)
+    /// or tokens (ops 3 to 5; a token is a run between spaces, line breaks kept as tokens).
     fn mutate(src: &str, ops: &[(u8, usize, usize)]) -> String {
-        let mut lines: Vec<String> = src.lines().map(str::to_string).collect();
-        for &(op, i, j) in ops {
-            if lines.is_empty() {
-                break;
+        fn edit(v: &mut Vec<String>, op: u8, i: usize, j: usize) {
+            if v.is_empty() {
+                return;
             }
-            let (li, lj) = (i % lines.len(), j % lines.len());
-            match op % 6 {
+            let (i, j) = (i % v.len(), j % v.len());
+            match op % 3 {
                 0 => {
-                    lines.remove(li);
+                    v.remove(i);
                 }
                 1 => {
-                    let l = lines[li].clone();
-                    lines.insert(lj, l);
+                    let x = v[i].clone();
+                    v.insert(j, x);
                 }
-                2 => lines.swap(li, lj),
-                op => {
-                    let mut toks: Vec<String> = lines[li].split(' ').map(str::to_string).collect();
-                    let (ti, tj) = (j % toks.len(), i % toks.len());
-                    match op {
-                        3 => {
-                            toks.remove(ti);
-                        }
-                        4 => {
-                            let t = toks[ti].clone();
-                            toks.insert(tj, t);
-                        }
-                        _ => {
-                            let t = toks[tj].clone();
-                            let other = lj;
-                            let mut other_toks: Vec<String> =
-                                lines[other].split(' ').map(str::to_string).collect();
-                            let k = i % other_toks.len();
-                            std::mem::swap(&mut other_toks[k], &mut toks[ti]);
-                            let _ = t;
-                            lines[other] = other_toks.join(" ");
-                        }
-                    }
-                    if li != lj || op != 5 {
-                        lines[li] = toks.join(" ");
-                    }
-                }
+                _ => v.swap(i, j),
             }
         }
-        lines.join("\n")
+        let mut text = src.to_string();
+        for &(op, i, j) in ops {
+            if op < 3 {
+                let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+                edit(&mut lines, op, i, j);
+                text = lines.join("\n");
+            } else {
+                let mut toks: Vec<String> = Vec::new();
+                for (n, line) in text.split('\n').enumerate() {
+                    if n > 0 {
+                        toks.push("\n".to_string());
+                    }
+                    toks.extend(
+                        line.split(' ')
+                            .filter(|t| !t.is_empty())
+                            .map(str::to_string),
+                    );
+                }
+                edit(&mut toks, op, i, j);
+                text = toks.join(" ");
+            }
+        }
+        text
+    }
+
+    #[test]
+    fn front_mutations_change_the_file() {
+        let src = "a b\nc d";
+        assert_eq!(mutate(src, &[(0, 0, 0)]), "c d");
+        assert_eq!(mutate(src, &[(2, 0, 1)]), "c d\na b");
+        assert_eq!(mutate(src, &[(3, 0, 0)]), "b \n c d");
+        assert_eq!(mutate(src, &[(5, 0, 4)]), "d b \n c a");
     }
 
     fn exit_of(src: &str) -> u8 {
@@ -769,4 +774,18 @@ fn strip(e: &hexa::syntax::ast::Expr) -> String {
             format!("(within {} {} {})", strip(lhs), strip(rhs), strip(tol))
         }
     }
+}
+
+#[test]
+fn front_definition_order_puts_every_definition_after_what_it_names() {
+    use hexa::sema::Definition;
+    let src = "automaton a\nvar x: real = 0\nlet l2 = g1 and x > 1\nguard g2 = l2\nguard g1 = l1 > 0\nlet l1 = x * 2\nbehaviour m { der x = 1 }\ninitial m\nm -> m when g2\n";
+    let m = hexa::load(src, &[]).model.unwrap();
+    let order = m.definition_order();
+    let name = |d: &Definition| match d {
+        Definition::Let(l) => m.lets[l.index()].name.clone(),
+        Definition::Guard(g) => m.guards[g.index()].name.clone(),
+    };
+    let names: Vec<String> = order.iter().map(name).collect();
+    assert_eq!(names, ["l1", "g1", "l2", "g2"]);
 }

@@ -5,6 +5,7 @@ param k = 1
 param bad1 = x + t
 param bad2 = entry(k)
 var x: real = dwell
+var y: real = 0
 input p: vec2 from robot.position
 output u: vec2 to robot.reference_velocity
 
@@ -19,7 +20,9 @@ behaviour m {
 }
 behaviour n { u = u }
 
-initial m do x := entry(x)
+initial m do x := entry(x), y := via
 
 m -> n when e > 0 do p := [0, 0]
 n -> p when true
+let via = entry(x) + 1
+m -> m when false do x := via
