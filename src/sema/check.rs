@@ -75,6 +75,8 @@ pub(super) struct Checker<'a> {
     entries: Vec<EntryInfo>,
     /// Inside `entry(...)` now.
     in_entry: bool,
+    /// How many "did you mean" searches are left: each looks at every name.
+    suggestions_left: usize,
 }
 
 fn ident_str(i: &Ident) -> &str {
@@ -103,6 +105,7 @@ impl<'a> Checker<'a> {
             guard_entry: Vec::new(),
             entries: Vec::new(),
             in_entry: false,
+            suggestions_left: 64,
         }
     }
 
@@ -1208,6 +1211,11 @@ impl<'a> Checker<'a> {
             format!("there is no {what} named `{}`", name.name)
         };
         let mut d = Diagnostic::error("unknown-name", name.span, message);
+        if self.suggestions_left == 0 {
+            self.error(d);
+            return;
+        }
+        self.suggestions_left -= 1;
         if let Some(s) = closest(&name.name, candidates) {
             d = d.with_help(format!("did you mean `{s}`?"));
         }

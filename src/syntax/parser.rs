@@ -133,6 +133,11 @@ fn first_token(src: &str) -> usize {
         while i < bytes.len() && bytes[i].is_ascii_whitespace() {
             i += 1;
         }
+        // A byte-order mark counts as a blank.
+        if bytes[i..].starts_with("\u{feff}".as_bytes()) {
+            i += 3;
+            continue;
+        }
         if bytes[i..].starts_with(b"//") {
             while i < bytes.len() && bytes[i] != b'\n' {
                 i += 1;

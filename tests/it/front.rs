@@ -236,6 +236,13 @@ fn front_syntax_errors_speak_the_language_of_the_file() {
 }
 
 #[test]
+fn front_byte_order_mark_and_crlf_are_blanks() {
+    let src = "\u{feff}automaton a\r\nvar x: real = 0\r\nbehaviour m {\r\n\tder x = 1\r\n}\r\ninitial m\r\n";
+    let loaded = hexa::load(src, &[]);
+    assert!(loaded.diagnostics.is_empty(), "{:?}", loaded.diagnostics);
+}
+
+#[test]
 fn front_every_syntax_error_is_reported_not_only_the_first() {
     let src = "automaton a\nparam = 1\nparam y = 2\nlet z = (1\nlet w = 3\nvar q real = 0\n";
     let (file, diags) = hexa::syntax::parse(src);
