@@ -462,7 +462,8 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
              operator, such as a trailing `and`?",
         );
     }
-    if KEYWORDS.contains(&found_word) && (has(Rule::ident) || has(Rule::name)) {
+    let names_expected = has(Rule::ident) || has(Rule::name);
+    if KEYWORDS.contains(&found_word) && names_expected && !expected.starts_with("the edge's") {
         help = Some("keywords cannot be used as names");
     }
     let mut d = Diagnostic::error(
