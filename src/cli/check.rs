@@ -1,7 +1,7 @@
 //! `hexa check`: read each file, run the front end (`hexa::load`), print the findings, and decide
 //! the exit code.
 
-use super::{read_source, Exit, Source};
+use super::Exit;
 use clap::{Args, ValueEnum};
 use hexa::diag::{render_human, render_json};
 use hexa::Override;
@@ -102,5 +102,53 @@ fn summary(errors: usize, warnings: usize) -> String {
         (0, w) => plural(w, "warning"),
         (e, 0) => plural(e, "error"),
         (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
+    }
+}
+
+impl From<hexa::Outcome> for Exit {
+    fn from(o: hexa::Outcome) -> Exit {
+        match o {
+            hexa::Outcome::Clean => Exit::Ok,
+            hexa::Outcome::Findings => Exit::Findings,
+            hexa::Outcome::Malformed => Exit::Usage,
+        }
+    }
+}
+
+/// A `.ha` file as read from disk (shared with `hexa graph`), or why it could not be.
+pub(crate) enum Source {
+    Text(String),
+    Problem(String),
+}
+
+/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
+/// file each get their own message.
+pub(crate) fn read_source(path: &std::path::Path) -> Source {
+    let shown = path.display();
+    if path.is_dir() {
+        return Source::Problem(format!("`{shown}` is a directory, not a `.ha` file"));
+    }
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Source::Problem(format!("cannot read `{shown}`: no such file"))
+        }
+        Err(e) => return Source::Problem(format!("cannot read `{shown}`: {e}")),
+    };
+    if bytes.is_empty() {
+        return Source::Problem(format!(
+            "`{shown}` is empty; a `.ha` file begins with `automaton NAME`"
+        ));
+    }
+    match String::from_utf8(bytes) {
+        Ok(s) => Source::Text(s),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
+            let line = text.matches('\n').count() + 1;
+            Source::Problem(format!(
+                "`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})"
+            ))
+        }
     }
 }

@@ -1,6 +1,7 @@
 //! `hexa graph`: the behaviour graph of one file, in DOT or JSON, on stdout.
 
-use super::{read_source, Exit, Source};
+use super::check::{read_source, Source};
+use super::Exit;
 use clap::{Args, ValueEnum};
 use hexa::diag::render_human;
 use hexa::graph::BehaviourGraph;
