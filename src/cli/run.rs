@@ -2,7 +2,8 @@
 //! a scenario's world), write the trace, the events and the plots as the run goes, and print a
 //! summary.
 
-use super::{read_source, Exit, Source};
+use super::check::{read_source, Source};
+use super::Exit;
 use anyhow::{bail, Context};
 use clap::{Args, ValueEnum};
 use hexa::diag::{render_human, Severity};
