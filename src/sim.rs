@@ -131,3 +131,62 @@ impl Plant for RobotPlant {
         })
     }
 }
+
+/// The run options a scenario sets: its `dt` and its duration.
+pub fn scenario_options(s: &Scenario) -> crate::exec::Options {
+    crate::exec::Options {
+        dt_s: s.dt,
+        until_s: s.duration,
+        ..crate::exec::Options::default()
+    }
+}
+
+/// Why a robot run could not start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StartError {
+    #[error("the robot of scenario `{scenario}`: {source}")]
+    Robot {
+        scenario: String,
+        source: RobotError,
+    },
+    #[error("dt = {dt_s} s is longer than the gait allows ({max_s} s, half its shorter phase)")]
+    Step { dt_s: f64, max_s: f64 },
+    #[error("{0}")]
+    Exec(String),
+}
+
+/// Builds the plant a scenario describes and its state at the start pose, checking that `dt_s`
+/// suits the gait.
+pub fn prepare(scenario: &Scenario, dt_s: f64) -> Result<(RobotPlant, PlantState), StartError> {
+    let robot_err = |source| StartError::Robot {
+        scenario: scenario.name.clone(),
+        source,
+    };
+    let plant = RobotPlant::from_scenario(scenario).map_err(robot_err)?;
+    if dt_s > plant.robot.max_dt_s() {
+        return Err(StartError::Step {
+            dt_s,
+            max_s: plant.robot.max_dt_s(),
+        });
+    }
+    let state = plant.initial_state(scenario).map_err(robot_err)?;
+    Ok((plant, state))
+}
+
+/// Runs a compiled robot automaton on a scenario: builds the plant, starts at the scenario's pose
+/// and runs to the end, handing rows and events to `obs`.
+pub fn run_scenario(
+    model: &crate::sema::model::Model,
+    code: &crate::ir::Compiled,
+    scenario: &Scenario,
+    options: crate::exec::Options,
+    obs: &mut impl crate::exec::Observer<PlantState>,
+) -> Result<(RobotPlant, crate::exec::Summary), StartError> {
+    let (plant, state) = prepare(scenario, options.dt_s)?;
+    let summary = {
+        let ex = crate::exec::Executor::new(model, code, &plant, state, options)
+            .map_err(|e| StartError::Exec(e.message(model)))?;
+        ex.run(obs)
+    };
+    Ok((plant, summary))
+}

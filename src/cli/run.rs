@@ -217,17 +217,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     let wall = Instant::now();
     let summary = match &scenario {
         Some(s) if uses_ports => {
-            let plant = RobotPlant::from_scenario(s)
-                .map_err(|e| anyhow::anyhow!("scenario `{}`: {e}", s.name))?;
-            if dt > plant.robot.max_dt_s() {
-                bail!(
-                    "dt = {dt} s is longer than this gait allows ({} s, half its shorter phase); use --dt",
-                    plant.robot.max_dt_s()
-                );
-            }
-            let state = plant
-                .initial_state(s)
-                .map_err(|e| anyhow::anyhow!("scenario `{}`: {e}", s.name))?;
+            let (plant, state) = hexa::sim::prepare(s, dt)?;
             obs.robot = Some(RobotView {
                 safety_radius: param(&model, "d_o").unwrap_or(0.0),
                 obstacles: s.obstacle_points(),

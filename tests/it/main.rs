@@ -2,4 +2,5 @@
 mod exec;
 mod front;
 mod robot;
+mod run;
 mod world;

@@ -1,0 +1,415 @@
+//! Robot runs: the paper's scenarios end to end, the hexapod's invariants along a run, and the
+//! `hexa run` command's files.
+
+use super::exec::model_of;
+use hexa::exec::{End, Event, Observer, Record};
+use hexa::ir::{compile, CompileOptions};
+use hexa::sema::model::Model;
+use hexa::sim::{run_scenario, scenario_options, PlantState};
+use hexa::world::scenario::Scenario;
+use std::process::Command;
+
+fn root(rel: &str) -> String {
+    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scenario(name: &str) -> Scenario {
+    let text = std::fs::read_to_string(root(&format!("examples/scenarios/{name}.toml"))).unwrap();
+    Scenario::from_toml(&text).unwrap()
+}
+
+fn navigation(s: &Scenario) -> Model {
+    let src = std::fs::read_to_string(root("automata/navigation.ha")).unwrap();
+    let overrides: Vec<hexa::Override> = s
+        .params
+        .iter()
+        .map(|(k, v)| hexa::Override {
+            name: k.clone(),
+            value: match v {
+                hexa::world::scenario::ParamValue::Real(x) => hexa::sema::model::Value::Real(*x),
+                hexa::world::scenario::ParamValue::Vec2(v) => hexa::sema::model::Value::Vec2(*v),
+            },
+        })
+        .collect();
+    let loaded = hexa::load(&src, &overrides);
+    assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
+    loaded.model.unwrap()
+}
+
+/// Checks the hexapod's invariants at every row and keeps the behaviour sequence.
+struct Watch {
+    l_m: f64,
+    /// Where each foot touched down, while it is in contact.
+    stance: [Option<[f64; 3]>; 6],
+    max_slip_m: f64,
+    max_l_error_m: f64,
+    rows: usize,
+    sequence: Vec<String>,
+    names: Vec<String>,
+    chattering: bool,
+}
+
+impl Watch {
+    fn new(model: &Model, l_m: f64) -> Watch {
+        Watch {
+            l_m,
+            stance: [None; 6],
+            max_slip_m: 0.0,
+            max_l_error_m: 0.0,
+            rows: 0,
+            sequence: vec![model.behaviours[model.initial.index()].name.clone()],
+            names: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+            chattering: false,
+        }
+    }
+}
+
+impl Observer<PlantState> for Watch {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        self.rows += 1;
+        let st = &r.plant.robot;
+        for leg in 0..6 {
+            let f = st.feet_global[leg];
+            let f = [f.x, f.y, f.z];
+            if st.contacts[leg] {
+                match self.stance[leg] {
+                    Some(p) => {
+                        let d =
+                            ((f[0] - p[0]).powi(2) + (f[1] - p[1]).powi(2) + (f[2] - p[2]).powi(2))
+                                .sqrt();
+                        self.max_slip_m = self.max_slip_m.max(d);
+                    }
+                    None => self.stance[leg] = Some(f),
+                }
+            } else {
+                self.stance[leg] = None;
+            }
+        }
+        // The reference point (the input `p`, slots 0 and 1 of the frame) sits L ahead of the CoG
+        // along the heading (−sin θ, cos θ).
+        let pose = st.pose;
+        let ahead = [
+            pose.x_m - self.l_m * pose.theta_rad.sin(),
+            pose.y_m + self.l_m * pose.theta_rad.cos(),
+        ];
+        let err = (r.frame[0] - ahead[0]).hypot(r.frame[1] - ahead[1]);
+        self.max_l_error_m = self.max_l_error_m.max(err);
+    }
+    fn event(&mut self, e: &Event) {
+        match e {
+            Event::Transition(t) => self.sequence.push(self.names[t.to.index()].clone()),
+            Event::Chattering(_) => self.chattering = true,
+            _ => {}
+        }
+    }
+}
+
+fn run(name: &str) -> (Watch, hexa::exec::Summary) {
+    let s = scenario(name);
+    let model = navigation(&s);
+    assert_eq!(
+        model.inputs[0].name, "p",
+        "the watch reads `p` from the first slots"
+    );
+    let code = compile(&model, CompileOptions::default());
+    let mut watch = Watch::new(&model, s.robot.reference_offset);
+    let (_, summary) = run_scenario(&model, &code, &s, scenario_options(&s), &mut watch).unwrap();
+    (watch, summary)
+}
+
+fn assert_arrived(name: &str, w: &Watch, s: &hexa::exec::Summary, sequence: &[&str]) {
+    assert!(
+        matches!(s.end, End::AtRest(_)),
+        "{name}: ended {:?} after {:?}",
+        s.end,
+        w.sequence
+    );
+    assert_eq!(w.sequence, sequence, "{name}");
+    assert!(!w.chattering, "{name}");
+    // Stance feet never slip: a foot in contact keeps its touch-down point (global frame).
+    assert!(
+        w.max_slip_m < 1e-9,
+        "{name}: a stance foot moved {} m",
+        w.max_slip_m
+    );
+    // The reference point stays at distance L ahead of the CoG.
+    assert!(
+        w.max_l_error_m < 1e-12,
+        "{name}: reference point off by {} m",
+        w.max_l_error_m
+    );
+    assert!(w.rows > 100);
+}
+
+#[test]
+fn sim1_shows_the_papers_sequence_and_arrives() {
+    let (w, s) = run("sim1");
+    assert_arrived(
+        "sim1",
+        &w,
+        &s,
+        &[
+            "goal_attraction",
+            "follow_cw",
+            "goal_attraction",
+            "follow_ccw",
+            "goal_attraction",
+            "arrived",
+        ],
+    );
+}
+
+#[test]
+fn sim2_turns_round_follows_the_u_and_arrives() {
+    let (w, s) = run("sim2");
+    assert_arrived(
+        "sim2",
+        &w,
+        &s,
+        &[
+            "goal_attraction",
+            "follow_ccw",
+            "goal_attraction",
+            "arrived",
+        ],
+    );
+}
+
+#[test]
+fn deadlock_and_maze_reach_their_goals() {
+    let (w, s) = run("deadlock");
+    assert_arrived(
+        "deadlock",
+        &w,
+        &s,
+        &[
+            "goal_attraction",
+            "avoid_obstacle",
+            "follow_ccw",
+            "goal_attraction",
+            "arrived",
+        ],
+    );
+    let (w, s) = run("maze");
+    assert_arrived(
+        "maze",
+        &w,
+        &s,
+        &[
+            "goal_attraction",
+            "avoid_obstacle",
+            "follow_ccw",
+            "goal_attraction",
+            "follow_cw",
+            "goal_attraction",
+            "arrived",
+        ],
+    );
+}
+
+fn hexa(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run hexa")
+}
+
+#[test]
+fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
+    let out = hexa(&[
+        "run",
+        "automata/hard_switch.ha",
+        "--quiet",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let end = v["end"].as_str().unwrap();
+    assert!(end.starts_with("chattering"), "{end}");
+    assert!(
+        end.contains("goal_attraction") && end.contains("avoid_obstacle"),
+        "{end}"
+    );
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["findings"].as_array().unwrap().is_empty(), "{v}");
+}
+
+#[test]
+fn the_trace_and_the_events_round_trip() {
+    let dir = std::env::temp_dir().join(format!("hexa-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv_path = dir.join("sim1.csv");
+    let events_path = dir.join("sim1.jsonl");
+    let plot = dir.join("sim1.svg");
+    let series = dir.join("sim1-series.svg");
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--format",
+        "json",
+        "--out",
+        csv_path.to_str().unwrap(),
+        "--events",
+        events_path.to_str().unwrap(),
+        "--plot",
+        plot.to_str().unwrap(),
+        "--plot-series",
+        series.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let mut reader = csv::Reader::from_path(&csv_path).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    assert_eq!(&headers[0], "t");
+    assert!(headers.iter().any(|h| h == "leg6_gamma") && headers.iter().any(|h| h == "margin"));
+    let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    // One row per step, plus the initial state.
+    assert_eq!(rows.len() as u64, summary["steps"].as_u64().unwrap() + 1);
+    let last = rows.last().unwrap();
+    let t_last: f64 = last[0].parse().unwrap();
+    assert!((t_last - summary["t_end"].as_f64().unwrap()).abs() < 1e-9);
+    assert_eq!(&last[1], "arrived");
+    for row in &rows {
+        for (h, field) in headers.iter().zip(row.iter()) {
+            if h != "behaviour" {
+                let x: f64 = field.parse().unwrap_or_else(|_| panic!("{h} = {field}"));
+                assert!(x.is_finite(), "{h} = {field}");
+            }
+        }
+    }
+    let events: Vec<serde_json::Value> = std::fs::read_to_string(&events_path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let transitions: Vec<&serde_json::Value> = events
+        .iter()
+        .filter(|e| e["event"] == "transition")
+        .collect();
+    assert_eq!(transitions.len(), 5);
+    assert_eq!(
+        transitions[0]["guard"],
+        "on_boundary and blocked and dot(u_cw, u_ga) > 0"
+    );
+    assert_eq!(events.last().unwrap()["event"], "end");
+    // The behaviour column changes exactly at the transitions, in order.
+    let mut changes = Vec::new();
+    for w in rows.windows(2) {
+        if w[0][1] != w[1][1] {
+            changes.push(w[1][1].to_string());
+        }
+    }
+    let targets: Vec<String> = transitions
+        .iter()
+        .map(|e| e["to"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(changes, targets);
+    for svg in [&plot, &series] {
+        let text = std::fs::read_to_string(svg).unwrap();
+        assert!(text.starts_with("<svg") && !text.contains("NaN"));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
+    let dir = std::env::temp_dir().join(format!("hexa-fail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("trap.ha");
+    std::fs::write(
+        &src,
+        "automaton trap\nvar x: real = 1\nbehaviour a { der x = -1 }\nbehaviour b { der x = sqrt(x) }\ninitial a\na -> b when x < -0.5\n",
+    )
+    .unwrap();
+    let csv_path = dir.join("trap.csv");
+    let events_path = dir.join("trap.jsonl");
+    let out = hexa(&[
+        "run",
+        src.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        csv_path.to_str().unwrap(),
+        "--events",
+        events_path.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let rows = csv::Reader::from_path(&csv_path).unwrap().records().count();
+    assert_eq!(
+        rows, 150,
+        "the rows of t = 0 to 1.49 s, before the failure, are kept"
+    );
+    let text = std::fs::read_to_string(&events_path).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    assert_eq!(last["event"], "error");
+    assert_eq!(last["code"], "undefined-value");
+    let msg = last["message"].as_str().unwrap();
+    assert!(
+        msg.contains("der x") && msg.contains("`b`") && msg.contains("t = 1.5"),
+        "{msg}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_compiled_navigation_step_matches_a_direct_evaluation() {
+    // The compiled outputs agree with the closed-form controllers of Eq. 16 and 18.
+    let model = model_of(&std::fs::read_to_string(root("automata/navigation.ha")).unwrap());
+    let code = compile(&model, CompileOptions::default());
+    let mut frame = vec![0.0; code.frame_len];
+    let slot = |name: &str| {
+        code.layout.input[model.inputs.iter().position(|i| i.name == name).unwrap()] as usize
+    };
+    let (p, goal, obstacle): ([f64; 2], [f64; 2], [f64; 2]) =
+        ([0.1, 0.2], [0.0, 1.4], [0.05, 0.45]);
+    frame[slot("p")..slot("p") + 2].copy_from_slice(&p);
+    frame[slot("goal")..slot("goal") + 2].copy_from_slice(&goal);
+    frame[slot("obstacle")..slot("obstacle") + 2].copy_from_slice(&obstacle);
+    frame[slot("sensed")] = 1.0;
+    for (name, expect) in [
+        ("goal_attraction", {
+            let e = [goal[0] - p[0], goal[1] - p[1]];
+            let n = e[0].hypot(e[1]);
+            let k = 0.05 * (1.0 - (-10000.0 * n * n).exp()) / n;
+            [k * e[0], k * e[1]]
+        }),
+        ("avoid_obstacle", {
+            let e = [obstacle[0] - p[0], obstacle[1] - p[1]];
+            let n = e[0].hypot(e[1]);
+            let k = -(0.5 / (n * n + 10.0)) / n;
+            [k * e[0], k * e[1]]
+        }),
+    ] {
+        let b = &code.behaviours[model.behaviour_named(name).unwrap().index()];
+        b.flows.run(&mut frame).unwrap();
+        let out = b.outputs[0].slot as usize;
+        for k in 0..2 {
+            assert!(
+                (frame[out + k] - expect[k]).abs() < 1e-15,
+                "{name}: {} vs {}",
+                frame[out + k],
+                expect[k]
+            );
+        }
+    }
+}
