@@ -343,7 +343,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             code,
             plant,
             options,
-            frame: vec![0.0; code.frame_len],
+            frame: code.frame(),
             plant_state,
             behaviour: code.initial,
             t: 0.0,
@@ -471,13 +471,13 @@ impl<'m, P: Plant> Executor<'m, P> {
         pick: impl Fn(&'m Compiled) -> &'m crate::ir::Code,
     ) -> Result<(), ExecError> {
         let code = pick(self.code);
-        code.run(&mut self.frame).map_err(|t| self.trap(t))
+        code.run_loaded(&mut self.frame).map_err(|t| self.trap(t))
     }
 
     /// The first enabled edge of the current behaviour at the current frame.
     fn enabled(&mut self) -> Result<Option<EdgeId>, ExecError> {
         let b = &self.code.behaviours[self.behaviour.index()];
-        b.guards.run(&mut self.frame).map_err(|t| self.trap(t))?;
+        b.guards.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
         let k = self.frame[b.fired as usize];
         Ok(if k < 0.0 {
             None
@@ -489,7 +489,7 @@ impl<'m, P: Plant> Executor<'m, P> {
     fn fire(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
         let from = self.behaviour;
         let edge = &self.code.edges[e.index()];
-        edge.resets.run(&mut self.frame).map_err(|t| self.trap(t))?;
+        edge.resets.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
         self.behaviour = edge.target;
         self.dwell = 0.0;
         self.set_clock();
@@ -529,11 +529,20 @@ impl<'m, P: Plant> Executor<'m, P> {
         Halt::Detector
     }
 
-    /// The discrete phase at the current instant: fire edges until none is enabled.
-    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
+    /// The discrete phase at the current instant: fire edges until none is enabled; then the
+    /// command of the behaviour reached, and whether it is at rest. One `step` program does
+    /// both (the guards, then the flows when no guard holds).
+    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<(Command, bool), Halt> {
         let mut fired: Vec<EdgeId> = Vec::new();
         let mut jumps = 0u32;
-        while let Some(e) = self.enabled()? {
+        loop {
+            let b = &self.code.behaviours[self.behaviour.index()];
+            b.step.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
+            let k = self.frame[b.fired as usize];
+            if k < 0.0 {
+                return Ok(self.read_command());
+            }
+            let e = b.edges[k as usize];
             if jumps >= self.options.max_jumps {
                 fired.push(e);
                 return Err(self.cycle_error(&fired).into());
@@ -544,7 +553,6 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
             jumps += 1;
         }
-        Ok(())
     }
 
     fn cycle_error(&self, fired: &[EdgeId]) -> ExecError {
@@ -575,13 +583,13 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    /// The command the current behaviour sends, and whether it is at rest.
-    fn command(&mut self) -> Result<(Command, bool), ExecError> {
+    /// The command the current behaviour sends, and whether it is at rest, from the results of
+    /// its `step` program.
+    fn read_command(&self) -> (Command, bool) {
         let b = &self.code.behaviours[self.behaviour.index()];
-        b.flows.run(&mut self.frame).map_err(|t| self.trap(t))?;
         let mut cmd = Command::default();
         let mut zero = true;
-        for (oi, out) in b.outputs.iter().enumerate() {
+        for (oi, out) in b.step_outputs.iter().enumerate() {
             let s = out.slot as usize;
             let w = out.width as usize;
             zero &= self.frame[s..s + w].iter().all(|x| *x == 0.0);
@@ -589,14 +597,11 @@ impl<'m, P: Plant> Executor<'m, P> {
                 cmd.reference_velocity = Some([self.frame[s], self.frame[s + 1]]);
             }
         }
-        for d in b.ders.iter().flatten() {
+        for d in b.step_ders.iter().flatten() {
             let s = d.slot as usize;
-            zero &= self.frame[s..s + d.width as usize]
-                .iter()
-                .all(|x| *x == 0.0);
+            zero &= self.frame[s..s + d.width as usize].iter().all(|x| *x == 0.0);
         }
-        let at_rest = zero && b.edges.is_empty();
-        Ok((cmd, at_rest))
+        (cmd, zero && b.edges.is_empty())
     }
 
     /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
@@ -605,7 +610,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.frame[self.code.layout.time as usize] = t;
         self.frame[self.code.layout.dwell as usize] = dwell;
         let b = &self.code.behaviours[self.behaviour.index()];
-        b.flows.run(&mut self.frame).map_err(|tr| self.trap(tr))?;
+        b.flows.run_loaded(&mut self.frame).map_err(|tr| self.trap(tr))?;
         let vstart = self.vars.start;
         let k = &mut self.scratch.k[which];
         k.iter_mut().for_each(|x| *x = 0.0);
@@ -738,8 +743,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         let until = self.options.until_s;
         let tol = self.options.event_tol_s;
         let mut step: u64 = 0;
-        self.settle(obs)?;
-        let (mut cmd, mut at_rest) = self.command()?;
+        let (mut cmd, mut at_rest) = self.settle(obs)?;
         self.record(cmd, obs);
         loop {
             if at_rest {
@@ -781,7 +785,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.set_clock();
                 // Invariants at the new state: a failure with no edge enabled blocks.
                 let b = &self.code.behaviours[self.behaviour.index()];
-                b.invariant.run(&mut self.frame).map_err(|t| self.trap(t))?;
+                b.invariant.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
                 let holds = self.frame[b.holds as usize] != 0.0;
                 let before = self.summary.events;
                 if !holds && self.enabled()?.is_none() {
@@ -796,7 +800,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     .into());
                 }
-                self.settle(obs)?;
+                (cmd, at_rest) = self.settle(obs)?;
                 events_in_step += (self.summary.events - before) as u32;
                 if events_in_step > self.options.max_events_per_step {
                     return Err(ExecError::EventFlood {
@@ -805,7 +809,6 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     .into());
                 }
-                (cmd, at_rest) = self.command()?;
                 if at_rest {
                     break;
                 }

@@ -41,14 +41,27 @@ pub struct Out {
 }
 
 /// A straight-line (with forward jumps) piece of code.
+///
+/// `ops[..start]` load the constants it reads (each into its own slot of the constant region);
+/// then come the arithmetic ops (total: they never trap, so they run unconditionally and are
+/// shared across short-circuit branches), then the comparisons, jumps and checks.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Code {
     pub ops: Vec<Op>,
+    /// Where the constant loads end.
+    pub start: usize,
 }
 
 impl Code {
+    /// Runs the whole code, constant loads included: works on any frame of `frame_len` slots.
     pub fn run(&self, frame: &mut [f64]) -> Result<(), vm::Trap> {
         vm::run(&self.ops, frame)
+    }
+
+    /// Runs the code without its constant loads: for a frame made by `Compiled::frame`, whose
+    /// constant region is loaded once (constant slots are never written by any code).
+    pub fn run_loaded(&self, frame: &mut [f64]) -> Result<(), vm::Trap> {
+        vm::run_from(&self.ops, self.start, frame)
     }
 }
 
@@ -84,6 +97,11 @@ pub struct Site {
 pub struct CBehaviour {
     /// The edges tried from this behaviour, in file order.
     pub edges: Vec<EdgeId>,
+    /// One instant of the behaviour: `guards`, then, when no edge fired, `flows` (sharing the
+    /// arithmetic of both); the results are in `fired`, `step_outputs` and `step_ders`.
+    pub step: Code,
+    pub step_outputs: Vec<Out>,
+    pub step_ders: Vec<Option<Out>>,
     /// Writes into `fired` the position in `edges` of the first edge whose guard holds, or −1.
     pub guards: Code,
     pub fired: Slot,
@@ -113,6 +131,8 @@ pub struct Compiled {
     pub layout: Layout,
     /// Length of the frame every program runs on.
     pub frame_len: usize,
+    /// The constant region: every constant any code reads, by slot.
+    pub consts: Vec<(Slot, f64)>,
     pub sites: Vec<Site>,
     pub behaviours: Vec<CBehaviour>,
     pub edges: Vec<CEdge>,
@@ -123,6 +143,17 @@ pub struct Compiled {
     /// Captures every `entry(...)` value into its slot (run on entering a behaviour).
     pub entry_capture: Code,
     pub initial: BehaviourId,
+}
+
+impl Compiled {
+    /// A frame for this code: zero state, the constant region loaded.
+    pub fn frame(&self) -> Vec<f64> {
+        let mut f = vec![0.0; self.frame_len];
+        for &(slot, v) in &self.consts {
+            f[slot as usize] = v;
+        }
+        f
+    }
 }
 
 /// Options that change the code.
@@ -146,7 +177,15 @@ fn width(ty: Type) -> u8 {
 }
 
 /// Lowers a checked model. Compilation cannot fail on a model `sema` accepted.
+///
+/// Two passes: the first finds the constants, so that the second can place the constant region
+/// right after the state and the temporaries after it.
 pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
+    let first = compile_with(model, options, None);
+    compile_with(model, options, Some(&first.consts))
+}
+
+fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f64)]>) -> Compiled {
     let mut next = 0u32;
     let mut alloc = |ty: Type| {
         let s = next;
@@ -170,11 +209,15 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         state_len: next,
         vars,
     };
+    let n_consts = known.map_or(1 << 24, |k| k.len() as u32);
     let mut cx = Ctx {
         model,
         layout: &layout,
         sites: Vec::new(),
         frame_len: layout.state_len as usize,
+        consts: HashMap::new(),
+        const_list: Vec::new(),
+        temp_base: layout.state_len + n_consts,
     };
 
     let mut behaviours = Vec::with_capacity(model.behaviours.len());
@@ -182,62 +225,15 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
         let bid = BehaviourId(bi as u32);
         let edges: Vec<EdgeId> = model.edges_from(bid).map(|(e, _)| e).collect();
 
-        // guards
-        let mut p = cx.program(0.0);
-        let fired = p.temp(1);
-        let mut patch = Vec::new();
-        for (k, &e) in edges.iter().enumerate() {
-            p.ops.push(Op::Const(fired, k as f64));
-            let site_cx = SiteContext::Guard(e);
-            let guard = &model.edges[e.index()].guard;
-            p.site_context = Some((site_cx, guard.span, guard));
-            let v = p.lower(guard);
-            match v {
-                V::K(Value::Bool(true)) => {
-                    patch.push(p.ops.len());
-                    let one = p.slot_of(V::K(Value::Bool(true)));
-                    p.ops.push(Op::JumpIfTrue(one, 0));
-                }
-                V::K(_) => {}
-                V::S(s) => {
-                    patch.push(p.ops.len());
-                    p.ops.push(Op::JumpIfTrue(s, 0));
-                }
-            }
-        }
-        p.ops.push(Op::Const(fired, -1.0));
-        let end = p.ops.len() as u32;
-        for i in patch {
-            if let Op::JumpIfTrue(s, _) = p.ops[i] {
-                p.ops[i] = Op::JumpIfTrue(s, end);
-            }
-        }
-        let guards = p.finish();
+        // guards, alone (for locating crossings) and followed by the flows (one instant)
+        let (guards, fired) = cx.guards(&edges, None);
+        let mut step_parts = None;
+        let (step, _) = cx.guards(&edges, Some((b, bid, &mut step_parts)));
+        let (step_outputs, step_ders) = step_parts.expect("the step program lowers the flows");
 
         // flows and outputs
         let mut p = cx.program(0.0);
-        let mut outputs = Vec::with_capacity(model.outputs.len());
-        for (oi, o) in b.outputs.iter().enumerate() {
-            let oid = OutputId(oi as u32);
-            let expr = o
-                .as_ref()
-                .or(model.outputs[oi].default.as_ref())
-                .expect("sema guarantees every output has a value or a default");
-            p.site_context = Some((SiteContext::Output(bid, oid), expr.span, expr));
-            let v = p.lower(expr);
-            let out = p.materialize(v, expr.ty);
-            outputs.push(out);
-        }
-        let mut ders = vec![None; model.vars.len()];
-        for flow in &b.flows {
-            p.site_context = Some((
-                SiteContext::Flow(bid, flow.var),
-                flow.value.span,
-                &flow.value,
-            ));
-            let v = p.lower(&flow.value);
-            ders[flow.var.index()] = Some(p.materialize(v, flow.value.ty));
-        }
+        let (outputs, ders) = p.flows(b, bid);
         let flows = p.finish();
 
         // invariants, relaxed
@@ -263,6 +259,9 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
 
         behaviours.push(CBehaviour {
             edges,
+            step,
+            step_outputs,
+            step_ders,
             guards,
             fired,
             flows,
@@ -326,9 +325,11 @@ pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
 
     let frame_len = cx.frame_len;
     let sites = cx.sites;
+    let consts = cx.const_list;
     Compiled {
         layout,
         frame_len,
+        consts,
         sites,
         behaviours,
         edges,
@@ -344,14 +345,60 @@ struct Ctx<'m> {
     layout: &'m Layout,
     sites: Vec<Site>,
     frame_len: usize,
+    /// Constant slots by value bits (x, y, width).
+    consts: HashMap<(u64, u64, u8), Slot>,
+    const_list: Vec<(Slot, f64)>,
+    /// Temporaries start here, after the constant region.
+    temp_base: u32,
 }
 
 impl<'m> Ctx<'m> {
+    /// The guards of `edges` in file order: writes into the returned slot the position of the
+    /// first that holds, or −1. With `flows`, the behaviour's flows follow when none holds.
+    #[allow(clippy::type_complexity)]
+    fn guards(
+        &mut self,
+        edges: &[EdgeId],
+        flows: Option<(&'m BehaviourInfo, BehaviourId, &mut Option<(Vec<Out>, Vec<Option<Out>>)>)>,
+    ) -> (Code, Slot) {
+        let model = self.model;
+        let mut p = self.program(0.0);
+        let fired = p.temp(1);
+        let mut patch = Vec::new();
+        for (k, &e) in edges.iter().enumerate() {
+            p.ops.push(Op::Const(fired, k as f64));
+            let guard = &model.edges[e.index()].guard;
+            p.site_context = Some((SiteContext::Guard(e), guard.span, guard));
+            match p.lower(guard) {
+                V::K(Value::Bool(false)) => {}
+                v => {
+                    let s = p.slot_of(v);
+                    patch.push(p.ops.len());
+                    p.ops.push(Op::JumpIfTrue(s, 0));
+                }
+            }
+        }
+        p.ops.push(Op::Const(fired, -1.0));
+        if let Some((b, bid, parts)) = flows {
+            *parts = Some(p.flows(b, bid));
+        }
+        let end = p.ops.len() as u32;
+        for i in patch {
+            if let Op::JumpIfTrue(s, _) = p.ops[i] {
+                p.ops[i] = Op::JumpIfTrue(s, end);
+            }
+        }
+        (p.finish(), fired)
+    }
+
     fn program<'c>(&'c mut self, tol: f64) -> Prog<'c, 'm> {
-        let next = self.layout.state_len;
+        let next = self.temp_base;
         Prog {
             cx: self,
             ops: Vec::new(),
+            prefix: Vec::new(),
+            pre: Vec::new(),
+            pre_cse: HashMap::new(),
             next,
             cse: HashMap::new(),
             names: HashMap::new(),
@@ -398,7 +445,13 @@ enum NameKey {
 
 struct Prog<'c, 'm> {
     cx: &'c mut Ctx<'m>,
+    /// Comparisons, jumps, checks and writes, in order.
     ops: Vec<Op>,
+    /// Constant loads.
+    prefix: Vec<Op>,
+    /// Total arithmetic, shared program-wide.
+    pre: Vec<Op>,
+    pre_cse: HashMap<Key, Slot>,
     next: u32,
     cse: HashMap<Key, Slot>,
     names: HashMap<NameKey, V>,
@@ -415,7 +468,16 @@ const T_CONST: u8 = 0;
 impl<'c, 'm> Prog<'c, 'm> {
     fn finish(self) -> Code {
         self.cx.frame_len = self.cx.frame_len.max(self.next as usize);
-        Code { ops: self.ops }
+        let start = self.prefix.len();
+        let offset = (start + self.pre.len()) as u32;
+        let mut ops = self.prefix;
+        ops.extend(self.pre);
+        ops.extend(self.ops.into_iter().map(|op| match op {
+            Op::JumpIfTrue(s, to) => Op::JumpIfTrue(s, to + offset),
+            Op::JumpIfFalse(s, to) => Op::JumpIfFalse(s, to + offset),
+            op => op,
+        }));
+        Code { ops, start }
     }
 
     fn temp(&mut self, w: u8) -> Slot {
@@ -424,7 +486,31 @@ impl<'c, 'm> Prog<'c, 'm> {
         s
     }
 
-    /// A slot holding `v` (constants are loaded once per program).
+    /// The outputs and `der` values of behaviour `b`, each in a checked slot.
+    fn flows(&mut self, b: &'m BehaviourInfo, bid: BehaviourId) -> (Vec<Out>, Vec<Option<Out>>) {
+        let model = self.cx.model;
+        let mut outputs = Vec::with_capacity(model.outputs.len());
+        for (oi, o) in b.outputs.iter().enumerate() {
+            let oid = OutputId(oi as u32);
+            let expr = o
+                .as_ref()
+                .or(model.outputs[oi].default.as_ref())
+                .expect("sema guarantees every output has a value or a default");
+            self.site_context = Some((SiteContext::Output(bid, oid), expr.span, expr));
+            let v = self.lower(expr);
+            outputs.push(self.materialize(v, expr.ty));
+        }
+        let mut ders = vec![None; model.vars.len()];
+        for flow in &b.flows {
+            self.site_context = Some((SiteContext::Flow(bid, flow.var), flow.value.span, &flow.value));
+            let v = self.lower(&flow.value);
+            ders[flow.var.index()] = Some(self.materialize(v, flow.value.ty));
+        }
+        (outputs, ders)
+    }
+
+    /// A slot holding `v`: a constant gets a slot of the constant region (shared by all code,
+    /// never written) and a load in this code's prefix.
     fn slot_of(&mut self, v: V) -> Slot {
         match v {
             V::S(s) => s,
@@ -434,22 +520,28 @@ impl<'c, 'm> Prog<'c, 'm> {
                     Value::Bool(b) => (if b { 1.0 } else { 0.0 }, None),
                     Value::Vec2([x, y]) => (x, Some(y)),
                 };
-                let key = (
-                    T_CONST,
-                    y.is_some() as u32,
-                    y.map_or(0, |y| y.to_bits() as u32),
-                    (y.map_or(0, |y| y.to_bits() >> 32)) as u32,
-                    x.to_bits(),
-                );
-                if let Some(&s) = self.cse.get(&key) {
-                    return s;
+                let w = if y.is_some() { 2 } else { 1 };
+                let key = (x.to_bits(), y.map_or(0, f64::to_bits), w);
+                let cx = &mut *self.cx;
+                let s = match cx.consts.get(&key) {
+                    Some(&s) => s,
+                    None => {
+                        let s = cx.layout.state_len + cx.const_list.len() as u32;
+                        cx.const_list.push((s, x));
+                        if let Some(y) = y {
+                            cx.const_list.push((s + 1, y));
+                        }
+                        cx.consts.insert(key, s);
+                        s
+                    }
+                };
+                let load_key = (T_CONST, s, 0, 0, 0);
+                if self.pre_cse.insert(load_key, s).is_none() {
+                    self.prefix.push(Op::Const(s, x));
+                    if let Some(y) = y {
+                        self.prefix.push(Op::Const(s + 1, y));
+                    }
                 }
-                let s = self.temp(if y.is_some() { 2 } else { 1 });
-                self.ops.push(Op::Const(s, x));
-                if let Some(y) = y {
-                    self.ops.push(Op::Const(s + 1, y));
-                }
-                self.cse.insert(key, s);
                 s
             }
         }
@@ -543,12 +635,21 @@ impl<'c, 'm> Prog<'c, 'm> {
             slots.get(2).copied().unwrap_or(0),
             slots.get(3).copied().unwrap_or(0) as u64,
         );
-        if let Some(&s) = self.cse.get(&key) {
+        // Total arithmetic runs unconditionally (it cannot trap, so evaluating it early is
+        // invisible) and is shared program-wide; the rest keeps its place behind the jumps.
+        let total = make(0, &slots).is_total();
+        let table = if total { &self.pre_cse } else { &self.cse };
+        if let Some(&s) = table.get(&key) {
             return V::S(s);
         }
         let d = self.temp(w);
-        self.ops.push(make(d, &slots));
-        self.cse.insert(key, d);
+        if total {
+            self.pre.push(make(d, &slots));
+            self.pre_cse.insert(key, d);
+        } else {
+            self.ops.push(make(d, &slots));
+            self.cse.insert(key, d);
+        }
         V::S(d)
     }
 
@@ -598,13 +699,13 @@ impl<'c, 'm> Prog<'c, 'm> {
                 }
                 let (sx, sy) = (self.slot_of(x), self.slot_of(y));
                 let key = (1, sx, sy, 0, 0);
-                if let Some(&s) = self.cse.get(&key) {
+                if let Some(&s) = self.pre_cse.get(&key) {
                     return V::S(s);
                 }
                 let d = self.temp(2);
-                self.ops.push(Op::Copy(d, sx));
-                self.ops.push(Op::Copy(d + 1, sy));
-                self.cse.insert(key, d);
+                self.pre.push(Op::Copy(d, sx));
+                self.pre.push(Op::Copy(d + 1, sy));
+                self.pre_cse.insert(key, d);
                 V::S(d)
             }
             TExprKind::Field(a, axis) => {
@@ -671,7 +772,21 @@ impl<'c, 'm> Prog<'c, 'm> {
                     Func::Dist => f2!(Dist),
                     Func::Unit => f1!(Unit),
                     Func::Angle => f1!(Angle),
-                    Func::Rotate => f2!(Rotate),
+                    Func::Rotate => match vals[1] {
+                        V::K(Value::Real(a)) if !matches!(vals[0], V::K(_)) => {
+                            let (sin, cos) = a.sin_cos();
+                            let v = self.slot_of(vals[0]);
+                            let key = (tag, v, 1, 0, a.to_bits());
+                            if let Some(&s) = self.pre_cse.get(&key) {
+                                return V::S(s);
+                            }
+                            let d = self.temp(2);
+                            self.pre.push(Op::RotateK(d, v, cos, sin));
+                            self.pre_cse.insert(key, d);
+                            V::S(d)
+                        }
+                        _ => f2!(Rotate),
+                    },
                 }
             }
         }
@@ -713,6 +828,16 @@ impl<'c, 'm> Prog<'c, 'm> {
                 let (l, r) = (self.lower(a), self.lower(b));
                 let vecs = (a.ty == Type::Vec2, b.ty == Type::Vec2);
                 let tol = self.tol;
+                // x * 1 and 1 * x are x; x ^ 2 is x * x (exactly, as `Pow` computes it).
+                let one = V::K(Value::Real(1.0));
+                match op {
+                    Mul if r == one => return l,
+                    Mul if l == one => return r,
+                    Pow if r == V::K(Value::Real(2.0)) => {
+                        return self.emit(16, &[l, l], Type::Real, |d, s| Op::Mul(d, s[0], s[1]))
+                    }
+                    _ => {}
+                }
                 match op {
                     Add if vecs.0 => {
                         self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1]))

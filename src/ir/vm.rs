@@ -69,6 +69,8 @@ pub enum Op {
     Unit(Slot, Slot),
     Angle(Slot, Slot),
     Rotate(Slot, Slot, Slot),
+    /// Rotation by a constant angle, given by its cosine and sine.
+    RotateK(Slot, Slot, f64, f64),
     /// Trap at `site` unless the `n` slots from `a` are finite.
     CheckFinite(Slot, u8, u32),
 }
@@ -82,9 +84,39 @@ fn b(x: bool) -> f64 {
     }
 }
 
+impl Op {
+    /// Whether the op is total arithmetic: it never traps and reads no comparison result, so it
+    /// may run before the jumps around it.
+    pub fn is_total(&self) -> bool {
+        !matches!(
+            self,
+            Op::Lt(..)
+                | Op::Le(..)
+                | Op::Gt(..)
+                | Op::Ge(..)
+                | Op::Eq(..)
+                | Op::Ne(..)
+                | Op::Within(..)
+                | Op::Not(..)
+                | Op::And(..)
+                | Op::Or(..)
+                | Op::JumpIfFalse(..)
+                | Op::JumpIfTrue(..)
+                | Op::CheckFinite(..)
+                | Op::Const(..)
+                | Op::Copy(..)
+        )
+    }
+}
+
 /// Runs `code` on `frame`. Returns a trap when a checked value is NaN or infinite.
 pub fn run(code: &[Op], frame: &mut [f64]) -> Result<(), Trap> {
-    let mut pc = 0usize;
+    run_from(code, 0, frame)
+}
+
+/// Runs `code` from op `start` on.
+pub fn run_from(code: &[Op], start: usize, frame: &mut [f64]) -> Result<(), Trap> {
+    let mut pc = start;
     let f = frame;
     macro_rules! r {
         ($s:expr) => {
@@ -202,6 +234,11 @@ pub fn run(code: &[Op], frame: &mut [f64]) -> Result<(), Trap> {
             Op::Angle(d, v) => r!(d) = r!(v + 1).atan2(r!(v)),
             Op::Rotate(d, v, a) => {
                 let (s, c) = r!(a).sin_cos();
+                let (x, y) = (r!(v), r!(v + 1));
+                r!(d) = c * x - s * y;
+                r!(d + 1) = s * x + c * y;
+            }
+            Op::RotateK(d, v, c, s) => {
                 let (x, y) = (r!(v), r!(v + 1));
                 r!(d) = c * x - s * y;
                 r!(d + 1) = s * x + c * y;

@@ -1,0 +1,157 @@
+//! Benchmarks of the compiler's code and the executor.
+//!
+//! 1. `navigation_step`: the compiled navigation automaton, one step (the current behaviour's
+//!    guards in file order, then its output) on inputs recorded from a run of simulation I, against
+//!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
+//!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
+//! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper).
+//!
+//! Run with `cargo bench --bench exec`.
+
+use divan::{black_box, Bencher};
+use hexa::exec::{Discard, Observer, Record};
+use hexa::ir::{compile, CompileOptions, Compiled};
+use hexa::sema::model::Model;
+use hexa::sim::{run_scenario, scenario_options, PlantState};
+use hexa::world::scenario::Scenario;
+
+fn main() {
+    divan::main();
+}
+
+fn navigation() -> (Model, Compiled) {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/automata/navigation.ha")).unwrap();
+    let model = hexa::load(&src, &[]).model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    (model, code)
+}
+
+/// The state part of the frame and the behaviour at every step of simulation I.
+struct Recorder(Vec<(Vec<f64>, usize)>);
+
+impl Observer<PlantState> for Recorder {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        self.0.push((r.frame.to_vec(), r.behaviour.index()));
+    }
+}
+
+fn recorded() -> (Model, Compiled, Vec<(Vec<f64>, usize)>) {
+    let (model, code) = navigation();
+    let s = Scenario::default_sim1();
+    let mut rec = Recorder(Vec::new());
+    run_scenario(&model, &code, &s, scenario_options(&s), &mut rec).unwrap();
+    (model, code, rec.0)
+}
+
+#[divan::bench]
+fn navigation_step(bencher: Bencher) {
+    let (_, code, steps) = recorded();
+    let mut frame = code.frame();
+    let n = code.layout.state_len as usize;
+    let mut i = 0;
+    bencher.bench_local(|| {
+        let (state, b) = &steps[i];
+        i = (i + 1) % steps.len();
+        frame[..n].copy_from_slice(state);
+        let cb = &code.behaviours[*b];
+        cb.step.run_loaded(&mut frame).unwrap();
+        black_box(frame[cb.fired as usize]);
+        black_box(&frame);
+    });
+}
+
+/// The inputs of navigation.ha, read from the recorded frame by the layout's slots.
+struct In {
+    p: [f64; 2],
+    goal: [f64; 2],
+    obstacle: [f64; 2],
+    sensed: bool,
+    /// entry(norm(e_ga)).
+    entry: f64,
+}
+
+/// navigation.ha by hand: the first enabled edge (by its index among the behaviour's edges), or
+/// the output. Parameters as in the file.
+#[inline(never)]
+fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
+    let (v0, zeta, c, eps, lambda, d_o, delta, arrive) = (0.05, 10000.0, 0.5, 10.0, 1.0, 0.2, 0.01, 0.01);
+    let e_ga = [x.goal[0] - x.p[0], x.goal[1] - x.p[1]];
+    let e_oa = [x.obstacle[0] - x.p[0], x.obstacle[1] - x.p[1]];
+    let n_ga = e_ga[0].hypot(e_ga[1]);
+    let n_oa = e_oa[0].hypot(e_oa[1]);
+    let k_ga = v0 * (1.0 - (-zeta * n_ga * n_ga).exp()) / n_ga;
+    let u_ga = [k_ga * e_ga[0], k_ga * e_ga[1]];
+    let k_oa = -(c / (n_oa * n_oa + eps)) / n_oa;
+    let u_oa = [k_oa * e_oa[0], k_oa * e_oa[1]];
+    let u_cw = [lambda * u_oa[1], -lambda * u_oa[0]];
+    let u_ccw = [-lambda * u_oa[1], lambda * u_oa[0]];
+    let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+    let at_goal = n_ga < arrive;
+    let on_boundary = x.sensed && (n_oa - d_o).abs() < delta;
+    let too_close = x.sensed && n_oa < d_o - delta;
+    let blocked = dot(u_oa, u_ga) <= 0.0;
+    let progress = n_ga < x.entry;
+    let clear_shot = dot(u_oa, u_ga) > 0.0;
+    let guards: [bool; 4] = match b {
+        0 => [
+            at_goal,
+            on_boundary && blocked && dot(u_cw, u_ga) > 0.0,
+            on_boundary && blocked && dot(u_ccw, u_ga) >= 0.0,
+            too_close,
+        ],
+        1 => [at_goal, on_boundary && dot(u_cw, u_ga) > 0.0, on_boundary, false],
+        2 | 3 => [at_goal, progress && clear_shot, too_close, false],
+        _ => [false; 4],
+    };
+    if let Some(k) = guards.iter().position(|g| *g) {
+        return (k as i32, [0.0; 2]);
+    }
+    let out = match b {
+        0 => u_ga,
+        1 => u_oa,
+        2 => u_cw,
+        3 => u_ccw,
+        _ => [0.0, 0.0],
+    };
+    (-1, out)
+}
+
+#[divan::bench]
+fn navigation_step_native(bencher: Bencher) {
+    let (model, code, steps) = recorded();
+    let slot = |name: &str| code.layout.input[model.inputs.iter().position(|i| i.name == name).unwrap()] as usize;
+    let (sp, sg, so, ss) = (slot("p"), slot("goal"), slot("obstacle"), slot("sensed"));
+    let se = code.layout.entry[0] as usize;
+    let inputs: Vec<(In, usize)> = steps
+        .iter()
+        .map(|(f, b)| {
+            (
+                In {
+                    p: [f[sp], f[sp + 1]],
+                    goal: [f[sg], f[sg + 1]],
+                    obstacle: [f[so], f[so + 1]],
+                    sensed: f[ss] != 0.0,
+                    entry: f[se],
+                },
+                *b,
+            )
+        })
+        .collect();
+    let mut i = 0;
+    bencher.bench_local(|| {
+        let (x, b) = &inputs[i];
+        i = (i + 1) % inputs.len();
+        black_box(native(black_box(*b), black_box(x)));
+    });
+}
+
+/// The whole of simulation I with the hexapod: about 3,300 steps of 10 ms.
+#[divan::bench(sample_count = 10)]
+fn sim1(bencher: Bencher) {
+    let (model, code) = navigation();
+    let s = Scenario::default_sim1();
+    bencher.bench_local(|| {
+        let (_, summary) = run_scenario(&model, &code, &s, scenario_options(&s), &mut Discard).unwrap();
+        black_box(summary.steps)
+    });
+}
