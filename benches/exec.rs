@@ -20,7 +20,11 @@ fn main() {
 }
 
 fn navigation() -> (Model, Compiled) {
-    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/automata/navigation.ha")).unwrap();
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/automata/navigation.ha"
+    ))
+    .unwrap();
     let model = hexa::load(&src, &[]).model.unwrap();
     let code = compile(&model, CompileOptions::default());
     (model, code)
@@ -74,7 +78,8 @@ struct In {
 /// the output. Parameters as in the file.
 #[inline(never)]
 fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
-    let (v0, zeta, c, eps, lambda, d_o, delta, arrive) = (0.05, 10000.0, 0.5, 10.0, 1.0, 0.2, 0.01, 0.01);
+    let (v0, zeta, c, eps, lambda, d_o, delta, arrive) =
+        (0.05, 10000.0, 0.5, 10.0, 1.0, 0.2, 0.01, 0.01);
     let e_ga = [x.goal[0] - x.p[0], x.goal[1] - x.p[1]];
     let e_oa = [x.obstacle[0] - x.p[0], x.obstacle[1] - x.p[1]];
     let n_ga = e_ga[0].hypot(e_ga[1]);
@@ -99,7 +104,12 @@ fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
             on_boundary && blocked && dot(u_ccw, u_ga) >= 0.0,
             too_close,
         ],
-        1 => [at_goal, on_boundary && dot(u_cw, u_ga) > 0.0, on_boundary, false],
+        1 => [
+            at_goal,
+            on_boundary && dot(u_cw, u_ga) > 0.0,
+            on_boundary,
+            false,
+        ],
         2 | 3 => [at_goal, progress && clear_shot, too_close, false],
         _ => [false; 4],
     };
@@ -119,7 +129,9 @@ fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
 #[divan::bench]
 fn navigation_step_native(bencher: Bencher) {
     let (model, code, steps) = recorded();
-    let slot = |name: &str| code.layout.input[model.inputs.iter().position(|i| i.name == name).unwrap()] as usize;
+    let slot = |name: &str| {
+        code.layout.input[model.inputs.iter().position(|i| i.name == name).unwrap()] as usize
+    };
     let (sp, sg, so, ss) = (slot("p"), slot("goal"), slot("obstacle"), slot("sensed"));
     let se = code.layout.entry[0] as usize;
     let inputs: Vec<(In, usize)> = steps
@@ -151,7 +163,8 @@ fn sim1(bencher: Bencher) {
     let (model, code) = navigation();
     let s = Scenario::default_sim1();
     bencher.bench_local(|| {
-        let (_, summary) = run_scenario(&model, &code, &s, scenario_options(&s), &mut Discard).unwrap();
+        let (_, summary) =
+            run_scenario(&model, &code, &s, scenario_options(&s), &mut Discard).unwrap();
         black_box(summary.steps)
     });
 }

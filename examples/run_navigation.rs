@@ -21,7 +21,9 @@ impl Observer<PlantState> for Transitions<'_> {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
-    let path = args.next().unwrap_or_else(|| "automata/navigation.ha".into());
+    let path = args
+        .next()
+        .unwrap_or_else(|| "automata/navigation.ha".into());
     let scenario = match args.next() {
         Some(p) => Scenario::from_toml(&std::fs::read_to_string(p)?).map_err(|e| e.to_string())?,
         None => Scenario::default_sim1(),
@@ -29,12 +31,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let src = std::fs::read_to_string(&path)?;
     let loaded = hexa::load(&src, &[]);
     if loaded.has_errors() {
-        eprint!("{}", hexa::diag::render_human(&loaded.diagnostics, &path, &src, false));
+        eprint!(
+            "{}",
+            hexa::diag::render_human(&loaded.diagnostics, &path, &src, false)
+        );
         return Err("the automaton has errors".into());
     }
     let model = loaded.model.ok_or("no model")?;
     let code = compile(&model, CompileOptions::default());
-    let (_, summary) = run_scenario(&model, &code, &scenario, scenario_options(&scenario), &mut Transitions(&model))?;
-    println!("ended: {:?} at t = {:.3} s after {} steps", summary.end, summary.t_end_s, summary.steps);
+    let (_, summary) = run_scenario(
+        &model,
+        &code,
+        &scenario,
+        scenario_options(&scenario),
+        &mut Transitions(&model),
+    )?;
+    println!(
+        "ended: {:?} at t = {:.3} s after {} steps",
+        summary.end, summary.t_end_s, summary.steps
+    );
     Ok(())
 }

@@ -477,7 +477,9 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// The first enabled edge of the current behaviour at the current frame.
     fn enabled(&mut self) -> Result<Option<EdgeId>, ExecError> {
         let b = &self.code.behaviours[self.behaviour.index()];
-        b.guards.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
+        b.guards
+            .run_loaded(&mut self.frame)
+            .map_err(|t| self.trap(t))?;
         let k = self.frame[b.fired as usize];
         Ok(if k < 0.0 {
             None
@@ -489,7 +491,9 @@ impl<'m, P: Plant> Executor<'m, P> {
     fn fire(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
         let from = self.behaviour;
         let edge = &self.code.edges[e.index()];
-        edge.resets.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
+        edge.resets
+            .run_loaded(&mut self.frame)
+            .map_err(|t| self.trap(t))?;
         self.behaviour = edge.target;
         self.dwell = 0.0;
         self.set_clock();
@@ -537,7 +541,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         let mut jumps = 0u32;
         loop {
             let b = &self.code.behaviours[self.behaviour.index()];
-            b.step.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
+            b.step
+                .run_loaded(&mut self.frame)
+                .map_err(|t| self.trap(t))?;
             let k = self.frame[b.fired as usize];
             if k < 0.0 {
                 return Ok(self.read_command());
@@ -599,7 +605,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
         for d in b.step_ders.iter().flatten() {
             let s = d.slot as usize;
-            zero &= self.frame[s..s + d.width as usize].iter().all(|x| *x == 0.0);
+            zero &= self.frame[s..s + d.width as usize]
+                .iter()
+                .all(|x| *x == 0.0);
         }
         (cmd, zero && b.edges.is_empty())
     }
@@ -610,7 +618,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.frame[self.code.layout.time as usize] = t;
         self.frame[self.code.layout.dwell as usize] = dwell;
         let b = &self.code.behaviours[self.behaviour.index()];
-        b.flows.run_loaded(&mut self.frame).map_err(|tr| self.trap(tr))?;
+        b.flows
+            .run_loaded(&mut self.frame)
+            .map_err(|tr| self.trap(tr))?;
         let vstart = self.vars.start;
         let k = &mut self.scratch.k[which];
         k.iter_mut().for_each(|x| *x = 0.0);
@@ -785,7 +795,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.set_clock();
                 // Invariants at the new state: a failure with no edge enabled blocks.
                 let b = &self.code.behaviours[self.behaviour.index()];
-                b.invariant.run_loaded(&mut self.frame).map_err(|t| self.trap(t))?;
+                b.invariant
+                    .run_loaded(&mut self.frame)
+                    .map_err(|t| self.trap(t))?;
                 let holds = self.frame[b.holds as usize] != 0.0;
                 let before = self.summary.events;
                 if !holds && self.enabled()?.is_none() {

@@ -359,35 +359,38 @@ impl<'m> Ctx<'m> {
     fn guards(
         &mut self,
         edges: &[EdgeId],
-        flows: Option<(&'m BehaviourInfo, BehaviourId, &mut Option<(Vec<Out>, Vec<Option<Out>>)>)>,
+        flows: Option<(
+            &'m BehaviourInfo,
+            BehaviourId,
+            &mut Option<(Vec<Out>, Vec<Option<Out>>)>,
+        )>,
     ) -> (Code, Slot) {
         let model = self.model;
         let mut p = self.program(0.0);
         let fired = p.temp(1);
-        let mut patch = Vec::new();
+        let mut to_end = Vec::new();
         for (k, &e) in edges.iter().enumerate() {
-            p.ops.push(Op::Const(fired, k as f64));
             let guard = &model.edges[e.index()].guard;
             p.site_context = Some((SiteContext::Guard(e), guard.span, guard));
-            match p.lower(guard) {
-                V::K(Value::Bool(false)) => {}
-                v => {
-                    let s = p.slot_of(v);
-                    patch.push(p.ops.len());
-                    p.ops.push(Op::JumpIfTrue(s, 0));
-                }
-            }
+            let mut falses = Vec::new();
+            let cse = p.cse.clone();
+            let names = p.names.clone();
+            p.cond(guard, &mut falses);
+            p.ops.push(Op::Const(fired, k as f64));
+            to_end.push(p.ops.len());
+            p.ops.push(Op::Jump(0));
+            // What the guard's later conjuncts computed is not known when it failed early.
+            p.cse = cse;
+            p.names = names;
+            let next = p.ops.len() as u32;
+            p.patch(&falses, next);
         }
         p.ops.push(Op::Const(fired, -1.0));
         if let Some((b, bid, parts)) = flows {
             *parts = Some(p.flows(b, bid));
         }
         let end = p.ops.len() as u32;
-        for i in patch {
-            if let Op::JumpIfTrue(s, _) = p.ops[i] {
-                p.ops[i] = Op::JumpIfTrue(s, end);
-            }
-        }
+        p.patch(&to_end, end);
         (p.finish(), fired)
     }
 
@@ -472,12 +475,87 @@ impl<'c, 'm> Prog<'c, 'm> {
         let offset = (start + self.pre.len()) as u32;
         let mut ops = self.prefix;
         ops.extend(self.pre);
-        ops.extend(self.ops.into_iter().map(|op| match op {
-            Op::JumpIfTrue(s, to) => Op::JumpIfTrue(s, to + offset),
-            Op::JumpIfFalse(s, to) => Op::JumpIfFalse(s, to + offset),
-            op => op,
-        }));
+        ops.extend(
+            self.ops
+                .into_iter()
+                .map(|op| retarget(op, |to| to + offset)),
+        );
         Code { ops, start }
+    }
+
+    /// Points the jumps at `at` (indices into `ops`) to `to`.
+    fn patch(&mut self, at: &[usize], to: u32) {
+        for &i in at {
+            self.ops[i] = retarget(self.ops[i], |_| to);
+        }
+    }
+
+    /// Emits a jump (to be patched, its index pushed on `falses`) taken when the boolean `e` is
+    /// false, and falls through when it holds: conjunctions become a row of fused
+    /// compare-and-branch ops, with `and`'s short circuit as control flow.
+    fn cond(&mut self, e: &'m TExpr, falses: &mut Vec<usize>) {
+        let model = self.cx.model;
+        match &e.kind {
+            TExprKind::Binary(BinaryOp::And, a, b) => {
+                self.cond(a, falses);
+                self.cond(b, falses);
+            }
+            TExprKind::Guard(g) => self.cond(&model.guards[g.index()].value, falses),
+            TExprKind::Let(l) => self.cond(&model.lets[l.index()].value, falses),
+            TExprKind::Binary(
+                op @ (BinaryOp::Lt
+                | BinaryOp::Le
+                | BinaryOp::Gt
+                | BinaryOp::Ge
+                | BinaryOp::Eq
+                | BinaryOp::Ne),
+                a,
+                b,
+            ) => {
+                let (l, r) = (self.lower(a), self.lower(b));
+                if let (V::K(_), V::K(_)) = (l, r) {
+                    let v = self.lower(e);
+                    return self.cond_value(v, falses);
+                }
+                let cmp = match op {
+                    BinaryOp::Lt => vm::Cmp::Lt,
+                    BinaryOp::Le => vm::Cmp::Le,
+                    BinaryOp::Gt => vm::Cmp::Gt,
+                    BinaryOp::Ge => vm::Cmp::Ge,
+                    BinaryOp::Eq => vm::Cmp::Eq,
+                    _ => vm::Cmp::Ne,
+                };
+                let (sl, sr) = (self.slot_of(l), self.slot_of(r));
+                let site = self.site(Some(e.span));
+                falses.push(self.ops.len());
+                self.ops.push(Op::Branch(cmp, sl, sr, self.tol, site, 0));
+            }
+            TExprKind::Within(a, b, t) => {
+                let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
+                let (sx, sy, sw) = (self.slot_of(x), self.slot_of(y), self.slot_of(w));
+                let site = self.site(Some(e.span));
+                falses.push(self.ops.len());
+                self.ops.push(Op::BranchWithin(sx, sy, sw, site, 0));
+            }
+            _ => {
+                let v = self.lower(e);
+                self.cond_value(v, falses)
+            }
+        }
+    }
+
+    fn cond_value(&mut self, v: V, falses: &mut Vec<usize>) {
+        match v {
+            V::K(Value::Bool(true)) => {}
+            V::K(_) => {
+                falses.push(self.ops.len());
+                self.ops.push(Op::Jump(0));
+            }
+            V::S(s) => {
+                falses.push(self.ops.len());
+                self.ops.push(Op::JumpIfFalse(s, 0));
+            }
+        }
     }
 
     fn temp(&mut self, w: u8) -> Slot {
@@ -502,7 +580,11 @@ impl<'c, 'm> Prog<'c, 'm> {
         }
         let mut ders = vec![None; model.vars.len()];
         for flow in &b.flows {
-            self.site_context = Some((SiteContext::Flow(bid, flow.var), flow.value.span, &flow.value));
+            self.site_context = Some((
+                SiteContext::Flow(bid, flow.var),
+                flow.value.span,
+                &flow.value,
+            ));
             let v = self.lower(&flow.value);
             ders[flow.var.index()] = Some(self.materialize(v, flow.value.ty));
         }
@@ -875,6 +957,18 @@ impl<'c, 'm> Prog<'c, 'm> {
                 }
             }
         }
+    }
+}
+
+/// `op` with its jump target mapped through `f` (other ops unchanged).
+fn retarget(op: Op, f: impl Fn(u32) -> u32) -> Op {
+    match op {
+        Op::JumpIfTrue(s, to) => Op::JumpIfTrue(s, f(to)),
+        Op::JumpIfFalse(s, to) => Op::JumpIfFalse(s, f(to)),
+        Op::Jump(to) => Op::Jump(f(to)),
+        Op::Branch(c, a, b, tol, site, to) => Op::Branch(c, a, b, tol, site, f(to)),
+        Op::BranchWithin(a, b, t, site, to) => Op::BranchWithin(a, b, t, site, f(to)),
+        op => op,
     }
 }
 

@@ -14,6 +14,32 @@ pub struct Trap {
     pub site: u32,
 }
 
+/// An ordering or equality test, for the fused compare-and-branch op.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cmp {
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+}
+
+impl Cmp {
+    /// Whether `x cmp y` holds, relaxed by `tol` for orderings.
+    #[inline(always)]
+    pub fn holds(self, x: f64, y: f64, tol: f64) -> bool {
+        match self {
+            Cmp::Lt => x < y + tol,
+            Cmp::Le => x <= y + tol,
+            Cmp::Gt => x > y - tol,
+            Cmp::Ge => x >= y - tol,
+            Cmp::Eq => x == y,
+            Cmp::Ne => x != y,
+        }
+    }
+}
+
 /// One instruction. `d` is the destination slot; vec2 destinations write `d` and `d + 1`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Op {
@@ -50,6 +76,12 @@ pub enum Op {
     /// Jump to op index when the slot is 0 / is not 0.
     JumpIfFalse(Slot, u32),
     JumpIfTrue(Slot, u32),
+    Jump(u32),
+    /// Jump to the op index unless `a cmp b` (relaxed by `tol`) holds; traps at `site` when an
+    /// operand is not finite. A guard's conjunctions compile to a row of these.
+    Branch(Cmp, Slot, Slot, f64, u32, u32),
+    /// Jump to the op index unless |a − b| < tol (slots a, b, tol); traps like `Within`.
+    BranchWithin(Slot, Slot, Slot, u32, u32),
     Abs(Slot, Slot),
     Sqrt(Slot, Slot),
     Exp(Slot, Slot),
@@ -102,6 +134,9 @@ impl Op {
                 | Op::Or(..)
                 | Op::JumpIfFalse(..)
                 | Op::JumpIfTrue(..)
+                | Op::Jump(..)
+                | Op::Branch(..)
+                | Op::BranchWithin(..)
                 | Op::CheckFinite(..)
                 | Op::Const(..)
                 | Op::Copy(..)
@@ -196,6 +231,30 @@ pub fn run_from(code: &[Op], start: usize, frame: &mut [f64]) -> Result<(), Trap
             }
             Op::JumpIfTrue(c, to) => {
                 if r!(c) != 0.0 {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::Jump(to) => {
+                pc = to as usize;
+                continue;
+            }
+            Op::Branch(cmp, a, c, tol, site, to) => {
+                let (x, y) = (r!(a), r!(c));
+                if !(x.is_finite() && y.is_finite()) {
+                    return Err(Trap { site });
+                }
+                if !cmp.holds(x, y, tol) {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::BranchWithin(a, c, t, site, to) => {
+                let (x, y, w) = (r!(a), r!(c), r!(t));
+                if !(x.is_finite() && y.is_finite() && w.is_finite()) {
+                    return Err(Trap { site });
+                }
+                if (x - y).abs() >= w {
                     pc = to as usize;
                     continue;
                 }
