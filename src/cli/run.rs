@@ -12,7 +12,7 @@ use hexa::exec::{
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
-use hexa::sema::model::{Model, Port, Value};
+use hexa::sema::model::{Model, Value};
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::syntax::ast::Type;
 use hexa::world::scenario::{ParamValue, Scenario};
@@ -789,9 +789,7 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
         if o.trace.is_some() {
             let velocity = command_velocity(&r.command);
             o.row.clear();
-            for x in [r.t_s] {
-                o.row.push(fmt(x));
-            }
+            o.row.push(fmt(r.t_s));
             o.row.push(o.model.behaviours[b].name.clone());
             for x in [
                 reference[0],
@@ -860,9 +858,4 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
 
 fn command_velocity(c: &Command) -> [f64; 2] {
     c.reference_velocity.unwrap_or([0.0, 0.0])
-}
-
-#[allow(dead_code)]
-fn port_used(model: &Model, port: Port) -> bool {
-    model.input_for(port).is_some() || model.output_for(port).is_some()
 }

@@ -236,9 +236,7 @@ impl Zeno {
             return None;
         }
         self.events += 1;
-        let Some(last_t) = self.last_t.replace(tr.t_s) else {
-            return None;
-        };
+        let last_t = self.last_t.replace(tr.t_s)?;
         let d = tr.t_s - last_t;
         if d <= 0.0 {
             // Jumps at one instant are the instantaneous-cycle rule's business.
