@@ -422,7 +422,8 @@ impl<'a> RunObserver<'a> {
             && self.progress_allowed
             && self.started.elapsed().as_secs_f64() > 1.0
         {
-            let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64);
+            let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
+                .with_elapsed(self.started.elapsed());
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
