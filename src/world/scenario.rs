@@ -320,19 +320,6 @@ impl ScenarioError {
     }
 }
 
-/// 1-based line and column (in characters) of a byte offset.
-fn line_column(src: &str, offset: usize) -> (usize, usize) {
-    let mut offset = offset.min(src.len());
-    while !src.is_char_boundary(offset) {
-        offset -= 1;
-    }
-    let before = &src[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = src[line_start..offset].chars().count() + 1;
-    (line, column)
-}
-
 fn dist(p: [f64; 2], q: [f64; 2]) -> f64 {
     (p[0] - q[0]).hypot(p[1] - q[1])
 }
@@ -349,7 +336,7 @@ impl Ctx<'_> {
         key_path: &str,
         message: impl Into<String>,
     ) -> ScenarioError {
-        let (line, column) = line_column(self.src, span.start);
+        let (line, column) = crate::diag::line_col(self.src, span.start);
         ScenarioError {
             kind,
             line,
