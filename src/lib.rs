@@ -6,6 +6,7 @@
 //! kinematics), `world` (scenarios, obstacles, the sensor) and `plot` (SVG drawings). `diag` is the
 //! plain-data diagnostic every phase reports. Only the binary does I/O.
 
+pub mod analysis;
 pub mod diag;
 pub mod exec;
 pub mod ir;

@@ -1,0 +1,736 @@
+//! One interpreter of `ir::vm::Op` for every value domain the checker uses.
+//!
+//! The compiled code is run on a frame of `V: Val` instead of `f64`: intervals (for proofs),
+//! dual numbers over `f64` (for gradients and the direction of a flow at a surface) and dual
+//! numbers over intervals (for bounds on how fast a guard quantity changes). Booleans are
+//! three-valued ([`Tri`]); a `JumpIfFalse`/`JumpIfTrue` on an unknown condition does not jump, so
+//! the right side of `and`/`or` is evaluated and `Op::And`/`Op::Or` combine the two.
+//!
+//! Every comparison is turned into a *surface function* `s` (for `a < b`, `s = a − b`; for the
+//! fat guard `|a − b| < d`, `s = |a − b| − d`, which covers both band edges) and handed to a
+//! [`Hooks`] implementation, which decides its truth and may record it. Where the exact machine
+//! would trap (a non-finite operand), the hook is told and decides whether to go on.
+
+use super::interval::{Interval, Tri};
+use crate::ir::vm::Op;
+
+/// The arithmetic a value domain provides.
+pub trait Val: Copy + std::fmt::Debug {
+    fn konst(x: f64) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn div(self, o: Self) -> Self;
+    fn pow(self, o: Self) -> Self;
+    fn neg(self) -> Self;
+    fn abs(self) -> Self;
+    fn sqrt(self) -> Self;
+    fn exp(self) -> Self;
+    fn ln(self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn tan(self) -> Self;
+    fn sign(self) -> Self;
+    fn atan2(self, x: Self) -> Self;
+    fn min(self, o: Self) -> Self;
+    fn max(self, o: Self) -> Self;
+    fn hypot(self, o: Self) -> Self {
+        self.mul(self).add(o.mul(o)).sqrt()
+    }
+    /// The truth of a boolean slot (0 false, otherwise true).
+    fn truth(self) -> Tri;
+    fn boolean(t: Tri) -> Self;
+    fn maybe_nonfinite(self) -> bool;
+    /// Whether `self < o` (for choosing a branch of min, max, abs in derivatives).
+    fn less(self, o: Self) -> Tri;
+    /// A value that covers both (for an undecided branch).
+    fn hull(self, o: Self) -> Self;
+}
+
+impl Val for f64 {
+    fn konst(x: f64) -> f64 {
+        x
+    }
+    fn add(self, o: f64) -> f64 {
+        self + o
+    }
+    fn sub(self, o: f64) -> f64 {
+        self - o
+    }
+    fn mul(self, o: f64) -> f64 {
+        self * o
+    }
+    fn div(self, o: f64) -> f64 {
+        self / o
+    }
+    fn pow(self, o: f64) -> f64 {
+        if o == 2.0 {
+            self * self
+        } else {
+            self.powf(o)
+        }
+    }
+    fn neg(self) -> f64 {
+        -self
+    }
+    fn abs(self) -> f64 {
+        f64::abs(self)
+    }
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    fn exp(self) -> f64 {
+        f64::exp(self)
+    }
+    fn ln(self) -> f64 {
+        f64::ln(self)
+    }
+    fn sin(self) -> f64 {
+        f64::sin(self)
+    }
+    fn cos(self) -> f64 {
+        f64::cos(self)
+    }
+    fn tan(self) -> f64 {
+        f64::tan(self)
+    }
+    fn sign(self) -> f64 {
+        if self > 0.0 {
+            1.0
+        } else if self < 0.0 {
+            -1.0
+        } else {
+            self
+        }
+    }
+    fn atan2(self, x: f64) -> f64 {
+        f64::atan2(self, x)
+    }
+    fn min(self, o: f64) -> f64 {
+        if self.is_nan() || o.is_nan() {
+            f64::NAN
+        } else {
+            f64::min(self, o)
+        }
+    }
+    fn max(self, o: f64) -> f64 {
+        if self.is_nan() || o.is_nan() {
+            f64::NAN
+        } else {
+            f64::max(self, o)
+        }
+    }
+    fn hypot(self, o: f64) -> f64 {
+        f64::hypot(self, o)
+    }
+    fn truth(self) -> Tri {
+        Tri::from_bool(self != 0.0)
+    }
+    fn boolean(t: Tri) -> f64 {
+        match t {
+            Tri::True => 1.0,
+            _ => 0.0,
+        }
+    }
+    fn maybe_nonfinite(self) -> bool {
+        !self.is_finite()
+    }
+    fn less(self, o: f64) -> Tri {
+        Tri::from_bool(self < o)
+    }
+    fn hull(self, _: f64) -> f64 {
+        self
+    }
+}
+
+impl Val for Interval {
+    fn konst(x: f64) -> Interval {
+        Interval::point(x)
+    }
+    fn add(self, o: Self) -> Self {
+        Interval::add(self, o)
+    }
+    fn sub(self, o: Self) -> Self {
+        Interval::sub(self, o)
+    }
+    fn mul(self, o: Self) -> Self {
+        Interval::mul(self, o)
+    }
+    fn div(self, o: Self) -> Self {
+        Interval::div(self, o)
+    }
+    fn pow(self, o: Self) -> Self {
+        Interval::pow(self, o)
+    }
+    fn neg(self) -> Self {
+        Interval::neg(self)
+    }
+    fn abs(self) -> Self {
+        Interval::abs(self)
+    }
+    fn sqrt(self) -> Self {
+        Interval::sqrt(self)
+    }
+    fn exp(self) -> Self {
+        Interval::exp(self)
+    }
+    fn ln(self) -> Self {
+        Interval::ln(self)
+    }
+    fn sin(self) -> Self {
+        Interval::sin(self)
+    }
+    fn cos(self) -> Self {
+        Interval::cos(self)
+    }
+    fn tan(self) -> Self {
+        Interval::tan(self)
+    }
+    fn sign(self) -> Self {
+        Interval::sign(self)
+    }
+    fn atan2(self, x: Self) -> Self {
+        Interval::atan2(self, x)
+    }
+    fn min(self, o: Self) -> Self {
+        Interval::min(self, o)
+    }
+    fn max(self, o: Self) -> Self {
+        Interval::max(self, o)
+    }
+    fn hypot(self, o: Self) -> Self {
+        Interval::hypot(self, o)
+    }
+    fn truth(self) -> Tri {
+        if self.nan {
+            Tri::Unknown
+        } else if self.lo == 0.0 && self.hi == 0.0 {
+            Tri::False
+        } else if !self.contains(0.0) {
+            Tri::True
+        } else {
+            Tri::Unknown
+        }
+    }
+    fn boolean(t: Tri) -> Self {
+        match t {
+            Tri::False => Interval::point(0.0),
+            Tri::True => Interval::point(1.0),
+            Tri::Unknown => Interval::new(0.0, 1.0),
+        }
+    }
+    fn maybe_nonfinite(self) -> bool {
+        Interval::maybe_nonfinite(&self)
+    }
+    fn less(self, o: Self) -> Tri {
+        super::interval::lt(self, o)
+    }
+    fn hull(self, o: Self) -> Self {
+        Interval::hull(self, o)
+    }
+}
+
+/// A dual number: a value and its derivative along one direction (forward mode).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual<S> {
+    pub v: S,
+    pub d: S,
+}
+
+impl<S: Val> Dual<S> {
+    pub fn new(v: S, d: S) -> Self {
+        Dual { v, d }
+    }
+    fn k(x: S) -> Self {
+        Dual {
+            v: x,
+            d: S::konst(0.0),
+        }
+    }
+    fn chain(self, v: S, dv: S) -> Self {
+        Dual {
+            v,
+            d: dv.mul(self.d),
+        }
+    }
+    fn pick(c: Tri, a: Self, b: Self) -> Self {
+        match c {
+            Tri::True => a,
+            Tri::False => b,
+            Tri::Unknown => Dual {
+                v: a.v.hull(b.v),
+                d: a.d.hull(b.d),
+            },
+        }
+    }
+}
+
+impl<S: Val> Val for Dual<S> {
+    fn konst(x: f64) -> Self {
+        Dual::k(S::konst(x))
+    }
+    fn add(self, o: Self) -> Self {
+        Dual::new(self.v.add(o.v), self.d.add(o.d))
+    }
+    fn sub(self, o: Self) -> Self {
+        Dual::new(self.v.sub(o.v), self.d.sub(o.d))
+    }
+    fn mul(self, o: Self) -> Self {
+        Dual::new(self.v.mul(o.v), self.d.mul(o.v).add(self.v.mul(o.d)))
+    }
+    fn div(self, o: Self) -> Self {
+        let q = self.v.div(o.v);
+        // (a/b)' = (a' − q b') / b
+        Dual::new(q, self.d.sub(q.mul(o.d)).div(o.v))
+    }
+    fn pow(self, o: Self) -> Self {
+        let p = self.v.pow(o.v);
+        // d(x^y) = y x^(y−1) dx + x^y ln(x) dy; the second term only when y varies.
+        let one = S::konst(1.0);
+        let dx = o.v.mul(self.v.pow(o.v.sub(one))).mul(self.d);
+        let dy_zero = matches!(o.d.less(S::konst(0.0)), Tri::False)
+            && matches!(S::konst(0.0).less(o.d), Tri::False);
+        let d = if dy_zero {
+            dx
+        } else {
+            dx.add(p.mul(self.v.ln()).mul(o.d))
+        };
+        Dual::new(p, d)
+    }
+    fn neg(self) -> Self {
+        Dual::new(self.v.neg(), self.d.neg())
+    }
+    fn abs(self) -> Self {
+        self.chain(self.v.abs(), self.v.sign())
+    }
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        self.chain(r, S::konst(0.5).div(r))
+    }
+    fn exp(self) -> Self {
+        let e = self.v.exp();
+        self.chain(e, e)
+    }
+    fn ln(self) -> Self {
+        self.chain(self.v.ln(), S::konst(1.0).div(self.v))
+    }
+    fn sin(self) -> Self {
+        self.chain(self.v.sin(), self.v.cos())
+    }
+    fn cos(self) -> Self {
+        self.chain(self.v.cos(), self.v.sin().neg())
+    }
+    fn tan(self) -> Self {
+        let t = self.v.tan();
+        self.chain(t, S::konst(1.0).add(t.mul(t)))
+    }
+    fn sign(self) -> Self {
+        Dual::k(self.v.sign())
+    }
+    fn atan2(self, x: Self) -> Self {
+        let r2 = x.v.mul(x.v).add(self.v.mul(self.v));
+        let d = x.v.mul(self.d).sub(self.v.mul(x.d)).div(r2);
+        Dual::new(self.v.atan2(x.v), d)
+    }
+    fn min(self, o: Self) -> Self {
+        let v = self.v.min(o.v);
+        let c = self.v.less(o.v);
+        Dual {
+            v,
+            ..Dual::pick(c, self, o)
+        }
+    }
+    fn max(self, o: Self) -> Self {
+        let v = self.v.max(o.v);
+        let c = o.v.less(self.v);
+        Dual {
+            v,
+            ..Dual::pick(c, self, o)
+        }
+    }
+    fn hypot(self, o: Self) -> Self {
+        let h = self.v.hypot(o.v);
+        let d = self.v.mul(self.d).add(o.v.mul(o.d)).div(h);
+        Dual::new(h, d)
+    }
+    fn truth(self) -> Tri {
+        self.v.truth()
+    }
+    fn boolean(t: Tri) -> Self {
+        Dual::k(S::boolean(t))
+    }
+    fn maybe_nonfinite(self) -> bool {
+        self.v.maybe_nonfinite()
+    }
+    fn less(self, o: Self) -> Tri {
+        self.v.less(o.v)
+    }
+    fn hull(self, o: Self) -> Self {
+        Dual::new(self.v.hull(o.v), self.d.hull(o.d))
+    }
+}
+
+/// The kind of a comparison, after it is turned into a surface function `s`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cmp {
+    /// true iff s < 0 (`<`, `>`, and `within` with s = |a − b| − d).
+    Neg,
+    /// true iff s ≤ 0 (`<=`, `>=`).
+    NonPos,
+    /// true iff s = 0 (`==`).
+    Zero,
+    /// true iff s ≠ 0 (`!=`).
+    NonZero,
+}
+
+impl Cmp {
+    /// The exact truth for a real s.
+    pub fn holds(self, s: f64) -> bool {
+        match self {
+            Cmp::Neg => s < 0.0,
+            Cmp::NonPos => s <= 0.0,
+            Cmp::Zero => s == 0.0,
+            Cmp::NonZero => s != 0.0,
+        }
+    }
+
+    /// The truth over an interval of s.
+    pub fn on_interval(self, s: Interval) -> Tri {
+        if s.nan {
+            return Tri::Unknown;
+        }
+        let t = |b: bool| Tri::from_bool(b);
+        match self {
+            Cmp::Neg if s.hi < 0.0 => t(true),
+            Cmp::Neg if s.lo >= 0.0 => t(false),
+            Cmp::NonPos if s.hi <= 0.0 => t(true),
+            Cmp::NonPos if s.lo > 0.0 => t(false),
+            Cmp::Zero if s.lo == 0.0 && s.hi == 0.0 => t(true),
+            Cmp::Zero if !s.contains(0.0) => t(false),
+            Cmp::NonZero if !s.contains(0.0) => t(true),
+            Cmp::NonZero if s.lo == 0.0 && s.hi == 0.0 => t(false),
+            _ => Tri::Unknown,
+        }
+    }
+}
+
+/// What the interpreter asks of the domain at comparisons and would-be traps.
+pub trait Hooks<V> {
+    /// The truth of the comparison at op index `pc` with surface value `s`.
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: V) -> Tri;
+    /// A value checked at `site` may be non-finite; return false to stop the run there.
+    fn trap(&mut self, _pc: usize, _site: u32) -> bool {
+        false
+    }
+}
+
+/// Hooks that decide comparisons by the value alone and stop at a would-be trap.
+pub struct Plain;
+
+impl Hooks<Interval> for Plain {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: Interval) -> Tri {
+        cmp.on_interval(s)
+    }
+}
+
+impl Hooks<Dual<Interval>> for Plain {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<Interval>) -> Tri {
+        cmp.on_interval(s.v)
+    }
+}
+
+impl Hooks<f64> for Plain {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: f64) -> Tri {
+        Tri::from_bool(cmp.holds(s))
+    }
+}
+
+/// The run stopped where the exact machine would trap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stopped {
+    pub pc: usize,
+    pub site: u32,
+}
+
+/// Runs `code` on `frame` in the domain `V`.
+pub fn run<V: Val, H: Hooks<V>>(
+    code: &[Op],
+    frame: &mut [V],
+    hooks: &mut H,
+) -> Result<(), Stopped> {
+    let mut pc = 0usize;
+    let f = frame;
+    macro_rules! r {
+        ($s:expr) => {
+            f[$s as usize]
+        };
+    }
+    macro_rules! w2 {
+        ($d:expr, $x:expr, $y:expr) => {{
+            let (x, y) = ($x, $y);
+            f[$d as usize] = x;
+            f[$d as usize + 1] = y;
+        }};
+    }
+    while pc < code.len() {
+        macro_rules! cmp {
+            ($d:expr, $site:expr, $kind:expr, $s:expr, $ops:expr) => {{
+                if $ops.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, $site) {
+                    return Err(Stopped { pc, site: $site });
+                }
+                let t = hooks.decide(pc, $kind, $s);
+                r!($d) = V::boolean(t);
+            }};
+        }
+        match code[pc] {
+            Op::Const(d, v) => r!(d) = V::konst(v),
+            Op::Copy(d, a) => r!(d) = r!(a),
+            Op::Add(d, a, c) => r!(d) = r!(a).add(r!(c)),
+            Op::Sub(d, a, c) => r!(d) = r!(a).sub(r!(c)),
+            Op::Mul(d, a, c) => r!(d) = r!(a).mul(r!(c)),
+            Op::Div(d, a, c) => r!(d) = r!(a).div(r!(c)),
+            Op::Pow(d, a, c) => r!(d) = r!(a).pow(r!(c)),
+            Op::Neg(d, a) => r!(d) = r!(a).neg(),
+            Op::Add2(d, a, c) => w2!(d, r!(a).add(r!(c)), r!(a + 1).add(r!(c + 1))),
+            Op::Sub2(d, a, c) => w2!(d, r!(a).sub(r!(c)), r!(a + 1).sub(r!(c + 1))),
+            Op::Scale2(d, s, v) => w2!(d, r!(s).mul(r!(v)), r!(s).mul(r!(v + 1))),
+            Op::Div2(d, v, s) => w2!(d, r!(v).div(r!(s)), r!(v + 1).div(r!(s))),
+            Op::Neg2(d, a) => w2!(d, r!(a).neg(), r!(a + 1).neg()),
+            Op::Not(d, a) => r!(d) = V::boolean(r!(a).truth().not()),
+            Op::And(d, a, c) => r!(d) = V::boolean(r!(a).truth().and(r!(c).truth())),
+            Op::Or(d, a, c) => r!(d) = V::boolean(r!(a).truth().or(r!(c).truth())),
+            Op::Lt(d, a, c, tol, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::Neg, x.sub(y.add(V::konst(tol))), [x, y])
+            }
+            Op::Le(d, a, c, tol, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::NonPos, x.sub(y.add(V::konst(tol))), [x, y])
+            }
+            Op::Gt(d, a, c, tol, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::Neg, y.sub(V::konst(tol)).sub(x), [x, y])
+            }
+            Op::Ge(d, a, c, tol, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::NonPos, y.sub(V::konst(tol)).sub(x), [x, y])
+            }
+            Op::Eq(d, a, c, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::Zero, x.sub(y), [x, y])
+            }
+            Op::Ne(d, a, c, site) => {
+                let (x, y) = (r!(a), r!(c));
+                cmp!(d, site, Cmp::NonZero, x.sub(y), [x, y])
+            }
+            Op::Within(d, a, c, t, site) => {
+                let (x, y, wd) = (r!(a), r!(c), r!(t));
+                cmp!(d, site, Cmp::Neg, x.sub(y).abs().sub(wd), [x, y, wd])
+            }
+            Op::JumpIfFalse(c, to) => {
+                if r!(c).truth() == Tri::False {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::JumpIfTrue(c, to) => {
+                if r!(c).truth() == Tri::True {
+                    pc = to as usize;
+                    continue;
+                }
+            }
+            Op::Abs(d, a) => r!(d) = r!(a).abs(),
+            Op::Sqrt(d, a) => r!(d) = r!(a).sqrt(),
+            Op::Exp(d, a) => r!(d) = r!(a).exp(),
+            Op::Ln(d, a) => r!(d) = r!(a).ln(),
+            Op::Sin(d, a) => r!(d) = r!(a).sin(),
+            Op::Cos(d, a) => r!(d) = r!(a).cos(),
+            Op::Tan(d, a) => r!(d) = r!(a).tan(),
+            Op::Sign(d, a) => r!(d) = r!(a).sign(),
+            Op::Atan2(d, y, x) => r!(d) = r!(y).atan2(r!(x)),
+            Op::Min(d, a, c) => r!(d) = r!(a).min(r!(c)),
+            Op::Max(d, a, c) => r!(d) = r!(a).max(r!(c)),
+            Op::Clamp(d, x, lo, hi) => r!(d) = r!(lo).max(r!(x).min(r!(hi))),
+            Op::Norm(d, v) => r!(d) = r!(v).hypot(r!(v + 1)),
+            Op::Dot(d, a, c) => r!(d) = r!(a).mul(r!(c)).add(r!(a + 1).mul(r!(c + 1))),
+            Op::Cross(d, a, c) => r!(d) = r!(a).mul(r!(c + 1)).sub(r!(a + 1).mul(r!(c))),
+            Op::Dist(d, a, c) => r!(d) = r!(a).sub(r!(c)).hypot(r!(a + 1).sub(r!(c + 1))),
+            Op::Unit(d, v) => {
+                let (x, y) = (r!(v), r!(v + 1));
+                let n = x.hypot(y);
+                w2!(d, x.div(n), y.div(n))
+            }
+            Op::Angle(d, v) => r!(d) = r!(v + 1).atan2(r!(v)),
+            Op::Rotate(d, v, a) => {
+                let (s, c) = (r!(a).sin(), r!(a).cos());
+                let (x, y) = (r!(v), r!(v + 1));
+                w2!(d, c.mul(x).sub(s.mul(y)), s.mul(x).add(c.mul(y)))
+            }
+            Op::CheckFinite(a, n, site) => {
+                let bad = (0..n as u32).any(|k| r!(a + k).maybe_nonfinite());
+                if bad && !hooks.trap(pc, site) {
+                    return Err(Stopped { pc, site });
+                }
+            }
+        }
+        pc += 1;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ir::vm;
+
+    /// x in slot 0, y in slot 1; the code computes things into slots 2.. .
+    fn sample_code() -> Vec<Op> {
+        vec![
+            Op::Mul(2, 0, 0), // x²
+            Op::Sin(3, 1),    // sin y
+            Op::Add(4, 2, 3), // x² + sin y
+            Op::Exp(5, 0),    // e^x
+            Op::Div(6, 4, 5), // (x² + sin y)/e^x
+            Op::Copy(7, 0),   // [x, y] in 7, 8
+            Op::Copy(8, 1),
+            Op::Norm(9, 7),        // |(x, y)|
+            Op::Const(10, 0.7),    // angle
+            Op::Rotate(11, 7, 10), // rotate([x, y], 0.7) in 11, 12
+            Op::Dot(13, 11, 7),    // dot
+            Op::Atan2(14, 1, 0),   // atan2(y, x)
+            Op::Pow(15, 9, 10),    // |v|^0.7
+            Op::Mul(16, 6, 13),
+            Op::Add(16, 16, 14),
+            Op::Add(16, 16, 15), // the result
+            Op::CheckFinite(16, 1, 0),
+        ]
+    }
+
+    #[test]
+    fn f64_interpreter_agrees_with_the_vm() {
+        let code = sample_code();
+        for &(x, y) in &[(0.3, -1.2), (1.5, 2.0), (-0.7, 0.4)] {
+            let mut a = vec![0.0; 20];
+            a[0] = x;
+            a[1] = y;
+            let mut b = a.clone();
+            vm::run(&code, &mut a).unwrap();
+            run(&code, &mut b, &mut Plain).unwrap();
+            assert_eq!(a[16], b[16]);
+        }
+    }
+
+    #[test]
+    fn interval_run_encloses_point_runs() {
+        let code = sample_code();
+        let bx = (Interval::new(0.2, 0.5), Interval::new(-1.3, -1.0));
+        let mut fi = vec![Interval::point(0.0); 20];
+        fi[0] = bx.0;
+        fi[1] = bx.1;
+        run(&code, &mut fi, &mut Plain).unwrap();
+        for i in 0..=8 {
+            for j in 0..=8 {
+                let mut f = vec![0.0; 20];
+                f[0] = bx.0.lo + bx.0.width() * i as f64 / 8.0;
+                f[1] = bx.1.lo + bx.1.width() * j as f64 / 8.0;
+                vm::run(&code, &mut f).unwrap();
+                assert!(fi[16].contains(f[16]), "{:?} misses {}", fi[16], f[16]);
+            }
+        }
+    }
+
+    #[test]
+    fn dual_derivatives_match_finite_differences() {
+        let code = sample_code();
+        let (x, y) = (0.4, -1.1);
+        for dir in [(1.0, 0.0), (0.0, 1.0), (0.6, -0.8)] {
+            let mut f = vec![Dual::<f64>::konst(0.0); 20];
+            f[0] = Dual::new(x, dir.0);
+            f[1] = Dual::new(y, dir.1);
+            run(&code, &mut f, &mut Plain).unwrap();
+            let h = 1e-6;
+            let eval = |s: f64| {
+                let mut g = vec![0.0; 20];
+                g[0] = x + s * dir.0;
+                g[1] = y + s * dir.1;
+                vm::run(&code, &mut g).unwrap();
+                g[16]
+            };
+            let fd = (eval(h) - eval(-h)) / (2.0 * h);
+            // central differences: error O(h²) ≈ 1e-12 plus rounding ε/h ≈ 1e-10
+            assert!((f[16].d - fd).abs() < 1e-7, "{} vs {}", f[16].d, fd);
+        }
+    }
+
+    impl Hooks<Dual<f64>> for Plain {
+        fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<f64>) -> Tri {
+            Tri::from_bool(cmp.holds(s.v))
+        }
+    }
+
+    #[test]
+    fn interval_dual_encloses_point_derivatives() {
+        let code = sample_code();
+        let mut fi = vec![Dual::<Interval>::konst(0.0); 20];
+        fi[0] = Dual::new(Interval::new(0.2, 0.5), Interval::point(1.0));
+        fi[1] = Dual::new(Interval::new(-1.3, -1.0), Interval::point(0.5));
+        run(&code, &mut fi, &mut Plain).unwrap();
+        for i in 0..=6 {
+            let mut f = vec![Dual::<f64>::konst(0.0); 20];
+            f[0] = Dual::new(0.2 + 0.05 * i as f64, 1.0);
+            f[1] = Dual::new(-1.3 + 0.05 * i as f64, 0.5);
+            run(&code, &mut f, &mut Plain).unwrap();
+            assert!(fi[16].d.contains(f[16].d));
+        }
+    }
+
+    #[test]
+    fn unknown_conditions_evaluate_both_sides() {
+        // d = (x < 1) and (y < 1), with the compiler's short-circuit shape.
+        let code = vec![
+            Op::Const(2, 1.0),
+            Op::Lt(3, 0, 2, 0.0, 0),
+            Op::Copy(4, 3),
+            Op::JumpIfFalse(4, 6),
+            Op::Lt(5, 1, 2, 0.0, 1),
+            Op::And(4, 4, 5),
+        ];
+        let mut f = vec![Interval::point(0.0); 8];
+        f[0] = Interval::new(0.0, 2.0); // x < 1 unknown
+        f[1] = Interval::new(3.0, 4.0); // y < 1 false
+        run(&code, &mut f, &mut Plain).unwrap();
+        assert_eq!(f[4].truth(), Tri::False);
+        f[1] = Interval::new(0.0, 0.5); // y < 1 true
+        run(&code, &mut f, &mut Plain).unwrap();
+        assert_eq!(f[4].truth(), Tri::Unknown);
+        f[0] = Interval::new(2.0, 3.0); // x < 1 false: jumps
+        run(&code, &mut f, &mut Plain).unwrap();
+        assert_eq!(f[4].truth(), Tri::False);
+    }
+
+    #[test]
+    fn possible_traps_reach_the_hooks() {
+        struct Count(u32);
+        impl Hooks<Interval> for Count {
+            fn decide(&mut self, _: usize, c: Cmp, s: Interval) -> Tri {
+                c.on_interval(s)
+            }
+            fn trap(&mut self, _: usize, _: u32) -> bool {
+                self.0 += 1;
+                true
+            }
+        }
+        let code = vec![Op::Div(2, 0, 1), Op::CheckFinite(2, 1, 7)];
+        let mut f = vec![Interval::new(-1.0, 1.0); 3];
+        let mut h = Count(0);
+        run(&code, &mut f, &mut h).unwrap();
+        assert_eq!(h.0, 1);
+        f[1] = Interval::new(1.0, 2.0);
+        assert!(run(&code, &mut f, &mut Plain).is_ok());
+        f[1] = Interval::new(-1.0, 2.0);
+        assert_eq!(
+            run(&code, &mut f, &mut Plain),
+            Err(Stopped { pc: 1, site: 7 })
+        );
+    }
+}

@@ -1,0 +1,596 @@
+//! Interval arithmetic with outward rounding, for the checker's proofs.
+//!
+//! An `Interval` is a closed set `[lo, hi]` of reals (bounds may be infinite) plus a flag `nan`
+//! that says the exact value may be undefined (NaN: 0/0, ln of a negative, ...). Every operation
+//! returns an enclosure of all exact results: the four basic operations are correctly rounded in
+//! IEEE 754, so one step of `next_down` / `next_up` makes them outward; the library functions
+//! (`exp`, `ln`, `sin`, ...) are not guaranteed correctly rounded, so their results are widened
+//! by `LIB_ULPS` steps, more than the error of any common libm (glibc documents at most 1–2 ulp
+//! for the functions used here).
+
+/// How many ulps the results of library functions are widened by.
+const LIB_ULPS: u32 = 4;
+
+/// A closed interval of reals, with an undefinedness flag.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+    /// The exact value may be NaN (the enclosure then says nothing about it).
+    pub nan: bool,
+}
+
+fn down(x: f64) -> f64 {
+    if x.is_finite() {
+        x.next_down()
+    } else {
+        x
+    }
+}
+
+fn up(x: f64) -> f64 {
+    if x.is_finite() {
+        x.next_up()
+    } else {
+        x
+    }
+}
+
+fn down_n(mut x: f64, n: u32) -> f64 {
+    for _ in 0..n {
+        x = down(x);
+    }
+    x
+}
+
+fn up_n(mut x: f64, n: u32) -> f64 {
+    for _ in 0..n {
+        x = up(x);
+    }
+    x
+}
+
+impl Interval {
+    pub const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+        nan: false,
+    };
+
+    /// The interval `[lo, hi]`; bounds in the wrong order or NaN give the entire line, undefined.
+    pub fn new(lo: f64, hi: f64) -> Interval {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return Interval::ENTIRE.with_nan(true);
+        }
+        Interval { lo, hi, nan: false }
+    }
+
+    pub fn point(x: f64) -> Interval {
+        Interval::new(x, x)
+    }
+
+    pub fn with_nan(mut self, nan: bool) -> Interval {
+        self.nan |= nan;
+        self
+    }
+
+    fn widen(lo: f64, hi: f64, n: u32, nan: bool) -> Interval {
+        Interval::new(down_n(lo, n), up_n(hi, n)).with_nan(nan)
+    }
+
+    pub fn mid(&self) -> f64 {
+        if self.lo.is_finite() && self.hi.is_finite() {
+            0.5 * self.lo + 0.5 * self.hi
+        } else if self.lo.is_finite() {
+            self.lo.max(0.0)
+        } else if self.hi.is_finite() {
+            self.hi.min(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    pub fn width(&self) -> f64 {
+        self.hi - self.lo
+    }
+
+    pub fn contains(&self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// The value may be NaN or infinite.
+    pub fn maybe_nonfinite(&self) -> bool {
+        self.nan || self.lo == f64::NEG_INFINITY || self.hi == f64::INFINITY
+    }
+
+    pub fn hull(self, o: Interval) -> Interval {
+        Interval {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+            nan: self.nan || o.nan,
+        }
+    }
+
+    /// The intersection, `None` when empty.
+    pub fn meet(self, o: Interval) -> Option<Interval> {
+        let (lo, hi) = (self.lo.max(o.lo), self.hi.min(o.hi));
+        (lo <= hi).then_some(Interval {
+            lo,
+            hi,
+            nan: self.nan && o.nan,
+        })
+    }
+
+    /// The largest absolute value.
+    pub fn mag(&self) -> f64 {
+        self.lo.abs().max(self.hi.abs())
+    }
+
+    pub fn add(self, o: Interval) -> Interval {
+        let nan = self.nan || o.nan;
+        let lo = self.lo + o.lo;
+        let hi = self.hi + o.hi;
+        if lo.is_nan() || hi.is_nan() {
+            return Interval::ENTIRE.with_nan(true);
+        }
+        Interval::new(down(lo), up(hi)).with_nan(nan)
+    }
+
+    pub fn neg(self) -> Interval {
+        Interval {
+            lo: -self.hi,
+            hi: -self.lo,
+            nan: self.nan,
+        }
+    }
+
+    pub fn sub(self, o: Interval) -> Interval {
+        self.add(o.neg())
+    }
+
+    pub fn mul(self, o: Interval) -> Interval {
+        let nan = self.nan || o.nan;
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        let mut undefined = false;
+        for a in [self.lo, self.hi] {
+            for b in [o.lo, o.hi] {
+                let p = a * b;
+                if p.is_nan() {
+                    // 0 · ∞: the product of a zero and an unbounded factor.
+                    undefined = true;
+                    continue;
+                }
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        if undefined {
+            // A bound is ±∞ and the other factor contains 0: products take any value.
+            return Interval::ENTIRE.with_nan(true);
+        }
+        Interval::new(down(lo), up(hi)).with_nan(nan)
+    }
+
+    pub fn sqr(self) -> Interval {
+        let nan = self.nan;
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            Interval::new(0.0, up(a.max(b))).with_nan(nan)
+        } else {
+            Interval::new(down(a.min(b)), up(a.max(b))).with_nan(nan)
+        }
+    }
+
+    pub fn recip(self) -> Interval {
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            // 1/0 is infinite; 0/0 (when the numerator may be 0 too) is NaN: the caller decides.
+            if self.lo == 0.0 && self.hi > 0.0 {
+                return Interval::new(down(1.0 / self.hi), f64::INFINITY).with_nan(self.nan);
+            }
+            if self.hi == 0.0 && self.lo < 0.0 {
+                return Interval::new(f64::NEG_INFINITY, up(1.0 / self.lo)).with_nan(self.nan);
+            }
+            return Interval::ENTIRE.with_nan(self.nan);
+        }
+        Interval::new(down(1.0 / self.hi), up(1.0 / self.lo)).with_nan(self.nan)
+    }
+
+    pub fn div(self, o: Interval) -> Interval {
+        if o.contains(0.0) {
+            // x/0 is ±∞, 0/0 is NaN.
+            let nan = self.contains(0.0) || self.nan || o.nan;
+            if o.lo == 0.0 && o.hi == 0.0 {
+                return Interval::ENTIRE.with_nan(nan);
+            }
+            return self.mul(o.recip()).hull(Interval::ENTIRE).with_nan(nan);
+        }
+        let nan = self.nan || o.nan;
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for a in [self.lo, self.hi] {
+            for b in [o.lo, o.hi] {
+                let q = a / b;
+                if q.is_nan() {
+                    return Interval::ENTIRE.with_nan(true);
+                }
+                lo = lo.min(q);
+                hi = hi.max(q);
+            }
+        }
+        Interval::new(down(lo), up(hi)).with_nan(nan)
+    }
+
+    pub fn abs(self) -> Interval {
+        if self.lo >= 0.0 {
+            self
+        } else if self.hi <= 0.0 {
+            self.neg()
+        } else {
+            Interval::new(0.0, self.mag()).with_nan(self.nan)
+        }
+    }
+
+    pub fn sqrt(self) -> Interval {
+        let nan = self.nan || self.lo < 0.0;
+        if self.hi < 0.0 {
+            return Interval::ENTIRE.with_nan(true);
+        }
+        let lo = self.lo.max(0.0).sqrt();
+        Interval::widen(lo, self.hi.sqrt(), 1, nan).clamp_lo(0.0)
+    }
+
+    fn clamp_lo(mut self, m: f64) -> Interval {
+        self.lo = self.lo.max(m);
+        if self.hi < self.lo {
+            self.hi = self.lo;
+        }
+        self
+    }
+
+    fn clamp_range(mut self, lo: f64, hi: f64) -> Interval {
+        self.lo = self.lo.max(lo);
+        self.hi = self.hi.min(hi);
+        if self.hi < self.lo {
+            self.hi = self.lo;
+        }
+        self
+    }
+
+    pub fn exp(self) -> Interval {
+        Interval::widen(self.lo.exp(), self.hi.exp(), LIB_ULPS, self.nan).clamp_lo(0.0)
+    }
+
+    pub fn ln(self) -> Interval {
+        let nan = self.nan || self.lo < 0.0;
+        if self.hi < 0.0 {
+            return Interval::ENTIRE.with_nan(true);
+        }
+        let lo = if self.lo <= 0.0 {
+            f64::NEG_INFINITY
+        } else {
+            self.lo.ln()
+        };
+        Interval::widen(lo, self.hi.ln(), LIB_ULPS, nan)
+    }
+
+    /// sin over the interval: the endpoints, and ±1 where a peak lies inside.
+    pub fn sin(self) -> Interval {
+        self.periodic(f64::sin, std::f64::consts::FRAC_PI_2)
+    }
+
+    pub fn cos(self) -> Interval {
+        self.periodic(f64::cos, 0.0)
+    }
+
+    /// For sin (peak_at = π/2) and cos (peak_at = 0): maxima at peak_at + 2kπ, minima at
+    /// peak_at + π + 2kπ.
+    fn periodic(self, f: fn(f64) -> f64, peak_at: f64) -> Interval {
+        use std::f64::consts::{PI, TAU};
+        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= TAU {
+            return Interval::new(-1.0, 1.0).with_nan(self.nan);
+        }
+        let (a, b) = (f(self.lo), f(self.hi));
+        let mut lo = a.min(b);
+        let mut hi = a.max(b);
+        // Does [lo, hi] (widened a hair for the rounding of the reduction) contain peak_at + kπ?
+        let slack = 1e-12 * (1.0 + self.mag());
+        let k0 = ((self.lo - slack - peak_at) / PI).ceil();
+        let k1 = ((self.hi + slack - peak_at) / PI).floor();
+        let mut k = k0;
+        while k <= k1 {
+            if (k as i64).rem_euclid(2) == 0 {
+                hi = 1.0;
+            } else {
+                lo = -1.0;
+            }
+            k += 1.0;
+            if k - k0 > 3.0 {
+                break;
+            }
+        }
+        Interval::widen(lo, hi, LIB_ULPS, self.nan).clamp_range(-1.0, 1.0)
+    }
+
+    pub fn tan(self) -> Interval {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= PI {
+            return Interval::ENTIRE.with_nan(self.nan);
+        }
+        // A pole at π/2 + kπ inside (with slack) makes the range unbounded.
+        let slack = 1e-12 * (1.0 + self.mag());
+        let k0 = ((self.lo - slack - FRAC_PI_2) / PI).ceil();
+        if FRAC_PI_2 + k0 * PI <= self.hi + slack {
+            return Interval::ENTIRE.with_nan(self.nan);
+        }
+        Interval::widen(self.lo.tan(), self.hi.tan(), LIB_ULPS, self.nan)
+    }
+
+    /// atan2(self = y, x): exact at the corners when the box avoids the origin and the cut along
+    /// the negative x axis; otherwise [−π, π].
+    pub fn atan2(self, x: Interval) -> Interval {
+        use std::f64::consts::PI;
+        let nan = self.nan || x.nan;
+        let full = Interval::new(-PI, PI).with_nan(nan).widen_lib();
+        let crosses_cut = x.lo < 0.0 && self.lo <= 0.0 && self.hi >= 0.0;
+        let has_origin = x.contains(0.0) && self.contains(0.0);
+        if crosses_cut || has_origin || !self.lo.is_finite() || !self.hi.is_finite() {
+            return full;
+        }
+        if !x.lo.is_finite() || !x.hi.is_finite() {
+            return full;
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for yy in [self.lo, self.hi] {
+            for xx in [x.lo, x.hi] {
+                let a = yy.atan2(xx);
+                lo = lo.min(a);
+                hi = hi.max(a);
+            }
+        }
+        // With x straddling 0 and y of one sign, the extremes are still at corners.
+        Interval::widen(lo, hi, LIB_ULPS, nan)
+    }
+
+    fn widen_lib(self) -> Interval {
+        Interval::widen(self.lo, self.hi, LIB_ULPS, self.nan)
+    }
+
+    pub fn sign(self) -> Interval {
+        let lo = if self.lo > 0.0 {
+            1.0
+        } else if self.lo == 0.0 {
+            0.0
+        } else {
+            -1.0
+        };
+        let hi = if self.hi < 0.0 {
+            -1.0
+        } else if self.hi == 0.0 {
+            0.0
+        } else {
+            1.0
+        };
+        Interval::new(lo, hi).with_nan(self.nan)
+    }
+
+    pub fn min(self, o: Interval) -> Interval {
+        Interval::new(self.lo.min(o.lo), self.hi.min(o.hi)).with_nan(self.nan || o.nan)
+    }
+
+    pub fn max(self, o: Interval) -> Interval {
+        Interval::new(self.lo.max(o.lo), self.hi.max(o.hi)).with_nan(self.nan || o.nan)
+    }
+
+    /// self^e. A point integer exponent is exact (even powers of an interval around 0 start at
+    /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative.
+    pub fn pow(self, e: Interval) -> Interval {
+        if e.lo == e.hi && e.lo.fract() == 0.0 && e.lo.abs() <= 64.0 {
+            let n = e.lo as i32;
+            if n == 0 {
+                return Interval::point(1.0).with_nan(self.nan || e.nan);
+            }
+            if n == 2 {
+                return self.sqr();
+            }
+            let base = if n < 0 { self.recip() } else { self };
+            let m = n.unsigned_abs();
+            let (a, b) = (base.lo.powi(m as i32), base.hi.powi(m as i32));
+            let nan = self.nan || e.nan;
+            let r = if m % 2 == 0 {
+                if base.lo <= 0.0 && base.hi >= 0.0 {
+                    Interval::new(0.0, a.max(b))
+                } else {
+                    Interval::new(a.min(b), a.max(b))
+                }
+            } else {
+                Interval::new(a, b)
+            };
+            // powi rounds once per multiplication: widen by the number of them.
+            return Interval::widen(r.lo, r.hi, m + 1, nan || r.nan);
+        }
+        let nan = self.nan || e.nan || self.lo < 0.0;
+        let pos = Interval::new(self.lo.max(0.0), self.hi.max(0.0));
+        let r = e.mul(pos.ln()).exp();
+        r.with_nan(nan)
+    }
+
+    /// hypot(x, y) = sqrt(x² + y²).
+    pub fn hypot(self, o: Interval) -> Interval {
+        self.sqr().add(o.sqr()).sqrt()
+    }
+}
+
+/// Three-valued truth: what an interval comparison can say.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tri {
+    False,
+    True,
+    Unknown,
+}
+
+impl Tri {
+    pub fn from_bool(b: bool) -> Tri {
+        if b {
+            Tri::True
+        } else {
+            Tri::False
+        }
+    }
+    pub fn not(self) -> Tri {
+        match self {
+            Tri::False => Tri::True,
+            Tri::True => Tri::False,
+            Tri::Unknown => Tri::Unknown,
+        }
+    }
+    pub fn and(self, o: Tri) -> Tri {
+        match (self, o) {
+            (Tri::False, _) | (_, Tri::False) => Tri::False,
+            (Tri::True, Tri::True) => Tri::True,
+            _ => Tri::Unknown,
+        }
+    }
+    pub fn or(self, o: Tri) -> Tri {
+        match (self, o) {
+            (Tri::True, _) | (_, Tri::True) => Tri::True,
+            (Tri::False, Tri::False) => Tri::False,
+            _ => Tri::Unknown,
+        }
+    }
+    pub fn possible(self) -> bool {
+        self != Tri::False
+    }
+}
+
+/// `a < b` on intervals.
+pub fn lt(a: Interval, b: Interval) -> Tri {
+    if a.nan || b.nan {
+        return Tri::Unknown;
+    }
+    if a.hi < b.lo {
+        Tri::True
+    } else if a.lo >= b.hi {
+        Tri::False
+    } else {
+        Tri::Unknown
+    }
+}
+
+/// `a <= b` on intervals.
+pub fn le(a: Interval, b: Interval) -> Tri {
+    if a.nan || b.nan {
+        return Tri::Unknown;
+    }
+    if a.hi <= b.lo {
+        Tri::True
+    } else if a.lo > b.hi {
+        Tri::False
+    } else {
+        Tri::Unknown
+    }
+}
+
+/// `a == b` on intervals.
+pub fn eq(a: Interval, b: Interval) -> Tri {
+    if a.nan || b.nan {
+        return Tri::Unknown;
+    }
+    if a.lo == a.hi && b.lo == b.hi && a.lo == b.lo {
+        Tri::True
+    } else if a.hi < b.lo || b.hi < a.lo {
+        Tri::False
+    } else {
+        Tri::Unknown
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn encloses(i: Interval, x: f64) -> bool {
+        i.lo <= x && x <= i.hi
+    }
+
+    #[test]
+    fn basic_operations_enclose_sampled_results() {
+        let xs = [-3.0, -1.5, -0.25, 0.0, 0.1, 0.7, 2.0, 5.5];
+        for w in xs.windows(2) {
+            for v in xs.windows(2) {
+                let a = Interval::new(w[0], w[1]);
+                let b = Interval::new(v[0], v[1]);
+                for k in 0..=10 {
+                    let x = w[0] + (w[1] - w[0]) * k as f64 / 10.0;
+                    for j in 0..=10 {
+                        let y = v[0] + (v[1] - v[0]) * j as f64 / 10.0;
+                        assert!(encloses(a.add(b), x + y));
+                        assert!(encloses(a.sub(b), x - y));
+                        assert!(encloses(a.mul(b), x * y));
+                        if y != 0.0 {
+                            assert!(encloses(a.div(b), x / y) || a.div(b).maybe_nonfinite());
+                        }
+                        assert!(encloses(a.hypot(b), x.hypot(y)));
+                        assert!(encloses(b.atan2(a), y.atan2(x)));
+                        assert!(encloses(a.min(b), x.min(y)));
+                    }
+                    assert!(encloses(a.sqr(), x * x));
+                    assert!(encloses(a.exp(), x.exp()));
+                    assert!(encloses(a.sin(), x.sin()));
+                    assert!(encloses(a.cos(), x.cos()));
+                    assert!(encloses(a.abs(), x.abs()));
+                    assert!(encloses(a.sign(), x.signum() * (x != 0.0) as i32 as f64));
+                    assert!(encloses(a.pow(Interval::point(3.0)), x.powi(3)));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rounding_is_outward() {
+        let third = Interval::point(1.0).div(Interval::point(3.0));
+        assert!(third.lo < third.hi);
+        assert!(third.lo <= 1.0 / 3.0 && 1.0 / 3.0 <= third.hi);
+        let s = Interval::point(0.1).add(Interval::point(0.2));
+        assert!(s.lo < 0.30000000000000004 && s.hi > 0.3);
+    }
+
+    #[test]
+    fn undefined_results_are_flagged() {
+        let z = Interval::new(-1.0, 1.0);
+        assert!(z.div(z).nan, "0/0 may happen");
+        assert!(
+            !Interval::new(1.0, 2.0).div(z).nan,
+            "1/0 is infinite, not NaN"
+        );
+        assert!(Interval::new(1.0, 2.0).div(z).maybe_nonfinite());
+        assert!(Interval::new(-1.0, 4.0).sqrt().nan);
+        assert!(!Interval::new(0.0, 4.0).sqrt().nan);
+        assert!(Interval::new(0.0, 4.0).ln().maybe_nonfinite());
+        assert!(!Interval::new(0.5, 4.0).ln().maybe_nonfinite());
+    }
+
+    #[test]
+    fn trig_finds_interior_extremes() {
+        let s = Interval::new(1.0, 2.0).sin();
+        assert_eq!(s.hi, 1.0);
+        assert!(s.lo <= 1.0f64.sin());
+        let c = Interval::new(3.0, 3.5).cos();
+        assert_eq!(c.lo, -1.0);
+        assert!(Interval::new(1.0, 2.0).tan().maybe_nonfinite());
+    }
+
+    #[test]
+    fn comparisons_are_three_valued() {
+        let a = Interval::new(0.0, 1.0);
+        let b = Interval::new(2.0, 3.0);
+        assert_eq!(lt(a, b), Tri::True);
+        assert_eq!(lt(b, a), Tri::False);
+        assert_eq!(lt(a, Interval::new(0.5, 0.6)), Tri::Unknown);
+        assert_eq!(le(Interval::point(1.0), Interval::point(1.0)), Tri::True);
+        assert_eq!(lt(Interval::point(1.0), Interval::point(1.0)), Tri::False);
+        assert_eq!(Tri::Unknown.and(Tri::False), Tri::False);
+        assert_eq!(Tri::Unknown.or(Tri::True), Tri::True);
+    }
+}
