@@ -45,6 +45,8 @@ pub trait Val: Copy + std::fmt::Debug {
     fn less(self, o: Self) -> Tri;
     /// A value that covers both (for an undecided branch).
     fn hull(self, o: Self) -> Self;
+    /// The magnitude of the value (the largest, for an interval), for relative tolerances.
+    fn mag(self) -> f64;
 }
 
 impl Val for f64 {
@@ -141,6 +143,9 @@ impl Val for f64 {
     fn hull(self, _: f64) -> f64 {
         self
     }
+    fn mag(self) -> f64 {
+        self.abs()
+    }
 }
 
 impl Val for Interval {
@@ -227,6 +232,9 @@ impl Val for Interval {
     }
     fn hull(self, o: Self) -> Self {
         Interval::hull(self, o)
+    }
+    fn mag(self) -> f64 {
+        Interval::mag(&self)
     }
 }
 
@@ -368,6 +376,9 @@ impl<S: Val> Val for Dual<S> {
     fn hull(self, o: Self) -> Self {
         Dual::new(self.v.hull(o.v), self.d.hull(o.d))
     }
+    fn mag(self) -> f64 {
+        self.v.mag()
+    }
 }
 
 /// The kind of a comparison, after it is turned into a surface function `s`.
@@ -416,8 +427,9 @@ impl Cmp {
 
 /// What the interpreter asks of the domain at comparisons and would-be traps.
 pub trait Hooks<V> {
-    /// The truth of the comparison at op index `pc` with surface value `s`.
-    fn decide(&mut self, pc: usize, cmp: Cmp, s: V) -> Tri;
+    /// The truth of the comparison at op index `pc` with surface value `s`; `scale` is the
+    /// largest magnitude among its operands (for relative tolerances).
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: V, scale: f64) -> Tri;
     /// A value checked at `site` may be non-finite; return false to stop the run there.
     fn trap(&mut self, _pc: usize, _site: u32) -> bool {
         false
@@ -428,19 +440,19 @@ pub trait Hooks<V> {
 pub struct Plain;
 
 impl Hooks<Interval> for Plain {
-    fn decide(&mut self, _: usize, cmp: Cmp, s: Interval) -> Tri {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
         cmp.on_interval(s)
     }
 }
 
 impl Hooks<Dual<Interval>> for Plain {
-    fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<Interval>) -> Tri {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<Interval>, _: f64) -> Tri {
         cmp.on_interval(s.v)
     }
 }
 
 impl Hooks<f64> for Plain {
-    fn decide(&mut self, _: usize, cmp: Cmp, s: f64) -> Tri {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: f64, _: f64) -> Tri {
         Tri::from_bool(cmp.holds(s))
     }
 }
@@ -478,7 +490,8 @@ pub fn run<V: Val, H: Hooks<V>>(
                 if $ops.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, $site) {
                     return Err(Stopped { pc, site: $site });
                 }
-                let t = hooks.decide(pc, $kind, $s);
+                let scale = $ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
+                let t = hooks.decide(pc, $kind, $s, scale);
                 r!($d) = V::boolean(t);
             }};
         }
@@ -663,7 +676,7 @@ mod tests {
     }
 
     impl Hooks<Dual<f64>> for Plain {
-        fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<f64>) -> Tri {
+        fn decide(&mut self, _: usize, cmp: Cmp, s: Dual<f64>, _: f64) -> Tri {
             Tri::from_bool(cmp.holds(s.v))
         }
     }
@@ -712,7 +725,7 @@ mod tests {
     fn possible_traps_reach_the_hooks() {
         struct Count(u32);
         impl Hooks<Interval> for Count {
-            fn decide(&mut self, _: usize, c: Cmp, s: Interval) -> Tri {
+            fn decide(&mut self, _: usize, c: Cmp, s: Interval, _: f64) -> Tri {
                 c.on_interval(s)
             }
             fn trap(&mut self, _: usize, _: u32) -> bool {

@@ -2,7 +2,142 @@
 //!
 //! Interval evaluation (with bisection of the domain) proves; sampling and local search find
 //! witnesses; dual numbers give the gradients of guard surfaces and the rate of a guard quantity
-//! along a flow; the executor confirms chattering and Zeno witnesses. Nothing here does I/O.
+//! along a flow; the executor confirms chattering, Zeno and instantaneous-cycle witnesses.
+//! Nothing here does I/O: the CLI renders the diagnostics and writes the witness runs.
+//!
+//! One file per concern: `interval` and `interp` (the value domains and the interpreter over
+//! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
+//! overlapping edges and unreachable behaviours), `chatter` (Filippov sliding), `zeno`
+//! (instantaneous cycles, contracting cycles, non-Zeno certificates), `values` (undefined values
+//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs), `explain`.
 
+pub mod chatter;
+pub mod confirm;
+pub mod edges;
+pub mod explain;
 pub mod interp;
 pub mod interval;
+pub mod space;
+pub mod surface;
+pub mod values;
+pub mod zeno;
+
+pub use confirm::{PointMass, WitnessRun};
+pub use explain::explain;
+
+use crate::diag::Diagnostic;
+use crate::ir::{self, CompileOptions};
+use crate::sema::model::Model;
+use space::{Rng, Space};
+
+/// How hard the analysis tries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Boxes one proof may evaluate before it gives up (`--budget`).
+    pub budget: usize,
+    /// Random points tried before a search bisects, and candidate points per local search.
+    pub samples: usize,
+    /// The run's step, s (for `thin-fat-guard`).
+    pub dt_s: f64,
+    /// The range of `t` and `dwell`, and the length of confirming runs from an initial state, s.
+    pub horizon_s: f64,
+    /// Run the executor to confirm witnesses.
+    pub confirm: bool,
+    pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            budget: 1000,
+            samples: 32,
+            dt_s: 0.01,
+            horizon_s: 60.0,
+            confirm: true,
+            seed: 0x5eed_4e8a,
+        }
+    }
+}
+
+/// How a finding or a claim stands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Proved over the whole domain (interval arithmetic with outward rounding).
+    Proved,
+    /// Rests on a witness: a point checked with the exact machine.
+    Witnessed,
+    /// The search found nothing either way within its budget.
+    Budget,
+}
+
+impl Status {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Proved => "proved",
+            Status::Witnessed => "witnessed",
+            Status::Budget => "not decided within the budget",
+        }
+    }
+}
+
+/// The note every finding carries: how it stands, and on what.
+pub fn status_note(s: Status, how: &str) -> String {
+    format!("status: {} ({how})", s.as_str())
+}
+
+/// A claim that is not a finding: a certificate (a proof that something cannot happen) or a
+/// search that ran out of budget. `hexa check --explain CODE FILE` lists those of a code.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    pub code: &'static str,
+    pub status: Status,
+    pub text: String,
+}
+
+/// What the analysis found.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    pub diagnostics: Vec<Diagnostic>,
+    pub claims: Vec<Claim>,
+    /// Confirming runs, for `--witness DIR`.
+    pub runs: Vec<WitnessRun>,
+    /// Searches run (branch and bound or local search).
+    pub searches: usize,
+}
+
+/// The shared state of one analysis.
+pub struct Ctx {
+    pub options: Options,
+    pub report: Report,
+}
+
+impl Ctx {
+    pub fn push(&mut self, d: Diagnostic) {
+        self.report.diagnostics.push(d);
+    }
+    pub fn claim(&mut self, code: &'static str, status: Status, text: String) {
+        self.report.claims.push(Claim { code, status, text });
+    }
+    pub fn count_search(&mut self) {
+        self.report.searches += 1;
+    }
+}
+
+/// Runs every analysis on a checked model.
+pub fn analyse(model: &Model, options: &Options) -> Report {
+    let code = ir::compile(model, CompileOptions::default());
+    let sp = Space::new(model, &code, options.horizon_s);
+    let mut cx = Ctx {
+        options: *options,
+        report: Report::default(),
+    };
+    let mut rng = Rng::new(options.seed);
+    let live = edges::analyse(&sp, &mut cx, &mut rng);
+    let pairs = chatter::analyse(&sp, &live, &mut cx, &mut rng);
+    zeno::analyse(&sp, &live, &pairs, &mut cx, &mut rng);
+    values::analyse(&sp, &mut cx, &mut rng);
+    cx.report
+        .diagnostics
+        .sort_by_key(|d| (d.span.start, d.span.end));
+    cx.report
+}

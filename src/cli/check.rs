@@ -29,7 +29,7 @@ pub enum Deny {
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
-    #[arg(required = true, value_name = "FILE")]
+    #[arg(required_unless_present = "explain", value_name = "FILE")]
     pub files: Vec<PathBuf>,
     /// Override a parameter: `NAME=VALUE`, VALUE a real or `[x, y]` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
@@ -40,6 +40,8 @@ pub struct CheckArgs {
     /// `--deny warnings` makes every warning an error.
     #[arg(long, value_enum, value_name = "warnings")]
     pub deny: Option<Deny>,
+    #[command(flatten)]
+    pub analysis: super::analysis::AnalysisArgs,
 }
 
 pub(super) fn parse_override(s: &str) -> Result<Override, String> {
@@ -47,6 +49,9 @@ pub(super) fn parse_override(s: &str) -> Result<Override, String> {
 }
 
 pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
+    if args.files.is_empty() {
+        return super::analysis::explain_only(&args.analysis);
+    }
     let color = args.format == Format::Human && std::io::stderr().is_terminal();
     let mut exit = Exit::Ok;
     let (mut out, mut err) = (String::new(), String::new());
@@ -68,6 +73,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             }
         };
         let mut loaded = hexa::load(&src, &args.set);
+        super::analysis::extend(&args.analysis, path, &mut loaded, &mut out)?;
         let deny = args.deny.is_some();
         exit = exit.max(Exit::from(loaded.outcome(deny)));
         if deny {

@@ -1,6 +1,7 @@
 //! The command-line interface: one module per subcommand, each handing the work to the library.
 //! Only this part of hexa prints, reads files and decides exit codes.
 
+pub mod analysis;
 pub mod check;
 pub mod graph;
 

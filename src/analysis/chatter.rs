@@ -1,0 +1,285 @@
+//! `chattering`: two behaviours that switch into each other on one surface with both flows
+//! pushing into it (Filippov sliding).
+//!
+//! For every pair A ⇄ B (edges A → B and B → A, directly or through `any`), candidate points are
+//! sampled in the box and projected (Newton, with dual-number gradients) onto the surface of each
+//! comparison in the guard of A → B. A candidate is a witness when, at it:
+//! 1. A flows there: no edge of A holds an instant before (along −f_A), A's invariant holds, and
+//!    an instant later along f_A the first edge of A that holds is A → B;
+//! 2. after the jump (resets, entry values), no edge of B holds an instant after the crossing
+//!    (along f_A), and an instant later along f_B the first that holds leads back to A;
+//! 3. after that jump A again flows into A → B, and the surfaces that the two guards cross are
+//!    one surface (their gradients are parallel, |cos| ≥ 0.999).
+//! The normal components n·f_A and n·f_B (n the unit normal of the surface) are reported, and the
+//! executor, started at the witness, confirms it when its chattering detector fires.
+
+use super::confirm;
+use super::space::{fmt_num, Rng, Space, Step};
+use super::surface::{self, comparisons, dot, guard_germ, norm};
+use super::{edges::Live, status_note, Ctx, Status};
+use crate::diag::Diagnostic;
+use crate::exec::{self, DetectorAction, End};
+use crate::sema::model::*;
+
+/// A pair found chattering: (A, B, A → B, B → A).
+pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
+
+struct Witness {
+    x: Vec<f64>,
+    e2: EdgeId,
+    normal_a: f64,
+    normal_b: f64,
+}
+
+/// The first edge of `b` whose guard holds an instant later along `dir`; `None` on a trap.
+fn first_along(sp: &Space, b: BehaviourId, f: &[f64], dir: &[f64]) -> Option<Option<EdgeId>> {
+    for &e in &sp.code.behaviours[b.index()].edges {
+        let (holds, _) = guard_germ(sp, e, f, dir)?;
+        if holds {
+            return Some(Some(e));
+        }
+    }
+    Some(None)
+}
+
+fn after_jump(sp: &Space, e: EdgeId, f: &[f64]) -> Option<Vec<f64>> {
+    let mut g = f.to_vec();
+    sp.code.edges[e.index()].resets.run(&mut g).ok()?;
+    g[sp.code.layout.dwell as usize] = 0.0;
+    sp.code.entry_capture.run(&mut g).ok()?;
+    Some(g)
+}
+
+fn neg(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| -x).collect()
+}
+
+/// The surface the guard of `e` crosses at `f` along `dir`: the gradient of its first atom on the
+/// surface with a non-tangent derivative.
+fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<Vec<f64>> {
+    let (_, atoms) = guard_germ(sp, e, f, dir)?;
+    let code = &sp.code.edges[e.index()].guard;
+    let a = atoms
+        .iter()
+        .filter(|a| a.on_surface && a.ds != 0.0)
+        .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?;
+    let (_, g) = surface::gradient(sp, code, a.pc, f)?;
+    (norm(&g) > 0.0).then_some(g)
+}
+
+fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
+    let b = sp.model.edges[e1.index()].target;
+    let f = sp.point_frame(x);
+    if sp.eval_point(&[Step::Inv(a)], x) != Some(true) {
+        return None;
+    }
+    let fa = sp.flow_point(a, &mut f.clone())?;
+    // 1. A flows into A -> B here.
+    if first_along(sp, a, &f, &neg(&fa))?.is_some() {
+        return None;
+    }
+    if first_along(sp, a, &f, &fa)? != Some(e1) {
+        return None;
+    }
+    // 2. B, entered here, flows back.
+    let f2 = after_jump(sp, e1, &f)?;
+    let fb = sp.flow_point(b, &mut f2.clone())?;
+    if first_along(sp, b, &f2, &fa)?.is_some() {
+        return None;
+    }
+    let e2 = first_along(sp, b, &f2, &fb)??;
+    if sp.model.edges[e2.index()].target != a {
+        return None;
+    }
+    // 3. ... into A, which flows into A -> B again.
+    let f3 = after_jump(sp, e2, &f2)?;
+    let fa3 = sp.flow_point(a, &mut f3.clone())?;
+    if first_along(sp, a, &f3, &fb)?.is_some() || first_along(sp, a, &f3, &fa3)? != Some(e1) {
+        return None;
+    }
+    let n1 = crossing_normal(sp, e1, &f, &fa)?;
+    let n2 = crossing_normal(sp, e2, &f2, &fb)?;
+    let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
+    if cos.abs() < 0.999 {
+        return None;
+    }
+    let n = norm(&n1);
+    Some(Witness {
+        x: x.to_vec(),
+        e2,
+        normal_a: dot(&n1, &fa) / n,
+        normal_b: dot(&n1, &fb) / n,
+    })
+}
+
+fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -> Option<Witness> {
+    let code = &sp.code.edges[e1.index()].guard;
+    let atoms = comparisons(code);
+    if atoms.is_empty() {
+        return None;
+    }
+    cx.count_search();
+    for _ in 0..cx.options.samples {
+        let x0 = sp.sample(rng);
+        for &pc in &atoms {
+            let Some(x) = surface::project(sp, code, pc, &x0) else {
+                continue;
+            };
+            if let Some(w) = check(sp, a, e1, &x) {
+                return Some(w);
+            }
+        }
+    }
+    None
+}
+
+fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Witness, a: BehaviourId, k: usize) -> String {
+    let options = exec::Options {
+        dt_s: cx.options.dt_s,
+        until_s: (200.0 * cx.options.dt_s).min(cx.options.horizon_s),
+        chatter: exec::ChatterOptions {
+            action: DetectorAction::Stop,
+            ..Default::default()
+        },
+        zeno: exec::ZenoOptions {
+            action: DetectorAction::Warn,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let (summary, run) = confirm::run_from(sp, &w.x, a, options, format!("chattering-{k}"));
+    cx.report.runs.push(run);
+    match &summary.end {
+        End::Chattering(f) => {
+            let span = if f.rate_per_s > 0.0 {
+                f.count as f64 / f.rate_per_s
+            } else {
+                0.0
+            };
+            format!(
+                "confirmed: {} switches in {} s (the executor, started at the witness, stopped at its chattering detector)",
+                f.count,
+                fmt_num(span)
+            )
+        }
+        other => format!(
+            "could not confirm: the run from the witness ended with {} after {} switches",
+            describe_end(other),
+            summary.events
+        ),
+    }
+}
+
+pub fn describe_end(end: &End) -> String {
+    match end {
+        End::TimeLimit => "its time limit".into(),
+        End::AtRest(_) => "the automaton at rest".into(),
+        End::Zeno(_) => "the Zeno detector".into(),
+        End::Chattering(_) => "the chattering detector".into(),
+        End::Error(e) => format!("the error `{}`", e.code()),
+    }
+}
+
+pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
+    let model = sp.model;
+    let mut found: Vec<Pair> = Vec::new();
+    let nb = model.behaviours.len();
+    for ai in 0..nb {
+        let a = BehaviourId(ai as u32);
+        for &e1 in &live.from[ai] {
+            let b = model.edges[e1.index()].target;
+            if b == a {
+                continue;
+            }
+            let back = live.from[b.index()]
+                .iter()
+                .any(|e| model.edges[e.index()].target == a);
+            if !back {
+                continue;
+            }
+            if found
+                .iter()
+                .any(|p| (p.0 == a && p.1 == b) || (p.0 == b && p.1 == a))
+            {
+                continue;
+            }
+            let Some(w) = search(sp, cx, rng, a, e1) else {
+                continue;
+            };
+            let k = found.len() + 1;
+            found.push((a, b, e1, w.e2));
+            let confirmed = if cx.options.confirm {
+                confirm_run(sp, cx, &w, a, k)
+            } else {
+                "not confirmed: confirming runs are off".into()
+            };
+            let (an, bn) = (
+                &model.behaviours[ai].name,
+                &model.behaviours[b.index()].name,
+            );
+            let g1 = &model.edges[e1.index()].guard;
+            let d = Diagnostic::warning(
+                "chattering",
+                g1.span,
+                format!(
+                    "`{an}` and `{bn}` chatter on the surface of `{}`: the flow of `{an}` pushes into this guard and the flow of `{bn}` pushes back (Filippov sliding)",
+                    model.expr_text(g1)
+                ),
+            )
+            .with_label("the switching surface")
+            .with_secondary(
+                model.edges[w.e2.index()].guard.span,
+                format!("switches back to `{an}`"),
+            )
+            .with_note(format!(
+                "witness: {}",
+                sp.describe(&w.x, sp.io_slots().into_iter())
+            ))
+            .with_note(format!(
+                "normal components (unit normal n = ∇s/|∇s| of the surface): n·f_{an} = {}, n·f_{bn} = {}",
+                fmt_num(w.normal_a),
+                fmt_num(w.normal_b)
+            ))
+            .with_note(confirmed)
+            .with_note(status_note(
+                Status::Witnessed,
+                "a point of the surface where both flows push into it",
+            ))
+            .with_help(format!(
+                "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
+            ));
+            cx.push(d);
+        }
+    }
+    // Pairs searched without a witness.
+    let mut searched = Vec::new();
+    for ai in 0..nb {
+        for &e1 in &live.from[ai] {
+            let b = model.edges[e1.index()].target.index();
+            if b != ai
+                && ai < b
+                && live.from[b]
+                    .iter()
+                    .any(|e| model.edges[e.index()].target.index() == ai)
+                && !found.iter().any(|p| {
+                    (p.0.index() == ai && p.1.index() == b)
+                        || (p.0.index() == b && p.1.index() == ai)
+                })
+                && !searched.contains(&(ai, b))
+            {
+                searched.push((ai, b));
+                cx.claim(
+                    "chattering",
+                    Status::Budget,
+                    format!(
+                        "`{}` ⇄ `{}`: no sliding point found among {} sampled surface points per comparison",
+                        model.behaviours[ai].name,
+                        model.behaviours[b].name,
+                        cx.options.samples
+                    ),
+                );
+            }
+        }
+    }
+    found
+}

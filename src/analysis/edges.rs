@@ -1,0 +1,237 @@
+//! The edge findings: `dead-edge` (the guard cannot hold in the source's domain),
+//! `shadowed-edge` (an earlier edge always fires first), `overlapping-edges` (a witness where two
+//! edges hold at once), and `unreachable-behaviour` over the graph of edges not proved dead or
+//! shadowed.
+//!
+//! The source's domain here is its declared box and its invariant; the flow-domain condition (no
+//! guard holds) is left out, since an edge is tried exactly where that condition ends.
+
+use super::space::{Found, Rng, Space, Step};
+use super::{status_note, Ctx, Status};
+use crate::diag::Diagnostic;
+use crate::sema::model::*;
+
+/// Which edges may fire from each behaviour (by the searches here).
+#[derive(Debug, Clone)]
+pub struct Live {
+    /// Per behaviour, the edges tried from it that were not proved dead or shadowed there.
+    pub from: Vec<Vec<EdgeId>>,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Fate {
+    Dead,
+    Shadowed,
+    Live,
+}
+
+pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
+    let model = sp.model;
+    let nb = model.behaviours.len();
+    let mut from = vec![Vec::new(); nb];
+    // fate[edge] per source behaviour
+    let mut fates: Vec<Vec<(BehaviourId, Fate, Vec<EdgeId>)>> = vec![Vec::new(); model.edges.len()];
+    let mut overlaps: Vec<(EdgeId, EdgeId, BehaviourId, Vec<f64>)> = Vec::new();
+    for (bi, from_b) in from.iter_mut().enumerate() {
+        let b = BehaviourId(bi as u32);
+        let edges = sp.code.behaviours[bi].edges.clone();
+        let mut fate_here = Vec::with_capacity(edges.len());
+        for (k, &e) in edges.iter().enumerate() {
+            let dead = sp.search(
+                &[Step::Inv(b), Step::Guard(e, true)],
+                &sp.base,
+                cx.options.budget,
+                cx.options.samples,
+                rng,
+            );
+            cx.count_search();
+            if dead == Found::Never {
+                fate_here.push(Fate::Dead);
+                fates[e.index()].push((b, Fate::Dead, Vec::new()));
+                continue;
+            }
+            let earlier: Vec<EdgeId> = edges[..k]
+                .iter()
+                .zip(&fate_here)
+                .filter(|(_, f)| **f != Fate::Dead)
+                .map(|(e, _)| *e)
+                .collect();
+            if !earlier.is_empty() {
+                let mut pred = vec![Step::Inv(b)];
+                pred.extend(earlier.iter().map(|&j| Step::Guard(j, false)));
+                pred.push(Step::Guard(e, true));
+                let sh = sp.search(&pred, &sp.base, cx.options.budget, 0, rng);
+                cx.count_search();
+                if sh == Found::Never {
+                    fate_here.push(Fate::Shadowed);
+                    fates[e.index()].push((b, Fate::Shadowed, earlier));
+                    continue;
+                }
+            }
+            fate_here.push(Fate::Live);
+            fates[e.index()].push((b, Fate::Live, Vec::new()));
+            from_b.push(e);
+            // Overlaps with earlier live edges: a witness only (sampling, then a short search).
+            for &j in &earlier {
+                if overlaps.iter().any(|o| o.0 == j && o.1 == e) {
+                    continue;
+                }
+                let found = sp.search(
+                    &[Step::Inv(b), Step::Guard(j, true), Step::Guard(e, true)],
+                    &sp.base,
+                    cx.options.budget / 4,
+                    cx.options.samples,
+                    rng,
+                );
+                cx.count_search();
+                if let Found::Witness(x) = found {
+                    overlaps.push((j, e, b, x));
+                }
+            }
+        }
+    }
+    // One finding per earlier edge, naming every later edge it overlaps.
+    let mut firsts: Vec<EdgeId> = overlaps.iter().map(|o| o.0).collect();
+    firsts.sort();
+    firsts.dedup();
+    for j in firsts {
+        let ej = &model.edges[j.index()];
+        let later: Vec<&(EdgeId, EdgeId, BehaviourId, Vec<f64>)> =
+            overlaps.iter().filter(|o| o.0 == j).collect();
+        let names: Vec<String> = later
+            .iter()
+            .map(|o| format!("`{}`", model.edge_label(o.1)))
+            .collect();
+        let mut d = Diagnostic::warning(
+            "overlapping-edges",
+            ej.guard.span,
+            format!(
+                "`{}` can hold together with {}; file order makes `{}` fire",
+                model.edge_label(j),
+                names.join(", "),
+                model.edge_label(j)
+            ),
+        )
+        .with_label("holds together with a later guard");
+        for o in &later {
+            let ek = &model.edges[o.1.index()];
+            d = d
+                .with_secondary(ek.guard.span, "holds at the same state")
+                .with_note(format!(
+                    "witness for `{}` in `{}`: {}",
+                    model.edge_label(o.1),
+                    model.behaviours[o.2.index()].name,
+                    sp.describe(&o.3, sp.io_slots().into_iter())
+                ));
+        }
+        cx.push(d.with_note(status_note(
+            Status::Witnessed,
+            "both guards hold at each witness",
+        )));
+    }
+    // Findings per edge, over every behaviour it is tried from.
+    for (ei, list) in fates.iter().enumerate() {
+        let e = EdgeId(ei as u32);
+        let edge = &model.edges[ei];
+        if list.is_empty() {
+            continue;
+        }
+        let all_dead = list.iter().all(|(_, f, _)| *f == Fate::Dead);
+        let none_live = list.iter().all(|(_, f, _)| *f != Fate::Live);
+        let src = match edge.source {
+            Source::Any => "any behaviour it leaves".to_string(),
+            Source::Behaviour(b) => format!("`{}`", model.behaviours[b.index()].name),
+        };
+        if all_dead {
+            cx.push(
+                Diagnostic::warning(
+                    "dead-edge",
+                    edge.guard.span,
+                    format!(
+                        "the guard of `{}` can never hold in {src}",
+                        model.edge_label(e)
+                    ),
+                )
+                .with_label("never holds")
+                .with_note(status_note(
+                    Status::Proved,
+                    "interval evaluation over the source's ranges and invariant",
+                )),
+            );
+        } else if none_live {
+            let mut by: Vec<EdgeId> = list.iter().flat_map(|(_, _, v)| v.clone()).collect();
+            by.sort();
+            by.dedup();
+            let names: Vec<String> = by
+                .iter()
+                .map(|j| format!("`{}`", model.edge_label(*j)))
+                .collect();
+            let mut d = Diagnostic::warning(
+                "shadowed-edge",
+                edge.span,
+                format!(
+                    "`{}` never fires: wherever its guard holds, an earlier edge ({}) fires first",
+                    model.edge_label(e),
+                    names.join(", ")
+                ),
+            )
+            .with_label("never fires")
+            .with_note(status_note(
+                Status::Proved,
+                "interval evaluation: the guard and no earlier guard cannot hold together",
+            ));
+            for j in &by {
+                d = d.with_secondary(model.edges[j.index()].span, "fires first");
+            }
+            cx.push(d);
+        }
+    }
+    let live = Live { from };
+    unreachable(sp, cx, &live);
+    live
+}
+
+/// Behaviours no path of live edges reaches from `initial`, among those the plain graph reaches
+/// (the front end reports the others).
+fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
+    let model = sp.model;
+    let n = model.behaviours.len();
+    let reach = |edges_of: &dyn Fn(usize) -> Vec<EdgeId>| {
+        let mut seen = vec![false; n];
+        let mut stack = vec![model.initial.index()];
+        seen[model.initial.index()] = true;
+        while let Some(b) = stack.pop() {
+            for e in edges_of(b) {
+                let t = model.edges[e.index()].target.index();
+                if !seen[t] {
+                    seen[t] = true;
+                    stack.push(t);
+                }
+            }
+        }
+        seen
+    };
+    let plain = reach(&|b| sp.code.behaviours[b].edges.clone());
+    let proved = reach(&|b| live.from[b].clone());
+    for b in 0..n {
+        if plain[b] && !proved[b] {
+            let info = &model.behaviours[b];
+            cx.push(
+                Diagnostic::warning(
+                    "unreachable-behaviour",
+                    info.name_span,
+                    format!(
+                        "no run from `{}` can reach `{}`: every path to it uses an edge that can never fire",
+                        model.behaviours[model.initial.index()].name,
+                        info.name
+                    ),
+                )
+                .with_label("unreachable")
+                .with_note(status_note(
+                    Status::Proved,
+                    "reachability over the edges not proved dead or shadowed",
+                )),
+            );
+        }
+    }
+}

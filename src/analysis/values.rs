@@ -1,0 +1,351 @@
+//! `undefined-value` and `thin-fat-guard`.
+//!
+//! Undefined values: each program is searched over the domain where the executor runs it — a
+//! behaviour's flows (outputs and `der`s) over its flow domain (ranges, invariant, no outgoing
+//! guard), its guards and invariant over its ranges and invariant, an edge's resets where its
+//! guard holds. A box where interval evaluation shows no operand can be non-finite is proved; a
+//! point where the exact machine traps (0/0, x/0, ln or sqrt of a negative, ...) is a witness.
+//!
+//! Thin fat guards: for `a == b within d` in a guard tried from B, the band |a − b| < d is 2d
+//! wide; B's flow changes a − b at most R per second (interval dual numbers over B's flow domain
+//! near the band), so one step moves it at most R·dt. R·dt < 2d is proved safe; a point of the
+//! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
+
+use super::interp::{self, Dual};
+use super::interval::{Interval, Tri};
+use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
+use super::surface;
+use super::zeno::leaves;
+use super::{status_note, Ctx, Status};
+use crate::diag::Diagnostic;
+use crate::ir::vm::Op;
+use crate::ir::{Code, SiteContext};
+use crate::sema::model::*;
+
+/// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
+/// cannot.
+fn find_trap(
+    sp: &Space,
+    pred: &[Step],
+    code: &Code,
+    budget: usize,
+    samples: usize,
+    rng: &mut Rng,
+) -> (Found, Option<u32>) {
+    let traps_at = |x: &[f64]| -> Option<u32> {
+        let mut f = sp.point_frame(x);
+        if sp.eval_point_frame(pred, &mut f) != Some(true) {
+            return None;
+        }
+        code.run(&mut f).err().map(|t| t.site)
+    };
+    for _ in 0..samples {
+        let x = sp.sample(rng);
+        if let Some(site) = traps_at(&x) {
+            return (Found::Witness(x), Some(site));
+        }
+    }
+    let mut stack = vec![sp.base.clone()];
+    let mut used = 0;
+    let mut dropped = false;
+    let mut first_site = None;
+    while let Some(bx) = stack.pop() {
+        used += 1;
+        if used > budget {
+            return (Found::Budget, first_site);
+        }
+        let mut f = sp.interval_frame(&bx);
+        if sp.eval_box_frame(pred, &mut f) == Tri::False {
+            continue;
+        }
+        let mut h = Proving::default();
+        let _ = interp::run(&code.ops, &mut f, &mut h);
+        if !h.maybe_trap {
+            continue;
+        }
+        first_site = first_site.or(h.site);
+        let m = sp.mid(&bx);
+        if let Some(site) = traps_at(&m) {
+            return (Found::Witness(m), Some(site));
+        }
+        match sp.bisect(&bx) {
+            Some((l, r)) => {
+                stack.push(l);
+                stack.push(r);
+            }
+            None => dropped = true,
+        }
+    }
+    if dropped {
+        (Found::Budget, first_site)
+    } else {
+        (Found::Never, None)
+    }
+}
+
+fn site_text(sp: &Space, site: u32) -> String {
+    let s = &sp.code.sites[site as usize];
+    let m = sp.model;
+    match s.context {
+        SiteContext::Guard(e) => format!("the guard of `{}`", m.edge_label(e)),
+        SiteContext::Output(b, o) => format!(
+            "the output `{}` in `{}`",
+            m.outputs[o.index()].name,
+            m.behaviours[b.index()].name
+        ),
+        SiteContext::Flow(b, v) => format!(
+            "the flow of `{}` in `{}`",
+            m.vars[v.index()].name,
+            m.behaviours[b.index()].name
+        ),
+        SiteContext::Invariant(b) => format!("the invariant of `{}`", m.behaviours[b.index()].name),
+        SiteContext::Reset(Some(e), v) => {
+            format!(
+                "the reset of `{}` on `{}`",
+                m.vars[v.index()].name,
+                m.edge_label(e)
+            )
+        }
+        SiteContext::Reset(None, v) => format!("the initial reset of `{}`", m.vars[v.index()].name),
+        SiteContext::Entry(_) => "an `entry(...)` value".into(),
+        SiteContext::Init(v) => format!("the initial value of `{}`", m.vars[v.index()].name),
+    }
+}
+
+fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
+    let model = sp.model;
+    let mut seen_sites: Vec<u32> = Vec::new();
+    for bi in 0..model.behaviours.len() {
+        let b = BehaviourId(bi as u32);
+        let cb = &sp.code.behaviours[bi];
+        let mut jobs: Vec<(Vec<Step>, &Code, String)> = vec![
+            (
+                vec![Step::Inv(b), Step::Flows(b)],
+                &cb.flows,
+                "its flow domain".into(),
+            ),
+            (
+                vec![Step::Inv(b)],
+                &cb.guards,
+                "the domain where its edges are tried".into(),
+            ),
+        ];
+        for &e in &cb.edges {
+            let ce = &sp.code.edges[e.index()];
+            if !ce.resets.ops.is_empty() {
+                jobs.push((
+                    vec![Step::Inv(b), Step::Guard(e, true)],
+                    &ce.resets,
+                    format!("where `{}` fires", model.edge_label(e)),
+                ));
+            }
+        }
+        for (pred, code, domain) in jobs {
+            cx.count_search();
+            let (found, site) =
+                find_trap(sp, &pred, code, cx.options.budget, cx.options.samples, rng);
+            match (found, site) {
+                (Found::Witness(x), Some(site)) => {
+                    if seen_sites.contains(&site) {
+                        continue;
+                    }
+                    seen_sites.push(site);
+                    let s = &sp.code.sites[site as usize];
+                    cx.push(
+                        Diagnostic::warning(
+                            "undefined-value",
+                            s.span,
+                            format!(
+                                "{} can be NaN or infinite in `{}`, {domain}",
+                                site_text(sp, site),
+                                model.behaviours[bi].name
+                            ),
+                        )
+                        .with_label("not a finite number here")
+                        .with_note(format!(
+                            "witness: {}",
+                            sp.describe(&x, sp.io_slots().into_iter())
+                        ))
+                        .with_note(status_note(
+                            Status::Witnessed,
+                            "the compiled code traps at this point",
+                        )),
+                    );
+                }
+                (Found::Never, _) => {}
+                (_, site) => cx.claim(
+                    "undefined-value",
+                    Status::Budget,
+                    format!(
+                        "`{}`, {domain}: {} may be undefined; no witness found",
+                        model.behaviours[bi].name,
+                        site.map_or("a value".to_string(), |s| site_text(sp, s))
+                    ),
+                ),
+            }
+        }
+    }
+}
+
+fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
+    let model = sp.model;
+    let dt = cx.options.dt_s;
+    let mut done: Vec<(EdgeId, usize)> = Vec::new();
+    for bi in 0..model.behaviours.len() {
+        let b = BehaviourId(bi as u32);
+        let domain = [Step::Inv(b), Step::Flows(b)];
+        for &e in &sp.code.behaviours[bi].edges {
+            let code = &sp.code.edges[e.index()].guard;
+            for (pc, op) in code.ops.iter().enumerate() {
+                let Op::Within(_, _, _, wslot, site) = *op else {
+                    continue;
+                };
+                if done.contains(&(e, pc)) {
+                    continue;
+                }
+                // The half width over the domain (usually a constant).
+                let mut f = sp.interval_frame(&sp.base);
+                let _ = interp::run(&code.ops[..pc], &mut f, &mut Proving::default());
+                let w = f[wslot as usize];
+                if w.maybe_nonfinite() || w.lo <= 0.0 {
+                    continue;
+                }
+                let band = 2.0 * w.lo;
+                // Interval bound on the rate near the band.
+                cx.count_search();
+                let mut rate = Interval::point(0.0);
+                let mut near_any = false;
+                for bx in leaves(sp, &domain, cx.options.budget) {
+                    let mut f = sp.interval_frame(&bx);
+                    let dir = sp.flow_box(b, &mut f);
+                    let mut df: Vec<Dual<Interval>> = f
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| {
+                            Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0)))
+                        })
+                        .collect();
+                    let mut h = RateAt { pc, s: None };
+                    let _ = interp::run(&code.ops, &mut df, &mut h);
+                    if let Some(s) = h.s {
+                        // Only boxes within a band width of the band matter.
+                        if s.v.lo <= band && s.v.hi >= -w.hi {
+                            near_any = true;
+                            rate = rate.hull(s.d.abs());
+                        }
+                    }
+                }
+                let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
+                if proved || !near_any {
+                    done.push((e, pc));
+                    cx.claim(
+                        "thin-fat-guard",
+                        Status::Proved,
+                        format!(
+                            "the band of `{}` in `{}` is {} wide; one step moves it at most {}",
+                            model.edge_label(e),
+                            model.behaviours[bi].name,
+                            fmt_num(band),
+                            fmt_num(rate.hi * dt)
+                        ),
+                    );
+                    continue;
+                }
+                // A witness: a point of the band's edge where the flow crosses it in one step.
+                let mut witness = None;
+                for _ in 0..cx.options.samples {
+                    let x0 = sp.sample(rng);
+                    let Some(x) = surface::project(sp, code, pc, &x0) else {
+                        continue;
+                    };
+                    if sp.eval_point(&domain, &x) != Some(true) {
+                        continue;
+                    }
+                    let mut f = sp.point_frame(&x);
+                    let Some(dir) = sp.flow_point(b, &mut f) else {
+                        continue;
+                    };
+                    let Some((_, atoms)) = surface::germ(sp, code, 0, &f, &dir) else {
+                        continue;
+                    };
+                    if let Some(a) = atoms.iter().find(|a| a.pc == pc) {
+                        if a.ds.abs() * dt >= band {
+                            witness = Some((x, a.ds.abs()));
+                            break;
+                        }
+                    }
+                }
+                done.push((e, pc));
+                let span = sp.code.sites[site as usize].span;
+                match witness {
+                    Some((x, r)) => cx.push(
+                        Diagnostic::warning(
+                            "thin-fat-guard",
+                            span,
+                            format!(
+                                "one step of {} s can jump over this band: it is {} wide, and the flow of `{}` moves it {} per second",
+                                fmt_num(dt),
+                                fmt_num(band),
+                                model.behaviours[bi].name,
+                                fmt_num(r)
+                            ),
+                        )
+                        .with_label("thin band")
+                        .with_note(format!(
+                            "witness: {}",
+                            sp.describe(&x, sp.io_slots().into_iter())
+                        ))
+                        .with_note(format!(
+                            "one step moves the compared quantity {}, the band is {}",
+                            fmt_num(r * dt),
+                            fmt_num(band)
+                        ))
+                        .with_note(status_note(
+                            Status::Witnessed,
+                            "a point on the band's edge, rate by dual numbers",
+                        ))
+                        .with_help("widen the band (`within`) or take a smaller step"),
+                    ),
+                    None => cx.claim(
+                        "thin-fat-guard",
+                        Status::Budget,
+                        format!(
+                            "the band of `{}` in `{}`: rate bound {} per second ({} per step against a band of {}), no witness found",
+                            model.edge_label(e),
+                            model.behaviours[bi].name,
+                            fmt_num(rate.hi),
+                            fmt_num(rate.hi * dt),
+                            fmt_num(band)
+                        ),
+                    ),
+                }
+            }
+        }
+    }
+}
+
+/// Records the surface function (and its rate) of one comparison.
+struct RateAt {
+    pc: usize,
+    s: Option<Dual<Interval>>,
+}
+
+impl interp::Hooks<Dual<Interval>> for RateAt {
+    fn decide(&mut self, pc: usize, cmp: interp::Cmp, s: Dual<Interval>, _: f64) -> Tri {
+        if pc == self.pc {
+            self.s = Some(match self.s {
+                Some(o) => Dual::new(o.v.hull(s.v), o.d.hull(s.d)),
+                None => s,
+            });
+        }
+        cmp.on_interval(s.v)
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
+    undefined(sp, cx, rng);
+    thin(sp, cx, rng);
+}
