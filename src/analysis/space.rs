@@ -51,6 +51,115 @@ impl Hooks<Dual<Interval>> for Proving {
     }
 }
 
+/// Records the surface function of one comparison (hull over every time it is met).
+pub struct SurfaceAt {
+    pc: usize,
+    pub s: Option<Interval>,
+}
+
+impl SurfaceAt {
+    pub fn new(pc: usize) -> SurfaceAt {
+        SurfaceAt { pc, s: None }
+    }
+}
+
+impl Hooks<Interval> for SurfaceAt {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        if pc == self.pc {
+            self.s = Some(self.s.map_or(s, |o| o.hull(s)));
+        }
+        cmp.on_interval(s)
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+impl Hooks<f64> for SurfaceAt {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: f64, _: f64) -> Tri {
+        if pc == self.pc {
+            let i = Interval::point(s);
+            self.s = Some(self.s.map_or(i, |o| o.hull(i)));
+        }
+        Tri::from_bool(cmp.holds(s))
+    }
+}
+
+/// Marks the state slots an op list reads.
+pub fn mark_reads(code: &crate::ir::Code, r: &mut [bool]) {
+    use crate::ir::vm::Op::*;
+    let n = r.len() as u32;
+    let mut mark = |s: u32, w: u32| {
+        for k in 0..w {
+            if s + k < n {
+                r[(s + k) as usize] = true;
+            }
+        }
+    };
+    for op in &code.ops {
+        match *op {
+            Const(..) => {}
+            Copy(_, a)
+            | Neg(_, a)
+            | Not(_, a)
+            | Abs(_, a)
+            | Sqrt(_, a)
+            | Exp(_, a)
+            | Ln(_, a)
+            | Sin(_, a)
+            | Cos(_, a)
+            | Tan(_, a)
+            | Sign(_, a) => mark(a, 1),
+            JumpIfFalse(a, _) | JumpIfTrue(a, _) => mark(a, 1),
+            Add(_, a, b)
+            | Sub(_, a, b)
+            | Mul(_, a, b)
+            | Div(_, a, b)
+            | Pow(_, a, b)
+            | And(_, a, b)
+            | Or(_, a, b)
+            | Atan2(_, a, b)
+            | Min(_, a, b)
+            | Max(_, a, b) => {
+                mark(a, 1);
+                mark(b, 1)
+            }
+            Lt(_, a, b, ..)
+            | Le(_, a, b, ..)
+            | Gt(_, a, b, ..)
+            | Ge(_, a, b, ..)
+            | Eq(_, a, b, _)
+            | Ne(_, a, b, _) => {
+                mark(a, 1);
+                mark(b, 1)
+            }
+            Within(_, a, b, c, _) | Clamp(_, a, b, c) => {
+                mark(a, 1);
+                mark(b, 1);
+                mark(c, 1)
+            }
+            Add2(_, a, b) | Sub2(_, a, b) | Dot(_, a, b) | Cross(_, a, b) | Dist(_, a, b) => {
+                mark(a, 2);
+                mark(b, 2)
+            }
+            Scale2(_, s, v) => {
+                mark(s, 1);
+                mark(v, 2)
+            }
+            Div2(_, v, s) => {
+                mark(v, 2);
+                mark(s, 1)
+            }
+            Neg2(_, a) | Norm(_, a) | Unit(_, a) | Angle(_, a) => mark(a, 2),
+            Rotate(_, v, a) => {
+                mark(v, 2);
+                mark(a, 1)
+            }
+            CheckFinite(a, w, _) => mark(a, w as u32),
+        }
+    }
+}
+
 /// One conjunct of a predicate over the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Step {
@@ -63,6 +172,9 @@ pub enum Step {
     /// The edge fires: its resets apply, `dwell` restarts, `entry` values are taken. Later steps
     /// see the state after the jump.
     Jump(EdgeId),
+    /// The surface function of the comparison at op index `pc` of the guard of the edge lies in
+    /// `[lo, hi]` (the guard need not hold).
+    Near(EdgeId, usize, f64, f64),
 }
 
 /// A conjunction of steps, evaluated in order.
@@ -256,6 +368,18 @@ impl<'a> Space<'a> {
                     }
                     t
                 }
+                Step::Near(e, pc, lo, hi) => {
+                    let ce = &self.code.edges[e.index()];
+                    let mut at = SurfaceAt::new(pc);
+                    let _ = interp::run(&ce.guard.ops, f, &mut at);
+                    match at.s {
+                        None => Tri::Unknown,
+                        Some(s) if s.nan => Tri::Unknown,
+                        Some(s) if s.hi < lo || s.lo > hi => Tri::False,
+                        Some(s) if s.lo >= lo && s.hi <= hi => Tri::True,
+                        Some(_) => Tri::Unknown,
+                    }
+                }
                 Step::Jump(e) => {
                     let ce = &self.code.edges[e.index()];
                     let _ = interp::run(&ce.resets.ops, f, &mut h);
@@ -307,6 +431,12 @@ impl<'a> Space<'a> {
                         }
                     }
                     none
+                }
+                Step::Near(e, pc, lo, hi) => {
+                    let ce = &self.code.edges[e.index()];
+                    let mut at = SurfaceAt::new(pc);
+                    interp::run(&ce.guard.ops, f, &mut at).ok()?;
+                    at.s.is_some_and(|s| s.lo >= lo && s.hi <= hi)
                 }
                 Step::Jump(e) => {
                     self.code.edges[e.index()].resets.run(f).ok()?;
@@ -417,12 +547,46 @@ impl<'a> Space<'a> {
             .collect()
     }
 
+    /// The state slots a predicate reads (through every program its steps run).
+    pub fn relevant(&self, pred: &[Step]) -> Vec<bool> {
+        let mut r = vec![false; self.state_len];
+        let mut code = |c: &crate::ir::Code| mark_reads(c, &mut r);
+        for step in pred {
+            match *step {
+                Step::Inv(b) => code(&self.code.behaviours[b.index()].invariant),
+                Step::Guard(e, _) | Step::Near(e, ..) => code(&self.code.edges[e.index()].guard),
+                Step::Flows(b) => {
+                    for &e in &self.code.behaviours[b.index()].edges {
+                        code(&self.code.edges[e.index()].guard);
+                    }
+                }
+                Step::Jump(e) => {
+                    code(&self.code.edges[e.index()].resets);
+                    code(&self.code.entry_capture);
+                }
+            }
+        }
+        r
+    }
+
     /// Splits a box in two along its relatively widest free dimension; `None` when it is too
     /// small to split.
     pub fn bisect(&self, bx: &[Interval]) -> Option<(Vec<Interval>, Vec<Interval>)> {
+        self.bisect_among(bx, None)
+    }
+
+    /// `bisect` among the slots marked in `relevant` (all free slots when `None`).
+    pub fn bisect_among(
+        &self,
+        bx: &[Interval],
+        relevant: Option<&[bool]>,
+    ) -> Option<(Vec<Interval>, Vec<Interval>)> {
         let mut best = None;
         let mut best_w = 0.0;
         for &s in &self.free {
+            if relevant.is_some_and(|r| !r[s]) {
+                continue;
+            }
             let b = bx[s];
             let w = if self.boolean[s] {
                 if b.lo < b.hi {
@@ -487,6 +651,7 @@ impl<'a> Space<'a> {
                 return Found::Witness(x);
             }
         }
+        let relevant = self.relevant(pred);
         let mut stack = vec![start.to_vec()];
         let mut used = 0usize;
         let mut dropped = false;
@@ -503,7 +668,7 @@ impl<'a> Space<'a> {
             if ok(&m) {
                 return Found::Witness(m);
             }
-            match self.bisect(&bx) {
+            match self.bisect_among(&bx, Some(&relevant)) {
                 Some((l, r)) => {
                     // Depth first, alternating sides so witnesses are found on both.
                     if used % 2 == 0 {

@@ -45,6 +45,8 @@ fn find_trap(
             return (Found::Witness(x), Some(site));
         }
     }
+    let mut relevant = sp.relevant(pred);
+    super::space::mark_reads(code, &mut relevant);
     let mut stack = vec![sp.base.clone()];
     let mut used = 0;
     let mut dropped = false;
@@ -68,7 +70,7 @@ fn find_trap(
         if let Some(site) = traps_at(&m) {
             return (Found::Witness(m), Some(site));
         }
-        match sp.bisect(&bx) {
+        match sp.bisect_among(&bx, Some(&relevant)) {
             Some((l, r)) => {
                 stack.push(l);
                 stack.push(r);
@@ -215,7 +217,8 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 cx.count_search();
                 let mut rate = Interval::point(0.0);
                 let mut near_any = false;
-                for bx in leaves(sp, &domain, cx.options.budget) {
+                let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
+                for bx in leaves(sp, &near, cx.options.budget) {
                     let mut f = sp.interval_frame(&bx);
                     let dir = sp.flow_box(b, &mut f);
                     let mut df: Vec<Dual<Interval>> = f

@@ -136,6 +136,7 @@ impl Hooks<Dual<Interval>> for Hulls {
 /// The boxes of a branch and bound over `pred` that are not proved empty (at most `budget`
 /// evaluations; the undecided boxes left at the end are kept).
 pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
+    let relevant = sp.relevant(pred);
     let mut queue = std::collections::VecDeque::from([sp.base.clone()]);
     let mut used = 0;
     let mut keep = Vec::new();
@@ -149,7 +150,7 @@ pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
                     keep.push(bx);
                     continue;
                 }
-                match sp.bisect(&bx) {
+                match sp.bisect_among(&bx, Some(&relevant)) {
                     Some((l, r)) => {
                         queue.push_back(l);
                         queue.push_back(r);
