@@ -15,7 +15,7 @@
 
 use super::confirm;
 use super::space::{fmt_num, Rng, Space, Step};
-use super::surface::{self, comparisons, dot, guard_germ, norm};
+use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
 use super::{edges::Live, status_note, Ctx, Status};
 use crate::diag::Diagnostic;
 use crate::exec::{self, DetectorAction, End};
@@ -29,17 +29,6 @@ struct Witness {
     e2: EdgeId,
     normal_a: f64,
     normal_b: f64,
-}
-
-/// The first edge of `b` whose guard holds an instant later along `dir`; `None` on a trap.
-fn first_along(sp: &Space, b: BehaviourId, f: &[f64], dir: &[f64]) -> Option<Option<EdgeId>> {
-    for &e in &sp.code.behaviours[b.index()].edges {
-        let (holds, _) = guard_germ(sp, e, f, dir)?;
-        if holds {
-            return Some(Some(e));
-        }
-    }
-    Some(None)
 }
 
 fn after_jump(sp: &Space, e: EdgeId, f: &[f64]) -> Option<Vec<f64>> {
@@ -103,12 +92,27 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
     if cos.abs() < 0.999 {
         return None;
     }
-    let n = norm(&n1);
+    // The normal within the state that moves (inputs held constant do not).
+    let moving: Vec<f64> = n1
+        .iter()
+        .enumerate()
+        .map(|(i, g)| {
+            if fa[i] != 0.0 || fb[i] != 0.0 {
+                *g
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let n = norm(&moving);
+    if !(n > 0.0) {
+        return None;
+    }
     Some(Witness {
         x: x.to_vec(),
         e2,
-        normal_a: dot(&n1, &fa) / n,
-        normal_b: dot(&n1, &fb) / n,
+        normal_a: dot(&moving, &fa) / n,
+        normal_b: dot(&moving, &fb) / n,
     })
 }
 
@@ -236,7 +240,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
                 sp.describe(&w.x, sp.io_slots().into_iter())
             ))
             .with_note(format!(
-                "normal components (unit normal n = ∇s/|∇s| of the surface): n·f_{an} = {}, n·f_{bn} = {}",
+                "normal components (n = ∇s/|∇s| over the moving state): n·f_{an} = {}, n·f_{bn} = {}",
                 fmt_num(w.normal_a),
                 fmt_num(w.normal_b)
             ))

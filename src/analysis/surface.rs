@@ -12,7 +12,7 @@ use super::interp::{self, Cmp, Dual, Hooks};
 use super::interval::Tri;
 use super::space::Space;
 use crate::ir::Code;
-use crate::sema::model::EdgeId;
+use crate::sema::model::{BehaviourId, EdgeId};
 
 /// |s| ≤ SURFACE_TOL·(1 + operands) is on the surface.
 pub const SURFACE_TOL: f64 = 1e-9;
@@ -182,4 +182,15 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 pub fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+/// The first edge of `b` whose guard holds an instant later along `dir`; `None` on a trap.
+pub fn first_along(sp: &Space, b: BehaviourId, f: &[f64], dir: &[f64]) -> Option<Option<EdgeId>> {
+    for &e in &sp.code.behaviours[b.index()].edges {
+        let (holds, _) = guard_germ(sp, e, f, dir)?;
+        if holds {
+            return Some(Some(e));
+        }
+    }
+    Some(None)
 }

@@ -195,7 +195,6 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
     let mut done: Vec<(EdgeId, usize)> = Vec::new();
     for bi in 0..model.behaviours.len() {
         let b = BehaviourId(bi as u32);
-        let domain = [Step::Inv(b), Step::Flows(b)];
         for &e in &sp.code.behaviours[bi].edges {
             let code = &sp.code.edges[e.index()].guard;
             for (pc, op) in code.ops.iter().enumerate() {
@@ -261,13 +260,19 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     let Some(x) = surface::project(sp, code, pc, &x0) else {
                         continue;
                     };
-                    if sp.eval_point(&domain, &x) != Some(true) {
+                    if sp.eval_point(&[Step::Inv(b)], &x) != Some(true) {
                         continue;
                     }
                     let mut f = sp.point_frame(&x);
                     let Some(dir) = sp.flow_point(b, &mut f) else {
                         continue;
                     };
+                    // In the flow domain an instant before (on the band's edge itself the
+                    // guard may hold by a rounding).
+                    let back: Vec<f64> = dir.iter().map(|v| -v).collect();
+                    if surface::first_along(sp, b, &f, &back) != Some(None) {
+                        continue;
+                    }
                     let Some((_, atoms)) = surface::germ(sp, code, 0, &f, &dir) else {
                         continue;
                     };

@@ -1,2 +1,3 @@
 //! The integration tests, one binary with a module per area.
+mod check;
 mod front;
