@@ -32,6 +32,8 @@ fn generate(n: usize) -> String {
 fn check(bencher: divan::Bencher, n: usize) {
     let src = generate(n);
     let loaded = hexa::load(&src, &[]);
-    let model = loaded.model.expect("the generated automaton is well-formed");
+    let model = loaded
+        .model
+        .expect("the generated automaton is well-formed");
     bencher.bench(|| analyse(&model, &Options::default()));
 }

@@ -10,6 +10,7 @@
 //!    (along f_A), and an instant later along f_B the first that holds leads back to A;
 //! 3. after that jump A again flows into A → B, and the surfaces that the two guards cross are
 //!    one surface (their gradients are parallel, |cos| ≥ 0.999).
+//!
 //! The normal components n·f_A and n·f_B (n the unit normal of the surface) are reported, and the
 //! executor, started at the witness, confirms it when its chattering detector fires.
 
@@ -105,7 +106,7 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
         })
         .collect();
     let n = norm(&moving);
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     Some(Witness {

@@ -8,6 +8,10 @@
 //! by `LIB_ULPS` steps, more than the error of any common libm (glibc documents at most 1–2 ulp
 //! for the functions used here).
 
+// `add`, `mul`, `not`, ... are the interval and three-valued operations, by value; the std
+// operator traits would add nothing but `use` lines at every call.
+#![allow(clippy::should_implement_trait)]
+
 /// How many ulps the results of library functions are widened by.
 const LIB_ULPS: u32 = 4;
 
@@ -20,9 +24,19 @@ pub struct Interval {
     pub nan: bool,
 }
 
+/// The next float above a finite `x` (`f64::next_up`, stable only from Rust 1.86; the crate
+/// supports 1.85): step the bit pattern away from or towards zero.
+fn next_up(x: f64) -> f64 {
+    if x == 0.0 {
+        return f64::from_bits(1); // the smallest subnormal, for +0 and −0
+    }
+    let b = x.to_bits();
+    f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
 fn down(x: f64) -> f64 {
     if x.is_finite() {
-        x.next_down()
+        -next_up(-x)
     } else {
         x
     }
@@ -30,7 +44,7 @@ fn down(x: f64) -> f64 {
 
 fn up(x: f64) -> f64 {
     if x.is_finite() {
-        x.next_up()
+        next_up(x)
     } else {
         x
     }
@@ -545,6 +559,27 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    #[allow(clippy::incompatible_msrv)] // the toolchain's own, for comparison
+    fn next_up_steps_one_ulp() {
+        for x in [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            -3.5e-300,
+            1e300,
+            f64::MAX / 2.0,
+            5e-324,
+        ] {
+            assert_eq!(up(x), x.next_up(), "{x}");
+            assert_eq!(down(x), x.next_down(), "{x}");
+        }
+        assert_eq!(up(f64::MAX), f64::INFINITY);
+        assert_eq!(up(f64::INFINITY), f64::INFINITY);
     }
 
     #[test]

@@ -140,7 +140,7 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
             return Some(x);
         }
         let g2: f64 = g.iter().map(|v| v * v).sum();
-        if !(g2 > 0.0) || !g2.is_finite() {
+        if g2.is_nan() || g2 <= 0.0 || !g2.is_finite() {
             return None;
         }
         for (i, xi) in x.iter_mut().enumerate().take(sp.state_len) {
