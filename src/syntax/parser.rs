@@ -64,7 +64,7 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
                     last = pos + pair.as_span().start();
                     match build::build_item(pair, pos) {
                         Ok(item) => items.push(item),
-                        Err(d) => diags.push(d),
+                        Err(d) => diags.push(*d),
                     }
                 }
                 pos = end;
@@ -132,6 +132,11 @@ fn first_token(src: &str) -> usize {
     loop {
         while i < bytes.len() && bytes[i].is_ascii_whitespace() {
             i += 1;
+        }
+        // A byte-order mark counts as a blank.
+        if bytes[i..].starts_with("\u{feff}".as_bytes()) {
+            i += 3;
+            continue;
         }
         if bytes[i..].starts_with(b"//") {
             while i < bytes.len() && bytes[i] != b'\n' {
@@ -457,7 +462,8 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
              operator, such as a trailing `and`?",
         );
     }
-    if KEYWORDS.contains(&found_word) && (has(Rule::ident) || has(Rule::name)) {
+    let names_expected = has(Rule::ident) || has(Rule::name);
+    if KEYWORDS.contains(&found_word) && names_expected && !expected.starts_with("the edge's") {
         help = Some("keywords cannot be used as names");
     }
     let mut d = Diagnostic::error(
