@@ -98,6 +98,24 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
         let ej = &model.edges[j.index()];
         let later: Vec<&(EdgeId, EdgeId, BehaviourId, Vec<f64>)> =
             overlaps.iter().filter(|o| o.0 == j).collect();
+        if ej.source == Source::Any {
+            // An `any` edge written before a behaviour's own edges is a priority by construction
+            // (`any -> arrived when at_goal` first): its overlaps are listed, not warned about.
+            for o in &later {
+                cx.claim(
+                    "overlapping-edges",
+                    Status::Witnessed,
+                    format!(
+                        "`{}` takes priority over `{}` in `{}` where both hold, e.g. at {}",
+                        model.edge_label(j),
+                        model.edge_label(o.1),
+                        model.behaviours[o.2.index()].name,
+                        sp.describe(&o.3, sp.io_slots().into_iter())
+                    ),
+                );
+            }
+            continue;
+        }
         let names: Vec<String> = later
             .iter()
             .map(|o| format!("`{}`", model.edge_label(o.1)))

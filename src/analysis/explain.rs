@@ -40,7 +40,9 @@ source's domain, so it never fires.
             "overlapping-edges: two edges from one behaviour can hold at once; file order decides.
 
 The witness is a point of the source's domain where both guards hold (checked with the exact
-machine). Not an error: say so in the file, or make the guards exclusive.
+machine). Not an error: say so in the file, or make the guards exclusive. An earlier `any`
+edge is a priority by construction; its overlaps are listed by `--explain overlapping-edges
+FILE` instead of warned about.
 
     a -> b when x > 0
     a -> c when x < 1      // at x = 0.5 both hold; `a -> b` fires"
