@@ -154,7 +154,7 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
     (s.abs() <= SURFACE_TOL * scale).then_some(x)
 }
 
-/// The op indices of the comparisons in a program.
+/// The op indices of the comparisons in a program (value comparisons and fused branches).
 pub fn comparisons(code: &Code) -> Vec<usize> {
     use crate::ir::vm::Op;
     code.ops
@@ -170,6 +170,8 @@ pub fn comparisons(code: &Code) -> Vec<usize> {
                     | Op::Eq(..)
                     | Op::Ne(..)
                     | Op::Within(..)
+                    | Op::Branch(..)
+                    | Op::BranchWithin(..)
             )
         })
         .map(|(i, _)| i)

@@ -198,8 +198,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         for &e in &sp.code.behaviours[bi].edges {
             let code = &sp.code.edges[e.index()].guard;
             for (pc, op) in code.ops.iter().enumerate() {
-                let Op::Within(_, _, _, wslot, site) = *op else {
-                    continue;
+                let (wslot, site) = match *op {
+                    Op::Within(_, _, _, w, site) | Op::BranchWithin(_, _, w, site, _) => (w, site),
+                    _ => continue,
                 };
                 if done.contains(&(e, pc)) {
                     continue;

@@ -171,6 +171,7 @@ fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
         .iter()
         .any(|op| match *op {
             Op::Copy(_, a) | Op::Neg(_, a) => a == d,
+            Op::Branch(_, a, b, ..) | Op::BranchWithin(a, b, ..) => a == d || b == d,
             Op::Lt(_, a, b, ..)
             | Op::Le(_, a, b, ..)
             | Op::Gt(_, a, b, ..)
