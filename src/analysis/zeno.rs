@@ -184,12 +184,13 @@ fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
         })
 }
 
-/// A lower bound on the time spent in the behaviour entered by `cin` before `cout` can fire,
+/// A lower bound on the time spent in the behaviour entered by `cin` (from `a`) before `cout` can fire,
 /// with how it was obtained.
 fn min_dwell(
     sp: &Space,
     cx: &mut Ctx,
     rng: &mut Rng,
+    a: BehaviourId,
     cin: EdgeId,
     cout: EdgeId,
 ) -> Option<(f64, String)> {
@@ -229,10 +230,6 @@ fn min_dwell(
         }
     }
     // Hysteresis: the gap of every comparison of the next guard at entry, over its fastest rate.
-    let a = match sp.model.edges[cin.index()].source {
-        Source::Behaviour(a) => a,
-        Source::Any => return None,
-    };
     let entry_pred = [Step::Inv(a), Step::Guard(cin, true), Step::Jump(cin)];
     let mut at_entry = entry_pred.to_vec();
     at_entry.push(Step::Guard(cout, true));
@@ -417,9 +414,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         let n = c.len();
         let mut cert = None;
         for i in 0..n {
-            let cin = c[i].1;
+            let (a, cin) = c[i];
             let cout = c[(i + 1) % n].1;
-            if let Some(b) = min_dwell(sp, cx, rng, cin, cout) {
+            if let Some(b) = min_dwell(sp, cx, rng, a, cin, cout) {
                 cert = Some(b);
                 break;
             }
