@@ -73,7 +73,12 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             }
         };
         let mut loaded = hexa::load(&src, &args.set);
-        super::analysis::extend(&args.analysis, path, &mut loaded, &mut out)?;
+        // Explanations and claims go where the findings do not: stdout for people, stderr for JSON.
+        let text_out = match args.format {
+            Format::Human => &mut out,
+            Format::Json => &mut err,
+        };
+        super::analysis::extend(&args.analysis, path, &mut loaded, text_out)?;
         let deny = args.deny.is_some();
         exit = exit.max(Exit::from(loaded.outcome(deny)));
         if deny {
