@@ -295,6 +295,31 @@ fn check_instantaneous_cycle_is_an_error_confirmed_by_a_run() {
 }
 
 #[test]
+fn check_constant_guards_are_decided_and_end() {
+    // Guards that fold to constants: `false` is dead, `true` both ways is an instantaneous cycle.
+    // (A constant-true guard once compiled to an unpatched backward jump and hung the checker.)
+    let src = "automaton k\nvar x: real = 0 in [0, 1]\nbehaviour a { der x = 1 }\n\
+               behaviour b { der x = 1 }\nbehaviour c { der x = 0 }\ninitial a\n\
+               a -> c when false\na -> b when true\nb -> a when true\n";
+    let loaded = hexa::load(src, &[]);
+    assert!(!loaded.has_errors(), "{:#?}", loaded.diagnostics);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert_eq!(with_code(&r, "dead-edge").len(), 1, "{:#?}", r.diagnostics);
+    assert_eq!(
+        with_code(&r, "instantaneous-cycle").len(),
+        1,
+        "{:#?}",
+        r.diagnostics
+    );
+    assert_eq!(
+        with_code(&r, "unreachable-behaviour").len(),
+        1,
+        "{:#?}",
+        r.diagnostics
+    );
+}
+
+#[test]
 fn check_tiny_budgets_end_undecided_without_panicking() {
     let options = Options {
         budget: 1,
