@@ -88,22 +88,6 @@ pub fn model_from(sp: &Space, x: &[f64], start: BehaviourId) -> Model {
     }
     m.initial = start;
     m.initial_resets.clear();
-    if m.vars.is_empty() && !m.entries.is_empty() {
-        // The executor takes the variables' slots to end where the entry slots begin; with no
-        // variable that range is reversed. A variable nothing reads (zero flow) keeps it empty-safe.
-        let span = m.behaviours[start.index()].name_span;
-        m.vars.push(VarInfo {
-            name: "__witness".into(),
-            ty: Type::Real,
-            init: TExpr {
-                kind: TExprKind::Const(Value::Real(0.0)),
-                ty: Type::Real,
-                span,
-            },
-            range: None,
-            span,
-        });
-    }
     m
 }
 
