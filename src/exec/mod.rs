@@ -650,9 +650,10 @@ impl<'m, P: Plant> Executor<'m, P> {
         if n > 0 {
             let mut y = std::mem::take(&mut self.scratch.y);
             let y0 = std::mem::take(&mut self.scratch.y0);
-            let stages = [(0.0, 0.5), (0.5, 0.5), (0.5, 1.0)];
+            // RK4: stage k + 1 is evaluated at y0 + c·h·k_k, with c = 1/2, 1/2, 1.
+            let stages = [0.5, 0.5, 1.0];
             self.deriv(&y0, t0, dwell0, 0)?;
-            for (stage, &(_, c_next)) in stages.iter().enumerate() {
+            for (stage, &c_next) in stages.iter().enumerate() {
                 for i in 0..n {
                     y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
                 }

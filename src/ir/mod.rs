@@ -462,7 +462,8 @@ struct Prog<'c, 'm> {
     tol: f64,
     /// The top-level expression being lowered, for trap sites.
     site_context: Option<(SiteContext, Span, &'m TExpr)>,
-    site_of: HashMap<(u32, u32, u8), u32>,
+    /// Sites made by this program, by span (reused while the context is the same).
+    site_of: HashMap<(u32, u32), u32>,
 }
 
 // Op tags for CSE keys.
@@ -644,16 +645,7 @@ impl<'c, 'm> Prog<'c, 'm> {
             .site_context
             .expect("a site context is set before lowering");
         let span = span.unwrap_or(top_span);
-        let ctx_key = match context {
-            SiteContext::Guard(e) => (0, e.0),
-            SiteContext::Output(b, o) => (1, b.0 * 65536 + o.0),
-            SiteContext::Flow(b, v) => (2, b.0 * 65536 + v.0),
-            SiteContext::Invariant(b) => (3, b.0),
-            SiteContext::Reset(e, v) => (4, e.map_or(u32::MAX, |e| e.0) ^ (v.0 << 20)),
-            SiteContext::Entry(e) => (5, e.0),
-            SiteContext::Init(v) => (6, v.0),
-        };
-        let key = (span.start, span.end, ctx_key.0);
+        let key = (span.start, span.end);
         if let Some(&s) = self.site_of.get(&key) {
             if self.cx.sites[s as usize].context == context {
                 return s;
@@ -667,7 +659,6 @@ impl<'c, 'm> Prog<'c, 'm> {
             names,
         });
         self.site_of.insert(key, id);
-        let _ = ctx_key.1;
         id
     }
 
