@@ -19,7 +19,7 @@ use super::zeno::leaves;
 use super::{status_note, Ctx, Status};
 use crate::diag::Diagnostic;
 use crate::ir::vm::Op;
-use crate::ir::{Code, SiteContext};
+use crate::ir::Code;
 use crate::sema::model::*;
 
 /// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
@@ -86,32 +86,7 @@ fn find_trap(
 }
 
 fn site_text(sp: &Space, site: u32) -> String {
-    let s = &sp.code.sites[site as usize];
-    let m = sp.model;
-    match s.context {
-        SiteContext::Guard(e) => format!("the guard of `{}`", m.edge_label(e)),
-        SiteContext::Output(b, o) => format!(
-            "the output `{}` in `{}`",
-            m.outputs[o.index()].name,
-            m.behaviours[b.index()].name
-        ),
-        SiteContext::Flow(b, v) => format!(
-            "the flow of `{}` in `{}`",
-            m.vars[v.index()].name,
-            m.behaviours[b.index()].name
-        ),
-        SiteContext::Invariant(b) => format!("the invariant of `{}`", m.behaviours[b.index()].name),
-        SiteContext::Reset(Some(e), v) => {
-            format!(
-                "the reset of `{}` on `{}`",
-                m.vars[v.index()].name,
-                m.edge_label(e)
-            )
-        }
-        SiteContext::Reset(None, v) => format!("the initial reset of `{}`", m.vars[v.index()].name),
-        SiteContext::Entry(_) => "an `entry(...)` value".into(),
-        SiteContext::Init(v) => format!("the initial value of `{}`", m.vars[v.index()].name),
-    }
+    sp.code.sites[site as usize].context.describe(sp.model)
 }
 
 fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {

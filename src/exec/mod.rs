@@ -14,7 +14,7 @@ mod detect;
 
 pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
 
-use crate::ir::{vm, Compiled, NameValue, SiteContext};
+use crate::ir::{vm, Compiled, NameValue};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
 use detect::{Chatter, Zeno};
@@ -404,43 +404,7 @@ impl<'m, P: Plant> Executor<'m, P> {
     fn trap(&self, trap: vm::Trap) -> ExecError {
         let site = &self.code.sites[trap.site as usize];
         let model = self.model;
-        let context = match site.context {
-            SiteContext::Guard(e) => {
-                let named = match &model.edges[e.index()].guard.kind {
-                    TExprKind::Guard(g) => format!(" (`{}`)", model.guards[g.index()].name),
-                    _ => String::new(),
-                };
-                format!("the guard{named} of edge `{}`", model.edge_label(e))
-            }
-            SiteContext::Output(b, o) => format!(
-                "output `{}` of behaviour `{}`",
-                model.outputs[o.index()].name,
-                model.behaviours[b.index()].name
-            ),
-            SiteContext::Flow(b, v) => format!(
-                "`der {}` in behaviour `{}`",
-                model.vars[v.index()].name,
-                model.behaviours[b.index()].name
-            ),
-            SiteContext::Invariant(b) => {
-                format!(
-                    "the invariant of behaviour `{}`",
-                    model.behaviours[b.index()].name
-                )
-            }
-            SiteContext::Reset(e, v) => format!(
-                "the reset of `{}`{}",
-                model.vars[v.index()].name,
-                match e {
-                    Some(e) => format!(" on edge `{}`", model.edge_label(e)),
-                    None => " at `initial`".into(),
-                }
-            ),
-            SiteContext::Entry(_) => "an `entry(...)` value".into(),
-            SiteContext::Init(v) => {
-                format!("the initial value of `{}`", model.vars[v.index()].name)
-            }
-        };
+        let context = site.context.describe(model);
         let values = site
             .names
             .iter()

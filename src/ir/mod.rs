@@ -77,6 +77,43 @@ pub enum SiteContext {
     Init(VarId),
 }
 
+impl SiteContext {
+    /// What the site is part of, in the language of the file: "the guard (`g`) of edge `a -> b`",
+    /// "output `v` of behaviour `b`", ... (shared by the executor's errors and the checker).
+    pub fn describe(self, model: &Model) -> String {
+        let b = |b: BehaviourId| &model.behaviours[b.index()].name;
+        let var = |v: VarId| &model.vars[v.index()].name;
+        match self {
+            SiteContext::Guard(e) => {
+                let named = match &model.edges[e.index()].guard.kind {
+                    TExprKind::Guard(g) => format!(" (`{}`)", model.guards[g.index()].name),
+                    _ => String::new(),
+                };
+                format!("the guard{named} of edge `{}`", model.edge_label(e))
+            }
+            SiteContext::Output(bi, o) => {
+                format!(
+                    "output `{}` of behaviour `{}`",
+                    model.outputs[o.index()].name,
+                    b(bi)
+                )
+            }
+            SiteContext::Flow(bi, v) => format!("`der {}` in behaviour `{}`", var(v), b(bi)),
+            SiteContext::Invariant(bi) => format!("the invariant of behaviour `{}`", b(bi)),
+            SiteContext::Reset(Some(e), v) => {
+                format!(
+                    "the reset of `{}` on edge `{}`",
+                    var(v),
+                    model.edge_label(e)
+                )
+            }
+            SiteContext::Reset(None, v) => format!("the reset of `{}` at `initial`", var(v)),
+            SiteContext::Entry(_) => "an `entry(...)` value".into(),
+            SiteContext::Init(v) => format!("the initial value of `{}`", var(v)),
+        }
+    }
+}
+
 /// A name an expression reads, and where its value is, for error messages.
 #[derive(Debug, Clone, PartialEq)]
 pub enum NameValue {
