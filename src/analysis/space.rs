@@ -486,30 +486,20 @@ impl<'a> Space<'a> {
     pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
         let cb = &self.code.behaviours[b.index()];
         cb.flows.run(f).ok()?;
-        let mut dir = vec![0.0; self.state_len];
-        for (vi, d) in cb.ders.iter().enumerate() {
-            if let Some(d) = d {
-                let at = self.code.layout.var[vi] as usize;
-                for k in 0..d.width as usize {
-                    dir[at + k] = f[d.slot as usize + k];
-                }
-            }
-        }
-        if let (Some(r), Some(o)) = (self.reference, self.velocity) {
-            let out = cb.outputs[o];
-            dir[r] = f[out.slot as usize];
-            dir[r + 1] = f[out.slot as usize + 1];
-        }
-        dir[self.code.layout.time as usize] = 1.0;
-        dir[self.code.layout.dwell as usize] = 1.0;
-        Some(dir)
+        Some(self.flow_dir(b, f, 0.0, 1.0))
     }
 
     /// The same over a box (the flows code run on intervals).
     pub fn flow_box(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
         let cb = &self.code.behaviours[b.index()];
         let _ = interp::run(&cb.flows.ops, f, &mut Proving::default());
-        let mut dir = vec![Interval::point(0.0); self.state_len];
+        self.flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
+    }
+
+    /// The flow direction read off a frame where `b`'s flows code has run, in any value domain.
+    fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
+        let cb = &self.code.behaviours[b.index()];
+        let mut dir = vec![zero; self.state_len];
         for (vi, d) in cb.ders.iter().enumerate() {
             if let Some(d) = d {
                 let at = self.code.layout.var[vi] as usize;
@@ -523,8 +513,8 @@ impl<'a> Space<'a> {
             dir[r] = f[out.slot as usize];
             dir[r + 1] = f[out.slot as usize + 1];
         }
-        dir[self.code.layout.time as usize] = Interval::point(1.0);
-        dir[self.code.layout.dwell as usize] = Interval::point(1.0);
+        dir[self.code.layout.time as usize] = one;
+        dir[self.code.layout.dwell as usize] = one;
         dir
     }
 

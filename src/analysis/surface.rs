@@ -156,24 +156,10 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
 
 /// The op indices of the comparisons in a program (value comparisons and fused branches).
 pub fn comparisons(code: &Code) -> Vec<usize> {
-    use crate::ir::vm::Op;
     code.ops
         .iter()
         .enumerate()
-        .filter(|(_, op)| {
-            matches!(
-                op,
-                Op::Lt(..)
-                    | Op::Le(..)
-                    | Op::Gt(..)
-                    | Op::Ge(..)
-                    | Op::Eq(..)
-                    | Op::Ne(..)
-                    | Op::Within(..)
-                    | Op::Branch(..)
-                    | Op::BranchWithin(..)
-            )
-        })
+        .filter(|(_, op)| op.is_comparison())
         .map(|(i, _)| i)
         .collect()
 }

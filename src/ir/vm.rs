@@ -117,10 +117,10 @@ fn b(x: bool) -> f64 {
 }
 
 impl Op {
-    /// Whether the op is total arithmetic: it never traps and reads no comparison result, so it
-    /// may run before the jumps around it.
-    pub fn is_total(&self) -> bool {
-        !matches!(
+    /// Whether the op compares reals (a value comparison, a fat comparison, or a fused
+    /// compare-and-branch): the places a guard's surface can be.
+    pub fn is_comparison(&self) -> bool {
+        matches!(
             self,
             Op::Lt(..)
                 | Op::Le(..)
@@ -129,18 +129,27 @@ impl Op {
                 | Op::Eq(..)
                 | Op::Ne(..)
                 | Op::Within(..)
-                | Op::Not(..)
-                | Op::And(..)
-                | Op::Or(..)
-                | Op::JumpIfFalse(..)
-                | Op::JumpIfTrue(..)
-                | Op::Jump(..)
                 | Op::Branch(..)
                 | Op::BranchWithin(..)
-                | Op::CheckFinite(..)
-                | Op::Const(..)
-                | Op::Copy(..)
         )
+    }
+
+    /// Whether the op is total arithmetic: it never traps and reads no comparison result, so it
+    /// may run before the jumps around it.
+    pub fn is_total(&self) -> bool {
+        !self.is_comparison()
+            && !matches!(
+                self,
+                Op::Not(..)
+                    | Op::And(..)
+                    | Op::Or(..)
+                    | Op::JumpIfFalse(..)
+                    | Op::JumpIfTrue(..)
+                    | Op::Jump(..)
+                    | Op::CheckFinite(..)
+                    | Op::Const(..)
+                    | Op::Copy(..)
+            )
     }
 }
 
