@@ -29,7 +29,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => Scenario::default_sim1(),
     };
     let src = std::fs::read_to_string(&path)?;
-    let loaded = hexa::load(&src, &[]);
+    // The scenario's `[params]` override the automaton's parameters, as in `hexa run`.
+    let loaded = hexa::load(&src, &hexa::sim::scenario_overrides(&scenario));
     if loaded.has_errors() {
         eprint!(
             "{}",

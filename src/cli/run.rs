@@ -15,7 +15,7 @@ use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::syntax::ast::Type;
-use hexa::world::scenario::{ParamValue, Scenario};
+use hexa::world::scenario::Scenario;
 use hexa::Override;
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -142,22 +142,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         None => None,
     };
 
-    // Parameter overrides: the scenario's, then the command line's.
-    let mut overrides: Vec<Override> = Vec::new();
-    if let Some(s) = &scenario {
-        for (k, v) in &s.params {
-            if args.set.iter().any(|o| &o.name == k) {
-                continue;
-            }
-            overrides.push(Override {
-                name: k.clone(),
-                value: match v {
-                    ParamValue::Real(x) => Value::Real(*x),
-                    ParamValue::Vec2(v) => Value::Vec2(*v),
-                },
-            });
-        }
-    }
+    // Parameter overrides: the scenario's, then the command line's (which win).
+    let mut overrides: Vec<Override> = scenario
+        .as_ref()
+        .map(hexa::sim::scenario_overrides)
+        .unwrap_or_default();
+    overrides.retain(|o| !args.set.iter().any(|c| c.name == o.name));
     overrides.extend(args.set.iter().cloned());
 
     let loaded = hexa::load(&src, &overrides);

@@ -20,17 +20,7 @@ fn scenario(name: &str) -> Scenario {
 
 fn navigation(s: &Scenario) -> Model {
     let src = std::fs::read_to_string(root("automata/navigation.ha")).unwrap();
-    let overrides: Vec<hexa::Override> = s
-        .params
-        .iter()
-        .map(|(k, v)| hexa::Override {
-            name: k.clone(),
-            value: match v {
-                hexa::world::scenario::ParamValue::Real(x) => hexa::sema::model::Value::Real(*x),
-                hexa::world::scenario::ParamValue::Vec2(v) => hexa::sema::model::Value::Vec2(*v),
-            },
-        })
-        .collect();
+    let overrides = hexa::sim::scenario_overrides(s);
     let loaded = hexa::load(&src, &overrides);
     assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
     loaded.model.unwrap()
