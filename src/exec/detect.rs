@@ -6,6 +6,47 @@
 use super::Transition;
 use crate::sema::model::{BehaviourId, EdgeId, Model};
 
+/// The behaviours and edges a run of switches involved, each once, in order of appearance.
+#[derive(Debug, Clone, Default)]
+struct Involved {
+    behaviours: Vec<BehaviourId>,
+    edges: Vec<EdgeId>,
+}
+
+impl Involved {
+    fn add(&mut self, tr: &Transition) {
+        for b in [tr.from, tr.to] {
+            if !self.behaviours.contains(&b) {
+                self.behaviours.push(b);
+            }
+        }
+        if !self.edges.contains(&tr.edge) {
+            self.edges.push(tr.edge);
+        }
+    }
+
+    fn clear(&mut self) {
+        self.behaviours.clear();
+        self.edges.clear();
+    }
+
+    /// The behaviours sorted, and the edges, for a finding.
+    fn finding(&self) -> (Vec<BehaviourId>, Vec<EdgeId>) {
+        let mut behaviours = self.behaviours.clone();
+        behaviours.sort();
+        (behaviours, self.edges.clone())
+    }
+}
+
+/// The edges as `` `a -> b`, `c -> d` ``.
+fn edge_list(model: &Model, edges: &[EdgeId]) -> String {
+    edges
+        .iter()
+        .map(|e| format!("`{}`", model.edge_label(*e)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// What a detector does when it fires.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DetectorAction {
@@ -57,11 +98,6 @@ impl ChatterFinding {
             .iter()
             .map(|b| model.behaviours[b.index()].name.as_str())
             .collect();
-        let edges: Vec<String> = self
-            .edges
-            .iter()
-            .map(|e| format!("`{}`", model.edge_label(*e)))
-            .collect();
         format!(
             "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
             names
@@ -72,7 +108,7 @@ impl ChatterFinding {
             self.count,
             self.first_t_s,
             self.rate_per_s,
-            edges.join(", ")
+            edge_list(model, &self.edges)
         )
     }
 }
@@ -83,8 +119,7 @@ pub(super) struct Chatter {
     run: u32,
     first_t: f64,
     last_t: f64,
-    behaviours: Vec<BehaviourId>,
-    edges: Vec<EdgeId>,
+    involved: Involved,
     reported: bool,
 }
 
@@ -96,13 +131,12 @@ impl Chatter {
             run: 0,
             first_t: 0.0,
             last_t: f64::NEG_INFINITY,
-            behaviours: Vec::new(),
-            edges: Vec::new(),
+            involved: Involved::default(),
             reported: false,
         }
     }
 
-    pub fn observe(&mut self, _model: &Model, tr: &Transition) -> Option<ChatterFinding> {
+    pub fn observe(&mut self, tr: &Transition) -> Option<ChatterFinding> {
         if self.reported {
             return None;
         }
@@ -116,36 +150,25 @@ impl Chatter {
         if !close {
             self.run = 1;
             self.first_t = tr.t_s;
-            self.behaviours.clear();
-            self.edges.clear();
+            self.involved.clear();
         } else {
             self.run += 1;
         }
-        for b in [tr.from, tr.to] {
-            if !self.behaviours.contains(&b) {
-                self.behaviours.push(b);
-            }
-        }
-        if !self.edges.contains(&tr.edge) {
-            self.edges.push(tr.edge);
-        }
-        if self.behaviours.len() > self.options.max_behaviours {
+        self.involved.add(tr);
+        if self.involved.behaviours.len() > self.options.max_behaviours {
             // Not the same few behaviours: start over from this switch.
             self.run = 1;
             self.first_t = tr.t_s;
-            self.behaviours.clear();
-            self.behaviours.extend([tr.from, tr.to]);
-            self.edges.clear();
-            self.edges.push(tr.edge);
+            self.involved.clear();
+            self.involved.add(tr);
         }
         if self.run >= self.options.count {
             self.reported = true;
             let span = (tr.t_s - self.first_t).max(f64::MIN_POSITIVE);
-            let mut behaviours = self.behaviours.clone();
-            behaviours.sort();
+            let (behaviours, edges) = self.involved.finding();
             return Some(ChatterFinding {
                 behaviours,
-                edges: self.edges.clone(),
+                edges,
                 first_t_s: self.first_t,
                 count: self.run,
                 rate_per_s: self.run as f64 / span,
@@ -192,15 +215,10 @@ pub struct ZenoFinding {
 
 impl ZenoFinding {
     pub fn describe(&self, model: &Model) -> String {
-        let edges: Vec<String> = self
-            .edges
-            .iter()
-            .map(|e| format!("`{}`", model.edge_label(*e)))
-            .collect();
         format!(
             "zeno: switching intervals shrink by a factor {:.4} per switch on {}; the switching times accumulate at t ≈ {:.6} s",
             self.ratio,
-            edges.join(", "),
+            edge_list(model, &self.edges),
             self.accumulation_t_s
         )
     }
@@ -211,8 +229,7 @@ pub(super) struct Zeno {
     last_t: Option<f64>,
     last_dt: Option<f64>,
     ratios: Vec<f64>,
-    edges: Vec<EdgeId>,
-    behaviours: Vec<BehaviourId>,
+    involved: Involved,
     events: u32,
     reported: bool,
 }
@@ -224,14 +241,13 @@ impl Zeno {
             last_t: None,
             last_dt: None,
             ratios: Vec::with_capacity(options.ratios + 1),
-            edges: Vec::new(),
-            behaviours: Vec::new(),
+            involved: Involved::default(),
             events: 0,
             reported: false,
         }
     }
 
-    pub fn observe(&mut self, _model: &Model, tr: &Transition) -> Option<ZenoFinding> {
+    pub fn observe(&mut self, tr: &Transition) -> Option<ZenoFinding> {
         if self.reported {
             return None;
         }
@@ -246,21 +262,13 @@ impl Zeno {
             let r = d / prev;
             if r < self.options.max_ratio {
                 self.ratios.push(r);
-                if !self.edges.contains(&tr.edge) {
-                    self.edges.push(tr.edge);
-                }
-                for b in [tr.from, tr.to] {
-                    if !self.behaviours.contains(&b) {
-                        self.behaviours.push(b);
-                    }
-                }
+                self.involved.add(tr);
                 if self.ratios.len() > self.options.ratios {
                     self.ratios.remove(0);
                 }
             } else {
                 self.ratios.clear();
-                self.edges.clear();
-                self.behaviours.clear();
+                self.involved.clear();
             }
         }
         if self.ratios.len() >= self.options.ratios {
@@ -273,11 +281,10 @@ impl Zeno {
             if hi - lo <= self.options.spread {
                 let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
                 self.reported = true;
-                let mut behaviours = self.behaviours.clone();
-                behaviours.sort();
+                let (behaviours, edges) = self.involved.finding();
                 return Some(ZenoFinding {
                     behaviours,
-                    edges: self.edges.clone(),
+                    edges,
                     accumulation_t_s: tr.t_s + d * r / (1.0 - r),
                     ratio: r,
                     events: self.events,

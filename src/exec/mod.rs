@@ -472,7 +472,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             to: edge.target,
         };
         obs.event(&Event::Transition(tr.clone()));
-        if let Some(f) = self.chatter.observe(self.model, &tr) {
+        if let Some(f) = self.chatter.observe(&tr) {
             self.summary.chattering.push(f.clone());
             obs.event(&Event::Chattering(f.clone()));
             match self.options.chatter.action {
@@ -480,7 +480,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 DetectorAction::Warn => self.sampled = true,
             }
         }
-        if let Some(f) = self.zeno.observe(self.model, &tr) {
+        if let Some(f) = self.zeno.observe(&tr) {
             self.summary.zeno = Some(f.clone());
             obs.event(&Event::Zeno(f.clone()));
             match self.options.zeno.action {
