@@ -184,19 +184,7 @@ fn found_at(src: &str, at: usize) -> String {
     }
 }
 
-const ITEM_KEYWORDS: [&str; 10] = [
-    "automaton",
-    "param",
-    "require",
-    "input",
-    "output",
-    "var",
-    "let",
-    "guard",
-    "behaviour",
-    "initial",
-];
-
+/// The keywords of LANGUAGE.md's lexical rules, the ten that begin an item first.
 const KEYWORDS: [&str; 24] = [
     "automaton",
     "param",
@@ -223,6 +211,9 @@ const KEYWORDS: [&str; 24] = [
     "true",
     "false",
 ];
+
+/// The keywords that begin an item: the first ten of `KEYWORDS`.
+const ITEM_KEYWORDS: &[&str] = KEYWORDS.split_at(10).0;
 
 /// Whether the line starting at `line` begins an item: an item keyword, `any`, or `NAME ->`.
 fn starts_item(line: &str) -> bool {
