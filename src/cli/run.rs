@@ -287,6 +287,8 @@ struct RobotStats {
     goal_distance: Vec<f64>,
     transitions: Vec<([f64; 2], String)>,
     last_reference: [f64; 2],
+    /// The reference point's distance to the goal at the last row, m.
+    last_goal_distance_m: Option<f64>,
 }
 
 struct RunObserver<'a> {
@@ -441,7 +443,7 @@ impl<'a> RunObserver<'a> {
             Event::Transition(tr) => {
                 let guard = &m.edges[tr.edge.index()].guard;
                 let text = self.src.get(guard.span.range()).unwrap_or("").to_string();
-                if self.robot.is_some() {
+                if self.robot.is_some() && self.plot.is_some() {
                     let label = format!("{} -> {}", bname(tr.from), bname(tr.to));
                     self.stats
                         .transitions
@@ -597,7 +599,7 @@ impl<'a> RunObserver<'a> {
                     st.limited_steps
                 ));
             }
-            if let Some(d) = st.goal_distance.last() {
+            if let Some(d) = st.last_goal_distance_m {
                 h.push_str(&format!(
                     "  goal distance    {d:.4} m at the end (reference point)\n"
                 ));
@@ -607,7 +609,7 @@ impl<'a> RunObserver<'a> {
             json["closest_cog_m"] = finite(st.closest_cog_m);
             json["lowest_margin_m"] = finite(st.lowest_margin_m);
             json["fastest_joint_radps"] = finite(rate);
-            json["goal_distance_m"] = finite(*st.goal_distance.last().unwrap_or(&f64::NAN));
+            json["goal_distance_m"] = finite(st.last_goal_distance_m.unwrap_or(f64::NAN));
             json["limited_steps"] = st.limited_steps.into();
         }
         if self.findings.is_empty() {
@@ -767,16 +769,22 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
         if st.limited {
             s.limited_steps += 1;
         }
-        s.cog.points_global.push(cog);
-        s.cog.behaviour.push(b);
-        s.reference.points_global.push(reference);
-        s.reference.behaviour.push(b);
-        s.time.push(r.t_s);
-        s.v.push(st.v_mps);
-        s.omega.push(st.omega_radps);
         let g = self.plant.goal_global;
-        s.goal_distance
-            .push((g[0] - reference[0]).hypot(g[1] - reference[1]));
+        let goal_distance = (g[0] - reference[0]).hypot(g[1] - reference[1]);
+        s.last_goal_distance_m = Some(goal_distance);
+        // The paths and series are kept only for the plots asked for.
+        if o.plot.is_some() {
+            s.cog.points_global.push(cog);
+            s.cog.behaviour.push(b);
+            s.reference.points_global.push(reference);
+            s.reference.behaviour.push(b);
+        }
+        if o.plot_series.is_some() {
+            s.time.push(r.t_s);
+            s.v.push(st.v_mps);
+            s.omega.push(st.omega_radps);
+            s.goal_distance.push(goal_distance);
+        }
         if o.trace.is_some() {
             let velocity = command_velocity(&r.command);
             o.row.clear();
