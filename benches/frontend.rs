@@ -1,6 +1,9 @@
 //! The front end's speed: parse plus check (`hexa::load`) of `automata/navigation.ha`, and of
 //! generated automata with 100, 1,000 and 10,000 behaviours and as many edges.
 //!
+//! `deep_nesting` times the rejection of 100,000 nested brackets or operators (a clean
+//! `error[syntax]`, no stack overflow), which the tests check without a clock.
+//!
 //! Run with `cargo bench --bench frontend`. The 10,000-behaviour file must take under a second
 //! and the growth must be close to linear.
 
@@ -68,4 +71,30 @@ fn generated_behaviours(b: Bencher, n: usize) {
 fn generated_parse_only(b: Bencher, n: usize) {
     let src = generated(n);
     b.bench(|| hexa::syntax::parse(black_box(&src)));
+}
+
+/// 100,000 levels of nesting of each kind the depth guard counts: rejected with a clean syntax
+/// error before pest or any recursive walk sees them.
+#[divan::bench(args = ["parens", "unary_minus", "not", "power", "sum", "calls"], sample_count = 10, sample_size = 1)]
+fn deep_nesting(b: Bencher, kind: &str) {
+    let n = 100_000;
+    let src = match kind {
+        "parens" => format!(
+            "automaton d\nparam x = {}1{}\n",
+            "(".repeat(n),
+            ")".repeat(n)
+        ),
+        "unary_minus" => format!("automaton d\nparam x = {}1\n", "- ".repeat(n)),
+        "not" => format!("automaton d\nguard g = {}true\n", "not ".repeat(n)),
+        "power" => format!("automaton d\nparam x = 2{}\n", " ^ 2".repeat(n)),
+        "sum" => format!("automaton d\nparam x = 1{}\n", " + 1".repeat(n)),
+        _ => format!(
+            "automaton d\nparam x = {}1{}\n",
+            "abs(".repeat(n),
+            ")".repeat(n)
+        ),
+    };
+    let loaded = hexa::load(&src, &[]);
+    assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
+    b.bench(|| hexa::load(black_box(&src), &[]));
 }
