@@ -781,6 +781,23 @@ impl<'a> Checker<'a> {
                         format!("the initial value of `{}`", x.name.name)
                     })
                 });
+                // A constant initial value that is NaN or infinite (`ln(0)`) would stop every
+                // run at its start; it is reported here, where it is written.
+                if let Some(v) = init.as_ref().and_then(|te| eval_const(te, &self.param_val)) {
+                    if !finite(v) {
+                        self.error(
+                            Diagnostic::error(
+                                "undefined-value",
+                                x.init.span,
+                                format!(
+                                    "the initial value of `{}` is not a finite number",
+                                    x.name.name
+                                ),
+                            )
+                            .with_label("this is NaN or infinite"),
+                        );
+                    }
+                }
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
                 VarInfo {
                     name: x.name.name.clone(),
