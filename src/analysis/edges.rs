@@ -37,14 +37,14 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
         let edges = sp.code.behaviours[bi].edges.clone();
         let mut fate_here = Vec::with_capacity(edges.len());
         for (k, &e) in edges.iter().enumerate() {
-            let dead = sp.search(
-                &[Step::Inv(b), Step::Guard(e, true)],
-                &sp.base,
-                cx.options.budget,
-                cx.options.samples,
-                rng,
-            );
+            let (label, name) = (model.edge_label(e), &model.behaviours[bi].name);
+            let pred = [Step::Inv(b), Step::Guard(e, true)];
+            let dead = sp.search(&pred, &sp.base, cx.options.budget, cx.options.samples, rng);
             cx.count_search();
+            if dead == Found::Sampled {
+                let what = format!("the guard of `{label}` cannot hold in `{name}`");
+                rests_on_samples(sp, cx, "dead-edge", &pred, &what);
+            }
             if dead == Found::Never {
                 fate_here.push(Fate::Dead);
                 fates[e.index()].push((b, Fate::Dead, Vec::new()));
@@ -62,6 +62,10 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 pred.push(Step::Guard(e, true));
                 let sh = sp.search(&pred, &sp.base, cx.options.budget, 0, rng);
                 cx.count_search();
+                if sh == Found::Sampled {
+                    let what = format!("`{label}` is shadowed by earlier edges in `{name}`");
+                    rests_on_samples(sp, cx, "shadowed-edge", &pred, &what);
+                }
                 if sh == Found::Never {
                     fate_here.push(Fate::Shadowed);
                     fates[e.index()].push((b, Fate::Shadowed, earlier));
@@ -173,7 +177,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 .with_label("never holds")
                 .with_note(status_note(
                     Status::Proved,
-                    "interval evaluation over the source's ranges and invariant",
+                    "interval evaluation over every value the source's ranges and invariant allow",
                 )),
             );
         } else if none_live {
@@ -207,6 +211,19 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     let live = Live { from };
     unreachable(sp, cx, &live);
     live
+}
+
+/// The claim for a search that found nothing inside the sample boxes but could not prove it
+/// over the whole domain.
+fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: &'static str, pred: &[Step], what: &str) {
+    cx.claim(
+        code,
+        Status::Sampled,
+        format!(
+            "{what} with {} (the sampled ranges), but that is not proved for every value a run can take; declare the ranges (`in [lo, hi]`) if they bound the automaton",
+            sp.sampled_ranges(&sp.relevant(pred))
+        ),
+    );
 }
 
 /// Behaviours no path of live edges reaches from `initial`, among those the plain graph reaches

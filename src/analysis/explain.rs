@@ -20,9 +20,15 @@ reported by the front end.
         "dead-edge" => {
             "dead-edge: this edge's guard can never hold where it is tried.
 
-Proved by interval evaluation of the guard over the source's domain (declared ranges, or the
-defaults: positions in [-10, 10] m per axis, other reals in [-100, 100], booleans both values;
-and the source's invariant), bisecting the box where one interval is too coarse.
+Proved by interval evaluation of the guard over the source's domain, bisecting the box where one
+interval is too coarse. The domain is every value a run can take: the declared ranges
+(`in [lo, hi]`), every finite number for a variable or input declared without one, `t` and
+`dwell` every time from 0, booleans both values, and the source's invariant. Witnesses are
+sampled from the declared ranges or, where there is none, from defaults (positions in
+[-10, 10] m per axis, the heading in [-pi, pi], other reals in [-100, 100], `t` and `dwell` in
+[0, 60] s). A guard that cannot hold there but is not proved for every value is no finding:
+`--explain dead-edge FILE` lists it as resting on the sampled ranges; declare the ranges to
+decide it.
 
     var x: real = 0 in [0, 1]
     a -> b when x > 2"
@@ -31,7 +37,7 @@ and the source's invariant), bisecting the box where one interval is too coarse.
             "shadowed-edge: an earlier edge from the same behaviour always fires first.
 
 Edges are tried in file order; this edge's guard is proved to imply an earlier one's in the
-source's domain, so it never fires.
+source's domain (every value a run can take, as for `dead-edge`), so it never fires.
 
     a -> b when x > 0
     a -> c when x > 1      // whenever x > 1, x > 0 fired first"
@@ -105,8 +111,11 @@ Three results, per cycle of the graph of live edges:
 
 Each program is searched over the domain where the executor runs it: outputs and flows over the
 behaviour's flow domain (no outgoing guard holds), guards over its ranges and invariant, resets
-where their edge fires. Proved defined by interval evaluation; flagged with a point where the
-compiled code traps (0/0, x/0, ln or sqrt of a negative).
+where their edge fires, each over every value a run can take (as for `dead-edge`). Proved
+defined by interval evaluation; flagged with a point where the compiled code traps (0/0, x/0,
+ln or sqrt of a negative), sampled from the declared or default ranges. Without declared
+ranges a sum or product of variables may overflow for huge values, and the proof then rests
+on the sampled ranges (`--explain undefined-value FILE` says so).
 
     let u = (goal - p) / norm(goal - p)   // 0/0 at p = goal unless an edge leaves first"
         }

@@ -464,6 +464,15 @@ pub struct Stopped {
     pub site: u32,
 }
 
+/// The target of a jump at `pc`. Compiled code jumps only forward (`ir::Code`), so a run takes at
+/// most one pass over the ops; a backward target, a compiler bug, falls through instead of
+/// looping (and fails the debug assertion).
+fn forward(pc: usize, to: u32) -> usize {
+    let to = to as usize;
+    debug_assert!(to > pc, "a backward jump from {pc} to {to}");
+    to.max(pc + 1)
+}
+
 /// Runs `code` on `frame` in the domain `V`.
 pub fn run<V: Val, H: Hooks<V>>(
     code: &[Op],
@@ -545,7 +554,7 @@ pub fn run<V: Val, H: Hooks<V>>(
             }
             Op::JumpIfFalse(c, to) => match r!(c).truth() {
                 Tri::False if !uncertain => {
-                    pc = to as usize;
+                    pc = forward(pc, to);
                     continue;
                 }
                 Tri::True => {}
@@ -553,7 +562,7 @@ pub fn run<V: Val, H: Hooks<V>>(
             },
             Op::JumpIfTrue(c, to) => match r!(c).truth() {
                 Tri::True if !uncertain => {
-                    pc = to as usize;
+                    pc = forward(pc, to);
                     continue;
                 }
                 Tri::False => {}
@@ -561,7 +570,7 @@ pub fn run<V: Val, H: Hooks<V>>(
             },
             Op::Jump(to) => {
                 if !uncertain {
-                    pc = to as usize;
+                    pc = forward(pc, to);
                     continue;
                 }
             }
@@ -582,7 +591,7 @@ pub fn run<V: Val, H: Hooks<V>>(
                 let scale = ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
                 match hooks.decide(pc, ck, s, scale) {
                     Tri::False if !uncertain => {
-                        pc = to as usize;
+                        pc = forward(pc, to);
                         continue;
                     }
                     Tri::True => {}
@@ -598,7 +607,7 @@ pub fn run<V: Val, H: Hooks<V>>(
                 let scale = ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
                 match hooks.decide(pc, Cmp::Neg, x.sub(y).abs().sub(wd), scale) {
                     Tri::False if !uncertain => {
-                        pc = to as usize;
+                        pc = forward(pc, to);
                         continue;
                     }
                     Tri::True => {}
@@ -776,6 +785,45 @@ mod tests {
         f[0] = Interval::new(2.0, 3.0); // x < 1 false: jumps
         run(&code, &mut f, &mut Plain).unwrap();
         assert_eq!(f[4].truth(), Tri::False);
+    }
+
+    proptest::proptest! {
+        /// sin, cos, tan and rotate on intervals enclose the machine's value at every sampled
+        /// point, for angles from 10⁻³⁰ to 10³⁰⁷ in magnitude and intervals from a point to many
+        /// periods wide. (Huge angles once made the interval sine loop forever.)
+        #[test]
+        fn trig_and_rotate_enclose_the_machine_at_every_point(
+            exp in -30i32..=307,
+            mant in -1.0f64..1.0,
+            wexp in -20i32..=3,
+            wmant in 0.0f64..1.0,
+            v in (-10.0f64..10.0, -10.0f64..10.0),
+            ks in proptest::collection::vec(0.0f64..=1.0, 6),
+        ) {
+            let lo = mant * 10f64.powi(exp);
+            let hi = lo + wmant * 10f64.powi(wexp) * lo.abs().max(1.0);
+            // 0 angle, 1-2 vector, 3 sin, 4 cos, 5 tan, 6-7 rotated vector
+            let code = [Op::Sin(3, 0), Op::Cos(4, 0), Op::Tan(5, 0), Op::Rotate(6, 1, 0)];
+            let mut fi = vec![Interval::point(0.0); 8];
+            fi[0] = Interval::new(lo, hi);
+            fi[1] = Interval::point(v.0);
+            fi[2] = Interval::point(v.1);
+            run(&code, &mut fi, &mut Plain).unwrap();
+            for k in ks.iter().chain(&[0.0, 1.0]) {
+                let a = (lo + k * (hi - lo)).clamp(lo, hi);
+                let mut f = vec![0.0; 8];
+                f[0] = a;
+                f[1] = v.0;
+                f[2] = v.1;
+                vm::run(&code, &mut f).unwrap();
+                for s in 3..8 {
+                    proptest::prop_assert!(
+                        fi[s].contains(f[s]),
+                        "slot {} at angle {:e}: {:?} misses {:e}", s, a, fi[s], f[s]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -34,16 +34,18 @@ fn next_up(x: f64) -> f64 {
     f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
 }
 
+/// The lower bound of a rounded result: one ulp down (see `up` for −f64::MAX).
 fn down(x: f64) -> f64 {
-    if x.is_finite() {
-        -next_up(-x)
-    } else {
-        x
-    }
+    -up(-x)
 }
 
+/// The upper bound of a rounded result: one ulp up, except that f64::MAX stays. Rounding to
+/// nearest gives MAX only for an exact value below MAX + ulp/2, which the machine, computing the
+/// same rounded value, holds as the finite MAX: the bound still encloses every value the machine
+/// computes, and a domain of every finite number, [−MAX, MAX], plus a constant is not taken for
+/// an overflow.
 fn up(x: f64) -> f64 {
-    if x.is_finite() {
+    if x.is_finite() && x != f64::MAX {
         next_up(x)
     } else {
         x
@@ -299,28 +301,37 @@ impl Interval {
 
     /// For sin (peak_at = π/2) and cos (peak_at = 0): maxima at peak_at + 2kπ, minima at
     /// peak_at + π + 2kπ.
+    ///
+    /// No loop and no search: a wide argument, or one so large that the slack for the rounding
+    /// of the reduction spans a half period (|x| ≳ 10¹²), gives [−1, 1] at once; otherwise at
+    /// most one extremum k·π + peak_at lies in the (slightly widened) interval, and its parity
+    /// says which.
     fn periodic(self, f: fn(f64) -> f64, peak_at: f64) -> Interval {
         use std::f64::consts::{PI, TAU};
+        let full = Interval::new(-1.0, 1.0).with_nan(self.nan);
         if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= TAU {
-            return Interval::new(-1.0, 1.0).with_nan(self.nan);
+            return full;
         }
         let (a, b) = (f(self.lo), f(self.hi));
         let mut lo = a.min(b);
         let mut hi = a.max(b);
         // Does [lo, hi] (widened a hair for the rounding of the reduction) contain peak_at + kπ?
+        // The slack, 10⁻¹² relative, is far above the error of (x − peak_at)/π in floating point
+        // (a few 10⁻¹⁶ relative, and π's own rounding, 4·10⁻¹⁷).
         let slack = 1e-12 * (1.0 + self.mag());
         let k0 = ((self.lo - slack - peak_at) / PI).ceil();
         let k1 = ((self.hi + slack - peak_at) / PI).floor();
-        let mut k = k0;
-        while k <= k1 {
-            if (k as i64).rem_euclid(2) == 0 {
+        if !(k0.is_finite() && k1.is_finite()) || k1 > k0 {
+            // Two or more extrema inside (a maximum and a minimum), or the reduction is too
+            // coarse to tell.
+            return full;
+        }
+        if k1 == k0 {
+            // |k0| < 10¹² here (the slack is below π/2), so the conversion is exact.
+            if (k0 as i64).rem_euclid(2) == 0 {
                 hi = 1.0;
             } else {
                 lo = -1.0;
-            }
-            k += 1.0;
-            if k - k0 > 3.0 {
-                break;
             }
         }
         Interval::widen(lo, hi, LIB_ULPS, self.nan).clamp_range(-1.0, 1.0)
@@ -430,9 +441,10 @@ impl Interval {
         r.with_nan(nan)
     }
 
-    /// hypot(x, y) = sqrt(x² + y²).
+    /// hypot(x, y) = sqrt(x² + y²). The sum of squares is never negative: its lower bound,
+    /// rounded down from 0 by `add`, is clamped back to 0 (else sqrt would flag a NaN).
     pub fn hypot(self, o: Interval) -> Interval {
-        self.sqr().add(o.sqr()).sqrt()
+        self.sqr().add(o.sqr()).clamp_lo(0.0).sqrt()
     }
 }
 
@@ -578,7 +590,9 @@ mod tests {
             assert_eq!(up(x), x.next_up(), "{x}");
             assert_eq!(down(x), x.next_down(), "{x}");
         }
-        assert_eq!(up(f64::MAX), f64::INFINITY);
+        assert_eq!(up(f64::MAX), f64::MAX);
+        assert_eq!(down(-f64::MAX), -f64::MAX);
+        assert_eq!(up(-f64::MAX), -f64::MAX.next_down());
         assert_eq!(up(f64::INFINITY), f64::INFINITY);
     }
 
@@ -604,6 +618,31 @@ mod tests {
         assert!(!Interval::new(0.0, 4.0).sqrt().nan);
         assert!(Interval::new(0.0, 4.0).ln().maybe_nonfinite());
         assert!(!Interval::new(0.5, 4.0).ln().maybe_nonfinite());
+    }
+
+    #[test]
+    fn trig_of_huge_or_wide_arguments_is_the_whole_range_at_once() {
+        // Each of these once looped forever: the extremum counter, near 10¹⁹ or more, could
+        // not be stepped by 1.
+        for x in [1e20, -3e19, 1e300, f64::MAX, 4.5e15] {
+            for i in [Interval::point(x), Interval::new(x, x + x.abs() * 1e-15)] {
+                assert_eq!(i.sin(), Interval::new(-1.0, 1.0), "{i:?}");
+                assert_eq!(i.cos(), Interval::new(-1.0, 1.0), "{i:?}");
+            }
+        }
+        let wide = Interval::new(-1e300, 1e300);
+        assert_eq!(wide.sin(), Interval::new(-1.0, 1.0));
+        assert!(Interval::point(1e20).tan().maybe_nonfinite());
+        // A moderate argument is still narrow: sin(1000) = 0.8269904807.
+        let s = Interval::point(1000.0).sin();
+        assert!(s.contains(1000f64.sin()) && s.width() < 1e-12, "{s:?}");
+    }
+
+    #[test]
+    fn hypot_around_the_origin_is_defined() {
+        let u = Interval::new(-1.0, 1.0);
+        let h = u.hypot(u);
+        assert!(!h.nan && h.lo == 0.0 && h.contains(2f64.sqrt()), "{h:?}");
     }
 
     #[test]

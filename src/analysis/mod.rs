@@ -1,7 +1,9 @@
 //! `analysis`: the checker's proofs and witnesses over the compiled form of an automaton.
 //!
-//! Interval evaluation (with bisection of the domain) proves; sampling and local search find
-//! witnesses; dual numbers give the gradients of guard surfaces and the rate of a guard quantity
+//! Interval evaluation (with bisection of the domain) proves, over every value a run can take
+//! (declared ranges, else every finite number); sampling and local search find witnesses, in the
+//! declared ranges or documented defaults (`space`); a result that holds only there is no proof
+//! (`Status::Sampled`); dual numbers give the gradients of guard surfaces and the rate of a guard quantity
 //! along a flow; the executor confirms chattering, Zeno and instantaneous-cycle witnesses.
 //! Nothing here does I/O: the CLI renders the diagnostics and writes the witness runs.
 //!
@@ -33,13 +35,15 @@ use space::{Rng, Space};
 /// How hard the analysis tries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Boxes one proof may evaluate before it gives up (`--budget`).
+    /// Boxes one proof may evaluate before it gives up (`--budget`), per stage: inside the
+    /// sample box, then over the whole domain.
     pub budget: usize,
     /// Random points tried before a search bisects, and candidate points per local search.
     pub samples: usize,
     /// The run's step, s (for `thin-fat-guard`).
     pub dt_s: f64,
-    /// The range of `t` and `dwell`, and the length of confirming runs from an initial state, s.
+    /// The range `t` and `dwell` are sampled from (proofs cover every time from 0), and the
+    /// length of confirming runs from an initial state, s.
     pub horizon_s: f64,
     /// Run the executor to confirm witnesses.
     pub confirm: bool,
@@ -62,12 +66,16 @@ impl Default for Options {
 /// How a finding or a claim stands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
-    /// Proved over the whole domain (interval arithmetic with outward rounding).
+    /// Proved over the whole domain: every value a run can take (declared ranges, else every
+    /// finite number), by interval arithmetic with outward rounding.
     Proved,
     /// Rests on a witness: a point checked with the exact machine.
     Witnessed,
     /// The search found nothing either way within its budget.
     Budget,
+    /// Holds inside the sample boxes (the declared ranges, or the defaults where none is
+    /// declared), but was not proved for every value a run can take: no proof.
+    Sampled,
 }
 
 impl Status {
@@ -76,6 +84,7 @@ impl Status {
             Status::Proved => "proved",
             Status::Witnessed => "witnessed",
             Status::Budget => "not decided within the budget",
+            Status::Sampled => "not proved: it rests on the sampled ranges",
         }
     }
 }

@@ -3,9 +3,14 @@
 //! empty or finds a point where it holds.
 //!
 //! A slot of the compiled frame is a dimension: each input, variable (two slots for a vec2),
-//! `entry(...)` value, `t` and `dwell`. Declared ranges bound them; where none is declared, the
-//! documented defaults below apply. An input from `sensor.detected` is a boolean dimension, split
-//! into its two values instead of bisected.
+//! `entry(...)` value, `t` and `dwell`. Each slot has two ranges. Proofs cover its *domain*: the
+//! declared range, or, where none is declared, every finite number (`t` and `dwell`: every time
+//! from 0), since a run can take a variable anywhere. Witnesses are sampled from its *sample
+//! box*: the declared range, or the documented defaults below. A search first works inside the
+//! sample boxes (where it samples, and bisects for witnesses), and where that proves the
+//! predicate empty but the domain is larger, proves it again over the domain; a result that
+//! holds only inside the defaults is never a proof. An input from `sensor.detected` is a boolean
+//! dimension, split into its two values instead of bisected.
 
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
@@ -13,12 +18,15 @@ use crate::ir::{vm, Compiled};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
 
-/// Positions (every vec2 port and vec2 variable without a range), m per axis.
+/// Where witnesses of positions are sampled (every vec2 port and vec2 variable without a
+/// range), m per axis.
 pub const DEFAULT_POSITION: [f64; 2] = [-10.0, 10.0];
-/// A real variable or input without a range.
+/// Where witnesses of a real variable or input without a range are sampled.
 pub const DEFAULT_REAL: [f64; 2] = [-100.0, 100.0];
-/// `robot.heading` without a range, rad.
+/// Where witnesses of `robot.heading` without a range are sampled, rad.
 pub const DEFAULT_HEADING: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
+/// The domain of a slot without a declared range: every finite number.
+pub const UNBOUNDED: [f64; 2] = [-f64::MAX, f64::MAX];
 
 /// Hooks for proofs: comparisons by interval, possible traps noted and passed over.
 #[derive(Default)]
@@ -200,6 +208,19 @@ pub enum Found {
     Witness(Vec<f64>),
     /// Neither within the budget.
     Budget,
+    /// No point of the sample box qualifies, but the proof over the larger domain did not
+    /// finish (or found boxes where the predicate holds): the result rests on the sample box,
+    /// and is no proof.
+    Sampled,
+}
+
+/// What one search may spend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    /// Boxes evaluated per stage of the branch and bound.
+    pub boxes: usize,
+    /// Random points tried first.
+    pub samples: usize,
 }
 
 /// A small deterministic generator (SplitMix64) for sampling.
@@ -227,13 +248,17 @@ impl Rng {
 pub struct Space<'a> {
     pub model: &'a Model,
     pub code: &'a Compiled,
-    /// Per state slot, its range.
+    /// Per state slot, its domain: what proofs cover (the declared range, else every finite
+    /// number; `t` and `dwell` from 0).
     pub base: Vec<Interval>,
+    /// Per state slot, its sample box: where witnesses are sampled and first searched for (the
+    /// declared range, else the defaults; `t` and `dwell` up to the horizon). Inside `base`.
+    pub sampled: Vec<Interval>,
     /// Per state slot: a boolean (two values).
     pub boolean: Vec<bool>,
     /// Per state slot: a name for witnesses (`p.x`, `h`, `entry#1`, `dwell`).
     pub names: Vec<String>,
-    /// The slots searched over (every state slot whose range is not a point).
+    /// The slots searched over (every state slot whose domain is not a point).
     pub free: Vec<usize>,
     /// The first slot of the `robot.reference` input, whose flow is the commanded velocity.
     pub reference: Option<usize>,
@@ -242,20 +267,27 @@ pub struct Space<'a> {
     pub state_len: usize,
 }
 
-fn range_parts(r: Option<Range>, ty: Type, default: [f64; 2]) -> Vec<[f64; 2]> {
+/// The (domain, sample box) of each component of a declared or undeclared range.
+fn range_parts(r: Option<Range>, ty: Type, default: [f64; 2]) -> Vec<([f64; 2], [f64; 2])> {
     match (r, ty) {
-        (Some(Range::Real { lo, hi }), _) => vec![[lo, hi]],
-        (Some(Range::Vec2 { x, y }), _) => vec![x, y],
-        (None, Type::Vec2) => vec![DEFAULT_POSITION, DEFAULT_POSITION],
-        (None, Type::Bool) => vec![[0.0, 1.0]],
-        (None, _) => vec![default],
+        (Some(Range::Real { lo, hi }), _) => vec![([lo, hi], [lo, hi])],
+        (Some(Range::Vec2 { x, y }), _) => vec![(x, x), (y, y)],
+        (None, Type::Vec2) => vec![(UNBOUNDED, DEFAULT_POSITION); 2],
+        (None, Type::Bool) => vec![([0.0, 1.0], [0.0, 1.0])],
+        (None, _) => vec![(UNBOUNDED, default)],
     }
+}
+
+/// An interval from bounds in either order.
+fn ordered([lo, hi]: [f64; 2]) -> Interval {
+    Interval::new(lo.min(hi), hi.max(lo))
 }
 
 impl<'a> Space<'a> {
     pub fn new(model: &'a Model, code: &'a Compiled, horizon_s: f64) -> Space<'a> {
         let n = code.layout.state_len as usize;
         let mut base = vec![Interval::point(0.0); n];
+        let mut sampled = vec![Interval::point(0.0); n];
         let mut boolean = vec![false; n];
         let mut names = vec![String::new(); n];
         let comp = |name: &str, k: usize, w: usize| -> String {
@@ -265,50 +297,68 @@ impl<'a> Space<'a> {
                 name.to_string()
             }
         };
-        for (i, inp) in model.inputs.iter().enumerate() {
-            let s = code.layout.input[i] as usize;
-            let default = if inp.port == Port::RobotHeading {
-                DEFAULT_HEADING
-            } else {
-                DEFAULT_REAL
-            };
-            let parts = range_parts(inp.range, inp.ty, default);
+        let declared = model
+            .inputs
+            .iter()
+            .enumerate()
+            .map(|(i, inp)| {
+                let default = if inp.port == Port::RobotHeading {
+                    DEFAULT_HEADING
+                } else {
+                    DEFAULT_REAL
+                };
+                (code.layout.input[i], inp.range, inp.ty, &inp.name, default)
+            })
+            .chain(
+                model
+                    .vars
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| (code.layout.var[i], v.range, v.ty, &v.name, DEFAULT_REAL)),
+            );
+        for (s, range, ty, name, default) in declared {
+            let s = s as usize;
+            let parts = range_parts(range, ty, default);
             let w = parts.len();
-            for (k, [lo, hi]) in parts.into_iter().enumerate() {
-                base[s + k] = Interval::new(lo.min(hi), hi.max(lo));
-                boolean[s + k] = inp.ty == Type::Bool;
-                names[s + k] = comp(&inp.name, k, w);
-            }
-        }
-        for (i, v) in model.vars.iter().enumerate() {
-            let s = code.layout.var[i] as usize;
-            let parts = range_parts(v.range, v.ty, DEFAULT_REAL);
-            let w = parts.len();
-            for (k, [lo, hi]) in parts.into_iter().enumerate() {
-                base[s + k] = Interval::new(lo.min(hi), hi.max(lo));
-                boolean[s + k] = v.ty == Type::Bool;
-                names[s + k] = comp(&v.name, k, w);
+            for (k, (domain, sample)) in parts.into_iter().enumerate() {
+                base[s + k] = ordered(domain);
+                sampled[s + k] = ordered(sample);
+                boolean[s + k] = ty == Type::Bool;
+                names[s + k] = comp(name, k, w);
             }
         }
         let t = code.layout.time as usize;
         let d = code.layout.dwell as usize;
-        base[t] = Interval::new(0.0, horizon_s);
-        base[d] = Interval::new(0.0, horizon_s);
-        names[t] = "t".into();
-        names[d] = "dwell".into();
-        // Entry values range over what their expressions take on the box.
-        let mut frame = vec![Interval::point(0.0); code.frame_len];
-        frame[..n].copy_from_slice(&base);
-        let _ = interp::run(&code.entry_capture.ops, &mut frame, &mut Proving::default());
+        for (s, name) in [(t, "t"), (d, "dwell")] {
+            base[s] = Interval::new(0.0, f64::MAX);
+            sampled[s] = Interval::new(0.0, horizon_s);
+            names[s] = name.into();
+        }
+        // Entry values range over what their expressions take on each box: in a run they are
+        // finite (a non-finite one stops it), so the domain is that range's finite part.
+        let entries = |bx: &[Interval]| {
+            let mut frame = vec![Interval::point(0.0); code.frame_len];
+            frame[..n].copy_from_slice(bx);
+            let _ = interp::run(&code.entry_capture.ops, &mut frame, &mut Proving::default());
+            frame
+        };
+        let (in_base, in_sampled) = (entries(&base), entries(&sampled));
         for (i, e) in model.entries.iter().enumerate() {
             let s = code.layout.entry[i] as usize;
             let w = if e.expr.ty == Type::Vec2 { 2 } else { 1 };
             for k in 0..w {
-                let mut iv = frame[s + k];
-                if iv.maybe_nonfinite() {
-                    iv = Interval::new(DEFAULT_REAL[0], DEFAULT_REAL[1]);
-                }
-                base[s + k] = Interval::new(iv.lo, iv.hi);
+                let all = ordered(UNBOUNDED);
+                let domain = in_base[s + k].meet(all).unwrap_or(all);
+                let iv = in_sampled[s + k];
+                let sample = if iv.maybe_nonfinite() {
+                    ordered(DEFAULT_REAL)
+                } else {
+                    iv
+                };
+                base[s + k] = Interval::new(domain.lo, domain.hi);
+                sampled[s + k] = sample
+                    .meet(domain)
+                    .map_or(Interval::point(domain.mid()), |m| Interval::new(m.lo, m.hi));
                 boolean[s + k] = e.expr.ty == Type::Bool;
                 names[s + k] = comp(&format!("entry#{}", i + 1), k, w);
             }
@@ -324,6 +374,7 @@ impl<'a> Space<'a> {
             model,
             code,
             base,
+            sampled,
             boolean,
             names,
             free,
@@ -518,10 +569,11 @@ impl<'a> Space<'a> {
         dir
     }
 
+    /// A random point of the sample box.
     pub fn sample(&self, rng: &mut Rng) -> Vec<f64> {
         (0..self.state_len)
             .map(|s| {
-                let b = self.base[s];
+                let b = self.sampled[s];
                 if self.boolean[s] {
                     if b.lo == b.hi {
                         b.lo
@@ -570,13 +622,76 @@ impl<'a> Space<'a> {
         r
     }
 
-    /// Splits a box in two along its relatively widest free dimension; `None` when it is too
-    /// small to split.
-    pub fn bisect(&self, bx: &[Interval]) -> Option<(Vec<Interval>, Vec<Interval>)> {
-        self.bisect_among(bx, None)
+    /// The centre and half width of slot `s`'s sample box (1 for a point), the units of
+    /// `scaled`.
+    fn sample_scale(&self, s: usize) -> (f64, f64) {
+        let sm = self.sampled[s];
+        let r = if sm.width() > 0.0 {
+            0.5 * sm.width()
+        } else {
+            1.0
+        };
+        (sm.mid(), r)
     }
 
-    /// `bisect` among the slots marked in `relevant` (all free slots when `None`).
+    /// A slot's value in units of its sample box: linear inside it (−1 to 1 across it), and
+    /// logarithmic outside, so that bisection reaches the far ends of an unbounded domain
+    /// (±1.8·10³⁰⁸) in a few dozen splits.
+    fn scaled(&self, s: usize, x: f64) -> f64 {
+        let (c, r) = self.sample_scale(s);
+        let y = (x - c) / r;
+        if y.abs() <= 1.0 {
+            y
+        } else {
+            y.signum() * (1.0 + y.abs().ln())
+        }
+    }
+
+    /// The inverse of `scaled`.
+    fn unscaled(&self, s: usize, u: f64) -> f64 {
+        let (c, r) = self.sample_scale(s);
+        let y = if u.abs() <= 1.0 {
+            u
+        } else {
+            u.signum() * (u.abs() - 1.0).exp()
+        };
+        c + r * y
+    }
+
+    /// How wide `b` is in slot `s`, relative to the slot's sample box (in `scaled` units
+    /// outside it); 0 when it is too narrow to split.
+    fn split_weight(&self, s: usize, b: Interval) -> f64 {
+        if self.boolean[s] {
+            return if b.lo < b.hi { 1.0 } else { 0.0 };
+        }
+        if b.width() <= 1e-12 * (1.0 + b.mag()) {
+            return 0.0;
+        }
+        let sm = self.sampled[s];
+        if b.lo >= sm.lo && b.hi <= sm.hi {
+            b.width() / sm.width().max(1e-300)
+        } else {
+            0.5 * (self.scaled(s, b.hi) - self.scaled(s, b.lo))
+        }
+    }
+
+    /// Where `b` is split in slot `s`: its midpoint inside the sample box, the midpoint in
+    /// `scaled` units outside it.
+    fn split_point(&self, s: usize, b: Interval) -> f64 {
+        let sm = self.sampled[s];
+        if b.lo >= sm.lo && b.hi <= sm.hi {
+            return b.mid();
+        }
+        let m = self.unscaled(s, 0.5 * (self.scaled(s, b.lo) + self.scaled(s, b.hi)));
+        if m > b.lo && m < b.hi {
+            m
+        } else {
+            b.mid()
+        }
+    }
+
+    /// Splits a box in two along its relatively widest free dimension among the slots marked in
+    /// `relevant` (all free slots when `None`); `None` when it is too small to split.
     pub fn bisect_among(
         &self,
         bx: &[Interval],
@@ -588,41 +703,45 @@ impl<'a> Space<'a> {
             if relevant.is_some_and(|r| !r[s]) {
                 continue;
             }
-            let b = bx[s];
-            let w = if self.boolean[s] {
-                if b.lo < b.hi {
-                    1.0
-                } else {
-                    0.0
-                }
-            } else {
-                let full = self.base[s].width().max(1e-300);
-                if b.width() <= 1e-12 * (1.0 + b.mag()) {
-                    0.0
-                } else {
-                    b.width() / full
-                }
-            };
+            let w = self.split_weight(s, bx[s]);
             if w > best_w {
                 best_w = w;
                 best = Some(s);
             }
         }
-        let s = best?;
+        Some(self.split_at(bx, best?))
+    }
+
+    /// The free slots marked in `relevant` that `bx` can be split along, widest first.
+    fn split_order(&self, bx: &[Interval], relevant: &[bool]) -> Vec<usize> {
+        let mut dims: Vec<(usize, f64)> = self
+            .free
+            .iter()
+            .filter(|&&s| relevant[s])
+            .map(|&s| (s, self.split_weight(s, bx[s])))
+            .filter(|&(_, w)| w > 0.0)
+            .collect();
+        // Stable: among equal weights the first slot comes first, as in `bisect_among`.
+        dims.sort_by(|a, b| b.1.total_cmp(&a.1));
+        dims.into_iter().map(|(s, _)| s).collect()
+    }
+
+    /// `bx` split in two along slot `s`.
+    fn split_at(&self, bx: &[Interval], s: usize) -> (Vec<Interval>, Vec<Interval>) {
         let (mut l, mut r) = (bx.to_vec(), bx.to_vec());
         if self.boolean[s] {
             l[s] = Interval::point(0.0);
             r[s] = Interval::point(1.0);
         } else {
-            let m = bx[s].mid();
+            let m = self.split_point(s, bx[s]);
             l[s] = Interval::new(bx[s].lo, m);
             r[s] = Interval::new(m, bx[s].hi);
         }
-        Some((l, r))
+        (l, r)
     }
 
-    /// Branch and bound: proves `pred` empty on `start`, or finds a point where the exact machine
-    /// says it holds, within `budget` boxes (after `samples` random points).
+    /// Proves `pred` empty on `start`, or finds a point where the exact machine says it holds,
+    /// within `budget` boxes per stage (after `samples` random points).
     pub fn search(
         &self,
         pred: &[Step],
@@ -644,15 +763,96 @@ impl<'a> Space<'a> {
         rng: &mut Rng,
         accept: impl Fn(&[f64]) -> bool,
     ) -> Found {
-        let ok = |x: &[f64]| self.eval_point(pred, x) == Some(true) && accept(x);
+        self.find(
+            start,
+            &self.relevant(pred),
+            Budget {
+                boxes: budget,
+                samples,
+            },
+            rng,
+            &mut |bx| self.eval_box(pred, bx),
+            &mut |x| self.eval_point(pred, x) == Some(true) && accept(x),
+        )
+    }
+
+    /// The search every proof and witness goes through. `test` decides a box by interval
+    /// evaluation (`False`: no point of it qualifies; `True`: every point does); `holds` checks a
+    /// point with the exact machine; only the slots marked in `relevant` are split.
+    ///
+    /// 1. `samples` random points of the sample box (inside `start`);
+    /// 2. branch and bound over `start` within the sample box, each undecided box's midpoint
+    ///    tried as a witness (at most `budget.boxes` boxes);
+    /// 3. when that proves no point qualifies, but `start` is larger than the sample box in a
+    ///    relevant slot, branch and bound over the whole of `start` (again at most
+    ///    `budget.boxes` evaluations), which proves it or ends undecided (`Sampled`); it looks
+    ///    for no witness out there.
+    pub fn find(
+        &self,
+        start: &[Interval],
+        relevant: &[bool],
+        budget: Budget,
+        rng: &mut Rng,
+        test: &mut dyn FnMut(&[Interval]) -> Tri,
+        holds: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Found {
         let inside = |x: &[f64]| (0..self.state_len).all(|s| start[s].contains(x[s]));
-        for _ in 0..samples {
+        for _ in 0..budget.samples {
             let x = self.sample(rng);
-            if inside(&x) && ok(&x) {
+            if inside(&x) && holds(&x) {
                 return Found::Witness(x);
             }
         }
-        let relevant = self.relevant(pred);
+        let local: Option<Vec<Interval>> = start
+            .iter()
+            .zip(&self.sampled)
+            .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
+            .collect();
+        if let Some(local) = &local {
+            match self.witness_search(local, relevant, budget.boxes, test, holds) {
+                Found::Never => {}
+                other => return other,
+            }
+            let larger = (0..self.state_len).any(|s| relevant[s] && local[s] != start[s]);
+            if !larger {
+                return Found::Never;
+            }
+        }
+        match self.prove(start, relevant, budget.boxes, test) {
+            Found::Never => Found::Never,
+            _ if local.is_some() => Found::Sampled,
+            other => other,
+        }
+    }
+
+    /// The sample boxes a `Found::Sampled` rests on: `name in [lo, hi]` for each slot marked in
+    /// `relevant` whose domain is larger.
+    pub fn sampled_ranges(&self, relevant: &[bool]) -> String {
+        (0..self.state_len)
+            .filter(|&s| relevant[s] && self.sampled[s] != self.base[s])
+            .map(|s| {
+                let b = self.sampled[s];
+                format!(
+                    "{} in [{}, {}]",
+                    self.names[s],
+                    fmt_num(b.lo),
+                    fmt_num(b.hi)
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Depth-first branch and bound over `start` for a witness, at most `budget` boxes: each
+    /// box not proved empty has its midpoint tried, then is split along its widest slot.
+    fn witness_search(
+        &self,
+        start: &[Interval],
+        relevant: &[bool],
+        budget: usize,
+        test: &mut dyn FnMut(&[Interval]) -> Tri,
+        holds: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Found {
         let mut stack = vec![start.to_vec()];
         let mut used = 0usize;
         let mut dropped = false;
@@ -661,15 +861,14 @@ impl<'a> Space<'a> {
             if used > budget {
                 return Found::Budget;
             }
-            let t = self.eval_box(pred, &bx);
-            if t == Tri::False {
+            if test(&bx) == Tri::False {
                 continue;
             }
             let m = self.mid(&bx);
-            if ok(&m) {
+            if holds(&m) {
                 return Found::Witness(m);
             }
-            match self.bisect_among(&bx, Some(&relevant)) {
+            match self.bisect_among(&bx, Some(relevant)) {
                 Some((l, r)) => {
                     // Depth first, alternating sides so witnesses are found on both.
                     if used % 2 == 0 {
@@ -682,6 +881,63 @@ impl<'a> Space<'a> {
                 }
                 None => dropped = true,
             }
+        }
+        if dropped {
+            Found::Budget
+        } else {
+            Found::Never
+        }
+    }
+
+    /// Depth-first branch and bound over `start` for a proof that no point qualifies, at most
+    /// `budget` evaluations of `test`. An undecided box is split along the widest slot whose
+    /// split proves one half empty, else the widest: on an unbounded domain, splitting a slot
+    /// that decides nothing would double the boxes at every level. A box where `test` is `True`
+    /// ends it undecided (the predicate holds there).
+    fn prove(
+        &self,
+        start: &[Interval],
+        relevant: &[bool],
+        budget: usize,
+        test: &mut dyn FnMut(&[Interval]) -> Tri,
+    ) -> Found {
+        if budget == 0 {
+            return Found::Budget;
+        }
+        let mut used = 1usize;
+        let mut stack = vec![(start.to_vec(), test(start))];
+        let mut dropped = false;
+        while let Some((bx, t)) = stack.pop() {
+            match t {
+                Tri::False => continue,
+                Tri::True => return Found::Budget,
+                Tri::Unknown => {}
+            }
+            let dims = self.split_order(&bx, relevant);
+            if dims.is_empty() {
+                dropped = true;
+                continue;
+            }
+            let mut chosen = None;
+            for s in dims {
+                if used + 2 > budget {
+                    return Found::Budget;
+                }
+                let (l, r) = self.split_at(&bx, s);
+                let (tl, tr) = (test(&l), test(&r));
+                used += 2;
+                if tl == Tri::True || tr == Tri::True {
+                    return Found::Budget;
+                }
+                let decides = tl == Tri::False || tr == Tri::False;
+                if chosen.is_none() || decides {
+                    chosen = Some([(l, tl), (r, tr)]);
+                }
+                if decides {
+                    break;
+                }
+            }
+            stack.extend(chosen.into_iter().flatten());
         }
         if dropped {
             Found::Budget

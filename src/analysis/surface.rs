@@ -144,7 +144,7 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
             return None;
         }
         for (i, xi) in x.iter_mut().enumerate().take(sp.state_len) {
-            let b = sp.base[i];
+            let b = sp.sampled[i];
             *xi = (*xi - s * g[i] / g2).clamp(b.lo, b.hi);
         }
     }

@@ -13,7 +13,7 @@
 
 use super::interp::{self, Dual};
 use super::interval::{Interval, Tri};
-use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
+use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::surface;
 use super::zeno::leaves;
 use super::{status_note, Ctx, Status};
@@ -23,66 +23,57 @@ use crate::ir::Code;
 use crate::sema::model::*;
 
 /// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
-/// cannot.
+/// cannot. With the outcome, the site of the trap (of the witness, or the first site that
+/// interval evaluation could not clear).
 fn find_trap(
     sp: &Space,
     pred: &[Step],
     code: &Code,
-    budget: usize,
-    samples: usize,
+    budget: Budget,
     rng: &mut Rng,
 ) -> (Found, Option<u32>) {
-    let traps_at = |x: &[f64]| -> Option<u32> {
-        let mut f = sp.point_frame(x);
-        if sp.eval_point_frame(pred, &mut f) != Some(true) {
-            return None;
-        }
-        code.run(&mut f).err().map(|t| t.site)
-    };
-    for _ in 0..samples {
-        let x = sp.sample(rng);
-        if let Some(site) = traps_at(&x) {
-            return (Found::Witness(x), Some(site));
-        }
+    let relevant = trap_slots(sp, pred, code);
+    let mut first_site = None;
+    let mut witness_site = None;
+    let found = sp.find(
+        &sp.base,
+        &relevant,
+        budget,
+        rng,
+        &mut |bx| {
+            let mut f = sp.interval_frame(bx);
+            if sp.eval_box_frame(pred, &mut f) == Tri::False {
+                return Tri::False;
+            }
+            let mut h = Proving::default();
+            let _ = interp::run(&code.ops, &mut f, &mut h);
+            if !h.maybe_trap {
+                return Tri::False;
+            }
+            first_site = first_site.or(h.site);
+            Tri::Unknown
+        },
+        &mut |x| {
+            let mut f = sp.point_frame(x);
+            if sp.eval_point_frame(pred, &mut f) != Some(true) {
+                return false;
+            }
+            witness_site = code.run(&mut f).err().map(|t| t.site);
+            witness_site.is_some()
+        },
+    );
+    match found {
+        Found::Witness(x) => (Found::Witness(x), witness_site),
+        Found::Never => (Found::Never, None),
+        other => (other, first_site),
     }
+}
+
+/// The state slots a trap search over `pred` and `code` depends on.
+fn trap_slots(sp: &Space, pred: &[Step], code: &Code) -> Vec<bool> {
     let mut relevant = sp.relevant(pred);
     super::space::mark_reads(code, &mut relevant);
-    let mut stack = vec![sp.base.clone()];
-    let mut used = 0;
-    let mut dropped = false;
-    let mut first_site = None;
-    while let Some(bx) = stack.pop() {
-        used += 1;
-        if used > budget {
-            return (Found::Budget, first_site);
-        }
-        let mut f = sp.interval_frame(&bx);
-        if sp.eval_box_frame(pred, &mut f) == Tri::False {
-            continue;
-        }
-        let mut h = Proving::default();
-        let _ = interp::run(&code.ops, &mut f, &mut h);
-        if !h.maybe_trap {
-            continue;
-        }
-        first_site = first_site.or(h.site);
-        let m = sp.mid(&bx);
-        if let Some(site) = traps_at(&m) {
-            return (Found::Witness(m), Some(site));
-        }
-        match sp.bisect_among(&bx, Some(&relevant)) {
-            Some((l, r)) => {
-                stack.push(l);
-                stack.push(r);
-            }
-            None => dropped = true,
-        }
-    }
-    if dropped {
-        (Found::Budget, first_site)
-    } else {
-        (Found::Never, None)
-    }
+    relevant
 }
 
 fn site_text(sp: &Space, site: u32) -> String {
@@ -119,8 +110,11 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         }
         for (pred, code, domain) in jobs {
             cx.count_search();
-            let (found, site) =
-                find_trap(sp, &pred, code, cx.options.budget, cx.options.samples, rng);
+            let budget = Budget {
+                boxes: cx.options.budget,
+                samples: cx.options.samples,
+            };
+            let (found, site) = find_trap(sp, &pred, code, budget, rng);
             match (found, site) {
                 (Found::Witness(x), Some(site)) => {
                     if seen_sites.contains(&site) {
@@ -150,6 +144,16 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     );
                 }
                 (Found::Never, _) => {}
+                (Found::Sampled, site) => cx.claim(
+                    "undefined-value",
+                    Status::Sampled,
+                    format!(
+                        "`{}`, {domain}: {} is defined with {} (the sampled ranges), but that is not proved for every value a run can take",
+                        model.behaviours[bi].name,
+                        site.map_or("every value".to_string(), |s| site_text(sp, s)),
+                        sp.sampled_ranges(&trap_slots(sp, &pred, code))
+                    ),
+                ),
                 (_, site) => cx.claim(
                     "undefined-value",
                     Status::Budget,

@@ -10,8 +10,9 @@
 //! - *non-Zeno certificate*: a positive lower bound on the dwell in one behaviour of the cycle
 //!   makes every round take that long. Two bounds: a timer guard (the guard is proved false for
 //!   `dwell` below τ), and a hysteresis gap (right after entering, each comparison of the next
-//!   guard has its surface function at distance ≥ g from zero, and along the flow it changes at
-//!   most R per second — interval dual numbers — so it needs g/R seconds to switch).
+//!   guard has its surface function at distance ≥ g from zero, and while it crosses the band
+//!   |s| ≤ g in the flow domain it changes at most R per second — interval dual numbers — so it
+//!   needs g/R seconds to switch).
 //! - *contracting*: otherwise the executor runs (from the declared initial state when the cycle
 //!   holds the initial behaviour, else from a point where the cycle's first behaviour flows) with
 //!   its Zeno detector; a detection on the cycle's edges is a finding with the estimated
@@ -246,25 +247,12 @@ fn min_dwell(
         }
         let _ = interp::run(&code.ops, &mut f, &mut gaps);
     }
-    let mut rates = Hulls::default();
-    for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
-        let mut f = sp.interval_frame(&bx);
-        let dir = sp.flow_box(b, &mut f);
-        let mut df: Vec<Dual<Interval>> = f
-            .iter()
-            .enumerate()
-            .map(|(i, v)| Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0))))
-            .collect();
-        let _ = interp::run(&code.ops, &mut df, &mut rates);
-    }
     let atoms = super::surface::comparisons(code);
     let mut bound = f64::INFINITY;
     let mut why = String::new();
     for pc in atoms {
-        let (Some(s), Some(r)) = (gaps.s.get(&pc), rates.s.get(&pc)) else {
-            return None;
-        };
-        if s.nan || r.maybe_nonfinite() {
+        let s = gaps.s.get(&pc)?;
+        if s.nan {
             return None;
         }
         let gap = if s.lo > 0.0 {
@@ -274,7 +262,34 @@ fn min_dwell(
         } else {
             0.0
         };
-        let rate = r.mag();
+        if gap <= 0.0 {
+            return None;
+        }
+        // To change its truth the comparison's surface function must cross the band |s| ≤ gap
+        // while `b` flows: its rate there bounds the time it takes. Leaves where the
+        // comparison is not reached leave it out (it does not decide the guard there).
+        let band = [
+            Step::Inv(b),
+            Step::Flows(b),
+            Step::Near(cout, pc, -gap, gap),
+        ];
+        let mut rates = Hulls::default();
+        for bx in leaves(sp, &band, budget) {
+            let mut f = sp.interval_frame(&bx);
+            let dir = sp.flow_box(b, &mut f);
+            let mut df: Vec<Dual<Interval>> = f
+                .iter()
+                .enumerate()
+                .map(|(i, v)| Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0))))
+                .collect();
+            let _ = interp::run(&code.ops, &mut df, &mut rates);
+        }
+        // No state of the flow domain near the band: the comparison never changes there.
+        let rate = match rates.s.get(&pc) {
+            None => 0.0,
+            Some(r) if r.maybe_nonfinite() => return None,
+            Some(r) => r.mag(),
+        };
         let t = if rate == 0.0 {
             f64::INFINITY
         } else {
@@ -283,7 +298,7 @@ fn min_dwell(
         if t < bound {
             bound = t;
             why = format!(
-                "right after `{}`, each comparison of the guard of `{}` is at least {} from its surface, which the flow of `{}` moves at most {} per second",
+                "right after `{}`, each comparison of the guard of `{}` is at least {} from its surface, and crossing that band the flow of `{}` moves it at most {} per second",
                 sp.model.edge_label(cin),
                 sp.model.edge_label(cout),
                 fmt_num(gap),

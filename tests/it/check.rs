@@ -99,6 +99,21 @@ const CORPUS: &[(&str, &[&str], &[&str])] = &[
     ("wide_guard", &[], &["thin-fat-guard"]),
     ("undefined", &["undefined-value"], &[]),
     ("undefined_guarded", &[], &["undefined-value"]),
+    (
+        "huge_trig",
+        &["dead-edge", "unreachable-behaviour"],
+        &["undefined-value"],
+    ),
+    (
+        "unbounded_far_edge",
+        &[],
+        &["dead-edge", "unreachable-behaviour"],
+    ),
+    (
+        "unbounded_dead_edge",
+        &["dead-edge", "shadowed-edge", "unreachable-behaviour"],
+        &[],
+    ),
 ];
 
 #[test]
@@ -320,6 +335,107 @@ fn check_constant_guards_are_decided_and_end() {
 }
 
 #[test]
+fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it() {
+    let path = "tests/check/unbounded_far_edge.ha";
+    let r = analyse(path);
+    assert!(
+        with_code(&r, "dead-edge").is_empty(),
+        "{:#?}",
+        r.diagnostics
+    );
+    assert!(with_code(&r, "unreachable-behaviour").is_empty());
+    // That the guard cannot hold where x is sampled is listed, as no proof.
+    let claim = r
+        .claims
+        .iter()
+        .find(|c| c.code == "dead-edge")
+        .unwrap_or_else(|| panic!("{:#?}", r.claims));
+    assert_eq!(claim.status, Status::Sampled);
+    assert!(claim.text.contains("x in [-100, 100]"), "{}", claim.text);
+    // A run takes the edge at t = 1000 s: x = t (RK4 is exact here), the crossing is located to
+    // event_tol = 1e-9 s; 1e-6 s leaves room for the rounding of t.
+    let src = std::fs::read_to_string(path).unwrap();
+    let model = hexa::load(&src, &[]).model.unwrap();
+    let code = hexa::ir::compile(&model, hexa::ir::CompileOptions::default());
+    let options = hexa::exec::Options {
+        dt_s: 1.0,
+        until_s: 1001.0,
+        ..Default::default()
+    };
+    let ex = hexa::exec::Executor::new(&model, &code, &hexa::exec::NoPlant, (), options).unwrap();
+    let summary = ex.run(&mut hexa::exec::Discard);
+    assert_eq!(summary.sequence.len(), 2, "{:?}", summary.sequence);
+    let (b, t) = summary.sequence[1];
+    assert_eq!(model.behaviours[b.index()].name, "b");
+    assert!((t - 1000.0).abs() < 1e-6, "{t}");
+}
+
+#[test]
+fn check_proofs_over_unbounded_variables_hold_for_every_value() {
+    let r = analyse("tests/check/unbounded_dead_edge.ha");
+    let dead = with_code(&r, "dead-edge");
+    assert_eq!(dead.len(), 1, "{:#?}", r.diagnostics);
+    assert!(
+        dead[0].message.contains("`a -> never`"),
+        "{}",
+        dead[0].message
+    );
+    let shadowed = with_code(&r, "shadowed-edge");
+    assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
+    assert!(shadowed[0].message.contains("`a -> late`"));
+    for d in dead.iter().chain(&shadowed) {
+        assert!(note(d, "status: ").starts_with("status: proved"));
+    }
+    // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
+    let mut unreachable: Vec<&str> = with_code(&r, "unreachable-behaviour")
+        .iter()
+        .map(|d| {
+            let m = &d.message;
+            let at = m.rfind("reach `").unwrap() + "reach `".len();
+            &m[at..at + m[at..].find('`').unwrap()]
+        })
+        .collect();
+    unreachable.sort();
+    assert_eq!(unreachable, ["late", "never"]);
+}
+
+#[test]
+fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
+    // `hexa check` once hung (over 150 s, no output) on the first file.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "check",
+            "tests/check/huge_trig.ha",
+            "tests/check/unbounded_far_edge.ha",
+            "tests/check/unbounded_dead_edge.ha",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("huge_trig.ha:20:20"), "{err}");
+    assert!(!err.contains("unbounded_far_edge.ha:"), "{err}");
+}
+
+#[test]
+fn check_nonfinite_initial_value_is_an_error_at_its_line_and_run_refuses() {
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    for cmd in ["check", "run"] {
+        let out = std::process::Command::new(exe)
+            .args([cmd, "tests/ui/undefined_initial.ha"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        assert!(
+            err.contains("error[undefined-value]: the initial value of `x` is not a finite number")
+                && err.contains("tests/ui/undefined_initial.ha:7:15"),
+            "{cmd}: {err}"
+        );
+    }
+}
+
+#[test]
 fn check_tiny_budgets_end_undecided_without_panicking() {
     let options = Options {
         budget: 1,
@@ -385,6 +501,8 @@ mod fuzz {
             Just("1".to_string()),
             Just("0.5".to_string()),
             Just("dwell".to_string()),
+            // Huge arguments for the trigonometry (these once hung the interval sine).
+            Just("1e20".to_string()),
         ];
         leaf.prop_recursive(3, 12, 2, |inner| {
             prop_oneof![
@@ -395,6 +513,8 @@ mod fuzz {
                 inner.clone().prop_map(|a| format!("ln({a})")),
                 inner.clone().prop_map(|a| format!("sqrt({a})")),
                 inner.clone().prop_map(|a| format!("sign({a})")),
+                inner.clone().prop_map(|a| format!("sin({a})")),
+                inner.clone().prop_map(|a| format!("cos({a})")),
                 inner.prop_map(|a| format!("exp({a})")),
             ]
         })
@@ -417,7 +537,7 @@ mod fuzz {
     }
 
     fn automaton() -> impl Strategy<Value = String> {
-        let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..4);
+        let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..5);
         let edge = (
             0usize..4,
             0usize..4,
@@ -444,6 +564,7 @@ mod fuzz {
                     "rotate(goal - p, 1)",
                     "unit(goal - p)",
                     "[x, y]",
+                    "rotate(goal - p, max(x, 1e300))",
                 ];
                 for (i, (fx, fy, inv, v)) in bs.iter().enumerate() {
                     s.push_str(&format!(
