@@ -181,6 +181,7 @@ pub fn describe_end(end: &End) -> String {
         End::AtRest(_) => "the automaton at rest".into(),
         End::Zeno(_) => "the Zeno detector".into(),
         End::Chattering(_) => "the chattering detector".into(),
+        End::Interrupted => "an interruption".into(),
         End::Error(e) => format!("the error `{}`", e.code()),
     }
 }

@@ -117,6 +117,131 @@ impl Default for Options {
     }
 }
 
+/// Two times closer than this, s, are one instant to the executor's grid.
+const TIME_SLACK_S: f64 = 1e-12;
+/// The shortest step and the shortest run, s: a thousand times the executor's time slack, at
+/// and below which a step would not flow at all.
+pub const MIN_DT_S: f64 = 1000.0 * TIME_SLACK_S;
+/// The most jumps one instant may allow (the executor keeps the edges fired at one instant).
+pub const MAX_JUMPS_LIMIT: u32 = 1_000_000;
+/// The fewest switches that can make chattering (one switch is no chattering).
+pub const MIN_CHATTER_COUNT: u32 = 2;
+
+/// Whether `time_s` can be a run's step or its length: finite and at least [`MIN_DT_S`]. Shared
+/// by the options and the scenario reader; the error is the range, for a message.
+pub fn check_time(time_s: f64) -> Result<(), &'static str> {
+    if time_s.is_finite() && time_s >= MIN_DT_S {
+        Ok(())
+    } else {
+        Err("a finite number of seconds, at least 1e-9")
+    }
+}
+
+/// A run option that the executor cannot work with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OptionField {
+    Dt,
+    Until,
+    MaxJumps,
+    EventTol,
+    MaxEventsPerStep,
+    ChatterCount,
+    ChatterWindow,
+}
+
+impl OptionField {
+    /// The option's name in LANGUAGE.md "Execution" (and, with dashes, on the command line).
+    pub fn name(self) -> &'static str {
+        match self {
+            OptionField::Dt => "dt",
+            OptionField::Until => "until",
+            OptionField::MaxJumps => "max_jumps",
+            OptionField::EventTol => "event_tol",
+            OptionField::MaxEventsPerStep => "max_events_per_step",
+            OptionField::ChatterCount => "chatter_count",
+            OptionField::ChatterWindow => "chatter_window",
+        }
+    }
+}
+
+/// An option outside its meaningful range: which, its value, and the range (as text).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{}` must be {expected}, not {}", field.name(), fmt_real(*value))]
+pub struct OptionError {
+    pub field: OptionField,
+    pub value: f64,
+    pub expected: String,
+}
+
+impl Options {
+    /// Checks every option against its meaningful range: `dt` and `until` finite and at least
+    /// [`MIN_DT_S`], `max_jumps` in 1 to [`MAX_JUMPS_LIMIT`],
+    /// `event_tol` positive and below `dt` (a crossing is located within a step; at `dt` or
+    /// above, none is and switching is only seen at step ends), `max_events_per_step` at least
+    /// 1, the chattering count at least 2 and its window finite and positive.
+    pub fn check(&self) -> Result<(), OptionError> {
+        let err = |field, value: f64, expected: &str| {
+            Err(OptionError {
+                field,
+                value,
+                expected: expected.to_string(),
+            })
+        };
+        if let Err(range) = check_time(self.dt_s) {
+            return err(OptionField::Dt, self.dt_s, range);
+        }
+        if let Err(range) = check_time(self.until_s) {
+            return err(OptionField::Until, self.until_s, range);
+        }
+        if !(1..=MAX_JUMPS_LIMIT).contains(&self.max_jumps) {
+            return err(
+                OptionField::MaxJumps,
+                self.max_jumps.into(),
+                "a whole number from 1 to 1000000",
+            );
+        }
+        if !(self.event_tol_s > 0.0 && self.event_tol_s < self.dt_s) {
+            return err(
+                OptionField::EventTol,
+                self.event_tol_s,
+                &format!(
+                    "a positive number of seconds below the step dt = {} s",
+                    fmt_real(self.dt_s)
+                ),
+            );
+        }
+        if self.max_events_per_step < 1 {
+            return err(
+                OptionField::MaxEventsPerStep,
+                self.max_events_per_step.into(),
+                "at least 1",
+            );
+        }
+        if self.chatter.count < MIN_CHATTER_COUNT {
+            return err(
+                OptionField::ChatterCount,
+                self.chatter.count.into(),
+                "a whole number, at least 2",
+            );
+        }
+        if let Some(w) = self.chatter.window_s {
+            if !(w.is_finite() && w > 0.0) {
+                return err(
+                    OptionField::ChatterWindow,
+                    w,
+                    "a finite, positive number of seconds",
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The number of steps a run to the time limit takes.
+    pub fn steps(&self) -> f64 {
+        (self.until_s / self.dt_s).ceil()
+    }
+}
+
 /// A transition that fired.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Transition {
@@ -156,6 +281,11 @@ pub struct Record<'a, S> {
 pub trait Observer<S> {
     fn record(&mut self, _record: &Record<'_, S>) {}
     fn event(&mut self, _event: &Event) {}
+    /// Asked after every step: `true` ends the run there with [`End::Interrupted`] (the CLI
+    /// answers from its signal handler).
+    fn stop_requested(&mut self) -> bool {
+        false
+    }
 }
 
 /// An observer that keeps nothing.
@@ -190,6 +320,8 @@ pub enum ExecError {
     EventFlood { t_s: f64, count: u32 },
     /// The plant (the robot model) refused a step.
     Plant { t_s: f64, message: String },
+    /// The run's options are outside their ranges ([`Options::check`]); the run did not start.
+    Options(OptionError),
 }
 
 impl ExecError {
@@ -200,6 +332,7 @@ impl ExecError {
             | ExecError::Blocked { t_s, .. }
             | ExecError::EventFlood { t_s, .. }
             | ExecError::Plant { t_s, .. } => *t_s,
+            ExecError::Options(_) => 0.0,
         }
     }
 
@@ -211,6 +344,7 @@ impl ExecError {
             ExecError::Blocked { .. } => "blocked",
             ExecError::EventFlood { .. } => "event-flood",
             ExecError::Plant { .. } => "robot",
+            ExecError::Options(_) => "options",
         }
     }
 
@@ -258,6 +392,7 @@ impl ExecError {
             ExecError::Plant { t_s, message } => {
                 format!("the robot model failed at t = {t_s:.6} s: {message}")
             }
+            ExecError::Options(e) => e.to_string(),
         }
     }
 }
@@ -273,6 +408,8 @@ pub enum End {
     Zeno(ZenoFinding),
     /// The chattering detector stopped the run.
     Chattering(ChatterFinding),
+    /// The observer asked the run to stop ([`Observer::stop_requested`]), after a whole step.
+    Interrupted,
     Error(ExecError),
 }
 
@@ -333,6 +470,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         plant_state: P::State,
         options: Options,
     ) -> Result<Self, ExecError> {
+        options.check().map_err(ExecError::Options)?;
         let (vstart, vend) = (
             code.layout.vars.start as usize,
             code.layout.vars.end as usize,
@@ -412,9 +550,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 NameValue::Slot { name, slot, width } => {
                     let s = *slot as usize;
                     let v = if *width == 2 {
-                        format!("[{}, {}]", self.frame[s], self.frame[s + 1])
+                        fmt_value(&Value::Vec2([self.frame[s], self.frame[s + 1]]))
                     } else {
-                        format!("{}", self.frame[s])
+                        fmt_real(self.frame[s])
                     };
                     (name.clone(), v)
                 }
@@ -599,6 +737,57 @@ impl<'m, P: Plant> Executor<'m, P> {
         Ok(())
     }
 
+    /// The error for a variable whose integrated value (`scratch.y_end`, element `i`) is not a
+    /// finite number at `t1` although its flow was: it overflowed in the step from `t0`.
+    fn state_overflow(&self, i: usize, t0: f64, t1: f64) -> ExecError {
+        let model = self.model;
+        let layout = &self.code.layout;
+        let at = i + self.vars.start;
+        let width = |v: usize| match model.vars[v].ty {
+            crate::syntax::ast::Type::Vec2 => 2,
+            _ => 1,
+        };
+        let v = (0..model.vars.len())
+            .find(|&v| (layout.var[v] as usize..layout.var[v] as usize + width(v)).contains(&at))
+            .unwrap_or(0);
+        let var = &model.vars[v];
+        let first = layout.var[v] as usize - self.vars.start;
+        let width = width(v);
+        let show = |ys: &[f64]| {
+            if width == 2 {
+                fmt_value(&Value::Vec2([ys[first], ys[first + 1]]))
+            } else {
+                fmt_real(ys[first])
+            }
+        };
+        let b = &model.behaviours[self.behaviour.index()];
+        let span = b
+            .flows
+            .iter()
+            .find(|f| f.var.index() == v)
+            .map_or(var.span, |f| f.span);
+        ExecError::NonFinite {
+            t_s: t1,
+            behaviour: self.behaviour,
+            span,
+            context: format!(
+                "`{}`, integrated by `der {}` in behaviour `{}`,",
+                var.name, var.name, b.name
+            ),
+            values: vec![
+                (
+                    format!("{} at t = {t0:.6} s", var.name),
+                    show(&self.scratch.y0),
+                ),
+                (format!("der {} there", var.name), show(&self.scratch.k[0])),
+                (
+                    format!("{} at t = {t1:.6} s", var.name),
+                    show(&self.scratch.y_end),
+                ),
+            ],
+        }
+    }
+
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
@@ -623,13 +812,18 @@ impl<'m, P: Plant> Executor<'m, P> {
                 }
                 self.deriv(&y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
             }
+            // Weighted before they are summed, so that slopes near f64::MAX do not overflow.
             let k = &self.scratch.k;
+            let (sixth, third) = (h / 6.0, h / 3.0);
             for i in 0..n {
                 self.scratch.y_end[i] =
-                    y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                    y0[i] + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
             }
             self.scratch.y0 = y0;
             self.scratch.y = y;
+            if let Some(i) = self.scratch.y_end.iter().position(|x| !x.is_finite()) {
+                return Err(self.state_overflow(i, t0, t0 + h));
+            }
         }
         let mut s1 = self
             .plant
@@ -725,12 +919,12 @@ impl<'m, P: Plant> Executor<'m, P> {
                 return Ok(End::AtRest(self.behaviour));
             }
             let t_next = ((step + 1) as f64 * dt).min(until);
-            if self.t >= until - 1e-12 {
+            if self.t >= until - TIME_SLACK_S {
                 return Ok(End::TimeLimit);
             }
             let mut events_in_step = 0u32;
             // Flow to the next grid point, splitting the interval at located events.
-            while self.t < t_next - 1e-12 {
+            while self.t < t_next - TIME_SLACK_S {
                 let h = t_next - self.t;
                 let s0 = self.plant_state.clone();
                 let (t0, dwell0) = (self.t, self.dwell);
@@ -744,6 +938,10 @@ impl<'m, P: Plant> Executor<'m, P> {
                     let mut lo = 0.0;
                     while h_hi - lo > tol {
                         let mid = 0.5 * (lo + h_hi);
+                        if mid <= lo || mid >= h_hi {
+                            // lo and h_hi are neighbouring numbers: located as far as f64 goes.
+                            break;
+                        }
                         self.flow(&s0, t0, dwell0, mid, &cmd)?;
                         if self.enabled()?.is_some() {
                             h_hi = mid;
@@ -794,6 +992,9 @@ impl<'m, P: Plant> Executor<'m, P> {
             self.t = t_next.max(self.t);
             self.summary.steps = step;
             self.record(cmd, obs);
+            if obs.stop_requested() {
+                return Ok(End::Interrupted);
+            }
         }
     }
 }
@@ -834,8 +1035,19 @@ fn write_inputs(model: &Model, code: &Compiled, r: &Readings, frame: &mut [f64])
 
 pub fn fmt_value(v: &Value) -> String {
     match v {
-        Value::Real(x) => format!("{x}"),
+        Value::Real(x) => fmt_real(*x),
         Value::Bool(b) => format!("{b}"),
-        Value::Vec2([x, y]) => format!("[{x}, {y}]"),
+        Value::Vec2([x, y]) => format!("[{}, {}]", fmt_real(*x), fmt_real(*y)),
+    }
+}
+
+/// A number for a message: the shortest text that reads back as `x`, with an exponent when it
+/// is very large or very small (`1e308`, not 309 digits).
+pub fn fmt_real(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
