@@ -43,8 +43,11 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),
+        // The reader of stdout or stderr has gone: end quietly, as a filter does.
+        Err(e) if cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Nothing more can be said if stderr itself is closed.
+            let _ = cli::eoutln!("error: {e:#}");
             ExitCode::from(Exit::Usage as u8)
         }
     }

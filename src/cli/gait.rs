@@ -1,6 +1,6 @@
 //! `hexa gait tripod|diagonal|wave`: the 12-slot schedule of Fig. 4 as a table, and as an SVG file.
 
-use super::Exit;
+use super::{eoutln, out, outln, Exit};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use hexa::robot::gait::{schedule_svg, schedule_table};
@@ -42,24 +42,24 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
     };
     let duty = args.duty.unwrap_or(preset.duty());
     let gait = Gait::new(duty)?;
-    print!("{}", schedule_table(&gait));
+    out!("{}", schedule_table(&gait))?;
     // What this gait allows the robot of Table 1 (T = 1 s), as `Robot::limit` enforces it.
     let robot = Robot::new(RobotConfig {
         duty_factor: duty,
         ..RobotConfig::default()
     })?;
-    println!(
+    outln!(
         "Table 1, T = {} s: workspace radius {:.4} m, stride <= {:.4} m, v <= {:.4} m/s, omega <= {:.4} rad/s",
         robot.cycle_time_s(),
         robot.workspace_radius_m(),
         robot.stride_max_m(),
         robot.max_speed_mps(),
         robot.max_omega_radps()
-    );
+    )?;
     if let Some(path) = args.svg {
         std::fs::write(&path, schedule_svg(&gait))
             .with_context(|| format!("writing {}", path.display()))?;
-        eprintln!("wrote {}", path.display());
+        eoutln!("wrote {}", path.display())?;
     }
     Ok(Exit::Ok)
 }

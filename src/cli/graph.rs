@@ -1,7 +1,7 @@
 //! `hexa graph`: the behaviour graph of one file, in DOT or JSON, on stdout.
 
 use super::check::{read_source, Source};
-use super::Exit;
+use super::{eout, eoutln, Exit};
 use clap::{Args, ValueEnum};
 use hexa::diag::render_human;
 use hexa::graph::BehaviourGraph;
@@ -39,7 +39,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
     let src = match read_source(&args.file) {
         Source::Text(s) => s,
         Source::Problem(msg) => {
-            eprintln!("error: {msg}");
+            eoutln!("error: {msg}")?;
             return Ok(Exit::Usage);
         }
     };
@@ -52,7 +52,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         .filter(|d| d.is_error())
         .cloned()
         .collect();
-    eprint!("{}", render_human(&errors, &name, &src, color));
+    eout!("{}", render_human(&errors, &name, &src, color))?;
     let Some(model) = &loaded.model else {
         return Ok(Exit::Usage);
     };

@@ -1,7 +1,7 @@
 //! `hexa leg fk|ik|jacobian`: one leg's forward and inverse kinematics and Jacobian, in the leg frame
 //! of Eq. 2, or in the body frame with `--leg N`. Lengths default to Table 1.
 
-use super::Exit;
+use super::{eoutln, outln, Exit};
 use clap::{Args, Subcommand};
 use hexa::robot::jacobian::{jacobian, jacobian_det, singularity_distance};
 use hexa::robot::kinematics::{fk_leg, ik_leg};
@@ -121,16 +121,16 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                     "frame": frame(&leg), "leg": common.leg,
                     "x_m": foot.x, "y_m": foot.y, "z_m": foot.z,
                 });
-                println!("{v}");
+                outln!("{v}")?;
             } else {
-                println!(
+                outln!(
                     "foot ({} frame{}): x = {:.9} m, y = {:.9} m, z = {:.9} m",
                     frame(&leg),
                     common.leg.map(|n| format!(", leg {n}")).unwrap_or_default(),
                     foot.x,
                     foot.y,
                     foot.z
-                );
+                )?;
             }
             Ok(Exit::Ok)
         }
@@ -154,18 +154,20 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                             "frame": frame(&leg), "leg": common.leg,
                             "alpha_rad": q[0], "beta_rad": q[1], "gamma_rad": q[2],
                         });
-                        println!("{v}");
+                        outln!("{v}")?;
                     } else {
-                        println!(
+                        outln!(
                             "alpha = {:.9} rad, beta = {:.9} rad, gamma = {:.9} rad",
-                            q[0], q[1], q[2]
-                        );
+                            q[0],
+                            q[1],
+                            q[2]
+                        )?;
                     }
                     Ok(Exit::Ok)
                 }
                 Err(mut e) => {
                     e.leg = common.leg.map(usize::from);
-                    eprintln!("unreachable: {e}");
+                    eoutln!("unreachable: {e}")?;
                     Ok(Exit::Findings)
                 }
             }
@@ -186,21 +188,21 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                     "singularity": {"sin_gamma": sing.sin_gamma, "radial_m": sing.radial_m,
                                     "normalised": sing.normalised},
                 });
-                println!("{v}");
+                outln!("{v}")?;
             } else {
-                println!("J = dX/dq ({} frame), m/rad:", frame(&leg));
+                outln!("J = dX/dq ({} frame), m/rad:", frame(&leg))?;
                 for r in 0..3 {
-                    println!(
+                    outln!(
                         "  [{:>13.9} {:>13.9} {:>13.9}]",
                         j[(r, 0)],
                         j[(r, 1)],
                         j[(r, 2)]
-                    );
+                    )?;
                 }
-                println!(
+                outln!(
                     "det J = {det:.6e}; distance to singularity: |sin gamma| = {:.6}, radial = {:.6} m",
                     sing.sin_gamma, sing.radial_m
-                );
+                )?;
             }
             Ok(Exit::Ok)
         }

@@ -3,12 +3,14 @@
 //! summary.
 
 use super::check::{read_source, Source};
-use super::Exit;
-use anyhow::{bail, Context};
+use super::output::Output;
+use super::{eout, eoutln, out, outln, Exit};
+use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use hexa::diag::{render_human, Severity};
 use hexa::exec::{
-    Command, DetectorAction, End, Event, Executor, NoPlant, Observer, Options, Record, Summary,
+    Command, DetectorAction, End, Event, Executor, NoPlant, Observer, OptionError, Options, Record,
+    Summary, MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT,
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
@@ -17,10 +19,10 @@ use hexa::sim::{PlantState, RobotPlant};
 use hexa::syntax::ast::Type;
 use hexa::world::scenario::Scenario;
 use hexa::Override;
-use std::fs::File;
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Action {
@@ -48,7 +50,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, 2 the input cannot be read, parsed or typed."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, 2 the input cannot be read, parsed or typed, or an option is out of range, 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -61,11 +63,11 @@ pub struct RunArgs {
     /// Override a parameter: `NAME=VALUE` (repeatable; wins over the scenario's `[params]`).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::check::parse_override)]
     pub set: Vec<Override>,
-    /// The control and output step, s (default: the scenario's, else 0.01).
-    #[arg(long, value_name = "S")]
+    /// The control and output step, s (default: the scenario's, else 0.01; at least 1e-9).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub dt: Option<f64>,
-    /// The time limit, s (default: the scenario's duration, else 60).
-    #[arg(long, value_name = "S")]
+    /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
     /// Write the trace as CSV, one row per step.
     #[arg(long, value_name = "FILE.csv")]
@@ -85,37 +87,89 @@ pub struct RunArgs {
     /// The summary on stdout: human or JSON.
     #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
     pub format: SummaryFormat,
-    /// Jumps allowed at one instant before an `instantaneous-cycle` error.
-    #[arg(long, default_value_t = 64)]
+    /// Jumps allowed at one instant before an `instantaneous-cycle` error (1 to 1000000).
+    #[arg(long, default_value_t = 64, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_JUMPS_LIMIT)))]
     pub max_jumps: u32,
-    /// Crossing times are located to this, s.
-    #[arg(long, default_value_t = 1e-9)]
+    /// Crossing times are located to this, s (positive, below dt).
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub event_tol: f64,
-    /// How far an invariant may be violated before it fails.
-    #[arg(long, default_value_t = 1e-6)]
+    /// How far an invariant may be violated before it fails (finite, at least 0).
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     pub inv_tol: f64,
     /// What the chattering detector does.
     #[arg(long, value_enum, default_value_t = Action::Stop)]
     pub on_chatter: Action,
-    /// Switches in a row, each within the window of the last, that make chattering.
-    #[arg(long, default_value_t = 50)]
+    /// Switches in a row, each within the window of the last, that make chattering (at least 2).
+    #[arg(long, default_value_t = 50, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
     pub chatter_count: u32,
-    /// The chattering window, s (default: dt).
-    #[arg(long, value_name = "S")]
+    /// The chattering window, s (default: dt; positive).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub chatter_window: Option<f64>,
     /// What the Zeno detector does.
     #[arg(long, value_enum, default_value_t = Action::Stop)]
     pub on_zeno: Action,
 }
 
-fn positive(name: &str, v: f64) -> anyhow::Result<f64> {
-    if !(v.is_finite() && v > 0.0) {
-        bail!("--{name} must be a positive number of seconds, not {v}");
+/// A run of more steps than this gets a warning before it starts.
+const MANY_STEPS: f64 = 1e8;
+
+/// Set by the first SIGINT or SIGTERM: the run ends after the step it is in.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Installs the handler of SIGINT and SIGTERM (and SIGHUP): the first asks the run to stop after
+/// its current step; a second ends the process at once (the files then stay `FILE.PID.partial`).
+fn install_interrupt_handler() -> std::io::Result<()> {
+    let installed = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(Exit::Interrupted as i32);
+        }
+    });
+    if let Err(e) = installed {
+        eoutln!("warning: Ctrl-C will end the run without its summary ({e})")?;
     }
-    Ok(v)
+    Ok(())
+}
+
+impl RunArgs {
+    /// The files the run writes, with the option that names each.
+    fn outputs(&self) -> Vec<(&'static str, &Path)> {
+        [
+            ("--out", &self.out),
+            ("--events", &self.events),
+            ("--plot", &self.plot),
+            ("--plot-series", &self.plot_series),
+        ]
+        .into_iter()
+        .filter_map(|(opt, p)| p.as_deref().map(|p| (opt, p)))
+        .collect()
+    }
+}
+
+/// An option outside its range, in the command line's words.
+fn option_error(e: OptionError) -> anyhow::Error {
+    anyhow!(
+        "--{} must be {}, not {}",
+        e.field.name().replace('_', "-"),
+        e.expected,
+        hexa::exec::fmt_real(e.value)
+    )
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    // The outputs must be distinct files, and none an input, before anything is read or written.
+    let mut inputs = vec![("automaton", args.file.as_path())];
+    if let Some(s) = &args.scenario {
+        inputs.push(("scenario", s.as_path()));
+    }
+    super::output::check_distinct(&args.outputs(), &inputs)?;
+    if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
+        bail!(
+            "--inv-tol must be a finite number, at least 0, not {}",
+            hexa::exec::fmt_real(args.inv_tol)
+        );
+    }
     let name = args.file.display().to_string();
     let src = match read_source(&args.file) {
         Source::Text(s) => s,
@@ -131,10 +185,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             match Scenario::from_toml(&text) {
                 Ok(s) => Some(s),
                 Err(e) => {
-                    eprint!(
+                    eout!(
                         "{}",
                         render_human(&[e.to_diagnostic()], &shown, &text, color())
-                    );
+                    )?;
                     return Ok(Exit::Usage);
                 }
             }
@@ -158,11 +212,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         .cloned()
         .collect();
     if !shown.is_empty() {
-        eprint!("{}", render_human(&shown, &name, &src, color()));
+        eout!("{}", render_human(&shown, &name, &src, color()))?;
     }
     let outcome = loaded.outcome(false);
     let Some(model) = loaded.model.filter(|_| outcome == hexa::Outcome::Clean) else {
-        eprintln!("error: `{name}` has errors; it cannot run");
+        eoutln!("error: `{name}` has errors; it cannot run")?;
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
 
@@ -178,36 +232,38 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         None if uses_ports => Some(Scenario::default_sim1()),
         None => None,
     };
-    let dt = positive(
-        "dt",
-        args.dt.or(scenario.as_ref().map(|s| s.dt)).unwrap_or(0.01),
-    )?;
-    let until = positive(
-        "until",
-        args.until
+    let mut options = Options {
+        dt_s: args.dt.or(scenario.as_ref().map(|s| s.dt)).unwrap_or(0.01),
+        until_s: args
+            .until
             .or(scenario.as_ref().map(|s| s.duration))
             .unwrap_or(60.0),
-    )?;
-    let mut options = Options {
-        dt_s: dt,
-        until_s: until,
         max_jumps: args.max_jumps,
-        event_tol_s: positive("event-tol", args.event_tol)?,
+        event_tol_s: args.event_tol,
         ..Options::default()
     };
     options.chatter.action = args.on_chatter.into();
-    options.chatter.count = args.chatter_count.max(2);
-    options.chatter.window_s = match args.chatter_window {
-        Some(w) => Some(positive("chatter-window", w)?),
-        None => None,
-    };
+    options.chatter.count = args.chatter_count;
+    options.chatter.window_s = args.chatter_window;
     options.zeno.action = args.on_zeno.into();
+    options.check().map_err(option_error)?;
+    let (dt, until) = (options.dt_s, options.until_s);
+    if options.steps() > MANY_STEPS {
+        eoutln!(
+            "warning: this run takes {:.1e} steps (until {until} s / dt {dt} s); it may not end \
+             for a long time (--until and --dt set them)",
+            options.steps()
+        )?;
+    }
 
-    let mut obs = RunObserver::new(&args, &model, &code, &src, until)?;
-    let wall = Instant::now();
-    let summary = match &scenario {
+    // The run starts (plant, initial state) before any file is created: a run that cannot start
+    // leaves nothing behind.
+    let (mut obs, summary) = match &scenario {
         Some(s) if uses_ports => {
             let (plant, state) = hexa::sim::prepare(s, dt)?;
+            let ex = Executor::new(&model, &code, &plant, state, options)
+                .map_err(|e| anyhow!("{}", e.message(&model)))?;
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until)?;
             obs.robot = Some(RobotView {
                 safety_radius: param(&model, "d_o").unwrap_or(0.0),
                 obstacles: s.obstacle_points(),
@@ -215,32 +271,41 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 goal: s.goal_global,
                 title: format!("{} on {}", model.name, s.name),
             });
-            match Executor::new(&model, &code, &plant, state, options) {
-                Ok(ex) => {
-                    let mut ro = RobotObs {
-                        inner: &mut obs,
-                        plant: &plant,
-                    };
-                    ex.run(&mut ro)
-                }
-                Err(e) => bail!("{}", e.message(&model)),
-            }
+            install_interrupt_handler()?;
+            let summary = ex.run(&mut RobotObs {
+                inner: &mut obs,
+                plant: &plant,
+            });
+            (obs, summary)
         }
-        _ => match Executor::new(&model, &code, &NoPlant, (), options) {
-            Ok(ex) => ex.run(&mut obs),
-            Err(e) => bail!("{}", e.message(&model)),
-        },
+        _ => {
+            let ex = Executor::new(&model, &code, &NoPlant, (), options)
+                .map_err(|e| anyhow!("{}", e.message(&model)))?;
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until)?;
+            install_interrupt_handler()?;
+            let summary = ex.run(&mut obs);
+            (obs, summary)
+        }
     };
-    let wall_s = wall.elapsed().as_secs_f64();
-    obs.finish(&summary)?;
+    let wall_s = obs.started.elapsed().as_secs_f64();
+    let interrupted = summary.end == End::Interrupted;
+    let kept = obs.finish(&summary, interrupted)?;
     let exit = match summary.end {
         End::TimeLimit | End::AtRest(_) => Exit::Ok,
+        End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
     let report = obs.report(&summary, wall_s);
     match args.format {
-        SummaryFormat::Human => print!("{}", report.human),
-        SummaryFormat::Json => println!("{}", report.json),
+        SummaryFormat::Human => out!("{}", report.human)?,
+        SummaryFormat::Json => outln!("{}", report.json)?,
+    }
+    if interrupted && !kept.is_empty() {
+        let names: Vec<String> = kept.iter().map(|p| format!("`{}`", p.display())).collect();
+        eoutln!(
+            "note: interrupted; the files are kept as {}",
+            names.join(", ")
+        )?;
     }
     Ok(exit)
 }
@@ -295,9 +360,8 @@ struct RunObserver<'a> {
     model: &'a Model,
     code: &'a Compiled,
     src: &'a str,
-    trace: Option<csv::Writer<BufWriter<File>>>,
-    trace_path: Option<PathBuf>,
-    events: Option<BufWriter<File>>,
+    trace: Option<Output>,
+    events: Option<Output>,
     plot: Option<PathBuf>,
     plot_series: Option<PathBuf>,
     header_written: bool,
@@ -307,19 +371,21 @@ struct RunObserver<'a> {
     progress: Option<indicatif::ProgressBar>,
     progress_allowed: bool,
     started: Instant,
+    /// When the buffers last went to the files.
+    synced: Instant,
     until_s: f64,
     records: u64,
     row: Vec<String>,
     findings: Vec<String>,
 }
 
-fn create(path: &Path) -> anyhow::Result<BufWriter<File>> {
-    Ok(BufWriter::new(File::create(path).with_context(|| {
-        format!("cannot write `{}`", path.display())
-    })?))
-}
+/// The buffered text that makes the files be written at the next row boundary, bytes.
+const SYNC_BYTES: usize = 64 * 1024;
+/// The longest the files lag the run, checked every 64 rows.
+const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
 impl<'a> RunObserver<'a> {
+    /// Creates the output files (as `FILE.PID.partial`, see `cli::output`).
     fn new(
         args: &RunArgs,
         model: &'a Model,
@@ -328,11 +394,11 @@ impl<'a> RunObserver<'a> {
         until_s: f64,
     ) -> anyhow::Result<Self> {
         let trace = match &args.out {
-            Some(p) => Some(csv::Writer::from_writer(create(p)?)),
+            Some(p) => Some(Output::create(p)?),
             None => None,
         };
         let events = match &args.events {
-            Some(p) => Some(create(p)?),
+            Some(p) => Some(Output::create(p)?),
             None => None,
         };
         Ok(RunObserver {
@@ -340,7 +406,6 @@ impl<'a> RunObserver<'a> {
             code,
             src,
             trace,
-            trace_path: args.out.clone(),
             events,
             plot: args.plot.clone(),
             plot_series: args.plot_series.clone(),
@@ -356,11 +421,40 @@ impl<'a> RunObserver<'a> {
             progress: None,
             progress_allowed: !args.quiet && std::io::stderr().is_terminal(),
             started: Instant::now(),
+            synced: Instant::now(),
             until_s,
             records: 0,
             row: Vec::new(),
             findings: Vec::new(),
         })
+    }
+
+    /// Between records the buffers hold whole rows and events. They go to the files when
+    /// they have grown or a second has passed, the events first, so that the events on disk are
+    /// never behind the trace.
+    fn row_done(&mut self) {
+        let pending = self.trace.as_ref().map_or(0, Output::pending)
+            + self.events.as_ref().map_or(0, Output::pending);
+        if pending >= SYNC_BYTES
+            || (self.records % 64 == 0 && self.synced.elapsed() >= SYNC_INTERVAL)
+        {
+            self.sync();
+        }
+    }
+
+    /// Writes the buffered events, then the buffered rows, to their files.
+    fn sync(&mut self) {
+        self.synced = Instant::now();
+        if let Some(e) = &mut self.events {
+            if let Err(err) = e.sync() {
+                self.io_error.get_or_insert(err.to_string());
+            }
+        }
+        if let Some(t) = &mut self.trace {
+            if let Err(err) = t.sync() {
+                self.io_error.get_or_insert(err.to_string());
+            }
+        }
     }
 
     fn var_columns(&self) -> Vec<String> {
@@ -388,24 +482,25 @@ impl<'a> RunObserver<'a> {
     }
 
     fn write_row(&mut self, header: impl FnOnce(&Self) -> Vec<String>) {
-        if self.trace.is_none() || self.io_error.is_some() {
+        if self.io_error.is_some() {
             return;
         }
         if !self.header_written {
             let h = header(self);
             self.header_written = true;
-            if let Err(e) = self.trace.as_mut().unwrap().write_record(&h) {
-                self.io_error = Some(e.to_string());
+            if let Some(t) = &mut self.trace {
+                t.push_csv_row(&h);
             }
         }
-        let row = std::mem::take(&mut self.row);
-        if let Err(e) = self.trace.as_mut().unwrap().write_record(&row) {
-            self.io_error = Some(e.to_string());
+        if let Some(t) = &mut self.trace {
+            t.push_csv_row(&self.row);
         }
-        self.row = row;
     }
 
+    /// At the start of a record (the buffers end in a whole row): syncs when due, and moves the
+    /// progress bar.
     fn tick(&mut self, t_s: f64) {
+        self.row_done();
         self.records += 1;
         if self.records % 64 != 0 {
             return;
@@ -430,8 +525,13 @@ impl<'a> RunObserver<'a> {
 
     fn write_event(&mut self, value: serde_json::Value) {
         if let Some(w) = &mut self.events {
-            if let Err(e) = writeln!(w, "{value}") {
-                self.io_error.get_or_insert(e.to_string());
+            let mut line = value.to_string();
+            line.push('\n');
+            w.push(line.as_bytes());
+            if w.pending() >= SYNC_BYTES {
+                if let Err(e) = w.sync() {
+                    self.io_error.get_or_insert(e.to_string());
+                }
             }
         }
     }
@@ -476,7 +576,9 @@ impl<'a> RunObserver<'a> {
         self.write_event(value);
     }
 
-    fn finish(&mut self, summary: &Summary) -> anyhow::Result<()> {
+    /// Writes the end event and the plots, and puts every file in place, or, for an interrupted
+    /// run, keeps them as `FILE.partial`. Returns the paths the files now have.
+    fn finish(&mut self, summary: &Summary, interrupted: bool) -> anyhow::Result<Vec<PathBuf>> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
         }
@@ -488,20 +590,14 @@ impl<'a> RunObserver<'a> {
             }
         };
         self.write_event(end);
-        if let Some(w) = &mut self.events {
-            w.flush().context("cannot write the events")?;
-        }
-        if let Some(t) = &mut self.trace {
-            t.flush().with_context(|| {
-                format!(
-                    "cannot write `{}`",
-                    self.trace_path.as_ref().unwrap().display()
-                )
-            })?;
-        }
+        self.sync();
         if let Some(e) = &self.io_error {
+            // The outputs, dropped, are kept as `FILE.partial`.
             bail!("writing the run's files failed: {e}");
         }
+        let mut files: Vec<Output> = Vec::new();
+        files.extend(self.events.take());
+        files.extend(self.trace.take());
         if let Some(view) = &self.robot {
             let behaviours: Vec<String> = self
                 .model
@@ -521,8 +617,9 @@ impl<'a> RunObserver<'a> {
                     goal_global: view.goal,
                     transitions: self.stats.transitions.clone(),
                 });
-                std::fs::write(p, svg)
-                    .with_context(|| format!("cannot write `{}`", p.display()))?;
+                let mut f = Output::create(p)?;
+                f.push(svg.as_bytes());
+                files.push(f);
             }
             if let Some(p) = &self.plot_series {
                 let svg = plot::series_svg(&SeriesPlot {
@@ -532,16 +629,26 @@ impl<'a> RunObserver<'a> {
                     angular_velocity: &self.stats.omega,
                     goal_distance: &self.stats.goal_distance,
                 });
-                std::fs::write(p, svg)
-                    .with_context(|| format!("cannot write `{}`", p.display()))?;
+                let mut f = Output::create(p)?;
+                f.push(svg.as_bytes());
+                files.push(f);
             }
         } else if self.plot.is_some() || self.plot_series.is_some() {
-            eprintln!(
+            eoutln!(
                 "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
                 self.model.name
-            );
+            )?;
         }
-        Ok(())
+        files
+            .into_iter()
+            .map(|f| {
+                if interrupted {
+                    f.keep_partial()
+                } else {
+                    f.commit()
+                }
+            })
+            .collect()
     }
 
     fn report(&self, s: &Summary, wall_s: f64) -> Report {
@@ -664,6 +771,7 @@ fn end_text(m: &Model, end: &End) -> String {
             z.last_t_s, z.accumulation_t_s
         ),
         End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
+        End::Interrupted => "interrupted".into(),
         End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
     }
 }
@@ -728,6 +836,9 @@ impl Observer<()> for RunObserver<'_> {
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
+    }
+    fn stop_requested(&mut self) -> bool {
+        INTERRUPTED.load(Ordering::SeqCst)
     }
 }
 
@@ -852,6 +963,9 @@ impl Observer<PlantState> for RobotObs<'_, '_> {
     }
     fn event(&mut self, e: &Event) {
         self.inner.on_event(e);
+    }
+    fn stop_requested(&mut self) -> bool {
+        self.inner.stop_requested()
     }
 }
 
