@@ -18,8 +18,9 @@ pub struct AnalysisArgs {
     #[arg(long, value_name = "DIR")]
     pub witness: Option<PathBuf>,
     /// Boxes one proof may evaluate before it gives up (the analysis's search budget).
-    #[arg(long, value_name = "N", default_value_t = analysis::Options::default().budget)]
-    pub budget: usize,
+    #[arg(long, value_name = "N", default_value_t = analysis::Options::default().budget as u32,
+          value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
+    pub budget: u32,
     /// Skip the analysis (front-end findings only).
     #[arg(long)]
     pub no_analysis: bool,
@@ -63,7 +64,7 @@ pub fn extend(
         return Ok(());
     }
     let options = analysis::Options {
-        budget: args.budget.max(1),
+        budget: args.budget as usize,
         ..Default::default()
     };
     let report = analysis::analyse(model, &options);

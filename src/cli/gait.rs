@@ -16,7 +16,7 @@ pub struct GaitArgs {
     /// The gait preset.
     gait: Preset,
     /// Duty factor eta, 1/2 <= eta <= 5/6, instead of the preset's.
-    #[arg(long, value_name = "ETA")]
+    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
     duty: Option<f64>,
     /// Also write the schedule as an SVG diagram to FILE.
     #[arg(long, value_name = "FILE")]

@@ -25,7 +25,8 @@ struct Common {
     #[arg(long, value_name = "L1,L2,L3", value_parser = triple, allow_hyphen_values = true)]
     lengths: Option<[f64; 3]>,
     /// Work in the body frame of leg N (1-6) instead of the leg frame.
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=6))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=6),
+          allow_negative_numbers = true)]
     leg: Option<u8>,
     /// Print JSON instead of text.
     #[arg(long)]

@@ -176,8 +176,9 @@ pub struct OptionError {
 impl Options {
     /// Checks every option against its meaningful range: `dt` and `until` finite and at least
     /// [`MIN_DT_S`], `max_jumps` in 1 to [`MAX_JUMPS_LIMIT`],
-    /// `event_tol` positive and below `dt` (a crossing is located within a step; at `dt` or
-    /// above, none is and switching is only seen at step ends), `max_events_per_step` at least
+    /// `event_tol` from the executor's time slack (10⁻¹² s; finer, two located crossings would be
+    /// one instant) up to `dt` (a crossing is located within a step; at `dt` or above, none is
+    /// and switching is only seen at step ends), `max_events_per_step` at least
     /// 1, the chattering count at least 2 and its window finite and positive.
     pub fn check(&self) -> Result<(), OptionError> {
         let err = |field, value: f64, expected: &str| {
@@ -200,12 +201,12 @@ impl Options {
                 "a whole number from 1 to 1000000",
             );
         }
-        if !(self.event_tol_s > 0.0 && self.event_tol_s < self.dt_s) {
+        if !(self.event_tol_s >= TIME_SLACK_S && self.event_tol_s < self.dt_s) {
             return err(
                 OptionField::EventTol,
                 self.event_tol_s,
                 &format!(
-                    "a positive number of seconds below the step dt = {} s",
+                    "a number of seconds from 1e-12 up to, not including, the step dt = {} s",
                     fmt_real(self.dt_s)
                 ),
             );

@@ -14,8 +14,8 @@
 //! ```toml
 //! name = "sim1"                  # required
 //! description = "what it shows" # optional, default ""
-//! duration = 60.0                # s, > 0, default 60
-//! dt = 0.01                      # s, > 0 and <= duration, default 0.01
+//! duration = 60.0                # s, >= 1e-9, default 60
+//! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01
 //! goal = [0.0, 1.4]              # m, global frame, required
 //! obstacles = [[0.05, 0.45]]     # point obstacles, m, default none
 //!
@@ -455,7 +455,7 @@ impl<'a, 'i, 's> TableReader<'a, 'i, 's> {
                 ScenarioErrorKind::BadValue,
                 value.span(),
                 &path,
-                format!("`{path}` must be {must}, not {x}"),
+                format!("`{path}` must be {must}, not {}", crate::exec::fmt_real(x)),
             )
         })?;
         Ok(Some(x))
@@ -657,10 +657,13 @@ impl Scenario {
             .string("description")?
             .map(|(s, _, _)| s)
             .unwrap_or_default();
+        // The run's step and length, in the executor's range.
         let duration = root
-            .number("duration", positive)?
+            .number("duration", crate::exec::check_time)?
             .unwrap_or(DEFAULT_DURATION);
-        let dt = root.number("dt", positive)?.unwrap_or(DEFAULT_DT);
+        let dt = root
+            .number("dt", crate::exec::check_time)?
+            .unwrap_or(DEFAULT_DT);
         if dt > duration {
             let (key, span) = root
                 .get("dt")

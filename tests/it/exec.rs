@@ -265,3 +265,147 @@ fn sign_flow_chatters_and_the_detector_stops_it() {
     assert_eq!(summary.chattering.len(), 1);
     assert!(summary.events < 50 + 250, "{}", summary.events);
 }
+
+#[test]
+fn a_state_that_overflows_stops_the_run_naming_the_variable_the_behaviour_and_the_time() {
+    // Each flow value is finite; the integrated state is not, from x > f64::MAX on: x = 1e308 t
+    // passes 1.797e308 in the step that ends at t = 1.8 s.
+    let model = model_of("automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n");
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        slot: var_slot(&model, &code, "x"),
+        ..Keep::default()
+    };
+    let summary = run(&model, &code, Options::default(), &mut keep);
+    let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+        panic!("expected a non-finite state, got {:?}", summary.end)
+    };
+    assert!((t_s - 1.8).abs() < 1e-9, "{t_s}");
+    let msg = e.message(&model);
+    assert!(
+        msg.contains("`x`") && msg.contains("der x") && msg.contains("`a`"),
+        "{msg}"
+    );
+    assert!(msg.contains("t = 1.800000 s") && msg.contains("inf"), "{msg}");
+    assert!(msg.contains("der x there = 1e308"), "{msg}");
+    // Every recorded state is finite; the last is the step before the overflow.
+    assert!(keep.samples.iter().all(|(_, x)| x.is_finite()));
+    assert!((keep.samples.last().unwrap().0 - 1.79).abs() < 1e-9);
+}
+
+#[test]
+fn a_vector_state_that_overflows_is_named_and_event_location_does_not_hide_it() {
+    // The guard becomes true within the step that overflows: the crossing search flows the
+    // interval again, and the state it reaches must be finite too.
+    let model = model_of(
+        "automaton big\nvar p: vec2 = [0, 0]\nbehaviour a { der p = [1, 1e308] }\nbehaviour b { der p = [0, 0] }\ninitial a\na -> b when p.x > 1.795\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+        panic!("expected a non-finite state, got {:?}", summary.end)
+    };
+    let msg = e.message(&model);
+    assert!(msg.contains("`p`") && msg.contains("`a`"), "{msg}");
+    assert!((t_s - 1.8).abs() < 1e-9, "{msg}");
+}
+
+#[test]
+fn the_executor_refuses_options_outside_their_ranges() {
+    use hexa::exec::OptionField;
+    let model = model_of(&automaton("thermostat.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let ok = Options::default();
+    let mut no_count = ok;
+    no_count.chatter.count = 0;
+    let mut no_window = ok;
+    no_window.chatter.window_s = Some(f64::NAN);
+    for (options, field) in [
+        (Options { dt_s: -1.0, ..ok }, OptionField::Dt),
+        (Options { dt_s: 1e-20, ..ok }, OptionField::Dt),
+        (Options { dt_s: f64::NAN, ..ok }, OptionField::Dt),
+        (Options { until_s: 1e-17, ..ok }, OptionField::Until),
+        (Options { until_s: f64::INFINITY, ..ok }, OptionField::Until),
+        (Options { max_jumps: 0, ..ok }, OptionField::MaxJumps),
+        (Options { max_jumps: u32::MAX, ..ok }, OptionField::MaxJumps),
+        (Options { event_tol_s: 10.0, ..ok }, OptionField::EventTol),
+        (Options { event_tol_s: 0.0, ..ok }, OptionField::EventTol),
+        (Options { event_tol_s: 1e-300, ..ok }, OptionField::EventTol),
+        (Options { event_tol_s: f64::NAN, ..ok }, OptionField::EventTol),
+        (
+            Options {
+                max_events_per_step: 0,
+                ..ok
+            },
+            OptionField::MaxEventsPerStep,
+        ),
+        (no_count, OptionField::ChatterCount),
+        (no_window, OptionField::ChatterWindow),
+    ] {
+        match Executor::new(&model, &code, &NoPlant, (), options) {
+            Err(ExecError::Options(e)) => {
+                assert_eq!(e.field, field, "{e}");
+                assert!(e.to_string().contains(field.name()), "{e}");
+            }
+            Err(e) => panic!("{field:?}: {e:?}"),
+            Ok(_) => panic!("{field:?}: {options:?} was accepted"),
+        }
+    }
+    assert!(ok.check().is_ok());
+}
+
+#[test]
+fn event_location_ends_where_time_cannot_be_resolved_to_the_tolerance() {
+    // Around t = 1e6 s neighbouring times are 1.2e-10 s apart: bisection to 1e-12 s stops at
+    // neighbouring numbers instead of going round for ever.
+    let model = model_of(
+        "automaton sign\nvar x: real = 1e6\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 }\ninitial pos\npos -> neg when x < 0\nneg -> pos when x > 0\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        dt_s: 1e5,
+        until_s: 3e6,
+        event_tol_s: 1e-12,
+        max_events_per_step: 1000,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut Keep::default());
+    // The sliding at x = 0 then switches without time advancing: the event backstop ends it.
+    let End::Error(ExecError::EventFlood { t_s, count }) = summary.end else {
+        panic!("expected an event flood, got {:?}", summary.end)
+    };
+    assert!((t_s - 1e6).abs() < 1e-3, "{t_s}");
+    assert_eq!(count, 1001);
+}
+
+/// Asks the run to stop after `after` records.
+struct StopAfter {
+    after: usize,
+    records: usize,
+}
+
+impl Observer<()> for StopAfter {
+    fn record(&mut self, _: &Record<'_, ()>) {
+        self.records += 1;
+    }
+    fn stop_requested(&mut self) -> bool {
+        self.records > self.after
+    }
+}
+
+#[test]
+fn a_stop_request_ends_the_run_after_a_whole_step() {
+    let model = model_of(&automaton("thermostat.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let mut obs = StopAfter {
+        after: 10,
+        records: 0,
+    };
+    let ex = Executor::new(&model, &code, &NoPlant, (), Options::default()).unwrap();
+    let summary = ex.run(&mut obs);
+    assert_eq!(summary.end, End::Interrupted);
+    // The initial record and ten steps, each recorded before the request was seen.
+    assert_eq!(summary.steps, 10);
+    assert_eq!(obs.records, 11);
+    assert!((summary.t_end_s - 0.1).abs() < 1e-12, "{}", summary.t_end_s);
+}

@@ -325,7 +325,23 @@ fn bad_values() {
         6,
         "dt",
     );
-    assert!(m.contains("positive"), "{m}");
+    assert!(m.contains("at least 1e-9"), "{m}");
+    // A step too short for the executor's grid (it would not flow) is refused where it is set.
+    let m = expect_error(
+        &format!("{HEAD}dt = 1e-12\n"),
+        ScenarioErrorKind::BadValue,
+        3,
+        6,
+        "dt",
+    );
+    assert!(m.contains("at least 1e-9") && m.contains("not 1e-12"), "{m}");
+    expect_error(
+        &format!("{HEAD}duration = 1e-17\ndt = 1e-20\n"),
+        ScenarioErrorKind::BadValue,
+        3,
+        12,
+        "duration",
+    );
     expect_error(
         &format!("{HEAD}dt = nan\n"),
         ScenarioErrorKind::BadValue,
