@@ -5,7 +5,7 @@
 //! step the automaton, turn its reference velocity dX̃ into (v, ω) by Eq. 27 (corrected order,
 //! NOTES.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
 
-use crate::exec::{Command, Plant, Readings};
+use crate::exec::{fmt_real, Command, Plant, Readings};
 use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
 use crate::world::map::ObstacleMap;
 use crate::world::scenario::Scenario;
@@ -114,7 +114,23 @@ impl Plant for RobotPlant {
     ) -> Result<PlantState, String> {
         let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
-        // Eq. 27 (corrected order), then the gait's bounds on (v, ω).
+        // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
+        // Eq. 27 overflows would be a standstill to the limiter: it is an error instead.
+        let (v, omega) = unicycle::unicycle_from_reference(
+            theta,
+            self.robot.reference_offset_m(),
+            Vector2::new(vx, vy),
+        );
+        if !(v.is_finite() && omega.is_finite()) {
+            return Err(format!(
+                "Eq. 27 turns the commanded reference velocity [{}, {}] m/s at θ = {} rad into v = {} m/s, ω = {} rad/s, which is not a finite command",
+                fmt_real(vx),
+                fmt_real(vy),
+                fmt_real(theta),
+                fmt_real(v),
+                fmt_real(omega)
+            ));
+        }
         let lim = self
             .robot
             .command_from_reference(theta, Vector2::new(vx, vy));

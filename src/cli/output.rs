@@ -59,6 +59,12 @@ impl Output {
         })
     }
 
+    /// Removes the file: the run did not start.
+    pub fn discard(mut self) {
+        self.closed = true;
+        let _ = std::fs::remove_file(&self.temp);
+    }
+
     /// Appends to the buffer.
     pub fn push(&mut self, bytes: &[u8]) {
         self.buf.extend_from_slice(bytes);

@@ -263,14 +263,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             let (plant, state) = hexa::sim::prepare(s, dt)?;
             let ex = Executor::new(&model, &code, &plant, state, options)
                 .map_err(|e| anyhow!("{}", e.message(&model)))?;
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until)?;
-            obs.robot = Some(RobotView {
+            let view = RobotView {
                 safety_radius: param(&model, "d_o").unwrap_or(0.0),
                 obstacles: s.obstacle_points(),
                 start: [s.robot.start.x, s.robot.start.y],
                 goal: s.goal_global,
                 title: format!("{} on {}", model.name, s.name),
-            });
+            };
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until, Some(view))?;
             install_interrupt_handler()?;
             let summary = ex.run(&mut RobotObs {
                 inner: &mut obs,
@@ -281,7 +281,13 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         _ => {
             let ex = Executor::new(&model, &code, &NoPlant, (), options)
                 .map_err(|e| anyhow!("{}", e.message(&model)))?;
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until)?;
+            if args.plot.is_some() || args.plot_series.is_some() {
+                eoutln!(
+                    "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
+                    model.name
+                )?;
+            }
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until, None)?;
             install_interrupt_handler()?;
             let summary = ex.run(&mut obs);
             (obs, summary)
@@ -362,8 +368,9 @@ struct RunObserver<'a> {
     src: &'a str,
     trace: Option<Output>,
     events: Option<Output>,
-    plot: Option<PathBuf>,
-    plot_series: Option<PathBuf>,
+    /// The plots (robot runs only), created with the other files and drawn at the end.
+    plot: Option<Output>,
+    plot_series: Option<Output>,
     header_written: bool,
     io_error: Option<String>,
     robot: Option<RobotView>,
@@ -385,33 +392,47 @@ const SYNC_BYTES: usize = 64 * 1024;
 const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
 impl<'a> RunObserver<'a> {
-    /// Creates the output files (as `FILE.PID.partial`, see `cli::output`).
+    /// Creates the output files (as `FILE.PID.partial`, see `cli::output`); the plots only for
+    /// a robot run.
     fn new(
         args: &RunArgs,
         model: &'a Model,
         code: &'a Compiled,
         src: &'a str,
         until_s: f64,
+        robot: Option<RobotView>,
     ) -> anyhow::Result<Self> {
-        let trace = match &args.out {
-            Some(p) => Some(Output::create(p)?),
-            None => None,
-        };
-        let events = match &args.events {
-            Some(p) => Some(Output::create(p)?),
-            None => None,
-        };
+        let drawn = |p: &Option<PathBuf>| robot.as_ref().and(p.clone());
+        let paths = [
+            args.out.clone(),
+            args.events.clone(),
+            drawn(&args.plot),
+            drawn(&args.plot_series),
+        ];
+        let mut files: Vec<Option<Output>> = Vec::new();
+        for p in &paths {
+            match p.as_deref().map(Output::create).transpose() {
+                Ok(f) => files.push(f),
+                Err(e) => {
+                    // All or none: a file that cannot be created leaves no other behind.
+                    files.into_iter().flatten().for_each(Output::discard);
+                    return Err(e);
+                }
+            }
+        }
+        let mut files = files.into_iter();
+        let mut next = || files.next().flatten();
         Ok(RunObserver {
             model,
             code,
             src,
-            trace,
-            events,
-            plot: args.plot.clone(),
-            plot_series: args.plot_series.clone(),
+            trace: next(),
+            events: next(),
+            plot: next(),
+            plot_series: next(),
             header_written: false,
             io_error: None,
-            robot: None,
+            robot,
             stats: RobotStats {
                 closest_reference_m: f64::INFINITY,
                 closest_cog_m: f64::INFINITY,
@@ -605,7 +626,7 @@ impl<'a> RunObserver<'a> {
                 .iter()
                 .map(|b| b.name.clone())
                 .collect();
-            if let Some(p) = &self.plot {
+            if let Some(mut f) = self.plot.take() {
                 let svg = plot::trajectory_svg(&TrajectoryPlot {
                     title: view.title.clone(),
                     behaviours: behaviours.clone(),
@@ -617,11 +638,10 @@ impl<'a> RunObserver<'a> {
                     goal_global: view.goal,
                     transitions: self.stats.transitions.clone(),
                 });
-                let mut f = Output::create(p)?;
                 f.push(svg.as_bytes());
                 files.push(f);
             }
-            if let Some(p) = &self.plot_series {
+            if let Some(mut f) = self.plot_series.take() {
                 let svg = plot::series_svg(&SeriesPlot {
                     title: &view.title,
                     time: &self.stats.time,
@@ -629,15 +649,9 @@ impl<'a> RunObserver<'a> {
                     angular_velocity: &self.stats.omega,
                     goal_distance: &self.stats.goal_distance,
                 });
-                let mut f = Output::create(p)?;
                 f.push(svg.as_bytes());
                 files.push(f);
             }
-        } else if self.plot.is_some() || self.plot_series.is_some() {
-            eoutln!(
-                "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
-                self.model.name
-            )?;
         }
         files
             .into_iter()

@@ -270,7 +270,8 @@ fn sign_flow_chatters_and_the_detector_stops_it() {
 fn a_state_that_overflows_stops_the_run_naming_the_variable_the_behaviour_and_the_time() {
     // Each flow value is finite; the integrated state is not, from x > f64::MAX on: x = 1e308 t
     // passes 1.797e308 in the step that ends at t = 1.8 s.
-    let model = model_of("automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n");
+    let model =
+        model_of("automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n");
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
         slot: var_slot(&model, &code, "x"),
@@ -286,7 +287,10 @@ fn a_state_that_overflows_stops_the_run_naming_the_variable_the_behaviour_and_th
         msg.contains("`x`") && msg.contains("der x") && msg.contains("`a`"),
         "{msg}"
     );
-    assert!(msg.contains("t = 1.800000 s") && msg.contains("inf"), "{msg}");
+    assert!(
+        msg.contains("t = 1.800000 s") && msg.contains("inf"),
+        "{msg}"
+    );
     assert!(msg.contains("der x there = 1e308"), "{msg}");
     // Every recorded state is finite; the last is the step before the overflow.
     assert!(keep.samples.iter().all(|(_, x)| x.is_finite()));
@@ -323,15 +327,63 @@ fn the_executor_refuses_options_outside_their_ranges() {
     for (options, field) in [
         (Options { dt_s: -1.0, ..ok }, OptionField::Dt),
         (Options { dt_s: 1e-20, ..ok }, OptionField::Dt),
-        (Options { dt_s: f64::NAN, ..ok }, OptionField::Dt),
-        (Options { until_s: 1e-17, ..ok }, OptionField::Until),
-        (Options { until_s: f64::INFINITY, ..ok }, OptionField::Until),
+        (
+            Options {
+                dt_s: f64::NAN,
+                ..ok
+            },
+            OptionField::Dt,
+        ),
+        (
+            Options {
+                until_s: 1e-17,
+                ..ok
+            },
+            OptionField::Until,
+        ),
+        (
+            Options {
+                until_s: f64::INFINITY,
+                ..ok
+            },
+            OptionField::Until,
+        ),
         (Options { max_jumps: 0, ..ok }, OptionField::MaxJumps),
-        (Options { max_jumps: u32::MAX, ..ok }, OptionField::MaxJumps),
-        (Options { event_tol_s: 10.0, ..ok }, OptionField::EventTol),
-        (Options { event_tol_s: 0.0, ..ok }, OptionField::EventTol),
-        (Options { event_tol_s: 1e-300, ..ok }, OptionField::EventTol),
-        (Options { event_tol_s: f64::NAN, ..ok }, OptionField::EventTol),
+        (
+            Options {
+                max_jumps: u32::MAX,
+                ..ok
+            },
+            OptionField::MaxJumps,
+        ),
+        (
+            Options {
+                event_tol_s: 10.0,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: 0.0,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: 1e-300,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: f64::NAN,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
         (
             Options {
                 max_events_per_step: 0,

@@ -1,5 +1,6 @@
 //! The integration tests, one binary with a module per area.
 mod check;
+mod cli;
 mod exec;
 mod front;
 mod robot;

@@ -403,3 +403,60 @@ fn the_compiled_navigation_step_matches_a_direct_evaluation() {
         }
     }
 }
+
+#[test]
+fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
+    let dir = std::env::temp_dir().join(format!("hexa-inf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("big.ha");
+    std::fs::write(
+        &src,
+        "automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n",
+    )
+    .unwrap();
+    let events = dir.join("big.jsonl");
+    let out = hexa(&[
+        "run",
+        src.to_str().unwrap(),
+        "--quiet",
+        "--format",
+        "json",
+        "--events",
+        events.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["code"], "undefined-value", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("`x`") && msg.contains("`a`") && msg.contains("t = 1.800000 s"),
+        "{msg}"
+    );
+    let text = std::fs::read_to_string(&events).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    assert_eq!(last["event"], "error");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
+    // 1e308 m/s over L = 0.1 m is an infinite turn rate; the limiter would stop the robot.
+    let dir = std::env::temp_dir().join(format!("hexa-fast-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = dir.join("fast.ha");
+    std::fs::write(
+        &src,
+        "automaton fast\ninput p: vec2 from robot.reference\noutput velocity: vec2 to robot.reference_velocity\nbehaviour go { velocity = [1e308, 1e308] }\ninitial go\n",
+    )
+    .unwrap();
+    let out = hexa(&["run", src.to_str().unwrap(), "--quiet", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["code"], "robot", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("Eq. 27") && msg.contains("[1e308, 1e308]") && msg.contains("inf"),
+        "{msg}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

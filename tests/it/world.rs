@@ -334,7 +334,10 @@ fn bad_values() {
         6,
         "dt",
     );
-    assert!(m.contains("at least 1e-9") && m.contains("not 1e-12"), "{m}");
+    assert!(
+        m.contains("at least 1e-9") && m.contains("not 1e-12"),
+        "{m}"
+    );
     expect_error(
         &format!("{HEAD}duration = 1e-17\ndt = 1e-20\n"),
         ScenarioErrorKind::BadValue,

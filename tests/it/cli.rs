@@ -1,0 +1,571 @@
+//! The command line as a user meets it: option values out of range, a pipe closed early,
+//! outputs that name one file, files written only once a run can start, and a run interrupted
+//! by a signal. Every test drives the binary.
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn hexa() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn run(args: &[&str]) -> Output {
+    hexa().args(args).output().expect("run hexa")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A fresh, empty directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hexa-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn numeric_options_out_of_range_are_refused_naming_the_option_and_its_range() {
+    let ball = "automata/bouncing_ball.ha";
+    // (arguments, the option named, a word of the range)
+    let cases: &[(&[&str], &str, &str)] = &[
+        (
+            &["run", ball, "--inv-tol", "nan"],
+            "--inv-tol",
+            "at least 0",
+        ),
+        (&["run", ball, "--inv-tol=-1"], "--inv-tol", "at least 0"),
+        (
+            &["run", ball, "--max-jumps", "0"],
+            "--max-jumps",
+            "1..=1000000",
+        ),
+        (
+            &["run", ball, "--max-jumps", "-1"],
+            "--max-jumps",
+            "1..=1000000",
+        ),
+        (
+            &["run", ball, "--chatter-count", "0"],
+            "--chatter-count",
+            "2..=",
+        ),
+        (
+            &["run", ball, "--chatter-window", "0"],
+            "--chatter-window",
+            "positive",
+        ),
+        (
+            &["run", ball, "--event-tol", "10"],
+            "--event-tol",
+            "dt = 0.01 s",
+        ),
+        (&["run", ball, "--event-tol", "0"], "--event-tol", "1e-12"),
+        (
+            &["run", ball, "--dt", "1e-12", "--until", "1"],
+            "--dt",
+            "at least 1e-9",
+        ),
+        (
+            &["run", ball, "--dt", "1e-20", "--until", "1e-17"],
+            "--dt",
+            "at least 1e-9",
+        ),
+        (&["run", ball, "--dt", "-1"], "--dt", "at least 1e-9"),
+        (&["run", ball, "--dt", "inf"], "--dt", "finite"),
+        (&["run", ball, "--until", "-5"], "--until", "at least 1e-9"),
+        (&["run", ball, "--until", "nan"], "--until", "finite"),
+        (&["check", ball, "--budget", "0"], "--budget", "1..="),
+        (&["check", ball, "--budget", "-1"], "--budget", "1..="),
+        (
+            &["gait", "tripod", "--duty", "-1"],
+            "duty",
+            "1/2 <= eta <= 5/6",
+        ),
+        (
+            &["gait", "tripod", "--duty", "nan"],
+            "duty",
+            "1/2 <= eta <= 5/6",
+        ),
+        (
+            &["leg", "fk", "--angles", "0,0,0", "--leg", "-1"],
+            "--leg",
+            "1..=6",
+        ),
+    ];
+    for (args, option, range) in cases {
+        let out = run(args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(option) && err.contains(range),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}: nothing ran");
+    }
+}
+
+#[test]
+fn a_scenario_step_out_of_range_is_refused_at_its_line() {
+    let dir = scratch("scenario-dt");
+    let s = dir.join("tiny.toml");
+    std::fs::write(&s, "name = \"tiny\"\ngoal = [0, 1]\ndt = 1e-12\n").unwrap();
+    let out = run(&[
+        "run",
+        "automata/navigation.ha",
+        "--scenario",
+        s.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("tiny.toml:3:6") && err.contains("`dt`"),
+        "{err}"
+    );
+    assert!(err.contains("at least 1e-9"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_run_of_more_than_1e8_steps_is_announced_before_it_starts() {
+    // At rest at once, so the run itself is short whatever its step count.
+    let dir = scratch("many-steps");
+    let src = dir.join("still.ha");
+    std::fs::write(
+        &src,
+        "automaton still\nvar x: real = 0\nbehaviour a { der x = 0 }\ninitial a\n",
+    )
+    .unwrap();
+    let src = src.to_str().unwrap();
+    let args = [
+        "run",
+        src,
+        "--dt",
+        "1e-9",
+        "--event-tol",
+        "1e-10",
+        "--until",
+        "1",
+    ];
+    let out = run(&args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("warning") && err.contains("1.0e9 steps"),
+        "{err}"
+    );
+    // 1e6 steps: no warning.
+    let out = run(&["run", src, "--dt", "1e-3", "--until", "1000"]);
+    assert!(!stderr(&out).contains("steps"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn two_outputs_naming_one_file_are_refused_before_anything_is_written() {
+    let dir = scratch("same-path");
+    let f = dir.join("f");
+    let svg = dir.join("f.svg");
+    let same_by_another_name = dir.join(".").join("f.svg");
+    let f_partial = dir.join("f.partial");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "--out",
+                f.to_str().unwrap(),
+                "--events",
+                f.to_str().unwrap(),
+            ],
+            "--out",
+        ),
+        (
+            vec![
+                "--out",
+                svg.to_str().unwrap(),
+                "--plot",
+                same_by_another_name.to_str().unwrap(),
+            ],
+            "--plot",
+        ),
+        (
+            vec![
+                "--out",
+                f.to_str().unwrap(),
+                "--events",
+                f_partial.to_str().unwrap(),
+            ],
+            "interrupted",
+        ),
+    ];
+    for (extra, word) in cases {
+        let mut args = vec!["run", "automata/navigation.ha", "--quiet"];
+        args.extend(&extra);
+        let out = run(&args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(word), "{extra:?}: {err}");
+        assert!(names_in(&dir).is_empty(), "{extra:?}: {:?}", names_in(&dir));
+    }
+    // An output that is the automaton itself.
+    let ha = dir.join("ball.ha");
+    std::fs::copy("automata/bouncing_ball.ha", &ha).unwrap();
+    let before = std::fs::read(&ha).unwrap();
+    let out = run(&["run", ha.to_str().unwrap(), "--out", ha.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("automaton"), "{}", stderr(&out));
+    assert_eq!(std::fs::read(&ha).unwrap(), before);
+    assert_eq!(names_in(&dir), ["ball.ha"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn no_file_is_created_before_the_run_can_start() {
+    let dir = scratch("no-file");
+    let csv = dir.join("nav.csv");
+    let events = dir.join("nav.jsonl");
+    for bad in [
+        &["--dt", "0.9"][..],                             // longer than the gait allows
+        &["--max-jumps", "0"][..],                        // out of range
+        &["--event-tol", "1"][..],                        // not below dt
+        &["--set", "nope=1"][..],                         // no such parameter
+        &["--plot", "/nonexistent-hexa-dir/nav.svg"][..], // cannot be created
+    ] {
+        let mut args = vec![
+            "run",
+            "automata/navigation.ha",
+            "--quiet",
+            "--out",
+            csv.to_str().unwrap(),
+            "--events",
+            events.to_str().unwrap(),
+        ];
+        args.extend(bad);
+        let out = run(&args);
+        assert_ne!(out.status.code(), Some(0), "{bad:?}");
+        assert!(names_in(&dir).is_empty(), "{bad:?}: {:?}", names_in(&dir));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn outputs_are_put_in_place_whole_when_the_run_ends() {
+    // Two runs of different lengths write the same files at the same time; each file is then
+    // one run's whole output (the last to end wins), never a mixture, and no temporary is left.
+    let dir = scratch("two-writers");
+    let csv = dir.join("t.csv");
+    let events = dir.join("t.jsonl");
+    let spawn = |until: &str| {
+        hexa()
+            .args([
+                "run",
+                "automata/thermostat.ha",
+                "--quiet",
+                "--format",
+                "json",
+            ])
+            .args(["--until", until, "--out", csv.to_str().unwrap()])
+            .args(["--events", events.to_str().unwrap()])
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn("3000"), spawn("2000"));
+    let steps = |c: std::process::Child| -> u64 {
+        let out = c.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(0));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["steps"].as_u64().unwrap()
+    };
+    let (sa, sb) = (steps(a), steps(b));
+    let rows = csv::Reader::from_path(&csv).unwrap().records().count() as u64;
+    assert!(
+        rows == sa + 1 || rows == sb + 1,
+        "{rows} rows; runs of {sa} and {sb} steps"
+    );
+    let text = std::fs::read_to_string(&events).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    assert_eq!(last["event"], "end");
+    assert!(last["t"] == 3000.0 || last["t"] == 2000.0, "{last}");
+    assert_eq!(names_in(&dir), ["t.csv", "t.jsonl"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The write end of a pipe whose read end is already closed: every write to it fails with
+/// `EPIPE`, deterministically (a helper process holds the read end as its stdin and exits).
+#[cfg(unix)]
+fn closed_pipe() -> std::os::fd::OwnedFd {
+    let mut helper = hexa()
+        .arg("--version")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let write_end = helper.stdin.take().unwrap();
+    helper.wait().unwrap();
+    write_end.into()
+}
+
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_every_command_quietly() {
+    let ball = "automata/bouncing_ball.ha";
+    let commands: &[&[&str]] = &[
+        &["gait", "tripod"],
+        &["gait", "wave", "--duty", "0.8"],
+        &["leg", "fk", "--angles", "0,0.63,2.11"],
+        &["leg", "ik", "--foot", "0,0.05,-0.07", "--json"],
+        &["leg", "jacobian", "--angles", "0.1,0.6,2.1"],
+        &["graph", ball],
+        &["graph", ball, "--format", "json"],
+        &["check", ball, "--format", "json"],
+        &["check", "tests/check/dead_edge.ha"],
+        &["check", "--explain", "zeno"],
+        &["run", ball, "--quiet"],
+        &["run", ball, "--quiet", "--format", "json"],
+        &["run", "automata/navigation.ha", "--quiet", "--until", "1"],
+        &["--help"],
+        &["run", "--help"],
+    ];
+    for args in commands {
+        // stdout closed; stderr captured.
+        let out = hexa()
+            .args(*args)
+            .stdout(closed_pipe())
+            .stderr(Stdio::piped())
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            out.status.code().is_some_and(|c| c != 101),
+            "{args:?}: {:?}",
+            out.status
+        );
+        // Both closed, as with `2>&1 | head -1`.
+        let status = hexa()
+            .args(*args)
+            .stdout(closed_pipe())
+            .stderr(closed_pipe())
+            .status()
+            .unwrap();
+        assert!(
+            status.code().is_some_and(|c| c != 101),
+            "{args:?}: {status:?}"
+        );
+    }
+    // A pipe that closes after the first line, as `head -1` does, on a large output.
+    let dir = scratch("pipe");
+    let many = dir.join("many.ha");
+    let mut src = String::from("automaton many\n");
+    for i in 0..4000 {
+        src.push_str(&format!("param p{i} = {i}\n"));
+    }
+    src.push_str("var x: real = 0\nbehaviour a { der x = 1 }\ninitial a\n");
+    std::fs::write(&many, src).unwrap();
+    for format in ["json", "human"] {
+        let mut child = hexa()
+            .args(["check", many.to_str().unwrap(), "--format", format])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Human findings go to stderr: read one line of that stream, and close it.
+        let mut line = String::new();
+        let err_text = if format == "json" {
+            let mut r = BufReader::new(child.stdout.take().unwrap());
+            r.read_line(&mut line).unwrap();
+            drop(r);
+            let mut e = String::new();
+            std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut e).unwrap();
+            e
+        } else {
+            let mut r = BufReader::new(child.stderr.take().unwrap());
+            r.read_line(&mut line).unwrap();
+            drop(r);
+            String::new()
+        };
+        assert!(!line.is_empty(), "{format}");
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(0), "{format}: {err_text}");
+        assert!(!err_text.contains("panicked"), "{format}: {err_text}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A robot run that lasts: the paper's simulation I with the goal 1 km away, so that it meets
+/// both obstacles (four transitions in the first 22 s) and then walks on.
+#[cfg(unix)]
+fn long_run(dir: &Path) -> (std::process::Child, PathBuf, PathBuf) {
+    let sim1 = std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap();
+    let far = sim1.replace("goal = [0.0, 1.4]", "goal = [0.0, 1000.0]");
+    assert_ne!(far, sim1);
+    let scenario = dir.join("far.toml");
+    std::fs::write(&scenario, far).unwrap();
+    let csv = dir.join("nav.csv");
+    let events = dir.join("nav.jsonl");
+    let child = hexa()
+        .args([
+            "run",
+            "automata/navigation.ha",
+            "--until",
+            "100000",
+            "--quiet",
+        ])
+        .args(["--format", "json", "--scenario", scenario.to_str().unwrap()])
+        .args([
+            "--out",
+            csv.to_str().unwrap(),
+            "--events",
+            events.to_str().unwrap(),
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    (child, csv, events)
+}
+
+/// Waits (polling, up to a generous limit) until the trace the run is writing has a row past
+/// `t_s`. The run writes `FILE.PID.partial` until it ends.
+#[cfg(unix)]
+fn wait_for_row_past(trace: &Path, t_s: f64) {
+    let limit = Instant::now() + Duration::from_secs(600);
+    loop {
+        let text = std::fs::read_to_string(trace).unwrap_or_default();
+        let past = text.lines().skip(1).any(|l| {
+            l.split(',')
+                .next()
+                .and_then(|t| t.parse::<f64>().ok())
+                .is_some_and(|t| t > t_s)
+        });
+        if past {
+            return;
+        }
+        assert!(
+            Instant::now() < limit,
+            "no row past t = {t_s} s in {}",
+            trace.display()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+/// The CSV holds whole rows only (each with the header's field count, the last ended), and
+/// every transition it shows (a change of the behaviour column) is in the events, in order.
+/// Returns the number of rows.
+#[cfg(unix)]
+fn check_trace_against_events(trace: &str, events: &str) -> usize {
+    assert!(trace.ends_with('\n'), "the trace ends in a partial row");
+    let mut r = csv::Reader::from_reader(trace.as_bytes());
+    let width = r.headers().unwrap().len();
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    assert!(rows.iter().all(|row| row.len() == width));
+    let mut changes = Vec::new();
+    for w in rows.windows(2) {
+        if w[0][1] != w[1][1] {
+            changes.push(w[1][1].to_string());
+        }
+    }
+    assert!(
+        events.is_empty() || events.ends_with('\n'),
+        "an event line is cut"
+    );
+    let targets: Vec<String> = events
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|e| e["event"] == "transition")
+        .map(|e| e["to"].as_str().unwrap().to_string())
+        .collect();
+    assert!(
+        changes.len() >= 4,
+        "the run got past its transitions: {changes:?}"
+    );
+    assert!(
+        targets.len() >= changes.len() && targets[..changes.len()] == changes[..],
+        "transitions in the trace {changes:?}, in the events {targets:?}"
+    );
+    rows.len()
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_and_sigterm_end_the_run_after_a_whole_step_with_its_summary_and_end_event() {
+    for signal in ["-INT", "-TERM"] {
+        interrupt_a_run(signal);
+    }
+}
+
+#[cfg(unix)]
+fn interrupt_a_run(signal: &str) {
+    let dir = scratch(&format!("signal{signal}"));
+    let (child, csv, events) = long_run(&dir);
+    let pid = child.id();
+    let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
+    wait_for_row_past(&partial_csv, 25.0);
+    let kill = Command::new("kill")
+        .args([signal, &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(130), "{signal}: {err}");
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["end"], "interrupted", "{summary}");
+    let steps = summary["steps"].as_u64().unwrap();
+    assert!(steps > 2500, "{steps}");
+    // The files are kept under names that say they are partial; none is in place.
+    assert_eq!(
+        names_in(&dir),
+        ["far.toml", "nav.csv.partial", "nav.jsonl.partial"]
+    );
+    assert!(!csv.exists() && !events.exists());
+    assert!(err.contains("nav.csv.partial"), "{err}");
+    let trace = std::fs::read_to_string(dir.join("nav.csv.partial")).unwrap();
+    let events = std::fs::read_to_string(dir.join("nav.jsonl.partial")).unwrap();
+    let rows = check_trace_against_events(&trace, &events);
+    // Every step is in the trace, and the events end with the interruption.
+    assert_eq!(rows as u64, steps + 1);
+    let last: serde_json::Value = serde_json::from_str(events.lines().last().unwrap()).unwrap();
+    assert_eq!(last["event"], "end");
+    assert_eq!(last["reason"], "interrupted");
+    assert_eq!(last["t"], summary["t_end"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[cfg(unix)]
+#[test]
+fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
+    let dir = scratch("sigkill");
+    // A trace of an earlier run stays as it is until the new run ends.
+    std::fs::write(dir.join("nav.csv"), "an earlier run\n").unwrap();
+    let (mut child, csv, _) = long_run(&dir);
+    let pid = child.id();
+    let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
+    wait_for_row_past(&partial_csv, 25.0);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
+    let trace = std::fs::read_to_string(&partial_csv).unwrap();
+    let events = std::fs::read_to_string(dir.join(format!("nav.jsonl.{pid}.partial"))).unwrap();
+    check_trace_against_events(&trace, &events);
+    std::fs::remove_dir_all(&dir).ok();
+}
