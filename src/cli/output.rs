@@ -8,9 +8,26 @@
 //! which it does at row boundaries: a file on disk never ends in half a row.
 
 use anyhow::{bail, Context};
+use std::cell::RefCell;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+/// An output's buffer, shared with a writer that formats into it (the CSV writer): what it
+/// writes stays here until [`Output::sync`].
+#[derive(Clone, Default)]
+pub struct Buffer(Rc<RefCell<Vec<u8>>>);
+
+impl Write for Buffer {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.0.borrow_mut().extend_from_slice(bytes);
+        Ok(bytes.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
 
 /// An output file being written.
 pub struct Output {
@@ -19,7 +36,7 @@ pub struct Output {
     /// Where it is written meanwhile.
     temp: PathBuf,
     file: File,
-    buf: Vec<u8>,
+    buf: Buffer,
     /// Renamed (into place or to `FILE.partial`): nothing left to do on drop.
     closed: bool,
 }
@@ -54,7 +71,7 @@ impl Output {
             path: path.to_path_buf(),
             temp,
             file,
-            buf: Vec::new(),
+            buf: Buffer::default(),
             closed: false,
         })
     }
@@ -67,39 +84,25 @@ impl Output {
 
     /// Appends to the buffer.
     pub fn push(&mut self, bytes: &[u8]) {
-        self.buf.extend_from_slice(bytes);
+        self.buf.0.borrow_mut().extend_from_slice(bytes);
     }
 
-    /// Appends one CSV row (RFC 4180: a field with a comma, a quote or a line break is quoted,
-    /// its quotes doubled).
-    pub fn push_csv_row<S: AsRef<str>>(&mut self, fields: &[S]) {
-        for (i, f) in fields.iter().enumerate() {
-            if i > 0 {
-                self.buf.push(b',');
-            }
-            let f = f.as_ref();
-            if f.contains([',', '"', '\n', '\r']) {
-                self.buf.push(b'"');
-                self.buf
-                    .extend_from_slice(f.replace('"', "\"\"").as_bytes());
-                self.buf.push(b'"');
-            } else {
-                self.buf.extend_from_slice(f.as_bytes());
-            }
-        }
-        self.buf.push(b'\n');
+    /// The buffer, for a writer that formats into it.
+    pub fn buffer(&self) -> Buffer {
+        self.buf.clone()
     }
 
     /// Bytes buffered and not yet in the file.
     pub fn pending(&self) -> usize {
-        self.buf.len()
+        self.buf.0.borrow().len()
     }
 
     /// Writes the buffered text to the file. Call it where the text ends in a whole row.
     pub fn sync(&mut self) -> std::io::Result<()> {
-        if !self.buf.is_empty() {
-            self.file.write_all(&self.buf)?;
-            self.buf.clear();
+        let mut buf = self.buf.0.borrow_mut();
+        if !buf.is_empty() {
+            self.file.write_all(&buf)?;
+            buf.clear();
         }
         Ok(())
     }

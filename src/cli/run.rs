@@ -3,7 +3,7 @@
 //! summary.
 
 use super::check::{read_source, Source};
-use super::output::Output;
+use super::output::{Buffer, Output};
 use super::{eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
@@ -367,6 +367,8 @@ struct RunObserver<'a> {
     code: &'a Compiled,
     src: &'a str,
     trace: Option<Output>,
+    /// Formats the trace's rows into its buffer, a whole row at a time.
+    csv: Option<csv::Writer<Buffer>>,
     events: Option<Output>,
     /// The plots (robot runs only), created with the other files and drawn at the end.
     plot: Option<Output>,
@@ -422,11 +424,13 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
+        let trace = next();
         Ok(RunObserver {
             model,
             code,
             src,
-            trace: next(),
+            csv: trace.as_ref().map(|t| csv::Writer::from_writer(t.buffer())),
+            trace,
             events: next(),
             plot: next(),
             plot_series: next(),
@@ -506,15 +510,21 @@ impl<'a> RunObserver<'a> {
         if self.io_error.is_some() {
             return;
         }
+        if self.csv.is_none() {
+            return;
+        }
         if !self.header_written {
-            let h = header(self);
             self.header_written = true;
-            if let Some(t) = &mut self.trace {
-                t.push_csv_row(&h);
+            let h = header(self);
+            let csv = self.csv.as_mut().unwrap();
+            if let Err(e) = csv.write_record(&h) {
+                self.io_error = Some(e.to_string());
             }
         }
-        if let Some(t) = &mut self.trace {
-            t.push_csv_row(&self.row);
+        let csv = self.csv.as_mut().unwrap();
+        // The flush moves the whole row into the output's buffer; no file is written.
+        if let Err(e) = csv.write_record(&self.row).and_then(|()| Ok(csv.flush()?)) {
+            self.io_error = Some(e.to_string());
         }
     }
 
@@ -618,6 +628,7 @@ impl<'a> RunObserver<'a> {
         }
         let mut files: Vec<Output> = Vec::new();
         files.extend(self.events.take());
+        self.csv = None;
         files.extend(self.trace.take());
         if let Some(view) = &self.robot {
             let behaviours: Vec<String> = self

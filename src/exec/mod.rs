@@ -813,12 +813,16 @@ impl<'m, P: Plant> Executor<'m, P> {
                 }
                 self.deriv(&y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
             }
-            // Weighted before they are summed, so that slopes near f64::MAX do not overflow.
             let k = &self.scratch.k;
-            let (sixth, third) = (h / 6.0, h / 3.0);
             for i in 0..n {
-                self.scratch.y_end[i] =
-                    y0[i] + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
+                let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                if !y1.is_finite() {
+                    // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
+                    let (sixth, third) = (h / 6.0, h / 3.0);
+                    y1 = y0[i]
+                        + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
+                }
+                self.scratch.y_end[i] = y1;
             }
             self.scratch.y0 = y0;
             self.scratch.y = y;

@@ -406,8 +406,7 @@ fn the_compiled_navigation_step_matches_a_direct_evaluation() {
 
 #[test]
 fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
-    let dir = std::env::temp_dir().join(format!("hexa-inf-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::cli::scratch("inf");
     let src = dir.join("big.ha");
     std::fs::write(
         &src,
@@ -441,8 +440,7 @@ fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
 #[test]
 fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
     // 1e308 m/s over L = 0.1 m is an infinite turn rate; the limiter would stop the robot.
-    let dir = std::env::temp_dir().join(format!("hexa-fast-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = super::cli::scratch("fast");
     let src = dir.join("fast.ha");
     std::fs::write(
         &src,
