@@ -270,8 +270,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 goal: s.goal_global,
                 title: format!("{} on {}", model.name, s.name),
             };
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until, Some(view))?;
             install_interrupt_handler()?;
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until, Some(view))?;
             let summary = ex.run(&mut RobotObs {
                 inner: &mut obs,
                 plant: &plant,
@@ -287,8 +287,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                     model.name
                 )?;
             }
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until, None)?;
             install_interrupt_handler()?;
+            let mut obs = RunObserver::new(&args, &model, &code, &src, until, None)?;
             let summary = ex.run(&mut obs);
             (obs, summary)
         }
