@@ -41,7 +41,7 @@ impl Observer<PlantState> for Recorder {
 
 fn recorded() -> (Model, Compiled, Vec<(Vec<f64>, usize)>) {
     let (model, code) = navigation();
-    let s = Scenario::default_sim1();
+    let s = Scenario::default_sim1().unwrap();
     let mut rec = Recorder(Vec::new());
     run_scenario(&model, &code, &s, scenario_options(&s), &mut rec).unwrap();
     (model, code, rec.0)
@@ -161,7 +161,7 @@ fn navigation_step_native(bencher: Bencher) {
 #[divan::bench(sample_count = 10)]
 fn sim1(bencher: Bencher) {
     let (model, code) = navigation();
-    let s = Scenario::default_sim1();
+    let s = Scenario::default_sim1().unwrap();
     bencher.bench_local(|| {
         let (_, summary) =
             run_scenario(&model, &code, &s, scenario_options(&s), &mut Discard).unwrap();

@@ -26,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| "automata/navigation.ha".into());
     let scenario = match args.next() {
         Some(p) => Scenario::from_toml(&std::fs::read_to_string(p)?).map_err(|e| e.to_string())?,
-        None => Scenario::default_sim1(),
+        None => Scenario::default_sim1()?,
     };
     let src = std::fs::read_to_string(&path)?;
     // The scenario's `[params]` override the automaton's parameters, as in `hexa run`.

@@ -1,13 +1,16 @@
 //! SVG drawings of a run, as text: the trajectory plot (the paper's Fig. 15, 22: obstacles with
 //! their safety circles, start, goal, the CoG and reference-point paths coloured by behaviour,
 //! transition markers, legend, metre axes at equal aspect ratio) and the time-series plot
-//! (Fig. 18: v, ω and the distance to the goal against time, three stacked panels).
+//! (Fig. 18: v, ω and the distance to the goal against time, three stacked panels), and a
+//! gait's schedule (Fig. 4).
 //!
 //! Hand-written SVG, no plotting crate, no I/O: each function returns the document as a
 //! `String`. **Invariant:** every coordinate written is finite, whatever the input (empty,
 //! single-sample, all-equal, NaN or huge values): non-finite samples, and samples beyond
 //! ±10¹⁵⁰, are left out, and degenerate ranges are widened.
 
+use crate::robot::gait::{Gait, SLOTS};
+use crate::robot::geometry::LEGS;
 use std::fmt::Write as _;
 
 /// Values beyond this magnitude are not drawn (their differences could overflow).
@@ -701,4 +704,50 @@ pub fn series_svg(plot: &SeriesPlot<'_>) -> String {
     }
     svg.push_str("</svg>\n");
     svg
+}
+
+/// A gait's 12-slot schedule (Fig. 4) as a small SVG diagram: legs down, slots across, support
+/// filled black.
+pub fn gait_schedule_svg(gait: &Gait) -> String {
+    const CELL: usize = 30;
+    const LEFT: usize = 70;
+    const TOP: usize = 40;
+    let width = LEFT + SLOTS * CELL + 20;
+    let height = TOP + LEGS * CELL + 40;
+    let s = gait.schedule();
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" \
+         viewBox=\"0 0 {width} {height}\" font-family=\"sans-serif\" font-size=\"12\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
+         <text x=\"{LEFT}\" y=\"20\">duty factor {:.4}: black = support, white = transfer</text>\n",
+        gait.duty()
+    );
+    for leg in 0..LEGS {
+        let y = TOP + leg * CELL;
+        let _ = writeln!(
+            out,
+            "<text x=\"10\" y=\"{}\">leg {}</text>",
+            y + CELL / 2 + 4,
+            leg + 1
+        );
+        for (slot, row) in s.iter().enumerate() {
+            let x = LEFT + slot * CELL;
+            let fill = if row[leg] { "black" } else { "white" };
+            let _ = writeln!(
+                out,
+                "<rect x=\"{x}\" y=\"{y}\" width=\"{CELL}\" height=\"{CELL}\" fill=\"{fill}\" stroke=\"gray\"/>"
+            );
+        }
+    }
+    let y = TOP + LEGS * CELL + 20;
+    for slot in 0..SLOTS {
+        let _ = writeln!(
+            out,
+            "<text x=\"{}\" y=\"{y}\" text-anchor=\"middle\">{}</text>",
+            LEFT + slot * CELL + CELL / 2,
+            slot + 1
+        );
+    }
+    out.push_str("</svg>\n");
+    out
 }

@@ -2,8 +2,9 @@
 
 use super::{eoutln, out, outln, Exit};
 use anyhow::Context;
-use clap::{Args, ValueEnum};
-use hexa::robot::gait::{schedule_svg, schedule_table};
+use clap::Args;
+use hexa::plot::gait_schedule_svg;
+use hexa::robot::gait::schedule_table;
 use hexa::robot::{Gait, GaitPreset, Robot, RobotConfig};
 use std::path::PathBuf;
 
@@ -14,7 +15,8 @@ use std::path::PathBuf;
 )]
 pub struct GaitArgs {
     /// The gait preset.
-    gait: Preset,
+    #[arg(value_parser = preset())]
+    gait: GaitPreset,
     /// Duty factor eta, 1/2 <= eta <= 5/6, instead of the preset's.
     #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
     duty: Option<f64>,
@@ -23,23 +25,20 @@ pub struct GaitArgs {
     svg: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum Preset {
-    /// eta = 1/2.
-    Tripod,
-    /// eta = 2/3.
-    Diagonal,
-    /// eta = 5/6.
-    Wave,
+/// A preset by name, with its duty factor in the help.
+fn preset() -> impl clap::builder::TypedValueParser<Value = GaitPreset> {
+    let names = GaitPreset::ALL.map(|p| {
+        clap::builder::PossibleValue::new(p.name()).help(format!("eta = {:.4}", p.duty()))
+    });
+    clap::builder::TypedValueParser::map(
+        clap::builder::PossibleValuesParser::new(names),
+        |name: String| GaitPreset::from_name(&name).unwrap_or(GaitPreset::Tripod),
+    )
 }
 
 /// Runs `hexa gait`.
 pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
-    let preset = match args.gait {
-        Preset::Tripod => GaitPreset::Tripod,
-        Preset::Diagonal => GaitPreset::Diagonal,
-        Preset::Wave => GaitPreset::Wave,
-    };
+    let preset = args.gait;
     let duty = args.duty.unwrap_or(preset.duty());
     let gait = Gait::new(duty)?;
     out!("{}", schedule_table(&gait))?;
@@ -57,7 +56,7 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         robot.max_omega_radps()
     )?;
     if let Some(path) = args.svg {
-        std::fs::write(&path, schedule_svg(&gait))
+        std::fs::write(&path, gait_schedule_svg(&gait))
             .with_context(|| format!("writing {}", path.display()))?;
         eoutln!("wrote {}", path.display())?;
     }

@@ -89,7 +89,8 @@ fn triple(s: &str) -> Result<[f64; 3], String> {
 
 /// The lengths and, with `--leg`, the resolved leg of Table 1 with those lengths.
 fn setup(common: &Common) -> anyhow::Result<(LegDims, Option<LegModel>)> {
-    let [l1_m, l2_m, l3_m] = common.lengths.unwrap_or([0.0, 0.05, 0.1]);
+    let t = LegDims::TABLE_1;
+    let [l1_m, l2_m, l3_m] = common.lengths.unwrap_or([t.l1_m, t.l2_m, t.l3_m]);
     let geometry = Geometry {
         l1_m,
         l2_m,

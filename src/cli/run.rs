@@ -229,7 +229,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     let uses_ports = !model.inputs.is_empty() || !model.outputs.is_empty();
     let scenario = match scenario {
         Some(s) => Some(s),
-        None if uses_ports => Some(Scenario::default_sim1()),
+        None if uses_ports => Some(Scenario::default_sim1()?),
         None => None,
     };
     let mut options = Options {

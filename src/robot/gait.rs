@@ -1,5 +1,5 @@
 //! Gaits: the duty factor η (Eq. 14) with its stable range, the tripod, diagonal and wave presets,
-//! the phase of every leg at any time, and the 12-slot schedule of Fig. 4 (as data and as SVG).
+//! the phase of every leg at any time, and the 12-slot schedule of Fig. 4 (as data and as a table; `plot::gait_schedule_svg` draws it).
 //!
 //! Each leg's cycle starts with support (η T) and ends with transfer ((1 − η) T). The legs start their
 //! cycles in the order 1, 2, 3, 6, 5, 4 (front-left, front-right, middle-right, rear-right, rear-left,
@@ -18,6 +18,9 @@ use std::fmt::Write as _;
 pub const DUTY_MIN: f64 = 0.5;
 /// The largest stable duty factor (wave).
 pub const DUTY_MAX: f64 = 5.0 / 6.0;
+/// How far outside [`DUTY_MIN`, `DUTY_MAX`] a duty factor may be and still be taken (clamped) as
+/// the end of the range: a rounding error in a decimal `5/6`.
+const DUTY_TOL: f64 = 1e-9;
 /// Slots in a cycle, as in Fig. 4.
 pub const SLOTS: usize = 12;
 /// Order (leg indices 0–5) in which the legs start their cycles.
@@ -43,13 +46,40 @@ pub enum GaitPreset {
 }
 
 impl GaitPreset {
+    /// Every preset, by increasing duty factor.
+    pub const ALL: [GaitPreset; 3] = [GaitPreset::Tripod, GaitPreset::Diagonal, GaitPreset::Wave];
+
     /// The preset's duty factor.
     pub fn duty(self) -> f64 {
         match self {
-            GaitPreset::Tripod => 0.5,
+            GaitPreset::Tripod => DUTY_MIN,
             GaitPreset::Diagonal => 2.0 / 3.0,
-            GaitPreset::Wave => 5.0 / 6.0,
+            GaitPreset::Wave => DUTY_MAX,
         }
+    }
+
+    /// The preset's name, as scenarios and the command line spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            GaitPreset::Tripod => "tripod",
+            GaitPreset::Diagonal => "diagonal",
+            GaitPreset::Wave => "wave",
+        }
+    }
+
+    /// The preset of a name (`tripod`, `diagonal`, `wave`).
+    pub fn from_name(name: &str) -> Option<GaitPreset> {
+        GaitPreset::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
+/// A duty factor in the stable range 1/2 ≤ η ≤ 5/6, with a rounding error of 10⁻⁹ forgiven and
+/// clamped away: the one check of the range (the gait, the robot and scenarios use it).
+pub fn check_duty(duty: f64) -> Result<f64, GaitError> {
+    if duty >= DUTY_MIN - DUTY_TOL && duty <= DUTY_MAX + DUTY_TOL {
+        Ok(duty.clamp(DUTY_MIN, DUTY_MAX))
+    } else {
+        Err(GaitError { duty })
     }
 }
 
@@ -84,21 +114,16 @@ pub struct Gait {
 }
 
 impl Gait {
-    /// A gait of duty factor η; an error outside 1/2 ≤ η ≤ 5/6 (a rounding error of 1e-12 is
-    /// forgiven and clamped).
+    /// A gait of duty factor η; an error outside 1/2 ≤ η ≤ 5/6 ([`check_duty`]).
     pub fn new(duty: f64) -> Result<Gait, GaitError> {
-        let tol = 1e-12;
-        if !(duty >= DUTY_MIN - tol && duty <= DUTY_MAX + tol) {
-            return Err(GaitError { duty });
-        }
-        let duty = duty.clamp(DUTY_MIN, DUTY_MAX);
-        let base = if duty >= DUTY_MAX {
-            DUTY_MAX
-        } else if duty >= 2.0 / 3.0 {
-            2.0 / 3.0
-        } else {
-            DUTY_MIN
-        };
+        let duty = check_duty(duty)?;
+        // The preset at or below η.
+        let base = GaitPreset::ALL
+            .into_iter()
+            .rev()
+            .map(GaitPreset::duty)
+            .find(|&d| duty >= d)
+            .unwrap_or(DUTY_MIN);
         // Offsets in twelfths of a cycle, exactly: 6, 4 or 2 twelfths between successive legs.
         let step_twelfths = (12.0 * (1.0 - base)).round() as usize;
         let mut offset = [0.0; LEGS];
@@ -188,51 +213,6 @@ pub fn schedule_table(gait: &Gait) -> String {
     out
 }
 
-/// The schedule as a small SVG diagram: legs down, slots across, support filled black.
-pub fn schedule_svg(gait: &Gait) -> String {
-    const CELL: usize = 30;
-    const LEFT: usize = 70;
-    const TOP: usize = 40;
-    let width = LEFT + SLOTS * CELL + 20;
-    let height = TOP + LEGS * CELL + 40;
-    let s = gait.schedule();
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" \
-         viewBox=\"0 0 {width} {height}\" font-family=\"sans-serif\" font-size=\"12\">\n\
-         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{LEFT}\" y=\"20\">duty factor {:.4}: black = support, white = transfer</text>\n",
-        gait.duty()
-    );
-    for leg in 0..LEGS {
-        let y = TOP + leg * CELL;
-        let _ = writeln!(
-            out,
-            "<text x=\"10\" y=\"{}\">leg {}</text>",
-            y + CELL / 2 + 4,
-            leg + 1
-        );
-        for (slot, row) in s.iter().enumerate() {
-            let x = LEFT + slot * CELL;
-            let fill = if row[leg] { "black" } else { "white" };
-            let _ = writeln!(
-                out,
-                "<rect x=\"{x}\" y=\"{y}\" width=\"{CELL}\" height=\"{CELL}\" fill=\"{fill}\" stroke=\"gray\"/>"
-            );
-        }
-    }
-    let y = TOP + LEGS * CELL + 20;
-    for slot in 0..SLOTS {
-        let _ = writeln!(
-            out,
-            "<text x=\"{}\" y=\"{y}\" text-anchor=\"middle\">{}</text>",
-            LEFT + slot * CELL + CELL / 2,
-            slot + 1
-        );
-    }
-    out.push_str("</svg>\n");
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -262,12 +242,5 @@ mod tests {
         assert!(e.to_string().contains("1/2 <= eta <= 5/6"));
         assert!(Gait::new(f64::NAN).is_err());
         assert!(Gait::new(0.6).is_ok());
-    }
-
-    #[test]
-    fn svg_has_a_cell_per_leg_and_slot() {
-        let svg = schedule_svg(&Gait::preset(GaitPreset::Wave));
-        assert_eq!(svg.matches("<rect x=").count(), LEGS * SLOTS);
-        assert_eq!(svg.matches("fill=\"black\"").count(), 5 * SLOTS);
     }
 }

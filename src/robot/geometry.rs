@@ -150,14 +150,14 @@ impl LegModel {
 }
 
 impl Geometry {
-    /// Table 1: a 0.06, b 0.15, h 0.07, l₁ 0, l₂ 0.05, l₃ 0.1, d 0.05 m.
+    /// Table 1: a 0.06, b 0.15, h 0.07, d 0.05 m, and the leg lengths of [`LegDims::TABLE_1`].
     pub const TABLE_1: Geometry = Geometry {
         a_m: 0.06,
         b_m: 0.15,
         h_m: 0.07,
-        l1_m: 0.0,
-        l2_m: 0.05,
-        l3_m: 0.1,
+        l1_m: LegDims::TABLE_1.l1_m,
+        l2_m: LegDims::TABLE_1.l2_m,
+        l3_m: LegDims::TABLE_1.l3_m,
         d_m: 0.05,
         legs: Vec::new(),
     };

@@ -52,6 +52,9 @@ use std::ops::Range;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use crate::robot::gait::check_duty;
+use crate::robot::GaitPreset;
+
 /// The text of `examples/scenarios/sim1.toml`, embedded.
 pub const SIM1_TOML: &str = include_str!("../../examples/scenarios/sim1.toml");
 
@@ -72,11 +75,6 @@ pub const DEFAULT_REAR_WEIGHT: f64 = 0.1;
 /// The most obstacle points a scenario may expand to (points plus wall points).
 pub const MAX_OBSTACLE_POINTS: usize = 10_000_000;
 
-/// Smallest and largest duty factor for steady motion (Sec. 2; NOTES.md).
-pub const DUTY_MIN: f64 = 0.5;
-/// Largest duty factor, 5/6.
-pub const DUTY_MAX: f64 = 5.0 / 6.0;
-const DUTY_TOL: f64 = 1e-9;
 
 /// One checked scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +135,7 @@ impl Default for RobotSpec {
             l2: None,
             l3: None,
             d: None,
-            gait: Gait::Tripod,
+            gait: Gait::Preset(GaitPreset::Tripod),
             cycle_time: DEFAULT_CYCLE_TIME,
             reference_offset: DEFAULT_REFERENCE_OFFSET,
             step_height: None,
@@ -158,13 +156,9 @@ pub struct Pose {
 /// The gait, by name (Fig. 4) or by duty factor η.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gait {
-    /// η = 1/2.
-    Tripod,
-    /// η = 2/3.
-    Diagonal,
-    /// η = 5/6.
-    Wave,
-    /// Any η in [1/2, 5/6].
+    /// `gait = "tripod"`, `"diagonal"` or `"wave"`.
+    Preset(GaitPreset),
+    /// `duty = η`, any η in [1/2, 5/6].
     Duty(f64),
 }
 
@@ -172,9 +166,7 @@ impl Gait {
     /// The duty factor η (dimensionless).
     pub fn duty(self) -> f64 {
         match self {
-            Gait::Tripod => 0.5,
-            Gait::Diagonal => 2.0 / 3.0,
-            Gait::Wave => 5.0 / 6.0,
+            Gait::Preset(p) => p.duty(),
             Gait::Duty(eta) => eta,
         }
     }
@@ -613,10 +605,9 @@ fn any(_: f64) -> Result<(), &'static str> {
 }
 
 fn duty(x: f64) -> Result<(), &'static str> {
-    if (DUTY_MIN - DUTY_TOL..=DUTY_MAX + DUTY_TOL).contains(&x) {
-        Ok(())
-    } else {
-        Err("in [1/2, 5/6] (steady motion)")
+    match check_duty(x) {
+        Ok(_) => Ok(()),
+        Err(_) => Err("in [1/2, 5/6] (steady motion)"),
     }
 }
 
@@ -795,22 +786,11 @@ impl Scenario {
         })
     }
 
-    /// Simulation I (Table 2), the embedded `examples/scenarios/sim1.toml`.
-    pub fn default_sim1() -> Scenario {
-        // The embedded file is tested to parse (tests/it/world.rs); fall back to a minimal
-        // scenario rather than panic if it were ever broken.
-        Scenario::from_toml(SIM1_TOML).unwrap_or_else(|_| Scenario {
-            name: "sim1".to_string(),
-            description: String::new(),
-            duration: DEFAULT_DURATION,
-            dt: DEFAULT_DT,
-            robot: RobotSpec::default(),
-            goal_global: [0.0, 1.4],
-            sensor: SensorSpec::default(),
-            obstacles_global: Vec::new(),
-            walls: Vec::new(),
-            params: BTreeMap::new(),
-        })
+    /// Simulation I (Table 2), the embedded `examples/scenarios/sim1.toml`. An error only if
+    /// that file, built into hexa, were broken (a test reads it): the error then says so rather
+    /// than a run going on in some other world.
+    pub fn default_sim1() -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml(SIM1_TOML)
     }
 
     /// All obstacle points, global frame, m: the point obstacles, then each wall's points.
@@ -850,9 +830,9 @@ impl Scenario {
             }
         }
         match r.gait {
-            Gait::Tripod => out.push_str("gait = \"tripod\"\n"),
-            Gait::Diagonal => out.push_str("gait = \"diagonal\"\n"),
-            Gait::Wave => out.push_str("gait = \"wave\"\n"),
+            Gait::Preset(p) => {
+                let _ = writeln!(out, "gait = {}", quote(p.name()));
+            }
             Gait::Duty(eta) => {
                 let _ = writeln!(out, "duty = {eta:?}");
             }
@@ -951,24 +931,24 @@ fn read_robot(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<RobotSpec, S
                 format!("give either `{}.gait` or `{path}`, not both", t.path),
             ));
         }
-        (Some((name, path, span)), None) => match name.as_str() {
-            "tripod" => Gait::Tripod,
-            "diagonal" => Gait::Diagonal,
-            "wave" => Gait::Wave,
-            other => {
+        (Some((name, path, span)), None) => match GaitPreset::from_name(&name) {
+            Some(p) => Gait::Preset(p),
+            None => {
+                let names: Vec<String> = GaitPreset::ALL.iter().map(|p| quote(p.name())).collect();
                 return Err(ctx.err(
                     ScenarioErrorKind::BadValue,
                     span,
                     &path,
                     format!(
-                        "`{path}` must be one of \"tripod\", \"diagonal\", \"wave\", not {}",
-                        quote(other)
+                        "`{path}` must be one of {}, not {}",
+                        names.join(", "),
+                        quote(&name)
                     ),
-                ))
+                ));
             }
         },
-        (None, Some(eta)) => Gait::Duty(eta.clamp(DUTY_MIN, DUTY_MAX)),
-        (None, None) => Gait::Tripod,
+        (None, Some(eta)) => Gait::Duty(check_duty(eta).unwrap_or(eta)),
+        (None, None) => Gait::Preset(GaitPreset::Tripod),
     };
     if let Some(start) = t.table("start", START_KEYS)? {
         robot.start = Pose {

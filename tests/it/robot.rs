@@ -1,7 +1,8 @@
 //! Tests of the hexapod kinematic backend (`hexa::robot`) and of `hexa leg` / `hexa gait`:
 //! properties with explicit tolerances over bounded inputs, plus the CLI's outputs and exit codes.
 
-use hexa::robot::gait::{schedule_svg, SLOTS};
+use hexa::plot::gait_schedule_svg;
+use hexa::robot::gait::SLOTS;
 use hexa::robot::jacobian::{jacobian, jacobian_dot, joint_accelerations, joint_rates};
 use hexa::robot::kinematics::{fk_leg, ik_leg};
 use hexa::robot::trajectory::Quartic;
@@ -538,6 +539,13 @@ fn cli_leg_fk_in_the_body_frame_and_jacobian() {
 }
 
 #[test]
+fn the_gait_schedule_svg_has_a_cell_per_leg_and_slot() {
+    let svg = gait_schedule_svg(&Gait::preset(GaitPreset::Wave));
+    assert_eq!(svg.matches("<rect x=").count(), 6 * SLOTS);
+    assert_eq!(svg.matches("fill=\"black\"").count(), 5 * SLOTS);
+}
+
+#[test]
 fn cli_gait_prints_fig_4_and_writes_svg() {
     let (code, out, _) = hexa(&["gait", "wave"]);
     assert_eq!(code, 0);
@@ -552,7 +560,7 @@ fn cli_gait_prints_fig_4_and_writes_svg() {
     let (code, _, _) = hexa(&["gait", "tripod", "--svg", file.to_str().unwrap()]);
     assert_eq!(code, 0);
     let svg = std::fs::read_to_string(&file).unwrap();
-    assert_eq!(svg, schedule_svg(&Gait::preset(GaitPreset::Tripod)));
+    assert_eq!(svg, gait_schedule_svg(&Gait::preset(GaitPreset::Tripod)));
     let (code, _, err) = hexa(&["gait", "diagonal", "--duty", "0.9"]);
     assert_eq!(code, 2, "{err}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -6,6 +6,7 @@ use std::collections::BTreeSet;
 use hexa::plot::{
     behaviour_colour, series_svg, trajectory_svg, BehaviourPath, SeriesPlot, TrajectoryPlot,
 };
+use hexa::robot::GaitPreset;
 use hexa::world::scenario::SIM1_TOML;
 use hexa::world::{
     Gait, ObstacleMap, ParamValue, Scenario, ScenarioErrorKind, Sensor, SensorModel, SensorSpec,
@@ -36,11 +37,22 @@ fn all_four_example_scenarios_parse() {
 }
 
 #[test]
-fn sim1_matches_table_2() {
-    let s = Scenario::default_sim1();
+fn the_embedded_scenario_parses_and_is_sim1() {
+    // `hexa run` of a robot automaton without `--scenario` runs here; a broken file is an error.
+    let s = Scenario::default_sim1().unwrap_or_else(|e| panic!("sim1.toml:{e}"));
     assert_eq!(s, Scenario::from_toml(SIM1_TOML).unwrap());
+    assert_eq!(s.name, "sim1");
+    assert_eq!(
+        SIM1_TOML,
+        std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap()
+    );
+}
+
+#[test]
+fn sim1_matches_table_2() {
+    let s = Scenario::default_sim1().unwrap();
     assert_eq!(s.goal_global, [0.0, 1.4]);
-    assert_eq!(s.robot.gait, Gait::Tripod);
+    assert_eq!(s.robot.gait, Gait::Preset(GaitPreset::Tripod));
     assert_eq!(s.robot.cycle_time, 1.0);
     assert_eq!(s.robot.reference_offset, 0.1);
     assert_eq!(
@@ -55,14 +67,14 @@ fn sim1_matches_table_2() {
 #[test]
 fn sim2_and_fig23_parameters() {
     let s2 = Scenario::from_toml(SIM2).unwrap();
-    assert_eq!(s2.robot.gait, Gait::Diagonal);
+    assert_eq!(s2.robot.gait, Gait::Preset(GaitPreset::Diagonal));
     assert_eq!(s2.goal_global, [1.0, -1.8]);
     for (k, v) in [("c", 0.4), ("v0", 0.04), ("d_o", 0.25)] {
         assert_eq!(s2.params.get(k), Some(&ParamValue::Real(v)), "sim2 {k}");
     }
     for src in [DEADLOCK, MAZE] {
         let s = Scenario::from_toml(src).unwrap();
-        assert_eq!(s.robot.gait, Gait::Tripod);
+        assert_eq!(s.robot.gait, Gait::Preset(GaitPreset::Tripod));
         for (k, v) in [("v0", 0.05), ("c", 0.05), ("eps", 1.0), ("d_o", 0.2)] {
             assert_eq!(
                 s.params.get(k),
@@ -83,7 +95,7 @@ fn defaults_are_the_documented_ones() {
     assert_eq!(s.sensor.model, SensorModel::Nearest);
     assert_eq!(s.robot.reference_offset, 0.1);
     assert_eq!(s.robot.cycle_time, 1.0);
-    assert_eq!(s.robot.gait, Gait::Tripod);
+    assert_eq!(s.robot.gait, Gait::Preset(GaitPreset::Tripod));
     assert_eq!(s.robot.a, None);
     assert_eq!(s.robot.step_height, None);
     assert_eq!(s.goal_global, [1.0, 2.0]);
