@@ -5,7 +5,7 @@
 //! step the automaton, turn its reference velocity dX̃ into (v, ω) by Eq. 27 (corrected order,
 //! NOTES.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
 
-use crate::exec::{fmt_real, Command, Plant, Readings};
+use crate::exec::{Command, Plant, PlantError, Readings};
 use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
 use crate::world::map::ObstacleMap;
 use crate::world::scenario::Scenario;
@@ -111,7 +111,7 @@ impl Plant for RobotPlant {
         state: &PlantState,
         dt_s: f64,
         command: &Command,
-    ) -> Result<PlantState, String> {
+    ) -> Result<PlantState, PlantError> {
         let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
         // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
@@ -122,22 +122,19 @@ impl Plant for RobotPlant {
             Vector2::new(vx, vy),
         );
         if !(v.is_finite() && omega.is_finite()) {
-            return Err(format!(
-                "Eq. 27 turns the commanded reference velocity [{}, {}] m/s at θ = {} rad into v = {} m/s, ω = {} rad/s, which is not a finite command",
-                fmt_real(vx),
-                fmt_real(vy),
-                fmt_real(theta),
-                fmt_real(v),
-                fmt_real(omega)
-            ));
+            return Err(PlantError::Command {
+                reference_velocity_mps: [vx, vy],
+                heading_rad: theta,
+                v_mps: v,
+                omega_radps: omega,
+            });
         }
         let lim = self
             .robot
             .command_from_reference(theta, Vector2::new(vx, vy));
         let robot = self
             .robot
-            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)
-            .map_err(|e| e.to_string())?;
+            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)?;
         Ok(PlantState {
             robot,
             sensor: state.sensor.clone(),
@@ -183,8 +180,9 @@ pub enum StartError {
     },
     #[error("dt = {dt_s} s is longer than the gait allows ({max_s} s, half its shorter phase)")]
     Step { dt_s: f64, max_s: f64 },
-    #[error("{0}")]
-    Exec(String),
+    /// The run's options are outside their ranges.
+    #[error(transparent)]
+    Options(#[from] crate::exec::OptionError),
 }
 
 /// Builds the plant a scenario describes and its state at the start pose, checking that `dt_s`
@@ -216,8 +214,7 @@ pub fn run_scenario(
 ) -> Result<(RobotPlant, crate::exec::Summary), StartError> {
     let (plant, state) = prepare(scenario, options.dt_s)?;
     let summary = {
-        let ex = crate::exec::Executor::new(model, code, &plant, state, options)
-            .map_err(|e| StartError::Exec(e.message(model)))?;
+        let ex = crate::exec::Executor::new(model, code, &plant, state, options)?;
         ex.run(obs)
     };
     Ok((plant, summary))

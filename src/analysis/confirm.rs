@@ -8,7 +8,9 @@
 //! `entry(...)` values are taken there, and `t` and `dwell` start at 0.
 
 use super::space::{fmt_num, Space};
-use crate::exec::{self, Command, Event, Executor, Observer, Plant, Readings, Record, Summary};
+use crate::exec::{
+    self, Command, Event, Executor, Observer, Plant, PlantError, Readings, Record, Summary,
+};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
@@ -28,10 +30,15 @@ impl Plant for PointMass {
         r.reference_global = *state;
         r
     }
-    fn advance(&self, s: &[f64; 2], dt_s: f64, command: &Command) -> Result<[f64; 2], String> {
+    fn advance(
+        &self,
+        s: &[f64; 2],
+        dt_s: f64,
+        command: &Command,
+    ) -> Result<[f64; 2], PlantError> {
         let v = command.reference_velocity.unwrap_or([0.0, 0.0]);
         if !(v[0].is_finite() && v[1].is_finite()) {
-            return Err("the commanded velocity is not finite".into());
+            return Err(PlantError::Velocity { velocity_mps: v });
         }
         Ok([s[0] + dt_s * v[0], s[1] + dt_s * v[1]])
     }
@@ -150,7 +157,7 @@ pub fn run_from(
     let summary = match Executor::new(&model, &code, &plant, p0, options) {
         Ok(ex) => ex.run(&mut table),
         Err(e) => Summary {
-            end: exec::End::Error(e),
+            end: exec::End::Error(exec::ExecError::Options(e)),
             t_end_s: 0.0,
             steps: 0,
             switches: vec![0; model.edges.len()],

@@ -262,7 +262,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         Some(s) if uses_ports => {
             let (plant, state) = hexa::sim::prepare(s, dt)?;
             let ex = Executor::new(&model, &code, &plant, state, options)
-                .map_err(|e| anyhow!("{}", e.message(&model)))?;
+                .map_err(option_error)?;
             let view = RobotView {
                 safety_radius: param(&model, "d_o").unwrap_or(0.0),
                 obstacles: s.obstacle_points(),
@@ -280,7 +280,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         }
         _ => {
             let ex = Executor::new(&model, &code, &NoPlant, (), options)
-                .map_err(|e| anyhow!("{}", e.message(&model)))?;
+                .map_err(option_error)?;
             if args.plot.is_some() || args.plot_series.is_some() {
                 eoutln!(
                     "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",

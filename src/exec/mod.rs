@@ -14,7 +14,7 @@ mod detect;
 
 pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
 
-use crate::ir::{vm, Compiled, NameValue};
+use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
 use detect::{Chatter, Zeno};
@@ -59,6 +59,31 @@ pub struct Command {
     pub reference_velocity: Option<[f64; 2]>,
 }
 
+/// Why a plant refused a step: the errors of hexa's plants (the robot and the checker's point
+/// mass), as data.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlantError {
+    /// The commanded reference velocity is not a finite vector, or the robot's unicycle transform
+    /// (Eq. 27) turns it into a (v, ω) that is not finite.
+    #[error(
+        "Eq. 27 turns the commanded reference velocity [{}, {}] m/s at θ = {} rad into v = {} m/s, ω = {} rad/s, which is not a finite command",
+        fmt_real(reference_velocity_mps[0]), fmt_real(reference_velocity_mps[1]),
+        fmt_real(*heading_rad), fmt_real(*v_mps), fmt_real(*omega_radps)
+    )]
+    Command {
+        reference_velocity_mps: [f64; 2],
+        heading_rad: f64,
+        v_mps: f64,
+        omega_radps: f64,
+    },
+    /// The commanded velocity of a point mass is not finite.
+    #[error("the commanded velocity [{}, {}] m/s is not finite", fmt_real(velocity_mps[0]), fmt_real(velocity_mps[1]))]
+    Velocity { velocity_mps: [f64; 2] },
+    /// The hexapod model refused the step.
+    #[error(transparent)]
+    Robot(#[from] crate::robot::RobotError),
+}
+
 /// The environment an automaton runs in.
 pub trait Plant {
     type State: Clone;
@@ -70,7 +95,7 @@ pub trait Plant {
         state: &Self::State,
         dt_s: f64,
         command: &Command,
-    ) -> Result<Self::State, String>;
+    ) -> Result<Self::State, PlantError>;
 }
 
 /// The environment of a closed automaton: no ports.
@@ -82,7 +107,7 @@ impl Plant for NoPlant {
     fn sense(&self, _: &mut ()) -> Readings {
         Readings::default()
     }
-    fn advance(&self, _: &(), _: f64, _: &Command) -> Result<(), String> {
+    fn advance(&self, _: &(), _: f64, _: &Command) -> Result<(), PlantError> {
         Ok(())
     }
 }
@@ -293,17 +318,29 @@ pub trait Observer<S> {
 pub struct Discard;
 impl<S> Observer<S> for Discard {}
 
+/// What a non-finite value is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Culprit {
+    /// An expression: an output, guard, invariant, flow, reset, `entry` or initial value.
+    Expression(SiteContext),
+    /// A variable whose flow is finite but whose integrated value is not (it overflowed over a
+    /// step).
+    State(VarId),
+}
+
 /// Why a run stopped early with an error.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ExecError {
-    /// An output, guard, invariant, flow or reset evaluated to NaN or an infinity.
+    /// An output, guard, invariant, flow or reset evaluated to NaN or an infinity, or a state
+    /// integrated to one.
     NonFinite {
         t_s: f64,
         behaviour: BehaviourId,
         span: Span,
-        context: String,
-        /// The names the expression reads, with their values as text.
-        values: Vec<(String, String)>,
+        culprit: Culprit,
+        /// What the expression reads (for a state: its value before the step, its flow there
+        /// and its value after), with their values.
+        values: Vec<(String, Value)>,
     },
     /// More than `max_jumps` jumps at one instant.
     InstantaneousCycle {
@@ -320,7 +357,7 @@ pub enum ExecError {
     /// Too many events within one step.
     EventFlood { t_s: f64, count: u32 },
     /// The plant (the robot model) refused a step.
-    Plant { t_s: f64, message: String },
+    Plant { t_s: f64, error: PlantError },
     /// The run's options are outside their ranges ([`Options::check`]); the run did not start.
     Options(OptionError),
 }
@@ -356,11 +393,24 @@ impl ExecError {
             ExecError::NonFinite {
                 t_s,
                 behaviour,
-                context,
+                culprit,
                 values,
                 ..
             } => {
-                let vals: Vec<String> = values.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                let context = match *culprit {
+                    Culprit::Expression(site) => site.describe(model),
+                    Culprit::State(v) => {
+                        let var = &model.vars[v.index()].name;
+                        format!(
+                            "`{var}`, integrated by `der {var}` in behaviour `{}`,",
+                            bname(behaviour)
+                        )
+                    }
+                };
+                let vals: Vec<String> = values
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {}", fmt_value(v)))
+                    .collect();
                 let b = format!("`{}`", bname(behaviour));
                 format!(
                     "{context} is not a finite number at t = {t_s:.6} s{}{}",
@@ -390,8 +440,8 @@ impl ExecError {
             ExecError::EventFlood { t_s, count } => format!(
                 "{count} events within one step at t = {t_s:.6} s; the switching does not settle"
             ),
-            ExecError::Plant { t_s, message } => {
-                format!("the robot model failed at t = {t_s:.6} s: {message}")
+            ExecError::Plant { t_s, error } => {
+                format!("the robot model failed at t = {t_s:.6} s: {error}")
             }
             ExecError::Options(e) => e.to_string(),
         }
@@ -449,6 +499,8 @@ pub struct Executor<'m, P: Plant> {
     sampled: bool,
     summary: Summary,
     out_of_range_reported: Vec<bool>,
+    /// The initial values, resets or `entry` captures failed: the run ends at once with this.
+    start_error: Option<ExecError>,
 }
 
 #[derive(Default)]
@@ -463,15 +515,18 @@ struct Scratch {
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
-    /// Prepares a run: senses, sets the variables, enters the initial behaviour.
+    /// Prepares a run: senses, sets the variables, enters the initial behaviour. Refuses options
+    /// outside their ranges ([`Options::check`]). An initial value, an `initial … do` reset or
+    /// an `entry` value that is not finite is a run that fails at t = 0: [`Executor::run`] then
+    /// ends at once with that error, as it would one step later.
     pub fn new(
         model: &'m Model,
         code: &'m Compiled,
         plant: &'m P,
         plant_state: P::State,
         options: Options,
-    ) -> Result<Self, ExecError> {
-        options.check().map_err(ExecError::Options)?;
+    ) -> Result<Self, OptionError> {
+        options.check()?;
         let (vstart, vend) = (
             code.layout.vars.start as usize,
             code.layout.vars.end as usize,
@@ -508,12 +563,15 @@ impl<'m, P: Plant> Executor<'m, P> {
                 events: 0,
             },
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
+            start_error: None,
         };
         ex.sense();
         ex.set_clock();
-        ex.run_code(|c| &c.var_init)?;
-        ex.run_code(|c| &c.initial_resets)?;
-        ex.run_code(|c| &c.entry_capture)?;
+        ex.start_error = ex
+            .run_code(|c| &c.var_init)
+            .and_then(|()| ex.run_code(|c| &c.initial_resets))
+            .and_then(|()| ex.run_code(|c| &c.entry_capture))
+            .err();
         Ok(ex)
     }
 
@@ -542,8 +600,6 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     fn trap(&self, trap: vm::Trap) -> ExecError {
         let site = &self.code.sites[trap.site as usize];
-        let model = self.model;
-        let context = site.context.describe(model);
         let values = site
             .names
             .iter()
@@ -551,20 +607,20 @@ impl<'m, P: Plant> Executor<'m, P> {
                 NameValue::Slot { name, slot, width } => {
                     let s = *slot as usize;
                     let v = if *width == 2 {
-                        fmt_value(&Value::Vec2([self.frame[s], self.frame[s + 1]]))
+                        Value::Vec2([self.frame[s], self.frame[s + 1]])
                     } else {
-                        fmt_real(self.frame[s])
+                        Value::Real(self.frame[s])
                     };
                     (name.clone(), v)
                 }
-                NameValue::Const { name, value } => (name.clone(), fmt_value(value)),
+                NameValue::Const { name, value } => (name.clone(), *value),
             })
             .collect();
         ExecError::NonFinite {
             t_s: self.t,
             behaviour: self.behaviour,
             span: site.span,
-            context,
+            culprit: Culprit::Expression(site.context),
             values,
         }
     }
@@ -756,9 +812,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         let width = width(v);
         let show = |ys: &[f64]| {
             if width == 2 {
-                fmt_value(&Value::Vec2([ys[first], ys[first + 1]]))
+                Value::Vec2([ys[first], ys[first + 1]])
             } else {
-                fmt_real(ys[first])
+                Value::Real(ys[first])
             }
         };
         let b = &model.behaviours[self.behaviour.index()];
@@ -771,10 +827,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             t_s: t1,
             behaviour: self.behaviour,
             span,
-            context: format!(
-                "`{}`, integrated by `der {}` in behaviour `{}`,",
-                var.name, var.name, b.name
-            ),
+            culprit: Culprit::State(VarId(v as u32)),
             values: vec![
                 (
                     format!("{} at t = {t0:.6} s", var.name),
@@ -833,9 +886,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         let mut s1 = self
             .plant
             .advance(s0, h, cmd)
-            .map_err(|message| ExecError::Plant {
+            .map_err(|error| ExecError::Plant {
                 t_s: t0 + h,
-                message,
+                error,
             })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
@@ -847,6 +900,10 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     /// Runs to the end, handing records and events to `obs`.
     pub fn run(mut self, obs: &mut impl Observer<P::State>) -> Summary {
+        if let Some(e) = self.start_error.take() {
+            self.summary.end = End::Error(e);
+            return self.summary;
+        }
         let end = self.run_inner(obs);
         match end {
             Ok(end) => self.summary.end = end,

@@ -195,6 +195,42 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
 }
 
 #[test]
+fn a_nan_at_the_start_ends_the_run_at_t_0_as_one_a_step_later_does() {
+    // An `initial … do` reset and an `entry` capture that are not finite (initial values are
+    // constants, checked by sema): each
+    // is a run that fails at t = 0 (the executor starts; its run ends with the error), the same
+    // kind of end as a NaN one step later.
+    for (src, names) in [
+        (
+            "automaton n\nvar x: real = 0\nvar y: real = -1\nbehaviour a { der x = 1 }\ninitial a do x := ln(y)\n",
+            "the reset of `x` at `initial`",
+        ),
+        (
+            "automaton n\nvar x: real = -1\nbehaviour a { der x = 1\n invariant entry(ln(x)) <= 0 }\ninitial a\n",
+            "an `entry(...)` value",
+        ),
+        (
+            "automaton n\nvar x: real = -1\nbehaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when ln(x) > 0\n",
+            "the guard of edge `a -> b`",
+        ),
+    ] {
+        let model = model_of(src);
+        let code = compile(&model, CompileOptions::default());
+        let ex = Executor::new(&model, &code, &NoPlant, (), Options::default())
+            .unwrap_or_else(|e| panic!("{names}: the run starts: {e}"));
+        let mut keep = Keep::default();
+        let summary = ex.run(&mut keep);
+        let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+            panic!("{names}: {:?}", summary.end)
+        };
+        assert_eq!(*t_s, 0.0, "{names}");
+        assert_eq!((summary.t_end_s, summary.steps), (0.0, 0), "{names}");
+        let msg = e.message(&model);
+        assert!(msg.contains(names) && msg.contains("t = 0.000000 s"), "{msg}");
+    }
+}
+
+#[test]
 fn max_jumps_stops_an_instantaneous_cycle_and_names_it() {
     let model = model_of(
         "automaton ping\nvar x: real = 0\nbehaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when x > 0.5\nb -> a when x > 0.5\n",
@@ -395,11 +431,10 @@ fn the_executor_refuses_options_outside_their_ranges() {
         (no_window, OptionField::ChatterWindow),
     ] {
         match Executor::new(&model, &code, &NoPlant, (), options) {
-            Err(ExecError::Options(e)) => {
+            Err(e) => {
                 assert_eq!(e.field, field, "{e}");
                 assert!(e.to_string().contains(field.name()), "{e}");
             }
-            Err(e) => panic!("{field:?}: {e:?}"),
             Ok(_) => panic!("{field:?}: {options:?} was accepted"),
         }
     }
