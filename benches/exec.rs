@@ -9,25 +9,35 @@
 //! Run with `cargo bench --bench exec`.
 
 use divan::{black_box, Bencher};
-use hexa::exec::{Discard, Observer, Record};
+use hexa::config::{Config, Request};
+use hexa::exec::{Discard, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
-use hexa::sim::{run_scenario, scenario_options, PlantState};
-use hexa::world::scenario::Scenario;
+use hexa::sim::{run_scenario, PlantState};
 
 fn main() {
     divan::main();
 }
 
 fn navigation() -> (Model, Compiled) {
+    let model = sim1_config().model().unwrap().clone();
+    let code = compile(&model, CompileOptions::default());
+    (model, code)
+}
+
+/// navigation.ha in the embedded simulation I, as `hexa run automata/navigation.ha` resolves it.
+fn sim1_config() -> Config {
     let src = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/automata/navigation.ha"
     ))
     .unwrap();
-    let model = hexa::load(&src, &[]).model.unwrap();
-    let code = compile(&model, CompileOptions::default());
-    (model, code)
+    Config::resolve(&Request {
+        automaton: &src,
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap()
 }
 
 /// The state part of the frame and the behaviour at every step of simulation I.
@@ -41,9 +51,11 @@ impl Observer<PlantState> for Recorder {
 
 fn recorded() -> (Model, Compiled, Vec<(Vec<f64>, usize)>) {
     let (model, code) = navigation();
-    let s = Scenario::default_sim1().unwrap();
+    let config = sim1_config();
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
     let mut rec = Recorder(Vec::new());
-    run_scenario(&model, &code, &s, scenario_options(&s), &mut rec).unwrap();
+    run_scenario(&model, &code, s, options, &mut rec).unwrap();
     (model, code, rec.0)
 }
 
@@ -161,10 +173,11 @@ fn navigation_step_native(bencher: Bencher) {
 #[divan::bench(sample_count = 10)]
 fn sim1(bencher: Bencher) {
     let (model, code) = navigation();
-    let s = Scenario::default_sim1().unwrap();
+    let config = sim1_config();
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
     bencher.bench_local(|| {
-        let (_, summary) =
-            run_scenario(&model, &code, &s, scenario_options(&s), &mut Discard).unwrap();
+        let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
         black_box(summary.steps)
     });
 }

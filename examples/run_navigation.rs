@@ -3,10 +3,10 @@
 //!
 //! `cargo run --example run_navigation [FILE.ha [SCENARIO.toml]]`
 
-use hexa::exec::{Event, Observer};
+use hexa::config::{Config, Render, Request, Sources};
+use hexa::exec::{Event, Observer, Options};
 use hexa::ir::{compile, CompileOptions};
-use hexa::sim::{run_scenario, scenario_options, PlantState};
-use hexa::world::scenario::Scenario;
+use hexa::sim::{run_scenario, PlantState};
 
 /// Prints the transitions as they happen.
 struct Transitions<'m>(&'m hexa::sema::model::Model);
@@ -24,29 +24,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = args
         .next()
         .unwrap_or_else(|| "automata/navigation.ha".into());
-    let scenario = match args.next() {
-        Some(p) => Scenario::from_toml(&std::fs::read_to_string(p)?).map_err(|e| e.to_string())?,
-        None => Scenario::default_sim1()?,
-    };
+    let scenario_path = args.next();
     let src = std::fs::read_to_string(&path)?;
-    // The scenario's `[params]` override the automaton's parameters, as in `hexa run`.
-    let loaded = hexa::load(&src, &hexa::sim::scenario_overrides(&scenario));
-    if loaded.has_errors() {
-        eprint!(
-            "{}",
-            hexa::diag::render_human(&loaded.diagnostics, &path, &src, false)
-        );
+    let scenario = scenario_path
+        .as_ref()
+        .map(std::fs::read_to_string)
+        .transpose()?;
+    // As `hexa run` does: the scenario given, or the embedded simulation I, with its `[params]`
+    // overriding the automaton's parameters.
+    let config = Config::resolve(&Request {
+        automaton: &src,
+        scenario: scenario.as_deref(),
+        default_world: true,
+        ..Request::default()
+    })?;
+    let sources = Sources {
+        automaton: (&path, &src),
+        scenario: scenario_path.as_deref().zip(scenario.as_deref()),
+    };
+    let diagnostics = &config.loaded.diagnostics;
+    eprint!(
+        "{}",
+        sources.render(&config, diagnostics, Render::Human { color: false }, |_| {
+            true
+        })
+    );
+    let (Some(model), Some(world)) = (config.model(), config.robot_scenario()) else {
+        return Err("the automaton has errors, or drives no robot".into());
+    };
+    if config.loaded.has_errors() {
         return Err("the automaton has errors".into());
     }
-    let model = loaded.model.ok_or("no model")?;
-    let code = compile(&model, CompileOptions::default());
-    let (_, summary) = run_scenario(
-        &model,
-        &code,
-        &scenario,
-        scenario_options(&scenario),
-        &mut Transitions(&model),
-    )?;
+    let code = compile(model, CompileOptions::default());
+    let options = config.options(Options::default())?;
+    let (_, summary) = run_scenario(model, &code, world, options, &mut Transitions(model))?;
     println!(
         "ended: {:?} at t = {:.3} s after {} steps",
         summary.end, summary.t_end_s, summary.steps

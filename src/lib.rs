@@ -2,11 +2,13 @@
 //!
 //! The pipeline, one module per phase: `syntax` (text to tree), `sema` (names, types, ports: tree
 //! to `Model`), `graph` (the behaviour graph), `ir` (the compiled form), `exec` (the executor and
-//! its detectors), `analysis` (the checker's proofs and witnesses), with `robot` (the hexapod's
+//! its detectors), `analysis` (the checker's proofs and witnesses), `config` (a run's settings,
+//! resolved once, each with its origin), with `robot` (the hexapod's
 //! kinematics), `world` (scenarios, obstacles, the sensor) and `plot` (SVG drawings). `diag` is the
 //! plain-data diagnostic every phase reports. Only the binary does I/O.
 
 pub mod analysis;
+pub mod config;
 pub mod diag;
 pub mod exec;
 pub mod graph;
@@ -20,11 +22,13 @@ pub mod world;
 
 pub use sema::Override;
 
-/// What `load` made of a file: the model when the file is well-formed, and every finding.
+/// What `load` made of a file: the model when the file is well-formed, every finding, and the
+/// overrides that cannot be applied (`config` reports them where their values came from).
 #[derive(Debug, Clone)]
 pub struct Loaded {
     pub model: Option<sema::model::Model>,
     pub diagnostics: Vec<diag::Diagnostic>,
+    pub override_errors: Vec<sema::OverrideError>,
 }
 
 /// What a check came to, for the exit code: 0, 1 or 2.
@@ -44,7 +48,8 @@ impl Loaded {
         self.diagnostics.iter().any(|d| d.is_error())
     }
 
-    /// The outcome; with `deny_warnings`, warnings count as errors.
+    /// The outcome; with `deny_warnings`, warnings count as errors. An override that cannot be
+    /// applied leaves no model: the automaton asked for is not there.
     pub fn outcome(&self, deny_warnings: bool) -> Outcome {
         if self.model.is_none() {
             Outcome::Malformed
@@ -63,18 +68,34 @@ impl Loaded {
 /// Parses and checks `src` with `overrides`, and adds the behaviour graph's structural findings:
 /// the front end in one call. Sema runs only on a file without syntax errors.
 pub fn load(src: &str, overrides: &[Override]) -> Loaded {
-    let (file, mut diagnostics) = syntax::parse(src);
+    let (file, diagnostics) = syntax::parse(src);
+    load_parsed(file.as_ref(), diagnostics, overrides)
+}
+
+/// [`load`] after the parse: `file` and the parser's `diagnostics` (sema runs only when there is
+/// none).
+pub fn load_parsed(
+    file: Option<&syntax::ast::File>,
+    mut diagnostics: Vec<diag::Diagnostic>,
+    overrides: &[Override],
+) -> Loaded {
+    let mut override_errors = Vec::new();
     let model = match file {
         Some(file) if diagnostics.is_empty() => {
-            let (model, sema_diags) = sema::check(&file, overrides);
-            diagnostics.extend(sema_diags);
-            if let Some(m) = &model {
+            let checked = sema::check(file, overrides);
+            diagnostics.extend(checked.diagnostics);
+            override_errors = checked.override_errors;
+            if let Some(m) = &checked.model {
                 diagnostics.extend(graph::BehaviourGraph::new(m).findings(m));
             }
-            model
+            checked.model
         }
         _ => None,
     };
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
-    Loaded { model, diagnostics }
+    Loaded {
+        model,
+        diagnostics,
+        override_errors,
+    }
 }

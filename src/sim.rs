@@ -145,31 +145,6 @@ impl Plant for RobotPlant {
     }
 }
 
-/// A scenario's `[params]` as parameter overrides for the automaton.
-pub fn scenario_overrides(s: &Scenario) -> Vec<crate::Override> {
-    use crate::sema::model::Value;
-    use crate::world::scenario::ParamValue;
-    s.params
-        .iter()
-        .map(|(name, v)| crate::Override {
-            name: name.clone(),
-            value: match v {
-                ParamValue::Real(x) => Value::Real(*x),
-                ParamValue::Vec2(v) => Value::Vec2(*v),
-            },
-        })
-        .collect()
-}
-
-/// The run options a scenario sets: its `dt` and its duration.
-pub fn scenario_options(s: &Scenario) -> crate::exec::Options {
-    crate::exec::Options {
-        dt_s: s.dt,
-        until_s: s.duration,
-        ..crate::exec::Options::default()
-    }
-}
-
 /// Why a robot run could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StartError {

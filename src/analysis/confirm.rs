@@ -30,12 +30,7 @@ impl Plant for PointMass {
         r.reference_global = *state;
         r
     }
-    fn advance(
-        &self,
-        s: &[f64; 2],
-        dt_s: f64,
-        command: &Command,
-    ) -> Result<[f64; 2], PlantError> {
+    fn advance(&self, s: &[f64; 2], dt_s: f64, command: &Command) -> Result<[f64; 2], PlantError> {
         let v = command.reference_velocity.unwrap_or([0.0, 0.0]);
         if !(v[0].is_finite() && v[1].is_finite()) {
             return Err(PlantError::Velocity { velocity_mps: v });

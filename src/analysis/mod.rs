@@ -55,8 +55,8 @@ impl Default for Options {
         Options {
             budget: 1000,
             samples: 32,
-            dt_s: 0.01,
-            horizon_s: 60.0,
+            dt_s: crate::exec::DEFAULT_DT_S,
+            horizon_s: crate::exec::DEFAULT_UNTIL_S,
             confirm: true,
             seed: 0x5eed_4e8a,
         }

@@ -43,10 +43,12 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file and adds its findings; explanation and claims go to `out`.
+/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings;
+/// explanation and claims go to `out`.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
+    dt_s: f64,
     loaded: &mut hexa::Loaded,
     out: &mut String,
 ) -> anyhow::Result<()> {
@@ -65,6 +67,7 @@ pub fn extend(
     }
     let options = analysis::Options {
         budget: args.budget as usize,
+        dt_s,
         ..Default::default()
     };
     let report = analysis::analyse(model, &options);

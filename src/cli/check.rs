@@ -1,9 +1,10 @@
-//! `hexa check`: read each file, run the front end (`hexa::load`), print the findings, and decide
-//! the exit code.
+//! `hexa check`: read each file, resolve its configuration (`hexa::config`: the front end with the
+//! overrides of `--set` and `--scenario`), run the analysis, print the findings, and decide the
+//! exit code.
 
 use super::Exit;
 use clap::{Args, ValueEnum};
-use hexa::diag::{render_human, render_json};
+use hexa::config::{Config, Render, Request, Sources};
 use hexa::Override;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -25,15 +26,24 @@ pub enum Deny {
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 a file cannot be read, parsed or typed."
+    after_help = "Examples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is, 2 a file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
     #[arg(required_unless_present = "explain", value_name = "FILE")]
     pub files: Vec<PathBuf>,
-    /// Override a parameter: `NAME=VALUE`, VALUE a real or `[x, y]` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    /// Override a parameter: `NAME=VALUE`, VALUE a real or `[x, y]` (repeatable; wins over the
+    /// scenario's `[params]`).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
     pub set: Vec<Override>,
+    /// A scenario (TOML) whose `[params]` and `dt` apply as in `hexa run`, so that the automaton
+    /// checked is the one that runs there. Without it, the file's own values.
+    #[arg(long, value_name = "S.toml")]
+    pub scenario: Option<PathBuf>,
+    /// The run's step, s, for the findings that depend on it (`thin-fat-guard`, the confirming
+    /// runs): default the scenario's, else 0.01; at least 1e-9.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
     /// How to print findings.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
@@ -44,45 +54,91 @@ pub struct CheckArgs {
     pub analysis: super::analysis::AnalysisArgs,
 }
 
-pub(super) fn parse_override(s: &str) -> Result<Override, String> {
-    s.parse()
-}
-
 pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     if args.files.is_empty() {
         return super::analysis::explain_only(&args.analysis);
     }
-    let color = args.format == Format::Human && std::io::stderr().is_terminal();
-    let mut exit = Exit::Ok;
+    let how = match args.format {
+        Format::Human => Render::Human {
+            color: std::io::stderr().is_terminal(),
+        },
+        Format::Json => Render::Json,
+    };
+    let io_error = |name: &str, msg: &str| match args.format {
+        Format::Human => format!("error: {msg}\n"),
+        Format::Json => format!(
+            "{}\n",
+            serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
+                "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
+        ),
+    };
     let (mut out, mut err) = (String::new(), String::new());
+    // Findings go to stderr for people, to stdout for machines.
+    let findings = |out: &mut String, err: &mut String, text: &str| match args.format {
+        Format::Human => err.push_str(text),
+        Format::Json => out.push_str(text),
+    };
+    let scenario_name = args.scenario.as_ref().map(|p| p.display().to_string());
+    let scenario = match &args.scenario {
+        Some(path) => match super::read_scenario(path) {
+            Ok(text) => Some(text),
+            Err(msg) => {
+                let text = io_error(scenario_name.as_deref().unwrap_or_default(), &msg);
+                findings(&mut out, &mut err, &text);
+                return write_out(&out, &err, Exit::Usage);
+            }
+        },
+        None => None,
+    };
+    let mut exit = Exit::Ok;
     for path in &args.files {
         let name = path.display().to_string();
-        let src = match read_source(path) {
-            Source::Text(s) => s,
-            Source::Problem(msg) => {
-                match args.format {
-                    Format::Human => err.push_str(&format!("error: {msg}\n")),
-                    Format::Json => out.push_str(&format!(
-                        "{}\n",
-                        serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
-                            "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
-                    )),
-                }
+        let src = match super::read_source(path) {
+            Ok(s) => s,
+            Err(msg) => {
+                findings(&mut out, &mut err, &io_error(&name, &msg));
                 exit = exit.max(Exit::Usage);
                 continue;
             }
         };
-        let mut loaded = hexa::load(&src, &args.set);
+        let sources = Sources {
+            automaton: (&name, &src),
+            scenario: scenario_name.as_deref().zip(scenario.as_deref()),
+        };
+        let request = Request {
+            automaton: &src,
+            scenario: scenario.as_deref(),
+            default_world: false,
+            dt_s: args.dt,
+            until_s: None,
+            set: &args.set,
+        };
+        let mut config = match Config::resolve(&request) {
+            Ok(c) => c,
+            Err(e) => {
+                // The scenario or `--dt` is wrong, for every file alike.
+                findings(&mut out, &mut err, &super::render_error(&sources, &e, how));
+                return write_out(&out, &err, Exit::Usage);
+            }
+        };
         // Explanations and claims go where the findings do not: stdout for people, stderr for JSON.
         let text_out = match args.format {
             Format::Human => &mut out,
             Format::Json => &mut err,
         };
-        super::analysis::extend(&args.analysis, path, &mut loaded, text_out)?;
+        super::analysis::extend(
+            &args.analysis,
+            path,
+            config.dt.value,
+            &mut config.loaded,
+            text_out,
+        )?;
         let deny = args.deny.is_some();
-        exit = exit.max(Exit::from(loaded.outcome(deny)));
+        exit = exit.max(Exit::from(config.outcome(deny)));
         if deny {
-            for d in &mut loaded.diagnostics {
+            let diagnostics = config.loaded.diagnostics.iter_mut();
+            let problems = config.problems.iter_mut().map(|l| &mut l.diagnostic);
+            for d in diagnostics.chain(problems) {
                 if !d.is_error() {
                     d.severity = hexa::diag::Severity::Error;
                     d.notes
@@ -90,18 +146,23 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                 }
             }
         }
-        let errors = loaded.diagnostics.iter().filter(|d| d.is_error()).count();
-        let warnings = loaded.diagnostics.len() - errors;
-        match args.format {
-            Format::Human => {
-                err.push_str(&render_human(&loaded.diagnostics, &name, &src, color));
-                if errors + warnings > 0 {
-                    err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
-                }
-            }
-            Format::Json => out.push_str(&render_json(&loaded.diagnostics, &name, &src)),
+        let all = || {
+            let problems = config.problems.iter().map(|l| &l.diagnostic);
+            config.loaded.diagnostics.iter().chain(problems)
+        };
+        let errors = all().filter(|d| d.is_error()).count();
+        let warnings = all().count() - errors;
+        let text = sources.render(&config, &config.loaded.diagnostics, how, |_| true);
+        findings(&mut out, &mut err, &text);
+        if args.format == Format::Human && errors + warnings > 0 {
+            err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
         }
     }
+    write_out(&out, &err, exit)
+}
+
+/// Writes what a check has to say, stdout first.
+fn write_out(out: &str, err: &str, exit: Exit) -> anyhow::Result<Exit> {
     std::io::stdout().write_all(out.as_bytes())?;
     std::io::stderr().write_all(err.as_bytes())?;
     Ok(exit)
@@ -113,53 +174,5 @@ fn summary(errors: usize, warnings: usize) -> String {
         (0, w) => plural(w, "warning"),
         (e, 0) => plural(e, "error"),
         (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
-    }
-}
-
-impl From<hexa::Outcome> for Exit {
-    fn from(o: hexa::Outcome) -> Exit {
-        match o {
-            hexa::Outcome::Clean => Exit::Ok,
-            hexa::Outcome::Findings => Exit::Findings,
-            hexa::Outcome::Malformed => Exit::Usage,
-        }
-    }
-}
-
-/// A `.ha` file as read from disk (shared with `hexa graph`), or why it could not be.
-pub(crate) enum Source {
-    Text(String),
-    Problem(String),
-}
-
-/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
-/// file each get their own message.
-pub(crate) fn read_source(path: &std::path::Path) -> Source {
-    let shown = path.display();
-    if path.is_dir() {
-        return Source::Problem(format!("`{shown}` is a directory, not a `.ha` file"));
-    }
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Source::Problem(format!("cannot read `{shown}`: no such file"))
-        }
-        Err(e) => return Source::Problem(format!("cannot read `{shown}`: {e}")),
-    };
-    if bytes.is_empty() {
-        return Source::Problem(format!(
-            "`{shown}` is empty; a `.ha` file begins with `automaton NAME`"
-        ));
-    }
-    match String::from_utf8(bytes) {
-        Ok(s) => Source::Text(s),
-        Err(e) => {
-            let at = e.utf8_error().valid_up_to();
-            let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
-            let line = text.matches('\n').count() + 1;
-            Source::Problem(format!(
-                "`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})"
-            ))
-        }
     }
 }

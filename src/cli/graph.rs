@@ -1,12 +1,11 @@
 //! `hexa graph`: the behaviour graph of one file, in DOT or JSON, on stdout.
 
-use super::check::{read_source, Source};
 use super::{eout, eoutln, Exit};
 use clap::{Args, ValueEnum};
-use hexa::diag::render_human;
+use hexa::config::{Config, Render, Request, Sources};
 use hexa::graph::BehaviourGraph;
 use hexa::Override;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -30,30 +29,45 @@ pub struct GraphArgs {
     #[arg(long, value_enum, default_value_t = Format::Dot)]
     pub format: Format,
     /// Override a parameter: `NAME=VALUE` (repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::check::parse_override)]
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
     pub set: Vec<Override>,
 }
 
 pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
     let name = args.file.display().to_string();
-    let src = match read_source(&args.file) {
-        Source::Text(s) => s,
-        Source::Problem(msg) => {
+    let src = match super::read_source(&args.file) {
+        Ok(s) => s,
+        Err(msg) => {
             eoutln!("error: {msg}")?;
             return Ok(Exit::Usage);
         }
     };
-    let loaded = hexa::load(&src, &args.set);
-    let color = std::io::stderr().is_terminal();
+    let request = Request {
+        automaton: &src,
+        set: &args.set,
+        ..Request::default()
+    };
+    let sources = Sources {
+        automaton: (&name, &src),
+        scenario: None,
+    };
+    let how = Render::Human {
+        color: super::color(),
+    };
+    let config = match Config::resolve(&request) {
+        Ok(c) => c,
+        Err(e) => {
+            eout!("{}", super::render_error(&sources, &e, how))?;
+            return Ok(Exit::Usage);
+        }
+    };
     // Errors are printed; warnings are `hexa check`'s business.
-    let errors: Vec<_> = loaded
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .cloned()
-        .collect();
-    eout!("{}", render_human(&errors, &name, &src, color))?;
-    let Some(model) = &loaded.model else {
+    let diagnostics = &config.loaded.diagnostics;
+    eout!(
+        "{}",
+        sources.render(&config, diagnostics, how, |d| d.is_error())
+    )?;
+    let Some(model) = config.model() else {
         return Ok(Exit::Usage);
     };
     let g = BehaviourGraph::new(model);
@@ -62,9 +76,5 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         Format::Json => g.to_json(model),
     };
     std::io::stdout().write_all(text.as_bytes())?;
-    Ok(if errors.is_empty() {
-        Exit::Ok
-    } else {
-        Exit::Findings
-    })
+    Ok(Exit::from(config.outcome(false)))
 }

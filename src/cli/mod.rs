@@ -9,6 +9,12 @@ pub mod leg;
 pub mod output;
 pub mod run;
 
+use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
+use hexa::diag::Diagnostic;
+use hexa::Override;
+use std::io::IsTerminal;
+use std::path::Path;
+
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Exit {
@@ -60,4 +66,94 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
         c.downcast_ref::<std::io::Error>()
             .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
     })
+}
+
+impl From<hexa::Outcome> for Exit {
+    fn from(o: hexa::Outcome) -> Exit {
+        match o {
+            hexa::Outcome::Clean => Exit::Ok,
+            hexa::Outcome::Findings => Exit::Findings,
+            hexa::Outcome::Malformed => Exit::Usage,
+        }
+    }
+}
+
+/// Whether diagnostics on stderr get colours: stderr is a terminal.
+pub fn color() -> bool {
+    std::io::stderr().is_terminal()
+}
+
+/// `--set NAME=VALUE`.
+pub fn parse_override(s: &str) -> Result<Override, String> {
+    s.parse()
+}
+
+/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
+/// file each get their own message. `what` names the kind of file (`a `.ha` file`), `starts` what
+/// it begins with, for the message about an empty one.
+fn read_text(path: &Path, what: &str, starts: &str) -> Result<String, String> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(format!("`{shown}` is a directory, not {what}"));
+    }
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(format!("cannot read `{shown}`: no such file"))
+        }
+        Err(e) => return Err(format!("cannot read `{shown}`: {e}")),
+    };
+    if bytes.is_empty() {
+        return Err(format!("`{shown}` is empty; {what} begins with {starts}"));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
+        let line = text.matches('\n').count() + 1;
+        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})")
+    })
+}
+
+/// A `.ha` file's text (see [`read_text`]).
+pub fn read_source(path: &Path) -> Result<String, String> {
+    read_text(path, "a `.ha` file", "`automaton NAME`")
+}
+
+/// A scenario file's text (see [`read_text`]).
+pub fn read_scenario(path: &Path) -> Result<String, String> {
+    read_text(path, "a scenario", "`name = \"...\"`")
+}
+
+/// A configuration that cannot be resolved, shown where it is wrong.
+pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
+    match e {
+        ConfigError::Scenario { embedded, error } => {
+            sources.one(&error.to_diagnostic(), sources.scenario(*embedded), how)
+        }
+        ConfigError::Setting {
+            name,
+            value,
+            expected,
+            origin,
+        } => {
+            let value = hexa::exec::fmt_real(*value);
+            match origin {
+                Origin::Scenario { span, .. } => {
+                    let span = hexa::syntax::ast::Span::new(span.start, span.end);
+                    let message = format!("`{name}` must be {expected}, not {value}");
+                    let d = Diagnostic::error("scenario", span, message);
+                    sources.one(&d, sources.scenario(false), how)
+                }
+                Origin::CommandLine(flag) => {
+                    let message = format!("{flag} must be {expected}, not {value}");
+                    let d = Diagnostic::error("options", Default::default(), &message);
+                    match how {
+                        Render::Human { .. } => format!("error: {message}\n"),
+                        Render::Json => sources.one(&d, (COMMAND_LINE, ""), how),
+                    }
+                }
+                Origin::Default => format!("error: {e} (hexa's default)\n"),
+            }
+        }
+    }
 }

@@ -2,12 +2,11 @@
 //! a scenario's world), write the trace, the events and the plots as the run goes, and print a
 //! summary.
 
-use super::check::{read_source, Source};
 use super::output::{Buffer, Output};
-use super::{eout, eoutln, out, outln, Exit};
+use super::{color, eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
-use hexa::diag::{render_human, Severity};
+use hexa::config::{Config, Origin, Render, Request, Sources};
 use hexa::exec::{
     Command, DetectorAction, End, Event, Executor, NoPlant, Observer, OptionError, Options, Record,
     Summary, MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT,
@@ -15,9 +14,8 @@ use hexa::exec::{
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
-use hexa::sim::{PlantState, RobotPlant};
+use hexa::sim::{PlantState, RobotPlant, StartError};
 use hexa::syntax::ast::Type;
-use hexa::world::scenario::Scenario;
 use hexa::Override;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -61,7 +59,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "S.toml")]
     pub scenario: Option<PathBuf>,
     /// Override a parameter: `NAME=VALUE` (repeatable; wins over the scenario's `[params]`).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::check::parse_override)]
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
     pub set: Vec<Override>,
     /// The control and output step, s (default: the scenario's, else 0.01; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -171,82 +169,60 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         );
     }
     let name = args.file.display().to_string();
-    let src = match read_source(&args.file) {
-        Source::Text(s) => s,
-        Source::Problem(msg) => bail!("{msg}"),
-    };
-    let scenario = match &args.scenario {
-        Some(path) => {
-            let shown = path.display().to_string();
-            let text = match read_source(path) {
-                Source::Text(s) => s,
-                Source::Problem(msg) => bail!("{msg}"),
-            };
-            match Scenario::from_toml(&text) {
-                Ok(s) => Some(s),
-                Err(e) => {
-                    eout!(
-                        "{}",
-                        render_human(&[e.to_diagnostic()], &shown, &text, color())
-                    )?;
-                    return Ok(Exit::Usage);
-                }
-            }
-        }
+    let src = super::read_source(&args.file).map_err(|msg| anyhow!("{msg}"))?;
+    let scenario_name = args.scenario.as_ref().map(|p| p.display().to_string());
+    let scenario_text = match &args.scenario {
+        Some(path) => Some(super::read_scenario(path).map_err(|msg| anyhow!("{msg}"))?),
         None => None,
     };
+    let sources = Sources {
+        automaton: (&name, &src),
+        scenario: scenario_name.as_deref().zip(scenario_text.as_deref()),
+    };
+    let how = Render::Human { color: color() };
 
-    // Parameter overrides: the scenario's, then the command line's (which win).
-    let mut overrides: Vec<Override> = scenario
-        .as_ref()
-        .map(hexa::sim::scenario_overrides)
-        .unwrap_or_default();
-    overrides.retain(|o| !args.set.iter().any(|c| c.name == o.name));
-    overrides.extend(args.set.iter().cloned());
-
-    let loaded = hexa::load(&src, &overrides);
-    let shown: Vec<_> = loaded
-        .diagnostics
-        .iter()
-        .filter(|d| d.severity == Severity::Error || !args.quiet)
-        .cloned()
-        .collect();
-    if !shown.is_empty() {
-        eout!("{}", render_human(&shown, &name, &src, color()))?;
-    }
-    let outcome = loaded.outcome(false);
-    let Some(model) = loaded.model.filter(|_| outcome == hexa::Outcome::Clean) else {
+    // The run's configuration: scenario (or the embedded one), dt, time limit, parameters.
+    let request = Request {
+        automaton: &src,
+        scenario: scenario_text.as_deref(),
+        default_world: true,
+        dt_s: args.dt,
+        until_s: args.until,
+        set: &args.set,
+    };
+    let config = match Config::resolve(&request) {
+        Ok(c) => c,
+        Err(e) => {
+            eout!("{}", super::render_error(&sources, &e, how))?;
+            return Ok(Exit::Usage);
+        }
+    };
+    let shown = sources.render(&config, &config.loaded.diagnostics, how, |d| {
+        d.is_error() || !args.quiet
+    });
+    eout!("{shown}")?;
+    let outcome = config.outcome(false);
+    let Some(model) = config.model().filter(|_| outcome == hexa::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
 
     let code = compile(
-        &model,
+        model,
         CompileOptions {
             inv_tol: args.inv_tol,
         },
     );
-    let uses_ports = !model.inputs.is_empty() || !model.outputs.is_empty();
-    let scenario = match scenario {
-        Some(s) => Some(s),
-        None if uses_ports => Some(Scenario::default_sim1()?),
-        None => None,
-    };
-    let mut options = Options {
-        dt_s: args.dt.or(scenario.as_ref().map(|s| s.dt)).unwrap_or(0.01),
-        until_s: args
-            .until
-            .or(scenario.as_ref().map(|s| s.duration))
-            .unwrap_or(60.0),
+    let mut base = Options {
         max_jumps: args.max_jumps,
         event_tol_s: args.event_tol,
         ..Options::default()
     };
-    options.chatter.action = args.on_chatter.into();
-    options.chatter.count = args.chatter_count;
-    options.chatter.window_s = args.chatter_window;
-    options.zeno.action = args.on_zeno.into();
-    options.check().map_err(option_error)?;
+    base.chatter.action = args.on_chatter.into();
+    base.chatter.count = args.chatter_count;
+    base.chatter.window_s = args.chatter_window;
+    base.zeno.action = args.on_zeno.into();
+    let options = config.options(base).map_err(option_error)?;
     let (dt, until) = (options.dt_s, options.until_s);
     if options.steps() > MANY_STEPS {
         eoutln!(
@@ -258,29 +234,30 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
 
     // The run starts (plant, initial state) before any file is created: a run that cannot start
     // leaves nothing behind.
-    let (mut obs, summary) = match &scenario {
-        Some(s) if uses_ports => {
-            let (plant, state) = hexa::sim::prepare(s, dt)?;
-            let ex = Executor::new(&model, &code, &plant, state, options)
-                .map_err(option_error)?;
+    let (mut obs, summary) = match config.robot_scenario() {
+        Some(s) => {
+            let (plant, state) = match hexa::sim::prepare(s, dt) {
+                Ok(p) => p,
+                Err(e) => return start_error(&sources, &config, &e),
+            };
+            let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             let view = RobotView {
-                safety_radius: param(&model, "d_o").unwrap_or(0.0),
+                safety_radius: param(model, "d_o").unwrap_or(0.0),
                 obstacles: s.obstacle_points(),
                 start: [s.robot.start.x, s.robot.start.y],
                 goal: s.goal_global,
                 title: format!("{} on {}", model.name, s.name),
             };
             install_interrupt_handler()?;
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until, Some(view))?;
+            let mut obs = RunObserver::new(&args, model, &code, &src, until, Some(view))?;
             let summary = ex.run(&mut RobotObs {
                 inner: &mut obs,
                 plant: &plant,
             });
             (obs, summary)
         }
-        _ => {
-            let ex = Executor::new(&model, &code, &NoPlant, (), options)
-                .map_err(option_error)?;
+        None => {
+            let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
             if args.plot.is_some() || args.plot_series.is_some() {
                 eoutln!(
                     "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
@@ -288,7 +265,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 )?;
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::new(&args, &model, &code, &src, until, None)?;
+            let mut obs = RunObserver::new(&args, model, &code, &src, until, None)?;
             let summary = ex.run(&mut obs);
             (obs, summary)
         }
@@ -316,8 +293,25 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     Ok(exit)
 }
 
-fn color() -> bool {
-    std::io::stderr().is_terminal()
+/// A robot run that cannot start: the robot the scenario describes, or a step too long for its
+/// gait (shown where the step was set).
+fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Result<Exit> {
+    match (e, &config.dt.origin) {
+        (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
+            "error: {flag} {}: {e}",
+            hexa::exec::fmt_real(config.dt.value)
+        )?,
+        (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
+            let span = hexa::syntax::ast::Span::new(span.start, span.end);
+            let d = hexa::diag::Diagnostic::error("scenario", span, e.to_string());
+            eout!(
+                "{}",
+                sources.render_one(&d, config, Render::Human { color: color() })
+            )?
+        }
+        _ => eoutln!("error: {e}")?,
+    }
+    Ok(Exit::Usage)
 }
 
 fn param(model: &Model, name: &str) -> Option<f64> {

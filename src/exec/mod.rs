@@ -128,11 +128,18 @@ pub struct Options {
     pub zeno: ZenoOptions,
 }
 
+/// The default step of a run (and of the checker's), s: the paper's 10 ms.
+pub const DEFAULT_DT_S: f64 = 0.01;
+/// The default time limit of a run, s.
+pub const DEFAULT_UNTIL_S: f64 = 60.0;
+
 impl Default for Options {
+    /// LANGUAGE.md's defaults: `dt` [`DEFAULT_DT_S`], `until` [`DEFAULT_UNTIL_S`], 64 jumps at one
+    /// instant, crossings located to 1 ns.
     fn default() -> Self {
         Options {
-            dt_s: 0.01,
-            until_s: 60.0,
+            dt_s: DEFAULT_DT_S,
+            until_s: DEFAULT_UNTIL_S,
             max_jumps: 64,
             event_tol_s: 1e-9,
             max_events_per_step: 100_000,
@@ -886,10 +893,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         let mut s1 = self
             .plant
             .advance(s0, h, cmd)
-            .map_err(|error| ExecError::Plant {
-                t_s: t0 + h,
-                error,
-            })?;
+            .map_err(|error| ExecError::Plant { t_s: t0 + h, error })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
         self.frame[self.code.layout.dwell as usize] = dwell0 + h;

@@ -76,7 +76,7 @@ impl GaitPreset {
 /// A duty factor in the stable range 1/2 ≤ η ≤ 5/6, with a rounding error of 10⁻⁹ forgiven and
 /// clamped away: the one check of the range (the gait, the robot and scenarios use it).
 pub fn check_duty(duty: f64) -> Result<f64, GaitError> {
-    if duty >= DUTY_MIN - DUTY_TOL && duty <= DUTY_MAX + DUTY_TOL {
+    if (DUTY_MIN - DUTY_TOL..=DUTY_MAX + DUTY_TOL).contains(&duty) {
         Ok(duty.clamp(DUTY_MIN, DUTY_MAX))
     } else {
         Err(GaitError { duty })

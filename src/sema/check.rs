@@ -4,7 +4,7 @@
 
 use super::eval::eval_const;
 use super::model::*;
-use super::{Override, MALFORMED_CODES};
+use super::{Checked, Override, OverrideError, OverrideErrorKind, MALFORMED_CODES};
 use crate::diag::Diagnostic;
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::cmp::Reverse;
@@ -52,6 +52,7 @@ const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
 pub(super) struct Checker<'a> {
     file: &'a ast::File,
     overrides: &'a [Override],
+    override_errors: Vec<OverrideError>,
     diags: Vec<Diagnostic>,
     scope: HashMap<&'a str, (Decl, Span)>,
 
@@ -88,6 +89,7 @@ impl<'a> Checker<'a> {
         Checker {
             file,
             overrides,
+            override_errors: Vec::new(),
             diags: Vec::new(),
             scope: HashMap::new(),
             params: Vec::new(),
@@ -113,7 +115,7 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
-    pub(super) fn run(mut self) -> (Option<Model>, Vec<Diagnostic>) {
+    pub(super) fn run(mut self) -> Checked {
         self.declare();
         let params = self.check_params();
         let (lets, guards) = self.check_definitions();
@@ -126,10 +128,11 @@ impl<'a> Checker<'a> {
         let requires = self.check_requires();
         self.report_unused();
 
-        let malformed = self
-            .diags
-            .iter()
-            .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+        let malformed = !self.override_errors.is_empty()
+            || self
+                .diags
+                .iter()
+                .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -148,7 +151,11 @@ impl<'a> Checker<'a> {
             }),
             _ => None,
         };
-        (model, self.diags)
+        Checked {
+            model,
+            diagnostics: self.diags,
+            override_errors: self.override_errors,
+        }
     }
 
     // ---- declarations ---------------------------------------------------------------------------
@@ -414,24 +421,20 @@ impl<'a> Checker<'a> {
                 }
             }
             self.param_ty[i] = Some(te.ty);
-            // A `--set` replaces the value (the last one given wins).
-            if let Some(o) = overrides.iter().rev().find(|o| o.name == p.name.name) {
+            // An override replaces the value (the last one given wins).
+            let given = overrides.iter().rposition(|o| o.name == p.name.name);
+            if let Some(index) = given {
+                let o = &overrides[index];
                 if o.value.ty() == te.ty {
                     self.param_val[i] = Some(o.value);
                 } else {
-                    self.error(
-                        Diagnostic::error(
-                            "override",
-                            p.name.span,
-                            format!(
-                                "`--set {o}` gives a `{}`, but `{}` is a `{}` parameter",
-                                o.value.ty(),
-                                o.name,
-                                te.ty
-                            ),
-                        )
-                        .with_label("this parameter"),
-                    );
+                    self.override_errors.push(OverrideError {
+                        index,
+                        kind: OverrideErrorKind::WrongType {
+                            expected: te.ty,
+                            declared: p.name.span,
+                        },
+                    });
                 }
                 continue;
             }
@@ -448,29 +451,17 @@ impl<'a> Checker<'a> {
                 None => {}
             }
         }
-        // `--set` names that are no parameter.
-        for o in overrides {
-            let other = match self.scope.get(o.name.as_str()).copied() {
+        // Overrides of names that are no parameter.
+        for (index, o) in overrides.iter().enumerate() {
+            let kind = match self.scope.get(o.name.as_str()).copied() {
                 Some((Decl::Param(_), _)) => continue,
-                other => other,
-            };
-            let mut d = Diagnostic::error(
-                "override",
-                other.map_or(self.file.name.span, |(_, s)| s),
-                match other {
-                    Some((d, _)) => {
-                        format!("`--set {o}`: `{}` is {}, not a parameter", o.name, d.what())
-                    }
-                    None => format!("`--set {o}`: this automaton has no parameter `{}`", o.name),
+                Some((d, declared)) => OverrideErrorKind::NotAParameter {
+                    what: d.what(),
+                    declared,
                 },
-            );
-            let names: Vec<&str> = self.params.iter().map(|p| p.name.name.as_str()).collect();
-            if let Some(s) = closest(&o.name, names.iter().copied()) {
-                d = d.with_help(format!("did you mean `{s}`?"));
-            } else if !names.is_empty() {
-                d = d.with_note(format!("its parameters: {}", names.join(", ")));
-            }
-            self.error(d);
+                None => OverrideErrorKind::Unknown,
+            };
+            self.override_errors.push(OverrideError { index, kind });
         }
         self.params
             .iter()

@@ -12,14 +12,15 @@ mod order;
 pub mod print;
 
 use crate::diag::Diagnostic;
-use crate::syntax::ast;
+use crate::syntax::ast::{self, Span};
+pub(crate) use check::closest;
 use model::{Model, Value};
 pub use order::Definition;
 use std::fmt;
 use std::str::FromStr;
 
 /// The codes of findings that make a file malformed: no `Model` is built when one is reported.
-pub const MALFORMED_CODES: [&str; 9] = [
+pub const MALFORMED_CODES: [&str; 8] = [
     "syntax",
     "unknown-name",
     "type",
@@ -28,7 +29,6 @@ pub const MALFORMED_CODES: [&str; 9] = [
     "context",
     "port",
     "missing-initial",
-    "override",
 ];
 
 /// A `--set NAME=VALUE` from the command line: VALUE is a real, `[x, y]`, `true` or `false`.
@@ -100,10 +100,47 @@ fn parse_value(s: &str) -> Option<Value> {
     parse_real(s).map(Value::Real)
 }
 
-/// Resolves names, checks types, ports and contexts, evaluates parameters (with `overrides`) and
-/// `require`s. Returns the model unless the file is malformed, and every finding.
-pub fn check(file: &ast::File, overrides: &[Override]) -> (Option<Model>, Vec<Diagnostic>) {
+/// Why an override cannot be applied: data about the file, for the caller to report where the
+/// value came from (the command line or a scenario; see `config`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverrideError {
+    /// Which override, by its position in the slice given to [`check`].
+    pub index: usize,
+    pub kind: OverrideErrorKind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum OverrideErrorKind {
+    /// Nothing in the file has the name.
+    Unknown,
+    /// The name is declared, but not as a parameter: `what` it is ("a variable"), and where.
+    NotAParameter { what: &'static str, declared: Span },
+    /// The parameter is of another type than the value.
+    WrongType { expected: ast::Type, declared: Span },
+}
+
+/// What [`check`] made of a file.
+#[derive(Debug, Clone)]
+pub struct Checked {
+    /// The model, unless the file is malformed or an override cannot be applied.
+    pub model: Option<Model>,
+    pub diagnostics: Vec<Diagnostic>,
+    pub override_errors: Vec<OverrideError>,
+}
+
+/// Resolves names, checks types, ports and contexts, evaluates parameters (with `overrides`; the
+/// last of a name wins) and `require`s. Returns the model unless the file is malformed or an
+/// override cannot be applied, every finding, and the overrides that cannot be applied.
+pub fn check(file: &ast::File, overrides: &[Override]) -> Checked {
     check::Checker::new(file, overrides).run()
+}
+
+/// The names of the parameters a file declares, in file order.
+pub fn param_names(file: &ast::File) -> impl Iterator<Item = &str> {
+    file.items.iter().filter_map(|item| match item {
+        ast::Item::Param(p) => Some(p.name.name.as_str()),
+        _ => None,
+    })
 }
 
 #[cfg(test)]
@@ -154,7 +191,7 @@ mod tests {
         let src = "automaton a\nparam a = 2 ^ 3 ^ 2\nparam b = -2 ^ 2\nparam c = norm(rotate([3, 4], pi / 2))\nparam d: vec2 = 2 * [1, 2] / 4\n";
         let (file, d) = crate::syntax::parse(src);
         assert!(d.is_empty());
-        let (_, diags) = check(&file.unwrap(), &[]);
+        let diags = check(&file.unwrap(), &[]).diagnostics;
         // Only `missing-initial` and `unused`: the values are right if the model were built.
         assert!(diags
             .iter()
@@ -163,8 +200,7 @@ mod tests {
             "{src}var x: real = a + b + c\nvar y: vec2 = d\nbehaviour m {{ }}\ninitial m\n"
         );
         let (file, _) = crate::syntax::parse(&src);
-        let (model, _) = check(&file.unwrap(), &[]);
-        let m = model.unwrap();
+        let m = check(&file.unwrap(), &[]).model.unwrap();
         let vals: Vec<Value> = m.params.iter().map(|p| p.value).collect();
         assert_eq!(vals[0], Value::Real(512.0));
         assert_eq!(vals[1], Value::Real(-4.0));

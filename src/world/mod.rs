@@ -9,7 +9,7 @@ pub mod sensor;
 
 pub use map::ObstacleMap;
 pub use scenario::{
-    Gait, ParamValue, Pose, RobotSpec, Scenario, ScenarioError, ScenarioErrorKind, SensorModel,
-    SensorSpec, Wall,
+    Gait, ParamValue, Places, Pose, RobotSpec, Scenario, ScenarioError, ScenarioErrorKind,
+    SensorModel, SensorSpec, Wall,
 };
 pub use sensor::{Reading, Sensor, FAR_DISTANCE};

@@ -14,8 +14,8 @@
 //! ```toml
 //! name = "sim1"                  # required
 //! description = "what it shows" # optional, default ""
-//! duration = 60.0                # s, >= 1e-9, default 60
-//! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01
+//! duration = 60.0                # s, >= 1e-9, default 60 (exec::DEFAULT_UNTIL_S)
+//! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01 (exec::DEFAULT_DT_S)
 //! goal = [0.0, 1.4]              # m, global frame, required
 //! obstacles = [[0.05, 0.45]]     # point obstacles, m, default none
 //!
@@ -58,10 +58,6 @@ use crate::robot::GaitPreset;
 /// The text of `examples/scenarios/sim1.toml`, embedded.
 pub const SIM1_TOML: &str = include_str!("../../examples/scenarios/sim1.toml");
 
-/// Default control time step, s.
-pub const DEFAULT_DT: f64 = 0.01;
-/// Default run duration, s.
-pub const DEFAULT_DURATION: f64 = 60.0;
 /// Default sensor range, m.
 pub const DEFAULT_SENSOR_RANGE: f64 = 0.5;
 /// Default reference offset L, m.
@@ -74,7 +70,6 @@ pub const DEFAULT_DISTANCE_SCALE: f64 = 0.1;
 pub const DEFAULT_REAR_WEIGHT: f64 = 0.1;
 /// The most obstacle points a scenario may expand to (points plus wall points).
 pub const MAX_OBSTACLE_POINTS: usize = 10_000_000;
-
 
 /// One checked scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -251,6 +246,18 @@ impl Wall {
             })
             .collect()
     }
+}
+
+/// Where a scenario's run settings and parameters are in its text (byte spans), so that a
+/// message about one can point at it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Places {
+    /// The value of `dt`, when the scenario sets it.
+    pub dt: Option<Range<usize>>,
+    /// The value of `duration`, when the scenario sets it.
+    pub duration: Option<Range<usize>>,
+    /// Each `[params]` entry, from its key to the end of its value.
+    pub params: BTreeMap<String, Range<usize>>,
 }
 
 /// A parameter override: a real or a vec2.
@@ -628,6 +635,11 @@ fn is_identifier(s: &str) -> bool {
 impl Scenario {
     /// Parses and checks a scenario file. The error's line and column are 1-based.
     pub fn from_toml(src: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_with_places(src).map(|(s, _)| s)
+    }
+
+    /// [`Scenario::from_toml`], with where the run's settings and the parameters are in `src`.
+    pub fn from_toml_with_places(src: &str) -> Result<(Scenario, Places), ScenarioError> {
         let ctx = Ctx { src };
         let doc = DeTable::parse(src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
@@ -651,10 +663,16 @@ impl Scenario {
         // The run's step and length, in the executor's range.
         let duration = root
             .number("duration", crate::exec::check_time)?
-            .unwrap_or(DEFAULT_DURATION);
+            .unwrap_or(crate::exec::DEFAULT_UNTIL_S);
         let dt = root
             .number("dt", crate::exec::check_time)?
-            .unwrap_or(DEFAULT_DT);
+            .unwrap_or(crate::exec::DEFAULT_DT_S);
+        let entry = |(_, v): (String, &Spanned<DeValue<'_>>)| v.span();
+        let mut places = Places {
+            dt: root.get("dt").map(entry),
+            duration: root.get("duration").map(entry),
+            params: BTreeMap::new(),
+        };
         if dt > duration {
             let (key, span) = root
                 .get("dt")
@@ -769,10 +787,13 @@ impl Scenario {
                     }
                 };
                 params.insert(name.to_string(), pv);
+                places
+                    .params
+                    .insert(name.to_string(), key.span().start..v.span().end);
             }
         }
 
-        Ok(Scenario {
+        let scenario = Scenario {
             name,
             description,
             duration,
@@ -783,7 +804,8 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
-        })
+        };
+        Ok((scenario, places))
     }
 
     /// Simulation I (Table 2), the embedded `examples/scenarios/sim1.toml`. An error only if

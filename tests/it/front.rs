@@ -1,6 +1,7 @@
 //! The front end: parsing, checking, diagnostics, the behaviour graph, and the CLI commands
 //! `check` and `graph`. The snapshot cases live in `tests/ui/`.
 
+use hexa::config::{Config, Render, Request, Sources};
 use hexa::sema::model::{Port, Source, TExprKind, Value};
 use hexa::syntax::ast::Type;
 
@@ -115,11 +116,25 @@ fn front_ui_snapshots() {
         let overrides: Vec<hexa::Override> = std::fs::read_to_string(&set_file)
             .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
             .unwrap_or_default();
-        let loaded = hexa::load(&src, &overrides);
+        // Through the configuration, as `hexa check --set` does: an override's error is shown
+        // on the command line, where its value came from.
+        let request = Request {
+            automaton: &src,
+            set: &overrides,
+            ..Request::default()
+        };
+        let config = Config::resolve(&request).unwrap();
         let name = format!("tests/ui/{}", case.file_name().unwrap().to_str().unwrap());
-        let human = hexa::diag::render_human(&loaded.diagnostics, &name, &src, false);
-        let human = format!("{human}exit: {:?}\n", loaded.outcome(false));
-        let json = hexa::diag::render_json(&loaded.diagnostics, &name, &src);
+        let sources = Sources {
+            automaton: (&name, &src),
+            scenario: None,
+        };
+        let diagnostics = &config.loaded.diagnostics;
+        let human = sources.render(&config, diagnostics, Render::Human { color: false }, |_| {
+            true
+        });
+        let human = format!("{human}exit: {:?}\n", config.outcome(false));
+        let json = sources.render(&config, diagnostics, Render::Json, |_| true);
         for (ext, actual) in [("stderr", human), ("jsonl", json)] {
             let path = case.with_extension(ext);
             if bless {
@@ -157,7 +172,13 @@ fn front_ui_cases_cover_every_code() {
         let overrides: Vec<hexa::Override> = std::fs::read_to_string(p.with_extension("set"))
             .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
             .unwrap_or_default();
-        let loaded = hexa::load(&src, &overrides);
+        let request = Request {
+            automaton: &src,
+            set: &overrides,
+            ..Request::default()
+        };
+        let config = Config::resolve(&request).unwrap();
+        let loaded = &config.loaded;
         let stem = p.file_stem().unwrap().to_str().unwrap();
         if ["_clean", "_default", "_free", "_override"]
             .iter()
@@ -171,6 +192,7 @@ fn front_ui_cases_cover_every_code() {
             clean_ok += 1;
         }
         seen.extend(loaded.diagnostics.iter().map(|d| d.code));
+        seen.extend(config.problems.iter().map(|l| l.diagnostic.code));
     }
     for code in [
         "syntax",

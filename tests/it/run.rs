@@ -2,28 +2,35 @@
 //! `hexa run` command's files.
 
 use super::exec::model_of;
-use hexa::exec::{End, Event, Observer, Record};
+use hexa::config::{Config, Request};
+use hexa::exec::{End, Event, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions};
 use hexa::sema::model::Model;
-use hexa::sim::{run_scenario, scenario_options, PlantState};
-use hexa::world::scenario::Scenario;
+use hexa::sim::{run_scenario, PlantState};
 use std::process::Command;
 
 fn root(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn scenario(name: &str) -> Scenario {
+/// The configuration of navigation.ha on an example scenario, as `hexa run` resolves it.
+fn config(name: &str) -> Config {
     let text = std::fs::read_to_string(root(&format!("examples/scenarios/{name}.toml"))).unwrap();
-    Scenario::from_toml(&text).unwrap()
-}
-
-fn navigation(s: &Scenario) -> Model {
     let src = std::fs::read_to_string(root("automata/navigation.ha")).unwrap();
-    let overrides = hexa::sim::scenario_overrides(s);
-    let loaded = hexa::load(&src, &overrides);
-    assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
-    loaded.model.unwrap()
+    let config = Config::resolve(&Request {
+        automaton: &src,
+        scenario: Some(&text),
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    assert!(
+        !config.loaded.has_errors(),
+        "{:?}",
+        config.loaded.diagnostics
+    );
+    assert!(config.problems.is_empty(), "{:?}", config.problems);
+    config
 }
 
 /// Checks the hexapod's invariants at every row and keeps the behaviour sequence.
@@ -95,15 +102,16 @@ impl Observer<PlantState> for Watch {
 }
 
 fn run(name: &str) -> (Watch, hexa::exec::Summary) {
-    let s = scenario(name);
-    let model = navigation(&s);
+    let config = config(name);
+    let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
     assert_eq!(
         model.inputs[0].name, "p",
         "the watch reads `p` from the first slots"
     );
-    let code = compile(&model, CompileOptions::default());
-    let mut watch = Watch::new(&model, s.robot.reference_offset);
-    let (_, summary) = run_scenario(&model, &code, &s, scenario_options(&s), &mut watch).unwrap();
+    let code = compile(model, CompileOptions::default());
+    let mut watch = Watch::new(model, s.robot.reference_offset);
+    let options = config.options(Options::default()).unwrap();
+    let (_, summary) = run_scenario(model, &code, s, options, &mut watch).unwrap();
     (watch, summary)
 }
 

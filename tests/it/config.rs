@@ -1,0 +1,383 @@
+//! A run's configuration, resolved once (`hexa::config`): which scenario, `dt`, the time limit
+//! and the parameter overrides, each with where it came from; and the commands that use it
+//! (`hexa run`, `hexa check --scenario --dt`).
+
+use hexa::config::{Config, ConfigError, Origin, Place, Request};
+use hexa::sema::model::{Model, Value};
+use std::process::{Command, Output};
+
+fn hexa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run hexa")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn text(path: &str) -> String {
+    std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+fn param(model: &Model, name: &str) -> Value {
+    model.params.iter().find(|p| p.name == name).unwrap().value
+}
+
+/// A robot automaton whose own `v0` breaks its `require`; Table 2's (sim1's) `v0 = 0.05` keeps it.
+const FAST: &str = "automaton fast\nparam v0 = 0.9\nrequire v0 <= 0.06, \"too fast\"\ninput p: vec2 from robot.reference\noutput velocity: vec2 to robot.reference_velocity\nbehaviour go { velocity = [0, v0] }\ninitial go\n";
+
+#[test]
+fn the_embedded_scenario_sets_its_params_dt_and_duration_with_their_lines() {
+    let config = Config::resolve(&Request {
+        automaton: FAST,
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    let s = config.scenario.as_ref().unwrap();
+    assert!(s.embedded && s.scenario.name == "sim1");
+    let model = config.model().expect("sim1's v0 = 0.05 meets the require");
+    assert_eq!(param(model, "v0"), Value::Real(0.05));
+    let v0 = config.params.iter().find(|p| p.name == "v0").unwrap();
+    let sim1 = text("examples/scenarios/sim1.toml");
+    let line = sim1.lines().position(|l| l.starts_with("v0 =")).unwrap() + 1;
+    assert!(
+        matches!(v0.origin, Origin::Scenario { line: l, column: 1, .. } if l == line),
+        "{:?}",
+        v0.origin
+    );
+    assert!(matches!(config.dt.origin, Origin::Scenario { .. }));
+    assert_eq!((config.dt.value, config.until.value), (0.01, 60.0));
+    // `hexa check` without `--scenario` checks the file's own values.
+    let own = Config::resolve(&Request {
+        automaton: FAST,
+        ..Request::default()
+    })
+    .unwrap();
+    assert!(own.scenario.is_none() && own.loaded.has_errors());
+    assert_eq!(own.dt.origin, Origin::Default);
+}
+
+#[test]
+fn the_command_line_wins_over_the_scenario_and_says_so() {
+    let set = ["v0=0.02".parse().unwrap()];
+    let sim2 = text("examples/scenarios/sim2.toml");
+    let config = Config::resolve(&Request {
+        automaton: &text("automata/navigation.ha"),
+        scenario: Some(&sim2),
+        default_world: true,
+        dt_s: Some(0.005),
+        until_s: None,
+        set: &set,
+    })
+    .unwrap();
+    let model = config.model().unwrap();
+    assert_eq!(param(model, "v0"), Value::Real(0.02));
+    assert_eq!(param(model, "c"), Value::Real(0.4), "sim2's c");
+    let origin = |name: &str| {
+        &config
+            .params
+            .iter()
+            .find(|p| p.name == name)
+            .unwrap()
+            .origin
+    };
+    assert_eq!(origin("v0"), &Origin::CommandLine("--set v0=0.02".into()));
+    assert!(matches!(origin("c"), Origin::Scenario { .. }));
+    assert_eq!(config.params.iter().filter(|p| p.name == "v0").count(), 1);
+    assert_eq!(config.dt.value, 0.005);
+    assert_eq!(config.dt.origin, Origin::CommandLine("--dt".into()));
+    assert_eq!(config.until.value, 150.0, "sim2's duration");
+    let options = config.options(hexa::exec::Options::default()).unwrap();
+    assert_eq!((options.dt_s, options.until_s), (0.005, 150.0));
+}
+
+#[test]
+fn a_scenario_param_the_automaton_does_not_declare_is_a_warning_at_its_line() {
+    // sim1 sets `lambda`; hard_switch has none. The run goes on in sim1 with the rest.
+    let config = Config::resolve(&Request {
+        automaton: &text("automata/hard_switch.ha"),
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    assert!(config.model().is_some());
+    assert_eq!(config.problems.len(), 1, "{:?}", config.problems);
+    let p = &config.problems[0];
+    assert_eq!(p.place, Place::Scenario);
+    assert!(!p.diagnostic.is_error());
+    assert!(
+        p.diagnostic.message.contains("`lambda`"),
+        "{:?}",
+        p.diagnostic
+    );
+    assert!(config.params.iter().all(|p| p.name != "lambda"));
+    assert!(config.params.iter().any(|p| p.name == "v0"));
+    assert_eq!(config.outcome(false), hexa::Outcome::Clean);
+    assert_eq!(config.outcome(true), hexa::Outcome::Findings);
+}
+
+#[test]
+fn an_override_that_cannot_apply_is_an_error_where_its_value_came_from() {
+    let set = ["lambda=[1, 2]".parse().unwrap(), "nope=1".parse().unwrap()];
+    let scenario = "name = \"s\"\ngoal = [0, 1]\n\n[params]\nv0 = [1, 2]\nzeta = 5\n";
+    let config = Config::resolve(&Request {
+        automaton: &text("automata/navigation.ha"),
+        scenario: Some(scenario),
+        set: &set,
+        ..Request::default()
+    })
+    .unwrap();
+    assert!(config.model().is_none());
+    assert_eq!(config.outcome(false), hexa::Outcome::Malformed);
+    let places: Vec<&Place> = config.problems.iter().map(|l| &l.place).collect();
+    assert_eq!(
+        places,
+        [
+            &Place::Scenario,
+            &Place::CommandLine("--set lambda=[1, 2]".into()),
+            &Place::CommandLine("--set nope=1".into()),
+        ]
+    );
+    let d = &config.problems[0].diagnostic;
+    assert_eq!(
+        &scenario[d.span.start as usize..d.span.end as usize],
+        "v0 = [1, 2]"
+    );
+    assert!(
+        d.message.contains("`params.v0`") && d.message.contains("`real`"),
+        "{d:?}"
+    );
+    let d = &config.problems[2].diagnostic;
+    assert!(d.message.contains("no parameter `nope`"), "{d:?}");
+    assert!(config.problems.iter().all(|l| l.diagnostic.is_error()));
+}
+
+#[test]
+fn a_broken_scenario_or_setting_is_an_error_with_its_origin() {
+    let nav = text("automata/navigation.ha");
+    let e = Config::resolve(&Request {
+        automaton: &nav,
+        scenario: Some("name = 3\n"),
+        ..Request::default()
+    })
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ConfigError::Scenario {
+                embedded: false,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    let e = Config::resolve(&Request {
+        automaton: &nav,
+        dt_s: Some(-1.0),
+        ..Request::default()
+    })
+    .unwrap_err();
+    let ConfigError::Setting { name, origin, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!((*name, origin), ("dt", &Origin::CommandLine("--dt".into())));
+}
+
+#[test]
+fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
+    // Before, the embedded scenario's `[params]` were never applied: hard_switch ran (and
+    // chattered, exit 1) without `--scenario`, and was refused (exit 2) with sim1.toml given.
+    let embedded = hexa(&["run", "automata/hard_switch.ha", "--format", "json"]);
+    let given = hexa(&[
+        "run",
+        "automata/hard_switch.ha",
+        "--format",
+        "json",
+        "--scenario",
+        "examples/scenarios/sim1.toml",
+    ]);
+    assert_eq!(embedded.status.code(), Some(1), "{}", stderr(&embedded));
+    assert_eq!(given.status.code(), Some(1), "{}", stderr(&given));
+    let summary = |o: &Output| {
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("wall_s");
+        v.as_object_mut().unwrap().remove("steps_per_s");
+        v
+    };
+    assert_eq!(summary(&embedded), summary(&given));
+    assert!(summary(&given)["end"]
+        .as_str()
+        .unwrap()
+        .starts_with("chattering"));
+    // Both warn that `lambda` is not used, at its line in the scenario.
+    let line = text("examples/scenarios/sim1.toml")
+        .lines()
+        .position(|l| l.starts_with("lambda"))
+        .unwrap()
+        + 1;
+    for (out, file) in [
+        (&embedded, "examples/scenarios/sim1.toml (embedded)"),
+        (&given, "examples/scenarios/sim1.toml"),
+    ] {
+        let err = stderr(out);
+        assert!(
+            err.contains(&format!("{file}:{line}:1")) && err.contains("warning[override]"),
+            "{err}"
+        );
+        assert!(!err.contains("--set"), "{err}");
+    }
+    // The robot automaton whose own v0 breaks its require runs with sim1's.
+    let dir = super::cli::scratch("config-fast");
+    let fast = dir.join("fast.ha");
+    std::fs::write(&fast, FAST).unwrap();
+    let out = hexa(&["run", fast.to_str().unwrap(), "--quiet", "--until", "1"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_unknown_set_is_an_error_on_the_command_line_and_a_bad_scenario_param_at_its_line() {
+    let dir = super::cli::scratch("config-errors");
+    let csv = dir.join("nav.csv");
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "name = \"bad\"\ngoal = [0, 1]\n\n[params]\nv0 = [1, 2]\n",
+    )
+    .unwrap();
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--set",
+        "lamda=1",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`--set lamda=1`: `navigation` has no parameter `lamda`")
+            && err.contains("command line:1:7")
+            && err.contains("did you mean `lambda`?"),
+        "{err}"
+    );
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--scenario",
+        bad.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.toml:5:1") && err.contains("`params.v0` gives a `vec2`"),
+        "{err}"
+    );
+    // Nothing is written for a run whose configuration is not valid.
+    assert!(!csv.exists());
+    assert_eq!(super::cli::names_in(&dir), ["bad.toml"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_step_too_long_for_the_gait_is_shown_where_it_was_set() {
+    let dir = super::cli::scratch("config-dt");
+    let slow = dir.join("slow.toml");
+    std::fs::write(&slow, "name = \"slow\"\ngoal = [0, 1]\ndt = 0.9\n").unwrap();
+    let out = hexa(&["run", "automata/navigation.ha", "--dt", "0.9"]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--dt 0.9") && err.contains("gait"), "{err}");
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--scenario",
+        slow.to_str().unwrap(),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("slow.toml:3:6") && err.contains("gait"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
+    let dir = super::cli::scratch("config-check");
+    let slow = dir.join("slow.toml");
+    std::fs::write(
+        &slow,
+        "name = \"slow\"\ngoal = [0, 1]\n\n[params]\nv0 = 0.01\nlambda = 1\nkappa = 2\n",
+    )
+    .unwrap();
+    let slow = slow.to_str().unwrap();
+    // The file's own values are clean; the scenario's v0 breaks the require.
+    assert_eq!(
+        hexa(&["check", "automata/navigation.ha"]).status.code(),
+        Some(0)
+    );
+    let out = hexa(&["check", "automata/navigation.ha", "--scenario", slow]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("error[require]") && err.contains("v0 = 0.01"),
+        "{err}"
+    );
+    assert!(
+        err.contains("warning[override]")
+            && err.contains("slow.toml:7:1")
+            && err.contains("`kappa`"),
+        "{err}"
+    );
+    // `--set` wins over the scenario.
+    let out = hexa(&[
+        "check",
+        "automata/navigation.ha",
+        "--scenario",
+        slow,
+        "--set",
+        "v0=0.05",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // JSON: the warning names the scenario file and its line.
+    let out = hexa(&[
+        "check",
+        "automata/navigation.ha",
+        "--scenario",
+        slow,
+        "--set",
+        "v0=0.05",
+        "--format",
+        "json",
+    ]);
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert_eq!(lines[0]["file"], slow);
+    assert_eq!(
+        (lines[0]["line"].as_u64(), lines[0]["severity"].as_str()),
+        (Some(7), Some("warning"))
+    );
+    // `--dt` is the checker's step: a long one can jump over navigation.ha's fat guard.
+    let out = hexa(&["check", "automata/navigation.ha", "--dt", "1"]);
+    assert!(
+        stderr(&out).contains("warning[thin-fat-guard]"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!stderr(&hexa(&["check", "automata/navigation.ha"])).contains("thin-fat-guard"));
+    let out = hexa(&["check", "automata/navigation.ha", "--dt", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("--dt must be"), "{}", stderr(&out));
+    std::fs::remove_dir_all(&dir).ok();
+}
