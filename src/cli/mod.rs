@@ -1,13 +1,17 @@
-//! The command-line interface: one module per subcommand, each handing the work to the library.
-//! Only this part of hexa prints, reads files and decides exit codes.
+//! The command-line interface: one module per subcommand, each handing the work to the library,
+//! and one per file a run writes (`trace`, `events`, through `output`) and its summary (`report`);
+//! here, what they share. Only this part of hexa prints, reads files and decides exit codes.
 
 pub mod analysis;
 pub mod check;
+pub mod events;
 pub mod gait;
 pub mod graph;
 pub mod leg;
 pub mod output;
+pub mod report;
 pub mod run;
+pub mod trace;
 
 use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use hexa::diag::Diagnostic;

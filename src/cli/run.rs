@@ -1,21 +1,27 @@
-//! `hexa run`: load, check and compile an automaton, run it (on its own, or driving the hexapod in
-//! a scenario's world), write the trace, the events and the plots as the run goes, and print a
-//! summary.
+//! `hexa run`: resolve the run's configuration (`hexa::config`), compile the automaton, run it
+//! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
+//! is the command line's part: the arguments, the order of things, the files (each written by
+//! its module: `trace`, `events`, `output`) and the progress bar; the run's statistics are the
+//! library's (`hexa::sim::stats`), its summary's words `report`'s.
 
-use super::output::{Buffer, Output};
+use super::events::Events;
+use super::output::Output;
+use super::report::{self, Findings};
+use super::trace::{self, Trace};
 use super::{color, eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use hexa::config::{Config, Origin, Render, Request, Sources};
 use hexa::exec::{
-    Command, DetectorAction, End, Event, Executor, NoPlant, Observer, OptionError, Options, Record,
-    Summary, MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT,
+    DetectorAction, End, Event, Executor, NoPlant, Observer, OptionError, Options, Record, Summary,
+    MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT,
 };
-use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::plot::{self, BehaviourPath, SeriesPlot, TrajectoryPlot};
+use hexa::ir::{compile, CompileOptions};
+use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
+use hexa::sim::stats::{StatsObserver, Tracks};
 use hexa::sim::{PlantState, RobotPlant, StartError};
-use hexa::syntax::ast::Type;
+use hexa::world::scenario::Scenario;
 use hexa::Override;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -234,27 +240,24 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
 
     // The run starts (plant, initial state) before any file is created: a run that cannot start
     // leaves nothing behind.
-    let (mut obs, summary) = match config.robot_scenario() {
+    let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
             let (plant, state) = match hexa::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
-            let view = RobotView {
-                safety_radius: param(model, "d_o").unwrap_or(0.0),
-                obstacles: s.obstacle_points(),
-                start: [s.robot.start.x, s.robot.start.y],
-                goal: s.goal_global,
-                title: format!("{} on {}", model.name, s.name),
-            };
             install_interrupt_handler()?;
-            let mut obs = RunObserver::new(&args, model, &code, &src, until, Some(view))?;
-            let summary = ex.run(&mut RobotObs {
-                inner: &mut obs,
+            let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
+            let mut stats = StatsObserver::new(&plant);
+            let mut tracks = Tracks::new(&plant, obs.plot.is_some(), obs.series.is_some());
+            let mut rows = RobotRows {
+                obs: &mut obs,
                 plant: &plant,
-            });
-            (obs, summary)
+            };
+            let summary = ex.run(&mut (&mut rows, (&mut stats, &mut tracks)));
+            obs.draw(model, s, &tracks);
+            (summary, obs, Some(stats.stats))
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
@@ -265,32 +268,42 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 )?;
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::new(&args, model, &code, &src, until, None)?;
+            let mut obs = RunObserver::create(&args, model, &code, &src, until, false)?;
             let summary = ex.run(&mut obs);
-            (obs, summary)
+            (summary, obs, None)
         }
     };
     let wall_s = obs.started.elapsed().as_secs_f64();
     let interrupted = summary.end == End::Interrupted;
-    let kept = obs.finish(&summary, interrupted)?;
+    let written = obs.finish(&summary, interrupted);
     let exit = match summary.end {
         End::TimeLimit | End::AtRest(_) => Exit::Ok,
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = obs.report(&summary, wall_s);
+    let report = report::report(model, &summary, stats.as_ref(), &obs.findings.found, wall_s);
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,
     }
-    if interrupted && !kept.is_empty() {
-        let names: Vec<String> = kept.iter().map(|p| format!("`{}`", p.display())).collect();
-        eoutln!(
-            "note: interrupted; the files are kept as {}",
-            names.join(", ")
-        )?;
+    match written {
+        Ok(kept) => {
+            if interrupted && !kept.is_empty() {
+                let names: Vec<String> =
+                    kept.iter().map(|p| format!("`{}`", p.display())).collect();
+                eoutln!(
+                    "note: interrupted; the files are kept as {}",
+                    names.join(", ")
+                )?;
+            }
+            Ok(exit)
+        }
+        // The run ended, but the files it was to leave are not whole: a run that failed.
+        Err(e) => {
+            eoutln!("error: {e:#}")?;
+            Ok(exit.max(Exit::Findings))
+        }
     }
-    Ok(exit)
 }
 
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its
@@ -325,52 +338,22 @@ fn param(model: &Model, name: &str) -> Option<f64> {
         })
 }
 
-/// What a robot run draws and reports besides the trace.
-struct RobotView {
-    safety_radius: f64,
-    obstacles: Vec<[f64; 2]>,
-    start: [f64; 2],
-    goal: [f64; 2],
-    title: String,
-}
+/// The buffered text that makes the files be written at the next row boundary, bytes.
+const SYNC_BYTES: usize = 64 * 1024;
+/// The longest the files lag the run, checked every 64 rows.
+const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
-/// Statistics gathered from the robot rows.
-#[derive(Default)]
-struct RobotStats {
-    path_length_m: f64,
-    last_cog: Option<[f64; 2]>,
-    closest_reference_m: f64,
-    closest_cog_m: f64,
-    lowest_margin_m: f64,
-    fastest_joint: (f64, usize, usize, f64),
-    limited_steps: u64,
-    cog: BehaviourPath,
-    reference: BehaviourPath,
-    time: Vec<f64>,
-    v: Vec<f64>,
-    omega: Vec<f64>,
-    goal_distance: Vec<f64>,
-    transitions: Vec<([f64; 2], String)>,
-    last_reference: [f64; 2],
-    /// The reference point's distance to the goal at the last row, m.
-    last_goal_distance_m: Option<f64>,
-}
-
+/// The command line's observer of a run: the files as they are written, the detectors'
+/// findings, the progress bar, and whether a signal asked the run to stop.
 struct RunObserver<'a> {
-    model: &'a Model,
-    code: &'a Compiled,
-    src: &'a str,
-    trace: Option<Output>,
-    /// Formats the trace's rows into its buffer, a whole row at a time.
-    csv: Option<csv::Writer<Buffer>>,
-    events: Option<Output>,
+    trace: Option<Trace<'a>>,
+    events: Option<Events<'a>>,
     /// The plots (robot runs only), created with the other files and drawn at the end.
     plot: Option<Output>,
-    plot_series: Option<Output>,
-    header_written: bool,
+    series: Option<Output>,
+    /// The first error writing a file: the run goes on, and its files are kept as `FILE.partial`.
     io_error: Option<String>,
-    robot: Option<RobotView>,
-    stats: RobotStats,
+    findings: Findings<'a>,
     progress: Option<indicatif::ProgressBar>,
     progress_allowed: bool,
     started: Instant,
@@ -378,27 +361,20 @@ struct RunObserver<'a> {
     synced: Instant,
     until_s: f64,
     records: u64,
-    row: Vec<String>,
-    findings: Vec<String>,
 }
 
-/// The buffered text that makes the files be written at the next row boundary, bytes.
-const SYNC_BYTES: usize = 64 * 1024;
-/// The longest the files lag the run, checked every 64 rows.
-const SYNC_INTERVAL: Duration = Duration::from_secs(1);
-
 impl<'a> RunObserver<'a> {
-    /// Creates the output files (as `FILE.PID.partial`, see `cli::output`); the plots only for
-    /// a robot run.
-    fn new(
+    /// Creates the output files (as `FILE.PID.partial`, see `cli::output`), all or none; the
+    /// plots only for a robot run.
+    fn create(
         args: &RunArgs,
         model: &'a Model,
-        code: &'a Compiled,
+        code: &'a hexa::ir::Compiled,
         src: &'a str,
         until_s: f64,
-        robot: Option<RobotView>,
+        robot: bool,
     ) -> anyhow::Result<Self> {
-        let drawn = |p: &Option<PathBuf>| robot.as_ref().and(p.clone());
+        let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
         let paths = [
             args.out.clone(),
             args.events.clone(),
@@ -418,114 +394,54 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
-        let trace = next();
+        let columns = if robot {
+            trace::robot_columns()
+        } else {
+            Vec::new()
+        };
         Ok(RunObserver {
-            model,
-            code,
-            src,
-            csv: trace.as_ref().map(|t| csv::Writer::from_writer(t.buffer())),
-            trace,
-            events: next(),
+            trace: next().map(|f| Trace::new(f, model, code, columns)),
+            events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
-            plot_series: next(),
-            header_written: false,
+            series: next(),
             io_error: None,
-            robot,
-            stats: RobotStats {
-                closest_reference_m: f64::INFINITY,
-                closest_cog_m: f64::INFINITY,
-                lowest_margin_m: f64::INFINITY,
-                ..RobotStats::default()
-            },
+            findings: Findings::new(model),
             progress: None,
             progress_allowed: !args.quiet && std::io::stderr().is_terminal(),
             started: Instant::now(),
             synced: Instant::now(),
             until_s,
             records: 0,
-            row: Vec::new(),
-            findings: Vec::new(),
         })
     }
 
-    /// Between records the buffers hold whole rows and events. They go to the files when
-    /// they have grown or a second has passed, the events first, so that the events on disk are
-    /// never behind the trace.
-    fn row_done(&mut self) {
-        let pending = self.trace.as_ref().map_or(0, Output::pending)
-            + self.events.as_ref().map_or(0, Output::pending);
-        if pending >= SYNC_BYTES
-            || (self.records % 64 == 0 && self.synced.elapsed() >= SYNC_INTERVAL)
-        {
-            self.sync();
-        }
+    fn failed(&mut self, e: impl std::fmt::Display) {
+        self.io_error.get_or_insert(e.to_string());
     }
 
     /// Writes the buffered events, then the buffered rows, to their files.
     fn sync(&mut self) {
         self.synced = Instant::now();
-        if let Some(e) = &mut self.events {
-            if let Err(err) = e.sync() {
-                self.io_error.get_or_insert(err.to_string());
-            }
-        }
-        if let Some(t) = &mut self.trace {
-            if let Err(err) = t.sync() {
-                self.io_error.get_or_insert(err.to_string());
+        let events = self.events.as_mut().map(|e| e.output().sync());
+        let trace = self.trace.as_mut().map(|t| t.output().sync());
+        for result in [events, trace].into_iter().flatten() {
+            if let Err(e) = result {
+                self.failed(e);
             }
         }
     }
 
-    fn var_columns(&self) -> Vec<String> {
-        let mut cols = Vec::new();
-        for v in &self.model.vars {
-            match v.ty {
-                Type::Vec2 => {
-                    cols.push(format!("{}.x", v.name));
-                    cols.push(format!("{}.y", v.name));
-                }
-                _ => cols.push(v.name.clone()),
-            }
-        }
-        cols
-    }
-
-    fn push_vars(&mut self, frame: &[f64]) {
-        for (i, v) in self.model.vars.iter().enumerate() {
-            let s = self.code.layout.var[i] as usize;
-            let w = if v.ty == Type::Vec2 { 2 } else { 1 };
-            for k in 0..w {
-                self.row.push(fmt(frame[s + k]));
-            }
-        }
-    }
-
-    fn write_row(&mut self, header: impl FnOnce(&Self) -> Vec<String>) {
-        if self.io_error.is_some() {
-            return;
-        }
-        if self.csv.is_none() {
-            return;
-        }
-        if !self.header_written {
-            self.header_written = true;
-            let h = header(self);
-            let csv = self.csv.as_mut().unwrap();
-            if let Err(e) = csv.write_record(&h) {
-                self.io_error = Some(e.to_string());
-            }
-        }
-        let csv = self.csv.as_mut().unwrap();
-        // The flush moves the whole row into the output's buffer; no file is written.
-        if let Err(e) = csv.write_record(&self.row).and_then(|()| Ok(csv.flush()?)) {
-            self.io_error = Some(e.to_string());
-        }
-    }
-
-    /// At the start of a record (the buffers end in a whole row): syncs when due, and moves the
-    /// progress bar.
+    /// At the start of a record (the buffers end in a whole row and event): the buffers go to
+    /// the files when they have grown or a second has passed, the events first, so that the
+    /// events on disk are never behind the trace; and the progress bar moves.
     fn tick(&mut self, t_s: f64) {
-        self.row_done();
+        let pending = self.trace.as_mut().map_or(0, |t| t.output().pending())
+            + self.events.as_mut().map_or(0, |e| e.output().pending());
+        if pending >= SYNC_BYTES
+            || (self.records % 64 == 0 && self.synced.elapsed() >= SYNC_INTERVAL)
+        {
+            self.sync();
+        }
         self.records += 1;
         if self.records % 64 != 0 {
             return;
@@ -548,310 +464,116 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    fn write_event(&mut self, value: serde_json::Value) {
-        if let Some(w) = &mut self.events {
-            let mut line = value.to_string();
-            line.push('\n');
-            w.push(line.as_bytes());
-            if w.pending() >= SYNC_BYTES {
-                if let Err(e) = w.sync() {
-                    self.io_error.get_or_insert(e.to_string());
-                }
-            }
+    /// A row of the trace, with the plant's columns that `plant` pushes.
+    fn row<S>(&mut self, r: &Record<'_, S>, plant: impl FnOnce(&mut Vec<String>)) {
+        self.tick(r.t_s);
+        if self.io_error.is_some() {
+            return;
+        }
+        if let Some(Err(e)) = self.trace.as_mut().map(|t| t.row(r, plant)) {
+            self.failed(e);
         }
     }
 
     fn on_event(&mut self, e: &Event) {
-        let m = self.model;
-        let bname = |b: hexa::sema::model::BehaviourId| m.behaviours[b.index()].name.clone();
-        let value = match e {
-            Event::Transition(tr) => {
-                let guard = &m.edges[tr.edge.index()].guard;
-                let text = self.src.get(guard.span.range()).unwrap_or("").to_string();
-                if self.robot.is_some() && self.plot.is_some() {
-                    let label = format!("{} -> {}", bname(tr.from), bname(tr.to));
-                    self.stats
-                        .transitions
-                        .push((self.stats.last_reference, label));
+        Observer::<()>::event(&mut self.findings, e);
+        if let Some(events) = &mut self.events {
+            events.event(e);
+            if events.output().pending() >= SYNC_BYTES {
+                if let Err(err) = events.output().sync() {
+                    self.failed(err);
                 }
-                serde_json::json!({"t": tr.t_s, "event": "transition", "edge": m.edge_label(tr.edge),
-                    "from": bname(tr.from), "to": bname(tr.to), "guard": text})
             }
-            Event::Chattering(f) => {
-                self.findings.push(f.describe(m));
-                serde_json::json!({"t": f.first_t_s, "event": "chattering", "message": f.describe(m),
-                    "behaviours": f.behaviours.iter().map(|b| bname(*b)).collect::<Vec<_>>(),
-                    "edges": f.edges.iter().map(|e| m.edge_label(*e)).collect::<Vec<_>>(),
-                    "count": f.count, "rate_per_s": finite(f.rate_per_s)})
-            }
-            Event::Zeno(z) => {
-                self.findings.push(z.describe(m));
-                serde_json::json!({"t": z.last_t_s, "event": "zeno", "message": z.describe(m),
-                    "accumulation_t": z.accumulation_t_s, "ratio": z.ratio, "events": z.events})
-            }
-            Event::OutOfRange { t_s, name, value } => {
-                let msg = format!(
-                    "`{name}` = {} left its declared range at t = {t_s:.6} s",
-                    hexa::exec::fmt_value(value)
-                );
-                self.findings.push(format!("warning: {msg}"));
-                serde_json::json!({"t": t_s, "event": "out-of-range", "name": name, "message": msg})
-            }
-        };
-        self.write_event(value);
+        }
     }
 
-    /// Writes the end event and the plots, and puts every file in place, or, for an interrupted
-    /// run, keeps them as `FILE.partial`. Returns the paths the files now have.
+    /// Draws the plots asked for, from the run's tracks.
+    fn draw(&mut self, model: &Model, s: &Scenario, tracks: &Tracks<'_>) {
+        let title = format!("{} on {}", model.name, s.name);
+        let name = |b: hexa::sema::model::BehaviourId| &model.behaviours[b.index()].name;
+        if let Some(f) = &mut self.plot {
+            let svg = plot::trajectory_svg(&TrajectoryPlot {
+                title: title.clone(),
+                behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+                cog_path: tracks.cog.clone(),
+                reference_path: tracks.reference.clone(),
+                obstacles_global: s.obstacle_points(),
+                safety_radius: param(model, "d_o").unwrap_or(0.0),
+                start_global: [s.robot.start.x, s.robot.start.y],
+                goal_global: s.goal_global,
+                transitions: tracks
+                    .transitions
+                    .iter()
+                    .map(|t| {
+                        (
+                            t.reference_global,
+                            format!("{} -> {}", name(t.from), name(t.to)),
+                        )
+                    })
+                    .collect(),
+            });
+            f.push(svg.as_bytes());
+        }
+        if let Some(f) = &mut self.series {
+            let svg = plot::series_svg(&SeriesPlot {
+                title: &title,
+                time: &tracks.time_s,
+                speed: &tracks.v_mps,
+                angular_velocity: &tracks.omega_radps,
+                goal_distance: &tracks.goal_distance_m,
+            });
+            f.push(svg.as_bytes());
+        }
+    }
+
+    /// Writes the end event and puts every file in place, or, for an interrupted run, keeps
+    /// them as `FILE.partial`. Returns the paths the files now have; an error when a file could
+    /// not be written whole (the files are then kept as `FILE.partial`).
     fn finish(&mut self, summary: &Summary, interrupted: bool) -> anyhow::Result<Vec<PathBuf>> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
         }
-        let end = match &summary.end {
-            End::Error(e) => serde_json::json!({"t": e.t_s(), "event": "error", "code": e.code(),
-                "message": e.message(self.model)}),
-            other => {
-                serde_json::json!({"t": summary.t_end_s, "event": "end", "reason": end_text(self.model, other)})
-            }
-        };
-        self.write_event(end);
+        if let Some(events) = &mut self.events {
+            events.end(summary);
+        }
         self.sync();
-        if let Some(e) = &self.io_error {
-            // The outputs, dropped, are kept as `FILE.partial`.
-            bail!("writing the run's files failed: {e}");
-        }
-        let mut files: Vec<Output> = Vec::new();
-        files.extend(self.events.take());
-        self.csv = None;
-        files.extend(self.trace.take());
-        if let Some(view) = &self.robot {
-            let behaviours: Vec<String> = self
-                .model
-                .behaviours
-                .iter()
-                .map(|b| b.name.clone())
-                .collect();
-            if let Some(mut f) = self.plot.take() {
-                let svg = plot::trajectory_svg(&TrajectoryPlot {
-                    title: view.title.clone(),
-                    behaviours: behaviours.clone(),
-                    cog_path: self.stats.cog.clone(),
-                    reference_path: self.stats.reference.clone(),
-                    obstacles_global: view.obstacles.clone(),
-                    safety_radius: view.safety_radius,
-                    start_global: view.start,
-                    goal_global: view.goal,
-                    transitions: self.stats.transitions.clone(),
-                });
-                f.push(svg.as_bytes());
-                files.push(f);
-            }
-            if let Some(mut f) = self.plot_series.take() {
-                let svg = plot::series_svg(&SeriesPlot {
-                    title: &view.title,
-                    time: &self.stats.time,
-                    speed: &self.stats.v,
-                    angular_velocity: &self.stats.omega,
-                    goal_distance: &self.stats.goal_distance,
-                });
-                f.push(svg.as_bytes());
-                files.push(f);
-            }
-        }
-        files
-            .into_iter()
-            .map(|f| {
-                if interrupted {
-                    f.keep_partial()
-                } else {
-                    f.commit()
-                }
-            })
-            .collect()
-    }
-
-    fn report(&self, s: &Summary, wall_s: f64) -> Report {
-        let m = self.model;
-        let seq = compress(m, &s.sequence);
-        let mut h = String::new();
-        let end = end_text(m, &s.end);
-        h.push_str(&format!("run of `{}`: {end}\n", m.name));
-        h.push_str(&format!(
-            "  simulated time   {:.3} s in {} steps\n",
-            s.t_end_s, s.steps
-        ));
-        h.push_str(&format!("  behaviours       {seq}\n"));
-        let mut switches = serde_json::Map::new();
-        for (i, n) in s.switches.iter().enumerate() {
-            if *n > 0 {
-                let label = m.edge_label(hexa::sema::model::EdgeId(i as u32));
-                h.push_str(&format!("  switches         {n:>6} × {label}\n"));
-                switches.insert(format!("{i}: {label}"), (*n).into());
-            }
-        }
-        let mut json = serde_json::json!({
-            "automaton": m.name, "end": end, "t_end": s.t_end_s, "steps": s.steps,
-            "sequence": seq, "switches": switches, "events": s.events,
-            "wall_s": wall_s, "steps_per_s": s.steps as f64 / wall_s.max(1e-9),
-            "findings": self.findings,
-        });
-        if let End::Error(e) = &s.end {
-            json["error"] = serde_json::json!({"code": e.code(), "message": e.message(m)});
-        }
-        if self.robot.is_some() {
-            let st = &self.stats;
-            let (rate, leg, joint, t) = st.fastest_joint;
-            let joint_name = ["α", "β", "γ"][joint.min(2)];
-            h.push_str(&format!(
-                "  path length      {:.3} m (CoG)\n",
-                st.path_length_m
-            ));
-            h.push_str(&format!(
-                "  closest approach {} (reference point), {} (CoG) to any obstacle\n",
-                metres(st.closest_reference_m),
-                metres(st.closest_cog_m)
-            ));
-            h.push_str(&format!(
-                "  lowest margin    {} (static stability)\n",
-                metres(st.lowest_margin_m)
-            ));
-            h.push_str(&format!(
-                "  fastest joint    {rate:.3} rad/s (leg {}, {joint_name}) at t = {t:.2} s\n",
-                leg + 1
-            ));
-            if st.limited_steps > 0 {
-                h.push_str(&format!(
-                    "  limited          {} steps had (v, ω) limited by the gait\n",
-                    st.limited_steps
-                ));
-            }
-            if let Some(d) = st.last_goal_distance_m {
-                h.push_str(&format!(
-                    "  goal distance    {d:.4} m at the end (reference point)\n"
-                ));
-            }
-            json["path_length_m"] = finite(st.path_length_m);
-            json["closest_reference_m"] = finite(st.closest_reference_m);
-            json["closest_cog_m"] = finite(st.closest_cog_m);
-            json["lowest_margin_m"] = finite(st.lowest_margin_m);
-            json["fastest_joint_radps"] = finite(rate);
-            json["goal_distance_m"] = finite(st.last_goal_distance_m.unwrap_or(f64::NAN));
-            json["limited_steps"] = st.limited_steps.into();
-        }
-        if self.findings.is_empty() {
-            h.push_str("  detectors        nothing found\n");
-        }
-        for f in &self.findings {
-            h.push_str(&format!("  detector         {f}\n"));
-        }
-        if let End::Error(e) = &s.end {
-            h.push_str(&format!("  error[{}]        {}\n", e.code(), e.message(m)));
-        }
-        h.push_str(&format!(
-            "  wall time        {:.3} s ({:.0} steps/s)\n",
-            wall_s,
-            s.steps as f64 / wall_s.max(1e-9)
-        ));
-        Report { human: h, json }
-    }
-}
-
-struct Report {
-    human: String,
-    json: serde_json::Value,
-}
-
-fn finite(x: f64) -> serde_json::Value {
-    if x.is_finite() {
-        x.into()
-    } else {
-        serde_json::Value::Null
-    }
-}
-
-fn metres(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4} m")
-    } else {
-        "none".into()
-    }
-}
-
-fn fmt(x: f64) -> String {
-    format!("{x}")
-}
-
-fn end_text(m: &Model, end: &End) -> String {
-    match end {
-        End::TimeLimit => "time limit".into(),
-        End::AtRest(b) => format!("arrived: at rest in `{}`", m.behaviours[b.index()].name),
-        End::Zeno(z) => format!(
-            "zeno: stopped at t = {:.6} s, accumulation at t ≈ {:.6} s",
-            z.last_t_s, z.accumulation_t_s
-        ),
-        End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
-        End::Interrupted => "interrupted".into(),
-        End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
-    }
-}
-
-/// The behaviour sequence with repeats folded (`a ×3 → (b → c) ×40 → d`) and, past 24 parts,
-/// its middle elided.
-fn compress(m: &Model, seq: &[(hexa::sema::model::BehaviourId, f64)]) -> String {
-    let names: Vec<&str> = seq
-        .iter()
-        .map(|(b, _)| m.behaviours[b.index()].name.as_str())
+        let files: Vec<Output> = [
+            self.events.take().map(Events::into_output),
+            self.trace.take().map(Trace::into_output),
+            self.plot.take(),
+            self.series.take(),
+        ]
+        .into_iter()
+        .flatten()
         .collect();
-    let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    'outer: while i < names.len() {
-        // The shortest period p (1 to 4) that repeats at least three times from here.
-        for p in 1..=4usize {
-            let mut reps = 1;
-            while i + (reps + 1) * p <= names.len()
-                && names[i + reps * p..i + (reps + 1) * p] == names[i..i + p]
-            {
-                reps += 1;
-            }
-            if reps >= 3 || (p == 1 && reps >= 2) {
-                let unit = names[i..i + p].join(" → ");
-                parts.push(if p == 1 {
-                    format!("{unit} ×{reps}")
-                } else {
-                    format!("({unit}) ×{reps}")
-                });
-                i += reps * p;
-                continue 'outer;
+        // A file that could not be written whole is kept as `FILE.partial`, with the others.
+        let keep = interrupted || self.io_error.is_some();
+        let placed: Vec<anyhow::Result<PathBuf>> = files
+            .into_iter()
+            .map(|f| if keep { f.keep_partial() } else { f.commit() })
+            .collect();
+        let mut problems: Vec<String> = self.io_error.take().into_iter().collect();
+        let mut kept = Vec::new();
+        for p in placed {
+            match p {
+                Ok(path) => kept.push(path),
+                Err(e) => problems.push(format!("{e:#}")),
             }
         }
-        parts.push(names[i].to_string());
-        i += 1;
+        if problems.is_empty() {
+            return Ok(kept);
+        }
+        let names: Vec<String> = kept.iter().map(|p| format!("`{}`", p.display())).collect();
+        if !names.is_empty() {
+            problems.push(format!("what was written is kept as {}", names.join(", ")));
+        }
+        bail!("writing the run's files failed: {}", problems.join("; "))
     }
-    if parts.len() > 24 {
-        let n = parts.len();
-        let mut short: Vec<String> = parts[..12].to_vec();
-        short.push(format!("… {} more …", n - 20));
-        short.extend_from_slice(&parts[n - 8..]);
-        parts = short;
-    }
-    parts.join(" → ")
 }
 
 impl Observer<()> for RunObserver<'_> {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.tick(r.t_s);
-        if self.trace.is_some() {
-            self.row.clear();
-            self.row.push(fmt(r.t_s));
-            self.row
-                .push(self.model.behaviours[r.behaviour.index()].name.clone());
-            self.push_vars(r.frame);
-            self.write_row(|me| {
-                let mut h = vec!["t".to_string(), "behaviour".to_string()];
-                h.extend(me.var_columns());
-                h
-            });
-        }
+        self.row(r, |_| {});
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
@@ -861,133 +583,21 @@ impl Observer<()> for RunObserver<'_> {
     }
 }
 
-/// The observer of a robot run: the same, with the plant at hand.
-struct RobotObs<'o, 'a> {
-    inner: &'o mut RunObserver<'a>,
-    plant: &'o RobotPlant,
+/// The command line's observer of a robot run: the same, with the plant's columns.
+struct RobotRows<'o, 'a, 'p> {
+    obs: &'o mut RunObserver<'a>,
+    plant: &'p RobotPlant,
 }
 
-impl Observer<PlantState> for RobotObs<'_, '_> {
+impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        let o = &mut *self.inner;
-        o.tick(r.t_s);
-        let st = r.plant;
-        let pose = st.robot.pose;
-        let cog = [pose.x_m, pose.y_m];
-        let reference = self.plant.reference_global(st);
-        let b = r.behaviour.index();
-        let s = &mut o.stats;
-        if let Some(last) = s.last_cog {
-            s.path_length_m += (cog[0] - last[0]).hypot(cog[1] - last[1]);
-        }
-        s.last_cog = Some(cog);
-        s.last_reference = reference;
-        if let Some(d) = self.plant.map.nearest_distance(reference) {
-            s.closest_reference_m = s.closest_reference_m.min(d);
-        }
-        if let Some(d) = self.plant.map.nearest_distance(cog) {
-            s.closest_cog_m = s.closest_cog_m.min(d);
-        }
-        s.lowest_margin_m = s.lowest_margin_m.min(st.robot.stability_margin_m);
-        for (leg, rates) in st.robot.joint_rates_radps.iter().enumerate() {
-            for j in 0..3 {
-                if rates[j].abs() > s.fastest_joint.0 {
-                    s.fastest_joint = (rates[j].abs(), leg, j, r.t_s);
-                }
-            }
-        }
-        if st.limited {
-            s.limited_steps += 1;
-        }
-        let g = self.plant.goal_global;
-        let goal_distance = (g[0] - reference[0]).hypot(g[1] - reference[1]);
-        s.last_goal_distance_m = Some(goal_distance);
-        // The paths and series are kept only for the plots asked for.
-        if o.plot.is_some() {
-            s.cog.points_global.push(cog);
-            s.cog.behaviour.push(b);
-            s.reference.points_global.push(reference);
-            s.reference.behaviour.push(b);
-        }
-        if o.plot_series.is_some() {
-            s.time.push(r.t_s);
-            s.v.push(st.v_mps);
-            s.omega.push(st.omega_radps);
-            s.goal_distance.push(goal_distance);
-        }
-        if o.trace.is_some() {
-            let velocity = command_velocity(&r.command);
-            o.row.clear();
-            o.row.push(fmt(r.t_s));
-            o.row.push(o.model.behaviours[b].name.clone());
-            for x in [
-                reference[0],
-                reference[1],
-                cog[0],
-                cog[1],
-                pose.theta_rad,
-                st.v_mps,
-                st.omega_radps,
-                velocity[0],
-                velocity[1],
-            ] {
-                o.row.push(fmt(x));
-            }
-            for leg in 0..6 {
-                let f = st.robot.feet_global[leg];
-                let q = st.robot.joints_rad[leg];
-                for x in [f.x, f.y, f.z] {
-                    o.row.push(fmt(x));
-                }
-                o.row.push(if st.robot.contacts[leg] {
-                    "1".into()
-                } else {
-                    "0".into()
-                });
-                for x in [q.x, q.y, q.z] {
-                    o.row.push(fmt(x));
-                }
-            }
-            o.row.push(fmt(st.robot.stability_margin_m));
-            o.push_vars(r.frame);
-            o.write_row(|me| {
-                let mut h: Vec<String> = [
-                    "t",
-                    "behaviour",
-                    "ref_x",
-                    "ref_y",
-                    "cog_x",
-                    "cog_y",
-                    "theta",
-                    "v",
-                    "omega",
-                    "ref_vx",
-                    "ref_vy",
-                ]
-                .iter()
-                .map(|s| s.to_string())
-                .collect();
-                for leg in 1..=6 {
-                    for c in [
-                        "foot_x", "foot_y", "foot_z", "contact", "alpha", "beta", "gamma",
-                    ] {
-                        h.push(format!("leg{leg}_{c}"));
-                    }
-                }
-                h.push("margin".into());
-                h.extend(me.var_columns());
-                h
-            });
-        }
+        let plant = self.plant;
+        self.obs.row(r, |row| trace::robot_values(plant, r, row));
     }
     fn event(&mut self, e: &Event) {
-        self.inner.on_event(e);
+        self.obs.on_event(e);
     }
     fn stop_requested(&mut self) -> bool {
-        self.inner.stop_requested()
+        Observer::<()>::stop_requested(self.obs)
     }
-}
-
-fn command_velocity(c: &Command) -> [f64; 2] {
-    c.reference_velocity.unwrap_or([0.0, 0.0])
 }

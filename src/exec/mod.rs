@@ -325,6 +325,53 @@ pub trait Observer<S> {
 pub struct Discard;
 impl<S> Observer<S> for Discard {}
 
+impl<S, O: Observer<S> + ?Sized> Observer<S> for &mut O {
+    fn record(&mut self, record: &Record<'_, S>) {
+        (**self).record(record);
+    }
+    fn event(&mut self, event: &Event) {
+        (**self).event(event);
+    }
+    fn stop_requested(&mut self) -> bool {
+        (**self).stop_requested()
+    }
+}
+
+/// Two observers of one run: each gets every record and event, in order; the run stops when
+/// either asks.
+impl<S, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
+    fn record(&mut self, record: &Record<'_, S>) {
+        self.0.record(record);
+        self.1.record(record);
+    }
+    fn event(&mut self, event: &Event) {
+        self.0.event(event);
+        self.1.event(event);
+    }
+    fn stop_requested(&mut self) -> bool {
+        // Both are asked: each may count the steps.
+        let a = self.0.stop_requested();
+        self.1.stop_requested() || a
+    }
+}
+
+/// An observer that may be absent.
+impl<S, O: Observer<S>> Observer<S> for Option<O> {
+    fn record(&mut self, record: &Record<'_, S>) {
+        if let Some(o) = self {
+            o.record(record);
+        }
+    }
+    fn event(&mut self, event: &Event) {
+        if let Some(o) = self {
+            o.event(event);
+        }
+    }
+    fn stop_requested(&mut self) -> bool {
+        self.as_mut().is_some_and(|o| o.stop_requested())
+    }
+}
+
 /// What a non-finite value is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Culprit {

@@ -569,3 +569,228 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
     check_trace_against_events(&trace, &events);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// How a case of the exit-code table is run.
+enum How {
+    /// The arguments, as they are.
+    Args(Vec<String>),
+    /// Writes to regular files beyond 512 bytes fail (RLIMIT_FSIZE, with SIGXFSZ ignored).
+    #[cfg(unix)]
+    SmallDisk(Vec<String>),
+    /// The long robot run, sent SIGINT once its trace is past t = 25 s.
+    #[cfg(unix)]
+    Interrupted,
+}
+
+#[test]
+fn every_row_of_the_readmes_exit_code_table_holds() {
+    // The table: code, then what it means.
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let table = readme.split("## Exit codes").nth(1).unwrap();
+    let rows: Vec<(i32, String)> = table
+        .lines()
+        .filter_map(|l| {
+            let cells: Vec<&str> = l.split('|').map(str::trim).collect();
+            let code = cells.get(1)?.parse().ok()?;
+            Some((code, cells.get(2)?.to_string()))
+        })
+        .collect();
+    assert!(rows.len() >= 4, "{rows:?}");
+
+    let dir = scratch("exit-table");
+    let write = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let later = write(
+        "later.ha",
+        "automaton later\nvar x: real = 1\nbehaviour a { der x = -1 }\nbehaviour b { der x = sqrt(x) }\ninitial a\na -> b when x < -0.5\n",
+    );
+    let at_start = write(
+        "start.ha",
+        "automaton start\nvar x: real = 0\nvar y: real = -1\nbehaviour a { der x = 1 }\ninitial a do x := ln(y)\n",
+    );
+    let broken = write("broken.toml", "name = \n");
+    let wrong = write(
+        "wrong.toml",
+        "name = \"w\"\ngoal = [0, 1]\n[params]\nv0 = [1, 2]\n",
+    );
+    let csv = dir.join("out.csv").to_str().unwrap().to_string();
+    let args = |a: &[&str]| How::Args(a.iter().map(|s| s.to_string()).collect());
+    let nav = "automata/navigation.ha";
+    // (the code, words of its row, how)
+    let mut cases: Vec<(i32, &str, How)> = vec![
+        (0, "no finding is an error", args(&["check", nav])),
+        (
+            0,
+            "no finding is an error",
+            args(&["check", "tests/ui/unused.ha"]),
+        ),
+        (0, "no finding is an error", args(&["graph", nav])),
+        (
+            0,
+            "time limit",
+            args(&["run", "automata/thermostat.ha", "--until", "10"]),
+        ),
+        (0, "came to rest", args(&["run", nav])),
+        (
+            1,
+            "a finding is an error",
+            args(&["check", "tests/ui/require.ha"]),
+        ),
+        (
+            1,
+            "`--deny warnings` counts warnings",
+            args(&["check", "tests/ui/unused.ha", "--deny", "warnings"]),
+        ),
+        (1, "a run stopped on an error", args(&["run", &later])),
+        (
+            1,
+            "a NaN in an `initial … do` reset",
+            args(&["run", &at_start, "--out", &csv]),
+        ),
+        (
+            1,
+            "or a detector",
+            args(&["run", "automata/hard_switch.ha"]),
+        ),
+        (
+            1,
+            "or a detector",
+            args(&["run", "automata/bouncing_ball.ha"]),
+        ),
+        (
+            1,
+            "an unreachable leg target",
+            args(&["leg", "ik", "--foot", "1,1,1"]),
+        ),
+        (
+            2,
+            "could not be read",
+            args(&["check", "tests/ui/no-such-file.ha"]),
+        ),
+        (
+            2,
+            "could not be read",
+            args(&["run", nav, "--scenario", "no-such.toml"]),
+        ),
+        (2, "parsed", args(&["check", "tests/ui/syntax_errors.ha"])),
+        (2, "typed", args(&["run", "tests/ui/type_errors.ha"])),
+        (
+            2,
+            "the scenario",
+            args(&["run", nav, "--scenario", &broken]),
+        ),
+        (
+            2,
+            "a scenario's value of the wrong type",
+            args(&["run", nav, "--scenario", &wrong]),
+        ),
+        (
+            2,
+            "an option's value out of its range",
+            args(&["run", nav, "--dt", "-1"]),
+        ),
+        (
+            2,
+            "an option's value out of its range",
+            args(&["check", nav, "--budget", "0"]),
+        ),
+        (2, "the command line is wrong", args(&["frobnicate"])),
+        (
+            2,
+            "a `--set` of no parameter",
+            args(&["check", nav, "--set", "nope=1"]),
+        ),
+        (
+            2,
+            "a `--set` of no parameter",
+            args(&["run", nav, "--set", "nope=1"]),
+        ),
+        (
+            2,
+            "a step too long for the gait",
+            args(&["run", nav, "--dt", "0.9"]),
+        ),
+        (
+            2,
+            "an output file that cannot be created",
+            args(&["run", nav, "--plot", "/nonexistent-hexa-dir/x.svg"]),
+        ),
+    ];
+    #[cfg(unix)]
+    {
+        let thermostat = [
+            "run",
+            "automata/thermostat.ha",
+            "--until",
+            "1000",
+            "--out",
+            &csv,
+        ];
+        cases.push((
+            1,
+            "could not be written whole",
+            How::SmallDisk(thermostat.iter().map(|s| s.to_string()).collect()),
+        ));
+        cases.push((130, "interrupted", How::Interrupted));
+    }
+    for (code, words, how) in cases.iter() {
+        let row = rows.iter().find(|(c, _)| c == code);
+        let (_, meaning) = row.unwrap_or_else(|| panic!("no row {code} in the README's table"));
+        assert!(
+            meaning.contains(words),
+            "row {code} does not say {words:?}: {meaning}"
+        );
+        let (status, err) = match how {
+            How::Args(a) => {
+                let out = hexa().args(a).output().unwrap();
+                (out.status.code(), stderr(&out))
+            }
+            #[cfg(unix)]
+            How::SmallDisk(a) => {
+                let out = Command::new("sh")
+                    .arg("-c")
+                    .arg("trap '' XFSZ; ulimit -f 1; exec \"$@\"")
+                    .arg("sh")
+                    .arg(env!("CARGO_BIN_EXE_hexa"))
+                    .args(a)
+                    .current_dir(env!("CARGO_MANIFEST_DIR"))
+                    .output()
+                    .unwrap();
+                let err = stderr(&out);
+                assert!(err.contains("writing the run's files failed"), "{err}");
+                assert!(
+                    !out.stdout.is_empty(),
+                    "the run ended: its summary is printed"
+                );
+                (out.status.code(), err)
+            }
+            #[cfg(unix)]
+            How::Interrupted => {
+                let sub = scratch("exit-table-int");
+                let (child, _, _) = long_run(&sub);
+                let pid = child.id();
+                wait_for_row_past(&sub.join(format!("nav.csv.{pid}.partial")), 25.0);
+                Command::new("kill")
+                    .args(["-INT", &pid.to_string()])
+                    .status()
+                    .unwrap();
+                let out = child.wait_with_output().unwrap();
+                std::fs::remove_dir_all(&sub).ok();
+                (out.status.code(), stderr(&out))
+            }
+        };
+        assert_eq!(status, Some(*code), "{words}: {err}");
+        assert!(!err.contains("panicked"), "{words}: {err}");
+        let _ = std::fs::remove_file(&csv);
+    }
+    for (code, _) in &rows {
+        assert!(
+            cases.iter().any(|(c, _, _)| c == code),
+            "no case for row {code}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

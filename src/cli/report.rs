@@ -1,0 +1,226 @@
+//! What `hexa run` says about a run: the summary (for people and as JSON), how the run ended and
+//! what the detectors found, in words.
+
+use hexa::exec::{End, Event, Observer, Record, Summary};
+use hexa::sema::model::{BehaviourId, EdgeId, Model};
+use hexa::sim::stats::Stats;
+
+/// How a run ended, in words.
+pub fn end_text(m: &Model, end: &End) -> String {
+    match end {
+        End::TimeLimit => "time limit".into(),
+        End::AtRest(b) => format!("arrived: at rest in `{}`", m.behaviours[b.index()].name),
+        End::Zeno(z) => format!(
+            "zeno: stopped at t = {:.6} s, accumulation at t ≈ {:.6} s",
+            z.last_t_s, z.accumulation_t_s
+        ),
+        End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
+        End::Interrupted => "interrupted".into(),
+        End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
+    }
+}
+
+/// What a detector event says, in words (`None` for a transition).
+pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
+    match e {
+        Event::Transition(_) => None,
+        Event::Chattering(f) => Some(f.describe(m)),
+        Event::Zeno(z) => Some(z.describe(m)),
+        Event::OutOfRange { t_s, name, value } => Some(format!(
+            "`{name}` = {} left its declared range at t = {t_s:.6} s",
+            hexa::exec::fmt_value(value)
+        )),
+    }
+}
+
+/// The detectors' findings of a run, in words, in the order they came.
+pub struct Findings<'a> {
+    model: &'a Model,
+    pub found: Vec<String>,
+}
+
+impl<'a> Findings<'a> {
+    pub fn new(model: &'a Model) -> Findings<'a> {
+        Findings {
+            model,
+            found: Vec::new(),
+        }
+    }
+}
+
+impl<S> Observer<S> for Findings<'_> {
+    fn record(&mut self, _: &Record<'_, S>) {}
+    fn event(&mut self, e: &Event) {
+        if let Some(text) = finding_text(self.model, e) {
+            let warning = matches!(e, Event::OutOfRange { .. });
+            self.found.push(if warning {
+                format!("warning: {text}")
+            } else {
+                text
+            });
+        }
+    }
+}
+
+/// The summary, for people and as JSON.
+pub struct Report {
+    pub human: String,
+    pub json: serde_json::Value,
+}
+
+fn finite(x: f64) -> serde_json::Value {
+    if x.is_finite() {
+        x.into()
+    } else {
+        serde_json::Value::Null
+    }
+}
+
+fn metres(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.4} m")
+    } else {
+        "none".into()
+    }
+}
+
+/// The summary of a run of `m`: how it ended, time and steps, the behaviour sequence, the
+/// switches per edge, for a robot run its `stats`, the detectors' `findings`, the error, the wall
+/// time.
+pub fn report(
+    m: &Model,
+    s: &Summary,
+    stats: Option<&Stats>,
+    findings: &[String],
+    wall_s: f64,
+) -> Report {
+    let seq = compress(m, &s.sequence);
+    let mut h = String::new();
+    let end = end_text(m, &s.end);
+    h.push_str(&format!("run of `{}`: {end}\n", m.name));
+    h.push_str(&format!(
+        "  simulated time   {:.3} s in {} steps\n",
+        s.t_end_s, s.steps
+    ));
+    h.push_str(&format!("  behaviours       {seq}\n"));
+    let mut switches = serde_json::Map::new();
+    for (i, n) in s.switches.iter().enumerate() {
+        if *n > 0 {
+            let label = m.edge_label(EdgeId(i as u32));
+            h.push_str(&format!("  switches         {n:>6} × {label}\n"));
+            switches.insert(format!("{i}: {label}"), (*n).into());
+        }
+    }
+    let mut json = serde_json::json!({
+        "automaton": m.name, "end": end, "t_end": s.t_end_s, "steps": s.steps,
+        "sequence": seq, "switches": switches, "events": s.events,
+        "wall_s": wall_s, "steps_per_s": s.steps as f64 / wall_s.max(1e-9),
+        "findings": findings,
+    });
+    if let End::Error(e) = &s.end {
+        json["error"] = serde_json::json!({"code": e.code(), "message": e.message(m)});
+    }
+    if let Some(st) = stats {
+        let fastest = st.fastest_joint.unwrap_or(hexa::sim::stats::FastestJoint {
+            rate_radps: 0.0,
+            leg: 0,
+            joint: 0,
+            t_s: 0.0,
+        });
+        let joint_name = ["α", "β", "γ"][fastest.joint.min(2)];
+        h.push_str(&format!(
+            "  path length      {:.3} m (CoG)\n",
+            st.path_length_m
+        ));
+        h.push_str(&format!(
+            "  closest approach {} (reference point), {} (CoG) to any obstacle\n",
+            metres(st.closest_reference_m),
+            metres(st.closest_cog_m)
+        ));
+        h.push_str(&format!(
+            "  lowest margin    {} (static stability)\n",
+            metres(st.lowest_margin_m)
+        ));
+        h.push_str(&format!(
+            "  fastest joint    {:.3} rad/s (leg {}, {joint_name}) at t = {:.2} s\n",
+            fastest.rate_radps,
+            fastest.leg + 1,
+            fastest.t_s
+        ));
+        if st.limited_steps > 0 {
+            h.push_str(&format!(
+                "  limited          {} steps had (v, ω) limited by the gait\n",
+                st.limited_steps
+            ));
+        }
+        if let Some(d) = st.goal_distance_m {
+            h.push_str(&format!(
+                "  goal distance    {d:.4} m at the end (reference point)\n"
+            ));
+        }
+        json["path_length_m"] = finite(st.path_length_m);
+        json["closest_reference_m"] = finite(st.closest_reference_m);
+        json["closest_cog_m"] = finite(st.closest_cog_m);
+        json["lowest_margin_m"] = finite(st.lowest_margin_m);
+        json["fastest_joint_radps"] = finite(fastest.rate_radps);
+        json["goal_distance_m"] = finite(st.goal_distance_m.unwrap_or(f64::NAN));
+        json["limited_steps"] = st.limited_steps.into();
+    }
+    if findings.is_empty() {
+        h.push_str("  detectors        nothing found\n");
+    }
+    for f in findings {
+        h.push_str(&format!("  detector         {f}\n"));
+    }
+    if let End::Error(e) = &s.end {
+        h.push_str(&format!("  error[{}]        {}\n", e.code(), e.message(m)));
+    }
+    h.push_str(&format!(
+        "  wall time        {:.3} s ({:.0} steps/s)\n",
+        wall_s,
+        s.steps as f64 / wall_s.max(1e-9)
+    ));
+    Report { human: h, json }
+}
+
+/// The behaviour sequence with repeats folded (`a ×3 → (b → c) ×40 → d`) and, past 24 parts,
+/// its middle elided.
+fn compress(m: &Model, seq: &[(BehaviourId, f64)]) -> String {
+    let names: Vec<&str> = seq
+        .iter()
+        .map(|(b, _)| m.behaviours[b.index()].name.as_str())
+        .collect();
+    let mut parts: Vec<String> = Vec::new();
+    let mut i = 0;
+    'outer: while i < names.len() {
+        // The shortest period p (1 to 4) that repeats at least three times from here.
+        for p in 1..=4usize {
+            let mut reps = 1;
+            while i + (reps + 1) * p <= names.len()
+                && names[i + reps * p..i + (reps + 1) * p] == names[i..i + p]
+            {
+                reps += 1;
+            }
+            if reps >= 3 || (p == 1 && reps >= 2) {
+                let unit = names[i..i + p].join(" → ");
+                parts.push(if p == 1 {
+                    format!("{unit} ×{reps}")
+                } else {
+                    format!("({unit}) ×{reps}")
+                });
+                i += reps * p;
+                continue 'outer;
+            }
+        }
+        parts.push(names[i].to_string());
+        i += 1;
+    }
+    if parts.len() > 24 {
+        let n = parts.len();
+        let mut short: Vec<String> = parts[..12].to_vec();
+        short.push(format!("… {} more …", n - 20));
+        short.extend_from_slice(&parts[n - 8..]);
+        parts = short;
+    }
+    parts.join(" → ")
+}
