@@ -45,6 +45,15 @@ impl From<Action> for DetectorAction {
     }
 }
 
+impl From<DetectorAction> for Action {
+    fn from(a: DetectorAction) -> Action {
+        match a {
+            DetectorAction::Warn => Action::Warn,
+            DetectorAction::Stop => Action::Stop,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SummaryFormat {
     Human,
@@ -92,27 +101,27 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
     pub format: SummaryFormat,
     /// Jumps allowed at one instant before an `instantaneous-cycle` error (1 to 1000000).
-    #[arg(long, default_value_t = 64, allow_negative_numbers = true,
+    #[arg(long, default_value_t = Options::default().max_jumps, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_JUMPS_LIMIT)))]
     pub max_jumps: u32,
     /// Crossing times are located to this, s (positive, below dt).
-    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = Options::default().event_tol_s, allow_negative_numbers = true)]
     pub event_tol: f64,
     /// How far an invariant may be violated before it fails (finite, at least 0).
-    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
     pub inv_tol: f64,
     /// What the chattering detector does.
-    #[arg(long, value_enum, default_value_t = Action::Stop)]
+    #[arg(long, value_enum, default_value_t = Options::default().chatter.action.into())]
     pub on_chatter: Action,
     /// Switches in a row, each within the window of the last, that make chattering (at least 2).
-    #[arg(long, default_value_t = 50, allow_negative_numbers = true,
+    #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
     pub chatter_count: u32,
     /// The chattering window, s (default: dt; positive).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub chatter_window: Option<f64>,
     /// What the Zeno detector does.
-    #[arg(long, value_enum, default_value_t = Action::Stop)]
+    #[arg(long, value_enum, default_value_t = Options::default().zeno.action.into())]
     pub on_zeno: Action,
 }
 
