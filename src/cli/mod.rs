@@ -8,6 +8,7 @@ pub mod events;
 pub mod gait;
 pub mod graph;
 pub mod leg;
+pub mod observe;
 pub mod output;
 pub mod report;
 pub mod run;
@@ -88,7 +89,7 @@ pub fn color() -> bool {
 }
 
 /// `--set NAME=VALUE`.
-pub fn parse_override(s: &str) -> Result<Override, String> {
+pub fn parse_override(s: &str) -> Result<Override, hexa::sema::OverrideParseError> {
     s.parse()
 }
 

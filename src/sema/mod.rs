@@ -38,25 +38,32 @@ pub struct Override {
     pub value: Value,
 }
 
-impl FromStr for Override {
-    type Err = String;
+/// Why a `--set NAME=VALUE` does not read as an override.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum OverrideParseError {
+    #[error("`{0}` is not of the form NAME=VALUE")]
+    NotAnAssignment(String),
+    #[error("`{0}` is not a parameter name")]
+    NotAName(String),
+    #[error("`{0}` is not a real, `[x, y]`, `true` or `false`")]
+    NotAValue(String),
+}
 
-    fn from_str(s: &str) -> Result<Override, String> {
+impl FromStr for Override {
+    type Err = OverrideParseError;
+
+    fn from_str(s: &str) -> Result<Override, OverrideParseError> {
         let (name, value) = s
             .split_once('=')
-            .ok_or_else(|| format!("`{s}` is not of the form NAME=VALUE"))?;
+            .ok_or_else(|| OverrideParseError::NotAnAssignment(s.to_string()))?;
         let name = name.trim();
         let valid = name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
             && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
         if !valid {
-            return Err(format!("`{name}` is not a parameter name"));
+            return Err(OverrideParseError::NotAName(name.to_string()));
         }
-        let value = parse_value(value.trim()).ok_or_else(|| {
-            format!(
-                "`{}` is not a real, `[x, y]`, `true` or `false`",
-                value.trim()
-            )
-        })?;
+        let value = parse_value(value.trim())
+            .ok_or_else(|| OverrideParseError::NotAValue(value.trim().to_string()))?;
         Ok(Override {
             name: name.to_string(),
             value,
