@@ -19,7 +19,7 @@ pub enum Format {
 /// Print the behaviour graph: behaviours, the initial one marked, edges labelled by their guards.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa graph automata/navigation.ha | dot -Tsvg > navigation.svg\n  hexa graph automata/thermostat.ha --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 the file cannot be read, parsed or typed."
+    after_help = "Examples:\n  hexa graph automata/navigation.ha | dot -Tsvg > navigation.svg\n  hexa graph automata/thermostat.ha --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 the file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct GraphArgs {
     /// The `.ha` file.

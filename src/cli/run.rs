@@ -56,14 +56,15 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, 2 the input cannot be read, parsed or typed, or an option is out of range, 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// A scenario (TOML): robot, goal, sensor, obstacles, walls, parameter overrides. A robot
-    /// automaton without one runs on the embedded default, the paper's simulation I.
+    /// automaton without one runs on the embedded default, the paper's simulation I, its
+    /// `[params]` included.
     #[arg(long, value_name = "S.toml")]
     pub scenario: Option<PathBuf>,
     /// Override a parameter: `NAME=VALUE` (repeatable; wins over the scenario's `[params]`).
