@@ -3,6 +3,10 @@
 //! A diagnostic carries byte spans only; line and column are computed when it is rendered
 //! (`render_human` through codespan-reporting, `render_json` as one JSON object per line).
 
+pub mod code;
+
+pub use code::Code;
+
 use crate::syntax::ast::Span;
 use codespan_reporting::diagnostic as cs;
 use codespan_reporting::files::SimpleFile;
@@ -35,7 +39,7 @@ pub struct Label {
 pub struct Diagnostic {
     pub severity: Severity,
     /// A stable code from LANGUAGE.md's table (`syntax`, `type`, `chattering`, ...).
-    pub code: &'static str,
+    pub code: Code,
     pub message: String,
     /// The primary span, with an optional label under the caret.
     pub span: Span,
@@ -46,7 +50,7 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
-    pub fn error(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn error(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Error,
             code,
@@ -59,7 +63,7 @@ impl Diagnostic {
         }
     }
 
-    pub fn warning(code: &'static str, span: Span, message: impl Into<String>) -> Diagnostic {
+    pub fn warning(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
             ..Diagnostic::error(code, span, message)
@@ -143,7 +147,7 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
         notes.push(format!("help: {h}"));
     }
     cs::Diagnostic::new(severity)
-        .with_code(d.code)
+        .with_code(d.code.as_str())
         .with_message(&d.message)
         .with_labels(labels)
         .with_notes(notes)

@@ -4,7 +4,7 @@
 //! Nodes are behaviours; an edge of the file becomes one graph edge, and an `any` edge one graph
 //! edge per behaviour other than its target.
 
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::sema::model::{BehaviourId, EdgeId, Model, Source};
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::{Bfs, EdgeRef};
@@ -65,7 +65,7 @@ impl BehaviourGraph {
                 let info = &model.behaviours[b.index()];
                 let init = &model.behaviours[model.initial.index()];
                 Diagnostic::warning(
-                    "unreachable-behaviour",
+                    Code::UnreachableBehaviour,
                     info.name_span,
                     format!(
                         "no run from `initial {}` can reach the behaviour `{}`",

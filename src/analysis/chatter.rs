@@ -18,7 +18,7 @@ use super::confirm;
 use super::space::{fmt_num, Rng, Space, Step};
 use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
 use super::{edges::Live, status_note, Ctx, Status};
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::exec::{self, DetectorAction, End};
 use crate::sema::model::*;
 
@@ -224,7 +224,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             );
             let g1 = &model.edges[e1.index()].guard;
             let d = Diagnostic::warning(
-                "chattering",
+                Code::Chattering,
                 g1.span,
                 format!(
                     "`{an}` and `{bn}` chatter on the surface of `{}`: the flow of `{an}` pushes into this guard and the flow of `{bn}` pushes back (Filippov sliding)",
@@ -274,7 +274,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             {
                 searched.push((ai, b));
                 cx.claim(
-                    "chattering",
+                    Code::Chattering,
                     Status::Budget,
                     format!(
                         "`{}` ⇄ `{}`: no sliding point found among {} sampled surface points per comparison",

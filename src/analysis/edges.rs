@@ -8,7 +8,7 @@
 
 use super::space::{Found, Rng, Space, Step};
 use super::{status_note, Ctx, Status};
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::sema::model::*;
 
 /// Which edges may fire from each behaviour (by the searches here).
@@ -43,7 +43,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             cx.count_search();
             if dead == Found::Sampled {
                 let what = format!("the guard of `{label}` cannot hold in `{name}`");
-                rests_on_samples(sp, cx, "dead-edge", &pred, &what);
+                rests_on_samples(sp, cx, Code::DeadEdge, &pred, &what);
             }
             if dead == Found::Never {
                 fate_here.push(Fate::Dead);
@@ -64,7 +64,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 cx.count_search();
                 if sh == Found::Sampled {
                     let what = format!("`{label}` is shadowed by earlier edges in `{name}`");
-                    rests_on_samples(sp, cx, "shadowed-edge", &pred, &what);
+                    rests_on_samples(sp, cx, Code::ShadowedEdge, &pred, &what);
                 }
                 if sh == Found::Never {
                     fate_here.push(Fate::Shadowed);
@@ -107,7 +107,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             // (`any -> arrived when at_goal` first): its overlaps are listed, not warned about.
             for o in &later {
                 cx.claim(
-                    "overlapping-edges",
+                    Code::OverlappingEdges,
                     Status::Witnessed,
                     format!(
                         "`{}` takes priority over `{}` in `{}` where both hold, e.g. at {}",
@@ -125,7 +125,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             .map(|o| format!("`{}`", model.edge_label(o.1)))
             .collect();
         let mut d = Diagnostic::warning(
-            "overlapping-edges",
+            Code::OverlappingEdges,
             ej.guard.span,
             format!(
                 "`{}` can hold together with {}; file order makes `{}` fire",
@@ -167,7 +167,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
         if all_dead {
             cx.push(
                 Diagnostic::warning(
-                    "dead-edge",
+                    Code::DeadEdge,
                     edge.guard.span,
                     format!(
                         "the guard of `{}` can never hold in {src}",
@@ -189,7 +189,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 .map(|j| format!("`{}`", model.edge_label(*j)))
                 .collect();
             let mut d = Diagnostic::warning(
-                "shadowed-edge",
+                Code::ShadowedEdge,
                 edge.span,
                 format!(
                     "`{}` never fires: wherever its guard holds, an earlier edge ({}) fires first",
@@ -215,7 +215,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
 
 /// The claim for a search that found nothing inside the sample boxes but could not prove it
 /// over the whole domain.
-fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: &'static str, pred: &[Step], what: &str) {
+fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: Code, pred: &[Step], what: &str) {
     cx.claim(
         code,
         Status::Sampled,
@@ -253,7 +253,7 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
             let info = &model.behaviours[b];
             cx.push(
                 Diagnostic::warning(
-                    "unreachable-behaviour",
+                    Code::UnreachableBehaviour,
                     info.name_span,
                     format!(
                         "no run from `{}` can reach `{}`: every path to it uses an edge that can never fire",

@@ -11,12 +11,11 @@
 //! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
 //! overlapping edges and unreachable behaviours), `chatter` (Filippov sliding), `zeno`
 //! (instantaneous cycles, contracting cycles, non-Zeno certificates), `values` (undefined values
-//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs), `explain`.
+//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs).
 
 pub mod chatter;
 pub mod confirm;
 pub mod edges;
-pub mod explain;
 pub mod interp;
 pub mod interval;
 pub mod space;
@@ -25,9 +24,8 @@ pub mod values;
 pub mod zeno;
 
 pub use confirm::{PointMass, WitnessRun};
-pub use explain::explain;
 
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::Model;
 use space::{Rng, Space};
@@ -98,7 +96,7 @@ pub fn status_note(s: Status, how: &str) -> String {
 /// search that ran out of budget. `hexa check --explain CODE FILE` lists those of a code.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Claim {
-    pub code: &'static str,
+    pub code: Code,
     pub status: Status,
     pub text: String,
 }
@@ -124,7 +122,7 @@ impl Ctx {
     pub fn push(&mut self, d: Diagnostic) {
         self.report.diagnostics.push(d);
     }
-    pub fn claim(&mut self, code: &'static str, status: Status, text: String) {
+    pub fn claim(&mut self, code: Code, status: Status, text: String) {
         self.report.claims.push(Claim { code, status, text });
     }
     pub fn count_search(&mut self) {

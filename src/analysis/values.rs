@@ -17,7 +17,7 @@ use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::surface;
 use super::zeno::leaves;
 use super::{status_note, Ctx, Status};
-use crate::diag::Diagnostic;
+use crate::diag::{self, Diagnostic};
 use crate::ir::vm::Op;
 use crate::ir::Code;
 use crate::sema::model::*;
@@ -124,7 +124,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     let s = &sp.code.sites[site as usize];
                     cx.push(
                         Diagnostic::warning(
-                            "undefined-value",
+                            diag::Code::UndefinedValue,
                             s.span,
                             format!(
                                 "{} can be NaN or infinite in `{}`, {domain}",
@@ -145,7 +145,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 }
                 (Found::Never, _) => {}
                 (Found::Sampled, site) => cx.claim(
-                    "undefined-value",
+                    diag::Code::UndefinedValue,
                     Status::Sampled,
                     format!(
                         "`{}`, {domain}: {} is defined with {} (the sampled ranges), but that is not proved for every value a run can take",
@@ -155,7 +155,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     ),
                 ),
                 (_, site) => cx.claim(
-                    "undefined-value",
+                    diag::Code::UndefinedValue,
                     Status::Budget,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",
@@ -221,7 +221,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 if proved || !near_any {
                     done.push((e, pc));
                     cx.claim(
-                        "thin-fat-guard",
+                        diag::Code::ThinFatGuard,
                         Status::Proved,
                         format!(
                             "the band of `{}` in `{}` is {} wide; one step moves it at most {}",
@@ -268,7 +268,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 match witness {
                     Some((x, r)) => cx.push(
                         Diagnostic::warning(
-                            "thin-fat-guard",
+                            diag::Code::ThinFatGuard,
                             span,
                             format!(
                                 "one step of {} s can jump over this band: it is {} wide, and the flow of `{}` moves it {} per second",
@@ -295,7 +295,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         .with_help("widen the band (`within`) or take a smaller step"),
                     ),
                     None => cx.claim(
-                        "thin-fat-guard",
+                        diag::Code::ThinFatGuard,
                         Status::Budget,
                         format!(
                             "the band of `{}` in `{}`: rate bound {} per second ({} per step against a band of {}), no witness found",

@@ -24,7 +24,7 @@ use super::interp::{self, Cmp, Dual, Hooks};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Found, Rng, Space, Step};
 use super::{edges::Live, status_note, Ctx, Status};
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use crate::exec::{self, DetectorAction, End, Summary};
 use crate::ir::vm::Op;
 use crate::sema::model::*;
@@ -405,7 +405,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             let e = &model.edges[c[0].1.index()];
             cx.push(
                 Diagnostic::error(
-                    "instantaneous-cycle",
+                    Code::InstantaneousCycle,
                     e.span,
                     format!("the cycle {text} can fire at one instant, without end"),
                 )
@@ -438,7 +438,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         }
         if let Some((tau, why)) = cert {
             cx.claim(
-                "zeno",
+                Code::Zeno,
                 Status::Proved,
                 format!(
                     "non-Zeno certificate for {text}: every round takes at least {} s ({why}), so at most T/{} switches happen in T s",
@@ -493,7 +493,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         };
         let Some((summary, run)) = summary else {
             cx.claim(
-                "zeno",
+                Code::Zeno,
                 Status::Budget,
                 format!("{text}: no start point for a run"),
             );
@@ -513,7 +513,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 let e = &model.edges[c[0].1.index()];
                 cx.push(
                     Diagnostic::warning(
-                        "zeno",
+                        Code::Zeno,
                         e.span,
                         format!(
                             "the switching times of {text} accumulate at t ≈ {} s: each interval between switches is {} times the one before",
@@ -536,7 +536,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 );
             }
             _ => cx.claim(
-                "zeno",
+                Code::Zeno,
                 Status::Budget,
                 format!(
                     "{text}: no certificate, and a run of {} s shows no accumulation ({} switches)",

@@ -5,6 +5,7 @@
 use super::Exit;
 use clap::Args;
 use hexa::analysis;
+use hexa::diag::Code;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -13,7 +14,7 @@ pub struct AnalysisArgs {
     /// Describe a finding code with a small example; with files, also list that code's
     /// certificates and undecided searches for them.
     #[arg(long, value_name = "CODE")]
-    pub explain: Option<String>,
+    pub explain: Option<Code>,
     /// Write each confirming run of the analysis as CSV into this directory.
     #[arg(long, value_name = "DIR")]
     pub witness: Option<PathBuf>,
@@ -25,20 +26,11 @@ pub struct AnalysisArgs {
     pub no_analysis: bool,
 }
 
-fn explanation(code: &str) -> anyhow::Result<&'static str> {
-    analysis::explain(code).ok_or_else(|| {
-        anyhow::anyhow!(
-            "no explanation for `{code}`; codes: {}",
-            analysis::explain::CODES.join(", ")
-        )
-    })
-}
-
 /// `hexa check --explain CODE` without files.
 pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
-    let code = args.explain.as_deref().unwrap_or_default();
-    let text = explanation(code)?;
-    writeln!(std::io::stdout(), "{text}")?;
+    if let Some(code) = args.explain {
+        writeln!(std::io::stdout(), "{}", code.explanation())?;
+    }
     Ok(Exit::Ok)
 }
 
@@ -49,8 +41,8 @@ pub fn extend(
     loaded: &mut hexa::Loaded,
     out: &mut String,
 ) -> anyhow::Result<()> {
-    if let Some(code) = &args.explain {
-        let text = explanation(code)?;
+    if let Some(code) = args.explain {
+        let text = code.explanation();
         if !out.contains(text) {
             out.push_str(text);
             out.push_str("\n\n");
@@ -71,7 +63,7 @@ pub fn extend(
     loaded
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
-    if let Some(code) = &args.explain {
+    if let Some(code) = args.explain {
         for c in report.claims.iter().filter(|c| c.code == code) {
             out.push_str(&format!(
                 "{}: {} [{}]\n",

@@ -64,7 +64,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                     Format::Human => err.push_str(&format!("error: {msg}\n")),
                     Format::Json => out.push_str(&format!(
                         "{}\n",
-                        serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
+                        serde_json::json!({"code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
                             "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
                     )),
                 }

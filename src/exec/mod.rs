@@ -203,14 +203,15 @@ impl ExecError {
         }
     }
 
-    /// The error code, as in LANGUAGE.md's table where one applies.
-    pub fn code(&self) -> &'static str {
+    /// The error's code.
+    pub fn code(&self) -> crate::diag::Code {
+        use crate::diag::Code;
         match self {
-            ExecError::NonFinite { .. } => "undefined-value",
-            ExecError::InstantaneousCycle { .. } => "instantaneous-cycle",
-            ExecError::Blocked { .. } => "blocked",
-            ExecError::EventFlood { .. } => "event-flood",
-            ExecError::Plant { .. } => "robot",
+            ExecError::NonFinite { .. } => Code::UndefinedValue,
+            ExecError::InstantaneousCycle { .. } => Code::InstantaneousCycle,
+            ExecError::Blocked { .. } => Code::Blocked,
+            ExecError::EventFlood { .. } => Code::EventFlood,
+            ExecError::Plant { .. } => Code::Robot,
         }
     }
 

@@ -4,8 +4,8 @@
 
 use super::eval::eval_const;
 use super::model::*;
-use super::{Override, MALFORMED_CODES};
-use crate::diag::Diagnostic;
+use super::Override;
+use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -129,7 +129,7 @@ impl<'a> Checker<'a> {
         let malformed = self
             .diags
             .iter()
-            .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+            .any(|d| d.is_error() && d.code.is_malformed());
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -170,7 +170,7 @@ impl<'a> Checker<'a> {
             {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is a built-in name", name.name),
                     )
@@ -181,7 +181,7 @@ impl<'a> Checker<'a> {
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is declared twice", name.name),
                     )
@@ -355,7 +355,7 @@ impl<'a> Checker<'a> {
                 .collect();
             path.push(format!("`{first_name}`"));
             let mut d = Diagnostic::error(
-                "cycle",
+                Code::Cycle,
                 first_span,
                 format!("`{first_name}` is defined in terms of itself"),
             )
@@ -401,7 +401,7 @@ impl<'a> Checker<'a> {
                 if ann.ty != te.ty {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             p.value.span,
                             format!(
                                 "the parameter `{}` is declared `{}` but its value is `{}`",
@@ -421,7 +421,7 @@ impl<'a> Checker<'a> {
                 } else {
                     self.error(
                         Diagnostic::error(
-                            "override",
+                            Code::Override,
                             p.name.span,
                             format!(
                                 "`--set {o}` gives a `{}`, but `{}` is a `{}` parameter",
@@ -439,7 +439,7 @@ impl<'a> Checker<'a> {
                 Some(v) if finite(v) => self.param_val[i] = Some(v),
                 Some(_) => self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
@@ -455,7 +455,7 @@ impl<'a> Checker<'a> {
                 other => other,
             };
             let mut d = Diagnostic::error(
-                "override",
+                Code::Override,
                 other.map_or(self.file.name.span, |(_, s)| s),
                 match other {
                     Some((d, _)) => {
@@ -550,7 +550,7 @@ impl<'a> Checker<'a> {
                 if value.ty != Type::Bool {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             g.value.span,
                             format!(
                                 "the guard `{}` must be a `bool`, but it is a `{}`",
@@ -600,7 +600,7 @@ impl<'a> Checker<'a> {
                 .filter(|p| p.direction() == dir)
                 .map(|p| p.name());
             let mut d = Diagnostic::error(
-                "unknown-name",
+                Code::UnknownName,
                 port.span,
                 format!("there is no port `{}`", port.path),
             );
@@ -626,7 +626,7 @@ impl<'a> Checker<'a> {
             };
             self.error(
                 Diagnostic::error(
-                    "port",
+                    Code::Port,
                     port.span,
                     format!("`{}` is {is}; it cannot be bound by {want}", p.name()),
                 )
@@ -637,7 +637,7 @@ impl<'a> Checker<'a> {
         if p.ty() != ty.ty {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     ty.span,
                     format!(
                         "the port `{}` carries a `{}`, not a `{}`",
@@ -660,7 +660,7 @@ impl<'a> Checker<'a> {
             if lo_v > hi_v {
                 this.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         lo.span.to(hi.span),
                         format!("this range is empty: {lo_v} > {hi_v}"),
                     )
@@ -687,7 +687,7 @@ impl<'a> Checker<'a> {
             (ast::RangeSpec::Vec2 { span, .. }, Type::Real) => {
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         *span,
                         "a `real` takes one range `[lo, hi]`, not two",
                     )
@@ -696,7 +696,11 @@ impl<'a> Checker<'a> {
                 None
             }
             (r, Type::Bool) => {
-                self.error(Diagnostic::error("type", r.span(), "a `bool` has no range"));
+                self.error(Diagnostic::error(
+                    Code::Type,
+                    r.span(),
+                    "a `bool` has no range",
+                ));
                 None
             }
         }
@@ -706,7 +710,7 @@ impl<'a> Checker<'a> {
         let te = self.expr(e, Ctx::Const)?;
         if te.ty != Type::Real {
             self.error(Diagnostic::error(
-                "type",
+                Code::Type,
                 e.span,
                 format!("a range bound must be a `real`, but this is a `{}`", te.ty),
             ));
@@ -747,7 +751,7 @@ impl<'a> Checker<'a> {
                     if let Some(prev) = bound.insert(p, x.port.span) {
                         self.error(
                             Diagnostic::error(
-                                "duplicate",
+                                Code::Duplicate,
                                 x.port.span,
                                 format!("two outputs write the port `{}`", p.name()),
                             )
@@ -787,7 +791,7 @@ impl<'a> Checker<'a> {
                     if !finite(v) {
                         self.error(
                             Diagnostic::error(
-                                "undefined-value",
+                                Code::UndefinedValue,
                                 x.init.span,
                                 format!(
                                     "the initial value of `{}` is not a finite number",
@@ -822,7 +826,7 @@ impl<'a> Checker<'a> {
         }
         self.error(
             Diagnostic::error(
-                "type",
+                Code::Type,
                 te.span,
                 format!("{} must be a `{want}`, but this is a `{}`", what(), te.ty),
             )
@@ -841,7 +845,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!(
                             "`{how}` applies only to variables, but `{}` is {}",
@@ -878,7 +882,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = der_seen.insert(id, *span) {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!(
                                         "`der {}` is given twice in `{}`",
@@ -893,7 +897,7 @@ impl<'a> Checker<'a> {
                         if vty == Type::Bool {
                             self.error(
                                 Diagnostic::error(
-                                    "type",
+                                    Code::Type,
                                     var.span,
                                     format!(
                                         "`{}` is a `bool` variable; it has no derivative",
@@ -925,7 +929,7 @@ impl<'a> Checker<'a> {
                             Some((Decl::Output(i), _)) => i,
                             Some((d, decl_span)) => {
                                 let mut diag = Diagnostic::error(
-                                    "context",
+                                    Code::Context,
                                     output.span,
                                     format!(
                                         "only outputs are set in a behaviour, but `{}` is {}",
@@ -948,7 +952,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = set_seen[id] {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!("`{}` is set twice in `{}`", output.name, b.name.name),
                                 )
@@ -984,7 +988,7 @@ impl<'a> Checker<'a> {
                 if v.is_none() && set_seen[i].is_none() && self.outputs[i].default.is_none() {
                     self.error(
                         Diagnostic::error(
-                            "missing-output",
+                            Code::MissingOutput,
                             b.name.span,
                             format!("the behaviour `{}` sets no value for the output `{}`", b.name.name, o.name),
                         )
@@ -1017,7 +1021,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!("`{}` is {}, not a behaviour", name.name, d.what()),
                     )
@@ -1042,7 +1046,7 @@ impl<'a> Checker<'a> {
             if let Some(prev) = seen.insert(id, a.span) {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         a.span,
                         format!("`{}` is assigned twice", a.var.name),
                     )
@@ -1055,7 +1059,7 @@ impl<'a> Checker<'a> {
             if ctx == Ctx::Initial && self.takes_entry(&te) {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         a.value.span,
                         "this value takes an `entry(...)`, which has no meaning in `initial`",
                     )
@@ -1089,7 +1093,7 @@ impl<'a> Checker<'a> {
             .collect();
         let Some(first) = initials.first() else {
             let mut d = Diagnostic::error(
-                "missing-initial",
+                Code::MissingInitial,
                 file.name.span,
                 format!(
                     "the automaton `{}` has no `initial` behaviour",
@@ -1105,7 +1109,7 @@ impl<'a> Checker<'a> {
         };
         for extra in &initials[1..] {
             self.error(
-                Diagnostic::error("duplicate", extra.span, "a second `initial`")
+                Diagnostic::error(Code::Duplicate, extra.span, "a second `initial`")
                     .with_secondary(first.span, "the first `initial`")
                     .with_note("an automaton starts in exactly one behaviour"),
             );
@@ -1156,7 +1160,7 @@ impl<'a> Checker<'a> {
                 continue;
             };
             if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
-                let mut d = Diagnostic::error("require", r.cond.span, r.message.clone())
+                let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
                 te.walk(&mut |x| {
@@ -1210,10 +1214,14 @@ impl<'a> Checker<'a> {
         found.sort_by_key(|f| f.0);
         for (span, kind, name) in found {
             self.error(
-                Diagnostic::warning("unused", span, format!("the {kind} `{name}` is never used"))
-                    .with_help(format!(
-                        "remove it, or start its name with `_` to keep it: `_{name}`"
-                    )),
+                Diagnostic::warning(
+                    Code::Unused,
+                    span,
+                    format!("the {kind} `{name}` is never used"),
+                )
+                .with_help(format!(
+                    "remove it, or start its name with `_` to keep it: `_{name}`"
+                )),
             );
         }
     }
@@ -1227,7 +1235,7 @@ impl<'a> Checker<'a> {
         } else {
             format!("there is no {what} named `{}`", name.name)
         };
-        let mut d = Diagnostic::error("unknown-name", name.span, message);
+        let mut d = Diagnostic::error(Code::UnknownName, name.span, message);
         if self.suggestions_left == 0 {
             self.error(d);
             return;
@@ -1260,7 +1268,7 @@ impl<'a> Checker<'a> {
                 let b = self.expr(base, ctx)?;
                 if b.ty != Type::Vec2 {
                     self.error(Diagnostic::error(
-                        "type",
+                        Code::Type,
                         span,
                         format!(
                             "`.{}` applies to a `vec2`, but this is a `{}`",
@@ -1285,7 +1293,7 @@ impl<'a> Checker<'a> {
                     };
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             span,
                             format!("`{sym}` applies to {wants}, but this is a `{}`", a.ty),
                         )
@@ -1304,7 +1312,7 @@ impl<'a> Checker<'a> {
                 if matches!(op, BinaryOp::Eq | BinaryOp::Ne) && ctx != Ctx::Const {
                     self.error(
                         Diagnostic::warning(
-                            "exact-equality",
+                            Code::ExactEquality,
                             span,
                             format!(
                                 "exact `{}` between reals never holds reliably in a sampled run",
@@ -1331,7 +1339,7 @@ impl<'a> Checker<'a> {
                         ok = false;
                         self.error(
                             Diagnostic::error(
-                                "type",
+                                Code::Type,
                                 x.span,
                                 format!(
                                     "`A == B within D` compares reals, but this is a `{}`",
@@ -1384,7 +1392,7 @@ impl<'a> Checker<'a> {
         };
         if ty.is_none() {
             let mut d = Diagnostic::error(
-                "type",
+                Code::Type,
                 span,
                 format!(
                     "`{}` does not apply to a `{}` and a `{}`",
@@ -1427,7 +1435,7 @@ impl<'a> Checker<'a> {
             "t" | "dwell" => {
                 if ctx == Ctx::Const {
                     self.error(
-                        Diagnostic::error("context", span, format!("`{}` has no value here", i.name))
+                        Diagnostic::error(Code::Context, span, format!("`{}` has no value here", i.name))
                             .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
                     );
                     return None;
@@ -1441,7 +1449,7 @@ impl<'a> Checker<'a> {
             }
             "entry" => {
                 self.error(Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     "`entry` takes an expression: `entry(EXPR)`",
                 ));
@@ -1452,7 +1460,7 @@ impl<'a> Checker<'a> {
         let Some((decl, decl_span)) = self.scope.get(i.name.as_str()).copied() else {
             if Func::from_name(&i.name).is_some() {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!("`{}` is a function; call it: `{}(...)`", i.name, i.name),
                 ));
@@ -1464,7 +1472,7 @@ impl<'a> Checker<'a> {
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
             self.error(
                 Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
                 )
@@ -1491,7 +1499,7 @@ impl<'a> Checker<'a> {
             Decl::Output(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is an output; outputs are written, not read", i.name),
                     )
@@ -1503,7 +1511,7 @@ impl<'a> Checker<'a> {
             Decl::Behaviour(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is a behaviour, not a value", i.name),
                     )
@@ -1528,14 +1536,14 @@ impl<'a> Checker<'a> {
             };
             if let Some(why) = why {
                 self.error(
-                    Diagnostic::error("context", func.span, "`entry(...)` has no meaning here")
+                    Diagnostic::error(Code::Context, func.span, "`entry(...)` has no meaning here")
                         .with_note(why),
                 );
                 return None;
             }
             if args.len() != 1 {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`entry` takes 1 argument but {} {} given",
@@ -1564,13 +1572,13 @@ impl<'a> Checker<'a> {
             }
             match self.scope.get(func.name.as_str()).copied() {
                 Some((d, _)) => self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     func.span,
                     format!("`{}` is {}, not a function", func.name, d.what()),
                 )),
                 None => {
                     let mut d = Diagnostic::error(
-                        "unknown-name",
+                        Code::UnknownName,
                         func.span,
                         format!("there is no function named `{}`", func.name),
                     );
@@ -1588,7 +1596,7 @@ impl<'a> Checker<'a> {
         if args.len() != params.len() {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`{}` takes {} argument{} but {} {} given",
@@ -1614,7 +1622,7 @@ impl<'a> Checker<'a> {
                 ok = false;
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         te.span,
                         format!(
                             "argument {} of `{}` must be a `{want}`, but this is a `{}`",

@@ -1,7 +1,8 @@
 //! `sema`: names, types and ports; the syntax tree to a checked `Model`.
 //!
 //! `check` reports every problem it finds. It returns a `Model` unless the file is malformed
-//! (a name, type, port, duplicate, cycle or context error, or a bad `--set`): findings that leave
+//! (an error whose code `is_malformed`: a name, type, port, duplicate, cycle or context error, or
+//! a bad `--set`): findings that leave
 //! the automaton well-formed (`missing-output`, `require`, `unused`, `exact-equality`) come with a
 //! model. **Invariant:** `sema` reads only the tree; it never sees text or pest.
 
@@ -17,19 +18,6 @@ use model::{Model, Value};
 pub use order::Definition;
 use std::fmt;
 use std::str::FromStr;
-
-/// The codes of findings that make a file malformed: no `Model` is built when one is reported.
-pub const MALFORMED_CODES: [&str; 9] = [
-    "syntax",
-    "unknown-name",
-    "type",
-    "duplicate",
-    "cycle",
-    "context",
-    "port",
-    "missing-initial",
-    "override",
-];
 
 /// A `--set NAME=VALUE` from the command line: VALUE is a real, `[x, y]`, `true` or `false`.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,6 +97,7 @@ pub fn check(file: &ast::File, overrides: &[Override]) -> (Option<Model>, Vec<Di
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::diag::Code;
 
     #[test]
     fn overrides_parse_reals_vectors_and_bools() {
@@ -158,7 +147,7 @@ mod tests {
         // Only `missing-initial` and `unused`: the values are right if the model were built.
         assert!(diags
             .iter()
-            .all(|d| d.code == "missing-initial" || d.code == "unused"));
+            .all(|d| matches!(d.code, Code::MissingInitial | Code::Unused)));
         let src = format!(
             "{src}var x: real = a + b + c\nvar y: vec2 = d\nbehaviour m {{ }}\ninitial m\n"
         );

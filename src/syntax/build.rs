@@ -6,7 +6,7 @@
 use super::ast::*;
 use super::parser::Rule;
 use super::MAX_EXPR_DEPTH;
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use pest::iterators::Pair;
 
 type P<'i> = Pair<'i, Rule>;
@@ -61,7 +61,7 @@ fn node(kind: ExprKind, span: Span, depth: u32) -> Res<Built> {
     if depth > MAX_EXPR_DEPTH {
         return Err(Box::new(
             Diagnostic::error(
-                "syntax",
+                Code::Syntax,
                 span,
                 format!("this expression nests more than {MAX_EXPR_DEPTH} levels deep"),
             )
@@ -490,7 +490,7 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         if op != BinaryOp::Eq {
             return Err(Box::new(
                 Diagnostic::error(
-                    "syntax",
+                    Code::Syntax,
                     kw,
                     format!("`within` goes only with `==`, not with `{}`", op.symbol()),
                 )
@@ -501,12 +501,14 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         within = Some(tol);
     }
     if let Some(extra) = it.find(|p| p.as_rule() == Rule::cmp_op) {
-        return Err(
-            Diagnostic::error("syntax", span_of(&extra, base), "comparisons do not chain")
-                .with_secondary(op_span, "after this comparison")
-                .with_help("write `a < b and b < c`")
-                .into(),
-        );
+        return Err(Diagnostic::error(
+            Code::Syntax,
+            span_of(&extra, base),
+            "comparisons do not chain",
+        )
+        .with_secondary(op_span, "after this comparison")
+        .with_help("write `a < b and b < c`")
+        .into());
     }
     match within {
         None => binary(op, lhs, rhs),
@@ -633,7 +635,7 @@ fn build_number(pair: P<'_>, base: usize) -> Res<Built> {
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => node(ExprKind::Number(v), span, 1),
         _ => Err(Box::new(Diagnostic::error(
-            "syntax",
+            Code::Syntax,
             span,
             format!("the number `{}` is too large", pair.as_str()),
         ))),

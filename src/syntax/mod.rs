@@ -10,7 +10,7 @@ pub mod ast;
 mod build;
 mod parser;
 
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use ast::Span;
 
 /// The deepest nesting of `(`, `[` and `{` the parser accepts.
@@ -56,7 +56,7 @@ fn check_bracket_depth(src: &str) -> Option<Diagnostic> {
                 if depth > MAX_BRACKET_DEPTH {
                     return Some(
                         Diagnostic::error(
-                            "syntax",
+                            Code::Syntax,
                             Span::new(i, i + 1),
                             format!("brackets nest more than {MAX_BRACKET_DEPTH} levels deep"),
                         )

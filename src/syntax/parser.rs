@@ -3,7 +3,7 @@
 
 use super::ast::{File, Item, Span};
 use super::build;
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use pest::Parser;
 
 #[derive(pest_derive::Parser)]
@@ -14,7 +14,7 @@ pub(super) struct HexaParser;
 pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Diagnostic>) {
     let mut diags = Vec::new();
     if src.trim().is_empty() {
-        let d = Diagnostic::error("syntax", Span::new(0, src.len()), "the file is empty")
+        let d = Diagnostic::error(Code::Syntax, Span::new(0, src.len()), "the file is empty")
             .with_help("a `.ha` file begins with `automaton NAME`");
         return (None, vec![d]);
     }
@@ -39,7 +39,7 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
                 format!("expected the automaton's name after `automaton`, found {found}")
             };
             diags.push(
-                Diagnostic::error("syntax", token_span(src, at), msg)
+                Diagnostic::error(Code::Syntax, token_span(src, at), msg)
                     .with_help("a `.ha` file begins with `automaton NAME`"),
             );
             // Go on with the items, so that their errors are reported too.
@@ -73,7 +73,7 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
                 // `items` accepts the empty run, so this should not happen; report it anyway.
                 let at = pos + error_pos(&e);
                 diags.push(Diagnostic::error(
-                    "syntax",
+                    Code::Syntax,
                     token_span(src, at),
                     "this item could not be read",
                 ));
@@ -90,7 +90,7 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
         match HexaParser::parse(Rule::items_eoi, &src[last..]) {
             Ok(_) => {
                 diags.push(Diagnostic::error(
-                    "syntax",
+                    Code::Syntax,
                     token_span(src, stop),
                     "this item could not be read",
                 ));
@@ -458,7 +458,7 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
         help = Some("keywords cannot be used as names");
     }
     let mut d = Diagnostic::error(
-        "syntax",
+        Code::Syntax,
         span,
         format!("expected {expected}, found {found}"),
     );

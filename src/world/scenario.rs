@@ -311,7 +311,8 @@ impl ScenarioError {
     /// The error as a diagnostic with code `scenario`, for the CLI's renderers.
     pub fn to_diagnostic(&self) -> crate::diag::Diagnostic {
         let span = crate::syntax::ast::Span::new(self.span.start, self.span.end);
-        let diagnostic = crate::diag::Diagnostic::error("scenario", span, self.message.clone());
+        let diagnostic =
+            crate::diag::Diagnostic::error(crate::diag::Code::Scenario, span, self.message.clone());
         if self.key_path.is_empty() {
             diagnostic
         } else {

@@ -2,7 +2,7 @@
 //! automata in `automata/`: each case must or must not be flagged with a code.
 
 use hexa::analysis::{self, Options, Report, Status};
-use hexa::diag::Diagnostic;
+use hexa::diag::{Code, Diagnostic};
 
 fn analyse_with(path: &str, options: &Options) -> Report {
     let src = std::fs::read_to_string(path).unwrap();
@@ -19,7 +19,7 @@ fn analyse(path: &str) -> Report {
     analyse_with(path, &Options::default())
 }
 
-fn with_code<'a>(r: &'a Report, code: &str) -> Vec<&'a Diagnostic> {
+fn with_code(r: &Report, code: Code) -> Vec<&Diagnostic> {
     r.diagnostics.iter().filter(|d| d.code == code).collect()
 }
 
@@ -40,78 +40,99 @@ fn witness_value(d: &Diagnostic, name: &str) -> f64 {
     rest[..end].trim().parse().unwrap()
 }
 
-const CODES: [&str; 9] = [
-    "unreachable-behaviour",
-    "dead-edge",
-    "shadowed-edge",
-    "overlapping-edges",
-    "thin-fat-guard",
-    "instantaneous-cycle",
-    "chattering",
-    "zeno",
-    "undefined-value",
-];
+/// The codes the analysis reports.
+fn analysis_codes() -> impl Iterator<Item = Code> {
+    Code::ALL.iter().copied().filter(|c| c.is_analysis())
+}
 
 /// (file, codes that must be reported, codes that must not).
-const CORPUS: &[(&str, &[&str], &[&str])] = &[
-    ("thermostat_hysteresis", &[], &["chattering", "zeno"]),
-    ("thermostat_no_hysteresis", &["chattering"], &["zeno"]),
-    ("sign", &["chattering"], &["instantaneous-cycle"]),
+const CORPUS: &[(&str, &[Code], &[Code])] = &[
+    (
+        "thermostat_hysteresis",
+        &[],
+        &[Code::Chattering, Code::Zeno],
+    ),
+    (
+        "thermostat_no_hysteresis",
+        &[Code::Chattering],
+        &[Code::Zeno],
+    ),
+    ("sign", &[Code::Chattering], &[Code::InstantaneousCycle]),
     (
         "bouncing_ball",
-        &["zeno"],
-        &["instantaneous-cycle", "chattering"],
+        &[Code::Zeno],
+        &[Code::InstantaneousCycle, Code::Chattering],
     ),
     (
         "water_tanks",
-        &["zeno"],
-        &["chattering", "instantaneous-cycle"],
+        &[Code::Zeno],
+        &[Code::Chattering, Code::InstantaneousCycle],
     ),
     (
         "transversal",
         &[],
         &[
-            "chattering",
-            "zeno",
-            "instantaneous-cycle",
-            "overlapping-edges",
+            Code::Chattering,
+            Code::Zeno,
+            Code::InstantaneousCycle,
+            Code::OverlappingEdges,
         ],
     ),
     (
         "dead_edge",
-        &["dead-edge", "unreachable-behaviour"],
-        &["shadowed-edge"],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::ShadowedEdge],
     ),
     (
         "shadowed_edge",
-        &["shadowed-edge", "unreachable-behaviour"],
-        &["dead-edge"],
+        &[Code::ShadowedEdge, Code::UnreachableBehaviour],
+        &[Code::DeadEdge],
     ),
     (
         "overlap",
-        &["overlapping-edges"],
-        &["dead-edge", "shadowed-edge", "unreachable-behaviour"],
+        &[Code::OverlappingEdges],
+        &[
+            Code::DeadEdge,
+            Code::ShadowedEdge,
+            Code::UnreachableBehaviour,
+        ],
     ),
-    ("instantaneous", &["instantaneous-cycle"], &["chattering"]),
-    ("instantaneous_reset", &[], &["instantaneous-cycle", "zeno"]),
-    ("timer", &[], &["zeno", "chattering", "instantaneous-cycle"]),
-    ("thin_guard", &["thin-fat-guard"], &[]),
-    ("wide_guard", &[], &["thin-fat-guard"]),
-    ("undefined", &["undefined-value"], &[]),
-    ("undefined_guarded", &[], &["undefined-value"]),
+    (
+        "instantaneous",
+        &[Code::InstantaneousCycle],
+        &[Code::Chattering],
+    ),
+    (
+        "instantaneous_reset",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    (
+        "timer",
+        &[],
+        &[Code::Zeno, Code::Chattering, Code::InstantaneousCycle],
+    ),
+    ("thin_guard", &[Code::ThinFatGuard], &[]),
+    ("wide_guard", &[], &[Code::ThinFatGuard]),
+    ("undefined", &[Code::UndefinedValue], &[]),
+    ("undefined_guarded", &[], &[Code::UndefinedValue]),
     (
         "huge_trig",
-        &["dead-edge", "unreachable-behaviour"],
-        &["undefined-value"],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue],
     ),
     (
         "unbounded_far_edge",
         &[],
-        &["dead-edge", "unreachable-behaviour"],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
     ),
     (
         "unbounded_dead_edge",
-        &["dead-edge", "shadowed-edge", "unreachable-behaviour"],
+        &[
+            Code::DeadEdge,
+            Code::ShadowedEdge,
+            Code::UnreachableBehaviour,
+        ],
         &[],
     ),
 ];
@@ -122,14 +143,14 @@ fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
     for (name, must, must_not) in CORPUS {
         let path = format!("tests/check/{name}.ha");
         let r = analyse(&path);
-        for code in *must {
+        for &code in *must {
             assert!(
                 !with_code(&r, code).is_empty(),
                 "{path}: expected `{code}`, got {:#?}",
                 r.diagnostics
             );
         }
-        for code in *must_not {
+        for &code in *must_not {
             assert!(
                 with_code(&r, code).is_empty(),
                 "{path}: unexpected `{code}`: {:#?}",
@@ -141,7 +162,7 @@ fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
 
 #[test]
 fn check_corpus_covers_every_analysis_code_both_ways() {
-    for code in CODES {
+    for code in analysis_codes() {
         assert!(
             CORPUS.iter().any(|c| c.1.contains(&code)),
             "{code} never must"
@@ -158,7 +179,7 @@ fn check_every_finding_says_how_it_stands() {
     for (name, ..) in CORPUS {
         let r = analyse(&format!("tests/check/{name}.ha"));
         for d in &r.diagnostics {
-            assert!(CODES.contains(&d.code), "{name}: unknown code {}", d.code);
+            assert!(d.code.is_analysis(), "{name}: unexpected code {}", d.code);
             let s = note(d, "status: ");
             assert!(
                 s.starts_with("status: proved") || s.starts_with("status: witnessed"),
@@ -172,10 +193,10 @@ fn check_every_finding_says_how_it_stands() {
 fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
     let r = analyse("automata/navigation.ha");
     for code in [
-        "chattering",
-        "zeno",
-        "unreachable-behaviour",
-        "instantaneous-cycle",
+        Code::Chattering,
+        Code::Zeno,
+        Code::UnreachableBehaviour,
+        Code::InstantaneousCycle,
     ] {
         assert!(
             with_code(&r, code).is_empty(),
@@ -187,13 +208,13 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
     assert!(r
         .claims
         .iter()
-        .any(|c| c.code == "chattering" && c.status == Status::Budget));
+        .any(|c| c.code == Code::Chattering && c.status == Status::Budget));
 }
 
 #[test]
 fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
     let r = analyse("automata/hard_switch.ha");
-    let ch = with_code(&r, "chattering");
+    let ch = with_code(&r, Code::Chattering);
     assert_eq!(ch.len(), 1, "{:#?}", r.diagnostics);
     let d = ch[0];
     // The witness lies on the safety circle |obstacle − p| = d_o = 0.2 m (Newton projection to
@@ -231,7 +252,7 @@ fn accumulation(d: &Diagnostic) -> f64 {
 #[test]
 fn check_bouncing_ball_accumulates_where_the_closed_form_says() {
     let r = analyse("tests/check/bouncing_ball.ha");
-    let z = with_code(&r, "zeno");
+    let z = with_code(&r, Code::Zeno);
     assert_eq!(z.len(), 1);
     let (g, e, h0) = (9.81f64, 0.8, 1.0);
     let t_star = (2.0 * h0 / g).sqrt() * (1.0 + 2.0 * e / (1.0 - e));
@@ -247,7 +268,7 @@ fn check_bouncing_ball_accumulates_where_the_closed_form_says() {
 #[test]
 fn check_water_tanks_accumulate_at_eight_seconds() {
     let r = analyse("tests/check/water_tanks.ha");
-    let z = with_code(&r, "zeno");
+    let z = with_code(&r, Code::Zeno);
     assert_eq!(z.len(), 1);
     assert!(
         (accumulation(z[0]) - 8.0).abs() < 8e-3,
@@ -267,7 +288,7 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
         let cert = r
             .claims
             .iter()
-            .find(|c| c.code == "zeno" && c.status == Status::Proved)
+            .find(|c| c.code == Code::Zeno && c.status == Status::Proved)
             .unwrap_or_else(|| panic!("{name}: no certificate: {:#?}", r.claims));
         let at = cert.text.find("at least ").unwrap() + "at least ".len();
         let t: f64 = cert.text[at..].split(' ').next().unwrap().parse().unwrap();
@@ -278,12 +299,12 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
 #[test]
 fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
     let r = analyse("tests/check/undefined.ha");
-    let d = with_code(&r, "undefined-value");
+    let d = with_code(&r, Code::UndefinedValue);
     assert_eq!(d.len(), 1);
     assert!(witness_value(d[0], "x") <= 0.0);
     let r = analyse("tests/check/undefined_guarded.ha");
     assert!(
-        !r.claims.iter().any(|c| c.code == "undefined-value"),
+        !r.claims.iter().any(|c| c.code == Code::UndefinedValue),
         "{:#?}",
         r.claims
     );
@@ -292,7 +313,7 @@ fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
 #[test]
 fn check_overlap_names_the_overlapping_pair_only() {
     let r = analyse("tests/check/overlap.ha");
-    let d = with_code(&r, "overlapping-edges");
+    let d = with_code(&r, Code::OverlappingEdges);
     assert_eq!(d.len(), 1);
     assert!(d[0].message.contains("`a -> b`") && d[0].message.contains("`a -> c`"));
     assert!(!d[0].message.contains("`b -> "), "{}", d[0].message);
@@ -303,7 +324,7 @@ fn check_overlap_names_the_overlapping_pair_only() {
 #[test]
 fn check_instantaneous_cycle_is_an_error_confirmed_by_a_run() {
     let r = analyse("tests/check/instantaneous.ha");
-    let d = with_code(&r, "instantaneous-cycle");
+    let d = with_code(&r, Code::InstantaneousCycle);
     assert_eq!(d.len(), 1);
     assert!(d[0].is_error());
     assert!(note(d[0], "confirmed: ").contains("instantaneous-cycle"));
@@ -319,15 +340,20 @@ fn check_constant_guards_are_decided_and_end() {
     let loaded = hexa::load(src, &[]);
     assert!(!loaded.has_errors(), "{:#?}", loaded.diagnostics);
     let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
-    assert_eq!(with_code(&r, "dead-edge").len(), 1, "{:#?}", r.diagnostics);
     assert_eq!(
-        with_code(&r, "instantaneous-cycle").len(),
+        with_code(&r, Code::DeadEdge).len(),
         1,
         "{:#?}",
         r.diagnostics
     );
     assert_eq!(
-        with_code(&r, "unreachable-behaviour").len(),
+        with_code(&r, Code::InstantaneousCycle).len(),
+        1,
+        "{:#?}",
+        r.diagnostics
+    );
+    assert_eq!(
+        with_code(&r, Code::UnreachableBehaviour).len(),
         1,
         "{:#?}",
         r.diagnostics
@@ -339,16 +365,16 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
     let path = "tests/check/unbounded_far_edge.ha";
     let r = analyse(path);
     assert!(
-        with_code(&r, "dead-edge").is_empty(),
+        with_code(&r, Code::DeadEdge).is_empty(),
         "{:#?}",
         r.diagnostics
     );
-    assert!(with_code(&r, "unreachable-behaviour").is_empty());
+    assert!(with_code(&r, Code::UnreachableBehaviour).is_empty());
     // That the guard cannot hold where x is sampled is listed, as no proof.
     let claim = r
         .claims
         .iter()
-        .find(|c| c.code == "dead-edge")
+        .find(|c| c.code == Code::DeadEdge)
         .unwrap_or_else(|| panic!("{:#?}", r.claims));
     assert_eq!(claim.status, Status::Sampled);
     assert!(claim.text.contains("x in [-100, 100]"), "{}", claim.text);
@@ -373,21 +399,21 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
 #[test]
 fn check_proofs_over_unbounded_variables_hold_for_every_value() {
     let r = analyse("tests/check/unbounded_dead_edge.ha");
-    let dead = with_code(&r, "dead-edge");
+    let dead = with_code(&r, Code::DeadEdge);
     assert_eq!(dead.len(), 1, "{:#?}", r.diagnostics);
     assert!(
         dead[0].message.contains("`a -> never`"),
         "{}",
         dead[0].message
     );
-    let shadowed = with_code(&r, "shadowed-edge");
+    let shadowed = with_code(&r, Code::ShadowedEdge);
     assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
     assert!(shadowed[0].message.contains("`a -> late`"));
     for d in dead.iter().chain(&shadowed) {
         assert!(note(d, "status: ").starts_with("status: proved"));
     }
     // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
-    let mut unreachable: Vec<&str> = with_code(&r, "unreachable-behaviour")
+    let mut unreachable: Vec<&str> = with_code(&r, Code::UnreachableBehaviour)
         .iter()
         .map(|d| {
             let m = &d.message;
@@ -445,8 +471,8 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
     for path in ["automata/navigation.ha", "tests/check/shadowed_edge.ha"] {
         let r = analyse_with(path, &options);
         // With one box per proof nothing is proved dead or shadowed.
-        assert!(with_code(&r, "dead-edge").is_empty());
-        assert!(with_code(&r, "shadowed-edge").is_empty());
+        assert!(with_code(&r, Code::DeadEdge).is_empty());
+        assert!(with_code(&r, Code::ShadowedEdge).is_empty());
     }
 }
 
@@ -486,6 +512,35 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stdout).contains("non-Zeno certificate"));
+}
+
+#[test]
+fn check_cli_explains_every_code_and_refuses_unknown_ones() {
+    // `--explain exact-equality` once answered "no explanation": only analysis codes had one.
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    for code in Code::ALL {
+        let out = std::process::Command::new(exe)
+            .args(["check", "--explain", code.as_str()])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{code}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(text.trim_end(), code.explanation(), "{code}");
+    }
+    let out = std::process::Command::new(exe)
+        .args(["check", "--explain", "exact-equalty"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`exact-equalty` is not a finding code") && err.contains("exact-equality"),
+        "{err}"
+    );
 }
 
 mod fuzz {
@@ -615,7 +670,7 @@ mod fuzz {
                 let options = Options { budget: 60, samples: 4, horizon_s: 2.0, ..Default::default() };
                 let r = analysis::analyse(m, &options);
                 for d in &r.diagnostics {
-                    prop_assert!(CODES.contains(&d.code));
+                    prop_assert!(d.code.is_analysis());
                 }
             }
         }

@@ -1,6 +1,7 @@
 //! The front end: parsing, checking, diagnostics, the behaviour graph, and the CLI commands
 //! `check` and `graph`. The snapshot cases live in `tests/ui/`.
 
+use hexa::diag::Code;
 use hexa::sema::model::{Port, Source, TExprKind, Value};
 use hexa::syntax::ast::Type;
 
@@ -142,8 +143,8 @@ fn front_ui_snapshots() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Every code this part introduces has a case that produces it; the `_clean`, `_default`,
-/// `_free` and `_override` cases produce no error.
+/// Every code the front end reports (`Code::is_front_end`) has a case that produces it; the
+/// `_clean`, `_default`, `_free` and `_override` cases produce no error.
 #[test]
 fn front_ui_cases_cover_every_code() {
     let mut seen = std::collections::HashSet::new();
@@ -172,23 +173,7 @@ fn front_ui_cases_cover_every_code() {
         }
         seen.extend(loaded.diagnostics.iter().map(|d| d.code));
     }
-    for code in [
-        "syntax",
-        "unknown-name",
-        "type",
-        "duplicate",
-        "cycle",
-        "context",
-        "port",
-        "missing-output",
-        "missing-initial",
-        "require",
-        "override",
-        "unused",
-        "exact-equality",
-        "unreachable-behaviour",
-        "undefined-value",
-    ] {
+    for code in Code::ALL.iter().filter(|c| c.is_front_end()) {
         assert!(seen.contains(code), "no ui case produces `{code}`");
     }
     assert!(clean_ok >= 5);
@@ -374,7 +359,7 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
     for src in cases {
         let loaded = load_in_small_stack(src);
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
-        assert!(loaded.diagnostics[0].code == "syntax");
+        assert_eq!(loaded.diagnostics[0].code, Code::Syntax);
         assert!(
             loaded.diagnostics[0].message.contains("deep"),
             "{}",
@@ -728,7 +713,7 @@ fn front_graph_reachability_follows_any_edges() {
     assert_eq!(g.reachable, [true, true, false]);
     assert_eq!(g.graph.edge_count(), 2);
     let codes: Vec<_> = loaded.diagnostics.iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["unreachable-behaviour"]);
+    assert_eq!(codes, [Code::UnreachableBehaviour]);
 }
 
 #[test]

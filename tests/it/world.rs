@@ -1009,7 +1009,7 @@ fn scenario_errors_become_diagnostics() {
     let src = format!("{HEAD}[robot]\ngaits = 1\n");
     let e = Scenario::from_toml(&src).unwrap_err();
     let d = e.to_diagnostic();
-    assert_eq!(d.code, "scenario");
+    assert_eq!(d.code, hexa::diag::Code::Scenario);
     assert!(d.is_error());
     assert_eq!(
         (d.span.start as usize, d.span.end as usize),
