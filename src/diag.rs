@@ -1,11 +1,15 @@
 //! Diagnostics as plain data: what every phase reports, and what the CLI renders.
 //!
 //! A diagnostic carries byte spans only; line and column are computed when it is rendered
-//! (`render_human` through codespan-reporting, `render_json` as one JSON object per line).
+//! (`render_human` through codespan-reporting, `render_json` as one JSON object per line). What
+//! a checker finding rests on (`finding`: its standing, witnesses, certificate) is data too; the
+//! notes that describe it are made by the renderers.
 
 pub mod code;
+pub mod finding;
 
 pub use code::Code;
+pub use finding::{fmt_num, Certificate, Search, Standing, Witness};
 
 use crate::syntax::ast::Span;
 use codespan_reporting::diagnostic as cs;
@@ -34,7 +38,7 @@ pub struct Label {
     pub message: String,
 }
 
-/// One finding.
+/// One finding, as plain data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,
@@ -45,8 +49,19 @@ pub struct Diagnostic {
     pub span: Span,
     pub label: Option<String>,
     pub secondary: Vec<Label>,
+    /// Free notes; those on the standing, the witnesses and the certificate are made from the
+    /// data when rendered (`all_notes`).
     pub notes: Vec<String>,
     pub help: Option<String>,
+    /// How an analysis finding stands; `None` for the front end, whose findings follow from the
+    /// language's rules rather than from a search.
+    pub standing: Option<Standing>,
+    /// How the standing was reached, for its note ("interval evaluation over ...").
+    pub basis: String,
+    /// The points the finding rests on: one for most codes, one per later edge for
+    /// `overlapping-edges`.
+    pub witnesses: Vec<Witness>,
+    pub certificate: Option<Certificate>,
 }
 
 impl Diagnostic {
@@ -60,6 +75,10 @@ impl Diagnostic {
             secondary: Vec::new(),
             notes: Vec::new(),
             help: None,
+            standing: None,
+            basis: String::new(),
+            witnesses: Vec::new(),
+            certificate: None,
         }
     }
 
@@ -93,8 +112,39 @@ impl Diagnostic {
         self
     }
 
+    /// How the finding stands, and `how` it was decided ("interval evaluation over ...").
+    pub fn with_standing(mut self, standing: Standing, how: impl Into<String>) -> Diagnostic {
+        self.standing = Some(standing);
+        self.basis = how.into();
+        self
+    }
+
+    pub fn with_witness(mut self, w: Witness) -> Diagnostic {
+        self.witnesses.push(w);
+        self
+    }
+
+    pub fn with_certificate(mut self, c: Certificate) -> Diagnostic {
+        self.certificate = Some(c);
+        self
+    }
+
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
+    }
+
+    /// Every note as rendered: the witnesses', the free notes, the certificate's, then the
+    /// standing's (`status: proved (how)`).
+    pub fn all_notes(&self) -> Vec<String> {
+        let mut notes: Vec<String> = self.witnesses.iter().flat_map(Witness::notes).collect();
+        notes.extend(self.notes.iter().cloned());
+        if let Some(c) = &self.certificate {
+            notes.push(format!("certificate: {c}"));
+        }
+        if let Some(s) = self.standing {
+            notes.push(format!("status: {} ({})", s.describe(), self.basis));
+        }
+        notes
     }
 }
 
@@ -142,7 +192,7 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
             .iter()
             .map(|l| cs::Label::secondary((), clamp_span(l.span, len)).with_message(&l.message)),
     );
-    let mut notes: Vec<String> = d.notes.iter().map(|n| format!("note: {n}")).collect();
+    let mut notes: Vec<String> = d.all_notes().iter().map(|n| format!("note: {n}")).collect();
     if let Some(h) = &d.help {
         notes.push(format!("help: {h}"));
     }
@@ -168,7 +218,8 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
 
 /// Renders findings for machines: one JSON object per finding and line, with `code`, `severity`,
 /// `message`, `file`, `line`, `column`, `end_line`, `end_column` (1-based, columns in
-/// characters, the end exclusive), `label`, `notes`, `help` and the secondary `labels`.
+/// characters, the end exclusive), `label`, `notes`, `help`, the secondary `labels`, and the
+/// analysis's data: `standing` (null for the front end), `witness` (a list) and `certificate`.
 pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> String {
     let mut out = String::new();
     for d in diags {
@@ -192,9 +243,12 @@ pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> Strin
             "end_line": end_line,
             "end_column": end_column,
             "label": d.label,
-            "notes": d.notes,
+            "notes": d.all_notes(),
             "help": d.help,
             "labels": labels,
+            "standing": d.standing,
+            "witness": d.witnesses,
+            "certificate": d.certificate,
         });
         out.push_str(&obj.to_string());
         out.push('\n');

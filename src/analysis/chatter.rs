@@ -15,17 +15,18 @@
 //! executor, started at the witness, confirms it when its chattering detector fires.
 
 use super::confirm;
-use super::space::{fmt_num, Rng, Space, Step};
+use super::space::{Rng, Space, Step};
 use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
-use super::{edges::Live, status_note, Ctx, Status};
-use crate::diag::{Code, Diagnostic};
+use super::{edges::Live, Ctx};
+use crate::diag::finding::{Confirmation, RunEnd, RunResult};
+use crate::diag::{Code, Diagnostic, Search, Standing, Witness};
 use crate::exec::{self, DetectorAction, End};
 use crate::sema::model::*;
 
 /// A pair found chattering: (A, B, A → B, B → A).
 pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
 
-struct Witness {
+struct Sliding {
     x: Vec<f64>,
     e2: EdgeId,
     normal_a: f64,
@@ -57,7 +58,7 @@ fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<Vec<
     (norm(&g) > 0.0).then_some(g)
 }
 
-fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
+fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Sliding> {
     let b = sp.model.edges[e1.index()].target;
     let f = sp.point_frame(x);
     if sp.eval_point(&[Step::Inv(a)], x) != Some(true) {
@@ -109,7 +110,7 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
     if n.is_nan() || n <= 0.0 {
         return None;
     }
-    Some(Witness {
+    Some(Sliding {
         x: x.to_vec(),
         e2,
         normal_a: dot(&moving, &fa) / n,
@@ -117,7 +118,7 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Witness> {
     })
 }
 
-fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -> Option<Witness> {
+fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -> Option<Sliding> {
     let code = &sp.code.edges[e1.index()].guard;
     let atoms = comparisons(code);
     if atoms.is_empty() {
@@ -138,7 +139,7 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     None
 }
 
-fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Witness, a: BehaviourId, k: usize) -> String {
+fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Sliding, a: BehaviourId, k: usize) -> Confirmation {
     let options = exec::Options {
         dt_s: cx.options.dt_s,
         until_s: (200.0 * cx.options.dt_s).min(cx.options.horizon_s),
@@ -154,35 +155,21 @@ fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Witness, a: BehaviourId, k: usize) 
     };
     let (summary, run) = confirm::run_from(sp, &w.x, a, options, format!("chattering-{k}"));
     cx.report.runs.push(run);
-    match &summary.end {
-        End::Chattering(f) => {
-            let span = if f.rate_per_s > 0.0 {
+    Confirmation::Run(match &summary.end {
+        End::Chattering(f) => RunResult {
+            confirmed: true,
+            end: RunEnd::Chattering,
+            switches: u64::from(f.count),
+            window_s: Some(if f.rate_per_s > 0.0 {
                 f.count as f64 / f.rate_per_s
             } else {
                 0.0
-            };
-            format!(
-                "confirmed: {} switches in {} s (the executor, started at the witness, stopped at its chattering detector)",
-                f.count,
-                fmt_num(span)
-            )
-        }
-        other => format!(
-            "could not confirm: the run from the witness ended with {} after {} switches",
-            describe_end(other),
-            summary.events
-        ),
-    }
-}
-
-pub fn describe_end(end: &End) -> String {
-    match end {
-        End::TimeLimit => "its time limit".into(),
-        End::AtRest(_) => "the automaton at rest".into(),
-        End::Zeno(_) => "the Zeno detector".into(),
-        End::Chattering(_) => "the chattering detector".into(),
-        End::Error(e) => format!("the error `{}`", e.code()),
-    }
+            }),
+            last_switch_t_s: None,
+            t_end_s: summary.t_end_s,
+        },
+        _ => confirm::unconfirmed(&summary),
+    })
 }
 
 pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
@@ -213,10 +200,10 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             };
             let k = found.len() + 1;
             found.push((a, b, e1, w.e2));
-            let confirmed = if cx.options.confirm {
+            let run = if cx.options.confirm {
                 confirm_run(sp, cx, &w, a, k)
             } else {
-                "not confirmed: confirming runs are off".into()
+                Confirmation::Off
             };
             let (an, bn) = (
                 &model.behaviours[ai].name,
@@ -236,20 +223,15 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
                 model.edges[w.e2.index()].guard.span,
                 format!("switches back to `{an}`"),
             )
-            .with_note(format!(
-                "witness: {}",
-                sp.describe(&w.x, sp.io_slots().into_iter())
-            ))
-            .with_note(format!(
-                "normal components (n = ∇s/|∇s| over the moving state): n·f_{an} = {}, n·f_{bn} = {}",
-                fmt_num(w.normal_a),
-                fmt_num(w.normal_b)
-            ))
-            .with_note(confirmed)
-            .with_note(status_note(
-                Status::Witnessed,
+            .with_witness(Witness {
+                normal_components: vec![(an.clone(), w.normal_a), (bn.clone(), w.normal_b)],
+                run: Some(run),
+                ..sp.witness(&w.x, Some(a), None)
+            })
+            .with_standing(
+                Standing::Witnessed,
                 "a point of the surface where both flows push into it",
-            ))
+            )
             .with_help(format!(
                 "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
             ));
@@ -273,16 +255,17 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
                 && !searched.contains(&(ai, b))
             {
                 searched.push((ai, b));
-                cx.claim(
+                cx.record(Search::new(
                     Code::Chattering,
-                    Status::Budget,
+                    model.edges[e1.index()].guard.span,
+                    Standing::Undecided,
                     format!(
                         "`{}` ⇄ `{}`: no sliding point found among {} sampled surface points per comparison",
                         model.behaviours[ai].name,
                         model.behaviours[b].name,
                         cx.options.samples
                     ),
-                );
+                ));
             }
         }
     }

@@ -8,7 +8,10 @@
 //! `entry(...)` values are taken there, and `t` and `dwell` start at 0.
 
 use super::space::{fmt_num, Space};
-use crate::exec::{self, Command, Event, Executor, Observer, Plant, Readings, Record, Summary};
+use crate::diag::finding::{RunEnd, RunResult};
+use crate::exec::{
+    self, Command, End, Event, Executor, Observer, Plant, Readings, Record, Summary,
+};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
@@ -44,6 +47,40 @@ pub struct WitnessRun {
     pub name: String,
     pub columns: Vec<String>,
     pub rows: Vec<Vec<String>>,
+    /// The last step recorded (a zeno finding's state near the accumulation point).
+    pub last: Option<LastStep>,
+}
+
+/// A recorded step of a confirming run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LastStep {
+    pub t_s: f64,
+    pub behaviour: BehaviourId,
+    /// The state slots of the frame (the analysis's point layout).
+    pub state: Vec<f64>,
+}
+
+/// How a run ended, as the findings report it.
+pub fn run_end(end: &End) -> RunEnd {
+    match end {
+        End::TimeLimit => RunEnd::TimeLimit,
+        End::AtRest(_) => RunEnd::AtRest,
+        End::Zeno(_) => RunEnd::Zeno,
+        End::Chattering(_) => RunEnd::Chattering,
+        End::Error(e) => RunEnd::Error(e.code()),
+    }
+}
+
+/// A run that did not show what the finding says.
+pub fn unconfirmed(summary: &Summary) -> RunResult {
+    RunResult {
+        confirmed: false,
+        end: run_end(&summary.end),
+        switches: summary.events,
+        window_s: None,
+        last_switch_t_s: None,
+        t_end_s: summary.t_end_s,
+    }
 }
 
 /// The readings a witness implies, and the point-mass state.
@@ -96,10 +133,21 @@ struct Table<'a> {
     slots: Vec<usize>,
     rows: Vec<Vec<String>>,
     max_rows: usize,
+    state_len: usize,
+    last: Option<LastStep>,
 }
 
 impl<S> Observer<S> for Table<'_> {
     fn record(&mut self, r: &Record<'_, S>) {
+        let last = self.last.get_or_insert_with(|| LastStep {
+            t_s: 0.0,
+            behaviour: r.behaviour,
+            state: Vec::with_capacity(self.state_len),
+        });
+        last.t_s = r.t_s;
+        last.behaviour = r.behaviour;
+        last.state.clear();
+        last.state.extend_from_slice(&r.frame[..self.state_len]);
         if self.rows.len() >= self.max_rows {
             return;
         }
@@ -146,6 +194,8 @@ pub fn run_from(
         slots,
         rows: Vec::new(),
         max_rows: 5000,
+        state_len: sp.state_len,
+        last: None,
     };
     let summary = match Executor::new(&model, &code, &plant, p0, options) {
         Ok(ex) => ex.run(&mut table),
@@ -160,13 +210,13 @@ pub fn run_from(
             events: 0,
         },
     };
-    let rows = table.rows;
     (
         summary,
         WitnessRun {
             name,
             columns,
-            rows,
+            rows: table.rows,
+            last: table.last,
         },
     )
 }

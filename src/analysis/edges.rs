@@ -7,9 +7,10 @@
 //! guard holds) is left out, since an edge is tried exactly where that condition ends.
 
 use super::space::{Found, Rng, Space, Step};
-use super::{status_note, Ctx, Status};
-use crate::diag::{Code, Diagnostic};
+use super::Ctx;
+use crate::diag::{Code, Diagnostic, Search, Standing, Witness};
 use crate::sema::model::*;
+use crate::syntax::ast::Span;
 
 /// Which edges may fire from each behaviour (by the searches here).
 #[derive(Debug, Clone)]
@@ -43,7 +44,8 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             cx.count_search();
             if dead == Found::Sampled {
                 let what = format!("the guard of `{label}` cannot hold in `{name}`");
-                rests_on_samples(sp, cx, Code::DeadEdge, &pred, &what);
+                let span = model.edges[e.index()].guard.span;
+                rests_on_samples(sp, cx, Code::DeadEdge, span, &pred, what);
             }
             if dead == Found::Never {
                 fate_here.push(Fate::Dead);
@@ -64,7 +66,8 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 cx.count_search();
                 if sh == Found::Sampled {
                     let what = format!("`{label}` is shadowed by earlier edges in `{name}`");
-                    rests_on_samples(sp, cx, Code::ShadowedEdge, &pred, &what);
+                    let span = model.edges[e.index()].span;
+                    rests_on_samples(sp, cx, Code::ShadowedEdge, span, &pred, what);
                 }
                 if sh == Found::Never {
                     fate_here.push(Fate::Shadowed);
@@ -106,16 +109,19 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             // An `any` edge written before a behaviour's own edges is a priority by construction
             // (`any -> arrived when at_goal` first): its overlaps are listed, not warned about.
             for o in &later {
-                cx.claim(
-                    Code::OverlappingEdges,
-                    Status::Witnessed,
-                    format!(
-                        "`{}` takes priority over `{}` in `{}` where both hold, e.g. at {}",
-                        model.edge_label(j),
-                        model.edge_label(o.1),
-                        model.behaviours[o.2.index()].name,
-                        sp.describe(&o.3, sp.io_slots().into_iter())
-                    ),
+                cx.record(
+                    Search::new(
+                        Code::OverlappingEdges,
+                        ej.guard.span,
+                        Standing::Witnessed,
+                        format!(
+                            "`{}` takes priority over `{}` in `{}` where both hold",
+                            model.edge_label(j),
+                            model.edge_label(o.1),
+                            model.behaviours[o.2.index()].name,
+                        ),
+                    )
+                    .with_witness(overlap_witness(sp, o)),
                 );
             }
             continue;
@@ -139,17 +145,12 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
             let ek = &model.edges[o.1.index()];
             d = d
                 .with_secondary(ek.guard.span, "holds at the same state")
-                .with_note(format!(
-                    "witness for `{}` in `{}`: {}",
-                    model.edge_label(o.1),
-                    model.behaviours[o.2.index()].name,
-                    sp.describe(&o.3, sp.io_slots().into_iter())
-                ));
+                .with_witness(Witness {
+                    edge: Some(model.edge_label(o.1)),
+                    ..overlap_witness(sp, o)
+                });
         }
-        cx.push(d.with_note(status_note(
-            Status::Witnessed,
-            "both guards hold at each witness",
-        )));
+        cx.push(d.with_standing(Standing::Witnessed, "both guards hold at each witness"));
     }
     // Findings per edge, over every behaviour it is tried from.
     for (ei, list) in fates.iter().enumerate() {
@@ -175,10 +176,10 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                     ),
                 )
                 .with_label("never holds")
-                .with_note(status_note(
-                    Status::Proved,
+                .with_standing(
+                    Standing::Proved,
                     "interval evaluation over every value the source's ranges and invariant allow",
-                )),
+                ),
             );
         } else if none_live {
             let mut by: Vec<EdgeId> = list.iter().flat_map(|(_, _, v)| v.clone()).collect();
@@ -198,10 +199,10 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 ),
             )
             .with_label("never fires")
-            .with_note(status_note(
-                Status::Proved,
+            .with_standing(
+                Standing::Proved,
                 "interval evaluation: the guard and no earlier guard cannot hold together",
-            ));
+            );
             for j in &by {
                 d = d.with_secondary(model.edges[j.index()].span, "fires first");
             }
@@ -213,17 +214,23 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     live
 }
 
-/// The claim for a search that found nothing inside the sample boxes but could not prove it
+/// The record of a search that found nothing inside the sample boxes but could not prove it
 /// over the whole domain.
-fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: Code, pred: &[Step], what: &str) {
-    cx.claim(
-        code,
-        Status::Sampled,
-        format!(
-            "{what} with {} (the sampled ranges), but that is not proved for every value a run can take; declare the ranges (`in [lo, hi]`) if they bound the automaton",
-            sp.sampled_ranges(&sp.relevant(pred))
-        ),
+fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: Code, span: Span, pred: &[Step], what: String) {
+    cx.record(
+        Search::new(code, span, Standing::Sampled, what)
+            .with_sampled(sp.sampled_ranges(&sp.relevant(pred))),
     );
+}
+
+/// The point where the guards of `j` and `e` hold together in `b`, with `t` and `dwell` where
+/// they read them.
+fn overlap_witness(
+    sp: &Space,
+    &(j, e, b, ref x): &(EdgeId, EdgeId, BehaviourId, Vec<f64>),
+) -> Witness {
+    let reads = sp.relevant(&[Step::Inv(b), Step::Guard(j, true), Step::Guard(e, true)]);
+    sp.witness(x, Some(b), Some(&reads))
 }
 
 /// Behaviours no path of live edges reaches from `initial`, among those the plain graph reaches
@@ -262,10 +269,10 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
                     ),
                 )
                 .with_label("unreachable")
-                .with_note(status_note(
-                    Status::Proved,
+                .with_standing(
+                    Standing::Proved,
                     "reachability over the edges not proved dead or shadowed",
-                )),
+                ),
             );
         }
     }

@@ -3,9 +3,11 @@
 //! Interval evaluation (with bisection of the domain) proves, over every value a run can take
 //! (declared ranges, else every finite number); sampling and local search find witnesses, in the
 //! declared ranges or documented defaults (`space`); a result that holds only there is no proof
-//! (`Status::Sampled`); dual numbers give the gradients of guard surfaces and the rate of a guard quantity
+//! (`Standing::Sampled`); dual numbers give the gradients of guard surfaces and the rate of a guard quantity
 //! along a flow; the executor confirms chattering, Zeno and instantaneous-cycle witnesses.
-//! Nothing here does I/O: the CLI renders the diagnostics and writes the witness runs.
+//! Findings are `Diagnostic`s with their standing, witnesses and certificate as data; the searches
+//! that are no finding are `Search` records. Nothing here does I/O: the CLI renders both and
+//! writes the witness runs.
 //!
 //! One file per concern: `interval` and `interp` (the value domains and the interpreter over
 //! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
@@ -25,7 +27,7 @@ pub mod zeno;
 
 pub use confirm::{PointMass, WitnessRun};
 
-use crate::diag::{Code, Diagnostic};
+use crate::diag::{Diagnostic, Search};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::Model;
 use space::{Rng, Space};
@@ -61,55 +63,16 @@ impl Default for Options {
     }
 }
 
-/// How a finding or a claim stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// Proved over the whole domain: every value a run can take (declared ranges, else every
-    /// finite number), by interval arithmetic with outward rounding.
-    Proved,
-    /// Rests on a witness: a point checked with the exact machine.
-    Witnessed,
-    /// The search found nothing either way within its budget.
-    Budget,
-    /// Holds inside the sample boxes (the declared ranges, or the defaults where none is
-    /// declared), but was not proved for every value a run can take: no proof.
-    Sampled,
-}
-
-impl Status {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Proved => "proved",
-            Status::Witnessed => "witnessed",
-            Status::Budget => "not decided within the budget",
-            Status::Sampled => "not proved: it rests on the sampled ranges",
-        }
-    }
-}
-
-/// The note every finding carries: how it stands, and on what.
-pub fn status_note(s: Status, how: &str) -> String {
-    format!("status: {} ({how})", s.as_str())
-}
-
-/// A claim that is not a finding: a certificate (a proof that something cannot happen) or a
-/// search that ran out of budget. `hexa check --explain CODE FILE` lists those of a code.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Claim {
-    pub code: Code,
-    pub status: Status,
-    pub text: String,
-}
-
 /// What the analysis found.
 #[derive(Debug, Clone, Default)]
 pub struct Report {
     pub diagnostics: Vec<Diagnostic>,
-    pub claims: Vec<Claim>,
+    /// The searches that are no finding: certificates, priority overlaps, undecided questions.
+    pub searches: Vec<Search>,
     /// Confirming runs, for `--witness DIR`.
     pub runs: Vec<WitnessRun>,
     /// Searches run (branch and bound or local search).
-    pub searches: usize,
+    pub searches_run: usize,
 }
 
 /// The shared state of one analysis.
@@ -122,11 +85,11 @@ impl Ctx {
     pub fn push(&mut self, d: Diagnostic) {
         self.report.diagnostics.push(d);
     }
-    pub fn claim(&mut self, code: Code, status: Status, text: String) {
-        self.report.claims.push(Claim { code, status, text });
+    pub fn record(&mut self, s: Search) {
+        self.report.searches.push(s);
     }
     pub fn count_search(&mut self) {
-        self.report.searches += 1;
+        self.report.searches_run += 1;
     }
 }
 

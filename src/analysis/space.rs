@@ -14,6 +14,8 @@
 
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
+use crate::diag::finding::SampledRange;
+use crate::diag::Witness;
 use crate::ir::{vm, Compiled};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
@@ -825,22 +827,17 @@ impl<'a> Space<'a> {
         }
     }
 
-    /// The sample boxes a `Found::Sampled` rests on: `name in [lo, hi]` for each slot marked in
-    /// `relevant` whose domain is larger.
-    pub fn sampled_ranges(&self, relevant: &[bool]) -> String {
+    /// The sample boxes a `Found::Sampled` rests on: each slot marked in `relevant` whose
+    /// domain is larger than its sample box.
+    pub fn sampled_ranges(&self, relevant: &[bool]) -> Vec<SampledRange> {
         (0..self.state_len)
             .filter(|&s| relevant[s] && self.sampled[s] != self.base[s])
-            .map(|s| {
-                let b = self.sampled[s];
-                format!(
-                    "{} in [{}, {}]",
-                    self.names[s],
-                    fmt_num(b.lo),
-                    fmt_num(b.hi)
-                )
+            .map(|s| SampledRange {
+                name: self.names[s].clone(),
+                lo: self.sampled[s].lo,
+                hi: self.sampled[s].hi,
             })
-            .collect::<Vec<_>>()
-            .join(", ")
+            .collect()
     }
 
     /// Depth-first branch and bound over `start` for a witness, at most `budget` boxes: each
@@ -946,21 +943,37 @@ impl<'a> Space<'a> {
         }
     }
 
-    /// A witness as text: `name = value` for the named slots.
-    pub fn describe(&self, x: &[f64], slots: impl Iterator<Item = usize>) -> String {
-        let mut parts = Vec::new();
-        for s in slots {
-            if self.names[s].is_empty() {
-                continue;
+    /// The witness at point `x` in behaviour `b`: the inputs and variables by name, with their
+    /// types; `t` and `dwell` too where `reads` marks them (the slots the question depends on).
+    pub fn witness(&self, x: &[f64], b: Option<BehaviourId>, reads: Option<&[bool]>) -> Witness {
+        let l = &self.code.layout;
+        let value = |s: u32, ty: Type| {
+            let s = s as usize;
+            match ty {
+                Type::Real => Value::Real(x[s]),
+                Type::Vec2 => Value::Vec2([x[s], x[s + 1]]),
+                Type::Bool => Value::Bool(x[s] != 0.0),
             }
-            let v = x[s];
-            if self.boolean[s] {
-                parts.push(format!("{} = {}", self.names[s], v != 0.0));
-            } else {
-                parts.push(format!("{} = {}", self.names[s], fmt_num(v)));
-            }
+        };
+        let mut state: Vec<(String, Value)> = Vec::new();
+        for (i, inp) in self.model.inputs.iter().enumerate() {
+            state.push((inp.name.clone(), value(l.input[i], inp.ty)));
         }
-        parts.join(", ")
+        for (i, var) in self.model.vars.iter().enumerate() {
+            state.push((var.name.clone(), value(l.var[i], var.ty)));
+        }
+        let read = |slot: u32| {
+            reads
+                .is_some_and(|r| r[slot as usize])
+                .then(|| x[slot as usize])
+        };
+        Witness {
+            behaviour: b.map(|b| self.model.behaviours[b.index()].name.clone()),
+            t_s: read(l.time),
+            dwell_s: read(l.dwell),
+            state,
+            ..Witness::default()
+        }
     }
 
     /// The slots of the inputs and variables (not `t`, `dwell` or entry values).
@@ -979,20 +992,7 @@ impl<'a> Space<'a> {
     }
 }
 
-/// A number for messages: short, but exact enough to reproduce.
-pub fn fmt_num(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-3..1e6).contains(&a) {
-        let s = format!("{v:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        format!("{v:.4e}")
-    }
-}
+pub use crate::diag::fmt_num;
 
 #[cfg(test)]
 mod tests {

@@ -16,8 +16,9 @@ use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::surface;
 use super::zeno::leaves;
-use super::{status_note, Ctx, Status};
-use crate::diag::{self, Diagnostic};
+use super::Ctx;
+use crate::diag::finding::BandStep;
+use crate::diag::{self, Certificate, Diagnostic, Search, Standing, Witness};
 use crate::ir::vm::Op;
 use crate::ir::Code;
 use crate::sema::model::*;
@@ -122,6 +123,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                     seen_sites.push(site);
                     let s = &sp.code.sites[site as usize];
+                    let reads = trap_slots(sp, &pred, code);
                     cx.push(
                         Diagnostic::warning(
                             diag::Code::UndefinedValue,
@@ -133,36 +135,41 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             ),
                         )
                         .with_label("not a finite number here")
-                        .with_note(format!(
-                            "witness: {}",
-                            sp.describe(&x, sp.io_slots().into_iter())
-                        ))
-                        .with_note(status_note(
-                            Status::Witnessed,
+                        .with_witness(sp.witness(&x, Some(b), Some(&reads)))
+                        .with_standing(
+                            Standing::Witnessed,
                             "the compiled code traps at this point",
-                        )),
+                        ),
                     );
                 }
                 (Found::Never, _) => {}
-                (Found::Sampled, site) => cx.claim(
-                    diag::Code::UndefinedValue,
-                    Status::Sampled,
-                    format!(
-                        "`{}`, {domain}: {} is defined with {} (the sampled ranges), but that is not proved for every value a run can take",
-                        model.behaviours[bi].name,
-                        site.map_or("every value".to_string(), |s| site_text(sp, s)),
-                        sp.sampled_ranges(&trap_slots(sp, &pred, code))
-                    ),
+                (Found::Sampled, site) => cx.record(
+                    Search::new(
+                        diag::Code::UndefinedValue,
+                        site.map_or(model.behaviours[bi].name_span, |s| {
+                            sp.code.sites[s as usize].span
+                        }),
+                        Standing::Sampled,
+                        format!(
+                            "`{}`, {domain}: {} is defined",
+                            model.behaviours[bi].name,
+                            site.map_or("every value".to_string(), |s| site_text(sp, s)),
+                        ),
+                    )
+                    .with_sampled(sp.sampled_ranges(&trap_slots(sp, &pred, code))),
                 ),
-                (_, site) => cx.claim(
+                (_, site) => cx.record(Search::new(
                     diag::Code::UndefinedValue,
-                    Status::Budget,
+                    site.map_or(model.behaviours[bi].name_span, |s| {
+                        sp.code.sites[s as usize].span
+                    }),
+                    Standing::Undecided,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",
                         model.behaviours[bi].name,
                         site.map_or("a value".to_string(), |s| site_text(sp, s))
                     ),
-                ),
+                )),
             }
         }
     }
@@ -218,18 +225,21 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                 }
                 let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
+                let span = sp.code.sites[site as usize].span;
+                let subject = format!(
+                    "the band of `{}` in `{}`",
+                    model.edge_label(e),
+                    model.behaviours[bi].name
+                );
                 if proved || !near_any {
                     done.push((e, pc));
-                    cx.claim(
-                        diag::Code::ThinFatGuard,
-                        Status::Proved,
-                        format!(
-                            "the band of `{}` in `{}` is {} wide; one step moves it at most {}",
-                            model.edge_label(e),
-                            model.behaviours[bi].name,
-                            fmt_num(band),
-                            fmt_num(rate.hi * dt)
-                        ),
+                    cx.record(
+                        Search::new(diag::Code::ThinFatGuard, span, Standing::Proved, subject)
+                            .with_certificate(Certificate::BandHolds {
+                                band,
+                                max_step: rate.hi * dt,
+                                dt_s: dt,
+                            }),
                     );
                     continue;
                 }
@@ -264,7 +274,6 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                 }
                 done.push((e, pc));
-                let span = sp.code.sites[site as usize].span;
                 match witness {
                     Some((x, r)) => cx.push(
                         Diagnostic::warning(
@@ -279,33 +288,31 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             ),
                         )
                         .with_label("thin band")
-                        .with_note(format!(
-                            "witness: {}",
-                            sp.describe(&x, sp.io_slots().into_iter())
-                        ))
-                        .with_note(format!(
-                            "one step moves the compared quantity {}, the band is {}",
-                            fmt_num(r * dt),
-                            fmt_num(band)
-                        ))
-                        .with_note(status_note(
-                            Status::Witnessed,
+                        .with_witness(Witness {
+                            band_step: Some(BandStep {
+                                rate_per_s: r,
+                                dt_s: dt,
+                                band,
+                            }),
+                            ..sp.witness(&x, Some(b), None)
+                        })
+                        .with_standing(
+                            Standing::Witnessed,
                             "a point on the band's edge, rate by dual numbers",
-                        ))
+                        )
                         .with_help("widen the band (`within`) or take a smaller step"),
                     ),
-                    None => cx.claim(
+                    None => cx.record(Search::new(
                         diag::Code::ThinFatGuard,
-                        Status::Budget,
+                        span,
+                        Standing::Undecided,
                         format!(
-                            "the band of `{}` in `{}`: rate bound {} per second ({} per step against a band of {}), no witness found",
-                            model.edge_label(e),
-                            model.behaviours[bi].name,
+                            "{subject}: rate bound {} per second ({} per step against a band of {}), no witness found",
                             fmt_num(rate.hi),
                             fmt_num(rate.hi * dt),
                             fmt_num(band)
                         ),
-                    ),
+                    )),
                 }
             }
         }

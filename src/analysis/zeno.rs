@@ -18,13 +18,14 @@
 //!   its Zeno detector; a detection on the cycle's edges is a finding with the estimated
 //!   accumulation time and the state near the accumulation point.
 
-use super::chatter::{describe_end, Pair};
+use super::chatter::Pair;
 use super::confirm;
 use super::interp::{self, Cmp, Dual, Hooks};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Found, Rng, Space, Step};
-use super::{edges::Live, status_note, Ctx, Status};
-use crate::diag::{Code, Diagnostic};
+use super::{edges::Live, Ctx};
+use crate::diag::finding::{Accumulation, Confirmation, DwellBound, RunEnd, RunResult};
+use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use crate::exec::{self, DetectorAction, End, Summary};
 use crate::ir::vm::Op;
 use crate::sema::model::*;
@@ -96,13 +97,14 @@ fn dfs(
     on_path[at] = false;
 }
 
-fn cycle_text(sp: &Space, c: &Cycle) -> String {
-    let mut names: Vec<&str> = c
+/// The behaviours of a cycle by name, the first repeated at the end.
+fn cycle_names(sp: &Space, c: &Cycle) -> Vec<String> {
+    let mut names: Vec<String> = c
         .iter()
-        .map(|(b, _)| sp.model.behaviours[b.index()].name.as_str())
+        .map(|(b, _)| sp.model.behaviours[b.index()].name.clone())
         .collect();
-    names.push(&sp.model.behaviours[c[0].0.index()].name);
-    names.join(" -> ")
+    names.push(sp.model.behaviours[c[0].0.index()].name.clone());
+    names
 }
 
 /// Records the hull of each comparison's surface function (and its derivative) by op index.
@@ -186,7 +188,7 @@ fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
 }
 
 /// A lower bound on the time spent in the behaviour entered by `cin` (from `a`) before `cout` can fire,
-/// with how it was obtained.
+/// with what it rests on.
 fn min_dwell(
     sp: &Space,
     cx: &mut Ctx,
@@ -194,7 +196,7 @@ fn min_dwell(
     a: BehaviourId,
     cin: EdgeId,
     cout: EdgeId,
-) -> Option<(f64, String)> {
+) -> Option<(f64, DwellBound)> {
     let b = sp.model.edges[cin.index()].target;
     let budget = cx.options.budget;
     // Timer: the guard cannot hold for dwell < τ.
@@ -220,14 +222,8 @@ fn min_dwell(
             }
         }
         if lo > 0.0 {
-            return Some((
-                lo,
-                format!(
-                    "the guard of `{}` is proved false while dwell < {} s",
-                    sp.model.edge_label(cout),
-                    fmt_num(lo)
-                ),
-            ));
+            let edge = sp.model.edge_label(cout);
+            return Some((lo, DwellBound::Timer { edge }));
         }
     }
     // Hysteresis: the gap of every comparison of the next guard at entry, over its fastest rate.
@@ -249,7 +245,7 @@ fn min_dwell(
     }
     let atoms = super::surface::comparisons(code);
     let mut bound = f64::INFINITY;
-    let mut why = String::new();
+    let mut why = None;
     for pc in atoms {
         let s = gaps.s.get(&pc)?;
         if s.nan {
@@ -297,22 +293,36 @@ fn min_dwell(
         };
         if t < bound {
             bound = t;
-            why = format!(
-                "right after `{}`, each comparison of the guard of `{}` is at least {} from its surface, and crossing that band the flow of `{}` moves it at most {} per second",
-                sp.model.edge_label(cin),
-                sp.model.edge_label(cout),
-                fmt_num(gap),
-                sp.model.behaviours[b.index()].name,
-                fmt_num(rate)
-            );
+            why = Some(DwellBound::Hysteresis {
+                entry: sp.model.edge_label(cin),
+                edge: sp.model.edge_label(cout),
+                behaviour: sp.model.behaviours[b.index()].name.clone(),
+                gap,
+                rate_per_s: rate,
+            });
         }
     }
-    (bound > 0.0 && bound.is_finite()).then_some((bound, why))
+    let why = why.filter(|_| bound > 0.0 && bound.is_finite())?;
+    Some((bound, why))
 }
 
-fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Result<(), Vec<f64>> {
+/// Whether cycle `c` can fire at one instant without end.
+enum Instant {
+    /// Right after the first edge fires, the second's guard cannot hold (proved).
+    TakesTime(EdgeId, EdgeId),
+    /// A point where every guard holds in turn, resets applied, for 64 jumps.
+    Witness(Vec<f64>),
+    /// No witness, and the first edge pair that cannot fire at one instant inside the sample
+    /// boxes is not proved so over the whole domain: the slots it read.
+    Sampled(EdgeId, EdgeId, Vec<bool>),
+    /// Neither within the budget.
+    Undecided,
+}
+
+fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant {
     let budget = cx.options.budget;
     let k = c.len();
+    let mut sampled = None;
     for i in 0..k {
         let (b, e) = c[i];
         let (_, e2) = c[(i + 1) % k];
@@ -323,8 +333,10 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Result<(
             Step::Guard(e2, true),
         ];
         cx.count_search();
-        if sp.search(&pred, &sp.base, budget, 0, rng) == Found::Never {
-            return Ok(());
+        match sp.search(&pred, &sp.base, budget, 0, rng) {
+            Found::Never => return Instant::TakesTime(e, e2),
+            Found::Sampled if sampled.is_none() => sampled = Some((e, e2, sp.relevant(&pred))),
+            _ => {}
         }
     }
     let mut pred = vec![Step::Inv(c[0].0)];
@@ -356,8 +368,11 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Result<(
         true
     };
     match sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay) {
-        Found::Witness(x) => Err(x),
-        _ => Ok(()),
+        Found::Witness(x) => Instant::Witness(x),
+        _ => match sampled {
+            Some((e, e2, reads)) => Instant::Sampled(e, e2, reads),
+            None => Instant::Undecided,
+        },
     }
 }
 
@@ -384,46 +399,82 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
     let mut initial_run: Option<(Summary, confirm::WitnessRun)> = None;
     let mut k = 0;
     for c in &all {
-        let text = cycle_text(sp, c);
+        let names = cycle_names(sp, c);
+        let text = names.join(" -> ");
+        let first = &model.edges[c[0].1.index()];
         // Instantaneous cycles.
-        if let Err(x) = instantaneous(sp, cx, rng, c) {
-            k += 1;
-            let (summary, run) = confirm::run_from(
-                sp,
-                &x,
-                c[0].0,
-                run_options(cx),
-                format!("instantaneous-cycle-{k}"),
-            );
-            cx.report.runs.push(run);
-            let confirmed = match &summary.end {
-                End::Error(exec::ExecError::InstantaneousCycle { .. }) => {
-                    "confirmed: the executor, started at the witness, stops with `instantaneous-cycle`".to_string()
-                }
-                other => format!("could not confirm: the run ended with {}", describe_end(other)),
-            };
-            let e = &model.edges[c[0].1.index()];
-            cx.push(
-                Diagnostic::error(
+        match instantaneous(sp, cx, rng, c) {
+            Instant::TakesTime(e, next) => cx.record(
+                Search::new(Code::InstantaneousCycle, first.span, Standing::Proved, &text)
+                    .with_certificate(Certificate::CycleTakesTime {
+                        cycle: names.clone(),
+                        first: model.edge_label(e),
+                        next: model.edge_label(next),
+                    }),
+            ),
+            Instant::Sampled(e, next, reads) => cx.record(
+                Search::new(
                     Code::InstantaneousCycle,
-                    e.span,
-                    format!("the cycle {text} can fire at one instant, without end"),
+                    first.span,
+                    Standing::Sampled,
+                    format!(
+                        "{text}: right after `{}` fires, the guard of `{}` cannot hold",
+                        model.edge_label(e),
+                        model.edge_label(next)
+                    ),
                 )
-                .with_label("first edge of the cycle")
-                .with_note(format!(
-                    "witness: {}",
-                    sp.describe(&x, sp.io_slots().into_iter())
-                ))
-                .with_note(confirmed)
-                .with_note(
-                    "this is the extreme Zeno behaviour: infinitely many switches at one instant",
-                )
-                .with_note(status_note(
-                    Status::Witnessed,
-                    "every guard holds in turn, resets applied, for 64 jumps",
-                )),
-            );
-            continue;
+                .with_sampled(sp.sampled_ranges(&reads)),
+            ),
+            Instant::Undecided => cx.record(Search::new(
+                Code::InstantaneousCycle,
+                first.span,
+                Standing::Undecided,
+                format!("{text}: no two consecutive guards proved exclusive, and no point found where every guard holds in turn"),
+            )),
+            Instant::Witness(x) => {
+                k += 1;
+                let (summary, run) = confirm::run_from(
+                    sp,
+                    &x,
+                    c[0].0,
+                    run_options(cx),
+                    format!("instantaneous-cycle-{k}"),
+                );
+                cx.report.runs.push(run);
+                let result = match &summary.end {
+                    End::Error(e @ exec::ExecError::InstantaneousCycle { .. }) => RunResult {
+                        confirmed: true,
+                        end: RunEnd::Error(e.code()),
+                        switches: summary.events,
+                        window_s: None,
+                        last_switch_t_s: None,
+                        t_end_s: summary.t_end_s,
+                    },
+                    _ => confirm::unconfirmed(&summary),
+                };
+                let guards: Vec<Step> = c.iter().map(|&(_, e)| Step::Guard(e, true)).collect();
+                let reads = sp.relevant(&guards);
+                cx.push(
+                    Diagnostic::error(
+                        Code::InstantaneousCycle,
+                        first.span,
+                        format!("the cycle {text} can fire at one instant, without end"),
+                    )
+                    .with_label("first edge of the cycle")
+                    .with_witness(Witness {
+                        run: Some(Confirmation::Run(result)),
+                        ..sp.witness(&x, Some(c[0].0), Some(&reads))
+                    })
+                    .with_note(
+                        "this is the extreme Zeno behaviour: infinitely many switches at one instant",
+                    )
+                    .with_standing(
+                        Standing::Witnessed,
+                        "every guard holds in turn, resets applied, for 64 jumps",
+                    ),
+                );
+                continue;
+            }
         }
         // Certificates.
         let n = c.len();
@@ -436,14 +487,14 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 break;
             }
         }
-        if let Some((tau, why)) = cert {
-            cx.claim(
-                Code::Zeno,
-                Status::Proved,
-                format!(
-                    "non-Zeno certificate for {text}: every round takes at least {} s ({why}), so at most T/{} switches happen in T s",
-                    fmt_num(tau),
-                    fmt_num(tau)
+        if let Some((tau, dwell)) = cert {
+            cx.record(
+                Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
+                    Certificate::NonZeno {
+                        cycle: names.clone(),
+                        min_round_s: tau,
+                        dwell,
+                    },
                 ),
             );
             continue;
@@ -492,11 +543,12 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             }
         };
         let Some((summary, run)) = summary else {
-            cx.claim(
+            cx.record(Search::new(
                 Code::Zeno,
-                Status::Budget,
+                first.span,
+                Standing::Undecided,
                 format!("{text}: no start point for a run"),
-            );
+            ));
             continue;
         };
         match &summary.end {
@@ -508,13 +560,30 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 k += 1;
                 let mut run = run;
                 run.name = format!("zeno-{k}");
-                let near = last_state(&run);
+                let mut witness = match &run.last {
+                    Some(last) => Witness {
+                        t_s: Some(last.t_s),
+                        ..sp.witness(&last.state, Some(last.behaviour), None)
+                    },
+                    None => Witness::default(),
+                };
                 cx.report.runs.push(run);
-                let e = &model.edges[c[0].1.index()];
+                witness.accumulation = Some(Accumulation {
+                    t_s: z.accumulation_t_s,
+                    ratio: z.ratio,
+                });
+                witness.run = Some(Confirmation::Run(RunResult {
+                    confirmed: true,
+                    end: RunEnd::Zeno,
+                    switches: u64::from(z.events),
+                    window_s: None,
+                    last_switch_t_s: Some(z.last_t_s),
+                    t_end_s: summary.t_end_s,
+                }));
                 cx.push(
                     Diagnostic::warning(
                         Code::Zeno,
-                        e.span,
+                        first.span,
                         format!(
                             "the switching times of {text} accumulate at t ≈ {} s: each interval between switches is {} times the one before",
                             fmt_num(z.accumulation_t_s),
@@ -522,28 +591,24 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         ),
                     )
                     .with_label("on this cycle")
-                    .with_note(format!(
-                        "confirmed: the executor's Zeno detector fired after {} switches, the last at t = {} s",
-                        z.events,
-                        fmt_num(z.last_t_s)
-                    ))
-                    .with_note(format!("state near the accumulation point: {near}"))
-                    .with_note(status_note(
-                        Status::Witnessed,
+                    .with_witness(witness)
+                    .with_standing(
+                        Standing::Witnessed,
                         "a run whose switching intervals shrink geometrically",
-                    ))
+                    )
                     .with_help("bound the number of switches (a minimum dwell, a reset that ends the cycle)"),
                 );
             }
-            _ => cx.claim(
+            _ => cx.record(Search::new(
                 Code::Zeno,
-                Status::Budget,
+                first.span,
+                Standing::Undecided,
                 format!(
                     "{text}: no certificate, and a run of {} s shows no accumulation ({} switches)",
                     fmt_num(summary.t_end_s),
                     summary.events
                 ),
-            ),
+            )),
         }
     }
 }
@@ -555,20 +620,4 @@ fn initial_state(sp: &Space, rng: &mut Rng) -> Option<Vec<f64>> {
     sp.code.var_init.run(&mut f).ok()?;
     sp.code.initial_resets.run(&mut f).ok()?;
     Some(f[..sp.state_len].to_vec())
-}
-
-fn last_state(run: &confirm::WitnessRun) -> String {
-    let Some(row) = run.rows.iter().rev().find(|r| r[2].is_empty()) else {
-        return "unknown".into();
-    };
-    run.columns
-        .iter()
-        .zip(row)
-        .skip(3)
-        .map(|(c, v)| {
-            let v: f64 = v.parse().unwrap_or(f64::NAN);
-            format!("{c} = {}", fmt_num(v))
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
 }

@@ -1,6 +1,7 @@
 //! The analysis part of `hexa check`: `--budget`, `--explain CODE`, `--witness DIR`. Runs
 //! `hexa::analysis` on a well-formed model, adds its findings, prints the explanation and the
-//! claims (certificates, undecided searches) of a code, and writes confirming runs as CSV.
+//! searches that are no finding (certificates, undecided searches) of a code, and writes
+//! confirming runs as CSV.
 
 use super::Exit;
 use clap::Args;
@@ -34,7 +35,8 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file and adds its findings; explanation and claims go to `out`.
+/// Runs the analysis on a loaded file and adds its findings; the explanation and the searches go
+/// to `out`.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
@@ -64,13 +66,8 @@ pub fn extend(
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
     if let Some(code) = args.explain {
-        for c in report.claims.iter().filter(|c| c.code == code) {
-            out.push_str(&format!(
-                "{}: {} [{}]\n",
-                path.display(),
-                c.text,
-                c.status.as_str()
-            ));
+        for s in report.searches.iter().filter(|s| s.code == code) {
+            out.push_str(&format!("{}: {s}\n", path.display()));
         }
     }
     if let Some(dir) = &args.witness {

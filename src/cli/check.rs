@@ -73,7 +73,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             }
         };
         let mut loaded = hexa::load(&src, &args.set);
-        // Explanations and claims go where the findings do not: stdout for people, stderr for JSON.
+        // Explanations and searches go where the findings do not: stdout for people, stderr for JSON.
         let text_out = match args.format {
             Format::Human => &mut out,
             Format::Json => &mut err,

@@ -1,8 +1,11 @@
 //! The checker's analyses (`hexa::analysis`) on the corpus in `tests/check/` and on the paper's
-//! automata in `automata/`: each case must or must not be flagged with a code.
+//! automata in `automata/`: each case must or must not be flagged with a code. The tests read a
+//! finding's data (its standing, witness, certificate), never its notes.
 
-use hexa::analysis::{self, Options, Report, Status};
-use hexa::diag::{Code, Diagnostic};
+use hexa::analysis::{self, Options, Report};
+use hexa::diag::finding::{Certificate, Confirmation, RunEnd, RunResult};
+use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
+use hexa::sema::model::Value;
 
 fn analyse_with(path: &str, options: &Options) -> Report {
     let src = std::fs::read_to_string(path).unwrap();
@@ -23,21 +26,45 @@ fn with_code(r: &Report, code: Code) -> Vec<&Diagnostic> {
     r.diagnostics.iter().filter(|d| d.code == code).collect()
 }
 
-fn note<'a>(d: &'a Diagnostic, prefix: &str) -> &'a str {
-    d.notes
-        .iter()
-        .find(|n| n.starts_with(prefix))
-        .unwrap_or_else(|| panic!("no note `{prefix}` in {d:#?}"))
+fn searches(r: &Report, code: Code) -> Vec<&Search> {
+    r.searches.iter().filter(|s| s.code == code).collect()
 }
 
-/// `name = value` pairs of a witness note.
-fn witness_value(d: &Diagnostic, name: &str) -> f64 {
-    let w = note(d, "witness");
-    let key = format!("{name} = ");
-    let at = w.find(&key).unwrap_or_else(|| panic!("no {name} in {w}")) + key.len();
-    let rest = &w[at..];
-    let end = rest.find(',').unwrap_or(rest.len());
-    rest[..end].trim().parse().unwrap()
+/// The finding's one witness.
+fn witness(d: &Diagnostic) -> &Witness {
+    assert_eq!(d.witnesses.len(), 1, "{d:#?}");
+    &d.witnesses[0]
+}
+
+/// The value of `name` in a witness.
+fn value(w: &Witness, name: &str) -> Value {
+    w.state
+        .iter()
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no `{name}` in {w:#?}"))
+        .1
+}
+
+fn real(w: &Witness, name: &str) -> f64 {
+    match value(w, name) {
+        Value::Real(x) => x,
+        other => panic!("`{name}` is {other:?}"),
+    }
+}
+
+fn vec2(w: &Witness, name: &str) -> [f64; 2] {
+    match value(w, name) {
+        Value::Vec2(v) => v,
+        other => panic!("`{name}` is {other:?}"),
+    }
+}
+
+/// The confirming run of a witness, which must have been made.
+fn run(w: &Witness) -> &RunResult {
+    match &w.run {
+        Some(Confirmation::Run(r)) => r,
+        other => panic!("no confirming run: {other:?}"),
+    }
 }
 
 /// The codes the analysis reports.
@@ -180,11 +207,30 @@ fn check_every_finding_says_how_it_stands() {
         let r = analyse(&format!("tests/check/{name}.ha"));
         for d in &r.diagnostics {
             assert!(d.code.is_analysis(), "{name}: unexpected code {}", d.code);
-            let s = note(d, "status: ");
             assert!(
-                s.starts_with("status: proved") || s.starts_with("status: witnessed"),
-                "{name}: {s}"
+                d.standing.is_some_and(|s| s.is_decided()),
+                "{name}: {:?}",
+                d.standing
             );
+            // A witnessed finding carries its witness as data.
+            assert_eq!(
+                d.standing == Some(Standing::Witnessed),
+                !d.witnesses.is_empty(),
+                "{name}: {d:#?}"
+            );
+        }
+        // What is no finding is a search record with its standing; none is "witnessed" but for
+        // the priority overlaps of `any` edges, which carry their witness.
+        for s in &r.searches {
+            assert!(s.code.is_analysis(), "{name}: {s:?}");
+            assert_eq!(
+                s.standing == Standing::Sampled,
+                !s.sampled.is_empty(),
+                "{name}: {s:?}"
+            );
+            if s.standing == Standing::Witnessed {
+                assert!(s.witness.is_some(), "{name}: {s:?}");
+            }
         }
     }
 }
@@ -205,10 +251,9 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
         );
     }
     // The searches that could not decide say so.
-    assert!(r
-        .claims
+    assert!(searches(&r, Code::Chattering)
         .iter()
-        .any(|c| c.code == Code::Chattering && c.status == Status::Budget));
+        .any(|s| s.standing == Standing::Undecided));
 }
 
 #[test]
@@ -216,27 +261,32 @@ fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
     let r = analyse("automata/hard_switch.ha");
     let ch = with_code(&r, Code::Chattering);
     assert_eq!(ch.len(), 1, "{:#?}", r.diagnostics);
-    let d = ch[0];
+    let w = witness(ch[0]);
+    assert_eq!(w.behaviour.as_deref(), Some("goal_attraction"));
     // The witness lies on the safety circle |obstacle − p| = d_o = 0.2 m (Newton projection to
-    // a relative 1e-9; the printed witness has 6 decimals: 1e-5 m).
-    let dx = witness_value(d, "obstacle.x") - witness_value(d, "p.x");
-    let dy = witness_value(d, "obstacle.y") - witness_value(d, "p.y");
-    assert!((dx.hypot(dy) - 0.2).abs() < 1e-5, "{}", dx.hypot(dy));
-    assert!(note(d, "witness").contains("sensed = true"));
+    // a relative 1e-9 of coordinates up to 10 m: 1e-7 m).
+    let (o, p) = (vec2(w, "obstacle"), vec2(w, "p"));
+    let d = (o[0] - p[0]).hypot(o[1] - p[1]);
+    assert!((d - 0.2).abs() < 1e-7, "{d}");
+    assert_eq!(value(w, "sensed"), Value::Bool(true));
     // Goal attraction pushes in (the normal points outward), obstacle avoidance pushes out.
-    let n = note(d, "normal components");
-    let vals: Vec<f64> = n[n.find("): ").unwrap()..]
-        .split(" = ")
-        .skip(1)
-        .map(|s| s.split(',').next().unwrap().trim().parse().unwrap())
+    let n: Vec<(&str, f64)> = w
+        .normal_components
+        .iter()
+        .map(|(b, v)| (b.as_str(), *v))
         .collect();
-    assert_eq!(vals.len(), 2, "{n}");
-    assert!(vals[0] * vals[1] < 0.0, "{n}");
+    assert_eq!(n.len(), 2, "{n:?}");
+    assert_eq!((n[0].0, n[1].0), ("goal_attraction", "avoid_obstacle"));
+    let (na, nb) = (n[0].1, n[1].1);
+    assert!(na * nb < 0.0, "{n:?}");
     // Obstacle avoidance moves radially at |u_oa| = c/(d_o² + eps) = 0.5/10.04 m/s.
-    assert!((vals[1] - 0.5 / 10.04).abs() < 1e-6, "{n}");
-    assert!(vals[0] < 0.0 && vals[0] >= -0.05 - 1e-9, "{n}");
-    let c = note(d, "confirmed: ");
-    assert!(c.contains("switches in"), "{c}");
+    assert!((nb - 0.5 / 10.04).abs() < 1e-6, "{n:?}");
+    assert!((-0.05 - 1e-9..0.0).contains(&na), "{n:?}");
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Chattering, "{run:?}");
+    // The executor's detector counts 50 switches in a row (its default), each within dt.
+    assert_eq!(run.switches, 50);
+    assert!(run.window_s.is_some_and(|s| s <= 50.0 * 0.01), "{run:?}");
     assert!(r
         .runs
         .iter()
@@ -244,9 +294,10 @@ fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
 }
 
 fn accumulation(d: &Diagnostic) -> f64 {
-    let m = &d.message;
-    let at = m.find("t ≈ ").unwrap() + "t ≈ ".len();
-    m[at..].split(' ').next().unwrap().parse().unwrap()
+    witness(d)
+        .accumulation
+        .unwrap_or_else(|| panic!("no accumulation: {d:#?}"))
+        .t_s
 }
 
 #[test]
@@ -262,7 +313,21 @@ fn check_bouncing_ball_accumulates_where_the_closed_form_says() {
         "{}",
         accumulation(z[0])
     );
-    assert!(note(z[0], "confirmed: ").contains("Zeno detector"));
+    let w = witness(z[0]);
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Zeno, "{run:?}");
+    // The state near the accumulation point: the ball is low and slow, in `fall`, after the
+    // detector's last switch is within one step.
+    assert_eq!(w.behaviour.as_deref(), Some("fall"));
+    assert!(
+        real(w, "h").abs() < 0.05 && real(w, "v").abs() < 1.0,
+        "{w:?}"
+    );
+    let last = run.last_switch_t_s.unwrap();
+    assert!(
+        last < t_star && w.t_s.is_some_and(|t| (t - last).abs() <= 0.01 + 1e-9),
+        "{w:?}"
+    );
 }
 
 #[test]
@@ -285,14 +350,19 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
         ("transversal", 0.99),
     ] {
         let r = analyse(&format!("tests/check/{name}.ha"));
-        let cert = r
-            .claims
-            .iter()
-            .find(|c| c.code == Code::Zeno && c.status == Status::Proved)
-            .unwrap_or_else(|| panic!("{name}: no certificate: {:#?}", r.claims));
-        let at = cert.text.find("at least ").unwrap() + "at least ".len();
-        let t: f64 = cert.text[at..].split(' ').next().unwrap().parse().unwrap();
-        assert!(t >= tau, "{name}: {}", cert.text);
+        let cert = searches(&r, Code::Zeno)
+            .into_iter()
+            .find(|s| s.standing == Standing::Proved)
+            .unwrap_or_else(|| panic!("{name}: no certificate: {:#?}", r.searches));
+        match &cert.certificate {
+            Some(Certificate::NonZeno {
+                cycle, min_round_s, ..
+            }) => {
+                assert!(*min_round_s >= tau, "{name}: {cert:?}");
+                assert_eq!(cycle.first(), cycle.last(), "{name}: {cycle:?}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
     }
 }
 
@@ -301,12 +371,14 @@ fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
     let r = analyse("tests/check/undefined.ha");
     let d = with_code(&r, Code::UndefinedValue);
     assert_eq!(d.len(), 1);
-    assert!(witness_value(d[0], "x") <= 0.0);
+    assert_eq!(d[0].standing, Some(Standing::Witnessed));
+    assert!(real(witness(d[0]), "x") <= 0.0);
     let r = analyse("tests/check/undefined_guarded.ha");
+    // Proved defined: no finding, and no search left open.
     assert!(
-        !r.claims.iter().any(|c| c.code == Code::UndefinedValue),
+        searches(&r, Code::UndefinedValue).is_empty(),
         "{:#?}",
-        r.claims
+        r.searches
     );
 }
 
@@ -317,7 +389,12 @@ fn check_overlap_names_the_overlapping_pair_only() {
     assert_eq!(d.len(), 1);
     assert!(d[0].message.contains("`a -> b`") && d[0].message.contains("`a -> c`"));
     assert!(!d[0].message.contains("`b -> "), "{}", d[0].message);
-    let x = witness_value(d[0], "x");
+    let w = witness(d[0]);
+    assert_eq!(
+        (w.edge.as_deref(), w.behaviour.as_deref()),
+        (Some("a -> c"), Some("a"))
+    );
+    let x = real(w, "x");
     assert!(x > 0.0 && x < 1.0, "{x}");
 }
 
@@ -327,7 +404,10 @@ fn check_instantaneous_cycle_is_an_error_confirmed_by_a_run() {
     let d = with_code(&r, Code::InstantaneousCycle);
     assert_eq!(d.len(), 1);
     assert!(d[0].is_error());
-    assert!(note(d[0], "confirmed: ").contains("instantaneous-cycle"));
+    let run = run(witness(d[0]));
+    assert!(run.confirmed, "{run:?}");
+    assert_eq!(run.end, RunEnd::Error(Code::InstantaneousCycle));
+    assert_eq!(run.t_end_s, 0.0);
 }
 
 #[test]
@@ -371,13 +451,15 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
     );
     assert!(with_code(&r, Code::UnreachableBehaviour).is_empty());
     // That the guard cannot hold where x is sampled is listed, as no proof.
-    let claim = r
-        .claims
+    let dead = searches(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 1, "{:#?}", r.searches);
+    assert_eq!(dead[0].standing, Standing::Sampled);
+    let ranges: Vec<(&str, f64, f64)> = dead[0]
+        .sampled
         .iter()
-        .find(|c| c.code == Code::DeadEdge)
-        .unwrap_or_else(|| panic!("{:#?}", r.claims));
-    assert_eq!(claim.status, Status::Sampled);
-    assert!(claim.text.contains("x in [-100, 100]"), "{}", claim.text);
+        .map(|s| (s.name.as_str(), s.lo, s.hi))
+        .collect();
+    assert_eq!(ranges, [("x", -100.0, 100.0)]);
     // A run takes the edge at t = 1000 s: x = t (RK4 is exact here), the crossing is located to
     // event_tol = 1e-9 s; 1e-6 s leaves room for the rounding of t.
     let src = std::fs::read_to_string(path).unwrap();
@@ -410,16 +492,13 @@ fn check_proofs_over_unbounded_variables_hold_for_every_value() {
     assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
     assert!(shadowed[0].message.contains("`a -> late`"));
     for d in dead.iter().chain(&shadowed) {
-        assert!(note(d, "status: ").starts_with("status: proved"));
+        assert_eq!(d.standing, Some(Standing::Proved));
     }
     // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
+    let src = std::fs::read_to_string("tests/check/unbounded_dead_edge.ha").unwrap();
     let mut unreachable: Vec<&str> = with_code(&r, Code::UnreachableBehaviour)
         .iter()
-        .map(|d| {
-            let m = &d.message;
-            let at = m.rfind("reach `").unwrap() + "reach `".len();
-            &m[at..at + m[at..].find('`').unwrap()]
-        })
+        .map(|d| &src[d.span.start as usize..d.span.end as usize])
         .collect();
     unreachable.sort();
     assert_eq!(unreachable, ["late", "never"]);
@@ -541,6 +620,58 @@ fn check_cli_explains_every_code_and_refuses_unknown_ones() {
         err.contains("`exact-equalty` is not a finding code") && err.contains("exact-equality"),
         "{err}"
     );
+}
+
+#[test]
+fn check_json_carries_standing_witness_and_certificate_as_fields() {
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    let out = std::process::Command::new(exe)
+        .args([
+            "check",
+            "--format",
+            "json",
+            "tests/check/sign.ha",
+            "tests/ui/unused.ha",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let ch = lines
+        .iter()
+        .find(|j| j["code"] == "chattering")
+        .expect("a chattering finding");
+    // The fields of before stay, with the notes as the human output shows them.
+    for key in [
+        "severity",
+        "message",
+        "file",
+        "line",
+        "column",
+        "end_line",
+        "end_column",
+        "help",
+    ] {
+        assert!(!ch[key].is_null(), "{key}: {ch}");
+    }
+    assert!(ch["notes"].as_array().unwrap().len() >= 3, "{ch}");
+    assert_eq!(ch["standing"], "witnessed");
+    assert!(ch["certificate"].is_null());
+    let w = &ch["witness"][0];
+    assert_eq!(w["behaviour"], "pos");
+    assert_eq!(w["values"]["x"], 0.0);
+    assert_eq!(w["normal_components"]["pos"], -1.0);
+    assert_eq!(w["normal_components"]["neg"], 1.0);
+    assert_eq!(w["run"]["kind"], "run");
+    assert_eq!(w["run"]["confirmed"], true);
+    assert_eq!(w["run"]["end"], "chattering");
+    // A front-end finding has no standing and no witness.
+    let unused = lines.iter().find(|j| j["code"] == "unused").unwrap();
+    assert!(unused["standing"].is_null(), "{unused}");
+    assert_eq!(unused["witness"], serde_json::json!([]));
 }
 
 mod fuzz {
