@@ -8,7 +8,7 @@
 
 use super::space::{Found, Rng, Space, Step};
 use super::Ctx;
-use crate::diag::{Code, Diagnostic, Search, Standing, Witness};
+use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
 
@@ -238,10 +238,10 @@ fn overlap_witness(
 fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
     let model = sp.model;
     let n = model.behaviours.len();
-    let reach = |edges_of: &dyn Fn(usize) -> Vec<EdgeId>| {
+    let reach = |start: usize, edges_of: &dyn Fn(usize) -> Vec<EdgeId>| {
         let mut seen = vec![false; n];
-        let mut stack = vec![model.initial.index()];
-        seen[model.initial.index()] = true;
+        let mut stack = vec![start];
+        seen[start] = true;
         while let Some(b) = stack.pop() {
             for e in edges_of(b) {
                 let t = model.edges[e.index()].target.index();
@@ -253,11 +253,29 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
         }
         seen
     };
-    let plain = reach(&|b| sp.code.behaviours[b].edges.clone());
-    let proved = reach(&|b| live.from[b].clone());
+    let all_edges = |b: usize| sp.code.behaviours[b].edges.clone();
+    let plain = reach(model.initial.index(), &all_edges);
+    let proved = reach(model.initial.index(), &|b| live.from[b].clone());
+    // The edges out of the proved-reachable behaviours into the others: none of them can fire
+    // (else its target would be reachable), and every path into an unreachable behaviour takes
+    // one. With the behaviours the plain graph reaches from each one's target.
+    let mut boundary: Vec<(EdgeId, Vec<bool>)> = Vec::new();
+    for from in (0..n).filter(|&b| proved[b]) {
+        for e in all_edges(from) {
+            let t = model.edges[e.index()].target.index();
+            if !proved[t] && !boundary.iter().any(|(x, _)| *x == e) {
+                boundary.push((e, reach(t, &all_edges)));
+            }
+        }
+    }
     for b in 0..n {
         if plain[b] && !proved[b] {
             let info = &model.behaviours[b];
+            let cut: Vec<String> = boundary
+                .iter()
+                .filter(|(_, onward)| onward[b])
+                .map(|(e, _)| model.edge_label(*e))
+                .collect();
             cx.push(
                 Diagnostic::warning(
                     Code::UnreachableBehaviour,
@@ -269,6 +287,7 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
                     ),
                 )
                 .with_label("unreachable")
+                .with_certificate(Certificate::Cut { edges: cut })
                 .with_standing(
                     Standing::Proved,
                     "reachability over the edges not proved dead or shadowed",

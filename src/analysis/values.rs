@@ -81,6 +81,14 @@ fn site_text(sp: &Space, site: u32) -> String {
     sp.code.sites[site as usize].context.describe(sp.model)
 }
 
+/// Where an undecided search of behaviour `b` points: the site it could not clear, else the
+/// behaviour's name.
+fn search_span(sp: &Space, b: BehaviourId, site: Option<u32>) -> crate::syntax::ast::Span {
+    site.map_or(sp.model.behaviours[b.index()].name_span, |s| {
+        sp.code.sites[s as usize].span
+    })
+}
+
 fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
     let model = sp.model;
     let mut seen_sites: Vec<u32> = Vec::new();
@@ -146,9 +154,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 (Found::Sampled, site) => cx.record(
                     Search::new(
                         diag::Code::UndefinedValue,
-                        site.map_or(model.behaviours[bi].name_span, |s| {
-                            sp.code.sites[s as usize].span
-                        }),
+                        search_span(sp, b, site),
                         Standing::Sampled,
                         format!(
                             "`{}`, {domain}: {} is defined",
@@ -160,9 +166,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 ),
                 (_, site) => cx.record(Search::new(
                     diag::Code::UndefinedValue,
-                    site.map_or(model.behaviours[bi].name_span, |s| {
-                        sp.code.sites[s as usize].span
-                    }),
+                    search_span(sp, b, site),
                     Standing::Undecided,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",

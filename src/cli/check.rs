@@ -65,7 +65,8 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                     Format::Json => out.push_str(&format!(
                         "{}\n",
                         serde_json::json!({"code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
-                            "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
+                            "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
+                            "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
                     )),
                 }
                 exit = exit.max(Exit::Usage);

@@ -199,6 +199,9 @@ pub enum Certificate {
     /// No `thin-fat-guard`: one step of `dt_s` moves the compared quantity at most `max_step`,
     /// less than the band's width `band`.
     BandHolds { band: f64, max_step: f64, dt_s: f64 },
+    /// `unreachable-behaviour`: every path from `initial` to the behaviour takes one of `edges`,
+    /// and each of them is proved dead or shadowed where it is tried.
+    Cut { edges: Vec<String> },
     /// No `instantaneous-cycle`: right after `first` fires, the guard of `next` cannot hold, so
     /// a round of `cycle` takes time.
     CycleTakesTime {
@@ -463,6 +466,19 @@ impl fmt::Display for Certificate {
                 fmt_num(*dt_s),
                 fmt_num(*max_step)
             ),
+            Certificate::Cut { edges } => {
+                let names: Vec<String> = edges.iter().map(|e| format!("`{e}`")).collect();
+                let (which, each) = if names.len() == 1 {
+                    ("", "which is")
+                } else {
+                    ("one of ", "each")
+                };
+                write!(
+                    f,
+                    "every path to it takes {which}{}, {each} proved never to fire from the behaviours a run reaches",
+                    names.join(", ")
+                )
+            }
             Certificate::CycleTakesTime { first, next, .. } => write!(
                 f,
                 "a round takes time: right after `{first}` fires, the guard of `{next}` cannot hold"

@@ -212,6 +212,12 @@ fn check_every_finding_says_how_it_stands() {
                 "{name}: {:?}",
                 d.standing
             );
+            if d.code == Code::UnreachableBehaviour {
+                assert!(
+                    matches!(&d.certificate, Some(Certificate::Cut { edges }) if !edges.is_empty()),
+                    "{name}: {d:#?}"
+                );
+            }
             // A witnessed finding carries its witness as data.
             assert_eq!(
                 d.standing == Some(Standing::Witnessed),
@@ -496,12 +502,28 @@ fn check_proofs_over_unbounded_variables_hold_for_every_value() {
     }
     // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
     let src = std::fs::read_to_string("tests/check/unbounded_dead_edge.ha").unwrap();
-    let mut unreachable: Vec<&str> = with_code(&r, Code::UnreachableBehaviour)
+    let mut unreachable: Vec<(&str, Vec<String>)> = with_code(&r, Code::UnreachableBehaviour)
         .iter()
-        .map(|d| &src[d.span.start as usize..d.span.end as usize])
+        .map(|d| {
+            assert_eq!(d.standing, Some(Standing::Proved));
+            // The certificate: the edges every path to it takes, each proved never to fire.
+            let Some(Certificate::Cut { edges }) = &d.certificate else {
+                panic!("{d:#?}")
+            };
+            (
+                &src[d.span.start as usize..d.span.end as usize],
+                edges.clone(),
+            )
+        })
         .collect();
     unreachable.sort();
-    assert_eq!(unreachable, ["late", "never"]);
+    assert_eq!(
+        unreachable,
+        [
+            ("late", vec!["a -> late".to_string()]),
+            ("never", vec!["a -> never".to_string()])
+        ]
+    );
 }
 
 #[test]
@@ -644,19 +666,8 @@ fn check_json_carries_standing_witness_and_certificate_as_fields() {
         .iter()
         .find(|j| j["code"] == "chattering")
         .expect("a chattering finding");
-    // The fields of before stay, with the notes as the human output shows them.
-    for key in [
-        "severity",
-        "message",
-        "file",
-        "line",
-        "column",
-        "end_line",
-        "end_column",
-        "help",
-    ] {
-        assert!(!ch[key].is_null(), "{key}: {ch}");
-    }
+    // The notes stay, as the human output shows them (tests/it/front.rs checks every field is
+    // there).
     assert!(ch["notes"].as_array().unwrap().len() >= 3, "{ch}");
     assert_eq!(ch["standing"], "witnessed");
     assert!(ch["certificate"].is_null());

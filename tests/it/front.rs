@@ -583,13 +583,16 @@ fn front_check_json_is_one_object_per_finding_and_line() {
         "json",
         "tests/ui/unused.ha",
         "tests/ui/cycle.ha",
+        "no/such/file.ha",
     ]);
     assert_eq!(code, 2);
     let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert!(lines.len() >= 6);
+    assert!(lines.len() >= 7);
+    assert!(lines.iter().any(|v| v["code"] == "io"));
+    // Every object has the same keys, an unreadable file's too.
     for v in &lines {
         for key in [
             "code",
@@ -600,7 +603,13 @@ fn front_check_json_is_one_object_per_finding_and_line() {
             "column",
             "end_line",
             "end_column",
+            "label",
+            "labels",
             "notes",
+            "help",
+            "standing",
+            "witness",
+            "certificate",
         ] {
             assert!(v.get(key).is_some(), "{key} missing in {v}");
         }
