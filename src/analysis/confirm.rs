@@ -67,6 +67,7 @@ pub fn run_end(end: &End) -> RunEnd {
         End::AtRest(_) => RunEnd::AtRest,
         End::Zeno(_) => RunEnd::Zeno,
         End::Chattering(_) => RunEnd::Chattering,
+        End::Interrupted => RunEnd::Interrupted,
         End::Error(e) => RunEnd::Error(e.code()),
     }
 }

@@ -384,6 +384,18 @@ finite. The message gives the time, the leg and the target.
 
     error[robot]: the robot model failed at t = 12.340000 s: leg 3: target (...) m in the leg frame: out of reach";
 
+    /// A run option outside its range.
+    Options = "options", malformed: false, phases: [Run],
+    explain: "options: a run's option is outside the range the executor can work with.
+
+`dt` and the time limit are finite and at least 1e-9 s, `max_jumps` is from 1 up to its limit,
+`event_tol` lies between the executor's time slack (1e-12 s) and `dt`, `max_events_per_step` is
+at least 1, the chattering count at least 2 and its window finite and positive. The executor
+refuses to start a run with others (`Executor::new`); `hexa run` checks its options first and
+names the command-line option (exit 2).
+
+    hexa run automata/thermostat.ha --event-tol 1   // --event-tol must be ... below dt, not 1";
+
     /// A scenario file with an unknown key or a bad value.
     Scenario = "scenario", malformed: true, phases: [Scenario],
     explain: "scenario: a scenario file (`--scenario S.toml`) with an unknown key or a bad value.

@@ -151,19 +151,22 @@ pub enum RunEnd {
     AtRest,
     Zeno,
     Chattering,
+    /// The observer asked the run to stop.
+    Interrupted,
     /// An error of the executor, by its code.
     Error(Code),
 }
 
 impl RunEnd {
-    /// The stable string of `--format json`: `time-limit`, `at-rest`, `zeno`, `chattering`, or
-    /// the error's code.
+    /// The stable string of `--format json`: `time-limit`, `at-rest`, `zeno`, `chattering`,
+    /// `interrupted`, or the error's code.
     pub fn as_str(self) -> &'static str {
         match self {
             RunEnd::TimeLimit => "time-limit",
             RunEnd::AtRest => "at-rest",
             RunEnd::Zeno => "zeno",
             RunEnd::Chattering => "chattering",
+            RunEnd::Interrupted => "interrupted",
             RunEnd::Error(c) => c.as_str(),
         }
     }
@@ -174,6 +177,7 @@ impl RunEnd {
             RunEnd::AtRest => "the automaton at rest".into(),
             RunEnd::Zeno => "the Zeno detector".into(),
             RunEnd::Chattering => "the chattering detector".into(),
+            RunEnd::Interrupted => "an interruption".into(),
             RunEnd::Error(c) => format!("the error `{c}`"),
         }
     }
