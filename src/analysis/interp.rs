@@ -801,7 +801,8 @@ mod tests {
             ks in proptest::collection::vec(0.0f64..=1.0, 6),
         ) {
             let lo = mant * 10f64.powi(exp);
-            let hi = lo + wmant * 10f64.powi(wexp) * lo.abs().max(1.0);
+            // Kept finite: near 10³⁰⁷ a wide interval would overflow to infinity.
+            let hi = (lo + wmant * 10f64.powi(wexp) * lo.abs().max(1.0)).min(f64::MAX);
             // 0 angle, 1-2 vector, 3 sin, 4 cos, 5 tan, 6-7 rotated vector
             let code = [Op::Sin(3, 0), Op::Cos(4, 0), Op::Tan(5, 0), Op::Rotate(6, 1, 0)];
             let mut fi = vec![Interval::point(0.0); 8];
@@ -810,7 +811,8 @@ mod tests {
             fi[2] = Interval::point(v.1);
             run(&code, &mut fi, &mut Plain).unwrap();
             for k in ks.iter().chain(&[0.0, 1.0]) {
-                let a = (lo + k * (hi - lo)).clamp(lo, hi);
+                // hi − lo may overflow; this combination stays finite and inside [lo, hi].
+                let a = (lo * (1.0 - k) + hi * k).clamp(lo, hi);
                 let mut f = vec![0.0; 8];
                 f[0] = a;
                 f[1] = v.0;

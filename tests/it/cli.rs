@@ -470,9 +470,23 @@ fn wait_for_row_past(trace: &Path, t_s: f64) {
 /// The CSV holds whole rows only (each with the header's field count, the last ended), and
 /// every transition it shows (a change of the behaviour column) is in the events, in order.
 /// Returns the number of rows.
+///
+/// After `kill -9` (`killed`), the kernel may have cut the last `write` short (Linux stops a
+/// write to a regular file between pages when a fatal signal is pending), so a trailing piece
+/// after the last newline of either file is dropped before the check: no program can prevent it.
 #[cfg(unix)]
-fn check_trace_against_events(trace: &str, events: &str) -> usize {
-    assert!(trace.ends_with('\n'), "the trace ends in a partial row");
+fn check_trace_against_events(trace: &str, events: &str, killed: bool) -> usize {
+    let whole = |s: &'static str, text: &str| -> String {
+        if killed {
+            text[..text.rfind('\n').map_or(0, |i| i + 1)].to_string()
+        } else {
+            assert!(text.is_empty() || text.ends_with('\n'), "{s}");
+            text.to_string()
+        }
+    };
+    let trace = whole("the trace ends in a partial row", trace);
+    let events = whole("an event line is cut", events);
+    assert!(trace.ends_with('\n'), "the trace has no whole row");
     let mut r = csv::Reader::from_reader(trace.as_bytes());
     let width = r.headers().unwrap().len();
     let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
@@ -483,10 +497,6 @@ fn check_trace_against_events(trace: &str, events: &str) -> usize {
             changes.push(w[1][1].to_string());
         }
     }
-    assert!(
-        events.is_empty() || events.ends_with('\n'),
-        "an event line is cut"
-    );
     let targets: Vec<String> = events
         .lines()
         .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
@@ -540,7 +550,7 @@ fn interrupt_a_run(signal: &str) {
     assert!(err.contains("nav.csv.partial"), "{err}");
     let trace = std::fs::read_to_string(dir.join("nav.csv.partial")).unwrap();
     let events = std::fs::read_to_string(dir.join("nav.jsonl.partial")).unwrap();
-    let rows = check_trace_against_events(&trace, &events);
+    let rows = check_trace_against_events(&trace, &events, false);
     // Every step is in the trace, and the events end with the interruption.
     assert_eq!(rows as u64, steps + 1);
     let last: serde_json::Value = serde_json::from_str(events.lines().last().unwrap()).unwrap();
@@ -566,6 +576,6 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
     let trace = std::fs::read_to_string(&partial_csv).unwrap();
     let events = std::fs::read_to_string(dir.join(format!("nav.jsonl.{pid}.partial"))).unwrap();
-    check_trace_against_events(&trace, &events);
+    check_trace_against_events(&trace, &events, true);
     std::fs::remove_dir_all(&dir).ok();
 }
