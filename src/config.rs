@@ -19,7 +19,7 @@
 //!   `--set` of a name that is no parameter is an error, and so is a value of the wrong type from
 //!   either place.
 
-use crate::diag::{line_col, render_human, render_json, Diagnostic};
+use crate::diag::{line_col, render_human, render_json, Code, Diagnostic};
 use crate::exec::{check_time, OptionError, Options, DEFAULT_DT_S, DEFAULT_UNTIL_S};
 use crate::sema::model::{Model, Value};
 use crate::sema::{OverrideError, OverrideErrorKind};
@@ -408,7 +408,7 @@ impl Sources<'_> {
 /// The warning for a scenario's `[params]` entry that the automaton does not declare.
 fn unused_scenario_param(file: &ast::File, name: &str, span: Range<usize>) -> Located {
     let mut d = Diagnostic::warning(
-        "override",
+        Code::Override,
         Span::new(span.start, span.end),
         format!(
             "`params.{name}`: `{}` has no parameter `{name}`; this value is not used",
@@ -472,7 +472,7 @@ fn override_problem(
     let d = match &e.kind {
         OverrideErrorKind::Unknown => with_candidates(
             Diagnostic::error(
-                "override",
+                Code::Override,
                 span,
                 format!("{what}: `{automaton}` has no parameter `{name}`"),
             )
@@ -485,7 +485,7 @@ fn override_problem(
             declared,
         } => with_candidates(
             Diagnostic::error(
-                "override",
+                Code::Override,
                 span,
                 format!("{what}: `{name}` is {kind} of `{automaton}`, not a parameter"),
             )
@@ -495,7 +495,7 @@ fn override_problem(
             name,
         ),
         OverrideErrorKind::WrongType { expected, declared } => Diagnostic::error(
-            "override",
+            Code::Override,
             span,
             format!(
                 "{what} gives a `{}`, but `{name}` is a `{expected}` parameter of `{automaton}`",

@@ -1,10 +1,12 @@
 //! The analysis part of `hexa check`: `--budget`, `--explain CODE`, `--witness DIR`. Runs
 //! `hexa::analysis` on a well-formed model, adds its findings, prints the explanation and the
-//! claims (certificates, undecided searches) of a code, and writes confirming runs as CSV.
+//! searches that are no finding (certificates, undecided searches) of a code, and writes
+//! confirming runs as CSV.
 
 use super::Exit;
 use clap::Args;
 use hexa::analysis;
+use hexa::diag::Code;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -13,7 +15,7 @@ pub struct AnalysisArgs {
     /// Describe a finding code with a small example; with files, also list that code's
     /// certificates and undecided searches for them.
     #[arg(long, value_name = "CODE")]
-    pub explain: Option<String>,
+    pub explain: Option<Code>,
     /// Write each confirming run of the analysis as CSV into this directory.
     #[arg(long, value_name = "DIR")]
     pub witness: Option<PathBuf>,
@@ -26,25 +28,16 @@ pub struct AnalysisArgs {
     pub no_analysis: bool,
 }
 
-fn explanation(code: &str) -> anyhow::Result<&'static str> {
-    analysis::explain(code).ok_or_else(|| {
-        anyhow::anyhow!(
-            "no explanation for `{code}`; codes: {}",
-            analysis::explain::CODES.join(", ")
-        )
-    })
-}
-
 /// `hexa check --explain CODE` without files.
 pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
-    let code = args.explain.as_deref().unwrap_or_default();
-    let text = explanation(code)?;
-    writeln!(std::io::stdout(), "{text}")?;
+    if let Some(code) = args.explain {
+        writeln!(std::io::stdout(), "{}", code.explanation())?;
+    }
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings;
-/// explanation and claims go to `out`.
+/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the
+/// explanation and the searches go to `out`.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
@@ -52,8 +45,8 @@ pub fn extend(
     loaded: &mut hexa::Loaded,
     out: &mut String,
 ) -> anyhow::Result<()> {
-    if let Some(code) = &args.explain {
-        let text = explanation(code)?;
+    if let Some(code) = args.explain {
+        let text = code.explanation();
         if !out.contains(text) {
             out.push_str(text);
             out.push_str("\n\n");
@@ -75,14 +68,9 @@ pub fn extend(
     loaded
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
-    if let Some(code) = &args.explain {
-        for c in report.claims.iter().filter(|c| c.code == code) {
-            out.push_str(&format!(
-                "{}: {} [{}]\n",
-                path.display(),
-                c.text,
-                c.status.as_str()
-            ));
+    if let Some(code) = args.explain {
+        for s in report.searches.iter().filter(|s| s.code == code) {
+            out.push_str(&format!("{}: {s}\n", path.display()));
         }
     }
     if let Some(dir) = &args.witness {

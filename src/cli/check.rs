@@ -68,8 +68,9 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         Format::Human => format!("error: {msg}\n"),
         Format::Json => format!(
             "{}\n",
-            serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
-                "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
+            serde_json::json!({"code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
+                "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
+                "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
         ),
     };
     let (mut out, mut err) = (String::new(), String::new());
@@ -121,7 +122,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                 return write_out(&out, &err, Exit::Usage);
             }
         };
-        // Explanations and claims go where the findings do not: stdout for people, stderr for JSON.
+        // Explanations and searches go where the findings do not: stdout for people, stderr for JSON.
         let text_out = match args.format {
             Format::Human => &mut out,
             Format::Json => &mut err,

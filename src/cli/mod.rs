@@ -15,7 +15,7 @@ pub mod run;
 pub mod trace;
 
 use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
-use hexa::diag::Diagnostic;
+use hexa::diag::{Code, Diagnostic};
 use hexa::Override;
 use std::io::IsTerminal;
 use std::path::Path;
@@ -146,12 +146,12 @@ pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
                 Origin::Scenario { span, .. } => {
                     let span = hexa::syntax::ast::Span::new(span.start, span.end);
                     let message = format!("`{name}` must be {expected}, not {value}");
-                    let d = Diagnostic::error("scenario", span, message);
+                    let d = Diagnostic::error(Code::Scenario, span, message);
                     sources.one(&d, sources.scenario(false), how)
                 }
                 Origin::CommandLine(flag) => {
                     let message = format!("{flag} must be {expected}, not {value}");
-                    let d = Diagnostic::error("options", Default::default(), &message);
+                    let d = Diagnostic::error(Code::Options, Default::default(), &message);
                     match how {
                         Render::Human { .. } => format!("error: {message}\n"),
                         Render::Json => sources.one(&d, (COMMAND_LINE, ""), how),

@@ -324,7 +324,7 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
         )?,
         (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
             let span = hexa::syntax::ast::Span::new(span.start, span.end);
-            let d = hexa::diag::Diagnostic::error("scenario", span, e.to_string());
+            let d = hexa::diag::Diagnostic::error(hexa::diag::Code::Scenario, span, e.to_string());
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })

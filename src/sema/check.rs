@@ -4,8 +4,8 @@
 
 use super::eval::eval_const;
 use super::model::*;
-use super::{Checked, Override, OverrideError, OverrideErrorKind, MALFORMED_CODES};
-use crate::diag::Diagnostic;
+use super::{Checked, Override, OverrideError, OverrideErrorKind};
+use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -132,7 +132,7 @@ impl<'a> Checker<'a> {
             || self
                 .diags
                 .iter()
-                .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+                .any(|d| d.is_error() && d.code.is_malformed());
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -177,7 +177,7 @@ impl<'a> Checker<'a> {
             {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is a built-in name", name.name),
                     )
@@ -188,7 +188,7 @@ impl<'a> Checker<'a> {
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is declared twice", name.name),
                     )
@@ -362,7 +362,7 @@ impl<'a> Checker<'a> {
                 .collect();
             path.push(format!("`{first_name}`"));
             let mut d = Diagnostic::error(
-                "cycle",
+                Code::Cycle,
                 first_span,
                 format!("`{first_name}` is defined in terms of itself"),
             )
@@ -408,7 +408,7 @@ impl<'a> Checker<'a> {
                 if ann.ty != te.ty {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             p.value.span,
                             format!(
                                 "the parameter `{}` is declared `{}` but its value is `{}`",
@@ -442,7 +442,7 @@ impl<'a> Checker<'a> {
                 Some(v) if finite(v) => self.param_val[i] = Some(v),
                 Some(_) => self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
@@ -541,7 +541,7 @@ impl<'a> Checker<'a> {
                 if value.ty != Type::Bool {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             g.value.span,
                             format!(
                                 "the guard `{}` must be a `bool`, but it is a `{}`",
@@ -591,7 +591,7 @@ impl<'a> Checker<'a> {
                 .filter(|p| p.direction() == dir)
                 .map(|p| p.name());
             let mut d = Diagnostic::error(
-                "unknown-name",
+                Code::UnknownName,
                 port.span,
                 format!("there is no port `{}`", port.path),
             );
@@ -617,7 +617,7 @@ impl<'a> Checker<'a> {
             };
             self.error(
                 Diagnostic::error(
-                    "port",
+                    Code::Port,
                     port.span,
                     format!("`{}` is {is}; it cannot be bound by {want}", p.name()),
                 )
@@ -628,7 +628,7 @@ impl<'a> Checker<'a> {
         if p.ty() != ty.ty {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     ty.span,
                     format!(
                         "the port `{}` carries a `{}`, not a `{}`",
@@ -651,7 +651,7 @@ impl<'a> Checker<'a> {
             if lo_v > hi_v {
                 this.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         lo.span.to(hi.span),
                         format!("this range is empty: {lo_v} > {hi_v}"),
                     )
@@ -678,7 +678,7 @@ impl<'a> Checker<'a> {
             (ast::RangeSpec::Vec2 { span, .. }, Type::Real) => {
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         *span,
                         "a `real` takes one range `[lo, hi]`, not two",
                     )
@@ -687,7 +687,11 @@ impl<'a> Checker<'a> {
                 None
             }
             (r, Type::Bool) => {
-                self.error(Diagnostic::error("type", r.span(), "a `bool` has no range"));
+                self.error(Diagnostic::error(
+                    Code::Type,
+                    r.span(),
+                    "a `bool` has no range",
+                ));
                 None
             }
         }
@@ -697,7 +701,7 @@ impl<'a> Checker<'a> {
         let te = self.expr(e, Ctx::Const)?;
         if te.ty != Type::Real {
             self.error(Diagnostic::error(
-                "type",
+                Code::Type,
                 e.span,
                 format!("a range bound must be a `real`, but this is a `{}`", te.ty),
             ));
@@ -738,7 +742,7 @@ impl<'a> Checker<'a> {
                     if let Some(prev) = bound.insert(p, x.port.span) {
                         self.error(
                             Diagnostic::error(
-                                "duplicate",
+                                Code::Duplicate,
                                 x.port.span,
                                 format!("two outputs write the port `{}`", p.name()),
                             )
@@ -778,7 +782,7 @@ impl<'a> Checker<'a> {
                     if !finite(v) {
                         self.error(
                             Diagnostic::error(
-                                "undefined-value",
+                                Code::UndefinedValue,
                                 x.init.span,
                                 format!(
                                     "the initial value of `{}` is not a finite number",
@@ -813,7 +817,7 @@ impl<'a> Checker<'a> {
         }
         self.error(
             Diagnostic::error(
-                "type",
+                Code::Type,
                 te.span,
                 format!("{} must be a `{want}`, but this is a `{}`", what(), te.ty),
             )
@@ -832,7 +836,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!(
                             "`{how}` applies only to variables, but `{}` is {}",
@@ -869,7 +873,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = der_seen.insert(id, *span) {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!(
                                         "`der {}` is given twice in `{}`",
@@ -884,7 +888,7 @@ impl<'a> Checker<'a> {
                         if vty == Type::Bool {
                             self.error(
                                 Diagnostic::error(
-                                    "type",
+                                    Code::Type,
                                     var.span,
                                     format!(
                                         "`{}` is a `bool` variable; it has no derivative",
@@ -916,7 +920,7 @@ impl<'a> Checker<'a> {
                             Some((Decl::Output(i), _)) => i,
                             Some((d, decl_span)) => {
                                 let mut diag = Diagnostic::error(
-                                    "context",
+                                    Code::Context,
                                     output.span,
                                     format!(
                                         "only outputs are set in a behaviour, but `{}` is {}",
@@ -939,7 +943,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = set_seen[id] {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!("`{}` is set twice in `{}`", output.name, b.name.name),
                                 )
@@ -975,7 +979,7 @@ impl<'a> Checker<'a> {
                 if v.is_none() && set_seen[i].is_none() && self.outputs[i].default.is_none() {
                     self.error(
                         Diagnostic::error(
-                            "missing-output",
+                            Code::MissingOutput,
                             b.name.span,
                             format!("the behaviour `{}` sets no value for the output `{}`", b.name.name, o.name),
                         )
@@ -1008,7 +1012,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!("`{}` is {}, not a behaviour", name.name, d.what()),
                     )
@@ -1033,7 +1037,7 @@ impl<'a> Checker<'a> {
             if let Some(prev) = seen.insert(id, a.span) {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         a.span,
                         format!("`{}` is assigned twice", a.var.name),
                     )
@@ -1046,7 +1050,7 @@ impl<'a> Checker<'a> {
             if ctx == Ctx::Initial && self.takes_entry(&te) {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         a.value.span,
                         "this value takes an `entry(...)`, which has no meaning in `initial`",
                     )
@@ -1080,7 +1084,7 @@ impl<'a> Checker<'a> {
             .collect();
         let Some(first) = initials.first() else {
             let mut d = Diagnostic::error(
-                "missing-initial",
+                Code::MissingInitial,
                 file.name.span,
                 format!(
                     "the automaton `{}` has no `initial` behaviour",
@@ -1096,7 +1100,7 @@ impl<'a> Checker<'a> {
         };
         for extra in &initials[1..] {
             self.error(
-                Diagnostic::error("duplicate", extra.span, "a second `initial`")
+                Diagnostic::error(Code::Duplicate, extra.span, "a second `initial`")
                     .with_secondary(first.span, "the first `initial`")
                     .with_note("an automaton starts in exactly one behaviour"),
             );
@@ -1147,7 +1151,7 @@ impl<'a> Checker<'a> {
                 continue;
             };
             if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
-                let mut d = Diagnostic::error("require", r.cond.span, r.message.clone())
+                let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
                 te.walk(&mut |x| {
@@ -1201,10 +1205,14 @@ impl<'a> Checker<'a> {
         found.sort_by_key(|f| f.0);
         for (span, kind, name) in found {
             self.error(
-                Diagnostic::warning("unused", span, format!("the {kind} `{name}` is never used"))
-                    .with_help(format!(
-                        "remove it, or start its name with `_` to keep it: `_{name}`"
-                    )),
+                Diagnostic::warning(
+                    Code::Unused,
+                    span,
+                    format!("the {kind} `{name}` is never used"),
+                )
+                .with_help(format!(
+                    "remove it, or start its name with `_` to keep it: `_{name}`"
+                )),
             );
         }
     }
@@ -1218,7 +1226,7 @@ impl<'a> Checker<'a> {
         } else {
             format!("there is no {what} named `{}`", name.name)
         };
-        let mut d = Diagnostic::error("unknown-name", name.span, message);
+        let mut d = Diagnostic::error(Code::UnknownName, name.span, message);
         if self.suggestions_left == 0 {
             self.error(d);
             return;
@@ -1251,7 +1259,7 @@ impl<'a> Checker<'a> {
                 let b = self.expr(base, ctx)?;
                 if b.ty != Type::Vec2 {
                     self.error(Diagnostic::error(
-                        "type",
+                        Code::Type,
                         span,
                         format!(
                             "`.{}` applies to a `vec2`, but this is a `{}`",
@@ -1276,7 +1284,7 @@ impl<'a> Checker<'a> {
                     };
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             span,
                             format!("`{sym}` applies to {wants}, but this is a `{}`", a.ty),
                         )
@@ -1295,7 +1303,7 @@ impl<'a> Checker<'a> {
                 if matches!(op, BinaryOp::Eq | BinaryOp::Ne) && ctx != Ctx::Const {
                     self.error(
                         Diagnostic::warning(
-                            "exact-equality",
+                            Code::ExactEquality,
                             span,
                             format!(
                                 "exact `{}` between reals never holds reliably in a sampled run",
@@ -1322,7 +1330,7 @@ impl<'a> Checker<'a> {
                         ok = false;
                         self.error(
                             Diagnostic::error(
-                                "type",
+                                Code::Type,
                                 x.span,
                                 format!(
                                     "`A == B within D` compares reals, but this is a `{}`",
@@ -1375,7 +1383,7 @@ impl<'a> Checker<'a> {
         };
         if ty.is_none() {
             let mut d = Diagnostic::error(
-                "type",
+                Code::Type,
                 span,
                 format!(
                     "`{}` does not apply to a `{}` and a `{}`",
@@ -1418,7 +1426,7 @@ impl<'a> Checker<'a> {
             "t" | "dwell" => {
                 if ctx == Ctx::Const {
                     self.error(
-                        Diagnostic::error("context", span, format!("`{}` has no value here", i.name))
+                        Diagnostic::error(Code::Context, span, format!("`{}` has no value here", i.name))
                             .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
                     );
                     return None;
@@ -1432,7 +1440,7 @@ impl<'a> Checker<'a> {
             }
             "entry" => {
                 self.error(Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     "`entry` takes an expression: `entry(EXPR)`",
                 ));
@@ -1443,7 +1451,7 @@ impl<'a> Checker<'a> {
         let Some((decl, decl_span)) = self.scope.get(i.name.as_str()).copied() else {
             if Func::from_name(&i.name).is_some() {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!("`{}` is a function; call it: `{}(...)`", i.name, i.name),
                 ));
@@ -1455,7 +1463,7 @@ impl<'a> Checker<'a> {
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
             self.error(
                 Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
                 )
@@ -1482,7 +1490,7 @@ impl<'a> Checker<'a> {
             Decl::Output(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is an output; outputs are written, not read", i.name),
                     )
@@ -1494,7 +1502,7 @@ impl<'a> Checker<'a> {
             Decl::Behaviour(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is a behaviour, not a value", i.name),
                     )
@@ -1519,14 +1527,14 @@ impl<'a> Checker<'a> {
             };
             if let Some(why) = why {
                 self.error(
-                    Diagnostic::error("context", func.span, "`entry(...)` has no meaning here")
+                    Diagnostic::error(Code::Context, func.span, "`entry(...)` has no meaning here")
                         .with_note(why),
                 );
                 return None;
             }
             if args.len() != 1 {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`entry` takes 1 argument but {} {} given",
@@ -1555,13 +1563,13 @@ impl<'a> Checker<'a> {
             }
             match self.scope.get(func.name.as_str()).copied() {
                 Some((d, _)) => self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     func.span,
                     format!("`{}` is {}, not a function", func.name, d.what()),
                 )),
                 None => {
                     let mut d = Diagnostic::error(
-                        "unknown-name",
+                        Code::UnknownName,
                         func.span,
                         format!("there is no function named `{}`", func.name),
                     );
@@ -1579,7 +1587,7 @@ impl<'a> Checker<'a> {
         if args.len() != params.len() {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`{}` takes {} argument{} but {} {} given",
@@ -1605,7 +1613,7 @@ impl<'a> Checker<'a> {
                 ok = false;
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         te.span,
                         format!(
                             "argument {} of `{}` must be a `{want}`, but this is a `{}`",

@@ -2,6 +2,7 @@
 //! `check` and `graph`. The snapshot cases live in `tests/ui/`.
 
 use hexa::config::{Config, Render, Request, Sources};
+use hexa::diag::Code;
 use hexa::sema::model::{Port, Source, TExprKind, Value};
 use hexa::syntax::ast::Type;
 
@@ -157,8 +158,8 @@ fn front_ui_snapshots() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Every code this part introduces has a case that produces it; the `_clean`, `_default`,
-/// `_free` and `_override` cases produce no error.
+/// Every code the front end reports (`Code::is_front_end`) has a case that produces it; the
+/// `_clean`, `_default`, `_free` and `_override` cases produce no error.
 #[test]
 fn front_ui_cases_cover_every_code() {
     let mut seen = std::collections::HashSet::new();
@@ -194,23 +195,7 @@ fn front_ui_cases_cover_every_code() {
         seen.extend(loaded.diagnostics.iter().map(|d| d.code));
         seen.extend(config.problems.iter().map(|l| l.diagnostic.code));
     }
-    for code in [
-        "syntax",
-        "unknown-name",
-        "type",
-        "duplicate",
-        "cycle",
-        "context",
-        "port",
-        "missing-output",
-        "missing-initial",
-        "require",
-        "override",
-        "unused",
-        "exact-equality",
-        "unreachable-behaviour",
-        "undefined-value",
-    ] {
+    for code in Code::ALL.iter().filter(|c| c.is_front_end()) {
         assert!(seen.contains(code), "no ui case produces `{code}`");
     }
     assert!(clean_ok >= 5);
@@ -396,7 +381,7 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
     for src in cases {
         let loaded = load_in_small_stack(src);
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
-        assert!(loaded.diagnostics[0].code == "syntax");
+        assert_eq!(loaded.diagnostics[0].code, Code::Syntax);
         assert!(
             loaded.diagnostics[0].message.contains("deep"),
             "{}",
@@ -620,13 +605,16 @@ fn front_check_json_is_one_object_per_finding_and_line() {
         "json",
         "tests/ui/unused.ha",
         "tests/ui/cycle.ha",
+        "no/such/file.ha",
     ]);
     assert_eq!(code, 2);
     let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert!(lines.len() >= 6);
+    assert!(lines.len() >= 7);
+    assert!(lines.iter().any(|v| v["code"] == "io"));
+    // Every object has the same keys, an unreadable file's too.
     for v in &lines {
         for key in [
             "code",
@@ -637,7 +625,13 @@ fn front_check_json_is_one_object_per_finding_and_line() {
             "column",
             "end_line",
             "end_column",
+            "label",
+            "labels",
             "notes",
+            "help",
+            "standing",
+            "witness",
+            "certificate",
         ] {
             assert!(v.get(key).is_some(), "{key} missing in {v}");
         }
@@ -750,7 +744,7 @@ fn front_graph_reachability_follows_any_edges() {
     assert_eq!(g.reachable, [true, true, false]);
     assert_eq!(g.graph.edge_count(), 2);
     let codes: Vec<_> = loaded.diagnostics.iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["unreachable-behaviour"]);
+    assert_eq!(codes, [Code::UnreachableBehaviour]);
 }
 
 #[test]
