@@ -45,7 +45,7 @@ struct Recorder(Vec<(Vec<f64>, usize)>);
 
 impl Observer<PlantState> for Recorder {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        self.0.push((r.frame.to_vec(), r.behaviour.index()));
+        self.0.push((r.state_slots().to_vec(), r.behaviour.index()));
     }
 }
 

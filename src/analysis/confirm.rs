@@ -4,35 +4,51 @@
 //! velocity exactly (the unicycle transform of the paper's Eq. 27 makes the real reference point
 //! do so) and whose other readings are the witness's inputs, held constant. A closed automaton
 //! runs with the same plant; it reads no ports. The run starts in the witness's behaviour with
-//! its variables at the witness's values (a copy of the model with those initial values);
-//! `entry(...)` values are taken there, and `t` and `dwell` start at 0.
+//! its variables at the witness's values ([`Executor::from_state`], on the checked automaton's
+//! own compiled code); `entry(...)` values are taken there, and `t` and `dwell` start at 0.
 
 use super::space::{fmt_num, Space};
 use crate::diag::finding::{RunEnd, RunResult};
 use crate::exec::{
-    self, Command, End, Event, Executor, Observer, Plant, PlantError, Readings, Record, Summary,
+    self, End, Event, ExecError, Executor, Inputs, Observer, Outputs, Plant, PlantError, Record,
+    StartState, Summary,
 };
-use crate::ir::{self, CompileOptions};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
+
+/// The ports a point mass holds constant: at most one value per port.
+const HELD: usize = Port::ALL.len();
 
 /// The plant of a confirming run.
 #[derive(Debug, Clone, Copy)]
 pub struct PointMass {
-    /// Every reading but the reference point, held constant.
-    pub readings: Readings,
+    /// The witness's value of every port read but `robot.reference`, held constant.
+    held: [Option<(Port, Value)>; HELD],
 }
 
 impl Plant for PointMass {
     /// The reference point X̃, global frame, m.
     type State = [f64; 2];
-    fn sense(&self, state: &mut [f64; 2]) -> Readings {
-        let mut r = self.readings;
-        r.reference_global = *state;
-        r
+    fn sense(&self, state: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        inputs.fill(|port| match port {
+            Port::RobotReference => Some(Value::Vec2(*state)),
+            _ => self
+                .held
+                .iter()
+                .flatten()
+                .find(|(p, _)| *p == port)
+                .map(|(_, v)| *v),
+        })
     }
-    fn advance(&self, s: &[f64; 2], dt_s: f64, command: &Command) -> Result<[f64; 2], PlantError> {
-        let v = command.reference_velocity.unwrap_or([0.0, 0.0]);
+    fn advance(
+        &self,
+        s: &[f64; 2],
+        dt_s: f64,
+        outputs: &Outputs<'_>,
+    ) -> Result<[f64; 2], PlantError> {
+        let v = outputs
+            .vec2(Port::RobotReferenceVelocity)
+            .unwrap_or([0.0, 0.0]);
         if !(v[0].is_finite() && v[1].is_finite()) {
             return Err(PlantError::Velocity { velocity_mps: v });
         }
@@ -84,49 +100,49 @@ pub fn unconfirmed(summary: &Summary) -> RunResult {
     }
 }
 
-/// The readings a witness implies, and the point-mass state.
-pub fn plant_for(sp: &Space, x: &[f64]) -> (PointMass, [f64; 2]) {
-    let mut r = Readings::default();
-    let mut p = [0.0, 0.0];
-    for (i, inp) in sp.model.inputs.iter().enumerate() {
-        let s = sp.code.layout.input[i] as usize;
-        let v2 = [x[s], x.get(s + 1).copied().unwrap_or(0.0)];
-        match inp.port {
-            Port::RobotReference => p = v2,
-            Port::RobotPosition => r.position_global = v2,
-            Port::RobotHeading => r.heading_rad = x[s],
-            Port::ScenarioGoal => r.goal_global = v2,
-            Port::SensorDetected => r.detected = x[s] != 0.0,
-            Port::SensorObstacle => r.obstacle_global = v2,
-            Port::SensorNearest => r.nearest_global = v2,
-            Port::RobotReferenceVelocity => {}
-        }
+/// The value of type `ty` at slot `s` of witness `x` (a vec2 past the end reads 0).
+fn value_at(x: &[f64], s: usize, ty: Type) -> Value {
+    match ty {
+        Type::Vec2 => Value::Vec2([x[s], x.get(s + 1).copied().unwrap_or(0.0)]),
+        Type::Bool => Value::Bool(x[s] != 0.0),
+        Type::Real => Value::Real(x[s]),
     }
-    if sp.model.input_for(Port::RobotPosition).is_none() {
-        r.position_global = p;
-    }
-    (PointMass { readings: r }, p)
 }
 
-/// A copy of the model that starts in `start` with the variables at the witness's values.
-pub fn model_from(sp: &Space, x: &[f64], start: BehaviourId) -> Model {
-    let mut m = sp.model.clone();
-    for (i, v) in m.vars.iter_mut().enumerate() {
-        let s = sp.code.layout.var[i] as usize;
-        let value = match v.ty {
-            Type::Vec2 => Value::Vec2([x[s], x[s + 1]]),
-            Type::Bool => Value::Bool(x[s] != 0.0),
-            Type::Real => Value::Real(x[s]),
-        };
-        v.init = TExpr {
-            kind: TExprKind::Const(value),
-            ty: v.ty,
-            span: v.init.span,
-        };
+/// The plant a witness implies (its inputs held), and the point-mass state (its reference point).
+pub fn plant_for(sp: &Space, x: &[f64]) -> (PointMass, [f64; 2]) {
+    let mut held = [None; HELD];
+    let mut p = [0.0, 0.0];
+    for (i, inp) in sp.model.inputs.iter().enumerate() {
+        let value = value_at(x, sp.code.layout.input[i] as usize, inp.ty);
+        match (inp.port, value) {
+            (Port::RobotReference, Value::Vec2(v)) => p = v,
+            (port, value) => {
+                // One value per port: of two inputs of a port, the last one's.
+                if let Some(at) = held
+                    .iter()
+                    .position(|h: &Option<(Port, Value)>| h.is_none_or(|(q, _)| q == port))
+                {
+                    held[at] = Some((port, value));
+                }
+            }
+        }
     }
-    m.initial = start;
-    m.initial_resets.clear();
-    m
+    (PointMass { held }, p)
+}
+
+/// The state a confirming run starts from: behaviour `start`, the variables at the witness's
+/// values, `t` and `dwell` at 0, the point mass at `p0`.
+pub fn start_from(sp: &Space, x: &[f64], start: BehaviourId, p0: [f64; 2]) -> StartState<[f64; 2]> {
+    StartState {
+        behaviour: start,
+        vars: (sp.model.vars.iter().enumerate())
+            .map(|(i, v)| value_at(x, sp.code.layout.var[i] as usize, v.ty))
+            .collect(),
+        t_s: 0.0,
+        dwell_s: 0.0,
+        plant: p0,
+    }
 }
 
 struct Table<'a> {
@@ -148,7 +164,8 @@ impl<S> Observer<S> for Table<'_> {
         last.t_s = r.t_s;
         last.behaviour = r.behaviour;
         last.state.clear();
-        last.state.extend_from_slice(&r.frame[..self.state_len]);
+        last.state
+            .extend_from_slice(&r.state_slots()[..self.state_len]);
         if self.rows.len() >= self.max_rows {
             return;
         }
@@ -157,7 +174,11 @@ impl<S> Observer<S> for Table<'_> {
             self.model.behaviours[r.behaviour.index()].name.clone(),
             String::new(),
         ];
-        row.extend(self.slots.iter().map(|&s| format!("{}", r.frame[s])));
+        row.extend(
+            self.slots
+                .iter()
+                .map(|&s| format!("{}", r.state_slots()[s])),
+        );
         self.rows.push(row);
     }
     fn event(&mut self, e: &Event) {
@@ -184,31 +205,24 @@ pub fn run_from(
     options: exec::Options,
     name: String,
 ) -> (Summary, WitnessRun) {
-    let model = model_from(sp, x, start);
-    let code = ir::compile(&model, CompileOptions::default());
     let (plant, p0) = plant_for(sp, x);
     let slots = sp.io_slots();
     let mut columns = vec!["t".to_string(), "behaviour".into(), "edge".into()];
     columns.extend(slots.iter().map(|&s| sp.names[s].clone()));
     let mut table = Table {
-        model: &model,
+        model: sp.model,
         slots,
         rows: Vec::new(),
         max_rows: 5000,
         state_len: sp.state_len,
         last: None,
     };
-    let summary = match Executor::new(&model, &code, &plant, p0, options) {
+    let state = start_from(sp, x, start, p0);
+    let summary = match Executor::from_state(sp.model, sp.code, &plant, state, options) {
         Ok(ex) => ex.run(&mut table),
         Err(e) => Summary {
-            end: exec::End::Error(exec::ExecError::Options(e)),
-            t_end_s: 0.0,
-            steps: 0,
-            switches: vec![0; model.edges.len()],
-            sequence: vec![(start, 0.0)],
-            chattering: Vec::new(),
-            zeno: None,
-            events: 0,
+            end: End::Error(ExecError::from(e)),
+            ..Summary::new(sp.model)
         },
     };
     (

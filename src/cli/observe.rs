@@ -1,8 +1,8 @@
-//! The command line's observer of a run: it feeds the trace (`trace`), the events (`events`)
-//! and the detectors' findings (`report::Findings`) as the run goes, sends the buffers to the
-//! files at row boundaries (the events first, so that they are never behind the trace), moves
-//! the progress bar, answers a signal's request to stop, draws the plots at the end and puts
-//! the files in place.
+//! The command line's observer of a run: it feeds the trace (`trace`), the events (`events`),
+//! the detectors' findings (`report::Findings`) and the behaviour sequence as the run goes,
+//! sends the buffers to the files at row boundaries (the events first, so that they are never
+//! behind the trace), moves the progress bar, answers a signal's request to stop, draws the
+//! plots at the end and puts the files in place.
 
 use super::events::Events;
 use super::output::Output;
@@ -10,7 +10,7 @@ use super::report::Findings;
 use super::run::{interrupted, RunArgs};
 use super::trace::{self, Trace};
 use anyhow::bail;
-use hexa::exec::{Event, Observer, Record, Summary};
+use hexa::exec::{Event, Observer, Record, Sequence, Summary};
 use hexa::ir::Compiled;
 use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
@@ -37,6 +37,8 @@ pub struct RunObserver<'a> {
     /// The first error writing a file: the run goes on, and its files are kept as `FILE.partial`.
     io_error: Option<String>,
     pub findings: Findings<'a>,
+    /// The behaviours in the order the run entered them.
+    pub sequence: Sequence,
     progress: Option<indicatif::ProgressBar>,
     progress_allowed: bool,
     pub started: Instant,
@@ -89,6 +91,7 @@ impl<'a> RunObserver<'a> {
             series: next(),
             io_error: None,
             findings: Findings::new(model),
+            sequence: Sequence::new(code.initial, 0.0),
             progress: None,
             progress_allowed: !args.quiet && std::io::stderr().is_terminal(),
             started: Instant::now(),
@@ -160,6 +163,7 @@ impl<'a> RunObserver<'a> {
 
     fn on_event(&mut self, e: &Event) {
         Observer::<()>::event(&mut self.findings, e);
+        Observer::<()>::event(&mut self.sequence, e);
         if let Some(events) = &mut self.events {
             events.event(e);
             if events.output().pending() >= SYNC_BYTES {

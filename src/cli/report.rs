@@ -84,17 +84,18 @@ fn metres(x: f64) -> String {
     }
 }
 
-/// The summary of a run of `m`: how it ended, time and steps, the behaviour sequence, the
+/// The summary of a run of `m`: how it ended, time and steps, the behaviour `sequence`, the
 /// switches per edge, for a robot run its `stats`, the detectors' `findings`, the error, the wall
 /// time.
 pub fn report(
     m: &Model,
     s: &Summary,
+    sequence: &[(BehaviourId, f64)],
     stats: Option<&Stats>,
     findings: &[String],
     wall_s: f64,
 ) -> Report {
-    let seq = compress(m, &s.sequence);
+    let seq = compress(m, sequence);
     let mut h = String::new();
     let end = end_text(m, &s.end);
     h.push_str(&format!("run of `{}`: {end}\n", m.name));

@@ -289,7 +289,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = report::report(model, &summary, stats.as_ref(), &obs.findings.found, wall_s);
+    let report = report::report(
+        model,
+        &summary,
+        &obs.sequence.entered,
+        stats.as_ref(),
+        &obs.findings.found,
+        wall_s,
+    );
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,

@@ -5,16 +5,17 @@
 //! row at a time; the run says when the buffer goes to the file (`Output::sync`).
 
 use super::output::{Buffer, Output};
-use hexa::exec::Record;
+use hexa::exec::{Handle, Record};
 use hexa::ir::Compiled;
-use hexa::sema::model::Model;
+use hexa::sema::model::{Model, Port, Value, VarId};
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::syntax::ast::Type;
 
 /// The trace being written.
 pub struct Trace<'a> {
     model: &'a Model,
-    code: &'a Compiled,
+    /// The variables' columns, found once.
+    vars: Vec<Handle>,
     output: Output,
     csv: csv::Writer<Buffer>,
     /// The plant's columns, between `behaviour` and the variables.
@@ -38,7 +39,9 @@ impl<'a> Trace<'a> {
     ) -> Trace<'a> {
         Trace {
             model,
-            code,
+            vars: (0..model.vars.len())
+                .map(|v| Handle::var(model, code, VarId(v as u32)))
+                .collect(),
             csv: csv::Writer::from_writer(output.buffer()),
             output,
             plant_columns,
@@ -66,11 +69,11 @@ impl<'a> Trace<'a> {
         self.row
             .push(self.model.behaviours[r.behaviour.index()].name.clone());
         plant(&mut self.row);
-        for (i, v) in self.model.vars.iter().enumerate() {
-            let s = self.code.layout.var[i] as usize;
-            let w = if v.ty == Type::Vec2 { 2 } else { 1 };
-            for k in 0..w {
-                self.row.push(fmt(r.frame[s + k]));
+        for h in &self.vars {
+            match r.get(*h) {
+                Value::Real(x) => self.row.push(fmt(x)),
+                Value::Vec2([x, y]) => self.row.extend([fmt(x), fmt(y)]),
+                Value::Bool(b) => self.row.push(fmt(if b { 1.0 } else { 0.0 })),
             }
         }
         self.csv.write_record(&self.row)?;
@@ -129,7 +132,10 @@ pub fn robot_values(plant: &RobotPlant, r: &Record<'_, PlantState>, row: &mut Ve
     let st = r.plant;
     let pose = st.robot.pose;
     let reference = plant.reference_global(st);
-    let velocity = r.command.reference_velocity.unwrap_or([0.0, 0.0]);
+    let velocity = r
+        .outputs()
+        .vec2(Port::RobotReferenceVelocity)
+        .unwrap_or([0.0, 0.0]);
     for x in [
         reference[0],
         reference[1],

@@ -14,6 +14,14 @@ struct Involved {
 }
 
 impl Involved {
+    /// Room for every behaviour and edge of `model`: adding never allocates.
+    fn for_model(model: &Model) -> Involved {
+        Involved {
+            behaviours: Vec::with_capacity(model.behaviours.len()),
+            edges: Vec::with_capacity(model.edges.len()),
+        }
+    }
+
     fn add(&mut self, tr: &Transition) {
         for b in [tr.from, tr.to] {
             if !self.behaviours.contains(&b) {
@@ -124,14 +132,14 @@ pub(super) struct Chatter {
 }
 
 impl Chatter {
-    pub fn new(options: ChatterOptions, dt_s: f64) -> Chatter {
+    pub fn new(options: ChatterOptions, dt_s: f64, model: &Model) -> Chatter {
         Chatter {
             options,
             window_s: options.window_s.unwrap_or(dt_s),
             run: 0,
             first_t: 0.0,
             last_t: f64::NEG_INFINITY,
-            involved: Involved::default(),
+            involved: Involved::for_model(model),
             reported: false,
         }
     }
@@ -235,13 +243,13 @@ pub(super) struct Zeno {
 }
 
 impl Zeno {
-    pub fn new(options: ZenoOptions) -> Zeno {
+    pub fn new(options: ZenoOptions, model: &Model) -> Zeno {
         Zeno {
             options,
             last_t: None,
             last_dt: None,
             ratios: Vec::with_capacity(options.ratios + 1),
-            involved: Involved::default(),
+            involved: Involved::for_model(model),
             events: 0,
             reported: false,
         }

@@ -6,111 +6,24 @@
 //! bisection to `event_tol`, and the rest of the step flows in the new behaviour, so the output
 //! grid stays on multiples of `dt`. Two detectors watch the switching: `chattering` and `zeno`.
 //!
-//! The environment is a [`Plant`]: it provides the inputs (ports) and is advanced with the
-//! outputs. A closed automaton runs with [`NoPlant`]. Nothing here does I/O: records and events go
-//! to an [`Observer`].
+//! The environment is a [`Plant`]: it senses the ports the automaton reads and is advanced with
+//! what it sends, by port (`plant`). A closed automaton runs with [`NoPlant`]. Nothing here does
+//! I/O: records and events go to an [`Observer`], which reads values by name (`record`). A run
+//! starts at the automaton's `initial` ([`Executor::new`]) or at a given state
+//! ([`Executor::from_state`]). After the start, a step allocates nothing.
 
 mod detect;
+mod plant;
+mod record;
 
 pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
+pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
+pub use record::{Discard, Handle, Observer, Record, Sequence};
 
 use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
 use detect::{Chatter, Zeno};
-
-/// The values of every input port, as a plant senses them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Readings {
-    /// `robot.reference`: X̃, global frame, m.
-    pub reference_global: [f64; 2],
-    /// `robot.position`: the CoG, global frame, m.
-    pub position_global: [f64; 2],
-    /// `robot.heading`: θ from the global Y axis, counter-clockwise, rad.
-    pub heading_rad: f64,
-    /// `scenario.goal`, global frame, m.
-    pub goal_global: [f64; 2],
-    /// `sensor.detected`.
-    pub detected: bool,
-    /// `sensor.obstacle`, global frame, m.
-    pub obstacle_global: [f64; 2],
-    /// `sensor.nearest`, global frame, m.
-    pub nearest_global: [f64; 2],
-}
-
-impl Default for Readings {
-    fn default() -> Self {
-        Readings {
-            reference_global: [0.0; 2],
-            position_global: [0.0; 2],
-            heading_rad: 0.0,
-            goal_global: [0.0; 2],
-            detected: false,
-            obstacle_global: [1e9, 1e9],
-            nearest_global: [1e9, 1e9],
-        }
-    }
-}
-
-/// What the automaton sends to its environment.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Command {
-    /// `robot.reference_velocity`: dX̃/dt, global frame, m/s.
-    pub reference_velocity: Option<[f64; 2]>,
-}
-
-/// Why a plant refused a step: the errors of hexa's plants (the robot and the checker's point
-/// mass), as data.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlantError {
-    /// The commanded reference velocity is not a finite vector, or the robot's unicycle transform
-    /// (Eq. 27) turns it into a (v, ω) that is not finite.
-    #[error(
-        "Eq. 27 turns the commanded reference velocity [{}, {}] m/s at θ = {} rad into v = {} m/s, ω = {} rad/s, which is not a finite command",
-        fmt_real(reference_velocity_mps[0]), fmt_real(reference_velocity_mps[1]),
-        fmt_real(*heading_rad), fmt_real(*v_mps), fmt_real(*omega_radps)
-    )]
-    Command {
-        reference_velocity_mps: [f64; 2],
-        heading_rad: f64,
-        v_mps: f64,
-        omega_radps: f64,
-    },
-    /// The commanded velocity of a point mass is not finite.
-    #[error("the commanded velocity [{}, {}] m/s is not finite", fmt_real(velocity_mps[0]), fmt_real(velocity_mps[1]))]
-    Velocity { velocity_mps: [f64; 2] },
-    /// The hexapod model refused the step.
-    #[error(transparent)]
-    Robot(#[from] crate::robot::RobotError),
-}
-
-/// The environment an automaton runs in.
-pub trait Plant {
-    type State: Clone;
-    /// Senses the inputs at `state` (the sensor's memory lives in the state).
-    fn sense(&self, state: &mut Self::State) -> Readings;
-    /// The state `dt_s` later under a command held constant over the interval.
-    fn advance(
-        &self,
-        state: &Self::State,
-        dt_s: f64,
-        command: &Command,
-    ) -> Result<Self::State, PlantError>;
-}
-
-/// The environment of a closed automaton: no ports.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NoPlant;
-
-impl Plant for NoPlant {
-    type State = ();
-    fn sense(&self, _: &mut ()) -> Readings {
-        Readings::default()
-    }
-    fn advance(&self, _: &(), _: f64, _: &Command) -> Result<(), PlantError> {
-        Ok(())
-    }
-}
 
 /// Run options (LANGUAGE.md "Execution" names and defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -298,80 +211,6 @@ pub enum Event {
     },
 }
 
-/// One row of the trace: the state at a multiple of `dt`.
-#[derive(Debug)]
-pub struct Record<'a, S> {
-    pub t_s: f64,
-    pub behaviour: BehaviourId,
-    /// The frame's state part (inputs, variables, entry values, t, dwell); see `Compiled::layout`.
-    pub frame: &'a [f64],
-    /// The command sent during the step that starts here.
-    pub command: Command,
-    pub plant: &'a S,
-}
-
-/// Receives the trace and the events as the run goes (the CLI writes them to files).
-pub trait Observer<S> {
-    fn record(&mut self, _record: &Record<'_, S>) {}
-    fn event(&mut self, _event: &Event) {}
-    /// Asked after every step: `true` ends the run there with [`End::Interrupted`] (the CLI
-    /// answers from its signal handler).
-    fn stop_requested(&mut self) -> bool {
-        false
-    }
-}
-
-/// An observer that keeps nothing.
-pub struct Discard;
-impl<S> Observer<S> for Discard {}
-
-impl<S, O: Observer<S> + ?Sized> Observer<S> for &mut O {
-    fn record(&mut self, record: &Record<'_, S>) {
-        (**self).record(record);
-    }
-    fn event(&mut self, event: &Event) {
-        (**self).event(event);
-    }
-    fn stop_requested(&mut self) -> bool {
-        (**self).stop_requested()
-    }
-}
-
-/// Two observers of one run: each gets every record and event, in order; the run stops when
-/// either asks.
-impl<S, A: Observer<S>, B: Observer<S>> Observer<S> for (A, B) {
-    fn record(&mut self, record: &Record<'_, S>) {
-        self.0.record(record);
-        self.1.record(record);
-    }
-    fn event(&mut self, event: &Event) {
-        self.0.event(event);
-        self.1.event(event);
-    }
-    fn stop_requested(&mut self) -> bool {
-        // Both are asked: each may count the steps.
-        let a = self.0.stop_requested();
-        self.1.stop_requested() || a
-    }
-}
-
-/// An observer that may be absent.
-impl<S, O: Observer<S>> Observer<S> for Option<O> {
-    fn record(&mut self, record: &Record<'_, S>) {
-        if let Some(o) = self {
-            o.record(record);
-        }
-    }
-    fn event(&mut self, event: &Event) {
-        if let Some(o) = self {
-            o.event(event);
-        }
-    }
-    fn stop_requested(&mut self) -> bool {
-        self.as_mut().is_some_and(|o| o.stop_requested())
-    }
-}
-
 /// What a non-finite value is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Culprit {
@@ -414,6 +253,18 @@ pub enum ExecError {
     Plant { t_s: f64, error: PlantError },
     /// The run's options are outside their ranges ([`Options::check`]); the run did not start.
     Options(OptionError),
+    /// The start state does not fit the automaton ([`Executor::from_state`]); the run did not
+    /// start.
+    Start(StateError),
+}
+
+impl From<StateError> for ExecError {
+    fn from(e: StateError) -> ExecError {
+        match e {
+            StateError::Options(e) => ExecError::Options(e),
+            e => ExecError::Start(e),
+        }
+    }
 }
 
 impl ExecError {
@@ -424,7 +275,7 @@ impl ExecError {
             | ExecError::Blocked { t_s, .. }
             | ExecError::EventFlood { t_s, .. }
             | ExecError::Plant { t_s, .. } => *t_s,
-            ExecError::Options(_) => 0.0,
+            ExecError::Options(_) | ExecError::Start(_) => 0.0,
         }
     }
 
@@ -437,7 +288,7 @@ impl ExecError {
             ExecError::Blocked { .. } => Code::Blocked,
             ExecError::EventFlood { .. } => Code::EventFlood,
             ExecError::Plant { .. } => Code::Robot,
-            ExecError::Options(_) => Code::Options,
+            ExecError::Options(_) | ExecError::Start(_) => Code::Options,
         }
     }
 
@@ -496,9 +347,14 @@ impl ExecError {
                 "{count} events within one step at t = {t_s:.6} s; the switching does not settle"
             ),
             ExecError::Plant { t_s, error } => {
-                format!("the robot model failed at t = {t_s:.6} s: {error}")
+                let what = match error {
+                    PlantError::Robot(_) | PlantError::Command { .. } => "the robot model",
+                    _ => "the plant",
+                };
+                format!("{what} failed at t = {t_s:.6} s: {error}")
             }
             ExecError::Options(e) => e.to_string(),
+            ExecError::Start(e) => e.to_string(),
         }
     }
 }
@@ -519,7 +375,8 @@ pub enum End {
     Error(ExecError),
 }
 
-/// What a run did.
+/// What a run did. Its size is fixed at the start (the behaviour sequence, which grows with the
+/// switches, is an observer's: [`Sequence`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     pub end: End,
@@ -527,11 +384,62 @@ pub struct Summary {
     pub steps: u64,
     /// How often each edge fired, by `EdgeId`.
     pub switches: Vec<u64>,
-    /// The behaviours in the order they were entered, with the entry time.
-    pub sequence: Vec<(BehaviourId, f64)>,
     pub chattering: Vec<ChatterFinding>,
     pub zeno: Option<ZenoFinding>,
     pub events: u64,
+}
+
+impl Summary {
+    /// The summary of a run of `model` that has not taken a step.
+    pub fn new(model: &Model) -> Summary {
+        Summary {
+            end: End::TimeLimit,
+            t_end_s: 0.0,
+            steps: 0,
+            switches: vec![0; model.edges.len()],
+            // The chattering detector reports once per run.
+            chattering: Vec::with_capacity(1),
+            zeno: None,
+            events: 0,
+        }
+    }
+}
+
+/// A state to start a run from, other than the automaton's `initial`: the behaviour, every
+/// variable's value, the time, the time in the behaviour, and the plant's state. The behaviour is
+/// entered there: its `entry(...)` values are taken at that state; no `initial ... do` reset is
+/// applied. The trace's rows then fall on `t_s` plus multiples of `dt`, up to the time limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartState<S> {
+    pub behaviour: BehaviourId,
+    /// One value per variable, by `VarId`, of the variable's type.
+    pub vars: Vec<Value>,
+    /// `t`, s: finite, at least 0.
+    pub t_s: f64,
+    /// `dwell`, s: finite, at least 0.
+    pub dwell_s: f64,
+    pub plant: S,
+}
+
+/// A start state that does not fit the automaton, or options out of their ranges: the run
+/// cannot start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    #[error(transparent)]
+    Options(#[from] OptionError),
+    #[error("the start state's behaviour #{index} is not one of the automaton's {count}")]
+    Behaviour { index: usize, count: usize },
+    #[error("the start state has {got} variable values; the automaton has {expected} variables")]
+    VarCount { expected: usize, got: usize },
+    #[error("the start state gives variable `{name}` a {got}; it is a {expected}")]
+    VarType {
+        var: VarId,
+        name: String,
+        expected: crate::syntax::ast::Type,
+        got: crate::syntax::ast::Type,
+    },
+    #[error("the start state's t = {} s and dwell = {} s must be finite and at least 0", fmt_real(*t_s), fmt_real(*dwell_s))]
+    Time { t_s: f64, dwell_s: f64 },
 }
 
 /// The executor: a compiled automaton, its plant and the run's state.
@@ -545,8 +453,18 @@ pub struct Executor<'m, P: Plant> {
     behaviour: BehaviourId,
     t: f64,
     dwell: f64,
+    /// The start time: the trace's rows fall on it plus multiples of `dt`.
+    t_start: f64,
     /// Contiguous slots of the variables.
     vars: std::ops::Range<usize>,
+    /// The ports the automaton reads, with their frame slots, and which a sensing wrote.
+    in_ports: Vec<plant::PortSlot>,
+    written: Vec<bool>,
+    /// The ports it writes, with their slots in `outputs`: what the current behaviour sends.
+    out_ports: Vec<plant::PortSlot>,
+    outputs: Vec<f64>,
+    /// The edges fired at the current instant (for an instantaneous cycle's report).
+    fired: Vec<EdgeId>,
     scratch: Scratch,
     chatter: Chatter,
     zeno: Zeno,
@@ -570,10 +488,11 @@ struct Scratch {
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
-    /// Prepares a run: senses, sets the variables, enters the initial behaviour. Refuses options
-    /// outside their ranges ([`Options::check`]). An initial value, an `initial … do` reset or
-    /// an `entry` value that is not finite is a run that fails at t = 0: [`Executor::run`] then
-    /// ends at once with that error, as it would one step later.
+    /// Prepares a run from the automaton's `initial`: senses, sets the variables, enters the
+    /// initial behaviour at t = 0. Refuses options outside their ranges ([`Options::check`]). An
+    /// initial value, an `initial … do` reset or an `entry` value that is not finite, or a plant
+    /// that cannot sense, is a run that fails at t = 0: [`Executor::run`] then ends at once with
+    /// that error, as it would one step later.
     pub fn new(
         model: &'m Model,
         code: &'m Compiled,
@@ -581,12 +500,95 @@ impl<'m, P: Plant> Executor<'m, P> {
         plant_state: P::State,
         options: Options,
     ) -> Result<Self, OptionError> {
+        let mut ex = Executor::prepare(
+            model,
+            code,
+            plant,
+            options,
+            (code.initial, 0.0, 0.0, plant_state),
+        )?;
+        ex.start_error = ex
+            .sense()
+            .and_then(|()| ex.run_code(|c| &c.var_init))
+            .and_then(|()| ex.run_code(|c| &c.initial_resets))
+            .and_then(|()| ex.run_code(|c| &c.entry_capture))
+            .err();
+        Ok(ex)
+    }
+
+    /// Prepares a run from `start` (the checker's confirming runs start at a witness): senses
+    /// there, sets the variables to the state's values and enters its behaviour. Refuses options
+    /// outside their ranges and a state that does not fit the automaton ([`StateError`]); a value
+    /// that is not finite, an `entry` value that is not, or a plant that cannot sense, is a run
+    /// that fails at its start, as in [`Executor::new`].
+    pub fn from_state(
+        model: &'m Model,
+        code: &'m Compiled,
+        plant: &'m P,
+        start: StartState<P::State>,
+        options: Options,
+    ) -> Result<Self, StateError> {
+        let count = model.behaviours.len();
+        if start.behaviour.index() >= count {
+            return Err(StateError::Behaviour {
+                index: start.behaviour.index(),
+                count,
+            });
+        }
+        if start.vars.len() != model.vars.len() {
+            return Err(StateError::VarCount {
+                expected: model.vars.len(),
+                got: start.vars.len(),
+            });
+        }
+        for (i, (v, info)) in start.vars.iter().zip(&model.vars).enumerate() {
+            if v.ty() != info.ty {
+                return Err(StateError::VarType {
+                    var: VarId(i as u32),
+                    name: info.name.clone(),
+                    expected: info.ty,
+                    got: v.ty(),
+                });
+            }
+        }
+        let (t, dwell) = (start.t_s, start.dwell_s);
+        if !(t.is_finite() && t >= 0.0 && dwell.is_finite() && dwell >= 0.0) {
+            return Err(StateError::Time {
+                t_s: t,
+                dwell_s: dwell,
+            });
+        }
+        let mut ex = Executor::prepare(
+            model,
+            code,
+            plant,
+            options,
+            (start.behaviour, t, dwell, start.plant),
+        )?;
+        ex.start_error = ex
+            .sense()
+            .and_then(|()| ex.set_vars(&start.vars))
+            .and_then(|()| ex.run_code(|c| &c.entry_capture))
+            .err();
+        Ok(ex)
+    }
+
+    /// The executor at `behaviour`, `t`, `dwell` and the plant's state, before sensing and the
+    /// variables' values.
+    fn prepare(
+        model: &'m Model,
+        code: &'m Compiled,
+        plant: &'m P,
+        options: Options,
+        (behaviour, t, dwell, plant_state): (BehaviourId, f64, f64, P::State),
+    ) -> Result<Self, OptionError> {
         options.check()?;
         let (vstart, vend) = (
             code.layout.vars.start as usize,
             code.layout.vars.end as usize,
         );
         let n = vend - vstart;
+        let (in_ports, out_ports, out_len) = plant::port_slots(model, code);
         let mut ex = Executor {
             model,
             code,
@@ -594,40 +596,57 @@ impl<'m, P: Plant> Executor<'m, P> {
             options,
             frame: code.frame(),
             plant_state,
-            behaviour: code.initial,
-            t: 0.0,
-            dwell: 0.0,
+            behaviour,
+            t,
+            dwell,
+            t_start: t,
             vars: vstart..vend,
+            written: vec![false; in_ports.len()],
+            in_ports,
+            out_ports,
+            outputs: vec![0.0; out_len],
+            // At most `max_jumps` edges fire at one instant, and the one past them.
+            fired: Vec::with_capacity(options.max_jumps as usize + 1),
             scratch: Scratch {
                 y0: vec![0.0; n],
                 y: vec![0.0; n],
                 k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
                 y_end: vec![0.0; n],
             },
-            chatter: Chatter::new(options.chatter, options.dt_s),
-            zeno: Zeno::new(options.zeno),
+            chatter: Chatter::new(options.chatter, options.dt_s, model),
+            zeno: Zeno::new(options.zeno, model),
             sampled: false,
-            summary: Summary {
-                end: End::TimeLimit,
-                t_end_s: 0.0,
-                steps: 0,
-                switches: vec![0; model.edges.len()],
-                sequence: vec![(code.initial, 0.0)],
-                chattering: Vec::new(),
-                zeno: None,
-                events: 0,
-            },
+            summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
         };
-        ex.sense();
         ex.set_clock();
-        ex.start_error = ex
-            .run_code(|c| &c.var_init)
-            .and_then(|()| ex.run_code(|c| &c.initial_resets))
-            .and_then(|()| ex.run_code(|c| &c.entry_capture))
-            .err();
         Ok(ex)
+    }
+
+    /// Sets the variables to `values` (one per variable, of its type); a value that is not
+    /// finite is an error, as a non-finite initial value is.
+    fn set_vars(&mut self, values: &[Value]) -> Result<(), ExecError> {
+        for (i, v) in values.iter().enumerate() {
+            let s = self.code.layout.var[i] as usize;
+            plant::write_value(&mut self.frame, s, *v);
+            let finite = match v {
+                Value::Real(x) => x.is_finite(),
+                Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
+                Value::Bool(_) => true,
+            };
+            if !finite {
+                let var = &self.model.vars[i];
+                return Err(ExecError::NonFinite {
+                    t_s: self.t,
+                    behaviour: self.behaviour,
+                    span: var.init.span,
+                    culprit: Culprit::Expression(SiteContext::Init(VarId(i as u32))),
+                    values: vec![(var.name.clone(), *v)],
+                });
+            }
+        }
+        Ok(())
     }
 
     pub fn behaviour(&self) -> BehaviourId {
@@ -636,7 +655,8 @@ impl<'m, P: Plant> Executor<'m, P> {
     pub fn time_s(&self) -> f64 {
         self.t
     }
-    pub fn frame(&self) -> &[f64] {
+    /// The frame's state slots, as the compiled code lays them out (`Compiled::layout`).
+    pub fn state_slots(&self) -> &[f64] {
         &self.frame[..self.code.layout.state_len as usize]
     }
     pub fn plant_state(&self) -> &P::State {
@@ -648,9 +668,25 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.frame[self.code.layout.dwell as usize] = self.dwell;
     }
 
-    fn sense(&mut self) {
-        let r = self.plant.sense(&mut self.plant_state);
-        write_inputs(self.model, self.code, &r, &mut self.frame);
+    /// Senses the plant at its current state into the frame's input slots.
+    fn sense(&mut self) -> Result<(), ExecError> {
+        let mut state = self.plant_state;
+        self.sense_at(&mut state, self.t)?;
+        self.plant_state = state;
+        Ok(())
+    }
+
+    /// Senses the plant at `state` (time `t_s`) into the frame's input slots: every port the
+    /// automaton reads must be written.
+    fn sense_at(&mut self, state: &mut P::State, t_s: f64) -> Result<(), ExecError> {
+        let mut inputs = Inputs::new(&self.in_ports, &mut self.frame, &mut self.written);
+        self.plant
+            .sense(state, &mut inputs)
+            .and_then(|()| match inputs.missing() {
+                Some(port) => Err(PlantError::MissingInput { port }),
+                None => Ok(()),
+            })
+            .map_err(|error| ExecError::Plant { t_s, error })
     }
 
     fn trap(&self, trap: vm::Trap) -> ExecError {
@@ -714,7 +750,6 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.run_code(|c| &c.entry_capture)?;
         self.summary.switches[e.index()] += 1;
         self.summary.events += 1;
-        self.summary.sequence.push((edge.target, self.t));
         let tr = Transition {
             t_s: self.t,
             edge: e,
@@ -748,10 +783,10 @@ impl<'m, P: Plant> Executor<'m, P> {
     }
 
     /// The discrete phase at the current instant: fire edges until none is enabled; then the
-    /// command of the behaviour reached, and whether it is at rest. One `step` program does
-    /// both (the guards, then the flows when no guard holds).
-    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<(Command, bool), Halt> {
-        let mut fired: Vec<EdgeId> = Vec::new();
+    /// outputs of the behaviour reached (into `outputs`), and whether it is at rest. One `step`
+    /// program does both (the guards, then the flows when no guard holds).
+    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<bool, Halt> {
+        self.fired.clear();
         let mut jumps = 0u32;
         loop {
             let b = &self.code.behaviours[self.behaviour.index()];
@@ -760,17 +795,15 @@ impl<'m, P: Plant> Executor<'m, P> {
                 .map_err(|t| self.trap(t))?;
             let k = self.frame[b.fired as usize];
             if k < 0.0 {
-                return Ok(self.read_command());
+                return Ok(self.load_outputs());
             }
             let e = b.edges[k as usize];
+            // `fired` holds at most `max_jumps + 1` edges: its capacity, so it never grows.
+            self.fired.push(e);
             if jumps >= self.options.max_jumps {
-                fired.push(e);
-                return Err(self.cycle_error(&fired).into());
+                return Err(self.cycle_error(&self.fired).into());
             }
             self.fire(e, obs)?;
-            if jumps < 2 * self.options.max_jumps {
-                fired.push(e);
-            }
             jumps += 1;
         }
     }
@@ -803,19 +836,16 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    /// The command the current behaviour sends, and whether it is at rest, from the results of
-    /// its `step` program.
-    fn read_command(&self) -> (Command, bool) {
+    /// Copies what the current behaviour sends, from the results of its `step` program, into
+    /// `outputs`; returns whether it is at rest (no edges out, every output and flow zero).
+    fn load_outputs(&mut self) -> bool {
         let b = &self.code.behaviours[self.behaviour.index()];
-        let mut cmd = Command::default();
         let mut zero = true;
-        for (oi, out) in b.step_outputs.iter().enumerate() {
-            let s = out.slot as usize;
-            let w = out.width as usize;
-            zero &= self.frame[s..s + w].iter().all(|x| *x == 0.0);
-            if self.model.outputs[oi].port == Port::RobotReferenceVelocity {
-                cmd.reference_velocity = Some([self.frame[s], self.frame[s + 1]]);
-            }
+        for (out, port) in b.step_outputs.iter().zip(&self.out_ports) {
+            let (s, w, at) = (out.slot as usize, out.width as usize, port.slot as usize);
+            let values = &self.frame[s..s + w];
+            zero &= values.iter().all(|x| *x == 0.0);
+            self.outputs[at..at + w].copy_from_slice(values);
         }
         for d in b.step_ders.iter().flatten() {
             let s = d.slot as usize;
@@ -823,7 +853,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 .iter()
                 .all(|x| *x == 0.0);
         }
-        (cmd, zero && b.edges.is_empty())
+        zero && b.edges.is_empty()
     }
 
     /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
@@ -900,14 +930,7 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
-    fn flow(
-        &mut self,
-        s0: &P::State,
-        t0: f64,
-        dwell0: f64,
-        h: f64,
-        cmd: &Command,
-    ) -> Result<P::State, ExecError> {
+    fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
         let n = self.vars.len();
         if n > 0 {
             let mut y = std::mem::take(&mut self.scratch.y);
@@ -938,15 +961,16 @@ impl<'m, P: Plant> Executor<'m, P> {
                 return Err(self.state_overflow(i, t0, t0 + h));
             }
         }
-        let mut s1 = self
+        let outputs = Outputs::new(&self.out_ports, &self.outputs);
+        let s1 = self
             .plant
-            .advance(s0, h, cmd)
+            .advance(s0, h, &outputs)
             .map_err(|error| ExecError::Plant { t_s: t0 + h, error })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
         self.frame[self.code.layout.dwell as usize] = dwell0 + h;
-        let r = self.plant.sense(&mut s1);
-        write_inputs(self.model, self.code, &r, &mut self.frame);
+        let mut s1 = s1;
+        self.sense_at(&mut s1, t0 + h)?;
         Ok(s1)
     }
 
@@ -966,15 +990,17 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.summary
     }
 
-    fn record(&mut self, cmd: Command, obs: &mut impl Observer<P::State>) {
+    fn record(&mut self, obs: &mut impl Observer<P::State>) {
         self.check_ranges(obs);
-        obs.record(&Record {
-            t_s: self.t,
-            behaviour: self.behaviour,
-            frame: &self.frame[..self.code.layout.state_len as usize],
-            command: cmd,
-            plant: &self.plant_state,
-        });
+        obs.record(&Record::new(
+            self.t,
+            self.behaviour,
+            &self.plant_state,
+            Outputs::new(&self.out_ports, &self.outputs),
+            &self.frame[..self.code.layout.state_len as usize],
+            self.model,
+            self.code,
+        ));
     }
 
     fn check_ranges(&mut self, obs: &mut impl Observer<P::State>) {
@@ -1026,13 +1052,13 @@ impl<'m, P: Plant> Executor<'m, P> {
         let until = self.options.until_s;
         let tol = self.options.event_tol_s;
         let mut step: u64 = 0;
-        let (mut cmd, mut at_rest) = self.settle(obs)?;
-        self.record(cmd, obs);
+        let mut at_rest = self.settle(obs)?;
+        self.record(obs);
         loop {
             if at_rest {
                 return Ok(End::AtRest(self.behaviour));
             }
-            let t_next = ((step + 1) as f64 * dt).min(until);
+            let t_next = (self.t_start + (step + 1) as f64 * dt).min(until);
             if self.t >= until - TIME_SLACK_S {
                 return Ok(End::TimeLimit);
             }
@@ -1040,12 +1066,12 @@ impl<'m, P: Plant> Executor<'m, P> {
             // Flow to the next grid point, splitting the interval at located events.
             while self.t < t_next - TIME_SLACK_S {
                 let h = t_next - self.t;
-                let s0 = self.plant_state.clone();
+                let s0 = self.plant_state;
                 let (t0, dwell0) = (self.t, self.dwell);
                 self.scratch
                     .y0
                     .copy_from_slice(&self.frame[self.vars.clone()]);
-                let mut s_hi = self.flow(&s0, t0, dwell0, h, &cmd)?;
+                let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {
                     // Locate the crossing: no guard holds at lo, one holds at hi.
@@ -1056,7 +1082,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                             // lo and h_hi are neighbouring numbers: located as far as f64 goes.
                             break;
                         }
-                        self.flow(&s0, t0, dwell0, mid, &cmd)?;
+                        self.flow(&s0, t0, dwell0, mid)?;
                         if self.enabled()?.is_some() {
                             h_hi = mid;
                         } else {
@@ -1064,7 +1090,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                         }
                     }
                     // Leave the frame at the located state.
-                    s_hi = self.flow(&s0, t0, dwell0, h_hi, &cmd)?;
+                    s_hi = self.flow(&s0, t0, dwell0, h_hi)?;
                 }
                 self.plant_state = s_hi;
                 self.t = t0 + h_hi;
@@ -1089,7 +1115,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     .into());
                 }
-                (cmd, at_rest) = self.settle(obs)?;
+                at_rest = self.settle(obs)?;
                 events_in_step += (self.summary.events - before) as u32;
                 if events_in_step > self.options.max_events_per_step {
                     return Err(ExecError::EventFlood {
@@ -1105,7 +1131,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             step += 1;
             self.t = t_next.max(self.t);
             self.summary.steps = step;
-            self.record(cmd, obs);
+            self.record(obs);
             if obs.stop_requested() {
                 return Ok(End::Interrupted);
             }
@@ -1124,26 +1150,6 @@ enum Halt {
 impl From<ExecError> for Halt {
     fn from(e: ExecError) -> Halt {
         Halt::Error(e)
-    }
-}
-
-fn write_inputs(model: &Model, code: &Compiled, r: &Readings, frame: &mut [f64]) {
-    for (i, input) in model.inputs.iter().enumerate() {
-        let s = code.layout.input[i] as usize;
-        let v2 = |frame: &mut [f64], v: [f64; 2]| {
-            frame[s] = v[0];
-            frame[s + 1] = v[1];
-        };
-        match input.port {
-            Port::RobotReference => v2(frame, r.reference_global),
-            Port::RobotPosition => v2(frame, r.position_global),
-            Port::RobotHeading => frame[s] = r.heading_rad,
-            Port::ScenarioGoal => v2(frame, r.goal_global),
-            Port::SensorDetected => frame[s] = if r.detected { 1.0 } else { 0.0 },
-            Port::SensorObstacle => v2(frame, r.obstacle_global),
-            Port::SensorNearest => v2(frame, r.nearest_global),
-            Port::RobotReferenceVelocity => {}
-        }
     }
 }
 

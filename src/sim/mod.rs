@@ -10,8 +10,9 @@
 
 pub mod stats;
 
-use crate::exec::{Command, Plant, PlantError, Readings};
+use crate::exec::{Inputs, Outputs, Plant, PlantError};
 use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
+use crate::sema::model::{Port, Value};
 use crate::world::map::ObstacleMap;
 use crate::world::scenario::Scenario;
 use crate::world::sensor::Sensor;
@@ -26,7 +27,7 @@ pub struct RobotPlant {
 }
 
 /// The plant's state: the hexapod's, the sensor's memory, and the last command after limiting.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct PlantState {
     pub robot: RobotState,
     pub sensor: Sensor,
@@ -75,7 +76,7 @@ impl RobotPlant {
         let p = s.robot.start;
         Ok(PlantState {
             robot: self.robot.initial_state(Pose::new(p.x, p.y, p.theta))?,
-            sensor: self.sensor.clone(),
+            sensor: self.sensor,
             v_mps: 0.0,
             omega_radps: 0.0,
             limited: false,
@@ -92,32 +93,42 @@ impl RobotPlant {
 impl Plant for RobotPlant {
     type State = PlantState;
 
-    fn sense(&self, state: &mut PlantState) -> Readings {
+    /// The ports of LANGUAGE.md: the reference point X̃, the CoG, θ, the goal, and the sensor's
+    /// ports (its range around the CoG, the points in range ranked from X̃: `world::sensor`).
+    /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
+    /// is part of the state).
+    fn sense(&self, state: &mut PlantState, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let pose = state.robot.pose;
         let cog = [pose.x_m, pose.y_m];
         let reference = self.reference_global(state);
-        // In range of the CoG, ranked from the reference point (see `world::sensor`).
         let r = state
             .sensor
             .sense_at(&self.map, cog, pose.theta_rad, reference);
-        Readings {
-            reference_global: reference,
-            position_global: cog,
-            heading_rad: pose.theta_rad,
-            goal_global: self.goal_global,
-            detected: r.detected,
-            obstacle_global: r.obstacle_global,
-            nearest_global: r.nearest_global,
-        }
+        inputs.fill(|port| {
+            Some(match port {
+                Port::RobotReference => Value::Vec2(reference),
+                Port::RobotPosition => Value::Vec2(cog),
+                Port::RobotHeading => Value::Real(pose.theta_rad),
+                Port::ScenarioGoal => Value::Vec2(self.goal_global),
+                Port::SensorDetected => Value::Bool(r.detected),
+                Port::SensorObstacle => Value::Vec2(r.obstacle_global),
+                Port::SensorNearest => Value::Vec2(r.nearest_global),
+                Port::RobotReferenceVelocity => return None,
+            })
+        })
     }
 
+    /// `robot.reference_velocity` (zero when the automaton sends none) through Eq. 27 and the
+    /// gait's bounds to the hexapod's stepper.
     fn advance(
         &self,
         state: &PlantState,
         dt_s: f64,
-        command: &Command,
+        outputs: &Outputs<'_>,
     ) -> Result<PlantState, PlantError> {
-        let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
+        let [vx, vy] = outputs
+            .vec2(Port::RobotReferenceVelocity)
+            .unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
         // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
         // Eq. 27 overflows would be a standstill to the limiter: it is an error instead.
@@ -142,7 +153,7 @@ impl Plant for RobotPlant {
             .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)?;
         Ok(PlantState {
             robot,
-            sensor: state.sensor.clone(),
+            sensor: state.sensor,
             v_mps: lim.v_mps,
             omega_radps: lim.omega_radps,
             limited: lim.limited,

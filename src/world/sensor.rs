@@ -56,8 +56,8 @@ pub struct Reading {
     pub in_range: usize,
 }
 
-/// The sensor and its memory of the last points seen.
-#[derive(Debug, Clone, PartialEq)]
+/// The sensor and its memory of the last points seen: plain `Copy` data, part of a plant's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensor {
     spec: SensorSpec,
     last_obstacle_global: Option<[f64; 2]>,

@@ -477,9 +477,10 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
         ..Default::default()
     };
     let ex = hexa::exec::Executor::new(&model, &code, &hexa::exec::NoPlant, (), options).unwrap();
-    let summary = ex.run(&mut hexa::exec::Discard);
-    assert_eq!(summary.sequence.len(), 2, "{:?}", summary.sequence);
-    let (b, t) = summary.sequence[1];
+    let mut sequence = hexa::exec::Sequence::new(code.initial, 0.0);
+    ex.run(&mut sequence);
+    assert_eq!(sequence.entered.len(), 2, "{:?}", sequence.entered);
+    let (b, t) = sequence.entered[1];
     assert_eq!(model.behaviours[b.index()].name, "b");
     assert!((t - 1000.0).abs() < 1e-6, "{t}");
 }

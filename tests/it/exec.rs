@@ -1,10 +1,11 @@
 //! The compiler and the executor on closed automata: closed forms, convergence order, the traps.
 
 use hexa::exec::{
-    DetectorAction, End, Event, ExecError, Executor, NoPlant, Observer, Options, Record, Summary,
+    DetectorAction, End, Event, ExecError, Executor, Handle, NoPlant, Observer, Options, Record,
+    Summary,
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::Model;
+use hexa::sema::model::{Model, Value};
 
 pub fn model_of(src: &str) -> Model {
     let loaded = hexa::load(src, &[]);
@@ -18,18 +19,22 @@ fn automaton(name: &str) -> String {
     std::fs::read_to_string(path).expect("automaton file")
 }
 
-/// Keeps the transition times and the value of slot `slot` at every record.
+/// Keeps the transition times and the value of the real `var` at every record.
 #[derive(Default)]
 struct Keep {
     transitions: Vec<(f64, String)>,
     samples: Vec<(f64, f64)>,
-    slot: usize,
+    var: Option<Handle>,
     model: Option<Model>,
 }
 
 impl Observer<()> for Keep {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.samples.push((r.t_s, r.frame[self.slot]));
+        match self.var.map(|h| r.get(h)) {
+            Some(Value::Real(x)) => self.samples.push((r.t_s, x)),
+            Some(v) => panic!("the kept variable is not a real: {v:?}"),
+            None => {}
+        }
     }
     fn event(&mut self, e: &Event) {
         if let Event::Transition(t) = e {
@@ -48,9 +53,8 @@ fn run(model: &Model, code: &Compiled, options: Options, keep: &mut Keep) -> Sum
     ex.run(keep)
 }
 
-fn var_slot(model: &Model, code: &Compiled, name: &str) -> usize {
-    let i = model.vars.iter().position(|v| v.name == name).expect("var");
-    code.layout.var[i] as usize
+fn var_handle(model: &Model, code: &Compiled, name: &str) -> Option<Handle> {
+    Some(Handle::find(model, code, name).expect("var"))
 }
 
 #[test]
@@ -58,7 +62,7 @@ fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
     let model = model_of(&automaton("bouncing_ball.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
-        slot: var_slot(&model, &code, "h"),
+        var: var_handle(&model, &code, "h"),
         model: Some(model.clone()),
         ..Keep::default()
     };
@@ -102,7 +106,7 @@ fn thermostat_follows_its_exponentials_and_is_not_called_chattering() {
     let model = model_of(&automaton("thermostat.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
-        slot: var_slot(&model, &code, "x"),
+        var: var_handle(&model, &code, "x"),
         model: Some(model.clone()),
         ..Keep::default()
     };
@@ -142,10 +146,10 @@ fn rk4_converges_with_fourth_order() {
         "automaton osc\nvar x: real = 1\nvar y: real = 0\nbehaviour run { der x = y\n der y = -x }\ninitial run\n",
     );
     let code = compile(&model, CompileOptions::default());
-    let slot = var_slot(&model, &code, "x");
+    let var = var_handle(&model, &code, "x");
     let err = |dt: f64| {
         let mut keep = Keep {
-            slot,
+            var,
             ..Keep::default()
         };
         let options = Options {
@@ -177,7 +181,10 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
         "automaton trap\nvar x: real = 2\nbehaviour sink { der x = -1\n invariant x >= -10 }\nbehaviour bad { der x = ln(x - 1) }\ninitial sink\nsink -> bad when x <= 0.5\n",
     );
     let code = compile(&model, CompileOptions::default());
-    let mut keep = Keep::default();
+    let mut keep = Keep {
+        var: var_handle(&model, &code, "x"),
+        ..Keep::default()
+    };
     let summary = run(&model, &code, Options::default(), &mut keep);
     let End::Error(e) = &summary.end else {
         panic!("expected an error, got {:?}", summary.end)
@@ -310,7 +317,7 @@ fn a_state_that_overflows_stops_the_run_naming_the_variable_the_behaviour_and_th
         model_of("automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n");
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
-        slot: var_slot(&model, &code, "x"),
+        var: var_handle(&model, &code, "x"),
         ..Keep::default()
     };
     let summary = run(&model, &code, Options::default(), &mut keep);

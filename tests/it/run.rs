@@ -5,7 +5,7 @@ use super::exec::model_of;
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Event, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions};
-use hexa::sema::model::Model;
+use hexa::sema::model::{Model, Value};
 use hexa::sim::{run_scenario, PlantState};
 use std::process::Command;
 
@@ -82,14 +82,17 @@ impl Observer<PlantState> for Watch {
                 self.stance[leg] = None;
             }
         }
-        // The reference point (the input `p`, slots 0 and 1 of the frame) sits L ahead of the CoG
-        // along the heading (−sin θ, cos θ).
+        // The reference point (the input `p`) sits L ahead of the CoG along the heading
+        // (−sin θ, cos θ).
         let pose = st.pose;
         let ahead = [
             pose.x_m - self.l_m * pose.theta_rad.sin(),
             pose.y_m + self.l_m * pose.theta_rad.cos(),
         ];
-        let err = (r.frame[0] - ahead[0]).hypot(r.frame[1] - ahead[1]);
+        let Some(Value::Vec2(p)) = r.value("p") else {
+            panic!("the automaton reads no vec2 `p`")
+        };
+        let err = (p[0] - ahead[0]).hypot(p[1] - ahead[1]);
         self.max_l_error_m = self.max_l_error_m.max(err);
     }
     fn event(&mut self, e: &Event) {
@@ -104,10 +107,6 @@ impl Observer<PlantState> for Watch {
 fn run(name: &str) -> (Watch, hexa::exec::Summary) {
     let config = config(name);
     let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
-    assert_eq!(
-        model.inputs[0].name, "p",
-        "the watch reads `p` from the first slots"
-    );
     let code = compile(model, CompileOptions::default());
     let mut watch = Watch::new(model, s.robot.reference_offset);
     let options = config.options(Options::default()).unwrap();

@@ -1,0 +1,133 @@
+//! "A step does no allocation" (ARCHITECTURE.md), checked with a counting global allocator: its
+//! own test binary, since a global allocator is one per binary. Allocations are counted per
+//! thread, so that the test harness's other threads do not count.
+//!
+//! An observer reads the count at every row of the trace: from the first row on (the start is
+//! done) to the last, through edges firing, the count does not move. (Reverting `settle`'s
+//! buffer of fired edges to a `Vec` made per call makes both tests fail.)
+
+use hexa::config::{Config, Request};
+use hexa::exec::{Event, Executor, NoPlant, Observer, Options, Record};
+use hexa::ir::{compile, CompileOptions};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(|n| n.get())
+}
+
+/// The steps that allocated: the count at each row against the row before. Keeps nothing that
+/// grows: the observer itself does not allocate.
+#[derive(Default)]
+struct Count {
+    rows: u64,
+    last: Option<u64>,
+    /// Steps (after the first row) in which something was allocated.
+    moved: u64,
+    /// The end of the first such step, s.
+    moved_at_s: Option<f64>,
+    transitions: u64,
+}
+
+impl<S> Observer<S> for Count {
+    fn record(&mut self, r: &Record<'_, S>) {
+        let n = allocations();
+        self.rows += 1;
+        if self.last.is_some_and(|last| n != last) {
+            self.moved += 1;
+            self.moved_at_s.get_or_insert(r.t_s);
+        }
+        self.last = Some(n);
+    }
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(_) = e {
+            self.transitions += 1;
+        }
+    }
+}
+
+fn read(rel: &str) -> String {
+    std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+#[test]
+fn a_robot_runs_steps_allocate_nothing_after_the_start() {
+    // navigation.ha on the embedded simulation I, as `hexa run automata/navigation.ha` runs it:
+    // five transitions, 3,277 steps, the hexapod's stepper and the sensor's R-tree every step.
+    let src = read("automata/navigation.ha");
+    let config = Config::resolve(&Request {
+        automaton: &src,
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
+    let code = compile(model, CompileOptions::default());
+    let options = config.options(Options::default()).unwrap();
+    let mut count = Count::default();
+    let (_, summary) =
+        hexa::sim::run_scenario(model, &code, scenario, options, &mut count).unwrap();
+    assert!(
+        matches!(summary.end, hexa::exec::End::AtRest(_)),
+        "{:?}",
+        summary.end
+    );
+    assert_eq!(count.transitions, 5);
+    assert_eq!(count.rows, summary.steps + 1);
+    assert_eq!(
+        count.moved, 0,
+        "allocations in {} of {} steps, the first at t = {:?} s",
+        count.moved, summary.steps, count.moved_at_s
+    );
+}
+
+#[test]
+fn a_closed_automaton_with_resets_allocates_nothing_after_the_start() {
+    // The bouncing ball until 3.5 s: nine bounces, each a located event and a reset, before
+    // the Zeno detector (whose finding, once per run, is the one thing a detector allocates)
+    // sees its tenth.
+    let loaded = hexa::load(&read("automata/bouncing_ball.ha"), &[]);
+    let model = loaded.model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        until_s: 3.5,
+        ..Options::default()
+    };
+    let ex = Executor::new(&model, &code, &NoPlant, (), options).unwrap();
+    let mut count = Count::default();
+    let summary = ex.run(&mut count);
+    assert_eq!(summary.end, hexa::exec::End::TimeLimit);
+    assert_eq!(count.transitions, 9);
+    assert_eq!(
+        count.moved, 0,
+        "allocations in {} of {} steps, the first at t = {:?} s",
+        count.moved, summary.steps, count.moved_at_s
+    );
+}
