@@ -993,7 +993,7 @@ impl<'m, P: Plant> Executor<'m, P> {
     fn record(&mut self, obs: &mut impl Observer<P::State>) {
         self.check_ranges(obs);
         obs.record(&Record::new(
-            self.t,
+            (self.t, self.dwell),
             self.behaviour,
             &self.plant_state,
             Outputs::new(&self.out_ports, &self.outputs),

@@ -11,6 +11,8 @@ use crate::syntax::ast::Type;
 #[derive(Debug)]
 pub struct Record<'a, S> {
     pub t_s: f64,
+    /// The time since the behaviour was entered, s.
+    pub dwell_s: f64,
     pub behaviour: BehaviourId,
     /// The plant's state.
     pub plant: &'a S,
@@ -24,7 +26,7 @@ pub struct Record<'a, S> {
 
 impl<'a, S> Record<'a, S> {
     pub(crate) fn new(
-        t_s: f64,
+        (t_s, dwell_s): (f64, f64),
         behaviour: BehaviourId,
         plant: &'a S,
         outputs: Outputs<'a>,
@@ -34,6 +36,7 @@ impl<'a, S> Record<'a, S> {
     ) -> Record<'a, S> {
         Record {
             t_s,
+            dwell_s,
             behaviour,
             plant,
             outputs,

@@ -4,6 +4,7 @@ mod cli;
 mod config;
 mod exec;
 mod front;
+mod plant;
 mod robot;
 mod run;
 mod world;

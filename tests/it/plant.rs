@@ -1,0 +1,499 @@
+//! The executor as others embed it: a plant of one's own (ports by name, errors of the interface),
+//! observers reading values by name, and runs that start from a given state.
+
+use super::exec::model_of;
+use hexa::exec::{
+    End, Event, ExecError, Executor, Handle, Inputs, NoPlant, Observer, Options, Outputs, Plant,
+    PlantError, Record, StartState, StateError,
+};
+use hexa::ir::{compile, CompileOptions, Compiled};
+use hexa::sema::model::{BehaviourId, Model, Port, Value};
+use hexa::syntax::ast::Type;
+
+/// A point that moves with the commanded velocity, held over each interval (exact for a held
+/// command), toward a fixed goal.
+struct Point {
+    goal: [f64; 2],
+}
+
+impl Plant for Point {
+    type State = [f64; 2];
+    fn sense(&self, p: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        inputs.fill(|port| match port {
+            Port::RobotReference => Some(Value::Vec2(*p)),
+            Port::ScenarioGoal => Some(Value::Vec2(self.goal)),
+            _ => None,
+        })
+    }
+    fn advance(
+        &self,
+        p: &[f64; 2],
+        dt_s: f64,
+        outputs: &Outputs<'_>,
+    ) -> Result<[f64; 2], PlantError> {
+        let v = outputs
+            .vec2(Port::RobotReferenceVelocity)
+            .unwrap_or([0.0, 0.0]);
+        Ok([p[0] + dt_s * v[0], p[1] + dt_s * v[1]])
+    }
+}
+
+const SEEK: &str = "automaton seek
+param k = 1
+input p: vec2 from robot.reference
+input goal: vec2 from scenario.goal
+output velocity: vec2 to robot.reference_velocity
+var travelled: real = 0
+behaviour far { velocity = k * (goal - p)
+  der travelled = norm(k * (goal - p)) }
+behaviour near { velocity = k * (goal - p)
+  der travelled = norm(k * (goal - p)) }
+initial far
+far -> near when norm(goal - p) < 0.5
+";
+
+fn seek() -> (Model, Compiled) {
+    let model = model_of(SEEK);
+    let code = compile(&model, CompileOptions::default());
+    (model, code)
+}
+
+/// Keeps each row's time, behaviour, `p` (by a handle found once), the velocity sent (by port)
+/// and the transitions.
+struct Rows {
+    p: Handle,
+    rows: Vec<(f64, BehaviourId, [f64; 2], [f64; 2])>,
+    transitions: Vec<f64>,
+}
+
+impl<S> Observer<S> for Rows {
+    fn record(&mut self, r: &Record<'_, S>) {
+        let Value::Vec2(p) = r.get(self.p) else {
+            panic!("p is a vec2")
+        };
+        let v = r
+            .outputs()
+            .vec2(Port::RobotReferenceVelocity)
+            .expect("the automaton sends a velocity");
+        self.rows.push((r.t_s, r.behaviour, p, v));
+    }
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(t) = e {
+            self.transitions.push(t.t_s);
+        }
+    }
+}
+
+#[test]
+fn a_plant_of_ones_own_drives_an_automaton_by_port_and_the_switch_is_where_the_closed_form_says() {
+    let (model, code) = seek();
+    let plant = Point { goal: [3.0, 4.0] };
+    let options = Options {
+        until_s: 3.0,
+        ..Options::default()
+    };
+    let ex = Executor::new(&model, &code, &plant, [0.0, 0.0], options).unwrap();
+    let mut rows = Rows {
+        p: Handle::find(&model, &code, "p").unwrap(),
+        rows: Vec::new(),
+        transitions: Vec::new(),
+    };
+    let summary = ex.run(&mut rows);
+    assert_eq!(summary.end, End::TimeLimit);
+    // With the velocity k (goal − p) held over each step, the distance to the goal shrinks by
+    // (1 − k dt) per step, and within a step linearly: d(s) = d_n (1 − k s). It crosses 0.5 m
+    // in the step where d_n ≥ 0.5 > d_{n+1}, at s = (1 − 0.5 / d_n) / k.
+    let (k, dt) = (1.0, 0.01);
+    let mut d = 5.0f64;
+    let mut n = 0;
+    while d * (1.0 - k * dt) >= 0.5 {
+        d *= 1.0 - k * dt;
+        n += 1;
+    }
+    let expected = n as f64 * dt + (1.0 - 0.5 / d) / k;
+    assert_eq!(rows.transitions.len(), 1, "{:?}", rows.transitions);
+    assert!(
+        (rows.transitions[0] - expected).abs() < 1e-6,
+        "the switch at {} s, the closed form {expected} s",
+        rows.transitions[0]
+    );
+    // Every row: what the plant sensed (p, by its handle) and what the automaton sent (by port).
+    for (t, _, p, v) in &rows.rows {
+        let want = [k * (3.0 - p[0]), k * (4.0 - p[1])];
+        assert!(
+            (v[0] - want[0]).abs() < 1e-12 && (v[1] - want[1]).abs() < 1e-12,
+            "t = {t}: sent {v:?}, k (goal − p) = {want:?}"
+        );
+    }
+    let after: Vec<_> = rows.rows.iter().filter(|r| r.0 > expected).collect();
+    assert!(after
+        .iter()
+        .all(|r| model.behaviours[r.1.index()].name == "near"));
+}
+
+#[test]
+fn a_record_reads_inputs_outputs_and_variables_by_name() {
+    let (model, code) = seek();
+    let plant = Point { goal: [3.0, 4.0] };
+    struct ByName(Vec<String>);
+    impl Observer<[f64; 2]> for ByName {
+        fn record(&mut self, r: &Record<'_, [f64; 2]>) {
+            if !self.0.is_empty() {
+                return;
+            }
+            for name in ["p", "goal", "velocity", "travelled", "k", "nothing"] {
+                self.0.push(format!("{name} = {:?}", r.value(name)));
+            }
+        }
+    }
+    let mut seen = ByName(Vec::new());
+    let options = Options {
+        until_s: 0.5,
+        ..Options::default()
+    };
+    Executor::new(&model, &code, &plant, [1.0, 2.0], options)
+        .unwrap()
+        .run(&mut seen);
+    // The first row, at t = 0: p from the plant, the velocity k (goal − p), the variable's
+    // initial value; a parameter or an unknown name is no value of the run.
+    assert_eq!(
+        seen.0,
+        [
+            "p = Some(Vec2([1.0, 2.0]))",
+            "goal = Some(Vec2([3.0, 4.0]))",
+            "velocity = Some(Vec2([2.0, 2.0]))",
+            "travelled = Some(Real(0.0))",
+            "k = None",
+            "nothing = None",
+        ]
+    );
+    let h = Handle::find(&model, &code, "velocity").unwrap();
+    assert_eq!((h.ty(), h.width()), (Type::Vec2, 2));
+}
+
+/// A plant around another that adds a bias to one port: it reads what the inner plant sensed
+/// and sets it again (as a study's sensor noise would).
+struct Biased<'p> {
+    inner: &'p Point,
+    bias: [f64; 2],
+}
+
+impl Plant for Biased<'_> {
+    type State = [f64; 2];
+    fn sense(&self, p: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        self.inner.sense(p, inputs)?;
+        if let Some(Value::Vec2(g)) = inputs.get(Port::ScenarioGoal) {
+            let biased = [g[0] + self.bias[0], g[1] + self.bias[1]];
+            inputs.set(Port::ScenarioGoal, Value::Vec2(biased))?;
+        }
+        Ok(())
+    }
+    fn advance(&self, p: &[f64; 2], dt_s: f64, o: &Outputs<'_>) -> Result<[f64; 2], PlantError> {
+        self.inner.advance(p, dt_s, o)
+    }
+}
+
+#[test]
+fn a_plant_can_wrap_another_and_change_what_it_sensed() {
+    let (model, code) = seek();
+    let inner = Point { goal: [3.0, 4.0] };
+    let plant = Biased {
+        inner: &inner,
+        bias: [-3.0, -4.0],
+    };
+    let options = Options {
+        until_s: 20.0,
+        ..Options::default()
+    };
+    let mut rows = Rows {
+        p: Handle::find(&model, &code, "p").unwrap(),
+        rows: Vec::new(),
+        transitions: Vec::new(),
+    };
+    Executor::new(&model, &code, &plant, [1.0, 1.0], options)
+        .unwrap()
+        .run(&mut rows);
+    // The automaton sees the goal at the origin and goes there.
+    let (_, _, p, _) = rows.rows.last().unwrap();
+    assert!(p[0].hypot(p[1]) < 1e-6, "{p:?}");
+}
+
+/// A plant that gives what it is told to, wrongly.
+struct Wrong(fn(&mut Inputs<'_>) -> Result<(), PlantError>);
+
+impl Plant for Wrong {
+    type State = ();
+    fn sense(&self, _: &mut (), inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        (self.0)(inputs)
+    }
+    fn advance(&self, _: &(), _: f64, _: &Outputs<'_>) -> Result<(), PlantError> {
+        Err(PlantError::Other {
+            message: "the motor is off".into(),
+        })
+    }
+}
+
+#[test]
+fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_typed_error() {
+    let (model, code) = seek();
+    let run = |plant: &Wrong| {
+        let ex = Executor::new(&model, &code, plant, (), Options::default()).unwrap();
+        let summary = ex.run(&mut hexa::exec::Discard);
+        match summary.end {
+            End::Error(ExecError::Plant { t_s, error }) => (t_s, error),
+            other => panic!("expected a plant error, got {other:?}"),
+        }
+    };
+    // Nothing sensed: the first port the automaton reads is missing, at t = 0.
+    let (t, e) = run(&Wrong(|_| Ok(())));
+    assert_eq!(t, 0.0);
+    assert_eq!(
+        e,
+        PlantError::MissingInput {
+            port: Port::RobotReference
+        }
+    );
+    // `fill` with a port the plant does not have.
+    let (_, e) = run(&Wrong(|i| {
+        i.fill(|port| (port == Port::RobotReference).then_some(Value::Vec2([0.0; 2])))
+    }));
+    assert_eq!(
+        e,
+        PlantError::MissingInput {
+            port: Port::ScenarioGoal
+        }
+    );
+    // A real for a vec2 port.
+    let (_, e) = run(&Wrong(|i| i.set(Port::ScenarioGoal, Value::Real(1.0))));
+    assert_eq!(
+        e.to_string(),
+        "the plant gives `scenario.goal` a real, but the port carries a vec2"
+    );
+    // Sensing works; the step fails in the plant's own words, after the first step's flow.
+    let (t, e) = run(&Wrong(|i| {
+        i.set(Port::RobotReference, Value::Vec2([0.0; 2]))?;
+        i.set(Port::ScenarioGoal, Value::Vec2([1.0; 2]))?;
+        // A port the automaton does not read is left alone.
+        i.set(Port::SensorDetected, Value::Bool(true))
+    }));
+    assert_eq!((t, e.to_string()), (0.01, "the motor is off".to_string()));
+    // A closed automaton's plant has no ports: an automaton that reads one cannot run with it.
+    let summary = Executor::new(&model, &code, &NoPlant, (), Options::default())
+        .unwrap()
+        .run(&mut hexa::exec::Discard);
+    let End::Error(e) = &summary.end else {
+        panic!("{:?}", summary.end)
+    };
+    assert!(
+        e.message(&model).contains(
+            "the plant failed at t = 0.000000 s: the plant gives no value for `robot.reference`"
+        ),
+        "{}",
+        e.message(&model)
+    );
+}
+
+fn ball() -> (Model, Compiled) {
+    let src = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/automata/bouncing_ball.ha"
+    ))
+    .unwrap();
+    let model = model_of(&src);
+    let code = compile(&model, CompileOptions::default());
+    (model, code)
+}
+
+/// Keeps the transition times and the rows' times and heights.
+#[derive(Default)]
+struct Ball {
+    h: Option<Handle>,
+    rows: Vec<(f64, f64)>,
+    bounces: Vec<f64>,
+}
+
+impl Observer<()> for Ball {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        let h = self.h.expect("a handle for h");
+        let Value::Real(x) = r.get(h) else {
+            panic!("h is a real")
+        };
+        self.rows.push((r.t_s, x));
+    }
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(t) = e {
+            self.bounces.push(t.t_s);
+        }
+    }
+}
+
+#[test]
+fn a_run_from_a_given_state_starts_there_and_follows_the_closed_form() {
+    let (model, code) = ball();
+    let fall = model.behaviour_named("fall").unwrap();
+    // Dropped from 2 m at rest at t = 5 s: the first bounce at 5 + √(2 h / g).
+    let start = StartState {
+        behaviour: fall,
+        vars: vec![Value::Real(2.0), Value::Real(0.0)],
+        t_s: 5.0,
+        dwell_s: 0.0,
+        plant: (),
+    };
+    let options = Options {
+        until_s: 6.0,
+        ..Options::default()
+    };
+    let ex = Executor::from_state(&model, &code, &NoPlant, start, options).unwrap();
+    let mut ball = Ball {
+        h: Handle::find(&model, &code, "h"),
+        ..Ball::default()
+    };
+    let summary = ex.run(&mut ball);
+    assert_eq!(summary.end, End::TimeLimit);
+    let g = 9.81f64;
+    let first = 5.0 + (2.0 * 2.0 / g).sqrt();
+    assert!(
+        (ball.bounces[0] - first).abs() < 1e-6,
+        "{:?} against {first}",
+        ball.bounces
+    );
+    // Rows from the start on, on its grid: 5 s + k dt, up to the limit.
+    assert_eq!(ball.rows.len(), 101);
+    for (k, (t, h)) in ball.rows.iter().enumerate() {
+        assert!(
+            (t - (5.0 + k as f64 * 0.01)).abs() < 1e-12,
+            "row {k} at {t}"
+        );
+        if *t < first {
+            let s = t - 5.0;
+            assert!((h - (2.0 - 0.5 * g * s * s)).abs() < 1e-9, "h({t}) = {h}");
+        }
+    }
+}
+
+#[test]
+fn a_run_from_a_state_another_run_reached_goes_on_as_that_run_does() {
+    // The seek automaton from where a run was at t = 1 s (behaviour, variables, time, dwell and
+    // the plant's state, all from that row): the rest of both runs agree.
+    let (model, code) = seek();
+    let plant = Point { goal: [3.0, 4.0] };
+    let options = Options {
+        until_s: 4.0,
+        ..Options::default()
+    };
+    struct Keep {
+        travelled: Handle,
+        rows: Vec<(f64, f64, BehaviourId, [f64; 2], f64)>,
+    }
+    impl Observer<[f64; 2]> for Keep {
+        fn record(&mut self, r: &Record<'_, [f64; 2]>) {
+            let Value::Real(x) = r.get(self.travelled) else {
+                panic!("a real")
+            };
+            self.rows.push((r.t_s, r.dwell_s, r.behaviour, *r.plant, x));
+        }
+    }
+    let travelled = Handle::find(&model, &code, "travelled").unwrap();
+    let mut whole = Keep {
+        travelled,
+        rows: Vec::new(),
+    };
+    Executor::new(&model, &code, &plant, [0.0, 0.0], options)
+        .unwrap()
+        .run(&mut whole);
+    let at = whole.rows.iter().position(|r| r.0 >= 1.0 - 1e-9).unwrap();
+    let (t, dwell, b, p, x) = whole.rows[at];
+    let start = StartState {
+        behaviour: b,
+        vars: vec![Value::Real(x)],
+        t_s: t,
+        dwell_s: dwell,
+        plant: p,
+    };
+    let mut rest = Keep {
+        travelled,
+        rows: Vec::new(),
+    };
+    Executor::from_state(&model, &code, &plant, start, options)
+        .unwrap()
+        .run(&mut rest);
+    assert_eq!(rest.rows.len(), whole.rows.len() - at);
+    for (a, b) in whole.rows[at..].iter().zip(&rest.rows) {
+        // The grids are t0 + k dt and (k0 + k) dt: equal to rounding.
+        assert!((a.0 - b.0).abs() < 1e-12, "{a:?} {b:?}");
+        assert_eq!(a.2, b.2, "{a:?} {b:?}");
+        assert!((a.3[0] - b.3[0]).abs() < 1e-9 && (a.3[1] - b.3[1]).abs() < 1e-9);
+        assert!((a.4 - b.4).abs() < 1e-9, "{a:?} {b:?}");
+    }
+}
+
+#[test]
+fn a_start_state_that_does_not_fit_the_automaton_is_refused_and_a_nan_in_it_fails_at_its_start() {
+    let (model, code) = ball();
+    let fall = model.behaviour_named("fall").unwrap();
+    let state = |vars: Vec<Value>, b: u32, t_s: f64| StartState {
+        behaviour: BehaviourId(b),
+        vars,
+        t_s,
+        dwell_s: 0.0,
+        plant: (),
+    };
+    let refuse = |s: StartState<()>| {
+        Executor::from_state(&model, &code, &NoPlant, s, Options::default())
+            .err()
+            .expect("refused")
+    };
+    let ok = vec![Value::Real(1.0), Value::Real(0.0)];
+    assert_eq!(
+        refuse(state(ok.clone(), 7, 0.0)),
+        StateError::Behaviour { index: 7, count: 1 }
+    );
+    assert_eq!(
+        refuse(state(vec![Value::Real(1.0)], fall.0, 0.0)),
+        StateError::VarCount {
+            expected: 2,
+            got: 1
+        }
+    );
+    let e = refuse(state(
+        vec![Value::Real(1.0), Value::Bool(true)],
+        fall.0,
+        0.0,
+    ));
+    assert_eq!(
+        e.to_string(),
+        "the start state gives variable `v` a bool; it is a real"
+    );
+    assert!(matches!(
+        refuse(state(ok.clone(), fall.0, f64::NAN)),
+        StateError::Time { .. }
+    ));
+    assert!(matches!(
+        refuse(state(ok.clone(), fall.0, -1.0)),
+        StateError::Time { .. }
+    ));
+    let bad_options = Options {
+        dt_s: 0.0,
+        ..Options::default()
+    };
+    assert!(matches!(
+        Executor::from_state(&model, &code, &NoPlant, state(ok, fall.0, 0.0), bad_options),
+        Err(StateError::Options(_))
+    ));
+    // A NaN value: the run starts and ends at once, at the state's time, naming the variable.
+    let ex = Executor::from_state(
+        &model,
+        &code,
+        &NoPlant,
+        state(vec![Value::Real(f64::NAN), Value::Real(0.0)], fall.0, 2.0),
+        Options::default(),
+    )
+    .unwrap();
+    let summary = ex.run(&mut hexa::exec::Discard);
+    let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+        panic!("{:?}", summary.end)
+    };
+    assert_eq!(*t_s, 2.0);
+    let msg = e.message(&model);
+    assert!(msg.contains("`h`") && msg.contains("h = NaN"), "{msg}");
+}
