@@ -12,35 +12,17 @@
 //! would trap (a non-finite operand), the hook is told and decides whether to go on.
 
 use super::interval::{Interval, Tri};
-use crate::ir::vm::{self, Op};
+use crate::ops::{self, Domain, Op};
 
-/// The arithmetic a value domain provides.
-pub trait Val: Copy + std::fmt::Debug {
-    fn konst(x: f64) -> Self;
-    fn add(self, o: Self) -> Self;
-    fn sub(self, o: Self) -> Self;
-    fn mul(self, o: Self) -> Self;
-    fn div(self, o: Self) -> Self;
-    fn pow(self, o: Self) -> Self;
-    fn neg(self) -> Self;
-    fn abs(self) -> Self;
-    fn sqrt(self) -> Self;
-    fn exp(self) -> Self;
-    fn ln(self) -> Self;
-    fn sin(self) -> Self;
-    fn cos(self) -> Self;
-    fn tan(self) -> Self;
-    fn sign(self) -> Self;
-    fn atan2(self, x: Self) -> Self;
-    fn min(self, o: Self) -> Self;
-    fn max(self, o: Self) -> Self;
-    fn hypot(self, o: Self) -> Self {
-        self.mul(self).add(o.mul(o)).sqrt()
-    }
+/// The sign test of a comparison's surface function (`ops::Test`).
+pub use crate::ops::Test as Cmp;
+
+/// What the interpreter needs of a domain beyond its arithmetic ([`Domain`], whose `f64`
+/// implementation is the machine's).
+pub trait Val: Domain {
     /// The truth of a boolean slot (0 false, otherwise true).
     fn truth(self) -> Tri;
     fn boolean(t: Tri) -> Self;
-    fn maybe_nonfinite(self) -> bool;
     /// Whether `self < o` (for choosing a branch of min, max, abs in derivatives).
     fn less(self, o: Self) -> Tri;
     /// A value that covers both (for an undecided branch).
@@ -50,92 +32,11 @@ pub trait Val: Copy + std::fmt::Debug {
 }
 
 impl Val for f64 {
-    fn konst(x: f64) -> f64 {
-        x
-    }
-    fn add(self, o: f64) -> f64 {
-        self + o
-    }
-    fn sub(self, o: f64) -> f64 {
-        self - o
-    }
-    fn mul(self, o: f64) -> f64 {
-        self * o
-    }
-    fn div(self, o: f64) -> f64 {
-        self / o
-    }
-    fn pow(self, o: f64) -> f64 {
-        if o == 2.0 {
-            self * self
-        } else {
-            self.powf(o)
-        }
-    }
-    fn neg(self) -> f64 {
-        -self
-    }
-    fn abs(self) -> f64 {
-        f64::abs(self)
-    }
-    fn sqrt(self) -> f64 {
-        f64::sqrt(self)
-    }
-    fn exp(self) -> f64 {
-        f64::exp(self)
-    }
-    fn ln(self) -> f64 {
-        f64::ln(self)
-    }
-    fn sin(self) -> f64 {
-        f64::sin(self)
-    }
-    fn cos(self) -> f64 {
-        f64::cos(self)
-    }
-    fn tan(self) -> f64 {
-        f64::tan(self)
-    }
-    fn sign(self) -> f64 {
-        if self > 0.0 {
-            1.0
-        } else if self < 0.0 {
-            -1.0
-        } else {
-            self
-        }
-    }
-    fn atan2(self, x: f64) -> f64 {
-        f64::atan2(self, x)
-    }
-    fn min(self, o: f64) -> f64 {
-        if self.is_nan() || o.is_nan() {
-            f64::NAN
-        } else {
-            f64::min(self, o)
-        }
-    }
-    fn max(self, o: f64) -> f64 {
-        if self.is_nan() || o.is_nan() {
-            f64::NAN
-        } else {
-            f64::max(self, o)
-        }
-    }
-    fn hypot(self, o: f64) -> f64 {
-        f64::hypot(self, o)
-    }
     fn truth(self) -> Tri {
-        Tri::from_bool(self != 0.0)
+        Tri::from_bool(ops::truth(self))
     }
     fn boolean(t: Tri) -> f64 {
-        match t {
-            Tri::True => 1.0,
-            _ => 0.0,
-        }
-    }
-    fn maybe_nonfinite(self) -> bool {
-        !self.is_finite()
+        ops::boolean(t == Tri::True)
     }
     fn less(self, o: f64) -> Tri {
         Tri::from_bool(self < o)
@@ -144,11 +45,13 @@ impl Val for f64 {
         self
     }
     fn mag(self) -> f64 {
-        self.abs()
+        f64::abs(self)
     }
 }
 
-impl Val for Interval {
+/// Intervals enclose the machine: each operation's result contains the `f64` operation's result
+/// at every point of its operands (and is flagged `nan` where that may be NaN).
+impl Domain for Interval {
     fn konst(x: f64) -> Interval {
         Interval::point(x)
     }
@@ -203,9 +106,18 @@ impl Val for Interval {
     fn max(self, o: Self) -> Self {
         Interval::max(self, o)
     }
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        Interval::clamp(self, lo, hi)
+    }
     fn hypot(self, o: Self) -> Self {
         Interval::hypot(self, o)
     }
+    fn maybe_nonfinite(self) -> bool {
+        Interval::maybe_nonfinite(&self)
+    }
+}
+
+impl Val for Interval {
     fn truth(self) -> Tri {
         if self.nan {
             Tri::Unknown
@@ -223,9 +135,6 @@ impl Val for Interval {
             Tri::True => Interval::point(1.0),
             Tri::Unknown => Interval::new(0.0, 1.0),
         }
-    }
-    fn maybe_nonfinite(self) -> bool {
-        Interval::maybe_nonfinite(&self)
     }
     fn less(self, o: Self) -> Tri {
         super::interval::lt(self, o)
@@ -273,7 +182,7 @@ impl<S: Val> Dual<S> {
     }
 }
 
-impl<S: Val> Val for Dual<S> {
+impl<S: Val> Domain for Dual<S> {
     fn konst(x: f64) -> Self {
         Dual::k(S::konst(x))
     }
@@ -356,19 +265,28 @@ impl<S: Val> Val for Dual<S> {
             ..Dual::pick(c, self, o)
         }
     }
+    /// The value is `clamp`'s (NaN where lo > hi); the derivative is that of
+    /// `max(lo, min(x, hi))`, the one of the operand that is the value.
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        let m = lo.max(self.min(hi));
+        Dual::new(self.v.clamp(lo.v, hi.v), m.d)
+    }
     fn hypot(self, o: Self) -> Self {
         let h = self.v.hypot(o.v);
         let d = self.v.mul(self.d).add(o.v.mul(o.d)).div(h);
         Dual::new(h, d)
     }
+    fn maybe_nonfinite(self) -> bool {
+        self.v.maybe_nonfinite()
+    }
+}
+
+impl<S: Val> Val for Dual<S> {
     fn truth(self) -> Tri {
         self.v.truth()
     }
     fn boolean(t: Tri) -> Self {
         Dual::k(S::boolean(t))
-    }
-    fn maybe_nonfinite(self) -> bool {
-        self.v.maybe_nonfinite()
     }
     fn less(self, o: Self) -> Tri {
         self.v.less(o.v)
@@ -381,30 +299,7 @@ impl<S: Val> Val for Dual<S> {
     }
 }
 
-/// The kind of a comparison, after it is turned into a surface function `s`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Cmp {
-    /// true iff s < 0 (`<`, `>`, and `within` with s = |a − b| − d).
-    Neg,
-    /// true iff s ≤ 0 (`<=`, `>=`).
-    NonPos,
-    /// true iff s = 0 (`==`).
-    Zero,
-    /// true iff s ≠ 0 (`!=`).
-    NonZero,
-}
-
 impl Cmp {
-    /// The exact truth for a real s.
-    pub fn holds(self, s: f64) -> bool {
-        match self {
-            Cmp::Neg => s < 0.0,
-            Cmp::NonPos => s <= 0.0,
-            Cmp::Zero => s == 0.0,
-            Cmp::NonZero => s != 0.0,
-        }
-    }
-
     /// The truth over an interval of s.
     pub fn on_interval(self, s: Interval) -> Tri {
         if s.nan {
@@ -473,7 +368,8 @@ fn forward(pc: usize, to: u32) -> usize {
     to.max(pc + 1)
 }
 
-/// Runs `code` on `frame` in the domain `V`.
+/// Runs `code` on `frame` in the domain `V`. Arithmetic is the table's (`Op::arith`); booleans,
+/// comparisons, jumps and checks are three-valued here.
 pub fn run<V: Val, H: Hooks<V>>(
     code: &[Op],
     frame: &mut [V],
@@ -489,168 +385,72 @@ pub fn run<V: Val, H: Hooks<V>>(
             f[$s as usize]
         };
     }
-    macro_rules! w2 {
-        ($d:expr, $x:expr, $y:expr) => {{
-            let (x, y) = ($x, $y);
-            f[$d as usize] = x;
-            f[$d as usize + 1] = y;
-        }};
-    }
     while pc < code.len() {
-        macro_rules! cmp {
-            ($d:expr, $site:expr, $kind:expr, $s:expr, $ops:expr) => {{
-                if $ops.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, $site) {
+        // The truth of a comparison with surface `s` over `operands`, or a stop at `site`.
+        macro_rules! decide {
+            ($site:expr, $test:expr, $s:expr, $operands:expr) => {{
+                let operands = $operands;
+                if operands.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, $site) {
                     return Err(Stopped { pc, site: $site });
                 }
-                let scale = $ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
-                let t = hooks.decide(pc, $kind, $s, scale);
-                r!($d) = V::boolean(t);
+                let scale = operands.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
+                hooks.decide(pc, $test, $s, scale)
             }};
         }
-        match code[pc] {
+        // A conditional jump on a truth: taken when it is `$jump` and no earlier jump was
+        // uncertain, not taken when it is the other value; an unknown truth is not taken and
+        // makes the rest uncertain.
+        macro_rules! jump_if {
+            ($truth:expr, $jump:expr, $to:expr) => {{
+                let t = $truth;
+                if t == $jump && !uncertain {
+                    pc = forward(pc, $to);
+                    continue;
+                }
+                if t == Tri::Unknown {
+                    uncertain = true;
+                }
+            }};
+        }
+        let op = code[pc];
+        match op {
             Op::Const(d, v) => r!(d) = V::konst(v),
             Op::Copy(d, a) => r!(d) = r!(a),
-            Op::Add(d, a, c) => r!(d) = r!(a).add(r!(c)),
-            Op::Sub(d, a, c) => r!(d) = r!(a).sub(r!(c)),
-            Op::Mul(d, a, c) => r!(d) = r!(a).mul(r!(c)),
-            Op::Div(d, a, c) => r!(d) = r!(a).div(r!(c)),
-            Op::Pow(d, a, c) => r!(d) = r!(a).pow(r!(c)),
-            Op::Neg(d, a) => r!(d) = r!(a).neg(),
-            Op::Add2(d, a, c) => w2!(d, r!(a).add(r!(c)), r!(a + 1).add(r!(c + 1))),
-            Op::Sub2(d, a, c) => w2!(d, r!(a).sub(r!(c)), r!(a + 1).sub(r!(c + 1))),
-            Op::Scale2(d, s, v) => w2!(d, r!(s).mul(r!(v)), r!(s).mul(r!(v + 1))),
-            Op::Div2(d, v, s) => w2!(d, r!(v).div(r!(s)), r!(v + 1).div(r!(s))),
-            Op::Neg2(d, a) => w2!(d, r!(a).neg(), r!(a + 1).neg()),
             Op::Not(d, a) => r!(d) = V::boolean(r!(a).truth().not()),
             Op::And(d, a, c) => r!(d) = V::boolean(r!(a).truth().and(r!(c).truth())),
             Op::Or(d, a, c) => r!(d) = V::boolean(r!(a).truth().or(r!(c).truth())),
-            Op::Lt(d, a, c, tol, site) => {
+            Op::Compare(d, a, c, cmp, tol, site) => {
                 let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::Neg, x.sub(y.add(V::konst(tol))), [x, y])
+                let (test, s) = cmp.surface(x, y, V::konst(tol));
+                r!(d) = V::boolean(decide!(site, test, s, [x, y]));
             }
-            Op::Le(d, a, c, tol, site) => {
+            Op::Within(d, a, c, w, site) => {
+                let (x, y, wd) = (r!(a), r!(c), r!(w));
+                let s = ops::within_surface(x, y, wd);
+                r!(d) = V::boolean(decide!(site, Cmp::Neg, s, [x, y, wd]));
+            }
+            Op::Branch(a, c, cmp, tol, site, to) => {
                 let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::NonPos, x.sub(y.add(V::konst(tol))), [x, y])
+                let (test, s) = cmp.surface(x, y, V::konst(tol));
+                jump_if!(decide!(site, test, s, [x, y]), Tri::False, to)
             }
-            Op::Gt(d, a, c, tol, site) => {
-                let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::Neg, y.sub(V::konst(tol)).sub(x), [x, y])
+            Op::BranchWithin(a, c, w, site, to) => {
+                let (x, y, wd) = (r!(a), r!(c), r!(w));
+                let s = ops::within_surface(x, y, wd);
+                jump_if!(decide!(site, Cmp::Neg, s, [x, y, wd]), Tri::False, to)
             }
-            Op::Ge(d, a, c, tol, site) => {
-                let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::NonPos, y.sub(V::konst(tol)).sub(x), [x, y])
-            }
-            Op::Eq(d, a, c, site) => {
-                let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::Zero, x.sub(y), [x, y])
-            }
-            Op::Ne(d, a, c, site) => {
-                let (x, y) = (r!(a), r!(c));
-                cmp!(d, site, Cmp::NonZero, x.sub(y), [x, y])
-            }
-            Op::Within(d, a, c, t, site) => {
-                let (x, y, wd) = (r!(a), r!(c), r!(t));
-                cmp!(d, site, Cmp::Neg, x.sub(y).abs().sub(wd), [x, y, wd])
-            }
-            Op::JumpIfFalse(c, to) => match r!(c).truth() {
-                Tri::False if !uncertain => {
-                    pc = forward(pc, to);
-                    continue;
-                }
-                Tri::True => {}
-                _ => uncertain = true,
-            },
-            Op::JumpIfTrue(c, to) => match r!(c).truth() {
-                Tri::True if !uncertain => {
-                    pc = forward(pc, to);
-                    continue;
-                }
-                Tri::False => {}
-                _ => uncertain = true,
-            },
-            Op::Jump(to) => {
-                if !uncertain {
-                    pc = forward(pc, to);
-                    continue;
-                }
-            }
-            Op::Branch(kind, a, c, tol, site, to) => {
-                let (x, y) = (r!(a), r!(c));
-                let (ck, s) = match kind {
-                    vm::Cmp::Lt => (Cmp::Neg, x.sub(y.add(V::konst(tol)))),
-                    vm::Cmp::Le => (Cmp::NonPos, x.sub(y.add(V::konst(tol)))),
-                    vm::Cmp::Gt => (Cmp::Neg, y.sub(V::konst(tol)).sub(x)),
-                    vm::Cmp::Ge => (Cmp::NonPos, y.sub(V::konst(tol)).sub(x)),
-                    vm::Cmp::Eq => (Cmp::Zero, x.sub(y)),
-                    vm::Cmp::Ne => (Cmp::NonZero, x.sub(y)),
-                };
-                let ops = [x, y];
-                if ops.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, site) {
-                    return Err(Stopped { pc, site });
-                }
-                let scale = ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
-                match hooks.decide(pc, ck, s, scale) {
-                    Tri::False if !uncertain => {
-                        pc = forward(pc, to);
-                        continue;
-                    }
-                    Tri::True => {}
-                    _ => uncertain = true,
-                }
-            }
-            Op::BranchWithin(a, c, t, site, to) => {
-                let (x, y, wd) = (r!(a), r!(c), r!(t));
-                let ops = [x, y, wd];
-                if ops.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, site) {
-                    return Err(Stopped { pc, site });
-                }
-                let scale = ops.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
-                match hooks.decide(pc, Cmp::Neg, x.sub(y).abs().sub(wd), scale) {
-                    Tri::False if !uncertain => {
-                        pc = forward(pc, to);
-                        continue;
-                    }
-                    Tri::True => {}
-                    _ => uncertain = true,
-                }
-            }
-            Op::Abs(d, a) => r!(d) = r!(a).abs(),
-            Op::Sqrt(d, a) => r!(d) = r!(a).sqrt(),
-            Op::Exp(d, a) => r!(d) = r!(a).exp(),
-            Op::Ln(d, a) => r!(d) = r!(a).ln(),
-            Op::Sin(d, a) => r!(d) = r!(a).sin(),
-            Op::Cos(d, a) => r!(d) = r!(a).cos(),
-            Op::Tan(d, a) => r!(d) = r!(a).tan(),
-            Op::Sign(d, a) => r!(d) = r!(a).sign(),
-            Op::Atan2(d, y, x) => r!(d) = r!(y).atan2(r!(x)),
-            Op::Min(d, a, c) => r!(d) = r!(a).min(r!(c)),
-            Op::Max(d, a, c) => r!(d) = r!(a).max(r!(c)),
-            Op::Clamp(d, x, lo, hi) => r!(d) = r!(lo).max(r!(x).min(r!(hi))),
-            Op::Norm(d, v) => r!(d) = r!(v).hypot(r!(v + 1)),
-            Op::Dot(d, a, c) => r!(d) = r!(a).mul(r!(c)).add(r!(a + 1).mul(r!(c + 1))),
-            Op::Cross(d, a, c) => r!(d) = r!(a).mul(r!(c + 1)).sub(r!(a + 1).mul(r!(c))),
-            Op::Dist(d, a, c) => r!(d) = r!(a).sub(r!(c)).hypot(r!(a + 1).sub(r!(c + 1))),
-            Op::Unit(d, v) => {
-                let (x, y) = (r!(v), r!(v + 1));
-                let n = x.hypot(y);
-                w2!(d, x.div(n), y.div(n))
-            }
-            Op::Angle(d, v) => r!(d) = r!(v + 1).atan2(r!(v)),
-            Op::Rotate(d, v, a) => {
-                let (s, c) = (r!(a).sin(), r!(a).cos());
-                let (x, y) = (r!(v), r!(v + 1));
-                w2!(d, c.mul(x).sub(s.mul(y)), s.mul(x).add(c.mul(y)))
-            }
-            Op::RotateK(d, v, c, s) => {
-                let (c, s) = (V::konst(c), V::konst(s));
-                let (x, y) = (r!(v), r!(v + 1));
-                w2!(d, c.mul(x).sub(s.mul(y)), s.mul(x).add(c.mul(y)))
-            }
+            Op::JumpIfFalse(c, to) => jump_if!(r!(c).truth(), Tri::False, to),
+            Op::JumpIfTrue(c, to) => jump_if!(r!(c).truth(), Tri::True, to),
+            Op::Jump(to) => jump_if!(Tri::True, Tri::True, to),
             Op::CheckFinite(a, n, site) => {
                 let bad = (0..n as u32).any(|k| r!(a + k).maybe_nonfinite());
                 if bad && !hooks.trap(pc, site) {
                     return Err(Stopped { pc, site });
                 }
+            }
+            _ => {
+                let done = op.arith(f);
+                debug_assert!(done, "{op:?} has no meaning in the interpreter");
             }
         }
         pc += 1;
@@ -661,6 +461,8 @@ pub fn run<V: Val, H: Hooks<V>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ir::vm;
+    use crate::ops::Cmp as Order;
 
     /// x in slot 0, y in slot 1; the code computes things into slots 2.. .
     fn sample_code() -> Vec<Op> {
@@ -768,10 +570,10 @@ mod tests {
         // d = (x < 1) and (y < 1), with the compiler's short-circuit shape.
         let code = vec![
             Op::Const(2, 1.0),
-            Op::Lt(3, 0, 2, 0.0, 0),
+            Op::Compare(3, 0, 2, Order::Lt, 0.0, 0),
             Op::Copy(4, 3),
             Op::JumpIfFalse(4, 6),
-            Op::Lt(5, 1, 2, 0.0, 1),
+            Op::Compare(5, 1, 2, Order::Lt, 0.0, 1),
             Op::And(4, 4, 5),
         ];
         let mut f = vec![Interval::point(0.0); 8];

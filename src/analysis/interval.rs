@@ -408,6 +408,15 @@ impl Interval {
         Interval::new(self.lo.max(o.lo), self.hi.max(o.hi)).with_nan(self.nan || o.nan)
     }
 
+    /// clamp(self, lo, hi) = max(lo, min(self, hi)), undefined where lo > hi. The formula is
+    /// nondecreasing in each operand, so its values at the lower and upper corners bound it over
+    /// the box (the points with lo ≤ hi among them); `nan` when some lo may exceed some hi.
+    pub fn clamp(self, lo: Interval, hi: Interval) -> Interval {
+        let nan = self.nan || lo.nan || hi.nan || lo.hi > hi.lo;
+        let at = |x: f64, l: f64, h: f64| l.max(x.min(h));
+        Interval::new(at(self.lo, lo.lo, hi.lo), at(self.hi, lo.hi, hi.hi)).with_nan(nan)
+    }
+
     /// self^e. A point integer exponent is exact (even powers of an interval around 0 start at
     /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative.
     pub fn pow(self, e: Interval) -> Interval {
@@ -438,6 +447,11 @@ impl Interval {
         let nan = self.nan || e.nan || self.lo < 0.0;
         let pos = Interval::new(self.lo.max(0.0), self.hi.max(0.0));
         let r = e.mul(pos.ln()).exp();
+        if self.lo < 0.0 && e.lo.ceil() <= e.hi {
+            // A negative base has a real power at an integer exponent: ±|x|^e.
+            let m = e.mul(self.abs().ln()).exp();
+            return r.hull(m).hull(m.neg()).with_nan(true);
+        }
         r.with_nan(nan)
     }
 

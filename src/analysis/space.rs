@@ -95,86 +95,12 @@ impl Hooks<f64> for SurfaceAt {
 
 /// Marks the state slots an op list reads.
 pub fn mark_reads(code: &crate::ir::Code, r: &mut [bool]) {
-    use crate::ir::vm::Op::*;
     let n = r.len() as u32;
-    let mut mark = |s: u32, w: u32| {
-        for k in 0..w {
-            if s + k < n {
-                r[(s + k) as usize] = true;
-            }
-        }
-    };
     for op in &code.ops {
-        match *op {
-            Const(..) => {}
-            Copy(_, a)
-            | Neg(_, a)
-            | Not(_, a)
-            | Abs(_, a)
-            | Sqrt(_, a)
-            | Exp(_, a)
-            | Ln(_, a)
-            | Sin(_, a)
-            | Cos(_, a)
-            | Tan(_, a)
-            | Sign(_, a) => mark(a, 1),
-            JumpIfFalse(a, _) | JumpIfTrue(a, _) => mark(a, 1),
-            Jump(_) => {}
-            Branch(_, a, b, ..) => {
-                mark(a, 1);
-                mark(b, 1)
+        for (s, w) in op.reads().iter() {
+            for k in s..(s + w as u32).min(n) {
+                r[k as usize] = true;
             }
-            BranchWithin(a, b, c, ..) => {
-                mark(a, 1);
-                mark(b, 1);
-                mark(c, 1)
-            }
-            RotateK(_, v, ..) => mark(v, 2),
-            Add(_, a, b)
-            | Sub(_, a, b)
-            | Mul(_, a, b)
-            | Div(_, a, b)
-            | Pow(_, a, b)
-            | And(_, a, b)
-            | Or(_, a, b)
-            | Atan2(_, a, b)
-            | Min(_, a, b)
-            | Max(_, a, b) => {
-                mark(a, 1);
-                mark(b, 1)
-            }
-            Lt(_, a, b, ..)
-            | Le(_, a, b, ..)
-            | Gt(_, a, b, ..)
-            | Ge(_, a, b, ..)
-            | Eq(_, a, b, _)
-            | Ne(_, a, b, _) => {
-                mark(a, 1);
-                mark(b, 1)
-            }
-            Within(_, a, b, c, _) | Clamp(_, a, b, c) => {
-                mark(a, 1);
-                mark(b, 1);
-                mark(c, 1)
-            }
-            Add2(_, a, b) | Sub2(_, a, b) | Dot(_, a, b) | Cross(_, a, b) | Dist(_, a, b) => {
-                mark(a, 2);
-                mark(b, 2)
-            }
-            Scale2(_, s, v) => {
-                mark(s, 1);
-                mark(v, 2)
-            }
-            Div2(_, v, s) => {
-                mark(v, 2);
-                mark(s, 1)
-            }
-            Neg2(_, a) | Norm(_, a) | Unit(_, a) | Angle(_, a) => mark(a, 2),
-            Rotate(_, v, a) => {
-                mark(v, 2);
-                mark(a, 1)
-            }
-            CheckFinite(a, w, _) => mark(a, w as u32),
         }
     }
 }

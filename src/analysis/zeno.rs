@@ -26,7 +26,6 @@ use super::space::{fmt_num, Found, Rng, Space, Step};
 use super::{edges::Live, status_note, Ctx, Status};
 use crate::diag::Diagnostic;
 use crate::exec::{self, DetectorAction, End, Summary};
-use crate::ir::vm::Op;
 use crate::sema::model::*;
 use std::collections::HashMap;
 
@@ -170,19 +169,7 @@ fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
         .guard
         .ops
         .iter()
-        .any(|op| match *op {
-            Op::Copy(_, a) | Op::Neg(_, a) => a == d,
-            Op::Branch(_, a, b, ..) | Op::BranchWithin(a, b, ..) => a == d || b == d,
-            Op::Lt(_, a, b, ..)
-            | Op::Le(_, a, b, ..)
-            | Op::Gt(_, a, b, ..)
-            | Op::Ge(_, a, b, ..)
-            | Op::Add(_, a, b)
-            | Op::Sub(_, a, b)
-            | Op::Mul(_, a, b)
-            | Op::Div(_, a, b) => a == d || b == d,
-            _ => false,
-        })
+        .any(|op| op.reads().contains(d))
 }
 
 /// A lower bound on the time spent in the behaviour entered by `cin` (from `a`) before `cout` can fire,

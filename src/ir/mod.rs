@@ -9,8 +9,9 @@
 
 pub mod vm;
 
+use crate::ops::{self, Binary, Kind};
 use crate::sema::model::*;
-use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
+use crate::syntax::ast::{Axis, BinaryOp, Span, Type};
 use std::collections::HashMap;
 use vm::{Op, Slot};
 
@@ -474,8 +475,14 @@ enum V {
     S(Slot),
 }
 
-/// A key for sharing common subexpressions: an op tag and its operands.
-type Key = (u8, u32, u32, u32, u64);
+/// A key for sharing common subexpressions: an op's (`ops::Key`), a vec2 made of two slots, or
+/// a constant slot's load.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    Op(ops::Key),
+    Vec2(Slot, Slot),
+    Load(Slot),
+}
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum NameKey {
@@ -503,9 +510,6 @@ struct Prog<'c, 'm> {
     site_of: HashMap<(u32, u32), u32>,
 }
 
-// Op tags for CSE keys.
-const T_CONST: u8 = 0;
-
 impl<'c, 'm> Prog<'c, 'm> {
     fn finish(self) -> Code {
         self.cx.frame_len = self.cx.frame_len.max(self.next as usize);
@@ -513,18 +517,14 @@ impl<'c, 'm> Prog<'c, 'm> {
         let offset = (start + self.pre.len()) as u32;
         let mut ops = self.prefix;
         ops.extend(self.pre);
-        ops.extend(
-            self.ops
-                .into_iter()
-                .map(|op| retarget(op, |to| to + offset)),
-        );
+        ops.extend(self.ops.into_iter().map(|op| op.retarget(|to| to + offset)));
         Code { ops, start }
     }
 
     /// Points the jumps at `at` (indices into `ops`) to `to`.
     fn patch(&mut self, at: &[usize], to: u32) {
         for &i in at {
-            self.ops[i] = retarget(self.ops[i], |_| to);
+            self.ops[i] = self.ops[i].retarget(|_| to);
         }
     }
 
@@ -555,18 +555,11 @@ impl<'c, 'm> Prog<'c, 'm> {
                     let v = self.lower(e);
                     return self.cond_value(v, falses);
                 }
-                let cmp = match op {
-                    BinaryOp::Lt => vm::Cmp::Lt,
-                    BinaryOp::Le => vm::Cmp::Le,
-                    BinaryOp::Gt => vm::Cmp::Gt,
-                    BinaryOp::Ge => vm::Cmp::Ge,
-                    BinaryOp::Eq => vm::Cmp::Eq,
-                    _ => vm::Cmp::Ne,
-                };
+                let cmp = ops::Cmp::of(*op).expect("a comparison operator");
                 let (sl, sr) = (self.slot_of(l), self.slot_of(r));
                 let site = self.site(Some(e.span));
                 falses.push(self.ops.len());
-                self.ops.push(Op::Branch(cmp, sl, sr, self.tol, site, 0));
+                self.ops.push(Op::Branch(sl, sr, cmp, self.tol, site, 0));
             }
             TExprKind::Within(a, b, t) => {
                 let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
@@ -655,8 +648,7 @@ impl<'c, 'm> Prog<'c, 'm> {
                         s
                     }
                 };
-                let load_key = (T_CONST, s, 0, 0, 0);
-                if self.pre_cse.insert(load_key, s).is_none() {
+                if self.pre_cse.insert(Key::Load(s), s).is_none() {
                     self.prefix.push(Op::Const(s, x));
                     if let Some(y) = y {
                         self.prefix.push(Op::Const(s + 1, y));
@@ -699,55 +691,19 @@ impl<'c, 'm> Prog<'c, 'm> {
         id
     }
 
-    /// Emits `make(dst)` reading `args`, sharing an identical earlier op, or folds it when every
-    /// argument is a constant.
-    fn emit(&mut self, tag: u8, args: &[V], out_ty: Type, make: impl Fn(Slot, &[Slot]) -> Op) -> V {
+    /// Emits `make(dst, slots)` reading `args`, sharing an identical earlier op, or folds it
+    /// when every argument is a constant (by running the op as the machine does: `ops::fold`).
+    fn emit(&mut self, args: &[V], out_ty: Type, make: impl Fn(Slot, &[Slot]) -> Op) -> V {
         let w = width(out_ty);
-        if args.iter().all(|a| matches!(a, V::K(_))) {
-            // Fold by running the op on a scratch frame: the same semantics as at run time.
-            let mut frame = [0.0f64; 16];
-            let mut slots = [0u32; 4];
-            let mut at = 0u32;
-            for (i, a) in args.iter().enumerate() {
-                slots[i] = at;
-                match a {
-                    V::K(Value::Real(x)) => {
-                        frame[at as usize] = *x;
-                        at += 1;
-                    }
-                    V::K(Value::Bool(b)) => {
-                        frame[at as usize] = if *b { 1.0 } else { 0.0 };
-                        at += 1;
-                    }
-                    V::K(Value::Vec2([x, y])) => {
-                        frame[at as usize] = *x;
-                        frame[at as usize + 1] = *y;
-                        at += 2;
-                    }
-                    V::S(_) => unreachable!(),
-                }
-            }
-            let d = at;
-            if vm::run(&[make(d, &slots[..args.len()])], &mut frame).is_ok() {
-                let r = frame[d as usize];
-                return V::K(match out_ty {
-                    Type::Real => Value::Real(r),
-                    Type::Bool => Value::Bool(r != 0.0),
-                    Type::Vec2 => Value::Vec2([r, frame[d as usize + 1]]),
-                });
-            }
+        if let Some(k) = fold(&make, args, out_ty) {
+            return V::K(k);
         }
         let slots: Vec<Slot> = args.iter().map(|a| self.slot_of(*a)).collect();
-        let key = (
-            tag,
-            slots.first().copied().unwrap_or(0),
-            slots.get(1).copied().unwrap_or(0),
-            slots.get(2).copied().unwrap_or(0),
-            slots.get(3).copied().unwrap_or(0) as u64,
-        );
+        let op = make(0, &slots);
+        let key = Key::Op(op.key());
         // Total arithmetic runs unconditionally (it cannot trap, so evaluating it early is
         // invisible) and is shared program-wide; the rest keeps its place behind the jumps.
-        let total = make(0, &slots).is_total();
+        let total = op.is_total();
         let table = if total { &self.pre_cse } else { &self.cse };
         if let Some(&s) = table.get(&key) {
             return V::S(s);
@@ -761,6 +717,22 @@ impl<'c, 'm> Prog<'c, 'm> {
             self.cse.insert(key, d);
         }
         V::S(d)
+    }
+
+    /// `op` applied to lowered operands.
+    fn emit_kind(&mut self, kind: Kind, args: &[V], out_ty: Type) -> V {
+        self.emit(args, out_ty, |d, s| kind.make(d, s, &[]))
+    }
+
+    /// A call of a built-in function on lowered arguments.
+    fn call(&mut self, f: Func, vals: &[V]) -> V {
+        let (_, ret) = f.signature();
+        if let (Func::Rotate, [v @ V::S(_), V::K(Value::Real(a))]) = (f, vals) {
+            // A constant angle: its cosine and sine are computed once, here.
+            let (sin, cos) = ops::Domain::sin_cos(*a);
+            return self.emit(&[*v], ret, |d, s| Op::RotateK(d, s[0], cos, sin));
+        }
+        self.emit_kind(f.kind(), vals, ret)
     }
 
     /// Lowers a branch that may not run: what it computes is not shared with what follows.
@@ -808,7 +780,7 @@ impl<'c, 'm> Prog<'c, 'm> {
                     return V::K(Value::Vec2([x, y]));
                 }
                 let (sx, sy) = (self.slot_of(x), self.slot_of(y));
-                let key = (1, sx, sy, 0, 0);
+                let key = Key::Vec2(sx, sy);
                 if let Some(&s) = self.pre_cse.get(&key) {
                     return V::S(s);
                 }
@@ -831,73 +803,20 @@ impl<'c, 'm> Prog<'c, 'm> {
             }
             TExprKind::Unary(op, a) => {
                 let v = self.lower(a);
-                match (op, a.ty) {
-                    (UnaryOp::Neg, Type::Vec2) => {
-                        self.emit(2, &[v], Type::Vec2, |d, s| Op::Neg2(d, s[0]))
-                    }
-                    (UnaryOp::Neg, _) => self.emit(3, &[v], Type::Real, |d, s| Op::Neg(d, s[0])),
-                    (UnaryOp::Not, _) => self.emit(4, &[v], Type::Bool, |d, s| Op::Not(d, s[0])),
-                }
+                let make = ops::unary(*op, a.ty);
+                self.emit(&[v], e.ty, |d, s| make(d, s[0]))
             }
             TExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
             TExprKind::Within(a, b, t) => {
                 let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
                 let site = self.site(Some(e.span));
-                self.emit(5, &[x, y, w], Type::Bool, |d, s| {
+                self.emit(&[x, y, w], Type::Bool, |d, s| {
                     Op::Within(d, s[0], s[1], s[2], site)
                 })
             }
             TExprKind::Call(f, args) => {
                 let vals: Vec<V> = args.iter().map(|a| self.lower(a)).collect();
-                let (_, ret) = f.signature();
-                let tag = 40 + *f as u8;
-                macro_rules! f1 {
-                    ($op:ident) => {
-                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0]))
-                    };
-                }
-                macro_rules! f2 {
-                    ($op:ident) => {
-                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0], s[1]))
-                    };
-                }
-                match f {
-                    Func::Abs => f1!(Abs),
-                    Func::Sqrt => f1!(Sqrt),
-                    Func::Exp => f1!(Exp),
-                    Func::Ln => f1!(Ln),
-                    Func::Sin => f1!(Sin),
-                    Func::Cos => f1!(Cos),
-                    Func::Tan => f1!(Tan),
-                    Func::Sign => f1!(Sign),
-                    Func::Atan2 => f2!(Atan2),
-                    Func::Min => f2!(Min),
-                    Func::Max => f2!(Max),
-                    Func::Clamp => {
-                        self.emit(tag, &vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2]))
-                    }
-                    Func::Norm => f1!(Norm),
-                    Func::Dot => f2!(Dot),
-                    Func::Cross => f2!(Cross),
-                    Func::Dist => f2!(Dist),
-                    Func::Unit => f1!(Unit),
-                    Func::Angle => f1!(Angle),
-                    Func::Rotate => match vals[1] {
-                        V::K(Value::Real(a)) if !matches!(vals[0], V::K(_)) => {
-                            let (sin, cos) = a.sin_cos();
-                            let v = self.slot_of(vals[0]);
-                            let key = (tag, v, 1, 0, a.to_bits());
-                            if let Some(&s) = self.pre_cse.get(&key) {
-                                return V::S(s);
-                            }
-                            let d = self.temp(2);
-                            self.pre.push(Op::RotateK(d, v, cos, sin));
-                            self.pre_cse.insert(key, d);
-                            V::S(d)
-                        }
-                        _ => f2!(Rotate),
-                    },
-                }
+                self.call(*f, &vals)
             }
         }
     }
@@ -936,68 +855,51 @@ impl<'c, 'm> Prog<'c, 'm> {
             }
             _ => {
                 let (l, r) = (self.lower(a), self.lower(b));
-                let vecs = (a.ty == Type::Vec2, b.ty == Type::Vec2);
-                let tol = self.tol;
-                // x * 1 and 1 * x are x; x ^ 2 is x * x (exactly, as `Pow` computes it).
-                let one = V::K(Value::Real(1.0));
-                match op {
-                    Mul if r == one => return l,
-                    Mul if l == one => return r,
-                    Pow if r == V::K(Value::Real(2.0)) => {
-                        return self.emit(16, &[l, l], Type::Real, |d, s| Op::Mul(d, s[0], s[1]))
-                    }
-                    _ => {}
-                }
-                match op {
-                    Add if vecs.0 => {
-                        self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1]))
-                    }
-                    Sub if vecs.0 => {
-                        self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1]))
-                    }
-                    Mul if vecs.1 => {
-                        self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
-                    }
-                    Mul if vecs.0 => {
-                        self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
-                    }
-                    Div if vecs.0 => {
-                        self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1]))
-                    }
-                    Add => self.emit(14, &[l, r], Type::Real, |d, s| Op::Add(d, s[0], s[1])),
-                    Sub => self.emit(15, &[l, r], Type::Real, |d, s| Op::Sub(d, s[0], s[1])),
-                    Mul => self.emit(16, &[l, r], Type::Real, |d, s| Op::Mul(d, s[0], s[1])),
-                    Div => self.emit(17, &[l, r], Type::Real, |d, s| Op::Div(d, s[0], s[1])),
-                    Pow => self.emit(18, &[l, r], Type::Real, |d, s| Op::Pow(d, s[0], s[1])),
-                    Lt | Le | Gt | Ge | Eq | Ne => {
-                        let site = self.site(Some(span));
-                        let tag = 20 + op as u8;
-                        self.emit(tag, &[l, r], Type::Bool, move |d, s| match op {
-                            Lt => Op::Lt(d, s[0], s[1], tol, site),
-                            Le => Op::Le(d, s[0], s[1], tol, site),
-                            Gt => Op::Gt(d, s[0], s[1], tol, site),
-                            Ge => Op::Ge(d, s[0], s[1], tol, site),
-                            Eq => Op::Eq(d, s[0], s[1], site),
-                            _ => Op::Ne(d, s[0], s[1], site),
-                        })
-                    }
-                    And | Or => unreachable!(),
-                }
+                self.binary_values(op, (a.ty, b.ty), l, r, span)
             }
+        }
+    }
+
+    /// `l op r` on lowered operands of types `tys` (not `and`, `or`), as `ops::binary` says.
+    fn binary_values(&mut self, op: BinaryOp, tys: (Type, Type), l: V, r: V, span: Span) -> V {
+        // x * 1 and 1 * x are x; x ^ 2 is x * x (exactly, as `Pow` computes it).
+        let one = V::K(Value::Real(1.0));
+        match op {
+            BinaryOp::Mul if r == one => return l,
+            BinaryOp::Mul if l == one => return r,
+            BinaryOp::Pow if r == V::K(Value::Real(2.0)) => {
+                return self.emit(&[l, l], Type::Real, |d, s| Op::Mul(d, s[0], s[1]))
+            }
+            _ => {}
+        }
+        match ops::binary(op, tys.0, tys.1).expect("sema types every operator") {
+            Binary::Arith { kind, swap, ty } => {
+                let args = if swap { [r, l] } else { [l, r] };
+                self.emit_kind(kind, &args, ty)
+            }
+            Binary::Compare(cmp) => {
+                let site = self.site(Some(span));
+                let tol = self.tol;
+                self.emit(&[l, r], Type::Bool, move |d, s| {
+                    Op::Compare(d, s[0], s[1], cmp, tol, site)
+                })
+            }
+            Binary::Logic => unreachable!("`and` and `or` are short circuits"),
         }
     }
 }
 
-/// `op` with its jump target mapped through `f` (other ops unchanged).
-fn retarget(op: Op, f: impl Fn(u32) -> u32) -> Op {
-    match op {
-        Op::JumpIfTrue(s, to) => Op::JumpIfTrue(s, f(to)),
-        Op::JumpIfFalse(s, to) => Op::JumpIfFalse(s, f(to)),
-        Op::Jump(to) => Op::Jump(f(to)),
-        Op::Branch(c, a, b, tol, site, to) => Op::Branch(c, a, b, tol, site, f(to)),
-        Op::BranchWithin(a, b, t, site, to) => Op::BranchWithin(a, b, t, site, f(to)),
-        op => op,
+/// Folds `make` on constant arguments as the machine computes it: `None` when an argument is not
+/// a constant, or the machine would trap on them (the op is then left to trap at run time).
+fn fold(make: impl Fn(Slot, &[Slot]) -> Op, args: &[V], out_ty: Type) -> Option<Value> {
+    let mut vals = Vec::with_capacity(args.len());
+    for a in args {
+        match a {
+            V::K(v) => vals.push(*v),
+            V::S(_) => return None,
+        }
     }
+    Value::fold(make, &vals, out_ty)
 }
 
 /// The leaf names an expression reads, following `let`s and guards, each once.

@@ -2,7 +2,7 @@
 //! definitions, the typing rules of LANGUAGE.md, ports, contexts, and the findings that need no
 //! analysis (`missing-output`, `require`, `unused`, `exact-equality`).
 
-use super::eval::eval_const;
+use super::eval::{constant, Const};
 use super::model::*;
 use super::{Override, MALFORMED_CODES};
 use crate::diag::Diagnostic;
@@ -435,17 +435,17 @@ impl<'a> Checker<'a> {
                 }
                 continue;
             }
-            match eval_const(&te, &self.param_val) {
-                Some(v) if finite(v) => self.param_val[i] = Some(v),
-                Some(_) => self.error(
+            match constant(&te, &self.param_val) {
+                Const::Value(v) => self.param_val[i] = Some(v),
+                Const::Undefined { trap } => self.error(
                     Diagnostic::error(
                         "undefined-value",
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
-                    .with_label("this is NaN or infinite"),
+                    .with_label(undefined_label(trap)),
                 ),
-                None => {}
+                Const::NotConstant => {}
             }
         }
         // `--set` names that are no parameter.
@@ -712,8 +712,19 @@ impl<'a> Checker<'a> {
             ));
             return None;
         }
-        match eval_const(&te, &self.param_val) {
-            Some(Value::Real(x)) => Some(x),
+        match constant(&te, &self.param_val) {
+            Const::Value(Value::Real(x)) => Some(x),
+            Const::Undefined { trap } => {
+                self.error(
+                    Diagnostic::error(
+                        "undefined-value",
+                        e.span,
+                        "a range bound is not a finite number",
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+                None
+            }
             _ => None,
         }
     }
@@ -783,20 +794,20 @@ impl<'a> Checker<'a> {
                 });
                 // A constant initial value that is NaN or infinite (`ln(0)`) would stop every
                 // run at its start; it is reported here, where it is written.
-                if let Some(v) = init.as_ref().and_then(|te| eval_const(te, &self.param_val)) {
-                    if !finite(v) {
-                        self.error(
-                            Diagnostic::error(
-                                "undefined-value",
-                                x.init.span,
-                                format!(
-                                    "the initial value of `{}` is not a finite number",
-                                    x.name.name
-                                ),
-                            )
-                            .with_label("this is NaN or infinite"),
-                        );
-                    }
+                if let Some(Const::Undefined { trap }) =
+                    init.as_ref().map(|te| constant(te, &self.param_val))
+                {
+                    self.error(
+                        Diagnostic::error(
+                            "undefined-value",
+                            x.init.span,
+                            format!(
+                                "the initial value of `{}` is not a finite number",
+                                x.name.name
+                            ),
+                        )
+                        .with_label(undefined_label(trap)),
+                    );
                 }
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
                 VarInfo {
@@ -1155,7 +1166,18 @@ impl<'a> Checker<'a> {
             let Some(te) = self.expect_type(&te, Type::Bool, || "a requirement".to_string()) else {
                 continue;
             };
-            if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
+            let value = constant(&te, &self.param_val);
+            if let Const::Undefined { trap } = value {
+                self.error(
+                    Diagnostic::error(
+                        "undefined-value",
+                        r.cond.span,
+                        "this requirement has no value: it compares a NaN or an infinity",
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+            }
+            if let Const::Value(Value::Bool(false)) = value {
                 let mut d = Diagnostic::error("require", r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
@@ -1687,11 +1709,13 @@ fn axis_name(a: ast::Axis) -> &'static str {
     }
 }
 
-fn finite(v: Value) -> bool {
-    match v {
-        Value::Real(x) => x.is_finite(),
-        Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
-        Value::Bool(_) => true,
+/// The label of an undefined constant: NaN or infinite, or a comparison of such (which would
+/// stop a run, `docs/semantics.md`).
+fn undefined_label(trap: bool) -> &'static str {
+    if trap {
+        "this compares a NaN or an infinity"
+    } else {
+        "this is NaN or infinite"
     }
 }
 

@@ -1,11 +1,15 @@
 //! Constant evaluation: the value of an expression over parameters only (parameter values,
-//! `require`s and ranges). The executor has its own evaluator; this one serves `sema`.
+//! `require`s and ranges). Each operator and function is the machine's op, run on the constants
+//! (`Value::fold`, `crate::ops`), so a constant has the value a run would compute; where the
+//! machine would trap (a comparison of a NaN), there is no value.
 
 use super::model::{Func, TExpr, TExprKind, Value};
-use crate::syntax::ast::{Axis, BinaryOp, UnaryOp};
+use crate::ops::{self, Binary, Op};
+use crate::syntax::ast::{Axis, BinaryOp, Type, UnaryOp};
 
 /// Evaluates `e`, reading parameter values from `params`. `None` when `e` uses anything but
-/// constants and parameters, or a parameter it uses has no value.
+/// constants and parameters, a parameter it uses has no value, or its value is undefined where
+/// the machine would trap ([`undefined`] tells these apart).
 pub fn eval_const(e: &TExpr, params: &[Option<Value>]) -> Option<Value> {
     use Value::*;
     Some(match &e.kind {
@@ -19,16 +23,13 @@ pub fn eval_const(e: &TExpr, params: &[Option<Value>]) -> Option<Value> {
                 Axis::Y => v[1],
             })
         }
-        TExprKind::Unary(UnaryOp::Neg, a) => match eval_const(a, params)? {
-            Real(x) => Real(-x),
-            Vec2([x, y]) => Vec2([-x, -y]),
-            Bool(_) => return None,
-        },
-        TExprKind::Unary(UnaryOp::Not, a) => Bool(!boolean(a, params)?),
+        TExprKind::Unary(op, a) => unary(*op, eval_const(a, params)?)?,
         TExprKind::Binary(op, a, b) => binary(*op, a, b, params)?,
-        TExprKind::Within(a, b, tol) => {
-            Bool((real(a, params)? - real(b, params)?).abs() < real(tol, params)?)
-        }
+        TExprKind::Within(a, b, tol) => within(
+            eval_const(a, params)?,
+            eval_const(b, params)?,
+            eval_const(tol, params)?,
+        )?,
         TExprKind::Call(f, args) => {
             let vals: Option<Vec<Value>> = args.iter().map(|a| eval_const(a, params)).collect();
             call(*f, &vals?)?
@@ -41,6 +42,56 @@ pub fn eval_const(e: &TExpr, params: &[Option<Value>]) -> Option<Value> {
         | TExprKind::Dwell
         | TExprKind::Entry(_) => return None,
     })
+}
+
+/// What constant evaluation made of an expression.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Const {
+    /// A finite value.
+    Value(Value),
+    /// No finite value: NaN or infinite (`trap: false`), or the machine would trap computing it
+    /// (a comparison of a NaN or an infinity: `trap: true`).
+    Undefined { trap: bool },
+    /// It reads something that is not a constant, or a parameter that has no value.
+    NotConstant,
+}
+
+/// Evaluates a constant expression (parameters, `require`s, ranges, initial values) and says
+/// whether its value is defined.
+pub fn constant(e: &TExpr, params: &[Option<Value>]) -> Const {
+    if let Some(v) = eval_const(e, params) {
+        return if finite(v) {
+            Const::Value(v)
+        } else {
+            Const::Undefined { trap: false }
+        };
+    }
+    let mut known = true;
+    e.walk(&mut |x| match &x.kind {
+        TExprKind::Param(p) => known &= params.get(p.index()).copied().flatten().is_some(),
+        TExprKind::Input(_)
+        | TExprKind::Var(_)
+        | TExprKind::Let(_)
+        | TExprKind::Guard(_)
+        | TExprKind::Time
+        | TExprKind::Dwell
+        | TExprKind::Entry(_) => known = false,
+        _ => {}
+    });
+    if known {
+        Const::Undefined { trap: true }
+    } else {
+        Const::NotConstant
+    }
+}
+
+/// Whether every number of the value is finite.
+pub fn finite(v: Value) -> bool {
+    match v {
+        Value::Real(x) => x.is_finite(),
+        Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
+        Value::Bool(_) => true,
+    }
 }
 
 fn real(e: &TExpr, params: &[Option<Value>]) -> Option<f64> {
@@ -73,87 +124,41 @@ fn binary(op: BinaryOp, a: &TExpr, b: &TExpr, params: &[Option<Value>]) -> Optio
         _ => {}
     }
     let (x, y) = (eval_const(a, params)?, eval_const(b, params)?);
-    Some(match (op, x, y) {
-        (BinaryOp::Lt, Real(x), Real(y)) => Bool(x < y),
-        (BinaryOp::Le, Real(x), Real(y)) => Bool(x <= y),
-        (BinaryOp::Gt, Real(x), Real(y)) => Bool(x > y),
-        (BinaryOp::Ge, Real(x), Real(y)) => Bool(x >= y),
-        (BinaryOp::Eq, Real(x), Real(y)) => Bool(x == y),
-        (BinaryOp::Ne, Real(x), Real(y)) => Bool(x != y),
-        (BinaryOp::Add, Real(x), Real(y)) => Real(x + y),
-        (BinaryOp::Sub, Real(x), Real(y)) => Real(x - y),
-        (BinaryOp::Mul, Real(x), Real(y)) => Real(x * y),
-        (BinaryOp::Div, Real(x), Real(y)) => Real(x / y),
-        (BinaryOp::Pow, Real(x), Real(y)) => Real(x.powf(y)),
-        (BinaryOp::Add, Vec2(u), Vec2(v)) => Vec2([u[0] + v[0], u[1] + v[1]]),
-        (BinaryOp::Sub, Vec2(u), Vec2(v)) => Vec2([u[0] - v[0], u[1] - v[1]]),
-        (BinaryOp::Mul, Real(k), Vec2(v)) | (BinaryOp::Mul, Vec2(v), Real(k)) => {
-            Vec2([k * v[0], k * v[1]])
+    match ops::binary(op, x.ty(), y.ty())? {
+        Binary::Arith { kind, swap, ty } => {
+            let args = if swap { [y, x] } else { [x, y] };
+            Value::fold(|d, s| kind.make(d, s, &[]), &args, ty)
         }
-        (BinaryOp::Div, Vec2(v), Real(k)) => Vec2([v[0] / k, v[1] / k]),
-        _ => return None,
-    })
+        Binary::Compare(cmp) => Value::fold(
+            |d, s| Op::Compare(d, s[0], s[1], cmp, 0.0, 0),
+            &[x, y],
+            Type::Bool,
+        ),
+        Binary::Logic => None,
+    }
 }
 
-/// A built-in function on values (the semantics of LANGUAGE.md).
+fn unary(op: UnaryOp, x: Value) -> Option<Value> {
+    let make = ops::unary(op, x.ty());
+    let ty = if op == UnaryOp::Not {
+        Type::Bool
+    } else {
+        x.ty()
+    };
+    Value::fold(|d, s| make(d, s[0]), &[x], ty)
+}
+
+fn within(a: Value, b: Value, tol: Value) -> Option<Value> {
+    let make = |d, s: &[u32]| Op::Within(d, s[0], s[1], s[2], 0);
+    Value::fold(make, &[a, b, tol], Type::Bool)
+}
+
+/// A built-in function on values: its op (LANGUAGE.md, `docs/semantics.md`).
 pub fn call(f: Func, args: &[Value]) -> Option<Value> {
-    use Value::*;
-    let r = |i: usize| match args.get(i) {
-        Some(Real(x)) => Some(*x),
-        _ => None,
-    };
-    let v = |i: usize| match args.get(i) {
-        Some(Vec2(x)) => Some(*x),
-        _ => None,
-    };
-    Some(match f {
-        Func::Abs => Real(r(0)?.abs()),
-        Func::Sqrt => Real(r(0)?.sqrt()),
-        Func::Exp => Real(r(0)?.exp()),
-        Func::Ln => Real(r(0)?.ln()),
-        Func::Sin => Real(r(0)?.sin()),
-        Func::Cos => Real(r(0)?.cos()),
-        Func::Tan => Real(r(0)?.tan()),
-        Func::Atan2 => Real(r(0)?.atan2(r(1)?)),
-        Func::Min => Real(r(0)?.min(r(1)?)),
-        Func::Max => Real(r(0)?.max(r(1)?)),
-        Func::Clamp => Real(r(0)?.max(r(1)?).min(r(2)?)),
-        Func::Sign => {
-            let x = r(0)?;
-            Real(if x > 0.0 {
-                1.0
-            } else if x < 0.0 {
-                -1.0
-            } else {
-                0.0
-            })
-        }
-        Func::Norm => Real(v(0)?[0].hypot(v(0)?[1])),
-        Func::Dot => {
-            let (a, b) = (v(0)?, v(1)?);
-            Real(a[0] * b[0] + a[1] * b[1])
-        }
-        Func::Cross => {
-            let (a, b) = (v(0)?, v(1)?);
-            Real(a[0] * b[1] - a[1] * b[0])
-        }
-        Func::Dist => {
-            let (a, b) = (v(0)?, v(1)?);
-            Real((a[0] - b[0]).hypot(a[1] - b[1]))
-        }
-        Func::Unit => {
-            let a = v(0)?;
-            let n = a[0].hypot(a[1]);
-            Vec2([a[0] / n, a[1] / n])
-        }
-        Func::Angle => {
-            let a = v(0)?;
-            Real(a[1].atan2(a[0]))
-        }
-        Func::Rotate => {
-            let (a, th) = (v(0)?, r(1)?);
-            let (s, c) = th.sin_cos();
-            Vec2([c * a[0] - s * a[1], s * a[0] + c * a[1]])
-        }
-    })
+    let (params, ret) = f.signature();
+    let typed = args.len() == params.len() && args.iter().zip(params).all(|(a, t)| a.ty() == *t);
+    if !typed {
+        return None;
+    }
+    Value::fold(|d, s| f.kind().make(d, s, &[]), args, ret)
 }

@@ -53,6 +53,37 @@ impl Value {
             Value::Bool(_) => Type::Bool,
         }
     }
+
+    /// The value as the machine holds it: one slot (a boolean is 0 or 1), or two for a vec2.
+    pub fn slots(&self) -> ([f64; 2], usize) {
+        match *self {
+            Value::Real(x) => ([x, 0.0], 1),
+            Value::Bool(b) => ([crate::ops::boolean(b), 0.0], 1),
+            Value::Vec2(v) => (v, 2),
+        }
+    }
+
+    /// The value of type `ty` in the machine's slots.
+    pub fn from_slots(ty: Type, s: [f64; 2]) -> Value {
+        match ty {
+            Type::Real => Value::Real(s[0]),
+            Type::Bool => Value::Bool(crate::ops::truth(s[0])),
+            Type::Vec2 => Value::Vec2(s),
+        }
+    }
+
+    /// The op that `make` builds, run on the constants `args` as the machine runs it
+    /// (`ops::fold`), for a result of type `ty`: `None` where the machine would trap.
+    pub fn fold(
+        make: impl FnOnce(crate::ops::Slot, &[crate::ops::Slot]) -> crate::ops::Op,
+        args: &[Value],
+        ty: Type,
+    ) -> Option<Value> {
+        let slots: Vec<([f64; 2], usize)> = args.iter().map(Value::slots).collect();
+        let refs: Vec<&[f64]> = slots.iter().map(|(s, n)| &s[..*n]).collect();
+        let w = if ty == Type::Vec2 { 2 } else { 1 };
+        crate::ops::fold(make, &refs, w).map(|s| Value::from_slots(ty, s))
+    }
 }
 
 /// The ports of LANGUAGE.md.
@@ -313,102 +344,8 @@ impl Model {
     }
 }
 
-/// The built-in functions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Func {
-    Abs,
-    Sqrt,
-    Exp,
-    Ln,
-    Sin,
-    Cos,
-    Tan,
-    Atan2,
-    Min,
-    Max,
-    Clamp,
-    Sign,
-    Norm,
-    Dot,
-    Cross,
-    Dist,
-    Unit,
-    Angle,
-    Rotate,
-}
-
-impl Func {
-    pub const ALL: [Func; 19] = [
-        Func::Abs,
-        Func::Sqrt,
-        Func::Exp,
-        Func::Ln,
-        Func::Sin,
-        Func::Cos,
-        Func::Tan,
-        Func::Atan2,
-        Func::Min,
-        Func::Max,
-        Func::Clamp,
-        Func::Sign,
-        Func::Norm,
-        Func::Dot,
-        Func::Cross,
-        Func::Dist,
-        Func::Unit,
-        Func::Angle,
-        Func::Rotate,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Func::Abs => "abs",
-            Func::Sqrt => "sqrt",
-            Func::Exp => "exp",
-            Func::Ln => "ln",
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Atan2 => "atan2",
-            Func::Min => "min",
-            Func::Max => "max",
-            Func::Clamp => "clamp",
-            Func::Sign => "sign",
-            Func::Norm => "norm",
-            Func::Dot => "dot",
-            Func::Cross => "cross",
-            Func::Dist => "dist",
-            Func::Unit => "unit",
-            Func::Angle => "angle",
-            Func::Rotate => "rotate",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Func> {
-        Func::ALL.into_iter().find(|f| f.name() == name)
-    }
-
-    /// Argument types and result type.
-    pub fn signature(self) -> (&'static [Type], Type) {
-        use Type::*;
-        match self {
-            Func::Abs
-            | Func::Sqrt
-            | Func::Exp
-            | Func::Ln
-            | Func::Sin
-            | Func::Cos
-            | Func::Tan
-            | Func::Sign => (&[Real], Real),
-            Func::Atan2 | Func::Min | Func::Max => (&[Real, Real], Real),
-            Func::Clamp => (&[Real, Real, Real], Real),
-            Func::Norm | Func::Angle => (&[Vec2], Real),
-            Func::Dot | Func::Cross | Func::Dist => (&[Vec2, Vec2], Real),
-            Func::Unit => (&[Vec2], Vec2),
-            Func::Rotate => (&[Vec2, Real], Vec2),
-        }
-    }
-}
+/// The built-in functions: each an op of the table in `crate::ops`.
+pub use crate::ops::Func;
 
 /// A typed expression.
 #[derive(Debug, Clone, PartialEq)]
