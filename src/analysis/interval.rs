@@ -143,7 +143,10 @@ impl Interval {
     }
 
     pub fn add(self, o: Interval) -> Interval {
-        let nan = self.nan || o.nan;
+        // ∞ + (−∞) is NaN: possible when one operand reaches +∞ and the other −∞.
+        let opposite =
+            |a: Interval, b: Interval| a.hi == f64::INFINITY && b.lo == f64::NEG_INFINITY;
+        let nan = self.nan || o.nan || opposite(self, o) || opposite(o, self);
         let lo = self.lo + o.lo;
         let hi = self.hi + o.hi;
         if lo.is_nan() || hi.is_nan() {
@@ -165,7 +168,12 @@ impl Interval {
     }
 
     pub fn mul(self, o: Interval) -> Interval {
-        let nan = self.nan || o.nan;
+        // 0 · ∞ is NaN: possible when one operand contains 0 and the other reaches ±∞.
+        let unbounded = |a: Interval| a.lo == f64::NEG_INFINITY || a.hi == f64::INFINITY;
+        let nan = self.nan
+            || o.nan
+            || (self.contains(0.0) && unbounded(o))
+            || (o.contains(0.0) && unbounded(self));
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         let mut undefined = false;
@@ -309,7 +317,11 @@ impl Interval {
     fn periodic(self, f: fn(f64) -> f64, peak_at: f64) -> Interval {
         use std::f64::consts::{PI, TAU};
         let full = Interval::new(-1.0, 1.0).with_nan(self.nan);
-        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= TAU {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            // sin(±∞) and cos(±∞) are NaN.
+            return full.with_nan(true);
+        }
+        if self.width() >= TAU {
             return full;
         }
         let (a, b) = (f(self.lo), f(self.hi));
@@ -339,7 +351,10 @@ impl Interval {
 
     pub fn tan(self) -> Interval {
         use std::f64::consts::{FRAC_PI_2, PI};
-        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= PI {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return Interval::ENTIRE.with_nan(true); // tan(±∞) is NaN
+        }
+        if self.width() >= PI {
             return Interval::ENTIRE.with_nan(self.nan);
         }
         // A pole at π/2 + kπ inside (with slack) makes the range unbounded.
@@ -418,7 +433,8 @@ impl Interval {
     }
 
     /// self^e. A point integer exponent is exact (even powers of an interval around 0 start at
-    /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative.
+    /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative (where the values
+    /// that are defined, ±|self|^e, are enclosed too).
     pub fn pow(self, e: Interval) -> Interval {
         if e.lo == e.hi && e.lo.fract() == 0.0 && e.lo.abs() <= 64.0 {
             let n = e.lo as i32;
@@ -426,7 +442,7 @@ impl Interval {
                 return Interval::point(1.0).with_nan(self.nan || e.nan);
             }
             if n == 2 {
-                return self.sqr();
+                return self.sqr().with_nan(e.nan);
             }
             let base = if n < 0 { self.recip() } else { self };
             let m = n.unsigned_abs();
@@ -447,18 +463,24 @@ impl Interval {
         let nan = self.nan || e.nan || self.lo < 0.0;
         let pos = Interval::new(self.lo.max(0.0), self.hi.max(0.0));
         let r = e.mul(pos.ln()).exp();
-        if self.lo < 0.0 && e.lo.ceil() <= e.hi {
-            // A negative base has a real power at an integer exponent: ±|x|^e.
+        if self.lo < 0.0 {
+            // A negative base has a real power ±|x|^e at an integer exponent, and at −∞ (IEEE
+            // `pow(−∞, y)` is 0 or ±∞ for every y); elsewhere it is NaN.
             let m = e.mul(self.abs().ln()).exp();
             return r.hull(m).hull(m.neg()).with_nan(true);
         }
         r.with_nan(nan)
     }
 
-    /// hypot(x, y) = sqrt(x² + y²). The sum of squares is never negative: its lower bound,
-    /// rounded down from 0 by `add`, is clamped back to 0 (else sqrt would flag a NaN).
+    /// hypot(x, y) = sqrt(x² + y²), as the machine computes it (`f64::hypot`, no overflow in
+    /// the squares). It is nondecreasing in |x| and |y|, so its values at the corners of
+    /// (|x|, |y|) bound it, widened for the library's rounding; never negative, and not NaN
+    /// unless an operand may be.
     pub fn hypot(self, o: Interval) -> Interval {
-        self.sqr().add(o.sqr()).clamp_lo(0.0).sqrt()
+        let (a, b) = (self.abs(), o.abs());
+        let lo = f64::hypot(a.lo, b.lo);
+        let hi = f64::hypot(a.hi, b.hi);
+        Interval::widen(lo, hi, LIB_ULPS, self.nan || o.nan).clamp_lo(0.0)
     }
 }
 
@@ -640,8 +662,10 @@ mod tests {
         // not be stepped by 1.
         for x in [1e20, -3e19, 1e300, f64::MAX, 4.5e15] {
             for i in [Interval::point(x), Interval::new(x, x + x.abs() * 1e-15)] {
-                assert_eq!(i.sin(), Interval::new(-1.0, 1.0), "{i:?}");
-                assert_eq!(i.cos(), Interval::new(-1.0, 1.0), "{i:?}");
+                // (MAX + a little is ∞, whose sine is NaN.)
+                let full = Interval::new(-1.0, 1.0).with_nan(i.hi == f64::INFINITY);
+                assert_eq!(i.sin(), full, "{i:?}");
+                assert_eq!(i.cos(), full, "{i:?}");
             }
         }
         let wide = Interval::new(-1e300, 1e300);
@@ -650,6 +674,38 @@ mod tests {
         // A moderate argument is still narrow: sin(1000) = 0.8269904807.
         let s = Interval::point(1000.0).sin();
         assert!(s.contains(1000f64.sin()) && s.width() < 1e-12, "{s:?}");
+    }
+
+    #[test]
+    fn the_edges_of_f64_are_enclosed_as_the_machine_computes_them() {
+        use crate::ops::Domain;
+        let inf = f64::INFINITY;
+        // hypot does not overflow in the squares.
+        let h = Interval::point(-1e300).hypot(Interval::point(3.0));
+        assert!(h.contains(Domain::hypot(-1e300, 3.0)) && !h.nan, "{h:?}");
+        // sin, cos and tan of ±∞ are NaN.
+        for i in [Interval::point(-inf), Interval::new(0.0, inf)] {
+            assert!(i.sin().nan && i.cos().nan && i.tan().nan, "{i:?}");
+        }
+        // ∞ − ∞ and 0 · ∞ are NaN.
+        assert!(Interval::new(0.0, inf).sub(Interval::point(inf)).nan);
+        assert!(Interval::new(-1.0, 1.0).mul(Interval::point(inf)).nan);
+        // pow(−∞, y) and (−2)^3 are defined, and enclosed beside the NaN of other negatives.
+        let p = Interval::point(-inf).pow(Interval::point(-1e-300));
+        assert!(p.contains(Domain::pow(-inf, -1e-300)) && p.nan, "{p:?}");
+        let p = Interval::new(-2.0, -1.0).pow(Interval::new(2.5, 3.5));
+        assert!(p.contains(-8.0) && p.nan, "{p:?}");
+        // An undefined exponent stays undefined, also for x².
+        let nan_two = Interval::point(2.0).with_nan(true);
+        assert!(Interval::point(3.0).pow(nan_two).nan);
+        // clamp: undefined where lo may exceed hi, and bounded by its corners.
+        let c = Interval::new(0.0, 10.0).clamp(Interval::point(2.0), Interval::new(1.0, 3.0));
+        assert!(
+            c.nan && c.contains(2.0) && c.contains(3.0) && !c.contains(3.5),
+            "{c:?}"
+        );
+        let c = Interval::new(0.0, 10.0).clamp(Interval::point(1.0), Interval::point(3.0));
+        assert!(!c.nan && c.lo == 1.0 && c.hi == 3.0, "{c:?}");
     }
 
     #[test]

@@ -1172,7 +1172,10 @@ impl<'a> Checker<'a> {
                     Diagnostic::error(
                         "undefined-value",
                         r.cond.span,
-                        "this requirement has no value: it compares a NaN or an infinity",
+                        format!(
+                            "the requirement \"{}\" has no value: it compares a NaN or an infinity",
+                            r.message
+                        ),
                     )
                     .with_label(undefined_label(trap)),
                 );

@@ -488,7 +488,7 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("non-Zeno certificate"));
 }
 
-mod fuzz {
+pub(crate) mod fuzz {
     //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
     //! its budget, without a panic.
     use super::*;
@@ -536,7 +536,7 @@ mod fuzz {
         })
     }
 
-    fn automaton() -> impl Strategy<Value = String> {
+    pub(crate) fn automaton() -> impl Strategy<Value = String> {
         let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..5);
         let edge = (
             0usize..4,

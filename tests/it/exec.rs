@@ -195,6 +195,22 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
 }
 
 #[test]
+fn clamp_with_lo_above_hi_is_undefined_at_run_time_as_in_sema() {
+    // Once clamp(5, 3, 1) was 1 as a parameter and 3 here (docs/semantics.md: it is NaN).
+    let model = model_of(
+        "automaton clamped\nvar b: real = 0\nbehaviour a { der b = clamp(5 + 0 * b, 3, 1) }\ninitial a\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e) = &summary.end else {
+        panic!("expected an error, got {:?}", summary.end)
+    };
+    assert!(matches!(e, ExecError::NonFinite { .. }), "{e:?}");
+    assert!(e.message(&model).contains("der b"), "{}", e.message(&model));
+    assert_eq!(e.t_s(), 0.0);
+}
+
+#[test]
 fn max_jumps_stops_an_instantaneous_cycle_and_names_it() {
     let model = model_of(
         "automaton ping\nvar x: real = 0\nbehaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when x > 0.5\nb -> a when x > 0.5\n",

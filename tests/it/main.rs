@@ -3,6 +3,7 @@ mod check;
 mod cli;
 mod exec;
 mod front;
+mod ops;
 mod robot;
 mod run;
 mod world;

@@ -8,10 +8,13 @@ var x: real = ln(0)
 var p: vec2 = [1, 1 / zero]
 var q: real = bad
 var y: real = 2 * zero
+// A range bound that is not a finite number.
+var r: real = 0 in [ln(-1), 1]
 behaviour m {
     der x = 1
     der p = [0, 0]
     der q = 0
     der y = 0
+    der r = 0
 }
 initial m
