@@ -803,7 +803,7 @@ impl<'c, 'm> Prog<'c, 'm> {
             }
             TExprKind::Unary(op, a) => {
                 let v = self.lower(a);
-                let make = ops::unary(*op, a.ty);
+                let make = ops::unary(*op, a.ty).expect("sema types every operator");
                 self.emit(&[v], e.ty, |d, s| make(d, s[0]))
             }
             TExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),

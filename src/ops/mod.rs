@@ -751,12 +751,14 @@ pub fn binary(op: BinaryOp, l: Type, r: Type) -> Option<Binary> {
     }
 }
 
-/// The op of a unary operator on an operand of type `ty` (`d`, then the operand's slot).
-pub fn unary(op: UnaryOp, ty: Type) -> fn(Slot, Slot) -> Op {
+/// The op of a unary operator on an operand of type `ty` (`d`, then the operand's slot; the
+/// result has the operand's type); `None` when it does not apply.
+pub fn unary(op: UnaryOp, ty: Type) -> Option<fn(Slot, Slot) -> Op> {
     match (op, ty) {
-        (UnaryOp::Neg, Type::Vec2) => Op::Neg2,
-        (UnaryOp::Neg, _) => Op::Neg,
-        (UnaryOp::Not, _) => Op::Not,
+        (UnaryOp::Neg, Type::Vec2) => Some(Op::Neg2),
+        (UnaryOp::Neg, Type::Real) => Some(Op::Neg),
+        (UnaryOp::Not, Type::Bool) => Some(Op::Not),
+        _ => None,
     }
 }
 

@@ -1299,11 +1299,7 @@ impl<'a> Checker<'a> {
             }
             ExprKind::Unary { op, operand } => {
                 let a = self.expr(operand, ctx)?;
-                let ok = match op {
-                    UnaryOp::Neg => a.ty != Type::Bool,
-                    UnaryOp::Not => a.ty == Type::Bool,
-                };
-                if !ok {
+                if crate::ops::unary(*op, a.ty).is_none() {
                     let (sym, wants) = match op {
                         UnaryOp::Neg => ("-", "a `real` or a `vec2`"),
                         UnaryOp::Not => ("not", "a `bool`"),
@@ -1384,29 +1380,7 @@ impl<'a> Checker<'a> {
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {
         use Type::*;
-        let ty = match (op, a.ty, b.ty) {
-            (BinaryOp::And | BinaryOp::Or, Bool, Bool) => Some(Bool),
-            (
-                BinaryOp::Lt
-                | BinaryOp::Le
-                | BinaryOp::Gt
-                | BinaryOp::Ge
-                | BinaryOp::Eq
-                | BinaryOp::Ne,
-                Real,
-                Real,
-            ) => Some(Bool),
-            (
-                BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div | BinaryOp::Pow,
-                Real,
-                Real,
-            ) => Some(Real),
-            (BinaryOp::Add | BinaryOp::Sub, Vec2, Vec2) => Some(Vec2),
-            (BinaryOp::Mul, Real, Vec2)
-            | (BinaryOp::Mul, Vec2, Real)
-            | (BinaryOp::Div, Vec2, Real) => Some(Vec2),
-            _ => None,
-        };
+        let ty = crate::ops::binary(op, a.ty, b.ty).map(|b| b.ty());
         if ty.is_none() {
             let mut d = Diagnostic::error(
                 "type",

@@ -139,13 +139,8 @@ fn binary(op: BinaryOp, a: &TExpr, b: &TExpr, params: &[Option<Value>]) -> Optio
 }
 
 fn unary(op: UnaryOp, x: Value) -> Option<Value> {
-    let make = ops::unary(op, x.ty());
-    let ty = if op == UnaryOp::Not {
-        Type::Bool
-    } else {
-        x.ty()
-    };
-    Value::fold(|d, s| make(d, s[0]), &[x], ty)
+    let make = ops::unary(op, x.ty())?;
+    Value::fold(|d, s| make(d, s[0]), &[x], x.ty())
 }
 
 fn within(a: Value, b: Value, tol: Value) -> Option<Value> {

@@ -79,10 +79,13 @@ impl Value {
         args: &[Value],
         ty: Type,
     ) -> Option<Value> {
-        let slots: Vec<([f64; 2], usize)> = args.iter().map(Value::slots).collect();
-        let refs: Vec<&[f64]> = slots.iter().map(|(s, n)| &s[..*n]).collect();
+        let mut slots = [([0.0; 2], 0); 3];
+        for (s, a) in slots.iter_mut().zip(args) {
+            *s = a.slots();
+        }
+        let refs = slots.each_ref().map(|(s, n)| &s[..*n]);
         let w = if ty == Type::Vec2 { 2 } else { 1 };
-        crate::ops::fold(make, &refs, w).map(|s| Value::from_slots(ty, s))
+        crate::ops::fold(make, &refs[..args.len()], w).map(|s| Value::from_slots(ty, s))
     }
 }
 
