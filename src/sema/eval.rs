@@ -66,17 +66,15 @@ pub fn constant(e: &TExpr, params: &[Option<Value>]) -> Const {
             Const::Undefined { trap: false }
         };
     }
+    // Constant: every leaf is a number or a parameter with a value (no input, variable, `t`,
+    // `dwell`, `entry` or definition).
     let mut known = true;
     e.walk(&mut |x| match &x.kind {
         TExprKind::Param(p) => known &= params.get(p.index()).copied().flatten().is_some(),
-        TExprKind::Input(_)
-        | TExprKind::Var(_)
-        | TExprKind::Let(_)
-        | TExprKind::Guard(_)
-        | TExprKind::Time
-        | TExprKind::Dwell
-        | TExprKind::Entry(_) => known = false,
-        _ => {}
+        TExprKind::Const(_) | TExprKind::Vec2(..) | TExprKind::Field(..) => {}
+        TExprKind::Unary(..) | TExprKind::Binary(..) | TExprKind::Within(..) => {}
+        TExprKind::Call(..) => {}
+        _ => known = false,
     });
     if known {
         Const::Undefined { trap: true }
