@@ -4,12 +4,12 @@
 //! interpreter encloses them at random points of a box; and a constant expression has, in `sema`,
 //! the value the machine computes for it at run time (or is undefined where the machine traps).
 
-use hexa::analysis::interp::{self, Cmp as Test, Dual, Hooks, Plain};
+use hexa::analysis::interp::{self, Dual, Hooks, Plain};
 use hexa::analysis::interval::{Interval, Tri};
 use hexa::analysis::space::Rng;
 use hexa::ir::vm::{self, Cmp, Op};
 use hexa::ir::{compile, Code, CompileOptions, Compiled};
-use hexa::ops::Class;
+use hexa::ops::{Class, Test};
 use hexa::sema::model::{Model, Value};
 use proptest::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -244,6 +244,22 @@ fn agree_everywhere(src: &str, what: &str, points: usize, seed: u64) -> Result<u
         return Ok(0);
     };
     let c = compile(&model, CompileOptions::default());
+    // Initial values are constants: sema's value is the one the machine starts from.
+    let params: Vec<Option<Value>> = model.params.iter().map(|p| Some(p.value)).collect();
+    let mut start = c.frame();
+    if c.var_init.run(&mut start).is_ok() {
+        for (v, &slot) in model.vars.iter().zip(&c.layout.var) {
+            let konst = hexa::sema::eval::eval_const(&v.init, &params);
+            let (k, n) = konst.map_or(([f64::NAN; 2], 0), |k| k.slots());
+            let at = &start[slot as usize..slot as usize + n];
+            if n == 0 || !k[..n].iter().zip(at).all(|(a, b)| same(*a, *b)) {
+                return Err(format!(
+                    "{what}: `{}` starts at {at:?}, sema says {konst:?}",
+                    v.name
+                ));
+            }
+        }
+    }
     let mut rng = Rng::new(seed);
     let progs = programs(&c);
     for (name, code) in &progs {
