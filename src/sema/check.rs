@@ -4,8 +4,8 @@
 
 use super::eval::{constant, Const};
 use super::model::*;
-use super::{Override, MALFORMED_CODES};
-use crate::diag::Diagnostic;
+use super::{Checked, Override, OverrideError, OverrideErrorKind};
+use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -52,6 +52,7 @@ const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
 pub(super) struct Checker<'a> {
     file: &'a ast::File,
     overrides: &'a [Override],
+    override_errors: Vec<OverrideError>,
     diags: Vec<Diagnostic>,
     scope: HashMap<&'a str, (Decl, Span)>,
 
@@ -88,6 +89,7 @@ impl<'a> Checker<'a> {
         Checker {
             file,
             overrides,
+            override_errors: Vec::new(),
             diags: Vec::new(),
             scope: HashMap::new(),
             params: Vec::new(),
@@ -113,7 +115,7 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
-    pub(super) fn run(mut self) -> (Option<Model>, Vec<Diagnostic>) {
+    pub(super) fn run(mut self) -> Checked {
         self.declare();
         let params = self.check_params();
         let (lets, guards) = self.check_definitions();
@@ -126,10 +128,11 @@ impl<'a> Checker<'a> {
         let requires = self.check_requires();
         self.report_unused();
 
-        let malformed = self
-            .diags
-            .iter()
-            .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+        let malformed = !self.override_errors.is_empty()
+            || self
+                .diags
+                .iter()
+                .any(|d| d.is_error() && d.code.is_malformed());
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -148,7 +151,11 @@ impl<'a> Checker<'a> {
             }),
             _ => None,
         };
-        (model, self.diags)
+        Checked {
+            model,
+            diagnostics: self.diags,
+            override_errors: self.override_errors,
+        }
     }
 
     // ---- declarations ---------------------------------------------------------------------------
@@ -170,7 +177,7 @@ impl<'a> Checker<'a> {
             {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is a built-in name", name.name),
                     )
@@ -181,7 +188,7 @@ impl<'a> Checker<'a> {
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is declared twice", name.name),
                     )
@@ -355,7 +362,7 @@ impl<'a> Checker<'a> {
                 .collect();
             path.push(format!("`{first_name}`"));
             let mut d = Diagnostic::error(
-                "cycle",
+                Code::Cycle,
                 first_span,
                 format!("`{first_name}` is defined in terms of itself"),
             )
@@ -401,7 +408,7 @@ impl<'a> Checker<'a> {
                 if ann.ty != te.ty {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             p.value.span,
                             format!(
                                 "the parameter `{}` is declared `{}` but its value is `{}`",
@@ -414,24 +421,20 @@ impl<'a> Checker<'a> {
                 }
             }
             self.param_ty[i] = Some(te.ty);
-            // A `--set` replaces the value (the last one given wins).
-            if let Some(o) = overrides.iter().rev().find(|o| o.name == p.name.name) {
+            // An override replaces the value (the last one given wins).
+            let given = overrides.iter().rposition(|o| o.name == p.name.name);
+            if let Some(index) = given {
+                let o = &overrides[index];
                 if o.value.ty() == te.ty {
                     self.param_val[i] = Some(o.value);
                 } else {
-                    self.error(
-                        Diagnostic::error(
-                            "override",
-                            p.name.span,
-                            format!(
-                                "`--set {o}` gives a `{}`, but `{}` is a `{}` parameter",
-                                o.value.ty(),
-                                o.name,
-                                te.ty
-                            ),
-                        )
-                        .with_label("this parameter"),
-                    );
+                    self.override_errors.push(OverrideError {
+                        index,
+                        kind: OverrideErrorKind::WrongType {
+                            expected: te.ty,
+                            declared: p.name.span,
+                        },
+                    });
                 }
                 continue;
             }
@@ -439,7 +442,7 @@ impl<'a> Checker<'a> {
                 Const::Value(v) => self.param_val[i] = Some(v),
                 Const::Undefined { trap } => self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
@@ -448,29 +451,17 @@ impl<'a> Checker<'a> {
                 Const::NotConstant => {}
             }
         }
-        // `--set` names that are no parameter.
-        for o in overrides {
-            let other = match self.scope.get(o.name.as_str()).copied() {
+        // Overrides of names that are no parameter.
+        for (index, o) in overrides.iter().enumerate() {
+            let kind = match self.scope.get(o.name.as_str()).copied() {
                 Some((Decl::Param(_), _)) => continue,
-                other => other,
-            };
-            let mut d = Diagnostic::error(
-                "override",
-                other.map_or(self.file.name.span, |(_, s)| s),
-                match other {
-                    Some((d, _)) => {
-                        format!("`--set {o}`: `{}` is {}, not a parameter", o.name, d.what())
-                    }
-                    None => format!("`--set {o}`: this automaton has no parameter `{}`", o.name),
+                Some((d, declared)) => OverrideErrorKind::NotAParameter {
+                    what: d.what(),
+                    declared,
                 },
-            );
-            let names: Vec<&str> = self.params.iter().map(|p| p.name.name.as_str()).collect();
-            if let Some(s) = closest(&o.name, names.iter().copied()) {
-                d = d.with_help(format!("did you mean `{s}`?"));
-            } else if !names.is_empty() {
-                d = d.with_note(format!("its parameters: {}", names.join(", ")));
-            }
-            self.error(d);
+                None => OverrideErrorKind::Unknown,
+            };
+            self.override_errors.push(OverrideError { index, kind });
         }
         self.params
             .iter()
@@ -550,7 +541,7 @@ impl<'a> Checker<'a> {
                 if value.ty != Type::Bool {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             g.value.span,
                             format!(
                                 "the guard `{}` must be a `bool`, but it is a `{}`",
@@ -600,7 +591,7 @@ impl<'a> Checker<'a> {
                 .filter(|p| p.direction() == dir)
                 .map(|p| p.name());
             let mut d = Diagnostic::error(
-                "unknown-name",
+                Code::UnknownName,
                 port.span,
                 format!("there is no port `{}`", port.path),
             );
@@ -626,7 +617,7 @@ impl<'a> Checker<'a> {
             };
             self.error(
                 Diagnostic::error(
-                    "port",
+                    Code::Port,
                     port.span,
                     format!("`{}` is {is}; it cannot be bound by {want}", p.name()),
                 )
@@ -637,7 +628,7 @@ impl<'a> Checker<'a> {
         if p.ty() != ty.ty {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     ty.span,
                     format!(
                         "the port `{}` carries a `{}`, not a `{}`",
@@ -660,7 +651,7 @@ impl<'a> Checker<'a> {
             if lo_v > hi_v {
                 this.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         lo.span.to(hi.span),
                         format!("this range is empty: {lo_v} > {hi_v}"),
                     )
@@ -687,7 +678,7 @@ impl<'a> Checker<'a> {
             (ast::RangeSpec::Vec2 { span, .. }, Type::Real) => {
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         *span,
                         "a `real` takes one range `[lo, hi]`, not two",
                     )
@@ -696,7 +687,11 @@ impl<'a> Checker<'a> {
                 None
             }
             (r, Type::Bool) => {
-                self.error(Diagnostic::error("type", r.span(), "a `bool` has no range"));
+                self.error(Diagnostic::error(
+                    Code::Type,
+                    r.span(),
+                    "a `bool` has no range",
+                ));
                 None
             }
         }
@@ -706,7 +701,7 @@ impl<'a> Checker<'a> {
         let te = self.expr(e, Ctx::Const)?;
         if te.ty != Type::Real {
             self.error(Diagnostic::error(
-                "type",
+                Code::Type,
                 e.span,
                 format!("a range bound must be a `real`, but this is a `{}`", te.ty),
             ));
@@ -717,7 +712,7 @@ impl<'a> Checker<'a> {
             Const::Undefined { trap } => {
                 self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         e.span,
                         "a range bound is not a finite number",
                     )
@@ -758,7 +753,7 @@ impl<'a> Checker<'a> {
                     if let Some(prev) = bound.insert(p, x.port.span) {
                         self.error(
                             Diagnostic::error(
-                                "duplicate",
+                                Code::Duplicate,
                                 x.port.span,
                                 format!("two outputs write the port `{}`", p.name()),
                             )
@@ -799,7 +794,7 @@ impl<'a> Checker<'a> {
                 {
                     self.error(
                         Diagnostic::error(
-                            "undefined-value",
+                            Code::UndefinedValue,
                             x.init.span,
                             format!(
                                 "the initial value of `{}` is not a finite number",
@@ -833,7 +828,7 @@ impl<'a> Checker<'a> {
         }
         self.error(
             Diagnostic::error(
-                "type",
+                Code::Type,
                 te.span,
                 format!("{} must be a `{want}`, but this is a `{}`", what(), te.ty),
             )
@@ -852,7 +847,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!(
                             "`{how}` applies only to variables, but `{}` is {}",
@@ -889,7 +884,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = der_seen.insert(id, *span) {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!(
                                         "`der {}` is given twice in `{}`",
@@ -904,7 +899,7 @@ impl<'a> Checker<'a> {
                         if vty == Type::Bool {
                             self.error(
                                 Diagnostic::error(
-                                    "type",
+                                    Code::Type,
                                     var.span,
                                     format!(
                                         "`{}` is a `bool` variable; it has no derivative",
@@ -936,7 +931,7 @@ impl<'a> Checker<'a> {
                             Some((Decl::Output(i), _)) => i,
                             Some((d, decl_span)) => {
                                 let mut diag = Diagnostic::error(
-                                    "context",
+                                    Code::Context,
                                     output.span,
                                     format!(
                                         "only outputs are set in a behaviour, but `{}` is {}",
@@ -959,7 +954,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = set_seen[id] {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!("`{}` is set twice in `{}`", output.name, b.name.name),
                                 )
@@ -995,7 +990,7 @@ impl<'a> Checker<'a> {
                 if v.is_none() && set_seen[i].is_none() && self.outputs[i].default.is_none() {
                     self.error(
                         Diagnostic::error(
-                            "missing-output",
+                            Code::MissingOutput,
                             b.name.span,
                             format!("the behaviour `{}` sets no value for the output `{}`", b.name.name, o.name),
                         )
@@ -1028,7 +1023,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!("`{}` is {}, not a behaviour", name.name, d.what()),
                     )
@@ -1053,7 +1048,7 @@ impl<'a> Checker<'a> {
             if let Some(prev) = seen.insert(id, a.span) {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         a.span,
                         format!("`{}` is assigned twice", a.var.name),
                     )
@@ -1066,7 +1061,7 @@ impl<'a> Checker<'a> {
             if ctx == Ctx::Initial && self.takes_entry(&te) {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         a.value.span,
                         "this value takes an `entry(...)`, which has no meaning in `initial`",
                     )
@@ -1100,7 +1095,7 @@ impl<'a> Checker<'a> {
             .collect();
         let Some(first) = initials.first() else {
             let mut d = Diagnostic::error(
-                "missing-initial",
+                Code::MissingInitial,
                 file.name.span,
                 format!(
                     "the automaton `{}` has no `initial` behaviour",
@@ -1116,7 +1111,7 @@ impl<'a> Checker<'a> {
         };
         for extra in &initials[1..] {
             self.error(
-                Diagnostic::error("duplicate", extra.span, "a second `initial`")
+                Diagnostic::error(Code::Duplicate, extra.span, "a second `initial`")
                     .with_secondary(first.span, "the first `initial`")
                     .with_note("an automaton starts in exactly one behaviour"),
             );
@@ -1170,7 +1165,7 @@ impl<'a> Checker<'a> {
             if let Const::Undefined { trap } = value {
                 self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         r.cond.span,
                         format!(
                             "the requirement \"{}\" has no value: it compares a NaN or an infinity",
@@ -1181,7 +1176,7 @@ impl<'a> Checker<'a> {
                 );
             }
             if let Const::Value(Value::Bool(false)) = value {
-                let mut d = Diagnostic::error("require", r.cond.span, r.message.clone())
+                let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
                 te.walk(&mut |x| {
@@ -1235,10 +1230,14 @@ impl<'a> Checker<'a> {
         found.sort_by_key(|f| f.0);
         for (span, kind, name) in found {
             self.error(
-                Diagnostic::warning("unused", span, format!("the {kind} `{name}` is never used"))
-                    .with_help(format!(
-                        "remove it, or start its name with `_` to keep it: `_{name}`"
-                    )),
+                Diagnostic::warning(
+                    Code::Unused,
+                    span,
+                    format!("the {kind} `{name}` is never used"),
+                )
+                .with_help(format!(
+                    "remove it, or start its name with `_` to keep it: `_{name}`"
+                )),
             );
         }
     }
@@ -1252,7 +1251,7 @@ impl<'a> Checker<'a> {
         } else {
             format!("there is no {what} named `{}`", name.name)
         };
-        let mut d = Diagnostic::error("unknown-name", name.span, message);
+        let mut d = Diagnostic::error(Code::UnknownName, name.span, message);
         if self.suggestions_left == 0 {
             self.error(d);
             return;
@@ -1285,7 +1284,7 @@ impl<'a> Checker<'a> {
                 let b = self.expr(base, ctx)?;
                 if b.ty != Type::Vec2 {
                     self.error(Diagnostic::error(
-                        "type",
+                        Code::Type,
                         span,
                         format!(
                             "`.{}` applies to a `vec2`, but this is a `{}`",
@@ -1306,7 +1305,7 @@ impl<'a> Checker<'a> {
                     };
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             span,
                             format!("`{sym}` applies to {wants}, but this is a `{}`", a.ty),
                         )
@@ -1325,7 +1324,7 @@ impl<'a> Checker<'a> {
                 if matches!(op, BinaryOp::Eq | BinaryOp::Ne) && ctx != Ctx::Const {
                     self.error(
                         Diagnostic::warning(
-                            "exact-equality",
+                            Code::ExactEquality,
                             span,
                             format!(
                                 "exact `{}` between reals never holds reliably in a sampled run",
@@ -1352,7 +1351,7 @@ impl<'a> Checker<'a> {
                         ok = false;
                         self.error(
                             Diagnostic::error(
-                                "type",
+                                Code::Type,
                                 x.span,
                                 format!(
                                     "`A == B within D` compares reals, but this is a `{}`",
@@ -1383,7 +1382,7 @@ impl<'a> Checker<'a> {
         let ty = crate::ops::binary(op, a.ty, b.ty).map(|b| b.ty());
         if ty.is_none() {
             let mut d = Diagnostic::error(
-                "type",
+                Code::Type,
                 span,
                 format!(
                     "`{}` does not apply to a `{}` and a `{}`",
@@ -1426,7 +1425,7 @@ impl<'a> Checker<'a> {
             "t" | "dwell" => {
                 if ctx == Ctx::Const {
                     self.error(
-                        Diagnostic::error("context", span, format!("`{}` has no value here", i.name))
+                        Diagnostic::error(Code::Context, span, format!("`{}` has no value here", i.name))
                             .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
                     );
                     return None;
@@ -1440,7 +1439,7 @@ impl<'a> Checker<'a> {
             }
             "entry" => {
                 self.error(Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     "`entry` takes an expression: `entry(EXPR)`",
                 ));
@@ -1451,7 +1450,7 @@ impl<'a> Checker<'a> {
         let Some((decl, decl_span)) = self.scope.get(i.name.as_str()).copied() else {
             if Func::from_name(&i.name).is_some() {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!("`{}` is a function; call it: `{}(...)`", i.name, i.name),
                 ));
@@ -1463,7 +1462,7 @@ impl<'a> Checker<'a> {
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
             self.error(
                 Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
                 )
@@ -1490,7 +1489,7 @@ impl<'a> Checker<'a> {
             Decl::Output(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is an output; outputs are written, not read", i.name),
                     )
@@ -1502,7 +1501,7 @@ impl<'a> Checker<'a> {
             Decl::Behaviour(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is a behaviour, not a value", i.name),
                     )
@@ -1527,14 +1526,14 @@ impl<'a> Checker<'a> {
             };
             if let Some(why) = why {
                 self.error(
-                    Diagnostic::error("context", func.span, "`entry(...)` has no meaning here")
+                    Diagnostic::error(Code::Context, func.span, "`entry(...)` has no meaning here")
                         .with_note(why),
                 );
                 return None;
             }
             if args.len() != 1 {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`entry` takes 1 argument but {} {} given",
@@ -1563,13 +1562,13 @@ impl<'a> Checker<'a> {
             }
             match self.scope.get(func.name.as_str()).copied() {
                 Some((d, _)) => self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     func.span,
                     format!("`{}` is {}, not a function", func.name, d.what()),
                 )),
                 None => {
                     let mut d = Diagnostic::error(
-                        "unknown-name",
+                        Code::UnknownName,
                         func.span,
                         format!("there is no function named `{}`", func.name),
                     );
@@ -1587,7 +1586,7 @@ impl<'a> Checker<'a> {
         if args.len() != params.len() {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`{}` takes {} argument{} but {} {} given",
@@ -1613,7 +1612,7 @@ impl<'a> Checker<'a> {
                 ok = false;
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         te.span,
                         format!(
                             "argument {} of `{}` must be a `{want}`, but this is a `{}`",

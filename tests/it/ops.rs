@@ -521,7 +521,7 @@ fn ops_seen_cases_agree_between_sema_and_the_machine() {
             loaded
                 .diagnostics
                 .iter()
-                .any(|d| d.code == "undefined-value" && d.is_error()),
+                .any(|d| d.code == hexa::diag::Code::UndefinedValue && d.is_error()),
             "`{e}`: {:#?}",
             loaded.diagnostics
         );
