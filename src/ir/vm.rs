@@ -4,7 +4,6 @@
 //! the loop. An op reads and writes slots by index; the compiler guarantees every index is inside
 //! the frame, so a run does no allocation and no name look-up.
 
-use crate::ops::Next;
 pub use crate::ops::{Cmp, Op, Slot, Trap};
 
 /// Runs `code` on `frame`. Returns a trap when a checked value is NaN or infinite.
@@ -16,10 +15,7 @@ pub fn run(code: &[Op], frame: &mut [f64]) -> Result<(), Trap> {
 pub fn run_from(code: &[Op], start: usize, frame: &mut [f64]) -> Result<(), Trap> {
     let mut pc = start;
     while pc < code.len() {
-        match code[pc].exec(frame)? {
-            Next::Step => pc += 1,
-            Next::Jump(to) => pc = to as usize,
-        }
+        code[pc].exec(frame, &mut pc)?;
     }
     Ok(())
 }

@@ -31,15 +31,6 @@ pub struct Trap {
     pub site: Site,
 }
 
-/// What the machine does after an op.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Next {
-    /// The next op.
-    Step,
-    /// The op at this index.
-    Jump(u32),
-}
-
 /// What an op is, for the compiler's scheduling and the checker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Class {
@@ -519,11 +510,11 @@ macro_rules! define_ops {
                 }
             }
 
-            /// One step of the machine in `f64`: what the op does to the frame, and where the run
-            /// goes on. `Err` when a checked value (a comparison's operand, a checked output) is
-            /// not finite.
+            /// One step of the machine in `f64`: what the op does to the frame, and the index of
+            /// the op the run goes on with, in `pc` (the next one, or a jump's target). `Err` when
+            /// a checked value (a comparison's operand, a checked output) is not finite.
             #[inline(always)]
-            pub fn exec(&self, f: &mut [f64]) -> Result<Next, Trap> {
+            pub fn exec(&self, f: &mut [f64], pc: &mut usize) -> Result<(), Trap> {
                 match *self {
                     $(
                         Op::$aname($ad, $( $ar, )* $( $ai, )*) => {
@@ -555,28 +546,28 @@ macro_rules! define_ops {
                     Op::Branch(a, b, cmp, tol, site, to) => {
                         match cmp.eval(f[a as usize], f[b as usize], tol) {
                             Some(true) => {}
-                            Some(false) => return Ok(Next::Jump(to)),
+                            Some(false) => { *pc = to as usize; return Ok(()) },
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::BranchWithin(a, b, w, site, to) => {
                         match within(f[a as usize], f[b as usize], f[w as usize]) {
                             Some(true) => {}
-                            Some(false) => return Ok(Next::Jump(to)),
+                            Some(false) => { *pc = to as usize; return Ok(()) },
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::JumpIfFalse(c, to) => {
                         if !truth(f[c as usize]) {
-                            return Ok(Next::Jump(to));
+                            { *pc = to as usize; return Ok(()) };
                         }
                     }
                     Op::JumpIfTrue(c, to) => {
                         if truth(f[c as usize]) {
-                            return Ok(Next::Jump(to));
+                            { *pc = to as usize; return Ok(()) };
                         }
                     }
-                    Op::Jump(to) => return Ok(Next::Jump(to)),
+                    Op::Jump(to) => { *pc = to as usize; return Ok(()) },
                     Op::CheckFinite(a, n, site) => {
                         for k in 0..n as usize {
                             if !f[a as usize + k].is_finite() {
@@ -585,7 +576,8 @@ macro_rules! define_ops {
                         }
                     }
                 }
-                Ok(Next::Step)
+                *pc += 1;
+                Ok(())
             }
         }
     };
@@ -781,7 +773,7 @@ pub fn fold(
     }
     let op = make(at as Slot, &slots[..args.len()]);
     debug_assert!(op.target().is_none(), "{op:?} is folded");
-    op.exec(&mut frame).ok()?;
+    op.exec(&mut frame, &mut 0).ok()?;
     Some([frame[at], if width == 2 { frame[at + 1] } else { 0.0 }])
 }
 
