@@ -2,7 +2,7 @@
 //! definitions, the typing rules of LANGUAGE.md, ports, contexts, and the findings that need no
 //! analysis (`missing-output`, `require`, `unused`, `exact-equality`).
 
-use super::eval::eval_const;
+use super::eval::{constant, Const};
 use super::model::*;
 use super::{Checked, Override, OverrideError, OverrideErrorKind};
 use crate::diag::{Code, Diagnostic};
@@ -438,17 +438,17 @@ impl<'a> Checker<'a> {
                 }
                 continue;
             }
-            match eval_const(&te, &self.param_val) {
-                Some(v) if finite(v) => self.param_val[i] = Some(v),
-                Some(_) => self.error(
+            match constant(&te, &self.param_val) {
+                Const::Value(v) => self.param_val[i] = Some(v),
+                Const::Undefined { trap } => self.error(
                     Diagnostic::error(
                         Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
-                    .with_label("this is NaN or infinite"),
+                    .with_label(undefined_label(trap)),
                 ),
-                None => {}
+                Const::NotConstant => {}
             }
         }
         // Overrides of names that are no parameter.
@@ -707,8 +707,19 @@ impl<'a> Checker<'a> {
             ));
             return None;
         }
-        match eval_const(&te, &self.param_val) {
-            Some(Value::Real(x)) => Some(x),
+        match constant(&te, &self.param_val) {
+            Const::Value(Value::Real(x)) => Some(x),
+            Const::Undefined { trap } => {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        e.span,
+                        "a range bound is not a finite number",
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+                None
+            }
             _ => None,
         }
     }
@@ -778,20 +789,20 @@ impl<'a> Checker<'a> {
                 });
                 // A constant initial value that is NaN or infinite (`ln(0)`) would stop every
                 // run at its start; it is reported here, where it is written.
-                if let Some(v) = init.as_ref().and_then(|te| eval_const(te, &self.param_val)) {
-                    if !finite(v) {
-                        self.error(
-                            Diagnostic::error(
-                                Code::UndefinedValue,
-                                x.init.span,
-                                format!(
-                                    "the initial value of `{}` is not a finite number",
-                                    x.name.name
-                                ),
-                            )
-                            .with_label("this is NaN or infinite"),
-                        );
-                    }
+                if let Some(Const::Undefined { trap }) =
+                    init.as_ref().map(|te| constant(te, &self.param_val))
+                {
+                    self.error(
+                        Diagnostic::error(
+                            Code::UndefinedValue,
+                            x.init.span,
+                            format!(
+                                "the initial value of `{}` is not a finite number",
+                                x.name.name
+                            ),
+                        )
+                        .with_label(undefined_label(trap)),
+                    );
                 }
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
                 VarInfo {
@@ -1150,7 +1161,21 @@ impl<'a> Checker<'a> {
             let Some(te) = self.expect_type(&te, Type::Bool, || "a requirement".to_string()) else {
                 continue;
             };
-            if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
+            let value = constant(&te, &self.param_val);
+            if let Const::Undefined { trap } = value {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        r.cond.span,
+                        format!(
+                            "the requirement \"{}\" has no value: it compares a NaN or an infinity",
+                            r.message
+                        ),
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+            }
+            if let Const::Value(Value::Bool(false)) = value {
                 let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
@@ -1273,11 +1298,7 @@ impl<'a> Checker<'a> {
             }
             ExprKind::Unary { op, operand } => {
                 let a = self.expr(operand, ctx)?;
-                let ok = match op {
-                    UnaryOp::Neg => a.ty != Type::Bool,
-                    UnaryOp::Not => a.ty == Type::Bool,
-                };
-                if !ok {
+                if crate::ops::unary(*op, a.ty).is_none() {
                     let (sym, wants) = match op {
                         UnaryOp::Neg => ("-", "a `real` or a `vec2`"),
                         UnaryOp::Not => ("not", "a `bool`"),
@@ -1358,29 +1379,7 @@ impl<'a> Checker<'a> {
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {
         use Type::*;
-        let ty = match (op, a.ty, b.ty) {
-            (BinaryOp::And | BinaryOp::Or, Bool, Bool) => Some(Bool),
-            (
-                BinaryOp::Lt
-                | BinaryOp::Le
-                | BinaryOp::Gt
-                | BinaryOp::Ge
-                | BinaryOp::Eq
-                | BinaryOp::Ne,
-                Real,
-                Real,
-            ) => Some(Bool),
-            (
-                BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div | BinaryOp::Pow,
-                Real,
-                Real,
-            ) => Some(Real),
-            (BinaryOp::Add | BinaryOp::Sub, Vec2, Vec2) => Some(Vec2),
-            (BinaryOp::Mul, Real, Vec2)
-            | (BinaryOp::Mul, Vec2, Real)
-            | (BinaryOp::Div, Vec2, Real) => Some(Vec2),
-            _ => None,
-        };
+        let ty = crate::ops::binary(op, a.ty, b.ty).map(|b| b.ty());
         if ty.is_none() {
             let mut d = Diagnostic::error(
                 Code::Type,
@@ -1686,11 +1685,13 @@ fn axis_name(a: ast::Axis) -> &'static str {
     }
 }
 
-fn finite(v: Value) -> bool {
-    match v {
-        Value::Real(x) => x.is_finite(),
-        Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
-        Value::Bool(_) => true,
+/// The label of an undefined constant: NaN or infinite, or a comparison of such (which would
+/// stop a run, `docs/semantics.md`).
+fn undefined_label(trap: bool) -> &'static str {
+    if trap {
+        "this compares a NaN or an infinity"
+    } else {
+        "this is NaN or infinite"
     }
 }
 

@@ -686,7 +686,7 @@ fn check_json_carries_standing_witness_and_certificate_as_fields() {
     assert_eq!(unused["witness"], serde_json::json!([]));
 }
 
-mod fuzz {
+pub(crate) mod fuzz {
     //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
     //! its budget, without a panic.
     use super::*;
@@ -734,7 +734,7 @@ mod fuzz {
         })
     }
 
-    fn automaton() -> impl Strategy<Value = String> {
+    pub(crate) fn automaton() -> impl Strategy<Value = String> {
         let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..5);
         let edge = (
             0usize..4,
