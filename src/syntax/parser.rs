@@ -184,36 +184,37 @@ fn found_at(src: &str, at: usize) -> String {
     }
 }
 
-/// The keywords of LANGUAGE.md's lexical rules, the ten that begin an item first.
-const KEYWORDS: [&str; 24] = [
-    "automaton",
-    "param",
-    "require",
-    "input",
-    "output",
-    "var",
-    "let",
-    "guard",
-    "behaviour",
-    "initial",
-    "any",
-    "when",
-    "do",
-    "der",
-    "invariant",
-    "from",
-    "to",
-    "in",
-    "within",
-    "and",
-    "or",
-    "not",
-    "true",
-    "false",
+/// Defines the keywords once: `KEYWORDS` (the words, the ten that begin an item first) and
+/// `QUOTED` (each in backquotes, as messages name them). The grammar cannot import them: its
+/// `keyword` rule and `kw_*` rules are checked against `KEYWORDS` by a test below.
+macro_rules! keywords {
+    ($($k:literal),* $(,)?) => {
+        const KEYWORDS: &[&str] = &[$($k),*];
+        const QUOTED: &[&str] = &[$(concat!("`", $k, "`")),*];
+    };
+}
+
+keywords![
+    "automaton", "param", "require", "input", "output", "var", "let", "guard", "behaviour",
+    "initial", "any", "when", "do", "der", "invariant", "from", "to", "in", "within", "and", "or",
+    "not", "true", "false",
 ];
 
 /// The keywords that begin an item: the first ten of `KEYWORDS`.
 const ITEM_KEYWORDS: &[&str] = KEYWORDS.split_at(10).0;
+
+/// Whether `word` begins an item: an item keyword or `any` (an edge from any behaviour).
+fn begins_item(word: &str) -> bool {
+    ITEM_KEYWORDS.contains(&word) || word == "any"
+}
+
+/// The index in `KEYWORDS` of the keyword a `kw_*` rule matches (`Rule::kw_param` matches
+/// `param`): the rules are named after their keywords.
+fn keyword(rule: Rule) -> Option<usize> {
+    let name = format!("{rule:?}");
+    let word = name.strip_prefix("kw_")?;
+    KEYWORDS.iter().position(|k| *k == word)
+}
 
 /// Whether the line starting at `line` begins an item: an item keyword, `any`, or `NAME ->`.
 fn starts_item(line: &str) -> bool {
@@ -225,7 +226,7 @@ fn starts_item(line: &str) -> bool {
     if word.is_empty() {
         return false;
     }
-    if ITEM_KEYWORDS.contains(&word) || word == "any" {
+    if begins_item(word) {
         return true;
     }
     line[word_end..].trim_start().starts_with("->")
@@ -252,24 +253,21 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
         .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
         .unwrap_or(rest.len());
     let word = &rest[..word_end];
-    match word {
-        "param" => "param",
-        "require" => "require",
-        "input" => "input",
-        "output" => "output",
-        "var" => "var",
-        "let" => "let",
-        "guard" => "guard",
-        "behaviour" => "behaviour",
-        "initial" => "initial",
-        "automaton" => "automaton",
-        _ if rest[word_end..].trim_start().starts_with("->") || word == "any" => "edge",
-        _ => "",
+    if let Some(k) = ITEM_KEYWORDS.iter().find(|k| **k == word) {
+        return *k;
+    }
+    if rest[word_end..].trim_start().starts_with("->") || word == "any" {
+        "edge"
+    } else {
+        ""
     }
 }
 
 /// How a rule is called in a message.
 fn describe(rule: Rule) -> &'static str {
+    if let Some(i) = keyword(rule) {
+        return QUOTED[i];
+    }
     match rule {
         Rule::ident | Rule::name => "a name",
         Rule::number => "a number",
@@ -286,30 +284,6 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::vec_lit
         | Rule::call
         | Rule::paren => "an expression",
-        Rule::kw_automaton => "`automaton`",
-        Rule::kw_param => "`param`",
-        Rule::kw_require => "`require`",
-        Rule::kw_input => "`input`",
-        Rule::kw_output => "`output`",
-        Rule::kw_var => "`var`",
-        Rule::kw_let => "`let`",
-        Rule::kw_guard => "`guard`",
-        Rule::kw_behaviour => "`behaviour`",
-        Rule::kw_initial => "`initial`",
-        Rule::kw_any => "`any`",
-        Rule::kw_when => "`when`",
-        Rule::kw_do => "`do`",
-        Rule::kw_der => "`der`",
-        Rule::kw_invariant => "`invariant`",
-        Rule::kw_from => "`from`",
-        Rule::kw_to => "`to`",
-        Rule::kw_in => "`in`",
-        Rule::kw_within => "`within`",
-        Rule::kw_and => "`and`",
-        Rule::kw_or => "`or`",
-        Rule::kw_not => "`not`",
-        Rule::kw_true => "`true`",
-        Rule::kw_false => "`false`",
         Rule::equals => "`=`",
         Rule::colon => "`:`",
         Rule::comma => "`,`",
@@ -401,20 +375,11 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
     } else {
         let item_like = |r: &Rule| {
             describe(*r) == "an item"
-                || matches!(
-                    r,
-                    Rule::EOI
-                        | Rule::kw_param
-                        | Rule::kw_require
-                        | Rule::kw_input
-                        | Rule::kw_output
-                        | Rule::kw_var
-                        | Rule::kw_let
-                        | Rule::kw_guard
-                        | Rule::kw_behaviour
-                        | Rule::kw_initial
-                        | Rule::kw_any
-                )
+                || *r == Rule::EOI
+                // A keyword that begins an item, other than the header's.
+                || keyword(*r)
+                    .map(|i| KEYWORDS[i])
+                    .is_some_and(|w| w != "automaton" && begins_item(w))
         };
         let operator_like = |r: &Rule| {
             matches!(
@@ -466,4 +431,69 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
         d = d.with_help(h);
     }
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GRAMMAR: &str = include_str!("../../grammar/hexa.pest");
+
+    /// The words quoted in the grammar's rule `name = @{ ... }` (up to its closing brace).
+    fn quoted_in_rule(name: &str) -> Vec<&'static str> {
+        let start = GRAMMAR
+            .find(&format!("\n{name} "))
+            .unwrap_or_else(|| panic!("no rule `{name}` in the grammar"));
+        let body = &GRAMMAR[start..];
+        let body = &body[..body.find('}').expect("the rule ends")];
+        body.split('"').skip(1).step_by(2).collect()
+    }
+
+    #[test]
+    fn the_grammars_keyword_rule_lists_the_keywords() {
+        assert_eq!(quoted_in_rule("keyword"), KEYWORDS);
+    }
+
+    #[test]
+    fn each_keyword_has_its_kw_rule_and_nothing_else_does() {
+        let mut kw_rules: Vec<&str> = GRAMMAR
+            .lines()
+            .filter_map(|l| l.strip_prefix("kw_"))
+            .map(|l| l.split_whitespace().next().unwrap())
+            .collect();
+        assert_eq!(kw_rules, KEYWORDS);
+        for k in KEYWORDS {
+            assert_eq!(quoted_in_rule(&format!("kw_{k}")), [*k], "kw_{k}");
+        }
+        kw_rules.sort_unstable();
+        kw_rules.dedup();
+        assert_eq!(kw_rules.len(), KEYWORDS.len());
+    }
+
+    #[test]
+    fn every_keyword_is_refused_as_a_name_and_its_rule_is_described_by_it() {
+        for (k, quoted) in KEYWORDS.iter().zip(QUOTED) {
+            assert!(HexaParser::parse(Rule::keyword, k).is_ok(), "{k}");
+            let ident = HexaParser::parse(Rule::ident, k);
+            assert!(ident.is_err(), "`{k}` parses as a name");
+            assert_eq!(*quoted, format!("`{k}`"));
+        }
+        assert_eq!(describe(Rule::kw_within), "`within`");
+        assert_eq!(keyword(Rule::ident), None);
+        assert!(HexaParser::parse(Rule::ident, "automatons").is_ok());
+    }
+
+    #[test]
+    fn the_item_keywords_begin_items() {
+        for w in ["param", "behaviour", "initial", "any", "automaton"] {
+            assert!(begins_item(w), "{w}");
+        }
+        for w in ["when", "der", "within", "x"] {
+            assert!(!begins_item(w), "{w}");
+        }
+        assert_eq!(item_kind("guard g = true", 0), "guard");
+        assert_eq!(item_kind("any -> b when g", 0), "edge");
+        assert_eq!(item_kind("a -> b when g", 0), "edge");
+        assert_eq!(item_kind("when", 0), "");
+    }
 }
