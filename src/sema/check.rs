@@ -7,8 +7,7 @@ use super::model::*;
 use super::{Checked, Override, OverrideError, OverrideErrorKind};
 use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 
 /// What a name in the namespace stands for; the index is into the checker's own lists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -308,30 +307,10 @@ impl<'a> Checker<'a> {
     }
 
     /// Orders nodes `0..n` so that each comes after what it depends on, file order otherwise
-    /// (Kahn's algorithm with a min-heap). Reports every cycle; its members are left out.
+    /// (`order::topological`). Reports every cycle; its members are left out.
     fn order(&mut self, deps: &[Vec<usize>], name: impl Fn(usize) -> (String, Span)) -> Vec<usize> {
-        let n = deps.len();
-        let mut indegree = vec![0usize; n];
-        let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for (i, ds) in deps.iter().enumerate() {
-            for &d in ds {
-                indegree[i] += 1;
-                users[d].push(i);
-            }
-        }
-        let mut heap: BinaryHeap<Reverse<usize>> =
-            (0..n).filter(|&i| indegree[i] == 0).map(Reverse).collect();
-        let mut out = Vec::with_capacity(n);
-        while let Some(Reverse(i)) = heap.pop() {
-            out.push(i);
-            for &u in &users[i] {
-                indegree[u] -= 1;
-                if indegree[u] == 0 {
-                    heap.push(Reverse(u));
-                }
-            }
-        }
-        if out.len() < n {
+        let out = super::order::topological(deps);
+        if out.len() < deps.len() {
             self.report_cycles(deps, &name);
         }
         out
