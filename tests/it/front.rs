@@ -17,6 +17,9 @@ fn load_clean(path: &str) -> hexa::sema::model::Model {
     loaded.model.expect("a clean file gives a model")
 }
 
+// The language's two introductory examples are the repository's `automata/navigation.ha` and
+// `automata/bouncing_ball.ha`; the tests below read them from there and fail if they are missing.
+
 #[test]
 fn front_navigation_example_builds_the_model_language_md_describes() {
     let m = load_clean("automata/navigation.ha");
@@ -57,40 +60,22 @@ fn front_bouncing_ball_example_builds_its_model() {
 
 #[test]
 fn front_every_automaton_checks_clean() {
-    let mut n = 0;
+    let mut found = Vec::new();
     for entry in std::fs::read_dir("automata").unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "ha") {
             load_clean(path.to_str().unwrap());
-            n += 1;
+            found.push(path.file_name().unwrap().to_str().unwrap().to_string());
         }
     }
-    assert!(n >= 4, "expected the four automata, found {n}");
-}
-
-#[test]
-fn front_language_md_examples_parse_and_check_clean() {
-    // The contract's own text, not a copy: its examples must stay valid.
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/design/LANGUAGE.md"
-    ));
-    let Ok(doc) = doc else {
-        // Outside the project's workspace the contract is not at hand; automata/ holds copies.
-        return;
-    };
-    let blocks: Vec<&str> = doc.split("```").skip(1).step_by(2).collect();
-    assert!(blocks.len() >= 2);
-    for b in blocks
-        .iter()
-        .filter(|b| b.trim_start().starts_with("\n") || b.contains("automaton"))
-    {
-        let loaded = hexa::load(b, &[]);
-        assert!(
-            loaded.model.is_some() && !loaded.has_errors(),
-            "{:#?}",
-            loaded.diagnostics
-        );
+    found.sort();
+    for name in [
+        "bouncing_ball.ha",
+        "hard_switch.ha",
+        "navigation.ha",
+        "thermostat.ha",
+    ] {
+        assert!(found.iter().any(|f| f == name), "automata/{name} is missing");
     }
 }
 
@@ -468,24 +453,52 @@ mod props {
         assert_eq!(mutate(src, &[(5, 0, 4)]), "d b \n c a");
     }
 
-    fn exit_of(src: &str) -> u8 {
+    /// The exit code `hexa check` gives `src`, after checking what must hold of any input: the
+    /// renderers and the graph do not panic, every span lies in the text, on character
+    /// boundaries, and there is no model exactly when a finding makes the file malformed.
+    fn exit_of(src: &str) -> Result<u8, TestCaseError> {
         let loaded = hexa::load(src, &[]);
-        // The library's renderers must not panic either.
         let _ = hexa::diag::render_human(&loaded.diagnostics, "x.ha", src, false);
         let _ = hexa::diag::render_json(&loaded.diagnostics, "x.ha", src);
         if let Some(m) = &loaded.model {
             let g = hexa::graph::BehaviourGraph::new(m);
             let _ = (g.to_dot(m), g.to_json(m));
         }
-        loaded.outcome(false) as u8
+        for d in &loaded.diagnostics {
+            let spans = std::iter::once(d.span).chain(d.secondary.iter().map(|l| l.span));
+            for span in spans {
+                let (a, b) = (span.start as usize, span.end as usize);
+                prop_assert!(
+                    a <= b && b <= src.len() && src.is_char_boundary(a) && src.is_char_boundary(b),
+                    "{:?}: span {a}..{b} outside the {} bytes of the text",
+                    d.code,
+                    src.len()
+                );
+            }
+        }
+        let malformed = loaded.diagnostics.iter().any(|d| d.code.is_malformed());
+        prop_assert_eq!(
+            loaded.model.is_none(),
+            malformed,
+            "{:#?}",
+            &loaded.diagnostics
+        );
+        let code = loaded.outcome(false) as u8;
+        if code == 2 {
+            // A malformed file says why.
+            prop_assert!(loaded.has_errors(), "exit 2 without an error");
+        }
+        Ok(code)
     }
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
 
+        /// A file begins with `automaton NAME`: text without the word is malformed (exit 2).
         #[test]
-        fn front_random_strings_never_panic(s in "\\PC{0,200}") {
-            prop_assert!(exit_of(&s) <= 2);
+        fn front_random_strings_are_malformed_without_a_header(s in "\\PC{0,200}") {
+            prop_assume!(!s.contains("automaton"));
+            prop_assert_eq!(exit_of(&s)?, 2);
         }
 
         #[test]
@@ -499,7 +512,11 @@ mod props {
                 Just("//"), Just(".x"), Just("x"), Just("true"),
             ], 0..60)
         ) {
-            prop_assert!(exit_of(&toks.join(" ")) <= 2);
+            let code = exit_of(&toks.join(" "))?;
+            if !toks.contains(&"automaton") {
+                // No header: malformed.
+                prop_assert_eq!(code, 2);
+            }
         }
 
         #[test]
@@ -509,7 +526,16 @@ mod props {
         ) {
             let files = automata();
             let src = &files[which % files.len()];
-            prop_assert!(exit_of(&mutate(src, &ops)) <= 2);
+            let mutated = mutate(src, &ops);
+            let code = exit_of(&mutated)?;
+            let words = |t: &str| -> Vec<Vec<String>> {
+                t.lines().map(|l| l.split_whitespace().map(str::to_string).collect()).collect()
+            };
+            if words(&mutated) == words(src) {
+                // The same words on the same lines (a swap of equal lines or tokens): still the
+                // clean automaton.
+                prop_assert_eq!(code, 0);
+            }
         }
     }
 }

@@ -240,8 +240,9 @@ fn agree(
 
 fn agree_everywhere(src: &str, what: &str, points: usize, seed: u64) -> Result<usize, String> {
     let loaded = hexa::load(src, &[]);
+    // Every file given is well-formed: one that is not would be skipped unseen.
     let Some(model) = loaded.model else {
-        return Ok(0);
+        return Err(format!("{what}: no model: {:#?}", loaded.diagnostics));
     };
     let c = compile(&model, CompileOptions::default());
     // Initial values are constants: sema's value is the one the machine starts from.
