@@ -195,9 +195,30 @@ macro_rules! keywords {
 }
 
 keywords![
-    "automaton", "param", "require", "input", "output", "var", "let", "guard", "behaviour",
-    "initial", "any", "when", "do", "der", "invariant", "from", "to", "in", "within", "and", "or",
-    "not", "true", "false",
+    "automaton",
+    "param",
+    "require",
+    "input",
+    "output",
+    "var",
+    "let",
+    "guard",
+    "behaviour",
+    "initial",
+    "any",
+    "when",
+    "do",
+    "der",
+    "invariant",
+    "from",
+    "to",
+    "in",
+    "within",
+    "and",
+    "or",
+    "not",
+    "true",
+    "false",
 ];
 
 /// The keywords that begin an item: the first ten of `KEYWORDS`.

@@ -75,7 +75,10 @@ fn front_every_automaton_checks_clean() {
         "navigation.ha",
         "thermostat.ha",
     ] {
-        assert!(found.iter().any(|f| f == name), "automata/{name} is missing");
+        assert!(
+            found.iter().any(|f| f == name),
+            "automata/{name} is missing"
+        );
     }
 }
 

@@ -7,4 +7,5 @@ mod front;
 mod ops;
 mod robot;
 mod run;
+mod tidy;
 mod world;

@@ -1,0 +1,237 @@
+//! Tidy: the invariants of ARCHITECTURE.md that a look at the source tree can check (as
+//! rust-analyzer's `tidy` tests do): where pest and I/O may appear, module headers, and a code
+//! map that names every module. Each reads the repository's own files, never a file outside it.
+
+use std::path::{Path, PathBuf};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// Every `.rs` file under `dir` (relative to the repository), sorted, as (relative path, text).
+fn rust_files(dir: &str) -> Vec<(String, String)> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+        for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                walk(&p, out);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    let root = Path::new(ROOT);
+    let mut paths = Vec::new();
+    walk(&root.join(dir), &mut paths);
+    paths.sort();
+    let files: Vec<_> = paths
+        .into_iter()
+        .map(|p| {
+            let rel = p
+                .strip_prefix(root)
+                .unwrap()
+                .to_str()
+                .unwrap()
+                .replace('\\', "/");
+            (rel, std::fs::read_to_string(&p).unwrap())
+        })
+        .collect();
+    assert!(!files.is_empty(), "no Rust files under {dir}");
+    files
+}
+
+/// The code of a line: what comes before a `//` comment (a `//` inside a string literal ends it
+/// early, which can only hide code, so a check may miss a use but never invents one).
+fn code_of(line: &str) -> &str {
+    line.find("//").map_or(line, |i| &line[..i])
+}
+
+/// Whether `word` occurs in `text` with no identifier character just before it.
+fn has_word(text: &str, word: &str) -> bool {
+    text.match_indices(word).any(|(i, _)| {
+        !text[..i]
+            .chars()
+            .next_back()
+            .is_some_and(|c| c.is_alphanumeric() || c == '_')
+    })
+}
+
+/// The places (`path:line: text`) where a file outside `allowed` has one of `words` in its code.
+fn uses(files: &[(String, String)], allowed: impl Fn(&str) -> bool, words: &[&str]) -> Vec<String> {
+    let mut found = Vec::new();
+    for (path, text) in files.iter().filter(|(p, _)| !allowed(p)) {
+        for (n, line) in text.lines().enumerate() {
+            let code = code_of(line);
+            if words.iter().any(|w| has_word(code, w)) {
+                found.push(format!("{path}:{}: {}", n + 1, line.trim()));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn tidy_the_checks_see_what_they_look_for() {
+    let files = [(
+        "src/x.rs".to_string(),
+        "use pest::Parser; // pest\n// println!(\"no\")\nlet f = SimpleFile::new();\nprintln!(\"x\");\n"
+            .to_string(),
+    )];
+    assert_eq!(
+        uses(&files, |_| false, &["pest"]),
+        ["src/x.rs:1: use pest::Parser; // pest"]
+    );
+    assert_eq!(
+        uses(&files, |_| false, &["println!", "File::"]),
+        ["src/x.rs:4: println!(\"x\");"]
+    );
+    assert!(uses(&files, |p| p == "src/x.rs", &["pest"]).is_empty());
+}
+
+/// ARCHITECTURE.md: `syntax` is the only module that knows pest.
+#[test]
+fn tidy_only_syntax_names_pest() {
+    let found = uses(
+        &rust_files("src"),
+        |p| p.starts_with("src/syntax/"),
+        &["pest", "pest_derive"],
+    );
+    assert!(
+        found.is_empty(),
+        "pest outside src/syntax/:\n{}",
+        found.join("\n")
+    );
+}
+
+/// ARCHITECTURE.md: the library does no I/O; only `src/cli/` and `src/main.rs` print, read
+/// files, exit and look at the environment. `std::io::Write` is not on the list: the library
+/// writes into in-memory buffers (`String`, `Vec<u8>`, a codespan `Buffer`) through it.
+#[test]
+fn tidy_only_the_cli_does_io() {
+    const IO: &[&str] = &[
+        "std::fs",
+        "fs::",
+        "File::",
+        "OpenOptions",
+        "stdout()",
+        "stderr()",
+        "stdin()",
+        "println!",
+        "eprintln!",
+        "print!",
+        "eprint!",
+        "dbg!",
+        "process::exit",
+        "std::env",
+        "env::var",
+        "std::net",
+        "std::thread::sleep",
+    ];
+    let found = uses(
+        &rust_files("src"),
+        |p| p == "src/main.rs" || p.starts_with("src/cli/"),
+        IO,
+    );
+    assert!(
+        found.is_empty(),
+        "I/O in the library:\n{}",
+        found.join("\n")
+    );
+}
+
+/// Every module (and every test module) opens with a `//!` header that says what it owns.
+#[test]
+fn tidy_every_module_opens_with_what_it_owns() {
+    let mut bad = Vec::new();
+    for dir in ["src", "tests/it", "benches"] {
+        for (path, text) in rust_files(dir) {
+            let header: String = text
+                .lines()
+                .take_while(|l| l.starts_with("//!"))
+                .map(|l| l.trim_start_matches("//!"))
+                .collect::<Vec<_>>()
+                .join(" ");
+            if header.split_whitespace().count() < 4 {
+                bad.push(path);
+            }
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "no `//!` header saying what the module owns: {bad:?}"
+    );
+}
+
+/// ARCHITECTURE.md's code map names every module under `src/`: a top-level module as
+/// `` `src/NAME.rs` `` or `` `src/NAME/` ``, and each module inside a directory, as `` `NAME` ``
+/// or `` `PARENT::NAME` ``, in the entry of its directory.
+#[test]
+fn tidy_the_code_map_names_every_module() {
+    let arch = std::fs::read_to_string(Path::new(ROOT).join("ARCHITECTURE.md")).unwrap();
+    let map = arch.split("## Code map").nth(1).expect("a code map");
+    let map = &map[..map.find("\n## ").unwrap_or(map.len())];
+    let entries: Vec<&str> = map.split("\n- ").skip(1).collect();
+    let entry = |name: &str| entries.iter().find(|e| e.starts_with(&format!("`{name}`")));
+    let mut missing = Vec::new();
+    let mut names: Vec<_> = std::fs::read_dir(Path::new(ROOT).join("src"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    names.sort();
+    for p in names {
+        let name = p.file_name().unwrap().to_str().unwrap().to_string();
+        if p.is_dir() {
+            // A directory's entry is `src/NAME/`, or `src/NAME.rs` when the module is a file.
+            let e = entry(&format!("src/{name}/")).or_else(|| entry(&format!("src/{name}.rs")));
+            let Some(e) = e else {
+                missing.push(format!("src/{name}/"));
+                continue;
+            };
+            for (sub, _) in rust_files(&format!("src/{name}")) {
+                let module = Path::new(&sub).file_stem().unwrap().to_str().unwrap();
+                let named = e.contains(&format!("`{module}`"))
+                    || e.contains(&format!("`{name}::{module}`"))
+                    || e.contains(&format!("`{module}.rs`"));
+                if module != "mod" && !named {
+                    missing.push(sub);
+                }
+            }
+        } else if entry(&format!("src/{name}")).is_none()
+            && !entries.iter().any(|e| e.contains(&format!("`src/{name}`")))
+        {
+            missing.push(format!("src/{name}"));
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md's code map does not name: {missing:?}"
+    );
+}
+
+/// The repository stands alone: no source, test, bench, example or grammar refers to a file
+/// outside it (such as the design notes the project was written from).
+#[test]
+fn tidy_nothing_reads_outside_the_repository() {
+    let mut files = rust_files("src");
+    for dir in ["tests/it", "benches", "examples"] {
+        if Path::new(ROOT).join(dir).is_dir() {
+            files.extend(rust_files(dir));
+        }
+    }
+    let grammar = "grammar/hexa.pest";
+    files.push((
+        grammar.to_string(),
+        std::fs::read_to_string(Path::new(ROOT).join(grammar)).unwrap(),
+    ));
+    let mut found = Vec::new();
+    for (path, text) in files.iter().filter(|(p, _)| p != "tests/it/tidy.rs") {
+        for (n, line) in text.lines().enumerate() {
+            if line.contains("../shared") || line.contains("shared/design") {
+                found.push(format!("{path}:{}: {}", n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "outside the repository:\n{}",
+        found.join("\n")
+    );
+}
