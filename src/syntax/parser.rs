@@ -275,7 +275,7 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
         .unwrap_or(rest.len());
     let word = &rest[..word_end];
     if let Some(k) = ITEM_KEYWORDS.iter().find(|k| **k == word) {
-        return *k;
+        return k;
     }
     if rest[word_end..].trim_start().starts_with("->") || word == "any" {
         "edge"
