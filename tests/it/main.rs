@@ -8,4 +8,5 @@ mod ops;
 mod plant;
 mod robot;
 mod run;
+mod tidy;
 mod world;
