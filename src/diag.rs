@@ -216,7 +216,7 @@ pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
-/// Renders findings for machines: one JSON object per finding and line, with `code`, `severity`,
+/// Renders findings for machines: one JSON object per finding and line, with `kind` (`"finding"`), `code`, `severity`,
 /// `message`, `file`, `line`, `column`, `end_line`, `end_column` (1-based, columns in
 /// characters, the end exclusive), `label`, `notes`, `help`, the secondary `labels`, and the
 /// analysis's data: `standing` (null for the front end), `witness` (a list) and `certificate`.
@@ -234,6 +234,7 @@ pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> Strin
             })
             .collect();
         let obj = serde_json::json!({
+            "kind": "finding",
             "code": d.code,
             "severity": d.severity.as_str(),
             "message": d.message,
@@ -249,6 +250,41 @@ pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> Strin
             "standing": d.standing,
             "witness": d.witnesses,
             "certificate": d.certificate,
+        });
+        out.push_str(&obj.to_string());
+        out.push('\n');
+    }
+    out
+}
+
+/// Renders the searches that are no finding for machines, one JSON object per line, told apart
+/// from findings by `"kind": "search"`: `code`, `standing`, `subject` (what was searched),
+/// `message` (the line `--explain CODE FILE` prints), `file`, `line`, `column`, `end_line`,
+/// `end_column`, `sampled` (the sampled ranges a `rests-on-sampled-ranges` result rests on, each
+/// `name`, `lo`, `hi`), `witness` and `certificate` (as for findings, `null` where there is none).
+pub fn render_json_searches<'a>(
+    searches: impl IntoIterator<Item = &'a Search>,
+    file_name: &str,
+    source: &str,
+) -> String {
+    let mut out = String::new();
+    for s in searches {
+        let (line, column) = line_col(source, s.span.start as usize);
+        let (end_line, end_column) = line_col(source, s.span.end as usize);
+        let obj = serde_json::json!({
+            "kind": "search",
+            "code": s.code,
+            "standing": s.standing,
+            "subject": s.subject,
+            "message": s.to_string(),
+            "file": file_name,
+            "line": line,
+            "column": column,
+            "end_line": end_line,
+            "end_column": end_column,
+            "sampled": s.sampled,
+            "witness": s.witness,
+            "certificate": s.certificate,
         });
         out.push_str(&obj.to_string());
         out.push('\n');

@@ -38,6 +38,14 @@ pub struct Options {
     /// Boxes one proof may evaluate before it gives up (`--budget`), per stage: inside the
     /// sample box, then over the whole domain.
     pub budget: usize,
+    /// The time the whole analysis of one model may take (`--time-budget`). The analysis then
+    /// runs in rounds, from `budget` up, each round with four times the boxes of the one before,
+    /// while searches are left open and time is left; the result is that of the last round that
+    /// finished, which is what `budget` set to that round's boxes gives (`Report::effort`). A
+    /// round the time runs out in is dropped, but for the first, whose searches are then cut
+    /// short. Which round is reached depends on the machine: the result is deterministic only
+    /// without a time budget.
+    pub time_budget: Option<std::time::Duration>,
     /// Random points tried before a search bisects, and candidate points per local search.
     pub samples: usize,
     /// The run's step, s (for `thin-fat-guard`).
@@ -54,6 +62,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             budget: 1000,
+            time_budget: None,
             samples: 32,
             dt_s: 0.01,
             horizon_s: 60.0,
@@ -73,7 +82,33 @@ pub struct Report {
     pub runs: Vec<WitnessRun>,
     /// Searches run (branch and bound or local search).
     pub searches_run: usize,
+    pub effort: Effort,
 }
+
+/// The effort behind a report.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Effort {
+    /// The boxes per proof stage of the round the report comes from (`Options::budget`, or
+    /// what a time budget reached).
+    pub budget: usize,
+    /// The round the report comes from, from 1.
+    pub round: usize,
+    /// Rounds run under a time budget (1 without one), a dropped last one included.
+    pub rounds: usize,
+    /// The time budget ran out during the round the report comes from: searches after that
+    /// were cut short (undecided).
+    pub cut_short: bool,
+}
+
+impl Report {
+    /// Whether a search was left open: undecided, or resting on the sampled ranges.
+    pub fn has_open_searches(&self) -> bool {
+        self.searches.iter().any(|s| !s.standing.is_decided())
+    }
+}
+
+/// The largest budget rounds under a time budget go up to.
+const MAX_ROUND_BUDGET: usize = 1 << 30;
 
 /// The shared state of one analysis.
 pub struct Ctx {
@@ -93,10 +128,44 @@ impl Ctx {
     }
 }
 
-/// Runs every analysis on a checked model.
+/// Runs every analysis on a checked model, within `options.budget` per proof, or in rounds of
+/// growing budgets within `options.time_budget` (see `Options`).
 pub fn analyse(model: &Model, options: &Options) -> Report {
     let code = ir::compile(model, CompileOptions::default());
-    let sp = Space::new(model, &code, options.horizon_s);
+    let Some(time) = options.time_budget else {
+        return round(model, &code, options, None);
+    };
+    let deadline = std::time::Instant::now() + time;
+    let mut best = round(model, &code, options, Some(deadline));
+    let mut budget = options.budget.max(1);
+    let mut rounds = 1;
+    while !best.effort.cut_short && best.has_open_searches() && budget < MAX_ROUND_BUDGET {
+        budget = budget.saturating_mul(4).min(MAX_ROUND_BUDGET);
+        rounds += 1;
+        let next = round(
+            model,
+            &code,
+            &Options { budget, ..*options },
+            Some(deadline),
+        );
+        if next.effort.cut_short {
+            break;
+        }
+        best = next;
+        best.effort.round = rounds;
+    }
+    best.effort.rounds = rounds;
+    best
+}
+
+/// One analysis at `options.budget`, its searches stopped at `deadline`.
+fn round(
+    model: &Model,
+    code: &ir::Compiled,
+    options: &Options,
+    deadline: Option<std::time::Instant>,
+) -> Report {
+    let sp = Space::new(model, code, options.horizon_s).with_deadline(deadline);
     let mut cx = Ctx {
         options: *options,
         report: Report::default(),
@@ -109,5 +178,11 @@ pub fn analyse(model: &Model, options: &Options) -> Report {
     cx.report
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
+    cx.report.effort = Effort {
+        budget: options.budget,
+        round: 1,
+        rounds: 1,
+        cut_short: sp.timed_out(),
+    };
     cx.report
 }

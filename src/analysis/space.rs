@@ -267,6 +267,11 @@ pub struct Space<'a> {
     /// The output sent to `robot.reference_velocity`.
     pub velocity: Option<usize>,
     pub state_len: usize,
+    /// When searches must stop (`Options::time_budget`): a search that reaches it ends
+    /// undecided.
+    deadline: Option<std::time::Instant>,
+    /// Some search reached the deadline.
+    timed_out: std::cell::Cell<bool>,
 }
 
 /// The (domain, sample box) of each component of a declared or undeclared range.
@@ -383,7 +388,31 @@ impl<'a> Space<'a> {
             reference,
             velocity,
             state_len: n,
+            deadline: None,
+            timed_out: std::cell::Cell::new(false),
         }
+    }
+
+    /// The space with searches stopped at `deadline`.
+    pub fn with_deadline(mut self, deadline: Option<std::time::Instant>) -> Space<'a> {
+        self.deadline = deadline;
+        self
+    }
+
+    /// Whether the deadline has passed (noted for `timed_out`); never without one.
+    pub fn out_of_time(&self) -> bool {
+        let late = self
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d);
+        if late {
+            self.timed_out.set(true);
+        }
+        late
+    }
+
+    /// Whether some search was cut short by the deadline.
+    pub fn timed_out(&self) -> bool {
+        self.timed_out.get()
     }
 
     pub fn interval_frame(&self, bx: &[Interval]) -> Vec<Interval> {
@@ -855,7 +884,7 @@ impl<'a> Space<'a> {
         let mut dropped = false;
         while let Some(bx) = stack.pop() {
             used += 1;
-            if used > budget {
+            if used > budget || self.out_of_time() {
                 return Found::Budget;
             }
             if test(&bx) == Tri::False {
@@ -898,7 +927,7 @@ impl<'a> Space<'a> {
         budget: usize,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
     ) -> Found {
-        if budget == 0 {
+        if budget == 0 || self.out_of_time() {
             return Found::Budget;
         }
         let mut used = 1usize;
@@ -917,7 +946,7 @@ impl<'a> Space<'a> {
             }
             let mut chosen = None;
             for s in dims {
-                if used + 2 > budget {
+                if used + 2 > budget || self.out_of_time() {
                     return Found::Budget;
                 }
                 let (l, r) = self.split_at(&bx, s);

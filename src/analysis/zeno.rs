@@ -149,7 +149,7 @@ pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
             Tri::False => continue,
             Tri::True => keep.push(bx),
             Tri::Unknown => {
-                if used + queue.len() >= budget {
+                if used + queue.len() >= budget || sp.out_of_time() {
                     keep.push(bx);
                     continue;
                 }

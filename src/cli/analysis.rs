@@ -1,14 +1,15 @@
-//! The analysis part of `hexa check`: `--budget`, `--explain CODE`, `--witness DIR`. Runs
-//! `hexa::analysis` on a well-formed model, adds its findings, prints the explanation and the
-//! searches that are no finding (certificates, undecided searches) of a code, and writes
-//! confirming runs as CSV.
+//! The analysis part of `hexa check`: `--budget`, `--time-budget`, `--explain CODE`,
+//! `--witness DIR`. Runs `hexa::analysis` on a well-formed model, adds its findings, prints the
+//! explanation and the searches that are no finding (certificates, undecided searches) of a
+//! code, writes confirming runs as CSV, and makes the one-line account of a file.
 
 use super::Exit;
 use clap::Args;
-use hexa::analysis;
-use hexa::diag::Code;
+use hexa::analysis::{self, Effort};
+use hexa::diag::{Code, Search, Standing};
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 #[derive(Debug, Args)]
 pub struct AnalysisArgs {
@@ -23,9 +24,151 @@ pub struct AnalysisArgs {
     #[arg(long, value_name = "N", default_value_t = analysis::Options::default().budget as u32,
           value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
     pub budget: u32,
+    /// Spend up to this time on the analysis of each file (`2s`, `500ms`): rounds from `--budget`
+    /// up, four times the boxes each, while searches are left open; the result is the last
+    /// round that finished (not deterministic: it depends on the machine's speed).
+    #[arg(long, value_name = "T", value_parser = parse_time_budget, allow_negative_numbers = true)]
+    pub time_budget: Option<Duration>,
     /// Skip the analysis (front-end findings only).
     #[arg(long)]
     pub no_analysis: bool,
+}
+
+/// The longest `--time-budget`, s (a day).
+const MAX_TIME_BUDGET_S: f64 = 86_400.0;
+
+/// `--time-budget`: a positive number of seconds (`2s`, `1.5s`, `2`) or milliseconds (`500ms`),
+/// at most a day.
+pub(super) fn parse_time_budget(s: &str) -> Result<Duration, String> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else {
+        (t, 1.0)
+    };
+    let bad = || {
+        format!("`{s}` is not a time: write seconds or milliseconds, as `2s` or `500ms`, more than 0 and at most {MAX_TIME_BUDGET_S} s")
+    };
+    let v: f64 = num.trim().parse().map_err(|_| bad())?;
+    let secs = v * scale;
+    if !(secs > 0.0 && secs <= MAX_TIME_BUDGET_S) {
+        return Err(bad());
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
+/// What the analysis of a file left for the account and `--format json`.
+#[derive(Debug, Default)]
+pub struct Analysed {
+    /// Every search that is no finding.
+    pub searches: Vec<Search>,
+    pub effort: Effort,
+    /// The time budget it ran under.
+    pub time_budget: Option<Duration>,
+}
+
+impl Analysed {
+    /// The searches left open: undecided, or resting on the sampled ranges.
+    pub fn open(&self) -> impl Iterator<Item = &Search> {
+        self.searches.iter().filter(|s| !s.standing.is_decided())
+    }
+}
+
+/// Why a file was not analysed, for its account.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotAnalysed {
+    /// `--no-analysis`.
+    Off,
+    /// The front end found errors (or the file is malformed).
+    Errors,
+}
+
+fn plural(n: usize, word: &str) -> String {
+    let end = match (n, word.ends_with('h')) {
+        (1, _) => "",
+        (_, true) => "es",
+        _ => "s",
+    };
+    format!("{n} {word}{end}")
+}
+
+/// `N code, M code` for the searches of one standing, by code in the table's order.
+fn by_code<'a>(searches: impl Iterator<Item = &'a Search>) -> (usize, String) {
+    let mut counts: Vec<(Code, usize)> = Vec::new();
+    for s in searches {
+        match counts.iter_mut().find(|(c, _)| *c == s.code) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((s.code, 1)),
+        }
+    }
+    counts.sort();
+    let total = counts.iter().map(|(_, n)| n).sum();
+    let parts: Vec<String> = counts.iter().map(|(c, n)| format!("{c} {n}")).collect();
+    (total, parts.join(", "))
+}
+
+/// The one-line account of a checked file: its errors and warnings, and what the analysis left
+/// open (by code) with the way to see it, or why it did not run.
+pub fn account(
+    name: &str,
+    errors: usize,
+    warnings: usize,
+    analysed: Result<&Analysed, NotAnalysed>,
+) -> String {
+    let mut line = format!(
+        "{name}: {}, {}",
+        plural(errors, "error"),
+        plural(warnings, "warning")
+    );
+    let a = match analysed {
+        Err(NotAnalysed::Off) => return line + "; not analysed (`--no-analysis`)",
+        Err(NotAnalysed::Errors) => return line + "; not analysed: the file has errors",
+        Ok(a) => a,
+    };
+    let (undecided, u_codes) = by_code(a.open().filter(|s| s.standing == Standing::Undecided));
+    let (sampled, s_codes) = by_code(a.open().filter(|s| s.standing == Standing::Sampled));
+    if undecided + sampled == 0 {
+        line.push_str("; every search decided");
+    } else {
+        let mut parts = Vec::new();
+        if undecided > 0 {
+            parts.push(format!(
+                "{} not decided within the budget ({u_codes})",
+                plural(undecided, "search")
+            ));
+        }
+        if sampled > 0 {
+            let verb = if sampled == 1 { "rests" } else { "rest" };
+            parts.push(format!(
+                "{sampled} {verb} on the sampled ranges ({s_codes})"
+            ));
+        }
+        line.push_str(&format!(
+            "; {}: `hexa check --explain CODE {name}` lists them",
+            parts.join(", ")
+        ));
+    }
+    if let Some(t) = a.time_budget {
+        let e = a.effort;
+        line.push_str(&if e.cut_short {
+            format!(
+                " (the time budget of {} s ran out in the first round, at `--budget {}`: later searches were cut short)",
+                hexa::diag::fmt_num(t.as_secs_f64()),
+                e.budget
+            )
+        } else {
+            format!(
+                " (within the time budget of {} s: the result of `--budget {}`, round {} of {})",
+                hexa::diag::fmt_num(t.as_secs_f64()),
+                e.budget,
+                e.round,
+                e.rounds
+            )
+        });
+    }
+    line
 }
 
 /// `hexa check --explain CODE` without files.
@@ -36,14 +179,15 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file and adds its findings; the explanation and the searches go
-/// to `out`.
+/// Runs the analysis on a loaded file and adds its findings; the explanation and the searches of
+/// `--explain CODE` go to `out`. Returns what the analysis left for the account, or why it did
+/// not run.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
     loaded: &mut hexa::Loaded,
     out: &mut String,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Result<Analysed, NotAnalysed>> {
     if let Some(code) = args.explain {
         let text = code.explanation();
         if !out.contains(text) {
@@ -51,14 +195,18 @@ pub fn extend(
             out.push_str("\n\n");
         }
     }
+    if args.no_analysis {
+        return Ok(Err(NotAnalysed::Off));
+    }
     let Some(model) = &loaded.model else {
-        return Ok(());
+        return Ok(Err(NotAnalysed::Errors));
     };
-    if args.no_analysis || loaded.has_errors() {
-        return Ok(());
+    if loaded.has_errors() {
+        return Ok(Err(NotAnalysed::Errors));
     }
     let options = analysis::Options {
         budget: args.budget as usize,
+        time_budget: args.time_budget,
         ..Default::default()
     };
     let report = analysis::analyse(model, &options);
@@ -87,5 +235,9 @@ pub fn extend(
             w.flush()?;
         }
     }
-    Ok(())
+    Ok(Ok(Analysed {
+        searches: report.searches,
+        effort: report.effort,
+        time_budget: args.time_budget,
+    }))
 }

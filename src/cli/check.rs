@@ -3,7 +3,7 @@
 
 use super::Exit;
 use clap::{Args, ValueEnum};
-use hexa::diag::{render_human, render_json};
+use hexa::diag::{render_human, render_json, render_json_searches};
 use hexa::Override;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -20,12 +20,15 @@ pub enum Format {
 pub enum Deny {
     /// Treat warnings as errors.
     Warnings,
+    /// Treat a search left open (not decided within the budget, or resting on the sampled
+    /// ranges) as an error.
+    Undecided,
 }
 
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 a file cannot be read, parsed or typed."
+    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), 2 a file cannot be read, parsed or typed."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
@@ -37,9 +40,11 @@ pub struct CheckArgs {
     /// How to print findings.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
-    /// `--deny warnings` makes every warning an error.
-    #[arg(long, value_enum, value_name = "warnings")]
-    pub deny: Option<Deny>,
+    /// `--deny warnings` makes every warning an error; `--deny undecided` makes every search
+    /// left open an error (one not decided within the budget, and one resting on the sampled
+    /// ranges, which is no proof). Repeatable.
+    #[arg(long, value_enum, value_name = "warnings|undecided")]
+    pub deny: Vec<Deny>,
     #[command(flatten)]
     pub analysis: super::analysis::AnalysisArgs,
 }
@@ -64,7 +69,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                     Format::Human => err.push_str(&format!("error: {msg}\n")),
                     Format::Json => out.push_str(&format!(
                         "{}\n",
-                        serde_json::json!({"code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
+                        serde_json::json!({"kind": "finding", "code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
                             "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
                             "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
                     )),
@@ -79,8 +84,14 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Format::Human => &mut out,
             Format::Json => &mut err,
         };
-        super::analysis::extend(&args.analysis, path, &mut loaded, text_out)?;
-        let deny = args.deny.is_some();
+        let analysed = super::analysis::extend(&args.analysis, path, &mut loaded, text_out)?;
+        if let (Ok(a), true) = (&analysed, args.deny.contains(&Deny::Undecided)) {
+            loaded.diagnostics.extend(a.open().map(|s| s.denied()));
+            loaded
+                .diagnostics
+                .sort_by_key(|d| (d.span.start, d.span.end));
+        }
+        let deny = args.deny.contains(&Deny::Warnings);
         exit = exit.max(Exit::from(loaded.outcome(deny)));
         if deny {
             for d in &mut loaded.diagnostics {
@@ -96,25 +107,22 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         match args.format {
             Format::Human => {
                 err.push_str(&render_human(&loaded.diagnostics, &name, &src, color));
-                if errors + warnings > 0 {
-                    err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
+            }
+            Format::Json => {
+                out.push_str(&render_json(&loaded.diagnostics, &name, &src));
+                if let Ok(a) = &analysed {
+                    out.push_str(&render_json_searches(a.open(), &name, &src));
                 }
             }
-            Format::Json => out.push_str(&render_json(&loaded.diagnostics, &name, &src)),
         }
+        let account =
+            super::analysis::account(&name, errors, warnings, analysed.as_ref().map_err(|e| *e));
+        err.push_str(&account);
+        err.push('\n');
     }
     std::io::stdout().write_all(out.as_bytes())?;
     std::io::stderr().write_all(err.as_bytes())?;
     Ok(exit)
-}
-
-fn summary(errors: usize, warnings: usize) -> String {
-    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
-    match (errors, warnings) {
-        (0, w) => plural(w, "warning"),
-        (e, 0) => plural(e, "error"),
-        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
-    }
 }
 
 impl From<hexa::Outcome> for Exit {

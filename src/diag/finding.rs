@@ -281,6 +281,22 @@ impl Search {
         self.certificate = Some(c);
         self
     }
+
+    /// The search as an error finding, for `hexa check --deny undecided`: at its place, with its
+    /// standing (undecided, or resting on the sampled ranges) and how to decide it.
+    pub fn denied(&self) -> super::Diagnostic {
+        let basis = match self.standing {
+            Standing::Sampled => "no proof covers every value a run can take",
+            _ => "neither a proof nor a witness was found within the budget",
+        };
+        super::Diagnostic::error(self.code, self.span, self.to_string())
+            .with_label("not decided")
+            .with_note("`--deny undecided` makes a search that is not decided an error")
+            .with_standing(self.standing, basis)
+            .with_help(
+                "give the search more effort (`--budget N`, `--time-budget T`), declare the ranges the automaton keeps to (`in [lo, hi]`), or change the automaton so that the question is decided",
+            )
+    }
 }
 
 /// A state slot's sample range (`p.x in [-10, 10]`).

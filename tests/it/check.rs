@@ -541,7 +541,10 @@ fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(err.contains("huge_trig.ha:20:20"), "{err}");
-    assert!(!err.contains("unbounded_far_edge.ha:"), "{err}");
+    assert!(
+        !err.contains("--> tests/check/unbounded_far_edge.ha:"),
+        "{err}"
+    );
 }
 
 #[test]

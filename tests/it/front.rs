@@ -516,8 +516,13 @@ fn scratch(name: &str, bytes: &[u8]) -> String {
 
 #[test]
 fn front_check_exit_codes_follow_the_findings() {
+    // No finding: each file's account only (what the analysis left open is said there).
     let (code, _, err) = hexa(&["check", "automata/navigation.ha", "automata/thermostat.ha"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].starts_with("automata/navigation.ha: 0 errors, 0 warnings; "));
+    assert!(lines[1].starts_with("automata/thermostat.ha: 0 errors, 0 warnings; "));
     // An error finding in a well-formed file: 1.
     assert_eq!(hexa(&["check", "tests/ui/require.ha"]).0, 1);
     // A malformed file: 2, and the worst file decides.
@@ -590,10 +595,16 @@ fn front_check_json_is_one_object_per_finding_and_line() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
+    // The searches the analysis left open are lines of their own kind (tests/it/check.rs).
+    let lines: Vec<serde_json::Value> = lines
+        .into_iter()
+        .filter(|v| v["kind"] != "search")
+        .collect();
     assert!(lines.len() >= 7);
     assert!(lines.iter().any(|v| v["code"] == "io"));
     // Every object has the same keys, an unreadable file's too.
     for v in &lines {
+        assert_eq!(v["kind"], "finding", "{v}");
         for key in [
             "code",
             "severity",
