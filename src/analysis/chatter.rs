@@ -15,11 +15,12 @@
 //! executor, started at the witness, confirms it when its chattering detector fires.
 
 use super::confirm;
-use super::space::{Rng, Space, Step};
+use super::sliding;
+use super::space::{Found, Rng, Space, Step};
 use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
 use super::{edges::Live, Ctx};
 use crate::diag::finding::{Confirmation, RunEnd, RunResult};
-use crate::diag::{Code, Diagnostic, Search, Standing, Witness};
+use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use crate::exec::{self, DetectorAction, End};
 use crate::sema::model::*;
 
@@ -172,102 +173,130 @@ fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Sliding, a: BehaviourId, k: usize) 
     })
 }
 
-pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
+/// The pairs A ⇄ B of behaviours with live edges both ways (A before B), in file order of A's
+/// first edge to B.
+fn pairs(sp: &Space, live: &Live) -> Vec<(BehaviourId, BehaviourId)> {
     let model = sp.model;
-    let mut found: Vec<Pair> = Vec::new();
-    let nb = model.behaviours.len();
-    for ai in 0..nb {
-        let a = BehaviourId(ai as u32);
-        for &e1 in &live.from[ai] {
+    let mut out: Vec<(BehaviourId, BehaviourId)> = Vec::new();
+    for (ai, from) in live.from.iter().enumerate() {
+        for &e1 in from {
             let b = model.edges[e1.index()].target;
-            if b == a {
-                continue;
-            }
+            let a = BehaviourId(ai as u32);
             let back = live.from[b.index()]
                 .iter()
                 .any(|e| model.edges[e.index()].target == a);
-            if !back {
-                continue;
+            let pair = (a.min(b), a.max(b));
+            if b != a && back && !out.contains(&pair) {
+                out.push(pair);
             }
-            if found
-                .iter()
-                .any(|p| (p.0 == a && p.1 == b) || (p.0 == b && p.1 == a))
-            {
-                continue;
-            }
-            let Some(w) = search(sp, cx, rng, a, e1) else {
-                continue;
-            };
-            let k = found.len() + 1;
-            found.push((a, b, e1, w.e2));
-            let run = if cx.options.confirm {
-                confirm_run(sp, cx, &w, a, k)
-            } else {
-                Confirmation::Off
-            };
-            let (an, bn) = (
-                &model.behaviours[ai].name,
-                &model.behaviours[b.index()].name,
-            );
-            let g1 = &model.edges[e1.index()].guard;
-            let d = Diagnostic::warning(
-                Code::Chattering,
-                g1.span,
-                format!(
-                    "`{an}` and `{bn}` chatter on the surface of `{}`: the flow of `{an}` pushes into this guard and the flow of `{bn}` pushes back (Filippov sliding)",
-                    model.expr_text(g1)
-                ),
-            )
-            .with_label("the switching surface")
-            .with_secondary(
-                model.edges[w.e2.index()].guard.span,
-                format!("switches back to `{an}`"),
-            )
-            .with_witness(Witness {
-                normal_components: vec![(an.clone(), w.normal_a), (bn.clone(), w.normal_b)],
-                run: Some(run),
-                ..sp.witness(&w.x, Some(a), None)
-            })
-            .with_standing(
-                Standing::Witnessed,
-                "a point of the surface where both flows push into it",
-            )
-            .with_help(format!(
-                "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
-            ));
-            cx.push(d);
         }
     }
-    // Pairs searched without a witness.
-    let mut searched = Vec::new();
-    for ai in 0..nb {
-        for &e1 in &live.from[ai] {
-            let b = model.edges[e1.index()].target.index();
-            if b != ai
-                && ai < b
-                && live.from[b]
-                    .iter()
-                    .any(|e| model.edges[e.index()].target.index() == ai)
-                && !found.iter().any(|p| {
-                    (p.0.index() == ai && p.1.index() == b)
-                        || (p.0.index() == b && p.1.index() == ai)
-                })
-                && !searched.contains(&(ai, b))
-            {
-                searched.push((ai, b));
-                cx.record(Search::new(
+    out
+}
+
+/// The live edges from `a` to `b`.
+fn edges_between(sp: &Space, live: &Live, a: BehaviourId, b: BehaviourId) -> Vec<EdgeId> {
+    live.from[a.index()]
+        .iter()
+        .copied()
+        .filter(|e| sp.model.edges[e.index()].target == b)
+        .collect()
+}
+
+pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
+    let model = sp.model;
+    let mut found: Vec<Pair> = Vec::new();
+    for (a, b) in pairs(sp, live) {
+        let (e12, e21) = (edges_between(sp, live, a, b), edges_between(sp, live, b, a));
+        let (an, bn) = (
+            &model.behaviours[a.index()].name,
+            &model.behaviours[b.index()].name,
+        );
+        let span = model.edges[e12[0].index()].guard.span;
+        // First the proof that no sliding point exists; where it fails, the witness search.
+        cx.count_search();
+        let proof = sliding::prove(sp, rng, cx.options.budget, a, b, &e12, &e21);
+        if proof.found == Found::Never {
+            cx.record(
+                Search::new(
                     Code::Chattering,
-                    model.edges[e1.index()].guard.span,
-                    Standing::Undecided,
-                    format!(
-                        "`{}` ⇄ `{}`: no sliding point found among {} sampled surface points per comparison",
-                        model.behaviours[ai].name,
-                        model.behaviours[b].name,
-                        cx.options.samples
-                    ),
-                ));
-            }
+                    span,
+                    Standing::Proved,
+                    format!("`{an}` ⇄ `{bn}`"),
+                )
+                .with_certificate(Certificate::NoSliding {
+                    behaviours: vec![an.clone(), bn.clone()],
+                    edges: e12.iter().map(|&e| model.edge_label(e)).collect(),
+                    surfaces: proof.surfaces,
+                }),
+            );
+            continue;
         }
+        let witness = e12
+            .iter()
+            .map(|&e| (a, e))
+            .chain(e21.iter().map(|&e| (b, e)))
+            .find_map(|(from, e1)| search(sp, cx, rng, from, e1).map(|w| (from, e1, w)));
+        let Some((from, e1, w)) = witness else {
+            let subject = format!(
+                "`{an}` ⇄ `{bn}`: no sliding point found among {} sampled surface points per comparison, and none proved absent",
+                cx.options.samples
+            );
+            let mut s = Search::new(
+                Code::Chattering,
+                span,
+                if proof.found == Found::Sampled {
+                    Standing::Sampled
+                } else {
+                    Standing::Undecided
+                },
+                subject,
+            );
+            if proof.found == Found::Sampled {
+                s = s.with_sampled(sp.sampled_ranges(&proof.relevant));
+            }
+            cx.record(s);
+            continue;
+        };
+        let to = model.edges[e1.index()].target;
+        let k = found.len() + 1;
+        found.push((from, to, e1, w.e2));
+        let run = if cx.options.confirm {
+            confirm_run(sp, cx, &w, from, k)
+        } else {
+            Confirmation::Off
+        };
+        let (an, bn) = (
+            &model.behaviours[from.index()].name,
+            &model.behaviours[to.index()].name,
+        );
+        let g1 = &model.edges[e1.index()].guard;
+        let d = Diagnostic::warning(
+            Code::Chattering,
+            g1.span,
+            format!(
+                "`{an}` and `{bn}` chatter on the surface of `{}`: the flow of `{an}` pushes into this guard and the flow of `{bn}` pushes back (Filippov sliding)",
+                model.expr_text(g1)
+            ),
+        )
+        .with_label("the switching surface")
+        .with_secondary(
+            model.edges[w.e2.index()].guard.span,
+            format!("switches back to `{an}`"),
+        )
+        .with_witness(Witness {
+            normal_components: vec![(an.clone(), w.normal_a), (bn.clone(), w.normal_b)],
+            run: Some(run),
+            ..sp.witness(&w.x, Some(from), None)
+        })
+        .with_standing(
+            Standing::Witnessed,
+            "a point of the surface where both flows push into it",
+        )
+        .with_help(format!(
+            "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
+        ));
+        cx.push(d);
     }
     found
 }

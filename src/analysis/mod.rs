@@ -20,6 +20,7 @@ pub mod confirm;
 pub mod edges;
 pub mod interp;
 pub mod interval;
+pub mod sliding;
 pub mod space;
 pub mod surface;
 pub mod values;

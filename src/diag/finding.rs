@@ -206,6 +206,16 @@ pub enum Certificate {
     /// `unreachable-behaviour`: every path from `initial` to the behaviour takes one of `edges`,
     /// and each of them is proved dead or shadowed where it is tried.
     Cut { edges: Vec<String> },
+    /// No `chattering` between `behaviours` (A, B): wherever the guard of an edge of `edges`
+    /// (A → B) and one back can both switch with `dwell` near 0, every comparison of one of the
+    /// two guards on its surface is moved by both flows one way (or not at all), so no run
+    /// slides there.
+    /// `surfaces`: the comparisons of those guards.
+    NoSliding {
+        behaviours: Vec<String>,
+        edges: Vec<String>,
+        surfaces: usize,
+    },
     /// No `instantaneous-cycle`: right after `first` fires, the guard of `next` cannot hold, so
     /// a round of `cycle` takes time.
     CycleTakesTime {
@@ -497,6 +507,24 @@ impl fmt::Display for Certificate {
                     f,
                     "every path to it takes {which}{}, {each} proved never to fire from the behaviours a run reaches",
                     names.join(", ")
+                )
+            }
+            Certificate::NoSliding {
+                behaviours,
+                edges,
+                surfaces,
+            } => {
+                let names: Vec<String> = edges.iter().map(|e| format!("`{e}`")).collect();
+                let (a, b) = (&behaviours[0], &behaviours[1]);
+                write!(
+                    f,
+                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it ({} of `{a} -> {b}`)",
+                    names.join(" or "),
+                    if *surfaces == 1 {
+                        "1 comparison".to_string()
+                    } else {
+                        format!("{surfaces} comparisons")
+                    }
                 )
             }
             Certificate::CycleTakesTime { first, next, .. } => write!(
