@@ -103,27 +103,40 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     firsts.dedup();
     for j in firsts {
         let ej = &model.edges[j.index()];
-        let later: Vec<&(EdgeId, EdgeId, BehaviourId, Vec<f64>)> =
-            overlaps.iter().filter(|o| o.0 == j).collect();
-        if ej.source == Source::Any {
-            // An `any` edge written before a behaviour's own edges is a priority by construction
-            // (`any -> arrived when at_goal` first): its overlaps are listed, not warned about.
-            for o in &later {
-                cx.record(
-                    Search::new(
-                        Code::OverlappingEdges,
-                        ej.guard.span,
-                        Standing::Witnessed,
-                        format!(
-                            "`{}` takes priority over `{}` in `{}` where both hold",
-                            model.edge_label(j),
-                            model.edge_label(o.1),
-                            model.behaviours[o.2.index()].name,
-                        ),
-                    )
-                    .with_witness(overlap_witness(sp, o)),
-                );
-            }
+        let allowed = |e: EdgeId| {
+            model.edges[e.index()]
+                .allows
+                .contains(&Code::OverlappingEdges)
+        };
+        // An `any` edge written before a behaviour's own edges is a priority by construction
+        // (`any -> arrived when at_goal` first), and `allow overlapping-edges` on either edge
+        // states the overlap is intended: those overlaps are listed, not warned about.
+        let (intended, later): (Vec<_>, Vec<_>) = overlaps
+            .iter()
+            .filter(|o| o.0 == j)
+            .partition(|o| ej.source == Source::Any || allowed(j) || allowed(o.1));
+        for o in &intended {
+            let why = if ej.source == Source::Any {
+                ""
+            } else {
+                ", as `allow overlapping-edges` states"
+            };
+            cx.record(
+                Search::new(
+                    Code::OverlappingEdges,
+                    ej.guard.span,
+                    Standing::Witnessed,
+                    format!(
+                        "`{}` takes priority over `{}` in `{}` where both hold{why}",
+                        model.edge_label(j),
+                        model.edge_label(o.1),
+                        model.behaviours[o.2.index()].name,
+                    ),
+                )
+                .with_witness(overlap_witness(sp, o)),
+            );
+        }
+        if later.is_empty() {
             continue;
         }
         let names: Vec<String> = later

@@ -271,12 +271,17 @@ source's domain (every value a run can take, as for `dead-edge`), so it never fi
     explain: "overlapping-edges: two edges from one behaviour can hold at once; file order decides.
 
 The witness is a point of the source's domain where both guards hold (checked with the exact
-machine). Not an error: say so in the file, or make the guards exclusive. An earlier `any`
-edge is a priority by construction; its overlaps are listed by `--explain overlapping-edges
-FILE` instead of warned about.
+machine). Not an error: make the guards exclusive, or, where file order is meant to decide,
+say so with `allow overlapping-edges` before either edge. An earlier `any` edge is a priority
+by construction. The overlaps of both are listed by `--explain overlapping-edges FILE` instead
+of warned about.
 
     a -> b when x > 0
-    a -> c when x < 1      // at x = 0.5 both hold; `a -> b` fires";
+    a -> c when x < 1      // at x = 0.5 both hold; `a -> b` fires
+
+    allow overlapping-edges
+    a -> b when x > 0      // intended: `a -> b` has priority where both hold
+    a -> c when x < 1";
 
     /// A `within` band that one step can jump over.
     ThinFatGuard = "thin-fat-guard", malformed: false, phases: [Analysis],

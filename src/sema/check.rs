@@ -1133,6 +1133,7 @@ impl<'a> Checker<'a> {
                 .expr(&e.guard, Ctx::Run)
                 .and_then(|te| self.expect_type(&te, Type::Bool, || "an edge's guard".to_string()));
             let resets = self.resets(&e.resets, Ctx::Run);
+            let allows = self.allows(&e.allows);
             if let (Some(source), Some(target), Some(guard)) = (source, target, guard) {
                 out.push(EdgeInfo {
                     source,
@@ -1140,10 +1141,64 @@ impl<'a> Checker<'a> {
                     guard,
                     resets,
                     span: e.span,
+                    allows,
                 });
             }
         }
         out
+    }
+
+    /// The codes of an edge's `allow`s: each a finding code (else `unknown-name`), one that may
+    /// be allowed (else `context`), given once (else `duplicate`).
+    fn allows(&mut self, allows: &[ast::Allow]) -> Vec<Code> {
+        let mut out: Vec<(Code, Span)> = Vec::new();
+        for a in allows {
+            let Ok(code) = a.code.parse::<Code>() else {
+                let mut d = Diagnostic::error(
+                    Code::UnknownName,
+                    a.span,
+                    format!("`{}` is not a finding code", a.code),
+                )
+                .with_label("no such code");
+                let names = Code::ALL.iter().map(|c| c.as_str());
+                if let Some(s) = closest(&a.code, names) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                self.error(d);
+                continue;
+            };
+            if !ALLOWABLE.contains(&code) {
+                let list: Vec<String> = ALLOWABLE.iter().map(|c| format!("`{c}`")).collect();
+                self.error(
+                    Diagnostic::error(
+                        Code::Context,
+                        a.span,
+                        format!("`{code}` cannot be allowed on an edge"),
+                    )
+                    .with_label("not allowable")
+                    .with_note(format!(
+                        "an edge can allow {} only: the other findings are mistakes or open questions, to fix in the automaton",
+                        list.join(", ")
+                    )),
+                );
+                continue;
+            }
+            if let Some((_, first)) = out.iter().find(|(c, _)| *c == code) {
+                let first = *first;
+                self.error(
+                    Diagnostic::error(
+                        Code::Duplicate,
+                        a.span,
+                        format!("`{code}` is allowed twice on this edge"),
+                    )
+                    .with_label("allowed again here")
+                    .with_secondary(first, "first allowed here"),
+                );
+                continue;
+            }
+            out.push((code, a.span));
+        }
+        out.into_iter().map(|(c, _)| c).collect()
     }
 
     fn check_requires(&mut self) -> Vec<RequireInfo> {

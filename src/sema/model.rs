@@ -3,6 +3,7 @@
 //! This is what `sema` hands to the compiler (`ir`), the behaviour graph and the checker
 //! (`analysis`). It holds no source text and no pest types; spans point into the file it came from.
 
+use crate::diag::Code;
 use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
 
 macro_rules! id_type {
@@ -232,7 +233,15 @@ pub struct EdgeInfo {
     pub guard: TExpr,
     pub resets: Vec<Reset>,
     pub span: Span,
+    /// The findings the author states are intended for this edge (`allow CODE`), each one of
+    /// `ALLOWABLE`.
+    pub allows: Vec<Code>,
 }
+
+/// The codes `allow` may name before an edge: what an author can intend. An overlap of two
+/// edges is resolved by file order, which the author may want; the other findings are wrong
+/// or unknown behaviour, and stay findings.
+pub const ALLOWABLE: &[Code] = &[Code::OverlappingEdges];
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct RequireInfo {

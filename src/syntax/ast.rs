@@ -243,13 +243,23 @@ impl EdgeSource {
     }
 }
 
-/// `SOURCE -> TARGET when EXPR [do ASSIGNMENTS]`
+/// `[allow CODE]... SOURCE -> TARGET when EXPR [do ASSIGNMENTS]`
 #[derive(Debug, Clone, PartialEq)]
 pub struct Edge {
+    /// The findings the author states are intended (`allow overlapping-edges`), as written.
+    pub allows: Vec<Allow>,
     pub source: EdgeSource,
     pub target: Ident,
     pub guard: Expr,
     pub resets: Vec<Assign>,
+    /// From the source to the end (the `allow`s before it left out).
+    pub span: Span,
+}
+
+/// `allow CODE` before an edge: the code as written (`sema` resolves it), and where it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Allow {
+    pub code: String,
     pub span: Span,
 }
 

@@ -107,6 +107,7 @@ fn parts<'i>(pair: P<'i>) -> impl Iterator<Item = P<'i>> {
                 | Rule::kw_to
                 | Rule::kw_in
                 | Rule::kw_within
+                | Rule::kw_allow
                 | Rule::EOI
         )
     })
@@ -356,9 +357,17 @@ fn build_initial_item(pair: P<'_>, base: usize) -> Res<Initial> {
 }
 
 fn build_edge_item(pair: P<'_>, base: usize) -> Res<Edge> {
-    let span = span_of(&pair, base);
-    let mut it = parts(pair);
+    let whole = span_of(&pair, base);
+    let mut it = parts(pair).peekable();
+    let mut allows = Vec::new();
+    while let Some(p) = it.next_if(|p| p.as_rule() == Rule::allow) {
+        allows.push(build_allow(p, base));
+    }
     let source = build_edge_source(next(&mut it), base);
+    let span = Span {
+        start: source.span().start,
+        end: whole.end,
+    };
     let target = build_ident(next(&mut it), base);
     let guard = build_expr(next(&mut it), base)?.expr;
     let resets = match it.next() {
@@ -366,12 +375,21 @@ fn build_edge_item(pair: P<'_>, base: usize) -> Res<Edge> {
         None => Vec::new(),
     };
     Ok(Edge {
+        allows,
         source,
         target,
         guard,
         resets,
         span,
     })
+}
+
+fn build_allow(pair: P<'_>, base: usize) -> Allow {
+    let code = next(&mut parts(pair));
+    Allow {
+        code: code.as_str().to_string(),
+        span: span_of(&code, base),
+    }
 }
 
 fn build_edge_source(pair: P<'_>, base: usize) -> EdgeSource {

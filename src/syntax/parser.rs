@@ -215,7 +215,8 @@ const KEYWORDS: [&str; 24] = [
 /// The keywords that begin an item: the first ten of `KEYWORDS`.
 const ITEM_KEYWORDS: &[&str] = KEYWORDS.split_at(10).0;
 
-/// Whether the line starting at `line` begins an item: an item keyword, `any`, or `NAME ->`.
+/// Whether the line starting at `line` begins an item: an item keyword, `any`, `allow` (before an
+/// edge), or `NAME ->`.
 fn starts_item(line: &str) -> bool {
     let line = line.trim_start_matches([' ', '\t']);
     let word_end = line
@@ -225,7 +226,7 @@ fn starts_item(line: &str) -> bool {
     if word.is_empty() {
         return false;
     }
-    if ITEM_KEYWORDS.contains(&word) || word == "any" {
+    if ITEM_KEYWORDS.contains(&word) || word == "any" || word == "allow" {
         return true;
     }
     line[word_end..].trim_start().starts_with("->")
@@ -263,7 +264,12 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
         "behaviour" => "behaviour",
         "initial" => "initial",
         "automaton" => "automaton",
-        _ if rest[word_end..].trim_start().starts_with("->") || word == "any" => "edge",
+        _ if rest[word_end..].trim_start().starts_with("->")
+            || word == "any"
+            || word == "allow" =>
+        {
+            "edge"
+        }
         _ => "",
     }
 }
@@ -310,6 +316,8 @@ fn describe(rule: Rule) -> &'static str {
         Rule::kw_not => "`not`",
         Rule::kw_true => "`true`",
         Rule::kw_false => "`false`",
+        Rule::kw_allow => "`allow`",
+        Rule::allow | Rule::code_name => "a finding code such as `overlapping-edges`",
         Rule::equals => "`=`",
         Rule::colon => "`:`",
         Rule::comma => "`,`",
@@ -386,6 +394,8 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
              `behaviour`, `initial` or an edge `SOURCE -> TARGET when EXPR`",
         );
         "an item".to_string()
+    } else if kind == "edge" && has(Rule::kw_allow) {
+        "an edge `SOURCE -> TARGET when EXPR` after `allow CODE`".to_string()
     } else if kind == "edge" && only(Rule::kw_when) {
         "`when` after the edge's target".to_string()
     } else if kind == "edge" && only(Rule::arrow) {
