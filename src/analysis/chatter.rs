@@ -19,7 +19,7 @@ use super::sliding;
 use super::space::{Found, Rng, Space, Step};
 use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
 use super::{edges::Live, Ctx};
-use crate::diag::finding::{Confirmation, RunEnd, RunResult};
+use crate::diag::finding::{Confirmation, Corner, RunEnd, RunResult};
 use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use crate::exec::{self, DetectorAction, End};
 use crate::sema::model::*;
@@ -30,6 +30,8 @@ pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
 struct Sliding {
     x: Vec<f64>,
     e2: EdgeId,
+    /// The comparison of the guard of A → B whose surface the flows push into.
+    pc: usize,
     normal_a: f64,
     normal_b: f64,
 }
@@ -46,9 +48,9 @@ fn neg(v: &[f64]) -> Vec<f64> {
     v.iter().map(|x| -x).collect()
 }
 
-/// The surface the guard of `e` crosses at `f` along `dir`: the gradient of its first atom on the
-/// surface with a non-tangent derivative.
-fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<Vec<f64>> {
+/// The surface the guard of `e` crosses at `f` along `dir`: the comparison (op index) on its
+/// surface with the fastest non-tangent derivative, and its gradient.
+fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(usize, Vec<f64>)> {
     let (_, atoms) = guard_germ(sp, e, f, dir)?;
     let code = &sp.code.edges[e.index()].guard;
     let a = atoms
@@ -56,7 +58,25 @@ fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<Vec<
         .filter(|a| a.on_surface && a.ds != 0.0)
         .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?;
     let (_, g) = surface::gradient(sp, code, a.pc, f)?;
-    (norm(&g) > 0.0).then_some(g)
+    (norm(&g) > 0.0).then_some((a.pc, g))
+}
+
+/// The unit normal within the state that moves along one of `flows` (inputs held constant do
+/// not); `None` when the gradient has no such component.
+fn unit_moving(grad: &[f64], flows: &[&[f64]]) -> Option<Vec<f64>> {
+    let moving: Vec<f64> = grad
+        .iter()
+        .enumerate()
+        .map(|(i, g)| {
+            if flows.iter().any(|f| f[i] != 0.0) {
+                *g
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let n = norm(&moving);
+    (n.is_finite() && n > 0.0).then(|| moving.iter().map(|g| g / n).collect())
 }
 
 fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Sliding> {
@@ -89,33 +109,19 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Sliding> {
     if first_along(sp, a, &f3, &fb)?.is_some() || first_along(sp, a, &f3, &fa3)? != Some(e1) {
         return None;
     }
-    let n1 = crossing_normal(sp, e1, &f, &fa)?;
-    let n2 = crossing_normal(sp, e2, &f2, &fb)?;
+    let (pc, n1) = crossing_normal(sp, e1, &f, &fa)?;
+    let (_, n2) = crossing_normal(sp, e2, &f2, &fb)?;
     let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
     if cos.abs() < 0.999 {
         return None;
     }
-    // The normal within the state that moves (inputs held constant do not).
-    let moving: Vec<f64> = n1
-        .iter()
-        .enumerate()
-        .map(|(i, g)| {
-            if fa[i] != 0.0 || fb[i] != 0.0 {
-                *g
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let n = norm(&moving);
-    if n.is_nan() || n <= 0.0 {
-        return None;
-    }
+    let n = unit_moving(&n1, &[&fa, &fb])?;
     Some(Sliding {
         x: x.to_vec(),
         e2,
-        normal_a: dot(&moving, &fa) / n,
-        normal_b: dot(&moving, &fb) / n,
+        pc,
+        normal_a: dot(&n, &fa),
+        normal_b: dot(&n, &fb),
     })
 }
 
@@ -140,7 +146,7 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     None
 }
 
-fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Sliding, a: BehaviourId, k: usize) -> Confirmation {
+fn confirm_run(sp: &Space, cx: &mut Ctx, x: &[f64], a: BehaviourId, name: String) -> Confirmation {
     let options = exec::Options {
         dt_s: cx.options.dt_s,
         until_s: (200.0 * cx.options.dt_s).min(cx.options.horizon_s),
@@ -154,7 +160,7 @@ fn confirm_run(sp: &Space, cx: &mut Ctx, w: &Sliding, a: BehaviourId, k: usize) 
         },
         ..Default::default()
     };
-    let (summary, run) = confirm::run_from(sp, &w.x, a, options, format!("chattering-{k}"));
+    let (summary, run) = confirm::run_from(sp, x, a, options, name);
     cx.report.runs.push(run);
     Confirmation::Run(match &summary.end {
         End::Chattering(f) => RunResult {
@@ -206,6 +212,7 @@ fn edges_between(sp: &Space, live: &Live, a: BehaviourId, b: BehaviourId) -> Vec
 pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
     let model = sp.model;
     let mut found: Vec<Pair> = Vec::new();
+    let mut slid: Vec<(BehaviourId, EdgeId, Sliding)> = Vec::new();
     for (a, b) in pairs(sp, live) {
         let (e12, e21) = (edges_between(sp, live, a, b), edges_between(sp, live, b, a));
         let (an, bn) = (
@@ -262,7 +269,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         let k = found.len() + 1;
         found.push((from, to, e1, w.e2));
         let run = if cx.options.confirm {
-            confirm_run(sp, cx, &w, from, k)
+            confirm_run(sp, cx, &w.x, from, format!("chattering-{k}"))
         } else {
             Confirmation::Off
         };
@@ -297,6 +304,170 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
         ));
         cx.push(d);
+        slid.push((from, e1, w));
     }
+    corners(sp, cx, &slid);
     found
+}
+
+/// Three behaviours that chatter pairwise: where two of their surfaces meet, if all three flows
+/// leave their behaviours there at once, one finding for the corner.
+fn corners(sp: &Space, cx: &mut Ctx, slid: &[(BehaviourId, EdgeId, Sliding)]) {
+    let model = sp.model;
+    let target = |e: EdgeId| model.edges[e.index()].target;
+    let pair = |p: BehaviourId, q: BehaviourId| {
+        slid.iter()
+            .find(|(from, e, _)| (*from == p && target(*e) == q) || (*from == q && target(*e) == p))
+    };
+    let nb = model.behaviours.len() as u32;
+    let mut k = 0;
+    for a in (0..nb).map(BehaviourId) {
+        for b in (a.0 + 1..nb).map(BehaviourId) {
+            for c in (b.0 + 1..nb).map(BehaviourId) {
+                let (Some(ab), Some(bc), Some(ac)) = (pair(a, b), pair(b, c), pair(a, c)) else {
+                    continue;
+                };
+                let sides = [ab, bc, ac];
+                let mean: Vec<f64> = (0..sp.state_len)
+                    .map(|i| sides.iter().map(|s| s.2.x[i]).sum::<f64>() / 3.0)
+                    .collect();
+                let found = [(0, 1), (0, 2), (1, 2)].iter().find_map(|&(i, j)| {
+                    let (s1, s2) = (sides[i], sides[j]);
+                    let starts = std::iter::once(&mean).chain(sides.iter().map(|s| &s.2.x));
+                    starts
+                        .filter_map(|x0| meet(sp, (s1.1, s1.2.pc), (s2.1, s2.2.pc), x0))
+                        .find_map(|x| {
+                            corner_at(sp, [a, b, c], [s1, s2], &x).map(|n| (s1, s2, x, n))
+                        })
+                });
+                let Some((s1, s2, x, normals)) = found else {
+                    continue;
+                };
+                k += 1;
+                let run = if cx.options.confirm {
+                    confirm_run(sp, cx, &x, a, format!("corner-{k}"))
+                } else {
+                    Confirmation::Off
+                };
+                let name = |b: BehaviourId| model.behaviours[b.index()].name.clone();
+                let (e1, e2) = (s1.1, s2.1);
+                let d = Diagnostic::warning(
+                    Code::Chattering,
+                    model.edges[e1.index()].guard.span,
+                    format!(
+                        "`{}`, `{}` and `{}` chatter into the corner where the surfaces of `{}` and `{}` meet: each flow there leaves its behaviour at once",
+                        name(a),
+                        name(b),
+                        name(c),
+                        model.edge_label(e1),
+                        model.edge_label(e2)
+                    ),
+                )
+                .with_label("one surface of the corner")
+                .with_secondary(model.edges[e2.index()].guard.span, "the other surface")
+                .with_witness(Witness {
+                    corner: Some(Corner {
+                        surfaces: vec![model.edge_label(e1), model.edge_label(e2)],
+                        normal_components: normals,
+                    }),
+                    run: Some(run),
+                    ..sp.witness(&x, Some(a), None)
+                })
+                .with_standing(
+                    Standing::Witnessed,
+                    "a point on both surfaces where every flow of the three leaves its behaviour",
+                )
+                .with_help(format!(
+                    "add a behaviour for the corner, or hysteresis between `{}`, `{}` and `{}`",
+                    name(a),
+                    name(b),
+                    name(c)
+                ));
+                cx.push(d);
+            }
+        }
+    }
+}
+
+/// A point on the surfaces of two comparisons (edge, op index) near `x0`: Gauss–Newton steps
+/// x ← x − Jᵀ(JJᵀ)⁻¹s for s = (s₁, s₂), inside the sample box.
+fn meet(
+    sp: &Space,
+    (e1, pc1): (EdgeId, usize),
+    (e2, pc2): (EdgeId, usize),
+    x0: &[f64],
+) -> Option<Vec<f64>> {
+    let (c1, c2) = (
+        &sp.code.edges[e1.index()].guard,
+        &sp.code.edges[e2.index()].guard,
+    );
+    let mut x = x0.to_vec();
+    for _ in 0..20 {
+        let f = sp.point_frame(&x);
+        let (v1, g1) = surface::gradient(sp, c1, pc1, &f)?;
+        let (v2, g2) = surface::gradient(sp, c2, pc2, &f)?;
+        let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if v1.abs().max(v2.abs()) <= surface::SURFACE_TOL * scale {
+            return Some(x);
+        }
+        let (a, b, d) = (dot(&g1, &g1), dot(&g1, &g2), dot(&g2, &g2));
+        let det = a * d - b * b;
+        if !det.is_finite() || det <= 1e-12 * a * d {
+            return None;
+        }
+        let l1 = (d * v1 - b * v2) / det;
+        let l2 = (a * v2 - b * v1) / det;
+        for (i, xi) in x.iter_mut().enumerate().take(sp.state_len) {
+            let bound = sp.sampled[i];
+            *xi = (*xi - l1 * g1[i] - l2 * g2[i]).clamp(bound.lo, bound.hi);
+        }
+    }
+    None
+}
+
+/// At `x`, where the surfaces of `sides` meet: whether every one of `bs` holds its invariant and
+/// leaves at once along its flow for another of them, with the surfaces not parallel; then each
+/// flow's components along the two unit normals.
+fn corner_at(
+    sp: &Space,
+    bs: [BehaviourId; 3],
+    sides: [&(BehaviourId, EdgeId, Sliding); 2],
+    x: &[f64],
+) -> Option<Vec<(String, Vec<f64>)>> {
+    let mut x = x.to_vec();
+    x[sp.code.layout.dwell as usize] = 0.0;
+    let f = sp.point_frame(&x);
+    let mut flows = Vec::new();
+    for &b in &bs {
+        if sp.eval_point(&[Step::Inv(b)], &x) != Some(true) {
+            return None;
+        }
+        let fb = sp.flow_point(b, &mut f.clone())?;
+        let e = first_along(sp, b, &f, &fb)??;
+        if !bs.contains(&sp.model.edges[e.index()].target) {
+            return None;
+        }
+        flows.push(fb);
+    }
+    let refs: Vec<&[f64]> = flows.iter().map(|v| v.as_slice()).collect();
+    let normal = |(e, pc): (EdgeId, usize)| {
+        let (_, g) = surface::gradient(sp, &sp.code.edges[e.index()].guard, pc, &f)?;
+        unit_moving(&g, &refs)
+    };
+    let n1 = normal((sides[0].1, sides[0].2.pc))?;
+    let n2 = normal((sides[1].1, sides[1].2.pc))?;
+    if dot(&n1, &n2).abs() >= 0.999 {
+        return None;
+    }
+    Some(
+        bs.iter()
+            .zip(&flows)
+            .map(|(b, fl)| {
+                (
+                    sp.model.behaviours[b.index()].name.clone(),
+                    vec![dot(&n1, fl), dot(&n2, fl)],
+                )
+            })
+            .collect(),
+    )
 }

@@ -84,6 +84,10 @@ pub struct Witness {
     /// n = ∇s/|∇s| over the moving state, by behaviour.
     #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "numbers_map")]
     pub normal_components: Vec<(String, f64)>,
+    /// `chattering` into a corner: the two switching surfaces that meet at the point, and
+    /// each behaviour's flow along their unit normals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corner: Option<Corner>,
     /// `thin-fat-guard`: how far one step moves the compared quantity.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub band_step: Option<BandStep>,
@@ -93,6 +97,17 @@ pub struct Witness {
     /// The executor's run from the point, where one confirms the finding.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<Confirmation>,
+}
+
+/// `chattering`: where the switching surfaces of several behaviours meet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Corner {
+    /// The edges whose guards' surfaces meet there (`a -> b`, `b -> c`).
+    pub surfaces: Vec<String>,
+    /// Per behaviour, its flow's components along the surfaces' unit normals n₁, n₂ (over the
+    /// moving state), in the order of `surfaces`.
+    #[serde(serialize_with = "vectors_map")]
+    pub normal_components: Vec<(String, Vec<f64>)>,
 }
 
 /// `thin-fat-guard`: one step of `dt_s` at `rate_per_s` against a band `band` wide.
@@ -352,6 +367,14 @@ fn values_map<S: Serializer>(values: &[(String, Value)], s: S) -> Result<S::Ok, 
     m.end()
 }
 
+fn vectors_map<S: Serializer>(values: &[(String, Vec<f64>)], s: S) -> Result<S::Ok, S::Error> {
+    let mut m = s.serialize_map(Some(values.len()))?;
+    for (name, v) in values {
+        m.serialize_entry(name, v)?;
+    }
+    m.end()
+}
+
 fn numbers_map<S: Serializer>(values: &[(String, f64)], s: S) -> Result<S::Ok, S::Error> {
     let mut m = s.serialize_map(Some(values.len()))?;
     for (name, v) in values {
@@ -399,6 +422,22 @@ impl Witness {
                 .collect();
             notes.push(format!(
                 "normal components (n = ∇s/|∇s| over the moving state): {}",
+                parts.join(", ")
+            ));
+        }
+        if let Some(c) = &self.corner {
+            let surfaces: Vec<String> = c.surfaces.iter().map(|e| format!("`{e}`")).collect();
+            let parts: Vec<String> = c
+                .normal_components
+                .iter()
+                .map(|(b, v)| {
+                    let v: Vec<String> = v.iter().map(|x| fmt_num(*x)).collect();
+                    format!("f_{b}: ({})", v.join(", "))
+                })
+                .collect();
+            notes.push(format!(
+                "the surfaces of {} meet here; each flow along their unit normals (over the moving state): {}",
+                surfaces.join(" and "),
                 parts.join(", ")
             ));
         }
