@@ -40,12 +40,13 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
         for (k, &e) in edges.iter().enumerate() {
             let (label, name) = (model.edge_label(e), &model.behaviours[bi].name);
             let pred = [Step::Inv(b), Step::Guard(e, true)];
-            let dead = sp.search(&pred, &sp.base, cx.options.budget, cx.options.samples, rng);
+            let dead =
+                sp.search_to_the_edges(&pred, &sp.base, cx.options.budget, cx.options.samples, rng);
             cx.count_search();
-            if dead == Found::Sampled {
+            if matches!(dead, Found::Sampled | Found::Budget) {
                 let what = format!("the guard of `{label}` cannot hold in `{name}`");
                 let span = model.edges[e.index()].guard.span;
-                rests_on_samples(sp, cx, Code::DeadEdge, span, &pred, what);
+                open_search(sp, cx, &dead, Code::DeadEdge, span, &pred, what);
             }
             if dead == Found::Never {
                 fate_here.push(Fate::Dead);
@@ -62,12 +63,12 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 let mut pred = vec![Step::Inv(b)];
                 pred.extend(earlier.iter().map(|&j| Step::Guard(j, false)));
                 pred.push(Step::Guard(e, true));
-                let sh = sp.search(&pred, &sp.base, cx.options.budget, 0, rng);
+                let sh = sp.search_to_the_edges(&pred, &sp.base, cx.options.budget, 0, rng);
                 cx.count_search();
-                if sh == Found::Sampled {
+                if matches!(sh, Found::Sampled | Found::Budget) {
                     let what = format!("`{label}` is shadowed by earlier edges in `{name}`");
                     let span = model.edges[e.index()].span;
-                    rests_on_samples(sp, cx, Code::ShadowedEdge, span, &pred, what);
+                    open_search(sp, cx, &sh, Code::ShadowedEdge, span, &pred, what);
                 }
                 if sh == Found::Never {
                     fate_here.push(Fate::Shadowed);
@@ -83,16 +84,26 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 if overlaps.iter().any(|o| o.0 == j && o.1 == e) {
                     continue;
                 }
-                let found = sp.search(
-                    &[Step::Inv(b), Step::Guard(j, true), Step::Guard(e, true)],
+                let pred = [Step::Inv(b), Step::Guard(j, true), Step::Guard(e, true)];
+                let found = sp.search_to_the_edges(
+                    &pred,
                     &sp.base,
                     cx.options.budget / 4,
                     cx.options.samples,
                     rng,
                 );
                 cx.count_search();
-                if let Found::Witness(x) = found {
-                    overlaps.push((j, e, b, x));
+                match found {
+                    Found::Witness(x) => overlaps.push((j, e, b, x)),
+                    Found::Never => {}
+                    open => {
+                        let what = format!(
+                            "`{}` and `{label}` cannot hold together in `{name}`",
+                            model.edge_label(j)
+                        );
+                        let span = model.edges[e.index()].guard.span;
+                        open_search(sp, cx, &open, Code::OverlappingEdges, span, &pred, what);
+                    }
                 }
             }
         }
@@ -227,13 +238,23 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     live
 }
 
-/// The record of a search that found nothing inside the sample boxes but could not prove it
-/// over the whole domain.
-fn rests_on_samples(sp: &Space, cx: &mut Ctx, code: Code, span: Span, pred: &[Step], what: String) {
-    cx.record(
+/// The record of a search of `pred` that ended open: undecided within the budget, or found
+/// nothing inside the sample boxes but could not prove it over the whole domain.
+fn open_search(
+    sp: &Space,
+    cx: &mut Ctx,
+    found: &Found,
+    code: Code,
+    span: Span,
+    pred: &[Step],
+    what: String,
+) {
+    cx.record(if *found == Found::Sampled {
         Search::new(code, span, Standing::Sampled, what)
-            .with_sampled(sp.sampled_ranges(&sp.relevant(pred))),
-    );
+            .with_sampled(sp.sampled_ranges(&sp.relevant(pred)))
+    } else {
+        Search::new(code, span, Standing::Undecided, what)
+    });
 }
 
 /// The point where the guards of `j` and `e` hold together in `b`, with `t` and `dwell` where

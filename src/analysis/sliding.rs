@@ -331,6 +331,7 @@ pub fn prove(
             Budget {
                 boxes: budget,
                 samples: 0,
+                corners: false,
             },
             rng,
             &mut test,

@@ -223,6 +223,9 @@ pub struct Budget {
     pub boxes: usize,
     /// Random points tried first.
     pub samples: usize,
+    /// Also try the low and high corners of each box as witnesses, for predicates that may
+    /// hold on the edge of the domain only (a guard `x >= 1` with x in [0, 1]).
+    pub corners: bool,
 }
 
 /// A small deterministic generator (SplitMix64) for sampling.
@@ -631,6 +634,17 @@ impl<'a> Space<'a> {
             .collect()
     }
 
+    /// `m` with every free real slot moved to the low (or high) end of the box `bx`.
+    fn corner(&self, bx: &[Interval], m: &[f64], high: bool) -> Vec<f64> {
+        let mut c = m.to_vec();
+        for &s in &self.free {
+            if !self.boolean[s] {
+                c[s] = if high { bx[s].hi } else { bx[s].lo };
+            }
+        }
+        c
+    }
+
     /// The state slots a predicate reads (through every program its steps run).
     pub fn relevant(&self, pred: &[Step]) -> Vec<bool> {
         let mut r = vec![false; self.state_len];
@@ -784,6 +798,29 @@ impl<'a> Space<'a> {
         self.search_with(pred, start, budget, samples, rng, |_| true)
     }
 
+    /// `search`, trying the corners of the boxes as witnesses too (`Budget::corners`).
+    pub fn search_to_the_edges(
+        &self,
+        pred: &[Step],
+        start: &[Interval],
+        budget: usize,
+        samples: usize,
+        rng: &mut Rng,
+    ) -> Found {
+        self.find(
+            start,
+            &self.relevant(pred),
+            Budget {
+                boxes: budget,
+                samples,
+                corners: true,
+            },
+            rng,
+            &mut |bx| self.eval_box(pred, bx),
+            &mut |x| self.eval_point(pred, x) == Some(true),
+        )
+    }
+
     /// `search` with an extra condition a witness must meet at the exact machine.
     pub fn search_with(
         &self,
@@ -800,6 +837,7 @@ impl<'a> Space<'a> {
             Budget {
                 boxes: budget,
                 samples,
+                corners: false,
             },
             rng,
             &mut |bx| self.eval_box(pred, bx),
@@ -840,7 +878,7 @@ impl<'a> Space<'a> {
             .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
             .collect();
         if let Some(local) = &local {
-            match self.witness_search(local, relevant, budget.boxes, test, holds) {
+            match self.witness_search(local, relevant, budget, test, holds) {
                 Found::Never => {}
                 other => return other,
             }
@@ -870,12 +908,13 @@ impl<'a> Space<'a> {
     }
 
     /// Depth-first branch and bound over `start` for a witness, at most `budget` boxes: each
-    /// box not proved empty has its midpoint tried, then is split along its widest slot.
+    /// box not proved empty has its midpoint (and with `budget.corners` its low and high
+    /// corners) tried, then is split along its widest slot.
     fn witness_search(
         &self,
         start: &[Interval],
         relevant: &[bool],
-        budget: usize,
+        budget: Budget,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
         holds: &mut dyn FnMut(&[f64]) -> bool,
     ) -> Found {
@@ -884,7 +923,7 @@ impl<'a> Space<'a> {
         let mut dropped = false;
         while let Some(bx) = stack.pop() {
             used += 1;
-            if used > budget || self.out_of_time() {
+            if used > budget.boxes || self.out_of_time() {
                 return Found::Budget;
             }
             if test(&bx) == Tri::False {
@@ -893,6 +932,13 @@ impl<'a> Space<'a> {
             let m = self.mid(&bx);
             if holds(&m) {
                 return Found::Witness(m);
+            }
+            if budget.corners {
+                for corner in [self.corner(&bx, &m, false), self.corner(&bx, &m, true)] {
+                    if holds(&corner) {
+                        return Found::Witness(corner);
+                    }
+                }
             }
             match self.bisect_among(&bx, Some(relevant)) {
                 Some((l, r)) => {

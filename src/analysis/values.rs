@@ -122,6 +122,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
             let budget = Budget {
                 boxes: cx.options.budget,
                 samples: cx.options.samples,
+                corners: false,
             };
             let (found, site) = find_trap(sp, &pred, code, budget, rng);
             match (found, site) {
