@@ -353,3 +353,54 @@ pub fn prove(
         relevant,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(lo: f64, hi: f64) -> Tracked {
+        Tracked::of(
+            Dual::new(Interval::new(lo, hi), Interval::point(1.0)),
+            false,
+        )
+    }
+
+    #[test]
+    fn jumps_of_the_operations_taint_and_smooth_ones_do_not() {
+        // sign and a divisor through 0, the cut of atan2 (y = 0, x <= 0): jumps.
+        assert!(t(-1.0, 1.0).sign().taint);
+        assert!(!t(0.5, 1.0).sign().taint);
+        assert!(t(1.0, 2.0).div(t(-1.0, 1.0)).taint);
+        assert!(!t(1.0, 2.0).div(t(0.5, 1.0)).taint);
+        assert!(t(-0.1, 0.1).atan2(t(-2.0, -1.0)).taint);
+        assert!(!t(-0.1, 0.1).atan2(t(1.0, 2.0)).taint);
+        // Smooth operations pass a taint on and make none.
+        let smooth = t(0.5, 1.0)
+            .mul(t(-3.0, 3.0))
+            .sin()
+            .exp()
+            .abs()
+            .max(t(0.0, 1.0));
+        assert!(!smooth.taint);
+        assert!(t(-1.0, 1.0).sign().add(t(0.0, 1.0)).sqrt().taint);
+    }
+
+    #[test]
+    fn one_way_allows_a_flow_that_does_not_move_the_comparison() {
+        let (pos, neg, zero) = (
+            Interval::new(0.5, 2.0),
+            Interval::new(-2.0, -0.5),
+            Interval::point(0.0),
+        );
+        assert!(one_way(pos, pos) && one_way(neg, zero) && one_way(zero, zero));
+        assert!(!one_way(pos, neg) && !one_way(Interval::new(-0.1, 0.1), pos));
+    }
+
+    #[test]
+    fn widening_stays_finite_and_covers_the_box() {
+        let w = widen(Interval::new(-f64::MAX, f64::MAX));
+        assert_eq!((w.lo, w.hi), (-f64::MAX, f64::MAX));
+        let w = widen(Interval::new(1.0, 2.0));
+        assert!(w.lo < 1.0 && w.hi > 2.0 && w.hi - w.lo < 1.0 + 1e-8);
+    }
+}

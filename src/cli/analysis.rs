@@ -27,7 +27,7 @@ pub struct AnalysisArgs {
     /// Spend up to this time on the analysis of each file (`2s`, `500ms`): rounds from `--budget`
     /// up, four times the boxes each, while searches are left open; the result is the last
     /// round that finished (not deterministic: it depends on the machine's speed).
-    #[arg(long, value_name = "T", value_parser = parse_time_budget, allow_negative_numbers = true)]
+    #[arg(long, value_name = "T", value_parser = parse_time_budget, allow_hyphen_values = true)]
     pub time_budget: Option<Duration>,
     /// Skip the analysis (front-end findings only).
     #[arg(long)]

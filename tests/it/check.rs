@@ -6,6 +6,7 @@ use hexa::analysis::{self, Options, Report};
 use hexa::diag::finding::{Certificate, Confirmation, RunEnd, RunResult};
 use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
 use hexa::sema::model::Value;
+use std::process::Command;
 
 fn analyse_with(path: &str, options: &Options) -> Report {
     let src = std::fs::read_to_string(path).unwrap();
@@ -162,11 +163,32 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         ],
         &[],
     ),
+    // Decided only with a larger budget (see `check_more_effort_decides_what_the_default_leaves_open`).
+    (
+        "needs_budget",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "no_sliding_apart",
+        &[],
+        &[Code::Chattering, Code::Zeno, Code::InstantaneousCycle],
+    ),
+    ("no_sliding_still", &[], &[Code::Chattering, Code::Zeno]),
+    ("no_sliding_unbounded", &[], &[Code::Chattering, Code::Zeno]),
+    ("sliding_far_away", &[], &[Code::Chattering]),
+    ("tangent", &[], &[Code::Chattering]),
+    (
+        "overlap_allowed",
+        &[],
+        &[Code::OverlappingEdges, Code::InstantaneousCycle],
+    ),
+    ("corner", &[Code::Chattering], &[Code::OverlappingEdges]),
 ];
 
 #[test]
 fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
-    assert!(CORPUS.len() >= 15);
+    assert!(CORPUS.len() >= 27);
     for (name, must, must_not) in CORPUS {
         let path = format!("tests/check/{name}.ha");
         let r = analyse(&path);
@@ -688,6 +710,361 @@ fn check_json_carries_standing_witness_and_certificate_as_fields() {
     assert_eq!(unused["witness"], serde_json::json!([]));
 }
 
+/// The chattering search of a file: exactly one, for the pair `a` ⇄ `b`.
+fn chattering_search<'r>(r: &'r Report, path: &str, a: &str, b: &str) -> &'r Search {
+    let s = searches(r, Code::Chattering);
+    assert_eq!(s.len(), 1, "{path}: {s:#?}");
+    assert!(
+        s[0].subject.starts_with(&format!("`{a}` ⇄ `{b}`")),
+        "{path}: {s:#?}"
+    );
+    s[0]
+}
+
+#[test]
+fn check_absence_of_chattering_is_proved_with_a_certificate() {
+    // Apart (the two guards never switch near one point), by the directions (both flows move
+    // the comparison one way, or one not at all), by the reset (x := 0 never comes back to the
+    // surface), over an unbounded variable, and at an instantaneous cycle (not a sliding).
+    for (path, a, b) in [
+        ("tests/check/thermostat_hysteresis.ha", "on", "off"),
+        ("tests/check/timer.ha", "push", "pull"),
+        ("tests/check/transversal.ha", "up", "more"),
+        ("tests/check/instantaneous.ha", "a", "b"),
+        ("tests/check/no_sliding_apart.ha", "up", "down"),
+        ("tests/check/no_sliding_still.ha", "push", "hold"),
+        ("tests/check/no_sliding_unbounded.ha", "on", "off"),
+        ("automata/thermostat.ha", "on", "off"),
+    ] {
+        let r = analyse(path);
+        assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+        let s = chattering_search(&r, path, a, b);
+        assert_eq!(s.standing, Standing::Proved, "{path}: {s:#?}");
+        match &s.certificate {
+            Some(Certificate::NoSliding {
+                behaviours,
+                edges,
+                surfaces,
+            }) => {
+                assert_eq!(behaviours, &[a.to_string(), b.to_string()], "{path}");
+                assert!(
+                    edges.iter().all(|e| e.starts_with(&format!("{a} -> "))),
+                    "{path}: {edges:?}"
+                );
+                assert!(*surfaces >= 1, "{path}");
+            }
+            other => panic!("{path}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
+    // Sliding exists where y > 200, outside y's sampled range: inside it the proof holds,
+    // over the whole line it cannot; no witness is sampled there. No proof, and it says on
+    // which ranges it rests.
+    let path = "tests/check/sliding_far_away.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::Chattering).is_empty());
+    let s = chattering_search(&r, path, "left", "right");
+    assert_eq!(s.standing, Standing::Sampled, "{s:#?}");
+    let ranges: Vec<(&str, f64, f64)> = s
+        .sampled
+        .iter()
+        .map(|r| (r.name.as_str(), r.lo, r.hi))
+        .collect();
+    assert_eq!(ranges, [("y", -100.0, 100.0)]);
+    // Declared wide enough, the sliding at y > 200 is witnessed: the proof was right to fail.
+    let src = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("var y: real = 0\n", "var y: real = 0 in [-300, 300]\n");
+    let loaded = hexa::load(&src, &[]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    let d = with_code(&r, Code::Chattering);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    let w = witness(d[0]);
+    assert!(real(w, "y") > 200.0 && real(w, "x").abs() < 1e-9, "{w:?}");
+    // A flow tangent to the surface, and the water tanks' corner (where the Zeno run
+    // accumulates: a point the run approaches with dwells shrinking to 0), stay undecided.
+    for (path, a, b) in [
+        ("tests/check/tangent.ha", "spin", "drift"),
+        ("tests/check/water_tanks.ha", "fill1", "fill2"),
+    ] {
+        let r = analyse(path);
+        assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+        let s = chattering_search(&r, path, a, b);
+        assert_eq!(s.standing, Standing::Undecided, "{path}: {s:#?}");
+        assert!(s.certificate.is_none());
+    }
+}
+
+#[test]
+fn check_three_behaviours_sliding_into_a_corner_are_reported_where_they_meet() {
+    let r = analyse("tests/check/corner.ha");
+    let ch = with_code(&r, Code::Chattering);
+    let (corners, pairs): (Vec<&&Diagnostic>, Vec<&&Diagnostic>) =
+        ch.iter().partition(|d| witness(d).corner.is_some());
+    assert_eq!(pairs.len(), 3, "{ch:#?}");
+    assert_eq!(corners.len(), 1, "{ch:#?}");
+    let w = witness(corners[0]);
+    // The origin, to the Gauss-Newton tolerance (1e-9 relative to coordinates up to 2).
+    assert!(
+        real(w, "x").abs() < 3e-9 && real(w, "y").abs() < 3e-9,
+        "{w:?}"
+    );
+    let c = w.corner.as_ref().unwrap();
+    assert_eq!(c.surfaces, ["a -> b", "b -> c"]);
+    // Each flow along the unit normals of x = 0 and y = 0 (the flows' components, exactly).
+    let components: Vec<(&str, Vec<f64>)> = c
+        .normal_components
+        .iter()
+        .map(|(b, v)| (b.as_str(), v.clone()))
+        .collect();
+    assert_eq!(
+        components,
+        [
+            ("a", vec![-1.0, 0.0]),
+            ("b", vec![1.0, -1.0]),
+            ("c", vec![1.0, 1.0])
+        ]
+    );
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Chattering, "{run:?}");
+    // The overlaps the file allows are listed, each with its witness.
+    let allowed = searches(&r, Code::OverlappingEdges);
+    assert_eq!(
+        allowed
+            .iter()
+            .filter(|s| s.standing == Standing::Witnessed && s.witness.is_some())
+            .count(),
+        2,
+        "{allowed:#?}"
+    );
+}
+
+#[test]
+fn check_allowed_overlaps_are_listed_not_warned_about() {
+    let r = analyse("tests/check/overlap_allowed.ha");
+    assert!(with_code(&r, Code::OverlappingEdges).is_empty());
+    let listed: Vec<(&str, f64)> = searches(&r, Code::OverlappingEdges)
+        .iter()
+        .map(|s| {
+            assert_eq!(s.standing, Standing::Witnessed, "{s:#?}");
+            let w = s.witness.as_ref().unwrap();
+            (w.behaviour.as_deref().unwrap(), real(w, "x"))
+        })
+        .collect();
+    assert_eq!(listed.len(), 2, "{listed:?}");
+    // `a -> b` and `a -> c` hold together for 0 < x < 1, `b -> a` and `b -> c` for x < -2.
+    assert!(
+        listed[0].0 == "a" && listed[0].1 > 0.0 && listed[0].1 < 1.0,
+        "{listed:?}"
+    );
+    assert!(listed[1].0 == "b" && listed[1].1 < -2.0, "{listed:?}");
+    // Without the `allow`s, the same file is warned about.
+    let src = std::fs::read_to_string("tests/check/overlap_allowed.ha")
+        .unwrap()
+        .replace("allow overlapping-edges\n", "");
+    let loaded = hexa::load(&src, &[]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert_eq!(with_code(&r, Code::OverlappingEdges).len(), 2);
+}
+
+#[test]
+fn check_more_effort_decides_what_the_default_leaves_open() {
+    let path = "tests/check/needs_budget.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::DeadEdge).is_empty());
+    let open: Vec<&Search> = r
+        .searches
+        .iter()
+        .filter(|s| !s.standing.is_decided())
+        .collect();
+    assert_eq!(open.len(), 1, "{open:#?}");
+    assert_eq!(
+        (open[0].code, open[0].standing),
+        (Code::DeadEdge, Standing::Undecided)
+    );
+    assert!(r.has_open_searches());
+    // 16000 boxes prove it.
+    let more = analyse_with(
+        path,
+        &Options {
+            budget: 16000,
+            ..Default::default()
+        },
+    );
+    let dead = with_code(&more, Code::DeadEdge);
+    assert_eq!(dead.len(), 1);
+    assert_eq!(dead[0].standing, Some(Standing::Proved));
+    assert_eq!(with_code(&more, Code::UnreachableBehaviour).len(), 1);
+    assert!(!more.has_open_searches(), "{:#?}", more.searches);
+    // So does a time budget, in rounds of 1000, 4000 and 16000 boxes; then nothing is open and
+    // the rounds stop. (600 s is far more than the three rounds take on any machine.)
+    let timed = analyse_with(
+        path,
+        &Options {
+            time_budget: Some(std::time::Duration::from_secs(600)),
+            ..Default::default()
+        },
+    );
+    assert_eq!(
+        (
+            timed.effort.budget,
+            timed.effort.round,
+            timed.effort.rounds,
+            timed.effort.cut_short
+        ),
+        (16000, 3, 3, false)
+    );
+    assert_eq!(timed.diagnostics, more.diagnostics);
+}
+
+fn hexa_check(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .arg("check")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn check_cli_ends_each_file_with_its_account() {
+    let (code, _, err) = hexa_check(&[
+        "tests/check/needs_budget.ha",
+        "tests/check/timer.ha",
+        "tests/check/sliding_far_away.ha",
+        "tests/ui/cycle.ha",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    let accounts: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains(".ha: ") && l.contains(" errors, ") || l.contains(" error, "))
+        .collect();
+    assert_eq!(
+        accounts,
+        [
+            "tests/check/needs_budget.ha: 0 errors, 0 warnings; 1 search not decided within the budget (dead-edge 1): `hexa check --explain CODE tests/check/needs_budget.ha` lists them",
+            "tests/check/timer.ha: 0 errors, 0 warnings; every search decided",
+            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 3 rest on the sampled ranges (dead-edge 1, instantaneous-cycle 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
+            "tests/ui/cycle.ha: 3 errors, 0 warnings; not analysed: the file has errors",
+        ],
+        "{err}"
+    );
+    let (_, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--no-analysis"]);
+    assert_eq!(
+        err.trim_end(),
+        "tests/check/needs_budget.ha: 0 errors, 0 warnings; not analysed (`--no-analysis`)"
+    );
+    // Under a time budget the account says which budget the result is that of.
+    let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--time-budget", "600s"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("every search decided (within the time budget of 600 s: the result of `--budget 16000`, round 3 of 3)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_cli_deny_undecided_makes_open_searches_errors() {
+    let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--deny", "undecided"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("error[dead-edge]: the guard of `a -> b` cannot hold in `a` [not decided within the budget]")
+            && err.contains("--> tests/check/needs_budget.ha:21:13")
+            && err.contains("`--deny undecided` makes a search that is not decided an error"),
+        "{err}"
+    );
+    // More effort decides it; the warnings alone do not fail without `--deny warnings`.
+    let args = [
+        "tests/check/needs_budget.ha",
+        "--budget",
+        "16000",
+        "--deny",
+        "undecided",
+    ];
+    assert_eq!(hexa_check(&args).0, Some(0));
+    let args = [&args[..], &["--deny", "warnings"]].concat();
+    assert_eq!(hexa_check(&args).0, Some(1));
+    // What rests on the sampled ranges is no proof: it counts as undecided.
+    let (code, _, err) = hexa_check(&["tests/check/sliding_far_away.ha", "--deny", "undecided"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("error[chattering]") && err.contains("rests on the sampled ranges"),
+        "{err}"
+    );
+    // A file where every search is decided passes.
+    assert_eq!(
+        hexa_check(&["tests/check/timer.ha", "--deny", "undecided"]).0,
+        Some(0)
+    );
+}
+
+#[test]
+fn check_cli_json_carries_open_searches_as_their_own_kind() {
+    let (code, out, _) = hexa_check(&[
+        "--format",
+        "json",
+        "tests/check/needs_budget.ha",
+        "tests/check/sliding_far_away.ha",
+    ]);
+    assert_eq!(code, Some(0));
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(lines
+        .iter()
+        .all(|j| j["kind"] == "search" || j["kind"] == "finding"));
+    let open: Vec<&serde_json::Value> = lines.iter().filter(|j| j["kind"] == "search").collect();
+    assert_eq!(open.len(), 1 + 4, "{open:#?}");
+    let s = open[0];
+    assert_eq!(s["file"], "tests/check/needs_budget.ha");
+    assert_eq!(
+        (s["code"].as_str(), s["standing"].as_str()),
+        (Some("dead-edge"), Some("undecided-within-budget"))
+    );
+    assert_eq!(
+        (s["line"].as_u64(), s["column"].as_u64()),
+        (Some(21), Some(13))
+    );
+    assert_eq!(s["subject"], "the guard of `a -> b` cannot hold in `a`");
+    assert!(s["witness"].is_null() && s["certificate"].is_null());
+    let ch = open
+        .iter()
+        .find(|j| j["code"] == "chattering")
+        .expect("the chattering search");
+    assert_eq!(ch["standing"], "rests-on-sampled-ranges");
+    assert_eq!(
+        ch["sampled"],
+        serde_json::json!([{"name": "y", "lo": -100.0, "hi": 100.0}])
+    );
+}
+
+#[test]
+fn check_cli_time_budget_takes_seconds_or_milliseconds() {
+    for bad in ["0s", "-1s", "2x", "1e9s", "nan", "ms"] {
+        let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", bad]);
+        assert_eq!(code, Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("--time-budget") && err.contains("`2s` or `500ms`"),
+            "{bad}: {err}"
+        );
+    }
+    // A budget too short for the first round ends it all the same, and the account says so.
+    let (code, _, err) = hexa_check(&["automata/navigation.ha", "--time-budget", "1ms"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("time budget of 0.001 s"), "{err}");
+    let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", "250ms"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("every search decided (within the time budget of 0.25 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
+}
+
 mod fuzz {
     //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
     //! its budget, without a panic.
@@ -804,6 +1181,92 @@ mod fuzz {
             })
             .count();
         assert!(ok >= 20, "only {ok} of 40 generated automata load");
+    }
+
+    /// Two behaviours on one real, with constant flows and one comparison each way: the source
+    /// for a start value and behaviour, and the starts to run from.
+    fn pair_automaton() -> impl Strategy<Value = (String, Vec<f64>)> {
+        let rate = prop_oneof![Just(-1.0), Just(-0.5), Just(0.0), Just(0.5), Just(1.0)];
+        let op = prop_oneof![Just("<"), Just("<="), Just(">"), Just(">=")];
+        let at = prop_oneof![Just(-1.0), Just(0.0), Just(1.0)];
+        (
+            (rate.clone(), rate),
+            (op.clone(), at.clone()),
+            (op, at),
+            proptest::collection::vec(-4.0f64..4.0, 4),
+        )
+            .prop_map(|((ka, kb), (o1, c1), (o2, c2), starts)| {
+                let src = format!(
+                    "automaton pair\nvar x: real = X0 in [-5, 5]\n\
+                     behaviour a {{ der x = {ka} }}\nbehaviour b {{ der x = {kb} }}\ninitial START\n\
+                     a -> b when x {o1} {c1}\nb -> a when x {o2} {c2}\n"
+                );
+                (src, starts)
+            })
+    }
+
+    #[test]
+    fn check_fuzz_pairs_are_often_proved_free_of_sliding_and_sometimes_chatter() {
+        use proptest::strategy::ValueTree;
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let strategy = pair_automaton();
+        let (mut proved, mut chatter) = (0, 0);
+        for _ in 0..48 {
+            let (template, _) = strategy.new_tree(&mut runner).unwrap().current();
+            let src = template.replace("X0", "0").replace("START", "a");
+            let model = hexa::load(&src, &[]).model.unwrap();
+            let options = Options {
+                confirm: false,
+                ..Default::default()
+            };
+            let r = analysis::analyse(&model, &options);
+            proved += usize::from(
+                r.searches
+                    .iter()
+                    .any(|s| s.code == Code::Chattering && s.standing == Standing::Proved),
+            );
+            chatter += usize::from(!with_code(&r, Code::Chattering).is_empty());
+        }
+        assert!(
+            proved >= 10 && chatter >= 1,
+            "proved {proved}, chatter {chatter} of 48"
+        );
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+        /// Where the analysis proves `a` ⇄ `b` free of sliding, no run chatters: the executor,
+        /// started at points of either behaviour, never stops on its chattering detector.
+        #[test]
+        fn check_proved_absence_of_chattering_holds_in_runs((template, starts) in pair_automaton()) {
+            let at = |x0: f64, start: &str| {
+                template.replace("X0", &format!("{x0}")).replace("START", start)
+            };
+            let src = at(0.0, "a");
+            let loaded = hexa::load(&src, &[]);
+            let model = loaded.model.as_ref().unwrap();
+            let options = Options { confirm: false, ..Default::default() };
+            let r = analysis::analyse(model, &options);
+            let proved = r
+                .searches
+                .iter()
+                .any(|s| s.code == Code::Chattering && s.standing == Standing::Proved);
+            if proved {
+                prop_assert!(with_code(&r, Code::Chattering).is_empty());
+                for (k, x0) in starts.iter().enumerate() {
+                    let src = at(*x0, ["a", "b"][k % 2]);
+                    let m = hexa::load(&src, &[]).model.unwrap();
+                    let code = hexa::ir::compile(&m, hexa::ir::CompileOptions::default());
+                    let run = hexa::exec::Options { dt_s: 0.01, until_s: 10.0, ..Default::default() };
+                    let ex = hexa::exec::Executor::new(&m, &code, &hexa::exec::NoPlant, (), run).unwrap();
+                    let summary = ex.run(&mut hexa::exec::Discard);
+                    prop_assert!(
+                        !matches!(summary.end, hexa::exec::End::Chattering(_)),
+                        "{src}: {:?}", summary.end
+                    );
+                }
+            }
+        }
     }
 
     proptest! {

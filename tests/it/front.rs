@@ -797,3 +797,22 @@ fn front_definition_order_puts_every_definition_after_what_it_names() {
     let names: Vec<String> = order.iter().map(name).collect();
     assert_eq!(names, ["l1", "g1", "l2", "g2"]);
 }
+
+#[test]
+fn front_allow_is_a_keyword_only_before_a_finding_code() {
+    // `allow` stays a name: a behaviour may be called so, and an edge may leave from it.
+    let src = "automaton a\nvar x: real = 0 in [0, 1]\nbehaviour allow { der x = 1 }\n\
+               behaviour b { der x = 0 }\ninitial allow\nallow -> b when x > 0.5\n\
+               allow overlapping-edges\nallow -> b when x > 0.25\nany -> allow when x < 0\n";
+    let loaded = hexa::load(src, &[]);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let m = loaded.model.unwrap();
+    let allows: Vec<&[hexa::diag::Code]> = m.edges.iter().map(|e| e.allows.as_slice()).collect();
+    assert_eq!(
+        allows,
+        [&[][..], &[hexa::diag::Code::OverlappingEdges][..], &[][..]]
+    );
+    // The edge's span starts at its source, after the `allow`.
+    let second = &m.edges[1];
+    assert!(src[second.span.start as usize..].starts_with("allow -> b when x > 0.25"));
+}
