@@ -316,7 +316,14 @@ edges), the first behaviour's flow has n.f_A pushing into the second's guard, an
 flow n.f_B pushes back into the first's: Filippov sliding. A run switches at every step (or at
 every located event). The witness gives the state, the inputs and both normal components; the
 executor, started there, confirms it with its chattering detector (\"confirmed: N switches in
-T s\"). Fix: a sliding behaviour on the surface, or hysteresis.
+T s\"). Three behaviours that chatter pairwise into a corner get one more finding where their
+surfaces meet. Fix: a sliding behaviour on the surface, or hysteresis.
+
+The absence is proved first: branch and bound over the domain shows no point where a run could
+slide (both guards switching near it with dwell 0, each with a comparison on its surface that
+the two flows do not move one way, interval dual numbers); `--explain chattering FILE` shows
+that `no-sliding` certificate. Where the proof fails and no witness is found, the search is
+undecided, or rests on the sampled ranges.
 
     var x: real = 1
     behaviour pos { der x = -1 }
