@@ -807,18 +807,12 @@ impl<'a> Space<'a> {
         samples: usize,
         rng: &mut Rng,
     ) -> Found {
-        self.find(
-            start,
-            &self.relevant(pred),
-            Budget {
-                boxes: budget,
-                samples,
-                corners: true,
-            },
-            rng,
-            &mut |bx| self.eval_box(pred, bx),
-            &mut |x| self.eval_point(pred, x) == Some(true),
-        )
+        let budget = Budget {
+            boxes: budget,
+            samples,
+            corners: true,
+        };
+        self.search_within(pred, start, budget, rng, |_| true)
     }
 
     /// `search` with an extra condition a witness must meet at the exact machine.
@@ -831,14 +825,26 @@ impl<'a> Space<'a> {
         rng: &mut Rng,
         accept: impl Fn(&[f64]) -> bool,
     ) -> Found {
+        let budget = Budget {
+            boxes: budget,
+            samples,
+            corners: false,
+        };
+        self.search_within(pred, start, budget, rng, accept)
+    }
+
+    fn search_within(
+        &self,
+        pred: &[Step],
+        start: &[Interval],
+        budget: Budget,
+        rng: &mut Rng,
+        accept: impl Fn(&[f64]) -> bool,
+    ) -> Found {
         self.find(
             start,
             &self.relevant(pred),
-            Budget {
-                boxes: budget,
-                samples,
-                corners: false,
-            },
+            budget,
             rng,
             &mut |bx| self.eval_box(pred, bx),
             &mut |x| self.eval_point(pred, x) == Some(true) && accept(x),
