@@ -26,15 +26,16 @@
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
 use super::space::{mark_reads, Budget, Found, Rng, Space, Step};
+use crate::ops::Domain;
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
 
 /// An interval dual number that remembers whether it may not change continuously along the
 /// flows: it read a slot the jumps write, or went through an operation with a jump.
 ///
-/// **Invariant:** every operation of `Val` that is discontinuous somewhere sets `taint` where
-/// its operands reach the discontinuity; the others pass it on. `Val` has no default method
-/// this type relies on.
+/// **Invariant:** every operation of `Domain` that is discontinuous somewhere sets `taint` where
+/// its operands reach the discontinuity; the others pass it on. Every method is written out:
+/// none of `Domain`'s defaults is relied on.
 #[derive(Debug, Clone, Copy)]
 struct Tracked {
     v: Dual<Interval>,
@@ -56,7 +57,7 @@ impl Tracked {
     }
 }
 
-impl Val for Tracked {
+impl Domain for Tracked {
     fn konst(x: f64) -> Self {
         Tracked::of(Dual::konst(x), false)
     }
@@ -121,14 +122,23 @@ impl Val for Tracked {
     fn hypot(self, o: Self) -> Self {
         self.bin(o, self.v.hypot(o.v))
     }
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        Tracked::of(self.v.clamp(lo.v, hi.v), self.taint || lo.taint || hi.taint)
+    }
+    fn maybe_nonfinite(self) -> bool {
+        self.v.maybe_nonfinite()
+    }
+}
+
+impl Val for Tracked {
     fn truth(self) -> Tri {
         self.v.truth()
     }
     fn boolean(t: Tri) -> Self {
         Tracked::of(Dual::boolean(t), false)
-    }
-    fn maybe_nonfinite(self) -> bool {
-        self.v.maybe_nonfinite()
     }
     fn less(self, o: Self) -> Tri {
         self.v.less(o.v)

@@ -179,12 +179,13 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file and adds its findings; the explanation and the searches of
-/// `--explain CODE` go to `out`. Returns what the analysis left for the account, or why it did
-/// not run.
+/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the
+/// explanation and the searches of `--explain CODE` go to `out`. Returns what the analysis left
+/// for the account, or why it did not run.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
+    dt_s: f64,
     loaded: &mut hexa::Loaded,
     out: &mut String,
 ) -> anyhow::Result<Result<Analysed, NotAnalysed>> {
@@ -207,6 +208,7 @@ pub fn extend(
     let options = analysis::Options {
         budget: args.budget as usize,
         time_budget: args.time_budget,
+        dt_s,
         ..Default::default()
     };
     let report = analysis::analyse(model, &options);

@@ -172,15 +172,17 @@ Every automaton has exactly one `initial BEHAVIOUR` (with optional resets). Malf
 
     /// A bad `--set` (or scenario `[params]`) override.
     Override = "override", malformed: true, phases: [Sema],
-    explain: "override: a `--set NAME=VALUE` that does not fit the automaton.
+    explain: "override: a `--set NAME=VALUE` or a scenario's `[params]` entry that does not fit the automaton.
 
 An override names a parameter of the automaton and gives it a value of the parameter's type
-(`--set goal=[1, 2]` for a `vec2`). An unknown name is an error at the automaton's name (with
-the list of its parameters), a variable at its declaration, a value of another type at the
-parameter. Malformed (exit 2).
+(`--set goal=[1, 2]` for a `vec2`). The finding is shown where the value came from: on the
+command line (`--> command line:1:7`) or at the scenario's line. A `--set` of a name that is no
+parameter, and a value of another type from either place, are errors: malformed (exit 2). A
+scenario is a world many automata run in: its entry for a name the automaton does not declare
+is a warning, and the run goes on without it.
 
     param gain = 1
-    hexa check file.ha --set gian=2      // this automaton has no parameter `gian`";
+    hexa check file.ha --set gian=2      // `file` has no parameter `gian`; did you mean `gain`?";
 
     /// A behaviour sets no value for an output that has no default.
     MissingOutput = "missing-output", malformed: false, phases: [Sema],

@@ -2,9 +2,9 @@
 //! definitions, the typing rules of LANGUAGE.md, ports, contexts, and the findings that need no
 //! analysis (`missing-output`, `require`, `unused`, `exact-equality`).
 
-use super::eval::eval_const;
+use super::eval::{constant, Const};
 use super::model::*;
-use super::Override;
+use super::{Checked, Override, OverrideError, OverrideErrorKind};
 use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::cmp::Reverse;
@@ -52,6 +52,7 @@ const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
 pub(super) struct Checker<'a> {
     file: &'a ast::File,
     overrides: &'a [Override],
+    override_errors: Vec<OverrideError>,
     diags: Vec<Diagnostic>,
     scope: HashMap<&'a str, (Decl, Span)>,
 
@@ -88,6 +89,7 @@ impl<'a> Checker<'a> {
         Checker {
             file,
             overrides,
+            override_errors: Vec::new(),
             diags: Vec::new(),
             scope: HashMap::new(),
             params: Vec::new(),
@@ -113,7 +115,7 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
-    pub(super) fn run(mut self) -> (Option<Model>, Vec<Diagnostic>) {
+    pub(super) fn run(mut self) -> Checked {
         self.declare();
         let params = self.check_params();
         let (lets, guards) = self.check_definitions();
@@ -126,10 +128,11 @@ impl<'a> Checker<'a> {
         let requires = self.check_requires();
         self.report_unused();
 
-        let malformed = self
-            .diags
-            .iter()
-            .any(|d| d.is_error() && d.code.is_malformed());
+        let malformed = !self.override_errors.is_empty()
+            || self
+                .diags
+                .iter()
+                .any(|d| d.is_error() && d.code.is_malformed());
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -148,7 +151,11 @@ impl<'a> Checker<'a> {
             }),
             _ => None,
         };
-        (model, self.diags)
+        Checked {
+            model,
+            diagnostics: self.diags,
+            override_errors: self.override_errors,
+        }
     }
 
     // ---- declarations ---------------------------------------------------------------------------
@@ -414,63 +421,47 @@ impl<'a> Checker<'a> {
                 }
             }
             self.param_ty[i] = Some(te.ty);
-            // A `--set` replaces the value (the last one given wins).
-            if let Some(o) = overrides.iter().rev().find(|o| o.name == p.name.name) {
+            // An override replaces the value (the last one given wins).
+            let given = overrides.iter().rposition(|o| o.name == p.name.name);
+            if let Some(index) = given {
+                let o = &overrides[index];
                 if o.value.ty() == te.ty {
                     self.param_val[i] = Some(o.value);
                 } else {
-                    self.error(
-                        Diagnostic::error(
-                            Code::Override,
-                            p.name.span,
-                            format!(
-                                "`--set {o}` gives a `{}`, but `{}` is a `{}` parameter",
-                                o.value.ty(),
-                                o.name,
-                                te.ty
-                            ),
-                        )
-                        .with_label("this parameter"),
-                    );
+                    self.override_errors.push(OverrideError {
+                        index,
+                        kind: OverrideErrorKind::WrongType {
+                            expected: te.ty,
+                            declared: p.name.span,
+                        },
+                    });
                 }
                 continue;
             }
-            match eval_const(&te, &self.param_val) {
-                Some(v) if finite(v) => self.param_val[i] = Some(v),
-                Some(_) => self.error(
+            match constant(&te, &self.param_val) {
+                Const::Value(v) => self.param_val[i] = Some(v),
+                Const::Undefined { trap } => self.error(
                     Diagnostic::error(
                         Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
-                    .with_label("this is NaN or infinite"),
+                    .with_label(undefined_label(trap)),
                 ),
-                None => {}
+                Const::NotConstant => {}
             }
         }
-        // `--set` names that are no parameter.
-        for o in overrides {
-            let other = match self.scope.get(o.name.as_str()).copied() {
+        // Overrides of names that are no parameter.
+        for (index, o) in overrides.iter().enumerate() {
+            let kind = match self.scope.get(o.name.as_str()).copied() {
                 Some((Decl::Param(_), _)) => continue,
-                other => other,
-            };
-            let mut d = Diagnostic::error(
-                Code::Override,
-                other.map_or(self.file.name.span, |(_, s)| s),
-                match other {
-                    Some((d, _)) => {
-                        format!("`--set {o}`: `{}` is {}, not a parameter", o.name, d.what())
-                    }
-                    None => format!("`--set {o}`: this automaton has no parameter `{}`", o.name),
+                Some((d, declared)) => OverrideErrorKind::NotAParameter {
+                    what: d.what(),
+                    declared,
                 },
-            );
-            let names: Vec<&str> = self.params.iter().map(|p| p.name.name.as_str()).collect();
-            if let Some(s) = closest(&o.name, names.iter().copied()) {
-                d = d.with_help(format!("did you mean `{s}`?"));
-            } else if !names.is_empty() {
-                d = d.with_note(format!("its parameters: {}", names.join(", ")));
-            }
-            self.error(d);
+                None => OverrideErrorKind::Unknown,
+            };
+            self.override_errors.push(OverrideError { index, kind });
         }
         self.params
             .iter()
@@ -716,8 +707,19 @@ impl<'a> Checker<'a> {
             ));
             return None;
         }
-        match eval_const(&te, &self.param_val) {
-            Some(Value::Real(x)) => Some(x),
+        match constant(&te, &self.param_val) {
+            Const::Value(Value::Real(x)) => Some(x),
+            Const::Undefined { trap } => {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        e.span,
+                        "a range bound is not a finite number",
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+                None
+            }
             _ => None,
         }
     }
@@ -787,20 +789,20 @@ impl<'a> Checker<'a> {
                 });
                 // A constant initial value that is NaN or infinite (`ln(0)`) would stop every
                 // run at its start; it is reported here, where it is written.
-                if let Some(v) = init.as_ref().and_then(|te| eval_const(te, &self.param_val)) {
-                    if !finite(v) {
-                        self.error(
-                            Diagnostic::error(
-                                Code::UndefinedValue,
-                                x.init.span,
-                                format!(
-                                    "the initial value of `{}` is not a finite number",
-                                    x.name.name
-                                ),
-                            )
-                            .with_label("this is NaN or infinite"),
-                        );
-                    }
+                if let Some(Const::Undefined { trap }) =
+                    init.as_ref().map(|te| constant(te, &self.param_val))
+                {
+                    self.error(
+                        Diagnostic::error(
+                            Code::UndefinedValue,
+                            x.init.span,
+                            format!(
+                                "the initial value of `{}` is not a finite number",
+                                x.name.name
+                            ),
+                        )
+                        .with_label(undefined_label(trap)),
+                    );
                 }
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
                 VarInfo {
@@ -1214,7 +1216,21 @@ impl<'a> Checker<'a> {
             let Some(te) = self.expect_type(&te, Type::Bool, || "a requirement".to_string()) else {
                 continue;
             };
-            if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
+            let value = constant(&te, &self.param_val);
+            if let Const::Undefined { trap } = value {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        r.cond.span,
+                        format!(
+                            "the requirement \"{}\" has no value: it compares a NaN or an infinity",
+                            r.message
+                        ),
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+            }
+            if let Const::Value(Value::Bool(false)) = value {
                 let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
@@ -1337,11 +1353,7 @@ impl<'a> Checker<'a> {
             }
             ExprKind::Unary { op, operand } => {
                 let a = self.expr(operand, ctx)?;
-                let ok = match op {
-                    UnaryOp::Neg => a.ty != Type::Bool,
-                    UnaryOp::Not => a.ty == Type::Bool,
-                };
-                if !ok {
+                if crate::ops::unary(*op, a.ty).is_none() {
                     let (sym, wants) = match op {
                         UnaryOp::Neg => ("-", "a `real` or a `vec2`"),
                         UnaryOp::Not => ("not", "a `bool`"),
@@ -1422,29 +1434,7 @@ impl<'a> Checker<'a> {
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {
         use Type::*;
-        let ty = match (op, a.ty, b.ty) {
-            (BinaryOp::And | BinaryOp::Or, Bool, Bool) => Some(Bool),
-            (
-                BinaryOp::Lt
-                | BinaryOp::Le
-                | BinaryOp::Gt
-                | BinaryOp::Ge
-                | BinaryOp::Eq
-                | BinaryOp::Ne,
-                Real,
-                Real,
-            ) => Some(Bool),
-            (
-                BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div | BinaryOp::Pow,
-                Real,
-                Real,
-            ) => Some(Real),
-            (BinaryOp::Add | BinaryOp::Sub, Vec2, Vec2) => Some(Vec2),
-            (BinaryOp::Mul, Real, Vec2)
-            | (BinaryOp::Mul, Vec2, Real)
-            | (BinaryOp::Div, Vec2, Real) => Some(Vec2),
-            _ => None,
-        };
+        let ty = crate::ops::binary(op, a.ty, b.ty).map(|b| b.ty());
         if ty.is_none() {
             let mut d = Diagnostic::error(
                 Code::Type,
@@ -1750,11 +1740,13 @@ fn axis_name(a: ast::Axis) -> &'static str {
     }
 }
 
-fn finite(v: Value) -> bool {
-    match v {
-        Value::Real(x) => x.is_finite(),
-        Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
-        Value::Bool(_) => true,
+/// The label of an undefined constant: NaN or infinite, or a comparison of such (which would
+/// stop a run, `docs/semantics.md`).
+fn undefined_label(trap: bool) -> &'static str {
+    if trap {
+        "this compares a NaN or an infinity"
+    } else {
+        "this is NaN or infinite"
     }
 }
 

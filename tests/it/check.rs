@@ -1065,7 +1065,7 @@ fn check_cli_time_budget_takes_seconds_or_milliseconds() {
     assert!(err.contains("every search decided (within the time budget of 0.25 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
 }
 
-mod fuzz {
+pub(crate) mod fuzz {
     //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
     //! its budget, without a panic.
     use super::*;
@@ -1113,7 +1113,7 @@ mod fuzz {
         })
     }
 
-    fn automaton() -> impl Strategy<Value = String> {
+    pub(crate) fn automaton() -> impl Strategy<Value = String> {
         let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..5);
         let edge = (
             0usize..4,
