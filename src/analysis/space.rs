@@ -149,6 +149,9 @@ pub struct Budget {
     pub boxes: usize,
     /// Random points tried first.
     pub samples: usize,
+    /// Also try the low and high corners of each box as witnesses, for predicates that may
+    /// hold on the edge of the domain only (a guard `x >= 1` with x in [0, 1]).
+    pub corners: bool,
 }
 
 /// A small deterministic generator (SplitMix64) for sampling.
@@ -193,6 +196,11 @@ pub struct Space<'a> {
     /// The output sent to `robot.reference_velocity`.
     pub velocity: Option<usize>,
     pub state_len: usize,
+    /// When searches must stop (`Options::time_budget`): a search that reaches it ends
+    /// undecided.
+    deadline: Option<std::time::Instant>,
+    /// Some search reached the deadline.
+    timed_out: std::cell::Cell<bool>,
 }
 
 /// The (domain, sample box) of each component of a declared or undeclared range.
@@ -309,7 +317,31 @@ impl<'a> Space<'a> {
             reference,
             velocity,
             state_len: n,
+            deadline: None,
+            timed_out: std::cell::Cell::new(false),
         }
+    }
+
+    /// The space with searches stopped at `deadline`.
+    pub fn with_deadline(mut self, deadline: Option<std::time::Instant>) -> Space<'a> {
+        self.deadline = deadline;
+        self
+    }
+
+    /// Whether the deadline has passed (noted for `timed_out`); never without one.
+    pub fn out_of_time(&self) -> bool {
+        let late = self
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d);
+        if late {
+            self.timed_out.set(true);
+        }
+        late
+    }
+
+    /// Whether some search was cut short by the deadline.
+    pub fn timed_out(&self) -> bool {
+        self.timed_out.get()
     }
 
     pub fn interval_frame(&self, bx: &[Interval]) -> Vec<Interval> {
@@ -528,6 +560,17 @@ impl<'a> Space<'a> {
             .collect()
     }
 
+    /// `m` with every free real slot moved to the low (or high) end of the box `bx`.
+    fn corner(&self, bx: &[Interval], m: &[f64], high: bool) -> Vec<f64> {
+        let mut c = m.to_vec();
+        for &s in &self.free {
+            if !self.boolean[s] {
+                c[s] = if high { bx[s].hi } else { bx[s].lo };
+            }
+        }
+        c
+    }
+
     /// The state slots a predicate reads (through every program its steps run).
     pub fn relevant(&self, pred: &[Step]) -> Vec<bool> {
         let mut r = vec![false; self.state_len];
@@ -681,6 +724,23 @@ impl<'a> Space<'a> {
         self.search_with(pred, start, budget, samples, rng, |_| true)
     }
 
+    /// `search`, trying the corners of the boxes as witnesses too (`Budget::corners`).
+    pub fn search_to_the_edges(
+        &self,
+        pred: &[Step],
+        start: &[Interval],
+        budget: usize,
+        samples: usize,
+        rng: &mut Rng,
+    ) -> Found {
+        let budget = Budget {
+            boxes: budget,
+            samples,
+            corners: true,
+        };
+        self.search_within(pred, start, budget, rng, |_| true)
+    }
+
     /// `search` with an extra condition a witness must meet at the exact machine.
     pub fn search_with(
         &self,
@@ -691,13 +751,26 @@ impl<'a> Space<'a> {
         rng: &mut Rng,
         accept: impl Fn(&[f64]) -> bool,
     ) -> Found {
+        let budget = Budget {
+            boxes: budget,
+            samples,
+            corners: false,
+        };
+        self.search_within(pred, start, budget, rng, accept)
+    }
+
+    fn search_within(
+        &self,
+        pred: &[Step],
+        start: &[Interval],
+        budget: Budget,
+        rng: &mut Rng,
+        accept: impl Fn(&[f64]) -> bool,
+    ) -> Found {
         self.find(
             start,
             &self.relevant(pred),
-            Budget {
-                boxes: budget,
-                samples,
-            },
+            budget,
             rng,
             &mut |bx| self.eval_box(pred, bx),
             &mut |x| self.eval_point(pred, x) == Some(true) && accept(x),
@@ -737,7 +810,7 @@ impl<'a> Space<'a> {
             .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
             .collect();
         if let Some(local) = &local {
-            match self.witness_search(local, relevant, budget.boxes, test, holds) {
+            match self.witness_search(local, relevant, budget, test, holds) {
                 Found::Never => {}
                 other => return other,
             }
@@ -767,12 +840,13 @@ impl<'a> Space<'a> {
     }
 
     /// Depth-first branch and bound over `start` for a witness, at most `budget` boxes: each
-    /// box not proved empty has its midpoint tried, then is split along its widest slot.
+    /// box not proved empty has its midpoint (and with `budget.corners` its low and high
+    /// corners) tried, then is split along its widest slot.
     fn witness_search(
         &self,
         start: &[Interval],
         relevant: &[bool],
-        budget: usize,
+        budget: Budget,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
         holds: &mut dyn FnMut(&[f64]) -> bool,
     ) -> Found {
@@ -781,7 +855,7 @@ impl<'a> Space<'a> {
         let mut dropped = false;
         while let Some(bx) = stack.pop() {
             used += 1;
-            if used > budget {
+            if used > budget.boxes || self.out_of_time() {
                 return Found::Budget;
             }
             if test(&bx) == Tri::False {
@@ -790,6 +864,13 @@ impl<'a> Space<'a> {
             let m = self.mid(&bx);
             if holds(&m) {
                 return Found::Witness(m);
+            }
+            if budget.corners {
+                for corner in [self.corner(&bx, &m, false), self.corner(&bx, &m, true)] {
+                    if holds(&corner) {
+                        return Found::Witness(corner);
+                    }
+                }
             }
             match self.bisect_among(&bx, Some(relevant)) {
                 Some((l, r)) => {
@@ -824,7 +905,7 @@ impl<'a> Space<'a> {
         budget: usize,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
     ) -> Found {
-        if budget == 0 {
+        if budget == 0 || self.out_of_time() {
             return Found::Budget;
         }
         let mut used = 1usize;
@@ -843,7 +924,7 @@ impl<'a> Space<'a> {
             }
             let mut chosen = None;
             for s in dims {
-                if used + 2 > budget {
+                if used + 2 > budget || self.out_of_time() {
                     return Found::Budget;
                 }
                 let (l, r) = self.split_at(&bx, s);

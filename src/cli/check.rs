@@ -5,6 +5,7 @@
 use super::Exit;
 use clap::{Args, ValueEnum};
 use hexa::config::{Config, Render, Request, Sources};
+use hexa::diag::render_json_searches;
 use hexa::Override;
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -21,12 +22,15 @@ pub enum Format {
 pub enum Deny {
     /// Treat warnings as errors.
     Warnings,
+    /// Treat a search left open (not decided within the budget, or resting on the sampled
+    /// ranges) as an error.
+    Undecided,
 }
 
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is, 2 a file cannot be read, parsed or typed, or the command line is wrong."
+    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), 2 a file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
@@ -47,9 +51,11 @@ pub struct CheckArgs {
     /// How to print findings.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
-    /// `--deny warnings` makes every warning an error.
-    #[arg(long, value_enum, value_name = "warnings")]
-    pub deny: Option<Deny>,
+    /// `--deny warnings` makes every warning an error; `--deny undecided` makes every search
+    /// left open an error (one not decided within the budget, and one resting on the sampled
+    /// ranges, which is no proof). Repeatable.
+    #[arg(long, value_enum, value_name = "warnings|undecided")]
+    pub deny: Vec<Deny>,
     #[command(flatten)]
     pub analysis: super::analysis::AnalysisArgs,
 }
@@ -68,7 +74,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         Format::Human => format!("error: {msg}\n"),
         Format::Json => format!(
             "{}\n",
-            serde_json::json!({"code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
+            serde_json::json!({"kind": "finding", "code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
                 "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
                 "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
         ),
@@ -127,14 +133,19 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Format::Human => &mut out,
             Format::Json => &mut err,
         };
-        super::analysis::extend(
+        let analysed = super::analysis::extend(
             &args.analysis,
             path,
             config.dt.value,
             &mut config.loaded,
             text_out,
         )?;
-        let deny = args.deny.is_some();
+        if let (Ok(a), true) = (&analysed, args.deny.contains(&Deny::Undecided)) {
+            let diagnostics = &mut config.loaded.diagnostics;
+            diagnostics.extend(a.open().map(|s| s.denied()));
+            diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
+        }
+        let deny = args.deny.contains(&Deny::Warnings);
         exit = exit.max(Exit::from(config.outcome(deny)));
         if deny {
             let diagnostics = config.loaded.diagnostics.iter_mut();
@@ -155,9 +166,12 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let warnings = all().count() - errors;
         let text = sources.render(&config, &config.loaded.diagnostics, how, |_| true);
         findings(&mut out, &mut err, &text);
-        if args.format == Format::Human && errors + warnings > 0 {
-            err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
+        if let (Ok(a), Format::Json) = (&analysed, args.format) {
+            out.push_str(&render_json_searches(a.open(), &name, &src));
         }
+        let analysed = analysed.as_ref().map_err(|e| *e);
+        err.push_str(&super::analysis::account(&name, errors, warnings, analysed));
+        err.push('\n');
     }
     write_out(&out, &err, exit)
 }
@@ -167,13 +181,4 @@ fn write_out(out: &str, err: &str, exit: Exit) -> anyhow::Result<Exit> {
     std::io::stdout().write_all(out.as_bytes())?;
     std::io::stderr().write_all(err.as_bytes())?;
     Ok(exit)
-}
-
-fn summary(errors: usize, warnings: usize) -> String {
-    let plural = |n: usize, w: &str| format!("{n} {w}{}", if n == 1 { "" } else { "s" });
-    match (errors, warnings) {
-        (0, w) => plural(w, "warning"),
-        (e, 0) => plural(e, "error"),
-        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
-    }
 }

@@ -273,12 +273,17 @@ source's domain (every value a run can take, as for `dead-edge`), so it never fi
     explain: "overlapping-edges: two edges from one behaviour can hold at once; file order decides.
 
 The witness is a point of the source's domain where both guards hold (checked with the exact
-machine). Not an error: say so in the file, or make the guards exclusive. An earlier `any`
-edge is a priority by construction; its overlaps are listed by `--explain overlapping-edges
-FILE` instead of warned about.
+machine). Not an error: make the guards exclusive, or, where file order is meant to decide,
+say so with `allow overlapping-edges` before either edge. An earlier `any` edge is a priority
+by construction. The overlaps of both are listed by `--explain overlapping-edges FILE` instead
+of warned about.
 
     a -> b when x > 0
-    a -> c when x < 1      // at x = 0.5 both hold; `a -> b` fires";
+    a -> c when x < 1      // at x = 0.5 both hold; `a -> b` fires
+
+    allow overlapping-edges
+    a -> b when x > 0      // intended: `a -> b` has priority where both hold
+    a -> c when x < 1";
 
     /// A `within` band that one step can jump over.
     ThinFatGuard = "thin-fat-guard", malformed: false, phases: [Analysis],
@@ -313,7 +318,14 @@ edges), the first behaviour's flow has n.f_A pushing into the second's guard, an
 flow n.f_B pushes back into the first's: Filippov sliding. A run switches at every step (or at
 every located event). The witness gives the state, the inputs and both normal components; the
 executor, started there, confirms it with its chattering detector (\"confirmed: N switches in
-T s\"). Fix: a sliding behaviour on the surface, or hysteresis.
+T s\"). Three behaviours that chatter pairwise into a corner get one more finding where their
+surfaces meet. Fix: a sliding behaviour on the surface, or hysteresis.
+
+The absence is proved first: branch and bound over the domain shows no point where a run could
+slide (both guards switching near it with dwell 0, each with a comparison on its surface that
+the two flows do not move one way, interval dual numbers); `--explain chattering FILE` shows
+that `no-sliding` certificate. Where the proof fails and no witness is found, the search is
+undecided, or rests on the sampled ranges.
 
     var x: real = 1
     behaviour pos { der x = -1 }

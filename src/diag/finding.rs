@@ -84,6 +84,10 @@ pub struct Witness {
     /// n = ∇s/|∇s| over the moving state, by behaviour.
     #[serde(skip_serializing_if = "Vec::is_empty", serialize_with = "numbers_map")]
     pub normal_components: Vec<(String, f64)>,
+    /// `chattering` into a corner: the two switching surfaces that meet at the point, and
+    /// each behaviour's flow along their unit normals.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corner: Option<Corner>,
     /// `thin-fat-guard`: how far one step moves the compared quantity.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub band_step: Option<BandStep>,
@@ -93,6 +97,17 @@ pub struct Witness {
     /// The executor's run from the point, where one confirms the finding.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<Confirmation>,
+}
+
+/// `chattering`: where the switching surfaces of several behaviours meet.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Corner {
+    /// The edges whose guards' surfaces meet there (`a -> b`, `b -> c`).
+    pub surfaces: Vec<String>,
+    /// Per behaviour, its flow's components along the surfaces' unit normals n₁, n₂ (over the
+    /// moving state), in the order of `surfaces`.
+    #[serde(serialize_with = "vectors_map")]
+    pub normal_components: Vec<(String, Vec<f64>)>,
 }
 
 /// `thin-fat-guard`: one step of `dt_s` at `rate_per_s` against a band `band` wide.
@@ -206,6 +221,16 @@ pub enum Certificate {
     /// `unreachable-behaviour`: every path from `initial` to the behaviour takes one of `edges`,
     /// and each of them is proved dead or shadowed where it is tried.
     Cut { edges: Vec<String> },
+    /// No `chattering` between `behaviours` (A, B): wherever the guard of an edge of `edges`
+    /// (A → B) and one back can both switch with `dwell` near 0, every comparison of one of the
+    /// two guards on its surface is moved by both flows one way (or not at all), so no run
+    /// slides there.
+    /// `surfaces`: the comparisons of those guards.
+    NoSliding {
+        behaviours: Vec<String>,
+        edges: Vec<String>,
+        surfaces: usize,
+    },
     /// No `instantaneous-cycle`: right after `first` fires, the guard of `next` cannot hold, so
     /// a round of `cycle` takes time.
     CycleTakesTime {
@@ -281,6 +306,22 @@ impl Search {
         self.certificate = Some(c);
         self
     }
+
+    /// The search as an error finding, for `hexa check --deny undecided`: at its place, with its
+    /// standing (undecided, or resting on the sampled ranges) and how to decide it.
+    pub fn denied(&self) -> super::Diagnostic {
+        let basis = match self.standing {
+            Standing::Sampled => "no proof covers every value a run can take",
+            _ => "neither a proof nor a witness was found within the budget",
+        };
+        super::Diagnostic::error(self.code, self.span, self.to_string())
+            .with_label("not decided")
+            .with_note("`--deny undecided` makes a search that is not decided an error")
+            .with_standing(self.standing, basis)
+            .with_help(
+                "give the search more effort (`--budget N`, `--time-budget T`), declare the ranges the automaton keeps to (`in [lo, hi]`), or change the automaton so that the question is decided",
+            )
+    }
 }
 
 /// A state slot's sample range (`p.x in [-10, 10]`).
@@ -322,6 +363,14 @@ fn values_map<S: Serializer>(values: &[(String, Value)], s: S) -> Result<S::Ok, 
             Value::Vec2(xy) => m.serialize_entry(name, xy)?,
             Value::Bool(b) => m.serialize_entry(name, b)?,
         }
+    }
+    m.end()
+}
+
+fn vectors_map<S: Serializer>(values: &[(String, Vec<f64>)], s: S) -> Result<S::Ok, S::Error> {
+    let mut m = s.serialize_map(Some(values.len()))?;
+    for (name, v) in values {
+        m.serialize_entry(name, v)?;
     }
     m.end()
 }
@@ -373,6 +422,22 @@ impl Witness {
                 .collect();
             notes.push(format!(
                 "normal components (n = ∇s/|∇s| over the moving state): {}",
+                parts.join(", ")
+            ));
+        }
+        if let Some(c) = &self.corner {
+            let surfaces: Vec<String> = c.surfaces.iter().map(|e| format!("`{e}`")).collect();
+            let parts: Vec<String> = c
+                .normal_components
+                .iter()
+                .map(|(b, v)| {
+                    let v: Vec<String> = v.iter().map(|x| fmt_num(*x)).collect();
+                    format!("f_{b}: ({})", v.join(", "))
+                })
+                .collect();
+            notes.push(format!(
+                "the surfaces of {} meet here; each flow along their unit normals (over the moving state): {}",
+                surfaces.join(" and "),
                 parts.join(", ")
             ));
         }
@@ -481,6 +546,24 @@ impl fmt::Display for Certificate {
                     f,
                     "every path to it takes {which}{}, {each} proved never to fire from the behaviours a run reaches",
                     names.join(", ")
+                )
+            }
+            Certificate::NoSliding {
+                behaviours,
+                edges,
+                surfaces,
+            } => {
+                let names: Vec<String> = edges.iter().map(|e| format!("`{e}`")).collect();
+                let (a, b) = (&behaviours[0], &behaviours[1]);
+                write!(
+                    f,
+                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it ({} of `{a} -> {b}`)",
+                    names.join(" or "),
+                    if *surfaces == 1 {
+                        "1 comparison".to_string()
+                    } else {
+                        format!("{surfaces} comparisons")
+                    }
                 )
             }
             Certificate::CycleTakesTime { first, next, .. } => write!(

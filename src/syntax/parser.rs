@@ -221,12 +221,17 @@ keywords![
     "false",
 ];
 
+/// Words that are keywords only where the grammar expects them, and names elsewhere: `allow`
+/// before an edge (a behaviour may be called `allow`). Each has its `kw_*` rule too.
+const CONTEXTUAL_KEYWORDS: &[&str] = &["allow"];
+
 /// The keywords that begin an item: the first ten of `KEYWORDS`.
 const ITEM_KEYWORDS: &[&str] = KEYWORDS.split_at(10).0;
 
-/// Whether `word` begins an item: an item keyword or `any` (an edge from any behaviour).
+/// Whether `word` begins an item: an item keyword, `any` (an edge from any behaviour) or
+/// `allow` (an annotation before an edge).
 fn begins_item(word: &str) -> bool {
-    ITEM_KEYWORDS.contains(&word) || word == "any"
+    ITEM_KEYWORDS.contains(&word) || word == "any" || CONTEXTUAL_KEYWORDS.contains(&word)
 }
 
 /// The index in `KEYWORDS` of the keyword a `kw_*` rule matches (`Rule::kw_param` matches
@@ -237,7 +242,8 @@ fn keyword(rule: Rule) -> Option<usize> {
     KEYWORDS.iter().position(|k| *k == word)
 }
 
-/// Whether the line starting at `line` begins an item: an item keyword, `any`, or `NAME ->`.
+/// Whether the line starting at `line` begins an item: an item keyword, `any`, `allow` (before an
+/// edge), or `NAME ->`.
 fn starts_item(line: &str) -> bool {
     let line = line.trim_start_matches([' ', '\t']);
     let word_end = line
@@ -277,7 +283,7 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
     if let Some(k) = ITEM_KEYWORDS.iter().find(|k| **k == word) {
         return k;
     }
-    if rest[word_end..].trim_start().starts_with("->") || word == "any" {
+    if rest[word_end..].trim_start().starts_with("->") || word == "any" || word == "allow" {
         "edge"
     } else {
         ""
@@ -305,6 +311,8 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::vec_lit
         | Rule::call
         | Rule::paren => "an expression",
+        Rule::kw_allow => "`allow`",
+        Rule::allow | Rule::code_name => "a finding code such as `overlapping-edges`",
         Rule::equals => "`=`",
         Rule::colon => "`:`",
         Rule::comma => "`,`",
@@ -381,6 +389,8 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
              `behaviour`, `initial` or an edge `SOURCE -> TARGET when EXPR`",
         );
         "an item".to_string()
+    } else if kind == "edge" && has(Rule::kw_allow) {
+        "an edge `SOURCE -> TARGET when EXPR` after `allow CODE`".to_string()
     } else if kind == "edge" && only(Rule::kw_when) {
         "`when` after the edge's target".to_string()
     } else if kind == "edge" && only(Rule::arrow) {
@@ -481,8 +491,13 @@ mod tests {
             .lines()
             .filter_map(|l| l.strip_prefix("kw_"))
             .map(|l| l.split_whitespace().next().unwrap())
+            .filter(|k| !CONTEXTUAL_KEYWORDS.contains(k))
             .collect();
         assert_eq!(kw_rules, KEYWORDS);
+        for k in CONTEXTUAL_KEYWORDS {
+            assert_eq!(quoted_in_rule(&format!("kw_{k}")), [*k], "kw_{k}");
+            assert!(HexaParser::parse(Rule::ident, k).is_ok(), "`{k}` is a name elsewhere");
+        }
         for k in KEYWORDS {
             assert_eq!(quoted_in_rule(&format!("kw_{k}")), [*k], "kw_{k}");
         }

@@ -654,6 +654,16 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
             "`--deny warnings` counts warnings",
             args(&["check", "tests/ui/unused.ha", "--deny", "warnings"]),
         ),
+        (
+            1,
+            "`--deny undecided` the searches left open",
+            args(&[
+                "check",
+                "tests/check/needs_budget.ha",
+                "--deny",
+                "undecided",
+            ]),
+        ),
         (1, "a run stopped on an error", args(&["run", &later])),
         (
             1,

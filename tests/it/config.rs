@@ -358,9 +358,11 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "--format",
         "json",
     ]);
+    // The searches the analysis left open follow as lines of their own kind.
     let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|j| j["kind"] == "finding")
         .collect();
     assert_eq!(lines.len(), 1, "{lines:?}");
     assert_eq!(lines[0]["file"], slow);
@@ -375,7 +377,9 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "{}",
         stderr(&out)
     );
-    assert!(!stderr(&hexa(&["check", "automata/navigation.ha"])).contains("thin-fat-guard"));
+    assert!(
+        !stderr(&hexa(&["check", "automata/navigation.ha"])).contains("warning[thin-fat-guard]")
+    );
     let out = hexa(&["check", "automata/navigation.ha", "--dt", "-1"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--dt must be"), "{}", stderr(&out));

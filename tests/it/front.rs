@@ -567,8 +567,13 @@ fn scratch(name: &str, bytes: &[u8]) -> String {
 
 #[test]
 fn front_check_exit_codes_follow_the_findings() {
+    // No finding: each file's account only (what the analysis left open is said there).
     let (code, _, err) = hexa(&["check", "automata/navigation.ha", "automata/thermostat.ha"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].starts_with("automata/navigation.ha: 0 errors, 0 warnings; "));
+    assert!(lines[1].starts_with("automata/thermostat.ha: 0 errors, 0 warnings; "));
     // An error finding in a well-formed file: 1.
     assert_eq!(hexa(&["check", "tests/ui/require.ha"]).0, 1);
     // A malformed file: 2, and the worst file decides.
@@ -641,10 +646,16 @@ fn front_check_json_is_one_object_per_finding_and_line() {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
+    // The searches the analysis left open are lines of their own kind (tests/it/check.rs).
+    let lines: Vec<serde_json::Value> = lines
+        .into_iter()
+        .filter(|v| v["kind"] != "search")
+        .collect();
     assert!(lines.len() >= 7);
     assert!(lines.iter().any(|v| v["code"] == "io"));
     // Every object has the same keys, an unreadable file's too.
     for v in &lines {
+        assert_eq!(v["kind"], "finding", "{v}");
         for key in [
             "code",
             "severity",
@@ -836,4 +847,23 @@ fn front_definition_order_puts_every_definition_after_what_it_names() {
     };
     let names: Vec<String> = order.iter().map(name).collect();
     assert_eq!(names, ["l1", "g1", "l2", "g2"]);
+}
+
+#[test]
+fn front_allow_is_a_keyword_only_before_a_finding_code() {
+    // `allow` stays a name: a behaviour may be called so, and an edge may leave from it.
+    let src = "automaton a\nvar x: real = 0 in [0, 1]\nbehaviour allow { der x = 1 }\n\
+               behaviour b { der x = 0 }\ninitial allow\nallow -> b when x > 0.5\n\
+               allow overlapping-edges\nallow -> b when x > 0.25\nany -> allow when x < 0\n";
+    let loaded = hexa::load(src, &[]);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let m = loaded.model.unwrap();
+    let allows: Vec<&[hexa::diag::Code]> = m.edges.iter().map(|e| e.allows.as_slice()).collect();
+    assert_eq!(
+        allows,
+        [&[][..], &[hexa::diag::Code::OverlappingEdges][..], &[][..]]
+    );
+    // The edge's span starts at its source, after the `allow`.
+    let second = &m.edges[1];
+    assert!(src[second.span.start as usize..].starts_with("allow -> b when x > 0.25"));
 }
