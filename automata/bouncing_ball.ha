@@ -1,5 +1,6 @@
 // A closed automaton with no robot: a ball dropped from 1 m, bouncing with restitution e.
-// It follows no figure of the paper: it is LANGUAGE.md's second example, kept for comparison.
+// It follows no figure of the paper: it is the closed example of `docs/language.md`, kept for
+// comparison.
 automaton bouncing_ball
 
 param g = 9.81

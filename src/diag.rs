@@ -42,7 +42,7 @@ pub struct Label {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
     pub severity: Severity,
-    /// A stable code from LANGUAGE.md's table (`syntax`, `type`, `chattering`, ...).
+    /// A stable code from the table of `docs/language.md` (`syntax`, `type`, `chattering`, ...).
     pub code: Code,
     pub message: String,
     /// The primary span, with an optional label under the caret.

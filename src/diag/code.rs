@@ -41,7 +41,7 @@ macro_rules! codes {
             phases: [$($phase:ident),+], explain: $text:expr;
     )+) => {
         /// A finding code. Its string (`as_str`) is stable: it is what `--format json` prints,
-        /// what `--explain` takes and what LANGUAGE.md's table lists.
+        /// what `--explain` takes and what the table of `docs/language.md` lists.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
         pub enum Code {
             $($(#[$doc])* $variant,)+

@@ -1,4 +1,4 @@
-//! `exec`: runs a compiled automaton with the semantics of LANGUAGE.md "Execution".
+//! `exec`: runs a compiled automaton with the semantics of `docs/language.md` "Execution".
 //!
 //! Edges are tried in file order at every instant (with `any` edges), resets are evaluated on the
 //! state before the edge, at most `max_jumps` jumps happen at one instant; `der` variables are
@@ -25,7 +25,7 @@ use crate::sema::model::*;
 use crate::syntax::ast::Span;
 use detect::{Chatter, Zeno};
 
-/// Run options (LANGUAGE.md "Execution" names and defaults).
+/// Run options (docs/language.md "Execution" names and defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// The control and output step, s.
@@ -47,8 +47,8 @@ pub const DEFAULT_DT_S: f64 = 0.01;
 pub const DEFAULT_UNTIL_S: f64 = 60.0;
 
 impl Default for Options {
-    /// LANGUAGE.md's defaults: `dt` [`DEFAULT_DT_S`], `until` [`DEFAULT_UNTIL_S`], 64 jumps at one
-    /// instant, crossings located to 1 ns.
+    /// The defaults of `docs/language.md`: `dt` [`DEFAULT_DT_S`], `until` [`DEFAULT_UNTIL_S`],
+    /// 64 jumps at one instant, crossings located to 1 ns.
     fn default() -> Self {
         Options {
             dt_s: DEFAULT_DT_S,
@@ -95,7 +95,7 @@ pub enum OptionField {
 }
 
 impl OptionField {
-    /// The option's name in LANGUAGE.md "Execution" (and, with dashes, on the command line).
+    /// The option's name in docs/language.md "Execution" (and, with dashes, on the command line).
     pub fn name(self) -> &'static str {
         match self {
             OptionField::Dt => "dt",

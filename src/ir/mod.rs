@@ -197,7 +197,7 @@ impl Compiled {
 /// Options that change the code.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CompileOptions {
-    /// How far an invariant may be violated before it fails (LANGUAGE.md: `inv_tol`).
+    /// How far an invariant may be violated before it fails (docs/language.md: `inv_tol`).
     pub inv_tol: f64,
 }
 

@@ -332,7 +332,7 @@ macro_rules! define_ops {
             )*
         }
 
-        /// The language's built-in functions (LANGUAGE.md), each an op of the table.
+        /// The language's built-in functions (docs/language.md), each an op of the table.
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Func {
             $( $( #[doc = concat!("`", stringify!($afn), "`")] $aname, )? )*
@@ -700,7 +700,7 @@ impl Op {
     }
 }
 
-/// How a binary operator applies to its operands' types (LANGUAGE.md's operator table): the
+/// How a binary operator applies to its operands' types (the operator table of `docs/language.md`): the
 /// language's typing rule and the compiler's lowering both come from here.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Binary {

@@ -1,5 +1,5 @@
 //! The checker proper: declarations and the one namespace, dependency order of parameters and
-//! definitions, the typing rules of LANGUAGE.md, ports, contexts, and the findings that need no
+//! definitions, the typing rules of `docs/language.md`, ports, contexts, and the findings that need no
 //! analysis (`missing-output`, `require`, `unused`, `exact-equality`).
 
 use super::eval::{constant, Const};

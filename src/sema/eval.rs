@@ -146,7 +146,7 @@ fn within(a: Value, b: Value, tol: Value) -> Option<Value> {
     Value::fold(make, &[a, b, tol], Type::Bool)
 }
 
-/// A built-in function on values: its op (LANGUAGE.md, `docs/semantics.md`).
+/// A built-in function on values: its op (docs/language.md, `docs/semantics.md`).
 pub fn call(f: Func, args: &[Value]) -> Option<Value> {
     let (params, ret) = f.signature();
     let typed = args.len() == params.len() && args.iter().zip(params).all(|(a, t)| a.ty() == *t);

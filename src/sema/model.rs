@@ -89,7 +89,7 @@ impl Value {
     }
 }
 
-/// The ports of LANGUAGE.md.
+/// The ports of `docs/language.md`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Port {
     RobotReference,

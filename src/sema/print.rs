@@ -5,7 +5,7 @@ use super::model::{Model, TExpr, TExprKind, Value};
 use crate::syntax::ast::{Axis, BinaryOp, UnaryOp};
 use std::fmt::Write;
 
-/// The binding level of LANGUAGE.md's table (1 loosest, 9 tightest).
+/// The binding level of the table of `docs/language.md` (1 loosest, 9 tightest).
 fn level(e: &TExpr) -> u8 {
     match &e.kind {
         TExprKind::Binary(op, ..) => match op {

@@ -93,7 +93,7 @@ impl RobotPlant {
 impl Plant for RobotPlant {
     type State = PlantState;
 
-    /// The ports of LANGUAGE.md: the reference point X̃, the CoG, θ, the goal, and the sensor's
+    /// The ports of `docs/language.md`: the reference point X̃, the CoG, θ, the goal, and the sensor's
     /// ports (its range around the CoG, the points in range ranked from X̃: `world::sensor`).
     /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
     /// is part of the state).

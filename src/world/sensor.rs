@@ -1,5 +1,5 @@
 //! The range sensor: what the robot perceives of the obstacle map from its CoG, as the ports
-//! `sensor.detected`, `sensor.obstacle` and `sensor.nearest` of LANGUAGE.md, with the small
+//! `sensor.detected`, `sensor.obstacle` and `sensor.nearest` of `docs/language.md`, with the small
 //! memory those ports need (obstacles do not move, so the last points seen stay valid).
 //!
 //! # Models (Fig. 7)

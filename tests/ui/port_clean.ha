@@ -1,4 +1,4 @@
-// port (negative): every port of LANGUAGE.md bound the right way.
+// port (negative): every port of `docs/language.md` bound the right way.
 automaton all_ports
 
 input p: vec2 from robot.reference

@@ -1,4 +1,4 @@
-// type: the typing rules of LANGUAGE.md, with no implicit conversion.
+// type: the typing rules of `docs/language.md`, with no implicit conversion.
 automaton mistyped
 
 param k = 2
