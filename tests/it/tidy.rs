@@ -8,34 +8,40 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Every `.rs` file under `dir` (relative to the repository), sorted, as (relative path, text).
 fn rust_files(dir: &str) -> Vec<(String, String)> {
-    fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
+    let files = text_files(dir, |p| p.extension().is_some_and(|x| x == "rs"));
+    assert!(!files.is_empty(), "no Rust files under {dir}");
+    files
+}
+
+/// Every UTF-8 text file under `dir` (relative to the repository) that `keep` accepts, sorted,
+/// as (relative path, text).
+fn text_files(dir: &str, keep: fn(&Path) -> bool) -> Vec<(String, String)> {
+    fn walk(dir: &Path, keep: fn(&Path) -> bool, out: &mut Vec<PathBuf>) {
         for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
             let p = e.unwrap().path();
             if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|x| x == "rs") {
+                walk(&p, keep, out);
+            } else if keep(&p) {
                 out.push(p);
             }
         }
     }
     let root = Path::new(ROOT);
     let mut paths = Vec::new();
-    walk(&root.join(dir), &mut paths);
+    walk(&root.join(dir), keep, &mut paths);
     paths.sort();
-    let files: Vec<_> = paths
+    paths
         .into_iter()
-        .map(|p| {
+        .filter_map(|p| {
             let rel = p
                 .strip_prefix(root)
                 .unwrap()
                 .to_str()
                 .unwrap()
                 .replace('\\', "/");
-            (rel, std::fs::read_to_string(&p).unwrap())
+            Some((rel, std::fs::read_to_string(&p).ok()?))
         })
-        .collect();
-    assert!(!files.is_empty(), "no Rust files under {dir}");
-    files
+        .collect()
 }
 
 /// The code of a line: what comes before a `//` comment (a `//` inside a string literal ends it
@@ -206,32 +212,41 @@ fn tidy_the_code_map_names_every_module() {
     );
 }
 
-/// The repository stands alone: no source, test, bench, example or grammar refers to a file
-/// outside it (such as the design notes the project was written from).
+/// The repository stands alone: no source, test, bench, example, automaton, grammar or document
+/// refers to a file outside it (such as the design notes the project was written from), nor to
+/// the language by a notes file's name (`LANGUAGE.md`) instead of its reference,
+/// `docs/language.md`.
 #[test]
 fn tidy_nothing_reads_outside_the_repository() {
-    let mut files = rust_files("src");
-    for dir in ["tests/it", "benches", "examples"] {
+    let mut files = Vec::new();
+    for dir in [
+        "src", "tests", "benches", "examples", "automata", "docs", "grammar",
+    ] {
         if Path::new(ROOT).join(dir).is_dir() {
-            files.extend(rust_files(dir));
+            files.extend(text_files(dir, |_| true));
         }
     }
-    let grammar = "grammar/hexa.pest";
-    files.push((
-        grammar.to_string(),
-        std::fs::read_to_string(Path::new(ROOT).join(grammar)).unwrap(),
-    ));
+    for doc in ["README.md", "ARCHITECTURE.md"] {
+        files.push((
+            doc.to_string(),
+            std::fs::read_to_string(Path::new(ROOT).join(doc)).unwrap(),
+        ));
+    }
+    assert!(files.iter().any(|(p, _)| p == "automata/navigation.ha"));
     let mut found = Vec::new();
     for (path, text) in files.iter().filter(|(p, _)| p != "tests/it/tidy.rs") {
         for (n, line) in text.lines().enumerate() {
-            if line.contains("../shared") || line.contains("shared/design") {
+            if ["../shared", "shared/design", "LANGUAGE.md"]
+                .iter()
+                .any(|w| line.contains(w))
+            {
                 found.push(format!("{path}:{}: {}", n + 1, line.trim()));
             }
         }
     }
     assert!(
         found.is_empty(),
-        "outside the repository:\n{}",
+        "outside the repository (the language's reference is docs/language.md):\n{}",
         found.join("\n")
     );
 }
