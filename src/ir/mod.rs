@@ -12,6 +12,7 @@ pub mod vm;
 use crate::sema::model::*;
 use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
 use std::collections::HashMap;
+use std::sync::Arc;
 use vm::{Op, Slot};
 
 /// Where each piece of state lives in the frame.
@@ -126,8 +127,9 @@ pub enum NameValue {
 pub struct Site {
     pub span: Span,
     pub context: SiteContext,
-    /// The names the whole expression reads (through `let`s and guards, to the leaves).
-    pub names: Vec<NameValue>,
+    /// The names the whole expression reads (through `let`s and guards, to the leaves); shared
+    /// by every site of one expression.
+    pub names: Arc<[NameValue]>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -255,12 +257,13 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         consts: HashMap::new(),
         const_list: Vec::new(),
         temp_base: layout.state_len + n_consts,
+        names_of: HashMap::new(),
     };
 
     let mut behaviours = Vec::with_capacity(model.behaviours.len());
-    for (bi, b) in model.behaviours.iter().enumerate() {
+    let tried = model.edges_by_behaviour();
+    for ((bi, b), edges) in model.behaviours.iter().enumerate().zip(tried) {
         let bid = BehaviourId(bi as u32);
-        let edges: Vec<EdgeId> = model.edges_from(bid).map(|(e, _)| e).collect();
 
         // guards, alone (for locating crossings) and followed by the flows (one instant)
         let (guards, fired) = cx.guards(&edges, None);
@@ -387,6 +390,8 @@ struct Ctx<'m> {
     const_list: Vec<(Slot, f64)>,
     /// Temporaries start here, after the constant region.
     temp_base: u32,
+    /// The names each top-level expression reads, by the expression's address.
+    names_of: HashMap<usize, Arc<[NameValue]>>,
 }
 
 impl<'m> Ctx<'m> {
@@ -410,15 +415,13 @@ impl<'m> Ctx<'m> {
             let guard = &model.edges[e.index()].guard;
             p.site_context = Some((SiteContext::Guard(e), guard.span, guard));
             let mut falses = Vec::new();
-            let cse = p.cse.clone();
-            let names = p.names.clone();
+            let mark = p.mark();
             p.cond(guard, &mut falses);
             p.ops.push(Op::Const(fired, k as f64));
             to_end.push(p.ops.len());
             p.ops.push(Op::Jump(0));
             // What the guard's later conjuncts computed is not known when it failed early.
-            p.cse = cse;
-            p.names = names;
+            p.undo(mark);
             let next = p.ops.len() as u32;
             p.patch(&falses, next);
         }
@@ -440,8 +443,8 @@ impl<'m> Ctx<'m> {
             pre: Vec::new(),
             pre_cse: HashMap::new(),
             next,
-            cse: HashMap::new(),
-            names: HashMap::new(),
+            cse: Scoped::default(),
+            names: Scoped::default(),
             tol,
             site_context: None,
             site_of: HashMap::new(),
@@ -483,6 +486,64 @@ enum NameKey {
     Guard(u32),
 }
 
+/// A map that can forget what was inserted since a mark (an undo log, so that leaving a branch
+/// costs what the branch added, not the size of the map).
+struct Scoped<K, T> {
+    map: HashMap<K, T>,
+    /// Each insertion, with the value it replaced.
+    log: Vec<(K, Option<T>)>,
+}
+
+impl<K, T> Default for Scoped<K, T> {
+    fn default() -> Self {
+        Scoped {
+            map: HashMap::new(),
+            log: Vec::new(),
+        }
+    }
+}
+
+impl<K: Copy + Eq + std::hash::Hash, T> Scoped<K, T> {
+    fn get(&self, k: &K) -> Option<&T> {
+        self.map.get(k)
+    }
+
+    fn insert(&mut self, k: K, v: T) {
+        let old = self.map.insert(k, v);
+        self.log.push((k, old));
+    }
+
+    fn mark(&self) -> usize {
+        self.log.len()
+    }
+
+    /// Forgets every insertion made since `mark`.
+    fn undo(&mut self, mark: usize) {
+        while self.log.len() > mark {
+            let (k, old) = self.log.pop().expect("the log is longer than the mark");
+            match old {
+                Some(v) => self.map.insert(k, v),
+                None => self.map.remove(&k),
+            };
+        }
+    }
+}
+
+/// A step of `Prog::lower`'s walk.
+enum Task<'m> {
+    /// Lower this expression (its value ends on the value stack).
+    Lower(&'m TExpr),
+    /// The value on top of the stack is this name's.
+    Name(NameKey),
+    /// Combine the operands of this operator, on top of the stack.
+    Combine(&'m TExpr),
+    /// The left side of an `and`/`or` is on top of the stack; its right side follows.
+    Logic(BinaryOp, &'m TExpr),
+    /// The right side is on top: join it (the result slot and the jump to patch, unless the
+    /// left side was a constant) and forget the branch back to the mark.
+    LogicEnd(BinaryOp, Option<(Slot, usize)>, (usize, usize)),
+}
+
 struct Prog<'c, 'm> {
     cx: &'c mut Ctx<'m>,
     /// Comparisons, jumps, checks and writes, in order.
@@ -493,8 +554,10 @@ struct Prog<'c, 'm> {
     pre: Vec<Op>,
     pre_cse: HashMap<Key, Slot>,
     next: u32,
-    cse: HashMap<Key, Slot>,
-    names: HashMap<NameKey, V>,
+    /// What the code so far computed that is not total (comparisons and their like), and the
+    /// values of the names lowered so far: both forgotten at the end of a branch.
+    cse: Scoped<Key, Slot>,
+    names: Scoped<NameKey, V>,
     /// Tolerance applied to ordering comparisons (invariants only).
     tol: f64,
     /// The top-level expression being lowered, for trap sites.
@@ -521,6 +584,17 @@ impl<'c, 'm> Prog<'c, 'm> {
         Code { ops, start }
     }
 
+    /// Where the branch-local tables stand, to forget a branch with `undo`.
+    fn mark(&self) -> (usize, usize) {
+        (self.cse.mark(), self.names.mark())
+    }
+
+    /// Forgets what was computed and named since `mark`: it was in a branch that may not run.
+    fn undo(&mut self, (cse, names): (usize, usize)) {
+        self.cse.undo(cse);
+        self.names.undo(names);
+    }
+
     /// Points the jumps at `at` (indices into `ops`) to `to`.
     fn patch(&mut self, at: &[usize], to: u32) {
         for &i in at {
@@ -530,54 +604,60 @@ impl<'c, 'm> Prog<'c, 'm> {
 
     /// Emits a jump (to be patched, its index pushed on `falses`) taken when the boolean `e` is
     /// false, and falls through when it holds: conjunctions become a row of fused
-    /// compare-and-branch ops, with `and`'s short circuit as control flow.
+    /// compare-and-branch ops, with `and`'s short circuit as control flow. The conjuncts are
+    /// taken from a work list, not by recursion, so a chain of named guards of any length
+    /// lowers in constant stack.
     fn cond(&mut self, e: &'m TExpr, falses: &mut Vec<usize>) {
         let model = self.cx.model;
-        match &e.kind {
-            TExprKind::Binary(BinaryOp::And, a, b) => {
-                self.cond(a, falses);
-                self.cond(b, falses);
-            }
-            TExprKind::Guard(g) => self.cond(&model.guards[g.index()].value, falses),
-            TExprKind::Let(l) => self.cond(&model.lets[l.index()].value, falses),
-            TExprKind::Binary(
-                op @ (BinaryOp::Lt
-                | BinaryOp::Le
-                | BinaryOp::Gt
-                | BinaryOp::Ge
-                | BinaryOp::Eq
-                | BinaryOp::Ne),
-                a,
-                b,
-            ) => {
-                let (l, r) = (self.lower(a), self.lower(b));
-                if let (V::K(_), V::K(_)) = (l, r) {
-                    let v = self.lower(e);
-                    return self.cond_value(v, falses);
+        let mut todo = vec![e];
+        while let Some(e) = todo.pop() {
+            match &e.kind {
+                TExprKind::Binary(BinaryOp::And, a, b) => {
+                    todo.push(b);
+                    todo.push(a);
                 }
-                let cmp = match op {
-                    BinaryOp::Lt => vm::Cmp::Lt,
-                    BinaryOp::Le => vm::Cmp::Le,
-                    BinaryOp::Gt => vm::Cmp::Gt,
-                    BinaryOp::Ge => vm::Cmp::Ge,
-                    BinaryOp::Eq => vm::Cmp::Eq,
-                    _ => vm::Cmp::Ne,
-                };
-                let (sl, sr) = (self.slot_of(l), self.slot_of(r));
-                let site = self.site(Some(e.span));
-                falses.push(self.ops.len());
-                self.ops.push(Op::Branch(cmp, sl, sr, self.tol, site, 0));
-            }
-            TExprKind::Within(a, b, t) => {
-                let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
-                let (sx, sy, sw) = (self.slot_of(x), self.slot_of(y), self.slot_of(w));
-                let site = self.site(Some(e.span));
-                falses.push(self.ops.len());
-                self.ops.push(Op::BranchWithin(sx, sy, sw, site, 0));
-            }
-            _ => {
-                let v = self.lower(e);
-                self.cond_value(v, falses)
+                TExprKind::Guard(g) => todo.push(&model.guards[g.index()].value),
+                TExprKind::Let(l) => todo.push(&model.lets[l.index()].value),
+                TExprKind::Binary(
+                    op @ (BinaryOp::Lt
+                    | BinaryOp::Le
+                    | BinaryOp::Gt
+                    | BinaryOp::Ge
+                    | BinaryOp::Eq
+                    | BinaryOp::Ne),
+                    a,
+                    b,
+                ) => {
+                    let (l, r) = (self.lower(a), self.lower(b));
+                    if let (V::K(_), V::K(_)) = (l, r) {
+                        let v = self.lower(e);
+                        self.cond_value(v, falses);
+                        continue;
+                    }
+                    let cmp = match op {
+                        BinaryOp::Lt => vm::Cmp::Lt,
+                        BinaryOp::Le => vm::Cmp::Le,
+                        BinaryOp::Gt => vm::Cmp::Gt,
+                        BinaryOp::Ge => vm::Cmp::Ge,
+                        BinaryOp::Eq => vm::Cmp::Eq,
+                        _ => vm::Cmp::Ne,
+                    };
+                    let (sl, sr) = (self.slot_of(l), self.slot_of(r));
+                    let site = self.site(Some(e.span));
+                    falses.push(self.ops.len());
+                    self.ops.push(Op::Branch(cmp, sl, sr, self.tol, site, 0));
+                }
+                TExprKind::Within(a, b, t) => {
+                    let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
+                    let (sx, sy, sw) = (self.slot_of(x), self.slot_of(y), self.slot_of(w));
+                    let site = self.site(Some(e.span));
+                    falses.push(self.ops.len());
+                    self.ops.push(Op::BranchWithin(sx, sy, sw, site, 0));
+                }
+                _ => {
+                    let v = self.lower(e);
+                    self.cond_value(v, falses)
+                }
             }
         }
     }
@@ -688,7 +768,14 @@ impl<'c, 'm> Prog<'c, 'm> {
                 return s;
             }
         }
-        let names = names_of(self.cx.model, self.cx.layout, expr);
+        let cx = &mut *self.cx;
+        // One list per top-level expression, shared by all its sites (by the expression's
+        // address: the model outlives the compilation).
+        let names = cx
+            .names_of
+            .entry(expr as *const TExpr as usize)
+            .or_insert_with(|| names_of(cx.model, cx.layout, expr).into())
+            .clone();
         let id = self.cx.sites.len() as u32;
         self.cx.sites.push(Site {
             span,
@@ -748,8 +835,12 @@ impl<'c, 'm> Prog<'c, 'm> {
         // Total arithmetic runs unconditionally (it cannot trap, so evaluating it early is
         // invisible) and is shared program-wide; the rest keeps its place behind the jumps.
         let total = make(0, &slots).is_total();
-        let table = if total { &self.pre_cse } else { &self.cse };
-        if let Some(&s) = table.get(&key) {
+        let known = if total {
+            self.pre_cse.get(&key)
+        } else {
+            self.cse.get(&key)
+        };
+        if let Some(&s) = known {
             return V::S(s);
         }
         let d = self.temp(w);
@@ -763,20 +854,84 @@ impl<'c, 'm> Prog<'c, 'm> {
         V::S(d)
     }
 
-    /// Lowers a branch that may not run: what it computes is not shared with what follows.
-    fn branch(&mut self, e: &'m TExpr) -> V {
-        let cse = self.cse.clone();
-        let names = self.names.clone();
-        let v = self.lower(e);
-        self.cse = cse;
-        self.names = names;
-        v
+    /// Lowers `e` to a value. The tree is walked with an explicit work list rather than by
+    /// recursion: a `let` or guard is inlined where it is used, so a chain of definitions each
+    /// using the one before is as deep as it is long, and must not cost stack. The ops come out
+    /// in the order a left-to-right post-order walk gives them.
+    fn lower(&mut self, e: &'m TExpr) -> V {
+        let mut tasks = vec![Task::Lower(e)];
+        let mut vals: Vec<V> = Vec::new();
+        while let Some(task) = tasks.pop() {
+            match task {
+                Task::Lower(e) => self.lower_node(e, &mut tasks, &mut vals),
+                Task::Name(key) => {
+                    let v = *vals.last().expect("a name's value was lowered");
+                    self.names.insert(key, v);
+                }
+                Task::Combine(e) => {
+                    let v = self.combine(e, &mut vals);
+                    vals.push(v);
+                }
+                Task::Logic(op, rhs) => {
+                    let l = vals.pop().expect("the left side was lowered");
+                    let jump = match (op, l) {
+                        (BinaryOp::And, V::K(Value::Bool(false))) => {
+                            vals.push(V::K(Value::Bool(false)));
+                            continue;
+                        }
+                        (BinaryOp::Or, V::K(Value::Bool(true))) => {
+                            vals.push(V::K(Value::Bool(true)));
+                            continue;
+                        }
+                        (_, V::K(_)) => None,
+                        (_, V::S(ls)) => {
+                            // d = l; if (d is decided) skip; d = r
+                            let d = self.temp(1);
+                            self.ops.push(Op::Copy(d, ls));
+                            let at = self.ops.len();
+                            self.ops.push(Op::JumpIfFalse(d, 0));
+                            Some((d, at))
+                        }
+                    };
+                    // The right side is a branch that may not run: what it computes is not
+                    // shared with what follows.
+                    let mark = self.mark();
+                    tasks.push(Task::LogicEnd(op, jump, mark));
+                    tasks.push(Task::Lower(rhs));
+                }
+                Task::LogicEnd(op, jump, mark) => {
+                    let r = vals.pop().expect("the right side was lowered");
+                    self.undo(mark);
+                    let Some((d, at)) = jump else {
+                        vals.push(r);
+                        continue;
+                    };
+                    let rs = self.slot_of(r);
+                    self.ops.push(if op == BinaryOp::And {
+                        Op::And(d, d, rs)
+                    } else {
+                        Op::Or(d, d, rs)
+                    });
+                    let end = self.ops.len() as u32;
+                    self.ops[at] = if op == BinaryOp::And {
+                        Op::JumpIfFalse(d, end)
+                    } else {
+                        Op::JumpIfTrue(d, end)
+                    };
+                    vals.push(V::S(d));
+                }
+            }
+        }
+        debug_assert_eq!(vals.len(), 1);
+        vals.pop().expect("an expression lowers to one value")
     }
 
-    fn lower(&mut self, e: &'m TExpr) -> V {
+    /// The first step of lowering `e`: a leaf's value, a name already lowered, or the tasks that
+    /// lower the operands (left first) and then combine them.
+    fn lower_node(&mut self, e: &'m TExpr, tasks: &mut Vec<Task<'m>>, vals: &mut Vec<V>) {
         let model = self.cx.model;
         let layout = self.cx.layout;
-        match &e.kind {
+        let leaf = match &e.kind {
             TExprKind::Const(v) => V::K(*v),
             TExprKind::Param(p) => V::K(model.params[p.index()].value),
             TExprKind::Input(i) => V::S(layout.input[i.index()]),
@@ -784,26 +939,58 @@ impl<'c, 'm> Prog<'c, 'm> {
             TExprKind::Entry(x) => V::S(layout.entry[x.index()]),
             TExprKind::Time => V::S(layout.time),
             TExprKind::Dwell => V::S(layout.dwell),
-            TExprKind::Let(l) => {
-                let key = NameKey::Let(l.0);
-                if let Some(v) = self.names.get(&key) {
-                    return *v;
+            TExprKind::Let(_) | TExprKind::Guard(_) => {
+                let (key, value) = match &e.kind {
+                    TExprKind::Let(l) => (NameKey::Let(l.0), &model.lets[l.index()].value),
+                    TExprKind::Guard(g) => (NameKey::Guard(g.0), &model.guards[g.index()].value),
+                    _ => unreachable!(),
+                };
+                match self.names.get(&key) {
+                    Some(v) => *v,
+                    None => {
+                        tasks.push(Task::Name(key));
+                        tasks.push(Task::Lower(value));
+                        return;
+                    }
                 }
-                let v = self.lower(&model.lets[l.index()].value);
-                self.names.insert(key, v);
-                v
             }
-            TExprKind::Guard(g) => {
-                let key = NameKey::Guard(g.0);
-                if let Some(v) = self.names.get(&key) {
-                    return *v;
-                }
-                let v = self.lower(&model.guards[g.index()].value);
-                self.names.insert(key, v);
-                v
+            TExprKind::Binary(op @ (BinaryOp::And | BinaryOp::Or), a, b) => {
+                tasks.push(Task::Logic(*op, b));
+                tasks.push(Task::Lower(a));
+                return;
             }
-            TExprKind::Vec2(a, b) => {
-                let (x, y) = (self.lower(a), self.lower(b));
+            TExprKind::Vec2(a, b) | TExprKind::Binary(_, a, b) => {
+                tasks.extend([Task::Combine(e), Task::Lower(b), Task::Lower(a)]);
+                return;
+            }
+            TExprKind::Within(a, b, t) => {
+                tasks.extend([
+                    Task::Combine(e),
+                    Task::Lower(t),
+                    Task::Lower(b),
+                    Task::Lower(a),
+                ]);
+                return;
+            }
+            TExprKind::Field(a, _) | TExprKind::Unary(_, a) => {
+                tasks.extend([Task::Combine(e), Task::Lower(a)]);
+                return;
+            }
+            TExprKind::Call(_, args) => {
+                tasks.push(Task::Combine(e));
+                tasks.extend(args.iter().rev().map(Task::Lower));
+                return;
+            }
+        };
+        vals.push(leaf);
+    }
+
+    /// Combines the operand values of `e` (on top of `vals`, the last operand on top).
+    fn combine(&mut self, e: &'m TExpr, vals: &mut Vec<V>) -> V {
+        let mut pop = || vals.pop().expect("an operand was lowered");
+        match &e.kind {
+            TExprKind::Vec2(..) => {
+                let (y, x) = (pop(), pop());
                 if let (V::K(Value::Real(x)), V::K(Value::Real(y))) = (x, y) {
                     return V::K(Value::Vec2([x, y]));
                 }
@@ -818,19 +1005,19 @@ impl<'c, 'm> Prog<'c, 'm> {
                 self.pre_cse.insert(key, d);
                 V::S(d)
             }
-            TExprKind::Field(a, axis) => {
+            TExprKind::Field(_, axis) => {
                 let k = match axis {
                     Axis::X => 0,
                     Axis::Y => 1,
                 };
-                match self.lower(a) {
+                match pop() {
                     V::K(Value::Vec2(v)) => V::K(Value::Real(v[k])),
                     V::K(_) => unreachable!("sema types `.x` on vec2 only"),
                     V::S(s) => V::S(s + k as u32),
                 }
             }
             TExprKind::Unary(op, a) => {
-                let v = self.lower(a);
+                let v = pop();
                 match (op, a.ty) {
                     (UnaryOp::Neg, Type::Vec2) => {
                         self.emit(2, &[v], Type::Vec2, |d, s| Op::Neg2(d, s[0]))
@@ -839,151 +1026,116 @@ impl<'c, 'm> Prog<'c, 'm> {
                     (UnaryOp::Not, _) => self.emit(4, &[v], Type::Bool, |d, s| Op::Not(d, s[0])),
                 }
             }
-            TExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
-            TExprKind::Within(a, b, t) => {
-                let (x, y, w) = (self.lower(a), self.lower(b), self.lower(t));
+            TExprKind::Binary(op, a, b) => {
+                let (r, l) = (pop(), pop());
+                self.binary(*op, (l, a.ty), (r, b.ty), e.span)
+            }
+            TExprKind::Within(..) => {
+                let (w, y, x) = (pop(), pop(), pop());
                 let site = self.site(Some(e.span));
                 self.emit(5, &[x, y, w], Type::Bool, |d, s| {
                     Op::Within(d, s[0], s[1], s[2], site)
                 })
             }
             TExprKind::Call(f, args) => {
-                let vals: Vec<V> = args.iter().map(|a| self.lower(a)).collect();
-                let (_, ret) = f.signature();
-                let tag = 40 + *f as u8;
-                macro_rules! f1 {
-                    ($op:ident) => {
-                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0]))
-                    };
-                }
-                macro_rules! f2 {
-                    ($op:ident) => {
-                        self.emit(tag, &vals, ret, |d, s| Op::$op(d, s[0], s[1]))
-                    };
-                }
-                match f {
-                    Func::Abs => f1!(Abs),
-                    Func::Sqrt => f1!(Sqrt),
-                    Func::Exp => f1!(Exp),
-                    Func::Ln => f1!(Ln),
-                    Func::Sin => f1!(Sin),
-                    Func::Cos => f1!(Cos),
-                    Func::Tan => f1!(Tan),
-                    Func::Sign => f1!(Sign),
-                    Func::Atan2 => f2!(Atan2),
-                    Func::Min => f2!(Min),
-                    Func::Max => f2!(Max),
-                    Func::Clamp => {
-                        self.emit(tag, &vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2]))
-                    }
-                    Func::Norm => f1!(Norm),
-                    Func::Dot => f2!(Dot),
-                    Func::Cross => f2!(Cross),
-                    Func::Dist => f2!(Dist),
-                    Func::Unit => f1!(Unit),
-                    Func::Angle => f1!(Angle),
-                    Func::Rotate => match vals[1] {
-                        V::K(Value::Real(a)) if !matches!(vals[0], V::K(_)) => {
-                            let (sin, cos) = a.sin_cos();
-                            let v = self.slot_of(vals[0]);
-                            let key = (tag, v, 1, 0, a.to_bits());
-                            if let Some(&s) = self.pre_cse.get(&key) {
-                                return V::S(s);
-                            }
-                            let d = self.temp(2);
-                            self.pre.push(Op::RotateK(d, v, cos, sin));
-                            self.pre_cse.insert(key, d);
-                            V::S(d)
-                        }
-                        _ => f2!(Rotate),
-                    },
-                }
+                let at = vals.len() - args.len();
+                let vals: Vec<V> = vals.split_off(at);
+                self.call(*f, &vals)
             }
+            _ => unreachable!("only operators are combined"),
         }
     }
 
-    fn binary(&mut self, op: BinaryOp, a: &'m TExpr, b: &'m TExpr, span: Span) -> V {
+    fn call(&mut self, f: Func, vals: &[V]) -> V {
+        let (_, ret) = f.signature();
+        let tag = 40 + f as u8;
+        macro_rules! f1 {
+            ($op:ident) => {
+                self.emit(tag, vals, ret, |d, s| Op::$op(d, s[0]))
+            };
+        }
+        macro_rules! f2 {
+            ($op:ident) => {
+                self.emit(tag, vals, ret, |d, s| Op::$op(d, s[0], s[1]))
+            };
+        }
+        match f {
+            Func::Abs => f1!(Abs),
+            Func::Sqrt => f1!(Sqrt),
+            Func::Exp => f1!(Exp),
+            Func::Ln => f1!(Ln),
+            Func::Sin => f1!(Sin),
+            Func::Cos => f1!(Cos),
+            Func::Tan => f1!(Tan),
+            Func::Sign => f1!(Sign),
+            Func::Atan2 => f2!(Atan2),
+            Func::Min => f2!(Min),
+            Func::Max => f2!(Max),
+            Func::Clamp => self.emit(tag, vals, ret, |d, s| Op::Clamp(d, s[0], s[1], s[2])),
+            Func::Norm => f1!(Norm),
+            Func::Dot => f2!(Dot),
+            Func::Cross => f2!(Cross),
+            Func::Dist => f2!(Dist),
+            Func::Unit => f1!(Unit),
+            Func::Angle => f1!(Angle),
+            Func::Rotate => match vals[1] {
+                V::K(Value::Real(a)) if !matches!(vals[0], V::K(_)) => {
+                    let (sin, cos) = a.sin_cos();
+                    let v = self.slot_of(vals[0]);
+                    let key = (tag, v, 1, 0, a.to_bits());
+                    if let Some(&s) = self.pre_cse.get(&key) {
+                        return V::S(s);
+                    }
+                    let d = self.temp(2);
+                    self.pre.push(Op::RotateK(d, v, cos, sin));
+                    self.pre_cse.insert(key, d);
+                    V::S(d)
+                }
+                _ => f2!(Rotate),
+            },
+        }
+    }
+
+    /// An arithmetic or comparison operator on lowered operands (`and` and `or` are control flow,
+    /// in `lower`), each with its type.
+    fn binary(&mut self, op: BinaryOp, (l, lty): (V, Type), (r, rty): (V, Type), span: Span) -> V {
         use BinaryOp::*;
+        let vecs = (lty == Type::Vec2, rty == Type::Vec2);
+        let tol = self.tol;
+        // x * 1 and 1 * x are x; x ^ 2 is x * x (exactly, as `Pow` computes it).
+        let one = V::K(Value::Real(1.0));
         match op {
-            And | Or => {
-                let l = self.lower(a);
-                match (op, l) {
-                    (And, V::K(Value::Bool(false))) => return V::K(Value::Bool(false)),
-                    (Or, V::K(Value::Bool(true))) => return V::K(Value::Bool(true)),
-                    (_, V::K(_)) => return self.branch(b),
-                    _ => {}
-                }
-                let V::S(ls) = l else { unreachable!() };
-                // d = l; if (d is decided) skip; d = r
-                let d = self.temp(1);
-                self.ops.push(Op::Copy(d, ls));
-                let jump_at = self.ops.len();
-                self.ops.push(Op::JumpIfFalse(d, 0));
-                let r = self.branch(b);
-                let rs = self.slot_of(r);
-                self.ops.push(if op == And {
-                    Op::And(d, d, rs)
-                } else {
-                    Op::Or(d, d, rs)
-                });
-                let end = self.ops.len() as u32;
-                self.ops[jump_at] = if op == And {
-                    Op::JumpIfFalse(d, end)
-                } else {
-                    Op::JumpIfTrue(d, end)
-                };
-                V::S(d)
+            Mul if r == one => return l,
+            Mul if l == one => return r,
+            Pow if r == V::K(Value::Real(2.0)) => {
+                return self.emit(16, &[l, l], Type::Real, |d, s| Op::Mul(d, s[0], s[1]))
             }
-            _ => {
-                let (l, r) = (self.lower(a), self.lower(b));
-                let vecs = (a.ty == Type::Vec2, b.ty == Type::Vec2);
-                let tol = self.tol;
-                // x * 1 and 1 * x are x; x ^ 2 is x * x (exactly, as `Pow` computes it).
-                let one = V::K(Value::Real(1.0));
-                match op {
-                    Mul if r == one => return l,
-                    Mul if l == one => return r,
-                    Pow if r == V::K(Value::Real(2.0)) => {
-                        return self.emit(16, &[l, l], Type::Real, |d, s| Op::Mul(d, s[0], s[1]))
-                    }
-                    _ => {}
-                }
-                match op {
-                    Add if vecs.0 => {
-                        self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1]))
-                    }
-                    Sub if vecs.0 => {
-                        self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1]))
-                    }
-                    Mul if vecs.1 => {
-                        self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
-                    }
-                    Mul if vecs.0 => {
-                        self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1]))
-                    }
-                    Div if vecs.0 => {
-                        self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1]))
-                    }
-                    Add => self.emit(14, &[l, r], Type::Real, |d, s| Op::Add(d, s[0], s[1])),
-                    Sub => self.emit(15, &[l, r], Type::Real, |d, s| Op::Sub(d, s[0], s[1])),
-                    Mul => self.emit(16, &[l, r], Type::Real, |d, s| Op::Mul(d, s[0], s[1])),
-                    Div => self.emit(17, &[l, r], Type::Real, |d, s| Op::Div(d, s[0], s[1])),
-                    Pow => self.emit(18, &[l, r], Type::Real, |d, s| Op::Pow(d, s[0], s[1])),
-                    Lt | Le | Gt | Ge | Eq | Ne => {
-                        let site = self.site(Some(span));
-                        let tag = 20 + op as u8;
-                        self.emit(tag, &[l, r], Type::Bool, move |d, s| match op {
-                            Lt => Op::Lt(d, s[0], s[1], tol, site),
-                            Le => Op::Le(d, s[0], s[1], tol, site),
-                            Gt => Op::Gt(d, s[0], s[1], tol, site),
-                            Ge => Op::Ge(d, s[0], s[1], tol, site),
-                            Eq => Op::Eq(d, s[0], s[1], site),
-                            _ => Op::Ne(d, s[0], s[1], site),
-                        })
-                    }
-                    And | Or => unreachable!(),
-                }
+            _ => {}
+        }
+        match op {
+            Add if vecs.0 => self.emit(10, &[l, r], Type::Vec2, |d, s| Op::Add2(d, s[0], s[1])),
+            Sub if vecs.0 => self.emit(11, &[l, r], Type::Vec2, |d, s| Op::Sub2(d, s[0], s[1])),
+            Mul if vecs.1 => self.emit(12, &[l, r], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
+            Mul if vecs.0 => self.emit(12, &[r, l], Type::Vec2, |d, s| Op::Scale2(d, s[0], s[1])),
+            Div if vecs.0 => self.emit(13, &[l, r], Type::Vec2, |d, s| Op::Div2(d, s[0], s[1])),
+            Add => self.emit(14, &[l, r], Type::Real, |d, s| Op::Add(d, s[0], s[1])),
+            Sub => self.emit(15, &[l, r], Type::Real, |d, s| Op::Sub(d, s[0], s[1])),
+            Mul => self.emit(16, &[l, r], Type::Real, |d, s| Op::Mul(d, s[0], s[1])),
+            Div => self.emit(17, &[l, r], Type::Real, |d, s| Op::Div(d, s[0], s[1])),
+            Pow => self.emit(18, &[l, r], Type::Real, |d, s| Op::Pow(d, s[0], s[1])),
+            Lt | Le | Gt | Ge | Eq | Ne => {
+                let site = self.site(Some(span));
+                let tag = 20 + op as u8;
+                self.emit(tag, &[l, r], Type::Bool, move |d, s| match op {
+                    Lt => Op::Lt(d, s[0], s[1], tol, site),
+                    Le => Op::Le(d, s[0], s[1], tol, site),
+                    Gt => Op::Gt(d, s[0], s[1], tol, site),
+                    Ge => Op::Ge(d, s[0], s[1], tol, site),
+                    Eq => Op::Eq(d, s[0], s[1], site),
+                    _ => Op::Ne(d, s[0], s[1], site),
+                })
             }
+            And | Or => unreachable!("`and` and `or` are lowered as control flow"),
         }
     }
 }
@@ -1000,87 +1152,95 @@ fn retarget(op: Op, f: impl Fn(u32) -> u32) -> Op {
     }
 }
 
-/// The leaf names an expression reads, following `let`s and guards, each once.
+/// The leaf names an expression reads, following `let`s and guards, each once, in the order a
+/// pre-order walk meets them. The walk keeps its own stack: a chain of definitions is as deep as
+/// it is long.
 fn names_of(model: &Model, layout: &Layout, e: &TExpr) -> Vec<NameValue> {
     let mut out = Vec::new();
     let mut seen = std::collections::HashSet::new();
-    fn go(
-        model: &Model,
-        layout: &Layout,
-        e: &TExpr,
-        out: &mut Vec<NameValue>,
-        seen: &mut std::collections::HashSet<(u8, u32)>,
-    ) {
-        e.walk(&mut |x| {
-            let (key, nv) = match &x.kind {
-                TExprKind::Param(p) => (
-                    (0, p.0),
-                    Some(NameValue::Const {
-                        name: model.params[p.index()].name.clone(),
-                        value: model.params[p.index()].value,
-                    }),
-                ),
-                TExprKind::Input(i) => (
-                    (1, i.0),
-                    Some(NameValue::Slot {
-                        name: model.inputs[i.index()].name.clone(),
-                        slot: layout.input[i.index()],
-                        width: width(model.inputs[i.index()].ty),
-                    }),
-                ),
-                TExprKind::Var(v) => (
-                    (2, v.0),
-                    Some(NameValue::Slot {
-                        name: model.vars[v.index()].name.clone(),
-                        slot: layout.var[v.index()],
-                        width: width(model.vars[v.index()].ty),
-                    }),
-                ),
-                TExprKind::Entry(n) => (
-                    (3, n.0),
-                    Some(NameValue::Slot {
-                        name: format!("entry#{}", n.0 + 1),
-                        slot: layout.entry[n.index()],
-                        width: width(model.entries[n.index()].expr.ty),
-                    }),
-                ),
-                TExprKind::Time => (
-                    (4, 0),
-                    Some(NameValue::Slot {
-                        name: "t".into(),
-                        slot: layout.time,
-                        width: 1,
-                    }),
-                ),
-                TExprKind::Dwell => (
-                    (4, 1),
-                    Some(NameValue::Slot {
-                        name: "dwell".into(),
-                        slot: layout.dwell,
-                        width: 1,
-                    }),
-                ),
-                TExprKind::Let(l) => {
-                    if seen.insert((5, l.0)) {
-                        go(model, layout, &model.lets[l.index()].value, out, seen);
-                    }
-                    ((9, 0), None)
+    let mut todo = vec![e];
+    while let Some(x) = todo.pop() {
+        let (key, nv) = match &x.kind {
+            TExprKind::Param(p) => (
+                (0, p.0),
+                NameValue::Const {
+                    name: model.params[p.index()].name.clone(),
+                    value: model.params[p.index()].value,
+                },
+            ),
+            TExprKind::Input(i) => (
+                (1, i.0),
+                NameValue::Slot {
+                    name: model.inputs[i.index()].name.clone(),
+                    slot: layout.input[i.index()],
+                    width: width(model.inputs[i.index()].ty),
+                },
+            ),
+            TExprKind::Var(v) => (
+                (2, v.0),
+                NameValue::Slot {
+                    name: model.vars[v.index()].name.clone(),
+                    slot: layout.var[v.index()],
+                    width: width(model.vars[v.index()].ty),
+                },
+            ),
+            TExprKind::Entry(n) => (
+                (3, n.0),
+                NameValue::Slot {
+                    name: format!("entry#{}", n.0 + 1),
+                    slot: layout.entry[n.index()],
+                    width: width(model.entries[n.index()].expr.ty),
+                },
+            ),
+            TExprKind::Time => (
+                (4, 0),
+                NameValue::Slot {
+                    name: "t".into(),
+                    slot: layout.time,
+                    width: 1,
+                },
+            ),
+            TExprKind::Dwell => (
+                (4, 1),
+                NameValue::Slot {
+                    name: "dwell".into(),
+                    slot: layout.dwell,
+                    width: 1,
+                },
+            ),
+            TExprKind::Let(l) => {
+                if seen.insert((5, l.0)) {
+                    todo.push(&model.lets[l.index()].value);
                 }
-                TExprKind::Guard(g) => {
-                    if seen.insert((6, g.0)) {
-                        go(model, layout, &model.guards[g.index()].value, out, seen);
-                    }
-                    ((9, 0), None)
-                }
-                _ => ((9, 0), None),
-            };
-            if let Some(nv) = nv {
-                if seen.insert(key) {
-                    out.push(nv);
-                }
+                continue;
             }
-        });
+            TExprKind::Guard(g) => {
+                if seen.insert((6, g.0)) {
+                    todo.push(&model.guards[g.index()].value);
+                }
+                continue;
+            }
+            TExprKind::Const(_) => continue,
+            TExprKind::Vec2(a, b) | TExprKind::Binary(_, a, b) => {
+                todo.extend([&**b, &**a]);
+                continue;
+            }
+            TExprKind::Field(a, _) | TExprKind::Unary(_, a) => {
+                todo.push(a);
+                continue;
+            }
+            TExprKind::Within(a, b, c) => {
+                todo.extend([&**c, &**b, &**a]);
+                continue;
+            }
+            TExprKind::Call(_, args) => {
+                todo.extend(args.iter().rev());
+                continue;
+            }
+        };
+        if seen.insert(key) {
+            out.push(nv);
+        }
     }
-    go(model, layout, e, &mut out, &mut seen);
     out
 }

@@ -261,17 +261,43 @@ pub struct Model {
 }
 
 impl Model {
-    /// The edges tried from `b`, in file order, `any` edges included (but not an `any` edge whose
-    /// target is `b`).
-    pub fn edges_from(&self, b: BehaviourId) -> impl Iterator<Item = (EdgeId, &EdgeInfo)> {
-        self.edges
-            .iter()
+    /// Per behaviour, the edges tried from it, in file order, `any` edges included (but not an
+    /// `any` edge whose target is that behaviour). One pass over the edges, then a merge per
+    /// behaviour: linear in the number of behaviours, edges and `any` edges tried.
+    pub fn edges_by_behaviour(&self) -> Vec<Vec<EdgeId>> {
+        let mut own: Vec<Vec<EdgeId>> = vec![Vec::new(); self.behaviours.len()];
+        let mut any: Vec<(EdgeId, BehaviourId)> = Vec::new();
+        for (i, e) in self.edges.iter().enumerate() {
+            let id = EdgeId(i as u32);
+            match e.source {
+                Source::Any => any.push((id, e.target)),
+                Source::Behaviour(s) => own[s.index()].push(id),
+            }
+        }
+        let any_len = any.len();
+        own.into_iter()
             .enumerate()
-            .filter(move |(_, e)| match e.source {
-                Source::Any => e.target != b,
-                Source::Behaviour(s) => s == b,
+            .map(|(b, own)| {
+                let b = BehaviourId(b as u32);
+                let mut any = any
+                    .iter()
+                    .filter(|(_, t)| *t != b)
+                    .map(|(e, _)| *e)
+                    .peekable();
+                let mut own = own.into_iter().peekable();
+                let mut out = Vec::with_capacity(own.len() + any_len);
+                loop {
+                    let next = match (own.peek(), any.peek()) {
+                        (Some(o), Some(a)) if o < a => own.next(),
+                        (Some(_), Some(_)) | (None, Some(_)) => any.next(),
+                        (Some(_), None) => own.next(),
+                        (None, None) => break,
+                    };
+                    out.extend(next);
+                }
+                out
             })
-            .map(|(i, e)| (EdgeId(i as u32), e))
+            .collect()
     }
 
     /// The input bound to `port`, if any.
