@@ -97,24 +97,79 @@ impl Diagnostic {
 /// Renders findings as rustc does: `error[code]: message`, ` --> file:line:column`, the source
 /// line with a caret under the span, then notes and help. ANSI colours when `color`.
 pub fn render_human(diags: &[Diagnostic], file_name: &str, source: &str, color: bool) -> String {
-    let file = SimpleFile::new(file_name, source);
-    let config = term::Config {
-        chars: term::Chars::ascii(),
-        ..term::Config::default()
-    };
-    let mut out = String::new();
-    for d in diags {
-        let cd = to_codespan(d, source.len());
-        if color {
-            let mut buf = term::termcolor::Buffer::ansi();
-            if term::emit_to_write_style(&mut buf, &config, &file, &cd).is_ok() {
-                out.push_str(&String::from_utf8_lossy(buf.as_slice()));
-            }
-        } else if let Ok(s) = term::emit_into_string(&config, &file, &cd) {
-            out.push_str(&s);
+    let r = Renderer::new(file_name, source, color);
+    diags.iter().map(|d| r.human(d)).collect()
+}
+
+/// A file's findings rendered one at a time, each in time linear in its own size: the line
+/// starts are found once, and a line and column by binary search. `render_human` and
+/// `render_json` render a whole list; a caller that streams findings renders each as it goes.
+pub struct Renderer<'s> {
+    file: SimpleFile<&'s str, &'s str>,
+    lines: LineIndex,
+    config: term::Config,
+    color: bool,
+}
+
+impl<'s> Renderer<'s> {
+    pub fn new(file_name: &'s str, source: &'s str, color: bool) -> Renderer<'s> {
+        Renderer {
+            file: SimpleFile::new(file_name, source),
+            lines: LineIndex::new(source),
+            config: term::Config {
+                chars: term::Chars::ascii(),
+                ..term::Config::default()
+            },
+            color,
         }
     }
-    out
+
+    /// One finding for people (see `render_human`).
+    pub fn human(&self, d: &Diagnostic) -> String {
+        let cd = to_codespan(d, self.file.source().len());
+        if self.color {
+            let mut buf = term::termcolor::Buffer::ansi();
+            match term::emit_to_write_style(&mut buf, &self.config, &self.file, &cd) {
+                Ok(()) => String::from_utf8_lossy(buf.as_slice()).into_owned(),
+                Err(_) => String::new(),
+            }
+        } else {
+            term::emit_into_string(&self.config, &self.file, &cd).unwrap_or_default()
+        }
+    }
+
+    /// One finding for machines: a JSON object and a newline (see `render_json`).
+    pub fn json(&self, d: &Diagnostic) -> String {
+        let source = *self.file.source();
+        let at = |offset: u32| self.lines.line_col(source, offset as usize);
+        let (line, column) = at(d.span.start);
+        let (end_line, end_column) = at(d.span.end);
+        let labels: Vec<serde_json::Value> = d
+            .secondary
+            .iter()
+            .map(|l| {
+                let (line, column) = at(l.span.start);
+                serde_json::json!({"line": line, "column": column, "message": l.message})
+            })
+            .collect();
+        let obj = serde_json::json!({
+            "code": d.code,
+            "severity": d.severity.as_str(),
+            "message": d.message,
+            "file": self.file.name(),
+            "line": line,
+            "column": column,
+            "end_line": end_line,
+            "end_column": end_column,
+            "label": d.label,
+            "notes": d.notes,
+            "help": d.help,
+            "labels": labels,
+        });
+        let mut out = obj.to_string();
+        out.push('\n');
+        out
+    }
 }
 
 fn clamp_span(span: Span, len: usize) -> std::ops::Range<usize> {
@@ -149,51 +204,52 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
         .with_notes(notes)
 }
 
-/// The 1-based line and column (in characters) of byte `offset` in `source`.
-pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
-    let mut offset = offset.min(source.len());
-    while !source.is_char_boundary(offset) {
-        offset -= 1;
+/// The start of every line of a source, and whether the line is ASCII (where a column in
+/// characters is a difference of byte offsets).
+struct LineIndex {
+    starts: Vec<usize>,
+    ascii: Vec<bool>,
+}
+
+impl LineIndex {
+    fn new(source: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(source.match_indices('\n').map(|(i, _)| i + 1));
+        let ascii = starts
+            .iter()
+            .zip(starts.iter().skip(1).chain([&(source.len() + 1)]))
+            .map(|(&a, &b)| source.as_bytes()[a..b - 1].is_ascii())
+            .collect();
+        LineIndex { starts, ascii }
     }
-    let before = &source[..offset];
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = source[line_start..offset].chars().count() + 1;
-    (line, column)
+
+    /// The 1-based line and column (in characters) of byte `offset` in `source`.
+    fn line_col(&self, source: &str, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(source.len());
+        while !source.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|&s| s <= offset) - 1;
+        let start = self.starts[line];
+        let column = if self.ascii[line] {
+            offset - start
+        } else {
+            source[start..offset].chars().count()
+        };
+        (line + 1, column + 1)
+    }
+}
+
+/// The 1-based line and column (in characters) of byte `offset` in `source` (for one position;
+/// `Renderer` keeps the line starts for many).
+pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
+    LineIndex::new(source).line_col(source, offset)
 }
 
 /// Renders findings for machines: one JSON object per finding and line, with `code`, `severity`,
 /// `message`, `file`, `line`, `column`, `end_line`, `end_column` (1-based, columns in
 /// characters, the end exclusive), `label`, `notes`, `help` and the secondary `labels`.
 pub fn render_json(diags: &[Diagnostic], file_name: &str, source: &str) -> String {
-    let mut out = String::new();
-    for d in diags {
-        let (line, column) = line_col(source, d.span.start as usize);
-        let (end_line, end_column) = line_col(source, d.span.end as usize);
-        let labels: Vec<serde_json::Value> = d
-            .secondary
-            .iter()
-            .map(|l| {
-                let (line, column) = line_col(source, l.span.start as usize);
-                serde_json::json!({"line": line, "column": column, "message": l.message})
-            })
-            .collect();
-        let obj = serde_json::json!({
-            "code": d.code,
-            "severity": d.severity.as_str(),
-            "message": d.message,
-            "file": file_name,
-            "line": line,
-            "column": column,
-            "end_line": end_line,
-            "end_column": end_column,
-            "label": d.label,
-            "notes": d.notes,
-            "help": d.help,
-            "labels": labels,
-        });
-        out.push_str(&obj.to_string());
-        out.push('\n');
-    }
-    out
+    let r = Renderer::new(file_name, source, false);
+    diags.iter().map(|d| r.json(d)).collect()
 }

@@ -12,6 +12,7 @@ use super::interval::{Interval, Tri};
 use crate::ir::{vm, Compiled};
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
+use std::cell::RefCell;
 
 /// Positions (every vec2 port and vec2 variable without a range), m per axis.
 pub const DEFAULT_POSITION: [f64; 2] = [-10.0, 10.0];
@@ -240,6 +241,66 @@ pub struct Space<'a> {
     /// The output sent to `robot.reference_velocity`.
     pub velocity: Option<usize>,
     pub state_len: usize,
+    /// Frames given back by `Frame`s, for the next `point_frame` and `interval_frame`.
+    points: FramePool<f64>,
+    boxes: FramePool<Interval>,
+}
+
+/// Frames to reuse: a frame is as long as the whole code's (the constant region grows with the
+/// automaton), so making and clearing one per evaluation would cost the automaton's size each
+/// time.
+type FramePool<T> = RefCell<Vec<Vec<T>>>;
+
+/// A frame on loan from a `Space`: the state as given, and the rest of the frame left as the
+/// last evaluation left it. That is safe because every program loads the constants it reads and
+/// writes each temporary before reading it, as on the executor's one shared frame. It goes back
+/// to the space when dropped.
+pub struct Frame<'s, T> {
+    buf: Vec<T>,
+    pool: &'s FramePool<T>,
+}
+
+impl<T> Frame<'_, T> {
+    fn take(pool: &FramePool<T>, len: usize, fill: T) -> Frame<'_, T>
+    where
+        T: Copy,
+    {
+        let mut buf = pool.borrow_mut().pop().unwrap_or_default();
+        // Only a new frame is filled; a reused one has the length already.
+        buf.resize(len, fill);
+        Frame { buf, pool }
+    }
+}
+
+impl<T> std::ops::Deref for Frame<'_, T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        &self.buf
+    }
+}
+
+impl<T> std::ops::DerefMut for Frame<'_, T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        &mut self.buf
+    }
+}
+
+impl<T: Copy> Clone for Frame<'_, T> {
+    fn clone(&self) -> Self {
+        let mut buf = self.pool.borrow_mut().pop().unwrap_or_default();
+        buf.clear();
+        buf.extend_from_slice(&self.buf);
+        Frame {
+            buf,
+            pool: self.pool,
+        }
+    }
+}
+
+impl<T> Drop for Frame<'_, T> {
+    fn drop(&mut self) {
+        self.pool.borrow_mut().push(std::mem::take(&mut self.buf));
+    }
 }
 
 fn range_parts(r: Option<Range>, ty: Type, default: [f64; 2]) -> Vec<[f64; 2]> {
@@ -330,17 +391,21 @@ impl<'a> Space<'a> {
             reference,
             velocity,
             state_len: n,
+            points: RefCell::default(),
+            boxes: RefCell::default(),
         }
     }
 
-    pub fn interval_frame(&self, bx: &[Interval]) -> Vec<Interval> {
-        let mut f = vec![Interval::point(0.0); self.code.frame_len];
+    /// A frame for the code with the state box `bx` (see `Frame` for the rest of it).
+    pub fn interval_frame(&self, bx: &[Interval]) -> Frame<'_, Interval> {
+        let mut f = Frame::take(&self.boxes, self.code.frame_len, Interval::point(0.0));
         f[..self.state_len].copy_from_slice(bx);
         f
     }
 
-    pub fn point_frame(&self, x: &[f64]) -> Vec<f64> {
-        let mut f = vec![0.0; self.code.frame_len];
+    /// A frame for the code with the state `x` (see `Frame` for the rest of it).
+    pub fn point_frame(&self, x: &[f64]) -> Frame<'_, f64> {
+        let mut f = Frame::take(&self.points, self.code.frame_len, 0.0);
         f[..self.state_len].copy_from_slice(&x[..self.state_len]);
         f
     }

@@ -42,18 +42,21 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file and adds its findings; explanation and claims go to `out`.
+/// Runs the analysis on a loaded file and adds its findings; the explanation (unless
+/// `explained` says it was given for an earlier file) and the claims go to `out`.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
     loaded: &mut hexa::Loaded,
     out: &mut String,
+    explained: &mut bool,
 ) -> anyhow::Result<()> {
     if let Some(code) = &args.explain {
         let text = explanation(code)?;
-        if !out.contains(text) {
+        if !*explained {
             out.push_str(text);
             out.push_str("\n\n");
+            *explained = true;
         }
     }
     let Some(model) = &loaded.model else {

@@ -3,9 +3,9 @@
 
 use super::Exit;
 use clap::{Args, ValueEnum};
-use hexa::diag::{render_human, render_json};
+use hexa::diag::Renderer;
 use hexa::Override;
-use std::io::{IsTerminal, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -54,19 +54,24 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     }
     let color = args.format == Format::Human && std::io::stderr().is_terminal();
     let mut exit = Exit::Ok;
-    let (mut out, mut err) = (String::new(), String::new());
+    // Findings are written as they are rendered, through buffers: a file with many findings
+    // shows the first at once and never holds them all as text.
+    let mut out = BufWriter::new(std::io::stdout().lock());
+    let mut err = BufWriter::new(std::io::stderr().lock());
+    let mut explained = false;
     for path in &args.files {
         let name = path.display().to_string();
         let src = match read_source(path) {
             Source::Text(s) => s,
             Source::Problem(msg) => {
                 match args.format {
-                    Format::Human => err.push_str(&format!("error: {msg}\n")),
-                    Format::Json => out.push_str(&format!(
-                        "{}\n",
+                    Format::Human => writeln!(err, "error: {msg}")?,
+                    Format::Json => writeln!(
+                        out,
+                        "{}",
                         serde_json::json!({"code": "io", "severity": "error", "message": msg, "file": name,
                             "line": null, "column": null, "end_line": null, "end_column": null, "notes": []})
-                    )),
+                    )?,
                 }
                 exit = exit.max(Exit::Usage);
                 continue;
@@ -74,11 +79,12 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         };
         let mut loaded = hexa::load(&src, &args.set);
         // Explanations and claims go where the findings do not: stdout for people, stderr for JSON.
-        let text_out = match args.format {
-            Format::Human => &mut out,
-            Format::Json => &mut err,
-        };
-        super::analysis::extend(&args.analysis, path, &mut loaded, text_out)?;
+        let mut text = String::new();
+        super::analysis::extend(&args.analysis, path, &mut loaded, &mut text, &mut explained)?;
+        match args.format {
+            Format::Human => out.write_all(text.as_bytes())?,
+            Format::Json => err.write_all(text.as_bytes())?,
+        }
         let deny = args.deny.is_some();
         exit = exit.max(Exit::from(loaded.outcome(deny)));
         if deny {
@@ -92,18 +98,25 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         }
         let errors = loaded.diagnostics.iter().filter(|d| d.is_error()).count();
         let warnings = loaded.diagnostics.len() - errors;
+        let renderer = Renderer::new(&name, &src, color);
         match args.format {
             Format::Human => {
-                err.push_str(&render_human(&loaded.diagnostics, &name, &src, color));
+                for d in &loaded.diagnostics {
+                    err.write_all(renderer.human(d).as_bytes())?;
+                }
                 if errors + warnings > 0 {
-                    err.push_str(&format!("{name}: {}\n", summary(errors, warnings)));
+                    writeln!(err, "{name}: {}", summary(errors, warnings))?;
                 }
             }
-            Format::Json => out.push_str(&render_json(&loaded.diagnostics, &name, &src)),
+            Format::Json => {
+                for d in &loaded.diagnostics {
+                    out.write_all(renderer.json(d).as_bytes())?;
+                }
+            }
         }
     }
-    std::io::stdout().write_all(out.as_bytes())?;
-    std::io::stderr().write_all(err.as_bytes())?;
+    out.flush()?;
+    err.flush()?;
     Ok(exit)
 }
 
