@@ -65,6 +65,10 @@ fn node(kind: ExprKind, span: Span, depth: u32) -> Res<Built> {
                 span,
                 format!("this expression nests more than {MAX_EXPR_DEPTH} levels deep"),
             )
+            .with_note(
+                "every operator and call is a level, and so is each step of a chain such as \
+                 `a + b + c`",
+            )
             .with_help("name parts of it with `let`"),
         ));
     }

@@ -53,32 +53,19 @@ pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Dia
         if diags.len() >= max_errors {
             break;
         }
-        // The longest run of items from `pos`; `last` is where its last item starts.
+        // The longest run of items from `pos`, one at a time; `last` is where its last item
+        // starts.
         let mut last = pos;
-        let rest = &src[pos..];
-        match HexaParser::parse(Rule::items, rest) {
-            Ok(mut pairs) => {
-                let run = pairs.next().expect("items rule yields a pair");
-                let end = pos + run.as_span().end();
-                for pair in run.into_inner() {
-                    last = pos + pair.as_span().start();
-                    match build::build_item(pair, pos) {
-                        Ok(item) => items.push(item),
-                        Err(d) => diags.push(*d),
-                    }
-                }
-                pos = end;
+        while let Ok(mut pairs) = HexaParser::parse(Rule::one_item, &src[pos..]) {
+            let one = pairs.next().expect("one_item rule yields a pair");
+            let end = pos + one.as_span().end();
+            let pair = one.into_inner().next().expect("one_item holds the item");
+            last = pos + pair.as_span().start();
+            match build::build_item(pair, pos) {
+                Ok(item) => items.push(item),
+                Err(d) => diags.push(*d),
             }
-            Err(e) => {
-                // `items` accepts the empty run, so this should not happen; report it anyway.
-                let at = pos + error_pos(&e);
-                diags.push(Diagnostic::error(
-                    "syntax",
-                    token_span(src, at),
-                    "this item could not be read",
-                ));
-                break;
-            }
+            pos = end;
         }
         if HexaParser::parse(Rule::end, &src[pos..]).is_ok() {
             break;
@@ -346,7 +333,7 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::edge_item
         | Rule::edge_source
         | Rule::items_eoi
-        | Rule::items
+        | Rule::one_item
         | Rule::header => "an item",
         Rule::keyword => "a keyword",
         Rule::EOI | Rule::end => "the end of the file",
