@@ -31,6 +31,8 @@ use std::collections::HashMap;
 
 pub const MAX_CYCLES: usize = 64;
 pub const MAX_LEN: usize = 6;
+/// The most steps the enumeration of cycles takes, over all roots.
+const MAX_STEPS: usize = 100_000;
 
 /// A cycle: (source, edge) in order; the last edge leads back to the first source.
 pub type Cycle = Vec<(BehaviourId, EdgeId)>;
@@ -40,9 +42,10 @@ pub fn cycles(sp: &Space, live: &Live) -> Vec<Cycle> {
     let n = sp.model.behaviours.len();
     let mut out = Vec::new();
     let mut steps = 0usize;
+    // One path and one marking for every root: the search leaves both as it found them.
+    let mut path: Cycle = Vec::new();
+    let mut on_path = vec![false; n];
     for s in 0..n {
-        let mut path: Cycle = Vec::new();
-        let mut on_path = vec![false; n];
         dfs(
             sp,
             live,
@@ -53,7 +56,7 @@ pub fn cycles(sp: &Space, live: &Live) -> Vec<Cycle> {
             &mut out,
             &mut steps,
         );
-        if out.len() >= MAX_CYCLES {
+        if out.len() >= MAX_CYCLES || steps > MAX_STEPS {
             break;
         }
     }
@@ -72,7 +75,7 @@ fn dfs(
     steps: &mut usize,
 ) {
     *steps += 1;
-    if out.len() >= MAX_CYCLES || *steps > 100_000 || path.len() >= MAX_LEN {
+    if out.len() >= MAX_CYCLES || *steps > MAX_STEPS || path.len() >= MAX_LEN {
         return;
     }
     on_path[at] = true;

@@ -220,8 +220,8 @@ fn width(ty: Type) -> u8 {
 /// Two passes: the first finds the constants, so that the second can place the constant region
 /// right after the state and the temporaries after it.
 pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
-    let first = compile_with(model, options, None);
-    compile_with(model, options, Some(&first.consts))
+    let consts = compile_with(model, options, None).consts;
+    compile_with(model, options, Some(&consts))
 }
 
 fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f64)]>) -> Compiled {
