@@ -346,7 +346,7 @@ fn load_in_small_stack(src: String) -> hexa::Loaded {
 }
 
 #[test]
-fn front_deep_nesting_is_a_syntax_error_in_well_under_a_second() {
+fn front_deep_nesting_is_a_syntax_error() {
     let n = 100_000;
     let cases = [
         format!(
@@ -369,14 +369,9 @@ fn front_deep_nesting_is_a_syntax_error_in_well_under_a_second() {
             ")".repeat(n)
         ),
     ];
+    // (How fast: `benches/frontend.rs`, `deep_nesting`.)
     for src in cases {
-        let start = std::time::Instant::now();
         let loaded = load_in_small_stack(src);
-        assert!(
-            start.elapsed().as_secs_f64() < 1.0,
-            "took {:?}",
-            start.elapsed()
-        );
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
         assert!(loaded.diagnostics[0].code == "syntax");
         assert!(

@@ -4,4 +4,5 @@ mod exec;
 mod front;
 mod robot;
 mod run;
+mod scale;
 mod world;

@@ -1,0 +1,402 @@
+//! Input at scale: chains of definitions and named guards as long as the file, long flat
+//! expressions, many behaviours, a very long name and many findings. Each ends in a result or a
+//! clean error, never an overflow or an abort: through the library on a test thread's 2 MiB
+//! stack, and through the binary. Nothing here is timed (the speed is in `benches/frontend.rs`).
+
+use hexa::analysis;
+use hexa::exec::{End, Event, Executor, NoPlant, Observer, Options, Record, Summary};
+use hexa::ir::{compile, CompileOptions, Compiled};
+use hexa::sema::model::Model;
+use hexa::Outcome;
+
+/// The stack of a test thread (2 MiB), asked for explicitly so that the bound holds whatever the
+/// harness's default.
+const TEST_STACK: usize = 2 << 20;
+
+fn in_test_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new()
+        .stack_size(TEST_STACK)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .expect("the library must not panic or overflow its stack")
+}
+
+/// `let l0 = x + 1`, `let l1 = l0 + 1`, ...: `l{n-1}` is `x + n`, inlined through `n`
+/// definitions. `der x = l{n-1} - n` is `der x = x`, so `x(t) = e^t` from `x = 1`.
+fn let_chain(n: usize) -> String {
+    let mut s = String::from("automaton chain\nvar x: real = 1\nlet l0 = x + 1\n");
+    for i in 1..n {
+        s.push_str(&format!("let l{i} = l{} + 1\n", i - 1));
+    }
+    s.push_str(&format!(
+        "behaviour grow {{\n    der x = l{} - {n}\n}}\ninitial grow\n",
+        n - 1
+    ));
+    s
+}
+
+/// Three chains of `n` named guards and definitions, each as deep as it is long, in the three
+/// shapes the compiler lowers differently: a conjunction on the left (a guard's row of
+/// branches), a disjunction on the right (a short circuit in a branch) and a negation. Each
+/// comes to a single comparison; with `der x = 1` from 0 the run goes a → b at 0.02 s, b → c at
+/// 0.03 s and c → d at 0.04 s.
+fn guard_chains(n: usize) -> String {
+    assert!(
+        n % 2 == 1,
+        "an odd number of negations keeps the sense of k0"
+    );
+    let mut s = String::from("automaton guards\nvar x: real = 0\n");
+    s.push_str("guard g0 = x > 0.02\nguard h0 = x > 0.03\nlet k0 = x > 0.04\n");
+    for i in 1..n {
+        s.push_str(&format!(
+            "guard g{i} = g{} and x > {}\n",
+            i - 1,
+            -(i as f64)
+        ));
+        s.push_str(&format!("guard h{i} = x > {} or h{}\n", 1000 + i, i - 1));
+        s.push_str(&format!("let k{i} = not k{}\n", i - 1));
+    }
+    let last = n - 1;
+    s.push_str(&format!(
+        "behaviour a {{\n    der x = 1\n    invariant x < 0.025 or g{last}\n}}\n\
+         behaviour b {{\n    der x = 1\n}}\nbehaviour c {{\n    der x = 1\n}}\n\
+         behaviour d {{\n    der x = 1\n}}\ninitial a\n\
+         a -> b when g{last}\nb -> c when h{last}\nc -> d when k{last}\n"
+    ));
+    s
+}
+
+/// `n` behaviours in a ring, each with its own edge and constant: the shape of a large file.
+fn ring(n: usize) -> String {
+    let mut s = String::from("automaton ring\nparam k = 1\nvar x: real = 0 in [0, 1000]\n");
+    for i in 0..n.div_ceil(10) {
+        s.push_str(&format!("guard g{i} = x > {i} and dwell > 0.1\n"));
+    }
+    for i in 0..n {
+        s.push_str(&format!(
+            "behaviour b{i} {{ der x = k * (1 - x / ({i} + 1)) }}\n"
+        ));
+    }
+    s.push_str("initial b0\n");
+    for i in 0..n {
+        s.push_str(&format!(
+            "b{i} -> b{} when g{} or x > {i} + 1 do x := 0\n",
+            (i + 1) % n,
+            i / 10
+        ));
+    }
+    s
+}
+
+/// The last value of slot `slot` and the transitions.
+#[derive(Default)]
+struct Keep {
+    slot: usize,
+    last: f64,
+    transitions: Vec<(f64, String)>,
+    model: Option<Model>,
+}
+
+impl Observer<()> for Keep {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        self.last = r.frame[self.slot];
+    }
+    fn event(&mut self, e: &Event) {
+        if let (Event::Transition(t), Some(m)) = (e, &self.model) {
+            self.transitions.push((t.t_s, m.edge_label(t.edge)));
+        }
+    }
+}
+
+/// Loads (no error expected), compiles and runs `src` for `until_s`, keeping variable `x`.
+fn load_compile_run(src: &str, until_s: f64) -> (Model, Compiled, Summary, Keep) {
+    let loaded = hexa::load(src, &[]);
+    let errors: Vec<_> = loaded.diagnostics.iter().filter(|d| d.is_error()).collect();
+    assert!(errors.is_empty(), "{:#?}", &errors[..errors.len().min(3)]);
+    let model = loaded.model.expect("a model");
+    let code = compile(&model, CompileOptions::default());
+    let x = model.vars.iter().position(|v| v.name == "x").unwrap();
+    let mut keep = Keep {
+        slot: code.layout.var[x] as usize,
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let options = Options {
+        until_s,
+        ..Options::default()
+    };
+    let summary = Executor::new(&model, &code, &NoPlant, (), options)
+        .expect("start")
+        .run(&mut keep);
+    (model, code, summary, keep)
+}
+
+/// The analysis with a small budget: enough to walk every program, not to search long.
+fn quick_analysis(model: &Model) -> analysis::Report {
+    let options = analysis::Options {
+        budget: 8,
+        samples: 2,
+        confirm: false,
+        ..analysis::Options::default()
+    };
+    analysis::analyse(model, &options)
+}
+
+#[test]
+fn scale_a_chain_of_100_000_lets_checks_compiles_and_runs_in_a_test_stack() {
+    let (x, steps, end) = in_test_stack(|| {
+        let (_, _, summary, keep) = load_compile_run(&let_chain(100_000), 0.05);
+        (keep.last, summary.steps, summary.end)
+    });
+    assert_eq!(end, End::TimeLimit);
+    assert_eq!(steps, 5);
+    // RK4 on x' = x over 5 steps of 0.01 s: error far below 1e-9.
+    assert!((x - 0.05f64.exp()).abs() < 1e-9, "x = {x}");
+}
+
+#[test]
+fn scale_chains_of_named_guards_and_lets_in_three_shapes_fire_where_they_should() {
+    // Three chains of 10,001: each far deeper than what overflowed a test stack before (about
+    // 1,500 levels); the walks keep their own stacks, so the length is only a matter of time.
+    let (transitions, report) = in_test_stack(|| {
+        let src = guard_chains(10_001);
+        let (model, _, summary, keep) = load_compile_run(&src, 0.05);
+        assert_eq!(summary.end, End::TimeLimit);
+        (keep.transitions, quick_analysis(&model))
+    });
+    let labels: Vec<&str> = transitions.iter().map(|(_, l)| l.as_str()).collect();
+    assert_eq!(labels, ["a -> b", "b -> c", "c -> d"]);
+    // Crossings are located to 1e-9 s; allow for the rounding of the sums of 0.01.
+    for ((t, _), want) in transitions.iter().zip([0.02, 0.03, 0.04]) {
+        assert!((t - want).abs() < 1e-6, "{t} against {want}");
+    }
+    assert!(report.diagnostics.iter().all(|d| !d.is_error()));
+}
+
+#[test]
+fn scale_long_flat_expressions_are_a_clean_syntax_error_with_the_limit() {
+    let cases = [
+        ("der x = ", vec!["x"; 100_000].join(" + ")),
+        ("invariant ", vec!["x > 0"; 10_000].join(" and ")),
+        ("der x = ", vec!["x"; 10_000].join(" * ")),
+    ];
+    for (prefix, expr) in cases {
+        let src = format!(
+            "automaton flat\nvar x: real = 0\nbehaviour a {{\n    {prefix}{expr}\n}}\ninitial a\n"
+        );
+        let (loaded, src) = in_test_stack(move || (hexa::load(&src, &[]), src));
+        assert_eq!(loaded.outcome(false), Outcome::Malformed);
+        let d = &loaded.diagnostics[0];
+        assert_eq!(d.code, "syntax");
+        let limit = hexa::syntax::MAX_EXPR_DEPTH.to_string();
+        assert!(d.message.contains(&limit), "{}", d.message);
+        assert!(d.help.as_deref().unwrap_or("").contains("let"), "{d:?}");
+        // The span starts at the expression.
+        let at = hexa::diag::line_col(&src, d.span.start as usize);
+        assert_eq!(at, (4, 5 + prefix.len()));
+    }
+}
+
+#[test]
+fn scale_many_behaviours_check_compile_and_run_in_a_test_stack() {
+    // (100,000 behaviours are in `benches/frontend.rs`: here the shape, not the size.)
+    let n = 5_000;
+    let (behaviours, programs, end) = in_test_stack(move || {
+        let src = ring(n);
+        let (model, code, summary, _) = load_compile_run(&src, 0.05);
+        let _ = quick_analysis(&model);
+        (model.behaviours.len(), code.behaviours.len(), summary.end)
+    });
+    assert_eq!((behaviours, programs), (n, n));
+    assert_eq!(end, End::TimeLimit);
+}
+
+#[test]
+fn scale_a_typo_in_a_100_000_character_name_is_an_unknown_name_with_a_suggestion() {
+    let name = "v".repeat(100_000);
+    let typo = format!("{}w", "v".repeat(99_999));
+    let src = format!(
+        "automaton long\nvar {name}: real = 0\nbehaviour a {{\n    der {name} = {typo}\n}}\ninitial a\n"
+    );
+    let loaded = in_test_stack(move || hexa::load(&src, &[]));
+    assert_eq!(loaded.outcome(false), Outcome::Malformed);
+    let d = &loaded.diagnostics[0];
+    assert_eq!(d.code, "unknown-name");
+    assert_eq!(
+        d.help.as_deref(),
+        Some(format!("did you mean `{name}`?").as_str())
+    );
+}
+
+// ---- through the binary ---------------------------------------------------------------------------
+
+fn hexa(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().expect("exited, not killed by a signal"),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("hexa-scale-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+#[test]
+fn scale_check_and_run_end_cleanly_on_deep_chains() {
+    // 20,000 levels: over three times what overflowed the binary's 8 MiB main stack before.
+    let chain = scratch("chain.ha", &let_chain(20_000));
+    let guards = scratch("guards.ha", &guard_chains(6_667));
+    for file in [&chain, &guards] {
+        let (code, _, err) = hexa(&["check", "--budget", "8", file]);
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(!err.contains("overflow"), "{err}");
+        let (code, out, err) = hexa(&["run", "--until", "0.001", file]);
+        assert_eq!(code, 0, "{file}: {err}");
+        assert!(out.contains("time limit"), "{out}");
+    }
+}
+
+#[test]
+fn scale_check_and_run_report_a_long_flat_expression_with_its_place() {
+    let file = scratch(
+        "flat.ha",
+        &format!(
+            "automaton flat\nvar x: real = 0\nbehaviour a {{\n    der x = {}\n}}\ninitial a\n",
+            vec!["x"; 100_000].join(" + ")
+        ),
+    );
+    let limit = hexa::syntax::MAX_EXPR_DEPTH;
+    for args in [vec!["check", &file], vec!["run", "--until", "0.001", &file]] {
+        let (code, _, err) = hexa(&args);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("error[syntax]"),
+            "{}",
+            &err[..err.len().min(500)]
+        );
+        assert!(
+            err.contains(&format!("more than {limit}")),
+            "{}",
+            &err[..500]
+        );
+        assert!(err.contains(&format!("{file}:4:13")), "{}", &err[..500]);
+    }
+}
+
+#[test]
+fn scale_check_finds_a_typo_in_a_100_000_character_name() {
+    let name = "v".repeat(100_000);
+    let typo = format!("w{}", "v".repeat(99_999));
+    let file = scratch(
+        "long.ha",
+        &format!(
+            "automaton long\nvar {name}: real = 0\nbehaviour a {{\n    der {name} = {typo}\n}}\ninitial a\n"
+        ),
+    );
+    let (code, _, err) = hexa(&["check", &file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("error[unknown-name]"));
+    assert!(err.contains("did you mean"));
+}
+
+#[test]
+fn scale_check_json_gives_one_record_per_finding_with_its_line_and_column() {
+    // Unused definitions, three on a line after a message with non-ASCII characters: the
+    // columns count characters, not bytes.
+    let n = 3_000;
+    let mut src = String::from("automaton many\nvar x: real = 0\n");
+    let mut want = Vec::new();
+    for j in 0..n / 3 {
+        let names: Vec<String> = (3 * j..3 * j + 3).map(|i| format!("u{i}")).collect();
+        let line = format!(
+            "require 1 < 2, \"é→ü\" let {} = x let {} = x let {} = x",
+            names[0], names[1], names[2]
+        );
+        for name in names {
+            let at = line.find(&format!("let {name} ")).unwrap() + 4;
+            let column = line[..at].chars().count() + 1;
+            want.push((name, 3 + j, column));
+        }
+        src.push_str(&line);
+        src.push('\n');
+    }
+    src.push_str("behaviour a {\n    der x = 1\n}\ninitial a\n");
+    let file = scratch("many.ha", &src);
+    let (code, out, err) = hexa(&["check", "--format", "json", "--no-analysis", &file]);
+    assert_eq!(code, 0, "{err}");
+    let records: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
+        .collect();
+    assert_eq!(records.len(), n);
+    for (r, (name, line, column)) in records.iter().zip(&want) {
+        assert_eq!(r["code"], "unused");
+        assert_eq!(r["file"], file.as_str());
+        assert!(
+            r["message"]
+                .as_str()
+                .unwrap()
+                .contains(&format!("`{name}`")),
+            "{r}"
+        );
+        let at = |k: &str| r[k].as_u64().map(|v| v as usize);
+        assert_eq!(
+            (at("line"), at("column")),
+            (Some(*line), Some(*column)),
+            "{r}"
+        );
+        assert_eq!(
+            (at("end_line"), at("end_column")),
+            (Some(*line), Some(column + name.len())),
+            "{r}"
+        );
+    }
+}
+
+/// `x + x + ... + x` with `terms` terms: as deep as it has terms.
+fn sum_of(terms: usize) -> String {
+    vec!["x"; terms].join(" + ")
+}
+
+#[test]
+fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack() {
+    // Every recursive walk over one expression (typing, constant evaluation, printing) is
+    // bounded by `MAX_EXPR_DEPTH`; this holds them to it in every place an expression stands.
+    let d = hexa::syntax::MAX_EXPR_DEPTH as usize;
+    let params = vec!["1"; d].join(" + ");
+    let src = format!(
+        "automaton deepest\nparam p = {params}\nvar x: real = 0\n\
+         let l = {sum}\nguard g = {conj}\n\
+         behaviour a {{\n    der x = {sum}\n    invariant {conj}\n}}\n\
+         behaviour b {{\n    der x = 0\n}}\ninitial a\n\
+         a -> b when g and l > p do x := {sum}\n",
+        sum = sum_of(d),
+        conj = vec!["x >= 0"; d - 1].join(" and "),
+    );
+    let (dot, errors, end) = in_test_stack(move || {
+        let (model, _, summary, _) = load_compile_run(&src, 0.05);
+        let report = quick_analysis(&model);
+        let dot = hexa::graph::BehaviourGraph::new(&model).to_dot(&model);
+        let errors = report.diagnostics.iter().filter(|d| d.is_error()).count();
+        (dot, errors, summary.end)
+    });
+    assert!(dot.contains("l > p"), "{dot}");
+    assert_eq!((errors, end), (0, End::TimeLimit));
+    // One level more is refused.
+    let src = format!(
+        "automaton deeper\nvar x: real = 0\nbehaviour a {{\n    der x = {}\n}}\ninitial a\n",
+        sum_of(d + 1)
+    );
+    let loaded = in_test_stack(move || hexa::load(&src, &[]));
+    assert_eq!(loaded.outcome(false), Outcome::Malformed);
+}
