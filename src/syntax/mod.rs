@@ -4,7 +4,8 @@
 //! Parsing never fails outright: `parse` returns the tree it could build together with every syntax
 //! error it found, recovering at the next item after each one. Nesting is bounded before pest sees
 //! the text (`MAX_BRACKET_DEPTH`) and while the tree is built (`MAX_EXPR_DEPTH`), so that no input
-//! can overflow the stack of the parser, the builders or the later walkers.
+//! can overflow the stack of the parser, the builders or the later walkers over one expression
+//! (walks through `let`s and guards, whose chains have no bound, keep their own stacks).
 
 pub mod ast;
 mod build;
