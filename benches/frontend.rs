@@ -8,38 +8,13 @@
 //! and every growth must be close to linear (about 10 times the time for 10 times the size).
 
 use divan::{black_box, Bencher};
+// The generated automata, shared with the tests.
+#[path = "../tests/it/generate.rs"]
+mod generate;
+use generate::{generated, guard_chains, let_chain};
 
 fn main() {
     divan::main();
-}
-
-/// An automaton with `n` behaviours in a ring, `n` edges, and a definition and a guard per ten
-/// behaviours: the shape of a large hand-written file.
-fn generated(n: usize) -> String {
-    let mut s = String::with_capacity(n * 120);
-    s.push_str("// generated\nautomaton generated\n\nparam k = 1\nparam step = 0.5\n");
-    s.push_str(
-        "input p: vec2 from robot.reference\noutput u: vec2 to robot.reference_velocity = [0, 0]\n",
-    );
-    s.push_str("var x: real = 0 in [0, 1000]\n\n");
-    for i in 0..n.div_ceil(10) {
-        s.push_str(&format!("let d{i} = norm(p) * k + {i} * step\n"));
-        s.push_str(&format!("guard g{i} = x > d{i} and dwell > 0.1\n"));
-    }
-    for i in 0..n {
-        s.push_str(&format!(
-            "behaviour b{i} {{ der x = k * (1 - x / ({i} + 1))  u = rotate(unit(p), {i} * 0.01) * step }}\n"
-        ));
-    }
-    s.push_str("\ninitial b0\n\n");
-    for i in 0..n {
-        s.push_str(&format!(
-            "b{i} -> b{} when g{} or x > {i} + 1 do x := 0\n",
-            (i + 1) % n,
-            i / 10
-        ));
-    }
-    s
 }
 
 #[divan::bench]
@@ -90,23 +65,19 @@ fn pipeline_behaviours(b: Bencher, n: usize) {
         .bench(|| pipeline(black_box(&src)));
 }
 
-/// `let l0 = x + 1`, `let l1 = l0 + 1`, ...: one flow inlines the whole chain.
-fn let_chain(n: usize) -> String {
-    let mut s = String::from("automaton chain\nvar x: real = 1\nlet l0 = x + 1\n");
-    for i in 1..n {
-        s.push_str(&format!("let l{i} = l{} + 1\n", i - 1));
-    }
-    s.push_str(&format!(
-        "behaviour grow {{\n    der x = l{} - {n}\n}}\ninitial grow\n",
-        n - 1
-    ));
-    s
-}
-
 #[divan::bench(args = [1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
 fn pipeline_let_chain(b: Bencher, n: usize) {
     let src = let_chain(n);
     b.counter(divan::counter::ItemsCount::new(n))
+        .bench(|| pipeline(black_box(&src)));
+}
+
+/// Three chains of `n` named guards and definitions (see `guard_chains`), 1,000 to 100,000 in
+/// all.
+#[divan::bench(args = [333, 3_333, 33_333], sample_count = 3, sample_size = 1)]
+fn pipeline_guard_chains(b: Bencher, n: usize) {
+    let src = guard_chains(n);
+    b.counter(divan::counter::ItemsCount::new(3 * n))
         .bench(|| pipeline(black_box(&src)));
 }
 

@@ -508,7 +508,7 @@ mod props {
 
 // ---- the commands ---------------------------------------------------------------------------------
 
-fn hexa(args: &[&str]) -> (i32, String, String) {
+pub(crate) fn hexa(args: &[&str]) -> (i32, String, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
         .args(args)
         .output()
@@ -520,7 +520,7 @@ fn hexa(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn scratch(name: &str, bytes: &[u8]) -> String {
+pub(crate) fn scratch(name: &str, bytes: &[u8]) -> String {
     let dir = std::env::temp_dir().join(format!("hexa-front-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);

@@ -2,6 +2,7 @@
 mod check;
 mod exec;
 mod front;
+mod generate;
 mod robot;
 mod run;
 mod scale;

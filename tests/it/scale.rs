@@ -9,6 +9,9 @@ use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
 use hexa::Outcome;
 
+use crate::front::{hexa, scratch};
+use crate::generate::{generated, guard_chains, let_chain};
+
 /// The stack of a test thread (2 MiB), asked for explicitly so that the bound holds whatever the
 /// harness's default.
 const TEST_STACK: usize = 2 << 20;
@@ -20,73 +23,6 @@ fn in_test_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T
         .unwrap()
         .join()
         .expect("the library must not panic or overflow its stack")
-}
-
-/// `let l0 = x + 1`, `let l1 = l0 + 1`, ...: `l{n-1}` is `x + n`, inlined through `n`
-/// definitions. `der x = l{n-1} - n` is `der x = x`, so `x(t) = e^t` from `x = 1`.
-fn let_chain(n: usize) -> String {
-    let mut s = String::from("automaton chain\nvar x: real = 1\nlet l0 = x + 1\n");
-    for i in 1..n {
-        s.push_str(&format!("let l{i} = l{} + 1\n", i - 1));
-    }
-    s.push_str(&format!(
-        "behaviour grow {{\n    der x = l{} - {n}\n}}\ninitial grow\n",
-        n - 1
-    ));
-    s
-}
-
-/// Three chains of `n` named guards and definitions, each as deep as it is long, in the three
-/// shapes the compiler lowers differently: a conjunction on the left (a guard's row of
-/// branches), a disjunction on the right (a short circuit in a branch) and a negation. Each
-/// comes to a single comparison; with `der x = 1` from 0 the run goes a → b at 0.02 s, b → c at
-/// 0.03 s and c → d at 0.04 s.
-fn guard_chains(n: usize) -> String {
-    assert!(
-        n % 2 == 1,
-        "an odd number of negations keeps the sense of k0"
-    );
-    let mut s = String::from("automaton guards\nvar x: real = 0\n");
-    s.push_str("guard g0 = x > 0.02\nguard h0 = x > 0.03\nlet k0 = x > 0.04\n");
-    for i in 1..n {
-        s.push_str(&format!(
-            "guard g{i} = g{} and x > {}\n",
-            i - 1,
-            -(i as f64)
-        ));
-        s.push_str(&format!("guard h{i} = x > {} or h{}\n", 1000 + i, i - 1));
-        s.push_str(&format!("let k{i} = not k{}\n", i - 1));
-    }
-    let last = n - 1;
-    s.push_str(&format!(
-        "behaviour a {{\n    der x = 1\n    invariant x < 0.025 or g{last}\n}}\n\
-         behaviour b {{\n    der x = 1\n}}\nbehaviour c {{\n    der x = 1\n}}\n\
-         behaviour d {{\n    der x = 1\n}}\ninitial a\n\
-         a -> b when g{last}\nb -> c when h{last}\nc -> d when k{last}\n"
-    ));
-    s
-}
-
-/// `n` behaviours in a ring, each with its own edge and constant: the shape of a large file.
-fn ring(n: usize) -> String {
-    let mut s = String::from("automaton ring\nparam k = 1\nvar x: real = 0 in [0, 1000]\n");
-    for i in 0..n.div_ceil(10) {
-        s.push_str(&format!("guard g{i} = x > {i} and dwell > 0.1\n"));
-    }
-    for i in 0..n {
-        s.push_str(&format!(
-            "behaviour b{i} {{ der x = k * (1 - x / ({i} + 1)) }}\n"
-        ));
-    }
-    s.push_str("initial b0\n");
-    for i in 0..n {
-        s.push_str(&format!(
-            "b{i} -> b{} when g{} or x > {i} + 1 do x := 0\n",
-            (i + 1) % n,
-            i / 10
-        ));
-    }
-    s
 }
 
 /// The last value of slot `slot` and the transitions.
@@ -109,13 +45,19 @@ impl Observer<()> for Keep {
     }
 }
 
-/// Loads (no error expected), compiles and runs `src` for `until_s`, keeping variable `x`.
-fn load_compile_run(src: &str, until_s: f64) -> (Model, Compiled, Summary, Keep) {
+/// Loads (no error expected) and compiles `src`.
+fn load_compile(src: &str) -> (Model, Compiled) {
     let loaded = hexa::load(src, &[]);
     let errors: Vec<_> = loaded.diagnostics.iter().filter(|d| d.is_error()).collect();
     assert!(errors.is_empty(), "{:#?}", &errors[..errors.len().min(3)]);
     let model = loaded.model.expect("a model");
     let code = compile(&model, CompileOptions::default());
+    (model, code)
+}
+
+/// Loads, compiles and runs the closed automaton `src` for `until_s`, keeping variable `x`.
+fn load_compile_run(src: &str, until_s: f64) -> (Model, Compiled, Summary, Keep) {
+    let (model, code) = load_compile(src);
     let x = model.vars.iter().position(|v| v.name == "x").unwrap();
     let mut keep = Keep {
         slot: code.layout.var[x] as usize,
@@ -199,17 +141,21 @@ fn scale_long_flat_expressions_are_a_clean_syntax_error_with_the_limit() {
 }
 
 #[test]
-fn scale_many_behaviours_check_compile_and_run_in_a_test_stack() {
+fn scale_many_behaviours_load_compile_and_analyse_in_a_test_stack() {
     // (100,000 behaviours are in `benches/frontend.rs`: here the shape, not the size.)
     let n = 5_000;
-    let (behaviours, programs, end) = in_test_stack(move || {
-        let src = ring(n);
-        let (model, code, summary, _) = load_compile_run(&src, 0.05);
-        let _ = quick_analysis(&model);
-        (model.behaviours.len(), code.behaviours.len(), summary.end)
+    let (behaviours, programs, searches) = in_test_stack(move || {
+        let (model, code) = load_compile(&generated(n));
+        let report = quick_analysis(&model);
+        (
+            model.behaviours.len(),
+            code.behaviours.len(),
+            report.searches,
+        )
     });
     assert_eq!((behaviours, programs), (n, n));
-    assert_eq!(end, End::TimeLimit);
+    // At least one search per behaviour: the analysis went through all of them.
+    assert!(searches >= n, "{searches}");
 }
 
 #[test]
@@ -231,31 +177,11 @@ fn scale_a_typo_in_a_100_000_character_name_is_an_unknown_name_with_a_suggestion
 
 // ---- through the binary ---------------------------------------------------------------------------
 
-fn hexa(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().expect("exited, not killed by a signal"),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scratch(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("hexa-scale-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path.to_str().unwrap().to_string()
-}
-
 #[test]
 fn scale_check_and_run_end_cleanly_on_deep_chains() {
     // 20,000 levels: over three times what overflowed the binary's 8 MiB main stack before.
-    let chain = scratch("chain.ha", &let_chain(20_000));
-    let guards = scratch("guards.ha", &guard_chains(6_667));
+    let chain = scratch("chain.ha", let_chain(20_000).as_bytes());
+    let guards = scratch("guards.ha", guard_chains(6_667).as_bytes());
     for file in [&chain, &guards] {
         let (code, _, err) = hexa(&["check", "--budget", "8", file]);
         assert_eq!(code, 0, "{file}: {err}");
@@ -268,13 +194,11 @@ fn scale_check_and_run_end_cleanly_on_deep_chains() {
 
 #[test]
 fn scale_check_and_run_report_a_long_flat_expression_with_its_place() {
-    let file = scratch(
-        "flat.ha",
-        &format!(
-            "automaton flat\nvar x: real = 0\nbehaviour a {{\n    der x = {}\n}}\ninitial a\n",
-            vec!["x"; 100_000].join(" + ")
-        ),
+    let src = format!(
+        "automaton flat\nvar x: real = 0\nbehaviour a {{\n    der x = {}\n}}\ninitial a\n",
+        sum_of(100_000)
     );
+    let file = scratch("flat.ha", src.as_bytes());
     let limit = hexa::syntax::MAX_EXPR_DEPTH;
     for args in [vec!["check", &file], vec!["run", "--until", "0.001", &file]] {
         let (code, _, err) = hexa(&args);
@@ -297,12 +221,10 @@ fn scale_check_and_run_report_a_long_flat_expression_with_its_place() {
 fn scale_check_finds_a_typo_in_a_100_000_character_name() {
     let name = "v".repeat(100_000);
     let typo = format!("w{}", "v".repeat(99_999));
-    let file = scratch(
-        "long.ha",
-        &format!(
-            "automaton long\nvar {name}: real = 0\nbehaviour a {{\n    der {name} = {typo}\n}}\ninitial a\n"
-        ),
+    let src = format!(
+        "automaton long\nvar {name}: real = 0\nbehaviour a {{\n    der {name} = {typo}\n}}\ninitial a\n"
     );
+    let file = scratch("long.ha", src.as_bytes());
     let (code, _, err) = hexa(&["check", &file]);
     assert_eq!(code, 2);
     assert!(err.contains("error[unknown-name]"));
@@ -331,7 +253,7 @@ fn scale_check_json_gives_one_record_per_finding_with_its_line_and_column() {
         src.push('\n');
     }
     src.push_str("behaviour a {\n    der x = 1\n}\ninitial a\n");
-    let file = scratch("many.ha", &src);
+    let file = scratch("many.ha", src.as_bytes());
     let (code, out, err) = hexa(&["check", "--format", "json", "--no-analysis", &file]);
     assert_eq!(code, 0, "{err}");
     let records: Vec<serde_json::Value> = out

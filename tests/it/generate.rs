@@ -1,0 +1,76 @@
+//! Generated automata for the tests at scale (`scale.rs`) and the front end's bench
+//! (`benches/frontend.rs`, which includes this file): one definition of each shape.
+
+/// An automaton with `n` behaviours in a ring, `n` edges, and a definition and a guard per ten
+/// behaviours: the shape of a large hand-written file.
+pub fn generated(n: usize) -> String {
+    let mut s = String::with_capacity(n * 120);
+    s.push_str("// generated\nautomaton generated\n\nparam k = 1\nparam step = 0.5\n");
+    s.push_str(
+        "input p: vec2 from robot.reference\noutput u: vec2 to robot.reference_velocity = [0, 0]\n",
+    );
+    s.push_str("var x: real = 0 in [0, 1000]\n\n");
+    for i in 0..n.div_ceil(10) {
+        s.push_str(&format!("let d{i} = norm(p) * k + {i} * step\n"));
+        s.push_str(&format!("guard g{i} = x > d{i} and dwell > 0.1\n"));
+    }
+    for i in 0..n {
+        s.push_str(&format!(
+            "behaviour b{i} {{ der x = k * (1 - x / ({i} + 1))  u = rotate(unit(p), {i} * 0.01) * step }}\n"
+        ));
+    }
+    s.push_str("\ninitial b0\n\n");
+    for i in 0..n {
+        s.push_str(&format!(
+            "b{i} -> b{} when g{} or x > {i} + 1 do x := 0\n",
+            (i + 1) % n,
+            i / 10
+        ));
+    }
+    s
+}
+
+/// `let l0 = x + 1`, `let l1 = l0 + 1`, ...: `l{n-1}` is `x + n`, inlined through `n`
+/// definitions. `der x = l{n-1} - n` is `der x = x`, so `x(t) = e^t` from `x = 1`.
+pub fn let_chain(n: usize) -> String {
+    let mut s = String::from("automaton chain\nvar x: real = 1\nlet l0 = x + 1\n");
+    for i in 1..n {
+        s.push_str(&format!("let l{i} = l{} + 1\n", i - 1));
+    }
+    s.push_str(&format!(
+        "behaviour grow {{\n    der x = l{} - {n}\n}}\ninitial grow\n",
+        n - 1
+    ));
+    s
+}
+
+/// Three chains of `n` named guards and definitions, each as deep as it is long, in the three
+/// shapes the compiler lowers differently: a conjunction on the left (a guard's row of
+/// branches), a disjunction on the right (a short circuit in a branch) and a negation. Each
+/// comes to a single comparison; with `der x = 1` from 0 the run goes a → b at 0.02 s, b → c at
+/// 0.03 s and c → d at 0.04 s.
+pub fn guard_chains(n: usize) -> String {
+    assert!(
+        n % 2 == 1,
+        "an odd number of negations keeps the sense of k0"
+    );
+    let mut s = String::from("automaton guards\nvar x: real = 0\n");
+    s.push_str("guard g0 = x > 0.02\nguard h0 = x > 0.03\nlet k0 = x > 0.04\n");
+    for i in 1..n {
+        s.push_str(&format!(
+            "guard g{i} = g{} and x > {}\n",
+            i - 1,
+            -(i as f64)
+        ));
+        s.push_str(&format!("guard h{i} = x > {} or h{}\n", 1000 + i, i - 1));
+        s.push_str(&format!("let k{i} = not k{}\n", i - 1));
+    }
+    let last = n - 1;
+    s.push_str(&format!(
+        "behaviour a {{\n    der x = 1\n    invariant x < 0.025 or g{last}\n}}\n\
+         behaviour b {{\n    der x = 1\n}}\nbehaviour c {{\n    der x = 1\n}}\n\
+         behaviour d {{\n    der x = 1\n}}\ninitial a\n\
+         a -> b when g{last}\nb -> c when h{last}\nc -> d when k{last}\n"
+    ));
+    s
+}
