@@ -488,3 +488,27 @@ impl TExpr {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_by_behaviour_keep_file_order_with_any_edges_interleaved() {
+        let src = "automaton e\nvar x: real = 0\n\
+                   behaviour a { der x = 1 }\nbehaviour b { der x = 1 }\nbehaviour c { der x = 1 }\n\
+                   initial a\n\
+                   a -> b when x > 1\nany -> c when x > 2\nb -> a when x > 3\n\
+                   a -> c when x > 4\nany -> a when x > 5\nc -> b when x > 6\n";
+        let (file, d) = crate::syntax::parse(src);
+        assert!(d.is_empty(), "{d:?}");
+        let (model, _) = crate::sema::check(&file.unwrap(), &[]);
+        let tried = model.unwrap().edges_by_behaviour();
+        let ids = |v: &[EdgeId]| v.iter().map(|e| e.0).collect::<Vec<_>>();
+        // a: its own edges 0 and 3 and `any -> c` (1); not `any -> a` (4).
+        assert_eq!(ids(&tried[0]), [0, 1, 3]);
+        assert_eq!(ids(&tried[1]), [1, 2, 4]);
+        // c: not `any -> c`.
+        assert_eq!(ids(&tried[2]), [4, 5]);
+    }
+}
