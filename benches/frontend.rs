@@ -1,45 +1,20 @@
 //! The front end's speed: parse plus check (`hexa::load`) of `automata/navigation.ha`, and of
-//! generated automata with 100, 1,000 and 10,000 behaviours and as many edges.
+//! generated automata with 100, 1,000 and 10,000 behaviours and as many edges; the whole
+//! pipeline before the checker's searches (front end, graph, compile, the analysis's state
+//! space) at 1,000, 10,000 and 100,000 behaviours; chains of definitions 1,000 to 100,000 deep;
+//! deep nesting refused; and findings rendered as JSON.
 //!
-//! `deep_nesting` times the rejection of 100,000 nested brackets or operators (a clean
-//! `error[syntax]`, no stack overflow), which the tests check without a clock.
-//!
-//! Run with `cargo bench --bench frontend`. The 10,000-behaviour file must take under a second
-//! and the growth must be close to linear.
+//! Run with `cargo bench --bench frontend`. The 10,000-behaviour file must take under a second,
+//! and every growth must be close to linear (about 10 times the time for 10 times the size).
 
 use divan::{black_box, Bencher};
+// The generated automata, shared with the tests.
+#[path = "../tests/it/generate.rs"]
+mod generate;
+use generate::{generated, guard_chains, let_chain};
 
 fn main() {
     divan::main();
-}
-
-/// An automaton with `n` behaviours in a ring, `n` edges, and a definition and a guard per ten
-/// behaviours: the shape of a large hand-written file.
-fn generated(n: usize) -> String {
-    let mut s = String::with_capacity(n * 120);
-    s.push_str("// generated\nautomaton generated\n\nparam k = 1\nparam step = 0.5\n");
-    s.push_str(
-        "input p: vec2 from robot.reference\noutput u: vec2 to robot.reference_velocity = [0, 0]\n",
-    );
-    s.push_str("var x: real = 0 in [0, 1000]\n\n");
-    for i in 0..n.div_ceil(10) {
-        s.push_str(&format!("let d{i} = norm(p) * k + {i} * step\n"));
-        s.push_str(&format!("guard g{i} = x > d{i} and dwell > 0.1\n"));
-    }
-    for i in 0..n {
-        s.push_str(&format!(
-            "behaviour b{i} {{ der x = k * (1 - x / ({i} + 1))  u = rotate(unit(p), {i} * 0.01) * step }}\n"
-        ));
-    }
-    s.push_str("\ninitial b0\n\n");
-    for i in 0..n {
-        s.push_str(&format!(
-            "b{i} -> b{} when g{} or x > {i} + 1 do x := 0\n",
-            (i + 1) % n,
-            i / 10
-        ));
-    }
-    s
 }
 
 #[divan::bench]
@@ -73,28 +48,66 @@ fn generated_parse_only(b: Bencher, n: usize) {
     b.bench(|| hexa::syntax::parse(black_box(&src)));
 }
 
-/// 100,000 levels of nesting of each kind the depth guard counts: rejected with a clean syntax
-/// error before pest or any recursive walk sees them.
-#[divan::bench(args = ["parens", "unary_minus", "not", "power", "sum", "calls"], sample_count = 10, sample_size = 1)]
-fn deep_nesting(b: Bencher, kind: &str) {
+/// Everything `hexa check` and `hexa run` do before the per-behaviour searches or the first
+/// step: parse, check, the behaviour graph's findings, compile, the analysis's state space.
+fn pipeline(src: &str) -> usize {
+    let loaded = hexa::load(src, &[]);
+    let model = loaded.model.expect("a model");
+    let code = hexa::ir::compile(&model, hexa::ir::CompileOptions::default());
+    let space = hexa::analysis::space::Space::new(&model, &code, 60.0);
+    space.free.len() + code.behaviours.len()
+}
+
+#[divan::bench(args = [1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
+fn pipeline_behaviours(b: Bencher, n: usize) {
+    let src = generated(n);
+    b.counter(divan::counter::ItemsCount::new(n))
+        .bench(|| pipeline(black_box(&src)));
+}
+
+#[divan::bench(args = [1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
+fn pipeline_let_chain(b: Bencher, n: usize) {
+    let src = let_chain(n);
+    b.counter(divan::counter::ItemsCount::new(n))
+        .bench(|| pipeline(black_box(&src)));
+}
+
+/// Three chains of `n` named guards and definitions (see `guard_chains`), 1,000 to 100,000 in
+/// all.
+#[divan::bench(args = [333, 3_333, 33_333], sample_count = 3, sample_size = 1)]
+fn pipeline_guard_chains(b: Bencher, n: usize) {
+    let src = guard_chains(n);
+    b.counter(divan::counter::ItemsCount::new(3 * n))
+        .bench(|| pipeline(black_box(&src)));
+}
+
+/// Nesting 100,000 deep, refused before any walk can overflow (the timing that used to be a
+/// test's assertion).
+#[divan::bench(args = ["brackets", "negations", "chain"], sample_count = 10, sample_size = 1)]
+fn deep_nesting(b: Bencher, shape: &str) {
     let n = 100_000;
-    let src = match kind {
-        "parens" => format!(
+    let src = match shape {
+        "brackets" => format!(
             "automaton d\nparam x = {}1{}\n",
             "(".repeat(n),
             ")".repeat(n)
         ),
-        "unary_minus" => format!("automaton d\nparam x = {}1\n", "- ".repeat(n)),
-        "not" => format!("automaton d\nguard g = {}true\n", "not ".repeat(n)),
-        "power" => format!("automaton d\nparam x = 2{}\n", " ^ 2".repeat(n)),
-        "sum" => format!("automaton d\nparam x = 1{}\n", " + 1".repeat(n)),
-        _ => format!(
-            "automaton d\nparam x = {}1{}\n",
-            "abs(".repeat(n),
-            ")".repeat(n)
-        ),
+        "negations" => format!("automaton d\nparam x = {}1\n", "- ".repeat(n)),
+        _ => format!("automaton d\nparam x = 1{}\n", " + 1".repeat(n)),
     };
-    let loaded = hexa::load(&src, &[]);
-    assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
     b.bench(|| hexa::load(black_box(&src), &[]));
+}
+
+/// `n` unused definitions rendered as JSON lines: line and column by a line-start table.
+#[divan::bench(args = [1_000, 10_000, 100_000], sample_count = 3, sample_size = 1)]
+fn json_findings(b: Bencher, n: usize) {
+    let mut src = String::from("automaton many\nvar x: real = 0\n");
+    for i in 0..n {
+        src.push_str(&format!("let u{i} = x + {i}\n"));
+    }
+    src.push_str("behaviour a {\n    der x = 1\n}\ninitial a\n");
+    let loaded = hexa::load(&src, &[]);
+    assert_eq!(loaded.diagnostics.len(), n);
+    b.counter(divan::counter::ItemsCount::new(n))
+        .bench(|| hexa::diag::render_json(black_box(&loaded.diagnostics), "many.ha", &src).len());
 }

@@ -292,7 +292,7 @@ pub fn prove(
     let after = |e: EdgeId, f: &[Interval]| -> Vec<Interval> {
         let mut g = f.to_vec();
         let _ = sp.eval_box_frame(&[Step::Jump(e)], &mut g);
-        sp.interval_frame(&widened(&g[..n]))
+        sp.interval_frame(&widened(&g[..n])).to_vec()
     };
     let mut surfaces = 0;
     let mut worst = Found::Never;

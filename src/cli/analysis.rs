@@ -180,20 +180,23 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
 }
 
 /// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the
-/// explanation and the searches of `--explain CODE` go to `out`. Returns what the analysis left
-/// for the account, or why it did not run.
+/// explanation of `--explain CODE` (unless `explained` says it was given for an earlier file)
+/// and its searches go to `out`. Returns what the analysis left for the account, or why it did
+/// not run.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
     dt_s: f64,
     loaded: &mut hexa::Loaded,
     out: &mut String,
+    explained: &mut bool,
 ) -> anyhow::Result<Result<Analysed, NotAnalysed>> {
     if let Some(code) = args.explain {
         let text = code.explanation();
-        if !out.contains(text) {
+        if !*explained {
             out.push_str(text);
             out.push_str("\n\n");
+            *explained = true;
         }
     }
     if args.no_analysis {

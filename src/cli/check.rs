@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::diag::render_json_searches;
 use hexa::Override;
-use std::io::{IsTerminal, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -98,6 +98,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         None => None,
     };
     let mut exit = Exit::Ok;
+    let mut explained = false;
     for path in &args.files {
         let name = path.display().to_string();
         let src = match super::read_source(path) {
@@ -139,6 +140,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             config.dt.value,
             &mut config.loaded,
             text_out,
+            &mut explained,
         )?;
         if let (Ok(a), true) = (&analysed, args.deny.contains(&Deny::Undecided)) {
             let diagnostics = &mut config.loaded.diagnostics;
@@ -172,13 +174,27 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let analysed = analysed.as_ref().map_err(|e| *e);
         err.push_str(&super::analysis::account(&name, errors, warnings, analysed));
         err.push('\n');
+        // Each file's findings go out as soon as they are rendered, not at the end of the run.
+        flush(&mut out, &mut err)?;
     }
     write_out(&out, &err, exit)
 }
 
-/// Writes what a check has to say, stdout first.
+/// Writes what a check has to say so far, stdout first, and empties the buffers.
+fn flush(out: &mut String, err: &mut String) -> anyhow::Result<()> {
+    let mut stdout = BufWriter::new(std::io::stdout().lock());
+    stdout.write_all(out.as_bytes())?;
+    stdout.flush()?;
+    let mut stderr = BufWriter::new(std::io::stderr().lock());
+    stderr.write_all(err.as_bytes())?;
+    stderr.flush()?;
+    out.clear();
+    err.clear();
+    Ok(())
+}
+
+/// Writes what a check has left to say, stdout first.
 fn write_out(out: &str, err: &str, exit: Exit) -> anyhow::Result<Exit> {
-    std::io::stdout().write_all(out.as_bytes())?;
-    std::io::stderr().write_all(err.as_bytes())?;
+    flush(&mut out.to_string(), &mut err.to_string())?;
     Ok(exit)
 }

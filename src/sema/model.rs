@@ -304,17 +304,43 @@ pub struct Model {
 }
 
 impl Model {
-    /// The edges tried from `b`, in file order, `any` edges included (but not an `any` edge whose
-    /// target is `b`).
-    pub fn edges_from(&self, b: BehaviourId) -> impl Iterator<Item = (EdgeId, &EdgeInfo)> {
-        self.edges
-            .iter()
+    /// Per behaviour, the edges tried from it, in file order, `any` edges included (but not an
+    /// `any` edge whose target is that behaviour). One pass over the edges, then a merge per
+    /// behaviour: linear in the number of behaviours, edges and `any` edges tried.
+    pub fn edges_by_behaviour(&self) -> Vec<Vec<EdgeId>> {
+        let mut own: Vec<Vec<EdgeId>> = vec![Vec::new(); self.behaviours.len()];
+        let mut any: Vec<(EdgeId, BehaviourId)> = Vec::new();
+        for (i, e) in self.edges.iter().enumerate() {
+            let id = EdgeId(i as u32);
+            match e.source {
+                Source::Any => any.push((id, e.target)),
+                Source::Behaviour(s) => own[s.index()].push(id),
+            }
+        }
+        let any_len = any.len();
+        own.into_iter()
             .enumerate()
-            .filter(move |(_, e)| match e.source {
-                Source::Any => e.target != b,
-                Source::Behaviour(s) => s == b,
+            .map(|(b, own)| {
+                let b = BehaviourId(b as u32);
+                let mut any = any
+                    .iter()
+                    .filter(|(_, t)| *t != b)
+                    .map(|(e, _)| *e)
+                    .peekable();
+                let mut own = own.into_iter().peekable();
+                let mut out = Vec::with_capacity(own.len() + any_len);
+                loop {
+                    let next = match (own.peek(), any.peek()) {
+                        (Some(o), Some(a)) if o < a => own.next(),
+                        (Some(_), Some(_)) | (None, Some(_)) => any.next(),
+                        (Some(_), None) => own.next(),
+                        (None, None) => break,
+                    };
+                    out.extend(next);
+                }
+                out
             })
-            .map(|(i, e)| (EdgeId(i as u32), e))
+            .collect()
     }
 
     /// The input bound to `port`, if any.
@@ -409,5 +435,29 @@ impl TExpr {
             TExprKind::Call(_, args) => args.iter().for_each(|a| a.walk(f)),
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edges_by_behaviour_keep_file_order_with_any_edges_interleaved() {
+        let src = "automaton e\nvar x: real = 0\n\
+                   behaviour a { der x = 1 }\nbehaviour b { der x = 1 }\nbehaviour c { der x = 1 }\n\
+                   initial a\n\
+                   a -> b when x > 1\nany -> c when x > 2\nb -> a when x > 3\n\
+                   a -> c when x > 4\nany -> a when x > 5\nc -> b when x > 6\n";
+        let (file, d) = crate::syntax::parse(src);
+        assert!(d.is_empty(), "{d:?}");
+        let checked = crate::sema::check(&file.unwrap(), &[]);
+        let tried = checked.model.unwrap().edges_by_behaviour();
+        let ids = |v: &[EdgeId]| v.iter().map(|e| e.0).collect::<Vec<_>>();
+        // a: its own edges 0 and 3 and `any -> c` (1); not `any -> a` (4).
+        assert_eq!(ids(&tried[0]), [0, 1, 3]);
+        assert_eq!(ids(&tried[1]), [1, 2, 4]);
+        // c: not `any -> c`.
+        assert_eq!(ids(&tried[2]), [4, 5]);
     }
 }

@@ -366,6 +366,7 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
             ")".repeat(n)
         ),
     ];
+    // (How fast: `benches/frontend.rs`, `deep_nesting`.)
     for src in cases {
         let loaded = load_in_small_stack(src);
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
@@ -545,7 +546,7 @@ mod props {
 
 // ---- the commands ---------------------------------------------------------------------------------
 
-fn hexa(args: &[&str]) -> (i32, String, String) {
+pub(crate) fn hexa(args: &[&str]) -> (i32, String, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
         .args(args)
         .output()
@@ -557,7 +558,7 @@ fn hexa(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn scratch(name: &str, bytes: &[u8]) -> String {
+pub(crate) fn scratch(name: &str, bytes: &[u8]) -> String {
     let dir = std::env::temp_dir().join(format!("hexa-front-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
