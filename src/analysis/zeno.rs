@@ -15,8 +15,11 @@
 //!   needs g/R seconds to switch).
 //! - *contracting*: otherwise the executor runs (from the declared initial state when the cycle
 //!   holds the initial behaviour, else from a point where the cycle's first behaviour flows) with
-//!   its Zeno detector; a detection on the cycle's edges is a finding with the estimated
-//!   accumulation time and the state near the accumulation point.
+//!   its Zeno detector, which compares successive rounds of a repeating cycle of switches (of up
+//!   to `MAX_LEN` edges), not successive intervals, so that intervals which shrink by different
+//!   factors within a round are found; a detection on the cycle's edges is a finding with the
+//!   estimated accumulation time (the geometric series over rounds) and the state near the
+//!   accumulation point.
 
 use super::chatter::Pair;
 use super::confirm;
@@ -373,6 +376,7 @@ fn run_options(cx: &Ctx) -> exec::Options {
         },
         zeno: exec::ZenoOptions {
             action: DetectorAction::Stop,
+            max_period: MAX_LEN,
             ..Default::default()
         },
         ..Default::default()
@@ -558,6 +562,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 witness.accumulation = Some(Accumulation {
                     t_s: z.accumulation_t_s,
                     ratio: z.ratio,
+                    period: z.period,
                 });
                 witness.run = Some(Confirmation::Run(RunResult {
                     confirmed: true,
@@ -572,8 +577,13 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         Code::Zeno,
                         first.span,
                         format!(
-                            "the switching times of {text} accumulate at t ≈ {} s: each interval between switches is {} times the one before",
+                            "the switching times of {text} accumulate at t ≈ {} s: {} {} times the one before",
                             fmt_num(z.accumulation_t_s),
+                            if z.period == 1 {
+                                "each interval between switches is".to_string()
+                            } else {
+                                format!("each round of {} switches takes", z.period)
+                            },
                             fmt_num(z.ratio)
                         ),
                     )
@@ -581,7 +591,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                     .with_witness(witness)
                     .with_standing(
                         Standing::Witnessed,
-                        "a run whose switching intervals shrink geometrically",
+                        "a run whose rounds of the cycle shrink geometrically",
                     )
                     .with_help("bound the number of switches (a minimum dwell, a reset that ends the cycle)"),
                 );

@@ -53,7 +53,8 @@ impl<'a> Events<'a> {
             }
             Event::Zeno(z) => {
                 serde_json::json!({"t": z.last_t_s, "event": "zeno", "message": message,
-                    "accumulation_t": z.accumulation_t_s, "ratio": z.ratio, "events": z.events})
+                    "accumulation_t": z.accumulation_t_s, "ratio": z.ratio, "period": z.period,
+                    "events": z.events})
             }
             Event::OutOfRange { t_s, name, .. } => {
                 serde_json::json!({"t": t_s, "event": "out-of-range", "name": name, "message": message})

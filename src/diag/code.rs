@@ -327,8 +327,9 @@ T s\"). Fix: a sliding behaviour on the surface, or hysteresis.
 
 Three results, per cycle of the graph of live edges:
 - instantaneous cycles (reported as `instantaneous-cycle`);
-- cycles whose runs switch at geometrically shrinking intervals (the bouncing ball, the two
-  water tanks): a run of the executor with its Zeno detector gives the estimated accumulation
+- cycles whose runs go round in geometrically shrinking rounds (the bouncing ball, the two
+  water tanks, a ball that squashes on the floor: the intervals within a round may shrink by
+  different factors): a run of the executor with its Zeno detector gives the estimated accumulation
   time and the state near it;
 - a non-Zeno certificate for cycles with a positive minimum dwell: a timer guard (`dwell >= T`
   proved false below some T), or a hysteresis gap divided by the fastest rate of the guard's

@@ -106,13 +106,15 @@ pub struct BandStep {
     pub band: f64,
 }
 
-/// `zeno`: the accumulation point estimated from the run's switching intervals.
+/// `zeno`: the accumulation point estimated from the durations of the run's rounds of the cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Accumulation {
     /// The estimated accumulation time, s.
     pub t_s: f64,
-    /// Each interval between switches over the one before.
+    /// Each round of the cycle's duration over the one before.
     pub ratio: f64,
+    /// Switches per round (1: each interval between switches over the one before).
+    pub period: u32,
 }
 
 /// The executor's run from a witness.

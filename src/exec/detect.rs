@@ -1,5 +1,5 @@
 //! The run-time detectors: chattering (many switches in a row, each soon after the last, among
-//! the same few behaviours) and Zeno (switching intervals that shrink geometrically).
+//! the same few behaviours) and Zeno (the rounds of a cycle of switches shrink geometrically).
 //!
 //! Both look only at the stream of transitions, so they cost nothing between events.
 
@@ -186,22 +186,36 @@ impl Chatter {
     }
 }
 
-/// The Zeno rule: `ratios` successive interval ratios Δᵢ/Δᵢ₋₁, all below `max_ratio` and within
-/// `spread` of each other: the intervals shrink geometrically, and their sum converges.
+/// The Zeno rule, over rounds of a cycle: the last switches repeat one cycle of `period` edges
+/// (any `period` from 1 to `max_period`), and `ratios` successive ratios Rⱼ/Rⱼ₋₁ of the
+/// durations of its rounds are all below `max_ratio` and within `spread` of each other: the
+/// rounds shrink geometrically, and their sum converges. Within a round the intervals between
+/// switches may shrink by different factors (a bouncing ball that squashes, two tanks with
+/// unequal rates); a round of one switch is the consecutive-interval rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZenoOptions {
     pub ratios: usize,
     pub max_ratio: f64,
     pub spread: f64,
+    /// The longest cycle looked for, in switches per round.
+    pub max_period: usize,
     pub action: DetectorAction,
 }
 
+/// The most ratios of rounds, and the longest cycle, the Zeno detector may look at (it keeps
+/// `(ratios + 1)·max_period + 1` switches).
+pub const MAX_ZENO_RATIOS: usize = 1000;
+pub const MAX_ZENO_PERIOD: usize = 64;
+
 impl Default for ZenoOptions {
+    /// 8 ratios below 0.95 within 0.02 of each other, cycles of up to 6 switches (the checker's
+    /// longest cycle, `analysis::zeno::MAX_LEN`).
     fn default() -> Self {
         ZenoOptions {
             ratios: 8,
             max_ratio: 0.95,
             spread: 0.02,
+            max_period: 6,
             action: DetectorAction::Stop,
         }
     }
@@ -211,10 +225,14 @@ impl Default for ZenoOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZenoFinding {
     pub behaviours: Vec<BehaviourId>,
+    /// The edges of the cycle, each once, in the order of a round from the one of least id.
     pub edges: Vec<EdgeId>,
-    /// The estimated accumulation time, s: t_last + Δ_last·r/(1 − r).
+    /// Switches per round of the cycle.
+    pub period: u32,
+    /// The estimated accumulation time, s: t_last + R_last·r/(1 − r) for the last round's
+    /// duration R_last.
     pub accumulation_t_s: f64,
-    /// The mean ratio of successive intervals.
+    /// The mean ratio of successive rounds' durations.
     pub ratio: f64,
     pub events: u32,
     /// The last event time, s.
@@ -223,19 +241,37 @@ pub struct ZenoFinding {
 
 impl ZenoFinding {
     pub fn describe(&self, model: &Model) -> String {
+        let r = format!("{:.4}", self.ratio);
+        let what = if self.period == 1 {
+            format!("switching intervals shrink by a factor {r} per switch")
+        } else {
+            let n = self.period;
+            format!("rounds of {n} switches shrink by a factor {r} per round")
+        };
         format!(
-            "zeno: switching intervals shrink by a factor {:.4} per switch on {}; the switching times accumulate at t ≈ {:.6} s",
-            self.ratio,
+            "zeno: {what} on {}; the switching times accumulate at t ≈ {:.6} s",
             edge_list(model, &self.edges),
             self.accumulation_t_s
         )
     }
 }
 
+/// One switch as the Zeno detector keeps it.
+#[derive(Debug, Clone, Copy)]
+struct Switch {
+    t_s: f64,
+    edge: EdgeId,
+    from: BehaviourId,
+    to: BehaviourId,
+}
+
 pub(super) struct Zeno {
     options: ZenoOptions,
-    last_t: Option<f64>,
-    last_dt: Option<f64>,
+    /// The last switches, a ring of `(ratios + 1)·max_period + 1`; `next` is where the next goes.
+    ring: Vec<Switch>,
+    keep: usize,
+    next: usize,
+    /// The ratios of the cycle being tried (room for `ratios`).
     ratios: Vec<f64>,
     involved: Involved,
     events: u32,
@@ -244,15 +280,23 @@ pub(super) struct Zeno {
 
 impl Zeno {
     pub fn new(options: ZenoOptions, model: &Model) -> Zeno {
+        let keep = (options.ratios + 1) * options.max_period + 1;
         Zeno {
             options,
-            last_t: None,
-            last_dt: None,
-            ratios: Vec::with_capacity(options.ratios + 1),
+            ring: Vec::with_capacity(keep),
+            keep,
+            next: 0,
+            ratios: Vec::with_capacity(options.ratios),
             involved: Involved::for_model(model),
             events: 0,
             reported: false,
         }
+    }
+
+    /// The switch `j` switches ago (0: the last); `j` below the number kept.
+    fn back(&self, j: usize) -> &Switch {
+        let n = self.ring.len();
+        &self.ring[(self.next + n - 1 - j) % n]
     }
 
     pub fn observe(&mut self, tr: &Transition) -> Option<ZenoFinding> {
@@ -260,46 +304,83 @@ impl Zeno {
             return None;
         }
         self.events += 1;
-        let last_t = self.last_t.replace(tr.t_s)?;
-        let d = tr.t_s - last_t;
-        if d <= 0.0 {
-            // Jumps at one instant are the instantaneous-cycle rule's business.
+        let sw = Switch {
+            t_s: tr.t_s,
+            edge: tr.edge,
+            from: tr.from,
+            to: tr.to,
+        };
+        if self.ring.len() < self.keep {
+            self.ring.push(sw);
+        } else {
+            self.ring[self.next] = sw;
+        }
+        self.next = (self.next + 1) % self.keep;
+        // The shortest cycle that repeats and whose rounds shrink geometrically.
+        (1..=self.options.max_period).find_map(|period| self.try_period(period))
+    }
+
+    /// The finding if the last rounds of `period` switches repeat one cycle and shrink
+    /// geometrically. Round q (0: the last) ends `q·period` switches ago.
+    fn try_period(&mut self, period: usize) -> Option<ZenoFinding> {
+        let rounds = self.options.ratios + 1;
+        if self.ring.len() < rounds * period + 1 {
             return None;
         }
-        if let Some(prev) = self.last_dt.replace(d) {
-            let r = d / prev;
-            if r < self.options.max_ratio {
-                self.ratios.push(r);
-                self.involved.add(tr);
-                if self.ratios.len() > self.options.ratios {
-                    self.ratios.remove(0);
-                }
-            } else {
-                self.ratios.clear();
-                self.involved.clear();
-            }
+        // Every round fires the same edges (the first round's start included).
+        if !(0..=(rounds - 1) * period).all(|j| self.back(j).edge == self.back(j + period).edge) {
+            return None;
         }
-        if self.ratios.len() >= self.options.ratios {
-            let lo = self.ratios.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = self
-                .ratios
-                .iter()
-                .cloned()
-                .fold(f64::NEG_INFINITY, f64::max);
-            if hi - lo <= self.options.spread {
-                let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
-                self.reported = true;
-                let (behaviours, edges) = self.involved.finding();
-                return Some(ZenoFinding {
-                    behaviours,
-                    edges,
-                    accumulation_t_s: tr.t_s + d * r / (1.0 - r),
-                    ratio: r,
-                    events: self.events,
-                    last_t_s: tr.t_s,
-                });
+        self.ratios.clear();
+        let duration = |z: &Zeno, q: usize| z.back(q * period).t_s - z.back((q + 1) * period).t_s;
+        let last = duration(self, 0);
+        let mut later = last;
+        for q in 1..rounds {
+            let d = duration(self, q);
+            // A round at one instant is the instantaneous-cycle rule's business.
+            if !(later > 0.0 && d > 0.0) {
+                return None;
             }
+            let r = later / d;
+            if r >= self.options.max_ratio {
+                return None;
+            }
+            self.ratios.push(r);
+            later = d;
         }
-        None
+        let lo = self.ratios.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = self
+            .ratios
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if hi - lo > self.options.spread {
+            return None;
+        }
+        let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
+        // The last round's switches in order, from the edge of least id.
+        let first = (0..period).min_by_key(|&j| self.back(j).edge).unwrap_or(0);
+        self.involved.clear();
+        for i in 0..period {
+            let s = *self.back((first + period - i) % period);
+            self.involved.add(&Transition {
+                t_s: s.t_s,
+                edge: s.edge,
+                from: s.from,
+                to: s.to,
+            });
+        }
+        self.reported = true;
+        let (behaviours, edges) = self.involved.finding();
+        let t = self.back(0).t_s;
+        Some(ZenoFinding {
+            behaviours,
+            edges,
+            period: period as u32,
+            accumulation_t_s: t + last * r / (1.0 - r),
+            ratio: r,
+            events: self.events,
+            last_t_s: t,
+        })
     }
 }

@@ -16,7 +16,10 @@ mod detect;
 mod plant;
 mod record;
 
-pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
+pub use detect::{
+    ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions, MAX_ZENO_PERIOD,
+    MAX_ZENO_RATIOS,
+};
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
 pub use record::{Discard, Handle, Observer, Record, Sequence};
 
@@ -92,6 +95,10 @@ pub enum OptionField {
     MaxEventsPerStep,
     ChatterCount,
     ChatterWindow,
+    ZenoRatios,
+    ZenoMaxRatio,
+    ZenoSpread,
+    ZenoMaxPeriod,
 }
 
 impl OptionField {
@@ -105,6 +112,10 @@ impl OptionField {
             OptionField::MaxEventsPerStep => "max_events_per_step",
             OptionField::ChatterCount => "chatter_count",
             OptionField::ChatterWindow => "chatter_window",
+            OptionField::ZenoRatios => "zeno_ratios",
+            OptionField::ZenoMaxRatio => "zeno_max_ratio",
+            OptionField::ZenoSpread => "zeno_spread",
+            OptionField::ZenoMaxPeriod => "zeno_max_period",
         }
     }
 }
@@ -124,7 +135,9 @@ impl Options {
     /// `event_tol` from the executor's time slack (10⁻¹² s; finer, two located crossings would be
     /// one instant) up to `dt` (a crossing is located within a step; at `dt` or above, none is
     /// and switching is only seen at step ends), `max_events_per_step` at least
-    /// 1, the chattering count at least 2 and its window finite and positive.
+    /// 1, the chattering count at least 2 and its window finite and positive, the Zeno rule's
+    /// ratios from 1 to [`MAX_ZENO_RATIOS`], its largest ratio in (0, 1), its spread finite and
+    /// not negative, its longest cycle from 1 to [`MAX_ZENO_PERIOD`] switches.
     pub fn check(&self) -> Result<(), OptionError> {
         let err = |field, value: f64, expected: &str| {
             Err(OptionError {
@@ -178,6 +191,35 @@ impl Options {
                     "a finite, positive number of seconds",
                 );
             }
+        }
+        let z = &self.zeno;
+        if !(1..=MAX_ZENO_RATIOS).contains(&z.ratios) {
+            return err(
+                OptionField::ZenoRatios,
+                z.ratios as f64,
+                "a whole number from 1 to 1000",
+            );
+        }
+        if !(z.max_ratio > 0.0 && z.max_ratio < 1.0) {
+            return err(
+                OptionField::ZenoMaxRatio,
+                z.max_ratio,
+                "a number above 0 and below 1",
+            );
+        }
+        if !(z.spread.is_finite() && z.spread >= 0.0) {
+            return err(
+                OptionField::ZenoSpread,
+                z.spread,
+                "a finite number, at least 0",
+            );
+        }
+        if !(1..=MAX_ZENO_PERIOD).contains(&z.max_period) {
+            return err(
+                OptionField::ZenoMaxPeriod,
+                z.max_period as f64,
+                "a whole number from 1 to 64",
+            );
         }
         Ok(())
     }

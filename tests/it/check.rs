@@ -96,6 +96,16 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::Chattering, Code::InstantaneousCycle],
     ),
     (
+        "squash_ball",
+        &[Code::Zeno],
+        &[Code::Chattering, Code::InstantaneousCycle],
+    ),
+    (
+        "unequal_tanks",
+        &[Code::Zeno],
+        &[Code::Chattering, Code::InstantaneousCycle],
+    ),
+    (
         "transversal",
         &[],
         &[
@@ -346,6 +356,38 @@ fn check_water_tanks_accumulate_at_eight_seconds() {
         "{}",
         accumulation(z[0])
     );
+}
+
+/// The one `zeno` finding of `tests/check/{name}.ha`: its accumulation, with a confirmed run.
+fn zeno_accumulation(name: &str) -> hexa::diag::finding::Accumulation {
+    let r = analyse(&format!("tests/check/{name}.ha"));
+    let z = with_code(&r, Code::Zeno);
+    assert_eq!(z.len(), 1, "{name}: {:#?}", r.diagnostics);
+    let w = witness(z[0]);
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Zeno, "{name}: {run:?}");
+    w.accumulation
+        .unwrap_or_else(|| panic!("{name}: no accumulation"))
+}
+
+#[test]
+fn check_a_ball_that_squashes_accumulates_over_rounds_of_three_switches() {
+    let a = zeno_accumulation("squash_ball");
+    let (g, e, k, h0) = (9.81f64, 0.8, 0.02, 1.0);
+    let t_star = (2.0 * h0 / g).sqrt() + (2.0 * g * h0).sqrt() * (k + 2.0 * e / g) / (1.0 - e);
+    // As for the bouncing ball: the detector's extrapolation over 8 ratios of rounds, 0.1 %.
+    assert!((a.t_s - t_star).abs() < 1e-3 * t_star, "{a:?}");
+    assert_eq!(a.period, 3, "{a:?}");
+    assert!((a.ratio - e).abs() < 1e-3, "{a:?}");
+}
+
+#[test]
+fn check_two_tanks_with_unequal_rates_accumulate_at_five_seconds() {
+    let a = zeno_accumulation("unequal_tanks");
+    // (x1 + x2)(0) / (v1 + v2 − w) = 1.5 / 0.3 = 5 s, 0.1 %.
+    assert!((a.t_s - 5.0).abs() < 5e-3, "{a:?}");
+    assert_eq!(a.period, 2, "{a:?}");
+    assert!((a.ratio - 2.0 / 7.0).abs() < 1e-3, "{a:?}");
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use hexa::exec::{
     DetectorAction, End, Event, ExecError, Executor, Handle, NoPlant, Observer, Options, Record,
-    Summary,
+    Summary, ZenoOptions,
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::{Model, Value};
@@ -83,11 +83,15 @@ fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
     // The run ends cleanly at the accumulation point, t1 + 2 e v1 / (g (1 − e)).
     let accumulation = t1 + 2.0 * e * v1 / (g * (1.0 - e));
     match &summary.end {
-        End::Zeno(z) => assert!(
-            (z.accumulation_t_s - accumulation).abs() < 1e-6,
-            "estimated {} s, closed form {accumulation} s",
-            z.accumulation_t_s
-        ),
+        End::Zeno(z) => {
+            assert!(
+                (z.accumulation_t_s - accumulation).abs() < 1e-6,
+                "estimated {} s, closed form {accumulation} s",
+                z.accumulation_t_s
+            );
+            // One switch per round: the consecutive-interval rule.
+            assert_eq!(z.period, 1);
+        }
         other => panic!("expected a zeno end, got {other:?}"),
     }
     assert!(
@@ -99,6 +103,97 @@ fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
     for (t, h) in keep.samples.iter().filter(|(t, _)| *t < t1) {
         assert!((h - (h0 - 0.5 * g * t * t)).abs() < 1e-9, "h({t}) = {h}");
     }
+}
+
+fn corpus(name: &str) -> String {
+    let path = format!("{}/tests/check/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(path).expect("corpus file")
+}
+
+/// Runs `tests/check/{name}` to its Zeno end: the finding and the switch times.
+fn zeno_run(name: &str, options: Options) -> (hexa::exec::ZenoFinding, Vec<(f64, String)>, Model) {
+    let model = model_of(&corpus(name));
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let summary = run(&model, &code, options, &mut keep);
+    assert!(summary.chattering.is_empty(), "{:?}", summary.chattering);
+    match summary.end {
+        End::Zeno(z) => (z, keep.transitions, model),
+        other => panic!("{name}: expected a zeno end, got {other:?}"),
+    }
+}
+
+/// The ratios of successive intervals between switches.
+fn interval_ratios(transitions: &[(f64, String)]) -> Vec<f64> {
+    let gaps: Vec<f64> = transitions.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    gaps.windows(2).map(|g| g[1] / g[0]).collect()
+}
+
+#[test]
+fn a_ball_that_squashes_is_zeno_over_rounds_of_three_switches_at_the_closed_form() {
+    let (z, transitions, model) = zeno_run("squash_ball.ha", Options::default());
+    let (g, e, k, h0) = (9.81f64, 0.8f64, 0.02f64, 1.0f64);
+    let t0 = (2.0 * h0 / g).sqrt();
+    let u0 = (2.0 * g * h0).sqrt();
+    let t_star = t0 + u0 * (k + 2.0 * e / g) / (1.0 - e);
+    // Crossings located to 1e-9 s (RK4 is exact on these polynomial flows), the series
+    // extrapolated from rounds of at least 0.8^9 · 0.8 s: 1e-6 s.
+    assert!(
+        (z.accumulation_t_s - t_star).abs() < 1e-6,
+        "estimated {} s, closed form {t_star} s",
+        z.accumulation_t_s
+    );
+    assert_eq!(z.period, 3);
+    assert!((z.ratio - e).abs() < 1e-6, "{}", z.ratio);
+    let labels: Vec<String> = z.edges.iter().map(|e| model.edge_label(*e)).collect();
+    assert_eq!(labels, ["fall -> squash", "squash -> rise", "rise -> fall"]);
+    // The intervals between switches do not shrink by one factor: e/(g k), 1, g k in turn.
+    let ratios = interval_ratios(&transitions);
+    let spread = ratios.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - ratios.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread > 3.0, "{ratios:?}");
+    // The consecutive-interval rule alone (one switch per round) does not see it; the ball
+    // then switches faster than the step and the chattering detector stops it.
+    let options = Options {
+        zeno: ZenoOptions {
+            max_period: 1,
+            ..ZenoOptions::default()
+        },
+        ..Options::default()
+    };
+    let model = model_of(&corpus("squash_ball.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, options, &mut Keep::default());
+    assert!(
+        matches!(summary.end, End::Chattering(_)),
+        "{:?}",
+        summary.end
+    );
+}
+
+#[test]
+fn two_tanks_with_unequal_rates_are_zeno_at_five_seconds() {
+    let (z, transitions, _) = zeno_run("unequal_tanks.ha", Options::default());
+    // The water falls at v1 + v2 − w = 0.3 m³/s from 1.5 m³: t* = 5 s. Crossings of linear
+    // flows located to 1e-9 s, extrapolated over rounds of 2/7: 1e-6 s.
+    assert!(
+        (z.accumulation_t_s - 5.0).abs() < 1e-6,
+        "estimated {} s",
+        z.accumulation_t_s
+    );
+    assert_eq!(z.period, 2);
+    // Each round takes (w − v2)/v2 · (w − v1)/v1 = 3/7 · 2/3 of the one before.
+    assert!((z.ratio - 2.0 / 7.0).abs() < 1e-6, "{}", z.ratio);
+    // The intervals between switches (the first in fill2) alternate between 3/7 and 2/3 of the
+    // one before.
+    for (i, r) in interval_ratios(&transitions).iter().enumerate() {
+        let expected = if i % 2 == 0 { 3.0 / 7.0 } else { 2.0 / 3.0 };
+        assert!((r - expected).abs() < 1e-4, "ratio {i}: {r}");
+    }
+    assert!(z.last_t_s < 5.0);
 }
 
 #[test]
@@ -383,6 +478,11 @@ fn the_executor_refuses_options_outside_their_ranges() {
     no_count.chatter.count = 0;
     let mut no_window = ok;
     no_window.chatter.window_s = Some(f64::NAN);
+    let zeno = |set: fn(&mut ZenoOptions)| {
+        let mut o = ok;
+        set(&mut o.zeno);
+        o
+    };
     for (options, field) in [
         (Options { dt_s: -1.0, ..ok }, OptionField::Dt),
         (Options { dt_s: 1e-20, ..ok }, OptionField::Dt),
@@ -452,6 +552,14 @@ fn the_executor_refuses_options_outside_their_ranges() {
         ),
         (no_count, OptionField::ChatterCount),
         (no_window, OptionField::ChatterWindow),
+        (zeno(|z| z.ratios = 0), OptionField::ZenoRatios),
+        (zeno(|z| z.ratios = 100_000), OptionField::ZenoRatios),
+        (zeno(|z| z.max_ratio = 1.0), OptionField::ZenoMaxRatio),
+        (zeno(|z| z.max_ratio = f64::NAN), OptionField::ZenoMaxRatio),
+        (zeno(|z| z.spread = -0.1), OptionField::ZenoSpread),
+        (zeno(|z| z.spread = f64::INFINITY), OptionField::ZenoSpread),
+        (zeno(|z| z.max_period = 0), OptionField::ZenoMaxPeriod),
+        (zeno(|z| z.max_period = 65), OptionField::ZenoMaxPeriod),
     ] {
         match Executor::new(&model, &code, &NoPlant, (), options) {
             Err(e) => {
