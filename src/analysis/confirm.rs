@@ -83,6 +83,7 @@ pub fn run_end(end: &End) -> RunEnd {
         End::AtRest(_) => RunEnd::AtRest,
         End::Zeno(_) => RunEnd::Zeno,
         End::Chattering(_) => RunEnd::Chattering,
+        End::Stall(_) => RunEnd::Stall,
         End::Interrupted => RunEnd::Interrupted,
         End::Error(e) => RunEnd::Error(e.code()),
     }

@@ -379,6 +379,11 @@ fn run_options(cx: &Ctx) -> exec::Options {
             max_period: MAX_LEN,
             ..Default::default()
         },
+        // The checker's runs look for accumulations: a stall only warns.
+        stall: exec::StallOptions {
+            action: DetectorAction::Warn,
+            ..Default::default()
+        },
         ..Default::default()
     }
 }

@@ -56,6 +56,12 @@ impl<'a> Events<'a> {
                     "accumulation_t": z.accumulation_t_s, "ratio": z.ratio, "period": z.period,
                     "events": z.events})
             }
+            Event::Stall(f) => {
+                serde_json::json!({"t": f.to_t_s, "event": "stall", "message": message,
+                    "behaviours": f.behaviours.iter().map(|b| bname(*b)).collect::<Vec<_>>(),
+                    "edges": f.edges.iter().map(|e| m.edge_label(*e)).collect::<Vec<_>>(),
+                    "from_t": f.from_t_s, "switches": f.switches})
+            }
             Event::OutOfRange { t_s, name, .. } => {
                 serde_json::json!({"t": t_s, "event": "out-of-range", "name": name, "message": message})
             }

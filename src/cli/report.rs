@@ -15,6 +15,7 @@ pub fn end_text(m: &Model, end: &End) -> String {
             z.last_t_s, z.accumulation_t_s
         ),
         End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
+        End::Stall(f) => format!("stall: stopped ({})", f.describe(m)),
         End::Interrupted => "interrupted".into(),
         End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
     }
@@ -26,6 +27,7 @@ pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
         Event::Transition(_) => None,
         Event::Chattering(f) => Some(f.describe(m)),
         Event::Zeno(z) => Some(z.describe(m)),
+        Event::Stall(f) => Some(f.describe(m)),
         Event::OutOfRange { t_s, name, value } => Some(format!(
             "`{name}` = {} left its declared range at t = {t_s:.6} s",
             hexa::exec::fmt_value(value)

@@ -12,7 +12,7 @@ use clap::{Args, ValueEnum};
 use hexa::config::{Config, Origin, Render, Request, Sources};
 use hexa::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
-    MIN_CHATTER_COUNT,
+    MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use hexa::ir::{compile, CompileOptions};
 use hexa::sim::stats::{StatsObserver, Tracks};
@@ -117,6 +117,21 @@ pub struct RunArgs {
     /// What the Zeno detector does.
     #[arg(long, value_enum, default_value_t = Options::default().zeno.action.into())]
     pub on_zeno: Action,
+    /// What the stall detector does (switching while no variable or input moves).
+    #[arg(long, value_enum, default_value_t = Options::default().stall.action.into())]
+    pub on_stall: Action,
+    /// The stall window, s: switching over this long with nothing moving is a stall (positive).
+    #[arg(long, value_name = "S", default_value_t = Options::default().stall.window_s,
+          allow_negative_numbers = true)]
+    pub stall_window: f64,
+    /// The fewest switches within the window that make a stall (at least 2).
+    #[arg(long, default_value_t = Options::default().stall.switches, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(i64::from(MIN_STALL_SWITCHES)..))]
+    pub stall_switches: u32,
+    /// How far a value may move, relative to its magnitude (absolute below 1), and still be
+    /// standing still (at least 0).
+    #[arg(long, default_value_t = Options::default().stall.tol, allow_negative_numbers = true)]
+    pub stall_tol: f64,
 }
 
 /// A run of more steps than this gets a warning before it starts.
@@ -236,6 +251,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     base.chatter.count = args.chatter_count;
     base.chatter.window_s = args.chatter_window;
     base.zeno.action = args.on_zeno.into();
+    base.stall.action = args.on_stall.into();
+    base.stall.window_s = args.stall_window;
+    base.stall.switches = args.stall_switches;
+    base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
     let (dt, until) = (options.dt_s, options.until_s);
     if options.steps() > MANY_STEPS {

@@ -153,6 +153,8 @@ pub enum RunEnd {
     AtRest,
     Zeno,
     Chattering,
+    /// The stall detector stopped it.
+    Stall,
     /// The observer asked the run to stop.
     Interrupted,
     /// An error of the executor, by its code.
@@ -161,13 +163,14 @@ pub enum RunEnd {
 
 impl RunEnd {
     /// The stable string of `--format json`: `time-limit`, `at-rest`, `zeno`, `chattering`,
-    /// `interrupted`, or the error's code.
+    /// `stall`, `interrupted`, or the error's code.
     pub fn as_str(self) -> &'static str {
         match self {
             RunEnd::TimeLimit => "time-limit",
             RunEnd::AtRest => "at-rest",
             RunEnd::Zeno => "zeno",
             RunEnd::Chattering => "chattering",
+            RunEnd::Stall => "stall",
             RunEnd::Interrupted => "interrupted",
             RunEnd::Error(c) => c.as_str(),
         }
@@ -179,6 +182,7 @@ impl RunEnd {
             RunEnd::AtRest => "the automaton at rest".into(),
             RunEnd::Zeno => "the Zeno detector".into(),
             RunEnd::Chattering => "the chattering detector".into(),
+            RunEnd::Stall => "the stall detector".into(),
             RunEnd::Interrupted => "an interruption".into(),
             RunEnd::Error(c) => format!("the error `{c}`"),
         }

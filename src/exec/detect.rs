@@ -1,7 +1,9 @@
 //! The run-time detectors: chattering (many switches in a row, each soon after the last, among
-//! the same few behaviours) and Zeno (the rounds of a cycle of switches shrink geometrically).
+//! the same few behaviours), Zeno (the rounds of a cycle of switches shrink geometrically) and
+//! stall (switching goes on while nothing moves: a livelock).
 //!
-//! Both look only at the stream of transitions, so they cost nothing between events.
+//! Chattering and Zeno look only at the stream of transitions, so they cost nothing between
+//! events; the stall detector also compares the variables and inputs at every step end.
 
 use super::Transition;
 use crate::sema::model::{BehaviourId, EdgeId, Model};
@@ -382,5 +384,147 @@ impl Zeno {
             events: self.events,
             last_t_s: t,
         })
+    }
+}
+
+/// The stall rule (a livelock): at least `switches` switches over at least `window_s` seconds
+/// while no variable and no input (the robot's position is one) moves by more than `tol`
+/// relative to its value at the window's start (absolute for values below 1 in magnitude).
+/// Values are compared at every step end and switch, so a periodic motion is progress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StallOptions {
+    pub window_s: f64,
+    pub switches: u32,
+    pub tol: f64,
+    pub action: DetectorAction,
+}
+
+/// The fewest switches that can make a stall.
+pub const MIN_STALL_SWITCHES: u32 = 2;
+
+impl Default for StallOptions {
+    /// 10 switches over 10 s with every value still to 10⁻⁶ (six digits).
+    fn default() -> Self {
+        StallOptions {
+            window_s: 10.0,
+            switches: 10,
+            tol: 1e-6,
+            action: DetectorAction::Stop,
+        }
+    }
+}
+
+/// Switching that goes on while nothing moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StallFinding {
+    pub behaviours: Vec<BehaviourId>,
+    pub edges: Vec<EdgeId>,
+    /// Since when nothing moved, s.
+    pub from_t_s: f64,
+    /// The switch that made the stall, s.
+    pub to_t_s: f64,
+    pub switches: u32,
+}
+
+impl StallFinding {
+    pub fn describe(&self, model: &Model) -> String {
+        let names: Vec<String> = self
+            .behaviours
+            .iter()
+            .map(|b| format!("`{}`", model.behaviours[b.index()].name))
+            .collect();
+        format!(
+            "stall: {} switches between {} from t = {:.6} s to t = {:.6} s while no variable or input moved, on {}",
+            self.switches,
+            names.join(" and "),
+            self.from_t_s,
+            self.to_t_s,
+            edge_list(model, &self.edges)
+        )
+    }
+}
+
+pub(super) struct Stall {
+    options: StallOptions,
+    /// The frame slots watched: every variable's and input's.
+    slots: Vec<usize>,
+    /// Their values at the window's start (`None`: none taken yet).
+    anchor: Vec<f64>,
+    anchor_t: Option<f64>,
+    switches: u32,
+    involved: Involved,
+    reported: bool,
+}
+
+impl Stall {
+    pub fn new(options: StallOptions, model: &Model, layout: &crate::ir::Layout) -> Stall {
+        let width = |ty| {
+            if ty == crate::syntax::ast::Type::Vec2 {
+                2
+            } else {
+                1
+            }
+        };
+        let mut slots = Vec::new();
+        for (x, s) in model.inputs.iter().zip(&layout.input) {
+            slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
+        }
+        for (x, s) in model.vars.iter().zip(&layout.var) {
+            slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
+        }
+        Stall {
+            options,
+            anchor: vec![0.0; slots.len()],
+            slots,
+            anchor_t: None,
+            switches: 0,
+            involved: Involved::for_model(model),
+            reported: false,
+        }
+    }
+
+    /// Compares the watched values in `frame` at `t_s` with the window's start; a move starts
+    /// a new window there.
+    pub fn watch(&mut self, t_s: f64, frame: &[f64]) {
+        let tol = self.options.tol;
+        // NaN is no standing still.
+        let still = |x: f64, a: f64| (x - a).abs() <= tol * a.abs().max(1.0);
+        let moved = self.anchor_t.is_none()
+            || self
+                .slots
+                .iter()
+                .zip(&self.anchor)
+                .any(|(s, a)| !still(frame[*s], *a));
+        if moved {
+            for (s, a) in self.slots.iter().zip(&mut self.anchor) {
+                *a = frame[*s];
+            }
+            self.anchor_t = Some(t_s);
+            self.switches = 0;
+            self.involved.clear();
+        }
+    }
+
+    /// A switch, with the frame after it.
+    pub fn observe(&mut self, tr: &Transition, frame: &[f64]) -> Option<StallFinding> {
+        if self.reported {
+            return None;
+        }
+        self.watch(tr.t_s, frame);
+        self.switches += 1;
+        self.involved.add(tr);
+        let from = self.anchor_t?;
+        if self.switches >= self.options.switches && tr.t_s - from >= self.options.window_s {
+            self.reported = true;
+            let (behaviours, edges) = self.involved.finding();
+            return Some(StallFinding {
+                behaviours,
+                edges,
+                from_t_s: from,
+                to_t_s: tr.t_s,
+                switches: self.switches,
+            });
+        }
+        None
     }
 }

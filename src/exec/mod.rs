@@ -4,7 +4,8 @@
 //! state before the edge, at most `max_jumps` jumps happen at one instant; `der` variables are
 //! integrated with RK4; a guard that becomes true within a step has its crossing located by
 //! bisection to `event_tol`, and the rest of the step flows in the new behaviour, so the output
-//! grid stays on multiples of `dt`. Two detectors watch the switching: `chattering` and `zeno`.
+//! grid stays on multiples of `dt`. Three detectors watch the switching: `chattering`, `zeno` and
+//! `stall`.
 //!
 //! The environment is a [`Plant`]: it senses the ports the automaton reads and is advanced with
 //! what it sends, by port (`plant`). A closed automaton runs with [`NoPlant`]. Nothing here does
@@ -17,8 +18,8 @@ mod plant;
 mod record;
 
 pub use detect::{
-    ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions, MAX_ZENO_PERIOD,
-    MAX_ZENO_RATIOS,
+    ChatterFinding, ChatterOptions, DetectorAction, StallFinding, StallOptions, ZenoFinding,
+    ZenoOptions, MAX_ZENO_PERIOD, MAX_ZENO_RATIOS, MIN_STALL_SWITCHES,
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
 pub use record::{Discard, Handle, Observer, Record, Sequence};
@@ -26,7 +27,7 @@ pub use record::{Discard, Handle, Observer, Record, Sequence};
 use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
-use detect::{Chatter, Zeno};
+use detect::{Chatter, Stall, Zeno};
 
 /// Run options (LANGUAGE.md "Execution" names and defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +43,7 @@ pub struct Options {
     pub max_events_per_step: u32,
     pub chatter: ChatterOptions,
     pub zeno: ZenoOptions,
+    pub stall: StallOptions,
 }
 
 /// The default step of a run (and of the checker's), s: the paper's 10 ms.
@@ -61,6 +63,7 @@ impl Default for Options {
             max_events_per_step: 100_000,
             chatter: ChatterOptions::default(),
             zeno: ZenoOptions::default(),
+            stall: StallOptions::default(),
         }
     }
 }
@@ -99,6 +102,9 @@ pub enum OptionField {
     ZenoMaxRatio,
     ZenoSpread,
     ZenoMaxPeriod,
+    StallWindow,
+    StallSwitches,
+    StallTol,
 }
 
 impl OptionField {
@@ -116,6 +122,9 @@ impl OptionField {
             OptionField::ZenoMaxRatio => "zeno_max_ratio",
             OptionField::ZenoSpread => "zeno_spread",
             OptionField::ZenoMaxPeriod => "zeno_max_period",
+            OptionField::StallWindow => "stall_window",
+            OptionField::StallSwitches => "stall_switches",
+            OptionField::StallTol => "stall_tol",
         }
     }
 }
@@ -137,7 +146,9 @@ impl Options {
     /// and switching is only seen at step ends), `max_events_per_step` at least
     /// 1, the chattering count at least 2 and its window finite and positive, the Zeno rule's
     /// ratios from 1 to [`MAX_ZENO_RATIOS`], its largest ratio in (0, 1), its spread finite and
-    /// not negative, its longest cycle from 1 to [`MAX_ZENO_PERIOD`] switches.
+    /// not negative, its longest cycle from 1 to [`MAX_ZENO_PERIOD`] switches, the stall
+    /// window finite and positive, its switches at least 2 and its tolerance finite and not
+    /// negative.
     pub fn check(&self) -> Result<(), OptionError> {
         let err = |field, value: f64, expected: &str| {
             Err(OptionError {
@@ -221,6 +232,24 @@ impl Options {
                 "a whole number from 1 to 64",
             );
         }
+        let st = &self.stall;
+        if !(st.window_s.is_finite() && st.window_s > 0.0) {
+            return err(
+                OptionField::StallWindow,
+                st.window_s,
+                "a finite, positive number of seconds",
+            );
+        }
+        if st.switches < MIN_STALL_SWITCHES {
+            return err(
+                OptionField::StallSwitches,
+                st.switches.into(),
+                "a whole number, at least 2",
+            );
+        }
+        if !(st.tol.is_finite() && st.tol >= 0.0) {
+            return err(OptionField::StallTol, st.tol, "a finite number, at least 0");
+        }
         Ok(())
     }
 
@@ -245,6 +274,7 @@ pub enum Event {
     Transition(Transition),
     Chattering(ChatterFinding),
     Zeno(ZenoFinding),
+    Stall(StallFinding),
     /// A value left its declared range (reported once per name).
     OutOfRange {
         t_s: f64,
@@ -412,6 +442,8 @@ pub enum End {
     Zeno(ZenoFinding),
     /// The chattering detector stopped the run.
     Chattering(ChatterFinding),
+    /// The stall detector stopped the run.
+    Stall(StallFinding),
     /// The observer asked the run to stop ([`Observer::stop_requested`]), after a whole step.
     Interrupted,
     Error(ExecError),
@@ -428,6 +460,7 @@ pub struct Summary {
     pub switches: Vec<u64>,
     pub chattering: Vec<ChatterFinding>,
     pub zeno: Option<ZenoFinding>,
+    pub stall: Option<StallFinding>,
     pub events: u64,
 }
 
@@ -442,6 +475,7 @@ impl Summary {
             // The chattering detector reports once per run.
             chattering: Vec::with_capacity(1),
             zeno: None,
+            stall: None,
             events: 0,
         }
     }
@@ -510,6 +544,7 @@ pub struct Executor<'m, P: Plant> {
     scratch: Scratch,
     chatter: Chatter,
     zeno: Zeno,
+    stall: Stall,
     /// After a detector warned, events are taken at step ends only, which bounds the work.
     sampled: bool,
     summary: Summary,
@@ -657,6 +692,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
+            stall: Stall::new(options.stall, model, &code.layout),
             sampled: false,
             summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
@@ -813,6 +849,14 @@ impl<'m, P: Plant> Executor<'m, P> {
             match self.options.zeno.action {
                 DetectorAction::Stop => return Err(self.stop(End::Zeno(f))),
                 DetectorAction::Warn => self.sampled = true,
+            }
+        }
+        if let Some(f) = self.stall.observe(&tr, &self.frame) {
+            self.summary.stall = Some(f.clone());
+            obs.event(&Event::Stall(f.clone()));
+            // Slow switching: a warning needs no bound on the work.
+            if self.options.stall.action == DetectorAction::Stop {
+                return Err(self.stop(End::Stall(f)));
             }
         }
         Ok(())
@@ -1034,6 +1078,7 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     fn record(&mut self, obs: &mut impl Observer<P::State>) {
         self.check_ranges(obs);
+        self.stall.watch(self.t, &self.frame);
         obs.record(&Record::new(
             (self.t, self.dwell),
             self.behaviour,

@@ -70,6 +70,26 @@ fn numeric_options_out_of_range_are_refused_naming_the_option_and_its_range() {
             "positive",
         ),
         (
+            &["run", ball, "--stall-window", "-1"],
+            "--stall-window",
+            "positive",
+        ),
+        (
+            &["run", ball, "--stall-window", "inf"],
+            "--stall-window",
+            "finite",
+        ),
+        (
+            &["run", ball, "--stall-switches", "1"],
+            "--stall-switches",
+            "2..=",
+        ),
+        (
+            &["run", ball, "--stall-tol", "nan"],
+            "--stall-tol",
+            "at least 0",
+        ),
+        (
             &["run", ball, "--event-tol", "10"],
             "--event-tol",
             "dt = 0.01 s",

@@ -2,7 +2,7 @@
 
 use hexa::exec::{
     DetectorAction, End, Event, ExecError, Executor, Handle, NoPlant, Observer, Options, Record,
-    Summary, ZenoOptions,
+    StallOptions, Summary, ZenoOptions,
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::{Model, Value};
@@ -194,6 +194,69 @@ fn two_tanks_with_unequal_rates_are_zeno_at_five_seconds() {
         assert!((r - expected).abs() < 1e-4, "ratio {i}: {r}");
     }
     assert!(z.last_t_s < 5.0);
+}
+
+/// Two behaviours that hand over to each other every `period` s, with flows `da` and `db`.
+fn back_and_forth(da: &str, db: &str) -> String {
+    format!(
+        "automaton back_and_forth
+         var x: real = 1
+         behaviour a {{ der x = {da} }}
+         behaviour b {{ der x = {db} }}
+         initial a
+         a -> b when dwell >= 0.5
+         b -> a when dwell >= 0.5"
+    )
+}
+
+#[test]
+fn switching_while_nothing_moves_is_a_stall_with_its_behaviours_and_span() {
+    let model = model_of(&back_and_forth("0", "0"));
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    // The defaults: 10 switches over 10 s with x still. A switch every 0.5 s from t = 0.5 s:
+    // the 20th, at t = 10 s, makes the window (times on the 10 ms grid to 1e-9 s).
+    let f = match &summary.end {
+        End::Stall(f) => f,
+        other => panic!("expected a stall, got {other:?}"),
+    };
+    assert_eq!(summary.stall.as_ref(), Some(f));
+    assert!(
+        f.from_t_s.abs() < 1e-9 && (f.to_t_s - 10.0).abs() < 1e-9,
+        "{f:?}"
+    );
+    assert_eq!(f.switches, 20);
+    let names: Vec<&str> = f
+        .behaviours
+        .iter()
+        .map(|b| model.behaviours[b.index()].name.as_str())
+        .collect();
+    assert_eq!(names, ["a", "b"]);
+    assert_eq!(f.edges.len(), 2);
+    assert!(summary.zeno.is_none() && summary.chattering.is_empty());
+    // As a warning the run goes on to its time limit.
+    let mut options = Options::default();
+    options.stall.action = DetectorAction::Warn;
+    let summary = run(&model, &code, options, &mut Keep::default());
+    assert_eq!(summary.end, End::TimeLimit);
+    assert!(summary.stall.is_some());
+    // A longer window than the run: none.
+    options.stall.window_s = 100.0;
+    let summary = run(&model, &code, options, &mut Keep::default());
+    assert!(summary.stall.is_none(), "{:?}", summary.stall);
+}
+
+#[test]
+fn switching_with_progress_is_no_stall() {
+    // x rises through the run; and x going up and down (a sawtooth back to 1 at every other
+    // switch) is motion too: the values are compared at every step, not only at switches.
+    for (da, db) in [("1", "1"), ("1", "-1"), ("1e-3", "0")] {
+        let model = model_of(&back_and_forth(da, db));
+        let code = compile(&model, CompileOptions::default());
+        let summary = run(&model, &code, Options::default(), &mut Keep::default());
+        assert_eq!(summary.end, End::TimeLimit, "{da}, {db}");
+        assert!(summary.stall.is_none(), "{da}, {db}: {:?}", summary.stall);
+    }
 }
 
 #[test]
@@ -483,6 +546,11 @@ fn the_executor_refuses_options_outside_their_ranges() {
         set(&mut o.zeno);
         o
     };
+    let stall = |set: fn(&mut StallOptions)| {
+        let mut o = ok;
+        set(&mut o.stall);
+        o
+    };
     for (options, field) in [
         (Options { dt_s: -1.0, ..ok }, OptionField::Dt),
         (Options { dt_s: 1e-20, ..ok }, OptionField::Dt),
@@ -560,6 +628,11 @@ fn the_executor_refuses_options_outside_their_ranges() {
         (zeno(|z| z.spread = f64::INFINITY), OptionField::ZenoSpread),
         (zeno(|z| z.max_period = 0), OptionField::ZenoMaxPeriod),
         (zeno(|z| z.max_period = 65), OptionField::ZenoMaxPeriod),
+        (stall(|s| s.window_s = 0.0), OptionField::StallWindow),
+        (stall(|s| s.window_s = f64::NAN), OptionField::StallWindow),
+        (stall(|s| s.switches = 1), OptionField::StallSwitches),
+        (stall(|s| s.tol = -1e-6), OptionField::StallTol),
+        (stall(|s| s.tol = f64::INFINITY), OptionField::StallTol),
     ] {
         match Executor::new(&model, &code, &NoPlant, (), options) {
             Err(e) => {

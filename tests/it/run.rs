@@ -105,11 +105,15 @@ impl Observer<PlantState> for Watch {
 }
 
 fn run(name: &str) -> (Watch, hexa::exec::Summary) {
+    run_with(name, Options::default())
+}
+
+fn run_with(name: &str, base: Options) -> (Watch, hexa::exec::Summary) {
     let config = config(name);
     let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
     let mut watch = Watch::new(model, s.robot.reference_offset);
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options(base).unwrap();
     let (_, summary) = run_scenario(model, &code, s, options, &mut watch).unwrap();
     (watch, summary)
 }
@@ -123,6 +127,7 @@ fn assert_arrived(name: &str, w: &Watch, s: &hexa::exec::Summary, sequence: &[&s
     );
     assert_eq!(w.sequence, sequence, "{name}");
     assert!(!w.chattering, "{name}");
+    assert!(s.stall.is_none(), "{name}: {:?}", s.stall);
     // Stance feet never slip: a foot in contact keeps its touch-down point (global frame).
     assert!(
         w.max_slip_m < 1e-9,
@@ -202,6 +207,25 @@ fn deadlock_and_maze_reach_their_goals() {
             "arrived",
         ],
     );
+}
+
+#[test]
+fn navigation_raises_no_stall_on_the_scenarios_even_with_a_short_window() {
+    // The robot moves at every step until it arrives: two switches within 1 s with nothing
+    // moving (to 10⁻⁶) is already too much for it.
+    let mut options = Options::default();
+    options.stall.switches = 2;
+    options.stall.window_s = 1.0;
+    for name in ["sim1", "sim2", "deadlock", "maze"] {
+        let (w, s) = run_with(name, options);
+        assert!(matches!(s.end, End::AtRest(_)), "{name}: {:?}", s.end);
+        assert!(
+            s.stall.is_none(),
+            "{name}: {:?} after {:?}",
+            s.stall,
+            w.sequence
+        );
+    }
 }
 
 fn hexa(args: &[&str]) -> std::process::Output {
