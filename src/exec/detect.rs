@@ -388,9 +388,12 @@ impl Zeno {
 }
 
 /// The stall rule (a livelock): at least `switches` switches over at least `window_s` seconds
-/// while no variable and no input (the robot's position is one) moves by more than `tol`
-/// relative to its value at the window's start (absolute for values below 1 in magnitude).
-/// Values are compared at every step end and switch, so a periodic motion is progress.
+/// while no variable and not the plant's position ([`super::Plant::position`], the robot's
+/// reference point) moves by more than `tol` relative to its value at the window's start
+/// (absolute for values below 1 in magnitude). A plant without a position has its real and
+/// vector inputs watched instead. Values are compared at every step end and switch, so a
+/// periodic motion is progress; sensor readings that flip between two points are not watched
+/// where the plant has a position.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StallOptions {
     pub window_s: f64,
@@ -399,7 +402,6 @@ pub struct StallOptions {
     pub action: DetectorAction,
 }
 
-/// The fewest switches that can make a stall.
 pub const MIN_STALL_SWITCHES: u32 = 2;
 
 impl Default for StallOptions {
@@ -434,7 +436,7 @@ impl StallFinding {
             .map(|b| format!("`{}`", model.behaviours[b.index()].name))
             .collect();
         format!(
-            "stall: {} switches between {} from t = {:.6} s to t = {:.6} s while no variable or input moved, on {}",
+            "stall: {} switches between {} from t = {:.6} s to t = {:.6} s while nothing moved, on {}",
             self.switches,
             names.join(" and "),
             self.from_t_s,
@@ -446,10 +448,14 @@ impl StallFinding {
 
 pub(super) struct Stall {
     options: StallOptions,
-    /// The frame slots watched: every variable's and input's.
+    /// The frame slots watched: every variable's, and every real and vector input's when the
+    /// plant has no position.
     slots: Vec<usize>,
-    /// Their values at the window's start (`None`: none taken yet).
+    /// Whether the plant's position is watched (after the slots).
+    position: bool,
+    /// The values at the window's start.
     anchor: Vec<f64>,
+    /// When the window started (`None`: not yet).
     anchor_t: Option<f64>,
     switches: u32,
     involved: Involved,
@@ -457,25 +463,31 @@ pub(super) struct Stall {
 }
 
 impl Stall {
-    pub fn new(options: StallOptions, model: &Model, layout: &crate::ir::Layout) -> Stall {
-        let width = |ty| {
-            if ty == crate::syntax::ast::Type::Vec2 {
-                2
-            } else {
-                1
-            }
-        };
+    /// `position`: whether the plant gives one.
+    pub fn new(
+        options: StallOptions,
+        model: &Model,
+        layout: &crate::ir::Layout,
+        position: bool,
+    ) -> Stall {
+        use crate::syntax::ast::Type;
+        let width = |ty| if ty == Type::Vec2 { 2 } else { 1 };
         let mut slots = Vec::new();
-        for (x, s) in model.inputs.iter().zip(&layout.input) {
-            slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
-        }
         for (x, s) in model.vars.iter().zip(&layout.var) {
             slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
         }
+        if !position {
+            for (x, s) in model.inputs.iter().zip(&layout.input) {
+                if x.ty != Type::Bool {
+                    slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
+                }
+            }
+        }
         Stall {
             options,
-            anchor: vec![0.0; slots.len()],
+            anchor: vec![0.0; slots.len() + if position { 2 } else { 0 }],
             slots,
+            position,
             anchor_t: None,
             switches: 0,
             involved: Involved::for_model(model),
@@ -483,21 +495,26 @@ impl Stall {
         }
     }
 
-    /// Compares the watched values in `frame` at `t_s` with the window's start; a move starts
-    /// a new window there.
-    pub fn watch(&mut self, t_s: f64, frame: &[f64]) {
+    /// Compares the watched values in `frame` (and the plant's `position`) at `t_s` with the
+    /// window's start; a move starts a new window there.
+    pub fn watch(&mut self, t_s: f64, frame: &[f64], position: Option<[f64; 2]>) {
         let tol = self.options.tol;
+        let pos = position.filter(|_| self.position).unwrap_or([0.0; 2]);
+        let n = self.slots.len();
+        let value = |k: usize| {
+            if k < n {
+                frame[self.slots[k]]
+            } else {
+                pos[k - n]
+            }
+        };
         // NaN is no standing still.
         let still = |x: f64, a: f64| (x - a).abs() <= tol * a.abs().max(1.0);
         let moved = self.anchor_t.is_none()
-            || self
-                .slots
-                .iter()
-                .zip(&self.anchor)
-                .any(|(s, a)| !still(frame[*s], *a));
+            || (0..self.anchor.len()).any(|k| !still(value(k), self.anchor[k]));
         if moved {
-            for (s, a) in self.slots.iter().zip(&mut self.anchor) {
-                *a = frame[*s];
+            for k in 0..self.anchor.len() {
+                self.anchor[k] = value(k);
             }
             self.anchor_t = Some(t_s);
             self.switches = 0;
@@ -506,11 +523,16 @@ impl Stall {
     }
 
     /// A switch, with the frame after it.
-    pub fn observe(&mut self, tr: &Transition, frame: &[f64]) -> Option<StallFinding> {
+    pub fn observe(
+        &mut self,
+        tr: &Transition,
+        frame: &[f64],
+        position: Option<[f64; 2]>,
+    ) -> Option<StallFinding> {
         if self.reported {
             return None;
         }
-        self.watch(tr.t_s, frame);
+        self.watch(tr.t_s, frame, position);
         self.switches += 1;
         self.involved.add(tr);
         let from = self.anchor_t?;

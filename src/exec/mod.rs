@@ -692,7 +692,12 @@ impl<'m, P: Plant> Executor<'m, P> {
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
-            stall: Stall::new(options.stall, model, &code.layout),
+            stall: Stall::new(
+                options.stall,
+                model,
+                &code.layout,
+                plant.position(&plant_state).is_some(),
+            ),
             sampled: false,
             summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
@@ -851,7 +856,8 @@ impl<'m, P: Plant> Executor<'m, P> {
                 DetectorAction::Warn => self.sampled = true,
             }
         }
-        if let Some(f) = self.stall.observe(&tr, &self.frame) {
+        let position = self.plant.position(&self.plant_state);
+        if let Some(f) = self.stall.observe(&tr, &self.frame, position) {
             self.summary.stall = Some(f.clone());
             obs.event(&Event::Stall(f.clone()));
             // Slow switching: a warning needs no bound on the work.
@@ -1078,7 +1084,8 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     fn record(&mut self, obs: &mut impl Observer<P::State>) {
         self.check_ranges(obs);
-        self.stall.watch(self.t, &self.frame);
+        let position = self.plant.position(&self.plant_state);
+        self.stall.watch(self.t, &self.frame, position);
         obs.record(&Record::new(
             (self.t, self.dwell),
             self.behaviour,

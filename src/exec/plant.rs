@@ -33,6 +33,11 @@ pub trait Plant {
         dt_s: f64,
         outputs: &Outputs<'_>,
     ) -> Result<Self::State, PlantError>;
+    /// Where the plant is at `state`, m: what must move for a run to make progress (the stall
+    /// detector). `None`, the default: the detector watches the real and vector inputs instead.
+    fn position(&self, _state: &Self::State) -> Option<[f64; 2]> {
+        None
+    }
 }
 
 /// The environment of a closed automaton: no ports. An automaton that reads a port stops at

@@ -118,6 +118,11 @@ impl Plant for RobotPlant {
         })
     }
 
+    /// The reference point X̃: a robot that makes progress moves it.
+    fn position(&self, state: &PlantState) -> Option<[f64; 2]> {
+        Some(self.reference_global(state))
+    }
+
     /// `robot.reference_velocity` (zero when the automaton sends none) through Eq. 27 and the
     /// gait's bounds to the hexapod's stepper.
     fn advance(

@@ -497,3 +497,71 @@ fn a_start_state_that_does_not_fit_the_automaton_is_refused_and_a_nan_in_it_fail
     let msg = e.message(&model);
     assert!(msg.contains("`h`") && msg.contains("h = NaN"), "{msg}");
 }
+
+/// A robot stuck in a corner: its position never moves, while the nearest obstacle point it
+/// senses flips between two walls every 0.5 s. `position`: whether it tells the executor where
+/// it is (`Plant::position`).
+struct Corner {
+    position: bool,
+}
+
+impl Plant for Corner {
+    /// The time, s.
+    type State = f64;
+    fn sense(&self, t: &mut f64, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        let wall = if (*t / 0.5).floor() as i64 % 2 == 0 {
+            [1.0, 0.0]
+        } else {
+            [-1.0, 0.0]
+        };
+        inputs.fill(|port| match port {
+            Port::SensorObstacle => Some(Value::Vec2(wall)),
+            _ => None,
+        })
+    }
+    fn advance(&self, t: &f64, dt_s: f64, _: &Outputs<'_>) -> Result<f64, PlantError> {
+        Ok(t + dt_s)
+    }
+    fn position(&self, _: &f64) -> Option<[f64; 2]> {
+        self.position.then_some([2.0, 3.0])
+    }
+}
+
+#[test]
+fn a_robot_that_switches_in_a_corner_without_moving_is_a_stall() {
+    let model = model_of(
+        "automaton corner
+         input obstacle: vec2 from sensor.obstacle
+         behaviour avoid { }
+         behaviour follow { }
+         initial avoid
+         avoid -> follow when dot(obstacle, [1, 0]) > 0
+         follow -> avoid when dot(obstacle, [1, 0]) < 0",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        until_s: 30.0,
+        ..Options::default()
+    };
+    let run = |position| {
+        Executor::new(&model, &code, &Corner { position }, 0.0, options)
+            .expect("start")
+            .run(&mut hexa::exec::Discard)
+    };
+    // The position stands still: 10 switches over 10 s (the defaults) make a stall, whatever
+    // the sensor reads.
+    let s = run(true);
+    match &s.end {
+        End::Stall(f) => {
+            assert_eq!(f.from_t_s, 0.0, "{f:?}");
+            assert!(f.to_t_s >= 10.0 && f.to_t_s < 10.5 + 1e-9, "{f:?}");
+            assert!(f.switches >= 10, "{f:?}");
+            assert_eq!(f.behaviours.len(), 2, "{f:?}");
+        }
+        other => panic!("expected a stall, got {other:?}"),
+    }
+    // Without a position the sensed point is watched, and it moves: no stall.
+    let s = run(false);
+    assert_eq!(s.end, End::TimeLimit);
+    assert!(s.stall.is_none(), "{:?}", s.stall);
+}
