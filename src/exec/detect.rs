@@ -57,6 +57,15 @@ fn edge_list(model: &Model, edges: &[EdgeId]) -> String {
         .join(", ")
 }
 
+/// The behaviours as `` `a` and `b` ``.
+fn behaviour_list(model: &Model, behaviours: &[BehaviourId]) -> String {
+    behaviours
+        .iter()
+        .map(|b| format!("`{}`", model.behaviours[b.index()].name))
+        .collect::<Vec<_>>()
+        .join(" and ")
+}
+
 /// What a detector does when it fires.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DetectorAction {
@@ -103,18 +112,9 @@ pub struct ChatterFinding {
 
 impl ChatterFinding {
     pub fn describe(&self, model: &Model) -> String {
-        let names: Vec<&str> = self
-            .behaviours
-            .iter()
-            .map(|b| model.behaviours[b.index()].name.as_str())
-            .collect();
         format!(
             "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(" and "),
+            behaviour_list(model, &self.behaviours),
             self.count,
             self.first_t_s,
             self.rate_per_s,
@@ -430,15 +430,10 @@ pub struct StallFinding {
 
 impl StallFinding {
     pub fn describe(&self, model: &Model) -> String {
-        let names: Vec<String> = self
-            .behaviours
-            .iter()
-            .map(|b| format!("`{}`", model.behaviours[b.index()].name))
-            .collect();
         format!(
             "stall: {} switches between {} from t = {:.6} s to t = {:.6} s while nothing moved, on {}",
             self.switches,
-            names.join(" and "),
+            behaviour_list(model, &self.behaviours),
             self.from_t_s,
             self.to_t_s,
             edge_list(model, &self.edges)
