@@ -121,13 +121,15 @@ pub struct BandStep {
     pub band: f64,
 }
 
-/// `zeno`: the accumulation point estimated from the run's switching intervals.
+/// `zeno`: the accumulation point estimated from the durations of the run's rounds of the cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Accumulation {
     /// The estimated accumulation time, s.
     pub t_s: f64,
-    /// Each interval between switches over the one before.
+    /// Each round of the cycle's duration over the one before.
     pub ratio: f64,
+    /// Switches per round (1: each interval between switches over the one before).
+    pub period: u32,
 }
 
 /// The executor's run from a witness.
@@ -166,6 +168,8 @@ pub enum RunEnd {
     AtRest,
     Zeno,
     Chattering,
+    /// The stall detector stopped it.
+    Stall,
     /// The observer asked the run to stop.
     Interrupted,
     /// An error of the executor, by its code.
@@ -174,13 +178,14 @@ pub enum RunEnd {
 
 impl RunEnd {
     /// The stable string of `--format json`: `time-limit`, `at-rest`, `zeno`, `chattering`,
-    /// `interrupted`, or the error's code.
+    /// `stall`, `interrupted`, or the error's code.
     pub fn as_str(self) -> &'static str {
         match self {
             RunEnd::TimeLimit => "time-limit",
             RunEnd::AtRest => "at-rest",
             RunEnd::Zeno => "zeno",
             RunEnd::Chattering => "chattering",
+            RunEnd::Stall => "stall",
             RunEnd::Interrupted => "interrupted",
             RunEnd::Error(c) => c.as_str(),
         }
@@ -192,6 +197,7 @@ impl RunEnd {
             RunEnd::AtRest => "the automaton at rest".into(),
             RunEnd::Zeno => "the Zeno detector".into(),
             RunEnd::Chattering => "the chattering detector".into(),
+            RunEnd::Stall => "the stall detector".into(),
             RunEnd::Interrupted => "an interruption".into(),
             RunEnd::Error(c) => format!("the error `{c}`"),
         }

@@ -1,7 +1,9 @@
 //! The run-time detectors: chattering (many switches in a row, each soon after the last, among
-//! the same few behaviours) and Zeno (switching intervals that shrink geometrically).
+//! the same few behaviours), Zeno (the rounds of a cycle of switches shrink geometrically) and
+//! stall (switching goes on while nothing moves: a livelock).
 //!
-//! Both look only at the stream of transitions, so they cost nothing between events.
+//! Chattering and Zeno look only at the stream of transitions, so they cost nothing between
+//! events; the stall detector also compares the variables and inputs at every step end.
 
 use super::Transition;
 use crate::sema::model::{BehaviourId, EdgeId, Model};
@@ -55,6 +57,15 @@ fn edge_list(model: &Model, edges: &[EdgeId]) -> String {
         .join(", ")
 }
 
+/// The behaviours as `` `a` and `b` ``.
+fn behaviour_list(model: &Model, behaviours: &[BehaviourId]) -> String {
+    behaviours
+        .iter()
+        .map(|b| format!("`{}`", model.behaviours[b.index()].name))
+        .collect::<Vec<_>>()
+        .join(" and ")
+}
+
 /// What a detector does when it fires.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DetectorAction {
@@ -101,18 +112,9 @@ pub struct ChatterFinding {
 
 impl ChatterFinding {
     pub fn describe(&self, model: &Model) -> String {
-        let names: Vec<&str> = self
-            .behaviours
-            .iter()
-            .map(|b| model.behaviours[b.index()].name.as_str())
-            .collect();
         format!(
             "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(" and "),
+            behaviour_list(model, &self.behaviours),
             self.count,
             self.first_t_s,
             self.rate_per_s,
@@ -186,22 +188,36 @@ impl Chatter {
     }
 }
 
-/// The Zeno rule: `ratios` successive interval ratios Δᵢ/Δᵢ₋₁, all below `max_ratio` and within
-/// `spread` of each other: the intervals shrink geometrically, and their sum converges.
+/// The Zeno rule, over rounds of a cycle: the last switches repeat one cycle of `period` edges
+/// (any `period` from 1 to `max_period`), and `ratios` successive ratios Rⱼ/Rⱼ₋₁ of the
+/// durations of its rounds are all below `max_ratio` and within `spread` of each other: the
+/// rounds shrink geometrically, and their sum converges. Within a round the intervals between
+/// switches may shrink by different factors (a bouncing ball that squashes, two tanks with
+/// unequal rates); a round of one switch is the consecutive-interval rule.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ZenoOptions {
     pub ratios: usize,
     pub max_ratio: f64,
     pub spread: f64,
+    /// The longest cycle looked for, in switches per round.
+    pub max_period: usize,
     pub action: DetectorAction,
 }
 
+/// The most ratios of rounds, and the longest cycle, the Zeno detector may look at (it keeps
+/// `(ratios + 1)·max_period + 1` switches).
+pub const MAX_ZENO_RATIOS: usize = 1000;
+pub const MAX_ZENO_PERIOD: usize = 64;
+
 impl Default for ZenoOptions {
+    /// 8 ratios below 0.95 within 0.02 of each other, cycles of up to 6 switches (the checker's
+    /// longest cycle, `analysis::zeno::MAX_LEN`).
     fn default() -> Self {
         ZenoOptions {
             ratios: 8,
             max_ratio: 0.95,
             spread: 0.02,
+            max_period: 6,
             action: DetectorAction::Stop,
         }
     }
@@ -211,10 +227,14 @@ impl Default for ZenoOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZenoFinding {
     pub behaviours: Vec<BehaviourId>,
+    /// The edges of the cycle, each once, in the order of a round from the one of least id.
     pub edges: Vec<EdgeId>,
-    /// The estimated accumulation time, s: t_last + Δ_last·r/(1 − r).
+    /// Switches per round of the cycle.
+    pub period: u32,
+    /// The estimated accumulation time, s: t_last + R_last·r/(1 − r) for the last round's
+    /// duration R_last.
     pub accumulation_t_s: f64,
-    /// The mean ratio of successive intervals.
+    /// The mean ratio of successive rounds' durations.
     pub ratio: f64,
     pub events: u32,
     /// The last event time, s.
@@ -223,19 +243,37 @@ pub struct ZenoFinding {
 
 impl ZenoFinding {
     pub fn describe(&self, model: &Model) -> String {
+        let r = format!("{:.4}", self.ratio);
+        let what = if self.period == 1 {
+            format!("switching intervals shrink by a factor {r} per switch")
+        } else {
+            let n = self.period;
+            format!("rounds of {n} switches shrink by a factor {r} per round")
+        };
         format!(
-            "zeno: switching intervals shrink by a factor {:.4} per switch on {}; the switching times accumulate at t ≈ {:.6} s",
-            self.ratio,
+            "zeno: {what} on {}; the switching times accumulate at t ≈ {:.6} s",
             edge_list(model, &self.edges),
             self.accumulation_t_s
         )
     }
 }
 
+/// One switch as the Zeno detector keeps it.
+#[derive(Debug, Clone, Copy)]
+struct Switch {
+    t_s: f64,
+    edge: EdgeId,
+    from: BehaviourId,
+    to: BehaviourId,
+}
+
 pub(super) struct Zeno {
     options: ZenoOptions,
-    last_t: Option<f64>,
-    last_dt: Option<f64>,
+    /// The last switches, a ring of `(ratios + 1)·max_period + 1`; `next` is where the next goes.
+    ring: Vec<Switch>,
+    keep: usize,
+    next: usize,
+    /// The ratios of the cycle being tried (room for `ratios`).
     ratios: Vec<f64>,
     involved: Involved,
     events: u32,
@@ -244,15 +282,23 @@ pub(super) struct Zeno {
 
 impl Zeno {
     pub fn new(options: ZenoOptions, model: &Model) -> Zeno {
+        let keep = (options.ratios + 1) * options.max_period + 1;
         Zeno {
             options,
-            last_t: None,
-            last_dt: None,
-            ratios: Vec::with_capacity(options.ratios + 1),
+            ring: Vec::with_capacity(keep),
+            keep,
+            next: 0,
+            ratios: Vec::with_capacity(options.ratios),
             involved: Involved::for_model(model),
             events: 0,
             reported: false,
         }
+    }
+
+    /// The switch `j` switches ago (0: the last); `j` below the number kept.
+    fn back(&self, j: usize) -> &Switch {
+        let n = self.ring.len();
+        &self.ring[(self.next + n - 1 - j) % n]
     }
 
     pub fn observe(&mut self, tr: &Transition) -> Option<ZenoFinding> {
@@ -260,45 +306,241 @@ impl Zeno {
             return None;
         }
         self.events += 1;
-        let last_t = self.last_t.replace(tr.t_s)?;
-        let d = tr.t_s - last_t;
-        if d <= 0.0 {
-            // Jumps at one instant are the instantaneous-cycle rule's business.
+        let sw = Switch {
+            t_s: tr.t_s,
+            edge: tr.edge,
+            from: tr.from,
+            to: tr.to,
+        };
+        if self.ring.len() < self.keep {
+            self.ring.push(sw);
+        } else {
+            self.ring[self.next] = sw;
+        }
+        self.next = (self.next + 1) % self.keep;
+        // The shortest cycle that repeats and whose rounds shrink geometrically.
+        (1..=self.options.max_period).find_map(|period| self.try_period(period))
+    }
+
+    /// The finding if the last rounds of `period` switches repeat one cycle and shrink
+    /// geometrically. Round q (0: the last) ends `q·period` switches ago.
+    fn try_period(&mut self, period: usize) -> Option<ZenoFinding> {
+        let rounds = self.options.ratios + 1;
+        if self.ring.len() < rounds * period + 1 {
             return None;
         }
-        if let Some(prev) = self.last_dt.replace(d) {
-            let r = d / prev;
-            if r < self.options.max_ratio {
-                self.ratios.push(r);
-                self.involved.add(tr);
-                if self.ratios.len() > self.options.ratios {
-                    self.ratios.remove(0);
+        // Every round fires the same edges (the first round's start included).
+        if !(0..=(rounds - 1) * period).all(|j| self.back(j).edge == self.back(j + period).edge) {
+            return None;
+        }
+        self.ratios.clear();
+        let duration = |z: &Zeno, q: usize| z.back(q * period).t_s - z.back((q + 1) * period).t_s;
+        let last = duration(self, 0);
+        let mut later = last;
+        for q in 1..rounds {
+            let d = duration(self, q);
+            // A round at one instant is the instantaneous-cycle rule's business.
+            if !(later > 0.0 && d > 0.0) {
+                return None;
+            }
+            let r = later / d;
+            if r >= self.options.max_ratio {
+                return None;
+            }
+            self.ratios.push(r);
+            later = d;
+        }
+        let lo = self.ratios.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = self
+            .ratios
+            .iter()
+            .cloned()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if hi - lo > self.options.spread {
+            return None;
+        }
+        let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
+        // The last round's switches in order, from the edge of least id.
+        let first = (0..period).min_by_key(|&j| self.back(j).edge).unwrap_or(0);
+        self.involved.clear();
+        for i in 0..period {
+            let s = *self.back((first + period - i) % period);
+            self.involved.add(&Transition {
+                t_s: s.t_s,
+                edge: s.edge,
+                from: s.from,
+                to: s.to,
+            });
+        }
+        self.reported = true;
+        let (behaviours, edges) = self.involved.finding();
+        let t = self.back(0).t_s;
+        Some(ZenoFinding {
+            behaviours,
+            edges,
+            period: period as u32,
+            accumulation_t_s: t + last * r / (1.0 - r),
+            ratio: r,
+            events: self.events,
+            last_t_s: t,
+        })
+    }
+}
+
+/// The stall rule (a livelock): at least `switches` switches over at least `window_s` seconds
+/// while no variable and not the plant's position ([`super::Plant::position`], the robot's
+/// reference point) moves by more than `tol` relative to its value at the window's start
+/// (absolute for values below 1 in magnitude). A plant without a position has its real and
+/// vector inputs watched instead. Values are compared at every step end and switch, so a
+/// periodic motion is progress; sensor readings that flip between two points are not watched
+/// where the plant has a position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StallOptions {
+    pub window_s: f64,
+    pub switches: u32,
+    pub tol: f64,
+    pub action: DetectorAction,
+}
+
+pub const MIN_STALL_SWITCHES: u32 = 2;
+
+impl Default for StallOptions {
+    /// 10 switches over 10 s with every value still to 10⁻⁶ (six digits).
+    fn default() -> Self {
+        StallOptions {
+            window_s: 10.0,
+            switches: 10,
+            tol: 1e-6,
+            action: DetectorAction::Stop,
+        }
+    }
+}
+
+/// Switching that goes on while nothing moves.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StallFinding {
+    pub behaviours: Vec<BehaviourId>,
+    pub edges: Vec<EdgeId>,
+    /// Since when nothing moved, s.
+    pub from_t_s: f64,
+    /// The switch that made the stall, s.
+    pub to_t_s: f64,
+    pub switches: u32,
+}
+
+impl StallFinding {
+    pub fn describe(&self, model: &Model) -> String {
+        format!(
+            "stall: {} switches between {} from t = {:.6} s to t = {:.6} s while nothing moved, on {}",
+            self.switches,
+            behaviour_list(model, &self.behaviours),
+            self.from_t_s,
+            self.to_t_s,
+            edge_list(model, &self.edges)
+        )
+    }
+}
+
+pub(super) struct Stall {
+    options: StallOptions,
+    /// The frame slots watched: every variable's, and every real and vector input's when the
+    /// plant has no position.
+    slots: Vec<usize>,
+    /// Whether the plant's position is watched (after the slots).
+    position: bool,
+    /// The values at the window's start.
+    anchor: Vec<f64>,
+    /// When the window started (`None`: not yet).
+    anchor_t: Option<f64>,
+    switches: u32,
+    involved: Involved,
+    reported: bool,
+}
+
+impl Stall {
+    /// `position`: whether the plant gives one.
+    pub fn new(
+        options: StallOptions,
+        model: &Model,
+        layout: &crate::ir::Layout,
+        position: bool,
+    ) -> Stall {
+        use crate::syntax::ast::Type;
+        let width = |ty| if ty == Type::Vec2 { 2 } else { 1 };
+        let mut slots = Vec::new();
+        for (x, s) in model.vars.iter().zip(&layout.var) {
+            slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
+        }
+        if !position {
+            for (x, s) in model.inputs.iter().zip(&layout.input) {
+                if x.ty != Type::Bool {
+                    slots.extend((0..width(x.ty)).map(|k| *s as usize + k));
                 }
-            } else {
-                self.ratios.clear();
-                self.involved.clear();
             }
         }
-        if self.ratios.len() >= self.options.ratios {
-            let lo = self.ratios.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = self
-                .ratios
-                .iter()
-                .cloned()
-                .fold(f64::NEG_INFINITY, f64::max);
-            if hi - lo <= self.options.spread {
-                let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
-                self.reported = true;
-                let (behaviours, edges) = self.involved.finding();
-                return Some(ZenoFinding {
-                    behaviours,
-                    edges,
-                    accumulation_t_s: tr.t_s + d * r / (1.0 - r),
-                    ratio: r,
-                    events: self.events,
-                    last_t_s: tr.t_s,
-                });
+        Stall {
+            options,
+            anchor: vec![0.0; slots.len() + if position { 2 } else { 0 }],
+            slots,
+            position,
+            anchor_t: None,
+            switches: 0,
+            involved: Involved::for_model(model),
+            reported: false,
+        }
+    }
+
+    /// Compares the watched values in `frame` (and the plant's `position`) at `t_s` with the
+    /// window's start; a move starts a new window there.
+    pub fn watch(&mut self, t_s: f64, frame: &[f64], position: Option<[f64; 2]>) {
+        let tol = self.options.tol;
+        let pos = position.filter(|_| self.position).unwrap_or([0.0; 2]);
+        let n = self.slots.len();
+        let value = |k: usize| {
+            if k < n {
+                frame[self.slots[k]]
+            } else {
+                pos[k - n]
             }
+        };
+        // NaN is no standing still.
+        let still = |x: f64, a: f64| (x - a).abs() <= tol * a.abs().max(1.0);
+        let moved = self.anchor_t.is_none()
+            || (0..self.anchor.len()).any(|k| !still(value(k), self.anchor[k]));
+        if moved {
+            for k in 0..self.anchor.len() {
+                self.anchor[k] = value(k);
+            }
+            self.anchor_t = Some(t_s);
+            self.switches = 0;
+            self.involved.clear();
+        }
+    }
+
+    /// A switch, with the frame after it.
+    pub fn observe(
+        &mut self,
+        tr: &Transition,
+        frame: &[f64],
+        position: Option<[f64; 2]>,
+    ) -> Option<StallFinding> {
+        if self.reported {
+            return None;
+        }
+        self.watch(tr.t_s, frame, position);
+        self.switches += 1;
+        self.involved.add(tr);
+        let from = self.anchor_t?;
+        if self.switches >= self.options.switches && tr.t_s - from >= self.options.window_s {
+            self.reported = true;
+            let (behaviours, edges) = self.involved.finding();
+            return Some(StallFinding {
+                behaviours,
+                edges,
+                from_t_s: from,
+                to_t_s: tr.t_s,
+                switches: self.switches,
+            });
         }
         None
     }
