@@ -810,6 +810,14 @@ impl Scenario {
         })
     }
 
+    /// How many obstacle points the scenario expands to (`obstacle_points().len()`, without
+    /// building them); at most `MAX_OBSTACLE_POINTS` for a scenario `from_toml` accepted.
+    pub fn point_count(&self) -> usize {
+        self.walls.iter().fold(self.obstacles_global.len(), |n, w| {
+            n.saturating_add(w.point_count())
+        })
+    }
+
     /// All obstacle points, global frame, m: the point obstacles, then each wall's points.
     pub fn obstacle_points(&self) -> Vec<[f64; 2]> {
         let mut points = self.obstacles_global.clone();

@@ -156,6 +156,17 @@ fn every_key_is_read_and_round_trips() {
 }
 
 #[test]
+fn point_count_counts_the_points_without_building_them() {
+    for src in [SIM1_TOML, SIM2, DEADLOCK, MAZE] {
+        let s = Scenario::from_toml(src).unwrap();
+        assert_eq!(s.point_count(), s.obstacle_points().len());
+    }
+    let mut s = Scenario::from_toml(MAZE).unwrap();
+    s.walls[0].spacing = 0.0;
+    assert_eq!(s.point_count(), usize::MAX);
+}
+
+#[test]
 fn example_scenarios_round_trip() {
     for src in [SIM1_TOML, SIM2, DEADLOCK, MAZE] {
         let s = Scenario::from_toml(src).unwrap();
