@@ -373,100 +373,20 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
 }
 
 mod fuzz {
-    //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
-    //! its budget, without a panic.
+    //! Random small automata from the shared grammar (`random_automaton`, also the fuzz targets'):
+    //! the analysis ends, within its budget, without a panic.
     use super::*;
+    use crate::random_automaton::{self, Kind};
     use proptest::prelude::*;
 
-    fn real_expr() -> impl Strategy<Value = String> {
-        let leaf = prop_oneof![
-            Just("x".to_string()),
-            Just("y".to_string()),
-            Just("1".to_string()),
-            Just("0.5".to_string()),
-            Just("dwell".to_string()),
-        ];
-        leaf.prop_recursive(3, 12, 2, |inner| {
-            prop_oneof![
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} + {b})")),
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} - {b})")),
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} * {b})")),
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} / {b})")),
-                inner.clone().prop_map(|a| format!("ln({a})")),
-                inner.clone().prop_map(|a| format!("sqrt({a})")),
-                inner.clone().prop_map(|a| format!("sign({a})")),
-                inner.prop_map(|a| format!("exp({a})")),
-            ]
-        })
-    }
-
-    fn guard() -> impl Strategy<Value = String> {
-        let cmp = prop_oneof![
-            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} < {b}")),
-            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} >= {b}")),
-            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} == {b} within 0.1")),
-            Just("norm(goal - p) < 0.5".to_string()),
-        ];
-        cmp.prop_recursive(2, 4, 2, |inner| {
-            prop_oneof![
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("{a} and {b}")),
-                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("{a} or {b}")),
-                inner.prop_map(|a| format!("not ({a})")),
-            ]
-        })
-    }
-
     fn automaton() -> impl Strategy<Value = String> {
-        let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..4);
-        let edge = (
-            0usize..4,
-            0usize..4,
-            guard(),
-            proptest::option::of(real_expr()),
-            proptest::bool::ANY,
-        );
         (
-            proptest::collection::vec(behaviour, 1..4),
-            proptest::collection::vec(edge, 0..6),
-            proptest::bool::ANY,
+            proptest::collection::vec(any::<u8>(), 0..600),
+            any::<bool>(),
         )
-            .prop_map(|(bs, es, ranged)| {
-                let n = bs.len();
-                let mut s = String::from("automaton fuzz\n");
-                s.push_str(
-                    "input p: vec2 from robot.reference\ninput goal: vec2 from scenario.goal\n",
-                );
-                s.push_str("output velocity: vec2 to robot.reference_velocity = [0, 0]\n");
-                let r = if ranged { " in [-3, 3]" } else { "" };
-                s.push_str(&format!("var x: real = 0{r}\nvar y: real = 1{r}\n"));
-                let vels = [
-                    "goal - p",
-                    "rotate(goal - p, 1)",
-                    "unit(goal - p)",
-                    "[x, y]",
-                ];
-                for (i, (fx, fy, inv, v)) in bs.iter().enumerate() {
-                    s.push_str(&format!(
-                        "behaviour b{i} {{ der x = {fx}\n der y = {fy}\n velocity = {}\n{} }}\n",
-                        vels[*v],
-                        if *inv { "invariant x <= 2" } else { "" }
-                    ));
-                }
-                s.push_str("initial b0\n");
-                for (a, b, g, reset, any) in es {
-                    let src = if any {
-                        "any".to_string()
-                    } else {
-                        format!("b{}", a % n)
-                    };
-                    let tgt = b % n;
-                    if any && n == 1 {
-                        continue;
-                    }
-                    let reset = reset.map_or(String::new(), |e| format!(" do x := {e}"));
-                    s.push_str(&format!("{src} -> b{tgt} when {g}{reset}\n"));
-                }
-                s
+            .prop_map(|(bytes, robot)| {
+                let kind = if robot { Kind::Robot } else { Kind::Closed };
+                random_automaton::automaton(&bytes, kind)
             })
     }
 
@@ -486,13 +406,17 @@ mod fuzz {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+        // A fixed seed: the same 24 automata every run (the fuzz target `check` explores).
+        #![proptest_config(ProptestConfig {
+            cases: 24,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(8),
+            ..ProptestConfig::default()
+        })]
         #[test]
         fn check_analysis_ends_without_panic_on_random_automata(src in automaton()) {
             let loaded = hexa::load(&src, &[]);
             if let (Some(m), false) = (&loaded.model, loaded.has_errors()) {
-                let options = Options { budget: 60, samples: 4, horizon_s: 2.0, ..Default::default() };
-                let r = analysis::analyse(m, &options);
+                let r = analysis::analyse(m, &crate::fuzz_harness::check_options());
                 for d in &r.diagnostics {
                     prop_assert!(CODES.contains(&d.code));
                 }

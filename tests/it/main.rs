@@ -2,6 +2,9 @@
 mod check;
 mod exec;
 mod front;
+mod fuzz_harness;
+mod fuzz_regressions;
+mod random_automaton;
 mod robot;
 mod run;
 mod world;

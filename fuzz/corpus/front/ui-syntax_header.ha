@@ -1,0 +1,2 @@
+// syntax: a file must begin with `automaton NAME`.
+param x = 1

@@ -1,0 +1,53 @@
+// The paper's navigation automaton (its Fig. 10), Table 2, simulation I.
+automaton navigation
+
+param v0     = 0.05     // critical velocity, m/s
+param zeta   = 10000
+param c      = 0.5
+param eps    = 10
+param lambda = 1
+param d_o    = 0.2      // safety distance, m
+param delta  = 0.01     // fat-guard half width, m
+param arrive = 0.01     // stop radius, m
+
+require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
+
+input p:        vec2 from robot.reference
+input goal:     vec2 from scenario.goal
+input obstacle: vec2 from sensor.obstacle
+input sensed:   bool from sensor.detected
+
+output velocity: vec2 to robot.reference_velocity
+
+let e_ga = goal - p
+let e_oa = obstacle - p
+let u_ga = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
+let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
+let u_cw  = lambda * rotate(u_oa, -pi / 2)
+let u_ccw = lambda * rotate(u_oa,  pi / 2)
+
+guard at_goal     = norm(e_ga) < arrive
+guard on_boundary = sensed and norm(e_oa) == d_o within delta
+guard too_close   = sensed and norm(e_oa) < d_o - delta
+guard blocked     = dot(u_oa, u_ga) <= 0
+guard progress    = norm(e_ga) < entry(norm(e_ga))
+guard clear_shot  = dot(u_oa, u_ga) > 0
+
+behaviour goal_attraction { velocity = u_ga }
+behaviour avoid_obstacle  { velocity = u_oa }
+behaviour follow_cw       { velocity = u_cw }
+behaviour follow_ccw      { velocity = u_ccw }
+behaviour arrived         { velocity = [0, 0] }
+
+initial goal_attraction
+
+any             -> arrived         when at_goal
+goal_attraction -> follow_cw       when on_boundary and blocked and dot(u_cw, u_ga) > 0
+goal_attraction -> follow_ccw      when on_boundary and blocked and dot(u_ccw, u_ga) >= 0
+goal_attraction -> avoid_obstacle  when too_close
+avoid_obstacle  -> follow_cw       when on_boundary and dot(u_cw, u_ga) > 0
+avoid_obstacle  -> follow_ccw      when on_boundary
+follow_cw       -> goal_attraction when progress and clear_shot
+follow_ccw      -> goal_attraction when progress and clear_shot
+follow_cw       -> avoid_obstacle  when too_close
+follow_ccw      -> avoid_obstacle  when too_close
