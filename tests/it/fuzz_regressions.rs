@@ -5,36 +5,28 @@
 
 use crate::fuzz_harness;
 
-/// Replays every file of the seed corpus `fuzz/corpus/TARGET/` through `target`.
-fn replay_corpus(name: &str, target: fn(&[u8])) {
-    let dir = format!("fuzz/corpus/{name}");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{dir}: {e}")) {
-        let path = e.unwrap().path();
-        target(&std::fs::read(&path).unwrap());
-        n += 1;
+/// What a fuzz target does with one input.
+type Target = fn(&[u8]);
+
+/// The targets by name, as `fuzz/run.sh` and `fuzz/corpus/` name them.
+const TARGETS: [(&str, Target); 4] = [
+    ("front", fuzz_harness::front),
+    ("check", fuzz_harness::check),
+    ("run", fuzz_harness::run),
+    ("scenario", fuzz_harness::scenario),
+];
+
+#[test]
+fn fuzz_seed_corpora_replay() {
+    for (name, target) in TARGETS {
+        let dir = format!("fuzz/corpus/{name}");
+        let mut n = 0;
+        for e in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{dir}: {e}")) {
+            target(&std::fs::read(e.unwrap().path()).unwrap());
+            n += 1;
+        }
+        assert!(n > 0, "{dir} is empty");
     }
-    assert!(n > 0, "{dir} is empty");
-}
-
-#[test]
-fn fuzz_seed_corpus_front_replays() {
-    replay_corpus("front", fuzz_harness::front);
-}
-
-#[test]
-fn fuzz_seed_corpus_check_replays() {
-    replay_corpus("check", fuzz_harness::check);
-}
-
-#[test]
-fn fuzz_seed_corpus_run_replays() {
-    replay_corpus("run", fuzz_harness::run);
-}
-
-#[test]
-fn fuzz_seed_corpus_scenario_replays() {
-    replay_corpus("scenario", fuzz_harness::scenario);
 }
 
 #[test]
@@ -48,12 +40,16 @@ fn fuzz_inputs_that_are_not_utf8_are_read_as_text() {
 
 // ---- crashes ------------------------------------------------------------------------------------
 
-/// `check`: the interval cosine of a thin interval around 10²⁰ loops forever, as the sine does
-/// (issue 8 "Hangs"): `k += 1.0` does not move `k` past 2⁵³ (src/analysis/interval.rs, `periodic`).
+/// `check`: the interval sine and cosine of a thin interval around 10²⁰ loop forever (issue 8
+/// "Hangs"): `k += 1.0` does not move `k` past 2⁵³ (`Interval::periodic` in
+/// src/analysis/interval.rs), reached through `cos` and through `rotate` (its sine).
 #[test]
-#[ignore = "fuzz crash: hang in interval cos of a huge thin interval, owned by the checker (src/analysis)"]
-fn fuzz_check_cos_of_a_huge_thin_interval_ends() {
+#[ignore = "fuzz crash: hang in interval sin/cos of a huge thin interval, owned by the checker (src/analysis)"]
+fn fuzz_check_trigonometry_of_a_huge_thin_interval_ends() {
     fuzz_harness::check(
         b"automaton a\nvar x: real = 0\nbehaviour b { der x = cos(max(x, 1e20)) }\ninitial b\n",
+    );
+    fuzz_harness::check(
+        b"automaton a\nvar x: real = 0\nbehaviour b { der x = angle(rotate([1, 0], max(x, 1e20))) }\ninitial b\n",
     );
 }
