@@ -34,16 +34,18 @@ fn next_up(x: f64) -> f64 {
     f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
 }
 
+/// The lower bound of a rounded result: one ulp down (see `up` for −f64::MAX).
 fn down(x: f64) -> f64 {
-    if x.is_finite() {
-        -next_up(-x)
-    } else {
-        x
-    }
+    -up(-x)
 }
 
+/// The upper bound of a rounded result: one ulp up, except that f64::MAX stays. Rounding to
+/// nearest gives MAX only for an exact value below MAX + ulp/2, which the machine, computing the
+/// same rounded value, holds as the finite MAX: the bound still encloses every value the machine
+/// computes, and a domain of every finite number, [−MAX, MAX], plus a constant is not taken for
+/// an overflow.
 fn up(x: f64) -> f64 {
-    if x.is_finite() {
+    if x.is_finite() && x != f64::MAX {
         next_up(x)
     } else {
         x
@@ -141,7 +143,10 @@ impl Interval {
     }
 
     pub fn add(self, o: Interval) -> Interval {
-        let nan = self.nan || o.nan;
+        // ∞ + (−∞) is NaN: possible when one operand reaches +∞ and the other −∞.
+        let opposite =
+            |a: Interval, b: Interval| a.hi == f64::INFINITY && b.lo == f64::NEG_INFINITY;
+        let nan = self.nan || o.nan || opposite(self, o) || opposite(o, self);
         let lo = self.lo + o.lo;
         let hi = self.hi + o.hi;
         if lo.is_nan() || hi.is_nan() {
@@ -163,7 +168,12 @@ impl Interval {
     }
 
     pub fn mul(self, o: Interval) -> Interval {
-        let nan = self.nan || o.nan;
+        // 0 · ∞ is NaN: possible when one operand contains 0 and the other reaches ±∞.
+        let unbounded = |a: Interval| a.lo == f64::NEG_INFINITY || a.hi == f64::INFINITY;
+        let nan = self.nan
+            || o.nan
+            || (self.contains(0.0) && unbounded(o))
+            || (o.contains(0.0) && unbounded(self));
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         let mut undefined = false;
@@ -299,28 +309,41 @@ impl Interval {
 
     /// For sin (peak_at = π/2) and cos (peak_at = 0): maxima at peak_at + 2kπ, minima at
     /// peak_at + π + 2kπ.
+    ///
+    /// No loop and no search: a wide argument, or one so large that the slack for the rounding
+    /// of the reduction spans a half period (|x| ≳ 10¹²), gives [−1, 1] at once; otherwise at
+    /// most one extremum k·π + peak_at lies in the (slightly widened) interval, and its parity
+    /// says which.
     fn periodic(self, f: fn(f64) -> f64, peak_at: f64) -> Interval {
         use std::f64::consts::{PI, TAU};
-        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= TAU {
-            return Interval::new(-1.0, 1.0).with_nan(self.nan);
+        let full = Interval::new(-1.0, 1.0).with_nan(self.nan);
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            // sin(±∞) and cos(±∞) are NaN.
+            return full.with_nan(true);
+        }
+        if self.width() >= TAU {
+            return full;
         }
         let (a, b) = (f(self.lo), f(self.hi));
         let mut lo = a.min(b);
         let mut hi = a.max(b);
         // Does [lo, hi] (widened a hair for the rounding of the reduction) contain peak_at + kπ?
+        // The slack, 10⁻¹² relative, is far above the error of (x − peak_at)/π in floating point
+        // (a few 10⁻¹⁶ relative, and π's own rounding, 4·10⁻¹⁷).
         let slack = 1e-12 * (1.0 + self.mag());
         let k0 = ((self.lo - slack - peak_at) / PI).ceil();
         let k1 = ((self.hi + slack - peak_at) / PI).floor();
-        let mut k = k0;
-        while k <= k1 {
-            if (k as i64).rem_euclid(2) == 0 {
+        if !(k0.is_finite() && k1.is_finite()) || k1 > k0 {
+            // Two or more extrema inside (a maximum and a minimum), or the reduction is too
+            // coarse to tell.
+            return full;
+        }
+        if k1 == k0 {
+            // |k0| < 10¹² here (the slack is below π/2), so the conversion is exact.
+            if (k0 as i64).rem_euclid(2) == 0 {
                 hi = 1.0;
             } else {
                 lo = -1.0;
-            }
-            k += 1.0;
-            if k - k0 > 3.0 {
-                break;
             }
         }
         Interval::widen(lo, hi, LIB_ULPS, self.nan).clamp_range(-1.0, 1.0)
@@ -328,7 +351,10 @@ impl Interval {
 
     pub fn tan(self) -> Interval {
         use std::f64::consts::{FRAC_PI_2, PI};
-        if !(self.lo.is_finite() && self.hi.is_finite()) || self.width() >= PI {
+        if !(self.lo.is_finite() && self.hi.is_finite()) {
+            return Interval::ENTIRE.with_nan(true); // tan(±∞) is NaN
+        }
+        if self.width() >= PI {
             return Interval::ENTIRE.with_nan(self.nan);
         }
         // A pole at π/2 + kπ inside (with slack) makes the range unbounded.
@@ -397,8 +423,18 @@ impl Interval {
         Interval::new(self.lo.max(o.lo), self.hi.max(o.hi)).with_nan(self.nan || o.nan)
     }
 
+    /// clamp(self, lo, hi) = max(lo, min(self, hi)), undefined where lo > hi. The formula is
+    /// nondecreasing in each operand, so its values at the lower and upper corners bound it over
+    /// the box (the points with lo ≤ hi among them); `nan` when some lo may exceed some hi.
+    pub fn clamp(self, lo: Interval, hi: Interval) -> Interval {
+        let nan = self.nan || lo.nan || hi.nan || lo.hi > hi.lo;
+        let at = |x: f64, l: f64, h: f64| l.max(x.min(h));
+        Interval::new(at(self.lo, lo.lo, hi.lo), at(self.hi, lo.hi, hi.hi)).with_nan(nan)
+    }
+
     /// self^e. A point integer exponent is exact (even powers of an interval around 0 start at
-    /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative.
+    /// 0); otherwise exp(e·ln(self)), undefined where the base may be negative (where the values
+    /// that are defined, ±|self|^e, are enclosed too).
     pub fn pow(self, e: Interval) -> Interval {
         if e.lo == e.hi && e.lo.fract() == 0.0 && e.lo.abs() <= 64.0 {
             let n = e.lo as i32;
@@ -406,7 +442,7 @@ impl Interval {
                 return Interval::point(1.0).with_nan(self.nan || e.nan);
             }
             if n == 2 {
-                return self.sqr();
+                return self.sqr().with_nan(e.nan);
             }
             let base = if n < 0 { self.recip() } else { self };
             let m = n.unsigned_abs();
@@ -427,12 +463,24 @@ impl Interval {
         let nan = self.nan || e.nan || self.lo < 0.0;
         let pos = Interval::new(self.lo.max(0.0), self.hi.max(0.0));
         let r = e.mul(pos.ln()).exp();
+        if self.lo < 0.0 {
+            // A negative base has a real power ±|x|^e at an integer exponent, and at −∞ (IEEE
+            // `pow(−∞, y)` is 0 or ±∞ for every y); elsewhere it is NaN.
+            let m = e.mul(self.abs().ln()).exp();
+            return r.hull(m).hull(m.neg()).with_nan(true);
+        }
         r.with_nan(nan)
     }
 
-    /// hypot(x, y) = sqrt(x² + y²).
+    /// hypot(x, y) = sqrt(x² + y²), as the machine computes it (`f64::hypot`, no overflow in
+    /// the squares). It is nondecreasing in |x| and |y|, so its values at the corners of
+    /// (|x|, |y|) bound it, widened for the library's rounding; never negative, and not NaN
+    /// unless an operand may be.
     pub fn hypot(self, o: Interval) -> Interval {
-        self.sqr().add(o.sqr()).sqrt()
+        let (a, b) = (self.abs(), o.abs());
+        let lo = f64::hypot(a.lo, b.lo);
+        let hi = f64::hypot(a.hi, b.hi);
+        Interval::widen(lo, hi, LIB_ULPS, self.nan || o.nan).clamp_lo(0.0)
     }
 }
 
@@ -578,7 +626,9 @@ mod tests {
             assert_eq!(up(x), x.next_up(), "{x}");
             assert_eq!(down(x), x.next_down(), "{x}");
         }
-        assert_eq!(up(f64::MAX), f64::INFINITY);
+        assert_eq!(up(f64::MAX), f64::MAX);
+        assert_eq!(down(-f64::MAX), -f64::MAX);
+        assert_eq!(up(-f64::MAX), -f64::MAX.next_down());
         assert_eq!(up(f64::INFINITY), f64::INFINITY);
     }
 
@@ -604,6 +654,65 @@ mod tests {
         assert!(!Interval::new(0.0, 4.0).sqrt().nan);
         assert!(Interval::new(0.0, 4.0).ln().maybe_nonfinite());
         assert!(!Interval::new(0.5, 4.0).ln().maybe_nonfinite());
+    }
+
+    #[test]
+    fn trig_of_huge_or_wide_arguments_is_the_whole_range_at_once() {
+        // Each of these once looped forever: the extremum counter, near 10¹⁹ or more, could
+        // not be stepped by 1.
+        for x in [1e20, -3e19, 1e300, f64::MAX, 4.5e15] {
+            for i in [Interval::point(x), Interval::new(x, x + x.abs() * 1e-15)] {
+                // (MAX + a little is ∞, whose sine is NaN.)
+                let full = Interval::new(-1.0, 1.0).with_nan(i.hi == f64::INFINITY);
+                assert_eq!(i.sin(), full, "{i:?}");
+                assert_eq!(i.cos(), full, "{i:?}");
+            }
+        }
+        let wide = Interval::new(-1e300, 1e300);
+        assert_eq!(wide.sin(), Interval::new(-1.0, 1.0));
+        assert!(Interval::point(1e20).tan().maybe_nonfinite());
+        // A moderate argument is still narrow: sin(1000) = 0.8269904807.
+        let s = Interval::point(1000.0).sin();
+        assert!(s.contains(1000f64.sin()) && s.width() < 1e-12, "{s:?}");
+    }
+
+    #[test]
+    fn the_edges_of_f64_are_enclosed_as_the_machine_computes_them() {
+        use crate::ops::Domain;
+        let inf = f64::INFINITY;
+        // hypot does not overflow in the squares.
+        let h = Interval::point(-1e300).hypot(Interval::point(3.0));
+        assert!(h.contains(Domain::hypot(-1e300, 3.0)) && !h.nan, "{h:?}");
+        // sin, cos and tan of ±∞ are NaN.
+        for i in [Interval::point(-inf), Interval::new(0.0, inf)] {
+            assert!(i.sin().nan && i.cos().nan && i.tan().nan, "{i:?}");
+        }
+        // ∞ − ∞ and 0 · ∞ are NaN.
+        assert!(Interval::new(0.0, inf).sub(Interval::point(inf)).nan);
+        assert!(Interval::new(-1.0, 1.0).mul(Interval::point(inf)).nan);
+        // pow(−∞, y) and (−2)^3 are defined, and enclosed beside the NaN of other negatives.
+        let p = Interval::point(-inf).pow(Interval::point(-1e-300));
+        assert!(p.contains(Domain::pow(-inf, -1e-300)) && p.nan, "{p:?}");
+        let p = Interval::new(-2.0, -1.0).pow(Interval::new(2.5, 3.5));
+        assert!(p.contains(-8.0) && p.nan, "{p:?}");
+        // An undefined exponent stays undefined, also for x².
+        let nan_two = Interval::point(2.0).with_nan(true);
+        assert!(Interval::point(3.0).pow(nan_two).nan);
+        // clamp: undefined where lo may exceed hi, and bounded by its corners.
+        let c = Interval::new(0.0, 10.0).clamp(Interval::point(2.0), Interval::new(1.0, 3.0));
+        assert!(
+            c.nan && c.contains(2.0) && c.contains(3.0) && !c.contains(3.5),
+            "{c:?}"
+        );
+        let c = Interval::new(0.0, 10.0).clamp(Interval::point(1.0), Interval::point(3.0));
+        assert!(!c.nan && c.lo == 1.0 && c.hi == 3.0, "{c:?}");
+    }
+
+    #[test]
+    fn hypot_around_the_origin_is_defined() {
+        let u = Interval::new(-1.0, 1.0);
+        let h = u.hypot(u);
+        assert!(!h.nan && h.lo == 0.0 && h.contains(2f64.sqrt()), "{h:?}");
     }
 
     #[test]

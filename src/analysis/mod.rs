@@ -1,31 +1,34 @@
 //! `analysis`: the checker's proofs and witnesses over the compiled form of an automaton.
 //!
-//! Interval evaluation (with bisection of the domain) proves; sampling and local search find
-//! witnesses; dual numbers give the gradients of guard surfaces and the rate of a guard quantity
+//! Interval evaluation (with bisection of the domain) proves, over every value a run can take
+//! (declared ranges, else every finite number); sampling and local search find witnesses, in the
+//! declared ranges or documented defaults (`space`); a result that holds only there is no proof
+//! (`Standing::Sampled`); dual numbers give the gradients of guard surfaces and the rate of a guard quantity
 //! along a flow; the executor confirms chattering, Zeno and instantaneous-cycle witnesses.
-//! Nothing here does I/O: the CLI renders the diagnostics and writes the witness runs.
+//! Findings are `Diagnostic`s with their standing, witnesses and certificate as data; the searches
+//! that are no finding are `Search` records. Nothing here does I/O: the CLI renders both and
+//! writes the witness runs.
 //!
 //! One file per concern: `interval` and `interp` (the value domains and the interpreter over
 //! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
 //! overlapping edges and unreachable behaviours), `chatter` (Filippov sliding), `zeno`
 //! (instantaneous cycles, contracting cycles, non-Zeno certificates), `values` (undefined values
-//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs), `explain`.
+//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs).
 
 pub mod chatter;
 pub mod confirm;
 pub mod edges;
-pub mod explain;
 pub mod interp;
 pub mod interval;
+pub mod sliding;
 pub mod space;
 pub mod surface;
 pub mod values;
 pub mod zeno;
 
 pub use confirm::{PointMass, WitnessRun};
-pub use explain::explain;
 
-use crate::diag::Diagnostic;
+use crate::diag::{Diagnostic, Search};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::Model;
 use space::{Rng, Space};
@@ -33,13 +36,23 @@ use space::{Rng, Space};
 /// How hard the analysis tries.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Boxes one proof may evaluate before it gives up (`--budget`).
+    /// Boxes one proof may evaluate before it gives up (`--budget`), per stage: inside the
+    /// sample box, then over the whole domain.
     pub budget: usize,
+    /// The time the whole analysis of one model may take (`--time-budget`). The analysis then
+    /// runs in rounds, from `budget` up, each round with four times the boxes of the one before,
+    /// while searches are left open and time is left; the result is that of the last round that
+    /// finished, which is what `budget` set to that round's boxes gives (`Report::effort`). A
+    /// round the time runs out in is dropped, but for the first, whose searches are then cut
+    /// short. Which round is reached depends on the machine: the result is deterministic only
+    /// without a time budget.
+    pub time_budget: Option<std::time::Duration>,
     /// Random points tried before a search bisects, and candidate points per local search.
     pub samples: usize,
     /// The run's step, s (for `thin-fat-guard`).
     pub dt_s: f64,
-    /// The range of `t` and `dwell`, and the length of confirming runs from an initial state, s.
+    /// The range `t` and `dwell` are sampled from (proofs cover every time from 0), and the
+    /// length of confirming runs from an initial state, s.
     pub horizon_s: f64,
     /// Run the executor to confirm witnesses.
     pub confirm: bool,
@@ -50,60 +63,53 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             budget: 1000,
+            time_budget: None,
             samples: 32,
-            dt_s: 0.01,
-            horizon_s: 60.0,
+            dt_s: crate::exec::DEFAULT_DT_S,
+            horizon_s: crate::exec::DEFAULT_UNTIL_S,
             confirm: true,
             seed: 0x5eed_4e8a,
         }
     }
 }
 
-/// How a finding or a claim stands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// Proved over the whole domain (interval arithmetic with outward rounding).
-    Proved,
-    /// Rests on a witness: a point checked with the exact machine.
-    Witnessed,
-    /// The search found nothing either way within its budget.
-    Budget,
-}
-
-impl Status {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Status::Proved => "proved",
-            Status::Witnessed => "witnessed",
-            Status::Budget => "not decided within the budget",
-        }
-    }
-}
-
-/// The note every finding carries: how it stands, and on what.
-pub fn status_note(s: Status, how: &str) -> String {
-    format!("status: {} ({how})", s.as_str())
-}
-
-/// A claim that is not a finding: a certificate (a proof that something cannot happen) or a
-/// search that ran out of budget. `hexa check --explain CODE FILE` lists those of a code.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Claim {
-    pub code: &'static str,
-    pub status: Status,
-    pub text: String,
-}
-
 /// What the analysis found.
 #[derive(Debug, Clone, Default)]
 pub struct Report {
     pub diagnostics: Vec<Diagnostic>,
-    pub claims: Vec<Claim>,
+    /// The searches that are no finding: certificates, priority overlaps, undecided questions.
+    pub searches: Vec<Search>,
     /// Confirming runs, for `--witness DIR`.
     pub runs: Vec<WitnessRun>,
     /// Searches run (branch and bound or local search).
-    pub searches: usize,
+    pub searches_run: usize,
+    pub effort: Effort,
 }
+
+/// The effort behind a report.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Effort {
+    /// The boxes per proof stage of the round the report comes from (`Options::budget`, or
+    /// what a time budget reached).
+    pub budget: usize,
+    /// The round the report comes from, from 1.
+    pub round: usize,
+    /// Rounds run under a time budget (1 without one), a dropped last one included.
+    pub rounds: usize,
+    /// The time budget ran out during the round the report comes from: searches after that
+    /// were cut short (undecided).
+    pub cut_short: bool,
+}
+
+impl Report {
+    /// Whether a search was left open: undecided, or resting on the sampled ranges.
+    pub fn has_open_searches(&self) -> bool {
+        self.searches.iter().any(|s| !s.standing.is_decided())
+    }
+}
+
+/// The largest budget rounds under a time budget go up to.
+const MAX_ROUND_BUDGET: usize = 1 << 30;
 
 /// The shared state of one analysis.
 pub struct Ctx {
@@ -115,18 +121,52 @@ impl Ctx {
     pub fn push(&mut self, d: Diagnostic) {
         self.report.diagnostics.push(d);
     }
-    pub fn claim(&mut self, code: &'static str, status: Status, text: String) {
-        self.report.claims.push(Claim { code, status, text });
+    pub fn record(&mut self, s: Search) {
+        self.report.searches.push(s);
     }
     pub fn count_search(&mut self) {
-        self.report.searches += 1;
+        self.report.searches_run += 1;
     }
 }
 
-/// Runs every analysis on a checked model.
+/// Runs every analysis on a checked model, within `options.budget` per proof, or in rounds of
+/// growing budgets within `options.time_budget` (see `Options`).
 pub fn analyse(model: &Model, options: &Options) -> Report {
     let code = ir::compile(model, CompileOptions::default());
-    let sp = Space::new(model, &code, options.horizon_s);
+    let Some(time) = options.time_budget else {
+        return round(model, &code, options, None);
+    };
+    let deadline = std::time::Instant::now() + time;
+    let mut best = round(model, &code, options, Some(deadline));
+    let mut budget = options.budget.max(1);
+    let mut rounds = 1;
+    while !best.effort.cut_short && best.has_open_searches() && budget < MAX_ROUND_BUDGET {
+        budget = budget.saturating_mul(4).min(MAX_ROUND_BUDGET);
+        rounds += 1;
+        let next = round(
+            model,
+            &code,
+            &Options { budget, ..*options },
+            Some(deadline),
+        );
+        if next.effort.cut_short {
+            break;
+        }
+        best = next;
+        best.effort.round = rounds;
+    }
+    best.effort.rounds = rounds;
+    best
+}
+
+/// One analysis at `options.budget`, its searches stopped at `deadline`.
+fn round(
+    model: &Model,
+    code: &ir::Compiled,
+    options: &Options,
+    deadline: Option<std::time::Instant>,
+) -> Report {
+    let sp = Space::new(model, code, options.horizon_s).with_deadline(deadline);
     let mut cx = Ctx {
         options: *options,
         report: Report::default(),
@@ -139,5 +179,11 @@ pub fn analyse(model: &Model, options: &Options) -> Report {
     cx.report
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
+    cx.report.effort = Effort {
+        budget: options.budget,
+        round: 1,
+        rounds: 1,
+        cut_short: sp.timed_out(),
+    };
     cx.report
 }

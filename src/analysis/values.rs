@@ -13,80 +13,80 @@
 
 use super::interp::{self, Dual};
 use super::interval::{Interval, Tri};
-use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
+use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::surface;
 use super::zeno::leaves;
-use super::{status_note, Ctx, Status};
-use crate::diag::Diagnostic;
+use super::Ctx;
+use crate::diag::finding::BandStep;
+use crate::diag::{self, Certificate, Diagnostic, Search, Standing, Witness};
 use crate::ir::vm::Op;
 use crate::ir::Code;
 use crate::sema::model::*;
 
 /// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
-/// cannot.
+/// cannot. With the outcome, the site of the trap (of the witness, or the first site that
+/// interval evaluation could not clear).
 fn find_trap(
     sp: &Space,
     pred: &[Step],
     code: &Code,
-    budget: usize,
-    samples: usize,
+    budget: Budget,
     rng: &mut Rng,
 ) -> (Found, Option<u32>) {
-    let traps_at = |x: &[f64]| -> Option<u32> {
-        let mut f = sp.point_frame(x);
-        if sp.eval_point_frame(pred, &mut f) != Some(true) {
-            return None;
-        }
-        code.run(&mut f).err().map(|t| t.site)
-    };
-    for _ in 0..samples {
-        let x = sp.sample(rng);
-        if let Some(site) = traps_at(&x) {
-            return (Found::Witness(x), Some(site));
-        }
+    let relevant = trap_slots(sp, pred, code);
+    let mut first_site = None;
+    let mut witness_site = None;
+    let found = sp.find(
+        &sp.base,
+        &relevant,
+        budget,
+        rng,
+        &mut |bx| {
+            let mut f = sp.interval_frame(bx);
+            if sp.eval_box_frame(pred, &mut f) == Tri::False {
+                return Tri::False;
+            }
+            let mut h = Proving::default();
+            let _ = interp::run(&code.ops, &mut f, &mut h);
+            if !h.maybe_trap {
+                return Tri::False;
+            }
+            first_site = first_site.or(h.site);
+            Tri::Unknown
+        },
+        &mut |x| {
+            let mut f = sp.point_frame(x);
+            if sp.eval_point_frame(pred, &mut f) != Some(true) {
+                return false;
+            }
+            witness_site = code.run(&mut f).err().map(|t| t.site);
+            witness_site.is_some()
+        },
+    );
+    match found {
+        Found::Witness(x) => (Found::Witness(x), witness_site),
+        Found::Never => (Found::Never, None),
+        other => (other, first_site),
     }
+}
+
+/// The state slots a trap search over `pred` and `code` depends on.
+fn trap_slots(sp: &Space, pred: &[Step], code: &Code) -> Vec<bool> {
     let mut relevant = sp.relevant(pred);
     super::space::mark_reads(code, &mut relevant);
-    let mut stack = vec![sp.base.clone()];
-    let mut used = 0;
-    let mut dropped = false;
-    let mut first_site = None;
-    while let Some(bx) = stack.pop() {
-        used += 1;
-        if used > budget {
-            return (Found::Budget, first_site);
-        }
-        let mut f = sp.interval_frame(&bx);
-        if sp.eval_box_frame(pred, &mut f) == Tri::False {
-            continue;
-        }
-        let mut h = Proving::default();
-        let _ = interp::run(&code.ops, &mut f, &mut h);
-        if !h.maybe_trap {
-            continue;
-        }
-        first_site = first_site.or(h.site);
-        let m = sp.mid(&bx);
-        if let Some(site) = traps_at(&m) {
-            return (Found::Witness(m), Some(site));
-        }
-        match sp.bisect_among(&bx, Some(&relevant)) {
-            Some((l, r)) => {
-                stack.push(l);
-                stack.push(r);
-            }
-            None => dropped = true,
-        }
-    }
-    if dropped {
-        (Found::Budget, first_site)
-    } else {
-        (Found::Never, None)
-    }
+    relevant
 }
 
 fn site_text(sp: &Space, site: u32) -> String {
     sp.code.sites[site as usize].context.describe(sp.model)
+}
+
+/// Where an undecided search of behaviour `b` points: the site it could not clear, else the
+/// behaviour's name.
+fn search_span(sp: &Space, b: BehaviourId, site: Option<u32>) -> crate::syntax::ast::Span {
+    site.map_or(sp.model.behaviours[b.index()].name_span, |s| {
+        sp.code.sites[s as usize].span
+    })
 }
 
 fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
@@ -119,8 +119,12 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         }
         for (pred, code, domain) in jobs {
             cx.count_search();
-            let (found, site) =
-                find_trap(sp, &pred, code, cx.options.budget, cx.options.samples, rng);
+            let budget = Budget {
+                boxes: cx.options.budget,
+                samples: cx.options.samples,
+                corners: false,
+            };
+            let (found, site) = find_trap(sp, &pred, code, budget, rng);
             match (found, site) {
                 (Found::Witness(x), Some(site)) => {
                     if seen_sites.contains(&site) {
@@ -128,9 +132,10 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                     seen_sites.push(site);
                     let s = &sp.code.sites[site as usize];
+                    let reads = trap_slots(sp, &pred, code);
                     cx.push(
                         Diagnostic::warning(
-                            "undefined-value",
+                            diag::Code::UndefinedValue,
                             s.span,
                             format!(
                                 "{} can be NaN or infinite in `{}`, {domain}",
@@ -139,26 +144,37 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             ),
                         )
                         .with_label("not a finite number here")
-                        .with_note(format!(
-                            "witness: {}",
-                            sp.describe(&x, sp.io_slots().into_iter())
-                        ))
-                        .with_note(status_note(
-                            Status::Witnessed,
+                        .with_witness(sp.witness(&x, Some(b), Some(&reads)))
+                        .with_standing(
+                            Standing::Witnessed,
                             "the compiled code traps at this point",
-                        )),
+                        ),
                     );
                 }
                 (Found::Never, _) => {}
-                (_, site) => cx.claim(
-                    "undefined-value",
-                    Status::Budget,
+                (Found::Sampled, site) => cx.record(
+                    Search::new(
+                        diag::Code::UndefinedValue,
+                        search_span(sp, b, site),
+                        Standing::Sampled,
+                        format!(
+                            "`{}`, {domain}: {} is defined",
+                            model.behaviours[bi].name,
+                            site.map_or("every value".to_string(), |s| site_text(sp, s)),
+                        ),
+                    )
+                    .with_sampled(sp.sampled_ranges(&trap_slots(sp, &pred, code))),
+                ),
+                (_, site) => cx.record(Search::new(
+                    diag::Code::UndefinedValue,
+                    search_span(sp, b, site),
+                    Standing::Undecided,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",
                         model.behaviours[bi].name,
                         site.map_or("a value".to_string(), |s| site_text(sp, s))
                     ),
-                ),
+                )),
             }
         }
     }
@@ -214,18 +230,21 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                 }
                 let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
+                let span = sp.code.sites[site as usize].span;
+                let subject = format!(
+                    "the band of `{}` in `{}`",
+                    model.edge_label(e),
+                    model.behaviours[bi].name
+                );
                 if proved || !near_any {
                     done.push((e, pc));
-                    cx.claim(
-                        "thin-fat-guard",
-                        Status::Proved,
-                        format!(
-                            "the band of `{}` in `{}` is {} wide; one step moves it at most {}",
-                            model.edge_label(e),
-                            model.behaviours[bi].name,
-                            fmt_num(band),
-                            fmt_num(rate.hi * dt)
-                        ),
+                    cx.record(
+                        Search::new(diag::Code::ThinFatGuard, span, Standing::Proved, subject)
+                            .with_certificate(Certificate::BandHolds {
+                                band,
+                                max_step: rate.hi * dt,
+                                dt_s: dt,
+                            }),
                     );
                     continue;
                 }
@@ -260,11 +279,10 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     }
                 }
                 done.push((e, pc));
-                let span = sp.code.sites[site as usize].span;
                 match witness {
                     Some((x, r)) => cx.push(
                         Diagnostic::warning(
-                            "thin-fat-guard",
+                            diag::Code::ThinFatGuard,
                             span,
                             format!(
                                 "one step of {} s can jump over this band: it is {} wide, and the flow of `{}` moves it {} per second",
@@ -275,33 +293,31 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             ),
                         )
                         .with_label("thin band")
-                        .with_note(format!(
-                            "witness: {}",
-                            sp.describe(&x, sp.io_slots().into_iter())
-                        ))
-                        .with_note(format!(
-                            "one step moves the compared quantity {}, the band is {}",
-                            fmt_num(r * dt),
-                            fmt_num(band)
-                        ))
-                        .with_note(status_note(
-                            Status::Witnessed,
+                        .with_witness(Witness {
+                            band_step: Some(BandStep {
+                                rate_per_s: r,
+                                dt_s: dt,
+                                band,
+                            }),
+                            ..sp.witness(&x, Some(b), None)
+                        })
+                        .with_standing(
+                            Standing::Witnessed,
                             "a point on the band's edge, rate by dual numbers",
-                        ))
+                        )
                         .with_help("widen the band (`within`) or take a smaller step"),
                     ),
-                    None => cx.claim(
-                        "thin-fat-guard",
-                        Status::Budget,
+                    None => cx.record(Search::new(
+                        diag::Code::ThinFatGuard,
+                        span,
+                        Standing::Undecided,
                         format!(
-                            "the band of `{}` in `{}`: rate bound {} per second ({} per step against a band of {}), no witness found",
-                            model.edge_label(e),
-                            model.behaviours[bi].name,
+                            "{subject}: rate bound {} per second ({} per step against a band of {}), no witness found",
                             fmt_num(rate.hi),
                             fmt_num(rate.hi * dt),
                             fmt_num(band)
                         ),
-                    ),
+                    )),
                 }
             }
         }

@@ -1,12 +1,24 @@
-//! The command-line interface: one module per subcommand, each handing the work to the library.
-//! Only this part of hexa prints, reads files and decides exit codes.
+//! The command-line interface: one module per subcommand, each handing the work to the library,
+//! and one per file a run writes (`trace`, `events`, through `output`) and its summary (`report`);
+//! here, what they share. Only this part of hexa prints, reads files and decides exit codes.
 
 pub mod analysis;
 pub mod check;
+pub mod events;
 pub mod gait;
 pub mod graph;
 pub mod leg;
+pub mod observe;
+pub mod output;
+pub mod report;
 pub mod run;
+pub mod trace;
+
+use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
+use hexa::diag::{Code, Diagnostic};
+use hexa::Override;
+use std::io::IsTerminal;
+use std::path::Path;
 
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -17,4 +29,136 @@ pub enum Exit {
     Findings = 1,
     /// 2: the input could not be read, parsed or typed, or the command line is wrong.
     Usage = 2,
+    /// 130 (128 + SIGINT): a run was interrupted (SIGINT or SIGTERM) and ended after a whole step.
+    Interrupted = 130,
+}
+
+/// `print!` that returns the `io::Result` instead of panicking, so that a closed pipe reaches
+/// `main` (with `?`) and ends the program quietly.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        std::io::Write::write_fmt(&mut std::io::stdout().lock(), format_args!($($arg)*))
+    };
+}
+
+/// `println!` that returns the `io::Result` (see [`out!`]).
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::cli::out!("{}\n", format_args!($($arg)*))
+    };
+}
+
+/// `eprint!` that returns the `io::Result` (see [`out!`]).
+macro_rules! eout {
+    ($($arg:tt)*) => {
+        std::io::Write::write_fmt(&mut std::io::stderr().lock(), format_args!($($arg)*))
+    };
+}
+
+/// `eprintln!` that returns the `io::Result` (see [`out!`]).
+macro_rules! eoutln {
+    ($($arg:tt)*) => {
+        $crate::cli::eout!("{}\n", format_args!($($arg)*))
+    };
+}
+
+pub(crate) use {eout, eoutln, out, outln};
+
+/// Whether an error comes from writing to a pipe whose reader has gone (`hexa … | head -1`):
+/// the program then ends quietly, as a filter does.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+impl From<hexa::Outcome> for Exit {
+    fn from(o: hexa::Outcome) -> Exit {
+        match o {
+            hexa::Outcome::Clean => Exit::Ok,
+            hexa::Outcome::Findings => Exit::Findings,
+            hexa::Outcome::Malformed => Exit::Usage,
+        }
+    }
+}
+
+/// Whether diagnostics on stderr get colours: stderr is a terminal.
+pub fn color() -> bool {
+    std::io::stderr().is_terminal()
+}
+
+/// `--set NAME=VALUE`.
+pub fn parse_override(s: &str) -> Result<Override, hexa::sema::OverrideParseError> {
+    s.parse()
+}
+
+/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
+/// file each get their own message. `what` names the kind of file (`a `.ha` file`), `starts` what
+/// it begins with, for the message about an empty one.
+fn read_text(path: &Path, what: &str, starts: &str) -> Result<String, String> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(format!("`{shown}` is a directory, not {what}"));
+    }
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(format!("cannot read `{shown}`: no such file"))
+        }
+        Err(e) => return Err(format!("cannot read `{shown}`: {e}")),
+    };
+    if bytes.is_empty() {
+        return Err(format!("`{shown}` is empty; {what} begins with {starts}"));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
+        let line = text.matches('\n').count() + 1;
+        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})")
+    })
+}
+
+/// A `.ha` file's text (see [`read_text`]).
+pub fn read_source(path: &Path) -> Result<String, String> {
+    read_text(path, "a `.ha` file", "`automaton NAME`")
+}
+
+/// A scenario file's text (see [`read_text`]).
+pub fn read_scenario(path: &Path) -> Result<String, String> {
+    read_text(path, "a scenario", "`name = \"...\"`")
+}
+
+/// A configuration that cannot be resolved, shown where it is wrong.
+pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
+    match e {
+        ConfigError::Scenario { embedded, error } => {
+            sources.one(&error.to_diagnostic(), sources.scenario(*embedded), how)
+        }
+        ConfigError::Setting {
+            name,
+            value,
+            expected,
+            origin,
+        } => {
+            let value = hexa::exec::fmt_real(*value);
+            match origin {
+                Origin::Scenario { span, .. } => {
+                    let span = hexa::syntax::ast::Span::new(span.start, span.end);
+                    let message = format!("`{name}` must be {expected}, not {value}");
+                    let d = Diagnostic::error(Code::Scenario, span, message);
+                    sources.one(&d, sources.scenario(false), how)
+                }
+                Origin::CommandLine(flag) => {
+                    let message = format!("{flag} must be {expected}, not {value}");
+                    let d = Diagnostic::error(Code::Options, Default::default(), &message);
+                    match how {
+                        Render::Human { .. } => format!("error: {message}\n"),
+                        Render::Json => sources.one(&d, (COMMAND_LINE, ""), how),
+                    }
+                }
+                Origin::Default => format!("error: {e} (hexa's default)\n"),
+            }
+        }
+    }
 }

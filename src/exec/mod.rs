@@ -1,4 +1,4 @@
-//! `exec`: runs a compiled automaton with the semantics of LANGUAGE.md "Execution".
+//! `exec`: runs a compiled automaton with the semantics of `docs/language.md` "Execution".
 //!
 //! Edges are tried in file order at every instant (with `any` edges), resets are evaluated on the
 //! state before the edge, at most `max_jumps` jumps happen at one instant; `der` variables are
@@ -6,88 +6,26 @@
 //! bisection to `event_tol`, and the rest of the step flows in the new behaviour, so the output
 //! grid stays on multiples of `dt`. Two detectors watch the switching: `chattering` and `zeno`.
 //!
-//! The environment is a [`Plant`]: it provides the inputs (ports) and is advanced with the
-//! outputs. A closed automaton runs with [`NoPlant`]. Nothing here does I/O: records and events go
-//! to an [`Observer`].
+//! The environment is a [`Plant`]: it senses the ports the automaton reads and is advanced with
+//! what it sends, by port (`plant`). A closed automaton runs with [`NoPlant`]. Nothing here does
+//! I/O: records and events go to an [`Observer`], which reads values by name (`record`). A run
+//! starts at the automaton's `initial` ([`Executor::new`]) or at a given state
+//! ([`Executor::from_state`]). After the start, a step allocates nothing.
 
 mod detect;
+mod plant;
+mod record;
 
 pub use detect::{ChatterFinding, ChatterOptions, DetectorAction, ZenoFinding, ZenoOptions};
+pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
+pub use record::{Discard, Handle, Observer, Record, Sequence};
 
-use crate::ir::{vm, Compiled, NameValue};
+use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
 use crate::syntax::ast::Span;
 use detect::{Chatter, Zeno};
 
-/// The values of every input port, as a plant senses them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Readings {
-    /// `robot.reference`: X̃, global frame, m.
-    pub reference_global: [f64; 2],
-    /// `robot.position`: the CoG, global frame, m.
-    pub position_global: [f64; 2],
-    /// `robot.heading`: θ from the global Y axis, counter-clockwise, rad.
-    pub heading_rad: f64,
-    /// `scenario.goal`, global frame, m.
-    pub goal_global: [f64; 2],
-    /// `sensor.detected`.
-    pub detected: bool,
-    /// `sensor.obstacle`, global frame, m.
-    pub obstacle_global: [f64; 2],
-    /// `sensor.nearest`, global frame, m.
-    pub nearest_global: [f64; 2],
-}
-
-impl Default for Readings {
-    fn default() -> Self {
-        Readings {
-            reference_global: [0.0; 2],
-            position_global: [0.0; 2],
-            heading_rad: 0.0,
-            goal_global: [0.0; 2],
-            detected: false,
-            obstacle_global: [1e9, 1e9],
-            nearest_global: [1e9, 1e9],
-        }
-    }
-}
-
-/// What the automaton sends to its environment.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Command {
-    /// `robot.reference_velocity`: dX̃/dt, global frame, m/s.
-    pub reference_velocity: Option<[f64; 2]>,
-}
-
-/// The environment an automaton runs in.
-pub trait Plant {
-    type State: Clone;
-    /// Senses the inputs at `state` (the sensor's memory lives in the state).
-    fn sense(&self, state: &mut Self::State) -> Readings;
-    /// The state `dt_s` later under a command held constant over the interval.
-    fn advance(
-        &self,
-        state: &Self::State,
-        dt_s: f64,
-        command: &Command,
-    ) -> Result<Self::State, String>;
-}
-
-/// The environment of a closed automaton: no ports.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct NoPlant;
-
-impl Plant for NoPlant {
-    type State = ();
-    fn sense(&self, _: &mut ()) -> Readings {
-        Readings::default()
-    }
-    fn advance(&self, _: &(), _: f64, _: &Command) -> Result<(), String> {
-        Ok(())
-    }
-}
-
-/// Run options (LANGUAGE.md "Execution" names and defaults).
+/// Run options (docs/language.md "Execution" names and defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// The control and output step, s.
@@ -103,17 +41,150 @@ pub struct Options {
     pub zeno: ZenoOptions,
 }
 
+/// The default step of a run (and of the checker's), s: the paper's 10 ms.
+pub const DEFAULT_DT_S: f64 = 0.01;
+/// The default time limit of a run, s.
+pub const DEFAULT_UNTIL_S: f64 = 60.0;
+
 impl Default for Options {
+    /// The defaults of `docs/language.md`: `dt` [`DEFAULT_DT_S`], `until` [`DEFAULT_UNTIL_S`],
+    /// 64 jumps at one instant, crossings located to 1 ns.
     fn default() -> Self {
         Options {
-            dt_s: 0.01,
-            until_s: 60.0,
+            dt_s: DEFAULT_DT_S,
+            until_s: DEFAULT_UNTIL_S,
             max_jumps: 64,
             event_tol_s: 1e-9,
             max_events_per_step: 100_000,
             chatter: ChatterOptions::default(),
             zeno: ZenoOptions::default(),
         }
+    }
+}
+
+/// Two times closer than this, s, are one instant to the executor's grid.
+const TIME_SLACK_S: f64 = 1e-12;
+/// The shortest step and the shortest run, s: a thousand times the executor's time slack, at
+/// and below which a step would not flow at all.
+pub const MIN_DT_S: f64 = 1000.0 * TIME_SLACK_S;
+/// The most jumps one instant may allow (the executor keeps the edges fired at one instant).
+pub const MAX_JUMPS_LIMIT: u32 = 1_000_000;
+/// The fewest switches that can make chattering (one switch is no chattering).
+pub const MIN_CHATTER_COUNT: u32 = 2;
+
+/// Whether `time_s` can be a run's step or its length: finite and at least [`MIN_DT_S`]. Shared
+/// by the options and the scenario reader; the error is the range, for a message.
+pub fn check_time(time_s: f64) -> Result<(), &'static str> {
+    if time_s.is_finite() && time_s >= MIN_DT_S {
+        Ok(())
+    } else {
+        Err("a finite number of seconds, at least 1e-9")
+    }
+}
+
+/// A run option that the executor cannot work with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OptionField {
+    Dt,
+    Until,
+    MaxJumps,
+    EventTol,
+    MaxEventsPerStep,
+    ChatterCount,
+    ChatterWindow,
+}
+
+impl OptionField {
+    /// The option's name in docs/language.md "Execution" (and, with dashes, on the command line).
+    pub fn name(self) -> &'static str {
+        match self {
+            OptionField::Dt => "dt",
+            OptionField::Until => "until",
+            OptionField::MaxJumps => "max_jumps",
+            OptionField::EventTol => "event_tol",
+            OptionField::MaxEventsPerStep => "max_events_per_step",
+            OptionField::ChatterCount => "chatter_count",
+            OptionField::ChatterWindow => "chatter_window",
+        }
+    }
+}
+
+/// An option outside its meaningful range: which, its value, and the range (as text).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("`{}` must be {expected}, not {}", field.name(), fmt_real(*value))]
+pub struct OptionError {
+    pub field: OptionField,
+    pub value: f64,
+    pub expected: String,
+}
+
+impl Options {
+    /// Checks every option against its meaningful range: `dt` and `until` finite and at least
+    /// [`MIN_DT_S`], `max_jumps` in 1 to [`MAX_JUMPS_LIMIT`],
+    /// `event_tol` from the executor's time slack (10⁻¹² s; finer, two located crossings would be
+    /// one instant) up to `dt` (a crossing is located within a step; at `dt` or above, none is
+    /// and switching is only seen at step ends), `max_events_per_step` at least
+    /// 1, the chattering count at least 2 and its window finite and positive.
+    pub fn check(&self) -> Result<(), OptionError> {
+        let err = |field, value: f64, expected: &str| {
+            Err(OptionError {
+                field,
+                value,
+                expected: expected.to_string(),
+            })
+        };
+        if let Err(range) = check_time(self.dt_s) {
+            return err(OptionField::Dt, self.dt_s, range);
+        }
+        if let Err(range) = check_time(self.until_s) {
+            return err(OptionField::Until, self.until_s, range);
+        }
+        if !(1..=MAX_JUMPS_LIMIT).contains(&self.max_jumps) {
+            return err(
+                OptionField::MaxJumps,
+                self.max_jumps.into(),
+                "a whole number from 1 to 1000000",
+            );
+        }
+        if !(self.event_tol_s >= TIME_SLACK_S && self.event_tol_s < self.dt_s) {
+            return err(
+                OptionField::EventTol,
+                self.event_tol_s,
+                &format!(
+                    "a number of seconds from 1e-12 up to, not including, the step dt = {} s",
+                    fmt_real(self.dt_s)
+                ),
+            );
+        }
+        if self.max_events_per_step < 1 {
+            return err(
+                OptionField::MaxEventsPerStep,
+                self.max_events_per_step.into(),
+                "at least 1",
+            );
+        }
+        if self.chatter.count < MIN_CHATTER_COUNT {
+            return err(
+                OptionField::ChatterCount,
+                self.chatter.count.into(),
+                "a whole number, at least 2",
+            );
+        }
+        if let Some(w) = self.chatter.window_s {
+            if !(w.is_finite() && w > 0.0) {
+                return err(
+                    OptionField::ChatterWindow,
+                    w,
+                    "a finite, positive number of seconds",
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The number of steps a run to the time limit takes.
+    pub fn steps(&self) -> f64 {
+        (self.until_s / self.dt_s).ceil()
     }
 }
 
@@ -140,39 +211,29 @@ pub enum Event {
     },
 }
 
-/// One row of the trace: the state at a multiple of `dt`.
-#[derive(Debug)]
-pub struct Record<'a, S> {
-    pub t_s: f64,
-    pub behaviour: BehaviourId,
-    /// The frame's state part (inputs, variables, entry values, t, dwell); see `Compiled::layout`.
-    pub frame: &'a [f64],
-    /// The command sent during the step that starts here.
-    pub command: Command,
-    pub plant: &'a S,
+/// What a non-finite value is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Culprit {
+    /// An expression: an output, guard, invariant, flow, reset, `entry` or initial value.
+    Expression(SiteContext),
+    /// A variable whose flow is finite but whose integrated value is not (it overflowed over a
+    /// step).
+    State(VarId),
 }
-
-/// Receives the trace and the events as the run goes (the CLI writes them to files).
-pub trait Observer<S> {
-    fn record(&mut self, _record: &Record<'_, S>) {}
-    fn event(&mut self, _event: &Event) {}
-}
-
-/// An observer that keeps nothing.
-pub struct Discard;
-impl<S> Observer<S> for Discard {}
 
 /// Why a run stopped early with an error.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ExecError {
-    /// An output, guard, invariant, flow or reset evaluated to NaN or an infinity.
+    /// An output, guard, invariant, flow or reset evaluated to NaN or an infinity, or a state
+    /// integrated to one.
     NonFinite {
         t_s: f64,
         behaviour: BehaviourId,
         span: Span,
-        context: String,
-        /// The names the expression reads, with their values as text.
-        values: Vec<(String, String)>,
+        culprit: Culprit,
+        /// What the expression reads (for a state: its value before the step, its flow there
+        /// and its value after), with their values.
+        values: Vec<(String, Value)>,
     },
     /// More than `max_jumps` jumps at one instant.
     InstantaneousCycle {
@@ -189,7 +250,21 @@ pub enum ExecError {
     /// Too many events within one step.
     EventFlood { t_s: f64, count: u32 },
     /// The plant (the robot model) refused a step.
-    Plant { t_s: f64, message: String },
+    Plant { t_s: f64, error: PlantError },
+    /// The run's options are outside their ranges ([`Options::check`]); the run did not start.
+    Options(OptionError),
+    /// The start state does not fit the automaton ([`Executor::from_state`]); the run did not
+    /// start.
+    Start(StateError),
+}
+
+impl From<StateError> for ExecError {
+    fn from(e: StateError) -> ExecError {
+        match e {
+            StateError::Options(e) => ExecError::Options(e),
+            e => ExecError::Start(e),
+        }
+    }
 }
 
 impl ExecError {
@@ -200,17 +275,20 @@ impl ExecError {
             | ExecError::Blocked { t_s, .. }
             | ExecError::EventFlood { t_s, .. }
             | ExecError::Plant { t_s, .. } => *t_s,
+            ExecError::Options(_) | ExecError::Start(_) => 0.0,
         }
     }
 
-    /// The error code, as in LANGUAGE.md's table where one applies.
-    pub fn code(&self) -> &'static str {
+    /// The error's code.
+    pub fn code(&self) -> crate::diag::Code {
+        use crate::diag::Code;
         match self {
-            ExecError::NonFinite { .. } => "undefined-value",
-            ExecError::InstantaneousCycle { .. } => "instantaneous-cycle",
-            ExecError::Blocked { .. } => "blocked",
-            ExecError::EventFlood { .. } => "event-flood",
-            ExecError::Plant { .. } => "robot",
+            ExecError::NonFinite { .. } => Code::UndefinedValue,
+            ExecError::InstantaneousCycle { .. } => Code::InstantaneousCycle,
+            ExecError::Blocked { .. } => Code::Blocked,
+            ExecError::EventFlood { .. } => Code::EventFlood,
+            ExecError::Plant { .. } => Code::Robot,
+            ExecError::Options(_) | ExecError::Start(_) => Code::Options,
         }
     }
 
@@ -221,11 +299,24 @@ impl ExecError {
             ExecError::NonFinite {
                 t_s,
                 behaviour,
-                context,
+                culprit,
                 values,
                 ..
             } => {
-                let vals: Vec<String> = values.iter().map(|(n, v)| format!("{n} = {v}")).collect();
+                let context = match *culprit {
+                    Culprit::Expression(site) => site.describe(model),
+                    Culprit::State(v) => {
+                        let var = &model.vars[v.index()].name;
+                        format!(
+                            "`{var}`, integrated by `der {var}` in behaviour `{}`,",
+                            bname(behaviour)
+                        )
+                    }
+                };
+                let vals: Vec<String> = values
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {}", fmt_value(v)))
+                    .collect();
                 let b = format!("`{}`", bname(behaviour));
                 format!(
                     "{context} is not a finite number at t = {t_s:.6} s{}{}",
@@ -255,9 +346,15 @@ impl ExecError {
             ExecError::EventFlood { t_s, count } => format!(
                 "{count} events within one step at t = {t_s:.6} s; the switching does not settle"
             ),
-            ExecError::Plant { t_s, message } => {
-                format!("the robot model failed at t = {t_s:.6} s: {message}")
+            ExecError::Plant { t_s, error } => {
+                let what = match error {
+                    PlantError::Robot(_) | PlantError::Command { .. } => "the robot model",
+                    _ => "the plant",
+                };
+                format!("{what} failed at t = {t_s:.6} s: {error}")
             }
+            ExecError::Options(e) => e.to_string(),
+            ExecError::Start(e) => e.to_string(),
         }
     }
 }
@@ -273,10 +370,13 @@ pub enum End {
     Zeno(ZenoFinding),
     /// The chattering detector stopped the run.
     Chattering(ChatterFinding),
+    /// The observer asked the run to stop ([`Observer::stop_requested`]), after a whole step.
+    Interrupted,
     Error(ExecError),
 }
 
-/// What a run did.
+/// What a run did. Its size is fixed at the start (the behaviour sequence, which grows with the
+/// switches, is an observer's: [`Sequence`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
     pub end: End,
@@ -284,11 +384,62 @@ pub struct Summary {
     pub steps: u64,
     /// How often each edge fired, by `EdgeId`.
     pub switches: Vec<u64>,
-    /// The behaviours in the order they were entered, with the entry time.
-    pub sequence: Vec<(BehaviourId, f64)>,
     pub chattering: Vec<ChatterFinding>,
     pub zeno: Option<ZenoFinding>,
     pub events: u64,
+}
+
+impl Summary {
+    /// The summary of a run of `model` that has not taken a step.
+    pub fn new(model: &Model) -> Summary {
+        Summary {
+            end: End::TimeLimit,
+            t_end_s: 0.0,
+            steps: 0,
+            switches: vec![0; model.edges.len()],
+            // The chattering detector reports once per run.
+            chattering: Vec::with_capacity(1),
+            zeno: None,
+            events: 0,
+        }
+    }
+}
+
+/// A state to start a run from, other than the automaton's `initial`: the behaviour, every
+/// variable's value, the time, the time in the behaviour, and the plant's state. The behaviour is
+/// entered there: its `entry(...)` values are taken at that state; no `initial ... do` reset is
+/// applied. The trace's rows then fall on `t_s` plus multiples of `dt`, up to the time limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartState<S> {
+    pub behaviour: BehaviourId,
+    /// One value per variable, by `VarId`, of the variable's type.
+    pub vars: Vec<Value>,
+    /// `t`, s: finite, at least 0.
+    pub t_s: f64,
+    /// `dwell`, s: finite, at least 0.
+    pub dwell_s: f64,
+    pub plant: S,
+}
+
+/// A start state that does not fit the automaton, or options out of their ranges: the run
+/// cannot start.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    #[error(transparent)]
+    Options(#[from] OptionError),
+    #[error("the start state's behaviour #{index} is not one of the automaton's {count}")]
+    Behaviour { index: usize, count: usize },
+    #[error("the start state has {got} variable values; the automaton has {expected} variables")]
+    VarCount { expected: usize, got: usize },
+    #[error("the start state gives variable `{name}` a {got}; it is a {expected}")]
+    VarType {
+        var: VarId,
+        name: String,
+        expected: crate::syntax::ast::Type,
+        got: crate::syntax::ast::Type,
+    },
+    #[error("the start state's t = {} s and dwell = {} s must be finite and at least 0", fmt_real(*t_s), fmt_real(*dwell_s))]
+    Time { t_s: f64, dwell_s: f64 },
 }
 
 /// The executor: a compiled automaton, its plant and the run's state.
@@ -302,8 +453,18 @@ pub struct Executor<'m, P: Plant> {
     behaviour: BehaviourId,
     t: f64,
     dwell: f64,
+    /// The start time: the trace's rows fall on it plus multiples of `dt`.
+    t_start: f64,
     /// Contiguous slots of the variables.
     vars: std::ops::Range<usize>,
+    /// The ports the automaton reads, with their frame slots, and which a sensing wrote.
+    in_ports: Vec<plant::PortSlot>,
+    written: Vec<bool>,
+    /// The ports it writes, with their slots in `outputs`: what the current behaviour sends.
+    out_ports: Vec<plant::PortSlot>,
+    outputs: Vec<f64>,
+    /// The edges fired at the current instant (for an instantaneous cycle's report).
+    fired: Vec<EdgeId>,
     scratch: Scratch,
     chatter: Chatter,
     zeno: Zeno,
@@ -311,6 +472,8 @@ pub struct Executor<'m, P: Plant> {
     sampled: bool,
     summary: Summary,
     out_of_range_reported: Vec<bool>,
+    /// The initial values, resets or `entry` captures failed: the run ends at once with this.
+    start_error: Option<ExecError>,
 }
 
 #[derive(Default)]
@@ -325,19 +488,107 @@ struct Scratch {
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
-    /// Prepares a run: senses, sets the variables, enters the initial behaviour.
+    /// Prepares a run from the automaton's `initial`: senses, sets the variables, enters the
+    /// initial behaviour at t = 0. Refuses options outside their ranges ([`Options::check`]). An
+    /// initial value, an `initial … do` reset or an `entry` value that is not finite, or a plant
+    /// that cannot sense, is a run that fails at t = 0: [`Executor::run`] then ends at once with
+    /// that error, as it would one step later.
     pub fn new(
         model: &'m Model,
         code: &'m Compiled,
         plant: &'m P,
         plant_state: P::State,
         options: Options,
-    ) -> Result<Self, ExecError> {
+    ) -> Result<Self, OptionError> {
+        let mut ex = Executor::prepare(
+            model,
+            code,
+            plant,
+            options,
+            (code.initial, 0.0, 0.0, plant_state),
+        )?;
+        ex.start_error = ex
+            .sense()
+            .and_then(|()| ex.run_code(|c| &c.var_init))
+            .and_then(|()| ex.run_code(|c| &c.initial_resets))
+            .and_then(|()| ex.run_code(|c| &c.entry_capture))
+            .err();
+        Ok(ex)
+    }
+
+    /// Prepares a run from `start` (the checker's confirming runs start at a witness): senses
+    /// there, sets the variables to the state's values and enters its behaviour. Refuses options
+    /// outside their ranges and a state that does not fit the automaton ([`StateError`]); a value
+    /// that is not finite, an `entry` value that is not, or a plant that cannot sense, is a run
+    /// that fails at its start, as in [`Executor::new`].
+    pub fn from_state(
+        model: &'m Model,
+        code: &'m Compiled,
+        plant: &'m P,
+        start: StartState<P::State>,
+        options: Options,
+    ) -> Result<Self, StateError> {
+        let count = model.behaviours.len();
+        if start.behaviour.index() >= count {
+            return Err(StateError::Behaviour {
+                index: start.behaviour.index(),
+                count,
+            });
+        }
+        if start.vars.len() != model.vars.len() {
+            return Err(StateError::VarCount {
+                expected: model.vars.len(),
+                got: start.vars.len(),
+            });
+        }
+        for (i, (v, info)) in start.vars.iter().zip(&model.vars).enumerate() {
+            if v.ty() != info.ty {
+                return Err(StateError::VarType {
+                    var: VarId(i as u32),
+                    name: info.name.clone(),
+                    expected: info.ty,
+                    got: v.ty(),
+                });
+            }
+        }
+        let (t, dwell) = (start.t_s, start.dwell_s);
+        if !(t.is_finite() && t >= 0.0 && dwell.is_finite() && dwell >= 0.0) {
+            return Err(StateError::Time {
+                t_s: t,
+                dwell_s: dwell,
+            });
+        }
+        let mut ex = Executor::prepare(
+            model,
+            code,
+            plant,
+            options,
+            (start.behaviour, t, dwell, start.plant),
+        )?;
+        ex.start_error = ex
+            .sense()
+            .and_then(|()| ex.set_vars(&start.vars))
+            .and_then(|()| ex.run_code(|c| &c.entry_capture))
+            .err();
+        Ok(ex)
+    }
+
+    /// The executor at `behaviour`, `t`, `dwell` and the plant's state, before sensing and the
+    /// variables' values.
+    fn prepare(
+        model: &'m Model,
+        code: &'m Compiled,
+        plant: &'m P,
+        options: Options,
+        (behaviour, t, dwell, plant_state): (BehaviourId, f64, f64, P::State),
+    ) -> Result<Self, OptionError> {
+        options.check()?;
         let (vstart, vend) = (
             code.layout.vars.start as usize,
             code.layout.vars.end as usize,
         );
         let n = vend - vstart;
+        let (in_ports, out_ports, out_len) = plant::port_slots(model, code);
         let mut ex = Executor {
             model,
             code,
@@ -345,37 +596,57 @@ impl<'m, P: Plant> Executor<'m, P> {
             options,
             frame: code.frame(),
             plant_state,
-            behaviour: code.initial,
-            t: 0.0,
-            dwell: 0.0,
+            behaviour,
+            t,
+            dwell,
+            t_start: t,
             vars: vstart..vend,
+            written: vec![false; in_ports.len()],
+            in_ports,
+            out_ports,
+            outputs: vec![0.0; out_len],
+            // At most `max_jumps` edges fire at one instant, and the one past them.
+            fired: Vec::with_capacity(options.max_jumps as usize + 1),
             scratch: Scratch {
                 y0: vec![0.0; n],
                 y: vec![0.0; n],
                 k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
                 y_end: vec![0.0; n],
             },
-            chatter: Chatter::new(options.chatter, options.dt_s),
-            zeno: Zeno::new(options.zeno),
+            chatter: Chatter::new(options.chatter, options.dt_s, model),
+            zeno: Zeno::new(options.zeno, model),
             sampled: false,
-            summary: Summary {
-                end: End::TimeLimit,
-                t_end_s: 0.0,
-                steps: 0,
-                switches: vec![0; model.edges.len()],
-                sequence: vec![(code.initial, 0.0)],
-                chattering: Vec::new(),
-                zeno: None,
-                events: 0,
-            },
+            summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
+            start_error: None,
         };
-        ex.sense();
         ex.set_clock();
-        ex.run_code(|c| &c.var_init)?;
-        ex.run_code(|c| &c.initial_resets)?;
-        ex.run_code(|c| &c.entry_capture)?;
         Ok(ex)
+    }
+
+    /// Sets the variables to `values` (one per variable, of its type); a value that is not
+    /// finite is an error, as a non-finite initial value is.
+    fn set_vars(&mut self, values: &[Value]) -> Result<(), ExecError> {
+        for (i, v) in values.iter().enumerate() {
+            let s = self.code.layout.var[i] as usize;
+            plant::write_value(&mut self.frame, s, *v);
+            let finite = match v {
+                Value::Real(x) => x.is_finite(),
+                Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
+                Value::Bool(_) => true,
+            };
+            if !finite {
+                let var = &self.model.vars[i];
+                return Err(ExecError::NonFinite {
+                    t_s: self.t,
+                    behaviour: self.behaviour,
+                    span: var.init.span,
+                    culprit: Culprit::Expression(SiteContext::Init(VarId(i as u32))),
+                    values: vec![(var.name.clone(), *v)],
+                });
+            }
+        }
+        Ok(())
     }
 
     pub fn behaviour(&self) -> BehaviourId {
@@ -384,7 +655,8 @@ impl<'m, P: Plant> Executor<'m, P> {
     pub fn time_s(&self) -> f64 {
         self.t
     }
-    pub fn frame(&self) -> &[f64] {
+    /// The frame's state slots, as the compiled code lays them out (`Compiled::layout`).
+    pub fn state_slots(&self) -> &[f64] {
         &self.frame[..self.code.layout.state_len as usize]
     }
     pub fn plant_state(&self) -> &P::State {
@@ -396,15 +668,29 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.frame[self.code.layout.dwell as usize] = self.dwell;
     }
 
-    fn sense(&mut self) {
-        let r = self.plant.sense(&mut self.plant_state);
-        write_inputs(self.model, self.code, &r, &mut self.frame);
+    /// Senses the plant at its current state into the frame's input slots.
+    fn sense(&mut self) -> Result<(), ExecError> {
+        let mut state = self.plant_state;
+        self.sense_at(&mut state, self.t)?;
+        self.plant_state = state;
+        Ok(())
+    }
+
+    /// Senses the plant at `state` (time `t_s`) into the frame's input slots: every port the
+    /// automaton reads must be written.
+    fn sense_at(&mut self, state: &mut P::State, t_s: f64) -> Result<(), ExecError> {
+        let mut inputs = Inputs::new(&self.in_ports, &mut self.frame, &mut self.written);
+        self.plant
+            .sense(state, &mut inputs)
+            .and_then(|()| match inputs.missing() {
+                Some(port) => Err(PlantError::MissingInput { port }),
+                None => Ok(()),
+            })
+            .map_err(|error| ExecError::Plant { t_s, error })
     }
 
     fn trap(&self, trap: vm::Trap) -> ExecError {
         let site = &self.code.sites[trap.site as usize];
-        let model = self.model;
-        let context = site.context.describe(model);
         let values = site
             .names
             .iter()
@@ -412,20 +698,20 @@ impl<'m, P: Plant> Executor<'m, P> {
                 NameValue::Slot { name, slot, width } => {
                     let s = *slot as usize;
                     let v = if *width == 2 {
-                        format!("[{}, {}]", self.frame[s], self.frame[s + 1])
+                        Value::Vec2([self.frame[s], self.frame[s + 1]])
                     } else {
-                        format!("{}", self.frame[s])
+                        Value::Real(self.frame[s])
                     };
                     (name.clone(), v)
                 }
-                NameValue::Const { name, value } => (name.clone(), fmt_value(value)),
+                NameValue::Const { name, value } => (name.clone(), *value),
             })
             .collect();
         ExecError::NonFinite {
             t_s: self.t,
             behaviour: self.behaviour,
             span: site.span,
-            context,
+            culprit: Culprit::Expression(site.context),
             values,
         }
     }
@@ -464,7 +750,6 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.run_code(|c| &c.entry_capture)?;
         self.summary.switches[e.index()] += 1;
         self.summary.events += 1;
-        self.summary.sequence.push((edge.target, self.t));
         let tr = Transition {
             t_s: self.t,
             edge: e,
@@ -498,10 +783,10 @@ impl<'m, P: Plant> Executor<'m, P> {
     }
 
     /// The discrete phase at the current instant: fire edges until none is enabled; then the
-    /// command of the behaviour reached, and whether it is at rest. One `step` program does
-    /// both (the guards, then the flows when no guard holds).
-    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<(Command, bool), Halt> {
-        let mut fired: Vec<EdgeId> = Vec::new();
+    /// outputs of the behaviour reached (into `outputs`), and whether it is at rest. One `step`
+    /// program does both (the guards, then the flows when no guard holds).
+    fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<bool, Halt> {
+        self.fired.clear();
         let mut jumps = 0u32;
         loop {
             let b = &self.code.behaviours[self.behaviour.index()];
@@ -510,17 +795,15 @@ impl<'m, P: Plant> Executor<'m, P> {
                 .map_err(|t| self.trap(t))?;
             let k = self.frame[b.fired as usize];
             if k < 0.0 {
-                return Ok(self.read_command());
+                return Ok(self.load_outputs());
             }
             let e = b.edges[k as usize];
+            // `fired` holds at most `max_jumps + 1` edges: its capacity, so it never grows.
+            self.fired.push(e);
             if jumps >= self.options.max_jumps {
-                fired.push(e);
-                return Err(self.cycle_error(&fired).into());
+                return Err(self.cycle_error(&self.fired).into());
             }
             self.fire(e, obs)?;
-            if jumps < 2 * self.options.max_jumps {
-                fired.push(e);
-            }
             jumps += 1;
         }
     }
@@ -553,19 +836,16 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    /// The command the current behaviour sends, and whether it is at rest, from the results of
-    /// its `step` program.
-    fn read_command(&self) -> (Command, bool) {
+    /// Copies what the current behaviour sends, from the results of its `step` program, into
+    /// `outputs`; returns whether it is at rest (no edges out, every output and flow zero).
+    fn load_outputs(&mut self) -> bool {
         let b = &self.code.behaviours[self.behaviour.index()];
-        let mut cmd = Command::default();
         let mut zero = true;
-        for (oi, out) in b.step_outputs.iter().enumerate() {
-            let s = out.slot as usize;
-            let w = out.width as usize;
-            zero &= self.frame[s..s + w].iter().all(|x| *x == 0.0);
-            if self.model.outputs[oi].port == Port::RobotReferenceVelocity {
-                cmd.reference_velocity = Some([self.frame[s], self.frame[s + 1]]);
-            }
+        for (out, port) in b.step_outputs.iter().zip(&self.out_ports) {
+            let (s, w, at) = (out.slot as usize, out.width as usize, port.slot as usize);
+            let values = &self.frame[s..s + w];
+            zero &= values.iter().all(|x| *x == 0.0);
+            self.outputs[at..at + w].copy_from_slice(values);
         }
         for d in b.step_ders.iter().flatten() {
             let s = d.slot as usize;
@@ -573,7 +853,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 .iter()
                 .all(|x| *x == 0.0);
         }
-        (cmd, zero && b.edges.is_empty())
+        zero && b.edges.is_empty()
     }
 
     /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
@@ -599,17 +879,58 @@ impl<'m, P: Plant> Executor<'m, P> {
         Ok(())
     }
 
+    /// The error for a variable whose integrated value (`scratch.y_end`, element `i`) is not a
+    /// finite number at `t1` although its flow was: it overflowed in the step from `t0`.
+    fn state_overflow(&self, i: usize, t0: f64, t1: f64) -> ExecError {
+        let model = self.model;
+        let layout = &self.code.layout;
+        let at = i + self.vars.start;
+        let width = |v: usize| match model.vars[v].ty {
+            crate::syntax::ast::Type::Vec2 => 2,
+            _ => 1,
+        };
+        let v = (0..model.vars.len())
+            .find(|&v| (layout.var[v] as usize..layout.var[v] as usize + width(v)).contains(&at))
+            .unwrap_or(0);
+        let var = &model.vars[v];
+        let first = layout.var[v] as usize - self.vars.start;
+        let width = width(v);
+        let show = |ys: &[f64]| {
+            if width == 2 {
+                Value::Vec2([ys[first], ys[first + 1]])
+            } else {
+                Value::Real(ys[first])
+            }
+        };
+        let b = &model.behaviours[self.behaviour.index()];
+        let span = b
+            .flows
+            .iter()
+            .find(|f| f.var.index() == v)
+            .map_or(var.span, |f| f.span);
+        ExecError::NonFinite {
+            t_s: t1,
+            behaviour: self.behaviour,
+            span,
+            culprit: Culprit::State(VarId(v as u32)),
+            values: vec![
+                (
+                    format!("{} at t = {t0:.6} s", var.name),
+                    show(&self.scratch.y0),
+                ),
+                (format!("der {} there", var.name), show(&self.scratch.k[0])),
+                (
+                    format!("{} at t = {t1:.6} s", var.name),
+                    show(&self.scratch.y_end),
+                ),
+            ],
+        }
+    }
+
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
-    fn flow(
-        &mut self,
-        s0: &P::State,
-        t0: f64,
-        dwell0: f64,
-        h: f64,
-        cmd: &Command,
-    ) -> Result<P::State, ExecError> {
+    fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
         let n = self.vars.len();
         if n > 0 {
             let mut y = std::mem::take(&mut self.scratch.y);
@@ -625,29 +946,40 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
             let k = &self.scratch.k;
             for i in 0..n {
-                self.scratch.y_end[i] =
-                    y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                if !y1.is_finite() {
+                    // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
+                    let (sixth, third) = (h / 6.0, h / 3.0);
+                    y1 = y0[i]
+                        + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
+                }
+                self.scratch.y_end[i] = y1;
             }
             self.scratch.y0 = y0;
             self.scratch.y = y;
+            if let Some(i) = self.scratch.y_end.iter().position(|x| !x.is_finite()) {
+                return Err(self.state_overflow(i, t0, t0 + h));
+            }
         }
-        let mut s1 = self
+        let outputs = Outputs::new(&self.out_ports, &self.outputs);
+        let s1 = self
             .plant
-            .advance(s0, h, cmd)
-            .map_err(|message| ExecError::Plant {
-                t_s: t0 + h,
-                message,
-            })?;
+            .advance(s0, h, &outputs)
+            .map_err(|error| ExecError::Plant { t_s: t0 + h, error })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
         self.frame[self.code.layout.dwell as usize] = dwell0 + h;
-        let r = self.plant.sense(&mut s1);
-        write_inputs(self.model, self.code, &r, &mut self.frame);
+        let mut s1 = s1;
+        self.sense_at(&mut s1, t0 + h)?;
         Ok(s1)
     }
 
     /// Runs to the end, handing records and events to `obs`.
     pub fn run(mut self, obs: &mut impl Observer<P::State>) -> Summary {
+        if let Some(e) = self.start_error.take() {
+            self.summary.end = End::Error(e);
+            return self.summary;
+        }
         let end = self.run_inner(obs);
         match end {
             Ok(end) => self.summary.end = end,
@@ -658,15 +990,17 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.summary
     }
 
-    fn record(&mut self, cmd: Command, obs: &mut impl Observer<P::State>) {
+    fn record(&mut self, obs: &mut impl Observer<P::State>) {
         self.check_ranges(obs);
-        obs.record(&Record {
-            t_s: self.t,
-            behaviour: self.behaviour,
-            frame: &self.frame[..self.code.layout.state_len as usize],
-            command: cmd,
-            plant: &self.plant_state,
-        });
+        obs.record(&Record::new(
+            (self.t, self.dwell),
+            self.behaviour,
+            &self.plant_state,
+            Outputs::new(&self.out_ports, &self.outputs),
+            &self.frame[..self.code.layout.state_len as usize],
+            self.model,
+            self.code,
+        ));
     }
 
     fn check_ranges(&mut self, obs: &mut impl Observer<P::State>) {
@@ -718,33 +1052,37 @@ impl<'m, P: Plant> Executor<'m, P> {
         let until = self.options.until_s;
         let tol = self.options.event_tol_s;
         let mut step: u64 = 0;
-        let (mut cmd, mut at_rest) = self.settle(obs)?;
-        self.record(cmd, obs);
+        let mut at_rest = self.settle(obs)?;
+        self.record(obs);
         loop {
             if at_rest {
                 return Ok(End::AtRest(self.behaviour));
             }
-            let t_next = ((step + 1) as f64 * dt).min(until);
-            if self.t >= until - 1e-12 {
+            let t_next = (self.t_start + (step + 1) as f64 * dt).min(until);
+            if self.t >= until - TIME_SLACK_S {
                 return Ok(End::TimeLimit);
             }
             let mut events_in_step = 0u32;
             // Flow to the next grid point, splitting the interval at located events.
-            while self.t < t_next - 1e-12 {
+            while self.t < t_next - TIME_SLACK_S {
                 let h = t_next - self.t;
-                let s0 = self.plant_state.clone();
+                let s0 = self.plant_state;
                 let (t0, dwell0) = (self.t, self.dwell);
                 self.scratch
                     .y0
                     .copy_from_slice(&self.frame[self.vars.clone()]);
-                let mut s_hi = self.flow(&s0, t0, dwell0, h, &cmd)?;
+                let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {
                     // Locate the crossing: no guard holds at lo, one holds at hi.
                     let mut lo = 0.0;
                     while h_hi - lo > tol {
                         let mid = 0.5 * (lo + h_hi);
-                        self.flow(&s0, t0, dwell0, mid, &cmd)?;
+                        if mid <= lo || mid >= h_hi {
+                            // lo and h_hi are neighbouring numbers: located as far as f64 goes.
+                            break;
+                        }
+                        self.flow(&s0, t0, dwell0, mid)?;
                         if self.enabled()?.is_some() {
                             h_hi = mid;
                         } else {
@@ -752,7 +1090,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                         }
                     }
                     // Leave the frame at the located state.
-                    s_hi = self.flow(&s0, t0, dwell0, h_hi, &cmd)?;
+                    s_hi = self.flow(&s0, t0, dwell0, h_hi)?;
                 }
                 self.plant_state = s_hi;
                 self.t = t0 + h_hi;
@@ -777,7 +1115,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     .into());
                 }
-                (cmd, at_rest) = self.settle(obs)?;
+                at_rest = self.settle(obs)?;
                 events_in_step += (self.summary.events - before) as u32;
                 if events_in_step > self.options.max_events_per_step {
                     return Err(ExecError::EventFlood {
@@ -793,7 +1131,10 @@ impl<'m, P: Plant> Executor<'m, P> {
             step += 1;
             self.t = t_next.max(self.t);
             self.summary.steps = step;
-            self.record(cmd, obs);
+            self.record(obs);
+            if obs.stop_requested() {
+                return Ok(End::Interrupted);
+            }
         }
     }
 }
@@ -812,30 +1153,21 @@ impl From<ExecError> for Halt {
     }
 }
 
-fn write_inputs(model: &Model, code: &Compiled, r: &Readings, frame: &mut [f64]) {
-    for (i, input) in model.inputs.iter().enumerate() {
-        let s = code.layout.input[i] as usize;
-        let v2 = |frame: &mut [f64], v: [f64; 2]| {
-            frame[s] = v[0];
-            frame[s + 1] = v[1];
-        };
-        match input.port {
-            Port::RobotReference => v2(frame, r.reference_global),
-            Port::RobotPosition => v2(frame, r.position_global),
-            Port::RobotHeading => frame[s] = r.heading_rad,
-            Port::ScenarioGoal => v2(frame, r.goal_global),
-            Port::SensorDetected => frame[s] = if r.detected { 1.0 } else { 0.0 },
-            Port::SensorObstacle => v2(frame, r.obstacle_global),
-            Port::SensorNearest => v2(frame, r.nearest_global),
-            Port::RobotReferenceVelocity => {}
-        }
+pub fn fmt_value(v: &Value) -> String {
+    match v {
+        Value::Real(x) => fmt_real(*x),
+        Value::Bool(b) => format!("{b}"),
+        Value::Vec2([x, y]) => format!("[{}, {}]", fmt_real(*x), fmt_real(*y)),
     }
 }
 
-pub fn fmt_value(v: &Value) -> String {
-    match v {
-        Value::Real(x) => format!("{x}"),
-        Value::Bool(b) => format!("{b}"),
-        Value::Vec2([x, y]) => format!("[{x}, {y}]"),
+/// A number for a message: the shortest text that reads back as `x`, with an exponent when it
+/// is very large or very small (`1e308`, not 309 digits).
+pub fn fmt_real(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }

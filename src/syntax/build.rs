@@ -6,7 +6,7 @@
 use super::ast::*;
 use super::parser::Rule;
 use super::MAX_EXPR_DEPTH;
-use crate::diag::Diagnostic;
+use crate::diag::{Code, Diagnostic};
 use pest::iterators::Pair;
 
 type P<'i> = Pair<'i, Rule>;
@@ -61,7 +61,7 @@ fn node(kind: ExprKind, span: Span, depth: u32) -> Res<Built> {
     if depth > MAX_EXPR_DEPTH {
         return Err(Box::new(
             Diagnostic::error(
-                "syntax",
+                Code::Syntax,
                 span,
                 format!("this expression nests more than {MAX_EXPR_DEPTH} levels deep"),
             )
@@ -107,6 +107,7 @@ fn parts<'i>(pair: P<'i>) -> impl Iterator<Item = P<'i>> {
                 | Rule::kw_to
                 | Rule::kw_in
                 | Rule::kw_within
+                | Rule::kw_allow
                 | Rule::EOI
         )
     })
@@ -356,9 +357,17 @@ fn build_initial_item(pair: P<'_>, base: usize) -> Res<Initial> {
 }
 
 fn build_edge_item(pair: P<'_>, base: usize) -> Res<Edge> {
-    let span = span_of(&pair, base);
-    let mut it = parts(pair);
+    let whole = span_of(&pair, base);
+    let mut it = parts(pair).peekable();
+    let mut allows = Vec::new();
+    while let Some(p) = it.next_if(|p| p.as_rule() == Rule::allow) {
+        allows.push(build_allow(p, base));
+    }
     let source = build_edge_source(next(&mut it), base);
+    let span = Span {
+        start: source.span().start,
+        end: whole.end,
+    };
     let target = build_ident(next(&mut it), base);
     let guard = build_expr(next(&mut it), base)?.expr;
     let resets = match it.next() {
@@ -366,12 +375,21 @@ fn build_edge_item(pair: P<'_>, base: usize) -> Res<Edge> {
         None => Vec::new(),
     };
     Ok(Edge {
+        allows,
         source,
         target,
         guard,
         resets,
         span,
     })
+}
+
+fn build_allow(pair: P<'_>, base: usize) -> Allow {
+    let code = next(&mut parts(pair));
+    Allow {
+        code: code.as_str().to_string(),
+        span: span_of(&code, base),
+    }
 }
 
 fn build_edge_source(pair: P<'_>, base: usize) -> EdgeSource {
@@ -490,7 +508,7 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         if op != BinaryOp::Eq {
             return Err(Box::new(
                 Diagnostic::error(
-                    "syntax",
+                    Code::Syntax,
                     kw,
                     format!("`within` goes only with `==`, not with `{}`", op.symbol()),
                 )
@@ -501,12 +519,14 @@ fn build_cmp_expr(pair: P<'_>, base: usize) -> Res<Built> {
         within = Some(tol);
     }
     if let Some(extra) = it.find(|p| p.as_rule() == Rule::cmp_op) {
-        return Err(
-            Diagnostic::error("syntax", span_of(&extra, base), "comparisons do not chain")
-                .with_secondary(op_span, "after this comparison")
-                .with_help("write `a < b and b < c`")
-                .into(),
-        );
+        return Err(Diagnostic::error(
+            Code::Syntax,
+            span_of(&extra, base),
+            "comparisons do not chain",
+        )
+        .with_secondary(op_span, "after this comparison")
+        .with_help("write `a < b and b < c`")
+        .into());
     }
     match within {
         None => binary(op, lhs, rhs),
@@ -633,7 +653,7 @@ fn build_number(pair: P<'_>, base: usize) -> Res<Built> {
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => node(ExprKind::Number(v), span, 1),
         _ => Err(Box::new(Diagnostic::error(
-            "syntax",
+            Code::Syntax,
             span,
             format!("the number `{}` is too large", pair.as_str()),
         ))),

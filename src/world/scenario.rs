@@ -14,8 +14,8 @@
 //! ```toml
 //! name = "sim1"                  # required
 //! description = "what it shows" # optional, default ""
-//! duration = 60.0                # s, > 0, default 60
-//! dt = 0.01                      # s, > 0 and <= duration, default 0.01
+//! duration = 60.0                # s, >= 1e-9, default 60 (exec::DEFAULT_UNTIL_S)
+//! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01 (exec::DEFAULT_DT_S)
 //! goal = [0.0, 1.4]              # m, global frame, required
 //! obstacles = [[0.05, 0.45]]     # point obstacles, m, default none
 //!
@@ -52,13 +52,12 @@ use std::ops::Range;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use crate::robot::gait::check_duty;
+use crate::robot::GaitPreset;
+
 /// The text of `examples/scenarios/sim1.toml`, embedded.
 pub const SIM1_TOML: &str = include_str!("../../examples/scenarios/sim1.toml");
 
-/// Default control time step, s.
-pub const DEFAULT_DT: f64 = 0.01;
-/// Default run duration, s.
-pub const DEFAULT_DURATION: f64 = 60.0;
 /// Default sensor range, m.
 pub const DEFAULT_SENSOR_RANGE: f64 = 0.5;
 /// Default reference offset L, m.
@@ -71,12 +70,6 @@ pub const DEFAULT_DISTANCE_SCALE: f64 = 0.1;
 pub const DEFAULT_REAR_WEIGHT: f64 = 0.1;
 /// The most obstacle points a scenario may expand to (points plus wall points).
 pub const MAX_OBSTACLE_POINTS: usize = 10_000_000;
-
-/// Smallest and largest duty factor for steady motion (Sec. 2; NOTES.md).
-pub const DUTY_MIN: f64 = 0.5;
-/// Largest duty factor, 5/6.
-pub const DUTY_MAX: f64 = 5.0 / 6.0;
-const DUTY_TOL: f64 = 1e-9;
 
 /// One checked scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,7 +130,7 @@ impl Default for RobotSpec {
             l2: None,
             l3: None,
             d: None,
-            gait: Gait::Tripod,
+            gait: Gait::Preset(GaitPreset::Tripod),
             cycle_time: DEFAULT_CYCLE_TIME,
             reference_offset: DEFAULT_REFERENCE_OFFSET,
             step_height: None,
@@ -158,13 +151,9 @@ pub struct Pose {
 /// The gait, by name (Fig. 4) or by duty factor η.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gait {
-    /// η = 1/2.
-    Tripod,
-    /// η = 2/3.
-    Diagonal,
-    /// η = 5/6.
-    Wave,
-    /// Any η in [1/2, 5/6].
+    /// `gait = "tripod"`, `"diagonal"` or `"wave"`.
+    Preset(GaitPreset),
+    /// `duty = η`, any η in [1/2, 5/6].
     Duty(f64),
 }
 
@@ -172,9 +161,7 @@ impl Gait {
     /// The duty factor η (dimensionless).
     pub fn duty(self) -> f64 {
         match self {
-            Gait::Tripod => 0.5,
-            Gait::Diagonal => 2.0 / 3.0,
-            Gait::Wave => 5.0 / 6.0,
+            Gait::Preset(p) => p.duty(),
             Gait::Duty(eta) => eta,
         }
     }
@@ -261,6 +248,18 @@ impl Wall {
     }
 }
 
+/// Where a scenario's run settings and parameters are in its text (byte spans), so that a
+/// message about one can point at it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Places {
+    /// The value of `dt`, when the scenario sets it.
+    pub dt: Option<Range<usize>>,
+    /// The value of `duration`, when the scenario sets it.
+    pub duration: Option<Range<usize>>,
+    /// Each `[params]` entry, from its key to the end of its value.
+    pub params: BTreeMap<String, Range<usize>>,
+}
+
 /// A parameter override: a real or a vec2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ParamValue {
@@ -311,7 +310,8 @@ impl ScenarioError {
     /// The error as a diagnostic with code `scenario`, for the CLI's renderers.
     pub fn to_diagnostic(&self) -> crate::diag::Diagnostic {
         let span = crate::syntax::ast::Span::new(self.span.start, self.span.end);
-        let diagnostic = crate::diag::Diagnostic::error("scenario", span, self.message.clone());
+        let diagnostic =
+            crate::diag::Diagnostic::error(crate::diag::Code::Scenario, span, self.message.clone());
         if self.key_path.is_empty() {
             diagnostic
         } else {
@@ -455,7 +455,7 @@ impl<'a, 'i, 's> TableReader<'a, 'i, 's> {
                 ScenarioErrorKind::BadValue,
                 value.span(),
                 &path,
-                format!("`{path}` must be {must}, not {x}"),
+                format!("`{path}` must be {must}, not {}", crate::exec::fmt_real(x)),
             )
         })?;
         Ok(Some(x))
@@ -613,10 +613,9 @@ fn any(_: f64) -> Result<(), &'static str> {
 }
 
 fn duty(x: f64) -> Result<(), &'static str> {
-    if (DUTY_MIN - DUTY_TOL..=DUTY_MAX + DUTY_TOL).contains(&x) {
-        Ok(())
-    } else {
-        Err("in [1/2, 5/6] (steady motion)")
+    match check_duty(x) {
+        Ok(_) => Ok(()),
+        Err(_) => Err("in [1/2, 5/6] (steady motion)"),
     }
 }
 
@@ -637,6 +636,11 @@ fn is_identifier(s: &str) -> bool {
 impl Scenario {
     /// Parses and checks a scenario file. The error's line and column are 1-based.
     pub fn from_toml(src: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml_with_places(src).map(|(s, _)| s)
+    }
+
+    /// [`Scenario::from_toml`], with where the run's settings and the parameters are in `src`.
+    pub fn from_toml_with_places(src: &str) -> Result<(Scenario, Places), ScenarioError> {
         let ctx = Ctx { src };
         let doc = DeTable::parse(src).map_err(|e| {
             let span = e.span().unwrap_or(0..0);
@@ -657,10 +661,19 @@ impl Scenario {
             .string("description")?
             .map(|(s, _, _)| s)
             .unwrap_or_default();
+        // The run's step and length, in the executor's range.
         let duration = root
-            .number("duration", positive)?
-            .unwrap_or(DEFAULT_DURATION);
-        let dt = root.number("dt", positive)?.unwrap_or(DEFAULT_DT);
+            .number("duration", crate::exec::check_time)?
+            .unwrap_or(crate::exec::DEFAULT_UNTIL_S);
+        let dt = root
+            .number("dt", crate::exec::check_time)?
+            .unwrap_or(crate::exec::DEFAULT_DT_S);
+        let entry = |(_, v): (String, &Spanned<DeValue<'_>>)| v.span();
+        let mut places = Places {
+            dt: root.get("dt").map(entry),
+            duration: root.get("duration").map(entry),
+            params: BTreeMap::new(),
+        };
         if dt > duration {
             let (key, span) = root
                 .get("dt")
@@ -775,10 +788,13 @@ impl Scenario {
                     }
                 };
                 params.insert(name.to_string(), pv);
+                places
+                    .params
+                    .insert(name.to_string(), key.span().start..v.span().end);
             }
         }
 
-        Ok(Scenario {
+        let scenario = Scenario {
             name,
             description,
             duration,
@@ -789,25 +805,15 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
-        })
+        };
+        Ok((scenario, places))
     }
 
-    /// Simulation I (Table 2), the embedded `examples/scenarios/sim1.toml`.
-    pub fn default_sim1() -> Scenario {
-        // The embedded file is tested to parse (tests/it/world.rs); fall back to a minimal
-        // scenario rather than panic if it were ever broken.
-        Scenario::from_toml(SIM1_TOML).unwrap_or_else(|_| Scenario {
-            name: "sim1".to_string(),
-            description: String::new(),
-            duration: DEFAULT_DURATION,
-            dt: DEFAULT_DT,
-            robot: RobotSpec::default(),
-            goal_global: [0.0, 1.4],
-            sensor: SensorSpec::default(),
-            obstacles_global: Vec::new(),
-            walls: Vec::new(),
-            params: BTreeMap::new(),
-        })
+    /// Simulation I (Table 2), the embedded `examples/scenarios/sim1.toml`. An error only if
+    /// that file, built into hexa, were broken (a test reads it): the error then says so rather
+    /// than a run going on in some other world.
+    pub fn default_sim1() -> Result<Scenario, ScenarioError> {
+        Scenario::from_toml(SIM1_TOML)
     }
 
     /// How many obstacle points the scenario expands to (`obstacle_points().len()`, without
@@ -855,9 +861,9 @@ impl Scenario {
             }
         }
         match r.gait {
-            Gait::Tripod => out.push_str("gait = \"tripod\"\n"),
-            Gait::Diagonal => out.push_str("gait = \"diagonal\"\n"),
-            Gait::Wave => out.push_str("gait = \"wave\"\n"),
+            Gait::Preset(p) => {
+                let _ = writeln!(out, "gait = {}", quote(p.name()));
+            }
             Gait::Duty(eta) => {
                 let _ = writeln!(out, "duty = {eta:?}");
             }
@@ -956,24 +962,24 @@ fn read_robot(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<RobotSpec, S
                 format!("give either `{}.gait` or `{path}`, not both", t.path),
             ));
         }
-        (Some((name, path, span)), None) => match name.as_str() {
-            "tripod" => Gait::Tripod,
-            "diagonal" => Gait::Diagonal,
-            "wave" => Gait::Wave,
-            other => {
+        (Some((name, path, span)), None) => match GaitPreset::from_name(&name) {
+            Some(p) => Gait::Preset(p),
+            None => {
+                let names: Vec<String> = GaitPreset::ALL.iter().map(|p| quote(p.name())).collect();
                 return Err(ctx.err(
                     ScenarioErrorKind::BadValue,
                     span,
                     &path,
                     format!(
-                        "`{path}` must be one of \"tripod\", \"diagonal\", \"wave\", not {}",
-                        quote(other)
+                        "`{path}` must be one of {}, not {}",
+                        names.join(", "),
+                        quote(&name)
                     ),
-                ))
+                ));
             }
         },
-        (None, Some(eta)) => Gait::Duty(eta.clamp(DUTY_MIN, DUTY_MAX)),
-        (None, None) => Gait::Tripod,
+        (None, Some(eta)) => Gait::Duty(check_duty(eta).unwrap_or(eta)),
+        (None, None) => Gait::Preset(GaitPreset::Tripod),
     };
     if let Some(start) = t.table("start", START_KEYS)? {
         robot.start = Pose {

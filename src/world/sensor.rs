@@ -1,5 +1,5 @@
 //! The range sensor: what the robot perceives of the obstacle map from its CoG, as the ports
-//! `sensor.detected`, `sensor.obstacle` and `sensor.nearest` of LANGUAGE.md, with the small
+//! `sensor.detected`, `sensor.obstacle` and `sensor.nearest` of `docs/language.md`, with the small
 //! memory those ports need (obstacles do not move, so the last points seen stay valid).
 //!
 //! # Models (Fig. 7)
@@ -56,8 +56,8 @@ pub struct Reading {
     pub in_range: usize,
 }
 
-/// The sensor and its memory of the last points seen.
-#[derive(Debug, Clone, PartialEq)]
+/// The sensor and its memory of the last points seen: plain `Copy` data, part of a plant's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensor {
     spec: SensorSpec,
     last_obstacle_global: Option<[f64; 2]>,

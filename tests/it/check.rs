@@ -1,8 +1,12 @@
 //! The checker's analyses (`hexa::analysis`) on the corpus in `tests/check/` and on the paper's
-//! automata in `automata/`: each case must or must not be flagged with a code.
+//! automata in `automata/`: each case must or must not be flagged with a code. The tests read a
+//! finding's data (its standing, witness, certificate), never its notes.
 
-use hexa::analysis::{self, Options, Report, Status};
-use hexa::diag::Diagnostic;
+use hexa::analysis::{self, Options, Report};
+use hexa::diag::finding::{Certificate, Confirmation, RunEnd, RunResult};
+use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
+use hexa::sema::model::Value;
+use std::process::Command;
 
 fn analyse_with(path: &str, options: &Options) -> Report {
     let src = std::fs::read_to_string(path).unwrap();
@@ -19,102 +23,183 @@ fn analyse(path: &str) -> Report {
     analyse_with(path, &Options::default())
 }
 
-fn with_code<'a>(r: &'a Report, code: &str) -> Vec<&'a Diagnostic> {
+fn with_code(r: &Report, code: Code) -> Vec<&Diagnostic> {
     r.diagnostics.iter().filter(|d| d.code == code).collect()
 }
 
-fn note<'a>(d: &'a Diagnostic, prefix: &str) -> &'a str {
-    d.notes
+fn searches(r: &Report, code: Code) -> Vec<&Search> {
+    r.searches.iter().filter(|s| s.code == code).collect()
+}
+
+/// The finding's one witness.
+fn witness(d: &Diagnostic) -> &Witness {
+    assert_eq!(d.witnesses.len(), 1, "{d:#?}");
+    &d.witnesses[0]
+}
+
+/// The value of `name` in a witness.
+fn value(w: &Witness, name: &str) -> Value {
+    w.state
         .iter()
-        .find(|n| n.starts_with(prefix))
-        .unwrap_or_else(|| panic!("no note `{prefix}` in {d:#?}"))
+        .find(|(n, _)| n == name)
+        .unwrap_or_else(|| panic!("no `{name}` in {w:#?}"))
+        .1
 }
 
-/// `name = value` pairs of a witness note.
-fn witness_value(d: &Diagnostic, name: &str) -> f64 {
-    let w = note(d, "witness");
-    let key = format!("{name} = ");
-    let at = w.find(&key).unwrap_or_else(|| panic!("no {name} in {w}")) + key.len();
-    let rest = &w[at..];
-    let end = rest.find(',').unwrap_or(rest.len());
-    rest[..end].trim().parse().unwrap()
+fn real(w: &Witness, name: &str) -> f64 {
+    match value(w, name) {
+        Value::Real(x) => x,
+        other => panic!("`{name}` is {other:?}"),
+    }
 }
 
-const CODES: [&str; 9] = [
-    "unreachable-behaviour",
-    "dead-edge",
-    "shadowed-edge",
-    "overlapping-edges",
-    "thin-fat-guard",
-    "instantaneous-cycle",
-    "chattering",
-    "zeno",
-    "undefined-value",
-];
+fn vec2(w: &Witness, name: &str) -> [f64; 2] {
+    match value(w, name) {
+        Value::Vec2(v) => v,
+        other => panic!("`{name}` is {other:?}"),
+    }
+}
+
+/// The confirming run of a witness, which must have been made.
+fn run(w: &Witness) -> &RunResult {
+    match &w.run {
+        Some(Confirmation::Run(r)) => r,
+        other => panic!("no confirming run: {other:?}"),
+    }
+}
+
+/// The codes the analysis reports.
+fn analysis_codes() -> impl Iterator<Item = Code> {
+    Code::ALL.iter().copied().filter(|c| c.is_analysis())
+}
 
 /// (file, codes that must be reported, codes that must not).
-const CORPUS: &[(&str, &[&str], &[&str])] = &[
-    ("thermostat_hysteresis", &[], &["chattering", "zeno"]),
-    ("thermostat_no_hysteresis", &["chattering"], &["zeno"]),
-    ("sign", &["chattering"], &["instantaneous-cycle"]),
+const CORPUS: &[(&str, &[Code], &[Code])] = &[
+    (
+        "thermostat_hysteresis",
+        &[],
+        &[Code::Chattering, Code::Zeno],
+    ),
+    (
+        "thermostat_no_hysteresis",
+        &[Code::Chattering],
+        &[Code::Zeno],
+    ),
+    ("sign", &[Code::Chattering], &[Code::InstantaneousCycle]),
     (
         "bouncing_ball",
-        &["zeno"],
-        &["instantaneous-cycle", "chattering"],
+        &[Code::Zeno],
+        &[Code::InstantaneousCycle, Code::Chattering],
     ),
     (
         "water_tanks",
-        &["zeno"],
-        &["chattering", "instantaneous-cycle"],
+        &[Code::Zeno],
+        &[Code::Chattering, Code::InstantaneousCycle],
     ),
     (
         "transversal",
         &[],
         &[
-            "chattering",
-            "zeno",
-            "instantaneous-cycle",
-            "overlapping-edges",
+            Code::Chattering,
+            Code::Zeno,
+            Code::InstantaneousCycle,
+            Code::OverlappingEdges,
         ],
     ),
     (
         "dead_edge",
-        &["dead-edge", "unreachable-behaviour"],
-        &["shadowed-edge"],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::ShadowedEdge],
     ),
     (
         "shadowed_edge",
-        &["shadowed-edge", "unreachable-behaviour"],
-        &["dead-edge"],
+        &[Code::ShadowedEdge, Code::UnreachableBehaviour],
+        &[Code::DeadEdge],
     ),
     (
         "overlap",
-        &["overlapping-edges"],
-        &["dead-edge", "shadowed-edge", "unreachable-behaviour"],
+        &[Code::OverlappingEdges],
+        &[
+            Code::DeadEdge,
+            Code::ShadowedEdge,
+            Code::UnreachableBehaviour,
+        ],
     ),
-    ("instantaneous", &["instantaneous-cycle"], &["chattering"]),
-    ("instantaneous_reset", &[], &["instantaneous-cycle", "zeno"]),
-    ("timer", &[], &["zeno", "chattering", "instantaneous-cycle"]),
-    ("thin_guard", &["thin-fat-guard"], &[]),
-    ("wide_guard", &[], &["thin-fat-guard"]),
-    ("undefined", &["undefined-value"], &[]),
-    ("undefined_guarded", &[], &["undefined-value"]),
+    (
+        "instantaneous",
+        &[Code::InstantaneousCycle],
+        &[Code::Chattering],
+    ),
+    (
+        "instantaneous_reset",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    (
+        "timer",
+        &[],
+        &[Code::Zeno, Code::Chattering, Code::InstantaneousCycle],
+    ),
+    ("thin_guard", &[Code::ThinFatGuard], &[]),
+    ("wide_guard", &[], &[Code::ThinFatGuard]),
+    ("undefined", &[Code::UndefinedValue], &[]),
+    ("undefined_guarded", &[], &[Code::UndefinedValue]),
+    (
+        "huge_trig",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue],
+    ),
+    (
+        "unbounded_far_edge",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "unbounded_dead_edge",
+        &[
+            Code::DeadEdge,
+            Code::ShadowedEdge,
+            Code::UnreachableBehaviour,
+        ],
+        &[],
+    ),
+    // Decided only with a larger budget (see `check_more_effort_decides_what_the_default_leaves_open`).
+    (
+        "needs_budget",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "no_sliding_apart",
+        &[],
+        &[Code::Chattering, Code::Zeno, Code::InstantaneousCycle],
+    ),
+    ("no_sliding_still", &[], &[Code::Chattering, Code::Zeno]),
+    ("no_sliding_unbounded", &[], &[Code::Chattering, Code::Zeno]),
+    ("sliding_far_away", &[], &[Code::Chattering]),
+    ("tangent", &[], &[Code::Chattering]),
+    (
+        "overlap_allowed",
+        &[],
+        &[Code::OverlappingEdges, Code::InstantaneousCycle],
+    ),
+    ("corner", &[Code::Chattering], &[Code::OverlappingEdges]),
 ];
 
 #[test]
 fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
-    assert!(CORPUS.len() >= 15);
+    assert!(CORPUS.len() >= 27);
     for (name, must, must_not) in CORPUS {
         let path = format!("tests/check/{name}.ha");
         let r = analyse(&path);
-        for code in *must {
+        for &code in *must {
             assert!(
                 !with_code(&r, code).is_empty(),
                 "{path}: expected `{code}`, got {:#?}",
                 r.diagnostics
             );
         }
-        for code in *must_not {
+        for &code in *must_not {
             assert!(
                 with_code(&r, code).is_empty(),
                 "{path}: unexpected `{code}`: {:#?}",
@@ -126,7 +211,7 @@ fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
 
 #[test]
 fn check_corpus_covers_every_analysis_code_both_ways() {
-    for code in CODES {
+    for code in analysis_codes() {
         assert!(
             CORPUS.iter().any(|c| c.1.contains(&code)),
             "{code} never must"
@@ -143,12 +228,37 @@ fn check_every_finding_says_how_it_stands() {
     for (name, ..) in CORPUS {
         let r = analyse(&format!("tests/check/{name}.ha"));
         for d in &r.diagnostics {
-            assert!(CODES.contains(&d.code), "{name}: unknown code {}", d.code);
-            let s = note(d, "status: ");
+            assert!(d.code.is_analysis(), "{name}: unexpected code {}", d.code);
             assert!(
-                s.starts_with("status: proved") || s.starts_with("status: witnessed"),
-                "{name}: {s}"
+                d.standing.is_some_and(|s| s.is_decided()),
+                "{name}: {:?}",
+                d.standing
             );
+            if d.code == Code::UnreachableBehaviour {
+                assert!(
+                    matches!(&d.certificate, Some(Certificate::Cut { edges }) if !edges.is_empty()),
+                    "{name}: {d:#?}"
+                );
+            }
+            // A witnessed finding carries its witness as data.
+            assert_eq!(
+                d.standing == Some(Standing::Witnessed),
+                !d.witnesses.is_empty(),
+                "{name}: {d:#?}"
+            );
+        }
+        // What is no finding is a search record with its standing; none is "witnessed" but for
+        // the priority overlaps of `any` edges, which carry their witness.
+        for s in &r.searches {
+            assert!(s.code.is_analysis(), "{name}: {s:?}");
+            assert_eq!(
+                s.standing == Standing::Sampled,
+                !s.sampled.is_empty(),
+                "{name}: {s:?}"
+            );
+            if s.standing == Standing::Witnessed {
+                assert!(s.witness.is_some(), "{name}: {s:?}");
+            }
         }
     }
 }
@@ -157,10 +267,10 @@ fn check_every_finding_says_how_it_stands() {
 fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
     let r = analyse("automata/navigation.ha");
     for code in [
-        "chattering",
-        "zeno",
-        "unreachable-behaviour",
-        "instantaneous-cycle",
+        Code::Chattering,
+        Code::Zeno,
+        Code::UnreachableBehaviour,
+        Code::InstantaneousCycle,
     ] {
         assert!(
             with_code(&r, code).is_empty(),
@@ -169,38 +279,42 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
         );
     }
     // The searches that could not decide say so.
-    assert!(r
-        .claims
+    assert!(searches(&r, Code::Chattering)
         .iter()
-        .any(|c| c.code == "chattering" && c.status == Status::Budget));
+        .any(|s| s.standing == Standing::Undecided));
 }
 
 #[test]
 fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
     let r = analyse("automata/hard_switch.ha");
-    let ch = with_code(&r, "chattering");
+    let ch = with_code(&r, Code::Chattering);
     assert_eq!(ch.len(), 1, "{:#?}", r.diagnostics);
-    let d = ch[0];
+    let w = witness(ch[0]);
+    assert_eq!(w.behaviour.as_deref(), Some("goal_attraction"));
     // The witness lies on the safety circle |obstacle − p| = d_o = 0.2 m (Newton projection to
-    // a relative 1e-9; the printed witness has 6 decimals: 1e-5 m).
-    let dx = witness_value(d, "obstacle.x") - witness_value(d, "p.x");
-    let dy = witness_value(d, "obstacle.y") - witness_value(d, "p.y");
-    assert!((dx.hypot(dy) - 0.2).abs() < 1e-5, "{}", dx.hypot(dy));
-    assert!(note(d, "witness").contains("sensed = true"));
+    // a relative 1e-9 of coordinates up to 10 m: 1e-7 m).
+    let (o, p) = (vec2(w, "obstacle"), vec2(w, "p"));
+    let d = (o[0] - p[0]).hypot(o[1] - p[1]);
+    assert!((d - 0.2).abs() < 1e-7, "{d}");
+    assert_eq!(value(w, "sensed"), Value::Bool(true));
     // Goal attraction pushes in (the normal points outward), obstacle avoidance pushes out.
-    let n = note(d, "normal components");
-    let vals: Vec<f64> = n[n.find("): ").unwrap()..]
-        .split(" = ")
-        .skip(1)
-        .map(|s| s.split(',').next().unwrap().trim().parse().unwrap())
+    let n: Vec<(&str, f64)> = w
+        .normal_components
+        .iter()
+        .map(|(b, v)| (b.as_str(), *v))
         .collect();
-    assert_eq!(vals.len(), 2, "{n}");
-    assert!(vals[0] * vals[1] < 0.0, "{n}");
+    assert_eq!(n.len(), 2, "{n:?}");
+    assert_eq!((n[0].0, n[1].0), ("goal_attraction", "avoid_obstacle"));
+    let (na, nb) = (n[0].1, n[1].1);
+    assert!(na * nb < 0.0, "{n:?}");
     // Obstacle avoidance moves radially at |u_oa| = c/(d_o² + eps) = 0.5/10.04 m/s.
-    assert!((vals[1] - 0.5 / 10.04).abs() < 1e-6, "{n}");
-    assert!(vals[0] < 0.0 && vals[0] >= -0.05 - 1e-9, "{n}");
-    let c = note(d, "confirmed: ");
-    assert!(c.contains("switches in"), "{c}");
+    assert!((nb - 0.5 / 10.04).abs() < 1e-6, "{n:?}");
+    assert!((-0.05 - 1e-9..0.0).contains(&na), "{n:?}");
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Chattering, "{run:?}");
+    // The executor's detector counts 50 switches in a row (its default), each within dt.
+    assert_eq!(run.switches, 50);
+    assert!(run.window_s.is_some_and(|s| s <= 50.0 * 0.01), "{run:?}");
     assert!(r
         .runs
         .iter()
@@ -208,15 +322,16 @@ fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
 }
 
 fn accumulation(d: &Diagnostic) -> f64 {
-    let m = &d.message;
-    let at = m.find("t ≈ ").unwrap() + "t ≈ ".len();
-    m[at..].split(' ').next().unwrap().parse().unwrap()
+    witness(d)
+        .accumulation
+        .unwrap_or_else(|| panic!("no accumulation: {d:#?}"))
+        .t_s
 }
 
 #[test]
 fn check_bouncing_ball_accumulates_where_the_closed_form_says() {
     let r = analyse("tests/check/bouncing_ball.ha");
-    let z = with_code(&r, "zeno");
+    let z = with_code(&r, Code::Zeno);
     assert_eq!(z.len(), 1);
     let (g, e, h0) = (9.81f64, 0.8, 1.0);
     let t_star = (2.0 * h0 / g).sqrt() * (1.0 + 2.0 * e / (1.0 - e));
@@ -226,13 +341,27 @@ fn check_bouncing_ball_accumulates_where_the_closed_form_says() {
         "{}",
         accumulation(z[0])
     );
-    assert!(note(z[0], "confirmed: ").contains("Zeno detector"));
+    let w = witness(z[0]);
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Zeno, "{run:?}");
+    // The state near the accumulation point: the ball is low and slow, in `fall`, after the
+    // detector's last switch is within one step.
+    assert_eq!(w.behaviour.as_deref(), Some("fall"));
+    assert!(
+        real(w, "h").abs() < 0.05 && real(w, "v").abs() < 1.0,
+        "{w:?}"
+    );
+    let last = run.last_switch_t_s.unwrap();
+    assert!(
+        last < t_star && w.t_s.is_some_and(|t| (t - last).abs() <= 0.01 + 1e-9),
+        "{w:?}"
+    );
 }
 
 #[test]
 fn check_water_tanks_accumulate_at_eight_seconds() {
     let r = analyse("tests/check/water_tanks.ha");
-    let z = with_code(&r, "zeno");
+    let z = with_code(&r, Code::Zeno);
     assert_eq!(z.len(), 1);
     assert!(
         (accumulation(z[0]) - 8.0).abs() < 8e-3,
@@ -249,49 +378,64 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
         ("transversal", 0.99),
     ] {
         let r = analyse(&format!("tests/check/{name}.ha"));
-        let cert = r
-            .claims
-            .iter()
-            .find(|c| c.code == "zeno" && c.status == Status::Proved)
-            .unwrap_or_else(|| panic!("{name}: no certificate: {:#?}", r.claims));
-        let at = cert.text.find("at least ").unwrap() + "at least ".len();
-        let t: f64 = cert.text[at..].split(' ').next().unwrap().parse().unwrap();
-        assert!(t >= tau, "{name}: {}", cert.text);
+        let cert = searches(&r, Code::Zeno)
+            .into_iter()
+            .find(|s| s.standing == Standing::Proved)
+            .unwrap_or_else(|| panic!("{name}: no certificate: {:#?}", r.searches));
+        match &cert.certificate {
+            Some(Certificate::NonZeno {
+                cycle, min_round_s, ..
+            }) => {
+                assert!(*min_round_s >= tau, "{name}: {cert:?}");
+                assert_eq!(cycle.first(), cycle.last(), "{name}: {cycle:?}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
     }
 }
 
 #[test]
 fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
     let r = analyse("tests/check/undefined.ha");
-    let d = with_code(&r, "undefined-value");
+    let d = with_code(&r, Code::UndefinedValue);
     assert_eq!(d.len(), 1);
-    assert!(witness_value(d[0], "x") <= 0.0);
+    assert_eq!(d[0].standing, Some(Standing::Witnessed));
+    assert!(real(witness(d[0]), "x") <= 0.0);
     let r = analyse("tests/check/undefined_guarded.ha");
+    // Proved defined: no finding, and no search left open.
     assert!(
-        !r.claims.iter().any(|c| c.code == "undefined-value"),
+        searches(&r, Code::UndefinedValue).is_empty(),
         "{:#?}",
-        r.claims
+        r.searches
     );
 }
 
 #[test]
 fn check_overlap_names_the_overlapping_pair_only() {
     let r = analyse("tests/check/overlap.ha");
-    let d = with_code(&r, "overlapping-edges");
+    let d = with_code(&r, Code::OverlappingEdges);
     assert_eq!(d.len(), 1);
     assert!(d[0].message.contains("`a -> b`") && d[0].message.contains("`a -> c`"));
     assert!(!d[0].message.contains("`b -> "), "{}", d[0].message);
-    let x = witness_value(d[0], "x");
+    let w = witness(d[0]);
+    assert_eq!(
+        (w.edge.as_deref(), w.behaviour.as_deref()),
+        (Some("a -> c"), Some("a"))
+    );
+    let x = real(w, "x");
     assert!(x > 0.0 && x < 1.0, "{x}");
 }
 
 #[test]
 fn check_instantaneous_cycle_is_an_error_confirmed_by_a_run() {
     let r = analyse("tests/check/instantaneous.ha");
-    let d = with_code(&r, "instantaneous-cycle");
+    let d = with_code(&r, Code::InstantaneousCycle);
     assert_eq!(d.len(), 1);
     assert!(d[0].is_error());
-    assert!(note(d[0], "confirmed: ").contains("instantaneous-cycle"));
+    let run = run(witness(d[0]));
+    assert!(run.confirmed, "{run:?}");
+    assert_eq!(run.end, RunEnd::Error(Code::InstantaneousCycle));
+    assert_eq!(run.t_end_s, 0.0);
 }
 
 #[test]
@@ -304,19 +448,144 @@ fn check_constant_guards_are_decided_and_end() {
     let loaded = hexa::load(src, &[]);
     assert!(!loaded.has_errors(), "{:#?}", loaded.diagnostics);
     let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
-    assert_eq!(with_code(&r, "dead-edge").len(), 1, "{:#?}", r.diagnostics);
     assert_eq!(
-        with_code(&r, "instantaneous-cycle").len(),
+        with_code(&r, Code::DeadEdge).len(),
         1,
         "{:#?}",
         r.diagnostics
     );
     assert_eq!(
-        with_code(&r, "unreachable-behaviour").len(),
+        with_code(&r, Code::InstantaneousCycle).len(),
         1,
         "{:#?}",
         r.diagnostics
     );
+    assert_eq!(
+        with_code(&r, Code::UnreachableBehaviour).len(),
+        1,
+        "{:#?}",
+        r.diagnostics
+    );
+}
+
+#[test]
+fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it() {
+    let path = "tests/check/unbounded_far_edge.ha";
+    let r = analyse(path);
+    assert!(
+        with_code(&r, Code::DeadEdge).is_empty(),
+        "{:#?}",
+        r.diagnostics
+    );
+    assert!(with_code(&r, Code::UnreachableBehaviour).is_empty());
+    // That the guard cannot hold where x is sampled is listed, as no proof.
+    let dead = searches(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 1, "{:#?}", r.searches);
+    assert_eq!(dead[0].standing, Standing::Sampled);
+    let ranges: Vec<(&str, f64, f64)> = dead[0]
+        .sampled
+        .iter()
+        .map(|s| (s.name.as_str(), s.lo, s.hi))
+        .collect();
+    assert_eq!(ranges, [("x", -100.0, 100.0)]);
+    // A run takes the edge at t = 1000 s: x = t (RK4 is exact here), the crossing is located to
+    // event_tol = 1e-9 s; 1e-6 s leaves room for the rounding of t.
+    let src = std::fs::read_to_string(path).unwrap();
+    let model = hexa::load(&src, &[]).model.unwrap();
+    let code = hexa::ir::compile(&model, hexa::ir::CompileOptions::default());
+    let options = hexa::exec::Options {
+        dt_s: 1.0,
+        until_s: 1001.0,
+        ..Default::default()
+    };
+    let ex = hexa::exec::Executor::new(&model, &code, &hexa::exec::NoPlant, (), options).unwrap();
+    let mut sequence = hexa::exec::Sequence::new(code.initial, 0.0);
+    ex.run(&mut sequence);
+    assert_eq!(sequence.entered.len(), 2, "{:?}", sequence.entered);
+    let (b, t) = sequence.entered[1];
+    assert_eq!(model.behaviours[b.index()].name, "b");
+    assert!((t - 1000.0).abs() < 1e-6, "{t}");
+}
+
+#[test]
+fn check_proofs_over_unbounded_variables_hold_for_every_value() {
+    let r = analyse("tests/check/unbounded_dead_edge.ha");
+    let dead = with_code(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 1, "{:#?}", r.diagnostics);
+    assert!(
+        dead[0].message.contains("`a -> never`"),
+        "{}",
+        dead[0].message
+    );
+    let shadowed = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
+    assert!(shadowed[0].message.contains("`a -> late`"));
+    for d in dead.iter().chain(&shadowed) {
+        assert_eq!(d.standing, Some(Standing::Proved));
+    }
+    // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
+    let src = std::fs::read_to_string("tests/check/unbounded_dead_edge.ha").unwrap();
+    let mut unreachable: Vec<(&str, Vec<String>)> = with_code(&r, Code::UnreachableBehaviour)
+        .iter()
+        .map(|d| {
+            assert_eq!(d.standing, Some(Standing::Proved));
+            // The certificate: the edges every path to it takes, each proved never to fire.
+            let Some(Certificate::Cut { edges }) = &d.certificate else {
+                panic!("{d:#?}")
+            };
+            (
+                &src[d.span.start as usize..d.span.end as usize],
+                edges.clone(),
+            )
+        })
+        .collect();
+    unreachable.sort();
+    assert_eq!(
+        unreachable,
+        [
+            ("late", vec!["a -> late".to_string()]),
+            ("never", vec!["a -> never".to_string()])
+        ]
+    );
+}
+
+#[test]
+fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
+    // `hexa check` once hung (over 150 s, no output) on the first file.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "check",
+            "tests/check/huge_trig.ha",
+            "tests/check/unbounded_far_edge.ha",
+            "tests/check/unbounded_dead_edge.ha",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.contains("huge_trig.ha:20:20"), "{err}");
+    assert!(
+        !err.contains("--> tests/check/unbounded_far_edge.ha:"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_nonfinite_initial_value_is_an_error_at_its_line_and_run_refuses() {
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    for cmd in ["check", "run"] {
+        let out = std::process::Command::new(exe)
+            .args([cmd, "tests/ui/undefined_initial.ha"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        assert!(
+            err.contains("error[undefined-value]: the initial value of `x` is not a finite number")
+                && err.contains("tests/ui/undefined_initial.ha:7:15"),
+            "{cmd}: {err}"
+        );
+    }
 }
 
 #[test]
@@ -329,8 +598,8 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
     for path in ["automata/navigation.ha", "tests/check/shadowed_edge.ha"] {
         let r = analyse_with(path, &options);
         // With one box per proof nothing is proved dead or shadowed.
-        assert!(with_code(&r, "dead-edge").is_empty());
-        assert!(with_code(&r, "shadowed-edge").is_empty());
+        assert!(with_code(&r, Code::DeadEdge).is_empty());
+        assert!(with_code(&r, Code::ShadowedEdge).is_empty());
     }
 }
 
@@ -372,14 +641,539 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("non-Zeno certificate"));
 }
 
-mod fuzz {
-    //! Random small automata from the shared grammar (`random_automaton`, also the fuzz targets'):
-    //! the analysis ends, within its budget, without a panic.
+#[test]
+fn check_cli_explains_every_code_and_refuses_unknown_ones() {
+    // `--explain exact-equality` once answered "no explanation": only analysis codes had one.
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    for code in Code::ALL {
+        let out = std::process::Command::new(exe)
+            .args(["check", "--explain", code.as_str()])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{code}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(text.trim_end(), code.explanation(), "{code}");
+    }
+    let out = std::process::Command::new(exe)
+        .args(["check", "--explain", "exact-equalty"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`exact-equalty` is not a finding code") && err.contains("exact-equality"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_json_carries_standing_witness_and_certificate_as_fields() {
+    let exe = env!("CARGO_BIN_EXE_hexa");
+    let out = std::process::Command::new(exe)
+        .args([
+            "check",
+            "--format",
+            "json",
+            "tests/check/sign.ha",
+            "tests/ui/unused.ha",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let ch = lines
+        .iter()
+        .find(|j| j["code"] == "chattering")
+        .expect("a chattering finding");
+    // The notes stay, as the human output shows them (tests/it/front.rs checks every field is
+    // there).
+    assert!(ch["notes"].as_array().unwrap().len() >= 3, "{ch}");
+    assert_eq!(ch["standing"], "witnessed");
+    assert!(ch["certificate"].is_null());
+    let w = &ch["witness"][0];
+    assert_eq!(w["behaviour"], "pos");
+    assert_eq!(w["values"]["x"], 0.0);
+    assert_eq!(w["normal_components"]["pos"], -1.0);
+    assert_eq!(w["normal_components"]["neg"], 1.0);
+    assert_eq!(w["run"]["kind"], "run");
+    assert_eq!(w["run"]["confirmed"], true);
+    assert_eq!(w["run"]["end"], "chattering");
+    // A front-end finding has no standing and no witness.
+    let unused = lines.iter().find(|j| j["code"] == "unused").unwrap();
+    assert!(unused["standing"].is_null(), "{unused}");
+    assert_eq!(unused["witness"], serde_json::json!([]));
+}
+
+/// The chattering search of a file: exactly one, for the pair `a` ⇄ `b`.
+fn chattering_search<'r>(r: &'r Report, path: &str, a: &str, b: &str) -> &'r Search {
+    let s = searches(r, Code::Chattering);
+    assert_eq!(s.len(), 1, "{path}: {s:#?}");
+    assert!(
+        s[0].subject.starts_with(&format!("`{a}` ⇄ `{b}`")),
+        "{path}: {s:#?}"
+    );
+    s[0]
+}
+
+#[test]
+fn check_absence_of_chattering_is_proved_with_a_certificate() {
+    // Apart (the two guards never switch near one point), by the directions (both flows move
+    // the comparison one way, or one not at all), by the reset (x := 0 never comes back to the
+    // surface), over an unbounded variable, and at an instantaneous cycle (not a sliding).
+    for (path, a, b) in [
+        ("tests/check/thermostat_hysteresis.ha", "on", "off"),
+        ("tests/check/timer.ha", "push", "pull"),
+        ("tests/check/transversal.ha", "up", "more"),
+        ("tests/check/instantaneous.ha", "a", "b"),
+        ("tests/check/no_sliding_apart.ha", "up", "down"),
+        ("tests/check/no_sliding_still.ha", "push", "hold"),
+        ("tests/check/no_sliding_unbounded.ha", "on", "off"),
+        ("automata/thermostat.ha", "on", "off"),
+    ] {
+        let r = analyse(path);
+        assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+        let s = chattering_search(&r, path, a, b);
+        assert_eq!(s.standing, Standing::Proved, "{path}: {s:#?}");
+        match &s.certificate {
+            Some(Certificate::NoSliding {
+                behaviours,
+                edges,
+                surfaces,
+            }) => {
+                assert_eq!(behaviours, &[a.to_string(), b.to_string()], "{path}");
+                assert!(
+                    edges.iter().all(|e| e.starts_with(&format!("{a} -> "))),
+                    "{path}: {edges:?}"
+                );
+                assert!(*surfaces >= 1, "{path}");
+            }
+            other => panic!("{path}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
+    // Sliding exists where y > 200, outside y's sampled range: inside it the proof holds,
+    // over the whole line it cannot; no witness is sampled there. No proof, and it says on
+    // which ranges it rests.
+    let path = "tests/check/sliding_far_away.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::Chattering).is_empty());
+    let s = chattering_search(&r, path, "left", "right");
+    assert_eq!(s.standing, Standing::Sampled, "{s:#?}");
+    let ranges: Vec<(&str, f64, f64)> = s
+        .sampled
+        .iter()
+        .map(|r| (r.name.as_str(), r.lo, r.hi))
+        .collect();
+    assert_eq!(ranges, [("y", -100.0, 100.0)]);
+    // Declared wide enough, the sliding at y > 200 is witnessed: the proof was right to fail.
+    let src = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("var y: real = 0\n", "var y: real = 0 in [-300, 300]\n");
+    let loaded = hexa::load(&src, &[]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    let d = with_code(&r, Code::Chattering);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    let w = witness(d[0]);
+    assert!(real(w, "y") > 200.0 && real(w, "x").abs() < 1e-9, "{w:?}");
+    // A flow tangent to the surface, and the water tanks' corner (where the Zeno run
+    // accumulates: a point the run approaches with dwells shrinking to 0), stay undecided.
+    for (path, a, b) in [
+        ("tests/check/tangent.ha", "spin", "drift"),
+        ("tests/check/water_tanks.ha", "fill1", "fill2"),
+    ] {
+        let r = analyse(path);
+        assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+        let s = chattering_search(&r, path, a, b);
+        assert_eq!(s.standing, Standing::Undecided, "{path}: {s:#?}");
+        assert!(s.certificate.is_none());
+    }
+}
+
+#[test]
+fn check_three_behaviours_sliding_into_a_corner_are_reported_where_they_meet() {
+    let r = analyse("tests/check/corner.ha");
+    let ch = with_code(&r, Code::Chattering);
+    let (corners, pairs): (Vec<&&Diagnostic>, Vec<&&Diagnostic>) =
+        ch.iter().partition(|d| witness(d).corner.is_some());
+    assert_eq!(pairs.len(), 3, "{ch:#?}");
+    assert_eq!(corners.len(), 1, "{ch:#?}");
+    let w = witness(corners[0]);
+    // The origin, to the Gauss-Newton tolerance (1e-9 relative to coordinates up to 2).
+    assert!(
+        real(w, "x").abs() < 3e-9 && real(w, "y").abs() < 3e-9,
+        "{w:?}"
+    );
+    let c = w.corner.as_ref().unwrap();
+    assert_eq!(c.surfaces, ["a -> b", "b -> c"]);
+    // Each flow along the unit normals of x = 0 and y = 0 (the flows' components, exactly).
+    let components: Vec<(&str, Vec<f64>)> = c
+        .normal_components
+        .iter()
+        .map(|(b, v)| (b.as_str(), v.clone()))
+        .collect();
+    assert_eq!(
+        components,
+        [
+            ("a", vec![-1.0, 0.0]),
+            ("b", vec![1.0, -1.0]),
+            ("c", vec![1.0, 1.0])
+        ]
+    );
+    let run = run(w);
+    assert!(run.confirmed && run.end == RunEnd::Chattering, "{run:?}");
+    // The overlaps the file allows are listed, each with its witness.
+    let allowed = searches(&r, Code::OverlappingEdges);
+    assert_eq!(
+        allowed
+            .iter()
+            .filter(|s| s.standing == Standing::Witnessed && s.witness.is_some())
+            .count(),
+        2,
+        "{allowed:#?}"
+    );
+}
+
+#[test]
+fn check_allowed_overlaps_are_listed_not_warned_about() {
+    let r = analyse("tests/check/overlap_allowed.ha");
+    assert!(with_code(&r, Code::OverlappingEdges).is_empty());
+    let listed: Vec<(&str, f64)> = searches(&r, Code::OverlappingEdges)
+        .iter()
+        .map(|s| {
+            assert_eq!(s.standing, Standing::Witnessed, "{s:#?}");
+            let w = s.witness.as_ref().unwrap();
+            (w.behaviour.as_deref().unwrap(), real(w, "x"))
+        })
+        .collect();
+    assert_eq!(listed.len(), 2, "{listed:?}");
+    // `a -> b` and `a -> c` hold together for 0 < x < 1, `b -> a` and `b -> c` for x < -2.
+    assert!(
+        listed[0].0 == "a" && listed[0].1 > 0.0 && listed[0].1 < 1.0,
+        "{listed:?}"
+    );
+    assert!(listed[1].0 == "b" && listed[1].1 < -2.0, "{listed:?}");
+    // Without the `allow`s, the same file is warned about.
+    let src = std::fs::read_to_string("tests/check/overlap_allowed.ha")
+        .unwrap()
+        .replace("allow overlapping-edges\n", "");
+    let loaded = hexa::load(&src, &[]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert_eq!(with_code(&r, Code::OverlappingEdges).len(), 2);
+}
+
+#[test]
+fn check_more_effort_decides_what_the_default_leaves_open() {
+    let path = "tests/check/needs_budget.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::DeadEdge).is_empty());
+    let open: Vec<&Search> = r
+        .searches
+        .iter()
+        .filter(|s| !s.standing.is_decided())
+        .collect();
+    assert_eq!(open.len(), 1, "{open:#?}");
+    assert_eq!(
+        (open[0].code, open[0].standing),
+        (Code::DeadEdge, Standing::Undecided)
+    );
+    assert!(r.has_open_searches());
+    // 16000 boxes prove it.
+    let more = analyse_with(
+        path,
+        &Options {
+            budget: 16000,
+            ..Default::default()
+        },
+    );
+    let dead = with_code(&more, Code::DeadEdge);
+    assert_eq!(dead.len(), 1);
+    assert_eq!(dead[0].standing, Some(Standing::Proved));
+    assert_eq!(with_code(&more, Code::UnreachableBehaviour).len(), 1);
+    assert!(!more.has_open_searches(), "{:#?}", more.searches);
+    // So does a time budget, in rounds of 1000, 4000 and 16000 boxes; then nothing is open and
+    // the rounds stop. (600 s is far more than the three rounds take on any machine.)
+    let timed = analyse_with(
+        path,
+        &Options {
+            time_budget: Some(std::time::Duration::from_secs(600)),
+            ..Default::default()
+        },
+    );
+    assert_eq!(
+        (
+            timed.effort.budget,
+            timed.effort.round,
+            timed.effort.rounds,
+            timed.effort.cut_short
+        ),
+        (16000, 3, 3, false)
+    );
+    assert_eq!(timed.diagnostics, more.diagnostics);
+}
+
+fn hexa_check(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .arg("check")
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn check_cli_ends_each_file_with_its_account() {
+    let (code, _, err) = hexa_check(&[
+        "tests/check/needs_budget.ha",
+        "tests/check/timer.ha",
+        "tests/check/sliding_far_away.ha",
+        "tests/ui/cycle.ha",
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    let accounts: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains(".ha: ") && l.contains(" errors, ") || l.contains(" error, "))
+        .collect();
+    assert_eq!(
+        accounts,
+        [
+            "tests/check/needs_budget.ha: 0 errors, 0 warnings; 1 search not decided within the budget (dead-edge 1): `hexa check --explain CODE tests/check/needs_budget.ha` lists them",
+            "tests/check/timer.ha: 0 errors, 0 warnings; every search decided",
+            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 3 rest on the sampled ranges (dead-edge 1, instantaneous-cycle 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
+            "tests/ui/cycle.ha: 3 errors, 0 warnings; not analysed: the file has errors",
+        ],
+        "{err}"
+    );
+    let (_, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--no-analysis"]);
+    assert_eq!(
+        err.trim_end(),
+        "tests/check/needs_budget.ha: 0 errors, 0 warnings; not analysed (`--no-analysis`)"
+    );
+    // Under a time budget the account says which budget the result is that of.
+    let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--time-budget", "600s"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("every search decided (within the time budget of 600 s: the result of `--budget 16000`, round 3 of 3)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_cli_deny_undecided_makes_open_searches_errors() {
+    let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--deny", "undecided"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("error[dead-edge]: the guard of `a -> b` cannot hold in `a` [not decided within the budget]")
+            && err.contains("--> tests/check/needs_budget.ha:21:13")
+            && err.contains("`--deny undecided` makes a search that is not decided an error"),
+        "{err}"
+    );
+    // More effort decides it; the warnings alone do not fail without `--deny warnings`.
+    let args = [
+        "tests/check/needs_budget.ha",
+        "--budget",
+        "16000",
+        "--deny",
+        "undecided",
+    ];
+    assert_eq!(hexa_check(&args).0, Some(0));
+    let args = [&args[..], &["--deny", "warnings"]].concat();
+    assert_eq!(hexa_check(&args).0, Some(1));
+    // What rests on the sampled ranges is no proof: it counts as undecided.
+    let (code, _, err) = hexa_check(&["tests/check/sliding_far_away.ha", "--deny", "undecided"]);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(
+        err.contains("error[chattering]") && err.contains("rests on the sampled ranges"),
+        "{err}"
+    );
+    // A file where every search is decided passes.
+    assert_eq!(
+        hexa_check(&["tests/check/timer.ha", "--deny", "undecided"]).0,
+        Some(0)
+    );
+}
+
+#[test]
+fn check_cli_json_carries_open_searches_as_their_own_kind() {
+    let (code, out, _) = hexa_check(&[
+        "--format",
+        "json",
+        "tests/check/needs_budget.ha",
+        "tests/check/sliding_far_away.ha",
+    ]);
+    assert_eq!(code, Some(0));
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert!(lines
+        .iter()
+        .all(|j| j["kind"] == "search" || j["kind"] == "finding"));
+    let open: Vec<&serde_json::Value> = lines.iter().filter(|j| j["kind"] == "search").collect();
+    assert_eq!(open.len(), 1 + 4, "{open:#?}");
+    let s = open[0];
+    assert_eq!(s["file"], "tests/check/needs_budget.ha");
+    assert_eq!(
+        (s["code"].as_str(), s["standing"].as_str()),
+        (Some("dead-edge"), Some("undecided-within-budget"))
+    );
+    assert_eq!(
+        (s["line"].as_u64(), s["column"].as_u64()),
+        (Some(21), Some(13))
+    );
+    assert_eq!(s["subject"], "the guard of `a -> b` cannot hold in `a`");
+    assert!(s["witness"].is_null() && s["certificate"].is_null());
+    let ch = open
+        .iter()
+        .find(|j| j["code"] == "chattering")
+        .expect("the chattering search");
+    assert_eq!(ch["standing"], "rests-on-sampled-ranges");
+    assert_eq!(
+        ch["sampled"],
+        serde_json::json!([{"name": "y", "lo": -100.0, "hi": 100.0}])
+    );
+}
+
+#[test]
+fn check_cli_time_budget_takes_seconds_or_milliseconds() {
+    for bad in ["0s", "-1s", "2x", "1e9s", "nan", "ms"] {
+        let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", bad]);
+        assert_eq!(code, Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("--time-budget") && err.contains("`2s` or `500ms`"),
+            "{bad}: {err}"
+        );
+    }
+    // A budget too short for the first round ends it all the same, and the account says so.
+    let (code, _, err) = hexa_check(&["automata/navigation.ha", "--time-budget", "1ms"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("time budget of 0.001 s"), "{err}");
+    let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", "250ms"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(err.contains("every search decided (within the time budget of 0.25 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
+}
+
+pub(crate) mod fuzz {
+    //! Random small automata, from a grammar of flows, guards and resets (`automaton`) and from
+    //! the fuzz targets' grammar (`random_automaton`): the analysis ends, within its budget,
+    //! without a panic.
     use super::*;
     use crate::random_automaton::{self, Kind};
     use proptest::prelude::*;
 
-    fn automaton() -> impl Strategy<Value = String> {
+    fn real_expr() -> impl Strategy<Value = String> {
+        let leaf = prop_oneof![
+            Just("x".to_string()),
+            Just("y".to_string()),
+            Just("1".to_string()),
+            Just("0.5".to_string()),
+            Just("dwell".to_string()),
+            // Huge arguments for the trigonometry (these once hung the interval sine).
+            Just("1e20".to_string()),
+        ];
+        leaf.prop_recursive(3, 12, 2, |inner| {
+            prop_oneof![
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} + {b})")),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} - {b})")),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} * {b})")),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("({a} / {b})")),
+                inner.clone().prop_map(|a| format!("ln({a})")),
+                inner.clone().prop_map(|a| format!("sqrt({a})")),
+                inner.clone().prop_map(|a| format!("sign({a})")),
+                inner.clone().prop_map(|a| format!("sin({a})")),
+                inner.clone().prop_map(|a| format!("cos({a})")),
+                inner.prop_map(|a| format!("exp({a})")),
+            ]
+        })
+    }
+
+    fn guard() -> impl Strategy<Value = String> {
+        let cmp = prop_oneof![
+            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} < {b}")),
+            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} >= {b}")),
+            (real_expr(), real_expr()).prop_map(|(a, b)| format!("{a} == {b} within 0.1")),
+            Just("norm(goal - p) < 0.5".to_string()),
+        ];
+        cmp.prop_recursive(2, 4, 2, |inner| {
+            prop_oneof![
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("{a} and {b}")),
+                (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("{a} or {b}")),
+                inner.prop_map(|a| format!("not ({a})")),
+            ]
+        })
+    }
+
+    pub(crate) fn automaton() -> impl Strategy<Value = String> {
+        let behaviour = (real_expr(), real_expr(), proptest::bool::ANY, 0usize..5);
+        let edge = (
+            0usize..4,
+            0usize..4,
+            guard(),
+            proptest::option::of(real_expr()),
+            proptest::bool::ANY,
+        );
+        (
+            proptest::collection::vec(behaviour, 1..4),
+            proptest::collection::vec(edge, 0..6),
+            proptest::bool::ANY,
+        )
+            .prop_map(|(bs, es, ranged)| {
+                let n = bs.len();
+                let mut s = String::from("automaton fuzz\n");
+                s.push_str(
+                    "input p: vec2 from robot.reference\ninput goal: vec2 from scenario.goal\n",
+                );
+                s.push_str("output velocity: vec2 to robot.reference_velocity = [0, 0]\n");
+                let r = if ranged { " in [-3, 3]" } else { "" };
+                s.push_str(&format!("var x: real = 0{r}\nvar y: real = 1{r}\n"));
+                let vels = [
+                    "goal - p",
+                    "rotate(goal - p, 1)",
+                    "unit(goal - p)",
+                    "[x, y]",
+                    "rotate(goal - p, max(x, 1e300))",
+                ];
+                for (i, (fx, fy, inv, v)) in bs.iter().enumerate() {
+                    s.push_str(&format!(
+                        "behaviour b{i} {{ der x = {fx}\n der y = {fy}\n velocity = {}\n{} }}\n",
+                        vels[*v],
+                        if *inv { "invariant x <= 2" } else { "" }
+                    ));
+                }
+                s.push_str("initial b0\n");
+                for (a, b, g, reset, any) in es {
+                    let src = if any {
+                        "any".to_string()
+                    } else {
+                        format!("b{}", a % n)
+                    };
+                    let tgt = b % n;
+                    if any && n == 1 {
+                        continue;
+                    }
+                    let reset = reset.map_or(String::new(), |e| format!(" do x := {e}"));
+                    s.push_str(&format!("{src} -> b{tgt} when {g}{reset}\n"));
+                }
+                s
+            })
+    }
+
+    /// Automata of the shared grammar (`random_automaton`, also the fuzz targets'): closed and
+    /// robot ones, with every item, every built-in function and extreme literals.
+    pub(crate) fn random_automaton() -> impl Strategy<Value = String> {
         (
             proptest::collection::vec(any::<u8>(), 0..600),
             any::<bool>(),
@@ -394,31 +1188,116 @@ mod fuzz {
     fn check_fuzz_grammar_mostly_makes_well_formed_automata() {
         use proptest::strategy::ValueTree;
         let mut runner = proptest::test_runner::TestRunner::deterministic();
-        let strategy = automaton();
-        let ok = (0..40)
-            .filter(|_| {
-                let src = strategy.new_tree(&mut runner).unwrap().current();
-                let l = hexa::load(&src, &[]);
-                l.model.is_some() && !l.has_errors()
+        let strategies = [automaton().boxed(), random_automaton().boxed()];
+        for strategy in strategies {
+            let ok = (0..40)
+                .filter(|_| {
+                    let src = strategy.new_tree(&mut runner).unwrap().current();
+                    let l = hexa::load(&src, &[]);
+                    l.model.is_some() && !l.has_errors()
+                })
+                .count();
+            assert!(ok >= 20, "only {ok} of 40 generated automata load");
+        }
+    }
+
+    /// Two behaviours on one real, with constant flows and one comparison each way: the source
+    /// for a start value and behaviour, and the starts to run from.
+    fn pair_automaton() -> impl Strategy<Value = (String, Vec<f64>)> {
+        let rate = prop_oneof![Just(-1.0), Just(-0.5), Just(0.0), Just(0.5), Just(1.0)];
+        let op = prop_oneof![Just("<"), Just("<="), Just(">"), Just(">=")];
+        let at = prop_oneof![Just(-1.0), Just(0.0), Just(1.0)];
+        (
+            (rate.clone(), rate),
+            (op.clone(), at.clone()),
+            (op, at),
+            proptest::collection::vec(-4.0f64..4.0, 4),
+        )
+            .prop_map(|((ka, kb), (o1, c1), (o2, c2), starts)| {
+                let src = format!(
+                    "automaton pair\nvar x: real = X0 in [-5, 5]\n\
+                     behaviour a {{ der x = {ka} }}\nbehaviour b {{ der x = {kb} }}\ninitial START\n\
+                     a -> b when x {o1} {c1}\nb -> a when x {o2} {c2}\n"
+                );
+                (src, starts)
             })
-            .count();
-        assert!(ok >= 20, "only {ok} of 40 generated automata load");
+    }
+
+    #[test]
+    fn check_fuzz_pairs_are_often_proved_free_of_sliding_and_sometimes_chatter() {
+        use proptest::strategy::ValueTree;
+        let mut runner = proptest::test_runner::TestRunner::deterministic();
+        let strategy = pair_automaton();
+        let (mut proved, mut chatter) = (0, 0);
+        for _ in 0..48 {
+            let (template, _) = strategy.new_tree(&mut runner).unwrap().current();
+            let src = template.replace("X0", "0").replace("START", "a");
+            let model = hexa::load(&src, &[]).model.unwrap();
+            let options = Options {
+                confirm: false,
+                ..Default::default()
+            };
+            let r = analysis::analyse(&model, &options);
+            proved += usize::from(
+                r.searches
+                    .iter()
+                    .any(|s| s.code == Code::Chattering && s.standing == Standing::Proved),
+            );
+            chatter += usize::from(!with_code(&r, Code::Chattering).is_empty());
+        }
+        assert!(
+            proved >= 10 && chatter >= 1,
+            "proved {proved}, chatter {chatter} of 48"
+        );
     }
 
     proptest! {
-        // A fixed seed: the same 24 automata every run (the fuzz target `check` explores).
-        #![proptest_config(ProptestConfig {
-            cases: 24,
-            rng_seed: proptest::test_runner::RngSeed::Fixed(8),
-            ..ProptestConfig::default()
-        })]
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+        /// Where the analysis proves `a` ⇄ `b` free of sliding, no run chatters: the executor,
+        /// started at points of either behaviour, never stops on its chattering detector.
         #[test]
-        fn check_analysis_ends_without_panic_on_random_automata(src in automaton()) {
+        fn check_proved_absence_of_chattering_holds_in_runs((template, starts) in pair_automaton()) {
+            let at = |x0: f64, start: &str| {
+                template.replace("X0", &format!("{x0}")).replace("START", start)
+            };
+            let src = at(0.0, "a");
+            let loaded = hexa::load(&src, &[]);
+            let model = loaded.model.as_ref().unwrap();
+            let options = Options { confirm: false, ..Default::default() };
+            let r = analysis::analyse(model, &options);
+            let proved = r
+                .searches
+                .iter()
+                .any(|s| s.code == Code::Chattering && s.standing == Standing::Proved);
+            if proved {
+                prop_assert!(with_code(&r, Code::Chattering).is_empty());
+                for (k, x0) in starts.iter().enumerate() {
+                    let src = at(*x0, ["a", "b"][k % 2]);
+                    let m = hexa::load(&src, &[]).model.unwrap();
+                    let code = hexa::ir::compile(&m, hexa::ir::CompileOptions::default());
+                    let run = hexa::exec::Options { dt_s: 0.01, until_s: 10.0, ..Default::default() };
+                    let ex = hexa::exec::Executor::new(&m, &code, &hexa::exec::NoPlant, (), run).unwrap();
+                    let summary = ex.run(&mut hexa::exec::Discard);
+                    prop_assert!(
+                        !matches!(summary.end, hexa::exec::End::Chattering(_)),
+                        "{src}: {:?}", summary.end
+                    );
+                }
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+        #[test]
+        fn check_analysis_ends_without_panic_on_random_automata(
+            src in prop_oneof![automaton(), random_automaton()]
+        ) {
             let loaded = hexa::load(&src, &[]);
             if let (Some(m), false) = (&loaded.model, loaded.has_errors()) {
                 let r = analysis::analyse(m, &crate::fuzz_harness::check_options());
                 for d in &r.diagnostics {
-                    prop_assert!(CODES.contains(&d.code));
+                    prop_assert!(d.code.is_analysis());
                 }
             }
         }

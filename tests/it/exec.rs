@@ -1,10 +1,11 @@
 //! The compiler and the executor on closed automata: closed forms, convergence order, the traps.
 
 use hexa::exec::{
-    DetectorAction, End, Event, ExecError, Executor, NoPlant, Observer, Options, Record, Summary,
+    DetectorAction, End, Event, ExecError, Executor, Handle, NoPlant, Observer, Options, Record,
+    Summary,
 };
 use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::Model;
+use hexa::sema::model::{Model, Value};
 
 pub fn model_of(src: &str) -> Model {
     let loaded = hexa::load(src, &[]);
@@ -18,18 +19,22 @@ fn automaton(name: &str) -> String {
     std::fs::read_to_string(path).expect("automaton file")
 }
 
-/// Keeps the transition times and the value of slot `slot` at every record.
+/// Keeps the transition times and the value of the real `var` at every record.
 #[derive(Default)]
 struct Keep {
     transitions: Vec<(f64, String)>,
     samples: Vec<(f64, f64)>,
-    slot: usize,
+    var: Option<Handle>,
     model: Option<Model>,
 }
 
 impl Observer<()> for Keep {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.samples.push((r.t_s, r.frame[self.slot]));
+        match self.var.map(|h| r.get(h)) {
+            Some(Value::Real(x)) => self.samples.push((r.t_s, x)),
+            Some(v) => panic!("the kept variable is not a real: {v:?}"),
+            None => {}
+        }
     }
     fn event(&mut self, e: &Event) {
         if let Event::Transition(t) = e {
@@ -48,9 +53,8 @@ fn run(model: &Model, code: &Compiled, options: Options, keep: &mut Keep) -> Sum
     ex.run(keep)
 }
 
-fn var_slot(model: &Model, code: &Compiled, name: &str) -> usize {
-    let i = model.vars.iter().position(|v| v.name == name).expect("var");
-    code.layout.var[i] as usize
+fn var_handle(model: &Model, code: &Compiled, name: &str) -> Option<Handle> {
+    Some(Handle::find(model, code, name).expect("var"))
 }
 
 #[test]
@@ -58,7 +62,7 @@ fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
     let model = model_of(&automaton("bouncing_ball.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
-        slot: var_slot(&model, &code, "h"),
+        var: var_handle(&model, &code, "h"),
         model: Some(model.clone()),
         ..Keep::default()
     };
@@ -102,7 +106,7 @@ fn thermostat_follows_its_exponentials_and_is_not_called_chattering() {
     let model = model_of(&automaton("thermostat.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
-        slot: var_slot(&model, &code, "x"),
+        var: var_handle(&model, &code, "x"),
         model: Some(model.clone()),
         ..Keep::default()
     };
@@ -142,10 +146,10 @@ fn rk4_converges_with_fourth_order() {
         "automaton osc\nvar x: real = 1\nvar y: real = 0\nbehaviour run { der x = y\n der y = -x }\ninitial run\n",
     );
     let code = compile(&model, CompileOptions::default());
-    let slot = var_slot(&model, &code, "x");
+    let var = var_handle(&model, &code, "x");
     let err = |dt: f64| {
         let mut keep = Keep {
-            slot,
+            var,
             ..Keep::default()
         };
         let options = Options {
@@ -177,7 +181,10 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
         "automaton trap\nvar x: real = 2\nbehaviour sink { der x = -1\n invariant x >= -10 }\nbehaviour bad { der x = ln(x - 1) }\ninitial sink\nsink -> bad when x <= 0.5\n",
     );
     let code = compile(&model, CompileOptions::default());
-    let mut keep = Keep::default();
+    let mut keep = Keep {
+        var: var_handle(&model, &code, "x"),
+        ..Keep::default()
+    };
     let summary = run(&model, &code, Options::default(), &mut keep);
     let End::Error(e) = &summary.end else {
         panic!("expected an error, got {:?}", summary.end)
@@ -192,6 +199,58 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
     assert!((e.t_s() - 1.5).abs() < 1e-6, "{msg}");
     // Rows up to the failure were recorded.
     assert!(keep.samples.len() >= 150);
+}
+
+#[test]
+fn clamp_with_lo_above_hi_is_undefined_at_run_time_as_in_sema() {
+    // Once clamp(5, 3, 1) was 1 as a parameter and 3 here (docs/semantics.md: it is NaN).
+    let model = model_of(
+        "automaton clamped\nvar b: real = 0\nbehaviour a { der b = clamp(5 + 0 * b, 3, 1) }\ninitial a\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e) = &summary.end else {
+        panic!("expected an error, got {:?}", summary.end)
+    };
+    assert!(matches!(e, ExecError::NonFinite { .. }), "{e:?}");
+    assert!(e.message(&model).contains("der b"), "{}", e.message(&model));
+    assert_eq!(e.t_s(), 0.0);
+}
+
+#[test]
+fn a_nan_at_the_start_ends_the_run_at_t_0_as_one_a_step_later_does() {
+    // An `initial … do` reset and an `entry` capture that are not finite (initial values are
+    // constants, checked by sema): each
+    // is a run that fails at t = 0 (the executor starts; its run ends with the error), the same
+    // kind of end as a NaN one step later.
+    for (src, names) in [
+        (
+            "automaton n\nvar x: real = 0\nvar y: real = -1\nbehaviour a { der x = 1 }\ninitial a do x := ln(y)\n",
+            "the reset of `x` at `initial`",
+        ),
+        (
+            "automaton n\nvar x: real = -1\nbehaviour a { der x = 1\n invariant entry(ln(x)) <= 0 }\ninitial a\n",
+            "an `entry(...)` value",
+        ),
+        (
+            "automaton n\nvar x: real = -1\nbehaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when ln(x) > 0\n",
+            "the guard of edge `a -> b`",
+        ),
+    ] {
+        let model = model_of(src);
+        let code = compile(&model, CompileOptions::default());
+        let ex = Executor::new(&model, &code, &NoPlant, (), Options::default())
+            .unwrap_or_else(|e| panic!("{names}: the run starts: {e}"));
+        let mut keep = Keep::default();
+        let summary = ex.run(&mut keep);
+        let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+            panic!("{names}: {:?}", summary.end)
+        };
+        assert_eq!(*t_s, 0.0, "{names}");
+        assert_eq!((summary.t_end_s, summary.steps), (0.0, 0), "{names}");
+        let msg = e.message(&model);
+        assert!(msg.contains(names) && msg.contains("t = 0.000000 s"), "{msg}");
+    }
 }
 
 #[test]
@@ -264,4 +323,199 @@ fn sign_flow_chatters_and_the_detector_stops_it() {
     assert_eq!(summary.end, End::TimeLimit);
     assert_eq!(summary.chattering.len(), 1);
     assert!(summary.events < 50 + 250, "{}", summary.events);
+}
+
+#[test]
+fn a_state_that_overflows_stops_the_run_naming_the_variable_the_behaviour_and_the_time() {
+    // Each flow value is finite; the integrated state is not, from x > f64::MAX on: x = 1e308 t
+    // passes 1.797e308 in the step that ends at t = 1.8 s.
+    let model =
+        model_of("automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n");
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        var: var_handle(&model, &code, "x"),
+        ..Keep::default()
+    };
+    let summary = run(&model, &code, Options::default(), &mut keep);
+    let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+        panic!("expected a non-finite state, got {:?}", summary.end)
+    };
+    assert!((t_s - 1.8).abs() < 1e-9, "{t_s}");
+    let msg = e.message(&model);
+    assert!(
+        msg.contains("`x`") && msg.contains("der x") && msg.contains("`a`"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("t = 1.800000 s") && msg.contains("inf"),
+        "{msg}"
+    );
+    assert!(msg.contains("der x there = 1e308"), "{msg}");
+    // Every recorded state is finite; the last is the step before the overflow.
+    assert!(keep.samples.iter().all(|(_, x)| x.is_finite()));
+    assert!((keep.samples.last().unwrap().0 - 1.79).abs() < 1e-9);
+}
+
+#[test]
+fn a_vector_state_that_overflows_is_named_and_event_location_does_not_hide_it() {
+    // The guard becomes true within the step that overflows: the crossing search flows the
+    // interval again, and the state it reaches must be finite too.
+    let model = model_of(
+        "automaton big\nvar p: vec2 = [0, 0]\nbehaviour a { der p = [1, 1e308] }\nbehaviour b { der p = [0, 0] }\ninitial a\na -> b when p.x > 1.795\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e @ ExecError::NonFinite { t_s, .. }) = &summary.end else {
+        panic!("expected a non-finite state, got {:?}", summary.end)
+    };
+    let msg = e.message(&model);
+    assert!(msg.contains("`p`") && msg.contains("`a`"), "{msg}");
+    assert!((t_s - 1.8).abs() < 1e-9, "{msg}");
+}
+
+#[test]
+fn the_executor_refuses_options_outside_their_ranges() {
+    use hexa::exec::OptionField;
+    let model = model_of(&automaton("thermostat.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let ok = Options::default();
+    let mut no_count = ok;
+    no_count.chatter.count = 0;
+    let mut no_window = ok;
+    no_window.chatter.window_s = Some(f64::NAN);
+    for (options, field) in [
+        (Options { dt_s: -1.0, ..ok }, OptionField::Dt),
+        (Options { dt_s: 1e-20, ..ok }, OptionField::Dt),
+        (
+            Options {
+                dt_s: f64::NAN,
+                ..ok
+            },
+            OptionField::Dt,
+        ),
+        (
+            Options {
+                until_s: 1e-17,
+                ..ok
+            },
+            OptionField::Until,
+        ),
+        (
+            Options {
+                until_s: f64::INFINITY,
+                ..ok
+            },
+            OptionField::Until,
+        ),
+        (Options { max_jumps: 0, ..ok }, OptionField::MaxJumps),
+        (
+            Options {
+                max_jumps: u32::MAX,
+                ..ok
+            },
+            OptionField::MaxJumps,
+        ),
+        (
+            Options {
+                event_tol_s: 10.0,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: 0.0,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: 1e-300,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                event_tol_s: f64::NAN,
+                ..ok
+            },
+            OptionField::EventTol,
+        ),
+        (
+            Options {
+                max_events_per_step: 0,
+                ..ok
+            },
+            OptionField::MaxEventsPerStep,
+        ),
+        (no_count, OptionField::ChatterCount),
+        (no_window, OptionField::ChatterWindow),
+    ] {
+        match Executor::new(&model, &code, &NoPlant, (), options) {
+            Err(e) => {
+                assert_eq!(e.field, field, "{e}");
+                assert!(e.to_string().contains(field.name()), "{e}");
+            }
+            Ok(_) => panic!("{field:?}: {options:?} was accepted"),
+        }
+    }
+    assert!(ok.check().is_ok());
+}
+
+#[test]
+fn event_location_ends_where_time_cannot_be_resolved_to_the_tolerance() {
+    // Around t = 1e6 s neighbouring times are 1.2e-10 s apart: bisection to 1e-12 s stops at
+    // neighbouring numbers instead of going round for ever.
+    let model = model_of(
+        "automaton sign\nvar x: real = 1e6\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 }\ninitial pos\npos -> neg when x < 0\nneg -> pos when x > 0\n",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        dt_s: 1e5,
+        until_s: 3e6,
+        event_tol_s: 1e-12,
+        max_events_per_step: 1000,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut Keep::default());
+    // The sliding at x = 0 then switches without time advancing: the event backstop ends it.
+    let End::Error(ExecError::EventFlood { t_s, count }) = summary.end else {
+        panic!("expected an event flood, got {:?}", summary.end)
+    };
+    assert!((t_s - 1e6).abs() < 1e-3, "{t_s}");
+    assert_eq!(count, 1001);
+}
+
+/// Asks the run to stop after `after` records.
+struct StopAfter {
+    after: usize,
+    records: usize,
+}
+
+impl Observer<()> for StopAfter {
+    fn record(&mut self, _: &Record<'_, ()>) {
+        self.records += 1;
+    }
+    fn stop_requested(&mut self) -> bool {
+        self.records > self.after
+    }
+}
+
+#[test]
+fn a_stop_request_ends_the_run_after_a_whole_step() {
+    let model = model_of(&automaton("thermostat.ha"));
+    let code = compile(&model, CompileOptions::default());
+    let mut obs = StopAfter {
+        after: 10,
+        records: 0,
+    };
+    let ex = Executor::new(&model, &code, &NoPlant, (), Options::default()).unwrap();
+    let summary = ex.run(&mut obs);
+    assert_eq!(summary.end, End::Interrupted);
+    // The initial record and ten steps, each recorded before the request was seen.
+    assert_eq!(summary.steps, 10);
+    assert_eq!(obs.records, 11);
+    assert!((summary.t_end_s - 0.1).abs() < 1e-12, "{}", summary.t_end_s);
 }

@@ -1,6 +1,8 @@
 //! The front end: parsing, checking, diagnostics, the behaviour graph, and the CLI commands
 //! `check` and `graph`. The snapshot cases live in `tests/ui/`.
 
+use hexa::config::{Config, Render, Request, Sources};
+use hexa::diag::Code;
 use hexa::sema::model::{Port, Source, TExprKind, Value};
 use hexa::syntax::ast::Type;
 
@@ -14,6 +16,9 @@ fn load_clean(path: &str) -> hexa::sema::model::Model {
     );
     loaded.model.expect("a clean file gives a model")
 }
+
+// The language's two introductory examples are the repository's `automata/navigation.ha` and
+// `automata/bouncing_ball.ha`; the tests below read them from there and fail if they are missing.
 
 #[test]
 fn front_navigation_example_builds_the_model_language_md_describes() {
@@ -55,39 +60,24 @@ fn front_bouncing_ball_example_builds_its_model() {
 
 #[test]
 fn front_every_automaton_checks_clean() {
-    let mut n = 0;
+    let mut found = Vec::new();
     for entry in std::fs::read_dir("automata").unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "ha") {
             load_clean(path.to_str().unwrap());
-            n += 1;
+            found.push(path.file_name().unwrap().to_str().unwrap().to_string());
         }
     }
-    assert!(n >= 4, "expected the four automata, found {n}");
-}
-
-#[test]
-fn front_language_md_examples_parse_and_check_clean() {
-    // The contract's own text, not a copy: its examples must stay valid.
-    let doc = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/design/LANGUAGE.md"
-    ));
-    let Ok(doc) = doc else {
-        // Outside the project's workspace the contract is not at hand; automata/ holds copies.
-        return;
-    };
-    let blocks: Vec<&str> = doc.split("```").skip(1).step_by(2).collect();
-    assert!(blocks.len() >= 2);
-    for b in blocks
-        .iter()
-        .filter(|b| b.trim_start().starts_with("\n") || b.contains("automaton"))
-    {
-        let loaded = hexa::load(b, &[]);
+    found.sort();
+    for name in [
+        "bouncing_ball.ha",
+        "hard_switch.ha",
+        "navigation.ha",
+        "thermostat.ha",
+    ] {
         assert!(
-            loaded.model.is_some() && !loaded.has_errors(),
-            "{:#?}",
-            loaded.diagnostics
+            found.iter().any(|f| f == name),
+            "automata/{name} is missing"
         );
     }
 }
@@ -115,11 +105,25 @@ fn front_ui_snapshots() {
         let overrides: Vec<hexa::Override> = std::fs::read_to_string(&set_file)
             .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
             .unwrap_or_default();
-        let loaded = hexa::load(&src, &overrides);
+        // Through the configuration, as `hexa check --set` does: an override's error is shown
+        // on the command line, where its value came from.
+        let request = Request {
+            automaton: &src,
+            set: &overrides,
+            ..Request::default()
+        };
+        let config = Config::resolve(&request).unwrap();
         let name = format!("tests/ui/{}", case.file_name().unwrap().to_str().unwrap());
-        let human = hexa::diag::render_human(&loaded.diagnostics, &name, &src, false);
-        let human = format!("{human}exit: {:?}\n", loaded.outcome(false));
-        let json = hexa::diag::render_json(&loaded.diagnostics, &name, &src);
+        let sources = Sources {
+            automaton: (&name, &src),
+            scenario: None,
+        };
+        let diagnostics = &config.loaded.diagnostics;
+        let human = sources.render(&config, diagnostics, Render::Human { color: false }, |_| {
+            true
+        });
+        let human = format!("{human}exit: {:?}\n", config.outcome(false));
+        let json = sources.render(&config, diagnostics, Render::Json, |_| true);
         for (ext, actual) in [("stderr", human), ("jsonl", json)] {
             let path = case.with_extension(ext);
             if bless {
@@ -142,8 +146,8 @@ fn front_ui_snapshots() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Every code this part introduces has a case that produces it; the `_clean`, `_default`,
-/// `_free` and `_override` cases produce no error.
+/// Every code the front end reports (`Code::is_front_end`) has a case that produces it; the
+/// `_clean`, `_default`, `_free` and `_override` cases produce no error.
 #[test]
 fn front_ui_cases_cover_every_code() {
     let mut seen = std::collections::HashSet::new();
@@ -157,7 +161,13 @@ fn front_ui_cases_cover_every_code() {
         let overrides: Vec<hexa::Override> = std::fs::read_to_string(p.with_extension("set"))
             .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
             .unwrap_or_default();
-        let loaded = hexa::load(&src, &overrides);
+        let request = Request {
+            automaton: &src,
+            set: &overrides,
+            ..Request::default()
+        };
+        let config = Config::resolve(&request).unwrap();
+        let loaded = &config.loaded;
         let stem = p.file_stem().unwrap().to_str().unwrap();
         if ["_clean", "_default", "_free", "_override"]
             .iter()
@@ -171,24 +181,9 @@ fn front_ui_cases_cover_every_code() {
             clean_ok += 1;
         }
         seen.extend(loaded.diagnostics.iter().map(|d| d.code));
+        seen.extend(config.problems.iter().map(|l| l.diagnostic.code));
     }
-    for code in [
-        "syntax",
-        "unknown-name",
-        "type",
-        "duplicate",
-        "cycle",
-        "context",
-        "port",
-        "missing-output",
-        "missing-initial",
-        "require",
-        "override",
-        "unused",
-        "exact-equality",
-        "unreachable-behaviour",
-        "undefined-value",
-    ] {
+    for code in Code::ALL.iter().filter(|c| c.is_front_end()) {
         assert!(seen.contains(code), "no ui case produces `{code}`");
     }
     assert!(clean_ok >= 5);
@@ -346,7 +341,9 @@ fn load_in_small_stack(src: String) -> hexa::Loaded {
 }
 
 #[test]
-fn front_deep_nesting_is_a_syntax_error_in_well_under_a_second() {
+fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
+    // Its speed is measured in `benches/frontend.rs` (`deep_nesting`), not here: a wall-clock
+    // bound fails on a loaded machine.
     let n = 100_000;
     let cases = [
         format!(
@@ -370,15 +367,9 @@ fn front_deep_nesting_is_a_syntax_error_in_well_under_a_second() {
         ),
     ];
     for src in cases {
-        let start = std::time::Instant::now();
         let loaded = load_in_small_stack(src);
-        assert!(
-            start.elapsed().as_secs_f64() < 1.0,
-            "took {:?}",
-            start.elapsed()
-        );
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
-        assert!(loaded.diagnostics[0].code == "syntax");
+        assert_eq!(loaded.diagnostics[0].code, Code::Syntax);
         assert!(
             loaded.diagnostics[0].message.contains("deep"),
             "{}",
@@ -465,24 +456,52 @@ mod props {
         assert_eq!(mutate(src, &[(5, 0, 4)]), "d b \n c a");
     }
 
-    fn exit_of(src: &str) -> u8 {
+    /// The exit code `hexa check` gives `src`, after checking what must hold of any input: the
+    /// renderers and the graph do not panic, every span lies in the text, on character
+    /// boundaries, and there is no model exactly when a finding makes the file malformed.
+    fn exit_of(src: &str) -> Result<u8, TestCaseError> {
         let loaded = hexa::load(src, &[]);
-        // The library's renderers must not panic either.
         let _ = hexa::diag::render_human(&loaded.diagnostics, "x.ha", src, false);
         let _ = hexa::diag::render_json(&loaded.diagnostics, "x.ha", src);
         if let Some(m) = &loaded.model {
             let g = hexa::graph::BehaviourGraph::new(m);
             let _ = (g.to_dot(m), g.to_json(m));
         }
-        loaded.outcome(false) as u8
+        for d in &loaded.diagnostics {
+            let spans = std::iter::once(d.span).chain(d.secondary.iter().map(|l| l.span));
+            for span in spans {
+                let (a, b) = (span.start as usize, span.end as usize);
+                prop_assert!(
+                    a <= b && b <= src.len() && src.is_char_boundary(a) && src.is_char_boundary(b),
+                    "{:?}: span {a}..{b} outside the {} bytes of the text",
+                    d.code,
+                    src.len()
+                );
+            }
+        }
+        let malformed = loaded.diagnostics.iter().any(|d| d.code.is_malformed());
+        prop_assert_eq!(
+            loaded.model.is_none(),
+            malformed,
+            "{:#?}",
+            &loaded.diagnostics
+        );
+        let code = loaded.outcome(false) as u8;
+        if code == 2 {
+            // A malformed file says why.
+            prop_assert!(loaded.has_errors(), "exit 2 without an error");
+        }
+        Ok(code)
     }
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
 
+        /// A file begins with `automaton NAME`: text without the word is malformed (exit 2).
         #[test]
-        fn front_random_strings_never_panic(s in "\\PC{0,200}") {
-            prop_assert!(exit_of(&s) <= 2);
+        fn front_random_strings_are_malformed_without_a_header(s in "\\PC{0,200}") {
+            prop_assume!(!s.contains("automaton"));
+            prop_assert_eq!(exit_of(&s)?, 2);
         }
 
         #[test]
@@ -496,7 +515,11 @@ mod props {
                 Just("//"), Just(".x"), Just("x"), Just("true"),
             ], 0..60)
         ) {
-            prop_assert!(exit_of(&toks.join(" ")) <= 2);
+            let code = exit_of(&toks.join(" "))?;
+            if !toks.contains(&"automaton") {
+                // No header: malformed.
+                prop_assert_eq!(code, 2);
+            }
         }
 
         #[test]
@@ -506,7 +529,16 @@ mod props {
         ) {
             let files = automata();
             let src = &files[which % files.len()];
-            prop_assert!(exit_of(&mutate(src, &ops)) <= 2);
+            let mutated = mutate(src, &ops);
+            let code = exit_of(&mutated)?;
+            let words = |t: &str| -> Vec<Vec<String>> {
+                t.lines().map(|l| l.split_whitespace().map(str::to_string).collect()).collect()
+            };
+            if words(&mutated) == words(src) {
+                // The same words on the same lines (a swap of equal lines or tokens): still the
+                // clean automaton.
+                prop_assert_eq!(code, 0);
+            }
         }
     }
 }
@@ -535,8 +567,13 @@ fn scratch(name: &str, bytes: &[u8]) -> String {
 
 #[test]
 fn front_check_exit_codes_follow_the_findings() {
+    // No finding: each file's account only (what the analysis left open is said there).
     let (code, _, err) = hexa(&["check", "automata/navigation.ha", "automata/thermostat.ha"]);
-    assert_eq!((code, err.as_str()), (0, ""));
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(lines[0].starts_with("automata/navigation.ha: 0 errors, 0 warnings; "));
+    assert!(lines[1].starts_with("automata/thermostat.ha: 0 errors, 0 warnings; "));
     // An error finding in a well-formed file: 1.
     assert_eq!(hexa(&["check", "tests/ui/require.ha"]).0, 1);
     // A malformed file: 2, and the worst file decides.
@@ -602,14 +639,23 @@ fn front_check_json_is_one_object_per_finding_and_line() {
         "json",
         "tests/ui/unused.ha",
         "tests/ui/cycle.ha",
+        "no/such/file.ha",
     ]);
     assert_eq!(code, 2);
     let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
-    assert!(lines.len() >= 6);
+    // The searches the analysis left open are lines of their own kind (tests/it/check.rs).
+    let lines: Vec<serde_json::Value> = lines
+        .into_iter()
+        .filter(|v| v["kind"] != "search")
+        .collect();
+    assert!(lines.len() >= 7);
+    assert!(lines.iter().any(|v| v["code"] == "io"));
+    // Every object has the same keys, an unreadable file's too.
     for v in &lines {
+        assert_eq!(v["kind"], "finding", "{v}");
         for key in [
             "code",
             "severity",
@@ -619,7 +665,13 @@ fn front_check_json_is_one_object_per_finding_and_line() {
             "column",
             "end_line",
             "end_column",
+            "label",
+            "labels",
             "notes",
+            "help",
+            "standing",
+            "witness",
+            "certificate",
         ] {
             assert!(v.get(key).is_some(), "{key} missing in {v}");
         }
@@ -732,7 +784,7 @@ fn front_graph_reachability_follows_any_edges() {
     assert_eq!(g.reachable, [true, true, false]);
     assert_eq!(g.graph.edge_count(), 2);
     let codes: Vec<_> = loaded.diagnostics.iter().map(|d| d.code).collect();
-    assert_eq!(codes, ["unreachable-behaviour"]);
+    assert_eq!(codes, [Code::UnreachableBehaviour]);
 }
 
 #[test]
@@ -795,4 +847,23 @@ fn front_definition_order_puts_every_definition_after_what_it_names() {
     };
     let names: Vec<String> = order.iter().map(name).collect();
     assert_eq!(names, ["l1", "g1", "l2", "g2"]);
+}
+
+#[test]
+fn front_allow_is_a_keyword_only_before_a_finding_code() {
+    // `allow` stays a name: a behaviour may be called so, and an edge may leave from it.
+    let src = "automaton a\nvar x: real = 0 in [0, 1]\nbehaviour allow { der x = 1 }\n\
+               behaviour b { der x = 0 }\ninitial allow\nallow -> b when x > 0.5\n\
+               allow overlapping-edges\nallow -> b when x > 0.25\nany -> allow when x < 0\n";
+    let loaded = hexa::load(src, &[]);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let m = loaded.model.unwrap();
+    let allows: Vec<&[hexa::diag::Code]> = m.edges.iter().map(|e| e.allows.as_slice()).collect();
+    assert_eq!(
+        allows,
+        [&[][..], &[hexa::diag::Code::OverlappingEdges][..], &[][..]]
+    );
+    // The edge's span starts at its source, after the `allow`.
+    let second = &m.edges[1];
+    assert!(src[second.span.start as usize..].starts_with("allow -> b when x > 0.25"));
 }

@@ -2,28 +2,35 @@
 //! `hexa run` command's files.
 
 use super::exec::model_of;
-use hexa::exec::{End, Event, Observer, Record};
+use hexa::config::{Config, Request};
+use hexa::exec::{End, Event, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions};
-use hexa::sema::model::Model;
-use hexa::sim::{run_scenario, scenario_options, PlantState};
-use hexa::world::scenario::Scenario;
+use hexa::sema::model::{Model, Value};
+use hexa::sim::{run_scenario, PlantState};
 use std::process::Command;
 
 fn root(rel: &str) -> String {
     format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
 }
 
-fn scenario(name: &str) -> Scenario {
+/// The configuration of navigation.ha on an example scenario, as `hexa run` resolves it.
+fn config(name: &str) -> Config {
     let text = std::fs::read_to_string(root(&format!("examples/scenarios/{name}.toml"))).unwrap();
-    Scenario::from_toml(&text).unwrap()
-}
-
-fn navigation(s: &Scenario) -> Model {
     let src = std::fs::read_to_string(root("automata/navigation.ha")).unwrap();
-    let overrides = hexa::sim::scenario_overrides(s);
-    let loaded = hexa::load(&src, &overrides);
-    assert!(!loaded.has_errors(), "{:?}", loaded.diagnostics);
-    loaded.model.unwrap()
+    let config = Config::resolve(&Request {
+        automaton: &src,
+        scenario: Some(&text),
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    assert!(
+        !config.loaded.has_errors(),
+        "{:?}",
+        config.loaded.diagnostics
+    );
+    assert!(config.problems.is_empty(), "{:?}", config.problems);
+    config
 }
 
 /// Checks the hexapod's invariants at every row and keeps the behaviour sequence.
@@ -75,14 +82,17 @@ impl Observer<PlantState> for Watch {
                 self.stance[leg] = None;
             }
         }
-        // The reference point (the input `p`, slots 0 and 1 of the frame) sits L ahead of the CoG
-        // along the heading (−sin θ, cos θ).
+        // The reference point (the input `p`) sits L ahead of the CoG along the heading
+        // (−sin θ, cos θ).
         let pose = st.pose;
         let ahead = [
             pose.x_m - self.l_m * pose.theta_rad.sin(),
             pose.y_m + self.l_m * pose.theta_rad.cos(),
         ];
-        let err = (r.frame[0] - ahead[0]).hypot(r.frame[1] - ahead[1]);
+        let Some(Value::Vec2(p)) = r.value("p") else {
+            panic!("the automaton reads no vec2 `p`")
+        };
+        let err = (p[0] - ahead[0]).hypot(p[1] - ahead[1]);
         self.max_l_error_m = self.max_l_error_m.max(err);
     }
     fn event(&mut self, e: &Event) {
@@ -95,15 +105,12 @@ impl Observer<PlantState> for Watch {
 }
 
 fn run(name: &str) -> (Watch, hexa::exec::Summary) {
-    let s = scenario(name);
-    let model = navigation(&s);
-    assert_eq!(
-        model.inputs[0].name, "p",
-        "the watch reads `p` from the first slots"
-    );
-    let code = compile(&model, CompileOptions::default());
-    let mut watch = Watch::new(&model, s.robot.reference_offset);
-    let (_, summary) = run_scenario(&model, &code, &s, scenario_options(&s), &mut watch).unwrap();
+    let config = config(name);
+    let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
+    let code = compile(model, CompileOptions::default());
+    let mut watch = Watch::new(model, s.robot.reference_offset);
+    let options = config.options(Options::default()).unwrap();
+    let (_, summary) = run_scenario(model, &code, s, options, &mut watch).unwrap();
     (watch, summary)
 }
 
@@ -402,4 +409,59 @@ fn the_compiled_navigation_step_matches_a_direct_evaluation() {
             );
         }
     }
+}
+
+#[test]
+fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
+    let dir = super::cli::scratch("inf");
+    let src = dir.join("big.ha");
+    std::fs::write(
+        &src,
+        "automaton big\nvar x: real = 0\nbehaviour a { der x = 1e308 }\ninitial a\n",
+    )
+    .unwrap();
+    let events = dir.join("big.jsonl");
+    let out = hexa(&[
+        "run",
+        src.to_str().unwrap(),
+        "--quiet",
+        "--format",
+        "json",
+        "--events",
+        events.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["code"], "undefined-value", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("`x`") && msg.contains("`a`") && msg.contains("t = 1.800000 s"),
+        "{msg}"
+    );
+    let text = std::fs::read_to_string(&events).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
+    assert_eq!(last["event"], "error");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
+    // 1e308 m/s over L = 0.1 m is an infinite turn rate; the limiter would stop the robot.
+    let dir = super::cli::scratch("fast");
+    let src = dir.join("fast.ha");
+    std::fs::write(
+        &src,
+        "automaton fast\ninput p: vec2 from robot.reference\noutput velocity: vec2 to robot.reference_velocity\nbehaviour go { velocity = [1e308, 1e308] }\ninitial go\n",
+    )
+    .unwrap();
+    let out = hexa(&["run", src.to_str().unwrap(), "--quiet", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["code"], "robot", "{v}");
+    let msg = v["error"]["message"].as_str().unwrap();
+    assert!(
+        msg.contains("Eq. 27") && msg.contains("[1e308, 1e308]") && msg.contains("inf"),
+        "{msg}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -4,9 +4,15 @@
 //! Each step: sense (the reference point X̃ of Eq. 24, the CoG, θ, the goal, the sensor ports),
 //! step the automaton, turn its reference velocity dX̃ into (v, ω) by Eq. 27 (corrected order,
 //! NOTES.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
+//!
+//! `stats` gathers what a robot run did (its statistics, and the paths and series of its
+//! plots) as observers of the run.
 
-use crate::exec::{Command, Plant, Readings};
+pub mod stats;
+
+use crate::exec::{Inputs, Outputs, Plant, PlantError};
 use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
+use crate::sema::model::{Port, Value};
 use crate::world::map::ObstacleMap;
 use crate::world::scenario::Scenario;
 use crate::world::sensor::Sensor;
@@ -21,7 +27,7 @@ pub struct RobotPlant {
 }
 
 /// The plant's state: the hexapod's, the sensor's memory, and the last command after limiting.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 pub struct PlantState {
     pub robot: RobotState,
     pub sensor: Sensor,
@@ -70,7 +76,7 @@ impl RobotPlant {
         let p = s.robot.start;
         Ok(PlantState {
             robot: self.robot.initial_state(Pose::new(p.x, p.y, p.theta))?,
-            sensor: self.sensor.clone(),
+            sensor: self.sensor,
             v_mps: 0.0,
             omega_radps: 0.0,
             limited: false,
@@ -87,73 +93,71 @@ impl RobotPlant {
 impl Plant for RobotPlant {
     type State = PlantState;
 
-    fn sense(&self, state: &mut PlantState) -> Readings {
+    /// The ports of `docs/language.md`: the reference point X̃, the CoG, θ, the goal, and the sensor's
+    /// ports (its range around the CoG, the points in range ranked from X̃: `world::sensor`).
+    /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
+    /// is part of the state).
+    fn sense(&self, state: &mut PlantState, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let pose = state.robot.pose;
         let cog = [pose.x_m, pose.y_m];
         let reference = self.reference_global(state);
-        // In range of the CoG, ranked from the reference point (see `world::sensor`).
         let r = state
             .sensor
             .sense_at(&self.map, cog, pose.theta_rad, reference);
-        Readings {
-            reference_global: reference,
-            position_global: cog,
-            heading_rad: pose.theta_rad,
-            goal_global: self.goal_global,
-            detected: r.detected,
-            obstacle_global: r.obstacle_global,
-            nearest_global: r.nearest_global,
-        }
+        inputs.fill(|port| {
+            Some(match port {
+                Port::RobotReference => Value::Vec2(reference),
+                Port::RobotPosition => Value::Vec2(cog),
+                Port::RobotHeading => Value::Real(pose.theta_rad),
+                Port::ScenarioGoal => Value::Vec2(self.goal_global),
+                Port::SensorDetected => Value::Bool(r.detected),
+                Port::SensorObstacle => Value::Vec2(r.obstacle_global),
+                Port::SensorNearest => Value::Vec2(r.nearest_global),
+                Port::RobotReferenceVelocity => return None,
+            })
+        })
     }
 
+    /// `robot.reference_velocity` (zero when the automaton sends none) through Eq. 27 and the
+    /// gait's bounds to the hexapod's stepper.
     fn advance(
         &self,
         state: &PlantState,
         dt_s: f64,
-        command: &Command,
-    ) -> Result<PlantState, String> {
-        let [vx, vy] = command.reference_velocity.unwrap_or([0.0, 0.0]);
+        outputs: &Outputs<'_>,
+    ) -> Result<PlantState, PlantError> {
+        let [vx, vy] = outputs
+            .vec2(Port::RobotReferenceVelocity)
+            .unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
-        // Eq. 27 (corrected order), then the gait's bounds on (v, ω).
+        // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
+        // Eq. 27 overflows would be a standstill to the limiter: it is an error instead.
+        let (v, omega) = unicycle::unicycle_from_reference(
+            theta,
+            self.robot.reference_offset_m(),
+            Vector2::new(vx, vy),
+        );
+        if !(v.is_finite() && omega.is_finite()) {
+            return Err(PlantError::Command {
+                reference_velocity_mps: [vx, vy],
+                heading_rad: theta,
+                v_mps: v,
+                omega_radps: omega,
+            });
+        }
         let lim = self
             .robot
             .command_from_reference(theta, Vector2::new(vx, vy));
         let robot = self
             .robot
-            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)
-            .map_err(|e| e.to_string())?;
+            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)?;
         Ok(PlantState {
             robot,
-            sensor: state.sensor.clone(),
+            sensor: state.sensor,
             v_mps: lim.v_mps,
             omega_radps: lim.omega_radps,
             limited: lim.limited,
         })
-    }
-}
-
-/// A scenario's `[params]` as parameter overrides for the automaton.
-pub fn scenario_overrides(s: &Scenario) -> Vec<crate::Override> {
-    use crate::sema::model::Value;
-    use crate::world::scenario::ParamValue;
-    s.params
-        .iter()
-        .map(|(name, v)| crate::Override {
-            name: name.clone(),
-            value: match v {
-                ParamValue::Real(x) => Value::Real(*x),
-                ParamValue::Vec2(v) => Value::Vec2(*v),
-            },
-        })
-        .collect()
-}
-
-/// The run options a scenario sets: its `dt` and its duration.
-pub fn scenario_options(s: &Scenario) -> crate::exec::Options {
-    crate::exec::Options {
-        dt_s: s.dt,
-        until_s: s.duration,
-        ..crate::exec::Options::default()
     }
 }
 
@@ -167,8 +171,9 @@ pub enum StartError {
     },
     #[error("dt = {dt_s} s is longer than the gait allows ({max_s} s, half its shorter phase)")]
     Step { dt_s: f64, max_s: f64 },
-    #[error("{0}")]
-    Exec(String),
+    /// The run's options are outside their ranges.
+    #[error(transparent)]
+    Options(#[from] crate::exec::OptionError),
 }
 
 /// Builds the plant a scenario describes and its state at the start pose, checking that `dt_s`
@@ -200,8 +205,7 @@ pub fn run_scenario(
 ) -> Result<(RobotPlant, crate::exec::Summary), StartError> {
     let (plant, state) = prepare(scenario, options.dt_s)?;
     let summary = {
-        let ex = crate::exec::Executor::new(model, code, &plant, state, options)
-            .map_err(|e| StartError::Exec(e.message(model)))?;
+        let ex = crate::exec::Executor::new(model, code, &plant, state, options)?;
         ex.run(obs)
     };
     Ok((plant, summary))
