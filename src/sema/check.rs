@@ -1,14 +1,13 @@
 //! The checker proper: declarations and the one namespace, dependency order of parameters and
-//! definitions, the typing rules of LANGUAGE.md, ports, contexts, and the findings that need no
+//! definitions, the typing rules of `docs/language.md`, ports, contexts, and the findings that need no
 //! analysis (`missing-output`, `require`, `unused`, `exact-equality`).
 
-use super::eval::eval_const;
+use super::eval::{constant, Const};
 use super::model::*;
-use super::{Override, MALFORMED_CODES};
-use crate::diag::Diagnostic;
+use super::{Checked, Override, OverrideError, OverrideErrorKind};
+use crate::diag::{Code, Diagnostic};
 use crate::syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 
 /// What a name in the namespace stands for; the index is into the checker's own lists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -52,6 +51,7 @@ const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
 pub(super) struct Checker<'a> {
     file: &'a ast::File,
     overrides: &'a [Override],
+    override_errors: Vec<OverrideError>,
     diags: Vec<Diagnostic>,
     scope: HashMap<&'a str, (Decl, Span)>,
 
@@ -88,6 +88,7 @@ impl<'a> Checker<'a> {
         Checker {
             file,
             overrides,
+            override_errors: Vec::new(),
             diags: Vec::new(),
             scope: HashMap::new(),
             params: Vec::new(),
@@ -113,7 +114,7 @@ impl<'a> Checker<'a> {
         self.diags.push(d);
     }
 
-    pub(super) fn run(mut self) -> (Option<Model>, Vec<Diagnostic>) {
+    pub(super) fn run(mut self) -> Checked {
         self.declare();
         let params = self.check_params();
         let (lets, guards) = self.check_definitions();
@@ -126,10 +127,11 @@ impl<'a> Checker<'a> {
         let requires = self.check_requires();
         self.report_unused();
 
-        let malformed = self
-            .diags
-            .iter()
-            .any(|d| d.is_error() && MALFORMED_CODES.contains(&d.code));
+        let malformed = !self.override_errors.is_empty()
+            || self
+                .diags
+                .iter()
+                .any(|d| d.is_error() && d.code.is_malformed());
         let model = match (malformed, initial) {
             (false, Some(initial)) => Some(Model {
                 name: self.file.name.name.clone(),
@@ -148,7 +150,11 @@ impl<'a> Checker<'a> {
             }),
             _ => None,
         };
-        (model, self.diags)
+        Checked {
+            model,
+            diagnostics: self.diags,
+            override_errors: self.override_errors,
+        }
     }
 
     // ---- declarations ---------------------------------------------------------------------------
@@ -170,7 +176,7 @@ impl<'a> Checker<'a> {
             {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is a built-in name", name.name),
                     )
@@ -181,7 +187,7 @@ impl<'a> Checker<'a> {
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         name.span,
                         format!("`{}` is declared twice", name.name),
                     )
@@ -301,30 +307,10 @@ impl<'a> Checker<'a> {
     }
 
     /// Orders nodes `0..n` so that each comes after what it depends on, file order otherwise
-    /// (Kahn's algorithm with a min-heap). Reports every cycle; its members are left out.
+    /// (`order::topological`). Reports every cycle; its members are left out.
     fn order(&mut self, deps: &[Vec<usize>], name: impl Fn(usize) -> (String, Span)) -> Vec<usize> {
-        let n = deps.len();
-        let mut indegree = vec![0usize; n];
-        let mut users: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for (i, ds) in deps.iter().enumerate() {
-            for &d in ds {
-                indegree[i] += 1;
-                users[d].push(i);
-            }
-        }
-        let mut heap: BinaryHeap<Reverse<usize>> =
-            (0..n).filter(|&i| indegree[i] == 0).map(Reverse).collect();
-        let mut out = Vec::with_capacity(n);
-        while let Some(Reverse(i)) = heap.pop() {
-            out.push(i);
-            for &u in &users[i] {
-                indegree[u] -= 1;
-                if indegree[u] == 0 {
-                    heap.push(Reverse(u));
-                }
-            }
-        }
-        if out.len() < n {
+        let out = super::order::topological(deps);
+        if out.len() < deps.len() {
             self.report_cycles(deps, &name);
         }
         out
@@ -355,7 +341,7 @@ impl<'a> Checker<'a> {
                 .collect();
             path.push(format!("`{first_name}`"));
             let mut d = Diagnostic::error(
-                "cycle",
+                Code::Cycle,
                 first_span,
                 format!("`{first_name}` is defined in terms of itself"),
             )
@@ -401,7 +387,7 @@ impl<'a> Checker<'a> {
                 if ann.ty != te.ty {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             p.value.span,
                             format!(
                                 "the parameter `{}` is declared `{}` but its value is `{}`",
@@ -414,72 +400,63 @@ impl<'a> Checker<'a> {
                 }
             }
             self.param_ty[i] = Some(te.ty);
-            // A `--set` replaces the value (the last one given wins).
-            if let Some(o) = overrides.iter().rev().find(|o| o.name == p.name.name) {
+            // An override replaces the value (the last one given wins).
+            let given = overrides.iter().rposition(|o| o.name == p.name.name);
+            if let Some(index) = given {
+                let o = &overrides[index];
                 if o.value.ty() == te.ty {
                     self.param_val[i] = Some(o.value);
                 } else {
-                    self.error(
-                        Diagnostic::error(
-                            "override",
-                            p.name.span,
-                            format!(
-                                "`--set {o}` gives a `{}`, but `{}` is a `{}` parameter",
-                                o.value.ty(),
-                                o.name,
-                                te.ty
-                            ),
-                        )
-                        .with_label("this parameter"),
-                    );
+                    self.override_errors.push(OverrideError {
+                        index,
+                        kind: OverrideErrorKind::WrongType {
+                            expected: te.ty,
+                            declared: p.name.span,
+                        },
+                    });
                 }
                 continue;
             }
-            match eval_const(&te, &self.param_val) {
-                Some(v) if finite(v) => self.param_val[i] = Some(v),
-                Some(_) => self.error(
+            match constant(&te, &self.param_val) {
+                Const::Value(v) => self.param_val[i] = Some(v),
+                Const::Undefined { trap } => self.error(
                     Diagnostic::error(
-                        "undefined-value",
+                        Code::UndefinedValue,
                         p.value.span,
                         format!("the parameter `{}` has no finite value", p.name.name),
                     )
-                    .with_label("this is NaN or infinite"),
+                    .with_label(undefined_label(trap)),
                 ),
-                None => {}
+                Const::NotConstant => {}
             }
         }
-        // `--set` names that are no parameter.
-        for o in overrides {
-            let other = match self.scope.get(o.name.as_str()).copied() {
+        // Overrides of names that are no parameter.
+        for (index, o) in overrides.iter().enumerate() {
+            let kind = match self.scope.get(o.name.as_str()).copied() {
                 Some((Decl::Param(_), _)) => continue,
-                other => other,
-            };
-            let mut d = Diagnostic::error(
-                "override",
-                other.map_or(self.file.name.span, |(_, s)| s),
-                match other {
-                    Some((d, _)) => {
-                        format!("`--set {o}`: `{}` is {}, not a parameter", o.name, d.what())
-                    }
-                    None => format!("`--set {o}`: this automaton has no parameter `{}`", o.name),
+                Some((d, declared)) => OverrideErrorKind::NotAParameter {
+                    what: d.what(),
+                    declared,
                 },
-            );
-            let names: Vec<&str> = self.params.iter().map(|p| p.name.name.as_str()).collect();
-            if let Some(s) = closest(&o.name, names.iter().copied()) {
-                d = d.with_help(format!("did you mean `{s}`?"));
-            } else if !names.is_empty() {
-                d = d.with_note(format!("its parameters: {}", names.join(", ")));
-            }
-            self.error(d);
+                None => OverrideErrorKind::Unknown,
+            };
+            self.override_errors.push(OverrideError { index, kind });
         }
         self.params
             .iter()
             .enumerate()
-            .map(|(i, p)| ParamInfo {
-                name: p.name.name.clone(),
-                ty: self.param_ty[i].unwrap_or(Type::Real),
-                value: self.param_val[i].unwrap_or(Value::Real(f64::NAN)),
-                span: p.span,
+            .map(|(i, p)| {
+                let ty = self.param_ty[i].unwrap_or(Type::Real);
+                ParamInfo {
+                    name: p.name.name.clone(),
+                    ty,
+                    // A parameter with no value (an error) is NaN, of its type's width.
+                    value: self.param_val[i].unwrap_or(match ty {
+                        Type::Vec2 => Value::Vec2([f64::NAN; 2]),
+                        _ => Value::Real(f64::NAN),
+                    }),
+                    span: p.span,
+                }
             })
             .collect()
     }
@@ -550,7 +527,7 @@ impl<'a> Checker<'a> {
                 if value.ty != Type::Bool {
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             g.value.span,
                             format!(
                                 "the guard `{}` must be a `bool`, but it is a `{}`",
@@ -600,7 +577,7 @@ impl<'a> Checker<'a> {
                 .filter(|p| p.direction() == dir)
                 .map(|p| p.name());
             let mut d = Diagnostic::error(
-                "unknown-name",
+                Code::UnknownName,
                 port.span,
                 format!("there is no port `{}`", port.path),
             );
@@ -626,7 +603,7 @@ impl<'a> Checker<'a> {
             };
             self.error(
                 Diagnostic::error(
-                    "port",
+                    Code::Port,
                     port.span,
                     format!("`{}` is {is}; it cannot be bound by {want}", p.name()),
                 )
@@ -637,7 +614,7 @@ impl<'a> Checker<'a> {
         if p.ty() != ty.ty {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     ty.span,
                     format!(
                         "the port `{}` carries a `{}`, not a `{}`",
@@ -660,7 +637,7 @@ impl<'a> Checker<'a> {
             if lo_v > hi_v {
                 this.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         lo.span.to(hi.span),
                         format!("this range is empty: {lo_v} > {hi_v}"),
                     )
@@ -687,7 +664,7 @@ impl<'a> Checker<'a> {
             (ast::RangeSpec::Vec2 { span, .. }, Type::Real) => {
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         *span,
                         "a `real` takes one range `[lo, hi]`, not two",
                     )
@@ -696,7 +673,11 @@ impl<'a> Checker<'a> {
                 None
             }
             (r, Type::Bool) => {
-                self.error(Diagnostic::error("type", r.span(), "a `bool` has no range"));
+                self.error(Diagnostic::error(
+                    Code::Type,
+                    r.span(),
+                    "a `bool` has no range",
+                ));
                 None
             }
         }
@@ -706,14 +687,25 @@ impl<'a> Checker<'a> {
         let te = self.expr(e, Ctx::Const)?;
         if te.ty != Type::Real {
             self.error(Diagnostic::error(
-                "type",
+                Code::Type,
                 e.span,
                 format!("a range bound must be a `real`, but this is a `{}`", te.ty),
             ));
             return None;
         }
-        match eval_const(&te, &self.param_val) {
-            Some(Value::Real(x)) => Some(x),
+        match constant(&te, &self.param_val) {
+            Const::Value(Value::Real(x)) => Some(x),
+            Const::Undefined { trap } => {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        e.span,
+                        "a range bound is not a finite number",
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+                None
+            }
             _ => None,
         }
     }
@@ -747,7 +739,7 @@ impl<'a> Checker<'a> {
                     if let Some(prev) = bound.insert(p, x.port.span) {
                         self.error(
                             Diagnostic::error(
-                                "duplicate",
+                                Code::Duplicate,
                                 x.port.span,
                                 format!("two outputs write the port `{}`", p.name()),
                             )
@@ -781,6 +773,23 @@ impl<'a> Checker<'a> {
                         format!("the initial value of `{}`", x.name.name)
                     })
                 });
+                // A constant initial value that is NaN or infinite (`ln(0)`) would stop every
+                // run at its start; it is reported here, where it is written.
+                if let Some(Const::Undefined { trap }) =
+                    init.as_ref().map(|te| constant(te, &self.param_val))
+                {
+                    self.error(
+                        Diagnostic::error(
+                            Code::UndefinedValue,
+                            x.init.span,
+                            format!(
+                                "the initial value of `{}` is not a finite number",
+                                x.name.name
+                            ),
+                        )
+                        .with_label(undefined_label(trap)),
+                    );
+                }
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
                 VarInfo {
                     name: x.name.name.clone(),
@@ -805,7 +814,7 @@ impl<'a> Checker<'a> {
         }
         self.error(
             Diagnostic::error(
-                "type",
+                Code::Type,
                 te.span,
                 format!("{} must be a `{want}`, but this is a `{}`", what(), te.ty),
             )
@@ -824,7 +833,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!(
                             "`{how}` applies only to variables, but `{}` is {}",
@@ -861,7 +870,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = der_seen.insert(id, *span) {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!(
                                         "`der {}` is given twice in `{}`",
@@ -876,7 +885,7 @@ impl<'a> Checker<'a> {
                         if vty == Type::Bool {
                             self.error(
                                 Diagnostic::error(
-                                    "type",
+                                    Code::Type,
                                     var.span,
                                     format!(
                                         "`{}` is a `bool` variable; it has no derivative",
@@ -908,7 +917,7 @@ impl<'a> Checker<'a> {
                             Some((Decl::Output(i), _)) => i,
                             Some((d, decl_span)) => {
                                 let mut diag = Diagnostic::error(
-                                    "context",
+                                    Code::Context,
                                     output.span,
                                     format!(
                                         "only outputs are set in a behaviour, but `{}` is {}",
@@ -931,7 +940,7 @@ impl<'a> Checker<'a> {
                         if let Some(prev) = set_seen[id] {
                             self.error(
                                 Diagnostic::error(
-                                    "duplicate",
+                                    Code::Duplicate,
                                     *span,
                                     format!("`{}` is set twice in `{}`", output.name, b.name.name),
                                 )
@@ -967,7 +976,7 @@ impl<'a> Checker<'a> {
                 if v.is_none() && set_seen[i].is_none() && self.outputs[i].default.is_none() {
                     self.error(
                         Diagnostic::error(
-                            "missing-output",
+                            Code::MissingOutput,
                             b.name.span,
                             format!("the behaviour `{}` sets no value for the output `{}`", b.name.name, o.name),
                         )
@@ -1000,7 +1009,7 @@ impl<'a> Checker<'a> {
             Some((d, decl_span)) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         name.span,
                         format!("`{}` is {}, not a behaviour", name.name, d.what()),
                     )
@@ -1025,7 +1034,7 @@ impl<'a> Checker<'a> {
             if let Some(prev) = seen.insert(id, a.span) {
                 self.error(
                     Diagnostic::error(
-                        "duplicate",
+                        Code::Duplicate,
                         a.span,
                         format!("`{}` is assigned twice", a.var.name),
                     )
@@ -1038,7 +1047,7 @@ impl<'a> Checker<'a> {
             if ctx == Ctx::Initial && self.takes_entry(&te) {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         a.value.span,
                         "this value takes an `entry(...)`, which has no meaning in `initial`",
                     )
@@ -1072,7 +1081,7 @@ impl<'a> Checker<'a> {
             .collect();
         let Some(first) = initials.first() else {
             let mut d = Diagnostic::error(
-                "missing-initial",
+                Code::MissingInitial,
                 file.name.span,
                 format!(
                     "the automaton `{}` has no `initial` behaviour",
@@ -1088,7 +1097,7 @@ impl<'a> Checker<'a> {
         };
         for extra in &initials[1..] {
             self.error(
-                Diagnostic::error("duplicate", extra.span, "a second `initial`")
+                Diagnostic::error(Code::Duplicate, extra.span, "a second `initial`")
                     .with_secondary(first.span, "the first `initial`")
                     .with_note("an automaton starts in exactly one behaviour"),
             );
@@ -1112,6 +1121,7 @@ impl<'a> Checker<'a> {
                 .expr(&e.guard, Ctx::Run)
                 .and_then(|te| self.expect_type(&te, Type::Bool, || "an edge's guard".to_string()));
             let resets = self.resets(&e.resets, Ctx::Run);
+            let allows = self.allows(&e.allows);
             if let (Some(source), Some(target), Some(guard)) = (source, target, guard) {
                 out.push(EdgeInfo {
                     source,
@@ -1119,10 +1129,64 @@ impl<'a> Checker<'a> {
                     guard,
                     resets,
                     span: e.span,
+                    allows,
                 });
             }
         }
         out
+    }
+
+    /// The codes of an edge's `allow`s: each a finding code (else `unknown-name`), one that may
+    /// be allowed (else `context`), given once (else `duplicate`).
+    fn allows(&mut self, allows: &[ast::Allow]) -> Vec<Code> {
+        let mut out: Vec<(Code, Span)> = Vec::new();
+        for a in allows {
+            let Ok(code) = a.code.parse::<Code>() else {
+                let mut d = Diagnostic::error(
+                    Code::UnknownName,
+                    a.span,
+                    format!("`{}` is not a finding code", a.code),
+                )
+                .with_label("no such code");
+                let names = Code::ALL.iter().map(|c| c.as_str());
+                if let Some(s) = closest(&a.code, names) {
+                    d = d.with_help(format!("did you mean `{s}`?"));
+                }
+                self.error(d);
+                continue;
+            };
+            if !ALLOWABLE.contains(&code) {
+                let list: Vec<String> = ALLOWABLE.iter().map(|c| format!("`{c}`")).collect();
+                self.error(
+                    Diagnostic::error(
+                        Code::Context,
+                        a.span,
+                        format!("`{code}` cannot be allowed on an edge"),
+                    )
+                    .with_label("not allowable")
+                    .with_note(format!(
+                        "an edge can allow {} only: the other findings are mistakes or open questions, to fix in the automaton",
+                        list.join(", ")
+                    )),
+                );
+                continue;
+            }
+            if let Some((_, first)) = out.iter().find(|(c, _)| *c == code) {
+                let first = *first;
+                self.error(
+                    Diagnostic::error(
+                        Code::Duplicate,
+                        a.span,
+                        format!("`{code}` is allowed twice on this edge"),
+                    )
+                    .with_label("allowed again here")
+                    .with_secondary(first, "first allowed here"),
+                );
+                continue;
+            }
+            out.push((code, a.span));
+        }
+        out.into_iter().map(|(c, _)| c).collect()
     }
 
     fn check_requires(&mut self) -> Vec<RequireInfo> {
@@ -1138,8 +1202,22 @@ impl<'a> Checker<'a> {
             let Some(te) = self.expect_type(&te, Type::Bool, || "a requirement".to_string()) else {
                 continue;
             };
-            if let Some(Value::Bool(false)) = eval_const(&te, &self.param_val) {
-                let mut d = Diagnostic::error("require", r.cond.span, r.message.clone())
+            let value = constant(&te, &self.param_val);
+            if let Const::Undefined { trap } = value {
+                self.error(
+                    Diagnostic::error(
+                        Code::UndefinedValue,
+                        r.cond.span,
+                        format!(
+                            "the requirement \"{}\" has no value: it compares a NaN or an infinity",
+                            r.message
+                        ),
+                    )
+                    .with_label(undefined_label(trap)),
+                );
+            }
+            if let Const::Value(Value::Bool(false)) = value {
+                let mut d = Diagnostic::error(Code::Require, r.cond.span, r.message.clone())
                     .with_label("this requirement fails");
                 let mut names = Vec::new();
                 te.walk(&mut |x| {
@@ -1193,10 +1271,14 @@ impl<'a> Checker<'a> {
         found.sort_by_key(|f| f.0);
         for (span, kind, name) in found {
             self.error(
-                Diagnostic::warning("unused", span, format!("the {kind} `{name}` is never used"))
-                    .with_help(format!(
-                        "remove it, or start its name with `_` to keep it: `_{name}`"
-                    )),
+                Diagnostic::warning(
+                    Code::Unused,
+                    span,
+                    format!("the {kind} `{name}` is never used"),
+                )
+                .with_help(format!(
+                    "remove it, or start its name with `_` to keep it: `_{name}`"
+                )),
             );
         }
     }
@@ -1210,7 +1292,7 @@ impl<'a> Checker<'a> {
         } else {
             format!("there is no {what} named `{}`", name.name)
         };
-        let mut d = Diagnostic::error("unknown-name", name.span, message);
+        let mut d = Diagnostic::error(Code::UnknownName, name.span, message);
         if self.suggestions_left == 0 {
             self.error(d);
             return;
@@ -1243,7 +1325,7 @@ impl<'a> Checker<'a> {
                 let b = self.expr(base, ctx)?;
                 if b.ty != Type::Vec2 {
                     self.error(Diagnostic::error(
-                        "type",
+                        Code::Type,
                         span,
                         format!(
                             "`.{}` applies to a `vec2`, but this is a `{}`",
@@ -1257,18 +1339,14 @@ impl<'a> Checker<'a> {
             }
             ExprKind::Unary { op, operand } => {
                 let a = self.expr(operand, ctx)?;
-                let ok = match op {
-                    UnaryOp::Neg => a.ty != Type::Bool,
-                    UnaryOp::Not => a.ty == Type::Bool,
-                };
-                if !ok {
+                if crate::ops::unary(*op, a.ty).is_none() {
                     let (sym, wants) = match op {
                         UnaryOp::Neg => ("-", "a `real` or a `vec2`"),
                         UnaryOp::Not => ("not", "a `bool`"),
                     };
                     self.error(
                         Diagnostic::error(
-                            "type",
+                            Code::Type,
                             span,
                             format!("`{sym}` applies to {wants}, but this is a `{}`", a.ty),
                         )
@@ -1287,7 +1365,7 @@ impl<'a> Checker<'a> {
                 if matches!(op, BinaryOp::Eq | BinaryOp::Ne) && ctx != Ctx::Const {
                     self.error(
                         Diagnostic::warning(
-                            "exact-equality",
+                            Code::ExactEquality,
                             span,
                             format!(
                                 "exact `{}` between reals never holds reliably in a sampled run",
@@ -1314,7 +1392,7 @@ impl<'a> Checker<'a> {
                         ok = false;
                         self.error(
                             Diagnostic::error(
-                                "type",
+                                Code::Type,
                                 x.span,
                                 format!(
                                     "`A == B within D` compares reals, but this is a `{}`",
@@ -1342,32 +1420,10 @@ impl<'a> Checker<'a> {
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {
         use Type::*;
-        let ty = match (op, a.ty, b.ty) {
-            (BinaryOp::And | BinaryOp::Or, Bool, Bool) => Some(Bool),
-            (
-                BinaryOp::Lt
-                | BinaryOp::Le
-                | BinaryOp::Gt
-                | BinaryOp::Ge
-                | BinaryOp::Eq
-                | BinaryOp::Ne,
-                Real,
-                Real,
-            ) => Some(Bool),
-            (
-                BinaryOp::Add | BinaryOp::Sub | BinaryOp::Mul | BinaryOp::Div | BinaryOp::Pow,
-                Real,
-                Real,
-            ) => Some(Real),
-            (BinaryOp::Add | BinaryOp::Sub, Vec2, Vec2) => Some(Vec2),
-            (BinaryOp::Mul, Real, Vec2)
-            | (BinaryOp::Mul, Vec2, Real)
-            | (BinaryOp::Div, Vec2, Real) => Some(Vec2),
-            _ => None,
-        };
+        let ty = crate::ops::binary(op, a.ty, b.ty).map(|b| b.ty());
         if ty.is_none() {
             let mut d = Diagnostic::error(
-                "type",
+                Code::Type,
                 span,
                 format!(
                     "`{}` does not apply to a `{}` and a `{}`",
@@ -1410,7 +1466,7 @@ impl<'a> Checker<'a> {
             "t" | "dwell" => {
                 if ctx == Ctx::Const {
                     self.error(
-                        Diagnostic::error("context", span, format!("`{}` has no value here", i.name))
+                        Diagnostic::error(Code::Context, span, format!("`{}` has no value here", i.name))
                             .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
                     );
                     return None;
@@ -1424,7 +1480,7 @@ impl<'a> Checker<'a> {
             }
             "entry" => {
                 self.error(Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     "`entry` takes an expression: `entry(EXPR)`",
                 ));
@@ -1435,7 +1491,7 @@ impl<'a> Checker<'a> {
         let Some((decl, decl_span)) = self.scope.get(i.name.as_str()).copied() else {
             if Func::from_name(&i.name).is_some() {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!("`{}` is a function; call it: `{}(...)`", i.name, i.name),
                 ));
@@ -1447,7 +1503,7 @@ impl<'a> Checker<'a> {
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
             self.error(
                 Diagnostic::error(
-                    "context",
+                    Code::Context,
                     span,
                     format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
                 )
@@ -1474,7 +1530,7 @@ impl<'a> Checker<'a> {
             Decl::Output(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is an output; outputs are written, not read", i.name),
                     )
@@ -1486,7 +1542,7 @@ impl<'a> Checker<'a> {
             Decl::Behaviour(_) => {
                 self.error(
                     Diagnostic::error(
-                        "context",
+                        Code::Context,
                         span,
                         format!("`{}` is a behaviour, not a value", i.name),
                     )
@@ -1511,14 +1567,14 @@ impl<'a> Checker<'a> {
             };
             if let Some(why) = why {
                 self.error(
-                    Diagnostic::error("context", func.span, "`entry(...)` has no meaning here")
+                    Diagnostic::error(Code::Context, func.span, "`entry(...)` has no meaning here")
                         .with_note(why),
                 );
                 return None;
             }
             if args.len() != 1 {
                 self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`entry` takes 1 argument but {} {} given",
@@ -1547,13 +1603,13 @@ impl<'a> Checker<'a> {
             }
             match self.scope.get(func.name.as_str()).copied() {
                 Some((d, _)) => self.error(Diagnostic::error(
-                    "type",
+                    Code::Type,
                     func.span,
                     format!("`{}` is {}, not a function", func.name, d.what()),
                 )),
                 None => {
                     let mut d = Diagnostic::error(
-                        "unknown-name",
+                        Code::UnknownName,
                         func.span,
                         format!("there is no function named `{}`", func.name),
                     );
@@ -1571,7 +1627,7 @@ impl<'a> Checker<'a> {
         if args.len() != params.len() {
             self.error(
                 Diagnostic::error(
-                    "type",
+                    Code::Type,
                     span,
                     format!(
                         "`{}` takes {} argument{} but {} {} given",
@@ -1597,7 +1653,7 @@ impl<'a> Checker<'a> {
                 ok = false;
                 self.error(
                     Diagnostic::error(
-                        "type",
+                        Code::Type,
                         te.span,
                         format!(
                             "argument {} of `{}` must be a `{want}`, but this is a `{}`",
@@ -1670,11 +1726,13 @@ fn axis_name(a: ast::Axis) -> &'static str {
     }
 }
 
-fn finite(v: Value) -> bool {
-    match v {
-        Value::Real(x) => x.is_finite(),
-        Value::Vec2([x, y]) => x.is_finite() && y.is_finite(),
-        Value::Bool(_) => true,
+/// The label of an undefined constant: NaN or infinite, or a comparison of such (which would
+/// stop a run, `docs/semantics.md`).
+fn undefined_label(trap: bool) -> &'static str {
+    if trap {
+        "this compares a NaN or an infinity"
+    } else {
+        "this is NaN or infinite"
     }
 }
 
