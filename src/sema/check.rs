@@ -445,11 +445,18 @@ impl<'a> Checker<'a> {
         self.params
             .iter()
             .enumerate()
-            .map(|(i, p)| ParamInfo {
-                name: p.name.name.clone(),
-                ty: self.param_ty[i].unwrap_or(Type::Real),
-                value: self.param_val[i].unwrap_or(Value::Real(f64::NAN)),
-                span: p.span,
+            .map(|(i, p)| {
+                let ty = self.param_ty[i].unwrap_or(Type::Real);
+                ParamInfo {
+                    name: p.name.name.clone(),
+                    ty,
+                    // A parameter with no value (an error) is NaN, of its type's width.
+                    value: self.param_val[i].unwrap_or(match ty {
+                        Type::Vec2 => Value::Vec2([f64::NAN; 2]),
+                        _ => Value::Real(f64::NAN),
+                    }),
+                    span: p.span,
+                }
             })
             .collect()
     }

@@ -1109,9 +1109,11 @@ fn check_cli_time_budget_takes_seconds_or_milliseconds() {
 }
 
 pub(crate) mod fuzz {
-    //! Random small automata from a grammar of flows, guards and resets: the analysis ends, within
-    //! its budget, without a panic.
+    //! Random small automata, from a grammar of flows, guards and resets (`automaton`) and from
+    //! the fuzz targets' grammar (`random_automaton`): the analysis ends, within its budget,
+    //! without a panic.
     use super::*;
+    use crate::random_automaton::{self, Kind};
     use proptest::prelude::*;
 
     fn real_expr() -> impl Strategy<Value = String> {
@@ -1211,19 +1213,34 @@ pub(crate) mod fuzz {
             })
     }
 
+    /// Automata of the shared grammar (`random_automaton`, also the fuzz targets'): closed and
+    /// robot ones, with every item, every built-in function and extreme literals.
+    pub(crate) fn random_automaton() -> impl Strategy<Value = String> {
+        (
+            proptest::collection::vec(any::<u8>(), 0..600),
+            any::<bool>(),
+        )
+            .prop_map(|(bytes, robot)| {
+                let kind = if robot { Kind::Robot } else { Kind::Closed };
+                random_automaton::automaton(&bytes, kind)
+            })
+    }
+
     #[test]
     fn check_fuzz_grammar_mostly_makes_well_formed_automata() {
         use proptest::strategy::ValueTree;
         let mut runner = proptest::test_runner::TestRunner::deterministic();
-        let strategy = automaton();
-        let ok = (0..40)
-            .filter(|_| {
-                let src = strategy.new_tree(&mut runner).unwrap().current();
-                let l = hexa::load(&src, &[]);
-                l.model.is_some() && !l.has_errors()
-            })
-            .count();
-        assert!(ok >= 20, "only {ok} of 40 generated automata load");
+        let strategies = [automaton().boxed(), random_automaton().boxed()];
+        for strategy in strategies {
+            let ok = (0..40)
+                .filter(|_| {
+                    let src = strategy.new_tree(&mut runner).unwrap().current();
+                    let l = hexa::load(&src, &[]);
+                    l.model.is_some() && !l.has_errors()
+                })
+                .count();
+            assert!(ok >= 20, "only {ok} of 40 generated automata load");
+        }
     }
 
     /// Two behaviours on one real, with constant flows and one comparison each way: the source
@@ -1315,11 +1332,12 @@ pub(crate) mod fuzz {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
         #[test]
-        fn check_analysis_ends_without_panic_on_random_automata(src in automaton()) {
+        fn check_analysis_ends_without_panic_on_random_automata(
+            src in prop_oneof![automaton(), random_automaton()]
+        ) {
             let loaded = hexa::load(&src, &[]);
             if let (Some(m), false) = (&loaded.model, loaded.has_errors()) {
-                let options = Options { budget: 60, samples: 4, horizon_s: 2.0, ..Default::default() };
-                let r = analysis::analyse(m, &options);
+                let r = analysis::analyse(m, &crate::fuzz_harness::check_options());
                 for d in &r.diagnostics {
                     prop_assert!(d.code.is_analysis());
                 }

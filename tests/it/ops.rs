@@ -581,6 +581,20 @@ proptest! {
     }
 }
 
+/// Found by `ops_random_automata_agree_in_every_domain` on the fuzz targets' grammar
+/// (`check::fuzz::random_automaton`, about 4 automata in 1,500): a negative odd power of a box
+/// that ends at 0 is bounded as if the 0 were −0 (−∞), but the machine computes
+/// `pow(+0, −3)` = +∞ (`Interval::pow` through `recip`). Once it passes, that property test can
+/// take the fuzz grammar too.
+#[test]
+#[ignore = "fuzz finding: interval x ^ -n misses the machine's +inf at x = +0, owned by the checker (src/analysis/interval.rs)"]
+fn ops_negative_powers_of_a_box_at_zero_agree_in_every_domain() {
+    let src = "automaton a\nvar x: real = 0\nbehaviour b { der x = x ^ -3 }\ninitial b\n";
+    agree_everywhere(src, "x ^ -3", 4, 0).unwrap_or_else(|e| panic!("{e}"));
+    let src = "automaton a\nvar x: real = 0\nbehaviour b { der x = dwell ^ -3 }\ninitial b\n";
+    agree_everywhere(src, "dwell ^ -3", 4, 1).unwrap_or_else(|e| panic!("{e}"));
+}
+
 #[test]
 fn ops_surface_tests_are_the_machines_comparisons() {
     // The checker decides a comparison by the sign of its surface function; for finite
