@@ -444,8 +444,18 @@ impl Interval {
             if n == 2 {
                 return self.sqr().with_nan(e.nan);
             }
-            let base = if n < 0 { self.recip() } else { self };
             let m = n.unsigned_abs();
+            if n < 0 && self.lo <= 0.0 && self.hi >= 0.0 {
+                // A box that holds 0 may hold +0 and −0 (an interval does not tell them
+                // apart): x ^ −m is +∞ at both for an even m, ±∞ for an odd one.
+                let nan = self.nan || e.nan;
+                return if m % 2 == 0 {
+                    Interval::new(0.0, f64::INFINITY).with_nan(nan)
+                } else {
+                    Interval::ENTIRE.with_nan(nan)
+                };
+            }
+            let base = if n < 0 { self.recip() } else { self };
             let (a, b) = (base.lo.powi(m as i32), base.hi.powi(m as i32));
             let nan = self.nan || e.nan;
             let r = if m % 2 == 0 {

@@ -681,11 +681,15 @@ impl<'c, 'm> Prog<'c, 'm> {
         let mut outputs = Vec::with_capacity(model.outputs.len());
         for (oi, o) in b.outputs.iter().enumerate() {
             let oid = OutputId(oi as u32);
-            let expr = o
-                .as_ref()
-                .or(model.outputs[oi].default.as_ref())
-                .expect("sema guarantees every output has a value or a default");
-            self.site_context = Some((SiteContext::Output(bid, oid), expr.span, expr));
+            // An output with neither a line nor a default (sema reports `missing-output`, and
+            // the CLI compiles no model with errors) is undefined: it traps when sent.
+            let expr = o.as_ref().or(model.outputs[oi].default.as_ref()).unwrap_or(
+                match model.outputs[oi].ty {
+                    Type::Vec2 => &MISSING_VEC2,
+                    _ => &MISSING_REAL,
+                },
+            );
+            self.site_context = Some((SiteContext::Output(bid, oid), b.name_span, expr));
             let v = self.lower(expr);
             outputs.push(self.materialize(v, expr.ty));
         }
@@ -1042,6 +1046,18 @@ impl<'c, 'm> Prog<'c, 'm> {
         }
     }
 }
+
+/// The value of an output that a behaviour of a model with errors leaves without one.
+static MISSING_REAL: TExpr = TExpr {
+    kind: TExprKind::Const(Value::Real(f64::NAN)),
+    ty: Type::Real,
+    span: Span { start: 0, end: 0 },
+};
+static MISSING_VEC2: TExpr = TExpr {
+    kind: TExprKind::Const(Value::Vec2([f64::NAN, f64::NAN])),
+    ty: Type::Vec2,
+    span: Span { start: 0, end: 0 },
+};
 
 /// Folds `make` on constant arguments as the machine computes it: `None` when an argument is not
 /// a constant, or the machine would trap on them (the op is then left to trap at run time).

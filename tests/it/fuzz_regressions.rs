@@ -77,7 +77,6 @@ fn fuzz_a_vec2_parameter_without_a_value_keeps_its_type() {
 /// output has a value or a default"). `hexa run` refuses such a model, but a library user who
 /// compiles it gets a panic.
 #[test]
-#[ignore = "fuzz finding: ir::compile panics on a model with a missing-output error, owned by ir (what compile does with a model that has errors)"]
 fn fuzz_compiling_a_model_with_a_missing_output_does_not_panic() {
     let src = "automaton a\ninput p: vec2 from robot.reference\n\
                output v: vec2 to robot.reference_velocity\nbehaviour b { }\ninitial b\n";

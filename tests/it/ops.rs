@@ -584,10 +584,9 @@ proptest! {
 /// Found by `ops_random_automata_agree_in_every_domain` on the fuzz targets' grammar
 /// (`check::fuzz::random_automaton`, about 4 automata in 1,500): a negative odd power of a box
 /// that ends at 0 is bounded as if the 0 were −0 (−∞), but the machine computes
-/// `pow(+0, −3)` = +∞ (`Interval::pow` through `recip`). Once it passes, that property test can
-/// take the fuzz grammar too.
+/// `pow(+0, −3)` = +∞ (`Interval::pow` through `recip`). A box holding 0 now gives both
+/// infinities for an odd negative power.
 #[test]
-#[ignore = "fuzz finding: interval x ^ -n misses the machine's +inf at x = +0, owned by the checker (src/analysis/interval.rs)"]
 fn ops_negative_powers_of_a_box_at_zero_agree_in_every_domain() {
     let src = "automaton a\nvar x: real = 0\nbehaviour b { der x = x ^ -3 }\ninitial b\n";
     agree_everywhere(src, "x ^ -3", 4, 0).unwrap_or_else(|e| panic!("{e}"));
