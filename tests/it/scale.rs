@@ -143,7 +143,7 @@ fn scale_long_flat_expressions_are_a_clean_syntax_error_with_the_limit() {
 #[test]
 fn scale_many_behaviours_load_compile_and_analyse_in_a_test_stack() {
     // (100,000 behaviours are in `benches/frontend.rs`: here the shape, not the size.)
-    let n = 5_000;
+    let n = 500;
     let (behaviours, programs, searches) = in_test_stack(move || {
         let (model, code) = load_compile(&generated(n));
         let report = quick_analysis(&model);
