@@ -1103,9 +1103,10 @@ fn check_cli_time_budget_takes_seconds_or_milliseconds() {
     let (code, _, err) = hexa_check(&["automata/navigation.ha", "--time-budget", "1ms"]);
     assert_eq!(code, Some(0), "{err}");
     assert!(err.contains("time budget of 0.001 s"), "{err}");
-    let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", "250ms"]);
+    // Milliseconds are read too; the budget is generous so that no load can cut round 1 short.
+    let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", "600000ms"]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(err.contains("every search decided (within the time budget of 0.25 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
+    assert!(err.contains("every search decided (within the time budget of 600 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
 }
 
 pub(crate) mod fuzz {

@@ -5,7 +5,7 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn hexa() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
@@ -462,11 +462,12 @@ fn long_run(dir: &Path) -> (std::process::Child, PathBuf, PathBuf) {
     (child, csv, events)
 }
 
-/// Waits (polling, up to a generous limit) until the trace the run is writing has a row past
-/// `t_s`. The run writes `FILE.PID.partial` until it ends.
+/// Waits (polling) until the trace the run is writing has a row past `t_s`. The run writes
+/// `FILE.PID.partial` until it ends. No clock bounds the wait: the run has a row past `t_s`
+/// long before its time limit, so the wait ends either with that row or, should the run stop
+/// first, with a failure that shows how it ended.
 #[cfg(unix)]
-fn wait_for_row_past(trace: &Path, t_s: f64) {
-    let limit = Instant::now() + Duration::from_secs(600);
+fn wait_for_row_past(child: &mut std::process::Child, trace: &Path, t_s: f64) {
     loop {
         let text = std::fs::read_to_string(trace).unwrap_or_default();
         let past = text.lines().skip(1).any(|l| {
@@ -478,11 +479,16 @@ fn wait_for_row_past(trace: &Path, t_s: f64) {
         if past {
             return;
         }
-        assert!(
-            Instant::now() < limit,
-            "no row past t = {t_s} s in {}",
-            trace.display()
-        );
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            if let Some(e) = child.stderr.as_mut() {
+                std::io::Read::read_to_string(e, &mut err).ok();
+            }
+            panic!(
+                "the run ended ({status}) with no row past t = {t_s} s in {}: {err}",
+                trace.display()
+            );
+        }
         std::thread::sleep(Duration::from_millis(50));
     }
 }
@@ -545,10 +551,10 @@ fn sigint_and_sigterm_end_the_run_after_a_whole_step_with_its_summary_and_end_ev
 #[cfg(unix)]
 fn interrupt_a_run(signal: &str) {
     let dir = scratch(&format!("signal{signal}"));
-    let (child, csv, events) = long_run(&dir);
+    let (mut child, csv, events) = long_run(&dir);
     let pid = child.id();
     let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
-    wait_for_row_past(&partial_csv, 25.0);
+    wait_for_row_past(&mut child, &partial_csv, 25.0);
     let kill = Command::new("kill")
         .args([signal, &pid.to_string()])
         .status()
@@ -589,7 +595,7 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
     let (mut child, csv, _) = long_run(&dir);
     let pid = child.id();
     let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
-    wait_for_row_past(&partial_csv, 25.0);
+    wait_for_row_past(&mut child, &partial_csv, 25.0);
     assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
     child.kill().unwrap();
     child.wait().unwrap();
@@ -810,9 +816,13 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
             #[cfg(unix)]
             How::Interrupted => {
                 let sub = scratch("exit-table-int");
-                let (child, _, _) = long_run(&sub);
+                let (mut child, _, _) = long_run(&sub);
                 let pid = child.id();
-                wait_for_row_past(&sub.join(format!("nav.csv.{pid}.partial")), 25.0);
+                wait_for_row_past(
+                    &mut child,
+                    &sub.join(format!("nav.csv.{pid}.partial")),
+                    25.0,
+                );
                 Command::new("kill")
                     .args(["-INT", &pid.to_string()])
                     .status()
