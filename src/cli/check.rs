@@ -92,7 +92,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(msg) => {
                 let text = io_error(scenario_name.as_deref().unwrap_or_default(), &msg);
                 findings(&mut out, &mut err, &text);
-                return write_out(&out, &err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::Usage);
             }
         },
         None => None,
@@ -126,7 +126,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(e) => {
                 // The scenario or `--dt` is wrong, for every file alike.
                 findings(&mut out, &mut err, &super::render_error(&sources, &e, how));
-                return write_out(&out, &err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::Usage);
             }
         };
         // Explanations and searches go where the findings do not: stdout for people, stderr for JSON.
@@ -177,7 +177,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         // Each file's findings go out as soon as they are rendered, not at the end of the run.
         flush(&mut out, &mut err)?;
     }
-    write_out(&out, &err, exit)
+    write_out(&mut out, &mut err, exit)
 }
 
 /// Writes what a check has to say so far, stdout first, and empties the buffers.
@@ -194,7 +194,7 @@ fn flush(out: &mut String, err: &mut String) -> anyhow::Result<()> {
 }
 
 /// Writes what a check has left to say, stdout first.
-fn write_out(out: &str, err: &str, exit: Exit) -> anyhow::Result<Exit> {
-    flush(&mut out.to_string(), &mut err.to_string())?;
+fn write_out(out: &mut String, err: &mut String, exit: Exit) -> anyhow::Result<Exit> {
+    flush(out, err)?;
     Ok(exit)
 }
