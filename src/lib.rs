@@ -19,6 +19,7 @@ pub mod plot;
 pub mod robot;
 pub mod sema;
 pub mod sim;
+pub mod study;
 pub mod syntax;
 pub mod world;
 

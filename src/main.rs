@@ -24,6 +24,10 @@ enum Command {
     Run(Box<cli::run::RunArgs>),
     /// A gait's schedule (Fig. 4), as a table and as SVG.
     Gait(cli::gait::GaitArgs),
+    /// Write a world as a scenario: generated (rooms, clutter, maze) or a Moving AI map's problem.
+    World(cli::world::WorldArgs),
+    /// Run a study: automata × worlds × parameters × seeds × noise, one row per run.
+    Study(Box<cli::study::StudyArgs>),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +44,8 @@ fn main() -> ExitCode {
         Command::Leg(args) => cli::leg::run(args),
         Command::Run(args) => cli::run::run(*args),
         Command::Gait(args) => cli::gait::run(args),
+        Command::World(args) => cli::world::run(args),
+        Command::Study(args) => cli::study::run(*args),
     };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),

@@ -12,7 +12,9 @@ pub mod observe;
 pub mod output;
 pub mod report;
 pub mod run;
+pub mod study;
 pub mod trace;
+pub mod world;
 
 use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use hexa::diag::{Code, Diagnostic};

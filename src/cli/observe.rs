@@ -12,8 +12,8 @@ use super::trace::{self, Trace};
 use anyhow::bail;
 use hexa::exec::{Event, Observer, Record, Sequence, Summary};
 use hexa::ir::Compiled;
-use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
-use hexa::sema::model::{Model, Value};
+use hexa::plot::{self, SeriesPlot};
+use hexa::sema::model::Model;
 use hexa::sim::stats::Tracks;
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::world::scenario::Scenario;
@@ -177,28 +177,8 @@ impl<'a> RunObserver<'a> {
     /// Draws the plots asked for, from the run's tracks.
     pub fn draw(&mut self, model: &Model, s: &Scenario, tracks: &Tracks<'_>) {
         let title = format!("{} on {}", model.name, s.name);
-        let name = |b: hexa::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         if let Some(f) = &mut self.plot {
-            let svg = plot::trajectory_svg(&TrajectoryPlot {
-                title: title.clone(),
-                behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
-                cog_path: tracks.cog.clone(),
-                reference_path: tracks.reference.clone(),
-                obstacles_global: s.obstacle_points(),
-                safety_radius: param(model, "d_o").unwrap_or(0.0),
-                start_global: [s.robot.start.x, s.robot.start.y],
-                goal_global: s.goal_global,
-                transitions: tracks
-                    .transitions
-                    .iter()
-                    .map(|t| {
-                        (
-                            t.reference_global,
-                            format!("{} -> {}", name(t.from), name(t.to)),
-                        )
-                    })
-                    .collect(),
-            });
+            let svg = plot::trajectory_svg(&tracks.trajectory_plot(model, s, title.clone()));
             f.push(svg.as_bytes());
         }
         if let Some(f) = &mut self.series {
@@ -289,13 +269,3 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     }
 }
 
-fn param(model: &Model, name: &str) -> Option<f64> {
-    model
-        .params
-        .iter()
-        .find(|p| p.name == name)
-        .and_then(|p| match p.value {
-            Value::Real(x) => Some(x),
-            _ => None,
-        })
-}

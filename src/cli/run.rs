@@ -147,7 +147,7 @@ pub(super) fn interrupted() -> bool {
 
 /// Installs the handler of SIGINT and SIGTERM (and SIGHUP): the first asks the run to stop after
 /// its current step; a second ends the process at once (the files then stay `FILE.PID.partial`).
-fn install_interrupt_handler() -> std::io::Result<()> {
+pub(super) fn install_interrupt_handler() -> std::io::Result<()> {
     let installed = ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
             std::process::exit(Exit::Interrupted as i32);

@@ -6,8 +6,9 @@
 
 use super::{PlantState, RobotPlant};
 use crate::exec::{Event, Observer, Record};
-use crate::plot::BehaviourPath;
-use crate::sema::model::BehaviourId;
+use crate::plot::{BehaviourPath, TrajectoryPlot};
+use crate::sema::model::{BehaviourId, Model, Value};
+use crate::world::scenario::Scenario;
 
 /// The fastest joint of a run: its rate, which joint, and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +28,8 @@ pub struct FastestJoint {
 pub struct Stats {
     /// The length of the CoG's path, m (straight segments between rows).
     pub path_length_m: f64,
+    /// The length of the reference point's path, m (likewise).
+    pub reference_path_length_m: f64,
     /// The reference point's and the CoG's least distance to any obstacle point, m (infinite
     /// with no obstacle).
     pub closest_reference_m: f64,
@@ -45,6 +48,7 @@ impl Default for Stats {
     fn default() -> Stats {
         Stats {
             path_length_m: 0.0,
+            reference_path_length_m: 0.0,
             closest_reference_m: f64::INFINITY,
             closest_cog_m: f64::INFINITY,
             lowest_margin_m: f64::INFINITY,
@@ -58,7 +62,8 @@ impl Default for Stats {
 /// Gathers a robot run's [`Stats`].
 pub struct StatsObserver<'p> {
     plant: &'p RobotPlant,
-    last_cog: Option<[f64; 2]>,
+    /// The last row's CoG and reference point.
+    last: Option<([f64; 2], [f64; 2])>,
     pub stats: Stats,
 }
 
@@ -66,7 +71,7 @@ impl<'p> StatsObserver<'p> {
     pub fn new(plant: &'p RobotPlant) -> StatsObserver<'p> {
         StatsObserver {
             plant,
-            last_cog: None,
+            last: None,
             stats: Stats::default(),
         }
     }
@@ -79,10 +84,12 @@ impl Observer<PlantState> for StatsObserver<'_> {
         let cog = [pose.x_m, pose.y_m];
         let reference = self.plant.reference_global(st);
         let s = &mut self.stats;
-        if let Some(last) = self.last_cog {
-            s.path_length_m += (cog[0] - last[0]).hypot(cog[1] - last[1]);
+        if let Some((last_cog, last_reference)) = self.last {
+            s.path_length_m += (cog[0] - last_cog[0]).hypot(cog[1] - last_cog[1]);
+            s.reference_path_length_m += (reference[0] - last_reference[0])
+                .hypot(reference[1] - last_reference[1]);
         }
-        self.last_cog = Some(cog);
+        self.last = Some((cog, reference));
         if let Some(d) = self.plant.map.nearest_distance(reference) {
             s.closest_reference_m = s.closest_reference_m.min(d);
         }
@@ -158,6 +165,44 @@ impl<'p> Tracks<'p> {
             omega_radps: Vec::new(),
             goal_distance_m: Vec::new(),
             last_reference: [0.0; 2],
+        }
+    }
+}
+
+impl Tracks<'_> {
+    /// The trajectory plot of the run (`hexa run --plot`, a study's worst runs): the paths
+    /// kept, the scenario's obstacles, start and goal, the transitions by behaviour names, and
+    /// the safety circles of the automaton's parameter `d_o` where it has one.
+    pub fn trajectory_plot(&self, model: &Model, s: &Scenario, title: String) -> TrajectoryPlot {
+        let name = |b: BehaviourId| &model.behaviours[b.index()].name;
+        let safety_radius = model
+            .params
+            .iter()
+            .find(|p| p.name == "d_o")
+            .and_then(|p| match p.value {
+                Value::Real(x) => Some(x),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        TrajectoryPlot {
+            title,
+            behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+            cog_path: self.cog.clone(),
+            reference_path: self.reference.clone(),
+            obstacles_global: s.obstacle_points(),
+            safety_radius,
+            start_global: [s.robot.start.x, s.robot.start.y],
+            goal_global: s.goal_global,
+            transitions: self
+                .transitions
+                .iter()
+                .map(|t| {
+                    (
+                        t.reference_global,
+                        format!("{} -> {}", name(t.from), name(t.to)),
+                    )
+                })
+                .collect(),
         }
     }
 }

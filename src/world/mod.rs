@@ -1,9 +1,14 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
-//! spatial index (`map`), and the range sensor with its small memory (`sensor`).
+//! spatial index (`map`), and the range sensor with its small memory (`sensor`); worlds made
+//! for studies: generated (`generate`), imported from the Moving AI benchmarks (`movingai`),
+//! and the occupancy grid that gives a world's optimal path length (`grid`).
 //!
 //! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
 
+pub mod generate;
+pub mod grid;
 pub mod map;
+pub mod movingai;
 pub mod scenario;
 pub mod sensor;
 

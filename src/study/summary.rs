@@ -1,0 +1,170 @@
+//! A study's summary, gathered row by row (a few numbers per run, no traces): per automaton the
+//! success rate, the median and 90th-percentile path ratio and the median time of the arrived
+//! runs, and the failures by cause; per swept parameter, the same against its value; and the
+//! worst runs (failures first, by their distance to the goal at the end, then the highest path
+//! ratios), to be drawn again.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use super::Row;
+use crate::plot::{ComparisonBar, SweepSeries};
+
+/// Runs that arrived and their path ratios and times.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Tally {
+    pub runs: u64,
+    pub arrived: u64,
+    /// The path ratios of the arrived runs (with an optimal length).
+    pub ratios: Vec<f64>,
+    /// The simulated times of the arrived runs, s.
+    pub times_s: Vec<f64>,
+    /// The runs that did not arrive, by how they ended.
+    pub failures: BTreeMap<String, u64>,
+}
+
+/// The `q`-quantile (0–1) of `values` by the nearest rank; `None` when empty.
+pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let rank = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    Some(v[rank - 1])
+}
+
+impl Tally {
+    fn add(&mut self, row: &Row) {
+        self.runs += 1;
+        if row.end == "arrived" {
+            self.arrived += 1;
+            if let Some(r) = row.ratio {
+                self.ratios.push(r);
+            }
+            self.times_s.push(row.sim_time_s);
+        } else {
+            *self.failures.entry(row.end.clone()).or_default() += 1;
+        }
+    }
+
+    pub fn success_rate(&self) -> f64 {
+        if self.runs == 0 {
+            0.0
+        } else {
+            self.arrived as f64 / self.runs as f64
+        }
+    }
+}
+
+/// The summary of a study's rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Per automaton, in the order first seen.
+    pub automata: Vec<(String, Tally)>,
+    /// Per parameter name, per automaton, per value (as written in the rows).
+    pub sweeps: BTreeMap<String, BTreeMap<String, BTreeMap<String, Tally>>>,
+    /// The worst runs: (badness, run number), worst first, at most `keep_worst`.
+    pub worst: Vec<(f64, u64)>,
+    keep_worst: usize,
+}
+
+impl Summary {
+    /// An empty summary that keeps the `keep_worst` worst runs.
+    pub fn new(keep_worst: usize) -> Summary {
+        Summary {
+            automata: Vec::new(),
+            sweeps: BTreeMap::new(),
+            worst: Vec::new(),
+            keep_worst,
+        }
+    }
+
+    pub fn add(&mut self, row: &Row) {
+        let i = match self.automata.iter().position(|(a, _)| *a == row.automaton) {
+            Some(i) => i,
+            None => {
+                self.automata.push((row.automaton.clone(), Tally::default()));
+                self.automata.len() - 1
+            }
+        };
+        self.automata[i].1.add(row);
+        for pair in row.params.split(' ').filter(|p| !p.is_empty()) {
+            if let Some((name, value)) = pair.split_once('=') {
+                self.sweeps
+                    .entry(name.to_string())
+                    .or_default()
+                    .entry(row.automaton.clone())
+                    .or_default()
+                    .entry(value.to_string())
+                    .or_default()
+                    .add(row);
+            }
+        }
+        // Failures rank above every arrived run, farthest from the goal first.
+        let badness = if row.end == "arrived" {
+            row.ratio.unwrap_or(0.0)
+        } else {
+            1e12 + row.goal_distance_m.unwrap_or(1e6)
+        };
+        if self.keep_worst > 0 {
+            let at = self.worst.partition_point(|(b, i)| (*b, std::cmp::Reverse(*i)) > (badness, std::cmp::Reverse(row.index)));
+            self.worst.insert(at, (badness, row.index));
+            self.worst.truncate(self.keep_worst);
+        }
+    }
+
+    /// The table per automaton, as Markdown.
+    pub fn table(&self) -> String {
+        let mut out = String::from(
+            "| automaton | runs | success | median ratio | p90 ratio | median time (s) | failures |\n|---|---:|---:|---:|---:|---:|---|\n",
+        );
+        let num = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
+        for (name, t) in &self.automata {
+            let failures: Vec<String> = t.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            let _ = writeln!(
+                out,
+                "| {name} | {} | {:.1} % | {} | {} | {} | {} |",
+                t.runs,
+                100.0 * t.success_rate(),
+                num(quantile(&t.ratios, 0.5), 3),
+                num(quantile(&t.ratios, 0.9), 3),
+                num(quantile(&t.times_s, 0.5), 1),
+                if failures.is_empty() { "–".to_string() } else { failures.join(", ") }
+            );
+        }
+        out
+    }
+
+    /// The bars of the comparison plot.
+    pub fn bars(&self) -> Vec<ComparisonBar> {
+        self.automata
+            .iter()
+            .map(|(name, t)| ComparisonBar {
+                name: name.clone(),
+                success_rate: t.success_rate(),
+                ratio_median: quantile(&t.ratios, 0.5),
+                ratio_p90: quantile(&t.ratios, 0.9),
+            })
+            .collect()
+    }
+
+    /// The series of a swept parameter's plot (values that do not read as numbers left out).
+    pub fn sweep(&self, parameter: &str) -> Vec<SweepSeries> {
+        self.sweeps
+            .get(parameter)
+            .into_iter()
+            .flat_map(|per| per.iter())
+            .map(|(name, values)| SweepSeries {
+                name: name.clone(),
+                points: values
+                    .iter()
+                    .filter_map(|(v, t)| {
+                        let x: f64 = v.parse().ok()?;
+                        Some((x, t.success_rate(), quantile(&t.ratios, 0.5)))
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+}

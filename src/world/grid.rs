@@ -1,0 +1,297 @@
+//! Occupancy grids and the shortest way across them: the optimal path length a study compares
+//! each run's path with.
+//!
+//! A [`Grid`] is a rectangle of cells, each free or blocked; outside it everything is blocked.
+//! [`Grid::shortest`] is A* with the octile heuristic over 8-connected moves: a straight step
+//! costs 1 cell, a diagonal step √2, and a diagonal step may not cut the corner of a blocked
+//! cell (both cells beside it must be free), the rule of the Moving AI benchmarks
+//! (`world::movingai`), whose published lengths it reproduces. The graph is implicit (a cell's
+//! neighbours are computed, not stored), which is why this is a search of its own rather than
+//! one of petgraph's, which need the graph built.
+//!
+//! [`optimal_length`] puts a world of obstacle points (global frame, m) on a grid of a given
+//! resolution, blocks every cell whose centre lies closer than the robot's clearance to an
+//! obstacle point (the world inflated by the clearance), and returns the shortest way from the
+//! start to the goal in metres:
+//! |start − centre(start cell)| + the octile path between the two cells' centres +
+//! |centre(goal cell) − goal|. The start's and the goal's own cells count as free (the robot is
+//! there whatever the inflation says). Known biases, both of the order of the resolution or
+//! below: the octile metric is up to 8 % longer than a straight line at angles between the
+//! grid's eight directions, and the path runs through cell centres. The grid covers the
+//! obstacles, the start and the goal with a margin of the clearance plus two cells, so a way
+//! around the outside of the obstacles is found too.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use super::map::ObstacleMap;
+
+/// The most cells `optimal_length` builds (a finer resolution is refused).
+pub const MAX_CELLS: usize = 16_000_000;
+
+/// A rectangle of free and blocked cells, addressed (x, y) with 0 ≤ x < width, 0 ≤ y < height.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Grid {
+    width: usize,
+    height: usize,
+    /// Row-major: index y·width + x.
+    blocked: Vec<bool>,
+}
+
+/// √2, the cost of a diagonal step in cells.
+const DIAGONAL: f64 = std::f64::consts::SQRT_2;
+
+impl Grid {
+    /// A grid of `width` × `height` cells, all free.
+    pub fn new(width: usize, height: usize) -> Grid {
+        Grid {
+            width,
+            height,
+            blocked: vec![false; width.saturating_mul(height)],
+        }
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Blocks or frees a cell inside the grid (cells outside are ignored).
+    pub fn set_blocked(&mut self, x: usize, y: usize, blocked: bool) {
+        if x < self.width && y < self.height {
+            self.blocked[y * self.width + x] = blocked;
+        }
+    }
+
+    /// Whether (x, y) is a free cell of the grid (outside the grid is blocked).
+    pub fn is_free(&self, x: i64, y: i64) -> bool {
+        x >= 0
+            && y >= 0
+            && (x as usize) < self.width
+            && (y as usize) < self.height
+            && !self.blocked[y as usize * self.width + x as usize]
+    }
+
+    /// The length of the shortest 8-connected way from `start` to `goal`, in cells (straight
+    /// step 1, diagonal √2, no cut corners); `None` when either cell is blocked or outside, or
+    /// no way joins them. A* with the octile distance, which never overestimates, so the
+    /// length is exact.
+    pub fn shortest(&self, start: (usize, usize), goal: (usize, usize)) -> Option<f64> {
+        let (sx, sy) = (start.0 as i64, start.1 as i64);
+        let (gx, gy) = (goal.0 as i64, goal.1 as i64);
+        if !self.is_free(sx, sy) || !self.is_free(gx, gy) {
+            return None;
+        }
+        let w = self.width;
+        let index = |x: i64, y: i64| y as usize * w + x as usize;
+        let heuristic = |x: i64, y: i64| {
+            let (dx, dy) = ((x - gx).abs() as f64, (y - gy).abs() as f64);
+            dx.max(dy) + (DIAGONAL - 1.0) * dx.min(dy)
+        };
+        let mut best = vec![f64::INFINITY; self.blocked.len()];
+        let mut closed = vec![false; self.blocked.len()];
+        let mut open = BinaryHeap::new();
+        best[index(sx, sy)] = 0.0;
+        open.push(Open {
+            f: heuristic(sx, sy),
+            g: 0.0,
+            cell: index(sx, sy),
+        });
+        while let Some(Open { g, cell, .. }) = open.pop() {
+            if closed[cell] {
+                continue;
+            }
+            closed[cell] = true;
+            let (x, y) = ((cell % w) as i64, (cell / w) as i64);
+            if (x, y) == (gx, gy) {
+                return Some(g);
+            }
+            for (dx, dy) in NEIGHBOURS {
+                let (nx, ny) = (x + dx, y + dy);
+                if !self.is_free(nx, ny) {
+                    continue;
+                }
+                let diagonal = dx != 0 && dy != 0;
+                if diagonal && !(self.is_free(x + dx, y) && self.is_free(x, y + dy)) {
+                    continue;
+                }
+                let step = if diagonal { DIAGONAL } else { 1.0 };
+                let next = index(nx, ny);
+                let g_next = g + step;
+                if g_next < best[next] {
+                    best[next] = g_next;
+                    open.push(Open {
+                        f: g_next + heuristic(nx, ny),
+                        g: g_next,
+                        cell: next,
+                    });
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The eight moves, in a fixed order (the search is deterministic).
+const NEIGHBOURS: [(i64, i64); 8] = [
+    (1, 0),
+    (-1, 0),
+    (0, 1),
+    (0, -1),
+    (1, 1),
+    (1, -1),
+    (-1, 1),
+    (-1, -1),
+];
+
+/// An entry of A*'s open list: least `f` first, then least cell index (deterministic ties).
+#[derive(Debug, Clone, Copy)]
+struct Open {
+    f: f64,
+    g: f64,
+    cell: usize,
+}
+
+impl PartialEq for Open {
+    fn eq(&self, other: &Open) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Open {}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Open) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Open) -> Ordering {
+        // BinaryHeap is a max-heap: reverse.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then_with(|| other.cell.cmp(&self.cell))
+    }
+}
+
+/// How the optimal length is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OptimalSettings {
+    /// The robot's clearance, m: cells whose centre is closer than this to an obstacle point
+    /// are blocked (≥ 0).
+    pub clearance_m: f64,
+    /// The grid's cell size, m (> 0).
+    pub resolution_m: f64,
+}
+
+/// The default clearance, m: the navigation automaton's safety distance d_O minus a margin
+/// for the arc it follows at d_O (the robot keeps about d_O from every point it follows).
+pub const DEFAULT_CLEARANCE_M: f64 = 0.15;
+/// The default resolution, m.
+pub const DEFAULT_RESOLUTION_M: f64 = 0.05;
+
+impl Default for OptimalSettings {
+    fn default() -> OptimalSettings {
+        OptimalSettings {
+            clearance_m: DEFAULT_CLEARANCE_M,
+            resolution_m: DEFAULT_RESOLUTION_M,
+        }
+    }
+}
+
+/// Why there is no optimal length.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OptimalError {
+    #[error("the clearance must be finite and at least 0 m, and the resolution finite and positive (m), not {clearance_m} and {resolution_m}")]
+    Settings { clearance_m: f64, resolution_m: f64 },
+    #[error("the world needs {cells} cells at a resolution of {resolution_m} m (at most {MAX_CELLS}): choose a coarser resolution")]
+    TooManyCells { cells: f64, resolution_m: f64 },
+    #[error("the start or the goal is not a finite point")]
+    NotFinite,
+    #[error("no way from the start to the goal keeps the clearance")]
+    Unreachable,
+}
+
+/// The shortest way from `start_global` to `goal_global` (m) among `obstacles` that keeps the
+/// clearance, on a grid of the given resolution (see the module's description).
+pub fn optimal_length(
+    obstacles: &ObstacleMap,
+    start_global: [f64; 2],
+    goal_global: [f64; 2],
+    settings: OptimalSettings,
+) -> Result<f64, OptimalError> {
+    let OptimalSettings {
+        clearance_m,
+        resolution_m: res,
+    } = settings;
+    if !(clearance_m.is_finite() && clearance_m >= 0.0 && res.is_finite() && res > 0.0) {
+        return Err(OptimalError::Settings {
+            clearance_m,
+            resolution_m: res,
+        });
+    }
+    let finite = |p: [f64; 2]| p[0].is_finite() && p[1].is_finite();
+    if !finite(start_global) || !finite(goal_global) {
+        return Err(OptimalError::NotFinite);
+    }
+    let mut lo = [
+        start_global[0].min(goal_global[0]),
+        start_global[1].min(goal_global[1]),
+    ];
+    let mut hi = [
+        start_global[0].max(goal_global[0]),
+        start_global[1].max(goal_global[1]),
+    ];
+    for p in obstacles.points() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let margin = clearance_m + 2.0 * res;
+    let origin = [lo[0] - margin, lo[1] - margin];
+    let cols = ((hi[0] + margin - origin[0]) / res).ceil() + 1.0;
+    let rows = ((hi[1] + margin - origin[1]) / res).ceil() + 1.0;
+    if !(cols * rows <= MAX_CELLS as f64) {
+        return Err(OptimalError::TooManyCells {
+            cells: cols * rows,
+            resolution_m: res,
+        });
+    }
+    let (cols, rows) = (cols as usize, rows as usize);
+    let centre = |x: usize, y: usize| {
+        [
+            origin[0] + (x as f64 + 0.5) * res,
+            origin[1] + (y as f64 + 0.5) * res,
+        ]
+    };
+    let cell_of = |p: [f64; 2]| {
+        (
+            (((p[0] - origin[0]) / res).floor() as usize).min(cols - 1),
+            (((p[1] - origin[1]) / res).floor() as usize).min(rows - 1),
+        )
+    };
+    let mut grid = Grid::new(cols, rows);
+    for y in 0..rows {
+        for x in 0..cols {
+            let c = centre(x, y);
+            if obstacles
+                .nearest_distance(c)
+                .is_some_and(|d| d < clearance_m)
+            {
+                grid.set_blocked(x, y, true);
+            }
+        }
+    }
+    let (s, g) = (cell_of(start_global), cell_of(goal_global));
+    grid.set_blocked(s.0, s.1, false);
+    grid.set_blocked(g.0, g.1, false);
+    let cells = grid.shortest(s, g).ok_or(OptimalError::Unreachable)?;
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    Ok(dist(start_global, centre(s.0, s.1)) + cells * res + dist(centre(g.0, g.1), goal_global))
+}
