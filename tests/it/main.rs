@@ -16,3 +16,4 @@ mod run;
 mod scale;
 mod tidy;
 mod world;
+mod worlds;

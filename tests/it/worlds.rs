@@ -1,0 +1,412 @@
+//! Worlds made for studies: the occupancy grid's shortest paths on hand-written maps of known
+//! lengths, the Moving AI importer on maps written from the format's description, and the
+//! seeded generator (stable output, reachable start and goal).
+
+use hexa::world::generate::{generate, Kind, Spec};
+use hexa::world::grid::{optimal_length, Grid, OptimalError, OptimalSettings};
+use hexa::world::movingai::{
+    boundary_walls, check_problem, heading_towards, parse_map, parse_scen, to_scenario,
+    ImportSettings,
+};
+use hexa::world::{ObstacleMap, Scenario, Wall};
+
+const SQRT2: f64 = std::f64::consts::SQRT_2;
+
+/// A grid from rows of `.` (free) and `#` (blocked), row 0 first.
+fn grid(rows: &[&str]) -> Grid {
+    let mut g = Grid::new(rows[0].len(), rows.len());
+    for (y, r) in rows.iter().enumerate() {
+        for (x, c) in r.chars().enumerate() {
+            g.set_blocked(x, y, c == '#');
+        }
+    }
+    g
+}
+
+// ---------------------------------------------------------------- the grid
+
+#[test]
+fn shortest_paths_on_hand_written_grids_have_their_known_lengths() {
+    // (grid, start, goal, length in cells; exact up to 1e-12)
+    let open = grid(&[".....", ".....", ".....", ".....", "....."]);
+    let cases: Vec<(Grid, (usize, usize), (usize, usize), Option<f64>)> = vec![
+        // Straight along a row, and the diagonal of a square.
+        (open.clone(), (0, 0), (4, 0), Some(4.0)),
+        (open.clone(), (0, 0), (4, 4), Some(4.0 * SQRT2)),
+        // A knight-like offset: one diagonal step and one straight.
+        (open.clone(), (0, 0), (2, 1), Some(1.0 + SQRT2)),
+        (open, (2, 2), (2, 2), Some(0.0)),
+        // A wall across with a gap at the end: around it.
+        (
+            grid(&[".....", "####.", "....."]),
+            (0, 0),
+            (0, 2),
+            // (0,0) → (3,0) 3, diagonal to (4,1)? cuts (3,1) and (4,0): (4,0) is free but
+            // (3,1) is blocked, so no: (0,0)→(4,0) 4, (4,0)→(4,1) 1, (4,1)→(4,2) 1, back 4.
+            Some(10.0),
+        ),
+        // Sealed off.
+        (grid(&["..#..", "..#..", "..#.."]), (0, 0), (4, 0), None),
+        // Two blocked cells touching at a corner: the diagonal between them is cut.
+        (grid(&[".#", "#."]), (0, 0), (1, 1), None),
+        // The start itself blocked.
+        (grid(&["#..", "..."]), (0, 0), (2, 1), None),
+    ];
+    for (i, (g, s, t, want)) in cases.into_iter().enumerate() {
+        let got = g.shortest(s, t);
+        match (got, want) {
+            (Some(a), Some(b)) => assert!((a - b).abs() < 1e-12, "case {i}: {a} != {b}"),
+            (a, b) => assert_eq!(a, b, "case {i}"),
+        }
+    }
+}
+
+#[test]
+fn the_optimal_length_in_open_space_is_the_straight_line_within_the_resolution() {
+    let empty = ObstacleMap::new(Vec::new());
+    let settings = OptimalSettings {
+        clearance_m: 0.2,
+        resolution_m: 0.05,
+    };
+    // Along an axis the octile way is straight: within a cell of the distance.
+    let l = optimal_length(&empty, [0.01, 0.01], [3.01, 0.01], settings).unwrap();
+    assert!((l - 3.0).abs() <= 0.05 + 1e-9, "{l}");
+    // At 45° too.
+    let l = optimal_length(&empty, [0.0, 0.0], [2.0, 2.0], settings).unwrap();
+    assert!((l - 2.0 * SQRT2).abs() <= 0.1, "{l}");
+}
+
+#[test]
+fn the_optimal_length_goes_round_a_wall_and_through_gaps_wider_than_the_clearance() {
+    let wall = |from: [f64; 2], to: [f64; 2]| {
+        Wall {
+            from,
+            to,
+            spacing: 0.02,
+        }
+        .points()
+    };
+    let settings = OptimalSettings {
+        clearance_m: 0.2,
+        resolution_m: 0.02,
+    };
+    // A wall across x in [-1, 1] at y = 1, from (0, 0) to (0, 2): round an end, at least
+    // 2·√((1 + c)² + 1) (the way past the end kept c away), and the octile bias (≤ 8 %) above.
+    let map = ObstacleMap::new(wall([-1.0, 1.0], [1.0, 1.0]));
+    let l = optimal_length(&map, [0.0, 0.0], [0.0, 2.0], settings).unwrap();
+    let bound = 2.0 * (1.2f64.powi(2) + 1.0).sqrt();
+    assert!(l >= bound - 0.05 && l <= bound * 1.09, "{l} against {bound}");
+    // A gap of 0.3 m (narrower than 2c = 0.4 m) in a closed ring of walls is shut; 0.6 m is open.
+    for (gap, open) in [(0.3, false), (0.6, true)] {
+        let mut points = Vec::new();
+        points.extend(wall([-1.0, 1.0], [-gap / 2.0, 1.0]));
+        points.extend(wall([gap / 2.0, 1.0], [1.0, 1.0]));
+        points.extend(wall([1.0, 1.0], [1.0, -1.0]));
+        points.extend(wall([1.0, -1.0], [-1.0, -1.0]));
+        points.extend(wall([-1.0, -1.0], [-1.0, 1.0]));
+        let map = ObstacleMap::new(points);
+        let got = optimal_length(&map, [0.0, 0.0], [0.0, 2.0], settings);
+        if open {
+            let l = got.unwrap();
+            assert!((l - 2.0).abs() < 0.05, "gap {gap}: {l}");
+        } else {
+            assert_eq!(got, Err(OptimalError::Unreachable), "gap {gap}");
+        }
+    }
+}
+
+#[test]
+fn optimal_length_settings_out_of_range_are_errors_not_panics() {
+    let empty = ObstacleMap::new(vec![[0.0, 0.0]]);
+    for (c, r) in [(-1.0, 0.05), (0.1, 0.0), (f64::NAN, 0.05), (0.1, f64::INFINITY)] {
+        let s = OptimalSettings {
+            clearance_m: c,
+            resolution_m: r,
+        };
+        assert!(matches!(
+            optimal_length(&empty, [1.0, 1.0], [2.0, 2.0], s),
+            Err(OptimalError::Settings { .. })
+        ));
+    }
+    let fine = OptimalSettings {
+        clearance_m: 0.1,
+        resolution_m: 1e-6,
+    };
+    assert!(matches!(
+        optimal_length(&empty, [0.0, 0.0], [100.0, 100.0], fine),
+        Err(OptimalError::TooManyCells { .. })
+    ));
+    assert_eq!(
+        optimal_length(&empty, [f64::NAN, 0.0], [1.0, 1.0], OptimalSettings::default()),
+        Err(OptimalError::NotFinite)
+    );
+}
+
+// ---------------------------------------------------------------- Moving AI
+
+/// A map written for this test from the format's description: a room with a pillar and a
+/// pocket, every kind of cell character.
+const MAP: &str = "type octile
+height 6
+width 8
+map
+@@@@@@@@
+@..G...@
+@.S.@@.@
+@...@..@
+@T.....@
+@@@@OWW@
+";
+
+/// Problems on MAP with their octile lengths, worked out by hand (below).
+const SCEN: &str = "version 1
+0\ttest.map\t8\t6\t1\t1\t6\t1\t5.00000000
+0\ttest.map\t8\t6\t1\t1\t6\t3\t7.00000000
+1\ttest.map\t8\t6\t2\t4\t6\t4\t4.00000000
+1\ttest.map\t8\t6\t1\t3\t5\t3\t5.41421356
+";
+// Row 0: five steps east along row 1.
+// Row 1: (1,1) to (6,3) past the pillar (4,2), (5,2), (4,3). Over it: east to (6,1), 5, and
+//   south 2: 7; the diagonal (5,1)→(6,2) would cut (5,2). Under it: (1,1)→(2,2)→(3,3) 2√2,
+//   (3,3)→(3,4) 1 ((3,3)→(4,4) cuts (4,3)), (3,4)→(5,4) 2, (5,4)→(6,3) √2: 3 + 3√2 ≈ 7.24.
+// Row 2: four steps east along row 4.
+// Row 3: (1,3)→(2,3) 1, (2,3)→(3,4) √2 ((1,3)→(2,4) cuts the tree at (1,4)), (3,4)→(5,4) 2,
+//   (5,4)→(5,3) 1 ((4,4)→(5,3) cuts (4,3)): 4 + √2.
+
+#[test]
+fn a_hand_written_map_and_its_problems_are_read_and_searched() {
+    let map = parse_map(MAP).unwrap();
+    assert_eq!((map.grid.width(), map.grid.height()), (8, 6));
+    // `.`, `G`, `S` free; `@`, `O`, `T`, `W` blocked.
+    assert!(map.grid.is_free(3, 1) && map.grid.is_free(2, 2));
+    assert!(!map.grid.is_free(1, 4) && !map.grid.is_free(4, 5) && !map.grid.is_free(5, 5));
+    let problems = parse_scen(SCEN).unwrap();
+    assert_eq!(problems.len(), 4);
+    assert_eq!(problems[1].start, (1, 1));
+    assert_eq!(problems[1].goal, (6, 3));
+    assert_eq!(problems[1].optimal_cells, 7.0);
+    assert_eq!(problems[2].line, 4);
+    let searched: Vec<f64> = problems
+        .iter()
+        .map(|p| {
+            check_problem(&map, p).unwrap();
+            map.grid.shortest(p.start, p.goal).unwrap()
+        })
+        .collect();
+    // The published lengths have eight decimals.
+    for (got, p) in searched.iter().zip(&problems) {
+        assert!((got - p.optimal_cells).abs() < 1e-8, "{searched:?}");
+    }
+}
+
+#[test]
+fn the_formats_example_has_its_published_length() {
+    let map = parse_map("type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n")
+        .unwrap();
+    let p = &parse_scen("version 1\n0\texample.map\t6\t4\t1\t1\t4\t2\t4.00000000\n").unwrap()[0];
+    let l = map.grid.shortest(p.start, p.goal).unwrap();
+    assert!((l - p.optimal_cells).abs() < 1e-9, "{l}");
+}
+
+#[test]
+fn bad_maps_and_scenarios_are_errors_with_their_line_and_column() {
+    let cases: &[(&str, usize, usize, &str)] = &[
+        ("type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n", 6, 2, "`x`"),
+        ("type octile\nheight 2\nwidth 3\nmap\n...\n..\n", 6, 3, "width"),
+        ("type octile\nheight 3\nwidth 3\nmap\n...\n...\n", 6, 1, "height"),
+        ("type octile\nheight two\nwidth 3\nmap\n", 2, 8, "height"),
+        ("type octile\nwidth 3\nheight 2\nmap\n", 2, 1, "height"),
+    ];
+    for (text, line, column, word) in cases {
+        let e = parse_map(text).unwrap_err();
+        assert_eq!((e.line, e.column), (*line, *column), "{text:?}: {e}");
+        assert!(e.message.contains(word), "{e}");
+    }
+    let scens: &[(&str, usize, usize, &str)] = &[
+        ("version 2\n", 1, 9, "version 1"),
+        ("0\ta.map\n", 1, 1, "version 1"),
+        ("version 1\n0\ta.map\t8\t6\t1\n", 2, 1, "9 tab-separated"),
+        ("version 1\n0\ta.map\t8\t6\t1\tx\t6\t1\t5\n", 2, 15, "start y"),
+        ("version 1\n0\ta.map\t8\t6\t1\t1\t6\t1\tnan\n", 2, 21, "optimal"),
+    ];
+    for (text, line, column, word) in scens {
+        let e = parse_scen(text).unwrap_err();
+        assert_eq!((e.line, e.column), (*line, *column), "{text:?}: {e}");
+        assert!(e.message.contains(word), "{e}");
+    }
+    // A problem that does not fit its map.
+    let map = parse_map(MAP).unwrap();
+    let mut p = parse_scen(SCEN).unwrap()[0].clone();
+    p.goal = (0, 0);
+    assert!(check_problem(&map, &p).unwrap_err().contains("goal (0, 0)"));
+    p.map_width = 9;
+    assert!(check_problem(&map, &p).unwrap_err().contains("9 × 6"));
+}
+
+#[test]
+fn an_imported_world_has_walls_on_the_cell_boundaries_and_faces_its_goal() {
+    // One free cell: its four sides are the walls.
+    let one = parse_map("type octile\nheight 3\nwidth 3\nmap\n@@@\n@.@\n@@@\n").unwrap();
+    let walls = boundary_walls(&one, 1.0, 0.25);
+    assert_eq!(walls.len(), 4);
+    let mut ends: Vec<[f64; 4]> = walls
+        .iter()
+        .map(|w| [w.from[0], w.from[1], w.to[0], w.to[1]])
+        .collect();
+    ends.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(
+        ends,
+        vec![
+            [1.0, -2.0, 2.0, -2.0],
+            [1.0, -1.0, 1.0, -2.0],
+            [1.0, -1.0, 2.0, -1.0],
+            [2.0, -1.0, 2.0, -2.0],
+        ]
+    );
+    // A free row of the map's width: its border is the map's edge, joined into long walls.
+    let row = parse_map("type octile\nheight 1\nwidth 4\nmap\n....\n").unwrap();
+    assert_eq!(boundary_walls(&row, 0.5, 0.1).len(), 4);
+    // Every obstacle point lies on a cell boundary (a multiple of the cell in x or y), and no
+    // free cell's centre is within half a cell of one.
+    let map = parse_map(MAP).unwrap();
+    let settings = ImportSettings {
+        cell_m: 0.25,
+        spacing_m: 0.05,
+        duration_s: 100.0,
+    };
+    let s = to_scenario(&map, (1, 1), (6, 3), settings, "t", "");
+    let points = s.obstacle_points();
+    assert!(!points.is_empty());
+    for p in &points {
+        let on = |v: f64| ((v / 0.25).round() * 0.25 - v).abs() < 1e-9;
+        assert!(on(p[0]) || on(p[1]), "{p:?}");
+    }
+    let index = ObstacleMap::new(points);
+    for y in 0..6 {
+        for x in 0..8 {
+            if map.grid.is_free(x as i64, y as i64) {
+                let c = hexa::world::movingai::cell_centre(0.25, (x, y));
+                assert!(index.nearest_distance(c).unwrap() >= 0.125 - 1e-9);
+            }
+        }
+    }
+    // The start at the start cell's centre, facing the goal's: (0.375, −0.375) to
+    // (1.625, −0.875).
+    let st = s.robot.start;
+    assert_eq!([st.x, st.y], [0.375, -0.375]);
+    assert_eq!(s.goal_global, [1.625, -0.875]);
+    let heading = [-st.theta.sin(), st.theta.cos()];
+    let d = [1.25, -0.5];
+    let cross = heading[0] * d[1] - heading[1] * d[0];
+    assert!(cross.abs() < 1e-12 && heading[0] * d[0] + heading[1] * d[1] > 0.0);
+    assert_eq!(heading_towards([0.0, 0.0], [0.0, 1.0]), 0.0);
+    // The scenario file reads back to the same world.
+    assert_eq!(Scenario::from_toml(&s.to_toml()).unwrap(), s);
+}
+
+// ---------------------------------------------------------------- the generator
+
+#[test]
+fn a_generated_world_is_the_same_for_the_same_seed_and_differs_for_another() {
+    for kind in Kind::ALL {
+        let spec = |seed| Spec {
+            kind,
+            seed,
+            size_m: kind.default_size_m(),
+        };
+        let a = generate(spec(7)).unwrap();
+        let b = generate(spec(7)).unwrap();
+        assert_eq!(a.scenario.to_toml(), b.scenario.to_toml(), "{kind:?}");
+        assert_eq!(a.optimal_m.to_bits(), b.optimal_m.to_bits());
+        let c = generate(spec(8)).unwrap();
+        assert_ne!(a.scenario.to_toml(), c.scenario.to_toml(), "{kind:?}");
+        assert_eq!(a.scenario.name, format!("{}-7", kind.name()));
+        // What `hexa world` writes reads back to the same world.
+        assert_eq!(Scenario::from_toml(&a.scenario.to_toml()).unwrap(), a.scenario);
+    }
+}
+
+#[test]
+fn generated_worlds_stay_what_they_were() {
+    // The generator's output is part of a study's reproducibility: a change to it (or to the
+    // pinned generator) shows here. The maze of seed 1 is a perfect maze of 5 × 5 cells of
+    // 0.8 m: 4 border walls and 16 inner walls (40 inner edges, 24 joined by the tree).
+    let maze = generate(Spec {
+        kind: Kind::Maze,
+        seed: 1,
+        size_m: 4.0,
+    })
+    .unwrap();
+    assert_eq!(maze.scenario.walls.len(), 4 + 40 - 24);
+    assert_eq!(maze.scenario.robot.start.x, 0.4);
+    assert_eq!(maze.scenario.goal_global, [3.6, 3.6]);
+    let fingerprint = |s: &Scenario| {
+        s.to_toml()
+            .bytes()
+            .fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+            })
+    };
+    let prints: Vec<u64> = Kind::ALL
+        .iter()
+        .map(|&kind| {
+            fingerprint(
+                &generate(Spec {
+                    kind,
+                    seed: 1,
+                    size_m: kind.default_size_m(),
+                })
+                .unwrap()
+                .scenario,
+            )
+        })
+        .collect();
+    assert_eq!(prints, GOLDEN, "the generated worlds changed: {prints:x?}");
+}
+
+/// The FNV-1a hashes of the scenario text of rooms, clutter and maze of seed 1, default sizes.
+const GOLDEN: [u64; 3] = [0xcb12d1cca0bdc937, 0x5767a772cff7a84f, 0xb23cc93987a6b5ff];
+
+#[test]
+fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
+    for kind in Kind::ALL {
+        for seed in 0..6 {
+            let g = generate(Spec {
+                kind,
+                seed,
+                size_m: kind.default_size_m(),
+            })
+            .unwrap();
+            let s = &g.scenario;
+            let map = ObstacleMap::from_scenario(s);
+            let start = [s.robot.start.x, s.robot.start.y];
+            let l = optimal_length(&map, start, s.goal_global, OptimalSettings::default())
+                .unwrap_or_else(|e| panic!("{kind:?} {seed}: {e}"));
+            assert_eq!(l.to_bits(), g.optimal_m.to_bits());
+            let straight = (s.goal_global[0] - start[0]).hypot(s.goal_global[1] - start[1]);
+            assert!(l >= straight - 0.1, "{kind:?} {seed}: {l} < {straight}");
+            for p in [start, s.goal_global] {
+                let d = map.nearest_distance(p).unwrap();
+                assert!(d >= 0.3, "{kind:?} {seed}: {p:?} is {d} m from an obstacle");
+            }
+            // Inside the walled square.
+            let size = kind.default_size_m();
+            for p in [start, s.goal_global] {
+                assert!(p.iter().all(|v| (0.0..=size).contains(v)));
+            }
+            assert!(s.duration >= 60.0 + 5.0 * l / 0.05 - 1e-9);
+        }
+    }
+}
+
+#[test]
+fn sizes_out_of_range_are_errors() {
+    for size in [0.5, -1.0, f64::NAN, 1000.0] {
+        assert!(generate(Spec {
+            kind: Kind::Maze,
+            seed: 0,
+            size_m: size,
+        })
+        .is_err());
+    }
+}
