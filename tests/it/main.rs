@@ -17,3 +17,4 @@ mod scale;
 mod tidy;
 mod world;
 mod worlds;
+mod study;

@@ -1,0 +1,490 @@
+//! Studies: how runs are numbered and seeded, parameter sets, determinism over thread counts
+//! and orders, resumption of an interrupted results file, shards merged against the unsharded
+//! study, and the files `hexa world` and `hexa study` write.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use hexa::study::summary::{quantile, Summary};
+use hexa::study::{
+    param_sets, parse_spec, run_seed, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings,
+    Shard, WorldInput,
+};
+
+const NAVIGATION: &str = include_str!("../../automata/navigation.ha");
+
+/// Two small worlds: an obstacle off the way to a goal 0.6 m ahead, and a wall across.
+const NEAR: &str = r#"name = "near"
+duration = 30.0
+goal = [0.0, 0.6]
+obstacles = [[0.3, 0.3]]
+"#;
+const WALL: &str = r#"name = "wall"
+duration = 30.0
+goal = [0.0, 0.9]
+[[walls]]
+from = [-0.3, 0.45]
+to = [0.3, 0.45]
+spacing = 0.05
+"#;
+
+fn settings(seeds: u32) -> Settings {
+    Settings::from_spec(&parse_spec(&format!("seed = 5\nseeds = {seeds}\nuntil = 12.0\n")).unwrap())
+        .unwrap()
+}
+
+fn worlds() -> Vec<WorldInput> {
+    [("near", NEAR), ("wall", WALL)]
+        .into_iter()
+        .map(|(name, text)| WorldInput {
+            name: name.into(),
+            text: text.into(),
+            published_optimal_m: None,
+        })
+        .collect()
+}
+
+/// navigation.ha with v0 at two values, and once with its own values.
+fn automata() -> Vec<AutomatonInput> {
+    let grid = AutomatonSpec {
+        file: "navigation.ha".into(),
+        grid: [("v0".to_string(), vec![0.05, 0.06])].into(),
+        ..AutomatonSpec::default()
+    };
+    vec![
+        AutomatonInput {
+            name: "swept".into(),
+            text: NAVIGATION.into(),
+            params: param_sets(&grid, 5, 0, "automata[0]").unwrap(),
+        },
+        AutomatonInput {
+            name: "plain".into(),
+            text: NAVIGATION.into(),
+            params: param_sets(&AutomatonSpec::default(), 5, 1, "automata[1]").unwrap(),
+        },
+    ]
+}
+
+fn plan(seeds: u32) -> Plan {
+    Plan::new(automata(), worlds(), Noise::from_tables(&[]).unwrap(), settings(seeds)).unwrap()
+}
+
+#[test]
+fn runs_are_numbered_by_automaton_parameters_world_seed_and_noise() {
+    let p = plan(2);
+    // (2 parameter sets + 1) × 2 worlds × 2 seeds × 1 noise setting.
+    assert_eq!(p.len(), 12);
+    let mut seen = std::collections::BTreeSet::new();
+    for i in 0..p.len() {
+        let r = p.spec(i);
+        assert_eq!(r.index, i);
+        assert_eq!(r.seed, run_seed(5, i));
+        assert!(seen.insert((r.automaton, r.params, r.world, r.seed_no, r.noise)));
+    }
+    assert_eq!(seen.len(), 12);
+    // The last fastest: seed, then world, then parameters, then automaton.
+    let r = p.spec(5);
+    assert_eq!((r.automaton, r.params, r.world, r.seed_no), (0, 1, 0, 1));
+    let r = p.spec(8);
+    assert_eq!((r.automaton, r.params, r.world, r.seed_no), (1, 0, 0, 0));
+    // Seeds differ between runs and do not depend on anything but the study's seed and index.
+    let seeds: std::collections::BTreeSet<u64> = (0..12).map(|i| run_seed(5, i)).collect();
+    assert_eq!(seeds.len(), 12);
+    assert_ne!(run_seed(5, 0), run_seed(6, 0));
+}
+
+#[test]
+fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
+    let spec = AutomatonSpec {
+        file: "a.ha".into(),
+        grid: [
+            ("a".to_string(), vec![1.0, 2.0]),
+            ("b".to_string(), vec![3.0, 4.0, 5.0]),
+        ]
+        .into(),
+        samples: 4,
+        ranges: [("c".to_string(), [0.5, 0.75])].into(),
+        ..AutomatonSpec::default()
+    };
+    let sets = param_sets(&spec, 9, 0, "automata[0]").unwrap();
+    assert_eq!(sets.len(), 2 * 3 * 4);
+    let again = param_sets(&spec, 9, 0, "automata[0]").unwrap();
+    assert_eq!(sets, again);
+    let other = param_sets(&spec, 9, 1, "automata[1]").unwrap();
+    assert_ne!(sets, other, "each automaton draws its own samples");
+    for set in &sets {
+        let names: Vec<&str> = set.iter().map(|o| o.name.as_str()).collect();
+        assert_eq!(names, ["a", "b", "c"]);
+        match set[2].value {
+            hexa::sema::model::Value::Real(c) => assert!((0.5..0.75).contains(&c)),
+            _ => panic!(),
+        }
+    }
+    // No grid, no samples: one set, empty.
+    assert_eq!(
+        param_sets(&AutomatonSpec::default(), 0, 0, "x").unwrap(),
+        vec![Vec::new()]
+    );
+    for (bad, word) in [
+        (
+            AutomatonSpec {
+                grid: [("a".to_string(), vec![])].into(),
+                ..AutomatonSpec::default()
+            },
+            "grid.a",
+        ),
+        (
+            AutomatonSpec {
+                samples: 3,
+                ..AutomatonSpec::default()
+            },
+            "samples",
+        ),
+        (
+            AutomatonSpec {
+                samples: 1,
+                ranges: [("a".to_string(), [2.0, 1.0])].into(),
+                ..AutomatonSpec::default()
+            },
+            "ranges.a",
+        ),
+    ] {
+        let e = param_sets(&bad, 0, 0, "automata[3]").unwrap_err();
+        assert!(e.contains("automata[3]") && e.contains(word), "{e}");
+    }
+}
+
+/// Every row of `plan` run on `threads` threads, in `order`, sorted by index.
+fn run_all(plan: &Plan, threads: usize, order: Vec<u64>) -> Vec<Row> {
+    use rayon::prelude::*;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let mut rows: Vec<Row> = pool.install(|| {
+        order
+            .par_iter()
+            .map(|i| plan.run(*i, &|| false).unwrap())
+            .collect()
+    });
+    rows.sort_by_key(|r| r.index);
+    rows
+}
+
+/// Rows as JSON text without their wall time: equal text is equal bits (shortest round-trip
+/// numbers).
+fn bits(rows: &[Row]) -> Vec<String> {
+    rows.iter()
+        .map(|r| serde_json::to_string(&r.without_wall_time()).unwrap())
+        .collect()
+}
+
+#[test]
+fn a_study_gives_the_same_rows_bit_for_bit_on_one_thread_or_two_in_any_order() {
+    let p = plan(1);
+    let forward: Vec<u64> = (0..p.len()).collect();
+    let one = run_all(&p, 1, forward.clone());
+    let two = run_all(&p, 2, forward.into_iter().rev().collect());
+    assert_eq!(bits(&one), bits(&two));
+    // The runs did something, and the parameter reached them: the two v0 differ.
+    assert_eq!(one.len(), 6);
+    assert!(one.iter().all(|r| r.sim_time_s > 0.0 && r.path_reference_m > 0.0));
+    assert_ne!(one[0].path_reference_m, one[2].path_reference_m);
+    assert_eq!(one[0].params, "v0=0.05");
+    assert_eq!(one[4].params, "");
+    // The worlds' optimal lengths: near is a straight way (0.6 m less the reference offset
+    // 0.1 m, within two cells); wall is longer.
+    let near = one[0].optimal_m.unwrap();
+    assert!((near - 0.5).abs() < 0.1, "{near}");
+    assert!(one[1].optimal_m.unwrap() > 0.8);
+    for r in &one {
+        assert_eq!(r.ratio.unwrap(), r.path_reference_m / r.optimal_m.unwrap());
+    }
+}
+
+#[test]
+fn a_run_stopped_by_its_observer_gives_no_row() {
+    let p = plan(1);
+    assert!(p.run(0, &|| true).is_none());
+}
+
+#[test]
+fn a_bad_automaton_or_parameter_is_a_row_that_says_so() {
+    let mut a = automata();
+    a[1].params = vec![vec![hexa::Override {
+        name: "nonesuch".into(),
+        value: hexa::sema::model::Value::Real(1.0),
+    }]];
+    a[0].text = "automaton broken\nbehaviour b {".into();
+    let p = Plan::new(a, worlds(), Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
+    let broken = p.run(0, &|| false).unwrap();
+    assert_eq!(broken.end, "error");
+    assert!(broken.message.contains("cannot run"), "{}", broken.message);
+    let unknown = p.run(p.len() - 1, &|| false).unwrap();
+    assert_eq!(unknown.end, "error");
+    assert!(unknown.message.contains("nonesuch"), "{}", unknown.message);
+}
+
+#[test]
+fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
+    let row = |automaton: &str, end: &str, ratio: f64, index: u64| Row {
+        automaton: automaton.into(),
+        end: end.into(),
+        ratio: Some(ratio),
+        index,
+        params: format!("k={}", index % 2),
+        ..serde_json::from_str::<Row>(&serde_json::to_string(&blank()).unwrap()).unwrap()
+    };
+    let mut s = Summary::new(2);
+    for (i, (a, end, ratio)) in [
+        ("x", "arrived", 1.1),
+        ("x", "arrived", 1.3),
+        ("x", "stall", 9.0),
+        ("y", "arrived", 1.0),
+        ("y", "time-limit", 2.0),
+        ("y", "time-limit", 2.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        s.add(&row(a, end, ratio, i as u64));
+    }
+    let (ref name, ref x) = s.automata[0];
+    assert_eq!(name, "x");
+    assert_eq!((x.runs, x.arrived), (3, 2));
+    assert_eq!(x.ratios, vec![1.1, 1.3]);
+    assert_eq!(x.failures.get("stall"), Some(&1));
+    assert_eq!(s.automata[1].1.failures.get("time-limit"), Some(&2));
+    let table = s.table();
+    assert!(table.contains("| x | 3 | 66.7 % | 1.100 | 1.300 |"), "{table}");
+    assert!(table.contains("time-limit 2"), "{table}");
+    // The two worst: failures, farthest from the goal first (equal here: by index).
+    assert_eq!(s.worst.iter().map(|w| w.1).collect::<Vec<_>>(), vec![2, 4]);
+    // The sweep of k: k=0 holds runs 0, 2, 4.
+    let sweep = s.sweep("k");
+    assert_eq!(sweep.len(), 2);
+    assert_eq!(sweep[0].points[0].0, 0.0);
+    assert!((sweep[0].points[0].1 - 0.5).abs() < 1e-12);
+    assert_eq!(quantile(&[3.0, 1.0, 2.0], 0.5), Some(2.0));
+    assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0], 0.9), Some(9.0));
+    assert_eq!(quantile(&[], 0.5), None);
+}
+
+fn blank() -> Row {
+    serde_json::from_str(
+        r#"{"index":0,"study":"","automaton":"","world":"","params":"","seed":0,"noise":"",
+        "end":"","sim_time_s":0.0,"path_cog_m":0.0,"path_reference_m":0.0,"optimal_m":null,
+        "ratio":null,"clearance_reference_m":null,"clearance_cog_m":null,"goal_distance_m":null,
+        "switches":"","transitions":0,"findings":"","message":"","wall_s":0.0}"#,
+    )
+    .unwrap()
+}
+
+#[test]
+fn shards_parse_and_split_the_runs_disjointly() {
+    let s: Shard = "1/3".parse().unwrap();
+    assert_eq!((s.index, s.count), (1, 3));
+    for bad in ["3/3", "1", "a/3", "0/0", "-1/3"] {
+        assert!(bad.parse::<Shard>().is_err(), "{bad}");
+    }
+    let shards: Vec<Shard> = (0..3).map(|k| format!("{k}/3").parse().unwrap()).collect();
+    for run in 0..20 {
+        assert_eq!(shards.iter().filter(|s| s.contains(run)).count(), 1);
+    }
+}
+
+#[test]
+fn noise_settings_reach_the_world_as_its_noise_table_with_the_runs_seed() {
+    let table: toml::Table = toml::from_str("name = \"jitter\"\nposition = 0.01").unwrap();
+    let n = &Noise::from_tables(&[table]).unwrap()[0];
+    assert_eq!(n.name, "jitter");
+    let text = n.apply(NEAR, 42);
+    let doc: toml::Table = toml::from_str(&text).unwrap();
+    let noise = doc["noise"].as_table().unwrap();
+    assert_eq!(noise["seed"].as_integer(), Some(42));
+    assert_eq!(noise["position"].as_float(), Some(0.01));
+    // No noise keys: the world as it is.
+    let none = &Noise::from_tables(&[]).unwrap()[0];
+    assert_eq!(none.apply(NEAR, 1), NEAR);
+    let seeded: toml::Table = toml::from_str("name = \"x\"\nseed = 1").unwrap();
+    assert!(Noise::from_tables(&[seeded]).unwrap_err().contains("seed"));
+}
+
+// ---------------------------------------------------------------- the command line
+
+fn hexa(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .current_dir(dir)
+        .args(args)
+        .env_remove("JOB_COMPLETION_INDEX")
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .expect("run hexa")
+}
+
+fn ok(out: &Output) -> String {
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    err
+}
+
+/// A study directory: the worlds, navigation.ha and a study file of 6 runs.
+fn study_dir(name: &str) -> PathBuf {
+    let dir = crate::cli::scratch(&format!("study-{name}"));
+    std::fs::create_dir_all(dir.join("worlds")).unwrap();
+    std::fs::write(dir.join("worlds/near.toml"), NEAR).unwrap();
+    std::fs::write(dir.join("worlds/wall.toml"), WALL).unwrap();
+    std::fs::write(dir.join("navigation.ha"), NAVIGATION).unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        r#"seed = 5
+until = 12.0
+[[automata]]
+file = "navigation.ha"
+grid = { v0 = [0.05, 0.06] }
+[[automata]]
+file = "navigation.ha"
+name = "plain"
+[[worlds]]
+files = "worlds/*.toml"
+"#,
+    )
+    .unwrap();
+    dir
+}
+
+/// The rows of a results file, by index, as JSON without wall time.
+fn rows_of(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut rows: Vec<Row> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    rows.sort_by_key(|r| r.index);
+    bits(&rows)
+}
+
+#[test]
+fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is_done() {
+    let dir = study_dir("shards");
+    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "all.jsonl"]));
+    assert!(err.contains("6 runs"), "{err}");
+    let all = rows_of(&dir.join("all.jsonl"));
+    assert_eq!(all.len(), 6);
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let out = format!("part{k}.jsonl");
+        ok(&hexa(&dir, &["study", "s.toml", "--shard", &shard, "--out", &out]));
+        assert_eq!(rows_of(&dir.join(&out)).len(), 2);
+    }
+    let merged = hexa(
+        &dir,
+        &["study", "merge", "part0.jsonl", "part1.jsonl", "part2.jsonl", "-o", "merged.jsonl"],
+    );
+    ok(&merged);
+    assert!(String::from_utf8_lossy(&merged.stdout).contains("| navigation | 4 |"));
+    assert_eq!(rows_of(&dir.join("merged.jsonl")), all);
+
+    // Resume: a results file with shard 0's rows and a row cut short by a kill; the study
+    // runs the other four, and its file ends up with the six whole rows.
+    let mut partial = std::fs::read(dir.join("part0.jsonl")).unwrap();
+    partial.extend_from_slice(b"{\"index\":3,\"study\":\"");
+    std::fs::write(dir.join("resumed.jsonl"), partial).unwrap();
+    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
+    assert!(err.contains("2 done, 4 to run"), "{err}");
+    assert_eq!(rows_of(&dir.join("resumed.jsonl")), all);
+    // Again: nothing left to run.
+    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
+    assert!(err.contains("6 done, 0 to run"), "{err}");
+
+    // The shard from the environment, as a Kubernetes Indexed Job or a Slurm array sets it.
+    let env = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .current_dir(&dir)
+        .args(["study", "s.toml", "--shard", "env/3", "--out", "env1.jsonl"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env("JOB_COMPLETION_INDEX", "1")
+        .output()
+        .unwrap();
+    ok(&env);
+    assert_eq!(rows_of(&dir.join("env1.jsonl")), rows_of(&dir.join("part1.jsonl")));
+    let none = hexa(&dir, &["study", "s.toml", "--shard", "env/3"]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("JOB_COMPLETION_INDEX"));
+
+    // A results file of another study is refused, not mixed in.
+    std::fs::write(
+        dir.join("s2.toml"),
+        std::fs::read_to_string(dir.join("s.toml")).unwrap().replace("seed = 5", "seed = 6"),
+    )
+    .unwrap();
+    let other = hexa(&dir, &["study", "s2.toml", "--out", "all.jsonl"]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains("another study"));
+}
+
+#[test]
+fn the_short_form_writes_csv_and_plots() {
+    let dir = study_dir("short");
+    let out = hexa(
+        &dir,
+        &[
+            "study",
+            "--automata",
+            "navigation.ha",
+            "--worlds",
+            "worlds/n*.toml",
+            "--until",
+            "6",
+            "--out",
+            "runs.csv",
+            "--plots",
+            "plots",
+        ],
+    );
+    ok(&out);
+    let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 2, "{csv}");
+    assert!(lines[0].starts_with("index,study,automaton,world,params,seed,noise,end,"));
+    assert!(lines[1].contains(",navigation,worlds/near.toml,"));
+    // Resumable from CSV too.
+    let again = hexa(&dir, &["study", "--automata", "navigation.ha", "--worlds", "worlds/n*.toml", "--until", "6", "--out", "runs.csv"]);
+    assert!(ok(&again).contains("1 done, 0 to run"));
+    for plot in ["comparison.svg", "worst.svg"] {
+        let svg = std::fs::read_to_string(dir.join("plots").join(plot)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{plot}");
+    }
+    let bad = hexa(&dir, &["study", "--automata", "navigation.ha", "--worlds", "nothing/*.toml"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("names no file"));
+}
+
+#[test]
+fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
+    let dir = crate::cli::scratch("world");
+    for (file, seed) in [("a.toml", "3"), ("b.toml", "3"), ("c.toml", "4")] {
+        ok(&hexa(&dir, &["world", "--kind", "maze", "--seed", seed, "-o", file]));
+    }
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_eq!(read("a.toml"), read("b.toml"));
+    assert_ne!(read("a.toml"), read("c.toml"));
+    hexa::world::Scenario::from_toml(&read("a.toml")).unwrap();
+    // An imported problem.
+    std::fs::write(
+        dir.join("m.map"),
+        "type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("m.scen"), "version 1\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.00000000\n").unwrap();
+    ok(&hexa(&dir, &["world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5", "-o", "m.toml"]));
+    let m = read("m.toml");
+    assert!(m.contains("Published optimal length: 2 m"), "{m}");
+    let s = hexa::world::Scenario::from_toml(&m).unwrap();
+    assert_eq!(s.goal_global, [2.25, -1.25]);
+    let bad = hexa(&dir, &["world", "--import", "m.map", "--scen", "m.scen", "--row", "1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--row 1"));
+    let bad = hexa(&dir, &["world", "--kind", "maze", "--size", "0.1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--size"));
+}
