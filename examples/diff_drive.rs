@@ -13,8 +13,8 @@
 use hexa::exec::{
     End, Event, Executor, Handle, Inputs, Observer, Options, Outputs, Plant, PlantError, Record,
 };
-use hexa::ir::{compile, CompileOptions};
-use hexa::sema::model::{Model, Port, Value};
+use hexa::{compile, CompileOptions};
+use hexa::{Model, Port, Value};
 
 /// The base: its reference point offset, its limits, the obstacles and the goal.
 struct DiffDrive {

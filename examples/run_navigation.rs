@@ -5,11 +5,11 @@
 
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::exec::{Event, Observer, Options};
-use hexa::ir::{compile, CompileOptions};
 use hexa::sim::{run_scenario, PlantState};
+use hexa::{compile, CompileOptions};
 
 /// Prints the transitions as they happen.
-struct Transitions<'m>(&'m hexa::sema::model::Model);
+struct Transitions<'m>(&'m hexa::Model);
 
 impl Observer<PlantState> for Transitions<'_> {
     fn event(&mut self, e: &Event) {

@@ -8,21 +8,61 @@
 //! operations once, for every phase that computes them. `diag` is the plain-data diagnostic every
 //! phase reports. Only the binary does I/O.
 
-pub mod analysis;
+// The facade: what a program that embeds hexa uses. Load and check a file (`load`, `Loaded`),
+// compile it (`compile`), run it with an executor and a plant of one's own (`exec`), analyse it
+// (`analyse`), run it on the hexapod through a scenario (`sim`, `world`, `config`), read the
+// diagnostics (`diag`) and draw what a run did (`plot`). The kinematic backend (`robot`) is a
+// library of its own.
 pub mod config;
 pub mod diag;
 pub mod exec;
-pub mod graph;
-pub mod ir;
-pub mod ops;
 pub mod plot;
 pub mod robot;
-pub mod sema;
 pub mod sim;
-pub mod syntax;
 pub mod world;
 
-pub use sema::Override;
+pub use analysis::{
+    analyse, Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
+};
+pub use graph::BehaviourGraph;
+pub use ir::{compile, CompileOptions, Compiled};
+pub use sema::model::{Direction, Model, Port, Value};
+pub use sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
+
+/// The phases behind the facade. They are crate-private; the project's own tests and benches see
+/// them through the `internals` feature (a dev-dependency of the crate on itself turns it on), which
+/// is not part of the API and may change with any commit.
+macro_rules! internals {
+    ($($(#[$doc:meta])* $name:ident;)*) => {$(
+        $(#[$doc])*
+        #[cfg(feature = "internals")]
+        #[doc(hidden)]
+        pub mod $name;
+        $(#[$doc])*
+        #[cfg(not(feature = "internals"))]
+        #[allow(dead_code, unused_imports)]
+        mod $name;
+    )*};
+}
+
+internals! {
+    /// The checker's proofs and witnesses.
+    analysis;
+    /// The behaviour graph.
+    graph;
+    /// The compiled form and its virtual machine.
+    ir;
+    /// The built-in operations, defined once.
+    ops;
+    /// Names, types and ports: tree to `Model`.
+    sema;
+    /// Text to tree (the only module that names pest).
+    syntax;
+}
+
+/// The command line, for the `hexa` binary only: not part of the API.
+#[doc(hidden)]
+pub mod cli;
 
 /// What `load` made of a file: the model when the file is well-formed, every finding, and the
 /// overrides that cannot be applied (`config` reports them where their values came from).
@@ -76,7 +116,7 @@ pub fn load(src: &str, overrides: &[Override]) -> Loaded {
 
 /// [`load`] after the parse: `file` and the parser's `diagnostics` (sema runs only when there is
 /// none).
-pub fn load_parsed(
+pub(crate) fn load_parsed(
     file: Option<&syntax::ast::File>,
     mut diagnostics: Vec<diag::Diagnostic>,
     overrides: &[Override],

@@ -1,9 +1,10 @@
 //! The `hexa` binary: parse arguments, dispatch to a subcommand, map the outcome to an exit code.
 
-mod cli;
+use hexa::cli;
 
 use clap::{Parser, Subcommand};
 use cli::Exit;
+use std::io::Write;
 use std::process::ExitCode;
 
 /// Write, check and run hybrid automata that steer a six-legged robot.
@@ -47,7 +48,7 @@ fn main() -> ExitCode {
         Err(e) if cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             // Nothing more can be said if stderr itself is closed.
-            let _ = cli::eoutln!("error: {e:#}");
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::from(Exit::Usage as u8)
         }
     }

@@ -8,7 +8,7 @@
 
 use hexa::config::{Config, Request};
 use hexa::exec::{Event, Executor, NoPlant, Observer, Options, Record};
-use hexa::ir::{compile, CompileOptions};
+use hexa::{compile, CompileOptions};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

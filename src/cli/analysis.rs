@@ -1,12 +1,12 @@
 //! The analysis part of `hexa check`: `--budget`, `--time-budget`, `--explain CODE`,
-//! `--witness DIR`. Runs `hexa::analysis` on a well-formed model, adds its findings, prints the
+//! `--witness DIR`. Runs `crate::analysis` on a well-formed model, adds its findings, prints the
 //! explanation and the searches that are no finding (certificates, undecided searches) of a
 //! code, writes confirming runs as CSV, and makes the one-line account of a file.
 
 use super::Exit;
+use crate::analysis::{self, Effort};
+use crate::diag::{Code, Search, Standing};
 use clap::Args;
-use hexa::analysis::{self, Effort};
-use hexa::diag::{Code, Search, Standing};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -155,13 +155,13 @@ pub fn account(
         line.push_str(&if e.cut_short {
             format!(
                 " (the time budget of {} s ran out in the first round, at `--budget {}`: later searches were cut short)",
-                hexa::diag::fmt_num(t.as_secs_f64()),
+                crate::diag::fmt_num(t.as_secs_f64()),
                 e.budget
             )
         } else {
             format!(
                 " (within the time budget of {} s: the result of `--budget {}`, round {} of {})",
-                hexa::diag::fmt_num(t.as_secs_f64()),
+                crate::diag::fmt_num(t.as_secs_f64()),
                 e.budget,
                 e.round,
                 e.rounds
@@ -187,7 +187,7 @@ pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
     dt_s: f64,
-    loaded: &mut hexa::Loaded,
+    loaded: &mut crate::Loaded,
     out: &mut String,
     explained: &mut bool,
 ) -> anyhow::Result<Result<Analysed, NotAnalysed>> {

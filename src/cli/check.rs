@@ -1,12 +1,12 @@
-//! `hexa check`: read each file, resolve its configuration (`hexa::config`: the front end with the
+//! `hexa check`: read each file, resolve its configuration (`crate::config`: the front end with the
 //! overrides of `--set` and `--scenario`), run the analysis, print the findings, and decide the
 //! exit code.
 
 use super::Exit;
+use crate::config::{Config, Render, Request, Sources};
+use crate::diag::render_json_searches;
+use crate::Override;
 use clap::{Args, ValueEnum};
-use hexa::config::{Config, Render, Request, Sources};
-use hexa::diag::render_json_searches;
-use hexa::Override;
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 
@@ -74,7 +74,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         Format::Human => format!("error: {msg}\n"),
         Format::Json => format!(
             "{}\n",
-            serde_json::json!({"kind": "finding", "code": hexa::diag::Code::Io, "severity": "error", "message": msg, "file": name,
+            serde_json::json!({"kind": "finding", "code": crate::diag::Code::Io, "severity": "error", "message": msg, "file": name,
                 "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
                 "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
         ),
@@ -154,7 +154,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             let problems = config.problems.iter_mut().map(|l| &mut l.diagnostic);
             for d in diagnostics.chain(problems) {
                 if !d.is_error() {
-                    d.severity = hexa::diag::Severity::Error;
+                    d.severity = crate::diag::Severity::Error;
                     d.notes
                         .push("`--deny warnings` makes this warning an error".into());
                 }

@@ -3,8 +3,8 @@
 
 use super::output::Output;
 use super::report::{end_text, finding_text};
-use hexa::exec::{End, Event, Summary};
-use hexa::sema::model::{BehaviourId, Model};
+use crate::exec::{End, Event, Summary};
+use crate::sema::model::{BehaviourId, Model};
 
 /// The events being written.
 pub struct Events<'a> {

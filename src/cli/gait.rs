@@ -1,11 +1,11 @@
 //! `hexa gait tripod|diagonal|wave`: the 12-slot schedule of Fig. 4 as a table, and as an SVG file.
 
 use super::{eoutln, out, outln, Exit};
+use crate::plot::gait_schedule_svg;
+use crate::robot::gait::schedule_table;
+use crate::robot::{Gait, GaitPreset, Robot, RobotConfig};
 use anyhow::Context;
 use clap::Args;
-use hexa::plot::gait_schedule_svg;
-use hexa::robot::gait::schedule_table;
-use hexa::robot::{Gait, GaitPreset, Robot, RobotConfig};
 use std::path::PathBuf;
 
 /// The gait schedule of Fig. 4.

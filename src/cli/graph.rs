@@ -1,10 +1,10 @@
 //! `hexa graph`: the behaviour graph of one file, in DOT or JSON, on stdout.
 
 use super::{eout, eoutln, Exit};
+use crate::config::{Config, Render, Request, Sources};
+use crate::graph::BehaviourGraph;
+use crate::Override;
 use clap::{Args, ValueEnum};
-use hexa::config::{Config, Render, Request, Sources};
-use hexa::graph::BehaviourGraph;
-use hexa::Override;
 use std::io::Write;
 use std::path::PathBuf;
 

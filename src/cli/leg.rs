@@ -2,10 +2,10 @@
 //! of Eq. 2, or in the body frame with `--leg N`. Lengths default to Table 1.
 
 use super::{eoutln, outln, Exit};
+use crate::robot::jacobian::{jacobian, jacobian_det, singularity_distance};
+use crate::robot::kinematics::{fk_leg, ik_leg};
+use crate::robot::{Geometry, JointLimits, LegDims, LegModel};
 use clap::{Args, Subcommand};
-use hexa::robot::jacobian::{jacobian, jacobian_det, singularity_distance};
-use hexa::robot::kinematics::{fk_leg, ik_leg};
-use hexa::robot::{Geometry, JointLimits, LegDims, LegModel};
 use nalgebra::Vector3;
 
 /// Forward and inverse kinematics and the Jacobian of one leg.

@@ -14,9 +14,9 @@ pub mod report;
 pub mod run;
 pub mod trace;
 
-use hexa::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
-use hexa::diag::{Code, Diagnostic};
-use hexa::Override;
+use crate::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
+use crate::diag::{Code, Diagnostic};
+use crate::Override;
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -73,12 +73,12 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
-impl From<hexa::Outcome> for Exit {
-    fn from(o: hexa::Outcome) -> Exit {
+impl From<crate::Outcome> for Exit {
+    fn from(o: crate::Outcome) -> Exit {
         match o {
-            hexa::Outcome::Clean => Exit::Ok,
-            hexa::Outcome::Findings => Exit::Findings,
-            hexa::Outcome::Malformed => Exit::Usage,
+            crate::Outcome::Clean => Exit::Ok,
+            crate::Outcome::Findings => Exit::Findings,
+            crate::Outcome::Malformed => Exit::Usage,
         }
     }
 }
@@ -89,7 +89,7 @@ pub fn color() -> bool {
 }
 
 /// `--set NAME=VALUE`.
-pub fn parse_override(s: &str) -> Result<Override, hexa::sema::OverrideParseError> {
+pub fn parse_override(s: &str) -> Result<Override, crate::sema::OverrideParseError> {
     s.parse()
 }
 
@@ -141,10 +141,10 @@ pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
             expected,
             origin,
         } => {
-            let value = hexa::exec::fmt_real(*value);
+            let value = crate::exec::fmt_real(*value);
             match origin {
                 Origin::Scenario { span, .. } => {
-                    let span = hexa::syntax::ast::Span::new(span.start, span.end);
+                    let span = crate::syntax::ast::Span::new(span.start, span.end);
                     let message = format!("`{name}` must be {expected}, not {value}");
                     let d = Diagnostic::error(Code::Scenario, span, message);
                     sources.one(&d, sources.scenario(false), how)

@@ -9,14 +9,14 @@ use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
 use super::trace::{self, Trace};
+use crate::exec::{Event, Observer, Record, Sequence, Summary};
+use crate::ir::Compiled;
+use crate::plot::{self, SeriesPlot, TrajectoryPlot};
+use crate::sema::model::{Model, Value};
+use crate::sim::stats::Tracks;
+use crate::sim::{PlantState, RobotPlant};
+use crate::world::scenario::Scenario;
 use anyhow::bail;
-use hexa::exec::{Event, Observer, Record, Sequence, Summary};
-use hexa::ir::Compiled;
-use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
-use hexa::sema::model::{Model, Value};
-use hexa::sim::stats::Tracks;
-use hexa::sim::{PlantState, RobotPlant};
-use hexa::world::scenario::Scenario;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -177,7 +177,7 @@ impl<'a> RunObserver<'a> {
     /// Draws the plots asked for, from the run's tracks.
     pub fn draw(&mut self, model: &Model, s: &Scenario, tracks: &Tracks<'_>) {
         let title = format!("{} on {}", model.name, s.name);
-        let name = |b: hexa::sema::model::BehaviourId| &model.behaviours[b.index()].name;
+        let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         if let Some(f) = &mut self.plot {
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: title.clone(),

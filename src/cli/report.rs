@@ -1,9 +1,9 @@
 //! What `hexa run` says about a run: the summary (for people and as JSON), how the run ended and
 //! what the detectors found, in words.
 
-use hexa::exec::{End, Event, Observer, Record, Summary};
-use hexa::sema::model::{BehaviourId, EdgeId, Model};
-use hexa::sim::stats::Stats;
+use crate::exec::{End, Event, Observer, Record, Summary};
+use crate::sema::model::{BehaviourId, EdgeId, Model};
+use crate::sim::stats::Stats;
 
 /// How a run ended, in words.
 pub fn end_text(m: &Model, end: &End) -> String {
@@ -30,7 +30,7 @@ pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
         Event::Stall(f) => Some(f.describe(m)),
         Event::OutOfRange { t_s, name, value } => Some(format!(
             "`{name}` = {} left its declared range at t = {t_s:.6} s",
-            hexa::exec::fmt_value(value)
+            crate::exec::fmt_value(value)
         )),
     }
 }
@@ -124,7 +124,7 @@ pub fn report(
         json["error"] = serde_json::json!({"code": e.code(), "message": e.message(m)});
     }
     if let Some(st) = stats {
-        let fastest = st.fastest_joint.unwrap_or(hexa::sim::stats::FastestJoint {
+        let fastest = st.fastest_joint.unwrap_or(crate::sim::stats::FastestJoint {
             rate_radps: 0.0,
             leg: 0,
             joint: 0,

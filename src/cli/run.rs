@@ -1,23 +1,23 @@
-//! `hexa run`: resolve the run's configuration (`hexa::config`), compile the automaton, run it
+//! `hexa run`: resolve the run's configuration (`crate::config`), compile the automaton, run it
 //! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
 //! is the arguments and the order of things; the files are fed by `observe` (each written by its
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
-//! (`hexa::sim::stats`), its summary's words `report`'s.
+//! (`crate::sim::stats`), its summary's words `report`'s.
 
 use super::observe::{RobotRows, RunObserver};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
-use anyhow::{anyhow, bail};
-use clap::{Args, ValueEnum};
-use hexa::config::{Config, Origin, Render, Request, Sources};
-use hexa::exec::{
+use crate::config::{Config, Origin, Render, Request, Sources};
+use crate::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
-use hexa::ir::{compile, CompileOptions};
-use hexa::sim::stats::{StatsObserver, Tracks};
-use hexa::sim::StartError;
-use hexa::Override;
+use crate::ir::{compile, CompileOptions};
+use crate::sim::stats::{StatsObserver, Tracks};
+use crate::sim::StartError;
+use crate::Override;
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -180,7 +180,7 @@ fn option_error(e: OptionError) -> anyhow::Error {
         "--{} must be {}, not {}",
         e.field.name().replace('_', "-"),
         e.expected,
-        hexa::exec::fmt_real(e.value)
+        crate::exec::fmt_real(e.value)
     )
 }
 
@@ -194,7 +194,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
         bail!(
             "--inv-tol must be a finite number, at least 0, not {}",
-            hexa::exec::fmt_real(args.inv_tol)
+            crate::exec::fmt_real(args.inv_tol)
         );
     }
     let name = args.file.display().to_string();
@@ -231,7 +231,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     });
     eout!("{shown}")?;
     let outcome = config.outcome(false);
-    let Some(model) = config.model().filter(|_| outcome == hexa::Outcome::Clean) else {
+    let Some(model) = config.model().filter(|_| outcome == crate::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
@@ -269,7 +269,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     // leaves nothing behind.
     let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
-            let (plant, state) = match hexa::sim::prepare(s, dt) {
+            let (plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
@@ -346,11 +346,12 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
             "error: {flag} {}: {e}",
-            hexa::exec::fmt_real(config.dt.value)
+            crate::exec::fmt_real(config.dt.value)
         )?,
         (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
-            let span = hexa::syntax::ast::Span::new(span.start, span.end);
-            let d = hexa::diag::Diagnostic::error(hexa::diag::Code::Scenario, span, e.to_string());
+            let span = crate::syntax::ast::Span::new(span.start, span.end);
+            let d =
+                crate::diag::Diagnostic::error(crate::diag::Code::Scenario, span, e.to_string());
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })

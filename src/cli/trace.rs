@@ -5,11 +5,11 @@
 //! row at a time; the run says when the buffer goes to the file (`Output::sync`).
 
 use super::output::{Buffer, Output};
-use hexa::exec::{Handle, Record};
-use hexa::ir::Compiled;
-use hexa::sema::model::{Model, Port, Value, VarId};
-use hexa::sim::{PlantState, RobotPlant};
-use hexa::syntax::ast::Type;
+use crate::exec::{Handle, Record};
+use crate::ir::Compiled;
+use crate::sema::model::{Model, Port, Value, VarId};
+use crate::sim::{PlantState, RobotPlant};
+use crate::syntax::ast::Type;
 
 /// The trace being written.
 pub struct Trace<'a> {

@@ -6,11 +6,11 @@
 //! scenario error) is a fine outcome; only a panic, an abort or a hang is a crash.
 
 use super::random_automaton::{self, Kind};
-use hexa::analysis;
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::exec::{Discard, End, Executor, NoPlant, Options};
-use hexa::ir::{compile, CompileOptions};
 use hexa::world::scenario::Scenario;
+use hexa::{analyse, CheckOptions};
+use hexa::{compile, CompileOptions};
 use std::borrow::Cow;
 
 /// The input as text: itself when it is UTF-8, otherwise with each invalid sequence replaced by
@@ -50,7 +50,7 @@ fn front_outputs(loaded: &hexa::Loaded, src: &str) {
     let _ = hexa::diag::render_human(&loaded.diagnostics, "fuzz.ha", src, false);
     let _ = hexa::diag::render_json(&loaded.diagnostics, "fuzz.ha", src);
     if let Some(m) = &loaded.model {
-        let g = hexa::graph::BehaviourGraph::new(m);
+        let g = hexa::BehaviourGraph::new(m);
         let _ = (g.to_dot(m), g.to_json(m));
     }
 }
@@ -70,12 +70,12 @@ pub fn front(data: &[u8]) {
 }
 
 /// The analysis options of the `check` target: a small budget and short confirming runs.
-pub fn check_options() -> analysis::Options {
-    analysis::Options {
+pub fn check_options() -> CheckOptions {
+    CheckOptions {
         budget: 60,
         samples: 4,
         horizon_s: 2.0,
-        ..analysis::Options::default()
+        ..CheckOptions::default()
     }
 }
 
@@ -93,11 +93,11 @@ pub fn check(data: &[u8]) {
         return;
     };
     if let (Some(m), false) = (&config.loaded.model, config.loaded.has_errors()) {
-        let options = analysis::Options {
+        let options = CheckOptions {
             dt_s: config.dt.value,
             ..check_options()
         };
-        let report = analysis::analyse(m, &options);
+        let report = analyse(m, &options);
         for s in &report.searches {
             let _ = (s.to_string(), s.denied());
         }

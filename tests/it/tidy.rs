@@ -250,3 +250,108 @@ fn tidy_nothing_reads_outside_the_repository() {
         found.join("\n")
     );
 }
+
+/// The names the library's facade offers: its public modules and what `lib.rs` re-exports (the
+/// `internals!` phases, the `cli` and the `internals` feature are not among them).
+fn facade_names(lib: &str) -> Vec<String> {
+    let mut names = vec![
+        "load".to_string(),
+        "Loaded".to_string(),
+        "Outcome".to_string(),
+    ];
+    let mut rest = lib;
+    while let Some(at) = rest.find("\npub ") {
+        rest = &rest[at + 5..];
+        let item = &rest[..rest.find(';').unwrap_or(rest.len())];
+        if let Some(module) = item.strip_prefix("mod ") {
+            if module != "cli" {
+                names.push(module.trim().to_string());
+            }
+        } else if let Some(used) = item.strip_prefix("use ") {
+            let list = used
+                .split_once('{')
+                .map_or(used, |(_, l)| l.trim_end_matches('}'));
+            for part in list.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+                let name = part.rsplit(" as ").next().unwrap();
+                names.push(name.rsplit("::").next().unwrap().trim().to_string());
+            }
+        }
+    }
+    names
+}
+
+/// The names after `hexa::` in `text` (a path's first segment, or each name of a `use hexa::{…}`
+/// list's top level).
+fn hexa_paths(text: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for line in text.lines().map(code_of) {
+        let mut rest = line;
+        while let Some(at) = rest.find("hexa::") {
+            rest = &rest[at + 6..];
+            if let Some(list) = rest.strip_prefix('{') {
+                let list = &list[..list.find('}').unwrap_or(list.len())];
+                found.extend(
+                    list.split(',')
+                        .map(|p| p.trim().split("::").next().unwrap().to_string())
+                        .filter(|p| !p.is_empty()),
+                );
+            } else {
+                let end = rest
+                    .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .unwrap_or(rest.len());
+                found.push(rest[..end].to_string());
+            }
+        }
+    }
+    found
+}
+
+/// ARCHITECTURE.md: the examples embed hexa through the facade alone, and so does the fuzz crate
+/// (the project's tests and benches may reach the phases behind it through the `internals`
+/// feature).
+#[test]
+fn tidy_the_examples_use_only_the_facade() {
+    let lib = std::fs::read_to_string(Path::new(ROOT).join("src/lib.rs")).unwrap();
+    let facade = facade_names(&lib);
+    for name in [
+        "exec",
+        "compile",
+        "Model",
+        "analyse",
+        "CheckReport",
+        "Override",
+    ] {
+        assert!(facade.contains(&name.to_string()), "{name} in {facade:?}");
+    }
+    for name in ["ir", "sema", "syntax", "analysis", "ops", "graph", "cli"] {
+        assert!(!facade.contains(&name.to_string()), "{name} in {facade:?}");
+    }
+    assert_eq!(
+        hexa_paths("use hexa::{compile, exec::Options};\nlet m: hexa::ir::Code; // hexa::ops"),
+        ["compile", "exec", "ir"]
+    );
+    let mut outside = Vec::new();
+    // The examples, the allocation test and the fuzz harness (the fuzz crate depends on hexa
+    // without the `internals` feature).
+    let mut files = rust_files("examples");
+    for path in [
+        "tests/alloc.rs",
+        "tests/it/fuzz_harness.rs",
+        "tests/it/random_automaton.rs",
+    ] {
+        let text = std::fs::read_to_string(Path::new(ROOT).join(path)).unwrap();
+        files.push((path.to_string(), text));
+    }
+    for (path, text) in files {
+        for name in hexa_paths(&text) {
+            if !facade.contains(&name) {
+                outside.push(format!("{path}: hexa::{name}"));
+            }
+        }
+    }
+    assert!(
+        outside.is_empty(),
+        "behind the facade:\n{}",
+        outside.join("\n")
+    );
+}
