@@ -1,19 +1,19 @@
 //! `hexa study`: reads a study (a file, or the short form's options), its automata and worlds,
 //! runs the runs of its shard that its results file does not hold yet, in parallel (rayon),
 //! appending each row as it finishes, then prints the summary table and draws the plots;
-//! `hexa study merge` joins shards' results files. The runs and rows are `hexa::study`'s.
+//! `hexa study merge` joins shards' results files. The runs and rows are `crate::study`'s.
 
 use super::run::{install_interrupt_handler, interrupted};
 use super::world::{default_spacing, import, positive, read};
 use super::{eoutln, outln, Exit};
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, Subcommand};
-use hexa::study::summary::Summary;
-use hexa::study::{
+use crate::study::summary::Summary;
+use crate::study::{
     param_sets, parse_spec, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings, Shard,
     StudySpec, WorldInput, WorldSource,
 };
-use hexa::world::generate;
+use crate::world::generate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -164,8 +164,8 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                 ..StudySpec::default()
             };
             if !args.worlds.is_empty() {
-                spec.worlds.push(hexa::study::WorldSpec {
-                    files: Some(hexa::study::Paths::Many(args.worlds.clone())),
+                spec.worlds.push(crate::study::WorldSpec {
+                    files: Some(crate::study::Paths::Many(args.worlds.clone())),
                     ..Default::default()
                 });
             }
@@ -177,7 +177,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                     [k, c, s] => (*k, c.parse().map_err(|_| bad())?, Some(s.parse().map_err(|_| bad())?)),
                     _ => return Err(bad()),
                 };
-                spec.worlds.push(hexa::study::WorldSpec {
+                spec.worlds.push(crate::study::WorldSpec {
                     generate: Some(kind.to_string()),
                     count: Some(count),
                     size,
@@ -238,7 +238,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                 let rows = match &w.rows {
                     Some(rows) => rows.clone(),
                     None => {
-                        let n = hexa::world::movingai::parse_scen(&read(&scen)?)
+                        let n = crate::world::movingai::parse_scen(&read(&scen)?)
                             .map_err(|e| anyhow!("{}:{e}", scen.display()))?
                             .len();
                         (0..n).collect()
@@ -487,12 +487,12 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
     };
     write(
         "comparison.svg".into(),
-        hexa::plot::comparison_svg(&format!("{name}: success rate and path ratio"), &summary.bars()),
+        crate::plot::comparison_svg(&format!("{name}: success rate and path ratio"), &summary.bars()),
     )?;
     for parameter in summary.sweeps.keys() {
         write(
             format!("sweep-{parameter}.svg"),
-            hexa::plot::sweep_svg(&format!("{name}: against {parameter}"), parameter, &summary.sweep(parameter)),
+            crate::plot::sweep_svg(&format!("{name}: against {parameter}"), parameter, &summary.sweep(parameter)),
         )?;
     }
     let never = || interrupted();
@@ -503,7 +503,7 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
         .collect();
     write(
         "worst.svg".into(),
-        hexa::plot::trajectory_grid_svg(&format!("{name}: the worst runs"), &worst, 3),
+        crate::plot::trajectory_grid_svg(&format!("{name}: the worst runs"), &worst, 3),
     )?;
     eoutln!("plots in `{}`", dir.display())?;
     Ok(())

@@ -1,12 +1,12 @@
-//! `hexa world`: writes a generated world (`hexa::world::generate`) or a Moving AI benchmark
-//! problem (`hexa::world::movingai`) as a scenario file, which `hexa run --scenario` reads.
+//! `hexa world`: writes a generated world (`crate::world::generate`) or a Moving AI benchmark
+//! problem (`crate::world::movingai`) as a scenario file, which `hexa run --scenario` reads.
 
 use super::{outln, Exit};
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, ValueEnum};
-use hexa::world::generate::{self, Kind};
-use hexa::world::movingai::{self, ImportSettings};
-use hexa::world::scenario::Scenario;
+use crate::world::generate::{self, Kind};
+use crate::world::movingai::{self, ImportSettings};
+use crate::world::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -156,8 +156,8 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
                 "# hexa world --kind {} --seed {} --size {size}\n# Optimal length (clearance {} m, resolution {} m): {} m.\n",
                 kind.name(),
                 args.seed,
-                hexa::world::grid::DEFAULT_CLEARANCE_M,
-                hexa::world::grid::DEFAULT_RESOLUTION_M,
+                crate::world::grid::DEFAULT_CLEARANCE_M,
+                crate::world::grid::DEFAULT_RESOLUTION_M,
                 g.optimal_m
             );
             (g.scenario, header)

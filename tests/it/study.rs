@@ -116,7 +116,7 @@ fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
         let names: Vec<&str> = set.iter().map(|o| o.name.as_str()).collect();
         assert_eq!(names, ["a", "b", "c"]);
         match set[2].value {
-            hexa::sema::model::Value::Real(c) => assert!((0.5..0.75).contains(&c)),
+            hexa::Value::Real(c) => assert!((0.5..0.75).contains(&c)),
             _ => panic!(),
         }
     }
@@ -213,7 +213,7 @@ fn a_bad_automaton_or_parameter_is_a_row_that_says_so() {
     let mut a = automata();
     a[1].params = vec![vec![hexa::Override {
         name: "nonesuch".into(),
-        value: hexa::sema::model::Value::Real(1.0),
+        value: hexa::Value::Real(1.0),
     }]];
     a[0].text = "automaton broken\nbehaviour b {".into();
     let p = Plan::new(a, worlds(), Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
