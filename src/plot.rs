@@ -787,7 +787,10 @@ pub fn comparison_svg(title: &str, bars: &[ComparisonBar]) -> String {
             rr.add(v);
         }
     }
-    let rr = Range { lo: 0.0, hi: rr.settle((0.0, 2.0), 0.5).hi * 1.1 };
+    let rr = Range {
+        lo: 0.0,
+        hi: rr.settle((0.0, 2.0), 0.5).hi * 1.1,
+    };
     let left = panel(0, xr, Range { lo: 0.0, hi: 1.0 });
     let right = panel(1, xr, rr);
     left.axes(&mut svg, "", "success rate", false);
@@ -874,7 +877,10 @@ pub fn sweep_svg(title: &str, parameter: &str, series: &[SweepSeries]) -> String
         let mut pts = s.points.clone();
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         for (f, values) in [
-            (&left, pts.iter().map(|p| Some([p.0, p.1])).collect::<Vec<_>>()),
+            (
+                &left,
+                pts.iter().map(|p| Some([p.0, p.1])).collect::<Vec<_>>(),
+            ),
             (&right, pts.iter().map(|p| p.2.map(|r| [p.0, r])).collect()),
         ] {
             let line: Vec<String> = values

@@ -268,4 +268,3 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
         Observer::<()>::stop_requested(self.obs)
     }
 }
-

@@ -6,14 +6,14 @@
 use super::run::{install_interrupt_handler, interrupted};
 use super::world::{default_spacing, import, positive, read};
 use super::{eoutln, outln, Exit};
-use anyhow::{anyhow, bail, Context};
-use clap::{Args, Subcommand};
 use crate::study::summary::Summary;
 use crate::study::{
     param_sets, parse_spec, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings, Shard,
     StudySpec, WorldInput, WorldSource,
 };
 use crate::world::generate;
+use anyhow::{anyhow, bail, Context};
+use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -50,7 +50,12 @@ pub struct StudyArgs {
     #[arg(long, conflicts_with = "file")]
     pub seeds: Option<u32>,
     /// Short form: the time limit of every run, s.
-    #[arg(long, value_name = "S", conflicts_with = "file", allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "file",
+        allow_negative_numbers = true
+    )]
     pub until: Option<f64>,
     /// The results file (default: NAME.jsonl, NAME.shard-K-of-N.jsonl for a shard).
     #[arg(long, short = 'o', value_name = "FILE")]
@@ -88,7 +93,8 @@ pub struct MergeArgs {
 
 /// Whether a results file is CSV (by its extension) rather than JSON lines.
 fn is_csv(path: &Path) -> bool {
-    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
 }
 
 /// The shard of `--shard`, `env/N` read from the environment.
@@ -104,9 +110,13 @@ fn shard(arg: Option<&str>) -> anyhow::Result<Shard> {
                 .filter_map(|v| std::env::var(v).ok().map(|k| (*v, k)))
                 .collect();
             match found.as_slice() {
-                [] => bail!("--shard env/{n}: neither JOB_COMPLETION_INDEX nor SLURM_ARRAY_TASK_ID is set"),
+                [] => bail!(
+                    "--shard env/{n}: neither JOB_COMPLETION_INDEX nor SLURM_ARRAY_TASK_ID is set"
+                ),
                 [(_, k)] => format!("{k}/{n}"),
-                [(a, k), (b, l)] if k != l => bail!("--shard env/{n}: {a}={k} and {b}={l} disagree"),
+                [(a, k), (b, l)] if k != l => {
+                    bail!("--shard env/{n}: {a}={k} and {b}={l} disagree")
+                }
                 [(_, k), _] => format!("{k}/{n}"),
                 _ => unreachable!("two variables at most"),
             }
@@ -131,8 +141,10 @@ fn expand(pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
 }
 
 fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map_or_else(|| p.display().to_string(), |s| s.to_string_lossy().into_owned())
+    p.file_stem().map_or_else(
+        || p.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
 }
 
 /// A study file's or the short form's plan, and the study's name.
@@ -171,10 +183,18 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             }
             for g in &args.generate {
                 let parts: Vec<&str> = g.split(':').collect();
-                let bad = || anyhow!("--generate {g}: give KIND:COUNT or KIND:COUNT:SIZE (rooms, clutter, maze)");
+                let bad = || {
+                    anyhow!(
+                        "--generate {g}: give KIND:COUNT or KIND:COUNT:SIZE (rooms, clutter, maze)"
+                    )
+                };
                 let (kind, count, size) = match parts.as_slice() {
                     [k, c] => (*k, c.parse().map_err(|_| bad())?, None),
-                    [k, c, s] => (*k, c.parse().map_err(|_| bad())?, Some(s.parse().map_err(|_| bad())?)),
+                    [k, c, s] => (
+                        *k,
+                        c.parse().map_err(|_| bad())?,
+                        Some(s.parse().map_err(|_| bad())?),
+                    ),
                     _ => return Err(bad()),
                 };
                 spec.worlds.push(crate::study::WorldSpec {
@@ -196,7 +216,8 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
         if automata.iter().any(|b| b.name == name) {
             bail!("automata[{i}]: two automata are named `{name}`; give each its `name`");
         }
-        let params = param_sets(a, spec.seed, i, &format!("automata[{i}]")).map_err(|e| anyhow!("{e}"))?;
+        let params =
+            param_sets(a, spec.seed, i, &format!("automata[{i}]")).map_err(|e| anyhow!("{e}"))?;
         automata.push(AutomatonInput { name, text, params });
     }
     let mut worlds: Vec<WorldInput> = Vec::new();
@@ -206,7 +227,8 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                 for pattern in patterns {
                     let full = base.join(&pattern);
                     for file in expand(&full.to_string_lossy())? {
-                        let text = super::read_scenario(&file).map_err(|e| anyhow!("worlds[{i}]: {e}"))?;
+                        let text =
+                            super::read_scenario(&file).map_err(|e| anyhow!("worlds[{i}]: {e}"))?;
                         worlds.push(WorldInput {
                             name: file.display().to_string(),
                             text,
@@ -219,8 +241,12 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                 let size = w.size.unwrap_or(kind.default_size_m());
                 let first = w.seed.unwrap_or(0);
                 for seed in first..first + u64::from(w.count.unwrap_or(1)) {
-                    let g = generate::generate(generate::Spec { kind, seed, size_m: size })
-                        .map_err(|e| anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name()))?;
+                    let g = generate::generate(generate::Spec {
+                        kind,
+                        seed,
+                        size_m: size,
+                    })
+                    .map_err(|e| anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name()))?;
                     worlds.push(WorldInput {
                         name: g.scenario.name.clone(),
                         text: g.scenario.to_toml(),
@@ -335,7 +361,10 @@ impl Results {
             let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
             w.serialize(dummy_row())?;
             let bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
-            let header_end = bytes.iter().position(|b| *b == b'\n').map_or(bytes.len(), |i| i + 1);
+            let header_end = bytes
+                .iter()
+                .position(|b| *b == b'\n')
+                .map_or(bytes.len(), |i| i + 1);
             file.write_all(&bytes[..header_end])?;
         }
         Ok(Results { file, csv })
@@ -343,7 +372,9 @@ impl Results {
 
     fn write(&mut self, row: &Row) -> anyhow::Result<()> {
         let bytes = if self.csv {
-            let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(Vec::new());
             w.serialize(row)?;
             w.into_inner().map_err(|e| anyhow!("{e}"))?
         } else {
@@ -447,9 +478,13 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
             return;
         }
         if let Some(row) = plan.run(i, &stop) {
-            let written = results.lock().map_err(|_| anyhow!("a writer failed")).and_then(|mut r| {
-                r.write(&row).with_context(|| format!("cannot write `{}`", out.display()))
-            });
+            let written = results
+                .lock()
+                .map_err(|_| anyhow!("a writer failed"))
+                .and_then(|mut r| {
+                    r.write(&row)
+                        .with_context(|| format!("cannot write `{}`", out.display()))
+                });
             if let Err(e) = written {
                 if let Ok(mut f) = failed.lock() {
                     f.get_or_insert(e);
@@ -463,7 +498,10 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
         return Err(e);
     }
     if interrupted() {
-        eoutln!("interrupted: the finished runs are in `{}`; run the same command again to go on", out.display())?;
+        eoutln!(
+            "interrupted: the finished runs are in `{}`; run the same command again to go on",
+            out.display()
+        )?;
         return Ok(Exit::Interrupted);
     }
     let mut summary = Summary::new(args.worst);
@@ -487,12 +525,19 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
     };
     write(
         "comparison.svg".into(),
-        crate::plot::comparison_svg(&format!("{name}: success rate and path ratio"), &summary.bars()),
+        crate::plot::comparison_svg(
+            &format!("{name}: success rate and path ratio"),
+            &summary.bars(),
+        ),
     )?;
     for parameter in summary.sweeps.keys() {
         write(
             format!("sweep-{parameter}.svg"),
-            crate::plot::sweep_svg(&format!("{name}: against {parameter}"), parameter, &summary.sweep(parameter)),
+            crate::plot::sweep_svg(
+                &format!("{name}: against {parameter}"),
+                parameter,
+                &summary.sweep(parameter),
+            ),
         )?;
     }
     let never = || interrupted();
@@ -526,7 +571,11 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
             }
             if let Some(old) = rows.get(&row.index) {
                 if old.without_wall_time() != row.without_wall_time() {
-                    bail!("run {} is in two files with different results (`{}`)", row.index, path.display());
+                    bail!(
+                        "run {} is in two files with different results (`{}`)",
+                        row.index,
+                        path.display()
+                    );
                 }
                 return Ok(());
             }
@@ -541,7 +590,8 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
     let mut out = Results::open(&args.out, 0)?;
     let mut summary = Summary::new(0);
     for row in rows.values() {
-        out.write(row).with_context(|| format!("cannot write `{}`", args.out.display()))?;
+        out.write(row)
+            .with_context(|| format!("cannot write `{}`", args.out.display()))?;
         summary.add(row);
     }
     eoutln!("{} runs merged into `{}`", rows.len(), args.out.display())?;

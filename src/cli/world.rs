@@ -2,11 +2,11 @@
 //! problem (`crate::world::movingai`) as a scenario file, which `hexa run --scenario` reads.
 
 use super::{outln, Exit};
-use anyhow::{anyhow, bail, Context};
-use clap::{Args, ValueEnum};
 use crate::world::generate::{self, Kind};
 use crate::world::movingai::{self, ImportSettings};
 use crate::world::scenario::Scenario;
+use anyhow::{anyhow, bail, Context};
+use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -37,7 +37,12 @@ impl From<WorldKind> for Kind {
 )]
 pub struct WorldArgs {
     /// The kind of world to generate.
-    #[arg(long, value_enum, required_unless_present = "import", conflicts_with = "import")]
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present = "import",
+        conflicts_with = "import"
+    )]
     pub kind: Option<WorldKind>,
     /// The generator's seed.
     #[arg(long, default_value_t = 0)]
@@ -55,7 +60,12 @@ pub struct WorldArgs {
     #[arg(long, default_value_t = 0)]
     pub row: usize,
     /// The side of a map cell, m.
-    #[arg(long, value_name = "M", default_value_t = 0.25, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.25,
+        allow_negative_numbers = true
+    )]
     pub cell: f64,
     /// The point spacing of the imported walls, m (default: a fifth of the cell, at most 0.05).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
@@ -93,8 +103,8 @@ pub fn import(
     cell_m: f64,
     spacing_m: f64,
 ) -> anyhow::Result<(Scenario, f64)> {
-    let map = movingai::parse_map(&read(map_path)?)
-        .map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
+    let map =
+        movingai::parse_map(&read(map_path)?).map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
     let problems = movingai::parse_scen(&read(scen_path)?)
         .map_err(|e| anyhow!("{}:{e}", scen_path.display()))?;
     let p = problems.get(row).ok_or_else(|| {

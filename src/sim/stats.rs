@@ -86,8 +86,8 @@ impl Observer<PlantState> for StatsObserver<'_> {
         let s = &mut self.stats;
         if let Some((last_cog, last_reference)) = self.last {
             s.path_length_m += (cog[0] - last_cog[0]).hypot(cog[1] - last_cog[1]);
-            s.reference_path_length_m += (reference[0] - last_reference[0])
-                .hypot(reference[1] - last_reference[1]);
+            s.reference_path_length_m +=
+                (reference[0] - last_reference[0]).hypot(reference[1] - last_reference[1]);
         }
         self.last = Some((cog, reference));
         if let Some(d) = self.plant.map.nearest_distance(reference) {

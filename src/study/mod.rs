@@ -137,10 +137,7 @@ pub struct WorldSpec {
 pub enum WorldSource<'a> {
     Files(Vec<String>),
     Generate(crate::world::generate::Kind, &'a WorldSpec),
-    Import {
-        map: &'a str,
-        scen: &'a str,
-    },
+    Import { map: &'a str, scen: &'a str },
 }
 
 impl WorldSpec {
@@ -231,9 +228,7 @@ pub fn param_sets(
 ) -> Result<Vec<Vec<Override>>, String> {
     for (name, values) in &spec.grid {
         if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
-            return Err(format!(
-                "{at}.grid.{name}: give one finite value at least"
-            ));
+            return Err(format!("{at}.grid.{name}: give one finite value at least"));
         }
     }
     for (name, [lo, hi]) in &spec.ranges {
@@ -398,14 +393,28 @@ impl Settings {
             return Err("`seeds` must be at least 1".into());
         }
         for (key, v, ok) in [
-            ("clearance", s.optimal.clearance_m, s.optimal.clearance_m >= 0.0),
-            ("resolution", s.optimal.resolution_m, s.optimal.resolution_m > 0.0),
+            (
+                "clearance",
+                s.optimal.clearance_m,
+                s.optimal.clearance_m >= 0.0,
+            ),
+            (
+                "resolution",
+                s.optimal.resolution_m,
+                s.optimal.resolution_m > 0.0,
+            ),
             ("arrive", s.arrive_m, s.arrive_m > 0.0),
-            ("until", s.until_s.unwrap_or(1.0), s.until_s.unwrap_or(1.0) > 0.0),
+            (
+                "until",
+                s.until_s.unwrap_or(1.0),
+                s.until_s.unwrap_or(1.0) > 0.0,
+            ),
             ("dt", s.dt_s.unwrap_or(1.0), s.dt_s.unwrap_or(1.0) > 0.0),
         ] {
             if !(ok && v.is_finite()) {
-                return Err(format!("`{key}` must be a finite positive number (m or s), not {v}"));
+                return Err(format!(
+                    "`{key}` must be a finite positive number (m or s), not {v}"
+                ));
             }
         }
         Ok(s)
@@ -618,7 +627,12 @@ impl Plan {
         Some(row)
     }
 
-    fn configure(&self, set: &[Override], text: &str, automaton: &str) -> Result<(Config, Options), String> {
+    fn configure(
+        &self,
+        set: &[Override],
+        text: &str,
+        automaton: &str,
+    ) -> Result<(Config, Options), String> {
         let request = Request {
             automaton,
             scenario: Some(text),
@@ -635,7 +649,10 @@ impl Plan {
                 .iter()
                 .chain(config.problems.iter().map(|p| &p.diagnostic))
                 .find(|d| d.is_error())
-                .map_or_else(|| "the automaton has errors".to_string(), |d| d.message.clone());
+                .map_or_else(
+                    || "the automaton has errors".to_string(),
+                    |d| d.message.clone(),
+                );
             return Err(format!("the automaton cannot run: {first}"));
         }
         if !config.uses_ports {
@@ -659,9 +676,12 @@ impl Plan {
         let a = &self.automata[r.automaton];
         let (config, options) = self.configure(set, text, &a.text)?;
         let model = config.model().expect("checked in configure");
-        let scenario = config.robot_scenario().expect("a robot automaton has a scenario");
+        let scenario = config
+            .robot_scenario()
+            .expect("a robot automaton has a scenario");
         let code = compile(model, CompileOptions::default());
-        let (plant, state) = crate::sim::prepare(scenario, options.dt_s).map_err(|e| e.to_string())?;
+        let (plant, state) =
+            crate::sim::prepare(scenario, options.dt_s).map_err(|e| e.to_string())?;
         let ex = crate::exec::Executor::new(model, &code, &plant, state, options)
             .map_err(|e| e.to_string())?;
         let mut stats = StatsObserver::new(&plant);
@@ -687,11 +707,18 @@ impl Plan {
             .iter()
             .enumerate()
             .filter(|(_, n)| **n > 0)
-            .map(|(i, n)| format!("{}={n}", model.edge_label(crate::sema::model::EdgeId(i as u32))))
+            .map(|(i, n)| {
+                format!(
+                    "{}={n}",
+                    model.edge_label(crate::sema::model::EdgeId(i as u32))
+                )
+            })
             .collect::<Vec<_>>()
             .join("; ");
         row.findings = findings(model, &summary);
-        let near = s.goal_distance_m.is_some_and(|d| d <= self.settings.arrive_m);
+        let near = s
+            .goal_distance_m
+            .is_some_and(|d| d <= self.settings.arrive_m);
         row.end = match &summary.end {
             End::AtRest(_) | End::TimeLimit if near => "arrived",
             End::TimeLimit => "time-limit",
@@ -711,10 +738,16 @@ impl Plan {
 
     /// Runs run `index` again and returns its trajectory plot (the study's worst runs are drawn
     /// so: the rows keep no traces).
-    pub fn trajectory(&self, index: u64, stop: &(dyn Fn() -> bool + Sync)) -> Option<TrajectoryPlot> {
+    pub fn trajectory(
+        &self,
+        index: u64,
+        stop: &(dyn Fn() -> bool + Sync),
+    ) -> Option<TrajectoryPlot> {
         let r = self.spec(index);
         let (set, text) = self.inputs(&r);
-        let (config, options) = self.configure(set, &text, &self.automata[r.automaton].text).ok()?;
+        let (config, options) = self
+            .configure(set, &text, &self.automata[r.automaton].text)
+            .ok()?;
         let model = config.model()?;
         let scenario = config.robot_scenario()?;
         let code = compile(model, CompileOptions::default());
@@ -830,8 +863,14 @@ impl std::str::FromStr for Shard {
         let (k, n) = s
             .split_once('/')
             .ok_or_else(|| format!("a shard is K/N (0 <= K < N), not `{s}`"))?;
-        let k: u64 = k.trim().parse().map_err(|_| format!("the shard's K must be a whole number, not `{k}`"))?;
-        let n: u64 = n.trim().parse().map_err(|_| format!("the shard's N must be a whole number, not `{n}`"))?;
+        let k: u64 = k
+            .trim()
+            .parse()
+            .map_err(|_| format!("the shard's K must be a whole number, not `{k}`"))?;
+        let n: u64 = n
+            .trim()
+            .parse()
+            .map_err(|_| format!("the shard's N must be a whole number, not `{n}`"))?;
         if n == 0 || k >= n {
             return Err(format!("a shard K/N needs 0 <= K < N, not {k}/{n}"));
         }

@@ -84,7 +84,8 @@ impl Summary {
         let i = match self.automata.iter().position(|(a, _)| *a == row.automaton) {
             Some(i) => i,
             None => {
-                self.automata.push((row.automaton.clone(), Tally::default()));
+                self.automata
+                    .push((row.automaton.clone(), Tally::default()));
                 self.automata.len() - 1
             }
         };
@@ -108,7 +109,9 @@ impl Summary {
             1e12 + row.goal_distance_m.unwrap_or(1e6)
         };
         if self.keep_worst > 0 {
-            let at = self.worst.partition_point(|(b, i)| (*b, std::cmp::Reverse(*i)) > (badness, std::cmp::Reverse(row.index)));
+            let at = self.worst.partition_point(|(b, i)| {
+                (*b, std::cmp::Reverse(*i)) > (badness, std::cmp::Reverse(row.index))
+            });
             self.worst.insert(at, (badness, row.index));
             self.worst.truncate(self.keep_worst);
         }
@@ -121,7 +124,8 @@ impl Summary {
         );
         let num = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
         for (name, t) in &self.automata {
-            let failures: Vec<String> = t.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            let failures: Vec<String> =
+                t.failures.iter().map(|(k, n)| format!("{k} {n}")).collect();
             let _ = writeln!(
                 out,
                 "| {name} | {} | {:.1} % | {} | {} | {} | {} |",
@@ -130,7 +134,11 @@ impl Summary {
                 num(quantile(&t.ratios, 0.5), 3),
                 num(quantile(&t.ratios, 0.9), 3),
                 num(quantile(&t.times_s, 0.5), 1),
-                if failures.is_empty() { "–".to_string() } else { failures.join(", ") }
+                if failures.is_empty() {
+                    "–".to_string()
+                } else {
+                    failures.join(", ")
+                }
             );
         }
         out

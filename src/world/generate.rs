@@ -306,10 +306,7 @@ fn clutter(rng: &mut XorShiftRng, size: f64) -> Layout {
     let mut points = Vec::new();
     let mut placed = 0;
     while placed < count {
-        let at = [
-            rng.random_range(0.0..=size),
-            rng.random_range(0.0..=size),
-        ];
+        let at = [rng.random_range(0.0..=size), rng.random_range(0.0..=size)];
         if rng.random_bool(0.5) {
             if far(at) {
                 points.push(at);

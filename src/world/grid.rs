@@ -11,15 +11,17 @@
 //!
 //! [`optimal_length`] puts a world of obstacle points (global frame, m) on a grid of a given
 //! resolution, blocks every cell whose centre lies closer than the robot's clearance to an
-//! obstacle point (the world inflated by the clearance), and returns the shortest way from the
-//! start to the goal in metres:
-//! |start − centre(start cell)| + the octile path between the two cells' centres +
-//! |centre(goal cell) − goal|. The start's and the goal's own cells count as free (the robot is
-//! there whatever the inflation says). Known biases, both of the order of the resolution or
-//! below: the octile metric is up to 8 % longer than a straight line at angles between the
-//! grid's eight directions, and the path runs through cell centres. The grid covers the
-//! obstacles, the start and the goal with a margin of the clearance plus two cells, so a way
-//! around the outside of the obstacles is found too.
+//! obstacle point (the world inflated by the clearance), finds the 8-connected way from the
+//! start's cell to the goal's, and then shortens it by line of sight (string pulling): from the
+//! start point, on to the farthest cell centre of the way (or the goal point) that a straight
+//! segment reaches through free cells only (sampled every eighth of a cell), and so on. The
+//! length is that of these segments, in metres: a way the robot could walk, without the octile
+//! metric's excess (up to 8 % at angles between the grid's eight directions). The start's and
+//! the goal's own cells count as free (the robot is there whatever the inflation says). What is
+//! left is of the order of the resolution: the way bends at cell centres, and the greedy
+//! shortening is not always the shortest. The grid covers the obstacles, the start and the
+//! goal with a margin of the clearance plus two cells, so a way around the outside of the
+//! obstacles is found too.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -80,6 +82,15 @@ impl Grid {
     /// no way joins them. A* with the octile distance, which never overestimates, so the
     /// length is exact.
     pub fn shortest(&self, start: (usize, usize), goal: (usize, usize)) -> Option<f64> {
+        self.shortest_path(start, goal).map(|(length, _)| length)
+    }
+
+    /// [`Grid::shortest`] with the way itself: its cells from `start` to `goal`.
+    pub fn shortest_path(
+        &self,
+        start: (usize, usize),
+        goal: (usize, usize),
+    ) -> Option<(f64, Vec<(usize, usize)>)> {
         let (sx, sy) = (start.0 as i64, start.1 as i64);
         let (gx, gy) = (goal.0 as i64, goal.1 as i64);
         if !self.is_free(sx, sy) || !self.is_free(gx, gy) {
@@ -93,6 +104,7 @@ impl Grid {
         };
         let mut best = vec![f64::INFINITY; self.blocked.len()];
         let mut closed = vec![false; self.blocked.len()];
+        let mut parent = vec![usize::MAX; self.blocked.len()];
         let mut open = BinaryHeap::new();
         best[index(sx, sy)] = 0.0;
         open.push(Open {
@@ -107,7 +119,14 @@ impl Grid {
             closed[cell] = true;
             let (x, y) = ((cell % w) as i64, (cell / w) as i64);
             if (x, y) == (gx, gy) {
-                return Some(g);
+                let mut way = vec![(x as usize, y as usize)];
+                let mut at = cell;
+                while parent[at] != usize::MAX {
+                    at = parent[at];
+                    way.push((at % w, at / w));
+                }
+                way.reverse();
+                return Some((g, way));
             }
             for (dx, dy) in NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
@@ -123,6 +142,7 @@ impl Grid {
                 let g_next = g + step;
                 if g_next < best[next] {
                     best[next] = g_next;
+                    parent[next] = cell;
                     open.push(Open {
                         f: g_next + heuristic(nx, ny),
                         g: g_next,
@@ -291,7 +311,34 @@ pub fn optimal_length(
     let (s, g) = (cell_of(start_global), cell_of(goal_global));
     grid.set_blocked(s.0, s.1, false);
     grid.set_blocked(g.0, g.1, false);
-    let cells = grid.shortest(s, g).ok_or(OptimalError::Unreachable)?;
+    let (_, way) = grid.shortest_path(s, g).ok_or(OptimalError::Unreachable)?;
+    // The way's points: the start, the centres of the cells between, the goal.
+    let mut points = vec![start_global];
+    if way.len() > 2 {
+        points.extend(way[1..way.len() - 1].iter().map(|&(x, y)| centre(x, y)));
+    }
+    points.push(goal_global);
+    let sees = |a: [f64; 2], b: [f64; 2]| {
+        let steps = ((a[0] - b[0]).hypot(a[1] - b[1]) / res * 8.0)
+            .ceil()
+            .max(1.0) as usize;
+        (0..=steps).all(|k| {
+            let t = k as f64 / steps as f64;
+            let (x, y) = cell_of([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+            grid.is_free(x as i64, y as i64)
+        })
+    };
     let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
-    Ok(dist(start_global, centre(s.0, s.1)) + cells * res + dist(centre(g.0, g.1), goal_global))
+    let (mut length, mut i) = (0.0, 0);
+    while i + 1 < points.len() {
+        // The farthest point seen from point i; the next one is always seen (neighbouring
+        // free cells, or the start's or goal's own cell).
+        let j = (i + 2..points.len())
+            .rev()
+            .find(|&j| sees(points[i], points[j]))
+            .unwrap_or(i + 1);
+        length += dist(points[i], points[j]);
+        i = j;
+    }
+    Ok(length)
 }

@@ -73,16 +73,23 @@ pub fn parse_map(text: &str) -> Result<GridMap, FormatError> {
     };
     header("type")?;
     let number = |(n, v): (usize, String), key: &str| -> Result<usize, FormatError> {
-        v.parse::<usize>()
-            .ok()
-            .filter(|&x| x > 0)
-            .ok_or_else(|| err(n, key.len() + 2, format!("`{key}` must be a positive whole number, not `{v}`")))
+        v.parse::<usize>().ok().filter(|&x| x > 0).ok_or_else(|| {
+            err(
+                n,
+                key.len() + 2,
+                format!("`{key}` must be a positive whole number, not `{v}`"),
+            )
+        })
     };
     let height = number(header("height")?, "height")?;
     let width = number(header("width")?, "width")?;
     header("map")?;
     if width.saturating_mul(height) > MAX_MAP_CELLS {
-        return Err(err(0, 1, format!("a map of {width} × {height} cells is larger than {MAX_MAP_CELLS} cells")));
+        return Err(err(
+            0,
+            1,
+            format!("a map of {width} × {height} cells is larger than {MAX_MAP_CELLS} cells"),
+        ));
     }
     let mut grid = Grid::new(width, height);
     let mut y = 0;
@@ -92,11 +99,22 @@ pub fn parse_map(text: &str) -> Result<GridMap, FormatError> {
             if line.trim().is_empty() {
                 continue;
             }
-            return Err(err(n, 1, format!("the map has more than its {height} rows")));
+            return Err(err(
+                n,
+                1,
+                format!("the map has more than its {height} rows"),
+            ));
         }
         let cells: Vec<char> = line.chars().collect();
         if cells.len() != width {
-            return Err(err(n, cells.len().min(width) + 1, format!("row {y} has {} cells, not the map's width {width}", cells.len())));
+            return Err(err(
+                n,
+                cells.len().min(width) + 1,
+                format!(
+                    "row {y} has {} cells, not the map's width {width}",
+                    cells.len()
+                ),
+            ));
         }
         for (x, c) in cells.into_iter().enumerate() {
             let blocked = match c {
@@ -111,14 +129,21 @@ pub fn parse_map(text: &str) -> Result<GridMap, FormatError> {
         y += 1;
     }
     if y < height {
-        return Err(err(text.lines().count(), 1, format!("the map has {y} rows, not its height {height}")));
+        return Err(err(
+            text.lines().count(),
+            1,
+            format!("the map has {y} rows, not its height {height}"),
+        ));
     }
     Ok(GridMap { grid })
 }
 
 /// Reads a `.scen` text: its problems, in file order.
 pub fn parse_scen(text: &str) -> Result<Vec<Problem>, FormatError> {
-    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     match lines.next() {
         Some((_, l)) if l.split_whitespace().collect::<Vec<_>>() == ["version", "1"] => {}
         Some((_, l)) if l.starts_with("version") => {
@@ -135,15 +160,39 @@ pub fn parse_scen(text: &str) -> Result<Vec<Problem>, FormatError> {
         if fields.len() != 9 {
             return Err(err(n, 1, format!("a problem has 9 tab-separated fields (bucket, map, width, height, start x, start y, goal x, goal y, optimal length), not {}", fields.len())));
         }
-        let column = |k: usize| 1 + fields[..k].iter().map(|f| f.chars().count() + 1).sum::<usize>();
+        let column = |k: usize| {
+            1 + fields[..k]
+                .iter()
+                .map(|f| f.chars().count() + 1)
+                .sum::<usize>()
+        };
         let whole = |k: usize, what: &str| -> Result<usize, FormatError> {
             fields[k].trim().parse::<usize>().map_err(|_| {
-                err(n, column(k), format!("the {what} must be a whole number at least 0, not `{}`", fields[k]))
+                err(
+                    n,
+                    column(k),
+                    format!(
+                        "the {what} must be a whole number at least 0, not `{}`",
+                        fields[k]
+                    ),
+                )
             })
         };
-        let optimal: f64 = fields[8].trim().parse().ok().filter(|x: &f64| x.is_finite() && *x >= 0.0).ok_or_else(|| {
-            err(n, column(8), format!("the optimal length must be a finite number at least 0, not `{}`", fields[8]))
-        })?;
+        let optimal: f64 = fields[8]
+            .trim()
+            .parse()
+            .ok()
+            .filter(|x: &f64| x.is_finite() && *x >= 0.0)
+            .ok_or_else(|| {
+                err(
+                    n,
+                    column(8),
+                    format!(
+                        "the optimal length must be a finite number at least 0, not `{}`",
+                        fields[8]
+                    ),
+                )
+            })?;
         problems.push(Problem {
             line: n,
             bucket: whole(0, "bucket")? as u64,

@@ -14,7 +14,7 @@ mod random_automaton;
 mod robot;
 mod run;
 mod scale;
+mod study;
 mod tidy;
 mod world;
 mod worlds;
-mod study;

@@ -66,7 +66,13 @@ fn automata() -> Vec<AutomatonInput> {
 }
 
 fn plan(seeds: u32) -> Plan {
-    Plan::new(automata(), worlds(), Noise::from_tables(&[]).unwrap(), settings(seeds)).unwrap()
+    Plan::new(
+        automata(),
+        worlds(),
+        Noise::from_tables(&[]).unwrap(),
+        settings(seeds),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -188,7 +194,9 @@ fn a_study_gives_the_same_rows_bit_for_bit_on_one_thread_or_two_in_any_order() {
     assert_eq!(bits(&one), bits(&two));
     // The runs did something, and the parameter reached them: the two v0 differ.
     assert_eq!(one.len(), 6);
-    assert!(one.iter().all(|r| r.sim_time_s > 0.0 && r.path_reference_m > 0.0));
+    assert!(one
+        .iter()
+        .all(|r| r.sim_time_s > 0.0 && r.path_reference_m > 0.0));
     assert_ne!(one[0].path_reference_m, one[2].path_reference_m);
     assert_eq!(one[0].params, "v0=0.05");
     assert_eq!(one[4].params, "");
@@ -256,7 +264,10 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
     assert_eq!(x.failures.get("stall"), Some(&1));
     assert_eq!(s.automata[1].1.failures.get("time-limit"), Some(&2));
     let table = s.table();
-    assert!(table.contains("| x | 3 | 66.7 % | 1.100 | 1.300 |"), "{table}");
+    assert!(
+        table.contains("| x | 3 | 66.7 % | 1.100 | 1.300 |"),
+        "{table}"
+    );
     assert!(table.contains("time-limit 2"), "{table}");
     // The two worst: failures, farthest from the goal first (equal here: by index).
     assert_eq!(s.worst.iter().map(|w| w.1).collect::<Vec<_>>(), vec![2, 4]);
@@ -266,7 +277,10 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
     assert_eq!(sweep[0].points[0].0, 0.0);
     assert!((sweep[0].points[0].1 - 0.5).abs() < 1e-12);
     assert_eq!(quantile(&[3.0, 1.0, 2.0], 0.5), Some(2.0));
-    assert_eq!(quantile(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0], 0.9), Some(9.0));
+    assert_eq!(
+        quantile(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0], 0.9),
+        Some(9.0)
+    );
     assert_eq!(quantile(&[], 0.5), None);
 }
 
@@ -374,12 +388,23 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
     for k in 0..3 {
         let shard = format!("{k}/3");
         let out = format!("part{k}.jsonl");
-        ok(&hexa(&dir, &["study", "s.toml", "--shard", &shard, "--out", &out]));
+        ok(&hexa(
+            &dir,
+            &["study", "s.toml", "--shard", &shard, "--out", &out],
+        ));
         assert_eq!(rows_of(&dir.join(&out)).len(), 2);
     }
     let merged = hexa(
         &dir,
-        &["study", "merge", "part0.jsonl", "part1.jsonl", "part2.jsonl", "-o", "merged.jsonl"],
+        &[
+            "study",
+            "merge",
+            "part0.jsonl",
+            "part1.jsonl",
+            "part2.jsonl",
+            "-o",
+            "merged.jsonl",
+        ],
     );
     ok(&merged);
     assert!(String::from_utf8_lossy(&merged.stdout).contains("| navigation | 4 |"));
@@ -406,7 +431,10 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
         .output()
         .unwrap();
     ok(&env);
-    assert_eq!(rows_of(&dir.join("env1.jsonl")), rows_of(&dir.join("part1.jsonl")));
+    assert_eq!(
+        rows_of(&dir.join("env1.jsonl")),
+        rows_of(&dir.join("part1.jsonl"))
+    );
     let none = hexa(&dir, &["study", "s.toml", "--shard", "env/3"]);
     assert_eq!(none.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&none.stderr).contains("JOB_COMPLETION_INDEX"));
@@ -414,7 +442,9 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
     // A results file of another study is refused, not mixed in.
     std::fs::write(
         dir.join("s2.toml"),
-        std::fs::read_to_string(dir.join("s.toml")).unwrap().replace("seed = 5", "seed = 6"),
+        std::fs::read_to_string(dir.join("s.toml"))
+            .unwrap()
+            .replace("seed = 5", "seed = 6"),
     )
     .unwrap();
     let other = hexa(&dir, &["study", "s2.toml", "--out", "all.jsonl"]);
@@ -448,13 +478,38 @@ fn the_short_form_writes_csv_and_plots() {
     assert!(lines[0].starts_with("index,study,automaton,world,params,seed,noise,end,"));
     assert!(lines[1].contains(",navigation,worlds/near.toml,"));
     // Resumable from CSV too.
-    let again = hexa(&dir, &["study", "--automata", "navigation.ha", "--worlds", "worlds/n*.toml", "--until", "6", "--out", "runs.csv"]);
+    let again = hexa(
+        &dir,
+        &[
+            "study",
+            "--automata",
+            "navigation.ha",
+            "--worlds",
+            "worlds/n*.toml",
+            "--until",
+            "6",
+            "--out",
+            "runs.csv",
+        ],
+    );
     assert!(ok(&again).contains("1 done, 0 to run"));
     for plot in ["comparison.svg", "worst.svg"] {
         let svg = std::fs::read_to_string(dir.join("plots").join(plot)).unwrap();
-        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{plot}");
+        assert!(
+            svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{plot}"
+        );
     }
-    let bad = hexa(&dir, &["study", "--automata", "navigation.ha", "--worlds", "nothing/*.toml"]);
+    let bad = hexa(
+        &dir,
+        &[
+            "study",
+            "--automata",
+            "navigation.ha",
+            "--worlds",
+            "nothing/*.toml",
+        ],
+    );
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("names no file"));
 }
@@ -463,7 +518,10 @@ fn the_short_form_writes_csv_and_plots() {
 fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
     let dir = crate::cli::scratch("world");
     for (file, seed) in [("a.toml", "3"), ("b.toml", "3"), ("c.toml", "4")] {
-        ok(&hexa(&dir, &["world", "--kind", "maze", "--seed", seed, "-o", file]));
+        ok(&hexa(
+            &dir,
+            &["world", "--kind", "maze", "--seed", seed, "-o", file],
+        ));
     }
     let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
     assert_eq!(read("a.toml"), read("b.toml"));
@@ -475,13 +533,27 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
         "type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n",
     )
     .unwrap();
-    std::fs::write(dir.join("m.scen"), "version 1\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.00000000\n").unwrap();
-    ok(&hexa(&dir, &["world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5", "-o", "m.toml"]));
+    std::fs::write(
+        dir.join("m.scen"),
+        "version 1\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.00000000\n",
+    )
+    .unwrap();
+    ok(&hexa(
+        &dir,
+        &[
+            "world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5", "-o", "m.toml",
+        ],
+    ));
     let m = read("m.toml");
     assert!(m.contains("Published optimal length: 2 m"), "{m}");
     let s = hexa::world::Scenario::from_toml(&m).unwrap();
     assert_eq!(s.goal_global, [2.25, -1.25]);
-    let bad = hexa(&dir, &["world", "--import", "m.map", "--scen", "m.scen", "--row", "1"]);
+    let bad = hexa(
+        &dir,
+        &[
+            "world", "--import", "m.map", "--scen", "m.scen", "--row", "1",
+        ],
+    );
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--row 1"));
     let bad = hexa(&dir, &["world", "--kind", "maze", "--size", "0.1"]);

@@ -71,9 +71,16 @@ fn the_optimal_length_in_open_space_is_the_straight_line_within_the_resolution()
     // Along an axis the octile way is straight: within a cell of the distance.
     let l = optimal_length(&empty, [0.01, 0.01], [3.01, 0.01], settings).unwrap();
     assert!((l - 3.0).abs() <= 0.05 + 1e-9, "{l}");
-    // At 45° too.
-    let l = optimal_length(&empty, [0.0, 0.0], [2.0, 2.0], settings).unwrap();
-    assert!((l - 2.0 * SQRT2).abs() <= 0.1, "{l}");
+    // At any angle: the way shortened by line of sight is the straight line (no octile excess,
+    // which would be 5 % here).
+    for goal in [[2.0, 2.0], [3.0, 1.2], [-0.7, 2.9]] {
+        let l = optimal_length(&empty, [0.0, 0.0], goal, settings).unwrap();
+        let straight = goal[0].hypot(goal[1]);
+        assert!(
+            (l - straight).abs() <= 1e-9,
+            "{goal:?}: {l} against {straight}"
+        );
+    }
 }
 
 #[test]
@@ -90,12 +97,21 @@ fn the_optimal_length_goes_round_a_wall_and_through_gaps_wider_than_the_clearanc
         clearance_m: 0.2,
         resolution_m: 0.02,
     };
-    // A wall across x in [-1, 1] at y = 1, from (0, 0) to (0, 2): round an end, at least
-    // 2·√((1 + c)² + 1) (the way past the end kept c away), and the octile bias (≤ 8 %) above.
+    // A wall across x in [-1, 1] at y = 1, from (0, 0) to (0, 2): round the disc of radius c
+    // about an end, (1, 1), at d = √2 from start and goal: two tangents √(d² − c²) and the arc
+    // between their points, of 2·(3π/4 − acos(c/d)) about the end. The way is at most 2 %
+    // longer (it bends at cell centres), and shorter by a cell at most (the clearance is
+    // measured from cell centres).
     let map = ObstacleMap::new(wall([-1.0, 1.0], [1.0, 1.0]));
     let l = optimal_length(&map, [0.0, 0.0], [0.0, 2.0], settings).unwrap();
-    let bound = 2.0 * (1.2f64.powi(2) + 1.0).sqrt();
-    assert!(l >= bound - 0.05 && l <= bound * 1.09, "{l} against {bound}");
+    let (c, d) = (0.2f64, std::f64::consts::SQRT_2);
+    let arc = 2.0 * (3.0 * std::f64::consts::FRAC_PI_4 - (c / d).acos());
+    let exact = 2.0 * (d * d - c * c).sqrt() + arc * c;
+    assert!((3.17..3.175).contains(&exact), "{exact}");
+    assert!(
+        l >= exact - 0.02 && l <= exact * 1.02,
+        "{l} against {exact}"
+    );
     // A gap of 0.3 m (narrower than 2c = 0.4 m) in a closed ring of walls is shut; 0.6 m is open.
     for (gap, open) in [(0.3, false), (0.6, true)] {
         let mut points = Vec::new();
@@ -118,7 +134,12 @@ fn the_optimal_length_goes_round_a_wall_and_through_gaps_wider_than_the_clearanc
 #[test]
 fn optimal_length_settings_out_of_range_are_errors_not_panics() {
     let empty = ObstacleMap::new(vec![[0.0, 0.0]]);
-    for (c, r) in [(-1.0, 0.05), (0.1, 0.0), (f64::NAN, 0.05), (0.1, f64::INFINITY)] {
+    for (c, r) in [
+        (-1.0, 0.05),
+        (0.1, 0.0),
+        (f64::NAN, 0.05),
+        (0.1, f64::INFINITY),
+    ] {
         let s = OptimalSettings {
             clearance_m: c,
             resolution_m: r,
@@ -137,7 +158,12 @@ fn optimal_length_settings_out_of_range_are_errors_not_panics() {
         Err(OptimalError::TooManyCells { .. })
     ));
     assert_eq!(
-        optimal_length(&empty, [f64::NAN, 0.0], [1.0, 1.0], OptimalSettings::default()),
+        optimal_length(
+            &empty,
+            [f64::NAN, 0.0],
+            [1.0, 1.0],
+            OptimalSettings::default()
+        ),
         Err(OptimalError::NotFinite)
     );
 }
@@ -201,8 +227,8 @@ fn a_hand_written_map_and_its_problems_are_read_and_searched() {
 
 #[test]
 fn the_formats_example_has_its_published_length() {
-    let map = parse_map("type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n")
-        .unwrap();
+    let map =
+        parse_map("type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n").unwrap();
     let p = &parse_scen("version 1\n0\texample.map\t6\t4\t1\t1\t4\t2\t4.00000000\n").unwrap()[0];
     let l = map.grid.shortest(p.start, p.goal).unwrap();
     assert!((l - p.optimal_cells).abs() < 1e-9, "{l}");
@@ -211,9 +237,24 @@ fn the_formats_example_has_its_published_length() {
 #[test]
 fn bad_maps_and_scenarios_are_errors_with_their_line_and_column() {
     let cases: &[(&str, usize, usize, &str)] = &[
-        ("type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n", 6, 2, "`x`"),
-        ("type octile\nheight 2\nwidth 3\nmap\n...\n..\n", 6, 3, "width"),
-        ("type octile\nheight 3\nwidth 3\nmap\n...\n...\n", 6, 1, "height"),
+        (
+            "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n",
+            6,
+            2,
+            "`x`",
+        ),
+        (
+            "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
+            6,
+            3,
+            "width",
+        ),
+        (
+            "type octile\nheight 3\nwidth 3\nmap\n...\n...\n",
+            6,
+            1,
+            "height",
+        ),
         ("type octile\nheight two\nwidth 3\nmap\n", 2, 8, "height"),
         ("type octile\nwidth 3\nheight 2\nmap\n", 2, 1, "height"),
     ];
@@ -226,8 +267,18 @@ fn bad_maps_and_scenarios_are_errors_with_their_line_and_column() {
         ("version 2\n", 1, 9, "version 1"),
         ("0\ta.map\n", 1, 1, "version 1"),
         ("version 1\n0\ta.map\t8\t6\t1\n", 2, 1, "9 tab-separated"),
-        ("version 1\n0\ta.map\t8\t6\t1\tx\t6\t1\t5\n", 2, 15, "start y"),
-        ("version 1\n0\ta.map\t8\t6\t1\t1\t6\t1\tnan\n", 2, 21, "optimal"),
+        (
+            "version 1\n0\ta.map\t8\t6\t1\tx\t6\t1\t5\n",
+            2,
+            15,
+            "start y",
+        ),
+        (
+            "version 1\n0\ta.map\t8\t6\t1\t1\t6\t1\tnan\n",
+            2,
+            21,
+            "optimal",
+        ),
     ];
     for (text, line, column, word) in scens {
         let e = parse_scen(text).unwrap_err();
@@ -322,7 +373,10 @@ fn a_generated_world_is_the_same_for_the_same_seed_and_differs_for_another() {
         assert_ne!(a.scenario.to_toml(), c.scenario.to_toml(), "{kind:?}");
         assert_eq!(a.scenario.name, format!("{}-7", kind.name()));
         // What `hexa world` writes reads back to the same world.
-        assert_eq!(Scenario::from_toml(&a.scenario.to_toml()).unwrap(), a.scenario);
+        assert_eq!(
+            Scenario::from_toml(&a.scenario.to_toml()).unwrap(),
+            a.scenario
+        );
     }
 }
 
@@ -341,11 +395,9 @@ fn generated_worlds_stay_what_they_were() {
     assert_eq!(maze.scenario.robot.start.x, 0.4);
     assert_eq!(maze.scenario.goal_global, [3.6, 3.6]);
     let fingerprint = |s: &Scenario| {
-        s.to_toml()
-            .bytes()
-            .fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
-                (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
-            })
+        s.to_toml().bytes().fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+        })
     };
     let prints: Vec<u64> = Kind::ALL
         .iter()
@@ -365,7 +417,7 @@ fn generated_worlds_stay_what_they_were() {
 }
 
 /// The FNV-1a hashes of the scenario text of rooms, clutter and maze of seed 1, default sizes.
-const GOLDEN: [u64; 3] = [0xcb12d1cca0bdc937, 0x5767a772cff7a84f, 0xb23cc93987a6b5ff];
+const GOLDEN: [u64; 3] = [0xa1fce9f846a3b6c9, 0x455d0801e3768c8, 0x24833f3d4de5546c];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
