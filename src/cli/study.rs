@@ -240,19 +240,26 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             WorldSource::Generate(kind, w) => {
                 let size = w.size.unwrap_or(kind.default_size_m());
                 let first = w.seed.unwrap_or(0);
-                for seed in first..first + u64::from(w.count.unwrap_or(1)) {
-                    let g = generate::generate(generate::Spec {
-                        kind,
-                        seed,
-                        size_m: size,
+                let seeds: Vec<u64> = (first..first + u64::from(w.count.unwrap_or(1))).collect();
+                let generated = seeds
+                    .par_iter()
+                    .map(|&seed| {
+                        let spec = generate::Spec {
+                            kind,
+                            seed,
+                            size_m: size,
+                        };
+                        let g = generate::generate(spec).map_err(|e| {
+                            anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name())
+                        })?;
+                        Ok(WorldInput {
+                            name: g.scenario.name.clone(),
+                            text: g.scenario.to_toml(),
+                            published_optimal_m: None,
+                        })
                     })
-                    .map_err(|e| anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name()))?;
-                    worlds.push(WorldInput {
-                        name: g.scenario.name.clone(),
-                        text: g.scenario.to_toml(),
-                        published_optimal_m: None,
-                    });
-                }
+                    .collect::<anyhow::Result<Vec<WorldInput>>>()?;
+                worlds.extend(generated);
             }
             WorldSource::Import { map, scen } => {
                 let (map, scen) = (base.join(map), base.join(scen));
@@ -359,7 +366,7 @@ impl Results {
         }
         if csv && whole_bytes == 0 {
             let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
-            w.serialize(dummy_row())?;
+            w.serialize(Row::default())?;
             let bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
             let header_end = bytes
                 .iter()
@@ -385,33 +392,6 @@ impl Results {
         self.file.write_all(&bytes)?;
         self.file.flush()?;
         Ok(())
-    }
-}
-
-/// A row for the CSV header's field names.
-fn dummy_row() -> Row {
-    Row {
-        index: 0,
-        study: String::new(),
-        automaton: String::new(),
-        world: String::new(),
-        params: String::new(),
-        seed: 0,
-        noise: String::new(),
-        end: String::new(),
-        sim_time_s: 0.0,
-        path_cog_m: 0.0,
-        path_reference_m: 0.0,
-        optimal_m: None,
-        ratio: None,
-        clearance_reference_m: None,
-        clearance_cog_m: None,
-        goal_distance_m: None,
-        switches: String::new(),
-        transitions: 0,
-        findings: String::new(),
-        message: String::new(),
-        wall_s: 0.0,
     }
 }
 
@@ -540,11 +520,11 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
             ),
         )?;
     }
-    let never = || interrupted();
+    let stop = || interrupted();
     let worst: Vec<_> = summary
         .worst
         .par_iter()
-        .filter_map(|(_, i)| plan.trajectory(*i, &never))
+        .filter_map(|(_, i)| plan.trajectory(*i, &stop))
         .collect();
     write(
         "worst.svg".into(),

@@ -496,8 +496,10 @@ impl Plan {
         if worlds.is_empty() {
             return Err("the study has no world".into());
         }
+        // The optimal lengths, one search per world, on every core.
+        use rayon::prelude::*;
         let worlds = worlds
-            .into_iter()
+            .into_par_iter()
             .map(|input| {
                 let scenario = Scenario::from_toml(&input.text)
                     .map_err(|e| format!("world `{}`: {e}", input.name))?;
@@ -602,19 +604,8 @@ impl Plan {
             seed: r.seed,
             noise: self.noise[r.noise].name.clone(),
             end: "error".into(),
-            sim_time_s: 0.0,
-            path_cog_m: 0.0,
-            path_reference_m: 0.0,
             optimal_m: world.optimal_m,
-            ratio: None,
-            clearance_reference_m: None,
-            clearance_cog_m: None,
-            goal_distance_m: None,
-            switches: String::new(),
-            transitions: 0,
-            findings: String::new(),
-            message: String::new(),
-            wall_s: 0.0,
+            ..Row::default()
         };
         let outcome = self.execute(&r, set, &text, &mut row, stop);
         if let Err(message) = outcome {
@@ -790,7 +781,7 @@ pub fn params_text(set: &[Override]) -> String {
 }
 
 /// One run's record: a row of the results file (CSV or JSON lines). Lengths in m, times in s.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// The run's number in the study.
     pub index: u64,

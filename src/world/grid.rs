@@ -13,8 +13,8 @@
 //! resolution, blocks every cell whose centre lies closer than the robot's clearance to an
 //! obstacle point (the world inflated by the clearance), finds the 8-connected way from the
 //! start's cell to the goal's, and then shortens it by line of sight (string pulling): from the
-//! start point, on to the farthest cell centre of the way (or the goal point) that a straight
-//! segment reaches through free cells only (sampled every eighth of a cell), and so on. The
+//! start point, straight on to the last cell centre of the way (or the goal point) that a
+//! straight segment reaches, each one before it too, through free cells only (sampled every eighth of a cell), and so on. The
 //! length is that of these segments, in metres: a way the robot could walk, without the octile
 //! metric's excess (up to 8 % at angles between the grid's eight directions). The start's and
 //! the goal's own cells count as free (the robot is there whatever the inflation says). What is
@@ -296,15 +296,17 @@ pub fn optimal_length(
             (((p[1] - origin[1]) / res).floor() as usize).min(rows - 1),
         )
     };
+    // Each point blocks the cells whose centres lie within the clearance of it.
     let mut grid = Grid::new(cols, rows);
-    for y in 0..rows {
-        for x in 0..cols {
-            let c = centre(x, y);
-            if obstacles
-                .nearest_distance(c)
-                .is_some_and(|d| d < clearance_m)
-            {
-                grid.set_blocked(x, y, true);
+    let reach = (clearance_m / res).ceil() as i64 + 1;
+    for p in obstacles.points() {
+        let (cx, cy) = cell_of(*p);
+        for y in (cy as i64 - reach).max(0)..=(cy as i64 + reach).min(rows as i64 - 1) {
+            for x in (cx as i64 - reach).max(0)..=(cx as i64 + reach).min(cols as i64 - 1) {
+                let c = centre(x as usize, y as usize);
+                if (c[0] - p[0]).hypot(c[1] - p[1]) < clearance_m {
+                    grid.set_blocked(x as usize, y as usize, true);
+                }
             }
         }
     }
@@ -331,12 +333,12 @@ pub fn optimal_length(
     let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
     let (mut length, mut i) = (0.0, 0);
     while i + 1 < points.len() {
-        // The farthest point seen from point i; the next one is always seen (neighbouring
-        // free cells, or the start's or goal's own cell).
-        let j = (i + 2..points.len())
-            .rev()
-            .find(|&j| sees(points[i], points[j]))
-            .unwrap_or(i + 1);
+        // On along the way while point i sees the next point; the neighbour is always taken
+        // (neighbouring free cells, or the start's or goal's own cell).
+        let mut j = i + 1;
+        while j + 1 < points.len() && sees(points[i], points[j + 1]) {
+            j += 1;
+        }
         length += dist(points[i], points[j]);
         i = j;
     }

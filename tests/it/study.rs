@@ -241,7 +241,7 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
         ratio: Some(ratio),
         index,
         params: format!("k={}", index % 2),
-        ..serde_json::from_str::<Row>(&serde_json::to_string(&blank()).unwrap()).unwrap()
+        ..Row::default()
     };
     let mut s = Summary::new(2);
     for (i, (a, end, ratio)) in [
@@ -282,16 +282,6 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
         Some(9.0)
     );
     assert_eq!(quantile(&[], 0.5), None);
-}
-
-fn blank() -> Row {
-    serde_json::from_str(
-        r#"{"index":0,"study":"","automaton":"","world":"","params":"","seed":0,"noise":"",
-        "end":"","sim_time_s":0.0,"path_cog_m":0.0,"path_reference_m":0.0,"optimal_m":null,
-        "ratio":null,"clearance_reference_m":null,"clearance_cog_m":null,"goal_distance_m":null,
-        "switches":"","transitions":0,"findings":"","message":"","wall_s":0.0}"#,
-    )
-    .unwrap()
 }
 
 #[test]
@@ -455,43 +445,25 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
 #[test]
 fn the_short_form_writes_csv_and_plots() {
     let dir = study_dir("short");
-    let out = hexa(
-        &dir,
-        &[
-            "study",
-            "--automata",
-            "navigation.ha",
-            "--worlds",
-            "worlds/n*.toml",
-            "--until",
-            "6",
-            "--out",
-            "runs.csv",
-            "--plots",
-            "plots",
-        ],
-    );
-    ok(&out);
+    let args = [
+        "study",
+        "--automata",
+        "navigation.ha",
+        "--worlds",
+        "worlds/n*.toml",
+        "--until",
+        "6",
+        "--out",
+        "runs.csv",
+    ];
+    ok(&hexa(&dir, &[&args[..], &["--plots", "plots"]].concat()));
     let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 2, "{csv}");
     assert!(lines[0].starts_with("index,study,automaton,world,params,seed,noise,end,"));
     assert!(lines[1].contains(",navigation,worlds/near.toml,"));
     // Resumable from CSV too.
-    let again = hexa(
-        &dir,
-        &[
-            "study",
-            "--automata",
-            "navigation.ha",
-            "--worlds",
-            "worlds/n*.toml",
-            "--until",
-            "6",
-            "--out",
-            "runs.csv",
-        ],
-    );
+    let again = hexa(&dir, &args);
     assert!(ok(&again).contains("1 done, 0 to run"));
     for plot in ["comparison.svg", "worst.svg"] {
         let svg = std::fs::read_to_string(dir.join("plots").join(plot)).unwrap();
@@ -559,4 +531,34 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
     let bad = hexa(&dir, &["world", "--kind", "maze", "--size", "0.1"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--size"));
+}
+
+#[test]
+fn the_example_studies_read_and_name_files_that_exist() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut seen = 0;
+    for entry in std::fs::read_dir(root.join("examples/studies")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        seen += 1;
+        let spec = parse_spec(&std::fs::read_to_string(&path).unwrap())
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Settings::from_spec(&spec).unwrap();
+        let base = path.parent().unwrap();
+        for (i, a) in spec.automata.iter().enumerate() {
+            assert!(
+                base.join(&a.file).is_file(),
+                "{}: {}",
+                path.display(),
+                a.file
+            );
+            param_sets(a, spec.seed, i, "automata").unwrap();
+        }
+        for (i, w) in spec.worlds.iter().enumerate() {
+            w.source(i).unwrap();
+        }
+    }
+    assert!(seen >= 2);
 }
