@@ -226,9 +226,12 @@ fn spanning_tree(rng: &mut XorShiftRng, n: usize) -> Vec<(usize, usize)> {
     joined
 }
 
+/// Two neighbouring cells (indices, lower first) and the segment between them, m.
+type Edge = ((usize, usize), [f64; 2], [f64; 2]);
+
 /// The inner edges of an n × n grid of cells of side `side`: each pair of neighbouring cells
 /// (indices, lower first) and the segment between them.
-fn inner_edges(n: usize, side: f64) -> Vec<((usize, usize), [f64; 2], [f64; 2])> {
+fn inner_edges(n: usize, side: f64) -> Vec<Edge> {
     let mut edges = Vec::new();
     for y in 0..n {
         for x in 0..n {

@@ -277,7 +277,8 @@ pub fn optimal_length(
     let origin = [lo[0] - margin, lo[1] - margin];
     let cols = ((hi[0] + margin - origin[0]) / res).ceil() + 1.0;
     let rows = ((hi[1] + margin - origin[1]) / res).ceil() + 1.0;
-    if !(cols * rows <= MAX_CELLS as f64) {
+    // NaN (a span too wide to count) is refused too.
+    if cols * rows > MAX_CELLS as f64 || (cols * rows).is_nan() {
         return Err(OptimalError::TooManyCells {
             cells: cols * rows,
             resolution_m: res,

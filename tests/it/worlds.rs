@@ -29,7 +29,8 @@ fn grid(rows: &[&str]) -> Grid {
 fn shortest_paths_on_hand_written_grids_have_their_known_lengths() {
     // (grid, start, goal, length in cells; exact up to 1e-12)
     let open = grid(&[".....", ".....", ".....", ".....", "....."]);
-    let cases: Vec<(Grid, (usize, usize), (usize, usize), Option<f64>)> = vec![
+    type Case = (Grid, (usize, usize), (usize, usize), Option<f64>);
+    let cases: Vec<Case> = vec![
         // Straight along a row, and the diagonal of a square.
         (open.clone(), (0, 0), (4, 0), Some(4.0)),
         (open.clone(), (0, 0), (4, 4), Some(4.0 * SQRT2)),
