@@ -455,10 +455,12 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         u.dedup();
         u
     };
+    // Every behaviour, and the sliding modes (`a|b`) the paths show.
     let mut legend_entries: Vec<(usize, String)> = plot
         .behaviours
         .iter()
         .enumerate()
+        .filter(|(i, s)| !s.contains('|') || used.contains(i))
         .map(|(i, s)| (i, s.clone()))
         .collect();
     for &b in &used {

@@ -3,13 +3,8 @@
 //!
 //! For every pair A ⇄ B (edges A → B and B → A, directly or through `any`), candidate points are
 //! sampled in the box and projected (Newton, with dual-number gradients) onto the surface of each
-//! comparison in the guard of A → B. A candidate is a witness when, at it:
-//! 1. A flows there: no edge of A holds an instant before (along −f_A), A's invariant holds, and
-//!    an instant later along f_A the first edge of A that holds is A → B;
-//! 2. after the jump (resets, entry values), no edge of B holds an instant after the crossing
-//!    (along f_A), and an instant later along f_B the first that holds leads back to A;
-//! 3. after that jump A again flows into A → B, and the surfaces that the two guards cross are
-//!    one surface (their gradients are parallel, |cos| ≥ 0.999).
+//! comparison in the guard of A → B. A candidate is a witness when Filippov's condition holds
+//! at it (`surface::filippov`, the executor's sliding mode's test too).
 //!
 //! The normal components n·f_A and n·f_B (n the unit normal of the surface) are reported, and the
 //! executor, started at the witness, confirms it when its chattering detector fires.
@@ -17,7 +12,7 @@
 use super::confirm;
 use super::sliding;
 use super::space::{Found, Rng, Space, Step};
-use super::surface::{self, comparisons, dot, first_along, guard_germ, norm};
+use super::surface::{self, comparisons, dot, first_along, unit_moving, Filippov};
 use super::{edges::Live, Ctx};
 use crate::diag::finding::{Confirmation, Corner, RunEnd, RunResult};
 use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
@@ -29,100 +24,13 @@ pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
 
 struct Sliding {
     x: Vec<f64>,
-    e2: EdgeId,
-    /// The comparison of the guard of A → B whose surface the flows push into.
-    pc: usize,
-    normal_a: f64,
-    normal_b: f64,
-}
-
-fn after_jump(sp: &Space, e: EdgeId, f: &[f64]) -> Option<Vec<f64>> {
-    let mut g = f.to_vec();
-    sp.code.edges[e.index()].resets.run(&mut g).ok()?;
-    g[sp.code.layout.dwell as usize] = 0.0;
-    sp.code.entry_capture.run(&mut g).ok()?;
-    Some(g)
-}
-
-fn neg(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|x| -x).collect()
-}
-
-/// The surface the guard of `e` crosses at `f` along `dir`: the comparison (op index) on its
-/// surface with the fastest non-tangent derivative, and its gradient.
-fn crossing_normal(sp: &Space, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(usize, Vec<f64>)> {
-    let (_, atoms) = guard_germ(sp, e, f, dir)?;
-    let code = &sp.code.edges[e.index()].guard;
-    let a = atoms
-        .iter()
-        .filter(|a| a.on_surface && a.ds != 0.0)
-        .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?;
-    let (_, g) = surface::gradient(sp, code, a.pc, f)?;
-    (norm(&g) > 0.0).then_some((a.pc, g))
-}
-
-/// The unit normal within the state that moves along one of `flows` (inputs held constant do
-/// not); `None` when the gradient has no such component.
-fn unit_moving(grad: &[f64], flows: &[&[f64]]) -> Option<Vec<f64>> {
-    let moving: Vec<f64> = grad
-        .iter()
-        .enumerate()
-        .map(|(i, g)| {
-            if flows.iter().any(|f| f[i] != 0.0) {
-                *g
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let n = norm(&moving);
-    (n.is_finite() && n > 0.0).then(|| moving.iter().map(|g| g / n).collect())
+    /// The test's result there.
+    f: Filippov,
 }
 
 fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Sliding> {
-    let b = sp.model.edges[e1.index()].target;
     let f = sp.point_frame(x);
-    if sp.eval_point(&[Step::Inv(a)], x) != Some(true) {
-        return None;
-    }
-    let fa = sp.flow_point(a, &mut f.clone())?;
-    // 1. A flows into A -> B here.
-    if first_along(sp, a, &f, &neg(&fa))?.is_some() {
-        return None;
-    }
-    if first_along(sp, a, &f, &fa)? != Some(e1) {
-        return None;
-    }
-    // 2. B, entered here, flows back.
-    let f2 = after_jump(sp, e1, &f)?;
-    let fb = sp.flow_point(b, &mut f2.clone())?;
-    if first_along(sp, b, &f2, &fa)?.is_some() {
-        return None;
-    }
-    let e2 = first_along(sp, b, &f2, &fb)??;
-    if sp.model.edges[e2.index()].target != a {
-        return None;
-    }
-    // 3. ... into A, which flows into A -> B again.
-    let f3 = after_jump(sp, e2, &f2)?;
-    let fa3 = sp.flow_point(a, &mut f3.clone())?;
-    if first_along(sp, a, &f3, &fb)?.is_some() || first_along(sp, a, &f3, &fa3)? != Some(e1) {
-        return None;
-    }
-    let (pc, n1) = crossing_normal(sp, e1, &f, &fa)?;
-    let (_, n2) = crossing_normal(sp, e2, &f2, &fb)?;
-    let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
-    if cos.abs() < 0.999 {
-        return None;
-    }
-    let n = unit_moving(&n1, &[&fa, &fb])?;
-    Some(Sliding {
-        x: x.to_vec(),
-        e2,
-        pc,
-        normal_a: dot(&n, &fa),
-        normal_b: dot(&n, &fb),
-    })
+    surface::filippov(&sp.dy, sp.model, a, e1, &f).map(|f| Sliding { x: x.to_vec(), f })
 }
 
 fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -> Option<Sliding> {
@@ -267,7 +175,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         };
         let to = model.edges[e1.index()].target;
         let k = found.len() + 1;
-        found.push((from, to, e1, w.e2));
+        found.push((from, to, e1, w.f.e2));
         let run = if cx.options.confirm {
             confirm_run(sp, cx, &w.x, from, format!("chattering-{k}"))
         } else {
@@ -288,11 +196,11 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         )
         .with_label("the switching surface")
         .with_secondary(
-            model.edges[w.e2.index()].guard.span,
+            model.edges[w.f.e2.index()].guard.span,
             format!("switches back to `{an}`"),
         )
         .with_witness(Witness {
-            normal_components: vec![(an.clone(), w.normal_a), (bn.clone(), w.normal_b)],
+            normal_components: vec![(an.clone(), w.f.normal_a), (bn.clone(), w.f.normal_b)],
             run: Some(run),
             ..sp.witness(&w.x, Some(from), None)
         })
@@ -335,7 +243,7 @@ fn corners(sp: &Space, cx: &mut Ctx, slid: &[(BehaviourId, EdgeId, Sliding)]) {
                     let (s1, s2) = (sides[i], sides[j]);
                     let starts = std::iter::once(&mean).chain(sides.iter().map(|s| &s.2.x));
                     starts
-                        .filter_map(|x0| meet(sp, (s1.1, s1.2.pc), (s2.1, s2.2.pc), x0))
+                        .filter_map(|x0| meet(sp, (s1.1, s1.2.f.pc), (s2.1, s2.2.f.pc), x0))
                         .find_map(|x| {
                             corner_at(sp, [a, b, c], [s1, s2], &x).map(|n| (s1, s2, x, n))
                         })
@@ -404,8 +312,8 @@ fn meet(
     let mut x = x0.to_vec();
     for _ in 0..20 {
         let f = sp.point_frame(&x);
-        let (v1, g1) = surface::gradient(sp, c1, pc1, &f)?;
-        let (v2, g2) = surface::gradient(sp, c2, pc2, &f)?;
+        let (v1, g1) = surface::gradient(&sp.dy, c1, pc1, &f)?;
+        let (v2, g2) = surface::gradient(&sp.dy, c2, pc2, &f)?;
         let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if v1.abs().max(v2.abs()) <= surface::SURFACE_TOL * scale {
             return Some(x);
@@ -443,7 +351,7 @@ fn corner_at(
             return None;
         }
         let fb = sp.flow_point(b, &mut f.clone())?;
-        let e = first_along(sp, b, &f, &fb)??;
+        let e = first_along(&sp.dy, b, &f, &fb)??;
         if !bs.contains(&sp.model.edges[e.index()].target) {
             return None;
         }
@@ -451,11 +359,11 @@ fn corner_at(
     }
     let refs: Vec<&[f64]> = flows.iter().map(|v| v.as_slice()).collect();
     let normal = |(e, pc): (EdgeId, usize)| {
-        let (_, g) = surface::gradient(sp, &sp.code.edges[e.index()].guard, pc, &f)?;
+        let (_, g) = surface::gradient(&sp.dy, &sp.code.edges[e.index()].guard, pc, &f)?;
         unit_moving(&g, &refs)
     };
-    let n1 = normal((sides[0].1, sides[0].2.pc))?;
-    let n2 = normal((sides[1].1, sides[1].2.pc))?;
+    let n1 = normal((sides[0].1, sides[0].2.f.pc))?;
+    let n2 = normal((sides[1].1, sides[1].2.f.pc))?;
     if dot(&n1, &n2).abs() >= 0.999 {
         return None;
     }

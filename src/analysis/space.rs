@@ -14,6 +14,7 @@
 
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
+use super::surface::Dynamics;
 use crate::diag::finding::SampledRange;
 use crate::diag::Witness;
 use crate::ir::{vm, Compiled};
@@ -192,10 +193,8 @@ pub struct Space<'a> {
     pub names: Vec<String>,
     /// The slots searched over (every state slot whose domain is not a point).
     pub free: Vec<usize>,
-    /// The first slot of the `robot.reference` input, whose flow is the commanded velocity.
-    pub reference: Option<usize>,
-    /// The output sent to `robot.reference_velocity`.
-    pub velocity: Option<usize>,
+    /// How the state moves (the flows' directions, gradients over the free real slots).
+    pub dy: Dynamics<'a>,
     pub state_len: usize,
     /// When searches must stop (`Options::time_budget`): a search that reaches it ends
     /// undecided.
@@ -360,14 +359,10 @@ impl<'a> Space<'a> {
                 names[s + k] = comp(&format!("entry#{}", i + 1), k, w);
             }
         }
-        let free = (0..n).filter(|&s| base[s].width() > 0.0).collect();
-        let reference = model
-            .input_for(Port::RobotReference)
-            .map(|i| code.layout.input[i.index()] as usize);
-        let velocity = model
-            .output_for(Port::RobotReferenceVelocity)
-            .map(|o| o.index());
+        let free: Vec<usize> = (0..n).filter(|&s| base[s].width() > 0.0).collect();
+        let moving = free.iter().copied().filter(|&s| !boolean[s]).collect();
         Space {
+            dy: Dynamics::new(model, code, moving),
             model,
             code,
             base,
@@ -375,8 +370,6 @@ impl<'a> Space<'a> {
             boolean,
             names,
             free,
-            reference,
-            velocity,
             state_len: n,
             deadline: None,
             timed_out: std::cell::Cell::new(false),
@@ -560,38 +553,15 @@ impl<'a> Space<'a> {
     /// The direction the state moves in behaviour `b` at the frame: `der` values for variables,
     /// the commanded velocity for `robot.reference`, 1 for `t` and `dwell`, 0 elsewhere.
     pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
-        let cb = &self.code.behaviours[b.index()];
-        cb.flows.run(f).ok()?;
-        Some(self.flow_dir(b, f, 0.0, 1.0))
+        self.dy.flow_point(b, f)
     }
 
     /// The same over a box (the flows code run on intervals).
     pub fn flow_box(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
         let cb = &self.code.behaviours[b.index()];
         let _ = interp::run(&cb.flows.ops, f, &mut Proving::default());
-        self.flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
-    }
-
-    /// The flow direction read off a frame where `b`'s flows code has run, in any value domain.
-    fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
-        let cb = &self.code.behaviours[b.index()];
-        let mut dir = vec![zero; self.state_len];
-        for (vi, d) in cb.ders.iter().enumerate() {
-            if let Some(d) = d {
-                let at = self.code.layout.var[vi] as usize;
-                for k in 0..d.width as usize {
-                    dir[at + k] = f[d.slot as usize + k];
-                }
-            }
-        }
-        if let (Some(r), Some(o)) = (self.reference, self.velocity) {
-            let out = cb.outputs[o];
-            dir[r] = f[out.slot as usize];
-            dir[r + 1] = f[out.slot as usize + 1];
-        }
-        dir[self.code.layout.time as usize] = one;
-        dir[self.code.layout.dwell as usize] = one;
-        dir
+        self.dy
+            .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
     }
 
     /// A random point of the sample box.

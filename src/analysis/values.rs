@@ -265,10 +265,10 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     // In the flow domain an instant before (on the band's edge itself the
                     // guard may hold by a rounding).
                     let back: Vec<f64> = dir.iter().map(|v| -v).collect();
-                    if surface::first_along(sp, b, &f, &back) != Some(None) {
+                    if surface::first_along(&sp.dy, b, &f, &back) != Some(None) {
                         continue;
                     }
-                    let Some((_, atoms)) = surface::germ(sp, code, 0, &f, &dir) else {
+                    let Some((_, atoms)) = surface::germ(&sp.dy, code, 0, &f, &dir) else {
                         continue;
                     };
                     if let Some(a) = atoms.iter().find(|a| a.pc == pc) {

@@ -62,6 +62,23 @@ impl<'a> Events<'a> {
                     "edges": f.edges.iter().map(|e| m.edge_label(*e)).collect::<Vec<_>>(),
                     "from_t": f.from_t_s, "switches": f.switches})
             }
+            Event::SlideStart {
+                t_s,
+                behaviours,
+                edges,
+                normal_components,
+            } => {
+                let [a, b] = *behaviours;
+                serde_json::json!({"t": t_s, "event": "slide-start",
+                    "mode": format!("{}|{}", bname(a), bname(b)),
+                    "edges": edges.iter().map(|e| m.edge_label(*e)).collect::<Vec<_>>(),
+                    "normal_components": [finite(normal_components[0]), finite(normal_components[1])]})
+            }
+            Event::SlideEnd(sl) => {
+                serde_json::json!({"t": sl.t_end_s, "event": "slide-end",
+                    "mode": super::report::mode_name(m, sl), "from_t": sl.t_start_s,
+                    "duration_s": sl.duration_s(), "exit": super::report::exit_text(m, sl.exit)})
+            }
             Event::OutOfRange { t_s, name, .. } => {
                 serde_json::json!({"t": t_s, "event": "out-of-range", "name": name, "message": message})
             }

@@ -181,7 +181,7 @@ impl<'a> RunObserver<'a> {
         if let Some(f) = &mut self.plot {
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: title.clone(),
-                behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+                behaviours: hexa::exec::mode_names(model),
                 cog_path: tracks.cog.clone(),
                 reference_path: tracks.reference.clone(),
                 obstacles_global: s.obstacle_points(),

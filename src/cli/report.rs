@@ -1,7 +1,7 @@
 //! What `hexa run` says about a run: the summary (for people and as JSON), how the run ended and
 //! what the detectors found, in words.
 
-use hexa::exec::{End, Event, Observer, Record, Summary};
+use hexa::exec::{End, Event, Observer, Record, SlideExit, SlideInterval, Summary};
 use hexa::sema::model::{BehaviourId, EdgeId, Model};
 use hexa::sim::stats::Stats;
 
@@ -24,7 +24,7 @@ pub fn end_text(m: &Model, end: &End) -> String {
 /// What a detector event says, in words (`None` for a transition).
 pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
     match e {
-        Event::Transition(_) => None,
+        Event::Transition(_) | Event::SlideStart { .. } | Event::SlideEnd(_) => None,
         Event::Chattering(f) => Some(f.describe(m)),
         Event::Zeno(z) => Some(z.describe(m)),
         Event::Stall(f) => Some(f.describe(m)),
@@ -33,6 +33,37 @@ pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
             hexa::exec::fmt_value(value)
         )),
     }
+}
+
+/// A sliding mode's name, `a|b`.
+pub fn mode_name(m: &Model, sl: &SlideInterval) -> String {
+    let [a, b] = sl.behaviours;
+    format!(
+        "{}|{}",
+        m.behaviours[a.index()].name,
+        m.behaviours[b.index()].name
+    )
+}
+
+/// How a sliding mode ended, in words.
+pub fn exit_text(m: &Model, exit: SlideExit) -> String {
+    match exit {
+        SlideExit::Into(b) => format!("left into `{}`", m.behaviours[b.index()].name),
+        SlideExit::Edge(e) => format!("`{}` fired", m.edge_label(e)),
+        SlideExit::RunEnd => "the run ended sliding".into(),
+    }
+}
+
+/// A sliding interval in words: `a|b from t = … s to … s (… s), left into `a``.
+pub fn slide_text(m: &Model, sl: &SlideInterval) -> String {
+    format!(
+        "{} from t = {:.6} s to {:.6} s ({:.6} s), {}",
+        mode_name(m, sl),
+        sl.t_start_s,
+        sl.t_end_s,
+        sl.duration_s(),
+        exit_text(m, sl.exit)
+    )
 }
 
 /// The detectors' findings of a run, in words, in the order they came.
@@ -169,6 +200,32 @@ pub fn report(
         json["goal_distance_m"] = finite(st.goal_distance_m.unwrap_or(f64::NAN));
         json["limited_steps"] = st.limited_steps.into();
     }
+    let mut slides = Vec::new();
+    // The first intervals in words (all in the JSON).
+    const SHOWN: usize = 10;
+    for (i, sl) in s.slides.iter().enumerate() {
+        if i < SHOWN {
+            h.push_str(&format!("  sliding          {}\n", slide_text(m, sl)));
+        } else if i == SHOWN {
+            h.push_str(&format!(
+                "  sliding          … {} more intervals\n",
+                s.slides.len() - SHOWN
+            ));
+        }
+        slides.push(serde_json::json!({
+            "mode": mode_name(m, sl), "from_t": sl.t_start_s, "to_t": sl.t_end_s,
+            "duration_s": sl.duration_s(), "exit": exit_text(m, sl.exit),
+        }));
+    }
+    if !s.slides.is_empty() {
+        let total: f64 = s.slides.iter().map(|sl| sl.duration_s()).sum();
+        h.push_str(&format!(
+            "  sliding total    {total:.3} s in {} interval{}\n",
+            s.slides.len(),
+            if s.slides.len() == 1 { "" } else { "s" }
+        ));
+    }
+    json["slides"] = slides.into();
     if findings.is_empty() {
         h.push_str("  detectors        nothing found\n");
     }

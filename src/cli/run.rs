@@ -47,6 +47,19 @@ impl From<DetectorAction> for Action {
     }
 }
 
+/// What the chattering detector does: a detector action, or slide.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ChatterAction {
+    /// Report and go on (events are then taken at step ends only).
+    Warn,
+    /// Report and end the run.
+    Stop,
+    /// Slide (Filippov) on a surface that both flows push into, instead of switching;
+    /// chattering that cannot slide (among more than two behaviours, or where the condition does
+    /// not hold) stops the run.
+    Slide,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SummaryFormat {
     Human,
@@ -56,7 +69,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n  hexa run automata/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -105,8 +118,8 @@ pub struct RunArgs {
     #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
     pub inv_tol: f64,
     /// What the chattering detector does.
-    #[arg(long, value_enum, default_value_t = Options::default().chatter.action.into())]
-    pub on_chatter: Action,
+    #[arg(long, value_enum, default_value_t = ChatterAction::Stop)]
+    pub on_chatter: ChatterAction,
     /// Switches in a row, each within the window of the last, that make chattering (at least 2).
     #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
@@ -247,7 +260,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         event_tol_s: args.event_tol,
         ..Options::default()
     };
-    base.chatter.action = args.on_chatter.into();
+    (base.chatter.action, base.chatter.slide) = match args.on_chatter {
+        ChatterAction::Warn => (DetectorAction::Warn, false),
+        ChatterAction::Stop => (DetectorAction::Stop, false),
+        ChatterAction::Slide => (DetectorAction::Stop, true),
+    };
     base.chatter.count = args.chatter_count;
     base.chatter.window_s = args.chatter_window;
     base.zeno.action = args.on_zeno.into();

@@ -66,8 +66,7 @@ impl<'a> Trace<'a> {
         }
         self.row.clear();
         self.row.push(fmt(r.t_s));
-        self.row
-            .push(self.model.behaviours[r.behaviour.index()].name.clone());
+        self.row.push(r.mode_name());
         plant(&mut self.row);
         for h in &self.vars {
             match r.get(*h) {

@@ -85,6 +85,11 @@ pub struct ChatterOptions {
     pub window_s: Option<f64>,
     pub max_behaviours: usize,
     pub action: DetectorAction,
+    /// Slide (Filippov) where a switch reaches a surface that both flows push into, instead of
+    /// switching (`--on-chatter slide`; the executor's `slide` module); chattering that does not
+    /// slide (more than two behaviours, or the condition does not hold) is then reported and
+    /// acted on by `action`.
+    pub slide: bool,
 }
 
 impl Default for ChatterOptions {
@@ -94,6 +99,7 @@ impl Default for ChatterOptions {
             window_s: None,
             max_behaviours: 3,
             action: DetectorAction::Stop,
+            slide: false,
         }
     }
 }
@@ -108,17 +114,21 @@ pub struct ChatterFinding {
     pub count: u32,
     /// Switches per second over the run.
     pub rate_per_s: f64,
+    /// Why the run did not slide through it, when it was to (`ChatterOptions::slide`).
+    pub no_slide: Option<&'static str>,
 }
 
 impl ChatterFinding {
     pub fn describe(&self, model: &Model) -> String {
         format!(
-            "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
+            "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}{}",
             behaviour_list(model, &self.behaviours),
             self.count,
             self.first_t_s,
             self.rate_per_s,
-            edge_list(model, &self.edges)
+            edge_list(model, &self.edges),
+            self.no_slide
+                .map_or(String::new(), |why| format!("; it cannot slide: {why}"))
         )
     }
 }
@@ -176,12 +186,18 @@ impl Chatter {
             self.reported = true;
             let span = (tr.t_s - self.first_t).max(f64::MIN_POSITIVE);
             let (behaviours, edges) = self.involved.finding();
+            let many = behaviours.len() > 2;
             return Some(ChatterFinding {
                 behaviours,
                 edges,
                 first_t_s: self.first_t,
                 count: self.run,
                 rate_per_s: self.run as f64 / span,
+                no_slide: self.options.slide.then_some(if many {
+                    "more than two behaviours meet (sliding on the intersection of surfaces is not simulated)"
+                } else {
+                    "Filippov's condition does not hold where they switch, or an edge between them has resets"
+                }),
             });
         }
         None

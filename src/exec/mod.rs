@@ -16,13 +16,15 @@
 mod detect;
 mod plant;
 mod record;
+mod slide;
 
 pub use detect::{
     ChatterFinding, ChatterOptions, DetectorAction, StallFinding, StallOptions, ZenoFinding,
     ZenoOptions, MAX_ZENO_PERIOD, MAX_ZENO_RATIOS, MIN_STALL_SWITCHES,
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
-pub use record::{Discard, Handle, Observer, Record, Sequence};
+pub use record::{mode_names, Discard, Handle, Observer, Record, Sequence};
+pub use slide::{SlideExit, SlideInterval};
 
 use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
@@ -275,6 +277,16 @@ pub enum Event {
     Chattering(ChatterFinding),
     Zeno(ZenoFinding),
     Stall(StallFinding),
+    /// The sliding mode started (`ChatterOptions::slide`): the run, in A, reached the surface of
+    /// the guard of A → B where both flows push into it; n·f_A and n·f_B there.
+    SlideStart {
+        t_s: f64,
+        behaviours: [BehaviourId; 2],
+        edges: [EdgeId; 2],
+        normal_components: [f64; 2],
+    },
+    /// The sliding mode ended.
+    SlideEnd(SlideInterval),
     /// A value left its declared range (reported once per name).
     OutOfRange {
         t_s: f64,
@@ -462,6 +474,9 @@ pub struct Summary {
     pub zeno: Option<ZenoFinding>,
     pub stall: Option<StallFinding>,
     pub events: u64,
+    /// The sliding intervals (`ChatterOptions::slide`), in order; the one list that grows, once
+    /// per interval.
+    pub slides: Vec<SlideInterval>,
 }
 
 impl Summary {
@@ -477,6 +492,7 @@ impl Summary {
             zeno: None,
             stall: None,
             events: 0,
+            slides: Vec::new(),
         }
     }
 }
@@ -551,6 +567,10 @@ pub struct Executor<'m, P: Plant> {
     out_of_range_reported: Vec<bool>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
+    /// How the state moves, for the sliding mode's test (`ChatterOptions::slide` only).
+    dynamics: Option<crate::analysis::surface::Dynamics<'m>>,
+    /// The sliding mode, while the run slides.
+    sliding: Option<slide::Sliding>,
 }
 
 #[derive(Default)]
@@ -562,6 +582,10 @@ struct Scratch {
     k: [Vec<f64>; 4],
     /// The variables at the end of the last flow.
     y_end: Vec<f64>,
+    /// Sliding: B's flow at an RK4 stage, and A's and B's outputs at the step's start.
+    kb: Vec<f64>,
+    out_a: Vec<f64>,
+    out_b: Vec<f64>,
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
@@ -689,6 +713,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 y: vec![0.0; n],
                 k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
                 y_end: vec![0.0; n],
+                kb: vec![0.0; n],
+                out_a: vec![0.0; out_len],
+                out_b: vec![0.0; out_len],
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
@@ -702,6 +729,11 @@ impl<'m, P: Plant> Executor<'m, P> {
             summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
+            dynamics: options
+                .chatter
+                .slide
+                .then(|| crate::analysis::surface::Dynamics::of_run(model, code)),
+            sliding: None,
         };
         ex.set_clock();
         Ok(ex)
@@ -890,6 +922,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 return Ok(self.load_outputs());
             }
             let e = b.edges[k as usize];
+            if self.dynamics.is_some() && self.sliding.is_none() && self.try_slide(e, obs)? {
+                return Ok(false);
+            }
             // `fired` holds at most `max_jumps + 1` edges: its capacity, so it never grows.
             self.fired.push(e);
             if jumps >= self.options.max_jumps {
@@ -948,12 +983,36 @@ impl<'m, P: Plant> Executor<'m, P> {
         zero && b.edges.is_empty()
     }
 
-    /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
+    /// Evaluates the flows of the current behaviour (sliding: the combination of the two) at
+    /// variables `y`, time `t` and `dwell` into RK4 stage `which`.
     fn deriv(&mut self, y: &[f64], t: f64, dwell: f64, which: usize) -> Result<(), ExecError> {
+        let Some(sl) = self.sliding else {
+            return self.deriv_of(self.behaviour, y, t, dwell, which);
+        };
+        let ((a, b), alpha) = (sl.pair(), sl.alpha);
+        self.deriv_of(b, y, t, dwell, which)?;
+        self.scratch.kb.copy_from_slice(&self.scratch.k[which]);
+        self.deriv_of(a, y, t, dwell, which)?;
+        for (k, kb) in self.scratch.k[which].iter_mut().zip(&self.scratch.kb) {
+            *k = alpha * *k + (1.0 - alpha) * kb;
+        }
+        Ok(())
+    }
+
+    /// Evaluates the flows of behaviour `b` at variables `y`, time `t` and `dwell` into RK4
+    /// stage `which`.
+    fn deriv_of(
+        &mut self,
+        b: BehaviourId,
+        y: &[f64],
+        t: f64,
+        dwell: f64,
+        which: usize,
+    ) -> Result<(), ExecError> {
         self.frame[self.vars.clone()].copy_from_slice(y);
         self.frame[self.code.layout.time as usize] = t;
         self.frame[self.code.layout.dwell as usize] = dwell;
-        let b = &self.code.behaviours[self.behaviour.index()];
+        let b = &self.code.behaviours[b.index()];
         b.flows
             .run_loaded(&mut self.frame)
             .map_err(|tr| self.trap(tr))?;
@@ -1078,6 +1137,18 @@ impl<'m, P: Plant> Executor<'m, P> {
             Err(Halt::Detector) => {}
             Err(Halt::Error(e)) => self.summary.end = End::Error(e),
         }
+        if let Some(sl) = self.sliding.take() {
+            let (a, b) = sl.pair();
+            let interval = SlideInterval {
+                behaviours: [a, b],
+                edges: sl.edges(),
+                t_start_s: sl.t_start(),
+                t_end_s: self.t,
+                exit: SlideExit::RunEnd,
+            };
+            obs.event(&Event::SlideEnd(interval.clone()));
+            self.summary.slides.push(interval);
+        }
         self.summary.t_end_s = self.t;
         self.summary
     }
@@ -1088,7 +1159,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.stall.watch(self.t, &self.frame, position);
         obs.record(&Record::new(
             (self.t, self.dwell),
-            self.behaviour,
+            (self.behaviour, self.sliding.map(|s| s.pair().1)),
             &self.plant_state,
             Outputs::new(&self.out_ports, &self.outputs),
             &self.frame[..self.code.layout.state_len as usize],
@@ -1159,6 +1230,22 @@ impl<'m, P: Plant> Executor<'m, P> {
             let mut events_in_step = 0u32;
             // Flow to the next grid point, splitting the interval at located events.
             while self.t < t_next - TIME_SLACK_S {
+                if self.sliding.is_some() {
+                    let before = self.summary.events;
+                    at_rest = self.slide_step(t_next, obs)?;
+                    events_in_step += (self.summary.events - before) as u32;
+                    if events_in_step > self.options.max_events_per_step {
+                        return Err(ExecError::EventFlood {
+                            t_s: self.t,
+                            count: events_in_step,
+                        }
+                        .into());
+                    }
+                    if at_rest {
+                        break;
+                    }
+                    continue;
+                }
                 let h = t_next - self.t;
                 let s0 = self.plant_state;
                 let (t0, dwell0) = (self.t, self.dwell);

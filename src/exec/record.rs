@@ -14,6 +14,9 @@ pub struct Record<'a, S> {
     /// The time since the behaviour was entered, s.
     pub dwell_s: f64,
     pub behaviour: BehaviourId,
+    /// While the run slides between `behaviour` and another (`ChatterOptions::slide`): the
+    /// other; the outputs are then the sliding combination of the two behaviours'.
+    pub sliding: Option<BehaviourId>,
     /// The plant's state.
     pub plant: &'a S,
     /// What the behaviour sends during the step that starts here.
@@ -27,7 +30,7 @@ pub struct Record<'a, S> {
 impl<'a, S> Record<'a, S> {
     pub(crate) fn new(
         (t_s, dwell_s): (f64, f64),
-        behaviour: BehaviourId,
+        (behaviour, sliding): (BehaviourId, Option<BehaviourId>),
         plant: &'a S,
         outputs: Outputs<'a>,
         frame: &'a [f64],
@@ -38,11 +41,30 @@ impl<'a, S> Record<'a, S> {
             t_s,
             dwell_s,
             behaviour,
+            sliding,
             plant,
             outputs,
             frame,
             model,
             code,
+        }
+    }
+
+    /// The mode's index among [`mode_names`]: the behaviour's, or a sliding mode's after them.
+    pub fn mode(&self) -> usize {
+        let nb = self.model.behaviours.len();
+        match self.sliding {
+            None => self.behaviour.index(),
+            Some(b) => nb + self.behaviour.index() * nb + b.index(),
+        }
+    }
+
+    /// The mode's name: the behaviour's, or `a|b` while sliding between `a` and `b`.
+    pub fn mode_name(&self) -> String {
+        let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
+        match self.sliding {
+            None => name(self.behaviour).to_string(),
+            Some(b) => format!("{}|{}", name(self.behaviour), name(b)),
         }
     }
 
@@ -224,4 +246,17 @@ impl<S> Observer<S> for Sequence {
             self.entered.push((tr.to, tr.t_s));
         }
     }
+}
+
+/// The names of a run's modes by [`Record::mode`]: the behaviours, then every sliding mode
+/// `a|b`.
+pub fn mode_names(model: &Model) -> Vec<String> {
+    let names: Vec<&str> = model.behaviours.iter().map(|b| b.name.as_str()).collect();
+    let mut out: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    for a in &names {
+        for b in &names {
+            out.push(format!("{a}|{b}"));
+        }
+    }
+    out
 }

@@ -167,7 +167,7 @@ impl Observer<PlantState> for Tracks<'_> {
         let st = r.plant;
         let reference = self.plant.reference_global(st);
         self.last_reference = reference;
-        let b = r.behaviour.index();
+        let b = r.mode();
         if self.paths {
             let pose = st.robot.pose;
             self.cog.points_global.push([pose.x_m, pose.y_m]);

@@ -14,5 +14,6 @@ mod random_automaton;
 mod robot;
 mod run;
 mod scale;
+mod slide;
 mod tidy;
 mod world;
