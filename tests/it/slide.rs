@@ -293,3 +293,68 @@ fn hard_switch_slides_along_the_safety_circle_on_a_convex_combination() {
     };
     assert_eq!(model.behaviours[b.index()].name, "arrived");
 }
+
+#[test]
+fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
+    let dir = std::env::temp_dir().join(format!("hexa-slide-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, events) = (dir.join("slide.csv"), dir.join("slide.jsonl"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "run",
+            "automata/hard_switch.ha",
+            "--on-chatter",
+            "slide",
+            "--quiet",
+            "--format",
+            "json",
+            "--out",
+            csv.to_str().unwrap(),
+            "--events",
+            events.to_str().unwrap(),
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let slides = v["slides"].as_array().unwrap();
+    assert_eq!(slides.len(), 2, "{v}");
+    assert_eq!(slides[0]["mode"], "goal_attraction|avoid_obstacle");
+    assert!((slides[0]["from_t"].as_f64().unwrap() - 3.127).abs() < 1e-3);
+    assert_eq!(slides[0]["exit"], "left into `goal_attraction`");
+    let trace = std::fs::read_to_string(&csv).unwrap();
+    let sliding_rows = trace
+        .lines()
+        .filter(|l| l.split(',').nth(1) == Some("goal_attraction|avoid_obstacle"))
+        .count();
+    assert!(sliding_rows > 4000, "{sliding_rows}");
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&events)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let kinds: Vec<&str> = lines.iter().map(|e| e["event"].as_str().unwrap()).collect();
+    assert_eq!(
+        kinds,
+        [
+            "slide-start",
+            "slide-end",
+            "slide-start",
+            "slide-end",
+            "end"
+        ]
+    );
+    let n = lines[0]["normal_components"].as_array().unwrap();
+    // Goal attraction pushes into the circle, avoidance out of it.
+    assert!(
+        n[0].as_f64().unwrap() * n[1].as_f64().unwrap() < 0.0,
+        "{n:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
