@@ -5,6 +5,10 @@
 //!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
 //!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
 //! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper).
+//! 3. `hard_switch`: hard_switch.ha (Fig. 8) on simulation I with `--on-chatter` stop (ends at
+//!    the 50th switch, t = 3.13 s, 313 steps), warn (60 s, 6,000 steps, switching on almost every
+//!    step) and slide (60 s, 6,000 steps, 49 s of them sliding); compare the time per step
+//!    (divide by the steps), and against `sim1`'s (3,277 steps, no chattering).
 //!
 //! Run with `cargo bench --bench exec`.
 
@@ -27,11 +31,13 @@ fn navigation() -> (Model, Compiled) {
 
 /// navigation.ha in the embedded simulation I, as `hexa run automata/navigation.ha` resolves it.
 fn sim1_config() -> Config {
-    let src = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/automata/navigation.ha"
-    ))
-    .unwrap();
+    config_of("navigation.ha")
+}
+
+/// An automaton of `automata/` in the embedded simulation I.
+fn config_of(name: &str) -> Config {
+    let src =
+        std::fs::read_to_string(format!("{}/automata/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
     Config::resolve(&Request {
         automaton: &src,
         default_world: true,
@@ -175,6 +181,25 @@ fn sim1(bencher: Bencher) {
     let (model, code) = navigation();
     let config = sim1_config();
     let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
+    bencher.bench_local(|| {
+        let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
+        black_box(summary.steps)
+    });
+}
+
+#[divan::bench(sample_count = 5, args = ["stop", "warn", "slide"])]
+fn hard_switch(bencher: Bencher, action: &str) {
+    let config = config_of("hard_switch.ha");
+    let model = config.model().unwrap().clone();
+    let code = compile(&model, CompileOptions::default());
+    let mut base = Options::default();
+    match action {
+        "warn" => base.chatter.action = hexa::exec::DetectorAction::Warn,
+        "slide" => base.chatter.slide = true,
+        _ => {}
+    }
+    let options = config.options(base).unwrap();
     let s = config.robot_scenario().unwrap();
     bencher.bench_local(|| {
         let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();

@@ -212,6 +212,8 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             "add a sliding behaviour on the surface, or a hysteresis band or a fat guard between `{an}` and `{bn}`"
         ));
         cx.push(d);
+        let band = super::suggest::hysteresis(sp, from, e1, &w.x, &w.f, cx.options.dt_s);
+        cx.report.suggestions.push(band);
         slid.push((from, e1, w));
     }
     corners(sp, cx, &slid);

@@ -13,7 +13,8 @@
 //! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
 //! overlapping edges and unreachable behaviours), `chatter` (Filippov sliding), `zeno`
 //! (instantaneous cycles, contracting cycles, non-Zeno certificates), `values` (undefined values
-//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs).
+//! and thin fat guards), `confirm` (the point-mass plant and the confirming runs), `suggest`
+//! (hysteresis bands for chattering findings, and their check).
 
 pub mod chatter;
 pub mod confirm;
@@ -22,6 +23,7 @@ pub mod interp;
 pub mod interval;
 pub mod sliding;
 pub mod space;
+pub mod suggest;
 pub mod surface;
 pub mod values;
 pub mod zeno;
@@ -81,6 +83,9 @@ pub struct Report {
     pub searches: Vec<Search>,
     /// Confirming runs, for `--witness DIR`.
     pub runs: Vec<WitnessRun>,
+    /// A hysteresis band per `chattering` finding between two behaviours (`hexa check
+    /// --suggest`), not yet checked (`suggest::verify`).
+    pub suggestions: Vec<suggest::Suggestion>,
     /// Searches run (branch and bound or local search).
     pub searches_run: usize,
     pub effort: Effort,

@@ -322,9 +322,15 @@ pub struct Filippov {
     pub e2: EdgeId,
     /// The comparison of the guard of `A -> B` whose surface the flows push into (op index).
     pub pc: usize,
+    /// The comparison of the guard of `B -> A` crossed back (op index).
+    pub pc2: usize,
     /// n·f_A and n·f_B, n the unit normal of the surface (within the state that moves).
     pub normal_a: f64,
     pub normal_b: f64,
+    /// ∇s·f_A and ∇s·f_B, s the surface function of the comparison at `pc`: how fast each flow
+    /// moves it, per second.
+    pub rate_a: f64,
+    pub rate_b: f64,
 }
 
 /// Filippov's condition for sliding between `a` and the target B of `e1` at the frame `f` (on
@@ -372,7 +378,7 @@ pub fn filippov(
         return None;
     }
     let (pc, n1) = crossing_normal(dy, e1, f, &fa)?;
-    let (_, n2) = crossing_normal(dy, e2, &f2, &fb)?;
+    let (pc2, n2) = crossing_normal(dy, e2, &f2, &fb)?;
     let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
     if cos.abs() < 0.999 {
         return None;
@@ -381,7 +387,10 @@ pub fn filippov(
     Some(Filippov {
         e2,
         pc,
+        pc2,
         normal_a: dot(&n, &fa),
         normal_b: dot(&n, &fb),
+        rate_a: dot(&n1, &fa),
+        rate_b: dot(&n1, &fb),
     })
 }

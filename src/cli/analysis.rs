@@ -32,6 +32,14 @@ pub struct AnalysisArgs {
     /// Skip the analysis (front-end findings only).
     #[arg(long)]
     pub no_analysis: bool,
+    /// For the `chattering` findings, suggest a hysteresis band as a unified diff of the file
+    /// (on stdout), shown only when the patched automaton checks free of chattering and runs
+    /// from each witness without chattering.
+    #[arg(long)]
+    pub suggest: bool,
+    /// Write the patched automaton of `--suggest` to this file (one FILE checked only).
+    #[arg(long, value_name = "FILE")]
+    pub suggest_write: Option<PathBuf>,
 }
 
 /// The longest `--time-budget`, s (a day).
@@ -60,13 +68,17 @@ pub(super) fn parse_time_budget(s: &str) -> Result<Duration, String> {
 }
 
 /// What the analysis of a file left for the account and `--format json`.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct Analysed {
     /// Every search that is no finding.
     pub searches: Vec<Search>,
     pub effort: Effort,
     /// The time budget it ran under.
     pub time_budget: Option<Duration>,
+    /// The bands suggested for its chattering findings, not yet checked.
+    pub suggestions: Vec<analysis::suggest::Suggestion>,
+    /// The options it ran with (for the suggestions' check).
+    pub options: analysis::Options,
 }
 
 impl Analysed {
@@ -244,5 +256,90 @@ pub fn extend(
         searches: report.searches,
         effort: report.effort,
         time_budget: args.time_budget,
+        suggestions: report.suggestions,
+        options,
     }))
+}
+
+/// `--suggest`: the file's bands, patched into `src` and checked; the diff (or, as JSON, one
+/// object) for stdout, the notes for stderr, and the patched text when it passed its check.
+/// `resolve` loads a patched text as the file was (the same `--set`, `--scenario` and `--dt`).
+pub fn suggest(
+    name: &str,
+    src: &str,
+    a: &Analysed,
+    json: bool,
+    resolve: impl Fn(&str) -> Option<crate::Loaded>,
+) -> (String, String, Option<String>) {
+    use analysis::suggest;
+    let (mut out, mut err) = (String::new(), String::new());
+    if a.suggestions.is_empty() {
+        return (out, err, None);
+    }
+    let usable: Vec<suggest::Suggestion> = a
+        .suggestions
+        .iter()
+        .filter(|s| s.refused.is_none())
+        .cloned()
+        .collect();
+    let mut refused = Vec::new();
+    for s in a.suggestions.iter() {
+        if let Some(why) = &s.refused {
+            refused.push(format!(
+                "no band between `{}` and `{}`: {why}",
+                s.behaviours[0], s.behaviours[1]
+            ));
+        }
+    }
+    let patched = suggest::patch(src, &usable);
+    let verdict = if usable.is_empty() {
+        Err("no chattering finding has a band to suggest".to_string())
+    } else {
+        match resolve(&patched) {
+            None => Err("the patched file does not load".to_string()),
+            Some(l) if l.has_errors() => {
+                Err("the patched file has errors (the edits do not type)".to_string())
+            }
+            Some(l) => match &l.model {
+                None => Err("the patched file does not load".to_string()),
+                Some(m) => suggest::verify(m, &usable, &a.options),
+            },
+        }
+    };
+    let diff = suggest::unified_diff(name, src, &patched);
+    if json {
+        let bands: Vec<serde_json::Value> = a
+            .suggestions
+            .iter()
+            .map(|s| {
+                serde_json::json!({"behaviours": s.behaviours, "edges": s.edges,
+                    "delta": s.delta, "rate_per_s": s.rate_per_s, "dt_s": s.dt_s,
+                    "margin": suggest::MARGIN, "refused": s.refused})
+            })
+            .collect();
+        let v = serde_json::json!({"kind": "suggestion", "file": name,
+            "shown": verdict.is_ok(), "why_not": verdict.as_ref().err(),
+            "diff": verdict.is_ok().then_some(&diff), "bands": bands});
+        out.push_str(&format!("{v}\n"));
+    } else {
+        for r in &refused {
+            err.push_str(&format!("{name}: suggestion: {r}\n"));
+        }
+        match &verdict {
+            Ok(()) => {
+                for s in &usable {
+                    err.push_str(&format!("{name}: suggestion: {}\n", s.describe()));
+                }
+                err.push_str(&format!(
+                    "{name}: suggestion checked: the patched automaton has no chattering finding, and a run from each witness does not chatter\n"
+                ));
+                out.push_str(&diff);
+            }
+            Err(why) => err.push_str(&format!(
+                "{name}: suggestion not shown: it fails its check: {why}\n"
+            )),
+        }
+    }
+    let ok = verdict.is_ok();
+    (out, err, ok.then_some(patched))
 }

@@ -64,6 +64,11 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     if args.files.is_empty() {
         return super::analysis::explain_only(&args.analysis);
     }
+    if args.analysis.suggest_write.is_some() && args.files.len() > 1 {
+        let msg = "`--suggest-write FILE` writes one patched automaton: check one file with it\n";
+        std::io::stderr().write_all(format!("error: {msg}").as_bytes())?;
+        return Ok(Exit::Usage);
+    }
     let how = match args.format {
         Format::Human => Render::Human {
             color: std::io::stderr().is_terminal(),
@@ -170,6 +175,33 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         findings(&mut out, &mut err, &text);
         if let (Ok(a), Format::Json) = (&analysed, args.format) {
             out.push_str(&render_json_searches(a.open(), &name, &src));
+        }
+        if let (Ok(a), true) = (
+            &analysed,
+            args.analysis.suggest || args.analysis.suggest_write.is_some(),
+        ) {
+            let resolve = |text: &str| {
+                Config::resolve(&Request {
+                    automaton: text,
+                    ..request
+                })
+                .ok()
+                .map(|c| c.loaded)
+            };
+            let (o, e, patched) =
+                super::analysis::suggest(&name, &src, a, args.format == Format::Json, resolve);
+            out.push_str(&o);
+            err.push_str(&e);
+            if let Some(file) = &args.analysis.suggest_write {
+                match patched {
+                    Some(text) => std::fs::write(file, text)
+                        .map_err(|e| anyhow::anyhow!("cannot write `{}`: {e}", file.display()))?,
+                    None => err.push_str(&format!(
+                        "{name}: nothing written to `{}`: no checked suggestion\n",
+                        file.display()
+                    )),
+                }
+            }
         }
         let analysed = analysed.as_ref().map_err(|e| *e);
         err.push_str(&super::analysis::account(&name, errors, warnings, analysed));

@@ -15,5 +15,6 @@ mod robot;
 mod run;
 mod scale;
 mod slide;
+mod suggest;
 mod tidy;
 mod world;

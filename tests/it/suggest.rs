@@ -1,0 +1,181 @@
+//! `hexa check --suggest`: the hysteresis band suggested for each chattering automaton of
+//! `tests/check/` and `automata/`, and its check.
+
+use hexa::analysis::suggest::{self, MARGIN};
+use hexa::analysis::{self, Options};
+use hexa::diag::Code;
+use std::process::Command;
+
+fn root(rel: &str) -> String {
+    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The file's text, its suggestions, and the patched text.
+fn suggested(path: &str) -> (String, Vec<suggest::Suggestion>, String, Options) {
+    let src = std::fs::read_to_string(root(path)).unwrap();
+    let loaded = hexa::load(&src, &[]);
+    assert!(!loaded.has_errors(), "{path}");
+    let options = Options::default();
+    let report = analysis::analyse(loaded.model.as_ref().unwrap(), &options);
+    let chattering = report
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == Code::Chattering)
+        .count();
+    assert!(chattering > 0, "{path} does not chatter");
+    let patched = suggest::patch(&src, &report.suggestions);
+    (src, report.suggestions, patched, options)
+}
+
+fn check_the_band(path: &str, pairs: usize) {
+    let (src, suggestions, patched, options) = suggested(path);
+    assert_eq!(suggestions.len(), pairs, "{path}: {suggestions:#?}");
+    for s in &suggestions {
+        assert!(s.refused.is_none(), "{path}: {:?}", s.refused);
+        assert_eq!(s.edits.len(), 2);
+        // δ: MARGIN times the smallest half-width one step cannot cross, rounded up to two
+        // significant digits (at most 10 % more).
+        let least = s.rate_per_s * s.dt_s / 2.0;
+        assert!(
+            s.delta >= MARGIN * least && s.delta <= 1.1 * MARGIN * least,
+            "{path}: δ = {} for r·dt/2 = {least}",
+            s.delta
+        );
+    }
+    assert_ne!(src, patched);
+    let loaded = hexa::load(&patched, &[]);
+    assert!(!loaded.has_errors(), "{patched}");
+    let model = loaded.model.unwrap();
+    suggest::verify(&model, &suggestions, &options)
+        .unwrap_or_else(|why| panic!("{path}: {why}\n{patched}"));
+    // The diff replaces lines, each with a stricter guard.
+    let diff = suggest::unified_diff(path, &src, &patched);
+    assert!(
+        diff.starts_with(&format!("--- a/{path}\n+++ b/{path}\n@@ ")),
+        "{diff}"
+    );
+    let minus = diff
+        .lines()
+        .filter(|l| l.starts_with("-") && !l.starts_with("---"));
+    let plus = diff
+        .lines()
+        .filter(|l| l.starts_with("+") && !l.starts_with("+++"));
+    assert_eq!(minus.count(), plus.count());
+}
+
+#[test]
+fn hard_switch_gets_a_band_on_the_safety_circle_that_checks_clean() {
+    check_the_band("automata/hard_switch.ha", 1);
+    let (_, s, patched, _) = suggested("automata/hard_switch.ha");
+    // |u| ≤ v0 = 0.05 m/s moves |e_oa| by at most 0.0005 m per 10 ms step.
+    assert!((s[0].delta - 0.0005).abs() < 1e-12, "{}", s[0].delta);
+    assert!(patched.contains("norm(e_oa) < d_o - 0.0005"), "{patched}");
+    assert!(patched.contains("norm(e_oa) >= d_o + 0.0005"), "{patched}");
+}
+
+#[test]
+fn each_chattering_automaton_of_the_corpus_gets_a_band_that_checks_clean() {
+    check_the_band("tests/check/sign.ha", 1);
+    check_the_band("tests/check/thermostat_no_hysteresis.ha", 1);
+    // Three pairs; the corner finding goes with them.
+    check_the_band("tests/check/corner.ha", 3);
+}
+
+#[test]
+fn a_band_too_narrow_fails_its_check() {
+    // Half the smallest half-width: a step crosses the band, and the run from the witness
+    // chatters again.
+    let (src, mut suggestions, _, options) = suggested("tests/check/sign.ha");
+    let s = &mut suggestions[0];
+    let narrow = s.rate_per_s * s.dt_s / 20.0;
+    for e in &mut s.edits {
+        e.text = e.text.replace("0.01", &format!("{narrow}"));
+    }
+    s.delta = narrow;
+    let patched = suggest::patch(&src, &suggestions);
+    assert!(patched.contains(&format!("{narrow}")), "{patched}");
+    let model = hexa::load(&patched, &[]).model.unwrap();
+    let why = suggest::verify(&model, &suggestions, &options).unwrap_err();
+    assert!(why.contains("still chatters"), "{why}");
+}
+
+#[test]
+fn a_comparison_in_a_shared_definition_is_not_edited() {
+    let src = "automaton shared\nvar x: real = 1 in [-2, 2]\nguard below = x < 0\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 }\ninitial pos\npos -> neg when below\nneg -> pos when x > 0\n";
+    let loaded = hexa::load(src, &[]);
+    let report = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert_eq!(report.suggestions.len(), 1);
+    let why = report.suggestions[0].refused.as_deref().expect("refused");
+    assert!(why.contains("outside its guard"), "{why}");
+    assert_eq!(suggest::patch(src, &report.suggestions), src);
+}
+
+#[test]
+fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
+    let dir = std::env::temp_dir().join(format!("hexa-suggest-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("sign.ha");
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "check",
+            "tests/check/sign.ha",
+            "--suggest",
+            "--suggest-write",
+        ])
+        .arg(&file)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stdout.contains("-pos -> neg when x < 0\n"), "{stdout}");
+    assert!(stdout.contains("+pos -> neg when x < -0.01\n"), "{stdout}");
+    assert!(stdout.contains("+neg -> pos when x > 0.01\n"), "{stdout}");
+    assert!(stderr.contains("suggestion checked"), "{stderr}");
+    // The written automaton checks free of chattering.
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(["check", "--format", "json"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(!stdout.contains("\"chattering\""), "{stdout}");
+    assert_eq!(out.status.code(), Some(0));
+    // JSON: one suggestion object with its band.
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "check",
+            "tests/check/sign.ha",
+            "--suggest",
+            "--format",
+            "json",
+        ])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let line = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .find(|v| v["kind"] == "suggestion")
+        .expect("a suggestion object");
+    assert_eq!(line["shown"], true);
+    assert_eq!(line["bands"][0]["delta"], 0.01);
+    assert!(line["diff"].as_str().unwrap().contains("x < -0.01"));
+    // Two files and one --suggest-write: refused.
+    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args([
+            "check",
+            "tests/check/sign.ha",
+            "automata/hard_switch.ha",
+            "--suggest-write",
+        ])
+        .arg(&file)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).ok();
+}
