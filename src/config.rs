@@ -24,6 +24,7 @@ use crate::exec::{check_time, OptionError, Options, DEFAULT_DT_S, DEFAULT_UNTIL_
 use crate::sema::model::{Model, Value};
 use crate::sema::{OverrideError, OverrideErrorKind};
 use crate::syntax::ast::{self, Span};
+use crate::world::noise::NoiseSettings;
 use crate::world::scenario::{ParamValue, Places, Scenario, ScenarioError, SIM1_TOML};
 use crate::{Loaded, Outcome, Override};
 use std::ops::Range;
@@ -69,6 +70,8 @@ pub struct Request<'a> {
     pub until_s: Option<f64>,
     /// `--set`, in the order given.
     pub set: &'a [Override],
+    /// `--noise-seed`: the seed of the run's noise, over the scenario's `[noise] seed`.
+    pub noise_seed: Option<u64>,
 }
 
 /// The scenario a run uses.
@@ -116,6 +119,10 @@ pub struct Config {
     pub scenario: Option<ChosenScenario>,
     pub dt: Setting<f64>,
     pub until: Setting<f64>,
+    /// The noise on what the robot perceives (`world::noise`): the scenario's `[noise]` (none
+    /// without one), its seed replaced by `--noise-seed`; the origin is the command line when
+    /// that is given, else the scenario's `[noise]` table, else the default (no noise).
+    pub noise: Setting<NoiseSettings>,
     /// The overrides applied, scenario's first.
     pub params: Vec<ParamSetting>,
     /// Overrides that cannot be applied (errors), scenario entries that are not used
@@ -201,6 +208,29 @@ impl Config {
             DEFAULT_UNTIL_S,
         )?;
 
+        let noise = {
+            let from_scenario = scenario.as_ref().map(|(s, text)| {
+                let origin = s
+                    .places
+                    .noise
+                    .clone()
+                    .map_or(Origin::Default, |span| Origin::in_scenario(text, span));
+                (s.scenario.noise, origin)
+            });
+            let (mut value, origin) =
+                from_scenario.unwrap_or((NoiseSettings::NONE, Origin::Default));
+            match req.noise_seed {
+                Some(seed) => {
+                    value.seed = seed;
+                    Setting {
+                        value,
+                        origin: Origin::CommandLine(format!("--noise-seed {seed}")),
+                    }
+                }
+                None => Setting { value, origin },
+            }
+        };
+
         let mut problems = Vec::new();
         let mut given: Vec<(Override, Origin, Place)> = Vec::new();
         if let (Some(file), Some((s, text))) = (&file, &scenario) {
@@ -264,6 +294,7 @@ impl Config {
             scenario: scenario.map(|(s, _)| s),
             dt,
             until,
+            noise,
             params,
             problems,
         })

@@ -264,14 +264,25 @@ impl<T> Drop for Frame<'_, T> {
     }
 }
 
-/// The (domain, sample box) of each component of a declared or undeclared range.
-fn range_parts(r: Option<Range>, ty: Type, default: [f64; 2]) -> Vec<([f64; 2], [f64; 2])> {
+/// The (domain, sample box) of each component of a declared or undeclared range; an undeclared
+/// one is `domain` (a port's, [`Port::domain`], else every finite number) sampled in `default`
+/// (met with the domain).
+fn range_parts(
+    r: Option<Range>,
+    ty: Type,
+    domain: Option<[f64; 2]>,
+    default: [f64; 2],
+) -> Vec<([f64; 2], [f64; 2])> {
     match (r, ty) {
         (Some(Range::Real { lo, hi }), _) => vec![([lo, hi], [lo, hi])],
         (Some(Range::Vec2 { x, y }), _) => vec![(x, x), (y, y)],
-        (None, Type::Vec2) => vec![(UNBOUNDED, DEFAULT_POSITION); 2],
         (None, Type::Bool) => vec![([0.0, 1.0], [0.0, 1.0])],
-        (None, _) => vec![(UNBOUNDED, default)],
+        (None, _) => {
+            let d = domain.unwrap_or(UNBOUNDED);
+            let sample = [default[0].max(d[0]), default[1].min(d[1])];
+            let w = if ty == Type::Vec2 { 2 } else { 1 };
+            vec![(d, sample); w]
+        }
     }
 }
 
@@ -299,23 +310,32 @@ impl<'a> Space<'a> {
             .iter()
             .enumerate()
             .map(|(i, inp)| {
-                let default = if inp.port == Port::RobotHeading {
-                    DEFAULT_HEADING
+                let default = match inp.port {
+                    Port::RobotHeading => DEFAULT_HEADING,
+                    _ if inp.ty == Type::Vec2 => DEFAULT_POSITION,
+                    _ => DEFAULT_REAL,
+                };
+                let domain = inp.port.domain();
+                (
+                    code.layout.input[i],
+                    inp.range,
+                    inp.ty,
+                    &inp.name,
+                    domain,
+                    default,
+                )
+            })
+            .chain(model.vars.iter().enumerate().map(|(i, v)| {
+                let default = if v.ty == Type::Vec2 {
+                    DEFAULT_POSITION
                 } else {
                     DEFAULT_REAL
                 };
-                (code.layout.input[i], inp.range, inp.ty, &inp.name, default)
-            })
-            .chain(
-                model
-                    .vars
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| (code.layout.var[i], v.range, v.ty, &v.name, DEFAULT_REAL)),
-            );
-        for (s, range, ty, name, default) in declared {
+                (code.layout.var[i], v.range, v.ty, &v.name, None, default)
+            }));
+        for (s, range, ty, name, domain, default) in declared {
             let s = s as usize;
-            let parts = range_parts(range, ty, default);
+            let parts = range_parts(range, ty, domain, default);
             let w = parts.len();
             for (k, (domain, sample)) in parts.into_iter().enumerate() {
                 base[s + k] = ordered(domain);

@@ -120,6 +120,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             dt_s: args.dt,
             until_s: None,
             set: &args.set,
+            noise_seed: None,
         };
         let mut config = match Config::resolve(&request) {
             Ok(c) => c,

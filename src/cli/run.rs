@@ -76,6 +76,9 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
+    /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -218,6 +221,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         dt_s: args.dt,
         until_s: args.until,
         set: &args.set,
+        noise_seed: args.noise_seed,
     };
     let config = match Config::resolve(&request) {
         Ok(c) => c,
@@ -269,10 +273,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     // leaves nothing behind.
     let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
-            let (plant, state) = match hexa::sim::prepare(s, dt) {
+            let (mut plant, state) = match hexa::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
+            plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;

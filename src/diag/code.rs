@@ -155,7 +155,8 @@ variables). Malformed (exit 2).
     explain: "port: a port used in the wrong direction or with the wrong type.
 
 Inputs are bound `from` sensor ports (`robot.reference`, `robot.position`, `robot.heading`,
-`scenario.goal`, `sensor.detected`, `sensor.obstacle`, `sensor.nearest`) and outputs `to`
+`scenario.goal`, `sensor.detected`, `sensor.obstacle`, `sensor.nearest`,
+`sensor.goal_clearance`, `sensor.repulsion`) and outputs `to`
 actuator ports (`robot.reference_velocity`), each with its type. Malformed (exit 2).
 
     output o: vec2 to sensor.obstacle   // a sensor port is read, not written";

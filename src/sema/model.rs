@@ -100,6 +100,8 @@ pub enum Port {
     SensorDetected,
     SensorObstacle,
     SensorNearest,
+    SensorGoalClearance,
+    SensorRepulsion,
     RobotReferenceVelocity,
 }
 
@@ -111,7 +113,7 @@ pub enum Direction {
 }
 
 impl Port {
-    pub const ALL: [Port; 8] = [
+    pub const ALL: [Port; 10] = [
         Port::RobotReference,
         Port::RobotPosition,
         Port::RobotHeading,
@@ -119,6 +121,8 @@ impl Port {
         Port::SensorDetected,
         Port::SensorObstacle,
         Port::SensorNearest,
+        Port::SensorGoalClearance,
+        Port::SensorRepulsion,
         Port::RobotReferenceVelocity,
     ];
 
@@ -132,6 +136,8 @@ impl Port {
             Port::SensorDetected => "sensor.detected",
             Port::SensorObstacle => "sensor.obstacle",
             Port::SensorNearest => "sensor.nearest",
+            Port::SensorGoalClearance => "sensor.goal_clearance",
+            Port::SensorRepulsion => "sensor.repulsion",
             Port::RobotReferenceVelocity => "robot.reference_velocity",
         }
     }
@@ -142,9 +148,20 @@ impl Port {
 
     pub fn ty(self) -> Type {
         match self {
-            Port::RobotHeading => Type::Real,
+            Port::RobotHeading | Port::SensorGoalClearance => Type::Real,
             Port::SensorDetected => Type::Bool,
             _ => Type::Vec2,
+        }
+    }
+
+    /// The values a real input port can take in any run, per component `[lo, hi]`, where the
+    /// port bounds them: `sensor.goal_clearance` is a distance, at least 0 (and at most the
+    /// sensor's range, which the automaton does not know). The checker takes this as the
+    /// domain of an input from the port that declares no range.
+    pub fn domain(self) -> Option<[f64; 2]> {
+        match self {
+            Port::SensorGoalClearance => Some([0.0, f64::MAX]),
+            _ => None,
         }
     }
 

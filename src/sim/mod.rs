@@ -14,8 +14,9 @@ use crate::exec::{Inputs, Outputs, Plant, PlantError};
 use crate::robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
 use crate::sema::model::{Port, Value};
 use crate::world::map::ObstacleMap;
+use crate::world::noise::NoiseSettings;
 use crate::world::scenario::Scenario;
-use crate::world::sensor::Sensor;
+use crate::world::sensor::{Query, Sensor};
 use nalgebra::Vector2;
 
 /// The robot, its world and the goal.
@@ -23,6 +24,9 @@ pub struct RobotPlant {
     pub robot: Robot,
     pub map: ObstacleMap,
     pub goal_global: [f64; 2],
+    /// The noise on what the robot perceives (`world::noise`): the scenario's, which a caller
+    /// (a study, `hexa run --noise-seed`) may replace before the run.
+    pub noise: NoiseSettings,
     sensor: Sensor,
 }
 
@@ -36,6 +40,9 @@ pub struct PlantState {
     pub omega_radps: f64,
     /// Whether the limiter changed the command.
     pub limited: bool,
+    /// How many times the plant has been advanced: the noise's draws of a sensing are keyed by
+    /// it (`world::noise`).
+    pub tick: u64,
 }
 
 impl RobotPlant {
@@ -67,6 +74,7 @@ impl RobotPlant {
             robot: Robot::new(config)?,
             map: ObstacleMap::from_scenario(s),
             goal_global: s.goal_global,
+            noise: s.noise,
             sensor: Sensor::new(s.sensor),
         })
     }
@@ -80,6 +88,7 @@ impl RobotPlant {
             v_mps: 0.0,
             omega_radps: 0.0,
             limited: false,
+            tick: 0,
         })
     }
 
@@ -94,25 +103,42 @@ impl Plant for RobotPlant {
     type State = PlantState;
 
     /// The ports of `docs/language.md`: the reference point X̃, the CoG, θ, the goal, and the sensor's
-    /// ports (its range around the CoG, the points in range ranked from X̃: `world::sensor`).
+    /// ports (its range around the CoG, the points in range ranked and measured from X̃, the
+    /// clearance toward the goal: `world::sensor`), under the plant's noise (`world::noise`).
     /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
     /// is part of the state).
     fn sense(&self, state: &mut PlantState, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let pose = state.robot.pose;
         let cog = [pose.x_m, pose.y_m];
         let reference = self.reference_global(state);
-        let r = state
-            .sensor
-            .sense_at(&self.map, cog, pose.theta_rad, reference);
+        let query = Query {
+            cog_global: cog,
+            heading_rad: pose.theta_rad,
+            focus_global: reference,
+            toward_global: self.goal_global,
+        };
+        let (r, offset) = match self.noise.draws(state.tick) {
+            None => (state.sensor.sense_query(&self.map, &query), [0.0, 0.0]),
+            Some(mut draws) => {
+                let offset = draws.reference_offset();
+                let r = state
+                    .sensor
+                    .sense_noisy(&self.map, &query, |p| draws.point(p));
+                (r, offset)
+            }
+        };
+        let read = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
         inputs.fill(|port| {
             Some(match port {
-                Port::RobotReference => Value::Vec2(reference),
-                Port::RobotPosition => Value::Vec2(cog),
+                Port::RobotReference => Value::Vec2(read(reference)),
+                Port::RobotPosition => Value::Vec2(read(cog)),
                 Port::RobotHeading => Value::Real(pose.theta_rad),
                 Port::ScenarioGoal => Value::Vec2(self.goal_global),
                 Port::SensorDetected => Value::Bool(r.detected),
                 Port::SensorObstacle => Value::Vec2(r.obstacle_global),
                 Port::SensorNearest => Value::Vec2(r.nearest_global),
+                Port::SensorGoalClearance => Value::Real(r.goal_clearance_m),
+                Port::SensorRepulsion => Value::Vec2(r.repulsion),
                 Port::RobotReferenceVelocity => return None,
             })
         })
@@ -162,6 +188,7 @@ impl Plant for RobotPlant {
             v_mps: lim.v_mps,
             omega_radps: lim.omega_radps,
             limited: lim.limited,
+            tick: state.tick.wrapping_add(1),
         })
     }
 }

@@ -1,15 +1,18 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
-//! spatial index (`map`), and the range sensor with its small memory (`sensor`).
+//! spatial index (`map`), the range sensor with its small memory (`sensor`), and the seeded
+//! noise on what the robot perceives (`noise`).
 //!
 //! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
 
 pub mod map;
+pub mod noise;
 pub mod scenario;
 pub mod sensor;
 
 pub use map::ObstacleMap;
+pub use noise::{NoiseError, NoiseSettings};
 pub use scenario::{
     Gait, ParamValue, Places, Pose, RobotSpec, Scenario, ScenarioError, ScenarioErrorKind,
     SensorModel, SensorSpec, Wall,
 };
-pub use sensor::{Reading, Sensor, FAR_DISTANCE};
+pub use sensor::{Query, Reading, Sensor, FAR_DISTANCE};

@@ -33,11 +33,18 @@
 //! model = "nearest"              # "nearest" (default) or "weighted"
 //! distance_scale = 0.1           # weighted model: s, m, > 0, default 0.1
 //! rear_weight = 0.1              # weighted model: r, in (0, 1], default 0.1
+//! influence = 0.3                # sensor.repulsion: the kernel's reach rho_0, m, > 0, default 0.3
 //!
 //! [[walls]]                      # any number; a row of point obstacles
 //! from = [0.0, 0.0]              # m
 //! to = [1.0, 0.0]                # m
 //! spacing = 0.05                 # m, > 0: the largest gap between neighbouring points
+//!
+//! [noise]                        # every key optional; default no noise (world::noise)
+//! obstacle_sigma = 0.01          # m, >= 0: each sensed obstacle point displaced, per axis
+//! miss_probability = 0.1         # in [0, 1]: each point in range missed
+//! reference_sigma = 0.005        # m, >= 0: the position the automaton reads, per axis
+//! seed = 1                       # an integer in [0, 2^63), default 0
 //!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
@@ -52,6 +59,7 @@ use std::ops::Range;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::noise::NoiseSettings;
 use crate::robot::gait::check_duty;
 use crate::robot::GaitPreset;
 
@@ -68,6 +76,8 @@ pub const DEFAULT_CYCLE_TIME: f64 = 1.0;
 pub const DEFAULT_DISTANCE_SCALE: f64 = 0.1;
 /// Default rear weight r of the weighted sensor model (dimensionless).
 pub const DEFAULT_REAR_WEIGHT: f64 = 0.1;
+/// The default reach ρ₀ of `sensor.repulsion`'s kernel, m.
+pub const DEFAULT_INFLUENCE: f64 = 0.3;
 /// The most obstacle points a scenario may expand to (points plus wall points).
 pub const MAX_OBSTACLE_POINTS: usize = 10_000_000;
 
@@ -90,6 +100,8 @@ pub struct Scenario {
     pub walls: Vec<Wall>,
     /// Overrides for the automaton's parameters, by name.
     pub params: BTreeMap<String, ParamValue>,
+    /// The noise on what the robot perceives (`[noise]`; none by default).
+    pub noise: NoiseSettings,
 }
 
 /// The robot's set-up. Geometry overrides are by Table 1's symbols; `None` keeps the robot
@@ -177,6 +189,8 @@ pub struct SensorSpec {
     pub distance_scale: f64,
     /// Weighted model: the angular factor of a point straight behind the robot, in (0, 1].
     pub rear_weight: f64,
+    /// `sensor.repulsion`: the distance ρ₀ beyond which a point repels no more, m (> 0).
+    pub influence: f64,
 }
 
 impl Default for SensorSpec {
@@ -186,6 +200,7 @@ impl Default for SensorSpec {
             model: SensorModel::Nearest,
             distance_scale: DEFAULT_DISTANCE_SCALE,
             rear_weight: DEFAULT_REAR_WEIGHT,
+            influence: DEFAULT_INFLUENCE,
         }
     }
 }
@@ -258,6 +273,8 @@ pub struct Places {
     pub duration: Option<Range<usize>>,
     /// Each `[params]` entry, from its key to the end of its value.
     pub params: BTreeMap<String, Range<usize>>,
+    /// The `[noise]` table, when the scenario has one.
+    pub noise: Option<Range<usize>>,
 }
 
 /// A parameter override: a real or a vec2.
@@ -491,6 +508,7 @@ const ROOT_KEYS: &[&str] = &[
     "robot",
     "sensor",
     "walls",
+    "noise",
     "params",
 ];
 const ROBOT_KEYS: &[&str] = &[
@@ -509,8 +527,20 @@ const ROBOT_KEYS: &[&str] = &[
     "start",
 ];
 const START_KEYS: &[&str] = &["x", "y", "theta"];
-const SENSOR_KEYS: &[&str] = &["range", "model", "distance_scale", "rear_weight"];
+const SENSOR_KEYS: &[&str] = &[
+    "range",
+    "model",
+    "distance_scale",
+    "rear_weight",
+    "influence",
+];
 const WALL_KEYS: &[&str] = &["from", "to", "spacing"];
+const NOISE_KEYS: &[&str] = &[
+    "obstacle_sigma",
+    "miss_probability",
+    "reference_sigma",
+    "seed",
+];
 
 fn type_name(v: &DeValue<'_>) -> &'static str {
     match v {
@@ -673,6 +703,7 @@ impl Scenario {
             dt: root.get("dt").map(entry),
             duration: root.get("duration").map(entry),
             params: BTreeMap::new(),
+            noise: root.get("noise").map(entry),
         };
         if dt > duration {
             let (key, span) = root
@@ -712,6 +743,11 @@ impl Scenario {
         let sensor = match root.table("sensor", SENSOR_KEYS)? {
             Some(t) => read_sensor(&ctx, &t)?,
             None => SensorSpec::default(),
+        };
+
+        let noise = match root.table("noise", NOISE_KEYS)? {
+            Some(t) => read_noise(&ctx, &t)?,
+            None => NoiseSettings::NONE,
         };
 
         let mut walls = Vec::new();
@@ -805,6 +841,7 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
+            noise,
         };
         Ok((scenario, places))
     }
@@ -885,11 +922,20 @@ impl Scenario {
         let _ = writeln!(out, "model = \"{model}\"");
         let _ = writeln!(out, "distance_scale = {:?}", s.distance_scale);
         let _ = writeln!(out, "rear_weight = {:?}", s.rear_weight);
+        let _ = writeln!(out, "influence = {:?}", s.influence);
         for w in &self.walls {
             out.push_str("\n[[walls]]\n");
             let _ = writeln!(out, "from = {}", pair(w.from));
             let _ = writeln!(out, "to = {}", pair(w.to));
             let _ = writeln!(out, "spacing = {:?}", w.spacing);
+        }
+        let n = &self.noise;
+        if *n != NoiseSettings::NONE {
+            out.push_str("\n[noise]\n");
+            let _ = writeln!(out, "obstacle_sigma = {:?}", n.obstacle_sigma_m);
+            let _ = writeln!(out, "miss_probability = {:?}", n.miss_probability);
+            let _ = writeln!(out, "reference_sigma = {:?}", n.reference_sigma_m);
+            let _ = writeln!(out, "seed = {}", n.seed);
         }
         if !self.params.is_empty() {
             out.push_str("\n[params]\n");
@@ -1019,5 +1065,44 @@ fn read_sensor(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<SensorSpec,
     if let Some(r) = t.number("rear_weight", unit_interval_open_below)? {
         sensor.rear_weight = r;
     }
+    if let Some(r) = t.number("influence", positive)? {
+        sensor.influence = r;
+    }
     Ok(sensor)
+}
+
+fn probability(x: f64) -> Result<(), &'static str> {
+    if (0.0..=1.0).contains(&x) {
+        Ok(())
+    } else {
+        Err("in [0, 1]")
+    }
+}
+
+fn read_noise(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<NoiseSettings, ScenarioError> {
+    let mut noise = NoiseSettings::NONE;
+    if let Some(x) = t.number("obstacle_sigma", non_negative)? {
+        noise.obstacle_sigma_m = x;
+    }
+    if let Some(x) = t.number("miss_probability", probability)? {
+        noise.miss_probability = x;
+    }
+    if let Some(x) = t.number("reference_sigma", non_negative)? {
+        noise.reference_sigma_m = x;
+    }
+    if let Some((path, value)) = t.get("seed") {
+        let seed = match value.get_ref() {
+            DeValue::Integer(i) => u64::from_str_radix(i.as_str(), i.radix()).ok(),
+            other => return Err(wrong_type(ctx, value, &path, "an integer", other)),
+        };
+        noise.seed = seed.ok_or_else(|| {
+            ctx.err(
+                ScenarioErrorKind::BadValue,
+                value.span(),
+                &path,
+                format!("`{path}` must be an integer in [0, 2^63)"),
+            )
+        })?;
+    }
+    Ok(noise)
 }

@@ -1,6 +1,7 @@
 //! The range sensor: what the robot perceives of the obstacle map from its CoG, as the ports
-//! `sensor.detected`, `sensor.obstacle` and `sensor.nearest` of `docs/language.md`, with the small
-//! memory those ports need (obstacles do not move, so the last points seen stay valid).
+//! `sensor.detected`, `sensor.obstacle`, `sensor.nearest`, `sensor.goal_clearance` and
+//! `sensor.repulsion` of `docs/language.md`, with the small memory the first three need
+//! (obstacles do not move, so the last points seen stay valid).
 //!
 //! # Models (Fig. 7)
 //!
@@ -25,6 +26,35 @@
 //! one. Before the first detection they are a point `FAR_DISTANCE` (10⁹ m) straight behind the
 //! CoG: cog − 10⁹ (−sin θ, cos θ), or (0, −10⁹) if the pose is not finite.
 //!
+//! # Aggregates over every point in range
+//!
+//! Two ports read every point in range, not one; both are measured from the focus f (below) and
+//! have no memory: with nothing in range they take their "nothing seen" values.
+//!
+//! * `goal_clearance` (m): how far the straight way from f toward a target point g (the goal)
+//!   stays from the points in range, as far as the sensor reaches. The way is the segment from
+//!   f of length ℓ = min(|g − f|, range) toward g (the point f itself when g = f); the value is
+//!   min(range, minᵢ dist(pᵢ, segment)). It lies in [0, range]; `range` when nothing is in range.
+//!   Since the segment starts at f, it is never more than the distance from f to the nearest
+//!   point in range, so `goal_clearance > d` also says that no point in range is within d of f.
+//! * `repulsion` (m⁻³): the sum of the repulsion vectors of the points in range, the negative
+//!   gradient of Khatib's potential U = Σᵢ ½ (1/ρᵢ − 1/ρ₀)² for ρᵢ < ρ₀:
+//!
+//!   Σᵢ k(ρᵢ) (f − pᵢ) / |f − pᵢ|,  k(ρ) = (1/ρ − 1/ρ₀) / ρ² for ρ < ρ₀, else 0,
+//!
+//!   with ρᵢ = max(|f − pᵢ|, `REPULSION_FLOOR`) (10⁻³ m, so that one point gives at most
+//!   k(10⁻³ m) < 10⁹ m⁻³ and the sum stays finite) and ρ₀ = the sensor's `influence`
+//!   (m, default 0.3). A point at f itself has no direction and adds nothing. k falls
+//!   continuously to 0 at ρ₀; a point enters the sum only once it is in range of the CoG, so the
+//!   sum is continuous along a path when influence + |L| ≤ range (L the reference offset: the
+//!   defaults 0.3 + 0.1 ≤ 0.5 are). It is `[0, 0]` when nothing is within ρ₀.
+//!
+//! # Noise
+//!
+//! `sense_noisy` reads the same ports through a perturbation of each point in range (see
+//! `world::noise`): a point may be missed, or seen displaced. Every port, the memory and
+//! `in_range` are then of the points seen.
+//!
 //! `sense` does not allocate: it folds the R-tree's within-distance iterator in one pass.
 //!
 //! # Focus
@@ -43,6 +73,19 @@ use super::scenario::{SensorModel, SensorSpec};
 /// How far away the placeholder obstacle is before the first detection, m.
 pub const FAR_DISTANCE: f64 = 1e9;
 
+/// The smallest distance the repulsion kernel is evaluated at, m (see the module docs).
+pub const REPULSION_FLOOR: f64 = 1e-3;
+
+/// The repulsion kernel k(ρ) of the module docs, m⁻³: (1/ρ − 1/ρ₀)/ρ² for ρ < ρ₀ (ρ floored at
+/// `REPULSION_FLOOR`), else 0.
+pub fn repulsion_kernel(rho_m: f64, influence_m: f64) -> f64 {
+    if !(rho_m < influence_m) {
+        return 0.0;
+    }
+    let rho = rho_m.max(REPULSION_FLOOR);
+    (1.0 / rho - 1.0 / influence_m) / (rho * rho)
+}
+
 /// One sensor reading: the values of the sensor ports at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reading {
@@ -52,8 +95,38 @@ pub struct Reading {
     pub obstacle_global: [f64; 2],
     /// `sensor.nearest`: the nearest point in range, global frame, m, with the same memory rule.
     pub nearest_global: [f64; 2],
-    /// How many points are in range now.
+    /// `sensor.goal_clearance`: how far the straight way toward the target stays from the
+    /// points in range, m, in [0, range] (see the module docs).
+    pub goal_clearance_m: f64,
+    /// `sensor.repulsion`: the sum of the points' repulsion vectors, global frame, m⁻³.
+    pub repulsion: [f64; 2],
+    /// How many points are in range now (and seen, under noise).
     pub in_range: usize,
+}
+
+/// What a reading is taken from: where the sensor is and what it measures from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Query {
+    /// The CoG, where the sensor sits: the range is around it, m, global frame.
+    pub cog_global: [f64; 2],
+    /// θ, rad, from the global Y axis, counter-clockwise.
+    pub heading_rad: f64,
+    /// The focus f the points are ranked, weighted and measured from, m, global frame.
+    pub focus_global: [f64; 2],
+    /// The target g of `goal_clearance`, m, global frame.
+    pub toward_global: [f64; 2],
+}
+
+impl Query {
+    /// A query with the CoG as its own focus and target.
+    pub fn at(cog_global: [f64; 2], heading_rad: f64) -> Query {
+        Query {
+            cog_global,
+            heading_rad,
+            focus_global: cog_global,
+            toward_global: cog_global,
+        }
+    }
 }
 
 /// The sensor and its memory of the last points seen: plain `Copy` data, part of a plant's state.
@@ -69,7 +142,6 @@ struct Fold {
     cog: [f64; 2],
     heading: [f64; 2],
     heading_valid: bool,
-    range2: f64,
     model: SensorModel,
     scale: f64,
     rear: f64,
@@ -81,16 +153,48 @@ struct Fold {
     sum_w: f64,
     /// Σ wᵢ (pᵢ − cog), m.
     sum_wp: [f64; 2],
+    /// The clearance segment: its direction (unit, or zero) and length, m.
+    way_dir: [f64; 2],
+    way_len: f64,
+    /// The least squared distance of a point from the segment so far, m².
+    clearance2: f64,
+    range: f64,
+    influence: f64,
+    /// Σ k(ρᵢ) (f − pᵢ)/|f − pᵢ|, m⁻³.
+    repulsion: [f64; 2],
 }
 
 impl Fold {
-    fn new(spec: &SensorSpec, cog: [f64; 2], heading_rad: f64) -> Fold {
+    fn new(spec: &SensorSpec, q: &Query) -> Fold {
+        let cog = q.focus_global;
+        let heading_rad = q.heading_rad;
         let heading = [-heading_rad.sin(), heading_rad.cos()];
+        let range = if spec.range.is_finite() && spec.range > 0.0 {
+            spec.range
+        } else {
+            0.0
+        };
+        let to = [q.toward_global[0] - cog[0], q.toward_global[1] - cog[1]];
+        let to_len = to[0].hypot(to[1]);
+        let (way_dir, way_len) = if to_len > 0.0 && to_len.is_finite() {
+            ([to[0] / to_len, to[1] / to_len], to_len.min(range))
+        } else {
+            ([0.0, 0.0], 0.0)
+        };
         Fold {
+            way_dir,
+            way_len,
+            clearance2: f64::INFINITY,
+            range,
+            influence: if spec.influence > 0.0 && spec.influence.is_finite() {
+                spec.influence
+            } else {
+                super::scenario::DEFAULT_INFLUENCE
+            },
+            repulsion: [0.0, 0.0],
             cog,
             heading,
             heading_valid: heading_rad.is_finite(),
-            range2: spec.range * spec.range,
             model: spec.model,
             scale: if spec.distance_scale > 0.0 && spec.distance_scale.is_finite() {
                 spec.distance_scale
@@ -121,6 +225,17 @@ impl Fold {
             self.nearest_d2 = d2;
             self.nearest = p;
         }
+        // The clearance: the distance from p to the segment f + s·dir, s ∈ [0, len].
+        let s = (dx * self.way_dir[0] + dy * self.way_dir[1]).clamp(0.0, self.way_len);
+        let (ex, ey) = (dx - s * self.way_dir[0], dy - s * self.way_dir[1]);
+        self.clearance2 = self.clearance2.min(ex * ex + ey * ey);
+        // The repulsion, along f − p.
+        let rho = d2.sqrt();
+        if rho > 0.0 {
+            let k = repulsion_kernel(rho, self.influence) / rho;
+            self.repulsion[0] -= k * dx;
+            self.repulsion[1] -= k * dy;
+        }
         if self.model == SensorModel::Weighted {
             let rho = d2.sqrt();
             if rho < self.rho_min {
@@ -141,6 +256,10 @@ impl Fold {
             self.sum_wp[0] += w * dx;
             self.sum_wp[1] += w * dy;
         }
+    }
+
+    fn clearance(&self) -> f64 {
+        self.clearance2.sqrt().min(self.range)
     }
 
     fn obstacle(&self) -> [f64; 2] {
@@ -176,14 +295,15 @@ impl Sensor {
     }
 
     /// Reads the sensor at CoG position `cog_global` (m) and heading `heading` (θ, rad, from the
-    /// global Y axis, counter-clockwise), through the map's spatial index.
+    /// global Y axis, counter-clockwise), through the map's spatial index, with the CoG as focus
+    /// and target ([`Query::at`]).
     pub fn sense(&mut self, map: &ObstacleMap, cog_global: [f64; 2], heading: f64) -> Reading {
-        self.sense_at(map, cog_global, heading, cog_global)
+        self.sense_query(map, &Query::at(cog_global, heading))
     }
 
     /// Reads the sensor at CoG position `cog_global` (m): the points within range of the CoG,
     /// ranked and weighted by their distance from `focus_global` (m, global frame); see the module
-    /// docs.
+    /// docs. The clearance is that of the focus itself.
     pub fn sense_at(
         &mut self,
         map: &ObstacleMap,
@@ -191,16 +311,40 @@ impl Sensor {
         heading: f64,
         focus_global: [f64; 2],
     ) -> Reading {
-        let mut fold = Fold::new(&self.spec, focus_global, heading);
+        let q = Query {
+            focus_global,
+            toward_global: focus_global,
+            ..Query::at(cog_global, heading)
+        };
+        self.sense_query(map, &q)
+    }
+
+    /// Reads every port for the query `q` through the map's spatial index.
+    pub fn sense_query(&mut self, map: &ObstacleMap, q: &Query) -> Reading {
+        self.sense_noisy(map, q, |p| Some(p))
+    }
+
+    /// Reads every port for `q`, each point in range passed through `seen` first: `None` is a
+    /// missed point, `Some(p)` the point as seen (m, global frame). The range test is on the true
+    /// point. The points come in the index's order, which is fixed for a given map.
+    pub fn sense_noisy(
+        &mut self,
+        map: &ObstacleMap,
+        q: &Query,
+        mut seen: impl FnMut([f64; 2]) -> Option<[f64; 2]>,
+    ) -> Reading {
+        let mut fold = Fold::new(&self.spec, q);
         let range = if self.spec.range.is_finite() {
             self.spec.range
         } else {
             -1.0
         };
-        for p in map.within(cog_global, range) {
-            fold.add(*p);
+        for p in map.within(q.cog_global, range) {
+            if let Some(p) = seen(*p) {
+                fold.add(p);
+            }
         }
-        self.finish(&fold, cog_global, heading)
+        self.finish(&fold, q)
     }
 
     /// The same reading by a linear scan over `points_global`: the reference the index is
@@ -211,27 +355,35 @@ impl Sensor {
         cog_global: [f64; 2],
         heading: f64,
     ) -> Reading {
-        let mut fold = Fold::new(&self.spec, cog_global, heading);
+        self.sense_linear_query(points_global, &Query::at(cog_global, heading))
+    }
+
+    /// [`Sensor::sense_query`] by a linear scan over `points_global`. O(n).
+    pub fn sense_linear_query(&mut self, points_global: &[[f64; 2]], q: &Query) -> Reading {
+        let mut fold = Fold::new(&self.spec, q);
+        let r2 = self.spec.range * self.spec.range;
         for p in points_global {
-            let dx = p[0] - cog_global[0];
-            let dy = p[1] - cog_global[1];
-            if dx * dx + dy * dy <= fold.range2 {
+            let dx = p[0] - q.cog_global[0];
+            let dy = p[1] - q.cog_global[1];
+            if dx * dx + dy * dy <= r2 {
                 fold.add(*p);
             }
         }
-        self.finish(&fold, cog_global, heading)
+        self.finish(&fold, q)
     }
 
-    fn finish(&mut self, fold: &Fold, cog_global: [f64; 2], heading: f64) -> Reading {
+    fn finish(&mut self, fold: &Fold, q: &Query) -> Reading {
         if fold.count > 0 {
             self.last_obstacle_global = Some(fold.obstacle());
             self.last_nearest_global = Some(fold.nearest);
         }
-        let far = far_point(cog_global, heading);
+        let far = far_point(q.cog_global, q.heading_rad);
         Reading {
             detected: fold.count > 0,
             obstacle_global: self.last_obstacle_global.unwrap_or(far),
             nearest_global: self.last_nearest_global.unwrap_or(far),
+            goal_clearance_m: fold.clearance(),
+            repulsion: fold.repulsion,
             in_range: fold.count,
         }
     }

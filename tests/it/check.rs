@@ -154,6 +154,8 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ("wide_guard", &[], &[Code::ThinFatGuard]),
     ("undefined", &[Code::UndefinedValue], &[]),
     ("undefined_guarded", &[], &[Code::UndefinedValue]),
+    ("clearance_domain", &[], &[Code::UndefinedValue]),
+    ("undefined_no_domain", &[Code::UndefinedValue], &[]),
     (
         "huge_trig",
         &[Code::DeadEdge, Code::UnreachableBehaviour],

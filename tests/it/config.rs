@@ -72,6 +72,7 @@ fn the_command_line_wins_over_the_scenario_and_says_so() {
         dt_s: Some(0.005),
         until_s: None,
         set: &set,
+        noise_seed: None,
     })
     .unwrap();
     let model = config.model().unwrap();

@@ -8,9 +8,10 @@ use hexa::plot::{
 };
 use hexa::robot::GaitPreset;
 use hexa::world::scenario::SIM1_TOML;
+use hexa::world::sensor::REPULSION_FLOOR;
 use hexa::world::{
-    Gait, ObstacleMap, ParamValue, Scenario, ScenarioErrorKind, Sensor, SensorModel, SensorSpec,
-    Wall, FAR_DISTANCE,
+    Gait, ObstacleMap, ParamValue, Query, Reading, Scenario, ScenarioErrorKind, Sensor,
+    SensorModel, SensorSpec, Wall, FAR_DISTANCE,
 };
 use proptest::prelude::*;
 
@@ -692,7 +693,18 @@ fn big_map_queries_match_a_scan() {
     for q in [[0.0, 0.0], [15.3, 15.7], [31.0, 31.0], [-3.0, 2.0]] {
         let a = indexed.sense(&map, q, 0.3);
         let b = linear.sense_linear(&points, q, 0.3);
-        assert_eq!(a, b);
+        // The repulsion sums the points in another order: equal to rounding, relative 1e-12.
+        for k in 0..2 {
+            let scale = a.repulsion[k].abs().max(1.0);
+            assert!((a.repulsion[k] - b.repulsion[k]).abs() <= 1e-12 * scale);
+        }
+        assert_eq!(
+            Reading {
+                repulsion: b.repulsion,
+                ..a
+            },
+            b
+        );
     }
 }
 
@@ -756,6 +768,7 @@ fn weighted(rear: f64, scale: f64) -> Sensor {
         model: SensorModel::Weighted,
         distance_scale: scale,
         rear_weight: rear,
+        ..SensorSpec::default()
     })
 }
 
@@ -1084,6 +1097,149 @@ proptest! {
                 prop_assert!(e.line >= 1 && e.column >= 1);
                 prop_assert!(e.line <= src.lines().count().max(1) + 1, "{}", e);
                 prop_assert!(e.span.start <= src.len());
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------- aggregates: clearance, repulsion
+
+/// A query from the origin (CoG, focus) toward `toward`, heading +Y.
+fn from_origin(toward: [f64; 2]) -> Query {
+    Query {
+        toward_global: toward,
+        ..Query::at([0.0, 0.0], 0.0)
+    }
+}
+
+#[test]
+fn goal_clearance_is_the_distance_of_the_nearest_point_from_the_way_toward_the_goal() {
+    // Range 0.5: the way toward (0, 2) is the segment (0, 0)–(0, 0.5). (0.2, 0.3) projects onto
+    // it at 0.3 and is 0.2 m from it; (-0.1, -0.3) lies behind, 0.316 m from its start.
+    let map = ObstacleMap::new(vec![[0.2, 0.3], [-0.1, -0.3]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert_eq!(r.in_range, 2);
+    assert!(
+        (r.goal_clearance_m - 0.2).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // Turned toward (0, -2), the second point is on the way, 0.1 m from it.
+    let r = sensor.sense_query(&map, &from_origin([0.0, -2.0]));
+    assert!(
+        (r.goal_clearance_m - 0.1).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // The way ends at the goal: a point 0.25 m beyond a goal 0.2 m away is 0.25 m from it.
+    let map = ObstacleMap::new(vec![[0.0, 0.45]]);
+    let r = sensor.sense_query(&map, &from_origin([0.0, 0.2]));
+    assert!(
+        (r.goal_clearance_m - 0.25).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // A goal at the focus: the way is the point itself.
+    let r = sensor.sense_query(&map, &from_origin([0.0, 0.0]));
+    assert!((r.goal_clearance_m - 0.45).abs() < 1e-12);
+    // Nothing in range: the range, and no repulsion.
+    let r = sensor.sense_query(&map, &Query::at([5.0, 5.0], 0.0));
+    assert!(!r.detected);
+    assert_eq!(r.goal_clearance_m, 0.5);
+    assert_eq!(r.repulsion, [0.0, 0.0]);
+}
+
+#[test]
+fn goal_clearance_is_capped_at_the_range() {
+    // A point in range of the CoG but more than the range from the way (the focus is ahead).
+    let map = ObstacleMap::new(vec![[0.0, -0.45]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let q = Query {
+        cog_global: [0.0, 0.0],
+        heading_rad: 0.0,
+        focus_global: [0.0, 0.1],
+        toward_global: [0.0, 2.0],
+    };
+    let r = sensor.sense_query(&map, &q);
+    assert!(r.detected);
+    assert_eq!(r.goal_clearance_m, 0.5, "0.55 m from the way, capped");
+}
+
+#[test]
+fn repulsion_sums_khatib_kernels_within_the_influence() {
+    // Influence 0.3 m. (0.1, 0): k = (1/0.1 - 1/0.3)/0.1² = 666.67 m⁻³ along -X; (0, 0.25):
+    // k = (1/0.25 - 1/0.3)/0.25² = 10.667 along -Y; (0, 0.35) is in range but beyond the
+    // influence and adds nothing.
+    let map = ObstacleMap::new(vec![[0.1, 0.0], [0.0, 0.25], [0.0, 0.35]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert_eq!(r.in_range, 3);
+    let kx = (10.0 - 1.0 / 0.3) / 0.01;
+    let ky = (4.0 - 1.0 / 0.3) / 0.0625;
+    assert!((r.repulsion[0] + kx).abs() < 1e-9, "{:?}", r.repulsion);
+    assert!((r.repulsion[1] + ky).abs() < 1e-9, "{:?}", r.repulsion);
+    // Symmetric points cancel.
+    let map = ObstacleMap::new(vec![[0.2, 0.0], [-0.2, 0.0]]);
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert!(r.repulsion[0].abs() < 1e-9 && r.repulsion[1].abs() < 1e-9);
+    // Another influence is another reach.
+    let mut wide = Sensor::new(SensorSpec {
+        influence: 0.4,
+        ..SensorSpec::default()
+    });
+    let map = ObstacleMap::new(vec![[0.0, 0.35]]);
+    let r = wide.sense_query(&map, &from_origin([0.0, 2.0]));
+    let k = (1.0 / 0.35 - 1.0 / 0.4) / (0.35 * 0.35);
+    assert!((r.repulsion[1] + k).abs() < 1e-9, "{:?}", r.repulsion);
+}
+
+#[test]
+fn repulsion_is_finite_at_and_next_to_a_point() {
+    // A point at the focus has no direction; one 1 µm away is taken at the floor, 1 mm.
+    let map = ObstacleMap::new(vec![[0.0, 0.0], [1e-6, 0.0]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    let k = hexa::world::sensor::repulsion_kernel(1e-6, 0.3);
+    assert_eq!(
+        k,
+        (1.0 / REPULSION_FLOOR - 1.0 / 0.3) / REPULSION_FLOOR.powi(2)
+    );
+    assert!((r.repulsion[0] + k).abs() <= 1e-6 * k, "{:?}", r.repulsion);
+    assert_eq!(r.repulsion[1], 0.0);
+    assert_eq!(r.goal_clearance_m, 0.0);
+}
+
+proptest! {
+    #[test]
+    fn aggregates_through_the_index_agree_with_a_scan(
+        points in prop::collection::vec(prop::array::uniform2(-2f64..2.0), 0..200),
+        queries in prop::collection::vec(
+            (prop::array::uniform2(-2f64..2.0), prop::array::uniform2(-0.2f64..0.2),
+             prop::array::uniform2(-3f64..3.0), -4f64..4.0), 1..6),
+    ) {
+        let map = ObstacleMap::new(points.clone());
+        let mut indexed = Sensor::new(SensorSpec::default());
+        let mut linear = Sensor::new(SensorSpec::default());
+        for (cog, off, toward, theta) in queries {
+            let q = Query {
+                cog_global: cog,
+                heading_rad: theta,
+                focus_global: [cog[0] + off[0], cog[1] + off[1]],
+                toward_global: toward,
+            };
+            let a = indexed.sense_query(&map, &q);
+            let b = linear.sense_linear_query(&points, &q);
+            prop_assert_eq!(a.in_range, b.in_range);
+            prop_assert!((a.goal_clearance_m - b.goal_clearance_m).abs() <= 1e-12);
+            prop_assert!((0.0..=0.5).contains(&a.goal_clearance_m));
+            // Sums in another order agree to rounding, relative 1e-9.
+            let scale = 1.0 + a.repulsion[0].abs().max(a.repulsion[1].abs());
+            prop_assert!((a.repulsion[0] - b.repulsion[0]).abs() <= 1e-9 * scale);
+            prop_assert!((a.repulsion[1] - b.repulsion[1]).abs() <= 1e-9 * scale);
+            // The clearance is never more than the nearest point's distance from the focus.
+            if a.detected {
+                prop_assert!(a.goal_clearance_m <= dist(q.focus_global, a.nearest_global) + 1e-12);
             }
         }
     }
