@@ -1,4 +1,5 @@
 //! The integration tests, one binary with a module per area.
+mod baselines;
 mod check;
 mod cli;
 mod config;
