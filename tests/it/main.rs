@@ -9,6 +9,7 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod noise;
 mod ops;
 mod plant;
 mod random_automaton;
