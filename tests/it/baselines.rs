@@ -2,11 +2,11 @@
 //! each loads, checks without an error or a warning (what `hexa check --deny warnings` asks),
 //! and reaches the goal of simulation I, the open world of two point obstacles.
 
-use hexa::analysis::{self, Options as CheckOptions};
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Options, Sequence};
-use hexa::ir::{compile, CompileOptions};
 use hexa::sim::run_scenario;
+use hexa::CheckOptions;
+use hexa::{compile, CompileOptions};
 
 pub const BASELINES: [&str; 4] = ["bug0", "bug2", "potential_field", "wall_follower"];
 
@@ -39,7 +39,7 @@ fn baselines_load_and_check_clean() {
             "{name}: {:#?}",
             loaded.diagnostics
         );
-        let report = analysis::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
+        let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
         assert!(
             report.diagnostics.is_empty(),
             "{name}: {:#?}",

@@ -5,11 +5,11 @@
 use super::baselines;
 use hexa::config::{Config, Origin, Request};
 use hexa::exec::{End, Executor, Observer, Options, Record};
-use hexa::ir::{compile, CompileOptions};
 use hexa::sim::{prepare, PlantState};
 use hexa::world::{
     NoiseSettings, ObstacleMap, Query, Scenario, ScenarioErrorKind, Sensor, SensorSpec,
 };
+use hexa::{compile, CompileOptions};
 
 /// Each row's time, behaviour, the true reference point (m) and the one the automaton read (m).
 struct Trace {
@@ -26,7 +26,7 @@ impl Observer<PlantState> for Trace {
             pose.y_m + l * pose.theta_rad.cos(),
         ];
         let read = match r.value("p") {
-            Some(hexa::sema::model::Value::Vec2(v)) => v,
+            Some(hexa::Value::Vec2(v)) => v,
             other => panic!("p: {other:?}"),
         };
         self.rows.push((r.t_s, r.behaviour.index(), truth, read));
