@@ -313,7 +313,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = report::report(
+    let mut report = report::report(
         model,
         &summary,
         &obs.sequence.entered,
@@ -321,6 +321,25 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         &obs.findings.found,
         wall_s,
     );
+    let noise = &config.noise;
+    if stats.is_some() && !noise.value.is_none() {
+        let n = noise.value;
+        let from = match &noise.origin {
+            Origin::CommandLine(flag) => format!("seed from {flag}"),
+            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            Origin::Default => "default".to_string(),
+        };
+        report.human.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+        report.json["noise"] = serde_json::json!({
+            "obstacle_sigma_m": n.obstacle_sigma_m,
+            "miss_probability": n.miss_probability,
+            "reference_sigma_m": n.reference_sigma_m,
+            "seed": n.seed,
+        });
+    }
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,

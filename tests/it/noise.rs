@@ -281,3 +281,54 @@ fn noise_origin_is_the_scenario_or_the_command_line() {
     assert_eq!(c.noise.value, NoiseSettings::NONE);
     assert_eq!(c.noise.origin, Origin::Default);
 }
+
+#[test]
+fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
+    let dir = super::cli::scratch("noise");
+    let scenario = dir.join("noisy.toml");
+    let sim1 = std::fs::read_to_string(format!(
+        "{}/examples/scenarios/sim1.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let noisy = sim1.replace(
+        "\n[params]",
+        "\n[noise]\nobstacle_sigma = 0.01\nmiss_probability = 0.2\nreference_sigma = 0.005\nseed = 7\n\n[params]",
+    );
+    assert_ne!(noisy, sim1);
+    std::fs::write(&scenario, noisy).unwrap();
+    let run = |seed: Option<&str>, out: &str| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"));
+        c.current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["run", "automata/bug0.ha", "--until", "5", "--scenario"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(dir.join(out));
+        if let Some(s) = seed {
+            c.args(["--noise-seed", s]);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            std::fs::read_to_string(dir.join(out)).unwrap(),
+        )
+    };
+    let (summary, a) = run(None, "a.csv");
+    assert!(
+        summary.contains("seed 7 (the scenario's [noise], line"),
+        "{summary}"
+    );
+    let (_, b) = run(Some("7"), "b.csv");
+    assert_eq!(
+        a, b,
+        "seed 7 from the command line is the scenario's seed 7"
+    );
+    let (summary, c) = run(Some("8"), "c.csv");
+    assert!(
+        summary.contains("seed 8 (seed from --noise-seed 8)"),
+        "{summary}"
+    );
+    assert_ne!(a, c);
+    let _ = std::fs::remove_dir_all(&dir);
+}
