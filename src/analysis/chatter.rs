@@ -54,10 +54,12 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     None
 }
 
-fn confirm_run(sp: &Space, cx: &mut Ctx, x: &[f64], a: BehaviourId, name: String) -> Confirmation {
-    let options = exec::Options {
-        dt_s: cx.options.dt_s,
-        until_s: (200.0 * cx.options.dt_s).min(cx.options.horizon_s),
+/// The options of a run that confirms chattering from a witness: 200 steps (within the
+/// horizon), stopped by the chattering detector, Zeno only reported.
+pub fn confirm_options(options: &super::Options) -> exec::Options {
+    exec::Options {
+        dt_s: options.dt_s,
+        until_s: (200.0 * options.dt_s).min(options.horizon_s),
         chatter: exec::ChatterOptions {
             action: DetectorAction::Stop,
             ..Default::default()
@@ -67,7 +69,11 @@ fn confirm_run(sp: &Space, cx: &mut Ctx, x: &[f64], a: BehaviourId, name: String
             ..Default::default()
         },
         ..Default::default()
-    };
+    }
+}
+
+fn confirm_run(sp: &Space, cx: &mut Ctx, x: &[f64], a: BehaviourId, name: String) -> Confirmation {
+    let options = confirm_options(&cx.options);
     let (summary, run) = confirm::run_from(sp, x, a, options, name);
     cx.report.runs.push(run);
     Confirmation::Run(match &summary.end {

@@ -18,7 +18,7 @@
 use super::space::Space;
 use super::surface::Filippov;
 use crate::diag::{Code, Diagnostic};
-use crate::exec::{self, DetectorAction, End};
+use crate::exec::{self, End};
 use crate::sema::model::*;
 use crate::syntax::ast::{BinaryOp, Span};
 
@@ -231,19 +231,7 @@ pub fn verify(
     let code = crate::ir::compile(patched, crate::ir::CompileOptions::default());
     let sp = Space::new(patched, &code, options.horizon_s);
     for (k, s) in suggestions.iter().enumerate() {
-        let run_options = exec::Options {
-            dt_s: options.dt_s,
-            until_s: (200.0 * options.dt_s).min(options.horizon_s),
-            chatter: exec::ChatterOptions {
-                action: DetectorAction::Stop,
-                ..Default::default()
-            },
-            zeno: exec::ZenoOptions {
-                action: DetectorAction::Stop,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
+        let run_options = super::chatter::confirm_options(options);
         let (a, x) = &s.witness;
         let (summary, _) =
             super::confirm::run_from(&sp, x, *a, run_options, format!("suggestion-{}", k + 1));
@@ -255,12 +243,13 @@ pub fn verify(
                     f.describe(patched)
                 ))
             }
-            End::Zeno(z) => {
+            _ if summary.zeno.is_some() => {
+                let z = summary.zeno.as_ref().expect("a Zeno finding");
                 return Err(format!(
                     "a run of the patched automaton from the witness of `{}` is Zeno: {}",
                     s.edges[0],
                     z.describe(patched)
-                ))
+                ));
             }
             End::Error(e) => {
                 return Err(format!(

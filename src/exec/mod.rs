@@ -1212,6 +1212,27 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
+    /// Adds the events since `before` to the step's count; too many are an event flood.
+    fn count_events(&self, events_in_step: &mut u32, before: u64) -> Result<(), ExecError> {
+        *events_in_step += (self.summary.events - before) as u32;
+        if *events_in_step > self.options.max_events_per_step {
+            return Err(ExecError::EventFlood {
+                t_s: self.t,
+                count: *events_in_step,
+            });
+        }
+        Ok(())
+    }
+
+    /// The start of an interval to flow: the plant's state, `t` and `dwell`, with the
+    /// variables kept in `scratch.y0`.
+    fn interval_start(&mut self) -> (P::State, f64, f64) {
+        self.scratch
+            .y0
+            .copy_from_slice(&self.frame[self.vars.clone()]);
+        (self.plant_state, self.t, self.dwell)
+    }
+
     fn run_inner(&mut self, obs: &mut impl Observer<P::State>) -> Result<End, Halt> {
         let dt = self.options.dt_s;
         let until = self.options.until_s;
@@ -1233,25 +1254,14 @@ impl<'m, P: Plant> Executor<'m, P> {
                 if self.sliding.is_some() {
                     let before = self.summary.events;
                     at_rest = self.slide_step(t_next, obs)?;
-                    events_in_step += (self.summary.events - before) as u32;
-                    if events_in_step > self.options.max_events_per_step {
-                        return Err(ExecError::EventFlood {
-                            t_s: self.t,
-                            count: events_in_step,
-                        }
-                        .into());
-                    }
+                    self.count_events(&mut events_in_step, before)?;
                     if at_rest {
                         break;
                     }
                     continue;
                 }
                 let h = t_next - self.t;
-                let s0 = self.plant_state;
-                let (t0, dwell0) = (self.t, self.dwell);
-                self.scratch
-                    .y0
-                    .copy_from_slice(&self.frame[self.vars.clone()]);
+                let (s0, t0, dwell0) = self.interval_start();
                 let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {
@@ -1297,14 +1307,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     .into());
                 }
                 at_rest = self.settle(obs)?;
-                events_in_step += (self.summary.events - before) as u32;
-                if events_in_step > self.options.max_events_per_step {
-                    return Err(ExecError::EventFlood {
-                        t_s: self.t,
-                        count: events_in_step,
-                    }
-                    .into());
-                }
+                self.count_events(&mut events_in_step, before)?;
                 if at_rest {
                     break;
                 }

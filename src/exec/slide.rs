@@ -73,6 +73,8 @@ pub(super) struct Sliding {
     /// The weight of A's flow.
     pub(super) alpha: f64,
     t_start: f64,
+    /// σ_A and σ_B at the last state tested (`exit_at`).
+    sigma: Option<(f64, f64)>,
 }
 
 impl Sliding {
@@ -173,6 +175,7 @@ impl<P: Plant> Executor<'_, P> {
             side_a: -w.normal_a.signum(),
             alpha,
             t_start: self.t,
+            sigma: None,
         });
         self.summary.events += 1;
         obs.event(&Event::SlideStart {
@@ -333,6 +336,7 @@ impl<P: Plant> Executor<'_, P> {
         let Some((sa, sb)) = self.normals_now() else {
             return Ok(Some(SlideExit::Into(sl.a)));
         };
+        self.sliding.as_mut().expect("sliding").sigma = Some((sa, sb));
         if sa * sl.side_a >= 0.0 {
             return Ok(Some(SlideExit::Into(sl.a)));
         }
@@ -352,13 +356,11 @@ impl<P: Plant> Executor<'_, P> {
     ) -> Result<bool, Halt> {
         let tol = self.options.event_tol_s;
         let h = t_next - self.t;
-        let s0 = self.plant_state;
-        let (t0, dwell0) = (self.t, self.dwell);
-        self.scratch
-            .y0
-            .copy_from_slice(&self.frame[self.vars.clone()]);
-        self.slide_outputs()?;
-        let sigma = self.normals_now().unwrap_or((-1.0, 1.0));
+        let (s0, t0, dwell0) = self.interval_start();
+        // A's and B's outputs here are in `scratch` (from the slide's start or the last step's
+        // end), and so are σ_A and σ_B when the last step ended here.
+        let cached = self.sliding.expect("sliding").sigma;
+        let sigma = cached.or_else(|| self.normals_now()).unwrap_or((-1.0, 1.0));
         let (mut s_hi, mut exit) = self.slide_over(&s0, t0, dwell0, h, sigma)?;
         let mut h_hi = h;
         if exit.is_some() {
