@@ -358,3 +358,39 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_sliding_mode_ends_where_another_edge_holds_and_that_edge_fires() {
+    // Sliding on x = 0 from t = 0.5 s while y = t grows; `pos -> stop when y > 2` holds from
+    // t = 2 s: the mode ends there, the edge fires, and `stop` is at rest.
+    let src = "automaton leave\nvar x: real = 0.5\nvar y: real = 0\nbehaviour pos { der x = -1\n der y = 1 }\nbehaviour neg { der x = 1\n der y = 1 }\nbehaviour stop { }\ninitial pos\npos -> stop when y > 2\npos -> neg when x < 0\nneg -> pos when x > 0\n";
+    let options = Options {
+        until_s: 5.0,
+        ..sliding()
+    };
+    let (model, keep, summary) = run_closed(src, &["x", "y"], options);
+    let End::AtRest(b) = summary.end else {
+        panic!("{:?}", summary.end)
+    };
+    assert_eq!(model.behaviours[b.index()].name, "stop");
+    let sl = &summary.slides[0];
+    assert!((sl.t_start_s - 0.5).abs() < 1e-6);
+    assert!((sl.t_end_s - 2.0).abs() < 1e-6, "{}", sl.t_end_s);
+    assert!(
+        matches!(sl.exit, SlideExit::Edge(e) if model.edge_label(e) == "pos -> stop"),
+        "{:?}",
+        sl.exit
+    );
+    // The one transition, at the slide's end; at rest from there (the run ends on the grid).
+    assert_eq!(keep.transitions.len(), 1);
+    assert!(
+        (keep.transitions[0] - 2.0).abs() < 1e-6,
+        "{:?}",
+        keep.transitions
+    );
+    let (_, _, last) = keep.rows.last().unwrap();
+    assert!(
+        last[0].abs() < 1e-9 && (last[1] - 2.0).abs() < 1e-6,
+        "{last:?}"
+    );
+}
