@@ -4,16 +4,20 @@
 //!    guards in file order, then its output) on inputs recorded from a run of simulation I, against
 //!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
 //!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
-//! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper).
+//! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper),
+//!    against `sim1_trace`, the same run writing its trace (`hexa run --out`'s rows, into a
+//!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs.
 //!
 //! Run with `cargo bench --bench exec`.
 
 use divan::{black_box, Bencher};
 use hexa::config::{Config, Request};
+use hexa::exec::trace::{Columns, Csv};
+use hexa::exec::Executor;
 use hexa::exec::{Discard, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
-use hexa::sim::{run_scenario, PlantState};
+use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
 
 fn main() {
     divan::main();
@@ -179,5 +183,45 @@ fn sim1(bencher: Bencher) {
     bencher.bench_local(|| {
         let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
         black_box(summary.steps)
+    });
+}
+
+/// The trace's rows of a robot run into a buffer, emptied at 64 KiB as `hexa run` sends it to
+/// its file.
+struct TraceRows<'a> {
+    csv: Csv<'a>,
+    plant: &'a RobotPlant,
+    text: Vec<u8>,
+    bytes: usize,
+}
+
+impl Observer<PlantState> for TraceRows<'_> {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        self.csv.row(r, self.plant, &mut self.text);
+        if self.text.len() >= 64 * 1024 {
+            self.bytes += self.text.len();
+            self.text.clear();
+        }
+    }
+}
+
+/// `sim1` writing its trace, every row.
+#[divan::bench(sample_count = 10)]
+fn sim1_trace(bencher: Bencher) {
+    let (model, code) = navigation();
+    let config = sim1_config();
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
+    let (plant, state) = prepare(s, options.dt_s).unwrap();
+    bencher.bench_local(|| {
+        let mut rows = TraceRows {
+            csv: Csv::new(&model, &code, options.dt_s, 1, plant.names()),
+            plant: &plant,
+            text: Vec::with_capacity(64 * 1024 + 4096),
+            bytes: 0,
+        };
+        let ex = Executor::new(&model, &code, &plant, state, options).unwrap();
+        let summary = ex.run(&mut rows);
+        black_box((summary.steps, rows.bytes + rows.text.len()))
     });
 }

@@ -8,9 +8,10 @@ use super::events::Events;
 use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
-use super::trace::{self, Trace};
+use super::trace::Trace;
 use anyhow::bail;
-use hexa::exec::{Event, Observer, Record, Sequence, Summary};
+use hexa::exec::trace::Columns;
+use hexa::exec::{Event, NoPlant, Observer, Record, Sequence, Summary};
 use hexa::ir::Compiled;
 use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
@@ -56,9 +57,10 @@ impl<'a> RunObserver<'a> {
         model: &'a Model,
         code: &'a Compiled,
         src: &'a str,
-        until_s: f64,
-        robot: bool,
+        (dt_s, until_s, out_every): (f64, f64, u64),
+        plant_columns: Option<Vec<String>>,
     ) -> anyhow::Result<Self> {
+        let robot = plant_columns.is_some();
         let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
         let paths = [
             args.out.clone(),
@@ -79,13 +81,9 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
-        let columns = if robot {
-            trace::robot_columns()
-        } else {
-            Vec::new()
-        };
+        let columns = plant_columns.unwrap_or_default();
         Ok(RunObserver {
-            trace: next().map(|f| Trace::new(f, model, code, columns)),
+            trace: next().map(|f| Trace::new(f, model, code, (dt_s, out_every), columns)),
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
@@ -150,14 +148,14 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// A row of the trace, with the plant's columns that `plant` pushes.
-    fn row<S>(&mut self, r: &Record<'_, S>, plant: impl FnOnce(&mut Vec<String>)) {
+    /// A row of the trace, with the plant's columns.
+    fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) {
         self.tick(r.t_s);
         if self.io_error.is_some() {
             return;
         }
-        if let Some(Err(e)) = self.trace.as_mut().map(|t| t.row(r, plant)) {
-            self.failed(e);
+        if let Some(t) = &mut self.trace {
+            t.row(r, plant);
         }
     }
 
@@ -260,7 +258,7 @@ impl<'a> RunObserver<'a> {
 
 impl Observer<()> for RunObserver<'_> {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.row(r, |_| {});
+        self.row(r, &NoPlant);
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
@@ -278,8 +276,7 @@ pub struct RobotRows<'o, 'a, 'p> {
 
 impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        let plant = self.plant;
-        self.obs.row(r, |row| trace::robot_values(plant, r, row));
+        self.obs.row(r, self.plant);
     }
     fn event(&mut self, e: &Event) {
         self.obs.on_event(e);

@@ -8,26 +8,9 @@
 //! which it does at row boundaries: a file on disk never ends in half a row.
 
 use anyhow::{bail, Context};
-use std::cell::RefCell;
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::rc::Rc;
-
-/// An output's buffer, shared with a writer that formats into it (the CSV writer): what it
-/// writes stays here until [`Output::sync`].
-#[derive(Clone, Default)]
-pub struct Buffer(Rc<RefCell<Vec<u8>>>);
-
-impl Write for Buffer {
-    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
-        self.0.borrow_mut().extend_from_slice(bytes);
-        Ok(bytes.len())
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
 
 /// An output file being written.
 pub struct Output {
@@ -36,7 +19,8 @@ pub struct Output {
     /// Where it is written meanwhile.
     temp: PathBuf,
     file: File,
-    buf: Buffer,
+    /// The text not yet in the file.
+    buf: Vec<u8>,
     /// Renamed (into place or to `FILE.partial`): nothing left to do on drop.
     closed: bool,
 }
@@ -71,7 +55,7 @@ impl Output {
             path: path.to_path_buf(),
             temp,
             file,
-            buf: Buffer::default(),
+            buf: Vec::new(),
             closed: false,
         })
     }
@@ -84,25 +68,24 @@ impl Output {
 
     /// Appends to the buffer.
     pub fn push(&mut self, bytes: &[u8]) {
-        self.buf.0.borrow_mut().extend_from_slice(bytes);
+        self.buf.extend_from_slice(bytes);
     }
 
     /// The buffer, for a writer that formats into it.
-    pub fn buffer(&self) -> Buffer {
-        self.buf.clone()
+    pub fn text(&mut self) -> &mut Vec<u8> {
+        &mut self.buf
     }
 
     /// Bytes buffered and not yet in the file.
     pub fn pending(&self) -> usize {
-        self.buf.0.borrow().len()
+        self.buf.len()
     }
 
     /// Writes the buffered text to the file. Call it where the text ends in a whole row.
     pub fn sync(&mut self) -> std::io::Result<()> {
-        let mut buf = self.buf.0.borrow_mut();
-        if !buf.is_empty() {
-            self.file.write_all(&buf)?;
-            buf.clear();
+        if !self.buf.is_empty() {
+            self.file.write_all(&self.buf)?;
+            self.buf.clear();
         }
         Ok(())
     }

@@ -76,9 +76,22 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
-    /// Write the trace as CSV, one row per step.
+    /// Write the trace as CSV, one row per step (columns: README, "Trace columns").
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Write one step's row in N to the trace (and the last row); at least 1.
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub out_every: u64,
+    /// Write a trace row every S seconds, a multiple of dt (and the last row): --out-every
+    /// S/dt.
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "out_every",
+        allow_negative_numbers = true
+    )]
+    pub out_dt: Option<f64>,
     /// Write the events (transitions, detector findings, the end) as JSON lines.
     #[arg(long, value_name = "FILE.jsonl")]
     pub events: Option<PathBuf>,
@@ -174,6 +187,23 @@ impl RunArgs {
     }
 }
 
+/// One grid row in how many the trace writes: `--out-every`, or `--out-dt` over the step.
+fn out_every(args: &RunArgs, dt_s: f64) -> anyhow::Result<u64> {
+    let Some(s) = args.out_dt else {
+        return Ok(args.out_every);
+    };
+    let n = (s / dt_s).round();
+    // A multiple of dt to within a millionth of a step.
+    if !(s.is_finite() && n >= 1.0 && n < 9e15 && (s / dt_s - n).abs() <= 1e-6) {
+        bail!(
+            "--out-dt must be a multiple of the step dt = {} s (at least dt), not {}",
+            hexa::exec::fmt_real(dt_s),
+            hexa::exec::fmt_real(s)
+        );
+    }
+    Ok(n as u64)
+}
+
 /// An option outside its range, in the command line's words.
 fn option_error(e: OptionError) -> anyhow::Error {
     anyhow!(
@@ -257,6 +287,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
     let (dt, until) = (options.dt_s, options.until_s);
+    let times = (dt, until, out_every(&args, dt)?);
     if options.steps() > MANY_STEPS {
         eoutln!(
             "warning: this run takes {:.1e} steps (until {until} s / dt {dt} s); it may not end \
@@ -275,7 +306,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             };
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
+            let columns = hexa::exec::trace::Columns::names(&plant);
+            let mut obs = RunObserver::create(&args, model, &code, &src, times, Some(columns))?;
             let mut stats = StatsObserver::new(&plant);
             let mut tracks = Tracks::new(&plant, obs.plot.is_some(), obs.series.is_some());
             let mut rows = RobotRows {
@@ -295,7 +327,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 )?;
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(&args, model, &code, &src, until, false)?;
+            let mut obs = RunObserver::create(&args, model, &code, &src, times, None)?;
             let summary = ex.run(&mut obs);
             (summary, obs, None)
         }

@@ -16,6 +16,7 @@
 mod detect;
 mod plant;
 mod record;
+pub mod trace;
 
 pub use detect::{
     ChatterFinding, ChatterOptions, DetectorAction, StallFinding, StallOptions, ZenoFinding,
@@ -551,6 +552,10 @@ pub struct Executor<'m, P: Plant> {
     out_of_range_reported: Vec<bool>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
+    /// The time of the last record (−∞ before the first).
+    recorded_t: f64,
+    /// The frame is at a state being tried inside an interval (`flow`), not at `t`.
+    flowing: bool,
 }
 
 #[derive(Default)]
@@ -702,6 +707,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
+            recorded_t: f64::NEG_INFINITY,
+            flowing: false,
         };
         ex.set_clock();
         Ok(ex)
@@ -1019,36 +1026,49 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
+    /// RK4 from `y0` (at t0, dwell0) over `h` into `scratch.y_end`, with `y` the stages' scratch:
+    /// stage k + 1 is evaluated at y0 + c·h·k_k, with c = 1/2, 1/2, 1.
+    fn rk4(
+        &mut self,
+        y0: &[f64],
+        y: &mut [f64],
+        (t0, dwell0): (f64, f64),
+        h: f64,
+    ) -> Result<(), ExecError> {
+        let stages = [0.5, 0.5, 1.0];
+        self.deriv(y0, t0, dwell0, 0)?;
+        for (stage, &c_next) in stages.iter().enumerate() {
+            for i in 0..y0.len() {
+                y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
+            }
+            self.deriv(y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
+        }
+        let k = &self.scratch.k;
+        for i in 0..y0.len() {
+            let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+            if !y1.is_finite() {
+                // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
+                let (sixth, third) = (h / 6.0, h / 3.0);
+                y1 =
+                    y0[i] + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
+            }
+            self.scratch.y_end[i] = y1;
+        }
+        Ok(())
+    }
+
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
     fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
-        let n = self.vars.len();
-        if n > 0 {
+        if !self.vars.is_empty() {
             let mut y = std::mem::take(&mut self.scratch.y);
             let y0 = std::mem::take(&mut self.scratch.y0);
-            // RK4: stage k + 1 is evaluated at y0 + c·h·k_k, with c = 1/2, 1/2, 1.
-            let stages = [0.5, 0.5, 1.0];
-            self.deriv(&y0, t0, dwell0, 0)?;
-            for (stage, &c_next) in stages.iter().enumerate() {
-                for i in 0..n {
-                    y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
-                }
-                self.deriv(&y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
-            }
-            let k = &self.scratch.k;
-            for i in 0..n {
-                let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-                if !y1.is_finite() {
-                    // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
-                    let (sixth, third) = (h / 6.0, h / 3.0);
-                    y1 = y0[i]
-                        + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
-                }
-                self.scratch.y_end[i] = y1;
-            }
+            let integrated = self.rk4(&y0, &mut y, (t0, dwell0), h);
+            // Back in place whether or not it failed: a run that ends here records y0.
             self.scratch.y0 = y0;
             self.scratch.y = y;
+            integrated?;
             if let Some(i) = self.scratch.y_end.iter().position(|x| !x.is_finite()) {
                 return Err(self.state_overflow(i, t0, t0 + h));
             }
@@ -1075,14 +1095,36 @@ impl<'m, P: Plant> Executor<'m, P> {
         let end = self.run_inner(obs);
         match end {
             Ok(end) => self.summary.end = end,
-            Err(Halt::Detector) => {}
-            Err(Halt::Error(e)) => self.summary.end = End::Error(e),
+            Err(Halt::Detector) => self.record_end(obs),
+            Err(Halt::Error(e)) => {
+                self.record_end(obs);
+                self.summary.end = End::Error(e);
+            }
         }
         self.summary.t_end_s = self.t;
         self.summary
     }
 
+    /// A run that ends inside a step (an error or a detector between grid points) records its
+    /// last state: the one at the end's instant, or, for an end while flowing an interval, the
+    /// state the interval starts from (the frame goes back to it), if that is later than the
+    /// last record.
+    fn record_end(&mut self, obs: &mut impl Observer<P::State>) {
+        if self.t <= self.recorded_t {
+            return;
+        }
+        if self.flowing {
+            self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y0);
+            self.set_clock();
+            if self.sense().is_err() {
+                return;
+            }
+        }
+        self.record(obs);
+    }
+
     fn record(&mut self, obs: &mut impl Observer<P::State>) {
+        self.recorded_t = self.t;
         self.check_ranges(obs);
         let position = self.plant.position(&self.plant_state);
         self.stall.watch(self.t, &self.frame, position);
@@ -1165,6 +1207,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.scratch
                     .y0
                     .copy_from_slice(&self.frame[self.vars.clone()]);
+                self.flowing = true;
                 let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {
@@ -1190,6 +1233,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.t = t0 + h_hi;
                 self.dwell = dwell0 + h_hi;
                 self.set_clock();
+                self.flowing = false;
                 // Invariants at the new state: a failure with no edge enabled blocks.
                 let b = &self.code.behaviours[self.behaviour.index()];
                 b.invariant

@@ -215,3 +215,68 @@ pub fn run_scenario(
     };
     Ok((plant, summary))
 }
+
+/// A robot run's trace columns (`exec::trace`): the reference point, the CoG and heading, the
+/// (v, ω) sent, the commanded reference-point velocity, for each leg the foot (global frame),
+/// contact (1 in stance) and joint angles, and the static stability margin.
+impl crate::exec::trace::Columns<PlantState> for RobotPlant {
+    fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = [
+            "ref_x_m",
+            "ref_y_m",
+            "cog_x_m",
+            "cog_y_m",
+            "theta_rad",
+            "v_mps",
+            "omega_radps",
+            "ref_vx_mps",
+            "ref_vy_mps",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for leg in 1..=6 {
+            for c in [
+                "foot_x_m",
+                "foot_y_m",
+                "foot_z_m",
+                "contact",
+                "alpha_rad",
+                "beta_rad",
+                "gamma_rad",
+            ] {
+                names.push(format!("leg{leg}_{c}"));
+            }
+        }
+        names.push("margin_m".into());
+        names
+    }
+
+    fn values(&self, r: &crate::exec::Record<'_, PlantState>, out: &mut Vec<f64>) {
+        let st = r.plant;
+        let pose = st.robot.pose;
+        let reference = self.reference_global(st);
+        let velocity = r
+            .outputs()
+            .vec2(Port::RobotReferenceVelocity)
+            .unwrap_or([0.0, 0.0]);
+        out.extend([
+            reference[0],
+            reference[1],
+            pose.x_m,
+            pose.y_m,
+            pose.theta_rad,
+            st.v_mps,
+            st.omega_radps,
+            velocity[0],
+            velocity[1],
+        ]);
+        for leg in 0..6 {
+            let f = st.robot.feet_global[leg];
+            let q = st.robot.joints_rad[leg];
+            let contact = if st.robot.contacts[leg] { 1.0 } else { 0.0 };
+            out.extend([f.x, f.y, f.z, contact, q.x, q.y, q.z]);
+        }
+        out.push(st.robot.stability_margin_m);
+    }
+}

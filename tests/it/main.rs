@@ -15,4 +15,5 @@ mod robot;
 mod run;
 mod scale;
 mod tidy;
+mod trace;
 mod world;

@@ -302,8 +302,16 @@ fn the_trace_and_the_events_round_trip() {
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut reader = csv::Reader::from_path(&csv_path).unwrap();
     let headers = reader.headers().unwrap().clone();
-    assert_eq!(&headers[0], "t");
-    assert!(headers.iter().any(|h| h == "leg6_gamma") && headers.iter().any(|h| h == "margin"));
+    assert_eq!(&headers[0], "t_s");
+    for unit in [
+        "cog_x_m",
+        "theta_rad",
+        "v_mps",
+        "leg6_gamma_rad",
+        "margin_m",
+    ] {
+        assert!(headers.iter().any(|h| h == unit), "{unit}: {headers:?}");
+    }
     let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
     // One row per step, plus the initial state.
     assert_eq!(rows.len() as u64, summary["steps"].as_u64().unwrap() + 1);
@@ -375,10 +383,25 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
         events_path.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let rows = csv::Reader::from_path(&csv_path).unwrap().records().count();
+    let rows: Vec<csv::StringRecord> = csv::Reader::from_path(&csv_path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .collect();
     assert_eq!(
-        rows, 150,
-        "the rows of t = 0 to 1.49 s, before the failure, are kept"
+        rows.len(),
+        151,
+        "the rows of t = 0 to 1.49 s, before the failure, are kept, and the last state"
+    );
+    // The last row is the state the failing flow started from: `b` just entered, between
+    // grid points, x = -0.5 (to the bisection's 1e-9 s).
+    let last = rows.last().unwrap();
+    let t: f64 = last[0].parse().unwrap();
+    assert!(t > 1.49 && t < 1.5 + 1e-6, "{last:?}");
+    assert_eq!(&last[1], "b");
+    assert!(
+        (last[2].parse::<f64>().unwrap() + 0.5).abs() < 1e-6,
+        "{last:?}"
     );
     let text = std::fs::read_to_string(&events_path).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();

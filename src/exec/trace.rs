@@ -1,0 +1,307 @@
+//! A run's trace as CSV text, one row per [`Record`]: `t_s`, `behaviour`, the plant's columns
+//! ([`Columns`]), then the automaton's variables (a vec2 `p` is `p.x`, `p.y`; a bool is 0 or 1).
+//! Numbers are written straight into a byte buffer in their shortest round-trip form (`itoa` for
+//! integral values, `ryu` for the others, with an exponent for very large or small ones: `1e308`,
+//! `1e-7`); `t_s` on the grid is the decimal product of the step's index and `dt` (`3.57`, not
+//! `3.5700000000000003`). No I/O: the caller says where the text goes.
+
+use super::{Handle, NoPlant, Record};
+use crate::ir::Compiled;
+use crate::sema::model::{Model, Value, VarId};
+use crate::syntax::ast::Type;
+
+/// The columns a plant adds to the trace, between `behaviour` and the variables.
+pub trait Columns<S> {
+    /// The columns' names, each with its unit (`cog_x_m`, `theta_rad`).
+    fn names(&self) -> Vec<String>;
+    /// Pushes one value per column at a record.
+    fn values(&self, record: &Record<'_, S>, out: &mut Vec<f64>);
+}
+
+/// A closed automaton's trace has no plant columns.
+impl Columns<()> for NoPlant {
+    fn names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    fn values(&self, _: &Record<'_, ()>, _: &mut Vec<f64>) {}
+}
+
+/// The grid time `k·dt` as a decimal: `dt = mantissa · 10^exp10`, its shortest form.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    dt_s: f64,
+    mantissa: u64,
+    exp10: i32,
+}
+
+impl Grid {
+    fn new(dt_s: f64) -> Option<Grid> {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return None;
+        }
+        // ryu's text, `0.01`, `1e-9` or `2.5e-7`: its digits and where the point is.
+        let mut buf = ryu::Buffer::new();
+        let text = buf.format_finite(dt_s);
+        let (digits, exp) = match text.split_once('e') {
+            Some((d, e)) => (d, e.parse::<i32>().ok()?),
+            None => (text, 0),
+        };
+        let (int, frac) = digits.split_once('.').unwrap_or((digits, ""));
+        let frac = frac.trim_end_matches('0');
+        let mantissa: u64 = format!("{int}{frac}").parse().ok()?;
+        Some(Grid {
+            dt_s,
+            mantissa,
+            exp10: exp - frac.len() as i32,
+        })
+    }
+
+    /// The index of the grid point `t_s` is on: `k` with `k·dt == t_s` in f64, as the executor
+    /// computes a run's grid times from 0; `None` between grid points.
+    fn index(&self, t_s: f64) -> Option<u64> {
+        let k = (t_s / self.dt_s).round();
+        (k >= 0.0 && k < 9.0e15 && k * self.dt_s == t_s).then_some(k as u64)
+    }
+
+    /// Writes `k·dt` as a plain decimal; `false` (nothing written) when it would need more than
+    /// 17 digits or is very large or small, where the caller writes the f64 instead.
+    fn write(&self, k: u64, out: &mut Vec<u8>) -> bool {
+        let n = u128::from(k) * u128::from(self.mantissa);
+        if n == 0 {
+            out.push(b'0');
+            return true;
+        }
+        let mut buf = itoa::Buffer::new();
+        let digits = buf.format(n).as_bytes();
+        // The decimal exponent of the leading digit.
+        let lead = digits.len() as i32 - 1 + self.exp10;
+        if digits.len() > 17 || !(-5..16).contains(&lead) {
+            return false;
+        }
+        if self.exp10 >= 0 {
+            out.extend_from_slice(digits);
+            out.extend(std::iter::repeat_n(b'0', self.exp10 as usize));
+            return true;
+        }
+        // Without the fraction's trailing zeros.
+        let zeros = digits.iter().rev().take_while(|&&d| d == b'0').count();
+        let zeros = zeros.min((-self.exp10) as usize);
+        let digits = &digits[..digits.len() - zeros];
+        let frac_len = (-self.exp10) as usize - zeros;
+        if frac_len == 0 {
+            out.extend_from_slice(digits);
+        } else if digits.len() > frac_len {
+            let at = digits.len() - frac_len;
+            out.extend_from_slice(&digits[..at]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[at..]);
+        } else {
+            out.extend_from_slice(b"0.");
+            out.extend(std::iter::repeat_n(b'0', frac_len - digits.len()));
+            out.extend_from_slice(digits);
+        }
+        true
+    }
+}
+
+/// Writes `x` in its shortest round-trip form: an integral value below 10^16 as an integer
+/// (`1`, `-3`, `0`), another finite one by `ryu` (`0.25`, `1e308`, `1.5e-7`), `NaN`, `inf` or
+/// `-inf`.
+pub fn write_real(x: f64, out: &mut Vec<u8>) {
+    if x.fract() == 0.0 && x.abs() < 1e16 {
+        if x == 0.0 && x.is_sign_negative() {
+            out.extend_from_slice(b"-0");
+        } else {
+            out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes());
+        }
+    } else {
+        out.extend_from_slice(ryu::Buffer::new().format(x).as_bytes());
+    }
+}
+
+/// The trace's writer: rows into a byte buffer, every `every`-th grid row (and every row off the
+/// grid, and the last one: [`Csv::finish`]).
+pub struct Csv<'a> {
+    model: &'a Model,
+    /// The variables' columns, found once.
+    vars: Vec<Handle>,
+    plant_names: Vec<String>,
+    grid: Option<Grid>,
+    every: u64,
+    header_written: bool,
+    /// The row being gathered: the plant's values, then the variables'.
+    values: Vec<f64>,
+    /// The time and behaviour of the last grid row the thinning left out, its values in
+    /// `kept`, until a row is written: the run's last row is always written (`finish`).
+    skipped: Option<(f64, usize)>,
+    kept: Vec<f64>,
+}
+
+impl<'a> Csv<'a> {
+    /// A trace of a run of `model` (compiled as `code`) with step `dt_s`, from t = 0, with the
+    /// plant's columns `plant_names` ([`Columns::names`]), writing one grid row in `every`
+    /// (at least 1; 0 counts as 1).
+    pub fn new(
+        model: &'a Model,
+        code: &Compiled,
+        dt_s: f64,
+        every: u64,
+        plant_names: Vec<String>,
+    ) -> Csv<'a> {
+        Csv {
+            model,
+            vars: (0..model.vars.len())
+                .map(|v| Handle::var(model, code, VarId(v as u32)))
+                .collect(),
+            plant_names,
+            grid: Grid::new(dt_s),
+            every: every.max(1),
+            header_written: false,
+            values: Vec::new(),
+            skipped: None,
+            kept: Vec::new(),
+        }
+    }
+
+    /// The header: `t_s`, `behaviour`, the plant's columns, the variables.
+    pub fn header(&self) -> Vec<String> {
+        let mut h = vec!["t_s".to_string(), "behaviour".to_string()];
+        h.extend(self.plant_names.iter().cloned());
+        for v in &self.model.vars {
+            match v.ty {
+                Type::Vec2 => {
+                    h.push(format!("{}.x", v.name));
+                    h.push(format!("{}.y", v.name));
+                }
+                _ => h.push(v.name.clone()),
+            }
+        }
+        h
+    }
+
+    /// Writes the row of `r` into `out` (the header first), whole, or keeps it for later if the
+    /// thinning leaves it out.
+    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: &mut Vec<u8>) {
+        self.write_header(out);
+        self.values.clear();
+        plant.values(r, &mut self.values);
+        for h in &self.vars {
+            match r.get(*h) {
+                Value::Real(x) => self.values.push(x),
+                Value::Vec2([x, y]) => self.values.extend([x, y]),
+                Value::Bool(b) => self.values.push(if b { 1.0 } else { 0.0 }),
+            }
+        }
+        let index = self.grid.and_then(|g| g.index(r.t_s));
+        if index.is_some_and(|k| k % self.every != 0) {
+            // Kept until a row is written: the run's last row is always written.
+            std::mem::swap(&mut self.values, &mut self.kept);
+            self.skipped = Some((r.t_s, r.behaviour.index()));
+            return;
+        }
+        self.skipped = None;
+        write_row(
+            self.grid,
+            r.t_s,
+            &self.model.behaviours[r.behaviour.index()].name,
+            &self.values,
+            out,
+        );
+    }
+
+    /// The run has ended: the last row, if the thinning left it out, goes into `out`.
+    pub fn finish(&mut self, out: &mut Vec<u8>) {
+        if let Some((t_s, b)) = self.skipped.take() {
+            let name = &self.model.behaviours[b].name;
+            write_row(self.grid, t_s, name, &self.kept, out);
+        }
+    }
+
+    fn write_header(&mut self, out: &mut Vec<u8>) {
+        if self.header_written {
+            return;
+        }
+        self.header_written = true;
+        out.extend_from_slice(self.header().join(",").as_bytes());
+        out.push(b'\n');
+    }
+}
+
+/// One row: the time, the behaviour's name, the values.
+fn write_row(grid: Option<Grid>, t_s: f64, behaviour: &str, values: &[f64], out: &mut Vec<u8>) {
+    let on_grid = grid.and_then(|g| g.index(t_s).map(|k| (g, k)));
+    if !on_grid.is_some_and(|(g, k)| g.write(k, out)) {
+        write_real(t_s, out);
+    }
+    out.push(b',');
+    out.extend_from_slice(behaviour.as_bytes());
+    for &x in values {
+        out.push(b',');
+        write_real(x, out);
+    }
+    out.push(b'\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn real(x: f64) -> String {
+        let mut out = Vec::new();
+        write_real(x, &mut out);
+        String::from_utf8(out).unwrap()
+    }
+
+    fn grid(dt: f64, k: u64) -> String {
+        let g = Grid::new(dt).unwrap();
+        let mut out = Vec::new();
+        assert!(g.write(k, &mut out), "{dt} × {k}");
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn numbers_are_written_in_their_shortest_round_trip_form() {
+        assert_eq!(real(1e308), "1e308");
+        assert_eq!(real(-1e308), "-1e308");
+        assert_eq!(real(1e-7), "1e-7");
+        assert_eq!(real(0.25), "0.25");
+        assert_eq!(real(1.0), "1");
+        assert_eq!(real(-3.0), "-3");
+        assert_eq!(real(0.0), "0");
+        assert_eq!(real(-0.0), "-0");
+        assert_eq!(real(f64::NAN), "NaN");
+        assert_eq!(real(f64::INFINITY), "inf");
+        for x in [
+            0.1,
+            1.0 / 3.0,
+            123456.789,
+            5e-324,
+            f64::MAX,
+            9.999e15,
+            1e16,
+            -2.5e-10,
+        ] {
+            assert_eq!(real(x).parse::<f64>().unwrap(), x, "{x}");
+            assert!(real(x).len() <= 24, "{x}: {}", real(x));
+        }
+    }
+
+    #[test]
+    fn grid_times_are_the_decimal_product_of_the_index_and_dt() {
+        assert_eq!(grid(0.01, 357), "3.57");
+        assert_eq!(grid(0.01, 0), "0");
+        assert_eq!(grid(0.01, 100), "1");
+        assert_eq!(grid(0.1, 3), "0.3");
+        assert_eq!(grid(0.05, 7), "0.35");
+        assert_eq!(grid(2.0, 21), "42");
+        assert_eq!(grid(1e-3, 1_234_567), "1234.567");
+        assert_eq!(grid(1e-4, 3), "0.0003");
+        // Tiny or long values fall back to the f64 (the caller writes it).
+        let g = Grid::new(1e-9).unwrap();
+        assert!(!g.write(1, &mut Vec::new()));
+        assert_eq!(g.index(3.0 * 1e-9), Some(3));
+        // Between grid points, no index.
+        assert_eq!(Grid::new(0.01).unwrap().index(0.015), None);
+        assert_eq!(Grid::new(0.01).unwrap().index(357.0 * 0.01), Some(357));
+    }
+}

@@ -1,0 +1,155 @@
+//! `hexa run --out`: the trace's numbers, times, last row, columns and thinning.
+
+use super::cli::scratch;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn hexa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run hexa")
+}
+
+/// Runs `hexa run FILE ARGS --out DIR/NAME.csv --format json`: the summary and the trace's
+/// header and rows.
+fn traced(
+    dir: &Path,
+    file: &str,
+    args: &[&str],
+) -> (serde_json::Value, Vec<String>, Vec<Vec<String>>) {
+    let csv = dir.join("trace.csv");
+    let mut all = vec!["run", file, "--quiet", "--format", "json"];
+    all.extend(args);
+    all.extend(["--out", csv.to_str().unwrap()]);
+    let out = hexa(&all);
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = serde_json::from_slice(&out.stdout).unwrap();
+    let mut r = csv::Reader::from_path(&csv).unwrap();
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|row| row.unwrap().iter().map(String::from).collect())
+        .collect();
+    (summary, header, rows)
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn numbers_are_short_and_grid_times_exact() {
+    let dir = scratch("trace-numbers");
+    let file = write(
+        &dir,
+        "big.ha",
+        "automaton big\nvar huge: real = 1e308\nvar tiny: real = 1e-300\nvar x: real = 0\n\
+         behaviour a { der x = 1 }\ninitial a\n",
+    );
+    let (_, header, rows) = traced(&dir, &file, &["--until", "4", "--dt", "0.01"]);
+    assert_eq!(header, ["t_s", "behaviour", "huge", "tiny", "x"]);
+    assert_eq!(rows.len(), 401);
+    for (k, row) in rows.iter().enumerate() {
+        // t is k·dt as a decimal: `3.57`, never `3.5700000000000003`.
+        let t = &row[0];
+        let expect = format!("{}.{:02}", k / 100, k % 100);
+        let expect = expect.trim_end_matches('0').trim_end_matches('.');
+        assert_eq!(t, expect, "row {k}");
+        assert_eq!(row[2], "1e308");
+        assert_eq!(row[3], "1e-300");
+        // The integrated x round-trips and stays short.
+        assert!(row[4].len() <= 22, "{row:?}");
+        let x: f64 = row[4].parse().unwrap();
+        assert!((x - k as f64 * 0.01).abs() < 1e-9, "{row:?}");
+    }
+    assert_eq!(rows[357][0], "3.57");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_zeno_end_between_grid_points_is_the_last_row() {
+    let dir = scratch("trace-zeno");
+    let (summary, _, rows) = traced(&dir, "automata/bouncing_ball.ha", &[]);
+    let t_end = summary["t_end"].as_f64().unwrap();
+    let steps = summary["steps"].as_u64().unwrap();
+    // Every step's row, and the state where the detector stopped the run, inside a step.
+    assert_eq!(rows.len() as u64, steps + 2);
+    let last = rows.last().unwrap();
+    let t: f64 = last[0].parse().unwrap();
+    assert_eq!(t, t_end, "{last:?}");
+    let before: f64 = rows[rows.len() - 2][0].parse().unwrap();
+    assert!(t > before && t < before + 0.01, "{t} after {before}");
+    // The ball is at the floor, just bounced (to the event tolerance).
+    let h: f64 = last[2].parse().unwrap();
+    let v: f64 = last[3].parse().unwrap();
+    assert!(h.abs() < 1e-6 && v >= 0.0, "{last:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn out_every_and_out_dt_thin_the_trace_and_keep_the_last_row() {
+    let dir = scratch("trace-thin");
+    let (s, _, all) = traced(&dir, "automata/thermostat.ha", &["--until", "10.05"]);
+    assert_eq!(all.len() as u64, s["steps"].as_u64().unwrap() + 1);
+    assert_eq!(all.last().unwrap()[0], "10.05");
+    let (_, _, every) = traced(
+        &dir,
+        "automata/thermostat.ha",
+        &["--until", "10.05", "--out-every", "100"],
+    );
+    let times: Vec<&str> = every.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(
+        times,
+        ["0", "1", "2", "3", "4", "5", "6", "7", "8", "9", "10", "10.05"]
+    );
+    // The rows kept are those of the full trace.
+    for row in &every {
+        assert!(all.contains(row), "{row:?}");
+    }
+    let (_, _, by_dt) = traced(
+        &dir,
+        "automata/thermostat.ha",
+        &["--until", "10.05", "--out-dt", "1"],
+    );
+    assert_eq!(by_dt, every);
+    // The last grid row is written even when the thinning would leave it out.
+    let (_, _, odd) = traced(
+        &dir,
+        "automata/thermostat.ha",
+        &["--until", "2.5", "--out-every", "100"],
+    );
+    let times: Vec<&str> = odd.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(times, ["0", "1", "2", "2.5"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn out_dt_must_be_a_multiple_of_the_step() {
+    for (bad, what) in [
+        (
+            &["--out-dt", "0.015"][..],
+            "multiple of the step dt = 0.01 s",
+        ),
+        (&["--out-dt", "0.001"][..], "at least dt"),
+        (&["--out-every", "0"][..], "--out-every"),
+        (
+            &["--out-every", "2", "--out-dt", "0.02"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let mut args = vec!["run", "automata/thermostat.ha", "--quiet"];
+        args.extend(bad);
+        let out = hexa(&args);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(what), "{bad:?}: {err}");
+    }
+}
