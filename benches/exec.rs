@@ -6,7 +6,8 @@
 //!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
 //! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper),
 //!    against `sim1_trace`, the same run writing its trace (`hexa run --out`'s rows, into a
-//!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs.
+//!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs; and the same
+//!    pair as `hexa run` runs them, with the run's statistics (`sim1_stats`, `sim1_stats_trace`).
 //!
 //! Run with `cargo bench --bench exec`.
 
@@ -17,6 +18,7 @@ use hexa::exec::Executor;
 use hexa::exec::{Discard, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
+use hexa::sim::stats::StatsObserver;
 use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
 
 fn main() {
@@ -208,20 +210,38 @@ impl Observer<PlantState> for TraceRows<'_> {
 /// `sim1` writing its trace, every row.
 #[divan::bench(sample_count = 10)]
 fn sim1_trace(bencher: Bencher) {
+    sim1_observed(bencher, true, false);
+}
+
+/// `sim1` as `hexa run` runs it without `--out`: with the run's statistics.
+#[divan::bench(sample_count = 10)]
+fn sim1_stats(bencher: Bencher) {
+    sim1_observed(bencher, false, true);
+}
+
+/// `sim1` as `hexa run --out` runs it: the statistics and the trace.
+#[divan::bench(sample_count = 10)]
+fn sim1_stats_trace(bencher: Bencher) {
+    sim1_observed(bencher, true, true);
+}
+
+fn sim1_observed(bencher: Bencher, trace: bool, stats: bool) {
     let (model, code) = navigation();
     let config = sim1_config();
     let options = config.options(Options::default()).unwrap();
     let s = config.robot_scenario().unwrap();
     let (plant, state) = prepare(s, options.dt_s).unwrap();
     bencher.bench_local(|| {
-        let mut rows = TraceRows {
+        let mut rows = trace.then(|| TraceRows {
             csv: Csv::new(&model, &code, options.dt_s, 1, plant.names()),
             plant: &plant,
             text: Vec::with_capacity(64 * 1024 + 4096),
             bytes: 0,
-        };
+        });
+        let mut statistics = stats.then(|| StatsObserver::new(&plant));
         let ex = Executor::new(&model, &code, &plant, state, options).unwrap();
-        let summary = ex.run(&mut rows);
-        black_box((summary.steps, rows.bytes + rows.text.len()))
+        let summary = ex.run(&mut (&mut rows, &mut statistics));
+        let bytes = rows.map_or(0, |r| r.bytes + r.text.len());
+        black_box((summary.steps, bytes, statistics.map(|s| s.stats)))
     });
 }

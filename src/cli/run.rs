@@ -76,7 +76,8 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
-    /// Write the trace as CSV, one row per step (columns: README, "Trace columns").
+    /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
+    /// theta_rad, v_mps, …, units in the names), the variables.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write one step's row in N to the trace (and the last row); at least 1.
@@ -194,7 +195,7 @@ fn out_every(args: &RunArgs, dt_s: f64) -> anyhow::Result<u64> {
     };
     let n = (s / dt_s).round();
     // A multiple of dt to within a millionth of a step.
-    if !(s.is_finite() && n >= 1.0 && n < 9e15 && (s / dt_s - n).abs() <= 1e-6) {
+    if !(s.is_finite() && (1.0..9e15).contains(&n) && (s / dt_s - n).abs() <= 1e-6) {
         bail!(
             "--out-dt must be a multiple of the step dt = {} s (at least dt), not {}",
             hexa::exec::fmt_real(dt_s),

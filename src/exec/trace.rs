@@ -60,7 +60,7 @@ impl Grid {
     /// computes a run's grid times from 0; `None` between grid points.
     fn index(&self, t_s: f64) -> Option<u64> {
         let k = (t_s / self.dt_s).round();
-        (k >= 0.0 && k < 9.0e15 && k * self.dt_s == t_s).then_some(k as u64)
+        ((0.0..9.0e15).contains(&k) && k * self.dt_s == t_s).then_some(k as u64)
     }
 
     /// Writes `k·dt` as a plain decimal; `false` (nothing written) when it would need more than
@@ -114,10 +114,25 @@ pub fn write_real(x: f64, out: &mut Vec<u8>) {
         } else {
             out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes());
         }
+    } else if x.is_finite() {
+        // ryu writes straight into the buffer's spare room (no copy through its own buffer:
+        // the copy was a tenth of a traced run).
+        out.reserve(RYU_MAX_LEN);
+        let len = out.len();
+        // SAFETY: `format64` writes at most 24 bytes (`RYU_MAX_LEN`) of ASCII for a finite
+        // `x`, and `reserve` made that much room past `len`; `set_len` then covers exactly the
+        // bytes written.
+        unsafe {
+            let n = ryu::raw::format64(x, out.as_mut_ptr().add(len));
+            out.set_len(len + n);
+        }
     } else {
         out.extend_from_slice(ryu::Buffer::new().format(x).as_bytes());
     }
 }
+
+/// The longest text `ryu` writes for an f64 (`-2.2250738585072014e-308`).
+const RYU_MAX_LEN: usize = 24;
 
 /// The trace's writer: rows into a byte buffer, every `every`-th grid row (and every row off the
 /// grid, and the last one: [`Csv::finish`]).
@@ -235,6 +250,7 @@ fn write_row(grid: Option<Grid>, t_s: f64, behaviour: &str, values: &[f64], out:
     }
     out.push(b',');
     out.extend_from_slice(behaviour.as_bytes());
+    out.reserve(values.len() * (RYU_MAX_LEN + 1) + 1);
     for &x in values {
         out.push(b',');
         write_real(x, out);
