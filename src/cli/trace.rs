@@ -1,13 +1,13 @@
-//! `hexa run --out`: the trace as CSV (`hexa::exec::trace`, which formats the rows), one row per
+//! `hexa run --out`: the trace as CSV (`crate::exec::trace`, which formats the rows), one row per
 //! step (and the start, and a last partial step), or one grid row in `--out-every`, into the
 //! output's buffer, a whole row at a time; the run says when the buffer goes to the file
 //! (`Output::sync`).
 
 use super::output::Output;
-use hexa::exec::trace::{Columns, Csv};
-use hexa::exec::Record;
-use hexa::ir::Compiled;
-use hexa::sema::model::Model;
+use crate::exec::trace::{Columns, Csv};
+use crate::exec::Record;
+use crate::ir::Compiled;
+use crate::sema::model::Model;
 
 /// The trace being written.
 pub struct Trace<'a> {
