@@ -27,6 +27,12 @@ const SYNC_BYTES: usize = 64 * 1024;
 /// The longest the files lag the run, checked every 64 rows.
 const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
+/// The progress bar (on stderr, when it is a terminal): how much of the time limit is
+/// simulated, and when the time limit would be reached at the pace so far (a run may end
+/// before, at rest or stopped).
+pub const PROGRESS: &str =
+    "{bar:40} {percent:>3}% of the time limit, {msg} simulated, {elapsed} wall, ETA {eta}";
+
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
 pub struct RunObserver<'a> {
@@ -137,7 +143,7 @@ impl<'a> RunObserver<'a> {
             let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
                 .with_elapsed(self.started.elapsed());
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
+                indicatif::ProgressStyle::with_template(PROGRESS)
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             self.progress = Some(bar);

@@ -2,7 +2,7 @@
 //! what the detectors found, in words.
 
 use crate::exec::{End, Event, Observer, Record, Summary};
-use crate::sema::model::{BehaviourId, EdgeId, Model};
+use crate::sema::model::{BehaviourId, EdgeId, Model, Source};
 use crate::sim::stats::Stats;
 
 /// How a run ended, in words.
@@ -11,8 +11,9 @@ pub fn end_text(m: &Model, end: &End) -> String {
         End::TimeLimit => "time limit".into(),
         End::AtRest(b) => format!("arrived: at rest in `{}`", m.behaviours[b.index()].name),
         End::Zeno(z) => format!(
-            "zeno: stopped at t = {:.6} s, accumulation at t ≈ {:.6} s",
-            z.last_t_s, z.accumulation_t_s
+            "zeno: stopped at t = {} s, accumulation at t ≈ {} s",
+            quantity(z.last_t_s, 6),
+            quantity(z.accumulation_t_s, 6)
         ),
         End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
         End::Stall(f) => format!("stall: stopped ({})", f.describe(m)),
@@ -78,52 +79,127 @@ fn finite(x: f64) -> serde_json::Value {
     }
 }
 
+use crate::exec::fmt_quantity as quantity;
+
 fn metres(x: f64) -> String {
     if x.is_finite() {
-        format!("{x:.4} m")
+        format!("{} m", quantity(x, 4))
     } else {
         "none".into()
     }
 }
 
+/// How the run ended, as data: its `kind` (the `--format json` string of `hexa check`'s
+/// confirming runs: `time-limit`, `at-rest`, `zeno`, `chattering`, `stall`, `interrupted` or an
+/// error's code), the behaviour it was in, the time, its words, and what the kind adds.
+fn end_json(m: &Model, s: &Summary, behaviour: BehaviourId) -> serde_json::Value {
+    let mut end = serde_json::json!({
+        "kind": crate::analysis::confirm::run_end(&s.end).as_str(),
+        "behaviour": m.behaviours[behaviour.index()].name,
+        "t_s": finite(s.t_end_s),
+        "message": end_text(m, &s.end),
+    });
+    match &s.end {
+        End::Zeno(z) => {
+            end["accumulation_t_s"] = finite(z.accumulation_t_s);
+            end["last_switch_t_s"] = finite(z.last_t_s);
+        }
+        End::Error(e) => end["t_s"] = finite(e.t_s()),
+        _ => {}
+    }
+    end
+}
+
+/// Each edge's switches, keyed by its label (`a -> b`; a label that repeats gets ` #2`, ` #3`,
+/// in file order): `{"edge": index, "source", "target", "count"}`.
+fn switches_json(m: &Model, s: &Summary) -> serde_json::Map<String, serde_json::Value> {
+    let mut switches = serde_json::Map::new();
+    for (i, n) in s.switches.iter().enumerate() {
+        let e = EdgeId(i as u32);
+        let label = m.edge_label(e);
+        let mut key = label.clone();
+        let mut k = 1;
+        while switches.contains_key(&key) {
+            k += 1;
+            key = format!("{label} #{k}");
+        }
+        let edge = &m.edges[i];
+        let source = match edge.source {
+            Source::Any => "any",
+            Source::Behaviour(b) => m.behaviours[b.index()].name.as_str(),
+        };
+        switches.insert(
+            key,
+            serde_json::json!({
+                "edge": i, "source": source,
+                "target": m.behaviours[edge.target.index()].name, "count": n,
+            }),
+        );
+    }
+    switches
+}
+
 /// The summary of a run of `m`: how it ended, time and steps, the behaviour `sequence`, the
-/// switches per edge, for a robot run its `stats`, the detectors' `findings`, the error, the wall
-/// time.
+/// switches per edge, for a robot run its `stats` and whether it reached the goal (within
+/// `goal_radius_m`, where the scenario declares one), the detectors' `findings`, the error, the
+/// wall time.
 pub fn report(
     m: &Model,
     s: &Summary,
     sequence: &[(BehaviourId, f64)],
-    stats: Option<&Stats>,
+    robot: Option<(&Stats, Option<f64>)>,
     findings: &[String],
     wall_s: f64,
 ) -> Report {
     let seq = compress(m, sequence);
+    let last = sequence.last().map_or(BehaviourId(0), |(b, _)| *b);
+    let steps_per_s = s.steps as f64 / wall_s.max(1e-9);
     let mut h = String::new();
     let end = end_text(m, &s.end);
     h.push_str(&format!("run of `{}`: {end}\n", m.name));
     h.push_str(&format!(
-        "  simulated time   {:.3} s in {} steps\n",
-        s.t_end_s, s.steps
+        "  simulated time   {} s in {} steps\n",
+        quantity(s.t_end_s, 3),
+        s.steps
     ));
     h.push_str(&format!("  behaviours       {seq}\n"));
-    let mut switches = serde_json::Map::new();
-    for (i, n) in s.switches.iter().enumerate() {
-        if *n > 0 {
+    let fired: Vec<(usize, u64)> = s
+        .switches
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(i, n)| (i, *n))
+        .collect();
+    if fired.is_empty() {
+        h.push_str("  switches         none\n");
+    } else {
+        h.push_str("  switches\n");
+        let width = fired
+            .iter()
+            .map(|(_, n)| n.to_string().len())
+            .max()
+            .unwrap_or(1);
+        for (i, n) in fired {
             let label = m.edge_label(EdgeId(i as u32));
-            h.push_str(&format!("  switches         {n:>6} × {label}\n"));
-            switches.insert(format!("{i}: {label}"), (*n).into());
+            h.push_str(&format!("    {n:>width$} × {label}\n"));
         }
     }
+    let sequence_json: Vec<serde_json::Value> = sequence
+        .iter()
+        .map(|(b, t)| {
+            serde_json::json!({"behaviour": m.behaviours[b.index()].name, "t_s": finite(*t)})
+        })
+        .collect();
     let mut json = serde_json::json!({
-        "automaton": m.name, "end": end, "t_end": s.t_end_s, "steps": s.steps,
-        "sequence": seq, "switches": switches, "events": s.events,
-        "wall_s": wall_s, "steps_per_s": s.steps as f64 / wall_s.max(1e-9),
+        "automaton": m.name, "end": end_json(m, s, last), "t_end": s.t_end_s, "steps": s.steps,
+        "sequence": sequence_json, "switches": switches_json(m, s), "events": s.events,
+        "wall_s": wall_s, "steps_per_s": steps_per_s,
         "findings": findings,
     });
     if let End::Error(e) = &s.end {
         json["error"] = serde_json::json!({"code": e.code(), "message": e.message(m)});
     }
-    if let Some(st) = stats {
+    if let Some((st, goal_radius)) = robot {
         let fastest = st.fastest_joint.unwrap_or(crate::sim::stats::FastestJoint {
             rate_radps: 0.0,
             leg: 0,
@@ -132,8 +208,8 @@ pub fn report(
         });
         let joint_name = ["α", "β", "γ"][fastest.joint.min(2)];
         h.push_str(&format!(
-            "  path length      {:.3} m (CoG)\n",
-            st.path_length_m
+            "  path length      {} m (CoG)\n",
+            quantity(st.path_length_m, 3)
         ));
         h.push_str(&format!(
             "  closest approach {} (reference point), {} (CoG) to any obstacle\n",
@@ -145,10 +221,10 @@ pub fn report(
             metres(st.lowest_margin_m)
         ));
         h.push_str(&format!(
-            "  fastest joint    {:.3} rad/s (leg {}, {joint_name}) at t = {:.2} s\n",
-            fastest.rate_radps,
+            "  fastest joint    {} rad/s (leg {}, {joint_name}) at t = {} s\n",
+            quantity(fastest.rate_radps, 3),
             fastest.leg + 1,
-            fastest.t_s
+            quantity(fastest.t_s, 2)
         ));
         if st.limited_steps > 0 {
             h.push_str(&format!(
@@ -156,10 +232,32 @@ pub fn report(
                 st.limited_steps
             ));
         }
-        if let Some(d) = st.goal_distance_m {
+        if let Some(p) = st.final_pose {
             h.push_str(&format!(
-                "  goal distance    {d:.4} m at the end (reference point)\n"
+                "  final pose       x = {} m, y = {} m, θ = {} rad (CoG, global frame)\n",
+                quantity(p.x_m, 4),
+                quantity(p.y_m, 4),
+                quantity(p.theta_rad, 4)
             ));
+            json["final_pose"] = serde_json::json!({
+                "x_m": finite(p.x_m), "y_m": finite(p.y_m), "theta_rad": finite(p.theta_rad),
+            });
+        }
+        if let Some(d) = st.goal_distance_m {
+            let reached = goal_radius.map(|r| d <= r);
+            let verdict = match (reached, goal_radius) {
+                (Some(true), Some(r)) => format!("reached: within the goal radius {}", metres(r)),
+                (Some(false), Some(r)) => {
+                    format!("not reached: outside the goal radius {}", metres(r))
+                }
+                _ => "the scenario declares no goal_radius to judge arrival by".to_string(),
+            };
+            h.push_str(&format!(
+                "  goal             {} from it at the end (reference point); {verdict}\n",
+                metres(d)
+            ));
+            json["goal_reached"] = reached.map_or(serde_json::Value::Null, Into::into);
+            json["goal_radius_m"] = goal_radius.map_or(serde_json::Value::Null, finite);
         }
         json["path_length_m"] = finite(st.path_length_m);
         json["closest_reference_m"] = finite(st.closest_reference_m);
@@ -179,9 +277,9 @@ pub fn report(
         h.push_str(&format!("  error[{}]        {}\n", e.code(), e.message(m)));
     }
     h.push_str(&format!(
-        "  wall time        {:.3} s ({:.0} steps/s)\n",
-        wall_s,
-        s.steps as f64 / wall_s.max(1e-9)
+        "  wall time        {} s ({} steps/s)\n",
+        quantity(wall_s, 3),
+        quantity(steps_per_s, 0)
     ));
     Report { human: h, json }
 }

@@ -7,7 +7,8 @@
 use super::observe::{RobotRows, RunObserver};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
-use crate::config::{Config, Origin, Render, Request, Sources};
+use crate::config::{Config, ConfigError, Origin, Render, Request, Sources};
+use crate::diag::{Code, Diagnostic};
 use crate::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
@@ -215,7 +216,67 @@ fn option_error(e: OptionError) -> anyhow::Error {
     )
 }
 
+/// A run refused before it started, for `--format json`: stdout then holds one object,
+/// `{"kind": "error", "code", "message", "diagnostics"}` (the diagnostics as `hexa check
+/// --format json` gives them), as it holds the summary of a run that started; the human text
+/// stays on stderr.
+struct Refused {
+    code: Code,
+    message: String,
+    /// JSON lines of the rendered diagnostics.
+    diagnostics: String,
+}
+
+/// A file that could not be read: code `io`.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct Unreadable(String);
+
 pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    let mut refused = None;
+    let result = start(&args, &mut refused);
+    if args.format != SummaryFormat::Json {
+        return result;
+    }
+    let (refused, exit) = match result {
+        Err(e) if !super::is_broken_pipe(&e) => {
+            eoutln!("error: {e:#}")?;
+            let io = e
+                .chain()
+                .any(|c| c.is::<Unreadable>() || c.is::<std::io::Error>());
+            let code = if io { Code::Io } else { Code::Options };
+            let message = format!("{e:#}");
+            let diagnostics = String::new();
+            (
+                Refused {
+                    code,
+                    message,
+                    diagnostics,
+                },
+                Exit::Usage,
+            )
+        }
+        Ok(exit) => match refused {
+            Some(r) => (r, exit),
+            None => return Ok(exit),
+        },
+        other => return other,
+    };
+    let diagnostics: Vec<serde_json::Value> = refused
+        .diagnostics
+        .lines()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect();
+    outln!(
+        "{}",
+        serde_json::json!({"kind": "error", "code": refused.code.as_str(),
+            "message": refused.message, "diagnostics": diagnostics})
+    )?;
+    Ok(exit)
+}
+
+/// The run: `refused` says why, where it ends before the run with `Ok` (the messages printed).
+fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> {
     // The outputs must be distinct files, and none an input, before anything is read or written.
     let mut inputs = vec![("automaton", args.file.as_path())];
     if let Some(s) = &args.scenario {
@@ -229,10 +290,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         );
     }
     let name = args.file.display().to_string();
-    let src = super::read_source(&args.file).map_err(|msg| anyhow!("{msg}"))?;
+    let src = super::read_source(&args.file).map_err(Unreadable)?;
     let scenario_name = args.scenario.as_ref().map(|p| p.display().to_string());
     let scenario_text = match &args.scenario {
-        Some(path) => Some(super::read_scenario(path).map_err(|msg| anyhow!("{msg}"))?),
+        Some(path) => Some(super::read_scenario(path).map_err(Unreadable)?),
         None => None,
     };
     let sources = Sources {
@@ -254,6 +315,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         Ok(c) => c,
         Err(e) => {
             eout!("{}", super::render_error(&sources, &e, how))?;
+            let code = match &e {
+                ConfigError::Scenario { .. } => Code::Scenario,
+                ConfigError::Setting { origin, .. } => match origin {
+                    Origin::Scenario { .. } => Code::Scenario,
+                    _ => Code::Options,
+                },
+            };
+            *refused = Some(Refused {
+                code,
+                message: e.to_string(),
+                diagnostics: super::render_error(&sources, &e, Render::Json),
+            });
             return Ok(Exit::Usage);
         }
     };
@@ -264,6 +337,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     let outcome = config.outcome(false);
     let Some(model) = config.model().filter(|_| outcome == crate::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
+        let errors = |d: &Diagnostic| d.is_error();
+        let first = (config.problems.iter().map(|l| &l.diagnostic))
+            .chain(&config.loaded.diagnostics)
+            .find(|d| d.is_error());
+        *refused = Some(Refused {
+            code: first.map_or(Code::Options, |d| d.code),
+            message: format!("`{name}` has errors; it cannot run"),
+            diagnostics: sources.render(&config, &config.loaded.diagnostics, Render::Json, errors),
+        });
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
 
@@ -303,7 +385,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         Some(s) => {
             let (plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
-                Err(e) => return start_error(&sources, &config, &e),
+                Err(e) => return start_error(&sources, &config, &e, refused),
             };
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
@@ -317,7 +399,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             };
             let summary = ex.run(&mut (&mut rows, (&mut stats, &mut tracks)));
             obs.draw(model, s, &tracks);
-            (summary, obs, Some(stats.stats))
+            (summary, obs, Some((stats.stats, s.goal_radius_m)))
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
@@ -345,7 +427,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         model,
         &summary,
         &obs.sequence.entered,
-        stats.as_ref(),
+        stats.as_ref().map(|(st, r)| (st, *r)),
         &obs.findings.found,
         wall_s,
     );
@@ -375,7 +457,17 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
 
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its
 /// gait (shown where the step was set).
-fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Result<Exit> {
+fn start_error(
+    sources: &Sources,
+    config: &Config,
+    e: &StartError,
+    refused: &mut Option<Refused>,
+) -> anyhow::Result<Exit> {
+    let mut r = Refused {
+        code: Code::Options,
+        message: e.to_string(),
+        diagnostics: String::new(),
+    };
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
             "error: {flag} {}: {e}",
@@ -388,9 +480,16 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })
-            )?
+            )?;
+            r.code = Code::Scenario;
+            r.diagnostics = sources.render_one(&d, config, Render::Json);
+        }
+        (StartError::Robot { .. }, _) => {
+            eoutln!("error: {e}")?;
+            r.code = Code::Scenario;
         }
         _ => eoutln!("error: {e}")?,
     }
+    *refused = Some(r);
     Ok(Exit::Usage)
 }

@@ -113,11 +113,11 @@ pub struct ChatterFinding {
 impl ChatterFinding {
     pub fn describe(&self, model: &Model) -> String {
         format!(
-            "chattering between {}: {} switches from t = {:.6} s ({:.0} per second) on {}",
+            "chattering between {}: {} switches from t = {:.6} s ({} per second) on {}",
             behaviour_list(model, &self.behaviours),
             self.count,
             self.first_t_s,
-            self.rate_per_s,
+            super::fmt_quantity(self.rate_per_s, 0),
             edge_list(model, &self.edges)
         )
     }

@@ -1299,6 +1299,18 @@ pub fn fmt_value(v: &Value) -> String {
     }
 }
 
+/// A quantity for people: `decimals` places, or, when that would be very long or show nothing
+/// (at least 10⁶, or below half a unit of the last place), four significant digits with an
+/// exponent (`1.406e9`, not `1405914209`; `3.200e-7`, not `0.0000`).
+pub fn fmt_quantity(x: f64, decimals: usize) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (a < 1e6 && a >= 0.5 * 10f64.powi(-(decimals as i32))) {
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 /// A number for a message: the shortest text that reads back as `x`, with an exponent when it
 /// is very large or very small (`1e308`, not 309 digits).
 pub fn fmt_real(x: f64) -> String {

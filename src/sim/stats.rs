@@ -39,6 +39,8 @@ pub struct Stats {
     pub limited_steps: u64,
     /// The reference point's distance to the goal at the last row, m.
     pub goal_distance_m: Option<f64>,
+    /// The CoG's pose at the last row (global frame); `None` before the first row.
+    pub final_pose: Option<crate::robot::Pose>,
 }
 
 impl Default for Stats {
@@ -51,6 +53,7 @@ impl Default for Stats {
             fastest_joint: None,
             limited_steps: 0,
             goal_distance_m: None,
+            final_pose: None,
         }
     }
 }
@@ -106,6 +109,7 @@ impl Observer<PlantState> for StatsObserver<'_> {
             s.limited_steps += 1;
         }
         s.goal_distance_m = Some(goal_distance(self.plant, reference));
+        s.final_pose = Some(pose);
     }
 }
 

@@ -17,6 +17,7 @@
 //! duration = 60.0                # s, >= 1e-9, default 60 (exec::DEFAULT_UNTIL_S)
 //! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01 (exec::DEFAULT_DT_S)
 //! goal = [0.0, 1.4]              # m, global frame, required
+//! goal_radius = 0.01             # m, > 0, optional: the goal is reached within it (summary)
 //! obstacles = [[0.05, 0.45]]     # point obstacles, m, default none
 //!
 //! [robot]                        # every key optional
@@ -84,6 +85,9 @@ pub struct Scenario {
     pub robot: RobotSpec,
     /// The goal point, global frame, m.
     pub goal_global: [f64; 2],
+    /// The distance from the goal within which the reference point has reached it, m (the
+    /// summary judges arrival by it); `None`: not declared.
+    pub goal_radius_m: Option<f64>,
     pub sensor: SensorSpec,
     /// Point obstacles, global frame, m.
     pub obstacles_global: Vec<[f64; 2]>,
@@ -487,6 +491,7 @@ const ROOT_KEYS: &[&str] = &[
     "duration",
     "dt",
     "goal",
+    "goal_radius",
     "obstacles",
     "robot",
     "sensor",
@@ -690,6 +695,7 @@ impl Scenario {
             Some(g) => g,
             None => return Err(root.missing("goal")),
         };
+        let goal_radius_m = root.number("goal_radius", positive)?;
 
         let mut obstacles_global = Vec::new();
         if let Some((path, value)) = root.get("obstacles") {
@@ -801,6 +807,7 @@ impl Scenario {
             dt,
             robot,
             goal_global,
+            goal_radius_m,
             sensor,
             obstacles_global,
             walls,
@@ -842,6 +849,9 @@ impl Scenario {
         let _ = writeln!(out, "duration = {:?}", self.duration);
         let _ = writeln!(out, "dt = {:?}", self.dt);
         let _ = writeln!(out, "goal = {}", pair(self.goal_global));
+        if let Some(r) = self.goal_radius_m {
+            let _ = writeln!(out, "goal_radius = {r:?}");
+        }
         let obstacles: Vec<String> = self.obstacles_global.iter().map(|p| pair(*p)).collect();
         let _ = writeln!(out, "obstacles = [{}]", obstacles.join(", "));
         let r = &self.robot;

@@ -564,7 +564,7 @@ fn interrupt_a_run(signal: &str) {
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(130), "{signal}: {err}");
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(summary["end"], "interrupted", "{summary}");
+    assert_eq!(summary["end"]["kind"], "interrupted", "{summary}");
     let steps = summary["steps"].as_u64().unwrap();
     assert!(steps > 2500, "{steps}");
     // The files are kept under names that say they are partial; none is in place.

@@ -209,10 +209,7 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
         v
     };
     assert_eq!(summary(&embedded), summary(&given));
-    assert!(summary(&given)["end"]
-        .as_str()
-        .unwrap()
-        .starts_with("chattering"));
+    assert_eq!(summary(&given)["end"]["kind"], "chattering");
     // Both warn that `lambda` is not used, at its line in the scenario.
     let line = text("examples/scenarios/sim1.toml")
         .lines()

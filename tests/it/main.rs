@@ -14,6 +14,7 @@ mod random_automaton;
 mod robot;
 mod run;
 mod scale;
+mod summary;
 mod tidy;
 mod trace;
 mod world;

@@ -252,7 +252,8 @@ fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let end = v["end"].as_str().unwrap();
+    assert_eq!(v["end"]["kind"], "chattering");
+    let end = v["end"]["message"].as_str().unwrap();
     assert!(end.starts_with("chattering"), "{end}");
     assert!(
         end.contains("goal_attraction") && end.contains("avoid_obstacle"),

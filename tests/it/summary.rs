@@ -1,0 +1,269 @@
+//! `hexa run`'s summary: the JSON object (the end, the sequence, the switches by edge, errors
+//! before the run) and the text for people (switches under one heading, numbers in scientific
+//! notation where long, the final pose, the goal against its radius, no progress bar off a
+//! terminal).
+
+use super::cli::scratch;
+use std::process::{Command, Output};
+
+fn hexa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run hexa")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(text.lines().count(), 1, "one object on stdout: {text}");
+    serde_json::from_str(&text).unwrap()
+}
+
+#[test]
+fn the_json_summary_has_the_end_the_sequence_and_the_switches_as_data() {
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    let end = &v["end"];
+    assert_eq!(end["kind"], "at-rest");
+    assert_eq!(end["behaviour"], "arrived");
+    assert_eq!(end["t_s"], v["t_end"]);
+    assert_eq!(end["message"], "arrived: at rest in `arrived`");
+    let sequence = v["sequence"].as_array().unwrap();
+    let names: Vec<&str> = sequence
+        .iter()
+        .map(|e| e["behaviour"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "goal_attraction",
+            "follow_cw",
+            "goal_attraction",
+            "follow_ccw",
+            "goal_attraction",
+            "arrived"
+        ]
+    );
+    let times: Vec<f64> = sequence
+        .iter()
+        .map(|e| e["t_s"].as_f64().unwrap())
+        .collect();
+    assert_eq!(times[0], 0.0);
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
+    // Every edge, by its label, with its source, target and count.
+    let switches = v["switches"].as_object().unwrap();
+    assert_eq!(switches.len(), 10);
+    let cw = &switches["goal_attraction -> follow_cw"];
+    assert_eq!(cw["source"], "goal_attraction");
+    assert_eq!(cw["target"], "follow_cw");
+    assert_eq!(cw["count"], 1);
+    assert_eq!(switches["any -> arrived"]["source"], "any");
+    assert_eq!(switches["goal_attraction -> avoid_obstacle"]["count"], 0);
+    let total: u64 = switches
+        .values()
+        .map(|s| s["count"].as_u64().unwrap())
+        .sum();
+    assert_eq!(total as usize, sequence.len() - 1);
+    assert_eq!(v["goal_reached"], true);
+    assert_eq!(v["goal_radius_m"], 0.01);
+    assert!(v["final_pose"]["y_m"].as_f64().unwrap() > 1.2, "{v}");
+}
+
+#[test]
+fn edges_with_one_label_are_told_apart_and_zeno_ends_carry_their_times() {
+    let dir = scratch("summary-labels");
+    let file = dir.join("two.ha");
+    std::fs::write(
+        &file,
+        "automaton two\nvar x: real = 0\nbehaviour a { der x = 1 }\nbehaviour b { der x = -1 }\n\
+         initial a\na -> b when x > 1\na -> b when x < -1\nb -> a when x < 0\n",
+    )
+    .unwrap();
+    let out = hexa(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--format",
+        "json",
+        "--until",
+        "5",
+    ]);
+    let v = json(&out);
+    let switches = v["switches"].as_object().unwrap();
+    assert_eq!(switches["a -> b"]["edge"], 0);
+    assert_eq!(switches["a -> b #2"]["edge"], 1);
+    assert_eq!(switches["a -> b"]["count"], 2);
+    assert_eq!(switches["a -> b #2"]["count"], 0);
+    assert_eq!(v["end"]["kind"], "time-limit");
+    let out = hexa(&[
+        "run",
+        "automata/bouncing_ball.ha",
+        "--quiet",
+        "--format",
+        "json",
+    ]);
+    let end = &json(&out)["end"];
+    assert_eq!(end["kind"], "zeno");
+    assert_eq!(end["behaviour"], "fall");
+    let acc = end["accumulation_t_s"].as_f64().unwrap();
+    assert!((acc - 4.0637).abs() < 1e-3, "{end}");
+    assert!(end["last_switch_t_s"].as_f64().unwrap() < acc);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_run_refused_before_it_starts_is_one_json_error() {
+    for (args, code, exit) in [
+        (&["run", "no-such-file.ha"][..], "io", 2),
+        (
+            &["run", "automata/navigation.ha", "--dt", "-1"][..],
+            "options",
+            2,
+        ),
+        (
+            &["run", "automata/navigation.ha", "--dt", "0.9"][..],
+            "options",
+            2,
+        ),
+        (
+            &["run", "automata/thermostat.ha", "--out-dt", "0.015"][..],
+            "options",
+            2,
+        ),
+        (
+            &["run", "automata/navigation.ha", "--set", "v0=0.01"][..],
+            "require",
+            1,
+        ),
+    ] {
+        let mut all = args.to_vec();
+        all.extend(["--format", "json"]);
+        let out = hexa(&all);
+        assert_eq!(out.status.code(), Some(exit), "{args:?}");
+        let v = json(&out);
+        assert_eq!(v["kind"], "error", "{args:?}");
+        assert_eq!(v["code"], code, "{args:?}: {v}");
+        assert!(!v["message"].as_str().unwrap().is_empty());
+        // The human text is still on stderr.
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("error"),
+            "{args:?}"
+        );
+    }
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--set",
+        "v0=0.01",
+        "--format",
+        "json",
+    ]);
+    let d = &json(&out)["diagnostics"][0];
+    assert_eq!(d["code"], "require");
+    assert_eq!(d["file"], "automata/navigation.ha");
+    assert_eq!(d["line"], 13);
+}
+
+#[test]
+fn the_summary_for_people_lists_switches_once_and_writes_long_numbers_with_an_exponent() {
+    let out = hexa(&["run", "automata/hard_switch.ha", "--quiet"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let headings = text
+        .lines()
+        .filter(|l| l.trim_start().starts_with("switches"))
+        .count();
+    assert_eq!(headings, 1, "{text}");
+    assert!(
+        text.contains("\n  switches\n    25 × goal_attraction -> avoid_obstacle\n"),
+        "{text}"
+    );
+    // The chattering rate, not as a ten-digit integer.
+    assert!(text.contains("e9 per second"), "{text}");
+    assert!(!text.contains("1405914209"), "{text}");
+    assert!(
+        text.contains("not reached: outside the goal radius 0.0100 m"),
+        "{text}"
+    );
+    assert!(text.contains("final pose       x = "), "{text}");
+
+    let dir = scratch("summary-huge");
+    let file = dir.join("still.ha");
+    std::fs::write(
+        &file,
+        "automaton still\nvar x: real = 0\nbehaviour a { der x = 1 }\ninitial a\n",
+    )
+    .unwrap();
+    let out = hexa(&[
+        "run",
+        file.to_str().unwrap(),
+        "--quiet",
+        "--dt",
+        "1e168",
+        "--until",
+        "1e170",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("simulated time   1.000e170 s in "), "{text}");
+    assert!(text.contains("switches         none"), "{text}");
+    assert!(text.lines().all(|l| l.len() < 200), "{text}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended() {
+    let out = hexa(&["run", "automata/navigation.ha", "--quiet"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("arrived: at rest in `arrived`"), "{text}");
+    assert!(
+        text.contains("reached: within the goal radius 0.0100 m"),
+        "{text}"
+    );
+    // A scenario without `goal_radius`: the distance, and no verdict.
+    let dir = scratch("summary-goal");
+    let sim1 = std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap();
+    let scenario = dir.join("no_radius.toml");
+    let text: String = sim1
+        .lines()
+        .filter(|l| !l.starts_with("goal_radius"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&scenario, text).unwrap();
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--until",
+        "5",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("time limit"), "{text}");
+    assert!(
+        text.contains("the scenario declares no goal_radius"),
+        "{text}"
+    );
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--until",
+        "5",
+        "--format",
+        "json",
+    ]);
+    let v = json(&out);
+    assert_eq!(v["goal_reached"], serde_json::Value::Null);
+    assert!(v["goal_distance_m"].as_f64().unwrap() > 0.5);
+    std::fs::remove_dir_all(&dir).ok();
+}
