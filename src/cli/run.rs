@@ -370,7 +370,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
     let (dt, until) = (options.dt_s, options.until_s);
-    let times = (dt, until, out_every(&args, dt)?);
+    let times = (dt, until, out_every(args, dt)?);
     if options.steps() > MANY_STEPS {
         eoutln!(
             "warning: this run takes {:.1e} steps (until {until} s / dt {dt} s); it may not end \
@@ -390,7 +390,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
             let columns = crate::exec::trace::Columns::names(&plant);
-            let mut obs = RunObserver::create(&args, model, &code, &src, times, Some(columns))?;
+            let mut obs = RunObserver::create(args, model, &code, &src, times, Some(columns))?;
             let mut stats = StatsObserver::new(&plant);
             let mut tracks = Tracks::new(&plant, obs.plot.is_some(), obs.series.is_some());
             let mut rows = RobotRows {
@@ -410,7 +410,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
                 )?;
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(&args, model, &code, &src, times, None)?;
+            let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
             let summary = ex.run(&mut obs);
             (summary, obs, None)
         }
