@@ -153,3 +153,52 @@ fn out_dt_must_be_a_multiple_of_the_step() {
         assert!(err.contains(what), "{bad:?}: {err}");
     }
 }
+
+/// The trace of a run now against the one recorded in `tests/data` before the step was made
+/// faster (the same rows, thinned): every number within 1e-12 (absolute, the values being
+/// metres, radians and their rates of order 1), the behaviours the same.
+fn same_trace_as_recorded(scenario: &str, every: &str, recorded: &str) {
+    let dir = scratch(&format!("trace-recorded-{every}"));
+    let (_, header, rows) = traced(
+        &dir,
+        "automata/navigation.ha",
+        &["--scenario", scenario, "--out-every", every],
+    );
+    let text = std::fs::read_to_string(recorded).unwrap();
+    let mut r = csv::Reader::from_reader(text.as_bytes());
+    let old_header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let old: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    assert_eq!(header, old_header);
+    assert_eq!(rows.len(), old.len());
+    for (new, old) in rows.iter().zip(&old) {
+        assert_eq!(new[1], old[1], "behaviour at t = {}", &old[0]);
+        for ((h, a), b) in header
+            .iter()
+            .zip(new)
+            .zip(old.iter())
+            .filter(|((h, _), _)| *h != "behaviour")
+        {
+            let (a, b): (f64, f64) = (a.parse().unwrap(), b.parse().unwrap());
+            assert!(
+                (a - b).abs() <= 1e-12,
+                "{h} at t = {}: {a} against {b}",
+                &old[0]
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sim1_and_sim2_keep_their_recorded_traces_to_1e_12() {
+    same_trace_as_recorded(
+        "examples/scenarios/sim1.toml",
+        "100",
+        "tests/data/sim1_every100.csv",
+    );
+    same_trace_as_recorded(
+        "examples/scenarios/sim2.toml",
+        "1000",
+        "tests/data/sim2_every1000.csv",
+    );
+}
