@@ -100,13 +100,8 @@ pub const SINGULAR_EPS: f64 = 1e-9;
 
 /// Solves J x = b with the closed-form inverse; `None` when J is singular.
 #[inline]
-fn solve(
-    dims: &LegDims,
-    q: &Vector3<f64>,
-    j: &Matrix3<f64>,
-    b: &Vector3<f64>,
-) -> Option<Vector3<f64>> {
-    if singularity_distance(dims, q).normalised < SINGULAR_EPS {
+fn solve(singularity: f64, j: &Matrix3<f64>, b: &Vector3<f64>) -> Option<Vector3<f64>> {
+    if singularity < SINGULAR_EPS {
         return None;
     }
     let x = j.try_inverse()? * b;
@@ -121,7 +116,20 @@ pub fn joint_rates(
     q: &Vector3<f64>,
     foot_vel_leg: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
-    solve(dims, q, &jacobian(dims, q), foot_vel_leg)
+    let singularity = singularity_distance(dims, q).normalised;
+    joint_rates_away_from(dims, q, singularity, foot_vel_leg)
+}
+
+/// [`joint_rates`] where the caller has the normalised singularity distance of q already
+/// ([`singularity_distance`]`.normalised`): it is not computed twice.
+#[inline]
+pub fn joint_rates_away_from(
+    dims: &LegDims,
+    q: &Vector3<f64>,
+    singularity: f64,
+    foot_vel_leg: &Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    solve(singularity, &jacobian(dims, q), foot_vel_leg)
 }
 
 /// Joint accelerations q̈ = J⁻¹ (Ẍ − J̇ q̇) (rad/s²) from the foot acceleration in the leg frame
@@ -133,7 +141,8 @@ pub fn joint_accelerations(
     foot_acc_leg: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
     let rhs = foot_acc_leg - jacobian_dot(dims, q, qd) * qd;
-    solve(dims, q, &jacobian(dims, q), &rhs)
+    let singularity = singularity_distance(dims, q).normalised;
+    solve(singularity, &jacobian(dims, q), &rhs)
 }
 
 #[cfg(test)]

@@ -249,7 +249,9 @@ pub fn ik_leg(
     }
     let (l2, l3) = (dims.l2_m, dims.l3_m);
     // First loop closure (Eq. 3–4): the hip-to-foot vector gives α.
-    let r = foot_leg_m[0].hypot(foot_leg_m[1]);
+    // sqrt, not hypot (a sixth of the IK's time): a foot the leg can reach is within a metre of
+    // the hip, and one whose squares overflow is out of reach either way.
+    let r = (foot_leg_m[0] * foot_leg_m[0] + foot_leg_m[1] * foot_leg_m[1]).sqrt();
     if r < 1e-12 {
         return Err(fail(IkFailure::OnHipAxis));
     }
@@ -258,7 +260,7 @@ pub fn ik_leg(
     // u along the leg (horizontal), w vertical; the coxa is horizontal so h' = -w and φ = 0.
     let u = r - dims.l1_m;
     let w = foot_leg_m[2];
-    let lp = u.hypot(w);
+    let lp = (u * u + w * w).sqrt();
     let (min_m, max_m) = ((l2 - l3).abs(), l2 + l3);
     let tol = 1e-12 * max_m;
     if lp > max_m + tol || lp < min_m - tol || lp < 1e-12 {

@@ -11,7 +11,7 @@
 //! No allocation: fixed-size nalgebra types only.
 
 use super::geometry::{LegModel, LEGS};
-use super::jacobian::{joint_rates, singularity_distance};
+use super::jacobian::{joint_rates_away_from, singularity_distance};
 use super::kinematics::{ik_leg, IkError, JointLimits};
 use super::stability::stability_margin;
 use super::trajectory::swing;
@@ -124,7 +124,9 @@ impl Robot {
         let mut speed = 0.0f64;
         for leg in &self.legs {
             let r = leg.home_body;
-            speed = speed.max((-omega_radps * r.y).hypot(v_mps + omega_radps * r.x));
+            // sqrt, not hypot: the command is finite and of the order of 1, no square overflows.
+            let (x, y) = (-omega_radps * r.y, v_mps + omega_radps * r.x);
+            speed = speed.max((x * x + y * y).sqrt());
         }
         let travel = speed * self.support_time_s();
         if travel <= self.stride_max_m {
@@ -197,11 +199,21 @@ impl Robot {
                 return Err(RobotError::NonFinite { what, value });
             }
         }
+        self.step_limited(state, dt_s, self.limit(v_mps, omega_radps))
+    }
+
+    /// One step of `dt_s` (s) under a command already limited ([`Robot::limit`],
+    /// `command_from_reference`), as `step` takes after limiting: the limiter runs once per step.
+    pub fn step_limited(
+        &self,
+        state: &RobotState,
+        dt_s: f64,
+        cmd: Limited,
+    ) -> Result<RobotState, RobotError> {
         let max_s = self.max_dt_s();
         if !(dt_s > 0.0 && dt_s <= max_s) {
             return Err(RobotError::BadStep { dt_s, max_s });
         }
-        let cmd = self.limit(v_mps, omega_radps);
         let time_s = state.time_s + dt_s;
         let pose = advance(&state.pose, cmd.v_mps, cmd.omega_radps, dt_s);
         self.settle(state, time_s, pose, cmd.v_mps, cmd.omega_radps, cmd.limited)
@@ -286,14 +298,17 @@ impl Robot {
                     },
                 }
             })?;
-            let qd = joint_rates(&leg.dims, &q, &vel_leg).ok_or(RobotError::Singular {
-                time_s,
-                leg: i + 1,
-                joints_rad: [q[0], q[1], q[2]],
-            })?;
+            let singularity = singularity_distance(&leg.dims, &q).normalised;
+            let qd = joint_rates_away_from(&leg.dims, &q, singularity, &vel_leg).ok_or(
+                RobotError::Singular {
+                    time_s,
+                    leg: i + 1,
+                    joints_rad: [q[0], q[1], q[2]],
+                },
+            )?;
             next.joints_rad[i] = q;
             next.joint_rates_radps[i] = qd;
-            next.singularity[i] = singularity_distance(&leg.dims, &q).normalised;
+            next.singularity[i] = singularity;
             next.limits.joint_rate[i] = qd.amax() > self.config.max_joint_rate_radps;
         }
         next.stability_margin_m = stability_margin(pose.position(), &stance[..n_stance]);

@@ -150,12 +150,9 @@ impl Plant for RobotPlant {
                 omega_radps: omega,
             });
         }
-        let lim = self
-            .robot
-            .command_from_reference(theta, Vector2::new(vx, vy));
-        let robot = self
-            .robot
-            .step(&state.robot, dt_s, lim.v_mps, lim.omega_radps)?;
+        // Limited once: the stepper takes the limited command as it is.
+        let lim = self.robot.limit(v, omega);
+        let robot = self.robot.step_limited(&state.robot, dt_s, lim)?;
         Ok(PlantState {
             robot,
             sensor: state.sensor,

@@ -62,6 +62,9 @@ impl Default for Stats {
 pub struct StatsObserver<'p> {
     plant: &'p RobotPlant,
     last_cog: Option<[f64; 2]>,
+    /// The closest approach of the reference point and of the CoG.
+    closest_reference: Closest,
+    closest_cog: Closest,
     pub stats: Stats,
 }
 
@@ -70,8 +73,51 @@ impl<'p> StatsObserver<'p> {
         StatsObserver {
             plant,
             last_cog: None,
+            closest_reference: Closest::default(),
+            closest_cog: Closest::default(),
             stats: Stats::default(),
         }
+    }
+}
+
+/// A point's least distance to any obstacle over a run, without a query of the map at every
+/// row: the distance now is at least the last one queried less how far the point has moved
+/// since (the triangle inequality), so the map is asked only when that bound falls below the
+/// least distance so far (less 1e-9 m against rounding). The result is the one a query at every
+/// row gives.
+#[derive(Debug, Clone, Copy)]
+struct Closest {
+    /// The least distance so far, m (∞ before the first query or with no obstacle).
+    least_m: f64,
+    /// A lower bound of the distance now, m.
+    bound_m: f64,
+    last: Option<[f64; 2]>,
+}
+
+impl Default for Closest {
+    fn default() -> Closest {
+        Closest {
+            least_m: f64::INFINITY,
+            bound_m: f64::NEG_INFINITY,
+            last: None,
+        }
+    }
+}
+
+impl Closest {
+    fn at(&mut self, map: &crate::world::map::ObstacleMap, p: [f64; 2]) -> f64 {
+        if let Some(q) = self.last {
+            self.bound_m -= (p[0] - q[0]).hypot(p[1] - q[1]);
+        }
+        self.last = Some(p);
+        if !(self.bound_m >= self.least_m - 1e-9) {
+            // Also on a NaN bound: a point that moved by a non-finite amount is queried.
+            if let Some(d) = map.nearest_distance(p) {
+                self.least_m = self.least_m.min(d);
+                self.bound_m = d;
+            }
+        }
+        self.least_m
     }
 }
 
@@ -86,12 +132,8 @@ impl Observer<PlantState> for StatsObserver<'_> {
             s.path_length_m += (cog[0] - last[0]).hypot(cog[1] - last[1]);
         }
         self.last_cog = Some(cog);
-        if let Some(d) = self.plant.map.nearest_distance(reference) {
-            s.closest_reference_m = s.closest_reference_m.min(d);
-        }
-        if let Some(d) = self.plant.map.nearest_distance(cog) {
-            s.closest_cog_m = s.closest_cog_m.min(d);
-        }
+        s.closest_reference_m = self.closest_reference.at(&self.plant.map, reference);
+        s.closest_cog_m = self.closest_cog.at(&self.plant.map, cog);
         s.lowest_margin_m = s.lowest_margin_m.min(st.robot.stability_margin_m);
         for (leg, rates) in st.robot.joint_rates_radps.iter().enumerate() {
             for (joint, rate) in rates.iter().enumerate() {

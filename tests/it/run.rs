@@ -513,3 +513,45 @@ fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The closest approach `StatsObserver` keeps without a query at every row against the least
+/// of a query at every row: exactly equal, on the four scenarios.
+#[test]
+fn the_closest_approach_is_the_least_distance_of_every_row() {
+    struct Exact<'p> {
+        plant: &'p hexa::sim::RobotPlant,
+        reference: f64,
+        cog: f64,
+    }
+    impl Observer<PlantState> for Exact<'_> {
+        fn record(&mut self, r: &Record<'_, PlantState>) {
+            let pose = r.plant.robot.pose;
+            let reference = self.plant.reference_global(r.plant);
+            if let Some(d) = self.plant.map.nearest_distance(reference) {
+                self.reference = self.reference.min(d);
+            }
+            if let Some(d) = self.plant.map.nearest_distance([pose.x_m, pose.y_m]) {
+                self.cog = self.cog.min(d);
+            }
+        }
+    }
+    for name in ["sim1", "sim2", "deadlock", "maze"] {
+        let config = config(name);
+        let model = config.model().unwrap();
+        let code = compile(model, CompileOptions::default());
+        let options = config.options(Options::default()).unwrap();
+        let s = config.robot_scenario().unwrap();
+        let (plant, state) = hexa::sim::prepare(s, options.dt_s).unwrap();
+        let mut stats = hexa::sim::stats::StatsObserver::new(&plant);
+        let mut exact = Exact {
+            plant: &plant,
+            reference: f64::INFINITY,
+            cog: f64::INFINITY,
+        };
+        let ex = hexa::exec::Executor::new(model, &code, &plant, state, options).unwrap();
+        ex.run(&mut (&mut stats, &mut exact));
+        assert_eq!(stats.stats.closest_reference_m, exact.reference, "{name}");
+        assert_eq!(stats.stats.closest_cog_m, exact.cog, "{name}");
+        assert!(exact.reference.is_finite(), "{name}");
+    }
+}
