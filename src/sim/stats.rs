@@ -110,8 +110,9 @@ impl Closest {
             self.bound_m -= (p[0] - q[0]).hypot(p[1] - q[1]);
         }
         self.last = Some(p);
-        if !(self.bound_m >= self.least_m - 1e-9) {
-            // Also on a NaN bound: a point that moved by a non-finite amount is queried.
+        // Also on a NaN bound: a point that moved by a non-finite amount is queried.
+        let may_be_closer = self.bound_m.is_nan() || self.bound_m < self.least_m - 1e-9;
+        if may_be_closer {
             if let Some(d) = map.nearest_distance(p) {
                 self.least_m = self.least_m.min(d);
                 self.bound_m = d;
