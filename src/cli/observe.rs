@@ -8,8 +8,9 @@ use super::events::Events;
 use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
-use super::trace::{self, Trace};
-use crate::exec::{Event, Observer, Record, Sequence, Summary};
+use super::trace::Trace;
+use crate::exec::trace::Columns;
+use crate::exec::{Event, NoPlant, Observer, Record, Sequence, Summary};
 use crate::ir::Compiled;
 use crate::plot::{self, SeriesPlot, TrajectoryPlot};
 use crate::sema::model::{Model, Value};
@@ -25,6 +26,12 @@ use std::time::{Duration, Instant};
 const SYNC_BYTES: usize = 64 * 1024;
 /// The longest the files lag the run, checked every 64 rows.
 const SYNC_INTERVAL: Duration = Duration::from_secs(1);
+
+/// The progress bar (on stderr, when it is a terminal): how much of the time limit is
+/// simulated, and when the time limit would be reached at the pace so far (a run may end
+/// before, at rest or stopped).
+pub const PROGRESS: &str =
+    "{bar:40} {percent:>3}% of the time limit, {msg} simulated, {elapsed} wall, ETA {eta}";
 
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
@@ -56,9 +63,10 @@ impl<'a> RunObserver<'a> {
         model: &'a Model,
         code: &'a Compiled,
         src: &'a str,
-        until_s: f64,
-        robot: bool,
+        (dt_s, until_s, out_every): (f64, f64, u64),
+        plant_columns: Option<Vec<String>>,
     ) -> anyhow::Result<Self> {
+        let robot = plant_columns.is_some();
         let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
         let paths = [
             args.out.clone(),
@@ -79,13 +87,9 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
-        let columns = if robot {
-            trace::robot_columns()
-        } else {
-            Vec::new()
-        };
+        let columns = plant_columns.unwrap_or_default();
         Ok(RunObserver {
-            trace: next().map(|f| Trace::new(f, model, code, columns)),
+            trace: next().map(|f| Trace::new(f, model, code, (dt_s, out_every), columns)),
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
@@ -139,7 +143,7 @@ impl<'a> RunObserver<'a> {
             let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
                 .with_elapsed(self.started.elapsed());
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
+                indicatif::ProgressStyle::with_template(PROGRESS)
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             self.progress = Some(bar);
@@ -150,14 +154,14 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// A row of the trace, with the plant's columns that `plant` pushes.
-    fn row<S>(&mut self, r: &Record<'_, S>, plant: impl FnOnce(&mut Vec<String>)) {
+    /// A row of the trace, with the plant's columns.
+    fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) {
         self.tick(r.t_s);
         if self.io_error.is_some() {
             return;
         }
-        if let Some(Err(e)) = self.trace.as_mut().map(|t| t.row(r, plant)) {
-            self.failed(e);
+        if let Some(t) = &mut self.trace {
+            t.row(r, plant);
         }
     }
 
@@ -179,11 +183,16 @@ impl<'a> RunObserver<'a> {
         let title = format!("{} on {}", model.name, s.name);
         let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         if let Some(f) = &mut self.plot {
+            let (mut cog_path, mut reference_path) = (tracks.cog.clone(), tracks.reference.clone());
+            let behaviours = crate::exec::mode_names(
+                model,
+                &mut [&mut cog_path.behaviour, &mut reference_path.behaviour],
+            );
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: title.clone(),
-                behaviours: crate::exec::mode_names(model),
-                cog_path: tracks.cog.clone(),
-                reference_path: tracks.reference.clone(),
+                behaviours,
+                cog_path,
+                reference_path,
                 obstacles_global: s.obstacle_points(),
                 safety_radius: param(model, "d_o").unwrap_or(0.0),
                 start_global: [s.robot.start.x, s.robot.start.y],
@@ -260,7 +269,7 @@ impl<'a> RunObserver<'a> {
 
 impl Observer<()> for RunObserver<'_> {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.row(r, |_| {});
+        self.row(r, &NoPlant);
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
@@ -278,8 +287,7 @@ pub struct RobotRows<'o, 'a, 'p> {
 
 impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        let plant = self.plant;
-        self.obs.row(r, |row| trace::robot_values(plant, r, row));
+        self.obs.row(r, self.plant);
     }
     fn event(&mut self, e: &Event) {
         self.obs.on_event(e);

@@ -59,6 +59,11 @@ impl<'a, S> Record<'a, S> {
         }
     }
 
+    /// The behaviour the run slides toward from `behaviour`, while it slides.
+    pub fn sliding(&self) -> Option<BehaviourId> {
+        self.sliding
+    }
+
     /// The mode's name: the behaviour's, or `a|b` while sliding between `a` and `b`.
     pub fn mode_name(&self) -> String {
         let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
@@ -248,15 +253,27 @@ impl<S> Observer<S> for Sequence {
     }
 }
 
-/// The names of a run's modes by [`Record::mode`]: the behaviours, then every sliding mode
-/// `a|b`.
-pub fn mode_names(model: &Model) -> Vec<String> {
-    let names: Vec<&str> = model.behaviours.iter().map(|b| b.name.as_str()).collect();
-    let mut out: Vec<String> = names.iter().map(|n| n.to_string()).collect();
-    for a in &names {
-        for b in &names {
-            out.push(format!("{a}|{b}"));
+/// The names of the modes that `paths` (lists of [`Record::mode`]s) hold, by index: every
+/// behaviour's at its own index, then each sliding mode `a|b` that occurs, in the order it first
+/// does; the sliding modes in `paths` are renumbered to match. (A run of `n` behaviours could
+/// slide in any of `n²` modes: only those it used are named.)
+pub fn mode_names(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<String> {
+    let n = model.behaviours.len();
+    let mut names: Vec<String> = model.behaviours.iter().map(|b| b.name.clone()).collect();
+    let mut renumbered: std::collections::HashMap<usize, usize> = Default::default();
+    for path in paths.iter_mut() {
+        for mode in path.iter_mut().filter(|m| **m >= n) {
+            let next = names.len();
+            let index = *renumbered.entry(*mode).or_insert(next);
+            if index == next {
+                let (a, b) = ((*mode - n) / n, (*mode - n) % n);
+                names.push(format!(
+                    "{}|{}",
+                    model.behaviours[a].name, model.behaviours[b].name
+                ));
+            }
+            *mode = index;
         }
     }
-    out
+    names
 }
