@@ -223,6 +223,12 @@ impl Config {
                 };
                 given.push((o, Origin::in_scenario(text, span), Place::Scenario));
             }
+            if let Some(name) = &s.scenario.plot.safety_param {
+                if !crate::sema::param_names(file).any(|p| p == name) {
+                    let span = s.places.safety_param.clone().unwrap_or(0..0);
+                    problems.push(unknown_safety_param(file, name, span));
+                }
+            }
         }
         for o in req.set {
             let text = format!("--set {o}");
@@ -421,6 +427,22 @@ fn unused_scenario_param(file: &ast::File, name: &str, span: Range<usize>) -> Lo
     Located {
         place: Place::Scenario,
         diagnostic: d,
+    }
+}
+
+fn unknown_safety_param(file: &ast::File, name: &str, span: Range<usize>) -> Located {
+    let d = Diagnostic::warning(
+        Code::Override,
+        Span::new(span.start, span.end),
+        format!(
+            "`plot.safety_param`: `{}` has no parameter `{name}`; the plot draws no safety circles",
+            file.name.name
+        ),
+    )
+    .with_label("not a parameter of this automaton");
+    Located {
+        place: Place::Scenario,
+        diagnostic: with_candidates(d, file, name),
     }
 }
 

@@ -12,9 +12,11 @@ use super::trace::{self, Trace};
 use anyhow::bail;
 use hexa::exec::{Event, Observer, Record, Sequence, Summary};
 use hexa::ir::Compiled;
-use hexa::plot::{self, SeriesPlot, TrajectoryPlot};
+use hexa::exec::Handle;
+use hexa::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
-use hexa::sim::stats::Tracks;
+use hexa::sim::stats::{ReplayTracks, Tracks};
+use hexa::syntax::ast::Type;
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::world::scenario::Scenario;
 use std::io::IsTerminal;
@@ -31,9 +33,11 @@ const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 pub struct RunObserver<'a> {
     trace: Option<Trace<'a>>,
     events: Option<Events<'a>>,
-    /// The plots (robot runs only), created with the other files and drawn at the end.
+    /// The plots and the replay page (robot runs only), created with the other files and
+    /// drawn at the end.
     pub plot: Option<Output>,
     pub series: Option<Output>,
+    pub html: Option<Output>,
     /// The first error writing a file: the run goes on, and its files are kept as `FILE.partial`.
     io_error: Option<String>,
     pub findings: Findings<'a>,
@@ -50,7 +54,7 @@ pub struct RunObserver<'a> {
 
 impl<'a> RunObserver<'a> {
     /// Creates the output files (as `FILE.PID.partial`, see `cli::output`), all or none; the
-    /// plots only for a robot run.
+    /// replay page only for a robot run.
     pub fn create(
         args: &RunArgs,
         model: &'a Model,
@@ -63,8 +67,9 @@ impl<'a> RunObserver<'a> {
         let paths = [
             args.out.clone(),
             args.events.clone(),
-            drawn(&args.plot),
-            drawn(&args.plot_series),
+            args.plot.clone(),
+            args.plot_series.clone(),
+            drawn(&args.html),
         ];
         let mut files: Vec<Option<Output>> = Vec::new();
         for p in &paths {
@@ -89,6 +94,7 @@ impl<'a> RunObserver<'a> {
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
+            html: next(),
             io_error: None,
             findings: Findings::new(model),
             sequence: Sequence::new(code.initial, 0.0),
@@ -174,20 +180,30 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// Draws the plots asked for, from the run's tracks.
-    pub fn draw(&mut self, model: &Model, s: &Scenario, tracks: &Tracks<'_>) {
+    /// Draws the plots asked for, from the run's tracks; `safety` is the safety distance (m)
+    /// and where it comes from.
+    pub fn draw(
+        &mut self,
+        model: &Model,
+        s: &Scenario,
+        tracks: &Tracks<'_>,
+        safety: Option<(f64, String)>,
+    ) {
         let title = format!("{} on {}", model.name, s.name);
+        let names = behaviour_names(model);
         let name = |b: hexa::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         if let Some(f) = &mut self.plot {
+            let (safety_radius, safety_label) = safety.unwrap_or_default();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: title.clone(),
-                behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+                behaviours: names.clone(),
                 cog_path: tracks.cog.clone(),
                 reference_path: tracks.reference.clone(),
                 obstacles_global: s.obstacle_points(),
-                safety_radius: param(model, "d_o").unwrap_or(0.0),
-                start_global: [s.robot.start.x, s.robot.start.y],
-                goal_global: s.goal_global,
+                safety_radius,
+                safety_label,
+                start_global: Some([s.robot.start.x, s.robot.start.y]),
+                goal_global: Some(s.goal_global),
                 transitions: tracks
                     .transitions
                     .iter()
@@ -198,16 +214,108 @@ impl<'a> RunObserver<'a> {
                         )
                     })
                     .collect(),
+                snapshots: tracks.snapshots.clone(),
+                ..TrajectoryPlot::default()
             });
             f.push(svg.as_bytes());
         }
         if let Some(f) = &mut self.series {
+            let panels = [
+                Panel {
+                    label: "v (m/s)",
+                    values: &tracks.v_mps,
+                },
+                Panel {
+                    label: "ω (rad/s)",
+                    values: &tracks.omega_radps,
+                },
+                Panel {
+                    label: "reference point speed (m/s)",
+                    values: &tracks.reference_speed_mps,
+                },
+                Panel {
+                    label: "distance to goal (m)",
+                    values: &tracks.goal_distance_m,
+                },
+            ];
             let svg = plot::series_svg(&SeriesPlot {
                 title: &title,
                 time: &tracks.time_s,
-                speed: &tracks.v_mps,
-                angular_velocity: &tracks.omega_radps,
-                goal_distance: &tracks.goal_distance_m,
+                panels: &panels,
+                behaviour: &tracks.behaviour,
+                behaviours: &names,
+            });
+            f.push(svg.as_bytes());
+        }
+    }
+
+    /// Writes the replay page of a robot run.
+    pub fn draw_replay(
+        &mut self,
+        model: &Model,
+        s: &Scenario,
+        plant: &RobotPlant,
+        replay: &ReplayTracks<'_>,
+        safety: Option<(f64, String)>,
+    ) {
+        let Some(f) = &mut self.html else {
+            return;
+        };
+        let (safety_radius, safety_label) = safety.unwrap_or_default();
+        let page = plot::replay::replay_html(&replay.page(
+            format!("{} on {}", model.name, s.name),
+            model,
+            plant,
+            s,
+            (safety_radius, safety_label),
+        ));
+        f.push(page.as_bytes());
+    }
+
+    /// Draws the plots of a closed automaton's run: its variables against time, and the phase
+    /// portrait of the two `phase` names.
+    pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks, phase: Option<[usize; 2]>) {
+        let names = behaviour_names(model);
+        if let Some(f) = &mut self.series {
+            let panels: Vec<Panel<'_>> = vars
+                .names
+                .iter()
+                .zip(&vars.values)
+                .map(|(label, values)| Panel { label, values })
+                .collect();
+            let svg = plot::series_svg(&SeriesPlot {
+                title: &model.name,
+                time: &vars.time_s,
+                panels: &panels,
+                behaviour: &vars.behaviour,
+                behaviours: &names,
+            });
+            f.push(svg.as_bytes());
+        }
+        if let (Some(f), Some([x, y])) = (&mut self.plot, phase) {
+            let point = |i: usize| [vars.values[x][i], vars.values[y][i]];
+            let path = plot::BehaviourPath {
+                points_global: (0..vars.time_s.len()).map(point).collect(),
+                behaviour: vars.behaviour.clone(),
+            };
+            let name = |b: usize| &model.behaviours[b].name;
+            let transitions = vars
+                .transitions
+                .iter()
+                .filter(|(i, _, _)| *i < vars.time_s.len())
+                .map(|(i, from, to)| (point(*i), format!("{} -> {}", name(*from), name(*to))))
+                .collect();
+            let svg = plot::trajectory_svg(&TrajectoryPlot {
+                title: format!("{}: {} against {}", model.name, vars.names[y], vars.names[x]),
+                behaviours: names,
+                cog_path: path,
+                transitions,
+                start_global: None,
+                goal_global: None,
+                x_label: vars.names[x].clone(),
+                y_label: vars.names[y].clone(),
+                free_aspect: true,
+                ..TrajectoryPlot::default()
             });
             f.push(svg.as_bytes());
         }
@@ -229,6 +337,7 @@ impl<'a> RunObserver<'a> {
             self.trace.take().map(Trace::into_output),
             self.plot.take(),
             self.series.take(),
+            self.html.take(),
         ]
         .into_iter()
         .flatten()
@@ -289,13 +398,97 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     }
 }
 
-fn param(model: &Model, name: &str) -> Option<f64> {
-    model
-        .params
-        .iter()
-        .find(|p| p.name == name)
-        .and_then(|p| match p.value {
-            Value::Real(x) => Some(x),
-            _ => None,
-        })
+fn behaviour_names(model: &Model) -> Vec<String> {
+    model.behaviours.iter().map(|b| b.name.clone()).collect()
+}
+
+/// The real values of a closed automaton's variables at every row (a vector's components as
+/// `p.x`, `p.y`), the behaviour, and where each transition fired, for its plots.
+pub struct VariableTracks {
+    handles: Vec<(Handle, usize)>,
+    /// Each series' name, and its values at the rows' times.
+    pub names: Vec<String>,
+    pub values: Vec<Vec<f64>>,
+    pub time_s: Vec<f64>,
+    pub behaviour: Vec<usize>,
+    /// Each transition: the row it fired after (its values are where it is drawn), from, to.
+    pub transitions: Vec<(usize, usize, usize)>,
+}
+
+impl VariableTracks {
+    pub fn new(model: &Model, code: &Compiled) -> VariableTracks {
+        let mut handles = Vec::new();
+        let mut names = Vec::new();
+        for (i, v) in model.vars.iter().enumerate() {
+            let h = Handle::var(model, code, hexa::sema::model::VarId(i as u32));
+            match v.ty {
+                Type::Real => {
+                    handles.push((h, 0));
+                    names.push(v.name.clone());
+                }
+                Type::Vec2 => {
+                    for (k, c) in ["x", "y"].iter().enumerate() {
+                        handles.push((h, k));
+                        names.push(format!("{}.{c}", v.name));
+                    }
+                }
+                Type::Bool => {}
+            }
+        }
+        VariableTracks {
+            values: vec![Vec::new(); names.len()],
+            handles,
+            names,
+            time_s: Vec::new(),
+            behaviour: Vec::new(),
+            transitions: Vec::new(),
+        }
+    }
+
+    /// The series `X,Y` names.
+    pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
+        let find = |name: &str| {
+            self.names.iter().position(|n| n == name.trim()).ok_or_else(|| {
+                format!(
+                    "`{}` is no real variable or vector component (the automaton has {})",
+                    name.trim(),
+                    if self.names.is_empty() {
+                        "none".to_string()
+                    } else {
+                        self.names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                    }
+                )
+            })
+        };
+        match spec.split(',').collect::<Vec<_>>().as_slice() {
+            [x, y] => Ok([find(x)?, find(y)?]),
+            _ => Err("give two names, `X,Y`".to_string()),
+        }
+    }
+
+    /// The first two series, if there are two.
+    pub fn default_phase(&self) -> Option<[usize; 2]> {
+        (self.names.len() >= 2).then_some([0, 1])
+    }
+}
+
+impl Observer<()> for VariableTracks {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        self.time_s.push(r.t_s);
+        self.behaviour.push(r.behaviour.index());
+        for ((h, k), values) in self.handles.iter().zip(&mut self.values) {
+            values.push(match r.get(*h) {
+                Value::Real(x) => x,
+                Value::Vec2(p) => p[*k],
+                Value::Bool(b) => f64::from(u8::from(b)),
+            });
+        }
+    }
+
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(t) = e {
+            let row = self.time_s.len().saturating_sub(1);
+            self.transitions.push((row, t.from.index(), t.to.index()));
+        }
+    }
 }

@@ -4,7 +4,7 @@
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
 //! (`hexa::sim::stats`), its summary's words `report`'s.
 
-use super::observe::{RobotRows, RunObserver};
+use super::observe::{VariableTracks, RobotRows, RunObserver};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
@@ -15,7 +15,7 @@ use hexa::exec::{
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use hexa::ir::{compile, CompileOptions};
-use hexa::sim::stats::{StatsObserver, Tracks};
+use hexa::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa::sim::StartError;
 use hexa::Override;
 use std::path::{Path, PathBuf};
@@ -82,12 +82,30 @@ pub struct RunArgs {
     /// Write the events (transitions, detector findings, the end) as JSON lines.
     #[arg(long, value_name = "FILE.jsonl")]
     pub events: Option<PathBuf>,
-    /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG.
+    /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG; for a closed
+    /// automaton, a phase portrait of two variables (`--phase`).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
-    /// Draw v, ω and the distance to the goal against time as SVG.
+    /// Draw v, ω, the reference point's speed and the distance to the goal against time as
+    /// SVG, shaded by behaviour; for a closed automaton, its variables.
     #[arg(long = "plot-series", value_name = "FILE.svg")]
     pub plot_series: Option<PathBuf>,
+    /// Write the replay page: one self-contained HTML file (world, path, the hexapod and its
+    /// feet, a time slider, the automaton's graph, v/ω). Robot runs.
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
+    /// The automaton's parameter (m) drawn as each obstacle's safety circle (default: the
+    /// scenario's `plot.safety_param`; none: no circles).
+    #[arg(long = "safety-param", value_name = "NAME")]
+    pub safety_param: Option<String>,
+    /// Draw the body and feet on the `--plot` at the start, after each transition and every S
+    /// seconds (positive; at most 1000 snapshots over the run).
+    #[arg(long = "plot-body", value_name = "S", allow_negative_numbers = true)]
+    pub plot_body: Option<f64>,
+    /// The two variables of a closed automaton's `--plot` (phase portrait): `X,Y`, each a real
+    /// variable or a component `p.x`, `p.y` of a vector (default: the first two).
+    #[arg(long, value_name = "X,Y")]
+    pub phase: Option<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -167,6 +185,7 @@ impl RunArgs {
             ("--events", &self.events),
             ("--plot", &self.plot),
             ("--plot-series", &self.plot_series),
+            ("--html", &self.html),
         ]
         .into_iter()
         .filter_map(|(opt, p)| p.as_deref().map(|p| (opt, p)))
@@ -256,6 +275,16 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     base.stall.switches = args.stall_switches;
     base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
+    let safety = safety_distance(&args, &config, model)?;
+    if let Some(every) = args.plot_body {
+        if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
+            bail!(
+                "--plot-body must be a positive number of seconds, at least the time limit / 1000 ({}), not {}",
+                hexa::exec::fmt_real(options.until_s / 1000.0),
+                hexa::exec::fmt_real(every)
+            );
+        }
+    }
     let (dt, until) = (options.dt_s, options.until_s);
     if options.steps() > MANY_STEPS {
         eoutln!(
@@ -277,26 +306,52 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
             let mut stats = StatsObserver::new(&plant);
-            let mut tracks = Tracks::new(&plant, obs.plot.is_some(), obs.series.is_some());
+            let parts = TrackParts {
+                paths: obs.plot.is_some(),
+                series: obs.series.is_some(),
+                snapshot_every_s: args.plot_body.filter(|_| obs.plot.is_some()),
+            };
+            let mut tracks = Tracks::new(&plant, parts);
+            let mut replay = obs
+                .html
+                .is_some()
+                .then(|| ReplayTracks::new(&plant, until));
             let mut rows = RobotRows {
                 obs: &mut obs,
                 plant: &plant,
             };
-            let summary = ex.run(&mut (&mut rows, (&mut stats, &mut tracks)));
-            obs.draw(model, s, &tracks);
+            let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
+            obs.draw(model, s, &tracks, safety.clone());
+            if let Some(replay) = &replay {
+                obs.draw_replay(model, s, &plant, replay, safety);
+            }
             (summary, obs, Some(stats.stats))
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
-            if args.plot.is_some() || args.plot_series.is_some() {
-                eoutln!(
-                    "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
+            let mut vars = VariableTracks::new(model, &code);
+            let phase = match &args.phase {
+                Some(spec) => Some(vars.phase(spec).map_err(|e| anyhow!("--phase {spec}: {e}"))?),
+                None => vars.default_phase(),
+            };
+            if args.plot.is_some() && phase.is_none() {
+                bail!(
+                    "--plot of `{}` draws a phase portrait of two variables, and it has fewer than two real ones",
                     model.name
-                )?;
+                );
+            }
+            for (opt, given) in [("--html", args.html.is_some()), ("--plot-body", args.plot_body.is_some())] {
+                if given {
+                    eoutln!("note: `{}` drives no robot; {opt} is for robot runs", model.name)?;
+                }
             }
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, false)?;
-            let summary = ex.run(&mut obs);
+            let summary = {
+                let mut both = (&mut obs, &mut vars);
+                ex.run(&mut both)
+            };
+            obs.draw_closed(model, &vars, phase);
             (summary, obs, None)
         }
     };
@@ -338,6 +393,51 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             Ok(exit.max(Exit::Findings))
         }
     }
+}
+
+/// The safety distance the plots draw: the parameter `--safety-param` names, else the one the
+/// scenario's `plot.safety_param` names (where the automaton has it), with its label.
+fn safety_distance(
+    args: &RunArgs,
+    config: &Config,
+    model: &hexa::sema::model::Model,
+) -> anyhow::Result<Option<(f64, String)>> {
+    let real = |name: &str| {
+        model
+            .params
+            .iter()
+            .find(|p| p.name == name)
+            .and_then(|p| match p.value {
+                hexa::sema::model::Value::Real(x) => Some(x),
+                _ => None,
+            })
+    };
+    if let Some(name) = &args.safety_param {
+        let Some(x) = real(name) else {
+            let names: Vec<String> = model
+                .params
+                .iter()
+                .filter(|p| p.ty == hexa::syntax::ast::Type::Real)
+                .map(|p| format!("`{}`", p.name))
+                .collect();
+            let have = if names.is_empty() {
+                "it has no real parameters".to_string()
+            } else {
+                format!("its real parameters: {}", names.join(", "))
+            };
+            bail!(
+                "--safety-param {name}: `{}` has no real parameter `{name}` ({have})",
+                model.name
+            );
+        };
+        return Ok(Some((x, format!("{name} = {} m", hexa::exec::fmt_real(x)))));
+    }
+    let from_scenario = config
+        .robot_scenario()
+        .and_then(|s| s.plot.safety_param.as_deref());
+    Ok(from_scenario.and_then(|name| {
+        real(name).map(|x| (x, format!("{name} = {} m", hexa::exec::fmt_real(x))))
+    }))
 }
 
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its

@@ -6,7 +6,8 @@
 
 use super::{PlantState, RobotPlant};
 use crate::exec::{Event, Observer, Record};
-use crate::plot::BehaviourPath;
+use crate::plot::replay::{ReplayFrame, ReplayPage, MAX_FRAMES};
+use crate::plot::{BehaviourPath, BodySnapshot};
 use crate::sema::model::BehaviourId;
 
 /// The fastest joint of a run: its rate, which joint, and when.
@@ -124,40 +125,91 @@ pub struct TransitionMark {
     pub to: BehaviourId,
 }
 
+/// What the plots of a robot run draw; each part is kept only when asked for, so that a long run
+/// does not grow what is not drawn.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TrackParts {
+    /// The paths and the transitions (the trajectory plot).
+    pub paths: bool,
+    /// The time series (the series plot).
+    pub series: bool,
+    /// Body snapshots at the start, after each transition and every this many seconds.
+    pub snapshot_every_s: Option<f64>,
+}
+
 /// The paths and time series of a robot run, for its plots.
 pub struct Tracks<'p> {
     plant: &'p RobotPlant,
-    /// Keep the paths and the transitions (the trajectory plot).
-    paths: bool,
-    /// Keep the time series (the series plot).
-    series: bool,
+    parts: TrackParts,
     /// The CoG's and the reference point's paths, with the behaviour at each row.
     pub cog: BehaviourPath,
     pub reference: BehaviourPath,
     pub transitions: Vec<TransitionMark>,
-    /// Time, s; v, m/s; ω, rad/s; the reference point's distance to the goal, m.
+    /// Time, s; the behaviour; v, m/s; ω, rad/s; the reference point's speed |dX̃/dt|, m/s;
+    /// its distance to the goal, m.
     pub time_s: Vec<f64>,
+    pub behaviour: Vec<usize>,
     pub v_mps: Vec<f64>,
     pub omega_radps: Vec<f64>,
+    pub reference_speed_mps: Vec<f64>,
     pub goal_distance_m: Vec<f64>,
-    last_reference: [f64; 2],
+    /// The robot's body and feet at the snapshot instants.
+    pub snapshots: Vec<BodySnapshot>,
+    /// The reference point at the last row; `None` before the first.
+    last_reference: Option<[f64; 2]>,
+    /// Transitions before the first row (at t = 0): placed at the first row's reference point.
+    early: Vec<(BehaviourId, BehaviourId)>,
+    next_snapshot_s: f64,
+    snapshot_due: bool,
 }
 
 impl<'p> Tracks<'p> {
-    /// Keeps the paths if `paths`, the time series if `series`.
-    pub fn new(plant: &'p RobotPlant, paths: bool, series: bool) -> Tracks<'p> {
+    /// Keeps the `parts` asked for.
+    pub fn new(plant: &'p RobotPlant, parts: TrackParts) -> Tracks<'p> {
         Tracks {
             plant,
-            paths,
-            series,
+            parts,
             cog: BehaviourPath::default(),
             reference: BehaviourPath::default(),
             transitions: Vec::new(),
             time_s: Vec::new(),
+            behaviour: Vec::new(),
             v_mps: Vec::new(),
             omega_radps: Vec::new(),
+            reference_speed_mps: Vec::new(),
             goal_distance_m: Vec::new(),
-            last_reference: [0.0; 2],
+            snapshots: Vec::new(),
+            last_reference: None,
+            early: Vec::new(),
+            next_snapshot_s: 0.0,
+            snapshot_due: true,
+        }
+    }
+
+    /// The robot seen from above: the hips around the body and each leg's foot.
+    fn snapshot(&self, st: &PlantState) -> BodySnapshot {
+        let robot = &self.plant.robot;
+        let pose = st.robot.pose;
+        let hips: Vec<[f64; 2]> = robot
+            .legs()
+            .iter()
+            .map(|l| {
+                let g = pose.to_global(&l.hip_body, robot.body_height_m());
+                [g.x, g.y]
+            })
+            .collect();
+        let points: Vec<nalgebra::Vector2<f64>> =
+            hips.iter().map(|p| nalgebra::Vector2::new(p[0], p[1])).collect();
+        let mut hull = [nalgebra::Vector2::zeros(); 2 * crate::robot::geometry::LEGS];
+        let k = crate::robot::stability::convex_hull(&points, &mut hull);
+        BodySnapshot {
+            outline_global: hull[..k].iter().map(|p| [p.x, p.y]).collect(),
+            legs: hips
+                .iter()
+                .zip(&st.robot.feet_global)
+                .zip(&st.robot.contacts)
+                .map(|((h, f), c)| (*h, [f.x, f.y], *c))
+                .collect(),
         }
     }
 }
@@ -166,31 +218,171 @@ impl Observer<PlantState> for Tracks<'_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
         let st = r.plant;
         let reference = self.plant.reference_global(st);
-        self.last_reference = reference;
+        if self.last_reference.is_none() {
+            for (from, to) in self.early.drain(..) {
+                self.transitions.push(TransitionMark {
+                    reference_global: reference,
+                    from,
+                    to,
+                });
+            }
+        }
+        self.last_reference = Some(reference);
         let b = r.behaviour.index();
-        if self.paths {
+        if self.parts.paths {
             let pose = st.robot.pose;
             self.cog.points_global.push([pose.x_m, pose.y_m]);
             self.cog.behaviour.push(b);
             self.reference.points_global.push(reference);
             self.reference.behaviour.push(b);
         }
-        if self.series {
+        if self.parts.series {
             self.time_s.push(r.t_s);
+            self.behaviour.push(b);
             self.v_mps.push(st.v_mps);
             self.omega_radps.push(st.omega_radps);
+            // dX̃/dt = v h + L ω h', with h ⟂ h' unit vectors (Eq. 24).
+            let l = self.plant.robot.reference_offset_m();
+            self.reference_speed_mps
+                .push(st.v_mps.hypot(l * st.omega_radps));
             self.goal_distance_m
                 .push(goal_distance(self.plant, reference));
+        }
+        if let Some(every) = self.parts.snapshot_every_s {
+            if self.snapshot_due || r.t_s >= self.next_snapshot_s {
+                self.snapshots.push(self.snapshot(st));
+                self.snapshot_due = false;
+                self.next_snapshot_s = ((r.t_s / every).floor() + 1.0) * every;
+            }
         }
     }
 
     fn event(&mut self, e: &Event) {
-        if let (true, Event::Transition(tr)) = (self.paths, e) {
-            self.transitions.push(TransitionMark {
-                reference_global: self.last_reference,
-                from: tr.from,
-                to: tr.to,
-            });
+        if let Event::Transition(tr) = e {
+            self.snapshot_due = true;
+            if !self.parts.paths {
+                return;
+            }
+            match self.last_reference {
+                Some(reference_global) => self.transitions.push(TransitionMark {
+                    reference_global,
+                    from: tr.from,
+                    to: tr.to,
+                }),
+                None => self.early.push((tr.from, tr.to)),
+            }
+        }
+    }
+}
+
+/// The frames of a robot run's replay page (`plot::replay`): one per stride of the time limit
+/// over `plot::replay::MAX_FRAMES`, and one after each transition (as many again at most), and
+/// the CoG's path at every row.
+pub struct ReplayTracks<'p> {
+    plant: &'p RobotPlant,
+    stride_s: f64,
+    next_s: f64,
+    after_transition: bool,
+    transition_frames: usize,
+    pub frames: Vec<ReplayFrame>,
+    pub path: BehaviourPath,
+}
+
+impl<'p> ReplayTracks<'p> {
+    /// For a run of at most `until_s` seconds.
+    pub fn new(plant: &'p RobotPlant, until_s: f64) -> ReplayTracks<'p> {
+        ReplayTracks {
+            plant,
+            stride_s: until_s / MAX_FRAMES as f64,
+            next_s: 0.0,
+            after_transition: false,
+            transition_frames: 0,
+            frames: Vec::new(),
+            path: BehaviourPath::default(),
+        }
+    }
+
+    /// The page's content: the frames, the path, the world and the automaton's graph.
+    pub fn page(
+        &self,
+        title: String,
+        model: &crate::sema::model::Model,
+        plant: &RobotPlant,
+        scenario: &crate::world::scenario::Scenario,
+        (safety_radius_m, safety_label): (f64, String),
+    ) -> ReplayPage {
+        let graph = crate::graph::BehaviourGraph::new(model);
+        let mut edges: Vec<(usize, usize)> = graph
+            .graph
+            .edge_indices()
+            .filter_map(|e| graph.graph.edge_endpoints(e))
+            .map(|(a, b)| (a.index(), b.index()))
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        ReplayPage {
+            title,
+            behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+            initial: model.initial.index(),
+            edges,
+            obstacles_global: scenario.obstacle_points(),
+            safety_radius_m,
+            safety_label,
+            start_global: [scenario.robot.start.x, scenario.robot.start.y],
+            goal_global: plant.goal_global,
+            hips_body: plant
+                .robot
+                .legs()
+                .iter()
+                .map(|l| [l.hip_body.x, l.hip_body.y])
+                .collect(),
+            path: self.path.clone(),
+            frames: self.frames.clone(),
+        }
+    }
+}
+
+impl Observer<PlantState> for ReplayTracks<'_> {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        let st = r.plant;
+        let pose = st.robot.pose;
+        let b = r.behaviour.index();
+        self.path.points_global.push([pose.x_m, pose.y_m]);
+        self.path.behaviour.push(b);
+        let due = r.t_s >= self.next_s;
+        let after = self.after_transition && self.transition_frames < MAX_FRAMES;
+        self.after_transition = false;
+        if !(due || after) {
+            return;
+        }
+        if after && !due {
+            self.transition_frames += 1;
+        }
+        if due {
+            self.next_s = ((r.t_s / self.stride_s).floor() + 1.0) * self.stride_s;
+        }
+        let mut feet_global = [[0.0; 2]; 6];
+        for (dst, f) in feet_global.iter_mut().zip(&st.robot.feet_global) {
+            *dst = [f.x, f.y];
+        }
+        let mut contacts = [false; 6];
+        contacts.copy_from_slice(&st.robot.contacts[..6]);
+        self.frames.push(ReplayFrame {
+            t_s: r.t_s,
+            behaviour: b,
+            pose: [pose.x_m, pose.y_m, pose.theta_rad],
+            reference_global: self.plant.reference_global(st),
+            feet_global,
+            contacts,
+            margin_m: st.robot.stability_margin_m,
+            v_mps: st.v_mps,
+            omega_radps: st.omega_radps,
+        });
+    }
+
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(_) = e {
+            self.after_transition = true;
         }
     }
 }

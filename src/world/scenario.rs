@@ -41,6 +41,9 @@
 //!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
+//!
+//! [plot]                         # every key optional
+//! safety_param = "d_o"           # the automaton's parameter (m) drawn as each obstacle's safety circle
 //! ```
 //!
 //! The weighted sensor model is documented on `world::sensor::Sensor`.
@@ -90,6 +93,16 @@ pub struct Scenario {
     pub walls: Vec<Wall>,
     /// Overrides for the automaton's parameters, by name.
     pub params: BTreeMap<String, ParamValue>,
+    /// How the run is drawn.
+    pub plot: PlotSpec,
+}
+
+/// How a run in the scenario is drawn (`[plot]`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotSpec {
+    /// The automaton's parameter whose value (m) is each obstacle's safety distance, drawn as a
+    /// circle around it; `None`: no circles.
+    pub safety_param: Option<String>,
 }
 
 /// The robot's set-up. Geometry overrides are by Table 1's symbols; `None` keeps the robot
@@ -258,6 +271,8 @@ pub struct Places {
     pub duration: Option<Range<usize>>,
     /// Each `[params]` entry, from its key to the end of its value.
     pub params: BTreeMap<String, Range<usize>>,
+    /// The value of `plot.safety_param`, when the scenario sets it.
+    pub safety_param: Option<Range<usize>>,
 }
 
 /// A parameter override: a real or a vec2.
@@ -492,7 +507,9 @@ const ROOT_KEYS: &[&str] = &[
     "sensor",
     "walls",
     "params",
+    "plot",
 ];
+const PLOT_KEYS: &[&str] = &["safety_param"];
 const ROBOT_KEYS: &[&str] = &[
     "a",
     "b",
@@ -673,6 +690,7 @@ impl Scenario {
             dt: root.get("dt").map(entry),
             duration: root.get("duration").map(entry),
             params: BTreeMap::new(),
+            safety_param: None,
         };
         if dt > duration {
             let (key, span) = root
@@ -794,6 +812,22 @@ impl Scenario {
             }
         }
 
+        let mut plot = PlotSpec::default();
+        if let Some(t) = root.table("plot", PLOT_KEYS)? {
+            if let Some((name, path, span)) = t.string("safety_param")? {
+                if !is_identifier(&name) {
+                    return Err(ctx.err(
+                        ScenarioErrorKind::BadValue,
+                        span,
+                        &path,
+                        format!("`{path}` must name a parameter, not `{name}`"),
+                    ));
+                }
+                places.safety_param = Some(span);
+                plot.safety_param = Some(name);
+            }
+        }
+
         let scenario = Scenario {
             name,
             description,
@@ -805,6 +839,7 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
+            plot,
         };
         Ok((scenario, places))
     }
@@ -903,6 +938,9 @@ impl Scenario {
                     }
                 }
             }
+        }
+        if let Some(name) = &self.plot.safety_param {
+            let _ = writeln!(out, "\n[plot]\nsafety_param = {}", quote(name));
         }
         out
     }

@@ -1,0 +1,244 @@
+//! The replay page of a robot run: one self-contained HTML file (no network, no other file) that
+//! shows the world, the path coloured by behaviour, the hexapod from above (body, legs, stance and
+//! swing feet, the support polygon and the stability margin) at the time a slider picks, with
+//! play/pause and speed, the current behaviour highlighted on the automaton's graph, and v/ω
+//! against time with a cursor.
+//!
+//! The page's data is bounded whatever the run's length: at most `MAX_FRAMES` frames (the
+//! observer that gathers them, `sim::stats::ReplayTracks`, keeps one per stride and one after
+//! each transition), the path simplified to a fraction of the view, and a dense world drawn as
+//! runs of cells (`decimate`). No I/O: `replay_html` returns the text.
+//!
+//! The page reports how it stands in `#status` (and the title): `ok` once drawn, `error: …`
+//! on a script error. Opened as `FILE.html#selftest`, it moves its own slider through the run
+//! (the events a user's drag sends), checks that the time, the behaviour and the graph follow,
+//! plays and pauses, and writes `selftest ok` or what failed: the browser test reads that.
+
+use super::decimate;
+use super::{behaviour_colour, BehaviourPath};
+use serde::Serialize;
+
+/// The most frames a page holds (besides the frames after transitions, at most as many again).
+pub const MAX_FRAMES: usize = 3_000;
+/// The most points of the drawn path.
+const PATH_POINTS: usize = 20_000;
+/// More obstacles than this are drawn as runs of cells.
+const EXACT_OBSTACLES: usize = 4_000;
+/// Cells across the world's view for dense obstacles.
+const OBSTACLE_CELLS: f64 = 700.0;
+
+/// The robot at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReplayFrame {
+    pub t_s: f64,
+    pub behaviour: usize,
+    /// The CoG, global frame, m, and the heading θ, rad (from +Y, counter-clockwise).
+    pub pose: [f64; 3],
+    /// The reference point X̃, global frame, m.
+    pub reference_global: [f64; 2],
+    /// The feet, global frame, m, and whether each is in support.
+    pub feet_global: [[f64; 2]; 6],
+    pub contacts: [bool; 6],
+    /// The static stability margin, m.
+    pub margin_m: f64,
+    pub v_mps: f64,
+    pub omega_radps: f64,
+}
+
+/// Everything the page shows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReplayPage {
+    pub title: String,
+    pub behaviours: Vec<String>,
+    pub initial: usize,
+    /// The graph's edges (behaviour to behaviour; an `any` edge once from each other behaviour).
+    pub edges: Vec<(usize, usize)>,
+    pub obstacles_global: Vec<[f64; 2]>,
+    /// The safety distance, m (none if not positive), and its source.
+    pub safety_radius_m: f64,
+    pub safety_label: String,
+    pub start_global: [f64; 2],
+    pub goal_global: [f64; 2],
+    /// The hips in the body frame (x right, y forward), m, by leg.
+    pub hips_body: Vec<[f64; 2]>,
+    /// The CoG's path at every row.
+    pub path: BehaviourPath,
+    pub frames: Vec<ReplayFrame>,
+}
+
+#[derive(Serialize)]
+struct Data<'a> {
+    title: &'a str,
+    behaviours: &'a [String],
+    colours: Vec<String>,
+    initial: usize,
+    edges: &'a [(usize, usize)],
+    /// Obstacles: exact points `[x, y, 0]`, or runs `[x, y, length]` along x, m.
+    obstacles: Vec<[f64; 3]>,
+    /// The radius of an obstacle's dot, m (half a cell for runs).
+    dot_m: f64,
+    safety_m: f64,
+    safety_label: &'a str,
+    start: [f64; 2],
+    goal: [f64; 2],
+    hips: Vec<[f64; 2]>,
+    /// The path: runs of one behaviour, `[behaviour, x0, y0, x1, y1, ...]`.
+    path: Vec<Vec<f64>>,
+    /// Frames as flat rows: t, behaviour, x, y, θ, rx, ry, 12 foot coordinates, contact bits,
+    /// margin, v, ω.
+    frames: Vec<Vec<f64>>,
+    view: [f64; 4],
+}
+
+/// A number rounded to `digits` decimals, for the page's JSON.
+fn round(x: f64, digits: i32) -> f64 {
+    let f = 10f64.powi(digits);
+    let r = (x * f).round() / f;
+    if r.is_finite() {
+        r
+    } else {
+        0.0
+    }
+}
+
+fn finite2(p: [f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite() && p[0].abs() < 1e12 && p[1].abs() < 1e12
+}
+
+/// The replay page as HTML text.
+pub fn replay_html(page: &ReplayPage) -> String {
+    // The view: everything the run passes and the obstacles near it.
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    let add = |lo: &mut [f64; 2], hi: &mut [f64; 2], p: [f64; 2], r: f64| {
+        if finite2(p) {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k] - r);
+                hi[k] = hi[k].max(p[k] + r);
+            }
+        }
+    };
+    for p in page.path.points_global.iter().chain([&page.start_global, &page.goal_global]) {
+        add(&mut lo, &mut hi, *p, 0.3);
+    }
+    for f in &page.frames {
+        for p in &f.feet_global {
+            add(&mut lo, &mut hi, *p, 0.05);
+        }
+    }
+    if !lo[0].is_finite() {
+        lo = [-1.0, -1.0];
+        hi = [1.0, 1.0];
+    }
+    for p in &page.obstacles_global {
+        add(&mut lo, &mut hi, *p, 0.0);
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-6);
+    let cell = extent / OBSTACLE_CELLS;
+    let (obstacles, dot_m) = if page.obstacles_global.len() <= EXACT_OBSTACLES {
+        let points = page.obstacles_global.iter().filter(|p| finite2(**p));
+        (
+            points.map(|p| [round(p[0], 5), round(p[1], 5), 0.0]).collect(),
+            (extent / 300.0).min(0.02),
+        )
+    } else {
+        // Cells in a grid whose y grows with the row index, as the world's y does.
+        let size = [hi[0] - lo[0], hi[1] - lo[1]];
+        let points = page
+            .obstacles_global
+            .iter()
+            .filter(|p| finite2(**p))
+            .map(|p| [(p[0] - lo[0]) / cell, (p[1] - lo[1]) / cell]);
+        let runs = decimate::cell_runs(points, [size[0] / cell, size[1] / cell], 1.0);
+        (
+            runs.iter()
+                .map(|r| {
+                    [
+                        round(lo[0] + r[0] * cell, 5),
+                        round(lo[1] + r[1] * cell, 5),
+                        round(r[2] * cell, 5),
+                    ]
+                })
+                .collect(),
+            cell,
+        )
+    };
+    // The path, simplified in metres until it fits its budget.
+    let path = super::budget_runs(&page.path, |p| p, extent / 4000.0, extent, PATH_POINTS)
+        .into_iter()
+        .map(|(b, pts)| {
+            let mut row = vec![b as f64];
+            for p in pts {
+                row.push(round(p[0], 5));
+                row.push(round(p[1], 5));
+            }
+            row
+        })
+        .collect();
+    let frames = page
+        .frames
+        .iter()
+        .map(|f| {
+            let mut row = vec![
+                round(f.t_s, 4),
+                f.behaviour as f64,
+                round(f.pose[0], 5),
+                round(f.pose[1], 5),
+                round(f.pose[2], 4),
+                round(f.reference_global[0], 5),
+                round(f.reference_global[1], 5),
+            ];
+            for p in &f.feet_global {
+                row.push(round(p[0], 5));
+                row.push(round(p[1], 5));
+            }
+            let bits = f
+                .contacts
+                .iter()
+                .enumerate()
+                .fold(0u32, |acc, (i, c)| acc | (u32::from(*c) << i));
+            row.push(f64::from(bits));
+            row.push(round(f.margin_m, 5));
+            row.push(round(f.v_mps, 5));
+            row.push(round(f.omega_radps, 5));
+            row
+        })
+        .collect();
+    let data = Data {
+        title: &page.title,
+        behaviours: &page.behaviours,
+        colours: (0..page.behaviours.len()).map(behaviour_colour).collect(),
+        initial: page.initial,
+        edges: &page.edges,
+        obstacles,
+        dot_m,
+        safety_m: if page.safety_radius_m.is_finite() && page.safety_radius_m > 0.0 {
+            page.safety_radius_m
+        } else {
+            0.0
+        },
+        safety_label: &page.safety_label,
+        start: page.start_global,
+        goal: page.goal_global,
+        hips: page.hips_body.iter().map(|p| [round(p[0], 5), round(p[1], 5)]).collect(),
+        path,
+        frames,
+        view: [lo[0], lo[1], hi[0], hi[1]],
+    };
+    // `</` cannot end the script early: JSON escapes it.
+    let json = serde_json::to_string(&data)
+        .unwrap_or_else(|_| "null".to_string())
+        .replace("</", "<\\/");
+    let mut html = String::with_capacity(json.len() + PAGE.len() + 64);
+    html.push_str(&PAGE.replace("/*TITLE*/", &escape(&page.title)));
+    let at = html.find("/*DATA*/").unwrap_or(html.len());
+    html.replace_range(at..at + "/*DATA*/".len(), &json);
+    html
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// The page: markup, style and script; the data goes where `/*DATA*/` is.
+const PAGE: &str = include_str!("replay.html");
