@@ -4,7 +4,7 @@
 use std::collections::BTreeSet;
 
 use hexa::plot::{
-    behaviour_colour, series_svg, trajectory_svg, BehaviourPath, SeriesPlot, TrajectoryPlot,
+    behaviour_colour, series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot,
 };
 use hexa::robot::GaitPreset;
 use hexa::world::scenario::SIM1_TOML;
@@ -885,9 +885,11 @@ fn sample_plot() -> TrajectoryPlot {
         },
         obstacles_global: vec![[0.05, 0.45], [-0.08, 1.0]],
         safety_radius: 0.2,
-        start_global: [0.0, 0.0],
-        goal_global: [0.0, 1.4],
+        safety_label: "d_o = 0.2 m".to_string(),
+        start_global: Some([0.0, 0.0]),
+        goal_global: Some([0.0, 1.4]),
         transitions: vec![([0.0, 0.42], "goal_attraction -> follow_cw".to_string())],
+        ..TrajectoryPlot::default()
     }
 }
 
@@ -902,9 +904,14 @@ fn trajectory_plot_has_one_colour_per_behaviour_used() {
     assert_eq!(path_colours(&svg, "reference"), expected);
     // Runs: 0, 2, 0, 4 → four elements for the CoG.
     assert_eq!(svg.matches("class=\"cog\"").count(), 4);
-    for name in &plot.behaviours {
-        assert!(svg.contains(name.as_str()), "legend names {name}");
+    // The legend lists the behaviours the run entered, and only those.
+    for name in ["goal_attraction", "follow_cw", "arrived"] {
+        assert!(svg.contains(&format!(">{name}<")), "legend names {name}");
     }
+    for name in ["avoid_obstacle", "follow_ccw"] {
+        assert!(!svg.contains(name), "{name} was never entered");
+    }
+    assert!(svg.contains("safety distance d_o = 0.2 m"));
     assert!(svg.contains("sim1 &lt;test&gt; &amp; more"));
     assert_eq!(svg.matches("class=\"transition\"").count(), 1);
     assert!(
@@ -921,21 +928,24 @@ fn trajectory_plot_has_equal_aspect_ratio() {
     for extra in [[4.0, 0.5], [0.5, 3.0]] {
         let plot = TrajectoryPlot {
             obstacles_global: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
-            goal_global: extra,
+            goal_global: Some(extra),
             ..TrajectoryPlot::default()
         };
         let svg = trajectory_svg(&plot);
-        let dots: Vec<(f64, f64)> = svg
-            .lines()
-            .filter(|l| l.contains("fill=\"#b22222\"") && !l.contains("legend"))
-            .filter_map(|l| {
-                let get = |a: &str| -> Option<f64> {
-                    let s = l.split(&format!(" {a}=\"")).nth(1)?;
-                    s[..s.find('"')?].parse().ok()
-                };
-                Some((get("cx")?, get("cy")?))
+        // The obstacles' path: one zero-length segment `Mx yh0` per point.
+        let d = svg
+            .split("class=\"obstacle\" d=\"")
+            .nth(1)
+            .map(|rest| &rest[..rest.find('"').unwrap()])
+            .unwrap();
+        let dots: Vec<(f64, f64)> = d
+            .split('M')
+            .filter(|s| !s.is_empty())
+            .map(|s| {
+                let s = s.trim_end_matches("h0");
+                let (x, y) = s.split_once(' ').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
             })
-            .take(3)
             .collect();
         assert_eq!(dots.len(), 3);
         let across = dots[1].0 - dots[0].0;
@@ -955,8 +965,8 @@ fn trajectory_plot_survives_degenerate_input() {
             points_global: vec![[1.0, 1.0]],
             behaviour: vec![0],
         },
-        start_global: [1.0, 1.0],
-        goal_global: [1.0, 1.0],
+        start_global: Some([1.0, 1.0]),
+        goal_global: Some([1.0, 1.0]),
         safety_radius: f64::NAN,
         ..TrajectoryPlot::default()
     };
@@ -977,8 +987,8 @@ fn trajectory_plot_survives_degenerate_input() {
         },
         obstacles_global: vec![[f64::NAN, f64::NAN], [0.0, 0.0]],
         safety_radius: 1e308,
-        start_global: [f64::NAN, 0.0],
-        goal_global: [f64::NEG_INFINITY, 0.0],
+        start_global: Some([f64::NAN, 0.0]),
+        goal_global: Some([f64::NEG_INFINITY, 0.0]),
         transitions: vec![([f64::NAN, 0.0], "x".into())],
         ..TrajectoryPlot::default()
     };
@@ -990,23 +1000,41 @@ fn trajectory_plot_survives_degenerate_input() {
     );
 }
 
+/// Panels of a series plot over `time`.
+fn panels<'a>(series: &'a [(&'a str, &'a [f64])]) -> Vec<Panel<'a>> {
+    series
+        .iter()
+        .map(|(label, values)| Panel { label, values })
+        .collect()
+}
+
 #[test]
-fn series_plot_has_three_panels_and_no_nan() {
+fn series_plot_has_a_panel_per_series_shaded_by_behaviour_and_no_nan() {
     let t: Vec<f64> = (0..500).map(|i| i as f64 * 0.1).collect();
     let v: Vec<f64> = t.iter().map(|t| 0.05 * (1.0 - (-t).exp())).collect();
     let w: Vec<f64> = t.iter().map(|t| 0.3 * (-t).exp()).collect();
     let e: Vec<f64> = t.iter().map(|t| (1.4 - 0.05 * t).max(0.0)).collect();
+    let behaviour: Vec<usize> = (0..500).map(|i| usize::from(i >= 250)).collect();
+    let names = ["goal_attraction".to_string(), "follow_cw".to_string()];
+    let series = [("v (m/s)", &v[..]), ("ω (rad/s)", &w), ("distance to goal (m)", &e)];
+    let p = panels(&series);
     let svg = series_svg(&SeriesPlot {
         title: "Fig. 18",
         time: &t,
-        speed: &v,
-        angular_velocity: &w,
-        goal_distance: &e,
+        panels: &p,
+        behaviour: &behaviour,
+        behaviours: &names,
     });
     assert_no_nan(&svg);
     assert_eq!(svg.matches("<polyline class=\"series\"").count(), 3);
-    for label in ["v (m/s)", "ω (rad/s)", "distance to goal (m)", "t (s)"] {
+    for label in ["v (m/s)", "ω (rad/s)", "distance to goal (m)", "t (s)", ">follow_cw<"] {
         assert!(svg.contains(label), "{label}");
+    }
+    // Each panel is shaded: two runs of behaviour, one rectangle each, in every panel.
+    assert_eq!(svg.matches("<g class=\"shading\">").count(), 3);
+    for part in svg.split("<g class=\"shading\">").skip(1) {
+        let group = &part[..part.find("</g>").unwrap()];
+        assert_eq!(group.matches("<rect").count(), 2, "{group}");
     }
 }
 
@@ -1014,35 +1042,35 @@ fn series_plot_has_three_panels_and_no_nan() {
 fn series_plot_survives_degenerate_input() {
     let empty: [f64; 0] = [];
     assert_no_nan(&series_svg(&SeriesPlot::default()));
+    let zero = [0.0];
     assert_no_nan(&series_svg(&SeriesPlot {
-        title: "",
         time: &[1.0],
-        speed: &[0.0],
-        angular_velocity: &[0.0],
-        goal_distance: &[0.0],
+        panels: &panels(&[("a", &zero), ("b", &zero)]),
+        ..SeriesPlot::default()
     }));
     let flat = [2.0; 10];
     let t: Vec<f64> = (0..10).map(f64::from).collect();
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "flat",
         time: &t,
-        speed: &flat,
-        angular_velocity: &flat,
-        goal_distance: &flat,
+        panels: &panels(&[("a", &flat), ("b", &flat)]),
+        behaviour: &[3; 10],
+        ..SeriesPlot::default()
     }));
+    let bad = [1.0, f64::INFINITY, 1e300, -1e-300];
+    let nan = [f64::NAN; 4];
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "bad",
         time: &[f64::NAN, 1.0, 1.0, 2.0],
-        speed: &[1.0, f64::INFINITY, 1e300, -1e-300],
-        angular_velocity: &[f64::NAN; 4],
-        goal_distance: &empty,
+        panels: &panels(&[("a", &bad), ("b", &nan), ("c", &empty)]),
+        ..SeriesPlot::default()
     }));
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "mismatched",
         time: &t,
-        speed: &flat[..3],
-        angular_velocity: &flat,
-        goal_distance: &flat[..5],
+        panels: &panels(&[("a", &flat[..3]), ("b", &flat)]),
+        behaviour: &[0, 1],
+        ..SeriesPlot::default()
     }));
 }
 
