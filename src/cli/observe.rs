@@ -10,14 +10,14 @@ use super::report::Findings;
 use super::run::{interrupted, RunArgs};
 use super::trace::{self, Trace};
 use anyhow::bail;
+use hexa::exec::Handle;
 use hexa::exec::{Event, Observer, Record, Sequence, Summary};
 use hexa::ir::Compiled;
-use hexa::exec::Handle;
 use hexa::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use hexa::sema::model::{Model, Value};
 use hexa::sim::stats::{ReplayTracks, Tracks};
-use hexa::syntax::ast::Type;
 use hexa::sim::{PlantState, RobotPlant};
+use hexa::syntax::ast::Type;
 use hexa::world::scenario::Scenario;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -306,7 +306,10 @@ impl<'a> RunObserver<'a> {
                 .map(|(i, from, to)| (point(*i), format!("{} -> {}", name(*from), name(*to))))
                 .collect();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
-                title: format!("{}: {} against {}", model.name, vars.names[y], vars.names[x]),
+                title: format!(
+                    "{}: {} against {}",
+                    model.name, vars.names[y], vars.names[x]
+                ),
                 behaviours: names,
                 cog_path: path,
                 transitions,
@@ -448,17 +451,24 @@ impl VariableTracks {
     /// The series `X,Y` names.
     pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
         let find = |name: &str| {
-            self.names.iter().position(|n| n == name.trim()).ok_or_else(|| {
-                format!(
-                    "`{}` is no real variable or vector component (the automaton has {})",
-                    name.trim(),
-                    if self.names.is_empty() {
-                        "none".to_string()
-                    } else {
-                        self.names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                    }
-                )
-            })
+            self.names
+                .iter()
+                .position(|n| n == name.trim())
+                .ok_or_else(|| {
+                    format!(
+                        "`{}` is no real variable or vector component (the automaton has {})",
+                        name.trim(),
+                        if self.names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            self.names
+                                .iter()
+                                .map(|n| format!("`{n}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        }
+                    )
+                })
         };
         match spec.split(',').collect::<Vec<_>>().as_slice() {
             [x, y] => Ok([find(x)?, find(y)?]),

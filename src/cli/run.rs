@@ -4,7 +4,7 @@
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
 //! (`hexa::sim::stats`), its summary's words `report`'s.
 
-use super::observe::{VariableTracks, RobotRows, RunObserver};
+use super::observe::{RobotRows, RunObserver, VariableTracks};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
@@ -312,10 +312,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                 snapshot_every_s: args.plot_body.filter(|_| obs.plot.is_some()),
             };
             let mut tracks = Tracks::new(&plant, parts);
-            let mut replay = obs
-                .html
-                .is_some()
-                .then(|| ReplayTracks::new(&plant, until));
+            let mut replay = obs.html.is_some().then(|| ReplayTracks::new(&plant, until));
             let mut rows = RobotRows {
                 obs: &mut obs,
                 plant: &plant,
@@ -331,7 +328,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
             let mut vars = VariableTracks::new(model, &code);
             let phase = match &args.phase {
-                Some(spec) => Some(vars.phase(spec).map_err(|e| anyhow!("--phase {spec}: {e}"))?),
+                Some(spec) => Some(
+                    vars.phase(spec)
+                        .map_err(|e| anyhow!("--phase {spec}: {e}"))?,
+                ),
                 None => vars.default_phase(),
             };
             if args.plot.is_some() && phase.is_none() {
@@ -340,9 +340,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
                     model.name
                 );
             }
-            for (opt, given) in [("--html", args.html.is_some()), ("--plot-body", args.plot_body.is_some())] {
+            for (opt, given) in [
+                ("--html", args.html.is_some()),
+                ("--plot-body", args.plot_body.is_some()),
+            ] {
                 if given {
-                    eoutln!("note: `{}` drives no robot; {opt} is for robot runs", model.name)?;
+                    eoutln!(
+                        "note: `{}` drives no robot; {opt} is for robot runs",
+                        model.name
+                    )?;
                 }
             }
             install_interrupt_handler()?;

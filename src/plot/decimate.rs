@@ -101,7 +101,11 @@ pub fn columns(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
 /// Runs of occupied cells: points (pixels) within `[0, width] × [0, height]` marked in a grid of
 /// `cell` px and read back row by row as (x of the first cell's centre, y of the row's centre,
 /// length of the run, px). At most one run per two cells, whatever the number of points.
-pub fn cell_runs(points: impl Iterator<Item = [f64; 2]>, size: [f64; 2], cell: f64) -> Vec<[f64; 3]> {
+pub fn cell_runs(
+    points: impl Iterator<Item = [f64; 2]>,
+    size: [f64; 2],
+    cell: f64,
+) -> Vec<[f64; 3]> {
     let cols = ((size[0] / cell).ceil().max(1.0) as usize).min(100_000);
     let rows = ((size[1] / cell).ceil().max(1.0) as usize).min(100_000);
     let mut grid = vec![false; cols * rows];
@@ -163,7 +167,11 @@ mod tests {
                 .windows(2)
                 .map(|w| seg(*p, w[0], w[1]))
                 .fold(f64::INFINITY, f64::min)
-                .min(if s.len() == 1 { seg(*p, s[0], s[0]) } else { f64::INFINITY });
+                .min(if s.len() == 1 {
+                    seg(*p, s[0], s[0])
+                } else {
+                    f64::INFINITY
+                });
             assert!(d <= 3.0 * tol + 1e-9, "{p:?} is {d} px off");
         }
         s.len()

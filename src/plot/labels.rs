@@ -42,10 +42,7 @@ impl LabelBox {
 /// The extent of `text` at `size` px in a sans-serif font, an upper estimate (0.62 em per
 /// character, 1.25 em high).
 pub fn text_box_size(text: &str, size: f64) -> [f64; 2] {
-    [
-        text.chars().count() as f64 * 0.62 * size + 2.0,
-        1.25 * size,
-    ]
+    [text.chars().count() as f64 * 0.62 * size + 2.0, 1.25 * size]
 }
 
 /// A label to place.
@@ -101,8 +98,13 @@ fn find(anchor: [f64; 2], wh: [f64; 2], area: &LabelBox, taken: &[LabelBox]) -> 
 }
 
 /// The free place nearest `anchor` on a grid over the whole area, if any.
-fn anywhere(anchor: [f64; 2], wh: [f64; 2], area: &LabelBox, taken: &[LabelBox]) -> Option<LabelBox> {
-    let step = 4.0;
+fn anywhere(
+    anchor: [f64; 2],
+    wh: [f64; 2],
+    area: &LabelBox,
+    taken: &[LabelBox],
+) -> Option<LabelBox> {
+    let step = 8.0;
     let nx = ((area.w - wh[0]) / step).floor().max(-1.0) as i64;
     let ny = ((area.h - wh[1]) / step).floor().max(-1.0) as i64;
     let mut best: Option<(f64, LabelBox)> = None;
@@ -137,8 +139,12 @@ pub fn place(labels: &[Label], area: &LabelBox, markers: &[LabelBox]) -> Vec<Pla
     for label in labels {
         let wh = text_box_size(&label.text, label.size);
         let far = |b: &LabelBox| {
-            let dx = (b.x - label.anchor[0]).max(label.anchor[0] - (b.x + b.w)).max(0.0);
-            let dy = (b.y - label.anchor[1]).max(label.anchor[1] - (b.y + b.h)).max(0.0);
+            let dx = (b.x - label.anchor[0])
+                .max(label.anchor[0] - (b.x + b.w))
+                .max(0.0);
+            let dy = (b.y - label.anchor[1])
+                .max(label.anchor[1] - (b.y + b.h))
+                .max(0.0);
             dx.hypot(dy) > 10.0
         };
         if let Some(b) = find(label.anchor, wh, area, &taken) {

@@ -37,6 +37,8 @@ const EXACT_OBSTACLES: usize = 4_000;
 /// At most this many obstacles get a dashed safety circle each (the shaded band is drawn for
 /// any number).
 const DASHED_CIRCLES: usize = 100;
+/// The most transition labels a plot shows (one per edge, where it first fired).
+const MAX_LABELS: usize = 40;
 /// The cell of dense obstacles, px.
 const OBSTACLE_CELL_PX: f64 = 2.0;
 /// The radius of an obstacle's dot, px.
@@ -471,6 +473,8 @@ fn coords(points: &[[f64; 2]]) -> String {
     s
 }
 
+/// A path drawn as one element per behaviour: each run a subpath (`M x,y L x,y ...`; a run of one
+/// point a dot, by the round caps).
 fn draw_path(svg: &mut String, frame: &Frame, path: &BehaviourPath, class: &str, dashed: bool) {
     let (width, dash) = if dashed {
         ("1.3", r#" stroke-dasharray="5 3""#)
@@ -478,21 +482,35 @@ fn draw_path(svg: &mut String, frame: &Frame, path: &BehaviourPath, class: &str,
         ("2.2", "")
     };
     let map = |p: [f64; 2]| [frame.px(p[0]), frame.py(p[1])];
-    for (b, points) in budget_runs(path, map, decimate::PATH_TOL_PX, 64.0, PATH_POINT_BUDGET) {
-        let colour = behaviour_colour(b);
-        if points.len() == 1 {
-            let _ = writeln!(
-                svg,
-                r#"<circle class="{class}" data-behaviour="{b}" cx="{}" cy="{}" r="2.5" fill="{colour}" stroke="{colour}"/>"#,
-                n(points[0][0]),
-                n(points[0][1])
-            );
-            continue;
+    let runs = budget_runs(path, map, decimate::PATH_TOL_PX, 64.0, PATH_POINT_BUDGET);
+    let mut by_behaviour: Vec<(usize, String)> = Vec::new();
+    for (b, points) in runs {
+        let at = match by_behaviour.iter().position(|(x, _)| *x == b) {
+            Some(i) => i,
+            None => {
+                by_behaviour.push((b, String::new()));
+                by_behaviour.len() - 1
+            }
+        };
+        let d = &mut by_behaviour[at].1;
+        for (i, p) in points.iter().enumerate() {
+            let sep = match i {
+                0 => "M",
+                1 => "L",
+                _ => " ",
+            };
+            let _ = write!(d, "{sep}{},{}", n(p[0]), n(p[1]));
         }
+        if points.len() == 1 {
+            d.push_str("h0");
+        }
+    }
+    by_behaviour.sort_by_key(|(b, _)| *b);
+    for (b, d) in by_behaviour {
+        let colour = behaviour_colour(b);
         let _ = writeln!(
             svg,
-            r#"<polyline class="{class}" data-behaviour="{b}" fill="none" stroke="{colour}" stroke-width="{width}"{dash} stroke-linejoin="round" points="{}"/>"#,
-            coords(&points)
+            r#"<path class="{class}" data-behaviour="{b}" fill="none" stroke="{colour}" stroke-width="{width}"{dash} stroke-linejoin="round" stroke-linecap="round" d="{d}"/>"#
         );
     }
 }
@@ -519,16 +537,13 @@ fn obstacle_path(frame: &Frame, obstacles: &[[f64; 2]], margin_px: f64) -> Strin
         return d;
     }
     let origin = [frame.left - margin_px, frame.top - margin_px];
-    let size = [frame.width + 2.0 * margin_px, frame.height + 2.0 * margin_px];
+    let size = [
+        frame.width + 2.0 * margin_px,
+        frame.height + 2.0 * margin_px,
+    ];
     let cells = usable_points.map(|p| [frame.px(p[0]) - origin[0], frame.py(p[1]) - origin[1]]);
     for [x, y, len] in decimate::cell_runs(cells, size, OBSTACLE_CELL_PX) {
-        let _ = write!(
-            d,
-            "M{} {}h{}",
-            n(x + origin[0]),
-            n(y + origin[1]),
-            n(len)
-        );
+        let _ = write!(d, "M{} {}h{}", n(x + origin[0]), n(y + origin[1]), n(len));
     }
     d
 }
@@ -578,7 +593,11 @@ fn write_labels(svg: &mut String, placed: &[labels::Placed], size: f64) {
                 n(ty)
             );
         }
-        let weight = if p.key.is_some() { r#" font-weight="bold""# } else { "" };
+        let weight = if p.key.is_some() {
+            r#" font-weight="bold""#
+        } else {
+            ""
+        };
         let _ = writeln!(
             svg,
             r#"<text x="{}" y="{}" font-size="{}"{weight} {HALO}>{}</text></g>"#,
@@ -680,17 +699,24 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
             });
         }
     }
-    let transitions: Vec<&([f64; 2], String)> =
-        plot.transitions.iter().filter(|(p, _)| usable2(*p)).collect();
-    for (p, _) in &transitions {
-        markers.push(LabelBox::around(at(*p), 5.0));
-    }
+    let transitions: Vec<&([f64; 2], String)> = plot
+        .transitions
+        .iter()
+        .filter(|(p, _)| usable2(*p))
+        .collect();
+    // Each edge is labelled where it first fired, up to `MAX_LABELS` edges; the other
+    // transitions have their markers only.
+    let mut labelled: Vec<&str> = Vec::new();
     for (p, label) in &transitions {
-        wanted.push(Label {
-            anchor: at(*p),
-            text: label.clone(),
-            size: 10.0,
-        });
+        if labelled.len() < MAX_LABELS && !labelled.contains(&label.as_str()) {
+            labelled.push(label);
+            markers.push(LabelBox::around(at(*p), 6.0));
+            wanted.push(Label {
+                anchor: at(*p),
+                text: label.clone(),
+                size: 10.0,
+            });
+        }
     }
     let placed = labels::place(&wanted, &frame.area(), &markers);
     let keyed: Vec<(usize, &str)> = placed
@@ -707,8 +733,16 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
     let total_h = (frame.top + ph + 55.0).max(frame.top + legend_h);
 
     let mut svg = open_svg(total_w, total_h, &plot.title);
-    let x_label = if plot.x_label.is_empty() { "x (m)" } else { &plot.x_label };
-    let y_label = if plot.y_label.is_empty() { "y (m)" } else { &plot.y_label };
+    let x_label = if plot.x_label.is_empty() {
+        "x (m)"
+    } else {
+        &plot.x_label
+    };
+    let y_label = if plot.y_label.is_empty() {
+        "y (m)"
+    } else {
+        &plot.y_label
+    };
     frame.axes(&mut svg, x_label, y_label, true);
     let _ = writeln!(
         svg,
@@ -795,7 +829,12 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
     // Legend.
     let mut legend = Legend::new(&mut svg, legend_left, frame.top + 14.0, "behaviours");
     for b in &used {
-        legend.line(&behaviour_colour(*b), "3", "", &behaviour_name(&plot.behaviours, *b));
+        legend.line(
+            &behaviour_colour(*b),
+            "3",
+            "",
+            &behaviour_name(&plot.behaviours, *b),
+        );
     }
     if !keyed.is_empty() {
         legend.gap();
@@ -804,8 +843,7 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
         }
     }
     legend.gap();
-    if !plot.reference_path.points_global.is_empty() && !plot.cog_path.points_global.is_empty()
-    {
+    if !plot.reference_path.points_global.is_empty() && !plot.cog_path.points_global.is_empty() {
         legend.line("#555", "2.2", "", "CoG path");
         legend.line("#555", "1.3", "5 3", "reference point path");
     }
@@ -848,9 +886,20 @@ fn draw_snapshots(svg: &mut String, frame: &Frame, snapshots: &[BodySnapshot]) {
     let mut stance = String::new();
     let mut swing = String::new();
     for s in snapshots {
-        let outline: Vec<[f64; 2]> = s.outline_global.iter().filter(|p| usable2(**p)).map(|p| at(*p)).collect();
+        let outline: Vec<[f64; 2]> = s
+            .outline_global
+            .iter()
+            .filter(|p| usable2(**p))
+            .map(|p| at(*p))
+            .collect();
         for (i, q) in outline.iter().enumerate() {
-            let _ = write!(body, "{}{} {}", if i == 0 { "M" } else { "L" }, n(q[0]), n(q[1]));
+            let _ = write!(
+                body,
+                "{}{} {}",
+                if i == 0 { "M" } else { "L" },
+                n(q[0]),
+                n(q[1])
+            );
         }
         if !outline.is_empty() {
             body.push('Z');
@@ -1051,7 +1100,8 @@ pub fn series_svg(plot: &SeriesPlot<'_>) -> String {
                     n(p[1])
                 );
             } else if current.len() > 1 {
-                let reduced = decimate::simplify(&decimate::columns(current), decimate::PATH_TOL_PX);
+                let reduced =
+                    decimate::simplify(&decimate::columns(current), decimate::PATH_TOL_PX);
                 let _ = writeln!(
                     svg,
                     r##"<polyline class="series" fill="none" stroke="#222" stroke-width="1.4" stroke-linejoin="round" points="{}"/>"##,

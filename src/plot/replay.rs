@@ -118,7 +118,12 @@ pub fn replay_html(page: &ReplayPage) -> String {
             }
         }
     };
-    for p in page.path.points_global.iter().chain([&page.start_global, &page.goal_global]) {
+    for p in page
+        .path
+        .points_global
+        .iter()
+        .chain([&page.start_global, &page.goal_global])
+    {
         add(&mut lo, &mut hi, *p, 0.3);
     }
     for f in &page.frames {
@@ -138,7 +143,9 @@ pub fn replay_html(page: &ReplayPage) -> String {
     let (obstacles, dot_m) = if page.obstacles_global.len() <= EXACT_OBSTACLES {
         let points = page.obstacles_global.iter().filter(|p| finite2(**p));
         (
-            points.map(|p| [round(p[0], 5), round(p[1], 5), 0.0]).collect(),
+            points
+                .map(|p| [round(p[0], 5), round(p[1], 5), 0.0])
+                .collect(),
             (extent / 300.0).min(0.02),
         )
     } else {
@@ -220,7 +227,11 @@ pub fn replay_html(page: &ReplayPage) -> String {
         safety_label: &page.safety_label,
         start: page.start_global,
         goal: page.goal_global,
-        hips: page.hips_body.iter().map(|p| [round(p[0], 5), round(p[1], 5)]).collect(),
+        hips: page
+            .hips_body
+            .iter()
+            .map(|p| [round(p[0], 5), round(p[1], 5)])
+            .collect(),
         path,
         frames,
         view: [lo[0], lo[1], hi[0], hi[1]],
@@ -237,7 +248,9 @@ pub fn replay_html(page: &ReplayPage) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The page: markup, style and script; the data goes where `/*DATA*/` is.

@@ -198,8 +198,10 @@ impl<'p> Tracks<'p> {
                 [g.x, g.y]
             })
             .collect();
-        let points: Vec<nalgebra::Vector2<f64>> =
-            hips.iter().map(|p| nalgebra::Vector2::new(p[0], p[1])).collect();
+        let points: Vec<nalgebra::Vector2<f64>> = hips
+            .iter()
+            .map(|p| nalgebra::Vector2::new(p[0], p[1]))
+            .collect();
         let mut hull = [nalgebra::Vector2::zeros(); 2 * crate::robot::geometry::LEGS];
         let k = crate::robot::stability::convex_hull(&points, &mut hull);
         BodySnapshot {

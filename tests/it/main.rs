@@ -10,6 +10,7 @@ mod fuzz_regressions;
 mod generate;
 mod ops;
 mod plant;
+mod plots;
 mod random_automaton;
 mod robot;
 mod run;

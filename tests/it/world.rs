@@ -902,8 +902,14 @@ fn trajectory_plot_has_one_colour_per_behaviour_used() {
     let expected: BTreeSet<String> = [0, 2, 4].iter().map(|b| behaviour_colour(*b)).collect();
     assert_eq!(path_colours(&svg, "cog"), expected);
     assert_eq!(path_colours(&svg, "reference"), expected);
-    // Runs: 0, 2, 0, 4 → four elements for the CoG.
-    assert_eq!(svg.matches("class=\"cog\"").count(), 4);
+    // Runs: 0, 2, 0, 4 → one element per behaviour for the CoG, behaviour 0's of two runs.
+    assert_eq!(svg.matches("class=\"cog\"").count(), 3);
+    let first = svg
+        .split("class=\"cog\" data-behaviour=\"0\"")
+        .nth(1)
+        .unwrap();
+    let d = &first[first.find(" d=\"").unwrap() + 4..];
+    assert_eq!(d[..d.find('"').unwrap()].matches('M').count(), 2);
     // The legend lists the behaviours the run entered, and only those.
     for name in ["goal_attraction", "follow_cw", "arrived"] {
         assert!(svg.contains(&format!(">{name}<")), "legend names {name}");
@@ -1016,7 +1022,11 @@ fn series_plot_has_a_panel_per_series_shaded_by_behaviour_and_no_nan() {
     let e: Vec<f64> = t.iter().map(|t| (1.4 - 0.05 * t).max(0.0)).collect();
     let behaviour: Vec<usize> = (0..500).map(|i| usize::from(i >= 250)).collect();
     let names = ["goal_attraction".to_string(), "follow_cw".to_string()];
-    let series = [("v (m/s)", &v[..]), ("ω (rad/s)", &w), ("distance to goal (m)", &e)];
+    let series = [
+        ("v (m/s)", &v[..]),
+        ("ω (rad/s)", &w),
+        ("distance to goal (m)", &e),
+    ];
     let p = panels(&series);
     let svg = series_svg(&SeriesPlot {
         title: "Fig. 18",
@@ -1027,7 +1037,13 @@ fn series_plot_has_a_panel_per_series_shaded_by_behaviour_and_no_nan() {
     });
     assert_no_nan(&svg);
     assert_eq!(svg.matches("<polyline class=\"series\"").count(), 3);
-    for label in ["v (m/s)", "ω (rad/s)", "distance to goal (m)", "t (s)", ">follow_cw<"] {
+    for label in [
+        "v (m/s)",
+        "ω (rad/s)",
+        "distance to goal (m)",
+        "t (s)",
+        ">follow_cw<",
+    ] {
         assert!(svg.contains(label), "{label}");
     }
     // Each panel is shaded: two runs of behaviour, one rectangle each, in every panel.

@@ -1,0 +1,782 @@
+//! What a run leaves to look at: the plots at any length (size, rendering, labels, ticks,
+//! legend, safety circles, snapshots, closed automata) and the replay page in a real browser.
+//!
+//! Rendering checks use `rsvg-convert` (Debian's librsvg2-bin) and the page test headless
+//! Chromium (Debian's chromium); `.ci/run` installs both. Without them, and only outside CI
+//! (`CI` unset), those checks are skipped with a message on stderr.
+
+use hexa::plot::replay::{replay_html, ReplayFrame, ReplayPage};
+use hexa::plot::{series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The size every drawing stays under, bytes.
+const MAX_SVG_BYTES: usize = 2_000_000;
+
+fn hexa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run hexa")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hexa-plots-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Whether `tool` can run; outside CI its absence skips the check (loudly), under CI it fails.
+fn have(tool: &str, package: &str) -> bool {
+    let found = Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "`{tool}` is missing under CI: .ci/run installs Debian's {package}"
+        );
+        eprintln!(
+            "SKIPPED: `{tool}` is not installed (Debian package {package}); this check did not run"
+        );
+    }
+    found
+}
+
+/// Renders an SVG with rsvg-convert (which refuses documents of more than a million elements
+/// or that do not parse) and checks that a PNG came out.
+fn renders(svg: &Path) {
+    if !have("rsvg-convert", "librsvg2-bin") {
+        return;
+    }
+    let png = svg.with_extension("png");
+    let out = Command::new("rsvg-convert")
+        .arg(svg)
+        .arg("-o")
+        .arg(&png)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "rsvg-convert {}: {}",
+        svg.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+}
+
+/// Numbers of an attribute `name="..."` in one element's text.
+fn attr(element: &str, name: &str) -> Option<String> {
+    let rest = element.split(&format!(" {name}=\"")).nth(1)?;
+    Some(rest[..rest.find('"')?].to_string())
+}
+
+fn numbers(s: &str) -> Vec<f64> {
+    s.split([' ', ','])
+        .filter(|x| !x.is_empty())
+        .map(|x| x.parse().unwrap())
+        .collect()
+}
+
+/// The label boxes (x, y, w, h, px) and the plot area of a trajectory plot.
+fn label_boxes(svg: &str) -> (Vec<Vec<f64>>, Vec<f64>) {
+    let boxes = svg
+        .split("<g class=\"label\"")
+        .skip(1)
+        .map(|e| numbers(&attr(e, "data-box").unwrap()))
+        .collect();
+    let area_el = svg.split("class=\"plot-area\"").nth(1).unwrap();
+    let area = ["x", "y", "width", "height"]
+        .iter()
+        .map(|a| attr(area_el, a).unwrap().parse().unwrap())
+        .collect();
+    (boxes, area)
+}
+
+/// Checks that the label boxes lie inside the plot area and do not overlap; returns how many.
+fn labels_apart_inside(svg: &str) -> usize {
+    let (boxes, area) = label_boxes(svg);
+    // Tolerance: the two decimals written, 0.01 px.
+    let eps = 0.01;
+    for (i, a) in boxes.iter().enumerate() {
+        assert!(
+            a[0] >= area[0] - eps
+                && a[1] >= area[1] - eps
+                && a[0] + a[2] <= area[0] + area[2] + eps
+                && a[1] + a[3] <= area[1] + area[3] + eps,
+            "label {a:?} leaves the plot area {area:?}"
+        );
+        for b in &boxes[i + 1..] {
+            let apart = a[0] + a[2] <= b[0] + eps
+                || b[0] + b[2] <= a[0] + eps
+                || a[1] + a[3] <= b[1] + eps
+                || b[1] + b[3] <= a[1] + eps;
+            assert!(apart, "labels {a:?} and {b:?} overlap");
+        }
+    }
+    boxes.len()
+}
+
+/// Every axis of every panel has at least three ticks at round values: equally spaced by 1, 2
+/// or 5 × 10ᵏ, each a multiple of the step. Returns the number of axes checked.
+fn ticks_are_round(svg: &str) -> usize {
+    let mut axes = 0;
+    for group in svg.split("<g class=\"axes\"").skip(1) {
+        let group = &group[..group.find("</g>").unwrap()];
+        for class in ["tick-x", "tick-y"] {
+            let values: Vec<f64> = group
+                .split(&format!("class=\"{class}\""))
+                .skip(1)
+                .map(|t| {
+                    let text = &t[t.find('>').unwrap() + 1..t.find('<').unwrap()];
+                    text.parse().unwrap_or_else(|_| panic!("tick `{text}`"))
+                })
+                .collect();
+            assert!(values.len() >= 3, "{class}: {values:?} in {}", &group[..80]);
+            let step = values[1] - values[0];
+            let mag = 10f64.powf(step.log10().floor());
+            let m = step / mag;
+            assert!(
+                [1.0, 2.0, 5.0, 10.0].iter().any(|r| (m - r).abs() < 1e-6),
+                "{class}: step {step} in {values:?}"
+            );
+            for w in values.windows(2) {
+                assert!(((w[1] - w[0]) - step).abs() < 1e-6 * step, "{values:?}");
+            }
+            for v in &values {
+                let k = v / step;
+                assert!((k - k.round()).abs() < 1e-6, "{v} is no multiple of {step}");
+            }
+            axes += 1;
+        }
+    }
+    axes
+}
+
+/// The legend's behaviour names of a trajectory plot.
+fn legend_behaviours(svg: &str) -> Vec<String> {
+    let legend = svg.split("<g class=\"legend\">").nth(1).unwrap();
+    legend
+        .split("stroke-width=\"3\"/></g><text")
+        .skip(1)
+        .map(|t| t[t.find('>').unwrap() + 1..t.find('<').unwrap()].to_string())
+        .collect()
+}
+
+/// Runs navigation.ha on a scenario with every drawing, and checks what every scenario's
+/// drawings must satisfy.
+fn check_scenario(name: &str) {
+    let dir = scratch(name);
+    let plot = dir.join("plot.svg");
+    let series = dir.join("series.svg");
+    let events = dir.join("events.jsonl");
+    let scenario = format!("examples/scenarios/{name}.toml");
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--scenario",
+        &scenario,
+        "--quiet",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--plot-series",
+        series.to_str().unwrap(),
+        "--events",
+        events.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let series_text = std::fs::read_to_string(&series).unwrap();
+    assert!(svg.len() < MAX_SVG_BYTES && series_text.len() < MAX_SVG_BYTES);
+    // Start, goal and one label per transition, none overlapping, all inside.
+    let transitions: Vec<serde_json::Value> = std::fs::read_to_string(&events)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .filter(|e: &serde_json::Value| e["event"] == "transition")
+        .collect();
+    assert_eq!(labels_apart_inside(&svg), 2 + transitions.len(), "{name}");
+    // The trajectory's two axes and the series' four panels.
+    assert_eq!(ticks_are_round(&svg), 2);
+    assert_eq!(ticks_are_round(&series_text), 8);
+    // The legend: the behaviours the run was in at a row, each once.
+    // (A behaviour passed through at an instant has no stretch of path to colour.)
+    let mut entered = vec!["goal_attraction".to_string()];
+    for (i, t) in transitions.iter().enumerate() {
+        let to = t["to"].as_str().unwrap().to_string();
+        let left = transitions
+            .get(i + 1)
+            .map_or(f64::INFINITY, |n| n["t"].as_f64().unwrap());
+        // A row (at a multiple of dt = 0.01 s, after the transitions at its instant) falls
+        // within its stay.
+        let first_row = (t["t"].as_f64().unwrap() / 0.01 - 1e-9).ceil() * 0.01;
+        if first_row < left && !entered.contains(&to) {
+            entered.push(to);
+        }
+    }
+    let legend = legend_behaviours(&svg);
+    let mut sorted = entered.clone();
+    sorted.sort();
+    let mut shown = legend.clone();
+    shown.sort();
+    assert_eq!(shown, sorted, "{name}: legend {legend:?}");
+    // The scenario names d_o as the safety distance.
+    assert!(svg.contains("safety distance d_o = 0."), "{name}");
+    // The series: four panels, each shaded.
+    for label in [
+        "v (m/s)",
+        "ω (rad/s)",
+        "reference point speed (m/s)",
+        "distance to goal (m)",
+    ] {
+        assert!(series_text.contains(label), "{label}");
+    }
+    assert_eq!(series_text.matches("<g class=\"shading\">").count(), 4);
+    renders(&plot);
+    renders(&series);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sim1_plots_keep_labels_apart_ticks_round_and_the_legend_to_what_ran() {
+    check_scenario("sim1");
+}
+
+#[test]
+fn sim2_plots_keep_labels_apart_ticks_round_and_the_legend_to_what_ran() {
+    check_scenario("sim2");
+}
+
+#[test]
+fn maze_plots_keep_labels_apart_ticks_round_and_the_legend_to_what_ran() {
+    check_scenario("maze");
+}
+
+#[test]
+fn deadlock_plots_keep_labels_apart_ticks_round_and_the_legend_to_what_ran() {
+    check_scenario("deadlock");
+}
+
+/// A million samples (9,200 s at 9.2 ms) that wander in loops and switch behaviour fast in
+/// stretches: what a long run hands the drawings.
+fn long_trace() -> (Vec<f64>, BehaviourPath, Vec<f64>) {
+    let n = 1_000_000;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.0092).collect();
+    let points = time
+        .iter()
+        .map(|t| {
+            let loops = 0.4 * (t * 0.05).cos() + 0.02 * (t * 3.0).sin();
+            [loops + 0.0001 * t, 0.4 * (t * 0.05).sin() + 0.0002 * t]
+        })
+        .collect();
+    let behaviour = (0..n)
+        .map(|i| {
+            if (i / 50_000) % 2 == 0 {
+                (i / 100_000) % 4
+            } else {
+                i % 2 // fast switching: a new behaviour every sample
+            }
+        })
+        .collect();
+    let noisy = (0..n)
+        .map(|i| if i % 2 == 0 { 0.05 } else { -0.05 } * (i as f64 * 1e-5).cos())
+        .collect();
+    (
+        time,
+        BehaviourPath {
+            points_global: points,
+            behaviour,
+        },
+        noisy,
+    )
+}
+
+#[test]
+fn a_long_trace_draws_under_two_megabytes_and_renders() {
+    let (time, path, noisy) = long_trace();
+    let names: Vec<String> = ["a", "b", "c", "d"].map(String::from).to_vec();
+    let reference = BehaviourPath {
+        points_global: path
+            .points_global
+            .iter()
+            .map(|p| [p[0] + 0.1, p[1]])
+            .collect(),
+        behaviour: path.behaviour.clone(),
+    };
+    // 2,000 transitions of four edges, and 100 one-off edges.
+    let transitions = (0..2100)
+        .map(|i| {
+            let label = if i < 2000 {
+                format!("a -> {}", ["b", "c", "d", "a"][i % 4])
+            } else {
+                format!("edge {i}")
+            };
+            (path.points_global[i * 470], label)
+        })
+        .collect();
+    let plot = TrajectoryPlot {
+        title: "long".into(),
+        behaviours: names.clone(),
+        cog_path: path.clone(),
+        reference_path: reference,
+        obstacles_global: vec![[0.0, 0.0]],
+        safety_radius: 0.2,
+        safety_label: "0.2 m".into(),
+        start_global: Some([0.4, 0.0]),
+        goal_global: Some([1.0, 1.0]),
+        transitions,
+        ..TrajectoryPlot::default()
+    };
+    let svg = trajectory_svg(&plot);
+    assert!(svg.len() < MAX_SVG_BYTES, "{} bytes", svg.len());
+    assert!(svg.matches('<').count() < 10_000, "elements");
+    // Start, goal, and at most 40 edges labelled where they first fired.
+    assert_eq!(labels_apart_inside(&svg), 42);
+    let xs: Vec<f64> = path.points_global.iter().map(|p| p[0]).collect();
+    let series = series_svg(&SeriesPlot {
+        title: "long",
+        time: &time,
+        panels: &[
+            Panel {
+                label: "x (m)",
+                values: &xs,
+            },
+            Panel {
+                label: "noise",
+                values: &noisy,
+            },
+        ],
+        behaviour: &path.behaviour,
+        behaviours: &names,
+    });
+    assert!(series.len() < MAX_SVG_BYTES, "{} bytes", series.len());
+    assert_eq!(ticks_are_round(&series), 4);
+    let dir = scratch("long");
+    std::fs::write(dir.join("long.svg"), &svg).unwrap();
+    std::fs::write(dir.join("series.svg"), &series).unwrap();
+    renders(&dir.join("long.svg"));
+    renders(&dir.join("series.svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A world of 1,000,000 points: a 1,000 × 1,000 grid 1 cm apart with a cross-shaped
+/// corridor cut out.
+fn million_points() -> Vec<[f64; 2]> {
+    let mut points = Vec::with_capacity(1_000_000);
+    for i in 0..1000 {
+        for j in 0..1000 {
+            let (x, y) = (i as f64 * 0.01 - 5.0, j as f64 * 0.01 - 5.0);
+            if x.abs() < 0.5 || y.abs() < 0.5 {
+                points.push([x + 20.0, y]); // kept in the world, beside it
+            } else {
+                points.push([x, y]);
+            }
+        }
+    }
+    points
+}
+
+#[test]
+fn a_world_of_a_million_points_draws_under_two_megabytes_and_renders() {
+    let obstacles = million_points();
+    assert_eq!(obstacles.len(), 1_000_000);
+    let plot = TrajectoryPlot {
+        title: "a million points".into(),
+        behaviours: vec!["a".into()],
+        cog_path: BehaviourPath {
+            points_global: vec![[-4.0, 0.0], [4.0, 0.0]],
+            behaviour: vec![0, 0],
+        },
+        obstacles_global: obstacles.clone(),
+        safety_radius: 0.05,
+        safety_label: "0.05 m".into(),
+        start_global: Some([-4.0, 0.0]),
+        goal_global: Some([4.0, 0.0]),
+        ..TrajectoryPlot::default()
+    };
+    let svg = trajectory_svg(&plot);
+    assert!(svg.len() < MAX_SVG_BYTES, "{} bytes", svg.len());
+    assert!(
+        svg.matches('<').count() < 1000,
+        "dense obstacles are one path element"
+    );
+    let page = replay_html(&ReplayPage {
+        title: "a million points".into(),
+        behaviours: vec!["a".into()],
+        obstacles_global: obstacles,
+        frames: vec![ReplayFrame::default(); 10],
+        ..ReplayPage::default()
+    });
+    assert!(page.len() < 3_000_000, "page of {} bytes", page.len());
+    let dir = scratch("million");
+    std::fs::write(dir.join("world.svg"), &svg).unwrap();
+    renders(&dir.join("world.svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_replay_page_of_a_long_run_stays_small() {
+    let (time, path, _) = long_trace();
+    // Frames as the observer keeps them: at most `MAX_FRAMES` by time and as many after
+    // transitions.
+    let frames: Vec<ReplayFrame> = (0..2 * hexa::plot::replay::MAX_FRAMES)
+        .map(|i| {
+            let k = i * 150;
+            ReplayFrame {
+                t_s: time[k],
+                behaviour: path.behaviour[k],
+                pose: [path.points_global[k][0], path.points_global[k][1], 0.3],
+                margin_m: 0.03,
+                ..ReplayFrame::default()
+            }
+        })
+        .collect();
+    let page = replay_html(&ReplayPage {
+        title: "long".into(),
+        behaviours: ["a", "b", "c", "d"].map(String::from).to_vec(),
+        edges: vec![(0, 1), (1, 0), (1, 2), (2, 3), (3, 3)],
+        path,
+        frames,
+        hips_body: vec![[0.1, 0.1]; 6],
+        ..ReplayPage::default()
+    });
+    assert!(page.len() < 3_000_000, "page of {} bytes", page.len());
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+/// An automaton that leaves its initial behaviour at t = 0, in a world that starts away from the
+/// origin.
+const JUMP: &str = "automaton jump\n\
+input p: vec2 from robot.reference\n\
+output velocity: vec2 to robot.reference_velocity\n\
+behaviour a { velocity = [0, 0] }\n\
+behaviour b { velocity = [0, 0.02] }\n\
+initial a\n\
+a -> b when p.x > 0\n";
+
+const AWAY: &str = "name = \"away\"\nduration = 2.0\ngoal = [1.0, 2.0]\nobstacles = [[1.3, 1.0]]\n\
+[robot]\nstart = { x = 1.0, y = 1.0, theta = 0.0 }\n";
+
+#[test]
+fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
+    let dir = scratch("t0");
+    let ha = write(&dir, "jump.ha", JUMP);
+    let scenario = write(&dir, "away.toml", AWAY);
+    let plot = dir.join("jump.svg");
+    let out = hexa(&[
+        "run",
+        &ha,
+        "--scenario",
+        &scenario,
+        "--quiet",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let marker = svg.split("class=\"transition\"").nth(1).unwrap();
+    let (cx, cy): (f64, f64) = (
+        attr(marker, "cx").unwrap().parse().unwrap(),
+        attr(marker, "cy").unwrap().parse().unwrap(),
+    );
+    // The start triangle's tip is 7 px above the start.
+    let start = svg.split("class=\"start\" d=\"M ").nth(1).unwrap();
+    let tip = numbers(&start[..start.find(" L").unwrap()]);
+    // The reference point is L = 0.1 m ahead of the start (θ = 0: along +Y), a few px up.
+    assert!((cx - tip[0]).abs() < 0.02, "{cx} vs {}", tip[0]);
+    assert!(
+        cy < tip[1] + 7.0 && cy > tip[1] - 60.0,
+        "{cy} vs {}",
+        tip[1]
+    );
+    assert!(svg.contains(">a -&gt; b<"));
+    // No declared safety distance: no circles, and the legend does not claim one.
+    assert!(!svg.contains("safety-circles") && !svg.contains("safety distance"));
+    // A named one: drawn, with its source.
+    let with = format!(
+        "automaton jump\nparam d_safe = 0.15\n{}",
+        &JUMP["automaton jump\n".len()..]
+    );
+    let ha2 = write(&dir, "jump2.ha", &with);
+    let out = hexa(&[
+        "run",
+        &ha2,
+        "--scenario",
+        &scenario,
+        "--quiet",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--safety-param",
+        "d_safe",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.contains("safety-circles") && svg.contains("safety distance d_safe = 0.15 m"));
+    // A name that is no parameter: refused before the run, with the parameters there are.
+    let out = hexa(&[
+        "run",
+        &ha2,
+        "--scenario",
+        &scenario,
+        "--quiet",
+        "--safety-param",
+        "d_o",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--safety-param d_o") && err.contains("`d_safe`"),
+        "{err}"
+    );
+    // The scenario's key naming no parameter: a warning at its line, and the run goes on.
+    let keyed = write(
+        &dir,
+        "keyed.toml",
+        &format!("{AWAY}[plot]\nsafety_param = \"d_o\"\n"),
+    );
+    let out = hexa(&[
+        "run",
+        &ha2,
+        "--scenario",
+        &keyed,
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("plot.safety_param") && err.contains("keyed.toml:8"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn body_snapshots_are_drawn_on_request() {
+    let dir = scratch("body");
+    let plot = dir.join("sim1.svg");
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--until",
+        "4",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--plot-body",
+        "1",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let group = svg.split("<g class=\"snapshots\">").nth(1).unwrap();
+    let body = attr(group, "d").unwrap();
+    // t = 0, 1, 2, 3, 4 s and after the transition at 2.9 s: six outlines.
+    assert_eq!(body.matches('Z').count(), 6, "{body}");
+    let stance = group.split("class=\"stance\" d=\"").nth(1).unwrap();
+    let feet = stance[..stance.find('"').unwrap()].matches("h0").count();
+    let swing = group.split("class=\"swing\" d=\"").nth(1).unwrap();
+    let lifted = swing[..swing.find('"').unwrap()].matches("h0").count();
+    assert_eq!(feet + lifted, 36);
+    assert!(
+        feet >= 15,
+        "a tripod keeps at least three feet down: {feet}"
+    );
+    renders(&plot);
+    for bad in ["0", "-1", "nan", "0.001"] {
+        let out = hexa(&[
+            "run",
+            "automata/navigation.ha",
+            "--quiet",
+            "--plot-body",
+            bad,
+        ]);
+        assert_eq!(out.status.code(), Some(2), "--plot-body {bad}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--plot-body"));
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
+    let dir = scratch("closed");
+    let plot = dir.join("ball.svg");
+    let series = dir.join("ball-series.svg");
+    let out = hexa(&[
+        "run",
+        "automata/bouncing_ball.ha",
+        "--quiet",
+        "--on-zeno",
+        "stop",
+        "--plot",
+        plot.to_str().unwrap(),
+        "--plot-series",
+        series.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&series).unwrap();
+    assert_eq!(text.matches("<g class=\"axes\"").count(), 2);
+    assert!(text.contains("data-label=\"h\"") && text.contains("data-label=\"v\""));
+    assert_eq!(ticks_are_round(&text), 4);
+    let phase = std::fs::read_to_string(&plot).unwrap();
+    assert!(phase.contains("<path class=\"cog\""));
+    assert!(
+        phase.contains(">h<") && phase.contains(">v<"),
+        "axis labels"
+    );
+    assert!(phase.contains("class=\"transition\""));
+    labels_apart_inside(&phase);
+    renders(&plot);
+    renders(&series);
+    // The thermostat's variables by name; a name it lacks is refused before the run.
+    let out = hexa(&[
+        "run",
+        "automata/thermostat.ha",
+        "--quiet",
+        "--until",
+        "20",
+        "--plot-series",
+        series.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = hexa(&[
+        "run",
+        "automata/bouncing_ball.ha",
+        "--quiet",
+        "--phase",
+        "h,w",
+        "--plot",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--phase h,w") && err.contains("`w`") && err.contains("`v`"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Headless Chromium with the flags that keep it off the network and out of the user's profile.
+fn chromium(profile: &Path) -> Command {
+    let mut c = Command::new("chromium");
+    c.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        "--hide-scrollbars",
+    ]);
+    c.arg(format!("--user-data-dir={}", profile.display()));
+    c
+}
+
+#[test]
+fn the_replay_page_runs_in_a_browser() {
+    let dir = scratch("replay");
+    let page = dir.join("replay.html");
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--html",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    // Self-contained: no file or address it would load.
+    for needle in [
+        "src=",
+        "href=\"http",
+        "url(http",
+        "@import",
+        "fetch(",
+        "XMLHttpRequest",
+    ] {
+        assert!(!html.contains(needle), "the page loads something: {needle}");
+    }
+    assert!(html.len() < 3_000_000);
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let url = format!("file://{}#selftest", page.display());
+    // The page moves its slider through the run, plays and pauses, and writes how it went.
+    let out = chromium(&dir.join("profile"))
+        .args(["--virtual-time-budget=5000", "--dump-dom", &url])
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let status = dom
+        .split("<div id=\"status\">")
+        .nth(1)
+        .map(|s| &s[..s.find('<').unwrap_or(s.len())])
+        .unwrap_or_else(|| {
+            panic!(
+                "no status in the page: {}",
+                String::from_utf8_lossy(&out.stderr)
+            )
+        });
+    assert!(status.starts_with("selftest ok"), "{status}");
+    assert!(status.contains("4 behaviours"), "{status}");
+    let shot = dir.join("replay.png");
+    let out = chromium(&dir.join("profile"))
+        .args([
+            "--window-size=1120,1000",
+            &format!("--screenshot={}", shot.display()),
+            &url,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+    std::fs::remove_dir_all(&dir).ok();
+}
