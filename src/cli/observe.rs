@@ -9,16 +9,15 @@ use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
 use super::trace::{self, Trace};
+use crate::exec::{Event, Handle, Observer, Record, Sequence, Summary};
+use crate::ir::Compiled;
+use crate::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
+use crate::sema::model::{Model, Value};
+use crate::sim::stats::{ReplayTracks, Tracks};
+use crate::sim::{PlantState, RobotPlant};
+use crate::syntax::ast::Type;
+use crate::world::scenario::Scenario;
 use anyhow::bail;
-use hexa::exec::Handle;
-use hexa::exec::{Event, Observer, Record, Sequence, Summary};
-use hexa::ir::Compiled;
-use hexa::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
-use hexa::sema::model::{Model, Value};
-use hexa::sim::stats::{ReplayTracks, Tracks};
-use hexa::sim::{PlantState, RobotPlant};
-use hexa::syntax::ast::Type;
-use hexa::world::scenario::Scenario;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -191,7 +190,7 @@ impl<'a> RunObserver<'a> {
     ) {
         let title = format!("{} on {}", model.name, s.name);
         let names = behaviour_names(model);
-        let name = |b: hexa::sema::model::BehaviourId| &model.behaviours[b.index()].name;
+        let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         if let Some(f) = &mut self.plot {
             let (safety_radius, safety_label) = safety.unwrap_or_default();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
@@ -423,7 +422,7 @@ impl VariableTracks {
         let mut handles = Vec::new();
         let mut names = Vec::new();
         for (i, v) in model.vars.iter().enumerate() {
-            let h = Handle::var(model, code, hexa::sema::model::VarId(i as u32));
+            let h = Handle::var(model, code, crate::sema::model::VarId(i as u32));
             match v.ty {
                 Type::Real => {
                     handles.push((h, 0));

@@ -1,23 +1,23 @@
-//! `hexa run`: resolve the run's configuration (`hexa::config`), compile the automaton, run it
+//! `hexa run`: resolve the run's configuration (`crate::config`), compile the automaton, run it
 //! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
 //! is the arguments and the order of things; the files are fed by `observe` (each written by its
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
-//! (`hexa::sim::stats`), its summary's words `report`'s.
+//! (`crate::sim::stats`), its summary's words `report`'s.
 
 use super::observe::{RobotRows, RunObserver, VariableTracks};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
-use anyhow::{anyhow, bail};
-use clap::{Args, ValueEnum};
-use hexa::config::{Config, Origin, Render, Request, Sources};
-use hexa::exec::{
+use crate::config::{Config, Origin, Render, Request, Sources};
+use crate::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
-use hexa::ir::{compile, CompileOptions};
-use hexa::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
-use hexa::sim::StartError;
-use hexa::Override;
+use crate::ir::{compile, CompileOptions};
+use crate::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
+use crate::sim::StartError;
+use crate::Override;
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -76,6 +76,9 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
+    /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -199,7 +202,7 @@ fn option_error(e: OptionError) -> anyhow::Error {
         "--{} must be {}, not {}",
         e.field.name().replace('_', "-"),
         e.expected,
-        hexa::exec::fmt_real(e.value)
+        crate::exec::fmt_real(e.value)
     )
 }
 
@@ -213,7 +216,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
         bail!(
             "--inv-tol must be a finite number, at least 0, not {}",
-            hexa::exec::fmt_real(args.inv_tol)
+            crate::exec::fmt_real(args.inv_tol)
         );
     }
     let name = args.file.display().to_string();
@@ -237,6 +240,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         dt_s: args.dt,
         until_s: args.until,
         set: &args.set,
+        noise_seed: args.noise_seed,
     };
     let config = match Config::resolve(&request) {
         Ok(c) => c,
@@ -250,7 +254,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     });
     eout!("{shown}")?;
     let outcome = config.outcome(false);
-    let Some(model) = config.model().filter(|_| outcome == hexa::Outcome::Clean) else {
+    let Some(model) = config.model().filter(|_| outcome == crate::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
@@ -280,8 +284,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
             bail!(
                 "--plot-body must be a positive number of seconds, at least the time limit / 1000 ({}), not {}",
-                hexa::exec::fmt_real(options.until_s / 1000.0),
-                hexa::exec::fmt_real(every)
+                crate::exec::fmt_real(options.until_s / 1000.0),
+                crate::exec::fmt_real(every)
             );
         }
     }
@@ -298,10 +302,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     // leaves nothing behind.
     let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
-            let (plant, state) = match hexa::sim::prepare(s, dt) {
+            let (mut plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
+            plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
@@ -369,7 +374,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = report::report(
+    let mut report = report::report(
         model,
         &summary,
         &obs.sequence.entered,
@@ -377,6 +382,25 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         &obs.findings.found,
         wall_s,
     );
+    let noise = &config.noise;
+    if stats.is_some() && !noise.value.is_none() {
+        let n = noise.value;
+        let from = match &noise.origin {
+            Origin::CommandLine(flag) => format!("seed from {flag}"),
+            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            Origin::Default => "default".to_string(),
+        };
+        report.human.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+        report.json["noise"] = serde_json::json!({
+            "obstacle_sigma_m": n.obstacle_sigma_m,
+            "miss_probability": n.miss_probability,
+            "reference_sigma_m": n.reference_sigma_m,
+            "seed": n.seed,
+        });
+    }
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,
@@ -406,7 +430,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
 fn safety_distance(
     args: &RunArgs,
     config: &Config,
-    model: &hexa::sema::model::Model,
+    model: &crate::sema::model::Model,
 ) -> anyhow::Result<Option<(f64, String)>> {
     let real = |name: &str| {
         model
@@ -414,7 +438,7 @@ fn safety_distance(
             .iter()
             .find(|p| p.name == name)
             .and_then(|p| match p.value {
-                hexa::sema::model::Value::Real(x) => Some(x),
+                crate::sema::model::Value::Real(x) => Some(x),
                 _ => None,
             })
     };
@@ -423,7 +447,7 @@ fn safety_distance(
             let names: Vec<String> = model
                 .params
                 .iter()
-                .filter(|p| p.ty == hexa::syntax::ast::Type::Real)
+                .filter(|p| p.ty == crate::syntax::ast::Type::Real)
                 .map(|p| format!("`{}`", p.name))
                 .collect();
             let have = if names.is_empty() {
@@ -436,13 +460,13 @@ fn safety_distance(
                 model.name
             );
         };
-        return Ok(Some((x, format!("{name} = {} m", hexa::exec::fmt_real(x)))));
+        return Ok(Some((x, format!("{name} = {} m", crate::exec::fmt_real(x)))));
     }
     let from_scenario = config
         .robot_scenario()
         .and_then(|s| s.plot.safety_param.as_deref());
     Ok(from_scenario.and_then(|name| {
-        real(name).map(|x| (x, format!("{name} = {} m", hexa::exec::fmt_real(x))))
+        real(name).map(|x| (x, format!("{name} = {} m", crate::exec::fmt_real(x))))
     }))
 }
 
@@ -452,11 +476,12 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
             "error: {flag} {}: {e}",
-            hexa::exec::fmt_real(config.dt.value)
+            crate::exec::fmt_real(config.dt.value)
         )?,
         (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
-            let span = hexa::syntax::ast::Span::new(span.start, span.end);
-            let d = hexa::diag::Diagnostic::error(hexa::diag::Code::Scenario, span, e.to_string());
+            let span = crate::syntax::ast::Span::new(span.start, span.end);
+            let d =
+                crate::diag::Diagnostic::error(crate::diag::Code::Scenario, span, e.to_string());
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })
