@@ -243,6 +243,7 @@ impl<'a> RunObserver<'a> {
                 panels: &panels,
                 behaviour: &tracks.behaviour,
                 behaviours: &names,
+                transitions_s: &tracks.transition_times_s,
             });
             f.push(svg.as_bytes());
         }
@@ -288,6 +289,7 @@ impl<'a> RunObserver<'a> {
                 panels: &panels,
                 behaviour: &vars.behaviour,
                 behaviours: &names,
+                transitions_s: &vars.transition_times_s,
             });
             f.push(svg.as_bytes());
         }
@@ -413,8 +415,10 @@ pub struct VariableTracks {
     pub values: Vec<Vec<f64>>,
     pub time_s: Vec<f64>,
     pub behaviour: Vec<usize>,
-    /// Each transition: the row it fired after (its values are where it is drawn), from, to.
+    /// Each transition: the row it fired after (its values are where it is drawn), from, to;
+    /// and when, s.
     pub transitions: Vec<(usize, usize, usize)>,
+    pub transition_times_s: Vec<f64>,
 }
 
 impl VariableTracks {
@@ -444,6 +448,7 @@ impl VariableTracks {
             time_s: Vec::new(),
             behaviour: Vec::new(),
             transitions: Vec::new(),
+            transition_times_s: Vec::new(),
         }
     }
 
@@ -498,6 +503,7 @@ impl Observer<()> for VariableTracks {
         if let Event::Transition(t) = e {
             let row = self.time_s.len().saturating_sub(1);
             self.transitions.push((row, t.from.index(), t.to.index()));
+            self.transition_times_s.push(t.t_s);
         }
     }
 }

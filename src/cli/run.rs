@@ -460,7 +460,10 @@ fn safety_distance(
                 model.name
             );
         };
-        return Ok(Some((x, format!("{name} = {} m", crate::exec::fmt_real(x)))));
+        return Ok(Some((
+            x,
+            format!("{name} = {} m", crate::exec::fmt_real(x)),
+        )));
     }
     let from_scenario = config
         .robot_scenario()

@@ -112,6 +112,9 @@ pub struct SeriesPlot<'a> {
     /// Index into `behaviours`, one per sample.
     pub behaviour: &'a [usize],
     pub behaviours: &'a [String],
+    /// When transitions fired, s: a tick at the top of each panel (at most one per pixel
+    /// column), so that a behaviour re-entering itself shows too.
+    pub transitions_s: &'a [f64],
 }
 
 /// The colour of behaviour `index`: a ten-colour palette, then golden-angle hues.
@@ -1089,6 +1092,21 @@ pub fn series_svg(plot: &SeriesPlot<'_>) -> String {
             );
         }
         let _ = writeln!(svg, "</g>");
+        let mut ticks = String::new();
+        let mut last_column = f64::NEG_INFINITY;
+        for t in plot.transitions_s.iter().filter(|t| usable(**t)) {
+            let x = frame.px(*t);
+            if x.floor() != last_column && x >= frame.left && x <= frame.left + frame.width {
+                last_column = x.floor();
+                let _ = write!(ticks, "M{} {}v6", n(x), n(frame.top));
+            }
+        }
+        if !ticks.is_empty() {
+            let _ = writeln!(
+                svg,
+                r##"<path class="transitions" d="{ticks}" stroke="#333" stroke-width="1"/>"##
+            );
+        }
         // Polylines of pixel positions, broken where a sample is unusable.
         let mut current: Vec<[f64; 2]> = Vec::new();
         let flush = |current: &mut Vec<[f64; 2]>, svg: &mut String| {

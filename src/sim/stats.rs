@@ -153,6 +153,8 @@ pub struct Tracks<'p> {
     pub omega_radps: Vec<f64>,
     pub reference_speed_mps: Vec<f64>,
     pub goal_distance_m: Vec<f64>,
+    /// When each transition fired, s (with the series).
+    pub transition_times_s: Vec<f64>,
     /// The robot's body and feet at the snapshot instants.
     pub snapshots: Vec<BodySnapshot>,
     /// The reference point at the last row; `None` before the first.
@@ -178,6 +180,7 @@ impl<'p> Tracks<'p> {
             omega_radps: Vec::new(),
             reference_speed_mps: Vec::new(),
             goal_distance_m: Vec::new(),
+            transition_times_s: Vec::new(),
             snapshots: Vec::new(),
             last_reference: None,
             early: Vec::new(),
@@ -262,6 +265,9 @@ impl Observer<PlantState> for Tracks<'_> {
     fn event(&mut self, e: &Event) {
         if let Event::Transition(tr) = e {
             self.snapshot_due = true;
+            if self.parts.series {
+                self.transition_times_s.push(tr.t_s);
+            }
             if !self.parts.paths {
                 return;
             }

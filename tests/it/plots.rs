@@ -341,6 +341,14 @@ fn a_long_trace_draws_under_two_megabytes_and_renders() {
     // Start, goal, and at most 40 edges labelled where they first fired.
     assert_eq!(labels_apart_inside(&svg), 42);
     let xs: Vec<f64> = path.points_global.iter().map(|p| p[0]).collect();
+    let switches: Vec<f64> = path
+        .behaviour
+        .windows(2)
+        .zip(&time)
+        .filter(|(w, _)| w[0] != w[1])
+        .map(|(_, t)| *t)
+        .collect();
+    assert!(switches.len() > 400_000);
     let series = series_svg(&SeriesPlot {
         title: "long",
         time: &time,
@@ -356,8 +364,11 @@ fn a_long_trace_draws_under_two_megabytes_and_renders() {
         ],
         behaviour: &path.behaviour,
         behaviours: &names,
+        transitions_s: &switches,
     });
     assert!(series.len() < MAX_SVG_BYTES, "{} bytes", series.len());
+    // Half a million switches: at most one tick per pixel column and panel.
+    assert!(series.matches("v6").count() <= 2 * 700);
     assert_eq!(ticks_are_round(&series), 4);
     let dir = scratch("long");
     std::fs::write(dir.join("long.svg"), &svg).unwrap();
@@ -650,6 +661,10 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
     assert_eq!(text.matches("<g class=\"axes\"").count(), 2);
     assert!(text.contains("data-label=\"h\"") && text.contains("data-label=\"v\""));
     assert_eq!(ticks_are_round(&text), 4);
+    assert!(
+        text.contains("class=\"transitions\""),
+        "the bounces are marked"
+    );
     let phase = std::fs::read_to_string(&plot).unwrap();
     assert!(phase.contains("<path class=\"cog\""));
     assert!(

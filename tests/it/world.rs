@@ -1047,9 +1047,12 @@ fn series_plot_has_a_panel_per_series_shaded_by_behaviour_and_no_nan() {
         panels: &p,
         behaviour: &behaviour,
         behaviours: &names,
+        transitions_s: &[25.0, 25.0, f64::NAN],
     });
     assert_no_nan(&svg);
     assert_eq!(svg.matches("<polyline class=\"series\"").count(), 3);
+    // One transition tick per panel (the two at one time share a column).
+    assert_eq!(svg.matches("v6").count(), 3);
     for label in [
         "v (m/s)",
         "ω (rad/s)",
