@@ -5,9 +5,10 @@
 //! Chromium (Debian's chromium); `.ci/run` installs both. Without them, and only outside CI
 //! (`CI` unset), those checks are skipped with a message on stderr.
 
+use super::cli::scratch;
 use hexa::plot::replay::{replay_html, ReplayFrame, ReplayPage};
 use hexa::plot::{series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// The size every drawing stays under, bytes.
@@ -21,11 +22,12 @@ fn hexa(args: &[&str]) -> Output {
         .expect("run hexa")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hexa-plots-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// Runs hexa, checks its exit code, and returns its stderr.
+fn exits(args: &[&str], code: i32) -> String {
+    let out = hexa(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(code), "hexa {args:?}: {err}");
+    err
 }
 
 /// Whether `tool` can run; outside CI its absence skips the check (loudly), under CI it fails.
@@ -174,24 +176,21 @@ fn check_scenario(name: &str) {
     let series = dir.join("series.svg");
     let events = dir.join("events.jsonl");
     let scenario = format!("examples/scenarios/{name}.toml");
-    let out = hexa(&[
-        "run",
-        "automata/navigation.ha",
-        "--scenario",
-        &scenario,
-        "--quiet",
-        "--plot",
-        plot.to_str().unwrap(),
-        "--plot-series",
-        series.to_str().unwrap(),
-        "--events",
-        events.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            "automata/navigation.ha",
+            "--scenario",
+            &scenario,
+            "--quiet",
+            "--plot",
+            plot.to_str().unwrap(),
+            "--plot-series",
+            series.to_str().unwrap(),
+            "--events",
+            events.to_str().unwrap(),
+        ],
+        0,
     );
     let svg = std::fs::read_to_string(&plot).unwrap();
     let series_text = std::fs::read_to_string(&series).unwrap();
@@ -487,20 +486,17 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
     let ha = write(&dir, "jump.ha", JUMP);
     let scenario = write(&dir, "away.toml", AWAY);
     let plot = dir.join("jump.svg");
-    let out = hexa(&[
-        "run",
-        &ha,
-        "--scenario",
-        &scenario,
-        "--quiet",
-        "--plot",
-        plot.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            &ha,
+            "--scenario",
+            &scenario,
+            "--quiet",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+        0,
     );
     let svg = std::fs::read_to_string(&plot).unwrap();
     let marker = svg.split("class=\"transition\"").nth(1).unwrap();
@@ -527,37 +523,35 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         &JUMP["automaton jump\n".len()..]
     );
     let ha2 = write(&dir, "jump2.ha", &with);
-    let out = hexa(&[
-        "run",
-        &ha2,
-        "--scenario",
-        &scenario,
-        "--quiet",
-        "--plot",
-        plot.to_str().unwrap(),
-        "--safety-param",
-        "d_safe",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            &ha2,
+            "--scenario",
+            &scenario,
+            "--quiet",
+            "--plot",
+            plot.to_str().unwrap(),
+            "--safety-param",
+            "d_safe",
+        ],
+        0,
     );
     let svg = std::fs::read_to_string(&plot).unwrap();
     assert!(svg.contains("safety-circles") && svg.contains("safety distance d_safe = 0.15 m"));
     // A name that is no parameter: refused before the run, with the parameters there are.
-    let out = hexa(&[
-        "run",
-        &ha2,
-        "--scenario",
-        &scenario,
-        "--quiet",
-        "--safety-param",
-        "d_o",
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = exits(
+        &[
+            "run",
+            &ha2,
+            "--scenario",
+            &scenario,
+            "--quiet",
+            "--safety-param",
+            "d_o",
+        ],
+        2,
+    );
     assert!(
         err.contains("--safety-param d_o") && err.contains("`d_safe`"),
         "{err}"
@@ -568,16 +562,17 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         "keyed.toml",
         &format!("{AWAY}[plot]\nsafety_param = \"d_o\"\n"),
     );
-    let out = hexa(&[
-        "run",
-        &ha2,
-        "--scenario",
-        &keyed,
-        "--plot",
-        plot.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = exits(
+        &[
+            "run",
+            &ha2,
+            "--scenario",
+            &keyed,
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+        0,
+    );
     assert!(
         err.contains("plot.safety_param") && err.contains("keyed.toml:8"),
         "{err}"
@@ -589,22 +584,19 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
 fn body_snapshots_are_drawn_on_request() {
     let dir = scratch("body");
     let plot = dir.join("sim1.svg");
-    let out = hexa(&[
-        "run",
-        "automata/navigation.ha",
-        "--quiet",
-        "--until",
-        "4",
-        "--plot",
-        plot.to_str().unwrap(),
-        "--plot-body",
-        "1",
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            "automata/navigation.ha",
+            "--quiet",
+            "--until",
+            "4",
+            "--plot",
+            plot.to_str().unwrap(),
+            "--plot-body",
+            "1",
+        ],
+        0,
     );
     let svg = std::fs::read_to_string(&plot).unwrap();
     let group = svg.split("<g class=\"snapshots\">").nth(1).unwrap();
@@ -622,15 +614,14 @@ fn body_snapshots_are_drawn_on_request() {
     );
     renders(&plot);
     for bad in ["0", "-1", "nan", "0.001"] {
-        let out = hexa(&[
+        let args = [
             "run",
             "automata/navigation.ha",
             "--quiet",
             "--plot-body",
             bad,
-        ]);
-        assert_eq!(out.status.code(), Some(2), "--plot-body {bad}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("--plot-body"));
+        ];
+        assert!(exits(&args, 2).contains("--plot-body"));
     }
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -640,22 +631,19 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
     let dir = scratch("closed");
     let plot = dir.join("ball.svg");
     let series = dir.join("ball-series.svg");
-    let out = hexa(&[
-        "run",
-        "automata/bouncing_ball.ha",
-        "--quiet",
-        "--on-zeno",
-        "stop",
-        "--plot",
-        plot.to_str().unwrap(),
-        "--plot-series",
-        series.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            "automata/bouncing_ball.ha",
+            "--quiet",
+            "--on-zeno",
+            "stop",
+            "--plot",
+            plot.to_str().unwrap(),
+            "--plot-series",
+            series.to_str().unwrap(),
+        ],
+        1,
     );
     let text = std::fs::read_to_string(&series).unwrap();
     assert_eq!(text.matches("<g class=\"axes\"").count(), 2);
@@ -676,32 +664,30 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
     renders(&plot);
     renders(&series);
     // The thermostat's variables by name; a name it lacks is refused before the run.
-    let out = hexa(&[
-        "run",
-        "automata/thermostat.ha",
-        "--quiet",
-        "--until",
-        "20",
-        "--plot-series",
-        series.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            "automata/thermostat.ha",
+            "--quiet",
+            "--until",
+            "20",
+            "--plot-series",
+            series.to_str().unwrap(),
+        ],
+        0,
     );
-    let out = hexa(&[
-        "run",
-        "automata/bouncing_ball.ha",
-        "--quiet",
-        "--phase",
-        "h,w",
-        "--plot",
-        plot.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = exits(
+        &[
+            "run",
+            "automata/bouncing_ball.ha",
+            "--quiet",
+            "--phase",
+            "h,w",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+        2,
+    );
     assert!(
         err.contains("--phase h,w") && err.contains("`w`") && err.contains("`v`"),
         "{err}"
@@ -730,18 +716,15 @@ fn chromium(profile: &Path) -> Command {
 fn the_replay_page_runs_in_a_browser() {
     let dir = scratch("replay");
     let page = dir.join("replay.html");
-    let out = hexa(&[
-        "run",
-        "automata/navigation.ha",
-        "--quiet",
-        "--html",
-        page.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    exits(
+        &[
+            "run",
+            "automata/navigation.ha",
+            "--quiet",
+            "--html",
+            page.to_str().unwrap(),
+        ],
+        0,
     );
     let html = std::fs::read_to_string(&page).unwrap();
     // Self-contained: no file or address it would load.
