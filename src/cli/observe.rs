@@ -402,8 +402,9 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     }
 }
 
+/// The names of the modes the plots colour: the behaviours, then the sliding pairs `a|b`.
 fn behaviour_names(model: &Model) -> Vec<String> {
-    model.behaviours.iter().map(|b| b.name.clone()).collect()
+    crate::exec::mode_names(model)
 }
 
 /// The real values of a closed automaton's variables at every row (a vector's components as
@@ -489,7 +490,7 @@ impl VariableTracks {
 impl Observer<()> for VariableTracks {
     fn record(&mut self, r: &Record<'_, ()>) {
         self.time_s.push(r.t_s);
-        self.behaviour.push(r.behaviour.index());
+        self.behaviour.push(r.mode());
         for ((h, k), values) in self.handles.iter().zip(&mut self.values) {
             values.push(match r.get(*h) {
                 Value::Real(x) => x,

@@ -233,7 +233,8 @@ impl Observer<PlantState> for Tracks<'_> {
             }
         }
         self.last_reference = Some(reference);
-        let b = r.behaviour.index();
+        // The mode: the behaviour, or the pair a|b while sliding (`exec::mode_names`).
+        let b = r.mode();
         if self.parts.paths {
             let pose = st.robot.pose;
             self.cog.points_global.push([pose.x_m, pose.y_m]);
