@@ -49,6 +49,9 @@
 //!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
+//!
+//! [plot]                         # every key optional
+//! safety_param = "d_o"           # the automaton's parameter (m) drawn as each obstacle's safety circle
 //! ```
 //!
 //! The weighted sensor model is documented on `world::sensor::Sensor`.
@@ -106,6 +109,16 @@ pub struct Scenario {
     pub params: BTreeMap<String, ParamValue>,
     /// The noise on what the robot perceives (`[noise]`; none by default).
     pub noise: NoiseSettings,
+    /// How the run is drawn.
+    pub plot: PlotSpec,
+}
+
+/// How a run in the scenario is drawn (`[plot]`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotSpec {
+    /// The automaton's parameter whose value (m) is each obstacle's safety distance, drawn as a
+    /// circle around it; `None`: no circles.
+    pub safety_param: Option<String>,
 }
 
 /// The robot's set-up. Geometry overrides are by Table 1's symbols; `None` keeps the robot
@@ -277,6 +290,8 @@ pub struct Places {
     pub duration: Option<Range<usize>>,
     /// Each `[params]` entry, from its key to the end of its value.
     pub params: BTreeMap<String, Range<usize>>,
+    /// The value of `plot.safety_param`, when the scenario sets it.
+    pub safety_param: Option<Range<usize>>,
     /// The `[noise]` table, when the scenario has one.
     pub noise: Option<Range<usize>>,
 }
@@ -515,7 +530,9 @@ const ROOT_KEYS: &[&str] = &[
     "walls",
     "noise",
     "params",
+    "plot",
 ];
+const PLOT_KEYS: &[&str] = &["safety_param"];
 const ROBOT_KEYS: &[&str] = &[
     "a",
     "b",
@@ -708,6 +725,7 @@ impl Scenario {
             dt: root.get("dt").map(entry),
             duration: root.get("duration").map(entry),
             params: BTreeMap::new(),
+            safety_param: None,
             noise: root.get("noise").map(entry),
         };
         if dt > duration {
@@ -836,6 +854,22 @@ impl Scenario {
             }
         }
 
+        let mut plot = PlotSpec::default();
+        if let Some(t) = root.table("plot", PLOT_KEYS)? {
+            if let Some((name, path, span)) = t.string("safety_param")? {
+                if !is_identifier(&name) {
+                    return Err(ctx.err(
+                        ScenarioErrorKind::BadValue,
+                        span,
+                        &path,
+                        format!("`{path}` must name a parameter, not `{name}`"),
+                    ));
+                }
+                places.safety_param = Some(span);
+                plot.safety_param = Some(name);
+            }
+        }
+
         let scenario = Scenario {
             name,
             description,
@@ -848,6 +882,7 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
+            plot,
             noise,
         };
         Ok((scenario, places))
@@ -959,6 +994,9 @@ impl Scenario {
                     }
                 }
             }
+        }
+        if let Some(name) = &self.plot.safety_param {
+            let _ = writeln!(out, "\n[plot]\nsafety_param = {}", quote(name));
         }
         out
     }

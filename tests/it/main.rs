@@ -12,6 +12,7 @@ mod generate;
 mod noise;
 mod ops;
 mod plant;
+mod plots;
 mod random_automaton;
 mod robot;
 mod run;
