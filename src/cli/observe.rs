@@ -8,13 +8,15 @@ use super::events::Events;
 use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
-use super::trace::{self, Trace};
-use crate::exec::{Event, Observer, Record, Sequence, Summary};
+use super::trace::Trace;
+use crate::exec::trace::Columns;
+use crate::exec::{Event, Handle, NoPlant, Observer, Record, Sequence, Summary};
 use crate::ir::Compiled;
-use crate::plot::{self, SeriesPlot};
-use crate::sema::model::Model;
-use crate::sim::stats::Tracks;
+use crate::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
+use crate::sema::model::{Model, Value};
+use crate::sim::stats::{ReplayTracks, Tracks};
 use crate::sim::{PlantState, RobotPlant};
+use crate::syntax::ast::Type;
 use crate::world::scenario::Scenario;
 use anyhow::bail;
 use std::io::IsTerminal;
@@ -26,14 +28,22 @@ const SYNC_BYTES: usize = 64 * 1024;
 /// The longest the files lag the run, checked every 64 rows.
 const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 
+/// The progress bar (on stderr, when it is a terminal): how much of the time limit is
+/// simulated, and when the time limit would be reached at the pace so far (a run may end
+/// before, at rest or stopped).
+pub const PROGRESS: &str =
+    "{bar:40} {percent:>3}% of the time limit, {msg} simulated, {elapsed} wall, ETA {eta}";
+
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
 pub struct RunObserver<'a> {
     trace: Option<Trace<'a>>,
     events: Option<Events<'a>>,
-    /// The plots (robot runs only), created with the other files and drawn at the end.
+    /// The plots and the replay page (robot runs only), created with the other files and
+    /// drawn at the end.
     pub plot: Option<Output>,
     pub series: Option<Output>,
+    pub html: Option<Output>,
     /// The first error writing a file: the run goes on, and its files are kept as `FILE.partial`.
     io_error: Option<String>,
     pub findings: Findings<'a>,
@@ -50,21 +60,23 @@ pub struct RunObserver<'a> {
 
 impl<'a> RunObserver<'a> {
     /// Creates the output files (as `FILE.PID.partial`, see `cli::output`), all or none; the
-    /// plots only for a robot run.
+    /// replay page only for a robot run.
     pub fn create(
         args: &RunArgs,
         model: &'a Model,
         code: &'a Compiled,
         src: &'a str,
-        until_s: f64,
-        robot: bool,
+        (dt_s, until_s, out_every): (f64, f64, u64),
+        plant_columns: Option<Vec<String>>,
     ) -> anyhow::Result<Self> {
+        let robot = plant_columns.is_some();
         let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
         let paths = [
             args.out.clone(),
             args.events.clone(),
-            drawn(&args.plot),
-            drawn(&args.plot_series),
+            args.plot.clone(),
+            args.plot_series.clone(),
+            drawn(&args.html),
         ];
         let mut files: Vec<Option<Output>> = Vec::new();
         for p in &paths {
@@ -79,16 +91,13 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
-        let columns = if robot {
-            trace::robot_columns()
-        } else {
-            Vec::new()
-        };
+        let columns = plant_columns.unwrap_or_default();
         Ok(RunObserver {
-            trace: next().map(|f| Trace::new(f, model, code, columns)),
+            trace: next().map(|f| Trace::new(f, model, code, (dt_s, out_every), columns)),
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
+            html: next(),
             io_error: None,
             findings: Findings::new(model),
             sequence: Sequence::new(code.initial, 0.0),
@@ -139,7 +148,7 @@ impl<'a> RunObserver<'a> {
             let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
                 .with_elapsed(self.started.elapsed());
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
+                indicatif::ProgressStyle::with_template(PROGRESS)
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             self.progress = Some(bar);
@@ -150,14 +159,14 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// A row of the trace, with the plant's columns that `plant` pushes.
-    fn row<S>(&mut self, r: &Record<'_, S>, plant: impl FnOnce(&mut Vec<String>)) {
+    /// A row of the trace, with the plant's columns.
+    fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) {
         self.tick(r.t_s);
         if self.io_error.is_some() {
             return;
         }
-        if let Some(Err(e)) = self.trace.as_mut().map(|t| t.row(r, plant)) {
-            self.failed(e);
+        if let Some(t) = &mut self.trace {
+            t.row(r, plant);
         }
     }
 
@@ -174,20 +183,158 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// Draws the plots asked for, from the run's tracks.
-    pub fn draw(&mut self, model: &Model, s: &Scenario, tracks: &Tracks<'_>) {
+    /// Draws the plots asked for, from the run's tracks; `safety` is the safety distance (m)
+    /// and where it comes from.
+    pub fn draw(
+        &mut self,
+        model: &Model,
+        s: &Scenario,
+        tracks: &Tracks<'_>,
+        safety: Option<(f64, String)>,
+    ) {
         let title = format!("{} on {}", model.name, s.name);
+        let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
+        // The modes the plots colour, the sliding ones renumbered alike in every list.
+        let (mut cog_path, mut reference_path) = (tracks.cog.clone(), tracks.reference.clone());
+        let mut series_modes = tracks.behaviour.clone();
+        let names = crate::exec::mode_names(
+            model,
+            &mut [
+                &mut cog_path.behaviour,
+                &mut reference_path.behaviour,
+                &mut series_modes,
+            ],
+        );
         if let Some(f) = &mut self.plot {
-            let svg = plot::trajectory_svg(&tracks.trajectory_plot(model, s, title.clone()));
+            let (safety_radius, safety_label) = safety.unwrap_or_default();
+            let svg = plot::trajectory_svg(&TrajectoryPlot {
+                title: title.clone(),
+                behaviours: names.clone(),
+                cog_path,
+                reference_path,
+                obstacles_global: s.obstacle_points(),
+                safety_radius,
+                safety_label,
+                start_global: Some([s.robot.start.x, s.robot.start.y]),
+                goal_global: Some(s.goal_global),
+                transitions: tracks
+                    .transitions
+                    .iter()
+                    .map(|t| {
+                        (
+                            t.reference_global,
+                            format!("{} -> {}", name(t.from), name(t.to)),
+                        )
+                    })
+                    .collect(),
+                snapshots: tracks.snapshots.clone(),
+                ..TrajectoryPlot::default()
+            });
             f.push(svg.as_bytes());
         }
         if let Some(f) = &mut self.series {
+            let panels = [
+                Panel {
+                    label: "v (m/s)",
+                    values: &tracks.v_mps,
+                },
+                Panel {
+                    label: "ω (rad/s)",
+                    values: &tracks.omega_radps,
+                },
+                Panel {
+                    label: "reference point speed (m/s)",
+                    values: &tracks.reference_speed_mps,
+                },
+                Panel {
+                    label: "distance to goal (m)",
+                    values: &tracks.goal_distance_m,
+                },
+            ];
             let svg = plot::series_svg(&SeriesPlot {
                 title: &title,
                 time: &tracks.time_s,
-                speed: &tracks.v_mps,
-                angular_velocity: &tracks.omega_radps,
-                goal_distance: &tracks.goal_distance_m,
+                panels: &panels,
+                behaviour: &series_modes,
+                behaviours: &names,
+                transitions_s: &tracks.transition_times_s,
+            });
+            f.push(svg.as_bytes());
+        }
+    }
+
+    /// Writes the replay page of a robot run.
+    pub fn draw_replay(
+        &mut self,
+        model: &Model,
+        s: &Scenario,
+        plant: &RobotPlant,
+        replay: &ReplayTracks<'_>,
+        safety: Option<(f64, String)>,
+    ) {
+        let Some(f) = &mut self.html else {
+            return;
+        };
+        let (safety_radius, safety_label) = safety.unwrap_or_default();
+        let page = plot::replay::replay_html(&replay.page(
+            format!("{} on {}", model.name, s.name),
+            model,
+            plant,
+            s,
+            (safety_radius, safety_label),
+        ));
+        f.push(page.as_bytes());
+    }
+
+    /// Draws the plots of a closed automaton's run: its variables against time, and the phase
+    /// portrait of the two `phase` names.
+    pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks, phase: Option<[usize; 2]>) {
+        let mut modes = vars.behaviour.clone();
+        let names = crate::exec::mode_names(model, &mut [&mut modes]);
+        if let Some(f) = &mut self.series {
+            let panels: Vec<Panel<'_>> = vars
+                .names
+                .iter()
+                .zip(&vars.values)
+                .map(|(label, values)| Panel { label, values })
+                .collect();
+            let svg = plot::series_svg(&SeriesPlot {
+                title: &model.name,
+                time: &vars.time_s,
+                panels: &panels,
+                behaviour: &modes,
+                behaviours: &names,
+                transitions_s: &vars.transition_times_s,
+            });
+            f.push(svg.as_bytes());
+        }
+        if let (Some(f), Some([x, y])) = (&mut self.plot, phase) {
+            let point = |i: usize| [vars.values[x][i], vars.values[y][i]];
+            let path = plot::BehaviourPath {
+                points_global: (0..vars.time_s.len()).map(point).collect(),
+                behaviour: modes.clone(),
+            };
+            let name = |b: usize| &model.behaviours[b].name;
+            let transitions = vars
+                .transitions
+                .iter()
+                .filter(|(i, _, _)| *i < vars.time_s.len())
+                .map(|(i, from, to)| (point(*i), format!("{} -> {}", name(*from), name(*to))))
+                .collect();
+            let svg = plot::trajectory_svg(&TrajectoryPlot {
+                title: format!(
+                    "{}: {} against {}",
+                    model.name, vars.names[y], vars.names[x]
+                ),
+                behaviours: names,
+                cog_path: path,
+                transitions,
+                start_global: None,
+                goal_global: None,
+                x_label: vars.names[x].clone(),
+                y_label: vars.names[y].clone(),
+                free_aspect: true,
+                ..TrajectoryPlot::default()
             });
             f.push(svg.as_bytes());
         }
@@ -209,6 +356,7 @@ impl<'a> RunObserver<'a> {
             self.trace.take().map(Trace::into_output),
             self.plot.take(),
             self.series.take(),
+            self.html.take(),
         ]
         .into_iter()
         .flatten()
@@ -240,7 +388,7 @@ impl<'a> RunObserver<'a> {
 
 impl Observer<()> for RunObserver<'_> {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.row(r, |_| {});
+        self.row(r, &NoPlant);
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
@@ -258,13 +406,114 @@ pub struct RobotRows<'o, 'a, 'p> {
 
 impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        let plant = self.plant;
-        self.obs.row(r, |row| trace::robot_values(plant, r, row));
+        self.obs.row(r, self.plant);
     }
     fn event(&mut self, e: &Event) {
         self.obs.on_event(e);
     }
     fn stop_requested(&mut self) -> bool {
         Observer::<()>::stop_requested(self.obs)
+    }
+}
+
+/// The real values of a closed automaton's variables at every row (a vector's components as
+/// `p.x`, `p.y`), the behaviour, and where each transition fired, for its plots.
+pub struct VariableTracks {
+    handles: Vec<(Handle, usize)>,
+    /// Each series' name, and its values at the rows' times.
+    pub names: Vec<String>,
+    pub values: Vec<Vec<f64>>,
+    pub time_s: Vec<f64>,
+    pub behaviour: Vec<usize>,
+    /// Each transition: the row it fired after (its values are where it is drawn), from, to;
+    /// and when, s.
+    pub transitions: Vec<(usize, usize, usize)>,
+    pub transition_times_s: Vec<f64>,
+}
+
+impl VariableTracks {
+    pub fn new(model: &Model, code: &Compiled) -> VariableTracks {
+        let mut handles = Vec::new();
+        let mut names = Vec::new();
+        for (i, v) in model.vars.iter().enumerate() {
+            let h = Handle::var(model, code, crate::sema::model::VarId(i as u32));
+            match v.ty {
+                Type::Real => {
+                    handles.push((h, 0));
+                    names.push(v.name.clone());
+                }
+                Type::Vec2 => {
+                    for (k, c) in ["x", "y"].iter().enumerate() {
+                        handles.push((h, k));
+                        names.push(format!("{}.{c}", v.name));
+                    }
+                }
+                Type::Bool => {}
+            }
+        }
+        VariableTracks {
+            values: vec![Vec::new(); names.len()],
+            handles,
+            names,
+            time_s: Vec::new(),
+            behaviour: Vec::new(),
+            transitions: Vec::new(),
+            transition_times_s: Vec::new(),
+        }
+    }
+
+    /// The series `X,Y` names.
+    pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
+        let find = |name: &str| {
+            self.names
+                .iter()
+                .position(|n| n == name.trim())
+                .ok_or_else(|| {
+                    format!(
+                        "`{}` is no real variable or vector component (the automaton has {})",
+                        name.trim(),
+                        if self.names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            self.names
+                                .iter()
+                                .map(|n| format!("`{n}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        }
+                    )
+                })
+        };
+        match spec.split(',').collect::<Vec<_>>().as_slice() {
+            [x, y] => Ok([find(x)?, find(y)?]),
+            _ => Err("give two names, `X,Y`".to_string()),
+        }
+    }
+
+    /// The first two series, if there are two.
+    pub fn default_phase(&self) -> Option<[usize; 2]> {
+        (self.names.len() >= 2).then_some([0, 1])
+    }
+}
+
+impl Observer<()> for VariableTracks {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        self.time_s.push(r.t_s);
+        self.behaviour.push(r.mode());
+        for ((h, k), values) in self.handles.iter().zip(&mut self.values) {
+            values.push(match r.get(*h) {
+                Value::Real(x) => x,
+                Value::Vec2(p) => p[*k],
+                Value::Bool(b) => f64::from(u8::from(b)),
+            });
+        }
+    }
+
+    fn event(&mut self, e: &Event) {
+        if let Event::Transition(t) = e {
+            let row = self.time_s.len().saturating_sub(1);
+            self.transitions.push((row, t.from.index(), t.to.index()));
+            self.transition_times_s.push(t.t_s);
+        }
     }
 }

@@ -16,13 +16,16 @@
 mod detect;
 mod plant;
 mod record;
+mod slide;
+pub mod trace;
 
 pub use detect::{
     ChatterFinding, ChatterOptions, DetectorAction, StallFinding, StallOptions, ZenoFinding,
     ZenoOptions, MAX_ZENO_PERIOD, MAX_ZENO_RATIOS, MIN_STALL_SWITCHES,
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
-pub use record::{Discard, Handle, Observer, Record, Sequence};
+pub use record::{mode_names, Discard, Handle, Observer, Record, Sequence};
+pub use slide::{SlideExit, SlideInterval};
 
 use crate::ir::{vm, Compiled, NameValue, SiteContext};
 use crate::sema::model::*;
@@ -275,6 +278,16 @@ pub enum Event {
     Chattering(ChatterFinding),
     Zeno(ZenoFinding),
     Stall(StallFinding),
+    /// The sliding mode started (`ChatterOptions::slide`): the run, in A, reached the surface of
+    /// the guard of A → B where both flows push into it; n·f_A and n·f_B there.
+    SlideStart {
+        t_s: f64,
+        behaviours: [BehaviourId; 2],
+        edges: [EdgeId; 2],
+        normal_components: [f64; 2],
+    },
+    /// The sliding mode ended.
+    SlideEnd(SlideInterval),
     /// A value left its declared range (reported once per name).
     OutOfRange {
         t_s: f64,
@@ -462,6 +475,9 @@ pub struct Summary {
     pub zeno: Option<ZenoFinding>,
     pub stall: Option<StallFinding>,
     pub events: u64,
+    /// The sliding intervals (`ChatterOptions::slide`), in order; the one list that grows, once
+    /// per interval.
+    pub slides: Vec<SlideInterval>,
 }
 
 impl Summary {
@@ -477,6 +493,7 @@ impl Summary {
             zeno: None,
             stall: None,
             events: 0,
+            slides: Vec::new(),
         }
     }
 }
@@ -551,6 +568,14 @@ pub struct Executor<'m, P: Plant> {
     out_of_range_reported: Vec<bool>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
+    /// How the state moves, for the sliding mode's test (`ChatterOptions::slide` only).
+    dynamics: Option<crate::analysis::surface::Dynamics<'m>>,
+    /// The sliding mode, while the run slides.
+    sliding: Option<slide::Sliding>,
+    /// The time of the last record (−∞ before the first).
+    recorded_t: f64,
+    /// The frame is at a state being tried inside an interval (`flow`), not at `t`.
+    flowing: bool,
 }
 
 #[derive(Default)]
@@ -562,6 +587,10 @@ struct Scratch {
     k: [Vec<f64>; 4],
     /// The variables at the end of the last flow.
     y_end: Vec<f64>,
+    /// Sliding: B's flow at an RK4 stage, and A's and B's outputs at the step's start.
+    kb: Vec<f64>,
+    out_a: Vec<f64>,
+    out_b: Vec<f64>,
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
@@ -689,6 +718,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 y: vec![0.0; n],
                 k: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
                 y_end: vec![0.0; n],
+                kb: vec![0.0; n],
+                out_a: vec![0.0; out_len],
+                out_b: vec![0.0; out_len],
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
@@ -702,6 +734,13 @@ impl<'m, P: Plant> Executor<'m, P> {
             summary: Summary::new(model),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
+            dynamics: options
+                .chatter
+                .slide
+                .then(|| crate::analysis::surface::Dynamics::of_run(model, code)),
+            sliding: None,
+            recorded_t: f64::NEG_INFINITY,
+            flowing: false,
         };
         ex.set_clock();
         Ok(ex)
@@ -890,6 +929,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 return Ok(self.load_outputs());
             }
             let e = b.edges[k as usize];
+            if self.dynamics.is_some() && self.sliding.is_none() && self.try_slide(e, obs)? {
+                return Ok(false);
+            }
             // `fired` holds at most `max_jumps + 1` edges: its capacity, so it never grows.
             self.fired.push(e);
             if jumps >= self.options.max_jumps {
@@ -948,12 +990,36 @@ impl<'m, P: Plant> Executor<'m, P> {
         zero && b.edges.is_empty()
     }
 
-    /// Evaluates the flows of the current behaviour at variables `y`, time offset `h` into `k`.
+    /// Evaluates the flows of the current behaviour (sliding: the combination of the two) at
+    /// variables `y`, time `t` and `dwell` into RK4 stage `which`.
     fn deriv(&mut self, y: &[f64], t: f64, dwell: f64, which: usize) -> Result<(), ExecError> {
+        let Some(sl) = self.sliding else {
+            return self.deriv_of(self.behaviour, y, t, dwell, which);
+        };
+        let ((a, b), alpha) = (sl.pair(), sl.alpha);
+        self.deriv_of(b, y, t, dwell, which)?;
+        self.scratch.kb.copy_from_slice(&self.scratch.k[which]);
+        self.deriv_of(a, y, t, dwell, which)?;
+        for (k, kb) in self.scratch.k[which].iter_mut().zip(&self.scratch.kb) {
+            *k = alpha * *k + (1.0 - alpha) * kb;
+        }
+        Ok(())
+    }
+
+    /// Evaluates the flows of behaviour `b` at variables `y`, time `t` and `dwell` into RK4
+    /// stage `which`.
+    fn deriv_of(
+        &mut self,
+        b: BehaviourId,
+        y: &[f64],
+        t: f64,
+        dwell: f64,
+        which: usize,
+    ) -> Result<(), ExecError> {
         self.frame[self.vars.clone()].copy_from_slice(y);
         self.frame[self.code.layout.time as usize] = t;
         self.frame[self.code.layout.dwell as usize] = dwell;
-        let b = &self.code.behaviours[self.behaviour.index()];
+        let b = &self.code.behaviours[b.index()];
         b.flows
             .run_loaded(&mut self.frame)
             .map_err(|tr| self.trap(tr))?;
@@ -1019,36 +1085,49 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
+    /// RK4 from `y0` (at t0, dwell0) over `h` into `scratch.y_end`, with `y` the stages' scratch:
+    /// stage k + 1 is evaluated at y0 + c·h·k_k, with c = 1/2, 1/2, 1.
+    fn rk4(
+        &mut self,
+        y0: &[f64],
+        y: &mut [f64],
+        (t0, dwell0): (f64, f64),
+        h: f64,
+    ) -> Result<(), ExecError> {
+        let stages = [0.5, 0.5, 1.0];
+        self.deriv(y0, t0, dwell0, 0)?;
+        for (stage, &c_next) in stages.iter().enumerate() {
+            for i in 0..y0.len() {
+                y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
+            }
+            self.deriv(y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
+        }
+        let k = &self.scratch.k;
+        for i in 0..y0.len() {
+            let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+            if !y1.is_finite() {
+                // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
+                let (sixth, third) = (h / 6.0, h / 3.0);
+                y1 =
+                    y0[i] + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
+            }
+            self.scratch.y_end[i] = y1;
+        }
+        Ok(())
+    }
+
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
     /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
     /// state (sensed), without committing `t`.
     fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
-        let n = self.vars.len();
-        if n > 0 {
+        if !self.vars.is_empty() {
             let mut y = std::mem::take(&mut self.scratch.y);
             let y0 = std::mem::take(&mut self.scratch.y0);
-            // RK4: stage k + 1 is evaluated at y0 + c·h·k_k, with c = 1/2, 1/2, 1.
-            let stages = [0.5, 0.5, 1.0];
-            self.deriv(&y0, t0, dwell0, 0)?;
-            for (stage, &c_next) in stages.iter().enumerate() {
-                for i in 0..n {
-                    y[i] = y0[i] + c_next * h * self.scratch.k[stage][i];
-                }
-                self.deriv(&y, t0 + c_next * h, dwell0 + c_next * h, stage + 1)?;
-            }
-            let k = &self.scratch.k;
-            for i in 0..n {
-                let mut y1 = y0[i] + h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-                if !y1.is_finite() {
-                    // Slopes near f64::MAX overflow in the sum: weighted first, they may not.
-                    let (sixth, third) = (h / 6.0, h / 3.0);
-                    y1 = y0[i]
-                        + (sixth * k[0][i] + third * k[1][i] + third * k[2][i] + sixth * k[3][i]);
-                }
-                self.scratch.y_end[i] = y1;
-            }
+            let integrated = self.rk4(&y0, &mut y, (t0, dwell0), h);
+            // Back in place whether or not it failed: a run that ends here records y0.
             self.scratch.y0 = y0;
             self.scratch.y = y;
+            integrated?;
             if let Some(i) = self.scratch.y_end.iter().position(|x| !x.is_finite()) {
                 return Err(self.state_overflow(i, t0, t0 + h));
             }
@@ -1075,20 +1154,54 @@ impl<'m, P: Plant> Executor<'m, P> {
         let end = self.run_inner(obs);
         match end {
             Ok(end) => self.summary.end = end,
-            Err(Halt::Detector) => {}
-            Err(Halt::Error(e)) => self.summary.end = End::Error(e),
+            Err(Halt::Detector) => self.record_end(obs),
+            Err(Halt::Error(e)) => {
+                self.record_end(obs);
+                self.summary.end = End::Error(e);
+            }
+        }
+        if let Some(sl) = self.sliding.take() {
+            let (a, b) = sl.pair();
+            let interval = SlideInterval {
+                behaviours: [a, b],
+                edges: sl.edges(),
+                t_start_s: sl.t_start(),
+                t_end_s: self.t,
+                exit: SlideExit::RunEnd,
+            };
+            obs.event(&Event::SlideEnd(interval.clone()));
+            self.summary.slides.push(interval);
         }
         self.summary.t_end_s = self.t;
         self.summary
     }
 
+    /// A run that ends inside a step (an error or a detector between grid points) records its
+    /// last state: the one at the end's instant, or, for an end while flowing an interval, the
+    /// state the interval starts from (the frame goes back to it), if that is later than the
+    /// last record.
+    fn record_end(&mut self, obs: &mut impl Observer<P::State>) {
+        if self.t <= self.recorded_t {
+            return;
+        }
+        if self.flowing {
+            self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y0);
+            self.set_clock();
+            if self.sense().is_err() {
+                return;
+            }
+        }
+        self.record(obs);
+    }
+
     fn record(&mut self, obs: &mut impl Observer<P::State>) {
+        self.recorded_t = self.t;
         self.check_ranges(obs);
         let position = self.plant.position(&self.plant_state);
         self.stall.watch(self.t, &self.frame, position);
         obs.record(&Record::new(
             (self.t, self.dwell),
-            self.behaviour,
+            (self.behaviour, self.sliding.map(|s| s.pair().1)),
             &self.plant_state,
             Outputs::new(&self.out_ports, &self.outputs),
             &self.frame[..self.code.layout.state_len as usize],
@@ -1141,6 +1254,28 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
+    /// Adds the events since `before` to the step's count; too many are an event flood.
+    fn count_events(&self, events_in_step: &mut u32, before: u64) -> Result<(), ExecError> {
+        *events_in_step += (self.summary.events - before) as u32;
+        if *events_in_step > self.options.max_events_per_step {
+            return Err(ExecError::EventFlood {
+                t_s: self.t,
+                count: *events_in_step,
+            });
+        }
+        Ok(())
+    }
+
+    /// The start of an interval to flow: the plant's state, `t` and `dwell`, with the
+    /// variables kept in `scratch.y0`.
+    fn interval_start(&mut self) -> (P::State, f64, f64) {
+        self.scratch
+            .y0
+            .copy_from_slice(&self.frame[self.vars.clone()]);
+        self.flowing = true;
+        (self.plant_state, self.t, self.dwell)
+    }
+
     fn run_inner(&mut self, obs: &mut impl Observer<P::State>) -> Result<End, Halt> {
         let dt = self.options.dt_s;
         let until = self.options.until_s;
@@ -1159,12 +1294,17 @@ impl<'m, P: Plant> Executor<'m, P> {
             let mut events_in_step = 0u32;
             // Flow to the next grid point, splitting the interval at located events.
             while self.t < t_next - TIME_SLACK_S {
+                if self.sliding.is_some() {
+                    let before = self.summary.events;
+                    at_rest = self.slide_step(t_next, obs)?;
+                    self.count_events(&mut events_in_step, before)?;
+                    if at_rest {
+                        break;
+                    }
+                    continue;
+                }
                 let h = t_next - self.t;
-                let s0 = self.plant_state;
-                let (t0, dwell0) = (self.t, self.dwell);
-                self.scratch
-                    .y0
-                    .copy_from_slice(&self.frame[self.vars.clone()]);
+                let (s0, t0, dwell0) = self.interval_start();
                 let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
                 if !self.sampled && self.enabled()?.is_some() {
@@ -1190,6 +1330,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.t = t0 + h_hi;
                 self.dwell = dwell0 + h_hi;
                 self.set_clock();
+                self.flowing = false;
                 // Invariants at the new state: a failure with no edge enabled blocks.
                 let b = &self.code.behaviours[self.behaviour.index()];
                 b.invariant
@@ -1210,14 +1351,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     .into());
                 }
                 at_rest = self.settle(obs)?;
-                events_in_step += (self.summary.events - before) as u32;
-                if events_in_step > self.options.max_events_per_step {
-                    return Err(ExecError::EventFlood {
-                        t_s: self.t,
-                        count: events_in_step,
-                    }
-                    .into());
-                }
+                self.count_events(&mut events_in_step, before)?;
                 if at_rest {
                     break;
                 }
@@ -1252,6 +1386,18 @@ pub fn fmt_value(v: &Value) -> String {
         Value::Real(x) => fmt_real(*x),
         Value::Bool(b) => format!("{b}"),
         Value::Vec2([x, y]) => format!("[{}, {}]", fmt_real(*x), fmt_real(*y)),
+    }
+}
+
+/// A quantity for people: `decimals` places, or, when that would be very long or show nothing
+/// (at least 10⁶, or below half a unit of the last place), four significant digits with an
+/// exponent (`1.406e9`, not `1405914209`; `3.200e-7`, not `0.0000`).
+pub fn fmt_quantity(x: f64, decimals: usize) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (a < 1e6 && a >= 0.5 * 10f64.powi(-(decimals as i32))) {
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 

@@ -51,7 +51,7 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
-use rand_xorshift::XorShiftRng;
+use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{Config, Request};
@@ -263,7 +263,7 @@ pub fn param_sets(
             .collect();
     }
     if spec.samples > 0 {
-        let mut rng = XorShiftRng::seed_from_u64(run_seed(study_seed, u64::MAX - automaton as u64));
+        let mut rng = Pcg64::seed_from_u64(run_seed(study_seed, u64::MAX - automaton as u64));
         let draws: Vec<Vec<Override>> = (0..spec.samples)
             .map(|_| {
                 spec.ranges
@@ -295,13 +295,14 @@ pub fn param_sets(
 }
 
 /// A run's seed from the study's seed and the run's number: SplitMix64 of their mix, so
-/// neighbouring runs get unrelated seeds.
+/// neighbouring runs get unrelated seeds; 63 bits, the range of a scenario's noise seed (the
+/// run's noise is drawn from it: `hexa run --noise-seed SEED` repeats a row's run).
 pub fn run_seed(study_seed: u64, index: u64) -> u64 {
     let mut z = study_seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15);
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    (z ^ (z >> 31)) >> 1
 }
 
 /// A noise setting: its name and the keys handed to the world's `[noise]` table (none: no
@@ -342,7 +343,11 @@ impl Noise {
     }
 
     /// The world's text with this noise at `seed`: unchanged without noise keys, else with a
-    /// `[noise]` table appended.
+    /// `[noise]` table appended (the scenario's keys: `obstacle_sigma`, `miss_probability`,
+    /// `reference_sigma`; `world::noise`), its `seed` the run's seed (which the run also sets as
+    /// its noise seed, over any world's own). A world
+    /// with a `[noise]` table of its own then has two, which the scenario reader refuses: the
+    /// run's row says so.
     pub fn apply(&self, world_text: &str, seed: u64) -> String {
         if self.table.is_empty() {
             return world_text.to_string();
@@ -623,6 +628,7 @@ impl Plan {
         set: &[Override],
         text: &str,
         automaton: &str,
+        seed: u64,
     ) -> Result<(Config, Options), String> {
         let request = Request {
             automaton,
@@ -631,6 +637,7 @@ impl Plan {
             dt_s: self.settings.dt_s,
             until_s: self.settings.until_s,
             set,
+            noise_seed: Some(seed),
         };
         let config = Config::resolve(&request).map_err(|e| format!("configuration: {e}"))?;
         if config.model().is_none() || config.loaded.has_errors() {
@@ -665,7 +672,7 @@ impl Plan {
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Result<(), String> {
         let a = &self.automata[r.automaton];
-        let (config, options) = self.configure(set, text, &a.text)?;
+        let (config, options) = self.configure(set, text, &a.text, r.seed)?;
         let model = config.model().expect("checked in configure");
         let scenario = config
             .robot_scenario()
@@ -737,14 +744,19 @@ impl Plan {
         let r = self.spec(index);
         let (set, text) = self.inputs(&r);
         let (config, options) = self
-            .configure(set, &text, &self.automata[r.automaton].text)
+            .configure(set, &text, &self.automata[r.automaton].text, r.seed)
             .ok()?;
         let model = config.model()?;
         let scenario = config.robot_scenario()?;
         let code = compile(model, CompileOptions::default());
         let (plant, state) = crate::sim::prepare(scenario, options.dt_s).ok()?;
         let ex = crate::exec::Executor::new(model, &code, &plant, state, options).ok()?;
-        let mut tracks = Tracks::new(&plant, true, false);
+        let parts = crate::sim::stats::TrackParts {
+            paths: true,
+            series: false,
+            snapshot_every_s: None,
+        };
+        let mut tracks = Tracks::new(&plant, parts);
         ex.run(&mut (&mut tracks, &mut Stop(stop)));
         let title = format!(
             "#{index} {} on {}",

@@ -1,7 +1,7 @@
 //! Generated worlds, seeded: rooms joined by doors, random clutter, and mazes. Each is a
 //! [`Scenario`] (walls as rows of points), so that `hexa world` writes it as a scenario file and
 //! any run in it can be repeated alone with `hexa run`. The same kind, seed and size give the
-//! same world, bit for bit (the generator is XorShift seeded through `SeedableRng::seed_from_u64`,
+//! same world, bit for bit (the generator is PCG, `rand_pcg::Pcg64`, seeded through `SeedableRng::seed_from_u64`,
 //! the versions pinned by `Cargo.lock`).
 //!
 //! Layout: the world is the square [0, size]² (global frame, m), walled all round.
@@ -21,7 +21,7 @@
 //! v0), rounded up to 10 s.
 
 use rand::{RngExt, SeedableRng};
-use rand_xorshift::XorShiftRng;
+use rand_pcg::Pcg64;
 
 use super::grid::{optimal_length, OptimalSettings};
 use super::map::ObstacleMap;
@@ -123,7 +123,7 @@ pub fn generate(spec: Spec) -> Result<Generated, GenerateError> {
             min,
         });
     }
-    let mut rng = XorShiftRng::seed_from_u64(spec.seed);
+    let mut rng = Pcg64::seed_from_u64(spec.seed);
     for _ in 0..100 {
         let (walls, obstacles, start, goal) = match spec.kind {
             Kind::Rooms => rooms(&mut rng, size),
@@ -152,6 +152,9 @@ pub fn generate(spec: Spec) -> Result<Generated, GenerateError> {
             obstacles_global: obstacles,
             walls,
             params: Default::default(),
+            noise: super::noise::NoiseSettings::NONE,
+            goal_radius_m: None,
+            plot: Default::default(),
         };
         let map = ObstacleMap::from_scenario(&scenario);
         if let Ok(optimal_m) = optimal_length(&map, start, goal, OptimalSettings::default()) {
@@ -193,7 +196,7 @@ fn border(size: f64) -> Vec<Wall> {
 
 /// A random spanning tree of the n × n cells by depth-first search in random order: the pairs
 /// of neighbouring cells (as indices y·n + x) it joins.
-fn spanning_tree(rng: &mut XorShiftRng, n: usize) -> Vec<(usize, usize)> {
+fn spanning_tree(rng: &mut Pcg64, n: usize) -> Vec<(usize, usize)> {
     let mut seen = vec![false; n * n];
     let mut stack = vec![0usize];
     seen[0] = true;
@@ -257,7 +260,7 @@ fn inner_edges(n: usize, side: f64) -> Vec<Edge> {
     edges
 }
 
-fn rooms(rng: &mut XorShiftRng, size: f64) -> Layout {
+fn rooms(rng: &mut Pcg64, size: f64) -> Layout {
     let n = ((size / ROOM_M).round() as usize).max(2);
     let side = size / n as f64;
     let tree = spanning_tree(rng, n);
@@ -290,8 +293,8 @@ fn rooms(rng: &mut XorShiftRng, size: f64) -> Layout {
     (walls, Vec::new(), start, goal)
 }
 
-fn clutter(rng: &mut XorShiftRng, size: f64) -> Layout {
-    let corner = |rng: &mut XorShiftRng, near: f64| {
+fn clutter(rng: &mut Pcg64, size: f64) -> Layout {
+    let corner = |rng: &mut Pcg64, near: f64| {
         [
             rng.random_range(near * size..=(near * size + 0.15 * size)),
             rng.random_range(near * size..=(near * size + 0.15 * size)),
@@ -332,7 +335,7 @@ fn clutter(rng: &mut XorShiftRng, size: f64) -> Layout {
     (walls, points, start, goal)
 }
 
-fn maze(rng: &mut XorShiftRng, size: f64) -> Layout {
+fn maze(rng: &mut Pcg64, size: f64) -> Layout {
     let n = ((size / MAZE_CELL_M).floor() as usize).max(2);
     let side = size / n as f64;
     let tree = spanning_tree(rng, n);

@@ -1,7 +1,8 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
-//! spatial index (`map`), and the range sensor with its small memory (`sensor`); worlds made
-//! for studies: generated (`generate`), imported from the Moving AI benchmarks (`movingai`),
-//! and the occupancy grid that gives a world's optimal path length (`grid`).
+//! spatial index (`map`), the range sensor with its small memory (`sensor`), and the seeded
+//! noise on what the robot perceives (`noise`); worlds made for studies: generated
+//! (`generate`), imported from the Moving AI benchmarks (`movingai`), and the occupancy grid
+//! that gives a world's optimal path length (`grid`).
 //!
 //! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
 
@@ -9,12 +10,14 @@ pub mod generate;
 pub mod grid;
 pub mod map;
 pub mod movingai;
+pub mod noise;
 pub mod scenario;
 pub mod sensor;
 
 pub use map::ObstacleMap;
+pub use noise::{NoiseError, NoiseSettings};
 pub use scenario::{
     Gait, ParamValue, Places, Pose, RobotSpec, Scenario, ScenarioError, ScenarioErrorKind,
     SensorModel, SensorSpec, Wall,
 };
-pub use sensor::{Reading, Sensor, FAR_DISTANCE};
+pub use sensor::{Query, Reading, Sensor, FAR_DISTANCE};

@@ -340,5 +340,8 @@ pub fn to_scenario(
         obstacles_global: Vec::new(),
         walls: boundary_walls(map, c, settings.spacing_m),
         params: Default::default(),
+        noise: super::noise::NoiseSettings::NONE,
+        goal_radius_m: None,
+        plot: Default::default(),
     }
 }

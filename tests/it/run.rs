@@ -252,7 +252,8 @@ fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let end = v["end"].as_str().unwrap();
+    assert_eq!(v["end"]["kind"], "chattering");
+    let end = v["end"]["message"].as_str().unwrap();
     assert!(end.starts_with("chattering"), "{end}");
     assert!(
         end.contains("goal_attraction") && end.contains("avoid_obstacle"),
@@ -302,8 +303,16 @@ fn the_trace_and_the_events_round_trip() {
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let mut reader = csv::Reader::from_path(&csv_path).unwrap();
     let headers = reader.headers().unwrap().clone();
-    assert_eq!(&headers[0], "t");
-    assert!(headers.iter().any(|h| h == "leg6_gamma") && headers.iter().any(|h| h == "margin"));
+    assert_eq!(&headers[0], "t_s");
+    for unit in [
+        "cog_x_m",
+        "theta_rad",
+        "v_mps",
+        "leg6_gamma_rad",
+        "margin_m",
+    ] {
+        assert!(headers.iter().any(|h| h == unit), "{unit}: {headers:?}");
+    }
     let rows: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
     // One row per step, plus the initial state.
     assert_eq!(rows.len() as u64, summary["steps"].as_u64().unwrap() + 1);
@@ -375,10 +384,25 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
         events_path.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1));
-    let rows = csv::Reader::from_path(&csv_path).unwrap().records().count();
+    let rows: Vec<csv::StringRecord> = csv::Reader::from_path(&csv_path)
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .collect();
     assert_eq!(
-        rows, 150,
-        "the rows of t = 0 to 1.49 s, before the failure, are kept"
+        rows.len(),
+        151,
+        "the rows of t = 0 to 1.49 s, before the failure, are kept, and the last state"
+    );
+    // The last row is the state the failing flow started from: `b` just entered, between
+    // grid points, x = -0.5 (to the bisection's 1e-9 s).
+    let last = rows.last().unwrap();
+    let t: f64 = last[0].parse().unwrap();
+    assert!(t > 1.49 && t < 1.5 + 1e-6, "{last:?}");
+    assert_eq!(&last[1], "b");
+    assert!(
+        (last[2].parse::<f64>().unwrap() + 0.5).abs() < 1e-6,
+        "{last:?}"
     );
     let text = std::fs::read_to_string(&events_path).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
@@ -488,4 +512,46 @@ fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
         "{msg}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The closest approach `StatsObserver` keeps without a query at every row against the least
+/// of a query at every row: exactly equal, on the four scenarios.
+#[test]
+fn the_closest_approach_is_the_least_distance_of_every_row() {
+    struct Exact<'p> {
+        plant: &'p hexa::sim::RobotPlant,
+        reference: f64,
+        cog: f64,
+    }
+    impl Observer<PlantState> for Exact<'_> {
+        fn record(&mut self, r: &Record<'_, PlantState>) {
+            let pose = r.plant.robot.pose;
+            let reference = self.plant.reference_global(r.plant);
+            if let Some(d) = self.plant.map.nearest_distance(reference) {
+                self.reference = self.reference.min(d);
+            }
+            if let Some(d) = self.plant.map.nearest_distance([pose.x_m, pose.y_m]) {
+                self.cog = self.cog.min(d);
+            }
+        }
+    }
+    for name in ["sim1", "sim2", "deadlock", "maze"] {
+        let config = config(name);
+        let model = config.model().unwrap();
+        let code = compile(model, CompileOptions::default());
+        let options = config.options(Options::default()).unwrap();
+        let s = config.robot_scenario().unwrap();
+        let (plant, state) = hexa::sim::prepare(s, options.dt_s).unwrap();
+        let mut stats = hexa::sim::stats::StatsObserver::new(&plant);
+        let mut exact = Exact {
+            plant: &plant,
+            reference: f64::INFINITY,
+            cog: f64::INFINITY,
+        };
+        let ex = hexa::exec::Executor::new(model, &code, &plant, state, options).unwrap();
+        ex.run(&mut (&mut stats, &mut exact));
+        assert_eq!(stats.stats.closest_reference_m, exact.reference, "{name}");
+        assert_eq!(stats.stats.closest_cog_m, exact.cog, "{name}");
+        assert!(exact.reference.is_finite(), "{name}");
+    }
 }

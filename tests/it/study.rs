@@ -97,6 +97,8 @@ fn runs_are_numbered_by_automaton_parameters_world_seed_and_noise() {
     let seeds: std::collections::BTreeSet<u64> = (0..12).map(|i| run_seed(5, i)).collect();
     assert_eq!(seeds.len(), 12);
     assert_ne!(run_seed(5, 0), run_seed(6, 0));
+    // In the range of a scenario's noise seed.
+    assert!((0..1000).all(|i| run_seed(u64::MAX, i) < 1 << 63));
 }
 
 #[test]
@@ -299,14 +301,26 @@ fn shards_parse_and_split_the_runs_disjointly() {
 
 #[test]
 fn noise_settings_reach_the_world_as_its_noise_table_with_the_runs_seed() {
-    let table: toml::Table = toml::from_str("name = \"jitter\"\nposition = 0.01").unwrap();
+    let table: toml::Table =
+        toml::from_str("name = \"jitter\"\nobstacle_sigma = 0.01\nreference_sigma = 0.01").unwrap();
     let n = &Noise::from_tables(&[table]).unwrap()[0];
     assert_eq!(n.name, "jitter");
     let text = n.apply(NEAR, 42);
     let doc: toml::Table = toml::from_str(&text).unwrap();
     let noise = doc["noise"].as_table().unwrap();
     assert_eq!(noise["seed"].as_integer(), Some(42));
-    assert_eq!(noise["position"].as_float(), Some(0.01));
+    assert_eq!(noise["obstacle_sigma"].as_float(), Some(0.01));
+    // A run with the noise runs (the scenario reads the table) and differs from one without.
+    let mut noisy = Noise::from_tables(&[]).unwrap();
+    noisy.push(n.clone());
+    let p = Plan::new(automata(), worlds(), noisy, settings(1)).unwrap();
+    let (quiet, jitter) = (p.run(0, &|| false).unwrap(), p.run(1, &|| false).unwrap());
+    assert_eq!(
+        (quiet.noise.as_str(), jitter.noise.as_str()),
+        ("none", "jitter")
+    );
+    assert!(jitter.message.is_empty(), "{}", jitter.message);
+    assert_ne!(quiet.path_reference_m, jitter.path_reference_m);
     // No noise keys: the world as it is.
     let none = &Noise::from_tables(&[]).unwrap()[0];
     assert_eq!(none.apply(NEAR, 1), NEAR);

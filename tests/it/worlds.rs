@@ -418,7 +418,7 @@ fn generated_worlds_stay_what_they_were() {
 }
 
 /// The FNV-1a hashes of the scenario text of rooms, clutter and maze of seed 1, default sizes.
-const GOLDEN: [u64; 3] = [0xa1fce9f846a3b6c9, 0x455d0801e3768c8, 0x24833f3d4de5546c];
+const GOLDEN: [u64; 3] = [0xff8de5cc83ec0fc3, 0x150faf0e5c8c7332, 0xff4a95ee1e1a9b19];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
