@@ -6,8 +6,9 @@
 //! tangent to the surface.
 //!
 //! Each step is RK4 with α held over the step; α is then corrected (Newton's method with a
-//! secant slope, from the equivalent control α = σ_B / (σ_B − σ_A), σ_X the derivative of the
-//! surface function along f_X) until the step ends on the surface, |s| ≤ 10⁻¹²·(1 + the
+//! secant slope; the first α is the equivalent control α = σ_B / (σ_B − σ_A) at the slide's
+//! start, σ_X the derivative of the surface function along f_X, then the last step's α
+//! extrapolated, with its slope) until the step ends on the surface, |s| ≤ 10⁻¹⁰·(1 + the
 //! comparison's operands): the state is kept on the surface through the flows, so the error
 //! does not drift, and the plant (whose state the executor cannot move) goes along. The mode
 //! ends, located by bisection to `event_tol` like an event, where one normal component changes
@@ -24,7 +25,7 @@ use crate::ir::Code;
 use crate::sema::model::{BehaviourId, EdgeId, Source};
 
 /// The step ends on the surface within this, relative to `1 + ` the comparison's operands.
-const ON_SURFACE: f64 = 1e-12;
+const ON_SURFACE: f64 = 1e-10;
 /// Corrections of α per step.
 const MAX_CORRECTIONS: usize = 16;
 /// How far α may leave [0, 1] (rounding) and the combination still be convex.
@@ -75,6 +76,10 @@ pub(super) struct Sliding {
     t_start: f64,
     /// σ_A and σ_B at the last state tested (`exit_at`).
     sigma: Option<(f64, f64)>,
+    /// The last step's change of α, and its secant slope of the surface function at the step's
+    /// end against α, per second of step: the next step's first guess and first slope.
+    dalpha: f64,
+    slope_per_s: Option<f64>,
 }
 
 impl Sliding {
@@ -176,6 +181,8 @@ impl<P: Plant> Executor<'_, P> {
             alpha,
             t_start: self.t,
             sigma: None,
+            dalpha: 0.0,
+            slope_per_s: None,
         });
         self.summary.events += 1;
         obs.event(&Event::SlideStart {
@@ -260,10 +267,21 @@ impl<P: Plant> Executor<'_, P> {
         dwell0: f64,
         h: f64,
         (sigma_a, sigma_b): (f64, f64),
+        predict: bool,
     ) -> Result<(P::State, Option<SlideExit>), Halt> {
-        let start_alpha = self.sliding.expect("sliding").alpha;
-        let mut alpha = start_alpha;
-        let mut slope = h * (sigma_a - sigma_b);
+        let sl = self.sliding.expect("sliding");
+        let start_alpha = sl.alpha;
+        // A whole step starts from the last step's α extrapolated, and its slope.
+        let mut alpha = if predict {
+            start_alpha + sl.dalpha
+        } else {
+            start_alpha
+        };
+        let mut slope = match sl.slope_per_s {
+            Some(k) if predict => k * h,
+            _ => h * (sigma_a - sigma_b),
+        };
+        let mut secant = None;
         let mut last: Option<(f64, f64)> = None;
         let mut result = None;
         for _ in 0..MAX_CORRECTIONS {
@@ -282,6 +300,7 @@ impl<P: Plant> Executor<'_, P> {
             if let Some((a0, s_a0)) = last {
                 if alpha != a0 && s != s_a0 {
                     slope = (s - s_a0) / (alpha - a0);
+                    secant = Some(slope);
                 }
             }
             let next = alpha - s / slope;
@@ -295,11 +314,18 @@ impl<P: Plant> Executor<'_, P> {
         let (state, alpha, s, tol) = result.expect("one flow at least");
         let exit = self.exit_at(alpha, s.abs() <= tol, s)?;
         // The next step starts from this α; a bisection's trial leaves it as it was.
-        self.sliding.as_mut().expect("sliding").alpha = if exit.is_none() {
-            alpha.clamp(0.0, 1.0)
+        let next = self.sliding.as_mut().expect("sliding");
+        if exit.is_none() {
+            next.alpha = alpha.clamp(0.0, 1.0);
+            if predict {
+                next.dalpha = next.alpha - start_alpha;
+                if let Some(k) = secant {
+                    next.slope_per_s = Some(k / h);
+                }
+            }
         } else {
-            start_alpha
-        };
+            next.alpha = start_alpha;
+        }
         Ok((state, exit))
     }
 
@@ -361,7 +387,7 @@ impl<P: Plant> Executor<'_, P> {
         // end), and so are σ_A and σ_B when the last step ended here.
         let cached = self.sliding.expect("sliding").sigma;
         let sigma = cached.or_else(|| self.normals_now()).unwrap_or((-1.0, 1.0));
-        let (mut s_hi, mut exit) = self.slide_over(&s0, t0, dwell0, h, sigma)?;
+        let (mut s_hi, mut exit) = self.slide_over(&s0, t0, dwell0, h, sigma, true)?;
         let mut h_hi = h;
         if exit.is_some() {
             let mut lo = 0.0;
@@ -370,7 +396,7 @@ impl<P: Plant> Executor<'_, P> {
                 if mid <= lo || mid >= h_hi {
                     break;
                 }
-                let (_, ex) = self.slide_over(&s0, t0, dwell0, mid, sigma)?;
+                let (_, ex) = self.slide_over(&s0, t0, dwell0, mid, sigma, false)?;
                 if ex.is_some() {
                     h_hi = mid;
                     exit = ex;
@@ -378,7 +404,7 @@ impl<P: Plant> Executor<'_, P> {
                     lo = mid;
                 }
             }
-            let (s, ex) = self.slide_over(&s0, t0, dwell0, h_hi, sigma)?;
+            let (s, ex) = self.slide_over(&s0, t0, dwell0, h_hi, sigma, false)?;
             s_hi = s;
             exit = ex.or(exit);
         }
