@@ -4,16 +4,17 @@
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
 //! (`crate::sim::stats`), its summary's words `report`'s.
 
-use super::observe::{RobotRows, RunObserver};
+use super::observe::{RobotRows, RunObserver, VariableTracks};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
-use crate::config::{Config, Origin, Render, Request, Sources};
+use crate::config::{Config, ConfigError, Origin, Render, Request, Sources};
+use crate::diag::{Code, Diagnostic};
 use crate::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use crate::ir::{compile, CompileOptions};
-use crate::sim::stats::{StatsObserver, Tracks};
+use crate::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use crate::sim::StartError;
 use crate::Override;
 use anyhow::{anyhow, bail};
@@ -92,18 +93,50 @@ pub struct RunArgs {
     /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
     #[arg(long, value_name = "N")]
     pub noise_seed: Option<u64>,
-    /// Write the trace as CSV, one row per step.
+    /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
+    /// theta_rad, v_mps, …, units in the names), the variables.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Write one step's row in N to the trace (and the last row); at least 1.
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub out_every: u64,
+    /// Write a trace row every S seconds, a multiple of dt (and the last row): --out-every
+    /// S/dt.
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "out_every",
+        allow_negative_numbers = true
+    )]
+    pub out_dt: Option<f64>,
     /// Write the events (transitions, detector findings, the end) as JSON lines.
     #[arg(long, value_name = "FILE.jsonl")]
     pub events: Option<PathBuf>,
-    /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG.
+    /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG; for a closed
+    /// automaton, a phase portrait of two variables (`--phase`).
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
-    /// Draw v, ω and the distance to the goal against time as SVG.
+    /// Draw v, ω, the reference point's speed and the distance to the goal against time as
+    /// SVG, shaded by behaviour; for a closed automaton, its variables.
     #[arg(long = "plot-series", value_name = "FILE.svg")]
     pub plot_series: Option<PathBuf>,
+    /// Write the replay page: one self-contained HTML file (world, path, the hexapod and its
+    /// feet, a time slider, the automaton's graph, v/ω). Robot runs.
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
+    /// The automaton's parameter (m) drawn as each obstacle's safety circle (default: the
+    /// scenario's `plot.safety_param`; none: no circles).
+    #[arg(long = "safety-param", value_name = "NAME")]
+    pub safety_param: Option<String>,
+    /// Draw the body and feet on the `--plot` at the start, after each transition and every S
+    /// seconds (positive; at most 1000 snapshots over the run).
+    #[arg(long = "plot-body", value_name = "S", allow_negative_numbers = true)]
+    pub plot_body: Option<f64>,
+    /// The two variables of a closed automaton's `--plot` (phase portrait): `X,Y`, each a real
+    /// variable or a component `p.x`, `p.y` of a vector (default: the first two).
+    #[arg(long, value_name = "X,Y")]
+    pub phase: Option<String>,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -183,11 +216,29 @@ impl RunArgs {
             ("--events", &self.events),
             ("--plot", &self.plot),
             ("--plot-series", &self.plot_series),
+            ("--html", &self.html),
         ]
         .into_iter()
         .filter_map(|(opt, p)| p.as_deref().map(|p| (opt, p)))
         .collect()
     }
+}
+
+/// One grid row in how many the trace writes: `--out-every`, or `--out-dt` over the step.
+fn out_every(args: &RunArgs, dt_s: f64) -> anyhow::Result<u64> {
+    let Some(s) = args.out_dt else {
+        return Ok(args.out_every);
+    };
+    let n = (s / dt_s).round();
+    // A multiple of dt to within a millionth of a step.
+    if !(s.is_finite() && (1.0..9e15).contains(&n) && (s / dt_s - n).abs() <= 1e-6) {
+        bail!(
+            "--out-dt must be a multiple of the step dt = {} s (at least dt), not {}",
+            crate::exec::fmt_real(dt_s),
+            crate::exec::fmt_real(s)
+        );
+    }
+    Ok(n as u64)
 }
 
 /// An option outside its range, in the command line's words.
@@ -200,7 +251,67 @@ fn option_error(e: OptionError) -> anyhow::Error {
     )
 }
 
+/// A run refused before it started, for `--format json`: stdout then holds one object,
+/// `{"kind": "error", "code", "message", "diagnostics"}` (the diagnostics as `hexa check
+/// --format json` gives them), as it holds the summary of a run that started; the human text
+/// stays on stderr.
+struct Refused {
+    code: Code,
+    message: String,
+    /// JSON lines of the rendered diagnostics.
+    diagnostics: String,
+}
+
+/// A file that could not be read: code `io`.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct Unreadable(String);
+
 pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    let mut refused = None;
+    let result = start(&args, &mut refused);
+    if args.format != SummaryFormat::Json {
+        return result;
+    }
+    let (refused, exit) = match result {
+        Err(e) if !super::is_broken_pipe(&e) => {
+            eoutln!("error: {e:#}")?;
+            let io = e
+                .chain()
+                .any(|c| c.is::<Unreadable>() || c.is::<std::io::Error>());
+            let code = if io { Code::Io } else { Code::Options };
+            let message = format!("{e:#}");
+            let diagnostics = String::new();
+            (
+                Refused {
+                    code,
+                    message,
+                    diagnostics,
+                },
+                Exit::Usage,
+            )
+        }
+        Ok(exit) => match refused {
+            Some(r) => (r, exit),
+            None => return Ok(exit),
+        },
+        other => return other,
+    };
+    let diagnostics: Vec<serde_json::Value> = refused
+        .diagnostics
+        .lines()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect();
+    outln!(
+        "{}",
+        serde_json::json!({"kind": "error", "code": refused.code.as_str(),
+            "message": refused.message, "diagnostics": diagnostics})
+    )?;
+    Ok(exit)
+}
+
+/// The run: `refused` says why, where it ends before the run with `Ok` (the messages printed).
+fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> {
     // The outputs must be distinct files, and none an input, before anything is read or written.
     let mut inputs = vec![("automaton", args.file.as_path())];
     if let Some(s) = &args.scenario {
@@ -214,10 +325,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         );
     }
     let name = args.file.display().to_string();
-    let src = super::read_source(&args.file).map_err(|msg| anyhow!("{msg}"))?;
+    let src = super::read_source(&args.file).map_err(Unreadable)?;
     let scenario_name = args.scenario.as_ref().map(|p| p.display().to_string());
     let scenario_text = match &args.scenario {
-        Some(path) => Some(super::read_scenario(path).map_err(|msg| anyhow!("{msg}"))?),
+        Some(path) => Some(super::read_scenario(path).map_err(Unreadable)?),
         None => None,
     };
     let sources = Sources {
@@ -240,6 +351,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         Ok(c) => c,
         Err(e) => {
             eout!("{}", super::render_error(&sources, &e, how))?;
+            let code = match &e {
+                ConfigError::Scenario { .. } => Code::Scenario,
+                ConfigError::Setting { origin, .. } => match origin {
+                    Origin::Scenario { .. } => Code::Scenario,
+                    _ => Code::Options,
+                },
+            };
+            *refused = Some(Refused {
+                code,
+                message: e.to_string(),
+                diagnostics: super::render_error(&sources, &e, Render::Json),
+            });
             return Ok(Exit::Usage);
         }
     };
@@ -250,6 +373,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     let outcome = config.outcome(false);
     let Some(model) = config.model().filter(|_| outcome == crate::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
+        let errors = |d: &Diagnostic| d.is_error();
+        let first = (config.problems.iter().map(|l| &l.diagnostic))
+            .chain(&config.loaded.diagnostics)
+            .find(|d| d.is_error());
+        *refused = Some(Refused {
+            code: first.map_or(Code::Options, |d| d.code),
+            message: format!("`{name}` has errors; it cannot run"),
+            diagnostics: sources.render(&config, &config.loaded.diagnostics, Render::Json, errors),
+        });
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
 
@@ -277,7 +409,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     base.stall.switches = args.stall_switches;
     base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
+    let safety = safety_distance(&args, &config, model)?;
+    if let Some(every) = args.plot_body {
+        if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
+            bail!(
+                "--plot-body must be a positive number of seconds, at least the time limit / 1000 ({}), not {}",
+                crate::exec::fmt_real(options.until_s / 1000.0),
+                crate::exec::fmt_real(every)
+            );
+        }
+    }
     let (dt, until) = (options.dt_s, options.until_s);
+    let times = (dt, until, out_every(args, dt)?);
     if options.steps() > MANY_STEPS {
         eoutln!(
             "warning: this run takes {:.1e} steps (until {until} s / dt {dt} s); it may not end \
@@ -292,33 +435,66 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         Some(s) => {
             let (mut plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
-                Err(e) => return start_error(&sources, &config, &e),
+                Err(e) => return start_error(&sources, &config, &e, refused),
             };
             plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
+            let columns = crate::exec::trace::Columns::names(&plant);
+            let mut obs = RunObserver::create(args, model, &code, &src, times, Some(columns))?;
             let mut stats = StatsObserver::new(&plant);
-            let mut tracks = Tracks::new(&plant, obs.plot.is_some(), obs.series.is_some());
+            let parts = TrackParts {
+                paths: obs.plot.is_some(),
+                series: obs.series.is_some(),
+                snapshot_every_s: args.plot_body.filter(|_| obs.plot.is_some()),
+            };
+            let mut tracks = Tracks::new(&plant, parts);
+            let mut replay = obs.html.is_some().then(|| ReplayTracks::new(&plant, until));
             let mut rows = RobotRows {
                 obs: &mut obs,
                 plant: &plant,
             };
-            let summary = ex.run(&mut (&mut rows, (&mut stats, &mut tracks)));
-            obs.draw(model, s, &tracks);
-            (summary, obs, Some(stats.stats))
+            let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
+            obs.draw(model, s, &tracks, safety.clone());
+            if let Some(replay) = &replay {
+                obs.draw_replay(model, s, &plant, replay, safety);
+            }
+            (summary, obs, Some((stats.stats, s.goal_radius_m)))
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
-            if args.plot.is_some() || args.plot_series.is_some() {
-                eoutln!(
-                    "note: `{}` drives no robot; --plot and --plot-series draw robot runs only",
+            let mut vars = VariableTracks::new(model, &code);
+            let phase = match &args.phase {
+                Some(spec) => Some(
+                    vars.phase(spec)
+                        .map_err(|e| anyhow!("--phase {spec}: {e}"))?,
+                ),
+                None => vars.default_phase(),
+            };
+            if args.plot.is_some() && phase.is_none() {
+                bail!(
+                    "--plot of `{}` draws a phase portrait of two variables, and it has fewer than two real ones",
                     model.name
-                )?;
+                );
+            }
+            for (opt, given) in [
+                ("--html", args.html.is_some()),
+                ("--plot-body", args.plot_body.is_some()),
+            ] {
+                if given {
+                    eoutln!(
+                        "note: `{}` drives no robot; {opt} is for robot runs",
+                        model.name
+                    )?;
+                }
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(&args, model, &code, &src, until, false)?;
-            let summary = ex.run(&mut obs);
+            let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            let summary = {
+                let mut both = (&mut obs, &mut vars);
+                ex.run(&mut both)
+            };
+            obs.draw_closed(model, &vars, phase);
             (summary, obs, None)
         }
     };
@@ -334,7 +510,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         model,
         &summary,
         &obs.sequence.entered,
-        stats.as_ref(),
+        stats.as_ref().map(|(st, r)| (st, *r)),
         &obs.findings.found,
         wall_s,
     );
@@ -381,9 +557,67 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     }
 }
 
+/// The safety distance the plots draw: the parameter `--safety-param` names, else the one the
+/// scenario's `plot.safety_param` names (where the automaton has it), with its label.
+fn safety_distance(
+    args: &RunArgs,
+    config: &Config,
+    model: &crate::sema::model::Model,
+) -> anyhow::Result<Option<(f64, String)>> {
+    let real = |name: &str| {
+        model
+            .params
+            .iter()
+            .find(|p| p.name == name)
+            .and_then(|p| match p.value {
+                crate::sema::model::Value::Real(x) => Some(x),
+                _ => None,
+            })
+    };
+    if let Some(name) = &args.safety_param {
+        let Some(x) = real(name) else {
+            let names: Vec<String> = model
+                .params
+                .iter()
+                .filter(|p| p.ty == crate::syntax::ast::Type::Real)
+                .map(|p| format!("`{}`", p.name))
+                .collect();
+            let have = if names.is_empty() {
+                "it has no real parameters".to_string()
+            } else {
+                format!("its real parameters: {}", names.join(", "))
+            };
+            bail!(
+                "--safety-param {name}: `{}` has no real parameter `{name}` ({have})",
+                model.name
+            );
+        };
+        return Ok(Some((
+            x,
+            format!("{name} = {} m", crate::exec::fmt_real(x)),
+        )));
+    }
+    let from_scenario = config
+        .robot_scenario()
+        .and_then(|s| s.plot.safety_param.as_deref());
+    Ok(from_scenario.and_then(|name| {
+        real(name).map(|x| (x, format!("{name} = {} m", crate::exec::fmt_real(x))))
+    }))
+}
+
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its
 /// gait (shown where the step was set).
-fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Result<Exit> {
+fn start_error(
+    sources: &Sources,
+    config: &Config,
+    e: &StartError,
+    refused: &mut Option<Refused>,
+) -> anyhow::Result<Exit> {
+    let mut r = Refused {
+        code: Code::Options,
+        message: e.to_string(),
+        diagnostics: String::new(),
+    };
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
             "error: {flag} {}: {e}",
@@ -396,9 +630,16 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })
-            )?
+            )?;
+            r.code = Code::Scenario;
+            r.diagnostics = sources.render_one(&d, config, Render::Json);
+        }
+        (StartError::Robot { .. }, _) => {
+            eoutln!("error: {e}")?;
+            r.code = Code::Scenario;
         }
         _ => eoutln!("error: {e}")?,
     }
+    *refused = Some(r);
     Ok(Exit::Usage)
 }

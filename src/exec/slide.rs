@@ -412,6 +412,7 @@ impl<P: Plant> Executor<'_, P> {
         self.t = t0 + h_hi;
         self.dwell = dwell0 + h_hi;
         self.set_clock();
+        self.flowing = false;
         match exit {
             None => {
                 // The outputs sent over the next step: the combination at the new state.
