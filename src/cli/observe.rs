@@ -193,7 +193,6 @@ impl<'a> RunObserver<'a> {
         safety: Option<(f64, String)>,
     ) {
         let title = format!("{} on {}", model.name, s.name);
-        let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
         // The modes the plots colour, the sliding ones renumbered alike in every list.
         let (mut cog_path, mut reference_path) = (tracks.cog.clone(), tracks.reference.clone());
         let mut series_modes = tracks.behaviour.clone();
@@ -217,16 +216,7 @@ impl<'a> RunObserver<'a> {
                 safety_label,
                 start_global: Some([s.robot.start.x, s.robot.start.y]),
                 goal_global: Some(s.goal_global),
-                transitions: tracks
-                    .transitions
-                    .iter()
-                    .map(|t| {
-                        (
-                            t.reference_global,
-                            format!("{} -> {}", name(t.from), name(t.to)),
-                        )
-                    })
-                    .collect(),
+                transitions: tracks.transition_labels(model),
                 snapshots: tracks.snapshots.clone(),
                 ..TrajectoryPlot::default()
             });

@@ -278,7 +278,6 @@ impl Tracks<'_> {
     /// kept, the scenario's obstacles, start and goal, the transitions by behaviour names, and
     /// the safety circles of the automaton's parameter `d_o` where it has one.
     pub fn trajectory_plot(&self, model: &Model, s: &Scenario, title: String) -> TrajectoryPlot {
-        let name = |b: BehaviourId| &model.behaviours[b.index()].name;
         let safety_radius = model
             .params
             .iter()
@@ -288,27 +287,38 @@ impl Tracks<'_> {
                 _ => None,
             })
             .unwrap_or(0.0);
+        // The modes coloured: the behaviours and the sliding modes the run used.
+        let (mut cog_path, mut reference_path) = (self.cog.clone(), self.reference.clone());
+        let behaviours = crate::exec::mode_names(
+            model,
+            &mut [&mut cog_path.behaviour, &mut reference_path.behaviour],
+        );
         TrajectoryPlot {
             title,
-            behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
-            cog_path: self.cog.clone(),
-            reference_path: self.reference.clone(),
+            behaviours,
+            cog_path,
+            reference_path,
             obstacles_global: s.obstacle_points(),
             safety_radius,
             start_global: Some([s.robot.start.x, s.robot.start.y]),
             goal_global: Some(s.goal_global),
-            transitions: self
-                .transitions
-                .iter()
-                .map(|t| {
-                    (
-                        t.reference_global,
-                        format!("{} -> {}", name(t.from), name(t.to)),
-                    )
-                })
-                .collect(),
+            transitions: self.transition_labels(model),
             ..TrajectoryPlot::default()
         }
+    }
+
+    /// The transitions where they fired, each labelled `from -> to` by behaviour names.
+    pub fn transition_labels(&self, model: &Model) -> Vec<([f64; 2], String)> {
+        let name = |b: BehaviourId| &model.behaviours[b.index()].name;
+        self.transitions
+            .iter()
+            .map(|t| {
+                (
+                    t.reference_global,
+                    format!("{} -> {}", name(t.from), name(t.to)),
+                )
+            })
+            .collect()
     }
 }
 
