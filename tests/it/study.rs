@@ -576,3 +576,59 @@ fn the_example_studies_read_and_name_files_that_exist() {
     }
     assert!(seen >= 2);
 }
+
+#[test]
+fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
+    let dir = study_dir("interrupt");
+    // Long runs (3 m straight at most 0.06 m/s), one at a time, so that SIGINT comes while runs
+    // are left.
+    let args = ["study", "long.toml", "--out", "runs.jsonl"];
+    std::fs::write(
+        dir.join("far.toml"),
+        "name = \"far\"\nduration = 100.0\ngoal = [0.0, 3.0]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("long.toml"),
+        "seeds = 3\n[[automata]]\nfile = \"navigation.ha\"\ngrid = { v0 = [0.05, 0.06] }\n\
+         [[worlds]]\nfiles = \"far.toml\"\n",
+    )
+    .unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .current_dir(&dir)
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the first row (the study ends with its rows or with the signal's end).
+    let results = dir.join("runs.jsonl");
+    while std::fs::read_to_string(&results).map_or(true, |t| t.lines().next().is_none()) {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    let kept = rows_of(&results).len();
+    if out.status.code() == Some(130) {
+        assert!(err.contains("run the same command again"), "{err}");
+        assert!(kept < 6, "{kept}");
+    } else {
+        // The study had ended before the signal came.
+        assert!(out.status.success(), "{err}");
+    }
+    // Every row whole; started again, the study runs the rest and ends with all six.
+    let again = ok(&hexa(&dir, &args));
+    assert!(
+        again.contains(&format!("{kept} done, {} to run", 6 - kept)),
+        "{again}"
+    );
+    assert_eq!(rows_of(&results).len(), 6);
+}
