@@ -4,7 +4,8 @@
 //! dual numbers over `f64` (for gradients and the direction of a flow at a surface) and dual
 //! numbers over intervals (for bounds on how fast a guard quantity changes). Booleans are
 //! three-valued ([`Tri`]); a `JumpIfFalse`/`JumpIfTrue` on an unknown condition does not jump, so
-//! the right side of `and`/`or` is evaluated and `Op::And`/`Op::Or` combine the two.
+//! the right side of `and`/`or` is evaluated and `Op::And`/`Op::Or` combine the two, and both
+//! branches of an `if` are, which `Op::Select` joins (their hull).
 //!
 //! Every comparison is turned into a *surface function* `s` (for `a < b`, `s = a − b`; for the
 //! fat guard `|a − b| < d`, `s = |a − b| − d`, which covers both band edges) and handed to a
@@ -27,6 +28,9 @@ pub trait Val: Domain {
     fn less(self, o: Self) -> Tri;
     /// A value that covers both (for an undecided branch).
     fn hull(self, o: Self) -> Self;
+    /// `if c then self else o` for a condition of truth `c`: the hull where it is unknown (a
+    /// domain that tracks jumps marks that one: the choice may switch there).
+    fn select(c: Tri, a: Self, b: Self) -> Self;
     /// The magnitude of the value (the largest, for an interval), for relative tolerances.
     fn mag(self) -> f64;
 }
@@ -43,6 +47,13 @@ impl Val for f64 {
     }
     fn hull(self, _: f64) -> f64 {
         self
+    }
+    fn select(c: Tri, a: f64, b: f64) -> f64 {
+        if c == Tri::True {
+            a
+        } else {
+            b
+        }
     }
     fn mag(self) -> f64 {
         f64::abs(self)
@@ -141,6 +152,13 @@ impl Val for Interval {
     }
     fn hull(self, o: Self) -> Self {
         Interval::hull(self, o)
+    }
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        match c {
+            Tri::True => a,
+            Tri::False => b,
+            Tri::Unknown => a.hull(b),
+        }
     }
     fn mag(self) -> f64 {
         Interval::mag(&self)
@@ -294,6 +312,9 @@ impl<S: Val> Val for Dual<S> {
     fn hull(self, o: Self) -> Self {
         Dual::new(self.v.hull(o.v), self.d.hull(o.d))
     }
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        Dual::new(S::select(c, a.v, b.v), S::select(c, a.d, b.d))
+    }
     fn mag(self) -> f64 {
         self.v.mag()
     }
@@ -419,6 +440,12 @@ pub fn run<V: Val, H: Hooks<V>>(
             Op::Not(d, a) => r!(d) = V::boolean(r!(a).truth().not()),
             Op::And(d, a, c) => r!(d) = V::boolean(r!(a).truth().and(r!(c).truth())),
             Op::Or(d, a, c) => r!(d) = V::boolean(r!(a).truth().or(r!(c).truth())),
+            Op::Select(d, c, a, b) => r!(d) = V::select(r!(c).truth(), r!(a), r!(b)),
+            Op::Select2(d, c, a, b) => {
+                let t = r!(c).truth();
+                r!(d) = V::select(t, r!(a), r!(b));
+                r!(d + 1) = V::select(t, r!(a + 1), r!(b + 1));
+            }
             Op::Compare(d, a, c, cmp, tol, site) => {
                 let (x, y) = (r!(a), r!(c));
                 let (test, s) = cmp.surface(x, y, V::konst(tol));
@@ -587,6 +614,38 @@ mod tests {
         f[0] = Interval::new(2.0, 3.0); // x < 1 false: jumps
         run(&code, &mut f, &mut Plain).unwrap();
         assert_eq!(f[4].truth(), Tri::False);
+    }
+
+    #[test]
+    fn an_undecided_if_is_the_hull_of_its_branches() {
+        // if x < 1 then x² else −x, with both branches computed before the choice.
+        let code = vec![
+            Op::Const(1, 1.0),
+            Op::Mul(3, 0, 0),
+            Op::Neg(4, 0),
+            Op::Compare(2, 0, 1, Order::Lt, 0.0, 0),
+            Op::Select(5, 2, 3, 4),
+        ];
+        let at = |x: Interval| {
+            let mut f = vec![Interval::point(0.0); 6];
+            f[0] = x;
+            run(&code, &mut f, &mut Plain).unwrap();
+            f[5]
+        };
+        // Outward rounding widens by an ulp or so.
+        let is = |i: Interval, lo: f64, hi: f64| {
+            assert!(
+                i.lo <= lo && lo - i.lo < 1e-12 && hi <= i.hi && i.hi - hi < 1e-12,
+                "{i:?}"
+            )
+        };
+        is(at(Interval::new(0.0, 0.5)), 0.0, 0.25);
+        is(at(Interval::new(2.0, 3.0)), -3.0, -2.0);
+        is(at(Interval::new(0.0, 2.0)), -2.0, 4.0);
+        let mut f = vec![0.0; 6];
+        f[0] = 3.0;
+        vm::run(&code, &mut f).unwrap();
+        assert_eq!(f[5], -3.0);
     }
 
     proptest::proptest! {

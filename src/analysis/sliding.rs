@@ -146,6 +146,15 @@ impl Val for Tracked {
     fn hull(self, o: Self) -> Self {
         self.bin(o, self.v.hull(o.v))
     }
+    /// Where the condition is unknown, the choice may switch from one branch to the other: a
+    /// jump.
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        match c {
+            Tri::True => a,
+            Tri::False => b,
+            Tri::Unknown => Tracked::of(a.v.hull(b.v), true),
+        }
+    }
     fn mag(self) -> f64 {
         self.v.mag()
     }

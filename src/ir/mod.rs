@@ -443,6 +443,7 @@ impl<'m> Ctx<'m> {
             prefix: Vec::new(),
             pre: Vec::new(),
             pre_cse: HashMap::new(),
+            late: std::collections::HashSet::new(),
             next,
             cse: Scoped::default(),
             names: Scoped::default(),
@@ -549,6 +550,15 @@ enum Task<'m> {
     /// The right side is on top: join it (the result slot and the jump to patch, unless the
     /// left side was a constant) and forget the branch back to the mark.
     LogicEnd(BinaryOp, Option<(Slot, usize)>, (usize, usize)),
+    /// The condition of this `if` is on top of the stack; its branches follow.
+    IfThen(&'m TExpr),
+    /// The `then` branch is on top: the condition's slot, the index of the jump to the `else`
+    /// branch, and the mark to forget the branch back to.
+    IfElse(&'m TExpr, Slot, usize, (usize, usize)),
+    /// The `else` branch is on top, the `then` branch under it: join them (the condition's slot,
+    /// the index of the jump over the `else` branch, that of the jump to it if there is one, the
+    /// mark).
+    IfEnd(&'m TExpr, Slot, usize, Option<usize>, (usize, usize)),
 }
 
 struct Prog<'c, 'm> {
@@ -560,6 +570,9 @@ struct Prog<'c, 'm> {
     /// Total arithmetic, shared program-wide.
     pre: Vec<Op>,
     pre_cse: HashMap<Key, Slot>,
+    /// The slots written by `ops` rather than `pre` (a comparison's truth, the value an `if`
+    /// chose, and what is computed from them): arithmetic reading one stays in `ops`, after it.
+    late: std::collections::HashSet<Slot>,
     next: u32,
     /// What the code so far computed that is not total (comparisons and their like), and the
     /// values of the names lowered so far: both forgotten at the end of a branch.
@@ -793,8 +806,9 @@ impl<'c, 'm> Prog<'c, 'm> {
         let op = make(0, &slots);
         let key = Key::Op(op.key());
         // Total arithmetic runs unconditionally (it cannot trap, so evaluating it early is
-        // invisible) and is shared program-wide; the rest keeps its place behind the jumps.
-        let total = op.is_total();
+        // invisible) and is shared program-wide, unless it reads a value computed behind the
+        // jumps; the rest keeps its place behind the jumps.
+        let total = op.is_total() && !self.reads_late(&op);
         let known = if total {
             self.pre_cse.get(&key)
         } else {
@@ -810,8 +824,20 @@ impl<'c, 'm> Prog<'c, 'm> {
         } else {
             self.ops.push(make(d, &slots));
             self.cse.insert(key, d);
+            self.mark_late(d, w);
         }
         V::S(d)
+    }
+
+    /// Whether `op` reads a slot written behind the jumps.
+    fn reads_late(&self, op: &Op) -> bool {
+        op.reads()
+            .iter()
+            .any(|(s, w)| (s..s + w as u32).any(|k| self.late.contains(&k)))
+    }
+
+    fn mark_late(&mut self, d: Slot, w: u8) {
+        self.late.extend(d..d + w as u32);
     }
 
     /// Lowers `e` to a value. The tree is walked with an explicit work list rather than by
@@ -880,6 +906,76 @@ impl<'c, 'm> Prog<'c, 'm> {
                     };
                     vals.push(V::S(d));
                 }
+                Task::IfThen(e) => {
+                    let TExprKind::If(_, then, els) = &e.kind else {
+                        unreachable!("an `if` task is made for an `if`")
+                    };
+                    let c = match vals.pop().expect("the condition was lowered") {
+                        // A constant condition: only its branch is lowered.
+                        V::K(Value::Bool(c)) => {
+                            tasks.push(Task::Lower(if c { then } else { els }));
+                            continue;
+                        }
+                        V::K(_) => unreachable!("sema types the condition of `if` as a bool"),
+                        V::S(c) => c,
+                    };
+                    // if not c: jump to the `else` branch; what the `then` branch computes is
+                    // not shared with what follows.
+                    let at = self.ops.len();
+                    self.ops.push(Op::JumpIfFalse(c, 0));
+                    tasks.push(Task::IfElse(e, c, at, self.mark()));
+                    tasks.push(Task::Lower(then));
+                }
+                Task::IfElse(e, c, at, mark) => {
+                    let TExprKind::If(_, _, els) = &e.kind else {
+                        unreachable!("an `if` task is made for an `if`")
+                    };
+                    self.undo(mark);
+                    // A `then` branch without code of its own needs no jump to skip it.
+                    let then_empty = self.ops.len() == at + 1;
+                    if then_empty {
+                        self.ops.pop();
+                    }
+                    let over = self.ops.len();
+                    self.ops.push(if then_empty {
+                        Op::JumpIfTrue(c, 0)
+                    } else {
+                        Op::Jump(0)
+                    });
+                    let to_else = (!then_empty).then_some(at);
+                    tasks.push(Task::IfEnd(e, c, over, to_else, self.mark()));
+                    tasks.push(Task::Lower(els));
+                }
+                Task::IfEnd(e, c, over, to_else, mark) => {
+                    let (b, a) = (vals.pop(), vals.pop());
+                    let (a, b) = (a.expect("the `then` branch"), b.expect("the `else` branch"));
+                    self.undo(mark);
+                    // An `else` branch without code of its own needs no jump over it: the jump
+                    // to it goes to the end.
+                    let else_start = if self.ops.len() == over + 1 {
+                        self.ops.pop();
+                        over
+                    } else {
+                        let end = self.ops.len() as u32;
+                        self.patch(&[over], end);
+                        over + 1
+                    };
+                    if let Some(at) = to_else {
+                        self.patch(&[at], else_start as u32);
+                    }
+                    if a == b {
+                        vals.push(a);
+                        continue;
+                    }
+                    let (sa, sb) = (self.slot_of(a), self.slot_of(b));
+                    let d = self.temp(width(e.ty));
+                    self.ops.push(match e.ty {
+                        Type::Vec2 => Op::Select2(d, c, sa, sb),
+                        _ => Op::Select(d, c, sa, sb),
+                    });
+                    self.mark_late(d, width(e.ty));
+                    vals.push(V::S(d));
+                }
             }
         }
         debug_assert_eq!(vals.len(), 1);
@@ -923,6 +1019,11 @@ impl<'c, 'm> Prog<'c, 'm> {
                 tasks.extend([Task::Combine(e), Task::Lower(b), Task::Lower(a)]);
                 return;
             }
+            TExprKind::If(c, ..) => {
+                tasks.push(Task::IfThen(e));
+                tasks.push(Task::Lower(c));
+                return;
+            }
             TExprKind::Within(a, b, t) => {
                 tasks.extend([
                     Task::Combine(e),
@@ -956,13 +1057,25 @@ impl<'c, 'm> Prog<'c, 'm> {
                 }
                 let (sx, sy) = (self.slot_of(x), self.slot_of(y));
                 let key = Key::Vec2(sx, sy);
-                if let Some(&s) = self.pre_cse.get(&key) {
+                let late = self.late.contains(&sx) || self.late.contains(&sy);
+                let known = if late {
+                    self.cse.get(&key)
+                } else {
+                    self.pre_cse.get(&key)
+                };
+                if let Some(&s) = known {
                     return V::S(s);
                 }
                 let d = self.temp(2);
-                self.pre.push(Op::Copy(d, sx));
-                self.pre.push(Op::Copy(d + 1, sy));
-                self.pre_cse.insert(key, d);
+                let copies = [Op::Copy(d, sx), Op::Copy(d + 1, sy)];
+                if late {
+                    self.ops.extend(copies);
+                    self.cse.insert(key, d);
+                    self.mark_late(d, 2);
+                } else {
+                    self.pre.extend(copies);
+                    self.pre_cse.insert(key, d);
+                }
                 V::S(d)
             }
             TExprKind::Field(_, axis) => {
@@ -1149,7 +1262,7 @@ fn names_of(model: &Model, layout: &Layout, e: &TExpr) -> Vec<NameValue> {
                 todo.push(a);
                 continue;
             }
-            TExprKind::Within(a, b, c) => {
+            TExprKind::Within(a, b, c) | TExprKind::If(a, b, c) => {
                 todo.extend([&**c, &**b, &**a]);
                 continue;
             }

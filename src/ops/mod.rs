@@ -39,7 +39,7 @@ pub enum Class {
     Arith,
     /// A constant load or a copy.
     Load,
-    /// `not`, `and`, `or` on boolean slots.
+    /// `not`, `and`, `or` on boolean slots, and the choice of `if`.
     Logic,
     /// A comparison of reals (a value, or a fused compare-and-branch): the places a guard's
     /// surface can be. It traps on a non-finite operand.
@@ -531,6 +531,14 @@ macro_rules! define_ops {
                     Op::Or(d, a, b) => {
                         f[d as usize] = boolean(truth(f[a as usize]) || truth(f[b as usize]))
                     }
+                    Op::Select(d, c, a, b) => {
+                        f[d as usize] = if truth(f[c as usize]) { f[a as usize] } else { f[b as usize] }
+                    }
+                    Op::Select2(d, c, a, b) => {
+                        let s = if truth(f[c as usize]) { a } else { b } as usize;
+                        f[d as usize] = f[s];
+                        f[d as usize + 1] = f[s + 1];
+                    }
                     Op::Compare(d, a, b, cmp, tol, site) => {
                         match cmp.eval(f[a as usize], f[b as usize], tol) {
                             Some(t) => f[d as usize] = boolean(t),
@@ -655,6 +663,12 @@ define_ops! {
         /// arithmetic `a` is then known; a three-valued interpreter needs both).
         Logic And(d: 1; a: 1, b: 1;);
         Logic Or(d: 1; a: 1, b: 1;);
+        /// `d = if c then a else b`, after the code of the branch `c` picks ran (the compiler
+        /// jumps around the other); a three-valued interpreter that ran both takes their hull
+        /// where it cannot tell `c`.
+        Logic Select(d: 1; c: 1, a: 1, b: 1;);
+        /// `Select` of vectors.
+        Logic Select2(d: 2; c: 1, a: 2, b: 2;);
         /// `d = (a cmp b)`, relaxed by `tol` (`inv_tol` in invariants, 0 in guards); traps at
         /// `site` when an operand is not finite.
         Compare Compare(d: 1; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site);

@@ -231,10 +231,19 @@ impl<'a> Checker<'a> {
                 ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
                     walk(a, out)
                 }
-                ExprKind::Within { lhs, rhs, tol } => {
-                    walk(lhs, out);
-                    walk(rhs, out);
-                    walk(tol, out);
+                ExprKind::Within {
+                    lhs: a,
+                    rhs: b,
+                    tol: c,
+                }
+                | ExprKind::If {
+                    cond: a,
+                    then: b,
+                    els: c,
+                } => {
+                    walk(a, out);
+                    walk(b, out);
+                    walk(c, out);
                 }
             }
         }
@@ -298,10 +307,19 @@ impl<'a> Checker<'a> {
             ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
                 self.deps_of(a, keep, out)
             }
-            ExprKind::Within { lhs, rhs, tol } => {
-                self.deps_of(lhs, keep, out);
-                self.deps_of(rhs, keep, out);
-                self.deps_of(tol, keep, out);
+            ExprKind::Within {
+                lhs: a,
+                rhs: b,
+                tol: c,
+            }
+            | ExprKind::If {
+                cond: a,
+                then: b,
+                els: c,
+            } => {
+                self.deps_of(a, keep, out);
+                self.deps_of(b, keep, out);
+                self.deps_of(c, keep, out);
             }
         }
     }
@@ -1415,7 +1433,57 @@ impl<'a> Checker<'a> {
                     Type::Bool,
                 )
             }
+            ExprKind::If { cond, then, els } => self.if_expr(cond, then, els, span, ctx),
         }
+    }
+
+    /// Types `if cond then a else b`. Out of line, so that the frame of `expr`, which recurses
+    /// once per level of an expression, stays small.
+    #[inline(never)]
+    fn if_expr(
+        &mut self,
+        cond: &Expr,
+        then: &Expr,
+        els: &Expr,
+        span: Span,
+        ctx: Ctx,
+    ) -> Option<TExpr> {
+        let c = self.expr(cond, ctx);
+        let a = self.expr(then, ctx);
+        let b = self.expr(els, ctx);
+        let c = c
+            .and_then(|c| self.expect_type(&c, Type::Bool, || "the condition of `if`".to_string()));
+        let (a, b) = (a?, b?);
+        if a.ty != b.ty {
+            self.branches_differ(&a, &b);
+            return None;
+        }
+        let ty = a.ty;
+        Some(TExpr {
+            kind: TExprKind::If(Box::new(c?), Box::new(a), Box::new(b)),
+            ty,
+            span,
+        })
+    }
+
+    /// The error for an `if` whose branches have two types (out of line, as `if_expr`).
+    #[inline(never)]
+    #[cold]
+    fn branches_differ(&mut self, a: &TExpr, b: &TExpr) {
+        self.error(
+            Diagnostic::error(
+                Code::Type,
+                b.span,
+                format!(
+                    "both branches of `if` must have one type, but `then` gives a `{}` and \
+                     `else` a `{}`",
+                    a.ty, b.ty
+                ),
+            )
+            .with_secondary(a.span, format!("a `{}`", a.ty))
+            .with_label(format!("a `{}`", b.ty))
+            .with_note("there is no implicit conversion"),
+        );
     }
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {

@@ -30,6 +30,14 @@ pub fn eval_const(e: &TExpr, params: &[Option<Value>]) -> Option<Value> {
             eval_const(b, params)?,
             eval_const(tol, params)?,
         )?,
+        // Only the branch the condition picks, as at run time.
+        TExprKind::If(c, a, b) => {
+            if boolean(c, params)? {
+                eval_const(a, params)?
+            } else {
+                eval_const(b, params)?
+            }
+        }
         TExprKind::Call(f, args) => {
             let vals: Option<Vec<Value>> = args.iter().map(|a| eval_const(a, params)).collect();
             call(*f, &vals?)?
@@ -73,6 +81,7 @@ pub fn constant(e: &TExpr, params: &[Option<Value>]) -> Const {
         TExprKind::Param(p) => known &= params.get(p.index()).copied().flatten().is_some(),
         TExprKind::Const(_) | TExprKind::Vec2(..) | TExprKind::Field(..) => {}
         TExprKind::Unary(..) | TExprKind::Binary(..) | TExprKind::Within(..) => {}
+        TExprKind::If(..) => {}
         TExprKind::Call(..) => {}
         _ => known = false,
     });

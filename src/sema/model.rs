@@ -414,6 +414,8 @@ pub enum TExprKind {
     Binary(BinaryOp, Box<TExpr>, Box<TExpr>),
     /// |lhs − rhs| < tol, on reals.
     Within(Box<TExpr>, Box<TExpr>, Box<TExpr>),
+    /// `if cond then a else b`: only the branch the condition picks is evaluated.
+    If(Box<TExpr>, Box<TExpr>, Box<TExpr>),
     Call(Func, Vec<TExpr>),
 }
 
@@ -427,7 +429,7 @@ impl TExpr {
                 b.walk(f);
             }
             TExprKind::Field(a, _) | TExprKind::Unary(_, a) => a.walk(f),
-            TExprKind::Within(a, b, c) => {
+            TExprKind::Within(a, b, c) | TExprKind::If(a, b, c) => {
                 a.walk(f);
                 b.walk(f);
                 c.walk(f);

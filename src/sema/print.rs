@@ -5,7 +5,7 @@ use super::model::{Model, TExpr, TExprKind, Value};
 use crate::syntax::ast::{Axis, BinaryOp, UnaryOp};
 use std::fmt::Write;
 
-/// The binding level of the table of `docs/language.md` (1 loosest, 9 tightest).
+/// The binding level of the table of `docs/language.md` (1 loosest, 9 tightest; 0 for `if`).
 fn level(e: &TExpr) -> u8 {
     match &e.kind {
         TExprKind::Binary(op, ..) => match op {
@@ -22,6 +22,8 @@ fn level(e: &TExpr) -> u8 {
             BinaryOp::Pow => 8,
         },
         TExprKind::Within(..) => 4,
+        // Its last branch reaches as far right as it can: bracketed wherever it is an operand.
+        TExprKind::If(..) => 0,
         TExprKind::Unary(UnaryOp::Not, _) => 3,
         TExprKind::Unary(UnaryOp::Neg, _) => 7,
         TExprKind::Const(Value::Real(x)) if *x < 0.0 => 7,
@@ -119,6 +121,14 @@ impl Model {
                 self.write_child(b, 5, out);
                 out.push_str(" within ");
                 self.write_child(c, 5, out);
+            }
+            TExprKind::If(c, a, b) => {
+                out.push_str("if ");
+                self.write_expr(c, out);
+                out.push_str(" then ");
+                self.write_expr(a, out);
+                out.push_str(" else ");
+                self.write_expr(b, out);
             }
             TExprKind::Call(f, args) => {
                 out.push_str(f.name());

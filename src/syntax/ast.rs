@@ -363,4 +363,10 @@ pub enum ExprKind {
         rhs: Box<Expr>,
         tol: Box<Expr>,
     },
+    /// `if cond then then else els`: only the branch the condition picks is evaluated.
+    If {
+        cond: Box<Expr>,
+        then: Box<Expr>,
+        els: Box<Expr>,
+    },
 }

@@ -112,6 +112,9 @@ fn parts<'i>(pair: P<'i>) -> impl Iterator<Item = P<'i>> {
                 | Rule::kw_in
                 | Rule::kw_within
                 | Rule::kw_allow
+                | Rule::kw_if
+                | Rule::kw_then
+                | Rule::kw_else
                 | Rule::EOI
         )
     })
@@ -644,6 +647,7 @@ fn build_atom(pair: P<'_>, base: usize) -> Res<Built> {
         Rule::kw_true => node(ExprKind::Bool(true), span, 1),
         Rule::kw_false => node(ExprKind::Bool(false), span, 1),
         Rule::vec_lit => build_vec_lit(pair, base),
+        Rule::if_expr => build_if(pair, base),
         Rule::call => build_call(pair, base),
         Rule::name => build_name(pair, base),
         Rule::paren => build_paren(pair, base),
@@ -675,6 +679,36 @@ fn build_vec_lit(pair: P<'_>, base: usize) -> Res<Built> {
         span,
         depth,
     )
+}
+
+/// `if c1 then a1 else if c2 then a2 … else b`: the chain folded from the right, each `if`
+/// spanning from its keyword to the end of the whole expression.
+fn build_if(pair: P<'_>, base: usize) -> Res<Built> {
+    let span = span_of(&pair, base);
+    // The `if` keywords' starts, and the expressions: condition, branch, …, the last branch.
+    let mut starts = Vec::new();
+    let mut exprs = Vec::new();
+    for p in pair.into_inner() {
+        match p.as_rule() {
+            Rule::kw_if => starts.push(base + p.as_span().start()),
+            Rule::kw_then | Rule::kw_else => {}
+            _ => exprs.push(build_expr(p, base)?),
+        }
+    }
+    let mut acc = exprs.pop().expect("an `if` ends with its `else` branch");
+    while let (Some(then), Some(cond), Some(start)) = (exprs.pop(), exprs.pop(), starts.pop()) {
+        let depth = cond.depth.max(then.depth).max(acc.depth) + 1;
+        acc = node(
+            ExprKind::If {
+                cond: Box::new(cond.expr),
+                then: Box::new(then.expr),
+                els: Box::new(acc.expr),
+            },
+            Span::new(start, span.end as usize),
+            depth,
+        )?;
+    }
+    Ok(acc)
 }
 
 fn build_call(pair: P<'_>, base: usize) -> Res<Built> {

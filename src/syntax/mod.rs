@@ -30,12 +30,33 @@ pub fn parse(src: &str) -> (Option<ast::File>, Vec<Diagnostic>) {
     parser::parse_file(src, MAX_SYNTAX_ERRORS)
 }
 
-/// Scans brackets outside comments and strings; reports the first one past `MAX_BRACKET_DEPTH`.
+/// Scans brackets and `if`s outside comments and strings; reports the first one past
+/// `MAX_BRACKET_DEPTH`. An `if` nests pest's rules as a bracket does, until its expression ends:
+/// at the close of the bracket around it, at a `,` beside it, or at a line that starts an item
+/// or a behaviour line (which no expression continues into). An `if` right after `else` is a
+/// link of a chain, which the grammar repeats without nesting.
 fn check_bracket_depth(src: &str) -> Option<Diagnostic> {
     let bytes = src.as_bytes();
     let mut depth = 0usize;
+    // The bracket depth at which each open `if` stands.
+    let mut ifs: Vec<usize> = Vec::new();
+    let mut last_word: &str = "";
+    let too_deep = |i: usize, len: usize, what: &str| {
+        Diagnostic::error(
+            Code::Syntax,
+            Span::new(i, i + len),
+            format!("brackets and `if`s nest more than {MAX_BRACKET_DEPTH} levels deep"),
+        )
+        .with_label(format!("this {what} is one level too deep"))
+        .with_help("name a part of the expression with `let`")
+    };
+    let ident = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
     let mut i = 0;
     while i < bytes.len() {
+        if !ident(bytes[i]) && !bytes[i].is_ascii_whitespace() {
+            // `else (if …)` nests: only `else if` is a link of a chain.
+            last_word = "";
+        }
         match bytes[i] {
             b'/' if bytes.get(i + 1) == Some(&b'/') => {
                 while i < bytes.len() && bytes[i] != b'\n' {
@@ -43,6 +64,7 @@ fn check_bracket_depth(src: &str) -> Option<Diagnostic> {
                 }
                 continue;
             }
+            b'\n' if ends_expressions(&src[i + 1..]) => ifs.clear(),
             b'"' => {
                 i += 1;
                 while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
@@ -54,24 +76,60 @@ fn check_bracket_depth(src: &str) -> Option<Diagnostic> {
             }
             b'(' | b'[' | b'{' => {
                 depth += 1;
-                if depth > MAX_BRACKET_DEPTH {
-                    return Some(
-                        Diagnostic::error(
-                            Code::Syntax,
-                            Span::new(i, i + 1),
-                            format!("brackets nest more than {MAX_BRACKET_DEPTH} levels deep"),
-                        )
-                        .with_label("this bracket is one level too deep")
-                        .with_help("name a part of the expression with `let`"),
-                    );
+                if depth + ifs.len() > MAX_BRACKET_DEPTH {
+                    return Some(too_deep(i, 1, "bracket"));
                 }
             }
-            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            b')' | b']' | b'}' => {
+                depth = depth.saturating_sub(1);
+                while ifs.last().is_some_and(|&d| d > depth) {
+                    ifs.pop();
+                }
+            }
+            b',' => {
+                while ifs.last() == Some(&depth) {
+                    ifs.pop();
+                }
+            }
+            b if ident(b) && (i == 0 || !ident(bytes[i - 1])) => {
+                let end = bytes[i..]
+                    .iter()
+                    .position(|&b| !ident(b))
+                    .map_or(bytes.len(), |n| i + n);
+                let word = &src[i..end];
+                if word == "if" && last_word != "else" {
+                    ifs.push(depth);
+                    if depth + ifs.len() > MAX_BRACKET_DEPTH {
+                        return Some(too_deep(i, 2, "`if`"));
+                    }
+                }
+                last_word = word;
+                i = end;
+                continue;
+            }
             _ => {}
         }
         i += 1;
     }
     None
+}
+
+/// Whether a line that starts so ends any expression before it: it starts an item
+/// (`parser::starts_item`), a behaviour line (`der`, `invariant`, `NAME =`) or closes a brace.
+fn ends_expressions(line: &str) -> bool {
+    if parser::starts_item(line) {
+        return true;
+    }
+    let line = line.trim_start_matches([' ', '\t']);
+    let word_end = line
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(line.len());
+    let (word, rest) = line.split_at(word_end);
+    let rest = rest.trim_start();
+    line.starts_with('}')
+        || word == "der"
+        || word == "invariant"
+        || (!word.is_empty() && rest.starts_with('=') && !rest.starts_with("=="))
 }
 
 #[cfg(test)]
@@ -84,6 +142,43 @@ mod tests {
         assert!(check_bracket_depth(&format!("// {deep}\nrequire 1 < 2, \"{deep}\"")).is_none());
         let d = check_bracket_depth(&format!("x = {deep}")).unwrap();
         assert_eq!(d.span.start as usize, 4 + MAX_BRACKET_DEPTH);
+    }
+
+    #[test]
+    fn an_if_nests_until_its_expression_ends() {
+        let n = MAX_BRACKET_DEPTH;
+        // Nested in conditions and branches: each `if` a level.
+        let nested = |k| format!("let a = {}1{}", "if c then ".repeat(k), " else 2".repeat(k));
+        assert!(check_bracket_depth(&nested(n)).is_none());
+        let d = check_bracket_depth(&nested(n + 1)).expect("one level too deep");
+        assert_eq!(d.span.start as usize, 8 + 10 * n);
+        // Brackets and `if`s add up; `else (if …)` nests.
+        let mixed = format!(
+            "let a = {}{}1",
+            "(".repeat(n / 2),
+            "if c then 1 else (".repeat(n)
+        );
+        assert!(check_bracket_depth(&mixed).is_some());
+        // A chain of `else if` does not nest; nor do `if`s that ended: at a `,`, at the close
+        // of their bracket, at the next item or behaviour line.
+        let chain = format!("let a = {}3", "if c then 1 else ".repeat(10 * n));
+        assert!(check_bracket_depth(&chain).is_none());
+        let ended = [
+            format!("let a = [{}]", "if c then 1 else 2, ".repeat(n + 1)),
+            format!("let a = {}", "(if c then 1 else 2) + ".repeat(n + 1)),
+            "let a = if c then 1 else 2\n".repeat(n + 1),
+            format!(
+                "behaviour b {{\n{}}}",
+                "  der x = if c then 1 else 2\n".repeat(n + 1)
+            ),
+            format!(
+                "behaviour b {{\n{}}}",
+                "  o = if c then 1 else 2\n".repeat(n + 1)
+            ),
+        ];
+        for src in ended {
+            assert!(check_bracket_depth(&src).is_none(), "{src}");
+        }
     }
 
     #[test]

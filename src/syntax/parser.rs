@@ -206,6 +206,9 @@ keywords![
     "not",
     "true",
     "false",
+    "if",
+    "then",
+    "else",
 ];
 
 /// Words that are keywords only where the grammar expects them, and names elsewhere: `allow`
@@ -231,7 +234,7 @@ fn keyword(rule: Rule) -> Option<usize> {
 
 /// Whether the line starting at `line` begins an item: an item keyword, `any`, `allow` (before an
 /// edge), or `NAME ->`.
-fn starts_item(line: &str) -> bool {
+pub(super) fn starts_item(line: &str) -> bool {
     let line = line.trim_start_matches([' ', '\t']);
     let word_end = line
         .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
@@ -279,6 +282,10 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
 
 /// How a rule is called in a message.
 fn describe(rule: Rule) -> &'static str {
+    // `if` begins an expression (after `else`, the grammar expects either).
+    if rule == Rule::kw_if {
+        return "an expression";
+    }
     if let Some(i) = keyword(rule) {
         return QUOTED[i];
     }
@@ -295,6 +302,7 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::unary
         | Rule::power
         | Rule::postfix
+        | Rule::if_expr
         | Rule::vec_lit
         | Rule::call
         | Rule::paren => "an expression",
@@ -435,6 +443,9 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
             "an edge's source stands at the start of an item: did the line before end with an \
              operator, such as a trailing `and`?",
         );
+    }
+    if has(Rule::kw_then) || has(Rule::kw_else) {
+        help = Some("an `if` has both branches: `if CONDITION then A else B`");
     }
     let names_expected = has(Rule::ident) || has(Rule::name);
     if KEYWORDS.contains(&found_word) && names_expected && !expected.starts_with("the edge's") {

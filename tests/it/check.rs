@@ -194,6 +194,12 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::OverlappingEdges, Code::InstantaneousCycle],
     ),
     ("corner", &[Code::Chattering], &[Code::OverlappingEdges]),
+    (
+        "if_dead_edge",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::ShadowedEdge],
+    ),
+    ("if_guarded", &[], &[Code::UndefinedValue]),
 ];
 
 #[test]

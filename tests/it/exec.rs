@@ -360,6 +360,84 @@ fn a_nan_stops_the_run_naming_the_expression_the_behaviour_the_time_and_the_valu
 }
 
 #[test]
+fn if_picks_its_branch_in_flows_guards_and_resets() {
+    // y' = 2 until t = 1, then −1; v' switches from [1, 0] to [0, 1], so w' = v.x + v.y = t.
+    // At t = 1.5 the guard's `if` holds and the reset's `if` negates y.
+    let model = model_of(
+        "automaton choose
+var y: real = 0
+var v: vec2 = [0, 0]
+var w: real = 0
+         behaviour a { der y = if t < 1 then 2 else -1
+ der v = if t < 1 then [1, 0] else [0, 1]
+ der w = v.x + v.y }
+         behaviour b { }
+initial a
+         a -> b when if t < 1.5 then false else true do y := if y > 0 then -y else y
+",
+    );
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        var: var_handle(&model, &code, "y"),
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let options = Options {
+        until_s: 2.0,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut keep);
+    assert!(!matches!(summary.end, End::Error(_)), "{:?}", summary.end);
+    let [(t, label)] = &keep.transitions[..] else {
+        panic!("{:?}", keep.transitions)
+    };
+    assert_eq!(label, "a -> b");
+    // Event location is to 1e-9 s; a step that straddles t = 1 errs by at most its length
+    // (dt = 0.01 s) times the jump of y' (3).
+    assert!((t - 1.5).abs() < 1e-6, "{t}");
+    let &(_, y_end) = keep.samples.last().unwrap();
+    assert!((y_end + 1.5).abs() < 0.03, "y = {y_end} after the reset");
+    let &(_, y_mid) = keep
+        .samples
+        .iter()
+        .find(|(t, _)| (t - 1.0).abs() < 1e-9)
+        .unwrap();
+    assert!((y_mid - 2.0).abs() < 0.03, "y(1) = {y_mid}");
+}
+
+#[test]
+fn if_evaluates_only_the_branch_it_picks() {
+    // At x = 0, 1 / x is infinite and ln(x) > 0 compares −∞: neither is reached, so the run
+    // goes on; without the `if`, the first step stops it.
+    let guarded = "automaton lazy
+var x: real = 0
+var y: real = 0
+                   behaviour a { der x = 1
+ der y = if x > 0 then (if ln(x) > 0 then 1 / x else 0) else 1 }
+                   initial a
+";
+    let model = model_of(guarded);
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        until_s: 2.0,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut Keep::default());
+    assert!(matches!(summary.end, End::TimeLimit), "{:?}", summary.end);
+    let unguarded = guarded.replace(
+        "if x > 0 then (if ln(x) > 0 then 1 / x else 0) else 1",
+        "1 / x",
+    );
+    let model = model_of(&unguarded);
+    let code = compile(&model, CompileOptions::default());
+    let summary = run(&model, &code, options, &mut Keep::default());
+    let End::Error(e) = &summary.end else {
+        panic!("expected an error, got {:?}", summary.end)
+    };
+    assert_eq!(e.t_s(), 0.0, "{}", e.message(&model));
+}
+
+#[test]
 fn clamp_with_lo_above_hi_is_undefined_at_run_time_as_in_sema() {
     // Once clamp(5, 3, 1) was 1 as a parameter and 3 here (docs/semantics.md: it is NaN).
     let model = model_of(

@@ -365,6 +365,16 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
             "abs(".repeat(n),
             ")".repeat(n)
         ),
+        format!(
+            "automaton d\nparam x = {}1{}\n",
+            "if true then ".repeat(n),
+            " else 2".repeat(n)
+        ),
+        format!(
+            "automaton d\nparam x = {}1\n",
+            "if true then 0 else ".repeat(n)
+        ),
+        format!("automaton d\nparam x = {}1\n", "if if ".repeat(n)),
     ];
     // (How fast: `benches/frontend.rs`, `deep_nesting`.)
     for src in cases {
@@ -387,6 +397,24 @@ fn front_nesting_just_inside_the_limits_is_accepted_in_a_small_stack() {
         "abs(".repeat(d),
         "-".repeat(100),
         ")".repeat(d)
+    );
+    let loaded = load_in_small_stack(src);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    // `if`s nest like brackets; a chain of `else if` does not nest in the parser, and it is a
+    // level of the tree per link.
+    let src = format!(
+        "automaton d\nparam x = {}{}1{}{}\nvar y: real = x\nbehaviour m {{ der y = 1 }}\n\
+         initial m\n",
+        "abs(".repeat(d / 2),
+        "if pi < 1 then ".repeat(d - d / 2),
+        " else 2".repeat(d - d / 2),
+        ")".repeat(d / 2),
+    );
+    let loaded = load_in_small_stack(src);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let src = format!(
+        "automaton d\nvar y: real = 0\nbehaviour m {{ der y = {}1 }}\ninitial m\n",
+        "if y < 1 then 0 else ".repeat(hexa::syntax::MAX_EXPR_DEPTH as usize / 2 - 1),
     );
     let loaded = load_in_small_stack(src);
     assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
@@ -832,6 +860,9 @@ fn strip(e: &hexa::syntax::ast::Expr) -> String {
         Binary { op, lhs, rhs } => format!("({op:?} {} {})", strip(lhs), strip(rhs)),
         Within { lhs, rhs, tol } => {
             format!("(within {} {} {})", strip(lhs), strip(rhs), strip(tol))
+        }
+        If { cond, then, els } => {
+            format!("(if {} {} {})", strip(cond), strip(then), strip(els))
         }
     }
 }

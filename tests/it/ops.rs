@@ -112,6 +112,20 @@ fn prefix(code: &Code) -> usize {
         .unwrap_or(code.ops.len())
 }
 
+/// Runs `code` on `f` as the machine does, op by op: the indices of the ops it ran, to the end
+/// or to the op that trapped.
+fn executed(code: &Code, f: &mut [f64]) -> Vec<usize> {
+    let mut ran = Vec::new();
+    let mut pc = 0;
+    while pc < code.ops.len() {
+        ran.push(pc);
+        if code.ops[pc].exec(f, &mut pc).is_err() {
+            break;
+        }
+    }
+    ran
+}
+
 /// Runs `code` at `points` random states (and boxes around them) in every domain and checks
 /// that they agree; `Err` says where they do not.
 fn agree(
@@ -124,6 +138,12 @@ fn agree(
     let n = c.layout.state_len as usize;
     let base = c.frame();
     let pre = prefix(code);
+    // The slots written behind the jumps.
+    let late: HashSet<u32> = code.ops[pre..]
+        .iter()
+        .filter_map(|op| op.writes())
+        .flat_map(|(d, w)| d..d + w as u32)
+        .collect();
     for _ in 0..points {
         // A box around a random state, and points in it (the centre, corners, inside).
         let centre: Vec<f64> = (0..n).map(|_| sample(rng)).collect();
@@ -162,6 +182,7 @@ fn agree(
                 fd[0].d = 1.0;
             }
             let mut fp = fv.clone();
+            let fv_start = fv.clone();
             // The machine, the f64 interpreter and the values of the dual numbers.
             let rv = code.run(&mut fv).err().map(|t| t.site);
             let rf = interp::run(&code.ops, &mut ff, &mut Plain)
@@ -202,13 +223,45 @@ fn agree(
                     }
                 }
             }
+            // Intervals enclose every value computed behind the jumps that the machine computed:
+            // an `if`'s choice, and the arithmetic on it. (The interval run takes every path
+            // the machine takes, and these slots are written once.)
+            let mut fs = fv_start.clone();
+            let ran = executed(code, &mut fs);
+            for &pc in &ran {
+                let op = &code.ops[pc];
+                let chosen = matches!(op, Op::Select(..) | Op::Select2(..));
+                if pc < pre || !(chosen || op.is_total()) {
+                    continue;
+                }
+                let Some((d, w)) = op.writes() else { continue };
+                for s in d as usize..d as usize + w as usize {
+                    if !encloses(fi[s], fs[s]) {
+                        return Err(format!(
+                            "{}: {op:?} gives {} outside {:?}",
+                            at(),
+                            fs[s],
+                            fi[s]
+                        ));
+                    }
+                }
+            }
             // A comparison the intervals decide holds or fails at every point; one that traps
             // at a point may trap over the box.
+            // Its operands: as the machine computed them where it ran it, else as the
+            // arithmetic before the jumps did (unless one is computed behind them).
             for (pc, op) in code.ops.iter().enumerate() {
                 if !op.is_comparison() {
                     continue;
                 }
-                match (point_truth(op, &fp), record.decided.get(&pc)) {
+                let frame = if ran.contains(&pc) {
+                    &fs
+                } else if op.reads().iter().any(|(s, _)| late.contains(&s)) {
+                    continue;
+                } else {
+                    &fp
+                };
+                match (point_truth(op, frame), record.decided.get(&pc)) {
                     (None, _)
                         if record.decided.contains_key(&pc) && !record.trapped.contains(&pc) =>
                     {
@@ -318,9 +371,10 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
         "real" if leaf => lit(LITERALS[pick(rng, LITERALS.len())]),
         "real" => {
             let d = depth - 1;
-            let k = pick(rng, 26);
+            let k = pick(rng, 27);
             let r = |rng: &mut Rng| expr(rng, "real", d, lit);
             let v = |rng: &mut Rng| expr(rng, "vec2", d, lit);
+            let b = |rng: &mut Rng| expr(rng, "bool", d, lit);
             match k {
                 0..=4 => {
                     let op = ["+", "-", "*", "/", "^"][k];
@@ -343,6 +397,7 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
                 }
                 23 => format!("{}.x", v(rng)),
                 24 => format!("{}.y", v(rng)),
+                25 => format!("(if {} then {} else {})", b(rng), r(rng), r(rng)),
                 _ => r(rng),
             }
         }
@@ -355,7 +410,9 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
             let d = depth - 1;
             let r = |rng: &mut Rng| expr(rng, "real", d, lit);
             let v = |rng: &mut Rng| expr(rng, "vec2", d, lit);
-            match pick(rng, 9) {
+            let b = |rng: &mut Rng| expr(rng, "bool", d, lit);
+            match pick(rng, 10) {
+                9 => format!("(if {} then {} else {})", b(rng), v(rng), v(rng)),
                 0 => format!("({} + {})", v(rng), v(rng)),
                 1 => format!("({} - {})", v(rng), v(rng)),
                 2 => format!("({} * {})", r(rng), v(rng)),
@@ -371,7 +428,8 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
             let d = depth.saturating_sub(1);
             let r = |rng: &mut Rng| expr(rng, "real", d, lit);
             let b = |rng: &mut Rng| expr(rng, "bool", d, lit);
-            match pick(rng, if leaf { 7 } else { 10 }) {
+            match pick(rng, if leaf { 7 } else { 11 }) {
+                10 => format!("(if {} then {} else {})", b(rng), b(rng), b(rng)),
                 k @ 0..=5 => {
                     let op = ["<", "<=", ">", ">=", "==", "!="][k];
                     format!("({} {op} {})", r(rng), r(rng))

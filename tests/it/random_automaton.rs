@@ -9,7 +9,7 @@
 //! An automaton has parameters (with extreme literals), `require`s, variables (real and vec2,
 //! with and without ranges), `let`s, named guards, behaviours with flows, outputs and invariants,
 //! `initial` with resets and edges with guards (built-in functions, `t`, `dwell`, `entry`, fat
-//! comparisons) and resets. A robot automaton also reads ports and writes
+//! comparisons, `if`) and resets. A robot automaton also reads ports and writes
 //! `robot.reference_velocity`; a closed one has no ports.
 
 /// Whether the automaton uses the robot's ports.
@@ -220,6 +220,11 @@ impl Gen<'_> {
                 format!("({}).{axis}", self.vec(d, ctx, entry))
             }
             _ if entry && ctx == Ctx::Run => format!("entry({})", self.real(d, ctx, false)),
+            _ if self.chance(4) => {
+                let c = self.boolean(d, ctx, entry);
+                let (a, b) = (self.real(d, ctx, entry), self.real(d, ctx, entry));
+                format!("(if {c} then {a} else {b})")
+            }
             _ => format!("({})", self.real(d, ctx, entry)),
         }
     }
@@ -260,6 +265,11 @@ impl Gen<'_> {
             }
             6 => format!("-{}", self.vec(d, ctx, entry)),
             7 => format!("unit({})", self.vec(d, ctx, entry)),
+            _ if self.chance(4) => {
+                let c = self.boolean(d, ctx, entry);
+                let (a, b) = (self.vec(d, ctx, entry), self.vec(d, ctx, entry));
+                format!("(if {c} then {a} else {b})")
+            }
             _ => {
                 let (v, r) = (self.vec(d, ctx, entry), self.real(d, ctx, entry));
                 format!("rotate({v}, {r})")
@@ -292,6 +302,14 @@ impl Gen<'_> {
                     let op = self.pick(&CMP_OPS[4..]);
                     format!("{a} {op} {b}")
                 }
+            }
+            6 if self.chance(2) => {
+                let (c, a, b) = (
+                    self.boolean(d, ctx, entry),
+                    self.boolean(d, ctx, entry),
+                    self.boolean(d, ctx, entry),
+                );
+                format!("(if {c} then {a} else {b})")
             }
             6 => {
                 let (a, b) = (self.boolean(d, ctx, entry), self.boolean(d, ctx, entry));

@@ -296,12 +296,14 @@ fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack
     // bounded by `MAX_EXPR_DEPTH`; this holds them to it in every place an expression stands.
     let d = hexa::syntax::MAX_EXPR_DEPTH as usize;
     let params = vec!["1"; d].join(" + ");
+    // A chain of `else if`, each link a level: d - 2 links, the comparisons a level below.
+    let chain = format!("{}1", "if x < 0 then 2 else ".repeat(d - 2));
     let src = format!(
         "automaton deepest\nparam p = {params}\nvar x: real = 0\n\
-         let l = {sum}\nguard g = {conj}\n\
+         let l = {sum}\nguard g = {conj}\nlet c = {chain}\n\
          behaviour a {{\n    der x = {sum}\n    invariant {conj}\n}}\n\
          behaviour b {{\n    der x = 0\n}}\ninitial a\n\
-         a -> b when g and l > p do x := {sum}\n",
+         a -> b when g and l > p and c > 0 do x := {sum}\n",
         sum = sum_of(d),
         conj = vec!["x >= 0"; d - 1].join(" and "),
     );
