@@ -1,23 +1,23 @@
-//! `hexa run`: resolve the run's configuration (`hexa::config`), compile the automaton, run it
+//! `hexa run`: resolve the run's configuration (`crate::config`), compile the automaton, run it
 //! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
 //! is the arguments and the order of things; the files are fed by `observe` (each written by its
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
-//! (`hexa::sim::stats`), its summary's words `report`'s.
+//! (`crate::sim::stats`), its summary's words `report`'s.
 
 use super::observe::{RobotRows, RunObserver};
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
-use anyhow::{anyhow, bail};
-use clap::{Args, ValueEnum};
-use hexa::config::{Config, Origin, Render, Request, Sources};
-use hexa::exec::{
+use crate::config::{Config, Origin, Render, Request, Sources};
+use crate::exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
-use hexa::ir::{compile, CompileOptions};
-use hexa::sim::stats::{StatsObserver, Tracks};
-use hexa::sim::StartError;
-use hexa::Override;
+use crate::ir::{compile, CompileOptions};
+use crate::sim::stats::{StatsObserver, Tracks};
+use crate::sim::StartError;
+use crate::Override;
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -76,6 +76,9 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
+    /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -180,7 +183,7 @@ fn option_error(e: OptionError) -> anyhow::Error {
         "--{} must be {}, not {}",
         e.field.name().replace('_', "-"),
         e.expected,
-        hexa::exec::fmt_real(e.value)
+        crate::exec::fmt_real(e.value)
     )
 }
 
@@ -194,7 +197,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
         bail!(
             "--inv-tol must be a finite number, at least 0, not {}",
-            hexa::exec::fmt_real(args.inv_tol)
+            crate::exec::fmt_real(args.inv_tol)
         );
     }
     let name = args.file.display().to_string();
@@ -218,6 +221,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         dt_s: args.dt,
         until_s: args.until,
         set: &args.set,
+        noise_seed: args.noise_seed,
     };
     let config = match Config::resolve(&request) {
         Ok(c) => c,
@@ -231,7 +235,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     });
     eout!("{shown}")?;
     let outcome = config.outcome(false);
-    let Some(model) = config.model().filter(|_| outcome == hexa::Outcome::Clean) else {
+    let Some(model) = config.model().filter(|_| outcome == crate::Outcome::Clean) else {
         eoutln!("error: `{name}` has errors; it cannot run")?;
         return Ok(Exit::from(outcome).max(Exit::Findings));
     };
@@ -269,10 +273,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     // leaves nothing behind.
     let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
-            let (plant, state) = match hexa::sim::prepare(s, dt) {
+            let (mut plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
+            plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
@@ -308,7 +313,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = report::report(
+    let mut report = report::report(
         model,
         &summary,
         &obs.sequence.entered,
@@ -316,6 +321,25 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         &obs.findings.found,
         wall_s,
     );
+    let noise = &config.noise;
+    if stats.is_some() && !noise.value.is_none() {
+        let n = noise.value;
+        let from = match &noise.origin {
+            Origin::CommandLine(flag) => format!("seed from {flag}"),
+            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            Origin::Default => "default".to_string(),
+        };
+        report.human.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+        report.json["noise"] = serde_json::json!({
+            "obstacle_sigma_m": n.obstacle_sigma_m,
+            "miss_probability": n.miss_probability,
+            "reference_sigma_m": n.reference_sigma_m,
+            "seed": n.seed,
+        });
+    }
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,
@@ -346,11 +370,12 @@ fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Re
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
             "error: {flag} {}: {e}",
-            hexa::exec::fmt_real(config.dt.value)
+            crate::exec::fmt_real(config.dt.value)
         )?,
         (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
-            let span = hexa::syntax::ast::Span::new(span.start, span.end);
-            let d = hexa::diag::Diagnostic::error(hexa::diag::Code::Scenario, span, e.to_string());
+            let span = crate::syntax::ast::Span::new(span.start, span.end);
+            let d =
+                crate::diag::Diagnostic::error(crate::diag::Code::Scenario, span, e.to_string());
             eout!(
                 "{}",
                 sources.render_one(&d, config, Render::Human { color: color() })

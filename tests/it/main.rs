@@ -1,4 +1,5 @@
 //! The integration tests, one binary with a module per area.
+mod baselines;
 mod check;
 mod cli;
 mod config;
@@ -8,6 +9,7 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod noise;
 mod ops;
 mod plant;
 mod random_automaton;
