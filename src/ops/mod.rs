@@ -650,6 +650,25 @@ define_ops! {
             let (s, c) = a.sin_cos();
             turn(v, c, s)
         };
+        /// `v` shortened to length `m` where it is longer: `v · clamp(1, 0, m / norm(v))` (NaN
+        /// for m < 0, as `clamp` with lo > hi, and for `limit([0, 0], 0)`, 0/0).
+        Limit(d: 2; v: 2, m: 1;) fn limit => {
+            let s = V::konst(1.0).clamp(V::konst(0.0), m.div(v[0].hypot(v[1])));
+            [v[0].mul(s), v[1].mul(s)]
+        };
+        /// The angle from `a` to `b`, counter-clockwise, in [−π, π]:
+        /// `atan2(cross(a, b), dot(a, b))`.
+        AngleBetween(d: 1; a: 2, b: 2;) fn angle_between => {
+            let cross = a[0].mul(b[1]).sub(a[1].mul(b[0]));
+            cross.atan2(a[0].mul(b[0]).add(a[1].mul(b[1])))
+        };
+        /// The distance from `p` to the line through `a` and `b`:
+        /// `abs(cross(b − a, p − a)) / dist(a, b)` (NaN when a = b).
+        LineDist(d: 1; p: 2, a: 2, b: 2;) fn line_dist => {
+            let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
+            let (wx, wy) = (p[0].sub(a[0]), p[1].sub(a[1]));
+            ux.mul(wy).sub(uy.mul(wx)).abs().div(ux.hypot(uy))
+        };
         /// `rotate(v, a)` for a constant `a`, given by its cosine and sine.
         RotateK(d: 2; v: 2; c: f64, s: f64) => turn(v, V::konst(c), V::konst(s));
     }
@@ -826,7 +845,7 @@ mod tests {
     #[test]
     fn functions_come_from_the_table() {
         let names: Vec<&str> = Func::ALL.iter().map(|f| f.name()).collect();
-        assert_eq!(names.len(), 19);
+        assert_eq!(names.len(), 22);
         assert!(names.contains(&"clamp") && names.contains(&"rotate"));
         let (params, ret) = Func::Rotate.kind().signature().unwrap();
         assert_eq!((params, ret), (&[Type::Vec2, Type::Real][..], Type::Vec2));
@@ -847,6 +866,40 @@ mod tests {
         let unit = |d, s: &[Slot]| Op::Unit(d, s[0]);
         let u = fold(unit, &[&[0.0, 0.0]], 2).unwrap();
         assert!(u[0].is_nan() && u[1].is_nan());
+    }
+
+    #[test]
+    fn the_vector_helpers_at_their_edges() {
+        let limit = |v: [f64; 2], m: f64| {
+            fold(|d, s: &[Slot]| Op::Limit(d, s[0], s[1]), &[&v, &[m]], 2).unwrap()
+        };
+        assert_eq!(limit([3.0, 4.0], 10.0), [3.0, 4.0]);
+        assert_eq!(limit([3.0, 4.0], 5.0), [3.0, 4.0]);
+        let l = limit([3.0, 4.0], 1.0);
+        assert!((l[0] - 0.6).abs() < 1e-15 && (l[1] - 0.8).abs() < 1e-15, "{l:?}");
+        assert_eq!(limit([0.0, 0.0], 1.0), [0.0, 0.0]);
+        assert_eq!(limit([3.0, 4.0], 0.0), [0.0, 0.0]);
+        assert_eq!(limit([3.0, 4.0], f64::INFINITY), [3.0, 4.0]);
+        assert!(limit([3.0, 4.0], -1.0)[0].is_nan(), "a negative length");
+        assert!(limit([0.0, 0.0], -1.0)[0].is_nan());
+        assert!(limit([0.0, 0.0], 0.0)[0].is_nan(), "0/0");
+        let between = |a: [f64; 2], b: [f64; 2]| {
+            fold(|d, s: &[Slot]| Op::AngleBetween(d, s[0], s[1]), &[&a, &b], 1).unwrap()[0]
+        };
+        let pi = std::f64::consts::PI;
+        assert_eq!(between([1.0, 0.0], [0.0, 2.0]), pi / 2.0);
+        assert_eq!(between([0.0, 2.0], [1.0, 0.0]), -pi / 2.0);
+        assert_eq!(between([1.0, 0.0], [-1.0, 0.0]), pi);
+        assert_eq!(between([1.0, 1.0], [2.0, 2.0]), 0.0);
+        assert_eq!(between([0.0, 0.0], [1.0, 0.0]), 0.0, "atan2(0, 0)");
+        let line = |p: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+            fold(|d, s: &[Slot]| Op::LineDist(d, s[0], s[1], s[2]), &[&p, &a, &b], 1).unwrap()[0]
+        };
+        assert_eq!(line([0.0, 3.0], [-1.0, 0.0], [5.0, 0.0]), 3.0);
+        assert_eq!(line([0.0, -3.0], [-1.0, 0.0], [5.0, 0.0]), 3.0, "unsigned");
+        assert_eq!(line([9.0, 0.0], [-1.0, 0.0], [5.0, 0.0]), 0.0, "beyond the points");
+        assert!((line([1.0, 0.0], [0.0, 0.0], [1.0, 1.0]) - 0.5f64.sqrt()).abs() < 1e-15);
+        assert!(line([1.0, 0.0], [2.0, 2.0], [2.0, 2.0]).is_nan(), "no line");
     }
 
     #[test]

@@ -77,6 +77,8 @@ pub(super) struct Checker<'a> {
     in_entry: bool,
     /// How many "did you mean" searches are left: each looks at every name.
     suggestions_left: usize,
+    /// The variable whose initial value is being typed, for the help of a name it cannot use.
+    initial_of: Option<&'a str>,
 }
 
 fn ident_str(i: &Ident) -> &str {
@@ -107,6 +109,7 @@ impl<'a> Checker<'a> {
             entries: Vec::new(),
             in_entry: false,
             suggestions_left: 64,
+            initial_of: None,
         }
     }
 
@@ -786,7 +789,10 @@ impl<'a> Checker<'a> {
         let vars = self.vars.clone();
         vars.iter()
             .map(|x| {
-                let init = self.expr(&x.init, Ctx::Const).and_then(|te| {
+                self.initial_of = Some(x.name.name.as_str());
+                let init = self.expr(&x.init, Ctx::Const);
+                self.initial_of = None;
+                let init = init.and_then(|te| {
                     self.expect_type(&te, x.ty.ty, || {
                         format!("the initial value of `{}`", x.name.name)
                     })
@@ -1466,6 +1472,18 @@ impl<'a> Checker<'a> {
         })
     }
 
+    /// The initial behaviour's name as written, or `BEHAVIOUR` when the file names none.
+    fn initial_name(&self) -> &'a str {
+        self.file
+            .items
+            .iter()
+            .find_map(|item| match item {
+                ast::Item::Initial(x) => Some(x.target.name.as_str()),
+                _ => None,
+            })
+            .unwrap_or("BEHAVIOUR")
+    }
+
     /// The error for an `if` whose branches have two types (out of line, as `if_expr`).
     #[inline(never)]
     #[cold]
@@ -1569,15 +1587,21 @@ impl<'a> Checker<'a> {
             return None;
         };
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
-            self.error(
-                Diagnostic::error(
-                    Code::Context,
-                    span,
-                    format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
-                )
-                .with_secondary(decl_span, "declared here")
-                .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
-            );
+            let mut d = Diagnostic::error(
+                Code::Context,
+                span,
+                format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
+            )
+            .with_secondary(decl_span, "declared here")
+            .with_note("parameters, requirements, ranges and initial values use numbers and parameters only");
+            if let Some(var) = self.initial_of {
+                d = d.with_help(format!(
+                    "set a value read at the start in the initial resets, which run at t = 0 \
+                     after the first sensing: `initial {} do {var} := ...`",
+                    self.initial_name()
+                ));
+            }
+            self.error(d);
             return None;
         }
         match decl {

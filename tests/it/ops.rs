@@ -371,7 +371,7 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
         "real" if leaf => lit(LITERALS[pick(rng, LITERALS.len())]),
         "real" => {
             let d = depth - 1;
-            let k = pick(rng, 27);
+            let k = pick(rng, 29);
             let r = |rng: &mut Rng| expr(rng, "real", d, lit);
             let v = |rng: &mut Rng| expr(rng, "vec2", d, lit);
             let b = |rng: &mut Rng| expr(rng, "bool", d, lit);
@@ -398,6 +398,8 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
                 23 => format!("{}.x", v(rng)),
                 24 => format!("{}.y", v(rng)),
                 25 => format!("(if {} then {} else {})", b(rng), r(rng), r(rng)),
+                26 => format!("angle_between({}, {})", v(rng), v(rng)),
+                27 => format!("line_dist({}, {}, {})", v(rng), v(rng), v(rng)),
                 _ => r(rng),
             }
         }
@@ -411,8 +413,9 @@ fn expr(rng: &mut Rng, ty: &str, depth: u32, lit: &dyn Fn(&str) -> String) -> St
             let r = |rng: &mut Rng| expr(rng, "real", d, lit);
             let v = |rng: &mut Rng| expr(rng, "vec2", d, lit);
             let b = |rng: &mut Rng| expr(rng, "bool", d, lit);
-            match pick(rng, 10) {
+            match pick(rng, 11) {
                 9 => format!("(if {} then {} else {})", b(rng), v(rng), v(rng)),
+                10 => format!("limit({}, {})", v(rng), r(rng)),
                 0 => format!("({} + {})", v(rng), v(rng)),
                 1 => format!("({} - {})", v(rng), v(rng)),
                 2 => format!("({} * {})", r(rng), v(rng)),

@@ -209,8 +209,16 @@ impl Gen<'_> {
                     let f = self.pick(&["norm", "angle"]);
                     format!("{f}({})", self.vec(d, ctx, entry))
                 }
+                _ if self.chance(1) => {
+                    let (p, a, b) = (
+                        self.vec(d, ctx, entry),
+                        self.vec(d, ctx, entry),
+                        self.vec(d, ctx, entry),
+                    );
+                    format!("line_dist({p}, {a}, {b})")
+                }
                 _ => {
-                    let f = self.pick(&["dot", "cross", "dist"]);
+                    let f = self.pick(&["dot", "cross", "dist", "angle_between"]);
                     let (a, b) = (self.vec(d, ctx, entry), self.vec(d, ctx, entry));
                     format!("{f}({a}, {b})")
                 }
@@ -264,6 +272,10 @@ impl Gen<'_> {
                 format!("({v} / {r})")
             }
             6 => format!("-{}", self.vec(d, ctx, entry)),
+            7 if self.chance(2) => {
+                let (v, m) = (self.vec(d, ctx, entry), self.real(d, ctx, entry));
+                format!("limit({v}, {m})")
+            }
             7 => format!("unit({})", self.vec(d, ctx, entry)),
             _ if self.chance(4) => {
                 let c = self.boolean(d, ctx, entry);
