@@ -160,8 +160,10 @@ impl Origin {
 impl Config {
     /// Resolves a run's configuration (see the module's rules).
     pub fn resolve(req: &Request<'_>) -> Result<Config, ConfigError> {
-        let (file, syntax) = crate::syntax::parse(req.automaton);
-        let file = file.filter(|_| syntax.is_empty());
+        let (parsed, syntax) = crate::syntax::parse(req.automaton);
+        // The items that parsed are still checked (`load_parsed`); nothing else reads a file
+        // with syntax errors.
+        let file = parsed.as_ref().filter(|_| syntax.is_empty());
         let uses_ports = file.as_ref().is_some_and(|f| {
             f.items
                 .iter()
@@ -233,7 +235,7 @@ impl Config {
 
         let mut problems = Vec::new();
         let mut given: Vec<(Override, Origin, Place)> = Vec::new();
-        if let (Some(file), Some((s, text))) = (&file, &scenario) {
+        if let (Some(file), Some((s, text))) = (file, &scenario) {
             for (name, value) in &s.scenario.params {
                 if req.set.iter().any(|o| &o.name == name) {
                     continue;
@@ -263,11 +265,11 @@ impl Config {
             ));
         }
         let overrides: Vec<Override> = given.iter().map(|(o, _, _)| o.clone()).collect();
-        let loaded = crate::load_parsed(file.as_ref(), syntax, &overrides);
+        let loaded = crate::load_parsed(req.automaton, parsed.as_ref(), syntax, &overrides);
 
         let mut errors = loaded.override_errors.clone();
         errors.sort_by_key(|e| e.index);
-        if let Some(file) = &file {
+        if let Some(file) = file {
             for e in &errors {
                 let (o, origin, place) = &given[e.index];
                 problems.push(override_problem(req.automaton, file, o, origin, place, e));

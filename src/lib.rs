@@ -107,16 +107,89 @@ impl Loaded {
     }
 }
 
-/// Parses and checks `src` with `overrides`, and adds the behaviour graph's structural findings:
-/// the front end in one call. Sema runs only on a file without syntax errors.
-pub fn load(src: &str, overrides: &[Override]) -> Loaded {
-    let (file, diagnostics) = syntax::parse(src);
-    load_parsed(file.as_ref(), diagnostics, overrides)
+/// Sema's findings on a file with syntax errors (`syntax`), without those a lost item could
+/// explain: a name that is unknown or unused when the text that did not parse names it, a
+/// missing `initial` when that text has the word, and anything in an item that a syntax error
+/// follows with nothing between (the error may be that item's continuation, as in a line ending
+/// in `and`). The text that did not parse: what lies outside the header and the items that did,
+/// without comments.
+fn after_syntax_errors(
+    src: &str,
+    file: &syntax::ast::File,
+    syntax: &[diag::Diagnostic],
+    found: Vec<diag::Diagnostic>,
+) -> Vec<diag::Diagnostic> {
+    let mut parsed: Vec<syntax::ast::Span> = file.items.iter().map(|i| i.span()).collect();
+    parsed.push(file.name.span);
+    parsed.sort_by_key(|s| s.start);
+    let blank = |text: &str| {
+        text.lines()
+            .all(|l| l.split("//").next().unwrap_or("").trim().is_empty())
+    };
+    let suspect: Vec<syntax::ast::Span> = parsed
+        .iter()
+        .copied()
+        .filter(|item| {
+            syntax.iter().any(|e| {
+                e.span.start >= item.end
+                    && src
+                        .get(item.end as usize..e.span.start as usize)
+                        .is_some_and(blank)
+            })
+        })
+        .collect();
+    let mut lost = String::new();
+    let mut at = 0usize;
+    for s in &parsed {
+        lost.push_str(src.get(at..s.start as usize).unwrap_or(""));
+        lost.push('\n');
+        at = at.max(s.end as usize);
+    }
+    lost.push_str(src.get(at..).unwrap_or(""));
+    // Comments declare nothing.
+    let lost: String = lost
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let mentions = |word: &str| {
+        let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+        lost.match_indices(word).any(|(i, _)| {
+            let before = lost[..i].chars().next_back();
+            let after = lost[i + word.len()..].chars().next();
+            !before.is_some_and(ident) && !after.is_some_and(ident)
+        })
+    };
+    found
+        .into_iter()
+        .filter(|d| {
+            let inside = |i: &syntax::ast::Span| i.start <= d.span.start && d.span.end <= i.end;
+            if suspect.iter().any(inside) {
+                return false;
+            }
+            let word = src.get(d.span.range()).unwrap_or("");
+            match d.code {
+                diag::Code::UnknownName | diag::Code::Unused => !mentions(word),
+                diag::Code::MissingInitial => !mentions("initial"),
+                _ => true,
+            }
+        })
+        .collect()
 }
 
-/// [`load`] after the parse: `file` and the parser's `diagnostics` (sema runs only when there is
-/// none).
+/// Parses and checks `src` with `overrides`, and adds the behaviour graph's structural findings:
+/// the front end in one call. After a syntax error, sema checks the items that parsed (and no
+/// model is built).
+pub fn load(src: &str, overrides: &[Override]) -> Loaded {
+    let (file, diagnostics) = syntax::parse(src);
+    load_parsed(src, file.as_ref(), diagnostics, overrides)
+}
+
+/// [`load`] after the parse of `src`: `file` and the parser's `diagnostics`. After a syntax
+/// error, sema still checks the items that parsed, and its findings that a lost item could
+/// explain are left out (`after_syntax_errors`); there is then no model.
 pub(crate) fn load_parsed(
+    src: &str,
     file: Option<&syntax::ast::File>,
     mut diagnostics: Vec<diag::Diagnostic>,
     overrides: &[Override],
@@ -132,7 +205,13 @@ pub(crate) fn load_parsed(
             }
             checked.model
         }
-        _ => None,
+        Some(file) => {
+            let checked = sema::check(file, &[]);
+            let kept = after_syntax_errors(src, file, &diagnostics, checked.diagnostics);
+            diagnostics.extend(kept);
+            None
+        }
+        None => None,
     };
     diagnostics.sort_by_key(|d| (d.span.start, d.span.end));
     Loaded {

@@ -263,6 +263,14 @@ fn recover_from(src: &str, item_start: usize, at: usize) -> Option<usize> {
     }
 }
 
+/// The name-like word `text` starts with (empty if none).
+fn first_word(text: &str) -> &str {
+    let end = text
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(text.len());
+    &text[..end]
+}
+
 /// The word of the item that starts at `item_start`, to give the message its context.
 fn item_kind(src: &str, item_start: usize) -> &'static str {
     let rest = &src[item_start..];
@@ -456,10 +464,57 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
         span,
         format!("expected {expected}, found {found}"),
     );
-    if let Some(h) = help {
-        d = d.with_help(h);
+    match suggestion(src, item_start, at, found_word, positives) {
+        Some(s) => d = d.with_help(s),
+        None => {
+            if let Some(h) = help {
+                d = d.with_help(h);
+            }
+        }
     }
     d
+}
+
+/// A suggestion where the intent is clear: an operator or keyword of another language (`&&`,
+/// `||`, `!`, `elif`), or a misspelt keyword that the parser expects here (at the start of an
+/// item, the item keywords).
+fn suggestion(
+    src: &str,
+    item_start: usize,
+    at: usize,
+    found: &str,
+    positives: &[Rule],
+) -> Option<String> {
+    // `behavior go {`: a word at the start of the line that is no keyword, read as an edge's
+    // source.
+    let line = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    let first = first_word(src[line..].trim_start());
+    if positives == [Rule::arrow] && !KEYWORDS.contains(&first) {
+        if let Some(k) = crate::sema::closest(first, ITEM_KEYWORDS.iter().copied().skip(1)) {
+            return Some(format!("did you mean `{k}`? (`{first}` begins no item)"));
+        }
+    }
+    let rest = &src[at..];
+    let foreign = [("&&", "and"), ("||", "or"), ("elif", "else if")]
+        .into_iter()
+        .find(|(w, _)| rest.starts_with(w) && (found == *w || !w.starts_with('e')));
+    if let Some((w, k)) = foreign {
+        return Some(format!("`{w}` is written `{k}` in a `.ha` file"));
+    }
+    if rest.starts_with('!') && !rest.starts_with("!=") {
+        return Some("`!` is written `not` in a `.ha` file".to_string());
+    }
+    let word = found.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !word || found.is_empty() || KEYWORDS.contains(&found) {
+        return None;
+    }
+    let expected = positives.iter().filter_map(|r| keyword(*r)).map(|i| KEYWORDS[i]);
+    let items = ITEM_KEYWORDS
+        .iter()
+        .copied()
+        .skip(1)
+        .filter(|_| at == item_start);
+    crate::sema::closest(found, expected.chain(items)).map(|k| format!("did you mean `{k}`?"))
 }
 
 #[cfg(test)]

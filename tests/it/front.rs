@@ -380,12 +380,14 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
     for src in cases {
         let loaded = load_in_small_stack(src);
         assert_eq!(loaded.outcome(false), hexa::Outcome::Malformed);
-        assert_eq!(loaded.diagnostics[0].code, Code::Syntax);
-        assert!(
-            loaded.diagnostics[0].message.contains("deep"),
-            "{}",
-            loaded.diagnostics[0].message
-        );
+        // The syntax error, and the items that parsed checked (these files have no `initial`).
+        let syntax: Vec<_> = loaded
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == Code::Syntax)
+            .collect();
+        assert_eq!(syntax.len(), 1, "{:#?}", loaded.diagnostics);
+        assert!(syntax[0].message.contains("deep"), "{}", syntax[0].message);
     }
 }
 
