@@ -4,16 +4,26 @@
 //!    guards in file order, then its output) on inputs recorded from a run of simulation I, against
 //!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
 //!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
-//! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper).
+//! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper),
+//!    against `sim1_trace`, the same run writing its trace (`hexa run --out`'s rows, into a
+//!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs; and the same
+//!    pair as `hexa run` runs them, with the run's statistics (`sim1_stats`, `sim1_stats_trace`).
+//! 3. `hard_switch`: hard_switch.ha (Fig. 8) on simulation I with `--on-chatter` stop (ends at
+//!    the 50th switch, t = 3.13 s, 313 steps), warn (60 s, 6,000 steps, switching on almost every
+//!    step) and slide (60 s, 6,000 steps, 49 s of them sliding); compare the time per step
+//!    (divide by the steps), and against `sim1`'s (3,277 steps, no chattering).
 //!
 //! Run with `cargo bench --bench exec`.
 
 use divan::{black_box, Bencher};
 use hexa::config::{Config, Request};
+use hexa::exec::trace::{Columns, Csv};
+use hexa::exec::Executor;
 use hexa::exec::{Discard, Observer, Options, Record};
 use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
-use hexa::sim::{run_scenario, PlantState};
+use hexa::sim::stats::StatsObserver;
+use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
 
 fn main() {
     divan::main();
@@ -27,11 +37,13 @@ fn navigation() -> (Model, Compiled) {
 
 /// navigation.ha in the embedded simulation I, as `hexa run automata/navigation.ha` resolves it.
 fn sim1_config() -> Config {
-    let src = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/automata/navigation.ha"
-    ))
-    .unwrap();
+    config_of("navigation.ha")
+}
+
+/// An automaton of `automata/` in the embedded simulation I.
+fn config_of(name: &str) -> Config {
+    let src =
+        std::fs::read_to_string(format!("{}/automata/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
     Config::resolve(&Request {
         automaton: &src,
         default_world: true,
@@ -179,5 +191,82 @@ fn sim1(bencher: Bencher) {
     bencher.bench_local(|| {
         let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
         black_box(summary.steps)
+    });
+}
+
+#[divan::bench(sample_count = 5, args = ["stop", "warn", "slide"])]
+fn hard_switch(bencher: Bencher, action: &str) {
+    let config = config_of("hard_switch.ha");
+    let model = config.model().unwrap().clone();
+    let code = compile(&model, CompileOptions::default());
+    let mut base = Options::default();
+    match action {
+        "warn" => base.chatter.action = hexa::exec::DetectorAction::Warn,
+        "slide" => base.chatter.slide = true,
+        _ => {}
+    }
+    let options = config.options(base).unwrap();
+    let s = config.robot_scenario().unwrap();
+    bencher.bench_local(|| {
+        let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
+        black_box(summary.steps)
+    });
+}
+
+/// The trace's rows of a robot run into a buffer, emptied at 64 KiB as `hexa run` sends it to
+/// its file.
+struct TraceRows<'a> {
+    csv: Csv<'a>,
+    plant: &'a RobotPlant,
+    text: Vec<u8>,
+    bytes: usize,
+}
+
+impl Observer<PlantState> for TraceRows<'_> {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        self.csv.row(r, self.plant, &mut self.text);
+        if self.text.len() >= 64 * 1024 {
+            self.bytes += self.text.len();
+            self.text.clear();
+        }
+    }
+}
+
+/// `sim1` writing its trace, every row.
+#[divan::bench(sample_count = 10)]
+fn sim1_trace(bencher: Bencher) {
+    sim1_observed(bencher, true, false);
+}
+
+/// `sim1` as `hexa run` runs it without `--out`: with the run's statistics.
+#[divan::bench(sample_count = 10)]
+fn sim1_stats(bencher: Bencher) {
+    sim1_observed(bencher, false, true);
+}
+
+/// `sim1` as `hexa run --out` runs it: the statistics and the trace.
+#[divan::bench(sample_count = 10)]
+fn sim1_stats_trace(bencher: Bencher) {
+    sim1_observed(bencher, true, true);
+}
+
+fn sim1_observed(bencher: Bencher, trace: bool, stats: bool) {
+    let (model, code) = navigation();
+    let config = sim1_config();
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
+    let (plant, state) = prepare(s, options.dt_s).unwrap();
+    bencher.bench_local(|| {
+        let mut rows = trace.then(|| TraceRows {
+            csv: Csv::new(&model, &code, options.dt_s, 1, plant.names()),
+            plant: &plant,
+            text: Vec::with_capacity(64 * 1024 + 4096),
+            bytes: 0,
+        });
+        let mut statistics = stats.then(|| StatsObserver::new(&plant));
+        let ex = Executor::new(&model, &code, &plant, state, options).unwrap();
+        let summary = ex.run(&mut (&mut rows, &mut statistics));
+        let bytes = rows.map_or(0, |r| r.bytes + r.text.len());
+        black_box((summary.steps, bytes, statistics.map(|s| s.stats)))
     });
 }
