@@ -13,6 +13,9 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// When diagnostics are coloured: `auto` colours on a terminal unless `NO_COLOR` is set.
+    #[arg(long, global = true, value_enum, default_value_t = cli::ColorWhen::Auto)]
+    color: cli::ColorWhen,
 }
 
 #[derive(Subcommand)]
@@ -25,6 +28,25 @@ enum Command {
     Run(Box<cli::run::RunArgs>),
     /// A gait's schedule (Fig. 4), as a table and as SVG.
     Gait(cli::gait::GaitArgs),
+    /// Shell completions, on stdout.
+    ///
+    /// Examples: `hexa completions bash > ~/.local/share/bash-completion/completions/hexa`,
+    /// `hexa completions zsh > ~/.zfunc/_hexa`,
+    /// `hexa completions fish > ~/.config/fish/completions/hexa.fish`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// The completions of `hexa` for `shell`, written to stdout (a closed pipe is an error that
+/// `main` ends quietly on).
+fn completions(shell: clap_complete::Shell) -> anyhow::Result<Exit> {
+    use clap::CommandFactory;
+    let mut text = Vec::new();
+    clap_complete::generate(shell, &mut Cli::command(), "hexa", &mut text);
+    std::io::stdout().write_all(&text)?;
+    Ok(Exit::Ok)
 }
 
 fn main() -> ExitCode {
@@ -35,12 +57,14 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { Exit::Usage as u8 } else { 0 });
         }
     };
+    cli::set_color(cli.color);
     let result: anyhow::Result<Exit> = match cli.command {
         Command::Check(args) => cli::check::run(args),
         Command::Graph(args) => cli::graph::run(args),
         Command::Leg(args) => cli::leg::run(args),
         Command::Run(args) => cli::run::run(*args),
         Command::Gait(args) => cli::gait::run(args),
+        Command::Completions { shell } => completions(shell),
     };
     match result {
         Ok(exit) => ExitCode::from(exit as u8),

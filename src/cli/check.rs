@@ -7,7 +7,7 @@ use crate::config::{Config, Render, Request, Sources};
 use crate::diag::render_json_searches;
 use crate::Override;
 use clap::{Args, ValueEnum};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -71,7 +71,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     }
     let how = match args.format {
         Format::Human => Render::Human {
-            color: std::io::stderr().is_terminal(),
+            color: super::color(),
         },
         Format::Json => Render::Json,
     };

@@ -83,10 +83,45 @@ impl From<crate::Outcome> for Exit {
     }
 }
 
-/// Whether diagnostics on stderr get colours: stderr is a terminal.
-pub fn color() -> bool {
-    std::io::stderr().is_terminal()
+/// When diagnostics on stderr get colours: `--color auto|always|never`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ColorWhen {
+    /// When stderr is a terminal and `NO_COLOR` is unset or empty.
+    #[default]
+    Auto,
+    Always,
+    Never,
 }
+
+impl ColorWhen {
+    /// Whether to colour, for a stderr that is a terminal or not and the value of `NO_COLOR`
+    /// (no-color.org: set and not empty turns colours off; `--color always` still colours).
+    pub fn colors(self, terminal: bool, no_color: Option<&std::ffi::OsStr>) -> bool {
+        match self {
+            ColorWhen::Always => true,
+            ColorWhen::Never => false,
+            ColorWhen::Auto => terminal && no_color.is_none_or(|v| v.is_empty()),
+        }
+    }
+}
+
+/// The `--color` of this run, set once by the binary.
+static COLOR_WHEN: std::sync::OnceLock<ColorWhen> = std::sync::OnceLock::new();
+
+/// Sets `--color` for the run (the first call wins).
+pub fn set_color(when: ColorWhen) {
+    let _ = COLOR_WHEN.set(when);
+}
+
+/// Whether diagnostics on stderr get colours (`ColorWhen::colors` for this run).
+pub fn color() -> bool {
+    let when = COLOR_WHEN.get().copied().unwrap_or_default();
+    when.colors(
+        std::io::stderr().is_terminal(),
+        std::env::var_os("NO_COLOR").as_deref(),
+    )
+}
+
 
 /// `--set NAME=VALUE`.
 pub fn parse_override(s: &str) -> Result<Override, crate::sema::OverrideParseError> {
@@ -160,5 +195,26 @@ pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
                 Origin::Default => format!("error: {e} (hexa's default)\n"),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ColorWhen;
+    use std::ffi::OsStr;
+
+    #[test]
+    fn colours_follow_the_flag_then_no_color_then_the_terminal() {
+        let set = Some(OsStr::new("1"));
+        let empty = Some(OsStr::new(""));
+        assert!(ColorWhen::Auto.colors(true, None));
+        assert!(
+            ColorWhen::Auto.colors(true, empty),
+            "an empty NO_COLOR is unset"
+        );
+        assert!(!ColorWhen::Auto.colors(true, set));
+        assert!(!ColorWhen::Auto.colors(false, None));
+        assert!(ColorWhen::Always.colors(false, set));
+        assert!(!ColorWhen::Never.colors(true, None));
     }
 }

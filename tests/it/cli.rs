@@ -844,3 +844,49 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn cli_version_and_completions_for_each_shell() {
+    let v = run(&["--version"]);
+    assert!(v.status.success());
+    let text = String::from_utf8_lossy(&v.stdout).into_owned();
+    assert_eq!(text.trim(), format!("hexa {}", env!("CARGO_PKG_VERSION")));
+    for (shell, mark) in [
+        ("bash", "_hexa()"),
+        ("zsh", "#compdef hexa"),
+        ("fish", "complete -c hexa"),
+    ] {
+        let out = run(&["completions", shell]);
+        assert!(out.status.success(), "{shell}: {}", stderr(&out));
+        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(text.contains(mark), "{shell}: no `{mark}`");
+        // The subcommands and their options are completed.
+        for word in ["check", "run", "scenario", "color"] {
+            assert!(text.contains(word), "{shell}: no `{word}`");
+        }
+    }
+    let out = run(&["completions", "tcsh"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("possible values"), "{}", stderr(&out));
+}
+
+#[test]
+fn cli_color_follows_the_flag_in_every_position() {
+    let file = "tests/ui/type_errors.ha";
+    let esc = |out: &Output| stderr(out).contains('\u{1b}');
+    // The tests' stderr is no terminal: `auto` does not colour; `always` does, even with
+    // NO_COLOR set; `never` does not.
+    assert!(!esc(&run(&["check", file])));
+    let always = hexa()
+        .args(["--color", "always", "check", file])
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    assert!(esc(&always));
+    assert!(esc(&run(&["check", file, "--color", "always"])));
+    assert!(!esc(&run(&["check", "--color", "never", file])));
+    let run_always = run(&["run", "--color=always", "tests/ui/type_errors.ha"]);
+    assert!(esc(&run_always), "{}", stderr(&run_always));
+    let bad = run(&["--color", "sometimes", "check", file]);
+    assert_eq!(bad.status.code(), Some(2));
+}
