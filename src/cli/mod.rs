@@ -122,7 +122,6 @@ pub fn color() -> bool {
     )
 }
 
-
 /// `--set NAME=VALUE`.
 pub fn parse_override(s: &str) -> Result<Override, crate::sema::OverrideParseError> {
     s.parse()

@@ -220,39 +220,13 @@ impl<'a> Checker<'a> {
 
     /// Every name written in an expression of the file, whatever it resolves to.
     fn names_written(&self) -> std::collections::HashSet<&'a str> {
-        fn walk<'e>(e: &'e Expr, out: &mut std::collections::HashSet<&'e str>) {
-            match &e.kind {
-                ExprKind::Name(i) => {
-                    out.insert(i.name.as_str());
-                }
-                ExprKind::Number(_) | ExprKind::Bool(_) => {}
-                ExprKind::Vec2(a, b) | ExprKind::Binary { lhs: a, rhs: b, .. } => {
-                    walk(a, out);
-                    walk(b, out);
-                }
-                ExprKind::Call { args, .. } => args.iter().for_each(|a| walk(a, out)),
-                ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
-                    walk(a, out)
-                }
-                ExprKind::Within {
-                    lhs: a,
-                    rhs: b,
-                    tol: c,
-                }
-                | ExprKind::If {
-                    cond: a,
-                    then: b,
-                    els: c,
-                } => {
-                    walk(a, out);
-                    walk(b, out);
-                    walk(c, out);
-                }
-            }
-        }
         let mut out = std::collections::HashSet::new();
         let file = self.file;
-        let mut visit = |e: &'a Expr| walk(e, &mut out);
+        let mut visit = |e: &'a Expr| {
+            e.each_name(&mut |i| {
+                out.insert(i.name.as_str());
+            })
+        };
         for item in &file.items {
             match item {
                 ast::Item::Param(x) => visit(&x.value),
@@ -293,38 +267,11 @@ impl<'a> Checker<'a> {
 
     /// The declarations of the kinds `keep` selects that `e` names, syntactically.
     fn deps_of(&self, e: &Expr, keep: fn(Decl) -> Option<usize>, out: &mut Vec<usize>) {
-        match &e.kind {
-            ExprKind::Name(i) => {
-                if let Some((d, _)) = self.scope.get(i.name.as_str()) {
-                    if let Some(k) = keep(*d) {
-                        out.push(k);
-                    }
-                }
+        e.each_name(&mut |i| {
+            if let Some(k) = self.scope.get(i.name.as_str()).and_then(|(d, _)| keep(*d)) {
+                out.push(k);
             }
-            ExprKind::Number(_) | ExprKind::Bool(_) => {}
-            ExprKind::Vec2(a, b) | ExprKind::Binary { lhs: a, rhs: b, .. } => {
-                self.deps_of(a, keep, out);
-                self.deps_of(b, keep, out);
-            }
-            ExprKind::Call { args, .. } => args.iter().for_each(|a| self.deps_of(a, keep, out)),
-            ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
-                self.deps_of(a, keep, out)
-            }
-            ExprKind::Within {
-                lhs: a,
-                rhs: b,
-                tol: c,
-            }
-            | ExprKind::If {
-                cond: a,
-                then: b,
-                els: c,
-            } => {
-                self.deps_of(a, keep, out);
-                self.deps_of(b, keep, out);
-                self.deps_of(c, keep, out);
-            }
-        }
+        });
     }
 
     /// Orders nodes `0..n` so that each comes after what it depends on, file order otherwise

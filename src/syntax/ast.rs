@@ -277,6 +277,37 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// Calls `f` on every name written in the expression, left to right (function names and
+    /// fields are not names). The recursion is bounded by the parser's `MAX_EXPR_DEPTH`.
+    pub fn each_name<'a>(&'a self, f: &mut impl FnMut(&'a Ident)) {
+        match &self.kind {
+            ExprKind::Name(i) => f(i),
+            ExprKind::Number(_) | ExprKind::Bool(_) => {}
+            ExprKind::Vec2(a, b) | ExprKind::Binary { lhs: a, rhs: b, .. } => {
+                a.each_name(f);
+                b.each_name(f);
+            }
+            ExprKind::Call { args, .. } => args.iter().for_each(|a| a.each_name(f)),
+            ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => a.each_name(f),
+            ExprKind::Within {
+                lhs: a,
+                rhs: b,
+                tol: c,
+            }
+            | ExprKind::If {
+                cond: a,
+                then: b,
+                els: c,
+            } => {
+                a.each_name(f);
+                b.each_name(f);
+                c.each_name(f);
+            }
+        }
+    }
+}
+
 /// `.x` or `.y`
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Axis {
