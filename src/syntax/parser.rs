@@ -206,6 +206,9 @@ keywords![
     "not",
     "true",
     "false",
+    "if",
+    "then",
+    "else",
 ];
 
 /// Words that are keywords only where the grammar expects them, and names elsewhere: `allow`
@@ -231,7 +234,7 @@ fn keyword(rule: Rule) -> Option<usize> {
 
 /// Whether the line starting at `line` begins an item: an item keyword, `any`, `allow` (before an
 /// edge), or `NAME ->`.
-fn starts_item(line: &str) -> bool {
+pub(super) fn starts_item(line: &str) -> bool {
     let line = line.trim_start_matches([' ', '\t']);
     let word_end = line
         .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
@@ -260,6 +263,14 @@ fn recover_from(src: &str, item_start: usize, at: usize) -> Option<usize> {
     }
 }
 
+/// The name-like word `text` starts with (empty if none).
+fn first_word(text: &str) -> &str {
+    let end = text
+        .find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .unwrap_or(text.len());
+    &text[..end]
+}
+
 /// The word of the item that starts at `item_start`, to give the message its context.
 fn item_kind(src: &str, item_start: usize) -> &'static str {
     let rest = &src[item_start..];
@@ -279,6 +290,10 @@ fn item_kind(src: &str, item_start: usize) -> &'static str {
 
 /// How a rule is called in a message.
 fn describe(rule: Rule) -> &'static str {
+    // `if` begins an expression (after `else`, the grammar expects either).
+    if rule == Rule::kw_if {
+        return "an expression";
+    }
     if let Some(i) = keyword(rule) {
         return QUOTED[i];
     }
@@ -295,6 +310,7 @@ fn describe(rule: Rule) -> &'static str {
         | Rule::unary
         | Rule::power
         | Rule::postfix
+        | Rule::if_expr
         | Rule::vec_lit
         | Rule::call
         | Rule::paren => "an expression",
@@ -436,6 +452,9 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
              operator, such as a trailing `and`?",
         );
     }
+    if has(Rule::kw_then) || has(Rule::kw_else) {
+        help = Some("an `if` has both branches: `if CONDITION then A else B`");
+    }
     let names_expected = has(Rule::ident) || has(Rule::name);
     if KEYWORDS.contains(&found_word) && names_expected && !expected.starts_with("the edge's") {
         help = Some("keywords cannot be used as names");
@@ -445,10 +464,57 @@ fn syntax_error(src: &str, item_start: usize, at: usize, positives: &[Rule]) -> 
         span,
         format!("expected {expected}, found {found}"),
     );
-    if let Some(h) = help {
-        d = d.with_help(h);
+    match suggestion(src, item_start, at, found_word, positives) {
+        Some(s) => d = d.with_help(s),
+        None => {
+            if let Some(h) = help {
+                d = d.with_help(h);
+            }
+        }
     }
     d
+}
+
+/// A suggestion where the intent is clear: an operator or keyword of another language (`&&`,
+/// `||`, `!`, `elif`), or a misspelt keyword that the parser expects here (at the start of an
+/// item, the item keywords).
+fn suggestion(
+    src: &str,
+    item_start: usize,
+    at: usize,
+    found: &str,
+    positives: &[Rule],
+) -> Option<String> {
+    // `behavior go {`: a word at the start of the line that is no keyword, read as an edge's
+    // source.
+    let line = src[..at].rfind('\n').map_or(0, |i| i + 1);
+    let first = first_word(src[line..].trim_start());
+    if positives == [Rule::arrow] && !KEYWORDS.contains(&first) {
+        if let Some(k) = crate::sema::closest(first, ITEM_KEYWORDS.iter().copied().skip(1)) {
+            return Some(format!("did you mean `{k}`? (`{first}` begins no item)"));
+        }
+    }
+    let rest = &src[at..];
+    let foreign = [("&&", "and"), ("||", "or"), ("elif", "else if")]
+        .into_iter()
+        .find(|(w, _)| rest.starts_with(w) && (found == *w || !w.starts_with('e')));
+    if let Some((w, k)) = foreign {
+        return Some(format!("`{w}` is written `{k}` in a `.ha` file"));
+    }
+    if rest.starts_with('!') && !rest.starts_with("!=") {
+        return Some("`!` is written `not` in a `.ha` file".to_string());
+    }
+    let word = found.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !word || found.is_empty() || KEYWORDS.contains(&found) {
+        return None;
+    }
+    let expected = positives.iter().filter_map(|r| keyword(*r)).map(|i| KEYWORDS[i]);
+    let items = ITEM_KEYWORDS
+        .iter()
+        .copied()
+        .skip(1)
+        .filter(|_| at == item_start);
+    crate::sema::closest(found, expected.chain(items)).map(|k| format!("did you mean `{k}`?"))
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@
 //! An automaton has parameters (with extreme literals), `require`s, variables (real and vec2,
 //! with and without ranges), `let`s, named guards, behaviours with flows, outputs and invariants,
 //! `initial` with resets and edges with guards (built-in functions, `t`, `dwell`, `entry`, fat
-//! comparisons) and resets. A robot automaton also reads ports and writes
+//! comparisons, `if`) and resets. A robot automaton also reads ports and writes
 //! `robot.reference_velocity`; a closed one has no ports.
 
 /// Whether the automaton uses the robot's ports.
@@ -209,8 +209,16 @@ impl Gen<'_> {
                     let f = self.pick(&["norm", "angle"]);
                     format!("{f}({})", self.vec(d, ctx, entry))
                 }
+                _ if self.chance(1) => {
+                    let (p, a, b) = (
+                        self.vec(d, ctx, entry),
+                        self.vec(d, ctx, entry),
+                        self.vec(d, ctx, entry),
+                    );
+                    format!("line_dist({p}, {a}, {b})")
+                }
                 _ => {
-                    let f = self.pick(&["dot", "cross", "dist"]);
+                    let f = self.pick(&["dot", "cross", "dist", "angle_between"]);
                     let (a, b) = (self.vec(d, ctx, entry), self.vec(d, ctx, entry));
                     format!("{f}({a}, {b})")
                 }
@@ -220,6 +228,11 @@ impl Gen<'_> {
                 format!("({}).{axis}", self.vec(d, ctx, entry))
             }
             _ if entry && ctx == Ctx::Run => format!("entry({})", self.real(d, ctx, false)),
+            _ if self.chance(4) => {
+                let c = self.boolean(d, ctx, entry);
+                let (a, b) = (self.real(d, ctx, entry), self.real(d, ctx, entry));
+                format!("(if {c} then {a} else {b})")
+            }
             _ => format!("({})", self.real(d, ctx, entry)),
         }
     }
@@ -259,7 +272,16 @@ impl Gen<'_> {
                 format!("({v} / {r})")
             }
             6 => format!("-{}", self.vec(d, ctx, entry)),
+            7 if self.chance(2) => {
+                let (v, m) = (self.vec(d, ctx, entry), self.real(d, ctx, entry));
+                format!("limit({v}, {m})")
+            }
             7 => format!("unit({})", self.vec(d, ctx, entry)),
+            _ if self.chance(4) => {
+                let c = self.boolean(d, ctx, entry);
+                let (a, b) = (self.vec(d, ctx, entry), self.vec(d, ctx, entry));
+                format!("(if {c} then {a} else {b})")
+            }
             _ => {
                 let (v, r) = (self.vec(d, ctx, entry), self.real(d, ctx, entry));
                 format!("rotate({v}, {r})")
@@ -292,6 +314,14 @@ impl Gen<'_> {
                     let op = self.pick(&CMP_OPS[4..]);
                     format!("{a} {op} {b}")
                 }
+            }
+            6 if self.chance(2) => {
+                let (c, a, b) = (
+                    self.boolean(d, ctx, entry),
+                    self.boolean(d, ctx, entry),
+                    self.boolean(d, ctx, entry),
+                );
+                format!("(if {c} then {a} else {b})")
             }
             6 => {
                 let (a, b) = (self.boolean(d, ctx, entry), self.boolean(d, ctx, entry));
