@@ -33,10 +33,17 @@ guard blocked     = dot(u_oa, u_ga) <= 0
 guard progress    = norm(e_ga) < entry(norm(e_ga))
 guard clear_shot  = dot(u_oa, u_ga) > 0
 
+// u_oa is 0/0 at p = obstacle, a point of the flow domains of the three behaviours that use
+// it (`hexa check` finds it; an edge leaves at `too_close` only when the obstacle is sensed,
+// and `clear_shot` is tried first). A run keeps to about d_o from the obstacle, so the
+// invariant excludes the point with a wide margin: a run that came within d_o / 4 would stop
+// (`blocked`) instead of computing the undefined direction.
+let clear_of_obstacle = norm(e_oa) >= d_o / 4
+
 behaviour goal_attraction { velocity = u_ga }
-behaviour avoid_obstacle  { velocity = u_oa }
-behaviour follow_cw       { velocity = u_cw }
-behaviour follow_ccw      { velocity = u_ccw }
+behaviour avoid_obstacle  { velocity = u_oa   invariant clear_of_obstacle }
+behaviour follow_cw       { velocity = u_cw   invariant clear_of_obstacle }
+behaviour follow_ccw      { velocity = u_ccw  invariant clear_of_obstacle }
 behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction

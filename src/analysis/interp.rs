@@ -29,6 +29,16 @@ pub trait Val: Domain {
     fn hull(self, o: Self) -> Self;
     /// The magnitude of the value (the largest, for an interval), for relative tolerances.
     fn mag(self) -> f64;
+    /// The value, known to be a component of the unit vector `e/|e|`: an enclosure bounds it
+    /// to [−1, 1] (`Interval::unit_component`). A point is returned as it is.
+    fn unit_component(self) -> Self {
+        self
+    }
+    /// The value, known to be a component of `k/|e| · e` with `n` = `|e|`: an enclosure
+    /// bounds it by `|k|` (`Interval::scaled_unit`). A point is returned as it is.
+    fn scaled_unit(self, _k: Self, _n: Self) -> Self {
+        self
+    }
 }
 
 impl Val for f64 {
@@ -72,6 +82,9 @@ impl Domain for Interval {
     }
     fn neg(self) -> Self {
         Interval::neg(self)
+    }
+    fn sqr(self) -> Self {
+        Interval::sqr(self)
     }
     fn abs(self) -> Self {
         Interval::abs(self)
@@ -145,6 +158,12 @@ impl Val for Interval {
     fn mag(self) -> f64 {
         Interval::mag(&self)
     }
+    fn unit_component(self) -> Self {
+        Interval::unit_component(self)
+    }
+    fn scaled_unit(self, k: Self, n: Self) -> Self {
+        Interval::scaled_unit(self, k, n)
+    }
 }
 
 /// A dual number: a value and its derivative along one direction (forward mode).
@@ -217,6 +236,9 @@ impl<S: Val> Domain for Dual<S> {
     fn neg(self) -> Self {
         Dual::new(self.v.neg(), self.d.neg())
     }
+    fn sqr(self) -> Self {
+        Dual::new(self.v.sqr(), self.v.mul(self.d).mul(S::konst(2.0)))
+    }
     fn abs(self) -> Self {
         self.chain(self.v.abs(), self.v.sign())
     }
@@ -271,10 +293,12 @@ impl<S: Val> Domain for Dual<S> {
         let m = lo.max(self.min(hi));
         Dual::new(self.v.clamp(lo.v, hi.v), m.d)
     }
+    /// The derivative of |(x, y)| is (x/h)·dx + (y/h)·dy, each x/h a component of the unit
+    /// vector, in [−1, 1] (undefined at the origin, where hypot has no derivative).
     fn hypot(self, o: Self) -> Self {
         let h = self.v.hypot(o.v);
-        let d = self.v.mul(self.d).add(o.v.mul(o.d)).div(h);
-        Dual::new(h, d)
+        let (ux, uy) = (self.v.div(h).unit_component(), o.v.div(h).unit_component());
+        Dual::new(h, ux.mul(self.d).add(uy.mul(o.d)))
     }
     fn maybe_nonfinite(self) -> bool {
         self.v.maybe_nonfinite()
@@ -296,6 +320,12 @@ impl<S: Val> Val for Dual<S> {
     }
     fn mag(self) -> f64 {
         self.v.mag()
+    }
+    fn unit_component(self) -> Self {
+        Dual::new(self.v.unit_component(), self.d)
+    }
+    fn scaled_unit(self, k: Self, n: Self) -> Self {
+        Dual::new(self.v.scaled_unit(k.v, n.v), self.d)
     }
 }
 
@@ -368,8 +398,88 @@ fn forward(pc: usize, to: u32) -> usize {
     to.max(pc + 1)
 }
 
-/// Runs `code` on `frame` in the domain `V`. Arithmetic is the table's (`Op::arith`); booleans,
-/// comparisons, jumps and checks are three-valued here.
+/// How far back `written_by` looks for the op that computed a slot.
+const SHAPE_WINDOW: usize = 256;
+
+/// The op before `pc` that last wrote `slot` (as its whole destination), if it is within
+/// `SHAPE_WINDOW` ops, no jump or jump target lies between, and none of the slots it read (nor
+/// those of `keep`) was written after it: then the slot holds that op's result of those
+/// operands' current values.
+fn written_by(code: &[Op], pc: usize, slot: u32, keep: &[(u32, u8)]) -> Option<Op> {
+    let lo = pc.saturating_sub(SHAPE_WINDOW);
+    let overlaps = |(a, w): (u32, u8), (b, v): (u32, u8)| a < b + v as u32 && b < a + w as u32;
+    let mut later: Vec<(u32, u8)> = Vec::new();
+    for i in (lo..pc).rev() {
+        let op = code[i];
+        if op.target().is_some() {
+            return None;
+        }
+        let Some(w) = op.writes() else { continue };
+        if w.0 == slot {
+            let clobbered = |r: (u32, u8)| later.iter().any(|&l| overlaps(l, r));
+            if op.reads().iter().any(clobbered) || keep.iter().copied().any(clobbered) {
+                return None;
+            }
+            return Some(op);
+        }
+        if overlaps(w, (slot, 1)) {
+            return None;
+        }
+        later.push(w);
+    }
+    None
+}
+
+/// Whether no op between the one that wrote `n` and `pc` (found by `written_by`) wrote `v`,
+/// and `n` is `norm(v)`.
+fn is_norm_of(code: &[Op], pc: usize, n: u32, v: u32) -> bool {
+    matches!(written_by(code, pc, n, &[(v, 2)]), Some(Op::Norm(_, w)) if w == v)
+}
+
+/// The shapes whose enclosure is tighter than the op's own, by what the ops before computed:
+/// `x · x` (a square, never negative), `dot(v, v)`, `v / norm(v)` and `unit(v)` (components in
+/// [−1, 1]), and `(k / norm(v)) · v` (at most |k| in magnitude). False for any other op.
+fn tight<V: Val>(code: &[Op], pc: usize, f: &mut [V]) -> bool {
+    macro_rules! r {
+        ($s:expr) => {
+            f[$s as usize]
+        };
+    }
+    match code[pc] {
+        Op::Mul(d, a, b) if a == b => r!(d) = r!(a).sqr(),
+        Op::Dot(d, a, b) if a == b => r!(d) = r!(a).sqr().add(r!(a + 1).sqr()),
+        Op::Unit(d, v) => {
+            let [x, y] = ops::sem::Unit([r!(v), r!(v + 1)]);
+            r!(d) = x.unit_component();
+            r!(d + 1) = y.unit_component();
+        }
+        Op::Div2(d, v, n) if is_norm_of(code, pc, n, v) => {
+            let [x, y] = ops::sem::Div2([r!(v), r!(v + 1)], r!(n));
+            r!(d) = x.unit_component();
+            r!(d + 1) = y.unit_component();
+        }
+        Op::Scale2(d, s, v) => {
+            let Some(Op::Div(_, k, n)) = written_by(code, pc, s, &[(v, 2)]) else {
+                return false;
+            };
+            if !is_norm_of(code, pc, n, v)
+                || written_by(code, pc, s, &[(v, 2), (k, 1), (n, 1)]).is_none()
+            {
+                return false;
+            }
+            let (kv, nv) = (r!(k), r!(n));
+            let [x, y] = ops::sem::Scale2(r!(s), [r!(v), r!(v + 1)]);
+            r!(d) = x.scaled_unit(kv, nv);
+            r!(d + 1) = y.scaled_unit(kv, nv);
+        }
+        _ => return false,
+    }
+    true
+}
+
+/// Runs `code` on `frame` in the domain `V`. Arithmetic is the table's (`Op::arith`), with the
+/// tighter enclosures of `tight` for some shapes; booleans, comparisons, jumps and checks are
+/// three-valued here.
 pub fn run<V: Val, H: Hooks<V>>(
     code: &[Op],
     frame: &mut [V],
@@ -448,6 +558,7 @@ pub fn run<V: Val, H: Hooks<V>>(
                     return Err(Stopped { pc, site });
                 }
             }
+            _ if tight(code, pc, f) => {}
             _ => {
                 let done = op.arith(f);
                 debug_assert!(done, "{op:?} has no meaning in the interpreter");
@@ -625,6 +736,82 @@ mod tests {
                         fi[s].contains(f[s]),
                         "slot {} at angle {:e}: {:?} misses {:e}", s, a, fi[s], f[s]
                     );
+                }
+            }
+        }
+    }
+
+    /// The shapes `tight` encloses more closely: 0 x, 1-2 e, 3 k; 4 x·x, 5 dot(e, e), 6
+    /// |e|, 7-8 e/|e|, 9 k/|e|, 10-11 (k/|e|)·e, 12-13 unit(e), 14 sqrt(x·x + dot(e, e)).
+    fn shape_code() -> Vec<Op> {
+        vec![
+            Op::Mul(4, 0, 0),
+            Op::Dot(5, 1, 1),
+            Op::Norm(6, 1),
+            Op::Div2(7, 1, 6),
+            Op::Div(9, 3, 6),
+            Op::Scale2(10, 9, 1),
+            Op::Unit(12, 1),
+            Op::Add(15, 4, 5),
+            Op::Sqrt(14, 15),
+        ]
+    }
+
+    #[test]
+    fn squares_and_unit_vectors_get_their_shapes_bounds() {
+        let mut f = vec![Interval::point(0.0); 16];
+        f[0] = Interval::new(-5.0, 5.0);
+        f[1] = Interval::new(-1.0, 2.0);
+        f[2] = Interval::new(-3.0, 0.5);
+        f[3] = Interval::new(0.01, 0.05);
+        run(&shape_code(), &mut f, &mut Plain).unwrap();
+        assert!(f[4].lo == 0.0 && f[5].lo == 0.0, "{:?} {:?}", f[4], f[5]);
+        assert!(!f[14].nan && f[14].lo == 0.0, "sqrt of a sum of squares: {:?}", f[14]);
+        for s in [7, 8, 12, 13] {
+            assert!(f[s].mag() <= 1.0 + 1e-15 && f[s].nan, "{s}: {:?}", f[s]);
+        }
+        for s in [10, 11] {
+            assert!(f[s].mag() <= 0.05 * (1.0 + 1e-14) && f[s].nan, "{s}: {:?}", f[s]);
+        }
+        // Away from e = 0 the same shapes are defined.
+        f[1] = Interval::new(0.5, 2.0);
+        run(&shape_code(), &mut f, &mut Plain).unwrap();
+        assert!(!f[7].nan && !f[10].nan && !f[12].nan, "{:?} {:?}", f[7], f[10]);
+        // A slot written between the norm and its use breaks the shape: no bound then.
+        let code = vec![Op::Norm(6, 1), Op::Neg(1, 1), Op::Div2(7, 1, 6)];
+        f[1] = Interval::new(-1.0, 2.0);
+        run(&code, &mut f, &mut Plain).unwrap();
+        assert!(f[7].mag() > 1.0, "{:?}", f[7]);
+    }
+
+    proptest::proptest! {
+        /// The tighter enclosures of squares, sums of squares, unit vectors and k/|e|·e hold
+        /// the machine's value at every sampled point of the box, near e = 0 too, where the
+        /// machine's value may be NaN (then the enclosure must say so).
+        #[test]
+        fn shaped_enclosures_hold_the_machine_at_sampled_points(
+            x in (-10.0f64..10.0, 0.0f64..5.0),
+            ex in (-1.0f64..1.0, 0.0f64..2.0),
+            ey in (-1.0f64..1.0, 0.0f64..2.0),
+            k in (-1.0f64..1.0, 0.0f64..1.0),
+            ts in proptest::collection::vec((0.0f64..=1.0, 0.0f64..=1.0, 0.0f64..=1.0, 0.0f64..=1.0), 8),
+        ) {
+            let code = shape_code();
+            let bx = [x, ex, ey, k].map(|(lo, w)| Interval::new(lo, lo + w));
+            let mut fi = vec![Interval::point(0.0); 16];
+            fi[..4].copy_from_slice(&bx);
+            run(&code, &mut fi, &mut Plain).unwrap();
+            let corners = [(0.0, 0.0, 0.0, 0.0), (1.0, 1.0, 1.0, 1.0)];
+            for &(a, b, c, d) in ts.iter().chain(&corners) {
+                let mut f = vec![0.0; 16];
+                for (s, t) in [a, b, c, d].into_iter().enumerate() {
+                    f[s] = (bx[s].lo + bx[s].width() * t).min(bx[s].hi);
+                }
+                vm::run(&code, &mut f).unwrap();
+                for s in 4..16 {
+                    // A value that may be undefined may be anything (every use takes it so).
+                    let ok = if f[s].is_nan() { fi[s].nan } else { fi[s].nan || fi[s].contains(f[s]) };
+                    proptest::prop_assert!(ok, "slot {} at {:?}: {:?} misses {:e}", s, &f[..4], fi[s], f[s]);
                 }
             }
         }

@@ -152,7 +152,31 @@ impl Interval {
         if lo.is_nan() || hi.is_nan() {
             return Interval::ENTIRE.with_nan(true);
         }
-        Interval::new(down(lo), up(hi)).with_nan(nan)
+        // A sum of two floats that rounds to 0 is exactly 0 (with subnormals, a nonzero sum is
+        // at least the smallest one): no rounding to step over, so that a sum of squares that
+        // starts at 0 is not taken below it.
+        let exact = |x: f64, step: fn(f64) -> f64| if x == 0.0 { 0.0 } else { step(x) };
+        Interval::new(exact(lo, down), exact(hi, up)).with_nan(nan)
+    }
+
+    /// The bounds the sign of an exact product or quotient imposes on its rounded enclosure:
+    /// operands of one sign give a result of that sign's product, and rounding to nearest
+    /// keeps it (a rounded 0 stays on its side).
+    fn signed(self, a: Interval, b: Interval) -> Interval {
+        let nonneg = |x: Interval| x.lo >= 0.0;
+        let nonpos = |x: Interval| x.hi <= 0.0;
+        let mut r = self;
+        if (nonneg(a) && nonneg(b)) || (nonpos(a) && nonpos(b)) {
+            r.lo = r.lo.max(0.0);
+        } else if (nonneg(a) && nonpos(b)) || (nonpos(a) && nonneg(b)) {
+            r.hi = r.hi.min(0.0);
+        }
+        if r.hi < r.lo {
+            // Only a point 0 can be both: keep it.
+            r.lo = r.lo.min(0.0);
+            r.hi = r.hi.max(0.0);
+        }
+        r
     }
 
     pub fn neg(self) -> Interval {
@@ -193,7 +217,9 @@ impl Interval {
             // A bound is ±∞ and the other factor contains 0: products take any value.
             return Interval::ENTIRE.with_nan(true);
         }
-        Interval::new(down(lo), up(hi)).with_nan(nan)
+        Interval::new(down(lo), up(hi))
+            .with_nan(nan)
+            .signed(self, o)
     }
 
     pub fn sqr(self) -> Interval {
@@ -242,7 +268,46 @@ impl Interval {
                 hi = hi.max(q);
             }
         }
-        Interval::new(down(lo), up(hi)).with_nan(nan)
+        Interval::new(down(lo), up(hi))
+            .with_nan(nan)
+            .signed(self, o)
+    }
+
+    /// The value bounded to `[-m, m]`, its undefinedness kept: for a quantity known by its
+    /// shape to be at most `m` in magnitude where it is defined (a component of `e/|e|`).
+    pub fn bounded(self, m: f64) -> Interval {
+        if m.is_nan() || self.lo >= -m && self.hi <= m {
+            return self;
+        }
+        let lo = self.lo.max(-m);
+        let hi = self.hi.min(m);
+        if lo > hi {
+            // Disjoint only through the rounding of m: the nearer end.
+            let x = if self.lo > m { m } else { -m };
+            return Interval { lo: x, hi: x, nan: self.nan };
+        }
+        Interval { lo, hi, nan: self.nan }
+    }
+
+    /// A component of the unit vector `e/|e|` as the machine computes it: `|e_i|` is at most
+    /// `hypot(e)` (which never rounds below a component), and the quotient of a number by one
+    /// at least as large rounds to at most 1; bounded with a few ulps to spare for a libm whose
+    /// `hypot` is faithful only.
+    pub fn unit_component(self) -> Interval {
+        self.bounded(up_n(1.0, LIB_ULPS))
+    }
+
+    /// `k/|e| · e_i`, with `n` the enclosure of `|e|`, is `k · (e_i/|e|)` rounded twice: at
+    /// most `|k|` (plus those roundings and the unit component's slack) in magnitude where it
+    /// is defined, unless `k/|e|` overflows (|e| below |k|/10³⁰⁰), where the machine's ∞ · e_i
+    /// is infinite: that may-be-infinite is flagged undefined, which every use of the value
+    /// takes as "anything".
+    pub fn scaled_unit(self, k: Interval, n: Interval) -> Interval {
+        if k.maybe_nonfinite() || n.nan {
+            return self;
+        }
+        let overflow = n.lo * 1e300 <= k.mag();
+        self.bounded(up_n(k.mag(), 2 * LIB_ULPS)).with_nan(overflow)
     }
 
     pub fn abs(self) -> Interval {
@@ -716,6 +781,35 @@ mod tests {
         );
         let c = Interval::new(0.0, 10.0).clamp(Interval::point(1.0), Interval::point(3.0));
         assert!(!c.nan && c.lo == 1.0 && c.hi == 3.0, "{c:?}");
+    }
+
+    #[test]
+    fn signs_known_exactly_are_not_rounded_across_zero() {
+        let sq = Interval::new(-5.0, 5.0).sqr();
+        let sum = sq.add(sq);
+        assert_eq!(sum.lo, 0.0, "{sum:?}");
+        assert!(!sum.sqrt().nan);
+        // Non-negative factors and quotients stay non-negative, mixed signs non-positive.
+        let p = Interval::new(0.0, 3.0).mul(Interval::new(1e-300, 1e-10));
+        assert!(p.lo == 0.0 && p.contains(3e-10), "{p:?}");
+        let n = Interval::new(-2.0, -1e-300).mul(Interval::new(1e-300, 4.0));
+        assert!(n.hi == 0.0 && n.contains(-8.0), "{n:?}");
+        let q = Interval::new(0.0, 1.0).div(Interval::new(2.0, 4.0));
+        assert!(q.lo == 0.0 && q.contains(0.5), "{q:?}");
+        // A sum that is not exactly 0 is still rounded outward.
+        let s = Interval::point(0.1).add(Interval::point(-0.3));
+        assert!(s.lo < 0.1 - 0.3 && s.hi > 0.1 - 0.3, "{s:?}");
+    }
+
+    #[test]
+    fn shape_bounds_keep_undefinedness() {
+        let u = Interval::ENTIRE.with_nan(true).unit_component();
+        assert!(u.nan && u.mag() <= 1.0 + 1e-15, "{u:?}");
+        let k = Interval::new(-0.5, 0.25);
+        let v = Interval::ENTIRE.scaled_unit(k, Interval::new(1e-3, 2.0));
+        assert!(!v.nan && v.mag() <= 0.5 * (1.0 + 1e-14) && v.contains(-0.5), "{v:?}");
+        // k/|e| may overflow for a tiny |e|: then the value may be infinite.
+        assert!(Interval::ENTIRE.scaled_unit(k, Interval::new(1e-310, 2.0)).nan);
     }
 
     #[test]

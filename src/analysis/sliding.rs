@@ -82,6 +82,9 @@ impl Domain for Tracked {
     fn neg(self) -> Self {
         self.un(self.v.neg())
     }
+    fn sqr(self) -> Self {
+        self.un(self.v.sqr())
+    }
     fn abs(self) -> Self {
         self.un(self.v.abs())
     }

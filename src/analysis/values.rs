@@ -66,8 +66,154 @@ fn find_trap(
     match found {
         Found::Witness(x) => (Found::Witness(x), witness_site),
         Found::Never => (Found::Never, None),
-        other => (other, first_site),
+        other => match solve_traps(sp, pred, code, budget.samples, rng) {
+            Some((x, site)) => (Found::Witness(x), Some(site)),
+            None => (other, first_site),
+        },
     }
+}
+
+/// Where an op can be undefined at a single point or a thin set, which samples miss: a
+/// divisor's zero, a vector's zero (the divisor `norm(v)`, `unit(v)`), the negative side of a
+/// `sqrt` argument, the zero of an `ln` argument.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    /// The real slot must be 0.
+    Zero(u32),
+    /// Both slots of the vector must be 0.
+    ZeroVec(u32),
+    /// The real slot must be below 0.
+    Negative(u32),
+}
+
+fn targets(code: &Code) -> Vec<Target> {
+    let norm_of = |slot: u32| {
+        code.ops.iter().find_map(|op| match *op {
+            Op::Norm(d, v) if d == slot => Some(v),
+            _ => None,
+        })
+    };
+    let divisor = |b: u32| norm_of(b).map_or(Target::Zero(b), Target::ZeroVec);
+    let mut t = Vec::new();
+    for op in &code.ops {
+        t.push(match *op {
+            Op::Div(_, _, b) | Op::Div2(_, _, b) => divisor(b),
+            Op::Unit(_, v) => Target::ZeroVec(v),
+            Op::Sqrt(_, x) => Target::Negative(x),
+            Op::Ln(_, x) => Target::Zero(x),
+            _ => continue,
+        });
+    }
+    t
+}
+
+/// Runs every op of `code` (no jumps: its arithmetic is the same on every path) on dual
+/// numbers, for a value and its derivative along one slot.
+struct Through;
+
+impl interp::Hooks<Dual<f64>> for Through {
+    fn decide(&mut self, _: usize, _: interp::Cmp, _: Dual<f64>, _: f64) -> Tri {
+        Tri::Unknown
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// The value of `slot` after `code` at `x`, and its derivative along each free slot (by dual
+/// numbers); `None` where the value is not finite.
+fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(f64, Vec<f64>)> {
+    let mut frame = vec![Dual::new(0.0, 0.0); sp.code.frame_len];
+    let mut value = None;
+    let mut grad = vec![0.0; sp.state_len];
+    for &s in &sp.free {
+        if sp.boolean[s] {
+            continue;
+        }
+        for (k, v) in frame[..sp.state_len].iter_mut().enumerate() {
+            *v = Dual::new(x[k], if k == s { 1.0 } else { 0.0 });
+        }
+        let _ = interp::run(&code.ops, &mut frame, &mut Through);
+        let r = frame[slot as usize];
+        if !r.v.is_finite() || !r.d.is_finite() {
+            return None;
+        }
+        value = Some(r.v);
+        grad[s] = r.d;
+    }
+    value.map(|v| (v, grad))
+}
+
+/// Newton steps on one slot at a time (the one the value depends on most, among those `avoid`
+/// leaves free), from `x`, until the value of `slot` is exactly 0; then, for `below`, one step
+/// past it. Moving one slot makes a difference of two slots exactly 0 within two steps
+/// (Sterbenz), where a step along the whole gradient would stop an ulp short.
+fn newton(sp: &Space, code: &Code, x: &mut [f64], slot: u32, below: bool, avoid: &[usize]) -> Option<usize> {
+    const STEPS: usize = 12;
+    for _ in 0..STEPS {
+        let (g, grad) = value_and_gradient(sp, code, x, slot)?;
+        let (s, d) = grad
+            .iter()
+            .enumerate()
+            .filter(|(s, d)| **d != 0.0 && !avoid.contains(s))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(s, d)| (s, *d))?;
+        if g == 0.0 || (below && g < 0.0) {
+            if below && g == 0.0 {
+                // Just past the zero, on the negative side.
+                let h = (x[s].abs() * 1e-9).max(1e-9);
+                x[s] -= h * d.signum();
+                continue;
+            }
+            return Some(s);
+        }
+        x[s] -= g / d;
+        if !sp.base[s].contains(x[s]) {
+            return None;
+        }
+    }
+    let (g, _) = value_and_gradient(sp, code, x, slot)?;
+    (g == 0.0 || (below && g < 0.0)).then_some(0)
+}
+
+/// A point of `pred` where `code` traps at one of its `targets`, by Newton steps from a few
+/// sampled points: the witness of an undefined value at a point that sampling does not land
+/// on (`u_oa` of the navigation automaton, 0/0 at `p = obstacle`).
+fn solve_traps(
+    sp: &Space,
+    pred: &[Step],
+    code: &Code,
+    samples: usize,
+    rng: &mut Rng,
+) -> Option<(Vec<f64>, u32)> {
+    let targets = targets(code);
+    if targets.is_empty() {
+        return None;
+    }
+    for _ in 0..samples.min(8) {
+        let x0 = sp.sample(rng);
+        for &t in &targets {
+            let mut x = x0.clone();
+            let reached = match t {
+                Target::Zero(slot) => newton(sp, code, &mut x, slot, false, &[]).is_some(),
+                Target::Negative(slot) => newton(sp, code, &mut x, slot, true, &[]).is_some(),
+                Target::ZeroVec(v) => newton(sp, code, &mut x, v, false, &[])
+                    .and_then(|s| newton(sp, code, &mut x, v + 1, false, &[s]))
+                    .is_some(),
+            };
+            if !reached {
+                continue;
+            }
+            let mut f = sp.point_frame(&x);
+            if sp.eval_point_frame(pred, &mut f) != Some(true) {
+                continue;
+            }
+            if let Err(trap) = code.run(&mut f) {
+                return Some((x, trap.site));
+            }
+        }
+    }
+    None
 }
 
 /// The state slots a trap search over `pred` and `code` depends on.
@@ -147,8 +293,14 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         .with_witness(sp.witness(&x, Some(b), Some(&reads)))
                         .with_standing(
                             Standing::Witnessed,
-                            "the compiled code traps at this point",
-                        ),
+                            "the compiled code traps at this point, in the behaviour's domain; \
+                             reachability not established",
+                        )
+                        .with_help(format!(
+                            "if a run cannot get there, say so: an invariant of `{}` that \
+                             excludes the point, or an edge whose guard leaves before it",
+                            model.behaviours[bi].name
+                        )),
                     );
                 }
                 (Found::Never, _) => {}

@@ -21,6 +21,11 @@ pub trait Domain: Copy + std::fmt::Debug {
     /// `self ^ e`.
     fn pow(self, e: Self) -> Self;
     fn neg(self) -> Self;
+    /// `self · self`: the one value squared, which an enclosure knows is never negative (a
+    /// product of two operands that happen to hold the same value does not).
+    fn sqr(self) -> Self {
+        self.mul(self)
+    }
     fn abs(self) -> Self;
     fn sqrt(self) -> Self;
     fn exp(self) -> Self;

@@ -4,8 +4,10 @@
 // one does, so the proof fails there and the result is no proof.
 //
 // Expected: no `chattering` finding (the witnesses are sampled in [-100, 100]); the search
-// `left` ⇄ `right` rests on the sampled ranges (y in [-100, 100]), and so do `dead-edge` for
-// `right -> left` and `instantaneous-cycle` for left -> right -> left; `zeno` undecided.
+// `left` ⇄ `right` rests on the sampled ranges (y in [-100, 100]), and so does `dead-edge` for
+// `right -> left`; `instantaneous-cycle` for left -> right -> left is proved absent (right
+// after `left -> right` fires x < 0, so `x > 0` cannot hold: the sign of x - 0 is exact);
+// `zeno` undecided.
 automaton sliding_far_away
 
 var x: real = 1 in [-5, 5]

@@ -194,6 +194,17 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::OverlappingEdges, Code::InstantaneousCycle],
     ),
     ("corner", &[Code::Chattering], &[Code::OverlappingEdges]),
+    (
+        "norm_in_box",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue, Code::ShadowedEdge],
+    ),
+    (
+        "unit_shape",
+        &[Code::ShadowedEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue],
+    ),
+    ("point_undefined", &[Code::UndefinedValue], &[]),
 ];
 
 #[test]
@@ -450,6 +461,39 @@ fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
         "{:#?}",
         r.searches
     );
+}
+
+#[test]
+fn check_norms_and_sums_of_squares_over_a_box_are_proved_bounded_and_defined() {
+    let r = analyse("tests/check/norm_in_box.ha");
+    let dead = with_code(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 2, "{dead:#?}");
+    assert!(dead.iter().all(|d| d.standing == Some(Standing::Proved)));
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+    // k/|e|·e is bounded by |k| however small |e| is; the edge is shadowed (proved), and the
+    // flows, 0/0 only inside the disk an earlier edge leaves by, are proved defined.
+    let r = analyse("tests/check/unit_shape.ha");
+    let sh = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(sh.len(), 1);
+    assert_eq!(sh[0].standing, Some(Standing::Proved));
+    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", r.searches);
+}
+
+#[test]
+fn check_undefined_value_at_a_single_point_is_found_by_newton_steps() {
+    let r = analyse("tests/check/point_undefined.ha");
+    let d = with_code(&r, Code::UndefinedValue);
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(d[0].standing, Some(Standing::Witnessed));
+    let w = witness(d[0]);
+    assert_eq!(w.behaviour.as_deref(), Some("push"));
+    // Exactly the point: the machine's 0/0.
+    assert_eq!(vec2(w, "p"), vec2(w, "obstacle"));
+    let help = d[0].help.as_deref().unwrap_or_default();
+    assert!(help.contains("invariant") && help.contains("guard"), "{help}");
+    // `held`'s invariant excludes the point: no witness there.
+    let open = searches(&r, Code::UndefinedValue);
+    assert!(open.iter().all(|s| s.standing == Standing::Undecided), "{open:#?}");
 }
 
 #[test]
@@ -994,7 +1038,7 @@ fn check_cli_ends_each_file_with_its_account() {
         [
             "tests/check/needs_budget.ha: 0 errors, 0 warnings; 1 search not decided within the budget (dead-edge 1): `hexa check --explain CODE tests/check/needs_budget.ha` lists them",
             "tests/check/timer.ha: 0 errors, 0 warnings; every search decided",
-            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 3 rest on the sampled ranges (dead-edge 1, instantaneous-cycle 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
+            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 2 rest on the sampled ranges (dead-edge 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
             "tests/ui/cycle.ha: 3 errors, 0 warnings; not analysed: the file has errors",
         ],
         "{err}"
@@ -1065,7 +1109,7 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
         .iter()
         .all(|j| j["kind"] == "search" || j["kind"] == "finding"));
     let open: Vec<&serde_json::Value> = lines.iter().filter(|j| j["kind"] == "search").collect();
-    assert_eq!(open.len(), 1 + 4, "{open:#?}");
+    assert_eq!(open.len(), 1 + 3, "{open:#?}");
     let s = open[0];
     assert_eq!(s["file"], "tests/check/needs_budget.ha");
     assert_eq!(
