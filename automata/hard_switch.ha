@@ -13,9 +13,10 @@ param arrive = 0.01     // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.obstacle
+// Positions are within 10 km of the origin, as in navigation.ha.
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.obstacle in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity
@@ -28,7 +29,9 @@ let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
 guard at_goal = norm(e_ga) < arrive
 
 behaviour goal_attraction { velocity = u_ga }
-behaviour avoid_obstacle  { velocity = u_oa }
+// u_oa is 0/0 at p = obstacle, in this behaviour's flow domain; as in navigation.ha, the
+// invariant excludes the point with a wide margin (a run keeps to about d_o from it).
+behaviour avoid_obstacle  { velocity = u_oa  invariant norm(e_oa) >= d_o / 4 }
 behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction

@@ -12,9 +12,12 @@ param arrive = 0.01     // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.obstacle
+// Positions are within 10 km of the origin: the checker's proofs cover that (a run outside it
+// is warned about and goes on); without a range they cover every finite number, where
+// goal - p can overflow.
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.obstacle in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity

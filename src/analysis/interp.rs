@@ -359,6 +359,10 @@ pub trait Hooks<V> {
     fn trap(&mut self, _pc: usize, _site: u32) -> bool {
         false
     }
+    /// The arithmetic op at `pc` has written its result to the frame (which the hook may
+    /// narrow by what it knows of the value: `facts`).
+    #[inline(always)]
+    fn wrote(&mut self, _pc: usize, _frame: &mut [V]) {}
 }
 
 /// Hooks that decide comparisons by the value alone and stop at a would-be trap.
@@ -558,10 +562,11 @@ pub fn run<V: Val, H: Hooks<V>>(
                     return Err(Stopped { pc, site });
                 }
             }
-            _ if tight(code, pc, f) => {}
+            _ if tight(code, pc, f) => hooks.wrote(pc, f),
             _ => {
                 let done = op.arith(f);
                 debug_assert!(done, "{op:?} has no meaning in the interpreter");
+                hooks.wrote(pc, f);
             }
         }
         pc += 1;

@@ -18,6 +18,7 @@
 pub mod chatter;
 pub mod confirm;
 pub mod edges;
+pub mod facts;
 pub mod interp;
 pub mod interval;
 pub mod sliding;

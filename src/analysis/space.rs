@@ -12,6 +12,7 @@
 //! holds only inside the defaults is never a proof. An input from `sensor.detected` is a boolean
 //! dimension, split into its two values instead of bisected.
 
+use super::facts::{Facts, Numbering, Prepared, Under};
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
 use crate::diag::finding::SampledRange;
@@ -205,6 +206,11 @@ pub struct Space<'a> {
     /// Frames given back by `Frame`s, for the next `point_frame` and `interval_frame`.
     points: FramePool<f64>,
     boxes: FramePool<Interval>,
+    /// The value numbers of every program (`facts`), and each edge's guard and each
+    /// behaviour's invariant prepared for learning facts from.
+    pub numbering: Numbering,
+    guards: Vec<Prepared<'a>>,
+    invariants: Vec<Prepared<'a>>,
 }
 
 /// Frames to reuse: a frame is as long as the whole code's (the constant region grows with the
@@ -367,7 +373,21 @@ impl<'a> Space<'a> {
         let velocity = model
             .output_for(Port::RobotReferenceVelocity)
             .map(|o| o.index());
+        let numbering = Numbering::new(n);
+        let guards = code
+            .edges
+            .iter()
+            .map(|e| Prepared::new(&numbering, &e.guard))
+            .collect();
+        let invariants = code
+            .behaviours
+            .iter()
+            .map(|b| Prepared::new(&numbering, &b.invariant))
+            .collect();
         Space {
+            numbering,
+            guards,
+            invariants,
             model,
             code,
             base,
@@ -427,18 +447,27 @@ impl<'a> Space<'a> {
         self.eval_box_frame(pred, &mut f)
     }
 
+    /// The truth of `pred` over a box frame. Each step's program runs under the facts the
+    /// steps before it give (`facts`: a guard that must be false, an invariant that holds), so
+    /// that a value they compared is known there.
     pub fn eval_box_frame(&self, pred: &[Step], f: &mut [Interval]) -> Tri {
+        self.eval_box_facts(pred, f, &mut Facts::default())
+    }
+
+    /// `eval_box_frame`, leaving in `facts` what the predicate's steps give.
+    pub fn eval_box_facts(&self, pred: &[Step], f: &mut [Interval], facts: &mut Facts) -> Tri {
         let mut acc = Tri::True;
         let mut h = Proving::default();
         for step in pred {
             let t = match *step {
                 Step::Inv(b) => {
                     let cb = &self.code.behaviours[b.index()];
-                    let _ = interp::run(&cb.invariant.ops, f, &mut h);
-                    f[cb.holds as usize].truth()
+                    let t = self.run_learning(&self.invariants[b.index()], f, cb.holds, true, facts);
+                    t
                 }
                 Step::Guard(e, want) => {
-                    let g = self.guard_box(e, f, &mut h);
+                    let out = self.code.edges[e.index()].guard_out;
+                    let g = self.run_learning(&self.guards[e.index()], f, out, want, facts);
                     if want {
                         g
                     } else {
@@ -448,7 +477,9 @@ impl<'a> Space<'a> {
                 Step::Flows(b) => {
                     let mut t = Tri::True;
                     for &e in &self.code.behaviours[b.index()].edges {
-                        t = t.and(self.guard_box(e, f, &mut h).not());
+                        let out = self.code.edges[e.index()].guard_out;
+                        let g = self.run_learning(&self.guards[e.index()], f, out, false, facts);
+                        t = t.and(g.not());
                         if t == Tri::False {
                             break;
                         }
@@ -468,6 +499,8 @@ impl<'a> Space<'a> {
                     }
                 }
                 Step::Jump(e) => {
+                    // What was known is of the state before the jump.
+                    *facts = Facts::default();
                     let ce = &self.code.edges[e.index()];
                     let _ = interp::run(&ce.resets.ops, f, &mut h);
                     f[self.code.layout.dwell as usize] = Interval::point(0.0);
@@ -488,10 +521,31 @@ impl<'a> Space<'a> {
         acc
     }
 
-    fn guard_box(&self, e: EdgeId, f: &mut [Interval], h: &mut Proving) -> Tri {
-        let ce = &self.code.edges[e.index()];
-        let _ = interp::run(&ce.guard.ops, f, h);
-        f[ce.guard_out as usize].truth()
+    /// Runs a guard or invariant under `facts` and, unless its result is then known to be
+    /// the other truth, learns what its result being `holds` says. The truth of the result;
+    /// False where the facts leave no point.
+    fn run_learning(&self, p: &Prepared, f: &mut [Interval], out: u32, holds: bool, facts: &mut Facts) -> Tri {
+        let mut h = Under::new(facts, p.numbers());
+        h.run(&p.code.ops, f);
+        if h.empty {
+            facts.empty = true;
+            return Tri::from_bool(!holds);
+        }
+        let t = f[out as usize].truth();
+        if t != Tri::from_bool(!holds) {
+            p.learn_truth_after(facts, f, out, holds);
+        }
+        t
+    }
+
+    /// The prepared guard of an edge (`facts`).
+    pub fn prepared_guard(&self, e: EdgeId) -> &Prepared<'a> {
+        &self.guards[e.index()]
+    }
+
+    /// The prepared invariant of a behaviour (`facts`).
+    pub fn prepared_invariant(&self, b: BehaviourId) -> &Prepared<'a> {
+        &self.invariants[b.index()]
     }
 
     /// The truth of `pred` at a point with the exact machine; `None` where the code traps.

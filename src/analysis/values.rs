@@ -11,6 +11,7 @@
 //! near the band), so one step moves it at most R·dt. R·dt < 2d is proved safe; a point of the
 //! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
 
+use super::facts::{self, Facts, Prepared};
 use super::interp::{self, Dual};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
@@ -36,6 +37,9 @@ fn find_trap(
     let relevant = trap_slots(sp, pred, code);
     let mut first_site = None;
     let mut witness_site = None;
+    // The facts the domain gives (`facts`) decide traps that only a compared value's
+    // undefinedness made possible.
+    let target = Prepared::new(&sp.numbering, code);
     let found = sp.find(
         &sp.base,
         &relevant,
@@ -43,15 +47,15 @@ fn find_trap(
         rng,
         &mut |bx| {
             let mut f = sp.interval_frame(bx);
-            if sp.eval_box_frame(pred, &mut f) == Tri::False {
+            let mut facts = Facts::default();
+            if sp.eval_box_facts(pred, &mut f, &mut facts) == Tri::False {
                 return Tri::False;
             }
-            let mut h = Proving::default();
-            let _ = interp::run(&code.ops, &mut f, &mut h);
-            if !h.maybe_trap {
+            let f = sp.interval_frame(bx);
+            let Some(site) = facts::may_trap(&target, &f, &facts) else {
                 return Tri::False;
-            }
-            first_site = first_site.or(h.site);
+            };
+            first_site = first_site.or(Some(site));
             Tri::Unknown
         },
         &mut |x| {

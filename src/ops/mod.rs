@@ -185,6 +185,15 @@ pub struct Key {
 }
 
 impl Key {
+    /// What the op computes whatever it reads: its kind and immediates (the checker numbers
+    /// the values it reads itself).
+    pub fn without_slots(self) -> Key {
+        Key {
+            slots: [0; 3],
+            ..self
+        }
+    }
+
     fn new(kind: Kind) -> Key {
         Key {
             kind,

@@ -6,9 +6,9 @@
 //
 // Expected: `undefined-value` at the output of `push` (witnessed: p = obstacle; "in the
 // behaviour's domain; reachability not established", with a help naming an invariant or a
-// guard); none for `held`. Left undecided within the budget: `held`'s flows (defined, but
-// the neighbourhood of the 2-dimensional set p ≈ obstacle in four dimensions needs more boxes
-// than the budget) and the instantaneous-cycle, chattering and zeno searches of push ⇄ held.
+// guard); none for `held`, whose flows are proved defined (its invariant says norm(e) ≥ 0.05
+// where they run). Left undecided within the budget: the instantaneous-cycle, chattering and
+// zeno searches of push ⇄ held.
 automaton point_undefined
 
 param c = 0.5

@@ -205,6 +205,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::UndefinedValue],
     ),
     ("point_undefined", &[Code::UndefinedValue], &[]),
+    ("facts_domain", &[], &[Code::UndefinedValue]),
 ];
 
 #[test]
@@ -491,9 +492,22 @@ fn check_undefined_value_at_a_single_point_is_found_by_newton_steps() {
     assert_eq!(vec2(w, "p"), vec2(w, "obstacle"));
     let help = d[0].help.as_deref().unwrap_or_default();
     assert!(help.contains("invariant") && help.contains("guard"), "{help}");
-    // `held`'s invariant excludes the point: no witness there.
-    let open = searches(&r, Code::UndefinedValue);
-    assert!(open.iter().all(|s| s.standing == Standing::Undecided), "{open:#?}");
+    // `held`'s invariant excludes the point: proved defined there (what the invariant
+    // compares is known where its flows run).
+    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", r.searches);
+}
+
+#[test]
+fn check_what_a_domain_compares_is_known_where_its_programs_run() {
+    // u divides by norm(goal - p), two inputs: only the facts of the flow domain (`near`
+    // false) and of the guard's path (`norm(e) > 1` passed) make it provably defined.
+    let r = analyse("tests/check/facts_domain.ha");
+    assert!(with_code(&r, Code::UndefinedValue).is_empty());
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+    // The navigation automaton: every program is proved defined where it runs.
+    let r = analyse("automata/navigation.ha");
+    assert!(with_code(&r, Code::UndefinedValue).is_empty());
+    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", searches(&r, Code::UndefinedValue));
 }
 
 #[test]
@@ -681,12 +695,16 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
         samples: 1,
         ..Default::default()
     };
-    for path in ["automata/navigation.ha", "tests/check/shadowed_edge.ha"] {
-        let r = analyse_with(path, &options);
-        // With one box per proof nothing is proved dead or shadowed.
-        assert!(with_code(&r, Code::DeadEdge).is_empty());
-        assert!(with_code(&r, Code::ShadowedEdge).is_empty());
-    }
+    let r = analyse_with("automata/navigation.ha", &options);
+    // With one box per proof nothing is proved dead or shadowed.
+    assert!(with_code(&r, Code::DeadEdge).is_empty());
+    assert!(with_code(&r, Code::ShadowedEdge).is_empty());
+    // Unless the facts decide it in one box: where `x > 0` is false, x ≤ 0, so `x > 1`
+    // cannot hold.
+    let r = analyse_with("tests/check/shadowed_edge.ha", &options);
+    let sh = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(sh.len(), 1);
+    assert_eq!(sh[0].standing, Some(Standing::Proved));
 }
 
 #[test]
