@@ -25,7 +25,7 @@ use super::chatter::Pair;
 use super::confirm;
 use super::interp::{self, Cmp, Dual, Hooks};
 use super::interval::{Interval, Tri};
-use super::space::{fmt_num, Found, Rng, Space, Step};
+use super::space::{Proving, fmt_num, Found, Rng, Space, Step};
 use super::{edges::Live, Ctx};
 use crate::diag::finding::{Accumulation, Confirmation, DwellBound, RunEnd, RunResult};
 use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
@@ -299,6 +299,109 @@ fn min_dwell(
     Some((bound, why))
 }
 
+/// The general clock argument for a cycle: a real variable `v` that one edge of the cycle
+/// resets to a constant K (and no other edge of it sets), that every behaviour of the cycle
+/// moves one way, at a rate in [r, R] with 0 < r (or the mirror), and that the guard of some
+/// edge of the cycle needs to have travelled D from K (proved false for v within D of K on the
+/// side it moves to): each round passes the reset and then that edge, so it takes at least
+/// D / R. The largest such bound over the variables and edges.
+fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f64, DwellBound)> {
+    let model = sp.model;
+    let budget = cx.options.budget;
+    let writes = |e: EdgeId, slot: u32| {
+        sp.code.edges[e.index()]
+            .resets
+            .ops
+            .iter()
+            .any(|op| op.writes().is_some_and(|(d, w)| d <= slot && slot < d + w as u32))
+    };
+    let mut best: Option<(f64, DwellBound)> = None;
+    for (vi, var) in model.vars.iter().enumerate() {
+        if var.ty != crate::syntax::ast::Type::Real {
+            continue;
+        }
+        let slot = sp.code.layout.var[vi];
+        // One edge of the cycle resets it to a constant; no other edge of it writes it.
+        let resetting: Vec<EdgeId> = c.iter().map(|&(_, e)| e).filter(|&e| writes(e, slot)).collect();
+        let [reset] = resetting[..] else { continue };
+        let mut f = sp.interval_frame(&sp.base);
+        let _ = interp::run(&sp.code.edges[reset.index()].resets.ops, &mut f, &mut Proving::default());
+        let k = f[slot as usize];
+        if k.nan || k.lo != k.hi || !k.lo.is_finite() {
+            continue;
+        }
+        let k = k.lo;
+        // Every behaviour of the cycle moves it one way.
+        let mut rate: Option<Interval> = None;
+        for &(b, _) in c {
+            let Some(d) = sp.code.behaviours[b.index()].ders[vi] else {
+                rate = None;
+                break;
+            };
+            let mut r: Option<Interval> = None;
+            for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
+                let mut f = sp.interval_frame(&bx);
+                let _ = interp::run(&sp.code.behaviours[b.index()].flows.ops, &mut f, &mut Proving::default());
+                let v = f[d.slot as usize];
+                r = Some(r.map_or(v, |o| o.hull(v)));
+            }
+            let Some(r) = r else { continue };
+            rate = Some(rate.map_or(r, |o| o.hull(r)));
+        }
+        let Some(rate) = rate else { continue };
+        if rate.maybe_nonfinite() || rate.contains(0.0) {
+            continue;
+        }
+        let up = rate.lo > 0.0;
+        let fastest = rate.mag();
+        // The edges of the cycle whose guard cannot hold until v has moved D from k.
+        for &(b, e) in c {
+            // Up to what the horizon's flow or the variable's domain allows, to 2⁻²⁰ of it.
+            let room = if up {
+                sp.base[slot as usize].hi - k
+            } else {
+                k - sp.base[slot as usize].lo
+            };
+            let (mut lo, mut hi) = (0.0, room.min(fastest * cx.options.horizon_s));
+            for _ in 0..20 {
+                let d = 0.5 * (lo + hi);
+                let mut bx = sp.base.clone();
+                let near = if up {
+                    Interval::new(k, k + d)
+                } else {
+                    Interval::new(k - d, k)
+                };
+                let Some(m) = bx[slot as usize].meet(near) else {
+                    break;
+                };
+                bx[slot as usize] = Interval::new(m.lo, m.hi);
+                cx.count_search();
+                if sp.search(&[Step::Inv(b), Step::Guard(e, true)], &bx, budget / 4, 0, rng) == Found::Never {
+                    lo = d;
+                } else {
+                    hi = d;
+                }
+            }
+            // The bisection's box is closed at k + d: the guard is false for travel < lo.
+            let t = lo / fastest;
+            if lo > 0.0 && best.as_ref().is_none_or(|(b, _)| t > *b) {
+                best = Some((
+                    t,
+                    DwellBound::Clock {
+                        variable: var.name.clone(),
+                        reset: model.edge_label(reset),
+                        value: k,
+                        edge: model.edge_label(e),
+                        travel: lo,
+                        rate_per_s: fastest,
+                    },
+                ));
+            }
+        }
+    }
+    best
+}
+
 /// Whether cycle `c` can fire at one instant without end.
 enum Instant {
     /// Right after the first edge fires, the second's guard cannot hold (proved).
@@ -485,6 +588,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                 cert = Some(b);
                 break;
             }
+        }
+        if cert.is_none() {
+            cert = clock_bound(sp, cx, rng, c);
         }
         if let Some((tau, dwell)) = cert {
             cx.record(

@@ -261,6 +261,17 @@ pub enum DwellBound {
         gap: f64,
         rate_per_s: f64,
     },
+    /// A clock: `reset` sets `variable` to `value`, no other edge of the cycle sets it, every
+    /// behaviour of the cycle moves it one way at most `rate_per_s`, and the guard of `edge`
+    /// is proved false until it has travelled `travel` from `value`.
+    Clock {
+        variable: String,
+        reset: String,
+        value: f64,
+        edge: String,
+        travel: f64,
+        rate_per_s: f64,
+    },
 }
 
 /// A search of the analysis whose outcome is no finding: a certificate (proved), a priority
@@ -520,6 +531,19 @@ impl fmt::Display for Certificate {
                     } => format!(
                         "right after `{entry}`, each comparison of the guard of `{edge}` is at least {} from its surface, and crossing that band the flow of `{behaviour}` moves it at most {} per second",
                         fmt_num(*gap),
+                        fmt_num(*rate_per_s)
+                    ),
+                    DwellBound::Clock {
+                        variable,
+                        reset,
+                        value,
+                        edge,
+                        travel,
+                        rate_per_s,
+                    } => format!(
+                        "`{reset}` sets `{variable}` to {}, the guard of `{edge}` is proved false until it has moved {} from there, and the cycle's flows move it one way at most {} per second",
+                        fmt_num(*value),
+                        fmt_num(*travel),
                         fmt_num(*rate_per_s)
                     ),
                 };

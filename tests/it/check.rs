@@ -3,7 +3,7 @@
 //! finding's data (its standing, witness, certificate), never its notes.
 
 use hexa::analysis::{self, Options, Report};
-use hexa::diag::finding::{Certificate, Confirmation, RunEnd, RunResult};
+use hexa::diag::finding::{Certificate, Confirmation, DwellBound, RunEnd, RunResult};
 use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
 use hexa::sema::model::Value;
 use std::process::Command;
@@ -206,6 +206,8 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     ("point_undefined", &[Code::UndefinedValue], &[]),
     ("facts_domain", &[], &[Code::UndefinedValue]),
+    ("clock", &[], &[Code::Zeno, Code::InstantaneousCycle]),
+    ("lag", &[], &[Code::Zeno, Code::InstantaneousCycle]),
 ];
 
 #[test]
@@ -446,6 +448,43 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
             other => panic!("{name}: {other:?}"),
         }
     }
+}
+
+/// The clock certificate of the one cycle of a file: (variable, reset value, travel, rate,
+/// min_round_s).
+fn clock_certificate(path: &str) -> (String, f64, f64, f64, f64) {
+    let r = analyse(path);
+    let zeno = searches(&r, Code::Zeno);
+    assert_eq!(zeno.len(), 1, "{zeno:#?}");
+    assert_eq!(zeno[0].standing, Standing::Proved);
+    match &zeno[0].certificate {
+        Some(Certificate::NonZeno {
+            min_round_s,
+            dwell:
+                DwellBound::Clock {
+                    variable,
+                    value,
+                    travel,
+                    rate_per_s,
+                    ..
+                },
+            ..
+        }) => (variable.clone(), *value, *travel, *rate_per_s, *min_round_s),
+        other => panic!("{path}: {other:#?}"),
+    }
+}
+
+#[test]
+fn check_clocks_reset_on_one_edge_give_non_zeno_certificates() {
+    // c := 0, der c = 1, guard c >= 1: a round takes 1 s (the bisection stops 2⁻²⁰ of the
+    // variable's room short of it).
+    let (v, k, d, r, t) = clock_certificate("tests/check/clock.ha");
+    assert_eq!((v.as_str(), k, r), ("c", 0.0, 1.0));
+    assert!((d - 1.0).abs() < 1e-4 && (t - 1.0).abs() < 1e-4, "{d} {t}");
+    // lag := -1, rates 0.5 and 1, guard lag >= 1: a travel of 2 at rate 1 at most.
+    let (v, k, d, r, t) = clock_certificate("tests/check/lag.ha");
+    assert_eq!((v.as_str(), k, r), ("lag", -1.0, 1.0));
+    assert!((d - 2.0).abs() < 1e-4 && (t - 2.0).abs() < 1e-4, "{d} {t}");
 }
 
 #[test]
