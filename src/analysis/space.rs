@@ -15,6 +15,7 @@
 use super::facts::{Facts, Numbering, Prepared, Under};
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
+use super::surface::Dynamics;
 use crate::diag::finding::SampledRange;
 use crate::diag::Witness;
 use crate::ir::{vm, Compiled};
@@ -193,10 +194,8 @@ pub struct Space<'a> {
     pub names: Vec<String>,
     /// The slots searched over (every state slot whose domain is not a point).
     pub free: Vec<usize>,
-    /// The first slot of the `robot.reference` input, whose flow is the commanded velocity.
-    pub reference: Option<usize>,
-    /// The output sent to `robot.reference_velocity`.
-    pub velocity: Option<usize>,
+    /// How the state moves (the flows' directions, gradients over the free real slots).
+    pub dy: Dynamics<'a>,
     pub state_len: usize,
     /// When searches must stop (`Options::time_budget`): a search that reaches it ends
     /// undecided.
@@ -270,14 +269,25 @@ impl<T> Drop for Frame<'_, T> {
     }
 }
 
-/// The (domain, sample box) of each component of a declared or undeclared range.
-fn range_parts(r: Option<Range>, ty: Type, default: [f64; 2]) -> Vec<([f64; 2], [f64; 2])> {
+/// The (domain, sample box) of each component of a declared or undeclared range; an undeclared
+/// one is `domain` (a port's, [`Port::domain`], else every finite number) sampled in `default`
+/// (met with the domain).
+fn range_parts(
+    r: Option<Range>,
+    ty: Type,
+    domain: Option<[f64; 2]>,
+    default: [f64; 2],
+) -> Vec<([f64; 2], [f64; 2])> {
     match (r, ty) {
         (Some(Range::Real { lo, hi }), _) => vec![([lo, hi], [lo, hi])],
         (Some(Range::Vec2 { x, y }), _) => vec![(x, x), (y, y)],
-        (None, Type::Vec2) => vec![(UNBOUNDED, DEFAULT_POSITION); 2],
         (None, Type::Bool) => vec![([0.0, 1.0], [0.0, 1.0])],
-        (None, _) => vec![(UNBOUNDED, default)],
+        (None, _) => {
+            let d = domain.unwrap_or(UNBOUNDED);
+            let sample = [default[0].max(d[0]), default[1].min(d[1])];
+            let w = if ty == Type::Vec2 { 2 } else { 1 };
+            vec![(d, sample); w]
+        }
     }
 }
 
@@ -305,23 +315,32 @@ impl<'a> Space<'a> {
             .iter()
             .enumerate()
             .map(|(i, inp)| {
-                let default = if inp.port == Port::RobotHeading {
-                    DEFAULT_HEADING
+                let default = match inp.port {
+                    Port::RobotHeading => DEFAULT_HEADING,
+                    _ if inp.ty == Type::Vec2 => DEFAULT_POSITION,
+                    _ => DEFAULT_REAL,
+                };
+                let domain = inp.port.domain();
+                (
+                    code.layout.input[i],
+                    inp.range,
+                    inp.ty,
+                    &inp.name,
+                    domain,
+                    default,
+                )
+            })
+            .chain(model.vars.iter().enumerate().map(|(i, v)| {
+                let default = if v.ty == Type::Vec2 {
+                    DEFAULT_POSITION
                 } else {
                     DEFAULT_REAL
                 };
-                (code.layout.input[i], inp.range, inp.ty, &inp.name, default)
-            })
-            .chain(
-                model
-                    .vars
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| (code.layout.var[i], v.range, v.ty, &v.name, DEFAULT_REAL)),
-            );
-        for (s, range, ty, name, default) in declared {
+                (code.layout.var[i], v.range, v.ty, &v.name, None, default)
+            }));
+        for (s, range, ty, name, domain, default) in declared {
             let s = s as usize;
-            let parts = range_parts(range, ty, default);
+            let parts = range_parts(range, ty, domain, default);
             let w = parts.len();
             for (k, (domain, sample)) in parts.into_iter().enumerate() {
                 base[s + k] = ordered(domain);
@@ -366,13 +385,8 @@ impl<'a> Space<'a> {
                 names[s + k] = comp(&format!("entry#{}", i + 1), k, w);
             }
         }
-        let free = (0..n).filter(|&s| base[s].width() > 0.0).collect();
-        let reference = model
-            .input_for(Port::RobotReference)
-            .map(|i| code.layout.input[i.index()] as usize);
-        let velocity = model
-            .output_for(Port::RobotReferenceVelocity)
-            .map(|o| o.index());
+        let free: Vec<usize> = (0..n).filter(|&s| base[s].width() > 0.0).collect();
+        let moving = free.iter().copied().filter(|&s| !boolean[s]).collect();
         let numbering = Numbering::new(n);
         let guards = code
             .edges
@@ -388,6 +402,7 @@ impl<'a> Space<'a> {
             numbering,
             guards,
             invariants,
+            dy: Dynamics::new(model, code, moving),
             model,
             code,
             base,
@@ -395,8 +410,6 @@ impl<'a> Space<'a> {
             boolean,
             names,
             free,
-            reference,
-            velocity,
             state_len: n,
             deadline: None,
             timed_out: std::cell::Cell::new(false),
@@ -614,38 +627,15 @@ impl<'a> Space<'a> {
     /// The direction the state moves in behaviour `b` at the frame: `der` values for variables,
     /// the commanded velocity for `robot.reference`, 1 for `t` and `dwell`, 0 elsewhere.
     pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
-        let cb = &self.code.behaviours[b.index()];
-        cb.flows.run(f).ok()?;
-        Some(self.flow_dir(b, f, 0.0, 1.0))
+        self.dy.flow_point(b, f)
     }
 
     /// The same over a box (the flows code run on intervals).
     pub fn flow_box(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
         let cb = &self.code.behaviours[b.index()];
         let _ = interp::run(&cb.flows.ops, f, &mut Proving::default());
-        self.flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
-    }
-
-    /// The flow direction read off a frame where `b`'s flows code has run, in any value domain.
-    fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
-        let cb = &self.code.behaviours[b.index()];
-        let mut dir = vec![zero; self.state_len];
-        for (vi, d) in cb.ders.iter().enumerate() {
-            if let Some(d) = d {
-                let at = self.code.layout.var[vi] as usize;
-                for k in 0..d.width as usize {
-                    dir[at + k] = f[d.slot as usize + k];
-                }
-            }
-        }
-        if let (Some(r), Some(o)) = (self.reference, self.velocity) {
-            let out = cb.outputs[o];
-            dir[r] = f[out.slot as usize];
-            dir[r + 1] = f[out.slot as usize + 1];
-        }
-        dir[self.code.layout.time as usize] = one;
-        dir[self.code.layout.dwell as usize] = one;
-        dir
+        self.dy
+            .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
     }
 
     /// A random point of the sample box.

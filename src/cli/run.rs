@@ -47,6 +47,19 @@ impl From<DetectorAction> for Action {
     }
 }
 
+/// What the chattering detector does: a detector action, or slide.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ChatterAction {
+    /// Report and go on (events are then taken at step ends only).
+    Warn,
+    /// Report and end the run.
+    Stop,
+    /// Slide (Filippov) on a surface that both flows push into, instead of switching;
+    /// chattering that cannot slide (among more than two behaviours, or where the condition does
+    /// not hold) stops the run.
+    Slide,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SummaryFormat {
     Human,
@@ -56,7 +69,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run automata/hard_switch.ha --on-chatter warn --until 30\n  hexa run automata/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -76,6 +89,9 @@ pub struct RunArgs {
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub until: Option<f64>,
+    /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step.
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
@@ -105,8 +121,8 @@ pub struct RunArgs {
     #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
     pub inv_tol: f64,
     /// What the chattering detector does.
-    #[arg(long, value_enum, default_value_t = Options::default().chatter.action.into())]
-    pub on_chatter: Action,
+    #[arg(long, value_enum, default_value_t = ChatterAction::Stop)]
+    pub on_chatter: ChatterAction,
     /// Switches in a row, each within the window of the last, that make chattering (at least 2).
     #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
@@ -218,6 +234,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         dt_s: args.dt,
         until_s: args.until,
         set: &args.set,
+        noise_seed: args.noise_seed,
     };
     let config = match Config::resolve(&request) {
         Ok(c) => c,
@@ -247,7 +264,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         event_tol_s: args.event_tol,
         ..Options::default()
     };
-    base.chatter.action = args.on_chatter.into();
+    (base.chatter.action, base.chatter.slide) = match args.on_chatter {
+        ChatterAction::Warn => (DetectorAction::Warn, false),
+        ChatterAction::Stop => (DetectorAction::Stop, false),
+        ChatterAction::Slide => (DetectorAction::Stop, true),
+    };
     base.chatter.count = args.chatter_count;
     base.chatter.window_s = args.chatter_window;
     base.zeno.action = args.on_zeno.into();
@@ -269,10 +290,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
     // leaves nothing behind.
     let (summary, mut obs, stats) = match config.robot_scenario() {
         Some(s) => {
-            let (plant, state) = match crate::sim::prepare(s, dt) {
+            let (mut plant, state) = match crate::sim::prepare(s, dt) {
                 Ok(p) => p,
                 Err(e) => return start_error(&sources, &config, &e),
             };
+            plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
@@ -308,7 +330,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         End::Interrupted => Exit::Interrupted,
         _ => Exit::Findings,
     };
-    let report = report::report(
+    let mut report = report::report(
         model,
         &summary,
         &obs.sequence.entered,
@@ -316,6 +338,25 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
         &obs.findings.found,
         wall_s,
     );
+    let noise = &config.noise;
+    if stats.is_some() && !noise.value.is_none() {
+        let n = noise.value;
+        let from = match &noise.origin {
+            Origin::CommandLine(flag) => format!("seed from {flag}"),
+            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            Origin::Default => "default".to_string(),
+        };
+        report.human.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+        report.json["noise"] = serde_json::json!({
+            "obstacle_sigma_m": n.obstacle_sigma_m,
+            "miss_probability": n.miss_probability,
+            "reference_sigma_m": n.reference_sigma_m,
+            "seed": n.seed,
+        });
+    }
     match args.format {
         SummaryFormat::Human => out!("{}", report.human)?,
         SummaryFormat::Json => outln!("{}", report.json)?,
