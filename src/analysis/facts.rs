@@ -193,6 +193,34 @@ impl Facts {
         }
     }
 
+    /// What the surface function of the comparison at `pc` lying in `[lo, hi]` says of its
+    /// first operand x (for `x − (y + tol)`: x within y + tol + [lo, hi]; for `|x − y| − w`:
+    /// x within y ± (w + hi)), the operands read off `f`.
+    pub fn learn_near(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], lo: f64, hi: f64) {
+        let Some((vx, _)) = nums.compared[pc] else { return };
+        let band = Interval::new(lo, hi);
+        match code.ops[pc] {
+            Op::Compare(_, _, b, cmp, tol, _) | Op::Branch(_, b, cmp, tol, _, _) => {
+                let y = f[b as usize];
+                let t = Interval::point(tol);
+                match cmp {
+                    Order::Lt | Order::Le => self.add(vx, y.add(t).add(band)),
+                    // s = (y − tol) − x: x = (y − tol) − s.
+                    Order::Gt | Order::Ge => self.add(vx, y.sub(t).sub(band)),
+                    Order::Eq | Order::Ne => self.add(vx, y.add(band)),
+                }
+            }
+            Op::Within(_, _, b, w, _) | Op::BranchWithin(_, b, w, _, _) => {
+                let (y, w) = (f[b as usize], f[w as usize]);
+                if !w.maybe_nonfinite() {
+                    let r = w.add(Interval::point(hi)).hi.max(0.0);
+                    self.add(vx, y.add(Interval::new(-r, r)));
+                }
+            }
+            _ => {}
+        }
+    }
+
     /// The facts the comparison at `pc` of a program gives when its truth is `holds`, its
     /// operands read off `f` (the frame after the program's arithmetic).
     pub fn learn(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], holds: bool) {
@@ -332,6 +360,28 @@ impl Hooks<Interval> for Under<'_> {
     }
 }
 
+/// Under facts in interval dual numbers: the value narrowed, the derivative as it is.
+impl Hooks<super::interp::Dual<Interval>> for Under<'_> {
+    fn decide(&mut self, _: usize, cmp: Cmp, s: super::interp::Dual<Interval>, _: f64) -> Tri {
+        cmp.on_interval(s.v)
+    }
+    fn trap(&mut self, pc: usize, _: u32) -> bool {
+        self.traps.push(pc);
+        true
+    }
+    fn wrote(&mut self, pc: usize, f: &mut [super::interp::Dual<Interval>]) {
+        let Some((d, w, vs)) = self.nums.written[pc] else { return };
+        for k in 0..w as usize {
+            let Some(fact) = self.facts.get(vs[k]) else { continue };
+            let slot = &mut f[d as usize + k].v;
+            match slot.meet(fact) {
+                Some(m) => *slot = Interval::new(m.lo, m.hi),
+                None => self.empty = true,
+            }
+        }
+    }
+}
+
 /// The conditions known on every path to each op of `code`: (the comparison's index, its
 /// truth). Compiled code jumps only forward, so one pass in order finds them: what holds at an
 /// op is what holds on every edge into it.
@@ -386,6 +436,14 @@ impl<'c> Prepared<'c> {
 
     pub fn numbers(&self) -> &Numbers {
         &self.nums
+    }
+
+    /// The facts that the surface function at `pc` lies in `[lo, hi]` gives, the program run
+    /// on `f`.
+    pub fn learn_near_after(&self, facts: &mut Facts, f: &[Interval], pc: usize, lo: f64, hi: f64) {
+        if self.kept(pc) {
+            facts.learn_near(self.code, &self.nums, pc, f, lo, hi);
+        }
     }
 
     /// The facts the program's result `out` having the truth `holds` gives (`learn_truth`),

@@ -39,6 +39,13 @@ pub trait Val: Domain {
     fn scaled_unit(self, _k: Self, _n: Self) -> Self {
         self
     }
+    /// `self / h` for `h` = `hypot(self, other)`, as a bound on the derivative of hypot:
+    /// in [−1, 1] wherever h > 0, and at h = 0 the generalized gradient of this 1-Lipschitz
+    /// function lies in the same range, so an enclosure is not undefined for the 0/0 there
+    /// (a point's value is the machine's quotient, NaN at 0).
+    fn unit_ratio(self, h: Self) -> Self {
+        self.div(h).unit_component()
+    }
 }
 
 impl Val for f64 {
@@ -163,6 +170,11 @@ impl Val for Interval {
     }
     fn scaled_unit(self, k: Self, n: Self) -> Self {
         Interval::scaled_unit(self, k, n)
+    }
+    fn unit_ratio(self, h: Self) -> Self {
+        let nan = self.nan || h.nan;
+        let r = self.div(h).unit_component();
+        Interval { nan, ..r }
     }
 }
 
@@ -297,7 +309,7 @@ impl<S: Val> Domain for Dual<S> {
     /// vector, in [−1, 1] (undefined at the origin, where hypot has no derivative).
     fn hypot(self, o: Self) -> Self {
         let h = self.v.hypot(o.v);
-        let (ux, uy) = (self.v.div(h).unit_component(), o.v.div(h).unit_component());
+        let (ux, uy) = (self.v.unit_ratio(h), o.v.unit_ratio(h));
         Dual::new(h, ux.mul(self.d).add(uy.mul(o.d)))
     }
     fn maybe_nonfinite(self) -> bool {

@@ -503,13 +503,17 @@ impl<'a> Space<'a> {
                     let ce = &self.code.edges[e.index()];
                     let mut at = SurfaceAt::new(pc);
                     let _ = interp::run(&ce.guard.ops, f, &mut at);
-                    match at.s {
+                    let t = match at.s {
                         None => Tri::Unknown,
                         Some(s) if s.nan => Tri::Unknown,
                         Some(s) if s.hi < lo || s.lo > hi => Tri::False,
                         Some(s) if s.lo >= lo && s.hi <= hi => Tri::True,
                         Some(_) => Tri::Unknown,
+                    };
+                    if t != Tri::False {
+                        self.guards[e.index()].learn_near_after(facts, f, pc, lo, hi);
                     }
+                    t
                 }
                 Step::Jump(e) => {
                     // What was known is of the state before the jump.
@@ -636,6 +640,32 @@ impl<'a> Space<'a> {
         let _ = interp::run(&cb.flows.ops, f, &mut Proving::default());
         self.dy
             .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
+    }
+
+    /// `flow_box` over the part of the box where `pred` holds: the flows run under the facts
+    /// `pred` gives (`facts`); `None` where no point of the box satisfies it.
+    pub fn flow_box_where(&self, b: BehaviourId, pred: &[Step], f: &mut [Interval]) -> Option<Vec<Interval>> {
+        self.flow_box_facts(b, pred, f).map(|(dir, _)| dir)
+    }
+
+    /// `flow_box_where`, with the facts `pred` gives.
+    pub fn flow_box_facts(&self, b: BehaviourId, pred: &[Step], f: &mut [Interval]) -> Option<(Vec<Interval>, Facts)> {
+        let mut facts = Facts::default();
+        let mut g = f.to_vec();
+        if self.eval_box_facts(pred, &mut g, &mut facts) == Tri::False || facts.empty {
+            return None;
+        }
+        let cb = &self.code.behaviours[b.index()];
+        let nums = Prepared::new(&self.numbering, &cb.flows);
+        let mut h = Under::new(&facts, nums.numbers());
+        h.run(&cb.flows.ops, f);
+        if h.empty {
+            return None;
+        }
+        let dir = self
+            .dy
+            .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0));
+        Some((dir, facts))
     }
 
     /// A random point of the sample box.

@@ -11,7 +11,7 @@
 //! near the band), so one step moves it at most R·dt. R·dt < 2d is proved safe; a point of the
 //! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
 
-use super::facts::{self, Facts, Prepared};
+use super::facts::{self, Facts, Prepared, Under};
 use super::interp::{self, Dual};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
@@ -367,7 +367,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
                 for bx in leaves(sp, &near, cx.options.budget) {
                     let mut f = sp.interval_frame(&bx);
-                    let dir = sp.flow_box(b, &mut f);
+                    let Some((dir, facts)) = sp.flow_box_facts(b, &near, &mut f) else {
+                        continue;
+                    };
                     let mut df: Vec<Dual<Interval>> = f
                         .iter()
                         .enumerate()
@@ -375,7 +377,12 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0)))
                         })
                         .collect();
-                    let mut h = RateAt { pc, s: None };
+                    let prepared = sp.prepared_guard(e);
+                    let mut h = RateAt {
+                        pc,
+                        s: None,
+                        under: Under::new(&facts, prepared.numbers()),
+                    };
                     let _ = interp::run(&code.ops, &mut df, &mut h);
                     if let Some(s) = h.s {
                         // Only boxes within a band width of the band matter.
@@ -481,12 +488,17 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
 }
 
 /// Records the surface function (and its rate) of one comparison.
-struct RateAt {
+struct RateAt<'a> {
     pc: usize,
     s: Option<Dual<Interval>>,
+    /// The facts of the domain, which narrow the values (`facts`).
+    under: Under<'a>,
 }
 
-impl interp::Hooks<Dual<Interval>> for RateAt {
+impl interp::Hooks<Dual<Interval>> for RateAt<'_> {
+    fn wrote(&mut self, pc: usize, f: &mut [Dual<Interval>]) {
+        self.under.wrote(pc, f);
+    }
     fn decide(&mut self, pc: usize, cmp: interp::Cmp, s: Dual<Interval>, _: f64) -> Tri {
         if pc == self.pc {
             self.s = Some(match self.s {

@@ -545,10 +545,24 @@ fn check_what_a_domain_compares_is_known_where_its_programs_run() {
     let r = analyse("tests/check/facts_domain.ha");
     assert!(with_code(&r, Code::UndefinedValue).is_empty());
     assert!(!r.has_open_searches(), "{:#?}", r.searches);
-    // The navigation automaton: every program is proved defined where it runs.
+    // The navigation automaton: every program is proved defined where it runs, and no step
+    // jumps a fat guard's band (the rate of norm(e_oa) along u_ga is at most |u_x| + |u_y| ≤ 2 v0,
+    // by the unit-vector bound and the domain's facts).
     let r = analyse("automata/navigation.ha");
-    assert!(with_code(&r, Code::UndefinedValue).is_empty());
-    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", searches(&r, Code::UndefinedValue));
+    for code in [Code::UndefinedValue, Code::ThinFatGuard] {
+        assert!(with_code(&r, code).is_empty());
+        let open: Vec<_> = searches(&r, code)
+            .into_iter()
+            .filter(|s| !s.standing.is_decided())
+            .collect();
+        assert!(open.is_empty(), "{open:#?}");
+    }
+    let bands = searches(&r, Code::ThinFatGuard);
+    assert_eq!(bands.len(), 4);
+    assert!(bands.iter().all(|s| matches!(
+        s.certificate,
+        Some(Certificate::BandHolds { max_step, band, .. }) if max_step <= 2.0 * 0.05 * 0.01 * (1.0 + 1e-9) && band == 0.02
+    )), "{bands:#?}");
 }
 
 #[test]
