@@ -345,8 +345,11 @@ Three results, per cycle of the graph of live edges:
   different factors): a run of the executor with its Zeno detector gives the estimated accumulation
   time and the state near it;
 - a non-Zeno certificate for cycles with a positive minimum dwell: a timer guard (`dwell >= T`
-  proved false below some T), or a hysteresis gap divided by the fastest rate of the guard's
-  quantity (interval dual numbers). With a file, `--explain zeno FILE` lists the certificates.
+  proved false below some T), a hysteresis gap divided by the fastest rate of the guard's
+  quantity (interval dual numbers), or a clock: a variable one edge of the cycle resets to a
+  constant, that every behaviour of the cycle moves one way at most R per second, and that a
+  guard of the cycle needs to have moved D from there (a round takes D / R). With a file,
+  `--explain zeno FILE` lists the certificates.
 
     behaviour fall { der h = v  der v = -g  invariant h >= 0 }
     fall -> fall when h <= 0 and v < 0 do v := -e * v";
@@ -359,9 +362,13 @@ The front end evaluates parameters and constant initial values: one that is NaN 
 an error (exit 1). The analysis searches each program over the domain where the executor runs
 it: outputs and flows over the behaviour's flow domain (no outgoing guard holds), guards over
 its ranges and invariant, resets where their edge fires, each over every value a run can take
-(as for `dead-edge`). Proved defined by interval evaluation; flagged with a point where the
-compiled code traps (0/0, x/0, ln or sqrt of a negative), sampled from the declared or default
-ranges. Without declared ranges a sum or product of variables may overflow for huge values,
+(as for `dead-edge`). Proved defined by interval evaluation, which knows what the domain's
+comparisons say (where `norm(e) < r` is false, norm(e) ≥ r, so a division by it is defined) and
+that a component of e/|e| is in [-1, 1]; flagged with a point where the compiled code traps
+(0/0, x/0, ln or sqrt of a negative), sampled from the declared or default ranges or, for a
+single point such as the zero of a divisor, solved for by Newton steps from samples. Such a
+point is in the behaviour's domain; whether a run reaches it is not established: exclude it
+with an invariant or a guard if none can. Without declared ranges a sum or product of variables may overflow for huge values,
 and the proof then rests on the sampled ranges (`--explain undefined-value FILE` says so). A
 run stops with this code at the first value that is not a finite number.
 
