@@ -26,11 +26,15 @@ use std::collections::HashMap;
 /// A value number: what a slot holds, as an expression of the state.
 pub type Vn = u32;
 
+/// What a value number stands for: an op's kind and immediates, the numbers of what it
+/// reads, and which component of its result.
+type Expr = (Key, Vec<Vn>, u8);
+
 /// The value numbers of every program the checker evaluates with facts, interned once per
 /// analysis.
 pub struct Numbering {
     state_len: u32,
-    table: RefCell<HashMap<(Key, Vec<Vn>, u8), Vn>>,
+    table: RefCell<HashMap<Expr, Vn>>,
 }
 
 /// A program's numbers: per op, the numbers of what it writes (for `wrote`), and per op, the
@@ -49,7 +53,7 @@ impl Numbering {
         }
     }
 
-    fn intern(&self, key: (Key, Vec<Vn>, u8)) -> Vn {
+    fn intern(&self, key: Expr) -> Vn {
         let mut t = self.table.borrow_mut();
         let next = self.state_len + t.len() as u32;
         *t.entry(key).or_insert(next)

@@ -475,8 +475,7 @@ impl<'a> Space<'a> {
             let t = match *step {
                 Step::Inv(b) => {
                     let cb = &self.code.behaviours[b.index()];
-                    let t = self.run_learning(&self.invariants[b.index()], f, cb.holds, true, facts);
-                    t
+                    self.run_learning(&self.invariants[b.index()], f, cb.holds, true, facts)
                 }
                 Step::Guard(e, want) => {
                     let out = self.code.edges[e.index()].guard_out;

@@ -518,7 +518,11 @@ fn check_norms_and_sums_of_squares_over_a_box_are_proved_bounded_and_defined() {
     let sh = with_code(&r, Code::ShadowedEdge);
     assert_eq!(sh.len(), 1);
     assert_eq!(sh[0].standing, Some(Standing::Proved));
-    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", r.searches);
+    assert!(
+        searches(&r, Code::UndefinedValue).is_empty(),
+        "{:#?}",
+        r.searches
+    );
 }
 
 #[test]
@@ -532,10 +536,17 @@ fn check_undefined_value_at_a_single_point_is_found_by_newton_steps() {
     // Exactly the point: the machine's 0/0.
     assert_eq!(vec2(w, "p"), vec2(w, "obstacle"));
     let help = d[0].help.as_deref().unwrap_or_default();
-    assert!(help.contains("invariant") && help.contains("guard"), "{help}");
+    assert!(
+        help.contains("invariant") && help.contains("guard"),
+        "{help}"
+    );
     // `held`'s invariant excludes the point: proved defined there (what the invariant
     // compares is known where its flows run).
-    assert!(searches(&r, Code::UndefinedValue).is_empty(), "{:#?}", r.searches);
+    assert!(
+        searches(&r, Code::UndefinedValue).is_empty(),
+        "{:#?}",
+        r.searches
+    );
 }
 
 #[test]
