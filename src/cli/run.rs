@@ -325,6 +325,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
             };
             plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
+            if args.phase.is_some() {
+                eoutln!(
+                    "note: `{}` drives the robot; --phase is for closed automata (its --plot draws the paths)",
+                    model.name
+                )?;
+            }
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(&args, model, &code, &src, until, true)?;
             let mut stats = StatsObserver::new(&plant);
