@@ -712,6 +712,22 @@ fn chromium(profile: &Path) -> Command {
     c
 }
 
+/// The text of the page's `#status` once Chromium has loaded it.
+fn page_status(dir: &Path, url: &str) -> String {
+    let out = chromium(&dir.join("profile"))
+        .args(["--virtual-time-budget=5000", "--dump-dom", url])
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    match dom.split("<div id=\"status\">").nth(1) {
+        Some(s) => s[..s.find('<').unwrap_or(s.len())].to_string(),
+        None => panic!(
+            "no status in the page: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ),
+    }
+}
+
 #[test]
 fn the_replay_page_runs_in_a_browser() {
     let dir = scratch("replay");
@@ -744,22 +760,20 @@ fn the_replay_page_runs_in_a_browser() {
     }
     let url = format!("file://{}#selftest", page.display());
     // The page moves its slider through the run, plays and pauses, and writes how it went.
-    let out = chromium(&dir.join("profile"))
-        .args(["--virtual-time-budget=5000", "--dump-dom", &url])
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&out.stdout);
-    let status = dom
-        .split("<div id=\"status\">")
-        .nth(1)
-        .map(|s| &s[..s.find('<').unwrap_or(s.len())])
-        .unwrap_or_else(|| {
-            panic!(
-                "no status in the page: {}",
-                String::from_utf8_lossy(&out.stderr)
-            )
-        });
+    let status = page_status(&dir, &url);
     assert!(status.starts_with("selftest ok"), "{status}");
+    // A script error is what the status shows: the same page with a call of nothing.
+    let broken = dir.join("broken.html");
+    std::fs::write(
+        &broken,
+        html.replacen("show(0);", "show(0); noSuchFunction();", 1),
+    )
+    .unwrap();
+    let shown = page_status(&dir, &format!("file://{}#selftest", broken.display()));
+    assert!(
+        shown.starts_with("error: ") && shown.contains("noSuchFunction"),
+        "{shown}"
+    );
     assert!(status.contains("4 behaviours"), "{status}");
     let shot = dir.join("replay.png");
     let out = chromium(&dir.join("profile"))
