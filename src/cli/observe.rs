@@ -8,8 +8,9 @@ use super::events::Events;
 use super::output::Output;
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
-use super::trace::{self, Trace};
-use crate::exec::{Event, Handle, Observer, Record, Sequence, Summary};
+use super::trace::Trace;
+use crate::exec::trace::Columns;
+use crate::exec::{Event, Handle, NoPlant, Observer, Record, Sequence, Summary};
 use crate::ir::Compiled;
 use crate::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use crate::sema::model::{Model, Value};
@@ -26,6 +27,12 @@ use std::time::{Duration, Instant};
 const SYNC_BYTES: usize = 64 * 1024;
 /// The longest the files lag the run, checked every 64 rows.
 const SYNC_INTERVAL: Duration = Duration::from_secs(1);
+
+/// The progress bar (on stderr, when it is a terminal): how much of the time limit is
+/// simulated, and when the time limit would be reached at the pace so far (a run may end
+/// before, at rest or stopped).
+pub const PROGRESS: &str =
+    "{bar:40} {percent:>3}% of the time limit, {msg} simulated, {elapsed} wall, ETA {eta}";
 
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
@@ -59,9 +66,10 @@ impl<'a> RunObserver<'a> {
         model: &'a Model,
         code: &'a Compiled,
         src: &'a str,
-        until_s: f64,
-        robot: bool,
+        (dt_s, until_s, out_every): (f64, f64, u64),
+        plant_columns: Option<Vec<String>>,
     ) -> anyhow::Result<Self> {
+        let robot = plant_columns.is_some();
         let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
         let paths = [
             args.out.clone(),
@@ -83,13 +91,9 @@ impl<'a> RunObserver<'a> {
         }
         let mut files = files.into_iter();
         let mut next = || files.next().flatten();
-        let columns = if robot {
-            trace::robot_columns()
-        } else {
-            Vec::new()
-        };
+        let columns = plant_columns.unwrap_or_default();
         Ok(RunObserver {
-            trace: next().map(|f| Trace::new(f, model, code, columns)),
+            trace: next().map(|f| Trace::new(f, model, code, (dt_s, out_every), columns)),
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
@@ -144,7 +148,7 @@ impl<'a> RunObserver<'a> {
             let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
                 .with_elapsed(self.started.elapsed());
             bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {msg} simulated, {elapsed} wall")
+                indicatif::ProgressStyle::with_template(PROGRESS)
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             self.progress = Some(bar);
@@ -155,14 +159,14 @@ impl<'a> RunObserver<'a> {
         }
     }
 
-    /// A row of the trace, with the plant's columns that `plant` pushes.
-    fn row<S>(&mut self, r: &Record<'_, S>, plant: impl FnOnce(&mut Vec<String>)) {
+    /// A row of the trace, with the plant's columns.
+    fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) {
         self.tick(r.t_s);
         if self.io_error.is_some() {
             return;
         }
-        if let Some(Err(e)) = self.trace.as_mut().map(|t| t.row(r, plant)) {
-            self.failed(e);
+        if let Some(t) = &mut self.trace {
+            t.row(r, plant);
         }
     }
 
@@ -189,15 +193,25 @@ impl<'a> RunObserver<'a> {
         safety: Option<(f64, String)>,
     ) {
         let title = format!("{} on {}", model.name, s.name);
-        let names = behaviour_names(model);
         let name = |b: crate::sema::model::BehaviourId| &model.behaviours[b.index()].name;
+        // The modes the plots colour, the sliding ones renumbered alike in every list.
+        let (mut cog_path, mut reference_path) = (tracks.cog.clone(), tracks.reference.clone());
+        let mut series_modes = tracks.behaviour.clone();
+        let names = crate::exec::mode_names(
+            model,
+            &mut [
+                &mut cog_path.behaviour,
+                &mut reference_path.behaviour,
+                &mut series_modes,
+            ],
+        );
         if let Some(f) = &mut self.plot {
             let (safety_radius, safety_label) = safety.unwrap_or_default();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: title.clone(),
                 behaviours: names.clone(),
-                cog_path: tracks.cog.clone(),
-                reference_path: tracks.reference.clone(),
+                cog_path,
+                reference_path,
                 obstacles_global: s.obstacle_points(),
                 safety_radius,
                 safety_label,
@@ -241,7 +255,7 @@ impl<'a> RunObserver<'a> {
                 title: &title,
                 time: &tracks.time_s,
                 panels: &panels,
-                behaviour: &tracks.behaviour,
+                behaviour: &series_modes,
                 behaviours: &names,
                 transitions_s: &tracks.transition_times_s,
             });
@@ -275,7 +289,8 @@ impl<'a> RunObserver<'a> {
     /// Draws the plots of a closed automaton's run: its variables against time, and the phase
     /// portrait of the two `phase` names.
     pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks, phase: Option<[usize; 2]>) {
-        let names = behaviour_names(model);
+        let mut modes = vars.behaviour.clone();
+        let names = crate::exec::mode_names(model, &mut [&mut modes]);
         if let Some(f) = &mut self.series {
             let panels: Vec<Panel<'_>> = vars
                 .names
@@ -287,7 +302,7 @@ impl<'a> RunObserver<'a> {
                 title: &model.name,
                 time: &vars.time_s,
                 panels: &panels,
-                behaviour: &vars.behaviour,
+                behaviour: &modes,
                 behaviours: &names,
                 transitions_s: &vars.transition_times_s,
             });
@@ -297,7 +312,7 @@ impl<'a> RunObserver<'a> {
             let point = |i: usize| [vars.values[x][i], vars.values[y][i]];
             let path = plot::BehaviourPath {
                 points_global: (0..vars.time_s.len()).map(point).collect(),
-                behaviour: vars.behaviour.clone(),
+                behaviour: modes.clone(),
             };
             let name = |b: usize| &model.behaviours[b].name;
             let transitions = vars
@@ -373,7 +388,7 @@ impl<'a> RunObserver<'a> {
 
 impl Observer<()> for RunObserver<'_> {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.row(r, |_| {});
+        self.row(r, &NoPlant);
     }
     fn event(&mut self, e: &Event) {
         self.on_event(e);
@@ -391,8 +406,7 @@ pub struct RobotRows<'o, 'a, 'p> {
 
 impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
-        let plant = self.plant;
-        self.obs.row(r, |row| trace::robot_values(plant, r, row));
+        self.obs.row(r, self.plant);
     }
     fn event(&mut self, e: &Event) {
         self.obs.on_event(e);
@@ -400,11 +414,6 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     fn stop_requested(&mut self) -> bool {
         Observer::<()>::stop_requested(self.obs)
     }
-}
-
-/// The names of the modes the plots colour: the behaviours, then the sliding pairs `a|b`.
-fn behaviour_names(model: &Model) -> Vec<String> {
-    crate::exec::mode_names(model)
 }
 
 /// The real values of a closed automaton's variables at every row (a vector's components as

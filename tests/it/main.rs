@@ -19,5 +19,7 @@ mod run;
 mod scale;
 mod slide;
 mod suggest;
+mod summary;
 mod tidy;
+mod trace;
 mod world;
