@@ -439,6 +439,12 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             };
             plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
+            if args.phase.is_some() {
+                eoutln!(
+                    "note: `{}` drives the robot; --phase is for closed automata (its --plot draws the paths)",
+                    model.name
+                )?;
+            }
             install_interrupt_handler()?;
             let columns = crate::exec::trace::Columns::names(&plant);
             let mut obs = RunObserver::create(args, model, &code, &src, times, Some(columns))?;

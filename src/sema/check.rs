@@ -77,6 +77,8 @@ pub(super) struct Checker<'a> {
     in_entry: bool,
     /// How many "did you mean" searches are left: each looks at every name.
     suggestions_left: usize,
+    /// The variable whose initial value is being typed, for the help of a name it cannot use.
+    initial_of: Option<&'a str>,
 }
 
 fn ident_str(i: &Ident) -> &str {
@@ -107,6 +109,7 @@ impl<'a> Checker<'a> {
             entries: Vec::new(),
             in_entry: false,
             suggestions_left: 64,
+            initial_of: None,
         }
     }
 
@@ -217,30 +220,13 @@ impl<'a> Checker<'a> {
 
     /// Every name written in an expression of the file, whatever it resolves to.
     fn names_written(&self) -> std::collections::HashSet<&'a str> {
-        fn walk<'e>(e: &'e Expr, out: &mut std::collections::HashSet<&'e str>) {
-            match &e.kind {
-                ExprKind::Name(i) => {
-                    out.insert(i.name.as_str());
-                }
-                ExprKind::Number(_) | ExprKind::Bool(_) => {}
-                ExprKind::Vec2(a, b) | ExprKind::Binary { lhs: a, rhs: b, .. } => {
-                    walk(a, out);
-                    walk(b, out);
-                }
-                ExprKind::Call { args, .. } => args.iter().for_each(|a| walk(a, out)),
-                ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
-                    walk(a, out)
-                }
-                ExprKind::Within { lhs, rhs, tol } => {
-                    walk(lhs, out);
-                    walk(rhs, out);
-                    walk(tol, out);
-                }
-            }
-        }
         let mut out = std::collections::HashSet::new();
         let file = self.file;
-        let mut visit = |e: &'a Expr| walk(e, &mut out);
+        let mut visit = |e: &'a Expr| {
+            e.each_name(&mut |i| {
+                out.insert(i.name.as_str());
+            })
+        };
         for item in &file.items {
             match item {
                 ast::Item::Param(x) => visit(&x.value),
@@ -281,29 +267,11 @@ impl<'a> Checker<'a> {
 
     /// The declarations of the kinds `keep` selects that `e` names, syntactically.
     fn deps_of(&self, e: &Expr, keep: fn(Decl) -> Option<usize>, out: &mut Vec<usize>) {
-        match &e.kind {
-            ExprKind::Name(i) => {
-                if let Some((d, _)) = self.scope.get(i.name.as_str()) {
-                    if let Some(k) = keep(*d) {
-                        out.push(k);
-                    }
-                }
+        e.each_name(&mut |i| {
+            if let Some(k) = self.scope.get(i.name.as_str()).and_then(|(d, _)| keep(*d)) {
+                out.push(k);
             }
-            ExprKind::Number(_) | ExprKind::Bool(_) => {}
-            ExprKind::Vec2(a, b) | ExprKind::Binary { lhs: a, rhs: b, .. } => {
-                self.deps_of(a, keep, out);
-                self.deps_of(b, keep, out);
-            }
-            ExprKind::Call { args, .. } => args.iter().for_each(|a| self.deps_of(a, keep, out)),
-            ExprKind::Field { base: a, .. } | ExprKind::Unary { operand: a, .. } => {
-                self.deps_of(a, keep, out)
-            }
-            ExprKind::Within { lhs, rhs, tol } => {
-                self.deps_of(lhs, keep, out);
-                self.deps_of(rhs, keep, out);
-                self.deps_of(tol, keep, out);
-            }
-        }
+        });
     }
 
     /// Orders nodes `0..n` so that each comes after what it depends on, file order otherwise
@@ -768,7 +736,10 @@ impl<'a> Checker<'a> {
         let vars = self.vars.clone();
         vars.iter()
             .map(|x| {
-                let init = self.expr(&x.init, Ctx::Const).and_then(|te| {
+                self.initial_of = Some(x.name.name.as_str());
+                let init = self.expr(&x.init, Ctx::Const);
+                self.initial_of = None;
+                let init = init.and_then(|te| {
                     self.expect_type(&te, x.ty.ty, || {
                         format!("the initial value of `{}`", x.name.name)
                     })
@@ -1415,7 +1386,69 @@ impl<'a> Checker<'a> {
                     Type::Bool,
                 )
             }
+            ExprKind::If { cond, then, els } => self.if_expr(cond, then, els, span, ctx),
         }
+    }
+
+    /// Types `if cond then a else b`. Out of line, so that the frame of `expr`, which recurses
+    /// once per level of an expression, stays small.
+    #[inline(never)]
+    fn if_expr(
+        &mut self,
+        cond: &Expr,
+        then: &Expr,
+        els: &Expr,
+        span: Span,
+        ctx: Ctx,
+    ) -> Option<TExpr> {
+        let c = self.expr(cond, ctx);
+        let a = self.expr(then, ctx);
+        let b = self.expr(els, ctx);
+        let c = c
+            .and_then(|c| self.expect_type(&c, Type::Bool, || "the condition of `if`".to_string()));
+        let (a, b) = (a?, b?);
+        if a.ty != b.ty {
+            self.branches_differ(&a, &b);
+            return None;
+        }
+        let ty = a.ty;
+        Some(TExpr {
+            kind: TExprKind::If(Box::new(c?), Box::new(a), Box::new(b)),
+            ty,
+            span,
+        })
+    }
+
+    /// The initial behaviour's name as written, or `BEHAVIOUR` when the file names none.
+    fn initial_name(&self) -> &'a str {
+        self.file
+            .items
+            .iter()
+            .find_map(|item| match item {
+                ast::Item::Initial(x) => Some(x.target.name.as_str()),
+                _ => None,
+            })
+            .unwrap_or("BEHAVIOUR")
+    }
+
+    /// The error for an `if` whose branches have two types (out of line, as `if_expr`).
+    #[inline(never)]
+    #[cold]
+    fn branches_differ(&mut self, a: &TExpr, b: &TExpr) {
+        self.error(
+            Diagnostic::error(
+                Code::Type,
+                b.span,
+                format!(
+                    "both branches of `if` must have one type, but `then` gives a `{}` and \
+                     `else` a `{}`",
+                    a.ty, b.ty
+                ),
+            )
+            .with_secondary(a.span, format!("a `{}`", a.ty))
+            .with_label(format!("a `{}`", b.ty))
+            .with_note("there is no implicit conversion"),
+        );
     }
 
     fn binary_type(&mut self, op: BinaryOp, a: &TExpr, b: &TExpr, span: Span) -> Option<Type> {
@@ -1501,15 +1534,21 @@ impl<'a> Checker<'a> {
             return None;
         };
         if ctx == Ctx::Const && !matches!(decl, Decl::Param(_)) {
-            self.error(
-                Diagnostic::error(
-                    Code::Context,
-                    span,
-                    format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
-                )
-                .with_secondary(decl_span, "declared here")
-                .with_note("parameters, requirements, ranges and initial values use numbers and parameters only"),
-            );
+            let mut d = Diagnostic::error(
+                Code::Context,
+                span,
+                format!("`{}` is {}; only parameters can be used here", i.name, decl.what()),
+            )
+            .with_secondary(decl_span, "declared here")
+            .with_note("parameters, requirements, ranges and initial values use numbers and parameters only");
+            if let Some(var) = self.initial_of {
+                d = d.with_help(format!(
+                    "set a value read at the start in the initial resets, which run at t = 0 \
+                     after the first sensing: `initial {} do {var} := ...`",
+                    self.initial_name()
+                ));
+            }
+            self.error(d);
             return None;
         }
         match decl {
