@@ -11,7 +11,7 @@ use super::Row;
 use crate::plot::{ComparisonBar, SweepSeries};
 
 /// Runs that arrived and their path ratios and times.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Tally {
     pub runs: u64,
     pub arrived: u64,
@@ -21,6 +21,8 @@ pub struct Tally {
     pub times_s: Vec<f64>,
     /// The runs that did not arrive, by how they ended.
     pub failures: BTreeMap<String, u64>,
+    /// The least run number seen (runs are numbered automaton by automaton: the study's order).
+    pub first_index: u64,
 }
 
 /// The `q`-quantile (0–1) of `values` by the nearest rank; `None` when empty.
@@ -34,9 +36,23 @@ pub fn quantile(values: &[f64], q: f64) -> Option<f64> {
     Some(v[rank - 1])
 }
 
+impl Default for Tally {
+    fn default() -> Tally {
+        Tally {
+            runs: 0,
+            arrived: 0,
+            ratios: Vec::new(),
+            times_s: Vec::new(),
+            failures: BTreeMap::new(),
+            first_index: u64::MAX,
+        }
+    }
+}
+
 impl Tally {
     fn add(&mut self, row: &Row) {
         self.runs += 1;
+        self.first_index = self.first_index.min(row.index);
         if row.end == "arrived" {
             self.arrived += 1;
             if let Some(r) = row.ratio {
@@ -60,7 +76,8 @@ impl Tally {
 /// The summary of a study's rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Summary {
-    /// Per automaton, in the order first seen.
+    /// Per automaton, in the study's order (by the least run number seen), whatever order the
+    /// rows come in.
     pub automata: Vec<(String, Tally)>,
     /// Per parameter name, per automaton, per value (as written in the rows).
     pub sweeps: BTreeMap<String, BTreeMap<String, BTreeMap<String, Tally>>>,
@@ -90,6 +107,7 @@ impl Summary {
             }
         };
         self.automata[i].1.add(row);
+        self.automata.sort_by_key(|(_, t)| t.first_index);
         for pair in row.params.split(' ').filter(|p| !p.is_empty()) {
             if let Some((name, value)) = pair.split_once('=') {
                 self.sweeps

@@ -246,6 +246,10 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
         ..Row::default()
     };
     let mut s = Summary::new(2);
+    // The rows of automaton y's first run come first: the table keeps the study's order.
+    let mut late = row("y", "time-limit", 2.0, 7);
+    late.params = String::new();
+    s.add(&late);
     for (i, (a, end, ratio)) in [
         ("x", "arrived", 1.1),
         ("x", "arrived", 1.3),
@@ -264,13 +268,13 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
     assert_eq!((x.runs, x.arrived), (3, 2));
     assert_eq!(x.ratios, vec![1.1, 1.3]);
     assert_eq!(x.failures.get("stall"), Some(&1));
-    assert_eq!(s.automata[1].1.failures.get("time-limit"), Some(&2));
+    assert_eq!(s.automata[1].1.failures.get("time-limit"), Some(&3));
     let table = s.table();
     assert!(
         table.contains("| x | 3 | 66.7 % | 1.100 | 1.300 |"),
         "{table}"
     );
-    assert!(table.contains("time-limit 2"), "{table}");
+    assert!(table.contains("time-limit 3"), "{table}");
     // The two worst: failures, farthest from the goal first (equal here: by index).
     assert_eq!(s.worst.iter().map(|w| w.1).collect::<Vec<_>>(), vec![2, 4]);
     // The sweep of k: k=0 holds runs 0, 2, 4.
