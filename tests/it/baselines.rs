@@ -1,6 +1,8 @@
 //! The baseline behaviour sets of `automata/` (Bug0, Bug2, a potential field, a wall follower):
 //! each loads, checks without an error or a warning (what `hexa check --deny warnings` asks),
-//! and reaches the goal of simulation I, the open world of two point obstacles.
+//! and reaches the goal of simulation I, the open world of two point obstacles; and the failure of
+//! navigation.ha in a concave corner (`examples/scenarios/corner.toml`) that navigation_plus.ha
+//! fixes, reaching every goal navigation.ha reaches too.
 
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Options, Sequence};
@@ -63,5 +65,64 @@ fn baselines_reach_the_goal_of_simulation_one() {
         };
         assert_eq!(model.behaviours[b.index()].name, "arrived", "{name}");
         assert!(summary.stall.is_none(), "{name}");
+    }
+}
+
+/// The farthest the CoG got from where it started, m, and how a run of `automata/NAME.ha` on
+/// `examples/scenarios/SCENARIO.toml` ended (the behaviour's name when at rest).
+fn excursion(name: &str, scenario: &str, until_s: Option<f64>) -> (f64, String, u64) {
+    struct Far {
+        start: Option<[f64; 2]>,
+        max_m: f64,
+    }
+    impl hexa::exec::Observer<hexa::sim::PlantState> for Far {
+        fn record(&mut self, r: &hexa::exec::Record<'_, hexa::sim::PlantState>) {
+            let p = r.plant.robot.pose;
+            let s = *self.start.get_or_insert([p.x_m, p.y_m]);
+            self.max_m = self.max_m.max((p.x_m - s[0]).hypot(p.y_m - s[1]));
+        }
+    }
+    let config = config(name, scenario);
+    let model = config.model().unwrap();
+    let code = compile(model, CompileOptions::default());
+    let mut options = config.options(Options::default()).unwrap();
+    if let Some(u) = until_s {
+        options.until_s = u;
+    }
+    let mut far = Far {
+        start: None,
+        max_m: 0.0,
+    };
+    let s = config.robot_scenario().unwrap();
+    let (_, summary) = run_scenario(model, &code, s, options, &mut far).unwrap();
+    let end = match summary.end {
+        End::AtRest(b) => model.behaviours[b.index()].name.clone(),
+        End::TimeLimit => "time limit".into(),
+        other => format!("{other:?}"),
+    };
+    let switches = summary.switches.iter().sum();
+    (far.max_m, end, switches)
+}
+
+#[test]
+fn navigation_is_pinned_in_a_concave_corner() {
+    // 100 s of the corner: thousands of switches, the CoG never 0.3 m from where it began.
+    let (far, end, switches) = excursion("navigation", "corner", Some(100.0));
+    assert_eq!(end, "time limit");
+    assert!(switches > 1000, "{switches} switches");
+    assert!(far < 0.3, "the CoG got {far} m away");
+}
+
+#[test]
+fn navigation_plus_leaves_the_corner_and_arrives_where_navigation_does() {
+    let src = std::fs::read_to_string(root("automata/navigation_plus.ha")).unwrap();
+    let loaded = hexa::load(&src, &[]);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
+    assert!(report.diagnostics.is_empty(), "{:#?}", report.diagnostics);
+    for scenario in ["corner", "sim1", "sim2", "deadlock", "maze"] {
+        let (far, end, _) = excursion("navigation_plus", scenario, None);
+        assert_eq!(end, "arrived", "{scenario}");
+        assert!(far > 0.5, "{scenario}: {far}");
     }
 }
