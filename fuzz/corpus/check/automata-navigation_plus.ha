@@ -1,0 +1,69 @@
+// The paper's navigation automaton (navigation.ha, its Fig. 10) with what a concave corner
+// showed (examples/scenarios/corner.toml): started inside a corner, facing it, navigation.ha is
+// pinned there until the time limit. Too close to both walls, it avoids, meets the safety
+// circle and picks afresh, at every entry to boundary following, the direction that turns
+// toward the goal, which leads along one wall into the other; there it is too close again, and
+// so on (about 21,000 switches in 200 s, the robot stepping to and fro).
+//
+// The fix: an *episode* of obstacle handling (from leaving goal attraction until returning to
+// it) keeps one following direction, chosen once, when the safety circle is first met, as the
+// paper chooses it; and progress is measured against the distance to the goal where the
+// episode began. With one hand kept, a wall follower turns round a concave corner (the second
+// wall is followed away from the corner) instead of turning back into it. Everything else is
+// navigation.ha's: the same controllers, guards and parameters (Table 2, simulation I).
+automaton navigation_plus
+
+param v0     = 0.05     // critical velocity, m/s
+param zeta   = 10000
+param c      = 0.5
+param eps    = 10
+param lambda = 1
+param d_o    = 0.2      // safety distance, m
+param delta  = 0.01     // fat-guard half width, m
+param arrive = 0.01     // stop radius, m
+
+require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
+
+input p:        vec2 from robot.reference
+input goal:     vec2 from scenario.goal
+input obstacle: vec2 from sensor.obstacle
+input sensed:   bool from sensor.detected
+
+output velocity: vec2 to robot.reference_velocity
+
+// The episode's following direction: 1 counter-clockwise, -1 clockwise, 0 not chosen yet.
+var hand:  real = 0 in [-1, 1]
+// The distance to the goal where the episode began, m.
+var hit_d: real = 0
+
+let e_ga = goal - p
+let e_oa = obstacle - p
+let u_ga = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
+let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
+let u_cw  = lambda * rotate(u_oa, -pi / 2)
+let u_ccw = lambda * rotate(u_oa,  pi / 2)
+
+guard at_goal     = norm(e_ga) < arrive
+guard on_boundary = sensed and norm(e_oa) == d_o within delta
+guard too_close   = sensed and norm(e_oa) < d_o - delta
+guard blocked     = dot(u_oa, u_ga) <= 0
+guard progress    = norm(e_ga) < hit_d
+guard clear_shot  = dot(u_oa, u_ga) > 0
+guard unchosen    = abs(hand) < 0.5
+
+behaviour goal_attraction { velocity = u_ga }
+behaviour avoid_obstacle  { velocity = u_oa }
+behaviour follow          { velocity = lambda * rotate(u_oa, hand * pi / 2) }
+behaviour arrived         { velocity = [0, 0] }
+
+initial goal_attraction
+
+any             -> arrived         when at_goal
+goal_attraction -> follow          when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga)
+goal_attraction -> follow          when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga)
+goal_attraction -> avoid_obstacle  when too_close do hand := 0, hit_d := norm(e_ga)
+avoid_obstacle  -> follow          when on_boundary and unchosen and dot(u_cw, u_ga) > 0 do hand := -1
+avoid_obstacle  -> follow          when on_boundary and unchosen do hand := 1
+avoid_obstacle  -> follow          when on_boundary and not unchosen
+follow          -> goal_attraction when progress and clear_shot
+follow          -> avoid_obstacle  when too_close
