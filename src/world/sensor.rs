@@ -79,7 +79,8 @@ pub const REPULSION_FLOOR: f64 = 1e-3;
 /// The repulsion kernel k(ρ) of the module docs, m⁻³: (1/ρ − 1/ρ₀)/ρ² for ρ < ρ₀ (ρ floored at
 /// `REPULSION_FLOOR`), else 0.
 pub fn repulsion_kernel(rho_m: f64, influence_m: f64) -> f64 {
-    if !(rho_m < influence_m) {
+    // NaN (either side) is beyond the reach too.
+    if rho_m.partial_cmp(&influence_m) != Some(std::cmp::Ordering::Less) {
         return 0.0;
     }
     let rho = rho_m.max(REPULSION_FLOOR);
@@ -321,7 +322,7 @@ impl Sensor {
 
     /// Reads every port for the query `q` through the map's spatial index.
     pub fn sense_query(&mut self, map: &ObstacleMap, q: &Query) -> Reading {
-        self.sense_noisy(map, q, |p| Some(p))
+        self.sense_noisy(map, q, Some)
     }
 
     /// Reads every port for `q`, each point in range passed through `seen` first: `None` is a
