@@ -126,3 +126,34 @@ fn navigation_plus_leaves_the_corner_and_arrives_where_navigation_does() {
         assert!(far > 0.5, "{scenario}: {far}");
     }
 }
+
+/// The CoG's path length over a whole run of `automata/NAME.ha` on `SCENARIO`, m, and whether
+/// it arrived.
+fn path(name: &str, scenario: &str) -> (f64, bool) {
+    let config = config(name, scenario);
+    let model = config.model().unwrap();
+    let code = compile(model, CompileOptions::default());
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
+    let (plant, state) = hexa::sim::prepare(s, options.dt_s).unwrap();
+    let mut stats = hexa::sim::stats::StatsObserver::new(&plant);
+    let summary = hexa::exec::Executor::new(model, &code, &plant, state, options)
+        .unwrap()
+        .run(&mut stats);
+    (
+        stats.stats.path_length_m,
+        matches!(summary.end, End::AtRest(_)),
+    )
+}
+
+#[test]
+fn navigation_takes_the_long_way_round_a_wall_that_bug0_takes_short() {
+    // long_way.toml: navigation.ha's direction choice at the hit sends it 3 m out to the far
+    // end; Bug0's fixed counter-clockwise direction takes the 0.5 m side. Paths 7.0 m against
+    // 2.0 m: more than twice.
+    let (long, arrived) = path("navigation", "long_way");
+    assert!(arrived);
+    let (short, arrived) = path("bug0", "long_way");
+    assert!(arrived);
+    assert!(long > 2.0 * short, "{long} m against {short} m");
+}
