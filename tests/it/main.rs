@@ -16,5 +16,7 @@ mod random_automaton;
 mod robot;
 mod run;
 mod scale;
+mod slide;
+mod suggest;
 mod tidy;
 mod world;
