@@ -72,27 +72,42 @@ impl NoiseSettings {
             && self.reference_sigma_m == 0.0
     }
 
-    /// The ranges: the deviations finite and at least 0, the probability in [0, 1].
-    pub fn check(&self) -> Result<(), NoiseError> {
-        for (field, value) in [
-            ("obstacle_sigma", self.obstacle_sigma_m),
-            ("reference_sigma", self.reference_sigma_m),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(NoiseError {
-                    field,
-                    value,
-                    expected: "finite and at least 0 (m)",
-                });
-            }
+    /// The range of a deviation, m: finite and at least 0 (`Err` says what it must be).
+    pub fn check_sigma(sigma_m: f64) -> Result<(), &'static str> {
+        if sigma_m.is_finite() && sigma_m >= 0.0 {
+            Ok(())
+        } else {
+            Err("finite and at least 0 (m)")
         }
-        let q = self.miss_probability;
-        if !(0.0..=1.0).contains(&q) {
-            return Err(NoiseError {
-                field: "miss_probability",
-                value: q,
-                expected: "in [0, 1]",
-            });
+    }
+
+    /// The range of the miss probability: [0, 1].
+    pub fn check_probability(p: f64) -> Result<(), &'static str> {
+        if (0.0..=1.0).contains(&p) {
+            Ok(())
+        } else {
+            Err("in [0, 1]")
+        }
+    }
+
+    /// The ranges ([`NoiseSettings::check_sigma`], [`NoiseSettings::check_probability`]); the
+    /// error names the field as a scenario's `[noise]` table does.
+    pub fn check(&self) -> Result<(), NoiseError> {
+        let fields: [(&'static str, f64, fn(f64) -> Result<(), &'static str>); 3] = [
+            ("obstacle_sigma", self.obstacle_sigma_m, Self::check_sigma),
+            (
+                "miss_probability",
+                self.miss_probability,
+                Self::check_probability,
+            ),
+            ("reference_sigma", self.reference_sigma_m, Self::check_sigma),
+        ];
+        for (field, value, check) in fields {
+            check(value).map_err(|expected| NoiseError {
+                field,
+                value,
+                expected,
+            })?;
         }
         Ok(())
     }

@@ -1071,23 +1071,15 @@ fn read_sensor(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<SensorSpec,
     Ok(sensor)
 }
 
-fn probability(x: f64) -> Result<(), &'static str> {
-    if (0.0..=1.0).contains(&x) {
-        Ok(())
-    } else {
-        Err("in [0, 1]")
-    }
-}
-
 fn read_noise(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<NoiseSettings, ScenarioError> {
     let mut noise = NoiseSettings::NONE;
-    if let Some(x) = t.number("obstacle_sigma", non_negative)? {
+    if let Some(x) = t.number("obstacle_sigma", NoiseSettings::check_sigma)? {
         noise.obstacle_sigma_m = x;
     }
-    if let Some(x) = t.number("miss_probability", probability)? {
+    if let Some(x) = t.number("miss_probability", NoiseSettings::check_probability)? {
         noise.miss_probability = x;
     }
-    if let Some(x) = t.number("reference_sigma", non_negative)? {
+    if let Some(x) = t.number("reference_sigma", NoiseSettings::check_sigma)? {
         noise.reference_sigma_m = x;
     }
     if let Some((path, value)) = t.get("seed") {
