@@ -6,10 +6,14 @@
 //! `rtree_walk_*` sense along a straight walk at 0.5 mm per call (a run at 0.05 m/s and
 //! dt = 0.01 s), as the executor does, so consecutive queries touch the same tree nodes.
 //!
+//! `rtree_noisy_nearest` is `rtree_nearest` through the seeded noise (`world::noise`: every
+//! point in range displaced and perhaps missed, a generator seeded per sensing), against
+//! `rtree_nearest` in the same run: the noise's cost.
+//!
 //! `cargo bench --bench sensing`; the ratio is linear_scan / rtree at equal `n`.
 
 use divan::Bencher;
-use hexa::world::{ObstacleMap, Sensor, SensorModel, SensorSpec};
+use hexa::world::{NoiseSettings, ObstacleMap, Query, Sensor, SensorModel, SensorSpec};
 
 fn main() {
     divan::main();
@@ -67,6 +71,27 @@ fn rtree_nearest(bencher: Bencher, n: usize) {
     bencher.bench_local(|| {
         i = (i + 1) % s.queries.len();
         sensor.sense(&s.map, s.queries[i], 0.3)
+    });
+}
+
+#[divan::bench(args = SIZES)]
+fn rtree_noisy_nearest(bencher: Bencher, n: usize) {
+    let s = setup(n);
+    let mut sensor = Sensor::new(spec(SensorModel::Nearest));
+    let noise = NoiseSettings {
+        obstacle_sigma_m: 0.01,
+        miss_probability: 0.1,
+        reference_sigma_m: 0.005,
+        seed: 1,
+    };
+    let mut i = 0;
+    let mut tick = 0u64;
+    bencher.bench_local(|| {
+        i = (i + 1) % s.queries.len();
+        tick += 1;
+        let mut draws = noise.draws(tick).expect("noise is on");
+        let _ = draws.reference_offset();
+        sensor.sense_noisy(&s.map, &Query::at(s.queries[i], 0.3), |p| draws.point(p))
     });
 }
 
