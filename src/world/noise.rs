@@ -50,6 +50,9 @@ pub struct NoiseError {
     pub expected: &'static str,
 }
 
+/// A range test: `Err` says what the value must be.
+type RangeCheck = fn(f64) -> Result<(), &'static str>;
+
 /// The generator of one sensing, and what it perturbs.
 pub struct Draws<'a> {
     settings: &'a NoiseSettings,
@@ -93,7 +96,7 @@ impl NoiseSettings {
     /// The ranges ([`NoiseSettings::check_sigma`], [`NoiseSettings::check_probability`]); the
     /// error names the field as a scenario's `[noise]` table does.
     pub fn check(&self) -> Result<(), NoiseError> {
-        let fields: [(&'static str, f64, fn(f64) -> Result<(), &'static str>); 3] = [
+        let fields: [(&'static str, f64, RangeCheck); 3] = [
             ("obstacle_sigma", self.obstacle_sigma_m, Self::check_sigma),
             (
                 "miss_probability",
