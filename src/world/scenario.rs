@@ -17,6 +17,7 @@
 //! duration = 60.0                # s, >= 1e-9, default 60 (exec::DEFAULT_UNTIL_S)
 //! dt = 0.01                      # s, >= 1e-9 and <= duration, default 0.01 (exec::DEFAULT_DT_S)
 //! goal = [0.0, 1.4]              # m, global frame, required
+//! goal_radius = 0.01             # m, > 0, optional: the goal is reached within it (summary)
 //! obstacles = [[0.05, 0.45]]     # point obstacles, m, default none
 //!
 //! [robot]                        # every key optional
@@ -48,6 +49,9 @@
 //!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
+//!
+//! [plot]                         # every key optional
+//! safety_param = "d_o"           # the automaton's parameter (m) drawn as each obstacle's safety circle
 //! ```
 //!
 //! The weighted sensor model is documented on `world::sensor::Sensor`.
@@ -94,6 +98,9 @@ pub struct Scenario {
     pub robot: RobotSpec,
     /// The goal point, global frame, m.
     pub goal_global: [f64; 2],
+    /// The distance from the goal within which the reference point has reached it, m (the
+    /// summary judges arrival by it); `None`: not declared.
+    pub goal_radius_m: Option<f64>,
     pub sensor: SensorSpec,
     /// Point obstacles, global frame, m.
     pub obstacles_global: Vec<[f64; 2]>,
@@ -102,6 +109,16 @@ pub struct Scenario {
     pub params: BTreeMap<String, ParamValue>,
     /// The noise on what the robot perceives (`[noise]`; none by default).
     pub noise: NoiseSettings,
+    /// How the run is drawn.
+    pub plot: PlotSpec,
+}
+
+/// How a run in the scenario is drawn (`[plot]`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotSpec {
+    /// The automaton's parameter whose value (m) is each obstacle's safety distance, drawn as a
+    /// circle around it; `None`: no circles.
+    pub safety_param: Option<String>,
 }
 
 /// The robot's set-up. Geometry overrides are by Table 1's symbols; `None` keeps the robot
@@ -273,6 +290,8 @@ pub struct Places {
     pub duration: Option<Range<usize>>,
     /// Each `[params]` entry, from its key to the end of its value.
     pub params: BTreeMap<String, Range<usize>>,
+    /// The value of `plot.safety_param`, when the scenario sets it.
+    pub safety_param: Option<Range<usize>>,
     /// The `[noise]` table, when the scenario has one.
     pub noise: Option<Range<usize>>,
 }
@@ -504,13 +523,16 @@ const ROOT_KEYS: &[&str] = &[
     "duration",
     "dt",
     "goal",
+    "goal_radius",
     "obstacles",
     "robot",
     "sensor",
     "walls",
     "noise",
     "params",
+    "plot",
 ];
+const PLOT_KEYS: &[&str] = &["safety_param"];
 const ROBOT_KEYS: &[&str] = &[
     "a",
     "b",
@@ -703,6 +725,7 @@ impl Scenario {
             dt: root.get("dt").map(entry),
             duration: root.get("duration").map(entry),
             params: BTreeMap::new(),
+            safety_param: None,
             noise: root.get("noise").map(entry),
         };
         if dt > duration {
@@ -721,6 +744,7 @@ impl Scenario {
             Some(g) => g,
             None => return Err(root.missing("goal")),
         };
+        let goal_radius_m = root.number("goal_radius", positive)?;
 
         let mut obstacles_global = Vec::new();
         if let Some((path, value)) = root.get("obstacles") {
@@ -830,6 +854,22 @@ impl Scenario {
             }
         }
 
+        let mut plot = PlotSpec::default();
+        if let Some(t) = root.table("plot", PLOT_KEYS)? {
+            if let Some((name, path, span)) = t.string("safety_param")? {
+                if !is_identifier(&name) {
+                    return Err(ctx.err(
+                        ScenarioErrorKind::BadValue,
+                        span,
+                        &path,
+                        format!("`{path}` must name a parameter, not `{name}`"),
+                    ));
+                }
+                places.safety_param = Some(span);
+                plot.safety_param = Some(name);
+            }
+        }
+
         let scenario = Scenario {
             name,
             description,
@@ -837,10 +877,12 @@ impl Scenario {
             dt,
             robot,
             goal_global,
+            goal_radius_m,
             sensor,
             obstacles_global,
             walls,
             params,
+            plot,
             noise,
         };
         Ok((scenario, places))
@@ -879,6 +921,9 @@ impl Scenario {
         let _ = writeln!(out, "duration = {:?}", self.duration);
         let _ = writeln!(out, "dt = {:?}", self.dt);
         let _ = writeln!(out, "goal = {}", pair(self.goal_global));
+        if let Some(r) = self.goal_radius_m {
+            let _ = writeln!(out, "goal_radius = {r:?}");
+        }
         let obstacles: Vec<String> = self.obstacles_global.iter().map(|p| pair(*p)).collect();
         let _ = writeln!(out, "obstacles = [{}]", obstacles.join(", "));
         let r = &self.robot;
@@ -949,6 +994,9 @@ impl Scenario {
                     }
                 }
             }
+        }
+        if let Some(name) = &self.plot.safety_param {
+            let _ = writeln!(out, "\n[plot]\nsafety_param = {}", quote(name));
         }
         out
     }
