@@ -79,6 +79,7 @@ pub const REPULSION_FLOOR: f64 = 1e-3;
 /// The repulsion kernel k(ρ) of the module docs, m⁻³: (1/ρ − 1/ρ₀)/ρ² for ρ < ρ₀ (ρ floored at
 /// `REPULSION_FLOOR`), else 0.
 pub fn repulsion_kernel(rho_m: f64, influence_m: f64) -> f64 {
+    // NaN (either side) is beyond the reach too.
     if rho_m.partial_cmp(&influence_m) != Some(std::cmp::Ordering::Less) {
         return 0.0;
     }
