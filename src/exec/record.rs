@@ -14,6 +14,9 @@ pub struct Record<'a, S> {
     /// The time since the behaviour was entered, s.
     pub dwell_s: f64,
     pub behaviour: BehaviourId,
+    /// While the run slides between `behaviour` and another (`ChatterOptions::slide`): the
+    /// other; the outputs are then the sliding combination of the two behaviours'.
+    pub sliding: Option<BehaviourId>,
     /// The plant's state.
     pub plant: &'a S,
     /// What the behaviour sends during the step that starts here.
@@ -27,7 +30,7 @@ pub struct Record<'a, S> {
 impl<'a, S> Record<'a, S> {
     pub(crate) fn new(
         (t_s, dwell_s): (f64, f64),
-        behaviour: BehaviourId,
+        (behaviour, sliding): (BehaviourId, Option<BehaviourId>),
         plant: &'a S,
         outputs: Outputs<'a>,
         frame: &'a [f64],
@@ -38,11 +41,35 @@ impl<'a, S> Record<'a, S> {
             t_s,
             dwell_s,
             behaviour,
+            sliding,
             plant,
             outputs,
             frame,
             model,
             code,
+        }
+    }
+
+    /// The mode's index among [`mode_names`]: the behaviour's, or a sliding mode's after them.
+    pub fn mode(&self) -> usize {
+        let nb = self.model.behaviours.len();
+        match self.sliding {
+            None => self.behaviour.index(),
+            Some(b) => nb + self.behaviour.index() * nb + b.index(),
+        }
+    }
+
+    /// The behaviour the run slides toward from `behaviour`, while it slides.
+    pub fn sliding(&self) -> Option<BehaviourId> {
+        self.sliding
+    }
+
+    /// The mode's name: the behaviour's, or `a|b` while sliding between `a` and `b`.
+    pub fn mode_name(&self) -> String {
+        let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
+        match self.sliding {
+            None => name(self.behaviour).to_string(),
+            Some(b) => format!("{}|{}", name(self.behaviour), name(b)),
         }
     }
 
@@ -224,4 +251,29 @@ impl<S> Observer<S> for Sequence {
             self.entered.push((tr.to, tr.t_s));
         }
     }
+}
+
+/// The names of the modes that `paths` (lists of [`Record::mode`]s) hold, by index: every
+/// behaviour's at its own index, then each sliding mode `a|b` that occurs, in the order it first
+/// does; the sliding modes in `paths` are renumbered to match. (A run of `n` behaviours could
+/// slide in any of `n²` modes: only those it used are named.)
+pub fn mode_names(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<String> {
+    let n = model.behaviours.len();
+    let mut names: Vec<String> = model.behaviours.iter().map(|b| b.name.clone()).collect();
+    let mut renumbered: std::collections::HashMap<usize, usize> = Default::default();
+    for path in paths.iter_mut() {
+        for mode in path.iter_mut().filter(|m| **m >= n) {
+            let next = names.len();
+            let index = *renumbered.entry(*mode).or_insert(next);
+            if index == next {
+                let (a, b) = ((*mode - n) / n, (*mode - n) % n);
+                names.push(format!(
+                    "{}|{}",
+                    model.behaviours[a].name, model.behaviours[b].name
+                ));
+            }
+            *mode = index;
+        }
+    }
+    names
 }

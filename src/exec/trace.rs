@@ -7,7 +7,7 @@
 
 use super::{Handle, NoPlant, Record};
 use crate::ir::Compiled;
-use crate::sema::model::{Model, Value, VarId};
+use crate::sema::model::{BehaviourId, Model, Value, VarId};
 use crate::syntax::ast::Type;
 
 /// The columns a plant adds to the trace, between `behaviour` and the variables.
@@ -146,9 +146,9 @@ pub struct Csv<'a> {
     header_written: bool,
     /// The row being gathered: the plant's values, then the variables'.
     values: Vec<f64>,
-    /// The time and behaviour of the last grid row the thinning left out, its values in
+    /// The time and mode of the last grid row the thinning left out, its values in
     /// `kept`, until a row is written: the run's last row is always written (`finish`).
-    skipped: Option<(f64, usize)>,
+    skipped: Option<(f64, BehaviourId, Option<BehaviourId>)>,
     kept: Vec<f64>,
 }
 
@@ -211,24 +211,27 @@ impl<'a> Csv<'a> {
         if index.is_some_and(|k| k % self.every != 0) {
             // Kept until a row is written: the run's last row is always written.
             std::mem::swap(&mut self.values, &mut self.kept);
-            self.skipped = Some((r.t_s, r.behaviour.index()));
+            self.skipped = Some((r.t_s, r.behaviour, r.sliding()));
             return;
         }
         self.skipped = None;
-        write_row(
-            self.grid,
-            r.t_s,
-            &self.model.behaviours[r.behaviour.index()].name,
-            &self.values,
-            out,
-        );
+        let mode = self.mode(r.behaviour, r.sliding());
+        write_row(self.grid, r.t_s, mode, &self.values, out);
     }
 
     /// The run has ended: the last row, if the thinning left it out, goes into `out`.
     pub fn finish(&mut self, out: &mut Vec<u8>) {
-        if let Some((t_s, b)) = self.skipped.take() {
-            let name = &self.model.behaviours[b].name;
-            write_row(self.grid, t_s, name, &self.kept, out);
+        if let Some((t_s, a, b)) = self.skipped.take() {
+            write_row(self.grid, t_s, self.mode(a, b), &self.kept, out);
+        }
+    }
+
+    /// The mode's name: the behaviour's, or `a|b` sliding between `a` and `b`.
+    fn mode(&self, a: BehaviourId, b: Option<BehaviourId>) -> [&str; 3] {
+        let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
+        match b {
+            None => [name(a), "", ""],
+            Some(b) => [name(a), "|", name(b)],
         }
     }
 
@@ -242,14 +245,16 @@ impl<'a> Csv<'a> {
     }
 }
 
-/// One row: the time, the behaviour's name, the values.
-fn write_row(grid: Option<Grid>, t_s: f64, behaviour: &str, values: &[f64], out: &mut Vec<u8>) {
+/// One row: the time, the mode's name (in parts), the values.
+fn write_row(grid: Option<Grid>, t_s: f64, mode: [&str; 3], values: &[f64], out: &mut Vec<u8>) {
     let on_grid = grid.and_then(|g| g.index(t_s).map(|k| (g, k)));
     if !on_grid.is_some_and(|(g, k)| g.write(k, out)) {
         write_real(t_s, out);
     }
     out.push(b',');
-    out.extend_from_slice(behaviour.as_bytes());
+    for part in mode {
+        out.extend_from_slice(part.as_bytes());
+    }
     out.reserve(values.len() * (RYU_MAX_LEN + 1) + 1);
     for &x in values {
         out.push(b',');

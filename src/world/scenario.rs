@@ -34,14 +34,24 @@
 //! model = "nearest"              # "nearest" (default) or "weighted"
 //! distance_scale = 0.1           # weighted model: s, m, > 0, default 0.1
 //! rear_weight = 0.1              # weighted model: r, in (0, 1], default 0.1
+//! influence = 0.3                # sensor.repulsion: the kernel's reach rho_0, m, > 0, default 0.3
 //!
 //! [[walls]]                      # any number; a row of point obstacles
 //! from = [0.0, 0.0]              # m
 //! to = [1.0, 0.0]                # m
 //! spacing = 0.05                 # m, > 0: the largest gap between neighbouring points
 //!
+//! [noise]                        # every key optional; default no noise (world::noise)
+//! obstacle_sigma = 0.01          # m, >= 0: each sensed obstacle point displaced, per axis
+//! miss_probability = 0.1         # in [0, 1]: each point in range missed
+//! reference_sigma = 0.005        # m, >= 0: the position the automaton reads, per axis
+//! seed = 1                       # an integer in [0, 2^63), default 0
+//!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
+//!
+//! [plot]                         # every key optional
+//! safety_param = "d_o"           # the automaton's parameter (m) drawn as each obstacle's safety circle
 //! ```
 //!
 //! The weighted sensor model is documented on `world::sensor::Sensor`.
@@ -53,6 +63,7 @@ use std::ops::Range;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::noise::NoiseSettings;
 use crate::robot::gait::check_duty;
 use crate::robot::GaitPreset;
 
@@ -69,6 +80,8 @@ pub const DEFAULT_CYCLE_TIME: f64 = 1.0;
 pub const DEFAULT_DISTANCE_SCALE: f64 = 0.1;
 /// Default rear weight r of the weighted sensor model (dimensionless).
 pub const DEFAULT_REAR_WEIGHT: f64 = 0.1;
+/// The default reach ρ₀ of `sensor.repulsion`'s kernel, m.
+pub const DEFAULT_INFLUENCE: f64 = 0.3;
 /// The most obstacle points a scenario may expand to (points plus wall points).
 pub const MAX_OBSTACLE_POINTS: usize = 10_000_000;
 
@@ -94,6 +107,18 @@ pub struct Scenario {
     pub walls: Vec<Wall>,
     /// Overrides for the automaton's parameters, by name.
     pub params: BTreeMap<String, ParamValue>,
+    /// The noise on what the robot perceives (`[noise]`; none by default).
+    pub noise: NoiseSettings,
+    /// How the run is drawn.
+    pub plot: PlotSpec,
+}
+
+/// How a run in the scenario is drawn (`[plot]`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlotSpec {
+    /// The automaton's parameter whose value (m) is each obstacle's safety distance, drawn as a
+    /// circle around it; `None`: no circles.
+    pub safety_param: Option<String>,
 }
 
 /// The robot's set-up. Geometry overrides are by Table 1's symbols; `None` keeps the robot
@@ -181,6 +206,8 @@ pub struct SensorSpec {
     pub distance_scale: f64,
     /// Weighted model: the angular factor of a point straight behind the robot, in (0, 1].
     pub rear_weight: f64,
+    /// `sensor.repulsion`: the distance ρ₀ beyond which a point repels no more, m (> 0).
+    pub influence: f64,
 }
 
 impl Default for SensorSpec {
@@ -190,6 +217,7 @@ impl Default for SensorSpec {
             model: SensorModel::Nearest,
             distance_scale: DEFAULT_DISTANCE_SCALE,
             rear_weight: DEFAULT_REAR_WEIGHT,
+            influence: DEFAULT_INFLUENCE,
         }
     }
 }
@@ -262,6 +290,10 @@ pub struct Places {
     pub duration: Option<Range<usize>>,
     /// Each `[params]` entry, from its key to the end of its value.
     pub params: BTreeMap<String, Range<usize>>,
+    /// The value of `plot.safety_param`, when the scenario sets it.
+    pub safety_param: Option<Range<usize>>,
+    /// The `[noise]` table, when the scenario has one.
+    pub noise: Option<Range<usize>>,
 }
 
 /// A parameter override: a real or a vec2.
@@ -496,8 +528,11 @@ const ROOT_KEYS: &[&str] = &[
     "robot",
     "sensor",
     "walls",
+    "noise",
     "params",
+    "plot",
 ];
+const PLOT_KEYS: &[&str] = &["safety_param"];
 const ROBOT_KEYS: &[&str] = &[
     "a",
     "b",
@@ -514,8 +549,20 @@ const ROBOT_KEYS: &[&str] = &[
     "start",
 ];
 const START_KEYS: &[&str] = &["x", "y", "theta"];
-const SENSOR_KEYS: &[&str] = &["range", "model", "distance_scale", "rear_weight"];
+const SENSOR_KEYS: &[&str] = &[
+    "range",
+    "model",
+    "distance_scale",
+    "rear_weight",
+    "influence",
+];
 const WALL_KEYS: &[&str] = &["from", "to", "spacing"];
+const NOISE_KEYS: &[&str] = &[
+    "obstacle_sigma",
+    "miss_probability",
+    "reference_sigma",
+    "seed",
+];
 
 fn type_name(v: &DeValue<'_>) -> &'static str {
     match v {
@@ -678,6 +725,8 @@ impl Scenario {
             dt: root.get("dt").map(entry),
             duration: root.get("duration").map(entry),
             params: BTreeMap::new(),
+            safety_param: None,
+            noise: root.get("noise").map(entry),
         };
         if dt > duration {
             let (key, span) = root
@@ -718,6 +767,11 @@ impl Scenario {
         let sensor = match root.table("sensor", SENSOR_KEYS)? {
             Some(t) => read_sensor(&ctx, &t)?,
             None => SensorSpec::default(),
+        };
+
+        let noise = match root.table("noise", NOISE_KEYS)? {
+            Some(t) => read_noise(&ctx, &t)?,
+            None => NoiseSettings::NONE,
         };
 
         let mut walls = Vec::new();
@@ -800,6 +854,22 @@ impl Scenario {
             }
         }
 
+        let mut plot = PlotSpec::default();
+        if let Some(t) = root.table("plot", PLOT_KEYS)? {
+            if let Some((name, path, span)) = t.string("safety_param")? {
+                if !is_identifier(&name) {
+                    return Err(ctx.err(
+                        ScenarioErrorKind::BadValue,
+                        span,
+                        &path,
+                        format!("`{path}` must name a parameter, not `{name}`"),
+                    ));
+                }
+                places.safety_param = Some(span);
+                plot.safety_param = Some(name);
+            }
+        }
+
         let scenario = Scenario {
             name,
             description,
@@ -812,6 +882,8 @@ impl Scenario {
             obstacles_global,
             walls,
             params,
+            plot,
+            noise,
         };
         Ok((scenario, places))
     }
@@ -895,11 +967,20 @@ impl Scenario {
         let _ = writeln!(out, "model = \"{model}\"");
         let _ = writeln!(out, "distance_scale = {:?}", s.distance_scale);
         let _ = writeln!(out, "rear_weight = {:?}", s.rear_weight);
+        let _ = writeln!(out, "influence = {:?}", s.influence);
         for w in &self.walls {
             out.push_str("\n[[walls]]\n");
             let _ = writeln!(out, "from = {}", pair(w.from));
             let _ = writeln!(out, "to = {}", pair(w.to));
             let _ = writeln!(out, "spacing = {:?}", w.spacing);
+        }
+        let n = &self.noise;
+        if *n != NoiseSettings::NONE {
+            out.push_str("\n[noise]\n");
+            let _ = writeln!(out, "obstacle_sigma = {:?}", n.obstacle_sigma_m);
+            let _ = writeln!(out, "miss_probability = {:?}", n.miss_probability);
+            let _ = writeln!(out, "reference_sigma = {:?}", n.reference_sigma_m);
+            let _ = writeln!(out, "seed = {}", n.seed);
         }
         if !self.params.is_empty() {
             out.push_str("\n[params]\n");
@@ -913,6 +994,9 @@ impl Scenario {
                     }
                 }
             }
+        }
+        if let Some(name) = &self.plot.safety_param {
+            let _ = writeln!(out, "\n[plot]\nsafety_param = {}", quote(name));
         }
         out
     }
@@ -1029,5 +1113,44 @@ fn read_sensor(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<SensorSpec,
     if let Some(r) = t.number("rear_weight", unit_interval_open_below)? {
         sensor.rear_weight = r;
     }
+    if let Some(r) = t.number("influence", positive)? {
+        sensor.influence = r;
+    }
     Ok(sensor)
+}
+
+fn probability(x: f64) -> Result<(), &'static str> {
+    if (0.0..=1.0).contains(&x) {
+        Ok(())
+    } else {
+        Err("in [0, 1]")
+    }
+}
+
+fn read_noise(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<NoiseSettings, ScenarioError> {
+    let mut noise = NoiseSettings::NONE;
+    if let Some(x) = t.number("obstacle_sigma", non_negative)? {
+        noise.obstacle_sigma_m = x;
+    }
+    if let Some(x) = t.number("miss_probability", probability)? {
+        noise.miss_probability = x;
+    }
+    if let Some(x) = t.number("reference_sigma", non_negative)? {
+        noise.reference_sigma_m = x;
+    }
+    if let Some((path, value)) = t.get("seed") {
+        let seed = match value.get_ref() {
+            DeValue::Integer(i) => u64::from_str_radix(i.as_str(), i.radix()).ok(),
+            other => return Err(wrong_type(ctx, value, &path, "an integer", other)),
+        };
+        noise.seed = seed.ok_or_else(|| {
+            ctx.err(
+                ScenarioErrorKind::BadValue,
+                value.span(),
+                &path,
+                format!("`{path}` must be an integer in [0, 2^63)"),
+            )
+        })?;
+    }
+    Ok(noise)
 }

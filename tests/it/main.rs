@@ -1,4 +1,5 @@
 //! The integration tests, one binary with a module per area.
+mod baselines;
 mod check;
 mod cli;
 mod config;
@@ -8,12 +9,16 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod noise;
 mod ops;
 mod plant;
+mod plots;
 mod random_automaton;
 mod robot;
 mod run;
 mod scale;
+mod slide;
+mod suggest;
 mod summary;
 mod tidy;
 mod trace;

@@ -4,13 +4,14 @@
 use std::collections::BTreeSet;
 
 use hexa::plot::{
-    behaviour_colour, series_svg, trajectory_svg, BehaviourPath, SeriesPlot, TrajectoryPlot,
+    behaviour_colour, series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot,
 };
 use hexa::robot::GaitPreset;
 use hexa::world::scenario::SIM1_TOML;
+use hexa::world::sensor::REPULSION_FLOOR;
 use hexa::world::{
-    Gait, ObstacleMap, ParamValue, Scenario, ScenarioErrorKind, Sensor, SensorModel, SensorSpec,
-    Wall, FAR_DISTANCE,
+    Gait, ObstacleMap, ParamValue, Query, Reading, Scenario, ScenarioErrorKind, Sensor,
+    SensorModel, SensorSpec, Wall, FAR_DISTANCE,
 };
 use proptest::prelude::*;
 
@@ -692,7 +693,18 @@ fn big_map_queries_match_a_scan() {
     for q in [[0.0, 0.0], [15.3, 15.7], [31.0, 31.0], [-3.0, 2.0]] {
         let a = indexed.sense(&map, q, 0.3);
         let b = linear.sense_linear(&points, q, 0.3);
-        assert_eq!(a, b);
+        // The repulsion sums the points in another order: equal to rounding, relative 1e-12.
+        for k in 0..2 {
+            let scale = a.repulsion[k].abs().max(1.0);
+            assert!((a.repulsion[k] - b.repulsion[k]).abs() <= 1e-12 * scale);
+        }
+        assert_eq!(
+            Reading {
+                repulsion: b.repulsion,
+                ..a
+            },
+            b
+        );
     }
 }
 
@@ -756,6 +768,7 @@ fn weighted(rear: f64, scale: f64) -> Sensor {
         model: SensorModel::Weighted,
         distance_scale: scale,
         rear_weight: rear,
+        ..SensorSpec::default()
     })
 }
 
@@ -885,9 +898,11 @@ fn sample_plot() -> TrajectoryPlot {
         },
         obstacles_global: vec![[0.05, 0.45], [-0.08, 1.0]],
         safety_radius: 0.2,
-        start_global: [0.0, 0.0],
-        goal_global: [0.0, 1.4],
+        safety_label: "d_o = 0.2 m".to_string(),
+        start_global: Some([0.0, 0.0]),
+        goal_global: Some([0.0, 1.4]),
         transitions: vec![([0.0, 0.42], "goal_attraction -> follow_cw".to_string())],
+        ..TrajectoryPlot::default()
     }
 }
 
@@ -900,11 +915,22 @@ fn trajectory_plot_has_one_colour_per_behaviour_used() {
     let expected: BTreeSet<String> = [0, 2, 4].iter().map(|b| behaviour_colour(*b)).collect();
     assert_eq!(path_colours(&svg, "cog"), expected);
     assert_eq!(path_colours(&svg, "reference"), expected);
-    // Runs: 0, 2, 0, 4 → four elements for the CoG.
-    assert_eq!(svg.matches("class=\"cog\"").count(), 4);
-    for name in &plot.behaviours {
-        assert!(svg.contains(name.as_str()), "legend names {name}");
+    // Runs: 0, 2, 0, 4 → one element per behaviour for the CoG, behaviour 0's of two runs.
+    assert_eq!(svg.matches("class=\"cog\"").count(), 3);
+    let first = svg
+        .split("class=\"cog\" data-behaviour=\"0\"")
+        .nth(1)
+        .unwrap();
+    let d = &first[first.find(" d=\"").unwrap() + 4..];
+    assert_eq!(d[..d.find('"').unwrap()].matches('M').count(), 2);
+    // The legend lists the behaviours the run entered, and only those.
+    for name in ["goal_attraction", "follow_cw", "arrived"] {
+        assert!(svg.contains(&format!(">{name}<")), "legend names {name}");
     }
+    for name in ["avoid_obstacle", "follow_ccw"] {
+        assert!(!svg.contains(name), "{name} was never entered");
+    }
+    assert!(svg.contains("safety distance d_o = 0.2 m"));
     assert!(svg.contains("sim1 &lt;test&gt; &amp; more"));
     assert_eq!(svg.matches("class=\"transition\"").count(), 1);
     assert!(
@@ -921,21 +947,24 @@ fn trajectory_plot_has_equal_aspect_ratio() {
     for extra in [[4.0, 0.5], [0.5, 3.0]] {
         let plot = TrajectoryPlot {
             obstacles_global: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
-            goal_global: extra,
+            goal_global: Some(extra),
             ..TrajectoryPlot::default()
         };
         let svg = trajectory_svg(&plot);
-        let dots: Vec<(f64, f64)> = svg
-            .lines()
-            .filter(|l| l.contains("fill=\"#b22222\"") && !l.contains("legend"))
-            .filter_map(|l| {
-                let get = |a: &str| -> Option<f64> {
-                    let s = l.split(&format!(" {a}=\"")).nth(1)?;
-                    s[..s.find('"')?].parse().ok()
-                };
-                Some((get("cx")?, get("cy")?))
+        // The obstacles' path: one zero-length segment `Mx yh0` per point.
+        let d = svg
+            .split("class=\"obstacle\" d=\"")
+            .nth(1)
+            .map(|rest| &rest[..rest.find('"').unwrap()])
+            .unwrap();
+        let dots: Vec<(f64, f64)> = d
+            .split('M')
+            .filter(|s| !s.is_empty())
+            .map(|s| {
+                let s = s.trim_end_matches("h0");
+                let (x, y) = s.split_once(' ').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
             })
-            .take(3)
             .collect();
         assert_eq!(dots.len(), 3);
         let across = dots[1].0 - dots[0].0;
@@ -955,8 +984,8 @@ fn trajectory_plot_survives_degenerate_input() {
             points_global: vec![[1.0, 1.0]],
             behaviour: vec![0],
         },
-        start_global: [1.0, 1.0],
-        goal_global: [1.0, 1.0],
+        start_global: Some([1.0, 1.0]),
+        goal_global: Some([1.0, 1.0]),
         safety_radius: f64::NAN,
         ..TrajectoryPlot::default()
     };
@@ -977,8 +1006,8 @@ fn trajectory_plot_survives_degenerate_input() {
         },
         obstacles_global: vec![[f64::NAN, f64::NAN], [0.0, 0.0]],
         safety_radius: 1e308,
-        start_global: [f64::NAN, 0.0],
-        goal_global: [f64::NEG_INFINITY, 0.0],
+        start_global: Some([f64::NAN, 0.0]),
+        goal_global: Some([f64::NEG_INFINITY, 0.0]),
         transitions: vec![([f64::NAN, 0.0], "x".into())],
         ..TrajectoryPlot::default()
     };
@@ -990,23 +1019,54 @@ fn trajectory_plot_survives_degenerate_input() {
     );
 }
 
+/// Panels of a series plot over `time`.
+fn panels<'a>(series: &'a [(&'a str, &'a [f64])]) -> Vec<Panel<'a>> {
+    series
+        .iter()
+        .map(|(label, values)| Panel { label, values })
+        .collect()
+}
+
 #[test]
-fn series_plot_has_three_panels_and_no_nan() {
+fn series_plot_has_a_panel_per_series_shaded_by_behaviour_and_no_nan() {
     let t: Vec<f64> = (0..500).map(|i| i as f64 * 0.1).collect();
     let v: Vec<f64> = t.iter().map(|t| 0.05 * (1.0 - (-t).exp())).collect();
     let w: Vec<f64> = t.iter().map(|t| 0.3 * (-t).exp()).collect();
     let e: Vec<f64> = t.iter().map(|t| (1.4 - 0.05 * t).max(0.0)).collect();
+    let behaviour: Vec<usize> = (0..500).map(|i| usize::from(i >= 250)).collect();
+    let names = ["goal_attraction".to_string(), "follow_cw".to_string()];
+    let series = [
+        ("v (m/s)", &v[..]),
+        ("ω (rad/s)", &w),
+        ("distance to goal (m)", &e),
+    ];
+    let p = panels(&series);
     let svg = series_svg(&SeriesPlot {
         title: "Fig. 18",
         time: &t,
-        speed: &v,
-        angular_velocity: &w,
-        goal_distance: &e,
+        panels: &p,
+        behaviour: &behaviour,
+        behaviours: &names,
+        transitions_s: &[25.0, 25.0, f64::NAN],
     });
     assert_no_nan(&svg);
     assert_eq!(svg.matches("<polyline class=\"series\"").count(), 3);
-    for label in ["v (m/s)", "ω (rad/s)", "distance to goal (m)", "t (s)"] {
+    // One transition tick per panel (the two at one time share a column).
+    assert_eq!(svg.matches("v6").count(), 3);
+    for label in [
+        "v (m/s)",
+        "ω (rad/s)",
+        "distance to goal (m)",
+        "t (s)",
+        ">follow_cw<",
+    ] {
         assert!(svg.contains(label), "{label}");
+    }
+    // Each panel is shaded: two runs of behaviour, one rectangle each, in every panel.
+    assert_eq!(svg.matches("<g class=\"shading\">").count(), 3);
+    for part in svg.split("<g class=\"shading\">").skip(1) {
+        let group = &part[..part.find("</g>").unwrap()];
+        assert_eq!(group.matches("<rect").count(), 2, "{group}");
     }
 }
 
@@ -1014,35 +1074,35 @@ fn series_plot_has_three_panels_and_no_nan() {
 fn series_plot_survives_degenerate_input() {
     let empty: [f64; 0] = [];
     assert_no_nan(&series_svg(&SeriesPlot::default()));
+    let zero = [0.0];
     assert_no_nan(&series_svg(&SeriesPlot {
-        title: "",
         time: &[1.0],
-        speed: &[0.0],
-        angular_velocity: &[0.0],
-        goal_distance: &[0.0],
+        panels: &panels(&[("a", &zero), ("b", &zero)]),
+        ..SeriesPlot::default()
     }));
     let flat = [2.0; 10];
     let t: Vec<f64> = (0..10).map(f64::from).collect();
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "flat",
         time: &t,
-        speed: &flat,
-        angular_velocity: &flat,
-        goal_distance: &flat,
+        panels: &panels(&[("a", &flat), ("b", &flat)]),
+        behaviour: &[3; 10],
+        ..SeriesPlot::default()
     }));
+    let bad = [1.0, f64::INFINITY, 1e300, -1e-300];
+    let nan = [f64::NAN; 4];
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "bad",
         time: &[f64::NAN, 1.0, 1.0, 2.0],
-        speed: &[1.0, f64::INFINITY, 1e300, -1e-300],
-        angular_velocity: &[f64::NAN; 4],
-        goal_distance: &empty,
+        panels: &panels(&[("a", &bad), ("b", &nan), ("c", &empty)]),
+        ..SeriesPlot::default()
     }));
     assert_no_nan(&series_svg(&SeriesPlot {
         title: "mismatched",
         time: &t,
-        speed: &flat[..3],
-        angular_velocity: &flat,
-        goal_distance: &flat[..5],
+        panels: &panels(&[("a", &flat[..3]), ("b", &flat)]),
+        behaviour: &[0, 1],
+        ..SeriesPlot::default()
     }));
 }
 
@@ -1084,6 +1144,149 @@ proptest! {
                 prop_assert!(e.line >= 1 && e.column >= 1);
                 prop_assert!(e.line <= src.lines().count().max(1) + 1, "{}", e);
                 prop_assert!(e.span.start <= src.len());
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------- aggregates: clearance, repulsion
+
+/// A query from the origin (CoG, focus) toward `toward`, heading +Y.
+fn from_origin(toward: [f64; 2]) -> Query {
+    Query {
+        toward_global: toward,
+        ..Query::at([0.0, 0.0], 0.0)
+    }
+}
+
+#[test]
+fn goal_clearance_is_the_distance_of_the_nearest_point_from_the_way_toward_the_goal() {
+    // Range 0.5: the way toward (0, 2) is the segment (0, 0)–(0, 0.5). (0.2, 0.3) projects onto
+    // it at 0.3 and is 0.2 m from it; (-0.1, -0.3) lies behind, 0.316 m from its start.
+    let map = ObstacleMap::new(vec![[0.2, 0.3], [-0.1, -0.3]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert_eq!(r.in_range, 2);
+    assert!(
+        (r.goal_clearance_m - 0.2).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // Turned toward (0, -2), the second point is on the way, 0.1 m from it.
+    let r = sensor.sense_query(&map, &from_origin([0.0, -2.0]));
+    assert!(
+        (r.goal_clearance_m - 0.1).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // The way ends at the goal: a point 0.25 m beyond a goal 0.2 m away is 0.25 m from it.
+    let map = ObstacleMap::new(vec![[0.0, 0.45]]);
+    let r = sensor.sense_query(&map, &from_origin([0.0, 0.2]));
+    assert!(
+        (r.goal_clearance_m - 0.25).abs() < 1e-12,
+        "{}",
+        r.goal_clearance_m
+    );
+    // A goal at the focus: the way is the point itself.
+    let r = sensor.sense_query(&map, &from_origin([0.0, 0.0]));
+    assert!((r.goal_clearance_m - 0.45).abs() < 1e-12);
+    // Nothing in range: the range, and no repulsion.
+    let r = sensor.sense_query(&map, &Query::at([5.0, 5.0], 0.0));
+    assert!(!r.detected);
+    assert_eq!(r.goal_clearance_m, 0.5);
+    assert_eq!(r.repulsion, [0.0, 0.0]);
+}
+
+#[test]
+fn goal_clearance_is_capped_at_the_range() {
+    // A point in range of the CoG but more than the range from the way (the focus is ahead).
+    let map = ObstacleMap::new(vec![[0.0, -0.45]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let q = Query {
+        cog_global: [0.0, 0.0],
+        heading_rad: 0.0,
+        focus_global: [0.0, 0.1],
+        toward_global: [0.0, 2.0],
+    };
+    let r = sensor.sense_query(&map, &q);
+    assert!(r.detected);
+    assert_eq!(r.goal_clearance_m, 0.5, "0.55 m from the way, capped");
+}
+
+#[test]
+fn repulsion_sums_khatib_kernels_within_the_influence() {
+    // Influence 0.3 m. (0.1, 0): k = (1/0.1 - 1/0.3)/0.1² = 666.67 m⁻³ along -X; (0, 0.25):
+    // k = (1/0.25 - 1/0.3)/0.25² = 10.667 along -Y; (0, 0.35) is in range but beyond the
+    // influence and adds nothing.
+    let map = ObstacleMap::new(vec![[0.1, 0.0], [0.0, 0.25], [0.0, 0.35]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert_eq!(r.in_range, 3);
+    let kx = (10.0 - 1.0 / 0.3) / 0.01;
+    let ky = (4.0 - 1.0 / 0.3) / 0.0625;
+    assert!((r.repulsion[0] + kx).abs() < 1e-9, "{:?}", r.repulsion);
+    assert!((r.repulsion[1] + ky).abs() < 1e-9, "{:?}", r.repulsion);
+    // Symmetric points cancel.
+    let map = ObstacleMap::new(vec![[0.2, 0.0], [-0.2, 0.0]]);
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    assert!(r.repulsion[0].abs() < 1e-9 && r.repulsion[1].abs() < 1e-9);
+    // Another influence is another reach.
+    let mut wide = Sensor::new(SensorSpec {
+        influence: 0.4,
+        ..SensorSpec::default()
+    });
+    let map = ObstacleMap::new(vec![[0.0, 0.35]]);
+    let r = wide.sense_query(&map, &from_origin([0.0, 2.0]));
+    let k = (1.0 / 0.35 - 1.0 / 0.4) / (0.35 * 0.35);
+    assert!((r.repulsion[1] + k).abs() < 1e-9, "{:?}", r.repulsion);
+}
+
+#[test]
+fn repulsion_is_finite_at_and_next_to_a_point() {
+    // A point at the focus has no direction; one 1 µm away is taken at the floor, 1 mm.
+    let map = ObstacleMap::new(vec![[0.0, 0.0], [1e-6, 0.0]]);
+    let mut sensor = Sensor::new(SensorSpec::default());
+    let r = sensor.sense_query(&map, &from_origin([0.0, 2.0]));
+    let k = hexa::world::sensor::repulsion_kernel(1e-6, 0.3);
+    assert_eq!(
+        k,
+        (1.0 / REPULSION_FLOOR - 1.0 / 0.3) / REPULSION_FLOOR.powi(2)
+    );
+    assert!((r.repulsion[0] + k).abs() <= 1e-6 * k, "{:?}", r.repulsion);
+    assert_eq!(r.repulsion[1], 0.0);
+    assert_eq!(r.goal_clearance_m, 0.0);
+}
+
+proptest! {
+    #[test]
+    fn aggregates_through_the_index_agree_with_a_scan(
+        points in prop::collection::vec(prop::array::uniform2(-2f64..2.0), 0..200),
+        queries in prop::collection::vec(
+            (prop::array::uniform2(-2f64..2.0), prop::array::uniform2(-0.2f64..0.2),
+             prop::array::uniform2(-3f64..3.0), -4f64..4.0), 1..6),
+    ) {
+        let map = ObstacleMap::new(points.clone());
+        let mut indexed = Sensor::new(SensorSpec::default());
+        let mut linear = Sensor::new(SensorSpec::default());
+        for (cog, off, toward, theta) in queries {
+            let q = Query {
+                cog_global: cog,
+                heading_rad: theta,
+                focus_global: [cog[0] + off[0], cog[1] + off[1]],
+                toward_global: toward,
+            };
+            let a = indexed.sense_query(&map, &q);
+            let b = linear.sense_linear_query(&points, &q);
+            prop_assert_eq!(a.in_range, b.in_range);
+            prop_assert!((a.goal_clearance_m - b.goal_clearance_m).abs() <= 1e-12);
+            prop_assert!((0.0..=0.5).contains(&a.goal_clearance_m));
+            // Sums in another order agree to rounding, relative 1e-9.
+            let scale = 1.0 + a.repulsion[0].abs().max(a.repulsion[1].abs());
+            prop_assert!((a.repulsion[0] - b.repulsion[0]).abs() <= 1e-9 * scale);
+            prop_assert!((a.repulsion[1] - b.repulsion[1]).abs() <= 1e-9 * scale);
+            // The clearance is never more than the nearest point's distance from the focus.
+            if a.detected {
+                prop_assert!(a.goal_clearance_m <= dist(q.focus_global, a.nearest_global) + 1e-12);
             }
         }
     }
