@@ -409,7 +409,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     base.stall.switches = args.stall_switches;
     base.stall.tol = args.stall_tol;
     let options = config.options(base).map_err(option_error)?;
-    let safety = safety_distance(&args, &config, model)?;
+    let safety = safety_distance(args, &config, model)?;
     if let Some(every) = args.plot_body {
         if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
             bail!(
