@@ -5,13 +5,10 @@
 //!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
 //!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
 //! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper),
-//!    against `sim1_trace`, the same run writing its trace (`hexa run --out`'s rows, into a
+//!    the plant built in each iteration. `sim1_untraced` is the same run with the plant built
+//!    once, against `sim1_trace`, which also writes its trace (`hexa run --out`'s rows, into a
 //!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs; and the same
 //!    pair as `hexa run` runs them, with the run's statistics (`sim1_stats`, `sim1_stats_trace`).
-//! 3. `hard_switch`: hard_switch.ha (Fig. 8) on simulation I with `--on-chatter` stop (ends at
-//!    the 50th switch, t = 3.13 s, 313 steps), warn (60 s, 6,000 steps, switching on almost every
-//!    step) and slide (60 s, 6,000 steps, 49 s of them sliding); compare the time per step
-//!    (divide by the steps), and against `sim1`'s (3,277 steps, no chattering).
 //!
 //! Run with `cargo bench --bench exec`.
 
@@ -230,6 +227,13 @@ impl Observer<PlantState> for TraceRows<'_> {
             self.text.clear();
         }
     }
+}
+
+/// `sim1` with the plant built once, outside the timing, as in the three below: the baseline
+/// of `sim1_trace`.
+#[divan::bench(sample_count = 10)]
+fn sim1_untraced(bencher: Bencher) {
+    sim1_observed(bencher, false, false);
 }
 
 /// `sim1` writing its trace, every row.
