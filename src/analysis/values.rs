@@ -11,6 +11,7 @@
 //! near the band), so one step moves it at most R·dt. R·dt < 2d is proved safe; a point of the
 //! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
 
+use super::facts::{self, Facts, Prepared, Under};
 use super::interp::{self, Dual};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
@@ -36,6 +37,9 @@ fn find_trap(
     let relevant = trap_slots(sp, pred, code);
     let mut first_site = None;
     let mut witness_site = None;
+    // The facts the domain gives (`facts`) decide traps that only a compared value's
+    // undefinedness made possible.
+    let target = Prepared::new(&sp.numbering, code);
     let found = sp.find(
         &sp.base,
         &relevant,
@@ -43,15 +47,15 @@ fn find_trap(
         rng,
         &mut |bx| {
             let mut f = sp.interval_frame(bx);
-            if sp.eval_box_frame(pred, &mut f) == Tri::False {
+            let mut facts = Facts::default();
+            if sp.eval_box_facts(pred, &mut f, &mut facts) == Tri::False {
                 return Tri::False;
             }
-            let mut h = Proving::default();
-            let _ = interp::run(&code.ops, &mut f, &mut h);
-            if !h.maybe_trap {
+            let f = sp.interval_frame(bx);
+            let Some(site) = facts::may_trap(&target, &f, &facts) else {
                 return Tri::False;
-            }
-            first_site = first_site.or(h.site);
+            };
+            first_site = first_site.or(Some(site));
             Tri::Unknown
         },
         &mut |x| {
@@ -66,8 +70,154 @@ fn find_trap(
     match found {
         Found::Witness(x) => (Found::Witness(x), witness_site),
         Found::Never => (Found::Never, None),
-        other => (other, first_site),
+        other => match solve_traps(sp, pred, code, budget.samples, rng) {
+            Some((x, site)) => (Found::Witness(x), Some(site)),
+            None => (other, first_site),
+        },
     }
+}
+
+/// Where an op can be undefined at a single point or a thin set, which samples miss: a
+/// divisor's zero, a vector's zero (the divisor `norm(v)`, `unit(v)`), the negative side of a
+/// `sqrt` argument, the zero of an `ln` argument.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    /// The real slot must be 0.
+    Zero(u32),
+    /// Both slots of the vector must be 0.
+    ZeroVec(u32),
+    /// The real slot must be below 0.
+    Negative(u32),
+}
+
+fn targets(code: &Code) -> Vec<Target> {
+    let norm_of = |slot: u32| {
+        code.ops.iter().find_map(|op| match *op {
+            Op::Norm(d, v) if d == slot => Some(v),
+            _ => None,
+        })
+    };
+    let divisor = |b: u32| norm_of(b).map_or(Target::Zero(b), Target::ZeroVec);
+    let mut t = Vec::new();
+    for op in &code.ops {
+        t.push(match *op {
+            Op::Div(_, _, b) | Op::Div2(_, _, b) => divisor(b),
+            Op::Unit(_, v) => Target::ZeroVec(v),
+            Op::Sqrt(_, x) => Target::Negative(x),
+            Op::Ln(_, x) => Target::Zero(x),
+            _ => continue,
+        });
+    }
+    t
+}
+
+/// Runs every op of `code` (no jumps: its arithmetic is the same on every path) on dual
+/// numbers, for a value and its derivative along one slot.
+struct Through;
+
+impl interp::Hooks<Dual<f64>> for Through {
+    fn decide(&mut self, _: usize, _: interp::Cmp, _: Dual<f64>, _: f64) -> Tri {
+        Tri::Unknown
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// The value of `slot` after `code` at `x`, and its derivative along each free slot (by dual
+/// numbers); `None` where the value is not finite.
+fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(f64, Vec<f64>)> {
+    let mut frame = vec![Dual::new(0.0, 0.0); sp.code.frame_len];
+    let mut value = None;
+    let mut grad = vec![0.0; sp.state_len];
+    for &s in &sp.free {
+        if sp.boolean[s] {
+            continue;
+        }
+        for (k, v) in frame[..sp.state_len].iter_mut().enumerate() {
+            *v = Dual::new(x[k], if k == s { 1.0 } else { 0.0 });
+        }
+        let _ = interp::run(&code.ops, &mut frame, &mut Through);
+        let r = frame[slot as usize];
+        if !r.v.is_finite() || !r.d.is_finite() {
+            return None;
+        }
+        value = Some(r.v);
+        grad[s] = r.d;
+    }
+    value.map(|v| (v, grad))
+}
+
+/// Newton steps on one slot at a time (the one the value depends on most, among those `avoid`
+/// leaves free), from `x`, until the value of `slot` is exactly 0; then, for `below`, one step
+/// past it. Moving one slot makes a difference of two slots exactly 0 within two steps
+/// (Sterbenz), where a step along the whole gradient would stop an ulp short.
+fn newton(sp: &Space, code: &Code, x: &mut [f64], slot: u32, below: bool, avoid: &[usize]) -> Option<usize> {
+    const STEPS: usize = 12;
+    for _ in 0..STEPS {
+        let (g, grad) = value_and_gradient(sp, code, x, slot)?;
+        let (s, d) = grad
+            .iter()
+            .enumerate()
+            .filter(|(s, d)| **d != 0.0 && !avoid.contains(s))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .map(|(s, d)| (s, *d))?;
+        if g == 0.0 || (below && g < 0.0) {
+            if below && g == 0.0 {
+                // Just past the zero, on the negative side.
+                let h = (x[s].abs() * 1e-9).max(1e-9);
+                x[s] -= h * d.signum();
+                continue;
+            }
+            return Some(s);
+        }
+        x[s] -= g / d;
+        if !sp.base[s].contains(x[s]) {
+            return None;
+        }
+    }
+    let (g, _) = value_and_gradient(sp, code, x, slot)?;
+    (g == 0.0 || (below && g < 0.0)).then_some(0)
+}
+
+/// A point of `pred` where `code` traps at one of its `targets`, by Newton steps from a few
+/// sampled points: the witness of an undefined value at a point that sampling does not land
+/// on (`u_oa` of the navigation automaton, 0/0 at `p = obstacle`).
+fn solve_traps(
+    sp: &Space,
+    pred: &[Step],
+    code: &Code,
+    samples: usize,
+    rng: &mut Rng,
+) -> Option<(Vec<f64>, u32)> {
+    let targets = targets(code);
+    if targets.is_empty() {
+        return None;
+    }
+    for _ in 0..samples.min(8) {
+        let x0 = sp.sample(rng);
+        for &t in &targets {
+            let mut x = x0.clone();
+            let reached = match t {
+                Target::Zero(slot) => newton(sp, code, &mut x, slot, false, &[]).is_some(),
+                Target::Negative(slot) => newton(sp, code, &mut x, slot, true, &[]).is_some(),
+                Target::ZeroVec(v) => newton(sp, code, &mut x, v, false, &[])
+                    .and_then(|s| newton(sp, code, &mut x, v + 1, false, &[s]))
+                    .is_some(),
+            };
+            if !reached {
+                continue;
+            }
+            let mut f = sp.point_frame(&x);
+            if sp.eval_point_frame(pred, &mut f) != Some(true) {
+                continue;
+            }
+            if let Err(trap) = code.run(&mut f) {
+                return Some((x, trap.site));
+            }
+        }
+    }
+    None
 }
 
 /// The state slots a trap search over `pred` and `code` depends on.
@@ -147,8 +297,14 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         .with_witness(sp.witness(&x, Some(b), Some(&reads)))
                         .with_standing(
                             Standing::Witnessed,
-                            "the compiled code traps at this point",
-                        ),
+                            "the compiled code traps at this point, in the behaviour's domain; \
+                             reachability not established",
+                        )
+                        .with_help(format!(
+                            "if a run cannot get there, say so: an invariant of `{}` that \
+                             excludes the point, or an edge whose guard leaves before it",
+                            model.behaviours[bi].name
+                        )),
                     );
                 }
                 (Found::Never, _) => {}
@@ -211,7 +367,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
                 for bx in leaves(sp, &near, cx.options.budget) {
                     let mut f = sp.interval_frame(&bx);
-                    let dir = sp.flow_box(b, &mut f);
+                    let Some((dir, facts)) = sp.flow_box_facts(b, &near, &mut f) else {
+                        continue;
+                    };
                     let mut df: Vec<Dual<Interval>> = f
                         .iter()
                         .enumerate()
@@ -219,7 +377,12 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                             Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0)))
                         })
                         .collect();
-                    let mut h = RateAt { pc, s: None };
+                    let prepared = sp.prepared_guard(e);
+                    let mut h = RateAt {
+                        pc,
+                        s: None,
+                        under: Under::new(&facts, prepared.numbers()),
+                    };
                     let _ = interp::run(&code.ops, &mut df, &mut h);
                     if let Some(s) = h.s {
                         // Only boxes within a band width of the band matter.
@@ -325,12 +488,17 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
 }
 
 /// Records the surface function (and its rate) of one comparison.
-struct RateAt {
+struct RateAt<'a> {
     pc: usize,
     s: Option<Dual<Interval>>,
+    /// The facts of the domain, which narrow the values (`facts`).
+    under: Under<'a>,
 }
 
-impl interp::Hooks<Dual<Interval>> for RateAt {
+impl interp::Hooks<Dual<Interval>> for RateAt<'_> {
+    fn wrote(&mut self, pc: usize, f: &mut [Dual<Interval>]) {
+        self.under.wrote(pc, f);
+    }
     fn decide(&mut self, pc: usize, cmp: interp::Cmp, s: Dual<Interval>, _: f64) -> Tri {
         if pc == self.pc {
             self.s = Some(match self.s {

@@ -3,7 +3,7 @@
 //! finding's data (its standing, witness, certificate), never its notes.
 
 use hexa::analysis::{self, Options, Report};
-use hexa::diag::finding::{Certificate, Confirmation, RunEnd, RunResult};
+use hexa::diag::finding::{Certificate, Confirmation, DwellBound, RunEnd, RunResult};
 use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
 use hexa::sema::model::Value;
 use std::process::Command;
@@ -196,6 +196,26 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::OverlappingEdges, Code::InstantaneousCycle],
     ),
     ("corner", &[Code::Chattering], &[Code::OverlappingEdges]),
+    (
+        "if_dead_edge",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::ShadowedEdge],
+    ),
+    ("if_guarded", &[], &[Code::UndefinedValue]),
+    (
+        "norm_in_box",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue, Code::ShadowedEdge],
+    ),
+    (
+        "unit_shape",
+        &[Code::ShadowedEdge, Code::UnreachableBehaviour],
+        &[Code::UndefinedValue],
+    ),
+    ("point_undefined", &[Code::UndefinedValue], &[]),
+    ("facts_domain", &[], &[Code::UndefinedValue]),
+    ("clock", &[], &[Code::Zeno, Code::InstantaneousCycle]),
+    ("lag", &[], &[Code::Zeno, Code::InstantaneousCycle]),
 ];
 
 #[test]
@@ -438,6 +458,43 @@ fn check_hysteresis_and_timers_get_non_zeno_certificates() {
     }
 }
 
+/// The clock certificate of the one cycle of a file: (variable, reset value, travel, rate,
+/// min_round_s).
+fn clock_certificate(path: &str) -> (String, f64, f64, f64, f64) {
+    let r = analyse(path);
+    let zeno = searches(&r, Code::Zeno);
+    assert_eq!(zeno.len(), 1, "{zeno:#?}");
+    assert_eq!(zeno[0].standing, Standing::Proved);
+    match &zeno[0].certificate {
+        Some(Certificate::NonZeno {
+            min_round_s,
+            dwell:
+                DwellBound::Clock {
+                    variable,
+                    value,
+                    travel,
+                    rate_per_s,
+                    ..
+                },
+            ..
+        }) => (variable.clone(), *value, *travel, *rate_per_s, *min_round_s),
+        other => panic!("{path}: {other:#?}"),
+    }
+}
+
+#[test]
+fn check_clocks_reset_on_one_edge_give_non_zeno_certificates() {
+    // c := 0, der c = 1, guard c >= 1: a round takes 1 s (the bisection stops 2⁻²⁰ of the
+    // variable's room short of it).
+    let (v, k, d, r, t) = clock_certificate("tests/check/clock.ha");
+    assert_eq!((v.as_str(), k, r), ("c", 0.0, 1.0));
+    assert!((d - 1.0).abs() < 1e-4 && (t - 1.0).abs() < 1e-4, "{d} {t}");
+    // lag := -1, rates 0.5 and 1, guard lag >= 1: a travel of 2 at rate 1 at most.
+    let (v, k, d, r, t) = clock_certificate("tests/check/lag.ha");
+    assert_eq!((v.as_str(), k, r), ("lag", -1.0, 1.0));
+    assert!((d - 2.0).abs() < 1e-4 && (t - 2.0).abs() < 1e-4, "{d} {t}");
+}
+
 #[test]
 fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
     let r = analyse("tests/check/undefined.ha");
@@ -452,6 +509,77 @@ fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
         "{:#?}",
         r.searches
     );
+}
+
+#[test]
+fn check_norms_and_sums_of_squares_over_a_box_are_proved_bounded_and_defined() {
+    let r = analyse("tests/check/norm_in_box.ha");
+    let dead = with_code(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 2, "{dead:#?}");
+    assert!(dead.iter().all(|d| d.standing == Some(Standing::Proved)));
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+    // k/|e|·e is bounded by |k| however small |e| is; the edge is shadowed (proved), and the
+    // flows, 0/0 only inside the disk an earlier edge leaves by, are proved defined.
+    let r = analyse("tests/check/unit_shape.ha");
+    let sh = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(sh.len(), 1);
+    assert_eq!(sh[0].standing, Some(Standing::Proved));
+    assert!(
+        searches(&r, Code::UndefinedValue).is_empty(),
+        "{:#?}",
+        r.searches
+    );
+}
+
+#[test]
+fn check_undefined_value_at_a_single_point_is_found_by_newton_steps() {
+    let r = analyse("tests/check/point_undefined.ha");
+    let d = with_code(&r, Code::UndefinedValue);
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(d[0].standing, Some(Standing::Witnessed));
+    let w = witness(d[0]);
+    assert_eq!(w.behaviour.as_deref(), Some("push"));
+    // Exactly the point: the machine's 0/0.
+    assert_eq!(vec2(w, "p"), vec2(w, "obstacle"));
+    let help = d[0].help.as_deref().unwrap_or_default();
+    assert!(
+        help.contains("invariant") && help.contains("guard"),
+        "{help}"
+    );
+    // `held`'s invariant excludes the point: proved defined there (what the invariant
+    // compares is known where its flows run).
+    assert!(
+        searches(&r, Code::UndefinedValue).is_empty(),
+        "{:#?}",
+        r.searches
+    );
+}
+
+#[test]
+fn check_what_a_domain_compares_is_known_where_its_programs_run() {
+    // u divides by norm(goal - p), two inputs: only the facts of the flow domain (`near`
+    // false) and of the guard's path (`norm(e) > 1` passed) make it provably defined.
+    let r = analyse("tests/check/facts_domain.ha");
+    assert!(with_code(&r, Code::UndefinedValue).is_empty());
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+    // The navigation automaton: every program is proved defined where it runs, and no step
+    // jumps a fat guard's band (the rate of norm(e_oa) along u_ga is at most |u_x| + |u_y| ≤ 2 v0,
+    // by the unit-vector bound and the domain's facts).
+    let r = analyse("automata/navigation.ha");
+    for code in [Code::UndefinedValue, Code::ThinFatGuard] {
+        assert!(with_code(&r, code).is_empty());
+        let open: Vec<_> = searches(&r, code)
+            .into_iter()
+            .filter(|s| !s.standing.is_decided())
+            .collect();
+        assert!(open.is_empty(), "{open:#?}");
+    }
+    let bands = searches(&r, Code::ThinFatGuard);
+    assert_eq!(bands.len(), 4);
+    assert!(bands.iter().all(|s| matches!(
+        s.certificate,
+        Some(Certificate::BandHolds { max_step, band, .. }) if max_step <= 2.0 * 0.05 * 0.01 * (1.0 + 1e-9) && band == 0.02
+    )), "{bands:#?}");
 }
 
 #[test]
@@ -639,12 +767,16 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
         samples: 1,
         ..Default::default()
     };
-    for path in ["automata/navigation.ha", "tests/check/shadowed_edge.ha"] {
-        let r = analyse_with(path, &options);
-        // With one box per proof nothing is proved dead or shadowed.
-        assert!(with_code(&r, Code::DeadEdge).is_empty());
-        assert!(with_code(&r, Code::ShadowedEdge).is_empty());
-    }
+    let r = analyse_with("automata/navigation.ha", &options);
+    // With one box per proof nothing is proved dead or shadowed.
+    assert!(with_code(&r, Code::DeadEdge).is_empty());
+    assert!(with_code(&r, Code::ShadowedEdge).is_empty());
+    // Unless the facts decide it in one box: where `x > 0` is false, x ≤ 0, so `x > 1`
+    // cannot hold.
+    let r = analyse_with("tests/check/shadowed_edge.ha", &options);
+    let sh = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(sh.len(), 1);
+    assert_eq!(sh[0].standing, Some(Standing::Proved));
 }
 
 #[test]
@@ -996,7 +1128,7 @@ fn check_cli_ends_each_file_with_its_account() {
         [
             "tests/check/needs_budget.ha: 0 errors, 0 warnings; 1 search not decided within the budget (dead-edge 1): `hexa check --explain CODE tests/check/needs_budget.ha` lists them",
             "tests/check/timer.ha: 0 errors, 0 warnings; every search decided",
-            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 3 rest on the sampled ranges (dead-edge 1, instantaneous-cycle 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
+            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 2 rest on the sampled ranges (dead-edge 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
             "tests/ui/cycle.ha: 3 errors, 0 warnings; not analysed: the file has errors",
         ],
         "{err}"
@@ -1067,7 +1199,7 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
         .iter()
         .all(|j| j["kind"] == "search" || j["kind"] == "finding"));
     let open: Vec<&serde_json::Value> = lines.iter().filter(|j| j["kind"] == "search").collect();
-    assert_eq!(open.len(), 1 + 4, "{open:#?}");
+    assert_eq!(open.len(), 1 + 3, "{open:#?}");
     let s = open[0];
     assert_eq!(s["file"], "tests/check/needs_budget.ha");
     assert_eq!(
