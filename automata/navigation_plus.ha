@@ -24,9 +24,11 @@ param arrive = 0.01     // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.obstacle
+// Positions are within 10 km of the origin, as in navigation.ha (the checker's proofs cover
+// that range; without one, goal - p can overflow).
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.obstacle in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity
@@ -51,9 +53,13 @@ guard progress    = norm(e_ga) < hit_d
 guard clear_shot  = dot(u_oa, u_ga) > 0
 guard unchosen    = abs(hand) < 0.5
 
+// u_oa is 0/0 at p = obstacle, in the flow domains of the behaviours that use it: as in
+// navigation.ha, an invariant excludes the point with a wide margin (a run keeps to about d_o).
+let clear_of_obstacle = norm(e_oa) >= d_o / 4
+
 behaviour goal_attraction { velocity = u_ga }
-behaviour avoid_obstacle  { velocity = u_oa }
-behaviour follow          { velocity = lambda * rotate(u_oa, hand * pi / 2) }
+behaviour avoid_obstacle  { velocity = u_oa  invariant clear_of_obstacle }
+behaviour follow          { velocity = lambda * rotate(u_oa, hand * pi / 2)  invariant clear_of_obstacle }
 behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction
