@@ -30,36 +30,52 @@ pub use ir::{compile, CompileOptions, Compiled};
 pub use sema::model::{Direction, Model, Port, Value};
 pub use sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
 
-/// The phases behind the facade. They are crate-private; the project's own tests and benches see
-/// them through the `internals` feature (a dev-dependency of the crate on itself turns it on), which
-/// is not part of the API and may change with any commit.
-macro_rules! internals {
-    ($($(#[$doc:meta])* $name:ident;)*) => {$(
-        $(#[$doc])*
-        #[cfg(feature = "internals")]
-        #[doc(hidden)]
-        pub mod $name;
-        $(#[$doc])*
-        #[cfg(not(feature = "internals"))]
-        #[allow(dead_code, unused_imports)]
-        mod $name;
-    )*};
-}
-
-internals! {
-    /// The checker's proofs and witnesses.
-    analysis;
-    /// The behaviour graph.
-    graph;
-    /// The compiled form and its virtual machine.
-    ir;
-    /// The built-in operations, defined once.
-    ops;
-    /// Names, types and ports: tree to `Model`.
-    sema;
-    /// Text to tree (the only module that names pest).
-    syntax;
-}
+// The phases behind the facade. They are crate-private; the project's own tests and benches see
+// them through the `internals` feature (a dev-dependency of the crate on itself turns it on),
+// which is not part of the API and may change with any commit. Each is declared twice, once per
+// side of the feature, in plain `mod` items (so that rustfmt reaches them).
+/// The checker's proofs and witnesses.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod analysis;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod analysis;
+/// The behaviour graph.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod graph;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod graph;
+/// The compiled form and its virtual machine.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod ir;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod ir;
+/// The built-in operations, defined once.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod ops;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod ops;
+/// Names, types and ports: tree to `Model`.
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod sema;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod sema;
+/// Text to tree (the only module that names pest).
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod syntax;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod syntax;
 
 /// The command line, for the `hexa` binary only: not part of the API.
 #[doc(hidden)]

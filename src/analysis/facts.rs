@@ -162,7 +162,15 @@ impl Facts {
 
     /// What `x cmp y` (relaxed by `tol`) having the truth `holds` says of x and y, whose
     /// enclosures are given; and that both are finite.
-    fn compared(&mut self, (vx, vy): (Option<Vn>, Option<Vn>), x: Interval, y: Interval, cmp: Order, tol: f64, holds: bool) {
+    fn compared(
+        &mut self,
+        (vx, vy): (Option<Vn>, Option<Vn>),
+        x: Interval,
+        y: Interval,
+        cmp: Order,
+        tol: f64,
+        holds: bool,
+    ) {
         // The machine compares with y ± tol rounded; y itself where tol is 0.
         let t = Interval::point(tol);
         let shift = |y: Interval, t: Interval| if tol == 0.0 { y } else { y.add(t) };
@@ -172,11 +180,19 @@ impl Facts {
         // x below y + tol (x ≤ (y + tol).hi, y ≥ (x − tol).lo), or x above y − tol.
         let (fx, fy) = match (cmp, holds) {
             (Order::Lt | Order::Le, true) | (Order::Gt | Order::Ge, false) => {
-                let tt = if matches!(cmp, Order::Lt | Order::Le) { t } else { t.neg() };
+                let tt = if matches!(cmp, Order::Lt | Order::Le) {
+                    t
+                } else {
+                    t.neg()
+                };
                 (up(shift(y, tt)), down(shift(x, tt.neg())))
             }
             (Order::Gt | Order::Ge, true) | (Order::Lt | Order::Le, false) => {
-                let tt = if matches!(cmp, Order::Gt | Order::Ge) { t.neg() } else { t };
+                let tt = if matches!(cmp, Order::Gt | Order::Ge) {
+                    t.neg()
+                } else {
+                    t
+                };
                 (down(shift(y, tt)), up(shift(x, tt.neg())))
             }
             (Order::Eq, true) | (Order::Ne, false) => (y, x),
@@ -186,7 +202,14 @@ impl Facts {
         self.add(vy, fy);
     }
 
-    fn within(&mut self, (vx, vy): (Option<Vn>, Option<Vn>), x: Interval, y: Interval, w: Interval, holds: bool) {
+    fn within(
+        &mut self,
+        (vx, vy): (Option<Vn>, Option<Vn>),
+        x: Interval,
+        y: Interval,
+        w: Interval,
+        holds: bool,
+    ) {
         if holds && !w.maybe_nonfinite() {
             let band = Interval::new(-w.hi, w.hi);
             self.add(vx, y.add(band));
@@ -200,8 +223,18 @@ impl Facts {
     /// What the surface function of the comparison at `pc` lying in `[lo, hi]` says of its
     /// first operand x (for `x − (y + tol)`: x within y + tol + [lo, hi]; for `|x − y| − w`:
     /// x within y ± (w + hi)), the operands read off `f`.
-    pub fn learn_near(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], lo: f64, hi: f64) {
-        let Some((vx, _)) = nums.compared[pc] else { return };
+    pub fn learn_near(
+        &mut self,
+        code: &Code,
+        nums: &Numbers,
+        pc: usize,
+        f: &[Interval],
+        lo: f64,
+        hi: f64,
+    ) {
+        let Some((vx, _)) = nums.compared[pc] else {
+            return;
+        };
         let band = Interval::new(lo, hi);
         match code.ops[pc] {
             Op::Compare(_, _, b, cmp, tol, _) | Op::Branch(_, b, cmp, tol, _, _) => {
@@ -239,14 +272,17 @@ impl Facts {
             _ => {}
         }
     }
-
 }
 
 /// The ops before `at` that write `slot`'s value there, found backwards: the last writer, if
 /// every path to `at` that skips it leaves `slot` with the other truth than `holds` (a
 /// short-circuit jump on `slot` itself), so that where `slot` is `holds` the writer ran.
 fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> {
-    let w = (0..at).rev().find(|&i| code.ops[i].writes().is_some_and(|(d, n)| d <= slot && slot < d + n as u32))?;
+    let w = (0..at).rev().find(|&i| {
+        code.ops[i]
+            .writes()
+            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
+    })?;
     for (j, op) in code.ops[..w].iter().enumerate() {
         let Some(t) = op.target() else { continue };
         let t = t as usize;
@@ -259,7 +295,9 @@ fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> 
             _ => false,
         };
         // Nothing may write the slot between the jump and its target on the skipping path.
-        let quiet = !code.ops[j + 1..w].iter().any(|o| o.writes().is_some_and(|(d, _)| d == slot));
+        let quiet = !code.ops[j + 1..w]
+            .iter()
+            .any(|o| o.writes().is_some_and(|(d, _)| d == slot));
         if !(excluded && quiet) {
             return None;
         }
@@ -274,17 +312,31 @@ impl Prepared<'_> {
         !self.code.ops[c + 1..]
             .iter()
             .filter_map(|op| op.writes())
-            .any(|(d, w)| reads.iter().any(|(s, v)| d < s + v as u32 && s < d + w as u32))
+            .any(|(d, w)| {
+                reads
+                    .iter()
+                    .any(|(s, v)| d < s + v as u32 && s < d + w as u32)
+            })
     }
 
     /// The facts that the boolean `slot` having the truth `holds` at op `at` gives, through
     /// the copies, `not`, `and` (true) and `or` (false) that made it, down to comparisons;
     /// `f` is the frame after the program.
-    fn learn_truth(&self, facts: &mut Facts, f: &[Interval], slot: Slot, at: usize, holds: bool, depth: u32) {
+    fn learn_truth(
+        &self,
+        facts: &mut Facts,
+        f: &[Interval],
+        slot: Slot,
+        at: usize,
+        holds: bool,
+        depth: u32,
+    ) {
         if depth > 32 {
             return;
         }
-        let Some(w) = writer_for(self.code, slot, at, holds) else { return };
+        let Some(w) = writer_for(self.code, slot, at, holds) else {
+            return;
+        };
         match self.code.ops[w] {
             Op::Copy(_, a) => self.learn_truth(facts, f, a, w, holds, depth + 1),
             Op::Not(_, a) => self.learn_truth(facts, f, a, w, !holds, depth + 1),
@@ -351,9 +403,13 @@ impl Hooks<Interval> for Under<'_> {
         true
     }
     fn wrote(&mut self, pc: usize, f: &mut [Interval]) {
-        let Some((d, w, vs)) = self.nums.written[pc] else { return };
+        let Some((d, w, vs)) = self.nums.written[pc] else {
+            return;
+        };
         for k in 0..w as usize {
-            let Some(fact) = self.facts.get(vs[k]) else { continue };
+            let Some(fact) = self.facts.get(vs[k]) else {
+                continue;
+            };
             let slot = &mut f[d as usize + k];
             match slot.meet(fact) {
                 // Passed a comparison: finite, so not undefined.
@@ -374,9 +430,13 @@ impl Hooks<super::interp::Dual<Interval>> for Under<'_> {
         true
     }
     fn wrote(&mut self, pc: usize, f: &mut [super::interp::Dual<Interval>]) {
-        let Some((d, w, vs)) = self.nums.written[pc] else { return };
+        let Some((d, w, vs)) = self.nums.written[pc] else {
+            return;
+        };
         for k in 0..w as usize {
-            let Some(fact) = self.facts.get(vs[k]) else { continue };
+            let Some(fact) = self.facts.get(vs[k]) else {
+                continue;
+            };
             let slot = &mut f[d as usize + k].v;
             match slot.meet(fact) {
                 Some(m) => *slot = Interval::new(m.lo, m.hi),
@@ -455,7 +515,6 @@ impl<'c> Prepared<'c> {
     pub fn learn_truth_after(&self, facts: &mut Facts, f: &[Interval], out: Slot, holds: bool) {
         self.learn_truth(facts, f, out, self.code.ops.len(), holds, 0);
     }
-
 }
 
 /// Whether `code` may trap on the box frame `f` under the facts `given` (of the domain): an
@@ -572,13 +631,21 @@ mod tests {
             Op::Sqrt(9, 6),
             Op::CheckFinite(9, 1, 3),
         ]);
-        let (pg, pf) = (Prepared::new(&numbering, &guard), Prepared::new(&numbering, &flows));
+        let (pg, pf) = (
+            Prepared::new(&numbering, &guard),
+            Prepared::new(&numbering, &flows),
+        );
         let mut f = vec![Interval::point(0.0); 10];
         f[0] = Interval::new(0.1, 4.0);
         assert_eq!(may_trap(&pf, &f, &Facts::default()), Some(3));
         let mut facts = Facts::default();
         let mut g = f.clone();
-        interp::run(&guard.ops, &mut g, &mut super::super::space::Proving::default()).unwrap();
+        interp::run(
+            &guard.ops,
+            &mut g,
+            &mut super::super::space::Proving::default(),
+        )
+        .unwrap();
         pg.learn_truth_after(&mut facts, &g, 4, false);
         assert_eq!(may_trap(&pf, &f, &facts), None, "{facts:?}");
         // The opposite truth leaves no point where the value is both below and above.

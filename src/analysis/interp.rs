@@ -842,17 +842,30 @@ mod tests {
         f[3] = Interval::new(0.01, 0.05);
         run(&shape_code(), &mut f, &mut Plain).unwrap();
         assert!(f[4].lo == 0.0 && f[5].lo == 0.0, "{:?} {:?}", f[4], f[5]);
-        assert!(!f[14].nan && f[14].lo == 0.0, "sqrt of a sum of squares: {:?}", f[14]);
+        assert!(
+            !f[14].nan && f[14].lo == 0.0,
+            "sqrt of a sum of squares: {:?}",
+            f[14]
+        );
         for s in [7, 8, 12, 13] {
             assert!(f[s].mag() <= 1.0 + 1e-15 && f[s].nan, "{s}: {:?}", f[s]);
         }
         for s in [10, 11] {
-            assert!(f[s].mag() <= 0.05 * (1.0 + 1e-14) && f[s].nan, "{s}: {:?}", f[s]);
+            assert!(
+                f[s].mag() <= 0.05 * (1.0 + 1e-14) && f[s].nan,
+                "{s}: {:?}",
+                f[s]
+            );
         }
         // Away from e = 0 the same shapes are defined.
         f[1] = Interval::new(0.5, 2.0);
         run(&shape_code(), &mut f, &mut Plain).unwrap();
-        assert!(!f[7].nan && !f[10].nan && !f[12].nan, "{:?} {:?}", f[7], f[10]);
+        assert!(
+            !f[7].nan && !f[10].nan && !f[12].nan,
+            "{:?} {:?}",
+            f[7],
+            f[10]
+        );
         // A slot written between the norm and its use breaks the shape: no bound then.
         let code = vec![Op::Norm(6, 1), Op::Neg(1, 1), Op::Div2(7, 1, 6)];
         f[1] = Interval::new(-1.0, 2.0);

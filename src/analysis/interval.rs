@@ -284,9 +284,17 @@ impl Interval {
         if lo > hi {
             // Disjoint only through the rounding of m: the nearer end.
             let x = if self.lo > m { m } else { -m };
-            return Interval { lo: x, hi: x, nan: self.nan };
+            return Interval {
+                lo: x,
+                hi: x,
+                nan: self.nan,
+            };
         }
-        Interval { lo, hi, nan: self.nan }
+        Interval {
+            lo,
+            hi,
+            nan: self.nan,
+        }
     }
 
     /// A component of the unit vector `e/|e|` as the machine computes it: `|e_i|` is at most
@@ -807,9 +815,16 @@ mod tests {
         assert!(u.nan && u.mag() <= 1.0 + 1e-15, "{u:?}");
         let k = Interval::new(-0.5, 0.25);
         let v = Interval::ENTIRE.scaled_unit(k, Interval::new(1e-3, 2.0));
-        assert!(!v.nan && v.mag() <= 0.5 * (1.0 + 1e-14) && v.contains(-0.5), "{v:?}");
+        assert!(
+            !v.nan && v.mag() <= 0.5 * (1.0 + 1e-14) && v.contains(-0.5),
+            "{v:?}"
+        );
         // k/|e| may overflow for a tiny |e|: then the value may be infinite.
-        assert!(Interval::ENTIRE.scaled_unit(k, Interval::new(1e-310, 2.0)).nan);
+        assert!(
+            Interval::ENTIRE
+                .scaled_unit(k, Interval::new(1e-310, 2.0))
+                .nan
+        );
     }
 
     #[test]

@@ -540,7 +540,14 @@ impl<'a> Space<'a> {
     /// Runs a guard or invariant under `facts` and, unless its result is then known to be
     /// the other truth, learns what its result being `holds` says. The truth of the result;
     /// False where the facts leave no point.
-    fn run_learning(&self, p: &Prepared, f: &mut [Interval], out: u32, holds: bool, facts: &mut Facts) -> Tri {
+    fn run_learning(
+        &self,
+        p: &Prepared,
+        f: &mut [Interval],
+        out: u32,
+        holds: bool,
+        facts: &mut Facts,
+    ) -> Tri {
         let mut h = Under::new(facts, p.numbers());
         h.run(&p.code.ops, f);
         if h.empty {
@@ -643,12 +650,22 @@ impl<'a> Space<'a> {
 
     /// `flow_box` over the part of the box where `pred` holds: the flows run under the facts
     /// `pred` gives (`facts`); `None` where no point of the box satisfies it.
-    pub fn flow_box_where(&self, b: BehaviourId, pred: &[Step], f: &mut [Interval]) -> Option<Vec<Interval>> {
+    pub fn flow_box_where(
+        &self,
+        b: BehaviourId,
+        pred: &[Step],
+        f: &mut [Interval],
+    ) -> Option<Vec<Interval>> {
         self.flow_box_facts(b, pred, f).map(|(dir, _)| dir)
     }
 
     /// `flow_box_where`, with the facts `pred` gives.
-    pub fn flow_box_facts(&self, b: BehaviourId, pred: &[Step], f: &mut [Interval]) -> Option<(Vec<Interval>, Facts)> {
+    pub fn flow_box_facts(
+        &self,
+        b: BehaviourId,
+        pred: &[Step],
+        f: &mut [Interval],
+    ) -> Option<(Vec<Interval>, Facts)> {
         let mut facts = Facts::default();
         let mut g = f.to_vec();
         if self.eval_box_facts(pred, &mut g, &mut facts) == Tri::False || facts.empty {

@@ -152,7 +152,14 @@ fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(
 /// leaves free), from `x`, until the value of `slot` is exactly 0; then, for `below`, one step
 /// past it. Moving one slot makes a difference of two slots exactly 0 within two steps
 /// (Sterbenz), where a step along the whole gradient would stop an ulp short.
-fn newton(sp: &Space, code: &Code, x: &mut [f64], slot: u32, below: bool, avoid: &[usize]) -> Option<usize> {
+fn newton(
+    sp: &Space,
+    code: &Code,
+    x: &mut [f64],
+    slot: u32,
+    below: bool,
+    avoid: &[usize],
+) -> Option<usize> {
     const STEPS: usize = 12;
     for _ in 0..STEPS {
         let (g, grad) = value_and_gradient(sp, code, x, slot)?;

@@ -25,7 +25,7 @@ use super::chatter::Pair;
 use super::confirm;
 use super::interp::{self, Cmp, Dual, Hooks};
 use super::interval::{Interval, Tri};
-use super::space::{Proving, fmt_num, Found, Rng, Space, Step};
+use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
 use super::{edges::Live, Ctx};
 use crate::diag::finding::{Accumulation, Confirmation, DwellBound, RunEnd, RunResult};
 use crate::diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
@@ -309,11 +309,10 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
     let model = sp.model;
     let budget = cx.options.budget;
     let writes = |e: EdgeId, slot: u32| {
-        sp.code.edges[e.index()]
-            .resets
-            .ops
-            .iter()
-            .any(|op| op.writes().is_some_and(|(d, w)| d <= slot && slot < d + w as u32))
+        sp.code.edges[e.index()].resets.ops.iter().any(|op| {
+            op.writes()
+                .is_some_and(|(d, w)| d <= slot && slot < d + w as u32)
+        })
     };
     let mut best: Option<(f64, DwellBound)> = None;
     for (vi, var) in model.vars.iter().enumerate() {
@@ -322,10 +321,18 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
         }
         let slot = sp.code.layout.var[vi];
         // One edge of the cycle resets it to a constant; no other edge of it writes it.
-        let resetting: Vec<EdgeId> = c.iter().map(|&(_, e)| e).filter(|&e| writes(e, slot)).collect();
+        let resetting: Vec<EdgeId> = c
+            .iter()
+            .map(|&(_, e)| e)
+            .filter(|&e| writes(e, slot))
+            .collect();
         let [reset] = resetting[..] else { continue };
         let mut f = sp.interval_frame(&sp.base);
-        let _ = interp::run(&sp.code.edges[reset.index()].resets.ops, &mut f, &mut Proving::default());
+        let _ = interp::run(
+            &sp.code.edges[reset.index()].resets.ops,
+            &mut f,
+            &mut Proving::default(),
+        );
         let k = f[slot as usize];
         if k.nan || k.lo != k.hi || !k.lo.is_finite() {
             continue;
@@ -341,7 +348,11 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             let mut r: Option<Interval> = None;
             for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
                 let mut f = sp.interval_frame(&bx);
-                let _ = interp::run(&sp.code.behaviours[b.index()].flows.ops, &mut f, &mut Proving::default());
+                let _ = interp::run(
+                    &sp.code.behaviours[b.index()].flows.ops,
+                    &mut f,
+                    &mut Proving::default(),
+                );
                 let v = f[d.slot as usize];
                 r = Some(r.map_or(v, |o| o.hull(v)));
             }
@@ -376,7 +387,14 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
                 };
                 bx[slot as usize] = Interval::new(m.lo, m.hi);
                 cx.count_search();
-                if sp.search(&[Step::Inv(b), Step::Guard(e, true)], &bx, budget / 4, 0, rng) == Found::Never {
+                if sp.search(
+                    &[Step::Inv(b), Step::Guard(e, true)],
+                    &bx,
+                    budget / 4,
+                    0,
+                    rng,
+                ) == Found::Never
+                {
                     lo = d;
                 } else {
                     hi = d;

@@ -885,7 +885,10 @@ mod tests {
         assert_eq!(limit([3.0, 4.0], 10.0), [3.0, 4.0]);
         assert_eq!(limit([3.0, 4.0], 5.0), [3.0, 4.0]);
         let l = limit([3.0, 4.0], 1.0);
-        assert!((l[0] - 0.6).abs() < 1e-15 && (l[1] - 0.8).abs() < 1e-15, "{l:?}");
+        assert!(
+            (l[0] - 0.6).abs() < 1e-15 && (l[1] - 0.8).abs() < 1e-15,
+            "{l:?}"
+        );
         assert_eq!(limit([0.0, 0.0], 1.0), [0.0, 0.0]);
         assert_eq!(limit([3.0, 4.0], 0.0), [0.0, 0.0]);
         assert_eq!(limit([3.0, 4.0], f64::INFINITY), [3.0, 4.0]);
@@ -893,7 +896,12 @@ mod tests {
         assert!(limit([0.0, 0.0], -1.0)[0].is_nan());
         assert!(limit([0.0, 0.0], 0.0)[0].is_nan(), "0/0");
         let between = |a: [f64; 2], b: [f64; 2]| {
-            fold(|d, s: &[Slot]| Op::AngleBetween(d, s[0], s[1]), &[&a, &b], 1).unwrap()[0]
+            fold(
+                |d, s: &[Slot]| Op::AngleBetween(d, s[0], s[1]),
+                &[&a, &b],
+                1,
+            )
+            .unwrap()[0]
         };
         let pi = std::f64::consts::PI;
         assert_eq!(between([1.0, 0.0], [0.0, 2.0]), pi / 2.0);
@@ -902,11 +910,20 @@ mod tests {
         assert_eq!(between([1.0, 1.0], [2.0, 2.0]), 0.0);
         assert_eq!(between([0.0, 0.0], [1.0, 0.0]), 0.0, "atan2(0, 0)");
         let line = |p: [f64; 2], a: [f64; 2], b: [f64; 2]| {
-            fold(|d, s: &[Slot]| Op::LineDist(d, s[0], s[1], s[2]), &[&p, &a, &b], 1).unwrap()[0]
+            fold(
+                |d, s: &[Slot]| Op::LineDist(d, s[0], s[1], s[2]),
+                &[&p, &a, &b],
+                1,
+            )
+            .unwrap()[0]
         };
         assert_eq!(line([0.0, 3.0], [-1.0, 0.0], [5.0, 0.0]), 3.0);
         assert_eq!(line([0.0, -3.0], [-1.0, 0.0], [5.0, 0.0]), 3.0, "unsigned");
-        assert_eq!(line([9.0, 0.0], [-1.0, 0.0], [5.0, 0.0]), 0.0, "beyond the points");
+        assert_eq!(
+            line([9.0, 0.0], [-1.0, 0.0], [5.0, 0.0]),
+            0.0,
+            "beyond the points"
+        );
         assert!((line([1.0, 0.0], [0.0, 0.0], [1.0, 1.0]) - 0.5f64.sqrt()).abs() < 1e-15);
         assert!(line([1.0, 0.0], [2.0, 2.0], [2.0, 2.0]).is_nan(), "no line");
     }

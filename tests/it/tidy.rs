@@ -251,8 +251,9 @@ fn tidy_nothing_reads_outside_the_repository() {
     );
 }
 
-/// The names the library's facade offers: its public modules and what `lib.rs` re-exports (the
-/// `internals!` phases, the `cli` and the `internals` feature are not among them).
+/// The names the library's facade offers: its public modules and what `lib.rs` re-exports (a
+/// module hidden from the docs — the phases public only under the `internals` feature, and the
+/// `cli` — is not among them).
 fn facade_names(lib: &str) -> Vec<String> {
     let mut names = vec![
         "load".to_string(),
@@ -263,8 +264,10 @@ fn facade_names(lib: &str) -> Vec<String> {
     while let Some(at) = rest.find("\npub ") {
         rest = &rest[at + 5..];
         let item = &rest[..rest.find(';').unwrap_or(rest.len())];
+        let before = &lib[..lib.len() - rest.len() - 5];
+        let hidden = before.ends_with("#[doc(hidden)]");
         if let Some(module) = item.strip_prefix("mod ") {
-            if module != "cli" {
+            if !hidden {
                 names.push(module.trim().to_string());
             }
         } else if let Some(used) = item.strip_prefix("use ") {
