@@ -13,14 +13,14 @@
 // delta_hit: after leaving, ρ ≥ the clearance, so it cannot meet the same obstacle at once).
 automaton bug0
 
-param v0          = 0.05    // speed of the reference point, m/s
-param d_slow      = 0.1     // goal attraction slows within this distance of the goal, m
-param d_o         = 0.2     // following distance, m
-param delta_hit   = 0.02    // start following at d_o − delta_hit, m
-param delta_leave = 0.01    // leave when the way keeps d_o − delta_leave, m
-param gain        = 10      // distance regulation, 1/m
-param turn        = 1       // 1: counter-clockwise round obstacles, −1: clockwise
-param arrive      = 0.01    // stop radius, m
+param v0          = 0.05  // speed of the reference point, m/s
+param d_slow      = 0.1   // goal attraction slows within this distance of the goal, m
+param d_o         = 0.2   // following distance, m
+param delta_hit   = 0.02  // start following at d_o − delta_hit, m
+param delta_leave = 0.01  // leave when the way keeps d_o − delta_leave, m
+param gain        = 10    // distance regulation, 1/m
+param turn        = 1     // 1: counter-clockwise round obstacles, −1: clockwise
+param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0, "speeds, distances and gains are positive"
 require 0 < delta_leave and delta_leave < delta_hit and delta_hit < d_o, "0 < delta_leave < delta_hit < d_o"
@@ -34,15 +34,15 @@ input clear:    real from sensor.goal_clearance
 
 output velocity: vec2 to robot.reference_velocity = [0, 0]
 
-let e_ga = goal - p
-let u_ga = v0 * e_ga / max(norm(e_ga), d_slow)
-let rho  = norm(p - obstacle)
-let n    = (p - obstacle) / max(rho, 0.001)
-let g    = gain * (d_o - rho)
-let u_follow = v0 * (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g ^ 2)
+let e_ga     = goal - p
+let u_ga     = v0 * e_ga / max(norm(e_ga), d_slow)
+let rho      = norm(p - obstacle)
+let n        = (p - obstacle) / max(rho, 0.001)
+let g        = gain * (d_o - rho)
+let u_follow = v0 * (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g^2)
 
-guard at_goal  = norm(e_ga) < arrive
-guard hit      = sensed and rho < d_o - delta_hit
+guard at_goal = norm(e_ga) < arrive
+guard hit     = sensed and rho < d_o - delta_hit
 // The second half is implied in a run (the clearance is at most ρ); written, the checker, which
 // takes every input apart, sees the hysteresis band between hit and leave too.
 guard way_free = clear > d_o - delta_leave and rho > d_o - delta_leave

@@ -8,16 +8,16 @@
 // direction: long walks round an obstacle that the m-line crosses far away.
 automaton bug2
 
-param v0          = 0.05    // speed of the reference point, m/s
-param d_slow      = 0.1     // goal attraction slows within this distance of the goal, m
-param d_o         = 0.2     // following distance, m
-param delta_hit   = 0.02    // start following at d_o − delta_hit, m
-param delta_leave = 0.01    // leave only beyond d_o − delta_leave, m
-param gain        = 10      // distance regulation, 1/m
-param turn        = 1       // 1: counter-clockwise round obstacles, −1: clockwise
-param band        = 0.01    // half width of the m-line, m (a fat guard)
-param closer      = 0.05    // leave only this much closer to the goal than the hit point, m
-param arrive      = 0.01    // stop radius, m
+param v0          = 0.05  // speed of the reference point, m/s
+param d_slow      = 0.1   // goal attraction slows within this distance of the goal, m
+param d_o         = 0.2   // following distance, m
+param delta_hit   = 0.02  // start following at d_o − delta_hit, m
+param delta_leave = 0.01  // leave only beyond d_o − delta_leave, m
+param gain        = 10    // distance regulation, 1/m
+param turn        = 1     // 1: counter-clockwise round obstacles, −1: clockwise
+param band        = 0.01  // half width of the m-line, m (a fat guard)
+param closer      = 0.05  // leave only this much closer to the goal than the hit point, m
+param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0 and band > 0 and closer > 0, "speeds, distances and gains are positive"
 require 0 < delta_leave and delta_leave < delta_hit and delta_hit < d_o, "0 < delta_leave < delta_hit < d_o"
@@ -30,15 +30,15 @@ input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity = [0, 0]
 
-var start:  vec2 = [0, 0]   // where the m-line begins: the reference point at t = 0
-var hit_d:  real = 0        // the distance to the goal where following began, m
+var start: vec2 = [0, 0]  // where the m-line begins: the reference point at t = 0
+var hit_d: real = 0       // the distance to the goal where following began, m
 
-let e_ga = goal - p
-let u_ga = v0 * e_ga / max(norm(e_ga), d_slow)
-let rho  = norm(p - obstacle)
-let n    = (p - obstacle) / max(rho, 0.001)
-let g    = gain * (d_o - rho)
-let u_follow = v0 * (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g ^ 2)
+let e_ga     = goal - p
+let u_ga     = v0 * e_ga / max(norm(e_ga), d_slow)
+let rho      = norm(p - obstacle)
+let n        = (p - obstacle) / max(rho, 0.001)
+let g        = gain * (d_o - rho)
+let u_follow = v0 * (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g^2)
 // The signed distance of p from the line through start and goal, m.
 let m_offset = cross(goal - start, p - start) / max(norm(goal - start), 0.001)
 

@@ -4,12 +4,12 @@
 // behaviours switch back and forth on the safety circle |e_oa| = d_o: it chatters.
 automaton hard_switch
 
-param v0     = 0.05     // critical velocity, m/s
+param v0     = 0.05  // critical velocity, m/s
 param zeta   = 10000
 param c      = 0.5
 param eps    = 10
-param d_o    = 0.2      // safety distance, m
-param arrive = 0.01     // stop radius, m
+param d_o    = 0.2   // safety distance, m
+param arrive = 0.01  // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
@@ -31,8 +31,8 @@ guard at_goal = norm(e_ga) < arrive
 behaviour goal_attraction { velocity = u_ga }
 // u_oa is 0/0 at p = obstacle, in this behaviour's flow domain; as in navigation.ha, the
 // invariant excludes the point with a wide margin (a run keeps to about d_o from it).
-behaviour avoid_obstacle  { velocity = u_oa  invariant norm(e_oa) >= d_o / 4 }
-behaviour arrived         { velocity = [0, 0] }
+behaviour avoid_obstacle { velocity = u_oa invariant norm(e_oa) >= d_o / 4 }
+behaviour arrived        { velocity = [0, 0] }
 
 initial goal_attraction
 

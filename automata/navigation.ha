@@ -1,14 +1,14 @@
 // The paper's navigation automaton (its Fig. 10), Table 2, simulation I.
 automaton navigation
 
-param v0     = 0.05     // critical velocity, m/s
+param v0     = 0.05  // critical velocity, m/s
 param zeta   = 10000
 param c      = 0.5
 param eps    = 10
 param lambda = 1
-param d_o    = 0.2      // safety distance, m
-param delta  = 0.01     // fat-guard half width, m
-param arrive = 0.01     // stop radius, m
+param d_o    = 0.2   // safety distance, m
+param delta  = 0.01  // fat-guard half width, m
+param arrive = 0.01  // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
@@ -22,12 +22,12 @@ input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity
 
-let e_ga = goal - p
-let e_oa = obstacle - p
-let u_ga = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
-let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
+let e_ga  = goal - p
+let e_oa  = obstacle - p
+let u_ga  = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
+let u_oa  = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
 let u_cw  = lambda * rotate(u_oa, -pi / 2)
-let u_ccw = lambda * rotate(u_oa,  pi / 2)
+let u_ccw = lambda * rotate(u_oa, pi / 2)
 
 guard at_goal     = norm(e_ga) < arrive
 guard on_boundary = sensed and norm(e_oa) == d_o within delta
@@ -44,9 +44,9 @@ guard clear_shot  = dot(u_oa, u_ga) > 0
 let clear_of_obstacle = norm(e_oa) >= d_o / 4
 
 behaviour goal_attraction { velocity = u_ga }
-behaviour avoid_obstacle  { velocity = u_oa   invariant clear_of_obstacle }
-behaviour follow_cw       { velocity = u_cw   invariant clear_of_obstacle }
-behaviour follow_ccw      { velocity = u_ccw  invariant clear_of_obstacle }
+behaviour avoid_obstacle  { velocity = u_oa invariant clear_of_obstacle }
+behaviour follow_cw       { velocity = u_cw invariant clear_of_obstacle }
+behaviour follow_ccw      { velocity = u_ccw invariant clear_of_obstacle }
 behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction

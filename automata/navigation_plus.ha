@@ -13,14 +13,14 @@
 // navigation.ha's: the same controllers, guards and parameters (Table 2, simulation I).
 automaton navigation_plus
 
-param v0     = 0.05     // critical velocity, m/s
+param v0     = 0.05  // critical velocity, m/s
 param zeta   = 10000
 param c      = 0.5
 param eps    = 10
 param lambda = 1
-param d_o    = 0.2      // safety distance, m
-param delta  = 0.01     // fat-guard half width, m
-param arrive = 0.01     // stop radius, m
+param d_o    = 0.2   // safety distance, m
+param delta  = 0.01  // fat-guard half width, m
+param arrive = 0.01  // stop radius, m
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
 
@@ -32,16 +32,16 @@ input sensed:   bool from sensor.detected
 output velocity: vec2 to robot.reference_velocity
 
 // The episode's following direction: 1 counter-clockwise, -1 clockwise, 0 not chosen yet.
-var hand:  real = 0 in [-1, 1]
+var hand: real = 0 in [-1, 1]
 // The distance to the goal where the episode began, m.
 var hit_d: real = 0
 
-let e_ga = goal - p
-let e_oa = obstacle - p
-let u_ga = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
-let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
+let e_ga  = goal - p
+let e_oa  = obstacle - p
+let u_ga  = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
+let u_oa  = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
 let u_cw  = lambda * rotate(u_oa, -pi / 2)
-let u_ccw = lambda * rotate(u_oa,  pi / 2)
+let u_ccw = lambda * rotate(u_oa, pi / 2)
 
 guard at_goal     = norm(e_ga) < arrive
 guard on_boundary = sensed and norm(e_oa) == d_o within delta

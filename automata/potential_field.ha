@@ -6,10 +6,10 @@
 // the robot and the goal), where it stops short of the goal until the time limit.
 automaton potential_field
 
-param v0     = 0.05     // top speed of the reference point, m/s
-param d_slow = 0.1      // the attraction is v0 beyond this distance from the goal, linear within, m
-param k_rep  = 0.0012   // repulsion gain, m⁴/s: one point at 0.2 m (k = 41.7 m⁻³) pushes at v0
-param arrive = 0.01     // stop radius, m
+param v0     = 0.05    // top speed of the reference point, m/s
+param d_slow = 0.1     // the attraction is v0 beyond this distance from the goal, linear within, m
+param k_rep  = 0.0012  // repulsion gain, m⁴/s: one point at 0.2 m (k = 41.7 m⁻³) pushes at v0
+param arrive = 0.01    // stop radius, m
 
 require v0 > 0 and d_slow > 0 and k_rep >= 0, "speeds, distances and gains are positive"
 

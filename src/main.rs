@@ -28,6 +28,7 @@ enum Command {
     Run(Box<cli::run::RunArgs>),
     /// A gait's schedule (Fig. 4), as a table and as SVG.
     Gait(cli::gait::GaitArgs),
+    Fmt(cli::fmt::FmtArgs),
     /// Shell completions, on stdout.
     ///
     /// Examples: `hexa completions bash > ~/.local/share/bash-completion/completions/hexa`,
@@ -64,6 +65,7 @@ fn main() -> ExitCode {
         Command::Leg(args) => cli::leg::run(args),
         Command::Run(args) => cli::run::run(*args),
         Command::Gait(args) => cli::gait::run(args),
+        Command::Fmt(args) => cli::fmt::run(args),
         Command::Completions { shell } => completions(shell),
     };
     match result {

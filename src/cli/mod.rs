@@ -5,6 +5,7 @@
 pub mod analysis;
 pub mod check;
 pub mod events;
+pub mod fmt;
 pub mod gait;
 pub mod graph;
 pub mod leg;

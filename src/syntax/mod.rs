@@ -9,7 +9,10 @@
 
 pub mod ast;
 mod build;
+mod fmt;
 mod parser;
+
+pub use fmt::format;
 
 use crate::diag::{Code, Diagnostic};
 use ast::Span;

@@ -10,19 +10,19 @@ use hexa::diag::{Code, Severity};
 
 const DOC: &str = "docs/language.md";
 
-fn doc() -> String {
+pub(crate) fn doc() -> String {
     std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(DOC))
         .expect("docs/language.md exists")
 }
 
 /// A fenced block: its info string (after the backticks), its text, and the line of its fence.
-struct Block {
-    info: String,
-    text: String,
+pub(crate) struct Block {
+    pub(crate) info: String,
+    pub(crate) text: String,
     line: usize,
 }
 
-fn blocks(doc: &str) -> Vec<Block> {
+pub(crate) fn blocks(doc: &str) -> Vec<Block> {
     let mut out = Vec::new();
     let mut open: Option<Block> = None;
     for (n, line) in doc.lines().enumerate() {

@@ -5,6 +5,7 @@ mod cli;
 mod config;
 mod docs;
 mod exec;
+mod fmt;
 mod front;
 mod fuzz_harness;
 mod fuzz_regressions;

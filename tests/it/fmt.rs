@@ -1,0 +1,254 @@
+//! `hexa fmt`: the layout keeps the tree and every comment, and is a fixed point; the command
+//! rewrites files, checks them for CI and refuses files with syntax errors.
+
+use crate::random_automaton::{self, Kind};
+use proptest::prelude::*;
+use std::path::Path;
+use std::process::Command;
+
+/// The tree of `src` without its spans (which the layout moves), as text.
+fn tree(src: &str) -> Result<String, String> {
+    let (file, diags) = hexa::syntax::parse(src);
+    if !diags.is_empty() {
+        return Err(format!("{diags:?}"));
+    }
+    let debug = format!("{:?}", file.ok_or("no tree")?);
+    // `Span { start: 12, end: 15 }` → `Span`.
+    let mut out = String::with_capacity(debug.len());
+    let mut rest = debug.as_str();
+    while let Some(at) = rest.find("Span { start: ") {
+        out.push_str(&rest[..at + 4]);
+        let end = rest[at..].find('}').expect("a span closes") + at + 1;
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+/// The text of every comment of `src`, in order (`//` outside strings, to the end of its line,
+/// without trailing blanks).
+fn comments(src: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in src.lines() {
+        let mut in_string = false;
+        let mut chars = line.char_indices();
+        while let Some((i, c)) = chars.next() {
+            match c {
+                '"' => in_string = !in_string,
+                '\\' if in_string => {
+                    chars.next();
+                }
+                '/' if !in_string && line[i..].starts_with("//") => {
+                    out.push(line[i..].trim_end().to_string());
+                    break;
+                }
+                _ => {}
+            }
+        }
+    }
+    out
+}
+
+/// The layout's three promises on `src` (which parses): same tree, same comments, a fixed point.
+fn promises(src: &str) -> Result<(), TestCaseError> {
+    let once = hexa::syntax::format(src)
+        .map_err(|d| TestCaseError::fail(format!("refused a file that parses: {d:?}\n{src}")))?;
+    prop_assert_eq!(
+        tree(&once),
+        tree(src),
+        "the tree changed:\n{}\n---\n{}",
+        src,
+        once
+    );
+    prop_assert_eq!(
+        comments(&once),
+        comments(src),
+        "comments changed:\n{}",
+        once
+    );
+    let twice = hexa::syntax::format(&once).map_err(|d| TestCaseError::fail(format!("{d:?}")))?;
+    prop_assert_eq!(&twice, &once, "not a fixed point:\n{}", src);
+    Ok(())
+}
+
+/// Every `.ha` file of the repository's corpus (`automata/`, `tests/check/`, `tests/ui/` files
+/// that parse) and the whole-file examples of `docs/language.md`.
+fn corpus() -> &'static [(String, String)] {
+    static CORPUS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
+    CORPUS.get_or_init(read_corpus)
+}
+
+fn read_corpus() -> Vec<(String, String)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    for dir in ["automata", "tests/check", "tests/ui"] {
+        let mut paths: Vec<_> = std::fs::read_dir(root.join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "ha"))
+            .collect();
+        paths.sort();
+        for p in paths {
+            let src = std::fs::read_to_string(&p).unwrap();
+            if tree(&src).is_ok() {
+                out.push((p.display().to_string(), src));
+            }
+        }
+    }
+    for (n, b) in crate::docs::blocks(&crate::docs::doc())
+        .into_iter()
+        .enumerate()
+    {
+        if b.info.starts_with("ha") && tree(&b.text).is_ok() {
+            out.push((format!("docs block {n}"), b.text));
+        }
+    }
+    out
+}
+
+/// `src` with comments added: one after the ends of the lines that `ends` picks, and one on a
+/// line of its own before the lines that `owns` picks.
+fn with_comments(src: &str, ends: &[usize], owns: &[usize]) -> String {
+    let mut out = String::new();
+    for (n, line) in src.lines().enumerate() {
+        if owns.contains(&n) {
+            out.push_str(&format!("   // own {n}\n"));
+        }
+        out.push_str(line);
+        if ends.contains(&n) {
+            out.push_str(&format!(" // end {n}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn fmt_corpus_keeps_tree_and_comments_and_is_a_fixed_point() {
+    let corpus = corpus();
+    assert!(corpus.len() > 40, "the corpus is {} files", corpus.len());
+    for (name, src) in corpus {
+        promises(src).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn fmt_automata_are_formatted() {
+    for (name, src) in corpus().iter().filter(|(n, _)| n.contains("automata/")) {
+        assert_eq!(
+            &hexa::syntax::format(src).unwrap(),
+            src,
+            "{name}: run `hexa fmt {name}`"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, .. ProptestConfig::default() })]
+
+    #[test]
+    fn fmt_corpus_with_comments_anywhere(
+        which in any::<prop::sample::Index>(),
+        ends in prop::collection::vec(0usize..80, 0..6),
+        owns in prop::collection::vec(0usize..80, 0..6),
+    ) {
+        let corpus = corpus();
+        let (_, src) = &corpus[which.index(corpus.len())];
+        promises(&with_comments(src, &ends, &owns))?;
+    }
+
+    #[test]
+    fn fmt_random_automata(
+        bytes in prop::collection::vec(any::<u8>(), 0..400),
+        robot in any::<bool>(),
+        ends in prop::collection::vec(0usize..60, 0..6),
+        owns in prop::collection::vec(0usize..60, 0..6),
+    ) {
+        let kind = if robot { Kind::Robot } else { Kind::Closed };
+        let src = random_automaton::automaton(&bytes, kind);
+        let src = with_comments(&src, &ends, &owns);
+        promises(&src)?;
+    }
+}
+
+fn hexa() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+#[test]
+fn fmt_cli_check_rewrite_stdout_and_errors() {
+    let dir = crate::cli::scratch("fmt");
+    let messy = dir.join("messy.ha");
+    let tidy = dir.join("tidy.ha");
+    let broken = dir.join("broken.ha");
+    let messy_src = "automaton a // name\nvar x:real=1\nbehaviour b{der x=-x}\ninitial b\n";
+    let want = "automaton a  // name\nvar x: real = 1\nbehaviour b { der x = -x }\ninitial b\n";
+    std::fs::write(&messy, messy_src).unwrap();
+    std::fs::write(&tidy, want).unwrap();
+    std::fs::write(&broken, "automaton a\nparam x = )\n").unwrap();
+    let s = |p: &Path| p.display().to_string();
+
+    // --check: the names of the files that would change, exit 1, nothing else; no file changes.
+    let out = hexa()
+        .args(["fmt", "--check", &s(&messy), &s(&tidy)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        format!("{}\n", s(&messy))
+    );
+    assert!(out.stderr.is_empty());
+    assert_eq!(std::fs::read_to_string(&messy).unwrap(), messy_src);
+    let out = hexa().args(["fmt", "--check", &s(&tidy)]).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stdout.is_empty() && out.stderr.is_empty());
+
+    // --stdout and `-` print, and change nothing.
+    let out = hexa()
+        .args(["fmt", "--stdout", &s(&messy)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+    assert_eq!(std::fs::read_to_string(&messy).unwrap(), messy_src);
+    let mut child = hexa()
+        .args(["fmt", "-"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(messy_src.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+
+    // A syntax error: where it is, exit 2, the file untouched; the other files are formatted.
+    let out = hexa()
+        .args(["fmt", &s(&broken), &s(&messy)])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(&format!("{}:2:11", s(&broken))), "{err}");
+    assert!(err.contains("left as it is"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&broken).unwrap(),
+        "automaton a\nparam x = )\n"
+    );
+    assert_eq!(std::fs::read_to_string(&messy).unwrap(), want);
+    // Rewritten in place, with no temporary file left beside it.
+    assert_eq!(
+        crate::cli::names_in(&dir),
+        ["broken.ha", "messy.ha", "tidy.ha"]
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
