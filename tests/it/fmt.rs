@@ -143,6 +143,16 @@ fn fmt_automata_are_formatted() {
     }
 }
 
+#[test]
+fn fmt_docs_layout_example_is_canonical() {
+    let blocks = crate::docs::blocks(&crate::docs::doc());
+    let b = blocks
+        .iter()
+        .find(|b| b.text.contains("automaton layout"))
+        .expect("docs/language.md shows a formatted file under Layout");
+    assert_eq!(hexa::syntax::format(&b.text).unwrap(), b.text);
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 150, .. ProptestConfig::default() })]
 
