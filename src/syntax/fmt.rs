@@ -20,17 +20,21 @@ pub fn format(src: &str) -> Result<String, Vec<Diagnostic>> {
     if file.is_none() || !diags.is_empty() {
         return Err(diags);
     }
-    let tokens = tokens(src).map_err(|d| vec![d])?;
+    let tokens = tokens(src).map_err(|d| vec![*d])?;
     let mut layout = Layout::default();
     let mut prev: Option<&Token> = None;
     let mut prev_end = 0;
     for t in &tokens {
-        layout.gap(&src[prev_end..t.start], prev, Some(t)).map_err(|d| vec![d])?;
+        layout
+            .gap(&src[prev_end..t.start], prev, Some(t))
+            .map_err(|d| vec![*d])?;
         layout.token(t, &src[t.start..t.end], prev);
         prev_end = t.end;
         prev = Some(t);
     }
-    layout.gap(&src[prev_end..], prev, None).map_err(|d| vec![d])?;
+    layout
+        .gap(&src[prev_end..], prev, None)
+        .map_err(|d| vec![*d])?;
     Ok(layout.render())
 }
 
@@ -56,58 +60,25 @@ fn is_token(rule: Rule) -> bool {
 }
 
 /// The tokens of a file that parses: the header's, then each item's.
-fn tokens(src: &str) -> Result<Vec<Token>, Diagnostic> {
+fn tokens(src: &str) -> Result<Vec<Token>, Box<Diagnostic>> {
     let internal = |at: usize| {
-        Diagnostic::error(
-            Code::Syntax,
-            super::ast::Span::new(at, at),
-            "the formatter could not read this file, although it parses",
+        Box::new(
+            Diagnostic::error(
+                Code::Syntax,
+                super::ast::Span::new(at, at),
+                "the formatter could not read this file, although it parses",
+            )
+            .with_help("please report it with the file"),
         )
-        .with_help("please report it with the file")
     };
     let mut out = Vec::new();
     let mut depth = 0;
-    let mut push = |pair: pest::iterators::Pair<Rule>, base: usize, item: usize, out: &mut Vec<Token>| {
-        let kind = pair.as_rule();
-        let mut end = 0;
-        let mut starts_line = false;
-        let mut first = true;
-        for p in pair.into_inner().flatten() {
-            let span = p.as_span();
-            let rule = p.as_rule();
-            if matches!(rule, Rule::der_line | Rule::invariant_line | Rule::set_line) {
-                starts_line = true;
-            }
-            if span.start() < end || (!is_token(rule) && p.clone().into_inner().next().is_some()) {
-                continue;
-            }
-            end = span.end();
-            if rule == Rule::lbrace {
-                depth += 1;
-            }
-            out.push(Token {
-                rule,
-                start: base + span.start(),
-                end: base + span.end(),
-                item,
-                kind,
-                starts_item: first,
-                starts_line,
-                depth,
-            });
-            if rule == Rule::rbrace {
-                depth -= 1;
-            }
-            first = false;
-            starts_line = false;
-        }
-    };
     let header = HexaParser::parse(Rule::header, src)
         .map_err(|_| internal(0))?
         .next()
         .ok_or_else(|| internal(0))?;
     let mut pos = header.as_span().end();
-    push(header, 0, 0, &mut out);
+    push_item(header, 0, 0, &mut depth, &mut out);
     let mut item = 1;
     while HexaParser::parse(Rule::end, &src[pos..]).is_err() {
         let one = HexaParser::parse(Rule::one_item, &src[pos..])
@@ -116,11 +87,55 @@ fn tokens(src: &str) -> Result<Vec<Token>, Diagnostic> {
             .ok_or_else(|| internal(pos))?;
         let end = one.as_span().end();
         let pair = one.into_inner().next().ok_or_else(|| internal(pos))?;
-        push(pair, pos, item, &mut out);
+        push_item(pair, pos, item, &mut depth, &mut out);
         item += 1;
         pos += end;
     }
     Ok(out)
+}
+
+/// Pushes the tokens of `pair`, an item (or the header) at `base` in the file, onto `out`; `depth`
+/// counts the open braces.
+fn push_item(
+    pair: pest::iterators::Pair<Rule>,
+    base: usize,
+    item: usize,
+    depth: &mut usize,
+    out: &mut Vec<Token>,
+) {
+    let kind = pair.as_rule();
+    let mut end = 0;
+    let mut starts_line = false;
+    let mut first = true;
+    for p in pair.into_inner().flatten() {
+        let span = p.as_span();
+        let rule = p.as_rule();
+        if matches!(rule, Rule::der_line | Rule::invariant_line | Rule::set_line) {
+            starts_line = true;
+        }
+        if span.start() < end || (!is_token(rule) && p.clone().into_inner().next().is_some()) {
+            continue;
+        }
+        end = span.end();
+        if rule == Rule::lbrace {
+            *depth += 1;
+        }
+        out.push(Token {
+            rule,
+            start: base + span.start(),
+            end: base + span.end(),
+            item,
+            kind,
+            starts_item: first,
+            starts_line,
+            depth: *depth,
+        });
+        if rule == Rule::rbrace {
+            *depth -= 1;
+        }
+        first = false;
+        starts_line = false;
+    }
 }
 
 /// Which tokens of an item of `kind` start an aligned column.
@@ -195,7 +210,12 @@ impl Layout {
     }
 
     /// The blanks and comments between `prev` and `next` (`None` at the ends of the file).
-    fn gap(&mut self, gap: &str, prev: Option<&Token>, next: Option<&Token>) -> Result<(), Diagnostic> {
+    fn gap(
+        &mut self,
+        gap: &str,
+        prev: Option<&Token>,
+        next: Option<&Token>,
+    ) -> Result<(), Box<Diagnostic>> {
         let comment_indent = next.map_or(0, |t| {
             if t.rule == Rule::rbrace {
                 t.depth
@@ -207,7 +227,9 @@ impl Layout {
         let mut rest = gap;
         let mut broke = false;
         loop {
-            let blank = rest.find(|c: char| !c.is_whitespace() && c != '\u{feff}').unwrap_or(rest.len());
+            let blank = rest
+                .find(|c: char| !c.is_whitespace() && c != '\u{feff}')
+                .unwrap_or(rest.len());
             newlines += rest[..blank].matches('\n').count();
             rest = &rest[blank..];
             if rest.is_empty() {
@@ -215,12 +237,14 @@ impl Layout {
             }
             if !rest.starts_with("//") {
                 let at = prev.map_or(0, |t| t.end) + gap.len() - rest.len();
-                return Err(Diagnostic::error(
-                    Code::Syntax,
-                    super::ast::Span::new(at, at + 1),
-                    "the formatter found text outside its tokens",
-                )
-                .with_help("please report it with the file"));
+                return Err(Box::new(
+                    Diagnostic::error(
+                        Code::Syntax,
+                        super::ast::Span::new(at, at + 1),
+                        "the formatter found text outside its tokens",
+                    )
+                    .with_help("please report it with the file"),
+                ));
             }
             let len = rest.find('\n').unwrap_or(rest.len());
             let text = rest[..len].trim_end().to_string();
@@ -290,7 +314,12 @@ impl Layout {
             let group = &mut self.lines[i..j];
             let columns = group.iter().map(|l| l.stops.len()).max().unwrap_or(0);
             for c in 0..columns {
-                let at = group.iter().filter_map(|l| l.stops.get(c)).max().copied().unwrap_or(0);
+                let at = group
+                    .iter()
+                    .filter_map(|l| l.stops.get(c))
+                    .max()
+                    .copied()
+                    .unwrap_or(0);
                 for line in group.iter_mut() {
                     if let Some(&s) = line.stops.get(c) {
                         let pad = at - s;
