@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 /// Format `.ha` files: the canonical layout of `docs/language.md`, every comment kept.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa fmt automata/*.ha\n  hexa fmt --check automata/*.ha\n  hexa fmt --stdout automata/bug2.ha\n  cat f.ha | hexa fmt -\n\nExit codes: 0 done (or, with --check, every file is formatted), 1 with --check a file would change (its name is printed), 2 a file cannot be read or has syntax errors (it is left as it is)."
+    after_help = "Examples:\n  hexa fmt automata/*.ha\n  hexa fmt --check automata/\n  hexa fmt --stdout automata/bug2.ha\n  cat f.ha | hexa fmt -\n\nExit codes: 0 done (or, with --check, every file is formatted), 1 with --check a file would change (its name is printed), 2 a file cannot be read or has syntax errors (it is left as it is)."
 )]
 pub struct FmtArgs {
-    /// The `.ha` files; `-` reads one from stdin and prints it formatted.
+    /// The `.ha` files, and directories to format the `.ha` files in (and in their subdirectories);
+    /// `-` reads one from stdin and prints it formatted.
     #[arg(value_name = "FILE", required = true)]
     pub files: Vec<PathBuf>,
     /// Change nothing: print the name of each file that is not formatted, and exit 1 if any.
@@ -25,7 +26,18 @@ pub struct FmtArgs {
 
 pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
     let mut exit = Exit::Ok;
+    let mut files = Vec::new();
     for path in &args.files {
+        if path.is_dir() {
+            if let Err(e) = ha_files(path, &mut files) {
+                eoutln!("error: cannot read the directory `{}`: {e}", path.display())?;
+                exit = Exit::Usage;
+            }
+        } else {
+            files.push(path.clone());
+        }
+    }
+    for path in &files {
         let stdin = path.as_os_str() == "-";
         let name = if stdin {
             "<stdin>".to_string()
@@ -76,6 +88,22 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
         }
     }
     Ok(exit)
+}
+
+/// The `.ha` files in `dir` and its subdirectories, in the order of their paths.
+fn ha_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    let mut entries = std::fs::read_dir(dir)?
+        .map(|e| e.map(|e| e.path()))
+        .collect::<std::io::Result<Vec<_>>>()?;
+    entries.sort();
+    for path in entries {
+        if path.is_dir() {
+            ha_files(&path, out)?;
+        } else if path.extension().is_some_and(|x| x == "ha") {
+            out.push(path);
+        }
+    }
+    Ok(())
 }
 
 /// Replaces the file at `path` by `text` at once: written beside it, then renamed over it, so that

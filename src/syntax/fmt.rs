@@ -80,7 +80,7 @@ fn tokens(src: &str) -> Result<Vec<Token>, Box<Diagnostic>> {
     let mut pos = header.as_span().end();
     push_item(header, 0, 0, &mut depth, &mut out);
     let mut item = 1;
-    while HexaParser::parse(Rule::end, &src[pos..]).is_err() {
+    while pos + super::parser::first_token(&src[pos..]) < src.len() {
         let one = HexaParser::parse(Rule::one_item, &src[pos..])
             .map_err(|_| internal(pos))?
             .next()

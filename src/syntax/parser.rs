@@ -113,7 +113,7 @@ fn error_pos(e: &pest::error::Error<Rule>) -> usize {
 }
 
 /// The offset of the first token at or after the start (past blanks and comments).
-fn first_token(src: &str) -> usize {
+pub(super) fn first_token(src: &str) -> usize {
     let bytes = src.as_bytes();
     let mut i = 0;
     loop {
@@ -508,7 +508,10 @@ fn suggestion(
     if !word || found.is_empty() || KEYWORDS.contains(&found) {
         return None;
     }
-    let expected = positives.iter().filter_map(|r| keyword(*r)).map(|i| KEYWORDS[i]);
+    let expected = positives
+        .iter()
+        .filter_map(|r| keyword(*r))
+        .map(|i| KEYWORDS[i]);
     let items = ITEM_KEYWORDS
         .iter()
         .copied()

@@ -215,6 +215,16 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     let out = hexa().args(["fmt", "--check", &s(&tidy)]).output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     assert!(out.stdout.is_empty() && out.stderr.is_empty());
+    // A directory: its `.ha` files, in their subdirectories too.
+    let sub = dir.join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    std::fs::write(sub.join("deep.ha"), messy_src).unwrap();
+    std::fs::write(sub.join("notes.txt"), "not a .ha file").unwrap();
+    let out = hexa().args(["fmt", "--check", &s(&sub)]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let deep = s(&sub.join("deep.ha"));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), format!("{deep}\n"));
+    std::fs::remove_dir_all(&sub).unwrap();
 
     // --stdout and `-` print, and change nothing.
     let out = hexa()
