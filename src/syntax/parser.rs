@@ -508,10 +508,7 @@ fn suggestion(
     if !word || found.is_empty() || KEYWORDS.contains(&found) {
         return None;
     }
-    let expected = positives
-        .iter()
-        .filter_map(|r| keyword(*r))
-        .map(|i| KEYWORDS[i]);
+    let expected = positives.iter().filter_map(|r| keyword(*r)).map(|i| KEYWORDS[i]);
     let items = ITEM_KEYWORDS
         .iter()
         .copied()
