@@ -19,6 +19,7 @@ pub mod exec;
 pub mod plot;
 pub mod robot;
 pub mod sim;
+pub mod study;
 pub mod world;
 
 pub use analysis::{

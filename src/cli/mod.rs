@@ -13,7 +13,9 @@ pub mod observe;
 pub mod output;
 pub mod report;
 pub mod run;
+pub mod study;
 pub mod trace;
+pub mod world;
 
 use crate::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use crate::diag::{Code, Diagnostic};

@@ -16,6 +16,9 @@
 pub mod decimate;
 pub mod labels;
 pub mod replay;
+pub mod study;
+
+pub use study::{comparison_svg, sweep_svg, trajectory_grid_svg, ComparisonBar, SweepSeries};
 
 use crate::robot::gait::{Gait, SLOTS};
 use crate::robot::geometry::LEGS;

@@ -7,8 +7,9 @@
 use super::{PlantState, RobotPlant};
 use crate::exec::{Event, Observer, Record};
 use crate::plot::replay::{ReplayFrame, ReplayPage, MAX_FRAMES};
-use crate::plot::{BehaviourPath, BodySnapshot};
-use crate::sema::model::BehaviourId;
+use crate::plot::{BehaviourPath, BodySnapshot, TrajectoryPlot};
+use crate::sema::model::{BehaviourId, Model, Value};
+use crate::world::scenario::Scenario;
 
 /// The fastest joint of a run: its rate, which joint, and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +29,8 @@ pub struct FastestJoint {
 pub struct Stats {
     /// The length of the CoG's path, m (straight segments between rows).
     pub path_length_m: f64,
+    /// The length of the reference point's path, m (likewise).
+    pub reference_path_length_m: f64,
     /// The reference point's and the CoG's least distance to any obstacle point, m (infinite
     /// with no obstacle).
     pub closest_reference_m: f64,
@@ -48,6 +51,7 @@ impl Default for Stats {
     fn default() -> Stats {
         Stats {
             path_length_m: 0.0,
+            reference_path_length_m: 0.0,
             closest_reference_m: f64::INFINITY,
             closest_cog_m: f64::INFINITY,
             lowest_margin_m: f64::INFINITY,
@@ -62,7 +66,8 @@ impl Default for Stats {
 /// Gathers a robot run's [`Stats`].
 pub struct StatsObserver<'p> {
     plant: &'p RobotPlant,
-    last_cog: Option<[f64; 2]>,
+    /// The last row's CoG and reference point.
+    last: Option<([f64; 2], [f64; 2])>,
     /// The closest approach of the reference point and of the CoG.
     closest_reference: Closest,
     closest_cog: Closest,
@@ -73,7 +78,7 @@ impl<'p> StatsObserver<'p> {
     pub fn new(plant: &'p RobotPlant) -> StatsObserver<'p> {
         StatsObserver {
             plant,
-            last_cog: None,
+            last: None,
             closest_reference: Closest::default(),
             closest_cog: Closest::default(),
             stats: Stats::default(),
@@ -130,10 +135,12 @@ impl Observer<PlantState> for StatsObserver<'_> {
         let cog = [pose.x_m, pose.y_m];
         let reference = self.plant.reference_global(st);
         let s = &mut self.stats;
-        if let Some(last) = self.last_cog {
-            s.path_length_m += (cog[0] - last[0]).hypot(cog[1] - last[1]);
+        if let Some((last_cog, last_reference)) = self.last {
+            s.path_length_m += (cog[0] - last_cog[0]).hypot(cog[1] - last_cog[1]);
+            s.reference_path_length_m +=
+                (reference[0] - last_reference[0]).hypot(reference[1] - last_reference[1]);
         }
-        self.last_cog = Some(cog);
+        self.last = Some((cog, reference));
         s.closest_reference_m = self.closest_reference.at(&self.plant.map, reference);
         s.closest_cog_m = self.closest_cog.at(&self.plant.map, cog);
         s.lowest_margin_m = s.lowest_margin_m.min(st.robot.stability_margin_m);
@@ -263,6 +270,55 @@ impl<'p> Tracks<'p> {
                 .map(|((h, f), c)| (*h, [f.x, f.y], *c))
                 .collect(),
         }
+    }
+}
+
+impl Tracks<'_> {
+    /// The trajectory plot of the run (`hexa run --plot`, a study's worst runs): the paths
+    /// kept, the scenario's obstacles, start and goal, the transitions by behaviour names, and
+    /// the safety circles of the automaton's parameter `d_o` where it has one.
+    pub fn trajectory_plot(&self, model: &Model, s: &Scenario, title: String) -> TrajectoryPlot {
+        let safety_radius = model
+            .params
+            .iter()
+            .find(|p| p.name == "d_o")
+            .and_then(|p| match p.value {
+                Value::Real(x) => Some(x),
+                _ => None,
+            })
+            .unwrap_or(0.0);
+        // The modes coloured: the behaviours and the sliding modes the run used.
+        let (mut cog_path, mut reference_path) = (self.cog.clone(), self.reference.clone());
+        let behaviours = crate::exec::mode_names(
+            model,
+            &mut [&mut cog_path.behaviour, &mut reference_path.behaviour],
+        );
+        TrajectoryPlot {
+            title,
+            behaviours,
+            cog_path,
+            reference_path,
+            obstacles_global: s.obstacle_points(),
+            safety_radius,
+            start_global: Some([s.robot.start.x, s.robot.start.y]),
+            goal_global: Some(s.goal_global),
+            transitions: self.transition_labels(model),
+            ..TrajectoryPlot::default()
+        }
+    }
+
+    /// The transitions where they fired, each labelled `from -> to` by behaviour names.
+    pub fn transition_labels(&self, model: &Model) -> Vec<([f64; 2], String)> {
+        let name = |b: BehaviourId| &model.behaviours[b.index()].name;
+        self.transitions
+            .iter()
+            .map(|t| {
+                (
+                    t.reference_global,
+                    format!("{} -> {}", name(t.from), name(t.to)),
+                )
+            })
+            .collect()
     }
 }
 

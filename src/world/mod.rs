@@ -1,10 +1,15 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
 //! spatial index (`map`), the range sensor with its small memory (`sensor`), and the seeded
-//! noise on what the robot perceives (`noise`).
+//! noise on what the robot perceives (`noise`); worlds made for studies: generated
+//! (`generate`), imported from the Moving AI benchmarks (`movingai`), and the occupancy grid
+//! that gives a world's optimal path length (`grid`).
 //!
 //! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
 
+pub mod generate;
+pub mod grid;
 pub mod map;
+pub mod movingai;
 pub mod noise;
 pub mod scenario;
 pub mod sensor;
