@@ -31,7 +31,7 @@ guard at_goal = norm(e_ga) < arrive
 behaviour goal_attraction { velocity = u_ga }
 // u_oa is 0/0 at p = obstacle, in this behaviour's flow domain; as in navigation.ha, the
 // invariant excludes the point with a wide margin (a run keeps to about d_o from it).
-behaviour avoid_obstacle { velocity = u_oa invariant norm(e_oa) >= d_o / 4 }
+behaviour avoid_obstacle { velocity = u_oa  invariant norm(e_oa) >= d_o / 4 }
 behaviour arrived        { velocity = [0, 0] }
 
 initial goal_attraction

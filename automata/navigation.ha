@@ -44,9 +44,9 @@ guard clear_shot  = dot(u_oa, u_ga) > 0
 let clear_of_obstacle = norm(e_oa) >= d_o / 4
 
 behaviour goal_attraction { velocity = u_ga }
-behaviour avoid_obstacle  { velocity = u_oa invariant clear_of_obstacle }
-behaviour follow_cw       { velocity = u_cw invariant clear_of_obstacle }
-behaviour follow_ccw      { velocity = u_ccw invariant clear_of_obstacle }
+behaviour avoid_obstacle  { velocity = u_oa  invariant clear_of_obstacle }
+behaviour follow_cw       { velocity = u_cw  invariant clear_of_obstacle }
+behaviour follow_ccw      { velocity = u_ccw  invariant clear_of_obstacle }
 behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction

@@ -280,6 +280,9 @@ impl Layout {
             if t.starts_item {
                 self.current.item = Some((t.item, t.kind));
             }
+        } else if t.starts_line && prev.is_some_and(|p| p.rule != Rule::lbrace) {
+            // Lines of a body written on one line: two spaces between them.
+            self.current.code.push_str("  ");
         } else if prev.is_some_and(|p| spaced(p.rule, t.rule)) {
             self.current.code.push(' ');
         }
@@ -374,11 +377,11 @@ mod tests {
     #[test]
     fn respaces_aligns_and_keeps_comments() {
         let src = "// top\nautomaton a\nparam x=1 // one\nparam long_name = 2*x // two\n\n\n\
-                   behaviour b {\n  der x = -x^ 2\n// inner\n  invariant x>=0 }\ninitial b\n\
+                   behaviour b {\n  der x = -x^ 2\n// inner\n  invariant x>=0 }\nbehaviour c { der x = 1 invariant x < 2 }\ninitial b\n\
                    b->b when f( x , 1 )<2 and\n   x > 0\n";
         let want = "// top\nautomaton a\nparam x         = 1      // one\n\
                     param long_name = 2 * x  // two\n\nbehaviour b {\n    der x = -x^2\n    \
-                    // inner\n    invariant x >= 0\n}\ninitial b\nb -> b when f(x, 1) < 2 and\n    \
+                    // inner\n    invariant x >= 0\n}\nbehaviour c { der x = 1  invariant x < 2 }\ninitial b\nb -> b when f(x, 1) < 2 and\n    \
                     x > 0\n";
         let got = format(src).unwrap();
         assert_eq!(got, want);
