@@ -389,6 +389,15 @@ mod tests {
     }
 
     #[test]
+    fn line_ends_marks_tabs_and_strings() {
+        // CRLF, a byte-order mark and tabs are blanks; `//` in a string is no comment; a comment
+        // at the end of the file without a line end is kept.
+        let src = "\u{feff}automaton a\r\n\trequire 1 < 2,\t\"a // b\"\r\n\r\n\r\n// end";
+        let want = "automaton a\nrequire 1 < 2, \"a // b\"\n\n// end\n";
+        assert_eq!(format(src).unwrap(), want);
+    }
+
+    #[test]
     fn refuses_a_file_that_does_not_parse() {
         let errs = format("automaton a\nparam x = \n").unwrap_err();
         assert!(!errs.is_empty());
