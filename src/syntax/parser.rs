@@ -113,7 +113,7 @@ fn error_pos(e: &pest::error::Error<Rule>) -> usize {
 }
 
 /// The offset of the first token at or after the start (past blanks and comments).
-fn first_token(src: &str) -> usize {
+pub(super) fn first_token(src: &str) -> usize {
     let bytes = src.as_bytes();
     let mut i = 0;
     loop {
