@@ -54,21 +54,39 @@ struct Count {
     /// The end of the first such step, s.
     moved_at_s: Option<f64>,
     transitions: u64,
+    /// Rows recorded while sliding, and those of them whose step allocated though no slide
+    /// started or ended in it.
+    sliding_rows: u64,
+    sliding_moved: u64,
+    sliding_moved_at_s: Option<f64>,
+    /// A slide started or ended since the last row.
+    slide_event: bool,
 }
 
 impl<S> Observer<S> for Count {
     fn record(&mut self, r: &Record<'_, S>) {
         let n = allocations();
         self.rows += 1;
-        if self.last.is_some_and(|last| n != last) {
+        let moved = self.last.is_some_and(|last| n != last);
+        if moved {
             self.moved += 1;
             self.moved_at_s.get_or_insert(r.t_s);
         }
+        if r.sliding.is_some() {
+            self.sliding_rows += 1;
+            if moved && !self.slide_event {
+                self.sliding_moved += 1;
+                self.sliding_moved_at_s.get_or_insert(r.t_s);
+            }
+        }
+        self.slide_event = false;
         self.last = Some(n);
     }
     fn event(&mut self, e: &Event) {
-        if let Event::Transition(_) = e {
-            self.transitions += 1;
+        match e {
+            Event::Transition(_) => self.transitions += 1,
+            Event::SlideStart { .. } | Event::SlideEnd(_) => self.slide_event = true,
+            _ => {}
         }
     }
 }
@@ -129,5 +147,60 @@ fn a_closed_automaton_with_resets_allocates_nothing_after_the_start() {
         count.moved, 0,
         "allocations in {} of {} steps, the first at t = {:?} s",
         count.moved, summary.steps, count.moved_at_s
+    );
+}
+
+#[test]
+fn a_sliding_step_allocates_nothing_after_the_slide_starts() {
+    // x' = −sign(x) from 0.7 as two behaviours, `--on-chatter slide`: it reaches the surface
+    // x = 0 at t = 0.7 s and slides on it (α = 1/2) to the end, 4.3 s of sliding steps.
+    let src = "automaton sign\nvar x: real = 0.7\nbehaviour pos { der x = -1 }\n\
+               behaviour neg { der x = 1 }\ninitial pos\npos -> neg when x < 0\n\
+               neg -> pos when x > 0\n";
+    let loaded = hexa::load(src, &[]);
+    let model = loaded.model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    let mut options = Options {
+        until_s: 5.0,
+        ..Options::default()
+    };
+    options.chatter.slide = true;
+    let ex = Executor::new(&model, &code, &NoPlant, (), options).unwrap();
+    let mut count = Count::default();
+    let summary = ex.run(&mut count);
+    assert_eq!(summary.end, hexa::exec::End::TimeLimit);
+    assert_eq!(summary.slides.len(), 1);
+    assert!(count.sliding_rows > 400, "{}", count.sliding_rows);
+    assert_eq!(
+        count.sliding_moved, 0,
+        "allocations in {} of {} sliding steps, the first at t = {:?} s",
+        count.sliding_moved, count.sliding_rows, count.sliding_moved_at_s
+    );
+}
+
+#[test]
+fn hard_switch_sliding_round_the_safety_circles_allocates_only_where_a_slide_starts_or_ends() {
+    // hard_switch.ha on simulation I with `--on-chatter slide`: two slides of more than 10 s
+    // each along the obstacles' safety circles, the hexapod's stepper and the sensor every step.
+    let src = read("automata/hard_switch.ha");
+    let config = Config::resolve(&Request {
+        automaton: &src,
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
+    let code = compile(model, CompileOptions::default());
+    let mut options = config.options(Options::default()).unwrap();
+    options.chatter.slide = true;
+    let mut count = Count::default();
+    let (_, summary) =
+        hexa::sim::run_scenario(model, &code, scenario, options, &mut count).unwrap();
+    assert_eq!(summary.slides.len(), 2, "{:?}", summary.slides);
+    assert!(count.sliding_rows > 2000, "{}", count.sliding_rows);
+    assert_eq!(
+        count.sliding_moved, 0,
+        "allocations in {} of {} sliding steps, the first at t = {:?} s",
+        count.sliding_moved, count.sliding_rows, count.sliding_moved_at_s
     );
 }

@@ -66,8 +66,15 @@ impl<'a> Dynamics<'a> {
 
     /// The direction read off a frame where `b`'s flows code has run, in any value domain.
     pub fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
-        let cb = &self.code.behaviours[b.index()];
         let mut dir = vec![zero; self.state_len];
+        self.flow_dir_into(b, f, zero, one, &mut dir);
+        dir
+    }
+
+    /// [`Dynamics::flow_dir`] into `dir` (`state_len` long), allocating nothing.
+    pub fn flow_dir_into<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T, dir: &mut [T]) {
+        let cb = &self.code.behaviours[b.index()];
+        dir.fill(zero);
         for (vi, d) in cb.ders.iter().enumerate() {
             if let Some(d) = d {
                 let at = self.code.layout.var[vi] as usize;
@@ -83,14 +90,60 @@ impl<'a> Dynamics<'a> {
         }
         dir[self.code.layout.time as usize] = one;
         dir[self.code.layout.dwell as usize] = one;
-        dir
     }
 
     /// The direction the state moves in behaviour `b` at the frame (its flows code runs on it).
     pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
+        let mut dir = vec![0.0; self.state_len];
+        self.flow_point_into(b, f, &mut dir)?;
+        Some(dir)
+    }
+
+    /// [`Dynamics::flow_point`] into `dir` (`state_len` long), allocating nothing.
+    pub fn flow_point_into(&self, b: BehaviourId, f: &mut [f64], dir: &mut [f64]) -> Option<()> {
         let cb = &self.code.behaviours[b.index()];
         cb.flows.run(f).ok()?;
-        Some(self.flow_dir(b, f, 0.0, 1.0))
+        self.flow_dir_into(b, f, 0.0, 1.0, dir);
+        Some(())
+    }
+
+    /// Buffers for the germs and flow directions at frames of this code, sized once: with them
+    /// [`Dynamics::rate_along`] and [`germ_into`] allocate nothing.
+    pub fn scratch(&self) -> Scratch {
+        let n = self.code.frame().len();
+        let comparisons = self
+            .code
+            .edges
+            .iter()
+            .map(|e| e.guard.ops.len())
+            .max()
+            .unwrap_or(0);
+        Scratch {
+            frame: vec![0.0; n],
+            dir: vec![0.0; self.state_len],
+            germ: GermScratch {
+                dual: Vec::with_capacity(n),
+                atoms: Vec::with_capacity(comparisons),
+            },
+        }
+    }
+
+    /// ∇s·f_b at the frame `f`: how fast `b`'s flow there moves the surface function of the
+    /// comparison at `pc` of the guard of `e`, per second; `None` when the code traps or the
+    /// comparison is not reached. Allocates nothing (the buffers are `sc`'s).
+    pub fn rate_along(
+        &self,
+        b: BehaviourId,
+        e: EdgeId,
+        pc: usize,
+        f: &[f64],
+        sc: &mut Scratch,
+    ) -> Option<f64> {
+        sc.frame.copy_from_slice(f);
+        self.flow_point_into(b, &mut sc.frame, &mut sc.dir)?;
+        let ce = &self.code.edges[e.index()];
+        germ_into(self, &ce.guard, ce.guard_out, f, &sc.dir, &mut sc.germ)?;
+        Some(sc.germ.atoms.iter().find(|x| x.pc == pc)?.ds)
     }
 
     /// Whether the invariants of `b` hold at the frame; `None` on a trap.
@@ -127,12 +180,28 @@ pub struct Atom {
     pub on_surface: bool,
 }
 
-struct Germ {
-    dmag: f64,
-    atoms: Vec<Atom>,
+/// The buffers of [`Dynamics::rate_along`]: a frame, a direction, a germ's.
+#[derive(Default)]
+pub struct Scratch {
+    pub frame: Vec<f64>,
+    pub dir: Vec<f64>,
+    pub germ: GermScratch,
 }
 
-impl Hooks<Dual<f64>> for Germ {
+/// The buffers of [`germ_into`]: the dual-number frame and the comparisons met (after a call,
+/// those of that call).
+#[derive(Default)]
+pub struct GermScratch {
+    dual: Vec<Dual<f64>>,
+    pub atoms: Vec<Atom>,
+}
+
+struct Germ<'s> {
+    dmag: f64,
+    atoms: &'s mut Vec<Atom>,
+}
+
+impl Hooks<Dual<f64>> for Germ<'_> {
     fn decide(&mut self, pc: usize, cmp: Cmp, s: Dual<f64>, scale: f64) -> Tri {
         let on = s.v.abs() <= SURFACE_TOL * (1.0 + scale);
         self.atoms.push(Atom {
@@ -157,12 +226,13 @@ impl Hooks<Dual<f64>> for Germ {
     }
 }
 
-fn dual_frame(dy: &Dynamics, f: &[f64], dir: &[f64]) -> Vec<Dual<f64>> {
-    let mut d: Vec<Dual<f64>> = f.iter().map(|&v| Dual::new(v, 0.0)).collect();
+/// The dual-number frame at `f` moving along `dir` (over the state slots), into `d`.
+fn dual_frame_into(dy: &Dynamics, f: &[f64], dir: &[f64], d: &mut Vec<Dual<f64>>) {
+    d.clear();
+    d.extend(f.iter().map(|&v| Dual::new(v, 0.0)));
     for (i, &t) in dir.iter().enumerate().take(dy.state_len) {
         d[i].d = t;
     }
-    d
 }
 
 /// The truth of a boolean program an instant later along `dir`, and the comparisons it met;
@@ -174,14 +244,30 @@ pub fn germ(
     f: &[f64],
     dir: &[f64],
 ) -> Option<(bool, Vec<Atom>)> {
-    let mut frame = dual_frame(dy, f, dir);
+    let mut sc = GermScratch::default();
+    let holds = germ_into(dy, code, out, f, dir, &mut sc)?;
+    Some((holds, sc.atoms))
+}
+
+/// [`germ`] with its buffers in `sc` (the comparisons met in `sc.atoms`): allocates nothing once
+/// they are as large as the frame and the comparisons ([`Dynamics::scratch`]).
+pub fn germ_into(
+    dy: &Dynamics,
+    code: &Code,
+    out: u32,
+    f: &[f64],
+    dir: &[f64],
+    sc: &mut GermScratch,
+) -> Option<bool> {
+    dual_frame_into(dy, f, dir, &mut sc.dual);
     let dmag = dir.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    sc.atoms.clear();
     let mut h = Germ {
         dmag,
-        atoms: Vec::new(),
+        atoms: &mut sc.atoms,
     };
-    interp::run(&code.ops, &mut frame, &mut h).ok()?;
-    Some((frame[out as usize].v != 0.0, h.atoms))
+    interp::run(&code.ops, &mut sc.dual, &mut h).ok()?;
+    Some(sc.dual[out as usize].v != 0.0)
 }
 
 /// The guard of `e` an instant later along `dir`.

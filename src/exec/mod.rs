@@ -591,6 +591,8 @@ struct Scratch {
     kb: Vec<f64>,
     out_a: Vec<f64>,
     out_b: Vec<f64>,
+    /// Sliding: the buffers of the normal components' germs (empty unless it may slide).
+    surface: crate::analysis::surface::Scratch,
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
@@ -721,6 +723,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 kb: vec![0.0; n],
                 out_a: vec![0.0; out_len],
                 out_b: vec![0.0; out_len],
+                surface: Default::default(),
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
@@ -742,6 +745,9 @@ impl<'m, P: Plant> Executor<'m, P> {
             recorded_t: f64::NEG_INFINITY,
             flowing: false,
         };
+        if let Some(dy) = &ex.dynamics {
+            ex.scratch.surface = dy.scratch();
+        }
         ex.set_clock();
         Ok(ex)
     }

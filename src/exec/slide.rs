@@ -141,21 +141,35 @@ impl<P: Plant> Executor<'_, P> {
         }
         // The test point: the state moved back onto the surface along A's flow (the crossing
         // is located in time to `event_tol`, not onto the surface).
+        let sc = &mut self.scratch.surface;
+        sc.frame.copy_from_slice(&self.frame);
+        if dy.flow_point_into(a, &mut sc.frame, &mut sc.dir).is_none() {
+            return Ok(false);
+        }
+        let ce = &self.code.edges[e.index()];
+        if surface::germ_into(
+            dy,
+            &ce.guard,
+            ce.guard_out,
+            &self.frame,
+            &sc.dir,
+            &mut sc.germ,
+        )
+        .is_none()
+        {
+            return Ok(false);
+        }
         let mut f = self.frame.clone();
-        let Some(dir) = dy.flow_point(a, &mut f.clone()) else {
-            return Ok(false);
-        };
-        let Some((_, atoms)) = surface::guard_germ(dy, e, &f, &dir) else {
-            return Ok(false);
-        };
         // The comparison crossed: the one nearest its surface, with a derivative.
-        if let Some(at) = atoms
+        if let Some(at) = sc
+            .germ
+            .atoms
             .iter()
             .filter(|x| x.ds != 0.0 && x.ds.is_finite())
             .min_by(|x, y| x.s.abs().total_cmp(&y.s.abs()))
         {
             let back = at.s / at.ds;
-            for (i, d) in dir.iter().enumerate() {
+            for (i, d) in sc.dir.iter().enumerate() {
                 f[i] -= back * d;
             }
         }
@@ -245,16 +259,13 @@ impl<P: Plant> Executor<'_, P> {
 
     /// σ_A and σ_B at the current frame: the derivatives of the surface function along A's and
     /// B's flows (the checker's directions).
-    fn normals_now(&self) -> Option<(f64, f64)> {
+    fn normals_now(&mut self) -> Option<(f64, f64)> {
         let s = self.sliding.expect("sliding");
         let dy = self.dynamics.as_ref()?;
-        let mut sigma = [0.0; 2];
-        for (k, b) in [s.a, s.b].into_iter().enumerate() {
-            let dir = dy.flow_point(b, &mut self.frame.clone())?;
-            let (_, atoms) = surface::guard_germ(dy, s.e1, &self.frame, &dir)?;
-            sigma[k] = atoms.iter().find(|x| x.pc == s.pc)?.ds;
-        }
-        Some((sigma[0], sigma[1]))
+        let sc = &mut self.scratch.surface;
+        let sa = dy.rate_along(s.a, s.e1, s.pc, &self.frame, sc)?;
+        let sb = dy.rate_along(s.b, s.e1, s.pc, &self.frame, sc)?;
+        Some((sa, sb))
     }
 
     /// Slides `h` from the step's start (`scratch.y0`, `s0`, `t0`, `dwell0`; the outputs of A and
