@@ -1,7 +1,7 @@
 //! What `hexa run` says about a run: the summary (for people and as JSON), how the run ended and
 //! what the detectors found, in words.
 
-use crate::exec::{End, Event, Observer, Record, SlideExit, SlideInterval, Summary};
+use crate::exec::{End, Event, Mode, Observer, Record, SlideExit, SlideInterval, Summary};
 use crate::sema::model::{BehaviourId, EdgeId, Model, Source};
 use crate::sim::stats::Stats;
 
@@ -170,20 +170,20 @@ fn switches_json(m: &Model, s: &Summary) -> serde_json::Map<String, serde_json::
     switches
 }
 
-/// The summary of a run of `m`: how it ended, time and steps, the behaviour `sequence`, the
+/// The summary of a run of `m`: how it ended, time and steps, the mode `sequence`, the
 /// switches per edge, for a robot run its `stats` and whether it reached the goal (within
 /// `goal_radius_m`, where the scenario declares one), the detectors' `findings`, the error, the
 /// wall time.
 pub fn report(
     m: &Model,
     s: &Summary,
-    sequence: &[(BehaviourId, f64)],
+    sequence: &[(Mode, f64)],
     robot: Option<(&Stats, Option<f64>)>,
     findings: &[String],
     wall_s: f64,
 ) -> Report {
     let seq = compress(m, sequence);
-    let last = sequence.last().map_or(BehaviourId(0), |(b, _)| *b);
+    let last = sequence.last().map_or(BehaviourId(0), |(m, _)| m.behaviour);
     let steps_per_s = s.steps as f64 / wall_s.max(1e-9);
     let mut h = String::new();
     let end = end_text(m, &s.end);
@@ -217,9 +217,7 @@ pub fn report(
     }
     let sequence_json: Vec<serde_json::Value> = sequence
         .iter()
-        .map(|(b, t)| {
-            serde_json::json!({"behaviour": m.behaviours[b.index()].name, "t_s": finite(*t)})
-        })
+        .map(|(mode, t)| serde_json::json!({"behaviour": mode.name(m), "t_s": finite(*t)}))
         .collect();
     let mut json = serde_json::json!({
         "automaton": m.name, "end": end_json(m, s, last), "t_end": s.t_end_s, "steps": s.steps,
@@ -341,13 +339,11 @@ pub fn report(
     Report { human: h, json }
 }
 
-/// The behaviour sequence with repeats folded (`a ×3 → (b → c) ×40 → d`) and, past 24 parts,
-/// its middle elided.
-fn compress(m: &Model, seq: &[(BehaviourId, f64)]) -> String {
-    let names: Vec<&str> = seq
-        .iter()
-        .map(|(b, _)| m.behaviours[b.index()].name.as_str())
-        .collect();
+/// The mode sequence (behaviours, and sliding modes `a|b`) with repeats folded
+/// (`a ×3 → (b → c) ×40 → d`) and, past 24 parts, its middle elided.
+fn compress(m: &Model, seq: &[(Mode, f64)]) -> String {
+    let owned: Vec<String> = seq.iter().map(|(mode, _)| mode.name(m)).collect();
+    let names: Vec<&str> = owned.iter().map(String::as_str).collect();
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
     'outer: while i < names.len() {

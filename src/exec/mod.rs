@@ -24,7 +24,7 @@ pub use detect::{
     ZenoOptions, MAX_ZENO_PERIOD, MAX_ZENO_RATIOS, MIN_STALL_SWITCHES,
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
-pub use record::{mode_names, Discard, Handle, Observer, Record, Sequence};
+pub use record::{mode_names, modes, Discard, Handle, Mode, Observer, Record, Sequence};
 pub use slide::{SlideExit, SlideInterval};
 
 use crate::ir::{vm, Compiled, NameValue, SiteContext};

@@ -2,7 +2,7 @@
 //! resolved once, and the [`Observer`]s that receive the records and events.
 
 use super::plant::{output_offset, read_value, width, Outputs};
-use super::Event;
+use super::{Event, SlideExit};
 use crate::ir::Compiled;
 use crate::sema::model::{BehaviourId, InputId, Model, OutputId, Value, VarId};
 use crate::syntax::ast::Type;
@@ -66,11 +66,11 @@ impl<'a, S> Record<'a, S> {
 
     /// The mode's name: the behaviour's, or `a|b` while sliding between `a` and `b`.
     pub fn mode_name(&self) -> String {
-        let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
-        match self.sliding {
-            None => name(self.behaviour).to_string(),
-            Some(b) => format!("{}|{}", name(self.behaviour), name(b)),
+        Mode {
+            behaviour: self.behaviour,
+            sliding: self.sliding,
         }
+        .name(self.model)
     }
 
     /// What the behaviour sends during the step that starts here, by port.
@@ -227,12 +227,43 @@ impl<S, O: Observer<S>> Observer<S> for Option<O> {
     }
 }
 
-/// The behaviours in the order a run entered them, with the time of entry, s: an observer,
-/// since the sequence grows with the switches (the executor's summary has a fixed size, so that
-/// a step allocates nothing).
+/// A mode of a run: a behaviour, or the sliding mode between `behaviour` and `sliding`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Mode {
+    pub behaviour: BehaviourId,
+    pub sliding: Option<BehaviourId>,
+}
+
+impl Mode {
+    /// The mode of behaviour `b`, not sliding.
+    pub fn of(b: BehaviourId) -> Mode {
+        Mode {
+            behaviour: b,
+            sliding: None,
+        }
+    }
+
+    /// The behaviour's name, or `a|b` while sliding between `a` and `b`.
+    pub fn name(&self, model: &Model) -> String {
+        let name = |b: BehaviourId| model.behaviours[b.index()].name.as_str();
+        match self.sliding {
+            None => name(self.behaviour).to_string(),
+            Some(b) => format!("{}|{}", name(self.behaviour), name(b)),
+        }
+    }
+
+    /// The behaviours of the mode: one, or the two it slides between.
+    pub fn behaviours(&self) -> impl Iterator<Item = BehaviourId> {
+        std::iter::once(self.behaviour).chain(self.sliding)
+    }
+}
+
+/// The modes in the order a run entered them (its behaviours, and the sliding modes `a|b`
+/// where it slides), with the time of entry, s: an observer, since the sequence grows with the
+/// switches (the executor's summary has a fixed size, so that a step allocates nothing).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sequence {
-    pub entered: Vec<(BehaviourId, f64)>,
+    pub entered: Vec<(Mode, f64)>,
 }
 
 impl Sequence {
@@ -240,40 +271,68 @@ impl Sequence {
     /// [`super::Executor::new`]).
     pub fn new(behaviour: BehaviourId, t_s: f64) -> Sequence {
         Sequence {
-            entered: vec![(behaviour, t_s)],
+            entered: vec![(Mode::of(behaviour), t_s)],
         }
     }
 }
 
 impl<S> Observer<S> for Sequence {
     fn event(&mut self, e: &Event) {
-        if let Event::Transition(tr) = e {
-            self.entered.push((tr.to, tr.t_s));
+        match e {
+            Event::Transition(tr) => self.entered.push((Mode::of(tr.to), tr.t_s)),
+            Event::SlideStart {
+                t_s,
+                behaviours: [a, b],
+                ..
+            } => self.entered.push((
+                Mode {
+                    behaviour: *a,
+                    sliding: Some(*b),
+                },
+                *t_s,
+            )),
+            // Leaving into B, or by another edge, is a transition (its event follows); leaving
+            // into A is none.
+            Event::SlideEnd(sl) if sl.exit == SlideExit::Into(sl.behaviours[0]) => {
+                self.entered.push((Mode::of(sl.behaviours[0]), sl.t_end_s));
+            }
+            _ => {}
         }
     }
 }
 
-/// The names of the modes that `paths` (lists of [`Record::mode`]s) hold, by index: every
-/// behaviour's at its own index, then each sliding mode `a|b` that occurs, in the order it first
-/// does; the sliding modes in `paths` are renumbered to match. (A run of `n` behaviours could
-/// slide in any of `n²` modes: only those it used are named.)
-pub fn mode_names(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<String> {
+/// The modes that `paths` (lists of [`Record::mode`]s) hold, by index, with their names:
+/// every behaviour at its own index, then each sliding mode `a|b` that occurs, in the order it
+/// first does; the sliding modes in `paths` are renumbered to match. (A run of `n` behaviours
+/// could slide in any of `n²` modes: only those it used are listed.)
+pub fn modes(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<(Mode, String)> {
     let n = model.behaviours.len();
-    let mut names: Vec<String> = model.behaviours.iter().map(|b| b.name.clone()).collect();
+    let mut modes: Vec<(Mode, String)> = (0..n)
+        .map(|b| {
+            let m = Mode::of(BehaviourId(b as u32));
+            (m, m.name(model))
+        })
+        .collect();
     let mut renumbered: std::collections::HashMap<usize, usize> = Default::default();
     for path in paths.iter_mut() {
         for mode in path.iter_mut().filter(|m| **m >= n) {
-            let next = names.len();
+            let next = modes.len();
             let index = *renumbered.entry(*mode).or_insert(next);
             if index == next {
                 let (a, b) = ((*mode - n) / n, (*mode - n) % n);
-                names.push(format!(
-                    "{}|{}",
-                    model.behaviours[a].name, model.behaviours[b].name
-                ));
+                let m = Mode {
+                    behaviour: BehaviourId(a as u32),
+                    sliding: Some(BehaviourId(b as u32)),
+                };
+                modes.push((m, m.name(model)));
             }
             *mode = index;
         }
     }
-    names
+    modes
+}
+
+/// The names of the modes that `paths` hold, by index ([`modes`]).
+pub fn mode_names(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<String> {
+    modes(model, paths).into_iter().map(|(_, n)| n).collect()
 }

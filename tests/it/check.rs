@@ -675,7 +675,7 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
     ex.run(&mut sequence);
     assert_eq!(sequence.entered.len(), 2, "{:?}", sequence.entered);
     let (b, t) = sequence.entered[1];
-    assert_eq!(model.behaviours[b.index()].name, "b");
+    assert_eq!(model.behaviours[b.behaviour.index()].name, "b");
     assert!((t - 1000.0).abs() < 1e-6, "{t}");
 }
 

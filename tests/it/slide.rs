@@ -3,7 +3,9 @@
 
 use super::exec::model_of;
 use hexa::config::{Config, Request};
-use hexa::exec::{End, Event, Executor, NoPlant, Observer, Options, Record, SlideExit, Summary};
+use hexa::exec::{
+    End, Event, Executor, NoPlant, Observer, Options, Record, Sequence, SlideExit, Summary,
+};
 use hexa::ir::{compile, CompileOptions};
 use hexa::sema::model::{Model, Value};
 use hexa::sim::{run_scenario, PlantState};
@@ -129,12 +131,15 @@ fn the_openmodelica_example_slides_along_x_equals_y_to_31_over_34() {
     assert!((at1[1] - 31.0 / 34.0).abs() < 1e-9, "y(1) = {}", at1[1]);
 }
 
+/// Slides on x = 0 from t = 0.5 s to t = 2 s, and leaves into `neg` there.
+const ENDS: &str = "automaton ends\nvar x: real = 0.5\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 - t / 2 }\ninitial pos\npos -> neg when x < 0\nneg -> pos when x > 0\n";
+
 #[test]
 fn a_sliding_mode_ends_where_a_normal_component_changes_sign() {
     // der x = −1 when x ≥ 0 (`pos`), 1 − t/2 when x < 0 (`neg`), x(0) = 0.5: x reaches 0 at
     // t = 0.5 and slides while neg's flow points up, to t = 2; there it leaves into `neg`, and
     // x = −(t − 2)²/4 after.
-    let src = "automaton ends\nvar x: real = 0.5\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 - t / 2 }\ninitial pos\npos -> neg when x < 0\nneg -> pos when x > 0\n";
+    let src = ENDS;
     let options = Options {
         until_s: 3.0,
         ..sliding()
@@ -328,6 +333,20 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
     assert_eq!(slides[0]["mode"], "goal_attraction|avoid_obstacle");
     assert!((slides[0]["from_t"].as_f64().unwrap() - 3.127).abs() < 1e-3);
     assert_eq!(slides[0]["exit"], "left into `goal_attraction`");
+    // The summary's sequence names the sliding mode where the run slides, from when it does.
+    let sequence: Vec<(&str, f64)> = v["sequence"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| (e["behaviour"].as_str().unwrap(), e["t_s"].as_f64().unwrap()))
+        .collect();
+    let (ga, slide) = ("goal_attraction", "goal_attraction|avoid_obstacle");
+    let names: Vec<&str> = sequence.iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, [ga, slide, ga, slide, ga]);
+    for (k, sl) in slides.iter().enumerate() {
+        assert_eq!(sequence[1 + 2 * k].1, sl["from_t"].as_f64().unwrap());
+        assert_eq!(sequence[2 + 2 * k].1, sl["to_t"].as_f64().unwrap());
+    }
     let trace = std::fs::read_to_string(&csv).unwrap();
     let sliding_rows = trace
         .lines()
@@ -359,11 +378,14 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Slides on x = 0 from t = 0.5 s to t = 2 s, where `pos -> stop` fires.
+const LEAVE: &str = "automaton leave\nvar x: real = 0.5\nvar y: real = 0\nbehaviour pos { der x = -1\n der y = 1 }\nbehaviour neg { der x = 1\n der y = 1 }\nbehaviour stop { }\ninitial pos\npos -> stop when y > 2\npos -> neg when x < 0\nneg -> pos when x > 0\n";
+
 #[test]
 fn a_sliding_mode_ends_where_another_edge_holds_and_that_edge_fires() {
     // Sliding on x = 0 from t = 0.5 s while y = t grows; `pos -> stop when y > 2` holds from
     // t = 2 s: the mode ends there, the edge fires, and `stop` is at rest.
-    let src = "automaton leave\nvar x: real = 0.5\nvar y: real = 0\nbehaviour pos { der x = -1\n der y = 1 }\nbehaviour neg { der x = 1\n der y = 1 }\nbehaviour stop { }\ninitial pos\npos -> stop when y > 2\npos -> neg when x < 0\nneg -> pos when x > 0\n";
+    let src = LEAVE;
     let options = Options {
         until_s: 5.0,
         ..sliding()
@@ -393,4 +415,44 @@ fn a_sliding_mode_ends_where_another_edge_holds_and_that_edge_fires() {
         last[0].abs() < 1e-9 && (last[1] - 2.0).abs() < 1e-6,
         "{last:?}"
     );
+}
+
+/// The modes a run of `src` entered, by name, and when.
+fn sequence_of(src: &str, until_s: f64) -> Vec<(String, f64)> {
+    let model = model_of(src);
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        until_s,
+        ..sliding()
+    };
+    let mut seq = Sequence::new(model.initial, 0.0);
+    Executor::new(&model, &code, &NoPlant, (), options)
+        .expect("options")
+        .run(&mut seq);
+    seq.entered
+        .iter()
+        .map(|(m, t)| (m.name(&model), *t))
+        .collect()
+}
+
+#[test]
+fn the_mode_sequence_names_the_sliding_mode_and_how_it_ended() {
+    // Times within 1e-6 s of the closed forms.
+    let close = |seq: &[(String, f64)], want: &[(&str, f64)]| {
+        assert_eq!(seq.len(), want.len(), "{seq:?}");
+        for ((n, t), (wn, wt)) in seq.iter().zip(want) {
+            assert_eq!(n, wn, "{seq:?}");
+            assert!((t - wt).abs() < 1e-6, "{seq:?}");
+        }
+    };
+    // Into B (a transition), by another edge (a transition from A), and to the run's end.
+    close(
+        &sequence_of(ENDS, 3.0),
+        &[("pos", 0.0), ("pos|neg", 0.5), ("neg", 2.0)],
+    );
+    close(
+        &sequence_of(LEAVE, 5.0),
+        &[("pos", 0.0), ("pos|neg", 0.5), ("stop", 2.0)],
+    );
+    close(&sequence_of(SIGN, 2.0), &[("pos", 0.0), ("pos|neg", 0.7)]);
 }
