@@ -31,7 +31,8 @@ const OBSTACLE_CELLS: f64 = 700.0;
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ReplayFrame {
     pub t_s: f64,
-    pub behaviour: usize,
+    /// The mode, by index into [`ReplayPage::modes`]: a behaviour, or a sliding mode `a|b`.
+    pub mode: usize,
     /// The CoG, global frame, m, and the heading θ, rad (from +Y, counter-clockwise).
     pub pose: [f64; 3],
     /// The reference point X̃, global frame, m.
@@ -49,7 +50,13 @@ pub struct ReplayFrame {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReplayPage {
     pub title: String,
+    /// The graph's nodes.
     pub behaviours: Vec<String>,
+    /// The modes that the path and the frames name, by index (`exec::modes`): the behaviours,
+    /// then the sliding modes `a|b` of the run; and the behaviours (graph nodes) each is. Empty:
+    /// the behaviours only.
+    pub modes: Vec<String>,
+    pub mode_behaviours: Vec<Vec<usize>>,
     pub initial: usize,
     /// The graph's edges (behaviour to behaviour; an `any` edge once from each other behaviour).
     pub edges: Vec<(usize, usize)>,
@@ -61,7 +68,7 @@ pub struct ReplayPage {
     pub goal_global: [f64; 2],
     /// The hips in the body frame (x right, y forward), m, by leg.
     pub hips_body: Vec<[f64; 2]>,
-    /// The CoG's path at every row.
+    /// The CoG's path at every row, by mode.
     pub path: BehaviourPath,
     pub frames: Vec<ReplayFrame>,
 }
@@ -70,6 +77,10 @@ pub struct ReplayPage {
 struct Data<'a> {
     title: &'a str,
     behaviours: &'a [String],
+    /// The modes' names, and the behaviours each is (the graph's nodes it lights).
+    modes: &'a [String],
+    mode_nodes: Vec<Vec<usize>>,
+    /// By mode.
     colours: Vec<String>,
     initial: usize,
     edges: &'a [(usize, usize)],
@@ -82,9 +93,9 @@ struct Data<'a> {
     start: [f64; 2],
     goal: [f64; 2],
     hips: Vec<[f64; 2]>,
-    /// The path: runs of one behaviour, `[behaviour, x0, y0, x1, y1, ...]`.
+    /// The path: runs of one mode, `[mode, x0, y0, x1, y1, ...]`.
     path: Vec<Vec<f64>>,
-    /// Frames as flat rows: t, behaviour, x, y, θ, rx, ry, 12 foot coordinates, contact bits,
+    /// Frames as flat rows: t, mode, x, y, θ, rx, ry, 12 foot coordinates, contact bits,
     /// margin, v, ω.
     frames: Vec<Vec<f64>>,
     view: [f64; 4],
@@ -188,7 +199,7 @@ pub fn replay_html(page: &ReplayPage) -> String {
         .map(|f| {
             let mut row = vec![
                 round(f.t_s, 4),
-                f.behaviour as f64,
+                f.mode as f64,
                 round(f.pose[0], 5),
                 round(f.pose[1], 5),
                 round(f.pose[2], 4),
@@ -211,10 +222,20 @@ pub fn replay_html(page: &ReplayPage) -> String {
             row
         })
         .collect();
+    let (modes, mode_nodes) = if page.modes.is_empty() {
+        (
+            &page.behaviours,
+            (0..page.behaviours.len()).map(|b| vec![b]).collect(),
+        )
+    } else {
+        (&page.modes, page.mode_behaviours.clone())
+    };
     let data = Data {
         title: &page.title,
         behaviours: &page.behaviours,
-        colours: (0..page.behaviours.len()).map(behaviour_colour).collect(),
+        modes,
+        mode_nodes,
+        colours: (0..modes.len()).map(behaviour_colour).collect(),
         initial: page.initial,
         edges: &page.edges,
         obstacles,

@@ -332,7 +332,7 @@ impl Observer<PlantState> for Tracks<'_> {
 }
 
 /// The frames of a robot run's replay page (`plot::replay`): one per stride of the time limit
-/// over `plot::replay::MAX_FRAMES`, and one after each transition (as many again at most), and
+/// over `plot::replay::MAX_FRAMES`, and one after each change of mode (a transition, a slide's start or end; as many again at most), and
 /// the CoG's path at every row.
 pub struct ReplayTracks<'p> {
     plant: &'p RobotPlant,
@@ -376,9 +376,22 @@ impl<'p> ReplayTracks<'p> {
             .collect();
         edges.sort_unstable();
         edges.dedup();
+        // The sliding modes renumbered after the behaviours, alike in the path and the frames.
+        let mut path = self.path.clone();
+        let mut frame_modes: Vec<usize> = self.frames.iter().map(|f| f.mode).collect();
+        let modes = crate::exec::modes(model, &mut [&mut path.behaviour, &mut frame_modes]);
+        let mut frames = self.frames.clone();
+        for (f, m) in frames.iter_mut().zip(frame_modes) {
+            f.mode = m;
+        }
         ReplayPage {
             title,
             behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+            mode_behaviours: modes
+                .iter()
+                .map(|(m, _)| m.behaviours().map(|b| b.index()).collect())
+                .collect(),
+            modes: modes.into_iter().map(|(_, name)| name).collect(),
             initial: model.initial.index(),
             edges,
             obstacles_global: scenario.obstacle_points(),
@@ -392,8 +405,8 @@ impl<'p> ReplayTracks<'p> {
                 .iter()
                 .map(|l| [l.hip_body.x, l.hip_body.y])
                 .collect(),
-            path: self.path.clone(),
-            frames: self.frames.clone(),
+            path,
+            frames,
         }
     }
 }
@@ -402,7 +415,8 @@ impl Observer<PlantState> for ReplayTracks<'_> {
     fn record(&mut self, r: &Record<'_, PlantState>) {
         let st = r.plant;
         let pose = st.robot.pose;
-        let b = r.behaviour.index();
+        // The mode: the behaviour, or the pair a|b while sliding (`exec::modes`).
+        let b = r.mode();
         self.path.points_global.push([pose.x_m, pose.y_m]);
         self.path.behaviour.push(b);
         let due = r.t_s >= self.next_s;
@@ -425,7 +439,7 @@ impl Observer<PlantState> for ReplayTracks<'_> {
         contacts.copy_from_slice(&st.robot.contacts[..6]);
         self.frames.push(ReplayFrame {
             t_s: r.t_s,
-            behaviour: b,
+            mode: b,
             pose: [pose.x_m, pose.y_m, pose.theta_rad],
             reference_global: self.plant.reference_global(st),
             feet_global,
@@ -437,7 +451,8 @@ impl Observer<PlantState> for ReplayTracks<'_> {
     }
 
     fn event(&mut self, e: &Event) {
-        if let Event::Transition(_) = e {
+        // A frame after each change of mode: a transition, a slide's start or end.
+        if let Event::Transition(_) | Event::SlideStart { .. } | Event::SlideEnd(_) = e {
             self.after_transition = true;
         }
     }

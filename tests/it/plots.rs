@@ -442,7 +442,7 @@ fn a_replay_page_of_a_long_run_stays_small() {
             let k = i * 150;
             ReplayFrame {
                 t_s: time[k],
-                behaviour: path.behaviour[k],
+                mode: path.behaviour[k],
                 pose: [path.points_global[k][0], path.points_global[k][1], 0.3],
                 margin_m: 0.03,
                 ..ReplayFrame::default()
@@ -774,7 +774,7 @@ fn the_replay_page_runs_in_a_browser() {
         shown.starts_with("error: ") && shown.contains("noSuchFunction"),
         "{shown}"
     );
-    assert!(status.contains("4 behaviours"), "{status}");
+    assert!(status.contains("4 modes (0 sliding)"), "{status}");
     let shot = dir.join("replay.png");
     let out = chromium(&dir.join("profile"))
         .args([
@@ -790,5 +790,67 @@ fn the_replay_page_runs_in_a_browser() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
+    // hard_switch.ha on simulation I with `--on-chatter slide`: two slides round the safety
+    // circles, goal_attraction|avoid_obstacle on the page's frames, path and graph.
+    let dir = scratch("replay-slide");
+    let page = dir.join("slide.html");
+    exits(
+        &[
+            "run",
+            "automata/hard_switch.ha",
+            "--on-chatter",
+            "slide",
+            "--quiet",
+            "--html",
+            page.to_str().unwrap(),
+        ],
+        0,
+    );
+    let html = std::fs::read_to_string(&page).unwrap();
+    let data = html
+        .split("const D = ")
+        .nth(1)
+        .and_then(|s| s.split(";\n").next())
+        .expect("the page's data");
+    let d: serde_json::Value = serde_json::from_str(data).unwrap();
+    let modes: Vec<&str> = d["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    let slide = modes
+        .iter()
+        .position(|m| *m == "goal_attraction|avoid_obstacle")
+        .unwrap_or_else(|| panic!("{modes:?}"));
+    let behaviours = d["behaviours"].as_array().unwrap();
+    let node = |name: &str| behaviours.iter().position(|b| b == name).unwrap();
+    assert_eq!(
+        d["mode_nodes"][slide],
+        serde_json::json!([node("goal_attraction"), node("avoid_obstacle")])
+    );
+    // Frames (column 1) and path runs (element 0) in the sliding mode: most of the run.
+    let frames = d["frames"].as_array().unwrap();
+    let sliding = frames
+        .iter()
+        .filter(|f| f[1].as_f64() == Some(slide as f64))
+        .count();
+    assert!(2 * sliding > frames.len(), "{sliding} of {}", frames.len());
+    assert!(d["path"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|run| run[0].as_f64() == Some(slide as f64)));
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let status = page_status(&dir, &format!("file://{}#selftest", page.display()));
+    assert!(status.starts_with("selftest ok"), "{status}");
+    assert!(status.contains("2 modes (1 sliding)"), "{status}");
     std::fs::remove_dir_all(&dir).ok();
 }
