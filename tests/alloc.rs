@@ -95,11 +95,10 @@ fn read(rel: &str) -> String {
     std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
-#[test]
-fn a_robot_runs_steps_allocate_nothing_after_the_start() {
-    // navigation.ha on the embedded simulation I, as `hexa run automata/navigation.ha` runs it:
-    // five transitions, 3,277 steps, the hexapod's stepper and the sensor's R-tree every step.
-    let src = read("automata/navigation.ha");
+/// A run of the automaton at `rel` on the embedded simulation I, as `hexa run` runs it, with
+/// `base` under the scenario's options, counted.
+fn on_sim1(rel: &str, base: Options) -> (Count, hexa::exec::Summary) {
+    let src = read(rel);
     let config = Config::resolve(&Request {
         automaton: &src,
         default_world: true,
@@ -108,10 +107,18 @@ fn a_robot_runs_steps_allocate_nothing_after_the_start() {
     .unwrap();
     let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options(base).unwrap();
     let mut count = Count::default();
     let (_, summary) =
         hexa::sim::run_scenario(model, &code, scenario, options, &mut count).unwrap();
+    (count, summary)
+}
+
+#[test]
+fn a_robot_runs_steps_allocate_nothing_after_the_start() {
+    // navigation.ha on the embedded simulation I, as `hexa run automata/navigation.ha` runs it:
+    // five transitions, 3,277 steps, the hexapod's stepper and the sensor's R-tree every step.
+    let (count, summary) = on_sim1("automata/navigation.ha", Options::default());
     assert!(
         matches!(summary.end, hexa::exec::End::AtRest(_)),
         "{:?}",
@@ -182,20 +189,9 @@ fn a_sliding_step_allocates_nothing_after_the_slide_starts() {
 fn hard_switch_sliding_round_the_safety_circles_allocates_only_where_a_slide_starts_or_ends() {
     // hard_switch.ha on simulation I with `--on-chatter slide`: two slides of more than 10 s
     // each along the obstacles' safety circles, the hexapod's stepper and the sensor every step.
-    let src = read("automata/hard_switch.ha");
-    let config = Config::resolve(&Request {
-        automaton: &src,
-        default_world: true,
-        ..Request::default()
-    })
-    .unwrap();
-    let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
-    let code = compile(model, CompileOptions::default());
-    let mut options = config.options(Options::default()).unwrap();
+    let mut options = Options::default();
     options.chatter.slide = true;
-    let mut count = Count::default();
-    let (_, summary) =
-        hexa::sim::run_scenario(model, &code, scenario, options, &mut count).unwrap();
+    let (count, summary) = on_sim1("automata/hard_switch.ha", options);
     assert_eq!(summary.slides.len(), 2, "{:?}", summary.slides);
     assert!(count.sliding_rows > 2000, "{}", count.sliding_rows);
     assert_eq!(
