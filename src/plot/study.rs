@@ -30,7 +30,8 @@ fn panel(col: usize, x: Range, y: Range) -> Frame {
 /// A study's comparison as SVG: the success rate per automaton (bars, left) and the path ratio
 /// (median bar, 90th percentile whisker, right), side by side.
 pub fn comparison_svg(title: &str, bars: &[ComparisonBar]) -> String {
-    let mut svg = open_svg(840.0, 380.0, title);
+    // Room below the panels for the automata's names, slanted so that long ones do not collide.
+    let mut svg = open_svg(840.0, 450.0, title);
     let k = bars.len().max(1) as f64;
     let xr = Range { lo: 0.0, hi: k };
     let mut rr = Range::empty();
@@ -78,18 +79,17 @@ pub fn comparison_svg(title: &str, bars: &[ComparisonBar]) -> String {
             );
         }
         for f in [&left, &right] {
+            let (x, y) = (n(f.px(i as f64 + 0.5)), n(f.top + f.height + 14.0));
             let _ = writeln!(
                 svg,
-                r#"<text x="{}" y="{}" font-size="11" text-anchor="middle">{}</text>"#,
-                n(f.px(i as f64 + 0.5)),
-                n(f.top + f.height + 16.0),
+                r#"<text x="{x}" y="{y}" font-size="11" text-anchor="end" transform="rotate(-35 {x} {y})">{}</text>"#,
                 esc(&b.name)
             );
         }
     }
     let _ = writeln!(
         svg,
-        r#"<text x="{}" y="365" font-size="11" text-anchor="middle">bars: median of the arrived runs; whiskers: 90th percentile</text>"#,
+        r#"<text x="{}" y="440" font-size="11" text-anchor="middle">bars: median of the arrived runs; whiskers: 90th percentile</text>"#,
         n(right.left + right.width / 2.0)
     );
     svg.push_str("</svg>\n");
