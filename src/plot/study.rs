@@ -107,7 +107,7 @@ pub struct SweepSeries {
 /// Success rate (left) and median path ratio (right) against a swept parameter, a line per
 /// automaton.
 pub fn sweep_svg(title: &str, parameter: &str, series: &[SweepSeries]) -> String {
-    let mut svg = open_svg(840.0, 380.0, title);
+    let mut svg = open_svg(1000.0, 380.0, title);
     let mut xr = Range::empty();
     let mut rr = Range::empty();
     rr.add(1.0);
@@ -152,6 +152,7 @@ pub fn sweep_svg(title: &str, parameter: &str, series: &[SweepSeries]) -> String
                 let _ = writeln!(svg, r#"<circle cx="{x}" cy="{y}" r="3" fill="{colour}"/>"#);
             }
         }
+        // The key, in the 160 px the drawing keeps right of the panels.
         let _ = writeln!(
             svg,
             r#"<text x="{}" y="{}" font-size="11" fill="{colour}">{}</text>"#,
