@@ -13,7 +13,8 @@ fn hexa() -> Command {
     c
 }
 
-fn run(args: &[&str]) -> Output {
+/// Runs `hexa` with `args` in the repository's root (the other test modules share it).
+pub fn run(args: &[&str]) -> Output {
     hexa().args(args).output().expect("run hexa")
 }
 

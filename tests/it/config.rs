@@ -2,17 +2,10 @@
 //! and the parameter overrides, each with where it came from; and the commands that use it
 //! (`hexa run`, `hexa check --scenario --dt`).
 
+use super::cli::run as hexa;
 use hexa::config::{Config, ConfigError, Origin, Place, Request};
 use hexa::sema::model::{Model, Value};
-use std::process::{Command, Output};
-
-fn hexa(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run hexa")
-}
+use std::process::Output;
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()

@@ -5,22 +5,15 @@
 //! Chromium (Debian's chromium); `.ci/run` installs both. Without them, and only outside CI
 //! (`CI` unset), those checks are skipped with a message on stderr.
 
+use super::cli::run as hexa;
 use super::cli::scratch;
 use hexa::plot::replay::{replay_html, ReplayFrame, ReplayPage};
 use hexa::plot::{series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot};
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 /// The size every drawing stays under, bytes.
 const MAX_SVG_BYTES: usize = 2_000_000;
-
-fn hexa(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run hexa")
-}
 
 /// Runs hexa, checks its exit code, and returns its stderr.
 fn exits(args: &[&str], code: i32) -> String {

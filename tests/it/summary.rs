@@ -3,16 +3,9 @@
 //! notation where long, the final pose, the goal against its radius, no progress bar off a
 //! terminal).
 
+use super::cli::run as hexa;
 use super::cli::scratch;
-use std::process::{Command, Output};
-
-fn hexa(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run hexa")
-}
+use std::process::Output;
 
 fn json(out: &Output) -> serde_json::Value {
     let text = String::from_utf8_lossy(&out.stdout);

@@ -1,16 +1,8 @@
 //! `hexa run --out`: the trace's numbers, times, last row, columns and thinning.
 
+use super::cli::run as hexa;
 use super::cli::scratch;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn hexa(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("run hexa")
-}
 
 /// Runs `hexa run FILE ARGS --out DIR/NAME.csv --format json`: the summary and the trace's
 /// header and rows.
