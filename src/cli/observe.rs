@@ -193,35 +193,15 @@ impl<'a> RunObserver<'a> {
         safety: Option<(f64, String)>,
     ) {
         let title = format!("{} on {}", model.name, s.name);
-        // The modes the plots colour, the sliding ones renumbered alike in every list.
-        let (mut cog_path, mut reference_path) = (tracks.cog.clone(), tracks.reference.clone());
-        let mut series_modes = tracks.behaviour.clone();
-        let names = crate::exec::mode_names(
-            model,
-            &mut [
-                &mut cog_path.behaviour,
-                &mut reference_path.behaviour,
-                &mut series_modes,
-            ],
-        );
         if let Some(f) = &mut self.plot {
-            let (safety_radius, safety_label) = safety.unwrap_or_default();
-            let svg = plot::trajectory_svg(&TrajectoryPlot {
-                title: title.clone(),
-                behaviours: names.clone(),
-                cog_path,
-                reference_path,
-                obstacles_global: s.obstacle_points(),
-                safety_radius,
-                safety_label,
-                start_global: Some([s.robot.start.x, s.robot.start.y]),
-                goal_global: Some(s.goal_global),
-                transitions: tracks.transition_labels(model),
-                snapshots: tracks.snapshots.clone(),
-                ..TrajectoryPlot::default()
-            });
+            let svg =
+                plot::trajectory_svg(&tracks.trajectory_plot(model, s, title.clone(), safety));
             f.push(svg.as_bytes());
         }
+        // The series' modes, the sliding ones numbered as in the paths (the same rows, in the
+        // same order, record both).
+        let mut series_modes = tracks.behaviour.clone();
+        let names = crate::exec::mode_names(model, &mut [&mut series_modes]);
         if let Some(f) = &mut self.series {
             let panels = [
                 Panel {

@@ -570,18 +570,9 @@ fn safety_distance(
     config: &Config,
     model: &crate::sema::model::Model,
 ) -> anyhow::Result<Option<(f64, String)>> {
-    let real = |name: &str| {
-        model
-            .params
-            .iter()
-            .find(|p| p.name == name)
-            .and_then(|p| match p.value {
-                crate::sema::model::Value::Real(x) => Some(x),
-                _ => None,
-            })
-    };
+    use crate::sim::stats::safety_circle;
     if let Some(name) = &args.safety_param {
-        let Some(x) = real(name) else {
+        let Some(circle) = safety_circle(model, name) else {
             let names: Vec<String> = model
                 .params
                 .iter()
@@ -598,17 +589,12 @@ fn safety_distance(
                 model.name
             );
         };
-        return Ok(Some((
-            x,
-            format!("{name} = {} m", crate::exec::fmt_real(x)),
-        )));
+        return Ok(Some(circle));
     }
     let from_scenario = config
         .robot_scenario()
         .and_then(|s| s.plot.safety_param.as_deref());
-    Ok(from_scenario.and_then(|name| {
-        real(name).map(|x| (x, format!("{name} = {} m", crate::exec::fmt_real(x))))
-    }))
+    Ok(from_scenario.and_then(|name| safety_circle(model, name)))
 }
 
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its

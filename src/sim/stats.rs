@@ -273,20 +273,34 @@ impl<'p> Tracks<'p> {
     }
 }
 
+/// The safety distance a plot draws round each obstacle: the automaton's real parameter `name`
+/// (m), with its label (`d_o = 0.2 m`); `None` when the automaton has no real parameter of that
+/// name. The name is declared (`hexa run --safety-param`, a scenario's `plot.safety_param`),
+/// never guessed.
+pub fn safety_circle(model: &Model, name: &str) -> Option<(f64, String)> {
+    model
+        .params
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(|p| match p.value {
+            Value::Real(x) => Some((x, format!("{name} = {} m", crate::exec::fmt_real(x)))),
+            _ => None,
+        })
+}
+
 impl Tracks<'_> {
     /// The trajectory plot of the run (`hexa run --plot`, a study's worst runs): the paths
-    /// kept, the scenario's obstacles, start and goal, the transitions by behaviour names, and
-    /// the safety circles of the automaton's parameter `d_o` where it has one.
-    pub fn trajectory_plot(&self, model: &Model, s: &Scenario, title: String) -> TrajectoryPlot {
-        let safety_radius = model
-            .params
-            .iter()
-            .find(|p| p.name == "d_o")
-            .and_then(|p| match p.value {
-                Value::Real(x) => Some(x),
-                _ => None,
-            })
-            .unwrap_or(0.0);
+    /// kept, the scenario's obstacles, start and goal, the transitions by behaviour names, the
+    /// body snapshots kept, and the safety circles of `safety` (radius, m, and label; see
+    /// [`safety_circle`]) where one is declared.
+    pub fn trajectory_plot(
+        &self,
+        model: &Model,
+        s: &Scenario,
+        title: String,
+        safety: Option<(f64, String)>,
+    ) -> TrajectoryPlot {
+        let (safety_radius, safety_label) = safety.unwrap_or_default();
         // The modes coloured: the behaviours and the sliding modes the run used.
         let (mut cog_path, mut reference_path) = (self.cog.clone(), self.reference.clone());
         let behaviours = crate::exec::mode_names(
@@ -300,9 +314,11 @@ impl Tracks<'_> {
             reference_path,
             obstacles_global: s.obstacle_points(),
             safety_radius,
+            safety_label,
             start_global: Some([s.robot.start.x, s.robot.start.y]),
             goal_global: Some(s.goal_global),
             transitions: self.transition_labels(model),
+            snapshots: self.snapshots.clone(),
             ..TrajectoryPlot::default()
         }
     }

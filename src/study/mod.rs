@@ -762,7 +762,9 @@ impl Plan {
             "#{index} {} on {}",
             self.automata[r.automaton].name, self.worlds[r.world].input.name
         );
-        Some(tracks.trajectory_plot(model, scenario, title))
+        let safety = (scenario.plot.safety_param.as_deref())
+            .and_then(|name| crate::sim::stats::safety_circle(model, name));
+        Some(tracks.trajectory_plot(model, scenario, title, safety))
     }
 }
 

@@ -847,3 +847,19 @@ fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
     assert!(status.contains("2 modes (1 sliding)"), "{status}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The safety circle is the parameter a user names, never one guessed from its name: a study's
+/// worst runs and `hexa run --plot` both take it from `sim::stats::safety_circle`.
+#[test]
+fn the_safety_circle_is_the_named_real_parameter_only() {
+    let src = "automaton a\nparam d_o = 0.2\nparam on = true\nvar x: real = 0\n\
+               behaviour b { der x = 1 }\ninitial b\n";
+    let loaded = hexa::load(src, &[]);
+    let model = loaded.model.expect("a model");
+    assert_eq!(
+        hexa::sim::stats::safety_circle(&model, "d_o"),
+        Some((0.2, "d_o = 0.2 m".to_string()))
+    );
+    assert_eq!(hexa::sim::stats::safety_circle(&model, "on"), None);
+    assert_eq!(hexa::sim::stats::safety_circle(&model, "r"), None);
+}
