@@ -51,13 +51,20 @@ behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction
 
-any             -> arrived         when at_goal
-goal_attraction -> follow_cw       when on_boundary and blocked and dot(u_cw, u_ga) > 0
-goal_attraction -> follow_ccw      when on_boundary and blocked and dot(u_ccw, u_ga) >= 0
-goal_attraction -> avoid_obstacle  when too_close
-avoid_obstacle  -> follow_cw       when on_boundary and dot(u_cw, u_ga) > 0
-avoid_obstacle  -> follow_ccw      when on_boundary
-follow_cw       -> goal_attraction when progress and clear_shot
-follow_ccw      -> goal_attraction when progress and clear_shot
-follow_cw       -> avoid_obstacle  when too_close
-follow_ccw      -> avoid_obstacle  when too_close
+any             -> arrived        when at_goal
+goal_attraction -> follow_cw      when on_boundary and blocked and dot(u_cw, u_ga) > 0
+goal_attraction -> follow_ccw     when on_boundary and blocked and dot(u_ccw, u_ga) >= 0
+goal_attraction -> avoid_obstacle when too_close
+avoid_obstacle  -> follow_cw      when on_boundary and dot(u_cw, u_ga) > 0
+// On the boundary, clockwise when that way has the goal ahead, else counter-clockwise: the
+// second edge is the first one's otherwise, so they overlap on purpose.
+allow overlapping-edges
+    avoid_obstacle -> follow_ccw when on_boundary
+// A clear shot comes first, also inside the safety circle: then the goal lies away from the
+// obstacle (dot(u_oa, u_ga) > 0), and attraction to it leaves the circle too.
+allow overlapping-edges
+    follow_cw -> goal_attraction when progress and clear_shot
+allow overlapping-edges
+    follow_ccw -> goal_attraction when progress and clear_shot
+follow_cw  -> avoid_obstacle when too_close
+follow_ccw -> avoid_obstacle when too_close

@@ -64,12 +64,18 @@ behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction
 
-any             -> arrived         when at_goal
-goal_attraction -> follow          when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga)
-goal_attraction -> follow          when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga)
-goal_attraction -> avoid_obstacle  when too_close do hand := 0, hit_d := norm(e_ga)
-avoid_obstacle  -> follow          when on_boundary and unchosen and dot(u_cw, u_ga) > 0 do hand := -1
-avoid_obstacle  -> follow          when on_boundary and unchosen do hand := 1
-avoid_obstacle  -> follow          when on_boundary and not unchosen
-follow          -> goal_attraction when progress and clear_shot
-follow          -> avoid_obstacle  when too_close
+any             -> arrived        when at_goal
+goal_attraction -> follow         when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga)
+goal_attraction -> follow         when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga)
+goal_attraction -> avoid_obstacle when too_close do hand := 0, hit_d := norm(e_ga)
+avoid_obstacle  -> follow         when on_boundary and unchosen and dot(u_cw, u_ga) > 0 do hand := -1
+// Clockwise when that way has the goal ahead, else counter-clockwise: the second edge is the
+// first one's otherwise, so they overlap on purpose.
+allow overlapping-edges
+    avoid_obstacle -> follow when on_boundary and unchosen do hand := 1
+avoid_obstacle -> follow when on_boundary and not unchosen
+// A clear shot comes first, also inside the safety circle: then the goal lies away from the
+// obstacle (dot(u_oa, u_ga) > 0), and attraction to it leaves the circle too.
+allow overlapping-edges
+    follow -> goal_attraction when progress and clear_shot
+follow -> avoid_obstacle when too_close

@@ -35,6 +35,8 @@ type Expr = (Key, Vec<Vn>, u8);
 pub struct Numbering {
     state_len: u32,
     table: RefCell<HashMap<Expr, Vn>>,
+    /// Per number above the state's, the numbers it reads (for `depends`).
+    reads: RefCell<Vec<Vec<Vn>>>,
 }
 
 /// A program's numbers: per op, the numbers of what it writes (for `wrote`), and per op, the
@@ -43,6 +45,11 @@ pub struct Numbers {
     state_len: u32,
     written: Vec<Option<(Slot, u8, [Vn; 2])>>,
     compared: Vec<Option<(Option<Vn>, Option<Vn>)>>,
+    /// Per op: a comparison without tolerance (`x < y`, not `x < y` within a band), so that
+    /// operands of one value decide it.
+    untolerant: Vec<bool>,
+    /// The state slots the program writes, with the numbers they hold at its end.
+    pub out: Vec<(Slot, Vn)>,
 }
 
 impl Numbering {
@@ -50,13 +57,39 @@ impl Numbering {
         Numbering {
             state_len: state_len as u32,
             table: RefCell::default(),
+            reads: RefCell::default(),
         }
     }
 
     fn intern(&self, key: Expr) -> Vn {
         let mut t = self.table.borrow_mut();
         let next = self.state_len + t.len() as u32;
-        *t.entry(key).or_insert(next)
+        let reads = key.1.clone();
+        let v = *t.entry(key).or_insert(next);
+        if v == next {
+            self.reads.borrow_mut().push(reads);
+        }
+        v
+    }
+
+    /// Whether the value numbered `v` is computed from a state slot marked in `slots`.
+    pub fn depends(&self, v: Vn, slots: &[bool]) -> bool {
+        let reads = self.reads.borrow();
+        let mut stack = vec![v];
+        let mut seen = std::collections::HashSet::new();
+        while let Some(v) = stack.pop() {
+            if v < self.state_len {
+                if slots.get(v as usize).copied().unwrap_or(true) {
+                    return true;
+                }
+            } else if seen.insert(v) {
+                match reads.get((v - self.state_len) as usize) {
+                    Some(r) => stack.extend(r.iter().copied()),
+                    None => return true,
+                }
+            }
+        }
+        false
     }
 
     /// Numbers the arithmetic of `code`. Arithmetic runs before the first jump (`ir::Code`),
@@ -68,6 +101,7 @@ impl Numbering {
         let n = code.ops.len();
         let mut written = vec![None; n];
         let mut compared = vec![None; n];
+        let mut untolerant = vec![false; n];
         let vn = |cur: &HashMap<Slot, Vn>, s: Slot| -> Option<Vn> {
             if s < self.state_len {
                 Some(cur.get(&s).copied().unwrap_or(s))
@@ -77,8 +111,9 @@ impl Numbering {
         };
         for (pc, op) in code.ops.iter().enumerate() {
             match *op {
-                Op::Compare(_, a, b, ..) | Op::Branch(a, b, ..) => {
+                Op::Compare(_, a, b, _, tol, _) | Op::Branch(a, b, _, tol, ..) => {
                     compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
+                    untolerant[pc] = tol == 0.0;
                 }
                 Op::Within(_, a, b, ..) | Op::BranchWithin(a, b, ..) => {
                     compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
@@ -89,7 +124,14 @@ impl Numbering {
                 jumped = true;
             }
             let Some((d, w)) = op.writes() else { continue };
-            let number = if !jumped && (op.is_total() || matches!(op, Op::Const(..))) {
+            // A copy holds what it copies: the same number.
+            let copied = match *op {
+                Op::Copy(_, a) if !jumped => vn(&cur, a).map(|v| [v, v]),
+                _ => None,
+            };
+            let number = if copied.is_some() {
+                copied
+            } else if !jumped && (op.is_total() || matches!(op, Op::Const(..))) {
                 let reads: Option<Vec<Vn>> = op
                     .reads()
                     .iter()
@@ -112,10 +154,18 @@ impl Numbering {
                 written[pc] = number.map(|v| (d, w, v));
             }
         }
+        let mut out: Vec<(Slot, Vn)> = cur
+            .iter()
+            .filter(|&(&s, _)| s < self.state_len)
+            .map(|(&s, &v)| (s, v))
+            .collect();
+        out.sort_unstable();
         Numbers {
             state_len: self.state_len,
             written,
             compared,
+            untolerant,
+            out,
         }
     }
 }
@@ -124,6 +174,9 @@ impl Numbering {
 #[derive(Debug, Clone, Default)]
 pub struct Facts {
     known: Vec<(Vn, Interval)>,
+    /// State slots known to hold the value of an expression (an entry value right after the
+    /// jump that captured it): the slot's number stands for the expression's.
+    same: Vec<(Vn, Vn)>,
     /// Some fact contradicts another: no point takes this path.
     pub empty: bool,
 }
@@ -134,8 +187,49 @@ fn finite() -> Interval {
 }
 
 impl Facts {
+    /// The number `v` stands for.
+    fn canon(&self, v: Vn) -> Vn {
+        self.same
+            .iter()
+            .find(|(s, _)| *s == v)
+            .map_or(v, |&(_, e)| e)
+    }
+
+    /// What is still known after a jump that writes the state slots marked in `written` (its
+    /// resets, `dwell`, the entry values): the facts of values computed without them, and that
+    /// each entry slot holds the value of the expression it captured (`captured`, numbered
+    /// over the state after the jump).
+    pub fn after_jump(&mut self, numbering: &Numbering, written: &[bool], captured: &[(Slot, Vn)]) {
+        if self.empty {
+            return;
+        }
+        let canon: Vec<(Vn, Interval)> = self
+            .known
+            .iter()
+            .map(|&(v, i)| (self.canon(v), i))
+            .collect();
+        self.same.clear();
+        self.known = canon
+            .into_iter()
+            .filter(|&(v, _)| !numbering.depends(v, written))
+            .collect();
+        // An expression that reads an entry slot is not taken (it could be circular).
+        let mut entries = vec![false; written.len()];
+        for &(s, _) in captured {
+            if let Some(m) = entries.get_mut(s as usize) {
+                *m = true;
+            }
+        }
+        for &(s, e) in captured {
+            if e != s && !numbering.depends(e, &entries) {
+                self.same.push((s, e));
+            }
+        }
+    }
+
     fn add(&mut self, v: Option<Vn>, i: Interval) {
         let Some(v) = v else { return };
+        let v = self.canon(v);
         let i = match i.meet(finite()) {
             Some(i) => Interval::new(i.lo, i.hi),
             None => {
@@ -153,11 +247,17 @@ impl Facts {
     }
 
     fn get(&self, v: Vn) -> Option<Interval> {
+        let v = self.canon(v);
         self.known.iter().find(|(k, _)| *k == v).map(|(_, i)| *i)
     }
 
+    /// Whether the two operands are known to hold one value.
+    fn one_value(&self, (x, y): (Option<Vn>, Option<Vn>)) -> bool {
+        matches!((x, y), (Some(x), Some(y)) if self.canon(x) == self.canon(y))
+    }
+
     pub fn is_empty(&self) -> bool {
-        self.known.is_empty() && !self.empty
+        self.known.is_empty() && self.same.is_empty() && !self.empty
     }
 
     /// What `x cmp y` (relaxed by `tol`) having the truth `holds` says of x and y, whose
@@ -381,7 +481,13 @@ impl<'a> Under<'a> {
     /// Runs `ops` (a program's, or its first ops) on `f` under the facts, the state slots
     /// (their own value numbers) narrowed first.
     pub fn run(&mut self, ops: &[Op], f: &mut [Interval]) {
-        for &(v, i) in &self.facts.known {
+        let aliased = self
+            .facts
+            .same
+            .iter()
+            .filter_map(|&(s, e)| Some((s, self.facts.get(e)?)));
+        let own = self.facts.known.iter().copied();
+        for (v, i) in own.chain(aliased) {
             if v < self.nums.state_len {
                 let slot = &mut f[v as usize];
                 match slot.meet(i) {
@@ -394,9 +500,23 @@ impl<'a> Under<'a> {
     }
 }
 
+impl Under<'_> {
+    /// The surface of the comparison at `pc`: exactly 0 where its operands are known to hold
+    /// one value and it has no tolerance (`x < x` is false, `x <= x` true), else `s`.
+    fn surface(&self, pc: usize, s: Interval) -> Interval {
+        let same = self.nums.untolerant.get(pc).copied().unwrap_or(false)
+            && self.nums.compared[pc].is_some_and(|vs| self.facts.one_value(vs));
+        if same {
+            Interval::point(0.0)
+        } else {
+            s
+        }
+    }
+}
+
 impl Hooks<Interval> for Under<'_> {
-    fn decide(&mut self, _: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
-        cmp.on_interval(s)
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        cmp.on_interval(self.surface(pc, s))
     }
     fn trap(&mut self, pc: usize, _: u32) -> bool {
         self.traps.push(pc);
@@ -422,8 +542,8 @@ impl Hooks<Interval> for Under<'_> {
 
 /// Under facts in interval dual numbers: the value narrowed, the derivative as it is.
 impl Hooks<super::interp::Dual<Interval>> for Under<'_> {
-    fn decide(&mut self, _: usize, cmp: Cmp, s: super::interp::Dual<Interval>, _: f64) -> Tri {
-        cmp.on_interval(s.v)
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: super::interp::Dual<Interval>, _: f64) -> Tri {
+        cmp.on_interval(self.surface(pc, s.v))
     }
     fn trap(&mut self, pc: usize, _: u32) -> bool {
         self.traps.push(pc);

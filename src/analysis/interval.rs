@@ -52,6 +52,78 @@ fn up(x: f64) -> f64 {
     }
 }
 
+/// Below this magnitude a product's or quotient's rounding error may itself be rounded
+/// (underflow), so the error-free residuals below are not trusted there (2⁻⁹⁰⁰ ≈ 1.2·10⁻²⁷¹).
+const TINY: f64 = 1.1868238913561442e-271;
+
+/// Above this magnitude a divisor's or quotient's residual may overflow (2⁹⁰⁰).
+const HUGE: f64 = 8.452712498170644e270;
+
+/// Bounds of an exact result `r + err` whose rounded value is `r` and whose rounding error has
+/// the sign of `err` (an error-free transformation): `r` itself on the side the error does not
+/// go, one ulp out on the side it goes. An exact operation (err = 0) keeps its result.
+fn tight(r: f64, err: f64) -> (f64, f64) {
+    if err > 0.0 {
+        (r, up(r))
+    } else if err < 0.0 {
+        (down(r), r)
+    } else {
+        (r, r)
+    }
+}
+
+/// Bounds of the exact sum `a + b`: the rounded sum and, by Knuth's TwoSum, the sign of its
+/// error; one ulp out on both sides where the sum overflows.
+fn sum_bounds(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    if !s.is_finite() || !a.is_finite() || !b.is_finite() {
+        return (down(s), up(s));
+    }
+    let bb = s - a;
+    let err = (a - (s - bb)) + (b - bb);
+    tight(s, err)
+}
+
+/// Bounds of the exact product `a · b` from the FMA residual `a·b − p`, exact unless the
+/// product underflows or overflows (then one ulp out).
+fn product_bounds(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    if p.is_finite() && p.abs() >= TINY && p.abs() <= HUGE {
+        tight(p, a.mul_add(b, -p))
+    } else if p == 0.0 && (a == 0.0 || b == 0.0) {
+        (0.0, 0.0)
+    } else {
+        (down(p), up(p))
+    }
+}
+
+/// Bounds of the exact quotient `a / b` from the residual `a − q·b` (exact for operands and
+/// quotient away from underflow and overflow): the exact quotient is `q + r/b`.
+fn quotient_bounds(a: f64, b: f64) -> (f64, f64) {
+    let q = a / b;
+    let normal = |x: f64| x.is_finite() && x.abs() >= TINY && x.abs() <= HUGE;
+    if normal(a) && normal(b) && normal(q) {
+        let r = (-q).mul_add(b, a);
+        tight(q, if b > 0.0 { r } else { -r })
+    } else if q == 0.0 && a == 0.0 && b != 0.0 {
+        (0.0, 0.0)
+    } else {
+        (down(q), up(q))
+    }
+}
+
+/// Bounds of the exact square root of `x ≥ 0` from the residual `x − s²`.
+fn sqrt_bounds(x: f64) -> (f64, f64) {
+    let s = x.sqrt();
+    if x == 0.0 || x == f64::INFINITY {
+        (s, s)
+    } else if (TINY..=HUGE).contains(&x) {
+        tight(s, (-s).mul_add(s, x))
+    } else {
+        (down(s), up(s))
+    }
+}
+
 fn down_n(mut x: f64, n: u32) -> f64 {
     for _ in 0..n {
         x = down(x);
@@ -147,16 +219,14 @@ impl Interval {
         let opposite =
             |a: Interval, b: Interval| a.hi == f64::INFINITY && b.lo == f64::NEG_INFINITY;
         let nan = self.nan || o.nan || opposite(self, o) || opposite(o, self);
-        let lo = self.lo + o.lo;
-        let hi = self.hi + o.hi;
-        if lo.is_nan() || hi.is_nan() {
+        if (self.lo + o.lo).is_nan() || (self.hi + o.hi).is_nan() {
             return Interval::ENTIRE.with_nan(true);
         }
-        // A sum of two floats that rounds to 0 is exactly 0 (with subnormals, a nonzero sum is
-        // at least the smallest one): no rounding to step over, so that a sum of squares that
-        // starts at 0 is not taken below it.
-        let exact = |x: f64, step: fn(f64) -> f64| if x == 0.0 { 0.0 } else { step(x) };
-        Interval::new(exact(lo, down), exact(hi, up)).with_nan(nan)
+        // The bounds are rounded only where the sum is inexact (a sum that rounds to 0 is
+        // exactly 0, so a sum of squares that starts at 0 is not taken below it).
+        let (lo, _) = sum_bounds(self.lo, o.lo);
+        let (_, hi) = sum_bounds(self.hi, o.hi);
+        Interval::new(lo, hi).with_nan(nan)
     }
 
     /// The bounds the sign of an exact product or quotient imposes on its rounded enclosure:
@@ -203,32 +273,33 @@ impl Interval {
         let mut undefined = false;
         for a in [self.lo, self.hi] {
             for b in [o.lo, o.hi] {
-                let p = a * b;
-                if p.is_nan() {
+                if (a * b).is_nan() {
                     // 0 · ∞: the product of a zero and an unbounded factor.
                     undefined = true;
                     continue;
                 }
-                lo = lo.min(p);
-                hi = hi.max(p);
+                let (l, h) = product_bounds(a, b);
+                lo = lo.min(l);
+                hi = hi.max(h);
             }
         }
         if undefined {
             // A bound is ±∞ and the other factor contains 0: products take any value.
             return Interval::ENTIRE.with_nan(true);
         }
-        Interval::new(down(lo), up(hi))
-            .with_nan(nan)
-            .signed(self, o)
+        Interval::new(lo, hi).with_nan(nan).signed(self, o)
     }
 
     pub fn sqr(self) -> Interval {
         let nan = self.nan;
-        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        let (a, b) = (
+            product_bounds(self.lo, self.lo),
+            product_bounds(self.hi, self.hi),
+        );
         if self.lo <= 0.0 && self.hi >= 0.0 {
-            Interval::new(0.0, up(a.max(b))).with_nan(nan)
+            Interval::new(0.0, a.1.max(b.1)).with_nan(nan)
         } else {
-            Interval::new(down(a.min(b)), up(a.max(b))).with_nan(nan)
+            Interval::new(a.0.min(b.0).max(0.0), a.1.max(b.1)).with_nan(nan)
         }
     }
 
@@ -243,7 +314,11 @@ impl Interval {
             }
             return Interval::ENTIRE.with_nan(self.nan);
         }
-        Interval::new(down(1.0 / self.hi), up(1.0 / self.lo)).with_nan(self.nan)
+        Interval::new(
+            quotient_bounds(1.0, self.hi).0,
+            quotient_bounds(1.0, self.lo).1,
+        )
+        .with_nan(self.nan)
     }
 
     pub fn div(self, o: Interval) -> Interval {
@@ -260,17 +335,15 @@ impl Interval {
         let mut hi = f64::NEG_INFINITY;
         for a in [self.lo, self.hi] {
             for b in [o.lo, o.hi] {
-                let q = a / b;
-                if q.is_nan() {
+                if (a / b).is_nan() {
                     return Interval::ENTIRE.with_nan(true);
                 }
-                lo = lo.min(q);
-                hi = hi.max(q);
+                let (l, h) = quotient_bounds(a, b);
+                lo = lo.min(l);
+                hi = hi.max(h);
             }
         }
-        Interval::new(down(lo), up(hi))
-            .with_nan(nan)
-            .signed(self, o)
+        Interval::new(lo, hi).with_nan(nan).signed(self, o)
     }
 
     /// The value bounded to `[-m, m]`, its undefinedness kept: for a quantity known by its
@@ -333,8 +406,9 @@ impl Interval {
         if self.hi < 0.0 {
             return Interval::ENTIRE.with_nan(true);
         }
-        let lo = self.lo.max(0.0).sqrt();
-        Interval::widen(lo, self.hi.sqrt(), 1, nan).clamp_lo(0.0)
+        let (lo, _) = sqrt_bounds(self.lo.max(0.0));
+        let (_, hi) = sqrt_bounds(self.hi);
+        Interval::new(lo, hi).with_nan(nan).clamp_lo(0.0)
     }
 
     fn clamp_lo(mut self, m: f64) -> Interval {
@@ -725,6 +799,30 @@ mod tests {
     }
 
     #[test]
+    fn exact_results_are_not_widened() {
+        // Each bound is rounded only on the side its operation's error goes.
+        let p = Interval::point;
+        assert_eq!(p(1.0).add(p(2.0)), p(3.0));
+        assert_eq!(p(1.5).mul(p(-4.0)), p(-6.0));
+        assert_eq!(p(1.0).div(p(4.0)), p(0.25));
+        assert_eq!(p(9.0).sqrt(), p(3.0));
+        // 0.2 − 0.01 is exactly a little above the double 0.19: 0.19 is its lower bound, so
+        // `x ≥ 0.2 − 0.01` and `x < 0.19` are seen to exclude each other.
+        let d = p(0.2).sub(p(0.01));
+        assert_eq!(d.lo, 0.19);
+        assert!(d.hi > 0.19);
+        // Inexact: one ulp on the error's side only.
+        let s = p(0.1).add(p(0.2));
+        assert_eq!((s.lo, s.hi), (0.3, 0.30000000000000004));
+        let third = p(1.0).div(p(3.0));
+        assert_eq!(third.hi - third.lo, 1.0 / 3.0 - down(1.0 / 3.0));
+        let r = p(2.0).sqrt();
+        assert!(
+            r.lo < r.hi && r.lo <= std::f64::consts::SQRT_2 && r.hi >= std::f64::consts::SQRT_2
+        );
+    }
+
+    #[test]
     fn undefined_results_are_flagged() {
         let z = Interval::new(-1.0, 1.0);
         assert!(z.div(z).nan, "0/0 may happen");
@@ -804,9 +902,12 @@ mod tests {
         assert!(n.hi == 0.0 && n.contains(-8.0), "{n:?}");
         let q = Interval::new(0.0, 1.0).div(Interval::new(2.0, 4.0));
         assert!(q.lo == 0.0 && q.contains(0.5), "{q:?}");
-        // A sum that is not exactly 0 is still rounded outward.
+        // A sum that is not exact is still rounded outward, on its error's side; 0.1 − 0.3 is
+        // exact, 0.1 − 0.7 a little above the double it rounds to.
         let s = Interval::point(0.1).add(Interval::point(-0.3));
-        assert!(s.lo < 0.1 - 0.3 && s.hi > 0.1 - 0.3, "{s:?}");
+        assert!(s.lo == 0.1 - 0.3 && s.hi == 0.1 - 0.3, "{s:?}");
+        let s = Interval::point(0.1).add(Interval::point(-0.7));
+        assert!(s.lo == 0.1 - 0.7 && s.hi > 0.1 - 0.7, "{s:?}");
     }
 
     #[test]

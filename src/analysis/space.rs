@@ -12,13 +12,14 @@
 //! holds only inside the defaults is never a proof. An input from `sensor.detected` is a boolean
 //! dimension, split into its two values instead of bisected.
 
-use super::facts::{Facts, Numbering, Prepared, Under};
+use super::facts::{Facts, Numbering, Prepared, Under, Vn};
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
 use super::surface::Dynamics;
 use crate::diag::finding::SampledRange;
 use crate::diag::Witness;
 use crate::ir::{vm, Compiled};
+use crate::ops::Slot;
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
 use std::cell::RefCell;
@@ -210,7 +211,22 @@ pub struct Space<'a> {
     pub numbering: Numbering,
     guards: Vec<Prepared<'a>>,
     invariants: Vec<Prepared<'a>>,
+    /// Per edge, what its jump does to the facts: the state slots it writes (resets, `dwell`,
+    /// the entry values) and the number each entry slot then holds.
+    jumps: Vec<JumpFacts>,
+    /// Groups of free vec2 slots (each the slot of its x component) with one sample box, for
+    /// `clustered_sample`; groups of one are left out.
+    clusters: Vec<Vec<usize>>,
+    /// The magnitudes of the nonzero constants the guards and invariants read.
+    scales: Vec<f64>,
 }
+
+/// What a jump does to the facts (`Facts::after_jump`): the state slots it writes, and the
+/// value number each entry slot holds after it.
+type JumpFacts = (Vec<bool>, Vec<(Slot, Vn)>);
+
+/// Clustered samples per uniform sample (`Space::clustered_sample`).
+const CLUSTERED_PER_SAMPLE: usize = 4;
 
 /// Frames to reuse: a frame is as long as the whole code's (the constant region grows with the
 /// automaton), so making and clearing one per evaluation would cost the automaton's size each
@@ -398,10 +414,62 @@ impl<'a> Space<'a> {
             .iter()
             .map(|b| Prepared::new(&numbering, &b.invariant))
             .collect();
+        let captured = numbering.number(&code.entry_capture).out;
+        let jumps = code
+            .edges
+            .iter()
+            .map(|ce| {
+                let mut written = vec![false; n];
+                for op in ce.resets.ops.iter().chain(&code.entry_capture.ops) {
+                    if let Some((d, w)) = op.writes() {
+                        for k in d..d + w as u32 {
+                            if let Some(m) = written.get_mut(k as usize) {
+                                *m = true;
+                            }
+                        }
+                    }
+                }
+                written[d] = true;
+                (written, captured.clone())
+            })
+            .collect();
+        let mut clusters: Vec<Vec<usize>> = Vec::new();
+        for s in 0..n.saturating_sub(1) {
+            let pair = names[s].ends_with(".x")
+                && names[s + 1].ends_with(".y")
+                && !boolean[s]
+                && (sampled[s].width() > 0.0 || sampled[s + 1].width() > 0.0);
+            if !pair {
+                continue;
+            }
+            let same =
+                |g: &Vec<usize>| sampled[g[0]] == sampled[s] && sampled[g[0] + 1] == sampled[s + 1];
+            match clusters.iter_mut().find(|g| same(g)) {
+                Some(g) => g.push(s),
+                None => clusters.push(vec![s]),
+            }
+        }
+        clusters.retain(|g| g.len() > 1);
+        let mut scales: Vec<f64> = code
+            .edges
+            .iter()
+            .map(|e| &e.guard)
+            .chain(code.behaviours.iter().map(|b| &b.invariant))
+            .flat_map(|c| c.ops.iter())
+            .filter_map(|op| match *op {
+                crate::ops::Op::Const(_, v) if v.is_finite() && v != 0.0 => Some(v.abs()),
+                _ => None,
+            })
+            .collect();
+        scales.sort_by(f64::total_cmp);
+        scales.dedup();
         Space {
             numbering,
             guards,
             invariants,
+            jumps,
+            clusters,
+            scales,
             dy: Dynamics::new(model, code, moving),
             model,
             code,
@@ -515,8 +583,9 @@ impl<'a> Space<'a> {
                     t
                 }
                 Step::Jump(e) => {
-                    // What was known is of the state before the jump.
-                    *facts = Facts::default();
+                    // What was known of the slots the jump writes is of the state before it.
+                    let (written, captured) = &self.jumps[e.index()];
+                    facts.after_jump(&self.numbering, written, captured);
                     let ce = &self.code.edges[e.index()];
                     let _ = interp::run(&ce.resets.ops, f, &mut h);
                     f[self.code.layout.dwell as usize] = Interval::point(0.0);
@@ -700,6 +769,44 @@ impl<'a> Space<'a> {
                 }
             })
             .collect()
+    }
+
+    /// A sample where points lie near each other: guards of a robot compare distances
+    /// between positions (the goal, the sensed obstacle, the reference point) with the
+    /// automaton's constants, thin sets that a uniform sample of a wide box misses. The
+    /// first point of each group of vec2 slots with one sample box is uniform; each other
+    /// one is at the same place, at a distance near one of the constants the guards and
+    /// invariants read (within 10 % or a factor of two), or at a log-uniform distance, in a
+    /// uniform direction. Only where a search wants witnesses: the exact machine decides.
+    pub fn clustered_sample(&self, rng: &mut Rng) -> Vec<f64> {
+        let mut x = self.sample(rng);
+        for group in &self.clusters {
+            let [bx, by] = [group[0], group[0] + 1].map(|s| x[s]);
+            for &s in &group[1..] {
+                let w = 0.5 * self.sampled[s].width().max(self.sampled[s + 1].width());
+                let pick = rng.unit();
+                let r = if pick < 0.25 || w == 0.0 {
+                    0.0
+                } else if pick < 0.75 && !self.scales.is_empty() {
+                    let c = self.scales[(rng.next_u64() % self.scales.len() as u64) as usize];
+                    // Half within 10 % of the constant (a band around it), half within a
+                    // factor of two.
+                    if rng.unit() < 0.5 {
+                        c * (0.9 + 0.2 * rng.unit())
+                    } else {
+                        c * 10f64.powf(0.6 * rng.unit() - 0.3)
+                    }
+                } else {
+                    w * 10f64.powf(-7.0 * rng.unit())
+                };
+                let a = std::f64::consts::TAU * rng.unit();
+                let (px, py) = (bx + r * a.cos(), by + r * a.sin());
+                let (ix, iy) = (self.sampled[s], self.sampled[s + 1]);
+                x[s] = px.clamp(ix.lo, ix.hi);
+                x[s + 1] = py.clamp(iy.lo, iy.hi);
+            }
+        }
+        x
     }
 
     pub fn mid(&self, bx: &[Interval]) -> Vec<f64> {
@@ -957,6 +1064,14 @@ impl<'a> Space<'a> {
             let x = self.sample(rng);
             if inside(&x) && holds(&x) {
                 return Found::Witness(x);
+            }
+        }
+        if !self.clusters.is_empty() {
+            for _ in 0..CLUSTERED_PER_SAMPLE * budget.samples {
+                let x = self.clustered_sample(rng);
+                if inside(&x) && holds(&x) {
+                    return Found::Witness(x);
+                }
             }
         }
         let local: Option<Vec<Interval>> = start

@@ -216,6 +216,21 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ("facts_domain", &[], &[Code::UndefinedValue]),
     ("clock", &[], &[Code::Zeno, Code::InstantaneousCycle]),
     ("lag", &[], &[Code::Zeno, Code::InstantaneousCycle]),
+    (
+        "progress_at_entry",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    (
+        "facts_across_jump",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    (
+        "overlap_near",
+        &[Code::OverlappingEdges],
+        &[Code::InstantaneousCycle, Code::UnreachableBehaviour],
+    ),
 ];
 
 #[test]
@@ -293,6 +308,30 @@ fn check_every_finding_says_how_it_stands() {
             }
         }
     }
+}
+
+#[test]
+fn check_instantaneous_cycles_are_proved_through_entry_values_resets_and_exact_bounds() {
+    // Each needs one of: an entry value known to equal its expression right after the jump,
+    // what a guard said of a value the reset does not touch, bounds not widened where an
+    // operation is exact.
+    for name in ["progress_at_entry", "facts_across_jump"] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        let found = searches(&r, Code::InstantaneousCycle);
+        assert!(!found.is_empty(), "{name}");
+        for s in found {
+            assert_eq!(s.standing, Standing::Proved, "{name}: {s:?}");
+        }
+    }
+    // navigation.ha's eight cycles: each passes `follow_* -> goal_attraction` (progress since
+    // entry) or the boundary band and `too_close` at its lower edge.
+    let r = analyse("automata/navigation.ha");
+    let found = searches(&r, Code::InstantaneousCycle);
+    assert_eq!(found.len(), 8);
+    assert!(
+        found.iter().all(|s| s.standing == Standing::Proved),
+        "{found:#?}"
+    );
 }
 
 #[test]

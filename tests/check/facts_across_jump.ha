@@ -1,0 +1,25 @@
+// Two guards on one expression with complementary comparisons, with a reset of another variable
+// between them: `s > 0` on the way in and `s <= 0` on the way back cannot hold at one instant,
+// and the reset of `k` does not change s. The band `x == 0.2 within 0.01` and `x < 0.2 - 0.01`
+// meet only at the double nearest 0.19, which the first holds at and the second does not:
+// interval bounds rounded only where an operation is inexact see that.
+//
+// Expected: no `instantaneous-cycle` (both cycles proved: a round takes time); no `zeno`.
+automaton facts_across_jump
+
+var x: real = 0.5 in [-1, 1]
+var y: real = 0.1 in [-1, 1]
+var k: real = 0 in [0, 10]
+
+let s = x * y - 0.01
+
+behaviour a { der x = -1  der y = 0  der k = 0 }
+behaviour b { der x = -1  der y = 0  der k = 1 }
+behaviour c { der x = 1  der y = 0  der k = 0 }
+
+initial a
+
+a -> b when s > 0 do k := k + 1
+a -> c when x == 0.2 within 0.01 and s <= 0
+b -> a when s <= 0
+c -> a when x < 0.2 - 0.01
