@@ -21,6 +21,9 @@
 //! grid = { zeta = [1000.0, 10000.0] }   # every combination of these values
 //! samples = 4                       # and/or this many random points in `ranges`
 //! ranges = { v0 = [0.03, 0.07] }    # uniform, per automaton, from the study's seed
+//! # A name `robot.KEY` in the grid or the ranges sets the robot's KEY in every world's
+//! # scenario instead: `robot.reference_offset` (L, m, non-zero), e.g.
+//! # grid = { "robot.reference_offset" = [0.05, 0.1, 0.2] }
 //!
 //! [[worlds]]
 //! files = ["worlds/*.toml"]         # scenario files or globs
@@ -217,6 +220,45 @@ pub struct WorldInput {
     pub published_optimal_m: Option<f64>,
 }
 
+/// The robot settings a study may sweep, as `robot.KEY` in a grid or ranges: each with what
+/// its values must be.
+const ROBOT_SETTINGS: &[(&str, &str)] = &[("robot.reference_offset", "non-zero (L, m)")];
+
+/// Whether `v` is a value the robot setting `name` admits.
+fn robot_value_ok(name: &str, v: f64) -> bool {
+    match name {
+        "robot.reference_offset" => v != 0.0,
+        _ => false,
+    }
+}
+
+/// A robot setting's name and value checked: `None` for an automaton parameter.
+fn robot_setting_error(at: &str, name: &str, values: &[f64]) -> Option<String> {
+    if !name.starts_with("robot.") {
+        return None;
+    }
+    let Some((_, what)) = ROBOT_SETTINGS.iter().find(|(k, _)| *k == name) else {
+        let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|(k, _)| *k).collect();
+        return Some(format!(
+            "{at}.{name}: not a robot setting a study can sweep (known: {})",
+            known.join(", ")
+        ));
+    };
+    values
+        .iter()
+        .find(|v| !robot_value_ok(name, **v))
+        .map(|v| format!("{at}.{name}: {v} is not a value of `{name}`: it must be {what}"))
+}
+
+/// Applies the robot settings of `set` (`robot.KEY`) to `scenario`.
+fn apply_robot_settings(scenario: &mut crate::world::Scenario, set: &[Override]) {
+    for o in set {
+        if let ("robot.reference_offset", Value::Real(v)) = (o.name.as_str(), &o.value) {
+            scenario.robot.reference_offset = *v;
+        }
+    }
+}
+
 /// The parameter sets of one automaton: the grid's combinations (names in order) crossed with
 /// `samples` uniform draws from `ranges` (drawn from the study's seed and the automaton's
 /// position, so adding a world changes no sample). `at` names the entry in errors.
@@ -230,6 +272,9 @@ pub fn param_sets(
         if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
             return Err(format!("{at}.grid.{name}: give one finite value at least"));
         }
+        if let Some(e) = robot_setting_error(&format!("{at}.grid"), name, values) {
+            return Err(e);
+        }
     }
     for (name, [lo, hi]) in &spec.ranges {
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
@@ -239,6 +284,12 @@ pub fn param_sets(
         }
         if spec.grid.contains_key(name) {
             return Err(format!("{at}.ranges.{name}: `{name}` is in the grid too"));
+        }
+        // A range of a robot setting must not cross a value it refuses (L = 0).
+        let crosses = name.starts_with("robot.") && *lo <= 0.0 && *hi >= 0.0;
+        let ends = if crosses { vec![0.0] } else { vec![*lo, *hi] };
+        if let Some(e) = robot_setting_error(&format!("{at}.ranges"), name, &ends) {
+            return Err(e);
         }
     }
     if spec.ranges.is_empty() != (spec.samples == 0) {
@@ -672,14 +723,25 @@ impl Plan {
         stop: &(dyn Fn() -> bool + Sync),
     ) -> Result<(), String> {
         let a = &self.automata[r.automaton];
-        let (config, options) = self.configure(set, text, &a.text, r.seed)?;
+        // `robot.KEY` names set the world's robot; the rest are the automaton's parameters.
+        let (robot, params): (Vec<Override>, Vec<Override>) = set
+            .iter()
+            .cloned()
+            .partition(|o| o.name.starts_with("robot."));
+        let (config, options) = self.configure(&params, text, &a.text, r.seed)?;
         let model = config.model().expect("checked in configure");
-        let scenario = config
+        let mut scenario = config
             .robot_scenario()
-            .expect("a robot automaton has a scenario");
+            .expect("a robot automaton has a scenario")
+            .clone();
+        apply_robot_settings(&mut scenario, &robot);
+        if !robot.is_empty() && self.worlds[r.world].input.published_optimal_m.is_none() {
+            // Another L starts the reference point elsewhere: its own shortest way.
+            row.optimal_m = world_optimal(&scenario, self.settings.optimal);
+        }
         let code = compile(model, CompileOptions::default());
         let (plant, state) =
-            crate::sim::prepare(scenario, options.dt_s).map_err(|e| e.to_string())?;
+            crate::sim::prepare(&scenario, options.dt_s).map_err(|e| e.to_string())?;
         let ex = crate::exec::Executor::new(model, &code, &plant, state, options)
             .map_err(|e| e.to_string())?;
         let mut stats = StatsObserver::new(&plant);

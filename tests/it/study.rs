@@ -636,3 +636,54 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
     );
     assert_eq!(rows_of(&results).len(), 6);
 }
+
+#[test]
+fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
+    let spec = AutomatonSpec {
+        file: "navigation.ha".into(),
+        grid: [("robot.reference_offset".to_string(), vec![0.05, 0.2])].into(),
+        ..AutomatonSpec::default()
+    };
+    let a = vec![AutomatonInput {
+        name: "navigation".into(),
+        text: NAVIGATION.into(),
+        params: param_sets(&spec, 5, 0, "automata[0]").unwrap(),
+    }];
+    let near = worlds().into_iter().take(1).collect();
+    let p = Plan::new(a, near, Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
+    assert_eq!(p.len(), 2);
+    let rows = run_all(&p, 1, vec![0, 1]);
+    assert_eq!(rows[0].params, "robot.reference_offset=0.05");
+    assert_eq!(rows[1].params, "robot.reference_offset=0.2");
+    for r in &rows {
+        assert_ne!(r.end, "error", "{}", r.message);
+    }
+    // The reference point starts L ahead of the CoG, toward the goal 0.6 m ahead: its shortest
+    // way is 0.15 m shorter with L = 0.2 than with L = 0.05 (the grid's length, to 2 cells).
+    let (o0, o1) = (rows[0].optimal_m.unwrap(), rows[1].optimal_m.unwrap());
+    assert!(((o0 - o1) - 0.15).abs() < 0.1, "{o0} {o1}");
+    // And the runs differ: the reference point the automaton steers is another point.
+    assert_ne!(rows[0].path_reference_m, rows[1].path_reference_m);
+
+    // A value the robot refuses, and a key it does not have, are errors naming the entry.
+    let zero = AutomatonSpec {
+        grid: [("robot.reference_offset".to_string(), vec![0.0])].into(),
+        ..spec.clone()
+    };
+    let e = param_sets(&zero, 5, 0, "automata[0]").unwrap_err();
+    assert!(e.starts_with("automata[0].grid.robot.reference_offset: 0"), "{e}");
+    let across = AutomatonSpec {
+        grid: Default::default(),
+        ranges: [("robot.reference_offset".to_string(), [-0.1, 0.1])].into(),
+        samples: 2,
+        ..spec.clone()
+    };
+    let e = param_sets(&across, 5, 0, "automata[0]").unwrap_err();
+    assert!(e.contains("must be non-zero"), "{e}");
+    let unknown = AutomatonSpec {
+        grid: [("robot.legs".to_string(), vec![6.0])].into(),
+        ..spec
+    };
+    let e = param_sets(&unknown, 5, 0, "automata[0]").unwrap_err();
+    assert!(e.contains("not a robot setting"), "{e}");
+}
