@@ -489,7 +489,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
         summary.add(&row);
         Ok(())
     })?;
-    outln!("{}", summary.table())?;
+    outln!("{}", summary.report())?;
     if let Some(dir) = &args.plots {
         plots(&plan, &summary, dir, &name)?;
     }
@@ -575,6 +575,6 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
         summary.add(row);
     }
     eoutln!("{} runs merged into `{}`", rows.len(), args.out.display())?;
-    outln!("{}", summary.table())?;
+    outln!("{}", summary.report())?;
     Ok(Exit::Ok)
 }

@@ -3,6 +3,11 @@
 //! runs, and the failures by cause; per swept parameter, the same against its value; and the
 //! worst runs (failures first, by their distance to the goal at the end, then the highest path
 //! ratios), to be drawn again.
+//!
+//! Each automaton's median ratio is over the runs *it* completed, so an automaton that only
+//! gets through the easy worlds has a low one. The paired comparison puts two automata on the
+//! same footing: over the worlds (a world and a noise setting) that both solved — every run of
+//! each there arrived — each one's median ratio, with the median of its runs' ratios per world.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -84,6 +89,23 @@ pub struct Summary {
     /// The worst runs: (badness, run number), worst first, at most `keep_worst`.
     pub worst: Vec<(f64, u64)>,
     keep_worst: usize,
+    /// Per automaton (as in `automata`), per world and noise setting: whether every run there
+    /// arrived, and the ratios of those that did (for `paired`).
+    worlds: BTreeMap<String, BTreeMap<(String, String), (bool, Vec<f64>)>>,
+}
+
+/// Two automata on the worlds both solved ([`Summary::paired`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paired {
+    pub a: String,
+    pub b: String,
+    /// The worlds (world and noise setting) both solved, with a ratio for each.
+    pub worlds: usize,
+    /// The median over those worlds of each one's per-world median ratio.
+    pub a_median: f64,
+    pub b_median: f64,
+    /// The worlds where a's path was the shorter (ratio strictly less).
+    pub a_shorter: usize,
 }
 
 impl Summary {
@@ -94,6 +116,7 @@ impl Summary {
             sweeps: BTreeMap::new(),
             worst: Vec::new(),
             keep_worst,
+            worlds: BTreeMap::new(),
         }
     }
 
@@ -108,6 +131,16 @@ impl Summary {
         };
         self.automata[i].1.add(row);
         self.automata.sort_by_key(|(_, t)| t.first_index);
+        let world = self
+            .worlds
+            .entry(row.automaton.clone())
+            .or_default()
+            .entry((row.world.clone(), row.noise.clone()))
+            .or_insert((true, Vec::new()));
+        match (row.end == "arrived", row.ratio) {
+            (true, Some(r)) => world.1.push(r),
+            _ => world.0 = false,
+        }
         for pair in row.params.split(' ').filter(|p| !p.is_empty()) {
             if let Some((name, value)) = pair.split_once('=') {
                 self.sweeps
@@ -160,6 +193,84 @@ impl Summary {
             );
         }
         out
+    }
+
+    /// Every pair of automata (in the study's order, the earlier one first) on the worlds both
+    /// solved; pairs with no such world are left out.
+    pub fn paired(&self) -> Vec<Paired> {
+        let solved = |name: &str| -> BTreeMap<&(String, String), f64> {
+            self.worlds
+                .get(name)
+                .into_iter()
+                .flatten()
+                .filter(|(_, (all, ratios))| *all && !ratios.is_empty())
+                .filter_map(|(k, (_, ratios))| Some((k, quantile(ratios, 0.5)?)))
+                .collect()
+        };
+        let mut out = Vec::new();
+        for (i, (a, _)) in self.automata.iter().enumerate() {
+            let sa = solved(a);
+            for (b, _) in &self.automata[i + 1..] {
+                let sb = solved(b);
+                let both: Vec<(f64, f64)> = sa
+                    .iter()
+                    .filter_map(|(k, ra)| Some((*ra, *sb.get(k)?)))
+                    .collect();
+                let (ra, rb): (Vec<f64>, Vec<f64>) = both.iter().copied().unzip();
+                let (Some(a_median), Some(b_median)) = (quantile(&ra, 0.5), quantile(&rb, 0.5))
+                else {
+                    continue;
+                };
+                out.push(Paired {
+                    a: a.clone(),
+                    b: b.clone(),
+                    worlds: both.len(),
+                    a_median,
+                    b_median,
+                    a_shorter: both.iter().filter(|(x, y)| x < y).count(),
+                });
+            }
+        }
+        out
+    }
+
+    /// The paired comparison ([`Summary::paired`]) as Markdown; empty for fewer than two
+    /// automata.
+    pub fn paired_table(&self) -> String {
+        let pairs = self.paired();
+        if pairs.is_empty() {
+            return String::new();
+        }
+        let mut out = String::from(
+            "| automaton | against | worlds both solved | its median ratio | the other's | its path shorter |\n|---|---|---:|---:|---:|---:|\n",
+        );
+        for p in pairs {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {:.3} | {:.3} | {:.1} % |",
+                p.a,
+                p.b,
+                p.worlds,
+                p.a_median,
+                p.b_median,
+                100.0 * p.a_shorter as f64 / p.worlds as f64
+            );
+        }
+        out
+    }
+
+    /// What a study prints at its end: the table per automaton and, for two automata or more,
+    /// the paired comparison under its heading.
+    pub fn report(&self) -> String {
+        let paired = self.paired_table();
+        if paired.is_empty() {
+            self.table()
+        } else {
+            format!(
+                "{}\nOn the worlds both solved (per automaton, the median of its ratios there):\n\n{paired}",
+                self.table()
+            )
+        }
     }
 
     /// The bars of the comparison plot.

@@ -291,6 +291,54 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
 }
 
 #[test]
+fn the_paired_comparison_is_over_the_worlds_both_solved() {
+    let row = |automaton: &str, world: &str, end: &str, ratio: f64, index: u64| Row {
+        automaton: automaton.into(),
+        world: world.into(),
+        end: end.into(),
+        ratio: Some(ratio),
+        index,
+        ..Row::default()
+    };
+    let mut s = Summary::new(0);
+    // x solves w1, w2, w3 (w3 with two runs: median of 1.2 and 1.4 is 1.2 by nearest rank);
+    // y solves w1, w3 and the easy w4, and fails w2.
+    for (i, (a, w, end, ratio)) in [
+        ("x", "w1", "arrived", 1.1),
+        ("x", "w2", "arrived", 1.5),
+        ("x", "w3", "arrived", 1.2),
+        ("x", "w3", "arrived", 1.4),
+        ("x", "w4", "time-limit", 9.0),
+        ("y", "w1", "arrived", 1.3),
+        ("y", "w2", "time-limit", 9.0),
+        ("y", "w3", "arrived", 1.0),
+        ("y", "w4", "arrived", 1.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        s.add(&row(a, w, end, ratio, i as u64));
+    }
+    // y's own median (1.0 over w1, w3, w4) is below x's (1.2 over 1.1, 1.5, 1.2, 1.4); on w1
+    // and w3, which both solved, x has 1.1 and 1.2 and y 1.3 and 1.0.
+    let p = s.paired();
+    assert_eq!(p.len(), 1);
+    let p = &p[0];
+    assert_eq!((p.a.as_str(), p.b.as_str(), p.worlds), ("x", "y", 2));
+    assert_eq!((p.a_median, p.b_median, p.a_shorter), (1.1, 1.0, 1));
+    let report = s.report();
+    assert!(report.contains("On the worlds both solved"), "{report}");
+    assert!(
+        report.contains("| x | y | 2 | 1.100 | 1.000 | 50.0 % |"),
+        "{report}"
+    );
+    // One automaton: no paired table.
+    let mut one = Summary::new(0);
+    one.add(&row("x", "w1", "arrived", 1.1, 0));
+    assert_eq!(one.report(), one.table());
+}
+
+#[test]
 fn shards_parse_and_split_the_runs_disjointly() {
     let s: Shard = "1/3".parse().unwrap();
     assert_eq!((s.index, s.count), (1, 3));
@@ -671,7 +719,10 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
         ..spec.clone()
     };
     let e = param_sets(&zero, 5, 0, "automata[0]").unwrap_err();
-    assert!(e.starts_with("automata[0].grid.robot.reference_offset: 0"), "{e}");
+    assert!(
+        e.starts_with("automata[0].grid.robot.reference_offset: 0"),
+        "{e}"
+    );
     let across = AutomatonSpec {
         grid: Default::default(),
         ranges: [("robot.reference_offset".to_string(), [-0.1, 0.1])].into(),
