@@ -6,9 +6,11 @@
 //! notes that describe it are made by the renderers.
 
 pub mod code;
+mod diff;
 pub mod finding;
 
 pub use code::Code;
+pub use diff::unified_diff;
 pub use finding::{fmt_num, Certificate, Search, Standing, Witness};
 
 use crate::syntax::ast::Span;

@@ -135,6 +135,20 @@ impl Ctx {
     }
 }
 
+/// The analysis step of a check (`hexa check`, and the language server's diagnostics): runs
+/// [`analyse`] on the loaded file's model when the front end found it well-formed and free of
+/// errors, and adds its findings to `loaded.diagnostics`, kept in span order. Returns the rest
+/// of the report (its `diagnostics` moved out), or `None` when the analysis did not run.
+pub fn extend(loaded: &mut crate::Loaded, options: &Options) -> Option<Report> {
+    let model = loaded.model.as_ref().filter(|_| !loaded.has_errors())?;
+    let mut report = analyse(model, options);
+    loaded.diagnostics.append(&mut report.diagnostics);
+    loaded
+        .diagnostics
+        .sort_by_key(|d| (d.span.start, d.span.end));
+    Some(report)
+}
+
 /// Runs every analysis on a checked model, within `options.budget` per proof, or in rounds of
 /// growing budgets within `options.time_budget` (see `Options`).
 pub fn analyse(model: &Model, options: &Options) -> Report {

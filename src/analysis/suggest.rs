@@ -264,51 +264,6 @@ pub fn verify(
     Ok(())
 }
 
-/// A unified diff of `old` against `new` (`a/NAME`, `b/NAME`), for texts with the same lines
-/// but for some changed in place (the edits add no line), with three lines of context.
-pub fn unified_diff(name: &str, old: &str, new: &str) -> String {
-    let (a, b): (Vec<&str>, Vec<&str>) = (old.lines().collect(), new.lines().collect());
-    let n = a.len().min(b.len());
-    let changed: Vec<usize> = (0..n).filter(|&i| a[i] != b[i]).collect();
-    let mut out = format!("--- a/{name}\n+++ b/{name}\n");
-    let mut i = 0;
-    while i < changed.len() {
-        let start = changed[i].saturating_sub(3);
-        let mut j = i;
-        while j + 1 < changed.len() && changed[j + 1] <= changed[j] + 6 {
-            j += 1;
-        }
-        let end = (changed[j] + 4).min(n);
-        let len = end - start;
-        out.push_str(&format!(
-            "@@ -{},{len} +{},{len} @@\n",
-            start + 1,
-            start + 1
-        ));
-        let mut k = start;
-        while k < end {
-            if a[k] == b[k] {
-                out.push_str(&format!(" {}\n", a[k]));
-                k += 1;
-                continue;
-            }
-            // A block of changed lines: the old ones, then the new.
-            let from = k;
-            while k < end && a[k] != b[k] {
-                k += 1;
-            }
-            for line in &a[from..k] {
-                out.push_str(&format!("-{line}\n"));
-            }
-            for line in &b[from..k] {
-                out.push_str(&format!("+{line}\n"));
-            }
-        }
-        i = j + 1;
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -321,16 +276,5 @@ mod tests {
         for x in [1e-7, 3.3333e-4, 0.0999, 12.34, 7.77e5] {
             assert!(round_up(x) >= x && round_up(x) <= 1.1 * x, "{x}");
         }
-    }
-
-    #[test]
-    fn the_diff_shows_changed_lines_with_context() {
-        let old = "a\nb\nc\nd\ne\nf\ng\nh\ni\nj\n";
-        let new = "a\nb\nc\nd\nE\nf\ng\nh\ni\nj\n";
-        let d = unified_diff("x.ha", old, new);
-        assert_eq!(
-            d,
-            "--- a/x.ha\n+++ b/x.ha\n@@ -2,7 +2,7 @@\n b\n c\n d\n-e\n+E\n f\n g\n h\n"
-        );
     }
 }

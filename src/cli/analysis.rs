@@ -214,23 +214,15 @@ pub fn extend(
     if args.no_analysis {
         return Ok(Err(NotAnalysed::Off));
     }
-    let Some(model) = &loaded.model else {
-        return Ok(Err(NotAnalysed::Errors));
-    };
-    if loaded.has_errors() {
-        return Ok(Err(NotAnalysed::Errors));
-    }
     let options = analysis::Options {
         budget: args.budget as usize,
         time_budget: args.time_budget,
         dt_s,
         ..Default::default()
     };
-    let report = analysis::analyse(model, &options);
-    loaded.diagnostics.extend(report.diagnostics);
-    loaded
-        .diagnostics
-        .sort_by_key(|d| (d.span.start, d.span.end));
+    let Some(report) = analysis::extend(loaded, &options) else {
+        return Ok(Err(NotAnalysed::Errors));
+    };
     if let Some(code) = args.explain {
         for s in report.searches.iter().filter(|s| s.code == code) {
             out.push_str(&format!("{}: {s}\n", path.display()));
@@ -306,7 +298,7 @@ pub fn suggest(
             },
         }
     };
-    let diff = suggest::unified_diff(name, src, &patched);
+    let diff = crate::diag::unified_diff(name, src, &patched);
     if json {
         let bands: Vec<serde_json::Value> = a
             .suggestions

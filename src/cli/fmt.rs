@@ -1,7 +1,8 @@
 //! `hexa fmt`: rewrites `.ha` files in the canonical layout (`syntax::format`), checks that they
-//! are in it (`--check`, for CI), or prints the layout (`-`, `--stdout`).
+//! are in it (`--check`, for CI: the unified diff of what would change, `diag::unified_diff`),
+//! or prints the layout (`-`, `--stdout`).
 
-use super::{eout, eoutln, out, outln, Exit};
+use super::{eout, eoutln, out, Exit};
 use clap::Args;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -9,14 +10,15 @@ use std::path::{Path, PathBuf};
 /// Format `.ha` files: the canonical layout of `docs/language.md`, every comment kept.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa fmt automata/*.ha\n  hexa fmt --check automata/\n  hexa fmt --stdout automata/bug2.ha\n  cat f.ha | hexa fmt -\n\nExit codes: 0 done (or, with --check, every file is formatted), 1 with --check a file would change (its name is printed), 2 a file cannot be read or has syntax errors (it is left as it is)."
+    after_help = "Examples:\n  hexa fmt automata/*.ha\n  hexa fmt --check automata/\n  hexa fmt --stdout automata/bug2.ha\n  cat f.ha | hexa fmt -\n\nExit codes: 0 done (or, with --check, every file is formatted), 1 with --check a file would change (its diff is printed), 2 a file cannot be read or has syntax errors (it is left as it is)."
 )]
 pub struct FmtArgs {
     /// The `.ha` files, and directories to format the `.ha` files in (and in their subdirectories);
     /// `-` reads one from stdin and prints it formatted.
     #[arg(value_name = "FILE", required = true)]
     pub files: Vec<PathBuf>,
-    /// Change nothing: print the name of each file that is not formatted, and exit 1 if any.
+    /// Change nothing: print a unified diff of what formatting would change in each file (`a/FILE`,
+    /// `b/FILE`), and exit 1 if a file would change.
     #[arg(long, conflicts_with = "stdout")]
     pub check: bool,
     /// Print the formatted files on stdout instead of rewriting them.
@@ -75,7 +77,7 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
         };
         if args.check {
             if formatted != src {
-                outln!("{name}")?;
+                out!("{}", crate::diag::unified_diff(&name, &src, &formatted))?;
                 exit = exit.max(Exit::Findings);
             }
         } else if stdin || args.stdout {

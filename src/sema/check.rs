@@ -46,7 +46,44 @@ enum Ctx {
     Initial,
 }
 
-const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
+/// The built-in names (docs/language.md, "Built-in names"), which no declaration may reuse.
+pub const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
+
+/// What a name of the one namespace is declared as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DeclKind {
+    Param,
+    Input,
+    Output,
+    Var,
+    Let,
+    Guard,
+    Behaviour,
+}
+
+/// The one namespace of `file`, as the checker resolves names in it: each declared name, what it
+/// is and the span of its name where it is declared first (a later declaration of the name, or one
+/// of a built-in name, is a `duplicate` and enters nothing).
+pub fn namespace(file: &ast::File) -> HashMap<&str, (DeclKind, Span)> {
+    let mut checker = Checker::new(file, &[]);
+    checker.declare();
+    checker
+        .scope
+        .into_iter()
+        .map(|(name, (decl, span))| {
+            let kind = match decl {
+                Decl::Param(_) => DeclKind::Param,
+                Decl::Input(_) => DeclKind::Input,
+                Decl::Output(_) => DeclKind::Output,
+                Decl::Var(_) => DeclKind::Var,
+                Decl::Let(_) => DeclKind::Let,
+                Decl::Guard(_) => DeclKind::Guard,
+                Decl::Behaviour(_) => DeclKind::Behaviour,
+            };
+            (name, (kind, span))
+        })
+        .collect()
+}
 
 pub(super) struct Checker<'a> {
     file: &'a ast::File,

@@ -15,6 +15,7 @@ pub mod print;
 use crate::diag::Diagnostic;
 use crate::syntax::ast::{self, Span};
 pub(crate) use check::closest;
+pub use check::{namespace, DeclKind, BUILTIN_NAMES};
 use model::{Model, Value};
 pub use order::Definition;
 use std::fmt;

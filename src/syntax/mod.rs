@@ -13,6 +13,7 @@ mod fmt;
 mod parser;
 
 pub use fmt::format;
+pub use parser::{CONTEXTUAL_KEYWORDS, KEYWORDS};
 
 use crate::diag::{Code, Diagnostic};
 use ast::Span;

@@ -176,7 +176,8 @@ fn found_at(src: &str, at: usize) -> String {
 /// `keyword` rule and `kw_*` rules are checked against `KEYWORDS` by a test below.
 macro_rules! keywords {
     ($($k:literal),* $(,)?) => {
-        const KEYWORDS: &[&str] = &[$($k),*];
+        /// The language's keywords, the ten that begin an item first.
+        pub const KEYWORDS: &[&str] = &[$($k),*];
         const QUOTED: &[&str] = &[$(concat!("`", $k, "`")),*];
     };
 }
@@ -213,7 +214,7 @@ keywords![
 
 /// Words that are keywords only where the grammar expects them, and names elsewhere: `allow`
 /// before an edge (a behaviour may be called `allow`). Each has its `kw_*` rule too.
-const CONTEXTUAL_KEYWORDS: &[&str] = &["allow"];
+pub const CONTEXTUAL_KEYWORDS: &[&str] = &["allow"];
 
 /// The keywords that begin an item: the first ten of `KEYWORDS`.
 const ITEM_KEYWORDS: &[&str] = KEYWORDS.split_at(10).0;

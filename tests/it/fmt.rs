@@ -200,16 +200,20 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     std::fs::write(&broken, "automaton a\nparam x = )\n").unwrap();
     let s = |p: &Path| p.display().to_string();
 
-    // --check: the names of the files that would change, exit 1, nothing else; no file changes.
+    // --check: the diff of each file that would change, exit 1, nothing else; no file changes.
     let out = hexa()
         .args(["fmt", "--check", &s(&messy), &s(&tidy)])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
-    assert_eq!(
-        String::from_utf8_lossy(&out.stdout),
-        format!("{}\n", s(&messy))
-    );
+    let diff = |path: &str| {
+        format!(
+            "--- a/{path}\n+++ b/{path}\n@@ -1,4 +1,4 @@\n\
+             -automaton a // name\n-var x:real=1\n-behaviour b{{der x=-x}}\n\
+             +automaton a  // name\n+var x: real = 1\n+behaviour b {{ der x = -x }}\n initial b\n"
+        )
+    };
+    assert_eq!(String::from_utf8_lossy(&out.stdout), diff(&s(&messy)));
     assert!(out.stderr.is_empty());
     assert_eq!(std::fs::read_to_string(&messy).unwrap(), messy_src);
     let out = hexa().args(["fmt", "--check", &s(&tidy)]).output().unwrap();
@@ -223,7 +227,7 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     let out = hexa().args(["fmt", "--check", &s(&sub)]).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let deep = s(&sub.join("deep.ha"));
-    assert_eq!(String::from_utf8_lossy(&out.stdout), format!("{deep}\n"));
+    assert_eq!(String::from_utf8_lossy(&out.stdout), diff(&deep));
     std::fs::remove_dir_all(&sub).unwrap();
 
     // --stdout and `-` print, and change nothing.

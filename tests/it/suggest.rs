@@ -49,7 +49,7 @@ fn check_the_band(path: &str, pairs: usize) {
     suggest::verify(&model, &suggestions, &options)
         .unwrap_or_else(|why| panic!("{path}: {why}\n{patched}"));
     // The diff replaces lines, each with a stricter guard.
-    let diff = suggest::unified_diff(path, &src, &patched);
+    let diff = hexa::diag::unified_diff(path, &src, &patched);
     assert!(
         diff.starts_with(&format!("--- a/{path}\n+++ b/{path}\n@@ ")),
         "{diff}"
