@@ -48,6 +48,13 @@ pub mod graph;
 #[cfg(not(feature = "internals"))]
 #[allow(dead_code, unused_imports)]
 mod graph;
+/// What an editor is told about a document (the language server's answers, without I/O).
+#[cfg(feature = "internals")]
+#[doc(hidden)]
+pub mod ide;
+#[cfg(not(feature = "internals"))]
+#[allow(dead_code, unused_imports)]
+mod ide;
 /// The compiled form and its virtual machine.
 #[cfg(feature = "internals")]
 #[doc(hidden)]
