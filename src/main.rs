@@ -29,6 +29,7 @@ enum Command {
     /// A gait's schedule (Fig. 4), as a table and as SVG.
     Gait(cli::gait::GaitArgs),
     Fmt(cli::fmt::FmtArgs),
+    Lsp(cli::lsp::LspArgs),
     /// Write a world as a scenario: generated (rooms, clutter, maze) or a Moving AI map's problem.
     World(cli::world::WorldArgs),
     /// Run a study: automata × worlds × parameters × seeds × noise, one row per run.
@@ -70,6 +71,7 @@ fn main() -> ExitCode {
         Command::Run(args) => cli::run::run(*args),
         Command::Gait(args) => cli::gait::run(args),
         Command::Fmt(args) => cli::fmt::run(args),
+        Command::Lsp(args) => cli::lsp::run(args),
         Command::World(args) => cli::world::run(args),
         Command::Study(args) => cli::study::run(*args),
         Command::Completions { shell } => completions(shell),

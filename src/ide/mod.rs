@@ -24,8 +24,9 @@ use std::time::Duration;
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
-/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget`.
-pub fn diagnostics(text: &str, time_budget: Duration) -> Vec<Diagnostic> {
+/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget`; with no
+/// time budget, those of `hexa check --no-analysis`.
+pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic> {
     let request = Request {
         automaton: text,
         scenario: None,
@@ -39,6 +40,9 @@ pub fn diagnostics(text: &str, time_budget: Duration) -> Vec<Diagnostic> {
     // alone if it were.
     let Ok(mut config) = Config::resolve(&request) else {
         return crate::load(text, &[]).diagnostics;
+    };
+    let Some(time_budget) = time_budget else {
+        return config.loaded.diagnostics;
     };
     let options = crate::analysis::Options {
         time_budget: Some(time_budget),
@@ -174,12 +178,59 @@ enum Meaning {
 
 const TYPES: [Type; 3] = [Type::Real, Type::Vec2, Type::Bool];
 
+/// Where the lines of a text start, to turn byte offsets into lines and UTF-16 columns and
+/// back.
+#[derive(Debug, Clone)]
+pub struct Lines {
+    starts: Vec<usize>,
+}
+
+impl Lines {
+    pub fn new(text: &str) -> Lines {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        Lines { starts }
+    }
+
+    /// The line (from 0) and UTF-16 column of byte `offset` of `text` (the text `self` was made
+    /// of); inside a character: its start; past the end: the end.
+    pub fn position(&self, text: &str, offset: usize) -> (u32, u32) {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.starts.partition_point(|&s| s <= offset) - 1;
+        let col: usize = text[self.starts[line]..offset]
+            .chars()
+            .map(char::len_utf16)
+            .sum();
+        (line as u32, col as u32)
+    }
+
+    /// The byte offset in `text` of a line (from 0) and UTF-16 column; a column past the line's
+    /// end (or inside a character) is the end of the line (the start of the character), a line
+    /// past the last is the end of the text.
+    pub fn offset(&self, text: &str, line: u32, column: u32) -> usize {
+        let Some(&start) = self.starts.get(line as usize) else {
+            return text.len();
+        };
+        let mut left = column as usize;
+        for (i, c) in text[start..].char_indices() {
+            if c == '\n' || c == '\r' || left < c.len_utf16() {
+                return start + i;
+            }
+            left -= c.len_utf16();
+        }
+        text.len()
+    }
+}
+
 /// One document: its text, the tree of what parsed, the model when it is well-formed, and the
 /// scanner's pieces.
 #[derive(Debug, Clone)]
 pub struct Document {
     text: String,
-    line_starts: Vec<usize>,
+    lines: Lines,
     tree: Option<ast::File>,
     model: Option<Model>,
     pieces: Vec<lex::Piece>,
@@ -190,12 +241,11 @@ impl Document {
     pub fn new(text: String) -> Document {
         let (tree, syntax) = crate::syntax::parse(&text);
         let model = crate::load_parsed(&text, tree.as_ref(), syntax, &[]).model;
-        let mut line_starts = vec![0];
-        line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let lines = Lines::new(&text);
         let pieces = lex::scan(&text);
         Document {
             text,
-            line_starts,
+            lines,
             tree,
             model,
             pieces,
@@ -206,35 +256,14 @@ impl Document {
         &self.text
     }
 
-    /// The line (from 0) and UTF-16 column of byte `offset` (inside a character: its start;
-    /// past the end: the end).
+    /// The line (from 0) and UTF-16 column of byte `offset` ([`Lines::position`]).
     pub fn position(&self, offset: usize) -> (u32, u32) {
-        let mut offset = offset.min(self.text.len());
-        while !self.text.is_char_boundary(offset) {
-            offset -= 1;
-        }
-        let line = self.line_starts.partition_point(|&s| s <= offset) - 1;
-        let col: usize = self.text[self.line_starts[line]..offset]
-            .chars()
-            .map(char::len_utf16)
-            .sum();
-        (line as u32, col as u32)
+        self.lines.position(&self.text, offset)
     }
 
-    /// The byte offset of a line (from 0) and UTF-16 column; a column past the line's end is its
-    /// end, a line past the last is the end of the text.
+    /// The byte offset of a line and UTF-16 column ([`Lines::offset`]).
     pub fn offset(&self, line: u32, column: u32) -> usize {
-        let Some(&start) = self.line_starts.get(line as usize) else {
-            return self.text.len();
-        };
-        let mut left = column as usize;
-        for (i, c) in self.text[start..].char_indices() {
-            if c == '\n' || c == '\r' || left < c.len_utf16() {
-                return start + i;
-            }
-            left -= c.len_utf16();
-        }
-        self.text.len()
+        self.lines.offset(&self.text, line, column)
     }
 
     /// The span of `piece`.
@@ -335,8 +364,8 @@ impl Document {
         let mut above = Vec::new();
         let start_line = self.position(span.start as usize).0 as usize;
         for line in (0..start_line).rev() {
-            let end = self.line_starts[line + 1] - 1;
-            let text = self.text[self.line_starts[line]..end].trim();
+            let end = self.lines.starts[line + 1] - 1;
+            let text = self.text[self.lines.starts[line]..end].trim();
             match text.strip_prefix("//") {
                 Some(c) => above.push(c.trim()),
                 None => break,
@@ -345,7 +374,8 @@ impl Document {
         above.reverse();
         let end_line = self.position(span.end as usize).0 as usize;
         let line_end = self
-            .line_starts
+            .lines
+            .starts
             .get(end_line + 1)
             .map_or(self.text.len(), |s| s - 1);
         let after = self.text[span.end as usize..line_end.max(span.end as usize)].trim();
@@ -947,7 +977,7 @@ mod tests {
         assert!(!doc.highlights().is_empty());
         let symbols: Vec<_> = doc.symbols().into_iter().map(|s| s.name).collect();
         assert_eq!(symbols, ["k", "x", "b", "b -> b"]);
-        let d = diagnostics(text, Duration::from_secs(1));
+        let d = diagnostics(text, Some(Duration::from_secs(1)));
         assert!(d.iter().any(|d| d.code == crate::diag::Code::Syntax));
         // Any text at all, and any offset.
         for text in [
@@ -974,7 +1004,7 @@ mod tests {
     #[test]
     fn the_diagnostics_are_the_checks() {
         let text = "automaton a\nvar x: real = true\nbehaviour b { der x = 1 }\ninitial b\n";
-        let d = diagnostics(text, Duration::from_secs(1));
+        let d = diagnostics(text, Some(Duration::from_secs(1)));
         let codes: Vec<_> = d.iter().map(|d| d.code).collect();
         assert_eq!(codes, [crate::diag::Code::Type]);
         assert_eq!(&text[d[0].span.range()], "true");
