@@ -54,7 +54,8 @@ pub fn run(args: LspArgs) -> anyhow::Result<Exit> {
     };
     let budget = (!args.no_analysis).then_some(args.time_budget);
     let exit = Server::new(connection, budget).run();
-    // The writer ends when the loop's and the worker's senders are gone.
+    // The loop's sender is gone: the writer writes what it was given, and ends. An analysis
+    // still running is not waited for.
     let _ = writer.join();
     Ok(exit)
 }
@@ -162,7 +163,7 @@ fn current(versions: &Versions, uri: &lsp::Uri, version: i32) -> bool {
 /// dropped), runs the diagnostics, and publishes them if no edit came meanwhile.
 fn check_worker(
     jobs: Receiver<Job>,
-    out: Sender<Message>,
+    out: Sender<Notification>,
     versions: Versions,
     budget: Option<Duration>,
 ) {
@@ -197,7 +198,7 @@ fn check_worker(
                 version: job.text.is_some().then_some(job.version),
             };
             let n = Notification::new("textDocument/publishDiagnostics".into(), params);
-            if out.send(n.into()).is_err() {
+            if out.send(n).is_err() {
                 return;
             }
         }
@@ -361,8 +362,9 @@ struct Server {
     connection: Connection,
     documents: HashMap<lsp::Uri, Open>,
     versions: Versions,
-    jobs: Option<Sender<Job>>,
-    worker: Option<std::thread::JoinHandle<()>>,
+    jobs: Sender<Job>,
+    /// The worker's diagnostics, which the loop sends on.
+    published: Receiver<Notification>,
     initialized: bool,
     shut_down: bool,
 }
@@ -371,15 +373,15 @@ impl Server {
     fn new(connection: Connection, budget: Option<Duration>) -> Server {
         let versions: Versions = Arc::default();
         let (jobs, from_loop) = crossbeam_channel::unbounded();
-        let out = connection.sender.clone();
+        let (out, published) = crossbeam_channel::unbounded();
         let v = versions.clone();
-        let worker = std::thread::spawn(move || check_worker(from_loop, out, v, budget));
+        std::thread::spawn(move || check_worker(from_loop, out, v, budget));
         Server {
             connection,
             documents: HashMap::new(),
             versions,
-            jobs: Some(jobs),
-            worker: Some(worker),
+            jobs,
+            published,
             initialized: false,
             shut_down: false,
         }
@@ -388,7 +390,19 @@ impl Server {
     /// The message loop, to `exit` or the end of the input; the exit code.
     fn run(mut self) -> Exit {
         let mut exit = Exit::Findings;
-        while let Ok(msg) = self.connection.receiver.recv() {
+        loop {
+            let msg = crossbeam_channel::select! {
+                recv(self.connection.receiver) -> msg => match msg {
+                    Ok(msg) => msg,
+                    Err(_) => break,
+                },
+                recv(self.published) -> n => {
+                    if let Ok(n) = n {
+                        self.send(n);
+                    }
+                    continue;
+                }
+            };
             match msg {
                 Message::Request(req) => self.request(req),
                 Message::Notification(n) if n.method == "exit" => {
@@ -400,11 +414,6 @@ impl Server {
                 Message::Notification(n) => self.notification(n),
                 Message::Response(_) => {}
             }
-        }
-        // The worker ends with its queue; then only the writer holds a receiver.
-        self.jobs = None;
-        if let Some(w) = self.worker.take() {
-            let _ = w.join();
         }
         exit
     }
@@ -527,9 +536,7 @@ impl Server {
     }
 
     fn queue(&self, job: Job) {
-        if let Some(jobs) = &self.jobs {
-            let _ = jobs.send(job);
-        }
+        let _ = self.jobs.send(job);
     }
 }
 

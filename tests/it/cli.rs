@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-fn hexa() -> Command {
+/// The `hexa` binary, to run in the repository's root (the other test modules share it).
+pub fn hexa() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
     c.current_dir(env!("CARGO_MANIFEST_DIR"));
     c

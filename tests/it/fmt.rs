@@ -4,7 +4,6 @@
 use crate::random_automaton::{self, Kind};
 use proptest::prelude::*;
 use std::path::Path;
-use std::process::Command;
 
 /// The tree of `src` without its spans (which the layout moves), as text.
 fn tree(src: &str) -> Result<String, String> {
@@ -181,11 +180,7 @@ proptest! {
     }
 }
 
-fn hexa() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
-    c
-}
+use crate::cli::hexa;
 
 #[test]
 fn fmt_cli_check_rewrite_stdout_and_errors() {

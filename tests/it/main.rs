@@ -10,6 +10,7 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod lsp;
 mod noise;
 mod ops;
 mod plant;
