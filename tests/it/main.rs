@@ -4,6 +4,7 @@ mod check;
 mod cli;
 mod config;
 mod docs;
+mod editors;
 mod exec;
 mod fmt;
 mod front;

@@ -1,0 +1,105 @@
+//! The editor set-up of `editors/vscode/`: its JSON files are valid JSON, the extension starts
+//! `hexa lsp` for `.ha` files, and its TextMate grammar highlights every keyword of the language
+//! (`syntax::KEYWORDS`, the one list), every built-in function and name, and the ports.
+
+use serde_json::Value;
+use std::path::Path;
+
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/editors/vscode");
+
+fn json(file: &str) -> Value {
+    let text = std::fs::read_to_string(Path::new(DIR).join(file))
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file} is not valid JSON: {e}"))
+}
+
+/// Every `match` and `begin` regex of the grammar, anywhere in it.
+fn regexes(v: &Value, out: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, v) in m {
+                match (k.as_str(), v) {
+                    ("match" | "begin", Value::String(s)) => out.push(s.clone()),
+                    _ => regexes(v, out),
+                }
+            }
+        }
+        Value::Array(a) => a.iter().for_each(|v| regexes(v, out)),
+        _ => {}
+    }
+}
+
+/// The words of the grammar's `\b(a|b|c)` alternations.
+fn words(grammar: &Value) -> Vec<String> {
+    let mut res = Vec::new();
+    regexes(grammar, &mut res);
+    let mut out = Vec::new();
+    for r in res {
+        for group in r.split("\\b(").skip(1) {
+            let inner = group.split(')').next().unwrap();
+            out.extend(inner.split('|').map(str::to_string));
+        }
+    }
+    out
+}
+
+#[test]
+fn editors_the_json_files_are_valid_and_start_hexa_lsp_for_ha_files() {
+    let package = json("package.json");
+    json("language-configuration.json");
+    let grammar = json("syntaxes/ha.tmLanguage.json");
+    let lang = &package["contributes"]["languages"][0];
+    assert_eq!(lang["extensions"][0], ".ha");
+    assert_eq!(lang["configuration"], "./language-configuration.json");
+    let g = &package["contributes"]["grammars"][0];
+    assert_eq!(g["path"], "./syntaxes/ha.tmLanguage.json");
+    assert_eq!(g["scopeName"], grammar["scopeName"]);
+    assert!(package["dependencies"]["vscode-languageclient"].is_string());
+    assert_eq!(package["main"], "./extension.js");
+    let js = std::fs::read_to_string(Path::new(DIR).join("extension.js")).unwrap();
+    assert!(js.contains("['lsp'"), "the extension starts `hexa lsp`");
+    assert!(
+        js.contains("'server.path'")
+            && package["contributes"]["configuration"]["properties"]["hexa.server.path"]
+                .is_object()
+    );
+    // `npm install` fills node_modules/, which is not committed.
+    let ignored = std::fs::read_to_string(Path::new(DIR).join(".gitignore")).unwrap();
+    assert!(ignored.lines().any(|l| l.trim() == "node_modules/"));
+}
+
+#[test]
+fn editors_the_textmate_grammar_has_every_keyword_function_and_built_in_name() {
+    let grammar = json("syntaxes/ha.tmLanguage.json");
+    let words = words(&grammar);
+    let missing: Vec<&str> = hexa::syntax::KEYWORDS
+        .iter()
+        .chain(hexa::syntax::CONTEXTUAL_KEYWORDS)
+        .copied()
+        .chain(hexa::ops::Func::ALL.iter().map(|f| f.name()))
+        .chain(hexa::sema::BUILTIN_NAMES)
+        .chain(["real", "vec2", "bool"])
+        .filter(|w| !words.iter().any(|x| x == w))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "not in editors/vscode/syntaxes/ha.tmLanguage.json: {missing:?}"
+    );
+    for port in hexa::Port::ALL {
+        let root = port.name().split('.').next().unwrap();
+        assert!(words.iter().any(|w| w == root), "port {}", port.name());
+    }
+    // And nothing the grammar calls a keyword is not one of the language's.
+    let keyword = grammar["repository"]["keyword"]["patterns"]
+        .as_array()
+        .unwrap();
+    for p in keyword {
+        let w = self::words(p);
+        for w in w {
+            assert!(
+                hexa::syntax::KEYWORDS.contains(&w.as_str()),
+                "`{w}` is no keyword"
+            );
+        }
+    }
+}
