@@ -150,12 +150,18 @@ struct Job {
 }
 
 /// The newest version of each open document, which a worker's result must still be of.
-type Versions = Arc<Mutex<HashMap<lsp::Uri, i32>>>;
+type Versions = Arc<Mutex<HashMap<String, i32>>>;
+
+/// A document's key in the server's maps: its URI as text (`lsp::Uri` hashes through a cache,
+/// which makes a poor key).
+fn key(uri: &lsp::Uri) -> String {
+    uri.as_str().to_string()
+}
 
 fn current(versions: &Versions, uri: &lsp::Uri, version: i32) -> bool {
     versions
         .lock()
-        .map(|v| v.get(uri) == Some(&version))
+        .map(|v| v.get(&key(uri)) == Some(&version))
         .unwrap_or(false)
 }
 
@@ -360,7 +366,7 @@ impl Refusal {
 
 struct Server {
     connection: Connection,
-    documents: HashMap<lsp::Uri, Open>,
+    documents: HashMap<String, Open>,
     versions: Versions,
     jobs: Sender<Job>,
     /// The worker's diagnostics, which the loop sends on.
@@ -482,7 +488,7 @@ impl Server {
                 if let Ok(p) = serde_json::from_value::<lsp::DidChangeTextDocumentParams>(n.params)
                 {
                     let uri = p.text_document.uri;
-                    let Some(open) = self.documents.get(&uri) else {
+                    let Some(open) = self.documents.get(&key(&uri)) else {
                         return;
                     };
                     let mut text = open.doc.text().to_string();
@@ -504,9 +510,9 @@ impl Server {
             "textDocument/didClose" => {
                 if let Ok(p) = serde_json::from_value::<lsp::DidCloseTextDocumentParams>(n.params) {
                     let uri = p.text_document.uri;
-                    self.documents.remove(&uri);
+                    self.documents.remove(&key(&uri));
                     if let Ok(mut v) = self.versions.lock() {
-                        v.remove(&uri);
+                        v.remove(&key(&uri));
                     }
                     self.queue(Job {
                         uri,
@@ -522,12 +528,12 @@ impl Server {
     /// A document's new text: read now for the requests, checked by the worker.
     fn update(&mut self, uri: lsp::Uri, version: i32, text: String) {
         if let Ok(mut v) = self.versions.lock() {
-            v.insert(uri.clone(), version);
+            v.insert(key(&uri), version);
         }
         let job_text: Arc<str> = Arc::from(text.as_str());
         let doc = std::panic::catch_unwind(|| Document::new(text))
             .unwrap_or_else(|_| Document::new(String::new()));
-        self.documents.insert(uri.clone(), Open { doc });
+        self.documents.insert(key(&uri), Open { doc });
         self.queue(Job {
             uri,
             version,
@@ -541,7 +547,7 @@ impl Server {
 }
 
 /// The answer to a request about a document.
-fn answer(documents: &HashMap<lsp::Uri, Open>, req: Request) -> Result<serde_json::Value, Refusal> {
+fn answer(documents: &HashMap<String, Open>, req: Request) -> Result<serde_json::Value, Refusal> {
     fn params<P: serde::de::DeserializeOwned>(req: Request) -> Result<P, Refusal> {
         serde_json::from_value(req.params).map_err(|e| {
             Refusal::new(
@@ -551,7 +557,7 @@ fn answer(documents: &HashMap<lsp::Uri, Open>, req: Request) -> Result<serde_jso
         })
     }
     let open = |uri: &lsp::Uri| {
-        documents.get(uri).ok_or_else(|| {
+        documents.get(&key(uri)).ok_or_else(|| {
             Refusal::new(
                 ErrorCode::InvalidParams,
                 format!("`{}` is not open", uri.as_str()),

@@ -30,18 +30,22 @@ mod tests {
 
     #[test]
     fn lines_added_and_removed_shift_the_hunks_that_follow() {
-        // One line removed near the top, two added further down: the second hunk starts at
-        // line 12 of the old text and line 11 of the new one.
+        // One line removed near the top, two added after line 15: the second hunk, three lines
+        // of context on each side, is old lines 13 to 18 and new lines 12 to 19.
         let old: String = (1..=20).map(|i| format!("{i}\n")).collect();
-        let new = old
-            .replace("2\n", "")
-            .replace("15\n", "15\nfifteen and a half\nsixteen minus\n");
+        let new: String = (1..=20)
+            .filter(|&i| i != 2)
+            .map(|i| match i {
+                15 => "15\nfifteen and a half\nsixteen minus\n".to_string(),
+                i => format!("{i}\n"),
+            })
+            .collect();
         let d = unified_diff("f.ha", &old, &new);
         assert_eq!(
             d,
             "--- a/f.ha\n+++ b/f.ha\n\
              @@ -1,5 +1,4 @@\n 1\n-2\n 3\n 4\n 5\n\
-             @@ -12,7 +11,9 @@\n 12\n 13\n 14\n 15\n+fifteen and a half\n+sixteen minus\n 16\n 17\n 18\n"
+             @@ -13,6 +12,8 @@\n 13\n 14\n 15\n+fifteen and a half\n+sixteen minus\n 16\n 17\n 18\n"
         );
     }
 
