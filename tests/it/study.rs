@@ -671,7 +671,10 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
         ..spec.clone()
     };
     let e = param_sets(&zero, 5, 0, "automata[0]").unwrap_err();
-    assert!(e.starts_with("automata[0].grid.robot.reference_offset: 0"), "{e}");
+    assert!(
+        e.starts_with("automata[0].grid.robot.reference_offset: 0"),
+        "{e}"
+    );
     let across = AutomatonSpec {
         grid: Default::default(),
         ranges: [("robot.reference_offset".to_string(), [-0.1, 0.1])].into(),
