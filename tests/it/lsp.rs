@@ -398,6 +398,19 @@ fn lsp_session_answers_what_an_editor_asks() {
     assert_eq!(e["id"], Value::Null);
     s.raw(b"[1, 2]");
     s.wait("invalid request", |m| m["error"]["code"] == -32600);
+    // A header block without Content-Length, and one with a length that is no number.
+    s.stdin.write_all(b"Content-Type: text\r\n\r\n").unwrap();
+    let e = s.wait("parse error", |m| m["error"]["code"] == -32700);
+    assert!(
+        e["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("Content-Length"),
+        "{e}"
+    );
+    s.stdin.write_all(b"Content-Length: many\r\n\r\n").unwrap();
+    s.stdin.flush().unwrap();
+    s.wait("parse error", |m| m["error"]["code"] == -32700);
     let r = s.request("hexa/unknown", json!({}));
     assert_eq!(r["error"]["code"], -32601, "{r}");
     let r = s.request("textDocument/hover", json!({"position": "here"}));
