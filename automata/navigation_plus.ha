@@ -9,8 +9,23 @@
 // it) keeps one following direction, chosen once, when the safety circle is first met, as the
 // paper chooses it; and progress is measured against the distance to the goal where the
 // episode began. With one hand kept, a wall follower turns round a concave corner (the second
-// wall is followed away from the corner) instead of turning back into it. Everything else is
-// navigation.ha's: the same controllers, guards and parameters (Table 2, simulation I).
+// wall is followed away from the corner) instead of turning back into it.
+//
+// What the comparison study (docs/studies.md) showed next, and the fixes:
+// - Turning back. Most of navigation.ha's failures in rooms and mazes follow a wall the long
+//   way round: the direction that turns toward the goal at the hit point leads into a corner
+//   and round the room, while the wall's end was a few centimetres the other way. Like a
+//   searcher on a line who does not know which way the way out lies, the robot turns back
+//   after `leash0` seconds of following, and doubles the leash at every turn: it finds the
+//   nearer way round within a bounded multiple of its length.
+// - A clear shot with a margin, after a settling time. Among clutter, the nearest point jumps
+//   between two obstacles where the robot crosses the line halfway between them, and the robot
+//   slid along that line switching between attraction and following tens of thousands of
+//   times a second. It leaves following only when the goal lies at least about 6 degrees on the
+//   free side of the surface dot(u_oa, u_ga) = 0 (a hysteresis band: it entered at dot <= 0),
+//   and only after `settle` seconds of following.
+// Everything else is navigation.ha's: the same controllers, guards and parameters (Table 2,
+// simulation I).
 automaton navigation_plus
 
 param v0     = 0.05  // critical velocity, m/s
@@ -21,8 +36,14 @@ param lambda = 1
 param d_o    = 0.2   // safety distance, m
 param delta  = 0.01  // fat-guard half width, m
 param arrive = 0.01  // stop radius, m
+param leash0 = 80    // following before the first turn back, s (4 m at v0)
+param margin = 0.1   // the clear shot's margin: the cosine of the goal's angle off the surface
+param settle = 1     // following before leaving for the goal, s
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
+require leash0 >= 1, "the first leash must be a second at least"
+require margin >= 0 and margin < 1, "the margin is a cosine in [0, 1)"
+require settle >= 0, "the settling time is a time, s"
 
 // Positions are within 10 km of the origin, as in navigation.ha (the checker's proofs cover
 // that range; without one, goal - p can overflow).
@@ -37,6 +58,9 @@ output velocity: vec2 to robot.reference_velocity
 var hand: real = 0 in [-1, 1]
 // The distance to the goal where the episode began, m.
 var hit_d: real = 0
+// Following since the last turn back, s, and how long to follow before the next one, s.
+var walked: real = 0 in [0, 1e6]
+var leash:  real = 80 in [1, 1e7]
 
 let e_ga  = goal - p
 let e_oa  = obstacle - p
@@ -50,7 +74,7 @@ guard on_boundary = sensed and norm(e_oa) == d_o within delta
 guard too_close   = sensed and norm(e_oa) < d_o - delta
 guard blocked     = dot(u_oa, u_ga) <= 0
 guard progress    = norm(e_ga) < hit_d
-guard clear_shot  = dot(u_oa, u_ga) > 0
+guard clear_shot  = dot(u_oa, u_ga) > margin * norm(u_oa) * norm(u_ga)
 guard unchosen    = abs(hand) < 0.5
 
 // u_oa is 0/0 at p = obstacle, in the flow domains of the behaviours that use it: as in
@@ -59,15 +83,19 @@ let clear_of_obstacle = norm(e_oa) >= d_o / 4
 
 behaviour goal_attraction { velocity = u_ga }
 behaviour avoid_obstacle  { velocity = u_oa  invariant clear_of_obstacle }
-behaviour follow          { velocity = lambda * rotate(u_oa, hand * pi / 2)  invariant clear_of_obstacle }
-behaviour arrived         { velocity = [0, 0] }
+behaviour follow {
+    velocity = lambda * rotate(u_oa, hand * pi / 2)
+    der walked = 1
+    invariant clear_of_obstacle
+}
+behaviour arrived { velocity = [0, 0] }
 
 initial goal_attraction
 
 any             -> arrived        when at_goal
-goal_attraction -> follow         when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga)
-goal_attraction -> follow         when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga)
-goal_attraction -> avoid_obstacle when too_close do hand := 0, hit_d := norm(e_ga)
+goal_attraction -> follow         when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga), walked := 0, leash := leash0
+goal_attraction -> follow         when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga), walked := 0, leash := leash0
+goal_attraction -> avoid_obstacle when too_close do hand := 0, hit_d := norm(e_ga), walked := 0, leash := leash0
 avoid_obstacle  -> follow         when on_boundary and unchosen and dot(u_cw, u_ga) > 0 do hand := -1
 // Clockwise when that way has the goal ahead, else counter-clockwise: the second edge is the
 // first one's otherwise, so they overlap on purpose.
@@ -77,5 +105,8 @@ avoid_obstacle -> follow when on_boundary and not unchosen
 // A clear shot comes first, also inside the safety circle: then the goal lies away from the
 // obstacle (dot(u_oa, u_ga) > 0), and attraction to it leaves the circle too.
 allow overlapping-edges
-    follow -> goal_attraction when progress and clear_shot
+    follow -> goal_attraction when progress and clear_shot and dwell >= settle
 follow -> avoid_obstacle when too_close
+// Turn back: the other hand, the leash doubled; leaving the obstacle comes first.
+allow overlapping-edges
+    follow -> follow when walked >= leash do hand := -hand, walked := 0, leash := 2 * leash

@@ -2,7 +2,8 @@
 //! each loads, checks without an error or a warning (what `hexa check --deny warnings` asks),
 //! and reaches the goal of simulation I, the open world of two point obstacles; and the failure of
 //! navigation.ha in a concave corner (`examples/scenarios/corner.toml`) that navigation_plus.ha
-//! fixes, reaching every goal navigation.ha reaches too.
+//! fixes, reaching every goal navigation.ha reaches too; and the end of a wall the other way
+//! (`examples/scenarios/wall_end.toml`), where navigation_plus.ha turns back on its leash.
 
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Options, Sequence};
@@ -156,4 +157,26 @@ fn navigation_takes_the_long_way_round_a_wall_that_bug0_takes_short() {
     let (short, arrived) = path("bug0", "long_way");
     assert!(arrived);
     assert!(long > 2.0 * short, "{long} m against {short} m");
+}
+
+#[test]
+fn navigation_plus_turns_back_on_its_leash_where_the_wall_ends_the_other_way() {
+    let (_, end, _) = excursion("navigation", "wall_end", None);
+    assert_eq!(end, "time limit");
+    let config = config("navigation_plus", "wall_end");
+    let model = config.model().unwrap();
+    let code = compile(model, CompileOptions::default());
+    let options = config.options(Options::default()).unwrap();
+    let mut seq = Sequence::new(model.initial, 0.0);
+    let s = config.robot_scenario().unwrap();
+    let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
+    let End::AtRest(b) = summary.end else {
+        panic!("ended {:?}", summary.end);
+    };
+    assert_eq!(model.behaviours[b.index()].name, "arrived");
+    let turned: u64 = (0..model.edges.len())
+        .filter(|&i| model.edge_label(hexa::sema::model::EdgeId(i as u32)) == "follow -> follow")
+        .map(|i| summary.switches[i])
+        .sum();
+    assert_eq!(turned, 1, "one turn back");
 }
