@@ -26,9 +26,11 @@ require v0 > 0 and d_slow > 0 and gain >= 0, "speeds, distances and gains are po
 require 0 < delta_leave and delta_leave < delta_hit and delta_hit < d_o, "0 < delta_leave < delta_hit < d_o"
 require turn == 1 or turn == -1, "turn is 1 (counter-clockwise) or -1 (clockwise)"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.nearest
+// Positions (and the repulsion sum) within 10 km of the origin, as in navigation.ha: the
+// checker's proofs cover that range, where without one they rest on sampled defaults.
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.nearest in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 input clear:    real from sensor.goal_clearance
 

@@ -23,15 +23,17 @@ require v0 > 0 and d_slow > 0 and gain >= 0 and band > 0 and closer > 0, "speeds
 require 0 < delta_leave and delta_leave < delta_hit and delta_hit < d_o, "0 < delta_leave < delta_hit < d_o"
 require turn == 1 or turn == -1, "turn is 1 (counter-clockwise) or -1 (clockwise)"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.nearest
+// Positions (and the repulsion sum) within 10 km of the origin, as in navigation.ha: the
+// checker's proofs cover that range, where without one they rest on sampled defaults.
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.nearest in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity = [0, 0]
 
-var start: vec2 = [0, 0]  // where the m-line begins: the reference point at t = 0
-var hit_d: real = 0       // the distance to the goal where following began, m
+var start: vec2 = [0, 0] in [-1e4, 1e4]  // where the m-line begins: the reference point at t = 0
+var hit_d: real = 0 in [0, 3e4]          // the distance to the goal where following began, m
 
 let e_ga     = goal - p
 let u_ga     = v0 * e_ga / max(norm(e_ga), d_slow)

@@ -13,9 +13,11 @@ param arrive = 0.01    // stop radius, m
 
 require v0 > 0 and d_slow > 0 and k_rep >= 0, "speeds, distances and gains are positive"
 
-input p:    vec2 from robot.reference
-input goal: vec2 from scenario.goal
-input rep:  vec2 from sensor.repulsion
+// Positions (and the repulsion sum) within 10 km of the origin, as in navigation.ha: the
+// checker's proofs cover that range, where without one they rest on sampled defaults.
+input p:    vec2 from robot.reference in [-1e4, 1e4]
+input goal: vec2 from scenario.goal in [-1e4, 1e4]
+input rep:  vec2 from sensor.repulsion in [-1e4, 1e4]
 
 output velocity: vec2 to robot.reference_velocity = [0, 0]
 

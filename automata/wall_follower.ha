@@ -21,9 +21,11 @@ require 0 < delta_leave and delta_leave < delta_hit and delta_hit < d_o, "0 < de
 require 0 < free_cos and free_cos < 1, "free_cos in (0, 1)"
 require turn == 1 or turn == -1, "turn is 1 (counter-clockwise) or -1 (clockwise)"
 
-input p:        vec2 from robot.reference
-input goal:     vec2 from scenario.goal
-input obstacle: vec2 from sensor.nearest
+// Positions (and the repulsion sum) within 10 km of the origin, as in navigation.ha: the
+// checker's proofs cover that range, where without one they rest on sampled defaults.
+input p:        vec2 from robot.reference in [-1e4, 1e4]
+input goal:     vec2 from scenario.goal in [-1e4, 1e4]
+input obstacle: vec2 from sensor.nearest in [-1e4, 1e4]
 input sensed:   bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity = [0, 0]

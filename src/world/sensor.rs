@@ -23,8 +23,10 @@
 //! # Memory
 //!
 //! When no point is in range, `obstacle` and `nearest` keep the values of the last call that had
-//! one. Before the first detection they are a point `FAR_DISTANCE` (10⁹ m) straight behind the
-//! CoG: cog − 10⁹ (−sin θ, cos θ), or (0, −10⁹) if the pose is not finite.
+//! one. Before the first detection they are a point `FAR_DISTANCE` (1 km) straight behind the
+//! CoG: cog − 10³ (−sin θ, cos θ), or (0, −10³) if the pose is not finite. A kilometre is far
+//! beyond any sensor's range, and inside the ±10 km the automata of `automata/` declare for
+//! their positions (a run in a world near the origin keeps to its declared ranges).
 //!
 //! # Aggregates over every point in range
 //!
@@ -71,7 +73,7 @@ use super::map::ObstacleMap;
 use super::scenario::{SensorModel, SensorSpec};
 
 /// How far away the placeholder obstacle is before the first detection, m.
-pub const FAR_DISTANCE: f64 = 1e9;
+pub const FAR_DISTANCE: f64 = 1e3;
 
 /// The smallest distance the repulsion kernel is evaluated at, m (see the module docs).
 pub const REPULSION_FLOOR: f64 = 1e-3;
