@@ -91,8 +91,11 @@ pub struct Summary {
     keep_worst: usize,
     /// Per automaton (as in `automata`), per world and noise setting: whether every run there
     /// arrived, and the ratios of those that did (for `paired`).
-    worlds: BTreeMap<String, BTreeMap<(String, String), (bool, Vec<f64>)>>,
+    worlds: BTreeMap<String, BTreeMap<WorldKey, (bool, Vec<f64>)>>,
 }
+
+/// A world of the paired comparison: its name and the noise setting's.
+type WorldKey = (String, String);
 
 /// Two automata on the worlds both solved ([`Summary::paired`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -198,7 +201,7 @@ impl Summary {
     /// Every pair of automata (in the study's order, the earlier one first) on the worlds both
     /// solved; pairs with no such world are left out.
     pub fn paired(&self) -> Vec<Paired> {
-        let solved = |name: &str| -> BTreeMap<&(String, String), f64> {
+        let solved = |name: &str| -> BTreeMap<&WorldKey, f64> {
             self.worlds
                 .get(name)
                 .into_iter()
