@@ -923,6 +923,24 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// outputs of the behaviour reached (into `outputs`), and whether it is at rest. One `step`
     /// program does both (the guards, then the flows when no guard holds).
     fn settle(&mut self, obs: &mut impl Observer<P::State>) -> Result<bool, Halt> {
+        self.settle_from(obs, false)
+    }
+
+    /// [`Executor::settle`]; with `none_enabled`, the caller ran the current behaviour's guards
+    /// at this frame and none held, so its outputs alone are computed (the `flows` program)
+    /// instead of the guards a second time.
+    fn settle_from(
+        &mut self,
+        obs: &mut impl Observer<P::State>,
+        none_enabled: bool,
+    ) -> Result<bool, Halt> {
+        if none_enabled {
+            let b = &self.code.behaviours[self.behaviour.index()];
+            b.flows
+                .run_loaded(&mut self.frame)
+                .map_err(|t| self.trap(t))?;
+            return Ok(self.load_outputs(false));
+        }
         self.fired.clear();
         let mut jumps = 0u32;
         loop {
@@ -932,7 +950,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 .map_err(|t| self.trap(t))?;
             let k = self.frame[b.fired as usize];
             if k < 0.0 {
-                return Ok(self.load_outputs());
+                return Ok(self.load_outputs(true));
             }
             let e = b.edges[k as usize];
             if self.dynamics.is_some() && self.sliding.is_none() && self.try_slide(e, obs)? {
@@ -976,18 +994,24 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    /// Copies what the current behaviour sends, from the results of its `step` program, into
-    /// `outputs`; returns whether it is at rest (no edges out, every output and flow zero).
-    fn load_outputs(&mut self) -> bool {
+    /// Copies what the current behaviour sends, from the results of its `step` program (with
+    /// `step`, else of its `flows` program), into `outputs`; returns whether it is at rest (no
+    /// edges out, every output and flow zero).
+    fn load_outputs(&mut self, step: bool) -> bool {
         let b = &self.code.behaviours[self.behaviour.index()];
+        let (outs, ders) = if step {
+            (&b.step_outputs, &b.step_ders)
+        } else {
+            (&b.outputs, &b.ders)
+        };
         let mut zero = true;
-        for (out, port) in b.step_outputs.iter().zip(&self.out_ports) {
+        for (out, port) in outs.iter().zip(&self.out_ports) {
             let (s, w, at) = (out.slot as usize, out.width as usize, port.slot as usize);
             let values = &self.frame[s..s + w];
             zero &= values.iter().all(|x| *x == 0.0);
             self.outputs[at..at + w].copy_from_slice(values);
         }
-        for d in b.step_ders.iter().flatten() {
+        for d in ders.iter().flatten() {
             let s = d.slot as usize;
             zero &= self.frame[s..s + d.width as usize]
                 .iter()
@@ -1313,6 +1337,9 @@ impl<'m, P: Plant> Executor<'m, P> {
                 let (s0, t0, dwell0) = self.interval_start();
                 let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
                 let mut h_hi = h;
+                // Whether the guards ran at the interval's end and none held: then `settle`
+                // needs only the outputs (the state does not change until it runs).
+                let mut none_enabled = false;
                 if !self.sampled && self.enabled()?.is_some() {
                     // Locate the crossing: no guard holds at lo, one holds at hi.
                     let mut lo = 0.0;
@@ -1331,6 +1358,8 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     // Leave the frame at the located state.
                     s_hi = self.flow(&s0, t0, dwell0, h_hi)?;
+                } else {
+                    none_enabled = !self.sampled;
                 }
                 self.plant_state = s_hi;
                 self.t = t0 + h_hi;
@@ -1344,7 +1373,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     .map_err(|t| self.trap(t))?;
                 let holds = self.frame[b.holds as usize] != 0.0;
                 let before = self.summary.events;
-                if !holds && self.enabled()?.is_none() {
+                if !holds && (none_enabled || self.enabled()?.is_none()) {
                     let span = self.model.behaviours[self.behaviour.index()]
                         .invariants
                         .first()
@@ -1356,7 +1385,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                     }
                     .into());
                 }
-                at_rest = self.settle(obs)?;
+                at_rest = self.settle_from(obs, none_enabled)?;
                 self.count_events(&mut events_in_step, before)?;
                 if at_rest {
                     break;

@@ -151,7 +151,10 @@ impl Gait {
     /// The phase of leg `leg` (0–5) in cycles, in [0, 1): below η it is in support.
     #[inline]
     pub fn cycle_phase(&self, leg: usize, t_s: f64, cycle_s: f64) -> f64 {
-        let p = (t_s / cycle_s - self.offset[leg]).rem_euclid(1.0);
+        // x − ⌊x⌋ is `x.rem_euclid(1.0)` to the bit for every finite x (both round the exact
+        // fraction once), without fmod's loop.
+        let x = t_s / cycle_s - self.offset[leg];
+        let p = x - x.floor();
         if p >= 1.0 {
             0.0
         } else {

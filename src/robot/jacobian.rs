@@ -3,7 +3,7 @@
 //! q̈ = J⁻¹(Ẍ − J̇q̇) (Eq. 12 as corrected in NOTES.md) and the distance to the singularities of
 //! Eq. 13. Everything is in the leg frame: X in m, q = (α, β, γ) in rad.
 
-use super::kinematics::{radial_reach_m, LegDims};
+use super::kinematics::{radial_reach_from, radial_reach_m, LegDims, LegTrig};
 use nalgebra::{Matrix3, Vector3};
 
 /// J = ∂X/∂q of Eq. 2 at q (m/rad). With c = l₃cos(γ−β) + l₂cos β + l₁ and s = sin(γ−β):
@@ -15,11 +15,15 @@ use nalgebra::{Matrix3, Vector3};
 /// ```
 #[inline]
 pub fn jacobian(dims: &LegDims, q: &Vector3<f64>) -> Matrix3<f64> {
-    let (sa, ca) = q[0].sin_cos();
-    let (sb, cb) = q[1].sin_cos();
-    let (s, co) = (q[2] - q[1]).sin_cos();
-    let (l1, l2, l3) = (dims.l1_m, dims.l2_m, dims.l3_m);
-    let c = l3 * co + l2 * cb + l1;
+    jacobian_of(dims, &LegTrig::of(q))
+}
+
+/// [`jacobian`] from the pose's sines and cosines.
+#[inline]
+pub fn jacobian_of(dims: &LegDims, t: &LegTrig) -> Matrix3<f64> {
+    let (sa, ca, sb, cb, s, co) = (t.sa, t.ca, t.sb, t.cb, t.sgb, t.cgb);
+    let (l2, l3) = (dims.l2_m, dims.l3_m);
+    let c = radial_reach_from(dims, co, cb);
     let dc_db = l3 * s - l2 * sb;
     let dc_dg = -l3 * s;
     let dz_db = l2 * cb + l3 * co;
@@ -86,8 +90,14 @@ pub struct SingularityDistance {
 
 /// The distance of q to the singularities of Eq. 13.
 pub fn singularity_distance(dims: &LegDims, q: &Vector3<f64>) -> SingularityDistance {
-    let sin_gamma = q[2].sin().abs();
-    let radial_m = radial_reach_m(dims, q).abs();
+    singularity_distance_of(dims, &LegTrig::of(q))
+}
+
+/// [`singularity_distance`] from the pose's sines and cosines.
+#[inline]
+pub fn singularity_distance_of(dims: &LegDims, t: &LegTrig) -> SingularityDistance {
+    let sin_gamma = t.sg.abs();
+    let radial_m = radial_reach_from(dims, t.cgb, t.cb).abs();
     SingularityDistance {
         sin_gamma,
         radial_m,
@@ -116,20 +126,22 @@ pub fn joint_rates(
     q: &Vector3<f64>,
     foot_vel_leg: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
-    let singularity = singularity_distance(dims, q).normalised;
-    joint_rates_away_from(dims, q, singularity, foot_vel_leg)
+    let trig = LegTrig::of(q);
+    let singularity = singularity_distance_of(dims, &trig).normalised;
+    joint_rates_away_from(dims, &trig, singularity, foot_vel_leg)
 }
 
-/// [`joint_rates`] where the caller has the normalised singularity distance of q already
-/// ([`singularity_distance`]`.normalised`): it is not computed twice.
+/// [`joint_rates`] where the caller has the pose's sines and cosines ([`LegTrig::of`]) and its
+/// normalised singularity distance ([`singularity_distance_of`]`.normalised`): neither is
+/// computed twice.
 #[inline]
 pub fn joint_rates_away_from(
     dims: &LegDims,
-    q: &Vector3<f64>,
+    trig: &LegTrig,
     singularity: f64,
     foot_vel_leg: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
-    solve(singularity, &jacobian(dims, q), foot_vel_leg)
+    solve(singularity, &jacobian_of(dims, trig), foot_vel_leg)
 }
 
 /// Joint accelerations q̈ = J⁻¹ (Ẍ − J̇ q̇) (rad/s²) from the foot acceleration in the leg frame
@@ -141,8 +153,9 @@ pub fn joint_accelerations(
     foot_acc_leg: &Vector3<f64>,
 ) -> Option<Vector3<f64>> {
     let rhs = foot_acc_leg - jacobian_dot(dims, q, qd) * qd;
-    let singularity = singularity_distance(dims, q).normalised;
-    solve(singularity, &jacobian(dims, q), &rhs)
+    let trig = LegTrig::of(q);
+    let singularity = singularity_distance_of(dims, &trig).normalised;
+    solve(singularity, &jacobian_of(dims, &trig), &rhs)
 }
 
 #[cfg(test)]

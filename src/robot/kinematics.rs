@@ -214,10 +214,53 @@ pub struct IkError {
     pub reason: IkFailure,
 }
 
+/// The sines and cosines of a leg pose q = (α, β, γ) that the Jacobian and the singularity
+/// distance read (`robot::jacobian`): from q ([`LegTrig::of`]), or from the geometry the
+/// inverse kinematics solved ([`ik_leg_trig`]), which has them without a sine or a cosine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LegTrig {
+    /// sin α, cos α.
+    pub sa: f64,
+    pub ca: f64,
+    /// sin β, cos β.
+    pub sb: f64,
+    pub cb: f64,
+    /// sin(γ − β), cos(γ − β).
+    pub sgb: f64,
+    pub cgb: f64,
+    /// sin γ.
+    pub sg: f64,
+}
+
+impl LegTrig {
+    /// The sines and cosines of q.
+    #[inline]
+    pub fn of(q: &Vector3<f64>) -> LegTrig {
+        let (sa, ca) = q[0].sin_cos();
+        let (sb, cb) = q[1].sin_cos();
+        let (sgb, cgb) = (q[2] - q[1]).sin_cos();
+        LegTrig {
+            sa,
+            ca,
+            sb,
+            cb,
+            sgb,
+            cgb,
+            sg: q[2].sin(),
+        }
+    }
+}
+
 /// The horizontal reach c = l₃ cos(γ − β) + l₂ cos β + l₁ of Eq. 2 (m).
 #[inline]
 pub fn radial_reach_m(dims: &LegDims, q: &Vector3<f64>) -> f64 {
-    dims.l3_m * (q[2] - q[1]).cos() + dims.l2_m * q[1].cos() + dims.l1_m
+    radial_reach_from(dims, (q[2] - q[1]).cos(), q[1].cos())
+}
+
+/// [`radial_reach_m`] from cos(γ − β) and cos β.
+#[inline]
+pub fn radial_reach_from(dims: &LegDims, cos_gb: f64, cos_b: f64) -> f64 {
+    dims.l3_m * cos_gb + dims.l2_m * cos_b + dims.l1_m
 }
 
 /// Forward kinematics, Eq. 2: the foot tip in the leg frame (m) from q = (α, β, γ) (rad).
@@ -239,6 +282,20 @@ pub fn ik_leg(
     limits: &JointLimits,
     foot_leg_m: &Vector3<f64>,
 ) -> Result<Vector3<f64>, IkError> {
+    ik_leg_trig(dims, limits, foot_leg_m).map(|(q, _)| q)
+}
+
+/// [`ik_leg`], with the sines and cosines of the solution from the triangle it solved (its
+/// sides and the cosines of the law of cosines, Eq. 7): sin α = x/r, cos α = y/r,
+/// cos γ = −cos ψ₁, sin γ = sin ψ₁, β = ψ₂ − ρ by the angle-difference formulas. Each agrees
+/// with `LegTrig::of(&q)` to a few units in the last place (the test below), and costs no
+/// sine or cosine.
+#[inline]
+pub fn ik_leg_trig(
+    dims: &LegDims,
+    limits: &JointLimits,
+    foot_leg_m: &Vector3<f64>,
+) -> Result<(Vector3<f64>, LegTrig), IkError> {
     let fail = |reason| IkError {
         leg: None,
         target_leg_m: [foot_leg_m[0], foot_leg_m[1], foot_leg_m[2]],
@@ -271,12 +328,9 @@ pub fn ik_leg(
         }));
     }
     // Fourth closure (Eq. 7a, 7b), clamped against rounding at the reach boundary.
-    let psi1 = ((l2 * l2 + l3 * l3 - lp * lp) / (2.0 * l2 * l3))
-        .clamp(-1.0, 1.0)
-        .acos();
-    let psi2 = ((l2 * l2 + lp * lp - l3 * l3) / (2.0 * l2 * lp))
-        .clamp(-1.0, 1.0)
-        .acos();
+    let cos_psi1 = ((l2 * l2 + l3 * l3 - lp * lp) / (2.0 * l2 * l3)).clamp(-1.0, 1.0);
+    let cos_psi2 = ((l2 * l2 + lp * lp - l3 * l3) / (2.0 * l2 * lp)).clamp(-1.0, 1.0);
+    let (psi1, psi2) = (cos_psi1.acos(), cos_psi2.acos());
     // Eq. 10: ρ is the depression of the knee-to-foot line below the horizontal.
     let rho = (-w).atan2(u);
     // Eq. 8 with φ = 0, wrapped into (−π, π] (ρ is near ±π when the foot is inside the coxa).
@@ -291,7 +345,22 @@ pub fn ik_leg(
     if let Some(reason) = limits.violation(&q) {
         return Err(fail(reason));
     }
-    Ok(q)
+    // ψ₁, ψ₂ ∈ [0, π]: their sines are not negative.
+    let sin_of = |c: f64| ((1.0 - c) * (1.0 + c)).sqrt();
+    let (sg, cg) = (sin_of(cos_psi1), -cos_psi1);
+    let (sp2, cp2) = (sin_of(cos_psi2), cos_psi2);
+    let (sr, cr) = (-w / lp, u / lp);
+    let (sb, cb) = (sp2 * cr - cp2 * sr, cp2 * cr + sp2 * sr);
+    let trig = LegTrig {
+        sa: foot_leg_m[0] / r,
+        ca: foot_leg_m[1] / r,
+        sb,
+        cb,
+        sgb: sg * cb - cg * sb,
+        cgb: cg * cb + sg * sb,
+        sg,
+    };
+    Ok((q, trig))
 }
 
 #[cfg(test)]
@@ -326,6 +395,52 @@ mod tests {
         let foot = Vector3::new(0.03, 0.06, -0.06);
         let q = ik_leg(&dims, &JointLimits::NONE, &foot).unwrap();
         assert!((fk_leg(&dims, &q) - foot).norm() < 1e-12);
+    }
+
+    /// The sines and cosines the IK derives agree with those of its angles to 1e-14 (they are
+    /// of order 1), over the reachable workspace of two legs, the wrapped β included.
+    #[test]
+    fn the_ik_trig_is_that_of_its_angles() {
+        let legs = [
+            LegDims::TABLE_1,
+            LegDims {
+                l1_m: 0.02,
+                l2_m: 0.05,
+                l3_m: 0.06,
+            },
+        ];
+        let mut checked = 0;
+        for dims in legs {
+            for i in -10..=10 {
+                for j in -10..=10 {
+                    for k in -10..=10 {
+                        let s = 0.012 * (dims.l1_m + dims.l2_m + dims.l3_m);
+                        let foot = Vector3::new(i as f64 * s, j as f64 * s, k as f64 * s);
+                        let Ok((q, t)) = ik_leg_trig(&dims, &JointLimits::NONE, &foot) else {
+                            continue;
+                        };
+                        let want = LegTrig::of(&q);
+                        let pairs = [
+                            (t.sa, want.sa),
+                            (t.ca, want.ca),
+                            (t.sb, want.sb),
+                            (t.cb, want.cb),
+                            (t.sgb, want.sgb),
+                            (t.cgb, want.cgb),
+                            (t.sg, want.sg),
+                        ];
+                        for (k, (a, b)) in pairs.into_iter().enumerate() {
+                            assert!(
+                                (a - b).abs() < 1e-14,
+                                "{foot:?} {q:?}: #{k} {a} against {b}"
+                            );
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked} poses");
     }
 
     #[test]

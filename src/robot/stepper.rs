@@ -11,8 +11,8 @@
 //! No allocation: fixed-size nalgebra types only.
 
 use super::geometry::{LegModel, LEGS};
-use super::jacobian::{joint_rates_away_from, singularity_distance};
-use super::kinematics::{ik_leg, IkError, JointLimits};
+use super::jacobian::{joint_rates_away_from, singularity_distance, singularity_distance_of};
+use super::kinematics::{ik_leg, ik_leg_trig, IkError, JointLimits};
 use super::stability::stability_margin;
 use super::trajectory::swing;
 use super::unicycle::{advance, Pose};
@@ -280,7 +280,8 @@ impl Robot {
             next.feet_global[i] = foot;
             next.feet_vel_global[i] = vel;
             // Into the body frame: p_B = Rᵀ(p − o), ṗ_B = Rᵀ(ṗ − ȯ) − ω ẑ × p_B.
-            let foot_body = pose.to_body(&foot, h);
+            // θ's sine and cosine of the step, not computed again per leg.
+            let foot_body = pose.to_body_turned(&foot, h, (sin_t, cos_t));
             let rel = vel - body_vel_global;
             let vel_body = Vector3::new(
                 cos_t * rel.x + sin_t * rel.y + omega_radps * foot_body.y,
@@ -289,17 +290,20 @@ impl Robot {
             );
             let foot_leg = leg.to_leg(&foot_body);
             let vel_leg = leg.leg_from_body * vel_body;
-            let q = ik_leg(&leg.dims, &self.config.joint_limits, &foot_leg).map_err(|e| {
-                RobotError::Ik {
-                    time_s,
-                    source: IkError {
-                        leg: Some(i + 1),
-                        ..e
-                    },
-                }
-            })?;
-            let singularity = singularity_distance(&leg.dims, &q).normalised;
-            let qd = joint_rates_away_from(&leg.dims, &q, singularity, &vel_leg).ok_or(
+            // The pose and its sines and cosines (for the singularity distance and the
+            // Jacobian) from one solve.
+            let (q, trig) =
+                ik_leg_trig(&leg.dims, &self.config.joint_limits, &foot_leg).map_err(|e| {
+                    RobotError::Ik {
+                        time_s,
+                        source: IkError {
+                            leg: Some(i + 1),
+                            ..e
+                        },
+                    }
+                })?;
+            let singularity = singularity_distance_of(&leg.dims, &trig).normalised;
+            let qd = joint_rates_away_from(&leg.dims, &trig, singularity, &vel_leg).ok_or(
                 RobotError::Singular {
                     time_s,
                     leg: i + 1,

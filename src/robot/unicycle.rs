@@ -47,7 +47,16 @@ impl Pose {
     /// A global-frame point in the body frame (m).
     #[inline]
     pub fn to_body(&self, p_global: &Vector3<f64>, body_height_m: f64) -> Vector3<f64> {
-        let (s, c) = self.theta_rad.sin_cos();
+        self.to_body_turned(p_global, body_height_m, self.theta_rad.sin_cos())
+    }
+    /// [`Pose::to_body`] with θ's sine and cosine given (`theta_rad.sin_cos()`).
+    #[inline]
+    pub fn to_body_turned(
+        &self,
+        p_global: &Vector3<f64>,
+        body_height_m: f64,
+        (s, c): (f64, f64),
+    ) -> Vector3<f64> {
         let (dx, dy) = (p_global.x - self.x_m, p_global.y - self.y_m);
         Vector3::new(
             c * dx + s * dy,
