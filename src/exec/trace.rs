@@ -1,7 +1,7 @@
 //! A run's trace as CSV text, one row per [`Record`]: `t_s`, `behaviour`, the plant's columns
 //! ([`Columns`]), then the automaton's variables (a vec2 `p` is `p.x`, `p.y`; a bool is 0 or 1).
 //! Numbers are written straight into a byte buffer in their shortest round-trip form (`itoa` for
-//! integral values, `ryu` for the others, with an exponent for very large or small ones: `1e308`,
+//! integral values, `zmij` for the others, with an exponent for very large or small ones: `1e308`,
 //! `1e-7`); `t_s` on the grid is the decimal product of the step's index and `dt` (`3.57`, not
 //! `3.5700000000000003`). No I/O: the caller says where the text goes.
 
@@ -105,34 +105,35 @@ impl Grid {
 }
 
 /// Writes `x` in its shortest round-trip form: an integral value below 10^16 as an integer
-/// (`1`, `-3`, `0`), another finite one by `ryu` (`0.25`, `1e308`, `1.5e-7`), `NaN`, `inf` or
-/// `-inf`.
+/// (`1`, `-3`, `0`), another finite one by `zmij` (`0.25`, `1e308`, `1.5e-7`: a Schubfach
+/// shortest-digits printer, about 1.5 times as fast as `ryu` on the trace's 17-digit values),
+/// `NaN`, `inf` or `-inf`.
 pub fn write_real(x: f64, out: &mut Vec<u8>) {
-    if x.fract() == 0.0 && x.abs() < 1e16 {
+    // Integral: below 10^16 the cast to i64 is exact for an integer and truncates any other
+    // value (NaN becomes 0, which differs from it); cheaper than `fract`, a call to `trunc`.
+    if x.abs() < 1e16 && (x as i64) as f64 == x {
         if x == 0.0 && x.is_sign_negative() {
             out.extend_from_slice(b"-0");
         } else {
             out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes());
         }
     } else if x.is_finite() {
-        // ryu writes straight into the buffer's spare room (no copy through its own buffer:
-        // the copy was a tenth of a traced run).
-        out.reserve(RYU_MAX_LEN);
-        let len = out.len();
-        // SAFETY: `format64` writes at most 24 bytes (`RYU_MAX_LEN`) of ASCII for a finite
-        // `x`, and `reserve` made that much room past `len`; `set_len` then covers exactly the
-        // bytes written.
-        unsafe {
-            let n = ryu::raw::format64(x, out.as_mut_ptr().add(len));
-            out.set_len(len + n);
+        let mut buffer = zmij::Buffer::new();
+        let text = buffer.format_finite(x).as_bytes();
+        if x.abs() >= 1e16 {
+            // zmij writes a positive exponent as `e+16`; the trace's form is `e16` (as below
+            // 1e-5 it is `e-7`). Only a value of 10^16 or more has one.
+            out.extend(text.iter().filter(|&&c| c != b'+'));
+        } else {
+            out.extend_from_slice(text);
         }
     } else {
-        out.extend_from_slice(ryu::Buffer::new().format(x).as_bytes());
+        out.extend_from_slice(zmij::Buffer::new().format(x).as_bytes());
     }
 }
 
-/// The longest text `ryu` writes for an f64 (`-2.2250738585072014e-308`).
-const RYU_MAX_LEN: usize = 24;
+/// The longest text `write_real` writes for an f64 (`-2.2250738585072014e-308`).
+const REAL_MAX_LEN: usize = 24;
 
 /// The trace's writer: rows into a byte buffer, every `every`-th grid row (and every row off the
 /// grid, and the last one: [`Csv::finish`]).
@@ -255,7 +256,7 @@ fn write_row(grid: Option<Grid>, t_s: f64, mode: [&str; 3], values: &[f64], out:
     for part in mode {
         out.extend_from_slice(part.as_bytes());
     }
-    out.reserve(values.len() * (RYU_MAX_LEN + 1) + 1);
+    out.reserve(values.len() * (REAL_MAX_LEN + 1) + 1);
     for &x in values {
         out.push(b',');
         write_real(x, out);
@@ -292,6 +293,9 @@ mod tests {
         assert_eq!(real(-0.0), "-0");
         assert_eq!(real(f64::NAN), "NaN");
         assert_eq!(real(f64::INFINITY), "inf");
+        assert_eq!(real(f64::NEG_INFINITY), "-inf");
+        assert_eq!(real(1.5e16), "1.5e16");
+        assert_eq!(real(-2e20), "-2e20");
         for x in [
             0.1,
             1.0 / 3.0,
@@ -304,6 +308,30 @@ mod tests {
         ] {
             assert_eq!(real(x).parse::<f64>().unwrap(), x, "{x}");
             assert!(real(x).len() <= 24, "{x}: {}", real(x));
+        }
+    }
+
+    /// The text is ryu's (the trace's form before zmij wrote it) for values of every
+    /// magnitude and for pseudo-random bit patterns.
+    #[test]
+    fn the_text_is_that_of_ryu() {
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut xs: Vec<f64> = (-320..309)
+            .flat_map(|e| [1.0, 1.5, 9.999, 0.049999999999999996].map(|m| m * 10f64.powi(e)))
+            .collect();
+        for _ in 0..20_000 {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            xs.push(f64::from_bits(z));
+            xs.push((z >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+        }
+        // Not the integers below 10^16, which itoa writes.
+        for x in xs
+            .into_iter()
+            .filter(|x| x.is_finite() && !(x.fract() == 0.0 && x.abs() < 1e16))
+        {
+            assert_eq!(real(x), ryu::Buffer::new().format_finite(x), "{x:e}");
         }
     }
 
