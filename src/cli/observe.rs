@@ -34,6 +34,28 @@ const SYNC_INTERVAL: Duration = Duration::from_secs(1);
 pub const PROGRESS: &str =
     "{bar:40} {percent:>3}% of the time limit, {msg} simulated, {elapsed} wall, ETA {eta}";
 
+/// The progress bar ([`PROGRESS`]) of a run with the time limit `until_s` (s), started
+/// `elapsed` ago, drawn on `target`.
+fn progress_bar(
+    until_s: f64,
+    elapsed: Duration,
+    target: indicatif::ProgressDrawTarget,
+) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(Some((until_s * 1000.0) as u64), target)
+        .with_elapsed(elapsed);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(PROGRESS)
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// Moves the bar to the simulated time `t_s` (s).
+fn show_progress(bar: &indicatif::ProgressBar, t_s: f64) {
+    bar.set_position((t_s * 1000.0) as u64);
+    bar.set_message(format!("{t_s:.1} s"));
+}
+
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
 pub struct RunObserver<'a> {
@@ -145,17 +167,14 @@ impl<'a> RunObserver<'a> {
             && self.progress_allowed
             && self.started.elapsed().as_secs_f64() > 1.0
         {
-            let bar = indicatif::ProgressBar::new((self.until_s * 1000.0) as u64)
-                .with_elapsed(self.started.elapsed());
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(PROGRESS)
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            self.progress = Some(bar);
+            self.progress = Some(progress_bar(
+                self.until_s,
+                self.started.elapsed(),
+                indicatif::ProgressDrawTarget::stderr(),
+            ));
         }
         if let Some(bar) = &self.progress {
-            bar.set_position((t_s * 1000.0) as u64);
-            bar.set_message(format!("{t_s:.1} s"));
+            show_progress(bar, t_s);
         }
     }
 
@@ -485,5 +504,72 @@ impl Observer<()> for VariableTracks {
             self.transitions.push((row, t.from.index(), t.to.index()));
             self.transition_times_s.push(t.t_s);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::{Arc, Mutex};
+
+    /// A terminal that keeps what is drawn on it.
+    #[derive(Debug, Clone, Default)]
+    struct Screen(Arc<Mutex<String>>);
+
+    impl indicatif::TermLike for Screen {
+        fn width(&self) -> u16 {
+            160
+        }
+        fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+            Ok(())
+        }
+        fn write_line(&self, s: &str) -> std::io::Result<()> {
+            self.write_str(&format!("{s}\n"))
+        }
+        fn write_str(&self, s: &str) -> std::io::Result<()> {
+            self.0.lock().expect("the screen's lock").push_str(s);
+            Ok(())
+        }
+        fn clear_line(&self) -> std::io::Result<()> {
+            self.write_str("\n")
+        }
+        fn flush(&self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// The bar as a run draws it, a quarter through a 60 s limit: the share of the time limit,
+    /// the simulated time, the wall time and an ETA (its value depends on the pace, so only its
+    /// place is checked), and a bar a quarter full.
+    #[test]
+    fn the_progress_bar_shows_the_share_of_the_time_limit_and_an_eta() {
+        let screen = Screen::default();
+        let target = indicatif::ProgressDrawTarget::term_like(Box::new(screen.clone()));
+        let bar = progress_bar(60.0, Duration::from_secs(2), target);
+        show_progress(&bar, 15.0);
+        bar.tick();
+        let text = screen.0.lock().expect("the screen's lock").clone();
+        let line = text
+            .lines()
+            .rfind(|l| !l.trim().is_empty())
+            .unwrap_or_default();
+        let (drawn, words) = line.split_at(line.find(' ').expect("a space after the bar"));
+        assert_eq!(drawn.chars().count(), 40, "{line:?}");
+        let full = drawn.chars().filter(|&c| c == '█').count();
+        assert_eq!(full, 10, "{line:?}");
+        assert!(
+            words.starts_with("  25% of the time limit, 15.0 s simulated, "),
+            "{line:?}"
+        );
+        assert!(words.contains(" wall, ETA "), "{line:?}");
     }
 }
