@@ -171,6 +171,9 @@ impl Robot {
         )?;
         let legs = config.geometry.validate_with(&config.joint_limits)?;
         let mut workspace_radius_m = f64::INFINITY;
+        // The radius depends on a leg's lengths and home foothold in its own frame only: legs
+        // alike (all six, without per-leg overrides) share one search.
+        let mut searched: Vec<(kinematics::LegDims, nalgebra::Vector3<f64>)> = Vec::new();
         for (i, leg) in legs.iter().enumerate() {
             let raised = leg.home_leg + nalgebra::Vector3::new(0.0, 0.0, config.step_height_m);
             kinematics::ik_leg(&leg.dims, &config.joint_limits, &raised).map_err(|e| {
@@ -182,6 +185,10 @@ impl Robot {
                     },
                 }
             })?;
+            if searched.contains(&(leg.dims, leg.home_leg)) {
+                continue;
+            }
+            searched.push((leg.dims, leg.home_leg));
             workspace_radius_m = workspace_radius_m.min(stepper::workspace_radius(
                 leg,
                 &config.joint_limits,
