@@ -1146,10 +1146,11 @@ impl<'m, P: Plant> Executor<'m, P> {
         Ok(())
     }
 
-    /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, `s0`, t0,
-    /// dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at the end
-    /// state (sensed), without committing `t`.
-    fn flow(&mut self, s0: &P::State, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
+    /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, the plant's
+    /// state, t0, dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at
+    /// the end state (sensed), without committing `t` or the plant's state (an interval's flows
+    /// all start from it, read in place rather than copied).
+    fn flow(&mut self, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
         if !self.vars.is_empty() {
             let mut y = std::mem::take(&mut self.scratch.y);
             let y0 = std::mem::take(&mut self.scratch.y0);
@@ -1165,7 +1166,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         let outputs = Outputs::new(&self.out_ports, &self.outputs);
         let s1 = self
             .plant
-            .advance(s0, h, &outputs)
+            .advance(&self.plant_state, h, &outputs)
             .map_err(|error| ExecError::Plant { t_s: t0 + h, error })?;
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
@@ -1296,14 +1297,14 @@ impl<'m, P: Plant> Executor<'m, P> {
         Ok(())
     }
 
-    /// The start of an interval to flow: the plant's state, `t` and `dwell`, with the
-    /// variables kept in `scratch.y0`.
-    fn interval_start(&mut self) -> (P::State, f64, f64) {
+    /// The start of an interval to flow: `t` and `dwell`, with the variables kept in
+    /// `scratch.y0` (and the plant's state in place until the interval's end is committed).
+    fn interval_start(&mut self) -> (f64, f64) {
         self.scratch
             .y0
             .copy_from_slice(&self.frame[self.vars.clone()]);
         self.flowing = true;
-        (self.plant_state, self.t, self.dwell)
+        (self.t, self.dwell)
     }
 
     fn run_inner(&mut self, obs: &mut impl Observer<P::State>) -> Result<End, Halt> {
@@ -1334,8 +1335,8 @@ impl<'m, P: Plant> Executor<'m, P> {
                     continue;
                 }
                 let h = t_next - self.t;
-                let (s0, t0, dwell0) = self.interval_start();
-                let mut s_hi = self.flow(&s0, t0, dwell0, h)?;
+                let (t0, dwell0) = self.interval_start();
+                let mut s_hi = self.flow(t0, dwell0, h)?;
                 let mut h_hi = h;
                 // Whether the guards ran at the interval's end and none held: then `settle`
                 // needs only the outputs (the state does not change until it runs).
@@ -1349,7 +1350,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                             // lo and h_hi are neighbouring numbers: located as far as f64 goes.
                             break;
                         }
-                        self.flow(&s0, t0, dwell0, mid)?;
+                        self.flow(t0, dwell0, mid)?;
                         if self.enabled()?.is_some() {
                             h_hi = mid;
                         } else {
@@ -1357,7 +1358,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                         }
                     }
                     // Leave the frame at the located state.
-                    s_hi = self.flow(&s0, t0, dwell0, h_hi)?;
+                    s_hi = self.flow(t0, dwell0, h_hi)?;
                 } else {
                     none_enabled = !self.sampled;
                 }

@@ -268,12 +268,11 @@ impl<P: Plant> Executor<'_, P> {
         Some((sa, sb))
     }
 
-    /// Slides `h` from the step's start (`scratch.y0`, `s0`, `t0`, `dwell0`; the outputs of A and
+    /// Slides `h` from the step's start (`scratch.y0`, the plant's state, `t0`, `dwell0`; the outputs of A and
     /// B in `scratch`), correcting α until the step ends on the surface; leaves the frame at the
     /// end and returns the plant's state there, and how the mode ends if it does not hold there.
     fn slide_over(
         &mut self,
-        s0: &P::State,
         t0: f64,
         dwell0: f64,
         h: f64,
@@ -298,7 +297,7 @@ impl<P: Plant> Executor<'_, P> {
         for _ in 0..MAX_CORRECTIONS {
             self.sliding.as_mut().expect("sliding").alpha = alpha;
             self.set_mixed_outputs();
-            let state = self.flow(s0, t0, dwell0, h)?;
+            let state = self.flow(t0, dwell0, h)?;
             let Some((s, tol)) = self.surface_now() else {
                 let a = self.sliding.expect("sliding").a;
                 self.sliding.as_mut().expect("sliding").alpha = start_alpha;
@@ -393,12 +392,12 @@ impl<P: Plant> Executor<'_, P> {
     ) -> Result<bool, Halt> {
         let tol = self.options.event_tol_s;
         let h = t_next - self.t;
-        let (s0, t0, dwell0) = self.interval_start();
+        let (t0, dwell0) = self.interval_start();
         // A's and B's outputs here are in `scratch` (from the slide's start or the last step's
         // end), and so are σ_A and σ_B when the last step ended here.
         let cached = self.sliding.expect("sliding").sigma;
         let sigma = cached.or_else(|| self.normals_now()).unwrap_or((-1.0, 1.0));
-        let (mut s_hi, mut exit) = self.slide_over(&s0, t0, dwell0, h, sigma, true)?;
+        let (mut s_hi, mut exit) = self.slide_over(t0, dwell0, h, sigma, true)?;
         let mut h_hi = h;
         if exit.is_some() {
             let mut lo = 0.0;
@@ -407,7 +406,7 @@ impl<P: Plant> Executor<'_, P> {
                 if mid <= lo || mid >= h_hi {
                     break;
                 }
-                let (_, ex) = self.slide_over(&s0, t0, dwell0, mid, sigma, false)?;
+                let (_, ex) = self.slide_over(t0, dwell0, mid, sigma, false)?;
                 if ex.is_some() {
                     h_hi = mid;
                     exit = ex;
@@ -415,7 +414,7 @@ impl<P: Plant> Executor<'_, P> {
                     lo = mid;
                 }
             }
-            let (s, ex) = self.slide_over(&s0, t0, dwell0, h_hi, sigma, false)?;
+            let (s, ex) = self.slide_over(t0, dwell0, h_hi, sigma, false)?;
             s_hi = s;
             exit = ex.or(exit);
         }
