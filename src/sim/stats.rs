@@ -113,7 +113,7 @@ impl Default for Closest {
 impl Closest {
     fn at(&mut self, map: &crate::world::map::ObstacleMap, p: [f64; 2]) -> f64 {
         if let Some(q) = self.last {
-            self.bound_m -= (p[0] - q[0]).hypot(p[1] - q[1]);
+            self.bound_m -= distance(p, q);
         }
         self.last = Some(p);
         // Also on a NaN bound: a point that moved by a non-finite amount is queried.
@@ -136,9 +136,8 @@ impl Observer<PlantState> for StatsObserver<'_> {
         let reference = self.plant.reference_global(st);
         let s = &mut self.stats;
         if let Some((last_cog, last_reference)) = self.last {
-            s.path_length_m += (cog[0] - last_cog[0]).hypot(cog[1] - last_cog[1]);
-            s.reference_path_length_m +=
-                (reference[0] - last_reference[0]).hypot(reference[1] - last_reference[1]);
+            s.path_length_m += distance(cog, last_cog);
+            s.reference_path_length_m += distance(reference, last_reference);
         }
         self.last = Some((cog, reference));
         s.closest_reference_m = self.closest_reference.at(&self.plant.map, reference);
@@ -166,8 +165,19 @@ impl Observer<PlantState> for StatsObserver<'_> {
 
 /// The reference point's distance to the goal, m.
 fn goal_distance(plant: &RobotPlant, reference: [f64; 2]) -> f64 {
-    let g = plant.goal_global;
-    (g[0] - reference[0]).hypot(g[1] - reference[1])
+    distance(plant.goal_global, reference)
+}
+
+/// The distance between two points, m: √(dx² + dy²), and `hypot` (a few times slower, and run
+/// several times per record) only where the squares overflow.
+fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    let d = (dx * dx + dy * dy).sqrt();
+    if d.is_finite() {
+        d
+    } else {
+        dx.hypot(dy)
+    }
 }
 
 /// A transition, where the reference point was when it fired.
