@@ -291,6 +291,54 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
 }
 
 #[test]
+fn the_paired_comparison_is_over_the_worlds_both_solved() {
+    let row = |automaton: &str, world: &str, end: &str, ratio: f64, index: u64| Row {
+        automaton: automaton.into(),
+        world: world.into(),
+        end: end.into(),
+        ratio: Some(ratio),
+        index,
+        ..Row::default()
+    };
+    let mut s = Summary::new(0);
+    // x solves w1, w2, w3 (w3 with two runs: median of 1.2 and 1.4 is 1.2 by nearest rank);
+    // y solves w1, w3 and the easy w4, and fails w2.
+    for (i, (a, w, end, ratio)) in [
+        ("x", "w1", "arrived", 1.1),
+        ("x", "w2", "arrived", 1.5),
+        ("x", "w3", "arrived", 1.2),
+        ("x", "w3", "arrived", 1.4),
+        ("x", "w4", "time-limit", 9.0),
+        ("y", "w1", "arrived", 1.3),
+        ("y", "w2", "time-limit", 9.0),
+        ("y", "w3", "arrived", 1.0),
+        ("y", "w4", "arrived", 1.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        s.add(&row(a, w, end, ratio, i as u64));
+    }
+    // y's own median (1.0 over w1, w3, w4) is below x's (1.2 over 1.1, 1.5, 1.2, 1.4); on w1
+    // and w3, which both solved, x has 1.1 and 1.2 and y 1.3 and 1.0.
+    let p = s.paired();
+    assert_eq!(p.len(), 1);
+    let p = &p[0];
+    assert_eq!((p.a.as_str(), p.b.as_str(), p.worlds), ("x", "y", 2));
+    assert_eq!((p.a_median, p.b_median, p.a_shorter), (1.1, 1.0, 1));
+    let report = s.report();
+    assert!(report.contains("On the worlds both solved"), "{report}");
+    assert!(
+        report.contains("| x | y | 2 | 1.100 | 1.000 | 50.0 % |"),
+        "{report}"
+    );
+    // One automaton: no paired table.
+    let mut one = Summary::new(0);
+    one.add(&row("x", "w1", "arrived", 1.1, 0));
+    assert_eq!(one.report(), one.table());
+}
+
+#[test]
 fn shards_parse_and_split_the_runs_disjointly() {
     let s: Shard = "1/3".parse().unwrap();
     assert_eq!((s.index, s.count), (1, 3));
@@ -635,4 +683,58 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
         "{again}"
     );
     assert_eq!(rows_of(&results).len(), 6);
+}
+
+#[test]
+fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
+    let spec = AutomatonSpec {
+        file: "navigation.ha".into(),
+        grid: [("robot.reference_offset".to_string(), vec![0.05, 0.2])].into(),
+        ..AutomatonSpec::default()
+    };
+    let a = vec![AutomatonInput {
+        name: "navigation".into(),
+        text: NAVIGATION.into(),
+        params: param_sets(&spec, 5, 0, "automata[0]").unwrap(),
+    }];
+    let near = worlds().into_iter().take(1).collect();
+    let p = Plan::new(a, near, Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
+    assert_eq!(p.len(), 2);
+    let rows = run_all(&p, 1, vec![0, 1]);
+    assert_eq!(rows[0].params, "robot.reference_offset=0.05");
+    assert_eq!(rows[1].params, "robot.reference_offset=0.2");
+    for r in &rows {
+        assert_ne!(r.end, "error", "{}", r.message);
+    }
+    // The reference point starts L ahead of the CoG, toward the goal 0.6 m ahead: its shortest
+    // way is 0.15 m shorter with L = 0.2 than with L = 0.05 (the grid's length, to 2 cells).
+    let (o0, o1) = (rows[0].optimal_m.unwrap(), rows[1].optimal_m.unwrap());
+    assert!(((o0 - o1) - 0.15).abs() < 0.1, "{o0} {o1}");
+    // And the runs differ: the reference point the automaton steers is another point.
+    assert_ne!(rows[0].path_reference_m, rows[1].path_reference_m);
+
+    // A value the robot refuses, and a key it does not have, are errors naming the entry.
+    let zero = AutomatonSpec {
+        grid: [("robot.reference_offset".to_string(), vec![0.0])].into(),
+        ..spec.clone()
+    };
+    let e = param_sets(&zero, 5, 0, "automata[0]").unwrap_err();
+    assert!(
+        e.starts_with("automata[0].grid.robot.reference_offset: 0"),
+        "{e}"
+    );
+    let across = AutomatonSpec {
+        grid: Default::default(),
+        ranges: [("robot.reference_offset".to_string(), [-0.1, 0.1])].into(),
+        samples: 2,
+        ..spec.clone()
+    };
+    let e = param_sets(&across, 5, 0, "automata[0]").unwrap_err();
+    assert!(e.contains("must be non-zero"), "{e}");
+    let unknown = AutomatonSpec {
+        grid: [("robot.legs".to_string(), vec![6.0])].into(),
+        ..spec
+    };
+    let e = param_sets(&unknown, 5, 0, "automata[0]").unwrap_err();
+    assert!(e.contains("not a robot setting"), "{e}");
 }
