@@ -213,7 +213,7 @@ fn hard_switch(bencher: Bencher, action: &str) {
 /// The trace's rows of a robot run into a buffer, emptied at 64 KiB as `hexa run` sends it to
 /// its file.
 struct TraceRows<'a> {
-    csv: Csv<'a>,
+    csv: Csv,
     plant: &'a RobotPlant,
     text: Vec<u8>,
     bytes: usize,

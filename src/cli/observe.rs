@@ -1,6 +1,7 @@
 //! The command line's observer of a run: it feeds the trace (`trace`), the events (`events`),
 //! the detectors' findings (`report::Findings`) and the behaviour sequence as the run goes,
-//! sends the buffers to the files at row boundaries (the events first, so that they are never
+//! sends the buffers to the files at row boundaries (the events first, and a block of rows to
+//! the trace's writer only once the events before it are written, so that the events are never
 //! behind the trace), moves the progress bar, answers a signal's request to stop, draws the
 //! plots at the end and puts the files in place.
 
@@ -59,7 +60,7 @@ fn show_progress(bar: &indicatif::ProgressBar, t_s: f64) {
 /// The command line's observer of a run: the files as they are written, the detectors'
 /// findings, the progress bar, and whether a signal asked the run to stop.
 pub struct RunObserver<'a> {
-    trace: Option<Trace<'a>>,
+    trace: Option<Trace>,
     events: Option<Events<'a>>,
     /// The plots and the replay page (robot runs only), created with the other files and
     /// drawn at the end.
@@ -112,10 +113,23 @@ impl<'a> RunObserver<'a> {
             }
         }
         let mut files = files.into_iter();
-        let mut next = || files.next().flatten();
         let columns = plant_columns.unwrap_or_default();
+        let trace = files
+            .next()
+            .flatten()
+            .map(|f| Trace::new(f, model, code, (dt_s, out_every), columns))
+            .transpose();
+        let trace = match trace {
+            Ok(t) => t,
+            Err(e) => {
+                // The trace's own file is discarded; the others too.
+                files.flatten().for_each(Output::discard);
+                return Err(e);
+            }
+        };
+        let mut next = || files.next().flatten();
         Ok(RunObserver {
-            trace: next().map(|f| Trace::new(f, model, code, (dt_s, out_every), columns)),
+            trace,
             events: next().map(|f| Events::new(f, model, src)),
             plot: next(),
             series: next(),
@@ -136,24 +150,29 @@ impl<'a> RunObserver<'a> {
         self.io_error.get_or_insert(e.to_string());
     }
 
-    /// Writes the buffered events, then the buffered rows, to their files.
+    /// Writes the buffered events, then sends the rows taken to the trace's writer, to be
+    /// written to its file at once.
     fn sync(&mut self) {
         self.synced = Instant::now();
-        let events = self.events.as_mut().map(|e| e.output().sync());
-        let trace = self.trace.as_mut().map(|t| t.output().sync());
-        for result in [events, trace].into_iter().flatten() {
-            if let Err(e) = result {
-                self.failed(e);
-            }
+        self.sync_events();
+        if let Some(t) = &mut self.trace {
+            t.send(true);
         }
     }
 
-    /// At the start of a record (the buffers end in a whole row and event): the buffers go to
-    /// the files when they have grown or a second has passed, the events first, so that the
-    /// events on disk are never behind the trace; and the progress bar moves.
+    /// Writes the buffered events to their file.
+    fn sync_events(&mut self) {
+        if let Some(Err(e)) = self.events.as_mut().map(|e| e.output().sync()) {
+            self.failed(e);
+        }
+    }
+
+    /// At the start of a record (the buffers end in a whole row and event): the events go to
+    /// their file, and the rows taken to the trace's, when the events have grown or a second
+    /// has passed, the events first, so that the events on disk are never behind the trace; and
+    /// the progress bar moves.
     fn tick(&mut self, t_s: f64) {
-        let pending = self.trace.as_mut().map_or(0, |t| t.output().pending())
-            + self.events.as_mut().map_or(0, |e| e.output().pending());
+        let pending = self.events.as_mut().map_or(0, |e| e.output().pending());
         if pending >= SYNC_BYTES
             || (self.records % 64 == 0 && self.synced.elapsed() >= SYNC_INTERVAL)
         {
@@ -184,8 +203,13 @@ impl<'a> RunObserver<'a> {
         if self.io_error.is_some() {
             return;
         }
-        if let Some(t) = &mut self.trace {
-            t.row(r, plant);
+        let full = self.trace.as_mut().is_some_and(|t| t.row(r, plant));
+        if full {
+            // The events before the block's rows are written first.
+            self.sync_events();
+            if let Some(t) = &mut self.trace {
+                t.send(false);
+            }
         }
     }
 
@@ -340,9 +364,15 @@ impl<'a> RunObserver<'a> {
             events.end(summary);
         }
         self.sync();
+        // Every row is written (the writer ends) before a file is put in place.
+        let trace = self.trace.take().map(Trace::finish);
+        let (trace, trace_error) = trace.unwrap_or_default();
+        if let Some(e) = trace_error {
+            self.failed(e);
+        }
         let files: Vec<Output> = [
             self.events.take().map(Events::into_output),
-            self.trace.take().map(Trace::into_output),
+            trace,
             self.plot.take(),
             self.series.take(),
             self.html.take(),

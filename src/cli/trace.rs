@@ -1,49 +1,170 @@
-//! `hexa run --out`: the trace as CSV (`crate::exec::trace`, which formats the rows), one row per
-//! step (and the start, and a last partial step), or one grid row in `--out-every`, into the
-//! output's buffer, a whole row at a time; the run says when the buffer goes to the file
-//! (`Output::sync`).
+//! `hexa run --out`: the trace as CSV (`crate::exec::trace`, which defines the rows and their
+//! text), one row per step (and the start, and a last partial step), or one grid row in
+//! `--out-every`. The run's thread copies each row's values into a block ([`Capture`]); full
+//! blocks go through a bounded channel to a writer thread, which formats them ([`Text`]) into the
+//! output's buffer, a whole row at a time, writes the buffer to the file at 64 KiB or when the run
+//! says so, and sends the blocks back: the formatting, as long as a step, is off the run's thread,
+//! and a run in its steps allocates nothing for its trace. When the writer is behind by every
+//! block, the run waits for it.
 
 use super::output::Output;
-use crate::exec::trace::{Columns, Csv};
+use crate::exec::trace::{Capture, Columns, Rows, Text};
 use crate::exec::Record;
 use crate::ir::Compiled;
 use crate::sema::model::Model;
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::thread::JoinHandle;
 
-/// The trace being written.
-pub struct Trace<'a> {
-    csv: Csv<'a>,
-    output: Output,
+/// Rows per block.
+const BLOCK_ROWS: usize = 64;
+/// Blocks in all: one being filled, the others queued for the writer or being written.
+const BLOCKS: usize = 4;
+/// The buffered text that makes the writer write to the file, bytes.
+const WRITE_BYTES: usize = 64 * 1024;
+
+/// A block sent to the writer; `flush`: the text goes to the file once written.
+struct Block {
+    rows: Rows,
+    flush: bool,
 }
 
-impl<'a> Trace<'a> {
+/// What the writer hands back at the end: the output, and the first error writing it.
+type Written = (Output, Option<std::io::Error>);
+
+/// The trace being written.
+pub struct Trace {
+    capture: Capture,
+    /// The block being filled.
+    rows: Rows,
+    /// To the writer (dropped: the writer ends), and the blocks it sends back.
+    full: Option<SyncSender<Block>>,
+    empty: Receiver<Rows>,
+    writer: Option<JoinHandle<Option<Written>>>,
+}
+
+impl Trace {
     /// A trace into `output` of a run with step `dt_s`, one grid row in `every`, with the
-    /// plant's columns `plant_names`.
+    /// plant's columns `plant_names`, and its writer thread. When the thread cannot be started,
+    /// `output` is discarded.
     pub fn new(
         output: Output,
-        model: &'a Model,
-        code: &'a Compiled,
+        model: &Model,
+        code: &Compiled,
         (dt_s, every): (f64, u64),
         plant_names: Vec<String>,
-    ) -> Trace<'a> {
-        Trace {
-            csv: Csv::new(model, code, dt_s, every, plant_names),
-            output,
+    ) -> anyhow::Result<Trace> {
+        let capture = Capture::new(model, code, dt_s, every, plant_names.len());
+        let text = Text::new(model, dt_s, plant_names);
+        let (full, full_rx) = sync_channel::<Block>(BLOCKS);
+        let (empty_tx, empty) = sync_channel::<Rows>(BLOCKS);
+        // The pool of blocks, made now: one to fill, the others ready for it.
+        for _ in 1..BLOCKS {
+            let _ = empty_tx.send(capture.block(BLOCK_ROWS));
+        }
+        // The output goes to the writer once it runs, so that it is still here to discard if
+        // the thread cannot start.
+        let (output_tx, output_rx) = sync_channel::<Output>(1);
+        let spawned = std::thread::Builder::new()
+            .name("trace".to_string())
+            .spawn(move || write(text, output_rx, full_rx, empty_tx));
+        let writer = match spawned {
+            Ok(w) => w,
+            Err(e) => {
+                output.discard();
+                anyhow::bail!("cannot start the thread that writes the trace: {e}");
+            }
+        };
+        if let Err(e) = output_tx.send(output) {
+            e.0.discard();
+            anyhow::bail!("the thread that writes the trace ended before it began");
+        }
+        Ok(Trace {
+            rows: capture.block(BLOCK_ROWS),
+            capture,
+            full: Some(full),
+            empty,
+            writer: Some(writer),
+        })
+    }
+
+    /// Takes one row (or keeps it, if the thinning leaves it out). Returns whether its block is
+    /// full: the caller sends it ([`Trace::send`]), after the events before it.
+    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) -> bool {
+        self.capture.row(r, plant, &mut self.rows);
+        self.rows.is_full()
+    }
+
+    /// Sends the rows taken so far to the writer, which writes them to the file at once if
+    /// `flush`; waits for an empty block when the writer is behind by every block.
+    pub fn send(&mut self, flush: bool) {
+        if self.rows.is_empty() && !flush {
+            return;
+        }
+        let Some(full) = &self.full else {
+            self.rows.clear();
+            return;
+        };
+        let next = match self.empty.recv() {
+            Ok(rows) => rows,
+            // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
+            Err(_) => {
+                self.full = None;
+                self.rows.clear();
+                return;
+            }
+        };
+        let rows = std::mem::replace(&mut self.rows, next);
+        if full.send(Block { rows, flush }).is_err() {
+            self.full = None;
         }
     }
 
-    /// Writes one row into the buffer (the header first).
-    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) {
-        self.csv.row(r, plant, self.output.text());
+    /// The run has ended: its last row is taken, every row is written and the writer ends.
+    /// Returns the output (none if the writer stopped in a panic; it kept its file as
+    /// `FILE.partial`) and the first error writing it.
+    pub fn finish(mut self) -> (Option<Output>, Option<String>) {
+        self.capture.finish(&mut self.rows);
+        self.send(true);
+        self.full = None;
+        match self.writer.take().map(JoinHandle::join) {
+            Some(Ok(Some((output, error)))) => (Some(output), error.map(|e| e.to_string())),
+            _ => (None, Some("the trace's writer stopped".to_string())),
+        }
     }
+}
 
-    /// The output, to sync, commit or keep.
-    pub fn output(&mut self) -> &mut Output {
-        &mut self.output
+/// A trace dropped before `finish` (an error, a panic): the writer writes what it has and ends,
+/// and its output keeps the text as `FILE.partial`.
+impl Drop for Trace {
+    fn drop(&mut self) {
+        self.full = None;
+        if let Some(w) = self.writer.take() {
+            let _ = w.join();
+        }
     }
+}
 
-    /// The output, its last row written.
-    pub fn into_output(mut self) -> Output {
-        self.csv.finish(self.output.text());
-        self.output
+/// The writer thread: formats the blocks into the output's buffer and writes it to the file at
+/// `WRITE_BYTES` or a block's `flush`, until the run drops its sender; the first error stops the
+/// writing (the blocks still come back).
+fn write(
+    mut text: Text,
+    output: Receiver<Output>,
+    full: Receiver<Block>,
+    empty: SyncSender<Rows>,
+) -> Option<Written> {
+    let mut output = output.recv().ok()?;
+    let mut error = None;
+    for Block { mut rows, flush } in full {
+        if error.is_none() {
+            text.write(&rows, output.text());
+            if flush || output.pending() >= WRITE_BYTES {
+                error = output.sync().err();
+            }
+        }
+        rows.clear();
+        // The run may have ended and dropped its receiver.
+        let _ = empty.send(rows);
     }
+    Some((output, error))
 }

@@ -4,6 +4,11 @@
 //! integral values, `zmij` for the others, with an exponent for very large or small ones: `1e308`,
 //! `1e-7`); `t_s` on the grid is the decimal product of the step's index and `dt` (`3.57`, not
 //! `3.5700000000000003`). No I/O: the caller says where the text goes.
+//!
+//! A row is taken in two parts, so that the formatting (as long as the step itself) can be done
+//! off the stepping thread: [`Capture`] copies each row's time, mode and values into a reused
+//! block ([`Rows`]), and [`Text`] writes a block as CSV, wherever the block was sent. [`Csv`] does
+//! both on the caller's thread.
 
 use super::{Handle, NoPlant, Record};
 use crate::ir::Compiled;
@@ -135,70 +140,115 @@ pub fn write_real(x: f64, out: &mut Vec<u8>) {
 /// The longest text `write_real` writes for an f64 (`-2.2250738585072014e-308`).
 const REAL_MAX_LEN: usize = 24;
 
-/// The trace's writer: rows into a byte buffer, every `every`-th grid row (and every row off the
-/// grid, and the last one: [`Csv::finish`]).
-pub struct Csv<'a> {
-    model: &'a Model,
+/// A row's mode: the behaviour, and the other one of a sliding pair.
+type Mode = (BehaviourId, Option<BehaviourId>);
+
+/// A block of rows as the run recorded them, not yet text: each row's time, mode and values
+/// (the plant's, then the variables'). [`Capture`] fills it at the steps and [`Text`] writes it,
+/// on the same thread or another; a block is made once, for a number of rows, and reused
+/// ([`Rows::clear`]): filling it up to that number allocates nothing.
+#[derive(Debug, Clone)]
+pub struct Rows {
+    /// Values per row.
+    width: usize,
+    capacity: usize,
+    t_s: Vec<f64>,
+    modes: Vec<Mode>,
+    values: Vec<f64>,
+}
+
+impl Rows {
+    /// The number of rows in the block.
+    pub fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.t_s.is_empty()
+    }
+
+    /// Holds the rows it was made for: the next would allocate.
+    pub fn is_full(&self) -> bool {
+        self.t_s.len() >= self.capacity
+    }
+
+    /// Empties the block, keeping its memory.
+    pub fn clear(&mut self) {
+        self.t_s.clear();
+        self.modes.clear();
+        self.values.clear();
+    }
+
+    fn push(&mut self, t_s: f64, mode: Mode, values: &[f64]) {
+        debug_assert_eq!(values.len(), self.width);
+        self.t_s.push(t_s);
+        self.modes.push(mode);
+        self.values.extend_from_slice(values);
+    }
+}
+
+/// The trace's rows as a run records them: every `every`-th grid row (and every row off the
+/// grid, and the last one: [`Capture::finish`]) into [`Rows`].
+#[derive(Debug, Clone)]
+pub struct Capture {
     /// The variables' columns, found once.
     vars: Vec<Handle>,
-    plant_names: Vec<String>,
+    /// Values per row: the plant's columns and the variables'.
+    width: usize,
     grid: Option<Grid>,
     every: u64,
-    header_written: bool,
     /// The row being gathered: the plant's values, then the variables'.
     values: Vec<f64>,
     /// The time and mode of the last grid row the thinning left out, its values in
     /// `kept`, until a row is written: the run's last row is always written (`finish`).
-    skipped: Option<(f64, BehaviourId, Option<BehaviourId>)>,
+    skipped: Option<(f64, Mode)>,
     kept: Vec<f64>,
 }
 
-impl<'a> Csv<'a> {
-    /// A trace of a run of `model` (compiled as `code`) with step `dt_s`, from t = 0, with the
-    /// plant's columns `plant_names` ([`Columns::names`]), writing one grid row in `every`
-    /// (at least 1; 0 counts as 1).
+impl Capture {
+    /// The rows of a run of `model` (compiled as `code`) with step `dt_s`, from t = 0, with
+    /// `plant_columns` plant columns ([`Columns::names`]), one grid row in `every` (at least 1;
+    /// 0 counts as 1).
     pub fn new(
-        model: &'a Model,
+        model: &Model,
         code: &Compiled,
         dt_s: f64,
         every: u64,
-        plant_names: Vec<String>,
-    ) -> Csv<'a> {
-        Csv {
-            model,
+        plant_columns: usize,
+    ) -> Capture {
+        let var_columns: usize = model
+            .vars
+            .iter()
+            .map(|v| if matches!(v.ty, Type::Vec2) { 2 } else { 1 })
+            .sum();
+        let width = plant_columns + var_columns;
+        Capture {
             vars: (0..model.vars.len())
                 .map(|v| Handle::var(model, code, VarId(v as u32)))
                 .collect(),
-            plant_names,
+            width,
             grid: Grid::new(dt_s),
             every: every.max(1),
-            header_written: false,
-            values: Vec::new(),
+            values: Vec::with_capacity(width),
             skipped: None,
-            kept: Vec::new(),
+            kept: Vec::with_capacity(width),
         }
     }
 
-    /// The header: `t_s`, `behaviour`, the plant's columns, the variables.
-    pub fn header(&self) -> Vec<String> {
-        let mut h = vec!["t_s".to_string(), "behaviour".to_string()];
-        h.extend(self.plant_names.iter().cloned());
-        for v in &self.model.vars {
-            match v.ty {
-                Type::Vec2 => {
-                    h.push(format!("{}.x", v.name));
-                    h.push(format!("{}.y", v.name));
-                }
-                _ => h.push(v.name.clone()),
-            }
+    /// An empty block for `rows` rows of this trace.
+    pub fn block(&self, rows: usize) -> Rows {
+        let rows = rows.max(1);
+        Rows {
+            width: self.width,
+            capacity: rows,
+            t_s: Vec::with_capacity(rows),
+            modes: Vec::with_capacity(rows),
+            values: Vec::with_capacity(rows * self.width),
         }
-        h
     }
 
-    /// Writes the row of `r` into `out` (the header first), whole, or keeps it for later if the
-    /// thinning leaves it out.
-    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: &mut Vec<u8>) {
-        self.write_header(out);
+    /// Puts the row of `r` into `rows`, or keeps it for later if the thinning leaves it out.
+    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, rows: &mut Rows) {
         self.values.clear();
         plant.values(r, &mut self.values);
         for h in &self.vars {
@@ -212,37 +262,123 @@ impl<'a> Csv<'a> {
         if index.is_some_and(|k| k % self.every != 0) {
             // Kept until a row is written: the run's last row is always written.
             std::mem::swap(&mut self.values, &mut self.kept);
-            self.skipped = Some((r.t_s, r.behaviour, r.sliding()));
+            self.skipped = Some((r.t_s, (r.behaviour, r.sliding())));
             return;
         }
         self.skipped = None;
-        let mode = self.mode(r.behaviour, r.sliding());
-        write_row(self.grid, r.t_s, mode, &self.values, out);
+        rows.push(r.t_s, (r.behaviour, r.sliding()), &self.values);
+    }
+
+    /// The run has ended: the last row, if the thinning left it out, goes into `rows`.
+    pub fn finish(&mut self, rows: &mut Rows) {
+        if let Some((t_s, mode)) = self.skipped.take() {
+            rows.push(t_s, mode, &self.kept);
+        }
+    }
+}
+
+/// The trace's text: the header, then [`Rows`] as CSV. It owns what it needs (the names), so
+/// that it can write on a thread of its own.
+#[derive(Debug, Clone)]
+pub struct Text {
+    header: Vec<String>,
+    /// The behaviours' names, by index.
+    behaviours: Vec<String>,
+    grid: Option<Grid>,
+    header_written: bool,
+}
+
+impl Text {
+    /// The text of a run of `model` with step `dt_s`, with the plant's columns `plant_names`.
+    pub fn new(model: &Model, dt_s: f64, plant_names: Vec<String>) -> Text {
+        let mut header = vec!["t_s".to_string(), "behaviour".to_string()];
+        header.extend(plant_names);
+        for v in &model.vars {
+            match v.ty {
+                Type::Vec2 => {
+                    header.push(format!("{}.x", v.name));
+                    header.push(format!("{}.y", v.name));
+                }
+                _ => header.push(v.name.clone()),
+            }
+        }
+        Text {
+            header,
+            behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
+            grid: Grid::new(dt_s),
+            header_written: false,
+        }
+    }
+
+    /// The header: `t_s`, `behaviour`, the plant's columns, the variables.
+    pub fn header(&self) -> &[String] {
+        &self.header
+    }
+
+    /// Writes `rows` into `out`, each whole (the header first, at the first call).
+    pub fn write(&mut self, rows: &Rows, out: &mut Vec<u8>) {
+        if !self.header_written {
+            self.header_written = true;
+            out.extend_from_slice(self.header.join(",").as_bytes());
+            out.push(b'\n');
+        }
+        let name = |b: BehaviourId| self.behaviours[b.index()].as_str();
+        let w = rows.width;
+        for (i, (&t_s, &(a, b))) in rows.t_s.iter().zip(&rows.modes).enumerate() {
+            let mode = match b {
+                None => [name(a), "", ""],
+                Some(b) => [name(a), "|", name(b)],
+            };
+            write_row(self.grid, t_s, mode, &rows.values[i * w..(i + 1) * w], out);
+        }
+    }
+}
+
+/// The trace written on the caller's thread: [`Capture`] and [`Text`] with a block of one row,
+/// into a byte buffer.
+pub struct Csv {
+    capture: Capture,
+    text: Text,
+    rows: Rows,
+}
+
+impl Csv {
+    /// A trace of a run of `model` (compiled as `code`) with step `dt_s`, from t = 0, with the
+    /// plant's columns `plant_names` ([`Columns::names`]), writing one grid row in `every`
+    /// (at least 1; 0 counts as 1).
+    pub fn new(
+        model: &Model,
+        code: &Compiled,
+        dt_s: f64,
+        every: u64,
+        plant_names: Vec<String>,
+    ) -> Csv {
+        let capture = Capture::new(model, code, dt_s, every, plant_names.len());
+        Csv {
+            rows: capture.block(1),
+            text: Text::new(model, dt_s, plant_names),
+            capture,
+        }
+    }
+
+    /// The header: `t_s`, `behaviour`, the plant's columns, the variables.
+    pub fn header(&self) -> &[String] {
+        self.text.header()
+    }
+
+    /// Writes the row of `r` into `out` (the header first), whole, or keeps it for later if the
+    /// thinning leaves it out.
+    pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: &mut Vec<u8>) {
+        self.capture.row(r, plant, &mut self.rows);
+        self.text.write(&self.rows, out);
+        self.rows.clear();
     }
 
     /// The run has ended: the last row, if the thinning left it out, goes into `out`.
     pub fn finish(&mut self, out: &mut Vec<u8>) {
-        if let Some((t_s, a, b)) = self.skipped.take() {
-            write_row(self.grid, t_s, self.mode(a, b), &self.kept, out);
-        }
-    }
-
-    /// The mode's name: the behaviour's, or `a|b` sliding between `a` and `b`.
-    fn mode(&self, a: BehaviourId, b: Option<BehaviourId>) -> [&str; 3] {
-        let name = |b: BehaviourId| self.model.behaviours[b.index()].name.as_str();
-        match b {
-            None => [name(a), "", ""],
-            Some(b) => [name(a), "|", name(b)],
-        }
-    }
-
-    fn write_header(&mut self, out: &mut Vec<u8>) {
-        if self.header_written {
-            return;
-        }
-        self.header_written = true;
-        out.extend_from_slice(self.header().join(",").as_bytes());
-        out.push(b'\n');
+        self.capture.finish(&mut self.rows);
+        self.text.write(&self.rows, out);
+        self.rows.clear();
     }
 }
 
