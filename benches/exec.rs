@@ -9,10 +9,17 @@
 //!    once, against `sim1_trace`, which also writes its trace (`hexa run --out`'s rows, into a
 //!    buffer emptied at 64 KiB as the CLI's is): the ratio is what `--out` costs; and the same
 //!    pair as `hexa run` runs them, with the run's statistics (`sim1_stats`, `sim1_stats_trace`).
+//!    Those two format the rows on the run's thread (`exec::trace::Csv`); `sim1_trace_threaded`
+//!    and `sim1_stats_trace_threaded` write the trace as `hexa run --out` does (`cli::trace`:
+//!    the rows copied into blocks, formatted by a writer thread and written to a file in the
+//!    temporary directory, the thread started and joined in each iteration). On a machine whose
+//!    other cores are busy, the writer competes with the run for a core.
 //!
 //! Run with `cargo bench --bench exec`.
 
 use divan::{black_box, Bencher};
+use hexa::cli::output::Output;
+use hexa::cli::trace::Trace;
 use hexa::config::{Config, Request};
 use hexa::exec::trace::{Columns, Csv};
 use hexa::exec::Executor;
@@ -272,5 +279,57 @@ fn sim1_observed(bencher: Bencher, trace: bool, stats: bool) {
         let summary = ex.run(&mut (&mut rows, &mut statistics));
         let bytes = rows.map_or(0, |r| r.bytes + r.text.len());
         black_box((summary.steps, bytes, statistics.map(|s| s.stats)))
+    });
+}
+
+/// `hexa run --out`'s trace (`cli::trace`) as the run's observer drives it: each row copied into
+/// a block, a full block sent to the writer thread.
+struct Threaded<'p> {
+    trace: Trace,
+    plant: &'p RobotPlant,
+}
+
+impl Observer<PlantState> for Threaded<'_> {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        if self.trace.row(r, self.plant) {
+            self.trace.send(false);
+        }
+    }
+}
+
+/// `sim1_trace` as `hexa run --out` writes it: the writer thread, the file.
+#[divan::bench(sample_count = 10)]
+fn sim1_trace_threaded(bencher: Bencher) {
+    sim1_threaded(bencher, false);
+}
+
+/// `sim1_stats_trace` as `hexa run --out` writes it: the writer thread, the file.
+#[divan::bench(sample_count = 10)]
+fn sim1_stats_trace_threaded(bencher: Bencher) {
+    sim1_threaded(bencher, true);
+}
+
+fn sim1_threaded(bencher: Bencher, stats: bool) {
+    let (model, code) = navigation();
+    let config = sim1_config();
+    let options = config.options(Options::default()).unwrap();
+    let s = config.robot_scenario().unwrap();
+    let (plant, state) = prepare(s, options.dt_s).unwrap();
+    let path = std::env::temp_dir().join(format!("hexa-bench-{}.csv", std::process::id()));
+    bencher.bench_local(|| {
+        let output = Output::create(&path).unwrap();
+        let trace = Trace::new(output, &model, &code, (options.dt_s, 1), plant.names()).unwrap();
+        let mut rows = Threaded {
+            trace,
+            plant: &plant,
+        };
+        let mut statistics = stats.then(|| StatsObserver::new(&plant));
+        let ex = Executor::new(&model, &code, &plant, state, options).unwrap();
+        let summary = ex.run(&mut (&mut rows, &mut statistics));
+        let (output, error) = rows.trace.finish();
+        assert!(error.is_none(), "{error:?}");
+        let output = output.unwrap();
+        output.discard();
+        black_box((summary.steps, statistics.map(|s| s.stats)))
     });
 }

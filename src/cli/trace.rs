@@ -16,9 +16,9 @@ use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
 /// Rows per block.
-const BLOCK_ROWS: usize = 64;
+const BLOCK_ROWS: usize = 128;
 /// Blocks in all: one being filled, the others queued for the writer or being written.
-const BLOCKS: usize = 4;
+const BLOCKS: usize = 8;
 /// The buffered text that makes the writer write to the file, bytes.
 const WRITE_BYTES: usize = 64 * 1024;
 
