@@ -339,6 +339,7 @@ fn tidy_the_examples_use_only_the_facade() {
     let mut files = rust_files("examples");
     for path in [
         "tests/alloc.rs",
+        "tests/counting/mod.rs",
         "tests/it/fuzz_harness.rs",
         "tests/it/random_automaton.rs",
     ] {
