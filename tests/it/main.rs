@@ -11,6 +11,7 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod lang;
 mod lsp;
 mod noise;
 mod ops;
