@@ -98,7 +98,7 @@ impl Numbering {
     pub fn number(&self, code: &Code) -> Numbers {
         let mut cur: HashMap<Slot, Vn> = HashMap::new();
         let mut jumped = false;
-        let n = code.ops.len();
+        let n = code.ops().len();
         let mut written = vec![None; n];
         let mut compared = vec![None; n];
         let mut untolerant = vec![false; n];
@@ -109,7 +109,7 @@ impl Numbering {
                 cur.get(&s).copied()
             }
         };
-        for (pc, op) in code.ops.iter().enumerate() {
+        for (pc, op) in code.ops().iter().enumerate() {
             match *op {
                 Op::Compare(_, a, b, _, tol, _) | Op::Branch(a, b, _, tol, ..) => {
                     compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
@@ -336,7 +336,7 @@ impl Facts {
             return;
         };
         let band = Interval::new(lo, hi);
-        match code.ops[pc] {
+        match code.ops()[pc] {
             Op::Compare(_, _, b, cmp, tol, _) | Op::Branch(_, b, cmp, tol, _, _) => {
                 let y = f[b as usize];
                 let t = Interval::point(tol);
@@ -362,7 +362,7 @@ impl Facts {
     /// operands read off `f` (the frame after the program's arithmetic).
     pub fn learn(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], holds: bool) {
         let Some(vns) = nums.compared[pc] else { return };
-        match code.ops[pc] {
+        match code.ops()[pc] {
             Op::Compare(_, a, b, cmp, tol, _) | Op::Branch(a, b, cmp, tol, _, _) => {
                 self.compared(vns, f[a as usize], f[b as usize], cmp, tol, holds)
             }
@@ -379,11 +379,11 @@ impl Facts {
 /// short-circuit jump on `slot` itself), so that where `slot` is `holds` the writer ran.
 fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> {
     let w = (0..at).rev().find(|&i| {
-        code.ops[i]
+        code.ops()[i]
             .writes()
             .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
     })?;
-    for (j, op) in code.ops[..w].iter().enumerate() {
+    for (j, op) in code.ops()[..w].iter().enumerate() {
         let Some(t) = op.target() else { continue };
         let t = t as usize;
         if t <= w || t > at {
@@ -395,7 +395,7 @@ fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> 
             _ => false,
         };
         // Nothing may write the slot between the jump and its target on the skipping path.
-        let quiet = !code.ops[j + 1..w]
+        let quiet = !code.ops()[j + 1..w]
             .iter()
             .any(|o| o.writes().is_some_and(|(d, _)| d == slot));
         if !(excluded && quiet) {
@@ -408,8 +408,8 @@ fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> 
 impl Prepared<'_> {
     /// Whether the operands of the op at `c` still hold their values at the program's end.
     fn kept(&self, c: usize) -> bool {
-        let reads = self.code.ops[c].reads();
-        !self.code.ops[c + 1..]
+        let reads = self.code.ops()[c].reads();
+        !self.code.ops()[c + 1..]
             .iter()
             .filter_map(|op| op.writes())
             .any(|(d, w)| {
@@ -437,7 +437,7 @@ impl Prepared<'_> {
         let Some(w) = writer_for(self.code, slot, at, holds) else {
             return;
         };
-        match self.code.ops[w] {
+        match self.code.ops()[w] {
             Op::Copy(_, a) => self.learn_truth(facts, f, a, w, holds, depth + 1),
             Op::Not(_, a) => self.learn_truth(facts, f, a, w, !holds, depth + 1),
             Op::And(_, a, c) if holds => {
@@ -570,7 +570,7 @@ impl Hooks<super::interp::Dual<Interval>> for Under<'_> {
 /// truth). Compiled code jumps only forward, so one pass in order finds them: what holds at an
 /// op is what holds on every edge into it.
 pub fn paths(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
-    let n = code.ops.len();
+    let n = code.ops().len();
     let mut at: Vec<Option<Vec<(usize, bool)>>> = vec![None; n + 1];
     at[0] = Some(Vec::new());
     let meet = |slot: &mut Option<Vec<(usize, bool)>>, c: Vec<(usize, bool)>| match slot {
@@ -579,7 +579,7 @@ pub fn paths(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
     };
     for pc in 0..n {
         let Some(here) = at[pc].clone() else { continue };
-        let op = code.ops[pc];
+        let op = code.ops()[pc];
         let with = |t: bool| {
             let mut c = here.clone();
             c.push((pc, t));
@@ -633,7 +633,7 @@ impl<'c> Prepared<'c> {
     /// The facts the program's result `out` having the truth `holds` gives (`learn_truth`),
     /// `f` the frame after the program ran.
     pub fn learn_truth_after(&self, facts: &mut Facts, f: &[Interval], out: Slot, holds: bool) {
-        self.learn_truth(facts, f, out, self.code.ops.len(), holds, 0);
+        self.learn_truth(facts, f, out, self.code.ops().len(), holds, 0);
     }
 }
 
@@ -645,14 +645,14 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
     let (code, nums) = (p.code, &p.nums);
     let mut after = f.to_vec();
     let mut h = Under::new(given, nums);
-    h.run(&code.ops, &mut after);
+    h.run(code.ops(), &mut after);
     if h.empty || h.traps.is_empty() {
         return None;
     }
     let traps = std::mem::take(&mut h.traps);
     let paths = &p.paths;
     for pc in traps {
-        let op = code.ops[pc];
+        let op = code.ops()[pc];
         let site = site_of(&op);
         let Some(conds) = &paths[pc] else {
             return site;
@@ -665,7 +665,7 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
         }
         let mut again = f.to_vec();
         let mut h = Under::new(&facts, nums);
-        h.run(&code.ops[..pc], &mut again);
+        h.run(&code.ops()[..pc], &mut again);
         if h.empty {
             continue;
         }
@@ -696,7 +696,7 @@ mod tests {
     use super::*;
 
     fn code(ops: Vec<Op>) -> Code {
-        Code { ops, start: 0 }
+        Code::new(ops, 0)
     }
 
     /// x in slot 0: `x > 0.5 and 0.5 / x > 0`, as the compiler lays it out (the division
@@ -761,7 +761,7 @@ mod tests {
         let mut facts = Facts::default();
         let mut g = f.clone();
         interp::run(
-            &guard.ops,
+            guard.ops(),
             &mut g,
             &mut super::super::space::Proving::default(),
         )

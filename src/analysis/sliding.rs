@@ -198,7 +198,7 @@ fn rates(code: &crate::ir::Code, f: &[Interval], dir: &[Interval], written: &[bo
         })
         .collect();
     let mut r = Rates::default();
-    let _ = interp::run(&code.ops, &mut frame, &mut r);
+    let _ = interp::run(code.ops(), &mut frame, &mut r);
     r
 }
 

@@ -102,7 +102,7 @@ impl Hooks<f64> for SurfaceAt {
 /// Marks the state slots an op list reads.
 pub fn mark_reads(code: &crate::ir::Code, r: &mut [bool]) {
     let n = r.len() as u32;
-    for op in &code.ops {
+    for op in code.ops() {
         for (s, w) in op.reads().iter() {
             for k in s..(s + w as u32).min(n) {
                 r[k as usize] = true;
@@ -377,7 +377,11 @@ impl<'a> Space<'a> {
         let entries = |bx: &[Interval]| {
             let mut frame = vec![Interval::point(0.0); code.frame_len];
             frame[..n].copy_from_slice(bx);
-            let _ = interp::run(&code.entry_capture.ops, &mut frame, &mut Proving::default());
+            let _ = interp::run(
+                code.entry_capture.ops(),
+                &mut frame,
+                &mut Proving::default(),
+            );
             frame
         };
         let (in_base, in_sampled) = (entries(&base), entries(&sampled));
@@ -420,7 +424,7 @@ impl<'a> Space<'a> {
             .iter()
             .map(|ce| {
                 let mut written = vec![false; n];
-                for op in ce.resets.ops.iter().chain(&code.entry_capture.ops) {
+                for op in ce.resets.ops().iter().chain(code.entry_capture.ops()) {
                     if let Some((d, w)) = op.writes() {
                         for k in d..d + w as u32 {
                             if let Some(m) = written.get_mut(k as usize) {
@@ -455,7 +459,7 @@ impl<'a> Space<'a> {
             .iter()
             .map(|e| &e.guard)
             .chain(code.behaviours.iter().map(|b| &b.invariant))
-            .flat_map(|c| c.ops.iter())
+            .flat_map(|c| c.ops().iter())
             .filter_map(|op| match *op {
                 crate::ops::Op::Const(_, v) if v.is_finite() && v != 0.0 => Some(v.abs()),
                 _ => None,
@@ -569,7 +573,7 @@ impl<'a> Space<'a> {
                 Step::Near(e, pc, lo, hi) => {
                     let ce = &self.code.edges[e.index()];
                     let mut at = SurfaceAt::new(pc);
-                    let _ = interp::run(&ce.guard.ops, f, &mut at);
+                    let _ = interp::run(ce.guard.ops(), f, &mut at);
                     let t = match at.s {
                         None => Tri::Unknown,
                         Some(s) if s.nan => Tri::Unknown,
@@ -587,9 +591,9 @@ impl<'a> Space<'a> {
                     let (written, captured) = &self.jumps[e.index()];
                     facts.after_jump(&self.numbering, written, captured);
                     let ce = &self.code.edges[e.index()];
-                    let _ = interp::run(&ce.resets.ops, f, &mut h);
+                    let _ = interp::run(ce.resets.ops(), f, &mut h);
                     f[self.code.layout.dwell as usize] = Interval::point(0.0);
-                    let _ = interp::run(&self.code.entry_capture.ops, f, &mut h);
+                    let _ = interp::run(self.code.entry_capture.ops(), f, &mut h);
                     // The state after the jump must be finite to go on.
                     if f[..self.state_len].iter().any(|v| v.nan) {
                         Tri::Unknown
@@ -618,7 +622,7 @@ impl<'a> Space<'a> {
         facts: &mut Facts,
     ) -> Tri {
         let mut h = Under::new(facts, p.numbers());
-        h.run(&p.code.ops, f);
+        h.run(p.code.ops(), f);
         if h.empty {
             facts.empty = true;
             return Tri::from_bool(!holds);
@@ -668,7 +672,7 @@ impl<'a> Space<'a> {
                 Step::Near(e, pc, lo, hi) => {
                     let ce = &self.code.edges[e.index()];
                     let mut at = SurfaceAt::new(pc);
-                    interp::run(&ce.guard.ops, f, &mut at).ok()?;
+                    interp::run(ce.guard.ops(), f, &mut at).ok()?;
                     at.s.is_some_and(|s| s.lo >= lo && s.hi <= hi)
                 }
                 Step::Jump(e) => {
@@ -687,7 +691,7 @@ impl<'a> Space<'a> {
 
     pub fn guard_point(&self, e: EdgeId, f: &mut [f64]) -> Option<bool> {
         let ce = &self.code.edges[e.index()];
-        vm::run(&ce.guard.ops, f).ok()?;
+        vm::run(ce.guard.ops(), f).ok()?;
         Some(f[ce.guard_out as usize] != 0.0)
     }
 
@@ -712,7 +716,7 @@ impl<'a> Space<'a> {
     /// The same over a box (the flows code run on intervals).
     pub fn flow_box(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
         let cb = &self.code.behaviours[b.index()];
-        let _ = interp::run(&cb.flows.ops, f, &mut Proving::default());
+        let _ = interp::run(cb.flows.ops(), f, &mut Proving::default());
         self.dy
             .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
     }
@@ -743,7 +747,7 @@ impl<'a> Space<'a> {
         let cb = &self.code.behaviours[b.index()];
         let nums = Prepared::new(&self.numbering, &cb.flows);
         let mut h = Under::new(&facts, nums.numbers());
-        h.run(&cb.flows.ops, f);
+        h.run(cb.flows.ops(), f);
         if h.empty {
             return None;
         }

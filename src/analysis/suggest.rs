@@ -93,7 +93,7 @@ fn round_up(x: f64) -> f64 {
 fn stricter(sp: &Space, e: EdgeId, pc: usize, delta: f64) -> Result<Edit, String> {
     let model = sp.model;
     let code = &sp.code.edges[e.index()].guard;
-    let site = code.ops[pc]
+    let site = code.ops()[pc]
         .site()
         .ok_or_else(|| "the comparison has no place in the file".to_string())?;
     let span = sp.code.sites[site as usize].span;

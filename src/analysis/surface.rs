@@ -115,7 +115,7 @@ impl<'a> Dynamics<'a> {
             .code
             .edges
             .iter()
-            .map(|e| e.guard.ops.len())
+            .map(|e| e.guard.ops().len())
             .max()
             .unwrap_or(0);
         Scratch {
@@ -266,7 +266,7 @@ pub fn germ_into(
         dmag,
         atoms: &mut sc.atoms,
     };
-    interp::run(&code.ops, &mut sc.dual, &mut h).ok()?;
+    interp::run(code.ops(), &mut sc.dual, &mut h).ok()?;
     Some(sc.dual[out as usize].v != 0.0)
 }
 
@@ -334,7 +334,7 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
 
 /// The op indices of the comparisons in a program (value comparisons and fused branches).
 pub fn comparisons(code: &Code) -> Vec<usize> {
-    code.ops
+    code.ops()
         .iter()
         .enumerate()
         .filter(|(_, op)| op.is_comparison())

@@ -92,14 +92,14 @@ enum Target {
 
 fn targets(code: &Code) -> Vec<Target> {
     let norm_of = |slot: u32| {
-        code.ops.iter().find_map(|op| match *op {
+        code.ops().iter().find_map(|op| match *op {
             Op::Norm(d, v) if d == slot => Some(v),
             _ => None,
         })
     };
     let divisor = |b: u32| norm_of(b).map_or(Target::Zero(b), Target::ZeroVec);
     let mut t = Vec::new();
-    for op in &code.ops {
+    for op in code.ops() {
         t.push(match *op {
             Op::Div(_, _, b) | Op::Div2(_, _, b) => divisor(b),
             Op::Unit(_, v) => Target::ZeroVec(v),
@@ -137,7 +137,7 @@ fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(
         for (k, v) in frame[..sp.state_len].iter_mut().enumerate() {
             *v = Dual::new(x[k], if k == s { 1.0 } else { 0.0 });
         }
-        let _ = interp::run(&code.ops, &mut frame, &mut Through);
+        let _ = interp::run(code.ops(), &mut frame, &mut Through);
         let r = frame[slot as usize];
         if !r.v.is_finite() || !r.d.is_finite() {
             return None;
@@ -266,7 +266,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         ];
         for &e in &cb.edges {
             let ce = &sp.code.edges[e.index()];
-            if !ce.resets.ops.is_empty() {
+            if !ce.resets.ops().is_empty() {
                 jobs.push((
                     vec![Step::Inv(b), Step::Guard(e, true)],
                     &ce.resets,
@@ -351,7 +351,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         let b = BehaviourId(bi as u32);
         for &e in &sp.code.behaviours[bi].edges {
             let code = &sp.code.edges[e.index()].guard;
-            for (pc, op) in code.ops.iter().enumerate() {
+            for (pc, op) in code.ops().iter().enumerate() {
                 let (wslot, site) = match *op {
                     Op::Within(_, _, _, w, site) | Op::BranchWithin(_, _, w, site, _) => (w, site),
                     _ => continue,
@@ -361,7 +361,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 }
                 // The half width over the domain (usually a constant).
                 let mut f = sp.interval_frame(&sp.base);
-                let _ = interp::run(&code.ops[..pc], &mut f, &mut Proving::default());
+                let _ = interp::run(&code.ops()[..pc], &mut f, &mut Proving::default());
                 let w = f[wslot as usize];
                 if w.maybe_nonfinite() || w.lo <= 0.0 {
                     continue;
@@ -390,7 +390,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         s: None,
                         under: Under::new(&facts, prepared.numbers()),
                     };
-                    let _ = interp::run(&code.ops, &mut df, &mut h);
+                    let _ = interp::run(code.ops(), &mut df, &mut h);
                     if let Some(s) = h.s {
                         // Only boxes within a band width of the band matter.
                         if s.v.lo <= band && s.v.hi >= -w.hi {

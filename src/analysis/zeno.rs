@@ -175,7 +175,7 @@ fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
     let d = sp.code.layout.dwell;
     sp.code.edges[e.index()]
         .guard
-        .ops
+        .ops()
         .iter()
         .any(|op| op.reads().contains(d))
 }
@@ -234,7 +234,7 @@ fn min_dwell(
         if sp.eval_box_frame(&entry_pred, &mut f) == Tri::False {
             continue;
         }
-        let _ = interp::run(&code.ops, &mut f, &mut gaps);
+        let _ = interp::run(code.ops(), &mut f, &mut gaps);
     }
     let atoms = super::surface::comparisons(code);
     let mut bound = f64::INFINITY;
@@ -271,7 +271,7 @@ fn min_dwell(
                 .enumerate()
                 .map(|(i, v)| Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0))))
                 .collect();
-            let _ = interp::run(&code.ops, &mut df, &mut rates);
+            let _ = interp::run(code.ops(), &mut df, &mut rates);
         }
         // No state of the flow domain near the band: the comparison never changes there.
         let rate = match rates.s.get(&pc) {
@@ -309,7 +309,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
     let model = sp.model;
     let budget = cx.options.budget;
     let writes = |e: EdgeId, slot: u32| {
-        sp.code.edges[e.index()].resets.ops.iter().any(|op| {
+        sp.code.edges[e.index()].resets.ops().iter().any(|op| {
             op.writes()
                 .is_some_and(|(d, w)| d <= slot && slot < d + w as u32)
         })
@@ -329,7 +329,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
         let [reset] = resetting[..] else { continue };
         let mut f = sp.interval_frame(&sp.base);
         let _ = interp::run(
-            &sp.code.edges[reset.index()].resets.ops,
+            sp.code.edges[reset.index()].resets.ops(),
             &mut f,
             &mut Proving::default(),
         );
@@ -349,7 +349,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
                 let mut f = sp.interval_frame(&bx);
                 let _ = interp::run(
-                    &sp.code.behaviours[b.index()].flows.ops,
+                    sp.code.behaviours[b.index()].flows.ops(),
                     &mut f,
                     &mut Proving::default(),
                 );

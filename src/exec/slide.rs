@@ -113,7 +113,7 @@ impl Hooks<f64> for SurfaceValue {
 /// temporaries are written into, as by the machine), with its operands' magnitude.
 fn surface_value(code: &Code, pc: usize, frame: &mut [f64]) -> Option<(f64, f64)> {
     let mut h = SurfaceValue { pc, s: None };
-    interp::run(&code.ops, frame, &mut h).ok()?;
+    interp::run(code.ops(), frame, &mut h).ok()?;
     h.s
 }
 

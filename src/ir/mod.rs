@@ -46,24 +46,67 @@ pub struct Out {
 ///
 /// `ops[..start]` load the constants it reads (each into its own slot of the constant region);
 /// then come the arithmetic ops (total: they never trap, so they run unconditionally and are
-/// shared across short-circuit branches), then the comparisons, jumps and checks.
+/// shared across short circuits), then the comparisons, jumps and checks.
+///
+/// **Invariant:** validated when made and never changed after: every jump target is at most the
+/// number of ops, and `reach` is one past the highest slot an op reads or writes (the machine
+/// checks a frame's length against it once, not each slot access).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Code {
-    pub ops: Vec<Op>,
+    ops: Vec<Op>,
     /// Where the constant loads end.
-    pub start: usize,
+    start: usize,
+    reach: usize,
 }
 
 impl Code {
+    /// Validates `ops`, whose constant loads end at `start`. Panics on a jump target past the
+    /// end or a `start` past it (the compiler makes neither).
+    pub fn new(ops: Vec<Op>, start: usize) -> Code {
+        assert!(
+            start <= ops.len(),
+            "constant loads end at {start} of {}",
+            ops.len()
+        );
+        let mut reach = 0;
+        for (pc, op) in ops.iter().enumerate() {
+            if let Some(to) = op.target() {
+                assert!(
+                    to as usize <= ops.len(),
+                    "op {pc} ({op:?}) jumps past the end"
+                );
+            }
+            let reads = op.reads();
+            for (s, w) in reads.iter().chain(op.writes()) {
+                reach = reach.max(s as usize + w as usize);
+            }
+        }
+        Code { ops, start, reach }
+    }
+
+    pub fn ops(&self) -> &[Op] {
+        &self.ops
+    }
+
+    /// Where the constant loads end.
+    pub fn start(&self) -> usize {
+        self.start
+    }
+
+    /// One past the highest slot the code reads or writes: the shortest frame it runs on.
+    pub fn reach(&self) -> usize {
+        self.reach
+    }
+
     /// Runs the whole code, constant loads included: works on any frame of `frame_len` slots.
     pub fn run(&self, frame: &mut [f64]) -> Result<(), vm::Trap> {
-        vm::run(&self.ops, frame)
+        vm::run_code(self, 0, frame)
     }
 
     /// Runs the code without its constant loads: for a frame made by `Compiled::frame`, whose
     /// constant region is loaded once (constant slots are never written by any code).
     pub fn run_loaded(&self, frame: &mut [f64]) -> Result<(), vm::Trap> {
-        vm::run_from(&self.ops, self.start, frame)
+        vm::run_code(self, self.start, frame)
     }
 }
 
@@ -594,7 +637,7 @@ impl<'c, 'm> Prog<'c, 'm> {
         let mut ops = self.prefix;
         ops.extend(self.pre);
         ops.extend(self.ops.into_iter().map(|op| op.retarget(|to| to + offset)));
-        Code { ops, start }
+        Code::new(ops, start)
     }
 
     /// Where the branch-local tables stand, to forget a branch with `undo`.

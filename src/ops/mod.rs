@@ -31,6 +31,26 @@ pub struct Trap {
     pub site: Site,
 }
 
+/// The slots an op runs on in `f64`: [`Op::exec_in`] reads and writes a frame through this, so
+/// the one definition of each op runs on a checked slice and on the machine's validated frame.
+pub trait Frame {
+    fn get(&self, s: Slot) -> f64;
+    fn set(&mut self, s: Slot, v: f64);
+}
+
+/// A plain slice: every access is bounds-checked (a slot outside it panics).
+impl Frame for [f64] {
+    #[inline(always)]
+    fn get(&self, s: Slot) -> f64 {
+        self[s as usize]
+    }
+
+    #[inline(always)]
+    fn set(&mut self, s: Slot, v: f64) {
+        self[s as usize] = v;
+    }
+}
+
 /// What an op is, for the compiler's scheduling and the checker.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Class {
@@ -253,6 +273,24 @@ macro_rules! wr {
         let v = $v;
         $f[$d as usize] = v[0];
         $f[$d as usize + 1] = v[1];
+    }};
+}
+macro_rules! get {
+    ($f:ident, $s:expr, 1) => {
+        $f.get($s)
+    };
+    ($f:ident, $s:expr, 2) => {
+        [$f.get($s), $f.get($s + 1)]
+    };
+}
+macro_rules! set {
+    ($f:ident, $d:expr, 1, $v:expr) => {
+        $f.set($d, $v)
+    };
+    ($f:ident, $d:expr, 2, $v:expr) => {{
+        let v = $v;
+        $f.set($d, v[0]);
+        $f.set($d + 1, v[1]);
     }};
 }
 /// An immediate's part of a CSE key (a trap site is not part of it).
@@ -524,70 +562,77 @@ macro_rules! define_ops {
             /// a checked value (a comparison's operand, a checked output) is not finite.
             #[inline(always)]
             pub fn exec(&self, f: &mut [f64], pc: &mut usize) -> Result<(), Trap> {
+                self.exec_in(f, pc)
+            }
+
+            /// [`Op::exec`] on any [`Frame`] (`ir::vm` runs validated code on one that skips
+            /// the bounds checks).
+            #[inline(always)]
+            pub fn exec_in<F: Frame + ?Sized>(&self, f: &mut F, pc: &mut usize) -> Result<(), Trap> {
                 match *self {
                     $(
                         Op::$aname($ad, $( $ar, )* $( $ai, )*) => {
-                            let v = sem::$aname::<f64>($( rd!(f, $ar, $arw), )* $( $ai, )*);
-                            wr!(f, $ad, $adw, v);
+                            let v = sem::$aname::<f64>($( get!(f, $ar, $arw), )* $( $ai, )*);
+                            set!(f, $ad, $adw, v);
                         }
                     )*
-                    Op::Const(d, v) => f[d as usize] = v,
-                    Op::Copy(d, a) => f[d as usize] = f[a as usize],
-                    Op::Not(d, a) => f[d as usize] = boolean(!truth(f[a as usize])),
+                    Op::Const(d, v) => f.set(d, v),
+                    Op::Copy(d, a) => f.set(d, f.get(a)),
+                    Op::Not(d, a) => f.set(d, boolean(!truth(f.get(a)))),
                     Op::And(d, a, b) => {
-                        f[d as usize] = boolean(truth(f[a as usize]) && truth(f[b as usize]))
+                        f.set(d, boolean(truth(f.get(a)) && truth(f.get(b))));
                     }
                     Op::Or(d, a, b) => {
-                        f[d as usize] = boolean(truth(f[a as usize]) || truth(f[b as usize]))
+                        f.set(d, boolean(truth(f.get(a)) || truth(f.get(b))));
                     }
                     Op::Select(d, c, a, b) => {
-                        f[d as usize] = if truth(f[c as usize]) { f[a as usize] } else { f[b as usize] }
+                        f.set(d, if truth(f.get(c)) { f.get(a) } else { f.get(b) });
                     }
                     Op::Select2(d, c, a, b) => {
-                        let s = if truth(f[c as usize]) { a } else { b } as usize;
-                        f[d as usize] = f[s];
-                        f[d as usize + 1] = f[s + 1];
+                        let s = if truth(f.get(c)) { a } else { b };
+                        f.set(d, f.get(s));
+                        f.set(d + 1, f.get(s + 1));
                     }
                     Op::Compare(d, a, b, cmp, tol, site) => {
-                        match cmp.eval(f[a as usize], f[b as usize], tol) {
-                            Some(t) => f[d as usize] = boolean(t),
+                        match cmp.eval(f.get(a), f.get(b), tol) {
+                            Some(t) => f.set(d, boolean(t)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::Within(d, a, b, w, site) => {
-                        match within(f[a as usize], f[b as usize], f[w as usize]) {
-                            Some(t) => f[d as usize] = boolean(t),
+                        match within(f.get(a), f.get(b), f.get(w)) {
+                            Some(t) => f.set(d, boolean(t)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::Branch(a, b, cmp, tol, site, to) => {
-                        match cmp.eval(f[a as usize], f[b as usize], tol) {
+                        match cmp.eval(f.get(a), f.get(b), tol) {
                             Some(true) => {}
                             Some(false) => { *pc = to as usize; return Ok(()) },
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::BranchWithin(a, b, w, site, to) => {
-                        match within(f[a as usize], f[b as usize], f[w as usize]) {
+                        match within(f.get(a), f.get(b), f.get(w)) {
                             Some(true) => {}
                             Some(false) => { *pc = to as usize; return Ok(()) },
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::JumpIfFalse(c, to) => {
-                        if !truth(f[c as usize]) {
+                        if !truth(f.get(c)) {
                             { *pc = to as usize; return Ok(()) };
                         }
                     }
                     Op::JumpIfTrue(c, to) => {
-                        if truth(f[c as usize]) {
+                        if truth(f.get(c)) {
                             { *pc = to as usize; return Ok(()) };
                         }
                     }
                     Op::Jump(to) => { *pc = to as usize; return Ok(()) },
                     Op::CheckFinite(a, n, site) => {
                         for k in 0..n as usize {
-                            if !f[a as usize + k].is_finite() {
+                            if !f.get(a + k as Slot).is_finite() {
                                 return Err(Trap { site });
                             }
                         }

@@ -106,10 +106,10 @@ fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
 /// How many ops of `code` load and compute before the first comparison, jump or check: the
 /// compiler puts all arithmetic there, so every later op reads values computed by then.
 fn prefix(code: &Code) -> usize {
-    code.ops
+    code.ops()
         .iter()
         .position(|op| !matches!(op.class(), Class::Arith | Class::Load))
-        .unwrap_or(code.ops.len())
+        .unwrap_or(code.ops().len())
 }
 
 /// Runs `code` on `f` as the machine does, op by op: the indices of the ops it ran, to the end
@@ -117,9 +117,9 @@ fn prefix(code: &Code) -> usize {
 fn executed(code: &Code, f: &mut [f64]) -> Vec<usize> {
     let mut ran = Vec::new();
     let mut pc = 0;
-    while pc < code.ops.len() {
+    while pc < code.ops().len() {
         ran.push(pc);
-        if code.ops[pc].exec(f, &mut pc).is_err() {
+        if code.ops()[pc].exec(f, &mut pc).is_err() {
             break;
         }
     }
@@ -139,7 +139,7 @@ fn agree(
     let base = c.frame();
     let pre = prefix(code);
     // The slots written behind the jumps.
-    let late: HashSet<u32> = code.ops[pre..]
+    let late: HashSet<u32> = code.ops()[pre..]
         .iter()
         .filter_map(|op| op.writes())
         .flat_map(|(d, w)| d..d + w as u32)
@@ -158,10 +158,10 @@ fn agree(
         let mut fi: Vec<Interval> = base.iter().map(|&x| Interval::point(x)).collect();
         fi[..n].copy_from_slice(&boxed);
         let mut record = Record::default();
-        let _ = interp::run(&code.ops, &mut fi, &mut record);
+        let _ = interp::run(code.ops(), &mut fi, &mut record);
         let mut fi_pre: Vec<Interval> = base.iter().map(|&x| Interval::point(x)).collect();
         fi_pre[..n].copy_from_slice(&boxed);
-        let _ = interp::run(&code.ops[..pre], &mut fi_pre, &mut Record::default());
+        let _ = interp::run(&code.ops()[..pre], &mut fi_pre, &mut Record::default());
         for k in 0..4 {
             let q: Vec<f64> = boxed
                 .iter()
@@ -185,10 +185,10 @@ fn agree(
             let fv_start = fv.clone();
             // The machine, the f64 interpreter and the values of the dual numbers.
             let rv = code.run(&mut fv).err().map(|t| t.site);
-            let rf = interp::run(&code.ops, &mut ff, &mut Plain)
+            let rf = interp::run(code.ops(), &mut ff, &mut Plain)
                 .err()
                 .map(|s| s.site);
-            let rd = interp::run(&code.ops, &mut fd, &mut Exact)
+            let rd = interp::run(code.ops(), &mut fd, &mut Exact)
                 .err()
                 .map(|s| s.site);
             if rv != rf || rv != rd {
@@ -209,8 +209,8 @@ fn agree(
                 }
             }
             // Intervals enclose every value the arithmetic computes.
-            vm::run(&code.ops[..pre], &mut fp).expect("arithmetic does not trap");
-            for op in &code.ops[..pre] {
+            vm::run(&code.ops()[..pre], &mut fp).expect("arithmetic does not trap");
+            for op in &code.ops()[..pre] {
                 let Some((d, w)) = op.writes() else { continue };
                 for s in d as usize..d as usize + w as usize {
                     if !encloses(fi_pre[s], fp[s]) {
@@ -229,7 +229,7 @@ fn agree(
             let mut fs = fv_start.clone();
             let ran = executed(code, &mut fs);
             for &pc in &ran {
-                let op = &code.ops[pc];
+                let op = &code.ops()[pc];
                 let chosen = matches!(op, Op::Select(..) | Op::Select2(..));
                 if pc < pre || !(chosen || op.is_total()) {
                     continue;
@@ -250,7 +250,7 @@ fn agree(
             // at a point may trap over the box.
             // Its operands: as the machine computed them where it ran it, else as the
             // arithmetic before the jumps did (unless one is computed behind them).
-            for (pc, op) in code.ops.iter().enumerate() {
+            for (pc, op) in code.ops().iter().enumerate() {
                 if !op.is_comparison() {
                     continue;
                 }
@@ -275,7 +275,7 @@ fn agree(
             }
             if let Some(site) = rv {
                 let flagged = code
-                    .ops
+                    .ops()
                     .iter()
                     .enumerate()
                     .any(|(pc, op)| op.site() == Some(site) && record.trapped.contains(&pc));
