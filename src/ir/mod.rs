@@ -7,6 +7,7 @@
 //! `invariant`; per edge one `resets` program. Non-finite values trap at a *site* that names the
 //! expression, so the executor can report it.
 
+mod fuse;
 pub mod vm;
 
 use crate::ops::{self, Binary, Kind};
@@ -313,6 +314,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         let (guards, fired) = cx.guards(&edges, None);
         let mut step_parts = None;
         let (step, _) = cx.guards(&edges, Some((b, bid, &mut step_parts)));
+        let step = fuse::fuse(&step);
         let (step_outputs, step_ders) = step_parts.expect("the step program lowers the flows");
 
         // flows and outputs

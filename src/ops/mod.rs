@@ -237,6 +237,9 @@ macro_rules! width {
     (2) => {
         2u8
     };
+    (3) => {
+        3u8
+    };
     ($n:ident) => {
         $n
     };
@@ -248,6 +251,9 @@ macro_rules! val_ty {
     ($v:ident, 2) => {
         [$v; 2]
     };
+    ($v:ident, 3) => {
+        [$v; 3]
+    };
 }
 macro_rules! type_of {
     (1) => {
@@ -255,6 +261,16 @@ macro_rules! type_of {
     };
     (2) => {
         Type::Vec2
+    };
+}
+/// The signature of an arithmetic op from its widths: none for a superinstruction's three-slot
+/// destination (two results, no type of the language).
+macro_rules! signature {
+    ([ $( $rw:tt ),* ], 3) => {
+        None
+    };
+    ([ $( $rw:tt ),* ], $dw:tt) => {
+        Some((&[ $( type_of!($rw) ),* ][..], type_of!($dw)))
     };
 }
 macro_rules! rd {
@@ -274,6 +290,12 @@ macro_rules! wr {
         $f[$d as usize] = v[0];
         $f[$d as usize + 1] = v[1];
     }};
+    ($f:ident, $d:expr, 3, $v:expr) => {{
+        let v = $v;
+        $f[$d as usize] = v[0];
+        $f[$d as usize + 1] = v[1];
+        $f[$d as usize + 2] = v[2];
+    }};
 }
 macro_rules! get {
     ($f:ident, $s:expr, 1) => {
@@ -291,6 +313,12 @@ macro_rules! set {
         let v = $v;
         $f.set($d, v[0]);
         $f.set($d + 1, v[1]);
+    }};
+    ($f:ident, $d:expr, 3, $v:expr) => {{
+        let v = $v;
+        $f.set($d, v[0]);
+        $f.set($d + 1, v[1]);
+        $f.set($d + 2, v[2]);
     }};
 }
 /// An immediate's part of a CSE key (a trap site is not part of it).
@@ -408,7 +436,7 @@ macro_rules! define_ops {
             /// For arithmetic: the operand types and the result type (from the widths).
             pub fn signature(self) -> Option<(&'static [Type], Type)> {
                 match self {
-                    $( Kind::$aname => Some((&[ $( type_of!($arw) ),* ], type_of!($adw))), )*
+                    $( Kind::$aname => signature!([ $( $arw ),* ], $adw), )*
                     _ => None,
                 }
             }
@@ -725,6 +753,19 @@ define_ops! {
         };
         /// `rotate(v, a)` for a constant `a`, given by its cosine and sine.
         RotateK(d: 2; v: 2; c: f64, s: f64) => turn(v, V::konst(c), V::konst(s));
+        // Superinstructions: two ops of the table in one, each result in its own slot as the
+        // two ops would write it, computed by the same operations in the same order (`ir::fuse`
+        // forms them in the executor's step programs).
+        /// `Sub2` into `d` then `Norm` of it into `d + 2`: `e = a − b` and `norm(e)`.
+        SubNorm(d: 3; a: 2, b: 2;) => {
+            let e = [a[0].sub(b[0]), a[1].sub(b[1])];
+            [e[0], e[1], e[0].hypot(e[1])]
+        };
+        /// `Div` into `d` then `Scale2` by it into `d + 1`: `s = k / n` and `s · v`.
+        DivScale2(d: 3; k: 1, n: 1, v: 2;) => {
+            let s = k.div(n);
+            [s, s.mul(v[0]), s.mul(v[1])]
+        };
     }
     other {
         /// `d = v`.

@@ -1,0 +1,145 @@
+//! `fuse`: a peephole pass over the executor's step programs: jumps threaded and pairs of ops
+//! replaced by the table's superinstructions (`ops::Op::SubNorm`, `ops::Op::DivScale2`).
+//!
+//! **Invariant:** a fused program computes what the program did, bit for bit: a superinstruction
+//! writes every slot the pair wrote, by the same floating-point operations in the same order, and
+//! is formed only when the second op reads the first one's result and nothing else the first
+//! wrote, and no jump lands between them. Only `CBehaviour::step` is fused: the checker reads the
+//! other programs by their shapes (`analysis::interp`'s tight enclosures).
+
+use super::vm::Op;
+use super::Code;
+
+/// `code` with its jumps threaded and its fusable pairs fused.
+pub fn fuse(code: &Code) -> Code {
+    let mut ops = code.ops().to_vec();
+    thread(&mut ops);
+    let n = ops.len();
+    let mut target = vec![false; n + 1];
+    for op in &ops {
+        if let Some(to) = op.target() {
+            target[to as usize] = true;
+        }
+    }
+    // The new index of each old op (an op fused into the one before maps to that one's).
+    let mut at = vec![0u32; n + 1];
+    let mut out = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        at[i] = out.len() as u32;
+        let pair = (i >= code.start() && i + 1 < n && !target[i + 1])
+            .then(|| pair(ops[i], ops[i + 1]))
+            .flatten();
+        match pair {
+            Some(op) => {
+                at[i + 1] = out.len() as u32;
+                out.push(op);
+                i += 2;
+            }
+            None => {
+                out.push(ops[i]);
+                i += 1;
+            }
+        }
+    }
+    at[n] = out.len() as u32;
+    let out = out
+        .into_iter()
+        .map(|op| op.retarget(|to| at[to as usize]))
+        .collect();
+    Code::new(out, code.start())
+}
+
+/// A jump to a jump that must go on (an unconditional one, or one on the same slot and the same
+/// truth) goes straight to where that one goes. Targets are forward, so this ends.
+fn thread(ops: &mut [Op]) {
+    for i in 0..ops.len() {
+        loop {
+            let next = match (
+                ops[i],
+                ops.get(ops[i].target().unwrap_or(u32::MAX) as usize),
+            ) {
+                (Op::Jump(_), Some(&Op::Jump(to))) => Op::Jump(to),
+                (Op::JumpIfFalse(c, _), Some(&Op::JumpIfFalse(c2, to))) if c == c2 => {
+                    Op::JumpIfFalse(c, to)
+                }
+                (Op::JumpIfTrue(c, _), Some(&Op::JumpIfTrue(c2, to))) if c == c2 => {
+                    Op::JumpIfTrue(c, to)
+                }
+                _ => break,
+            };
+            ops[i] = next;
+        }
+    }
+}
+
+/// The superinstruction doing `a` then `b`, if there is one.
+fn pair(a: Op, b: Op) -> Option<Op> {
+    match (a, b) {
+        // e = x − y; n = norm(e), with n right after e.
+        (Op::Sub2(e, x, y), Op::Norm(n, v)) if v == e && n == e + 2 => Some(Op::SubNorm(e, x, y)),
+        // s = k / n; d = s · v, with d right after s, v not s (else it read the new s).
+        (Op::Div(s, k, n), Op::Scale2(d, s2, v))
+            if s2 == s && d == s + 1 && v != s && v + 1 != s =>
+        {
+            Some(Op::DivScale2(s, k, n, v))
+        }
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_fuse_and_jumps_follow() {
+        let code = Code::new(
+            vec![
+                Op::Const(9, 2.0),
+                Op::Sub2(10, 0, 2),
+                Op::Norm(12, 10),
+                Op::Div(13, 9, 12),
+                Op::Scale2(14, 13, 10),
+                Op::JumpIfFalse(4, 7),
+                Op::Const(16, 1.0),
+                Op::JumpIfFalse(4, 9),
+                Op::Const(16, 2.0),
+                Op::Const(17, 3.0),
+            ],
+            1,
+        );
+        let fused = fuse(&code);
+        assert_eq!(
+            fused.ops(),
+            [
+                Op::Const(9, 2.0),
+                Op::SubNorm(10, 0, 2),
+                Op::DivScale2(13, 9, 12, 10),
+                Op::JumpIfFalse(4, 7),
+                Op::Const(16, 1.0),
+                Op::JumpIfFalse(4, 7),
+                Op::Const(16, 2.0),
+                Op::Const(17, 3.0),
+            ]
+        );
+        for sensed in [0.0, 1.0] {
+            let mut a = vec![0.0; 18];
+            a[..5].copy_from_slice(&[1.5, -2.0, 0.25, 7.0, sensed]);
+            let mut b = a.clone();
+            code.run(&mut a).unwrap();
+            fused.run(&mut b).unwrap();
+            assert_eq!(a, b, "bit for bit");
+        }
+    }
+
+    #[test]
+    fn a_pair_split_by_a_jump_target_or_reading_the_new_value_stays() {
+        // The Norm is a jump target: it runs without the Sub2.
+        let split = vec![Op::JumpIfFalse(0, 2), Op::Sub2(10, 0, 2), Op::Norm(12, 10)];
+        assert_eq!(fuse(&Code::new(split.clone(), 0)).ops(), split);
+        // The Scale2 reads the slot the Div wrote as part of its vector.
+        let overlap = vec![Op::Div(13, 9, 12), Op::Scale2(14, 13, 12)];
+        assert_eq!(fuse(&Code::new(overlap.clone(), 0)).ops(), overlap);
+    }
+}
