@@ -220,41 +220,52 @@ pub struct WorldInput {
     pub published_optimal_m: Option<f64>,
 }
 
-/// The robot settings a study may sweep, as `robot.KEY` in a grid or ranges: each with what
-/// its values must be.
-const ROBOT_SETTINGS: &[(&str, &str)] = &[("robot.reference_offset", "non-zero (L, m)")];
-
-/// Whether `v` is a value the robot setting `name` admits.
-fn robot_value_ok(name: &str, v: f64) -> bool {
-    match name {
-        "robot.reference_offset" => v != 0.0,
-        _ => false,
-    }
+/// A robot setting a study may sweep, as `robot.KEY` in a grid or ranges.
+struct RobotSetting {
+    name: &'static str,
+    /// What its values must be, for the error.
+    what: &'static str,
+    admits: fn(f64) -> bool,
+    set: fn(&mut crate::world::Scenario, f64),
 }
 
-/// A robot setting's name and value checked: `None` for an automaton parameter.
+/// The robot settings a study may sweep: the one table the checks and the runs read.
+const ROBOT_SETTINGS: &[RobotSetting] = &[RobotSetting {
+    name: "robot.reference_offset",
+    what: "non-zero (L, m)",
+    admits: |v| v != 0.0,
+    set: |s, v| s.robot.reference_offset = v,
+}];
+
+fn robot_setting(name: &str) -> Option<&'static RobotSetting> {
+    ROBOT_SETTINGS.iter().find(|r| r.name == name)
+}
+
+/// A robot setting's name and values checked: `None` for an automaton parameter.
 fn robot_setting_error(at: &str, name: &str, values: &[f64]) -> Option<String> {
     if !name.starts_with("robot.") {
         return None;
     }
-    let Some((_, what)) = ROBOT_SETTINGS.iter().find(|(k, _)| *k == name) else {
-        let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|(k, _)| *k).collect();
+    let Some(r) = robot_setting(name) else {
+        let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|r| r.name).collect();
         return Some(format!(
             "{at}.{name}: not a robot setting a study can sweep (known: {})",
             known.join(", ")
         ));
     };
-    values
-        .iter()
-        .find(|v| !robot_value_ok(name, **v))
-        .map(|v| format!("{at}.{name}: {v} is not a value of `{name}`: it must be {what}"))
+    values.iter().find(|v| !(r.admits)(**v)).map(|v| {
+        format!(
+            "{at}.{name}: {v} is not a value of `{name}`: it must be {}",
+            r.what
+        )
+    })
 }
 
-/// Applies the robot settings of `set` (`robot.KEY`) to `scenario`.
+/// Applies the robot settings of `set` (`robot.KEY`, checked by `param_sets`) to `scenario`.
 fn apply_robot_settings(scenario: &mut crate::world::Scenario, set: &[Override]) {
     for o in set {
-        if let ("robot.reference_offset", Value::Real(v)) = (o.name.as_str(), &o.value) {
-            scenario.robot.reference_offset = *v;
+        if let (Some(r), Value::Real(v)) = (robot_setting(&o.name), &o.value) {
+            (r.set)(scenario, *v);
         }
     }
 }
@@ -730,11 +741,17 @@ impl Plan {
             .partition(|o| o.name.starts_with("robot."));
         let (config, options) = self.configure(&params, text, &a.text, r.seed)?;
         let model = config.model().expect("checked in configure");
-        let mut scenario = config
+        let world_scenario = config
             .robot_scenario()
-            .expect("a robot automaton has a scenario")
-            .clone();
-        apply_robot_settings(&mut scenario, &robot);
+            .expect("a robot automaton has a scenario");
+        // The world's scenario as it is, or a copy with the run's robot settings.
+        let scenario: std::borrow::Cow<crate::world::Scenario> = if robot.is_empty() {
+            std::borrow::Cow::Borrowed(world_scenario)
+        } else {
+            let mut s = world_scenario.clone();
+            apply_robot_settings(&mut s, &robot);
+            std::borrow::Cow::Owned(s)
+        };
         if !robot.is_empty() && self.worlds[r.world].input.published_optimal_m.is_none() {
             // Another L starts the reference point elsewhere: its own shortest way.
             row.optimal_m = world_optimal(&scenario, self.settings.optimal);
