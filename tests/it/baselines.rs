@@ -6,7 +6,7 @@
 //! (`examples/scenarios/wall_end.toml`), where navigation_plus.ha turns back on its leash.
 
 use hexa::config::{Config, Request};
-use hexa::exec::{End, Options, Sequence};
+use hexa::exec::{End, Options, Sequence, Summary};
 use hexa::sim::run_scenario;
 use hexa::CheckOptions;
 use hexa::{compile, CompileOptions};
@@ -31,40 +31,50 @@ pub fn config(name: &str, scenario: &str) -> Config {
     .unwrap()
 }
 
+/// `src` loads and checks (default options) without a diagnostic: every diagnostic is a
+/// warning or an error, and none may be left.
+pub fn assert_checks_clean(name: &str, src: &str) {
+    let loaded = hexa::load(src, &[]);
+    assert!(
+        loaded.diagnostics.is_empty(),
+        "{name}: {:#?}",
+        loaded.diagnostics
+    );
+    let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
+    assert!(
+        report.diagnostics.is_empty(),
+        "{name}: {:#?}",
+        report.diagnostics
+    );
+}
+
+/// Runs `config` on its scenario and asserts that it comes to rest in `arrived`; its summary.
+pub fn assert_arrives(name: &str, config: &Config) -> Summary {
+    let model = config.model().unwrap();
+    let code = compile(model, CompileOptions::default());
+    let options = config.options(Options::default()).unwrap();
+    let mut seq = Sequence::new(model.initial, 0.0);
+    let s = config.robot_scenario().unwrap();
+    let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
+    let End::AtRest(b) = summary.end else {
+        panic!("{name}: ended {:?}", summary.end);
+    };
+    assert_eq!(model.behaviours[b.index()].name, "arrived", "{name}");
+    summary
+}
+
 #[test]
 fn baselines_load_and_check_clean() {
     for name in BASELINES {
         let src = std::fs::read_to_string(root(&format!("automata/{name}.ha"))).unwrap();
-        let loaded = hexa::load(&src, &[]);
-        // Every diagnostic is a warning or an error: none may be left.
-        assert!(
-            loaded.diagnostics.is_empty(),
-            "{name}: {:#?}",
-            loaded.diagnostics
-        );
-        let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
-        assert!(
-            report.diagnostics.is_empty(),
-            "{name}: {:#?}",
-            report.diagnostics
-        );
+        assert_checks_clean(name, &src);
     }
 }
 
 #[test]
 fn baselines_reach_the_goal_of_simulation_one() {
     for name in BASELINES {
-        let config = config(name, "sim1");
-        let model = config.model().unwrap();
-        let code = compile(model, CompileOptions::default());
-        let options = config.options(Options::default()).unwrap();
-        let mut seq = Sequence::new(model.initial, 0.0);
-        let s = config.robot_scenario().unwrap();
-        let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
-        let End::AtRest(b) = summary.end else {
-            panic!("{name}: ended {:?}", summary.end);
-        };
-        assert_eq!(model.behaviours[b.index()].name, "arrived", "{name}");
+        let summary = assert_arrives(name, &config(name, "sim1"));
         assert!(summary.stall.is_none(), "{name}");
     }
 }
@@ -164,16 +174,8 @@ fn navigation_plus_turns_back_on_its_leash_where_the_wall_ends_the_other_way() {
     let (_, end, _) = excursion("navigation", "wall_end", None);
     assert_eq!(end, "time limit");
     let config = config("navigation_plus", "wall_end");
+    let summary = assert_arrives("navigation_plus", &config);
     let model = config.model().unwrap();
-    let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default()).unwrap();
-    let mut seq = Sequence::new(model.initial, 0.0);
-    let s = config.robot_scenario().unwrap();
-    let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
-    let End::AtRest(b) = summary.end else {
-        panic!("ended {:?}", summary.end);
-    };
-    assert_eq!(model.behaviours[b.index()].name, "arrived");
     let turned: u64 = (0..model.edges.len())
         .filter(|&i| model.edge_label(hexa::sema::model::EdgeId(i as u32)) == "follow -> follow")
         .map(|i| summary.switches[i])

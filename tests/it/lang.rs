@@ -4,10 +4,8 @@
 //! workaround. Each loads without a diagnostic, checks without a finding, and reaches the goal
 //! of simulation I.
 
+use super::baselines::{assert_arrives, assert_checks_clean};
 use hexa::config::{Config, Request};
-use hexa::exec::{End, Options, Sequence};
-use hexa::sim::run_scenario;
-use hexa::{compile, CheckOptions, CompileOptions};
 
 /// Each file and the helpers it must use.
 const FILES: [(&str, &[&str]); 3] = [
@@ -27,35 +25,15 @@ fn the_classic_algorithms_are_written_with_the_helpers_check_clean_and_arrive() 
         for h in helpers {
             assert!(src.contains(h), "{name}: does not use `{h}`");
         }
-        let loaded = hexa::load(&src, &[]);
-        assert!(
-            loaded.diagnostics.is_empty(),
-            "{name}: {:#?}",
-            loaded.diagnostics
-        );
-        let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
-        assert!(
-            report.diagnostics.is_empty(),
-            "{name}: {:#?}",
-            report.diagnostics
-        );
-        // On the embedded scenario, simulation I (its `[params]` name none of these files'
-        // parameters but `v0`: the warnings about the others are not errors).
+        assert_checks_clean(name, &src);
+        // On the embedded scenario, simulation I. Some of its `[params]` (`c`, `zeta`, ...) are
+        // not these files' parameters: warnings at their lines, not errors.
         let config = Config::resolve(&Request {
             automaton: &src,
             default_world: true,
             ..Request::default()
         })
         .unwrap();
-        let model = config.model().unwrap();
-        let code = compile(model, CompileOptions::default());
-        let options = config.options(Options::default()).unwrap();
-        let mut seq = Sequence::new(model.initial, 0.0);
-        let s = config.robot_scenario().unwrap();
-        let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
-        let End::AtRest(b) = summary.end else {
-            panic!("{name}: ended {:?}", summary.end);
-        };
-        assert_eq!(model.behaviours[b.index()].name, "arrived", "{name}");
+        assert_arrives(name, &config);
     }
 }
