@@ -10,21 +10,14 @@
 
 mod counting;
 
-use counting::{read, Count};
-use hexa::config::{Config, Request};
+use counting::{on_embedded_sim1, read, Count};
 use hexa::exec::{Executor, NoPlant, Options};
 use hexa::{compile, CompileOptions};
 
 /// A run of the automaton at `rel` on the embedded simulation I, as `hexa run` runs it, with
 /// `base` under the scenario's options, counted.
 fn on_sim1(rel: &str, base: Options) -> (Count, hexa::exec::Summary) {
-    let src = read(rel);
-    let config = Config::resolve(&Request {
-        automaton: &src,
-        default_world: true,
-        ..Request::default()
-    })
-    .unwrap();
+    let config = on_embedded_sim1(rel);
     let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
     let options = config.options(base).unwrap();

@@ -6,10 +6,9 @@
 
 mod counting;
 
-use counting::{read, Count};
+use counting::{on_embedded_sim1, Count};
 use hexa::cli::output::Output;
 use hexa::cli::trace::Trace;
-use hexa::config::{Config, Request};
 use hexa::exec::trace::Columns;
 use hexa::exec::{Executor, Observer, Options, Record};
 use hexa::sim::{PlantState, RobotPlant};
@@ -35,13 +34,7 @@ fn a_traced_robot_runs_steps_allocate_nothing_on_its_thread_after_the_start() {
     // navigation.ha on the embedded simulation I with its trace, as `hexa run --out` writes it:
     // the formatting is on the writer thread (not counted); the run's thread only fills and
     // sends blocks it gets back.
-    let src = read("automata/navigation.ha");
-    let config = Config::resolve(&Request {
-        automaton: &src,
-        default_world: true,
-        ..Request::default()
-    })
-    .unwrap();
+    let config = on_embedded_sim1("automata/navigation.ha");
     let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
     let options = config.options(Options::default()).unwrap();

@@ -91,3 +91,14 @@ impl<S> Observer<S> for Count {
 pub fn read(rel: &str) -> String {
     std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
+
+/// The automaton at `rel` configured on the embedded simulation I, as `hexa run FILE` does.
+pub fn on_embedded_sim1(rel: &str) -> hexa::config::Config {
+    let src = read(rel);
+    hexa::config::Config::resolve(&hexa::config::Request {
+        automaton: &src,
+        default_world: true,
+        ..hexa::config::Request::default()
+    })
+    .unwrap()
+}
