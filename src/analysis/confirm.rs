@@ -62,9 +62,45 @@ pub struct WitnessRun {
     /// A file-name stem: `chattering-1`, `zeno-2`.
     pub name: String,
     pub columns: Vec<String>,
-    pub rows: Vec<Vec<String>>,
+    /// The behaviours' names, by index (`WitnessRow::behaviour`).
+    pub behaviours: Vec<String>,
+    pub rows: Vec<WitnessRow>,
     /// The last step recorded (a zeno finding's state near the accumulation point).
     pub last: Option<LastStep>,
+}
+
+/// One row of a confirming run: a recorded step (`edge` empty) or a transition (`values`
+/// empty), kept as numbers; `WitnessRun::text_rows` formats them when they are written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WitnessRow {
+    pub t_s: f64,
+    pub behaviour: BehaviourId,
+    /// The edge taken, for a transition's row.
+    pub edge: Option<String>,
+    /// The inputs, variables and outputs (`WitnessRun::columns` after the first three).
+    pub values: Vec<f64>,
+}
+
+impl WitnessRun {
+    /// The rows as text, in the order of `columns`: a step's time to six decimals, a
+    /// transition's exactly; a value in Rust's shortest round-trip form.
+    pub fn text_rows(&self) -> impl Iterator<Item = Vec<String>> + '_ {
+        let width = self.columns.len().saturating_sub(3);
+        self.rows.iter().map(move |r| {
+            let mut row = Vec::with_capacity(3 + width);
+            match &r.edge {
+                None => row.push(fmt_num(r.t_s)),
+                Some(_) => row.push(format!("{}", r.t_s)),
+            }
+            row.push(self.behaviours[r.behaviour.index()].clone());
+            row.push(r.edge.clone().unwrap_or_default());
+            match &r.edge {
+                None => row.extend(r.values.iter().map(|v| format!("{v}"))),
+                Some(_) => row.extend((0..width).map(|_| String::new())),
+            }
+            row
+        })
+    }
 }
 
 /// A recorded step of a confirming run.
@@ -149,7 +185,7 @@ pub fn start_from(sp: &Space, x: &[f64], start: BehaviourId, p0: [f64; 2]) -> St
 struct Table<'a> {
     model: &'a Model,
     slots: Vec<usize>,
-    rows: Vec<Vec<String>>,
+    rows: Vec<WitnessRow>,
     max_rows: usize,
     state_len: usize,
     last: Option<LastStep>,
@@ -170,30 +206,25 @@ impl<S> Observer<S> for Table<'_> {
         if self.rows.len() >= self.max_rows {
             return;
         }
-        let mut row = vec![
-            fmt_num(r.t_s),
-            self.model.behaviours[r.behaviour.index()].name.clone(),
-            String::new(),
-        ];
-        row.extend(
-            self.slots
-                .iter()
-                .map(|&s| format!("{}", r.state_slots()[s])),
-        );
-        self.rows.push(row);
+        let state = r.state_slots();
+        self.rows.push(WitnessRow {
+            t_s: r.t_s,
+            behaviour: r.behaviour,
+            edge: None,
+            values: self.slots.iter().map(|&s| state[s]).collect(),
+        });
     }
     fn event(&mut self, e: &Event) {
         if self.rows.len() >= self.max_rows {
             return;
         }
         if let Event::Transition(tr) = e {
-            let mut row = vec![
-                format!("{}", tr.t_s),
-                self.model.behaviours[tr.to.index()].name.clone(),
-                self.model.edge_label(tr.edge),
-            ];
-            row.extend(self.slots.iter().map(|_| String::new()));
-            self.rows.push(row);
+            self.rows.push(WitnessRow {
+                t_s: tr.t_s,
+                behaviour: tr.to,
+                edge: Some(self.model.edge_label(tr.edge)),
+                values: Vec::new(),
+            });
         }
     }
 }
@@ -231,6 +262,7 @@ pub fn run_from(
         WitnessRun {
             name,
             columns,
+            behaviours: sp.model.behaviours.iter().map(|b| b.name.clone()).collect(),
             rows: table.rows,
             last: table.last,
         },

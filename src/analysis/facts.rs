@@ -35,8 +35,9 @@ type Expr = (Key, Vec<Vn>, u8);
 pub struct Numbering {
     state_len: u32,
     table: RefCell<HashMap<Expr, Vn>>,
-    /// Per number above the state's, the numbers it reads (for `depends`).
-    reads: RefCell<Vec<Vec<Vn>>>,
+    /// Per number above the state's, the state slots it is computed from, as a bit set (for
+    /// `depends`): a number reads only numbers made before it, so the set is made with it.
+    reads: RefCell<Vec<Vec<u64>>>,
 }
 
 /// A program's numbers: per op, the numbers of what it writes (for `wrote`), and per op, the
@@ -64,32 +65,48 @@ impl Numbering {
     fn intern(&self, key: Expr) -> Vn {
         let mut t = self.table.borrow_mut();
         let next = self.state_len + t.len() as u32;
-        let reads = key.1.clone();
+        let operands = key.1.clone();
         let v = *t.entry(key).or_insert(next);
         if v == next {
-            self.reads.borrow_mut().push(reads);
+            let mut reads = self.reads.borrow_mut();
+            let mut set = vec![0u64; (self.state_len as usize).div_ceil(64)];
+            for r in operands {
+                if r < self.state_len {
+                    set[(r / 64) as usize] |= 1 << (r % 64);
+                } else if let Some(of) = reads.get((r - self.state_len) as usize) {
+                    for (w, o) in set.iter_mut().zip(of) {
+                        *w |= o;
+                    }
+                } else {
+                    // Not made here: taken to read every slot.
+                    set.iter_mut().for_each(|w| *w = !0);
+                }
+            }
+            reads.push(set);
         }
         v
     }
 
     /// Whether the value numbered `v` is computed from a state slot marked in `slots`.
     pub fn depends(&self, v: Vn, slots: &[bool]) -> bool {
+        let marked = |s: usize| slots.get(s).copied().unwrap_or(true);
+        if v < self.state_len {
+            return marked(v as usize);
+        }
         let reads = self.reads.borrow();
-        let mut stack = vec![v];
-        let mut seen = std::collections::HashSet::new();
-        while let Some(v) = stack.pop() {
-            if v < self.state_len {
-                if slots.get(v as usize).copied().unwrap_or(true) {
+        let Some(set) = reads.get((v - self.state_len) as usize) else {
+            return true;
+        };
+        set.iter().enumerate().any(|(i, &w)| {
+            let mut w = w;
+            while w != 0 {
+                if marked(64 * i + w.trailing_zeros() as usize) {
                     return true;
                 }
-            } else if seen.insert(v) {
-                match reads.get((v - self.state_len) as usize) {
-                    Some(r) => stack.extend(r.iter().copied()),
-                    None => return true,
-                }
+                w &= w - 1;
             }
-        }
-        false
+            false
+        })
     }
 
     /// Numbers the arithmetic of `code`. Arithmetic runs before the first jump (`ir::Code`),

@@ -238,8 +238,8 @@ pub fn extend(
             let file = dir.join(format!("{stem}-{}.csv", run.name));
             let mut w = csv::Writer::from_path(&file)?;
             w.write_record(&run.columns)?;
-            for row in &run.rows {
-                w.write_record(row)?;
+            for row in run.text_rows() {
+                w.write_record(&row)?;
             }
             w.flush()?;
         }
