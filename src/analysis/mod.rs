@@ -22,6 +22,7 @@ pub mod edges;
 pub mod facts;
 pub mod interp;
 pub mod interval;
+pub mod repair;
 pub mod sliding;
 pub mod space;
 pub mod suggest;

@@ -356,6 +356,7 @@ pub fn prove(
                 corners: false,
             },
             rng,
+            None,
             &mut test,
             &mut |_| false,
         );

@@ -227,6 +227,9 @@ type JumpFacts = (Vec<bool>, Vec<(Slot, Vn)>);
 
 /// Clustered samples per uniform sample (`Space::clustered_sample`).
 const CLUSTERED_PER_SAMPLE: usize = 4;
+/// Random points `find` moves onto a predicate (`repair`) when the branch and bound ended
+/// within its budget with no witness.
+const REPAIR_STARTS: usize = 8;
 
 /// Frames to reuse: a frame is as long as the whole code's (the constant region grows with the
 /// automaton), so making and clearing one per evaluation would cost the automaton's size each
@@ -1038,6 +1041,7 @@ impl<'a> Space<'a> {
             &self.relevant(pred),
             budget,
             rng,
+            Some(pred),
             &mut |bx| self.eval_box(pred, bx),
             &mut |x| self.eval_point(pred, x) == Some(true) && accept(x),
         )
@@ -1050,16 +1054,21 @@ impl<'a> Space<'a> {
     /// 1. `samples` random points of the sample box (inside `start`);
     /// 2. branch and bound over `start` within the sample box, each undecided box's midpoint
     ///    tried as a witness (at most `budget.boxes` boxes);
-    /// 3. when that proves no point qualifies, but `start` is larger than the sample box in a
-    ///    relevant slot, branch and bound over the whole of `start` (again at most
-    ///    `budget.boxes` evaluations), which proves it or ends undecided (`Sampled`); it looks
-    ///    for no witness out there.
+    /// 3. when that ends within the budget with neither, and `pred` (the predicate `holds`
+    ///    tests, where the caller has one) is given, `REPAIR_STARTS` random points moved onto
+    ///    it one comparison at a time (`repair`);
+    /// 4. when the branch and bound proves no point qualifies, but `start` is larger than the
+    ///    sample box in a relevant slot, branch and bound over the whole of `start` (again at
+    ///    most `budget.boxes` evaluations), which proves it or ends undecided (`Sampled`); it
+    ///    looks for no witness out there.
+    #[allow(clippy::too_many_arguments)]
     pub fn find(
         &self,
         start: &[Interval],
         relevant: &[bool],
         budget: Budget,
         rng: &mut Rng,
+        pred: Option<&[Step]>,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
         holds: &mut dyn FnMut(&[f64]) -> bool,
     ) -> Found {
@@ -1086,6 +1095,22 @@ impl<'a> Space<'a> {
         if let Some(local) = &local {
             match self.witness_search(local, relevant, budget, test, holds) {
                 Found::Never => {}
+                Found::Budget if pred.is_some() && !self.out_of_time() => {
+                    let pred = pred.unwrap_or_default();
+                    for _ in 0..REPAIR_STARTS {
+                        let x = if self.clusters.is_empty() {
+                            self.sample(rng)
+                        } else {
+                            self.clustered_sample(rng)
+                        };
+                        if let Some(y) = super::repair::repair(self, pred, &x) {
+                            if inside(&y) && holds(&y) {
+                                return Found::Witness(y);
+                            }
+                        }
+                    }
+                    return Found::Budget;
+                }
                 other => return other,
             }
             let larger = (0..self.state_len).any(|s| relevant[s] && local[s] != start[s]);

@@ -45,6 +45,7 @@ fn find_trap(
         &relevant,
         budget,
         rng,
+        None,
         &mut |bx| {
             let mut f = sp.interval_frame(bx);
             let mut facts = Facts::default();
