@@ -41,13 +41,12 @@ fn navigation() -> (Model, Compiled) {
 
 /// navigation.ha in the embedded simulation I, as `hexa run automata/navigation.ha` resolves it.
 fn sim1_config() -> Config {
-    config_of("navigation.ha")
+    config_of("automata/navigation.ha")
 }
 
-/// An automaton of `automata/` in the embedded simulation I.
-fn config_of(name: &str) -> Config {
-    let src =
-        std::fs::read_to_string(format!("{}/automata/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+/// The automaton at `rel` (relative to the repository) in the embedded simulation I.
+fn config_of(rel: &str) -> Config {
+    let src = std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap();
     Config::resolve(&Request {
         automaton: &src,
         default_world: true,
@@ -200,7 +199,7 @@ fn sim1(bencher: Bencher) {
 
 #[divan::bench(sample_count = 5, args = ["stop", "warn", "slide"])]
 fn hard_switch(bencher: Bencher, action: &str) {
-    let config = config_of("hard_switch.ha");
+    let config = config_of("examples/findings/hard_switch.ha");
     let model = config.model().unwrap().clone();
     let code = compile(&model, CompileOptions::default());
     let mut base = Options::default();

@@ -51,7 +51,7 @@ fn a_closed_automaton_with_resets_allocates_nothing_after_the_start() {
     // The bouncing ball until 3.5 s: nine bounces, each a located event and a reset, before
     // the Zeno detector (whose finding, once per run, is the one thing a detector allocates)
     // sees its tenth.
-    let loaded = hexa::load(&read("automata/bouncing_ball.ha"), &[]);
+    let loaded = hexa::load(&read("examples/findings/bouncing_ball.ha"), &[]);
     let model = loaded.model.unwrap();
     let code = compile(&model, CompileOptions::default());
     let options = Options {
@@ -104,7 +104,7 @@ fn hard_switch_sliding_round_the_safety_circles_allocates_only_where_a_slide_sta
     // each along the obstacles' safety circles, the hexapod's stepper and the sensor every step.
     let mut options = Options::default();
     options.chatter.slide = true;
-    let (count, summary) = on_sim1("automata/hard_switch.ha", options);
+    let (count, summary) = on_sim1("examples/findings/hard_switch.ha", options);
     assert_eq!(summary.slides.len(), 2, "{:?}", summary.slides);
     assert!(count.sliding_rows > 2000, "{}", count.sliding_rows);
     assert_eq!(

@@ -357,7 +357,7 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
 
 #[test]
 fn check_hard_switch_chatters_on_the_safety_circle_with_a_confirmed_witness() {
-    let r = analyse("automata/hard_switch.ha");
+    let r = analyse("examples/findings/hard_switch.ha");
     let ch = with_code(&r, Code::Chattering);
     assert_eq!(ch.len(), 1, "{:#?}", r.diagnostics);
     let w = witness(ch[0]);

@@ -42,7 +42,7 @@ pub fn names_in(dir: &Path) -> Vec<String> {
 
 #[test]
 fn numeric_options_out_of_range_are_refused_naming_the_option_and_its_range() {
-    let ball = "automata/bouncing_ball.ha";
+    let ball = "examples/findings/bouncing_ball.ha";
     // (arguments, the option named, a word of the range)
     let cases: &[(&[&str], &str, &str)] = &[
         (
@@ -244,7 +244,7 @@ fn two_outputs_naming_one_file_are_refused_before_anything_is_written() {
     }
     // An output that is the automaton itself.
     let ha = dir.join("ball.ha");
-    std::fs::copy("automata/bouncing_ball.ha", &ha).unwrap();
+    std::fs::copy("examples/findings/bouncing_ball.ha", &ha).unwrap();
     let before = std::fs::read(&ha).unwrap();
     let out = run(&["run", ha.to_str().unwrap(), "--out", ha.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
@@ -344,7 +344,7 @@ fn closed_pipe() -> std::os::fd::OwnedFd {
 #[cfg(unix)]
 #[test]
 fn a_closed_pipe_ends_every_command_quietly() {
-    let ball = "automata/bouncing_ball.ha";
+    let ball = "examples/findings/bouncing_ball.ha";
     let commands: &[&[&str]] = &[
         &["gait", "tripod"],
         &["gait", "wave", "--duty", "0.8"],
@@ -701,12 +701,12 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         (
             1,
             "or a detector",
-            args(&["run", "automata/hard_switch.ha"]),
+            args(&["run", "examples/findings/hard_switch.ha"]),
         ),
         (
             1,
             "or a detector",
-            args(&["run", "automata/bouncing_ball.ha"]),
+            args(&["run", "examples/findings/bouncing_ball.ha"]),
         ),
         (
             1,

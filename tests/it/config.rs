@@ -93,7 +93,7 @@ fn the_command_line_wins_over_the_scenario_and_says_so() {
 fn a_scenario_param_the_automaton_does_not_declare_is_a_warning_at_its_line() {
     // sim1 sets `lambda`; hard_switch has none. The run goes on in sim1 with the rest.
     let config = Config::resolve(&Request {
-        automaton: &text("automata/hard_switch.ha"),
+        automaton: &text("examples/findings/hard_switch.ha"),
         default_world: true,
         ..Request::default()
     })
@@ -185,10 +185,15 @@ fn a_broken_scenario_or_setting_is_an_error_with_its_origin() {
 fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
     // Before, the embedded scenario's `[params]` were never applied: hard_switch ran (and
     // chattered, exit 1) without `--scenario`, and was refused (exit 2) with sim1.toml given.
-    let embedded = hexa(&["run", "automata/hard_switch.ha", "--format", "json"]);
+    let embedded = hexa(&[
+        "run",
+        "examples/findings/hard_switch.ha",
+        "--format",
+        "json",
+    ]);
     let given = hexa(&[
         "run",
-        "automata/hard_switch.ha",
+        "examples/findings/hard_switch.ha",
         "--format",
         "json",
         "--scenario",

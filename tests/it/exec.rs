@@ -14,8 +14,9 @@ pub fn model_of(src: &str) -> Model {
     loaded.model.expect("a model")
 }
 
-fn automaton(name: &str) -> String {
-    let path = format!("{}/automata/{name}", env!("CARGO_MANIFEST_DIR"));
+/// The text of the automaton at `rel`, relative to the repository.
+fn automaton(rel: &str) -> String {
+    let path = format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(path).expect("automaton file")
 }
 
@@ -59,7 +60,7 @@ fn var_handle(model: &Model, code: &Compiled, name: &str) -> Option<Handle> {
 
 #[test]
 fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
-    let model = model_of(&automaton("bouncing_ball.ha"));
+    let model = model_of(&automaton("examples/findings/bouncing_ball.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
         var: var_handle(&model, &code, "h"),
@@ -261,7 +262,7 @@ fn switching_with_progress_is_no_stall() {
 
 #[test]
 fn thermostat_follows_its_exponentials_and_is_not_called_chattering() {
-    let model = model_of(&automaton("thermostat.ha"));
+    let model = model_of(&automaton("automata/thermostat.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut keep = Keep {
         var: var_handle(&model, &code, "x"),
@@ -612,7 +613,7 @@ fn a_vector_state_that_overflows_is_named_and_event_location_does_not_hide_it() 
 #[test]
 fn the_executor_refuses_options_outside_their_ranges() {
     use hexa::exec::OptionField;
-    let model = model_of(&automaton("thermostat.ha"));
+    let model = model_of(&automaton("automata/thermostat.ha"));
     let code = compile(&model, CompileOptions::default());
     let ok = Options::default();
     let mut no_count = ok;
@@ -764,7 +765,7 @@ impl Observer<()> for StopAfter {
 
 #[test]
 fn a_stop_request_ends_the_run_after_a_whole_step() {
-    let model = model_of(&automaton("thermostat.ha"));
+    let model = model_of(&automaton("automata/thermostat.ha"));
     let code = compile(&model, CompileOptions::default());
     let mut obs = StopAfter {
         after: 10,

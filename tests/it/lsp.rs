@@ -448,7 +448,7 @@ fn lsp_diagnostics_include_the_analysis() {
     s.request("initialize", json!({"capabilities": {}}));
     let ball_uri = "file:///work/ball.ha";
     let ball = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("automata/bouncing_ball.ha"),
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/findings/bouncing_ball.ha"),
     )
     .unwrap();
     s.open(ball_uri, &ball);

@@ -296,7 +296,7 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
 fn ball() -> (Model, Compiled) {
     let src = std::fs::read_to_string(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/automata/bouncing_ball.ha"
+        "/examples/findings/bouncing_ball.ha"
     ))
     .unwrap();
     let model = model_of(&src);

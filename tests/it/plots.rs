@@ -627,7 +627,7 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
     exits(
         &[
             "run",
-            "automata/bouncing_ball.ha",
+            "examples/findings/bouncing_ball.ha",
             "--quiet",
             "--on-zeno",
             "stop",
@@ -672,7 +672,7 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
     let err = exits(
         &[
             "run",
-            "automata/bouncing_ball.ha",
+            "examples/findings/bouncing_ball.ha",
             "--quiet",
             "--phase",
             "h,w",
@@ -795,7 +795,7 @@ fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
     exits(
         &[
             "run",
-            "automata/hard_switch.ha",
+            "examples/findings/hard_switch.ha",
             "--on-chatter",
             "slide",
             "--quiet",

@@ -240,7 +240,7 @@ fn hexa(args: &[&str]) -> std::process::Output {
 fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
     let out = hexa(&[
         "run",
-        "automata/hard_switch.ha",
+        "examples/findings/hard_switch.ha",
         "--quiet",
         "--format",
         "json",

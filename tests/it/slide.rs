@@ -214,7 +214,7 @@ fn without_slide_the_same_automaton_chatters() {
 /// hard_switch.ha on the paper's simulation I (the embedded scenario), as `hexa run` resolves it.
 fn hard_switch(base: Options, until_s: Option<f64>) -> (Model, Summary, Vec<SlideRow>) {
     let src = std::fs::read_to_string(format!(
-        "{}/automata/hard_switch.ha",
+        "{}/examples/findings/hard_switch.ha",
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
@@ -307,7 +307,7 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
         .args([
             "run",
-            "automata/hard_switch.ha",
+            "examples/findings/hard_switch.ha",
             "--on-chatter",
             "slide",
             "--quiet",

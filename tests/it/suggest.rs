@@ -65,8 +65,8 @@ fn check_the_band(path: &str, pairs: usize) {
 
 #[test]
 fn hard_switch_gets_a_band_on_the_safety_circle_that_checks_clean() {
-    check_the_band("automata/hard_switch.ha", 1);
-    let (_, s, patched, _) = suggested("automata/hard_switch.ha");
+    check_the_band("examples/findings/hard_switch.ha", 1);
+    let (_, s, patched, _) = suggested("examples/findings/hard_switch.ha");
     // |u| ≤ v0 = 0.05 m/s moves |e_oa| by at most 0.0005 m per 10 ms step.
     assert!((s[0].delta - 0.0005).abs() < 1e-12, "{}", s[0].delta);
     assert!(patched.contains("norm(e_oa) < d_o - 0.0005"), "{patched}");
@@ -169,7 +169,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
         .args([
             "check",
             "tests/check/sign.ha",
-            "automata/hard_switch.ha",
+            "examples/findings/hard_switch.ha",
             "--suggest-write",
         ])
         .arg(&file)

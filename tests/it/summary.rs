@@ -98,7 +98,7 @@ fn edges_with_one_label_are_told_apart_and_zeno_ends_carry_their_times() {
     assert_eq!(v["end"]["kind"], "time-limit");
     let out = hexa(&[
         "run",
-        "automata/bouncing_ball.ha",
+        "examples/findings/bouncing_ball.ha",
         "--quiet",
         "--format",
         "json",
@@ -167,7 +167,7 @@ fn a_run_refused_before_it_starts_is_one_json_error() {
 
 #[test]
 fn the_summary_for_people_lists_switches_once_and_writes_long_numbers_with_an_exponent() {
-    let out = hexa(&["run", "automata/hard_switch.ha", "--quiet"]);
+    let out = hexa(&["run", "examples/findings/hard_switch.ha", "--quiet"]);
     let text = String::from_utf8_lossy(&out.stdout);
     let headings = text
         .lines()

@@ -69,7 +69,7 @@ fn numbers_are_short_and_grid_times_exact() {
 #[test]
 fn a_zeno_end_between_grid_points_is_the_last_row() {
     let dir = scratch("trace-zeno");
-    let (summary, _, rows) = traced(&dir, "automata/bouncing_ball.ha", &[]);
+    let (summary, _, rows) = traced(&dir, "examples/findings/bouncing_ball.ha", &[]);
     let t_end = summary["t_end"].as_f64().unwrap();
     let steps = summary["steps"].as_u64().unwrap();
     // Every step's row, and the state where the detector stopped the run, inside a step.
