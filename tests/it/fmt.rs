@@ -70,8 +70,8 @@ fn promises(src: &str) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// Every `.ha` file of the repository's corpus (`automata/`, `tests/check/`, `tests/ui/` files
-/// that parse) and the whole-file examples of `docs/language.md`.
+/// Every `.ha` file of the repository's corpus (`automata/`, `examples/findings/`, `tests/check/`,
+/// `tests/ui/` files that parse) and the whole-file examples of `docs/language.md`.
 fn corpus() -> &'static [(String, String)] {
     static CORPUS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
     CORPUS.get_or_init(read_corpus)
@@ -80,7 +80,7 @@ fn corpus() -> &'static [(String, String)] {
 fn read_corpus() -> Vec<(String, String)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
-    for dir in ["automata", "tests/check", "tests/ui"] {
+    for dir in ["automata", "examples/findings", "tests/check", "tests/ui"] {
         let mut paths: Vec<_> = std::fs::read_dir(root.join(dir))
             .unwrap()
             .map(|e| e.unwrap().path())
@@ -133,7 +133,8 @@ fn fmt_corpus_keeps_tree_and_comments_and_is_a_fixed_point() {
 
 #[test]
 fn fmt_automata_are_formatted() {
-    for (name, src) in corpus().iter().filter(|(n, _)| n.contains("automata/")) {
+    let shown = |n: &str| n.contains("automata/") || n.contains("examples/findings/");
+    for (name, src) in corpus().iter().filter(|(n, _)| shown(n)) {
         assert_eq!(
             &hexa::syntax::format(src).unwrap(),
             src,

@@ -18,7 +18,8 @@ fn load_clean(path: &str) -> hexa::sema::model::Model {
 }
 
 // The language's two introductory examples are the repository's `automata/navigation.ha` and
-// `automata/bouncing_ball.ha`; the tests below read them from there and fail if they are missing.
+// `examples/findings/bouncing_ball.ha`; the tests below read them from there and fail if they are
+// missing.
 
 #[test]
 fn front_navigation_example_builds_the_model_language_md_describes() {
@@ -50,7 +51,7 @@ fn front_navigation_example_builds_the_model_language_md_describes() {
 
 #[test]
 fn front_bouncing_ball_example_builds_its_model() {
-    let m = load_clean("automata/bouncing_ball.ha");
+    let m = load_clean("examples/findings/bouncing_ball.ha");
     assert_eq!(m.vars.len(), 2);
     assert_eq!(m.behaviours[0].flows.len(), 2);
     assert_eq!(m.behaviours[0].invariants.len(), 1);
@@ -58,27 +59,29 @@ fn front_bouncing_ball_example_builds_its_model() {
     assert!(!m.drives_robot());
 }
 
+/// Every automaton of `automata/` (the behaviour sets) and of `examples/findings/` (the
+/// demonstrations of a finding: their warnings are the analysis's, not the front end's) loads
+/// without a diagnostic.
 #[test]
 fn front_every_automaton_checks_clean() {
-    let mut found = Vec::new();
-    for entry in std::fs::read_dir("automata").unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "ha") {
-            load_clean(path.to_str().unwrap());
-            found.push(path.file_name().unwrap().to_str().unwrap().to_string());
-        }
-    }
-    found.sort();
-    for name in [
-        "bouncing_ball.ha",
-        "hard_switch.ha",
-        "navigation.ha",
-        "thermostat.ha",
+    for (dir, expected) in [
+        ("automata", &["navigation.ha", "thermostat.ha"][..]),
+        (
+            "examples/findings",
+            &["bouncing_ball.ha", "hard_switch.ha"][..],
+        ),
     ] {
-        assert!(
-            found.iter().any(|f| f == name),
-            "automata/{name} is missing"
-        );
+        let mut found = Vec::new();
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "ha") {
+                load_clean(path.to_str().unwrap());
+                found.push(path.file_name().unwrap().to_str().unwrap().to_string());
+            }
+        }
+        for name in expected {
+            assert!(found.iter().any(|f| f == name), "{dir}/{name} is missing");
+        }
     }
 }
 
@@ -619,6 +622,64 @@ fn front_check_exit_codes_follow_the_findings() {
     assert!(err.contains("error[unused]"), "{err}");
 }
 
+/// The `.ha` files of `dir`, sorted.
+fn ha_files(dir: &str) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ha"))
+        .map(|p| p.to_str().unwrap().to_string())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn front_check_the_findings_warn_on_purpose_and_the_behaviour_sets_do_not() {
+    // `hexa check automata/*.ha --deny warnings`: no warning in any behaviour set.
+    let automata = ha_files("automata");
+    let args: Vec<&str> = ["check"]
+        .into_iter()
+        .chain(automata.iter().map(String::as_str))
+        .chain(["--deny", "warnings"])
+        .collect();
+    let (code, _, err) = hexa(&args);
+    assert_eq!(code, 0, "{err}");
+    for f in &automata {
+        assert!(
+            err.contains(&format!("{f}: 0 errors, 0 warnings; ")),
+            "{err}"
+        );
+    }
+    // `hexa check examples/findings/*.ha`: each warns with its finding, decided; 1 if denied.
+    let findings = ha_files("examples/findings");
+    assert_eq!(
+        findings,
+        [
+            "examples/findings/bouncing_ball.ha",
+            "examples/findings/hard_switch.ha"
+        ]
+    );
+    let (code, _, err) = hexa(&["check", &findings[0], &findings[1]]);
+    assert_eq!(code, 0, "{err}");
+    for (f, finding) in findings
+        .iter()
+        .zip(["warning[zeno]", "warning[chattering]"])
+    {
+        assert!(err.contains(&format!("{finding}: ")), "{err}");
+        assert!(
+            err.contains(&format!("{f}: 0 errors, 1 warning; every search decided")),
+            "{err}"
+        );
+    }
+    let (code, _, err) = hexa(&["check", &findings[0], &findings[1], "--deny", "warnings"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("error[zeno]") && err.contains("error[chattering]"),
+        "{err}"
+    );
+}
+
 #[test]
 fn front_check_set_overrides_parameters_and_rejects_unknown_ones() {
     assert_eq!(
@@ -780,7 +841,7 @@ fn front_graph_dot_marks_initial_and_labels_edges_by_guard() {
         "{dot}"
     );
     assert_eq!(dot.matches("any: at_goal").count(), 4);
-    let (_, dot, _) = hexa(&["graph", "automata/bouncing_ball.ha"]);
+    let (_, dot, _) = hexa(&["graph", "examples/findings/bouncing_ball.ha"]);
     assert!(
         dot.contains("b0 -> b0 [label=\"h <= 0 and v < 0\\ndo v := -e * v\"];"),
         "{dot}"

@@ -342,7 +342,7 @@ fn files(dir: &str) -> Vec<(String, String)> {
 #[test]
 fn ops_every_program_of_the_automata_and_the_corpus_agrees_in_every_domain() {
     let mut checked = 0;
-    for dir in ["automata", "tests/check"] {
+    for dir in ["automata", "examples/findings", "tests/check"] {
         for (path, src) in files(dir) {
             checked += agree_everywhere(&src, &path, 12, 7).unwrap_or_else(|e| panic!("{e}"));
         }
