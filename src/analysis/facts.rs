@@ -483,6 +483,9 @@ pub struct Under<'a> {
     pub empty: bool,
     /// The ops that may trap, in order.
     pub traps: Vec<usize>,
+    /// When set, each comparison met: its op index, its surface function under the facts and
+    /// its truth.
+    pub seen: Option<Vec<(usize, Interval, Tri)>>,
 }
 
 impl<'a> Under<'a> {
@@ -492,6 +495,7 @@ impl<'a> Under<'a> {
             nums,
             empty: facts.empty,
             traps: Vec::new(),
+            seen: None,
         }
     }
 
@@ -533,7 +537,12 @@ impl Under<'_> {
 
 impl Hooks<Interval> for Under<'_> {
     fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
-        cmp.on_interval(self.surface(pc, s))
+        let s = self.surface(pc, s);
+        let t = cmp.on_interval(s);
+        if let Some(seen) = &mut self.seen {
+            seen.push((pc, s, t));
+        }
+        t
     }
     fn trap(&mut self, pc: usize, _: u32) -> bool {
         self.traps.push(pc);

@@ -473,9 +473,19 @@ fn is_norm_of(code: &[Op], pc: usize, n: u32, v: u32) -> bool {
     matches!(written_by(code, pc, n, &[(v, 2)]), Some(Op::Norm(_, w)) if w == v)
 }
 
+/// Whether `m` is `max(norm(v), c)` or `max(c, norm(v))` (found as by `is_norm_of`), which is
+/// at least `norm(v)`: a component of `v` divided by it is at most one in magnitude too.
+fn is_max_with_norm_of(code: &[Op], pc: usize, m: u32, v: u32) -> bool {
+    match written_by(code, pc, m, &[(v, 2)]) {
+        Some(Op::Max(_, a, b)) => is_norm_of(code, pc, a, v) || is_norm_of(code, pc, b, v),
+        _ => false,
+    }
+}
+
 /// The shapes whose enclosure is tighter than the op's own, by what the ops before computed:
-/// `x · x` (a square, never negative), `dot(v, v)`, `v / norm(v)` and `unit(v)` (components in
-/// [−1, 1]), and `(k / norm(v)) · v` (at most |k| in magnitude). False for any other op.
+/// `x · x` (a square, never negative), `dot(v, v)`, `v / norm(v)`, `v / max(norm(v), c)` and
+/// `unit(v)` (components in [−1, 1]), and `(k / norm(v)) · v` (at most |k| in magnitude).
+/// False for any other op.
 fn tight<V: Val>(code: &[Op], pc: usize, f: &mut [V]) -> bool {
     macro_rules! r {
         ($s:expr) => {
@@ -490,7 +500,7 @@ fn tight<V: Val>(code: &[Op], pc: usize, f: &mut [V]) -> bool {
             r!(d) = x.unit_component();
             r!(d + 1) = y.unit_component();
         }
-        Op::Div2(d, v, n) if is_norm_of(code, pc, n, v) => {
+        Op::Div2(d, v, n) if is_norm_of(code, pc, n, v) || is_max_with_norm_of(code, pc, n, v) => {
             let [x, y] = ops::sem::Div2([r!(v), r!(v + 1)], r!(n));
             r!(d) = x.unit_component();
             r!(d + 1) = y.unit_component();

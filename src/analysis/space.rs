@@ -219,6 +219,9 @@ pub struct Space<'a> {
     clusters: Vec<Vec<usize>>,
     /// The magnitudes of the nonzero constants the guards and invariants read.
     scales: Vec<f64>,
+    /// The clusters that every program reads only by differences of their points (`shifts`):
+    /// proofs may move the first point to the origin (`reduce`).
+    shifted: Vec<Vec<usize>>,
 }
 
 /// What a jump does to the facts (`Facts::after_jump`): the state slots it writes, and the
@@ -470,6 +473,7 @@ impl<'a> Space<'a> {
             .collect();
         scales.sort_by(f64::total_cmp);
         scales.dedup();
+        let shifted = shifts(code, &clusters);
         Space {
             numbering,
             guards,
@@ -477,6 +481,7 @@ impl<'a> Space<'a> {
             jumps,
             clusters,
             scales,
+            shifted,
             dy: Dynamics::new(model, code, moving),
             model,
             code,
@@ -816,6 +821,56 @@ impl<'a> Space<'a> {
         x
     }
 
+    /// `bx` in the coordinates of a proof: in each group of `shifted` the first point at the
+    /// origin and each other one ranging over its differences from it (an enclosure of
+    /// `m − a` over the box). Every program reads the group only by such differences, and each
+    /// difference the machine computes in `bx` is a value the moved box holds (the machine's
+    /// `d − 0` is `d`), so what is proved over the moved box holds over `bx`. The moved box
+    /// holds more combinations of differences than `bx` has: a point found there is a witness
+    /// only where `restore` takes it back into `bx`.
+    pub fn reduce(&self, bx: &[Interval]) -> Vec<Interval> {
+        let mut out = bx.to_vec();
+        for g in &self.shifted {
+            let a = g[0];
+            for k in 0..2 {
+                for &m in &g[1..] {
+                    let d = bx[m + k].sub(bx[a + k]);
+                    out[m + k] = Interval::new(d.lo, d.hi);
+                }
+                out[a + k] = Interval::point(0.0);
+            }
+        }
+        out
+    }
+
+    /// A point of the moved box (`reduce`) back in `bx`: each group's first point where every
+    /// point of it, at its difference, lies in `bx` (the origin when it can), checked with the
+    /// machine's sums; `None` when there is no such place.
+    pub fn restore(&self, y: &[f64], bx: &[Interval]) -> Option<Vec<f64>> {
+        let mut x = y.to_vec();
+        for g in &self.shifted {
+            let a = g[0];
+            for k in 0..2 {
+                let (mut lo, mut hi) = (bx[a + k].lo, bx[a + k].hi);
+                for &m in &g[1..] {
+                    lo = lo.max(bx[m + k].lo - y[m + k]);
+                    hi = hi.min(bx[m + k].hi - y[m + k]);
+                }
+                if !(lo <= hi) {
+                    return None;
+                }
+                let at = 0.0f64.clamp(lo, hi);
+                x[a + k] = at;
+                for &m in &g[1..] {
+                    x[m + k] = at + y[m + k];
+                }
+            }
+        }
+        (0..self.state_len)
+            .all(|s| bx[s].contains(x[s]))
+            .then_some(x)
+    }
+
     pub fn mid(&self, bx: &[Interval]) -> Vec<f64> {
         bx.iter()
             .enumerate()
@@ -1092,9 +1147,17 @@ impl<'a> Space<'a> {
             .zip(&self.sampled)
             .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
             .collect();
+        // The branch and bound works in the coordinates of `reduce`; its points come back
+        // through `restore`.
+        let orig = start;
+        let start = &self.reduce(orig)[..];
+        let local = local.map(|l| self.reduce(&l));
+        let mut back = |y: &[f64]| self.restore(y, orig).filter(|x| holds(x));
+        let mut moved = |y: &[f64]| back(y).is_some();
         if let Some(local) = &local {
-            match self.witness_search(local, relevant, budget, test, holds) {
+            match self.witness_search(local, relevant, budget, test, &mut moved) {
                 Found::Never => {}
+                Found::Witness(y) => return back(&y).map_or(Found::Budget, Found::Witness),
                 Found::Budget if pred.is_some() && !self.out_of_time() => {
                     let pred = pred.unwrap_or_default();
                     for _ in 0..REPAIR_STARTS {
@@ -1299,6 +1362,51 @@ impl<'a> Space<'a> {
 }
 
 pub use crate::diag::fmt_num;
+
+/// The groups of `clusters` that the checker's programs read only by differences of their
+/// points (`a - b`, `norm(a - b)`, or a component of one): translating every point of such a
+/// group by one vector changes no value a program computes from them. A group some program
+/// writes, or reads in any other way, is left out.
+fn shifts(code: &Compiled, clusters: &[Vec<usize>]) -> Vec<Vec<usize>> {
+    use crate::ops::Op;
+    let mut programs: Vec<&crate::ir::Code> = vec![&code.entry_capture, &code.var_init];
+    programs.push(&code.initial_resets);
+    for b in &code.behaviours {
+        programs.extend([&b.step, &b.guards, &b.flows, &b.invariant]);
+    }
+    for e in &code.edges {
+        programs.extend([&e.guard, &e.resets]);
+    }
+    let differences = |g: &[usize]| {
+        let of = |s: u32| {
+            g.iter()
+                .position(|&m| s as usize == m || s as usize == m + 1)
+        };
+        let point = |s: u32| g.contains(&(s as usize));
+        let touches = |(s, w): (u32, u8)| (s..s + w as u32).any(|k| of(k).is_some());
+        programs.iter().flat_map(|c| c.ops()).all(|op| {
+            if op.writes().is_some_and(touches) {
+                return false;
+            }
+            if !op.reads().iter().any(touches) {
+                return true;
+            }
+            match *op {
+                Op::Sub2(_, a, b) | Op::SubNorm(_, a, b) => point(a) && point(b),
+                Op::Sub(_, a, b) => {
+                    let axis = |s: u32| of(s).map(|i| s as usize - g[i]);
+                    of(a).is_some() && of(b).is_some() && axis(a) == axis(b)
+                }
+                _ => false,
+            }
+        })
+    };
+    clusters
+        .iter()
+        .filter(|g| differences(g))
+        .cloned()
+        .collect()
+}
 
 #[cfg(test)]
 mod tests {

@@ -8,11 +8,14 @@
 //!   for and replayed with the exact machine for `max_jumps` (64) jumps; the executor started there
 //!   confirms it with its `instantaneous-cycle` error.
 //! - *non-Zeno certificate*: a positive lower bound on the dwell in one behaviour of the cycle
-//!   makes every round take that long. Two bounds: a timer guard (the guard is proved false for
-//!   `dwell` below τ), and a hysteresis gap (right after entering, each comparison of the next
-//!   guard has its surface function at distance ≥ g from zero, and while it crosses the band
-//!   |s| ≤ g in the flow domain it changes at most R per second — interval dual numbers — so it
-//!   needs g/R seconds to switch).
+//!   makes every round take that long. The bounds: a timer guard (the guard is proved false for
+//!   `dwell` below τ); a hysteresis gap (right after entering, under the facts the way in
+//!   gives, a comparison of the next guard has its surface function at distance ≥ g from zero,
+//!   and while it crosses the band |s| ≤ g in the flow domain it changes at most R per second
+//!   — interval dual numbers — so it needs g/R seconds to switch; the bound holds when every
+//!   comparison of the guard has such a gap (the least of their times), or for one the guard
+//!   needs to change: the guard is proved false while that comparison keeps its truth at
+//!   entry); and the general clock argument (`clock_bound`).
 //! - *contracting*: otherwise the executor runs (from the declared initial state when the cycle
 //!   holds the initial behaviour, else from a point where the cycle's first behaviour flows) with
 //!   its Zeno detector, which compares successive rounds of a repeating cycle of switches (of up
@@ -23,7 +26,7 @@
 
 use super::chatter::Pair;
 use super::confirm;
-use super::interp::{self, Cmp, Dual, Hooks};
+use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
 use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
 use super::{edges::Live, Ctx};
@@ -112,19 +115,36 @@ fn cycle_names(sp: &Space, c: &Cycle) -> Vec<String> {
     names
 }
 
-/// Records the hull of each comparison's surface function (and its derivative) by op index.
+/// Records the hull of each comparison's surface function (and its derivative) by op index,
+/// and its truth where every time it is met decides it one way.
 #[derive(Default)]
 struct Hulls {
     s: HashMap<usize, Interval>,
+    truth: HashMap<usize, Option<bool>>,
 }
 
 impl Hooks<Interval> for Hulls {
     fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
-        self.s.entry(pc).and_modify(|h| *h = h.hull(s)).or_insert(s);
-        cmp.on_interval(s)
+        let t = cmp.on_interval(s);
+        self.note(pc, s, t);
+        t
     }
     fn trap(&mut self, _: usize, _: u32) -> bool {
         true
+    }
+}
+
+impl Hulls {
+    fn note(&mut self, pc: usize, s: Interval, t: Tri) {
+        self.s.entry(pc).and_modify(|h| *h = h.hull(s)).or_insert(s);
+        let known = (t != Tri::Unknown).then_some(t == Tri::True);
+        (self.truth.entry(pc))
+            .and_modify(|o| {
+                if *o != known {
+                    *o = None;
+                }
+            })
+            .or_insert(known);
     }
 }
 
@@ -142,10 +162,11 @@ impl Hooks<Dual<Interval>> for Hulls {
 }
 
 /// The boxes of a branch and bound over `pred` that are not proved empty (at most `budget`
-/// evaluations; the undecided boxes left at the end are kept).
+/// evaluations; the undecided boxes left at the end are kept), in the coordinates of
+/// `Space::reduce`.
 pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
     let relevant = sp.relevant(pred);
-    let mut queue = std::collections::VecDeque::from([sp.base.clone()]);
+    let mut queue = std::collections::VecDeque::from([sp.reduce(&sp.base)]);
     let mut used = 0;
     let mut keep = Vec::new();
     while let Some(bx) = queue.pop_front() {
@@ -229,31 +250,42 @@ fn min_dwell(
     }
     let code = &sp.code.edges[cout.index()].guard;
     let mut gaps = Hulls::default();
+    // Under the facts of the way in: the comparisons the entry's guard passed narrow what
+    // the next guard computes from the same values (`hit` says how far the obstacle is).
+    let numbers = sp.prepared_guard(cout).numbers();
     for bx in leaves(sp, &entry_pred, budget) {
         let mut f = sp.interval_frame(&bx);
-        if sp.eval_box_frame(&entry_pred, &mut f) == Tri::False {
+        let mut facts = super::facts::Facts::default();
+        if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
             continue;
         }
-        let _ = interp::run(code.ops(), &mut f, &mut gaps);
+        let mut under = super::facts::Under::new(&facts, numbers);
+        under.seen = Some(Vec::new());
+        under.run(code.ops(), &mut f);
+        if under.empty {
+            continue;
+        }
+        for (pc, s, t) in under.seen.take().unwrap_or_default() {
+            gaps.note(pc, s, t);
+        }
     }
     let atoms = super::surface::comparisons(code);
-    let mut bound = f64::INFINITY;
-    let mut why = None;
+    // Two arguments. If every comparison of the guard starts at a gap, none changes its truth
+    // before crossing its band: the smallest of their times bounds the dwell. And a comparison
+    // the guard needs to change (the guard cannot hold while it keeps its truth at entry)
+    // bounds it alone: the largest of those times does.
+    let mut every = Some((f64::INFINITY, None));
+    let mut needed: (f64, Option<DwellBound>) = (0.0, None);
     for pc in atoms {
-        let s = gaps.s.get(&pc)?;
-        if s.nan {
-            return None;
-        }
-        let gap = if s.lo > 0.0 {
-            s.lo
-        } else if s.hi < 0.0 {
-            -s.hi
-        } else {
-            0.0
+        let gap = match gaps.s.get(&pc) {
+            Some(s) if !s.nan && s.lo > 0.0 => s.lo,
+            Some(s) if !s.nan && s.hi < 0.0 => -s.hi,
+            _ => {
+                every = None;
+                continue;
+            }
         };
-        if gap <= 0.0 {
-            return None;
-        }
+        let entry_truth = gaps.truth.get(&pc).copied().flatten();
         // To change its truth the comparison's surface function must cross the band |s| ≤ gap
         // while `b` flows: its rate there bounds the time it takes. Leaves where the
         // comparison is not reached leave it out (it does not decide the guard there).
@@ -276,7 +308,10 @@ fn min_dwell(
         // No state of the flow domain near the band: the comparison never changes there.
         let rate = match rates.s.get(&pc) {
             None => 0.0,
-            Some(r) if r.maybe_nonfinite() => return None,
+            Some(r) if r.maybe_nonfinite() => {
+                every = None;
+                continue;
+            }
             Some(r) => r.mag(),
         };
         let t = if rate == 0.0 {
@@ -284,19 +319,89 @@ fn min_dwell(
         } else {
             gap / rate
         };
-        if t < bound {
-            bound = t;
-            why = Some(DwellBound::Hysteresis {
-                entry: sp.model.edge_label(cin),
-                edge: sp.model.edge_label(cout),
-                behaviour: sp.model.behaviours[b.index()].name.clone(),
-                gap,
-                rate_per_s: rate,
-            });
+        let why = || DwellBound::Hysteresis {
+            entry: sp.model.edge_label(cin),
+            edge: sp.model.edge_label(cout),
+            behaviour: sp.model.behaviours[b.index()].name.clone(),
+            gap,
+            rate_per_s: rate,
+        };
+        if let Some((bound, w)) = &mut every {
+            if t < *bound {
+                *bound = t;
+                *w = Some(why());
+            }
+        }
+        if t > needed.0 {
+            if let Some(truth) = entry_truth {
+                cx.count_search();
+                if needs_change(sp, rng, cout, pc, truth, budget) {
+                    needed = (t, Some(why()));
+                }
+            }
         }
     }
+    let (bound, why) = match every {
+        Some((t, w)) if t >= needed.0 && w.is_some() => (t, w),
+        _ => needed,
+    };
     let why = why.filter(|_| bound > 0.0 && bound.is_finite())?;
     Some((bound, why))
+}
+
+/// Decides the comparison at one op index as given, every other by interval.
+struct Forced {
+    pc: usize,
+    truth: bool,
+}
+
+impl Hooks<Interval> for Forced {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        if pc == self.pc {
+            Tri::from_bool(self.truth)
+        } else {
+            cmp.on_interval(s)
+        }
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// Whether the guard of `e` is proved false wherever its comparison at `pc` has the truth
+/// `truth` (or is not reached): the guard needs it to change.
+fn needs_change(
+    sp: &Space,
+    rng: &mut Rng,
+    e: EdgeId,
+    pc: usize,
+    truth: bool,
+    budget: usize,
+) -> bool {
+    let ce = &sp.code.edges[e.index()];
+    let relevant = sp.relevant(&[Step::Guard(e, true)]);
+    let budget = super::space::Budget {
+        boxes: budget,
+        samples: 0,
+        corners: false,
+    };
+    let mut test = |bx: &[Interval]| {
+        let mut f = sp.interval_frame(bx);
+        match interp::run(ce.guard.ops(), &mut f, &mut Forced { pc, truth }) {
+            Ok(()) => f[ce.guard_out as usize].truth(),
+            Err(_) => Tri::Unknown,
+        }
+    };
+    let found = sp.find(
+        &sp.base,
+        &relevant,
+        budget,
+        rng,
+        None,
+        &mut test,
+        &mut |_| false,
+    );
+    found == Found::Never
 }
 
 /// The general clock argument for a cycle: a real variable `v` that one edge of the cycle
