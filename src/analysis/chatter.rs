@@ -136,7 +136,7 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         let span = model.edges[e12[0].index()].guard.span;
         // First the proof that no sliding point exists; where it fails, the witness search.
         cx.count_search();
-        let proof = sliding::prove(sp, rng, cx.options.budget, a, b, &e12, &e21);
+        let proof = sliding::prove(sp, cx.options.budget, a, b, &e12, &e21);
         if proof.found == Found::Never {
             cx.record(
                 Search::new(

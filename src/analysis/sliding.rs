@@ -24,6 +24,7 @@
 //! `robot.reference` are held constant along the flows, as everywhere in the checker.
 
 use super::interp::{self, Cmp, Dual, Hooks, Val};
+use super::facts::Facts;
 use super::interval::{Interval, Tri};
 use super::space::{mark_reads, Budget, Found, Rng, Space, Step};
 use crate::ops::Domain;
@@ -227,6 +228,10 @@ fn may_switch_on(
     })
 }
 
+/// How near its surface a comparison is taken to be where `prove` asks what the other guard
+/// can do there (any positive width is sound: a sliding point's neighbours come closer).
+const NEAR: f64 = 1e-9;
+
 /// `b` widened by a hair at both ends (within the finite numbers).
 fn widen(b: Interval) -> Interval {
     let hair = |x: f64| 1e-9 * (1.0 + x.abs());
@@ -248,7 +253,6 @@ pub struct Proof {
 /// within `budget` boxes per edge of `e12` and stage; `Found::Never` proves there is none.
 pub fn prove(
     sp: &Space,
-    rng: &mut Rng,
     budget: usize,
     a: BehaviourId,
     b: BehaviourId,
@@ -308,14 +312,41 @@ pub fn prove(
     };
     let mut surfaces = 0;
     let mut worst = Found::Never;
+    let reads_written = |code: &crate::ir::Code| {
+        let mut r = vec![false; n];
+        mark_reads(code, &mut r);
+        (0..n).any(|s| r[s] && written[s])
+    };
     for &e1 in e12 {
         let g1 = &sp.code.edges[e1.index()].guard;
-        surfaces += super::surface::comparisons(g1).len();
+        let atoms = super::surface::comparisons(g1);
+        surfaces += atoms.len();
+        // Where the guards read nothing the jumps write, a run that slides at x switches to B
+        // where a comparison of g₁ crosses its surface, and g₂ holds at states that come to
+        // x, where that comparison (one of finitely many, continuous) is as near its surface
+        // as one likes: a box where, under the facts of each surface of g₁, g₂ has no point
+        // has no sliding point (`hit` on rho = d_o − δ and `leave` wanting rho > d_o − δ/2).
+        let plain = !reads_written(g1) && e21.iter().all(|&e2| !reads_written(&sp.code.edges[e2.index()].guard));
+        let apart = |f: &[Interval]| {
+            // A comparison through an operation with a jump need not come near its surface
+            // near x: then nothing is concluded.
+            let tainted = || rates(g1, f, &[], &written).0.iter().any(|r| r.3);
+            plain
+                && !tainted()
+                && atoms.iter().all(|&pc| {
+                    e21.iter().all(|&e2| {
+                        let pred = [Step::Near(e1, pc, -NEAR, NEAR), Step::Guard(e2, true)];
+                        let mut facts = Facts::default();
+                        sp.eval_box_facts(&pred, &mut f.to_vec(), &mut facts) == Tri::False
+                    })
+                })
+        };
         let mut test = |bx: &[Interval]| -> Tri {
             let k = widened(bx);
             let f = sp.interval_frame(&k);
             if truth(&[Step::Inv(a), Step::Flows(a)], &f) == Tri::False
                 || guard(e1, &f) != Tri::Unknown
+                || apart(&f)
             {
                 return Tri::False;
             }
@@ -347,19 +378,9 @@ pub fn prove(
                 Tri::False
             }
         };
-        let found = sp.find(
-            &start,
-            &relevant,
-            Budget {
-                boxes: budget,
-                samples: 0,
-                corners: false,
-            },
-            rng,
-            None,
-            &mut test,
-            &mut |_| false,
-        );
+        // No witness is looked for (a point would be no sliding point, only undecided): the
+        // branch and bound that proves, over the whole domain.
+        let found = sp.prove_everywhere(&start, &relevant, budget, &mut test);
         worst = match (worst, found) {
             (Found::Never, Found::Never) => Found::Never,
             (Found::Never | Found::Sampled, Found::Never | Found::Sampled) => Found::Sampled,

@@ -222,6 +222,9 @@ pub struct Space<'a> {
     /// The clusters that every program reads only by differences of their points (`shifts`):
     /// proofs may move the first point to the origin (`reduce`).
     shifted: Vec<Vec<usize>>,
+    /// The sample box in the coordinates of `reduce`, where the branch and bound splits: the
+    /// scale its splits are measured in.
+    split_box: Vec<Interval>,
 }
 
 /// What a jump does to the facts (`Facts::after_jump`): the state slots it writes, and the
@@ -474,7 +477,7 @@ impl<'a> Space<'a> {
         scales.sort_by(f64::total_cmp);
         scales.dedup();
         let shifted = shifts(code, &clusters);
-        Space {
+        let mut sp = Space {
             numbering,
             guards,
             invariants,
@@ -482,6 +485,7 @@ impl<'a> Space<'a> {
             clusters,
             scales,
             shifted,
+            split_box: Vec::new(),
             dy: Dynamics::new(model, code, moving),
             model,
             code,
@@ -495,7 +499,9 @@ impl<'a> Space<'a> {
             timed_out: std::cell::Cell::new(false),
             points: RefCell::default(),
             boxes: RefCell::default(),
-        }
+        };
+        sp.split_box = sp.reduce(&sp.sampled);
+        sp
     }
 
     /// The space with searches stopped at `deadline`.
@@ -920,7 +926,7 @@ impl<'a> Space<'a> {
     /// The centre and half width of slot `s`'s sample box (1 for a point), the units of
     /// `scaled`.
     fn sample_scale(&self, s: usize) -> (f64, f64) {
-        let sm = self.sampled[s];
+        let sm = self.split_box[s];
         let r = if sm.width() > 0.0 {
             0.5 * sm.width()
         } else {
@@ -962,7 +968,7 @@ impl<'a> Space<'a> {
         if b.width() <= 1e-12 * (1.0 + b.mag()) {
             return 0.0;
         }
-        let sm = self.sampled[s];
+        let sm = self.split_box[s];
         if b.lo >= sm.lo && b.hi <= sm.hi {
             b.width() / sm.width().max(1e-300)
         } else {
@@ -973,7 +979,7 @@ impl<'a> Space<'a> {
     /// Where `b` is split in slot `s`: its midpoint inside the sample box, the midpoint in
     /// `scaled` units outside it.
     fn split_point(&self, s: usize, b: Interval) -> f64 {
-        let sm = self.sampled[s];
+        let sm = self.split_box[s];
         if b.lo >= sm.lo && b.hi <= sm.hi {
             return b.mid();
         }
@@ -1188,6 +1194,22 @@ impl<'a> Space<'a> {
         }
     }
 
+    /// A proof by branch and bound over the whole of `start` (in the coordinates of `reduce`),
+    /// at most `budget` evaluations of `test`, for a question that has no witness to look for:
+    /// `Never` when proved, else `Budget`.
+    pub fn prove_everywhere(
+        &self,
+        start: &[Interval],
+        relevant: &[bool],
+        budget: usize,
+        test: &mut dyn FnMut(&[Interval]) -> Tri,
+    ) -> Found {
+        match self.prove(&self.reduce(start), relevant, budget, test) {
+            Found::Never => Found::Never,
+            _ => Found::Budget,
+        }
+    }
+
     /// The sample boxes a `Found::Sampled` rests on: each slot marked in `relevant` whose
     /// domain is larger than its sample box.
     pub fn sampled_ranges(&self, relevant: &[bool]) -> Vec<SampledRange> {
@@ -1257,7 +1279,8 @@ impl<'a> Space<'a> {
 
     /// Depth-first branch and bound over `start` for a proof that no point qualifies, at most
     /// `budget` evaluations of `test`. An undecided box is split along the widest slot whose
-    /// split proves one half empty, else the widest: on an unbounded domain, splitting a slot
+    /// split proves one half empty (among those at least an eighth as wide as the widest),
+    /// else the widest: on an unbounded domain, splitting a slot
     /// that decides nothing would double the boxes at every level. A box where `test` is `True`
     /// ends it undecided (the predicate holds there).
     fn prove(
@@ -1279,11 +1302,16 @@ impl<'a> Space<'a> {
                 Tri::True => return Found::Budget,
                 Tri::Unknown => {}
             }
-            let dims = self.split_order(&bx, relevant);
+            let mut dims = self.split_order(&bx, relevant);
             if dims.is_empty() {
                 dropped = true;
                 continue;
             }
+            // Among the slots at least an eighth as wide as the widest: one that decides half
+            // of the box along a slot that is already narrow would lead the search down to a
+            // point in that slot while the others stay wide.
+            let widest = self.split_weight(dims[0], bx[dims[0]]);
+            dims.retain(|&s| self.split_weight(s, bx[s]) >= widest / 8.0);
             let mut chosen = None;
             for s in dims {
                 if used + 2 > budget || self.out_of_time() {

@@ -335,7 +335,7 @@ fn min_dwell(
         if t > needed.0 {
             if let Some(truth) = entry_truth {
                 cx.count_search();
-                if needs_change(sp, rng, cout, pc, truth, budget) {
+                if needs_change(sp, cout, pc, truth, budget) {
                     needed = (t, Some(why()));
                 }
             }
@@ -370,21 +370,9 @@ impl Hooks<Interval> for Forced {
 
 /// Whether the guard of `e` is proved false wherever its comparison at `pc` has the truth
 /// `truth` (or is not reached): the guard needs it to change.
-fn needs_change(
-    sp: &Space,
-    rng: &mut Rng,
-    e: EdgeId,
-    pc: usize,
-    truth: bool,
-    budget: usize,
-) -> bool {
+fn needs_change(sp: &Space, e: EdgeId, pc: usize, truth: bool, budget: usize) -> bool {
     let ce = &sp.code.edges[e.index()];
     let relevant = sp.relevant(&[Step::Guard(e, true)]);
-    let budget = super::space::Budget {
-        boxes: budget,
-        samples: 0,
-        corners: false,
-    };
     let mut test = |bx: &[Interval]| {
         let mut f = sp.interval_frame(bx);
         match interp::run(ce.guard.ops(), &mut f, &mut Forced { pc, truth }) {
@@ -392,15 +380,7 @@ fn needs_change(
             Err(_) => Tri::Unknown,
         }
     };
-    let found = sp.find(
-        &sp.base,
-        &relevant,
-        budget,
-        rng,
-        None,
-        &mut test,
-        &mut |_| false,
-    );
+    let found = sp.prove_everywhere(&sp.base, &relevant, budget, &mut test);
     found == Found::Never
 }
 
