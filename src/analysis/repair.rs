@@ -25,7 +25,7 @@ use super::surface;
 use crate::ir::{vm, Code};
 
 /// Rounds of one repair (one comparison or boolean moved per round).
-const ROUNDS: usize = 12;
+const ROUNDS: usize = 16;
 /// The steps past a surface that are tried: first fractions of the way the projection went
 /// (deep past a half-plane's edge, where the next round's move does not undo it), then
 /// lengths relative to the point's magnitude (1 + max |x|), for a thin band.
@@ -134,9 +134,12 @@ pub fn repair(sp: &Space, pred: &[Step], x: &[f64]) -> Option<Vec<f64>> {
         }
         let free: Vec<bool> = kept.iter().map(|k| !k).collect();
         let all = vec![true; sp.state_len];
+        // A move that undoes an earlier program is the last resort: the next rounds move back
+        // onto it (alternating projections, which meet where the sets do).
         x = toggled(sp, progs[k], &x, &before)
             .or_else(|| moved(sp, progs[k], &x, &free, &before))
-            .or_else(|| moved(sp, progs[k], &x, &all, &before))?;
+            .or_else(|| moved(sp, progs[k], &x, &all, &before))
+            .or_else(|| moved(sp, progs[k], &x, &all, &|_| true))?;
     }
     progs.iter().all(|&p| gives(sp, p, &x)).then_some(x)
 }

@@ -23,8 +23,8 @@
 //! over the whole domain) proves there is none anywhere. The inputs other than
 //! `robot.reference` are held constant along the flows, as everywhere in the checker.
 
-use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::facts::Facts;
+use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
 use super::space::{mark_reads, Budget, Found, Rng, Space, Step};
 use crate::ops::Domain;
@@ -326,7 +326,10 @@ pub fn prove(
         // x, where that comparison (one of finitely many, continuous) is as near its surface
         // as one likes: a box where, under the facts of each surface of g₁, g₂ has no point
         // has no sliding point (`hit` on rho = d_o − δ and `leave` wanting rho > d_o − δ/2).
-        let plain = !reads_written(g1) && e21.iter().all(|&e2| !reads_written(&sp.code.edges[e2.index()].guard));
+        let plain = !reads_written(g1)
+            && e21
+                .iter()
+                .all(|&e2| !reads_written(&sp.code.edges[e2.index()].guard));
         let apart = |f: &[Interval]| {
             // A comparison through an operation with a jump need not come near its surface
             // near x: then nothing is concluded.

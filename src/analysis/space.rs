@@ -1194,9 +1194,11 @@ impl<'a> Space<'a> {
         }
     }
 
-    /// A proof by branch and bound over the whole of `start` (in the coordinates of `reduce`),
-    /// at most `budget` evaluations of `test`, for a question that has no witness to look for:
-    /// `Never` when proved, else `Budget`.
+    /// A proof for a question that has no witness to look for, by the branch and bound that
+    /// proves (in the coordinates of `reduce`, at most `budget` evaluations of `test` per
+    /// stage): over `start` within the sample box, then, where `start` is larger in a
+    /// relevant slot, over the whole of it. `Never` when proved, `Sampled` when proved within
+    /// the sample box only, else `Budget`.
     pub fn prove_everywhere(
         &self,
         start: &[Interval],
@@ -1204,7 +1206,25 @@ impl<'a> Space<'a> {
         budget: usize,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
     ) -> Found {
-        match self.prove(&self.reduce(start), relevant, budget, test) {
+        let local: Option<Vec<Interval>> = start
+            .iter()
+            .zip(&self.sampled)
+            .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
+            .collect();
+        let whole = self.reduce(start);
+        if let Some(local) = local.map(|l| self.reduce(&l)) {
+            if self.prove(&local, relevant, budget, test) != Found::Never {
+                return Found::Budget;
+            }
+            if (0..self.state_len).all(|s| !relevant[s] || local[s] == whole[s]) {
+                return Found::Never;
+            }
+            return match self.prove(&whole, relevant, budget, test) {
+                Found::Never => Found::Never,
+                _ => Found::Sampled,
+            };
+        }
+        match self.prove(&whole, relevant, budget, test) {
             Found::Never => Found::Never,
             _ => Found::Budget,
         }

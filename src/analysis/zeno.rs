@@ -682,18 +682,16 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             }
         }
         // Certificates.
+        // The clock argument first: it bounds a whole round; then one behaviour's dwell.
         let n = c.len();
-        let mut cert = None;
+        let mut cert = clock_bound(sp, cx, rng, c);
         for i in 0..n {
-            let (a, cin) = c[i];
-            let cout = c[(i + 1) % n].1;
-            if let Some(b) = min_dwell(sp, cx, rng, a, cin, cout) {
-                cert = Some(b);
+            if cert.is_some() {
                 break;
             }
-        }
-        if cert.is_none() {
-            cert = clock_bound(sp, cx, rng, c);
+            let (a, cin) = c[i];
+            let cout = c[(i + 1) % n].1;
+            cert = min_dwell(sp, cx, rng, a, cin, cout);
         }
         if let Some((tau, dwell)) = cert {
             cx.record(

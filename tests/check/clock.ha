@@ -1,8 +1,7 @@
 // A clock across a cycle of two behaviours: `tick -> tock` resets c := 0, both behaviours let
-// it run at rate 1, and `tock -> tick` needs c >= 1. Neither behaviour's own dwell is bounded
-// (`tick` may be left at once, and `tock`'s entry gap alone is no bound: its guard reads c, which
-// `tick` advances), so the per-behaviour certificates do not apply; the clock argument does:
-// every round passes the reset and then the guard, so it takes at least 1 s.
+// it run at rate 1, and `tock -> tick` needs c >= 1. `tick` may be left at once; the clock
+// argument (which the checker tries first) bounds the round: every round passes the reset and
+// then the guard, so it takes at least 1 s.
 //
 // Expected: no `zeno` finding; the cycle tick -> tock -> tick has a non-Zeno certificate
 // (proved, a clock: `c` reset to 0 by `tick -> tock`, the guard of `tock -> tick` false until

@@ -1519,3 +1519,53 @@ pub(crate) mod fuzz {
         }
     }
 }
+
+#[test]
+fn check_repair_finds_a_witness_on_a_thin_set() {
+    // The overlap of a 0.2 mm band about a circle with a quadrant, 5 km out: a witness by
+    // repair, which the exact machine confirms (tolerance: the band's own, 1e-4 m).
+    let path = "tests/check/thin_overlap.ha";
+    let r = analyse(path);
+    let found = with_code(&r, Code::OverlappingEdges);
+    assert_eq!(found.len(), 1, "{:#?}", r.diagnostics);
+    let w = witness(found[0]);
+    let (p, q) = (vec2(w, "p"), vec2(w, "q"));
+    let d = [p[0] - q[0], p[1] - q[1]];
+    assert!((d[0].hypot(d[1]) - 0.2).abs() <= 1e-4, "{w:#?}");
+    assert!(d[0] > 0.1 && d[1] > 0.1 && p[0] > 5000.0, "{w:#?}");
+    assert!(
+        r.searches
+            .iter()
+            .all(|s| s.standing == Standing::Proved || s.standing == Standing::Witnessed),
+        "{:#?}",
+        r.searches
+    );
+}
+
+#[test]
+fn check_the_baselines_decide_every_search() {
+    // Bug0 and the wall follower have their chattering proved absent (under the facts of the
+    // hit surface, the leave guard's band cannot hold) and their cycle non-Zeno (a hysteresis
+    // gap the leave guard needs to cross), in coordinates relative to the reference point.
+    let (code, _, err) = hexa_check(&[
+        "automata/bug0.ha",
+        "automata/wall_follower.ha",
+        "automata/potential_field.ha",
+        "automata/thermostat.ha",
+        "--deny",
+        "warnings",
+        "--deny",
+        "undecided",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(err.matches("every search decided").count(), 4, "{err}");
+    for path in ["automata/bug0.ha", "automata/wall_follower.ha"] {
+        let r = analyse(path);
+        let chattering = searches(&r, Code::Chattering);
+        assert!(!chattering.is_empty(), "{path}");
+        for s in chattering.iter().chain(&searches(&r, Code::Zeno)) {
+            assert_eq!(s.standing, Standing::Proved, "{path}: {s:#?}");
+            assert!(s.certificate.is_some(), "{path}: {s:#?}");
+        }
+    }
+}
