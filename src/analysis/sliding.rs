@@ -26,7 +26,7 @@
 use super::facts::Facts;
 use super::interp::{self, Cmp, Dual, Hooks, Val};
 use super::interval::{Interval, Tri};
-use super::space::{mark_reads, Budget, Found, Rng, Space, Step};
+use super::space::{mark_reads, Found, Space, Step};
 use crate::ops::Domain;
 use crate::sema::model::*;
 use crate::syntax::ast::Type;

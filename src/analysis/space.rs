@@ -862,7 +862,7 @@ impl<'a> Space<'a> {
                     lo = lo.max(bx[m + k].lo - y[m + k]);
                     hi = hi.min(bx[m + k].hi - y[m + k]);
                 }
-                if !(lo <= hi) {
+                if lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
                     return None;
                 }
                 let at = 0.0f64.clamp(lo, hi);
