@@ -325,7 +325,8 @@ pub fn prove(
         // where a comparison of g₁ crosses its surface, and g₂ holds at states that come to
         // x, where that comparison (one of finitely many, continuous) is as near its surface
         // as one likes: a box where, under the facts of each surface of g₁, g₂ has no point
-        // has no sliding point (`hit` on rho = d_o − δ and `leave` wanting rho > d_o − δ/2).
+        // has no sliding point (the wall follower's `hit` on rho = d_o − δ_hit, and its
+        // `goal_free` wanting rho > d_o − δ_leave).
         let plain = !reads_written(g1)
             && e21
                 .iter()
