@@ -445,7 +445,6 @@ const SHAPE_WINDOW: usize = 256;
 fn written_by(code: &[Op], pc: usize, slot: u32, keep: &[(u32, u8)]) -> Option<Op> {
     let lo = pc.saturating_sub(SHAPE_WINDOW);
     let overlaps = |(a, w): (u32, u8), (b, v): (u32, u8)| a < b + v as u32 && b < a + w as u32;
-    let mut later: Vec<(u32, u8)> = Vec::new();
     for i in (lo..pc).rev() {
         let op = code[i];
         if op.target().is_some() {
@@ -453,7 +452,9 @@ fn written_by(code: &[Op], pc: usize, slot: u32, keep: &[(u32, u8)]) -> Option<O
         }
         let Some(w) = op.writes() else { continue };
         if w.0 == slot {
-            let clobbered = |r: (u32, u8)| later.iter().any(|&l| overlaps(l, r));
+            // Written by an op after this one, before `pc` (scanned again: no list to keep).
+            let later = code[i + 1..pc].iter().filter_map(|o| o.writes());
+            let clobbered = |r: (u32, u8)| later.clone().any(|l| overlaps(l, r));
             if op.reads().iter().any(clobbered) || keep.iter().copied().any(clobbered) {
                 return None;
             }
@@ -462,7 +463,6 @@ fn written_by(code: &[Op], pc: usize, slot: u32, keep: &[(u32, u8)]) -> Option<O
         if overlaps(w, (slot, 1)) {
             return None;
         }
-        later.push(w);
     }
     None
 }
