@@ -6,13 +6,15 @@
 //! and a second distance is met by no sample. Repair starts from a sample and, while the
 //! predicate fails, takes the first of its programs (an invariant, a guard wanted true or
 //! false) that gives the wrong truth, and the comparisons in it whose outcome, flipped alone,
-//! would give the right one (or a boolean slot it reads, toggled). The nearest such
-//! comparison's surface (by |s| / |∇s|, with dual-number gradients) is where the point goes:
-//! Newton steps onto it, then a step just past it, to the side where the program gives the
-//! right truth and the programs before it still do. The steps move first only the slots those
-//! earlier programs do not read (an obstacle put at the safety distance from a point kept at
-//! the goal), then every slot. Rounds go on until the predicate holds or a round finds no
-//! move.
+//! would give the right one, or else get the program further (an `and` past one more term);
+//! a boolean slot it reads may be toggled instead. The nearest such comparison's surface (by
+//! |s| / |∇s|, with dual-number gradients) is where the point goes: Newton steps onto it, then
+//! a step past it (a fraction of the way it came, else a hair), to where that comparison has
+//! its other outcome and the programs before it still give their truth. The steps move first
+//! only the slots those earlier programs do not read (an obstacle put at the safety distance
+//! from a point kept at the goal), then every slot, and as a last resort a move may undo an
+//! earlier program, which a later round moves back onto (alternating projections). Rounds go
+//! on until the predicate holds, a round finds no move, or `ROUNDS` are spent.
 //!
 //! Repair only proposes points: a witness is what the exact machine says holds, as for every
 //! search. It works on predicates of invariants and guards (`Inv`, `Guard`, `Flows`); one with
