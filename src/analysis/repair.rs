@@ -167,48 +167,6 @@ fn toggled(
         })
 }
 
-/// The value and gradient of the surface at `pc`, the gradient kept to the slots marked in
-/// `moving`.
-fn gradient(
-    sp: &Space,
-    code: &Code,
-    pc: usize,
-    x: &[f64],
-    moving: &[bool],
-) -> Option<(f64, Vec<f64>)> {
-    let (s, mut g) = surface::gradient(&sp.dy, code, pc, &sp.point_frame(x))?;
-    for (d, &m) in g.iter_mut().zip(moving) {
-        if !m {
-            *d = 0.0;
-        }
-    }
-    Some((s, g))
-}
-
-/// Newton steps x ← x − s ∇s / |∇s|² onto the surface at `pc`, along the slots marked in
-/// `moving`, inside the sample box; the point when |s| ends within the surface tolerance.
-fn project(sp: &Space, code: &Code, pc: usize, x: &[f64], moving: &[bool]) -> Option<Vec<f64>> {
-    let mut x = x.to_vec();
-    for _ in 0..16 {
-        let (s, g) = gradient(sp, code, pc, &x, moving)?;
-        let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if s.abs() <= 0.1 * surface::SURFACE_TOL * scale {
-            return Some(x);
-        }
-        let g2: f64 = g.iter().map(|v| v * v).sum();
-        if !(g2 > 0.0 && g2.is_finite()) {
-            return None;
-        }
-        for (i, xi) in x.iter_mut().enumerate().take(sp.state_len) {
-            let b = sp.sampled[i];
-            *xi = (*xi - s * g[i] / g2).clamp(b.lo, b.hi);
-        }
-    }
-    let (s, _) = gradient(sp, code, pc, &x, moving)?;
-    let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (s.abs() <= surface::SURFACE_TOL * scale).then_some(x)
-}
-
 /// `x` moved, along the slots marked in `moving`, across the nearest surface whose
 /// comparison, flipped, fixes the program: to where that comparison has the other outcome and
 /// the programs `before` it still give their truth (another comparison of the program may
@@ -231,7 +189,7 @@ fn moved(
     let mut near: Vec<(f64, usize)> = (flips.iter())
         .filter(|(_, r)| r.gives || !fixing)
         .filter_map(|&(pc, _)| {
-            let (s, g) = gradient(sp, code, pc, x, moving)?;
+            let (s, g) = surface::gradient_along(sp, code, pc, x, moving)?;
             let g = surface::norm(&g);
             (g > 0.0 && g.is_finite()).then(|| (s.abs() / g, pc))
         })
@@ -242,8 +200,8 @@ fn moved(
         let crossed = |y: &[f64]| {
             before(y) && trace(sp, prog, y, None).is_some_and(|r| r.outcome(pc) == Some(!was))
         };
-        let on = project(sp, code, pc, x, moving)?;
-        let (_, g) = gradient(sp, code, pc, &on, moving)?;
+        let on = surface::project_along(sp, code, pc, x, moving)?;
+        let (_, g) = surface::gradient_along(sp, code, pc, &on, moving)?;
         let n = surface::norm(&g);
         if !(n > 0.0 && n.is_finite()) {
             return None;

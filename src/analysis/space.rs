@@ -1013,8 +1013,8 @@ impl<'a> Space<'a> {
         Some(self.split_at(bx, best?))
     }
 
-    /// The free slots marked in `relevant` that `bx` can be split along, widest first.
-    fn split_order(&self, bx: &[Interval], relevant: &[bool]) -> Vec<usize> {
+    /// The free slots marked in `relevant` that `bx` can be split along, widest first, with their widths (`split_weight`).
+    fn split_order(&self, bx: &[Interval], relevant: &[bool]) -> Vec<(usize, f64)> {
         let mut dims: Vec<(usize, f64)> = self
             .free
             .iter()
@@ -1024,7 +1024,7 @@ impl<'a> Space<'a> {
             .collect();
         // Stable: among equal weights the first slot comes first, as in `bisect_among`.
         dims.sort_by(|a, b| b.1.total_cmp(&a.1));
-        dims.into_iter().map(|(s, _)| s).collect()
+        dims
     }
 
     /// `bx` split in two along slot `s`.
@@ -1148,11 +1148,7 @@ impl<'a> Space<'a> {
                 }
             }
         }
-        let local: Option<Vec<Interval>> = start
-            .iter()
-            .zip(&self.sampled)
-            .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
-            .collect();
+        let local = self.within_sample(start);
         // The branch and bound works in the coordinates of `reduce`; its points come back
         // through `restore`.
         let orig = start;
@@ -1182,8 +1178,7 @@ impl<'a> Space<'a> {
                 }
                 other => return other,
             }
-            let larger = (0..self.state_len).any(|s| relevant[s] && local[s] != start[s]);
-            if !larger {
+            if !Self::larger(local, start, relevant) {
                 return Found::Never;
             }
         }
@@ -1206,17 +1201,13 @@ impl<'a> Space<'a> {
         budget: usize,
         test: &mut dyn FnMut(&[Interval]) -> Tri,
     ) -> Found {
-        let local: Option<Vec<Interval>> = start
-            .iter()
-            .zip(&self.sampled)
-            .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
-            .collect();
+        let local = self.within_sample(start);
         let whole = self.reduce(start);
         if let Some(local) = local.map(|l| self.reduce(&l)) {
             if self.prove(&local, relevant, budget, test) != Found::Never {
                 return Found::Budget;
             }
-            if (0..self.state_len).all(|s| !relevant[s] || local[s] == whole[s]) {
+            if !Self::larger(&local, &whole, relevant) {
                 return Found::Never;
             }
             return match self.prove(&whole, relevant, budget, test) {
@@ -1228,6 +1219,18 @@ impl<'a> Space<'a> {
             Found::Never => Found::Never,
             _ => Found::Budget,
         }
+    }
+
+    /// `start` within the sample box; `None` where they do not meet.
+    fn within_sample(&self, start: &[Interval]) -> Option<Vec<Interval>> {
+        (start.iter().zip(&self.sampled))
+            .map(|(a, b)| a.meet(*b).map(|m| Interval::new(m.lo, m.hi)))
+            .collect()
+    }
+
+    /// Whether `whole` is larger than `local` in a slot marked in `relevant`.
+    fn larger(local: &[Interval], whole: &[Interval], relevant: &[bool]) -> bool {
+        (0..local.len()).any(|s| relevant[s] && local[s] != whole[s])
     }
 
     /// The sample boxes a `Found::Sampled` rests on: each slot marked in `relevant` whose
@@ -1330,10 +1333,10 @@ impl<'a> Space<'a> {
             // Among the slots at least an eighth as wide as the widest: one that decides half
             // of the box along a slot that is already narrow would lead the search down to a
             // point in that slot while the others stay wide.
-            let widest = self.split_weight(dims[0], bx[dims[0]]);
-            dims.retain(|&s| self.split_weight(s, bx[s]) >= widest / 8.0);
+            let widest = dims[0].1;
+            dims.retain(|&(_, w)| w >= widest / 8.0);
             let mut chosen = None;
-            for s in dims {
+            for (s, _) in dims {
                 if used + 2 > budget || self.out_of_time() {
                     return Found::Budget;
                 }

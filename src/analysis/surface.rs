@@ -309,12 +309,40 @@ pub fn gradient(dy: &Dynamics, code: &Code, pc: usize, f: &[f64]) -> Option<(f64
 /// Newton steps x ← x − s ∇s / |∇s|² onto the surface of the comparison at `pc`, inside the
 /// box; the point when |s| ends within the surface tolerance.
 pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>> {
+    project_along(sp, code, pc, x, &vec![true; sp.state_len])
+}
+
+/// The value and gradient of the surface at `pc` at the point `x`, the gradient kept to the
+/// slots marked in `moving`.
+pub fn gradient_along(
+    sp: &Space,
+    code: &Code,
+    pc: usize,
+    x: &[f64],
+    moving: &[bool],
+) -> Option<(f64, Vec<f64>)> {
+    let (s, mut g) = gradient(&sp.dy, code, pc, &sp.point_frame(x))?;
+    for (d, &m) in g.iter_mut().zip(moving) {
+        if !m {
+            *d = 0.0;
+        }
+    }
+    Some((s, g))
+}
+
+/// `project` moving only the slots marked in `moving`.
+pub fn project_along(
+    sp: &Space,
+    code: &Code,
+    pc: usize,
+    x: &[f64],
+    moving: &[bool],
+) -> Option<Vec<f64>> {
     let mut x = x.to_vec();
+    let scale = |x: &[f64]| 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for _ in 0..12 {
-        let f = sp.point_frame(&x);
-        let (s, g) = gradient(&sp.dy, code, pc, &f)?;
-        let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if s.abs() <= 0.1 * SURFACE_TOL * scale {
+        let (s, g) = gradient_along(sp, code, pc, &x, moving)?;
+        if s.abs() <= 0.1 * SURFACE_TOL * scale(&x) {
             return Some(x);
         }
         let g2: f64 = g.iter().map(|v| v * v).sum();
@@ -326,10 +354,8 @@ pub fn project(sp: &Space, code: &Code, pc: usize, x: &[f64]) -> Option<Vec<f64>
             *xi = (*xi - s * g[i] / g2).clamp(b.lo, b.hi);
         }
     }
-    let f = sp.point_frame(&x);
-    let (s, _) = gradient(&sp.dy, code, pc, &f)?;
-    let scale = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    (s.abs() <= SURFACE_TOL * scale).then_some(x)
+    let (s, _) = gradient_along(sp, code, pc, &x, moving)?;
+    (s.abs() <= SURFACE_TOL * scale(&x)).then_some(x)
 }
 
 /// The op indices of the comparisons in a program (value comparisons and fused branches).
