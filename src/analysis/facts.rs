@@ -612,7 +612,10 @@ pub fn paths(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
             c
         };
         match op {
-            Op::Branch(.., to) | Op::BranchWithin(.., to) => {
+            Op::Branch(.., to)
+            | Op::BranchWithin(.., to)
+            | Op::BranchK(.., to)
+            | Op::BranchWithinK(.., to) => {
                 meet(&mut at[pc + 1], with(true));
                 meet(&mut at[(to as usize).min(n)], with(false));
             }
@@ -679,7 +682,7 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
     let paths = &p.paths;
     for pc in traps {
         let op = code.ops()[pc];
-        let site = site_of(&op);
+        let site = op.site();
         let Some(conds) = &paths[pc] else {
             return site;
         };
@@ -704,17 +707,6 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
         }
     }
     None
-}
-
-fn site_of(op: &Op) -> Option<u32> {
-    match *op {
-        Op::Compare(.., site)
-        | Op::Within(.., site)
-        | Op::Branch(.., site, _)
-        | Op::BranchWithin(.., site, _)
-        | Op::CheckFinite(.., site) => Some(site),
-        _ => None,
-    }
 }
 
 #[cfg(test)]

@@ -602,6 +602,16 @@ pub fn run<V: Val, H: Hooks<V>>(
                 let s = ops::within_surface(x, y, wd);
                 jump_if!(decide!(site, Cmp::Neg, s, [x, y, wd]), Tri::False, to)
             }
+            Op::BranchK(a, cmp, bound, site, to) => {
+                let (x, y) = (r!(a), V::konst(bound));
+                let (test, s) = cmp.surface(x, y, V::konst(0.0));
+                jump_if!(decide!(site, test, s, [x, y]), Tri::False, to)
+            }
+            Op::BranchWithinK(a, b, w, site, to) => {
+                let (x, y, wd) = (r!(a), V::konst(b), V::konst(w));
+                let s = ops::within_surface(x, y, wd);
+                jump_if!(decide!(site, Cmp::Neg, s, [x, y, wd]), Tri::False, to)
+            }
             Op::JumpIfFalse(c, to) => jump_if!(r!(c).truth(), Tri::False, to),
             Op::JumpIfTrue(c, to) => jump_if!(r!(c).truth(), Tri::True, to),
             Op::Jump(to) => jump_if!(Tri::True, Tri::True, to),

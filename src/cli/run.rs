@@ -389,6 +389,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
         model,
         CompileOptions {
             inv_tol: args.inv_tol,
+            ..CompileOptions::default()
         },
     );
     let mut base = Options {

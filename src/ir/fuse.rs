@@ -1,5 +1,10 @@
-//! `fuse`: a peephole pass over the executor's step programs: jumps threaded and pairs of ops
-//! replaced by the table's superinstructions (`ops::Op::SubNorm`, `ops::Op::DivScale2`).
+//! `fuse`: a peephole pass over the executor's step programs: jumps threaded, pairs of ops
+//! replaced by the table's superinstructions (`ops::Op::SubNorm`, `DivScale2`, `MulAdd`,
+//! `MulMul`, `SubMul`, `DivNeg`, `RotateKDot`: the shapes of vector-field laws such as
+//! `k(|e|) / |e| · e`), and a branch on a constant slot given the constant as an immediate
+//! (`BranchK`, `BranchWithinK`: a guard's comparison with a parameter). Each op of a step program
+//! costs a dispatch and a round trip through the frame; the pass removes about a fifth of the
+//! ops navigation.ha's steps run, and the finiteness checks of constants.
 //!
 //! **Invariant:** a fused program computes what the program did, bit for bit: a superinstruction
 //! writes every slot the pair wrote, by the same floating-point operations in the same order, and
@@ -7,7 +12,7 @@
 //! wrote, and no jump lands between them. Only `CBehaviour::step` is fused: the checker reads the
 //! other programs by their shapes (`analysis::interp`'s tight enclosures).
 
-use super::vm::Op;
+use super::vm::{Op, Slot};
 use super::Code;
 
 /// `code` with its jumps threaded and its fusable pairs fused.
@@ -43,11 +48,54 @@ pub fn fuse(code: &Code) -> Code {
         }
     }
     at[n] = out.len() as u32;
-    let out = out
+    let mut out: Vec<Op> = out
         .into_iter()
         .map(|op| op.retarget(|to| at[to as usize]))
         .collect();
-    Code::new(out, code.start())
+    let start = at[code.start()] as usize;
+    inline_constants(&mut out, start);
+    Code::new(out, start)
+}
+
+/// Branches on a constant operand take it as an immediate (`BranchK`, `BranchWithinK`): the
+/// constant loads before `start` set a slot that nothing else writes, to a finite value, so its
+/// finiteness check passes and its value is known.
+fn inline_constants(ops: &mut [Op], start: usize) {
+    let mut value: Vec<Option<f64>> = Vec::new();
+    let mut writes: Vec<u32> = Vec::new();
+    for op in ops.iter() {
+        if let Some((d, w)) = op.writes() {
+            for s in d..d + w as u32 {
+                let s = s as usize;
+                if writes.len() <= s {
+                    writes.resize(s + 1, 0);
+                    value.resize(s + 1, None);
+                }
+                writes[s] += 1;
+            }
+        }
+    }
+    for op in &ops[..start] {
+        if let Op::Const(d, v) = *op {
+            if writes[d as usize] == 1 && v.is_finite() {
+                value[d as usize] = Some(v);
+            }
+        }
+    }
+    let known = |s: Slot| value.get(s as usize).copied().flatten();
+    for op in &mut ops[start..] {
+        *op = match *op {
+            Op::Branch(a, b, cmp, tol, site, to) => match known(b) {
+                Some(y) if known(a).is_none() => Op::BranchK(a, cmp, cmp.bound(y, tol), site, to),
+                _ => continue,
+            },
+            Op::BranchWithin(a, b, w, site, to) => match (known(a), known(b), known(w)) {
+                (None, Some(y), Some(w)) => Op::BranchWithinK(a, y, w, site, to),
+                _ => continue,
+            },
+            _ => continue,
+        };
+    }
 }
 
 /// A jump to a jump that must go on (an unconditional one, or one on the same slot and the same
@@ -83,6 +131,26 @@ fn pair(a: Op, b: Op) -> Option<Op> {
             if s2 == s && d == s + 1 && v != s && v + 1 != s =>
         {
             Some(Op::DivScale2(s, k, n, v))
+        }
+        // m = a · b; m + c, with c not m.
+        (Op::Mul(m, a, b), Op::Add(d, m2, c)) if m2 == m && d == m + 1 && c != m => {
+            Some(Op::MulAdd(m, a, b, c))
+        }
+        // m = a · b; c · m.
+        (Op::Mul(m, a, b), Op::Mul(d, c, m2)) if m2 == m && d == m + 1 && c != m => {
+            Some(Op::MulMul(m, a, b, c))
+        }
+        // s = a − b; c · s.
+        (Op::Sub(s, a, b), Op::Mul(d, c, s2)) if s2 == s && d == s + 1 && c != s => {
+            Some(Op::SubMul(s, a, b, c))
+        }
+        // q = a / b; −q.
+        (Op::Div(q, a, b), Op::Neg(d, q2)) if q2 == q && d == q + 1 => Some(Op::DivNeg(q, a, b)),
+        // r = rotate(v) by a constant angle; dot(r, b), with b not overlapping r.
+        (Op::RotateK(r, v, c, s), Op::Dot(d, r2, b))
+            if r2 == r && d == r + 2 && b + 1 != r && b != r && b != r + 1 =>
+        {
+            Some(Op::RotateKDot(r, v, b, c, s))
         }
         _ => None,
     }

@@ -245,11 +245,17 @@ impl Compiled {
 pub struct CompileOptions {
     /// How far an invariant may be violated before it fails (docs/language.md: `inv_tol`).
     pub inv_tol: f64,
+    /// Whether the executor's step programs go through `fuse` (superinstructions, threaded
+    /// jumps, constant operands as immediates). On by default; off only to compare the two.
+    pub fuse: bool,
 }
 
 impl Default for CompileOptions {
     fn default() -> Self {
-        CompileOptions { inv_tol: 1e-6 }
+        CompileOptions {
+            inv_tol: 1e-6,
+            fuse: true,
+        }
     }
 }
 
@@ -314,7 +320,11 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         let (guards, fired) = cx.guards(&edges, None);
         let mut step_parts = None;
         let (step, _) = cx.guards(&edges, Some((b, bid, &mut step_parts)));
-        let step = fuse::fuse(&step);
+        let step = if options.fuse {
+            fuse::fuse(&step)
+        } else {
+            step
+        };
         let (step_outputs, step_ders) = step_parts.expect("the step program lowers the flows");
 
         // flows and outputs

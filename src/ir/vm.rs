@@ -29,11 +29,10 @@ pub fn run_code(code: &Code, start: usize, frame: &mut [f64]) -> Result<(), Trap
         code.reach()
     );
     let ops = code.ops();
-    let f = Validated(frame);
-    let mut f = f;
+    let mut f = Validated(frame);
     let mut pc = start;
-    while pc < ops.len() {
-        ops[pc].exec_in(&mut f, &mut pc)?;
+    while let Some(op) = ops.get(pc) {
+        op.exec_in(&mut f, &mut pc)?;
     }
     Ok(())
 }

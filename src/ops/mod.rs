@@ -129,16 +129,40 @@ impl Cmp {
     #[inline(always)]
     pub fn eval(self, x: f64, y: f64, tol: f64) -> Option<bool> {
         if x.is_finite() && y.is_finite() {
-            Some(match self {
-                Cmp::Lt => x < y + tol,
-                Cmp::Le => x <= y + tol,
-                Cmp::Gt => x > y - tol,
-                Cmp::Ge => x >= y - tol,
-                Cmp::Eq => x == y,
-                Cmp::Ne => x != y,
-            })
+            Some(self.holds(x, self.bound(y, tol)))
         } else {
             None
+        }
+    }
+
+    /// What `x` is compared with: `y` moved by `tol` (`y + tol` for `<` and `<=`, `y − tol` for
+    /// `>` and `>=`, `y` for `==` and `!=`).
+    #[inline(always)]
+    pub fn bound(self, y: f64, tol: f64) -> f64 {
+        match self {
+            Cmp::Lt | Cmp::Le => y + tol,
+            Cmp::Gt | Cmp::Ge => y - tol,
+            Cmp::Eq | Cmp::Ne => y,
+        }
+    }
+
+    /// [`Cmp::eval`] against a constant: whether `x cmp bound` holds, the bound from
+    /// [`Cmp::bound`] of a finite `y`; `None` (a trap) when `x` is not finite.
+    #[inline(always)]
+    pub fn eval_bound(self, x: f64, bound: f64) -> Option<bool> {
+        x.is_finite().then(|| self.holds(x, bound))
+    }
+
+    /// Whether `x cmp bound` holds, the bound from [`Cmp::bound`].
+    #[inline(always)]
+    pub fn holds(self, x: f64, bound: f64) -> bool {
+        match self {
+            Cmp::Lt => x < bound,
+            Cmp::Le => x <= bound,
+            Cmp::Gt => x > bound,
+            Cmp::Ge => x >= bound,
+            Cmp::Eq => x == bound,
+            Cmp::Ne => x != bound,
         }
     }
 
@@ -240,6 +264,9 @@ macro_rules! width {
     (3) => {
         3u8
     };
+    (R2) => {
+        2u8
+    };
     ($n:ident) => {
         $n
     };
@@ -254,6 +281,9 @@ macro_rules! val_ty {
     ($v:ident, 3) => {
         [$v; 3]
     };
+    ($v:ident, R2) => {
+        [$v; 2]
+    };
 }
 macro_rules! type_of {
     (1) => {
@@ -264,9 +294,12 @@ macro_rules! type_of {
     };
 }
 /// The signature of an arithmetic op from its widths: none for a superinstruction's three-slot
-/// destination (two results, no type of the language).
+/// or two-real (`R2`) destination (two results, no type of the language).
 macro_rules! signature {
     ([ $( $rw:tt ),* ], 3) => {
+        None
+    };
+    ([ $( $rw:tt ),* ], R2) => {
         None
     };
     ([ $( $rw:tt ),* ], $dw:tt) => {
@@ -290,6 +323,9 @@ macro_rules! wr {
         $f[$d as usize] = v[0];
         $f[$d as usize + 1] = v[1];
     }};
+    ($f:ident, $d:expr, R2, $v:expr) => {
+        wr!($f, $d, 2, $v)
+    };
     ($f:ident, $d:expr, 3, $v:expr) => {{
         let v = $v;
         $f[$d as usize] = v[0];
@@ -314,6 +350,9 @@ macro_rules! set {
         $f.set($d, v[0]);
         $f.set($d + 1, v[1]);
     }};
+    ($f:ident, $d:expr, R2, $v:expr) => {
+        set!($f, $d, 2, $v)
+    };
     ($f:ident, $d:expr, 3, $v:expr) => {{
         let v = $v;
         $f.set($d, v[0]);
@@ -647,6 +686,20 @@ macro_rules! define_ops {
                             None => return Err(Trap { site }),
                         }
                     }
+                    Op::BranchK(a, cmp, bound, site, to) => {
+                        match cmp.eval_bound(f.get(a), bound) {
+                            Some(true) => {}
+                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            None => return Err(Trap { site }),
+                        }
+                    }
+                    Op::BranchWithinK(a, b, w, site, to) => {
+                        match within(f.get(a), b, w) {
+                            Some(true) => {}
+                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            None => return Err(Trap { site }),
+                        }
+                    }
                     Op::JumpIfFalse(c, to) => {
                         if !truth(f.get(c)) {
                             { *pc = to as usize; return Ok(()) };
@@ -766,6 +819,33 @@ define_ops! {
             let s = k.div(n);
             [s, s.mul(v[0]), s.mul(v[1])]
         };
+        // The next ones write two reals (`R2`): the first op's result into `d`, the second's
+        // into `d + 1`.
+        /// `Mul` then `Add` of it: `m = a · b` and `m + c`.
+        MulAdd(d: R2; a: 1, b: 1, c: 1;) => {
+            let m = a.mul(b);
+            [m, m.add(c)]
+        };
+        /// `Mul` then `Mul` by it: `m = a · b` and `c · m`.
+        MulMul(d: R2; a: 1, b: 1, c: 1;) => {
+            let m = a.mul(b);
+            [m, c.mul(m)]
+        };
+        /// `Sub` then `Mul` by it: `s = a − b` and `c · s`.
+        SubMul(d: R2; a: 1, b: 1, c: 1;) => {
+            let s = a.sub(b);
+            [s, c.mul(s)]
+        };
+        /// `Div` then `Neg` of it: `q = a / b` and `−q`.
+        DivNeg(d: R2; a: 1, b: 1;) => {
+            let q = a.div(b);
+            [q, q.neg()]
+        };
+        /// `RotateK` into `d` then `Dot` of it with `b` into `d + 2`.
+        RotateKDot(d: 3; v: 2, b: 2; c: f64, s: f64) => {
+            let r = turn(v, V::konst(c), V::konst(s));
+            [r[0], r[1], r[0].mul(b[0]).add(r[1].mul(b[1]))]
+        };
     }
     other {
         /// `d = v`.
@@ -793,6 +873,11 @@ define_ops! {
         Compare Branch(; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site) -> to;
         /// Jumps to `to` unless `|a − b| < w`; traps like `Within`.
         Compare BranchWithin(; a: 1, b: 1, w: 1; site: Site) -> to;
+        /// `Branch` on `a cmp b` with `b` a finite constant, given as the bound `x` is compared
+        /// with (`Cmp::bound` of `b` and the tolerance); traps when `a` is not finite.
+        Compare BranchK(; a: 1; cmp: Cmp, bound: f64, site: Site) -> to;
+        /// `BranchWithin` with `b` and `w` finite constants.
+        Compare BranchWithinK(; a: 1; b: f64, w: f64, site: Site) -> to;
         /// Jumps when the slot is 0.
         Jump JumpIfFalse(; c: 1;) -> to;
         /// Jumps when the slot is not 0.

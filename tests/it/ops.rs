@@ -99,6 +99,8 @@ fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
         Op::Within(_, a, b, w, _) | Op::BranchWithin(a, b, w, _, _) => {
             hexa::ops::within(r(a), r(b), r(w))
         }
+        Op::BranchK(a, cmp, bound, _, _) => cmp.eval_bound(r(a), bound),
+        Op::BranchWithinK(a, b, w, _, _) => hexa::ops::within(r(a), b, w),
         _ => unreachable!("{op:?} is no comparison"),
     }
 }
@@ -348,6 +350,96 @@ fn ops_every_program_of_the_automata_and_the_corpus_agrees_in_every_domain() {
         }
     }
     assert!(checked > 100, "only {checked} programs");
+}
+
+/// `ir::fuse`'s invariant: each behaviour's fused step program leaves the frame the plain one
+/// leaves, bit for bit, or traps at the same site, at `points` random states. Returns how many
+/// runs had a superinstruction or an immediate-operand branch in them.
+fn fused_agrees(src: &str, what: &str, points: usize, seed: u64) -> Result<usize, String> {
+    let loaded = hexa::load(src, &[]);
+    let Some(model) = loaded.model else {
+        return Err(format!("{what}: no model: {:#?}", loaded.diagnostics));
+    };
+    let fused = compile(&model, CompileOptions::default());
+    let plain = compile(
+        &model,
+        CompileOptions {
+            fuse: false,
+            ..CompileOptions::default()
+        },
+    );
+    let mut rng = Rng::new(seed);
+    let mut seen = 0;
+    let n = fused.layout.state_len as usize;
+    for (i, (f, p)) in fused.behaviours.iter().zip(&plain.behaviours).enumerate() {
+        let special = f.step.ops().len() < p.step.ops().len()
+            || f.step
+                .ops()
+                .iter()
+                .any(|op| matches!(op, Op::BranchK(..) | Op::BranchWithinK(..)));
+        for _ in 0..points {
+            let mut a = fused.frame();
+            for x in &mut a[..n] {
+                *x = sample(&mut rng);
+            }
+            let mut b = a.clone();
+            let (ra, rb) = (f.step.run_loaded(&mut a), p.step.run_loaded(&mut b));
+            if ra != rb {
+                return Err(format!("{what}: behaviour {i}: fused {ra:?}, plain {rb:?}"));
+            }
+            if let Some(k) = (0..a.len()).find(|&k| !same(a[k], b[k])) {
+                return Err(format!(
+                    "{what}: behaviour {i}: slot {k} is {} fused, {} plain\n{:?}",
+                    a[k],
+                    b[k],
+                    f.step.ops()
+                ));
+            }
+            seen += usize::from(special);
+        }
+    }
+    Ok(seen)
+}
+
+#[test]
+fn ops_fused_step_programs_compute_what_the_plain_ones_do() {
+    let mut seen = 0;
+    for dir in ["automata", "examples/findings", "tests/check"] {
+        for (path, src) in files(dir) {
+            seen += fused_agrees(&src, &path, 40, 11).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+    // The navigation automata fuse every superinstruction of the table.
+    let src = std::fs::read_to_string(format!(
+        "{}/automata/navigation.ha",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let model = hexa::load(&src, &[]).model.unwrap();
+    let c = compile(&model, CompileOptions::default());
+    let kinds: HashSet<String> = c
+        .behaviours
+        .iter()
+        .flat_map(|b| b.step.ops().iter())
+        .map(|op| format!("{op:?}").split('(').next().unwrap().to_string())
+        .collect();
+    for k in [
+        "SubNorm",
+        "DivScale2",
+        "MulAdd",
+        "MulMul",
+        "SubMul",
+        "DivNeg",
+        "RotateKDot",
+        "BranchK",
+        "BranchWithinK",
+    ] {
+        assert!(
+            kinds.contains(k),
+            "navigation.ha's step programs have no {k}: {kinds:?}"
+        );
+    }
+    assert!(seen > 1000, "only {seen} runs through fused code");
 }
 
 // ---- random expressions over every op ------------------------------------------------------
@@ -638,6 +730,19 @@ proptest! {
     fn ops_random_automata_agree_in_every_domain(src in crate::check::fuzz::automaton(), seed in any::<u64>()) {
         if let Err(e) = agree_everywhere(&src, &src, 4, seed) {
             prop_assert!(false, "{}", e);
+        }
+    }
+
+    /// The same automata and the fuzz targets' grammar: fused and plain step programs agree.
+    #[test]
+    fn ops_random_automata_fuse_to_the_same_steps(
+        src in prop_oneof![crate::check::fuzz::automaton(), crate::check::fuzz::random_automaton()],
+        seed in any::<u64>(),
+    ) {
+        if hexa::load(&src, &[]).model.is_some() {
+            if let Err(e) = fused_agrees(&src, &src, 8, seed) {
+                prop_assert!(false, "{}", e);
+            }
         }
     }
 }
