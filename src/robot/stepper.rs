@@ -245,10 +245,21 @@ impl Robot {
         };
         let mut stance = [Vector2::zeros(); LEGS];
         let mut n_stance = 0;
+        // The body's pose `ahead_s` later, for the last time asked: the legs of one group of the
+        // gait are in the same phase and ask for the same time (the arc costs a sine and a
+        // sine-cosine pair).
+        let mut ahead: Option<(f64, Pose)> = None;
         for (i, leg) in self.legs.iter().enumerate() {
             // Where the home foothold will be at the middle of the coming (or just begun) stance.
-            let touchdown = |ahead_s: f64| {
-                let mid = advance(&pose, v_mps, omega_radps, ahead_s);
+            let mut touchdown = |ahead_s: f64| {
+                let mid = match ahead {
+                    Some((t, mid)) if t.to_bits() == ahead_s.to_bits() => mid,
+                    _ => {
+                        let mid = advance(&pose, v_mps, omega_radps, ahead_s);
+                        ahead = Some((ahead_s, mid));
+                        mid
+                    }
+                };
                 mid.to_global(&leg.home_body, h)
             };
             let (foot, vel) = match self.gait.phase(i, time_s, cycle_s) {
