@@ -61,28 +61,24 @@ pub fn fuse(code: &Code) -> Code {
 /// constant loads before `start` set a slot that nothing else writes, to a finite value, so its
 /// finiteness check passes and its value is known.
 fn inline_constants(ops: &mut [Op], start: usize) {
-    let mut value: Vec<Option<f64>> = Vec::new();
-    let mut writes: Vec<u32> = Vec::new();
-    for op in ops.iter() {
-        if let Some((d, w)) = op.writes() {
-            for s in d..d + w as u32 {
-                let s = s as usize;
-                if writes.len() <= s {
-                    writes.resize(s + 1, 0);
-                    value.resize(s + 1, None);
-                }
-                writes[s] += 1;
-            }
+    // The constant loads' slots and values, and how many ops write each slot.
+    let loads: Vec<(Slot, f64)> = ops[..start]
+        .iter()
+        .filter_map(|op| match *op {
+            Op::Const(d, v) if v.is_finite() => Some((d, v)),
+            _ => None,
+        })
+        .collect();
+    let mut writers = vec![0u32; loads.len()];
+    for (d, w) in ops.iter().filter_map(Op::writes) {
+        for (k, &(s, _)) in loads.iter().enumerate() {
+            writers[k] += u32::from((d..d + w as Slot).contains(&s));
         }
     }
-    for op in &ops[..start] {
-        if let Op::Const(d, v) = *op {
-            if writes[d as usize] == 1 && v.is_finite() {
-                value[d as usize] = Some(v);
-            }
-        }
-    }
-    let known = |s: Slot| value.get(s as usize).copied().flatten();
+    let known = |s: Slot| {
+        let k = loads.iter().position(|&(c, _)| c == s)?;
+        (writers[k] == 1).then_some(loads[k].1)
+    };
     for op in &mut ops[start..] {
         *op = match *op {
             Op::Branch(a, b, cmp, tol, site, to) => match known(b) {

@@ -30,9 +30,13 @@ pub fn run_code(code: &Code, start: usize, frame: &mut [f64]) -> Result<(), Trap
     );
     let ops = code.ops();
     let mut f = Validated(frame);
-    let mut pc = start;
-    while let Some(op) = ops.get(pc) {
-        op.exec_in(&mut f, &mut pc)?;
+    // The ops from `start` on, walked by a pointer: a jump's target is re-sliced from `ops`.
+    let mut rest = ops.get(start..).unwrap_or(&[]).iter();
+    while let Some(op) = rest.next() {
+        if let Some(to) = op.step_in(&mut f)? {
+            // `Code::new` checked every target to be at most the code's length.
+            rest = ops[to as usize..].iter();
+        }
     }
     Ok(())
 }

@@ -636,6 +636,17 @@ macro_rules! define_ops {
             /// the bounds checks).
             #[inline(always)]
             pub fn exec_in<F: Frame + ?Sized>(&self, f: &mut F, pc: &mut usize) -> Result<(), Trap> {
+                match self.step_in(f)? {
+                    None => *pc += 1,
+                    Some(to) => *pc = to as usize,
+                }
+                Ok(())
+            }
+
+            /// The definition of [`Op::exec_in`]: what the op does to the frame, and where the
+            /// run goes on: `None` for the next op, or a jump's target.
+            #[inline(always)]
+            pub fn step_in<F: Frame + ?Sized>(&self, f: &mut F) -> Result<Option<u32>, Trap> {
                 match *self {
                     $(
                         Op::$aname($ad, $( $ar, )* $( $ai, )*) => {
@@ -675,42 +686,42 @@ macro_rules! define_ops {
                     Op::Branch(a, b, cmp, tol, site, to) => {
                         match cmp.eval(f.get(a), f.get(b), tol) {
                             Some(true) => {}
-                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            Some(false) => return Ok(Some(to)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::BranchWithin(a, b, w, site, to) => {
                         match within(f.get(a), f.get(b), f.get(w)) {
                             Some(true) => {}
-                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            Some(false) => return Ok(Some(to)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::BranchK(a, cmp, bound, site, to) => {
                         match cmp.eval_bound(f.get(a), bound) {
                             Some(true) => {}
-                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            Some(false) => return Ok(Some(to)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::BranchWithinK(a, b, w, site, to) => {
                         match within(f.get(a), b, w) {
                             Some(true) => {}
-                            Some(false) => { *pc = to as usize; return Ok(()) },
+                            Some(false) => return Ok(Some(to)),
                             None => return Err(Trap { site }),
                         }
                     }
                     Op::JumpIfFalse(c, to) => {
                         if !truth(f.get(c)) {
-                            { *pc = to as usize; return Ok(()) };
+                            return Ok(Some(to));
                         }
                     }
                     Op::JumpIfTrue(c, to) => {
                         if truth(f.get(c)) {
-                            { *pc = to as usize; return Ok(()) };
+                            return Ok(Some(to));
                         }
                     }
-                    Op::Jump(to) => { *pc = to as usize; return Ok(()) },
+                    Op::Jump(to) => return Ok(Some(to)),
                     Op::CheckFinite(a, n, site) => {
                         for k in 0..n as usize {
                             if !f.get(a + k as Slot).is_finite() {
@@ -719,8 +730,7 @@ macro_rules! define_ops {
                         }
                     }
                 }
-                *pc += 1;
-                Ok(())
+                Ok(None)
             }
         }
     };
