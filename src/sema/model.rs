@@ -388,14 +388,28 @@ impl Model {
             .map(|i| BehaviourId(i as u32))
     }
 
-    /// A human name for an edge: `source -> target`.
+    /// A human name for an edge: `source -> target`, and, where several edges join the same
+    /// two behaviours, its place among them in the file: `avoid -> follow (2nd)`.
     pub fn edge_label(&self, e: EdgeId) -> String {
         let edge = &self.edges[e.index()];
         let src = match edge.source {
             Source::Any => "any",
             Source::Behaviour(b) => &self.behaviours[b.index()].name,
         };
-        format!("{} -> {}", src, self.behaviours[edge.target.index()].name)
+        let label = format!("{} -> {}", src, self.behaviours[edge.target.index()].name);
+        let parallel = |o: &&EdgeInfo| o.source == edge.source && o.target == edge.target;
+        if self.edges.iter().filter(parallel).count() < 2 {
+            return label;
+        }
+        let k = 1 + self.edges[..e.index()].iter().filter(parallel).count();
+        let suffix = match (k % 10, k % 100) {
+            (1, 11) | (2, 12) | (3, 13) => "th",
+            (1, _) => "st",
+            (2, _) => "nd",
+            (3, _) => "rd",
+            _ => "th",
+        };
+        format!("{label} ({k}{suffix})")
     }
 }
 

@@ -1569,3 +1569,22 @@ fn check_the_baselines_decide_every_search() {
         }
     }
 }
+
+#[test]
+fn check_parallel_edges_are_named_apart() {
+    let r = analyse("tests/check/parallel_edges.ha");
+    let shadowed = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
+    assert!(
+        shadowed[0].message.contains("`a -> b (2nd)` never fires")
+            && shadowed[0].message.contains("(`a -> b (1st)`)"),
+        "{:#?}",
+        shadowed[0]
+    );
+    assert_eq!(shadowed[0].standing, Some(Standing::Proved));
+    // An automaton with one edge between two behaviours keeps the plain name.
+    let r = analyse("tests/check/shadowed_edge.ha");
+    for d in &r.diagnostics {
+        assert!(!d.message.contains("(1st)"), "{d:#?}");
+    }
+}
