@@ -47,7 +47,8 @@ pub struct Out {
 ///
 /// `ops[..start]` load the constants it reads (each into its own slot of the constant region);
 /// then come the arithmetic ops (total: they never trap, so they run unconditionally and are
-/// shared across short circuits), then the comparisons, jumps and checks.
+/// shared across short circuits), then the comparisons, jumps and checks. In a behaviour's fused
+/// `step`, `fuse` has moved each arithmetic op down to where its result is needed.
 ///
 /// **Invariant:** validated when made and never changed after: every jump target is at most the
 /// number of ops, and `reach` is one past the highest slot an op reads or writes (the machine
@@ -246,7 +247,8 @@ pub struct CompileOptions {
     /// How far an invariant may be violated before it fails (docs/language.md: `inv_tol`).
     pub inv_tol: f64,
     /// Whether the executor's step programs go through `fuse` (superinstructions, threaded
-    /// jumps, constant operands as immediates). On by default; off only to compare the two.
+    /// jumps, constant operands as immediates, arithmetic sunk to its uses). On by default; off
+    /// only to compare the two.
     pub fuse: bool,
 }
 
@@ -319,13 +321,18 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         // guards, alone (for locating crossings) and followed by the flows (one instant)
         let (guards, fired) = cx.guards(&edges, None);
         let mut step_parts = None;
-        let (step, _) = cx.guards(&edges, Some((b, bid, &mut step_parts)));
+        let (step, step_fired) = cx.guards(&edges, Some((b, bid, &mut step_parts)));
+        let (step_outputs, step_ders) = step_parts.expect("the step program lowers the flows");
         let step = if options.fuse {
-            fuse::fuse(&step)
+            let results: Vec<Out> = step_outputs
+                .iter()
+                .chain(step_ders.iter().flatten())
+                .copied()
+                .collect();
+            fuse::fuse(&step, step_fired, &results)
         } else {
             step
         };
-        let (step_outputs, step_ders) = step_parts.expect("the step program lowers the flows");
 
         // flows and outputs
         let mut p = cx.program(0.0);

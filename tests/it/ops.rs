@@ -352,8 +352,9 @@ fn ops_every_program_of_the_automata_and_the_corpus_agrees_in_every_domain() {
     assert!(checked > 100, "only {checked} programs");
 }
 
-/// `ir::fuse`'s invariant: each behaviour's fused step program leaves the frame the plain one
-/// leaves, bit for bit, or traps at the same site, at `points` random states. Returns how many
+/// `ir::fuse`'s invariant: each behaviour's fused step program gives what the plain one gives,
+/// bit for bit (the edge that fired and, when none did, the outputs and flows), or traps at the
+/// same site, at `points` random states. Returns how many
 /// runs had a superinstruction or an immediate-operand branch in them.
 fn fused_agrees(src: &str, what: &str, points: usize, seed: u64) -> Result<usize, String> {
     let loaded = hexa::load(src, &[]);
@@ -387,7 +388,18 @@ fn fused_agrees(src: &str, what: &str, points: usize, seed: u64) -> Result<usize
             if ra != rb {
                 return Err(format!("{what}: behaviour {i}: fused {ra:?}, plain {rb:?}"));
             }
-            if let Some(k) = (0..a.len()).find(|&k| !same(a[k], b[k])) {
+            if ra.is_err() {
+                continue;
+            }
+            // What the executor reads: the edge that fired, and, when none did, the outputs
+            // and the flows (temporaries only the plain code needed may be left unwritten).
+            let mut read: Vec<usize> = vec![f.fired as usize];
+            if a[f.fired as usize] < 0.0 {
+                for o in f.step_outputs.iter().chain(f.step_ders.iter().flatten()) {
+                    read.extend(o.slot as usize..o.slot as usize + o.width as usize);
+                }
+            }
+            if let Some(&k) = read.iter().find(|&&k| !same(a[k], b[k])) {
                 return Err(format!(
                     "{what}: behaviour {i}: slot {k} is {} fused, {} plain\n{:?}",
                     a[k],
