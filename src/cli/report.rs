@@ -141,19 +141,12 @@ fn end_json(m: &Model, s: &Summary, behaviour: BehaviourId) -> serde_json::Value
     end
 }
 
-/// Each edge's switches, keyed by its label (`a -> b`; a label that repeats gets ` #2`, ` #3`,
-/// in file order): `{"edge": index, "source", "target", "count"}`.
+/// Each edge's switches, keyed by its label (`Model::edge_label`: `a -> b`, and `a -> b (2nd)`
+/// where edges join the same two behaviours): `{"edge": index, "source", "target", "count"}`.
 fn switches_json(m: &Model, s: &Summary) -> serde_json::Map<String, serde_json::Value> {
     let mut switches = serde_json::Map::new();
     for (i, n) in s.switches.iter().enumerate() {
-        let e = EdgeId(i as u32);
-        let label = m.edge_label(e);
-        let mut key = label.clone();
-        let mut k = 1;
-        while switches.contains_key(&key) {
-            k += 1;
-            key = format!("{label} #{k}");
-        }
+        let key = m.edge_label(EdgeId(i as u32));
         let edge = &m.edges[i];
         let source = match edge.source {
             Source::Any => "any",

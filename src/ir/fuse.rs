@@ -16,6 +16,7 @@
 
 use super::vm::{Op, Slot};
 use super::{Code, Out};
+use std::collections::{HashMap, HashSet};
 
 /// `code` with its jumps threaded, its fusable pairs fused, its branches on constants given them
 /// as immediates and its arithmetic sunk to where it is needed. `fired` is the step's result slot
@@ -121,29 +122,56 @@ fn sink(ops: Vec<Op>, start: usize, fired: Slot, results: &[Out]) -> Vec<Op> {
         .iter()
         .rposition(|op| op.writes().is_some_and(|(d, _)| d == fired))
         .map_or(n, |pc| pc + 1);
-    let overlaps = |(a, w): (Slot, u8), (b, v): (Slot, u8)| a < b + v as Slot && b < a + w as Slot;
-    let reads = |op: &Op, w: (Slot, u8)| op.reads().iter().any(|r| overlaps(w, r));
+    // Who writes and who reads each slot (by slot, so that long programs stay linear).
+    let mut writers: HashMap<Slot, Vec<usize>> = HashMap::new();
+    let mut readers: HashMap<Slot, Vec<usize>> = HashMap::new();
+    for (pc, op) in ops.iter().enumerate().skip(start) {
+        if let Some((d, w)) = op.writes() {
+            for s in d..d + w as Slot {
+                writers.entry(s).or_default().push(pc);
+            }
+        }
+        for (r, w) in op.reads().iter() {
+            for s in r..r + w as Slot {
+                readers.entry(s).or_default().push(pc);
+            }
+        }
+    }
+    let results: HashSet<Slot> = results
+        .iter()
+        .flat_map(|r| r.slot..r.slot + r.width as Slot)
+        .collect();
     // Where each arithmetic op goes: before the op at that index (`end` is where it is now).
     let mut at = vec![end; end];
     for i in (start..end).rev() {
-        let Some(w) = ops[i].writes() else { continue };
+        let Some((d, w)) = ops[i].writes() else {
+            continue;
+        };
+        let written = d..d + w as Slot;
         // Another writer of its result, or a later writer of what it reads: it stays.
-        let pinned = (start..n).any(|k| {
-            let Some(v) = ops[k].writes() else {
-                return false;
-            };
-            k != i && (overlaps(w, v) || (k > i && reads(&ops[i], v)))
-        });
+        let pinned = written.clone().any(|s| writers[&s].iter().any(|&k| k != i))
+            || ops[i].reads().iter().any(|(r, w)| {
+                (r..r + w as Slot)
+                    .any(|s| writers.get(&s).is_some_and(|k| k.iter().any(|&k| k > i)))
+            });
         if pinned || !reachable(&idom, settled) {
             continue;
         }
-        let mut uses = (end..n).filter(|&pc| idom[pc].is_some() && reads(&ops[pc], w));
-        let mut point = uses.next();
-        for pc in uses.chain((i + 1..end).filter(|&k| reads(&ops[k], w)).map(|k| at[k])) {
-            point = Some(point.map_or(pc, |p| meet(&idom, p, pc)));
+        let mut point: Option<usize> = None;
+        let mut used_at = |pc: usize| point = Some(point.map_or(pc, |p| meet(&idom, p, pc)));
+        for s in written.clone() {
+            for &pc in readers.get(&s).map_or(&[][..], Vec::as_slice) {
+                if pc >= end {
+                    if idom[pc].is_some() {
+                        used_at(pc);
+                    }
+                } else if pc > i {
+                    used_at(at[pc]);
+                }
+            }
         }
-        if results.iter().any(|r| overlaps(w, (r.slot, r.width))) {
-            point = Some(point.map_or(settled, |p| meet(&idom, p, settled)));
+        if written.clone().any(|s| results.contains(&s)) {
+            used_at(settled);
         }
         at[i] = point.unwrap_or(end);
     }
@@ -177,23 +205,24 @@ fn reachable(idom: &[Option<usize>], pc: usize) -> bool {
 /// constant loads before `start` set a slot that nothing else writes, to a finite value, so its
 /// finiteness check passes and its value is known.
 fn inline_constants(ops: &mut [Op], start: usize) {
-    // The constant loads' slots and values, and how many ops write each slot.
-    let loads: Vec<(Slot, f64)> = ops[..start]
-        .iter()
-        .filter_map(|op| match *op {
-            Op::Const(d, v) if v.is_finite() => Some((d, v)),
-            _ => None,
-        })
-        .collect();
-    let mut writers = vec![0u32; loads.len()];
+    // The constant loads' values by slot, and how many ops write each slot.
+    let mut loads: HashMap<Slot, f64> = HashMap::new();
+    for op in &ops[..start] {
+        if let Op::Const(d, v) = *op {
+            loads.insert(d, v);
+        }
+    }
+    let mut writers: HashMap<Slot, u32> = HashMap::new();
     for (d, w) in ops.iter().filter_map(Op::writes) {
-        for (k, &(s, _)) in loads.iter().enumerate() {
-            writers[k] += u32::from((d..d + w as Slot).contains(&s));
+        for s in d..d + w as Slot {
+            if loads.contains_key(&s) {
+                *writers.entry(s).or_default() += 1;
+            }
         }
     }
     let known = |s: Slot| {
-        let k = loads.iter().position(|&(c, _)| c == s)?;
-        (writers[k] == 1).then_some(loads[k].1)
+        let v = *loads.get(&s)?;
+        (writers[&s] == 1 && v.is_finite()).then_some(v)
     };
     for op in &mut ops[start..] {
         *op = match *op {

@@ -91,10 +91,12 @@ fn edges_with_one_label_are_told_apart_and_zeno_ends_carry_their_times() {
     ]);
     let v = json(&out);
     let switches = v["switches"].as_object().unwrap();
-    assert_eq!(switches["a -> b"]["edge"], 0);
-    assert_eq!(switches["a -> b #2"]["edge"], 1);
-    assert_eq!(switches["a -> b"]["count"], 2);
-    assert_eq!(switches["a -> b #2"]["count"], 0);
+    assert_eq!(switches.len(), 3, "{switches:?}");
+    assert_eq!(switches["a -> b (1st)"]["edge"], 0);
+    assert_eq!(switches["a -> b (2nd)"]["edge"], 1);
+    assert_eq!(switches["a -> b (1st)"]["count"], 2);
+    assert_eq!(switches["a -> b (2nd)"]["count"], 0);
+    assert_eq!(switches["b -> a"]["count"], 2);
     assert_eq!(v["end"]["kind"], "time-limit");
     let out = hexa(&[
         "run",
