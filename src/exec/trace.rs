@@ -3,7 +3,10 @@
 //! Numbers are written straight into a byte buffer in their shortest round-trip form (`itoa` for
 //! integral values, `zmij` for the others, with an exponent for very large or small ones: `1e308`,
 //! `1e-7`); `t_s` on the grid is the decimal product of the step's index and `dt` (`3.57`, not
-//! `3.5700000000000003`). No I/O: the caller says where the text goes.
+//! `3.5700000000000003`). Many values repeat from one row to the next (a stance foot, a contact
+//! flag, a still joint): [`Text`] keeps each value column's last value, by its bits, with its
+//! text, and copies the text for a value with the same bits instead of formatting it again.
+//! No I/O: the caller says where the text goes.
 //!
 //! A row is taken in two parts, so that the formatting (as long as the step itself) can be done
 //! off the stepping thread: [`Capture`] copies each row's time, mode and values into a reused
@@ -114,13 +117,24 @@ impl Grid {
 /// shortest-digits printer, about 1.5 times as fast as `ryu` on the trace's 17-digit values),
 /// `NaN`, `inf` or `-inf`.
 pub fn write_real(x: f64, out: &mut Vec<u8>) {
+    let mut text = [0; REAL_MAX_LEN];
+    let len = format_real(x, &mut text);
+    out.extend_from_slice(&text[..len]);
+}
+
+/// The longest text `write_real` writes for an f64 (`-2.2250738585072014e-308`).
+const REAL_MAX_LEN: usize = 24;
+
+/// `write_real`'s text of `x`, into `out`; returns its length. The one definition of a
+/// number's text in the trace.
+fn format_real(x: f64, out: &mut [u8; REAL_MAX_LEN]) -> usize {
     // Integral: below 10^16 the cast to i64 is exact for an integer and truncates any other
     // value (NaN becomes 0, which differs from it); cheaper than `fract`, a call to `trunc`.
     if x.abs() < 1e16 && (x as i64) as f64 == x {
         if x == 0.0 && x.is_sign_negative() {
-            out.extend_from_slice(b"-0");
+            copy_short(b"-0", out)
         } else {
-            out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes());
+            copy_short(itoa::Buffer::new().format(x as i64).as_bytes(), out)
         }
     } else if x.is_finite() {
         let mut buffer = zmij::Buffer::new();
@@ -128,17 +142,85 @@ pub fn write_real(x: f64, out: &mut Vec<u8>) {
         if x.abs() >= 1e16 {
             // zmij writes a positive exponent as `e+16`; the trace's form is `e16` (as below
             // 1e-5 it is `e-7`). Only a value of 10^16 or more has one.
-            out.extend(text.iter().filter(|&&c| c != b'+'));
+            let mut len = 0;
+            for &c in text.iter().filter(|&&c| c != b'+') {
+                out[len] = c;
+                len += 1;
+            }
+            len
         } else {
-            out.extend_from_slice(text);
+            copy_short(text, out)
         }
     } else {
-        out.extend_from_slice(zmij::Buffer::new().format(x).as_bytes());
+        copy_short(zmij::Buffer::new().format(x).as_bytes(), out)
     }
 }
 
-/// The longest text `write_real` writes for an f64 (`-2.2250738585072014e-308`).
-const REAL_MAX_LEN: usize = 24;
+/// Copies `text` (at most `REAL_MAX_LEN` bytes) to the start of `out` in two overlapping
+/// fixed-size moves instead of a call to `memcpy`; returns its length.
+fn copy_short(text: &[u8], out: &mut [u8; REAL_MAX_LEN]) -> usize {
+    let len = text.len();
+    if len >= 16 {
+        out[..16].copy_from_slice(&text[..16]);
+        out[len - 16..len].copy_from_slice(&text[len - 16..]);
+    } else if len >= 8 {
+        out[..8].copy_from_slice(&text[..8]);
+        out[len - 8..len].copy_from_slice(&text[len - 8..]);
+    } else if len >= 4 {
+        out[..4].copy_from_slice(&text[..4]);
+        out[len - 4..len].copy_from_slice(&text[len - 4..]);
+    } else {
+        out[..len].copy_from_slice(text);
+    }
+    len
+}
+
+/// A cell's room: the comma, the longest number, padding, so that a cell is copied to the row
+/// in one fixed-size move.
+const CELL_LEN: usize = 32;
+
+/// A value column's last value and its text: the next row's value, when it has the same bits
+/// (a stance foot, a contact flag, a still joint), copies the text instead of formatting it.
+/// Always a value and its text: a new cell is 0.0's (`,0`).
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    bits: u64,
+    /// The text's length, the comma included.
+    len: usize,
+    /// `,`, then `write_real`'s text of the value, then padding.
+    text: [u8; CELL_LEN],
+}
+
+impl Cell {
+    fn new() -> Cell {
+        let mut cell = Cell {
+            bits: 0,
+            len: 0,
+            text: [0; CELL_LEN],
+        };
+        cell.set(0.0);
+        cell
+    }
+
+    /// Formats `x` into the cell.
+    fn set(&mut self, x: f64) {
+        self.bits = x.to_bits();
+        self.text[0] = b',';
+        let number = (&mut self.text[1..=REAL_MAX_LEN]).try_into().unwrap();
+        self.len = 1 + format_real(x, number);
+    }
+
+    /// Appends `,x` to `out`, from the cell when `x` is its value (bit for bit: `-0.0` is not
+    /// `0.0`), else formatted into it first.
+    fn write(&mut self, x: f64, out: &mut Vec<u8>) {
+        if x.to_bits() != self.bits {
+            self.set(x);
+        }
+        // The whole cell, then back to its text's end: one fixed-size move, no `memcpy` call.
+        out.extend_from_slice(&self.text);
+        out.truncate(out.len() - CELL_LEN + self.len);
+    }
+}
 
 /// A row's mode: the behaviour, and the other one of a sliding pair.
 type Mode = (BehaviourId, Option<BehaviourId>);
@@ -286,6 +368,8 @@ pub struct Text {
     behaviours: Vec<String>,
     grid: Option<Grid>,
     header_written: bool,
+    /// Per value column, its last value and text.
+    cells: Vec<Cell>,
 }
 
 impl Text {
@@ -303,6 +387,7 @@ impl Text {
             }
         }
         Text {
+            cells: vec![Cell::new(); header.len() - 2],
             header,
             behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
             grid: Grid::new(dt_s),
@@ -322,15 +407,31 @@ impl Text {
             out.extend_from_slice(self.header.join(",").as_bytes());
             out.push(b'\n');
         }
-        let name = |b: BehaviourId| self.behaviours[b.index()].as_str();
+        assert_eq!(rows.width, self.cells.len(), "rows of another trace");
         let w = rows.width;
-        for (i, (&t_s, &(a, b))) in rows.t_s.iter().zip(&rows.modes).enumerate() {
-            let mode = match b {
-                None => [name(a), "", ""],
-                Some(b) => [name(a), "|", name(b)],
-            };
-            write_row(self.grid, t_s, mode, &rows.values[i * w..(i + 1) * w], out);
+        for (i, (&t_s, &mode)) in rows.t_s.iter().zip(&rows.modes).enumerate() {
+            self.write_row(t_s, mode, &rows.values[i * w..(i + 1) * w], out);
         }
+    }
+
+    /// One row: the time, the mode's name, the values.
+    fn write_row(&mut self, t_s: f64, (a, b): Mode, values: &[f64], out: &mut Vec<u8>) {
+        let on_grid = self.grid.and_then(|g| g.index(t_s).map(|k| (g, k)));
+        if !on_grid.is_some_and(|(g, k)| g.write(k, out)) {
+            write_real(t_s, out);
+        }
+        out.push(b',');
+        out.extend_from_slice(self.behaviours[a.index()].as_bytes());
+        if let Some(b) = b {
+            out.push(b'|');
+            out.extend_from_slice(self.behaviours[b.index()].as_bytes());
+        }
+        // Room for every cell whole: `Cell::write` then never grows `out`.
+        out.reserve(values.len() * CELL_LEN + 1);
+        for (&x, cell) in values.iter().zip(&mut self.cells) {
+            cell.write(x, out);
+        }
+        out.push(b'\n');
     }
 }
 
@@ -380,24 +481,6 @@ impl Csv {
         self.text.write(&self.rows, out);
         self.rows.clear();
     }
-}
-
-/// One row: the time, the mode's name (in parts), the values.
-fn write_row(grid: Option<Grid>, t_s: f64, mode: [&str; 3], values: &[f64], out: &mut Vec<u8>) {
-    let on_grid = grid.and_then(|g| g.index(t_s).map(|k| (g, k)));
-    if !on_grid.is_some_and(|(g, k)| g.write(k, out)) {
-        write_real(t_s, out);
-    }
-    out.push(b',');
-    for part in mode {
-        out.extend_from_slice(part.as_bytes());
-    }
-    out.reserve(values.len() * (REAL_MAX_LEN + 1) + 1);
-    for &x in values {
-        out.push(b',');
-        write_real(x, out);
-    }
-    out.push(b'\n');
 }
 
 #[cfg(test)]
@@ -469,6 +552,200 @@ mod tests {
         {
             assert_eq!(real(x), ryu::Buffer::new().format_finite(x), "{x:e}");
         }
+    }
+
+    /// The text as `write_real` wrote it before it wrote through a fixed buffer (and before
+    /// the cells): the plain path the fast ones are held to.
+    fn plain(x: f64) -> String {
+        let mut out = Vec::new();
+        if x.abs() < 1e16 && (x as i64) as f64 == x {
+            if x == 0.0 && x.is_sign_negative() {
+                out.extend_from_slice(b"-0");
+            } else {
+                out.extend_from_slice(itoa::Buffer::new().format(x as i64).as_bytes());
+            }
+        } else if x.is_finite() {
+            let mut buffer = zmij::Buffer::new();
+            let text = buffer.format_finite(x).as_bytes();
+            if x.abs() >= 1e16 {
+                out.extend(text.iter().filter(|&&c| c != b'+'));
+            } else {
+                out.extend_from_slice(text);
+            }
+        } else {
+            out.extend_from_slice(zmij::Buffer::new().format(x).as_bytes());
+        }
+        String::from_utf8(out).unwrap()
+    }
+
+    /// Values of every kind the trace writes: integers (small, negative, the largest below
+    /// 10^16), zeros of both signs, fractions, 17-digit values, exponents both ways, the extremes,
+    /// a value and its neighbours one bit away.
+    fn kinds() -> Vec<f64> {
+        let third = 1.0 / 3.0;
+        vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            2.0,
+            42.0,
+            -7.0,
+            9_999_999_999_999_998.0,
+            1e16,
+            -1e16,
+            1.5e16,
+            0.5,
+            0.1,
+            0.2,
+            third,
+            f64::from_bits(third.to_bits() + 1),
+            f64::from_bits(third.to_bits() - 1),
+            1.0000000000000002,
+            0.00012293120000001645,
+            -0.15661621133246262,
+            1e-7,
+            -2.5e-10,
+            1e308,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -4.999999800000007e31,
+        ]
+    }
+
+    /// Writes `values` through one cell, value after value: its text after each.
+    fn through_a_cell(values: &[f64]) -> Vec<String> {
+        let mut cell = Cell::new();
+        values
+            .iter()
+            .map(|&x| {
+                let mut out = b"old text".to_vec();
+                cell.write(x, &mut out);
+                let text = String::from_utf8(out).unwrap();
+                text.strip_prefix("old text,").unwrap().to_string()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_fixed_buffer_writes_the_plain_text() {
+        let mut z = 0x2545_F491_4F6C_DD1Du64;
+        let mut xs = kinds();
+        for _ in 0..20_000 {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            xs.push(f64::from_bits(z));
+            xs.push((z >> 40) as f64 - 8_388_608.0);
+        }
+        for x in xs
+            .into_iter()
+            .chain([f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
+        {
+            assert_eq!(real(x), plain(x), "{x:e}");
+        }
+    }
+
+    /// A cell writes the plain text of each value, whether it repeats the last (the cell's
+    /// text) or not (formatted anew), in every order of every kind of value.
+    #[test]
+    fn a_cell_writes_the_plain_text_of_repeated_and_changed_values() {
+        let kinds = kinds();
+        for &a in &kinds {
+            for &b in &kinds {
+                let values = [a, a, b, b, a, b, a, a];
+                let expect: Vec<String> = values.iter().map(|&x| plain(x)).collect();
+                assert_eq!(through_a_cell(&values), expect, "{a:e}, {b:e}");
+            }
+        }
+        // A new cell holds 0.0's text: a first 0.0 is a hit, a first -0.0 is not.
+        assert_eq!(through_a_cell(&[0.0]), ["0"]);
+        assert_eq!(through_a_cell(&[-0.0, 0.0, -0.0]), ["-0", "0", "-0"]);
+    }
+
+    /// The cell compares bits, not values: 0.0 == -0.0 and a value one bit away has other
+    /// text of the same length, both of which a cache keyed on `==` or on a tolerance would
+    /// write from the stale text.
+    #[test]
+    fn a_cell_never_writes_the_text_of_its_last_value_for_another() {
+        let x = -0.15661621133246262f64;
+        let next = f64::from_bits(x.to_bits() + 1);
+        assert_eq!(plain(next).len(), plain(x).len());
+        assert_eq!(
+            through_a_cell(&[x, next, next, x]),
+            [plain(x), plain(next), plain(next), plain(x)]
+        );
+        assert_eq!(through_a_cell(&[0.0, -0.0]), ["0", "-0"]);
+        assert_eq!(through_a_cell(&[0.1, 0.2, 0.1]), ["0.1", "0.2", "0.1"]);
+    }
+
+    /// Whole rows: the text of a trace whose columns repeat and change at random, with plain
+    /// mode and sliding rows, is the plain text of each row, across blocks.
+    #[test]
+    fn rows_are_written_as_their_plain_text() {
+        let model = crate::load(
+            "automaton a\nvar x: real = 0\nvar p: vec2 = [0, 0]\nvar on: bool = false\n\
+             behaviour one { der x = 1 }\nbehaviour two { der x = -1 }\ninitial one\n",
+            &[],
+        )
+        .model
+        .unwrap();
+        let plant: Vec<String> = (0..5).map(|i| format!("c{i}")).collect();
+        let mut text = Text::new(&model, 0.01, plant);
+        let width = 9;
+        assert_eq!(text.header().len(), 2 + width);
+        let kinds = kinds();
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        let mut last = vec![0.0; width];
+        let mut out = Vec::new();
+        let mut expect = text.header().join(",") + "\n";
+        for block in 0..20 {
+            let mut rows = Rows {
+                width,
+                capacity: 16,
+                t_s: Vec::new(),
+                modes: Vec::new(),
+                values: Vec::new(),
+            };
+            for r in 0..16 {
+                let k = block * 16 + r;
+                let mut values = last.clone();
+                for v in &mut values {
+                    z ^= z << 13;
+                    z ^= z >> 7;
+                    z ^= z << 17;
+                    // Most columns keep their value; the others take any kind.
+                    if z % 3 == 0 {
+                        *v = kinds[(z >> 8) as usize % kinds.len()];
+                    }
+                }
+                let mode = match k % 5 {
+                    4 => (BehaviourId(1), Some(BehaviourId(0))),
+                    3 => (BehaviourId(1), None),
+                    _ => (BehaviourId(0), None),
+                };
+                let t_s = k as f64 * 0.01;
+                rows.push(t_s, mode, &values);
+                let name = |b: BehaviourId| ["one", "two"][b.index()];
+                let mode = match mode.1 {
+                    None => name(mode.0).to_string(),
+                    Some(b) => format!("{}|{}", name(mode.0), name(b)),
+                };
+                let mut t = Vec::new();
+                assert!(Grid::new(0.01).unwrap().write(k as u64, &mut t));
+                let t = String::from_utf8(t).unwrap();
+                let values: Vec<String> = values.iter().map(|&x| plain(x)).collect();
+                expect += &format!("{t},{mode},{}\n", values.join(","));
+                last = values_of(&rows, r);
+            }
+            text.write(&rows, &mut out);
+        }
+        assert_eq!(String::from_utf8(out).unwrap(), expect);
+    }
+
+    fn values_of(rows: &Rows, i: usize) -> Vec<f64> {
+        rows.values[i * rows.width..(i + 1) * rows.width].to_vec()
     }
 
     #[test]
