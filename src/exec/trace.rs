@@ -128,29 +128,34 @@ const REAL_MAX_LEN: usize = 24;
 /// `write_real`'s text of `x`, into `out`; returns its length. The one definition of a
 /// number's text in the trace.
 fn format_real(x: f64, out: &mut [u8; REAL_MAX_LEN]) -> usize {
-    // Integral: below 10^16 the cast to i64 is exact for an integer and truncates any other
-    // value (NaN becomes 0, which differs from it); cheaper than `fract`, a call to `trunc`.
-    if x.abs() < 1e16 && (x as i64) as f64 == x {
-        if x == 0.0 && x.is_sign_negative() {
-            copy_short(b"-0", out)
-        } else {
-            copy_short(itoa::Buffer::new().format(x as i64).as_bytes(), out)
-        }
-    } else if x.is_finite() {
-        let mut buffer = zmij::Buffer::new();
-        let text = buffer.format_finite(x).as_bytes();
-        if x.abs() >= 1e16 {
-            // zmij writes a positive exponent as `e+16`; the trace's form is `e16` (as below
-            // 1e-5 it is `e-7`). Only a value of 10^16 or more has one.
-            let mut len = 0;
-            for &c in text.iter().filter(|&&c| c != b'+') {
-                out[len] = c;
-                len += 1;
+    let magnitude = x.abs();
+    if magnitude < 1e16 {
+        // Integral: below 2^52, adding 2^52 rounds to an integer, which taking 2^52 away again
+        // leaves exact, so only an integer comes back unchanged; from 2^52 on every f64 is one.
+        // Cheaper than `fract` (a call to `trunc`) or a round trip through i64 (saturating).
+        const TWO_52: f64 = 4_503_599_627_370_496.0;
+        if magnitude >= TWO_52 || (magnitude + TWO_52) - TWO_52 == magnitude {
+            if x == 0.0 && x.is_sign_negative() {
+                return copy_short(b"-0", out);
             }
-            len
-        } else {
-            copy_short(text, out)
+            return copy_short(itoa::Buffer::new().format(x as i64).as_bytes(), out);
         }
+        copy_short(zmij::Buffer::new().format_finite(x).as_bytes(), out)
+    } else if magnitude.is_finite() {
+        // zmij writes a positive exponent as `e+16`; the trace's form is `e16` (as below 1e-5
+        // it is `e-7`). Only a value of 10^16 or more has one.
+        let mut buffer = zmij::Buffer::new();
+        let mut len = 0;
+        for &c in buffer
+            .format_finite(x)
+            .as_bytes()
+            .iter()
+            .filter(|&&c| c != b'+')
+        {
+            out[len] = c;
+            len += 1;
+        }
+        len
     } else {
         copy_short(zmij::Buffer::new().format(x).as_bytes(), out)
     }
@@ -592,6 +597,14 @@ mod tests {
             42.0,
             -7.0,
             9_999_999_999_999_998.0,
+            // About 2^52, where the integral test changes: the last halves, the first integers.
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            4_503_599_627_370_497.0,
+            9_007_199_254_740_993.0,
+            2.5,
+            0.49999999999999994,
             1e16,
             -1e16,
             1.5e16,
@@ -638,6 +651,9 @@ mod tests {
             z ^= z << 17;
             xs.push(f64::from_bits(z));
             xs.push((z >> 40) as f64 - 8_388_608.0);
+            // Integers and halves near 2^52 and 2^53, where the integral test changes.
+            let near = (z >> 54) as f64 * 0.5 - 256.0;
+            xs.extend([2f64.powi(52) + near, -(2f64.powi(53) + near)]);
         }
         for x in xs
             .into_iter()
