@@ -6,14 +6,22 @@
 //! says so, and sends the blocks back: the formatting, as long as a step, is off the run's thread,
 //! and a run in its steps allocates nothing for its trace. When the writer is behind by every
 //! block, the run waits for it.
+//!
+//! The writer is not woken at every block: waking a sleeping thread is a system call on the
+//! run's thread (several microseconds in a virtual machine, a step's time several times over).
+//! It naps instead, [`NAP_MIN`] at first and twice as long after each nap that found no block,
+//! up to [`NAP_MAX`] (a block fills in about 150 µs of a fast run), and the run wakes it only
+//! when it must not wait: to write the file now (a flush), at the end, and when the run needs
+//! an empty block that the writer still holds.
 
 use super::output::Output;
 use crate::exec::trace::{Capture, Columns, Rows, Text};
 use crate::exec::Record;
 use crate::ir::Compiled;
 use crate::sema::model::Model;
-use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError};
 use std::thread::JoinHandle;
+use std::time::Duration;
 
 /// Rows per block.
 const BLOCK_ROWS: usize = 128;
@@ -21,6 +29,9 @@ const BLOCK_ROWS: usize = 128;
 const BLOCKS: usize = 8;
 /// The buffered text that makes the writer write to the file, bytes.
 const WRITE_BYTES: usize = 64 * 1024;
+/// The writer's first nap when it finds no block, and its longest.
+const NAP_MIN: Duration = Duration::from_micros(100);
+const NAP_MAX: Duration = Duration::from_millis(5);
 
 /// A block sent to the writer; `flush`: the text goes to the file once written.
 struct Block {
@@ -104,18 +115,33 @@ impl Trace {
             self.rows.clear();
             return;
         };
-        let next = match self.empty.recv() {
-            Ok(rows) => rows,
-            // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
-            Err(_) => {
-                self.full = None;
-                self.rows.clear();
-                return;
+        let next = match self.empty.try_recv() {
+            Ok(rows) => Ok(rows),
+            Err(TryRecvError::Empty) => {
+                self.wake();
+                self.empty.recv().map_err(|_| ())
             }
+            Err(TryRecvError::Disconnected) => Err(()),
+        };
+        let Ok(next) = next else {
+            // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
+            self.full = None;
+            self.rows.clear();
+            return;
         };
         let rows = std::mem::replace(&mut self.rows, next);
         if full.send(Block { rows, flush }).is_err() {
             self.full = None;
+        }
+        if flush {
+            self.wake();
+        }
+    }
+
+    /// Ends the writer's nap, if it naps.
+    fn wake(&self) {
+        if let Some(w) = &self.writer {
+            w.thread().unpark();
         }
     }
 
@@ -126,6 +152,7 @@ impl Trace {
         self.capture.finish(&mut self.rows);
         self.send(true);
         self.full = None;
+        self.wake();
         match self.writer.take().map(JoinHandle::join) {
             Some(Ok(Some((output, error)))) => (Some(output), error.map(|e| e.to_string())),
             _ => (None, Some("the trace's writer stopped".to_string())),
@@ -138,6 +165,7 @@ impl Trace {
 impl Drop for Trace {
     fn drop(&mut self) {
         self.full = None;
+        self.wake();
         if let Some(w) = self.writer.take() {
             let _ = w.join();
         }
@@ -145,8 +173,8 @@ impl Drop for Trace {
 }
 
 /// The writer thread: formats the blocks into the output's buffer and writes it to the file at
-/// `WRITE_BYTES` or a block's `flush`, until the run drops its sender; the first error stops the
-/// writing (the blocks still come back).
+/// `WRITE_BYTES` or a block's `flush`, until the run drops its sender, napping while there is
+/// no block; the first error stops the writing (the blocks still come back).
 fn write(
     mut text: Text,
     output: Receiver<Output>,
@@ -155,7 +183,18 @@ fn write(
 ) -> Option<Written> {
     let mut output = output.recv().ok()?;
     let mut error = None;
-    for Block { mut rows, flush } in full {
+    let mut nap = NAP_MIN;
+    loop {
+        let Block { mut rows, flush } = match full.try_recv() {
+            Ok(block) => block,
+            Err(TryRecvError::Empty) => {
+                std::thread::park_timeout(nap);
+                nap = (nap * 2).min(NAP_MAX);
+                continue;
+            }
+            Err(TryRecvError::Disconnected) => break,
+        };
+        nap = NAP_MIN;
         if error.is_none() {
             text.write(&rows, output.text());
             if flush || output.pending() >= WRITE_BYTES {
