@@ -12,8 +12,9 @@
 //!    Those two format the rows on the run's thread (`exec::trace::Csv`); `sim1_trace_threaded`
 //!    and `sim1_stats_trace_threaded` write the trace as `hexa run --out` does (`cli::trace`:
 //!    the rows copied into blocks, formatted by a writer thread and written to a file in the
-//!    temporary directory, the thread started and joined in each iteration). On a machine whose
-//!    other cores are busy, the writer competes with the run for a core.
+//!    temporary directory, the thread started and joined and the file put in place in each
+//!    iteration; its removal after, which no run does, is not timed). On a machine whose other
+//!    cores are busy, the writer competes with the run for a core.
 //!
 //! Run with `cargo bench --bench exec`.
 
@@ -28,6 +29,7 @@ use hexa::ir::{compile, CompileOptions, Compiled};
 use hexa::sema::model::Model;
 use hexa::sim::stats::StatsObserver;
 use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
+use std::path::PathBuf;
 
 fn main() {
     divan::main();
@@ -308,15 +310,28 @@ fn sim1_stats_trace_threaded(bencher: Bencher) {
     sim1_threaded(bencher, true);
 }
 
+/// A trace a bench put in place, removed when dropped: divan drops what a bench returns after
+/// timing it.
+struct Written(PathBuf);
+
+impl Drop for Written {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
 fn sim1_threaded(bencher: Bencher, stats: bool) {
     let (model, code) = navigation();
     let config = sim1_config();
     let options = config.options(Options::default()).unwrap();
     let s = config.robot_scenario().unwrap();
     let (plant, state) = prepare(s, options.dt_s).unwrap();
-    let path = std::env::temp_dir().join(format!("hexa-bench-{}.csv", std::process::id()));
+    let mut iteration = 0;
     bencher.bench_local(|| {
-        let output = Output::create(&path).unwrap();
+        // A path of its own, so that putting it in place removes no earlier file.
+        iteration += 1;
+        let name = format!("hexa-bench-{}-{iteration}.csv", std::process::id());
+        let output = Output::create(&std::env::temp_dir().join(name)).unwrap();
         let trace = Trace::new(output, &model, &code, (options.dt_s, 1), plant.names()).unwrap();
         let mut rows = Threaded {
             trace,
@@ -327,8 +342,8 @@ fn sim1_threaded(bencher: Bencher, stats: bool) {
         let summary = ex.run(&mut (&mut rows, &mut statistics));
         let (output, error) = rows.trace.finish();
         assert!(error.is_none(), "{error:?}");
-        let output = output.unwrap();
-        output.discard();
-        black_box((summary.steps, statistics.map(|s| s.stats)))
+        let written = Written(output.unwrap().commit().unwrap());
+        black_box((summary.steps, statistics.map(|s| s.stats)));
+        written
     });
 }
