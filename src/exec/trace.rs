@@ -364,8 +364,10 @@ impl Capture {
     }
 }
 
-/// The trace's text: the header, then [`Rows`] as CSV. It owns what it needs (the names), so
-/// that it can write on a thread of its own.
+/// The trace's text: the header, then [`Rows`] as CSV. It owns what it needs (the names, and
+/// each value column's last value with its text, which the next block's first row may copy),
+/// so that it can write on a thread of its own; the blocks of one trace go through one `Text`,
+/// in order.
 #[derive(Debug, Clone)]
 pub struct Text {
     header: Vec<String>,
@@ -624,6 +626,10 @@ mod tests {
             f64::MIN_POSITIVE,
             5e-324,
             -4.999999800000007e31,
+            // Never in a trace (a run stops at a value that is not finite), written all the same.
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
         ]
     }
 
@@ -655,10 +661,7 @@ mod tests {
             let near = (z >> 54) as f64 * 0.5 - 256.0;
             xs.extend([2f64.powi(52) + near, -(2f64.powi(53) + near)]);
         }
-        for x in xs
-            .into_iter()
-            .chain([f64::NAN, f64::INFINITY, f64::NEG_INFINITY])
-        {
+        for x in xs {
             assert_eq!(real(x), plain(x), "{x:e}");
         }
     }
