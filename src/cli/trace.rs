@@ -3,14 +3,14 @@
 //! `--out-every`. The run's thread copies each row's values into a block ([`Capture`]); full
 //! blocks go through a bounded channel to a writer thread, which formats them ([`Text`]) into the
 //! output's buffer, a whole row at a time, writes the buffer to the file at 64 KiB or when the run
-//! says so, and sends the blocks back: the formatting, as long as a step, is off the run's thread,
+//! says so, and sends the blocks back: the formatting, most of a step, is off the run's thread,
 //! and a run in its steps allocates nothing for its trace. When the writer is behind by every
 //! block, the run waits for it.
 //!
 //! The writer is not woken at every block: waking a sleeping thread is a system call on the
 //! run's thread (several microseconds in a virtual machine, a step's time several times over).
-//! It naps instead, [`NAP_MIN`] at first and twice as long after each nap that found no block,
-//! up to [`NAP_MAX`] (a block fills in about 150 µs of a fast run), and the run wakes it only
+//! It naps instead, `NAP_MIN` at first and twice as long after each nap that found no block,
+//! up to `NAP_MAX` (a block fills in about 150 µs of a fast run), and the run wakes it only
 //! when it must not wait: to write the file now (a flush), at the end, and when the run needs
 //! an empty block that the writer still holds.
 

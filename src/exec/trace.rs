@@ -8,8 +8,8 @@
 //! text, and copies the text for a value with the same bits instead of formatting it again.
 //! No I/O: the caller says where the text goes.
 //!
-//! A row is taken in two parts, so that the formatting (as long as the step itself) can be done
-//! off the stepping thread: [`Capture`] copies each row's time, mode and values into a reused
+//! A row is taken in two parts, so that the formatting (two thirds of a robot's step, with the
+//! copied text) can be done off the stepping thread: [`Capture`] copies each row's time, mode and values into a reused
 //! block ([`Rows`]), and [`Text`] writes a block as CSV, wherever the block was sent. [`Csv`] does
 //! both on the caller's thread.
 
@@ -125,8 +125,8 @@ pub fn write_real(x: f64, out: &mut Vec<u8>) {
 /// The longest text `write_real` writes for an f64 (`-2.2250738585072014e-308`).
 const REAL_MAX_LEN: usize = 24;
 
-/// `write_real`'s text of `x`, into `out`; returns its length. The one definition of a
-/// number's text in the trace.
+/// `write_real`'s text of `x`, into `out`; returns its length. The one definition of a value's
+/// text in the trace (and of a time's off the grid).
 fn format_real(x: f64, out: &mut [u8; REAL_MAX_LEN]) -> usize {
     let magnitude = x.abs();
     if magnitude < 1e16 {
@@ -604,7 +604,8 @@ mod tests {
             -4_503_599_627_370_495.5,
             4_503_599_627_370_496.0,
             4_503_599_627_370_497.0,
-            9_007_199_254_740_993.0,
+            9_007_199_254_740_992.0,
+            9_007_199_254_740_994.0,
             2.5,
             0.49999999999999994,
             1e16,
