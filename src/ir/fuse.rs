@@ -117,11 +117,14 @@ fn sink(ops: Vec<Op>, start: usize, fired: Slot, results: &[Out]) -> Vec<Op> {
         }
         idom[pc] = d;
     }
-    // No edge fired after the last write of `fired`.
+    // No edge fired after the last write of `fired`. Where that is not reached, nothing moves.
     let settled = ops
         .iter()
         .rposition(|op| op.writes().is_some_and(|(d, _)| d == fired))
         .map_or(n, |pc| pc + 1);
+    if idom[settled].is_none() {
+        return ops;
+    }
     // Who writes and who reads each slot (by slot, so that long programs stay linear).
     let mut writers: HashMap<Slot, Vec<usize>> = HashMap::new();
     let mut readers: HashMap<Slot, Vec<usize>> = HashMap::new();
@@ -154,7 +157,7 @@ fn sink(ops: Vec<Op>, start: usize, fired: Slot, results: &[Out]) -> Vec<Op> {
                 (r..r + w as Slot)
                     .any(|s| writers.get(&s).is_some_and(|k| k.iter().any(|&k| k > i)))
             });
-        if pinned || !reachable(&idom, settled) {
+        if pinned {
             continue;
         }
         let mut point: Option<usize> = None;
@@ -197,10 +200,6 @@ fn sink(ops: Vec<Op>, start: usize, fired: Slot, results: &[Out]) -> Vec<Op> {
     out
 }
 
-fn reachable(idom: &[Option<usize>], pc: usize) -> bool {
-    idom.get(pc).is_some_and(Option::is_some)
-}
-
 /// Branches on a constant operand take it as an immediate (`BranchK`, `BranchWithinK`): the
 /// constant loads before `start` set a slot that nothing else writes, to a finite value, so its
 /// finiteness check passes and its value is known.
@@ -227,11 +226,11 @@ fn inline_constants(ops: &mut [Op], start: usize) {
     for op in &mut ops[start..] {
         *op = match *op {
             Op::Branch(a, b, cmp, tol, site, to) => match known(b) {
-                Some(y) if known(a).is_none() => Op::BranchK(a, cmp, cmp.bound(y, tol), site, to),
-                _ => continue,
+                Some(y) => Op::BranchK(a, cmp, cmp.bound(y, tol), site, to),
+                None => continue,
             },
-            Op::BranchWithin(a, b, w, site, to) => match (known(a), known(b), known(w)) {
-                (None, Some(y), Some(w)) => Op::BranchWithinK(a, y, w, site, to),
+            Op::BranchWithin(a, b, w, site, to) => match (known(b), known(w)) {
+                (Some(y), Some(w)) => Op::BranchWithinK(a, y, w, site, to),
                 _ => continue,
             },
             _ => continue,

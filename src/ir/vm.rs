@@ -30,7 +30,8 @@ pub fn run_code(code: &Code, start: usize, frame: &mut [f64]) -> Result<(), Trap
     );
     let ops = code.ops();
     let mut f = Validated(frame);
-    // The ops from `start` on, walked by a pointer: a jump's target is re-sliced from `ops`.
+    // The ops from `start` on, walked by an iterator (no index arithmetic per op); a jump starts
+    // a new one at its target.
     let mut rest = ops.get(start..).unwrap_or(&[]).iter();
     while let Some(op) = rest.next() {
         if let Some(to) = op.step_in(&mut f)? {

@@ -1584,7 +1584,12 @@ fn check_parallel_edges_are_named_apart() {
     assert_eq!(shadowed[0].standing, Some(Standing::Proved));
     // An automaton with one edge between two behaviours keeps the plain name.
     let r = analyse("tests/check/shadowed_edge.ha");
-    for d in &r.diagnostics {
-        assert!(!d.message.contains("(1st)"), "{d:#?}");
-    }
+    let shadowed = with_code(&r, Code::ShadowedEdge);
+    assert_eq!(shadowed.len(), 1, "{:#?}", r.diagnostics);
+    assert!(
+        shadowed[0].message.contains("`a -> late` never fires")
+            && shadowed[0].message.contains("(`a -> b`)"),
+        "{:#?}",
+        shadowed[0]
+    );
 }

@@ -341,13 +341,19 @@ fn files(dir: &str) -> Vec<(String, String)> {
     out
 }
 
+/// The automata, the finding demos and the checker's corpus.
+fn corpus() -> Vec<(String, String)> {
+    ["automata", "examples/findings", "tests/check"]
+        .into_iter()
+        .flat_map(files)
+        .collect()
+}
+
 #[test]
 fn ops_every_program_of_the_automata_and_the_corpus_agrees_in_every_domain() {
     let mut checked = 0;
-    for dir in ["automata", "examples/findings", "tests/check"] {
-        for (path, src) in files(dir) {
-            checked += agree_everywhere(&src, &path, 12, 7).unwrap_or_else(|e| panic!("{e}"));
-        }
+    for (path, src) in corpus() {
+        checked += agree_everywhere(&src, &path, 12, 7).unwrap_or_else(|e| panic!("{e}"));
     }
     assert!(checked > 100, "only {checked} programs");
 }
@@ -416,10 +422,8 @@ fn fused_agrees(src: &str, what: &str, points: usize, seed: u64) -> Result<usize
 #[test]
 fn ops_fused_step_programs_compute_what_the_plain_ones_do() {
     let mut seen = 0;
-    for dir in ["automata", "examples/findings", "tests/check"] {
-        for (path, src) in files(dir) {
-            seen += fused_agrees(&src, &path, 40, 11).unwrap_or_else(|e| panic!("{e}"));
-        }
+    for (path, src) in corpus() {
+        seen += fused_agrees(&src, &path, 40, 11).unwrap_or_else(|e| panic!("{e}"));
     }
     // The navigation automata fuse every superinstruction of the table.
     let src = std::fs::read_to_string(format!(
@@ -433,7 +437,7 @@ fn ops_fused_step_programs_compute_what_the_plain_ones_do() {
         .behaviours
         .iter()
         .flat_map(|b| b.step.ops().iter())
-        .map(|op| format!("{op:?}").split('(').next().unwrap().to_string())
+        .map(|op| format!("{:?}", op.kind()))
         .collect();
     for k in [
         "SubNorm",
