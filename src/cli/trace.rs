@@ -12,7 +12,8 @@
 //! It naps instead, `NAP_MIN` at first and twice as long after each nap that found no block,
 //! up to `NAP_MAX` (a block fills in about 150 µs of a fast run), and the run wakes it only
 //! when it must not wait: to write the file now (a flush), at the end, and when the run needs
-//! an empty block that the writer still holds.
+//! an empty block that the writer still holds (it then naps, `NAP_MIN` at a time, until the
+//! writer has sent one back).
 
 use super::output::Output;
 use crate::exec::trace::{Capture, Columns, Rows, Text};
@@ -115,13 +116,18 @@ impl Trace {
             self.rows.clear();
             return;
         };
-        let next = match self.empty.try_recv() {
-            Ok(rows) => Ok(rows),
-            Err(TryRecvError::Empty) => {
-                self.wake();
-                self.empty.recv().map_err(|_| ())
+        // The run waits in naps too, woken writer or not: a blocking `recv` would make the
+        // thread's waiting context (std's channels allocate it at a thread's first wait), an
+        // allocation in a step of a run whose writer fell behind (a busy machine).
+        let next = loop {
+            match self.empty.try_recv() {
+                Ok(rows) => break Ok(rows),
+                Err(TryRecvError::Empty) => {
+                    self.wake();
+                    std::thread::sleep(NAP_MIN);
+                }
+                Err(TryRecvError::Disconnected) => break Err(()),
             }
-            Err(TryRecvError::Disconnected) => Err(()),
         };
         let Ok(next) = next else {
             // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
