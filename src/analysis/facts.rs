@@ -17,7 +17,7 @@
 //! the domain and of the path to it exclude it.
 
 use super::interp::{self, Cmp, Hooks};
-use super::interval::{Interval, Tri};
+use super::interval::{next_down, next_up, Interval, Tri};
 use crate::ir::Code;
 use crate::ops::{Cmp as Order, Key, Op, Slot};
 use std::cell::RefCell;
@@ -196,6 +196,11 @@ pub struct Facts {
     same: Vec<(Vn, Vn)>,
     /// Some fact contradicts another: no point takes this path.
     pub empty: bool,
+    /// Strict orders give closed bounds only (`x < y` as `x ≤ y`), not the float's step
+    /// between machine values: for a bound on how far a value is from a surface, which a
+    /// flow in exact arithmetic crosses (`zeno`'s hysteresis gap), not one machine state's
+    /// truths (two guards at one state).
+    pub loose: bool,
 }
 
 /// The finite numbers.
@@ -204,6 +209,14 @@ fn finite() -> Interval {
 }
 
 impl Facts {
+    /// No facts, and `loose` (see the field).
+    pub fn loose() -> Facts {
+        Facts {
+            loose: true,
+            ..Facts::default()
+        }
+    }
+
     /// The number `v` stands for.
     fn canon(&self, v: Vn) -> Vn {
         self.same
@@ -291,8 +304,32 @@ impl Facts {
         // The machine compares with y ± tol rounded; y itself where tol is 0.
         let t = Interval::point(tol);
         let shift = |y: Interval, t: Interval| if tol == 0.0 { y } else { y.add(t) };
-        let up = |i: Interval| Interval::new(-f64::MAX, i.hi);
-        let down = |i: Interval| Interval::new(i.lo, f64::MAX);
+        // A strict order between machine values (floats) leaves a float's step between them:
+        // x < y ≤ hi gives x ≤ the float below hi (`x < 0.5` true, then `x < 0.5` false at
+        // the same state is empty). For y, whose bound comes from x − tol, only where the
+        // comparison is exact (tol = 0). Not in `loose` facts.
+        let strict = !self.loose
+            && matches!(
+                (cmp, holds),
+                (Order::Lt | Order::Gt, true) | (Order::Le | Order::Ge, false)
+            );
+        let below = |hi: f64, strict: bool| {
+            if strict && hi > -f64::MAX {
+                next_down(hi)
+            } else {
+                hi
+            }
+        };
+        let above = |lo: f64, strict: bool| {
+            if strict && lo < f64::MAX {
+                next_up(lo)
+            } else {
+                lo
+            }
+        };
+        let y_strict = strict && tol == 0.0;
+        let up = |i: Interval, strict: bool| Interval::new(-f64::MAX, below(i.hi, strict));
+        let down = |i: Interval, strict: bool| Interval::new(above(i.lo, strict), f64::MAX);
         let all = finite();
         // x below y + tol (x ≤ (y + tol).hi, y ≥ (x − tol).lo), or x above y − tol.
         let (fx, fy) = match (cmp, holds) {
@@ -302,7 +339,7 @@ impl Facts {
                 } else {
                     t.neg()
                 };
-                (up(shift(y, tt)), down(shift(x, tt.neg())))
+                (up(shift(y, tt), strict), down(shift(x, tt.neg()), y_strict))
             }
             (Order::Gt | Order::Ge, true) | (Order::Lt | Order::Le, false) => {
                 let tt = if matches!(cmp, Order::Gt | Order::Ge) {
@@ -310,7 +347,7 @@ impl Facts {
                 } else {
                     t
                 };
-                (down(shift(y, tt)), up(shift(x, tt.neg())))
+                (down(shift(y, tt), strict), up(shift(x, tt.neg()), y_strict))
             }
             (Order::Eq, true) | (Order::Ne, false) => (y, x),
             _ => (all, all),
@@ -790,5 +827,43 @@ mod tests {
         let mut none = facts.clone();
         pg.learn_truth_after(&mut none, &g, 4, true);
         assert!(none.empty || may_trap(&pf, &f, &none).is_none());
+    }
+
+    #[test]
+    fn a_strict_order_leaves_a_floats_step_and_a_loose_fact_does_not() {
+        // x in slot 0, compared with 0.5: `x < 0.5` true says x ≤ the float below 0.5, so
+        // that `x < 0.5` false at the same state is empty; loose, x ≤ 0.5 only.
+        let numbering = Numbering::new(1);
+        let guard = code(vec![
+            Op::Const(1, 0.5),
+            Op::Compare(2, 0, 1, Order::Lt, 0.0, 0),
+        ]);
+        let p = Prepared::new(&numbering, &guard);
+        let mut g = vec![Interval::point(0.0); 3];
+        g[0] = Interval::new(0.0, 1.0);
+        interp::run(
+            guard.ops(),
+            &mut g,
+            &mut super::super::space::Proving::default(),
+        )
+        .unwrap();
+        let below = next_down(0.5);
+        let mut strict = Facts::default();
+        p.learn_truth_after(&mut strict, &g, 2, true);
+        assert_eq!(strict.get(0).map(|i| i.hi), Some(below), "{strict:?}");
+        p.learn_truth_after(&mut strict, &g, 2, false);
+        assert!(strict.empty, "{strict:?}");
+        let mut loose = Facts::loose();
+        p.learn_truth_after(&mut loose, &g, 2, true);
+        assert_eq!(loose.get(0).map(|i| i.hi), Some(0.5), "{loose:?}");
+        // `x <= 0.5` false: x above 0.5 by a step, strict; at least 0.5, loose.
+        let mut above = Facts::default();
+        let le = code(vec![
+            Op::Const(1, 0.5),
+            Op::Compare(2, 0, 1, Order::Le, 0.0, 0),
+        ]);
+        let p = Prepared::new(&numbering, &le);
+        p.learn_truth_after(&mut above, &g, 2, false);
+        assert_eq!(above.get(0).map(|i| i.lo), Some(next_up(0.5)), "{above:?}");
     }
 }

@@ -26,12 +26,17 @@ pub struct Interval {
 
 /// The next float above a finite `x` (`f64::next_up`, stable only from Rust 1.86; the crate
 /// supports 1.85): step the bit pattern away from or towards zero.
-fn next_up(x: f64) -> f64 {
+pub(crate) fn next_up(x: f64) -> f64 {
     if x == 0.0 {
         return f64::from_bits(1); // the smallest subnormal, for +0 and −0
     }
     let b = x.to_bits();
     f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
+}
+
+/// The next float below a finite `x`.
+pub(crate) fn next_down(x: f64) -> f64 {
+    -next_up(-x)
 }
 
 /// The lower bound of a rounded result: one ulp down (see `up` for −f64::MAX).

@@ -327,21 +327,35 @@ pub fn prove(
         // as one likes: a box where, under the facts of each surface of g₁, g₂ has no point
         // has no sliding point (the wall follower's `hit` on rho = d_o − δ_hit, and its
         // `goal_free` wanting rho > d_o − δ_leave).
-        let plain = !reads_written(g1)
-            && e21
-                .iter()
-                .all(|&e2| !reads_written(&sp.code.edges[e2.index()].guard));
+        // A g₂ that reads what the jump writes (Bug2's `hit_d`, set on the way in) is taken
+        // after the jump: it holds at states of B's short stays after the jump at states near
+        // x, which the widened frame after the jump holds (`dwell` near 0, reset variables at
+        // their values after it, the rest near x), and the facts of g₁'s surface that read
+        // nothing the jump writes hold there too (`Facts::after_jump` keeps only those).
+        let plain1 = !reads_written(g1);
         let apart = |f: &[Interval]| {
             // A comparison through an operation with a jump need not come near its surface
             // near x: then nothing is concluded.
             let tainted = || rates(g1, f, &[], &written).0.iter().any(|r| r.3);
-            plain
+            plain1
                 && !tainted()
                 && atoms.iter().all(|&pc| {
                     e21.iter().all(|&e2| {
-                        let pred = [Step::Near(e1, pc, -NEAR, NEAR), Step::Guard(e2, true)];
+                        let near = Step::Near(e1, pc, -NEAR, NEAR);
                         let mut facts = Facts::default();
-                        sp.eval_box_facts(&pred, &mut f.to_vec(), &mut facts) == Tri::False
+                        let mut g = f.to_vec();
+                        if !reads_written(&sp.code.edges[e2.index()].guard) {
+                            let pred = [near, Step::Guard(e2, true)];
+                            return sp.eval_box_facts(&pred, &mut g, &mut facts) == Tri::False;
+                        }
+                        if sp.eval_box_facts(&[near, Step::Jump(e1)], &mut g, &mut facts)
+                            == Tri::False
+                        {
+                            return true;
+                        }
+                        let mut f2 = sp.interval_frame(&widened(&g[..n]));
+                        let pred = [Step::Guard(e2, true)];
+                        sp.eval_box_facts(&pred, &mut f2, &mut facts) == Tri::False
                     })
                 })
         };

@@ -255,7 +255,8 @@ fn min_dwell(
     let numbers = sp.prepared_guard(cout).numbers();
     for bx in leaves(sp, &entry_pred, budget) {
         let mut f = sp.interval_frame(&bx);
-        let mut facts = super::facts::Facts::default();
+        // Loose: a gap is a distance the flow must cover, not a float's step.
+        let mut facts = super::facts::Facts::loose();
         if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
             continue;
         }
