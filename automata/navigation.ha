@@ -9,8 +9,10 @@ param lambda = 1
 param d_o    = 0.2   // safety distance, m
 param delta  = 0.01  // fat-guard half width, m
 param arrive = 0.01  // stop radius, m
+param settle = 0.5   // boundary following before it may end, s (0: the paper's automaton)
 
 require c / eps <= v0, "obstacle avoidance must not outrun the critical velocity"
+require settle >= 0, "the settling time is a time, s"
 
 // Positions are within 10 km of the origin: the checker's proofs cover that (a run outside it
 // is warned about and goes on); without a range they cover every finite number, where
@@ -51,9 +53,17 @@ behaviour arrived         { velocity = [0, 0] }
 
 initial goal_attraction
 
+// From goal attraction onto the boundary: clockwise when that way has the goal ahead, else
+// counter-clockwise. The paper tests the second with dot(u_ccw, u_ga) >= 0; since u_ccw = -u_cw
+// it is written here as the first test's complement. In floating point, rotations by pi/2 and
+// -pi/2 are not exact negatives (cos of the rounded pi/2 is 6e-17): heading straight at an
+// obstacle point (u_oa against u_ga), both of the paper's dot products came out just below 0,
+// neither edge fired, and the robot went on into the circle to `too_close` (it did on the
+// deadlock and maze maps). The complement makes
+// the two edges exclusive and one of them fire, which `hexa check` proves.
 any             -> arrived        when at_goal
 goal_attraction -> follow_cw      when on_boundary and blocked and dot(u_cw, u_ga) > 0
-goal_attraction -> follow_ccw     when on_boundary and blocked and dot(u_ccw, u_ga) >= 0
+goal_attraction -> follow_ccw     when on_boundary and blocked and dot(u_cw, u_ga) <= 0
 goal_attraction -> avoid_obstacle when too_close
 avoid_obstacle  -> follow_cw      when on_boundary and dot(u_cw, u_ga) > 0
 // On the boundary, clockwise when that way has the goal ahead, else counter-clockwise: the
@@ -63,8 +73,16 @@ allow overlapping-edges
 // A clear shot comes first, also inside the safety circle: then the goal lies away from the
 // obstacle (dot(u_oa, u_ga) > 0), and attraction to it leaves the circle too.
 allow overlapping-edges
-    follow_cw -> goal_attraction when progress and clear_shot
+    follow_cw -> goal_attraction when progress and clear_shot and dwell >= settle
 allow overlapping-edges
-    follow_ccw -> goal_attraction when progress and clear_shot
-follow_cw  -> avoid_obstacle when too_close
-follow_ccw -> avoid_obstacle when too_close
+    follow_ccw -> goal_attraction when progress and clear_shot and dwell >= settle
+// Boundary following lasts at least `settle`: the paper's automaton has no such wait (it is
+// `--set settle=0`). Without it nothing bounds how fast the automaton may switch, and it does:
+// in a concave corner (examples/scenarios/corner.toml) it went between obstacle avoidance and
+// boundary following every step or two and stayed pinned there. With it, every cycle of the
+// automaton passes a boundary following that lasts `settle`, which `hexa check` proves (no
+// Zeno run, no chattering); the corner run gets out and arrives. In 0.5 s boundary following
+// moves the reference point about 2.5 cm, along the boundary. Each boundary following on the
+// paper's maps lasts 7 s or more: their runs are the same, row for row.
+follow_cw  -> avoid_obstacle when too_close and dwell >= settle
+follow_ccw -> avoid_obstacle when too_close and dwell >= settle

@@ -1,6 +1,6 @@
-// The paper's navigation automaton (navigation.ha, its Fig. 10) with what a concave corner
-// showed (examples/scenarios/corner.toml): started inside a corner, facing it, navigation.ha is
-// pinned there until the time limit. Too close to both walls, it avoids, meets the safety
+// The paper's navigation automaton (navigation.ha with `settle = 0`, its Fig. 10) with what a
+// concave corner showed (examples/scenarios/corner.toml): started inside a corner, facing it,
+// the paper's automaton is pinned there until the time limit. Too close to both walls, it avoids, meets the safety
 // circle and picks afresh, at every entry to boundary following, the direction that turns
 // toward the goal, which leads along one wall into the other; there it is too close again, and
 // so on (about 21,000 switches in 200 s, the robot stepping to and fro).
@@ -25,7 +25,8 @@
 //   free side of the surface dot(u_oa, u_ga) = 0 (a hysteresis band: it entered at dot <= 0),
 //   and only after `settle` seconds of following.
 // Everything else is navigation.ha's: the same controllers, guards and parameters (Table 2,
-// simulation I).
+// simulation I). (navigation.ha's own `settle` also gets it out of the corner, by following for
+// at least 0.5 s; this file keeps its direction instead, and waits `settle` too.)
 automaton navigation_plus
 
 param v0     = 0.05  // critical velocity, m/s
@@ -62,12 +63,11 @@ var hit_d: real = 0
 var walked: real = 0 in [0, 1e6]
 var leash:  real = 80 in [1, 1e7]
 
-let e_ga  = goal - p
-let e_oa  = obstacle - p
-let u_ga  = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
-let u_oa  = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
-let u_cw  = lambda * rotate(u_oa, -pi / 2)
-let u_ccw = lambda * rotate(u_oa, pi / 2)
+let e_ga = goal - p
+let e_oa = obstacle - p
+let u_ga = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
+let u_oa = -(c / (norm(e_oa)^2 + eps)) / norm(e_oa) * e_oa
+let u_cw = lambda * rotate(u_oa, -pi / 2)
 
 guard at_goal     = norm(e_ga) < arrive
 guard on_boundary = sensed and norm(e_oa) == d_o within delta
@@ -92,9 +92,11 @@ behaviour arrived { velocity = [0, 0] }
 
 initial goal_attraction
 
+// As in navigation.ha, the paper's dot(u_ccw, u_ga) >= 0 for the second edge is written as the
+// first test's complement: on the boundary, exactly one of the two fires.
 any             -> arrived        when at_goal
 goal_attraction -> follow         when on_boundary and blocked and dot(u_cw, u_ga) > 0 do hand := -1, hit_d := norm(e_ga), walked := 0, leash := leash0
-goal_attraction -> follow         when on_boundary and blocked and dot(u_ccw, u_ga) >= 0 do hand := 1, hit_d := norm(e_ga), walked := 0, leash := leash0
+goal_attraction -> follow         when on_boundary and blocked and dot(u_cw, u_ga) <= 0 do hand := 1, hit_d := norm(e_ga), walked := 0, leash := leash0
 goal_attraction -> avoid_obstacle when too_close do hand := 0, hit_d := norm(e_ga), walked := 0, leash := leash0
 avoid_obstacle  -> follow         when on_boundary and unchosen and dot(u_cw, u_ga) > 0 do hand := -1
 // Clockwise when that way has the goal ahead, else counter-clockwise: the second edge is the
@@ -106,7 +108,9 @@ avoid_obstacle -> follow when on_boundary and not unchosen
 // obstacle (dot(u_oa, u_ga) > 0), and attraction to it leaves the circle too.
 allow overlapping-edges
     follow -> goal_attraction when progress and clear_shot and dwell >= settle
-follow -> avoid_obstacle when too_close
+// As in navigation.ha, following lasts `settle` before it ends (here also for `too_close`):
+// every cycle then takes that long, which `hexa check` proves.
+follow -> avoid_obstacle when too_close and dwell >= settle
 // Turn back: the other hand, the leash doubled; leaving the obstacle comes first.
 allow overlapping-edges
     follow -> follow when walked >= leash do hand := -hand, walked := 0, leash := 2 * leash

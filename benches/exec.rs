@@ -101,14 +101,16 @@ struct In {
     sensed: bool,
     /// entry(norm(e_ga)).
     entry: f64,
+    /// Time in the behaviour, s.
+    dwell: f64,
 }
 
 /// navigation.ha by hand: the first enabled edge (by its index among the behaviour's edges), or
 /// the output. Parameters as in the file.
 #[inline(never)]
 fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
-    let (v0, zeta, c, eps, lambda, d_o, delta, arrive) =
-        (0.05, 10000.0, 0.5, 10.0, 1.0, 0.2, 0.01, 0.01);
+    let (v0, zeta, c, eps, lambda, d_o, delta, arrive, settle) =
+        (0.05, 10000.0, 0.5, 10.0, 1.0, 0.2, 0.01, 0.01, 0.5);
     let e_ga = [x.goal[0] - x.p[0], x.goal[1] - x.p[1]];
     let e_oa = [x.obstacle[0] - x.p[0], x.obstacle[1] - x.p[1]];
     let n_ga = e_ga[0].hypot(e_ga[1]);
@@ -130,7 +132,7 @@ fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
         0 => [
             at_goal,
             on_boundary && blocked && dot(u_cw, u_ga) > 0.0,
-            on_boundary && blocked && dot(u_ccw, u_ga) >= 0.0,
+            on_boundary && blocked && dot(u_cw, u_ga) <= 0.0,
             too_close,
         ],
         1 => [
@@ -139,7 +141,15 @@ fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
             on_boundary,
             false,
         ],
-        2 | 3 => [at_goal, progress && clear_shot, too_close, false],
+        2 | 3 => {
+            let settled = x.dwell >= settle;
+            [
+                at_goal,
+                progress && clear_shot && settled,
+                too_close && settled,
+                false,
+            ]
+        }
         _ => [false; 4],
     };
     if let Some(k) = guards.iter().position(|g| *g) {
@@ -163,6 +173,7 @@ fn navigation_step_native(bencher: Bencher) {
     };
     let (sp, sg, so, ss) = (slot("p"), slot("goal"), slot("obstacle"), slot("sensed"));
     let se = code.layout.entry[0] as usize;
+    let sd = code.layout.dwell as usize;
     let inputs: Vec<(In, usize)> = steps
         .iter()
         .map(|(f, b)| {
@@ -173,11 +184,30 @@ fn navigation_step_native(bencher: Bencher) {
                     obstacle: [f[so], f[so + 1]],
                     sensed: f[ss] != 0.0,
                     entry: f[se],
+                    dwell: f[sd],
                 },
                 *b,
             )
         })
         .collect();
+    // What is timed computes what the compiled step does, at every recorded step: the same
+    // edge, and where none fires the same velocity (to 1e-15 m/s: the two orders of the same
+    // operations differ by roundings).
+    let mut frame = code.frame();
+    let n = code.layout.state_len as usize;
+    for ((f, b), (x, _)) in steps.iter().zip(&inputs) {
+        frame[..n].copy_from_slice(f);
+        let cb = &code.behaviours[*b];
+        cb.step.run_loaded(&mut frame).unwrap();
+        let (k, out) = native(*b, x);
+        assert_eq!(frame[cb.fired as usize], f64::from(k), "behaviour {b}");
+        if k < 0 {
+            let o = cb.step_outputs[0].slot as usize;
+            for (j, v) in out.iter().enumerate() {
+                assert!((frame[o + j] - v).abs() <= 1e-15, "behaviour {b}: {v}");
+            }
+        }
+    }
     let mut i = 0;
     bencher.bench_local(|| {
         let (x, b) = &inputs[i];

@@ -866,8 +866,9 @@ mod tests {
         );
         let h = doc.hover(at(&doc, "follow_cw ", 0)).unwrap();
         assert!(
-            h.markdown
-                .contains("- `follow_cw -> goal_attraction when progress and clear_shot`"),
+            h.markdown.contains(
+                "- `follow_cw -> goal_attraction when progress and clear_shot and dwell >= settle`"
+            ),
             "{}",
             h.markdown
         );

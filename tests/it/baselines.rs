@@ -19,6 +19,11 @@ fn root(rel: &str) -> String {
 
 /// The configuration of `automata/NAME.ha` on `examples/scenarios/SCENARIO.toml`.
 pub fn config(name: &str, scenario: &str) -> Config {
+    config_with(name, scenario, &[])
+}
+
+/// `config` with parameter overrides (`--set`).
+fn config_with(name: &str, scenario: &str, set: &[hexa::Override]) -> Config {
     let src = std::fs::read_to_string(root(&format!("automata/{name}.ha"))).unwrap();
     let text =
         std::fs::read_to_string(root(&format!("examples/scenarios/{scenario}.toml"))).unwrap();
@@ -26,6 +31,7 @@ pub fn config(name: &str, scenario: &str) -> Config {
         automaton: &src,
         scenario: Some(&text),
         default_world: true,
+        set,
         ..Request::default()
     })
     .unwrap()
@@ -82,6 +88,16 @@ fn baselines_reach_the_goal_of_simulation_one() {
 /// The farthest the CoG got from where it started, m, and how a run of `automata/NAME.ha` on
 /// `examples/scenarios/SCENARIO.toml` ended (the behaviour's name when at rest).
 fn excursion(name: &str, scenario: &str, until_s: Option<f64>) -> (f64, String, u64) {
+    excursion_with(name, scenario, until_s, &[])
+}
+
+/// `excursion` with parameter overrides (`--set`).
+fn excursion_with(
+    name: &str,
+    scenario: &str,
+    until_s: Option<f64>,
+    set: &[&str],
+) -> (f64, String, u64) {
     struct Far {
         start: Option<[f64; 2]>,
         max_m: f64,
@@ -93,7 +109,8 @@ fn excursion(name: &str, scenario: &str, until_s: Option<f64>) -> (f64, String, 
             self.max_m = self.max_m.max((p.x_m - s[0]).hypot(p.y_m - s[1]));
         }
     }
-    let config = config(name, scenario);
+    let set: Vec<_> = set.iter().map(|s| s.parse().unwrap()).collect();
+    let config = config_with(name, scenario, &set);
     let model = config.model().unwrap();
     let code = compile(model, CompileOptions::default());
     let mut options = config.options(Options::default()).unwrap();
@@ -116,12 +133,19 @@ fn excursion(name: &str, scenario: &str, until_s: Option<f64>) -> (f64, String, 
 }
 
 #[test]
-fn navigation_is_pinned_in_a_concave_corner() {
-    // 100 s of the corner: thousands of switches, the CoG never 0.3 m from where it began.
-    let (far, end, switches) = excursion("navigation", "corner", Some(100.0));
+fn the_papers_navigation_is_pinned_in_a_concave_corner_and_settling_gets_it_out() {
+    // The paper's automaton (`settle = 0`), 100 s of the corner: thousands of switches, the CoG
+    // never 0.3 m from where it began.
+    let (far, end, switches) = excursion_with("navigation", "corner", Some(100.0), &["settle=0"]);
     assert_eq!(end, "time limit");
     assert!(switches > 1000, "{switches} switches");
     assert!(far < 0.3, "the CoG got {far} m away");
+    // With its default `settle` (boundary following lasts 0.5 s at least), it gets out of the
+    // corner and arrives, switching far less.
+    let (far, end, switches) = excursion("navigation", "corner", None);
+    assert_eq!(end, "arrived");
+    assert!(switches < 100, "{switches} switches");
+    assert!(far > 0.5, "the CoG got only {far} m away");
 }
 
 #[test]

@@ -25,7 +25,9 @@ fn load_clean(path: &str) -> hexa::sema::model::Model {
 fn front_navigation_example_builds_the_model_language_md_describes() {
     let m = load_clean("automata/navigation.ha");
     assert_eq!(m.name, "navigation");
-    assert_eq!(m.params.len(), 8);
+    // The paper's eight (Table 2 and the thresholds), and `settle`, this file's one addition.
+    assert_eq!(m.params.len(), 9);
+    assert!(m.params.iter().any(|p| p.name == "settle"));
     assert_eq!(m.behaviours.len(), 5);
     assert_eq!(m.edges.len(), 10);
     assert_eq!(m.edges[0].source, Source::Any);

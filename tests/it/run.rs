@@ -184,9 +184,11 @@ fn deadlock_and_maze_reach_their_goals() {
         "deadlock",
         &w,
         &s,
+        // Straight at a wall point: boundary following at once (before navigation.ha wrote
+        // the second edge's test as the first's complement, neither held by a rounding and the
+        // robot went on to `too_close` and obstacle avoidance first).
         &[
             "goal_attraction",
-            "avoid_obstacle",
             "follow_ccw",
             "goal_attraction",
             "arrived",
@@ -199,7 +201,6 @@ fn deadlock_and_maze_reach_their_goals() {
         &s,
         &[
             "goal_attraction",
-            "avoid_obstacle",
             "follow_ccw",
             "goal_attraction",
             "follow_cw",

@@ -164,7 +164,7 @@ fn a_run_refused_before_it_starts_is_one_json_error() {
     let d = &json(&out)["diagnostics"][0];
     assert_eq!(d["code"], "require");
     assert_eq!(d["file"], "automata/navigation.ha");
-    assert_eq!(d["line"], 13);
+    assert_eq!(d["line"], 14);
 }
 
 #[test]
