@@ -35,14 +35,21 @@ output velocity: vec2 to robot.reference_velocity = [0, 0]
 var start: vec2 = [0, 0] in [-1e4, 1e4]  // where the m-line begins: the reference point at t = 0
 var hit_d: real = 0 in [0, 3e4]          // the distance to the goal where following began, m
 
-let e_ga     = goal - p
-let u_ga     = v0 * e_ga / max(norm(e_ga), d_slow)
-let rho      = norm(p - obstacle)
-let n        = (p - obstacle) / max(rho, 0.001)
-let g        = gain * (d_o - rho)
-let u_follow = v0 * (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g^2)
-// The signed distance of p from the line through start and goal, m.
-let m_offset = cross(goal - start, p - start) / max(norm(goal - start), 0.001)
+let e_ga = goal - p
+let u_ga = v0 * e_ga / max(norm(e_ga), d_slow)
+let rho  = norm(p - obstacle)
+let n    = (p - obstacle) / max(rho, 0.001)
+let g    = gain * (d_o - rho)
+// bug0.ha's law, (rotate(n, turn * pi / 2) + g * n) / sqrt(1 + g^2), written as the rotation it
+// is (the same in exact arithmetic): n turned from the tangent toward the free side by
+// atan(g). The checker's enclosures then bound the speed by v0 without cancelling g against
+// sqrt(1 + g^2); with bug0's form they left the band of `on_m_line` not proved unjumpable.
+let u_follow = v0 * rotate(n, turn * (pi / 2 - atan2(g, 1)))
+// The signed distance of p from the line through start and goal, m: the cross product with the
+// line's unit direction (the checker bounds the components of `v / max(norm(v), c)` by 1, and so
+// the rate of m_offset by the speed; divided after the cross product, it could not).
+let m_dir    = (goal - start) / max(norm(goal - start), 0.001)
+let m_offset = cross(m_dir, p - start)
 
 guard at_goal   = norm(e_ga) < arrive
 guard hit       = sensed and rho < d_o - delta_hit

@@ -231,7 +231,71 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::OverlappingEdges],
         &[Code::InstantaneousCycle, Code::UnreachableBehaviour],
     ),
+    (
+        "complement",
+        &[],
+        &[Code::OverlappingEdges, Code::DeadEdge, Code::ShadowedEdge],
+    ),
+    ("apart_after_reset", &[], &[Code::Chattering, Code::Zeno]),
 ];
+
+#[test]
+fn check_complementary_comparisons_at_one_state_are_proved_exclusive() {
+    // Every overlap search decided, none a finding: `abs(h) < 0.5` against its negation and
+    // `x * y > 0` against `x * y <= 0` cannot hold together (a strict order leaves a float's
+    // step); without the step each box that holds the boundary is undecided.
+    let r = analyse("tests/check/complement.ha");
+    assert!(r.diagnostics.is_empty(), "{:#?}", r.diagnostics);
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+}
+
+#[test]
+fn check_a_way_back_that_reads_what_the_way_in_sets_is_taken_after_the_jump() {
+    // `b -> a` compares x with `mark`, which `a -> b` sets: the pair is ruled out after the
+    // jump, where x is still near the surface x = 1 and `back` needs x < 0.5. Bug2's `leave`
+    // (it reads `hit_d`) the same way.
+    for path in ["tests/check/apart_after_reset.ha", "automata/bug2.ha"] {
+        let r = analyse(path);
+        let found = searches(&r, Code::Chattering);
+        assert_eq!(found.len(), 1, "{path}: {found:#?}");
+        assert_eq!(found[0].standing, Standing::Proved, "{path}: {found:#?}");
+        assert!(
+            matches!(found[0].certificate, Some(Certificate::NoSliding { .. })),
+            "{path}: {found:#?}"
+        );
+    }
+}
+
+#[test]
+fn check_the_behaviour_sets_decide_every_search() {
+    // The gate of CI: `hexa check automata/*.ha --deny warnings --deny undecided` exits 0.
+    let mut files: Vec<String> = std::fs::read_dir("automata")
+        .unwrap()
+        .map(|e| e.unwrap().path().display().to_string())
+        .filter(|p| p.ends_with(".ha"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 7, "{files:?}");
+    for path in &files {
+        let r = analyse(path);
+        assert!(r.diagnostics.is_empty(), "{path}: {:#?}", r.diagnostics);
+        let open: Vec<&Search> = r
+            .searches
+            .iter()
+            .filter(|s| !s.standing.is_decided())
+            .collect();
+        assert!(open.is_empty(), "{path}: {open:#?}");
+    }
+    let mut args: Vec<&str> = files.iter().map(String::as_str).collect();
+    args.extend(["--deny", "warnings", "--deny", "undecided"]);
+    let (code, _, err) = hexa_check(&args);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(
+        err.matches("every search decided").count(),
+        files.len(),
+        "{err}"
+    );
+}
 
 #[test]
 fn check_corpus_flags_what_it_must_and_nothing_it_must_not() {
@@ -349,10 +413,37 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
             with_code(&r, code)
         );
     }
-    // The searches that could not decide say so.
-    assert!(searches(&r, Code::Chattering)
-        .iter()
-        .any(|s| s.standing == Standing::Undecided));
+    // Every search is decided: no chattering proved for each pair, and each cycle passes a
+    // boundary following that lasts `settle` (the timer certificate).
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
+    let chattering = searches(&r, Code::Chattering);
+    assert_eq!(chattering.len(), 4, "{chattering:#?}");
+    assert!(chattering.iter().all(|s| s.standing == Standing::Proved));
+    let zeno = searches(&r, Code::Zeno);
+    assert_eq!(zeno.len(), 8, "{zeno:#?}");
+    for s in zeno {
+        assert_eq!(s.standing, Standing::Proved, "{s:?}");
+        assert!(
+            // The timer bound: `settle`, 0.5 s, from below by a bisection on `dwell` (14
+            // halvings of 60 s: within 4 ms).
+            matches!(&s.certificate, Some(Certificate::NonZeno { dwell: DwellBound::Timer { .. }, min_round_s, .. }) if (0.496..=0.5).contains(min_round_s)),
+            "{s:?}"
+        );
+    }
+    // The paper's automaton (`settle = 0`): the same findings, but the searches for chattering
+    // and Zeno are left undecided, and say so.
+    let src = std::fs::read_to_string("automata/navigation.ha").unwrap();
+    let loaded = hexa::load(&src, &["settle=0".parse().unwrap()]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert!(r.diagnostics.is_empty(), "{:#?}", r.diagnostics);
+    for code in [Code::Chattering, Code::Zeno] {
+        assert!(
+            searches(&r, code)
+                .iter()
+                .any(|s| s.standing == Standing::Undecided),
+            "{code}"
+        );
+    }
 }
 
 #[test]
