@@ -3,7 +3,8 @@
 //! 1. `navigation_step`: the compiled navigation automaton, one step (the current behaviour's
 //!    guards in file order, then its output) on inputs recorded from a run of simulation I, against
 //!    `navigation_step_native`, a hand-written Rust function computing the same guards and outputs
-//!    on the same recorded inputs. The ratio of the two is the interpreter's overhead.
+//!    on the same recorded inputs (and checked against it at every one). Each sample is one
+//!    pass over the recorded steps. The ratio of the two is the interpreter's overhead.
 //! 2. `sim1`: the whole of simulation I with the hexapod (sense, automaton, Eq. 27, stepper),
 //!    the plant built in each iteration. `sim1_untraced` is the same run with the plant built
 //!    once, against `sim1_trace`, which also writes its trace (`hexa run --out`'s rows, into a
@@ -76,9 +77,16 @@ fn recorded() -> (Model, Compiled, Vec<(Vec<f64>, usize)>) {
     (model, code, rec.0)
 }
 
-#[divan::bench]
+/// The states simulation I records (its 3,277 steps of 10 ms, and the start): a sample of the two
+/// navigation-step benches runs each once, so that every sample times the same mix of states
+/// (with samples of a few hundred steps, the medians of the two sides came from different parts
+/// of the run, and the hand-written side's alone varied by a factor of two).
+const SIM1_STEPS: u32 = 3278;
+
+#[divan::bench(sample_size = SIM1_STEPS)]
 fn navigation_step(bencher: Bencher) {
     let (_, code, steps) = recorded();
+    assert_eq!(steps.len(), SIM1_STEPS as usize, "simulation I's steps");
     let mut frame = code.frame();
     let n = code.layout.state_len as usize;
     let mut i = 0;
@@ -165,9 +173,10 @@ fn native(b: usize, x: &In) -> (i32, [f64; 2]) {
     (-1, out)
 }
 
-#[divan::bench]
+#[divan::bench(sample_size = SIM1_STEPS)]
 fn navigation_step_native(bencher: Bencher) {
     let (model, code, steps) = recorded();
+    assert_eq!(steps.len(), SIM1_STEPS as usize, "simulation I's steps");
     let slot = |name: &str| {
         code.layout.input[model.inputs.iter().position(|i| i.name == name).unwrap()] as usize
     };

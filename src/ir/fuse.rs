@@ -14,7 +14,7 @@
 //! lands between them; a sunk op reads the values it read. Only `CBehaviour::step` is fused: the
 //! checker reads the other programs by their shapes (`analysis::interp`'s tight enclosures).
 
-use super::vm::{Op, Slot};
+use super::vm::{Cmp, Op, Slot};
 use super::{Code, Out};
 use std::collections::{HashMap, HashSet};
 
@@ -60,8 +60,151 @@ pub fn fuse(code: &Code, fired: Slot, results: &[Out]) -> Code {
         .collect();
     let start = at[code.start()] as usize;
     inline_constants(&mut out, start);
-    let out = sink(out, start, fired, results);
+    let mut out = sink(out, start, fired, results);
+    thread_known(&mut out);
     Code::new(out, start)
+}
+
+/// What a conditional jump tests: a boolean slot's truth (`JumpIfFalse`, `JumpIfTrue`), a slot
+/// against a bound (`BranchK`), two slots (`Branch`), or a band (`BranchWithin`,
+/// `BranchWithinK`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Cond {
+    Truth(Slot),
+    Bound(Slot, Cmp, f64),
+    Pair(Slot, Slot, Cmp, f64),
+    Within(Slot, Slot, Slot),
+    WithinK(Slot, f64, f64),
+}
+
+impl Cond {
+    /// The test of a conditional jump, and its truth where the jump is taken.
+    fn of(op: &Op) -> Option<(Cond, bool)> {
+        Some(match *op {
+            Op::JumpIfFalse(c, _) => (Cond::Truth(c), false),
+            Op::JumpIfTrue(c, _) => (Cond::Truth(c), true),
+            Op::BranchK(a, cmp, k, ..) => (Cond::Bound(a, cmp, k), false),
+            Op::Branch(a, b, cmp, tol, ..) => (Cond::Pair(a, b, cmp, tol), false),
+            Op::BranchWithin(a, b, w, ..) => (Cond::Within(a, b, w), false),
+            Op::BranchWithinK(a, y, w, ..) => (Cond::WithinK(a, y, w), false),
+            _ => return None,
+        })
+    }
+
+    fn reads(&self, d: Slot, w: u8) -> bool {
+        let hit = |s: Slot| d <= s && s < d + w as Slot;
+        match *self {
+            Cond::Truth(a) | Cond::Bound(a, ..) | Cond::WithinK(a, ..) => hit(a),
+            Cond::Pair(a, b, ..) => hit(a) || hit(b),
+            Cond::Within(a, b, c) => hit(a) || hit(b) || hit(c),
+        }
+    }
+
+    /// The truth of `self` where `known` has the truth `holds`, when that decides it: the same
+    /// test, or a comparison of the same slot with the same bound (`x > 0` false: `x <= 0`).
+    fn given(&self, known: Cond, holds: bool) -> Option<bool> {
+        if *self == known {
+            return Some(holds);
+        }
+        let (Cond::Bound(a, c1, k1), Cond::Bound(b, c2, k2)) = (known, *self) else {
+            return None;
+        };
+        if a != b || k1 != k2 {
+            return None;
+        }
+        // A finite x (the known test did not trap) is below, at or above the bound: the
+        // query's truth over the positions where the known test has its truth.
+        let mut truth = None;
+        for x in [-1.0, 0.0, 1.0] {
+            if c1.holds(x, 0.0) == holds {
+                let t = c2.holds(x, 0.0);
+                if truth.is_some_and(|u| u != t) {
+                    return None;
+                }
+                truth = Some(t);
+            }
+        }
+        truth
+    }
+}
+
+/// A conditional jump whose test is decided by the tests on the way to it goes where that
+/// decides, and so does a jump to it: the tests known on each edge (a forward pass over the
+/// program's forward jumps, the tests common to every way into an op, a test forgotten where
+/// an op writes a slot it reads) thread each jump past the decided tests it lands on.
+/// navigation.ha's guards test `sensed` and the boundary band again in each conjunction that
+/// reads them; a conjunction that failed on `blocked` goes straight to the next one's test that
+/// is not yet decided.
+///
+/// **Invariant:** a test skipped is one whose outcome is known from a test of the same slots,
+/// unwritten since, on every way to it: that test did not trap (its operands were finite), so
+/// the skipped one would not have, and it would have gone where the jump now goes.
+fn thread_known(ops: &mut [Op]) {
+    type Known = Vec<(Cond, bool)>;
+    let n = ops.len();
+    let meet = |at: &mut Option<Known>, k: &Known| match at {
+        None => *at = Some(k.clone()),
+        Some(a) => a.retain(|x| k.contains(x)),
+    };
+    // The tests known where each op starts, and on each jump's taken edge.
+    let mut into: Vec<Option<Known>> = vec![None; n + 1];
+    let mut taken: Vec<Option<Known>> = vec![None; n];
+    into[0] = Some(Vec::new());
+    for pc in 0..n {
+        let Some(mut k) = into[pc].clone() else {
+            continue;
+        };
+        let op = ops[pc];
+        if let Some((c, t)) = Cond::of(&op) {
+            let mut on = k.clone();
+            on.push((c, t));
+            k.push((c, !t));
+            taken[pc] = Some(on);
+        } else if op.target().is_some() {
+            taken[pc] = Some(k.clone());
+        }
+        if let Some((d, w)) = op.writes() {
+            k.retain(|(c, _)| !c.reads(d, w));
+            if let Some(t) = &mut taken[pc] {
+                t.retain(|(c, _)| !c.reads(d, w));
+            }
+        }
+        if let (Some(to), Some(t)) = (op.target(), &taken[pc]) {
+            let t = t.clone();
+            meet(&mut into[to as usize], &t);
+        }
+        if !matches!(op, Op::Jump(_)) {
+            meet(&mut into[pc + 1], &k);
+        }
+    }
+    // Each jump lands past the jumps and decided tests at its target.
+    for pc in 0..n {
+        let (Some(to), Some(known)) = (ops[pc].target(), &taken[pc]) else {
+            continue;
+        };
+        let mut at = to as usize;
+        while at < n {
+            let next = match ops[at] {
+                Op::Jump(to) => to as usize,
+                op => {
+                    let Some((c, t)) = Cond::of(&op) else { break };
+                    let decided = known.iter().find_map(|&(k, h)| c.given(k, h));
+                    match decided {
+                        Some(truth) if truth == t => op.target().unwrap_or(0) as usize,
+                        Some(_) => at + 1,
+                        None => break,
+                    }
+                }
+            };
+            if next <= at {
+                break;
+            }
+            at = next;
+        }
+        if at != to as usize {
+            ops[pc] = ops[pc].retarget(|_| at as u32);
+        }
+    }
 }
 
 /// Moves each op of the arithmetic the compiler hoisted to the top of the step (`ops[start..]`
