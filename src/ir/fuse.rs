@@ -1,11 +1,13 @@
-//! `fuse`: a peephole pass over the executor's step programs: jumps threaded, pairs of ops
+//! `fuse`: a peephole pass over the executor's step programs: jumps threaded (also past the
+//! tests their way decides, [`thread_known`]), pairs of ops
 //! replaced by the table's superinstructions (`ops::Op::SubNorm`, `DivScale2`, `MulAdd`,
 //! `MulMul`, `SubMul`, `DivNeg`, `RotateKDot`: the shapes of vector-field laws such as
 //! `k(|e|) / |e| · e`), and a branch on a constant slot given the constant as an immediate
 //! (`BranchK`, `BranchWithinK`: a guard's comparison with a parameter), and the arithmetic the
 //! compiler hoisted sunk to where its results are needed ([`sink`]). Each op of a step program
-//! costs a dispatch and a round trip through the frame; on navigation.ha the pass takes the ops a
-//! step runs from 24.5 to 18.5 and the finiteness checks of constants away.
+//! costs a dispatch and a round trip through the frame; on navigation.ha the pairs, immediates
+//! and sinking took the ops a step runs from 24.5 to 18.5 and the finiteness checks of constants
+//! away, and `thread_known` a few more (762 to 728 instructions per step on simulation I).
 //!
 //! **Invariant:** a fused program gives what the program gave, bit for bit: the edge that fired,
 //! the trap, and, when no edge fired, the outputs and flows. A superinstruction writes every slot
