@@ -3,7 +3,7 @@
 // the paper's automaton is pinned there until the time limit. Too close to both walls, it avoids, meets the safety
 // circle and picks afresh, at every entry to boundary following, the direction that turns
 // toward the goal, which leads along one wall into the other; there it is too close again, and
-// so on (about 21,000 switches in 200 s, the robot stepping to and fro).
+// so on (about 29,500 switches in 200 s, the robot stepping to and fro).
 //
 // The fix: an *episode* of obstacle handling (from leaving goal attraction until returning to
 // it) keeps one following direction, chosen once, when the safety circle is first met, as the

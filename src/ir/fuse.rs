@@ -143,6 +143,16 @@ impl Cond {
 /// the skipped one would not have, and it would have gone where the jump now goes.
 fn thread_known(ops: &mut [Op]) {
     type Known = Vec<(Cond, bool)>;
+    // The tests kept per edge, the latest, and the hops of one jump's walk: both bounded, so
+    // that the pass is linear in the program (a guard of 10,000 conjuncts).
+    const KEPT: usize = 8;
+    const HOPS: usize = 64;
+    let push = |k: &mut Known, c: (Cond, bool)| {
+        if k.len() == KEPT {
+            k.remove(0);
+        }
+        k.push(c);
+    };
     let n = ops.len();
     let meet = |at: &mut Option<Known>, k: &Known| match at {
         None => *at = Some(k.clone()),
@@ -159,8 +169,8 @@ fn thread_known(ops: &mut [Op]) {
         let op = ops[pc];
         if let Some((c, t)) = Cond::of(&op) {
             let mut on = k.clone();
-            on.push((c, t));
-            k.push((c, !t));
+            push(&mut on, (c, t));
+            push(&mut k, (c, !t));
             taken[pc] = Some(on);
         } else if op.target().is_some() {
             taken[pc] = Some(k.clone());
@@ -185,7 +195,10 @@ fn thread_known(ops: &mut [Op]) {
             continue;
         };
         let mut at = to as usize;
-        while at < n {
+        for _ in 0..HOPS {
+            if at >= n {
+                break;
+            }
             let next = match ops[at] {
                 Op::Jump(to) => to as usize,
                 op => {
