@@ -508,4 +508,50 @@ mod tests {
         let overlap = vec![Op::Div(13, 9, 12), Op::Scale2(14, 13, 12)];
         assert_eq!(fuse(&Code::new(overlap.clone(), 0), 99, &[]).ops(), overlap);
     }
+
+    #[test]
+    fn a_jump_lands_past_the_tests_its_way_decides() {
+        use crate::ops::Cmp;
+        // Two conjunctions on `s` (slot 0) and x (slot 1), as a guard's: `s and x > 0 and
+        // x < 5`, then `s and x <= 0`. A failed `x > 0` knows s and x <= 0: it goes straight to
+        // the second edge; a failed `x < 5` knows s and x > 0: past the second conjunction.
+        let mut ops = vec![
+            Op::JumpIfFalse(0, 5),              // 0
+            Op::BranchK(1, Cmp::Gt, 0.0, 0, 5), // 1
+            Op::BranchK(1, Cmp::Lt, 5.0, 1, 5), // 2
+            Op::Const(9, 1.0),                  // 3: the first edge
+            Op::Jump(10),                       // 4
+            Op::JumpIfFalse(0, 9),              // 5
+            Op::BranchK(1, Cmp::Le, 0.0, 2, 9), // 6
+            Op::Const(9, 2.0),                  // 7: the second edge
+            Op::Jump(10),                       // 8
+            Op::Const(9, -1.0),                 // 9: none
+        ];
+        let plain = Code::new(ops.clone(), 0);
+        thread_known(&mut ops);
+        assert_eq!(ops[0], Op::JumpIfFalse(0, 9), "s false: no edge");
+        assert_eq!(ops[1], Op::BranchK(1, Cmp::Gt, 0.0, 0, 7), "s, x <= 0");
+        assert_eq!(ops[2], Op::BranchK(1, Cmp::Lt, 5.0, 1, 9), "s, x > 0");
+        let threaded = Code::new(ops, 0);
+        for (s, x) in [(0.0, 1.0), (1.0, -1.0), (1.0, 0.0), (1.0, 3.0), (1.0, 7.0)] {
+            let mut a = vec![0.0; 10];
+            a[..2].copy_from_slice(&[s, x]);
+            let mut b = a.clone();
+            plain.run(&mut a).unwrap();
+            threaded.run(&mut b).unwrap();
+            assert_eq!(a, b, "s = {s}, x = {x}");
+        }
+        // A write of x between forgets what was known of it: the jump at 2 does not know
+        // x > 0 any more; the one at 0, whose way has no write, does know x <= 0.
+        let mut ops = vec![
+            Op::BranchK(1, Cmp::Gt, 0.0, 0, 3),
+            Op::Const(1, -4.0),
+            Op::JumpIfFalse(0, 3),
+            Op::BranchK(1, Cmp::Gt, 0.0, 1, 5),
+            Op::Const(9, 2.0),
+        ];
+        thread_known(&mut ops);
+        assert_eq!(ops[0], Op::BranchK(1, Cmp::Gt, 0.0, 0, 5));
+        assert_eq!(ops[2], Op::JumpIfFalse(0, 3));
+    }
 }

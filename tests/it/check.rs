@@ -413,8 +413,8 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
             with_code(&r, code)
         );
     }
-    // Every search is decided: no chattering proved for each pair, and each cycle passes a
-    // boundary following that lasts `settle` (the timer certificate).
+    // Every search is decided: the absence of chattering proved for each pair, and each cycle
+    // passes a boundary following that lasts `settle` (the timer certificate).
     assert!(!r.has_open_searches(), "{:#?}", r.searches);
     let chattering = searches(&r, Code::Chattering);
     assert_eq!(chattering.len(), 4, "{chattering:#?}");
