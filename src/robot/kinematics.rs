@@ -330,27 +330,26 @@ pub fn ik_leg_trig(
     // Fourth closure (Eq. 7a, 7b), clamped against rounding at the reach boundary.
     let cos_psi1 = ((l2 * l2 + l3 * l3 - lp * lp) / (2.0 * l2 * l3)).clamp(-1.0, 1.0);
     let cos_psi2 = ((l2 * l2 + lp * lp - l3 * l3) / (2.0 * l2 * lp)).clamp(-1.0, 1.0);
-    let (psi1, psi2) = (cos_psi1.acos(), cos_psi2.acos());
-    // Eq. 10: ρ is the depression of the knee-to-foot line below the horizontal.
-    let rho = (-w).atan2(u);
-    // Eq. 8 with φ = 0, wrapped into (−π, π] (ρ is near ±π when the foot is inside the coxa).
-    let mut beta = psi2 - rho;
-    if beta > PI {
-        beta -= 2.0 * PI;
-    } else if beta <= -PI {
-        beta += 2.0 * PI;
-    }
-    let gamma = PI - psi1; // Eq. 9
-    let q = Vector3::new(alpha, beta, gamma);
-    if let Some(reason) = limits.violation(&q) {
-        return Err(fail(reason));
-    }
     // ψ₁, ψ₂ ∈ [0, π]: their sines are not negative.
     let sin_of = |c: f64| ((1.0 - c) * (1.0 + c)).sqrt();
     let (sg, cg) = (sin_of(cos_psi1), -cos_psi1);
     let (sp2, cp2) = (sin_of(cos_psi2), cos_psi2);
+    // Eq. 10: ρ is the depression of the knee-to-foot line below the horizontal, by its sine
+    // and cosine.
     let (sr, cr) = (-w / lp, u / lp);
+    // Eq. 8 with φ = 0: β = ψ₂ − ρ, by the angle-difference formulas, and β itself from them
+    // (one atan2 where ψ₂ and ρ took an acos and an atan2), in (−π, π] (near ±π when the foot is
+    // inside the coxa).
     let (sb, cb) = (sp2 * cr - cp2 * sr, cp2 * cr + sp2 * sr);
+    let mut beta = sb.atan2(cb);
+    if beta <= -PI {
+        beta += 2.0 * PI;
+    }
+    let gamma = PI - cos_psi1.acos(); // Eq. 9
+    let q = Vector3::new(alpha, beta, gamma);
+    if let Some(reason) = limits.violation(&q) {
+        return Err(fail(reason));
+    }
     let trig = LegTrig {
         sa: foot_leg_m[0] / r,
         ca: foot_leg_m[1] / r,
