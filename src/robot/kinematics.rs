@@ -287,9 +287,9 @@ pub fn ik_leg(
 
 /// [`ik_leg`], with the sines and cosines of the solution from the triangle it solved (its
 /// sides and the cosines of the law of cosines, Eq. 7): sin α = x/r, cos α = y/r,
-/// cos γ = −cos ψ₁, sin γ = sin ψ₁, β = ψ₂ − ρ by the angle-difference formulas. Each agrees
-/// with `LegTrig::of(&q)` to a few units in the last place (the test below), and costs no
-/// sine or cosine.
+/// cos γ = −cos ψ₁, sin γ = sin ψ₁, β = ψ₂ − ρ by the angle-difference formulas (and β itself
+/// as the atan2 of its sine and cosine). Each agrees with `LegTrig::of(&q)` to a few units in
+/// the last place (the test below), and costs no sine or cosine.
 #[inline]
 pub fn ik_leg_trig(
     dims: &LegDims,
