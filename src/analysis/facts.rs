@@ -313,23 +313,23 @@ impl Facts {
                 (cmp, holds),
                 (Order::Lt | Order::Gt, true) | (Order::Le | Order::Ge, false)
             );
-        let below = |hi: f64, strict: bool| {
-            if strict && hi > -f64::MAX {
-                next_down(hi)
-            } else {
-                hi
-            }
-        };
-        let above = |lo: f64, strict: bool| {
-            if strict && lo < f64::MAX {
-                next_up(lo)
-            } else {
-                lo
-            }
-        };
         let y_strict = strict && tol == 0.0;
-        let up = |i: Interval, strict: bool| Interval::new(-f64::MAX, below(i.hi, strict));
-        let down = |i: Interval, strict: bool| Interval::new(above(i.lo, strict), f64::MAX);
+        let up = |i: Interval, strict: bool| {
+            let hi = if strict && i.hi > -f64::MAX {
+                next_down(i.hi)
+            } else {
+                i.hi
+            };
+            Interval::new(-f64::MAX, hi)
+        };
+        let down = |i: Interval, strict: bool| {
+            let lo = if strict && i.lo < f64::MAX {
+                next_up(i.lo)
+            } else {
+                i.lo
+            };
+            Interval::new(lo, f64::MAX)
+        };
         let all = finite();
         // x below y + tol (x ≤ (y + tol).hi, y ≥ (x − tol).lo), or x above y − tol.
         let (fx, fy) = match (cmp, holds) {

@@ -121,19 +121,18 @@ impl Trace {
         // allocation in a step of a run whose writer fell behind (a busy machine).
         let next = loop {
             match self.empty.try_recv() {
-                Ok(rows) => break Ok(rows),
+                Ok(rows) => break rows,
                 Err(TryRecvError::Empty) => {
                     self.wake();
                     std::thread::sleep(NAP_MIN);
                 }
-                Err(TryRecvError::Disconnected) => break Err(()),
+                Err(TryRecvError::Disconnected) => {
+                    // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
+                    self.full = None;
+                    self.rows.clear();
+                    return;
+                }
             }
-        };
-        let Ok(next) = next else {
-            // The writer has stopped (a panic): the rows go nowhere, and `finish` says so.
-            self.full = None;
-            self.rows.clear();
-            return;
         };
         let rows = std::mem::replace(&mut self.rows, next);
         if full.send(Block { rows, flush }).is_err() {

@@ -1,8 +1,7 @@
-//! `fuse`: a peephole pass over the executor's step programs: jumps threaded (also past the
-//! tests their way decides, [`thread_known`]), pairs of ops
-//! replaced by the table's superinstructions (`ops::Op::SubNorm`, `DivScale2`, `MulAdd`,
-//! `MulMul`, `SubMul`, `DivNeg`, `RotateKDot`: the shapes of vector-field laws such as
-//! `k(|e|) / |e| · e`), and a branch on a constant slot given the constant as an immediate
+//! `fuse`: a peephole pass over the executor's step programs: jumps threaded past the jumps and
+//! the tests their way decides ([`thread_known`]), pairs of ops replaced by the table's
+//! superinstructions (`ops::Op::SubNorm`, `DivScale2`, `MulAdd`, `MulMul`, `SubMul`, `DivNeg`,
+//! `RotateKDot`: the shapes of vector-field laws such as `k(|e|) / |e| · e`), and a branch on a constant slot given the constant as an immediate
 //! (`BranchK`, `BranchWithinK`: a guard's comparison with a parameter), and the arithmetic the
 //! compiler hoisted sunk to where its results are needed ([`sink`]). Each op of a step program
 //! costs a dispatch and a round trip through the frame; on navigation.ha the pairs, immediates
@@ -20,13 +19,12 @@ use super::vm::{Cmp, Op, Slot};
 use super::{Code, Out};
 use std::collections::{HashMap, HashSet};
 
-/// `code` with its jumps threaded, its fusable pairs fused, its branches on constants given them
-/// as immediates and its arithmetic sunk to where it is needed. `fired` is the step's result slot
+/// `code` with its fusable pairs fused, its branches on constants given them as immediates, its
+/// arithmetic sunk to where it is needed and its jumps threaded. `fired` is the step's result slot
 /// (the edge that fired, or −1), and `results` what the executor reads when no edge fired (the
 /// outputs and the flows).
 pub fn fuse(code: &Code, fired: Slot, results: &[Out]) -> Code {
-    let mut ops = code.ops().to_vec();
-    thread(&mut ops);
+    let ops = code.ops().to_vec();
     let n = ops.len();
     let mut target = vec![false; n + 1];
     for op in &ops {
@@ -182,8 +180,7 @@ fn thread_known(ops: &mut [Op]) {
             }
         }
         if let (Some(to), Some(t)) = (op.target(), &taken[pc]) {
-            let t = t.clone();
-            meet(&mut into[to as usize], &t);
+            meet(&mut into[to as usize], t);
         }
         if !matches!(op, Op::Jump(_)) {
             meet(&mut into[pc + 1], &k);
@@ -393,29 +390,6 @@ fn inline_constants(ops: &mut [Op], start: usize) {
             },
             _ => continue,
         };
-    }
-}
-
-/// A jump to a jump that must go on (an unconditional one, or one on the same slot and the same
-/// truth) goes straight to where that one goes. Targets are forward, so this ends.
-fn thread(ops: &mut [Op]) {
-    for i in 0..ops.len() {
-        loop {
-            let next = match (
-                ops[i],
-                ops.get(ops[i].target().unwrap_or(u32::MAX) as usize),
-            ) {
-                (Op::Jump(_), Some(&Op::Jump(to))) => Op::Jump(to),
-                (Op::JumpIfFalse(c, _), Some(&Op::JumpIfFalse(c2, to))) if c == c2 => {
-                    Op::JumpIfFalse(c, to)
-                }
-                (Op::JumpIfTrue(c, _), Some(&Op::JumpIfTrue(c2, to))) if c == c2 => {
-                    Op::JumpIfTrue(c, to)
-                }
-                _ => break,
-            };
-            ops[i] = next;
-        }
     }
 }
 
