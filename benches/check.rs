@@ -2,7 +2,7 @@
 //! behaviours (a ring with forward and backward edges, timers and a hysteresis variable), every
 //! analysis and confirming run included.
 
-use hexa::analysis::{analyse, Options};
+use hexa_check::{analyse, Options};
 
 fn main() {
     divan::main();

@@ -20,16 +20,16 @@
 //! Run with `cargo bench --bench exec`.
 
 use divan::{black_box, Bencher};
-use hexa::cli::output::Output;
-use hexa::cli::trace::Trace;
 use hexa::config::{Config, Request};
 use hexa::exec::trace::{Columns, Csv};
 use hexa::exec::Executor;
 use hexa::exec::{Discard, Observer, Options, Record};
-use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::Model;
 use hexa::sim::stats::StatsObserver;
 use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
+use hexa_cli::output::Output;
+use hexa_cli::trace::Trace;
+use hexa_core::ir::{compile, CompileOptions, Compiled};
+use hexa_core::sema::model::Model;
 use std::path::PathBuf;
 
 fn main() {

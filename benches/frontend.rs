@@ -45,7 +45,7 @@ fn generated_behaviours(b: Bencher, n: usize) {
 #[divan::bench(args = [1_000, 10_000], sample_count = 10, sample_size = 1)]
 fn generated_parse_only(b: Bencher, n: usize) {
     let src = generated(n);
-    b.bench(|| hexa::syntax::parse(black_box(&src)));
+    b.bench(|| hexa_syntax::parse(black_box(&src)));
 }
 
 /// Everything `hexa check` and `hexa run` do before the per-behaviour searches or the first
@@ -53,8 +53,8 @@ fn generated_parse_only(b: Bencher, n: usize) {
 fn pipeline(src: &str) -> usize {
     let loaded = hexa::load(src, &[]);
     let model = loaded.model.expect("a model");
-    let code = hexa::ir::compile(&model, hexa::ir::CompileOptions::default());
-    let space = hexa::analysis::space::Space::new(&model, &code, 60.0);
+    let code = hexa_core::ir::compile(&model, hexa_core::ir::CompileOptions::default());
+    let space = hexa_check::space::Space::new(&model, &code, 60.0);
     space.free.len() + code.behaviours.len()
 }
 

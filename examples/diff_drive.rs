@@ -65,6 +65,19 @@ impl DiffDrive {
     }
 }
 
+/// The base's own error: a commanded velocity, m/s, that is not finite.
+#[derive(Debug)]
+struct NotFinite([f64; 2]);
+
+impl std::fmt::Display for NotFinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let [x, y] = self.0;
+        write!(f, "the commanded velocity [{x}, {y}] m/s is not finite")
+    }
+}
+
+impl std::error::Error for NotFinite {}
+
 impl Plant for DiffDrive {
     type State = Pose;
 
@@ -91,14 +104,16 @@ impl Plant for DiffDrive {
         })
     }
 
+    fn name(&self) -> &str {
+        "the differential drive"
+    }
+
     fn advance(&self, s: &Pose, dt_s: f64, outputs: &Outputs<'_>) -> Result<Pose, PlantError> {
         let [ux, uy] = outputs
             .vec2(Port::RobotReferenceVelocity)
             .unwrap_or([0.0, 0.0]);
         if !(ux.is_finite() && uy.is_finite()) {
-            return Err(PlantError::Other {
-                message: format!("the commanded velocity [{ux}, {uy}] m/s is not finite"),
-            });
+            return Err(PlantError::plant(NotFinite([ux, uy])));
         }
         // X̃' = v · heading + L ω · heading rotated by +90°: solved for (v, ω), X̃ follows u.
         let (sin, cos) = s.theta_rad.sin_cos();

@@ -7,12 +7,12 @@
 mod counting;
 
 use counting::{on_embedded_sim1, Count};
-use hexa::cli::output::Output;
-use hexa::cli::trace::Trace;
 use hexa::exec::trace::Columns;
 use hexa::exec::{Executor, Observer, Options, Record};
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::{compile, CompileOptions};
+use hexa_cli::output::Output;
+use hexa_cli::trace::Trace;
 
 /// `hexa run --out`'s trace (`cli::trace`), as the run's observer drives it: each row copied
 /// into a block, full blocks sent to the writer thread, which sends them back.

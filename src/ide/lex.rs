@@ -3,7 +3,7 @@
 //! does not parse too (the parser's tokens exist only for a file that parses), and classifies
 //! nothing: `ide` resolves the words. The lexical rules are `docs/language.md`'s.
 
-use crate::sema::model::Port;
+use hexa_core::sema::model::Port;
 
 /// What a piece of the text is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

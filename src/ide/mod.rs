@@ -12,12 +12,12 @@
 mod lex;
 mod reference;
 
-use crate::config::{Config, Request};
-use crate::diag::Diagnostic;
-use crate::ops::Func;
-use crate::sema::model::{Direction, Model, Port, Value};
-use crate::sema::{DeclKind, BUILTIN_NAMES};
-use crate::syntax::ast::{self, Span, Type};
+use hexa_core::ops::Func;
+use hexa_core::sema::model::{Direction, Model, Port, Value};
+use hexa_core::sema::{DeclKind, BUILTIN_NAMES};
+use hexa_diag::Diagnostic;
+use hexa_sim::config::{Config, Request};
+use hexa_syntax::ast::{self, Span, Type};
 use lex::Lex;
 use std::collections::HashMap;
 use std::time::Duration;
@@ -39,17 +39,17 @@ pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic>
     // Without a scenario and options nothing of the configuration can be wrong; the front end
     // alone if it were.
     let Ok(mut config) = Config::resolve(&request) else {
-        return crate::load(text, &[]).diagnostics;
+        return hexa_core::load(text, &[]).diagnostics;
     };
     let Some(time_budget) = time_budget else {
         return config.loaded.diagnostics;
     };
-    let options = crate::analysis::Options {
+    let options = hexa_check::Options {
         time_budget: Some(time_budget),
         dt_s: config.dt.value,
         ..Default::default()
     };
-    crate::analysis::extend(&mut config.loaded, &options);
+    hexa_check::extend(&mut config.loaded, &options);
     config.loaded.diagnostics
 }
 
@@ -239,8 +239,8 @@ pub struct Document {
 impl Document {
     /// Reads `text`: the front end (`load`, without the analysis) and the scanner.
     pub fn new(text: String) -> Document {
-        let (tree, syntax) = crate::syntax::parse(&text);
-        let model = crate::load_parsed(&text, tree.as_ref(), syntax, &[]).model;
+        let (tree, syntax) = hexa_syntax::parse(&text);
+        let model = hexa_core::load_parsed(&text, tree.as_ref(), syntax, &[]).model;
         let lines = Lines::new(&text);
         let pieces = lex::scan(&text);
         Document {
@@ -286,7 +286,7 @@ impl Document {
     fn names(&self) -> HashMap<&str, (DeclKind, Span)> {
         self.tree
             .as_ref()
-            .map(crate::sema::namespace)
+            .map(hexa_core::sema::namespace)
             .unwrap_or_default()
     }
 
@@ -303,12 +303,12 @@ impl Document {
             Lex::Word => {}
             _ => return None,
         }
-        if crate::syntax::KEYWORDS.contains(&word) {
+        if hexa_syntax::KEYWORDS.contains(&word) {
             return Some(Meaning::Keyword);
         }
         // `allow` is a keyword where it stands before an edge's `allow CODE`: first on its line,
         // and not the source of an edge (`allow -> b`).
-        if crate::syntax::CONTEXTUAL_KEYWORDS.contains(&word) {
+        if hexa_syntax::CONTEXTUAL_KEYWORDS.contains(&word) {
             let line_start = self.text[..piece.start].rfind('\n').map_or(0, |i| i + 1);
             let first = self.text[line_start..piece.start].trim().is_empty();
             let next = self.pieces.iter().find(|p| p.start >= piece.end);
@@ -632,7 +632,7 @@ impl Document {
                 detail: "built-in name".into(),
                 documentation: reference::builtin_name(n),
             }));
-            out.extend(crate::syntax::KEYWORDS.iter().map(|k| Completion {
+            out.extend(hexa_syntax::KEYWORDS.iter().map(|k| Completion {
                 label: k.to_string(),
                 kind: CompletionKind::Keyword,
                 detail: "keyword".into(),
@@ -731,7 +731,7 @@ impl Document {
     /// The text in `hexa fmt`'s layout, when the file parses and the layout changes it; `None`
     /// for a file with syntax errors (no edit rather than a broken one) or already formatted.
     pub fn formatted(&self) -> Option<String> {
-        crate::syntax::format(&self.text)
+        hexa_syntax::format(&self.text)
             .ok()
             .filter(|f| *f != self.text)
     }
@@ -751,7 +751,7 @@ fn kind_keyword(kind: DeclKind) -> &'static str {
 }
 
 fn show_value(v: Value) -> String {
-    let r = crate::exec::fmt_real;
+    let r = hexa_exec::fmt_real;
     match v {
         Value::Real(x) => r(x),
         Value::Vec2([x, y]) => format!("[{}, {}]", r(x), r(y)),
@@ -979,7 +979,7 @@ mod tests {
         let symbols: Vec<_> = doc.symbols().into_iter().map(|s| s.name).collect();
         assert_eq!(symbols, ["k", "x", "b", "b -> b"]);
         let d = diagnostics(text, Some(Duration::from_secs(1)));
-        assert!(d.iter().any(|d| d.code == crate::diag::Code::Syntax));
+        assert!(d.iter().any(|d| d.code == hexa_diag::Code::Syntax));
         // Any text at all, and any offset.
         for text in [
             "",
@@ -1007,7 +1007,7 @@ mod tests {
         let text = "automaton a\nvar x: real = true\nbehaviour b { der x = 1 }\ninitial b\n";
         let d = diagnostics(text, Some(Duration::from_secs(1)));
         let codes: Vec<_> = d.iter().map(|d| d.code).collect();
-        assert_eq!(codes, [crate::diag::Code::Type]);
+        assert_eq!(codes, [hexa_diag::Code::Type]);
         assert_eq!(&text[d[0].span.range()], "true");
     }
 }

@@ -3,8 +3,8 @@
 //! "Built-in names" list, embedded at compile time), so that the editor shows the one definition
 //! and cannot drift from it. Unit tests hold every port, function and name to a row.
 
-use crate::ops::Func;
-use crate::sema::model::Port;
+use hexa_core::ops::Func;
+use hexa_core::sema::model::Port;
 
 /// The language reference, as the repository has it.
 const LANGUAGE_MD: &str = include_str!("../../docs/language.md");
@@ -132,8 +132,8 @@ mod tests {
             let doc = port(p).unwrap_or_else(|| panic!("no row for {}", p.name()));
             assert_eq!(doc.ty, p.ty().to_string(), "{}", p.name());
             let dir = match p.direction() {
-                crate::sema::model::Direction::In => "in",
-                crate::sema::model::Direction::Out => "out",
+                hexa_core::sema::model::Direction::In => "in",
+                hexa_core::sema::model::Direction::Out => "out",
             };
             assert_eq!(doc.direction, dir, "{}", p.name());
             assert!(!doc.meaning.is_empty());
@@ -154,7 +154,7 @@ mod tests {
         }
         assert_eq!(function(Func::Ln).unwrap().written, "ln(x)");
         assert_eq!(function(Func::Atan2).unwrap().result, "real (rad)");
-        for name in crate::sema::BUILTIN_NAMES {
+        for name in hexa_core::sema::BUILTIN_NAMES {
             assert!(builtin_name(name).is_some(), "{name}");
         }
         assert_eq!(

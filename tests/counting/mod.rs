@@ -89,7 +89,11 @@ impl<S> Observer<S> for Count {
 }
 
 pub fn read(rel: &str) -> String {
-    std::fs::read_to_string(format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    std::fs::read_to_string(format!(
+        "{}/{rel}",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../..")
+    ))
+    .unwrap()
 }
 
 /// The automaton at `rel` configured on the embedded simulation I, as `hexa run FILE` does.

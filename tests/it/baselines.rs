@@ -14,7 +14,7 @@ use hexa::{compile, CompileOptions};
 pub const BASELINES: [&str; 4] = ["bug0", "bug2", "potential_field", "wall_follower"];
 
 fn root(rel: &str) -> String {
-    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/{rel}", root!())
 }
 
 /// The configuration of `automata/NAME.ha` on `examples/scenarios/SCENARIO.toml`.
@@ -24,9 +24,11 @@ pub fn config(name: &str, scenario: &str) -> Config {
 
 /// `config` with parameter overrides (`--set`).
 fn config_with(name: &str, scenario: &str, set: &[hexa::Override]) -> Config {
-    let src = std::fs::read_to_string(root(&format!("automata/{name}.ha"))).unwrap();
-    let text =
-        std::fs::read_to_string(root(&format!("examples/scenarios/{scenario}.toml"))).unwrap();
+    let src = std::fs::read_to_string(crate::at(root(&format!("automata/{name}.ha")))).unwrap();
+    let text = std::fs::read_to_string(crate::at(root(&format!(
+        "examples/scenarios/{scenario}.toml"
+    ))))
+    .unwrap();
     Config::resolve(&Request {
         automaton: &src,
         scenario: Some(&text),
@@ -72,7 +74,7 @@ pub fn assert_arrives(name: &str, config: &Config) -> Summary {
 #[test]
 fn baselines_load_and_check_clean() {
     for name in BASELINES {
-        let src = std::fs::read_to_string(root(&format!("automata/{name}.ha"))).unwrap();
+        let src = std::fs::read_to_string(crate::at(root(&format!("automata/{name}.ha")))).unwrap();
         assert_checks_clean(name, &src);
     }
 }
@@ -150,7 +152,7 @@ fn the_papers_navigation_is_pinned_in_a_concave_corner_and_settling_gets_it_out(
 
 #[test]
 fn navigation_plus_leaves_the_corner_and_arrives_where_navigation_does() {
-    let src = std::fs::read_to_string(root("automata/navigation_plus.ha")).unwrap();
+    let src = std::fs::read_to_string(crate::at(root("automata/navigation_plus.ha"))).unwrap();
     let loaded = hexa::load(&src, &[]);
     assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
     let report = hexa::analyse(loaded.model.as_ref().unwrap(), &CheckOptions::default());
@@ -201,7 +203,9 @@ fn navigation_plus_turns_back_on_its_leash_where_the_wall_ends_the_other_way() {
     let summary = assert_arrives("navigation_plus", &config);
     let model = config.model().unwrap();
     let turned: u64 = (0..model.edges.len())
-        .filter(|&i| model.edge_label(hexa::sema::model::EdgeId(i as u32)) == "follow -> follow")
+        .filter(|&i| {
+            model.edge_label(hexa_core::sema::model::EdgeId(i as u32)) == "follow -> follow"
+        })
         .map(|i| summary.switches[i])
         .sum();
     assert_eq!(turned, 1, "one turn back");

@@ -1,15 +1,14 @@
-//! The checker's analyses (`hexa::analysis`) on the corpus in `tests/check/` and on the paper's
+//! The checker's analyses (`hexa_check`) on the corpus in `tests/check/` and on the paper's
 //! automata in `automata/`: each case must or must not be flagged with a code. The tests read a
 //! finding's data (its standing, witness, certificate), never its notes.
 
-use hexa::analysis::{self, Options, Report};
 use hexa::diag::finding::{Certificate, Confirmation, DwellBound, RunEnd, RunResult};
 use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
-use hexa::sema::model::Value;
-use std::process::Command;
+use hexa_check::{self as analysis, Options, Report};
+use hexa_core::sema::model::Value;
 
 fn analyse_with(path: &str, options: &Options) -> Report {
-    let src = std::fs::read_to_string(path).unwrap();
+    let src = std::fs::read_to_string(crate::at(path)).unwrap();
     let loaded = hexa::load(&src, &[]);
     assert!(
         !loaded.has_errors(),
@@ -269,7 +268,7 @@ fn check_a_way_back_that_reads_what_the_way_in_sets_is_taken_after_the_jump() {
 #[test]
 fn check_the_behaviour_sets_decide_every_search() {
     // The gate of CI: `hexa check automata/*.ha --deny warnings --deny undecided` exits 0.
-    let mut files: Vec<String> = std::fs::read_dir("automata")
+    let mut files: Vec<String> = std::fs::read_dir(crate::at("automata"))
         .unwrap()
         .map(|e| e.unwrap().path().display().to_string())
         .filter(|p| p.ends_with(".ha"))
@@ -432,7 +431,7 @@ fn check_navigation_is_free_of_chattering_zeno_and_unreachable_behaviours() {
     }
     // The paper's automaton (`settle = 0`): the same findings, but the searches for chattering
     // and Zeno are left undecided, and say so.
-    let src = std::fs::read_to_string("automata/navigation.ha").unwrap();
+    let src = std::fs::read_to_string(crate::at("automata/navigation.ha")).unwrap();
     let loaded = hexa::load(&src, &["settle=0".parse().unwrap()]);
     let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
     assert!(r.diagnostics.is_empty(), "{:#?}", r.diagnostics);
@@ -792,9 +791,9 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
     assert_eq!(ranges, [("x", -100.0, 100.0)]);
     // A run takes the edge at t = 1000 s: x = t (RK4 is exact here), the crossing is located to
     // event_tol = 1e-9 s; 1e-6 s leaves room for the rounding of t.
-    let src = std::fs::read_to_string(path).unwrap();
+    let src = std::fs::read_to_string(crate::at(path)).unwrap();
     let model = hexa::load(&src, &[]).model.unwrap();
-    let code = hexa::ir::compile(&model, hexa::ir::CompileOptions::default());
+    let code = hexa_core::ir::compile(&model, hexa_core::ir::CompileOptions::default());
     let options = hexa::exec::Options {
         dt_s: 1.0,
         until_s: 1001.0,
@@ -826,7 +825,7 @@ fn check_proofs_over_unbounded_variables_hold_for_every_value() {
         assert_eq!(d.standing, Some(Standing::Proved));
     }
     // `t > 100` is live (t has no upper bound), so only `never` and `late` are unreachable.
-    let src = std::fs::read_to_string("tests/check/unbounded_dead_edge.ha").unwrap();
+    let src = std::fs::read_to_string(crate::at("tests/check/unbounded_dead_edge.ha")).unwrap();
     let mut unreachable: Vec<(&str, Vec<String>)> = with_code(&r, Code::UnreachableBehaviour)
         .iter()
         .map(|d| {
@@ -854,7 +853,7 @@ fn check_proofs_over_unbounded_variables_hold_for_every_value() {
 #[test]
 fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
     // `hexa check` once hung (over 150 s, no output) on the first file.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args([
             "check",
             "tests/check/huge_trig.ha",
@@ -874,9 +873,8 @@ fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
 
 #[test]
 fn check_nonfinite_initial_value_is_an_error_at_its_line_and_run_refuses() {
-    let exe = env!("CARGO_BIN_EXE_hexa");
     for cmd in ["check", "run"] {
-        let out = std::process::Command::new(exe)
+        let out = crate::cli::hexa()
             .args([cmd, "tests/ui/undefined_initial.ha"])
             .output()
             .unwrap();
@@ -911,8 +909,7 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
 
 #[test]
 fn check_cli_explains_codes_and_writes_witness_runs() {
-    let exe = env!("CARGO_BIN_EXE_hexa");
-    let out = std::process::Command::new(exe)
+    let out = crate::cli::hexa()
         .args(["check", "--explain", "chattering"])
         .output()
         .unwrap();
@@ -920,7 +917,7 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.starts_with("chattering:") && text.contains("pos -> neg"));
     let dir = std::env::temp_dir().join(format!("hexa-check-witness-{}", std::process::id()));
-    let out = std::process::Command::new(exe)
+    let out = crate::cli::hexa()
         .args(["check", "tests/check/sign.ha", "--witness"])
         .arg(&dir)
         .output()
@@ -931,11 +928,11 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let csv = std::fs::read_to_string(dir.join("sign-chattering-1.csv")).unwrap();
+    let csv = std::fs::read_to_string(crate::at(dir.join("sign-chattering-1.csv"))).unwrap();
     assert!(csv.starts_with("t,behaviour,edge,x"));
     assert!(csv.lines().filter(|l| l.contains("pos -> neg")).count() >= 10);
     let _ = std::fs::remove_dir_all(&dir);
-    let out = std::process::Command::new(exe)
+    let out = crate::cli::hexa()
         .args([
             "check",
             "tests/check/thermostat_hysteresis.ha",
@@ -950,9 +947,8 @@ fn check_cli_explains_codes_and_writes_witness_runs() {
 #[test]
 fn check_cli_explains_every_code_and_refuses_unknown_ones() {
     // `--explain exact-equality` once answered "no explanation": only analysis codes had one.
-    let exe = env!("CARGO_BIN_EXE_hexa");
     for code in Code::ALL {
-        let out = std::process::Command::new(exe)
+        let out = crate::cli::hexa()
             .args(["check", "--explain", code.as_str()])
             .output()
             .unwrap();
@@ -964,7 +960,7 @@ fn check_cli_explains_every_code_and_refuses_unknown_ones() {
         );
         assert_eq!(text.trim_end(), code.explanation(), "{code}");
     }
-    let out = std::process::Command::new(exe)
+    let out = crate::cli::hexa()
         .args(["check", "--explain", "exact-equalty"])
         .output()
         .unwrap();
@@ -978,8 +974,7 @@ fn check_cli_explains_every_code_and_refuses_unknown_ones() {
 
 #[test]
 fn check_json_carries_standing_witness_and_certificate_as_fields() {
-    let exe = env!("CARGO_BIN_EXE_hexa");
-    let out = std::process::Command::new(exe)
+    let out = crate::cli::hexa()
         .args([
             "check",
             "--format",
@@ -1082,7 +1077,7 @@ fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
         .collect();
     assert_eq!(ranges, [("y", -100.0, 100.0)]);
     // Declared wide enough, the sliding at y > 200 is witnessed: the proof was right to fail.
-    let src = std::fs::read_to_string(path)
+    let src = std::fs::read_to_string(crate::at(path))
         .unwrap()
         .replace("var y: real = 0\n", "var y: real = 0 in [-300, 300]\n");
     let loaded = hexa::load(&src, &[]);
@@ -1169,7 +1164,7 @@ fn check_allowed_overlaps_are_listed_not_warned_about() {
     );
     assert!(listed[1].0 == "b" && listed[1].1 < -2.0, "{listed:?}");
     // Without the `allow`s, the same file is warned about.
-    let src = std::fs::read_to_string("tests/check/overlap_allowed.ha")
+    let src = std::fs::read_to_string(crate::at("tests/check/overlap_allowed.ha"))
         .unwrap()
         .replace("allow overlapping-edges\n", "");
     let loaded = hexa::load(&src, &[]);
@@ -1228,11 +1223,7 @@ fn check_more_effort_decides_what_the_default_leaves_open() {
 }
 
 fn hexa_check(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .arg("check")
-        .args(args)
-        .output()
-        .unwrap();
+    let out = crate::cli::hexa().arg("check").args(args).output().unwrap();
     (
         out.status.code(),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -1581,7 +1572,7 @@ pub(crate) mod fuzz {
                 for (k, x0) in starts.iter().enumerate() {
                     let src = at(*x0, ["a", "b"][k % 2]);
                     let m = hexa::load(&src, &[]).model.unwrap();
-                    let code = hexa::ir::compile(&m, hexa::ir::CompileOptions::default());
+                    let code = hexa_core::ir::compile(&m, hexa_core::ir::CompileOptions::default());
                     let run = hexa::exec::Options { dt_s: 0.01, until_s: 10.0, ..Default::default() };
                     let ex = hexa::exec::Executor::new(&m, &code, &hexa::exec::NoPlant, (), run).unwrap();
                     let summary = ex.run(&mut hexa::exec::Discard);

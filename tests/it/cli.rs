@@ -10,7 +10,7 @@ use std::time::Duration;
 /// The `hexa` binary, to run in the repository's root (the other test modules share it).
 pub fn hexa() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_hexa"));
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c.current_dir(root!());
     c
 }
 
@@ -32,7 +32,7 @@ pub fn scratch(name: &str) -> PathBuf {
 }
 
 pub fn names_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
+    let mut names: Vec<String> = std::fs::read_dir(crate::at(dir))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
@@ -244,12 +244,12 @@ fn two_outputs_naming_one_file_are_refused_before_anything_is_written() {
     }
     // An output that is the automaton itself.
     let ha = dir.join("ball.ha");
-    std::fs::copy("examples/findings/bouncing_ball.ha", &ha).unwrap();
-    let before = std::fs::read(&ha).unwrap();
+    std::fs::copy(crate::at("examples/findings/bouncing_ball.ha"), &ha).unwrap();
+    let before = std::fs::read(crate::at(&ha)).unwrap();
     let out = run(&["run", ha.to_str().unwrap(), "--out", ha.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("automaton"), "{}", stderr(&out));
-    assert_eq!(std::fs::read(&ha).unwrap(), before);
+    assert_eq!(std::fs::read(crate::at(&ha)).unwrap(), before);
     assert_eq!(names_in(&dir), ["ball.ha"]);
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -318,7 +318,7 @@ fn outputs_are_put_in_place_whole_when_the_run_ends() {
         rows == sa + 1 || rows == sb + 1,
         "{rows} rows; runs of {sa} and {sb} steps"
     );
-    let text = std::fs::read_to_string(&events).unwrap();
+    let text = std::fs::read_to_string(crate::at(&events)).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
     assert_eq!(last["event"], "end");
     assert!(last["t"] == 3000.0 || last["t"] == 2000.0, "{last}");
@@ -435,7 +435,7 @@ fn a_closed_pipe_ends_every_command_quietly() {
 /// both obstacles (four transitions in the first 22 s) and then walks on.
 #[cfg(unix)]
 fn long_run(dir: &Path) -> (std::process::Child, PathBuf, PathBuf) {
-    let sim1 = std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap();
+    let sim1 = std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap();
     let far = sim1.replace("goal = [0.0, 1.4]", "goal = [0.0, 1000.0]");
     assert_ne!(far, sim1);
     let scenario = dir.join("far.toml");
@@ -471,7 +471,7 @@ fn long_run(dir: &Path) -> (std::process::Child, PathBuf, PathBuf) {
 #[cfg(unix)]
 fn wait_for_row_past(child: &mut std::process::Child, trace: &Path, t_s: f64) {
     loop {
-        let text = std::fs::read_to_string(trace).unwrap_or_default();
+        let text = std::fs::read_to_string(crate::at(trace)).unwrap_or_default();
         let past = text.lines().skip(1).any(|l| {
             l.split(',')
                 .next()
@@ -576,8 +576,8 @@ fn interrupt_a_run(signal: &str) {
     );
     assert!(!csv.exists() && !events.exists());
     assert!(err.contains("nav.csv.partial"), "{err}");
-    let trace = std::fs::read_to_string(dir.join("nav.csv.partial")).unwrap();
-    let events = std::fs::read_to_string(dir.join("nav.jsonl.partial")).unwrap();
+    let trace = std::fs::read_to_string(crate::at(dir.join("nav.csv.partial"))).unwrap();
+    let events = std::fs::read_to_string(crate::at(dir.join("nav.jsonl.partial"))).unwrap();
     let rows = check_trace_against_events(&trace, &events, false);
     // Every step is in the trace, and the events end with the interruption.
     assert_eq!(rows as u64, steps + 1);
@@ -598,12 +598,19 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
     let pid = child.id();
     let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
     wait_for_row_past(&mut child, &partial_csv, 25.0);
-    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
+    assert_eq!(
+        std::fs::read_to_string(crate::at(&csv)).unwrap(),
+        "an earlier run\n"
+    );
     child.kill().unwrap();
     child.wait().unwrap();
-    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an earlier run\n");
-    let trace = std::fs::read_to_string(&partial_csv).unwrap();
-    let events = std::fs::read_to_string(dir.join(format!("nav.jsonl.{pid}.partial"))).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(crate::at(&csv)).unwrap(),
+        "an earlier run\n"
+    );
+    let trace = std::fs::read_to_string(crate::at(&partial_csv)).unwrap();
+    let events =
+        std::fs::read_to_string(crate::at(dir.join(format!("nav.jsonl.{pid}.partial")))).unwrap();
     check_trace_against_events(&trace, &events, true);
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -623,7 +630,7 @@ enum How {
 #[test]
 fn every_row_of_the_readmes_exit_code_table_holds() {
     // The table: code, then what it means.
-    let readme = std::fs::read_to_string("README.md").unwrap();
+    let readme = std::fs::read_to_string(crate::at("README.md")).unwrap();
     let table = readme.split("## Exit codes").nth(1).unwrap();
     let rows: Vec<(i32, String)> = table
         .lines()
@@ -804,7 +811,7 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
                     .arg("sh")
                     .arg(env!("CARGO_BIN_EXE_hexa"))
                     .args(a)
-                    .current_dir(env!("CARGO_MANIFEST_DIR"))
+                    .current_dir(root!())
                     .output()
                     .unwrap();
                 let err = stderr(&out);

@@ -4,7 +4,7 @@
 
 use super::cli::run as hexa;
 use hexa::config::{Config, ConfigError, Origin, Place, Request};
-use hexa::sema::model::{Model, Value};
+use hexa_core::sema::model::{Model, Value};
 use std::process::Output;
 
 fn stderr(out: &Output) -> String {
@@ -12,7 +12,7 @@ fn stderr(out: &Output) -> String {
 }
 
 fn text(path: &str) -> String {
-    std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    std::fs::read_to_string(crate::at(format!("{}/{path}", root!()))).unwrap()
 }
 
 fn param(model: &Model, name: &str) -> Value {

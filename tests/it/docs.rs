@@ -11,7 +11,7 @@ use hexa::diag::{Code, Severity};
 const DOC: &str = "docs/language.md";
 
 pub(crate) fn doc() -> String {
-    std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(DOC))
+    std::fs::read_to_string(crate::at(std::path::Path::new(root!()).join(DOC)))
         .expect("docs/language.md exists")
 }
 

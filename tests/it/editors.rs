@@ -5,10 +5,10 @@
 use serde_json::Value;
 use std::path::Path;
 
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/editors/vscode");
+const DIR: &str = concat!(root!(), "/editors/vscode");
 
 fn json(file: &str) -> Value {
-    let text = std::fs::read_to_string(Path::new(DIR).join(file))
+    let text = std::fs::read_to_string(crate::at(Path::new(DIR).join(file)))
         .unwrap_or_else(|e| panic!("{file}: {e}"));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{file} is not valid JSON: {e}"))
 }
@@ -56,7 +56,7 @@ fn editors_the_json_files_are_valid_and_start_hexa_lsp_for_ha_files() {
     assert_eq!(g["scopeName"], grammar["scopeName"]);
     assert!(package["dependencies"]["vscode-languageclient"].is_string());
     assert_eq!(package["main"], "./extension.js");
-    let js = std::fs::read_to_string(Path::new(DIR).join("extension.js")).unwrap();
+    let js = std::fs::read_to_string(crate::at(Path::new(DIR).join("extension.js"))).unwrap();
     assert!(js.contains("['lsp'"), "the extension starts `hexa lsp`");
     assert!(
         js.contains("'server.path'")
@@ -64,7 +64,7 @@ fn editors_the_json_files_are_valid_and_start_hexa_lsp_for_ha_files() {
                 .is_object()
     );
     // `npm install` fills node_modules/, which is not committed.
-    let ignored = std::fs::read_to_string(Path::new(DIR).join(".gitignore")).unwrap();
+    let ignored = std::fs::read_to_string(crate::at(Path::new(DIR).join(".gitignore"))).unwrap();
     assert!(ignored.lines().any(|l| l.trim() == "node_modules/"));
 }
 
@@ -72,12 +72,12 @@ fn editors_the_json_files_are_valid_and_start_hexa_lsp_for_ha_files() {
 fn editors_the_textmate_grammar_has_every_keyword_function_and_built_in_name() {
     let grammar = json("syntaxes/ha.tmLanguage.json");
     let words = words(&grammar);
-    let missing: Vec<&str> = hexa::syntax::KEYWORDS
+    let missing: Vec<&str> = hexa_syntax::KEYWORDS
         .iter()
-        .chain(hexa::syntax::CONTEXTUAL_KEYWORDS)
+        .chain(hexa_syntax::CONTEXTUAL_KEYWORDS)
         .copied()
-        .chain(hexa::ops::Func::ALL.iter().map(|f| f.name()))
-        .chain(hexa::sema::BUILTIN_NAMES)
+        .chain(hexa_core::ops::Func::ALL.iter().map(|f| f.name()))
+        .chain(hexa_core::sema::BUILTIN_NAMES)
         .chain(["real", "vec2", "bool"])
         .filter(|w| !words.iter().any(|x| x == w))
         .collect();
@@ -97,7 +97,7 @@ fn editors_the_textmate_grammar_has_every_keyword_function_and_built_in_name() {
         let w = self::words(p);
         for w in w {
             assert!(
-                hexa::syntax::KEYWORDS.contains(&w.as_str()),
+                hexa_syntax::KEYWORDS.contains(&w.as_str()),
                 "`{w}` is no keyword"
             );
         }

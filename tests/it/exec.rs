@@ -4,8 +4,8 @@ use hexa::exec::{
     DetectorAction, End, Event, ExecError, Executor, Handle, NoPlant, Observer, Options, Record,
     StallOptions, Summary, ZenoOptions,
 };
-use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::{Model, Value};
+use hexa_core::ir::{compile, CompileOptions, Compiled};
+use hexa_core::sema::model::{Model, Value};
 
 pub fn model_of(src: &str) -> Model {
     let loaded = hexa::load(src, &[]);
@@ -16,8 +16,8 @@ pub fn model_of(src: &str) -> Model {
 
 /// The text of the automaton at `rel`, relative to the repository.
 fn automaton(rel: &str) -> String {
-    let path = format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(path).expect("automaton file")
+    let path = format!("{}/{rel}", root!());
+    std::fs::read_to_string(crate::at(path)).expect("automaton file")
 }
 
 /// Keeps the transition times and the value of the real `var` at every record.
@@ -107,8 +107,8 @@ fn bouncing_ball_bounce_times_match_the_closed_form_and_zeno_is_reported() {
 }
 
 fn corpus(name: &str) -> String {
-    let path = format!("{}/tests/check/{name}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(path).expect("corpus file")
+    let path = format!("{}/tests/check/{name}", root!());
+    std::fs::read_to_string(crate::at(path)).expect("corpus file")
 }
 
 /// Runs `tests/check/{name}` to its Zeno end: the finding and the switch times.

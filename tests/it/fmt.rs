@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// The tree of `src` without its spans (which the layout moves), as text.
 fn tree(src: &str) -> Result<String, String> {
-    let (file, diags) = hexa::syntax::parse(src);
+    let (file, diags) = hexa_syntax::parse(src);
     if !diags.is_empty() {
         return Err(format!("{diags:?}"));
     }
@@ -50,7 +50,7 @@ fn comments(src: &str) -> Vec<String> {
 
 /// The layout's three promises on `src` (which parses): same tree, same comments, a fixed point.
 fn promises(src: &str) -> Result<(), TestCaseError> {
-    let once = hexa::syntax::format(src)
+    let once = hexa_syntax::format(src)
         .map_err(|d| TestCaseError::fail(format!("refused a file that parses: {d:?}\n{src}")))?;
     prop_assert_eq!(
         tree(&once),
@@ -65,7 +65,7 @@ fn promises(src: &str) -> Result<(), TestCaseError> {
         "comments changed:\n{}",
         once
     );
-    let twice = hexa::syntax::format(&once).map_err(|d| TestCaseError::fail(format!("{d:?}")))?;
+    let twice = hexa_syntax::format(&once).map_err(|d| TestCaseError::fail(format!("{d:?}")))?;
     prop_assert_eq!(&twice, &once, "not a fixed point:\n{}", src);
     Ok(())
 }
@@ -78,17 +78,17 @@ fn corpus() -> &'static [(String, String)] {
 }
 
 fn read_corpus() -> Vec<(String, String)> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(root!());
     let mut out = Vec::new();
     for dir in ["automata", "examples/findings", "tests/check", "tests/ui"] {
-        let mut paths: Vec<_> = std::fs::read_dir(root.join(dir))
+        let mut paths: Vec<_> = std::fs::read_dir(crate::at(root.join(dir)))
             .unwrap()
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|x| x == "ha"))
             .collect();
         paths.sort();
         for p in paths {
-            let src = std::fs::read_to_string(&p).unwrap();
+            let src = std::fs::read_to_string(crate::at(&p)).unwrap();
             if tree(&src).is_ok() {
                 out.push((p.display().to_string(), src));
             }
@@ -136,7 +136,7 @@ fn fmt_automata_are_formatted() {
     let shown = |n: &str| n.contains("automata/") || n.contains("examples/findings/");
     for (name, src) in corpus().iter().filter(|(n, _)| shown(n)) {
         assert_eq!(
-            &hexa::syntax::format(src).unwrap(),
+            &hexa_syntax::format(src).unwrap(),
             src,
             "{name}: run `hexa fmt {name}`"
         );
@@ -150,7 +150,7 @@ fn fmt_docs_layout_example_is_canonical() {
         .iter()
         .find(|b| b.text.contains("automaton layout"))
         .expect("docs/language.md shows a formatted file under Layout");
-    assert_eq!(hexa::syntax::format(&b.text).unwrap(), b.text);
+    assert_eq!(hexa_syntax::format(&b.text).unwrap(), b.text);
 }
 
 proptest! {
@@ -211,7 +211,10 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     };
     assert_eq!(String::from_utf8_lossy(&out.stdout), diff(&s(&messy)));
     assert!(out.stderr.is_empty());
-    assert_eq!(std::fs::read_to_string(&messy).unwrap(), messy_src);
+    assert_eq!(
+        std::fs::read_to_string(crate::at(&messy)).unwrap(),
+        messy_src
+    );
     let out = hexa().args(["fmt", "--check", &s(&tidy)]).output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     assert!(out.stdout.is_empty() && out.stderr.is_empty());
@@ -233,7 +236,10 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
         .unwrap();
     assert_eq!(out.status.code(), Some(0));
     assert_eq!(String::from_utf8_lossy(&out.stdout), want);
-    assert_eq!(std::fs::read_to_string(&messy).unwrap(), messy_src);
+    assert_eq!(
+        std::fs::read_to_string(crate::at(&messy)).unwrap(),
+        messy_src
+    );
     let mut child = hexa()
         .args(["fmt", "-"])
         .stdin(std::process::Stdio::piped())
@@ -261,10 +267,10 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     assert!(err.contains(&format!("{}:2:11", s(&broken))), "{err}");
     assert!(err.contains("left as it is"), "{err}");
     assert_eq!(
-        std::fs::read_to_string(&broken).unwrap(),
+        std::fs::read_to_string(crate::at(&broken)).unwrap(),
         "automaton a\nparam x = )\n"
     );
-    assert_eq!(std::fs::read_to_string(&messy).unwrap(), want);
+    assert_eq!(std::fs::read_to_string(crate::at(&messy)).unwrap(), want);
     // Rewritten in place, with no temporary file left beside it.
     assert_eq!(
         crate::cli::names_in(&dir),

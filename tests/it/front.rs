@@ -3,11 +3,11 @@
 
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::diag::Code;
-use hexa::sema::model::{Port, Source, TExprKind, Value};
-use hexa::syntax::ast::Type;
+use hexa_core::sema::model::{Port, Source, TExprKind, Value};
+use hexa_syntax::ast::Type;
 
-fn load_clean(path: &str) -> hexa::sema::model::Model {
-    let src = std::fs::read_to_string(path).unwrap();
+fn load_clean(path: &str) -> hexa_core::sema::model::Model {
+    let src = std::fs::read_to_string(crate::at(path)).unwrap();
     let loaded = hexa::load(&src, &[]);
     assert!(
         loaded.diagnostics.is_empty(),
@@ -74,7 +74,7 @@ fn front_every_automaton_checks_clean() {
         ),
     ] {
         let mut found = Vec::new();
-        for entry in std::fs::read_dir(dir).unwrap() {
+        for entry in std::fs::read_dir(crate::at(dir)).unwrap() {
             let path = entry.unwrap().path();
             if path.extension().is_some_and(|e| e == "ha") {
                 load_clean(path.to_str().unwrap());
@@ -96,7 +96,7 @@ fn front_every_automaton_checks_clean() {
 fn front_ui_snapshots() {
     let bless = std::env::var_os("HEXA_BLESS").is_some_and(|v| v == "1");
     let dir = std::path::Path::new("tests/ui");
-    let mut cases: Vec<_> = std::fs::read_dir(dir)
+    let mut cases: Vec<_> = std::fs::read_dir(crate::at(dir))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "ha"))
@@ -105,9 +105,9 @@ fn front_ui_snapshots() {
     assert!(!cases.is_empty());
     let mut failures = Vec::new();
     for case in &cases {
-        let src = std::fs::read_to_string(case).unwrap();
+        let src = std::fs::read_to_string(crate::at(case)).unwrap();
         let set_file = case.with_extension("set");
-        let overrides: Vec<hexa::Override> = std::fs::read_to_string(&set_file)
+        let overrides: Vec<hexa::Override> = std::fs::read_to_string(crate::at(&set_file))
             .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
             .unwrap_or_default();
         // Through the configuration, as `hexa check --set` does: an override's error is shown
@@ -135,7 +135,7 @@ fn front_ui_snapshots() {
                 std::fs::write(&path, &actual).unwrap();
                 continue;
             }
-            match std::fs::read_to_string(&path) {
+            match std::fs::read_to_string(crate::at(&path)) {
                 Ok(expected) if expected == actual => {}
                 Ok(expected) => failures.push(format!(
                     "{}: differs\n--- expected\n{expected}\n--- actual\n{actual}",
@@ -157,15 +157,16 @@ fn front_ui_snapshots() {
 fn front_ui_cases_cover_every_code() {
     let mut seen = std::collections::HashSet::new();
     let mut clean_ok = 0;
-    for e in std::fs::read_dir("tests/ui").unwrap() {
+    for e in std::fs::read_dir(crate::at("tests/ui")).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_none_or(|e| e != "ha") {
             continue;
         }
-        let src = std::fs::read_to_string(&p).unwrap();
-        let overrides: Vec<hexa::Override> = std::fs::read_to_string(p.with_extension("set"))
-            .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
-            .unwrap_or_default();
+        let src = std::fs::read_to_string(crate::at(&p)).unwrap();
+        let overrides: Vec<hexa::Override> =
+            std::fs::read_to_string(crate::at(p.with_extension("set")))
+                .map(|s| s.lines().map(|l| l.parse().unwrap()).collect())
+                .unwrap_or_default();
         let request = Request {
             automaton: &src,
             set: &overrides,
@@ -197,7 +198,7 @@ fn front_ui_cases_cover_every_code() {
 // ---- syntax errors: positions and messages --------------------------------------------------------
 
 fn first_error(src: &str) -> (String, String) {
-    let (_, diags) = hexa::syntax::parse(src);
+    let (_, diags) = hexa_syntax::parse(src);
     let d = diags.first().expect("a syntax error");
     let (l, c) = hexa::diag::line_col(src, d.span.start as usize);
     (format!("{l}:{c}"), d.message.clone())
@@ -231,7 +232,7 @@ fn front_syntax_errors_speak_the_language_of_the_file() {
             "expected `automaton NAME` at the start of the file, found `param`".into()
         )
     );
-    let (_, diags) = hexa::syntax::parse("");
+    let (_, diags) = hexa_syntax::parse("");
     assert_eq!(diags[0].message, "the file is empty");
 }
 
@@ -245,7 +246,7 @@ fn front_byte_order_mark_and_crlf_are_blanks() {
 #[test]
 fn front_every_syntax_error_is_reported_not_only_the_first() {
     let src = "automaton a\nparam = 1\nparam y = 2\nlet z = (1\nlet w = 3\nvar q real = 0\n";
-    let (file, diags) = hexa::syntax::parse(src);
+    let (file, diags) = hexa_syntax::parse(src);
     assert_eq!(diags.len(), 3, "{diags:#?}");
     // The good items between the bad ones are kept.
     assert_eq!(file.unwrap().items.len(), 2);
@@ -253,8 +254,8 @@ fn front_every_syntax_error_is_reported_not_only_the_first() {
 
 #[test]
 fn front_precedence_and_associativity_follow_the_table() {
-    use hexa::syntax::ast::{BinaryOp, ExprKind, Item, UnaryOp};
-    let (file, diags) = hexa::syntax::parse(
+    use hexa_syntax::ast::{BinaryOp, ExprKind, Item, UnaryOp};
+    let (file, diags) = hexa_syntax::parse(
         "automaton a\nlet e = -2 ^ 3 ^ 2 - 1 - 1\nguard g = not a < b and c or d\n",
     );
     assert!(diags.is_empty(), "{diags:#?}");
@@ -398,7 +399,7 @@ fn front_deep_nesting_is_a_syntax_error_not_an_overflow() {
 
 #[test]
 fn front_nesting_just_inside_the_limits_is_accepted_in_a_small_stack() {
-    let d = hexa::syntax::MAX_BRACKET_DEPTH - 1;
+    let d = hexa_syntax::MAX_BRACKET_DEPTH - 1;
     let src = format!(
         "automaton d\nparam x = {}{}1{}\nvar y: real = x\nbehaviour m {{ der y = 1 }}\ninitial m\n",
         "abs(".repeat(d),
@@ -421,7 +422,7 @@ fn front_nesting_just_inside_the_limits_is_accepted_in_a_small_stack() {
     assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
     let src = format!(
         "automaton d\nvar y: real = 0\nbehaviour m {{ der y = {}1 }}\ninitial m\n",
-        "if y < 1 then 0 else ".repeat(hexa::syntax::MAX_EXPR_DEPTH as usize / 2 - 1),
+        "if y < 1 then 0 else ".repeat(hexa_syntax::MAX_EXPR_DEPTH as usize / 2 - 1),
     );
     let loaded = load_in_small_stack(src);
     assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
@@ -431,9 +432,9 @@ mod props {
     use proptest::prelude::*;
 
     fn automata() -> Vec<String> {
-        let mut v: Vec<String> = std::fs::read_dir("automata")
+        let mut v: Vec<String> = std::fs::read_dir(crate::at("automata"))
             .unwrap()
-            .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
+            .map(|e| std::fs::read_to_string(crate::at(e.unwrap().path())).unwrap())
             .collect();
         v.sort();
         v
@@ -500,7 +501,7 @@ mod props {
         let _ = hexa::diag::render_human(&loaded.diagnostics, "x.ha", src, false);
         let _ = hexa::diag::render_json(&loaded.diagnostics, "x.ha", src);
         if let Some(m) = &loaded.model {
-            let g = hexa::graph::BehaviourGraph::new(m);
+            let g = hexa_core::graph::BehaviourGraph::new(m);
             let _ = (g.to_dot(m), g.to_json(m));
         }
         for d in &loaded.diagnostics {
@@ -582,10 +583,7 @@ mod props {
 // ---- the commands ---------------------------------------------------------------------------------
 
 pub(crate) fn hexa(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = crate::cli::hexa().args(args).output().unwrap();
     (
         out.status.code().expect("exited"),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -626,11 +624,11 @@ fn front_check_exit_codes_follow_the_findings() {
 
 /// The `.ha` files of `dir`, sorted.
 fn ha_files(dir: &str) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
+    let mut v: Vec<String> = std::fs::read_dir(crate::at(dir))
         .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ha"))
-        .map(|p| p.to_str().unwrap().to_string())
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|name| name.ends_with(".ha"))
+        .map(|name| format!("{dir}/{name}"))
         .collect();
     v.sort();
     v
@@ -874,7 +872,7 @@ fn front_graph_reachability_follows_any_edges() {
     let src = "automaton a\nvar x: real = 0\nbehaviour s { der x = 1 }\nbehaviour u { }\nbehaviour w { }\ninitial s\nany -> u when x > 1\n";
     let loaded = hexa::load(src, &[]);
     let m = loaded.model.unwrap();
-    let g = hexa::graph::BehaviourGraph::new(&m);
+    let g = hexa_core::graph::BehaviourGraph::new(&m);
     assert_eq!(g.reachable, [true, true, false]);
     assert_eq!(g.graph.edge_count(), 2);
     let codes: Vec<_> = loaded.diagnostics.iter().map(|d| d.code).collect();
@@ -887,19 +885,19 @@ fn front_printed_guards_parse_back_to_the_same_tree() {
     for l in &m.lets {
         let text = m.expr_text(&l.value);
         let src = format!("automaton a\nlet e = {text}\n");
-        let (file, diags) = hexa::syntax::parse(&src);
+        let (file, diags) = hexa_syntax::parse(&src);
         assert!(diags.is_empty(), "{text}: {diags:?}");
-        let hexa::syntax::ast::Item::Let(reparsed) = &file.unwrap().items[0] else {
+        let hexa_syntax::ast::Item::Let(reparsed) = &file.unwrap().items[0] else {
             panic!()
         };
-        let orig_src = std::fs::read_to_string("tests/ui/syntax_clean.ha").unwrap();
-        let (orig, _) = hexa::syntax::parse(&orig_src);
+        let orig_src = std::fs::read_to_string(crate::at("tests/ui/syntax_clean.ha")).unwrap();
+        let (orig, _) = hexa_syntax::parse(&orig_src);
         let orig = orig.unwrap();
         let original = orig
             .items
             .iter()
             .find_map(|i| match i {
-                hexa::syntax::ast::Item::Let(x) if x.name.name == l.name => Some(x),
+                hexa_syntax::ast::Item::Let(x) if x.name.name == l.name => Some(x),
                 _ => None,
             })
             .unwrap();
@@ -908,8 +906,8 @@ fn front_printed_guards_parse_back_to_the_same_tree() {
 }
 
 /// The tree without spans, for comparing shapes.
-fn strip(e: &hexa::syntax::ast::Expr) -> String {
-    use hexa::syntax::ast::ExprKind::*;
+fn strip(e: &hexa_syntax::ast::Expr) -> String {
+    use hexa_syntax::ast::ExprKind::*;
     match &e.kind {
         Number(x) => format!("{x}"),
         Bool(b) => format!("{b}"),
@@ -934,7 +932,7 @@ fn strip(e: &hexa::syntax::ast::Expr) -> String {
 
 #[test]
 fn front_definition_order_puts_every_definition_after_what_it_names() {
-    use hexa::sema::Definition;
+    use hexa_core::sema::Definition;
     let src = "automaton a\nvar x: real = 0\nlet l2 = g1 and x > 1\nguard g2 = l2\nguard g1 = l1 > 0\nlet l1 = x * 2\nbehaviour m { der x = 1 }\ninitial m\nm -> m when g2\n";
     let m = hexa::load(src, &[]).model.unwrap();
     let order = m.definition_order();

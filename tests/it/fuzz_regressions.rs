@@ -21,8 +21,8 @@ fn fuzz_seed_corpora_replay() {
     for (name, target) in TARGETS {
         let dir = format!("fuzz/corpus/{name}");
         let mut n = 0;
-        for e in std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{dir}: {e}")) {
-            target(&std::fs::read(e.unwrap().path()).unwrap());
+        for e in std::fs::read_dir(crate::at(&dir)).unwrap_or_else(|e| panic!("{dir}: {e}")) {
+            target(&std::fs::read(crate::at(e.unwrap().path())).unwrap());
             n += 1;
         }
         assert!(n > 0, "{dir} is empty");
@@ -68,8 +68,8 @@ fn fuzz_a_vec2_parameter_without_a_value_keeps_its_type() {
     let loaded = hexa::load(src, &[]);
     assert!(loaded.has_errors());
     let m = loaded.model.expect("a model with its error");
-    assert_eq!(m.params[0].value.ty(), hexa::syntax::ast::Type::Vec2);
-    let _ = hexa::ir::compile(&m, hexa::ir::CompileOptions::default());
+    assert_eq!(m.params[0].value.ty(), hexa_syntax::ast::Type::Vec2);
+    let _ = hexa_core::ir::compile(&m, hexa_core::ir::CompileOptions::default());
 }
 
 /// `hexa::load` gives a model, with its `missing-output` error, for a behaviour that sets no
@@ -83,5 +83,5 @@ fn fuzz_compiling_a_model_with_a_missing_output_does_not_panic() {
     let loaded = hexa::load(src, &[]);
     assert!(loaded.has_errors());
     let m = loaded.model.expect("a model with its error");
-    let _ = hexa::ir::compile(&m, hexa::ir::CompileOptions::default());
+    let _ = hexa_core::ir::compile(&m, hexa_core::ir::CompileOptions::default());
 }

@@ -20,8 +20,8 @@ const FILES: [(&str, &[&str]); 3] = [
 #[test]
 fn the_classic_algorithms_are_written_with_the_helpers_check_clean_and_arrive() {
     for (name, helpers) in FILES {
-        let path = format!("{}/tests/lang/{name}.ha", env!("CARGO_MANIFEST_DIR"));
-        let src = std::fs::read_to_string(&path).unwrap();
+        let path = format!("{}/tests/lang/{name}.ha", root!());
+        let src = std::fs::read_to_string(crate::at(&path)).unwrap();
         for h in helpers {
             assert!(src.contains(h), "{name}: does not use `{h}`");
         }

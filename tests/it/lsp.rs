@@ -136,9 +136,9 @@ const NAV_URI: &str = "file:///work/navigation.ha";
 
 #[test]
 fn lsp_session_answers_what_an_editor_asks() {
-    let nav = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("automata/navigation.ha"),
-    )
+    let nav = std::fs::read_to_string(crate::at(
+        std::path::Path::new(root!()).join("automata/navigation.ha"),
+    ))
     .unwrap();
     // The analysis is the next test's: here the front end's findings only.
     let mut s = Session::start(&["--no-analysis"]);
@@ -447,9 +447,9 @@ fn lsp_diagnostics_include_the_analysis() {
     let mut s = Session::start(&["--time-budget", "60s"]);
     s.request("initialize", json!({"capabilities": {}}));
     let ball_uri = "file:///work/ball.ha";
-    let ball = std::fs::read_to_string(
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/findings/bouncing_ball.ha"),
-    )
+    let ball = std::fs::read_to_string(crate::at(
+        std::path::Path::new(root!()).join("examples/findings/bouncing_ball.ha"),
+    ))
     .unwrap();
     s.open(ball_uri, &ball);
     let d = s.diagnostics(ball_uri, 1);

@@ -255,8 +255,7 @@ fn noise_is_read_from_the_scenario_and_written_back() {
 
 #[test]
 fn noise_origin_is_the_scenario_or_the_command_line() {
-    let src = std::fs::read_to_string(format!("{}/automata/bug0.ha", env!("CARGO_MANIFEST_DIR")))
-        .unwrap();
+    let src = std::fs::read_to_string(crate::at(format!("{}/automata/bug0.ha", root!()))).unwrap();
     let resolve = |scenario: Option<&str>, noise_seed| {
         Config::resolve(&Request {
             automaton: &src,
@@ -286,10 +285,10 @@ fn noise_origin_is_the_scenario_or_the_command_line() {
 fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
     let dir = super::cli::scratch("noise");
     let scenario = dir.join("noisy.toml");
-    let sim1 = std::fs::read_to_string(format!(
+    let sim1 = std::fs::read_to_string(crate::at(format!(
         "{}/examples/scenarios/sim1.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
+        root!()
+    )))
     .unwrap();
     let noisy = sim1.replace(
         "\n[params]",
@@ -298,8 +297,8 @@ fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
     assert_ne!(noisy, sim1);
     std::fs::write(&scenario, noisy).unwrap();
     let run = |seed: Option<&str>, out: &str| {
-        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"));
-        c.current_dir(env!("CARGO_MANIFEST_DIR"))
+        let mut c = crate::cli::hexa();
+        c.current_dir(root!())
             .args(["run", "automata/bug0.ha", "--until", "5", "--scenario"])
             .arg(&scenario)
             .arg("--out")
@@ -311,7 +310,7 @@ fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         (
             String::from_utf8_lossy(&o.stdout).into_owned(),
-            std::fs::read_to_string(dir.join(out)).unwrap(),
+            std::fs::read_to_string(crate::at(dir.join(out))).unwrap(),
         )
     };
     let (summary, a) = run(None, "a.csv");

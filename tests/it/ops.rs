@@ -1,16 +1,16 @@
-//! The built-in operations mean one thing in every phase (`hexa::ops`): every program compiled
+//! The built-in operations mean one thing in every phase (`hexa_core::ops`): every program compiled
 //! from `automata/`, `tests/check/` and random automata computes the same values in the machine
 //! (`ir::vm`), the checker's `f64` interpreter and the values of its dual numbers; the interval
 //! interpreter encloses them at random points of a box; and a constant expression has, in `sema`,
 //! the value the machine computes for it at run time (or is undefined where the machine traps).
 
-use hexa::analysis::interp::{self, Dual, Hooks, Plain};
-use hexa::analysis::interval::{Interval, Tri};
-use hexa::analysis::space::Rng;
-use hexa::ir::vm::{self, Cmp, Op};
-use hexa::ir::{compile, Code, CompileOptions, Compiled};
-use hexa::ops::{Class, Test};
-use hexa::sema::model::{Model, Value};
+use hexa_check::space::Rng;
+use hexa_core::interp::{self, Dual, Hooks, Plain};
+use hexa_core::interval::{Interval, Tri};
+use hexa_core::ir::vm::{self, Cmp, Op};
+use hexa_core::ir::{compile, Code, CompileOptions, Compiled};
+use hexa_core::ops::{Class, Test};
+use hexa_core::sema::model::{Model, Value};
 use proptest::prelude::*;
 use std::collections::{HashMap, HashSet};
 
@@ -97,10 +97,10 @@ fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
             cmp.eval(r(a), r(b), tol)
         }
         Op::Within(_, a, b, w, _) | Op::BranchWithin(a, b, w, _, _) => {
-            hexa::ops::within(r(a), r(b), r(w))
+            hexa_core::ops::within(r(a), r(b), r(w))
         }
         Op::BranchK(a, cmp, bound, _, _) => cmp.eval_bound(r(a), bound),
-        Op::BranchWithinK(a, b, w, _, _) => hexa::ops::within(r(a), b, w),
+        Op::BranchWithinK(a, b, w, _, _) => hexa_core::ops::within(r(a), b, w),
         _ => unreachable!("{op:?} is no comparison"),
     }
 }
@@ -305,7 +305,7 @@ fn agree_everywhere(src: &str, what: &str, points: usize, seed: u64) -> Result<u
     let mut start = c.frame();
     if c.var_init.run(&mut start).is_ok() {
         for (v, &slot) in model.vars.iter().zip(&c.layout.var) {
-            let konst = hexa::sema::eval::eval_const(&v.init, &params);
+            let konst = hexa_core::sema::eval::eval_const(&v.init, &params);
             let (k, n) = konst.map_or(([f64::NAN; 2], 0), |k| k.slots());
             let at = &start[slot as usize..slot as usize + n];
             if n == 0 || !k[..n].iter().zip(at).all(|(a, b)| same(*a, *b)) {
@@ -325,15 +325,15 @@ fn agree_everywhere(src: &str, what: &str, points: usize, seed: u64) -> Result<u
 }
 
 fn files(dir: &str) -> Vec<(String, String)> {
-    let dir = format!("{}/{dir}", env!("CARGO_MANIFEST_DIR"));
-    let mut out: Vec<(String, String)> = std::fs::read_dir(&dir)
+    let dir = format!("{}/{dir}", root!());
+    let mut out: Vec<(String, String)> = std::fs::read_dir(crate::at(&dir))
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "ha"))
         .map(|p| {
             (
                 p.display().to_string(),
-                std::fs::read_to_string(&p).unwrap(),
+                std::fs::read_to_string(crate::at(&p)).unwrap(),
             )
         })
         .collect();
@@ -426,11 +426,8 @@ fn ops_fused_step_programs_compute_what_the_plain_ones_do() {
         seen += fused_agrees(&src, &path, 40, 11).unwrap_or_else(|e| panic!("{e}"));
     }
     // The navigation automata fuse every superinstruction of the table.
-    let src = std::fs::read_to_string(format!(
-        "{}/automata/navigation.ha",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
+    let src =
+        std::fs::read_to_string(crate::at(format!("{}/automata/navigation.ha", root!()))).unwrap();
     let model = hexa::load(&src, &[]).model.unwrap();
     let c = compile(&model, CompileOptions::default());
     let kinds: HashSet<String> = c

@@ -6,9 +6,9 @@ use hexa::exec::{
     End, Event, ExecError, Executor, Handle, Inputs, NoPlant, Observer, Options, Outputs, Plant,
     PlantError, Record, StartState, StateError,
 };
-use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::{BehaviourId, Model, Port, Value};
-use hexa::syntax::ast::Type;
+use hexa_core::ir::{compile, CompileOptions, Compiled};
+use hexa_core::sema::model::{BehaviourId, Model, Port, Value};
+use hexa_syntax::ast::Type;
 
 /// A point that moves with the commanded velocity, held over each interval (exact for a held
 /// command), toward a fixed goal.
@@ -218,6 +218,18 @@ fn a_plant_can_wrap_another_and_change_what_it_sensed() {
     assert!(p[0].hypot(p[1]) < 1e-6, "{p:?}");
 }
 
+/// A plant's own error type.
+#[derive(Debug, PartialEq)]
+struct MotorOff;
+
+impl std::fmt::Display for MotorOff {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("the motor is off")
+    }
+}
+
+impl std::error::Error for MotorOff {}
+
 /// A plant that gives what it is told to, wrongly.
 struct Wrong(fn(&mut Inputs<'_>) -> Result<(), PlantError>);
 
@@ -227,9 +239,7 @@ impl Plant for Wrong {
         (self.0)(inputs)
     }
     fn advance(&self, _: &(), _: f64, _: &Outputs<'_>) -> Result<(), PlantError> {
-        Err(PlantError::Other {
-            message: "the motor is off".into(),
-        })
+        Err(PlantError::plant(MotorOff))
     }
 }
 
@@ -240,7 +250,7 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
         let ex = Executor::new(&model, &code, plant, (), Options::default()).unwrap();
         let summary = ex.run(&mut hexa::exec::Discard);
         match summary.end {
-            End::Error(ExecError::Plant { t_s, error }) => (t_s, error),
+            End::Error(ExecError::Plant { t_s, error, .. }) => (t_s, error),
             other => panic!("expected a plant error, got {other:?}"),
         }
     };
@@ -277,6 +287,8 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
         i.set(Port::SensorDetected, Value::Bool(true))
     }));
     assert_eq!((t, e.to_string()), (0.01, "the motor is off".to_string()));
+    // The plant's own error comes back as its own type.
+    assert_eq!(e.downcast_ref::<MotorOff>(), Some(&MotorOff));
     // A closed automaton's plant has no ports: an automaton that reads one cannot run with it.
     let summary = Executor::new(&model, &code, &NoPlant, (), Options::default())
         .unwrap()
@@ -294,10 +306,10 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
 }
 
 fn ball() -> (Model, Compiled) {
-    let src = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
+    let src = std::fs::read_to_string(crate::at(concat!(
+        root!(),
         "/examples/findings/bouncing_ball.ha"
-    ))
+    )))
     .unwrap();
     let model = model_of(&src);
     let code = compile(&model, CompileOptions::default());

@@ -60,7 +60,7 @@ fn renders(svg: &Path) {
         svg.display(),
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    assert!(std::fs::metadata(crate::at(&png)).unwrap().len() > 1000);
 }
 
 /// Numbers of an attribute `name="..."` in one element's text.
@@ -185,11 +185,11 @@ fn check_scenario(name: &str) {
         ],
         0,
     );
-    let svg = std::fs::read_to_string(&plot).unwrap();
-    let series_text = std::fs::read_to_string(&series).unwrap();
+    let svg = std::fs::read_to_string(crate::at(&plot)).unwrap();
+    let series_text = std::fs::read_to_string(crate::at(&series)).unwrap();
     assert!(svg.len() < MAX_SVG_BYTES && series_text.len() < MAX_SVG_BYTES);
     // Start, goal and one label per transition, none overlapping, all inside.
-    let transitions: Vec<serde_json::Value> = std::fs::read_to_string(&events)
+    let transitions: Vec<serde_json::Value> = std::fs::read_to_string(crate::at(&events))
         .unwrap()
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
@@ -491,7 +491,7 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         ],
         0,
     );
-    let svg = std::fs::read_to_string(&plot).unwrap();
+    let svg = std::fs::read_to_string(crate::at(&plot)).unwrap();
     let marker = svg.split("class=\"transition\"").nth(1).unwrap();
     let (cx, cy): (f64, f64) = (
         attr(marker, "cx").unwrap().parse().unwrap(),
@@ -530,7 +530,7 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         ],
         0,
     );
-    let svg = std::fs::read_to_string(&plot).unwrap();
+    let svg = std::fs::read_to_string(crate::at(&plot)).unwrap();
     assert!(svg.contains("safety-circles") && svg.contains("safety distance d_safe = 0.15 m"));
     // A name that is no parameter: refused before the run, with the parameters there are.
     let err = exits(
@@ -591,7 +591,7 @@ fn body_snapshots_are_drawn_on_request() {
         ],
         0,
     );
-    let svg = std::fs::read_to_string(&plot).unwrap();
+    let svg = std::fs::read_to_string(crate::at(&plot)).unwrap();
     let group = svg.split("<g class=\"snapshots\">").nth(1).unwrap();
     let body = attr(group, "d").unwrap();
     // t = 0, 1, 2, 3, 4 s and after the transition at 2.9 s: six outlines.
@@ -638,7 +638,7 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
         ],
         1,
     );
-    let text = std::fs::read_to_string(&series).unwrap();
+    let text = std::fs::read_to_string(crate::at(&series)).unwrap();
     assert_eq!(text.matches("<g class=\"axes\"").count(), 2);
     assert!(text.contains("data-label=\"h\"") && text.contains("data-label=\"v\""));
     assert_eq!(ticks_are_round(&text), 4);
@@ -646,7 +646,7 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
         text.contains("class=\"transitions\""),
         "the bounces are marked"
     );
-    let phase = std::fs::read_to_string(&plot).unwrap();
+    let phase = std::fs::read_to_string(crate::at(&plot)).unwrap();
     assert!(phase.contains("<path class=\"cog\""));
     assert!(
         phase.contains(">h<") && phase.contains(">v<"),
@@ -735,7 +735,7 @@ fn the_replay_page_runs_in_a_browser() {
         ],
         0,
     );
-    let html = std::fs::read_to_string(&page).unwrap();
+    let html = std::fs::read_to_string(crate::at(&page)).unwrap();
     // Self-contained: no file or address it would load.
     for needle in [
         "src=",
@@ -782,7 +782,7 @@ fn the_replay_page_runs_in_a_browser() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(std::fs::metadata(&shot).unwrap().len() > 10_000);
+    assert!(std::fs::metadata(crate::at(&shot)).unwrap().len() > 10_000);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -804,7 +804,7 @@ fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
         ],
         0,
     );
-    let html = std::fs::read_to_string(&page).unwrap();
+    let html = std::fs::read_to_string(crate::at(&page)).unwrap();
     let data = html
         .split("const D = ")
         .nth(1)

@@ -13,7 +13,6 @@ use hexa::robot::*;
 use nalgebra::{Vector2, Vector3};
 use proptest::prelude::*;
 use std::f64::consts::PI;
-use std::process::Command;
 
 fn cfg() -> ProptestConfig {
     ProptestConfig {
@@ -482,10 +481,7 @@ fn advance_is_exact_over_a_split_step() {
 }
 
 fn hexa(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = crate::cli::hexa().args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -559,7 +555,7 @@ fn cli_gait_prints_fig_4_and_writes_svg() {
     let file = dir.join("tripod.svg");
     let (code, _, _) = hexa(&["gait", "tripod", "--svg", file.to_str().unwrap()]);
     assert_eq!(code, 0);
-    let svg = std::fs::read_to_string(&file).unwrap();
+    let svg = std::fs::read_to_string(crate::at(&file)).unwrap();
     assert_eq!(svg, gait_schedule_svg(&Gait::preset(GaitPreset::Tripod)));
     let (code, _, err) = hexa(&["gait", "diagonal", "--duty", "0.9"]);
     assert_eq!(code, 2, "{err}");

@@ -4,19 +4,19 @@
 use super::exec::model_of;
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Event, Observer, Options, Record};
-use hexa::ir::{compile, CompileOptions};
-use hexa::sema::model::{Model, Value};
 use hexa::sim::{run_scenario, PlantState};
-use std::process::Command;
+use hexa_core::ir::{compile, CompileOptions};
+use hexa_core::sema::model::{Model, Value};
 
 fn root(rel: &str) -> String {
-    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/{rel}", root!())
 }
 
 /// The configuration of navigation.ha on an example scenario, as `hexa run` resolves it.
 fn config(name: &str) -> Config {
-    let text = std::fs::read_to_string(root(&format!("examples/scenarios/{name}.toml"))).unwrap();
-    let src = std::fs::read_to_string(root("automata/navigation.ha")).unwrap();
+    let text = std::fs::read_to_string(crate::at(root(&format!("examples/scenarios/{name}.toml"))))
+        .unwrap();
+    let src = std::fs::read_to_string(crate::at(root("automata/navigation.ha"))).unwrap();
     let config = Config::resolve(&Request {
         automaton: &src,
         scenario: Some(&text),
@@ -230,9 +230,9 @@ fn navigation_raises_no_stall_on_the_scenarios_even_with_a_short_window() {
 }
 
 fn hexa(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
+    crate::cli::hexa()
         .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(root!())
         .output()
         .expect("run hexa")
 }
@@ -329,7 +329,7 @@ fn the_trace_and_the_events_round_trip() {
             }
         }
     }
-    let events: Vec<serde_json::Value> = std::fs::read_to_string(&events_path)
+    let events: Vec<serde_json::Value> = std::fs::read_to_string(crate::at(&events_path))
         .unwrap()
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
@@ -357,7 +357,7 @@ fn the_trace_and_the_events_round_trip() {
         .collect();
     assert_eq!(changes, targets);
     for svg in [&plot, &series] {
-        let text = std::fs::read_to_string(svg).unwrap();
+        let text = std::fs::read_to_string(crate::at(svg)).unwrap();
         assert!(text.starts_with("<svg") && !text.contains("NaN"));
     }
     std::fs::remove_dir_all(&dir).ok();
@@ -405,7 +405,7 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
         (last[2].parse::<f64>().unwrap() + 0.5).abs() < 1e-6,
         "{last:?}"
     );
-    let text = std::fs::read_to_string(&events_path).unwrap();
+    let text = std::fs::read_to_string(crate::at(&events_path)).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
     assert_eq!(last["event"], "error");
     assert_eq!(last["code"], "undefined-value");
@@ -420,7 +420,8 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
 #[test]
 fn the_compiled_navigation_step_matches_a_direct_evaluation() {
     // The compiled outputs agree with the closed-form controllers of Eq. 16 and 18.
-    let model = model_of(&std::fs::read_to_string(root("automata/navigation.ha")).unwrap());
+    let model =
+        model_of(&std::fs::read_to_string(crate::at(root("automata/navigation.ha"))).unwrap());
     let code = compile(&model, CompileOptions::default());
     let mut frame = vec![0.0; code.frame_len];
     let slot = |name: &str| {
@@ -487,7 +488,7 @@ fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
         msg.contains("`x`") && msg.contains("`a`") && msg.contains("t = 1.800000 s"),
         "{msg}"
     );
-    let text = std::fs::read_to_string(&events).unwrap();
+    let text = std::fs::read_to_string(crate::at(&events)).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
     assert_eq!(last["event"], "error");
     std::fs::remove_dir_all(&dir).ok();

@@ -3,11 +3,11 @@
 //! clean error, never an overflow or an abort: through the library on a test thread's 2 MiB
 //! stack, and through the binary. Nothing here is timed (the speed is in `benches/frontend.rs`).
 
-use hexa::analysis;
 use hexa::exec::{End, Event, Executor, NoPlant, Observer, Options, Record, Summary};
-use hexa::ir::{compile, CompileOptions, Compiled};
-use hexa::sema::model::Model;
 use hexa::Outcome;
+use hexa_check as analysis;
+use hexa_core::ir::{compile, CompileOptions, Compiled};
+use hexa_core::sema::model::Model;
 
 use crate::front::{hexa, scratch};
 use crate::generate::{generated, guard_chains, let_chain};
@@ -131,7 +131,7 @@ fn scale_long_flat_expressions_are_a_clean_syntax_error_with_the_limit() {
         assert_eq!(loaded.outcome(false), Outcome::Malformed);
         let d = &loaded.diagnostics[0];
         assert_eq!(d.code, hexa::diag::Code::Syntax);
-        let limit = hexa::syntax::MAX_EXPR_DEPTH.to_string();
+        let limit = hexa_syntax::MAX_EXPR_DEPTH.to_string();
         assert!(d.message.contains(&limit), "{}", d.message);
         assert!(d.help.as_deref().unwrap_or("").contains("let"), "{d:?}");
         // The span starts at the expression.
@@ -199,7 +199,7 @@ fn scale_check_and_run_report_a_long_flat_expression_with_its_place() {
         sum_of(100_000)
     );
     let file = scratch("flat.ha", src.as_bytes());
-    let limit = hexa::syntax::MAX_EXPR_DEPTH;
+    let limit = hexa_syntax::MAX_EXPR_DEPTH;
     for args in [vec!["check", &file], vec!["run", "--until", "0.001", &file]] {
         let (code, _, err) = hexa(&args);
         assert_eq!(code, 2, "{err}");
@@ -294,7 +294,7 @@ fn sum_of(terms: usize) -> String {
 fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack() {
     // Every recursive walk over one expression (typing, constant evaluation, printing) is
     // bounded by `MAX_EXPR_DEPTH`; this holds them to it in every place an expression stands.
-    let d = hexa::syntax::MAX_EXPR_DEPTH as usize;
+    let d = hexa_syntax::MAX_EXPR_DEPTH as usize;
     let params = vec!["1"; d].join(" + ");
     // A chain of `else if`, each link a level: d - 2 links, the comparisons a level below.
     let chain = format!("{}1", "if x < 0 then 2 else ".repeat(d - 2));
@@ -310,7 +310,7 @@ fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack
     let (dot, errors, end) = in_test_stack(move || {
         let (model, _, summary, _) = load_compile_run(&src, 0.05);
         let report = quick_analysis(&model);
-        let dot = hexa::graph::BehaviourGraph::new(&model).to_dot(&model);
+        let dot = hexa_core::graph::BehaviourGraph::new(&model).to_dot(&model);
         let errors = report.diagnostics.iter().filter(|d| d.is_error()).count();
         (dot, errors, summary.end)
     });

@@ -6,9 +6,9 @@ use hexa::config::{Config, Request};
 use hexa::exec::{
     End, Event, Executor, NoPlant, Observer, Options, Record, Sequence, SlideExit, Summary,
 };
-use hexa::ir::{compile, CompileOptions};
-use hexa::sema::model::{Model, Value};
 use hexa::sim::{run_scenario, PlantState};
+use hexa_core::ir::{compile, CompileOptions};
+use hexa_core::sema::model::{Model, Value};
 
 /// The records (t, mode name, the named reals) and the events of a run.
 #[derive(Default)]
@@ -177,11 +177,8 @@ fn a_sliding_mode_ends_where_a_normal_component_changes_sign() {
 fn three_behaviours_meeting_in_a_corner_stop_the_run_with_the_reason() {
     // tests/check/corner.ha: `a` | `b` slide on x = 0 down to the origin, where `c` meets them;
     // sliding on the intersection of two surfaces is not simulated: the detector stops there.
-    let src = std::fs::read_to_string(format!(
-        "{}/tests/check/corner.ha",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap();
+    let src =
+        std::fs::read_to_string(crate::at(format!("{}/tests/check/corner.ha", root!()))).unwrap();
     let options = Options {
         until_s: 5.0,
         ..sliding()
@@ -213,10 +210,10 @@ fn without_slide_the_same_automaton_chatters() {
 
 /// hard_switch.ha on the paper's simulation I (the embedded scenario), as `hexa run` resolves it.
 fn hard_switch(base: Options, until_s: Option<f64>) -> (Model, Summary, Vec<SlideRow>) {
-    let src = std::fs::read_to_string(format!(
+    let src = std::fs::read_to_string(crate::at(format!(
         "{}/examples/findings/hard_switch.ha",
-        env!("CARGO_MANIFEST_DIR")
-    ))
+        root!()
+    )))
     .unwrap();
     let config = Config::resolve(&Request {
         automaton: &src,
@@ -304,7 +301,7 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
     let dir = std::env::temp_dir().join(format!("hexa-slide-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (csv, events) = (dir.join("slide.csv"), dir.join("slide.jsonl"));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args([
             "run",
             "examples/findings/hard_switch.ha",
@@ -318,7 +315,7 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
             "--events",
             events.to_str().unwrap(),
         ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(root!())
         .output()
         .unwrap();
     assert_eq!(
@@ -347,13 +344,13 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
         assert_eq!(sequence[1 + 2 * k].1, sl["from_t"].as_f64().unwrap());
         assert_eq!(sequence[2 + 2 * k].1, sl["to_t"].as_f64().unwrap());
     }
-    let trace = std::fs::read_to_string(&csv).unwrap();
+    let trace = std::fs::read_to_string(crate::at(&csv)).unwrap();
     let sliding_rows = trace
         .lines()
         .filter(|l| l.split(',').nth(1) == Some("goal_attraction|avoid_obstacle"))
         .count();
     assert!(sliding_rows > 4000, "{sliding_rows}");
-    let lines: Vec<serde_json::Value> = std::fs::read_to_string(&events)
+    let lines: Vec<serde_json::Value> = std::fs::read_to_string(crate::at(&events))
         .unwrap()
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())

@@ -383,7 +383,7 @@ fn noise_settings_reach_the_world_as_its_noise_table_with_the_runs_seed() {
 // ---------------------------------------------------------------- the command line
 
 fn hexa(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hexa"))
+    crate::cli::hexa()
         .current_dir(dir)
         .args(args)
         .env_remove("JOB_COMPLETION_INDEX")
@@ -425,7 +425,7 @@ files = "worlds/*.toml"
 
 /// The rows of a results file, by index, as JSON without wall time.
 fn rows_of(path: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(path).unwrap();
+    let text = std::fs::read_to_string(crate::at(path)).unwrap();
     let mut rows: Vec<Row> = text
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
@@ -468,7 +468,7 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
 
     // Resume: a results file with shard 0's rows and a row cut short by a kill; the study
     // runs the other four, and its file ends up with the six whole rows.
-    let mut partial = std::fs::read(dir.join("part0.jsonl")).unwrap();
+    let mut partial = std::fs::read(crate::at(dir.join("part0.jsonl"))).unwrap();
     partial.extend_from_slice(b"{\"index\":3,\"study\":\"");
     std::fs::write(dir.join("resumed.jsonl"), partial).unwrap();
     let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
@@ -479,7 +479,7 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
     assert!(err.contains("6 done, 0 to run"), "{err}");
 
     // The shard from the environment, as a Kubernetes Indexed Job or a Slurm array sets it.
-    let env = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let env = crate::cli::hexa()
         .current_dir(&dir)
         .args(["study", "s.toml", "--shard", "env/3", "--out", "env1.jsonl"])
         .env_remove("SLURM_ARRAY_TASK_ID")
@@ -498,7 +498,7 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
     // A results file of another study is refused, not mixed in.
     std::fs::write(
         dir.join("s2.toml"),
-        std::fs::read_to_string(dir.join("s.toml"))
+        std::fs::read_to_string(crate::at(dir.join("s.toml")))
             .unwrap()
             .replace("seed = 5", "seed = 6"),
     )
@@ -523,7 +523,7 @@ fn the_short_form_writes_csv_and_plots() {
         "runs.csv",
     ];
     ok(&hexa(&dir, &[&args[..], &["--plots", "plots"]].concat()));
-    let csv = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let csv = std::fs::read_to_string(crate::at(dir.join("runs.csv"))).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 2, "{csv}");
     assert!(lines[0].starts_with("index,study,automaton,world,params,seed,noise,end,"));
@@ -532,7 +532,7 @@ fn the_short_form_writes_csv_and_plots() {
     let again = hexa(&dir, &args);
     assert!(ok(&again).contains("1 done, 0 to run"));
     for plot in ["comparison.svg", "worst.svg"] {
-        let svg = std::fs::read_to_string(dir.join("plots").join(plot)).unwrap();
+        let svg = std::fs::read_to_string(crate::at(dir.join("plots").join(plot))).unwrap();
         assert!(
             svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
             "{plot}"
@@ -561,7 +561,7 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
             &["world", "--kind", "maze", "--seed", seed, "-o", file],
         ));
     }
-    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    let read = |f: &str| std::fs::read_to_string(crate::at(dir.join(f))).unwrap();
     assert_eq!(read("a.toml"), read("b.toml"));
     assert_ne!(read("a.toml"), read("c.toml"));
     hexa::world::Scenario::from_toml(&read("a.toml")).unwrap();
@@ -601,15 +601,15 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
 
 #[test]
 fn the_example_studies_read_and_name_files_that_exist() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(root!());
     let mut seen = 0;
-    for entry in std::fs::read_dir(root.join("examples/studies")).unwrap() {
+    for entry in std::fs::read_dir(crate::at(root.join("examples/studies"))).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "toml") {
             continue;
         }
         seen += 1;
-        let spec = parse_spec(&std::fs::read_to_string(&path).unwrap())
+        let spec = parse_spec(&std::fs::read_to_string(crate::at(&path)).unwrap())
             .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         Settings::from_spec(&spec).unwrap();
         let base = path.parent().unwrap();
@@ -646,7 +646,7 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
          [[worlds]]\nfiles = \"far.toml\"\n",
     )
     .unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let mut child = crate::cli::hexa()
         .current_dir(&dir)
         .args(args)
         .env("RAYON_NUM_THREADS", "1")
@@ -655,7 +655,8 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
         .unwrap();
     // Wait for the first row (the study ends with its rows or with the signal's end).
     let results = dir.join("runs.jsonl");
-    while std::fs::read_to_string(&results).map_or(true, |t| t.lines().next().is_none()) {
+    while std::fs::read_to_string(crate::at(&results)).map_or(true, |t| t.lines().next().is_none())
+    {
         if child.try_wait().unwrap().is_some() {
             break;
         }

@@ -1,18 +1,17 @@
 //! `hexa check --suggest`: the hysteresis band suggested for each chattering automaton of
 //! `tests/check/` and `automata/`, and its check.
 
-use hexa::analysis::suggest::{self, MARGIN};
-use hexa::analysis::{self, Options};
 use hexa::diag::Code;
-use std::process::Command;
+use hexa_check::suggest::{self, MARGIN};
+use hexa_check::{self as analysis, Options};
 
 fn root(rel: &str) -> String {
-    format!("{}/{rel}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/{rel}", root!())
 }
 
 /// The file's text, its suggestions, and the patched text.
 fn suggested(path: &str) -> (String, Vec<suggest::Suggestion>, String, Options) {
-    let src = std::fs::read_to_string(root(path)).unwrap();
+    let src = std::fs::read_to_string(crate::at(root(path))).unwrap();
     let loaded = hexa::load(&src, &[]);
     assert!(!loaded.has_errors(), "{path}");
     let options = Options::default();
@@ -115,7 +114,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     let dir = std::env::temp_dir().join(format!("hexa-suggest-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("sign.ha");
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args([
             "check",
             "tests/check/sign.ha",
@@ -123,7 +122,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
             "--suggest-write",
         ])
         .arg(&file)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(root!())
         .output()
         .unwrap();
     let (stdout, stderr) = (
@@ -136,7 +135,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     assert!(stdout.contains("+neg -> pos when x > 0.01\n"), "{stdout}");
     assert!(stderr.contains("suggestion checked"), "{stderr}");
     // The written automaton checks free of chattering.
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args(["check", "--format", "json"])
         .arg(&file)
         .output()
@@ -145,7 +144,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     assert!(!stdout.contains("\"chattering\""), "{stdout}");
     assert_eq!(out.status.code(), Some(0));
     // JSON: one suggestion object with its band.
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args([
             "check",
             "tests/check/sign.ha",
@@ -153,7 +152,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
             "--format",
             "json",
         ])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(root!())
         .output()
         .unwrap();
     let line = String::from_utf8_lossy(&out.stdout)
@@ -165,7 +164,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     assert_eq!(line["bands"][0]["delta"], 0.01);
     assert!(line["diff"].as_str().unwrap().contains("x < -0.01"));
     // Two files and one --suggest-write: refused.
-    let out = Command::new(env!("CARGO_BIN_EXE_hexa"))
+    let out = crate::cli::hexa()
         .args([
             "check",
             "tests/check/sign.ha",
@@ -173,7 +172,7 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
             "--suggest-write",
         ])
         .arg(&file)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .current_dir(root!())
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));

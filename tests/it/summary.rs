@@ -223,7 +223,7 @@ fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended(
     );
     // A scenario without `goal_radius`: the distance, and no verdict.
     let dir = scratch("summary-goal");
-    let sim1 = std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap();
+    let sim1 = std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap();
     let scenario = dir.join("no_radius.toml");
     let text: String = sim1
         .lines()

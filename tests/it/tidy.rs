@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+const ROOT: &str = root!();
 
 /// Every `.rs` file under `dir` (relative to the repository), sorted, as (relative path, text).
 fn rust_files(dir: &str) -> Vec<(String, String)> {
@@ -17,7 +17,9 @@ fn rust_files(dir: &str) -> Vec<(String, String)> {
 /// as (relative path, text).
 fn text_files(dir: &str, keep: fn(&Path) -> bool) -> Vec<(String, String)> {
     fn walk(dir: &Path, keep: fn(&Path) -> bool, out: &mut Vec<PathBuf>) {
-        for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        for e in
+            std::fs::read_dir(crate::at(dir)).unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        {
             let p = e.unwrap().path();
             if p.is_dir() {
                 walk(&p, keep, out);
@@ -39,7 +41,7 @@ fn text_files(dir: &str, keep: fn(&Path) -> bool) -> Vec<(String, String)> {
                 .to_str()
                 .unwrap()
                 .replace('\\', "/");
-            Some((rel, std::fs::read_to_string(&p).ok()?))
+            Some((rel, std::fs::read_to_string(crate::at(&p)).ok()?))
         })
         .collect()
 }
@@ -171,13 +173,13 @@ fn tidy_every_module_opens_with_what_it_owns() {
 /// or `` `PARENT::NAME` ``, in the entry of its directory.
 #[test]
 fn tidy_the_code_map_names_every_module() {
-    let arch = std::fs::read_to_string(Path::new(ROOT).join("ARCHITECTURE.md")).unwrap();
+    let arch = std::fs::read_to_string(crate::at(Path::new(ROOT).join("ARCHITECTURE.md"))).unwrap();
     let map = arch.split("## Code map").nth(1).expect("a code map");
     let map = &map[..map.find("\n## ").unwrap_or(map.len())];
     let entries: Vec<&str> = map.split("\n- ").skip(1).collect();
     let entry = |name: &str| entries.iter().find(|e| e.starts_with(&format!("`{name}`")));
     let mut missing = Vec::new();
-    let mut names: Vec<_> = std::fs::read_dir(Path::new(ROOT).join("src"))
+    let mut names: Vec<_> = std::fs::read_dir(crate::at(Path::new(ROOT).join("src")))
         .unwrap()
         .map(|e| e.unwrap().path())
         .collect();
@@ -229,7 +231,7 @@ fn tidy_nothing_reads_outside_the_repository() {
     for doc in ["README.md", "ARCHITECTURE.md"] {
         files.push((
             doc.to_string(),
-            std::fs::read_to_string(Path::new(ROOT).join(doc)).unwrap(),
+            std::fs::read_to_string(crate::at(Path::new(ROOT).join(doc))).unwrap(),
         ));
     }
     assert!(files.iter().any(|(p, _)| p == "automata/navigation.ha"));
@@ -314,7 +316,7 @@ fn hexa_paths(text: &str) -> Vec<String> {
 /// feature).
 #[test]
 fn tidy_the_examples_use_only_the_facade() {
-    let lib = std::fs::read_to_string(Path::new(ROOT).join("src/lib.rs")).unwrap();
+    let lib = std::fs::read_to_string(crate::at(Path::new(ROOT).join("src/lib.rs"))).unwrap();
     let facade = facade_names(&lib);
     for name in [
         "exec",
@@ -343,7 +345,7 @@ fn tidy_the_examples_use_only_the_facade() {
         "tests/it/fuzz_harness.rs",
         "tests/it/random_automaton.rs",
     ] {
-        let text = std::fs::read_to_string(Path::new(ROOT).join(path)).unwrap();
+        let text = std::fs::read_to_string(crate::at(Path::new(ROOT).join(path))).unwrap();
         files.push((path.to_string(), text));
     }
     for (path, text) in files {

@@ -156,7 +156,7 @@ fn same_trace_as_recorded(scenario: &str, every: &str, recorded: &str) {
         "automata/navigation.ha",
         &["--scenario", scenario, "--out-every", every],
     );
-    let text = std::fs::read_to_string(recorded).unwrap();
+    let text = std::fs::read_to_string(crate::at(recorded)).unwrap();
     let mut r = csv::Reader::from_reader(text.as_bytes());
     let old_header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
     let old: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();

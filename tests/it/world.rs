@@ -45,7 +45,7 @@ fn the_embedded_scenario_parses_and_is_sim1() {
     assert_eq!(s.name, "sim1");
     assert_eq!(
         SIM1_TOML,
-        std::fs::read_to_string("examples/scenarios/sim1.toml").unwrap()
+        std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap()
     );
 }
 

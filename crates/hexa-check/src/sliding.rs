@@ -1,0 +1,468 @@
+//! The proof that two behaviours cannot chatter: no point of the domain where a run could slide
+//! (Filippov) between them.
+//!
+//! A *sliding point* of A ⇄ B is a state x that a run approaches while it switches A → B → A …
+//! without end, flowing in both behaviours for times that shrink to 0. Near x then:
+//! 1. A's invariant holds and A flows (no edge of A holds), B's likewise after the jump;
+//! 2. the guard g₁ of the edge A → B is false where A is entered and true where it fires: it
+//!    switches in every neighbourhood of x, and so does the guard g₂ of B → A near x' = J₁(x)
+//!    (the state after the jump's resets, `dwell` restarted, `entry(...)` values taken);
+//! 3. `dwell` is 0 at x (each stay shrinks to nothing), and a variable reset by the pair's edges
+//!    comes back to itself: x = J₂(J₁(x)) on it;
+//! 4. some comparison of g₁ switches infinitely often. A comparison whose surface function s
+//!    reads no slot the jumps write (reset variables, `dwell`, entry values) and passes through
+//!    no jump of its operations (`sign`, the cut of `atan2` and `angle`, a value that may be
+//!    infinite) changes only along the flows; if ∇s·f_A and ∇s·f_B (f_B after the jump) have
+//!    one sign near x (either may be 0), s is monotone along the run, and the comparison
+//!    switches twice at most. So g₁ has a comparison near x that is on its surface (0 ∈ s) and
+//!    is not of that kind, and so has g₂ near x'.
+//!
+//! Each is checked by interval evaluation (the gradients along the flows by interval dual
+//! numbers) on the box widened by a hair in every real slot, which holds a neighbourhood of each
+//! of its points; a box where one fails has no sliding point, and branch and bound (`Space::find`,
+//! over the whole domain) proves there is none anywhere. The inputs other than
+//! `robot.reference` are held constant along the flows, as everywhere in the checker.
+
+use super::facts::Facts;
+use super::space::{mark_reads, Found, Space, Step};
+use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
+use hexa_core::interval::{Interval, Tri};
+use hexa_core::ops::Domain;
+use hexa_core::sema::model::*;
+use hexa_syntax::ast::Type;
+
+/// An interval dual number that remembers whether it may not change continuously along the
+/// flows: it read a slot the jumps write, or went through an operation with a jump.
+///
+/// **Invariant:** every operation of `Domain` that is discontinuous somewhere sets `taint` where
+/// its operands reach the discontinuity; the others pass it on. Every method is written out:
+/// none of `Domain`'s defaults is relied on.
+#[derive(Debug, Clone, Copy)]
+struct Tracked {
+    v: Dual<Interval>,
+    taint: bool,
+}
+
+impl Tracked {
+    fn of(v: Dual<Interval>, taint: bool) -> Tracked {
+        Tracked {
+            v,
+            taint: taint || v.v.maybe_nonfinite() || v.d.nan,
+        }
+    }
+    fn un(self, v: Dual<Interval>) -> Tracked {
+        Tracked::of(v, self.taint)
+    }
+    fn bin(self, o: Tracked, v: Dual<Interval>) -> Tracked {
+        Tracked::of(v, self.taint || o.taint)
+    }
+}
+
+impl Domain for Tracked {
+    fn konst(x: f64) -> Self {
+        Tracked::of(Dual::konst(x), false)
+    }
+    fn add(self, o: Self) -> Self {
+        self.bin(o, self.v.add(o.v))
+    }
+    fn sub(self, o: Self) -> Self {
+        self.bin(o, self.v.sub(o.v))
+    }
+    fn mul(self, o: Self) -> Self {
+        self.bin(o, self.v.mul(o.v))
+    }
+    fn div(self, o: Self) -> Self {
+        // A divisor that may be 0 jumps (through ±∞).
+        let r = self.bin(o, self.v.div(o.v));
+        Tracked::of(r.v, r.taint || o.v.v.contains(0.0))
+    }
+    fn pow(self, o: Self) -> Self {
+        let r = self.bin(o, self.v.pow(o.v));
+        Tracked::of(r.v, r.taint || self.v.v.contains(0.0))
+    }
+    fn neg(self) -> Self {
+        self.un(self.v.neg())
+    }
+    fn sqr(self) -> Self {
+        self.un(self.v.sqr())
+    }
+    fn abs(self) -> Self {
+        self.un(self.v.abs())
+    }
+    fn sqrt(self) -> Self {
+        self.un(self.v.sqrt())
+    }
+    fn exp(self) -> Self {
+        self.un(self.v.exp())
+    }
+    fn ln(self) -> Self {
+        self.un(self.v.ln())
+    }
+    fn sin(self) -> Self {
+        self.un(self.v.sin())
+    }
+    fn cos(self) -> Self {
+        self.un(self.v.cos())
+    }
+    fn tan(self) -> Self {
+        // Across a pole the value jumps from +∞ to −∞: the enclosure is then unbounded.
+        self.un(self.v.tan())
+    }
+    fn sign(self) -> Self {
+        Tracked::of(self.v.sign(), self.taint || self.v.v.contains(0.0))
+    }
+    fn atan2(self, x: Self) -> Self {
+        // The cut: y = 0 with x ≤ 0 (and the origin), where the angle jumps by 2π.
+        let cut = self.v.v.contains(0.0) && x.v.v.lo <= 0.0;
+        let r = self.bin(x, self.v.atan2(x.v));
+        Tracked::of(r.v, r.taint || cut)
+    }
+    fn min(self, o: Self) -> Self {
+        self.bin(o, self.v.min(o.v))
+    }
+    fn max(self, o: Self) -> Self {
+        self.bin(o, self.v.max(o.v))
+    }
+    fn hypot(self, o: Self) -> Self {
+        self.bin(o, self.v.hypot(o.v))
+    }
+    fn sin_cos(self) -> (Self, Self) {
+        (self.sin(), self.cos())
+    }
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        Tracked::of(self.v.clamp(lo.v, hi.v), self.taint || lo.taint || hi.taint)
+    }
+    fn maybe_nonfinite(self) -> bool {
+        self.v.maybe_nonfinite()
+    }
+}
+
+impl Val for Tracked {
+    fn truth(self) -> Tri {
+        self.v.truth()
+    }
+    fn boolean(t: Tri) -> Self {
+        Tracked::of(Dual::boolean(t), false)
+    }
+    fn less(self, o: Self) -> Tri {
+        self.v.less(o.v)
+    }
+    fn hull(self, o: Self) -> Self {
+        self.bin(o, self.v.hull(o.v))
+    }
+    /// Where the condition is unknown, the choice may switch from one branch to the other: a
+    /// jump.
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        match c {
+            Tri::True => a,
+            Tri::False => b,
+            Tri::Unknown => Tracked::of(a.v.hull(b.v), true),
+        }
+    }
+    fn mag(self) -> f64 {
+        self.v.mag()
+    }
+}
+
+/// Per comparison met (by op index): the hull of its surface function, of its derivative along
+/// the direction, and whether it may not change continuously.
+#[derive(Default)]
+struct Rates(Vec<(usize, Interval, Interval, bool)>);
+
+impl Hooks<Tracked> for Rates {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Tracked, _: f64) -> Tri {
+        match self.0.iter_mut().find(|r| r.0 == pc) {
+            Some(r) => {
+                r.1 = r.1.hull(s.v.v);
+                r.2 = r.2.hull(s.v.d);
+                r.3 |= s.taint;
+            }
+            None => self.0.push((pc, s.v.v, s.v.d, s.taint)),
+        }
+        cmp.on_interval(s.v.v)
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// The comparisons of `code` on the frame `f`, with their derivatives along `dir`; `written`
+/// marks the slots whose values the jumps set.
+fn rates(code: &hexa_core::ir::Code, f: &[Interval], dir: &[Interval], written: &[bool]) -> Rates {
+    let zero = Interval::point(0.0);
+    let mut frame: Vec<Tracked> = f
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Tracked {
+            v: Dual::new(v, dir.get(i).copied().unwrap_or(zero)),
+            taint: written.get(i).copied().unwrap_or(false),
+        })
+        .collect();
+    let mut r = Rates::default();
+    let _ = interp::run(code.ops(), &mut frame, &mut r);
+    r
+}
+
+/// Whether `d1` and `d2` have one sign (0 included): s moves one way only.
+fn one_way(d1: Interval, d2: Interval) -> bool {
+    !d1.nan && !d2.nan && ((d1.lo >= 0.0 && d2.lo >= 0.0) || (d1.hi <= 0.0 && d2.hi <= 0.0))
+}
+
+/// Whether some comparison of `code` may switch infinitely often near the frame `f` while the
+/// run follows `dir1` and `dir2` (condition 4 of the module's header).
+fn may_switch_on(
+    code: &hexa_core::ir::Code,
+    f: &[Interval],
+    dir1: &[Interval],
+    dir2: &[Interval],
+    written: &[bool],
+) -> bool {
+    let (r1, r2) = (rates(code, f, dir1, written), rates(code, f, dir2, written));
+    r1.0.iter().any(|&(pc, s, d1, t1)| {
+        let on = s.nan || s.contains(0.0);
+        let (d2, t2) =
+            r2.0.iter()
+                .find(|r| r.0 == pc)
+                .map_or((Interval::ENTIRE, true), |r| (r.2, r.3));
+        on && (t1 || t2 || !one_way(d1, d2))
+    })
+}
+
+/// How near its surface a comparison is taken to be where `prove` asks what the other guard
+/// can do there (any positive width is sound: a sliding point's neighbours come closer).
+const NEAR: f64 = 1e-9;
+
+/// `b` widened by a hair at both ends (within the finite numbers).
+fn widen(b: Interval) -> Interval {
+    let hair = |x: f64| 1e-9 * (1.0 + x.abs());
+    let lo = (b.lo - hair(b.lo)).max(-f64::MAX);
+    let hi = (b.hi + hair(b.hi)).min(f64::MAX);
+    Interval { lo, hi, nan: b.nan }
+}
+
+/// How a search for a sliding point of a pair ended, and over how many comparisons.
+pub struct Proof {
+    pub found: Found,
+    /// The comparisons of the guards of `A -> B` the proof went over.
+    pub surfaces: usize,
+    /// The slots the proof read (for the sampled ranges of a `Found::Sampled`).
+    pub relevant: Vec<bool>,
+}
+
+/// Searches for a sliding point of `a` ⇄ `b` (`e12`: the live edges from `a` to `b`, `e21` back),
+/// within `budget` boxes per edge of `e12` and stage; `Found::Never` proves there is none.
+pub fn prove(
+    sp: &Space,
+    budget: usize,
+    a: BehaviourId,
+    b: BehaviourId,
+    e12: &[EdgeId],
+    e21: &[EdgeId],
+) -> Proof {
+    let model = sp.model;
+    let layout = &sp.code.layout;
+    let n = sp.state_len;
+    // The slots the jumps write.
+    let mut written = vec![false; n];
+    written[layout.dwell as usize] = true;
+    for (i, e) in model.entries.iter().enumerate() {
+        let w = if e.expr.ty == Type::Vec2 { 2 } else { 1 };
+        for k in 0..w {
+            written[layout.entry[i] as usize + k] = true;
+        }
+    }
+    let mut reset = vec![false; n];
+    for &e in e12.iter().chain(e21) {
+        for r in &model.edges[e.index()].resets {
+            let w = if model.vars[r.var.index()].ty == Type::Vec2 {
+                2
+            } else {
+                1
+            };
+            for k in 0..w {
+                let s = layout.var[r.var.index()] as usize + k;
+                written[s] = true;
+                reset[s] = true;
+            }
+        }
+    }
+    // The slots the conditions read.
+    let mut pred = vec![Step::Inv(a), Step::Flows(a), Step::Inv(b), Step::Flows(b)];
+    pred.extend(e12.iter().chain(e21).map(|&e| Step::Jump(e)));
+    let mut relevant = sp.relevant(&pred);
+    mark_reads(&sp.code.behaviours[a.index()].flows, &mut relevant);
+    mark_reads(&sp.code.behaviours[b.index()].flows, &mut relevant);
+    let d = layout.dwell as usize;
+    relevant[d] = false;
+    // Where a sliding point can be: dwell 0.
+    let mut start = sp.base.clone();
+    start[d] = Interval::point(0.0);
+    let widened = |bx: &[Interval]| -> Vec<Interval> {
+        bx.iter()
+            .enumerate()
+            .map(|(s, &v)| if sp.boolean[s] { v } else { widen(v) })
+            .collect()
+    };
+    let truth = |pred: &[Step], f: &[Interval]| sp.eval_box_frame(pred, &mut f.to_vec());
+    let guard = |e: EdgeId, f: &[Interval]| truth(&[Step::Guard(e, true)], f);
+    let after = |e: EdgeId, f: &[Interval]| -> Vec<Interval> {
+        let mut g = f.to_vec();
+        let _ = sp.eval_box_frame(&[Step::Jump(e)], &mut g);
+        sp.interval_frame(&widened(&g[..n])).to_vec()
+    };
+    let mut surfaces = 0;
+    let mut worst = Found::Never;
+    let reads_written = |code: &hexa_core::ir::Code| {
+        let mut r = vec![false; n];
+        mark_reads(code, &mut r);
+        (0..n).any(|s| r[s] && written[s])
+    };
+    for &e1 in e12 {
+        let g1 = &sp.code.edges[e1.index()].guard;
+        let atoms = hexa_exec::surface::comparisons(g1);
+        surfaces += atoms.len();
+        // Where the guards read nothing the jumps write, a run that slides at x switches to B
+        // where a comparison of g₁ crosses its surface, and g₂ holds at states that come to
+        // x, where that comparison (one of finitely many, continuous) is as near its surface
+        // as one likes: a box where, under the facts of each surface of g₁, g₂ has no point
+        // has no sliding point (the wall follower's `hit` on rho = d_o − δ_hit, and its
+        // `goal_free` wanting rho > d_o − δ_leave).
+        // A g₂ that reads what the jump writes (Bug2's `hit_d`, set on the way in) is taken
+        // after the jump: it holds at states of B's short stays after the jump at states near
+        // x, which the widened frame after the jump holds (`dwell` near 0, reset variables at
+        // their values after it, the rest near x), and the facts of g₁'s surface that read
+        // nothing the jump writes hold there too (`Facts::after_jump` keeps only those).
+        let plain1 = !reads_written(g1);
+        let apart = |f: &[Interval]| {
+            // A comparison through an operation with a jump need not come near its surface
+            // near x: then nothing is concluded.
+            let tainted = || rates(g1, f, &[], &written).0.iter().any(|r| r.3);
+            plain1
+                && !tainted()
+                && atoms.iter().all(|&pc| {
+                    e21.iter().all(|&e2| {
+                        let near = Step::Near(e1, pc, -NEAR, NEAR);
+                        let mut facts = Facts::default();
+                        let mut g = f.to_vec();
+                        if !reads_written(&sp.code.edges[e2.index()].guard) {
+                            let pred = [near, Step::Guard(e2, true)];
+                            return sp.eval_box_facts(&pred, &mut g, &mut facts) == Tri::False;
+                        }
+                        if sp.eval_box_facts(&[near, Step::Jump(e1)], &mut g, &mut facts)
+                            == Tri::False
+                        {
+                            return true;
+                        }
+                        let mut f2 = sp.interval_frame(&widened(&g[..n]));
+                        let pred = [Step::Guard(e2, true)];
+                        sp.eval_box_facts(&pred, &mut f2, &mut facts) == Tri::False
+                    })
+                })
+        };
+        let mut test = |bx: &[Interval]| -> Tri {
+            let k = widened(bx);
+            let f = sp.interval_frame(&k);
+            if truth(&[Step::Inv(a), Step::Flows(a)], &f) == Tri::False
+                || guard(e1, &f) != Tri::Unknown
+                || apart(&f)
+            {
+                return Tri::False;
+            }
+            let f2 = after(e1, &f);
+            if truth(&[Step::Inv(b), Step::Flows(b)], &f2) == Tri::False {
+                return Tri::False;
+            }
+            let fa = sp.flow_box(a, &mut f.clone());
+            let fb = sp.flow_box(b, &mut f2.clone());
+            if !may_switch_on(g1, &f, &fa, &fb, &written) {
+                return Tri::False;
+            }
+            let back = e21.iter().any(|&e2| {
+                if guard(e2, &f2) != Tri::Unknown {
+                    return false;
+                }
+                let f3 = after(e2, &f2);
+                // A reset variable comes back to itself.
+                if (0..n).any(|s| reset[s] && f3[s].meet(k[s]).is_none()) {
+                    return false;
+                }
+                let fa3 = sp.flow_box(a, &mut f3.clone());
+                let g2 = &sp.code.edges[e2.index()].guard;
+                may_switch_on(g2, &f2, &fb, &fa3, &written)
+            });
+            if back {
+                Tri::Unknown
+            } else {
+                Tri::False
+            }
+        };
+        // No witness is looked for (a point would be no sliding point, only undecided): the
+        // branch and bound that proves, over the whole domain.
+        let found = sp.prove_everywhere(&start, &relevant, budget, &mut test);
+        worst = match (worst, found) {
+            (Found::Never, Found::Never) => Found::Never,
+            (Found::Never | Found::Sampled, Found::Never | Found::Sampled) => Found::Sampled,
+            // No witness is looked for: a point would be no sliding point, only undecided.
+            _ => Found::Budget,
+        };
+        if worst == Found::Budget {
+            break;
+        }
+    }
+    Proof {
+        found: worst,
+        surfaces,
+        relevant,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(lo: f64, hi: f64) -> Tracked {
+        Tracked::of(
+            Dual::new(Interval::new(lo, hi), Interval::point(1.0)),
+            false,
+        )
+    }
+
+    #[test]
+    fn jumps_of_the_operations_taint_and_smooth_ones_do_not() {
+        // sign and a divisor through 0, the cut of atan2 (y = 0, x <= 0): jumps.
+        assert!(t(-1.0, 1.0).sign().taint);
+        assert!(!t(0.5, 1.0).sign().taint);
+        assert!(t(1.0, 2.0).div(t(-1.0, 1.0)).taint);
+        assert!(!t(1.0, 2.0).div(t(0.5, 1.0)).taint);
+        assert!(t(-0.1, 0.1).atan2(t(-2.0, -1.0)).taint);
+        assert!(!t(-0.1, 0.1).atan2(t(1.0, 2.0)).taint);
+        // Smooth operations pass a taint on and make none.
+        let smooth = t(0.5, 1.0)
+            .mul(t(-3.0, 3.0))
+            .sin()
+            .exp()
+            .abs()
+            .max(t(0.0, 1.0));
+        assert!(!smooth.taint);
+        assert!(t(-1.0, 1.0).sign().add(t(0.0, 1.0)).sqrt().taint);
+    }
+
+    #[test]
+    fn one_way_allows_a_flow_that_does_not_move_the_comparison() {
+        let (pos, neg, zero) = (
+            Interval::new(0.5, 2.0),
+            Interval::new(-2.0, -0.5),
+            Interval::point(0.0),
+        );
+        assert!(one_way(pos, pos) && one_way(neg, zero) && one_way(zero, zero));
+        assert!(!one_way(pos, neg) && !one_way(Interval::new(-0.1, 0.1), pos));
+    }
+
+    #[test]
+    fn widening_stays_finite_and_covers_the_box() {
+        let w = widen(Interval::new(-f64::MAX, f64::MAX));
+        assert_eq!((w.lo, w.hi), (-f64::MAX, f64::MAX));
+        let w = widen(Interval::new(1.0, 2.0));
+        assert!(w.lo < 1.0 && w.hi > 2.0 && w.hi - w.lo < 1.0 + 1e-8);
+    }
+}

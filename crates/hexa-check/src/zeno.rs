@@ -1,0 +1,836 @@
+//! `zeno` and `instantaneous-cycle`: switching times that accumulate.
+//!
+//! The cycles of the graph of live edges are enumerated (at most `MAX_CYCLES`, of at most
+//! `MAX_LEN` edges). For each cycle:
+//! - *instantaneous*: if two consecutive edges cannot fire at one instant (the guard of the
+//!   second cannot hold right after the first's resets; proved by interval search), the cycle
+//!   takes time. Otherwise a point where every guard holds in turn, resets included, is searched
+//!   for and replayed with the exact machine for `max_jumps` (64) jumps; the executor started there
+//!   confirms it with its `instantaneous-cycle` error.
+//! - *non-Zeno certificate*: a positive lower bound on the dwell in one behaviour of the cycle
+//!   makes every round take that long. The bounds: a timer guard (the guard is proved false for
+//!   `dwell` below τ); a hysteresis gap (right after entering, under the facts the way in
+//!   gives, a comparison of the next guard has its surface function at distance ≥ g from zero,
+//!   and while it crosses the band |s| ≤ g in the flow domain it changes at most R per second
+//!   — interval dual numbers — so it needs g/R seconds to switch; the bound holds when every
+//!   comparison of the guard has such a gap (the least of their times), or for one the guard
+//!   needs to change: the guard is proved false while that comparison keeps its truth at
+//!   entry); and the general clock argument (`clock_bound`).
+//! - *contracting*: otherwise the executor runs (from the declared initial state when the cycle
+//!   holds the initial behaviour, else from a point where the cycle's first behaviour flows) with
+//!   its Zeno detector, which compares successive rounds of a repeating cycle of switches (of up
+//!   to `MAX_LEN` edges), not successive intervals, so that intervals which shrink by different
+//!   factors within a round are found; a detection on the cycle's edges is a finding with the
+//!   estimated accumulation time (the geometric series over rounds) and the state near the
+//!   accumulation point.
+
+use super::chatter::Pair;
+use super::confirm;
+use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
+use super::{edges::Live, Ctx};
+use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
+use hexa_core::interval::{Interval, Tri};
+use hexa_core::sema::model::*;
+use hexa_diag::finding::{Accumulation, Confirmation, DwellBound, RunEnd, RunResult};
+use hexa_diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
+use hexa_exec::{self as exec, DetectorAction, End, Summary};
+use std::collections::HashMap;
+
+pub const MAX_CYCLES: usize = 64;
+pub const MAX_LEN: usize = 6;
+/// The most steps the enumeration of cycles takes, over all roots.
+const MAX_STEPS: usize = 100_000;
+
+/// A cycle: (source, edge) in order; the last edge leads back to the first source.
+pub type Cycle = Vec<(BehaviourId, EdgeId)>;
+
+/// The elementary cycles of the live graph, each once (rooted at its smallest behaviour).
+pub fn cycles(sp: &Space, live: &Live) -> Vec<Cycle> {
+    let n = sp.model.behaviours.len();
+    let mut out = Vec::new();
+    let mut steps = 0usize;
+    // One path and one marking for every root: the search leaves both as it found them.
+    let mut path: Cycle = Vec::new();
+    let mut on_path = vec![false; n];
+    for s in 0..n {
+        dfs(
+            sp,
+            live,
+            s,
+            s,
+            &mut path,
+            &mut on_path,
+            &mut out,
+            &mut steps,
+        );
+        if out.len() >= MAX_CYCLES || steps > MAX_STEPS {
+            break;
+        }
+    }
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn dfs(
+    sp: &Space,
+    live: &Live,
+    root: usize,
+    at: usize,
+    path: &mut Cycle,
+    on_path: &mut [bool],
+    out: &mut Vec<Cycle>,
+    steps: &mut usize,
+) {
+    *steps += 1;
+    if out.len() >= MAX_CYCLES || *steps > MAX_STEPS || path.len() >= MAX_LEN {
+        return;
+    }
+    on_path[at] = true;
+    for &e in &live.from[at] {
+        let t = sp.model.edges[e.index()].target.index();
+        if t < root {
+            continue;
+        }
+        path.push((BehaviourId(at as u32), e));
+        if t == root {
+            out.push(path.clone());
+        } else if !on_path[t] {
+            dfs(sp, live, root, t, path, on_path, out, steps);
+        }
+        path.pop();
+        if out.len() >= MAX_CYCLES {
+            break;
+        }
+    }
+    on_path[at] = false;
+}
+
+/// The behaviours of a cycle by name, the first repeated at the end.
+fn cycle_names(sp: &Space, c: &Cycle) -> Vec<String> {
+    let mut names: Vec<String> = c
+        .iter()
+        .map(|(b, _)| sp.model.behaviours[b.index()].name.clone())
+        .collect();
+    names.push(sp.model.behaviours[c[0].0.index()].name.clone());
+    names
+}
+
+/// Records the hull of each comparison's surface function (and its derivative) by op index,
+/// and its truth where every time it is met decides it one way.
+#[derive(Default)]
+struct Hulls {
+    s: HashMap<usize, Interval>,
+    truth: HashMap<usize, Option<bool>>,
+}
+
+impl Hooks<Interval> for Hulls {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        let t = cmp.on_interval(s);
+        self.note(pc, s, t);
+        t
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+impl Hulls {
+    fn note(&mut self, pc: usize, s: Interval, t: Tri) {
+        self.s.entry(pc).and_modify(|h| *h = h.hull(s)).or_insert(s);
+        let known = (t != Tri::Unknown).then_some(t == Tri::True);
+        (self.truth.entry(pc))
+            .and_modify(|o| {
+                if *o != known {
+                    *o = None;
+                }
+            })
+            .or_insert(known);
+    }
+}
+
+impl Hooks<Dual<Interval>> for Hulls {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Dual<Interval>, _: f64) -> Tri {
+        self.s
+            .entry(pc)
+            .and_modify(|h| *h = h.hull(s.d))
+            .or_insert(s.d);
+        cmp.on_interval(s.v)
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// The boxes of a branch and bound over `pred` that are not proved empty (at most `budget`
+/// evaluations; the undecided boxes left at the end are kept), in the coordinates of
+/// `Space::reduce`.
+pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
+    let relevant = sp.relevant(pred);
+    let mut queue = std::collections::VecDeque::from([sp.reduce(&sp.base)]);
+    let mut used = 0;
+    let mut keep = Vec::new();
+    while let Some(bx) = queue.pop_front() {
+        used += 1;
+        match sp.eval_box(pred, &bx) {
+            Tri::False => continue,
+            Tri::True => keep.push(bx),
+            Tri::Unknown => {
+                if used + queue.len() >= budget || sp.out_of_time() {
+                    keep.push(bx);
+                    continue;
+                }
+                match sp.bisect_among(&bx, Some(&relevant)) {
+                    Some((l, r)) => {
+                        queue.push_back(l);
+                        queue.push_back(r);
+                    }
+                    None => keep.push(bx),
+                }
+            }
+        }
+    }
+    keep
+}
+
+fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
+    let d = sp.code.layout.dwell;
+    sp.code.edges[e.index()]
+        .guard
+        .ops()
+        .iter()
+        .any(|op| op.reads().contains(d))
+}
+
+/// A lower bound on the time spent in the behaviour entered by `cin` (from `a`) before `cout` can fire,
+/// with what it rests on.
+fn min_dwell(
+    sp: &Space,
+    cx: &mut Ctx,
+    rng: &mut Rng,
+    a: BehaviourId,
+    cin: EdgeId,
+    cout: EdgeId,
+) -> Option<(f64, DwellBound)> {
+    let b = sp.model.edges[cin.index()].target;
+    let budget = cx.options.budget;
+    // Timer: the guard cannot hold for dwell < τ.
+    if reads_dwell(sp, cout) {
+        let d = sp.code.layout.dwell as usize;
+        let (mut lo, mut hi) = (0.0, cx.options.horizon_s);
+        for _ in 0..14 {
+            let tau = 0.5 * (lo + hi);
+            let mut bx = sp.base.clone();
+            bx[d] = Interval::new(0.0, tau);
+            cx.count_search();
+            let f = sp.search(
+                &[Step::Inv(b), Step::Guard(cout, true)],
+                &bx,
+                budget / 4,
+                0,
+                rng,
+            );
+            if f == Found::Never {
+                lo = tau;
+            } else {
+                hi = tau;
+            }
+        }
+        if lo > 0.0 {
+            let edge = sp.model.edge_label(cout);
+            return Some((lo, DwellBound::Timer { edge }));
+        }
+    }
+    // Hysteresis: the gap of every comparison of the next guard at entry, over its fastest rate.
+    let entry_pred = [Step::Inv(a), Step::Guard(cin, true), Step::Jump(cin)];
+    let mut at_entry = entry_pred.to_vec();
+    at_entry.push(Step::Guard(cout, true));
+    cx.count_search();
+    if sp.search(&at_entry, &sp.base, budget, 0, rng) != Found::Never {
+        return None;
+    }
+    let code = &sp.code.edges[cout.index()].guard;
+    let mut gaps = Hulls::default();
+    // Under the facts of the way in: the comparisons the entry's guard passed narrow what
+    // the next guard computes from the same values (`hit` says how far the obstacle is).
+    let numbers = sp.prepared_guard(cout).numbers();
+    for bx in leaves(sp, &entry_pred, budget) {
+        let mut f = sp.interval_frame(&bx);
+        // Loose: a gap is a distance the flow must cover, not a float's step.
+        let mut facts = super::facts::Facts::loose();
+        if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
+            continue;
+        }
+        let mut under = super::facts::Under::new(&facts, numbers);
+        under.seen = Some(Vec::new());
+        under.run(code.ops(), &mut f);
+        if under.empty {
+            continue;
+        }
+        for (pc, s, t) in under.seen.take().unwrap_or_default() {
+            gaps.note(pc, s, t);
+        }
+    }
+    let atoms = hexa_exec::surface::comparisons(code);
+    // Two arguments. If every comparison of the guard starts at a gap, none changes its truth
+    // before crossing its band: the smallest of their times bounds the dwell. And a comparison
+    // the guard needs to change (the guard cannot hold while it keeps its truth at entry)
+    // bounds it alone: the largest of those times does.
+    let mut every = Some((f64::INFINITY, None));
+    let mut needed: (f64, Option<DwellBound>) = (0.0, None);
+    for pc in atoms {
+        let gap = match gaps.s.get(&pc) {
+            Some(s) if !s.nan && s.lo > 0.0 => s.lo,
+            Some(s) if !s.nan && s.hi < 0.0 => -s.hi,
+            _ => {
+                every = None;
+                continue;
+            }
+        };
+        let entry_truth = gaps.truth.get(&pc).copied().flatten();
+        // To change its truth the comparison's surface function must cross the band |s| ≤ gap
+        // while `b` flows: its rate there bounds the time it takes. Leaves where the
+        // comparison is not reached leave it out (it does not decide the guard there).
+        let band = [
+            Step::Inv(b),
+            Step::Flows(b),
+            Step::Near(cout, pc, -gap, gap),
+        ];
+        let mut rates = Hulls::default();
+        for bx in leaves(sp, &band, budget) {
+            let mut f = sp.interval_frame(&bx);
+            let dir = sp.flow_box(b, &mut f);
+            let mut df: Vec<Dual<Interval>> = f
+                .iter()
+                .enumerate()
+                .map(|(i, v)| Dual::new(*v, dir.get(i).copied().unwrap_or(Interval::point(0.0))))
+                .collect();
+            let _ = interp::run(code.ops(), &mut df, &mut rates);
+        }
+        // No state of the flow domain near the band: the comparison never changes there.
+        let rate = match rates.s.get(&pc) {
+            None => 0.0,
+            Some(r) if r.maybe_nonfinite() => {
+                every = None;
+                continue;
+            }
+            Some(r) => r.mag(),
+        };
+        let t = if rate == 0.0 {
+            f64::INFINITY
+        } else {
+            gap / rate
+        };
+        let why = || DwellBound::Hysteresis {
+            entry: sp.model.edge_label(cin),
+            edge: sp.model.edge_label(cout),
+            behaviour: sp.model.behaviours[b.index()].name.clone(),
+            gap,
+            rate_per_s: rate,
+        };
+        if let Some((bound, w)) = &mut every {
+            if t < *bound {
+                *bound = t;
+                *w = Some(why());
+            }
+        }
+        if t > needed.0 {
+            if let Some(truth) = entry_truth {
+                cx.count_search();
+                if needs_change(sp, cout, pc, truth, budget) {
+                    needed = (t, Some(why()));
+                }
+            }
+        }
+    }
+    let (bound, why) = match every {
+        Some((t, w)) if t >= needed.0 && w.is_some() => (t, w),
+        _ => needed,
+    };
+    let why = why.filter(|_| bound > 0.0 && bound.is_finite())?;
+    Some((bound, why))
+}
+
+/// Decides the comparison at one op index as given, every other by interval.
+struct Forced {
+    pc: usize,
+    truth: bool,
+}
+
+impl Hooks<Interval> for Forced {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        if pc == self.pc {
+            Tri::from_bool(self.truth)
+        } else {
+            cmp.on_interval(s)
+        }
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// Whether the guard of `e` is proved false wherever its comparison at `pc` has the truth
+/// `truth` (or is not reached): the guard needs it to change.
+fn needs_change(sp: &Space, e: EdgeId, pc: usize, truth: bool, budget: usize) -> bool {
+    let ce = &sp.code.edges[e.index()];
+    let relevant = sp.relevant(&[Step::Guard(e, true)]);
+    let mut test = |bx: &[Interval]| {
+        let mut f = sp.interval_frame(bx);
+        match interp::run(ce.guard.ops(), &mut f, &mut Forced { pc, truth }) {
+            Ok(()) => f[ce.guard_out as usize].truth(),
+            Err(_) => Tri::Unknown,
+        }
+    };
+    let found = sp.prove_everywhere(&sp.base, &relevant, budget, &mut test);
+    found == Found::Never
+}
+
+/// The general clock argument for a cycle: a real variable `v` that one edge of the cycle
+/// resets to a constant K (and no other edge of it sets), that every behaviour of the cycle
+/// moves one way, at a rate in [r, R] with 0 < r (or the mirror), and that the guard of some
+/// edge of the cycle needs to have travelled D from K (proved false for v within D of K on the
+/// side it moves to): each round passes the reset and then that edge, so it takes at least
+/// D / R. The largest such bound over the variables and edges.
+fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f64, DwellBound)> {
+    let model = sp.model;
+    let budget = cx.options.budget;
+    let writes = |e: EdgeId, slot: u32| {
+        sp.code.edges[e.index()].resets.ops().iter().any(|op| {
+            op.writes()
+                .is_some_and(|(d, w)| d <= slot && slot < d + w as u32)
+        })
+    };
+    let mut best: Option<(f64, DwellBound)> = None;
+    for (vi, var) in model.vars.iter().enumerate() {
+        if var.ty != hexa_syntax::ast::Type::Real {
+            continue;
+        }
+        let slot = sp.code.layout.var[vi];
+        // One edge of the cycle resets it to a constant; no other edge of it writes it.
+        let resetting: Vec<EdgeId> = c
+            .iter()
+            .map(|&(_, e)| e)
+            .filter(|&e| writes(e, slot))
+            .collect();
+        let [reset] = resetting[..] else { continue };
+        let mut f = sp.interval_frame(&sp.base);
+        let _ = interp::run(
+            sp.code.edges[reset.index()].resets.ops(),
+            &mut f,
+            &mut Proving::default(),
+        );
+        let k = f[slot as usize];
+        if k.nan || k.lo != k.hi || !k.lo.is_finite() {
+            continue;
+        }
+        let k = k.lo;
+        // Every behaviour of the cycle moves it one way.
+        let mut rate: Option<Interval> = None;
+        for &(b, _) in c {
+            let Some(d) = sp.code.behaviours[b.index()].ders[vi] else {
+                rate = None;
+                break;
+            };
+            let mut r: Option<Interval> = None;
+            for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
+                let mut f = sp.interval_frame(&bx);
+                let _ = interp::run(
+                    sp.code.behaviours[b.index()].flows.ops(),
+                    &mut f,
+                    &mut Proving::default(),
+                );
+                let v = f[d.slot as usize];
+                r = Some(r.map_or(v, |o| o.hull(v)));
+            }
+            let Some(r) = r else { continue };
+            rate = Some(rate.map_or(r, |o| o.hull(r)));
+        }
+        let Some(rate) = rate else { continue };
+        if rate.maybe_nonfinite() || rate.contains(0.0) {
+            continue;
+        }
+        let up = rate.lo > 0.0;
+        let fastest = rate.mag();
+        // The edges of the cycle whose guard cannot hold until v has moved D from k.
+        for &(b, e) in c {
+            // Up to what the horizon's flow or the variable's domain allows, to 2⁻²⁰ of it.
+            let room = if up {
+                sp.base[slot as usize].hi - k
+            } else {
+                k - sp.base[slot as usize].lo
+            };
+            let (mut lo, mut hi) = (0.0, room.min(fastest * cx.options.horizon_s));
+            for _ in 0..20 {
+                let d = 0.5 * (lo + hi);
+                let mut bx = sp.base.clone();
+                let near = if up {
+                    Interval::new(k, k + d)
+                } else {
+                    Interval::new(k - d, k)
+                };
+                let Some(m) = bx[slot as usize].meet(near) else {
+                    break;
+                };
+                bx[slot as usize] = Interval::new(m.lo, m.hi);
+                cx.count_search();
+                if sp.search(
+                    &[Step::Inv(b), Step::Guard(e, true)],
+                    &bx,
+                    budget / 4,
+                    0,
+                    rng,
+                ) == Found::Never
+                {
+                    lo = d;
+                } else {
+                    hi = d;
+                }
+            }
+            // The bisection's box is closed at k + d: the guard is false for travel < lo.
+            let t = lo / fastest;
+            if lo > 0.0 && best.as_ref().is_none_or(|(b, _)| t > *b) {
+                best = Some((
+                    t,
+                    DwellBound::Clock {
+                        variable: var.name.clone(),
+                        reset: model.edge_label(reset),
+                        value: k,
+                        edge: model.edge_label(e),
+                        travel: lo,
+                        rate_per_s: fastest,
+                    },
+                ));
+            }
+        }
+    }
+    best
+}
+
+/// Whether cycle `c` can fire at one instant without end.
+enum Instant {
+    /// Right after the first edge fires, the second's guard cannot hold (proved).
+    TakesTime(EdgeId, EdgeId),
+    /// A point where every guard holds in turn, resets applied, for 64 jumps.
+    Witness(Vec<f64>),
+    /// No witness, and the first edge pair that cannot fire at one instant inside the sample
+    /// boxes is not proved so over the whole domain: the slots it read.
+    Sampled(EdgeId, EdgeId, Vec<bool>),
+    /// Neither within the budget.
+    Undecided,
+}
+
+fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant {
+    let budget = cx.options.budget;
+    let k = c.len();
+    let mut sampled = None;
+    for i in 0..k {
+        let (b, e) = c[i];
+        let (_, e2) = c[(i + 1) % k];
+        let pred = [
+            Step::Inv(b),
+            Step::Guard(e, true),
+            Step::Jump(e),
+            Step::Guard(e2, true),
+        ];
+        cx.count_search();
+        match sp.search(&pred, &sp.base, budget, 0, rng) {
+            Found::Never => return Instant::TakesTime(e, e2),
+            Found::Sampled if sampled.is_none() => sampled = Some((e, e2, sp.relevant(&pred))),
+            _ => {}
+        }
+    }
+    let mut pred = vec![Step::Inv(c[0].0)];
+    for &(_, e) in c {
+        pred.push(Step::Guard(e, true));
+        pred.push(Step::Jump(e));
+    }
+    pred.push(Step::Guard(c[0].1, true));
+    cx.count_search();
+    let start = c[0].0;
+    let replay = |x: &[f64]| {
+        let mut f = sp.point_frame(x);
+        let mut b = start;
+        for _ in 0..64 {
+            match sp.first_enabled(b, &mut f) {
+                Some(Some(e)) => {
+                    if sp.code.edges[e.index()].resets.run(&mut f).is_err() {
+                        return false;
+                    }
+                    f[sp.code.layout.dwell as usize] = 0.0;
+                    if sp.code.entry_capture.run(&mut f).is_err() {
+                        return false;
+                    }
+                    b = sp.model.edges[e.index()].target;
+                }
+                _ => return false,
+            }
+        }
+        true
+    };
+    match sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay) {
+        Found::Witness(x) => Instant::Witness(x),
+        _ => match sampled {
+            Some((e, e2, reads)) => Instant::Sampled(e, e2, reads),
+            None => Instant::Undecided,
+        },
+    }
+}
+
+fn run_options(cx: &Ctx) -> exec::Options {
+    exec::Options {
+        dt_s: cx.options.dt_s,
+        until_s: cx.options.horizon_s,
+        chatter: exec::ChatterOptions {
+            action: DetectorAction::Warn,
+            ..Default::default()
+        },
+        zeno: exec::ZenoOptions {
+            action: DetectorAction::Stop,
+            max_period: MAX_LEN,
+            ..Default::default()
+        },
+        // The checker's runs look for accumulations: a stall only warns.
+        stall: exec::StallOptions {
+            action: DetectorAction::Warn,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
+
+pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut Rng) {
+    let model = sp.model;
+    let all = cycles(sp, live);
+    let mut reported: Vec<Vec<EdgeId>> = Vec::new();
+    let mut initial_run: Option<(Summary, confirm::WitnessRun)> = None;
+    let mut k = 0;
+    for c in &all {
+        let names = cycle_names(sp, c);
+        let text = names.join(" -> ");
+        let first = &model.edges[c[0].1.index()];
+        // Instantaneous cycles.
+        match instantaneous(sp, cx, rng, c) {
+            Instant::TakesTime(e, next) => cx.record(
+                Search::new(Code::InstantaneousCycle, first.span, Standing::Proved, &text)
+                    .with_certificate(Certificate::CycleTakesTime {
+                        cycle: names.clone(),
+                        first: model.edge_label(e),
+                        next: model.edge_label(next),
+                    }),
+            ),
+            Instant::Sampled(e, next, reads) => cx.record(
+                Search::new(
+                    Code::InstantaneousCycle,
+                    first.span,
+                    Standing::Sampled,
+                    format!(
+                        "{text}: right after `{}` fires, the guard of `{}` cannot hold",
+                        model.edge_label(e),
+                        model.edge_label(next)
+                    ),
+                )
+                .with_sampled(sp.sampled_ranges(&reads)),
+            ),
+            Instant::Undecided => cx.record(Search::new(
+                Code::InstantaneousCycle,
+                first.span,
+                Standing::Undecided,
+                format!("{text}: no two consecutive guards proved exclusive, and no point found where every guard holds in turn"),
+            )),
+            Instant::Witness(x) => {
+                k += 1;
+                let (summary, run) = confirm::run_from(
+                    sp,
+                    &x,
+                    c[0].0,
+                    run_options(cx),
+                    format!("instantaneous-cycle-{k}"),
+                );
+                cx.report.runs.push(run);
+                let result = match &summary.end {
+                    End::Error(e @ exec::ExecError::InstantaneousCycle { .. }) => RunResult {
+                        confirmed: true,
+                        end: RunEnd::Error(e.code()),
+                        switches: summary.events,
+                        window_s: None,
+                        last_switch_t_s: None,
+                        t_end_s: summary.t_end_s,
+                    },
+                    _ => confirm::unconfirmed(&summary),
+                };
+                let guards: Vec<Step> = c.iter().map(|&(_, e)| Step::Guard(e, true)).collect();
+                let reads = sp.relevant(&guards);
+                cx.push(
+                    Diagnostic::error(
+                        Code::InstantaneousCycle,
+                        first.span,
+                        format!("the cycle {text} can fire at one instant, without end"),
+                    )
+                    .with_label("first edge of the cycle")
+                    .with_witness(Witness {
+                        run: Some(Confirmation::Run(result)),
+                        ..sp.witness(&x, Some(c[0].0), Some(&reads))
+                    })
+                    .with_note(
+                        "this is the extreme Zeno behaviour: infinitely many switches at one instant",
+                    )
+                    .with_standing(
+                        Standing::Witnessed,
+                        "every guard holds in turn, resets applied, for 64 jumps",
+                    ),
+                );
+                continue;
+            }
+        }
+        // Certificates.
+        // The clock argument first: it bounds a whole round; then one behaviour's dwell.
+        let n = c.len();
+        let mut cert = clock_bound(sp, cx, rng, c);
+        for i in 0..n {
+            if cert.is_some() {
+                break;
+            }
+            let (a, cin) = c[i];
+            let cout = c[(i + 1) % n].1;
+            cert = min_dwell(sp, cx, rng, a, cin, cout);
+        }
+        if let Some((tau, dwell)) = cert {
+            cx.record(
+                Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
+                    Certificate::NonZeno {
+                        cycle: names.clone(),
+                        min_round_s: tau,
+                        dwell,
+                    },
+                ),
+            );
+            continue;
+        }
+        // Chattering pairs are reported as chattering.
+        let edges: Vec<EdgeId> = c.iter().map(|x| x.1).collect();
+        if pairs
+            .iter()
+            .any(|p| edges.iter().all(|e| *e == p.2 || *e == p.3))
+        {
+            continue;
+        }
+        // A run that may show contraction.
+        let contains_initial = c.iter().any(|(b, _)| *b == model.initial);
+        let summary = if contains_initial {
+            if initial_run.is_none() {
+                let x = initial_state(sp, rng);
+                initial_run = x.map(|x| {
+                    confirm::run_from(
+                        sp,
+                        &x,
+                        model.initial,
+                        run_options(cx),
+                        "zeno-initial".into(),
+                    )
+                });
+            }
+            initial_run.clone()
+        } else {
+            cx.count_search();
+            match sp.search(
+                &[Step::Inv(c[0].0), Step::Flows(c[0].0)],
+                &sp.base,
+                cx.options.budget / 4,
+                cx.options.samples,
+                rng,
+            ) {
+                Found::Witness(x) => Some(confirm::run_from(
+                    sp,
+                    &x,
+                    c[0].0,
+                    run_options(cx),
+                    format!("zeno-{}", k + 1),
+                )),
+                _ => None,
+            }
+        };
+        let Some((summary, run)) = summary else {
+            cx.record(Search::new(
+                Code::Zeno,
+                first.span,
+                Standing::Undecided,
+                format!("{text}: no start point for a run"),
+            ));
+            continue;
+        };
+        match &summary.end {
+            End::Zeno(z) if z.edges.iter().all(|e| edges.contains(e)) => {
+                if reported.iter().any(|r| r == &z.edges) {
+                    continue;
+                }
+                reported.push(z.edges.clone());
+                k += 1;
+                let mut run = run;
+                run.name = format!("zeno-{k}");
+                let mut witness = match &run.last {
+                    Some(last) => Witness {
+                        t_s: Some(last.t_s),
+                        ..sp.witness(&last.state, Some(last.behaviour), None)
+                    },
+                    None => Witness::default(),
+                };
+                cx.report.runs.push(run);
+                witness.accumulation = Some(Accumulation {
+                    t_s: z.accumulation_t_s,
+                    ratio: z.ratio,
+                    period: z.period,
+                });
+                witness.run = Some(Confirmation::Run(RunResult {
+                    confirmed: true,
+                    end: RunEnd::Zeno,
+                    switches: u64::from(z.events),
+                    window_s: None,
+                    last_switch_t_s: Some(z.last_t_s),
+                    t_end_s: summary.t_end_s,
+                }));
+                cx.push(
+                    Diagnostic::warning(
+                        Code::Zeno,
+                        first.span,
+                        format!(
+                            "the switching times of {text} accumulate at t ≈ {} s: {} {} times the one before",
+                            fmt_num(z.accumulation_t_s),
+                            if z.period == 1 {
+                                "each interval between switches is".to_string()
+                            } else {
+                                format!("each round of {} switches takes", z.period)
+                            },
+                            fmt_num(z.ratio)
+                        ),
+                    )
+                    .with_label("on this cycle")
+                    .with_witness(witness)
+                    .with_standing(
+                        Standing::Witnessed,
+                        "a run whose rounds of the cycle shrink geometrically",
+                    )
+                    .with_help("bound the number of switches (a minimum dwell, a reset that ends the cycle)"),
+                );
+            }
+            _ => cx.record(Search::new(
+                Code::Zeno,
+                first.span,
+                Standing::Undecided,
+                format!(
+                    "{text}: no certificate, and a run of {} s shows no accumulation ({} switches)",
+                    fmt_num(summary.t_end_s),
+                    summary.events
+                ),
+            )),
+        }
+    }
+}
+
+/// The declared initial state, with inputs sampled from their ranges.
+fn initial_state(sp: &Space, rng: &mut Rng) -> Option<Vec<f64>> {
+    let x = sp.sample(rng);
+    let mut f = sp.point_frame(&x);
+    sp.code.var_init.run(&mut f).ok()?;
+    sp.code.initial_resets.run(&mut f).ok()?;
+    Some(f[..sp.state_len].to_vec())
+}

@@ -1,0 +1,337 @@
+//! The analysis part of `hexa check`: `--budget`, `--time-budget`, `--explain CODE`,
+//! `--witness DIR`. Runs `hexa_check` on a well-formed model, adds its findings, prints the
+//! explanation and the searches that are no finding (certificates, undecided searches) of a
+//! code, writes confirming runs as CSV, and makes the one-line account of a file.
+
+use super::Exit;
+use clap::Args;
+use hexa_check::{self as analysis, Effort};
+use hexa_diag::{Code, Search, Standing};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+#[derive(Debug, Args)]
+pub struct AnalysisArgs {
+    /// Describe a finding code with a small example; with files, also list that code's
+    /// certificates and undecided searches for them.
+    #[arg(long, value_name = "CODE")]
+    pub explain: Option<Code>,
+    /// Write each confirming run of the analysis as CSV into this directory.
+    #[arg(long, value_name = "DIR")]
+    pub witness: Option<PathBuf>,
+    /// Boxes one proof may evaluate before it gives up (the analysis's search budget).
+    #[arg(long, value_name = "N", default_value_t = analysis::Options::default().budget as u32,
+          value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
+    pub budget: u32,
+    /// Spend up to this time on the analysis of each file (`2s`, `500ms`): rounds from `--budget`
+    /// up, four times the boxes each, while searches are left open; the result is the last
+    /// round that finished (not deterministic: it depends on the machine's speed).
+    #[arg(long, value_name = "T", value_parser = parse_time_budget, allow_hyphen_values = true)]
+    pub time_budget: Option<Duration>,
+    /// Skip the analysis (front-end findings only).
+    #[arg(long)]
+    pub no_analysis: bool,
+    /// For the `chattering` findings, suggest a hysteresis band as a unified diff of the file
+    /// (on stdout), shown only when the patched automaton checks free of chattering and runs
+    /// from each witness without chattering.
+    #[arg(long)]
+    pub suggest: bool,
+    /// Write the patched automaton of `--suggest` to this file (one FILE checked only).
+    #[arg(long, value_name = "FILE")]
+    pub suggest_write: Option<PathBuf>,
+}
+
+/// The longest `--time-budget`, s (a day).
+const MAX_TIME_BUDGET_S: f64 = 86_400.0;
+
+/// `--time-budget`: a positive number of seconds (`2s`, `1.5s`, `2`) or milliseconds (`500ms`),
+/// at most a day.
+pub(super) fn parse_time_budget(s: &str) -> Result<Duration, String> {
+    let t = s.trim();
+    let (num, scale) = if let Some(n) = t.strip_suffix("ms") {
+        (n, 1e-3)
+    } else if let Some(n) = t.strip_suffix('s') {
+        (n, 1.0)
+    } else {
+        (t, 1.0)
+    };
+    let bad = || {
+        format!("`{s}` is not a time: write seconds or milliseconds, as `2s` or `500ms`, more than 0 and at most {MAX_TIME_BUDGET_S} s")
+    };
+    let v: f64 = num.trim().parse().map_err(|_| bad())?;
+    let secs = v * scale;
+    if !(secs > 0.0 && secs <= MAX_TIME_BUDGET_S) {
+        return Err(bad());
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
+/// What the analysis of a file left for the account and `--format json`.
+#[derive(Debug)]
+pub struct Analysed {
+    /// Every search that is no finding.
+    pub searches: Vec<Search>,
+    pub effort: Effort,
+    /// The time budget it ran under.
+    pub time_budget: Option<Duration>,
+    /// The bands suggested for its chattering findings, not yet checked.
+    pub suggestions: Vec<analysis::suggest::Suggestion>,
+    /// The options it ran with (for the suggestions' check).
+    pub options: analysis::Options,
+}
+
+impl Analysed {
+    /// The searches left open: undecided, or resting on the sampled ranges.
+    pub fn open(&self) -> impl Iterator<Item = &Search> {
+        self.searches.iter().filter(|s| !s.standing.is_decided())
+    }
+}
+
+/// Why a file was not analysed, for its account.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotAnalysed {
+    /// `--no-analysis`.
+    Off,
+    /// The front end found errors (or the file is malformed).
+    Errors,
+}
+
+fn plural(n: usize, word: &str) -> String {
+    let end = match (n, word.ends_with('h')) {
+        (1, _) => "",
+        (_, true) => "es",
+        _ => "s",
+    };
+    format!("{n} {word}{end}")
+}
+
+/// `N code, M code` for the searches of one standing, by code in the table's order.
+fn by_code<'a>(searches: impl Iterator<Item = &'a Search>) -> (usize, String) {
+    let mut counts: Vec<(Code, usize)> = Vec::new();
+    for s in searches {
+        match counts.iter_mut().find(|(c, _)| *c == s.code) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((s.code, 1)),
+        }
+    }
+    counts.sort();
+    let total = counts.iter().map(|(_, n)| n).sum();
+    let parts: Vec<String> = counts.iter().map(|(c, n)| format!("{c} {n}")).collect();
+    (total, parts.join(", "))
+}
+
+/// The one-line account of a checked file: its errors and warnings, and what the analysis left
+/// open (by code) with the way to see it, or why it did not run.
+pub fn account(
+    name: &str,
+    errors: usize,
+    warnings: usize,
+    analysed: Result<&Analysed, NotAnalysed>,
+) -> String {
+    let mut line = format!(
+        "{name}: {}, {}",
+        plural(errors, "error"),
+        plural(warnings, "warning")
+    );
+    let a = match analysed {
+        Err(NotAnalysed::Off) => return line + "; not analysed (`--no-analysis`)",
+        Err(NotAnalysed::Errors) => return line + "; not analysed: the file has errors",
+        Ok(a) => a,
+    };
+    let (undecided, u_codes) = by_code(a.open().filter(|s| s.standing == Standing::Undecided));
+    let (sampled, s_codes) = by_code(a.open().filter(|s| s.standing == Standing::Sampled));
+    if undecided + sampled == 0 {
+        line.push_str("; every search decided");
+    } else {
+        let mut parts = Vec::new();
+        if undecided > 0 {
+            parts.push(format!(
+                "{} not decided within the budget ({u_codes})",
+                plural(undecided, "search")
+            ));
+        }
+        if sampled > 0 {
+            let verb = if sampled == 1 { "rests" } else { "rest" };
+            parts.push(format!(
+                "{sampled} {verb} on the sampled ranges ({s_codes})"
+            ));
+        }
+        line.push_str(&format!(
+            "; {}: `hexa check --explain CODE {name}` lists them",
+            parts.join(", ")
+        ));
+    }
+    if let Some(t) = a.time_budget {
+        let e = a.effort;
+        line.push_str(&if e.cut_short {
+            format!(
+                " (the time budget of {} s ran out in the first round, at `--budget {}`: later searches were cut short)",
+                hexa_diag::fmt_num(t.as_secs_f64()),
+                e.budget
+            )
+        } else {
+            format!(
+                " (within the time budget of {} s: the result of `--budget {}`, round {} of {})",
+                hexa_diag::fmt_num(t.as_secs_f64()),
+                e.budget,
+                e.round,
+                e.rounds
+            )
+        });
+    }
+    line
+}
+
+/// `hexa check --explain CODE` without files.
+pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
+    if let Some(code) = args.explain {
+        writeln!(std::io::stdout(), "{}", code.explanation())?;
+    }
+    Ok(Exit::Ok)
+}
+
+/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the
+/// explanation of `--explain CODE` (unless `explained` says it was given for an earlier file)
+/// and its searches go to `out`. Returns what the analysis left for the account, or why it did
+/// not run.
+pub fn extend(
+    args: &AnalysisArgs,
+    path: &Path,
+    dt_s: f64,
+    loaded: &mut hexa_core::Loaded,
+    out: &mut String,
+    explained: &mut bool,
+) -> anyhow::Result<Result<Analysed, NotAnalysed>> {
+    if let Some(code) = args.explain {
+        let text = code.explanation();
+        if !*explained {
+            out.push_str(text);
+            out.push_str("\n\n");
+            *explained = true;
+        }
+    }
+    if args.no_analysis {
+        return Ok(Err(NotAnalysed::Off));
+    }
+    let options = analysis::Options {
+        budget: args.budget as usize,
+        time_budget: args.time_budget,
+        dt_s,
+        ..Default::default()
+    };
+    let Some(report) = analysis::extend(loaded, &options) else {
+        return Ok(Err(NotAnalysed::Errors));
+    };
+    if let Some(code) = args.explain {
+        for s in report.searches.iter().filter(|s| s.code == code) {
+            out.push_str(&format!("{}: {s}\n", path.display()));
+        }
+    }
+    if let Some(dir) = &args.witness {
+        std::fs::create_dir_all(dir)?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| "automaton".into());
+        for run in &report.runs {
+            let file = dir.join(format!("{stem}-{}.csv", run.name));
+            let mut w = csv::Writer::from_path(&file)?;
+            w.write_record(&run.columns)?;
+            for row in run.text_rows() {
+                w.write_record(&row)?;
+            }
+            w.flush()?;
+        }
+    }
+    Ok(Ok(Analysed {
+        searches: report.searches,
+        effort: report.effort,
+        time_budget: args.time_budget,
+        suggestions: report.suggestions,
+        options,
+    }))
+}
+
+/// `--suggest`: the file's bands, patched into `src` and checked; the diff (or, as JSON, one
+/// object) for stdout, the notes for stderr, and the patched text when it passed its check.
+/// `resolve` loads a patched text as the file was (the same `--set`, `--scenario` and `--dt`).
+pub fn suggest(
+    name: &str,
+    src: &str,
+    a: &Analysed,
+    json: bool,
+    resolve: impl Fn(&str) -> Option<hexa_core::Loaded>,
+) -> (String, String, Option<String>) {
+    use analysis::suggest;
+    let (mut out, mut err) = (String::new(), String::new());
+    if a.suggestions.is_empty() {
+        return (out, err, None);
+    }
+    let usable: Vec<suggest::Suggestion> = a
+        .suggestions
+        .iter()
+        .filter(|s| s.refused.is_none())
+        .cloned()
+        .collect();
+    let mut refused = Vec::new();
+    for s in a.suggestions.iter() {
+        if let Some(why) = &s.refused {
+            refused.push(format!(
+                "no band between `{}` and `{}`: {why}",
+                s.behaviours[0], s.behaviours[1]
+            ));
+        }
+    }
+    let patched = suggest::patch(src, &usable);
+    let verdict = if usable.is_empty() {
+        Err("no chattering finding has a band to suggest".to_string())
+    } else {
+        match resolve(&patched) {
+            None => Err("the patched file does not load".to_string()),
+            Some(l) if l.has_errors() => {
+                Err("the patched file has errors (the edits do not type)".to_string())
+            }
+            Some(l) => match &l.model {
+                None => Err("the patched file does not load".to_string()),
+                Some(m) => suggest::verify(m, &usable, &a.options),
+            },
+        }
+    };
+    let diff = hexa_diag::unified_diff(name, src, &patched);
+    if json {
+        let bands: Vec<serde_json::Value> = a
+            .suggestions
+            .iter()
+            .map(|s| {
+                serde_json::json!({"behaviours": s.behaviours, "edges": s.edges,
+                    "delta": s.delta, "rate_per_s": s.rate_per_s, "dt_s": s.dt_s,
+                    "margin": suggest::MARGIN, "refused": s.refused})
+            })
+            .collect();
+        let v = serde_json::json!({"kind": "suggestion", "file": name,
+            "shown": verdict.is_ok(), "why_not": verdict.as_ref().err(),
+            "diff": verdict.is_ok().then_some(&diff), "bands": bands});
+        out.push_str(&format!("{v}\n"));
+    } else {
+        for r in &refused {
+            err.push_str(&format!("{name}: suggestion: {r}\n"));
+        }
+        match &verdict {
+            Ok(()) => {
+                for s in &usable {
+                    err.push_str(&format!("{name}: suggestion: {}\n", s.describe()));
+                }
+                err.push_str(&format!(
+                    "{name}: suggestion checked: the patched automaton has no chattering finding, and a run from each witness does not chatter\n"
+                ));
+                out.push_str(&diff);
+            }
+            Err(why) => err.push_str(&format!(
+                "{name}: suggestion not shown: it fails its check: {why}\n"
+            )),
+        }
+    }
+    let ok = verdict.is_ok();
+    (out, err, ok.then_some(patched))
+}

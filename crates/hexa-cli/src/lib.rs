@@ -1,0 +1,223 @@
+//! The command-line interface: one module per subcommand, each handing the work to the library,
+//! and one per file a run writes (`trace`, `events`, through `output`) and its summary (`report`);
+//! here, what they share. Only this part of hexa prints, reads files and decides exit codes.
+
+pub mod analysis;
+pub mod check;
+pub mod events;
+pub mod fmt;
+pub mod gait;
+pub mod graph;
+pub mod leg;
+pub mod lsp;
+pub mod observe;
+pub mod output;
+pub mod report;
+pub mod run;
+pub mod study;
+pub mod trace;
+pub mod world;
+
+use hexa_core::sema::Override;
+use hexa_diag::{Code, Diagnostic};
+use hexa_sim::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// How a command ended; the process exits with this code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Exit {
+    /// 0: no finding is an error.
+    Ok = 0,
+    /// 1: a finding is an error (or a target is unreachable, a run failed).
+    Findings = 1,
+    /// 2: the input could not be read, parsed or typed, or the command line is wrong.
+    Usage = 2,
+    /// 130 (128 + SIGINT): a run was interrupted (SIGINT or SIGTERM) and ended after a whole step.
+    Interrupted = 130,
+}
+
+/// `print!` that returns the `io::Result` instead of panicking, so that a closed pipe reaches
+/// `main` (with `?`) and ends the program quietly.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        std::io::Write::write_fmt(&mut std::io::stdout().lock(), format_args!($($arg)*))
+    };
+}
+
+/// `println!` that returns the `io::Result` (see [`out!`]).
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::out!("{}\n", format_args!($($arg)*))
+    };
+}
+
+/// `eprint!` that returns the `io::Result` (see [`out!`]).
+macro_rules! eout {
+    ($($arg:tt)*) => {
+        std::io::Write::write_fmt(&mut std::io::stderr().lock(), format_args!($($arg)*))
+    };
+}
+
+/// `eprintln!` that returns the `io::Result` (see [`out!`]).
+macro_rules! eoutln {
+    ($($arg:tt)*) => {
+        $crate::eout!("{}\n", format_args!($($arg)*))
+    };
+}
+
+pub(crate) use {eout, eoutln, out, outln};
+
+/// Whether an error comes from writing to a pipe whose reader has gone (`hexa … | head -1`):
+/// the program then ends quietly, as a filter does.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+impl From<hexa_core::Outcome> for Exit {
+    fn from(o: hexa_core::Outcome) -> Exit {
+        match o {
+            hexa_core::Outcome::Clean => Exit::Ok,
+            hexa_core::Outcome::Findings => Exit::Findings,
+            hexa_core::Outcome::Malformed => Exit::Usage,
+        }
+    }
+}
+
+/// When diagnostics on stderr get colours: `--color auto|always|never`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum ColorWhen {
+    /// When stderr is a terminal and `NO_COLOR` is unset or empty.
+    #[default]
+    Auto,
+    Always,
+    Never,
+}
+
+impl ColorWhen {
+    /// Whether to colour, for a stderr that is a terminal or not and the value of `NO_COLOR`
+    /// (no-color.org: set and not empty turns colours off; `--color always` still colours).
+    pub fn colors(self, terminal: bool, no_color: Option<&std::ffi::OsStr>) -> bool {
+        match self {
+            ColorWhen::Always => true,
+            ColorWhen::Never => false,
+            ColorWhen::Auto => terminal && no_color.is_none_or(|v| v.is_empty()),
+        }
+    }
+}
+
+/// The `--color` of this run, set once by the binary.
+static COLOR_WHEN: std::sync::OnceLock<ColorWhen> = std::sync::OnceLock::new();
+
+/// Sets `--color` for the run (the first call wins).
+pub fn set_color(when: ColorWhen) {
+    let _ = COLOR_WHEN.set(when);
+}
+
+/// Whether diagnostics on stderr get colours (`ColorWhen::colors` for this run).
+pub fn color() -> bool {
+    let when = COLOR_WHEN.get().copied().unwrap_or_default();
+    when.colors(
+        std::io::stderr().is_terminal(),
+        std::env::var_os("NO_COLOR").as_deref(),
+    )
+}
+
+/// `--set NAME=VALUE`.
+pub fn parse_override(s: &str) -> Result<Override, hexa_core::sema::OverrideParseError> {
+    s.parse()
+}
+
+/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
+/// file each get their own message. `what` names the kind of file (`a `.ha` file`), `starts` what
+/// it begins with, for the message about an empty one.
+fn read_text(path: &Path, what: &str, starts: &str) -> Result<String, String> {
+    let shown = path.display();
+    if path.is_dir() {
+        return Err(format!("`{shown}` is a directory, not {what}"));
+    }
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(format!("cannot read `{shown}`: no such file"))
+        }
+        Err(e) => return Err(format!("cannot read `{shown}`: {e}")),
+    };
+    if bytes.is_empty() {
+        return Err(format!("`{shown}` is empty; {what} begins with {starts}"));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
+        let line = text.matches('\n').count() + 1;
+        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})")
+    })
+}
+
+/// A `.ha` file's text (see [`read_text`]).
+pub fn read_source(path: &Path) -> Result<String, String> {
+    read_text(path, "a `.ha` file", "`automaton NAME`")
+}
+
+/// A scenario file's text (see [`read_text`]).
+pub fn read_scenario(path: &Path) -> Result<String, String> {
+    read_text(path, "a scenario", "`name = \"...\"`")
+}
+
+/// A configuration that cannot be resolved, shown where it is wrong.
+pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
+    match e {
+        ConfigError::Scenario { embedded, error } => {
+            sources.one(&error.to_diagnostic(), sources.scenario(*embedded), how)
+        }
+        ConfigError::Setting {
+            name,
+            value,
+            expected,
+            origin,
+        } => {
+            let value = hexa_exec::fmt_real(*value);
+            match origin {
+                Origin::Scenario { span, .. } => {
+                    let span = hexa_syntax::ast::Span::new(span.start, span.end);
+                    let message = format!("`{name}` must be {expected}, not {value}");
+                    let d = Diagnostic::error(Code::Scenario, span, message);
+                    sources.one(&d, sources.scenario(false), how)
+                }
+                Origin::CommandLine(flag) => {
+                    let message = format!("{flag} must be {expected}, not {value}");
+                    let d = Diagnostic::error(Code::Options, Default::default(), &message);
+                    match how {
+                        Render::Human { .. } => format!("error: {message}\n"),
+                        Render::Json => sources.one(&d, (COMMAND_LINE, ""), how),
+                    }
+                }
+                Origin::Default => format!("error: {e} (hexa's default)\n"),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ColorWhen;
+    use std::ffi::OsStr;
+
+    #[test]
+    fn colours_follow_the_flag_then_no_color_then_the_terminal() {
+        let set = Some(OsStr::new("1"));
+        let empty = Some(OsStr::new(""));
+        assert!(ColorWhen::Auto.colors(true, None));
+        assert!(
+            ColorWhen::Auto.colors(true, empty),
+            "an empty NO_COLOR is unset"
+        );
+        assert!(!ColorWhen::Auto.colors(true, set));
+        assert!(!ColorWhen::Auto.colors(false, None));
+        assert!(ColorWhen::Always.colors(false, set));
+        assert!(!ColorWhen::Never.colors(true, None));
+    }
+}

@@ -1,0 +1,744 @@
+//! `hexa lsp`: a language server on stdin and stdout (the Language Server Protocol, through
+//! rust-analyzer's `lsp-server` and `lsp-types`). The answers come from `hexa::ide`; here are
+//! the protocol and the threads: a reader that frames messages and answers what is not JSON-RPC
+//! with an error instead of ending, the message loop, and the checker's worker, which runs the
+//! diagnostics of the newest text of each document off the loop and never publishes those of a
+//! text an edit has replaced.
+
+use super::Exit;
+use clap::Args;
+use crossbeam_channel::{Receiver, Sender};
+use hexa::ide::{self, CompletionKind, Document, Highlight, Lines, SymbolKind};
+use hexa_core::sema::DeclKind;
+use hexa_diag::{Diagnostic as Finding, Severity};
+use hexa_syntax::ast::Span;
+use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
+use lsp_types as lsp;
+use std::collections::HashMap;
+use std::io::{BufRead, Read, Write};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// Run a language server on stdin and stdout, for an editor.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "The editor starts it; it speaks the Language Server Protocol over stdio: diagnostics as you type (those of `hexa check --time-budget T`, the analysis off the message loop), hover, go to definition, completion, document symbols, semantic tokens and formatting (`hexa fmt`'s layout). README \"Editors\" has the set-up for VS Code, Neovim and Helix.\n\nExamples:\n  hexa lsp\n  hexa lsp --time-budget 500ms\n  hexa lsp --no-analysis\n\nExit codes: 0 after `shutdown` and `exit`, 1 when the input ends or `exit` comes without `shutdown`."
+)]
+pub struct LspArgs {
+    /// The analysis of each edit may take up to this time (`2s`, `500ms`), at `hexa check`'s
+    /// default budget and in rounds above it while time is left (as `hexa check --time-budget`).
+    #[arg(long, value_name = "T", default_value = "1s",
+          value_parser = super::analysis::parse_time_budget, allow_hyphen_values = true)]
+    pub time_budget: Duration,
+    /// Front-end findings only (as `hexa check --no-analysis`).
+    #[arg(long)]
+    pub no_analysis: bool,
+}
+
+/// The largest message the server reads, bytes.
+const MAX_MESSAGE: usize = 64 << 20;
+
+pub fn run(args: LspArgs) -> anyhow::Result<Exit> {
+    let (to_loop, from_reader) = crossbeam_channel::unbounded::<Message>();
+    let (to_writer, from_loop) = crossbeam_channel::unbounded::<Message>();
+    let writer = std::thread::spawn(move || -> std::io::Result<()> {
+        for msg in from_loop {
+            msg.write(&mut std::io::stdout().lock())?;
+        }
+        Ok(())
+    });
+    std::thread::spawn(move || read_messages(to_loop));
+    let connection = Connection {
+        sender: to_writer,
+        receiver: from_reader,
+    };
+    let budget = (!args.no_analysis).then_some(args.time_budget);
+    let exit = Server::new(connection, budget).run();
+    // The loop's sender is gone: the writer writes what it was given, and ends. An analysis
+    // still running is not waited for.
+    let _ = writer.join();
+    Ok(exit)
+}
+
+/// Writes one framed message of JSON text to stdout.
+fn write_frame(text: &str) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    write!(out, "Content-Length: {}\r\n\r\n{text}", text.len())?;
+    out.flush()
+}
+
+/// A JSON-RPC error for what cannot be read as a message (no id to answer to: `null`).
+fn frame_error(code: ErrorCode, message: &str) {
+    let v = serde_json::json!({"jsonrpc": "2.0", "id": null,
+        "error": {"code": code as i32, "message": message}});
+    let _ = write_frame(&v.to_string());
+}
+
+/// Reads framed messages from stdin and passes them on until the input ends or `exit` comes.
+/// A frame whose body is not JSON, or not a JSON-RPC message, is answered with an error (parse
+/// error, invalid request), and reading goes on.
+fn read_messages(to_loop: Sender<Message>) {
+    let stdin = std::io::stdin();
+    let mut input = stdin.lock();
+    loop {
+        let mut length: Option<usize> = None;
+        let mut header_error = None;
+        loop {
+            let mut line = String::new();
+            match input.read_line(&mut line) {
+                Ok(0) | Err(_) => return,
+                Ok(_) => {}
+            }
+            let line = line.trim_end_matches(['\r', '\n']);
+            if line.is_empty() {
+                break;
+            }
+            match line.split_once(':') {
+                Some((name, value)) if name.eq_ignore_ascii_case("content-length") => {
+                    match value.trim().parse::<usize>() {
+                        Ok(n) if n <= MAX_MESSAGE => length = Some(n),
+                        _ => header_error = Some(format!("bad Content-Length `{}`", value.trim())),
+                    }
+                }
+                Some(_) => {}
+                None => header_error = Some(format!("malformed header line {line:?}")),
+            }
+        }
+        let Some(n) = length.filter(|_| header_error.is_none()) else {
+            let why = header_error.unwrap_or_else(|| "a message without Content-Length".into());
+            frame_error(ErrorCode::ParseError, &why);
+            continue;
+        };
+        let mut body = vec![0; n];
+        if input.read_exact(&mut body).is_err() {
+            return;
+        }
+        let value: serde_json::Value = match serde_json::from_slice(&body) {
+            Ok(v) => v,
+            Err(e) => {
+                frame_error(
+                    ErrorCode::ParseError,
+                    &format!("the message is not JSON: {e}"),
+                );
+                continue;
+            }
+        };
+        let msg: Message = match serde_json::from_value(value.clone()) {
+            Ok(m) => m,
+            Err(e) => {
+                let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
+                let v = serde_json::json!({"jsonrpc": "2.0", "id": id, "error": {
+                    "code": ErrorCode::InvalidRequest as i32,
+                    "message": format!("not a JSON-RPC request, response or notification: {e}")}});
+                let _ = write_frame(&v.to_string());
+                continue;
+            }
+        };
+        let exit = matches!(&msg, Message::Notification(n) if n.method == "exit");
+        if to_loop.send(msg).is_err() || exit {
+            return;
+        }
+    }
+}
+
+/// A text for the checker's worker: the document, its version and text (`None`: it was
+/// closed, its diagnostics are cleared).
+struct Job {
+    uri: lsp::Uri,
+    version: i32,
+    text: Option<Arc<str>>,
+}
+
+/// The newest version of each open document, which a worker's result must still be of.
+type Versions = Arc<Mutex<HashMap<String, i32>>>;
+
+/// A document's key in the server's maps: its URI as text (`lsp::Uri` hashes through a cache,
+/// which makes a poor key).
+fn key(uri: &lsp::Uri) -> String {
+    uri.as_str().to_string()
+}
+
+fn current(versions: &Versions, uri: &lsp::Uri, version: i32) -> bool {
+    versions
+        .lock()
+        .map(|v| v.get(&key(uri)) == Some(&version))
+        .unwrap_or(false)
+}
+
+/// The checker's worker: takes the newest job of each document (the older ones waiting are
+/// dropped), runs the diagnostics, and publishes them if no edit came meanwhile.
+fn check_worker(
+    jobs: Receiver<Job>,
+    out: Sender<Notification>,
+    versions: Versions,
+    budget: Option<Duration>,
+) {
+    while let Ok(first) = jobs.recv() {
+        let mut newest: Vec<Job> = vec![first];
+        for job in jobs.try_iter() {
+            newest.retain(|j| j.uri != job.uri);
+            newest.push(job);
+        }
+        for job in newest {
+            let diagnostics = match &job.text {
+                None => Vec::new(),
+                Some(text) => {
+                    if !current(&versions, &job.uri, job.version) {
+                        continue;
+                    }
+                    let findings = std::panic::catch_unwind(|| ide::diagnostics(text, budget))
+                        .unwrap_or_default();
+                    let lines = Lines::new(text);
+                    findings
+                        .iter()
+                        .map(|d| diagnostic(&job.uri, text, &lines, d))
+                        .collect()
+                }
+            };
+            if job.text.is_some() && !current(&versions, &job.uri, job.version) {
+                continue;
+            }
+            let params = lsp::PublishDiagnosticsParams {
+                uri: job.uri,
+                diagnostics,
+                version: job.text.is_some().then_some(job.version),
+            };
+            let n = Notification::new("textDocument/publishDiagnostics".into(), params);
+            if out.send(n).is_err() {
+                return;
+            }
+        }
+    }
+}
+
+fn range(text: &str, lines: &Lines, span: Span) -> lsp::Range {
+    let p = |o: u32| {
+        let (line, character) = lines.position(text, o as usize);
+        lsp::Position { line, character }
+    };
+    lsp::Range {
+        start: p(span.start),
+        end: p(span.end),
+    }
+}
+
+/// A finding as the protocol has it: its code and message as `hexa check` gives them, then its
+/// label, notes and help on lines of their own; its secondary labels as related places.
+fn diagnostic(uri: &lsp::Uri, text: &str, lines: &Lines, d: &Finding) -> lsp::Diagnostic {
+    let mut message = d.message.clone();
+    if let Some(l) = &d.label {
+        message.push_str(&format!("\n{l}"));
+    }
+    for n in d.all_notes() {
+        message.push_str(&format!("\nnote: {n}"));
+    }
+    if let Some(h) = &d.help {
+        message.push_str(&format!("\nhelp: {h}"));
+    }
+    let related: Vec<lsp::DiagnosticRelatedInformation> = d
+        .secondary
+        .iter()
+        .map(|l| lsp::DiagnosticRelatedInformation {
+            location: lsp::Location {
+                uri: uri.clone(),
+                range: range(text, lines, l.span),
+            },
+            message: l.message.clone(),
+        })
+        .collect();
+    lsp::Diagnostic {
+        range: range(text, lines, d.span),
+        severity: Some(match d.severity {
+            Severity::Error => lsp::DiagnosticSeverity::ERROR,
+            Severity::Warning => lsp::DiagnosticSeverity::WARNING,
+        }),
+        code: Some(lsp::NumberOrString::String(d.code.as_str().to_string())),
+        source: Some("hexa".into()),
+        message,
+        related_information: (!related.is_empty()).then_some(related),
+        ..Default::default()
+    }
+}
+
+/// The semantic token types, in the legend's order, and each highlight's type and modifiers.
+const TOKEN_TYPES: [lsp::SemanticTokenType; 12] = [
+    lsp::SemanticTokenType::KEYWORD,
+    lsp::SemanticTokenType::COMMENT,
+    lsp::SemanticTokenType::STRING,
+    lsp::SemanticTokenType::NUMBER,
+    lsp::SemanticTokenType::OPERATOR,
+    lsp::SemanticTokenType::TYPE,
+    lsp::SemanticTokenType::PARAMETER,
+    lsp::SemanticTokenType::PROPERTY,
+    lsp::SemanticTokenType::VARIABLE,
+    lsp::SemanticTokenType::FUNCTION,
+    lsp::SemanticTokenType::ENUM_MEMBER,
+    lsp::SemanticTokenType::NAMESPACE,
+];
+const TOKEN_MODIFIERS: [lsp::SemanticTokenModifier; 3] = [
+    lsp::SemanticTokenModifier::DECLARATION,
+    lsp::SemanticTokenModifier::READONLY,
+    lsp::SemanticTokenModifier::DEFAULT_LIBRARY,
+];
+const READONLY: u32 = 1 << 1;
+const LIBRARY: u32 = 1 << 2;
+
+/// A highlight's token type (its index in `TOKEN_TYPES`) and modifiers (bits of
+/// `TOKEN_MODIFIERS`, the declaration's aside).
+fn token_type(h: Highlight) -> (u32, u32) {
+    let at = |t: lsp::SemanticTokenType| TOKEN_TYPES.iter().position(|x| *x == t).unwrap() as u32;
+    use lsp::SemanticTokenType as T;
+    match h {
+        Highlight::Keyword => (at(T::KEYWORD), 0),
+        Highlight::Comment => (at(T::COMMENT), 0),
+        Highlight::String => (at(T::STRING), 0),
+        Highlight::Number => (at(T::NUMBER), 0),
+        Highlight::Operator => (at(T::OPERATOR), 0),
+        Highlight::Type => (at(T::TYPE), 0),
+        Highlight::Param => (at(T::PARAMETER), READONLY),
+        Highlight::Input => (at(T::PROPERTY), READONLY),
+        Highlight::Output => (at(T::PROPERTY), 0),
+        Highlight::Var => (at(T::VARIABLE), 0),
+        Highlight::Let => (at(T::VARIABLE), READONLY),
+        Highlight::Guard => (at(T::FUNCTION), 0),
+        Highlight::Behaviour => (at(T::ENUM_MEMBER), 0),
+        Highlight::Port => (at(T::NAMESPACE), LIBRARY),
+        Highlight::Function => (at(T::FUNCTION), LIBRARY),
+        Highlight::BuiltinName => (at(T::VARIABLE), LIBRARY | READONLY),
+        Highlight::Field => (at(T::PROPERTY), 0),
+    }
+}
+
+fn capabilities() -> lsp::ServerCapabilities {
+    lsp::ServerCapabilities {
+        position_encoding: Some(lsp::PositionEncodingKind::UTF16),
+        text_document_sync: Some(lsp::TextDocumentSyncCapability::Options(
+            lsp::TextDocumentSyncOptions {
+                open_close: Some(true),
+                change: Some(lsp::TextDocumentSyncKind::FULL),
+                ..Default::default()
+            },
+        )),
+        hover_provider: Some(lsp::HoverProviderCapability::Simple(true)),
+        definition_provider: Some(lsp::OneOf::Left(true)),
+        completion_provider: Some(lsp::CompletionOptions {
+            trigger_characters: Some(vec![".".into()]),
+            ..Default::default()
+        }),
+        document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        document_formatting_provider: Some(lsp::OneOf::Left(true)),
+        semantic_tokens_provider: Some(
+            lsp::SemanticTokensServerCapabilities::SemanticTokensOptions(
+                lsp::SemanticTokensOptions {
+                    legend: lsp::SemanticTokensLegend {
+                        token_types: TOKEN_TYPES.to_vec(),
+                        token_modifiers: TOKEN_MODIFIERS.to_vec(),
+                    },
+                    full: Some(lsp::SemanticTokensFullOptions::Bool(true)),
+                    range: None,
+                    ..Default::default()
+                },
+            ),
+        ),
+        ..Default::default()
+    }
+}
+
+/// An open document: what `ide` made of its text.
+struct Open {
+    doc: Document,
+}
+
+/// Why a request got no result.
+struct Refusal {
+    code: ErrorCode,
+    message: String,
+}
+
+impl Refusal {
+    fn new(code: ErrorCode, message: impl Into<String>) -> Refusal {
+        Refusal {
+            code,
+            message: message.into(),
+        }
+    }
+}
+
+struct Server {
+    connection: Connection,
+    documents: HashMap<String, Open>,
+    versions: Versions,
+    jobs: Sender<Job>,
+    /// The worker's diagnostics, which the loop sends on.
+    published: Receiver<Notification>,
+    initialized: bool,
+    shut_down: bool,
+}
+
+impl Server {
+    fn new(connection: Connection, budget: Option<Duration>) -> Server {
+        let versions: Versions = Arc::default();
+        let (jobs, from_loop) = crossbeam_channel::unbounded();
+        let (out, published) = crossbeam_channel::unbounded();
+        let v = versions.clone();
+        std::thread::spawn(move || check_worker(from_loop, out, v, budget));
+        Server {
+            connection,
+            documents: HashMap::new(),
+            versions,
+            jobs,
+            published,
+            initialized: false,
+            shut_down: false,
+        }
+    }
+
+    /// The message loop, to `exit` or the end of the input; the exit code.
+    fn run(mut self) -> Exit {
+        let mut exit = Exit::Findings;
+        loop {
+            let msg = crossbeam_channel::select! {
+                recv(self.connection.receiver) -> msg => match msg {
+                    Ok(msg) => msg,
+                    Err(_) => break,
+                },
+                recv(self.published) -> n => {
+                    if let Ok(n) = n {
+                        self.send(n);
+                    }
+                    continue;
+                }
+            };
+            match msg {
+                Message::Request(req) => self.request(req),
+                Message::Notification(n) if n.method == "exit" => {
+                    if self.shut_down {
+                        exit = Exit::Ok;
+                    }
+                    break;
+                }
+                Message::Notification(n) => self.notification(n),
+                Message::Response(_) => {}
+            }
+        }
+        exit
+    }
+
+    fn send(&self, msg: impl Into<Message>) {
+        let _ = self.connection.sender.send(msg.into());
+    }
+
+    fn request(&mut self, req: Request) {
+        let id = req.id.clone();
+        let result = if req.method == "initialize" {
+            if self.initialized {
+                Err(Refusal::new(
+                    ErrorCode::InvalidRequest,
+                    "already initialized",
+                ))
+            } else {
+                self.initialized = true;
+                Ok(serde_json::json!({
+                    "capabilities": capabilities(),
+                    "serverInfo": {"name": "hexa", "version": env!("CARGO_PKG_VERSION")},
+                }))
+            }
+        } else if !self.initialized {
+            Err(Refusal::new(
+                ErrorCode::ServerNotInitialized,
+                "the server is not initialized",
+            ))
+        } else if self.shut_down {
+            Err(Refusal::new(
+                ErrorCode::InvalidRequest,
+                "the server is shut down",
+            ))
+        } else if req.method == "shutdown" {
+            self.shut_down = true;
+            Ok(serde_json::Value::Null)
+        } else {
+            let documents = &self.documents;
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(documents, req)))
+                .unwrap_or_else(|_| {
+                    Err(Refusal::new(
+                        ErrorCode::InternalError,
+                        "the server failed on this request",
+                    ))
+                })
+        };
+        let response = match result {
+            Ok(v) => Response::new_ok(id, v),
+            Err(r) => Response::new_err(id, r.code as i32, r.message),
+        };
+        self.send(response);
+    }
+
+    fn notification(&mut self, n: Notification) {
+        if !self.initialized {
+            return;
+        }
+        match n.method.as_str() {
+            "textDocument/didOpen" => {
+                if let Ok(p) = serde_json::from_value::<lsp::DidOpenTextDocumentParams>(n.params) {
+                    let d = p.text_document;
+                    self.update(d.uri, d.version, d.text);
+                }
+            }
+            "textDocument/didChange" => {
+                if let Ok(p) = serde_json::from_value::<lsp::DidChangeTextDocumentParams>(n.params)
+                {
+                    let uri = p.text_document.uri;
+                    let Some(open) = self.documents.get(&key(&uri)) else {
+                        return;
+                    };
+                    let mut text = open.doc.text().to_string();
+                    for change in p.content_changes {
+                        text = match change.range {
+                            None => change.text,
+                            // A client may send ranges although the server asks for whole texts.
+                            Some(r) => {
+                                let lines = Lines::new(&text);
+                                let a = lines.offset(&text, r.start.line, r.start.character);
+                                let b = lines.offset(&text, r.end.line, r.end.character).max(a);
+                                format!("{}{}{}", &text[..a], change.text, &text[b..])
+                            }
+                        };
+                    }
+                    self.update(uri, p.text_document.version, text);
+                }
+            }
+            "textDocument/didClose" => {
+                if let Ok(p) = serde_json::from_value::<lsp::DidCloseTextDocumentParams>(n.params) {
+                    let uri = p.text_document.uri;
+                    self.documents.remove(&key(&uri));
+                    if let Ok(mut v) = self.versions.lock() {
+                        v.remove(&key(&uri));
+                    }
+                    self.queue(Job {
+                        uri,
+                        version: 0,
+                        text: None,
+                    });
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// A document's new text: read now for the requests, checked by the worker.
+    fn update(&mut self, uri: lsp::Uri, version: i32, text: String) {
+        if let Ok(mut v) = self.versions.lock() {
+            v.insert(key(&uri), version);
+        }
+        let job_text: Arc<str> = Arc::from(text.as_str());
+        let doc = std::panic::catch_unwind(|| Document::new(text))
+            .unwrap_or_else(|_| Document::new(String::new()));
+        self.documents.insert(key(&uri), Open { doc });
+        self.queue(Job {
+            uri,
+            version,
+            text: Some(job_text),
+        });
+    }
+
+    fn queue(&self, job: Job) {
+        let _ = self.jobs.send(job);
+    }
+}
+
+/// The answer to a request about a document.
+fn answer(documents: &HashMap<String, Open>, req: Request) -> Result<serde_json::Value, Refusal> {
+    fn params<P: serde::de::DeserializeOwned>(req: Request) -> Result<P, Refusal> {
+        serde_json::from_value(req.params).map_err(|e| {
+            Refusal::new(
+                ErrorCode::InvalidParams,
+                format!("bad parameters for `{}`: {e}", req.method),
+            )
+        })
+    }
+    let open = |uri: &lsp::Uri| {
+        documents.get(&key(uri)).ok_or_else(|| {
+            Refusal::new(
+                ErrorCode::InvalidParams,
+                format!("`{}` is not open", uri.as_str()),
+            )
+        })
+    };
+    fn json(v: impl serde::Serialize) -> Result<serde_json::Value, Refusal> {
+        serde_json::to_value(v).map_err(|e| Refusal::new(ErrorCode::InternalError, e.to_string()))
+    }
+    let at = |doc: &Document, p: lsp::Position| doc.offset(p.line, p.character);
+    let span_range = |doc: &Document, s: Span| {
+        let p = |o: u32| {
+            let (line, character) = doc.position(o as usize);
+            lsp::Position { line, character }
+        };
+        lsp::Range {
+            start: p(s.start),
+            end: p(s.end),
+        }
+    };
+    match req.method.as_str() {
+        "textDocument/hover" => {
+            let p: lsp::HoverParams = params(req)?;
+            let tp = p.text_document_position_params;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            json(doc.hover(at(doc, tp.position)).map(|h| lsp::Hover {
+                contents: lsp::HoverContents::Markup(lsp::MarkupContent {
+                    kind: lsp::MarkupKind::Markdown,
+                    value: h.markdown,
+                }),
+                range: Some(span_range(doc, h.span)),
+            }))
+        }
+        "textDocument/definition" => {
+            let p: lsp::GotoDefinitionParams = params(req)?;
+            let tp = p.text_document_position_params;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            json(doc.definition(at(doc, tp.position)).map(|s| {
+                lsp::GotoDefinitionResponse::Scalar(lsp::Location {
+                    uri: tp.text_document.uri.clone(),
+                    range: span_range(doc, s),
+                })
+            }))
+        }
+        "textDocument/completion" => {
+            let p: lsp::CompletionParams = params(req)?;
+            let tp = p.text_document_position;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            let (replace, items) = doc.completions(at(doc, tp.position));
+            let range = span_range(doc, replace);
+            let items: Vec<lsp::CompletionItem> = items
+                .into_iter()
+                .map(|c| lsp::CompletionItem {
+                    kind: Some(completion_kind(c.kind)),
+                    detail: Some(c.detail),
+                    documentation: c.documentation.map(|d| {
+                        lsp::Documentation::MarkupContent(lsp::MarkupContent {
+                            kind: lsp::MarkupKind::Markdown,
+                            value: d,
+                        })
+                    }),
+                    text_edit: Some(lsp::CompletionTextEdit::Edit(lsp::TextEdit {
+                        range,
+                        new_text: c.label.clone(),
+                    })),
+                    label: c.label,
+                    ..Default::default()
+                })
+                .collect();
+            json(lsp::CompletionResponse::Array(items))
+        }
+        "textDocument/documentSymbol" => {
+            let p: lsp::DocumentSymbolParams = params(req)?;
+            let doc = &open(&p.text_document.uri)?.doc;
+            #[allow(deprecated)]
+            let symbols: Vec<lsp::DocumentSymbol> = doc
+                .symbols()
+                .into_iter()
+                .map(|s| lsp::DocumentSymbol {
+                    name: s.name,
+                    detail: s.detail,
+                    kind: symbol_kind(s.kind),
+                    tags: None,
+                    deprecated: None,
+                    range: span_range(doc, s.span),
+                    selection_range: span_range(doc, s.name_span),
+                    children: None,
+                })
+                .collect();
+            json(lsp::DocumentSymbolResponse::Nested(symbols))
+        }
+        "textDocument/semanticTokens/full" => {
+            let p: lsp::SemanticTokensParams = params(req)?;
+            let doc = &open(&p.text_document.uri)?.doc;
+            let mut data = Vec::new();
+            let (mut line, mut col) = (0, 0);
+            for h in doc.highlights() {
+                let (l, c) = doc.position(h.span.start as usize);
+                let (_, end) = doc.position(h.span.end as usize);
+                let (token_type, mut modifiers) = token_type(h.kind);
+                if h.declaration {
+                    modifiers |= 1;
+                }
+                data.push(lsp::SemanticToken {
+                    delta_line: l - line,
+                    delta_start: if l == line { c - col } else { c },
+                    length: end.saturating_sub(c),
+                    token_type,
+                    token_modifiers_bitset: modifiers,
+                });
+                (line, col) = (l, c);
+            }
+            json(lsp::SemanticTokensResult::Tokens(lsp::SemanticTokens {
+                result_id: None,
+                data,
+            }))
+        }
+        "textDocument/formatting" => {
+            let p: lsp::DocumentFormattingParams = params(req)?;
+            let doc = &open(&p.text_document.uri)?.doc;
+            let edits: Vec<lsp::TextEdit> = doc
+                .formatted()
+                .map(|new_text| lsp::TextEdit {
+                    range: span_range(doc, Span::new(0, doc.text().len())),
+                    new_text,
+                })
+                .into_iter()
+                .collect();
+            json(edits)
+        }
+        other => Err(Refusal::new(
+            ErrorCode::MethodNotFound,
+            format!("`{other}` is not a method hexa answers"),
+        )),
+    }
+}
+
+fn completion_kind(k: CompletionKind) -> lsp::CompletionItemKind {
+    use lsp::CompletionItemKind as K;
+    match k {
+        CompletionKind::Declared(d) => match d {
+            DeclKind::Param => K::CONSTANT,
+            DeclKind::Input | DeclKind::Output => K::FIELD,
+            DeclKind::Var => K::VARIABLE,
+            DeclKind::Let => K::VALUE,
+            DeclKind::Guard => K::EVENT,
+            DeclKind::Behaviour => K::ENUM_MEMBER,
+        },
+        CompletionKind::Port => K::MODULE,
+        CompletionKind::Function => K::FUNCTION,
+        CompletionKind::BuiltinName => K::CONSTANT,
+        CompletionKind::Keyword => K::KEYWORD,
+        CompletionKind::Type => K::TYPE_PARAMETER,
+    }
+}
+
+fn symbol_kind(k: SymbolKind) -> lsp::SymbolKind {
+    use lsp::SymbolKind as K;
+    match k {
+        SymbolKind::Declared(d) => match d {
+            DeclKind::Param => K::CONSTANT,
+            DeclKind::Input | DeclKind::Output => K::FIELD,
+            DeclKind::Var => K::VARIABLE,
+            DeclKind::Let => K::VARIABLE,
+            DeclKind::Guard => K::BOOLEAN,
+            DeclKind::Behaviour => K::CLASS,
+        },
+        SymbolKind::Edge => K::EVENT,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_highlight_has_a_token_type_of_the_legend() {
+        for h in Highlight::ALL {
+            let (t, m) = token_type(h);
+            assert!((t as usize) < TOKEN_TYPES.len());
+            assert!(m < 1 << TOKEN_MODIFIERS.len());
+        }
+    }
+}

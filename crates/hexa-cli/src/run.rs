@@ -1,0 +1,640 @@
+//! `hexa run`: resolve the run's configuration (`hexa_sim::config`), compile the automaton, run it
+//! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
+//! is the arguments and the order of things; the files are fed by `observe` (each written by its
+//! module: `trace`, `events`, `output`), the run's statistics are the library's
+//! (`hexa_sim::stats`), its summary's words `report`'s.
+
+use super::observe::{RobotRows, RunObserver, VariableTracks};
+use super::report;
+use super::{color, eout, eoutln, out, outln, Exit};
+use anyhow::{anyhow, bail};
+use clap::{Args, ValueEnum};
+use hexa_core::ir::{compile, CompileOptions};
+use hexa_core::sema::Override;
+use hexa_diag::{Code, Diagnostic};
+use hexa_exec::{
+    DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
+    MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
+};
+use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
+use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
+use hexa_sim::StartError;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Action {
+    /// Report and go on (events are then taken at step ends only).
+    Warn,
+    /// Report and end the run.
+    Stop,
+}
+
+impl From<Action> for DetectorAction {
+    fn from(a: Action) -> DetectorAction {
+        match a {
+            Action::Warn => DetectorAction::Warn,
+            Action::Stop => DetectorAction::Stop,
+        }
+    }
+}
+
+impl From<DetectorAction> for Action {
+    fn from(a: DetectorAction) -> Action {
+        match a {
+            DetectorAction::Warn => Action::Warn,
+            DetectorAction::Stop => Action::Stop,
+        }
+    }
+}
+
+/// What the chattering detector does: a detector action, or slide.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ChatterAction {
+    /// Report and go on (events are then taken at step ends only).
+    Warn,
+    /// Report and end the run.
+    Stop,
+    /// Slide (Filippov) on a surface that both flows push into, instead of switching;
+    /// chattering that cannot slide (among more than two behaviours, or where the condition does
+    /// not hold) stops the run.
+    Slide,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SummaryFormat {
+    Human,
+    Json,
+}
+
+/// Run an automaton: on its own, or driving the hexapod through a scenario's world.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+)]
+pub struct RunArgs {
+    /// The `.ha` file to run.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// A scenario (TOML): robot, goal, sensor, obstacles, walls, parameter overrides. A robot
+    /// automaton without one runs on the embedded default, the paper's simulation I, its
+    /// `[params]` included.
+    #[arg(long, value_name = "S.toml")]
+    pub scenario: Option<PathBuf>,
+    /// Override a parameter: `NAME=VALUE` (repeatable; wins over the scenario's `[params]`).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
+    pub set: Vec<Override>,
+    /// The control and output step, s (default: the scenario's, else 0.01; at least 1e-9).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub dt: Option<f64>,
+    /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub until: Option<f64>,
+    /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
+    #[arg(long, value_name = "N")]
+    pub noise_seed: Option<u64>,
+    /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
+    /// theta_rad, v_mps, …, units in the names), the variables.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
+    /// Write one step's row in N to the trace (and the last row); at least 1.
+    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub out_every: u64,
+    /// Write a trace row every S seconds, a multiple of dt (and the last row): --out-every
+    /// S/dt.
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "out_every",
+        allow_negative_numbers = true
+    )]
+    pub out_dt: Option<f64>,
+    /// Write the events (transitions, detector findings, the end) as JSON lines.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub events: Option<PathBuf>,
+    /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG; for a closed
+    /// automaton, a phase portrait of two variables (`--phase`).
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Draw v, ω, the reference point's speed and the distance to the goal against time as
+    /// SVG, shaded by behaviour; for a closed automaton, its variables.
+    #[arg(long = "plot-series", value_name = "FILE.svg")]
+    pub plot_series: Option<PathBuf>,
+    /// Write the replay page: one self-contained HTML file (world, path, the hexapod and its
+    /// feet, a time slider, the automaton's graph, v/ω). Robot runs.
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
+    /// The automaton's parameter (m) drawn as each obstacle's safety circle (default: the
+    /// scenario's `plot.safety_param`; none: no circles).
+    #[arg(long = "safety-param", value_name = "NAME")]
+    pub safety_param: Option<String>,
+    /// Draw the body and feet on the `--plot` at the start, after each transition and every S
+    /// seconds (positive; at most 1000 snapshots over the run).
+    #[arg(long = "plot-body", value_name = "S", allow_negative_numbers = true)]
+    pub plot_body: Option<f64>,
+    /// The two variables of a closed automaton's `--plot` (phase portrait): `X,Y`, each a real
+    /// variable or a component `p.x`, `p.y` of a vector (default: the first two).
+    #[arg(long, value_name = "X,Y")]
+    pub phase: Option<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// The summary on stdout: human or JSON.
+    #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
+    pub format: SummaryFormat,
+    /// Jumps allowed at one instant before an `instantaneous-cycle` error (1 to 1000000).
+    #[arg(long, default_value_t = Options::default().max_jumps, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_JUMPS_LIMIT)))]
+    pub max_jumps: u32,
+    /// Crossing times are located to this, s (positive, below dt).
+    #[arg(long, default_value_t = Options::default().event_tol_s, allow_negative_numbers = true)]
+    pub event_tol: f64,
+    /// How far an invariant may be violated before it fails (finite, at least 0).
+    #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
+    pub inv_tol: f64,
+    /// What the chattering detector does.
+    #[arg(long, value_enum, default_value_t = ChatterAction::Stop)]
+    pub on_chatter: ChatterAction,
+    /// Switches in a row, each within the window of the last, that make chattering (at least 2).
+    #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
+    pub chatter_count: u32,
+    /// The chattering window, s (default: dt; positive).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub chatter_window: Option<f64>,
+    /// What the Zeno detector does.
+    #[arg(long, value_enum, default_value_t = Options::default().zeno.action.into())]
+    pub on_zeno: Action,
+    /// What the stall detector does (switching while no variable or input moves).
+    #[arg(long, value_enum, default_value_t = Options::default().stall.action.into())]
+    pub on_stall: Action,
+    /// The stall window, s: switching over this long with nothing moving is a stall (positive).
+    #[arg(long, value_name = "S", default_value_t = Options::default().stall.window_s,
+          allow_negative_numbers = true)]
+    pub stall_window: f64,
+    /// The fewest switches within the window that make a stall (at least 2).
+    #[arg(long, default_value_t = Options::default().stall.switches, allow_negative_numbers = true,
+          value_parser = clap::value_parser!(u32).range(i64::from(MIN_STALL_SWITCHES)..))]
+    pub stall_switches: u32,
+    /// How far a value may move, relative to its magnitude (absolute below 1), and still be
+    /// standing still (at least 0).
+    #[arg(long, default_value_t = Options::default().stall.tol, allow_negative_numbers = true)]
+    pub stall_tol: f64,
+}
+
+/// A run of more steps than this gets a warning before it starts.
+const MANY_STEPS: f64 = 1e8;
+
+/// Set by the first SIGINT or SIGTERM: the run ends after the step it is in.
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Whether a signal asked the run to stop.
+pub(super) fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::SeqCst)
+}
+
+/// Installs the handler of SIGINT and SIGTERM (and SIGHUP): the first asks the run to stop after
+/// its current step; a second ends the process at once (the files then stay `FILE.PID.partial`).
+pub(super) fn install_interrupt_handler() -> std::io::Result<()> {
+    let installed = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(Exit::Interrupted as i32);
+        }
+    });
+    if let Err(e) = installed {
+        eoutln!("warning: Ctrl-C will end the run without its summary ({e})")?;
+    }
+    Ok(())
+}
+
+impl RunArgs {
+    /// The files the run writes, with the option that names each.
+    fn outputs(&self) -> Vec<(&'static str, &Path)> {
+        [
+            ("--out", &self.out),
+            ("--events", &self.events),
+            ("--plot", &self.plot),
+            ("--plot-series", &self.plot_series),
+            ("--html", &self.html),
+        ]
+        .into_iter()
+        .filter_map(|(opt, p)| p.as_deref().map(|p| (opt, p)))
+        .collect()
+    }
+}
+
+/// One grid row in how many the trace writes: `--out-every`, or `--out-dt` over the step.
+fn out_every(args: &RunArgs, dt_s: f64) -> anyhow::Result<u64> {
+    let Some(s) = args.out_dt else {
+        return Ok(args.out_every);
+    };
+    let n = (s / dt_s).round();
+    // A multiple of dt to within a millionth of a step.
+    if !(s.is_finite() && (1.0..9e15).contains(&n) && (s / dt_s - n).abs() <= 1e-6) {
+        bail!(
+            "--out-dt must be a multiple of the step dt = {} s (at least dt), not {}",
+            hexa_exec::fmt_real(dt_s),
+            hexa_exec::fmt_real(s)
+        );
+    }
+    Ok(n as u64)
+}
+
+/// An option outside its range, in the command line's words.
+fn option_error(e: OptionError) -> anyhow::Error {
+    anyhow!(
+        "--{} must be {}, not {}",
+        e.field.name().replace('_', "-"),
+        e.expected,
+        hexa_exec::fmt_real(e.value)
+    )
+}
+
+/// A run refused before it started, for `--format json`: stdout then holds one object,
+/// `{"kind": "error", "code", "message", "diagnostics"}` (the diagnostics as `hexa check
+/// --format json` gives them), as it holds the summary of a run that started; the human text
+/// stays on stderr.
+struct Refused {
+    code: Code,
+    message: String,
+    /// JSON lines of the rendered diagnostics.
+    diagnostics: String,
+}
+
+/// A file that could not be read: code `io`.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct Unreadable(String);
+
+pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    let mut refused = None;
+    let result = start(&args, &mut refused);
+    if args.format != SummaryFormat::Json {
+        return result;
+    }
+    let (refused, exit) = match result {
+        Err(e) if !super::is_broken_pipe(&e) => {
+            eoutln!("error: {e:#}")?;
+            let io = e
+                .chain()
+                .any(|c| c.is::<Unreadable>() || c.is::<std::io::Error>());
+            let code = if io { Code::Io } else { Code::Options };
+            let message = format!("{e:#}");
+            let diagnostics = String::new();
+            (
+                Refused {
+                    code,
+                    message,
+                    diagnostics,
+                },
+                Exit::Usage,
+            )
+        }
+        Ok(exit) => match refused {
+            Some(r) => (r, exit),
+            None => return Ok(exit),
+        },
+        other => return other,
+    };
+    let diagnostics: Vec<serde_json::Value> = refused
+        .diagnostics
+        .lines()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect();
+    outln!(
+        "{}",
+        serde_json::json!({"kind": "error", "code": refused.code.as_str(),
+            "message": refused.message, "diagnostics": diagnostics})
+    )?;
+    Ok(exit)
+}
+
+/// The run: `refused` says why, where it ends before the run with `Ok` (the messages printed).
+fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> {
+    // The outputs must be distinct files, and none an input, before anything is read or written.
+    let mut inputs = vec![("automaton", args.file.as_path())];
+    if let Some(s) = &args.scenario {
+        inputs.push(("scenario", s.as_path()));
+    }
+    super::output::check_distinct(&args.outputs(), &inputs)?;
+    if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
+        bail!(
+            "--inv-tol must be a finite number, at least 0, not {}",
+            hexa_exec::fmt_real(args.inv_tol)
+        );
+    }
+    let name = args.file.display().to_string();
+    let src = super::read_source(&args.file).map_err(Unreadable)?;
+    let scenario_name = args.scenario.as_ref().map(|p| p.display().to_string());
+    let scenario_text = match &args.scenario {
+        Some(path) => Some(super::read_scenario(path).map_err(Unreadable)?),
+        None => None,
+    };
+    let sources = Sources {
+        automaton: (&name, &src),
+        scenario: scenario_name.as_deref().zip(scenario_text.as_deref()),
+    };
+    let how = Render::Human { color: color() };
+
+    // The run's configuration: scenario (or the embedded one), dt, time limit, parameters.
+    let request = Request {
+        automaton: &src,
+        scenario: scenario_text.as_deref(),
+        default_world: true,
+        dt_s: args.dt,
+        until_s: args.until,
+        set: &args.set,
+        noise_seed: args.noise_seed,
+    };
+    let config = match Config::resolve(&request) {
+        Ok(c) => c,
+        Err(e) => {
+            eout!("{}", super::render_error(&sources, &e, how))?;
+            let code = match &e {
+                ConfigError::Scenario { .. } => Code::Scenario,
+                ConfigError::Setting { origin, .. } => match origin {
+                    Origin::Scenario { .. } => Code::Scenario,
+                    _ => Code::Options,
+                },
+            };
+            *refused = Some(Refused {
+                code,
+                message: e.to_string(),
+                diagnostics: super::render_error(&sources, &e, Render::Json),
+            });
+            return Ok(Exit::Usage);
+        }
+    };
+    let shown = sources.render(&config, &config.loaded.diagnostics, how, |d| {
+        d.is_error() || !args.quiet
+    });
+    eout!("{shown}")?;
+    let outcome = config.outcome(false);
+    let Some(model) = config
+        .model()
+        .filter(|_| outcome == hexa_core::Outcome::Clean)
+    else {
+        eoutln!("error: `{name}` has errors; it cannot run")?;
+        let errors = |d: &Diagnostic| d.is_error();
+        let first = (config.problems.iter().map(|l| &l.diagnostic))
+            .chain(&config.loaded.diagnostics)
+            .find(|d| d.is_error());
+        *refused = Some(Refused {
+            code: first.map_or(Code::Options, |d| d.code),
+            message: format!("`{name}` has errors; it cannot run"),
+            diagnostics: sources.render(&config, &config.loaded.diagnostics, Render::Json, errors),
+        });
+        return Ok(Exit::from(outcome).max(Exit::Findings));
+    };
+
+    let code = compile(
+        model,
+        CompileOptions {
+            inv_tol: args.inv_tol,
+            ..CompileOptions::default()
+        },
+    );
+    let mut base = Options {
+        max_jumps: args.max_jumps,
+        event_tol_s: args.event_tol,
+        ..Options::default()
+    };
+    (base.chatter.action, base.chatter.slide) = match args.on_chatter {
+        ChatterAction::Warn => (DetectorAction::Warn, false),
+        ChatterAction::Stop => (DetectorAction::Stop, false),
+        ChatterAction::Slide => (DetectorAction::Stop, true),
+    };
+    base.chatter.count = args.chatter_count;
+    base.chatter.window_s = args.chatter_window;
+    base.zeno.action = args.on_zeno.into();
+    base.stall.action = args.on_stall.into();
+    base.stall.window_s = args.stall_window;
+    base.stall.switches = args.stall_switches;
+    base.stall.tol = args.stall_tol;
+    let options = config.options(base).map_err(option_error)?;
+    let safety = safety_distance(args, &config, model)?;
+    if let Some(every) = args.plot_body {
+        if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
+            bail!(
+                "--plot-body must be a positive number of seconds, at least the time limit / 1000 ({}), not {}",
+                hexa_exec::fmt_real(options.until_s / 1000.0),
+                hexa_exec::fmt_real(every)
+            );
+        }
+    }
+    let (dt, until) = (options.dt_s, options.until_s);
+    let times = (dt, until, out_every(args, dt)?);
+    if options.steps() > MANY_STEPS {
+        eoutln!(
+            "warning: this run takes {:.1e} steps (until {until} s / dt {dt} s); it may not end \
+             for a long time (--until and --dt set them)",
+            options.steps()
+        )?;
+    }
+
+    // The run starts (plant, initial state) before any file is created: a run that cannot start
+    // leaves nothing behind.
+    let (summary, mut obs, stats) = match config.robot_scenario() {
+        Some(s) => {
+            let (mut plant, state) = match hexa_sim::prepare(s, dt) {
+                Ok(p) => p,
+                Err(e) => return start_error(&sources, &config, &e, refused),
+            };
+            plant.noise = config.noise.value;
+            let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
+            if args.phase.is_some() {
+                eoutln!(
+                    "note: `{}` drives the robot; --phase is for closed automata (its --plot draws the paths)",
+                    model.name
+                )?;
+            }
+            install_interrupt_handler()?;
+            let columns = hexa_exec::trace::Columns::names(&plant);
+            let mut obs = RunObserver::create(args, model, &code, &src, times, Some(columns))?;
+            let mut stats = StatsObserver::new(&plant);
+            let parts = TrackParts {
+                paths: obs.plot.is_some(),
+                series: obs.series.is_some(),
+                snapshot_every_s: args.plot_body.filter(|_| obs.plot.is_some()),
+            };
+            let mut tracks = Tracks::new(&plant, parts);
+            let mut replay = obs.html.is_some().then(|| ReplayTracks::new(&plant, until));
+            let mut rows = RobotRows {
+                obs: &mut obs,
+                plant: &plant,
+            };
+            let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
+            obs.draw(model, s, &tracks, safety.clone());
+            if let Some(replay) = &replay {
+                obs.draw_replay(model, s, &plant, replay, safety);
+            }
+            (summary, obs, Some((stats.stats, s.goal_radius_m)))
+        }
+        None => {
+            let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
+            let mut vars = VariableTracks::new(model, &code);
+            let phase = match &args.phase {
+                Some(spec) => Some(
+                    vars.phase(spec)
+                        .map_err(|e| anyhow!("--phase {spec}: {e}"))?,
+                ),
+                None => vars.default_phase(),
+            };
+            if args.plot.is_some() && phase.is_none() {
+                bail!(
+                    "--plot of `{}` draws a phase portrait of two variables, and it has fewer than two real ones",
+                    model.name
+                );
+            }
+            for (opt, given) in [
+                ("--html", args.html.is_some()),
+                ("--plot-body", args.plot_body.is_some()),
+            ] {
+                if given {
+                    eoutln!(
+                        "note: `{}` drives no robot; {opt} is for robot runs",
+                        model.name
+                    )?;
+                }
+            }
+            install_interrupt_handler()?;
+            let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            let summary = {
+                let mut both = (&mut obs, &mut vars);
+                ex.run(&mut both)
+            };
+            obs.draw_closed(model, &vars, phase);
+            (summary, obs, None)
+        }
+    };
+    let wall_s = obs.started.elapsed().as_secs_f64();
+    let interrupted = summary.end == End::Interrupted;
+    let written = obs.finish(&summary, interrupted);
+    let exit = match summary.end {
+        End::TimeLimit | End::AtRest(_) => Exit::Ok,
+        End::Interrupted => Exit::Interrupted,
+        _ => Exit::Findings,
+    };
+    let mut report = report::report(
+        model,
+        &summary,
+        &obs.sequence.entered,
+        stats.as_ref().map(|(st, r)| (st, *r)),
+        &obs.findings.found,
+        wall_s,
+    );
+    let noise = &config.noise;
+    if stats.is_some() && !noise.value.is_none() {
+        let n = noise.value;
+        let from = match &noise.origin {
+            Origin::CommandLine(flag) => format!("seed from {flag}"),
+            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            Origin::Default => "default".to_string(),
+        };
+        report.human.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+        report.json["noise"] = serde_json::json!({
+            "obstacle_sigma_m": n.obstacle_sigma_m,
+            "miss_probability": n.miss_probability,
+            "reference_sigma_m": n.reference_sigma_m,
+            "seed": n.seed,
+        });
+    }
+    match args.format {
+        SummaryFormat::Human => out!("{}", report.human)?,
+        SummaryFormat::Json => outln!("{}", report.json)?,
+    }
+    match written {
+        Ok(kept) => {
+            if interrupted && !kept.is_empty() {
+                let names: Vec<String> =
+                    kept.iter().map(|p| format!("`{}`", p.display())).collect();
+                eoutln!(
+                    "note: interrupted; the files are kept as {}",
+                    names.join(", ")
+                )?;
+            }
+            Ok(exit)
+        }
+        // The run ended, but the files it was to leave are not whole: a run that failed.
+        Err(e) => {
+            eoutln!("error: {e:#}")?;
+            Ok(exit.max(Exit::Findings))
+        }
+    }
+}
+
+/// The safety distance the plots draw: the parameter `--safety-param` names, else the one the
+/// scenario's `plot.safety_param` names (where the automaton has it), with its label.
+fn safety_distance(
+    args: &RunArgs,
+    config: &Config,
+    model: &hexa_core::sema::model::Model,
+) -> anyhow::Result<Option<(f64, String)>> {
+    use hexa_sim::stats::safety_circle;
+    if let Some(name) = &args.safety_param {
+        let Some(circle) = safety_circle(model, name) else {
+            let names: Vec<String> = model
+                .params
+                .iter()
+                .filter(|p| p.ty == hexa_syntax::ast::Type::Real)
+                .map(|p| format!("`{}`", p.name))
+                .collect();
+            let have = if names.is_empty() {
+                "it has no real parameters".to_string()
+            } else {
+                format!("its real parameters: {}", names.join(", "))
+            };
+            bail!(
+                "--safety-param {name}: `{}` has no real parameter `{name}` ({have})",
+                model.name
+            );
+        };
+        return Ok(Some(circle));
+    }
+    let from_scenario = config
+        .robot_scenario()
+        .and_then(|s| s.plot.safety_param.as_deref());
+    Ok(from_scenario.and_then(|name| safety_circle(model, name)))
+}
+
+/// A robot run that cannot start: the robot the scenario describes, or a step too long for its
+/// gait (shown where the step was set).
+fn start_error(
+    sources: &Sources,
+    config: &Config,
+    e: &StartError,
+    refused: &mut Option<Refused>,
+) -> anyhow::Result<Exit> {
+    let mut r = Refused {
+        code: Code::Options,
+        message: e.to_string(),
+        diagnostics: String::new(),
+    };
+    match (e, &config.dt.origin) {
+        (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
+            "error: {flag} {}: {e}",
+            hexa_exec::fmt_real(config.dt.value)
+        )?,
+        (StartError::Step { .. }, Origin::Scenario { span, .. }) => {
+            let span = hexa_syntax::ast::Span::new(span.start, span.end);
+            let d = hexa_diag::Diagnostic::error(hexa_diag::Code::Scenario, span, e.to_string());
+            eout!(
+                "{}",
+                sources.render_one(&d, config, Render::Human { color: color() })
+            )?;
+            r.code = Code::Scenario;
+            r.diagnostics = sources.render_one(&d, config, Render::Json);
+        }
+        (StartError::Robot { .. }, _) => {
+            eoutln!("error: {e}")?;
+            r.code = Code::Scenario;
+        }
+        _ => eoutln!("error: {e}")?,
+    }
+    *refused = Some(r);
+    Ok(Exit::Usage)
+}

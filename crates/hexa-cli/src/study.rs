@@ -1,0 +1,580 @@
+//! `hexa study`: reads a study (a file, or the short form's options), its automata and worlds,
+//! runs the runs of its shard that its results file does not hold yet, in parallel (rayon),
+//! appending each row as it finishes, then prints the summary table and draws the plots;
+//! `hexa study merge` joins shards' results files. The runs and rows are `hexa_sim::study`'s.
+
+use super::run::{install_interrupt_handler, interrupted};
+use super::world::{default_spacing, import, positive, read};
+use super::{eoutln, outln, Exit};
+use anyhow::{anyhow, bail, Context};
+use clap::{Args, Subcommand};
+use hexa_sim::study::summary::Summary;
+use hexa_sim::study::{
+    param_sets, parse_spec, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings, Shard,
+    StudySpec, WorldInput, WorldSource,
+};
+use hexa_sim::world::generate;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Run a study: automata × worlds × parameters × seeds × noise, one row per run.
+#[derive(Debug, Args)]
+#[command(
+    args_conflicts_with_subcommands = true,
+    after_help = "Examples:\n  hexa study examples/studies/compare.toml --plots plots/\n  hexa study --automata automata/navigation.ha --worlds 'worlds/*.toml' --generate maze:20\n  hexa study compare.toml --shard 2/10 --out runs.2.jsonl     # the third of ten shards\n  hexa study compare.toml --shard env/10 --out runs.$SLURM_ARRAY_TASK_ID.jsonl\n  hexa study merge runs.*.jsonl -o runs.jsonl\n\nRows are appended to the results file (--out; `.csv` for CSV, else JSON lines) as runs finish; a study started again skips the runs its results file holds. RAYON_NUM_THREADS sets the threads (default: every core). Exit codes: 0 the study ran (its runs may have failed: that is a result), 2 bad input, 130 interrupted (rerun to resume)."
+)]
+pub struct StudyArgs {
+    #[command(subcommand)]
+    pub command: Option<StudyCommand>,
+    /// The study file (TOML; see the README).
+    #[arg(value_name = "STUDY.toml")]
+    pub file: Option<PathBuf>,
+    /// Short form: the automata (`.ha` files).
+    #[arg(long, num_args = 1.., value_name = "FILE.ha", conflicts_with = "file")]
+    pub automata: Vec<PathBuf>,
+    /// Short form: scenario files or globs (quoted: `'worlds/*.toml'`).
+    #[arg(long, num_args = 1.., value_name = "GLOB", conflicts_with = "file")]
+    pub worlds: Vec<String>,
+    /// Short form: generated worlds, `KIND:COUNT` or `KIND:COUNT:SIZE` (seeds 0..COUNT).
+    #[arg(long, value_name = "KIND:COUNT[:SIZE]", conflicts_with = "file")]
+    pub generate: Vec<String>,
+    /// Short form: the study's seed.
+    #[arg(long, conflicts_with = "file")]
+    pub seed: Option<u64>,
+    /// Short form: runs of each combination, each with its own seed.
+    #[arg(long, conflicts_with = "file")]
+    pub seeds: Option<u32>,
+    /// Short form: the time limit of every run, s.
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "file",
+        allow_negative_numbers = true
+    )]
+    pub until: Option<f64>,
+    /// The results file (default: NAME.jsonl, NAME.shard-K-of-N.jsonl for a shard).
+    #[arg(long, short = 'o', value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Run only the K-th of N slices (0 <= K < N: the runs whose number is K modulo N);
+    /// `env/N` takes K from JOB_COMPLETION_INDEX (Kubernetes) or SLURM_ARRAY_TASK_ID (Slurm).
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Draw the plots into this directory: comparison.svg, sweep-PARAM.svg, worst.svg.
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<PathBuf>,
+    /// The worst runs drawn in worst.svg.
+    #[arg(long, default_value_t = 9)]
+    pub worst: usize,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum StudyCommand {
+    /// Join results files (shards) into one, by run number; print the summary.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The results files to join (`.csv` or JSON lines).
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// The merged file (`.csv` for CSV, else JSON lines).
+    #[arg(long, short = 'o', value_name = "FILE", required = true)]
+    pub out: PathBuf,
+}
+
+/// Whether a results file is CSV (by its extension) rather than JSON lines.
+fn is_csv(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+}
+
+/// The shard of `--shard`, `env/N` read from the environment.
+fn shard(arg: Option<&str>) -> anyhow::Result<Shard> {
+    let Some(arg) = arg else {
+        return Ok(Shard::ALL);
+    };
+    let spec = match arg.strip_prefix("env/") {
+        Some(n) => {
+            let vars = ["JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID"];
+            let found: Vec<(&str, String)> = vars
+                .iter()
+                .filter_map(|v| std::env::var(v).ok().map(|k| (*v, k)))
+                .collect();
+            match found.as_slice() {
+                [] => bail!(
+                    "--shard env/{n}: neither JOB_COMPLETION_INDEX nor SLURM_ARRAY_TASK_ID is set"
+                ),
+                [(_, k)] => format!("{k}/{n}"),
+                [(a, k), (b, l)] if k != l => {
+                    bail!("--shard env/{n}: {a}={k} and {b}={l} disagree")
+                }
+                [(_, k), _] => format!("{k}/{n}"),
+                _ => unreachable!("two variables at most"),
+            }
+        }
+        None => arg.to_string(),
+    };
+    spec.parse().map_err(|e: String| anyhow!("--shard: {e}"))
+}
+
+/// The files a glob names, sorted; an error when it names none.
+fn expand(pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = glob::glob(pattern)
+        .map_err(|e| anyhow!("`{pattern}` is no glob: {e}"))?
+        .filter_map(Result::ok)
+        .filter(|p| p.is_file())
+        .collect();
+    if files.is_empty() {
+        bail!("`{pattern}` names no file");
+    }
+    files.sort();
+    Ok(files)
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem().map_or_else(
+        || p.display().to_string(),
+        |s| s.to_string_lossy().into_owned(),
+    )
+}
+
+/// A study file's or the short form's plan, and the study's name.
+fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
+    let (spec, base, name) = match &args.file {
+        Some(path) => {
+            let text = read(path)?;
+            let spec = parse_spec(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+            let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+            let name = spec.name.clone().unwrap_or_else(|| stem(path));
+            (spec, base, name)
+        }
+        None => {
+            if args.automata.is_empty() {
+                bail!("give a study file, or --automata with --worlds or --generate (see --help)");
+            }
+            let mut spec = StudySpec {
+                seed: args.seed.unwrap_or(0),
+                seeds: args.seeds,
+                until: args.until,
+                automata: args
+                    .automata
+                    .iter()
+                    .map(|p| AutomatonSpec {
+                        file: p.display().to_string(),
+                        ..AutomatonSpec::default()
+                    })
+                    .collect(),
+                ..StudySpec::default()
+            };
+            if !args.worlds.is_empty() {
+                spec.worlds.push(hexa_sim::study::WorldSpec {
+                    files: Some(hexa_sim::study::Paths::Many(args.worlds.clone())),
+                    ..Default::default()
+                });
+            }
+            for g in &args.generate {
+                let parts: Vec<&str> = g.split(':').collect();
+                let bad = || {
+                    anyhow!(
+                        "--generate {g}: give KIND:COUNT or KIND:COUNT:SIZE (rooms, clutter, maze)"
+                    )
+                };
+                let (kind, count, size) = match parts.as_slice() {
+                    [k, c] => (*k, c.parse().map_err(|_| bad())?, None),
+                    [k, c, s] => (
+                        *k,
+                        c.parse().map_err(|_| bad())?,
+                        Some(s.parse().map_err(|_| bad())?),
+                    ),
+                    _ => return Err(bad()),
+                };
+                spec.worlds.push(hexa_sim::study::WorldSpec {
+                    generate: Some(kind.to_string()),
+                    count: Some(count),
+                    size,
+                    ..Default::default()
+                });
+            }
+            (spec, PathBuf::new(), "study".to_string())
+        }
+    };
+    let settings = Settings::from_spec(&spec).map_err(|e| anyhow!("{e}"))?;
+    let mut automata: Vec<AutomatonInput> = Vec::new();
+    for (i, a) in spec.automata.iter().enumerate() {
+        let path = base.join(&a.file);
+        let text = super::read_source(&path).map_err(|e| anyhow!("automata[{i}]: {e}"))?;
+        let name = a.name.clone().unwrap_or_else(|| stem(&path));
+        if automata.iter().any(|b| b.name == name) {
+            bail!("automata[{i}]: two automata are named `{name}`; give each its `name`");
+        }
+        let params =
+            param_sets(a, spec.seed, i, &format!("automata[{i}]")).map_err(|e| anyhow!("{e}"))?;
+        automata.push(AutomatonInput { name, text, params });
+    }
+    let mut worlds: Vec<WorldInput> = Vec::new();
+    for (i, w) in spec.worlds.iter().enumerate() {
+        match w.source(i).map_err(|e| anyhow!("{e}"))? {
+            WorldSource::Files(patterns) => {
+                for pattern in patterns {
+                    let full = base.join(&pattern);
+                    for file in expand(&full.to_string_lossy())? {
+                        let text =
+                            super::read_scenario(&file).map_err(|e| anyhow!("worlds[{i}]: {e}"))?;
+                        worlds.push(WorldInput {
+                            name: file.display().to_string(),
+                            text,
+                            published_optimal_m: None,
+                        });
+                    }
+                }
+            }
+            WorldSource::Generate(kind, w) => {
+                let size = w.size.unwrap_or(kind.default_size_m());
+                let first = w.seed.unwrap_or(0);
+                let seeds: Vec<u64> = (first..first + u64::from(w.count.unwrap_or(1))).collect();
+                let generated = seeds
+                    .par_iter()
+                    .map(|&seed| {
+                        let spec = generate::Spec {
+                            kind,
+                            seed,
+                            size_m: size,
+                        };
+                        let g = generate::generate(spec).map_err(|e| {
+                            anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name())
+                        })?;
+                        Ok(WorldInput {
+                            name: g.scenario.name.clone(),
+                            text: g.scenario.to_toml(),
+                            published_optimal_m: None,
+                        })
+                    })
+                    .collect::<anyhow::Result<Vec<WorldInput>>>()?;
+                worlds.extend(generated);
+            }
+            WorldSource::Import { map, scen } => {
+                let (map, scen) = (base.join(map), base.join(scen));
+                let cell = positive(&format!("worlds[{i}].cell"), w.cell.unwrap_or(0.25))?;
+                let spacing = positive(
+                    &format!("worlds[{i}].spacing"),
+                    w.spacing.unwrap_or(default_spacing(cell)),
+                )?;
+                let rows = match &w.rows {
+                    Some(rows) => rows.clone(),
+                    None => {
+                        let n = hexa_sim::world::movingai::parse_scen(&read(&scen)?)
+                            .map_err(|e| anyhow!("{}:{e}", scen.display()))?
+                            .len();
+                        (0..n).collect()
+                    }
+                };
+                for row in rows {
+                    let (s, optimal) = import(&map, &scen, row, cell, spacing)?;
+                    worlds.push(WorldInput {
+                        name: s.name.clone(),
+                        text: s.to_toml(),
+                        published_optimal_m: Some(optimal),
+                    });
+                }
+            }
+        }
+    }
+    let noise = Noise::from_tables(&spec.noise).map_err(|e| anyhow!("{e}"))?;
+    let plan = Plan::new(automata, worlds, noise, settings).map_err(|e| anyhow!("{e}"))?;
+    Ok((plan, name))
+}
+
+/// Reads a results file's rows one by one (`f` gets each); a last line cut short (a killed
+/// study) is left out and reported as `Ok(true)` in the second value of the result: the bytes
+/// of whole rows.
+fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyhow::Result<u64> {
+    let file = File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
+    let mut reader = BufReader::new(file);
+    let mut whole = 0u64;
+    let mut line = String::new();
+    let mut header: Option<csv::StringRecord> = None;
+    let mut number = 0;
+    loop {
+        line.clear();
+        let n = reader
+            .read_line(&mut line)
+            .with_context(|| format!("cannot read `{}`", path.display()))?;
+        if n == 0 || !line.ends_with('\n') {
+            break;
+        }
+        number += 1;
+        whole += n as u64;
+        let text = line.trim_end();
+        if text.is_empty() {
+            continue;
+        }
+        let at = || format!("{}:{number}", path.display());
+        let row: Row = if is_csv(path) {
+            let mut r = csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(text.as_bytes());
+            let record = r
+                .records()
+                .next()
+                .transpose()
+                .with_context(at)?
+                .unwrap_or_default();
+            match &header {
+                None => {
+                    header = Some(record);
+                    continue;
+                }
+                Some(h) => record.deserialize(Some(h)).with_context(at)?,
+            }
+        } else {
+            serde_json::from_str(text).with_context(at)?
+        };
+        f(row)?;
+    }
+    Ok(whole)
+}
+
+/// Appends rows to a results file, whole rows at a time.
+struct Results {
+    file: File,
+    csv: bool,
+}
+
+impl Results {
+    /// Opens `path` to append, first cutting off a last row written only in part; writes the
+    /// CSV header to a new CSV file.
+    fn open(path: &Path, whole_bytes: u64) -> anyhow::Result<Results> {
+        let csv = is_csv(path);
+        let mut file = OpenOptions::new()
+            .create(true)
+            .read(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("cannot open `{}`", path.display()))?;
+        let len = file.metadata()?.len();
+        if len > whole_bytes {
+            file.set_len(whole_bytes)?;
+        }
+        if csv && whole_bytes == 0 {
+            let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+            w.serialize(Row::default())?;
+            let bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
+            let header_end = bytes
+                .iter()
+                .position(|b| *b == b'\n')
+                .map_or(bytes.len(), |i| i + 1);
+            file.write_all(&bytes[..header_end])?;
+        }
+        Ok(Results { file, csv })
+    }
+
+    fn write(&mut self, row: &Row) -> anyhow::Result<()> {
+        let bytes = if self.csv {
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(Vec::new());
+            w.serialize(row)?;
+            w.into_inner().map_err(|e| anyhow!("{e}"))?
+        } else {
+            let mut b = serde_json::to_vec(row)?;
+            b.push(b'\n');
+            b
+        };
+        self.file.write_all(&bytes)?;
+        self.file.flush()?;
+        Ok(())
+    }
+}
+
+pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
+    if let Some(StudyCommand::Merge(m)) = args.command {
+        return merge(m);
+    }
+    let shard = shard(args.shard.as_deref())?;
+    let (plan, name) = plan(&args)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        PathBuf::from(if shard == Shard::ALL {
+            format!("{name}.jsonl")
+        } else {
+            format!("{name}.shard-{}-of-{}.jsonl", shard.index, shard.count)
+        })
+    });
+    // Resume: the runs the results file holds are done.
+    let mut done = std::collections::HashSet::new();
+    let whole = if out.exists() {
+        read_rows(&out, |row| {
+            if row.study != plan.fingerprint {
+                bail!(
+                    "`{}` holds runs of another study (fingerprint {}, this study's {}): give another --out, or remove it",
+                    out.display(),
+                    row.study,
+                    plan.fingerprint
+                );
+            }
+            done.insert(row.index);
+            Ok(())
+        })?
+    } else {
+        0
+    };
+    let todo: Vec<u64> = (0..plan.len())
+        .filter(|i| shard.contains(*i) && !done.contains(i))
+        .collect();
+    let in_shard = (0..plan.len()).filter(|i| shard.contains(*i)).count();
+    eoutln!(
+        "study `{name}`: {} runs ({} automata, {} worlds), {} in this shard, {} done, {} to run; results in `{}`",
+        plan.len(),
+        plan.automata.len(),
+        plan.worlds.len(),
+        in_shard,
+        in_shard - todo.len(),
+        todo.len(),
+        out.display()
+    )?;
+    let results = Mutex::new(Results::open(&out, whole)?);
+    install_interrupt_handler()?;
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(todo.len() as u64), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(todo.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let failed: Mutex<Option<anyhow::Error>> = Mutex::new(None);
+    let stop = || interrupted() || failed.lock().is_ok_and(|f| f.is_some());
+    todo.par_iter().for_each(|&i| {
+        if stop() {
+            return;
+        }
+        if let Some(row) = plan.run(i, &stop) {
+            let written = results
+                .lock()
+                .map_err(|_| anyhow!("a writer failed"))
+                .and_then(|mut r| {
+                    r.write(&row)
+                        .with_context(|| format!("cannot write `{}`", out.display()))
+                });
+            if let Err(e) = written {
+                if let Ok(mut f) = failed.lock() {
+                    f.get_or_insert(e);
+                }
+            }
+            bar.inc(1);
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = failed.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    if interrupted() {
+        eoutln!(
+            "interrupted: the finished runs are in `{}`; run the same command again to go on",
+            out.display()
+        )?;
+        return Ok(Exit::Interrupted);
+    }
+    let mut summary = Summary::new(args.worst);
+    read_rows(&out, |row| {
+        summary.add(&row);
+        Ok(())
+    })?;
+    outln!("{}", summary.report())?;
+    if let Some(dir) = &args.plots {
+        plots(&plan, &summary, dir, &name)?;
+    }
+    Ok(Exit::Ok)
+}
+
+/// Draws the plots: the comparison, one per swept parameter, and the worst runs (run again).
+fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create `{}`", dir.display()))?;
+    let write = |file: String, svg: String| {
+        let path = dir.join(file);
+        std::fs::write(&path, svg).with_context(|| format!("cannot write `{}`", path.display()))
+    };
+    write(
+        "comparison.svg".into(),
+        hexa_sim::plot::comparison_svg(
+            &format!("{name}: success rate and path ratio"),
+            &summary.bars(),
+        ),
+    )?;
+    for parameter in summary.sweeps.keys() {
+        write(
+            format!("sweep-{parameter}.svg"),
+            hexa_sim::plot::sweep_svg(
+                &format!("{name}: against {parameter}"),
+                parameter,
+                &summary.sweep(parameter),
+            ),
+        )?;
+    }
+    let stop = || interrupted();
+    let worst: Vec<_> = summary
+        .worst
+        .par_iter()
+        .filter_map(|(_, i)| plan.trajectory(*i, &stop))
+        .collect();
+    write(
+        "worst.svg".into(),
+        hexa_sim::plot::trajectory_grid_svg(&format!("{name}: the worst runs"), &worst, 3),
+    )?;
+    eoutln!("plots in `{}`", dir.display())?;
+    Ok(())
+}
+
+/// `hexa study merge`.
+fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
+    let mut rows: BTreeMap<u64, Row> = BTreeMap::new();
+    let mut study: Option<String> = None;
+    for path in &args.files {
+        read_rows(path, |row| {
+            match &study {
+                Some(s) if *s != row.study => bail!(
+                    "`{}` holds runs of another study (fingerprint {}, not {s})",
+                    path.display(),
+                    row.study
+                ),
+                Some(_) => {}
+                None => study = Some(row.study.clone()),
+            }
+            if let Some(old) = rows.get(&row.index) {
+                if old.without_wall_time() != row.without_wall_time() {
+                    bail!(
+                        "run {} is in two files with different results (`{}`)",
+                        row.index,
+                        path.display()
+                    );
+                }
+                return Ok(());
+            }
+            rows.insert(row.index, row);
+            Ok(())
+        })?;
+    }
+    if args.out.exists() {
+        std::fs::remove_file(&args.out)
+            .with_context(|| format!("cannot replace `{}`", args.out.display()))?;
+    }
+    let mut out = Results::open(&args.out, 0)?;
+    let mut summary = Summary::new(0);
+    for row in rows.values() {
+        out.write(row)
+            .with_context(|| format!("cannot write `{}`", args.out.display()))?;
+        summary.add(row);
+    }
+    eoutln!("{} runs merged into `{}`", rows.len(), args.out.display())?;
+    outln!("{}", summary.report())?;
+    Ok(Exit::Ok)
+}

@@ -1,0 +1,455 @@
+//! Guard surfaces at a point, with dual numbers: which side of each comparison the state is on
+//! an instant later along a flow, the gradient of a surface function, and Newton projection of a
+//! point onto a surface.
+//!
+//! A comparison whose surface function `s` is within `SURFACE_TOL` (relative to its operands) of
+//! zero is *on* its surface; there its truth an instant later along a direction `d` is decided by
+//! the sign of the derivative `∇s·d`. A derivative within `DIR_TOL` (relative to the operands and
+//! to |d|) counts as tangent: the state slides along the surface and the comparison keeps the
+//! value it has on the surface itself.
+
+use hexa_core::interp::{self, Cmp, Dual, Hooks};
+use hexa_core::interval::Tri;
+use hexa_core::ir::{Code, Compiled};
+use hexa_core::sema::model::{BehaviourId, EdgeId, Model, Port};
+use hexa_syntax::ast::Type;
+
+/// How the state moves at a point, as the checker models it and the executor's sliding mode
+/// tests it: the variables by their `der` values, `robot.reference` by the commanded velocity
+/// (the unicycle transform of Eq. 27 makes the robot's reference point follow it), `t` and
+/// `dwell` at 1 s/s, every other input held; and which state slots a gradient is taken over.
+pub struct Dynamics<'a> {
+    pub code: &'a Compiled,
+    pub state_len: usize,
+    /// The real state slots that gradients are taken over.
+    pub moving: Vec<usize>,
+    /// The first slot of the `robot.reference` input, whose flow is the commanded velocity.
+    pub reference: Option<usize>,
+    /// The output sent to `robot.reference_velocity`.
+    pub velocity: Option<usize>,
+}
+
+impl<'a> Dynamics<'a> {
+    /// The dynamics of `model` with gradients over `moving`.
+    pub fn new(model: &Model, code: &'a Compiled, moving: Vec<usize>) -> Dynamics<'a> {
+        Dynamics {
+            code,
+            state_len: code.layout.state_len as usize,
+            moving,
+            reference: model
+                .input_for(Port::RobotReference)
+                .map(|i| code.layout.input[i.index()] as usize),
+            velocity: model
+                .output_for(Port::RobotReferenceVelocity)
+                .map(|o| o.index()),
+        }
+    }
+
+    /// The dynamics of a run: gradients over every real state slot (inputs, variables, entry
+    /// values, `t`, `dwell`).
+    pub fn of_run(model: &Model, code: &'a Compiled) -> Dynamics<'a> {
+        let l = &code.layout;
+        let mut boolean = vec![false; l.state_len as usize];
+        for (i, x) in model.inputs.iter().enumerate() {
+            boolean[l.input[i] as usize] = x.ty == Type::Bool;
+        }
+        for (i, x) in model.vars.iter().enumerate() {
+            boolean[l.var[i] as usize] = x.ty == Type::Bool;
+        }
+        for (i, x) in model.entries.iter().enumerate() {
+            boolean[l.entry[i] as usize] = x.expr.ty == Type::Bool;
+        }
+        let moving = (0..boolean.len()).filter(|&s| !boolean[s]).collect();
+        Dynamics::new(model, code, moving)
+    }
+
+    /// The direction read off a frame where `b`'s flows code has run, in any value domain.
+    pub fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
+        let mut dir = vec![zero; self.state_len];
+        self.flow_dir_into(b, f, zero, one, &mut dir);
+        dir
+    }
+
+    /// [`Dynamics::flow_dir`] into `dir` (`state_len` long), allocating nothing.
+    pub fn flow_dir_into<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T, dir: &mut [T]) {
+        let cb = &self.code.behaviours[b.index()];
+        dir.fill(zero);
+        for (vi, d) in cb.ders.iter().enumerate() {
+            if let Some(d) = d {
+                let at = self.code.layout.var[vi] as usize;
+                for k in 0..d.width as usize {
+                    dir[at + k] = f[d.slot as usize + k];
+                }
+            }
+        }
+        if let (Some(r), Some(o)) = (self.reference, self.velocity) {
+            let out = cb.outputs[o];
+            dir[r] = f[out.slot as usize];
+            dir[r + 1] = f[out.slot as usize + 1];
+        }
+        dir[self.code.layout.time as usize] = one;
+        dir[self.code.layout.dwell as usize] = one;
+    }
+
+    /// The direction the state moves in behaviour `b` at the frame (its flows code runs on it).
+    pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
+        let mut dir = vec![0.0; self.state_len];
+        self.flow_point_into(b, f, &mut dir)?;
+        Some(dir)
+    }
+
+    /// [`Dynamics::flow_point`] into `dir` (`state_len` long), allocating nothing.
+    pub fn flow_point_into(&self, b: BehaviourId, f: &mut [f64], dir: &mut [f64]) -> Option<()> {
+        let cb = &self.code.behaviours[b.index()];
+        cb.flows.run(f).ok()?;
+        self.flow_dir_into(b, f, 0.0, 1.0, dir);
+        Some(())
+    }
+
+    /// Buffers for the germs and flow directions at frames of this code, sized once: with them
+    /// [`Dynamics::rate_along`] and [`germ_into`] allocate nothing.
+    pub fn scratch(&self) -> Scratch {
+        let n = self.code.frame().len();
+        let comparisons = self
+            .code
+            .edges
+            .iter()
+            .map(|e| e.guard.ops().len())
+            .max()
+            .unwrap_or(0);
+        Scratch {
+            frame: vec![0.0; n],
+            dir: vec![0.0; self.state_len],
+            germ: GermScratch {
+                dual: Vec::with_capacity(n),
+                atoms: Vec::with_capacity(comparisons),
+            },
+        }
+    }
+
+    /// ∇s·f_b at the frame `f`: how fast `b`'s flow there moves the surface function of the
+    /// comparison at `pc` of the guard of `e`, per second; `None` when the code traps or the
+    /// comparison is not reached. Allocates nothing (the buffers are `sc`'s).
+    pub fn rate_along(
+        &self,
+        b: BehaviourId,
+        e: EdgeId,
+        pc: usize,
+        f: &[f64],
+        sc: &mut Scratch,
+    ) -> Option<f64> {
+        sc.frame.copy_from_slice(f);
+        self.flow_point_into(b, &mut sc.frame, &mut sc.dir)?;
+        let ce = &self.code.edges[e.index()];
+        germ_into(self, &ce.guard, ce.guard_out, f, &sc.dir, &mut sc.germ)?;
+        Some(sc.germ.atoms.iter().find(|x| x.pc == pc)?.ds)
+    }
+
+    /// Whether the invariants of `b` hold at the frame; `None` on a trap.
+    pub fn invariant_holds(&self, b: BehaviourId, f: &mut [f64]) -> Option<bool> {
+        let cb = &self.code.behaviours[b.index()];
+        cb.invariant.run(f).ok()?;
+        Some(f[cb.holds as usize] != 0.0)
+    }
+
+    /// The frame after the jump of `e` from the frame `f`: its resets, `dwell` 0, the `entry`
+    /// values taken.
+    pub fn after_jump(&self, e: EdgeId, f: &[f64]) -> Option<Vec<f64>> {
+        let mut g = f.to_vec();
+        self.code.edges[e.index()].resets.run(&mut g).ok()?;
+        g[self.code.layout.dwell as usize] = 0.0;
+        self.code.entry_capture.run(&mut g).ok()?;
+        Some(g)
+    }
+}
+
+/// |s| ≤ SURFACE_TOL·(1 + operands) is on the surface.
+pub const SURFACE_TOL: f64 = 1e-9;
+/// |∇s·d| ≤ DIR_TOL·(1 + operands)·|d|∞ is tangent.
+pub const DIR_TOL: f64 = 1e-9;
+
+/// A comparison met during a germ evaluation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Atom {
+    pub pc: usize,
+    pub cmp: Cmp,
+    pub s: f64,
+    /// ∇s·d.
+    pub ds: f64,
+    pub on_surface: bool,
+}
+
+/// The buffers of [`Dynamics::rate_along`]: a frame, a direction, a germ's.
+#[derive(Default)]
+pub struct Scratch {
+    pub frame: Vec<f64>,
+    pub dir: Vec<f64>,
+    pub germ: GermScratch,
+}
+
+/// The buffers of [`germ_into`]: the dual-number frame and the comparisons met (after a call,
+/// those of that call).
+#[derive(Default)]
+pub struct GermScratch {
+    dual: Vec<Dual<f64>>,
+    pub atoms: Vec<Atom>,
+}
+
+struct Germ<'s> {
+    dmag: f64,
+    atoms: &'s mut Vec<Atom>,
+}
+
+impl Hooks<Dual<f64>> for Germ<'_> {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Dual<f64>, scale: f64) -> Tri {
+        let on = s.v.abs() <= SURFACE_TOL * (1.0 + scale);
+        self.atoms.push(Atom {
+            pc,
+            cmp,
+            s: s.v,
+            ds: s.d,
+            on_surface: on,
+        });
+        if !on {
+            return Tri::from_bool(cmp.holds(s.v));
+        }
+        let tangent = s.d.abs() <= DIR_TOL * (1.0 + scale) * self.dmag.max(1e-300);
+        let future = if tangent { 0.0 } else { s.d };
+        Tri::from_bool(match cmp {
+            Cmp::Neg | Cmp::NonPos if future < 0.0 => true,
+            Cmp::Neg | Cmp::NonPos if future > 0.0 => false,
+            Cmp::NonZero if future != 0.0 => true,
+            Cmp::Zero if future != 0.0 => false,
+            _ => cmp.holds(0.0),
+        })
+    }
+}
+
+/// The dual-number frame at `f` moving along `dir` (over the state slots), into `d`.
+fn dual_frame_into(dy: &Dynamics, f: &[f64], dir: &[f64], d: &mut Vec<Dual<f64>>) {
+    d.clear();
+    d.extend(f.iter().map(|&v| Dual::new(v, 0.0)));
+    for (i, &t) in dir.iter().enumerate().take(dy.state_len) {
+        d[i].d = t;
+    }
+}
+
+/// The truth of a boolean program an instant later along `dir`, and the comparisons it met;
+/// `None` where the code traps.
+pub fn germ(
+    dy: &Dynamics,
+    code: &Code,
+    out: u32,
+    f: &[f64],
+    dir: &[f64],
+) -> Option<(bool, Vec<Atom>)> {
+    let mut sc = GermScratch::default();
+    let holds = germ_into(dy, code, out, f, dir, &mut sc)?;
+    Some((holds, sc.atoms))
+}
+
+/// [`germ`] with its buffers in `sc` (the comparisons met in `sc.atoms`): allocates nothing once
+/// they are as large as the frame and the comparisons ([`Dynamics::scratch`]).
+pub fn germ_into(
+    dy: &Dynamics,
+    code: &Code,
+    out: u32,
+    f: &[f64],
+    dir: &[f64],
+    sc: &mut GermScratch,
+) -> Option<bool> {
+    dual_frame_into(dy, f, dir, &mut sc.dual);
+    let dmag = dir.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    sc.atoms.clear();
+    let mut h = Germ {
+        dmag,
+        atoms: &mut sc.atoms,
+    };
+    interp::run(code.ops(), &mut sc.dual, &mut h).ok()?;
+    Some(sc.dual[out as usize].v != 0.0)
+}
+
+/// The guard of `e` an instant later along `dir`.
+pub fn guard_germ(dy: &Dynamics, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(bool, Vec<Atom>)> {
+    let ce = &dy.code.edges[e.index()];
+    germ(dy, &ce.guard, ce.guard_out, f, dir)
+}
+
+/// The value and the gradient (over the state slots) of the surface function of the comparison
+/// at `pc` of `code`; `None` when the comparison is not reached or the code traps.
+pub fn gradient(dy: &Dynamics, code: &Code, pc: usize, f: &[f64]) -> Option<(f64, Vec<f64>)> {
+    let mut grad = vec![0.0; dy.state_len];
+    let mut value = None;
+    let slots = &dy.moving;
+    let mut dir = vec![0.0; dy.state_len];
+    // One pass for the value even when nothing is free.
+    let passes: Vec<Option<usize>> = if slots.is_empty() {
+        vec![None]
+    } else {
+        slots.iter().map(|&s| Some(s)).collect()
+    };
+    for s in passes {
+        if let Some(s) = s {
+            dir[s] = 1.0;
+        }
+        let (_, atoms) = germ(dy, code, 0, f, &dir)?;
+        if let Some(s) = s {
+            dir[s] = 0.0;
+        }
+        let a = atoms.iter().find(|a| a.pc == pc)?;
+        value = Some(a.s);
+        if let Some(s) = s {
+            grad[s] = a.ds;
+        }
+    }
+    Some((value?, grad))
+}
+
+/// The op indices of the comparisons in a program (value comparisons and fused branches).
+pub fn comparisons(code: &Code) -> Vec<usize> {
+    code.ops()
+        .iter()
+        .enumerate()
+        .filter(|(_, op)| op.is_comparison())
+        .map(|(i, _)| i)
+        .collect()
+}
+
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+pub fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// The first edge of `b` whose guard holds an instant later along `dir`; `None` on a trap.
+pub fn first_along(
+    dy: &Dynamics,
+    b: BehaviourId,
+    f: &[f64],
+    dir: &[f64],
+) -> Option<Option<EdgeId>> {
+    for &e in &dy.code.behaviours[b.index()].edges {
+        let (holds, _) = guard_germ(dy, e, f, dir)?;
+        if holds {
+            return Some(Some(e));
+        }
+    }
+    Some(None)
+}
+
+fn neg(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| -x).collect()
+}
+
+/// The surface the guard of `e` crosses at `f` along `dir`: the comparison (op index) on its
+/// surface with the fastest non-tangent derivative, and its gradient.
+fn crossing_normal(dy: &Dynamics, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(usize, Vec<f64>)> {
+    let (_, atoms) = guard_germ(dy, e, f, dir)?;
+    let code = &dy.code.edges[e.index()].guard;
+    let a = atoms
+        .iter()
+        .filter(|a| a.on_surface && a.ds != 0.0)
+        .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?;
+    let (_, g) = gradient(dy, code, a.pc, f)?;
+    (norm(&g) > 0.0).then_some((a.pc, g))
+}
+
+/// The unit normal within the state that moves along one of `flows` (inputs held constant do
+/// not); `None` when the gradient has no such component.
+pub fn unit_moving(grad: &[f64], flows: &[&[f64]]) -> Option<Vec<f64>> {
+    let moving: Vec<f64> = grad
+        .iter()
+        .enumerate()
+        .map(|(i, g)| {
+            if flows.iter().any(|f| f[i] != 0.0) {
+                *g
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let n = norm(&moving);
+    (n.is_finite() && n > 0.0).then(|| moving.iter().map(|g| g / n).collect())
+}
+
+/// Filippov's condition at a point of the guard surface of `A -> B`, as found by [`filippov`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Filippov {
+    /// The edge back, `B -> A`.
+    pub e2: EdgeId,
+    /// The comparison of the guard of `A -> B` whose surface the flows push into (op index).
+    pub pc: usize,
+    /// The comparison of the guard of `B -> A` crossed back (op index).
+    pub pc2: usize,
+    /// n·f_A and n·f_B, n the unit normal of the surface (within the state that moves).
+    pub normal_a: f64,
+    pub normal_b: f64,
+    /// ∇s·f_A and ∇s·f_B, s the surface function of the comparison at `pc`: how fast each flow
+    /// moves it, per second.
+    pub rate_a: f64,
+    pub rate_b: f64,
+}
+
+/// Filippov's condition for sliding between `a` and the target B of `e1` at the frame `f` (on
+/// the surface of the guard of `e1`), the test of the checker's `chattering` and of the
+/// executor's sliding mode:
+/// 1. A flows there: no edge of A holds an instant before (along −f_A), A's invariant holds, and
+///    an instant later along f_A the first edge of A that holds is A → B;
+/// 2. after the jump (resets, entry values), no edge of B holds an instant after the crossing
+///    (along f_A), and an instant later along f_B the first that holds leads back to A;
+/// 3. after that jump A again flows into A → B, and the surfaces that the two guards cross are
+///    one surface (their gradients are parallel, |cos| ≥ 0.999).
+pub fn filippov(
+    dy: &Dynamics,
+    model: &Model,
+    a: BehaviourId,
+    e1: EdgeId,
+    f: &[f64],
+) -> Option<Filippov> {
+    let b = model.edges[e1.index()].target;
+    if !dy.invariant_holds(a, &mut f.to_vec())? {
+        return None;
+    }
+    let fa = dy.flow_point(a, &mut f.to_vec())?;
+    // 1. A flows into A -> B here.
+    if first_along(dy, a, f, &neg(&fa))?.is_some() {
+        return None;
+    }
+    if first_along(dy, a, f, &fa)? != Some(e1) {
+        return None;
+    }
+    // 2. B, entered here, flows back.
+    let f2 = dy.after_jump(e1, f)?;
+    let fb = dy.flow_point(b, &mut f2.clone())?;
+    if first_along(dy, b, &f2, &fa)?.is_some() {
+        return None;
+    }
+    let e2 = first_along(dy, b, &f2, &fb)??;
+    if model.edges[e2.index()].target != a {
+        return None;
+    }
+    // 3. ... into A, which flows into A -> B again.
+    let f3 = dy.after_jump(e2, &f2)?;
+    let fa3 = dy.flow_point(a, &mut f3.clone())?;
+    if first_along(dy, a, &f3, &fb)?.is_some() || first_along(dy, a, &f3, &fa3)? != Some(e1) {
+        return None;
+    }
+    let (pc, n1) = crossing_normal(dy, e1, f, &fa)?;
+    let (pc2, n2) = crossing_normal(dy, e2, &f2, &fb)?;
+    let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
+    if cos.abs() < 0.999 {
+        return None;
+    }
+    let n = unit_moving(&n1, &[&fa, &fb])?;
+    Some(Filippov {
+        e2,
+        pc,
+        pc2,
+        normal_a: dot(&n, &fa),
+        normal_b: dot(&n, &fb),
+        rate_a: dot(&n1, &fa),
+        rate_b: dot(&n1, &fb),
+    })
+}
