@@ -1,10 +1,329 @@
 //! Tidy: the invariants of ARCHITECTURE.md that a look at the source tree can check (as
-//! rust-analyzer's `tidy` tests do): where pest and I/O may appear, module headers, and a code
-//! map that names every module. Each reads the repository's own files, never a file outside it.
+//! rust-analyzer's `tidy` tests do): which crate may depend on which, no import cycle between a
+//! crate's modules, where pest and I/O may appear, module headers, and a code map that names
+//! every crate and module. Each reads the repository's own files, never a file outside it.
 
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 const ROOT: &str = root!();
+
+/// The workspace's crates as (name, directory), the facade first.
+fn crates() -> Vec<(String, String)> {
+    let mut v = vec![("hexa".to_string(), String::new())];
+    let mut dirs: Vec<_> = std::fs::read_dir(crate::at("crates"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    dirs.sort();
+    v.extend(
+        dirs.into_iter()
+            .map(|d| (d.clone(), format!("crates/{d}/"))),
+    );
+    v
+}
+
+/// The source directories of the workspace's crates: `src` (the facade) and `crates/*/src`.
+fn source_dirs() -> Vec<String> {
+    crates()
+        .into_iter()
+        .map(|(_, dir)| format!("{dir}src"))
+        .collect()
+}
+
+/// Every `.rs` file of every crate's sources, as (relative path, text).
+fn all_sources() -> Vec<(String, String)> {
+    source_dirs().iter().flat_map(|d| rust_files(d)).collect()
+}
+
+/// A crate's normal dependencies (`[dependencies]`, not dev or build), by name.
+fn dependencies(dir: &str) -> BTreeSet<String> {
+    let text = std::fs::read_to_string(crate::at(format!("{dir}Cargo.toml"))).unwrap();
+    let manifest: toml::Table = toml::from_str(&text).unwrap();
+    manifest
+        .get("dependencies")
+        .and_then(|d| d.as_table())
+        .map(|t| t.keys().cloned().collect())
+        .unwrap_or_default()
+}
+
+/// The layers: each crate of the workspace and the crates of it that it may depend on. The
+/// facade has no command-line crate below it; only the binary reaches everything.
+const LAYERS: &[(&str, &[&str])] = &[
+    ("hexa-diag", &[]),
+    ("hexa-syntax", &["hexa-diag"]),
+    ("hexa-core", &["hexa-diag", "hexa-syntax"]),
+    ("hexa-exec", &["hexa-diag", "hexa-syntax", "hexa-core"]),
+    (
+        "hexa-check",
+        &["hexa-diag", "hexa-syntax", "hexa-core", "hexa-exec"],
+    ),
+    ("hexa-robot", &[]),
+    (
+        "hexa-sim",
+        &[
+            "hexa-diag",
+            "hexa-syntax",
+            "hexa-core",
+            "hexa-exec",
+            "hexa-robot",
+        ],
+    ),
+    (
+        "hexa",
+        &[
+            "hexa-diag",
+            "hexa-syntax",
+            "hexa-core",
+            "hexa-exec",
+            "hexa-check",
+            "hexa-robot",
+            "hexa-sim",
+        ],
+    ),
+    (
+        "hexa-cli",
+        &[
+            "hexa",
+            "hexa-diag",
+            "hexa-syntax",
+            "hexa-core",
+            "hexa-exec",
+            "hexa-check",
+            "hexa-robot",
+            "hexa-sim",
+        ],
+    ),
+];
+
+/// What only the binary links: the command line, the language server, the progress bar, the
+/// signal handler and `anyhow` (library errors are typed).
+const CLI_ONLY: &[&str] = &[
+    "clap",
+    "clap_complete",
+    "lsp-server",
+    "lsp-types",
+    "indicatif",
+    "ctrlc",
+    "anyhow",
+];
+
+/// ARCHITECTURE.md: the crate graph is the layering. Every crate depends only on the crates
+/// below it in `LAYERS`, only `hexa-syntax` links pest, only `hexa-cli` links what `CLI_ONLY`
+/// names, and nothing the facade depends on, however far down, links those either.
+#[test]
+fn tidy_the_crates_depend_only_on_the_layers_below() {
+    let crates = crates();
+    let layer = |name: &str| -> BTreeSet<String> {
+        let (_, below) = LAYERS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .unwrap_or_else(|| panic!("{name} is not in LAYERS"));
+        below.iter().map(|s| s.to_string()).collect()
+    };
+    let mut deps = BTreeMap::new();
+    let mut bad = Vec::new();
+    for (name, dir) in &crates {
+        let d = dependencies(dir);
+        let ours: BTreeSet<String> = d
+            .iter()
+            .filter(|n| n.starts_with("hexa"))
+            .cloned()
+            .collect();
+        for n in ours.difference(&layer(name)) {
+            bad.push(format!(
+                "{name} depends on {n}, which LAYERS does not allow"
+            ));
+        }
+        for n in &d {
+            if n.starts_with("pest") && name != "hexa-syntax" {
+                bad.push(format!("{name} links {n}: only hexa-syntax may"));
+            }
+            if CLI_ONLY.contains(&n.as_str()) && name != "hexa-cli" {
+                bad.push(format!("{name} links {n}: only hexa-cli may"));
+            }
+        }
+        deps.insert(name.clone(), ours);
+    }
+    assert_eq!(crates.len(), LAYERS.len(), "LAYERS names every crate");
+    // What the facade pulls in, however far down, is free of the binary's crates.
+    let mut seen = BTreeSet::new();
+    let mut todo = vec!["hexa".to_string()];
+    while let Some(c) = todo.pop() {
+        if seen.insert(c.clone()) {
+            todo.extend(deps[&c].iter().cloned());
+        }
+    }
+    assert!(!seen.contains("hexa-cli"), "{seen:?}");
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The top-level modules of a crate whose sources are `files`, and which of them each uses
+/// (through `crate::NAME` or, in a top-level file, `super::NAME`; a name the crate's root
+/// re-exports from a module counts as that module). The root itself (`lib.rs`, `main.rs`),
+/// which declares the modules and re-exports them, is not among them: a module may use what its
+/// crate's root defines.
+fn module_graph(files: &[(String, String)], src: &str) -> BTreeMap<String, BTreeSet<String>> {
+    let top = |path: &str| -> Option<String> {
+        let rel = path.strip_prefix(src)?.trim_start_matches('/');
+        let first = rel.split('/').next()?;
+        let name = first.trim_end_matches(".rs");
+        (name != "lib" && name != "main").then(|| name.to_string())
+    };
+    let modules: BTreeSet<String> = files.iter().filter_map(|(p, _)| top(p)).collect();
+    // The root's re-exports: `pub use MODULE::{A, B}` makes `crate::A` a use of MODULE.
+    let mut reexported: BTreeMap<String, String> = BTreeMap::new();
+    for (p, text) in files {
+        if top(p).is_some() {
+            continue;
+        }
+        for line in text.lines().map(code_of) {
+            let Some(used) = line.trim().strip_prefix("pub use ") else {
+                continue;
+            };
+            let (module, list) = used.split_once("::").unwrap_or((used, ""));
+            let module = module.trim();
+            if !modules.contains(module) {
+                continue;
+            }
+            let list = list.trim_end_matches(';');
+            let list = list.trim_start_matches('{').trim_end_matches('}');
+            for part in list.split(',') {
+                let name = part
+                    .rsplit(" as ")
+                    .next()
+                    .unwrap()
+                    .rsplit("::")
+                    .next()
+                    .unwrap();
+                reexported.insert(name.trim().to_string(), module.to_string());
+            }
+        }
+    }
+    let mut graph: BTreeMap<String, BTreeSet<String>> = modules
+        .iter()
+        .map(|m| (m.clone(), BTreeSet::new()))
+        .collect();
+    for (p, text) in files {
+        let Some(from) = top(p) else { continue };
+        let top_level = !p[src.len()..].trim_start_matches('/').contains('/');
+        let mut prefixes = vec!["crate::"];
+        if top_level {
+            prefixes.push("super::");
+        }
+        for line in text.lines().map(code_of) {
+            for prefix in &prefixes {
+                for (at, _) in line.match_indices(prefix) {
+                    let before = line[..at].chars().next_back();
+                    if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
+                        continue;
+                    }
+                    let rest = &line[at + prefix.len()..];
+                    let names: Vec<&str> = match rest.strip_prefix('{') {
+                        Some(list) => list[..list.find('}').unwrap_or(list.len())]
+                            .split(',')
+                            .map(|n| n.trim().split("::").next().unwrap())
+                            .collect(),
+                        None => {
+                            let end = rest
+                                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                                .unwrap_or(rest.len());
+                            vec![&rest[..end]]
+                        }
+                    };
+                    for name in names {
+                        let to = if modules.contains(name) {
+                            Some(name.to_string())
+                        } else {
+                            reexported.get(name).cloned()
+                        };
+                        if let Some(to) = to.filter(|t| *t != from) {
+                            graph.get_mut(&from).unwrap().insert(to);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    graph
+}
+
+/// A cycle in `graph`, as its modules in order, if there is one.
+fn cycle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
+    fn visit(
+        m: &str,
+        graph: &BTreeMap<String, BTreeSet<String>>,
+        path: &mut Vec<String>,
+        done: &mut BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(i) = path.iter().position(|p| p == m) {
+            return Some(path[i..].to_vec());
+        }
+        if done.contains(m) {
+            return None;
+        }
+        path.push(m.to_string());
+        for next in &graph[m] {
+            if let Some(c) = visit(next, graph, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        done.insert(m.to_string());
+        None
+    }
+    let mut done = BTreeSet::new();
+    graph
+        .keys()
+        .find_map(|m| visit(m, graph, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn tidy_the_module_graph_sees_uses_and_cycles() {
+    let files = [
+        (
+            "c/src/lib.rs".to_string(),
+            "pub mod a;\npub use b::{Thing, other as Other};\n".to_string(),
+        ),
+        (
+            "c/src/a.rs".to_string(),
+            "use crate::b::X; use super::Thing;\n".to_string(),
+        ),
+        (
+            "c/src/b/mod.rs".to_string(),
+            "use crate::{a, c::Y}; // crate::d\n".to_string(),
+        ),
+        (
+            "c/src/b/inner.rs".to_string(),
+            "use super::Z; use crate::Other;\n".to_string(),
+        ),
+        (
+            "c/src/c.rs".to_string(),
+            "fn f() { hexa_core::crate::a(); }\n".to_string(),
+        ),
+    ];
+    let g = module_graph(&files, "c/src");
+    let set = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<BTreeSet<_>>();
+    assert_eq!(g["a"], set(&["b"]));
+    assert_eq!(g["b"], set(&["a", "c"]));
+    assert_eq!(g["c"], set(&[]));
+    assert_eq!(cycle(&g), Some(vec!["a".to_string(), "b".to_string()]));
+}
+
+/// ARCHITECTURE.md: no import cycle between the top-level modules of a crate (a module's own
+/// submodules are part of it).
+#[test]
+fn tidy_no_crate_has_an_import_cycle_between_its_modules() {
+    let mut found = Vec::new();
+    for (name, dir) in crates() {
+        let src = format!("{dir}src");
+        let graph = module_graph(&rust_files(&src), &src);
+        if let Some(c) = cycle(&graph) {
+            found.push(format!("{name}: {}", c.join(" -> ")));
+        }
+    }
+    assert!(found.is_empty(), "import cycles:\n{}", found.join("\n"));
+}
 
 /// Every `.rs` file under `dir` (relative to the repository), sorted, as (relative path, text).
 fn rust_files(dir: &str) -> Vec<(String, String)> {
@@ -94,23 +413,23 @@ fn tidy_the_checks_see_what_they_look_for() {
     assert!(uses(&files, |p| p == "src/x.rs", &["pest"]).is_empty());
 }
 
-/// ARCHITECTURE.md: `syntax` is the only module that knows pest.
+/// ARCHITECTURE.md: `hexa-syntax` is the only crate that knows pest.
 #[test]
 fn tidy_only_syntax_names_pest() {
     let found = uses(
-        &rust_files("src"),
-        |p| p.starts_with("src/syntax/"),
+        &all_sources(),
+        |p| p.starts_with("crates/hexa-syntax/"),
         &["pest", "pest_derive"],
     );
     assert!(
         found.is_empty(),
-        "pest outside src/syntax/:\n{}",
+        "pest outside crates/hexa-syntax/:\n{}",
         found.join("\n")
     );
 }
 
-/// ARCHITECTURE.md: the library does no I/O; only `src/cli/` and `src/main.rs` print, read
-/// files, exit and look at the environment. `std::io::Write` is not on the list: the library
+/// ARCHITECTURE.md: the library does no I/O; only `hexa-cli` prints, reads files, exits and
+/// looks at the environment. `std::io::Write` is not on the list: the library
 /// writes into in-memory buffers (`String`, `Vec<u8>`, a codespan `Buffer`) through it.
 #[test]
 fn tidy_only_the_cli_does_io() {
@@ -133,11 +452,7 @@ fn tidy_only_the_cli_does_io() {
         "std::net",
         "std::thread::sleep",
     ];
-    let found = uses(
-        &rust_files("src"),
-        |p| p == "src/main.rs" || p.starts_with("src/cli/"),
-        IO,
-    );
+    let found = uses(&all_sources(), |p| p.starts_with("crates/hexa-cli/"), IO);
     assert!(
         found.is_empty(),
         "I/O in the library:\n{}",
@@ -149,7 +464,11 @@ fn tidy_only_the_cli_does_io() {
 #[test]
 fn tidy_every_module_opens_with_what_it_owns() {
     let mut bad = Vec::new();
-    for dir in ["src", "tests/it", "benches"] {
+    for dir in source_dirs()
+        .iter()
+        .map(String::as_str)
+        .chain(["tests/it", "benches"])
+    {
         for (path, text) in rust_files(dir) {
             let header: String = text
                 .lines()
@@ -168,44 +487,39 @@ fn tidy_every_module_opens_with_what_it_owns() {
     );
 }
 
-/// ARCHITECTURE.md's code map names every module under `src/`: a top-level module as
-/// `` `src/NAME.rs` `` or `` `src/NAME/` ``, and each module inside a directory, as `` `NAME` ``
-/// or `` `PARENT::NAME` ``, in the entry of its directory.
+/// ARCHITECTURE.md's code map has an entry per crate, `` `crates/NAME/` `` (the facade's is
+/// `` `src/` ``), that names each of its modules as `` `NAME` ``, `` `PARENT::NAME` `` or
+/// `` `NAME.rs` ``.
 #[test]
-fn tidy_the_code_map_names_every_module() {
-    let arch = std::fs::read_to_string(crate::at(Path::new(ROOT).join("ARCHITECTURE.md"))).unwrap();
+fn tidy_the_code_map_names_every_crate_and_module() {
+    let arch = std::fs::read_to_string(crate::at("ARCHITECTURE.md")).unwrap();
     let map = arch.split("## Code map").nth(1).expect("a code map");
     let map = &map[..map.find("\n## ").unwrap_or(map.len())];
     let entries: Vec<&str> = map.split("\n- ").skip(1).collect();
-    let entry = |name: &str| entries.iter().find(|e| e.starts_with(&format!("`{name}`")));
     let mut missing = Vec::new();
-    let mut names: Vec<_> = std::fs::read_dir(crate::at(Path::new(ROOT).join("src")))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    names.sort();
-    for p in names {
-        let name = p.file_name().unwrap().to_str().unwrap().to_string();
-        if p.is_dir() {
-            // A directory's entry is `src/NAME/`, or `src/NAME.rs` when the module is a file.
-            let e = entry(&format!("src/{name}/")).or_else(|| entry(&format!("src/{name}.rs")));
-            let Some(e) = e else {
-                missing.push(format!("src/{name}/"));
+    for (name, dir) in crates() {
+        let head = if dir.is_empty() {
+            "src/".to_string()
+        } else {
+            dir.clone()
+        };
+        let Some(e) = entries.iter().find(|e| e.starts_with(&format!("`{head}`"))) else {
+            missing.push(format!("{name} ({head})"));
+            continue;
+        };
+        for (path, _) in rust_files(&format!("{dir}src")) {
+            let p = Path::new(&path);
+            let module = p.file_stem().unwrap().to_str().unwrap();
+            let parent = p.parent().unwrap().file_name().unwrap().to_str().unwrap();
+            if ["lib", "main", "mod"].contains(&module) {
                 continue;
-            };
-            for (sub, _) in rust_files(&format!("src/{name}")) {
-                let module = Path::new(&sub).file_stem().unwrap().to_str().unwrap();
-                let named = e.contains(&format!("`{module}`"))
-                    || e.contains(&format!("`{name}::{module}`"))
-                    || e.contains(&format!("`{module}.rs`"));
-                if module != "mod" && !named {
-                    missing.push(sub);
-                }
             }
-        } else if entry(&format!("src/{name}")).is_none()
-            && !entries.iter().any(|e| e.contains(&format!("`src/{name}`")))
-        {
-            missing.push(format!("src/{name}"));
+            let named = e.contains(&format!("`{module}`"))
+                || e.contains(&format!("`{parent}::{module}`"))
+                || e.contains(&format!("`{module}.rs`"));
+            if !named {
+                missing.push(path);
+            }
         }
     }
     assert!(
@@ -222,7 +536,7 @@ fn tidy_the_code_map_names_every_module() {
 fn tidy_nothing_reads_outside_the_repository() {
     let mut files = Vec::new();
     for dir in [
-        "src", "tests", "benches", "examples", "automata", "docs", "grammar",
+        "src", "crates", "tests", "benches", "examples", "automata", "docs", "grammar",
     ] {
         if Path::new(ROOT).join(dir).is_dir() {
             files.extend(text_files(dir, |_| true));

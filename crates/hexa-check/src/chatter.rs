@@ -17,7 +17,7 @@ use hexa_core::sema::model::*;
 use hexa_diag::finding::{Confirmation, Corner, RunEnd, RunResult};
 use hexa_diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use hexa_exec::surface::{self, comparisons, dot, first_along, unit_moving, Filippov};
-use hexa_exec::{self as exec, DetectorAction, End};
+use hexa_exec::End;
 
 /// A pair found chattering: (A, B, A → B, B → A).
 pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
@@ -43,7 +43,7 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     for _ in 0..cx.options.samples {
         let x0 = sp.sample(rng);
         for &pc in &atoms {
-            let Some(x) = super::repair::project(sp, code, pc, &x0) else {
+            let Some(x) = super::space::repair::project(sp, code, pc, &x0) else {
                 continue;
             };
             if let Some(w) = check(sp, a, e1, &x) {
@@ -54,26 +54,8 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     None
 }
 
-/// The options of a run that confirms chattering from a witness: 200 steps (within the
-/// horizon), stopped by the chattering detector, Zeno only reported.
-pub fn confirm_options(options: &super::Options) -> exec::Options {
-    exec::Options {
-        dt_s: options.dt_s,
-        until_s: (200.0 * options.dt_s).min(options.horizon_s),
-        chatter: exec::ChatterOptions {
-            action: DetectorAction::Stop,
-            ..Default::default()
-        },
-        zeno: exec::ZenoOptions {
-            action: DetectorAction::Warn,
-            ..Default::default()
-        },
-        ..Default::default()
-    }
-}
-
 fn confirm_run(sp: &Space, cx: &mut Ctx, x: &[f64], a: BehaviourId, name: String) -> Confirmation {
-    let options = confirm_options(&cx.options);
+    let options = confirm::chatter_options(&cx.options);
     let (summary, run) = confirm::run_from(sp, x, a, options, name);
     cx.report.runs.push(run);
     Confirmation::Run(match &summary.end {

@@ -11,8 +11,8 @@ use super::space::{fmt_num, Space};
 use hexa_core::sema::model::*;
 use hexa_diag::finding::{RunEnd, RunResult};
 use hexa_exec::{
-    self as exec, End, Event, ExecError, Executor, Inputs, Observer, Outputs, Plant, PlantError,
-    Record, StartState, Summary,
+    self as exec, DetectorAction, End, Event, ExecError, Executor, Inputs, Observer, Outputs,
+    Plant, PlantError, Record, StartState, Summary,
 };
 use hexa_syntax::ast::Type;
 
@@ -60,6 +60,24 @@ impl Plant for PointMass {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("the commanded velocity [{}, {}] m/s is not finite", hexa_exec::fmt_real(.0[0]), hexa_exec::fmt_real(.0[1]))]
 pub struct VelocityNotFinite(pub [f64; 2]);
+
+/// The options of a run that confirms chattering from a witness: 200 steps (within the
+/// horizon), stopped by the chattering detector, Zeno only reported.
+pub fn chatter_options(options: &super::Options) -> exec::Options {
+    exec::Options {
+        dt_s: options.dt_s,
+        until_s: (200.0 * options.dt_s).min(options.horizon_s),
+        chatter: exec::ChatterOptions {
+            action: DetectorAction::Stop,
+            ..Default::default()
+        },
+        zeno: exec::ZenoOptions {
+            action: DetectorAction::Warn,
+            ..Default::default()
+        },
+        ..Default::default()
+    }
+}
 
 /// One confirming run, as a table for `--witness DIR` (the CLI writes it as CSV).
 #[derive(Debug, Clone, PartialEq)]

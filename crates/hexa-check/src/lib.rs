@@ -20,7 +20,6 @@ pub mod chatter;
 pub mod confirm;
 pub mod edges;
 pub mod facts;
-pub mod repair;
 pub mod sliding;
 pub mod space;
 pub mod suggest;

@@ -12,6 +12,8 @@
 //! holds only inside the defaults is never a proof. An input from `sensor.detected` is a boolean
 //! dimension, split into its two values instead of bisected.
 
+pub mod repair;
+
 use super::facts::{Facts, Numbering, Prepared, Under, Vn};
 use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
 use hexa_core::interval::{Interval, Tri};
@@ -1168,7 +1170,7 @@ impl<'a> Space<'a> {
                         } else {
                             self.clustered_sample(rng)
                         };
-                        if let Some(y) = super::repair::repair(self, pred, &x) {
+                        if let Some(y) = repair::repair(self, pred, &x) {
                             if inside(&y) && holds(&y) {
                                 return Found::Witness(y);
                             }

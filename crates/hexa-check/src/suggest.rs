@@ -231,7 +231,7 @@ pub fn verify(
     let code = hexa_core::ir::compile(patched, hexa_core::ir::CompileOptions::default());
     let sp = Space::new(patched, &code, options.horizon_s);
     for (k, s) in suggestions.iter().enumerate() {
-        let run_options = super::chatter::confirm_options(options);
+        let run_options = super::confirm::chatter_options(options);
         let (a, x) = &s.witness;
         let (summary, _) =
             super::confirm::run_from(&sp, x, *a, run_options, format!("suggestion-{}", k + 1));

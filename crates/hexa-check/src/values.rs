@@ -423,7 +423,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let mut witness = None;
                 for _ in 0..cx.options.samples {
                     let x0 = sp.sample(rng);
-                    let Some(x) = super::repair::project(sp, code, pc, &x0) else {
+                    let Some(x) = super::space::repair::project(sp, code, pc, &x0) else {
                         continue;
                     };
                     if sp.eval_point(&[Step::Inv(b)], &x) != Some(true) {

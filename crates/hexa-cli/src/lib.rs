@@ -10,7 +10,6 @@ pub mod gait;
 pub mod graph;
 pub mod leg;
 pub mod lsp;
-pub mod observe;
 pub mod output;
 pub mod report;
 pub mod run;

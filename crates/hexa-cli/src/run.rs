@@ -4,7 +4,8 @@
 //! module: `trace`, `events`, `output`), the run's statistics are the library's
 //! (`hexa_sim::stats`), its summary's words `report`'s.
 
-use super::observe::{RobotRows, RunObserver, VariableTracks};
+mod observe;
+
 use super::report;
 use super::{color, eout, eoutln, out, outln, Exit};
 use anyhow::{anyhow, bail};
@@ -19,6 +20,7 @@ use hexa_exec::{
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa_sim::StartError;
+use observe::{RobotRows, RunObserver, VariableTracks};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -26,7 +26,6 @@ pub use detect::{
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
 pub use record::{mode_names, modes, Discard, Handle, Mode, Observer, Record, Sequence};
-pub use slide::{SlideExit, SlideInterval};
 
 use detect::{Chatter, Stall, Zeno};
 use hexa_core::ir::{vm, Compiled, NameValue, SiteContext};
@@ -444,6 +443,35 @@ impl ExecError {
             ExecError::Start(e) => e.to_string(),
         }
     }
+}
+
+/// A sliding interval of a run: behaviours A and B (the run was in A and reached the surface of
+/// A → B), the edges A → B and B → A, when it started and ended, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlideInterval {
+    pub behaviours: [BehaviourId; 2],
+    pub edges: [EdgeId; 2],
+    pub t_start_s: f64,
+    /// The end, s: the run's end time while the run ended sliding.
+    pub t_end_s: f64,
+    pub exit: SlideExit,
+}
+
+impl SlideInterval {
+    pub fn duration_s(&self) -> f64 {
+        self.t_end_s - self.t_start_s
+    }
+}
+
+/// How a sliding mode ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SlideExit {
+    /// A normal component changed sign: the state left into this behaviour.
+    Into(BehaviourId),
+    /// Another edge's guard held; it fired.
+    Edge(EdgeId),
+    /// The run ended while sliding.
+    RunEnd,
 }
 
 /// How a run ended.

@@ -17,7 +17,7 @@
 //! behaviours slide: chattering among more (the intersection of surfaces) is not simulated, and
 //! the detector stops the run there. A pair whose edges have resets does not slide.
 
-use super::{Event, Executor, Halt, Observer, Plant};
+use super::{Event, Executor, Halt, Observer, Plant, SlideExit, SlideInterval};
 use crate::surface;
 use hexa_core::interp::{self, Cmp, Hooks};
 use hexa_core::interval::Tri;
@@ -30,35 +30,6 @@ const ON_SURFACE: f64 = 1e-10;
 const MAX_CORRECTIONS: usize = 16;
 /// How far α may leave [0, 1] (rounding) and the combination still be convex.
 const ALPHA_SLACK: f64 = 1e-9;
-
-/// A sliding interval of a run: behaviours A and B (the run was in A and reached the surface of
-/// A → B), the edges A → B and B → A, when it started and ended, and how.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SlideInterval {
-    pub behaviours: [BehaviourId; 2],
-    pub edges: [EdgeId; 2],
-    pub t_start_s: f64,
-    /// The end, s: the run's end time while the run ended sliding.
-    pub t_end_s: f64,
-    pub exit: SlideExit,
-}
-
-impl SlideInterval {
-    pub fn duration_s(&self) -> f64 {
-        self.t_end_s - self.t_start_s
-    }
-}
-
-/// How a sliding mode ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SlideExit {
-    /// A normal component changed sign: the state left into this behaviour.
-    Into(BehaviourId),
-    /// Another edge's guard held; it fired.
-    Edge(EdgeId),
-    /// The run ended while sliding.
-    RunEnd,
-}
 
 /// The run's sliding mode, while it slides.
 #[derive(Debug, Clone, Copy)]

@@ -4,7 +4,7 @@
 //! `MAX_EXPR_DEPTH` is refused here with its own message instead of growing further.
 
 use super::ast::*;
-use super::parser::Rule;
+use super::grammar::Rule;
 use super::MAX_EXPR_DEPTH;
 use hexa_diag::{Code, Diagnostic};
 use pest::iterators::Pair;

@@ -6,7 +6,7 @@
 //! (a break inside an item stays, with a continuation indent), items each start a line, runs of
 //! blank lines shrink to one, and consecutive one-line items of one kind align their columns.
 
-use super::parser::{HexaParser, Rule};
+use super::grammar::{HexaParser, Rule};
 use hexa_diag::{Code, Diagnostic};
 use pest::Parser;
 

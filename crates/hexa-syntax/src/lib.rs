@@ -10,6 +10,7 @@
 pub mod ast;
 mod build;
 mod fmt;
+mod grammar;
 mod parser;
 
 pub use fmt::format;

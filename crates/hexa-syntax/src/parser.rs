@@ -3,12 +3,9 @@
 
 use super::ast::{File, Item, Span};
 use super::build;
+use super::grammar::{HexaParser, Rule};
 use hexa_diag::{Code, Diagnostic};
 use pest::Parser;
-
-#[derive(pest_derive::Parser)]
-#[grammar = "../../grammar/hexa.pest"]
-pub(super) struct HexaParser;
 
 /// Parses `src`, recovering after each syntax error at the next line that starts an item.
 pub(super) fn parse_file(src: &str, max_errors: usize) -> (Option<File>, Vec<Diagnostic>) {

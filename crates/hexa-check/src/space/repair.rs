@@ -20,7 +20,7 @@
 //! search. It works on predicates of invariants and guards (`Inv`, `Guard`, `Flows`); one with
 //! a jump or a surface step is left to the other stages.
 
-use super::space::{mark_reads, Space, Step};
+use super::{mark_reads, Space, Step};
 use hexa_core::interp::{self, Cmp, Hooks};
 use hexa_core::interval::Tri;
 use hexa_core::ir::{vm, Code};

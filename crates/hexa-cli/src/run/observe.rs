@@ -5,11 +5,11 @@
 //! behind the trace), moves the progress bar, answers a signal's request to stop, draws the
 //! plots at the end and puts the files in place.
 
-use super::events::Events;
-use super::output::Output;
-use super::report::Findings;
-use super::run::{interrupted, RunArgs};
-use super::trace::Trace;
+use super::{interrupted, RunArgs};
+use crate::events::Events;
+use crate::output::Output;
+use crate::report::Findings;
+use crate::trace::Trace;
 use anyhow::bail;
 use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{Model, Value};
