@@ -45,7 +45,7 @@ fn fuzz_inputs_that_are_not_utf8_are_read_as_text() {
 
 /// `check`: the interval sine and cosine of a thin interval around 10²⁰ looped forever (issue 8
 /// "Hangs"): `k += 1.0` did not move `k` past 2⁵³ in `Interval::periodic`, reached through `cos`
-/// and through `rotate` (its sine). Found by the `check` target; fixed in src/analysis/interval.rs.
+/// and through `rotate` (its sine). Found by the `check` target; fixed in crates/hexa-core/src/interval.rs.
 #[test]
 fn fuzz_check_trigonometry_of_a_huge_thin_interval_ends() {
     fuzz_harness::check(

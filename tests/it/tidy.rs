@@ -675,3 +675,109 @@ fn tidy_the_examples_use_only_the_facade() {
         outside.join("\n")
     );
 }
+
+/// The repository paths that `text` cites: words with a `/` (or a top-level file's name) that
+/// end in one of the project's file kinds, without a placeholder in capitals (`FILE.csv`,
+/// `DIR/NAME.ha`), a glob or a URL. A path in double quotes is a value (a test's file that must
+/// not exist, an example's input), not a citation.
+fn cited_paths(text: &str) -> Vec<String> {
+    let unquoted: String = text
+        .lines()
+        .map(|line| line.split('"').step_by(2).collect::<Vec<_>>().join(" "))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let text = unquoted.as_str();
+    const KINDS: &[&str] = &[
+        ".rs", ".md", ".ha", ".toml", ".pest", ".html", ".sh", ".svg", ".json", ".scen", ".map",
+    ];
+    const TOP: &[&str] = &["README.md", "ARCHITECTURE.md", "Cargo.toml"];
+    let mut found = Vec::new();
+    let is_path_char = |c: char| c.is_alphanumeric() || "_-./".contains(c);
+    for word in text.split(|c: char| !is_path_char(c)) {
+        let word = word.trim_start_matches("./").trim_end_matches('.');
+        const DIRS: &[&str] = &[
+            "src/",
+            "crates/",
+            "tests/",
+            "docs/",
+            "examples/",
+            "automata/",
+            "benches/",
+            "grammar/",
+        ];
+        let directory = word.ends_with('/') && DIRS.iter().any(|d| word.starts_with(d));
+        if !KINDS.iter().any(|k| word.ends_with(k)) && !directory {
+            continue;
+        }
+        let top_level = TOP.contains(&word);
+        if !(word.contains('/') || top_level)
+            || word.starts_with('/')
+            || word.starts_with('.')
+            || word.contains("//")
+            || word
+                .split('/')
+                .any(|part| part.chars().any(|c| c.is_ascii_uppercase()) && !TOP.contains(&part))
+        {
+            continue;
+        }
+        found.push(word.to_string());
+    }
+    found
+}
+
+#[test]
+fn tidy_cited_paths_are_read_as_paths() {
+    let text = "see `crates/hexa-core/src/ir/mod.rs` and docs/paper.md. FILE.csv, out/RUN.csv, \
+                README.md, https://example.org/x.md, ./automata/a.ha, /tmp/x.ha, docs/*.md, \
+                import = \"maps/arena.map\", the checker (src/analysis/), out/";
+    assert_eq!(
+        cited_paths(text),
+        [
+            "crates/hexa-core/src/ir/mod.rs",
+            "docs/paper.md",
+            "README.md",
+            "automata/a.ha",
+            "docs/",
+            "src/analysis/",
+        ]
+    );
+}
+
+/// Every path that the docs, the comments and the manifests cite exists (relative to the
+/// repository, or to the citing file's directory for a Markdown link).
+#[test]
+fn tidy_every_cited_path_exists() {
+    let mut files = Vec::new();
+    for dir in [
+        "src", "crates", "tests", "benches", "examples", "docs", "automata", ".ci",
+    ] {
+        files.extend(text_files(dir, |p| {
+            p.extension()
+                .is_some_and(|x| ["rs", "md", "ha", "toml", "sh"].contains(&x.to_str().unwrap()))
+                || p.file_name().is_some_and(|n| n == "run")
+        }));
+    }
+    for doc in ["README.md", "ARCHITECTURE.md", "Cargo.toml"] {
+        files.push((
+            doc.to_string(),
+            std::fs::read_to_string(crate::at(doc)).unwrap(),
+        ));
+    }
+    let mut missing = Vec::new();
+    for (path, text) in files.iter().filter(|(p, _)| p != "tests/it/tidy.rs") {
+        let dir = Path::new(path).parent().unwrap();
+        for cited in cited_paths(text) {
+            let exists = crate::at(&cited).exists() || crate::at(dir.join(&cited)).exists();
+            if !exists {
+                missing.push(format!("{path}: {cited}"));
+            }
+        }
+    }
+    missing.sort();
+    missing.dedup();
+    assert!(
+        missing.is_empty(),
+        "cited but not there:\n{}",
+        missing.join("\n")
+    );
+}

@@ -14,7 +14,7 @@ use std::sync::Arc;
 ///
 /// A plant of one's own: sense the ports the automaton reads (`inputs.fill(|port| ...)`, or
 /// `inputs.set(port, value)` for each), and advance under what it sends (`outputs.vec2(port)`).
-/// `examples/point_mass.rs` drives an automaton with a plant written there.
+/// `examples/diff_drive.rs` drives an automaton with a plant written there.
 pub trait Plant {
     /// The plant's state at one instant. `Copy`: the executor keeps the state at a step's start
     /// and flows again from it to locate an event, and a copy never touches the heap, so that a

@@ -1,6 +1,6 @@
 //! The leg Jacobian, derived from Eq. 2 (not copied from the paper's Appendix 1, whose J₁₂ and
 //! several signs are wrong), its time derivative, joint rates (Eq. 11), joint accelerations
-//! q̈ = J⁻¹(Ẍ − J̇q̇) (Eq. 12 as corrected in NOTES.md) and the distance to the singularities of
+//! q̈ = J⁻¹(Ẍ − J̇q̇) (Eq. 12 as corrected in docs/paper.md) and the distance to the singularities of
 //! Eq. 13. Everything is in the leg frame: X in m, q = (α, β, γ) in rad.
 
 use super::kinematics::{radial_reach_from, radial_reach_m, LegDims, LegTrig};

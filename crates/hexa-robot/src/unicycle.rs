@@ -1,5 +1,5 @@
 //! The unicycle model and the reference point (Eq. 24–27, Eq. 27 in the corrected order of
-//! NOTES.md), the exact motion of the CoG on its arc over a step (Eq. 20), and the support-phase
+//! docs/paper.md), the exact motion of the CoG on its arc over a step (Eq. 20), and the support-phase
 //! foot in the moving body frame (Eq. 21). θ is measured from the global Y axis, counter-clockwise:
 //! the heading is (−sin θ, cos θ). Positions in m, angles in rad, velocities in m/s and rad/s.
 

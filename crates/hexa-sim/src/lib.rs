@@ -3,7 +3,7 @@
 //!
 //! Each step: sense (the reference point X̃ of Eq. 24, the CoG, θ, the goal, the sensor ports),
 //! step the automaton, turn its reference velocity dX̃ into (v, ω) by Eq. 27 (corrected order,
-//! NOTES.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
+//! docs/paper.md), limit (v, ω) to what the gait allows, step the hexapod. No I/O.
 //!
 //! `stats` gathers what a robot run did (its statistics, and the paths and series of its
 //! plots) as observers of the run.
