@@ -21,16 +21,15 @@ fn main() {
 
 const SIZES: [usize; 3] = [100, 10_000, 100_000];
 
-/// SplitMix64: a deterministic stream of uniform numbers in [0, 1).
-struct Rng(u64);
+/// A deterministic stream of uniform numbers in [0, 1): the project's generator, PCG.
+struct Rng(rand_pcg::Pcg64);
 
 impl Rng {
+    fn new(seed: u64) -> Rng {
+        Rng(rand::SeedableRng::seed_from_u64(seed))
+    }
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / (u64::MAX as f64 + 1.0)
+        rand::RngExt::random::<f64>(&mut self.0)
     }
 }
 
@@ -42,7 +41,7 @@ struct Setup {
 
 fn setup(n: usize) -> Setup {
     let side = (n as f64 / 100.0).sqrt();
-    let mut rng = Rng(n as u64);
+    let mut rng = Rng::new(n as u64);
     let points: Vec<[f64; 2]> = (0..n)
         .map(|_| [side * rng.next(), side * rng.next()])
         .collect();

@@ -395,10 +395,14 @@ fn generated_worlds_stay_what_they_were() {
     assert_eq!(maze.scenario.walls.len(), 4 + 40 - 24);
     assert_eq!(maze.scenario.robot.start.x, 0.4);
     assert_eq!(maze.scenario.goal_global, [3.6, 3.6]);
+    // Of the scenario's values (its `Debug` text: every number's shortest round trip), not of
+    // the TOML it is written as.
     let fingerprint = |s: &Scenario| {
-        s.to_toml().bytes().fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
-        })
+        format!("{s:?}")
+            .bytes()
+            .fold(0xCBF2_9CE4_8422_2325u64, |h, b| {
+                (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01B3)
+            })
     };
     let prints: Vec<u64> = Kind::ALL
         .iter()
@@ -417,8 +421,9 @@ fn generated_worlds_stay_what_they_were() {
     assert_eq!(prints, GOLDEN, "the generated worlds changed: {prints:x?}");
 }
 
-/// The FNV-1a hashes of the scenario text of rooms, clutter and maze of seed 1, default sizes.
-const GOLDEN: [u64; 3] = [0xff8de5cc83ec0fc3, 0x150faf0e5c8c7332, 0xff4a95ee1e1a9b19];
+/// The FNV-1a hashes of the scenarios (their `Debug` text) of rooms, clutter and maze of seed 1,
+/// default sizes.
+const GOLDEN: [u64; 3] = [0x9d8a80027e932b27, 0x7e27f9d6b3dc368a, 0xc30da45f86c144d7];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {

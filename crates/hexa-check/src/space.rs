@@ -160,20 +160,17 @@ pub struct Budget {
     pub corners: bool,
 }
 
-/// A small deterministic generator (SplitMix64) for sampling.
+/// The search's deterministic generator for sampling: the project's one generator, PCG
+/// (`rand_pcg::Pcg64`), seeded through `SeedableRng::seed_from_u64`.
 #[derive(Debug, Clone)]
-pub struct Rng(u64);
+pub struct Rng(rand_pcg::Pcg64);
 
 impl Rng {
     pub fn new(seed: u64) -> Rng {
-        Rng(seed)
+        Rng(rand::SeedableRng::seed_from_u64(seed))
     }
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        rand::Rng::next_u64(&mut self.0)
     }
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
@@ -237,7 +234,7 @@ type JumpFacts = (Vec<bool>, Vec<(Slot, Vn)>);
 const CLUSTERED_PER_SAMPLE: usize = 4;
 /// Random points `find` moves onto a predicate (`repair`) when the branch and bound ended
 /// within its budget with no witness.
-const REPAIR_STARTS: usize = 8;
+const REPAIR_STARTS: usize = 32;
 
 /// Frames to reuse: a frame is as long as the whole code's (the constant region grows with the
 /// automaton), so making and clearing one per evaluation would cost the automaton's size each

@@ -47,8 +47,8 @@ impl Grid {
         if !(dt_s.is_finite() && dt_s > 0.0) {
             return None;
         }
-        // ryu's text, `0.01`, `1e-9` or `2.5e-7`: its digits and where the point is.
-        let mut buf = ryu::Buffer::new();
+        // The shortest text, `0.01`, `1e-9` or `2.5e-7`: its digits and where the point is.
+        let mut buf = zmij::Buffer::new();
         let text = buf.format_finite(dt_s);
         let (digits, exp) = match text.split_once('e') {
             Some((d, e)) => (d, e.parse::<i32>().ok()?),
@@ -114,8 +114,7 @@ impl Grid {
 
 /// Writes `x` in its shortest round-trip form: an integral value below 10^16 as an integer
 /// (`1`, `-3`, `0`), another finite one by `zmij` (`0.25`, `1e308`, `1.5e-7`: a Schubfach
-/// shortest-digits printer, about 1.5 times as fast as `ryu` on the trace's 17-digit values),
-/// `NaN`, `inf` or `-inf`.
+/// shortest-digits printer, hexa's one float printer), `NaN`, `inf` or `-inf`.
 pub fn write_real(x: f64, out: &mut Vec<u8>) {
     let mut text = [0; REAL_MAX_LEN];
     let len = format_real(x, &mut text);
@@ -537,10 +536,55 @@ mod tests {
         }
     }
 
-    /// The text is ryu's (the trace's form before zmij wrote it) for values of every
-    /// magnitude and for pseudo-random bit patterns.
+    /// The trace's form of a real: the fewest significant digits, correctly rounded, that read
+    /// back as `x` (so, of the shortest, the nearest), positional from 10^-5 up to below 10^16
+    /// (`0.00012`, `123.5`), else with an exponent (`1.5e-7`, `1e16`), as the trace wrote it
+    /// with ryu before it wrote with zmij.
+    fn reference(x: f64) -> String {
+        let sci = (0..17)
+            .map(|p| format!("{x:.p$e}"))
+            .find(|t| t.parse::<f64>() == Ok(x))
+            .unwrap();
+        let sci = match sci.split_once('e') {
+            Some((m, e)) if m.contains('.') => {
+                format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => sci,
+        };
+        let (mantissa, exp) = sci.split_once('e').unwrap();
+        let exp: i32 = exp.parse().unwrap();
+        let (sign, mantissa) = match mantissa.strip_prefix('-') {
+            Some(m) => ("-", m),
+            None => ("", mantissa),
+        };
+        let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
+        let n = digits.len() as i32;
+        // Where the point goes after the first `point` digits.
+        let point = exp + 1;
+        let body = if (1..=16).contains(&point) {
+            if point >= n {
+                format!("{digits}{}.0", "0".repeat((point - n) as usize))
+            } else {
+                format!(
+                    "{}.{}",
+                    &digits[..point as usize],
+                    &digits[point as usize..]
+                )
+            }
+        } else if (-4..=0).contains(&point) {
+            format!("0.{}{digits}", "0".repeat((-point) as usize))
+        } else if n == 1 {
+            format!("{digits}e{exp}")
+        } else {
+            format!("{}.{}e{exp}", &digits[..1], &digits[1..])
+        };
+        format!("{sign}{body}")
+    }
+
+    /// The text is the shortest round trip in the trace's form ([`reference`]) for values of
+    /// every magnitude and for pseudo-random bit patterns.
     #[test]
-    fn the_text_is_that_of_ryu() {
+    fn the_text_is_the_shortest_round_trip_in_the_traces_form() {
         let mut z = 0x9E37_79B9_7F4A_7C15u64;
         let mut xs: Vec<f64> = (-320..309)
             .flat_map(|e| [1.0, 1.5, 9.999, 0.049999999999999996].map(|m| m * 10f64.powi(e)))
@@ -557,7 +601,7 @@ mod tests {
             .into_iter()
             .filter(|x| x.is_finite() && !(x.fract() == 0.0 && x.abs() < 1e16))
         {
-            assert_eq!(real(x), ryu::Buffer::new().format_finite(x), "{x:e}");
+            assert_eq!(real(x), reference(x), "{x:e}");
         }
     }
 

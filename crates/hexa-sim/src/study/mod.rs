@@ -356,7 +356,8 @@ pub fn param_sets(
     Ok(sets)
 }
 
-/// A run's seed from the study's seed and the run's number: SplitMix64 of their mix, so
+/// A run's seed from the study's seed and the run's number: a hash of the two (SplitMix64's mixing
+/// step; the draws themselves come from PCG, the project's one generator), so
 /// neighbouring runs get unrelated seeds; 63 bits, the range of a scenario's noise seed (the
 /// run's noise is drawn from it: `hexa run --noise-seed SEED` repeats a row's run).
 pub fn run_seed(study_seed: u64, index: u64) -> u64 {

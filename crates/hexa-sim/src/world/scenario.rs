@@ -912,22 +912,35 @@ impl Scenario {
         points
     }
 
-    /// The scenario as TOML text that `from_toml` reads back to an equal `Scenario`.
+    /// The scenario as TOML text that `from_toml` reads back to an equal `Scenario`, written by
+    /// the `toml` crate (keys in the order `from_toml` documents them).
     pub fn to_toml(&self) -> String {
-        use std::fmt::Write as _;
-        let mut out = String::new();
-        let _ = writeln!(out, "name = {}", quote(&self.name));
-        let _ = writeln!(out, "description = {}", quote(&self.description));
-        let _ = writeln!(out, "duration = {:?}", self.duration);
-        let _ = writeln!(out, "dt = {:?}", self.dt);
-        let _ = writeln!(out, "goal = {}", pair(self.goal_global));
-        if let Some(r) = self.goal_radius_m {
-            let _ = writeln!(out, "goal_radius = {r:?}");
+        use toml::{Table, Value};
+        fn pair(p: [f64; 2]) -> Value {
+            Value::Array(vec![Value::Float(p[0]), Value::Float(p[1])])
         }
-        let obstacles: Vec<String> = self.obstacles_global.iter().map(|p| pair(*p)).collect();
-        let _ = writeln!(out, "obstacles = [{}]", obstacles.join(", "));
+        fn table(entries: impl IntoIterator<Item = (&'static str, Value)>) -> Table {
+            entries
+                .into_iter()
+                .map(|(k, v)| (k.to_string(), v))
+                .collect()
+        }
+        let mut out = table([
+            ("name", Value::String(self.name.clone())),
+            ("description", Value::String(self.description.clone())),
+            ("duration", Value::Float(self.duration)),
+            ("dt", Value::Float(self.dt)),
+            ("goal", pair(self.goal_global)),
+        ]);
+        if let Some(r) = self.goal_radius_m {
+            out.insert("goal_radius".into(), Value::Float(r));
+        }
+        out.insert(
+            "obstacles".into(),
+            Value::Array(self.obstacles_global.iter().map(|p| pair(*p)).collect()),
+        );
         let r = &self.robot;
-        out.push_str("\n[robot]\n");
+        let mut robot = Table::new();
         for (key, value) in [
             ("a", r.a),
             ("b", r.b),
@@ -939,90 +952,92 @@ impl Scenario {
             ("step_height", r.step_height),
         ] {
             if let Some(v) = value {
-                let _ = writeln!(out, "{key} = {v:?}");
+                robot.insert(key.into(), Value::Float(v));
             }
         }
         match r.gait {
-            Gait::Preset(p) => {
-                let _ = writeln!(out, "gait = {}", quote(p.name()));
-            }
-            Gait::Duty(eta) => {
-                let _ = writeln!(out, "duty = {eta:?}");
-            }
-        }
-        let _ = writeln!(out, "cycle_time = {:?}", r.cycle_time);
-        let _ = writeln!(out, "reference_offset = {:?}", r.reference_offset);
-        let _ = writeln!(
-            out,
-            "start = {{ x = {:?}, y = {:?}, theta = {:?} }}",
-            r.start.x, r.start.y, r.start.theta
+            Gait::Preset(p) => robot.insert("gait".into(), Value::String(p.name().into())),
+            Gait::Duty(eta) => robot.insert("duty".into(), Value::Float(eta)),
+        };
+        robot.insert("cycle_time".into(), Value::Float(r.cycle_time));
+        robot.insert("reference_offset".into(), Value::Float(r.reference_offset));
+        robot.insert(
+            "start".into(),
+            Value::Table(table([
+                ("x", Value::Float(r.start.x)),
+                ("y", Value::Float(r.start.y)),
+                ("theta", Value::Float(r.start.theta)),
+            ])),
         );
+        out.insert("robot".into(), Value::Table(robot));
         let s = &self.sensor;
-        out.push_str("\n[sensor]\n");
-        let _ = writeln!(out, "range = {:?}", s.range);
         let model = match s.model {
             SensorModel::Nearest => "nearest",
             SensorModel::Weighted => "weighted",
         };
-        let _ = writeln!(out, "model = \"{model}\"");
-        let _ = writeln!(out, "distance_scale = {:?}", s.distance_scale);
-        let _ = writeln!(out, "rear_weight = {:?}", s.rear_weight);
-        let _ = writeln!(out, "influence = {:?}", s.influence);
-        for w in &self.walls {
-            out.push_str("\n[[walls]]\n");
-            let _ = writeln!(out, "from = {}", pair(w.from));
-            let _ = writeln!(out, "to = {}", pair(w.to));
-            let _ = writeln!(out, "spacing = {:?}", w.spacing);
+        out.insert(
+            "sensor".into(),
+            Value::Table(table([
+                ("range", Value::Float(s.range)),
+                ("model", Value::String(model.into())),
+                ("distance_scale", Value::Float(s.distance_scale)),
+                ("rear_weight", Value::Float(s.rear_weight)),
+                ("influence", Value::Float(s.influence)),
+            ])),
+        );
+        if !self.walls.is_empty() {
+            let walls = self
+                .walls
+                .iter()
+                .map(|w| {
+                    Value::Table(table([
+                        ("from", pair(w.from)),
+                        ("to", pair(w.to)),
+                        ("spacing", Value::Float(w.spacing)),
+                    ]))
+                })
+                .collect();
+            out.insert("walls".into(), Value::Array(walls));
         }
         let n = &self.noise;
         if *n != NoiseSettings::NONE {
-            out.push_str("\n[noise]\n");
-            let _ = writeln!(out, "obstacle_sigma = {:?}", n.obstacle_sigma_m);
-            let _ = writeln!(out, "miss_probability = {:?}", n.miss_probability);
-            let _ = writeln!(out, "reference_sigma = {:?}", n.reference_sigma_m);
-            let _ = writeln!(out, "seed = {}", n.seed);
+            out.insert(
+                "noise".into(),
+                Value::Table(table([
+                    ("obstacle_sigma", Value::Float(n.obstacle_sigma_m)),
+                    ("miss_probability", Value::Float(n.miss_probability)),
+                    ("reference_sigma", Value::Float(n.reference_sigma_m)),
+                    ("seed", Value::Integer(n.seed as i64)),
+                ])),
+            );
         }
         if !self.params.is_empty() {
-            out.push_str("\n[params]\n");
-            for (name, value) in &self.params {
-                match value {
-                    ParamValue::Real(x) => {
-                        let _ = writeln!(out, "{name} = {x:?}");
-                    }
-                    ParamValue::Vec2(p) => {
-                        let _ = writeln!(out, "{name} = {}", pair(*p));
-                    }
-                }
-            }
+            let params = self
+                .params
+                .iter()
+                .map(|(name, value)| {
+                    let v = match value {
+                        ParamValue::Real(x) => Value::Float(*x),
+                        ParamValue::Vec2(p) => pair(*p),
+                    };
+                    (name.clone(), v)
+                })
+                .collect();
+            out.insert("params".into(), Value::Table(params));
         }
         if let Some(name) = &self.plot.safety_param {
-            let _ = writeln!(out, "\n[plot]\nsafety_param = {}", quote(name));
+            out.insert(
+                "plot".into(),
+                Value::Table(table([("safety_param", Value::String(name.clone()))])),
+            );
         }
-        out
+        toml::to_string(&out).expect("a scenario's values are TOML values")
     }
 }
 
-fn pair(p: [f64; 2]) -> String {
-    format!("[{:?}, {:?}]", p[0], p[1])
-}
-
-/// A TOML basic string.
+/// `s` as a TOML string, quoted, for messages.
 fn quote(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
+    toml::Value::String(s.into()).to_string()
 }
 
 fn read_robot(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<RobotSpec, ScenarioError> {
