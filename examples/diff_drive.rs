@@ -13,8 +13,9 @@
 use hexa::exec::{
     End, Event, Executor, Handle, Inputs, Observer, Options, Outputs, Plant, PlantError, Record,
 };
+use hexa::sim::ports::{self as hexapod, *};
 use hexa::{compile, CompileOptions};
-use hexa::{Model, Port, Value};
+use hexa::{Model, PortTable, Value};
 
 /// The base: its reference point offset, its limits, the obstacles and the goal.
 struct DiffDrive {
@@ -81,6 +82,10 @@ impl std::error::Error for NotFinite {}
 impl Plant for DiffDrive {
     type State = Pose;
 
+    fn ports(&self) -> &PortTable {
+        hexapod::hexapod()
+    }
+
     fn sense(&self, s: &mut Pose, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let reference = self.reference(s);
         let seen = self.sense_obstacle(s, reference);
@@ -91,14 +96,12 @@ impl Plant for DiffDrive {
         let [hx, hy] = DiffDrive::ahead(s.theta_rad);
         let far = [s.x_m - 1e9 * hx, s.y_m - 1e9 * hy];
         inputs.fill(|port| match port {
-            Port::RobotReference => Some(Value::Vec2(reference)),
-            Port::RobotPosition => Some(Value::Vec2([s.x_m, s.y_m])),
-            Port::RobotHeading => Some(Value::Real(s.theta_rad)),
-            Port::ScenarioGoal => Some(Value::Vec2(self.goal_global)),
-            Port::SensorDetected => Some(Value::Bool(seen.is_some())),
-            Port::SensorObstacle | Port::SensorNearest => {
-                Some(Value::Vec2(s.last_seen.unwrap_or(far)))
-            }
+            REFERENCE => Some(Value::Vec2(reference)),
+            POSITION => Some(Value::Vec2([s.x_m, s.y_m])),
+            HEADING => Some(Value::Real(s.theta_rad)),
+            GOAL => Some(Value::Vec2(self.goal_global)),
+            DETECTED => Some(Value::Bool(seen.is_some())),
+            OBSTACLE | NEAREST => Some(Value::Vec2(s.last_seen.unwrap_or(far))),
             // This plant has no other port: an automaton that reads one does not run on it.
             _ => None,
         })
@@ -109,9 +112,7 @@ impl Plant for DiffDrive {
     }
 
     fn advance(&self, s: &Pose, dt_s: f64, outputs: &Outputs<'_>) -> Result<Pose, PlantError> {
-        let [ux, uy] = outputs
-            .vec2(Port::RobotReferenceVelocity)
-            .unwrap_or([0.0, 0.0]);
+        let [ux, uy] = outputs.vec2(REFERENCE_VELOCITY).unwrap_or([0.0, 0.0]);
         if !(ux.is_finite() && uy.is_finite()) {
             return Err(PlantError::plant(NotFinite([ux, uy])));
         }

@@ -12,9 +12,15 @@ pub use hexa_check::{
 };
 pub use hexa_core::graph::BehaviourGraph;
 pub use hexa_core::ir::{compile, CompileOptions, Compiled};
-pub use hexa_core::sema::model::{Direction, Model, Port, Value};
+/// Parses and checks a file against a plant's port table (the plant's [`exec::Plant::ports`]),
+/// and adds the behaviour graph's structural findings: the front end in one call.
+pub use hexa_core::load as load_with;
+pub use hexa_core::ports::{
+    Direction, Motion, PortDecl, PortId, PortTable, PortTableError, Rate, MAX_INTEGRAL_SLOTS,
+};
+pub use hexa_core::sema::model::{Model, Value};
 pub use hexa_core::sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
-pub use hexa_core::{load, Loaded, Outcome};
+pub use hexa_core::{Loaded, Outcome};
 
 pub use hexa_diag as diag;
 pub use hexa_exec as exec;
@@ -24,3 +30,9 @@ pub use hexa_sim::{config, plot, study, world};
 
 /// What an editor is told about a document (the language server's answers, without I/O).
 pub mod ide;
+
+/// Parses and checks a robot automaton: [`load_with`] against the hexapod's ports
+/// (`sim::ports::hexapod`), the table `hexa check` and `hexa run` use.
+pub fn load(src: &str, overrides: &[Override]) -> Loaded {
+    hexa_core::load(src, overrides, hexa_sim::ports::hexapod())
+}

@@ -3,7 +3,7 @@
 //! does not parse too (the parser's tokens exist only for a file that parses), and classifies
 //! nothing: `ide` resolves the words. The lexical rules are `docs/language.md`'s.
 
-use hexa_core::sema::model::Port;
+use hexa_core::ports::PortTable;
 
 /// What a piece of the text is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -15,7 +15,7 @@ pub enum Lex {
     Number,
     /// A name or a keyword.
     Word,
-    /// A port as written, `robot.reference` (its first part one of the ports' own).
+    /// A port as written, `robot.reference` (its first part one of the table's ports' own).
     Port,
     /// The name after a `.` that is not a port's: `v.x`.
     Field,
@@ -39,15 +39,17 @@ fn ident(c: char) -> bool {
     c.is_ascii_alphanumeric() || c == '_'
 }
 
-/// Whether `word` is the first part of some port's name (`robot`, `sensor`, `scenario`).
-fn port_root(word: &str) -> bool {
-    Port::ALL
+/// Whether `word` is the first part of the name of some port of `ports` (the hexapod's:
+/// `robot`, `sensor`, `scenario`).
+fn port_root(ports: &PortTable, word: &str) -> bool {
+    ports
         .iter()
-        .any(|p| p.name().split('.').next() == Some(word))
+        .any(|(_, p)| p.name.split('.').next() == Some(word))
 }
 
-/// The pieces of `src`, in order; blanks, brackets and commas are left out.
-pub fn scan(src: &str) -> Vec<Piece> {
+/// The pieces of `src`, in order, the ports those of `ports`; blanks, brackets and commas are
+/// left out.
+pub fn scan(src: &str, ports: &PortTable) -> Vec<Piece> {
     let b = src.as_bytes();
     let at = |i: usize| src[i..].chars().next().unwrap_or('\0');
     let mut out = Vec::new();
@@ -97,10 +99,14 @@ pub fn scan(src: &str) -> Vec<Piece> {
             while i < b.len() && ident(at(i)) {
                 i += 1;
             }
-            if port_root(&src[start..i]) && b.get(i) == Some(&b'.') && ident_start(at(i + 1)) {
-                i += 1;
-                while i < b.len() && ident(at(i)) {
+            if port_root(ports, &src[start..i]) && b.get(i) == Some(&b'.') && ident_start(at(i + 1))
+            {
+                // Every further `.name` is the port's too (`a.b.c`), as the grammar reads it.
+                while b.get(i) == Some(&b'.') && ident_start(at(i + 1)) {
                     i += 1;
+                    while i < b.len() && ident(at(i)) {
+                        i += 1;
+                    }
                 }
                 Lex::Port
             } else if out.last().is_some_and(|p: &Piece| {
@@ -136,7 +142,7 @@ mod tests {
     use super::*;
 
     fn pieces(src: &str) -> Vec<(Lex, &str)> {
-        scan(src)
+        scan(src, hexa_sim::ports::hexapod())
             .into_iter()
             .map(|p| (p.lex, &src[p.start..p.end]))
             .collect()

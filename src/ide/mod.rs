@@ -13,13 +13,15 @@ mod lex;
 mod reference;
 
 use hexa_core::ops::Func;
-use hexa_core::sema::model::{Direction, Model, Port, Value};
+use hexa_core::ports::{Direction, Motion, PortDecl, PortId, PortTable};
+use hexa_core::sema::model::{Model, Value};
 use hexa_core::sema::{DeclKind, BUILTIN_NAMES};
 use hexa_diag::Diagnostic;
 use hexa_sim::config::{Config, Request};
 use hexa_syntax::ast::{self, Span, Type};
 use lex::Lex;
 use std::collections::HashMap;
+use std::sync::Arc;
 use std::time::Duration;
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
@@ -39,7 +41,7 @@ pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic>
     // Without a scenario and options nothing of the configuration can be wrong; the front end
     // alone if it were.
     let Ok(mut config) = Config::resolve(&request) else {
-        return hexa_core::load(text, &[]).diagnostics;
+        return hexa_core::load(text, &[], hexa_sim::ports::hexapod()).diagnostics;
     };
     let Some(time_budget) = time_budget else {
         return config.loaded.diagnostics;
@@ -168,7 +170,7 @@ pub struct Highlighted {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Meaning {
     Declared(DeclKind, Span),
-    Port(Port),
+    Port(PortId),
     Function(Func),
     BuiltinName(&'static str),
     Keyword,
@@ -225,11 +227,12 @@ impl Lines {
     }
 }
 
-/// One document: its text, the tree of what parsed, the model when it is well-formed, and the
-/// scanner's pieces.
+/// One document: its text, the ports of the plant it is checked against, the tree of what
+/// parsed, the model when it is well-formed, and the scanner's pieces.
 #[derive(Debug, Clone)]
 pub struct Document {
     text: String,
+    ports: Arc<PortTable>,
     lines: Lines,
     tree: Option<ast::File>,
     model: Option<Model>,
@@ -237,14 +240,21 @@ pub struct Document {
 }
 
 impl Document {
-    /// Reads `text`: the front end (`load`, without the analysis) and the scanner.
+    /// Reads `text` as a robot automaton: [`Document::with_ports`] of the hexapod's ports.
     pub fn new(text: String) -> Document {
+        Document::with_ports(text, hexa_sim::ports::hexapod().clone())
+    }
+
+    /// Reads `text` against a plant's `ports`: the front end (`load`, without the analysis)
+    /// and the scanner; hover and completion describe that table's ports.
+    pub fn with_ports(text: String, ports: Arc<PortTable>) -> Document {
         let (tree, syntax) = hexa_syntax::parse(&text);
-        let model = hexa_core::load_parsed(&text, tree.as_ref(), syntax, &[]).model;
+        let model = hexa_core::load_parsed(&text, tree.as_ref(), syntax, &[], &ports).model;
         let lines = Lines::new(&text);
-        let pieces = lex::scan(&text);
+        let pieces = lex::scan(&text, &ports);
         Document {
             text,
+            ports,
             lines,
             tree,
             model,
@@ -298,7 +308,7 @@ impl Document {
     ) -> Option<Meaning> {
         let word = &self.text[piece.start..piece.end];
         match piece.lex {
-            Lex::Port => return Port::from_name(word).map(Meaning::Port),
+            Lex::Port => return self.ports.id(word).map(Meaning::Port),
             Lex::Field => return Some(Meaning::Field),
             Lex::Word => {}
             _ => return None,
@@ -445,7 +455,7 @@ impl Document {
         let word = &self.text[piece.start..piece.end];
         let markdown = match self.meaning(piece, &names)? {
             Meaning::Declared(kind, span) => self.hover_declared(kind, word, span),
-            Meaning::Port(p) => port_text(p),
+            Meaning::Port(p) => port_text(self.ports.decl(p)),
             Meaning::Function(f) => function_text(f),
             Meaning::BuiltinName(n) => {
                 let doc = reference::builtin_name(n).unwrap_or_default();
@@ -489,13 +499,13 @@ impl Document {
             out.push_str(&format!("\n\n{doc}"));
         }
         let port = match item {
-            Some(ast::Item::Input(x)) => Port::from_name(&x.port.path),
-            Some(ast::Item::Output(x)) => Port::from_name(&x.port.path),
+            Some(ast::Item::Input(x)) => self.ports.id(&x.port.path),
+            Some(ast::Item::Output(x)) => self.ports.id(&x.port.path),
             _ => None,
         };
         if let Some(p) = port {
             out.push_str("\n\n---\n");
-            out.push_str(&port_text(p));
+            out.push_str(&port_text(self.ports.decl(p)));
         }
         if let (Some(ast::Item::Behaviour(_)), Some(tree)) = (item, &self.tree) {
             out.push_str(&self.behaviour_edges(tree, name));
@@ -567,20 +577,14 @@ impl Document {
             .next()
             .unwrap_or("");
         let ports = |dir: Option<Direction>| {
-            Port::ALL
-                .into_iter()
-                .filter(move |p| dir.is_none_or(|d| p.direction() == d))
-                .map(|p| {
-                    let doc = reference::port(p);
-                    Completion {
-                        label: p.name().to_string(),
-                        kind: CompletionKind::Port,
-                        detail: match &doc {
-                            Some(d) => format!("{}, {} ({})", d.ty, d.direction, d.unit),
-                            None => p.ty().to_string(),
-                        },
-                        documentation: doc.map(|d| d.meaning),
-                    }
+            self.ports
+                .iter()
+                .filter(move |(_, p)| dir.is_none_or(|d| p.direction == d))
+                .map(|(_, p)| Completion {
+                    label: p.name.clone(),
+                    kind: CompletionKind::Port,
+                    detail: format!("{}, {} ({})", p.ty, p.direction.as_str(), p.unit),
+                    documentation: (!p.meaning.is_empty()).then(|| p.meaning.clone()),
                 })
         };
         let types = || {
@@ -766,21 +770,35 @@ fn signature(f: Func) -> String {
     format!("{}({}) -> {ret}", f.name(), ps.join(", "))
 }
 
-fn port_text(p: Port) -> String {
-    match reference::port(p) {
-        Some(d) => format!(
-            "port `{}`: {}, {}{}\n\n{}",
-            p.name(),
-            d.ty,
-            d.direction,
-            if d.unit.is_empty() {
-                String::new()
-            } else {
-                format!(", {}", d.unit)
-            },
-            d.meaning
-        ),
-        None => format!("port `{}`: {}", p.name(), p.ty()),
+/// A port as its plant declares it: name, type, direction, unit, meaning, and for an input how
+/// the checker takes it to move along a flow.
+fn port_text(p: &PortDecl) -> String {
+    let mut out = format!(
+        "port `{}`: {}, {}{}",
+        p.name,
+        p.ty,
+        p.direction.as_str(),
+        if p.unit.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", p.unit)
+        },
+    );
+    if !p.meaning.is_empty() {
+        out.push_str(&format!("\n\n{}", p.meaning));
+    }
+    if p.direction == Direction::In {
+        out.push_str(&format!("\n\nalong a flow: {}", motion_text(p)));
+    }
+    out
+}
+
+/// How the checker takes an input of port `p` to move along a flow, in words.
+fn motion_text(p: &PortDecl) -> String {
+    match &p.motion {
+        Motion::Held => "held".into(),
+        Motion::Integral(of) => format!("the integral of `{of}`"),
+        Motion::Undeclared => "not declared (every rate)".into(),
     }
 }
 

@@ -1,10 +1,11 @@
-//! What the language reference says of a port, a built-in function and a built-in name, for
-//! hover: read from `docs/language.md` itself (its "Ports" and "Built-in functions" tables and its
-//! "Built-in names" list, embedded at compile time), so that the editor shows the one definition
-//! and cannot drift from it. Unit tests hold every port, function and name to a row.
+//! What the language reference says of a built-in function and a built-in name, for hover: read
+//! from `docs/language.md` itself (its "Built-in functions" table and its "Built-in names" list,
+//! embedded at compile time), so that the editor shows the one definition and cannot drift from
+//! it. Its "Ports" table documents the hexapod's ports; hover shows a port as its plant's table
+//! declares it (any plant's), and a unit test holds every row to the hexapod's table. Unit
+//! tests hold every function and name to an entry.
 
 use hexa_core::ops::Func;
-use hexa_core::sema::model::Port;
 
 /// The language reference, as the repository has it.
 const LANGUAGE_MD: &str = include_str!("../../docs/language.md");
@@ -47,27 +48,30 @@ fn code_spans(cell: &str) -> impl Iterator<Item = &str> {
     cell.split('`').skip(1).step_by(2)
 }
 
-/// A port's row of the "Ports" table: type, direction, unit and frame, meaning.
+/// A port's row of the "Ports" table: type, direction, unit and frame, motion along a flow,
+/// meaning.
+#[cfg(test)]
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PortDoc {
     pub ty: String,
     pub direction: String,
     pub unit: String,
+    pub motion: String,
     pub meaning: String,
 }
 
-/// What `docs/language.md` says of `port`.
-pub fn port(port: Port) -> Option<PortDoc> {
+/// What `docs/language.md` says of the port called `name`.
+#[cfg(test)]
+pub fn port(name: &str) -> Option<PortDoc> {
     section("## Ports").find_map(|line| {
         let c = cells(line);
-        let named = c
-            .first()
-            .is_some_and(|n| *n == format!("`{}`", port.name()));
-        (named && c.len() == 5).then(|| PortDoc {
+        let named = c.first().is_some_and(|n| *n == format!("`{name}`"));
+        (named && c.len() == 6).then(|| PortDoc {
             ty: c[1].clone(),
             direction: c[2].clone(),
             unit: c[3].clone(),
-            meaning: c[4].clone(),
+            motion: c[4].clone(),
+            meaning: c[5].clone(),
         })
     })
 }
@@ -126,20 +130,30 @@ pub fn builtin_name(name: &str) -> Option<String> {
 mod tests {
     use super::*;
 
+    /// The reference documents the hexapod's table: every port has its row, which says what
+    /// the table declares (type, direction, unit, motion, meaning), and every row is a port's.
     #[test]
-    fn every_port_has_its_row_with_the_ports_type_and_direction() {
-        for p in Port::ALL {
-            let doc = port(p).unwrap_or_else(|| panic!("no row for {}", p.name()));
-            assert_eq!(doc.ty, p.ty().to_string(), "{}", p.name());
-            let dir = match p.direction() {
-                hexa_core::sema::model::Direction::In => "in",
-                hexa_core::sema::model::Direction::Out => "out",
+    fn every_hexapod_port_has_its_row_as_the_table_declares_it() {
+        use hexa_core::ports::{Direction, Motion};
+        let table = hexa_sim::ports::hexapod();
+        for (_, p) in table.iter() {
+            let doc = port(&p.name).unwrap_or_else(|| panic!("no row for {}", p.name));
+            assert_eq!(doc.ty, p.ty.to_string(), "{}", p.name);
+            assert_eq!(doc.direction, p.direction.as_str(), "{}", p.name);
+            assert_eq!(doc.unit, p.unit, "{}", p.name);
+            assert_eq!(doc.meaning, p.meaning, "{}", p.name);
+            let motion = match (&p.motion, p.direction) {
+                (_, Direction::Out) => String::new(),
+                (Motion::Held, _) => "held".into(),
+                (Motion::Integral(of), _) => format!("the integral of `{of}`"),
+                (Motion::Undeclared, _) => "not declared".into(),
             };
-            assert_eq!(doc.direction, dir, "{}", p.name());
-            assert!(!doc.meaning.is_empty());
+            assert_eq!(doc.motion, motion, "{}", p.name);
         }
-        assert_eq!(port(Port::SensorGoalClearance).unwrap().unit, "m");
-        assert!(port(Port::SensorRepulsion)
+        let rows = section("## Ports").filter(|l| l.starts_with("| `")).count();
+        assert_eq!(rows, table.len());
+        assert_eq!(port("sensor.goal_clearance").unwrap().unit, "m");
+        assert!(port("sensor.repulsion")
             .unwrap()
             .meaning
             .contains("|X̃ − pᵢ|"));

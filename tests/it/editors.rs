@@ -85,9 +85,9 @@ fn editors_the_textmate_grammar_has_every_keyword_function_and_built_in_name() {
         missing.is_empty(),
         "not in editors/vscode/syntaxes/ha.tmLanguage.json: {missing:?}"
     );
-    for port in hexa::Port::ALL {
-        let root = port.name().split('.').next().unwrap();
-        assert!(words.iter().any(|w| w == root), "port {}", port.name());
+    for (_, port) in hexa::sim::ports::hexapod().iter() {
+        let root = port.name.split('.').next().unwrap();
+        assert!(words.iter().any(|w| w == root), "port {}", port.name);
     }
     // And nothing the grammar calls a keyword is not one of the language's.
     let keyword = grammar["repository"]["keyword"]["patterns"]

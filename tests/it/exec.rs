@@ -714,10 +714,11 @@ fn the_executor_refuses_options_outside_their_ranges() {
         (stall(|s| s.tol = f64::INFINITY), OptionField::StallTol),
     ] {
         match Executor::new(&model, &code, &NoPlant, (), options) {
-            Err(e) => {
+            Err(hexa::exec::SetupError::Options(e)) => {
                 assert_eq!(e.field, field, "{e}");
                 assert!(e.to_string().contains(field.name()), "{e}");
             }
+            Err(e) => panic!("{field:?}: {e}"),
             Ok(_) => panic!("{field:?}: {options:?} was accepted"),
         }
     }

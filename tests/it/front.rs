@@ -3,7 +3,7 @@
 
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::diag::Code;
-use hexa_core::sema::model::{Port, Source, TExprKind, Value};
+use hexa_core::sema::model::{Source, TExprKind, Value};
 use hexa_syntax::ast::Type;
 
 fn load_clean(path: &str) -> hexa_core::sema::model::Model {
@@ -32,9 +32,11 @@ fn front_navigation_example_builds_the_model_language_md_describes() {
     assert_eq!(m.edges.len(), 10);
     assert_eq!(m.edges[0].source, Source::Any);
     assert_eq!(m.behaviours[m.initial.index()].name, "goal_attraction");
-    assert!(m.drives_robot());
+    // Checked against the hexapod's ports: it drives the robot.
+    assert_eq!(*m.ports, **hexa::sim::ports::hexapod());
+    assert!(m.output_for(hexa::sim::ports::REFERENCE_VELOCITY).is_some());
     assert_eq!(
-        m.inputs[m.input_for(Port::SensorDetected).unwrap().index()].ty,
+        m.inputs[m.input_for(hexa::sim::ports::DETECTED).unwrap().index()].ty,
         Type::Bool
     );
     // `progress` holds one `entry(...)`.
@@ -58,7 +60,7 @@ fn front_bouncing_ball_example_builds_its_model() {
     assert_eq!(m.behaviours[0].flows.len(), 2);
     assert_eq!(m.behaviours[0].invariants.len(), 1);
     assert_eq!(m.edges[0].resets.len(), 1);
-    assert!(!m.drives_robot());
+    assert!(!m.binds_ports());
 }
 
 /// Every automaton of `automata/` (the behaviour sets) and of `examples/findings/` (the

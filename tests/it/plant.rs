@@ -1,13 +1,17 @@
-//! The executor as others embed it: a plant of one's own (ports by name, errors of the interface),
-//! observers reading values by name, and runs that start from a given state.
+//! The executor as others embed it: a plant of one's own (ports by their ids in its table,
+//! errors of the interface), observers reading values by name, runs that start from a given
+//! state; and plants that declare ports of their own, which automata are checked and run
+//! against.
 
 use super::exec::model_of;
 use hexa::exec::{
     End, Event, ExecError, Executor, Handle, Inputs, NoPlant, Observer, Options, Outputs, Plant,
-    PlantError, Record, StartState, StateError,
+    PlantError, Record, SetupError, StartState, StateError,
 };
+use hexa::sim::ports::{self as hexapod, GOAL, OBSTACLE, REFERENCE, REFERENCE_VELOCITY};
+use hexa::PortTable;
 use hexa_core::ir::{compile, CompileOptions, Compiled};
-use hexa_core::sema::model::{BehaviourId, Model, Port, Value};
+use hexa_core::sema::model::{BehaviourId, Model, Value};
 use hexa_syntax::ast::Type;
 
 /// A point that moves with the commanded velocity, held over each interval (exact for a held
@@ -18,10 +22,13 @@ struct Point {
 
 impl Plant for Point {
     type State = [f64; 2];
+    fn ports(&self) -> &PortTable {
+        hexapod::hexapod()
+    }
     fn sense(&self, p: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         inputs.fill(|port| match port {
-            Port::RobotReference => Some(Value::Vec2(*p)),
-            Port::ScenarioGoal => Some(Value::Vec2(self.goal)),
+            REFERENCE => Some(Value::Vec2(*p)),
+            GOAL => Some(Value::Vec2(self.goal)),
             _ => None,
         })
     }
@@ -31,9 +38,7 @@ impl Plant for Point {
         dt_s: f64,
         outputs: &Outputs<'_>,
     ) -> Result<[f64; 2], PlantError> {
-        let v = outputs
-            .vec2(Port::RobotReferenceVelocity)
-            .unwrap_or([0.0, 0.0]);
+        let v = outputs.vec2(REFERENCE_VELOCITY).unwrap_or([0.0, 0.0]);
         Ok([p[0] + dt_s * v[0], p[1] + dt_s * v[1]])
     }
 }
@@ -73,7 +78,7 @@ impl<S> Observer<S> for Rows {
         };
         let v = r
             .outputs()
-            .vec2(Port::RobotReferenceVelocity)
+            .vec2(REFERENCE_VELOCITY)
             .expect("the automaton sends a velocity");
         self.rows.push((r.t_s, r.behaviour, p, v));
     }
@@ -180,11 +185,14 @@ struct Biased<'p> {
 
 impl Plant for Biased<'_> {
     type State = [f64; 2];
+    fn ports(&self) -> &PortTable {
+        self.inner.ports()
+    }
     fn sense(&self, p: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         self.inner.sense(p, inputs)?;
-        if let Some(Value::Vec2(g)) = inputs.get(Port::ScenarioGoal) {
+        if let Some(Value::Vec2(g)) = inputs.get(GOAL) {
             let biased = [g[0] + self.bias[0], g[1] + self.bias[1]];
-            inputs.set(Port::ScenarioGoal, Value::Vec2(biased))?;
+            inputs.set(GOAL, Value::Vec2(biased))?;
         }
         Ok(())
     }
@@ -235,6 +243,9 @@ struct Wrong(fn(&mut Inputs<'_>) -> Result<(), PlantError>);
 
 impl Plant for Wrong {
     type State = ();
+    fn ports(&self) -> &PortTable {
+        hexapod::hexapod()
+    }
     fn sense(&self, _: &mut (), inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         (self.0)(inputs)
     }
@@ -260,48 +271,46 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
     assert_eq!(
         e,
         PlantError::MissingInput {
-            port: Port::RobotReference
+            port: "robot.reference".into()
         }
     );
     // `fill` with a port the plant does not have.
     let (_, e) = run(&Wrong(|i| {
-        i.fill(|port| (port == Port::RobotReference).then_some(Value::Vec2([0.0; 2])))
+        i.fill(|port| (port == REFERENCE).then_some(Value::Vec2([0.0; 2])))
     }));
     assert_eq!(
         e,
         PlantError::MissingInput {
-            port: Port::ScenarioGoal
+            port: "scenario.goal".into()
         }
     );
     // A real for a vec2 port.
-    let (_, e) = run(&Wrong(|i| i.set(Port::ScenarioGoal, Value::Real(1.0))));
+    let (_, e) = run(&Wrong(|i| i.set(GOAL, Value::Real(1.0))));
     assert_eq!(
         e.to_string(),
         "the plant gives `scenario.goal` a real, but the port carries a vec2"
     );
+    // An id past the table's end.
+    let (_, e) = run(&Wrong(|i| i.set(hexa::PortId::new(10), Value::Real(1.0))));
+    assert_eq!(e, PlantError::NoSuchPort { index: 10, len: 10 });
     // Sensing works; the step fails in the plant's own words, after the first step's flow.
     let (t, e) = run(&Wrong(|i| {
-        i.set(Port::RobotReference, Value::Vec2([0.0; 2]))?;
-        i.set(Port::ScenarioGoal, Value::Vec2([1.0; 2]))?;
+        i.set(REFERENCE, Value::Vec2([0.0; 2]))?;
+        i.set(GOAL, Value::Vec2([1.0; 2]))?;
         // A port the automaton does not read is left alone.
-        i.set(Port::SensorDetected, Value::Bool(true))
+        i.set(hexapod::DETECTED, Value::Bool(true))
     }));
     assert_eq!((t, e.to_string()), (0.01, "the motor is off".to_string()));
     // The plant's own error comes back as its own type.
     assert_eq!(e.downcast_ref::<MotorOff>(), Some(&MotorOff));
-    // A closed automaton's plant has no ports: an automaton that reads one cannot run with it.
-    let summary = Executor::new(&model, &code, &NoPlant, (), Options::default())
-        .unwrap()
-        .run(&mut hexa::exec::Discard);
-    let End::Error(e) = &summary.end else {
-        panic!("{:?}", summary.end)
+    // A closed automaton's plant has no ports: an automaton that reads one is refused.
+    let Err(SetupError::Ports(e)) = Executor::new(&model, &code, &NoPlant, (), Options::default())
+    else {
+        panic!("an automaton of the hexapod's ports ran with no plant")
     };
-    assert!(
-        e.message(&model).contains(
-            "the plant failed at t = 0.000000 s: the plant gives no value for `robot.reference`"
-        ),
-        "{}",
-        e.message(&model)
+    assert_eq!(
+        e.to_string(),
+        "`seek` was checked against the ports of the hexapod, and the plant's ports are another table, the plant of a closed automaton's: check it against its plant's table"
     );
 }
 
@@ -520,6 +529,9 @@ struct Corner {
 impl Plant for Corner {
     /// The time, s.
     type State = f64;
+    fn ports(&self) -> &PortTable {
+        hexapod::hexapod()
+    }
     fn sense(&self, t: &mut f64, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let wall = if (*t / 0.5).floor() as i64 % 2 == 0 {
             [1.0, 0.0]
@@ -527,7 +539,7 @@ impl Plant for Corner {
             [-1.0, 0.0]
         };
         inputs.fill(|port| match port {
-            Port::SensorObstacle => Some(Value::Vec2(wall)),
+            OBSTACLE => Some(Value::Vec2(wall)),
             _ => None,
         })
     }

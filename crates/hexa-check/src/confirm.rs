@@ -1,13 +1,17 @@
 //! Confirming runs: the executor started from a witness, with a point-mass plant.
 //!
-//! For a robot automaton the plant is a point mass whose reference point follows the commanded
-//! velocity exactly (the unicycle transform of the paper's Eq. 27 makes the real reference point
-//! do so) and whose other readings are the witness's inputs, held constant. A closed automaton
-//! runs with the same plant; it reads no ports. The run starts in the witness's behaviour with
-//! its variables at the witness's values ([`Executor::from_state`], on the checked automaton's
-//! own compiled code); `entry(...)` values are taken there, and `t` and `dwell` start at 0.
+//! The point mass has the checked automaton's own port table and moves each input as the table
+//! declares: an input whose port is the integral of an output follows the value the automaton
+//! sends there exactly (the hexapod's reference point follows the commanded velocity, as the
+//! unicycle transform of the paper's Eq. 27 makes the real one do), and every other input stays
+//! at the witness's value (held; one whose motion is not declared too, so a finding that rests
+//! on such a run says so, `zeno`). A closed automaton runs with the same plant; it reads no
+//! ports. The run starts in the witness's behaviour with its variables at the witness's values
+//! ([`Executor::from_state`], on the checked automaton's own compiled code); `entry(...)` values
+//! are taken there, and `t` and `dwell` start at 0.
 
 use super::space::{fmt_num, Space};
+use hexa_core::ports::{PortId, PortTable, Rate, MAX_INTEGRAL_SLOTS};
 use hexa_core::sema::model::*;
 use hexa_diag::finding::{RunEnd, RunResult};
 use hexa_exec::{
@@ -15,51 +19,76 @@ use hexa_exec::{
     Plant, PlantError, Record, StartState, Summary,
 };
 use hexa_syntax::ast::Type;
+use std::sync::Arc;
 
-/// The ports a point mass holds constant: at most one value per port.
-const HELD: usize = Port::ALL.len();
+/// The state of a point mass: the values of its integrated ports, packed in the order of
+/// `PointMass::integrals` (the table bounds them, [`MAX_INTEGRAL_SLOTS`]).
+pub type Integrals = [f64; MAX_INTEGRAL_SLOTS];
 
 /// The plant of a confirming run.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct PointMass {
-    /// The witness's value of every port read but `robot.reference`, held constant.
-    held: [Option<(Port, Value)>; HELD],
+    ports: Arc<PortTable>,
+    /// Per port of the table: the witness's value, held (ports read that do not integrate).
+    held: Vec<Option<Value>>,
+    /// Per port of the table that the automaton reads and that integrates an output: the
+    /// port, its first slot in the state, its type, and the output port.
+    integrals: Vec<(PortId, usize, Type, PortId)>,
 }
 
 impl Plant for PointMass {
-    /// The reference point X̃, global frame, m.
-    type State = [f64; 2];
-    fn sense(&self, state: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
-        inputs.fill(|port| match port {
-            Port::RobotReference => Some(Value::Vec2(*state)),
-            _ => self
-                .held
-                .iter()
-                .flatten()
-                .find(|(p, _)| *p == port)
-                .map(|(_, v)| *v),
+    type State = Integrals;
+    fn ports(&self) -> &PortTable {
+        &self.ports
+    }
+    fn sense(&self, state: &mut Integrals, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        inputs.fill(|port| match self.integrals.iter().find(|i| i.0 == port) {
+            Some(&(_, at, ty, _)) => Some(match ty {
+                Type::Vec2 => Value::Vec2([state[at], state[at + 1]]),
+                _ => Value::Real(state[at]),
+            }),
+            None => self.held.get(port.index()).copied().flatten(),
         })
     }
     fn advance(
         &self,
-        s: &[f64; 2],
+        s: &Integrals,
         dt_s: f64,
         outputs: &Outputs<'_>,
-    ) -> Result<[f64; 2], PlantError> {
-        let v = outputs
-            .vec2(Port::RobotReferenceVelocity)
-            .unwrap_or([0.0, 0.0]);
-        if !(v[0].is_finite() && v[1].is_finite()) {
-            return Err(PlantError::plant(VelocityNotFinite(v)));
+    ) -> Result<Integrals, PlantError> {
+        let mut next = *s;
+        for &(port, at, ty, of) in &self.integrals {
+            let (rate, w) = match (ty, outputs.get(of)) {
+                (Type::Vec2, Some(Value::Vec2(v))) => (v, 2),
+                (_, Some(Value::Real(x))) => ([x, 0.0], 1),
+                // The automaton sends nothing there: the port is held.
+                (Type::Vec2, _) => ([0.0, 0.0], 2),
+                _ => ([0.0, 0.0], 1),
+            };
+            if !rate[..w].iter().all(|r| r.is_finite()) {
+                return Err(PlantError::plant(RateNotFinite {
+                    port: self.ports.decl(port).name.clone(),
+                    output: self.ports.decl(of).name.clone(),
+                    value: rate[..w].to_vec(),
+                }));
+            }
+            for k in 0..w {
+                next[at + k] = s[at + k] + dt_s * rate[k];
+            }
         }
-        Ok([s[0] + dt_s * v[0], s[1] + dt_s * v[1]])
+        Ok(next)
     }
 }
 
-/// The point mass's own error: the commanded velocity, m/s, is not finite.
+/// The point mass's own error: the value sent to an output that a port integrates is not
+/// finite.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the commanded velocity [{}, {}] m/s is not finite", hexa_exec::fmt_real(.0[0]), hexa_exec::fmt_real(.0[1]))]
-pub struct VelocityNotFinite(pub [f64; 2]);
+#[error("`{port}` integrates `{output}`, and the value sent there, [{}], is not finite", value.iter().map(|v| hexa_exec::fmt_real(*v)).collect::<Vec<_>>().join(", "))]
+pub struct RateNotFinite {
+    pub port: String,
+    pub output: String,
+    pub value: Vec<f64>,
+}
 
 /// The options of a run that confirms chattering from a witness: 200 steps (within the
 /// horizon), stopped by the chattering detector, Zeno only reported.
@@ -169,31 +198,65 @@ fn value_at(x: &[f64], s: usize, ty: Type) -> Value {
     }
 }
 
-/// The plant a witness implies (its inputs held), and the point-mass state (its reference point).
-pub fn plant_for(sp: &Space, x: &[f64]) -> (PointMass, [f64; 2]) {
-    let mut held = [None; HELD];
-    let mut p = [0.0, 0.0];
+/// The plant a witness implies (its inputs held, or integrating as their ports declare), and
+/// the point mass's state there.
+pub fn plant_for(sp: &Space, x: &[f64]) -> (PointMass, Integrals) {
+    let ports = &sp.model.ports;
+    let mut held = vec![None; ports.len()];
+    let mut integrals: Vec<(PortId, usize, Type, PortId)> = Vec::new();
+    let mut state = [0.0; MAX_INTEGRAL_SLOTS];
+    // Of two inputs of a port, the last one's value.
     for (i, inp) in sp.model.inputs.iter().enumerate() {
         let value = value_at(x, sp.code.layout.input[i] as usize, inp.ty);
-        match (inp.port, value) {
-            (Port::RobotReference, Value::Vec2(v)) => p = v,
-            (port, value) => {
-                // One value per port: of two inputs of a port, the last one's.
-                if let Some(at) = held
+        let Rate::Output(of) = ports.rate(inp.port) else {
+            held[inp.port.index()] = Some(value);
+            continue;
+        };
+        let at = match integrals.iter().find(|g| g.0 == inp.port) {
+            Some(g) => g.1,
+            None => {
+                let at = integrals
                     .iter()
-                    .position(|h: &Option<(Port, Value)>| h.is_none_or(|(q, _)| q == port))
-                {
-                    held[at] = Some((port, value));
-                }
+                    .map(|g| g.1 + if g.2 == Type::Vec2 { 2 } else { 1 })
+                    .max()
+                    .unwrap_or(0);
+                integrals.push((inp.port, at, inp.ty, of));
+                at
             }
+        };
+        match value {
+            Value::Vec2([a, b]) => state[at..at + 2].copy_from_slice(&[a, b]),
+            Value::Real(a) => state[at] = a,
+            Value::Bool(_) => {}
         }
     }
-    (PointMass { held }, p)
+    let plant = PointMass {
+        ports: ports.clone(),
+        held,
+        integrals,
+    };
+    (plant, state)
+}
+
+/// The inputs of `sp`'s automaton whose ports declare no motion: a confirming run holds them
+/// at the witness's values, which no plant need do.
+pub fn undeclared_inputs<'a>(sp: &Space<'a>) -> Vec<&'a str> {
+    sp.model
+        .inputs
+        .iter()
+        .filter(|i| sp.model.ports.rate(i.port) == Rate::Unknown)
+        .map(|i| i.name.as_str())
+        .collect()
 }
 
 /// The state a confirming run starts from: behaviour `start`, the variables at the witness's
 /// values, `t` and `dwell` at 0, the point mass at `p0`.
-pub fn start_from(sp: &Space, x: &[f64], start: BehaviourId, p0: [f64; 2]) -> StartState<[f64; 2]> {
+pub fn start_from(
+    sp: &Space,
+    x: &[f64],
+    start: BehaviourId,
+    p0: Integrals,
+) -> StartState<Integrals> {
     StartState {
         behaviour: start,
         vars: (sp.model.vars.iter().enumerate())

@@ -20,8 +20,9 @@
 //! Each is checked by interval evaluation (the gradients along the flows by interval dual
 //! numbers) on the box widened by a hair in every real slot, which holds a neighbourhood of each
 //! of its points; a box where one fails has no sliding point, and branch and bound (`Space::find`,
-//! over the whole domain) proves there is none anywhere. The inputs other than
-//! `robot.reference` are held constant along the flows, as everywhere in the checker.
+//! over the whole domain) proves there is none anywhere. The inputs move along the flows as
+//! their ports declare (`surface::Dynamics`), as everywhere in the checker: held, the integral
+//! of an output, or at every finite rate where the motion is not declared.
 
 use super::facts::Facts;
 use super::space::{mark_reads, Found, Space, Step};

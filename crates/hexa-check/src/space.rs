@@ -26,15 +26,35 @@ use hexa_exec::surface::Dynamics;
 use hexa_syntax::ast::Type;
 use std::cell::RefCell;
 
-/// Where witnesses of positions are sampled (every vec2 port and vec2 variable without a
-/// range), m per axis.
+/// Where witnesses of positions are sampled (every vec2 variable without a range, and every
+/// vec2 input without one whose port declares no sample range), m per axis.
 pub const DEFAULT_POSITION: [f64; 2] = [-10.0, 10.0];
-/// Where witnesses of a real variable or input without a range are sampled.
+/// Where witnesses of a real variable or input without a range are sampled (an input's port
+/// may declare its own, `PortDecl::sample`: the hexapod's heading is sampled in [−π, π]).
 pub const DEFAULT_REAL: [f64; 2] = [-100.0, 100.0];
-/// Where witnesses of `robot.heading` without a range are sampled, rad.
-pub const DEFAULT_HEADING: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
 /// The domain of a slot without a declared range: every finite number.
 pub const UNBOUNDED: [f64; 2] = [-f64::MAX, f64::MAX];
+
+/// Zero, one and the unknown rate of an input whose port declares no motion, over boxes
+/// (`surface::Dynamics::flow_dir`): every finite rate, so that a proof along a flow holds for
+/// each.
+const BOX_DIR: [Interval; 3] = [
+    Interval {
+        lo: 0.0,
+        hi: 0.0,
+        nan: false,
+    },
+    Interval {
+        lo: 1.0,
+        hi: 1.0,
+        nan: false,
+    },
+    Interval {
+        lo: -f64::MAX,
+        hi: f64::MAX,
+        nan: false,
+    },
+];
 
 /// Hooks for proofs: comparisons by interval, possible traps noted and passed over.
 #[derive(Default)]
@@ -297,7 +317,7 @@ impl<T> Drop for Frame<'_, T> {
 }
 
 /// The (domain, sample box) of each component of a declared or undeclared range; an undeclared
-/// one is `domain` (a port's, [`Port::domain`], else every finite number) sampled in `default`
+/// one is `domain` (a port's, `PortDecl::domain`, else every finite number) sampled in `default`
 /// (met with the domain).
 fn range_parts(
     r: Option<Range>,
@@ -342,12 +362,13 @@ impl<'a> Space<'a> {
             .iter()
             .enumerate()
             .map(|(i, inp)| {
-                let default = match inp.port {
-                    Port::RobotHeading => DEFAULT_HEADING,
-                    _ if inp.ty == Type::Vec2 => DEFAULT_POSITION,
-                    _ => DEFAULT_REAL,
+                let port = model.ports.decl(inp.port);
+                let default = match port.sample {
+                    Some(sample) => sample,
+                    None if inp.ty == Type::Vec2 => DEFAULT_POSITION,
+                    None => DEFAULT_REAL,
                 };
-                let domain = inp.port.domain();
+                let domain = port.domain;
                 (
                     code.layout.input[i],
                     inp.range,
@@ -724,7 +745,8 @@ impl<'a> Space<'a> {
     }
 
     /// The direction the state moves in behaviour `b` at the frame: `der` values for variables,
-    /// the commanded velocity for `robot.reference`, 1 for `t` and `dwell`, 0 elsewhere.
+    /// each input's declared rate (NaN where it is unknown), 1 for `t` and `dwell`
+    /// (`surface::Dynamics`).
     pub fn flow_point(&self, b: BehaviourId, f: &mut [f64]) -> Option<Vec<f64>> {
         self.dy.flow_point(b, f)
     }
@@ -733,8 +755,7 @@ impl<'a> Space<'a> {
     pub fn flow_box(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
         let cb = &self.code.behaviours[b.index()];
         let _ = interp::run(cb.flows.ops(), f, &mut Proving::default());
-        self.dy
-            .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0))
+        self.dy.flow_dir(b, f, BOX_DIR)
     }
 
     /// `flow_box` over the part of the box where `pred` holds: the flows run under the facts
@@ -767,9 +788,7 @@ impl<'a> Space<'a> {
         if h.empty {
             return None;
         }
-        let dir = self
-            .dy
-            .flow_dir(b, f, Interval::point(0.0), Interval::point(1.0));
+        let dir = self.dy.flow_dir(b, f, BOX_DIR);
         Some((dir, facts))
     }
 

@@ -714,7 +714,26 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         {
             continue;
         }
-        // A run that may show contraction.
+        // A run that may show contraction. It holds an input whose port declares no motion,
+        // which the plant need not do: what it shows would rest on that.
+        let undeclared = confirm::undeclared_inputs(sp);
+        if !undeclared.is_empty() {
+            cx.record(Search::new(
+                Code::Zeno,
+                first.span,
+                Standing::Undecided,
+                format!(
+                    "{text}: no run can show contraction: it would hold {}, whose motion {} does not declare",
+                    undeclared
+                        .iter()
+                        .map(|n| format!("`{n}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    model.ports.plant()
+                ),
+            ));
+            continue;
+        }
         let contains_initial = c.iter().any(|(b, _)| *b == model.initial);
         let summary = if contains_initial {
             if initial_run.is_none() {

@@ -14,7 +14,7 @@ use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
 use hexa_exec::{
-    DetectorAction, End, Executor, NoPlant, OptionError, Options, MAX_JUMPS_LIMIT,
+    DetectorAction, End, Executor, NoPlant, OptionError, Options, SetupError, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
@@ -244,6 +244,14 @@ fn out_every(args: &RunArgs, dt_s: f64) -> anyhow::Result<u64> {
 }
 
 /// An option outside its range, in the command line's words.
+/// Why the executor refused the run, as `hexa run` says it: an option by its flag.
+fn setup_error(e: SetupError) -> anyhow::Error {
+    match e {
+        SetupError::Options(e) => option_error(e),
+        SetupError::Ports(e) => anyhow!("{e}"),
+    }
+}
+
 fn option_error(e: OptionError) -> anyhow::Error {
     anyhow!(
         "--{} must be {}, not {}",
@@ -444,7 +452,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
                 Err(e) => return start_error(&sources, &config, &e, refused),
             };
             plant.noise = config.noise.value;
-            let ex = Executor::new(model, &code, &plant, state, options).map_err(option_error)?;
+            let ex = Executor::new(model, &code, &plant, state, options).map_err(setup_error)?;
             if args.phase.is_some() {
                 eoutln!(
                     "note: `{}` drives the robot; --phase is for closed automata (its --plot draws the paths)",
@@ -474,7 +482,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             (summary, obs, Some((stats.stats, s.goal_radius_m)))
         }
         None => {
-            let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(option_error)?;
+            let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(setup_error)?;
             let mut vars = VariableTracks::new(model, &code);
             let phase = match &args.phase {
                 Some(spec) => Some(

@@ -1,6 +1,7 @@
 //! `hexa-core`: the language's middle: the op table (`ops`, with the interval and dual-number
-//! domains `interval` and `interp`), names and types (`sema`), the behaviour graph (`graph`) and
-//! the compiled form (`ir`); `load` runs the front end in one call.
+//! domains `interval` and `interp`), the port tables plants declare (`ports`), names and types
+//! (`sema`), the behaviour graph (`graph`) and the compiled form (`ir`); `load` runs the front
+//! end in one call, against a plant's ports.
 //!
 //! **Invariant:** no I/O, and nothing of the executor, the checker or the robot.
 
@@ -9,12 +10,15 @@ pub mod interp;
 pub mod interval;
 pub mod ir;
 pub mod ops;
+pub mod ports;
 pub mod sema;
 
 use hexa_syntax as syntax;
 pub use sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
 
 use hexa_diag as diag;
+use ports::PortTable;
+use std::sync::Arc;
 
 /// What `load` made of a file: the model when the file is well-formed, every finding, and the
 /// overrides that cannot be applied (`config` reports them where their values came from).
@@ -129,12 +133,12 @@ fn after_syntax_errors(
         .collect()
 }
 
-/// Parses and checks `src` with `overrides`, and adds the behaviour graph's structural findings:
-/// the front end in one call. After a syntax error, sema checks the items that parsed (and no
-/// model is built).
-pub fn load(src: &str, overrides: &[Override]) -> Loaded {
+/// Parses and checks `src` with `overrides` against the plant's `ports`, and adds the behaviour
+/// graph's structural findings: the front end in one call. After a syntax error, sema checks the
+/// items that parsed (and no model is built).
+pub fn load(src: &str, overrides: &[Override], ports: &Arc<PortTable>) -> Loaded {
     let (file, diagnostics) = syntax::parse(src);
-    load_parsed(src, file.as_ref(), diagnostics, overrides)
+    load_parsed(src, file.as_ref(), diagnostics, overrides, ports)
 }
 
 /// [`load`] after the parse of `src`: `file` and the parser's `diagnostics`. After a syntax
@@ -145,11 +149,12 @@ pub fn load_parsed(
     file: Option<&syntax::ast::File>,
     mut diagnostics: Vec<diag::Diagnostic>,
     overrides: &[Override],
+    ports: &Arc<PortTable>,
 ) -> Loaded {
     let mut override_errors = Vec::new();
     let model = match file {
         Some(file) if diagnostics.is_empty() => {
-            let checked = sema::check(file, overrides);
+            let checked = sema::check(file, overrides, ports);
             diagnostics.extend(checked.diagnostics);
             override_errors = checked.override_errors;
             if let Some(m) = &checked.model {
@@ -158,7 +163,7 @@ pub fn load_parsed(
             checked.model
         }
         Some(file) => {
-            let checked = sema::check(file, &[]);
+            let checked = sema::check(file, &[], ports);
             let kept = after_syntax_errors(src, file, &diagnostics, checked.diagnostics);
             diagnostics.extend(kept);
             None

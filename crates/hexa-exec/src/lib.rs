@@ -7,8 +7,9 @@
 //! grid stays on multiples of `dt`. Three detectors watch the switching: `chattering`, `zeno` and
 //! `stall`.
 //!
-//! The environment is a [`Plant`]: it senses the ports the automaton reads and is advanced with
-//! what it sends, by port (`plant`). A closed automaton runs with [`NoPlant`]. Nothing here does
+//! The environment is a [`Plant`]: it declares its ports, senses those the automaton reads and is
+//! advanced with what it sends, by port (`plant`); an automaton runs only with a plant of the
+//! table it was checked against. A closed automaton runs with [`NoPlant`]. Nothing here does
 //! I/O: records and events go to an [`Observer`], which reads values by name (`record`). A run
 //! starts at the automaton's `initial` ([`Executor::new`]) or at a given state
 //! ([`Executor::from_state`]). After the start, a step allocates nothing.
@@ -348,6 +349,21 @@ pub enum ExecError {
     Start(StateError),
 }
 
+impl From<SetupError> for StateError {
+    fn from(e: SetupError) -> StateError {
+        match e {
+            SetupError::Options(e) => StateError::Options(e),
+            SetupError::Ports(e) => StateError::Ports(e),
+        }
+    }
+}
+
+impl From<SetupError> for ExecError {
+    fn from(e: SetupError) -> ExecError {
+        ExecError::from(StateError::from(e))
+    }
+}
+
 impl From<StateError> for ExecError {
     fn from(e: StateError) -> ExecError {
         match e {
@@ -544,12 +560,34 @@ pub struct StartState<S> {
     pub plant: S,
 }
 
-/// A start state that does not fit the automaton, or options out of their ranges: the run
-/// cannot start.
+/// The plant's port table is not the one the automaton was checked against: the automaton's
+/// port ids would name other ports. Each table by what its plant is called.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{automaton}` was checked against the ports of {checked}, and the plant's ports are another table, {plant}'s: check it against its plant's table")]
+pub struct PortsMismatch {
+    pub automaton: String,
+    pub checked: String,
+    pub plant: String,
+}
+
+/// Why [`Executor::new`] refuses a run: options out of their ranges, or a plant of another
+/// port table than the automaton's.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SetupError {
+    #[error(transparent)]
+    Options(#[from] OptionError),
+    #[error(transparent)]
+    Ports(#[from] PortsMismatch),
+}
+
+/// A start state that does not fit the automaton, options out of their ranges, or a plant of
+/// another port table than the automaton's: the run cannot start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StateError {
     #[error(transparent)]
     Options(#[from] OptionError),
+    #[error(transparent)]
+    Ports(#[from] PortsMismatch),
     #[error("the start state's behaviour #{index} is not one of the automaton's {count}")]
     Behaviour { index: usize, count: usize },
     #[error("the start state has {got} variable values; the automaton has {expected} variables")]
@@ -627,7 +665,9 @@ struct Scratch {
 
 impl<'m, P: Plant> Executor<'m, P> {
     /// Prepares a run from the automaton's `initial`: senses, sets the variables, enters the
-    /// initial behaviour at t = 0. Refuses options outside their ranges ([`Options::check`]). An
+    /// initial behaviour at t = 0. Refuses options outside their ranges ([`Options::check`]) and
+    /// a plant whose port table is not the one the automaton was checked against (unless it
+    /// binds no port: a closed automaton runs with any plant). An
     /// initial value, an `initial … do` reset or an `entry` value that is not finite, or a plant
     /// that cannot sense, is a run that fails at t = 0: [`Executor::run`] then ends at once with
     /// that error, as it would one step later.
@@ -637,7 +677,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         plant: &'m P,
         plant_state: P::State,
         options: Options,
-    ) -> Result<Self, OptionError> {
+    ) -> Result<Self, SetupError> {
         let mut ex = Executor::prepare(
             model,
             code,
@@ -655,8 +695,8 @@ impl<'m, P: Plant> Executor<'m, P> {
     }
 
     /// Prepares a run from `start` (the checker's confirming runs start at a witness): senses
-    /// there, sets the variables to the state's values and enters its behaviour. Refuses options
-    /// outside their ranges and a state that does not fit the automaton ([`StateError`]); a value
+    /// there, sets the variables to the state's values and enters its behaviour. Refuses what
+    /// [`Executor::new`] refuses and a state that does not fit the automaton ([`StateError`]); a value
     /// that is not finite, an `entry` value that is not, or a plant that cannot sense, is a run
     /// that fails at its start, as in [`Executor::new`].
     pub fn from_state(
@@ -719,8 +759,16 @@ impl<'m, P: Plant> Executor<'m, P> {
         plant: &'m P,
         options: Options,
         (behaviour, t, dwell, plant_state): (BehaviourId, f64, f64, P::State),
-    ) -> Result<Self, OptionError> {
+    ) -> Result<Self, SetupError> {
         options.check()?;
+        let table = plant.ports();
+        if model.binds_ports() && !(std::ptr::eq(&*model.ports, table) || *model.ports == *table) {
+            return Err(SetupError::Ports(PortsMismatch {
+                automaton: model.name.clone(),
+                checked: model.ports.plant().to_string(),
+                plant: table.plant().to_string(),
+            }));
+        }
         let (vstart, vend) = (
             code.layout.vars.start as usize,
             code.layout.vars.end as usize,
@@ -837,14 +885,16 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// Senses the plant at `state` (time `t_s`) into the frame's input slots: every port the
     /// automaton reads must be written.
     fn sense_at(&mut self, state: &mut P::State, t_s: f64) -> Result<(), ExecError> {
-        let mut inputs = Inputs::new(&self.in_ports, &mut self.frame, &mut self.written);
         let plant = &self.plant;
+        let mut inputs = Inputs::new(
+            plant.ports(),
+            &self.in_ports,
+            &mut self.frame,
+            &mut self.written,
+        );
         plant
             .sense(state, &mut inputs)
-            .and_then(|()| match inputs.missing() {
-                Some(port) => Err(PlantError::MissingInput { port }),
-                None => Ok(()),
-            })
+            .and_then(|()| inputs.missing().map_or(Ok(()), Err))
             .map_err(|error| ExecError::Plant {
                 t_s,
                 plant: plant.name().to_string(),

@@ -1,21 +1,26 @@
 //! The plant interface: what an automaton's environment gives it and gets from it, by port.
 //!
-//! The executor resolves, once at the start of a run, the ports the automaton reads (its
-//! `input ... from PORT`) and writes (its `output ... to PORT`) to the slots their values live in.
-//! At every instant it hands the plant an [`Inputs`] writer over the frame's input slots, and
-//! while the state flows an [`Outputs`] view of what the current behaviour sends; the plant reads
-//! and writes by [`Port`], never by slot. Neither allocates.
+//! A plant declares its ports ([`Plant::ports`], a `PortTable`); an automaton checked against
+//! that table binds them (its `input ... from PORT` and `output ... to PORT`), and the executor
+//! resolves, once at the start of a run, the ports it reads and writes to the slots their values
+//! live in. At every instant it hands the plant an [`Inputs`] writer over the frame's input
+//! slots, and while the state flows an [`Outputs`] view of what the current behaviour sends; the
+//! plant reads and writes by its table's [`PortId`]s, never by name or slot. Neither allocates.
 
-use hexa_core::sema::model::{Model, OutputId, Port, Value};
+use hexa_core::ports::{PortId, PortTable};
+use hexa_core::sema::model::{Model, OutputId, Value};
 use hexa_syntax::ast::Type;
 use std::sync::Arc;
 
 /// The environment an automaton runs in.
 ///
-/// A plant of one's own: sense the ports the automaton reads (`inputs.fill(|port| ...)`, or
-/// `inputs.set(port, value)` for each), and advance under what it sends (`outputs.vec2(port)`).
-/// `examples/point_mass.rs` drives an automaton with a plant written there.
+/// A plant of one's own: declare its ports (`ports`), sense those the automaton reads
+/// (`inputs.fill(|port| ...)`, or `inputs.set(port, value)` for each), and advance under what it
+/// sends (`outputs.vec2(port)`), each port by its id in the table. `examples/diff_drive.rs`
+/// drives automata with plants written there.
 pub trait Plant {
+    /// The plant's ports: what an automaton it runs must have been checked against.
+    fn ports(&self) -> &PortTable;
     /// The plant's state at one instant. `Copy`: the executor keeps the state at a step's start
     /// and flows again from it to locate an event, and a copy never touches the heap, so that a
     /// step does no allocation. What does not change during a run (a map, the robot's geometry)
@@ -44,13 +49,16 @@ pub trait Plant {
     }
 }
 
-/// The environment of a closed automaton: no ports. An automaton that reads a port stops at
-/// t = 0 with [`PlantError::MissingInput`] when run with it.
+/// The environment of a closed automaton: no ports (`PortTable::none`). The executor refuses an
+/// automaton that binds a port with it.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NoPlant;
 
 impl Plant for NoPlant {
     type State = ();
+    fn ports(&self) -> &PortTable {
+        PortTable::none()
+    }
     fn sense(&self, _: &mut (), _: &mut Inputs<'_>) -> Result<(), PlantError> {
         Ok(())
     }
@@ -62,12 +70,19 @@ impl Plant for NoPlant {
 /// Why a plant refused to sense or to step: the interface's errors, or the plant's own.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlantError {
-    /// The automaton reads a port the plant gave no value for.
-    #[error("the plant gives no value for `{}`, which the automaton reads", port.name())]
-    MissingInput { port: Port },
+    /// The automaton reads a port (by name) the plant gave no value for.
+    #[error("the plant gives no value for `{port}`, which the automaton reads")]
+    MissingInput { port: String },
     /// The plant gave a port a value of another type than the port's.
-    #[error("the plant gives `{}` a {}, but the port carries a {}", port.name(), value.ty(), port.ty())]
-    PortType { port: Port, value: Value },
+    #[error("the plant gives `{port}` a {}, but the port carries a {expected}", value.ty())]
+    PortType {
+        port: String,
+        expected: Type,
+        value: Value,
+    },
+    /// The plant named a port by an id its table does not have (an id of another table).
+    #[error("the plant names port #{index}, but its table has {len} ports")]
+    NoSuchPort { index: usize, len: usize },
     /// The plant refused, with an error of its own type ([`PlantError::plant`]).
     #[error(transparent)]
     Plant(PlantFault),
@@ -111,11 +126,12 @@ impl std::error::Error for PlantFault {
     }
 }
 
-/// A port and the first slot of its value: in the frame for an input, in the executor's output
-/// buffer for an output.
+/// A port, its type and the first slot of its value: in the frame for an input, in the
+/// executor's output buffer for an output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct PortSlot {
-    pub port: Port,
+    pub port: PortId,
+    pub ty: Type,
     pub slot: u32,
 }
 
@@ -152,6 +168,7 @@ pub(crate) fn write_value(slots: &mut [f64], at: usize, value: Value) {
 /// The writer a plant senses into: the ports the automaton reads, in the order it declares its
 /// inputs (a port two inputs read appears twice), and their slots in the frame.
 pub struct Inputs<'a> {
+    table: &'a PortTable,
     ports: &'a [PortSlot],
     frame: &'a mut [f64],
     /// Per entry of `ports`: whether this sensing wrote it.
@@ -160,12 +177,14 @@ pub struct Inputs<'a> {
 
 impl<'a> Inputs<'a> {
     pub(crate) fn new(
+        table: &'a PortTable,
         ports: &'a [PortSlot],
         frame: &'a mut [f64],
         written: &'a mut [bool],
     ) -> Inputs<'a> {
         written.iter_mut().for_each(|w| *w = false);
         Inputs {
+            table,
             ports,
             frame,
             written,
@@ -173,20 +192,36 @@ impl<'a> Inputs<'a> {
     }
 
     /// The ports the automaton reads.
-    pub fn ports(&self) -> impl Iterator<Item = Port> + '_ {
+    pub fn ports(&self) -> impl Iterator<Item = PortId> + '_ {
         self.ports.iter().map(|p| p.port)
     }
 
     /// Whether the automaton reads `port`.
-    pub fn reads(&self, port: Port) -> bool {
+    pub fn reads(&self, port: PortId) -> bool {
         self.ports.iter().any(|p| p.port == port)
     }
 
+    /// The error of a value of the wrong type for `port`.
+    fn wrong_type(&self, port: PortId, expected: Type, value: Value) -> PlantError {
+        PlantError::PortType {
+            port: self.table.decl(port).name.clone(),
+            expected,
+            value,
+        }
+    }
+
     /// Sets `port` (every input that reads it) to `value`. A port the automaton does not read
-    /// is left alone; a value of another type than the port's is an error.
-    pub fn set(&mut self, port: Port, value: Value) -> Result<(), PlantError> {
-        if value.ty() != port.ty() {
-            return Err(PlantError::PortType { port, value });
+    /// is left alone; a value of another type than the port's, or an id the table does not
+    /// have, is an error.
+    pub fn set(&mut self, port: PortId, value: Value) -> Result<(), PlantError> {
+        let Some(decl) = self.table.get(port) else {
+            return Err(PlantError::NoSuchPort {
+                index: port.index(),
+                len: self.table.len(),
+            });
+        };
+        if value.ty() != decl.ty {
+            return Err(self.wrong_type(port, decl.ty, value));
         }
         for (i, p) in self.ports.iter().enumerate() {
             if p.port == port {
@@ -197,16 +232,19 @@ impl<'a> Inputs<'a> {
         Ok(())
     }
 
-    /// Sets every port the automaton reads to `value(port)`. `None` (a port this plant does not
-    /// have) and a value of the wrong type are errors.
-    pub fn fill(&mut self, mut value: impl FnMut(Port) -> Option<Value>) -> Result<(), PlantError> {
-        for (i, p) in self.ports.iter().enumerate() {
-            let v = value(p.port).ok_or(PlantError::MissingInput { port: p.port })?;
-            if v.ty() != p.port.ty() {
-                return Err(PlantError::PortType {
-                    port: p.port,
-                    value: v,
-                });
+    /// Sets every port the automaton reads to `value(port)`. `None` (a port this plant gives
+    /// no value) and a value of the wrong type are errors.
+    pub fn fill(
+        &mut self,
+        mut value: impl FnMut(PortId) -> Option<Value>,
+    ) -> Result<(), PlantError> {
+        for i in 0..self.ports.len() {
+            let p = self.ports[i];
+            let Some(v) = value(p.port) else {
+                return Err(self.missing_error(p.port));
+            };
+            if v.ty() != p.ty {
+                return Err(self.wrong_type(p.port, p.ty, v));
             }
             write_value(self.frame, p.slot as usize, v);
             self.written[i] = true;
@@ -216,21 +254,28 @@ impl<'a> Inputs<'a> {
 
     /// The value written for `port` in this sensing, if the automaton reads it (a plant that
     /// wraps another, adding noise for instance, reads what the inner one sensed).
-    pub fn get(&self, port: Port) -> Option<Value> {
+    pub fn get(&self, port: PortId) -> Option<Value> {
         self.ports
             .iter()
             .zip(self.written.iter())
             .find(|(p, w)| p.port == port && **w)
-            .map(|(p, _)| read_value(self.frame, p.slot as usize, port.ty()))
+            .map(|(p, _)| read_value(self.frame, p.slot as usize, p.ty))
     }
 
-    /// The first port read but not written.
-    pub(crate) fn missing(&self) -> Option<Port> {
+    /// The error of `port` read but not written.
+    fn missing_error(&self, port: PortId) -> PlantError {
+        PlantError::MissingInput {
+            port: self.table.decl(port).name.clone(),
+        }
+    }
+
+    /// The error of the first port read but not written, if one is.
+    pub(crate) fn missing(&self) -> Option<PlantError> {
         self.ports
             .iter()
             .zip(self.written.iter())
             .find(|(_, w)| !**w)
-            .map(|(p, _)| p.port)
+            .map(|(p, _)| self.missing_error(p.port))
     }
 }
 
@@ -254,15 +299,15 @@ impl<'a> Outputs<'a> {
     }
 
     /// The value sent to `port`; `None` when the automaton writes no output to it.
-    pub fn get(&self, port: Port) -> Option<Value> {
+    pub fn get(&self, port: PortId) -> Option<Value> {
         self.ports
             .iter()
             .find(|p| p.port == port)
-            .map(|p| read_value(self.values, p.slot as usize, port.ty()))
+            .map(|p| read_value(self.values, p.slot as usize, p.ty))
     }
 
     /// The vector sent to `port`; `None` when nothing is sent to it or it is not a vec2 port.
-    pub fn vec2(&self, port: Port) -> Option<[f64; 2]> {
+    pub fn vec2(&self, port: PortId) -> Option<[f64; 2]> {
         match self.get(port)? {
             Value::Vec2(v) => Some(v),
             _ => None,
@@ -270,7 +315,7 @@ impl<'a> Outputs<'a> {
     }
 
     /// The number sent to `port`; `None` when nothing is sent to it or it is not a real port.
-    pub fn real(&self, port: Port) -> Option<f64> {
+    pub fn real(&self, port: PortId) -> Option<f64> {
         match self.get(port)? {
             Value::Real(x) => Some(x),
             _ => None,
@@ -283,11 +328,11 @@ impl<'a> Outputs<'a> {
     }
 
     /// Every output port with its value, in the order the automaton declares them.
-    pub fn iter(&self) -> impl Iterator<Item = (Port, Value)> + 'a {
+    pub fn iter(&self) -> impl Iterator<Item = (PortId, Value)> + 'a {
         let values = self.values;
         self.ports
             .iter()
-            .map(move |p| (p.port, read_value(values, p.slot as usize, p.port.ty())))
+            .map(move |p| (p.port, read_value(values, p.slot as usize, p.ty)))
     }
 }
 
@@ -303,12 +348,14 @@ pub(crate) fn port_slots(
         .enumerate()
         .map(|(i, x)| PortSlot {
             port: x.port,
+            ty: x.ty,
             slot: code.layout.input[i],
         })
         .collect();
     let outputs = (0..model.outputs.len())
         .map(|o| PortSlot {
             port: model.outputs[o].port,
+            ty: model.outputs[o].ty,
             slot: output_offset(model, OutputId(o as u32)),
         })
         .collect();

@@ -140,7 +140,8 @@ impl<P: Plant> Executor<'_, P> {
             .min_by(|x, y| x.s.abs().total_cmp(&y.s.abs()))
         {
             let back = at.s / at.ds;
-            for (i, d) in sc.dir.iter().enumerate() {
+            // An input whose rate is unknown (NaN) stays where it is.
+            for (i, d) in sc.dir.iter().enumerate().filter(|(_, d)| !d.is_nan()) {
                 f[i] -= back * d;
             }
         }

@@ -11,38 +11,65 @@
 use hexa_core::interp::{self, Cmp, Dual, Hooks};
 use hexa_core::interval::Tri;
 use hexa_core::ir::{Code, Compiled};
-use hexa_core::sema::model::{BehaviourId, EdgeId, Model, Port};
+use hexa_core::ports::Rate;
+use hexa_core::sema::model::{BehaviourId, EdgeId, Model};
 use hexa_syntax::ast::Type;
 
+/// Zero, one and the unknown rate in `f64`, for [`Dynamics::flow_dir`]: NaN, which a
+/// derivative that depends on it carries.
+pub const F64_DIR: [f64; 3] = [0.0, 1.0, f64::NAN];
+
 /// How the state moves at a point, as the checker models it and the executor's sliding mode
-/// tests it: the variables by their `der` values, `robot.reference` by the commanded velocity
-/// (the unicycle transform of Eq. 27 makes the robot's reference point follow it), `t` and
-/// `dwell` at 1 s/s, every other input held; and which state slots a gradient is taken over.
+/// tests it: the variables by their `der` values, `t` and `dwell` at 1 s/s, and each input as
+/// its port's declared motion (`hexa_core::ports::Rate`): held, the integral of an output port
+/// (at the value the behaviour sends there; held when the automaton writes that output to no
+/// port), or unknown; and which state slots a gradient is taken over.
+///
+/// An unknown rate is a value of the direction's domain that stands for every rate: an
+/// interval of every finite number, so that what is proved holds for each; NaN in `f64`, so
+/// that a derivative that depends on it is NaN and nothing is decided from it ([`germ`]).
 pub struct Dynamics<'a> {
     pub code: &'a Compiled,
     pub state_len: usize,
     /// The real state slots that gradients are taken over.
     pub moving: Vec<usize>,
-    /// The first slot of the `robot.reference` input, whose flow is the commanded velocity.
-    pub reference: Option<usize>,
-    /// The output sent to `robot.reference_velocity`.
-    pub velocity: Option<usize>,
+    /// Per input whose port integrates an output the automaton writes: its first slot, the
+    /// output's index and the width.
+    integrals: Vec<(usize, usize, usize)>,
+    /// Per input whose port declares no motion: its first slot and width.
+    unknown: Vec<(usize, usize)>,
 }
 
 impl<'a> Dynamics<'a> {
     /// The dynamics of `model` with gradients over `moving`.
     pub fn new(model: &Model, code: &'a Compiled, moving: Vec<usize>) -> Dynamics<'a> {
+        let mut integrals = Vec::new();
+        let mut unknown = Vec::new();
+        for (i, x) in model.inputs.iter().enumerate() {
+            let at = code.layout.input[i] as usize;
+            let w = if x.ty == Type::Vec2 { 2 } else { 1 };
+            match model.ports.rate(x.port) {
+                Rate::Zero => {}
+                Rate::Output(of) => {
+                    if let Some(o) = model.output_for(of) {
+                        integrals.push((at, o.index(), w));
+                    }
+                }
+                Rate::Unknown => unknown.push((at, w)),
+            }
+        }
         Dynamics {
             code,
             state_len: code.layout.state_len as usize,
             moving,
-            reference: model
-                .input_for(Port::RobotReference)
-                .map(|i| code.layout.input[i.index()] as usize),
-            velocity: model
-                .output_for(Port::RobotReferenceVelocity)
-                .map(|o| o.index()),
+            integrals,
+            unknown,
         }
+    }
+
+    /// Whether some input's rate is unknown (its port declares no motion).
+    pub fn has_unknown_rates(&self) -> bool {
+        !self.unknown.is_empty()
     }
 
     /// The dynamics of a run: gradients over every real state slot (inputs, variables, entry
@@ -63,15 +90,27 @@ impl<'a> Dynamics<'a> {
         Dynamics::new(model, code, moving)
     }
 
-    /// The direction read off a frame where `b`'s flows code has run, in any value domain.
-    pub fn flow_dir<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T) -> Vec<T> {
+    /// The direction read off a frame where `b`'s flows code has run, in any value domain:
+    /// `zero`, `one` and `unknown` (an unknown rate, see [`Dynamics`]) of the domain.
+    pub fn flow_dir<T: Copy>(
+        &self,
+        b: BehaviourId,
+        f: &[T],
+        [zero, one, unknown]: [T; 3],
+    ) -> Vec<T> {
         let mut dir = vec![zero; self.state_len];
-        self.flow_dir_into(b, f, zero, one, &mut dir);
+        self.flow_dir_into(b, f, [zero, one, unknown], &mut dir);
         dir
     }
 
     /// [`Dynamics::flow_dir`] into `dir` (`state_len` long), allocating nothing.
-    pub fn flow_dir_into<T: Copy>(&self, b: BehaviourId, f: &[T], zero: T, one: T, dir: &mut [T]) {
+    pub fn flow_dir_into<T: Copy>(
+        &self,
+        b: BehaviourId,
+        f: &[T],
+        [zero, one, unknown]: [T; 3],
+        dir: &mut [T],
+    ) {
         let cb = &self.code.behaviours[b.index()];
         dir.fill(zero);
         for (vi, d) in cb.ders.iter().enumerate() {
@@ -82,10 +121,14 @@ impl<'a> Dynamics<'a> {
                 }
             }
         }
-        if let (Some(r), Some(o)) = (self.reference, self.velocity) {
+        for &(at, o, w) in &self.integrals {
             let out = cb.outputs[o];
-            dir[r] = f[out.slot as usize];
-            dir[r + 1] = f[out.slot as usize + 1];
+            for k in 0..w {
+                dir[at + k] = f[out.slot as usize + k];
+            }
+        }
+        for &(at, w) in &self.unknown {
+            dir[at..at + w].fill(unknown);
         }
         dir[self.code.layout.time as usize] = one;
         dir[self.code.layout.dwell as usize] = one;
@@ -102,7 +145,7 @@ impl<'a> Dynamics<'a> {
     pub fn flow_point_into(&self, b: BehaviourId, f: &mut [f64], dir: &mut [f64]) -> Option<()> {
         let cb = &self.code.behaviours[b.index()];
         cb.flows.run(f).ok()?;
-        self.flow_dir_into(b, f, 0.0, 1.0, dir);
+        self.flow_dir_into(b, f, F64_DIR, dir);
         Some(())
     }
 
@@ -142,7 +185,8 @@ impl<'a> Dynamics<'a> {
         self.flow_point_into(b, &mut sc.frame, &mut sc.dir)?;
         let ce = &self.code.edges[e.index()];
         germ_into(self, &ce.guard, ce.guard_out, f, &sc.dir, &mut sc.germ)?;
-        Some(sc.germ.atoms.iter().find(|x| x.pc == pc)?.ds)
+        let ds = sc.germ.atoms.iter().find(|x| x.pc == pc)?.ds;
+        (!ds.is_nan()).then_some(ds)
     }
 
     /// Whether the invariants of `b` hold at the frame; `None` on a trap.
@@ -198,6 +242,9 @@ pub struct GermScratch {
 struct Germ<'s> {
     dmag: f64,
     atoms: &'s mut Vec<Atom>,
+    /// A comparison on its surface whose derivative is NaN (it depends on an unknown rate): its
+    /// truth an instant later is not decided, nor is the program's.
+    undecided: bool,
 }
 
 impl Hooks<Dual<f64>> for Germ<'_> {
@@ -212,6 +259,9 @@ impl Hooks<Dual<f64>> for Germ<'_> {
         });
         if !on {
             return Tri::from_bool(cmp.holds(s.v));
+        }
+        if s.d.is_nan() {
+            self.undecided = true;
         }
         let tangent = s.d.abs() <= DIR_TOL * (1.0 + scale) * self.dmag.max(1e-300);
         let future = if tangent { 0.0 } else { s.d };
@@ -235,7 +285,8 @@ fn dual_frame_into(dy: &Dynamics, f: &[f64], dir: &[f64], d: &mut Vec<Dual<f64>>
 }
 
 /// The truth of a boolean program an instant later along `dir`, and the comparisons it met;
-/// `None` where the code traps.
+/// `None` where the code traps, or where a comparison on its surface moves at a rate that is
+/// not known (its derivative is NaN: it reads an input whose motion is not declared).
 pub fn germ(
     dy: &Dynamics,
     code: &Code,
@@ -264,8 +315,12 @@ pub fn germ_into(
     let mut h = Germ {
         dmag,
         atoms: &mut sc.atoms,
+        undecided: false,
     };
     interp::run(code.ops(), &mut sc.dual, &mut h).ok()?;
+    if h.undecided {
+        return None;
+    }
     Some(sc.dual[out as usize].v != 0.0)
 }
 
@@ -315,8 +370,14 @@ pub fn comparisons(code: &Code) -> Vec<usize> {
         .collect()
 }
 
+/// a·b; a term whose one factor is 0 and the other NaN (a gradient that does not depend on a
+/// slot, along an unknown rate of it) is left out: it is 0 whatever the rate.
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    a.iter()
+        .zip(b)
+        .filter(|(x, y)| !((**x == 0.0 && y.is_nan()) || (x.is_nan() && **y == 0.0)))
+        .map(|(x, y)| x * y)
+        .sum()
 }
 
 pub fn norm(a: &[f64]) -> f64 {

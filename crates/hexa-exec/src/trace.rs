@@ -708,6 +708,7 @@ mod tests {
             "automaton a\nvar x: real = 0\nvar p: vec2 = [0, 0]\nvar on: bool = false\n\
              behaviour one { der x = 1 }\nbehaviour two { der x = -1 }\ninitial one\n",
             &[],
+            hexa_core::ports::PortTable::none(),
         )
         .model
         .unwrap();

@@ -272,7 +272,13 @@ impl Config {
             ));
         }
         let overrides: Vec<Override> = given.iter().map(|(o, _, _)| o.clone()).collect();
-        let loaded = hexa_core::load_parsed(req.automaton, parsed.as_ref(), syntax, &overrides);
+        let loaded = hexa_core::load_parsed(
+            req.automaton,
+            parsed.as_ref(),
+            syntax,
+            &overrides,
+            crate::ports::hexapod(),
+        );
 
         let mut errors = loaded.override_errors.clone();
         errors.sort_by_key(|e| e.index);

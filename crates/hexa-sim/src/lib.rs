@@ -10,6 +10,7 @@
 
 pub mod config;
 pub mod plot;
+pub mod ports;
 pub mod stats;
 pub mod study;
 pub mod world;
@@ -18,7 +19,8 @@ use crate::world::map::ObstacleMap;
 use crate::world::noise::NoiseSettings;
 use crate::world::scenario::Scenario;
 use crate::world::sensor::{Query, Sensor};
-use hexa_core::sema::model::{Port, Value};
+use hexa_core::ports::PortTable;
+use hexa_core::sema::model::Value;
 use hexa_exec::{fmt_real, Inputs, Outputs, Plant, PlantError};
 use hexa_robot::{unicycle, Pose, Robot, RobotConfig, RobotError, RobotState};
 use nalgebra::Vector2;
@@ -106,7 +108,12 @@ impl RobotPlant {
 impl Plant for RobotPlant {
     type State = PlantState;
 
-    /// The ports of `docs/language.md`: the reference point X̃, the CoG, θ, the goal, and the sensor's
+    /// The hexapod's table ([`ports::hexapod`]).
+    fn ports(&self) -> &PortTable {
+        ports::hexapod()
+    }
+
+    /// The hexapod's ports (`ports`): the reference point X̃, the CoG, θ, the goal, and the sensor's
     /// ports (its range around the CoG, the points in range ranked and measured from X̃, the
     /// clearance toward the goal: `world::sensor`), under the plant's noise (`world::noise`).
     /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
@@ -134,16 +141,16 @@ impl Plant for RobotPlant {
         let read = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
         inputs.fill(|port| {
             Some(match port {
-                Port::RobotReference => Value::Vec2(read(reference)),
-                Port::RobotPosition => Value::Vec2(read(cog)),
-                Port::RobotHeading => Value::Real(pose.theta_rad),
-                Port::ScenarioGoal => Value::Vec2(self.goal_global),
-                Port::SensorDetected => Value::Bool(r.detected),
-                Port::SensorObstacle => Value::Vec2(r.obstacle_global),
-                Port::SensorNearest => Value::Vec2(r.nearest_global),
-                Port::SensorGoalClearance => Value::Real(r.goal_clearance_m),
-                Port::SensorRepulsion => Value::Vec2(r.repulsion),
-                Port::RobotReferenceVelocity => return None,
+                ports::REFERENCE => Value::Vec2(read(reference)),
+                ports::POSITION => Value::Vec2(read(cog)),
+                ports::HEADING => Value::Real(pose.theta_rad),
+                ports::GOAL => Value::Vec2(self.goal_global),
+                ports::DETECTED => Value::Bool(r.detected),
+                ports::OBSTACLE => Value::Vec2(r.obstacle_global),
+                ports::NEAREST => Value::Vec2(r.nearest_global),
+                ports::GOAL_CLEARANCE => Value::Real(r.goal_clearance_m),
+                ports::REPULSION => Value::Vec2(r.repulsion),
+                _ => return None,
             })
         })
     }
@@ -166,7 +173,7 @@ impl Plant for RobotPlant {
         outputs: &Outputs<'_>,
     ) -> Result<PlantState, PlantError> {
         let [vx, vy] = outputs
-            .vec2(Port::RobotReferenceVelocity)
+            .vec2(ports::REFERENCE_VELOCITY)
             .unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
         // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
@@ -236,6 +243,18 @@ pub enum StartError {
     /// The run's options are outside their ranges.
     #[error(transparent)]
     Options(#[from] hexa_exec::OptionError),
+    /// The automaton was checked against another port table than the hexapod's.
+    #[error(transparent)]
+    Ports(#[from] hexa_exec::PortsMismatch),
+}
+
+impl From<hexa_exec::SetupError> for StartError {
+    fn from(e: hexa_exec::SetupError) -> StartError {
+        match e {
+            hexa_exec::SetupError::Options(e) => StartError::Options(e),
+            hexa_exec::SetupError::Ports(e) => StartError::Ports(e),
+        }
+    }
 }
 
 /// Builds the plant a scenario describes and its state at the start pose, checking that `dt_s`
@@ -315,7 +334,7 @@ impl hexa_exec::trace::Columns<PlantState> for RobotPlant {
         let reference = self.reference_global(st);
         let velocity = r
             .outputs()
-            .vec2(Port::RobotReferenceVelocity)
+            .vec2(ports::REFERENCE_VELOCITY)
             .unwrap_or([0.0, 0.0]);
         out.extend([
             reference[0],

@@ -8,6 +8,7 @@ use super::{Checked, Override, OverrideError, OverrideErrorKind};
 use hexa_diag::{closest, Code, Diagnostic};
 use hexa_syntax::ast::{self, BinaryOp, Expr, ExprKind, Ident, Span, Type, UnaryOp};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// What a name in the namespace stands for; the index is into the checker's own lists.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -65,7 +66,7 @@ pub enum DeclKind {
 /// is and the span of its name where it is declared first (a later declaration of the name, or one
 /// of a built-in name, is a `duplicate` and enters nothing).
 pub fn namespace(file: &ast::File) -> HashMap<&str, (DeclKind, Span)> {
-    let mut checker = Checker::new(file, &[]);
+    let mut checker = Checker::new(file, &[], PortTable::none());
     checker.declare();
     checker
         .scope
@@ -88,6 +89,8 @@ pub fn namespace(file: &ast::File) -> HashMap<&str, (DeclKind, Span)> {
 pub(super) struct Checker<'a> {
     file: &'a ast::File,
     overrides: &'a [Override],
+    /// The plant's ports, which inputs and outputs bind.
+    ports: &'a Arc<PortTable>,
     override_errors: Vec<OverrideError>,
     diags: Vec<Diagnostic>,
     scope: HashMap<&'a str, (Decl, Span)>,
@@ -123,10 +126,15 @@ fn ident_str(i: &Ident) -> &str {
 }
 
 impl<'a> Checker<'a> {
-    pub(super) fn new(file: &'a ast::File, overrides: &'a [Override]) -> Checker<'a> {
+    pub(super) fn new(
+        file: &'a ast::File,
+        overrides: &'a [Override],
+        ports: &'a Arc<PortTable>,
+    ) -> Checker<'a> {
         Checker {
             file,
             overrides,
+            ports,
             override_errors: Vec::new(),
             diags: Vec::new(),
             scope: HashMap::new(),
@@ -159,7 +167,7 @@ impl<'a> Checker<'a> {
         let params = self.check_params();
         let (lets, guards) = self.check_definitions();
         let inputs = self.check_inputs();
-        let outputs = self.check_outputs();
+        let (outputs, output_ports) = self.check_outputs();
         let vars = self.check_vars();
         let behaviours = self.check_behaviours(&outputs);
         let (initial, initial_resets) = self.check_initial();
@@ -172,8 +180,15 @@ impl<'a> Checker<'a> {
                 .diags
                 .iter()
                 .any(|d| d.is_error() && d.code.is_malformed());
-        let model = match (malformed, initial) {
-            (false, Some(initial)) => Some(Model {
+        // A port that did not resolve is an error that makes the file malformed.
+        let inputs: Option<Vec<InputInfo>> = inputs.into_iter().collect();
+        let outputs: Option<Vec<OutputInfo>> = outputs
+            .into_iter()
+            .zip(output_ports)
+            .map(|(o, p)| p.map(|port| OutputInfo { port, ..o }))
+            .collect();
+        let model = match (malformed, initial, inputs, outputs) {
+            (false, Some(initial), Some(inputs), Some(outputs)) => Some(Model {
                 name: self.file.name.name.clone(),
                 params,
                 requires,
@@ -187,6 +202,7 @@ impl<'a> Checker<'a> {
                 initial,
                 initial_resets,
                 edges,
+                ports: self.ports.clone(),
             }),
             _ => None,
         };
@@ -569,39 +585,45 @@ impl<'a> Checker<'a> {
 
     // ---- ports ----------------------------------------------------------------------------------
 
+    /// The port `port` of the plant's table that the item `name` of type `ty` binds in direction
+    /// `dir`; `None` (reported) when the table has no such port, or it goes the other way or
+    /// carries another type.
     fn port(
         &mut self,
         name: &Ident,
         ty: &ast::TypeAnn,
         port: &ast::PortRef,
         dir: Direction,
-    ) -> Option<Port> {
-        let Some(p) = Port::from_name(&port.path) else {
-            let names = Port::ALL
+    ) -> Option<PortId> {
+        let ports = self.ports;
+        let Some(p) = ports.id(&port.path) else {
+            let names: Vec<&str> = ports
                 .iter()
-                .filter(|p| p.direction() == dir)
-                .map(|p| p.name());
+                .filter(|(_, p)| p.direction == dir)
+                .map(|(_, p)| p.name.as_str())
+                .collect();
             let mut d = Diagnostic::error(
                 Code::UnknownName,
                 port.span,
                 format!("there is no port `{}`", port.path),
             );
-            d = match closest(&port.path, names.clone()) {
+            let kind = if dir == Direction::In {
+                "input"
+            } else {
+                "output"
+            };
+            d = match closest(&port.path, names.iter().copied()) {
                 Some(s) => d.with_help(format!("did you mean `{s}`?")),
-                None => d.with_note(format!(
-                    "the {} ports: {}",
-                    if dir == Direction::In {
-                        "input"
-                    } else {
-                        "output"
-                    },
-                    names.collect::<Vec<_>>().join(", ")
-                )),
+                None if names.is_empty() => {
+                    d.with_note(format!("{} declares no {kind} ports", ports.plant()))
+                }
+                None => d.with_note(format!("the {kind} ports: {}", names.join(", "))),
             };
             self.error(d);
             return None;
         };
-        if p.direction() != dir {
+        let decl = ports.decl(p);
+        if decl.direction != dir {
             let (is, want) = match dir {
                 Direction::In => ("an output port", "`input ... from`"),
                 Direction::Out => ("an input port", "`output ... to`"),
@@ -610,22 +632,20 @@ impl<'a> Checker<'a> {
                 Diagnostic::error(
                     Code::Port,
                     port.span,
-                    format!("`{}` is {is}; it cannot be bound by {want}", p.name()),
+                    format!("`{}` is {is}; it cannot be bound by {want}", decl.name),
                 )
                 .with_secondary(name.span, "declared here"),
             );
             return None;
         }
-        if p.ty() != ty.ty {
+        if decl.ty != ty.ty {
             self.error(
                 Diagnostic::error(
                     Code::Type,
                     ty.span,
                     format!(
                         "the port `{}` carries a `{}`, not a `{}`",
-                        p.name(),
-                        p.ty(),
-                        ty.ty
+                        decl.name, decl.ty, ty.ty
                     ),
                 )
                 .with_secondary(port.span, "the port"),
@@ -715,27 +735,30 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn check_inputs(&mut self) -> Vec<InputInfo> {
+    /// The inputs, `None` for one whose port did not resolve (reported).
+    fn check_inputs(&mut self) -> Vec<Option<InputInfo>> {
         let inputs = self.inputs.clone();
         inputs
             .iter()
             .map(|x| {
                 let port = self.port(&x.name, &x.ty, &x.port, Direction::In);
                 let range = x.range.as_ref().and_then(|r| self.range(r, x.ty.ty));
-                InputInfo {
+                Some(InputInfo {
                     name: x.name.name.clone(),
                     ty: x.ty.ty,
-                    port: port.unwrap_or(Port::RobotReference),
+                    port: port?,
                     range,
                     span: x.span,
-                }
+                })
             })
             .collect()
     }
 
-    fn check_outputs(&mut self) -> Vec<OutputInfo> {
+    /// The outputs, and per output its port (`None` where it did not resolve: reported; the
+    /// output's `port` is then a placeholder).
+    fn check_outputs(&mut self) -> (Vec<OutputInfo>, Vec<Option<PortId>>) {
         let outputs = self.outputs.clone();
-        let mut bound: HashMap<Port, Span> = HashMap::new();
+        let mut bound: HashMap<PortId, Span> = HashMap::new();
         outputs
             .iter()
             .map(|x| {
@@ -746,7 +769,7 @@ impl<'a> Checker<'a> {
                             Diagnostic::error(
                                 Code::Duplicate,
                                 x.port.span,
-                                format!("two outputs write the port `{}`", p.name()),
+                                format!("two outputs write the port `{}`", x.port.path),
                             )
                             .with_secondary(prev, "first bound here"),
                         );
@@ -758,15 +781,16 @@ impl<'a> Checker<'a> {
                         format!("the default of the output `{}`", x.name.name)
                     })
                 });
-                OutputInfo {
+                let info = OutputInfo {
                     name: x.name.name.clone(),
                     ty: x.ty.ty,
-                    port: port.unwrap_or(Port::RobotReferenceVelocity),
+                    port: port.unwrap_or(PortId::new(0)),
                     default,
                     span: x.span,
-                }
+                };
+                (info, port)
             })
-            .collect()
+            .unzip()
     }
 
     fn check_vars(&mut self) -> Vec<VarInfo> {

@@ -1,4 +1,5 @@
-//! `sema`: names, types and ports; the syntax tree to a checked `Model`.
+//! `sema`: names, types and ports (a plant's, `crate::ports`); the syntax tree to a checked
+//! `Model`.
 //!
 //! `check` reports every problem it finds. It returns a `Model` unless the file is malformed
 //! (an error whose code `is_malformed`: a name, type, port, duplicate, cycle or context error, or
@@ -124,11 +125,16 @@ pub struct Checked {
     pub override_errors: Vec<OverrideError>,
 }
 
-/// Resolves names, checks types, ports and contexts, evaluates parameters (with `overrides`; the
-/// last of a name wins) and `require`s. Returns the model unless the file is malformed or an
-/// override cannot be applied, every finding, and the overrides that cannot be applied.
-pub fn check(file: &ast::File, overrides: &[Override]) -> Checked {
-    check::Checker::new(file, overrides).run()
+/// Resolves names, checks types, ports (against the plant's `ports`, which the model keeps) and
+/// contexts, evaluates parameters (with `overrides`; the last of a name wins) and `require`s.
+/// Returns the model unless the file is malformed or an override cannot be applied, every
+/// finding, and the overrides that cannot be applied.
+pub fn check(
+    file: &ast::File,
+    overrides: &[Override],
+    ports: &std::sync::Arc<crate::ports::PortTable>,
+) -> Checked {
+    check::Checker::new(file, overrides, ports).run()
 }
 
 /// The names of the parameters a file declares, in file order.
@@ -188,7 +194,7 @@ mod tests {
         let src = "automaton a\nparam a = 2 ^ 3 ^ 2\nparam b = -2 ^ 2\nparam c = norm(rotate([3, 4], pi / 2))\nparam d: vec2 = 2 * [1, 2] / 4\n";
         let (file, d) = hexa_syntax::parse(src);
         assert!(d.is_empty());
-        let diags = check(&file.unwrap(), &[]).diagnostics;
+        let diags = check(&file.unwrap(), &[], crate::ports::PortTable::none()).diagnostics;
         // Only `missing-initial` and `unused`: the values are right if the model were built.
         assert!(diags
             .iter()
@@ -197,7 +203,9 @@ mod tests {
             "{src}var x: real = a + b + c\nvar y: vec2 = d\nbehaviour m {{ }}\ninitial m\n"
         );
         let (file, _) = hexa_syntax::parse(&src);
-        let m = check(&file.unwrap(), &[]).model.unwrap();
+        let m = check(&file.unwrap(), &[], crate::ports::PortTable::none())
+            .model
+            .unwrap();
         let vals: Vec<Value> = m.params.iter().map(|p| p.value).collect();
         assert_eq!(vals[0], Value::Real(512.0));
         assert_eq!(vals[1], Value::Real(-4.0));

@@ -3,9 +3,11 @@
 //! This is what `sema` hands to the compiler (`ir`), the behaviour graph and the checker
 //! (`analysis`). It holds no source text and no pest types; spans point into the file it came from.
 
+pub use crate::ports::{Direction, PortId, PortTable};
 use hexa_diag::Code;
 pub use hexa_diag::Value;
 use hexa_syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
+use std::sync::Arc;
 
 macro_rules! id_type {
     ($($(#[$m:meta])* $name:ident),* $(,)?) => {$(
@@ -55,89 +57,6 @@ pub fn fold_value(
     crate::ops::fold(make, &refs[..args.len()], w).map(|s| Value::from_slots(ty, s))
 }
 
-/// The ports of `docs/language.md`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Port {
-    RobotReference,
-    RobotPosition,
-    RobotHeading,
-    ScenarioGoal,
-    SensorDetected,
-    SensorObstacle,
-    SensorNearest,
-    SensorGoalClearance,
-    SensorRepulsion,
-    RobotReferenceVelocity,
-}
-
-/// Whether the automaton reads or writes a port.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Direction {
-    In,
-    Out,
-}
-
-impl Port {
-    pub const ALL: [Port; 10] = [
-        Port::RobotReference,
-        Port::RobotPosition,
-        Port::RobotHeading,
-        Port::ScenarioGoal,
-        Port::SensorDetected,
-        Port::SensorObstacle,
-        Port::SensorNearest,
-        Port::SensorGoalClearance,
-        Port::SensorRepulsion,
-        Port::RobotReferenceVelocity,
-    ];
-
-    /// The port's name as written in a `.ha` file.
-    pub fn name(self) -> &'static str {
-        match self {
-            Port::RobotReference => "robot.reference",
-            Port::RobotPosition => "robot.position",
-            Port::RobotHeading => "robot.heading",
-            Port::ScenarioGoal => "scenario.goal",
-            Port::SensorDetected => "sensor.detected",
-            Port::SensorObstacle => "sensor.obstacle",
-            Port::SensorNearest => "sensor.nearest",
-            Port::SensorGoalClearance => "sensor.goal_clearance",
-            Port::SensorRepulsion => "sensor.repulsion",
-            Port::RobotReferenceVelocity => "robot.reference_velocity",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Port> {
-        Port::ALL.into_iter().find(|p| p.name() == name)
-    }
-
-    pub fn ty(self) -> Type {
-        match self {
-            Port::RobotHeading | Port::SensorGoalClearance => Type::Real,
-            Port::SensorDetected => Type::Bool,
-            _ => Type::Vec2,
-        }
-    }
-
-    /// The values a real input port can take in any run, per component `[lo, hi]`, where the
-    /// port bounds them: `sensor.goal_clearance` is a distance, at least 0 (and at most the
-    /// sensor's range, which the automaton does not know). The checker takes this as the
-    /// domain of an input from the port that declares no range.
-    pub fn domain(self) -> Option<[f64; 2]> {
-        match self {
-            Port::SensorGoalClearance => Some([0.0, f64::MAX]),
-            _ => None,
-        }
-    }
-
-    pub fn direction(self) -> Direction {
-        match self {
-            Port::RobotReferenceVelocity => Direction::Out,
-            _ => Direction::In,
-        }
-    }
-}
-
 /// A checked range: per component `[lo, hi]`, evaluated from parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Range {
@@ -158,7 +77,8 @@ pub struct ParamInfo {
 pub struct InputInfo {
     pub name: String,
     pub ty: Type,
-    pub port: Port,
+    /// The port, an id of `Model::ports`.
+    pub port: PortId,
     pub range: Option<Range>,
     pub span: Span,
 }
@@ -167,7 +87,8 @@ pub struct InputInfo {
 pub struct OutputInfo {
     pub name: String,
     pub ty: Type,
-    pub port: Port,
+    /// The port, an id of `Model::ports`.
+    pub port: PortId,
     pub default: Option<TExpr>,
     pub span: Span,
 }
@@ -283,6 +204,9 @@ pub struct Model {
     pub initial_resets: Vec<Reset>,
     /// Every edge in file order.
     pub edges: Vec<EdgeInfo>,
+    /// The ports of the plant the automaton was checked against: its inputs' and outputs' ids
+    /// are this table's, and it runs only with a plant of this table.
+    pub ports: Arc<PortTable>,
 }
 
 impl Model {
@@ -325,8 +249,8 @@ impl Model {
             .collect()
     }
 
-    /// The input bound to `port`, if any.
-    pub fn input_for(&self, port: Port) -> Option<InputId> {
+    /// The first input bound to `port`, if any.
+    pub fn input_for(&self, port: PortId) -> Option<InputId> {
         self.inputs
             .iter()
             .position(|i| i.port == port)
@@ -334,16 +258,16 @@ impl Model {
     }
 
     /// The output bound to `port`, if any.
-    pub fn output_for(&self, port: Port) -> Option<OutputId> {
+    pub fn output_for(&self, port: PortId) -> Option<OutputId> {
         self.outputs
             .iter()
             .position(|o| o.port == port)
             .map(|o| OutputId(o as u32))
     }
 
-    /// An automaton that writes `robot.reference_velocity` drives the hexapod.
-    pub fn drives_robot(&self) -> bool {
-        self.output_for(Port::RobotReferenceVelocity).is_some()
+    /// Whether the automaton binds a port (else it is closed: it runs with any plant).
+    pub fn binds_ports(&self) -> bool {
+        !self.inputs.is_empty() || !self.outputs.is_empty()
     }
 
     pub fn behaviour_named(&self, name: &str) -> Option<BehaviourId> {
@@ -449,7 +373,7 @@ mod tests {
                    a -> c when x > 4\nany -> a when x > 5\nc -> b when x > 6\n";
         let (file, d) = hexa_syntax::parse(src);
         assert!(d.is_empty(), "{d:?}");
-        let checked = crate::sema::check(&file.unwrap(), &[]);
+        let checked = crate::sema::check(&file.unwrap(), &[], crate::ports::PortTable::none());
         let tried = checked.model.unwrap().edges_by_behaviour();
         let ids = |v: &[EdgeId]| v.iter().map(|e| e.0).collect::<Vec<_>>();
         // a: its own edges 0 and 3 and `any -> c` (1); not `any -> a` (4).

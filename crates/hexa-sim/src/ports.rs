@@ -1,0 +1,110 @@
+//! The hexapod's ports: the table `RobotPlant` declares, the one `hexa check`, `hexa run` and the
+//! editor check robot automata against (`docs/language.md` "Ports" documents it, and a unit test
+//! of the editor holds each row to it), and the ids the plant senses and is advanced by.
+//!
+//! For the checker, `robot.reference` is the integral of `robot.reference_velocity` (the unicycle
+//! transform of Eq. 27 makes the reference point follow the commanded velocity); every other
+//! input is held along a flow, as the checker has always modelled the robot.
+
+use hexa_core::ports::{PortDecl, PortId, PortTable};
+use hexa_syntax::ast::Type;
+use std::sync::{Arc, LazyLock};
+
+/// The ids of the table's ports, in its order.
+pub const REFERENCE: PortId = PortId::new(0);
+pub const POSITION: PortId = PortId::new(1);
+pub const HEADING: PortId = PortId::new(2);
+pub const GOAL: PortId = PortId::new(3);
+pub const DETECTED: PortId = PortId::new(4);
+pub const OBSTACLE: PortId = PortId::new(5);
+pub const NEAREST: PortId = PortId::new(6);
+pub const GOAL_CLEARANCE: PortId = PortId::new(7);
+pub const REPULSION: PortId = PortId::new(8);
+pub const REFERENCE_VELOCITY: PortId = PortId::new(9);
+
+static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
+    let (vec2, real) = (Type::Vec2, Type::Real);
+    let pi = std::f64::consts::PI;
+    let ports = vec![
+        PortDecl::input("robot.reference", vec2)
+            .unit("m, global")
+            .meaning("the reference point: a point the distance L (the robot's `reference_offset`) ahead of the centre of gravity along the heading (the paper's Eq. 24)")
+            .integral_of("robot.reference_velocity"),
+        PortDecl::input("robot.position", vec2)
+            .unit("m, global")
+            .meaning("the robot's centre of gravity")
+            .held(),
+        PortDecl::input("robot.heading", real)
+            .unit("rad")
+            .meaning("the heading θ, measured from the global Y axis, counter-clockwise: the robot faces (−sin θ, cos θ)")
+            .sample(-pi, pi)
+            .held(),
+        PortDecl::input("scenario.goal", vec2)
+            .unit("m, global")
+            .meaning("the goal of the scenario")
+            .held(),
+        PortDecl::input("sensor.detected", Type::Bool)
+            .meaning("whether some obstacle point lies within the sensor's range (m, inclusive) of the centre of gravity")
+            .held(),
+        PortDecl::input("sensor.obstacle", vec2)
+            .unit("m, global")
+            .meaning("the equivalent obstacle point of the points in range (the scenario's sensor model: the nearest one, or a weighted sum that favours near points ahead); when none is in range, the last such point (obstacles do not move); before the first detection, a point 1 km behind the robot")
+            .held(),
+        PortDecl::input("sensor.nearest", vec2)
+            .unit("m, global")
+            .meaning("the nearest point in range, with the same rule when none is")
+            .held(),
+        PortDecl::input("sensor.goal_clearance", real)
+            .unit("m")
+            .meaning("how far the straight way from the reference point toward the goal stays from the points in range: the least distance of a point in range from the segment from X̃ toward the goal, of length min(distance to the goal, the sensor's range), capped at the range; the range when nothing is in range. In [0, range]; never more than the distance from X̃ to the nearest point in range, so `clearance > d` also says no point in range is within d of X̃")
+            // A distance: at least 0 (the range, a scenario's, is not the automaton's to know).
+            .domain(0.0, f64::MAX)
+            .held(),
+        PortDecl::input("sensor.repulsion", vec2)
+            .unit("m⁻³, global")
+            .meaning("the sum over the points in range of Khatib's repulsion, the negative gradient of Σ ½ (1/ρ − 1/ρ₀)²: Σ k(ρᵢ) (X̃ − pᵢ)/|X̃ − pᵢ| with k(ρ) = (1/ρ − 1/ρ₀)/ρ² for ρ < ρ₀, else 0; ρᵢ = max(|X̃ − pᵢ|, 10⁻³ m), ρ₀ the sensor's `influence` (default 0.3 m); a point at X̃ itself adds nothing. `[0, 0]` when no point is within ρ₀")
+            .held(),
+        PortDecl::output("robot.reference_velocity", vec2)
+            .unit("m/s, global")
+            .meaning("the commanded velocity of the reference point; zero when no behaviour sets it"),
+    ];
+    Arc::new(PortTable::new("the hexapod", ports).expect("the hexapod's table is valid"))
+});
+
+/// The hexapod's table.
+pub fn hexapod() -> &'static Arc<PortTable> {
+    &HEXAPOD
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ids_name_the_ports_of_the_table() {
+        let t = hexapod();
+        for (id, name) in [
+            (REFERENCE, "robot.reference"),
+            (POSITION, "robot.position"),
+            (HEADING, "robot.heading"),
+            (GOAL, "scenario.goal"),
+            (DETECTED, "sensor.detected"),
+            (OBSTACLE, "sensor.obstacle"),
+            (NEAREST, "sensor.nearest"),
+            (GOAL_CLEARANCE, "sensor.goal_clearance"),
+            (REPULSION, "sensor.repulsion"),
+            (REFERENCE_VELOCITY, "robot.reference_velocity"),
+        ] {
+            assert_eq!(t.id(name), Some(id), "{name}");
+        }
+        assert_eq!(t.len(), 10);
+        assert_eq!(
+            t.rate(REFERENCE),
+            hexa_core::ports::Rate::Output(REFERENCE_VELOCITY)
+        );
+        assert!((0..10)
+            .map(PortId::new)
+            .filter(|&p| p != REFERENCE && p != REFERENCE_VELOCITY)
+            .all(|p| t.rate(p) == hexa_core::ports::Rate::Zero));
+    }
+}
