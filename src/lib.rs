@@ -21,6 +21,7 @@ pub use hexa_core::ports::{
 pub use hexa_core::sema::model::{Model, Value};
 pub use hexa_core::sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
 pub use hexa_core::{Loaded, Outcome};
+pub use hexa_diag::Type;
 
 pub use hexa_diag as diag;
 pub use hexa_exec as exec;

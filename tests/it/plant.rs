@@ -9,10 +9,11 @@ use hexa::exec::{
     PlantError, Record, SetupError, StartState, StateError,
 };
 use hexa::sim::ports::{self as hexapod, GOAL, OBSTACLE, REFERENCE, REFERENCE_VELOCITY};
-use hexa::PortTable;
+use hexa::{Motion, PortDecl, PortTable};
 use hexa_core::ir::{compile, CompileOptions, Compiled};
 use hexa_core::sema::model::{BehaviourId, Model, Value};
 use hexa_syntax::ast::Type;
+use std::sync::Arc;
 
 /// A point that moves with the commanded velocity, held over each interval (exact for a held
 /// command), toward a fixed goal.
@@ -588,4 +589,420 @@ fn a_robot_that_switches_in_a_corner_without_moving_is_a_stall() {
     let s = run(false);
     assert_eq!(s.end, End::TimeLimit);
     assert!(s.stall.is_none(), "{:?}", s.stall);
+}
+
+// ---- plants with ports of their own ------------------------------------------------------------
+
+/// The point mass's table: `mass.position` moves as `position` says (the integral of
+/// `mass.velocity` for the plant below), `mass.goal` is held; both within 100 m of the origin
+/// on each axis.
+fn mass_table(position: Motion) -> Arc<PortTable> {
+    let p = PortDecl::input("mass.position", Type::Vec2)
+        .unit("m")
+        .meaning("where the mass is")
+        .domain(-100.0, 100.0);
+    let ports = vec![
+        PortDecl {
+            motion: position,
+            ..p
+        },
+        PortDecl::input("mass.goal", Type::Vec2)
+            .unit("m")
+            .meaning("where it is sent")
+            .domain(-100.0, 100.0)
+            .held(),
+        PortDecl::output("mass.velocity", Type::Vec2)
+            .unit("m/s")
+            .meaning("its velocity"),
+    ];
+    Arc::new(PortTable::new("the point mass", ports).unwrap())
+}
+
+fn integral() -> Motion {
+    Motion::Integral("mass.velocity".into())
+}
+
+/// A point mass that moves at the velocity it is sent, toward a goal it holds: its ids are its
+/// table's places.
+struct Mass {
+    ports: Arc<PortTable>,
+    goal: [f64; 2],
+}
+
+const MASS_POSITION: hexa::PortId = hexa::PortId::new(0);
+const MASS_GOAL: hexa::PortId = hexa::PortId::new(1);
+const MASS_VELOCITY: hexa::PortId = hexa::PortId::new(2);
+
+impl Plant for Mass {
+    type State = [f64; 2];
+    fn ports(&self) -> &PortTable {
+        &self.ports
+    }
+    fn sense(&self, p: &mut [f64; 2], inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
+        inputs.fill(|port| match port {
+            MASS_POSITION => Some(Value::Vec2(*p)),
+            MASS_GOAL => Some(Value::Vec2(self.goal)),
+            _ => None,
+        })
+    }
+    fn advance(&self, p: &[f64; 2], dt_s: f64, o: &Outputs<'_>) -> Result<[f64; 2], PlantError> {
+        let v = o.vec2(MASS_VELOCITY).unwrap_or([0.0, 0.0]);
+        Ok([p[0] + dt_s * v[0], p[1] + dt_s * v[1]])
+    }
+}
+
+/// Cruises toward the goal at `v` (at most), and brakes (a velocity proportional to the
+/// distance) within `near` of it; it cruises again beyond `2 near`.
+const MASS_SEEK: &str = "automaton seek
+param v = 0.5
+param near = 0.2
+input p: vec2 from mass.position
+input goal: vec2 from mass.goal
+output u: vec2 to mass.velocity
+behaviour cruise { u = v * (goal - p) / max(dist(p, goal), near) }
+behaviour brake { u = goal - p }
+initial cruise
+cruise -> brake when dist(p, goal) < near
+brake -> cruise when dist(p, goal) > 2 * near
+";
+
+/// The searches of `code` in a report, with their standings.
+fn searches(report: &hexa::CheckReport, code: hexa::diag::Code) -> Vec<hexa::diag::Standing> {
+    report
+        .searches
+        .iter()
+        .filter(|s| s.code == code)
+        .map(|s| s.standing)
+        .collect()
+}
+
+#[test]
+fn an_automaton_is_checked_and_run_against_a_plant_of_its_own_ports() {
+    use hexa::diag::{Code, Standing};
+    let table = mass_table(integral());
+    let loaded = hexa::load_with(MASS_SEEK, &[], &table);
+    assert!(loaded.diagnostics.is_empty(), "{:#?}", loaded.diagnostics);
+    let model = loaded.model.unwrap();
+    assert_eq!(*model.ports, *table);
+    assert_eq!(model.inputs[0].port, MASS_POSITION);
+    assert_eq!(model.outputs[0].port, MASS_VELOCITY);
+    // The checker: no finding, `cruise ⇄ brake` proved not to chatter, and the cycle proved
+    // not Zeno: each round takes time, the hysteresis gap over the fastest rate of the
+    // distance along the integrated position (at most the commanded speed).
+    let report = hexa::analyse(&model, &hexa::CheckOptions::default());
+    assert!(report.diagnostics.is_empty(), "{:#?}", report.diagnostics);
+    assert_eq!(searches(&report, Code::Chattering), [Standing::Proved]);
+    assert!(!report.has_open_searches(), "{:#?}", report.searches);
+    // And the run: cruise to 0.2 m of the goal, brake in.
+    let code = compile(&model, CompileOptions::default());
+    let plant = Mass {
+        ports: table.clone(),
+        goal: [3.0, 4.0],
+    };
+    let options = Options {
+        until_s: 30.0,
+        ..Options::default()
+    };
+    let mut seq = hexa::exec::Sequence::new(code.initial, 0.0);
+    struct Last(Option<[f64; 2]>);
+    impl Observer<[f64; 2]> for Last {
+        fn record(&mut self, r: &Record<'_, [f64; 2]>) {
+            self.0 = Some(*r.plant);
+        }
+    }
+    let mut last = Last(None);
+    let summary = Executor::new(&model, &code, &plant, [0.0, 0.0], options)
+        .unwrap()
+        .run(&mut (&mut seq, &mut last));
+    assert_eq!(summary.end, End::TimeLimit);
+    let names: Vec<&str> = seq
+        .entered
+        .iter()
+        .map(|(m, _)| model.behaviours[m.behaviour.index()].name.as_str())
+        .collect();
+    assert_eq!(names, ["cruise", "brake"]);
+    // 4.8 m at 0.5 m/s, then 20 s of e^(−t) from 0.2 m: within 1e-9 m.
+    let p = last.0.unwrap();
+    assert!((p[0] - 3.0).hypot(p[1] - 4.0) < 1e-8, "{p:?}");
+}
+
+#[test]
+fn a_port_the_plant_does_not_declare_is_an_unknown_name_among_its_own_ports() {
+    let table = mass_table(integral());
+    let render = |src: &str| {
+        let loaded = hexa::load_with(src, &[], &table);
+        assert!(loaded.model.is_none());
+        hexa::diag::render_human(&loaded.diagnostics, "a.ha", src, false)
+    };
+    let near = render("automaton a\ninput q: vec2 from mass.positon\n");
+    assert!(
+        near.contains("error[unknown-name]: there is no port `mass.positon`"),
+        "{near}"
+    );
+    assert!(near.contains("did you mean `mass.position`?"), "{near}");
+    // A hexapod port is none of this plant's: the message lists the plant's input ports.
+    let far = render("automaton a\ninput q: vec2 from robot.reference\n");
+    assert!(
+        far.contains("the input ports: mass.position, mass.goal"),
+        "{far}"
+    );
+    let out = render("automaton a\noutput u: vec2 to sensor.obstacle\n");
+    assert!(out.contains("the output ports: mass.velocity"), "{out}");
+    // The wrong direction or type, as for the hexapod.
+    let wrong = render("automaton a\ninput v: vec2 from mass.velocity\n");
+    assert!(
+        wrong.contains("error[port]: `mass.velocity` is an output port"),
+        "{wrong}"
+    );
+    let ty = render("automaton a\ninput g: real from mass.goal\n");
+    assert!(
+        ty.contains("the port `mass.goal` carries a `vec2`, not a `real`"),
+        "{ty}"
+    );
+    // A plant of no ports says so.
+    let src = "automaton a\ninput q: real from a.b\n";
+    let loaded = hexa::load_with(src, &[], PortTable::none());
+    let unknown = loaded
+        .diagnostics
+        .iter()
+        .find(|d| d.code == hexa::diag::Code::UnknownName)
+        .unwrap();
+    assert_eq!(
+        unknown.notes,
+        ["the plant of a closed automaton declares no input ports"]
+    );
+}
+
+#[test]
+fn an_automaton_runs_only_with_a_plant_of_the_table_it_was_checked_against() {
+    let table = mass_table(integral());
+    let model = hexa::load_with(MASS_SEEK, &[], &table).model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    // The hexapod's plant of the tests above, for the mass's automaton: refused.
+    let robot = Point { goal: [3.0, 4.0] };
+    let Err(SetupError::Ports(e)) =
+        Executor::new(&model, &code, &robot, [0.0; 2], Options::default())
+    else {
+        panic!("a point mass's automaton ran on the hexapod's ports")
+    };
+    assert_eq!(
+        e,
+        hexa::exec::PortsMismatch {
+            automaton: "seek".into(),
+            checked: "the point mass".into(),
+            plant: "the hexapod".into(),
+        }
+    );
+    let start = StartState {
+        behaviour: model.initial,
+        vars: Vec::new(),
+        t_s: 0.0,
+        dwell_s: 0.0,
+        plant: [0.0; 2],
+    };
+    assert!(matches!(
+        Executor::from_state(&model, &code, &robot, start, Options::default()),
+        Err(StateError::Ports(_))
+    ));
+    // The hexapod's automaton on the mass: refused too.
+    let (seek, seek_code) = seek();
+    let mass = Mass {
+        ports: table.clone(),
+        goal: [3.0, 4.0],
+    };
+    assert!(matches!(
+        Executor::new(&seek, &seek_code, &mass, [0.0; 2], Options::default()),
+        Err(SetupError::Ports(_))
+    ));
+    // A table equal to the one checked against (another instance) is the same table.
+    let again = Mass {
+        ports: mass_table(integral()),
+        goal: [3.0, 4.0],
+    };
+    assert!(Executor::new(&model, &code, &again, [0.0; 2], Options::default()).is_ok());
+    // A table that declares another motion is another table.
+    let held = Mass {
+        ports: mass_table(Motion::Held),
+        goal: [3.0, 4.0],
+    };
+    assert!(Executor::new(&model, &code, &held, [0.0; 2], Options::default()).is_err());
+    // A closed automaton binds no port: it runs with any plant.
+    let (ball, ball_code) = ball();
+    assert!(Executor::new(&ball, &ball_code, &mass, [0.0; 2], Options::default()).is_ok());
+}
+
+/// Toward the goal outside the circle of radius `r` and away from it inside, so that both flows
+/// push the distance onto `r`: it chatters, for a mass whose position integrates its velocity.
+const HOVER: &str = "automaton hover
+param v = 0.5
+param r = 1
+input p: vec2 from mass.position
+input goal: vec2 from mass.goal
+output u: vec2 to mass.velocity
+let out = (p - goal) / max(dist(p, goal), 0.01)
+behaviour toward { u = -v * out }
+behaviour away { u = v * out }
+initial toward
+toward -> away when dist(p, goal) < r
+away -> toward when dist(p, goal) > r
+";
+
+#[test]
+fn the_checker_moves_each_input_as_its_port_declares() {
+    use hexa::diag::{Code, Standing};
+    let check = |motion: Motion| {
+        let model = hexa::load_with(HOVER, &[], &mass_table(motion))
+            .model
+            .unwrap();
+        hexa::analyse(&model, &hexa::CheckOptions::default())
+    };
+    let chattering = |r: &hexa::CheckReport| {
+        r.diagnostics
+            .iter()
+            .filter(|d| d.code == Code::Chattering)
+            .map(|d| d.standing)
+            .collect::<Vec<_>>()
+    };
+    // The integral of the velocity: both flows push the distance onto r, a sliding point,
+    // confirmed by the point mass, which integrates the position as the table says.
+    let r = check(integral());
+    assert_eq!(chattering(&r), [Some(Standing::Witnessed)]);
+    let d = r
+        .diagnostics
+        .iter()
+        .find(|d| d.code == Code::Chattering)
+        .unwrap();
+    let run = match &d.witnesses[0].run {
+        Some(hexa::diag::finding::Confirmation::Run(run)) => run.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(run.confirmed, "{run:?}");
+    // Held: the position does not move along a flow, so the distance cannot cross r by
+    // flowing: proved not to chatter.
+    let r = check(Motion::Held);
+    assert!(chattering(&r).is_empty(), "{:#?}", r.diagnostics);
+    assert_eq!(searches(&r, Code::Chattering), [Standing::Proved]);
+    // Not declared: the rate is unknown, so neither the proof nor a witness holds: the search
+    // stays open.
+    let r = check(Motion::Undeclared);
+    assert!(chattering(&r).is_empty(), "{:#?}", r.diagnostics);
+    assert_eq!(searches(&r, Code::Chattering), [Standing::Undecided]);
+}
+
+#[test]
+fn a_proof_that_needs_a_rate_holds_for_a_declared_integral_and_stays_open_without_one() {
+    use hexa::diag::{Code, Standing};
+    let zeno = |motion: Motion| {
+        let model = hexa::load_with(MASS_SEEK, &[], &mass_table(motion))
+            .model
+            .unwrap();
+        let r = hexa::analyse(&model, &hexa::CheckOptions::default());
+        assert!(r.diagnostics.is_empty(), "{:#?}", r.diagnostics);
+        r.searches
+            .into_iter()
+            .filter(|s| s.code == Code::Zeno)
+            .collect::<Vec<_>>()
+    };
+    // The integral: a round of `cruise -> brake -> cruise` takes at least the gap (0.2 m) over
+    // the fastest the distance changes, which the velocity bounds: certified.
+    let s = zeno(integral());
+    assert_eq!(s.len(), 1, "{s:#?}");
+    assert_eq!(s[0].standing, Standing::Proved);
+    assert!(s[0].certificate.is_some(), "{s:#?}");
+    // Not declared: no rate bounds the dwell, and no run may stand for the mass (it would hold
+    // the position): open, saying why.
+    let s = zeno(Motion::Undeclared);
+    assert_eq!(s.len(), 1, "{s:#?}");
+    assert_eq!(s[0].standing, Standing::Undecided);
+    assert!(
+        s[0].subject
+            .contains("it would hold `p`, whose motion the point mass does not declare"),
+        "{}",
+        s[0].subject
+    );
+}
+
+#[test]
+fn a_table_that_could_not_be_bound_or_moved_by_is_refused_with_the_port_at_fault() {
+    use hexa::PortTableError as E;
+    let v = |name: &str| PortDecl::input(name, Type::Vec2);
+    let out = |name: &str| PortDecl::output(name, Type::Vec2);
+    let table = |ports: Vec<PortDecl>| PortTable::new("t", ports).err();
+    assert_eq!(
+        table(vec![v("position")]),
+        Some(E::Name {
+            name: "position".into()
+        })
+    );
+    assert!(table(vec![v("a.in")]).is_some(), "a keyword");
+    assert!(table(vec![v("a.1b")]).is_some());
+    assert_eq!(
+        table(vec![v("a.b"), out("a.b")]),
+        Some(E::Duplicate { name: "a.b".into() })
+    );
+    assert_eq!(
+        table(vec![v("a.p").integral_of("a.q")]),
+        Some(E::NoSuchOutput {
+            name: "a.p".into(),
+            of: "a.q".into()
+        })
+    );
+    assert!(matches!(
+        table(vec![
+            v("a.p").integral_of("a.v"),
+            PortDecl::output("a.v", Type::Real)
+        ]),
+        Some(E::IntegralType { .. })
+    ));
+    assert!(matches!(
+        table(vec![v("a.p").integral_of("a.q"), v("a.q")]),
+        Some(E::NoSuchOutput { .. })
+    ));
+    assert!(matches!(
+        table(vec![out("a.v").held()]),
+        Some(E::OutputMotion { .. })
+    ));
+    assert!(matches!(
+        table(vec![v("a.p").domain(1.0, 0.0)]),
+        Some(E::Range { what: "domain", .. })
+    ));
+    assert!(matches!(
+        table(vec![v("a.p").sample(0.0, f64::INFINITY)]),
+        Some(E::Range {
+            what: "sample range",
+            ..
+        })
+    ));
+    assert!(matches!(
+        table(vec![PortDecl::input("a.b", Type::Bool).domain(0.0, 1.0)]),
+        Some(E::BoolRange { .. })
+    ));
+    // Five vec2 integrals are ten slots: more than the point mass keeps.
+    let mut many: Vec<PortDecl> = (0..5)
+        .map(|i| v(&format!("a.p{i}")).integral_of("a.v"))
+        .collect();
+    many.push(out("a.v"));
+    assert_eq!(table(many), Some(E::TooManyIntegrals { slots: 10 }));
+    assert_eq!(hexa::MAX_INTEGRAL_SLOTS, 8);
+    let e = PortTable::new("t", vec![v("position")]).unwrap_err();
+    assert!(e.to_string().contains("`position`"), "{e}");
+}
+
+/// The embedding example is a plant of its own: it names no hexapod port, no robot plant and
+/// nothing of `hexa::sim`.
+#[test]
+fn the_embedding_example_names_nothing_of_the_hexapod() {
+    let text =
+        std::fs::read_to_string(crate::at(concat!(root!(), "/examples/diff_drive.rs"))).unwrap();
+    let mut found: Vec<String> = hexapod::hexapod()
+        .iter()
+        .map(|(_, p)| p.name.clone())
+        .filter(|n| text.contains(n.as_str()))
+        .collect();
+    for word in ["hexa::sim", "RobotPlant", "hexapod", "robot."] {
+        if text.contains(word) {
+            found.push(word.to_string());
+        }
+    }
+    assert!(found.is_empty(), "examples/diff_drive.rs names {found:?}");
 }
