@@ -113,3 +113,85 @@ fn hard_switch_sliding_round_the_safety_circles_allocates_only_where_a_slide_sta
         count.sliding_moved, count.sliding_rows, count.sliding_moved_at_s
     );
 }
+
+/// A point mass whose table declares its position the integral of its velocity: a plant of its
+/// own ports, senses and is advanced by its ids.
+struct Mass {
+    ports: hexa::PortTable,
+}
+
+const POSITION: hexa::PortId = hexa::PortId::new(0);
+const VELOCITY: hexa::PortId = hexa::PortId::new(1);
+
+impl hexa::exec::Plant for Mass {
+    type State = [f64; 2];
+    fn ports(&self) -> &hexa::PortTable {
+        &self.ports
+    }
+    fn sense(
+        &self,
+        p: &mut [f64; 2],
+        inputs: &mut hexa::exec::Inputs<'_>,
+    ) -> Result<(), hexa::exec::PlantError> {
+        inputs.fill(|port| (port == POSITION).then_some(hexa::Value::Vec2(*p)))
+    }
+    fn advance(
+        &self,
+        p: &[f64; 2],
+        dt_s: f64,
+        o: &hexa::exec::Outputs<'_>,
+    ) -> Result<[f64; 2], hexa::exec::PlantError> {
+        let v = o.vec2(VELOCITY).unwrap_or([0.0, 0.0]);
+        Ok([p[0] + dt_s * v[0], p[1] + dt_s * v[1]])
+    }
+}
+
+#[test]
+fn a_plant_of_its_own_ports_slides_allocating_only_where_the_slide_starts() {
+    // Steered inward outside the unit circle and outward inside it, along the tangent in both:
+    // from (0, −3) it reaches the circle and slides round it to the end (the sliding mode's
+    // normal components from the position's declared motion).
+    let ports = hexa::PortTable::new(
+        "a point mass",
+        vec![
+            hexa::PortDecl::input("mass.position", hexa::Type::Vec2).integral_of("mass.velocity"),
+            hexa::PortDecl::output("mass.velocity", hexa::Type::Vec2),
+        ],
+    )
+    .unwrap();
+    let src = "automaton patrol\ninput p: vec2 from mass.position\n\
+               output u: vec2 to mass.velocity\n\
+               let out = p / max(norm(p), 0.01)\nlet along = rotate(out, pi / 2)\n\
+               behaviour inward { u = 0.5 * (along - out) }\n\
+               behaviour outward { u = 0.5 * (along + out) }\ninitial inward\n\
+               inward -> outward when norm(p) < 1\noutward -> inward when norm(p) > 1\n";
+    let table = std::sync::Arc::new(ports.clone());
+    let loaded = hexa::load_with(src, &[], &table);
+    let model = loaded.model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    let mut options = Options {
+        until_s: 20.0,
+        ..Options::default()
+    };
+    options.chatter.slide = true;
+    let plant = Mass { ports };
+    let ex = Executor::new(&model, &code, &plant, [0.0, -3.0], options).unwrap();
+    let mut count = Count::default();
+    let summary = ex.run(&mut count);
+    assert_eq!(summary.end, hexa::exec::End::TimeLimit);
+    assert_eq!(summary.slides.len(), 1, "{:?}", summary.slides);
+    assert!(count.sliding_rows > 1000, "{}", count.sliding_rows);
+    // The one step that may allocate is the one in which the slide starts.
+    assert!(
+        count.moved <= 1,
+        "allocations in {} of {} steps, the first at t = {:?} s",
+        count.moved,
+        summary.steps,
+        count.moved_at_s
+    );
+    assert_eq!(
+        count.sliding_moved, 0,
+        "allocations in {} of {} sliding steps, the first at t = {:?} s",
+        count.sliding_moved, count.sliding_rows, count.sliding_moved_at_s
+    );
+}

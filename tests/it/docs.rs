@@ -1,5 +1,6 @@
 //! The language reference, `docs/language.md`, says what the language does: its `.ha` code blocks
-//! load as its text says, and its code table lists every finding code.
+//! load as its text says, and its code table lists every finding code; and `--explain port`
+//! names the hexapod's ports.
 //!
 //! The fence convention (stated at the top of the page): ```` ```ha ```` blocks that start with
 //! `automaton` are whole files that load with no error; ```` ```ha,error=CODE ```` and
@@ -142,6 +143,23 @@ fn docs_the_code_table_lists_every_code() {
         .filter(|c| !rows.contains(c))
         .collect();
     assert!(missing.is_empty(), "{DOC}'s code table lacks {missing:?}");
+}
+
+/// `hexa check --explain port` lists the hexapod's ports, each with its direction.
+#[test]
+fn docs_the_port_explanation_names_every_hexapod_port() {
+    let text = Code::Port.explanation();
+    let (inputs, output) = text
+        .split_once("; output")
+        .expect("inputs, then the output");
+    for (_, p) in hexa::sim::ports::hexapod().iter() {
+        let named = format!("`{}`", p.name);
+        let place = match p.direction {
+            hexa::Direction::In => inputs,
+            hexa::Direction::Out => output,
+        };
+        assert!(place.contains(&named), "{} in: {text}", p.name);
+    }
 }
 
 #[test]

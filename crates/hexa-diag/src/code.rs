@@ -154,10 +154,11 @@ variables). Malformed (exit 2).
     Port = "port", malformed: true, phases: [Sema],
     explain: "port: a port used in the wrong direction or with the wrong type.
 
-Inputs are bound `from` sensor ports (`robot.reference`, `robot.position`, `robot.heading`,
-`scenario.goal`, `sensor.detected`, `sensor.obstacle`, `sensor.nearest`,
-`sensor.goal_clearance`, `sensor.repulsion`) and outputs `to`
-actuator ports (`robot.reference_velocity`), each with its type. Malformed (exit 2).
+Inputs are bound `from` the input ports of the plant the automaton is checked against, and
+outputs `to` its output ports, each with its type. The hexapod's (`hexa check`, `hexa run`):
+inputs `robot.reference`, `robot.position`, `robot.heading`, `scenario.goal`,
+`sensor.detected`, `sensor.obstacle`, `sensor.nearest`, `sensor.goal_clearance`,
+`sensor.repulsion`; output `robot.reference_velocity`. Malformed (exit 2).
 
     output o: vec2 to sensor.obstacle   // a sensor port is read, not written";
 
