@@ -4,11 +4,11 @@
 //! declares: an input whose port is the integral of an output follows the value the automaton
 //! sends there exactly (the hexapod's reference point follows the commanded velocity, as the
 //! unicycle transform of the paper's Eq. 27 makes the real one do), and every other input stays
-//! at the witness's value (held; one whose motion is not declared too, so a finding that rests
-//! on such a run says so, `zeno`). A closed automaton runs with the same plant; it reads no
-//! ports. The run starts in the witness's behaviour with its variables at the witness's values
-//! ([`Executor::from_state`], on the checked automaton's own compiled code); `entry(...)` values
-//! are taken there, and `t` and `dwell` start at 0.
+//! at the witness's value: held, and one whose motion is not declared too, which no plant need
+//! do (`zeno` makes no run that would rest on it). A closed automaton runs with the same plant;
+//! it reads no ports. The run starts in the witness's behaviour with its variables at the
+//! witness's values ([`Executor::from_state`], on the checked automaton's own compiled code);
+//! `entry(...)` values are taken there, and `t` and `dwell` start at 0.
 
 use super::space::{fmt_num, Space};
 use hexa_core::ports::{PortId, PortTable, Rate, MAX_INTEGRAL_SLOTS};

@@ -1,6 +1,6 @@
 //! `ports`: what a plant declares of its ports, the table an automaton is checked against.
 //!
-//! A plant (the hexapod, a differential drive, the checker's point mass) has ports: values it
+//! A plant (a walking robot, a differential drive, the checker's point mass) has ports: values it
 //! gives the automaton (`input x: T from PORT`) and values it takes from it (`output u: T to
 //! PORT`). Its [`PortTable`] names each one with its type, direction, unit and meaning, the
 //! values a real input can take (its domain) and where the checker samples witnesses of it, and,
@@ -58,13 +58,12 @@ impl Direction {
 /// plant declares it: what the checker takes its rate to be.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Motion {
-    /// Constant along a flow: its value changes, if at all, only in ways the checker treats as
-    /// any value of its domain (a sensed point that jumps to another obstacle).
+    /// Constant along a flow: the checker takes its rate to be zero (a goal; a sensed point
+    /// that only jumps, from one obstacle to another).
     Held,
     /// The integral of the named output port of the same table: its rate is the value the
-    /// automaton sends there (the hexapod's reference point follows the commanded velocity). A
-    /// plant that declares it moves the port so, and holds it while the automaton sends
-    /// nothing to that output.
+    /// automaton sends there (a point that follows a commanded velocity). A plant that declares
+    /// it moves the port so, and holds it while the automaton sends nothing to that output.
     Integral(String),
     /// Not declared: its rate is unknown (a position that wheel speeds move through the
     /// heading). A proof then holds for every rate, and no witness rests on one.
@@ -75,7 +74,7 @@ pub enum Motion {
 /// the methods that set the rest; checked when the table is made ([`PortTable::new`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PortDecl {
-    /// As written in a `.ha` file: identifiers joined by dots, `robot.reference`.
+    /// As written in a `.ha` file: identifiers joined by dots, `drive.position`.
     pub name: String,
     pub ty: Type,
     pub direction: Direction,
@@ -165,7 +164,7 @@ pub enum Rate {
 /// Why a table cannot be made: the first declaration at fault, by name.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PortTableError {
-    #[error("the port name `{name}` is not identifiers joined by dots (`robot.reference`): a `.ha` file could not bind it")]
+    #[error("the port name `{name}` is not identifiers joined by dots (`drive.position`): a `.ha` file could not bind it")]
     Name { name: String },
     #[error("the port `{name}` is declared twice")]
     Duplicate { name: String },
@@ -205,8 +204,8 @@ static NONE: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
 });
 
 impl PortTable {
-    /// The table of `plant` (what it is called in messages: "the hexapod") with `ports`, in
-    /// order: their ids are their places.
+    /// The table of `plant` (what it is called in messages: "the differential drive") with
+    /// `ports`, in order: their ids are their places.
     pub fn new(
         plant: impl Into<String>,
         ports: Vec<PortDecl>,

@@ -22,8 +22,8 @@ pub const F64_DIR: [f64; 3] = [0.0, 1.0, f64::NAN];
 /// How the state moves at a point, as the checker models it and the executor's sliding mode
 /// tests it: the variables by their `der` values, `t` and `dwell` at 1 s/s, and each input as
 /// its port's declared motion (`hexa_core::ports::Rate`): held, the integral of an output port
-/// (at the value the behaviour sends there; held when the automaton writes that output to no
-/// port), or unknown; and which state slots a gradient is taken over.
+/// (at the value the behaviour sends there; held when no output of the automaton is bound to
+/// that port), or unknown; and which state slots a gradient is taken over.
 ///
 /// An unknown rate is a value of the direction's domain that stands for every rate: an
 /// interval of every finite number, so that what is proved holds for each; NaN in `f64`, so
@@ -65,11 +65,6 @@ impl<'a> Dynamics<'a> {
             integrals,
             unknown,
         }
-    }
-
-    /// Whether some input's rate is unknown (its port declares no motion).
-    pub fn has_unknown_rates(&self) -> bool {
-        !self.unknown.is_empty()
     }
 
     /// The dynamics of a run: gradients over every real state slot (inputs, variables, entry
