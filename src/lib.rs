@@ -2,10 +2,11 @@
 //!
 //! This crate is the facade a program that embeds hexa uses; the layers behind it are crates of
 //! their own (`crates/`): `hexa-diag` (spans, values, diagnostics), `hexa-syntax` (text to tree,
-//! the only crate that links pest), `hexa-core` (the op table, names and types, the behaviour
-//! graph, the compiled form), `hexa-exec` (the executor and its plants), `hexa-check` (the
-//! checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim` (the robot plant, worlds,
-//! studies, plots and a run's configuration). Only the binary (`hexa-cli`) does I/O.
+//! the only crate that links pest), `hexa-core` (the op table, the port tables plants declare,
+//! names and types, the behaviour graph, the compiled form), `hexa-exec` (the executor and its
+//! plants), `hexa-check` (the checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim`
+//! (the robot plant and its ports, worlds, studies, plots and a run's configuration). Only the
+//! binary (`hexa-cli`) does I/O.
 
 pub use hexa_check::{
     analyse, Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
