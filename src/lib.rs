@@ -2,19 +2,27 @@
 //!
 //! This crate is the facade a program that embeds hexa uses; the layers behind it are crates of
 //! their own (`crates/`): `hexa-diag` (spans, values, diagnostics), `hexa-syntax` (text to tree,
-//! the only crate that links pest), `hexa-core` (the op table, names and types, the behaviour
-//! graph, the compiled form), `hexa-exec` (the executor and its plants), `hexa-check` (the
-//! checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim` (the robot plant, worlds,
-//! studies, plots and a run's configuration). Only the binary (`hexa-cli`) does I/O.
+//! the only crate that links pest), `hexa-core` (the op table, the port tables plants declare,
+//! names and types, the behaviour graph, the compiled form), `hexa-exec` (the executor and its
+//! plants), `hexa-check` (the checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim`
+//! (the robot plant and its ports, worlds, studies, plots and a run's configuration). Only the
+//! binary (`hexa-cli`) does I/O.
 
 pub use hexa_check::{
     analyse, Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
 };
 pub use hexa_core::graph::BehaviourGraph;
 pub use hexa_core::ir::{compile, CompileOptions, Compiled};
-pub use hexa_core::sema::model::{Direction, Model, Port, Value};
+/// Parses and checks a file against a plant's port table (the plant's [`exec::Plant::ports`]),
+/// and adds the behaviour graph's structural findings: the front end in one call.
+pub use hexa_core::load as load_with;
+pub use hexa_core::ports::{
+    Direction, Motion, PortDecl, PortId, PortTable, PortTableError, Rate, MAX_INTEGRAL_SLOTS,
+};
+pub use hexa_core::sema::model::{Model, Value};
 pub use hexa_core::sema::{Override, OverrideError, OverrideErrorKind, OverrideParseError};
-pub use hexa_core::{load, Loaded, Outcome};
+pub use hexa_core::{Loaded, Outcome};
+pub use hexa_diag::Type;
 
 pub use hexa_diag as diag;
 pub use hexa_exec as exec;
@@ -24,3 +32,9 @@ pub use hexa_sim::{config, plot, study, world};
 
 /// What an editor is told about a document (the language server's answers, without I/O).
 pub mod ide;
+
+/// Parses and checks a robot automaton: [`load_with`] against the hexapod's ports
+/// (`sim::ports::hexapod`), the table `hexa check` and `hexa run` use.
+pub fn load(src: &str, overrides: &[Override]) -> Loaded {
+    hexa_core::load(src, overrides, hexa_sim::ports::hexapod())
+}
