@@ -781,3 +781,25 @@ fn tidy_every_cited_path_exists() {
         missing.join("\n")
     );
 }
+
+/// ARCHITECTURE.md: ports belong to plants. The layers below the robot plant name none of the
+/// hexapod's ports in their code (a comment may mention one as an example).
+#[test]
+fn tidy_the_generic_layers_name_no_hexapod_port() {
+    let names: Vec<String> = hexa_sim::ports::hexapod()
+        .iter()
+        .map(|(_, decl)| decl.name.clone())
+        .collect();
+    assert!(names.iter().any(|n| n == "robot.reference"), "{names:?}");
+    let files: Vec<(String, String)> = ["hexa-core", "hexa-exec", "hexa-check"]
+        .iter()
+        .flat_map(|c| rust_files(&format!("crates/{c}/src")))
+        .collect();
+    let words: Vec<&str> = names.iter().map(String::as_str).collect();
+    let found = uses(&files, |_| false, &words);
+    assert!(
+        found.is_empty(),
+        "hexapod ports below hexa-sim:\n{}",
+        found.join("\n")
+    );
+}
