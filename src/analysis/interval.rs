@@ -601,7 +601,7 @@ impl Interval {
                 // A box that holds 0 may hold +0 and −0 (an interval does not tell them
                 // apart): x ^ −m is +∞ at both for an even m, ±∞ for an odd one.
                 let nan = self.nan || e.nan;
-                return if m % 2 == 0 {
+                return if m.is_multiple_of(2) {
                     Interval::new(0.0, f64::INFINITY).with_nan(nan)
                 } else {
                     Interval::ENTIRE.with_nan(nan)
@@ -610,7 +610,7 @@ impl Interval {
             let base = if n < 0 { self.recip() } else { self };
             let (a, b) = (base.lo.powi(m as i32), base.hi.powi(m as i32));
             let nan = self.nan || e.nan;
-            let r = if m % 2 == 0 {
+            let r = if m.is_multiple_of(2) {
                 if base.lo <= 0.0 && base.hi >= 0.0 {
                     Interval::new(0.0, a.max(b))
                 } else {

@@ -1282,7 +1282,7 @@ impl<'a> Space<'a> {
             match self.bisect_among(&bx, Some(relevant)) {
                 Some((l, r)) => {
                     // Depth first, alternating sides so witnesses are found on both.
-                    if used % 2 == 0 {
+                    if used.is_multiple_of(2) {
                         stack.push(l);
                         stack.push(r);
                     } else {

@@ -174,12 +174,12 @@ impl<'a> RunObserver<'a> {
     fn tick(&mut self, t_s: f64) {
         let pending = self.events.as_mut().map_or(0, |e| e.output().pending());
         if pending >= SYNC_BYTES
-            || (self.records % 64 == 0 && self.synced.elapsed() >= SYNC_INTERVAL)
+            || (self.records.is_multiple_of(64) && self.synced.elapsed() >= SYNC_INTERVAL)
         {
             self.sync();
         }
         self.records += 1;
-        if self.records % 64 != 0 {
+        if !self.records.is_multiple_of(64) {
             return;
         }
         if self.progress.is_none()

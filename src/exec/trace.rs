@@ -736,7 +736,7 @@ mod tests {
                     z ^= z >> 7;
                     z ^= z << 17;
                     // Most columns keep their value; the others take any kind.
-                    if z % 3 == 0 {
+                    if z.is_multiple_of(3) {
                         *v = kinds[(z >> 8) as usize % kinds.len()];
                     }
                 }
