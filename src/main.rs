@@ -81,9 +81,10 @@ fn main() -> ExitCode {
         // The reader of stdout or stderr has gone: end quietly, as a filter does.
         Err(e) if cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
+            let (exit, message) = cli::error_exit(&e);
             // Nothing more can be said if stderr itself is closed.
-            let _ = writeln!(std::io::stderr(), "error: {e:#}");
-            ExitCode::from(Exit::Usage as u8)
+            let _ = writeln!(std::io::stderr(), "{message}");
+            ExitCode::from(exit as u8)
         }
     }
 }

@@ -29,23 +29,89 @@ use std::path::Path;
 pub enum Exit {
     /// 0: no finding is an error.
     Ok = 0,
-    /// 1: a finding is an error (or a target is unreachable, a run failed).
+    /// 1: a finding is an error (or a target is unreachable, a run failed, an error came after
+    /// the work was done: [`AfterWork`], [`StdoutError`]).
     Findings = 1,
-    /// 2: the input could not be read, parsed or typed, or the command line is wrong.
+    /// 2: the input could not be read, parsed or typed, or the command line is wrong; nothing
+    /// ran.
     Usage = 2,
     /// 130 (128 + SIGINT): a run was interrupted (SIGINT or SIGTERM) and ended after a whole step.
     Interrupted = 130,
 }
 
-/// `print!` that returns the `io::Result` instead of panicking, so that a closed pipe reaches
-/// `main` (with `?`) and ends the program quietly.
+/// An error after the command did its work (runs done, a check made, a world built): the
+/// process exits 1, not 2, and says what of the work is kept.
+#[derive(Debug)]
+pub struct AfterWork {
+    pub error: anyhow::Error,
+    /// What is kept, as a sentence: "the 6 runs done are in `runs.jsonl`".
+    pub kept: String,
+}
+
+impl AfterWork {
+    pub fn wrap(error: anyhow::Error, kept: impl Into<String>) -> anyhow::Error {
+        anyhow::Error::new(AfterWork {
+            error,
+            kept: kept.into(),
+        })
+    }
+}
+
+impl std::fmt::Display for AfterWork {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:#}", self.error)
+    }
+}
+
+impl std::error::Error for AfterWork {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(self.error.as_ref())
+    }
+}
+
+/// Writing stdout failed (other than a closed pipe, which ends quietly): a command prints its
+/// results after its work, so this is an error after work was done (exit 1).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write to stdout: {0}")]
+pub struct StdoutError(#[source] pub std::io::Error);
+
+/// Writes `bytes` to stdout; an error is a [`StdoutError`].
+pub fn write_stdout(bytes: &[u8]) -> Result<(), StdoutError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .map_err(StdoutError)
+}
+
+/// The exit code and the message of a command's error: an error after work was done exits 1
+/// and says what was kept; any other is bad input, and nothing ran (exit 2).
+pub fn error_exit(e: &anyhow::Error) -> (Exit, String) {
+    if let Some(a) = e.downcast_ref::<AfterWork>() {
+        return (
+            Exit::Findings,
+            format!(
+                "error: {}
+note: {}",
+                a, a.kept
+            ),
+        );
+    }
+    let after = e.chain().any(|c| c.is::<StdoutError>());
+    let exit = if after { Exit::Findings } else { Exit::Usage };
+    (exit, format!("error: {e:#}"))
+}
+
+/// `print!` that returns the error instead of panicking, so that a closed pipe reaches `main`
+/// (with `?`) and ends the program quietly; any other error is a [`StdoutError`].
 macro_rules! out {
     ($($arg:tt)*) => {
         std::io::Write::write_fmt(&mut std::io::stdout().lock(), format_args!($($arg)*))
+            .map_err($crate::cli::StdoutError)
     };
 }
 
-/// `println!` that returns the `io::Result` (see [`out!`]).
+/// `println!` that returns the error (see [`out!`]).
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::cli::out!("{}\n", format_args!($($arg)*))
