@@ -9,6 +9,7 @@ pub mod fmt;
 pub mod gait;
 pub mod graph;
 pub mod leg;
+pub mod lock;
 pub mod lsp;
 pub mod observe;
 pub mod output;

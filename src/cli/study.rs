@@ -3,13 +3,14 @@
 //! appending each row as it finishes, then prints the summary table and draws the plots;
 //! `hexa study merge` joins shards' results files. The runs and rows are `crate::study`'s.
 
+use super::lock::Lock;
 use super::run::{install_interrupt_handler, interrupted};
 use super::world::{default_spacing, import, positive, read};
-use super::{eoutln, outln, Exit};
+use super::{eoutln, outln, AfterWork, Exit};
 use crate::study::summary::Summary;
 use crate::study::{
-    param_sets, parse_spec, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings, Shard,
-    StudySpec, WorldInput, WorldSource,
+    absent_shards, param_sets, parse_spec, spec_key_span, unsettable, AutomatonInput,
+    AutomatonSpec, Noise, Plan, Row, Settings, Shard, StudySpec, WorldInput, WorldSource,
 };
 use crate::world::generate;
 use anyhow::{anyhow, bail, Context};
@@ -26,7 +27,7 @@ use std::sync::Mutex;
 #[derive(Debug, Args)]
 #[command(
     args_conflicts_with_subcommands = true,
-    after_help = "Examples:\n  hexa study examples/studies/compare.toml --plots plots/\n  hexa study --automata automata/navigation.ha --worlds 'worlds/*.toml' --generate maze:20\n  hexa study compare.toml --shard 2/10 --out runs.2.jsonl     # the third of ten shards\n  hexa study compare.toml --shard env/10 --out runs.$SLURM_ARRAY_TASK_ID.jsonl\n  hexa study merge runs.*.jsonl -o runs.jsonl\n\nRows are appended to the results file (--out; `.csv` for CSV, else JSON lines) as runs finish; a study started again skips the runs its results file holds. RAYON_NUM_THREADS sets the threads (default: every core). Exit codes: 0 the study ran (its runs may have failed: that is a result), 2 bad input, 130 interrupted (rerun to resume)."
+    after_help = "Examples:\n  hexa study examples/studies/compare.toml --plots plots/\n  hexa study --automata automata/navigation.ha --worlds 'worlds/*.toml' --generate maze:20\n  hexa study compare.toml --shard 2/10 --out runs.2.jsonl     # the third of ten shards\n  hexa study compare.toml --shard env/10 --out runs.$SLURM_ARRAY_TASK_ID.jsonl\n  hexa study merge runs.*.jsonl -o runs.jsonl\n\nRows are appended to the results file (--out; `.csv` for CSV, else JSON lines) as runs finish; a study started again skips the runs its results file holds. One study at a time writes a results file: a second one started with the same --out exits (or, with --wait, waits). RAYON_NUM_THREADS sets the threads (default: every core). Exit codes: 0 the study ran (its runs may have failed: that is a result), 1 an error after runs were done (the results file keeps the rows written, whole), 2 bad input or a results file another study is writing (nothing ran), 130 interrupted (rerun to resume)."
 )]
 pub struct StudyArgs {
     #[command(subcommand)]
@@ -73,6 +74,10 @@ pub struct StudyArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// When another study is writing the results file, wait for it to end (then resume from
+    /// its rows) instead of exiting.
+    #[arg(long)]
+    pub wait: bool,
 }
 
 #[derive(Debug, Subcommand)]
@@ -89,6 +94,13 @@ pub struct MergeArgs {
     /// The merged file (`.csv` for CSV, else JSON lines).
     #[arg(long, short = 'o', value_name = "FILE", required = true)]
     pub out: PathBuf,
+    /// Exit 1 unless every run of the study is merged (the merged file is written either way).
+    #[arg(long)]
+    pub complete: bool,
+    /// When another study or merge is writing the merged file, wait for it to end instead of
+    /// exiting.
+    #[arg(long)]
+    pub wait: bool,
 }
 
 /// Whether a results file is CSV (by its extension) rather than JSON lines.
@@ -149,12 +161,15 @@ fn stem(p: &Path) -> String {
 
 /// A study file's or the short form's plan, and the study's name.
 fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
+    // The study file and its text, for the places of its errors.
+    let mut source: Option<(&Path, String)> = None;
     let (spec, base, name) = match &args.file {
         Some(path) => {
             let text = read(path)?;
             let spec = parse_spec(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
             let name = spec.name.clone().unwrap_or_else(|| stem(path));
+            source = Some((path, text));
             (spec, base, name)
         }
         None => {
@@ -218,6 +233,28 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
         }
         let params =
             param_sets(a, spec.seed, i, &format!("automata[{i}]")).map_err(|e| anyhow!("{e}"))?;
+        // A name no run could set would make every run of the entry an error: refused here,
+        // before any run, where the study file names it.
+        let unset = unsettable(a, &text);
+        if !unset.is_empty() {
+            let lines: Vec<String> =
+                unset
+                    .iter()
+                    .map(|u| {
+                        let at = source.as_ref().map_or_else(String::new, |(path, text)| {
+                            match spec_key_span(text, i, u.table, &u.name) {
+                                Some(span) => {
+                                    let (line, column) = crate::diag::line_col(text, span.start);
+                                    format!("{}:{line}:{column}: ", path.display())
+                                }
+                                None => format!("{}: ", path.display()),
+                            }
+                        });
+                        format!("{at}automata[{i}].{}.{}: {}", u.table, u.name, u.why)
+                    })
+                    .collect();
+            bail!("{}", lines.join("\n"));
+        }
         automata.push(AutomatonInput { name, text, params });
     }
     let mut worlds: Vec<WorldInput> = Vec::new();
@@ -347,34 +384,81 @@ fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyho
 struct Results {
     file: File,
     csv: bool,
+    /// The file's length: its whole rows.
+    len: u64,
+    /// The rows written by this process.
+    written: u64,
+}
+
+/// The CSV header of a results file, with its line end.
+fn csv_header() -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
+    w.serialize(Row::default())?;
+    let mut bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
+    let header_end = bytes
+        .iter()
+        .position(|b| *b == b'\n')
+        .map_or(bytes.len(), |i| i + 1);
+    bytes.truncate(header_end);
+    Ok(bytes)
 }
 
 impl Results {
     /// Opens `path` to append, first cutting off a last row written only in part; writes the
-    /// CSV header to a new CSV file.
+    /// CSV header to a new CSV file, and refuses a CSV file of other columns (rows appended to
+    /// it would not read back).
     fn open(path: &Path, whole_bytes: u64) -> anyhow::Result<Results> {
         let csv = is_csv(path);
-        let mut file = OpenOptions::new()
+        let file = OpenOptions::new()
             .create(true)
             .read(true)
             .append(true)
             .open(path)
             .with_context(|| format!("cannot open `{}`", path.display()))?;
         let len = file.metadata()?.len();
+        let header = if csv { csv_header()? } else { Vec::new() };
+        if csv && whole_bytes > 0 {
+            let mut first = String::new();
+            BufReader::new(&file)
+                .read_line(&mut first)
+                .with_context(|| format!("cannot read `{}`", path.display()))?;
+            if first.as_bytes() != header.as_slice() {
+                bail!(
+                    "`{}` has other columns than this hexa writes (written by another version?): give another --out, or `hexa study merge` it into a new file first",
+                    path.display()
+                );
+            }
+        }
         if len > whole_bytes {
             file.set_len(whole_bytes)?;
         }
+        let mut results = Results {
+            file,
+            csv,
+            len: whole_bytes,
+            written: 0,
+        };
         if csv && whole_bytes == 0 {
-            let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
-            w.serialize(Row::default())?;
-            let bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
-            let header_end = bytes
-                .iter()
-                .position(|b| *b == b'\n')
-                .map_or(bytes.len(), |i| i + 1);
-            file.write_all(&bytes[..header_end])?;
+            results
+                .append(&header)
+                .with_context(|| format!("cannot write `{}`", path.display()))?;
         }
-        Ok(Results { file, csv })
+        Ok(results)
+    }
+
+    /// Appends `bytes`; a write that fails (a full disk) is cut off, so that the file keeps
+    /// whole rows.
+    fn append(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        match self.file.write_all(bytes).and_then(|()| self.file.flush()) {
+            Ok(()) => {
+                self.len += bytes.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.len);
+                Err(e)
+            }
+        }
     }
 
     fn write(&mut self, row: &Row) -> anyhow::Result<()> {
@@ -389,8 +473,8 @@ impl Results {
             b.push(b'\n');
             b
         };
-        self.file.write_all(&bytes)?;
-        self.file.flush()?;
+        self.append(&bytes)?;
+        self.written += 1;
         Ok(())
     }
 }
@@ -408,6 +492,8 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
             format!("{name}.shard-{}-of-{}.jsonl", shard.index, shard.count)
         })
     });
+    // One study at a time reads and appends the results file, until this one ends.
+    let _lock = Lock::take(&out, args.wait)?;
     // Resume: the runs the results file holds are done.
     let mut done = std::collections::HashSet::new();
     let whole = if out.exists() {
@@ -474,8 +560,26 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
         }
     });
     bar.finish_and_clear();
+    let written = results.into_inner().map_or(0, |r| r.written);
+    // What the results file holds from here on: whatever fails now fails after the work.
+    let scope = if shard == Shard::ALL {
+        "study"
+    } else {
+        "shard"
+    };
+    let kept = |what: &str| {
+        format!(
+            "{} of the {scope}'s {in_shard} runs are in `{}` ({} of them run now){what}",
+            in_shard - todo.len() + written as usize,
+            out.display(),
+            written
+        )
+    };
     if let Some(e) = failed.into_inner().ok().flatten() {
-        return Err(e);
+        return Err(AfterWork::wrap(
+            e,
+            kept(", in whole rows; run the same command again to go on"),
+        ));
     }
     if interrupted() {
         eoutln!(
@@ -484,14 +588,16 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
         )?;
         return Ok(Exit::Interrupted);
     }
+    let after = |e: anyhow::Error| AfterWork::wrap(e, kept(""));
     let mut summary = Summary::new(args.worst);
     read_rows(&out, |row| {
         summary.add(&row);
         Ok(())
-    })?;
-    outln!("{}", summary.report())?;
+    })
+    .map_err(after)?;
+    outln!("{}", summary.report()).map_err(|e| after(e.into()))?;
     if let Some(dir) = &args.plots {
-        plots(&plan, &summary, dir, &name)?;
+        plots(&plan, &summary, dir, &name).map_err(after)?;
     }
     Ok(Exit::Ok)
 }
@@ -538,7 +644,19 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
 fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
     let mut rows: BTreeMap<u64, Row> = BTreeMap::new();
     let mut study: Option<String> = None;
+    // The study's number of runs, as its rows say (0: a row written before rows said).
+    let mut runs: Option<u64> = None;
+    let _lock = Lock::take(&args.out, args.wait)?;
+    let own = super::lock::lock_path(&args.out);
     for path in &args.files {
+        let held = (super::lock::lock_path(path) != own).then(|| Lock::holder_of(path));
+        if let Some(pid) = held.flatten() {
+            eoutln!(
+                "note: `{}` is being written by a study ({}): its rows so far are merged",
+                path.display(),
+                Lock::describe(pid)
+            )?;
+        }
         read_rows(path, |row| {
             match &study {
                 Some(s) if *s != row.study => bail!(
@@ -549,6 +667,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
                 Some(_) => {}
                 None => study = Some(row.study.clone()),
             }
+            runs = Some(runs.map_or(row.runs, |r| r.min(row.runs)));
             if let Some(old) = rows.get(&row.index) {
                 if old.without_wall_time() != row.without_wall_time() {
                     bail!(
@@ -571,10 +690,71 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
     let mut summary = Summary::new(0);
     for row in rows.values() {
         out.write(row)
-            .with_context(|| format!("cannot write `{}`", args.out.display()))?;
+            .with_context(|| format!("cannot write `{}`", args.out.display()))
+            .map_err(|e| {
+                AfterWork::wrap(
+                    e,
+                    format!(
+                        "`{}` holds the first {} of the {} runs, in whole rows",
+                        args.out.display(),
+                        out.written,
+                        rows.len()
+                    ),
+                )
+            })?;
         summary.add(row);
     }
-    eoutln!("{} runs merged into `{}`", rows.len(), args.out.display())?;
+    let merged = rows.len() as u64;
+    let shown = args.out.display();
+    let absent: Vec<u64> = match runs.filter(|r| *r > 0) {
+        Some(total) => (0..total).filter(|i| !rows.contains_key(i)).collect(),
+        None => Vec::new(),
+    };
+    let complete = match runs {
+        None | Some(0) => {
+            eoutln!(
+                "{merged} runs merged into `{shown}` (how many runs the study has is unknown: its rows were written by a hexa that did not record it)"
+            )?;
+            false
+        }
+        Some(total) if absent.is_empty() => {
+            eoutln!("{merged} of {total} runs merged into `{shown}`; none is absent")?;
+            true
+        }
+        Some(total) => {
+            const LISTED: usize = 10;
+            let mut list: Vec<String> = absent.iter().take(LISTED).map(u64::to_string).collect();
+            if absent.len() > LISTED {
+                list.push("…".into());
+            }
+            let shards = absent_shards(total, &absent).map_or_else(String::new, |(ks, n)| {
+                let names: Vec<String> = ks.iter().map(|k| format!("{k}/{n}")).collect();
+                let s = if names.len() == 1 { "" } else { "s" };
+                format!(" (shard{s} {}?)", names.join(", "))
+            });
+            eoutln!(
+                "{merged} of {total} runs merged into `{shown}`; {} absent: run{} {}{shards}",
+                absent.len(),
+                if absent.len() == 1 { "" } else { "s" },
+                list.join(", ")
+            )?;
+            false
+        }
+    };
     outln!("{}", summary.report())?;
+    if args.complete && !complete {
+        eoutln!(
+            "error: the merge is not complete (--complete): {}",
+            if absent.is_empty() {
+                "the rows do not say how many runs their study has".to_string()
+            } else {
+                format!(
+                    "{} of the study's runs are absent; `{shown}` holds the {merged} merged",
+                    absent.len()
+                )
+            }
+        )?;
+        return Ok(Exit::Findings);
+    }
     Ok(Exit::Ok)
 }

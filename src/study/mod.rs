@@ -356,6 +356,104 @@ pub fn param_sets(
     Ok(sets)
 }
 
+/// A name of an automaton's `grid` or `ranges` that no run could set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unsettable {
+    /// `grid` or `ranges`.
+    pub table: &'static str,
+    pub name: String,
+    /// Why, in words: "`navigation` has no parameter `zetta` (its real parameters: …)".
+    pub why: String,
+}
+
+/// The names of `spec`'s `grid` and `ranges` that the automaton `text` has no real parameter
+/// of, in the study file's order of tables (grid, then ranges) and names; `robot.KEY` names
+/// are the robot's (`param_sets` checks them). Empty when the automaton does not load: its runs
+/// then say why.
+pub fn unsettable(spec: &AutomatonSpec, text: &str) -> Vec<Unsettable> {
+    let names: Vec<(&'static str, &String)> = (spec.grid.keys().map(|n| ("grid", n)))
+        .chain(spec.ranges.keys().map(|n| ("ranges", n)))
+        .filter(|(_, n)| !n.starts_with("robot."))
+        .collect();
+    if names.is_empty() {
+        return Vec::new();
+    }
+    let Some(model) = crate::load(text, &[]).model else {
+        return Vec::new();
+    };
+    let overrides: Vec<Override> = names
+        .iter()
+        .map(|(_, name)| Override {
+            name: (*name).clone(),
+            value: Value::Real(0.0),
+        })
+        .collect();
+    let reals: Vec<String> = (model.params.iter())
+        .filter(|p| p.ty == crate::syntax::ast::Type::Real)
+        .map(|p| format!("`{}`", p.name))
+        .collect();
+    let theirs = if reals.is_empty() {
+        "it has no real parameter".to_string()
+    } else {
+        format!("its real parameters: {}", reals.join(", "))
+    };
+    let automaton = &model.name;
+    let mut errors = crate::load(text, &overrides).override_errors;
+    errors.sort_by_key(|e| e.index);
+    errors.dedup_by_key(|e| e.index);
+    errors
+        .into_iter()
+        .filter_map(|e| {
+            let (table, name) = *names.get(e.index)?;
+            use crate::sema::OverrideErrorKind as K;
+            let why = match e.kind {
+                K::Unknown => format!("`{automaton}` has no parameter `{name}` ({theirs})"),
+                K::NotAParameter { what, .. } => {
+                    format!("`{name}` is {what} of `{automaton}`, not a parameter ({theirs})")
+                }
+                K::WrongType { expected, .. } => format!(
+                    "`{name}` is a `{expected}` parameter of `{automaton}`; a study sweeps reals"
+                ),
+            };
+            Some(Unsettable {
+                table,
+                name: name.clone(),
+                why,
+            })
+        })
+        .collect()
+}
+
+/// Where the name `name` of table `table` (`grid`, `ranges`) of the `automaton`-th
+/// `[[automata]]` entry is in a study file's text (its key's byte span), if it is there.
+pub fn spec_key_span(
+    text: &str,
+    automaton: usize,
+    table: &str,
+    name: &str,
+) -> Option<std::ops::Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    fn find<'a, 'i>(
+        t: &'a DeTable<'i>,
+        key: &str,
+    ) -> Option<(std::ops::Range<usize>, &'a DeValue<'i>)> {
+        t.iter()
+            .find(|(k, _)| k.get_ref().as_ref() == key)
+            .map(|(k, v)| (k.span(), v.get_ref()))
+    }
+    let doc = DeTable::parse(text).ok()?;
+    let Some((_, DeValue::Array(entries))) = find(doc.get_ref(), "automata") else {
+        return None;
+    };
+    let DeValue::Table(entry) = entries.get(automaton)?.get_ref() else {
+        return None;
+    };
+    let Some((_, DeValue::Table(table))) = find(entry, table) else {
+        return None;
+    };
+    find(table, name).map(|(span, _)| span)
+}
+
 /// A run's seed from the study's seed and the run's number: SplitMix64 of their mix, so
 /// neighbouring runs get unrelated seeds; 63 bits, the range of a scenario's noise seed (the
 /// run's noise is drawn from it: `hexa run --noise-seed SEED` repeats a row's run).
@@ -672,6 +770,7 @@ impl Plan {
             noise: self.noise[r.noise].name.clone(),
             end: "error".into(),
             optimal_m: world.optimal_m,
+            runs: self.total,
             ..Row::default()
         };
         let outcome = self.execute(&r, set, &text, &mut row, stop);
@@ -912,6 +1011,10 @@ pub struct Row {
     pub message: String,
     /// Wall-clock time of the run (not part of the determinism).
     pub wall_s: f64,
+    /// The study's number of runs ([`Plan::len`]), so that a merge of shards can tell which are
+    /// absent; 0 in a row written before rows held it.
+    #[serde(default)]
+    pub runs: u64,
 }
 
 impl Row {
@@ -937,6 +1040,30 @@ impl Shard {
     pub fn contains(self, run: u64) -> bool {
         run % self.count == self.index
     }
+}
+
+/// The most shards [`absent_shards`] considers.
+pub const MAX_SHARD_GUESS: u64 = 64;
+
+/// Which shards of a study of `total` runs the runs `absent` (increasing, each < `total`) are,
+/// when they are whole shards: the residues K of the fewest shards N (2 ≤ N ≤
+/// [`MAX_SHARD_GUESS`], each shard of 2 runs at least) such that the absent runs are exactly those
+/// of shards K/N. `None` when no N makes them so (or none is absent): runs missing from
+/// shards cut short, say.
+pub fn absent_shards(total: u64, absent: &[u64]) -> Option<(Vec<u64>, u64)> {
+    if absent.is_empty() || absent.len() as u64 >= total {
+        return None;
+    }
+    (2..=MAX_SHARD_GUESS.min(total / 2)).find_map(|n| {
+        let mut count = vec![0u64; n as usize];
+        for &i in absent {
+            count[(i % n) as usize] += 1;
+        }
+        // Shard K/N holds the runs K, K + N, …: ⌈(total − K) / N⌉ of them.
+        let whole = |k: u64| count[k as usize] == (total - k).div_ceil(n);
+        let shards: Vec<u64> = (0..n).filter(|&k| count[k as usize] > 0).collect();
+        shards.iter().all(|&k| whole(k)).then_some((shards, n))
+    })
 }
 
 impl std::str::FromStr for Shard {

@@ -401,6 +401,19 @@ fn ok(out: &Output) -> String {
 /// A study directory: the worlds, navigation.ha and a study file of 6 runs.
 fn study_dir(name: &str) -> PathBuf {
     let dir = crate::cli::scratch(&format!("study-{name}"));
+    study_files(&dir);
+    dir
+}
+
+/// A temporary study directory (see [`study_files`]), removed when dropped.
+fn study_temp() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    study_files(dir.path());
+    dir
+}
+
+/// Writes the worlds, navigation.ha and a study file of 6 runs (`s.toml`) into `dir`.
+fn study_files(dir: &Path) {
     std::fs::create_dir_all(dir.join("worlds")).unwrap();
     std::fs::write(dir.join("worlds/near.toml"), NEAR).unwrap();
     std::fs::write(dir.join("worlds/wall.toml"), WALL).unwrap();
@@ -420,7 +433,6 @@ files = "worlds/*.toml"
 "#,
     )
     .unwrap();
-    dir
 }
 
 /// The rows of a results file, by index, as JSON without wall time.
@@ -462,9 +474,42 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
             "merged.jsonl",
         ],
     );
-    ok(&merged);
+    let err = ok(&merged);
     assert!(String::from_utf8_lossy(&merged.stdout).contains("| navigation | 4 |"));
+    assert!(
+        err.contains("6 of 6 runs merged into `merged.jsonl`; none is absent"),
+        "{err}"
+    );
     assert_eq!(rows_of(&dir.join("merged.jsonl")), all);
+    let complete = ["--complete", "-o", "complete.jsonl"];
+    let parts = [
+        "study",
+        "merge",
+        "part0.jsonl",
+        "part1.jsonl",
+        "part2.jsonl",
+    ];
+    ok(&hexa(&dir, &[&parts[..], &complete].concat()));
+
+    // Two of the three shards: the merge says which runs are absent, and which shard they
+    // look like; with --complete that is an error (exit 1), the merged file written all the same.
+    for (flags, code) in [(&["-o", "two.jsonl"][..], 0), (&complete[..], 1)] {
+        let two = hexa(&dir, &[&parts[..3], &parts[4..], flags].concat());
+        let err = String::from_utf8_lossy(&two.stderr);
+        assert_eq!(two.status.code(), Some(code), "{err}");
+        assert!(
+            err.contains("4 of 6 runs merged into")
+                && err.contains("2 absent: runs 1, 4 (shard 1/3?)"),
+            "{err}"
+        );
+        assert_eq!(
+            err.contains("error: the merge is not complete"),
+            code == 1,
+            "{err}"
+        );
+        let out = dir.join(flags[flags.len() - 1]);
+        assert_eq!(rows_of(&out).len(), 4);
+    }
 
     // Resume: a results file with shard 0's rows and a row cut short by a kill; the study
     // runs the other four, and its file ends up with the six whole rows.
@@ -737,4 +782,293 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
     };
     let e = param_sets(&unknown, 5, 0, "automata[0]").unwrap_err();
     assert!(e.contains("not a robot setting"), "{e}");
+}
+
+#[test]
+fn absent_runs_are_named_as_shards_when_they_are_whole_shards() {
+    use hexa::study::absent_shards;
+    // 24 runs, shard 2/3 missing: 2, 5, …, 23.
+    let third: Vec<u64> = (2..24).step_by(3).collect();
+    assert_eq!(absent_shards(24, &third), Some((vec![2], 3)));
+    // Two of four missing: 1/4 and 3/4 are all the odd runs, shard 1/2.
+    let odd: Vec<u64> = (1..24).step_by(2).collect();
+    assert_eq!(absent_shards(24, &odd), Some((vec![1], 2)));
+    // 0/4 and 3/4.
+    let two: Vec<u64> = (0..24).filter(|i| i % 4 == 0 || i % 4 == 3).collect();
+    assert_eq!(absent_shards(24, &two), Some((vec![0, 3], 4)));
+    // A shard cut short (its last run there) is no whole shard; nor is one run alone (a
+    // shard of one run is not guessed), nor everything or nothing.
+    assert_eq!(absent_shards(24, &third[..third.len() - 1]), None);
+    assert_eq!(absent_shards(24, &[23]), None);
+    assert_eq!(absent_shards(24, &(0..24).collect::<Vec<_>>()), None);
+    assert_eq!(absent_shards(24, &[]), None);
+}
+
+/// Holds the lock of `results` as a study would, with `pid` in its lock file.
+fn hold_lock(results: &Path, pid: &str) -> std::fs::File {
+    use std::io::Write;
+    let mut name = results.file_name().unwrap().to_os_string();
+    name.push(".lock");
+    let mut f = std::fs::File::create(results.with_file_name(name)).unwrap();
+    f.lock().unwrap();
+    writeln!(f, "{pid}").unwrap();
+    f
+}
+
+#[test]
+fn a_results_file_has_one_writer_and_a_second_study_names_the_first() {
+    let dir = study_temp();
+    let dir = dir.path();
+    let results = dir.join("runs.jsonl");
+    // Another process holds the lock: the study exits 2 naming its pid, and runs nothing.
+    let held = hold_lock(&results, "4242");
+    for args in [
+        &["study", "s.toml", "--out", "runs.jsonl"][..],
+        &["study", "merge", "s.toml", "-o", "runs.jsonl"],
+    ] {
+        let second = hexa(dir, args);
+        let err = String::from_utf8_lossy(&second.stderr);
+        assert_eq!(second.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("`runs.jsonl` is being written by another study (pid 4242;")
+                && err.contains("runs.jsonl.lock")
+                && err.contains("--wait"),
+            "{err}"
+        );
+        assert!(!results.exists());
+    }
+    // With --wait it waits (it says so), and goes on once the holder lets go.
+    let mut waiting = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .current_dir(dir)
+        .args(["study", "s.toml", "--out", "runs.jsonl", "--wait"])
+        .stderr(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut stderr = std::io::BufReader::new(waiting.stderr.take().unwrap());
+    let mut line = String::new();
+    std::io::BufRead::read_line(&mut stderr, &mut line).unwrap();
+    assert!(
+        line.contains("waiting for the study writing `runs.jsonl` (pid 4242)"),
+        "{line}"
+    );
+    assert!(!results.exists(), "nothing is written while it waits");
+    drop(held);
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut stderr, &mut rest).unwrap();
+    assert!(waiting.wait().unwrap().success(), "{rest}");
+    assert_eq!(rows_of(&results).len(), 6);
+    // The lock file is gone with its study.
+    assert!(!dir.join("runs.jsonl.lock").exists());
+
+    // A lock file left by a study that was killed (no process holds it) blocks nothing.
+    std::fs::write(dir.join("stale.jsonl.lock"), "999999\n").unwrap();
+    ok(&hexa(dir, &["study", "s.toml", "--out", "stale.jsonl"]));
+    assert_eq!(rows_of(&dir.join("stale.jsonl")).len(), 6);
+    assert!(!dir.join("stale.jsonl.lock").exists());
+}
+
+#[test]
+fn a_study_started_twice_at_once_runs_once_and_the_second_names_the_first() {
+    let dir = study_temp();
+    let dir = dir.path();
+    // Many long runs on one thread: the first study is still running when the second starts
+    // (it is interrupted after).
+    std::fs::write(
+        dir.join("far.toml"),
+        "name = \"far\"\nduration = 100.0\ngoal = [0.0, 3.0]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("long.toml"),
+        "seeds = 500\n[[automata]]\nfile = \"navigation.ha\"\n[[worlds]]\nfiles = \"far.toml\"\n",
+    )
+    .unwrap();
+    let args = ["study", "long.toml", "--out", "runs.jsonl", "--quiet"];
+    let mut first = Command::new(env!("CARGO_BIN_EXE_hexa"))
+        .current_dir(dir)
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = first.id().to_string();
+    // The first holds the lock once its pid is in the lock file.
+    let lock = dir.join("runs.jsonl.lock");
+    while std::fs::read_to_string(&lock).map_or(true, |t| t.trim() != pid) {
+        assert!(first.try_wait().unwrap().is_none(), "the first study ended");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = hexa(dir, &args);
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(2), "{err}");
+    assert!(err.contains(&format!("(pid {pid};")), "{err}");
+    // Another study on the same file is refused the same way (before its rows could mix in).
+    let other = hexa(dir, &["study", "s.toml", "--out", "runs.jsonl"]);
+    assert_eq!(other.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&other.stderr).contains(&format!("(pid {pid};")));
+    let kill = Command::new("kill").args(["-INT", &pid]).status().unwrap();
+    assert!(kill.success());
+    let end = first.wait().unwrap();
+    assert!(end.code() == Some(130) || end.success(), "{end:?}");
+    // Each run at most once.
+    let rows = rows_of(&dir.join("runs.jsonl"));
+    let indices: std::collections::BTreeSet<u64> = rows
+        .iter()
+        .map(|r| serde_json::from_str::<Row>(r).unwrap().index)
+        .collect();
+    assert_eq!(indices.len(), rows.len());
+}
+
+#[test]
+fn a_study_naming_no_parameter_of_its_automaton_is_refused_before_any_run() {
+    let dir = study_temp();
+    let dir = dir.path();
+    // Line 4 names one it has and one it has not; line 7 a range of none; line 8 a variable.
+    std::fs::write(
+        dir.join("bad.toml"),
+        "seed = 5\n[[automata]]\nfile = \"navigation.ha\"\ngrid = { v0 = [0.05], nonesuch = [1.0] }\n\
+         samples = 2\n[automata.ranges]\ngoal_tol = [0.1, 0.2]\n\"robot.reference_offset\" = [0.1, 0.2]\n\
+         [[worlds]]\nfiles = \"worlds/*.toml\"\n",
+    )
+    .unwrap();
+    let out = hexa(dir, &["study", "bad.toml", "--out", "runs.jsonl"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("bad.toml:4:23: automata[0].grid.nonesuch: `navigation` has no parameter `nonesuch` (its real parameters: `v0`,"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "bad.toml:7:1: automata[0].ranges.goal_tol: `navigation` has no parameter `goal_tol`"
+        ),
+        "{err}"
+    );
+    assert!(!err.contains("v0:") && !err.contains("robot."), "{err}");
+    assert!(!dir.join("runs.jsonl").exists(), "nothing ran");
+    // A parameter of another type, and a name that is no parameter.
+    std::fs::write(
+        dir.join("typed.ha"),
+        "automaton typed\nparam home: vec2 = [0, 0]\nparam k = 1\nvar x: real = 0\n\
+         behaviour b { der x = k }\ninitial b\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("typed.toml"),
+        "[[automata]]\nfile = \"typed.ha\"\ngrid = { home = [1.0], x = [2.0], k = [3.0] }\n\
+         [[worlds]]\nfiles = \"worlds/*.toml\"\n",
+    )
+    .unwrap();
+    let out = hexa(dir, &["study", "typed.toml"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("typed.toml:3:10: automata[0].grid.home: `home` is a `vec2` parameter"),
+        "{err}"
+    );
+    assert!(
+        err.contains(
+            "typed.toml:3:24: automata[0].grid.x: `x` is a variable of `typed`, not a parameter"
+        ),
+        "{err}"
+    );
+    assert!(!err.contains("grid.k"), "{err}");
+}
+
+#[test]
+fn a_study_that_fails_after_its_runs_exits_1_and_keeps_its_rows_whole() {
+    let dir = study_temp();
+    let dir = dir.path();
+    // The plots' directory cannot be made (its parent is a file): found only after the runs.
+    std::fs::write(dir.join("afile"), "").unwrap();
+    let out = hexa(
+        dir,
+        &[
+            "study",
+            "s.toml",
+            "--out",
+            "runs.jsonl",
+            "--plots",
+            "afile/plots",
+        ],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("error: cannot create `afile/plots`")
+            && err
+                .contains("note: 6 of the study's 6 runs are in `runs.jsonl` (6 of them run now)"),
+        "{err}"
+    );
+    assert_eq!(rows_of(&dir.join("runs.jsonl")).len(), 6);
+
+    // The results file cannot grow past 1 KiB (a full disk, as far as the study can tell; the
+    // signal the limit raises is ignored, so writes fail with EFBIG): the study stops, cuts off
+    // the row written in part and says how many rows it keeps.
+    let limited = Command::new("sh")
+        .current_dir(dir)
+        .args([
+            "-c",
+            "trap '' XFSZ; ulimit -f 2; exec \"$0\" \"$@\"",
+            env!("CARGO_BIN_EXE_hexa"),
+            "study",
+            "s.toml",
+            "--out",
+            "full.jsonl",
+        ])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&limited.stderr);
+    assert_eq!(limited.status.code(), Some(1), "{err}");
+    let kept = rows_of(&dir.join("full.jsonl")).len();
+    assert!((1..6).contains(&kept), "{kept}");
+    assert!(
+        err.contains("error: cannot write `full.jsonl`")
+            && err.contains(&format!(
+                "note: {kept} of the study's 6 runs are in `full.jsonl` ({kept} of them run now), in whole rows; run the same command again to go on"
+            )),
+        "{err}"
+    );
+    // Started again without the limit, it runs the rest.
+    let again = ok(&hexa(dir, &["study", "s.toml", "--out", "full.jsonl"]));
+    assert!(
+        again.contains(&format!("{kept} done, {} to run", 6 - kept)),
+        "{again}"
+    );
+    assert_eq!(
+        rows_of(&dir.join("full.jsonl")),
+        rows_of(&dir.join("runs.jsonl"))
+    );
+}
+
+#[test]
+fn a_csv_results_file_of_other_columns_is_refused_not_appended_to() {
+    let dir = study_temp();
+    let dir = dir.path();
+    ok(&hexa(
+        dir,
+        &["study", "s.toml", "--out", "runs.csv", "--shard", "0/2"],
+    ));
+    // The same rows without the `runs` column, as a hexa before it wrote them.
+    let text = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    let old: String = text
+        .lines()
+        .map(|l| format!("{}\n", &l[..l.rfind(',').unwrap()]))
+        .collect();
+    assert!(old.starts_with("index,study,") && !old.lines().next().unwrap().ends_with(",runs"));
+    std::fs::write(dir.join("old.csv"), &old).unwrap();
+    let out = hexa(dir, &["study", "s.toml", "--out", "old.csv"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("`old.csv` has other columns"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("old.csv")).unwrap(), old);
+    // Its rows still merge (the merge cannot tell what is absent from them).
+    let merged = hexa(dir, &["study", "merge", "old.csv", "-o", "new.jsonl"]);
+    let err = ok(&merged);
+    assert!(
+        err.contains("3 runs merged into `new.jsonl` (how many runs the study has is unknown"),
+        "{err}"
+    );
 }
