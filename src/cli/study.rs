@@ -314,8 +314,9 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                         (0..n).collect()
                     }
                 };
+                let spacing_from = format!("worlds[{i}].spacing");
                 for row in rows {
-                    let (s, optimal) = import(&map, &scen, row, cell, spacing)?;
+                    let (s, optimal) = import(&map, &scen, row, cell, (spacing, &spacing_from))?;
                     worlds.push(WorldInput {
                         name: s.name.clone(),
                         text: s.to_toml(),

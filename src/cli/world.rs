@@ -95,13 +95,15 @@ pub fn default_spacing(cell_m: f64) -> f64 {
 }
 
 /// The world of problem `row` of a `.scen` file on its map, with its published optimal length
-/// (m). The paths name the files in errors.
+/// (m). The paths name the files in errors, and `spacing_from` the setting the spacing came
+/// from (`--spacing`, `worlds[0].spacing`): a world of more points than a scenario may have is
+/// refused here, as `hexa run` would refuse it.
 pub fn import(
     map_path: &Path,
     scen_path: &Path,
     row: usize,
     cell_m: f64,
-    spacing_m: f64,
+    (spacing_m, spacing_from): (f64, &str),
 ) -> anyhow::Result<(Scenario, f64)> {
     let map =
         movingai::parse_map(&read(map_path)?).map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
@@ -136,6 +138,13 @@ pub fn import(
             p.optimal_cells
         ),
     );
+    movingai::check_points(&scenario).map_err(|e| {
+        anyhow!(
+            "{spacing_from} {}: `{}`: {e}",
+            crate::exec::fmt_real(spacing_m),
+            map_path.display()
+        )
+    })?;
     Ok((scenario, optimal_m))
 }
 
@@ -144,7 +153,7 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
         (Some(map), Some(scen), _) => {
             let cell = positive("--cell", args.cell)?;
             let spacing = positive("--spacing", args.spacing.unwrap_or(default_spacing(cell)))?;
-            let (s, optimal) = import(map, scen, args.row, cell, spacing)?;
+            let (s, optimal) = import(map, scen, args.row, cell, (spacing, "--spacing"))?;
             let header = format!(
                 "# hexa world --import {} --scen {} --row {} --cell {cell}\n# Published optimal length: {optimal} m.\n",
                 map.display(),

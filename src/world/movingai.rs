@@ -14,7 +14,7 @@
 //! Errors name the line and column (1-based) of what is wrong.
 
 use super::grid::Grid;
-use super::scenario::{Pose, RobotSpec, Scenario, SensorSpec, Wall};
+use super::scenario::{Pose, RobotSpec, Scenario, SensorSpec, Wall, MAX_OBSTACLE_POINTS};
 
 /// A grid map: its cells, free or blocked.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -62,9 +62,11 @@ pub const MAX_MAP_CELLS: usize = 64_000_000;
 pub fn parse_map(text: &str) -> Result<GridMap, FormatError> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
     let mut header = |key: &str| -> Result<(usize, String), FormatError> {
+        // A header cut short: the line after the text's last one.
+        let end = text.lines().count() + 1;
         let (n, line) = lines
             .next()
-            .ok_or_else(|| err(0, 1, format!("the header ends before `{key}`")))?;
+            .ok_or_else(|| err(end, 1, format!("the header ends before `{key}`")))?;
         let mut words = line.split_whitespace();
         if words.next() != Some(key) {
             return Err(err(n, 1, format!("expected `{key}` here (the header is `type octile`, `height H`, `width W`, `map`)")));
@@ -81,16 +83,23 @@ pub fn parse_map(text: &str) -> Result<GridMap, FormatError> {
             )
         })
     };
-    let height = number(header("height")?, "height")?;
-    let width = number(header("width")?, "width")?;
-    header("map")?;
+    let height_line = header("height")?;
+    let height_at = height_line.0;
+    let height = number(height_line, "height")?;
+    let width_line = header("width")?;
+    let width_at = width_line.0;
+    let width = number(width_line, "width")?;
     if width.saturating_mul(height) > MAX_MAP_CELLS {
         return Err(err(
-            0,
-            1,
-            format!("a map of {width} × {height} cells is larger than {MAX_MAP_CELLS} cells"),
+            width_at,
+            "width".len() + 2,
+            format!(
+                "a map of {width} × {height} cells (height at line {height_at}) is larger than \
+                 {MAX_MAP_CELLS} cells"
+            ),
         ));
     }
+    header("map")?;
     let mut grid = Grid::new(width, height);
     let mut y = 0;
     for (n, line) in lines {
@@ -296,6 +305,67 @@ pub fn boundary_walls(map: &GridMap, cell_m: f64, spacing_m: f64) -> Vec<Wall> {
         }
     }
     walls
+}
+
+/// A world of more obstacle points than a scenario may have ([`MAX_OBSTACLE_POINTS`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("{}", self.describe())]
+pub struct TooManyPoints {
+    /// The points the walls expand to.
+    pub points: usize,
+    /// The walls' spacing, m.
+    pub spacing_m: f64,
+    /// The least spacing at which the walls fit, m (`None`: they do not at any, having more
+    /// ends than the limit allows points).
+    pub least_spacing_m: Option<f64>,
+}
+
+impl TooManyPoints {
+    fn describe(&self) -> String {
+        let spacing = crate::exec::fmt_real(self.spacing_m);
+        let points = if self.points == usize::MAX {
+            "too many to count".to_string()
+        } else {
+            format!("{} points", self.points)
+        };
+        let what = format!(
+            "with a point spacing of {spacing} m the map's walls are {points}, more than the \
+             {MAX_OBSTACLE_POINTS} a scenario may have"
+        );
+        match self.least_spacing_m {
+            Some(s) => format!(
+                "{what}: give a spacing of {} m or more",
+                crate::exec::fmt_real(s)
+            ),
+            None => format!("{what}, at any spacing: the map has too many walls"),
+        }
+    }
+}
+
+/// Whether the world `s` (made by [`to_scenario`], its walls of one spacing) is one that
+/// `Scenario::from_toml` reads: at most [`MAX_OBSTACLE_POINTS`] points.
+pub fn check_points(s: &Scenario) -> Result<(), TooManyPoints> {
+    let points = s.point_count();
+    if points <= MAX_OBSTACLE_POINTS {
+        return Ok(());
+    }
+    let spacing_m = s.walls.first().map_or(0.0, |w| w.spacing);
+    // A wall of length l at spacing d has at most l / d + 2 points (`Wall::point_count`): the
+    // walls fit from d = Σl / (limit − 2·walls − obstacles) on; rounded up to three digits.
+    let length: f64 = s.walls.iter().map(Wall::length).sum();
+    let ends = 2.0 * s.walls.len() as f64 + s.obstacles_global.len() as f64;
+    let room = MAX_OBSTACLE_POINTS as f64 - ends;
+    let least_spacing_m = Some(length / room)
+        .filter(|d| room >= 1.0 && *d > 0.0 && d.is_finite())
+        .map(|d| {
+            let unit = 10f64.powi(d.log10().floor() as i32 - 2);
+            (d / unit).ceil() * unit
+        });
+    Err(TooManyPoints {
+        points,
+        spacing_m,
+        least_spacing_m,
+    })
 }
 
 /// How a map becomes a world.

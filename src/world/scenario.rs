@@ -239,6 +239,11 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// The segment's length, m.
+    pub fn length(&self) -> f64 {
+        dist(self.from, self.to)
+    }
+
     /// The number of points the wall expands to: n + 1 with n = ⌈length / spacing⌉ intervals
     /// (a length within 10⁻⁹ of a multiple of the spacing is not rounded up), at least 1.
     /// Returns `usize::MAX` for a spacing that is not positive and finite.
@@ -246,7 +251,7 @@ impl Wall {
         if !(self.spacing > 0.0 && self.spacing.is_finite()) {
             return usize::MAX;
         }
-        let length = dist(self.from, self.to);
+        let length = self.length();
         if !length.is_finite() {
             return usize::MAX;
         }

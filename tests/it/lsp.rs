@@ -304,7 +304,11 @@ fn lsp_session_answers_what_an_editor_asks() {
         .iter()
         .map(|v| v.as_u64().unwrap())
         .collect();
-    assert!(!data.is_empty() && data.len().is_multiple_of(5), "{}", data.len());
+    assert!(
+        !data.is_empty() && data.len().is_multiple_of(5),
+        "{}",
+        data.len()
+    );
     let lines: Vec<&str> = nav.lines().collect();
     let (mut line, mut col) = (0u64, 0u64);
     let mut tokens = Vec::new();

@@ -38,7 +38,11 @@ fn sample(rng: &mut Rng) -> f64 {
     const SPECIAL: [f64; 12] = [
         0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 3.0, 1e-300, -1e300, 5e-324, 1e20, -7.5,
     ];
-    let sign = if rng.next_u64().is_multiple_of(2) { 1.0 } else { -1.0 };
+    let sign = if rng.next_u64().is_multiple_of(2) {
+        1.0
+    } else {
+        -1.0
+    };
     match rng.next_u64() % 10 {
         0 | 1 => SPECIAL[(rng.next_u64() % SPECIAL.len() as u64) as usize],
         2 => sign * 10f64.powf(rng.unit() * 40.0 - 20.0),

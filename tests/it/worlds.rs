@@ -258,6 +258,16 @@ fn bad_maps_and_scenarios_are_errors_with_their_line_and_column() {
         ),
         ("type octile\nheight two\nwidth 3\nmap\n", 2, 8, "height"),
         ("type octile\nwidth 3\nheight 2\nmap\n", 2, 1, "height"),
+        // Too large: at the width (the line that makes it so), naming the height's line.
+        (
+            "type octile\nheight 100000\nwidth 100000\nmap\n",
+            3,
+            7,
+            "100000 × 100000 cells (height at line 2) is larger than 64000000",
+        ),
+        // A header cut short: the line after the last.
+        ("type octile\nheight 4\n", 3, 1, "ends before `width`"),
+        ("", 1, 1, "ends before `type`"),
     ];
     for (text, line, column, word) in cases {
         let e = parse_map(text).unwrap_err();
@@ -462,4 +472,84 @@ fn sizes_out_of_range_are_errors() {
         })
         .is_err());
     }
+}
+
+#[test]
+fn an_import_whose_walls_a_scenario_cannot_hold_is_refused_when_written() {
+    use hexa::world::movingai::{check_points, ImportSettings};
+    use hexa::world::scenario::MAX_OBSTACLE_POINTS;
+    let map =
+        parse_map("type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n").unwrap();
+    let world = |spacing_m: f64| {
+        let settings = ImportSettings {
+            cell_m: 0.5,
+            spacing_m,
+            duration_s: 100.0,
+        };
+        to_scenario(&map, (1, 1), (4, 2), settings, "m", "")
+    };
+    let e = check_points(&world(1e-7)).unwrap_err();
+    assert!(e.points > MAX_OBSTACLE_POINTS, "{e}");
+    let least = e.least_spacing_m.unwrap();
+    assert!(e.to_string().contains("give a spacing of"), "{e}");
+    // The least spacing said fits, and what fits reads back as a scenario; a little less does
+    // not fit (the bound is within 1 % here).
+    let fits = world(least);
+    check_points(&fits).unwrap();
+    assert!(fits.point_count() <= MAX_OBSTACLE_POINTS);
+    hexa::world::Scenario::from_toml(&fits.to_toml()).unwrap();
+    assert!(check_points(&world(least * 0.99)).is_err());
+    assert!(hexa::world::Scenario::from_toml(&world(least * 0.99).to_toml()).is_err());
+
+    // Through the binary: `hexa world` refuses it naming --spacing, and writes nothing; so
+    // does a study importing it, naming its entry.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("m.map"),
+        "type octile\nheight 4\nwidth 6\nmap\n@@@@@@\n@....@\n@.@@.@\n@@@@@@\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("m.scen"),
+        "version 1\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.00000000\n",
+    )
+    .unwrap();
+    let hexa = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_hexa"))
+            .current_dir(d)
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let import = [
+        "world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5",
+    ];
+    let out = hexa(&[&import[..], &["--spacing", "1e-7", "-o", "w.toml"]].concat());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--spacing 1e-7: `m.map`: with a point spacing of 1e-7 m the map's walls are")
+            && err.contains(&format!(
+                "more than the {MAX_OBSTACLE_POINTS} a scenario may have"
+            )),
+        "{err}"
+    );
+    assert!(!d.join("w.toml").exists());
+    let out = hexa(&[&import[..], &["--spacing", "1e-6", "-o", "w.toml"]].concat());
+    assert!(out.status.success());
+    hexa::world::Scenario::from_toml(&std::fs::read_to_string(d.join("w.toml")).unwrap()).unwrap();
+    std::fs::write(
+        d.join("s.toml"),
+        format!(
+            "[[automata]]\nfile = \"{}/automata/navigation.ha\"\n[[worlds]]\nimport = \"m.map\"\nscen = \"m.scen\"\ncell = 0.5\nspacing = 1e-7\n",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    )
+    .unwrap();
+    let out = hexa(&["study", "s.toml", "--out", "r.jsonl"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("worlds[0].spacing 1e-7: `m.map`:"), "{err}");
+    assert!(!d.join("r.jsonl").exists());
 }
