@@ -876,6 +876,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.dwell = 0.0;
         self.set_clock();
         self.run_code(|c| &c.entry_capture)?;
+        self.check_resets(e, obs);
         self.summary.switches[e.index()] += 1;
         self.summary.events += 1;
         let tr = Transition {
@@ -1241,48 +1242,194 @@ impl<'m, P: Plant> Executor<'m, P> {
         ));
     }
 
+    /// The ranged values: for each input, then each variable, with a declared range, its index
+    /// into `out_of_range_reported`, its range, its frame slot and its name.
+    fn ranged(&self) -> impl Iterator<Item = (usize, Range, usize, &'m str)> {
+        let (model, layout) = (self.model, &self.code.layout);
+        let inputs = (model.inputs.iter().enumerate())
+            .map(|(i, x)| (i, x.range, layout.input[i], x.name.as_str()));
+        let vars = (model.vars.iter().enumerate()).map(move |(i, x)| {
+            (
+                model.inputs.len() + i,
+                x.range,
+                layout.var[i],
+                x.name.as_str(),
+            )
+        });
+        inputs
+            .chain(vars)
+            .filter_map(|(k, range, slot, name)| Some((k, range?, slot as usize, name)))
+    }
+
+    /// The value in `slot` of the frame, of `range`'s shape, and whether it is inside the range.
+    fn range_value(&self, range: Range, slot: usize) -> (bool, Value) {
+        match range {
+            Range::Real { lo, hi } => {
+                let x = self.frame[slot];
+                (x >= lo && x <= hi, Value::Real(x))
+            }
+            Range::Vec2 { x, y } => {
+                let (a, b) = (self.frame[slot], self.frame[slot + 1]);
+                (
+                    a >= x[0] && a <= x[1] && b >= y[0] && b <= y[1],
+                    Value::Vec2([a, b]),
+                )
+            }
+        }
+    }
+
+    /// Whether a value not reported yet is out of its range at the frame.
+    fn any_out_of_range(&self) -> bool {
+        self.ranged().any(|(k, range, slot, _)| {
+            !self.out_of_range_reported[k] && !self.range_value(range, slot).0
+        })
+    }
+
+    /// Reports value `k` out of its range at `t_s` with `value` (once per value).
+    fn report_range(
+        &mut self,
+        k: usize,
+        name: &str,
+        t_s: f64,
+        value: Value,
+        obs: &mut impl Observer<P::State>,
+    ) {
+        self.out_of_range_reported[k] = true;
+        obs.event(&Event::OutOfRange {
+            t_s,
+            name: name.to_string(),
+            value,
+        });
+    }
+
+    /// Reports the values not reported yet that are out of their ranges at the frame, at `t`.
     fn check_ranges(&mut self, obs: &mut impl Observer<P::State>) {
+        if !self.any_out_of_range() {
+            return;
+        }
+        for (k, range, slot, name) in self.ranged() {
+            let (inside, value) = self.range_value(range, slot);
+            if !self.out_of_range_reported[k] && !inside {
+                self.report_range(k, name, self.t, value, obs);
+            }
+        }
+    }
+
+    /// After edge `e`'s resets: a variable it resets to a value out of its range is reported at
+    /// the jump, with the value the reset gave.
+    fn check_resets(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) {
         let model = self.model;
-        let ranged = model
-            .inputs
-            .iter()
-            .enumerate()
-            .map(|(i, x)| (x.range, self.code.layout.input[i], x.ty, &x.name))
-            .chain(
-                model
-                    .vars
-                    .iter()
-                    .enumerate()
-                    .map(|(i, x)| (x.range, self.code.layout.var[i], x.ty, &x.name)),
-            );
-        for (k, (range, slot, ty, name)) in ranged.enumerate() {
-            let Some(range) = range else { continue };
+        for reset in &model.edges[e.index()].resets {
+            let (i, var) = (reset.var.index(), &model.vars[reset.var.index()]);
+            let k = model.inputs.len() + i;
+            let Some(range) = var.range else { continue };
             if self.out_of_range_reported[k] {
                 continue;
             }
-            let s = slot as usize;
-            let (inside, value) = match (range, ty) {
-                (Range::Real { lo, hi }, _) => {
-                    let x = self.frame[s];
-                    (x >= lo && x <= hi, Value::Real(x))
-                }
-                (Range::Vec2 { x, y }, _) => {
-                    let (a, b) = (self.frame[s], self.frame[s + 1]);
-                    (
-                        a >= x[0] && a <= x[1] && b >= y[0] && b <= y[1],
-                        Value::Vec2([a, b]),
-                    )
-                }
-            };
+            let (inside, value) = self.range_value(range, self.code.layout.var[i] as usize);
             if !inside {
-                self.out_of_range_reported[k] = true;
-                obs.event(&Event::OutOfRange {
-                    t_s: self.t,
-                    name: name.clone(),
-                    value,
-                });
+                self.report_range(k, &var.name, self.t, value, obs);
             }
         }
+    }
+
+    /// The values out of their ranges at the end of an interval flowed from `t0` (the frame, at
+    /// `t0 + h`, not committed), or at `t0 + hint` (a state before the interval's event at which
+    /// the event's location found a value out of its range: one that left it and came back
+    /// inside the interval): each is reported where it left its range, located by bisection
+    /// as a guard's event is, re-flowing from the interval's start, with its value there. At an
+    /// event located at `t0 + h` (`event_lo`: the last time before it at which no guard held),
+    /// a value still in range at `event_lo` left it only in the location's last bracket: that
+    /// is the location's overshoot, not reported (the jump's resets are checked on their own).
+    /// Leaves the frame at `t0 + h`. Nothing is flowed again unless a value is out of range.
+    fn locate_ranges(
+        &mut self,
+        (t0, dwell0, h): (f64, f64, f64),
+        (event_lo, hint): (Option<f64>, Option<f64>),
+        obs: &mut impl Observer<P::State>,
+    ) -> Result<(), ExecError> {
+        if hint.is_none() && !self.any_out_of_range() {
+            return Ok(());
+        }
+        // Where the frame is, as a time from t0.
+        let mut at = h;
+        for k in 0..self.out_of_range_reported.len() {
+            let Some((_, range, slot, name)) = self.ranged().find(|r| r.0 == k) else {
+                continue;
+            };
+            if self.out_of_range_reported[k] {
+                continue;
+            }
+            let located =
+                self.locate_range((t0, dwell0, h), &mut at, (range, slot), (event_lo, hint));
+            match located {
+                Ok(None) => {}
+                Ok(Some((t, value))) => self.report_range(k, name, t0 + t, value, obs),
+                // A state between that cannot be reached (the plant refuses it): reported at the
+                // interval's end, as the run reached it.
+                Err(_) => {
+                    self.flow(t0, dwell0, h)?;
+                    at = h;
+                    let (inside, value) = self.range_value(range, slot);
+                    if !inside {
+                        self.report_range(k, name, t0 + h, value, obs);
+                    }
+                }
+            }
+        }
+        if at != h {
+            self.flow(t0, dwell0, h)?;
+        }
+        Ok(())
+    }
+
+    /// Where one value (`range`, `slot`) left its range in the interval of
+    /// [`Executor::locate_ranges`], as a time from `t0`, and its value there; `None` when it did
+    /// not, or only in an event's overshoot. `at` is where the frame is, kept up to date.
+    fn locate_range(
+        &mut self,
+        (t0, dwell0, h): (f64, f64, f64),
+        at: &mut f64,
+        (range, slot): (Range, usize),
+        (event_lo, hint): (Option<f64>, Option<f64>),
+    ) -> Result<Option<(f64, Value)>, ExecError> {
+        let mut go = |ex: &mut Self, to: f64| -> Result<(bool, Value), ExecError> {
+            if *at != to {
+                ex.flow(t0, dwell0, to)?;
+                *at = to;
+            }
+            Ok(ex.range_value(range, slot))
+        };
+        // The earliest time known to be out of range.
+        let mut hi = match hint {
+            Some(m) if !go(self, m)?.0 => m,
+            _ => {
+                if go(self, h)?.0 {
+                    return Ok(None);
+                }
+                match event_lo {
+                    // The whole interval is the location's last bracket.
+                    Some(lo) if lo <= 0.0 => return Ok(None),
+                    Some(lo) if go(self, lo)?.0 => return Ok(None),
+                    Some(lo) => lo,
+                    None => h,
+                }
+            }
+        };
+        let mut lo = 0.0;
+        while hi - lo > self.options.event_tol_s {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if go(self, mid)?.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let (_, value) = go(self, hi)?;
+        Ok(Some((hi, value)))
     }
 
     /// Adds the events since `before` to the step's count; too many are an event flood.
@@ -1341,6 +1488,11 @@ impl<'m, P: Plant> Executor<'m, P> {
                 // Whether the guards ran at the interval's end and none held: then `settle`
                 // needs only the outputs (the state does not change until it runs).
                 let mut none_enabled = false;
+                // The last time before the interval's end at which no guard held, when the
+                // interval ends at a located event.
+                let mut event_lo = None;
+                // A state before it at which a value was out of its range.
+                let mut range_hint = None;
                 if !self.sampled && self.enabled()?.is_some() {
                     // Locate the crossing: no guard holds at lo, one holds at hi.
                     let mut lo = 0.0;
@@ -1355,13 +1507,18 @@ impl<'m, P: Plant> Executor<'m, P> {
                             h_hi = mid;
                         } else {
                             lo = mid;
+                            if range_hint.is_none() && self.any_out_of_range() {
+                                range_hint = Some(mid);
+                            }
                         }
                     }
                     // Leave the frame at the located state.
                     s_hi = self.flow(t0, dwell0, h_hi)?;
+                    event_lo = Some(lo);
                 } else {
                     none_enabled = !self.sampled;
                 }
+                self.locate_ranges((t0, dwell0, h_hi), (event_lo, range_hint), obs)?;
                 self.plant_state = s_hi;
                 self.t = t0 + h_hi;
                 self.dwell = dwell0 + h_hi;

@@ -779,3 +779,161 @@ fn a_stop_request_ends_the_run_after_a_whole_step() {
     assert_eq!(obs.records, 11);
     assert!((summary.t_end_s - 0.1).abs() < 1e-12, "{}", summary.t_end_s);
 }
+
+/// The out-of-range events of a run, and the transitions' times.
+#[derive(Default)]
+struct Ranges {
+    out: Vec<(f64, String, Value)>,
+    jumps: Vec<f64>,
+}
+
+impl Observer<()> for Ranges {
+    fn record(&mut self, _: &Record<'_, ()>) {}
+    fn event(&mut self, e: &Event) {
+        match e {
+            Event::OutOfRange { t_s, name, value } => self.out.push((*t_s, name.clone(), *value)),
+            Event::Transition(t) => self.jumps.push(t.t_s),
+            _ => {}
+        }
+    }
+}
+
+fn ranges_of(src: &str, dt_s: f64, until_s: f64) -> Ranges {
+    let model = model_of(src);
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        dt_s,
+        until_s,
+        ..Options::default()
+    };
+    let mut r = Ranges::default();
+    Executor::new(&model, &code, &NoPlant, (), options)
+        .expect("start")
+        .run(&mut r);
+    r
+}
+
+fn real(v: &Value) -> f64 {
+    match v {
+        Value::Real(x) => *x,
+        v => panic!("not a real: {v:?}"),
+    }
+}
+
+/// The event tolerance (`Options::default().event_tol_s`, 10⁻⁹ s) on a value moving at 1/s,
+/// with room for rounding.
+const AT_CROSSING: f64 = 2e-9;
+
+#[test]
+fn a_value_leaving_its_range_is_reported_where_it_crosses_with_the_value_there() {
+    // x = t leaves [0, 1] at t = 1, inside the step from 0.9 to 1.2.
+    let r = ranges_of(
+        "automaton up\nvar x: real = 0 in [0, 1]\nbehaviour a { der x = 1 }\ninitial a\n",
+        0.3,
+        3.0,
+    );
+    assert_eq!(r.out.len(), 1, "once per value: {:?}", r.out);
+    let (t, name, v) = &r.out[0];
+    assert_eq!(name, "x");
+    assert!(
+        (t - 1.0).abs() < AT_CROSSING,
+        "at t = {t}, not the step's end"
+    );
+    let x = real(v);
+    assert!(
+        x > 1.0 && x - 1.0 < AT_CROSSING,
+        "the value at the crossing: {x}"
+    );
+
+    // A vec2 input-free variable leaving by its second component, at t = 0.5.
+    let r = ranges_of(
+        "automaton up2\nvar p: vec2 = [0, 0] in [-1, 1] [-1, 0.5]\nbehaviour a { der p = [0.1, 1] }\ninitial a\n",
+        0.4,
+        2.0,
+    );
+    assert_eq!(r.out.len(), 1, "{:?}", r.out);
+    let (t, _, v) = &r.out[0];
+    assert!((t - 0.5).abs() < AT_CROSSING, "{t}");
+    match v {
+        Value::Vec2([a, b]) => {
+            assert!(
+                (a - 0.05).abs() < 1e-9 && *b > 0.5 && b - 0.5 < AT_CROSSING,
+                "{v:?}"
+            )
+        }
+        v => panic!("{v:?}"),
+    }
+}
+
+#[test]
+fn a_value_out_of_range_only_between_two_jumps_of_a_step_is_reported_and_a_reset_at_the_jump() {
+    // x leaves [0, 1.1] at t = 1.1 and is reset to 0 at 1.25, both inside the step from 1.0
+    // to 1.5: at the step's end it is back in range (a check there sees nothing).
+    let r = ranges_of(
+        "automaton saw\nvar x: real = 0 in [0, 1.1]\nbehaviour a { der x = 1 }\ninitial a\n\
+         a -> a when x >= 1.25 do x := 0\n",
+        0.5,
+        2.0,
+    );
+    assert!((r.jumps[0] - 1.25).abs() < AT_CROSSING, "{:?}", r.jumps);
+    assert_eq!(r.out.len(), 1, "{:?}", r.out);
+    let (t, _, v) = &r.out[0];
+    assert!((t - 1.1).abs() < AT_CROSSING, "{t}");
+    assert!(real(v) > 1.1 && real(v) - 1.1 < AT_CROSSING, "{v:?}");
+
+    // A reset that puts the value out of range is reported at the jump, with the value the
+    // reset gave (not at the step's end, not with a value it flows to after).
+    let r = ranges_of(
+        "automaton kick\nvar x: real = 0 in [0, 1]\nbehaviour a { der x = 1 }\n\
+         behaviour b { der x = -1 }\ninitial a\na -> b when x >= 0.5 do x := 5\n",
+        0.3,
+        1.0,
+    );
+    assert_eq!(r.out.len(), 1, "{:?}", r.out);
+    let (t, _, v) = &r.out[0];
+    assert!(
+        (t - 0.5).abs() < AT_CROSSING && (t - r.jumps[0]).abs() == 0.0,
+        "{t}"
+    );
+    assert_eq!(real(v), 5.0);
+}
+
+#[test]
+fn a_value_that_leaves_and_reenters_its_range_before_a_located_event_is_reported() {
+    // x = 4.8·(t − t²) leaves [-1, 1] at t = (1 − √(1 − 1/1.2))/2 ≈ 0.2959 and is back at
+    // ≈ 0.7041, inside the step from 0 to 0.9; the guard's event at t = 0.8 is located, and its
+    // bisection's first state (t = 0.45) has x out of range. RK4 integrates the quadratic
+    // exactly, so the crossing is found to the event tolerance.
+    let r = ranges_of(
+        "automaton hump\nvar x: real = 0 in [-1, 1]\nbehaviour a { der x = 4.8 * (1 - 2 * t) }\n\
+         behaviour b { der x = 0 }\ninitial a\na -> b when t >= 0.8\n",
+        0.9,
+        1.0,
+    );
+    let crossing = (1.0 - (1.0f64 - 1.0 / 1.2).sqrt()) / 2.0;
+    assert!((r.jumps[0] - 0.8).abs() < AT_CROSSING, "{:?}", r.jumps);
+    assert_eq!(r.out.len(), 1, "{:?}", r.out);
+    let (t, _, v) = &r.out[0];
+    assert!((t - crossing).abs() < 1e-8, "{t} against {crossing}");
+    assert!(real(v) > 1.0 && real(v) - 1.0 < 1e-8, "{v:?}");
+    // Without the event there is no state inside the step to see it by: the range is checked
+    // where guards are, at each interval's end.
+    let r = ranges_of(
+        "automaton hump\nvar x: real = 0 in [-1, 1]\nbehaviour a { der x = 4.8 * (1 - 2 * t) }\n\
+         initial a\n",
+        0.9,
+        0.9,
+    );
+    assert!(r.out.is_empty(), "{:?}", r.out);
+}
+
+#[test]
+fn an_event_that_overshoots_a_range_by_its_location_alone_is_not_reported() {
+    // The bouncing ball with h in [0, 10]: each bounce is located just past h = 0 (within the
+    // event tolerance); the ball never leaves [0, 10] but there, and nothing is reported.
+    let src = automaton("examples/findings/bouncing_ball.ha")
+        .replace("var h: real = 1", "var h: real = 1 in [0, 10]");
+    let r = ranges_of(&src, 0.01, 3.0);
+    assert!(r.jumps.len() >= 5, "{:?}", r.jumps);
+    assert!(r.out.is_empty(), "{:?}", r.out);
+}
