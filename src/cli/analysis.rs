@@ -79,6 +79,8 @@ pub struct Analysed {
     pub suggestions: Vec<analysis::suggest::Suggestion>,
     /// The options it ran with (for the suggestions' check).
     pub options: analysis::Options,
+    /// `--witness DIR` could not be written: why, and what was (the findings stand).
+    pub witness_error: Option<String>,
 }
 
 impl Analysed {
@@ -228,29 +230,58 @@ pub fn extend(
             out.push_str(&format!("{}: {s}\n", path.display()));
         }
     }
-    if let Some(dir) = &args.witness {
-        std::fs::create_dir_all(dir)?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_else(|| "automaton".into());
-        for run in &report.runs {
-            let file = dir.join(format!("{stem}-{}.csv", run.name));
-            let mut w = csv::Writer::from_path(&file)?;
-            w.write_record(&run.columns)?;
-            for row in run.text_rows() {
-                w.write_record(&row)?;
-            }
-            w.flush()?;
-        }
-    }
+    let witness_error =
+        (args.witness.as_ref()).and_then(|dir| write_witnesses(dir, path, &report.runs).err());
     Ok(Ok(Analysed {
         searches: report.searches,
         effort: report.effort,
         time_budget: args.time_budget,
         suggestions: report.suggestions,
         options,
+        witness_error,
     }))
+}
+
+/// Writes each confirming run into `dir` as `STEM-NAME.csv`; the error says which file failed
+/// and which were written before it.
+fn write_witnesses(
+    dir: &Path,
+    path: &Path,
+    runs: &[analysis::confirm::WitnessRun],
+) -> Result<(), String> {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "automaton".into());
+    let mut written: Vec<String> = Vec::new();
+    let failed = |what: String, written: &[String]| {
+        let kept = if written.is_empty() {
+            "no witness file was written".to_string()
+        } else {
+            format!("written before: {}", written.join(", "))
+        };
+        Err(format!("{what}; {kept}"))
+    };
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        return failed(format!("cannot create `{}`: {e}", dir.display()), &written);
+    }
+    for run in runs {
+        let file = dir.join(format!("{stem}-{}.csv", run.name));
+        let write = || -> csv::Result<()> {
+            let mut w = csv::Writer::from_path(&file)?;
+            w.write_record(&run.columns)?;
+            for row in run.text_rows() {
+                w.write_record(&row)?;
+            }
+            w.flush()?;
+            Ok(())
+        };
+        if let Err(e) = write() {
+            return failed(format!("cannot write `{}`: {e}", file.display()), &written);
+        }
+        written.push(format!("`{}`", file.display()));
+    }
+    Ok(())
 }
 
 /// `--suggest`: the file's bands, patched into `src` and checked; the diff (or, as JSON, one

@@ -30,7 +30,7 @@ pub enum Deny {
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), 2 a file cannot be read, parsed or typed, or the command line is wrong."
+    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), or the witnesses, the suggestion or stdout cannot be written after the check, 2 a file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
@@ -195,14 +195,27 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             err.push_str(&e);
             if let Some(file) = &args.analysis.suggest_write {
                 match patched {
-                    Some(text) => std::fs::write(file, text)
-                        .map_err(|e| anyhow::anyhow!("cannot write `{}`: {e}", file.display()))?,
+                    // After the check: its findings are printed all the same, and it exits 1.
+                    Some(text) => {
+                        if let Err(e) = std::fs::write(file, text) {
+                            err.push_str(&format!(
+                                "error: {name}: cannot write `{}`: {e}; nothing written (the findings and the diff are the check's)\n",
+                                file.display()
+                            ));
+                            exit = exit.max(Exit::Findings);
+                        }
+                    }
                     None => err.push_str(&format!(
                         "{name}: nothing written to `{}`: no checked suggestion\n",
                         file.display()
                     )),
                 }
             }
+        }
+        if let Ok(Some(why)) = analysed.as_ref().map(|a| a.witness_error.as_ref()) {
+            // After the check: its findings are printed all the same, and it exits 1.
+            err.push_str(&format!("error: {name}: --witness: {why}\n"));
+            exit = exit.max(Exit::Findings);
         }
         let analysed = analysed.as_ref().map_err(|e| *e);
         err.push_str(&super::analysis::account(&name, errors, warnings, analysed));
@@ -216,8 +229,9 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
 /// Writes what a check has to say so far, stdout first, and empties the buffers.
 fn flush(out: &mut String, err: &mut String) -> anyhow::Result<()> {
     let mut stdout = BufWriter::new(std::io::stdout().lock());
-    stdout.write_all(out.as_bytes())?;
-    stdout.flush()?;
+    (stdout.write_all(out.as_bytes()))
+        .and_then(|()| stdout.flush())
+        .map_err(super::StdoutError)?;
     let mut stderr = BufWriter::new(std::io::stderr().lock());
     stderr.write_all(err.as_bytes())?;
     stderr.flush()?;

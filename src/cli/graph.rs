@@ -5,7 +5,6 @@ use crate::config::{Config, Render, Request, Sources};
 use crate::graph::BehaviourGraph;
 use crate::Override;
 use clap::{Args, ValueEnum};
-use std::io::Write;
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -19,7 +18,7 @@ pub enum Format {
 /// Print the behaviour graph: behaviours, the initial one marked, edges labelled by their guards.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa graph automata/navigation.ha | dot -Tsvg > navigation.svg\n  hexa graph automata/thermostat.ha --format json\n\nExit codes: 0 no finding is an error, 1 one is, 2 the file cannot be read, parsed or typed, or the command line is wrong."
+    after_help = "Examples:\n  hexa graph automata/navigation.ha | dot -Tsvg > navigation.svg\n  hexa graph automata/thermostat.ha --format json\n\nExit codes: 0 no finding is an error, 1 one is (or stdout cannot be written), 2 the file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct GraphArgs {
     /// The `.ha` file.
@@ -75,6 +74,6 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         Format::Dot => g.to_dot(model),
         Format::Json => g.to_json(model),
     };
-    std::io::stdout().write_all(text.as_bytes())?;
+    super::write_stdout(text.as_bytes())?;
     Ok(Exit::from(config.outcome(false)))
 }

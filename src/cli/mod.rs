@@ -73,7 +73,7 @@ impl std::error::Error for AfterWork {
 /// Writing stdout failed (other than a closed pipe, which ends quietly): a command prints its
 /// results after its work, so this is an error after work was done (exit 1).
 #[derive(Debug, thiserror::Error)]
-#[error("cannot write to stdout: {0}")]
+#[error("cannot write to stdout")]
 pub struct StdoutError(#[source] pub std::io::Error);
 
 /// Writes `bytes` to stdout; an error is a [`StdoutError`].
@@ -98,9 +98,11 @@ note: {}",
             ),
         );
     }
-    let after = e.chain().any(|c| c.is::<StdoutError>());
-    let exit = if after { Exit::Findings } else { Exit::Usage };
-    (exit, format!("error: {e:#}"))
+    if e.chain().any(|c| c.is::<StdoutError>()) {
+        let note = "note: the command's work is done; stdout holds only what was written before";
+        return (Exit::Findings, format!("error: {e:#}\n{note}"));
+    }
+    (Exit::Usage, format!("error: {e:#}"))
 }
 
 /// `print!` that returns the error instead of panicking, so that a closed pipe reaches `main`

@@ -6,7 +6,7 @@
 
 use super::observe::{RobotRows, RunObserver, VariableTracks};
 use super::report;
-use super::{color, eout, eoutln, out, outln, Exit};
+use super::{color, eout, eoutln, out, outln, AfterWork, Exit};
 use crate::config::{Config, ConfigError, Origin, Render, Request, Sources};
 use crate::diag::{Code, Diagnostic};
 use crate::exec::{
@@ -70,7 +70,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -540,9 +540,22 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             "seed": n.seed,
         });
     }
+    // The run is over: a summary that cannot be printed is an error after the work (exit 1).
+    let after = |e: super::StdoutError| {
+        let kept = match &written {
+            Ok(files) if !files.is_empty() => {
+                let names: Vec<String> =
+                    files.iter().map(|p| format!("`{}`", p.display())).collect();
+                format!("the run ended; its files are written: {}", names.join(", "))
+            }
+            Ok(_) => "the run ended; it wrote no file".to_string(),
+            Err(_) => "the run ended; its files could not be written whole".to_string(),
+        };
+        AfterWork::wrap(e.into(), kept)
+    };
     match args.format {
-        SummaryFormat::Human => out!("{}", report.human)?,
-        SummaryFormat::Json => outln!("{}", report.json)?,
+        SummaryFormat::Human => out!("{}", report.human).map_err(after)?,
+        SummaryFormat::Json => outln!("{}", report.json).map_err(after)?,
     }
     match written {
         Ok(kept) => {

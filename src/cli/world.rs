@@ -1,7 +1,7 @@
 //! `hexa world`: writes a generated world (`crate::world::generate`) or a Moving AI benchmark
 //! problem (`crate::world::movingai`) as a scenario file, which `hexa run --scenario` reads.
 
-use super::{outln, Exit};
+use super::{outln, AfterWork, Exit};
 use crate::world::generate::{self, Kind};
 use crate::world::movingai::{self, ImportSettings};
 use crate::world::scenario::Scenario;
@@ -184,9 +184,11 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
         _ => bail!("give --kind, or --import with --scen"),
     };
     let text = format!("{header}{}", scenario.to_toml());
+    // The world is made: an error from here on is one after the work (exit 1).
     match &args.out {
         Some(path) => std::fs::write(path, text)
-            .with_context(|| format!("cannot write `{}`", path.display()))?,
+            .with_context(|| format!("cannot write `{}`", path.display()))
+            .map_err(|e| AfterWork::wrap(e, "nothing was written; give another -o"))?,
         None => outln!("{}", text.trim_end())?,
     }
     Ok(Exit::Ok)

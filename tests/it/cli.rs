@@ -612,9 +612,13 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
 enum How {
     /// The arguments, as they are.
     Args(Vec<String>),
-    /// Writes to regular files beyond 512 bytes fail (RLIMIT_FSIZE, with SIGXFSZ ignored).
+    /// Writes to regular files beyond 512 bytes fail (RLIMIT_FSIZE, with SIGXFSZ ignored);
+    /// stderr says the words given.
     #[cfg(unix)]
-    SmallDisk(Vec<String>),
+    SmallDisk(Vec<String>, &'static str),
+    /// Stdout is a regular file no byte can be written to (RLIMIT_FSIZE 0, SIGXFSZ ignored).
+    #[cfg(unix)]
+    StdoutFull(Vec<String>),
     /// The long robot run, sent SIGINT once its trace is past t = 25 s.
     #[cfg(unix)]
     Interrupted,
@@ -655,8 +659,38 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         "name = \"w\"\ngoal = [0, 1]\n[params]\nv0 = [1, 2]\n",
     );
     let csv = dir.join("out.csv").to_str().unwrap().to_string();
-    let args = |a: &[&str]| How::Args(a.iter().map(|s| s.to_string()).collect());
     let nav = "automata/navigation.ha";
+    let results = dir.join("results.jsonl").to_str().unwrap().to_string();
+    let locked = dir.join("locked.jsonl").to_str().unwrap().to_string();
+    let merged = dir.join("merged.jsonl").to_str().unwrap().to_string();
+    // A path under a file: nothing can be made there.
+    let under_a_file = format!("{later}/x");
+    let no_such_param = write(
+        "grid.toml",
+        &format!(
+            "[[automata]]\nfile = \"{}/automata/navigation.ha\"\ngrid = {{ nope = [1.0] }}\n\
+             [[worlds]]\ngenerate = \"rooms\"\n",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    );
+    // One row of a study of two runs.
+    let one_of_two = write(
+        "one.jsonl",
+        "{\"index\":0,\"study\":\"x\",\"automaton\":\"a\",\"world\":\"w\",\"params\":\"\",\"seed\":0,\"noise\":\"none\",\"end\":\"arrived\",\"sim_time_s\":1.0,\"path_cog_m\":0.0,\"path_reference_m\":0.0,\"optimal_m\":null,\"ratio\":null,\"clearance_reference_m\":null,\"clearance_cog_m\":null,\"goal_distance_m\":null,\"switches\":\"\",\"transitions\":0,\"findings\":\"\",\"message\":\"\",\"wall_s\":0.0,\"runs\":2}\n",
+    );
+    // A study of one short run.
+    let study: Vec<&str> = [
+        "study",
+        "--automata",
+        nav,
+        "--generate",
+        "rooms:1",
+        "--until",
+        "1",
+        "--quiet",
+    ]
+    .to_vec();
+    let args = |a: &[&str]| How::Args(a.iter().map(|s| s.to_string()).collect());
     // (the code, words of its row, how)
     let mut cases: Vec<(i32, &str, How)> = vec![
         (0, "no finding is an error", args(&["check", nav])),
@@ -763,10 +797,61 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         ),
         (
             2,
-            "an output file that cannot be created",
+            "an output file that cannot be created before the run starts",
             args(&["run", nav, "--plot", "/nonexistent-hexa-dir/x.svg"]),
         ),
+        (
+            2,
+            "a study's `grid` or `ranges` name of no parameter",
+            args(&["study", &no_such_param, "--out", &results]),
+        ),
+        (
+            2,
+            "a results file another study is writing",
+            args(&[&study[..], &["--out", &locked]].concat()),
+        ),
+        (
+            1,
+            "`hexa study merge --complete` with runs of the study absent",
+            args(&["study", "merge", &one_of_two, "-o", &merged, "--complete"]),
+        ),
+        (
+            1,
+            "or its plots",
+            args(&[&study[..], &["--out", &results, "--plots", &under_a_file]].concat()),
+        ),
+        (
+            1,
+            "`hexa check --witness`",
+            args(&[
+                "check",
+                "examples/findings/hard_switch.ha",
+                "--witness",
+                &under_a_file,
+            ]),
+        ),
+        (
+            1,
+            "`--suggest-write` files",
+            args(&[
+                "check",
+                "examples/findings/hard_switch.ha",
+                "--suggest-write",
+                &under_a_file,
+            ]),
+        ),
+        (
+            1,
+            "`hexa world`'s file",
+            args(&["world", "--kind", "maze", "-o", &under_a_file]),
+        ),
     ];
+    // The results file's lock, held as a study would hold it.
+    let _held = {
+        let f = std::fs::File::create(format!("{locked}.lock")).unwrap();
+        f.lock().unwrap();
+        f
+    };
     #[cfg(unix)]
     {
         let thermostat = [
@@ -780,8 +865,32 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         cases.push((
             1,
             "could not be written whole",
-            How::SmallDisk(thermostat.iter().map(|s| s.to_string()).collect()),
+            How::SmallDisk(
+                thermostat.iter().map(|s| s.to_string()).collect(),
+                "writing the run's files failed",
+            ),
         ));
+        let full = dir.join("full.jsonl").to_str().unwrap().to_string();
+        cases.push((
+            1,
+            "a study's results file that cannot be written (a full disk: it keeps the whole rows written)",
+            How::SmallDisk(
+                [&study[..], &["--generate", "rooms:3", "--out", &full]]
+                    .concat()
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect(),
+                "in whole rows; run the same command again to go on",
+            ),
+        ));
+        let stdout_full = |a: &[&str]| How::StdoutFull(a.iter().map(|s| s.to_string()).collect());
+        for a in [
+            &["graph", nav][..],
+            &["check", "tests/ui/unused.ha", "--format", "json"],
+            &["run", "automata/thermostat.ha", "--until", "10"],
+        ] {
+            cases.push((1, "or stdout that cannot be written", stdout_full(a)));
+        }
         cases.push((130, "interrupted", How::Interrupted));
     }
     for (code, words, how) in cases.iter() {
@@ -797,7 +906,7 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
                 (out.status.code(), stderr(&out))
             }
             #[cfg(unix)]
-            How::SmallDisk(a) => {
+            How::SmallDisk(a, says) => {
                 let out = Command::new("sh")
                     .arg("-c")
                     .arg("trap '' XFSZ; ulimit -f 1; exec \"$@\"")
@@ -808,10 +917,31 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
                     .output()
                     .unwrap();
                 let err = stderr(&out);
-                assert!(err.contains("writing the run's files failed"), "{err}");
+                assert!(err.contains(says), "{err}");
+                if a[0] == "run" {
+                    assert!(
+                        !out.stdout.is_empty(),
+                        "the run ended: its summary is printed"
+                    );
+                }
+                (out.status.code(), err)
+            }
+            #[cfg(unix)]
+            How::StdoutFull(a) => {
+                let out = Command::new("sh")
+                    .arg("-c")
+                    .arg("trap '' XFSZ; ulimit -f 0; exec \"$@\" > \"$STDOUT_FILE\"")
+                    .arg("sh")
+                    .arg(env!("CARGO_BIN_EXE_hexa"))
+                    .args(a)
+                    .env("STDOUT_FILE", dir.join("stdout.txt"))
+                    .current_dir(env!("CARGO_MANIFEST_DIR"))
+                    .output()
+                    .unwrap();
+                let err = stderr(&out);
                 assert!(
-                    !out.stdout.is_empty(),
-                    "the run ended: its summary is printed"
+                    err.contains("error: cannot write to stdout: File too large"),
+                    "{err}"
                 );
                 (out.status.code(), err)
             }
@@ -836,6 +966,13 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         };
         assert_eq!(status, Some(*code), "{words}: {err}");
         assert!(!err.contains("panicked"), "{words}: {err}");
+        // An error after the work says what of it was kept.
+        if *code == 1
+            && meaning.contains("an error after the work was done")
+            && words.contains("cannot")
+        {
+            assert!(err.contains("note: "), "{words}: {err}");
+        }
         let _ = std::fs::remove_file(&csv);
     }
     for (code, _) in &rows {
