@@ -20,8 +20,8 @@ pub struct Lock {
 }
 
 /// The lock file of a results file: `FILE.lock` beside the file a symlink points to (so that
-/// two names of one file share a lock), or `None` for a results file that is no regular file
-/// (a FIFO, a device: there is nothing to resume, and its directory may not be ours).
+/// two names of one file share a lock), or `None` for an output that is no regular file (a
+/// merge into a FIFO or a device: its directory may not be ours, and nothing reads it back).
 pub fn lock_path(results: &Path) -> Option<PathBuf> {
     let target = match std::fs::metadata(results) {
         Ok(m) if !m.is_file() => return None,

@@ -493,6 +493,14 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
             format!("{name}.shard-{}-of-{}.jsonl", shard.index, shard.count)
         })
     });
+    // A study reads its results back (to resume, and for the summary): a FIFO or a device
+    // cannot be.
+    if std::fs::metadata(&out).is_ok_and(|m| !m.is_file()) {
+        bail!(
+            "`{}` is not a regular file: a study reads its results file back (to resume, and for the summary); give a file as --out",
+            out.display()
+        );
+    }
     // One study at a time reads and appends the results file, until this one ends.
     let _lock = Lock::take(&out, args.wait)?;
     // Resume: the runs the results file holds are done.
@@ -683,10 +691,8 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
             Ok(())
         })?;
     }
-    if args.out.exists() {
-        std::fs::remove_file(&args.out)
-            .with_context(|| format!("cannot replace `{}`", args.out.display()))?;
-    }
+    // Emptied in place (`Results::open` with no whole rows): a symlink keeps pointing at its
+    // target, which gets the rows, and a device or FIFO is written as it is.
     let mut out = Results::open(&args.out, 0)?;
     let mut summary = Summary::new(0);
     for row in rows.values() {

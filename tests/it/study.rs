@@ -2,6 +2,7 @@
 //! and orders, resumption of an interrupted results file, shards merged against the unsharded
 //! study, and the files `hexa world` and `hexa study` write.
 
+use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -1071,4 +1072,70 @@ fn a_csv_results_file_of_other_columns_is_refused_not_appended_to() {
         err.contains("3 runs merged into `new.jsonl` (how many runs the study has is unknown"),
         "{err}"
     );
+}
+
+#[test]
+fn results_files_through_links_and_fifos() {
+    let dir = study_temp();
+    let dir = dir.path();
+    ok(&hexa(
+        dir,
+        &["study", "s.toml", "--out", "runs.jsonl", "--shard", "0/3"],
+    ));
+    std::os::unix::fs::symlink("runs.jsonl", dir.join("link.jsonl")).unwrap();
+    // The lock is beside the link's target: a holder of `runs.jsonl.lock` blocks a study that
+    // names the file by its link.
+    let held = hold_lock(&dir.join("runs.jsonl"), "77");
+    let blocked = hexa(dir, &["study", "s.toml", "--out", "link.jsonl"]);
+    assert_eq!(blocked.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&blocked.stderr).contains("(pid 77;"));
+    drop(held);
+    // Resumed through the link: the target gets the rows, the link stays a link.
+    let err = ok(&hexa(dir, &["study", "s.toml", "--out", "link.jsonl"]));
+    assert!(err.contains("2 done, 4 to run"), "{err}");
+    assert!(std::fs::symlink_metadata(dir.join("link.jsonl"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(rows_of(&dir.join("runs.jsonl")).len(), 6);
+    // The merge writes through a link too.
+    std::os::unix::fs::symlink("merged.jsonl", dir.join("mlink.jsonl")).unwrap();
+    std::fs::write(dir.join("merged.jsonl"), "old\n").unwrap();
+    ok(&hexa(
+        dir,
+        &["study", "merge", "runs.jsonl", "-o", "mlink.jsonl"],
+    ));
+    assert!(std::fs::symlink_metadata(dir.join("mlink.jsonl"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        rows_of(&dir.join("merged.jsonl")),
+        rows_of(&dir.join("runs.jsonl"))
+    );
+
+    // A FIFO cannot be read back: a study refuses it as its results file, and runs nothing.
+    let fifo = dir.join("fifo");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let refused = hexa(dir, &["study", "s.toml", "--out", "fifo"]);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{err}");
+    assert!(err.contains("`fifo` is not a regular file"), "{err}");
+    // The merge writes into it as it is (not replaced by a file), unlocked.
+    let reader = std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap());
+    ok(&hexa(dir, &["study", "merge", "runs.jsonl", "-o", "fifo"]));
+    let through = reader.join().unwrap();
+    assert_eq!(
+        through,
+        std::fs::read_to_string(dir.join("merged.jsonl")).unwrap()
+    );
+    assert!(std::fs::symlink_metadata(dir.join("fifo"))
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    assert!(!dir.join("fifo.lock").exists());
 }
