@@ -565,6 +565,9 @@ pub struct Executor<'m, P: Plant> {
     /// After a detector warned, events are taken at step ends only, which bounds the work.
     sampled: bool,
     summary: Summary,
+    /// The inputs, then the variables, with a declared range: the index into
+    /// `out_of_range_reported`, the range and the frame slot.
+    ranged: Vec<(usize, Range, usize)>,
     out_of_range_reported: Vec<bool>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
@@ -735,6 +738,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             ),
             sampled: false,
             summary: Summary::new(model),
+            ranged: ranged_values(model, code),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
             dynamics: options
@@ -1242,23 +1246,14 @@ impl<'m, P: Plant> Executor<'m, P> {
         ));
     }
 
-    /// The ranged values: for each input, then each variable, with a declared range, its index
-    /// into `out_of_range_reported`, its range, its frame slot and its name.
-    fn ranged(&self) -> impl Iterator<Item = (usize, Range, usize, &'m str)> {
-        let (model, layout) = (self.model, &self.code.layout);
-        let inputs = (model.inputs.iter().enumerate())
-            .map(|(i, x)| (i, x.range, layout.input[i], x.name.as_str()));
-        let vars = (model.vars.iter().enumerate()).map(move |(i, x)| {
-            (
-                model.inputs.len() + i,
-                x.range,
-                layout.var[i],
-                x.name.as_str(),
-            )
-        });
-        inputs
-            .chain(vars)
-            .filter_map(|(k, range, slot, name)| Some((k, range?, slot as usize, name)))
+    /// The name of ranged value `k` (an index into `out_of_range_reported`: the inputs, then
+    /// the variables).
+    fn range_name(&self, k: usize) -> &'m str {
+        let model = self.model;
+        match k.checked_sub(model.inputs.len()) {
+            None => &model.inputs[k].name,
+            Some(v) => &model.vars[v].name,
+        }
     }
 
     /// The value in `slot` of the frame, of `range`'s shape, and whether it is inside the range.
@@ -1280,7 +1275,7 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     /// Whether a value not reported yet is out of its range at the frame.
     fn any_out_of_range(&self) -> bool {
-        self.ranged().any(|(k, range, slot, _)| {
+        self.ranged.iter().any(|&(k, range, slot)| {
             !self.out_of_range_reported[k] && !self.range_value(range, slot).0
         })
     }
@@ -1307,10 +1302,11 @@ impl<'m, P: Plant> Executor<'m, P> {
         if !self.any_out_of_range() {
             return;
         }
-        for (k, range, slot, name) in self.ranged() {
+        for j in 0..self.ranged.len() {
+            let (k, range, slot) = self.ranged[j];
             let (inside, value) = self.range_value(range, slot);
             if !self.out_of_range_reported[k] && !inside {
-                self.report_range(k, name, self.t, value, obs);
+                self.report_range(k, self.range_name(k), self.t, value, obs);
             }
         }
     }
@@ -1353,10 +1349,9 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
         // Where the frame is, as a time from t0.
         let mut at = h;
-        for k in 0..self.out_of_range_reported.len() {
-            let Some((_, range, slot, name)) = self.ranged().find(|r| r.0 == k) else {
-                continue;
-            };
+        for j in 0..self.ranged.len() {
+            let (k, range, slot) = self.ranged[j];
+            let name = self.range_name(k);
             if self.out_of_range_reported[k] {
                 continue;
             }
@@ -1558,6 +1553,19 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
         }
     }
+}
+
+/// The inputs, then the variables, with a declared range: each one's index among them all
+/// (inputs first), its range and its frame slot.
+fn ranged_values(model: &Model, code: &Compiled) -> Vec<(usize, Range, usize)> {
+    let layout = &code.layout;
+    let inputs = (model.inputs.iter().enumerate()).map(|(i, x)| (i, x.range, layout.input[i]));
+    let vars = (model.vars.iter().enumerate())
+        .map(|(i, x)| (model.inputs.len() + i, x.range, layout.var[i]));
+    inputs
+        .chain(vars)
+        .filter_map(|(k, range, slot)| Some((k, range?, slot as usize)))
+        .collect()
 }
 
 /// Why the inner loop unwinds: an error, or a detector that ended the run (the end is in the
