@@ -89,14 +89,7 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), StdoutError> {
 /// and says what was kept; any other is bad input, and nothing ran (exit 2).
 pub fn error_exit(e: &anyhow::Error) -> (Exit, String) {
     if let Some(a) = e.downcast_ref::<AfterWork>() {
-        return (
-            Exit::Findings,
-            format!(
-                "error: {}
-note: {}",
-                a, a.kept
-            ),
-        );
+        return (Exit::Findings, format!("error: {a}\nnote: {}", a.kept));
     }
     if e.chain().any(|c| c.is::<StdoutError>()) {
         let note = "note: the command's work is done; stdout holds only what was written before";

@@ -10,7 +10,8 @@ use super::{eoutln, outln, AfterWork, Exit};
 use crate::study::summary::Summary;
 use crate::study::{
     absent_shards, param_sets, parse_spec, spec_key_span, unsettable, AutomatonInput,
-    AutomatonSpec, Noise, Plan, Row, Settings, Shard, StudySpec, WorldInput, WorldSource,
+    AutomatonSpec, Noise, Plan, Row, Settings, Shard, StudySpec, Unsettable, WorldInput,
+    WorldSource,
 };
 use crate::world::generate;
 use anyhow::{anyhow, bail, Context};
@@ -159,6 +160,18 @@ fn stem(p: &Path) -> String {
     )
 }
 
+/// Where a study file names `u` of its `automaton`-th entry: `FILE:LINE:COLUMN: ` (or
+/// `FILE: ` where the name's key cannot be found in the text).
+fn spec_place(path: &Path, text: &str, automaton: usize, u: &Unsettable) -> String {
+    match spec_key_span(text, automaton, u.table, &u.name) {
+        Some(span) => {
+            let (line, column) = crate::diag::line_col(text, span.start);
+            format!("{}:{line}:{column}: ", path.display())
+        }
+        None => format!("{}: ", path.display()),
+    }
+}
+
 /// A study file's or the short form's plan, and the study's name.
 fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     // The study file and its text, for the places of its errors.
@@ -237,22 +250,15 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
         // before any run, where the study file names it.
         let unset = unsettable(a, &text);
         if !unset.is_empty() {
-            let lines: Vec<String> =
-                unset
-                    .iter()
-                    .map(|u| {
-                        let at = source.as_ref().map_or_else(String::new, |(path, text)| {
-                            match spec_key_span(text, i, u.table, &u.name) {
-                                Some(span) => {
-                                    let (line, column) = crate::diag::line_col(text, span.start);
-                                    format!("{}:{line}:{column}: ", path.display())
-                                }
-                                None => format!("{}: ", path.display()),
-                            }
-                        });
-                        format!("{at}automata[{i}].{}.{}: {}", u.table, u.name, u.why)
-                    })
-                    .collect();
+            let lines: Vec<String> = unset
+                .iter()
+                .map(|u| {
+                    let at = source
+                        .as_ref()
+                        .map_or_else(String::new, |(path, text)| spec_place(path, text, i, u));
+                    format!("{at}automata[{i}].{}.{}: {}", u.table, u.name, u.why)
+                })
+                .collect();
             bail!("{}", lines.join("\n"));
         }
         automata.push(AutomatonInput { name, text, params });
