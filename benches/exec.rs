@@ -381,7 +381,7 @@ fn sim1_threaded(bencher: Bencher, stats: bool) {
         let summary = ex.run(&mut (&mut rows, &mut statistics));
         let (output, error) = rows.trace.finish();
         assert!(error.is_none(), "{error:?}");
-        let written = Written(output.unwrap().commit().unwrap());
+        let written = Written(output.unwrap().commit().unwrap().path);
         black_box((summary.steps, statistics.map(|s| s.stats)));
         written
     });

@@ -51,7 +51,7 @@ fn a_traced_robot_runs_steps_allocate_nothing_on_its_thread_after_the_start() {
     let summary = ex.run(&mut (&mut count, &mut traced));
     let (output, error) = traced.trace.finish();
     assert_eq!(error, None);
-    let written = output.unwrap().commit().unwrap();
+    let written = output.unwrap().commit().unwrap().path;
     let text = std::fs::read_to_string(&written).unwrap();
     std::fs::remove_file(&written).unwrap();
     // Every row is in the file, after the header.

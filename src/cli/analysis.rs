@@ -267,17 +267,20 @@ fn write_witnesses(
     }
     for run in runs {
         let file = dir.join(format!("{stem}-{}.csv", run.name));
-        let write = || -> csv::Result<()> {
-            let mut w = csv::Writer::from_path(&file)?;
+        let text = || -> csv::Result<Vec<u8>> {
+            let mut w = csv::Writer::from_writer(Vec::new());
             w.write_record(&run.columns)?;
             for row in run.text_rows() {
                 w.write_record(&row)?;
             }
-            w.flush()?;
-            Ok(())
+            w.into_inner().map_err(|e| e.into_error().into())
         };
-        if let Err(e) = write() {
-            return failed(format!("cannot write `{}`: {e}", file.display()), &written);
+        let text = match text() {
+            Ok(t) => t,
+            Err(e) => return failed(format!("cannot write `{}`: {e}", file.display()), &written),
+        };
+        if let Err(e) = super::output::write_whole(&file, &text, false) {
+            return failed(format!("{e:#}"), &written);
         }
         written.push(format!("`{}`", file.display()));
     }

@@ -197,10 +197,9 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                 match patched {
                     // After the check: its findings are printed all the same, and it exits 1.
                     Some(text) => {
-                        if let Err(e) = std::fs::write(file, text) {
+                        if let Err(e) = super::output::write_whole(file, text.as_bytes(), false) {
                             err.push_str(&format!(
-                                "error: {name}: cannot write `{}`: {e}; nothing written (the findings and the diff are the check's)\n",
-                                file.display()
+                                "error: {name}: {e:#}; nothing written (the findings and the diff are the check's)\n"
                             ));
                             exit = exit.max(Exit::Findings);
                         }

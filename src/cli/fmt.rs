@@ -1,10 +1,11 @@
-//! `hexa fmt`: rewrites `.ha` files in the canonical layout (`syntax::format`), checks that they
+//! `hexa fmt`: rewrites `.ha` files in place in the canonical layout (`syntax::format`; a file keeps its inode, a link its target), checks that they
 //! are in it (`--check`, for CI: the unified diff of what would change, `diag::unified_diff`),
 //! or prints the layout (`-`, `--stdout`).
 
+use super::output::Target;
 use super::{eout, eoutln, out, Exit};
 use clap::Args;
-use std::io::Read;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Format `.ha` files: the canonical layout of `docs/language.md`, every comment kept.
@@ -46,14 +47,16 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
         } else {
             path.display().to_string()
         };
-        let src = if stdin {
-            let mut s = String::new();
-            match std::io::stdin().read_to_string(&mut s) {
-                Ok(_) => Ok(s),
-                Err(e) => Err(format!("cannot read stdin: {e}")),
-            }
+        // The file to rewrite, checked before it is read (a FIFO read is gone).
+        let dest = if stdin || args.check || args.stdout {
+            Ok(path.clone())
         } else {
-            super::read_source(path)
+            rewritten(path)
+        };
+        let src = match (&dest, stdin) {
+            (Err(e), _) => Err(e.clone()),
+            (Ok(_), true) => super::input::read_stdin(&super::input::HA),
+            (Ok(_), false) => super::read_source(path),
         };
         let src = match src {
             Ok(s) => s,
@@ -82,8 +85,8 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
             }
         } else if stdin || args.stdout {
             out!("{formatted}")?;
-        } else if formatted != src {
-            if let Err(e) = replace(path, &formatted) {
+        } else if let (true, Ok(dest)) = (formatted != src, &dest) {
+            if let Err(e) = replace(dest, &formatted) {
                 eoutln!("error: cannot write `{name}`: {e}")?;
                 exit = Exit::Usage;
             }
@@ -108,23 +111,53 @@ fn ha_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Replaces the file at `path` by `text` at once: written beside it, then renamed over it, so that
-/// an interrupted write leaves the old file whole. The file keeps its permissions.
-fn replace(path: &Path, text: &str) -> std::io::Result<()> {
-    let dir = path
+/// The file `hexa fmt` rewrites for `path`: a regular file, or the one a symbolic link leads to.
+fn rewritten(path: &Path) -> Result<PathBuf, String> {
+    match Target::of(path) {
+        Ok(Target::File(dest)) => Ok(dest),
+        Ok(_) => Err(format!(
+            "`{}` is no regular file, and `hexa fmt` rewrites files in place: use `--stdout`, `--check` or `hexa fmt - < FILE`",
+            path.display()
+        )),
+        Err(e) => Err(format!("{e:#}")),
+    }
+}
+
+/// Replaces the text of the file `dest` by `text` in place, so that it keeps its inode: its hard
+/// links, permissions and owner hold. The text is first written beside it
+/// (`.NAME.hexa-fmt-PID`), then over it; the copy is removed once the file holds the text, and
+/// named in the error if writing the file failed after it began (the file may then be
+/// half-written; where no copy could be made, the error says so).
+fn replace(dest: &Path, text: &str) -> Result<(), String> {
+    let dir = dest
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let file_name = path.file_name().unwrap_or_default().to_string_lossy();
-    let tmp = dir.join(format!(".{file_name}.hexa-fmt-{}", std::process::id()));
-    let result = std::fs::write(&tmp, text)
-        .and_then(|()| {
-            let perms = std::fs::metadata(path)?.permissions();
-            std::fs::set_permissions(&tmp, perms)
-        })
-        .and_then(|()| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let file_name = dest.file_name().unwrap_or_default().to_string_lossy();
+    let copy = dir.join(format!(".{file_name}.hexa-fmt-{}", std::process::id()));
+    let copied = std::fs::write(&copy, text).is_ok();
+    let mut file = match std::fs::OpenOptions::new().write(true).open(dest) {
+        Ok(f) => f,
+        Err(e) => {
+            // Nothing was written: the file is as it was.
+            let _ = std::fs::remove_file(&copy);
+            return Err(e.to_string());
+        }
+    };
+    let written = file
+        .write_all(text.as_bytes())
+        .and_then(|()| file.set_len(text.len() as u64));
+    match written {
+        Ok(()) => {
+            let _ = std::fs::remove_file(&copy);
+            Ok(())
+        }
+        Err(e) if copied => Err(format!(
+            "{e}; it may be half-written: the formatted text is in `{}`",
+            copy.display()
+        )),
+        Err(e) => Err(format!(
+            "{e}; it may be half-written (no copy of the formatted text could be made beside it)"
+        )),
     }
-    result
 }

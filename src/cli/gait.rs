@@ -4,7 +4,6 @@ use super::{eoutln, out, outln, Exit};
 use crate::plot::gait_schedule_svg;
 use crate::robot::gait::schedule_table;
 use crate::robot::{Gait, GaitPreset, Robot, RobotConfig};
-use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
 
@@ -56,8 +55,7 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         robot.max_omega_radps()
     )?;
     if let Some(path) = args.svg {
-        std::fs::write(&path, gait_schedule_svg(&gait))
-            .with_context(|| format!("writing {}", path.display()))?;
+        super::output::write_whole(&path, gait_schedule_svg(&gait).as_bytes(), false)?;
         eoutln!("wrote {}", path.display())?;
     }
     Ok(Exit::Ok)

@@ -8,6 +8,7 @@ pub mod events;
 pub mod fmt;
 pub mod gait;
 pub mod graph;
+pub mod input;
 pub mod leg;
 pub mod lock;
 pub mod lsp;
@@ -23,7 +24,8 @@ use crate::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use crate::diag::{Code, Diagnostic};
 use crate::Override;
 use std::io::IsTerminal;
-use std::path::Path;
+
+pub use input::{read_scenario, read_source};
 
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -191,42 +193,6 @@ pub fn color() -> bool {
 /// `--set NAME=VALUE`.
 pub fn parse_override(s: &str) -> Result<Override, crate::sema::OverrideParseError> {
     s.parse()
-}
-
-/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
-/// file each get their own message. `what` names the kind of file (`a `.ha` file`), `starts` what
-/// it begins with, for the message about an empty one.
-fn read_text(path: &Path, what: &str, starts: &str) -> Result<String, String> {
-    let shown = path.display();
-    if path.is_dir() {
-        return Err(format!("`{shown}` is a directory, not {what}"));
-    }
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(format!("cannot read `{shown}`: no such file"))
-        }
-        Err(e) => return Err(format!("cannot read `{shown}`: {e}")),
-    };
-    if bytes.is_empty() {
-        return Err(format!("`{shown}` is empty; {what} begins with {starts}"));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
-        let line = text.matches('\n').count() + 1;
-        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})")
-    })
-}
-
-/// A `.ha` file's text (see [`read_text`]).
-pub fn read_source(path: &Path) -> Result<String, String> {
-    read_text(path, "a `.ha` file", "`automaton NAME`")
-}
-
-/// A scenario file's text (see [`read_text`]).
-pub fn read_scenario(path: &Path) -> Result<String, String> {
-    read_text(path, "a scenario", "`name = \"...\"`")
 }
 
 /// A configuration that cannot be resolved, shown where it is wrong.

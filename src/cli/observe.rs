@@ -6,7 +6,7 @@
 //! plots at the end and puts the files in place.
 
 use super::events::Events;
-use super::output::Output;
+use super::output::{Output, Placed};
 use super::report::Findings;
 use super::run::{interrupted, RunArgs};
 use super::trace::Trace;
@@ -103,7 +103,7 @@ impl<'a> RunObserver<'a> {
         ];
         let mut files: Vec<Option<Output>> = Vec::new();
         for p in &paths {
-            match p.as_deref().map(Output::create).transpose() {
+            match p.as_deref().map(Output::create_or_stdout).transpose() {
                 Ok(f) => files.push(f),
                 Err(e) => {
                     // All or none: a file that cannot be created leaves no other behind.
@@ -354,9 +354,9 @@ impl<'a> RunObserver<'a> {
     }
 
     /// Writes the end event and puts every file in place, or, for an interrupted run, keeps
-    /// them as `FILE.partial`. Returns the paths the files now have; an error when a file could
-    /// not be written whole (the files are then kept as `FILE.partial`).
-    pub fn finish(&mut self, summary: &Summary, interrupted: bool) -> anyhow::Result<Vec<PathBuf>> {
+    /// them as `FILE.partial`. Returns where the files now are; an error when a file could not
+    /// be written whole (the files are then kept as `FILE.partial`; a stream has what reached it).
+    pub fn finish(&mut self, summary: &Summary, interrupted: bool) -> anyhow::Result<Vec<Placed>> {
         if let Some(bar) = self.progress.take() {
             bar.finish_and_clear();
         }
@@ -382,7 +382,7 @@ impl<'a> RunObserver<'a> {
         .collect();
         // A file that could not be written whole is kept as `FILE.partial`, with the others.
         let keep = interrupted || self.io_error.is_some();
-        let placed: Vec<anyhow::Result<PathBuf>> = files
+        let placed: Vec<anyhow::Result<Placed>> = files
             .into_iter()
             .map(|f| if keep { f.keep_partial() } else { f.commit() })
             .collect();
@@ -390,16 +390,28 @@ impl<'a> RunObserver<'a> {
         let mut kept = Vec::new();
         for p in placed {
             match p {
-                Ok(path) => kept.push(path),
+                Ok(placed) => kept.push(placed),
                 Err(e) => problems.push(format!("{e:#}")),
             }
         }
         if problems.is_empty() {
             return Ok(kept);
         }
-        let names: Vec<String> = kept.iter().map(|p| format!("`{}`", p.display())).collect();
-        if !names.is_empty() {
-            problems.push(format!("what was written is kept as {}", names.join(", ")));
+        let names = |streamed: bool| -> Vec<String> {
+            kept.iter()
+                .filter(|p| p.streamed == streamed)
+                .map(|p| format!("`{}`", p.path.display()))
+                .collect()
+        };
+        let (files, streams) = (names(false), names(true));
+        if !files.is_empty() {
+            problems.push(format!("what was written is kept as {}", files.join(", ")));
+        }
+        if !streams.is_empty() {
+            problems.push(format!(
+                "what was written went straight to {}",
+                streams.join(", ")
+            ));
         }
         bail!("writing the run's files failed: {}", problems.join("; "))
     }

@@ -70,7 +70,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends; an interrupted run keeps them as FILE.partial.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -94,7 +94,8 @@ pub struct RunArgs {
     #[arg(long, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
-    /// theta_rad, v_mps, …, units in the names), the variables.
+    /// theta_rad, v_mps, …, units in the names), the variables. `-` is stdout (as for each of
+    /// the run's files; the summary then goes to stderr).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write one step's row in N to the trace (and the last row); at least 1.
@@ -544,8 +545,10 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     let after = |e: super::StdoutError| {
         let kept = match &written {
             Ok(files) if !files.is_empty() => {
-                let names: Vec<String> =
-                    files.iter().map(|p| format!("`{}`", p.display())).collect();
+                let names: Vec<String> = files
+                    .iter()
+                    .map(|p| format!("`{}`", p.path.display()))
+                    .collect();
                 format!("the run ended; its files are written: {}", names.join(", "))
             }
             Ok(_) => "the run ended; it wrote no file".to_string(),
@@ -553,18 +556,36 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
         };
         AfterWork::wrap(e.into(), kept)
     };
-    match args.format {
-        SummaryFormat::Human => out!("{}", report.human).map_err(after)?,
-        SummaryFormat::Json => outln!("{}", report.json).map_err(after)?,
+    // With an output on stdout, the summary goes to stderr, out of its way.
+    let on_stdout = args
+        .outputs()
+        .iter()
+        .any(|(_, p)| super::output::is_stdout(p));
+    match (args.format, on_stdout) {
+        (SummaryFormat::Human, false) => out!("{}", report.human).map_err(after)?,
+        (SummaryFormat::Json, false) => outln!("{}", report.json).map_err(after)?,
+        (SummaryFormat::Human, true) => eout!("{}", report.human)?,
+        (SummaryFormat::Json, true) => eoutln!("{}", report.json)?,
     }
     match written {
         Ok(kept) => {
-            if interrupted && !kept.is_empty() {
-                let names: Vec<String> =
-                    kept.iter().map(|p| format!("`{}`", p.display())).collect();
+            let names = |streamed: bool| -> Vec<String> {
+                kept.iter()
+                    .filter(|p| p.streamed == streamed)
+                    .map(|p| format!("`{}`", p.path.display()))
+                    .collect()
+            };
+            let (files, streams) = (names(false), names(true));
+            if interrupted && !files.is_empty() {
                 eoutln!(
                     "note: interrupted; the files are kept as {}",
-                    names.join(", ")
+                    files.join(", ")
+                )?;
+            }
+            if interrupted && !streams.is_empty() {
+                eoutln!(
+                    "note: interrupted; {} got the rows up to the interruption (written straight through, nothing to rename)",
+                    streams.join(", ")
                 )?;
             }
             Ok(exit)

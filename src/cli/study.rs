@@ -178,7 +178,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     let mut source: Option<(&Path, String)> = None;
     let (spec, base, name) = match &args.file {
         Some(path) => {
-            let text = read(path)?;
+            let text = read(path, &super::input::STUDY)?;
             let spec = parse_spec(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
             let name = spec.name.clone().unwrap_or_else(|| stem(path));
@@ -314,9 +314,12 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                 let rows = match &w.rows {
                     Some(rows) => rows.clone(),
                     None => {
-                        let n = crate::world::movingai::parse_scen(&read(&scen)?)
-                            .map_err(|e| anyhow!("{}:{e}", scen.display()))?
-                            .len();
+                        let n = crate::world::movingai::parse_scen(&read(
+                            &scen,
+                            &super::input::MOVINGAI,
+                        )?)
+                        .map_err(|e| anyhow!("{}:{e}", scen.display()))?
+                        .len();
                         (0..n).collect()
                     }
                 };
@@ -344,24 +347,33 @@ fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyho
     let file = File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
     let mut reader = BufReader::new(file);
     let mut whole = 0u64;
-    let mut line = String::new();
+    let mut line = Vec::new();
     let mut header: Option<csv::StringRecord> = None;
     let mut number = 0;
     loop {
-        line.clear();
-        let n = reader
-            .read_line(&mut line)
+        let limit = super::input::MAX_RESULTS_ROW_BYTES;
+        let n = super::input::read_line_limited(&mut reader, &mut line, limit)
             .with_context(|| format!("cannot read `{}`", path.display()))?;
-        if n == 0 || !line.ends_with('\n') {
+        let Some(n) = n else {
+            bail!(
+                "{}:{}: a line longer than {}: this is no results file of `hexa study`",
+                path.display(),
+                number + 1,
+                super::input::size(limit)
+            );
+        };
+        if n == 0 || !line.ends_with(b"\n") {
             break;
         }
         number += 1;
         whole += n as u64;
-        let text = line.trim_end();
+        let at = || format!("{}:{number}", path.display());
+        let text = std::str::from_utf8(&line)
+            .map_err(|e| anyhow!("{}: not UTF-8 text: {e}", at()))?
+            .trim_end();
         if text.is_empty() {
             continue;
         }
-        let at = || format!("{}:{number}", path.display());
         let row: Row = if is_csv(path) {
             let mut r = csv::ReaderBuilder::new()
                 .has_headers(false)
@@ -622,7 +634,7 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create `{}`", dir.display()))?;
     let write = |file: String, svg: String| {
         let path = dir.join(file);
-        std::fs::write(&path, svg).with_context(|| format!("cannot write `{}`", path.display()))
+        super::output::write_whole(&path, svg.as_bytes(), false)
     };
     write(
         "comparison.svg".into(),

@@ -1,11 +1,12 @@
 //! `hexa world`: writes a generated world (`crate::world::generate`) or a Moving AI benchmark
 //! problem (`crate::world::movingai`) as a scenario file, which `hexa run --scenario` reads.
 
+use super::input::{Kind, MOVINGAI};
 use super::{outln, AfterWork, Exit};
-use crate::world::generate::{self, Kind};
+use crate::world::generate;
 use crate::world::movingai::{self, ImportSettings};
 use crate::world::scenario::Scenario;
-use anyhow::{anyhow, bail, Context};
+use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 
@@ -19,12 +20,12 @@ pub enum WorldKind {
     Maze,
 }
 
-impl From<WorldKind> for Kind {
-    fn from(k: WorldKind) -> Kind {
+impl From<WorldKind> for generate::Kind {
+    fn from(k: WorldKind) -> generate::Kind {
         match k {
-            WorldKind::Rooms => Kind::Rooms,
-            WorldKind::Clutter => Kind::Clutter,
-            WorldKind::Maze => Kind::Maze,
+            WorldKind::Rooms => generate::Kind::Rooms,
+            WorldKind::Clutter => generate::Kind::Clutter,
+            WorldKind::Maze => generate::Kind::Maze,
         }
     }
 }
@@ -70,14 +71,14 @@ pub struct WorldArgs {
     /// The point spacing of the imported walls, m (default: a fifth of the cell, at most 0.05).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub spacing: Option<f64>,
-    /// The scenario file to write (default: stdout).
+    /// The scenario file to write (default, and `-`: stdout).
     #[arg(short = 'o', long = "out", value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
 }
 
-/// Reads a text file for the importer, naming it in errors.
-pub fn read(path: &Path) -> anyhow::Result<String> {
-    std::fs::read_to_string(path).with_context(|| format!("cannot read `{}`", path.display()))
+/// Reads a text file of the kind `kind` (a Moving AI file, a study file), naming it in errors.
+pub fn read(path: &Path, kind: &Kind) -> anyhow::Result<String> {
+    super::input::read_text(path, kind).map_err(|e| anyhow!("{e}"))
 }
 
 /// A positive, finite length option.
@@ -105,9 +106,9 @@ pub fn import(
     cell_m: f64,
     (spacing_m, spacing_from): (f64, &str),
 ) -> anyhow::Result<(Scenario, f64)> {
-    let map =
-        movingai::parse_map(&read(map_path)?).map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
-    let problems = movingai::parse_scen(&read(scen_path)?)
+    let map = movingai::parse_map(&read(map_path, &MOVINGAI)?)
+        .map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
+    let problems = movingai::parse_scen(&read(scen_path, &MOVINGAI)?)
         .map_err(|e| anyhow!("{}:{e}", scen_path.display()))?;
     let p = problems.get(row).ok_or_else(|| {
         anyhow!(
@@ -163,7 +164,7 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
             (s, header)
         }
         (_, _, Some(kind)) => {
-            let kind = Kind::from(kind);
+            let kind = generate::Kind::from(kind);
             let size = args.size.unwrap_or(kind.default_size_m());
             let g = generate::generate(generate::Spec {
                 kind,
@@ -186,8 +187,7 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
     let text = format!("{header}{}", scenario.to_toml());
     // The world is made: an error from here on is one after the work (exit 1).
     match &args.out {
-        Some(path) => std::fs::write(path, text)
-            .with_context(|| format!("cannot write `{}`", path.display()))
+        Some(path) => super::output::write_whole(path, text.as_bytes(), true)
             .map_err(|e| AfterWork::wrap(e, "nothing was written; give another -o"))?,
         None => outln!("{}", text.trim_end())?,
     }

@@ -6,6 +6,7 @@ mod config;
 mod docs;
 mod editors;
 mod exec;
+mod files;
 mod fmt;
 mod front;
 mod fuzz_harness;
