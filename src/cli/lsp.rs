@@ -35,8 +35,8 @@ pub struct LspArgs {
     pub no_analysis: bool,
 }
 
-/// The largest message the server reads, bytes.
-const MAX_MESSAGE: usize = 64 << 20;
+/// The longest line of a header the reader takes for one, bytes: a longer one is no header.
+const MAX_HEADER_LINE: u64 = 1 << 10;
 
 pub fn run(args: LspArgs) -> anyhow::Result<Exit> {
     let (to_loop, from_reader) = crossbeam_channel::unbounded::<Message>();
@@ -74,45 +74,237 @@ fn frame_error(code: ErrorCode, message: &str) {
     let _ = write_frame(&v.to_string());
 }
 
-/// Reads framed messages from stdin and passes them on until the input ends or `exit` comes.
-/// A frame whose body is not JSON, or not a JSON-RPC message, is answered with an error (parse
-/// error, invalid request), and reading goes on.
-fn read_messages(to_loop: Sender<Message>) {
-    let stdin = std::io::stdin();
-    let mut input = stdin.lock();
-    loop {
-        let mut length: Option<usize> = None;
-        let mut header_error = None;
+/// What the reader found next in its input.
+#[derive(Debug, PartialEq)]
+enum Frame {
+    /// A message's body.
+    Body(Vec<u8>),
+    /// Something that frames no message, answered with a parse error saying why; after it the
+    /// reader looks for the next `Content-Length` header.
+    Bad(String),
+    /// The input ended.
+    End,
+}
+
+/// The framing of the Language Server Protocol over a byte stream: header lines (`Name: value`,
+/// ended by CRLF or LF) up to an empty line, then `Content-Length` bytes of body. What cannot
+/// be read so (a line that is no header, a length that is no number or is negative, a block
+/// without one) is a [`Frame::Bad`], after which the reader skips to the next
+/// `Content-Length` wherever it is (the bytes skipped logged on stderr), so that a bad frame
+/// costs that frame only; a message over `MAX_LSP_MESSAGE_BYTES` is refused by its length and
+/// its body skipped unread.
+struct Frames<R> {
+    input: R,
+    /// After a bad frame: the next header is to be found.
+    lost: bool,
+    /// The body of a message refused by its length, to skip before the next frame.
+    skip: u64,
+}
+
+/// A line of the server's log, on stderr (which an editor shows); a stderr that cannot be
+/// written is no reason to stop.
+fn log(line: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "hexa lsp: {line}");
+}
+
+/// Up to 40 bytes of `bytes` as text, for a log.
+fn preview(bytes: &[u8]) -> String {
+    let shown: String = bytes
+        .iter()
+        .take(40)
+        .flat_map(|b| std::ascii::escape_default(*b))
+        .map(char::from)
+        .collect();
+    format!("\"{shown}{}\"", if bytes.len() > 40 { "…" } else { "" })
+}
+
+impl<R: BufRead> Frames<R> {
+    fn new(input: R) -> Frames<R> {
+        Frames {
+            input,
+            lost: false,
+            skip: 0,
+        }
+    }
+
+    /// Skips to just past the next `Content-Length` (in any case), logging what it skipped;
+    /// false at the end of the input.
+    fn find_header(&mut self) -> std::io::Result<bool> {
+        const NEEDLE: &[u8] = b"content-length";
+        let (mut matched, mut seen) = (0, 0u64);
+        let mut start = Vec::new();
         loop {
-            let mut line = String::new();
-            match input.read_line(&mut line) {
-                Ok(0) | Err(_) => return,
-                Ok(_) => {}
+            let buf = self.input.fill_buf()?;
+            if buf.is_empty() {
+                if seen > 0 {
+                    log(&format!(
+                        "skipped {seen} bytes at the end of the input, which frame no message: {}",
+                        preview(&start)
+                    ));
+                }
+                return Ok(false);
             }
-            let line = line.trim_end_matches(['\r', '\n']);
-            if line.is_empty() {
+            let mut used = 0;
+            let mut found = false;
+            for &b in buf {
+                used += 1;
+                if start.len() < 41 {
+                    start.push(b);
+                }
+                let b = b.to_ascii_lowercase();
+                // The needle's first letter occurs in it only there, so a failed match
+                // restarts at this byte.
+                matched = if b == NEEDLE[matched] {
+                    matched + 1
+                } else {
+                    usize::from(b == NEEDLE[0])
+                };
+                if matched == NEEDLE.len() {
+                    found = true;
+                    break;
+                }
+            }
+            self.input.consume(used);
+            seen += used as u64;
+            if found {
+                let skipped = seen - NEEDLE.len() as u64;
+                if skipped > 0 {
+                    let end = (skipped as usize).min(start.len());
+                    log(&format!(
+                        "skipped {skipped} bytes to the next Content-Length header: {}",
+                        preview(&start[..end])
+                    ));
+                }
+                return Ok(true);
+            }
+        }
+    }
+
+    /// The next frame.
+    fn next(&mut self) -> std::io::Result<Frame> {
+        if self.skip > 0 {
+            // A refused message's body, skipped unread.
+            let n = std::mem::take(&mut self.skip);
+            if std::io::copy(&mut (&mut self.input).take(n), &mut std::io::sink())? < n {
+                return Ok(Frame::End);
+            }
+        }
+        let mut first = Vec::new();
+        if self.lost {
+            if !self.find_header()? {
+                return Ok(Frame::End);
+            }
+            self.lost = false;
+            first.extend_from_slice(b"Content-Length");
+        }
+        let mut length: Option<Result<u64, String>> = None;
+        let mut line = Vec::new();
+        loop {
+            let got = super::input::read_line_limited(&mut self.input, &mut line, MAX_HEADER_LINE)?;
+            let mut whole = std::mem::take(&mut first);
+            whole.extend_from_slice(&line);
+            match got {
+                None => {
+                    self.lost = true;
+                    return Ok(Frame::Bad(format!(
+                        "a header line longer than {MAX_HEADER_LINE} bytes: {}",
+                        preview(&whole)
+                    )));
+                }
+                // The input ended, or ended inside a line.
+                Some(0) => return Ok(Frame::End),
+                Some(_) if !line.ends_with(b"\n") => return Ok(Frame::End),
+                Some(_) => {}
+            }
+            let text = whole.strip_suffix(b"\n").unwrap_or(&whole);
+            let text = text.strip_suffix(b"\r").unwrap_or(text);
+            if text.is_empty() {
                 break;
             }
-            match line.split_once(':') {
-                Some((name, value)) if name.eq_ignore_ascii_case("content-length") => {
-                    match value.trim().parse::<usize>() {
-                        Ok(n) if n <= MAX_MESSAGE => length = Some(n),
-                        _ => header_error = Some(format!("bad Content-Length `{}`", value.trim())),
+            let header = std::str::from_utf8(text)
+                .ok()
+                .filter(|t| t.bytes().all(|b| b == b'\t' || (b' '..=b'~').contains(&b)))
+                .and_then(|t| t.split_once(':'))
+                .filter(|(name, _)| {
+                    !name.is_empty()
+                        && name
+                            .bytes()
+                            .all(|b| b.is_ascii_alphanumeric() || b"-_.!#$%&'*+^`|~".contains(&b))
+                });
+            let Some((name, value)) = header else {
+                self.lost = true;
+                return Ok(Frame::Bad(format!(
+                    "a line that is no header: {}",
+                    preview(text)
+                )));
+            };
+            if name.eq_ignore_ascii_case("content-length") {
+                let value = value.trim();
+                length = Some(match value.parse::<u64>() {
+                    Ok(n) => Ok(n),
+                    Err(_) if value.starts_with('-') => {
+                        Err(format!("Content-Length `{value}` is negative"))
                     }
-                }
-                Some(_) => {}
-                None => header_error = Some(format!("malformed header line {line:?}")),
+                    Err(_) => Err(format!("bad Content-Length `{value}`: not a number")),
+                });
             }
         }
-        let Some(n) = length.filter(|_| header_error.is_none()) else {
-            let why = header_error.unwrap_or_else(|| "a message without Content-Length".into());
-            frame_error(ErrorCode::ParseError, &why);
-            continue;
-        };
-        let mut body = vec![0; n];
-        if input.read_exact(&mut body).is_err() {
-            return;
+        let limit = super::input::MAX_LSP_MESSAGE_BYTES;
+        match length {
+            None => {
+                self.lost = true;
+                Ok(Frame::Bad("a message without Content-Length".into()))
+            }
+            Some(Err(why)) => {
+                self.lost = true;
+                Ok(Frame::Bad(why))
+            }
+            Some(Ok(n)) if n > limit => {
+                // Refused by its length, at once; its body is skipped unread before the next.
+                self.skip = n;
+                Ok(Frame::Bad(format!(
+                    "a message of {n} bytes, over the limit of {} ({limit} bytes): its body is skipped",
+                    super::input::size(limit)
+                )))
+            }
+            Some(Ok(n)) => {
+                let mut body = vec![0; n as usize];
+                match self.input.read_exact(&mut body) {
+                    Ok(()) => Ok(Frame::Body(body)),
+                    Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => Ok(Frame::End),
+                    Err(e) => Err(e),
+                }
+            }
         }
+    }
+}
+
+/// A JSON-RPC id as the protocol has it: a number or a string.
+fn valid_id(id: &serde_json::Value) -> bool {
+    id.is_string() || id.as_i64().is_some_and(|n| i32::try_from(n).is_ok())
+}
+
+/// Reads framed messages from stdin and passes them on until the input ends or `exit` comes.
+/// What frames no message (see [`Frames`]), a body that is not JSON, or not a JSON-RPC message,
+/// and a request whose id is neither a number nor a string are answered with an error (parse
+/// error, invalid request; the id `null` where there is none to answer to), and reading goes on.
+fn read_messages(to_loop: Sender<Message>) {
+    let stdin = std::io::stdin();
+    let mut frames = Frames::new(stdin.lock());
+    loop {
+        let body = match frames.next() {
+            Ok(Frame::Body(body)) => body,
+            Ok(Frame::Bad(why)) => {
+                log(&why);
+                frame_error(ErrorCode::ParseError, &why);
+                continue;
+            }
+            Ok(Frame::End) => return,
+            Err(e) => {
+                log(&format!("cannot read the input: {e}"));
+                return;
+            }
+        };
         let value: serde_json::Value = match serde_json::from_slice(&body) {
             Ok(v) => v,
             Err(e) => {
@@ -123,14 +315,32 @@ fn read_messages(to_loop: Sender<Message>) {
                 continue;
             }
         };
+        let invalid = |why: String| {
+            let id = value
+                .get("id")
+                .filter(|id| valid_id(id))
+                .cloned()
+                .unwrap_or(serde_json::Value::Null);
+            let v = serde_json::json!({"jsonrpc": "2.0", "id": id, "error": {
+                "code": ErrorCode::InvalidRequest as i32, "message": why}});
+            let _ = write_frame(&v.to_string());
+        };
+        // A request's id must be one the answer can carry (lsp-server would take a request
+        // with another id for a notification, and answer nothing).
+        if let Some(id) = value.get("id").filter(|id| !valid_id(id)) {
+            if value.get("method").is_some() {
+                invalid(format!(
+                    "the id of a request is a number (32 bits) or a string, not {id}"
+                ));
+                continue;
+            }
+        }
         let msg: Message = match serde_json::from_value(value.clone()) {
             Ok(m) => m,
             Err(e) => {
-                let id = value.get("id").cloned().unwrap_or(serde_json::Value::Null);
-                let v = serde_json::json!({"jsonrpc": "2.0", "id": id, "error": {
-                    "code": ErrorCode::InvalidRequest as i32,
-                    "message": format!("not a JSON-RPC request, response or notification: {e}")}});
-                let _ = write_frame(&v.to_string());
+                invalid(format!(
+                    "not a JSON-RPC request, response or notification: {e}"
+                ));
                 continue;
             }
         };
@@ -739,6 +949,108 @@ mod tests {
             let (t, m) = token_type(h);
             assert!((t as usize) < TOKEN_TYPES.len());
             assert!(m < 1 << TOKEN_MODIFIERS.len());
+        }
+    }
+
+    /// Every frame of `input`, to its end.
+    fn frames(input: &[u8]) -> Vec<Frame> {
+        let mut f = Frames::new(input);
+        let mut all = Vec::new();
+        loop {
+            match f.next().unwrap() {
+                Frame::End => return all,
+                frame => all.push(frame),
+            }
+        }
+    }
+
+    fn body(text: &str) -> Frame {
+        Frame::Body(text.as_bytes().to_vec())
+    }
+
+    fn bad(frame: &Frame, part: &str) -> bool {
+        matches!(frame, Frame::Bad(why) if why.contains(part))
+    }
+
+    #[test]
+    fn messages_are_framed_by_their_length_whatever_the_case_and_line_ends() {
+        let got = frames(b"Content-Length: 2\r\n\r\n{}content-length:3\nContent-Type: x\n\n[1]");
+        assert_eq!(got, [body("{}"), body("[1]")]);
+    }
+
+    #[test]
+    fn after_a_negative_or_non_numeric_length_the_next_message_is_found() {
+        let input = b"Content-Length: -5\r\n\r\n{\"a\": 1}Content-Length: 2\r\n\r\n{}\
+                      Content-Length: many\r\n\r\nxyzContent-Length: 2\r\n\r\n[]";
+        let got = frames(input);
+        assert_eq!(got.len(), 4, "{got:?}");
+        assert!(bad(&got[0], "Content-Length `-5` is negative"), "{got:?}");
+        assert_eq!(got[1], body("{}"));
+        assert!(bad(&got[2], "`many`: not a number"), "{got:?}");
+        assert_eq!(got[3], body("[]"));
+    }
+
+    #[test]
+    fn random_bytes_cost_one_bad_frame_and_the_message_after_them_is_read() {
+        // A linear congruential generator's bytes, 5 KiB, with no `Content-Length` in them.
+        let mut x: u32 = 12345;
+        let mut input: Vec<u8> = (0..5 << 10)
+            .map(|_| {
+                x = x.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                (x >> 16) as u8
+            })
+            .collect();
+        input.extend_from_slice(b"Content-Length: 2\r\n\r\n{}");
+        let got = frames(&input);
+        assert_eq!(got.last(), Some(&body("{}")), "{got:?}");
+        assert!(got[..got.len() - 1]
+            .iter()
+            .all(|f| matches!(f, Frame::Bad(_))));
+        assert!(got.len() <= 3, "{got:?}");
+    }
+
+    #[test]
+    fn a_message_over_the_limit_is_refused_by_its_length_and_its_body_skipped() {
+        let n = super::super::input::MAX_LSP_MESSAGE_BYTES + 1;
+        let mut input = format!("Content-Length: {n}\r\n\r\n").into_bytes();
+        input.resize(input.len() + n as usize, b'x');
+        input.extend_from_slice(b"Content-Length: 2\r\n\r\n{}");
+        let got = frames(&input);
+        assert_eq!(got.len(), 2, "{:?}", got.first());
+        assert!(bad(&got[0], "over the limit of 64 MiB"), "{:?}", got[0]);
+        assert_eq!(got[1], body("{}"));
+        // A header line too long to be one, and a header block without a length: the reader
+        // goes on to the next length after each.
+        let long = format!("X-{}: 1\r\n\r\n", "a".repeat(5000));
+        let input = format!(
+            "{long}Content-Length: 2\r\n\r\n[]Content-Type: text\r\n\r\nContent-Length: 1\r\n\r\n1"
+        );
+        let got = frames(input.as_bytes());
+        assert_eq!(got.len(), 4, "{got:?}");
+        assert!(bad(&got[0], "a header line longer than 1024 bytes"));
+        assert_eq!(got[1], body("[]"));
+        assert!(bad(&got[2], "without Content-Length"));
+        assert_eq!(got[3], body("1"));
+    }
+
+    #[test]
+    fn ids_are_numbers_or_strings() {
+        for id in [
+            serde_json::json!(1),
+            serde_json::json!("a"),
+            serde_json::json!(-3),
+        ] {
+            assert!(valid_id(&id), "{id}");
+        }
+        for id in [
+            serde_json::json!({"a": 1}),
+            serde_json::json!([1]),
+            serde_json::json!(null),
+            serde_json::json!(1.5),
+            serde_json::json!(1u64 << 40),
+            serde_json::json!(true),
+        ] {
+            assert!(!valid_id(&id), "{id}");
         }
     }
 }

@@ -17,17 +17,40 @@ struct Session {
     stdin: ChildStdin,
     messages: Receiver<Value>,
     next_id: i64,
+    /// The server's log (stderr), when it is kept.
+    log: Option<std::thread::JoinHandle<String>>,
 }
 
 impl Session {
     fn start(args: &[&str]) -> Session {
+        Session::spawn(args, false)
+    }
+
+    /// A session whose log (stderr) is kept, for [`Session::log_and_exit_code`].
+    fn start_logged(args: &[&str]) -> Session {
+        Session::spawn(args, true)
+    }
+
+    fn spawn(args: &[&str], logged: bool) -> Session {
         let mut child = crate::cli::hexa()
             .arg("lsp")
             .args(args)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
+            .stderr(if logged {
+                Stdio::piped()
+            } else {
+                Stdio::inherit()
+            })
             .spawn()
             .expect("start hexa lsp");
+        let log = child.stderr.take().map(|mut e| {
+            std::thread::spawn(move || {
+                let mut text = String::new();
+                e.read_to_string(&mut text).ok();
+                text
+            })
+        });
         let stdin = child.stdin.take().unwrap();
         let mut stdout = BufReader::new(child.stdout.take().unwrap());
         let (tx, messages) = channel();
@@ -60,6 +83,7 @@ impl Session {
             stdin,
             messages,
             next_id: 1,
+            log,
         }
     }
 
@@ -116,6 +140,13 @@ impl Session {
     fn exit_code(mut self) -> Option<i32> {
         drop(self.stdin);
         self.child.wait().unwrap().code()
+    }
+
+    /// The exit code and the server's log, once the input is closed.
+    fn log_and_exit_code(mut self) -> (String, Option<i32>) {
+        let log = self.log.take();
+        let code = self.exit_code();
+        (log.map(|l| l.join().unwrap()).unwrap_or_default(), code)
     }
 }
 
@@ -465,6 +496,68 @@ fn lsp_diagnostics_include_the_analysis() {
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);
     assert_eq!(s.exit_code(), Some(0));
+}
+
+#[test]
+fn lsp_bad_frames_odd_ids_and_random_bytes_are_answered_and_reading_goes_on() {
+    let mut s = Session::start_logged(&["--no-analysis"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    // A negative length, then a message: the error, then the message's answer.
+    s.stdin
+        .write_all(b"Content-Length: -5\r\n\r\n{\"jsonrpc\": \"2.0\", \"id\": 99}")
+        .unwrap();
+    let e = s.wait("parse error", |m| m["error"]["code"] == -32700);
+    assert_eq!(e["id"], Value::Null);
+    assert!(
+        e["error"]["message"].as_str().unwrap().contains("-5"),
+        "{e}"
+    );
+    let r = s.request("textDocument/hover", at("file:///nowhere.ha", 0, 0));
+    assert_eq!(r["error"]["code"], -32602, "{r}");
+    // A request whose id is an object, or a fraction: invalid, answered with the id null.
+    for id in [json!({"a": 1}), json!(1.5)] {
+        let msg = json!({"jsonrpc": "2.0", "id": id, "method": "shutdown"});
+        s.raw(msg.to_string().as_bytes());
+        let e = s.wait("invalid request", |m| m["error"]["code"] == -32600);
+        assert_eq!(e["id"], Value::Null, "{e}");
+    }
+    // 5 KiB of random bytes (a linear congruential generator's): logged, and the next
+    // message is read.
+    let mut x: u32 = 2024;
+    let noise: Vec<u8> = (0..5 << 10)
+        .map(|_| {
+            x = x.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            (x >> 16) as u8
+        })
+        .collect();
+    s.stdin.write_all(&noise).unwrap();
+    let r = s.request("textDocument/hover", at("file:///nowhere.ha", 0, 0));
+    assert_eq!(r["error"]["code"], -32602, "{r}");
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null(), "{r}");
+    s.notify("exit", Value::Null);
+    let (log, code) = s.log_and_exit_code();
+    assert_eq!(code, Some(0), "{log}");
+    assert!(log.contains("is negative"), "{log}");
+    assert!(log.contains("to the next Content-Length header"), "{log}");
+
+    // A message over the limit is refused by its length alone: the answer comes before any
+    // of its body is sent. The input then ends inside it: exit 1.
+    let mut s = Session::start_logged(&["--no-analysis"]);
+    s.stdin
+        .write_all(b"Content-Length: 1099511627776\r\n\r\n")
+        .unwrap();
+    s.stdin.flush().unwrap();
+    let e = s.wait("refusal", |m| m["error"]["code"] == -32700);
+    assert!(
+        e["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("over the limit of 64 MiB"),
+        "{e}"
+    );
+    let (log, code) = s.log_and_exit_code();
+    assert_eq!(code, Some(1), "{log}");
 }
 
 #[test]
