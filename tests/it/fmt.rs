@@ -272,3 +272,59 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn fmt_check_of_a_file_whose_every_line_changes_prints_one_hunk_of_them_all() {
+    // About 1 MB of parameters, each written without the layout's spaces. The diff's time is
+    // linear in the file (the library's own test runs one of 5 MB); a hang here is the
+    // test's failure, after its patience.
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("big.ha");
+    let n = 60_000;
+    let old: String = std::iter::once("automaton big\n".to_string())
+        .chain((0..n).map(|i| format!("param p{i}={i}\n")))
+        .collect();
+    assert!(old.len() > 1_000_000);
+    std::fs::write(&file, &old).unwrap();
+    let mut child = hexa()
+        .args(["fmt", "--check"])
+        .arg(&file)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut stdout, &mut text).unwrap();
+        let _ = tx.send(text);
+    });
+    let Ok(diff) = rx.recv_timeout(std::time::Duration::from_secs(300)) else {
+        child.kill().unwrap();
+        panic!("hexa fmt --check did not end within 300 s");
+    };
+    assert_eq!(child.wait().unwrap().code(), Some(1));
+    let tidy = hexa()
+        .args(["fmt", "--stdout"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let tidy = String::from_utf8(tidy.stdout).unwrap();
+    let mut lines = diff.lines();
+    let name = file.display();
+    assert_eq!(lines.next(), Some(format!("--- a/{name}").as_str()));
+    assert_eq!(lines.next(), Some(format!("+++ b/{name}").as_str()));
+    assert_eq!(
+        lines.next(),
+        Some(format!("@@ -1,{} +1,{} @@", n + 1, n + 1).as_str())
+    );
+    assert_eq!(lines.next(), Some(" automaton big"));
+    let (removed, added): (Vec<&str>, Vec<&str>) = lines.partition(|l| l.starts_with('-'));
+    let text = |ls: &[&str]| {
+        ls.iter()
+            .map(|l| format!("{}\n", &l[1..]))
+            .collect::<String>()
+    };
+    assert_eq!(format!("automaton big\n{}", text(&removed)), old);
+    assert_eq!(format!("automaton big\n{}", text(&added)), tidy);
+}
