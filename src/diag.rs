@@ -180,17 +180,32 @@ impl<'s> Renderer<'s> {
         }
     }
 
-    /// One finding for people (see `render_human`).
+    /// One finding for people (see `render_human`). A line of its snippet longer than
+    /// `MAX_SNIPPET_LINE` is cut around the place the finding points at, with `…` where it is
+    /// cut, and a carriage return inside a line is shown as `␍`; the place and the caret stay
+    /// those of the whole line.
     pub fn human(&self, d: &Diagnostic) -> String {
-        let cd = to_codespan(d, self.file.source().len());
+        let source = *self.file.source();
+        let len = source.len();
+        match View::of(d, self.file.name(), source, &self.lines) {
+            None => self.emit(&self.file, &to_codespan(d, |s| clamp_span(s, len))),
+            Some(view) => self.emit(&view, &to_codespan(d, |s| view.map(s))),
+        }
+    }
+
+    fn emit<'f>(
+        &self,
+        files: &'f impl codespan_reporting::files::Files<'f, FileId = ()>,
+        cd: &cs::Diagnostic<()>,
+    ) -> String {
         if self.color {
             let mut buf = term::termcolor::Buffer::ansi();
-            match term::emit_to_write_style(&mut buf, &self.config, &self.file, &cd) {
+            match term::emit_to_write_style(&mut buf, &self.config, files, cd) {
                 Ok(()) => String::from_utf8_lossy(buf.as_slice()).into_owned(),
                 Err(_) => String::new(),
             }
         } else {
-            term::emit_into_string(&self.config, &self.file, &cd).unwrap_or_default()
+            term::emit_into_string(&self.config, files, cd).unwrap_or_default()
         }
     }
 
@@ -264,12 +279,13 @@ fn clamp_span(span: Span, len: usize) -> std::ops::Range<usize> {
     start..end
 }
 
-fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
+/// The finding for codespan-reporting, each span placed by `at` in the text it renders.
+fn to_codespan(d: &Diagnostic, at: impl Fn(Span) -> std::ops::Range<usize>) -> cs::Diagnostic<()> {
     let severity = match d.severity {
         Severity::Error => cs::Severity::Error,
         Severity::Warning => cs::Severity::Warning,
     };
-    let mut primary = cs::Label::primary((), clamp_span(d.span, len));
+    let mut primary = cs::Label::primary((), at(d.span));
     if let Some(l) = &d.label {
         primary = primary.with_message(l);
     }
@@ -277,7 +293,7 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
     labels.extend(
         d.secondary
             .iter()
-            .map(|l| cs::Label::secondary((), clamp_span(l.span, len)).with_message(&l.message)),
+            .map(|l| cs::Label::secondary((), at(l.span)).with_message(&l.message)),
     );
     let mut notes: Vec<String> = d.all_notes().iter().map(|n| format!("note: {n}")).collect();
     if let Some(h) = &d.help {
@@ -288,6 +304,224 @@ fn to_codespan(d: &Diagnostic, len: usize) -> cs::Diagnostic<()> {
         .with_message(&d.message)
         .with_labels(labels)
         .with_notes(notes)
+}
+
+/// The longest line a snippet shows whole, bytes; a longer one is cut.
+const MAX_SNIPPET_LINE: usize = 512;
+/// What a cut line shows before the place the finding points at on it, bytes.
+const CUT_BEFORE: usize = 80;
+/// What a cut line shows in all, bytes.
+const CUT_WIDTH: usize = 240;
+/// The mark where a line is cut.
+const CUT_MARK: &str = "…";
+/// How a carriage return inside a line is shown (one column, where a CR would send the
+/// terminal's cursor back to the start of the line).
+const CR_SHOWN: &str = "␍";
+
+/// One line of a [`View`]: the part of the source shown, and where it is in the view's text.
+struct Shown {
+    /// The line's index (from 0).
+    line: usize,
+    /// Where the line starts in the view's text.
+    at: usize,
+    /// Its length there, without the line end.
+    len: usize,
+    /// The bytes of the source shown.
+    real: std::ops::Range<usize>,
+    /// The length of the mark before them (0 where the line is not cut at its start).
+    mark: usize,
+}
+
+/// The text codespan-reporting renders for a finding whose snippet has a line too long to show
+/// whole or with a carriage return inside: the lines it shows, each cut to a window around the
+/// place the finding points at there, marked where cut, with places and line numbers those of
+/// the source.
+struct View<'s> {
+    name: &'s str,
+    source: &'s str,
+    lines: &'s LineIndex,
+    text: String,
+    shown: Vec<Shown>,
+}
+
+impl<'s> View<'s> {
+    /// The view for `d`, or `None` when every line its snippet shows is shown whole as it is.
+    fn of(
+        d: &Diagnostic,
+        name: &'s str,
+        source: &'s str,
+        lines: &'s LineIndex,
+    ) -> Option<View<'s>> {
+        let len = source.len();
+        let spans: Vec<std::ops::Range<usize>> = std::iter::once(d.span)
+            .chain(d.secondary.iter().map(|l| l.span))
+            .map(|s| clamp_span(s, len))
+            .collect();
+        // The lines codespan-reporting shows (with its default context: three lines after the
+        // start of a span over several lines, one before its end, and a single line between
+        // two shown).
+        let mut show = std::collections::BTreeSet::new();
+        for s in &spans {
+            let (a, b) = (lines.line_of(s.start), lines.line_of(s.end));
+            show.insert(a);
+            show.insert(b);
+            show.extend((a + 1..b).filter(|&l| l - a <= 3 || b - l <= 1));
+        }
+        let listed: Vec<usize> = show.iter().copied().collect();
+        for w in listed.windows(2) {
+            if w[1] == w[0] + 2 {
+                show.insert(w[0] + 1);
+            }
+        }
+        let content = |l: usize| {
+            let r = lines.content(source, l);
+            (r.len() > MAX_SNIPPET_LINE || source[r.clone()].contains('\r')).then_some(r)
+        };
+        if !show.iter().any(|&l| content(l).is_some()) {
+            return None;
+        }
+        let primary = spans[0].start;
+        let mut view = View {
+            name,
+            source,
+            lines,
+            text: String::new(),
+            shown: Vec::new(),
+        };
+        for l in show {
+            let r = lines.content(source, l);
+            let (start, end) = if r.len() <= MAX_SNIPPET_LINE {
+                (r.start, r.end)
+            } else {
+                // Around the primary span's start where it is on this line, else the first
+                // place a span starts or ends on it.
+                let focus = if r.contains(&primary) || primary == r.end {
+                    primary
+                } else {
+                    spans
+                        .iter()
+                        .flat_map(|s| [s.start, s.end])
+                        .filter(|&o| r.start <= o && o <= r.end)
+                        .min()
+                        .unwrap_or(r.start)
+                };
+                let mut start = focus.saturating_sub(CUT_BEFORE).max(r.start);
+                while !source.is_char_boundary(start) {
+                    start -= 1;
+                }
+                let mut end = (start + CUT_WIDTH).min(r.end);
+                while !source.is_char_boundary(end) {
+                    end -= 1;
+                }
+                (start, end)
+            };
+            let at = view.text.len();
+            let mark = if start > r.start { CUT_MARK.len() } else { 0 };
+            if mark > 0 {
+                view.text.push_str(CUT_MARK);
+            }
+            view.text
+                .push_str(&source[start..end].replace('\r', CR_SHOWN));
+            if end < r.end {
+                view.text.push_str(CUT_MARK);
+            }
+            view.shown.push(Shown {
+                line: l,
+                at,
+                len: view.text.len() - at,
+                real: start..end,
+                mark,
+            });
+            view.text.push('\n');
+        }
+        Some(view)
+    }
+
+    /// The line shown that holds the source's byte `offset`.
+    fn shown_at(&self, offset: usize) -> &Shown {
+        let line = self.lines.line_of(offset);
+        let i = self.shown.partition_point(|s| s.line < line);
+        &self.shown[i.min(self.shown.len() - 1)]
+    }
+
+    /// Where the source's byte `offset` is in the view's text (at the cut for one outside what
+    /// its line shows).
+    fn offset(&self, offset: usize) -> usize {
+        let s = self.shown_at(offset);
+        let o = offset.clamp(s.real.start, s.real.end);
+        let crs = self.source[s.real.start..o].matches('\r').count();
+        s.at + s.mark + (o - s.real.start) + crs * (CR_SHOWN.len() - 1)
+    }
+
+    /// A span of the source as a range of the view's text (the lines shown are in order, so
+    /// the end is not before the start).
+    fn map(&self, span: Span) -> std::ops::Range<usize> {
+        let r = clamp_span(span, self.source.len());
+        self.offset(r.start)..self.offset(r.end)
+    }
+
+    /// The source's byte offset of a byte of the view's text.
+    fn real(&self, at: usize) -> usize {
+        let i = self.shown.partition_point(|s| s.at <= at).saturating_sub(1);
+        let s = &self.shown[i];
+        let mut left = at.saturating_sub(s.at + s.mark);
+        for (o, c) in self.source[s.real.clone()].char_indices() {
+            let shown = if c == '\r' {
+                CR_SHOWN.len()
+            } else {
+                c.len_utf8()
+            };
+            if left < shown {
+                return s.real.start + o;
+            }
+            left -= shown;
+        }
+        s.real.end
+    }
+}
+
+impl<'a> codespan_reporting::files::Files<'a> for View<'_> {
+    type FileId = ();
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, (): ()) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(self.name)
+    }
+
+    fn source(&'a self, (): ()) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(&self.text)
+    }
+
+    fn line_index(&'a self, (): (), at: usize) -> Result<usize, codespan_reporting::files::Error> {
+        let i = self.shown.partition_point(|s| s.at <= at).saturating_sub(1);
+        Ok(self.shown[i].line)
+    }
+
+    fn line_range(
+        &'a self,
+        (): (),
+        line: usize,
+    ) -> Result<std::ops::Range<usize>, codespan_reporting::files::Error> {
+        // A line not shown (inside a span over many lines) is never sliced.
+        let i = self.shown.partition_point(|s| s.line < line);
+        Ok(match self.shown.get(i).filter(|s| s.line == line) {
+            Some(s) => s.at..s.at + s.len + 1,
+            None => self.text.len()..self.text.len(),
+        })
+    }
+
+    fn location(
+        &'a self,
+        (): (),
+        at: usize,
+    ) -> Result<codespan_reporting::files::Location, codespan_reporting::files::Error> {
+        let (line_number, column_number) = self.lines.line_col(self.source, self.real(at));
+        Ok(codespan_reporting::files::Location {
+            line_number,
+            column_number,
+        })
+    }
 }
 
 /// The start of every line of a source, and whether the line is ASCII (where a column in
@@ -307,6 +541,23 @@ impl LineIndex {
             .map(|(&a, &b)| source.as_bytes()[a..b - 1].is_ascii())
             .collect();
         LineIndex { starts, ascii }
+    }
+
+    /// The line (from 0) that holds byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&s| s <= offset) - 1
+    }
+
+    /// The bytes of line `line` (from 0) of `source`, without its line end (LF or CRLF).
+    fn content(&self, source: &str, line: usize) -> std::ops::Range<usize> {
+        let start = self.starts[line];
+        let end = self.starts.get(line + 1).map_or(source.len(), |&n| n - 1);
+        let end = if end > start && source.as_bytes()[end - 1] == b'\r' && end < source.len() {
+            end - 1
+        } else {
+            end
+        };
+        start..end
     }
 
     /// The 1-based line and column (in characters) of byte `offset` in `source`.

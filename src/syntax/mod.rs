@@ -28,10 +28,27 @@ const MAX_SYNTAX_ERRORS: usize = 50;
 /// Parses a whole file. Returns the tree (`None` when the file has no usable `automaton NAME`
 /// header) and every syntax error found; the tree holds only the items that parsed.
 pub fn parse(src: &str) -> (Option<ast::File>, Vec<Diagnostic>) {
-    if let Some(diag) = check_bracket_depth(src) {
+    if let Some(diag) = check_line_ends(src).or_else(|| check_bracket_depth(src)) {
         return (None, vec![diag]);
     }
     parser::parse_file(src, MAX_SYNTAX_ERRORS)
+}
+
+/// Reports the first carriage return that is not part of a CRLF line end. Lines end with LF or
+/// CRLF; a CR alone (the line end of old Mac files) would be a blank to the grammar but no line
+/// end to a `//` comment, which would then run on to the end of the file.
+fn check_line_ends(src: &str) -> Option<Diagnostic> {
+    let bytes = src.as_bytes();
+    let at = (0..bytes.len()).find(|&i| bytes[i] == b'\r' && bytes.get(i + 1) != Some(&b'\n'))?;
+    Some(
+        Diagnostic::error(
+            Code::Syntax,
+            Span::new(at, at + 1),
+            "a carriage return (CR) without a line feed: `.ha` lines end with LF or CRLF",
+        )
+        .with_label("this CR ends no line")
+        .with_help("convert the file's line ends to LF, e.g. `tr '\\r' '\\n' < OLD > NEW` for one whose lines end with CR alone"),
+    )
 }
 
 /// Scans brackets and `if`s outside comments and strings; reports the first one past

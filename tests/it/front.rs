@@ -964,3 +964,98 @@ fn front_allow_is_a_keyword_only_before_a_finding_code() {
     let second = &m.edges[1];
     assert!(src[second.span.start as usize..].starts_with("allow -> b when x > 0.25"));
 }
+
+/// The one diagnostic of `src`, rendered for people and as JSON.
+fn one_rendered(src: &str) -> (hexa::diag::Diagnostic, String, serde_json::Value) {
+    let loaded = hexa::load(src, &[]);
+    let d = loaded
+        .diagnostics
+        .iter()
+        .find(|d| d.is_error())
+        .expect("an error")
+        .clone();
+    let human = hexa::diag::render_human(std::slice::from_ref(&d), "x.ha", src, false);
+    let json = hexa::diag::render_json(std::slice::from_ref(&d), "x.ha", src);
+    (d, human, serde_json::from_str(json.trim()).unwrap())
+}
+
+#[test]
+fn front_a_carriage_return_alone_is_refused_by_name_where_it_is() {
+    // Lines ended with CR alone (old Mac files): a `//` comment would run to the end of the
+    // file; the file is refused at its first CR, whose line and column are those of the text.
+    let cr_only =
+        "automaton a\r// the state\rvar x: real = 1\rbehaviour b { der x = -x }\rinitial b\r";
+    let loaded = hexa::load(cr_only, &[]);
+    assert_eq!(loaded.diagnostics.len(), 1, "{:#?}", loaded.diagnostics);
+    let (d, human, json) = one_rendered(cr_only);
+    assert_eq!(d.code, Code::Syntax);
+    assert_eq!((d.span.start, d.span.end), (11, 12));
+    assert!(
+        d.message
+            .contains("carriage return (CR) without a line feed"),
+        "{}",
+        d.message
+    );
+    assert_eq!((&json["line"], &json["column"]), (&1.into(), &12.into()));
+    // The snippet shows each CR as `␍` (a CR would send the terminal back to the line's start),
+    // the caret under the first.
+    assert!(human.contains("--> x.ha:1:12"), "{human}");
+    assert!(!human.contains('\r'), "{human:?}");
+    let shown = human.lines().find(|l| l.starts_with("1 | ")).unwrap();
+    let caret = human
+        .lines()
+        .find(|l| l.trim_start().starts_with("| ") && l.contains('^'))
+        .unwrap();
+    let at = caret.chars().position(|c| c == '^').unwrap();
+    assert_eq!(shown.chars().nth(at), Some('␍'), "{human}");
+    // A CR alone in a comment of an LF file, on line 2; CRLF line ends are fine.
+    let stray = "automaton a\n// a note\r that goes on\nvar x: real = 1\nbehaviour b { der x = -x }\ninitial b\n";
+    let (d, _, json) = one_rendered(stray);
+    assert_eq!(d.code, Code::Syntax);
+    assert_eq!((&json["line"], &json["column"]), (&2.into(), &10.into()));
+    let crlf = stray.replace("\r that", " that").replace('\n', "\r\n");
+    assert!(hexa::load(&crlf, &[]).diagnostics.is_empty());
+}
+
+#[test]
+fn front_a_finding_on_a_very_long_line_shows_a_window_of_it_with_the_caret_in_place() {
+    // A 1 MB line with an unknown name near its end.
+    let pad = " ".repeat(1_000_000);
+    let src = format!(
+        "automaton a\nvar x: real = 1\nbehaviour b {{ der x = 1 +{pad}zz_unknown * 2 }}\ninitial b\n"
+    );
+    let (d, human, json) = one_rendered(&src);
+    assert_eq!(d.code, Code::UnknownName);
+    assert!(
+        human.len() < 2_000,
+        "{} bytes: {}",
+        human.len(),
+        &human[..2_000]
+    );
+    let column = json["column"].as_u64().unwrap();
+    let line3 = src.lines().nth(2).unwrap();
+    assert_eq!(column as usize, line3.find("zz_unknown").unwrap() + 1);
+    assert!(human.contains(&format!("--> x.ha:3:{column}")), "{human}");
+    // The line is cut on both sides, and the caret is under the name.
+    let shown = human.lines().find(|l| l.starts_with("3 | ")).unwrap();
+    assert!(
+        shown.starts_with("3 | …") && shown.ends_with("* 2 }"),
+        "{shown}"
+    );
+    // Columns on the screen are characters (`…` is one).
+    let caret = human.lines().find(|l| l.contains("^^^")).unwrap();
+    let at = caret.chars().position(|c| c == '^').unwrap();
+    let width = caret.chars().skip(at).take_while(|&c| c == '^').count();
+    let under: String = shown.chars().skip(at).take(width).collect();
+    assert_eq!(under, "zz_unknown", "{shown}\n{caret}");
+    // A line under the limit is shown whole, as it was.
+    let short = src.replace(&pad, &" ".repeat(100));
+    let (_, human, _) = one_rendered(&short);
+    assert!(
+        human.contains(&format!(
+            "3 | behaviour b {{ der x = 1 +{}zz_unknown * 2 }}",
+            " ".repeat(100)
+        )),
+        "{human}"
+    );
+}
