@@ -1,6 +1,7 @@
-//! The one writer of the files hexa is told to write (`hexa run`'s outputs, `hexa world -o`,
-//! `check --witness` and `--suggest-write`, `gait --svg`, a study's plots, `study merge -o`), so
-//! that writing one never destroys what the path names:
+//! The one writer of the files hexa is told to write whole (`hexa run`'s outputs, `hexa world
+//! -o`, `check --witness` and `--suggest-write`, `gait --svg`, a study's plots; a study's results
+//! file is appended to in place, `cli::study`), so that writing one never destroys what the
+//! path names:
 //!
 //! - a regular file (or none yet) is written beside its final path as `FILE.PID.partial` (PID:
 //!   hexa's process id) and renamed to `FILE` when the writer is done, so that two runs writing
