@@ -39,6 +39,8 @@ pub enum Target {
     Stream(PathBuf),
     /// hexa's own standard output.
     Stdout,
+    /// hexa's own standard error (`/dev/stderr`).
+    Stderr,
 }
 
 /// The directory of `/proc` that lists a process's open file descriptors, and the process's id.
@@ -73,10 +75,10 @@ impl Target {
                 // An open file descriptor (`/dev/stdout` is `/proc/self/fd/1`): not a file to
                 // replace, and hexa's own stdout is written as hexa writes it.
                 let own = pid == "self" || pid == std::process::id().to_string();
-                return Ok(if own && name == "1" {
-                    Target::Stdout
-                } else {
-                    Target::Stream(dir.join(name))
+                return Ok(match (own, name.to_str()) {
+                    (true, Some("1")) => Target::Stdout,
+                    (true, Some("2")) => Target::Stderr,
+                    _ => Target::Stream(dir.join(name)),
                 });
             }
             let full = dir.join(&name);
@@ -151,11 +153,17 @@ pub fn partial_path(path: &Path) -> PathBuf {
     with_suffix(path, ".partial")
 }
 
-/// hexa's standard output as a file of its own (a duplicate of the descriptor, so that the
-/// text goes where stdout goes, at its offset, and nothing is opened anew).
-fn stdout_file() -> std::io::Result<File> {
+/// hexa's standard output (or error) as a file of its own: a duplicate of the descriptor, so
+/// that the text goes where stdout goes, at its offset, and nothing is opened anew (which, for
+/// a stdout redirected to a file, would write from the file's start).
+pub fn own_file(stderr: bool) -> std::io::Result<File> {
     use std::os::fd::AsFd;
-    Ok(File::from(std::io::stdout().as_fd().try_clone_to_owned()?))
+    let fd = if stderr {
+        std::io::stderr().as_fd().try_clone_to_owned()
+    } else {
+        std::io::stdout().as_fd().try_clone_to_owned()
+    };
+    fd.map(File::from)
 }
 
 /// Where a file ended up when its writer was done.
@@ -195,7 +203,8 @@ impl Output {
                     .open(&p)
                     .with_context(cannot)?,
             ),
-            Target::Stdout => Sink::Stream(stdout_file().with_context(cannot)?),
+            Target::Stdout => Sink::Stream(own_file(false).with_context(cannot)?),
+            Target::Stderr => Sink::Stream(own_file(true).with_context(cannot)?),
         };
         Ok(Output {
             path: path.to_path_buf(),
