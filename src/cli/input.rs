@@ -16,7 +16,7 @@ pub struct Kind {
 }
 
 /// A `.ha` file (also on stdin for `hexa fmt -`), bytes.
-pub const MAX_HA_BYTES: u64 = 16 << 20;
+pub const MAX_HA_BYTES: u64 = 64 << 20;
 /// A scenario file, bytes: room for `MAX_OBSTACLE_POINTS` points written out one by one.
 pub const MAX_SCENARIO_BYTES: u64 = 256 << 20;
 /// A study file, bytes.
@@ -174,7 +174,7 @@ mod tests {
 
     #[test]
     fn sizes_read_as_people_write_them() {
-        assert_eq!(size(MAX_HA_BYTES), "16 MiB");
+        assert_eq!(size(MAX_HA_BYTES), "64 MiB");
         assert_eq!(size(1 << 30), "1 GiB");
         assert_eq!(size(1536), "1536 bytes");
         assert_eq!(size(2048), "2 KiB");

@@ -91,10 +91,10 @@ fn files_an_endless_input_is_refused_at_its_kinds_limit_read_no_further() {
     let nav = "automata/navigation.ha";
     // (arguments, the limit, the kind of file the message names)
     let cases: &[(&[&str], u64, &str)] = &[
-        (&["check", f], 16 << 20, "a `.ha` file"),
-        (&["run", f], 16 << 20, "a `.ha` file"),
-        (&["graph", f], 16 << 20, "a `.ha` file"),
-        (&["fmt", "--check", f], 16 << 20, "a `.ha` file"),
+        (&["check", f], 64 << 20, "a `.ha` file"),
+        (&["run", f], 64 << 20, "a `.ha` file"),
+        (&["graph", f], 64 << 20, "a `.ha` file"),
+        (&["fmt", "--check", f], 64 << 20, "a `.ha` file"),
         (&["run", nav, "--scenario", f], 256 << 20, "a scenario"),
         (&["study", f], 16 << 20, "a study file"),
         (
@@ -143,11 +143,11 @@ fn files_an_endless_stdin_to_fmt_is_refused_at_the_limit() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(
         err.contains(
-            "`<stdin>` is longer than 16 MiB (16777216 bytes), the most a `.ha` file may have"
+            "`<stdin>` is longer than 64 MiB (67108864 bytes), the most a `.ha` file may have"
         ),
         "{err}"
     );
-    assert!(sent <= (16 << 20) + 1 + (1 << 20), "{sent}");
+    assert!(sent <= (64 << 20) + 1 + (1 << 20), "{sent}");
 }
 
 #[test]
