@@ -1,7 +1,6 @@
 //! `hexa gait tripod|diagonal|wave`: the 12-slot schedule of Fig. 4 as a table, and as an SVG file.
 
 use super::{eoutln, out, outln, Exit};
-use anyhow::Context;
 use clap::Args;
 use hexa_robot::gait::schedule_table;
 use hexa_robot::{Gait, GaitPreset, Robot, RobotConfig};
@@ -56,8 +55,7 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         robot.max_omega_radps()
     )?;
     if let Some(path) = args.svg {
-        std::fs::write(&path, gait_schedule_svg(&gait))
-            .with_context(|| format!("writing {}", path.display()))?;
+        super::output::write_whole(&path, gait_schedule_svg(&gait).as_bytes(), false)?;
         eoutln!("wrote {}", path.display())?;
     }
     Ok(Exit::Ok)
