@@ -8,7 +8,8 @@
 //! and every growth must be close to linear (about 10 times the time for 10 times the size).
 
 use divan::{black_box, Bencher};
-// The generated automata, shared with the tests.
+// The generated automata, shared with the tests (some shapes are the tests' only).
+#[allow(dead_code)]
 #[path = "../tests/it/generate.rs"]
 mod generate;
 use generate::{generated, guard_chains, let_chain};

@@ -128,11 +128,15 @@ impl Numbering {
         };
         for (pc, op) in code.ops().iter().enumerate() {
             match *op {
-                Op::Compare(_, a, b, _, tol, _) | Op::Branch(a, b, _, tol, ..) => {
+                Op::Compare(_, a, b, _, tol, _)
+                | Op::Branch(a, b, _, tol, ..)
+                | Op::TryCompare(_, a, b, _, tol, _) => {
                     compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
                     untolerant[pc] = tol == 0.0;
                 }
-                Op::Within(_, a, b, ..) | Op::BranchWithin(a, b, ..) => {
+                Op::Within(_, a, b, ..)
+                | Op::BranchWithin(a, b, ..)
+                | Op::TryWithin(_, a, b, ..) => {
                     compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
                 }
                 _ => {}
@@ -391,7 +395,9 @@ impl Facts {
         };
         let band = Interval::new(lo, hi);
         match code.ops()[pc] {
-            Op::Compare(_, _, b, cmp, tol, _) | Op::Branch(_, b, cmp, tol, _, _) => {
+            Op::Compare(_, _, b, cmp, tol, _)
+            | Op::Branch(_, b, cmp, tol, _, _)
+            | Op::TryCompare(_, _, b, cmp, tol, _) => {
                 let y = f[b as usize];
                 let t = Interval::point(tol);
                 match cmp {
@@ -401,7 +407,9 @@ impl Facts {
                     Order::Eq | Order::Ne => self.add(vx, y.add(band)),
                 }
             }
-            Op::Within(_, _, b, w, _) | Op::BranchWithin(_, b, w, _, _) => {
+            Op::Within(_, _, b, w, _)
+            | Op::BranchWithin(_, b, w, _, _)
+            | Op::TryWithin(_, _, b, w, _) => {
                 let (y, w) = (f[b as usize], f[w as usize]);
                 if !w.maybe_nonfinite() {
                     let r = w.add(Interval::point(hi)).hi.max(0.0);
@@ -417,10 +425,14 @@ impl Facts {
     pub fn learn(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], holds: bool) {
         let Some(vns) = nums.compared[pc] else { return };
         match code.ops()[pc] {
-            Op::Compare(_, a, b, cmp, tol, _) | Op::Branch(a, b, cmp, tol, _, _) => {
+            Op::Compare(_, a, b, cmp, tol, _)
+            | Op::Branch(a, b, cmp, tol, _, _)
+            | Op::TryCompare(_, a, b, cmp, tol, _) => {
                 self.compared(vns, f[a as usize], f[b as usize], cmp, tol, holds)
             }
-            Op::Within(_, a, b, w, _) | Op::BranchWithin(a, b, w, _, _) => {
+            Op::Within(_, a, b, w, _)
+            | Op::BranchWithin(a, b, w, _, _)
+            | Op::TryWithin(_, a, b, w, _) => {
                 self.within(vns, f[a as usize], f[b as usize], f[w as usize], holds)
             }
             _ => {}
@@ -475,38 +487,41 @@ impl Prepared<'_> {
 
     /// The facts that the boolean `slot` having the truth `holds` at op `at` gives, through
     /// the copies, `not`, `and` (true) and `or` (false) that made it, down to comparisons;
-    /// `f` is the frame after the program.
-    fn learn_truth(
-        &self,
-        facts: &mut Facts,
-        f: &[Interval],
-        slot: Slot,
-        at: usize,
-        holds: bool,
-        depth: u32,
-    ) {
-        if depth > 32 {
-            return;
-        }
-        let Some(w) = writer_for(self.code, slot, at, holds) else {
-            return;
-        };
-        match self.code.ops()[w] {
-            Op::Copy(_, a) => self.learn_truth(facts, f, a, w, holds, depth + 1),
-            Op::Not(_, a) => self.learn_truth(facts, f, a, w, !holds, depth + 1),
-            Op::And(_, a, c) if holds => {
-                self.learn_truth(facts, f, a, w, true, depth + 1);
-                self.learn_truth(facts, f, c, w, true, depth + 1);
+    /// `f` is the frame after the program. The same through the deferred booleans of shared
+    /// names: a value the program used passed its `CheckTrap`, so no comparison it took its
+    /// truth from would have trapped.
+    fn learn_truth(&self, facts: &mut Facts, f: &[Interval], slot: Slot, at: usize, holds: bool) {
+        // Depth first, the left operand first; each (slot, op, truth) once: the deferred
+        // booleans of shared names are a graph, not a tree.
+        let mut todo = vec![(slot, at, holds, 0u32)];
+        let mut seen = std::collections::HashSet::new();
+        while let Some((slot, at, holds, depth)) = todo.pop() {
+            if depth > 32 || !seen.insert((slot, at, holds)) {
+                continue;
             }
-            Op::Or(_, a, c) if !holds => {
-                self.learn_truth(facts, f, a, w, false, depth + 1);
-                self.learn_truth(facts, f, c, w, false, depth + 1);
+            let Some(w) = writer_for(self.code, slot, at, holds) else {
+                continue;
+            };
+            let mut then = |a: Slot, t: bool| todo.push((a, w, t, depth + 1));
+            match self.code.ops()[w] {
+                Op::Copy(_, a) | Op::Lift(_, a) | Op::AfterTrap(_, _, a) => then(a, holds),
+                Op::Not(_, a) | Op::NotT(_, a) => then(a, !holds),
+                Op::And(_, a, c) | Op::AndT(_, a, c) if holds => {
+                    then(c, true);
+                    then(a, true);
+                }
+                Op::Or(_, a, c) | Op::OrT(_, a, c) if !holds => {
+                    then(c, false);
+                    then(a, false);
+                }
+                Op::Const(_, v) if crate::ops::truth(v) != holds => facts.empty = true,
+                Op::Compare(..) | Op::Within(..) | Op::TryCompare(..) | Op::TryWithin(..)
+                    if self.kept(w) =>
+                {
+                    facts.learn(self.code, &self.nums, w, f, holds)
+                }
+                _ => {}
             }
-            Op::Const(_, v) if crate::ops::truth(v) != holds => facts.empty = true,
-            Op::Compare(..) | Op::Within(..) if self.kept(w) => {
-                facts.learn(self.code, &self.nums, w, f, holds)
-            }
-            _ => {}
         }
     }
 }
@@ -699,7 +714,7 @@ impl<'c> Prepared<'c> {
     /// The facts the program's result `out` having the truth `holds` gives (`learn_truth`),
     /// `f` the frame after the program ran.
     pub fn learn_truth_after(&self, facts: &mut Facts, f: &[Interval], out: Slot, holds: bool) {
-        self.learn_truth(facts, f, out, self.code.ops().len(), holds, 0);
+        self.learn_truth(facts, f, out, self.code.ops().len(), holds);
     }
 }
 
@@ -735,11 +750,7 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
         if h.empty {
             continue;
         }
-        let still = op
-            .reads()
-            .iter()
-            .any(|(s, w)| (s..s + w as u32).any(|k| again[k as usize].maybe_nonfinite()));
-        if still {
+        if interp::may_trap(&op, &again) {
             return site;
         }
     }

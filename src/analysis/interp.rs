@@ -33,6 +33,7 @@ pub trait Val: Domain {
     fn select(c: Tri, a: Self, b: Self) -> Self;
     /// The magnitude of the value (the largest, for an interval), for relative tolerances.
     fn mag(self) -> f64;
+
     /// The value, known to be a component of the unit vector `e/|e|`: an enclosure bounds it
     /// to [−1, 1] (`Interval::unit_component`). A point is returned as it is.
     fn unit_component(self) -> Self {
@@ -435,6 +436,24 @@ fn forward(pc: usize, to: u32) -> usize {
     to.max(pc + 1)
 }
 
+/// The first of two trap slots (`ops::first_trap`): `a` where it is set, `b` where it is not,
+/// their hull where that is unknown.
+fn first_trap<V: Val>(a: V, b: V) -> V {
+    V::select(a.truth(), a, b)
+}
+
+/// Whether `op` may trap on the frame `f`: an operand of a comparison or check may be
+/// non-finite, or a deferred trap slot it checks may be set.
+pub fn may_trap<V: Val>(op: &Op, f: &[V]) -> bool {
+    match *op {
+        Op::CheckTrap(p, _) => f[p as usize].truth() != Tri::False,
+        _ => op
+            .reads()
+            .iter()
+            .any(|(s, w)| (s..s + w as u32).any(|k| f[k as usize].maybe_nonfinite())),
+    }
+}
+
 /// How far back `written_by` looks for the op that computed a slot.
 const SHAPE_WINDOW: usize = 256;
 
@@ -554,6 +573,22 @@ pub fn run<V: Val, H: Hooks<V>>(
                 hooks.decide(pc, $test, $s, scale)
             }};
         }
+        // A deferred comparison (`Op::TryCompare`): decided as every other comparison, and
+        // its trap slot, 0 or `trap_code(site)` (the hull of both where an enclosure may hold
+        // either; a point's hull is the point). It traps nowhere.
+        macro_rules! try_decide {
+            ($site:expr, $test:expr, $s:expr, $operands:expr) => {{
+                let operands = $operands;
+                let scale = operands.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
+                let t = hooks.decide(pc, $test, $s, scale);
+                let trap = if operands.iter().any(|v: &V| v.maybe_nonfinite()) {
+                    V::konst(ops::trap_code($site)).hull(V::konst(0.0))
+                } else {
+                    V::konst(0.0)
+                };
+                (V::boolean(t), trap)
+            }};
+        }
         // A conditional jump on a truth: taken when it is `$jump` and no earlier jump was
         // uncertain, not taken when it is the other value; an unknown truth is not taken and
         // makes the rest uncertain.
@@ -620,6 +655,73 @@ pub fn run<V: Val, H: Hooks<V>>(
                 if bad && !hooks.trap(pc, site) {
                     return Err(Stopped { pc, site });
                 }
+            }
+            Op::CheckTrap(p, site) => {
+                if r!(p).truth() != Tri::False && !hooks.trap(pc, site) {
+                    return Err(Stopped { pc, site });
+                }
+            }
+            Op::TryCompare(d, a, c, cmp, tol, site) => {
+                let (x, y) = (r!(a), r!(c));
+                let (test, s) = cmp.surface(x, y, V::konst(tol));
+                let (t, trap) = try_decide!(site, test, s, [x, y]);
+                r!(d) = t;
+                r!(d + 1) = trap;
+            }
+            Op::TryWithin(d, a, c, w, site) => {
+                let (x, y, wd) = (r!(a), r!(c), r!(w));
+                let s = ops::within_surface(x, y, wd);
+                let (t, trap) = try_decide!(site, Cmp::Neg, s, [x, y, wd]);
+                r!(d) = t;
+                r!(d + 1) = trap;
+            }
+            Op::Lift(d, t) => {
+                r!(d) = r!(t);
+                r!(d + 1) = V::konst(0.0);
+            }
+            Op::AndT(d, a, b) => {
+                let (ta, ap, tb, bp) = (r!(a).truth(), r!(a + 1), r!(b).truth(), r!(b + 1));
+                r!(d) = V::boolean(ta.and(tb));
+                r!(d + 1) = first_trap(ap, V::select(ta, bp, V::konst(0.0)));
+            }
+            Op::OrT(d, a, b) => {
+                let (ta, ap, tb, bp) = (r!(a).truth(), r!(a + 1), r!(b).truth(), r!(b + 1));
+                r!(d) = V::boolean(ta.or(tb));
+                r!(d + 1) = first_trap(ap, V::select(ta, V::konst(0.0), bp));
+            }
+            Op::NotT(d, a) => {
+                let (ta, ap) = (r!(a).truth(), r!(a + 1));
+                r!(d) = V::boolean(ta.not());
+                r!(d + 1) = ap;
+            }
+            Op::SelectT(d, c, a, b) => {
+                let (tc, cp) = (r!(c).truth(), r!(c + 1));
+                let (t, trap) = (
+                    V::select(tc, r!(a), r!(b)),
+                    V::select(tc, r!(a + 1), r!(b + 1)),
+                );
+                r!(d) = t;
+                r!(d + 1) = first_trap(cp, trap);
+            }
+            Op::Pick(d, c, a, b) => r!(d) = V::select(r!(c).truth(), r!(a), r!(b)),
+            Op::Pick2(d, c, a, b) => {
+                let t = r!(c).truth();
+                let (x, y) = (
+                    V::select(t, r!(a), r!(b)),
+                    V::select(t, r!(a + 1), r!(b + 1)),
+                );
+                r!(d) = x;
+                r!(d + 1) = y;
+            }
+            Op::PickTrap(d, c, a, b) => {
+                let (tc, cp) = (r!(c).truth(), r!(c + 1));
+                r!(d) = first_trap(cp, V::select(tc, r!(a), r!(b)));
+            }
+            Op::FirstTrap(d, a, b) => r!(d) = first_trap(r!(a), r!(b)),
+            Op::AfterTrap(d, p, a) => {
+                let (p, t, ap) = (r!(p), r!(a), r!(a + 1));
+                r!(d) = t;
+                r!(d + 1) = first_trap(p, ap);
             }
             _ if tight(code, pc, f) => hooks.wrote(pc, f),
             _ => {

@@ -20,20 +20,20 @@ use super::zeno::leaves;
 use super::Ctx;
 use crate::diag::finding::BandStep;
 use crate::diag::{self, Certificate, Diagnostic, Search, Standing, Witness};
-use crate::ir::vm::Op;
+use crate::ir::vm::{Op, Trap};
 use crate::ir::Code;
 use crate::sema::model::*;
 
 /// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
-/// cannot. With the outcome, the site of the trap (of the witness, or the first site that
-/// interval evaluation could not clear).
+/// cannot. With the outcome, the trap (of the witness; else at the first site that interval
+/// evaluation could not clear).
 fn find_trap(
     sp: &Space,
     pred: &[Step],
     code: &Code,
     budget: Budget,
     rng: &mut Rng,
-) -> (Found, Option<u32>) {
+) -> (Found, Option<Trap>) {
     let relevant = trap_slots(sp, pred, code);
     let mut first_site = None;
     let mut witness_site = None;
@@ -64,7 +64,7 @@ fn find_trap(
             if sp.eval_point_frame(pred, &mut f) != Some(true) {
                 return false;
             }
-            witness_site = code.run(&mut f).err().map(|t| t.site);
+            witness_site = code.run(&mut f).err();
             witness_site.is_some()
         },
     );
@@ -72,8 +72,8 @@ fn find_trap(
         Found::Witness(x) => (Found::Witness(x), witness_site),
         Found::Never => (Found::Never, None),
         other => match solve_traps(sp, pred, code, budget.samples, rng) {
-            Some((x, site)) => (Found::Witness(x), Some(site)),
-            None => (other, first_site),
+            Some((x, trap)) => (Found::Witness(x), Some(trap)),
+            None => (other, first_site.map(Trap::new)),
         },
     }
 }
@@ -197,7 +197,7 @@ fn solve_traps(
     code: &Code,
     samples: usize,
     rng: &mut Rng,
-) -> Option<(Vec<f64>, u32)> {
+) -> Option<(Vec<f64>, Trap)> {
     let targets = targets(code);
     if targets.is_empty() {
         return None;
@@ -221,7 +221,7 @@ fn solve_traps(
                 continue;
             }
             if let Err(trap) = code.run(&mut f) {
-                return Some((x, trap.site));
+                return Some((x, trap));
             }
         }
     }
@@ -239,17 +239,17 @@ fn site_text(sp: &Space, site: u32) -> String {
     sp.code.sites[site as usize].context.describe(sp.model)
 }
 
-/// Where an undecided search of behaviour `b` points: the site it could not clear, else the
+/// Where an undecided search of behaviour `b` points: the trap it could not clear, else the
 /// behaviour's name.
-fn search_span(sp: &Space, b: BehaviourId, site: Option<u32>) -> crate::syntax::ast::Span {
-    site.map_or(sp.model.behaviours[b.index()].name_span, |s| {
-        sp.code.sites[s as usize].span
+fn search_span(sp: &Space, b: BehaviourId, trap: Option<Trap>) -> crate::syntax::ast::Span {
+    trap.map_or(sp.model.behaviours[b.index()].name_span, |t| {
+        sp.code.sites[t.at as usize].span
     })
 }
 
 fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
     let model = sp.model;
-    let mut seen_sites: Vec<u32> = Vec::new();
+    let mut seen_sites: Vec<Trap> = Vec::new();
     for bi in 0..model.behaviours.len() {
         let b = BehaviourId(bi as u32);
         let cb = &sp.code.behaviours[bi];
@@ -284,20 +284,20 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
             };
             let (found, site) = find_trap(sp, &pred, code, budget, rng);
             match (found, site) {
-                (Found::Witness(x), Some(site)) => {
-                    if seen_sites.contains(&site) {
+                (Found::Witness(x), Some(trap)) => {
+                    if seen_sites.contains(&trap) {
                         continue;
                     }
-                    seen_sites.push(site);
-                    let s = &sp.code.sites[site as usize];
+                    seen_sites.push(trap);
+                    let span = sp.code.sites[trap.at as usize].span;
                     let reads = trap_slots(sp, &pred, code);
                     cx.push(
                         Diagnostic::warning(
                             diag::Code::UndefinedValue,
-                            s.span,
+                            span,
                             format!(
                                 "{} can be NaN or infinite in `{}`, {domain}",
-                                site_text(sp, site),
+                                site_text(sp, trap.site),
                                 model.behaviours[bi].name
                             ),
                         )
@@ -316,27 +316,27 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     );
                 }
                 (Found::Never, _) => {}
-                (Found::Sampled, site) => cx.record(
+                (Found::Sampled, trap) => cx.record(
                     Search::new(
                         diag::Code::UndefinedValue,
-                        search_span(sp, b, site),
+                        search_span(sp, b, trap),
                         Standing::Sampled,
                         format!(
                             "`{}`, {domain}: {} is defined",
                             model.behaviours[bi].name,
-                            site.map_or("every value".to_string(), |s| site_text(sp, s)),
+                            trap.map_or("every value".to_string(), |t| site_text(sp, t.site)),
                         ),
                     )
                     .with_sampled(sp.sampled_ranges(&trap_slots(sp, &pred, code))),
                 ),
-                (_, site) => cx.record(Search::new(
+                (_, trap) => cx.record(Search::new(
                     diag::Code::UndefinedValue,
-                    search_span(sp, b, site),
+                    search_span(sp, b, trap),
                     Standing::Undecided,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",
                         model.behaviours[bi].name,
-                        site.map_or("a value".to_string(), |s| site_text(sp, s))
+                        trap.map_or("a value".to_string(), |t| site_text(sp, t.site))
                     ),
                 )),
             }
@@ -354,7 +354,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
             let code = &sp.code.edges[e.index()].guard;
             for (pc, op) in code.ops().iter().enumerate() {
                 let (wslot, site) = match *op {
-                    Op::Within(_, _, _, w, site) | Op::BranchWithin(_, _, w, site, _) => (w, site),
+                    Op::Within(_, _, _, w, site)
+                    | Op::BranchWithin(_, _, w, site, _)
+                    | Op::TryWithin(_, _, _, w, site) => (w, site),
                     _ => continue,
                 };
                 if done.contains(&(e, pc)) {

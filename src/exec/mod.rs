@@ -817,6 +817,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             .map_err(|error| ExecError::Plant { t_s, error })
     }
 
+    /// The error of a trap: the span of the comparison or check that found it, what the
+    /// expression is part of and the values it reads.
     fn trap(&self, trap: vm::Trap) -> ExecError {
         let site = &self.code.sites[trap.site as usize];
         let values = site
@@ -838,7 +840,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         ExecError::NonFinite {
             t_s: self.t,
             behaviour: self.behaviour,
-            span: site.span,
+            span: self.code.sites[trap.at as usize].span,
             culprit: Culprit::Expression(site.context),
             values,
         }

@@ -220,7 +220,8 @@ fn thread_known(ops: &mut [Op]) {
 }
 
 /// Moves each op of the arithmetic the compiler hoisted to the top of the step (`ops[start..]`
-/// up to the first op that is not arithmetic) down to the latest point that every use of its
+/// up to the first op that is not total: arithmetic, and the deferred logic of shared names)
+/// down to the latest point that every use of its
 /// result passes through (the nearest common dominator of its uses, in the graph of forward
 /// jumps): a value that only one guard's later conjunct or one branch reads is computed only
 /// where that runs. A result the executor reads counts as used where no edge fired (after the
@@ -235,7 +236,7 @@ fn sink(ops: Vec<Op>, start: usize, fired: Slot, results: &[Out]) -> Vec<Op> {
     let end = start
         + ops[start..]
             .iter()
-            .position(|op| op.class() != crate::ops::Class::Arith)
+            .position(|op| !op.is_total())
             .unwrap_or(n - start);
     if end == start || end == n {
         return ops;

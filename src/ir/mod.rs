@@ -12,8 +12,8 @@ pub mod vm;
 
 use crate::ops::{self, Binary, Kind};
 use crate::sema::model::*;
-use crate::syntax::ast::{Axis, BinaryOp, Span, Type};
-use std::collections::HashMap;
+use crate::syntax::ast::{Axis, BinaryOp, Span, Type, UnaryOp};
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 use vm::{Op, Slot};
 
@@ -270,14 +270,31 @@ fn width(ty: Type) -> u8 {
 
 /// Lowers a checked model. Compilation cannot fail on a model `sema` accepted.
 ///
-/// Two passes: the first finds the constants, so that the second can place the constant region
-/// right after the state and the temporaries after it.
+/// Two passes (rarely more): the first finds the constants, so that the second can place the
+/// constant region right after the state and the temporaries after it, and the names to share
+/// (a `let` or guard whose body one top-level expression would lower twice), so that the
+/// second lowers every use of them as a use of their one shared value. A pass that finds more
+/// of either than the one before runs again with them.
 pub fn compile(model: &Model, options: CompileOptions) -> Compiled {
-    let consts = compile_with(model, options, None).consts;
-    compile_with(model, options, Some(&consts))
+    let (first, mut shared) = compile_with(model, options, None, HashSet::new());
+    let mut consts = first.consts;
+    loop {
+        let known = shared.len();
+        let (code, found) = compile_with(model, options, Some(&consts), shared);
+        if code.consts.len() <= consts.len() && found.len() == known {
+            return code;
+        }
+        consts = code.consts;
+        shared = found;
+    }
 }
 
-fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f64)]>) -> Compiled {
+fn compile_with(
+    model: &Model,
+    options: CompileOptions,
+    known: Option<&[(Slot, f64)]>,
+    shared: HashSet<NameKey>,
+) -> (Compiled, HashSet<NameKey>) {
     let mut next = 0u32;
     let mut alloc = |ty: Type| {
         let s = next;
@@ -311,6 +328,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         const_list: Vec::new(),
         temp_base: layout.state_len + n_consts,
         names_of: HashMap::new(),
+        shared,
     };
 
     let mut behaviours = Vec::with_capacity(model.behaviours.len());
@@ -345,7 +363,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         p.ops.push(Op::Const(holds, 1.0));
         let mut patch = Vec::new();
         for inv in &b.invariants {
-            p.site_context = Some((SiteContext::Invariant(bid), inv.span, inv));
+            p.root(SiteContext::Invariant(bid), inv.span, inv);
             let v = p.lower(inv);
             let s = p.slot_of(v);
             p.ops.push(Op::Copy(holds, s));
@@ -382,7 +400,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         .map(|(ei, e)| {
             let id = EdgeId(ei as u32);
             let mut p = cx.program(0.0);
-            p.site_context = Some((SiteContext::Guard(id), e.guard.span, &e.guard));
+            p.root(SiteContext::Guard(id), e.guard.span, &e.guard);
             let v = p.lower(&e.guard);
             let guard_out = p.slot_of(v);
             let guard = p.finish();
@@ -399,7 +417,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
     let mut p = cx.program(0.0);
     let mut writes = Vec::new();
     for (vi, v) in model.vars.iter().enumerate() {
-        p.site_context = Some((SiteContext::Init(VarId(vi as u32)), v.init.span, &v.init));
+        p.root(SiteContext::Init(VarId(vi as u32)), v.init.span, &v.init);
         let val = p.lower(&v.init);
         let out = p.materialize(val, v.ty);
         writes.push((layout.var[vi], out));
@@ -414,7 +432,7 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
     let mut p = cx.program(0.0);
     let mut writes = Vec::new();
     for (ei, e) in model.entries.iter().enumerate() {
-        p.site_context = Some((SiteContext::Entry(EntryId(ei as u32)), e.span, &e.expr));
+        p.root(SiteContext::Entry(EntryId(ei as u32)), e.span, &e.expr);
         let val = p.lower(&e.expr);
         let out = p.materialize(val, e.expr.ty);
         writes.push((layout.entry[ei], out));
@@ -429,7 +447,8 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
     let frame_len = cx.frame_len;
     let sites = cx.sites;
     let consts = cx.const_list;
-    Compiled {
+    let shared = cx.shared;
+    let code = Compiled {
         layout,
         frame_len,
         consts,
@@ -440,7 +459,8 @@ fn compile_with(model: &Model, options: CompileOptions, known: Option<&[(Slot, f
         initial_resets,
         entry_capture,
         initial: model.initial,
-    }
+    };
+    (code, shared)
 }
 
 struct Ctx<'m> {
@@ -455,6 +475,8 @@ struct Ctx<'m> {
     temp_base: u32,
     /// The names each top-level expression reads, by the expression's address.
     names_of: HashMap<usize, Arc<[NameValue]>>,
+    /// The names whose uses are lowered as uses of their shared value (`Prog::shares`).
+    shared: HashSet<NameKey>,
 }
 
 impl<'m> Ctx<'m> {
@@ -476,7 +498,7 @@ impl<'m> Ctx<'m> {
         let mut to_end = Vec::new();
         for (k, &e) in edges.iter().enumerate() {
             let guard = &model.edges[e.index()].guard;
-            p.site_context = Some((SiteContext::Guard(e), guard.span, guard));
+            p.root(SiteContext::Guard(e), guard.span, guard);
             let mut falses = Vec::new();
             let mark = p.mark();
             p.cond(guard, &mut falses);
@@ -505,10 +527,12 @@ impl<'m> Ctx<'m> {
             prefix: Vec::new(),
             pre: Vec::new(),
             pre_cse: HashMap::new(),
-            late: std::collections::HashSet::new(),
+            late: HashSet::new(),
             next,
             cse: Scoped::default(),
             names: Scoped::default(),
+            inlined: HashSet::new(),
+            deferred: HashMap::new(),
             tol,
             site_context: None,
             site_of: HashMap::new(),
@@ -520,7 +544,7 @@ impl<'m> Ctx<'m> {
         let mut p = self.program(0.0);
         let mut writes = Vec::new();
         for r in resets {
-            p.site_context = Some((SiteContext::Reset(edge, r.var), r.value.span, &r.value));
+            p.root(SiteContext::Reset(edge, r.var), r.value.span, &r.value);
             let v = p.lower(&r.value);
             let out = p.materialize(v, r.value.ty);
             writes.push((layout.var[r.var.index()], out));
@@ -541,13 +565,16 @@ enum V {
     S(Slot),
 }
 
-/// A key for sharing common subexpressions: an op's (`ops::Key`), a vec2 made of two slots, or
-/// a constant slot's load.
+/// A key for sharing common subexpressions: an op's (`ops::Key`), a vec2 made of two slots, a
+/// constant slot's load, a deferred comparison (by its op and its span, so that the trap it
+/// records is its own comparison's), or the check of a deferred trap slot.
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum Key {
     Op(ops::Key),
     Vec2(Slot, Slot),
     Load(Slot),
+    Try(ops::Key, u32, u32),
+    Check(Slot),
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
@@ -634,12 +661,16 @@ struct Prog<'c, 'm> {
     pre_cse: HashMap<Key, Slot>,
     /// The slots written by `ops` rather than `pre` (a comparison's truth, the value an `if`
     /// chose, and what is computed from them): arithmetic reading one stays in `ops`, after it.
-    late: std::collections::HashSet<Slot>,
+    late: HashSet<Slot>,
     next: u32,
     /// What the code so far computed that is not total (comparisons and their like), and the
     /// values of the names lowered so far: both forgotten at the end of a branch.
     cse: Scoped<Key, Slot>,
     names: Scoped<NameKey, V>,
+    /// The names whose bodies the top-level expression being lowered has lowered inline.
+    inlined: HashSet<NameKey>,
+    /// The deferred values of the names lowered so far (in `pre`, program-wide).
+    deferred: HashMap<NameKey, D>,
     /// Tolerance applied to ordering comparisons (invariants only).
     tol: f64,
     /// The top-level expression being lowered, for trap sites.
@@ -657,6 +688,47 @@ impl<'c, 'm> Prog<'c, 'm> {
         ops.extend(self.pre);
         ops.extend(self.ops.into_iter().map(|op| op.retarget(|to| to + offset)));
         Code::new(ops, start)
+    }
+
+    /// Starts lowering the top-level expression `expr` (for trap sites: what it is part of, and
+    /// its span where a site has none of its own).
+    fn root(&mut self, context: SiteContext, span: Span, expr: &'m TExpr) {
+        self.site_context = Some((context, span, expr));
+        self.inlined.clear();
+    }
+
+    /// Whether a use of the name `key`, whose value this branch does not know, is lowered as a
+    /// use of the name's shared value: the name is shared, or becomes so now, where the
+    /// top-level expression being lowered has lowered its body once already (a branch that
+    /// used it forgot its value). Otherwise its body is lowered here, inline. So each top-level
+    /// expression lowers each name's body at most once, and code is linear in the file
+    /// however the names nest: `guard k2 = (x > 2 or k1) and not (x < 2 and k1)` would
+    /// double per level.
+    fn shares(&mut self, key: NameKey) -> bool {
+        if self.cx.shared.contains(&key) {
+            return true;
+        }
+        if self.inlined.insert(key) {
+            return false;
+        }
+        self.cx.shared.insert(key);
+        true
+    }
+
+    /// A use of the shared name `e`: its deferred value (`defer`), checked here, where the
+    /// expression evaluates it: a comparison inside it that would have trapped traps now, at
+    /// this use, as it would have where the body was inline.
+    fn use_shared(&mut self, e: &'m TExpr) -> V {
+        let d = self.defer(e);
+        if let Some(p) = d.trap {
+            let key = Key::Check(p);
+            if self.cse.get(&key).is_none() {
+                let site = self.site(Some(e.span));
+                self.ops.push(Op::CheckTrap(p, site));
+                self.cse.insert(key, p);
+            }
+        }
+        d.v
     }
 
     /// Where the branch-local tables stand, to forget a branch with `undo`.
@@ -691,8 +763,15 @@ impl<'c, 'm> Prog<'c, 'm> {
                     todo.push(b);
                     todo.push(a);
                 }
-                TExprKind::Guard(g) => todo.push(&model.guards[g.index()].value),
-                TExprKind::Let(l) => todo.push(&model.lets[l.index()].value),
+                TExprKind::Guard(_) | TExprKind::Let(_) => {
+                    let (key, value) = name_of(model, e);
+                    if self.names.get(&key).is_none() && !self.shares(key) {
+                        todo.push(value);
+                    } else {
+                        let v = self.lower(e);
+                        self.cond_value(v, falses);
+                    }
+                }
                 TExprKind::Binary(
                     op @ (BinaryOp::Lt
                     | BinaryOp::Le
@@ -764,17 +843,17 @@ impl<'c, 'm> Prog<'c, 'm> {
                     _ => &MISSING_REAL,
                 },
             );
-            self.site_context = Some((SiteContext::Output(bid, oid), b.name_span, expr));
+            self.root(SiteContext::Output(bid, oid), b.name_span, expr);
             let v = self.lower(expr);
             outputs.push(self.materialize(v, expr.ty));
         }
         let mut ders = vec![None; model.vars.len()];
         for flow in &b.flows {
-            self.site_context = Some((
+            self.root(
                 SiteContext::Flow(bid, flow.var),
                 flow.value.span,
                 &flow.value,
-            ));
+            );
             let v = self.lower(&flow.value);
             ders[flow.var.index()] = Some(self.materialize(v, flow.value.ty));
         }
@@ -1058,13 +1137,14 @@ impl<'c, 'm> Prog<'c, 'm> {
             TExprKind::Time => V::S(layout.time),
             TExprKind::Dwell => V::S(layout.dwell),
             TExprKind::Let(_) | TExprKind::Guard(_) => {
-                let (key, value) = match &e.kind {
-                    TExprKind::Let(l) => (NameKey::Let(l.0), &model.lets[l.index()].value),
-                    TExprKind::Guard(g) => (NameKey::Guard(g.0), &model.guards[g.index()].value),
-                    _ => unreachable!(),
-                };
-                match self.names.get(&key) {
-                    Some(v) => *v,
+                let (key, value) = name_of(model, e);
+                match self.names.get(&key).copied() {
+                    Some(v) => v,
+                    None if self.shares(key) => {
+                        let v = self.use_shared(e);
+                        self.names.insert(key, v);
+                        v
+                    }
                     None => {
                         tasks.push(Task::Name(key));
                         tasks.push(Task::Lower(value));
@@ -1218,6 +1298,363 @@ impl<'c, 'm> Prog<'c, 'm> {
                 })
             }
             Binary::Logic => unreachable!("`and` and `or` are lowered as control flow"),
+        }
+    }
+}
+
+/// The key and the body of the name `e` refers to (a `let` or a named guard).
+fn name_of<'m>(model: &'m Model, e: &TExpr) -> (NameKey, &'m TExpr) {
+    match &e.kind {
+        TExprKind::Let(l) => (NameKey::Let(l.0), &model.lets[l.index()].value),
+        TExprKind::Guard(g) => (NameKey::Guard(g.0), &model.guards[g.index()].value),
+        _ => unreachable!("a name is a let or a guard"),
+    }
+}
+
+/// A deferred value (`Prog::defer`): its value, and the slot of its trap (0, or the trap code of
+/// the comparison that would have trapped first: `ops::trap_code`), `None` where none can. A
+/// boolean with a trap slot is a deferred boolean, its truth in `v` and its trap in the slot
+/// after.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct D {
+    v: V,
+    trap: Option<Slot>,
+}
+
+impl D {
+    fn plain(v: V) -> D {
+        D { v, trap: None }
+    }
+    fn pair(d: Slot) -> D {
+        D {
+            v: V::S(d),
+            trap: Some(d + 1),
+        }
+    }
+}
+
+/// A step of `Prog::defer`'s walk.
+enum DTask<'m> {
+    /// Lower this expression (its value ends on the value stack).
+    Lower(&'m TExpr),
+    /// The value on top of the stack is this name's.
+    Name(NameKey),
+    /// Combine the operands of this operator, on top of the stack.
+    Combine(&'m TExpr),
+    /// The condition of this `if` is on top of the stack: its branches follow.
+    If(&'m TExpr),
+    /// The condition and the two branches of this `if` are on top of the stack.
+    IfEnd(&'m TExpr),
+}
+
+impl<'c, 'm> Prog<'c, 'm> {
+    /// Lowers `e` in *deferred* form, for a shared name: all of it unconditionally, in `pre`,
+    /// so that it is computed once and every use reads it, and nothing in it traps. A
+    /// comparison records the trap it would make in a trap slot instead (`TryCompare`), and
+    /// `and`, `or`, `not`, `if` and every operation combine their operands' trap slots in the
+    /// order the language evaluates them, short circuits included: the trap slot names the
+    /// comparison that inline code would have trapped at, if any (`ops::Class::Deferred`). The
+    /// arithmetic is the same ops as inline, shared with it (`pre_cse`). Every name met is
+    /// lowered so once per program (`deferred`); the walk keeps its own stack.
+    fn defer(&mut self, e: &'m TExpr) -> D {
+        let model = self.cx.model;
+        let layout = self.cx.layout;
+        let mut tasks = vec![DTask::Lower(e)];
+        let mut vals: Vec<D> = Vec::new();
+        while let Some(task) = tasks.pop() {
+            match task {
+                DTask::Lower(e) => {
+                    let leaf = match &e.kind {
+                        TExprKind::Const(v) => V::K(*v),
+                        TExprKind::Param(p) => V::K(model.params[p.index()].value),
+                        TExprKind::Input(i) => V::S(layout.input[i.index()]),
+                        TExprKind::Var(v) => V::S(layout.var[v.index()]),
+                        TExprKind::Entry(x) => V::S(layout.entry[x.index()]),
+                        TExprKind::Time => V::S(layout.time),
+                        TExprKind::Dwell => V::S(layout.dwell),
+                        TExprKind::Let(_) | TExprKind::Guard(_) => {
+                            let (key, value) = name_of(model, e);
+                            if let Some(d) = self.deferred.get(&key) {
+                                vals.push(*d);
+                            } else {
+                                tasks.push(DTask::Name(key));
+                                tasks.push(DTask::Lower(value));
+                            }
+                            continue;
+                        }
+                        TExprKind::If(c, ..) => {
+                            tasks.push(DTask::If(e));
+                            tasks.push(DTask::Lower(c));
+                            continue;
+                        }
+                        TExprKind::Vec2(a, b) | TExprKind::Binary(_, a, b) => {
+                            tasks.extend([DTask::Combine(e), DTask::Lower(b), DTask::Lower(a)]);
+                            continue;
+                        }
+                        TExprKind::Within(a, b, t) => {
+                            tasks.extend([
+                                DTask::Combine(e),
+                                DTask::Lower(t),
+                                DTask::Lower(b),
+                                DTask::Lower(a),
+                            ]);
+                            continue;
+                        }
+                        TExprKind::Field(a, _) | TExprKind::Unary(_, a) => {
+                            tasks.extend([DTask::Combine(e), DTask::Lower(a)]);
+                            continue;
+                        }
+                        TExprKind::Call(_, args) => {
+                            tasks.push(DTask::Combine(e));
+                            tasks.extend(args.iter().rev().map(DTask::Lower));
+                            continue;
+                        }
+                    };
+                    vals.push(D::plain(leaf));
+                }
+                DTask::Name(key) => {
+                    let d = *vals.last().expect("a name's value was lowered");
+                    self.deferred.insert(key, d);
+                }
+                DTask::If(e) => {
+                    let TExprKind::If(_, then, els) = &e.kind else {
+                        unreachable!("an `if` task is made for an `if`")
+                    };
+                    let c = *vals.last().expect("the condition was lowered");
+                    match c.v {
+                        V::K(Value::Bool(c)) => {
+                            vals.pop();
+                            tasks.push(DTask::Lower(if c { then } else { els }));
+                        }
+                        V::K(_) => unreachable!("sema types the condition of `if` as a bool"),
+                        V::S(_) => {
+                            tasks.extend([DTask::IfEnd(e), DTask::Lower(els), DTask::Lower(then)]);
+                        }
+                    }
+                }
+                DTask::IfEnd(e) => {
+                    let b = vals.pop().expect("the `else` branch");
+                    let a = vals.pop().expect("the `then` branch");
+                    let c = vals.pop().expect("the condition");
+                    let d = self.if_deferred(e.ty, c, a, b);
+                    vals.push(d);
+                }
+                DTask::Combine(e) => {
+                    let d = self.combine_deferred(e, &mut vals);
+                    vals.push(d);
+                }
+            }
+        }
+        debug_assert_eq!(vals.len(), 1);
+        vals.pop().expect("an expression lowers to one value")
+    }
+
+    /// Combines the deferred operands of `e` (on top of `vals`, the last operand on top).
+    fn combine_deferred(&mut self, e: &'m TExpr, vals: &mut Vec<D>) -> D {
+        let n = match &e.kind {
+            TExprKind::Vec2(..) | TExprKind::Binary(..) => 2,
+            TExprKind::Within(..) => 3,
+            TExprKind::Field(..) | TExprKind::Unary(..) => 1,
+            TExprKind::Call(_, args) => args.len(),
+            _ => unreachable!("only operators are combined"),
+        };
+        let args = vals.split_off(vals.len() - n);
+        match &e.kind {
+            TExprKind::Binary(BinaryOp::And, ..) => self.and_deferred(args[0], args[1]),
+            TExprKind::Binary(BinaryOp::Or, ..) => self.or_deferred(args[0], args[1]),
+            TExprKind::Unary(UnaryOp::Not, ..) => match args[0].v {
+                V::K(Value::Bool(b)) => D::plain(V::K(Value::Bool(!b))),
+                _ => {
+                    let a = self.pair_of(args[0]);
+                    self.deferred_op(Key::Op(Op::NotT(0, a).key()), 2, |d| Op::NotT(d, a))
+                }
+            },
+            TExprKind::Binary(op, ..) if ops::Cmp::of(*op).is_some() => {
+                let cmp = ops::Cmp::of(*op).expect("a comparison");
+                let tol = self.tol;
+                self.try_deferred(
+                    &args,
+                    e.span,
+                    move |d, s| Op::Compare(d, s[0], s[1], cmp, tol, 0),
+                    move |d, s, site| Op::TryCompare(d, s[0], s[1], cmp, tol, site),
+                )
+            }
+            TExprKind::Within(..) => self.try_deferred(
+                &args,
+                e.span,
+                |d, s| Op::Within(d, s[0], s[1], s[2], 0),
+                |d, s, site| Op::TryWithin(d, s[0], s[1], s[2], site),
+            ),
+            // The rest is arithmetic, lowered as inline (its operands are never behind jumps);
+            // it records the first of its operands' traps.
+            _ => {
+                let mut plain: Vec<V> = args.iter().map(|a| a.v).collect();
+                let v = self.combine(e, &mut plain);
+                let trap = self.first_trap(args.iter().map(|a| a.trap));
+                D { v, trap }
+            }
+        }
+    }
+
+    /// The first of some trap slots, in order (`None` where none can trap).
+    fn first_trap(&mut self, traps: impl IntoIterator<Item = Option<Slot>>) -> Option<Slot> {
+        let mut first: Option<Slot> = None;
+        for t in traps.into_iter().flatten() {
+            first = Some(match first {
+                None => t,
+                Some(f) => self
+                    .deferred_op(Key::Op(Op::FirstTrap(0, f, t).key()), 1, |d| {
+                        Op::FirstTrap(d, f, t)
+                    })
+                    .v
+                    .slot(),
+            });
+        }
+        first
+    }
+
+    /// A deferred op writing `w` slots, shared by `key` program-wide: a deferred boolean for
+    /// two slots, a plain value otherwise.
+    fn deferred_op(&mut self, key: Key, w: u8, make: impl FnOnce(Slot) -> Op) -> D {
+        let d = match self.pre_cse.get(&key) {
+            Some(&d) => d,
+            None => {
+                let d = self.temp(w);
+                self.pre.push(make(d));
+                self.pre_cse.insert(key, d);
+                d
+            }
+        };
+        if w == 2 {
+            D::pair(d)
+        } else {
+            D::plain(V::S(d))
+        }
+    }
+
+    /// A boolean as a deferred boolean's first slot (a plain slot or a constant lifted, with no
+    /// trap).
+    fn pair_of(&mut self, b: D) -> Slot {
+        match (b.v, b.trap) {
+            (V::S(s), Some(t)) if t == s + 1 => s,
+            (v, trap) => {
+                let s = self.slot_of(v);
+                let lifted = self.deferred_op(Key::Op(Op::Lift(0, s).key()), 2, |d| Op::Lift(d, s));
+                match trap {
+                    None => lifted.v.slot(),
+                    Some(t) => {
+                        let l = lifted.v.slot();
+                        let key = Key::Op(Op::AfterTrap(0, t, l).key());
+                        self.deferred_op(key, 2, |d| Op::AfterTrap(d, t, l))
+                            .v
+                            .slot()
+                    }
+                }
+            }
+        }
+    }
+
+    fn and_deferred(&mut self, a: D, b: D) -> D {
+        match (a.v, b.v) {
+            (V::K(Value::Bool(false)), _) => a,
+            (V::K(Value::Bool(true)), _) => b,
+            (_, V::K(Value::Bool(true))) => a,
+            _ => {
+                let (x, y) = (self.pair_of(a), self.pair_of(b));
+                self.deferred_op(Key::Op(Op::AndT(0, x, y).key()), 2, |d| Op::AndT(d, x, y))
+            }
+        }
+    }
+
+    fn or_deferred(&mut self, a: D, b: D) -> D {
+        match (a.v, b.v) {
+            (V::K(Value::Bool(true)), _) => a,
+            (V::K(Value::Bool(false)), _) => b,
+            (_, V::K(Value::Bool(false))) => a,
+            _ => {
+                let (x, y) = (self.pair_of(a), self.pair_of(b));
+                self.deferred_op(Key::Op(Op::OrT(0, x, y).key()), 2, |d| Op::OrT(d, x, y))
+            }
+        }
+    }
+
+    /// A deferred comparison of `args` (`make`: the op, given its destination, operand slots and
+    /// site): folded as the comparison `inline` (which traps) where every operand is a constant
+    /// and the machine would not trap on them; after the operands' traps.
+    fn try_deferred(
+        &mut self,
+        args: &[D],
+        span: Span,
+        inline: impl Fn(Slot, &[Slot]) -> Op,
+        make: impl Fn(Slot, &[Slot], u32) -> Op,
+    ) -> D {
+        let values: Vec<V> = args.iter().map(|a| a.v).collect();
+        if let Some(k) = fold(inline, &values, Type::Bool) {
+            return D::plain(V::K(k));
+        }
+        let slots: Vec<Slot> = values.iter().map(|v| self.slot_of(*v)).collect();
+        let key = Key::Try(make(0, &slots, 0).key(), span.start, span.end);
+        let site = self.site(Some(span));
+        let test = self.deferred_op(key, 2, |d| make(d, &slots, site)).v.slot();
+        match self.first_trap(args.iter().map(|a| a.trap)) {
+            None => D::pair(test),
+            Some(t) => {
+                let key = Key::Op(Op::AfterTrap(0, t, test).key());
+                self.deferred_op(key, 2, |d| Op::AfterTrap(d, t, test))
+            }
+        }
+    }
+
+    /// `if c then a else b` of type `ty`, deferred, `c` not a constant.
+    fn if_deferred(&mut self, ty: Type, c: D, a: D, b: D) -> D {
+        if a == b {
+            // Its trap is the condition's, then the branch's.
+            let trap = self.first_trap([c.trap, a.trap]);
+            return D { v: a.v, trap };
+        }
+        let cp = self.pair_of(c);
+        if ty == Type::Bool {
+            let (x, y) = (self.pair_of(a), self.pair_of(b));
+            let key = Key::Op(Op::SelectT(0, cp, x, y).key());
+            return self.deferred_op(key, 2, |d| Op::SelectT(d, cp, x, y));
+        }
+        let v = if a.v == b.v {
+            a.v
+        } else {
+            let (x, y) = (self.slot_of(a.v), self.slot_of(b.v));
+            let (op, w): (Op, u8) = match ty {
+                Type::Vec2 => (Op::Pick2(0, cp, x, y), 2),
+                _ => (Op::Pick(0, cp, x, y), 1),
+            };
+            let d = self.deferred_op(Key::Op(op.key()), w, |d| match ty {
+                Type::Vec2 => Op::Pick2(d, cp, x, y),
+                _ => Op::Pick(d, cp, x, y),
+            });
+            d.v
+        };
+        let trap = match (a.trap, b.trap) {
+            (None, None) => c.trap,
+            (ta, tb) => {
+                let zero = self.slot_of(V::K(Value::Real(0.0)));
+                let (x, y) = (ta.unwrap_or(zero), tb.unwrap_or(zero));
+                let key = Key::Op(Op::PickTrap(0, cp, x, y).key());
+                Some(
+                    self.deferred_op(key, 1, |d| Op::PickTrap(d, cp, x, y))
+                        .v
+                        .slot(),
+                )
+            }
+        };
+        D { v, trap }
+    }
+}
+
+impl V {
+    /// The slot of a value known to be in one.
+    fn slot(self) -> Slot {
+        match self {
+            V::S(s) => s,
+            V::K(k) => unreachable!("{k:?} is a constant, not in a slot"),
         }
     }
 }

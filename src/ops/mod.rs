@@ -27,8 +27,28 @@ pub type Site = u32;
 /// Why a run of code stopped early.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trap {
-    /// The expression that produced the non-finite value.
+    /// The expression that produced the non-finite value: what it is part of and the names it
+    /// reads.
     pub site: Site,
+    /// The site of the comparison or check that found it, for its span: `site` itself, but
+    /// where a shared name's deferred comparison is decided at a use of the name
+    /// ([`Op::CheckTrap`]), the comparison inside the name.
+    pub at: Site,
+}
+
+impl Trap {
+    /// A trap at `site` itself.
+    #[inline(always)]
+    pub fn new(site: Site) -> Trap {
+        Trap { site, at: site }
+    }
+}
+
+/// The trap slot of a deferred comparison that would have trapped at `site`: `site + 1` (0 is
+/// "no trap"). Exact for every site index below 2⁵³.
+#[inline(always)]
+pub fn trap_code(site: Site) -> f64 {
+    site as f64 + 1.0
 }
 
 /// The slots an op runs on in `f64`: [`Op::exec_in`] reads and writes a frame through this, so
@@ -66,8 +86,16 @@ pub enum Class {
     Compare,
     /// A jump.
     Jump,
-    /// A finiteness check.
+    /// A finiteness check, or the check of a deferred trap.
     Check,
+    /// The total form of a shared name's booleans (`ir`'s deferred lowering): a comparison that
+    /// records the trap it would make instead of making it ([`Op::TryCompare`],
+    /// [`Op::TryWithin`]), and `and`, `or`, `not` and `if` on such *deferred booleans*, a truth
+    /// and a trap slot in two slots (the trap slot 0, or [`trap_code`] of the first comparison
+    /// that would have trapped, in the language's order of evaluation with its short
+    /// circuits). They never trap, so the compiler hoists them with the arithmetic; a
+    /// [`Op::CheckTrap`] traps where the value decides.
+    Deferred,
 }
 
 /// An ordering or equality test of two reals, relaxed by a tolerance for orderings.
@@ -674,41 +702,41 @@ macro_rules! define_ops {
                     Op::Compare(d, a, b, cmp, tol, site) => {
                         match cmp.eval(f.get(a), f.get(b), tol) {
                             Some(t) => f.set(d, boolean(t)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::Within(d, a, b, w, site) => {
                         match within(f.get(a), f.get(b), f.get(w)) {
                             Some(t) => f.set(d, boolean(t)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::Branch(a, b, cmp, tol, site, to) => {
                         match cmp.eval(f.get(a), f.get(b), tol) {
                             Some(true) => {}
                             Some(false) => return Ok(Some(to)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::BranchWithin(a, b, w, site, to) => {
                         match within(f.get(a), f.get(b), f.get(w)) {
                             Some(true) => {}
                             Some(false) => return Ok(Some(to)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::BranchK(a, cmp, bound, site, to) => {
                         match cmp.eval_bound(f.get(a), bound) {
                             Some(true) => {}
                             Some(false) => return Ok(Some(to)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::BranchWithinK(a, b, w, site, to) => {
                         match within(f.get(a), b, w) {
                             Some(true) => {}
                             Some(false) => return Ok(Some(to)),
-                            None => return Err(Trap { site }),
+                            None => return Err(Trap::new(site)),
                         }
                     }
                     Op::JumpIfFalse(c, to) => {
@@ -725,9 +753,72 @@ macro_rules! define_ops {
                     Op::CheckFinite(a, n, site) => {
                         for k in 0..n as usize {
                             if !f.get(a + k as Slot).is_finite() {
-                                return Err(Trap { site });
+                                return Err(Trap::new(site));
                             }
                         }
+                    }
+                    Op::CheckTrap(p, site) => {
+                        let code = f.get(p);
+                        if code != 0.0 {
+                            return Err(Trap { site, at: (code - 1.0) as Site });
+                        }
+                    }
+                    Op::TryCompare(d, a, b, cmp, tol, site) => {
+                        let (x, y) = (f.get(a), f.get(b));
+                        let (test, s) = cmp.surface(x, y, tol);
+                        f.set(d, boolean(test.holds(s)));
+                        f.set(d + 1, deferred_trap([x, y], site));
+                    }
+                    Op::TryWithin(d, a, b, w, site) => {
+                        let (x, y, w) = (f.get(a), f.get(b), f.get(w));
+                        f.set(d, boolean(Test::Neg.holds(within_surface(x, y, w))));
+                        f.set(d + 1, deferred_trap([x, y, w], site));
+                    }
+                    Op::Lift(d, t) => {
+                        f.set(d, f.get(t));
+                        f.set(d + 1, 0.0);
+                    }
+                    Op::AndT(d, a, b) => {
+                        let (at, ap, bt, bp) = (f.get(a), f.get(a + 1), f.get(b), f.get(b + 1));
+                        f.set(d, boolean(truth(at) && truth(bt)));
+                        f.set(d + 1, first_trap(ap, if truth(at) { bp } else { 0.0 }));
+                    }
+                    Op::OrT(d, a, b) => {
+                        let (at, ap, bt, bp) = (f.get(a), f.get(a + 1), f.get(b), f.get(b + 1));
+                        f.set(d, boolean(truth(at) || truth(bt)));
+                        f.set(d + 1, first_trap(ap, if truth(at) { 0.0 } else { bp }));
+                    }
+                    Op::NotT(d, a) => {
+                        let (at, ap) = (f.get(a), f.get(a + 1));
+                        f.set(d, boolean(!truth(at)));
+                        f.set(d + 1, ap);
+                    }
+                    Op::SelectT(d, c, a, b) => {
+                        let (ct, cp) = (f.get(c), f.get(c + 1));
+                        let s = if truth(ct) { a } else { b };
+                        let (t, p) = (f.get(s), f.get(s + 1));
+                        f.set(d, t);
+                        f.set(d + 1, first_trap(cp, p));
+                    }
+                    Op::Pick(d, c, a, b) => {
+                        f.set(d, if truth(f.get(c)) { f.get(a) } else { f.get(b) });
+                    }
+                    Op::Pick2(d, c, a, b) => {
+                        let s = if truth(f.get(c)) { a } else { b };
+                        let (x, y) = (f.get(s), f.get(s + 1));
+                        f.set(d, x);
+                        f.set(d + 1, y);
+                    }
+                    Op::PickTrap(d, c, a, b) => {
+                        let (ct, cp) = (f.get(c), f.get(c + 1));
+                        let p = if truth(ct) { f.get(a) } else { f.get(b) };
+                        f.set(d, first_trap(cp, p));
+                    }
+                    Op::FirstTrap(d, a, b) => f.set(d, first_trap(f.get(a), f.get(b))),
+                    Op::AfterTrap(d, p, a) => {
+                        let (p, at, ap) = (f.get(p), f.get(a), f.get(a + 1));
+                        f.set(d, at);
+                        f.set(d + 1, first_trap(p, ap));
                     }
                 }
                 Ok(None)
@@ -895,6 +986,44 @@ define_ops! {
         Jump Jump(;;) -> to;
         /// Traps at `site` unless the `n` slots from `a` are finite.
         Check CheckFinite(; a: n; n: u8, site: Site);
+        /// Traps where a deferred trap slot `p` is set (not 0), at `site` (the use of the shared
+        /// name whose value it is: what it is part of), found at the comparison the slot names
+        /// ([`Trap::at`]).
+        Check CheckTrap(; p: 1; site: Site);
+        // A deferred boolean is two slots, its truth and its trap slot (0, or the trap code of
+        // the comparison that would have trapped first); a deferred value of another type has
+        // its trap slot apart. The truth computed is that of the operands' truths, whether or
+        // not a trap is recorded: a value with a trap recorded is never used but to trap.
+        /// `d = [a cmp b, 0]`, or `[_, trap_code(site)]` where an operand is not finite (where
+        /// `Compare` would trap). The truth is the sign test of the comparison's surface
+        /// (`Cmp::surface`), which is the comparison for finite operands and what the checker's
+        /// domains enclose for any.
+        Deferred TryCompare(d: R2; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site);
+        /// `TryCompare` of `|a − b| < w`.
+        Deferred TryWithin(d: R2; a: 1, b: 1, w: 1; site: Site);
+        /// `d = [t, 0]`: a boolean slot as a deferred boolean.
+        Deferred Lift(d: R2; t: 1;);
+        /// `a and b`: a's trap, else (a true) b's.
+        Deferred AndT(d: R2; a: 2, b: 2;);
+        /// `a or b`: a's trap, else (a false) b's.
+        Deferred OrT(d: R2; a: 2, b: 2;);
+        /// `not a`, with a's trap.
+        Deferred NotT(d: R2; a: 2;);
+        /// `if c then a else b` of deferred booleans: c's trap, else the chosen one's.
+        Deferred SelectT(d: R2; c: 2, a: 2, b: 2;);
+        /// The value of `if c then a else b` of reals, `c` deferred (its trap: `PickTrap`).
+        Deferred Pick(d: 1; c: 2, a: 1, b: 1;);
+        /// `Pick` of vectors.
+        Deferred Pick2(d: 2; c: 2, a: 2, b: 2;);
+        /// The trap slot of `if c then a else b`: c's, else that of the branch c chooses (`a`,
+        /// `b`: the branches' trap slots).
+        Deferred PickTrap(d: 1; c: 2, a: 1, b: 1;);
+        /// The first of two trap slots: `a` where set, else `b` (a's expression is evaluated
+        /// first).
+        Deferred FirstTrap(d: 1; a: 1, b: 1;);
+        /// The deferred boolean `a` evaluated after an expression with the trap slot `p`: its
+        /// truth, and p where set, else a's trap.
+        Deferred AfterTrap(d: R2; p: 1, a: 2;);
     }
 }
 
@@ -912,14 +1041,38 @@ impl Func {
 }
 
 impl Op {
-    /// Whether the op is total arithmetic (class [`Class::Arith`]).
+    /// Whether the op never traps and does not jump, so that the compiler may hoist it out of
+    /// any short circuit: arithmetic (class [`Class::Arith`]) and the deferred logic of shared
+    /// names ([`Class::Deferred`]).
     pub fn is_total(&self) -> bool {
-        self.class() == Class::Arith
+        matches!(self.class(), Class::Arith | Class::Deferred)
     }
 
-    /// Whether the op compares reals (class [`Class::Compare`]).
+    /// Whether the op compares reals: the places a guard's surface can be (class
+    /// [`Class::Compare`], and the deferred comparisons [`Op::TryCompare`] and
+    /// [`Op::TryWithin`]).
     pub fn is_comparison(&self) -> bool {
-        self.class() == Class::Compare
+        self.class() == Class::Compare || matches!(self, Op::TryCompare(..) | Op::TryWithin(..))
+    }
+}
+
+/// The trap slot of a deferred comparison at `site` of `operands`: set where one is not finite.
+#[inline(always)]
+fn deferred_trap<const N: usize>(operands: [f64; N], site: Site) -> f64 {
+    if operands.iter().all(|x| x.is_finite()) {
+        0.0
+    } else {
+        trap_code(site)
+    }
+}
+
+/// The first of two trap slots: `a` where it is set, else `b`.
+#[inline(always)]
+pub fn first_trap(a: f64, b: f64) -> f64 {
+    if a != 0.0 {
+        a
+    } else {
+        b
     }
 }
 

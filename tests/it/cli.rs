@@ -19,6 +19,46 @@ pub fn run(args: &[&str]) -> Output {
     hexa().args(args).output().expect("run hexa")
 }
 
+/// Runs `hexa` with `args` as `run` does, but kills it and fails once it has run for about
+/// `patience` (counted in the sleeps between polls, no clock read): a guard against a hang, not
+/// a timing assertion.
+pub fn run_within(args: &[&str], patience: Duration) -> Output {
+    let mut child = hexa()
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run hexa");
+    fn drain(mut r: impl std::io::Read + Send + 'static) -> std::thread::JoinHandle<Vec<u8>> {
+        std::thread::spawn(move || {
+            let mut v = Vec::new();
+            let _ = r.read_to_end(&mut v);
+            v
+        })
+    }
+    let stdout = drain(child.stdout.take().unwrap());
+    let stderr = drain(child.stderr.take().unwrap());
+    let poll = Duration::from_millis(20);
+    let mut waited = Duration::ZERO;
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if waited >= patience {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("`hexa {}` did not end within {patience:?}", args.join(" "));
+        }
+        std::thread::sleep(poll);
+        waited += poll;
+    };
+    Output {
+        status,
+        stdout: stdout.join().unwrap(),
+        stderr: stderr.join().unwrap(),
+    }
+}
+
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }

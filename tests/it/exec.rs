@@ -779,3 +779,64 @@ fn a_stop_request_ends_the_run_after_a_whole_step() {
     assert_eq!(obs.records, 11);
     assert!((summary.t_end_s - 0.1).abs() < 1e-12, "{}", summary.t_end_s);
 }
+
+/// The names each level of `(x > i or k{i-1}) and not (x < i and k{i-1})` uses twice are
+/// compiled once and shared; a comparison inside one that would trap is reported as inline code
+/// reports it: where the guard evaluates it first, at that comparison, as part of the guard that
+/// uses it, with the values it reads.
+#[test]
+fn a_comparison_in_a_shared_name_traps_where_and_as_inline_code_traps() {
+    let src = "automaton t\nvar x: real = 0\nvar y: real = 0\nguard k0 = x > 0\n\
+               guard k1 = (x > 1 or k0) and not (x < 1 and k0)\n\
+               guard k2 = (x / y > 2 or k1) and not (x < 2 and k1)\n\
+               guard k3 = (x > 3 or k2) and not (x < 3 and k2)\n\
+               behaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\na -> b when k3\n";
+    let model = model_of(src);
+    let code = compile(&model, CompileOptions::default());
+    let checks = |ops: &[hexa::ir::vm::Op]| {
+        ops.iter()
+            .filter(|op| matches!(op, hexa::ir::vm::Op::CheckTrap(..)))
+            .count()
+    };
+    assert!(checks(code.edges[0].guard.ops()) > 0, "k2 is shared");
+    let summary = run(&model, &code, Options::default(), &mut Keep::default());
+    let End::Error(e @ ExecError::NonFinite { t_s, span, .. }) = &summary.end else {
+        panic!("{:?}", summary.end)
+    };
+    assert_eq!(*t_s, 0.0);
+    assert_eq!(&src[span.start as usize..span.end as usize], "x / y > 2");
+    let msg = e.message(&model);
+    assert!(
+        msg.starts_with("the guard (`k3`) of edge `a -> b` is not a finite number")
+            && msg.ends_with("(with x = 0, y = 0)"),
+        "{msg}"
+    );
+}
+
+/// A shared name is computed before the short circuits that use it, but a comparison in it
+/// traps only where the language evaluates it: `bad` (x / 0, infinite from t > 0) is read only
+/// on branches that `x > 1` and `x < 1` skip once `x > 5`.
+#[test]
+fn a_shared_name_on_a_branch_not_taken_does_not_trap() {
+    let src = "automaton t\nvar x: real = 0\nvar y: real = 0\nguard bad = x / y > 2\n\
+               guard k1 = (x > 1 or bad) and not (x < 1 and bad)\n\
+               behaviour a { der x = 1 }\nbehaviour b { der x = 1 }\ninitial a\n\
+               a -> b when x > 5 and k1\n";
+    let model = model_of(src);
+    let code = compile(&model, CompileOptions::default());
+    let mut keep = Keep {
+        model: Some(model.clone()),
+        ..Keep::default()
+    };
+    let options = Options {
+        until_s: 6.0,
+        ..Options::default()
+    };
+    let summary = run(&model, &code, options, &mut keep);
+    assert_eq!(summary.end, End::TimeLimit);
+    assert_eq!(keep.transitions.len(), 1, "{:?}", keep.transitions);
+    let (t, label) = &keep.transitions[0];
+    assert_eq!(label, "a -> b");
+    // Crossings are located to 1e-9 s.
+    assert!((t - 5.0).abs() < 1e-6, "{t}");
+}

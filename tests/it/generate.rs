@@ -74,3 +74,58 @@ pub fn guard_chains(n: usize) -> String {
     ));
     s
 }
+
+/// The chain of guards that doubled the compiled code per level before shared names: `k{i}`
+/// uses `k{i-1}` in both of its branches, and is `x > i` or so (`x >= i` for i ≥ 1). A closed
+/// automaton: x flows at 1 from 0, so `a -> b when k{n}` fires at t = n.
+pub fn doubling_chain(n: usize) -> String {
+    let mut s = String::from("automaton chain\nvar x: real = 0\nguard k0 = x > 0\n");
+    for i in 1..=n {
+        s.push_str(&format!(
+            "guard k{i} = (x > {i} or k{p}) and not (x < {i} and k{p})\n",
+            p = i - 1
+        ));
+    }
+    s.push_str(&format!(
+        "behaviour a {{ der x = 1 }}\nbehaviour b {{ der x = 1 }}\ninitial a\na -> b when k{n}\n"
+    ));
+    s
+}
+
+/// `n` levels of names each used twice in the next, in every shape the compiler shares: guards
+/// through `and`, `or`, `not` and `if`, reals and vectors chosen by `if` (with comparisons of
+/// values that may be NaN, `x / y`), fat comparisons and constants folded into them; with
+/// `robot`, a boolean input among them. Every program reads the shared values.
+pub fn shared_chains(n: usize, robot: bool) -> String {
+    let mut s = String::from("automaton shared\nvar x: real = 0 in [-50, 50]\n");
+    s.push_str("var y: real = 1 in [-50, 50]\nvar v: vec2 = [1, 0]\n");
+    let sensed = if robot {
+        s.push_str("input sensed: bool from sensor.detected\n");
+        s.push_str("output velocity: vec2 to robot.reference_velocity = [0, 0]\n");
+        "sensed and "
+    } else {
+        ""
+    };
+    s.push_str(&format!(
+        "let r0 = x / y\nguard k0 = {sensed}r0 > 0\nlet m0 = if x > 0 then y else -y\n\
+         let w0 = if k0 then v else -v\nguard j0 = y > x or {}\n",
+        if robot { "not sensed" } else { "1 > 2" }
+    ));
+    for i in 1..=n {
+        let p = i - 1;
+        s.push_str(&format!(
+            "guard k{i} = (x > {i} or k{p}) and not (x < {i} and k{p})\n\
+             let m{i} = if m{p} > {i} then m{p} - 1 else m{p} + r0 * norm(w{p})\n\
+             let w{i} = if k{p} or x == y within 0.5 then w{p} else rotate(w{p}, 0.1)\n\
+             guard j{i} = if k{p} then j{p} else not j{p} and (1 < 2) or m{p} > w{p}.x\n"
+        ));
+    }
+    s.push_str(&format!(
+        "behaviour a {{\n    der x = 1\n    der y = m{n} / (1 + abs(m{n}))\n    der v = w{n} - v\n    \
+         invariant x < 1000 or j{n}\n}}\n\
+         behaviour b {{\n    der x = -1\n    der y = if k{n} then 1 else -1\n}}\ninitial a\n\
+         a -> b when k{n} and norm(w{n}) > 0.5 or j{n} and (2 > 1)\n\
+         b -> a when not k{n} or (1 > 2) or m{n} > 100 do y := m{n}\n"
+    ));
+    s
+}

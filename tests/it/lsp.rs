@@ -542,3 +542,18 @@ fn apply(text: &str, edits: &[Value]) -> String {
     }
     out
 }
+
+#[test]
+fn lsp_a_chain_of_40_doubling_guards_gets_the_checks_diagnostics() {
+    // The guards' inline code doubled per level: the server published nothing for 20 s at 16
+    // levels. Shared, the analysis decides every search at 40 and finds nothing.
+    let mut s = Session::start(&["--time-budget", "60s"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    let uri = "file:///work/chain.ha";
+    s.open(uri, &crate::generate::doubling_chain(40));
+    assert_eq!(s.diagnostics(uri, 1), Vec::<Value>::new());
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), Some(0));
+}

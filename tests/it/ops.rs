@@ -99,6 +99,8 @@ fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
         Op::Within(_, a, b, w, _) | Op::BranchWithin(a, b, w, _, _) => {
             hexa::ops::within(r(a), r(b), r(w))
         }
+        Op::TryCompare(_, a, b, cmp, tol, _) => cmp.eval(r(a), r(b), tol),
+        Op::TryWithin(_, a, b, w, _) => hexa::ops::within(r(a), r(b), r(w)),
         Op::BranchK(a, cmp, bound, _, _) => cmp.eval_bound(r(a), bound),
         Op::BranchWithinK(a, b, w, _, _) => hexa::ops::within(r(a), b, w),
         _ => unreachable!("{op:?} is no comparison"),
@@ -106,11 +108,12 @@ fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
 }
 
 /// How many ops of `code` load and compute before the first comparison, jump or check: the
-/// compiler puts all arithmetic there, so every later op reads values computed by then.
+/// compiler puts all arithmetic there (and the deferred logic of shared names), so every later
+/// op reads values computed by then.
 fn prefix(code: &Code) -> usize {
     code.ops()
         .iter()
-        .position(|op| !matches!(op.class(), Class::Arith | Class::Load))
+        .position(|op| !(op.is_total() || op.class() == Class::Load))
         .unwrap_or(code.ops().len())
 }
 
@@ -250,23 +253,33 @@ fn agree(
             }
             // A comparison the intervals decide holds or fails at every point; one that traps
             // at a point may trap over the box.
-            // Its operands: as the machine computed them where it ran it, else as the
-            // arithmetic before the jumps did (unless one is computed behind them).
+            // Its operands: as the prefix computed them for one in it (a deferred comparison,
+            // which reads the state before the program writes it), as the machine computed
+            // them where it ran it, else as the arithmetic before the jumps did (unless one is
+            // computed behind them).
             for (pc, op) in code.ops().iter().enumerate() {
                 if !op.is_comparison() {
                     continue;
                 }
-                let frame = if ran.contains(&pc) {
+                let frame = if pc < pre {
+                    &fp
+                } else if ran.contains(&pc) {
                     &fs
                 } else if op.reads().iter().any(|(s, _)| late.contains(&s)) {
                     continue;
                 } else {
                     &fp
                 };
+                // A deferred comparison records its trap in its trap slot instead.
+                let flagged = |pc: usize| match *op {
+                    Op::TryCompare(d, ..) | Op::TryWithin(d, ..) => {
+                        let site = op.site().expect("a deferred comparison has a site");
+                        encloses(fi[d as usize + 1], hexa::ops::trap_code(site))
+                    }
+                    _ => record.trapped.contains(&pc),
+                };
                 match (point_truth(op, frame), record.decided.get(&pc)) {
-                    (None, _)
-                        if record.decided.contains_key(&pc) && !record.trapped.contains(&pc) =>
-                    {
+                    (None, _) if record.decided.contains_key(&pc) && !flagged(pc) => {
                         return Err(format!("{}: {op:?} traps, unflagged over the box", at()))
                     }
                     (Some(t), Some(&d)) if d != Tri::Unknown && d != Tri::from_bool(t) => {
@@ -792,5 +805,47 @@ fn ops_surface_tests_are_the_machines_comparisons() {
                 "{x} {cmp:?} {y} ± {tol}"
             );
         }
+    }
+}
+
+/// Shared names (each used twice by the next, in every shape the compiler shares) compile to
+/// deferred code, which the machine, the checker's interpreters and the fused steps read alike:
+/// the differential tests over every program, closed and with a robot's boolean input.
+#[test]
+fn ops_shared_names_agree_in_every_domain_and_fuse_to_the_same_steps() {
+    for robot in [false, true] {
+        let src = crate::generate::shared_chains(6, robot);
+        let what = format!("shared_chains(6, {robot})");
+        let model = hexa::load(&src, &[])
+            .model
+            .unwrap_or_else(|| panic!("{what}: no model"));
+        let c = compile(&model, CompileOptions::default());
+        let kinds: HashSet<String> = programs(&c)
+            .iter()
+            .flat_map(|(_, code)| code.ops().iter())
+            .map(|op| format!("{:?}", op.kind()))
+            .collect();
+        let mut want = vec![
+            "TryCompare",
+            "TryWithin",
+            "AndT",
+            "OrT",
+            "NotT",
+            "SelectT",
+            "Pick",
+            "Pick2",
+            "PickTrap",
+            "FirstTrap",
+            "AfterTrap",
+            "CheckTrap",
+        ];
+        if robot {
+            want.push("Lift");
+        }
+        for k in want {
+            assert!(kinds.contains(k), "{what}: no {k}: {kinds:?}");
+        }
+        agree_everywhere(&src, &what, 40, 3).unwrap_or_else(|e| panic!("{e}"));
+        fused_agrees(&src, &what, 200, 5).unwrap_or_else(|e| panic!("{e}"));
     }
 }

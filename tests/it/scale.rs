@@ -10,7 +10,7 @@ use hexa::sema::model::Model;
 use hexa::Outcome;
 
 use crate::front::{hexa, scratch};
-use crate::generate::{generated, guard_chains, let_chain};
+use crate::generate::{doubling_chain, generated, guard_chains, let_chain};
 
 /// The stack of a test thread (2 MiB), asked for explicitly so that the bound holds whatever the
 /// harness's default.
@@ -323,4 +323,80 @@ fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack
     );
     let loaded = in_test_stack(move || hexa::load(&src, &[]));
     assert_eq!(loaded.outcome(false), Outcome::Malformed);
+}
+
+/// The ops of every program of `code`.
+fn ops_of(code: &Compiled) -> usize {
+    let b = code.behaviours.iter().map(|b| {
+        b.step.ops().len() + b.guards.ops().len() + b.flows.ops().len() + b.invariant.ops().len()
+    });
+    let e = code
+        .edges
+        .iter()
+        .map(|e| e.guard.ops().len() + e.resets.ops().len());
+    b.chain(e).sum::<usize>()
+        + code.var_init.ops().len()
+        + code.initial_resets.ops().len()
+        + code.entry_capture.ops().len()
+}
+
+#[test]
+fn scale_a_chain_of_guards_each_using_the_last_twice_compiles_to_code_linear_in_it() {
+    // Inline, `k{i}` held two copies of `k{i-1}`: 2^n. Shared, each level adds the same ops
+    // (the count per level is in `benches/check.rs`).
+    let sizes: Vec<usize> = [20, 40, 80]
+        .into_iter()
+        .map(|n| ops_of(&load_compile(&doubling_chain(n)).1))
+        .collect();
+    assert_eq!(sizes[2] - sizes[1], 2 * (sizes[1] - sizes[0]), "{sizes:?}");
+    assert!(sizes[2] < 40 * 80, "{sizes:?}");
+}
+
+/// How long a command of these tests may run before it counts as hung: a guard, not a timing
+/// assertion.
+const PATIENCE: std::time::Duration = std::time::Duration::from_secs(60);
+
+/// The 40-level chain through the binary: `check` with and without the analysis, `run` to the
+/// edge at t = 40 (every level's guard evaluated at every step). Before shared names each of
+/// these took longer than a test may (the compiled code doubled per level); here they end.
+#[test]
+fn scale_a_chain_of_40_doubling_guards_checks_and_runs_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("chain.ha");
+    std::fs::write(&file, doubling_chain(40)).unwrap();
+    let f = file.to_str().unwrap();
+    for extra in [&[][..], &["--no-analysis"][..]] {
+        let out = crate::cli::run_within(&[&["check", f][..], extra].concat(), PATIENCE);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{extra:?}: {err}");
+        let want = if extra.is_empty() {
+            "0 errors, 0 warnings; every search decided"
+        } else {
+            "0 errors, 0 warnings; not analysed"
+        };
+        assert!(err.contains(want), "{extra:?}: {err}");
+    }
+    let events = dir.path().join("events.jsonl");
+    let args = [
+        "run",
+        f,
+        "--until",
+        "45",
+        "--events",
+        events.to_str().unwrap(),
+    ];
+    let out = crate::cli::run_within(&args, PATIENCE);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let text = std::fs::read_to_string(&events).unwrap();
+    let fired: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .filter(|e| e["event"] == "transition")
+        .collect();
+    assert_eq!(fired.len(), 1, "{text}");
+    assert_eq!(fired[0]["edge"], "a -> b");
+    // x = t reaches 40 at t = 40: crossings are located to 1e-9 s.
+    let t = fired[0]["t"].as_f64().unwrap();
+    assert!((t - 40.0).abs() < 1e-6, "{t}");
 }
