@@ -33,6 +33,10 @@ const ROUNDS: usize = 16;
 /// lengths relative to the point's magnitude (1 + max |x|), for a thin band.
 const DEEP: [f64; 3] = [0.5, 0.1, 0.01];
 const PUSHES: [f64; 5] = [1e-10, 1e-8, 1e-6, 1e-4, 1e-2];
+/// The comparisons a move tries flipping: the last ones the program reached (where its
+/// evaluation was decided: the conjunct an `and` failed at). Each try runs the program, so
+/// that a move costs a bounded number of runs of it, however many comparisons it has.
+const FLIPS: usize = 64;
 
 /// One program of a predicate: its code, the slot of its truth, and the truth wanted.
 type Program<'a> = (&'a Code, u32, bool);
@@ -180,10 +184,16 @@ fn moved(
 ) -> Option<Vec<f64>> {
     let code = prog.0;
     let from = trace(sp, prog, x, None)?;
-    let flips: Vec<(usize, Run)> = (from.reached.iter())
-        .filter_map(|&(pc, _)| Some((pc, trace(sp, prog, x, Some(pc))?)))
-        .filter(|(_, r)| r.better_than(&from))
-        .collect();
+    let last = from.reached.len().saturating_sub(FLIPS);
+    let mut flips: Vec<(usize, Run)> = Vec::new();
+    for &(pc, _) in &from.reached[last..] {
+        if sp.out_of_time() {
+            return None;
+        }
+        if let Some(r) = trace(sp, prog, x, Some(pc)).filter(|r| r.better_than(&from)) {
+            flips.push((pc, r));
+        }
+    }
     // The flips that give the truth, else those that get further.
     let fixing = flips.iter().any(|(_, r)| r.gives);
     let mut near: Vec<(f64, usize)> = (flips.iter())

@@ -211,6 +211,8 @@ pub struct Space<'a> {
     pub numbering: Numbering,
     guards: Vec<Prepared<'a>>,
     invariants: Vec<Prepared<'a>>,
+    /// Each behaviour's flows, prepared for running under facts.
+    flows: Vec<Prepared<'a>>,
     /// Per edge, what its jump does to the facts: the state slots it writes (resets, `dwell`,
     /// the entry values) and the number each entry slot then holds.
     jumps: Vec<JumpFacts>,
@@ -427,6 +429,11 @@ impl<'a> Space<'a> {
             .iter()
             .map(|b| Prepared::new(&numbering, &b.invariant))
             .collect();
+        let flows = code
+            .behaviours
+            .iter()
+            .map(|b| Prepared::new(&numbering, &b.flows))
+            .collect();
         let captured = numbering.number(&code.entry_capture).out;
         let jumps = code
             .edges
@@ -481,6 +488,7 @@ impl<'a> Space<'a> {
             numbering,
             guards,
             invariants,
+            flows,
             jumps,
             clusters,
             scales,
@@ -759,8 +767,7 @@ impl<'a> Space<'a> {
             return None;
         }
         let cb = &self.code.behaviours[b.index()];
-        let nums = Prepared::new(&self.numbering, &cb.flows);
-        let mut h = Under::new(&facts, nums.numbers());
+        let mut h = Under::new(&facts, self.flows[b.index()].numbers());
         h.run(cb.flows.ops(), f);
         if h.empty {
             return None;
