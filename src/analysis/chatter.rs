@@ -43,6 +43,9 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     for _ in 0..cx.options.samples {
         let x0 = sp.sample(rng);
         for &pc in &atoms {
+            if sp.out_of_time() {
+                return None;
+            }
             let Some(x) = surface::project(sp, code, pc, &x0) else {
                 continue;
             };

@@ -36,6 +36,8 @@ use crate::diag::{Diagnostic, Search};
 use crate::ir::{self, CompileOptions};
 use crate::sema::model::Model;
 use space::{Rng, Space};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
 
 /// How hard the analysis tries.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,8 +51,12 @@ pub struct Options {
     /// finished, which is what `budget` set to that round's boxes gives (`Report::effort`). A
     /// round the time runs out in is dropped, but for the first, whose searches are then cut
     /// short. Which round is reached depends on the machine: the result is deterministic only
-    /// without a time budget.
+    /// without a time budget. It counts from `started`, compile included.
     pub time_budget: Option<std::time::Duration>,
+    /// When the time budget started counting: the start of the whole check (`hexa check`'s
+    /// file, the language server's text), so that the front end's time is within it too;
+    /// `None`: when the analysis starts.
+    pub started: Option<Instant>,
     /// Random points tried before a search bisects, and candidate points per local search.
     pub samples: usize,
     /// The run's step, s (for `thin-fat-guard`).
@@ -68,6 +74,7 @@ impl Default for Options {
         Options {
             budget: 1000,
             time_budget: None,
+            started: None,
             samples: 32,
             dt_s: crate::exec::DEFAULT_DT_S,
             horizon_s: crate::exec::DEFAULT_UNTIL_S,
@@ -141,8 +148,17 @@ impl Ctx {
 /// errors, and adds its findings to `loaded.diagnostics`, kept in span order. Returns the rest
 /// of the report (its `diagnostics` moved out), or `None` when the analysis did not run.
 pub fn extend(loaded: &mut crate::Loaded, options: &Options) -> Option<Report> {
+    extend_unless(loaded, options, None)
+}
+
+/// [`extend`], stopped early where `cancel` is set (see [`analyse_unless`]).
+pub fn extend_unless(
+    loaded: &mut crate::Loaded,
+    options: &Options,
+    cancel: Option<&AtomicBool>,
+) -> Option<Report> {
     let model = loaded.model.as_ref().filter(|_| !loaded.has_errors())?;
-    let mut report = analyse(model, options);
+    let mut report = analyse_unless(model, options, cancel);
     loaded.diagnostics.append(&mut report.diagnostics);
     loaded
         .diagnostics
@@ -153,23 +169,28 @@ pub fn extend(loaded: &mut crate::Loaded, options: &Options) -> Option<Report> {
 /// Runs every analysis on a checked model, within `options.budget` per proof, or in rounds of
 /// growing budgets within `options.time_budget` (see `Options`).
 pub fn analyse(model: &Model, options: &Options) -> Report {
+    analyse_unless(model, options, None)
+}
+
+/// [`analyse`], stopped early where another thread sets `cancel` (the language server, when an
+/// edit makes the text stale): every search polls it as it polls the deadline, and the report
+/// is then that of a round cut short, its open searches undecided.
+pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBool>) -> Report {
+    let deadline = options
+        .time_budget
+        .map(|t| options.started.unwrap_or_else(Instant::now) + t);
     let code = ir::compile(model, CompileOptions::default());
-    let Some(time) = options.time_budget else {
-        return round(model, &code, options, None);
-    };
-    let deadline = std::time::Instant::now() + time;
-    let mut best = round(model, &code, options, Some(deadline));
+    let stop = space::Stop { deadline, cancel };
+    if deadline.is_none() {
+        return round(model, &code, options, stop);
+    }
+    let mut best = round(model, &code, options, stop);
     let mut budget = options.budget.max(1);
     let mut rounds = 1;
     while !best.effort.cut_short && best.has_open_searches() && budget < MAX_ROUND_BUDGET {
         budget = budget.saturating_mul(4).min(MAX_ROUND_BUDGET);
         rounds += 1;
-        let next = round(
-            model,
-            &code,
-            &Options { budget, ..*options },
-            Some(deadline),
-        );
+        let next = round(model, &code, &Options { budget, ..*options }, stop);
         if next.effort.cut_short {
             break;
         }
@@ -180,14 +201,9 @@ pub fn analyse(model: &Model, options: &Options) -> Report {
     best
 }
 
-/// One analysis at `options.budget`, its searches stopped at `deadline`.
-fn round(
-    model: &Model,
-    code: &ir::Compiled,
-    options: &Options,
-    deadline: Option<std::time::Instant>,
-) -> Report {
-    let sp = Space::new(model, code, options.horizon_s).with_deadline(deadline);
+/// One analysis at `options.budget`, its searches stopped by `stop`.
+fn round(model: &Model, code: &ir::Compiled, options: &Options, stop: space::Stop) -> Report {
+    let sp = Space::new(model, code, options.horizon_s).with_stop(stop);
     let mut cx = Ctx {
         options: *options,
         report: Report::default(),

@@ -337,26 +337,28 @@ pub fn prove(
             // A comparison through an operation with a jump need not come near its surface
             // near x: then nothing is concluded.
             let tainted = || rates(g1, f, &[], &written).0.iter().any(|r| r.3);
+            // Out of time, no box is apart: the branch and bound then ends undecided.
             plain1
                 && !tainted()
                 && atoms.iter().all(|&pc| {
-                    e21.iter().all(|&e2| {
-                        let near = Step::Near(e1, pc, -NEAR, NEAR);
-                        let mut facts = Facts::default();
-                        let mut g = f.to_vec();
-                        if !reads_written(&sp.code.edges[e2.index()].guard) {
-                            let pred = [near, Step::Guard(e2, true)];
-                            return sp.eval_box_facts(&pred, &mut g, &mut facts) == Tri::False;
-                        }
-                        if sp.eval_box_facts(&[near, Step::Jump(e1)], &mut g, &mut facts)
-                            == Tri::False
-                        {
-                            return true;
-                        }
-                        let mut f2 = sp.interval_frame(&widened(&g[..n]));
-                        let pred = [Step::Guard(e2, true)];
-                        sp.eval_box_facts(&pred, &mut f2, &mut facts) == Tri::False
-                    })
+                    !sp.out_of_time()
+                        && e21.iter().all(|&e2| {
+                            let near = Step::Near(e1, pc, -NEAR, NEAR);
+                            let mut facts = Facts::default();
+                            let mut g = f.to_vec();
+                            if !reads_written(&sp.code.edges[e2.index()].guard) {
+                                let pred = [near, Step::Guard(e2, true)];
+                                return sp.eval_box_facts(&pred, &mut g, &mut facts) == Tri::False;
+                            }
+                            if sp.eval_box_facts(&[near, Step::Jump(e1)], &mut g, &mut facts)
+                                == Tri::False
+                            {
+                                return true;
+                            }
+                            let mut f2 = sp.interval_frame(&widened(&g[..n]));
+                            let pred = [Step::Guard(e2, true)];
+                            sp.eval_box_facts(&pred, &mut f2, &mut facts) == Tri::False
+                        })
                 })
         };
         let mut test = |bx: &[Interval]| -> Tri {

@@ -23,6 +23,8 @@ use crate::ops::Slot;
 use crate::sema::model::*;
 use crate::syntax::ast::Type;
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 /// Where witnesses of positions are sampled (every vec2 port and vec2 variable without a
 /// range), m per axis.
@@ -33,6 +35,13 @@ pub const DEFAULT_REAL: [f64; 2] = [-100.0, 100.0];
 pub const DEFAULT_HEADING: [f64; 2] = [-std::f64::consts::PI, std::f64::consts::PI];
 /// The domain of a slot without a declared range: every finite number.
 pub const UNBOUNDED: [f64; 2] = [-f64::MAX, f64::MAX];
+
+/// What stops the searches before their budgets: a deadline and a flag another thread may set.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stop<'a> {
+    pub deadline: Option<Instant>,
+    pub cancel: Option<&'a AtomicBool>,
+}
 
 /// Hooks for proofs: comparisons by interval, possible traps noted and passed over.
 #[derive(Default)]
@@ -198,9 +207,9 @@ pub struct Space<'a> {
     /// How the state moves (the flows' directions, gradients over the free real slots).
     pub dy: Dynamics<'a>,
     pub state_len: usize,
-    /// When searches must stop (`Options::time_budget`): a search that reaches it ends
-    /// undecided.
-    deadline: Option<std::time::Instant>,
+    /// When searches must stop (`Options::time_budget`, a cancellation): a search that reaches
+    /// it ends undecided.
+    stop: Stop<'a>,
     /// Some search reached the deadline.
     timed_out: std::cell::Cell<bool>,
     /// Frames given back by `Frame`s, for the next `point_frame` and `interval_frame`.
@@ -503,7 +512,7 @@ impl<'a> Space<'a> {
             names,
             free,
             state_len: n,
-            deadline: None,
+            stop: Stop::default(),
             timed_out: std::cell::Cell::new(false),
             points: RefCell::default(),
             boxes: RefCell::default(),
@@ -512,24 +521,29 @@ impl<'a> Space<'a> {
         sp
     }
 
-    /// The space with searches stopped at `deadline`.
-    pub fn with_deadline(mut self, deadline: Option<std::time::Instant>) -> Space<'a> {
-        self.deadline = deadline;
+    /// The space with searches stopped by `stop`.
+    pub fn with_stop(mut self, stop: Stop<'a>) -> Space<'a> {
+        self.stop = stop;
         self
     }
 
-    /// Whether the deadline has passed (noted for `timed_out`); never without one.
+    /// Whether the searches must stop: the deadline has passed, or the analysis was cancelled
+    /// (noted for `timed_out`). Every search loop asks it before each unit of its work (a box,
+    /// a sample, a comparison), each at most one run of a program or a few: so a check ends
+    /// within about its time budget, compile included, at any size of file.
     pub fn out_of_time(&self) -> bool {
-        let late = self
-            .deadline
-            .is_some_and(|d| std::time::Instant::now() >= d);
+        if self.timed_out.get() {
+            return true;
+        }
+        let late = self.stop.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+            || self.stop.deadline.is_some_and(|d| Instant::now() >= d);
         if late {
             self.timed_out.set(true);
         }
         late
     }
 
-    /// Whether some search was cut short by the deadline.
+    /// Whether some search was cut short by the deadline (or a cancellation).
     pub fn timed_out(&self) -> bool {
         self.timed_out.get()
     }
@@ -1142,6 +1156,9 @@ impl<'a> Space<'a> {
     ) -> Found {
         let inside = |x: &[f64]| (0..self.state_len).all(|s| start[s].contains(x[s]));
         for _ in 0..budget.samples {
+            if self.out_of_time() {
+                return Found::Budget;
+            }
             let x = self.sample(rng);
             if inside(&x) && holds(&x) {
                 return Found::Witness(x);
@@ -1149,6 +1166,9 @@ impl<'a> Space<'a> {
         }
         if !self.clusters.is_empty() {
             for _ in 0..CLUSTERED_PER_SAMPLE * budget.samples {
+                if self.out_of_time() {
+                    return Found::Budget;
+                }
                 let x = self.clustered_sample(rng);
                 if inside(&x) && holds(&x) {
                     return Found::Witness(x);

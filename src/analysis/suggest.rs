@@ -215,6 +215,9 @@ pub fn verify(
     options: &super::Options,
 ) -> Result<(), String> {
     let report = super::analyse(patched, options);
+    if report.effort.cut_short {
+        return Err("the check of the patched automaton ran out of its time budget".into());
+    }
     let left: Vec<&Diagnostic> = report
         .diagnostics
         .iter()

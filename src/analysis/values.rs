@@ -205,6 +205,9 @@ fn solve_traps(
     for _ in 0..samples.min(8) {
         let x0 = sp.sample(rng);
         for &t in &targets {
+            if sp.out_of_time() {
+                return None;
+            }
             let mut x = x0.clone();
             let reached = match t {
                 Target::Zero(slot) => newton(sp, code, &mut x, slot, false, &[]).is_some(),
@@ -362,6 +365,25 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 if done.contains(&(e, pc)) {
                     continue;
                 }
+                let span = sp.code.sites[site as usize].span;
+                let subject = format!(
+                    "the band of `{}` in `{}`",
+                    model.edge_label(e),
+                    model.behaviours[bi].name
+                );
+                let out_of_time = |cx: &mut Ctx, done: &mut Vec<(EdgeId, usize)>| {
+                    done.push((e, pc));
+                    cx.record(Search::new(
+                        diag::Code::ThinFatGuard,
+                        span,
+                        Standing::Undecided,
+                        format!("{subject}: not decided: the analysis's time ran out"),
+                    ));
+                };
+                if sp.out_of_time() {
+                    out_of_time(cx, &mut done);
+                    continue;
+                }
                 // The half width over the domain (usually a constant).
                 let mut f = sp.interval_frame(&sp.base);
                 let _ = interp::run(&code.ops()[..pc], &mut f, &mut Proving::default());
@@ -375,7 +397,13 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let mut rate = Interval::point(0.0);
                 let mut near_any = false;
                 let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
+                let mut cut = false;
                 for bx in leaves(sp, &near, cx.options.budget) {
+                    // A rate over some of the boxes bounds nothing.
+                    if sp.out_of_time() {
+                        cut = true;
+                        break;
+                    }
                     let mut f = sp.interval_frame(&bx);
                     let Some((dir, facts)) = sp.flow_box_facts(b, &near, &mut f) else {
                         continue;
@@ -402,13 +430,11 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         }
                     }
                 }
+                if cut {
+                    out_of_time(cx, &mut done);
+                    continue;
+                }
                 let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
-                let span = sp.code.sites[site as usize].span;
-                let subject = format!(
-                    "the band of `{}` in `{}`",
-                    model.edge_label(e),
-                    model.behaviours[bi].name
-                );
                 if proved || !near_any {
                     done.push((e, pc));
                     cx.record(
@@ -424,6 +450,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 // A witness: a point of the band's edge where the flow crosses it in one step.
                 let mut witness = None;
                 for _ in 0..cx.options.samples {
+                    if sp.out_of_time() {
+                        break;
+                    }
                     let x0 = sp.sample(rng);
                     let Some(x) = surface::project(sp, code, pc, &x0) else {
                         continue;

@@ -254,6 +254,10 @@ fn min_dwell(
     // the next guard computes from the same values (`hit` says how far the obstacle is).
     let numbers = sp.prepared_guard(cout).numbers();
     for bx in leaves(sp, &entry_pred, budget) {
+        // Every leaf or none: a gap over some of them bounds nothing.
+        if sp.out_of_time() {
+            return None;
+        }
         let mut f = sp.interval_frame(&bx);
         // Loose: a gap is a distance the flow must cover, not a float's step.
         let mut facts = super::facts::Facts::loose();
@@ -297,6 +301,9 @@ fn min_dwell(
         ];
         let mut rates = Hulls::default();
         for bx in leaves(sp, &band, budget) {
+            if sp.out_of_time() {
+                return None;
+            }
             let mut f = sp.interval_frame(&bx);
             let dir = sp.flow_box(b, &mut f);
             let mut df: Vec<Dual<Interval>> = f
@@ -433,6 +440,10 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             };
             let mut r: Option<Interval> = None;
             for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
+                // A rate over some of the leaves bounds nothing: the bounds found so far.
+                if sp.out_of_time() {
+                    return best;
+                }
                 let mut f = sp.interval_frame(&bx);
                 let _ = interp::run(
                     sp.code.behaviours[b.index()].flows.ops(),

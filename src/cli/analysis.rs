@@ -24,9 +24,10 @@ pub struct AnalysisArgs {
     #[arg(long, value_name = "N", default_value_t = analysis::Options::default().budget as u32,
           value_parser = clap::value_parser!(u32).range(1..), allow_negative_numbers = true)]
     pub budget: u32,
-    /// Spend up to this time on the analysis of each file (`2s`, `500ms`): rounds from `--budget`
-    /// up, four times the boxes each, while searches are left open; the result is the last
-    /// round that finished (not deterministic: it depends on the machine's speed).
+    /// Spend up to this time on each file (`2s`, `500ms`), its front end and compile included:
+    /// the analysis runs in rounds from `--budget` up, four times the boxes each, while searches
+    /// are left open; the result is the last round that finished (not deterministic: it depends
+    /// on the machine's speed). `--suggest`'s check of the patched file has a budget of its own.
     #[arg(long, value_name = "T", value_parser = parse_time_budget, allow_hyphen_values = true)]
     pub time_budget: Option<Duration>,
     /// Skip the analysis (front-end findings only).
@@ -77,7 +78,8 @@ pub struct Analysed {
     pub time_budget: Option<Duration>,
     /// The bands suggested for its chattering findings, not yet checked.
     pub suggestions: Vec<analysis::suggest::Suggestion>,
-    /// The options it ran with (for the suggestions' check).
+    /// The options it ran with (for the suggestions' check, which has a time budget of its
+    /// own: `started` is not set).
     pub options: analysis::Options,
 }
 
@@ -191,13 +193,14 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     Ok(Exit::Ok)
 }
 
-/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the
-/// explanation of `--explain CODE` (unless `explained` says it was given for an earlier file)
-/// and its searches go to `out`. Returns what the analysis left for the account, or why it did
-/// not run.
+/// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings, within
+/// the time budget counted from `started` (when the file's check began); the explanation of
+/// `--explain CODE` (unless `explained` says it was given for an earlier file) and its searches
+/// go to `out`. Returns what the analysis left for the account, or why it did not run.
 pub fn extend(
     args: &AnalysisArgs,
     path: &Path,
+    started: std::time::Instant,
     dt_s: f64,
     loaded: &mut crate::Loaded,
     out: &mut String,
@@ -217,6 +220,7 @@ pub fn extend(
     let options = analysis::Options {
         budget: args.budget as usize,
         time_budget: args.time_budget,
+        started: Some(started),
         dt_s,
         ..Default::default()
     };
@@ -249,7 +253,10 @@ pub fn extend(
         effort: report.effort,
         time_budget: args.time_budget,
         suggestions: report.suggestions,
-        options,
+        options: analysis::Options {
+            started: None,
+            ..options
+        },
     }))
 }
 

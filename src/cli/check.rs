@@ -105,6 +105,8 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     let mut exit = Exit::Ok;
     let mut explained = false;
     for path in &args.files {
+        // A time budget counts from here: the file's front end and compile are within it.
+        let started = std::time::Instant::now();
         let name = path.display().to_string();
         let src = match super::read_source(path) {
             Ok(s) => s,
@@ -143,6 +145,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let analysed = super::analysis::extend(
             &args.analysis,
             path,
+            started,
             config.dt.value,
             &mut config.loaded,
             text_out,

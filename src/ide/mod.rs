@@ -20,13 +20,15 @@ use crate::sema::{DeclKind, BUILTIN_NAMES};
 use crate::syntax::ast::{self, Span, Type};
 use lex::Lex;
 use std::collections::HashMap;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
-/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget`; with no
-/// time budget, those of `hexa check --no-analysis`.
+/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget` (counted
+/// from this call: the front end and compile are within it); with no time budget, those of
+/// `hexa check --no-analysis`.
 pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic> {
+    let started = Instant::now();
     let request = Request {
         automaton: text,
         scenario: None,
@@ -46,6 +48,7 @@ pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic>
     };
     let options = crate::analysis::Options {
         time_budget: Some(time_budget),
+        started: Some(started),
         dt_s: config.dt.value,
         ..Default::default()
     };

@@ -129,3 +129,13 @@ pub fn shared_chains(n: usize, robot: bool) -> String {
     ));
     s
 }
+
+/// `doubling_chain(n)` and an edge back on the circle x² + y² = 3, which no sample hits
+/// exactly and no proof can exclude: its searches stay open, and their work grows with their
+/// budget (the boxes along the circle): at a billion boxes a proof runs for hours.
+pub fn endless_chain(n: usize) -> String {
+    format!(
+        "{}var y: real = 0\nb -> a when x * x + y * y == 3\n",
+        doubling_chain(n)
+    )
+}

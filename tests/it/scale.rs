@@ -10,7 +10,7 @@ use hexa::sema::model::Model;
 use hexa::Outcome;
 
 use crate::front::{hexa, scratch};
-use crate::generate::{doubling_chain, generated, guard_chains, let_chain};
+use crate::generate::{doubling_chain, endless_chain, generated, guard_chains, let_chain};
 
 /// The stack of a test thread (2 MiB), asked for explicitly so that the bound holds whatever the
 /// harness's default.
@@ -399,4 +399,54 @@ fn scale_a_chain_of_40_doubling_guards_checks_and_runs_through_the_binary() {
     // x = t reaches 40 at t = 40: crossings are located to 1e-9 s.
     let t = fired[0]["t"].as_f64().unwrap();
     assert!((t - 40.0).abs() < 1e-6, "{t}");
+}
+
+#[test]
+fn scale_a_time_budget_bounds_a_check_that_would_not_end_without_it() {
+    // 200 levels of the doubling chain, and searches that stay open (`endless_chain`): at a
+    // billion boxes per proof the check would run for hours. Under a time budget the check,
+    // its compile included, ends soon after it (a check that does not end fails the test after
+    // its patience, no clock is read).
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("chain.ha");
+    std::fs::write(&file, endless_chain(200)).unwrap();
+    let f = file.to_str().unwrap();
+    let args = ["check", f, "--budget", "1000000000", "--time-budget", "1s"];
+    let out = crate::cli::run_within(&args, PATIENCE);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains(
+            "(the time budget of 1 s ran out in the first round, at `--budget 1000000000`"
+        ),
+        "{err}"
+    );
+    assert!(
+        err.contains("not decided within the budget (dead-edge"),
+        "{err}"
+    );
+}
+
+#[test]
+fn scale_a_cancelled_analysis_stops_at_once() {
+    // The same never-ending check, with an hour's time budget, cancelled before it starts:
+    // every search polls the flag as it polls the deadline, so the analysis ends (in a thread,
+    // waited for with the test's patience) with its first round cut short.
+    let (model, _) = load_compile(&endless_chain(200));
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let options = analysis::Options {
+            budget: 1_000_000_000,
+            time_budget: Some(std::time::Duration::from_secs(3600)),
+            ..analysis::Options::default()
+        };
+        let cancel = std::sync::atomic::AtomicBool::new(true);
+        let _ = tx.send(analysis::analyse_unless(&model, &options, Some(&cancel)));
+    });
+    let report = rx
+        .recv_timeout(PATIENCE)
+        .expect("the cancelled analysis ends");
+    assert!(report.effort.cut_short, "{:?}", report.effort);
+    assert_eq!((report.effort.round, report.effort.rounds), (1, 1));
+    assert!(report.has_open_searches());
 }
