@@ -16,6 +16,7 @@ use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response
 use lsp_types as lsp;
 use std::collections::HashMap;
 use std::io::{BufRead, Read, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -142,11 +143,13 @@ fn read_messages(to_loop: Sender<Message>) {
 }
 
 /// A text for the checker's worker: the document, its version and text (`None`: it was
-/// closed, its diagnostics are cleared).
+/// closed, its diagnostics are cleared), and the flag the loop sets when an edit or the close
+/// of the document makes the job stale (its analysis stops then: `analysis::analyse_unless`).
 struct Job {
     uri: lsp::Uri,
     version: i32,
     text: Option<Arc<str>>,
+    stale: Arc<AtomicBool>,
 }
 
 /// The newest version of each open document, which a worker's result must still be of.
@@ -186,8 +189,10 @@ fn check_worker(
                     if !current(&versions, &job.uri, job.version) {
                         continue;
                     }
-                    let findings = std::panic::catch_unwind(|| ide::diagnostics(text, budget))
-                        .unwrap_or_default();
+                    let findings = std::panic::catch_unwind(|| {
+                        ide::diagnostics(text, budget, Some(&job.stale))
+                    })
+                    .unwrap_or_default();
                     let lines = Lines::new(text);
                     findings
                         .iter()
@@ -369,6 +374,8 @@ struct Server {
     documents: HashMap<String, Open>,
     versions: Versions,
     jobs: Sender<Job>,
+    /// The stale flag of each document's newest job.
+    stale: HashMap<String, Arc<AtomicBool>>,
     /// The worker's diagnostics, which the loop sends on.
     published: Receiver<Notification>,
     initialized: bool,
@@ -387,6 +394,7 @@ impl Server {
             documents: HashMap::new(),
             versions,
             jobs,
+            stale: HashMap::new(),
             published,
             initialized: false,
             shut_down: false,
@@ -514,11 +522,7 @@ impl Server {
                     if let Ok(mut v) = self.versions.lock() {
                         v.remove(&key(&uri));
                     }
-                    self.queue(Job {
-                        uri,
-                        version: 0,
-                        text: None,
-                    });
+                    self.queue(uri, 0, None);
                 }
             }
             _ => {}
@@ -534,15 +538,21 @@ impl Server {
         let doc = std::panic::catch_unwind(|| Document::new(text))
             .unwrap_or_else(|_| Document::new(String::new()));
         self.documents.insert(key(&uri), Open { doc });
-        self.queue(Job {
-            uri,
-            version,
-            text: Some(job_text),
-        });
+        self.queue(uri, version, Some(job_text));
     }
 
-    fn queue(&self, job: Job) {
-        let _ = self.jobs.send(job);
+    /// Queues a job for the worker: the document's earlier job, queued or running, is stale.
+    fn queue(&mut self, uri: lsp::Uri, version: i32, text: Option<Arc<str>>) {
+        let stale = Arc::new(AtomicBool::new(false));
+        if let Some(old) = self.stale.insert(key(&uri), stale.clone()) {
+            old.store(true, Ordering::Relaxed);
+        }
+        let _ = self.jobs.send(Job {
+            uri,
+            version,
+            text,
+            stale,
+        });
     }
 }
 

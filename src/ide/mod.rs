@@ -20,14 +20,20 @@ use crate::sema::{DeclKind, BUILTIN_NAMES};
 use crate::syntax::ast::{self, Span, Type};
 use lex::Lex;
 use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
 /// (`analysis::extend`) at the check's default budget, in rounds within `time_budget` (counted
 /// from this call: the front end and compile are within it); with no time budget, those of
-/// `hexa check --no-analysis`.
-pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic> {
+/// `hexa check --no-analysis`. Where another thread sets `cancel` (an edit made the text
+/// stale), the analysis stops as at its deadline: what it returns then is of no use.
+pub fn diagnostics(
+    text: &str,
+    time_budget: Option<Duration>,
+    cancel: Option<&AtomicBool>,
+) -> Vec<Diagnostic> {
     let started = Instant::now();
     let request = Request {
         automaton: text,
@@ -52,7 +58,7 @@ pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic>
         dt_s: config.dt.value,
         ..Default::default()
     };
-    crate::analysis::extend(&mut config.loaded, &options);
+    crate::analysis::extend_unless(&mut config.loaded, &options, cancel);
     config.loaded.diagnostics
 }
 
@@ -981,7 +987,7 @@ mod tests {
         assert!(!doc.highlights().is_empty());
         let symbols: Vec<_> = doc.symbols().into_iter().map(|s| s.name).collect();
         assert_eq!(symbols, ["k", "x", "b", "b -> b"]);
-        let d = diagnostics(text, Some(Duration::from_secs(1)));
+        let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         assert!(d.iter().any(|d| d.code == crate::diag::Code::Syntax));
         // Any text at all, and any offset.
         for text in [
@@ -1008,7 +1014,7 @@ mod tests {
     #[test]
     fn the_diagnostics_are_the_checks() {
         let text = "automaton a\nvar x: real = true\nbehaviour b { der x = 1 }\ninitial b\n";
-        let d = diagnostics(text, Some(Duration::from_secs(1)));
+        let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         let codes: Vec<_> = d.iter().map(|d| d.code).collect();
         assert_eq!(codes, [crate::diag::Code::Type]);
         assert_eq!(&text[d[0].span.range()], "true");

@@ -557,3 +557,43 @@ fn lsp_a_chain_of_40_doubling_guards_gets_the_checks_diagnostics() {
     s.notify("exit", Value::Null);
     assert_eq!(s.exit_code(), Some(0));
 }
+
+#[test]
+fn lsp_an_edit_stops_the_analysis_of_the_text_it_replaces() {
+    // The searches of `endless_chain` stay open, and under an hour's time budget the rounds
+    // grow (four times the boxes each) for the hour. The edit that replaces it must stop that
+    // analysis: the new text's diagnostics come (within the session's patience) only if it
+    // does.
+    let mut s = Session::start(&["--time-budget", "3600s"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    // A first document, so that the chain's analysis has begun when the edit comes: the
+    // worker takes the documents in turn, the chain right after this one is published.
+    let first = "file:///work/first.ha";
+    s.open(
+        first,
+        "automaton a\nvar x: real = 0\nbehaviour b { der x = 1 }\ninitial b\n",
+    );
+    let uri = "file:///work/chain.ha";
+    s.open(uri, &crate::generate::endless_chain(200));
+    assert_eq!(s.diagnostics(first, 1), Vec::<Value>::new());
+    std::thread::sleep(Duration::from_millis(200));
+    let bad = "automaton a\nvar x: real = true\nbehaviour b { der x = 1 }\ninitial b\n";
+    s.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": bad}]}),
+    );
+    let m = s.wait("diagnostics of the chain's edit", |m| {
+        m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri
+    });
+    assert_eq!(
+        m["params"]["version"], 2,
+        "the replaced text's are never published: {m}"
+    );
+    let d = m["params"]["diagnostics"].as_array().unwrap();
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["code"], "type");
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), Some(0));
+}
