@@ -1,11 +1,111 @@
 //! How the analysis time grows with the automaton: generated automata of 10, 100 and 1,000
 //! behaviours (a ring with forward and backward edges, timers and a hysteresis variable), every
-//! analysis and confirming run included.
+//! analysis and confirming run included; and a chain of 10, 100 and 1,000 guards each using the
+//! one before in both branches (`generate::doubling_chain`, whose inline code doubled per level):
+//! its compiled size (ops) and its compile and check time, which must grow linearly. Before the
+//! benches, a table of the chain's ops, ops per level, wall and CPU time (rusage) per level, and
+//! each size's ratio to the one before (1.0: linear).
+//!
+//! Run with `cargo bench --bench check`.
 
 use hexa::analysis::{analyse, Options};
+use hexa::ir::{compile, CompileOptions, Compiled};
+use std::time::{Duration, Instant};
+
+// The generated automata, shared with the tests (some shapes are the tests' only).
+#[allow(dead_code)]
+#[path = "../tests/it/generate.rs"]
+mod generate;
+use generate::doubling_chain;
+
+/// The chain lengths the benches and the table measure.
+const LEVELS: [usize; 3] = [10, 100, 1000];
 
 fn main() {
+    chain_table();
     divan::main();
+}
+
+/// The ops of every program of `code`.
+fn ops_of(code: &Compiled) -> usize {
+    let b = code.behaviours.iter().map(|b| {
+        b.step.ops().len() + b.guards.ops().len() + b.flows.ops().len() + b.invariant.ops().len()
+    });
+    let e = code
+        .edges
+        .iter()
+        .map(|e| e.guard.ops().len() + e.resets.ops().len());
+    b.chain(e).sum::<usize>()
+        + code.var_init.ops().len()
+        + code.initial_resets.ops().len()
+        + code.entry_capture.ops().len()
+}
+
+fn chain_model(n: usize) -> hexa::sema::model::Model {
+    hexa::load(&doubling_chain(n), &[])
+        .model
+        .expect("the chain is well-formed")
+}
+
+/// The process's CPU time so far, user and system (getrusage).
+fn cpu_time() -> Duration {
+    // SAFETY: getrusage only writes the struct it is given, which is zeroed and ours.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    let ok = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } == 0;
+    assert!(ok, "getrusage");
+    let tv = |t: libc::timeval| Duration::new(t.tv_sec as u64, t.tv_usec as u32 * 1000);
+    tv(u.ru_utime) + tv(u.ru_stime)
+}
+
+/// The fastest of five runs of `f`: wall and CPU time.
+fn timed(mut f: impl FnMut()) -> (Duration, Duration) {
+    (0..5)
+        .map(|_| {
+            let (w, c) = (Instant::now(), cpu_time());
+            f();
+            (w.elapsed(), cpu_time() - c)
+        })
+        .min()
+        .expect("five runs")
+}
+
+/// The chain's growth: ops, and compile + check (`analyse`, which compiles) per level, each
+/// size against the one before.
+fn chain_table() {
+    println!("doubling chain: compile size and compile + check time per level");
+    println!("levels       ops  ops/level   wall/level    cpu/level   ratio (wall, cpu, ops)");
+    let mut last: Option<(f64, f64, f64)> = None;
+    for n in LEVELS {
+        let model = chain_model(n);
+        let ops = ops_of(&compile(&model, CompileOptions::default()));
+        let (wall, cpu) = timed(|| {
+            divan::black_box(analyse(&model, &Options::default()));
+        });
+        let per = |d: Duration| d.as_secs_f64() / n as f64;
+        let now = (per(wall), per(cpu), ops as f64 / n as f64);
+        let ratio = last.map_or(String::new(), |(w, c, o)| {
+            format!("{:.2}, {:.2}, {:.3}", now.0 / w, now.1 / c, now.2 / o)
+        });
+        println!(
+            "{n:>6} {ops:>9} {:>10.2} {:>10.1} µs {:>9.1} µs   {ratio}",
+            now.2,
+            now.0 * 1e6,
+            now.1 * 1e6
+        );
+        last = Some(now);
+    }
+}
+
+#[divan::bench(args = LEVELS, sample_count = 5, sample_size = 1)]
+fn chain_compile(bencher: divan::Bencher, n: usize) {
+    let model = chain_model(n);
+    bencher.bench(|| compile(&model, CompileOptions::default()));
+}
+
+#[divan::bench(args = LEVELS, sample_count = 2, sample_size = 1)]
+fn chain_check(bencher: divan::Bencher, n: usize) {
+    let model = chain_model(n);
+    bencher.bench(|| analyse(&model, &Options::default()));
 }
 
 /// A ring of `n` behaviours: each moves `x` up and steps forward at `x >= 1` (resetting it),

@@ -77,9 +77,14 @@ pub fn guard_chains(n: usize) -> String {
 
 /// The chain of guards that doubled the compiled code per level before shared names: `k{i}`
 /// uses `k{i-1}` in both of its branches, and is `x > i` or so (`x >= i` for i ≥ 1). A closed
-/// automaton: x flows at 1 from 0, so `a -> b when k{n}` fires at t = n.
+/// automaton: x flows at 1 from 0, so `a -> b when k{n}` fires at t = n. x's range, [0, 2n],
+/// holds the threshold at every length, so that the checker's searches end alike at every
+/// length (a witness of `a -> b` in the sampled range).
 pub fn doubling_chain(n: usize) -> String {
-    let mut s = String::from("automaton chain\nvar x: real = 0\nguard k0 = x > 0\n");
+    let mut s = format!(
+        "automaton chain\nvar x: real = 0 in [0, {}]\nguard k0 = x > 0\n",
+        2 * n
+    );
     for i in 1..=n {
         s.push_str(&format!(
             "guard k{i} = (x > {i} or k{p}) and not (x < {i} and k{p})\n",

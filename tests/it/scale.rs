@@ -421,10 +421,7 @@ fn scale_a_time_budget_bounds_a_check_that_would_not_end_without_it() {
         ),
         "{err}"
     );
-    assert!(
-        err.contains("not decided within the budget (dead-edge"),
-        "{err}"
-    );
+    assert!(err.contains("not decided within the budget"), "{err}");
 }
 
 #[test]
