@@ -45,7 +45,7 @@ impl Trap {
 }
 
 /// The trap slot of a deferred comparison that would have trapped at `site`: `site + 1` (0 is
-/// "no trap"). Exact for every site index below 2⁵³.
+/// "no trap"; a `u32` is exact in an `f64`).
 #[inline(always)]
 pub fn trap_code(site: Site) -> f64 {
     site as f64 + 1.0
@@ -1183,6 +1183,48 @@ mod tests {
             Op::RotateK(0, 1, 0.5, 0.2).key(),
             Op::RotateK(0, 1, 0.5, 0.3).key()
         );
+    }
+
+    #[test]
+    fn deferred_logic_records_the_trap_the_language_would_make_first() {
+        // Slots: 0 = NaN, 1 = 1, 2 = 2; 10.. deferred booleans. A comparison of NaN records
+        // its site; 1 < 2 holds with no trap.
+        let mut f = [0.0; 40];
+        f[0] = f64::NAN;
+        f[1] = 1.0;
+        f[2] = 2.0;
+        let run = |f: &mut [f64], op: Op| op.exec(f, &mut 0).unwrap();
+        run(&mut f, Op::TryCompare(10, 0, 2, Cmp::Lt, 0.0, 7)); // NaN < 2: trap at 7
+        run(&mut f, Op::TryCompare(12, 1, 2, Cmp::Lt, 0.0, 8)); // 1 < 2: true
+        run(&mut f, Op::TryCompare(14, 2, 1, Cmp::Lt, 0.0, 9)); // 2 < 1: false
+        assert_eq!((f[11], f[12], f[13], f[15]), (trap_code(7), 1.0, 0.0, 0.0));
+        // `and`, `or`: the left side's trap first; the right side's only where it is evaluated.
+        run(&mut f, Op::AndT(16, 14, 10)); // false and trap: false, no trap
+        run(&mut f, Op::AndT(18, 12, 10)); // true and trap: the trap
+        run(&mut f, Op::OrT(20, 12, 10)); // true or trap: true, no trap
+        run(&mut f, Op::OrT(22, 10, 12)); // trap or true: the trap
+        run(&mut f, Op::NotT(24, 10)); // not trap: the trap
+        run(&mut f, Op::SelectT(26, 14, 10, 12)); // if false then trap else true: true
+        assert_eq!(
+            [f[16], f[17], f[19], f[20], f[21], f[23], f[25], f[26], f[27]],
+            [
+                0.0,
+                0.0,
+                trap_code(7),
+                1.0,
+                0.0,
+                trap_code(7),
+                trap_code(7),
+                1.0,
+                0.0
+            ]
+        );
+        // A use traps at the use's site, found at the comparison the slot names.
+        let t = Op::CheckTrap(19, 3).exec(&mut f, &mut 0);
+        assert_eq!(t, Err(Trap { site: 3, at: 7 }));
+        assert_eq!(Op::CheckTrap(17, 3).exec(&mut f, &mut 0), Ok(()));
+        assert!(Op::TryCompare(0, 1, 2, Cmp::Lt, 0.0, 0).is_total());
+        assert!(Op::TryCompare(0, 1, 2, Cmp::Lt, 0.0, 0).is_comparison());
     }
 
     #[test]
