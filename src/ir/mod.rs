@@ -2,10 +2,12 @@
 //!
 //! Every input, variable, `entry(...)` value, `t` and `dwell` gets a fixed slot in a flat `f64`
 //! frame; parameters are folded in as constants; `let`s and named guards are inlined with common
-//! subexpressions shared, so a step does no name look-up and no allocation. Per behaviour there
-//! are three programs: `guards` (which edge fires first), `flows` (outputs and `der` values) and
-//! `invariant`; per edge one `resets` program. Non-finite values trap at a *site* that names the
-//! expression, so the executor can report it.
+//! subexpressions shared, so a step does no name look-up and no allocation, and a name that one
+//! expression would lower twice is compiled once per program and shared, in a deferred form that
+//! records the trap it would make for its uses to make (`Prog::shares`, `Prog::defer`). Per
+//! behaviour there are three programs: `guards` (which edge fires first), `flows` (outputs and
+//! `der` values) and `invariant`; per edge one `resets` program. Non-finite values trap at a
+//! *site* that names the expression, so the executor can report it.
 
 mod fuse;
 pub mod vm;
@@ -46,9 +48,10 @@ pub struct Out {
 /// A straight-line (with forward jumps) piece of code.
 ///
 /// `ops[..start]` load the constants it reads (each into its own slot of the constant region);
-/// then come the arithmetic ops (total: they never trap, so they run unconditionally and are
-/// shared across short circuits), then the comparisons, jumps and checks. In a behaviour's fused
-/// `step`, `fuse` has moved each arithmetic op down to where its result is needed.
+/// then come the total ops (the arithmetic and the deferred code of shared names: they never
+/// trap, so they run unconditionally and are shared across short circuits), then the
+/// comparisons, jumps and checks. In a behaviour's fused `step`, `fuse` has moved each total op
+/// down to where its result is needed.
 ///
 /// **Invariant:** validated when made and never changed after: every jump target is at most the
 /// number of ops, and `reach` is one past the highest slot an op reads or writes (the machine
