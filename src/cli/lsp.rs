@@ -522,7 +522,10 @@ impl Server {
                     if let Ok(mut v) = self.versions.lock() {
                         v.remove(&key(&uri));
                     }
+                    let k = key(&uri);
                     self.queue(uri, 0, None);
+                    // A closed document's job only clears its diagnostics: no analysis to stop.
+                    self.stale.remove(&k);
                 }
             }
             _ => {}

@@ -25,7 +25,7 @@ use std::time::{Duration, Instant};
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
-/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget` (counted
+/// (`analysis::extend_unless`) at the check's default budget, in rounds within `time_budget` (counted
 /// from this call: the front end and compile are within it); with no time budget, those of
 /// `hexa check --no-analysis`. Where another thread sets `cancel` (an edit made the text
 /// stale), the analysis stops as at its deadline: what it returns then is of no use.
