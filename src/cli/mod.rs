@@ -8,7 +8,9 @@ pub mod events;
 pub mod fmt;
 pub mod gait;
 pub mod graph;
+pub mod input;
 pub mod leg;
+pub mod lock;
 pub mod lsp;
 pub mod observe;
 pub mod output;
@@ -22,30 +24,92 @@ use crate::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use crate::diag::{Code, Diagnostic};
 use crate::Override;
 use std::io::IsTerminal;
-use std::path::Path;
+
+pub use input::{read_scenario, read_source};
 
 /// How a command ended; the process exits with this code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Exit {
     /// 0: no finding is an error.
     Ok = 0,
-    /// 1: a finding is an error (or a target is unreachable, a run failed).
+    /// 1: a finding is an error (or a target is unreachable, a run failed, an error came after
+    /// the work was done: [`AfterWork`], [`StdoutError`]).
     Findings = 1,
-    /// 2: the input could not be read, parsed or typed, or the command line is wrong.
+    /// 2: the input could not be read, parsed or typed, or the command line is wrong; nothing
+    /// ran.
     Usage = 2,
     /// 130 (128 + SIGINT): a run was interrupted (SIGINT or SIGTERM) and ended after a whole step.
     Interrupted = 130,
 }
 
-/// `print!` that returns the `io::Result` instead of panicking, so that a closed pipe reaches
-/// `main` (with `?`) and ends the program quietly.
+/// An error after the command did its work (runs done, a check made, a world built): the
+/// process exits 1, not 2, and says what of the work is kept.
+#[derive(Debug)]
+pub struct AfterWork {
+    pub error: anyhow::Error,
+    /// What is kept, as a sentence: "the 6 runs done are in `runs.jsonl`".
+    pub kept: String,
+}
+
+impl AfterWork {
+    pub fn wrap(error: anyhow::Error, kept: impl Into<String>) -> anyhow::Error {
+        anyhow::Error::new(AfterWork {
+            error,
+            kept: kept.into(),
+        })
+    }
+}
+
+impl std::fmt::Display for AfterWork {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:#}", self.error)
+    }
+}
+
+impl std::error::Error for AfterWork {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(self.error.as_ref())
+    }
+}
+
+/// Writing stdout failed (other than a closed pipe, which ends quietly): a command prints its
+/// results after its work, so this is an error after work was done (exit 1).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write to stdout")]
+pub struct StdoutError(#[source] pub std::io::Error);
+
+/// Writes `bytes` to stdout; an error is a [`StdoutError`].
+pub fn write_stdout(bytes: &[u8]) -> Result<(), StdoutError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(bytes)
+        .and_then(|()| out.flush())
+        .map_err(StdoutError)
+}
+
+/// The exit code and the message of a command's error: an error after work was done exits 1
+/// and says what was kept; any other is bad input, and nothing ran (exit 2).
+pub fn error_exit(e: &anyhow::Error) -> (Exit, String) {
+    if let Some(a) = e.downcast_ref::<AfterWork>() {
+        return (Exit::Findings, format!("error: {a}\nnote: {}", a.kept));
+    }
+    if e.chain().any(|c| c.is::<StdoutError>()) {
+        let note = "note: the command's work is done; stdout holds only what was written before";
+        return (Exit::Findings, format!("error: {e:#}\n{note}"));
+    }
+    (Exit::Usage, format!("error: {e:#}"))
+}
+
+/// `print!` that returns the error instead of panicking, so that a closed pipe reaches `main`
+/// (with `?`) and ends the program quietly; any other error is a [`StdoutError`].
 macro_rules! out {
     ($($arg:tt)*) => {
         std::io::Write::write_fmt(&mut std::io::stdout().lock(), format_args!($($arg)*))
+            .map_err($crate::cli::StdoutError)
     };
 }
 
-/// `println!` that returns the `io::Result` (see [`out!`]).
+/// `println!` that returns the error (see [`out!`]).
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::cli::out!("{}\n", format_args!($($arg)*))
@@ -129,42 +193,6 @@ pub fn color() -> bool {
 /// `--set NAME=VALUE`.
 pub fn parse_override(s: &str) -> Result<Override, crate::sema::OverrideParseError> {
     s.parse()
-}
-
-/// Reads `path` as UTF-8 text; a missing file, a directory, bytes that are not UTF-8 and an empty
-/// file each get their own message. `what` names the kind of file (`a `.ha` file`), `starts` what
-/// it begins with, for the message about an empty one.
-fn read_text(path: &Path, what: &str, starts: &str) -> Result<String, String> {
-    let shown = path.display();
-    if path.is_dir() {
-        return Err(format!("`{shown}` is a directory, not {what}"));
-    }
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err(format!("cannot read `{shown}`: no such file"))
-        }
-        Err(e) => return Err(format!("cannot read `{shown}`: {e}")),
-    };
-    if bytes.is_empty() {
-        return Err(format!("`{shown}` is empty; {what} begins with {starts}"));
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let text = String::from_utf8_lossy(&e.as_bytes()[..at]);
-        let line = text.matches('\n').count() + 1;
-        format!("`{shown}` is not UTF-8 text: invalid byte at offset {at} (line {line})")
-    })
-}
-
-/// A `.ha` file's text (see [`read_text`]).
-pub fn read_source(path: &Path) -> Result<String, String> {
-    read_text(path, "a `.ha` file", "`automaton NAME`")
-}
-
-/// A scenario file's text (see [`read_text`]).
-pub fn read_scenario(path: &Path) -> Result<String, String> {
-    read_text(path, "a scenario", "`name = \"...\"`")
 }
 
 /// A configuration that cannot be resolved, shown where it is wrong.
