@@ -21,14 +21,22 @@ use hexa_sim::config::{Config, Request};
 use hexa_syntax::ast::{self, Span, Type};
 use lex::Lex;
 use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
-/// (`analysis::extend`) at the check's default budget, in rounds within `time_budget`; with no
-/// time budget, those of `hexa check --no-analysis`.
-pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic> {
+/// (`analysis::extend_unless`) at the check's default budget, in rounds within `time_budget` (counted
+/// from this call: the front end and compile are within it); with no time budget, those of
+/// `hexa check --no-analysis`. Where another thread sets `cancel` (an edit made the text
+/// stale), the analysis stops as at its deadline: what it returns then is of no use.
+pub fn diagnostics(
+    text: &str,
+    time_budget: Option<Duration>,
+    cancel: Option<&AtomicBool>,
+) -> Vec<Diagnostic> {
+    let started = Instant::now();
     let request = Request {
         automaton: text,
         scenario: None,
@@ -48,10 +56,11 @@ pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic>
     };
     let options = hexa_check::Options {
         time_budget: Some(time_budget),
+        started: Some(started),
         dt_s: config.dt.value,
         ..Default::default()
     };
-    hexa_check::extend(&mut config.loaded, &options);
+    hexa_check::extend_unless(&mut config.loaded, &options, cancel);
     config.loaded.diagnostics
 }
 
@@ -996,7 +1005,7 @@ mod tests {
         assert!(!doc.highlights().is_empty());
         let symbols: Vec<_> = doc.symbols().into_iter().map(|s| s.name).collect();
         assert_eq!(symbols, ["k", "x", "b", "b -> b"]);
-        let d = diagnostics(text, Some(Duration::from_secs(1)));
+        let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         assert!(d.iter().any(|d| d.code == hexa_diag::Code::Syntax));
         // Any text at all, and any offset.
         for text in [
@@ -1023,7 +1032,7 @@ mod tests {
     #[test]
     fn the_diagnostics_are_the_checks() {
         let text = "automaton a\nvar x: real = true\nbehaviour b { der x = 1 }\ninitial b\n";
-        let d = diagnostics(text, Some(Duration::from_secs(1)));
+        let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         let codes: Vec<_> = d.iter().map(|d| d.code).collect();
         assert_eq!(codes, [hexa_diag::Code::Type]);
         assert_eq!(&text[d[0].span.range()], "true");

@@ -17,7 +17,7 @@ use super::zeno::leaves;
 use super::Ctx;
 use hexa_core::interp::{self, Dual};
 use hexa_core::interval::{Interval, Tri};
-use hexa_core::ir::vm::Op;
+use hexa_core::ir::vm::{Op, Trap};
 use hexa_core::ir::Code;
 use hexa_core::sema::model::*;
 use hexa_diag::finding::BandStep;
@@ -25,15 +25,15 @@ use hexa_diag::{self as diag, Certificate, Diagnostic, Search, Standing, Witness
 use hexa_exec::surface;
 
 /// Searches for a point of `pred` where `code` traps; `Never` when interval evaluation shows it
-/// cannot. With the outcome, the site of the trap (of the witness, or the first site that
-/// interval evaluation could not clear).
+/// cannot. With the outcome, the trap (of the witness; else at the first site that interval
+/// evaluation could not clear).
 fn find_trap(
     sp: &Space,
     pred: &[Step],
     code: &Code,
     budget: Budget,
     rng: &mut Rng,
-) -> (Found, Option<u32>) {
+) -> (Found, Option<Trap>) {
     let relevant = trap_slots(sp, pred, code);
     let mut first_site = None;
     let mut witness_site = None;
@@ -64,7 +64,7 @@ fn find_trap(
             if sp.eval_point_frame(pred, &mut f) != Some(true) {
                 return false;
             }
-            witness_site = code.run(&mut f).err().map(|t| t.site);
+            witness_site = code.run(&mut f).err();
             witness_site.is_some()
         },
     );
@@ -72,8 +72,8 @@ fn find_trap(
         Found::Witness(x) => (Found::Witness(x), witness_site),
         Found::Never => (Found::Never, None),
         other => match solve_traps(sp, pred, code, budget.samples, rng) {
-            Some((x, site)) => (Found::Witness(x), Some(site)),
-            None => (other, first_site),
+            Some((x, trap)) => (Found::Witness(x), Some(trap)),
+            None => (other, first_site.map(Trap::new)),
         },
     }
 }
@@ -197,7 +197,7 @@ fn solve_traps(
     code: &Code,
     samples: usize,
     rng: &mut Rng,
-) -> Option<(Vec<f64>, u32)> {
+) -> Option<(Vec<f64>, Trap)> {
     let targets = targets(code);
     if targets.is_empty() {
         return None;
@@ -205,6 +205,9 @@ fn solve_traps(
     for _ in 0..samples.min(8) {
         let x0 = sp.sample(rng);
         for &t in &targets {
+            if sp.out_of_time() {
+                return None;
+            }
             let mut x = x0.clone();
             let reached = match t {
                 Target::Zero(slot) => newton(sp, code, &mut x, slot, false, &[]).is_some(),
@@ -221,7 +224,7 @@ fn solve_traps(
                 continue;
             }
             if let Err(trap) = code.run(&mut f) {
-                return Some((x, trap.site));
+                return Some((x, trap));
             }
         }
     }
@@ -239,17 +242,17 @@ fn site_text(sp: &Space, site: u32) -> String {
     sp.code.sites[site as usize].context.describe(sp.model)
 }
 
-/// Where an undecided search of behaviour `b` points: the site it could not clear, else the
+/// Where an undecided search of behaviour `b` points: the trap it could not clear, else the
 /// behaviour's name.
-fn search_span(sp: &Space, b: BehaviourId, site: Option<u32>) -> hexa_syntax::ast::Span {
-    site.map_or(sp.model.behaviours[b.index()].name_span, |s| {
-        sp.code.sites[s as usize].span
+fn search_span(sp: &Space, b: BehaviourId, trap: Option<Trap>) -> hexa_syntax::ast::Span {
+    trap.map_or(sp.model.behaviours[b.index()].name_span, |t| {
+        sp.code.sites[t.at as usize].span
     })
 }
 
 fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
     let model = sp.model;
-    let mut seen_sites: Vec<u32> = Vec::new();
+    let mut seen_sites: Vec<Trap> = Vec::new();
     for bi in 0..model.behaviours.len() {
         let b = BehaviourId(bi as u32);
         let cb = &sp.code.behaviours[bi];
@@ -284,20 +287,20 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
             };
             let (found, site) = find_trap(sp, &pred, code, budget, rng);
             match (found, site) {
-                (Found::Witness(x), Some(site)) => {
-                    if seen_sites.contains(&site) {
+                (Found::Witness(x), Some(trap)) => {
+                    if seen_sites.contains(&trap) {
                         continue;
                     }
-                    seen_sites.push(site);
-                    let s = &sp.code.sites[site as usize];
+                    seen_sites.push(trap);
+                    let span = sp.code.sites[trap.at as usize].span;
                     let reads = trap_slots(sp, &pred, code);
                     cx.push(
                         Diagnostic::warning(
                             diag::Code::UndefinedValue,
-                            s.span,
+                            span,
                             format!(
                                 "{} can be NaN or infinite in `{}`, {domain}",
-                                site_text(sp, site),
+                                site_text(sp, trap.site),
                                 model.behaviours[bi].name
                             ),
                         )
@@ -316,27 +319,27 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     );
                 }
                 (Found::Never, _) => {}
-                (Found::Sampled, site) => cx.record(
+                (Found::Sampled, trap) => cx.record(
                     Search::new(
                         diag::Code::UndefinedValue,
-                        search_span(sp, b, site),
+                        search_span(sp, b, trap),
                         Standing::Sampled,
                         format!(
                             "`{}`, {domain}: {} is defined",
                             model.behaviours[bi].name,
-                            site.map_or("every value".to_string(), |s| site_text(sp, s)),
+                            trap.map_or("every value".to_string(), |t| site_text(sp, t.site)),
                         ),
                     )
                     .with_sampled(sp.sampled_ranges(&trap_slots(sp, &pred, code))),
                 ),
-                (_, site) => cx.record(Search::new(
+                (_, trap) => cx.record(Search::new(
                     diag::Code::UndefinedValue,
-                    search_span(sp, b, site),
+                    search_span(sp, b, trap),
                     Standing::Undecided,
                     format!(
                         "`{}`, {domain}: {} may be undefined; no witness found",
                         model.behaviours[bi].name,
-                        site.map_or("a value".to_string(), |s| site_text(sp, s))
+                        trap.map_or("a value".to_string(), |t| site_text(sp, t.site))
                     ),
                 )),
             }
@@ -354,10 +357,31 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
             let code = &sp.code.edges[e.index()].guard;
             for (pc, op) in code.ops().iter().enumerate() {
                 let (wslot, site) = match *op {
-                    Op::Within(_, _, _, w, site) | Op::BranchWithin(_, _, w, site, _) => (w, site),
+                    Op::Within(_, _, _, w, site)
+                    | Op::BranchWithin(_, _, w, site, _)
+                    | Op::TryWithin(_, _, _, w, site) => (w, site),
                     _ => continue,
                 };
                 if done.contains(&(e, pc)) {
+                    continue;
+                }
+                let span = sp.code.sites[site as usize].span;
+                let subject = format!(
+                    "the band of `{}` in `{}`",
+                    model.edge_label(e),
+                    model.behaviours[bi].name
+                );
+                let out_of_time = |cx: &mut Ctx, done: &mut Vec<(EdgeId, usize)>| {
+                    done.push((e, pc));
+                    cx.record(Search::new(
+                        diag::Code::ThinFatGuard,
+                        span,
+                        Standing::Undecided,
+                        format!("{subject}: not decided: the analysis's time ran out"),
+                    ));
+                };
+                if sp.out_of_time() {
+                    out_of_time(cx, &mut done);
                     continue;
                 }
                 // The half width over the domain (usually a constant).
@@ -373,7 +397,13 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let mut rate = Interval::point(0.0);
                 let mut near_any = false;
                 let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
+                let mut cut = false;
                 for bx in leaves(sp, &near, cx.options.budget) {
+                    // A rate over some of the boxes bounds nothing.
+                    if sp.out_of_time() {
+                        cut = true;
+                        break;
+                    }
                     let mut f = sp.interval_frame(&bx);
                     let Some((dir, facts)) = sp.flow_box_facts(b, &near, &mut f) else {
                         continue;
@@ -400,13 +430,11 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         }
                     }
                 }
+                if cut {
+                    out_of_time(cx, &mut done);
+                    continue;
+                }
                 let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
-                let span = sp.code.sites[site as usize].span;
-                let subject = format!(
-                    "the band of `{}` in `{}`",
-                    model.edge_label(e),
-                    model.behaviours[bi].name
-                );
                 if proved || !near_any {
                     done.push((e, pc));
                     cx.record(
@@ -422,6 +450,9 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 // A witness: a point of the band's edge where the flow crosses it in one step.
                 let mut witness = None;
                 for _ in 0..cx.options.samples {
+                    if sp.out_of_time() {
+                        break;
+                    }
                     let x0 = sp.sample(rng);
                     let Some(x) = super::space::repair::project(sp, code, pc, &x0) else {
                         continue;

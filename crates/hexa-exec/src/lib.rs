@@ -906,6 +906,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             })
     }
 
+    /// The error of a trap: the span of the comparison or check that found it, what the
+    /// expression is part of and the values it reads.
     fn trap(&self, trap: vm::Trap) -> ExecError {
         let site = &self.code.sites[trap.site as usize];
         let values = site
@@ -927,7 +929,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         ExecError::NonFinite {
             t_s: self.t,
             behaviour: self.behaviour,
-            span: site.span,
+            span: self.code.sites[trap.at as usize].span,
             culprit: Culprit::Expression(site.context),
             values,
         }
