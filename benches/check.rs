@@ -41,7 +41,7 @@ fn ops_of(code: &Compiled) -> usize {
         + code.entry_capture.ops().len()
 }
 
-fn chain_model(n: usize) -> hexa::sema::model::Model {
+fn chain_model(n: usize) -> hexa_core::sema::model::Model {
     hexa::load(&doubling_chain(n), &[])
         .model
         .expect("the chain is well-formed")
