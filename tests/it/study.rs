@@ -1143,3 +1143,103 @@ fn results_files_through_links_and_fifos() {
         .is_fifo());
     assert!(!dir.join("fifo.lock").exists());
 }
+
+/// A study with failing runs beside the one of [`study_files`] (`e.toml`): an automaton that
+/// does not load, and a noise setting that gives a world with its own `[noise]` two.
+fn failing_study_files(dir: &Path) {
+    std::fs::create_dir_all(dir.join("noisy")).unwrap();
+    std::fs::write(dir.join("broken.ha"), "automaton broken\nbehaviour b {").unwrap();
+    std::fs::write(
+        dir.join("noisy/noisy.toml"),
+        "name = \"noisy\"\nduration = 30.0\ngoal = [0.0, 0.6]\nobstacles = [[0.3, 0.3]]\n[noise]\nobstacle_sigma = 0.01\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("e.toml"),
+        r#"seed = 2
+until = 4.0
+[[automata]]
+file = "navigation.ha"
+[[automata]]
+file = "broken.ha"
+[[worlds]]
+files = ["worlds/near.toml", "noisy/noisy.toml"]
+[[noise]]
+name = "none"
+[[noise]]
+name = "some"
+obstacle_sigma = 0.01
+"#,
+    )
+    .unwrap();
+}
+
+/// The rows of a results file (CSV or JSON lines), by index, as JSON without wall time.
+fn rows_in(path: &Path) -> Vec<String> {
+    let bytes = std::fs::read(crate::at(path)).unwrap();
+    let mut rows: Vec<Row> = if path.extension().is_some_and(|e| e == "csv") {
+        csv::Reader::from_reader(&bytes[..])
+            .deserialize()
+            .map(Result::unwrap)
+            .collect()
+    } else {
+        String::from_utf8(bytes)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect()
+    };
+    rows.sort_by_key(|r| r.index);
+    bits(&rows)
+}
+
+#[test]
+fn results_files_written_by_an_earlier_hexa_are_resumed_and_merged() {
+    // `tests/data/study/`: the results of `s.toml` and `e.toml` as the hexa of before the rows'
+    // ends were typed wrote them, in both formats. This one finds them done, resumes them cut
+    // short with the same rows, and merges them.
+    let dir = study_temp();
+    let dir = dir.path();
+    failing_study_files(dir);
+    for (study, old, runs) in [
+        ("s.toml", "all.jsonl", 6),
+        ("s.toml", "all.csv", 6),
+        ("e.toml", "e.jsonl", 8),
+        ("e.toml", "e.csv", 8),
+    ] {
+        let data = crate::at(format!("tests/data/study/{old}"));
+        let text = std::fs::read_to_string(&data).unwrap();
+        let expected = rows_in(&data);
+        assert_eq!(expected.len(), runs, "{old}");
+        std::fs::write(dir.join(old), &text).unwrap();
+        let err = ok(&hexa(dir, &["study", study, "--out", old, "--quiet"]));
+        assert!(
+            err.contains(&format!("{runs} done, 0 to run")),
+            "{old}: {err}"
+        );
+        assert_eq!(std::fs::read_to_string(dir.join(old)).unwrap(), text);
+
+        // Its first rows and one cut short by a kill: the rest are run again, to the same rows.
+        let cut = format!("cut-{old}");
+        let keep: usize = if old.ends_with(".csv") { 4 } else { 3 };
+        let mut partial: String = text.lines().take(keep).map(|l| format!("{l}\n")).collect();
+        partial.push_str(&text.lines().nth(keep).unwrap()[..20]);
+        std::fs::write(dir.join(&cut), partial).unwrap();
+        let err = ok(&hexa(dir, &["study", study, "--out", &cut, "--quiet"]));
+        assert!(
+            err.contains(&format!("3 done, {} to run", runs - 3)),
+            "{cut}: {err}"
+        );
+        assert_eq!(rows_in(&dir.join(&cut)), expected, "{cut}");
+
+        let merged = format!("merged-{old}");
+        let err = ok(&hexa(dir, &["study", "merge", old, "-o", &merged]));
+        assert!(
+            err.contains(&format!(
+                "{runs} of {runs} runs merged into `{merged}`; none is absent"
+            )),
+            "{err}"
+        );
+        assert_eq!(rows_in(&dir.join(&merged)), expected, "{merged}");
+    }
+}
