@@ -2,7 +2,7 @@
 //! `tests/check/` and `automata/`, and its check.
 
 use hexa::diag::Code;
-use hexa_check::suggest::{self, MARGIN};
+use hexa_check::suggest::{self, Failed, NoBand, MARGIN};
 use hexa_check::{self as analysis, Options};
 
 fn root(rel: &str) -> String {
@@ -42,10 +42,14 @@ fn check_the_band(path: &str, pairs: usize) {
         );
     }
     assert_ne!(src, patched);
-    let loaded = hexa::load(&patched, &[]);
-    assert!(!loaded.has_errors(), "{patched}");
-    let model = loaded.model.unwrap();
-    suggest::verify(&model, &suggestions, &options)
+    // The pipeline: patched, loaded again as the file was, verified.
+    let checked = suggest::check(&src, &suggestions, &options, |text| {
+        Some(hexa::load(text, &[]))
+    });
+    assert_eq!(checked.patched, patched);
+    assert_eq!(checked.usable, suggestions);
+    checked
+        .verdict
         .unwrap_or_else(|why| panic!("{path}: {why}\n{patched}"));
     // The diff replaces lines, each with a stricter guard.
     let diff = hexa::diag::unified_diff(path, &src, &patched);
@@ -95,7 +99,42 @@ fn a_band_too_narrow_fails_its_check() {
     assert!(patched.contains(&format!("{narrow}")), "{patched}");
     let model = hexa::load(&patched, &[]).model.unwrap();
     let why = suggest::verify(&model, &suggestions, &options).unwrap_err();
-    assert!(why.contains("still chatters"), "{why}");
+    assert!(
+        matches!(&why, Failed::RunChatters { edge, .. } if edge == "pos -> neg"),
+        "{why:?}"
+    );
+    assert!(why.to_string().contains("still chatters"), "{why}");
+}
+
+#[test]
+fn the_pipelines_verdicts_are_data() {
+    let (src, suggestions, _, options) = suggested("tests/check/sign.ha");
+    let reload_as = |text: &str| Some(hexa::load(text, &[]));
+    // The patched text that does not configure, or does not type, as the file was.
+    let checked = suggest::check(&src, &suggestions, &options, |_| None);
+    assert_eq!(checked.verdict, Err(Failed::DoesNotLoad));
+    let broken = |_: &str| Some(hexa::load("automaton broken\nbehaviour b {", &[]));
+    let verdict = suggest::check(&src, &suggestions, &options, broken).verdict;
+    assert_eq!(verdict, Err(Failed::Errors));
+    let untyped = |text: &str| Some(hexa::load(&format!("{text}\nparam q = true + 1\n"), &[]));
+    let verdict = suggest::check(&src, &suggestions, &options, untyped).verdict;
+    assert_eq!(verdict, Err(Failed::Errors));
+    // Every band refused: nothing to patch, nothing reloaded.
+    let mut refused = suggestions.clone();
+    refused[0].refused = Some(NoBand::NoPlace);
+    let checked = suggest::check(&src, &refused, &options, |_| panic!("nothing to reload"));
+    assert_eq!(
+        (checked.verdict, checked.patched.as_str()),
+        (Err(Failed::NoBand), src.as_str())
+    );
+    assert!(checked.usable.is_empty());
+    // A patched automaton whose run from the witness fails.
+    let fails = |text: &str| reload_as(&text.replace("der x = -1", "der x = -1 / 0"));
+    let verdict = suggest::check(&src, &suggestions, &options, fails).verdict;
+    assert!(
+        matches!(&verdict, Err(Failed::RunFailed { edge, .. }) if *edge == suggestions[0].edges[0]),
+        "{verdict:?}"
+    );
 }
 
 #[test]
@@ -104,8 +143,14 @@ fn a_comparison_in_a_shared_definition_is_not_edited() {
     let loaded = hexa::load(src, &[]);
     let report = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
     assert_eq!(report.suggestions.len(), 1);
-    let why = report.suggestions[0].refused.as_deref().expect("refused");
-    assert!(why.contains("outside its guard"), "{why}");
+    let why = report.suggestions[0].refused.as_ref().expect("refused");
+    assert_eq!(
+        why,
+        &NoBand::Shared {
+            edge: "pos -> neg".into()
+        }
+    );
+    assert!(why.to_string().contains("outside its guard"), "{why}");
     assert_eq!(suggest::patch(src, &report.suggestions), src);
 }
 

@@ -12,11 +12,13 @@
 //! `l > r` becomes `l > r + δ` (a literal right side is folded: `x < 0` becomes `x < -0.02`), so
 //! that the guard is stricter. A comparison written in a `let` or a named guard (shared by
 //! other expressions) or a fat guard is not edited: no suggestion then ([`Suggestion::refused`]).
-//! A suggestion is shown only when it passes its check ([`verify`]): the patched automaton has no
-//! `chattering` finding, and from each witness a confirming run does not chatter.
+//! A suggestion is shown only when it passes its check ([`check`]: the file patched, loaded again
+//! as it was, and [`verify`]): the patched automaton has no `chattering` finding, and from each
+//! witness a confirming run does not chatter.
 
 use super::space::Space;
 use hexa_core::sema::model::*;
+use hexa_core::Loaded;
 use hexa_diag::{Code, Diagnostic};
 use hexa_exec::surface::Filippov;
 use hexa_exec::{self as exec, End};
@@ -49,7 +51,7 @@ pub struct Suggestion {
     /// The edits; empty when refused.
     pub edits: Vec<Edit>,
     /// Why no band is suggested.
-    pub refused: Option<String>,
+    pub refused: Option<NoBand>,
     /// The witness (A and the state slots) a confirming run starts from.
     pub witness: (BehaviourId, Vec<f64>),
 }
@@ -72,6 +74,95 @@ impl Suggestion {
     }
 }
 
+/// Why no band is suggested for a `chattering` finding.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NoBand {
+    /// Neither flow moves the surface function at the witness.
+    #[error("the flows do not move the surface function at the witness (rate {}), so no band width follows from them", hexa_diag::fmt_num(*rate))]
+    Still { rate: f64 },
+    /// The comparison the edge switches on has no place in the file.
+    #[error("the comparison has no place in the file")]
+    NoPlace,
+    /// The comparison is not in the edge's guard (a `let` or named guard others share), or
+    /// the guard is a fat guard.
+    #[error("the comparison `{edge}` switches on is written outside its guard (in a `let` or named guard that other expressions share), or is a fat guard")]
+    Shared { edge: String },
+    /// The edge switches on `==` or `!=`.
+    #[error("the guard of `{edge}` switches on `==` or `!=`, which a band does not widen")]
+    Equality { edge: String },
+}
+
+/// Why suggestions are not shown: they fail their check.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Failed {
+    #[error("no chattering finding has a band to suggest")]
+    NoBand,
+    /// The patched text, loaded as the file was, gives no model.
+    #[error("the patched file does not load")]
+    DoesNotLoad,
+    #[error("the patched file has errors (the edits do not type)")]
+    Errors,
+    /// The check of the patched automaton has `chattering` findings: how many, the first's
+    /// message.
+    #[error("the patched automaton still chatters ({count} finding{}: {first})", if *count == 1 { "" } else { "s" })]
+    StillChatters { count: usize, first: String },
+    /// A run from the witness of `edge` chatters, is Zeno or fails; the finding or error in
+    /// words.
+    #[error(
+        "a run of the patched automaton from the witness of `{edge}` still chatters: {finding}"
+    )]
+    RunChatters { edge: String, finding: String },
+    #[error("a run of the patched automaton from the witness of `{edge}` is Zeno: {finding}")]
+    RunZeno { edge: String, finding: String },
+    #[error("a run of the patched automaton from the witness of `{edge}` failed: {error}")]
+    RunFailed { edge: String, error: String },
+}
+
+/// A file's suggestions checked ([`check`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Checked {
+    /// The file with the edits of every suggestion not refused.
+    pub patched: String,
+    /// Those suggestions.
+    pub usable: Vec<Suggestion>,
+    /// Whether they pass their check, and why not.
+    pub verdict: Result<(), Failed>,
+}
+
+/// The pipeline of `hexa check --suggest`: the suggestions not refused patched into `src`, the
+/// patched text loaded by `reload` as the file was (the same overrides, scenario and step;
+/// `None` when it cannot be configured so), and, when it loads without errors, [`verify`]'s
+/// check with `options`.
+pub fn check(
+    src: &str,
+    suggestions: &[Suggestion],
+    options: &super::Options,
+    reload: impl FnOnce(&str) -> Option<Loaded>,
+) -> Checked {
+    let usable: Vec<Suggestion> = (suggestions.iter())
+        .filter(|s| s.refused.is_none())
+        .cloned()
+        .collect();
+    let patched = patch(src, &usable);
+    let verdict = if usable.is_empty() {
+        Err(Failed::NoBand)
+    } else {
+        match reload(&patched) {
+            None => Err(Failed::DoesNotLoad),
+            Some(l) if l.has_errors() => Err(Failed::Errors),
+            Some(l) => match &l.model {
+                None => Err(Failed::DoesNotLoad),
+                Some(m) => verify(m, &usable, options),
+            },
+        }
+    };
+    Checked {
+        patched,
+        usable,
+        verdict,
+    }
+}
+
 /// `x` rounded up (away from 0) to two significant digits: the number whose decimal text has
 /// two digits and reads back as at least `x`.
 fn round_up(x: f64) -> f64 {
@@ -90,12 +181,10 @@ fn round_up(x: f64) -> f64 {
 }
 
 /// The edit that makes the comparison at `pc` of the guard of `e` stricter by `delta`.
-fn stricter(sp: &Space, e: EdgeId, pc: usize, delta: f64) -> Result<Edit, String> {
+fn stricter(sp: &Space, e: EdgeId, pc: usize, delta: f64) -> Result<Edit, NoBand> {
     let model = sp.model;
     let code = &sp.code.edges[e.index()].guard;
-    let site = code.ops()[pc]
-        .site()
-        .ok_or_else(|| "the comparison has no place in the file".to_string())?;
+    let site = code.ops()[pc].site().ok_or(NoBand::NoPlace)?;
     let span = sp.code.sites[site as usize].span;
     let guard = &model.edges[e.index()].guard;
     let mut found = None;
@@ -106,20 +195,14 @@ fn stricter(sp: &Space, e: EdgeId, pc: usize, delta: f64) -> Result<Edit, String
             }
         }
     });
-    let label = model.edge_label(e);
+    let edge = model.edge_label(e);
     let Some((op, r)) = found else {
-        return Err(format!(
-            "the comparison `{label}` switches on is written outside its guard (in a `let` or named guard that other expressions share), or is a fat guard"
-        ));
+        return Err(NoBand::Shared { edge });
     };
     let sign = match op {
         BinaryOp::Lt | BinaryOp::Le => -1.0,
         BinaryOp::Gt | BinaryOp::Ge => 1.0,
-        _ => {
-            return Err(format!(
-                "the guard of `{label}` switches on `==` or `!=`, which a band does not widen"
-            ))
-        }
+        _ => return Err(NoBand::Equality { edge }),
     };
     let d = exec::fmt_real(delta);
     Ok(match r.kind {
@@ -169,10 +252,7 @@ pub fn hysteresis(
         witness: (a, x.to_vec()),
     };
     if !(delta.is_finite() && delta > 0.0) {
-        s.refused = Some(format!(
-            "the flows do not move the surface function at the witness (rate {}), so no band width follows from them",
-            hexa_diag::fmt_num(rate)
-        ));
+        s.refused = Some(NoBand::Still { rate });
         return s;
     }
     match (
@@ -213,7 +293,7 @@ pub fn verify(
     patched: &Model,
     suggestions: &[Suggestion],
     options: &super::Options,
-) -> Result<(), String> {
+) -> Result<(), Failed> {
     let report = super::analyse(patched, options);
     let left: Vec<&Diagnostic> = report
         .diagnostics
@@ -221,12 +301,10 @@ pub fn verify(
         .filter(|d| d.code == Code::Chattering)
         .collect();
     if let Some(d) = left.first() {
-        return Err(format!(
-            "the patched automaton still chatters ({} finding{}: {})",
-            left.len(),
-            if left.len() == 1 { "" } else { "s" },
-            d.message
-        ));
+        return Err(Failed::StillChatters {
+            count: left.len(),
+            first: d.message.clone(),
+        });
     }
     let code = hexa_core::ir::compile(patched, hexa_core::ir::CompileOptions::default());
     let sp = Space::new(patched, &code, options.horizon_s);
@@ -235,28 +313,19 @@ pub fn verify(
         let (a, x) = &s.witness;
         let (summary, _) =
             super::confirm::run_from(&sp, x, *a, run_options, format!("suggestion-{}", k + 1));
-        match &summary.end {
-            End::Chattering(f) => {
-                return Err(format!(
-                    "a run of the patched automaton from the witness of `{}` still chatters: {}",
-                    s.edges[0],
-                    f.describe(patched)
-                ))
+        let edge = s.edges[0].clone();
+        match (&summary.end, &summary.zeno) {
+            (End::Chattering(f), _) => {
+                let finding = f.describe(patched);
+                return Err(Failed::RunChatters { edge, finding });
             }
-            _ if summary.zeno.is_some() => {
-                let z = summary.zeno.as_ref().expect("a Zeno finding");
-                return Err(format!(
-                    "a run of the patched automaton from the witness of `{}` is Zeno: {}",
-                    s.edges[0],
-                    z.describe(patched)
-                ));
+            (_, Some(z)) => {
+                let finding = z.describe(patched);
+                return Err(Failed::RunZeno { edge, finding });
             }
-            End::Error(e) => {
-                return Err(format!(
-                    "a run of the patched automaton from the witness of `{}` failed: {}",
-                    s.edges[0],
-                    e.message(patched)
-                ))
+            (End::Error(e), _) => {
+                let error = e.message(patched);
+                return Err(Failed::RunFailed { edge, error });
             }
             _ => {}
         }

@@ -287,27 +287,26 @@ fn write_witnesses(
     Ok(())
 }
 
-/// `--suggest`: the file's bands, patched into `src` and checked; the diff (or, as JSON, one
-/// object) for stdout, the notes for stderr, and the patched text when it passed its check.
+/// `--suggest`: the file's bands checked (`hexa_check::suggest::check`); the diff (or, as JSON,
+/// one object) for stdout, the notes for stderr, and the patched text when it passed its check.
 /// `resolve` loads a patched text as the file was (the same `--set`, `--scenario` and `--dt`).
 pub fn suggest(
     name: &str,
     src: &str,
     a: &Analysed,
     json: bool,
-    resolve: impl Fn(&str) -> Option<hexa_core::Loaded>,
+    resolve: impl FnOnce(&str) -> Option<hexa_core::Loaded>,
 ) -> (String, String, Option<String>) {
     use analysis::suggest;
     let (mut out, mut err) = (String::new(), String::new());
     if a.suggestions.is_empty() {
         return (out, err, None);
     }
-    let usable: Vec<suggest::Suggestion> = a
-        .suggestions
-        .iter()
-        .filter(|s| s.refused.is_none())
-        .cloned()
-        .collect();
+    let suggest::Checked {
+        patched,
+        usable,
+        verdict,
+    } = suggest::check(src, &a.suggestions, &a.options, resolve);
     let mut refused = Vec::new();
     for s in a.suggestions.iter() {
         if let Some(why) = &s.refused {
@@ -317,21 +316,6 @@ pub fn suggest(
             ));
         }
     }
-    let patched = suggest::patch(src, &usable);
-    let verdict = if usable.is_empty() {
-        Err("no chattering finding has a band to suggest".to_string())
-    } else {
-        match resolve(&patched) {
-            None => Err("the patched file does not load".to_string()),
-            Some(l) if l.has_errors() => {
-                Err("the patched file has errors (the edits do not type)".to_string())
-            }
-            Some(l) => match &l.model {
-                None => Err("the patched file does not load".to_string()),
-                Some(m) => suggest::verify(m, &usable, &a.options),
-            },
-        }
-    };
     let diff = hexa_diag::unified_diff(name, src, &patched);
     if json {
         let bands: Vec<serde_json::Value> = a
@@ -340,11 +324,13 @@ pub fn suggest(
             .map(|s| {
                 serde_json::json!({"behaviours": s.behaviours, "edges": s.edges,
                     "delta": s.delta, "rate_per_s": s.rate_per_s, "dt_s": s.dt_s,
-                    "margin": suggest::MARGIN, "refused": s.refused})
+                    "margin": suggest::MARGIN,
+                    "refused": s.refused.as_ref().map(|r| r.to_string())})
             })
             .collect();
         let v = serde_json::json!({"kind": "suggestion", "file": name,
-            "shown": verdict.is_ok(), "why_not": verdict.as_ref().err(),
+            "shown": verdict.is_ok(),
+            "why_not": verdict.as_ref().err().map(|e| e.to_string()),
             "diff": verdict.is_ok().then_some(&diff), "bands": bands});
         out.push_str(&format!("{v}\n"));
     } else {
