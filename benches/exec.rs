@@ -23,7 +23,7 @@ use divan::{black_box, Bencher};
 use hexa::config::{Config, Request};
 use hexa::exec::trace::{Columns, Csv};
 use hexa::exec::Executor;
-use hexa::exec::{Discard, Observer, Options, Record};
+use hexa::exec::{Discard, Observer, Record};
 use hexa::sim::stats::StatsObserver;
 use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
 use hexa_cli::output::Output;
@@ -70,7 +70,7 @@ impl Observer<PlantState> for Recorder {
 fn recorded() -> (Model, Compiled, Vec<(Vec<f64>, usize)>) {
     let (model, code) = navigation();
     let config = sim1_config();
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let s = config.robot_scenario().unwrap();
     let mut rec = Recorder(Vec::new());
     run_scenario(&model, &code, s, options, &mut rec).unwrap();
@@ -230,7 +230,7 @@ fn navigation_step_native(bencher: Bencher) {
 fn sim1(bencher: Bencher) {
     let (model, code) = navigation();
     let config = sim1_config();
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let s = config.robot_scenario().unwrap();
     bencher.bench_local(|| {
         let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
@@ -243,13 +243,12 @@ fn hard_switch(bencher: Bencher, action: &str) {
     let config = config_of("examples/findings/hard_switch.ha");
     let model = config.model().unwrap().clone();
     let code = compile(&model, CompileOptions::default());
-    let mut base = Options::default();
+    let mut options = config.options();
     match action {
-        "warn" => base.chatter.action = hexa::exec::DetectorAction::Warn,
-        "slide" => base.chatter.slide = true,
+        "warn" => options.chatter.action = hexa::exec::DetectorAction::Warn,
+        "slide" => options.chatter.slide = true,
         _ => {}
     }
-    let options = config.options(base).unwrap();
     let s = config.robot_scenario().unwrap();
     bencher.bench_local(|| {
         let (_, summary) = run_scenario(&model, &code, s, options, &mut Discard).unwrap();
@@ -304,7 +303,7 @@ fn sim1_stats_trace(bencher: Bencher) {
 fn sim1_observed(bencher: Bencher, trace: bool, stats: bool) {
     let (model, code) = navigation();
     let config = sim1_config();
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let s = config.robot_scenario().unwrap();
     let (plant, state) = prepare(s, options.dt_s).unwrap();
     bencher.bench_local(|| {
@@ -362,7 +361,7 @@ impl Drop for Written {
 fn sim1_threaded(bencher: Bencher, stats: bool) {
     let (model, code) = navigation();
     let config = sim1_config();
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let s = config.robot_scenario().unwrap();
     let (plant, state) = prepare(s, options.dt_s).unwrap();
     let mut iteration = 0;

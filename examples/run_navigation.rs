@@ -4,7 +4,7 @@
 //! `cargo run --example run_navigation [FILE.ha [SCENARIO.toml]]`
 
 use hexa::config::{Config, Render, Request, Sources};
-use hexa::exec::{Event, Observer, Options};
+use hexa::exec::{Event, Observer};
 use hexa::sim::{run_scenario, PlantState};
 use hexa::{compile, CompileOptions};
 
@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("the automaton has errors".into());
     }
     let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default())?;
+    let options = config.options();
     let (_, summary) = run_scenario(model, &code, world, options, &mut Transitions(model))?;
     println!(
         "ended: {:?} at t = {:.3} s after {} steps",

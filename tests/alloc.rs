@@ -15,12 +15,17 @@ use hexa::exec::{Executor, NoPlant, Options};
 use hexa::{compile, CompileOptions};
 
 /// A run of the automaton at `rel` on the embedded simulation I, as `hexa run` runs it, with
-/// `base` under the scenario's options, counted.
+/// `base`'s options but the run's step and time limit, counted.
 fn on_sim1(rel: &str, base: Options) -> (Count, hexa::exec::Summary) {
     let config = on_embedded_sim1(rel);
     let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
-    let options = config.options(base).unwrap();
+    let run = config.options();
+    let options = Options {
+        dt_s: run.dt_s,
+        until_s: run.until_s,
+        ..base
+    };
     let mut count = Count::default();
     let (_, summary) =
         hexa::sim::run_scenario(model, &code, scenario, options, &mut count).unwrap();

@@ -8,7 +8,7 @@ mod counting;
 
 use counting::{on_embedded_sim1, Count};
 use hexa::exec::trace::Columns;
-use hexa::exec::{Executor, Observer, Options, Record};
+use hexa::exec::{Executor, Observer, Record};
 use hexa::sim::{PlantState, RobotPlant};
 use hexa::{compile, CompileOptions};
 use hexa_cli::output::Output;
@@ -37,7 +37,7 @@ fn a_traced_robot_runs_steps_allocate_nothing_on_its_thread_after_the_start() {
     let config = on_embedded_sim1("automata/navigation.ha");
     let (model, scenario) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let (plant, state) = hexa::sim::prepare(scenario, options.dt_s).unwrap();
     let path = std::env::temp_dir().join(format!("hexa-alloc-{}.csv", std::process::id()));
     let output = Output::create(&path).unwrap();

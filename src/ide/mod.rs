@@ -31,12 +31,7 @@ use std::time::Duration;
 pub fn diagnostics(text: &str, time_budget: Option<Duration>) -> Vec<Diagnostic> {
     let request = Request {
         automaton: text,
-        scenario: None,
-        default_world: false,
-        dt_s: None,
-        until_s: None,
-        set: &[],
-        noise_seed: None,
+        ..Request::default()
     };
     // Without a scenario and options nothing of the configuration can be wrong; the front end
     // alone if it were.

@@ -6,7 +6,7 @@
 //! (`examples/scenarios/wall_end.toml`), where navigation_plus.ha turns back on its leash.
 
 use hexa::config::{Config, Request};
-use hexa::exec::{End, Options, Sequence, Summary};
+use hexa::exec::{End, Sequence, Summary};
 use hexa::sim::run_scenario;
 use hexa::CheckOptions;
 use hexa::{compile, CompileOptions};
@@ -60,7 +60,7 @@ pub fn assert_checks_clean(name: &str, src: &str) {
 pub fn assert_arrives(name: &str, config: &Config) -> Summary {
     let model = config.model().unwrap();
     let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let mut seq = Sequence::new(model.initial, 0.0);
     let s = config.robot_scenario().unwrap();
     let (_, summary) = run_scenario(model, &code, s, options, &mut seq).unwrap();
@@ -115,7 +115,7 @@ fn excursion_with(
     let config = config_with(name, scenario, &set);
     let model = config.model().unwrap();
     let code = compile(model, CompileOptions::default());
-    let mut options = config.options(Options::default()).unwrap();
+    let mut options = config.options();
     if let Some(u) = until_s {
         options.until_s = u;
     }
@@ -170,7 +170,7 @@ fn path(name: &str, scenario: &str) -> (f64, bool) {
     let config = config(name, scenario);
     let model = config.model().unwrap();
     let code = compile(model, CompileOptions::default());
-    let options = config.options(Options::default()).unwrap();
+    let options = config.options();
     let s = config.robot_scenario().unwrap();
     let (plant, state) = hexa::sim::prepare(s, options.dt_s).unwrap();
     let mut stats = hexa::sim::stats::StatsObserver::new(&plant);

@@ -3,7 +3,7 @@
 //! (`hexa run`, `hexa check --scenario --dt`).
 
 use super::cli::run as hexa;
-use hexa::config::{Config, ConfigError, Origin, Place, Request};
+use hexa::config::{Config, ConfigError, Origin, Place, Request, Setting};
 use hexa_core::sema::model::{Model, Value};
 use std::process::Output;
 
@@ -62,10 +62,9 @@ fn the_command_line_wins_over_the_scenario_and_says_so() {
         automaton: &text("automata/navigation.ha"),
         scenario: Some(&sim2),
         default_world: true,
-        dt_s: Some(0.005),
-        until_s: None,
+        dt: Some(Setting::command_line("--dt", 0.005)),
         set: &set,
-        noise_seed: None,
+        ..Request::default()
     })
     .unwrap();
     let model = config.model().unwrap();
@@ -85,7 +84,7 @@ fn the_command_line_wins_over_the_scenario_and_says_so() {
     assert_eq!(config.dt.value, 0.005);
     assert_eq!(config.dt.origin, Origin::CommandLine("--dt".into()));
     assert_eq!(config.until.value, 150.0, "sim2's duration");
-    let options = config.options(hexa::exec::Options::default()).unwrap();
+    let options = config.options();
     assert_eq!((options.dt_s, options.until_s), (0.005, 150.0));
 }
 
@@ -171,14 +170,17 @@ fn a_broken_scenario_or_setting_is_an_error_with_its_origin() {
     );
     let e = Config::resolve(&Request {
         automaton: &nav,
-        dt_s: Some(-1.0),
+        dt: Some(Setting::command_line("--dt", -1.0)),
         ..Request::default()
     })
     .unwrap_err();
     let ConfigError::Setting { name, origin, .. } = &e else {
         panic!("{e:?}")
     };
-    assert_eq!((*name, origin), ("dt", &Origin::CommandLine("--dt".into())));
+    assert_eq!(
+        (name.as_str(), origin),
+        ("dt", &Origin::CommandLine("--dt".into()))
+    );
 }
 
 #[test]
@@ -380,4 +382,155 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("--dt must be"), "{}", stderr(&out));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A scenario's `[detectors]`: the executor's options of a world, under the command line's.
+const DETECTORS: &str = "name = \"d\"\ngoal = [0, 1]\n\n[detectors]\nmax_jumps = 7\non_chatter = \"warn\"\nstall_window = 2.5\n";
+
+#[test]
+fn every_executor_option_is_resolved_once_with_its_origin() {
+    use hexa::exec::named::{ChatterMode, Key, Named};
+    use hexa::exec::DetectorAction;
+    let nav = text("automata/navigation.ha");
+    let config = Config::resolve(&Request {
+        automaton: &nav,
+        scenario: Some(DETECTORS),
+        exec: vec![Setting::command_line(
+            "--on-chatter",
+            Named::OnChatter(ChatterMode::Slide),
+        )],
+        ..Request::default()
+    })
+    .unwrap();
+    // Every option once, in the table's order: the command line's, the scenario's, the default.
+    let keys: Vec<Key> = config.exec.iter().map(|s| s.value.key()).collect();
+    assert_eq!(keys, Key::ALL);
+    // At the value: line and column.
+    let at = |key: &str, o: &Origin| {
+        let line = DETECTORS.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        matches!(o, Origin::Scenario { line: l, column, .. } if *l == line && *column == key.len() + 4)
+    };
+    assert!(at("max_jumps", config.origin(Key::MaxJumps)));
+    assert!(at("stall_window", config.origin(Key::StallWindow)));
+    assert_eq!(
+        config.origin(Key::OnChatter),
+        &Origin::CommandLine("--on-chatter".into())
+    );
+    assert_eq!(config.origin(Key::ChatterCount), &Origin::Default);
+    let o = config.options();
+    assert_eq!((o.max_jumps, o.stall.window_s), (7, 2.5));
+    assert!(o.chatter.slide && o.chatter.action == DetectorAction::Stop);
+    assert_eq!(
+        o.chatter.count,
+        hexa::exec::Options::default().chatter.count
+    );
+
+    // Out of its range: an error where it was given, by the key the file has.
+    let zero = DETECTORS.replace("max_jumps = 7", "max_jumps = 0");
+    let e = Config::resolve(&Request {
+        automaton: &nav,
+        scenario: Some(&zero),
+        ..Request::default()
+    })
+    .unwrap_err();
+    let ConfigError::Setting { name, origin, .. } = &e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(name, "detectors.max_jumps");
+    assert!(at("max_jumps", origin), "{origin:?}");
+    assert_eq!(
+        e.to_string(),
+        "`detectors.max_jumps` must be a whole number from 1 to 1000000, not 0"
+    );
+    // `event_tol` is checked against the run's step, wherever that came from.
+    let e = Config::resolve(&Request {
+        automaton: &nav,
+        scenario: Some(DETECTORS),
+        dt: Some(Setting::command_line("--dt", 1e-9)),
+        exec: vec![Setting::command_line("--event-tol", Named::EventTol(1e-6))],
+        ..Request::default()
+    })
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "--event-tol must be a number of seconds from 1e-12 up to, not including, the step dt = 1e-9 s, not 1e-6"
+    );
+}
+
+#[test]
+fn a_scenarios_detectors_reach_hexa_run_and_check_and_a_bad_one_is_shown_at_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    // hard_switch chatters on sim1 and stops there; the scenario's `on_chatter = "warn"` lets it
+    // run on, and the command line's `--on-chatter stop` wins over that.
+    let sim1 = text("examples/scenarios/sim1.toml");
+    std::fs::write(
+        path("warn.toml"),
+        format!("{sim1}\n[detectors]\non_chatter = \"warn\"\n"),
+    )
+    .unwrap();
+    let hard = "examples/findings/hard_switch.ha";
+    let end = |args: &[&str]| {
+        let out = hexa(&[&["run", hard, "--format", "json", "--until", "5"][..], args].concat());
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["end"]["kind"].as_str().unwrap().to_string()
+    };
+    assert_eq!(end(&[]), "chattering");
+    assert_eq!(end(&["--scenario", &path("warn.toml")]), "time-limit");
+    assert_eq!(
+        end(&["--scenario", &path("warn.toml"), "--on-chatter", "stop"]),
+        "chattering"
+    );
+
+    // A value out of its range, and one of the wrong kind: refused by `hexa run` and `hexa
+    // check` alike, at its line and column, before anything runs (exit 2).
+    for (entry, said) in [
+        (
+            "stall_switches = 1",
+            "`detectors.stall_switches` must be a whole number, at least 2, not 1",
+        ),
+        (
+            "max_jumps = 2.5",
+            "`detectors.max_jumps` must be a whole number, not 2.5",
+        ),
+        (
+            "on_zeno = \"slide\"",
+            "`detectors.on_zeno` must be \"warn\" or \"stop\", not \"slide\"",
+        ),
+    ] {
+        let scenario = path("bad.toml");
+        std::fs::write(
+            &scenario,
+            format!("name = \"b\"\ngoal = [0, 1]\n[detectors]\n{entry}\n"),
+        )
+        .unwrap();
+        let column = entry.find('=').unwrap() + 3;
+        for command in ["run", "check"] {
+            let out = hexa(&[command, "automata/navigation.ha", "--scenario", &scenario]);
+            let err = stderr(&out);
+            assert_eq!(out.status.code(), Some(2), "{command} {entry}: {err}");
+            assert!(
+                err.contains(said) && err.contains(&format!("bad.toml:4:{column}")),
+                "{command} {entry}: {err}"
+            );
+        }
+    }
+    // A key the table does not have: the keys it has.
+    std::fs::write(
+        path("bad.toml"),
+        "name = \"b\"\ngoal = [0, 1]\n[detectors]\nmax_jump = 3\n",
+    )
+    .unwrap();
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--scenario",
+        &path("bad.toml"),
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("unknown key `detectors.max_jump`") && err.contains("`max_jumps`"),
+        "{err}"
+    );
 }

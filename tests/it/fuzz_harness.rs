@@ -6,7 +6,8 @@
 //! scenario error) is a fine outcome; only a panic, an abort or a hang is a crash.
 
 use super::random_automaton::{self, Kind};
-use hexa::config::{Config, Render, Request, Sources};
+use hexa::config::{Config, Render, Request, Setting, Sources};
+use hexa::exec::named::Named;
 use hexa::exec::{Discard, End, Executor, NoPlant, Options};
 use hexa::world::scenario::Scenario;
 use hexa::{analyse, CheckOptions};
@@ -119,24 +120,27 @@ const SCENARIOS: [&str; 4] = [
     include_str!("../../examples/scenarios/deadlock.toml"),
 ];
 
+/// The most events a step of the `run` target may have.
+const MAX_EVENTS_PER_STEP: u32 = 1000;
+
 /// The run set-up of the `run` target, chosen by the input's last byte: 0.05 s of simulated
 /// time in steps of 0.01, 0.001, 0.02 or 0.05 s (at most 50 steps), at most 64 or 2 jumps at
-/// an instant, at most 1,000 events a step, and the scenario of a robot automaton.
-pub fn run_setup(data: &[u8]) -> (Request<'static>, Options) {
+/// an instant (and at most [`MAX_EVENTS_PER_STEP`] events a step), and the scenario of a robot
+/// automaton.
+pub fn run_setup(data: &[u8]) -> Request<'static> {
     let b = data.last().copied().unwrap_or(0) as usize;
-    let request = Request {
+    let max_jumps = Named::MaxJumps([64, 2][(b >> 2) % 2]);
+    Request {
         scenario: Some(SCENARIOS[(b >> 3) % SCENARIOS.len()]),
         default_world: true,
-        dt_s: Some([0.01, 0.001, 0.02, 0.05][b % 4]),
-        until_s: Some(0.05),
+        dt: Some(Setting::command_line(
+            "--dt",
+            [0.01, 0.001, 0.02, 0.05][b % 4],
+        )),
+        until: Some(Setting::command_line("--until", 0.05)),
+        exec: vec![Setting::command_line("--max-jumps", max_jumps)],
         ..Request::default()
-    };
-    let options = Options {
-        max_jumps: [64, 2][(b >> 2) % 2],
-        max_events_per_step: 1000,
-        ..Options::default()
-    };
-    (request, options)
+    }
 }
 
 /// Target `run`: `hexa run --scenario S --dt DT --until 0.05` on an automaton that checks clean,
@@ -144,7 +148,7 @@ pub fn run_setup(data: &[u8]) -> (Request<'static>, Options) {
 pub fn run(data: &[u8]) {
     let src = automaton_source(data);
     let set = overrides(&src);
-    let (request, base) = run_setup(data);
+    let request = run_setup(data);
     let request = Request {
         automaton: &src,
         set: &set,
@@ -163,8 +167,12 @@ pub fn run(data: &[u8]) {
     if config.outcome(false) != hexa::Outcome::Clean {
         return;
     }
-    let (Some(model), Ok(options)) = (config.model(), config.options(base)) else {
+    let Some(model) = config.model() else {
         return;
+    };
+    let options = Options {
+        max_events_per_step: MAX_EVENTS_PER_STEP,
+        ..config.options()
     };
     let code = compile(model, CompileOptions::default());
     let summary = match config.robot_scenario() {
@@ -217,10 +225,10 @@ pub fn scenario(data: &[u8]) {
             };
             if let Ok(config) = Config::resolve(&request) {
                 config_outputs(&config, &sources);
-                let _ = config.options(Options::default());
+                let _ = config.options();
             }
             if s.point_count() <= MAX_MAP_POINTS {
-                let _ = hexa::sim::prepare(&s, s.dt);
+                let _ = hexa::sim::prepare(&s, s.dt.unwrap_or(hexa::exec::DEFAULT_DT_S));
             }
         }
         Err(e) => {

@@ -41,7 +41,7 @@ fn run(name: &str, scenario: &str, noise: Option<NoiseSettings>, until_s: f64) -
     let code = compile(model, CompileOptions::default());
     let options = Options {
         until_s,
-        ..config.options(Options::default()).unwrap()
+        ..config.options()
     };
     let (mut plant, state) = prepare(config.robot_scenario().unwrap(), options.dt_s).unwrap();
     if let Some(n) = noise {

@@ -113,7 +113,12 @@ fn run_with(name: &str, base: Options) -> (Watch, hexa::exec::Summary) {
     let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
     let mut watch = Watch::new(model, s.robot.reference_offset);
-    let options = config.options(base).unwrap();
+    let run = config.options();
+    let options = Options {
+        dt_s: run.dt_s,
+        until_s: run.until_s,
+        ..base
+    };
     let (_, summary) = run_scenario(model, &code, s, options, &mut watch).unwrap();
     (watch, summary)
 }
@@ -541,7 +546,7 @@ fn the_closest_approach_is_the_least_distance_of_every_row() {
         let config = config(name);
         let model = config.model().unwrap();
         let code = compile(model, CompileOptions::default());
-        let options = config.options(Options::default()).unwrap();
+        let options = config.options();
         let s = config.robot_scenario().unwrap();
         let (plant, state) = hexa::sim::prepare(s, options.dt_s).unwrap();
         let mut stats = hexa::sim::stats::StatsObserver::new(&plant);

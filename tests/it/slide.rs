@@ -2,7 +2,7 @@
 //! Tolerances: the state on the surface within 1e-9, times within 1e-6 s.
 
 use super::exec::model_of;
-use hexa::config::{Config, Request};
+use hexa::config::{Config, Request, Setting};
 use hexa::exec::{
     End, Event, Executor, NoPlant, Observer, Options, Record, Sequence, SlideExit, Summary,
 };
@@ -218,13 +218,18 @@ fn hard_switch(base: Options, until_s: Option<f64>) -> (Model, Summary, Vec<Slid
     let config = Config::resolve(&Request {
         automaton: &src,
         default_world: true,
-        until_s,
+        until: until_s.map(|u| Setting::command_line("--until", u)),
         ..Request::default()
     })
     .unwrap();
     let (model, s) = (config.model().unwrap(), config.robot_scenario().unwrap());
     let code = compile(model, CompileOptions::default());
-    let options = config.options(base).unwrap();
+    let run = config.options();
+    let options = Options {
+        dt_s: run.dt_s,
+        until_s: run.until_s,
+        ..base
+    };
     let mut rows = Rows::default();
     let (_, summary) = run_scenario(model, &code, s, options, &mut rows).unwrap();
     (model.clone(), summary, rows.0)

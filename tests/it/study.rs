@@ -8,8 +8,8 @@ use std::process::{Command, Output};
 
 use hexa::study::summary::{quantile, Summary};
 use hexa::study::{
-    param_sets, parse_spec, run_seed, AutomatonInput, AutomatonSpec, Noise, Plan, Row, Settings,
-    Shard, WorldInput,
+    param_sets, parse_spec, run_seed, AutomatonInput, AutomatonSpec, Noise, Plan, Row, RunEnd,
+    Settings, Shard, WorldInput,
 };
 
 const NAVIGATION: &str = include_str!("../../automata/navigation.ha");
@@ -56,12 +56,12 @@ fn automata() -> Vec<AutomatonInput> {
         AutomatonInput {
             name: "swept".into(),
             text: NAVIGATION.into(),
-            params: param_sets(&grid, 5, 0, "automata[0]").unwrap(),
+            params: param_sets(&grid, 5, 0).unwrap(),
         },
         AutomatonInput {
             name: "plain".into(),
             text: NAVIGATION.into(),
-            params: param_sets(&AutomatonSpec::default(), 5, 1, "automata[1]").unwrap(),
+            params: param_sets(&AutomatonSpec::default(), 5, 1).unwrap(),
         },
     ]
 }
@@ -115,11 +115,11 @@ fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
         ranges: [("c".to_string(), [0.5, 0.75])].into(),
         ..AutomatonSpec::default()
     };
-    let sets = param_sets(&spec, 9, 0, "automata[0]").unwrap();
+    let sets = param_sets(&spec, 9, 0).unwrap();
     assert_eq!(sets.len(), 2 * 3 * 4);
-    let again = param_sets(&spec, 9, 0, "automata[0]").unwrap();
+    let again = param_sets(&spec, 9, 0).unwrap();
     assert_eq!(sets, again);
-    let other = param_sets(&spec, 9, 1, "automata[1]").unwrap();
+    let other = param_sets(&spec, 9, 1).unwrap();
     assert_ne!(sets, other, "each automaton draws its own samples");
     for set in &sets {
         let names: Vec<&str> = set.iter().map(|o| o.name.as_str()).collect();
@@ -131,7 +131,7 @@ fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
     }
     // No grid, no samples: one set, empty.
     assert_eq!(
-        param_sets(&AutomatonSpec::default(), 0, 0, "x").unwrap(),
+        param_sets(&AutomatonSpec::default(), 0, 0).unwrap(),
         vec![Vec::new()]
     );
     for (bad, word) in [
@@ -158,7 +158,7 @@ fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
             "ranges.a",
         ),
     ] {
-        let e = param_sets(&bad, 0, 0, "automata[3]").unwrap_err();
+        let e = param_sets(&bad, 0, 3).unwrap_err().to_string();
         assert!(e.contains("automata[3]") && e.contains(word), "{e}");
     }
 }
@@ -229,10 +229,10 @@ fn a_bad_automaton_or_parameter_is_a_row_that_says_so() {
     a[0].text = "automaton broken\nbehaviour b {".into();
     let p = Plan::new(a, worlds(), Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
     let broken = p.run(0, &|| false).unwrap();
-    assert_eq!(broken.end, "error");
+    assert_eq!(broken.end, RunEnd::Error);
     assert!(broken.message.contains("cannot run"), "{}", broken.message);
     let unknown = p.run(p.len() - 1, &|| false).unwrap();
-    assert_eq!(unknown.end, "error");
+    assert_eq!(unknown.end, RunEnd::Error);
     assert!(unknown.message.contains("nonesuch"), "{}", unknown.message);
 }
 
@@ -240,7 +240,7 @@ fn a_bad_automaton_or_parameter_is_a_row_that_says_so() {
 fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
     let row = |automaton: &str, end: &str, ratio: f64, index: u64| Row {
         automaton: automaton.into(),
-        end: end.into(),
+        end: RunEnd::from_name(end).unwrap(),
         ratio: Some(ratio),
         index,
         params: format!("k={}", index % 2),
@@ -296,7 +296,7 @@ fn the_paired_comparison_is_over_the_worlds_both_solved() {
     let row = |automaton: &str, world: &str, end: &str, ratio: f64, index: u64| Row {
         automaton: automaton.into(),
         world: world.into(),
-        end: end.into(),
+        end: RunEnd::from_name(end).unwrap(),
         ratio: Some(ratio),
         index,
         ..Row::default()
@@ -378,7 +378,10 @@ fn noise_settings_reach_the_world_as_its_noise_table_with_the_runs_seed() {
     let none = &Noise::from_tables(&[]).unwrap()[0];
     assert_eq!(none.apply(NEAR, 1), NEAR);
     let seeded: toml::Table = toml::from_str("name = \"x\"\nseed = 1").unwrap();
-    assert!(Noise::from_tables(&[seeded]).unwrap_err().contains("seed"));
+    assert!(Noise::from_tables(&[seeded])
+        .unwrap_err()
+        .to_string()
+        .contains("seed"));
 }
 
 // ---------------------------------------------------------------- the command line
@@ -640,6 +643,28 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
     );
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--row 1"));
+    // A problem that does not fit the map, and a line that is no problem: each at its line.
+    std::fs::write(
+        dir.join("blocked.scen"),
+        "version 1\n0\tm.map\t6\t4\t1\t1\t0\t0\t4.0\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.0\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("short.scen"), "version 1\n0\tm.map\t6\n").unwrap();
+    for (scen, said) in [
+        (
+            "blocked.scen",
+            "error: blocked.scen: line 2: the goal (0, 0) is not a free cell of the map",
+        ),
+        (
+            "short.scen",
+            "error: short.scen:2:1: a problem has 9 tab-separated fields",
+        ),
+    ] {
+        let bad = hexa(&dir, &["world", "--import", "m.map", "--scen", scen]);
+        let err = String::from_utf8_lossy(&bad.stderr);
+        assert_eq!(bad.status.code(), Some(2), "{err}");
+        assert!(err.contains(said), "{err}");
+    }
     let bad = hexa(&dir, &["world", "--kind", "maze", "--size", "0.1"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--size"));
@@ -666,7 +691,7 @@ fn the_example_studies_read_and_name_files_that_exist() {
                 path.display(),
                 a.file
             );
-            param_sets(a, spec.seed, i, "automata").unwrap();
+            param_sets(a, spec.seed, i).unwrap();
         }
         for (i, w) in spec.worlds.iter().enumerate() {
             w.source(i).unwrap();
@@ -742,7 +767,7 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
     let a = vec![AutomatonInput {
         name: "navigation".into(),
         text: NAVIGATION.into(),
-        params: param_sets(&spec, 5, 0, "automata[0]").unwrap(),
+        params: param_sets(&spec, 5, 0).unwrap(),
     }];
     let near = worlds().into_iter().take(1).collect();
     let p = Plan::new(a, near, Noise::from_tables(&[]).unwrap(), settings(1)).unwrap();
@@ -751,7 +776,7 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
     assert_eq!(rows[0].params, "robot.reference_offset=0.05");
     assert_eq!(rows[1].params, "robot.reference_offset=0.2");
     for r in &rows {
-        assert_ne!(r.end, "error", "{}", r.message);
+        assert_ne!(r.end, RunEnd::Error, "{}", r.message);
     }
     // The reference point starts L ahead of the CoG, toward the goal 0.6 m ahead: its shortest
     // way is 0.15 m shorter with L = 0.2 than with L = 0.05 (the grid's length, to 2 cells).
@@ -765,7 +790,7 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
         grid: [("robot.reference_offset".to_string(), vec![0.0])].into(),
         ..spec.clone()
     };
-    let e = param_sets(&zero, 5, 0, "automata[0]").unwrap_err();
+    let e = param_sets(&zero, 5, 0).unwrap_err().to_string();
     assert!(
         e.starts_with("automata[0].grid.robot.reference_offset: 0"),
         "{e}"
@@ -776,13 +801,13 @@ fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
         samples: 2,
         ..spec.clone()
     };
-    let e = param_sets(&across, 5, 0, "automata[0]").unwrap_err();
+    let e = param_sets(&across, 5, 0).unwrap_err().to_string();
     assert!(e.contains("must be non-zero"), "{e}");
     let unknown = AutomatonSpec {
         grid: [("robot.legs".to_string(), vec![6.0])].into(),
         ..spec
     };
-    let e = param_sets(&unknown, 5, 0, "automata[0]").unwrap_err();
+    let e = param_sets(&unknown, 5, 0).unwrap_err().to_string();
     assert!(e.contains("not a robot setting"), "{e}");
 }
 
@@ -1242,4 +1267,89 @@ fn results_files_written_by_an_earlier_hexa_are_resumed_and_merged() {
         );
         assert_eq!(rows_in(&dir.join(&merged)), expected, "{merged}");
     }
+}
+
+#[test]
+fn a_study_sets_its_runs_detectors_and_a_bad_setting_is_refused_at_its_line() {
+    let dir = study_temp();
+    let dir = dir.path();
+    // hard_switch chatters in simulation I and stops there; the study's `on_chatter = "warn"`
+    // lets its run go on to the time limit, over the world's own (stop).
+    std::fs::write(
+        dir.join("hard.ha"),
+        std::fs::read_to_string(crate::at("examples/findings/hard_switch.ha")).unwrap(),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("sim1.toml"),
+        std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap(),
+    )
+    .unwrap();
+    let head = "until = 5.0\n[[automata]]\nfile = \"hard.ha\"\n[[worlds]]\nfiles = \"sim1.toml\"\n";
+    let study = |name: &str, rest: &str| {
+        std::fs::write(dir.join(name), format!("{head}{rest}")).unwrap();
+    };
+    study("stop.toml", "");
+    study("warn.toml", "[detectors]\non_chatter = \"warn\"\n");
+    let mut ends = Vec::new();
+    for name in ["stop", "warn"] {
+        let out = format!("{name}.jsonl");
+        ok(&hexa(
+            dir,
+            &["study", &format!("{name}.toml"), "--out", &out, "--quiet"],
+        ));
+        let rows = rows_of(&dir.join(&out));
+        let row: Row = serde_json::from_str(&rows[0]).unwrap();
+        ends.push((row.end, row.study));
+    }
+    assert_eq!(ends[0].0, RunEnd::Chattering);
+    assert_eq!(ends[1].0, RunEnd::TimeLimit);
+    assert_ne!(
+        ends[0].1, ends[1].1,
+        "the settings are the study's: its fingerprint"
+    );
+
+    // Out of its range, of the wrong kind, no such option; `event_tol` above a world's step.
+    // Each refused before any run (exit 2), at the study file's line and column.
+    for (rest, said) in [
+        (
+            "[detectors]\nmax_jumps = 0\n",
+            "bad.toml:7:13: `detectors.max_jumps` must be a whole number from 1 to 1000000, not 0",
+        ),
+        (
+            "[detectors]\non_chatter = 1\n",
+            "bad.toml:7:14: `detectors.on_chatter` must be \"warn\", \"stop\" or \"slide\", not 1",
+        ),
+        (
+            "[detectors]\nmax_jump = 1\n",
+            "bad.toml:7:1: `detectors.max_jump`: not an option a study sets (known: max_jumps, event_tol,",
+        ),
+        (
+            "[detectors]\nevent_tol = 0.5\n",
+            "bad.toml:7:13: world `sim1.toml`: `detectors.event_tol` must be a number of seconds from 1e-12 up to, not including, the step dt = 0.01 s, not 0.5",
+        ),
+        (
+            "[[noise]]\nobstacle_sigma = 0.01\n",
+            "bad.toml:6:1: noise[0]: give its `name` (a string)",
+        ),
+    ] {
+        study("bad.toml", rest);
+        let out = hexa(dir, &["study", "bad.toml", "--out", "bad.jsonl"]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{rest}: {err}");
+        assert!(err.contains(said), "{rest}: {err}");
+        assert!(!dir.join("bad.jsonl").exists(), "{rest}: nothing ran");
+    }
+    // Of the worlds' entries, the entry.
+    std::fs::write(
+        dir.join("bad.toml"),
+        "[[automata]]\nfile = \"hard.ha\"\n[[worlds]]\nfiles = \"sim1.toml\"\ngenerate = \"maze\"\n",
+    )
+    .unwrap();
+    let out = hexa(dir, &["study", "bad.toml"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("bad.toml:3:1: worlds[0]: give exactly one of"),
+        "{err}"
+    );
 }

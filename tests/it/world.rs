@@ -89,9 +89,18 @@ fn sim2_and_fig23_parameters() {
 
 #[test]
 fn defaults_are_the_documented_ones() {
-    let s = Scenario::from_toml("name = \"x\"\ngoal = [1, 2]\n").unwrap();
-    assert_eq!(s.dt, 0.01);
-    assert_eq!(s.duration, 60.0);
+    let text = "name = \"x\"\ngoal = [1, 2]\n";
+    let (s, places) = Scenario::from_toml_with_places(text).unwrap();
+    // The file says no step and no duration: a run's configuration gives hexa's defaults.
+    assert_eq!((s.dt, s.duration), (None, None));
+    let run = hexa::config::settings(Default::default(), Some((&s, &places, text))).unwrap();
+    assert_eq!((run.dt.value, run.until.value), (0.01, 60.0));
+    assert_eq!(run.dt.origin, hexa::config::Origin::Default);
+    assert!(run
+        .exec
+        .iter()
+        .all(|e| e.origin == hexa::config::Origin::Default));
+    assert_eq!(run.options, hexa::exec::Options::default());
     assert_eq!(s.sensor.range, 0.5);
     assert_eq!(s.sensor.model, SensorModel::Nearest);
     assert_eq!(s.robot.reference_offset, 0.1);
@@ -390,13 +399,17 @@ fn bad_values() {
         6,
         "dt",
     );
-    expect_error(
-        &format!("{HEAD}duration = 0.001\n"),
-        ScenarioErrorKind::BadValue,
-        3,
-        12,
-        "duration",
+    // Shorter than hexa's default step: the file says no more than its duration, and a run
+    // (whose step is the scenario's, or the default) refuses it at the duration.
+    let short = format!("{HEAD}duration = 0.001\n");
+    assert_eq!(Scenario::from_toml(&short).unwrap().duration, Some(0.001));
+    let e = hexa::config::read_scenario(&short).unwrap_err();
+    assert_eq!(
+        (e.kind, e.line, e.column, e.key_path.as_str()),
+        (ScenarioErrorKind::BadValue, 3, 12, "duration"),
+        "{e}"
     );
+    assert!(e.to_string().contains("must not exceed"), "{e}");
     expect_error(
         &format!("{HEAD}[[walls]]\nfrom = [0, 0]\nto = [1, 0]\nspacing = 0\n"),
         ScenarioErrorKind::BadValue,

@@ -6,7 +6,7 @@ use hexa::world::generate::{generate, Kind, Spec};
 use hexa::world::grid::{optimal_length, Grid, OptimalError, OptimalSettings};
 use hexa::world::movingai::{
     boundary_walls, check_problem, heading_towards, parse_map, parse_scen, to_scenario,
-    ImportSettings,
+    ImportSettings, ProblemError,
 };
 use hexa::world::{ObstacleMap, Scenario, Wall};
 
@@ -300,9 +300,33 @@ fn bad_maps_and_scenarios_are_errors_with_their_line_and_column() {
     let map = parse_map(MAP).unwrap();
     let mut p = parse_scen(SCEN).unwrap()[0].clone();
     p.goal = (0, 0);
-    assert!(check_problem(&map, &p).unwrap_err().contains("goal (0, 0)"));
+    let e = check_problem(&map, &p).unwrap_err();
+    let line = p.line;
+    assert_eq!(
+        e,
+        ProblemError::NotFree {
+            line,
+            what: "goal",
+            cell: (0, 0)
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        format!("line {line}: the goal (0, 0) is not a free cell of the map")
+    );
     p.map_width = 9;
-    assert!(check_problem(&map, &p).unwrap_err().contains("9 × 6"));
+    let e = check_problem(&map, &p).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ProblemError::Size {
+                problem: (9, 6),
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("9 × 6"), "{e}");
 }
 
 #[test]
@@ -433,7 +457,7 @@ fn generated_worlds_stay_what_they_were() {
 
 /// The FNV-1a hashes of the scenarios (their `Debug` text) of rooms, clutter and maze of seed 1,
 /// default sizes.
-const GOLDEN: [u64; 3] = [0x9d8a80027e932b27, 0x7e27f9d6b3dc368a, 0xc30da45f86c144d7];
+const GOLDEN: [u64; 3] = [0xcddfd7061deda528, 0xc6db0ddd647687f5, 0xe108b9e8c6434218];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
@@ -462,7 +486,7 @@ fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
             for p in [start, s.goal_global] {
                 assert!(p.iter().all(|v| (0.0..=size).contains(v)));
             }
-            assert!(s.duration >= 60.0 + 5.0 * l / 0.05 - 1e-9);
+            assert!(s.duration.unwrap() >= 60.0 + 5.0 * l / 0.05 - 1e-9);
         }
     }
 }

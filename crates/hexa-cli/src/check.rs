@@ -6,7 +6,7 @@ use super::Exit;
 use clap::{Args, ValueEnum};
 use hexa_core::sema::Override;
 use hexa_diag::render_json_searches;
-use hexa_sim::config::{Config, Render, Request, Sources};
+use hexa_sim::config::{Config, Render, Request, Setting, Sources};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 
@@ -122,10 +122,9 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             automaton: &src,
             scenario: scenario.as_deref(),
             default_world: false,
-            dt_s: args.dt,
-            until_s: None,
+            dt: args.dt.map(|dt| Setting::command_line("--dt", dt)),
             set: &args.set,
-            noise_seed: None,
+            ..Request::default()
         };
         let mut config = match Config::resolve(&request) {
             Ok(c) => c,
@@ -184,7 +183,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             let resolve = |text: &str| {
                 Config::resolve(&Request {
                     automaton: text,
-                    ..request
+                    ..request.clone()
                 })
                 .ok()
                 .map(|c| c.loaded)

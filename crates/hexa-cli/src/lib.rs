@@ -223,6 +223,7 @@ pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
                     }
                 }
                 Origin::Default => format!("error: {e} (hexa's default)\n"),
+                Origin::Study { .. } => format!("error: {e} ({origin})\n"),
             }
         }
     }

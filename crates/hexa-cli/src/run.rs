@@ -13,11 +13,12 @@ use clap::{Args, ValueEnum};
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
+use hexa_exec::named::{ChatterMode, Named};
 use hexa_exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, SetupError, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
-use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
+use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Setting, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa_sim::StartError;
 use observe::{RobotRows, RunObserver, VariableTracks};
@@ -146,44 +147,116 @@ pub struct RunArgs {
     /// The summary on stdout: human or JSON.
     #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
     pub format: SummaryFormat,
+    #[command(flatten)]
+    pub exec: ExecArgs,
+}
+
+/// The executor's options as flags. Their defaults are `Options::default()`'s, shown in the
+/// help; a flag given is a setting of the command line ([`ExecArgs`]).
+#[derive(Debug, Args)]
+struct ExecFlags {
     /// Jumps allowed at one instant before an `instantaneous-cycle` error (1 to 1000000).
     #[arg(long, default_value_t = Options::default().max_jumps, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_JUMPS_LIMIT)))]
-    pub max_jumps: u32,
+    max_jumps: u32,
     /// Crossing times are located to this, s (positive, below dt).
     #[arg(long, default_value_t = Options::default().event_tol_s, allow_negative_numbers = true)]
-    pub event_tol: f64,
+    event_tol: f64,
     /// How far an invariant may be violated before it fails (finite, at least 0).
     #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
-    pub inv_tol: f64,
+    inv_tol: f64,
     /// What the chattering detector does.
     #[arg(long, value_enum, default_value_t = ChatterAction::Stop)]
-    pub on_chatter: ChatterAction,
+    on_chatter: ChatterAction,
     /// Switches in a row, each within the window of the last, that make chattering (at least 2).
     #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_CHATTER_COUNT)..))]
-    pub chatter_count: u32,
+    chatter_count: u32,
     /// The chattering window, s (default: dt; positive).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
-    pub chatter_window: Option<f64>,
+    chatter_window: Option<f64>,
     /// What the Zeno detector does.
     #[arg(long, value_enum, default_value_t = Options::default().zeno.action.into())]
-    pub on_zeno: Action,
+    on_zeno: Action,
     /// What the stall detector does (switching while no variable or input moves).
     #[arg(long, value_enum, default_value_t = Options::default().stall.action.into())]
-    pub on_stall: Action,
+    on_stall: Action,
     /// The stall window, s: switching over this long with nothing moving is a stall (positive).
     #[arg(long, value_name = "S", default_value_t = Options::default().stall.window_s,
           allow_negative_numbers = true)]
-    pub stall_window: f64,
+    stall_window: f64,
     /// The fewest switches within the window that make a stall (at least 2).
     #[arg(long, default_value_t = Options::default().stall.switches, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(i64::from(MIN_STALL_SWITCHES)..))]
-    pub stall_switches: u32,
+    stall_switches: u32,
     /// How far a value may move, relative to its magnitude (absolute below 1), and still be
     /// standing still (at least 0).
     #[arg(long, default_value_t = Options::default().stall.tol, allow_negative_numbers = true)]
-    pub stall_tol: f64,
+    stall_tol: f64,
+}
+
+/// The executor's options the command line gives (a flag left at its default sets nothing:
+/// the scenario's `[detectors]` or hexa's default then holds), and `--inv-tol`.
+#[derive(Debug, Clone)]
+pub struct ExecArgs {
+    /// Each flag given, as `--max-jumps` names it.
+    pub given: Vec<Setting<Named>>,
+    pub inv_tol: f64,
+}
+
+impl clap::FromArgMatches for ExecArgs {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<ExecArgs, clap::Error> {
+        let f = ExecFlags::from_arg_matches(m)?;
+        let values = [
+            Named::MaxJumps(f.max_jumps),
+            Named::EventTol(f.event_tol),
+            Named::OnChatter(f.on_chatter.into()),
+            Named::ChatterCount(f.chatter_count),
+            Named::ChatterWindow(f.chatter_window),
+            Named::OnZeno(f.on_zeno.into()),
+            Named::OnStall(f.on_stall.into()),
+            Named::StallWindow(f.stall_window),
+            Named::StallSwitches(f.stall_switches),
+            Named::StallTol(f.stall_tol),
+        ];
+        let given = values
+            .into_iter()
+            .filter(|n| {
+                let source = m.value_source(n.key().name());
+                source == Some(clap::parser::ValueSource::CommandLine)
+            })
+            .map(|n| Setting::command_line(n.key().flag(), n))
+            .collect();
+        Ok(ExecArgs {
+            given,
+            inv_tol: f.inv_tol,
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = ExecArgs::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+impl Args for ExecArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        ExecFlags::augment_args(cmd)
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        ExecFlags::augment_args_for_update(cmd)
+    }
+}
+
+impl From<ChatterAction> for ChatterMode {
+    fn from(a: ChatterAction) -> ChatterMode {
+        match a {
+            ChatterAction::Warn => ChatterMode::Warn,
+            ChatterAction::Stop => ChatterMode::Stop,
+            ChatterAction::Slide => ChatterMode::Slide,
+        }
+    }
 }
 
 /// A run of more steps than this gets a warning before it starts.
@@ -329,10 +402,11 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
         inputs.push(("scenario", s.as_path()));
     }
     super::output::check_distinct(&args.outputs(), &inputs)?;
-    if !(args.inv_tol.is_finite() && args.inv_tol >= 0.0) {
+    let inv_tol = args.exec.inv_tol;
+    if !(inv_tol.is_finite() && inv_tol >= 0.0) {
         bail!(
             "--inv-tol must be a finite number, at least 0, not {}",
-            hexa_exec::fmt_real(args.inv_tol)
+            hexa_exec::fmt_real(inv_tol)
         );
     }
     let name = args.file.display().to_string();
@@ -348,13 +422,17 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     };
     let how = Render::Human { color: color() };
 
-    // The run's configuration: scenario (or the embedded one), dt, time limit, parameters.
+    // The run's configuration: scenario (or the embedded one), dt, time limit, the executor's
+    // options, parameters.
     let request = Request {
         automaton: &src,
         scenario: scenario_text.as_deref(),
         default_world: true,
-        dt_s: args.dt,
-        until_s: args.until,
+        dt: args.dt.map(|dt| Setting::command_line("--dt", dt)),
+        until: args
+            .until
+            .map(|until| Setting::command_line("--until", until)),
+        exec: args.exec.given.clone(),
         set: &args.set,
         noise_seed: args.noise_seed,
     };
@@ -402,28 +480,11 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     let code = compile(
         model,
         CompileOptions {
-            inv_tol: args.inv_tol,
+            inv_tol,
             ..CompileOptions::default()
         },
     );
-    let mut base = Options {
-        max_jumps: args.max_jumps,
-        event_tol_s: args.event_tol,
-        ..Options::default()
-    };
-    (base.chatter.action, base.chatter.slide) = match args.on_chatter {
-        ChatterAction::Warn => (DetectorAction::Warn, false),
-        ChatterAction::Stop => (DetectorAction::Stop, false),
-        ChatterAction::Slide => (DetectorAction::Stop, true),
-    };
-    base.chatter.count = args.chatter_count;
-    base.chatter.window_s = args.chatter_window;
-    base.zeno.action = args.on_zeno.into();
-    base.stall.action = args.on_stall.into();
-    base.stall.window_s = args.stall_window;
-    base.stall.switches = args.stall_switches;
-    base.stall.tol = args.stall_tol;
-    let options = config.options(base).map_err(option_error)?;
+    let options = config.options();
     let safety = safety_distance(args, &config, model)?;
     if let Some(every) = args.plot_body {
         if !(every.is_finite() && every > 0.0 && options.until_s / every <= 1000.0) {
@@ -542,6 +603,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             Origin::CommandLine(flag) => format!("seed from {flag}"),
             Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
             Origin::Default => "default".to_string(),
+            study @ Origin::Study { .. } => study.to_string(),
         };
         report.human.push_str(&format!(
             "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",

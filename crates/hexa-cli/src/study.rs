@@ -9,16 +9,15 @@ use super::world::{default_spacing, import, positive, read};
 use super::{eoutln, outln, AfterWork, Exit};
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, Subcommand};
+use hexa_sim::study::results::{self, Format, Merge, Reader, Resume};
 use hexa_sim::study::summary::Summary;
 use hexa_sim::study::{
-    absent_shards, param_sets, parse_spec, spec_key_span, unsettable, AutomatonInput,
-    AutomatonSpec, Noise, Plan, Row, Settings, Shard, StudySpec, Unsettable, WorldInput,
-    WorldSource,
+    param_sets, parse_spec, spec_key_span, unsettable, AutomatonInput, AutomatonSpec, Noise, Plan,
+    Row, Settings, Shard, ShardError, StudyError, StudySpec, Unsettable, WorldInput, WorldSource,
 };
 use hexa_sim::world::generate;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
-use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -104,12 +103,6 @@ pub struct MergeArgs {
     pub wait: bool,
 }
 
-/// Whether a results file is CSV (by its extension) rather than JSON lines.
-fn is_csv(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-}
-
 /// The shard of `--shard`, `env/N` read from the environment.
 fn shard(arg: Option<&str>) -> anyhow::Result<Shard> {
     let Some(arg) = arg else {
@@ -136,7 +129,8 @@ fn shard(arg: Option<&str>) -> anyhow::Result<Shard> {
         }
         None => arg.to_string(),
     };
-    spec.parse().map_err(|e: String| anyhow!("--shard: {e}"))
+    spec.parse()
+        .map_err(|e: ShardError| anyhow!("--shard: {e}"))
 }
 
 /// The files a glob names, sorted; an error when it names none.
@@ -169,6 +163,19 @@ fn spec_place(path: &Path, text: &str, automaton: usize, u: &Unsettable) -> Stri
             format!("{}:{line}:{column}: ", path.display())
         }
         None => format!("{}: ", path.display()),
+    }
+}
+
+/// A study's error, at its place in the study file (`FILE:LINE:COLUMN: `) when it has one there
+/// (TOML's own errors say their line).
+fn study_error(source: Option<&(&Path, String)>, e: StudyError) -> anyhow::Error {
+    match (source, &e) {
+        (Some((path, _)), StudyError::Toml(_)) => anyhow!("{}: {e}", path.display()),
+        (Some((path, text)), _) => match e.place(text) {
+            Some((line, column)) => anyhow!("{}:{line}:{column}: {e}", path.display()),
+            None => anyhow!("{e}"),
+        },
+        (None, _) => anyhow!("{e}"),
     }
 }
 
@@ -235,7 +242,8 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             (spec, PathBuf::new(), "study".to_string())
         }
     };
-    let settings = Settings::from_spec(&spec).map_err(|e| anyhow!("{e}"))?;
+    let error = |e| study_error(source.as_ref(), e);
+    let settings = Settings::from_spec(&spec).map_err(error)?;
     let mut automata: Vec<AutomatonInput> = Vec::new();
     for (i, a) in spec.automata.iter().enumerate() {
         let path = base.join(&a.file);
@@ -244,8 +252,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
         if automata.iter().any(|b| b.name == name) {
             bail!("automata[{i}]: two automata are named `{name}`; give each its `name`");
         }
-        let params =
-            param_sets(a, spec.seed, i, &format!("automata[{i}]")).map_err(|e| anyhow!("{e}"))?;
+        let params = param_sets(a, spec.seed, i).map_err(error)?;
         // A name no run could set would make every run of the entry an error: refused here,
         // before any run, where the study file names it.
         let unset = unsettable(a, &text);
@@ -256,7 +263,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                     let at = source
                         .as_ref()
                         .map_or_else(String::new, |(path, text)| spec_place(path, text, i, u));
-                    format!("{at}automata[{i}].{}.{}: {}", u.table, u.name, u.why)
+                    format!("{at}automata[{i}].{}.{}: {u}", u.table, u.name)
                 })
                 .collect();
             bail!("{}", lines.join("\n"));
@@ -265,7 +272,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     }
     let mut worlds: Vec<WorldInput> = Vec::new();
     for (i, w) in spec.worlds.iter().enumerate() {
-        match w.source(i).map_err(|e| anyhow!("{e}"))? {
+        match w.source(i).map_err(error)? {
             WorldSource::Files(patterns) => {
                 for pattern in patterns {
                     let full = base.join(&pattern);
@@ -335,21 +342,21 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             }
         }
     }
-    let noise = Noise::from_tables(&spec.noise).map_err(|e| anyhow!("{e}"))?;
-    let plan = Plan::new(automata, worlds, noise, settings).map_err(|e| anyhow!("{e}"))?;
+    let noise = Noise::from_tables(&spec.noise).map_err(error)?;
+    let plan = Plan::new(automata, worlds, noise, settings).map_err(error)?;
     Ok((plan, name))
 }
 
-/// Reads a results file's rows one by one (`f` gets each); a last line cut short (a killed
-/// study) is left out and reported as `Ok(true)` in the second value of the result: the bytes
-/// of whole rows.
-fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyhow::Result<u64> {
+/// Reads a results file's rows one by one (`f` gets each, with the row's line number), up to a
+/// last line cut short (a killed study); returns the bytes of its whole lines.
+fn read_rows(
+    path: &Path,
+    mut f: impl FnMut(Row, usize) -> anyhow::Result<()>,
+) -> anyhow::Result<u64> {
     let file = File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
     let mut reader = BufReader::new(file);
-    let mut whole = 0u64;
+    let mut rows = Reader::new(Format::of(path));
     let mut line = Vec::new();
-    let mut header: Option<csv::StringRecord> = None;
-    let mut number = 0;
     loop {
         let limit = super::input::MAX_RESULTS_ROW_BYTES;
         let n = super::input::read_line_limited(&mut reader, &mut line, limit)
@@ -358,68 +365,34 @@ fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyho
             bail!(
                 "{}:{}: a line longer than {}: this is no results file of `hexa study`",
                 path.display(),
-                number + 1,
+                rows.lines() + 1,
                 super::input::size(limit)
             );
         };
-        if n == 0 || !line.ends_with(b"\n") {
+        if n == 0 {
             break;
         }
-        number += 1;
-        whole += n as u64;
-        let at = || format!("{}:{number}", path.display());
-        let text = std::str::from_utf8(&line)
-            .map_err(|e| anyhow!("{}: not UTF-8 text: {e}", at()))?
-            .trim_end();
-        if text.is_empty() {
-            continue;
+        let row = rows
+            .line(&line)
+            .map_err(|e| anyhow!("{}:{e}", path.display()))?;
+        if let Some(row) = row {
+            f(row, rows.lines())?;
         }
-        let row: Row = if is_csv(path) {
-            let mut r = csv::ReaderBuilder::new()
-                .has_headers(false)
-                .from_reader(text.as_bytes());
-            let record = r
-                .records()
-                .next()
-                .transpose()
-                .with_context(at)?
-                .unwrap_or_default();
-            match &header {
-                None => {
-                    header = Some(record);
-                    continue;
-                }
-                Some(h) => record.deserialize(Some(h)).with_context(at)?,
-            }
-        } else {
-            serde_json::from_str(text).with_context(at)?
-        };
-        f(row)?;
+        if rows.is_cut() {
+            break;
+        }
     }
-    Ok(whole)
+    Ok(rows.whole_bytes())
 }
 
 /// Appends rows to a results file, whole rows at a time.
 struct Results {
     file: File,
-    csv: bool,
+    format: Format,
     /// The file's length: its whole rows.
     len: u64,
     /// The rows written by this process.
     written: u64,
-}
-
-/// The CSV header of a results file, with its line end.
-fn csv_header() -> anyhow::Result<Vec<u8>> {
-    let mut w = csv::WriterBuilder::new().from_writer(Vec::new());
-    w.serialize(Row::default())?;
-    let mut bytes = w.into_inner().map_err(|e| anyhow!("{e}"))?;
-    let header_end = bytes
-        .iter()
-        .position(|b| *b == b'\n')
-        .map_or(bytes.len(), |i| i + 1);
-    bytes.truncate(header_end);
-    Ok(bytes)
 }
 
 impl Results {
@@ -427,7 +400,8 @@ impl Results {
     /// CSV header to a new CSV file, and refuses a CSV file of other columns (rows appended to
     /// it would not read back).
     fn open(path: &Path, whole_bytes: u64) -> anyhow::Result<Results> {
-        let csv = is_csv(path);
+        let format = Format::of(path);
+        let csv = format == Format::Csv;
         let file = OpenOptions::new()
             .create(true)
             .read(true)
@@ -435,7 +409,11 @@ impl Results {
             .open(path)
             .with_context(|| format!("cannot open `{}`", path.display()))?;
         let len = file.metadata()?.len();
-        let header = if csv { csv_header()? } else { Vec::new() };
+        let header = if csv {
+            results::csv_header()
+        } else {
+            Vec::new()
+        };
         if csv && whole_bytes > 0 {
             let mut first = String::new();
             BufReader::new(&file)
@@ -453,7 +431,7 @@ impl Results {
         }
         let mut results = Results {
             file,
-            csv,
+            format,
             len: whole_bytes,
             written: 0,
         };
@@ -481,18 +459,7 @@ impl Results {
     }
 
     fn write(&mut self, row: &Row) -> anyhow::Result<()> {
-        let bytes = if self.csv {
-            let mut w = csv::WriterBuilder::new()
-                .has_headers(false)
-                .from_writer(Vec::new());
-            w.serialize(row)?;
-            w.into_inner().map_err(|e| anyhow!("{e}"))?
-        } else {
-            let mut b = serde_json::to_vec(row)?;
-            b.push(b'\n');
-            b
-        };
-        self.append(&bytes)?;
+        self.append(&results::row_bytes(row, self.format))?;
         self.written += 1;
         Ok(())
     }
@@ -522,27 +489,18 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     // One study at a time reads and appends the results file, until this one ends.
     let _lock = Lock::take(&out, args.wait)?;
     // Resume: the runs the results file holds are done.
-    let mut done = std::collections::HashSet::new();
+    let mut resume = Resume::new(&plan);
     let whole = if out.exists() {
-        read_rows(&out, |row| {
-            if row.study != plan.fingerprint {
-                bail!(
-                    "`{}` holds runs of another study (fingerprint {}, this study's {}): give another --out, or remove it",
-                    out.display(),
-                    row.study,
-                    plan.fingerprint
-                );
-            }
-            done.insert(row.index);
-            Ok(())
+        read_rows(&out, |row, _| {
+            resume
+                .add(&row)
+                .map_err(|e| anyhow!("`{}` {e}: give another --out, or remove it", out.display()))
         })?
     } else {
         0
     };
-    let todo: Vec<u64> = (0..plan.len())
-        .filter(|i| shard.contains(*i) && !done.contains(i))
-        .collect();
-    let in_shard = (0..plan.len()).filter(|i| shard.contains(*i)).count();
+    let (in_shard, todo) = resume.todo(shard);
+    let in_shard = in_shard as usize;
     eoutln!(
         "study `{name}`: {} runs ({} automata, {} worlds), {} in this shard, {} done, {} to run; results in `{}`",
         plan.len(),
@@ -617,7 +575,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     }
     let after = |e: anyhow::Error| AfterWork::wrap(e, kept(""));
     let mut summary = Summary::new(args.worst);
-    read_rows(&out, |row| {
+    read_rows(&out, |row, _| {
         summary.add(&row);
         Ok(())
     })
@@ -669,10 +627,7 @@ fn plots(plan: &Plan, summary: &Summary, dir: &Path, name: &str) -> anyhow::Resu
 
 /// `hexa study merge`.
 fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
-    let mut rows: BTreeMap<u64, Row> = BTreeMap::new();
-    let mut study: Option<String> = None;
-    // The study's number of runs, as its rows say (0: a row written before rows said).
-    let mut runs: Option<u64> = None;
+    let mut merge = Merge::new();
     let _lock = Lock::take(&args.out, args.wait)?;
     let own = super::lock::lock_path(&args.out);
     for path in &args.files {
@@ -684,36 +639,18 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
                 Lock::describe(pid)
             )?;
         }
-        read_rows(path, |row| {
-            match &study {
-                Some(s) if *s != row.study => bail!(
-                    "`{}` holds runs of another study (fingerprint {}, not {s})",
-                    path.display(),
-                    row.study
-                ),
-                Some(_) => {}
-                None => study = Some(row.study.clone()),
-            }
-            runs = Some(runs.map_or(row.runs, |r| r.min(row.runs)));
-            if let Some(old) = rows.get(&row.index) {
-                if old.without_wall_time() != row.without_wall_time() {
-                    bail!(
-                        "run {} is in two files with different results (`{}`)",
-                        row.index,
-                        path.display()
-                    );
-                }
-                return Ok(());
-            }
-            rows.insert(row.index, row);
-            Ok(())
+        read_rows(path, |row, _| {
+            merge.add(row).map_err(|e| match e {
+                results::MergeError::OtherStudy { .. } => anyhow!("`{}` {e}", path.display()),
+                results::MergeError::Conflict { .. } => anyhow!("{e} (`{}`)", path.display()),
+            })
         })?;
     }
     // Emptied in place (`Results::open` with no whole rows): a symlink keeps pointing at its
     // target, which gets the rows, and a device or FIFO is written as it is.
     let mut out = Results::open(&args.out, 0)?;
     let mut summary = Summary::new(0);
-    for row in rows.values() {
+    for row in merge.rows() {
         out.write(row)
             .with_context(|| format!("cannot write `{}`", args.out.display()))
             .map_err(|e| {
@@ -723,28 +660,22 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
                         "`{}` holds the first {} of the {} runs, in whole rows",
                         args.out.display(),
                         out.written,
-                        rows.len()
+                        merge.len()
                     ),
                 )
             })?;
         summary.add(row);
     }
-    let merged = rows.len() as u64;
+    let account = merge.account();
+    let merged = account.merged;
     let shown = args.out.display();
-    let absent: Vec<u64> = match runs.filter(|r| *r > 0) {
-        Some(total) => (0..total).filter(|i| !rows.contains_key(i)).collect(),
-        None => Vec::new(),
-    };
-    let complete = match runs {
-        None | Some(0) => {
-            eoutln!(
-                "{merged} runs merged into `{shown}` (how many runs the study has is unknown: its rows were written by a hexa that did not record it)"
-            )?;
-            false
-        }
+    let absent = &account.absent;
+    match account.total {
+        None => eoutln!(
+            "{merged} runs merged into `{shown}` (how many runs the study has is unknown: its rows were written by a hexa that did not record it)"
+        )?,
         Some(total) if absent.is_empty() => {
-            eoutln!("{merged} of {total} runs merged into `{shown}`; none is absent")?;
-            true
+            eoutln!("{merged} of {total} runs merged into `{shown}`; none is absent")?
         }
         Some(total) => {
             const LISTED: usize = 10;
@@ -752,7 +683,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
             if absent.len() > LISTED {
                 list.push("…".into());
             }
-            let shards = absent_shards(total, &absent).map_or_else(String::new, |(ks, n)| {
+            let shards = (account.shards.as_ref()).map_or_else(String::new, |(ks, n)| {
                 let names: Vec<String> = ks.iter().map(|k| format!("{k}/{n}")).collect();
                 let s = if names.len() == 1 { "" } else { "s" };
                 format!(" (shard{s} {}?)", names.join(", "))
@@ -763,11 +694,10 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
                 if absent.len() == 1 { "" } else { "s" },
                 list.join(", ")
             )?;
-            false
         }
-    };
+    }
     outln!("{}", summary.report())?;
-    if args.complete && !complete {
+    if args.complete && !account.is_complete() {
         eoutln!(
             "error: the merge is not complete (--complete): {}",
             if absent.is_empty() {

@@ -261,7 +261,9 @@ impl Named {
     /// which no file gives).
     pub fn plain(self) -> Option<Plain> {
         Some(match self {
-            Named::MaxJumps(n) | Named::ChatterCount(n) | Named::StallSwitches(n) => Plain::Whole(n),
+            Named::MaxJumps(n) | Named::ChatterCount(n) | Named::StallSwitches(n) => {
+                Plain::Whole(n)
+            }
             Named::EventTol(x) | Named::StallWindow(x) | Named::StallTol(x) => Plain::Number(x),
             Named::ChatterWindow(w) => Plain::Number(w?),
             Named::OnChatter(m) => Plain::Name(m.name()),
@@ -316,7 +318,10 @@ mod tests {
     #[test]
     fn a_value_of_the_wrong_kind_says_what_the_key_takes() {
         assert_eq!(Key::MaxJumps.read(Raw::Integer(3)), Ok(Named::MaxJumps(3)));
-        assert_eq!(Key::EventTol.read(Raw::Integer(1)), Ok(Named::EventTol(1.0)));
+        assert_eq!(
+            Key::EventTol.read(Raw::Integer(1)),
+            Ok(Named::EventTol(1.0))
+        );
         assert_eq!(
             Key::OnChatter.read(Raw::String("slide")),
             Ok(Named::OnChatter(ChatterMode::Slide))
@@ -335,7 +340,11 @@ mod tests {
     fn values_are_written_as_they_are_read() {
         for key in Key::ALL {
             let Some(plain) = key.of(&Options::default()).plain() else {
-                assert_eq!(key, Key::ChatterWindow, "only the window's default is no value");
+                assert_eq!(
+                    key,
+                    Key::ChatterWindow,
+                    "only the window's default is no value"
+                );
                 continue;
             };
             let raw = match plain {

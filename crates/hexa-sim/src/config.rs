@@ -1,18 +1,24 @@
 //! `config`: a run's configuration, resolved once.
 //!
 //! A run is an automaton in a world: the automaton's text, a scenario (a file, the embedded
-//! simulation I, or none), the step `dt`, the time limit and the parameter overrides. Each
-//! setting comes from one place — the command line, the scenario or hexa's default — and keeps
-//! that origin, so that a message about it points there (`--set v0=0.01`, or the scenario's line
-//! and column). `hexa run`, `hexa check` and `hexa graph` resolve their configuration here, and
-//! so can the library's users. No I/O: the caller reads the files and hands in their text.
+//! simulation I, or none), the step `dt`, the time limit, the executor's options and the
+//! parameter overrides. Each setting comes from one place — the caller (the command line, or a
+//! study file), the scenario or hexa's default — and keeps that origin, so that a message about
+//! it points there (`--set v0=0.01`, the scenario's line and column, the study file's). `hexa
+//! run`, `hexa check`, `hexa graph` and a study's runs resolve their configuration here, and so
+//! can the library's users. No I/O: the caller reads the files and hands in their text.
 //!
 //! The rules:
 //! - the scenario: the one given; else, when [`Request::default_world`] is set (`hexa run`), an
 //!   automaton that declares ports runs in the embedded simulation I
-//!   ([`Scenario::default_sim1`]); else none;
-//! - `dt`: the command line's, else the scenario's, else [`DEFAULT_DT_S`]; the time limit: the
-//!   command line's, else the scenario's `duration`, else [`DEFAULT_UNTIL_S`];
+//!   ([`Scenario::default_sim1`]); else none. Its step (or [`DEFAULT_DT_S`]) must not exceed
+//!   its duration (or [`DEFAULT_UNTIL_S`]);
+//! - `dt`: the caller's, else the scenario's, else [`DEFAULT_DT_S`]; the time limit: the
+//!   caller's, else the scenario's `duration`, else [`DEFAULT_UNTIL_S`];
+//! - each executor option of `exec::named` (`max_jumps`, `event_tol`, the detectors'): the
+//!   caller's, else the scenario's `[detectors]`, else [`Options::default`]'s; all of them,
+//!   with `dt` and the time limit, in their ranges ([`Options::check`]), an error naming the
+//!   one that is not where it came from;
 //! - parameters: the scenario's `[params]`, then the command line's `--set`, which win (the last
 //!   `--set` of a name wins). A scenario is a world that many automata run in: an entry that the
 //!   automaton does not declare as a parameter is a warning at its line, and the run goes on. A
@@ -20,13 +26,16 @@
 //!   either place.
 
 use crate::world::noise::NoiseSettings;
-use crate::world::scenario::{ParamValue, Places, Scenario, ScenarioError, SIM1_TOML};
+use crate::world::scenario::{
+    step_too_long, ParamValue, Places, Scenario, ScenarioError, SIM1_TOML,
+};
 use hexa_core::sema::model::{Model, Value};
 use hexa_core::sema::Override;
 use hexa_core::sema::{OverrideError, OverrideErrorKind};
 use hexa_core::{Loaded, Outcome};
 use hexa_diag::{line_col, render_human, render_json, Code, Diagnostic};
-use hexa_exec::{check_time, OptionError, Options, DEFAULT_DT_S, DEFAULT_UNTIL_S};
+use hexa_exec::named::{Key, Named};
+use hexa_exec::{check_time, OptionField, Options, DEFAULT_DT_S, DEFAULT_UNTIL_S};
 use hexa_syntax::ast::{self, Span};
 use std::ops::Range;
 
@@ -46,6 +55,31 @@ pub enum Origin {
         line: usize,
         column: usize,
     },
+    /// A study file: the key's path (`detectors.max_jumps`), its value's byte span in the file,
+    /// and its 1-based line and column.
+    Study {
+        key: String,
+        span: Range<usize>,
+        line: usize,
+        column: usize,
+    },
+}
+
+impl std::fmt::Display for Origin {
+    /// Where, in words: `hexa's default`, `--dt`, `the scenario's line 4, column 6`, `the study
+    /// file's line 3, column 9`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Origin::Default => write!(f, "hexa's default"),
+            Origin::CommandLine(text) => write!(f, "{text}"),
+            Origin::Scenario { line, column, .. } => {
+                write!(f, "the scenario's line {line}, column {column}")
+            }
+            Origin::Study { line, column, .. } => {
+                write!(f, "the study file's line {line}, column {column}")
+            }
+        }
+    }
 }
 
 /// A setting's value and where it came from.
@@ -55,8 +89,19 @@ pub struct Setting<T> {
     pub origin: Origin,
 }
 
-/// What the caller knows of a run: texts and the command line's settings.
-#[derive(Debug, Clone, Copy, Default)]
+impl<T> Setting<T> {
+    /// A value the command line gives with `flag` (`--dt`).
+    pub fn command_line(flag: impl Into<String>, value: T) -> Setting<T> {
+        Setting {
+            value,
+            origin: Origin::CommandLine(flag.into()),
+        }
+    }
+}
+
+/// What the caller knows of a run: texts, and the settings it gives (from its command line, or
+/// a study file), each with where it comes from.
+#[derive(Debug, Clone, Default)]
 pub struct Request<'a> {
     /// The automaton's text.
     pub automaton: &'a str,
@@ -65,10 +110,13 @@ pub struct Request<'a> {
     /// Whether an automaton that declares ports, with no scenario given, runs in the embedded
     /// simulation I (`hexa run`; `hexa check` checks the file's own values then).
     pub default_world: bool,
-    /// `--dt`, s.
-    pub dt_s: Option<f64>,
-    /// `--until`, s.
-    pub until_s: Option<f64>,
+    /// The step, s (`--dt`, a study's `dt`).
+    pub dt: Option<Setting<f64>>,
+    /// The time limit, s (`--until`, a study's `until`).
+    pub until: Option<Setting<f64>>,
+    /// The executor's options (`--max-jumps`, a study's `[detectors]`); of one given twice, the
+    /// last.
+    pub exec: Vec<Setting<Named>>,
     /// `--set`, in the order given.
     pub set: &'a [Override],
     /// `--noise-seed`: the seed of the run's noise, over the scenario's `[noise] seed`.
@@ -120,6 +168,10 @@ pub struct Config {
     pub scenario: Option<ChosenScenario>,
     pub dt: Setting<f64>,
     pub until: Setting<f64>,
+    /// Every executor option a run sets by name, in the order of `named::Key::ALL`.
+    pub exec: Vec<Setting<Named>>,
+    /// The executor's options: `dt`, the time limit and `exec`, checked.
+    options: Options,
     /// The noise on what the robot perceives (`world::noise`): the scenario's `[noise]` (none
     /// without one), its seed replaced by `--noise-seed`; the origin is the command line when
     /// that is given, else the scenario's `[noise]` table, else the default (no noise).
@@ -140,22 +192,105 @@ pub enum ConfigError {
         embedded: bool,
         error: ScenarioError,
     },
-    /// `dt` or the time limit is out of its range.
-    #[error("`{name}` must be {expected}, not {}", hexa_exec::fmt_real(*value))]
+    /// A setting is out of its range (`dt`, the time limit, an executor option): named as its
+    /// origin names it (the command line's flag, else the key), with the range in words.
+    #[error("{} must be {expected}, not {}", shown(name, origin), hexa_exec::fmt_real(*value))]
     Setting {
-        /// `dt` or `until`.
-        name: &'static str,
+        /// The key where it was given (`dt`, `until`, `max_jumps`, a file's
+        /// `detectors.max_jumps`).
+        name: String,
         value: f64,
-        expected: &'static str,
+        expected: String,
         origin: Origin,
     },
 }
 
+/// A setting as its origin names it: the command line's flag, else its key, quoted.
+fn shown(name: &str, origin: &Origin) -> String {
+    match origin {
+        Origin::CommandLine(flag) => flag.clone(),
+        _ => format!("`{name}`"),
+    }
+}
+
 impl Origin {
-    fn in_scenario(text: &str, span: Range<usize>) -> Origin {
+    /// The place of `span` in the scenario `text`.
+    pub fn in_scenario(text: &str, span: Range<usize>) -> Origin {
         let (line, column) = line_col(text, span.start);
         Origin::Scenario { span, line, column }
     }
+
+    /// The place of `key`'s value at `span` in the study file `text`.
+    pub fn in_study(text: &str, key: impl Into<String>, span: Range<usize>) -> Origin {
+        let (line, column) = line_col(text, span.start);
+        Origin::Study {
+            key: key.into(),
+            span,
+            line,
+            column,
+        }
+    }
+
+    /// The key of a setting called `name` where it came from: a study file's path, a
+    /// scenario's key (`in_scenario`: `duration`, `detectors.max_jumps`), else `name`.
+    fn key(&self, name: &str, in_scenario: &str) -> String {
+        match self {
+            Origin::Study { key, .. } => key.clone(),
+            Origin::Scenario { .. } => in_scenario.to_string(),
+            _ => name.to_string(),
+        }
+    }
+}
+
+/// A scenario's text read as a run reads it: [`Scenario::from_toml_with_places`], and its step
+/// (or [`DEFAULT_DT_S`]) no longer than its duration (or [`DEFAULT_UNTIL_S`]), the error at the
+/// one the file gives.
+pub fn read_scenario(text: &str) -> Result<(Scenario, Places), ScenarioError> {
+    let (scenario, places) = Scenario::from_toml_with_places(text)?;
+    let dt = scenario.dt.unwrap_or(DEFAULT_DT_S);
+    let duration = scenario.duration.unwrap_or(DEFAULT_UNTIL_S);
+    if dt > duration {
+        return Err(step_too_long(text, &places, dt, duration));
+    }
+    Ok((scenario, places))
+}
+
+/// The executor's options of `dt`, `until` and `exec` (over [`Options::default`]), checked; the
+/// error names the setting out of its range where it came from (a default's origin for the
+/// rest).
+pub fn executor_options(
+    dt: &Setting<f64>,
+    until: &Setting<f64>,
+    exec: &[Setting<Named>],
+) -> Result<Options, ConfigError> {
+    let mut options = Options {
+        dt_s: dt.value,
+        until_s: until.value,
+        ..Options::default()
+    };
+    for s in exec {
+        s.value.apply(&mut options);
+    }
+    options.check().map_err(|e| {
+        let (name, origin) = match e.field {
+            OptionField::Dt => (dt.origin.key("dt", "dt"), dt.origin.clone()),
+            OptionField::Until => (until.origin.key("until", "duration"), until.origin.clone()),
+            field => {
+                let name = field.name();
+                let given = (Key::of_field(field))
+                    .and_then(|k| exec.iter().rev().find(|s| s.value.key() == k));
+                let origin = given.map_or(Origin::Default, |s| s.origin.clone());
+                (origin.key(name, &format!("detectors.{name}")), origin)
+            }
+        };
+        ConfigError::Setting {
+            name,
+            value: e.value,
+            expected: e.expected,
+            origin,
+        }
+    })?;
+    Ok(options)
 }
 
 impl Config {
@@ -177,7 +312,7 @@ impl Config {
         };
         let scenario = scenario
             .map(|(text, embedded)| {
-                Scenario::from_toml_with_places(text)
+                read_scenario(text)
                     .map(|(scenario, places)| {
                         let chosen = ChosenScenario {
                             scenario,
@@ -190,26 +325,18 @@ impl Config {
             })
             .transpose()?;
 
-        let in_scenario = |place: fn(&Places) -> Option<Range<usize>>,
-                           value: fn(&Scenario) -> f64| {
-            scenario.as_ref().and_then(|(s, text)| {
-                place(&s.places).map(|span| (value(&s.scenario), Origin::in_scenario(text, span)))
-            })
+        let given = Given {
+            dt: req.dt.clone(),
+            until: req.until.clone(),
+            exec: &req.exec,
         };
-        let dt = setting(
-            "dt",
-            "--dt",
-            req.dt_s,
-            in_scenario(|p| p.dt.clone(), |s| s.dt),
-            DEFAULT_DT_S,
-        )?;
-        let until = setting(
-            "until",
-            "--until",
-            req.until_s,
-            in_scenario(|p| p.duration.clone(), |s| s.duration),
-            DEFAULT_UNTIL_S,
-        )?;
+        let in_scenario = (scenario.as_ref()).map(|(s, text)| (&s.scenario, &s.places, *text));
+        let RunSettings {
+            dt,
+            until,
+            exec,
+            options,
+        } = settings(given, in_scenario)?;
 
         let noise = {
             let from_scenario = scenario.as_ref().map(|(s, text)| {
@@ -309,6 +436,8 @@ impl Config {
             scenario: scenario.map(|(s, _)| s),
             dt,
             until,
+            exec,
+            options,
             noise,
             params,
             problems,
@@ -340,39 +469,110 @@ impl Config {
         self.loaded.outcome(deny_warnings).max(own)
     }
 
-    /// The executor's options: `base` (the options the command line sets) with this run's `dt`
-    /// and time limit, checked ([`Options::check`]).
-    pub fn options(&self, base: Options) -> Result<Options, OptionError> {
-        let options = Options {
-            dt_s: self.dt.value,
-            until_s: self.until.value,
-            ..base
-        };
-        options.check()?;
-        Ok(options)
+    /// The executor's options: `dt`, the time limit and every option of `exec`, in their
+    /// ranges.
+    pub fn options(&self) -> Options {
+        self.options
+    }
+
+    /// Where the executor option `key` came from.
+    pub fn origin(&self, key: Key) -> &Origin {
+        (self.exec.iter().find(|s| s.value.key() == key)).map_or(&Origin::Default, |s| &s.origin)
     }
 }
 
-/// A time setting: the command line's, else the scenario's, else the default; in its range.
+/// The settings a caller gives a run (its command line's, or a study's), each with its origin.
+#[derive(Debug, Clone, Default)]
+pub struct Given<'a> {
+    pub dt: Option<Setting<f64>>,
+    pub until: Option<Setting<f64>>,
+    /// Of an option given twice, the last.
+    pub exec: &'a [Setting<Named>],
+}
+
+/// A run's step, time limit and executor options, resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSettings {
+    pub dt: Setting<f64>,
+    pub until: Setting<f64>,
+    /// Every executor option a run sets by name, in the order of `named::Key::ALL`.
+    pub exec: Vec<Setting<Named>>,
+    /// All of them, checked.
+    pub options: Options,
+}
+
+/// The step, the time limit and each executor option: the caller's, else the scenario's (its
+/// value, its places and its text), else the default; then checked together.
+pub fn settings(
+    given: Given<'_>,
+    scenario: Option<(&Scenario, &Places, &str)>,
+) -> Result<RunSettings, ConfigError> {
+    let in_scenario = |value: Option<f64>, span: Option<&Range<usize>>| {
+        let (_, _, text) = scenario?;
+        value.map(|v| Setting {
+            value: v,
+            origin: Origin::in_scenario(text, span.cloned().unwrap_or(0..0)),
+        })
+    };
+    let (dt_given, duration_given) = match scenario {
+        Some((s, places, _)) => (
+            in_scenario(s.dt, places.dt.as_ref()),
+            in_scenario(s.duration, places.duration.as_ref()),
+        ),
+        None => (None, None),
+    };
+    let dt = setting(("dt", "dt"), given.dt, dt_given, DEFAULT_DT_S)?;
+    let until = setting(
+        ("until", "duration"),
+        given.until,
+        duration_given,
+        DEFAULT_UNTIL_S,
+    )?;
+    let defaults = Options::default();
+    let exec: Vec<Setting<Named>> = Key::ALL
+        .into_iter()
+        .map(|key| {
+            let by_caller = given.exec.iter().rev().find(|s| s.value.key() == key);
+            let from_scenario = scenario.and_then(|(s, places, text)| {
+                let value = *s.detectors.iter().find(|n| n.key() == key)?;
+                let span = places.detectors.get(&key).cloned().unwrap_or(0..0);
+                let origin = Origin::in_scenario(text, span);
+                Some(Setting { value, origin })
+            });
+            by_caller.cloned().or(from_scenario).unwrap_or(Setting {
+                value: key.of(&defaults),
+                origin: Origin::Default,
+            })
+        })
+        .collect();
+    let options = executor_options(&dt, &until, &exec)?;
+    Ok(RunSettings {
+        dt,
+        until,
+        exec,
+        options,
+    })
+}
+
+/// A time setting: the caller's, else the scenario's, else the default; in its range.
+/// `(name, in_scenario)`: its name, and its key in a scenario.
 fn setting(
-    name: &'static str,
-    flag: &str,
-    given: Option<f64>,
-    scenario: Option<(f64, Origin)>,
+    (name, in_scenario): (&str, &str),
+    given: Option<Setting<f64>>,
+    scenario: Option<Setting<f64>>,
     default: f64,
 ) -> Result<Setting<f64>, ConfigError> {
-    let (value, origin) = match (given, scenario) {
-        (Some(v), _) => (v, Origin::CommandLine(flag.to_string())),
-        (None, Some(from_scenario)) => from_scenario,
-        (None, None) => (default, Origin::Default),
-    };
-    match check_time(value) {
-        Ok(()) => Ok(Setting { value, origin }),
+    let s = given.or(scenario).unwrap_or(Setting {
+        value: default,
+        origin: Origin::Default,
+    });
+    match check_time(s.value) {
+        Ok(()) => Ok(s),
         Err(expected) => Err(ConfigError::Setting {
-            name,
-            value,
-            expected,
-            origin,
+            name: s.origin.key(name, in_scenario),
+            value: s.value,
+            expected: expected.to_string(),
+            origin: s.origin,
         }),
     }
 }

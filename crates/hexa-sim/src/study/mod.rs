@@ -15,6 +15,10 @@
 //! resolution = 0.05           # the optimal length's grid resolution, m
 //! arrive = 0.05               # m: a run has arrived if it ends this close to the goal
 //!
+//! [detectors]                 # optional: the executor's options of every run, over each
+//! max_jumps = 64              # world's `[detectors]` (the scenario's keys, exec::named)
+//! on_chatter = "warn"
+//!
 //! [[automata]]
 //! file = "automata/navigation.ha"   # relative to the study file
 //! name = "navigation"               # optional: the file's stem
@@ -47,26 +51,256 @@
 //! so a run gives the same row whatever runs before or beside it. A noise setting's keys other
 //! than `name` are handed to the world as its `[noise]` table with `seed` the run's seed (the
 //! noise model is the scenario's).
+//!
+//! A study's settings (`until`, `dt`, `[detectors]`) are a run's caller's, resolved with each
+//! world's by `config` as `hexa run`'s command line is: each keeps its place in the study file,
+//! and one out of its range is refused before any run ([`Settings::from_spec`], [`Plan::new`]).
 
+pub mod results;
 pub mod summary;
 
 use std::collections::BTreeMap;
+use std::ops::Range;
 use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{Config, Request};
+use crate::config::{self, Config, ConfigError, Given, Origin, Request, Setting};
 use crate::plot::TrajectoryPlot;
 use crate::stats::{StatsObserver, Tracks};
 use crate::world::grid::{optimal_length, OptimalSettings};
 use crate::world::map::ObstacleMap;
-use crate::world::scenario::Scenario;
+use crate::world::scenario::{Scenario, ScenarioError};
+use crate::StartError;
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::model::{Model, Value};
-use hexa_core::sema::Override;
-use hexa_exec::{End, ExecError, Options};
+use hexa_core::sema::{Override, OverrideErrorKind};
+use hexa_diag::Diagnostic;
+use hexa_exec::named::{Key, KindError, Named, Raw};
+use hexa_exec::{End, ExecError, SetupError};
+
+/// A study file that cannot be read, or a study that cannot be planned: what is wrong, with
+/// the key it is about as its path in the study file ([`StudyError::place`] finds its line).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// Not TOML, or not a study file (an unknown key, a value of the wrong type); the error
+    /// says where.
+    #[error("{0}")]
+    Toml(Box<toml::de::Error>),
+    #[error("worlds[{world}]: give exactly one of `files`, `generate` and `import`")]
+    WorldKinds { world: usize },
+    #[error("worlds[{world}]: `{key}` does not apply to this kind of entry")]
+    StrayKey { world: usize, key: &'static str },
+    #[error("worlds[{world}].generate: `{kind}` is no kind of world (rooms, clutter, maze)")]
+    WorldKind { world: usize, kind: String },
+    #[error("worlds[{world}]: an imported map needs its `scen` file (the problems)")]
+    NoScen { world: usize },
+    #[error("automata[{automaton}].grid.{name}: give one finite value at least")]
+    EmptyGrid { automaton: usize, name: String },
+    #[error(
+        "automata[{automaton}].ranges.{name}: the range must be [lo, hi] with finite lo <= hi"
+    )]
+    BadRange { automaton: usize, name: String },
+    #[error("automata[{automaton}].ranges.{name}: `{name}` is in the grid too")]
+    InGridToo { automaton: usize, name: String },
+    #[error("automata[{automaton}]: `samples` and `ranges` go together (samples > 0 draws from the ranges)")]
+    SamplesAndRanges { automaton: usize },
+    /// A `robot.KEY` name that is no robot setting of [`ROBOT_SETTINGS`].
+    #[error(
+        "automata[{automaton}].{table}.{name}: not a robot setting a study can sweep (known: {})",
+        robot_setting_names()
+    )]
+    RobotSetting {
+        automaton: usize,
+        /// `grid` or `ranges`.
+        table: &'static str,
+        name: String,
+    },
+    #[error("automata[{automaton}].{table}.{name}: {value} is not a value of `{name}`: it must be {what}")]
+    RobotValue {
+        automaton: usize,
+        table: &'static str,
+        name: String,
+        value: f64,
+        what: &'static str,
+    },
+    #[error("noise[{noise}]: give its `name` (a string)")]
+    NoiseName { noise: usize },
+    #[error("noise[{noise}].seed: the seed is each run's own (from the study's seed)")]
+    NoiseSeed { noise: usize },
+    #[error("`seeds` must be at least 1")]
+    Seeds,
+    #[error("`{key}` must be a finite positive number (m or s), not {value}")]
+    NotPositive { key: &'static str, value: f64 },
+    #[error(
+        "`detectors.{key}`: not an option a study sets (known: {})",
+        option_names()
+    )]
+    UnknownOption { key: String },
+    #[error("`detectors.{key}` {error}")]
+    OptionKind { key: String, error: KindError },
+    /// A setting out of its range, where it was given.
+    #[error("{0}")]
+    Setting(Box<ConfigError>),
+    #[error("the study has no automaton")]
+    NoAutomaton,
+    #[error("the study has no world")]
+    NoWorld,
+    /// A world whose text is no scenario.
+    #[error("world `{name}`: {error}")]
+    World {
+        name: String,
+        error: Box<ScenarioError>,
+    },
+    /// A setting out of its range in a world: the study's (`event_tol` above the world's
+    /// step), or the world's own.
+    #[error("world `{name}`: {error}")]
+    WorldSetting {
+        name: String,
+        error: Box<ConfigError>,
+    },
+}
+
+/// One step of a key's path in a study file: a key, or an entry of an array of tables.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Step {
+    Key(String),
+    Index(usize),
+}
+
+impl StudyError {
+    /// The path of the key the error is about in the study file (`worlds[1].generate`), when
+    /// it is about one there.
+    pub fn path(&self) -> Option<Vec<Step>> {
+        use Step::{Index, Key};
+        let k = |s: &str| Key(s.to_string());
+        Some(match self {
+            StudyError::WorldKinds { world } | StudyError::NoScen { world } => {
+                vec![k("worlds"), Index(*world)]
+            }
+            StudyError::StrayKey { world, key } => vec![k("worlds"), Index(*world), k(key)],
+            StudyError::WorldKind { world, .. } => {
+                vec![k("worlds"), Index(*world), k("generate")]
+            }
+            StudyError::EmptyGrid { automaton, name } => {
+                vec![k("automata"), Index(*automaton), k("grid"), k(name)]
+            }
+            StudyError::BadRange { automaton, name }
+            | StudyError::InGridToo { automaton, name } => {
+                vec![k("automata"), Index(*automaton), k("ranges"), k(name)]
+            }
+            StudyError::SamplesAndRanges { automaton } => vec![k("automata"), Index(*automaton)],
+            StudyError::RobotSetting {
+                automaton,
+                table,
+                name,
+            }
+            | StudyError::RobotValue {
+                automaton,
+                table,
+                name,
+                ..
+            } => vec![k("automata"), Index(*automaton), k(table), k(name)],
+            StudyError::NoiseName { noise } => vec![k("noise"), Index(*noise)],
+            StudyError::NoiseSeed { noise } => vec![k("noise"), Index(*noise), k("seed")],
+            StudyError::Seeds => vec![k("seeds")],
+            StudyError::NotPositive { key, .. } => vec![k(key)],
+            StudyError::UnknownOption { key } | StudyError::OptionKind { key, .. } => {
+                vec![k("detectors"), k(key)]
+            }
+            StudyError::Toml(_)
+            | StudyError::Setting(_)
+            | StudyError::NoAutomaton
+            | StudyError::NoWorld
+            | StudyError::World { .. }
+            | StudyError::WorldSetting { .. } => return None,
+        })
+    }
+
+    /// Where in the study file `text` the error is (1-based line and column): its key's, or
+    /// the place its setting came from; `None` when it is about no place there.
+    pub fn place(&self, text: &str) -> Option<(usize, usize)> {
+        if let StudyError::Toml(e) = self {
+            let span = e.span()?;
+            return Some(hexa_diag::line_col(text, span.start));
+        }
+        if let StudyError::Setting(e) | StudyError::WorldSetting { error: e, .. } = self {
+            return match &**e {
+                ConfigError::Setting {
+                    origin: Origin::Study { line, column, .. },
+                    ..
+                } => Some((*line, *column)),
+                _ => None,
+            };
+        }
+        // At the value where it is the value that is wrong, else at the key.
+        let at_value = matches!(
+            self,
+            StudyError::WorldKind { .. }
+                | StudyError::EmptyGrid { .. }
+                | StudyError::BadRange { .. }
+                | StudyError::RobotValue { .. }
+                | StudyError::Seeds
+                | StudyError::NotPositive { .. }
+                | StudyError::OptionKind { .. }
+        );
+        let span = key_span(text, &self.path()?, at_value)?;
+        Some(hexa_diag::line_col(text, span.start))
+    }
+}
+
+fn robot_setting_names() -> String {
+    let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|r| r.name).collect();
+    known.join(", ")
+}
+
+fn option_names() -> String {
+    Key::ALL.map(Key::name).join(", ")
+}
+
+/// The span of the key at `path` in a study file's text (of the entry, for an index; of its
+/// value, with `value`), if the text is TOML and has it.
+pub fn key_span(text: &str, path: &[Step], value: bool) -> Option<Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let mut span = None;
+    let mut at: &DeValue<'_> = &DeValue::Table(doc.get_ref().clone());
+    for step in path {
+        let (next, s) = match (step, at) {
+            (Step::Key(key), DeValue::Table(t)) => {
+                let (k, v) = t.iter().find(|(k, _)| k.get_ref().as_ref() == key)?;
+                (v.get_ref(), if value { v.span() } else { k.span() })
+            }
+            (Step::Index(i), DeValue::Array(items)) => {
+                let item = items.get(*i)?;
+                (item.get_ref(), item.span())
+            }
+            _ => return None,
+        };
+        span = Some(s);
+        at = next;
+    }
+    span
+}
+
+/// The span of the value at the key `path` in a study file's text.
+fn value_span(text: &str, path: &[&str]) -> Option<Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    let doc = DeTable::parse(text).ok()?;
+    let (last, tables) = path.split_last()?;
+    let mut table = doc.get_ref();
+    for key in tables {
+        let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == *key)?;
+        let DeValue::Table(t) = v.get_ref() else {
+            return None;
+        };
+        table = t;
+    }
+    let (_, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == *last)?;
+    Some(v.span())
+}
 
 /// The study file, as written.
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -87,6 +321,25 @@ pub struct StudySpec {
     pub worlds: Vec<WorldSpec>,
     #[serde(default)]
     pub noise: Vec<toml::Table>,
+    /// The executor's options of every run, by key (`exec::named`).
+    #[serde(default)]
+    pub detectors: toml::Table,
+    /// Where the settings are in the study file (`until`, `dt`, `detectors.KEY`), as
+    /// [`parse_spec`] found them; without, a setting comes from the command line (the short
+    /// form's options).
+    #[serde(skip)]
+    pub places: BTreeMap<String, Origin>,
+}
+
+impl StudySpec {
+    /// Where the setting at `key` (`until`, `detectors.max_jumps`) was given: its place in the
+    /// study file, else the command line's `flag`.
+    fn origin(&self, key: &str, flag: String) -> Origin {
+        self.places
+            .get(key)
+            .cloned()
+            .unwrap_or(Origin::CommandLine(flag))
+    }
 }
 
 /// One `[[automata]]` entry.
@@ -144,23 +397,20 @@ pub enum WorldSource<'a> {
 }
 
 impl WorldSpec {
-    /// Which kind of entry this is; an error (naming the entry, `worlds[i]`) for none or more
-    /// than one, or keys of another kind.
-    pub fn source(&self, i: usize) -> Result<WorldSource<'_>, String> {
-        let at = format!("worlds[{i}]");
+    /// Which kind of entry this is, the `i`-th; an error for none or more than one, or keys of
+    /// another kind.
+    pub fn source(&self, i: usize) -> Result<WorldSource<'_>, StudyError> {
         let kinds = [
             self.files.is_some(),
             self.generate.is_some(),
             self.import.is_some(),
         ];
         if kinds.iter().filter(|k| **k).count() != 1 {
-            return Err(format!(
-                "{at}: give exactly one of `files`, `generate` and `import`"
-            ));
+            return Err(StudyError::WorldKinds { world: i });
         }
-        let stray = |keys: &[(&str, bool)]| -> Result<(), String> {
+        let stray = |keys: &[(&'static str, bool)]| -> Result<(), StudyError> {
             match keys.iter().find(|(_, given)| *given) {
-                Some((k, _)) => Err(format!("{at}: `{k}` does not apply to this kind of entry")),
+                Some((key, _)) => Err(StudyError::StrayKey { world: i, key }),
                 None => Ok(()),
             }
         };
@@ -183,23 +433,34 @@ impl WorldSpec {
         if let Some(kind) = &self.generate {
             stray(&import_keys)?;
             let k = crate::world::generate::Kind::from_name(kind).ok_or_else(|| {
-                format!("{at}.generate: `{kind}` is no kind of world (rooms, clutter, maze)")
+                StudyError::WorldKind {
+                    world: i,
+                    kind: kind.clone(),
+                }
             })?;
             return Ok(WorldSource::Generate(k, self));
         }
         stray(&gen_keys)?;
         let map = self.import.as_deref().unwrap_or_default();
-        let scen = self
-            .scen
-            .as_deref()
-            .ok_or_else(|| format!("{at}: an imported map needs its `scen` file (the problems)"))?;
+        let scen = (self.scen.as_deref()).ok_or(StudyError::NoScen { world: i })?;
         Ok(WorldSource::Import { map, scen })
     }
 }
 
-/// Reads a study file's text; the error says where (line and column) and what.
-pub fn parse_spec(text: &str) -> Result<StudySpec, String> {
-    toml::from_str(text).map_err(|e| e.to_string())
+/// Reads a study file's text, with the places of its settings; the error says where (line
+/// and column) and what.
+pub fn parse_spec(text: &str) -> Result<StudySpec, StudyError> {
+    let mut spec: StudySpec = toml::from_str(text).map_err(|e| StudyError::Toml(Box::new(e)))?;
+    let keys = ["until", "dt"].map(|k| (k.to_string(), vec![k]));
+    let options = (spec.detectors.keys()).map(|k| (format!("detectors.{k}"), vec!["detectors", k]));
+    let places: BTreeMap<String, Origin> = (keys.into_iter().chain(options))
+        .filter_map(|(key, path)| {
+            let span = value_span(text, &path)?;
+            Some((key.clone(), Origin::in_study(text, key, span)))
+        })
+        .collect();
+    spec.places = places;
+    Ok(spec)
 }
 
 /// An automaton of a study: its name, text and parameter sets (each a list of overrides; one
@@ -241,24 +502,34 @@ fn robot_setting(name: &str) -> Option<&'static RobotSetting> {
     ROBOT_SETTINGS.iter().find(|r| r.name == name)
 }
 
-/// A robot setting's name and values checked: `None` for an automaton parameter.
-fn robot_setting_error(at: &str, name: &str, values: &[f64]) -> Option<String> {
+/// A robot setting's name and values checked, in the `table` of the `automaton`-th entry;
+/// nothing to check for an automaton parameter.
+fn check_robot_setting(
+    automaton: usize,
+    table: &'static str,
+    name: &str,
+    values: &[f64],
+) -> Result<(), StudyError> {
     if !name.starts_with("robot.") {
-        return None;
+        return Ok(());
     }
     let Some(r) = robot_setting(name) else {
-        let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|r| r.name).collect();
-        return Some(format!(
-            "{at}.{name}: not a robot setting a study can sweep (known: {})",
-            known.join(", ")
-        ));
+        return Err(StudyError::RobotSetting {
+            automaton,
+            table,
+            name: name.to_string(),
+        });
     };
-    values.iter().find(|v| !(r.admits)(**v)).map(|v| {
-        format!(
-            "{at}.{name}: {v} is not a value of `{name}`: it must be {}",
-            r.what
-        )
-    })
+    match values.iter().find(|v| !(r.admits)(**v)) {
+        Some(v) => Err(StudyError::RobotValue {
+            automaton,
+            table,
+            name: name.to_string(),
+            value: *v,
+            what: r.what,
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Applies the robot settings of `set` (`robot.KEY`, checked by `param_sets`) to `scenario`.
@@ -270,43 +541,38 @@ fn apply_robot_settings(scenario: &mut crate::world::Scenario, set: &[Override])
     }
 }
 
-/// The parameter sets of one automaton: the grid's combinations (names in order) crossed with
-/// `samples` uniform draws from `ranges` (drawn from the study's seed and the automaton's
-/// position, so adding a world changes no sample). `at` names the entry in errors.
+/// The parameter sets of the `automaton`-th entry: the grid's combinations (names in order)
+/// crossed with `samples` uniform draws from `ranges` (drawn from the study's seed and the
+/// automaton's position, so adding a world changes no sample).
 pub fn param_sets(
     spec: &AutomatonSpec,
     study_seed: u64,
     automaton: usize,
-    at: &str,
-) -> Result<Vec<Vec<Override>>, String> {
+) -> Result<Vec<Vec<Override>>, StudyError> {
+    let named = |name: &String| name.clone();
     for (name, values) in &spec.grid {
         if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
-            return Err(format!("{at}.grid.{name}: give one finite value at least"));
+            let name = named(name);
+            return Err(StudyError::EmptyGrid { automaton, name });
         }
-        if let Some(e) = robot_setting_error(&format!("{at}.grid"), name, values) {
-            return Err(e);
-        }
+        check_robot_setting(automaton, "grid", name, values)?;
     }
     for (name, [lo, hi]) in &spec.ranges {
         if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return Err(format!(
-                "{at}.ranges.{name}: the range must be [lo, hi] with finite lo <= hi"
-            ));
+            let name = named(name);
+            return Err(StudyError::BadRange { automaton, name });
         }
         if spec.grid.contains_key(name) {
-            return Err(format!("{at}.ranges.{name}: `{name}` is in the grid too"));
+            let name = named(name);
+            return Err(StudyError::InGridToo { automaton, name });
         }
         // A range of a robot setting must not cross a value it refuses (L = 0).
         let crosses = name.starts_with("robot.") && *lo <= 0.0 && *hi >= 0.0;
         let ends = if crosses { vec![0.0] } else { vec![*lo, *hi] };
-        if let Some(e) = robot_setting_error(&format!("{at}.ranges"), name, &ends) {
-            return Err(e);
-        }
+        check_robot_setting(automaton, "ranges", name, &ends)?;
     }
     if spec.ranges.is_empty() != (spec.samples == 0) {
-        return Err(format!(
-            "{at}: `samples` and `ranges` go together (samples > 0 draws from the ranges)"
-        ));
+        return Err(StudyError::SamplesAndRanges { automaton });
     }
     let mut sets: Vec<Vec<Override>> = vec![Vec::new()];
     for (name, values) in &spec.grid {
@@ -362,8 +628,38 @@ pub struct Unsettable {
     /// `grid` or `ranges`.
     pub table: &'static str,
     pub name: String,
+    /// The automaton's name.
+    pub automaton: String,
+    /// Why its override fails.
+    pub kind: OverrideErrorKind,
+    /// The automaton's real parameters, by name.
+    pub reals: Vec<String>,
+}
+
+impl std::fmt::Display for Unsettable {
     /// Why, in words: "`navigation` has no parameter `zetta` (its real parameters: …)".
-    pub why: String,
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (automaton, name) = (&self.automaton, &self.name);
+        let theirs = if self.reals.is_empty() {
+            "it has no real parameter".to_string()
+        } else {
+            let quoted: Vec<String> = self.reals.iter().map(|r| format!("`{r}`")).collect();
+            format!("its real parameters: {}", quoted.join(", "))
+        };
+        match &self.kind {
+            OverrideErrorKind::Unknown => {
+                write!(f, "`{automaton}` has no parameter `{name}` ({theirs})")
+            }
+            OverrideErrorKind::NotAParameter { what, .. } => write!(
+                f,
+                "`{name}` is {what} of `{automaton}`, not a parameter ({theirs})"
+            ),
+            OverrideErrorKind::WrongType { expected, .. } => write!(
+                f,
+                "`{name}` is a `{expected}` parameter of `{automaton}`; a study sweeps reals"
+            ),
+        }
+    }
 }
 
 /// The names of `spec`'s `grid` and `ranges` that the automaton `text` has no real parameter
@@ -390,14 +686,8 @@ pub fn unsettable(spec: &AutomatonSpec, text: &str) -> Vec<Unsettable> {
         .collect();
     let reals: Vec<String> = (model.params.iter())
         .filter(|p| p.ty == hexa_syntax::ast::Type::Real)
-        .map(|p| format!("`{}`", p.name))
+        .map(|p| p.name.clone())
         .collect();
-    let theirs = if reals.is_empty() {
-        "it has no real parameter".to_string()
-    } else {
-        format!("its real parameters: {}", reals.join(", "))
-    };
-    let automaton = &model.name;
     let mut errors = hexa_core::load(text, &overrides, crate::ports::hexapod()).override_errors;
     errors.sort_by_key(|e| e.index);
     errors.dedup_by_key(|e| e.index);
@@ -405,20 +695,12 @@ pub fn unsettable(spec: &AutomatonSpec, text: &str) -> Vec<Unsettable> {
         .into_iter()
         .filter_map(|e| {
             let (table, name) = *names.get(e.index)?;
-            use hexa_core::sema::OverrideErrorKind as K;
-            let why = match e.kind {
-                K::Unknown => format!("`{automaton}` has no parameter `{name}` ({theirs})"),
-                K::NotAParameter { what, .. } => {
-                    format!("`{name}` is {what} of `{automaton}`, not a parameter ({theirs})")
-                }
-                K::WrongType { expected, .. } => format!(
-                    "`{name}` is a `{expected}` parameter of `{automaton}`; a study sweeps reals"
-                ),
-            };
             Some(Unsettable {
                 table,
                 name: name.clone(),
-                why,
+                automaton: model.name.clone(),
+                kind: e.kind,
+                reals: reals.clone(),
             })
         })
         .collect()
@@ -432,26 +714,13 @@ pub fn spec_key_span(
     table: &str,
     name: &str,
 ) -> Option<std::ops::Range<usize>> {
-    use toml::de::{DeTable, DeValue};
-    fn find<'a, 'i>(
-        t: &'a DeTable<'i>,
-        key: &str,
-    ) -> Option<(std::ops::Range<usize>, &'a DeValue<'i>)> {
-        t.iter()
-            .find(|(k, _)| k.get_ref().as_ref() == key)
-            .map(|(k, v)| (k.span(), v.get_ref()))
-    }
-    let doc = DeTable::parse(text).ok()?;
-    let Some((_, DeValue::Array(entries))) = find(doc.get_ref(), "automata") else {
-        return None;
-    };
-    let DeValue::Table(entry) = entries.get(automaton)?.get_ref() else {
-        return None;
-    };
-    let Some((_, DeValue::Table(table))) = find(entry, table) else {
-        return None;
-    };
-    find(table, name).map(|(span, _)| span)
+    let path = [
+        Step::Key("automata".into()),
+        Step::Index(automaton),
+        Step::Key(table.into()),
+        Step::Key(name.into()),
+    ];
+    key_span(text, &path, false)
 }
 
 /// A run's seed from the study's seed and the run's number: a hash of the two (SplitMix64's mixing
@@ -477,7 +746,7 @@ pub struct Noise {
 impl Noise {
     /// The settings of a study file's `[[noise]]` entries (one without noise when there are
     /// none).
-    pub fn from_tables(tables: &[toml::Table]) -> Result<Vec<Noise>, String> {
+    pub fn from_tables(tables: &[toml::Table]) -> Result<Vec<Noise>, StudyError> {
         if tables.is_empty() {
             return Ok(vec![Noise {
                 name: "none".into(),
@@ -491,12 +760,10 @@ impl Noise {
                 let mut table = t.clone();
                 let name = match table.remove("name") {
                     Some(toml::Value::String(s)) => s,
-                    _ => return Err(format!("noise[{i}]: give its `name` (a string)")),
+                    _ => return Err(StudyError::NoiseName { noise: i }),
                 };
                 if table.contains_key("seed") {
-                    return Err(format!(
-                        "noise[{i}].seed: the seed is each run's own (from the study's seed)"
-                    ));
+                    return Err(StudyError::NoiseSeed { noise: i });
                 }
                 Ok(Noise { name, table })
             })
@@ -525,13 +792,17 @@ impl Noise {
 }
 
 /// The study-wide settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
     pub seed: u64,
     /// Runs of each combination.
     pub seeds: u32,
-    pub until_s: Option<f64>,
-    pub dt_s: Option<f64>,
+    /// Every run's time limit, s, where the study gives it (else each world's).
+    pub until: Option<Setting<f64>>,
+    /// Every run's step, s, where the study gives it (else each world's).
+    pub dt: Option<Setting<f64>>,
+    /// The executor's options of every run (`[detectors]`), over each world's.
+    pub exec: Vec<Setting<Named>>,
     pub optimal: OptimalSettings,
     /// A run has arrived if its reference point ends within this of the goal, m.
     pub arrive_m: f64,
@@ -541,14 +812,41 @@ pub struct Settings {
 pub const DEFAULT_ARRIVE_M: f64 = 0.05;
 
 impl Settings {
-    /// The settings a study file gives, with the defaults for the rest; checked.
-    pub fn from_spec(spec: &StudySpec) -> Result<Settings, String> {
+    /// The settings a study file gives, with the defaults for the rest; checked (an option of
+    /// `[detectors]` against its range with hexa's step: `event_tol`, whose range is below
+    /// the step, against each world's in [`Plan::new`]).
+    pub fn from_spec(spec: &StudySpec) -> Result<Settings, StudyError> {
         let d = OptimalSettings::default();
+        let time = |key: &str, value: Option<f64>| {
+            let origin = spec.origin(key, format!("--{key}"));
+            value.map(|value| Setting { value, origin })
+        };
+        let mut exec = Vec::new();
+        for (key, value) in &spec.detectors {
+            let k = Key::from_name(key)
+                .ok_or_else(|| StudyError::UnknownOption { key: key.clone() })?;
+            let raw = match value {
+                toml::Value::Integer(i) => Raw::Integer(*i),
+                toml::Value::Float(x) => Raw::Float(*x),
+                toml::Value::String(s) => Raw::String(s),
+                toml::Value::Boolean(_) => Raw::Other("a boolean"),
+                toml::Value::Datetime(_) => Raw::Other("a datetime"),
+                toml::Value::Array(_) => Raw::Other("an array"),
+                toml::Value::Table(_) => Raw::Other("a table"),
+            };
+            let value = k.read(raw).map_err(|error| StudyError::OptionKind {
+                key: key.clone(),
+                error,
+            })?;
+            let origin = spec.origin(&format!("detectors.{key}"), k.flag());
+            exec.push(Setting { value, origin });
+        }
         let s = Settings {
             seed: spec.seed,
             seeds: spec.seeds.unwrap_or(1),
-            until_s: spec.until,
-            dt_s: spec.dt,
+            until: time("until", spec.until),
+            dt: time("dt", spec.dt),
+            exec,
             optimal: OptimalSettings {
                 clearance_m: spec.clearance.unwrap_or(d.clearance_m),
                 resolution_m: spec.resolution.unwrap_or(d.resolution_m),
@@ -556,8 +854,9 @@ impl Settings {
             arrive_m: spec.arrive.unwrap_or(DEFAULT_ARRIVE_M),
         };
         if s.seeds == 0 {
-            return Err("`seeds` must be at least 1".into());
+            return Err(StudyError::Seeds);
         }
+        let value = |t: &Option<Setting<f64>>| t.as_ref().map_or(1.0, |t| t.value);
         for (key, v, ok) in [
             (
                 "clearance",
@@ -570,20 +869,48 @@ impl Settings {
                 s.optimal.resolution_m > 0.0,
             ),
             ("arrive", s.arrive_m, s.arrive_m > 0.0),
-            (
-                "until",
-                s.until_s.unwrap_or(1.0),
-                s.until_s.unwrap_or(1.0) > 0.0,
-            ),
-            ("dt", s.dt_s.unwrap_or(1.0), s.dt_s.unwrap_or(1.0) > 0.0),
+            ("until", value(&s.until), value(&s.until) > 0.0),
+            ("dt", value(&s.dt), value(&s.dt) > 0.0),
         ] {
             if !(ok && v.is_finite()) {
-                return Err(format!(
-                    "`{key}` must be a finite positive number (m or s), not {v}"
-                ));
+                return Err(StudyError::NotPositive { key, value: v });
             }
         }
+        let fixed: Vec<Setting<Named>> = (s.exec.iter())
+            .filter(|o| o.value.key() != Key::EventTol)
+            .cloned()
+            .collect();
+        let default = |value| Setting {
+            value,
+            origin: Origin::Default,
+        };
+        config::executor_options(
+            &default(hexa_exec::DEFAULT_DT_S),
+            &default(hexa_exec::DEFAULT_UNTIL_S),
+            &fixed,
+        )
+        .map_err(|e| StudyError::Setting(Box::new(e)))?;
         Ok(s)
+    }
+
+    /// The text the study's fingerprint hashes of the settings: what a hexa before `[detectors]`
+    /// hashed, then each option the study sets, so that the results of a study that sets none
+    /// keep their fingerprint.
+    fn fingerprinted(&self) -> String {
+        let value = |t: &Option<Setting<f64>>| t.as_ref().map(|t| t.value);
+        let mut text = format!(
+            "Settings {{ seed: {:?}, seeds: {:?}, until_s: {:?}, dt_s: {:?}, optimal: {:?}, arrive_m: {:?} }}",
+            self.seed,
+            self.seeds,
+            value(&self.until),
+            value(&self.dt),
+            self.optimal,
+            self.arrive_m
+        );
+        for o in &self.exec {
+            text.push_str(&format!(" {:?}", o.value));
+        }
+        text
     }
 }
 
@@ -655,26 +982,42 @@ impl Plan {
         worlds: Vec<WorldInput>,
         noise: Vec<Noise>,
         settings: Settings,
-    ) -> Result<Plan, String> {
+    ) -> Result<Plan, StudyError> {
         if automata.is_empty() {
-            return Err("the study has no automaton".into());
+            return Err(StudyError::NoAutomaton);
         }
         if worlds.is_empty() {
-            return Err("the study has no world".into());
+            return Err(StudyError::NoWorld);
         }
-        // The optimal lengths, one search per world, on every core.
+        // The optimal lengths, one search per world, on every core; each world's settings
+        // resolved with the study's, as its runs resolve them.
         use rayon::prelude::*;
         let worlds = worlds
             .into_par_iter()
             .map(|input| {
-                let scenario = Scenario::from_toml(&input.text)
-                    .map_err(|e| format!("world `{}`: {e}", input.name))?;
+                let name = || input.name.clone();
+                let (scenario, places) =
+                    config::read_scenario(&input.text).map_err(|error| StudyError::World {
+                        name: name(),
+                        error: Box::new(error),
+                    })?;
+                let given = Given {
+                    dt: settings.dt.clone(),
+                    until: settings.until.clone(),
+                    exec: &settings.exec,
+                };
+                config::settings(given, Some((&scenario, &places, &input.text))).map_err(
+                    |error| StudyError::WorldSetting {
+                        name: name(),
+                        error: Box::new(error),
+                    },
+                )?;
                 let optimal_m = input
                     .published_optimal_m
                     .or_else(|| world_optimal(&scenario, settings.optimal));
                 Ok(World { input, optimal_m })
             })
-            .collect::<Result<Vec<World>, String>>()?;
+            .collect::<Result<Vec<World>, StudyError>>()?;
         let per_set = worlds.len() as u64 * u64::from(settings.seeds) * noise.len() as u64;
         let mut offsets = Vec::with_capacity(automata.len());
         let mut total = 0u64;
@@ -702,7 +1045,7 @@ impl Plan {
             fnv(&mut h, n.name.as_bytes());
             fnv(&mut h, n.table.to_string().as_bytes());
         }
-        fnv(&mut h, format!("{settings:?}").as_bytes());
+        fnv(&mut h, settings.fingerprinted().as_bytes());
         Ok(Plan {
             automata,
             worlds,
@@ -769,62 +1112,56 @@ impl Plan {
             params: params_text(set),
             seed: r.seed,
             noise: self.noise[r.noise].name.clone(),
-            end: "error".into(),
+            end: RunEnd::Error,
             optimal_m: world.optimal_m,
             runs: self.total,
             ..Row::default()
         };
-        let outcome = self.execute(&r, set, &text, &mut row, stop);
-        if let Err(message) = outcome {
-            if message.is_empty() {
-                return None;
-            }
-            row.message = message;
+        match self.execute(&r, set, &text, &mut row, stop) {
+            Ok(()) => {}
+            Err(RowEnd::Interrupted) => return None,
+            Err(RowEnd::Error(e)) => row.message = e.to_string(),
         }
         row.wall_s = started.elapsed().as_secs_f64();
         Some(row)
     }
 
+    /// A run's configuration: the world's text with the run's noise, the study's settings over
+    /// it, the run's parameters; an automaton that can drive the robot.
     fn configure(
         &self,
         set: &[Override],
         text: &str,
         automaton: &str,
         seed: u64,
-    ) -> Result<(Config, Options), String> {
+    ) -> Result<Config, RunError> {
         let request = Request {
             automaton,
             scenario: Some(text),
             default_world: true,
-            dt_s: self.settings.dt_s,
-            until_s: self.settings.until_s,
+            dt: self.settings.dt.clone(),
+            until: self.settings.until.clone(),
+            exec: self.settings.exec.clone(),
             set,
             noise_seed: Some(seed),
         };
-        let config = Config::resolve(&request).map_err(|e| format!("configuration: {e}"))?;
+        let config = Config::resolve(&request).map_err(|error| RunError::Config {
+            error: Box::new(error),
+        })?;
         if config.model().is_none() || config.loaded.has_errors() {
-            let first = config
-                .loaded
-                .diagnostics
-                .iter()
+            let first = (config.loaded.diagnostics.iter())
                 .chain(config.problems.iter().map(|p| &p.diagnostic))
                 .find(|d| d.is_error())
-                .map_or_else(
-                    || "the automaton has errors".to_string(),
-                    |d| d.message.clone(),
-                );
-            return Err(format!("the automaton cannot run: {first}"));
+                .map(|d| Box::new(d.clone()));
+            return Err(RunError::CannotRun { first });
         }
         if !config.uses_ports {
-            return Err("the automaton drives no robot (it declares no ports)".into());
+            return Err(RunError::NoPorts);
         }
-        let options = config
-            .options(Options::default())
-            .map_err(|e| format!("options: {e}"))?;
-        Ok((config, options))
+        Ok(config)
     }
 
-    /// The run itself; an empty error for a run `stop` ended.
+    /// The run itself.
     fn execute(
         &self,
         r: &RunSpec,
@@ -832,14 +1169,15 @@ impl Plan {
         text: &str,
         row: &mut Row,
         stop: &(dyn Fn() -> bool + Sync),
-    ) -> Result<(), String> {
+    ) -> Result<(), RowEnd> {
         let a = &self.automata[r.automaton];
         // `robot.KEY` names set the world's robot; the rest are the automaton's parameters.
         let (robot, params): (Vec<Override>, Vec<Override>) = set
             .iter()
             .cloned()
             .partition(|o| o.name.starts_with("robot."));
-        let (config, options) = self.configure(&params, text, &a.text, r.seed)?;
+        let config = self.configure(&params, text, &a.text, r.seed)?;
+        let options = config.options();
         let model = config.model().expect("checked in configure");
         let world_scenario = config
             .robot_scenario()
@@ -857,13 +1195,13 @@ impl Plan {
             row.optimal_m = world_optimal(&scenario, self.settings.optimal);
         }
         let code = compile(model, CompileOptions::default());
-        let (plant, state) = crate::prepare(&scenario, options.dt_s).map_err(|e| e.to_string())?;
+        let (plant, state) = crate::prepare(&scenario, options.dt_s).map_err(RunError::Start)?;
         let ex = hexa_exec::Executor::new(model, &code, &plant, state, options)
-            .map_err(|e| e.to_string())?;
+            .map_err(RunError::Setup)?;
         let mut stats = StatsObserver::new(&plant);
         let summary = ex.run(&mut (&mut stats, &mut Stop(stop)));
         if summary.end == End::Interrupted {
-            return Err(String::new());
+            return Err(RowEnd::Interrupted);
         }
         let s = stats.stats;
         row.sim_time_s = summary.t_end_s;
@@ -896,16 +1234,15 @@ impl Plan {
             .goal_distance_m
             .is_some_and(|d| d <= self.settings.arrive_m);
         row.end = match &summary.end {
-            End::AtRest(_) | End::TimeLimit if near => "arrived",
-            End::TimeLimit => "time-limit",
-            End::AtRest(_) => "at-rest",
-            End::Chattering(_) => "chattering",
-            End::Stall(_) => "stall",
-            End::Zeno(_) => "zeno",
-            End::Error(ExecError::Blocked { .. }) => "blocked",
-            End::Error(_) | End::Interrupted => "error",
-        }
-        .into();
+            End::AtRest(_) | End::TimeLimit if near => RunEnd::Arrived,
+            End::TimeLimit => RunEnd::TimeLimit,
+            End::AtRest(_) => RunEnd::AtRest,
+            End::Chattering(_) => RunEnd::Chattering,
+            End::Stall(_) => RunEnd::Stall,
+            End::Zeno(_) => RunEnd::Zeno,
+            End::Error(ExecError::Blocked { .. }) => RunEnd::Blocked,
+            End::Error(_) | End::Interrupted => RunEnd::Error,
+        };
         if let End::Error(e) = &summary.end {
             row.message = e.message(model);
         }
@@ -921,9 +1258,10 @@ impl Plan {
     ) -> Option<TrajectoryPlot> {
         let r = self.spec(index);
         let (set, text) = self.inputs(&r);
-        let (config, options) = self
+        let config = self
             .configure(set, &text, &self.automata[r.automaton].text, r.seed)
             .ok()?;
+        let options = config.options();
         let model = config.model()?;
         let scenario = config.robot_scenario()?;
         let code = compile(model, CompileOptions::default());
@@ -943,6 +1281,47 @@ impl Plan {
         let safety = (scenario.plot.safety_param.as_deref())
             .and_then(|name| crate::stats::safety_circle(model, name));
         Some(tracks.trajectory_plot(model, scenario, title, safety))
+    }
+}
+
+/// Why a run gave no result of its own: its row's `message`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The world with the run's noise and settings is no run's configuration.
+    #[error("configuration: {error}{}", setting_origin(error))]
+    Config { error: Box<ConfigError> },
+    /// The automaton has errors with the run's parameters; the first.
+    #[error("the automaton cannot run: {}", first.as_ref().map_or("the automaton has errors", |d| d.message.as_str()))]
+    CannotRun { first: Option<Box<Diagnostic>> },
+    #[error("the automaton drives no robot (it declares no ports)")]
+    NoPorts,
+    /// The robot cannot start in the world.
+    #[error("{0}")]
+    Start(StartError),
+    /// The executor refused the run.
+    #[error("{0}")]
+    Setup(SetupError),
+}
+
+/// Where a setting out of its range was given, for a row's message: ` (the study file's line
+/// 3, column 9)`.
+fn setting_origin(e: &ConfigError) -> String {
+    match e {
+        ConfigError::Setting { origin, .. } if *origin != Origin::Default => format!(" ({origin})"),
+        _ => String::new(),
+    }
+}
+
+/// How a run ended without a result: interrupted (no row), or an error (its row says which).
+#[derive(Debug, Clone, PartialEq)]
+pub enum RowEnd {
+    Interrupted,
+    Error(RunError),
+}
+
+impl From<RunError> for RowEnd {
+    fn from(e: RunError) -> RowEnd {
+        RowEnd::Error(e)
     }
 }
 
@@ -972,6 +1351,50 @@ pub fn params_text(set: &[Override]) -> String {
     v.join(" ")
 }
 
+/// How a run ended, as its row says it (`time-limit`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RunEnd {
+    /// Within the study's `arrive` of the goal, at rest or at the time limit.
+    Arrived,
+    TimeLimit,
+    /// At rest away from the goal.
+    AtRest,
+    /// An invariant failed with no edge enabled.
+    Blocked,
+    Chattering,
+    Stall,
+    Zeno,
+    /// Another error, or no run (the row's `message` says why).
+    #[default]
+    Error,
+}
+
+impl RunEnd {
+    /// As the row writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            RunEnd::Arrived => "arrived",
+            RunEnd::TimeLimit => "time-limit",
+            RunEnd::AtRest => "at-rest",
+            RunEnd::Blocked => "blocked",
+            RunEnd::Chattering => "chattering",
+            RunEnd::Stall => "stall",
+            RunEnd::Zeno => "zeno",
+            RunEnd::Error => "error",
+        }
+    }
+    /// The end a row writes as `name`.
+    pub fn from_name(name: &str) -> Option<RunEnd> {
+        use RunEnd::*;
+        [
+            Arrived, TimeLimit, AtRest, Blocked, Chattering, Stall, Zeno, Error,
+        ]
+        .into_iter()
+        .find(|e| e.name() == name)
+    }
+}
+
 /// One run's record: a row of the results file (CSV or JSON lines). Lengths in m, times in s.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Row {
@@ -985,9 +1408,8 @@ pub struct Row {
     pub params: String,
     pub seed: u64,
     pub noise: String,
-    /// How it ended: arrived, time-limit, at-rest (came to rest away from the goal), blocked,
-    /// chattering, stall, zeno, error.
-    pub end: String,
+    /// How it ended.
+    pub end: RunEnd,
     pub sim_time_s: f64,
     /// The CoG's and the reference point's path lengths.
     pub path_cog_m: f64,
@@ -1066,25 +1488,161 @@ pub fn absent_shards(total: u64, absent: &[u64]) -> Option<(Vec<u64>, u64)> {
     })
 }
 
+/// A shard that is no `K/N` with 0 ≤ K < N.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    #[error("a shard is K/N (0 <= K < N), not `{0}`")]
+    Form(String),
+    #[error("the shard's K must be a whole number, not `{0}`")]
+    K(String),
+    #[error("the shard's N must be a whole number, not `{0}`")]
+    N(String),
+    #[error("a shard K/N needs 0 <= K < N, not {k}/{n}")]
+    Range { k: u64, n: u64 },
+}
+
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = ShardError;
 
     /// `K/N` with 0 ≤ K < N.
-    fn from_str(s: &str) -> Result<Shard, String> {
-        let (k, n) = s
-            .split_once('/')
-            .ok_or_else(|| format!("a shard is K/N (0 <= K < N), not `{s}`"))?;
-        let k: u64 = k
-            .trim()
-            .parse()
-            .map_err(|_| format!("the shard's K must be a whole number, not `{k}`"))?;
-        let n: u64 = n
-            .trim()
-            .parse()
-            .map_err(|_| format!("the shard's N must be a whole number, not `{n}`"))?;
+    fn from_str(s: &str) -> Result<Shard, ShardError> {
+        let (k, n) = (s.split_once('/')).ok_or_else(|| ShardError::Form(s.to_string()))?;
+        let k: u64 = (k.trim().parse()).map_err(|_| ShardError::K(k.to_string()))?;
+        let n: u64 = (n.trim().parse()).map_err(|_| ShardError::N(n.to_string()))?;
         if n == 0 || k >= n {
-            return Err(format!("a shard K/N needs 0 <= K < N, not {k}/{n}"));
+            return Err(ShardError::Range { k, n });
         }
         Ok(Shard { index: k, count: n })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const NAVIGATION: &str = include_str!("../../../../automata/navigation.ha");
+    const NEAR: &str = "name = \"near\"\nduration = 30.0\ngoal = [0.0, 0.6]\n";
+    const NOISY: &str = "name = \"noisy\"\ngoal = [0.0, 0.6]\n[noise]\nobstacle_sigma = 0.01\n";
+
+    fn plan(automata: &[(&str, &str)], noise: &str) -> Plan {
+        let spec = parse_spec(&format!("until = 1.0\n{noise}")).unwrap();
+        let automata = (automata.iter())
+            .map(|(name, text)| AutomatonInput {
+                name: name.to_string(),
+                text: text.to_string(),
+                params: vec![Vec::new()],
+            })
+            .collect();
+        let worlds = [("near", NEAR), ("noisy", NOISY)]
+            .map(|(name, text)| WorldInput {
+                name: name.into(),
+                text: text.into(),
+                published_optimal_m: None,
+            })
+            .into();
+        let noise = Noise::from_tables(&spec.noise).unwrap();
+        Plan::new(automata, worlds, noise, Settings::from_spec(&spec).unwrap()).unwrap()
+    }
+
+    /// The typed end of run `index` of `plan`, and its row's message.
+    fn end(plan: &Plan, index: u64, stop: bool) -> (Result<(), RowEnd>, Option<String>) {
+        let r = plan.spec(index);
+        let (set, text) = plan.inputs(&r);
+        let mut row = Row::default();
+        let end = plan.execute(&r, set, &text, &mut row, &|| stop);
+        (end, plan.run(index, &|| stop).map(|row| row.message))
+    }
+
+    #[test]
+    fn a_runs_end_is_typed_and_its_row_says_it_in_words() {
+        let p = plan(
+            &[
+                ("navigation", NAVIGATION),
+                ("broken", "automaton broken\nbehaviour b {"),
+                (
+                    "closed",
+                    "automaton c\nvar x: real = 0\nbehaviour a { der x = 1 }\ninitial a\n",
+                ),
+            ],
+            "[[noise]]\nname = \"none\"\n[[noise]]\nname = \"some\"\nobstacle_sigma = 0.01\n",
+        );
+        // navigation: in `near` with and without noise, in `noisy` without; stopped.
+        for i in 0..3 {
+            assert_eq!(end(&p, i, false), (Ok(()), Some(String::new())), "run {i}");
+        }
+        assert_eq!(end(&p, 0, true), (Err(RowEnd::Interrupted), None));
+        // `noisy` with the noise setting: two `[noise]` tables, no configuration.
+        let (e, message) = end(&p, 3, false);
+        let Err(RowEnd::Error(RunError::Config { error })) = &e else {
+            panic!("{e:?}")
+        };
+        let ConfigError::Scenario { error, .. } = &**error else {
+            panic!("{error:?}")
+        };
+        assert_eq!(error.kind, crate::world::ScenarioErrorKind::Syntax);
+        assert_eq!(message.unwrap(), format!("configuration: {error}"));
+        // broken: its first error.
+        let (e, message) = end(&p, 4, false);
+        let Err(RowEnd::Error(RunError::CannotRun { first: Some(d) })) = &e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(
+            message.unwrap(),
+            format!("the automaton cannot run: {}", d.message)
+        );
+        // closed: no robot to drive.
+        let (e, message) = end(&p, 8, false);
+        assert_eq!(e, Err(RowEnd::Error(RunError::NoPorts)));
+        assert_eq!(
+            message.unwrap(),
+            "the automaton drives no robot (it declares no ports)"
+        );
+    }
+
+    #[test]
+    fn a_study_error_is_at_its_key_or_its_value_in_the_study_file() {
+        let text = "seeds = 0\n[[automata]]\nfile = \"a.ha\"\ngrid = { v0 = [] }\n[[worlds]]\ngenerate = \"mazes\"\n[detectors]\nmax_jumps = \"many\"\nmax_jump = 2\n";
+        let spec = parse_spec(text).unwrap();
+        let at = |e: StudyError| e.place(text);
+        assert_eq!(at(Settings::from_spec(&spec).unwrap_err()), Some((8, 13)));
+        let e = param_sets(&spec.automata[0], 0, 0).unwrap_err();
+        assert_eq!(
+            e,
+            StudyError::EmptyGrid {
+                automaton: 0,
+                name: "v0".into()
+            }
+        );
+        assert_eq!(at(e), Some((4, 15)));
+        let e = spec.worlds[0].source(0).err().unwrap();
+        assert_eq!(at(e), Some((6, 12)));
+        assert_eq!(at(StudyError::Seeds), Some((1, 9)));
+        assert_eq!(
+            at(StudyError::UnknownOption {
+                key: "max_jump".into()
+            }),
+            Some((9, 1))
+        );
+        assert_eq!(
+            at(StudyError::NoiseName { noise: 0 }),
+            None,
+            "no [[noise]] here"
+        );
+        assert_eq!(at(StudyError::NoWorld), None);
+        // TOML's own errors say their place.
+        let e = parse_spec("seed = \"x\"\n").unwrap_err();
+        assert_eq!(at(e), Some((1, 8)));
+    }
+
+    #[test]
+    fn a_shard_that_is_no_k_of_n_says_why() {
+        assert_eq!("2/3".parse(), Ok(Shard { index: 2, count: 3 }));
+        assert_eq!("3".parse::<Shard>(), Err(ShardError::Form("3".into())));
+        assert_eq!("x/3".parse::<Shard>(), Err(ShardError::K("x".into())));
+        assert_eq!("1/y".parse::<Shard>(), Err(ShardError::N("y".into())));
+        assert_eq!(
+            "3/3".parse::<Shard>(),
+            Err(ShardError::Range { k: 3, n: 3 })
+        );
     }
 }

@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use super::Row;
+use super::{Row, RunEnd};
 use crate::plot::{ComparisonBar, SweepSeries};
 
 /// Runs that arrived and their path ratios and times.
@@ -58,14 +58,14 @@ impl Tally {
     fn add(&mut self, row: &Row) {
         self.runs += 1;
         self.first_index = self.first_index.min(row.index);
-        if row.end == "arrived" {
+        if row.end == RunEnd::Arrived {
             self.arrived += 1;
             if let Some(r) = row.ratio {
                 self.ratios.push(r);
             }
             self.times_s.push(row.sim_time_s);
         } else {
-            *self.failures.entry(row.end.clone()).or_default() += 1;
+            *self.failures.entry(row.end.name().to_string()).or_default() += 1;
         }
     }
 
@@ -140,7 +140,7 @@ impl Summary {
             .or_default()
             .entry((row.world.clone(), row.noise.clone()))
             .or_insert((true, Vec::new()));
-        match (row.end == "arrived", row.ratio) {
+        match (row.end == RunEnd::Arrived, row.ratio) {
             (true, Some(r)) => world.1.push(r),
             _ => world.0 = false,
         }
@@ -157,7 +157,7 @@ impl Summary {
             }
         }
         // Failures rank above every arrived run, farthest from the goal first.
-        let badness = if row.end == "arrived" {
+        let badness = if row.end == RunEnd::Arrived {
             row.ratio.unwrap_or(0.0)
         } else {
             1e12 + row.goal_distance_m.unwrap_or(1e6)

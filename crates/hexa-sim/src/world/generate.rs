@@ -137,8 +137,9 @@ pub fn generate(spec: Spec) -> Result<Generated, GenerateError> {
                 spec.kind.name(),
                 spec.seed
             ),
-            duration: 60.0,
-            dt: hexa_exec::DEFAULT_DT_S,
+            // The time limit once the optimal length is known; the file says its step.
+            duration: None,
+            dt: Some(hexa_exec::DEFAULT_DT_S),
             robot: RobotSpec {
                 start: Pose {
                     x: start[0],
@@ -154,11 +155,12 @@ pub fn generate(spec: Spec) -> Result<Generated, GenerateError> {
             params: Default::default(),
             noise: super::noise::NoiseSettings::NONE,
             goal_radius_m: None,
+            detectors: Vec::new(),
             plot: Default::default(),
         };
         let map = ObstacleMap::from_scenario(&scenario);
         if let Ok(optimal_m) = optimal_length(&map, start, goal, OptimalSettings::default()) {
-            scenario.duration = time_limit_s(optimal_m);
+            scenario.duration = Some(time_limit_s(optimal_m));
             return Ok(Generated {
                 scenario,
                 optimal_m,

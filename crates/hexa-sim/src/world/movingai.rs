@@ -216,26 +216,43 @@ pub fn parse_scen(text: &str) -> Result<Vec<Problem>, FormatError> {
     Ok(problems)
 }
 
+/// A problem of a `.scen` file that does not fit its map, at the problem's line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ProblemError {
+    #[error("line {line}: the problem is for a map of {} × {} cells, the map has {} × {}", problem.0, problem.1, map.0, map.1)]
+    Size {
+        line: usize,
+        /// Width and height, in cells.
+        problem: (usize, usize),
+        map: (usize, usize),
+    },
+    #[error("line {line}: the {what} ({}, {}) is not a free cell of the map", cell.0, cell.1)]
+    NotFree {
+        line: usize,
+        /// `start` or `goal`.
+        what: &'static str,
+        cell: (usize, usize),
+    },
+}
+
 /// Whether a problem fits a map: the sizes agree and start and goal are free cells. The error
 /// says which does not.
-pub fn check_problem(map: &GridMap, p: &Problem) -> Result<(), String> {
+pub fn check_problem(map: &GridMap, p: &Problem) -> Result<(), ProblemError> {
     let g = &map.grid;
     if (p.map_width, p.map_height) != (g.width(), g.height()) {
-        return Err(format!(
-            "line {}: the problem is for a map of {} × {} cells, the map has {} × {}",
-            p.line,
-            p.map_width,
-            p.map_height,
-            g.width(),
-            g.height()
-        ));
+        return Err(ProblemError::Size {
+            line: p.line,
+            problem: (p.map_width, p.map_height),
+            map: (g.width(), g.height()),
+        });
     }
     for (what, (x, y)) in [("start", p.start), ("goal", p.goal)] {
         if !g.is_free(x as i64, y as i64) {
-            return Err(format!(
-                "line {}: the {what} ({x}, {y}) is not a free cell of the map",
-                p.line
-            ));
+            return Err(ProblemError::NotFree {
+                line: p.line,
+                what,
+                cell: (x, y),
+            });
         }
     }
     Ok(())
@@ -395,8 +412,9 @@ pub fn to_scenario(
     Scenario {
         name: name.to_string(),
         description: description.to_string(),
-        duration: settings.duration_s,
-        dt: hexa_exec::DEFAULT_DT_S,
+        duration: Some(settings.duration_s),
+        // The file says its step.
+        dt: Some(hexa_exec::DEFAULT_DT_S),
         robot: RobotSpec {
             start: Pose {
                 x: s[0],
@@ -412,6 +430,7 @@ pub fn to_scenario(
         params: Default::default(),
         noise: super::noise::NoiseSettings::NONE,
         goal_radius_m: None,
+        detectors: Vec::new(),
         plot: Default::default(),
     }
 }

@@ -1,6 +1,11 @@
 //! Scenario files: the TOML text that sets up one run (duration, step, robot, goal, sensor,
-//! obstacles, walls, parameter overrides), its checked `Scenario` value, and its errors with the
-//! key path and line:column of the offending key or value.
+//! obstacles, walls, detectors, parameter overrides), its checked `Scenario` value, and its errors
+//! with the key path and line:column of the offending key or value.
+//!
+//! The run's settings (`duration`, `dt`, `[detectors]`) are what the file says, `None` where it
+//! says nothing: a run's configuration (`config`) chooses between the command line, the scenario
+//! and hexa's defaults, and checks them together (`dt` no longer than `duration`, `event_tol`
+//! below `dt`).
 //!
 //! The file is read through `toml::de::DeTable`, which keeps the byte span of every key and
 //! value, and converted by hand, so that every error (unknown key, wrong type, bad value, missing
@@ -47,6 +52,18 @@
 //! reference_sigma = 0.005        # m, >= 0: the position the automaton reads, per axis
 //! seed = 1                       # an integer in [0, 2^63), default 0
 //!
+//! [detectors]                    # every key optional; the executor's (exec::named), the
+//! max_jumps = 64                 # command line's --max-jumps, ... win over them
+//! event_tol = 1e-9               # s
+//! on_chatter = "stop"            # "warn", "stop" or "slide"
+//! chatter_count = 50
+//! chatter_window = 0.01          # s, default the step dt
+//! on_zeno = "stop"               # "warn" or "stop"
+//! on_stall = "stop"
+//! stall_window = 10.0            # s
+//! stall_switches = 10
+//! stall_tol = 1e-6
+//!
 //! [params]                       # automaton parameter overrides: name = number or [x, y]
 //! v0 = 0.04
 //!
@@ -64,6 +81,7 @@ use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
 use super::noise::NoiseSettings;
+use hexa_exec::named::{Key, Named, Raw};
 use hexa_robot::gait::check_duty;
 use hexa_robot::GaitPreset;
 
@@ -91,10 +109,10 @@ pub struct Scenario {
     pub name: String,
     /// What the scenario reproduces.
     pub description: String,
-    /// Run length, s.
-    pub duration: f64,
-    /// Control time step, s.
-    pub dt: f64,
+    /// Run length, s, when the file gives it.
+    pub duration: Option<f64>,
+    /// Control time step, s, when the file gives it.
+    pub dt: Option<f64>,
     pub robot: RobotSpec,
     /// The goal point, global frame, m.
     pub goal_global: [f64; 2],
@@ -109,6 +127,8 @@ pub struct Scenario {
     pub params: BTreeMap<String, ParamValue>,
     /// The noise on what the robot perceives (`[noise]`; none by default).
     pub noise: NoiseSettings,
+    /// The executor's options the file sets (`[detectors]`), in the order of `named::Key`.
+    pub detectors: Vec<Named>,
     /// How the run is drawn.
     pub plot: PlotSpec,
 }
@@ -299,6 +319,8 @@ pub struct Places {
     pub safety_param: Option<Range<usize>>,
     /// The `[noise]` table, when the scenario has one.
     pub noise: Option<Range<usize>>,
+    /// The value of each `[detectors]` entry.
+    pub detectors: BTreeMap<Key, Range<usize>>,
 }
 
 /// A parameter override: a real or a vec2.
@@ -534,6 +556,7 @@ const ROOT_KEYS: &[&str] = &[
     "sensor",
     "walls",
     "noise",
+    "detectors",
     "params",
     "plot",
 ];
@@ -719,12 +742,8 @@ impl Scenario {
             .map(|(s, _, _)| s)
             .unwrap_or_default();
         // The run's step and length, in the executor's range.
-        let duration = root
-            .number("duration", hexa_exec::check_time)?
-            .unwrap_or(hexa_exec::DEFAULT_UNTIL_S);
-        let dt = root
-            .number("dt", hexa_exec::check_time)?
-            .unwrap_or(hexa_exec::DEFAULT_DT_S);
+        let duration = root.number("duration", hexa_exec::check_time)?;
+        let dt = root.number("dt", hexa_exec::check_time)?;
         let entry = |(_, v): (String, &Spanned<DeValue<'_>>)| v.span();
         let mut places = Places {
             dt: root.get("dt").map(entry),
@@ -732,18 +751,12 @@ impl Scenario {
             params: BTreeMap::new(),
             safety_param: None,
             noise: root.get("noise").map(entry),
+            detectors: BTreeMap::new(),
         };
-        if dt > duration {
-            let (key, span) = root
-                .get("dt")
-                .or_else(|| root.get("duration"))
-                .map_or(("dt".to_string(), 0..0), |(k, v)| (k, v.span()));
-            return Err(ctx.err(
-                ScenarioErrorKind::BadValue,
-                span,
-                &key,
-                format!("`dt` ({dt} s) must not exceed `duration` ({duration} s)"),
-            ));
+        if let (Some(dt), Some(duration)) = (dt, duration) {
+            if dt > duration {
+                return Err(step_too_long(src, &places, dt, duration));
+            }
         }
         let goal_global = match root.vec2("goal")? {
             Some(g) => g,
@@ -777,6 +790,11 @@ impl Scenario {
         let noise = match root.table("noise", NOISE_KEYS)? {
             Some(t) => read_noise(&ctx, &t)?,
             None => NoiseSettings::NONE,
+        };
+        let detector_keys = Key::ALL.map(Key::name);
+        let detectors = match root.table("detectors", &detector_keys)? {
+            Some(t) => read_detectors(&ctx, &t, &mut places.detectors)?,
+            None => Vec::new(),
         };
 
         let mut walls = Vec::new();
@@ -889,6 +907,7 @@ impl Scenario {
             params,
             plot,
             noise,
+            detectors,
         };
         Ok((scenario, places))
     }
@@ -920,6 +939,7 @@ impl Scenario {
     /// The scenario as TOML text that `from_toml` reads back to an equal `Scenario`, written by
     /// the `toml` crate (keys in the order `from_toml` documents them).
     pub fn to_toml(&self) -> String {
+        use hexa_exec::named::Plain;
         use toml::{Table, Value};
         fn pair(p: [f64; 2]) -> Value {
             Value::Array(vec![Value::Float(p[0]), Value::Float(p[1])])
@@ -933,10 +953,13 @@ impl Scenario {
         let mut out = table([
             ("name", Value::String(self.name.clone())),
             ("description", Value::String(self.description.clone())),
-            ("duration", Value::Float(self.duration)),
-            ("dt", Value::Float(self.dt)),
-            ("goal", pair(self.goal_global)),
         ]);
+        for (key, value) in [("duration", self.duration), ("dt", self.dt)] {
+            if let Some(v) = value {
+                out.insert(key.into(), Value::Float(v));
+            }
+        }
+        out.insert("goal".into(), pair(self.goal_global));
         if let Some(r) = self.goal_radius_m {
             out.insert("goal_radius".into(), Value::Float(r));
         }
@@ -1015,6 +1038,19 @@ impl Scenario {
                     ("seed", Value::Integer(n.seed as i64)),
                 ])),
             );
+        }
+        let detectors: Table = (self.detectors.iter())
+            .filter_map(|n| {
+                let value = match n.plain()? {
+                    Plain::Whole(w) => Value::Integer(w.into()),
+                    Plain::Number(x) => Value::Float(x),
+                    Plain::Name(s) => Value::String(s.into()),
+                };
+                Some((n.key().name().to_string(), value))
+            })
+            .collect();
+        if !detectors.is_empty() {
+            out.insert("detectors".into(), Value::Table(detectors));
         }
         if !self.params.is_empty() {
             let params = self
@@ -1165,4 +1201,59 @@ fn read_noise(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<NoiseSetting
         })?;
     }
     Ok(noise)
+}
+
+/// The error of a run's step `dt` longer than its `duration` (s) in the scenario `src`: at `dt`'s
+/// value, else at `duration`'s (the one the file gives).
+pub fn step_too_long(src: &str, places: &Places, dt: f64, duration: f64) -> ScenarioError {
+    let ctx = Ctx { src };
+    let (key, span) = match (&places.dt, &places.duration) {
+        (Some(span), _) => ("dt", span.clone()),
+        (None, Some(span)) => ("duration", span.clone()),
+        (None, None) => ("dt", 0..0),
+    };
+    ctx.err(
+        ScenarioErrorKind::BadValue,
+        span,
+        key,
+        format!("`dt` ({dt} s) must not exceed `duration` ({duration} s)"),
+    )
+}
+
+/// The `[detectors]` table: each option of the kind its key takes (its range is the run's to
+/// check, `config`), in the order of `named::Key`; `places` gets each value's span.
+fn read_detectors(
+    ctx: &Ctx<'_>,
+    t: &TableReader<'_, '_, '_>,
+    places: &mut BTreeMap<Key, Range<usize>>,
+) -> Result<Vec<Named>, ScenarioError> {
+    let mut out = Vec::new();
+    for key in Key::ALL {
+        let Some((path, value)) = t.get(key.name()) else {
+            continue;
+        };
+        let raw = match value.get_ref() {
+            DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()) {
+                Ok(n) => Raw::Integer(n),
+                Err(_) => Raw::Other("an integer out of range"),
+            },
+            DeValue::Float(f) => match f.as_str().parse::<f64>() {
+                Ok(x) => Raw::Float(x),
+                Err(_) => Raw::Other("a float"),
+            },
+            DeValue::String(s) => Raw::String(s),
+            other => Raw::Other(type_name(other)),
+        };
+        let named = key.read(raw).map_err(|e| {
+            ctx.err(
+                ScenarioErrorKind::WrongType,
+                value.span(),
+                &path,
+                format!("`{path}` {e}"),
+            )
+        })?;
+        places.insert(key, value.span());
+        out.push(named);
+    }
+    Ok(out)
 }
