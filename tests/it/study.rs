@@ -1353,3 +1353,71 @@ fn a_study_sets_its_runs_detectors_and_a_bad_setting_is_refused_at_its_line() {
         "{err}"
     );
 }
+
+#[test]
+fn a_results_file_a_merge_or_a_shard_that_cannot_be_read_is_refused_at_its_place() {
+    let dir = study_temp();
+    let dir = dir.path();
+    ok(&hexa(
+        dir,
+        &["study", "s.toml", "--out", "a.jsonl", "--shard", "0/2"],
+    ));
+    let text = std::fs::read_to_string(dir.join("a.jsonl")).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let refused = |args: &[&str], said: &str| {
+        let out = hexa(dir, args);
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(said), "{args:?}: {err}");
+    };
+    // A row that is no row, at its line; in a resume and in a merge.
+    let bad: String = [lines[0].as_str(), "{\"index\": \"x\"}", lines[1].as_str()]
+        .iter()
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(dir.join("bad.jsonl"), bad).unwrap();
+    refused(
+        &["study", "s.toml", "--out", "bad.jsonl"],
+        "error: bad.jsonl:2: ",
+    );
+    refused(
+        &["study", "merge", "bad.jsonl", "-o", "m.jsonl"],
+        "error: bad.jsonl:2: ",
+    );
+    // A run in two files with two results.
+    let mut row: Row = serde_json::from_str(&lines[0]).unwrap();
+    row.sim_time_s += 1.0;
+    lines[0] = serde_json::to_string(&row).unwrap();
+    std::fs::write(dir.join("other.jsonl"), format!("{}\n", lines[0])).unwrap();
+    refused(
+        &["study", "merge", "a.jsonl", "other.jsonl", "-o", "m.jsonl"],
+        &format!(
+            "error: run {} is in two files with different results (`other.jsonl`)",
+            row.index
+        ),
+    );
+    // Another study's rows.
+    row.study = "0123456789abcdef".into();
+    std::fs::write(
+        dir.join("other.jsonl"),
+        serde_json::to_string(&row).unwrap() + "\n",
+    )
+    .unwrap();
+    refused(
+        &["study", "merge", "a.jsonl", "other.jsonl", "-o", "m.jsonl"],
+        "error: `other.jsonl` holds runs of another study (fingerprint 0123456789abcdef, not ",
+    );
+    refused(
+        &["study", "s.toml", "--out", "other.jsonl"],
+        "error: `other.jsonl` holds runs of another study (fingerprint 0123456789abcdef, this study's ",
+    );
+    // A shard that is none.
+    refused(
+        &["study", "s.toml", "--shard", "3/3"],
+        "error: --shard: a shard K/N needs 0 <= K < N, not 3/3",
+    );
+    refused(
+        &["study", "s.toml", "--shard", "x/3"],
+        "error: --shard: the shard's K must be a whole number, not `x`",
+    );
+}

@@ -223,3 +223,42 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn hexa_check_suggest_says_why_a_band_is_not_shown() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("shared.ha");
+    std::fs::write(
+        &file,
+        "automaton shared\nvar x: real = 1 in [-2, 2]\nguard below = x < 0\nbehaviour pos { der x = -1 }\nbehaviour neg { der x = 1 }\ninitial pos\npos -> neg when below\nneg -> pos when x > 0\n",
+    )
+    .unwrap();
+    let name = file.to_str().unwrap();
+    let out = crate::cli::hexa()
+        .args(["check", name, "--suggest"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.stdout.is_empty(), "no diff");
+    assert!(
+        err.contains(&format!("{name}: suggestion: no band between `pos` and `neg`: the comparison `pos -> neg` switches on is written outside its guard"))
+            && err.contains(&format!("{name}: suggestion not shown: it fails its check: no chattering finding has a band to suggest")),
+        "{err}"
+    );
+    let json = crate::cli::hexa()
+        .args(["check", name, "--suggest", "--format", "json"])
+        .output()
+        .unwrap();
+    let line = String::from_utf8_lossy(&json.stdout)
+        .lines()
+        .find(|l| l.contains("\"suggestion\""))
+        .map(str::to_string)
+        .expect("a suggestion object");
+    let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(v["shown"], false);
+    assert_eq!(v["why_not"], "no chattering finding has a band to suggest");
+    assert!(v["bands"][0]["refused"]
+        .as_str()
+        .unwrap()
+        .contains("outside its guard"));
+}
