@@ -13,7 +13,7 @@ use clap::{Args, ValueEnum};
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
-use hexa_exec::named::{ChatterMode, Named};
+use hexa_exec::named::{ChatterMode, Key, Named};
 use hexa_exec::{
     DetectorAction, End, Executor, NoPlant, OptionError, Options, SetupError, MAX_JUMPS_LIMIT,
     MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
@@ -166,7 +166,7 @@ struct ExecFlags {
     #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
     inv_tol: f64,
     /// What the chattering detector does.
-    #[arg(long, value_enum, default_value_t = ChatterAction::Stop)]
+    #[arg(long, value_enum, default_value_t = default_chatter())]
     on_chatter: ChatterAction,
     /// Switches in a row, each within the window of the last, that make chattering (at least 2).
     #[arg(long, default_value_t = Options::default().chatter.count, allow_negative_numbers = true,
@@ -246,6 +246,15 @@ impl Args for ExecArgs {
 
     fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
         ExecFlags::augment_args_for_update(cmd)
+    }
+}
+
+/// The chattering detector's default action, `Options::default()`'s.
+fn default_chatter() -> ChatterAction {
+    match Key::OnChatter.of(&Options::default()) {
+        Named::OnChatter(ChatterMode::Warn) => ChatterAction::Warn,
+        Named::OnChatter(ChatterMode::Slide) => ChatterAction::Slide,
+        _ => ChatterAction::Stop,
     }
 }
 
@@ -743,4 +752,50 @@ fn start_error(
     }
     *refused = Some(r);
     Ok(Exit::Usage)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Run {
+        #[command(flatten)]
+        run: RunArgs,
+    }
+
+    fn given(args: &[&str]) -> Vec<Setting<Named>> {
+        let argv = ["hexa", "f.ha"].iter().chain(args);
+        Run::try_parse_from(argv).unwrap().run.exec.given
+    }
+
+    #[test]
+    fn a_flag_given_is_a_setting_of_the_command_line_even_at_its_default() {
+        assert!(given(&[]).is_empty(), "the defaults set nothing");
+        let every = [
+            "--max-jumps=64",
+            "--event-tol=1e-9",
+            "--on-chatter=stop",
+            "--chatter-count=50",
+            "--chatter-window=0.01",
+            "--on-zeno=stop",
+            "--on-stall=stop",
+            "--stall-window=10",
+            "--stall-switches=10",
+            "--stall-tol=1e-6",
+        ];
+        let settings = given(&every);
+        let keys: Vec<Key> = settings.iter().map(|s| s.value.key()).collect();
+        assert_eq!(keys, Key::ALL);
+        for (s, flag) in settings.iter().zip(every) {
+            let flag = &flag[..flag.find('=').unwrap()];
+            assert_eq!(s.origin, Origin::CommandLine(flag.into()));
+            if s.value.key() != Key::ChatterWindow {
+                assert_eq!(s.value, s.value.key().of(&Options::default()), "{flag}");
+            }
+        }
+        let slide = given(&["--on-chatter", "slide"]);
+        assert_eq!(slide[0].value, Named::OnChatter(ChatterMode::Slide));
+    }
 }

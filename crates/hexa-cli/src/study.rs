@@ -1,7 +1,9 @@
 //! `hexa study`: reads a study (a file, or the short form's options), its automata and worlds,
 //! runs the runs of its shard that its results file does not hold yet, in parallel (rayon),
 //! appending each row as it finishes, then prints the summary table and draws the plots;
-//! `hexa study merge` joins shards' results files. The runs and rows are `hexa_sim::study`'s.
+//! `hexa study merge` joins shards' results files. The runs, the rows, the reading of a results
+//! file's lines and what a resume and a merge make of them are `hexa_sim::study`'s; this module
+//! reads and writes the files and holds their locks.
 
 use super::lock::Lock;
 use super::run::{install_interrupt_handler, interrupted};
