@@ -178,6 +178,34 @@ fn every_key_is_read_and_round_trips() {
 }
 
 #[test]
+fn a_scenarios_detectors_are_read_in_the_options_order_and_written_back() {
+    use hexa::exec::named::{ChatterMode, Key, Named};
+    let src = "name = \"d\"\ngoal = [0, 1]\n[detectors]\nstall_tol = 0.5\non_chatter = \"slide\"\nmax_jumps = 3\nevent_tol = 1\n";
+    let (s, places) = Scenario::from_toml_with_places(src).unwrap();
+    assert_eq!(
+        s.detectors,
+        [
+            Named::MaxJumps(3),
+            Named::EventTol(1.0),
+            Named::OnChatter(ChatterMode::Slide),
+            Named::StallTol(0.5),
+        ]
+    );
+    let value = |key| &src[places.detectors[&key].clone()];
+    assert_eq!(
+        (value(Key::MaxJumps), value(Key::OnChatter)),
+        ("3", "\"slide\"")
+    );
+    let again = Scenario::from_toml(&s.to_toml()).unwrap();
+    assert_eq!(again, s);
+    assert!(
+        s.to_toml().contains("[detectors]\nmax_jumps = 3\n"),
+        "{}",
+        s.to_toml()
+    );
+}
+
+#[test]
 fn point_count_counts_the_points_without_building_them() {
     for src in [SIM1_TOML, SIM2, DEADLOCK, MAZE] {
         let s = Scenario::from_toml(src).unwrap();

@@ -349,12 +349,9 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     Ok((plan, name))
 }
 
-/// Reads a results file's rows one by one (`f` gets each, with the row's line number), up to a
-/// last line cut short (a killed study); returns the bytes of its whole lines.
-fn read_rows(
-    path: &Path,
-    mut f: impl FnMut(Row, usize) -> anyhow::Result<()>,
-) -> anyhow::Result<u64> {
+/// Reads a results file's rows one by one (`f` gets each), up to a last line cut short (a
+/// killed study); returns the bytes of its whole lines.
+fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyhow::Result<u64> {
     let file = File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
     let mut reader = BufReader::new(file);
     let mut rows = Reader::new(Format::of(path));
@@ -378,7 +375,7 @@ fn read_rows(
             .line(&line)
             .map_err(|e| anyhow!("{}:{e}", path.display()))?;
         if let Some(row) = row {
-            f(row, rows.lines())?;
+            f(row)?;
         }
         if rows.is_cut() {
             break;
@@ -493,7 +490,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     // Resume: the runs the results file holds are done.
     let mut resume = Resume::new(&plan);
     let whole = if out.exists() {
-        read_rows(&out, |row, _| {
+        read_rows(&out, |row| {
             resume
                 .add(&row)
                 .map_err(|e| anyhow!("`{}` {e}: give another --out, or remove it", out.display()))
@@ -577,7 +574,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     }
     let after = |e: anyhow::Error| AfterWork::wrap(e, kept(""));
     let mut summary = Summary::new(args.worst);
-    read_rows(&out, |row, _| {
+    read_rows(&out, |row| {
         summary.add(&row);
         Ok(())
     })
@@ -641,7 +638,7 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
                 Lock::describe(pid)
             )?;
         }
-        read_rows(path, |row, _| {
+        read_rows(path, |row| {
             merge.add(row).map_err(|e| match e {
                 results::MergeError::OtherStudy { .. } => anyhow!("`{}` {e}", path.display()),
                 results::MergeError::Conflict { .. } => anyhow!("{e} (`{}`)", path.display()),

@@ -107,7 +107,7 @@ pub enum StudyError {
     InGridToo { automaton: usize, name: String },
     #[error("automata[{automaton}]: `samples` and `ranges` go together (samples > 0 draws from the ranges)")]
     SamplesAndRanges { automaton: usize },
-    /// A `robot.KEY` name that is no robot setting of [`ROBOT_SETTINGS`].
+    /// A `robot.KEY` name that is no robot setting a study sweeps.
     #[error(
         "automata[{automaton}].{table}.{name}: not a robot setting a study can sweep (known: {})",
         robot_setting_names()
@@ -841,6 +841,8 @@ impl Settings {
             let origin = spec.origin(&format!("detectors.{key}"), k.flag());
             exec.push(Setting { value, origin });
         }
+        // In the options' order, whatever the file's: the fingerprint hashes them so.
+        exec.sort_by_key(|o: &Setting<Named>| o.value.key());
         let s = Settings {
             seed: spec.seed,
             seeds: spec.seeds.unwrap_or(1),
