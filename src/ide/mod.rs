@@ -39,12 +39,7 @@ pub fn diagnostics(
     let started = Instant::now();
     let request = Request {
         automaton: text,
-        scenario: None,
-        default_world: false,
-        dt_s: None,
-        until_s: None,
-        set: &[],
-        noise_seed: None,
+        ..Request::default()
     };
     // Without a scenario and options nothing of the configuration can be wrong; the front end
     // alone if it were.
