@@ -102,6 +102,9 @@ pub enum Failed {
     DoesNotLoad,
     #[error("the patched file has errors (the edits do not type)")]
     Errors,
+    /// The check of the patched automaton ran out of its time budget before it decided.
+    #[error("the check of the patched automaton ran out of its time budget")]
+    OutOfTime,
     /// The check of the patched automaton has `chattering` findings: how many, the first's
     /// message.
     #[error("the patched automaton still chatters ({count} finding{}: {first})", if *count == 1 { "" } else { "s" })]
@@ -296,7 +299,7 @@ pub fn verify(
 ) -> Result<(), Failed> {
     let report = super::analyse(patched, options);
     if report.effort.cut_short {
-        return Err("the check of the patched automaton ran out of its time budget".into());
+        return Err(Failed::OutOfTime);
     }
     let left: Vec<&Diagnostic> = report
         .diagnostics
