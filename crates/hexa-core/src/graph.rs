@@ -135,67 +135,110 @@ impl BehaviourGraph {
         out
     }
 
-    /// The graph as one JSON document: behaviours, the file's edges, and the transitions they
-    /// make between behaviours (an `any` edge makes several).
-    pub fn to_json(&self, model: &Model) -> String {
-        let behaviours: Vec<serde_json::Value> = model
-            .behaviours
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                serde_json::json!({
-                    "id": i,
-                    "name": b.name,
-                    "initial": i == model.initial.index(),
-                    "reachable": self.reachable[i],
-                })
+    /// The graph as data: behaviours, the file's edges, and the transitions they make between
+    /// behaviours (an `any` edge makes several).
+    pub fn document(&self, model: &Model) -> GraphDocument {
+        let name = |b: usize| model.behaviours[b].name.clone();
+        let behaviours = (0..model.behaviours.len())
+            .map(|i| GraphBehaviour {
+                id: i,
+                name: name(i),
+                initial: i == model.initial.index(),
+                reachable: self.reachable[i],
             })
             .collect();
-        let edges: Vec<serde_json::Value> = model
-            .edges
-            .iter()
-            .enumerate()
-            .map(|(i, e)| {
-                let source = match e.source {
+        let edges = (model.edges.iter().enumerate())
+            .map(|(i, e)| GraphEdge {
+                id: i,
+                source: match e.source {
                     Source::Any => "any".to_string(),
-                    Source::Behaviour(b) => model.behaviours[b.index()].name.clone(),
-                };
-                let resets: Vec<serde_json::Value> = e
-                    .resets
-                    .iter()
-                    .map(|r| serde_json::json!({"var": model.vars[r.var.index()].name, "value": model.expr_text(&r.value)}))
-                    .collect();
-                serde_json::json!({
-                    "id": i,
-                    "source": source,
-                    "target": model.behaviours[e.target.index()].name,
-                    "guard": model.expr_text(&e.guard),
-                    "resets": resets,
-                })
+                    Source::Behaviour(b) => name(b.index()),
+                },
+                target: name(e.target.index()),
+                guard: model.expr_text(&e.guard),
+                resets: (e.resets.iter())
+                    .map(|r| GraphReset {
+                        var: model.vars[r.var.index()].name.clone(),
+                        value: model.expr_text(&r.value),
+                    })
+                    .collect(),
             })
             .collect();
-        let transitions: Vec<serde_json::Value> = self
-            .graph
-            .edge_references()
-            .map(|e| {
-                serde_json::json!({
-                    "edge": e.weight().index(),
-                    "from": model.behaviours[e.source().index()].name,
-                    "to": model.behaviours[e.target().index()].name,
-                })
+        let transitions = (self.graph.edge_references())
+            .map(|e| GraphTransition {
+                edge: e.weight().index(),
+                from: name(e.source().index()),
+                to: name(e.target().index()),
             })
             .collect();
-        let doc = serde_json::json!({
-            "automaton": model.name,
-            "initial": model.behaviours[model.initial.index()].name,
-            "behaviours": behaviours,
-            "edges": edges,
-            "transitions": transitions,
-        });
+        GraphDocument {
+            automaton: model.name.clone(),
+            initial: name(model.initial.index()),
+            behaviours,
+            edges,
+            transitions,
+        }
+    }
+
+    /// The graph as one JSON document (`hexa graph --format json`): [`BehaviourGraph::document`],
+    /// indented, its keys in alphabetical order.
+    pub fn to_json(&self, model: &Model) -> String {
+        let doc = serde_json::to_value(self.document(model))
+            .expect("a graph document serialises: it has no map");
         let mut s = serde_json::to_string_pretty(&doc).expect("JSON values always serialize");
         s.push('\n');
         s
     }
+}
+
+/// The behaviour graph as `hexa graph --format json` writes it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GraphDocument {
+    pub automaton: String,
+    /// The initial behaviour's name.
+    pub initial: String,
+    pub behaviours: Vec<GraphBehaviour>,
+    /// The file's edges, in file order.
+    pub edges: Vec<GraphEdge>,
+    /// The graph's transitions: one per edge between two behaviours, and one per behaviour an
+    /// `any` edge leaves.
+    pub transitions: Vec<GraphTransition>,
+}
+
+/// A behaviour: its index, name, whether it is the initial one and whether a path from the
+/// initial one reaches it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GraphBehaviour {
+    pub id: usize,
+    pub name: String,
+    pub initial: bool,
+    pub reachable: bool,
+}
+
+/// An edge of the file: its index, its ends (`any` for an `any` edge), its guard's and its
+/// resets' text.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GraphEdge {
+    pub id: usize,
+    pub source: String,
+    pub target: String,
+    pub guard: String,
+    pub resets: Vec<GraphReset>,
+}
+
+/// A reset `var := value`, as text.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GraphReset {
+    pub var: String,
+    pub value: String,
+}
+
+/// A transition between two behaviours, by the file's edge that makes it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GraphTransition {
+    pub edge: usize,
+    pub from: String,
+    pub to: String,
 }
 
 fn dot_id(name: &str) -> String {

@@ -209,6 +209,24 @@ impl Serialize for RunEnd {
     }
 }
 
+impl<'de> serde::Deserialize<'de> for RunEnd {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<RunEnd, D::Error> {
+        let s = String::deserialize(d)?;
+        let plain = [
+            RunEnd::TimeLimit,
+            RunEnd::AtRest,
+            RunEnd::Zeno,
+            RunEnd::Chattering,
+            RunEnd::Stall,
+            RunEnd::Interrupted,
+        ];
+        match plain.into_iter().find(|e| e.as_str() == s) {
+            Some(e) => Ok(e),
+            None => s.parse().map(RunEnd::Error).map_err(serde::de::Error::custom),
+        }
+    }
+}
+
 /// A proof that something cannot happen, with the numbers it rests on.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
@@ -287,11 +305,9 @@ pub struct Search {
     /// "`on` ⇄ `off`: no sliding point found among 32 sampled surface points per comparison".
     pub subject: String,
     /// For `Sampled`: the slots read whose range was sampled from defaults, not declared.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub sampled: Vec<SampledRange>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// `null` where there is none, as `certificate`.
     pub witness: Option<Witness>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub certificate: Option<Certificate>,
 }
 
@@ -374,11 +390,7 @@ fn fmt_value(v: Value) -> String {
 fn values_map<S: Serializer>(values: &[(String, Value)], s: S) -> Result<S::Ok, S::Error> {
     let mut m = s.serialize_map(Some(values.len()))?;
     for (name, v) in values {
-        match v {
-            Value::Real(x) => m.serialize_entry(name, x)?,
-            Value::Vec2(xy) => m.serialize_entry(name, xy)?,
-            Value::Bool(b) => m.serialize_entry(name, b)?,
-        }
+        m.serialize_entry(name, v)?;
     }
     m.end()
 }

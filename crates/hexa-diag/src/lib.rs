@@ -8,6 +8,7 @@
 pub mod code;
 mod diff;
 pub mod finding;
+pub mod json;
 mod suggest;
 mod value;
 
@@ -21,7 +22,8 @@ use codespan_reporting::diagnostic as cs;
 use codespan_reporting::files::SimpleFile;
 use codespan_reporting::term;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Severity {
     Warning,
     Error,
@@ -43,28 +45,35 @@ pub struct Label {
     pub message: String,
 }
 
-/// One finding, as plain data.
-#[derive(Debug, Clone, PartialEq)]
+/// One finding, as plain data. Its `Serialize` gives the fields of its JSON record that need
+/// no text ([`json::Finding`] adds the place, the labels and the notes as rendered).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Diagnostic {
     pub severity: Severity,
     /// A stable code from the table of `docs/language.md` (`syntax`, `type`, `chattering`, ...).
     pub code: Code,
     pub message: String,
     /// The primary span, with an optional label under the caret.
+    #[serde(skip)]
     pub span: Span,
     pub label: Option<String>,
+    /// Placed by the renderer, as the record's `labels`.
+    #[serde(skip)]
     pub secondary: Vec<Label>,
     /// Free notes; those on the standing, the witnesses and the certificate are made from the
-    /// data when rendered (`all_notes`).
+    /// data when rendered (`all_notes`, the record's `notes`).
+    #[serde(skip)]
     pub notes: Vec<String>,
     pub help: Option<String>,
     /// How an analysis finding stands; `None` for the front end, whose findings follow from the
     /// language's rules rather than from a search.
     pub standing: Option<Standing>,
     /// How the standing was reached, for its note ("interval evaluation over ...").
+    #[serde(skip)]
     pub basis: String,
     /// The points the finding rests on: one for most codes, one per later edge for
     /// `overlapping-edges`.
+    #[serde(rename = "witness")]
     pub witnesses: Vec<Witness>,
     pub certificate: Option<Certificate>,
 }
@@ -212,67 +221,60 @@ impl<'s> Renderer<'s> {
         }
     }
 
-    /// One finding for machines: a JSON object and a newline (see `render_json`).
-    pub fn json(&self, d: &Diagnostic) -> String {
+    /// The place of `span` in the file.
+    fn place(&self, span: Span) -> json::Place {
         let source = *self.file.source();
         let at = |offset: u32| self.lines.line_col(source, offset as usize);
-        let (line, column) = at(d.span.start);
-        let (end_line, end_column) = at(d.span.end);
-        let labels: Vec<serde_json::Value> = d
-            .secondary
-            .iter()
+        let (line, column) = at(span.start);
+        let (end_line, end_column) = at(span.end);
+        json::Place {
+            line: Some(line),
+            column: Some(column),
+            end_line: Some(end_line),
+            end_column: Some(end_column),
+        }
+    }
+
+    /// A finding's JSON record, at its place in the file.
+    pub fn finding(&self, d: &Diagnostic) -> json::Finding {
+        let source = *self.file.source();
+        let labels = (d.secondary.iter())
             .map(|l| {
-                let (line, column) = at(l.span.start);
-                serde_json::json!({"line": line, "column": column, "message": l.message})
+                let (line, column) = self.lines.line_col(source, l.span.start as usize);
+                json::LabelAt {
+                    line,
+                    column,
+                    message: l.message.clone(),
+                }
             })
             .collect();
-        let obj = serde_json::json!({
-            "kind": "finding",
-            "code": d.code,
-            "severity": d.severity.as_str(),
-            "message": d.message,
-            "file": self.file.name(),
-            "line": line,
-            "column": column,
-            "end_line": end_line,
-            "end_column": end_column,
-            "label": d.label,
-            "notes": d.all_notes(),
-            "help": d.help,
-            "labels": labels,
-            "standing": d.standing,
-            "witness": d.witnesses,
-            "certificate": d.certificate,
-        });
-        let mut out = obj.to_string();
-        out.push('\n');
-        out
+        json::Finding {
+            file: self.file.name().to_string(),
+            place: self.place(d.span),
+            diagnostic: d.clone(),
+            labels,
+            notes: d.all_notes(),
+        }
+    }
+
+    /// A search's JSON record, at its place in the file.
+    pub fn search(&self, s: &Search) -> json::SearchAt {
+        json::SearchAt {
+            file: self.file.name().to_string(),
+            place: self.place(s.span),
+            search: s.clone(),
+            message: s.to_string(),
+        }
+    }
+
+    /// One finding for machines: its record as a line of JSON (see `render_json`).
+    pub fn json(&self, d: &Diagnostic) -> String {
+        json::line(&self.finding(d))
     }
 
     /// One search that is no finding, for machines (see `render_json_searches`).
     pub fn json_search(&self, s: &Search) -> String {
-        let source = *self.file.source();
-        let at = |offset: u32| self.lines.line_col(source, offset as usize);
-        let (line, column) = at(s.span.start);
-        let (end_line, end_column) = at(s.span.end);
-        let obj = serde_json::json!({
-            "kind": "search",
-            "code": s.code,
-            "standing": s.standing,
-            "subject": s.subject,
-            "message": s.to_string(),
-            "file": self.file.name(),
-            "line": line,
-            "column": column,
-            "end_line": end_line,
-            "end_column": end_column,
-            "sampled": s.sampled,
-            "witness": s.witness,
-            "certificate": s.certificate,
-        });
-        let mut out = obj.to_string();
-        out.push('\n');
-        out
+        json::line(&self.search(s))
     }
 }
 

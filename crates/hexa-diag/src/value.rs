@@ -47,8 +47,9 @@ impl fmt::Display for Type {
     }
 }
 
-/// A value of one of the three types.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A value of one of the three types; in JSON a number, `[x, y]` or `true`/`false`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
 pub enum Value {
     Real(f64),
     Vec2([f64; 2]),

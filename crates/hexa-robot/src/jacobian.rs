@@ -78,7 +78,7 @@ pub fn jacobian_det(dims: &LegDims, q: &Vector3<f64>) -> f64 {
 }
 
 /// How far a leg pose is from the singularities of Eq. 13.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SingularityDistance {
     /// |sin γ| (Eq. 13a: 0 with the knee straight or folded), dimensionless in [0, 1].
     pub sin_gamma: f64,

@@ -25,7 +25,8 @@ use hexa_core::sema::model::{Model, Value};
 use hexa_core::sema::Override;
 use hexa_core::sema::{OverrideError, OverrideErrorKind};
 use hexa_core::{Loaded, Outcome};
-use hexa_diag::{line_col, render_human, render_json, Code, Diagnostic};
+use hexa_diag::json;
+use hexa_diag::{line_col, render_human, Code, Diagnostic, Renderer};
 use hexa_exec::{check_time, OptionError, Options, DEFAULT_DT_S, DEFAULT_UNTIL_S};
 use hexa_syntax::ast::{self, Span};
 use std::ops::Range;
@@ -409,17 +410,27 @@ impl Sources<'_> {
 
     /// `d`, shown in the text `name` with `text`.
     pub fn one(&self, d: &Diagnostic, (name, text): (&str, &str), how: Render) -> String {
-        let ds = std::slice::from_ref(d);
         match how {
-            Render::Human { color } => render_human(ds, name, text, color),
-            Render::Json => render_json(ds, name, text),
+            Render::Human { color } => render_human(std::slice::from_ref(d), name, text, color),
+            Render::Json => json::line(&self.one_record(d, (name, text))),
         }
+    }
+
+    /// `d`'s JSON record, placed in the text `name` with `text`.
+    pub fn one_record(&self, d: &Diagnostic, (name, text): (&str, &str)) -> json::Finding {
+        Renderer::new(name, text, false).finding(d)
     }
 
     /// A diagnostic about the scenario `config` chose, shown in its text.
     pub fn render_one(&self, d: &Diagnostic, config: &Config, how: Render) -> String {
         let embedded = config.scenario.as_ref().is_some_and(|s| s.embedded);
         self.one(d, self.scenario(embedded), how)
+    }
+
+    /// The JSON record of a diagnostic about the scenario `config` chose, placed in its text.
+    pub fn scenario_record(&self, d: &Diagnostic, config: &Config) -> json::Finding {
+        let embedded = config.scenario.as_ref().is_some_and(|s| s.embedded);
+        self.one_record(d, self.scenario(embedded))
     }
 
     /// The configuration's diagnostics (about the command line and the scenario) that `keep`
@@ -431,23 +442,47 @@ impl Sources<'_> {
         how: Render,
         keep: impl Fn(&Diagnostic) -> bool,
     ) -> String {
-        let embedded = config.scenario.as_ref().is_some_and(|s| s.embedded);
+        let Render::Human { color } = how else {
+            let records = self.records(config, diagnostics, keep);
+            return (records.into_iter())
+                .map(|r| json::line(&r))
+                .collect();
+        };
         let mut out = String::new();
         for Located { place, diagnostic } in config.problems.iter().filter(|l| keep(&l.diagnostic))
         {
-            let text = match place {
-                Place::Scenario => self.scenario(embedded),
-                Place::CommandLine(text) => (COMMAND_LINE, text.as_str()),
-            };
-            out.push_str(&self.one(diagnostic, text, how));
+            out.push_str(&self.one(diagnostic, self.text_of(config, place), how));
         }
         let kept: Vec<Diagnostic> = diagnostics.iter().filter(|d| keep(d)).cloned().collect();
         let (name, src) = self.automaton;
-        out.push_str(&match how {
-            Render::Human { color } => render_human(&kept, name, src, color),
-            Render::Json => render_json(&kept, name, src),
-        });
+        out.push_str(&render_human(&kept, name, src, color));
         out
+    }
+
+    /// The JSON records of what [`Sources::render`] shows, in its order.
+    pub fn records(
+        &self,
+        config: &Config,
+        diagnostics: &[Diagnostic],
+        keep: impl Fn(&Diagnostic) -> bool,
+    ) -> Vec<json::Finding> {
+        let problems = config.problems.iter().filter(|l| keep(&l.diagnostic));
+        let mut out: Vec<json::Finding> = problems
+            .map(|l| self.one_record(&l.diagnostic, self.text_of(config, &l.place)))
+            .collect();
+        let (name, src) = self.automaton;
+        let r = Renderer::new(name, src, false);
+        out.extend(diagnostics.iter().filter(|d| keep(d)).map(|d| r.finding(d)));
+        out
+    }
+
+    /// The name and text a configuration diagnostic's span is in.
+    fn text_of<'t>(&'t self, config: &Config, place: &'t Place) -> (&'t str, &'t str) {
+        let embedded = config.scenario.as_ref().is_some_and(|s| s.embedded);
+        match place {
+            Place::Scenario => self.scenario(embedded),
+            Place::CommandLine(text) => (COMMAND_LINE, text.as_str()),
+        }
     }
 }
 
