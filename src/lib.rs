@@ -32,6 +32,7 @@ pub use hexa_sim::{config, plot, study, world};
 
 /// What an editor is told about a document (the language server's answers, without I/O).
 pub mod ide;
+pub mod report;
 
 /// Parses and checks a robot automaton: [`load_with`] against the hexapod's ports
 /// (`sim::ports::hexapod`), the table `hexa check` and `hexa run` use.

@@ -203,8 +203,10 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
     assert_eq!(given.status.code(), Some(1), "{}", stderr(&given));
     let summary = |o: &Output| {
         let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-        v.as_object_mut().unwrap().remove("wall_s");
-        v.as_object_mut().unwrap().remove("steps_per_s");
+        // All but the command's time.
+        for key in ["wall_s", "cpu_s", "steps_per_s", "phases"] {
+            v.as_object_mut().unwrap().remove(key);
+        }
         v
     };
     assert_eq!(summary(&embedded), summary(&given));

@@ -190,7 +190,7 @@ pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     if let Some(code) = args.explain {
         writeln!(std::io::stdout(), "{}", code.explanation())?;
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }
 
 /// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings; the

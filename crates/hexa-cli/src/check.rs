@@ -5,6 +5,7 @@
 use super::Exit;
 use clap::{Args, ValueEnum};
 use hexa_core::sema::Override;
+use hexa_diag::json::Finding;
 use hexa_diag::render_json_searches;
 use hexa_sim::config::{Config, Render, Request, Sources};
 use std::io::{BufWriter, Write};
@@ -67,7 +68,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     if args.analysis.suggest_write.is_some() && args.files.len() > 1 {
         let msg = "`--suggest-write FILE` writes one patched automaton: check one file with it\n";
         std::io::stderr().write_all(format!("error: {msg}").as_bytes())?;
-        return Ok(Exit::Usage);
+        return Ok(Exit::BadInput);
     }
     let how = match args.format {
         Format::Human => Render::Human {
@@ -75,14 +76,13 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         },
         Format::Json => Render::Json,
     };
+    // A file that cannot be read: a finding with no place in it.
     let io_error = |name: &str, msg: &str| match args.format {
         Format::Human => format!("error: {msg}\n"),
-        Format::Json => format!(
-            "{}\n",
-            serde_json::json!({"kind": "finding", "code": hexa_diag::Code::Io, "severity": "error", "message": msg, "file": name,
-                "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
-                "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
-        ),
+        Format::Json => {
+            let d = hexa_diag::Diagnostic::error(hexa_diag::Code::Io, Default::default(), msg);
+            hexa_diag::json::line(&Finding::unplaced(name, d))
+        }
     };
     let (mut out, mut err) = (String::new(), String::new());
     // Findings go to stderr for people, to stdout for machines.
@@ -97,12 +97,12 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(msg) => {
                 let text = io_error(scenario_name.as_deref().unwrap_or_default(), &msg);
                 findings(&mut out, &mut err, &text);
-                return write_out(&mut out, &mut err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::BadInput);
             }
         },
         None => None,
     };
-    let mut exit = Exit::Ok;
+    let mut exit = Exit::Clean;
     let mut explained = false;
     for path in &args.files {
         let name = path.display().to_string();
@@ -110,7 +110,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Ok(s) => s,
             Err(msg) => {
                 findings(&mut out, &mut err, &io_error(&name, &msg));
-                exit = exit.max(Exit::Usage);
+                exit = exit.max(Exit::BadInput);
                 continue;
             }
         };
@@ -132,7 +132,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(e) => {
                 // The scenario or `--dt` is wrong, for every file alike.
                 findings(&mut out, &mut err, &super::render_error(&sources, &e, how));
-                return write_out(&mut out, &mut err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::BadInput);
             }
         };
         // Explanations and searches go where the findings do not: stdout for people, stderr for JSON.

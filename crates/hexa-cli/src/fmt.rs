@@ -28,13 +28,13 @@ pub struct FmtArgs {
 }
 
 pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
-    let mut exit = Exit::Ok;
+    let mut exit = Exit::Clean;
     let mut files = Vec::new();
     for path in &args.files {
         if path.is_dir() {
             if let Err(e) = ha_files(path, &mut files) {
                 eoutln!("error: cannot read the directory `{}`: {e}", path.display())?;
-                exit = Exit::Usage;
+                exit = Exit::BadInput;
             }
         } else {
             files.push(path.clone());
@@ -62,7 +62,7 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
             Ok(s) => s,
             Err(msg) => {
                 eoutln!("error: {msg}")?;
-                exit = Exit::Usage;
+                exit = Exit::BadInput;
                 continue;
             }
         };
@@ -74,7 +74,7 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
                     hexa_diag::render_human(&diags, &name, &src, super::color())
                 )?;
                 eoutln!("error: `{name}` has syntax errors; it is left as it is")?;
-                exit = Exit::Usage;
+                exit = Exit::BadInput;
                 continue;
             }
         };
@@ -88,7 +88,7 @@ pub fn run(args: FmtArgs) -> anyhow::Result<Exit> {
         } else if let (true, Ok(dest)) = (formatted != src, &dest) {
             if let Err(e) = replace(dest, &formatted) {
                 eoutln!("error: cannot write `{name}`: {e}")?;
-                exit = Exit::Usage;
+                exit = Exit::BadInput;
             }
         }
     }

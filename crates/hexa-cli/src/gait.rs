@@ -58,5 +58,5 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         super::output::write_whole(&path, gait_schedule_svg(&gait).as_bytes(), false)?;
         eoutln!("wrote {}", path.display())?;
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }

@@ -38,7 +38,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         Ok(s) => s,
         Err(msg) => {
             eoutln!("error: {msg}")?;
-            return Ok(Exit::Usage);
+            return Ok(Exit::BadInput);
         }
     };
     let request = Request {
@@ -57,7 +57,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         Ok(c) => c,
         Err(e) => {
             eout!("{}", super::render_error(&sources, &e, how))?;
-            return Ok(Exit::Usage);
+            return Ok(Exit::BadInput);
         }
     };
     // Errors are printed; warnings are `hexa check`'s business.
@@ -67,7 +67,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
         sources.render(&config, diagnostics, how, |d| d.is_error())
     )?;
     let Some(model) = config.model() else {
-        return Ok(Exit::Usage);
+        return Ok(Exit::BadInput);
     };
     let g = BehaviourGraph::new(model);
     let text = match args.format {

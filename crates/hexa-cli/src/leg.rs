@@ -1,12 +1,13 @@
 //! `hexa leg fk|ik|jacobian`: one leg's forward and inverse kinematics and Jacobian, in the leg frame
 //! of Eq. 2, or in the body frame with `--leg N`. Lengths default to Table 1.
 
-use super::{eoutln, outln, Exit};
+use super::{eoutln, out, outln, Exit};
 use clap::{Args, Subcommand};
-use hexa_robot::jacobian::{jacobian, jacobian_det, singularity_distance};
+use hexa_robot::jacobian::{jacobian, jacobian_det, singularity_distance, SingularityDistance};
 use hexa_robot::kinematics::{fk_leg, ik_leg};
 use hexa_robot::{Geometry, JointLimits, LegDims, LegModel};
 use nalgebra::Vector3;
+use serde::Serialize;
 
 /// Forward and inverse kinematics and the Jacobian of one leg.
 #[derive(Args)]
@@ -71,6 +72,37 @@ enum LegCommand {
     },
 }
 
+/// `hexa leg fk --json`: the foot, m, in the leg frame (`leg` null) or the body frame of a leg.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FootJson {
+    pub frame: &'static str,
+    pub leg: Option<u8>,
+    pub x_m: f64,
+    pub y_m: f64,
+    pub z_m: f64,
+}
+
+/// `hexa leg ik --json`: the joint angles, rad.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AnglesJson {
+    pub frame: &'static str,
+    pub leg: Option<u8>,
+    pub alpha_rad: f64,
+    pub beta_rad: f64,
+    pub gamma_rad: f64,
+}
+
+/// `hexa leg jacobian --json`: dX/dq by rows, m/rad, its determinant and the distance to the
+/// singularities of Eq. 13.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct JacobianJson {
+    pub frame: &'static str,
+    pub leg: Option<u8>,
+    pub jacobian: Vec<[f64; 3]>,
+    pub det: f64,
+    pub singularity: SingularityDistance,
+}
+
 /// Parses "a,b,c" into three finite numbers.
 fn triple(s: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').collect();
@@ -119,11 +151,14 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
             let foot_leg = fk_leg(&dims, &Vector3::from(angles));
             let foot = leg.map_or(foot_leg, |l| l.to_body(&foot_leg));
             if common.json {
-                let v = serde_json::json!({
-                    "frame": frame(&leg), "leg": common.leg,
-                    "x_m": foot.x, "y_m": foot.y, "z_m": foot.z,
-                });
-                outln!("{v}")?;
+                let v = FootJson {
+                    frame: frame(&leg),
+                    leg: common.leg,
+                    x_m: foot.x,
+                    y_m: foot.y,
+                    z_m: foot.z,
+                };
+                out!("{}", hexa_diag::json::line(&v))?;
             } else {
                 outln!(
                     "foot ({} frame{}): x = {:.9} m, y = {:.9} m, z = {:.9} m",
@@ -134,7 +169,7 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                     foot.z
                 )?;
             }
-            Ok(Exit::Ok)
+            Ok(Exit::Clean)
         }
         LegCommand::Ik {
             foot,
@@ -152,11 +187,14 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
             match ik_leg(&dims, &limits, &foot_leg) {
                 Ok(q) => {
                     if common.json {
-                        let v = serde_json::json!({
-                            "frame": frame(&leg), "leg": common.leg,
-                            "alpha_rad": q[0], "beta_rad": q[1], "gamma_rad": q[2],
-                        });
-                        outln!("{v}")?;
+                        let v = AnglesJson {
+                            frame: frame(&leg),
+                            leg: common.leg,
+                            alpha_rad: q[0],
+                            beta_rad: q[1],
+                            gamma_rad: q[2],
+                        };
+                        out!("{}", hexa_diag::json::line(&v))?;
                     } else {
                         outln!(
                             "alpha = {:.9} rad, beta = {:.9} rad, gamma = {:.9} rad",
@@ -165,7 +203,7 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                             q[2]
                         )?;
                     }
-                    Ok(Exit::Ok)
+                    Ok(Exit::Clean)
                 }
                 Err(mut e) => {
                     e.leg = common.leg.map(usize::from);
@@ -185,12 +223,14 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
             if common.json {
                 let rows: Vec<[f64; 3]> =
                     (0..3).map(|r| [j[(r, 0)], j[(r, 1)], j[(r, 2)]]).collect();
-                let v = serde_json::json!({
-                    "frame": frame(&leg), "leg": common.leg, "jacobian": rows, "det": det,
-                    "singularity": {"sin_gamma": sing.sin_gamma, "radial_m": sing.radial_m,
-                                    "normalised": sing.normalised},
-                });
-                outln!("{v}")?;
+                let v = JacobianJson {
+                    frame: frame(&leg),
+                    leg: common.leg,
+                    jacobian: rows,
+                    det,
+                    singularity: sing,
+                };
+                out!("{}", hexa_diag::json::line(&v))?;
             } else {
                 outln!("J = dX/dq ({} frame), m/rad:", frame(&leg))?;
                 for r in 0..3 {
@@ -206,7 +246,7 @@ pub fn run(args: LegArgs) -> anyhow::Result<Exit> {
                     sing.sin_gamma, sing.radial_m
                 )?;
             }
-            Ok(Exit::Ok)
+            Ok(Exit::Clean)
         }
     }
 }

@@ -26,19 +26,66 @@ use std::io::IsTerminal;
 
 pub use input::{read_scenario, read_source};
 
-/// How a command ended; the process exits with this code.
+/// How a command ended. Each command decides it (`Ok` of its result, or [`error_exit`] for an
+/// error), the worst of several parts wins (`max`), and [`Exit::code`] is the one place that
+/// makes it the process's exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Exit {
-    /// 0: no finding is an error.
-    Ok = 0,
-    /// 1: a finding is an error (or a target is unreachable, a run failed, an error came after
-    /// the work was done: [`AfterWork`], [`StdoutError`]).
-    Findings = 1,
+    /// 0: the work is done and no finding is an error (a run reached its time limit or came
+    /// to rest).
+    Clean,
+    /// 1: a finding is an error (`--deny` counts warnings or open searches; a file `fmt
+    /// --check` would change; a leg target that is unreachable).
+    Findings,
+    /// 1: a run stopped on an error or a detector, or its files could not be written whole.
+    RunFailed,
+    /// 1: an error after the work was done ([`AfterWork`], [`StdoutError`]), which says what
+    /// of the work is kept.
+    FailedAfterWork,
     /// 2: the input could not be read, parsed or typed, or the command line is wrong; nothing
     /// ran.
-    Usage = 2,
-    /// 130 (128 + SIGINT): a run was interrupted (SIGINT or SIGTERM) and ended after a whole step.
-    Interrupted = 130,
+    BadInput,
+    /// 130 (128 + SIGINT): interrupted (SIGINT or SIGTERM), ended after a whole step (a run)
+    /// or the runs under way (a study).
+    Interrupted,
+}
+
+impl Exit {
+    /// The process's exit code.
+    pub fn code(self) -> u8 {
+        match self {
+            Exit::Clean => 0,
+            Exit::Findings | Exit::RunFailed | Exit::FailedAfterWork => 1,
+            Exit::BadInput => 2,
+            Exit::Interrupted => 130,
+        }
+    }
+
+    /// How a command that ran an automaton to `end` ended.
+    pub fn of_run(end: &hexa_exec::End) -> Exit {
+        match end {
+            hexa_exec::End::TimeLimit | hexa_exec::End::AtRest(_) => Exit::Clean,
+            hexa_exec::End::Interrupted => Exit::Interrupted,
+            _ => Exit::RunFailed,
+        }
+    }
+}
+
+/// How a command's result ends the process: its `Exit`, or for an error, the one
+/// [`error_exit`] decides, after its message is written to stderr (a reader of stdout or
+/// stderr that has gone ends it quietly, as a filter does).
+pub fn outcome(result: anyhow::Result<Exit>) -> Exit {
+    use std::io::Write;
+    match result {
+        Ok(exit) => exit,
+        Err(e) if is_broken_pipe(&e) => Exit::Clean,
+        Err(e) => {
+            let (exit, message) = error_exit(&e);
+            // Nothing more can be said if stderr itself is closed.
+            let _ = writeln!(std::io::stderr(), "{message}");
+            exit
+        }
+    }
 }
 
 /// An error after the command did its work (runs done, a check made, a world built): the
@@ -87,16 +134,17 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), StdoutError> {
 }
 
 /// The exit code and the message of a command's error: an error after work was done exits 1
-/// and says what was kept; any other is bad input, and nothing ran (exit 2).
+/// and says what was kept; any other is bad input, and nothing ran (exit 2). A command wraps
+/// every error that comes after its work in an [`AfterWork`].
 pub fn error_exit(e: &anyhow::Error) -> (Exit, String) {
     if let Some(a) = e.downcast_ref::<AfterWork>() {
-        return (Exit::Findings, format!("error: {a}\nnote: {}", a.kept));
+        return (Exit::FailedAfterWork, format!("error: {a}\nnote: {}", a.kept));
     }
     if e.chain().any(|c| c.is::<StdoutError>()) {
         let note = "note: the command's work is done; stdout holds only what was written before";
-        return (Exit::Findings, format!("error: {e:#}\n{note}"));
+        return (Exit::FailedAfterWork, format!("error: {e:#}\n{note}"));
     }
-    (Exit::Usage, format!("error: {e:#}"))
+    (Exit::BadInput, format!("error: {e:#}"))
 }
 
 /// `print!` that returns the error instead of panicking, so that a closed pipe reaches `main`
@@ -143,11 +191,29 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
 impl From<hexa_core::Outcome> for Exit {
     fn from(o: hexa_core::Outcome) -> Exit {
         match o {
-            hexa_core::Outcome::Clean => Exit::Ok,
+            hexa_core::Outcome::Clean => Exit::Clean,
             hexa_core::Outcome::Findings => Exit::Findings,
-            hexa_core::Outcome::Malformed => Exit::Usage,
+            hexa_core::Outcome::Malformed => Exit::BadInput,
         }
     }
+}
+
+/// The CPU time this process has used so far (user and system, every thread); `None` where
+/// the system does not say.
+pub fn cpu_time() -> Option<std::time::Duration> {
+    #[cfg(unix)]
+    {
+        use nix::sys::resource::{getrusage, UsageWho};
+        let usage = getrusage(UsageWho::RUSAGE_SELF).ok()?;
+        let d = |t: nix::sys::time::TimeVal| {
+            let secs = u64::try_from(t.tv_sec()).ok()?;
+            let micros = u64::try_from(t.tv_usec()).ok()?;
+            Some(std::time::Duration::from_secs(secs) + std::time::Duration::from_micros(micros))
+        };
+        Some(d(usage.user_time())? + d(usage.system_time())?)
+    }
+    #[cfg(not(unix))]
+    None
 }
 
 /// When diagnostics on stderr get colours: `--color auto|always|never`.
@@ -194,12 +260,22 @@ pub fn parse_override(s: &str) -> Result<Override, hexa_core::sema::OverridePars
     s.parse()
 }
 
-/// A configuration that cannot be resolved, shown where it is wrong.
-pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
+/// A configuration that cannot be resolved, as a diagnostic in the text it is about.
+struct ConfigProblem<'s> {
+    diagnostic: Diagnostic,
+    /// The name and text it is shown in.
+    text: (&'s str, &'s str),
+    /// For people it is one line, `error: message` (it is about the command line).
+    plain: bool,
+}
+
+fn config_problem<'s>(sources: &'s Sources, e: &ConfigError) -> ConfigProblem<'s> {
     match e {
-        ConfigError::Scenario { embedded, error } => {
-            sources.one(&error.to_diagnostic(), sources.scenario(*embedded), how)
-        }
+        ConfigError::Scenario { embedded, error } => ConfigProblem {
+            diagnostic: error.to_diagnostic(),
+            text: sources.scenario(*embedded),
+            plain: false,
+        },
         ConfigError::Setting {
             name,
             value,
@@ -207,25 +283,51 @@ pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
             origin,
         } => {
             let value = hexa_exec::fmt_real(*value);
-            match origin {
-                Origin::Scenario { span, .. } => {
-                    let span = hexa_syntax::ast::Span::new(span.start, span.end);
-                    let message = format!("`{name}` must be {expected}, not {value}");
-                    let d = Diagnostic::error(Code::Scenario, span, message);
-                    sources.one(&d, sources.scenario(false), how)
-                }
-                Origin::CommandLine(flag) => {
-                    let message = format!("{flag} must be {expected}, not {value}");
-                    let d = Diagnostic::error(Code::Options, Default::default(), &message);
-                    match how {
-                        Render::Human { .. } => format!("error: {message}\n"),
-                        Render::Json => sources.one(&d, (COMMAND_LINE, ""), how),
-                    }
-                }
-                Origin::Default => format!("error: {e} (hexa's default)\n"),
+            let (code, span, message, text, plain) = match origin {
+                Origin::Scenario { span, .. } => (
+                    Code::Scenario,
+                    hexa_syntax::ast::Span::new(span.start, span.end),
+                    format!("`{name}` must be {expected}, not {value}"),
+                    sources.scenario(false),
+                    false,
+                ),
+                Origin::CommandLine(flag) => (
+                    Code::Options,
+                    Default::default(),
+                    format!("{flag} must be {expected}, not {value}"),
+                    (COMMAND_LINE, ""),
+                    true,
+                ),
+                Origin::Default => (
+                    Code::Options,
+                    Default::default(),
+                    format!("{e} (hexa's default)"),
+                    (COMMAND_LINE, ""),
+                    true,
+                ),
+            };
+            ConfigProblem {
+                diagnostic: Diagnostic::error(code, span, message),
+                text,
+                plain,
             }
         }
     }
+}
+
+/// A configuration that cannot be resolved, shown where it is wrong.
+pub fn render_error(sources: &Sources, e: &ConfigError, how: Render) -> String {
+    let p = config_problem(sources, e);
+    match how {
+        Render::Human { .. } if p.plain => format!("error: {}\n", p.diagnostic.message),
+        _ => sources.one(&p.diagnostic, p.text, how),
+    }
+}
+
+/// A configuration that cannot be resolved, as `--format json`'s record of it.
+pub fn error_record(sources: &Sources, e: &ConfigError) -> hexa_diag::json::Finding {
+    let p = config_problem(sources, e);
+    sources.one_record(&p.diagnostic, p.text)
 }
 
 #[cfg(test)]

@@ -603,9 +603,10 @@ impl Server {
         }
     }
 
-    /// The message loop, to `exit` or the end of the input; the exit code.
+    /// The message loop, to `exit` or the end of the input; how it ended: clean after a
+    /// `shutdown` request, else a run that failed (the protocol's exit code 1).
     fn run(mut self) -> Exit {
-        let mut exit = Exit::Findings;
+        let mut exit = Exit::RunFailed;
         loop {
             let msg = crossbeam_channel::select! {
                 recv(self.connection.receiver) -> msg => match msg {
@@ -623,7 +624,7 @@ impl Server {
                 Message::Request(req) => self.request(req),
                 Message::Notification(n) if n.method == "exit" => {
                     if self.shut_down {
-                        exit = Exit::Ok;
+                        exit = Exit::Clean;
                     }
                     break;
                 }

@@ -52,7 +52,7 @@ fn completions(shell: clap_complete::Shell) -> anyhow::Result<Exit> {
     let mut text = Vec::new();
     clap_complete::generate(shell, &mut Cli::command(), "hexa", &mut text);
     std::io::stdout().write_all(&text)?;
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }
 
 fn main() -> ExitCode {
@@ -60,7 +60,12 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
-            return ExitCode::from(if e.use_stderr() { Exit::Usage as u8 } else { 0 });
+            let exit = if e.use_stderr() {
+                Exit::BadInput
+            } else {
+                Exit::Clean
+            };
+            return ExitCode::from(exit.code());
         }
     };
     cli::set_color(cli.color);
@@ -76,15 +81,5 @@ fn main() -> ExitCode {
         Command::Study(args) => cli::study::run(*args),
         Command::Completions { shell } => completions(shell),
     };
-    match result {
-        Ok(exit) => ExitCode::from(exit as u8),
-        // The reader of stdout or stderr has gone: end quietly, as a filter does.
-        Err(e) if cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
-        Err(e) => {
-            let (exit, message) = cli::error_exit(&e);
-            // Nothing more can be said if stderr itself is closed.
-            let _ = writeln!(std::io::stderr(), "{message}");
-            ExitCode::from(exit as u8)
-        }
-    }
+    ExitCode::from(cli::outcome(result).code())
 }

@@ -1,234 +1,59 @@
-//! What `hexa run` says about a run: the summary (for people and as JSON), how the run ended and
-//! what the detectors found, in words.
+//! `hexa run`'s summary for people: the text of a [`RunReport`], the value its JSON is written
+//! from (`--format json`), so that everything the text says the JSON holds.
 
-use hexa_core::sema::model::{BehaviourId, EdgeId, Model, Source};
-use hexa_exec::{End, Event, Mode, Observer, Record, SlideExit, SlideInterval, Summary};
-use hexa_sim::stats::Stats;
+use hexa::report::{OriginReport, RunReport, SlideReport};
+use hexa_exec::fmt_quantity as quantity;
 
-/// How a run ended, in words.
-pub fn end_text(m: &Model, end: &End) -> String {
-    match end {
-        End::TimeLimit => "time limit".into(),
-        End::AtRest(b) => format!("arrived: at rest in `{}`", m.behaviours[b.index()].name),
-        End::Zeno(z) => format!(
-            "zeno: stopped at t = {} s, accumulation at t ≈ {} s",
-            quantity(z.last_t_s, 6),
-            quantity(z.accumulation_t_s, 6)
-        ),
-        End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
-        End::Stall(f) => format!("stall: stopped ({})", f.describe(m)),
-        End::Interrupted => "interrupted".into(),
-        End::Error(e) => format!("error[{}]: {}", e.code(), e.message(m)),
+fn metres(x: Option<f64>) -> String {
+    match x {
+        Some(x) => format!("{} m", quantity(x, 4)),
+        None => "none".into(),
     }
 }
 
-/// What a detector event says, in words (`None` for a transition).
-pub fn finding_text(m: &Model, e: &Event) -> Option<String> {
-    match e {
-        Event::Transition(_) | Event::SlideStart { .. } | Event::SlideEnd(_) => None,
-        Event::Chattering(f) => Some(f.describe(m)),
-        Event::Zeno(z) => Some(z.describe(m)),
-        Event::Stall(f) => Some(f.describe(m)),
-        Event::OutOfRange { t_s, name, value } => Some(format!(
-            "`{name}` = {} left its declared range at t = {t_s:.6} s",
-            hexa_exec::fmt_value(value)
-        )),
-    }
-}
-
-/// A sliding mode's name, `a|b`.
-pub fn mode_name(m: &Model, sl: &SlideInterval) -> String {
-    let [a, b] = sl.behaviours;
-    format!(
-        "{}|{}",
-        m.behaviours[a.index()].name,
-        m.behaviours[b.index()].name
-    )
-}
-
-/// How a sliding mode ended, in words.
-pub fn exit_text(m: &Model, exit: SlideExit) -> String {
-    match exit {
-        SlideExit::Into(b) => format!("left into `{}`", m.behaviours[b.index()].name),
-        SlideExit::Edge(e) => format!("`{}` fired", m.edge_label(e)),
-        SlideExit::RunEnd => "the run ended sliding".into(),
+/// Where a setting came from, in words.
+fn origin(o: &OriginReport) -> String {
+    match o {
+        OriginReport::Default => "default".into(),
+        OriginReport::CommandLine { option } => option.clone(),
+        OriginReport::Scenario { line, .. } => format!("the scenario, line {line}"),
     }
 }
 
 /// A sliding interval in words: `a|b from t = … s to … s (… s), left into `a``.
-pub fn slide_text(m: &Model, sl: &SlideInterval) -> String {
+fn slide_text(sl: &SlideReport) -> String {
     format!(
         "{} from t = {:.6} s to {:.6} s ({:.6} s), {}",
-        mode_name(m, sl),
-        sl.t_start_s,
-        sl.t_end_s,
-        sl.duration_s(),
-        exit_text(m, sl.exit)
+        sl.mode, sl.from_t_s, sl.to_t_s, sl.duration_s, sl.exit
     )
 }
 
-/// The detectors' findings of a run, in words, in the order they came.
-pub struct Findings<'a> {
-    model: &'a Model,
-    pub found: Vec<String>,
-}
-
-impl<'a> Findings<'a> {
-    pub fn new(model: &'a Model) -> Findings<'a> {
-        Findings {
-            model,
-            found: Vec::new(),
-        }
-    }
-}
-
-impl<S> Observer<S> for Findings<'_> {
-    fn record(&mut self, _: &Record<'_, S>) {}
-    fn event(&mut self, e: &Event) {
-        if let Some(text) = finding_text(self.model, e) {
-            let warning = matches!(e, Event::OutOfRange { .. });
-            self.found.push(if warning {
-                format!("warning: {text}")
-            } else {
-                text
-            });
-        }
-    }
-}
-
-/// The summary, for people and as JSON.
-pub struct Report {
-    pub human: String,
-    pub json: serde_json::Value,
-}
-
-fn finite(x: f64) -> serde_json::Value {
-    if x.is_finite() {
-        x.into()
-    } else {
-        serde_json::Value::Null
-    }
-}
-
-use hexa_exec::fmt_quantity as quantity;
-
-fn metres(x: f64) -> String {
-    if x.is_finite() {
-        format!("{} m", quantity(x, 4))
-    } else {
-        "none".into()
-    }
-}
-
-/// How the run ended, as data: its `kind` (the `--format json` string of `hexa check`'s
-/// confirming runs: `time-limit`, `at-rest`, `zeno`, `chattering`, `stall`, `interrupted` or an
-/// error's code), the behaviour it was in, the time, its words, and what the kind adds.
-fn end_json(m: &Model, s: &Summary, behaviour: BehaviourId) -> serde_json::Value {
-    let mut end = serde_json::json!({
-        "kind": hexa_check::confirm::run_end(&s.end).as_str(),
-        "behaviour": m.behaviours[behaviour.index()].name,
-        "t_s": finite(s.t_end_s),
-        "message": end_text(m, &s.end),
-    });
-    match &s.end {
-        End::Zeno(z) => {
-            end["accumulation_t_s"] = finite(z.accumulation_t_s);
-            end["last_switch_t_s"] = finite(z.last_t_s);
-        }
-        End::Error(e) => end["t_s"] = finite(e.t_s()),
-        _ => {}
-    }
-    end
-}
-
-/// Each edge's switches, keyed by its label (`Model::edge_label`: `a -> b`, and `a -> b (2nd)`
-/// where edges join the same two behaviours): `{"edge": index, "source", "target", "count"}`.
-fn switches_json(m: &Model, s: &Summary) -> serde_json::Map<String, serde_json::Value> {
-    let mut switches = serde_json::Map::new();
-    for (i, n) in s.switches.iter().enumerate() {
-        let key = m.edge_label(EdgeId(i as u32));
-        let edge = &m.edges[i];
-        let source = match edge.source {
-            Source::Any => "any",
-            Source::Behaviour(b) => m.behaviours[b.index()].name.as_str(),
-        };
-        switches.insert(
-            key,
-            serde_json::json!({
-                "edge": i, "source": source,
-                "target": m.behaviours[edge.target.index()].name, "count": n,
-            }),
-        );
-    }
-    switches
-}
-
-/// The summary of a run of `m`: how it ended, time and steps, the mode `sequence`, the
-/// switches per edge, for a robot run its `stats` and whether it reached the goal (within
-/// `goal_radius_m`, where the scenario declares one), the detectors' `findings`, the error, the
-/// wall time.
-pub fn report(
-    m: &Model,
-    s: &Summary,
-    sequence: &[(Mode, f64)],
-    robot: Option<(&Stats, Option<f64>)>,
-    findings: &[String],
-    wall_s: f64,
-) -> Report {
-    let seq = compress(m, sequence);
-    let last = sequence.last().map_or(BehaviourId(0), |(m, _)| m.behaviour);
-    let steps_per_s = s.steps as f64 / wall_s.max(1e-9);
+/// The summary of a run in words: how it ended, time and steps, the mode sequence, the
+/// switches that fired, a robot run's statistics and goal, the sliding intervals, the
+/// detectors' findings, the error, the time, the configuration.
+pub fn text(r: &RunReport) -> String {
     let mut h = String::new();
-    let end = end_text(m, &s.end);
-    h.push_str(&format!("run of `{}`: {end}\n", m.name));
+    h.push_str(&format!("run of `{}`: {}\n", r.automaton, r.end.message));
     h.push_str(&format!(
         "  simulated time   {} s in {} steps\n",
-        quantity(s.t_end_s, 3),
-        s.steps
+        quantity(r.t_end_s, 3),
+        r.steps
     ));
-    h.push_str(&format!("  behaviours       {seq}\n"));
-    let fired: Vec<(usize, u64)> = s
-        .switches
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| **n > 0)
-        .map(|(i, n)| (i, *n))
-        .collect();
+    let names: Vec<&str> = r.sequence.iter().map(|e| e.behaviour.as_str()).collect();
+    h.push_str(&format!("  behaviours       {}\n", compress(&names)));
+    let fired: Vec<_> = r.switches.iter().filter(|s| s.count > 0).collect();
     if fired.is_empty() {
         h.push_str("  switches         none\n");
     } else {
         h.push_str("  switches\n");
-        let width = fired
-            .iter()
-            .map(|(_, n)| n.to_string().len())
+        let width = (fired.iter().map(|s| s.count.to_string().len()))
             .max()
             .unwrap_or(1);
-        for (i, n) in fired {
-            let label = m.edge_label(EdgeId(i as u32));
-            h.push_str(&format!("    {n:>width$} × {label}\n"));
+        for s in fired {
+            h.push_str(&format!("    {:>width$} × {}\n", s.count, s.label));
         }
     }
-    let sequence_json: Vec<serde_json::Value> = sequence
-        .iter()
-        .map(|(mode, t)| serde_json::json!({"behaviour": mode.name(m), "t_s": finite(*t)}))
-        .collect();
-    let mut json = serde_json::json!({
-        "automaton": m.name, "end": end_json(m, s, last), "t_end": s.t_end_s, "steps": s.steps,
-        "sequence": sequence_json, "switches": switches_json(m, s), "events": s.events,
-        "wall_s": wall_s, "steps_per_s": steps_per_s,
-        "findings": findings,
-    });
-    if let End::Error(e) = &s.end {
-        json["error"] = serde_json::json!({"code": e.code(), "message": e.message(m)});
-    }
-    if let Some((st, goal_radius)) = robot {
-        let fastest = st.fastest_joint.unwrap_or(hexa_sim::stats::FastestJoint {
-            rate_radps: 0.0,
-            leg: 0,
-            joint: 0,
-            t_s: 0.0,
-        });
-        let joint_name = ["α", "β", "γ"][fastest.joint.min(2)];
+    if let Some(st) = &r.robot {
         h.push_str(&format!(
             "  path length      {} m (CoG)\n",
             quantity(st.path_length_m, 3)
@@ -242,11 +67,13 @@ pub fn report(
             "  lowest margin    {} (static stability)\n",
             metres(st.lowest_margin_m)
         ));
+        let (leg, joint, t_s) = st
+            .fastest_joint
+            .map_or((1, "α", 0.0), |f| (f.leg, f.joint.symbol(), f.t_s));
         h.push_str(&format!(
-            "  fastest joint    {} rad/s (leg {}, {joint_name}) at t = {} s\n",
-            quantity(fastest.rate_radps, 3),
-            fastest.leg + 1,
-            quantity(fastest.t_s, 2)
+            "  fastest joint    {} rad/s (leg {leg}, {joint}) at t = {} s\n",
+            quantity(st.fastest_joint_radps, 3),
+            quantity(t_s, 2)
         ));
         if st.limited_steps > 0 {
             h.push_str(&format!(
@@ -261,82 +88,107 @@ pub fn report(
                 quantity(p.y_m, 4),
                 quantity(p.theta_rad, 4)
             ));
-            json["final_pose"] = serde_json::json!({
-                "x_m": finite(p.x_m), "y_m": finite(p.y_m), "theta_rad": finite(p.theta_rad),
-            });
         }
         if let Some(d) = st.goal_distance_m {
-            let reached = goal_radius.map(|r| d <= r);
-            let verdict = match (reached, goal_radius) {
-                (Some(true), Some(r)) => format!("reached: within the goal radius {}", metres(r)),
-                (Some(false), Some(r)) => {
-                    format!("not reached: outside the goal radius {}", metres(r))
-                }
+            let verdict = match (st.goal_reached, st.goal_radius_m) {
+                (Some(true), r) => format!("reached: within the goal radius {}", metres(r)),
+                (Some(false), r) => format!("not reached: outside the goal radius {}", metres(r)),
                 _ => "the scenario declares no goal_radius to judge arrival by".to_string(),
             };
             h.push_str(&format!(
                 "  goal             {} from it at the end (reference point); {verdict}\n",
-                metres(d)
+                metres(Some(d))
             ));
-            json["goal_reached"] = reached.map_or(serde_json::Value::Null, Into::into);
-            json["goal_radius_m"] = goal_radius.map_or(serde_json::Value::Null, finite);
         }
-        json["path_length_m"] = finite(st.path_length_m);
-        json["closest_reference_m"] = finite(st.closest_reference_m);
-        json["closest_cog_m"] = finite(st.closest_cog_m);
-        json["lowest_margin_m"] = finite(st.lowest_margin_m);
-        json["fastest_joint_radps"] = finite(fastest.rate_radps);
-        json["goal_distance_m"] = finite(st.goal_distance_m.unwrap_or(f64::NAN));
-        json["limited_steps"] = st.limited_steps.into();
     }
-    let mut slides = Vec::new();
     // The first intervals in words (all in the JSON).
     const SHOWN: usize = 10;
-    for (i, sl) in s.slides.iter().enumerate() {
+    for (i, sl) in r.slides.iter().enumerate() {
         if i < SHOWN {
-            h.push_str(&format!("  sliding          {}\n", slide_text(m, sl)));
+            h.push_str(&format!("  sliding          {}\n", slide_text(sl)));
         } else if i == SHOWN {
             h.push_str(&format!(
                 "  sliding          … {} more intervals\n",
-                s.slides.len() - SHOWN
+                r.slides.len() - SHOWN
             ));
         }
-        slides.push(serde_json::json!({
-            "mode": mode_name(m, sl), "from_t": sl.t_start_s, "to_t": sl.t_end_s,
-            "duration_s": sl.duration_s(), "exit": exit_text(m, sl.exit),
-        }));
     }
-    if !s.slides.is_empty() {
-        let total: f64 = s.slides.iter().map(|sl| sl.duration_s()).sum();
+    if !r.slides.is_empty() {
+        let total: f64 = r.slides.iter().map(|sl| sl.duration_s).sum();
         h.push_str(&format!(
             "  sliding total    {total:.3} s in {} interval{}\n",
-            s.slides.len(),
-            if s.slides.len() == 1 { "" } else { "s" }
+            r.slides.len(),
+            if r.slides.len() == 1 { "" } else { "s" }
         ));
     }
-    json["slides"] = slides.into();
-    if findings.is_empty() {
+    if r.findings.is_empty() {
         h.push_str("  detectors        nothing found\n");
     }
-    for f in findings {
+    for f in &r.findings {
         h.push_str(&format!("  detector         {f}\n"));
     }
-    if let End::Error(e) = &s.end {
-        h.push_str(&format!("  error[{}]        {}\n", e.code(), e.message(m)));
+    if let Some(e) = &r.error {
+        h.push_str(&format!("  error[{}]        {}\n", e.code, e.message));
     }
-    h.push_str(&format!(
-        "  wall time        {} s ({} steps/s)\n",
-        quantity(wall_s, 3),
-        quantity(steps_per_s, 0)
-    ));
-    Report { human: h, json }
+    if let Some(t) = &r.timing {
+        let p = t.phases;
+        h.push_str(&format!(
+            "  wall time        {} s ({} steps/s): setup {} s, run {} s, files {} s; CPU {}\n",
+            quantity(t.wall_s, 3),
+            quantity(t.steps_per_s, 0),
+            quantity(p.setup_s, 3),
+            quantity(p.run_s, 3),
+            quantity(p.files_s, 3),
+            t.cpu_s
+                .map_or("unknown".to_string(), |c| format!("{} s", quantity(c, 3)))
+        ));
+    }
+    if let Some(c) = &r.config {
+        h.push_str(&format!(
+            "  step             dt = {} s ({}), time limit {} s ({})\n",
+            hexa_exec::fmt_real(c.dt_s.value),
+            origin(&c.dt_s.origin),
+            hexa_exec::fmt_real(c.until_s.value),
+            origin(&c.until_s.origin)
+        ));
+        // The overrides, by where they came from: the scenario's `[params]`, then `--set`.
+        let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+        for p in &c.params {
+            let from = match &p.origin {
+                OriginReport::Scenario { .. } => "the scenario's [params]".to_string(),
+                OriginReport::CommandLine { .. } => "--set".to_string(),
+                OriginReport::Default => "default".to_string(),
+            };
+            let value = format!("{} = {}", p.name, hexa_exec::fmt_value(&p.value));
+            match groups.last_mut() {
+                Some((f, values)) if *f == from => values.push(value),
+                _ => groups.push((from, vec![value])),
+            }
+        }
+        if !groups.is_empty() {
+            let groups: Vec<String> = (groups.iter())
+                .map(|(from, values)| format!("{} ({from})", values.join(", ")))
+                .collect();
+            h.push_str(&format!("  parameters       {}\n", groups.join("; ")));
+        }
+    }
+    if let Some(n) = &r.noise {
+        let from = match &n.origin {
+            OriginReport::CommandLine { option } => format!("seed from {option}"),
+            OriginReport::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
+            OriginReport::Default => "default".to_string(),
+        };
+        h.push_str(&format!(
+            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
+            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
+        ));
+    }
+    h
 }
 
 /// The mode sequence (behaviours, and sliding modes `a|b`) with repeats folded
 /// (`a ×3 → (b → c) ×40 → d`) and, past 24 parts, its middle elided.
-fn compress(m: &Model, seq: &[(Mode, f64)]) -> String {
-    let owned: Vec<String> = seq.iter().map(|(mode, _)| mode.name(m)).collect();
-    let names: Vec<&str> = owned.iter().map(String::as_str).collect();
+fn compress(names: &[&str]) -> String {
     let mut parts: Vec<String> = Vec::new();
     let mut i = 0;
     'outer: while i < names.len() {

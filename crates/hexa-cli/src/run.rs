@@ -6,8 +6,9 @@
 
 mod observe;
 
+use super::output::Placed;
 use super::report;
-use super::{color, eout, eoutln, out, outln, AfterWork, Exit};
+use super::{color, eout, eoutln, out, AfterWork, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use hexa_core::ir::{compile, CompileOptions};
@@ -19,10 +20,12 @@ use hexa_exec::{
 };
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
+use hexa::report::{Phases, Refused, RunReport, Timing};
 use hexa_sim::StartError;
 use observe::{RobotRows, RunObserver, VariableTracks};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Action {
@@ -202,7 +205,7 @@ pub(super) fn interrupted() -> bool {
 pub(super) fn install_interrupt_handler() -> std::io::Result<()> {
     let installed = ctrlc::set_handler(|| {
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
-            std::process::exit(Exit::Interrupted as i32);
+            std::process::exit(i32::from(Exit::Interrupted.code()));
         }
     });
     if let Err(e) = installed {
@@ -262,15 +265,17 @@ fn option_error(e: OptionError) -> anyhow::Error {
     )
 }
 
-/// A run refused before it started, for `--format json`: stdout then holds one object,
-/// `{"kind": "error", "code", "message", "diagnostics"}` (the diagnostics as `hexa check
-/// --format json` gives them), as it holds the summary of a run that started; the human text
-/// stays on stderr.
-struct Refused {
-    code: Code,
-    message: String,
-    /// JSON lines of the rendered diagnostics.
-    diagnostics: String,
+/// A run refused before it started: the messages are printed on stderr, and `--format json`
+/// prints this on stdout in place of the summary.
+struct Refusal {
+    refused: Refused,
+    exit: Exit,
+}
+
+/// How `start` ended: the run ran (its summary printed), or it was refused before it started.
+enum Started {
+    Ran(Exit),
+    Refused(Refusal),
 }
 
 /// A file that could not be read: code `io`.
@@ -278,51 +283,68 @@ struct Refused {
 #[error("{0}")]
 struct Unreadable(String);
 
-pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
-    let mut refused = None;
-    let result = start(&args, &mut refused);
-    if args.format != SummaryFormat::Json {
-        return result;
+/// The wall clock of the command and the process's CPU time at its start.
+#[derive(Debug, Clone, Copy)]
+struct Clock {
+    started: Instant,
+    cpu: Option<std::time::Duration>,
+}
+
+impl Clock {
+    fn start() -> Clock {
+        Clock {
+            started: Instant::now(),
+            cpu: super::cpu_time(),
+        }
     }
-    let (refused, exit) = match result {
-        Err(e) if !super::is_broken_pipe(&e) => {
+
+    /// The command's time now: wall and CPU time since its start, and its phases, the run
+    /// between `run` (its start and end).
+    fn timing(&self, steps: u64, run: [Instant; 2]) -> Timing {
+        let now = Instant::now();
+        let secs = |a: Instant, b: Instant| b.duration_since(a).as_secs_f64();
+        let phases = Phases {
+            setup_s: secs(self.started, run[0]),
+            run_s: secs(run[0], run[1]),
+            files_s: secs(run[1], now),
+        };
+        let cpu_s = (super::cpu_time().zip(self.cpu))
+            .map(|(now, start)| now.saturating_sub(start).as_secs_f64());
+        Timing::new(steps, secs(self.started, now), cpu_s, phases)
+    }
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    let clock = Clock::start();
+    let refusal = match start(&args, clock) {
+        Ok(Started::Ran(exit)) => return Ok(exit),
+        Ok(Started::Refused(r)) => r,
+        // An error after the run is the run's; one before it refuses the run.
+        Err(e) if e.is::<AfterWork>() || super::is_broken_pipe(&e) => return Err(e),
+        Err(e) if args.format == SummaryFormat::Json => {
             eoutln!("error: {e:#}")?;
             let io = e
                 .chain()
                 .any(|c| c.is::<Unreadable>() || c.is::<std::io::Error>());
-            let code = if io { Code::Io } else { Code::Options };
-            let message = format!("{e:#}");
-            let diagnostics = String::new();
-            (
-                Refused {
-                    code,
-                    message,
-                    diagnostics,
+            Refusal {
+                refused: Refused {
+                    code: if io { Code::Io } else { Code::Options },
+                    message: format!("{e:#}"),
+                    diagnostics: Vec::new(),
                 },
-                Exit::Usage,
-            )
+                exit: Exit::BadInput,
+            }
         }
-        Ok(exit) => match refused {
-            Some(r) => (r, exit),
-            None => return Ok(exit),
-        },
-        other => return other,
+        Err(e) => return Err(e),
     };
-    let diagnostics: Vec<serde_json::Value> = refused
-        .diagnostics
-        .lines()
-        .filter_map(|l| serde_json::from_str(l).ok())
-        .collect();
-    outln!(
-        "{}",
-        serde_json::json!({"kind": "error", "code": refused.code.as_str(),
-            "message": refused.message, "diagnostics": diagnostics})
-    )?;
-    Ok(exit)
+    if args.format == SummaryFormat::Json {
+        out!("{}", hexa_diag::json::line(&refusal.refused))?;
+    }
+    Ok(refusal.exit)
 }
 
-/// The run: `refused` says why, where it ends before the run with `Ok` (the messages printed).
-fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> {
+/// The run, or why it did not start (the messages printed).
+fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
     // The outputs must be distinct files, and none an input, before anything is read or written.
     let mut inputs = vec![("automaton", args.file.as_path())];
     if let Some(s) = &args.scenario {
@@ -369,12 +391,14 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
                     _ => Code::Options,
                 },
             };
-            *refused = Some(Refused {
-                code,
-                message: e.to_string(),
-                diagnostics: super::render_error(&sources, &e, Render::Json),
-            });
-            return Ok(Exit::Usage);
+            return Ok(Started::Refused(Refusal {
+                refused: Refused {
+                    code,
+                    message: e.to_string(),
+                    diagnostics: vec![super::error_record(&sources, &e)],
+                },
+                exit: Exit::BadInput,
+            }));
         }
     };
     let shown = sources.render(&config, &config.loaded.diagnostics, how, |d| {
@@ -391,12 +415,14 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
         let first = (config.problems.iter().map(|l| &l.diagnostic))
             .chain(&config.loaded.diagnostics)
             .find(|d| d.is_error());
-        *refused = Some(Refused {
-            code: first.map_or(Code::Options, |d| d.code),
-            message: format!("`{name}` has errors; it cannot run"),
-            diagnostics: sources.render(&config, &config.loaded.diagnostics, Render::Json, errors),
-        });
-        return Ok(Exit::from(outcome).max(Exit::Findings));
+        return Ok(Started::Refused(Refusal {
+            refused: Refused {
+                code: first.map_or(Code::Options, |d| d.code),
+                message: format!("`{name}` has errors; it cannot run"),
+                diagnostics: sources.records(&config, &config.loaded.diagnostics, errors),
+            },
+            exit: Exit::from(outcome).max(Exit::Findings),
+        }));
     };
 
     let code = compile(
@@ -445,12 +471,13 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
     }
 
     // The run starts (plant, initial state) before any file is created: a run that cannot start
-    // leaves nothing behind.
-    let (summary, mut obs, stats) = match config.robot_scenario() {
+    // leaves nothing behind. From the run on, the work is done: the files are drawn and put in
+    // place, and an error after that is one after the work (`finish`).
+    let (summary, mut obs, stats, ran) = match config.robot_scenario() {
         Some(s) => {
             let (mut plant, state) = match hexa_sim::prepare(s, dt) {
                 Ok(p) => p,
-                Err(e) => return start_error(&sources, &config, &e, refused),
+                Err(e) => return start_error(&sources, &config, &e),
             };
             plant.noise = config.noise.value;
             let ex = Executor::new(model, &code, &plant, state, options).map_err(setup_error)?;
@@ -475,12 +502,14 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
                 obs: &mut obs,
                 plant: &plant,
             };
+            let started = Instant::now();
             let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
+            let ran = [started, Instant::now()];
             obs.draw(model, s, &tracks, safety.clone());
             if let Some(replay) = &replay {
                 obs.draw_replay(model, s, &plant, replay, safety);
             }
-            (summary, obs, Some((stats.stats, s.goal_radius_m)))
+            (summary, obs, Some((stats.stats, s.goal_radius_m)), ran)
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(setup_error)?;
@@ -511,74 +540,62 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
             }
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            let started = Instant::now();
             let summary = {
                 let mut both = (&mut obs, &mut vars);
                 ex.run(&mut both)
             };
+            let ran = [started, Instant::now()];
             obs.draw_closed(model, &vars, phase);
-            (summary, obs, None)
+            (summary, obs, None, ran)
         }
     };
-    let wall_s = obs.started.elapsed().as_secs_f64();
     let interrupted = summary.end == End::Interrupted;
     let written = obs.finish(&summary, interrupted);
-    let exit = match summary.end {
-        End::TimeLimit | End::AtRest(_) => Exit::Ok,
-        End::Interrupted => Exit::Interrupted,
-        _ => Exit::Findings,
-    };
-    let mut report = report::report(
-        model,
-        &summary,
-        &obs.sequence.entered,
-        stats.as_ref().map(|(st, r)| (st, *r)),
-        &obs.findings.found,
-        wall_s,
-    );
-    let noise = &config.noise;
-    if stats.is_some() && !noise.value.is_none() {
-        let n = noise.value;
-        let from = match &noise.origin {
-            Origin::CommandLine(flag) => format!("seed from {flag}"),
-            Origin::Scenario { line, .. } => format!("the scenario's [noise], line {line}"),
-            Origin::Default => "default".to_string(),
-        };
-        report.human.push_str(&format!(
-            "  noise            obstacle points σ {} m, missed with p {}, position σ {} m, seed {} ({from})\n",
-            n.obstacle_sigma_m, n.miss_probability, n.reference_sigma_m, n.seed
-        ));
-        report.json["noise"] = serde_json::json!({
-            "obstacle_sigma_m": n.obstacle_sigma_m,
-            "miss_probability": n.miss_probability,
-            "reference_sigma_m": n.reference_sigma_m,
-            "seed": n.seed,
-        });
+    // The files are closed: the command's time is taken now.
+    let timing = clock.timing(summary.steps, ran);
+    let mut report = RunReport::new(model, &summary, &obs.sequence.entered, &obs.findings.found);
+    if let Some((st, goal_radius)) = &stats {
+        report = report.with_robot(st, *goal_radius);
     }
-    // The run is over: a summary that cannot be printed is an error after the work (exit 1).
-    let after = |e: super::StdoutError| {
-        let kept = match &written {
-            Ok(files) if !files.is_empty() => {
-                let names: Vec<String> = files
-                    .iter()
-                    .map(|p| format!("`{}`", p.path.display()))
-                    .collect();
-                format!("the run ended; its files are written: {}", names.join(", "))
-            }
-            Ok(_) => "the run ended; it wrote no file".to_string(),
-            Err(_) => "the run ended; its files could not be written whole".to_string(),
-        };
-        AfterWork::wrap(e.into(), kept)
+    let report = report.with_config(&config).with_timing(timing);
+    let kept = match &written {
+        Ok(files) if !files.is_empty() => {
+            let names: Vec<String> = files
+                .iter()
+                .map(|p| format!("`{}`", p.path.display()))
+                .collect();
+            format!("the run ended; its files are written: {}", names.join(", "))
+        }
+        Ok(_) => "the run ended; it wrote no file".to_string(),
+        Err(_) => "the run ended; its files could not be written whole".to_string(),
     };
-    // With an output on stdout, the summary goes to stderr, out of its way.
+    finish(args, &report, written, Exit::of_run(&summary.end))
+        .map(Started::Ran)
+        .map_err(|e| AfterWork::wrap(e, kept))
+}
+
+/// The run is over: prints its summary (on stdout, or on stderr where an output is stdout)
+/// and what became of its files; a run whose files are not whole failed.
+fn finish(
+    args: &RunArgs,
+    report: &RunReport,
+    written: anyhow::Result<Vec<Placed>>,
+    exit: Exit,
+) -> anyhow::Result<Exit> {
+    let interrupted = exit == Exit::Interrupted;
+    let summary = match args.format {
+        SummaryFormat::Human => report::text(report),
+        SummaryFormat::Json => hexa_diag::json::line(report),
+    };
     let on_stdout = args
         .outputs()
         .iter()
         .any(|(_, p)| super::output::is_stdout(p));
-    match (args.format, on_stdout) {
-        (SummaryFormat::Human, false) => out!("{}", report.human).map_err(after)?,
-        (SummaryFormat::Json, false) => outln!("{}", report.json).map_err(after)?,
-        (SummaryFormat::Human, true) => eout!("{}", report.human)?,
-        (SummaryFormat::Json, true) => eoutln!("{}", report.json)?,
+    if on_stdout {
+        eout!("{summary}")?;
+    } else {
+        out!("{summary}")?;
     }
     match written {
         Ok(kept) => {
@@ -606,7 +623,7 @@ fn start(args: &RunArgs, refused: &mut Option<Refused>) -> anyhow::Result<Exit> 
         // The run ended, but the files it was to leave are not whole: a run that failed.
         Err(e) => {
             eoutln!("error: {e:#}")?;
-            Ok(exit.max(Exit::Findings))
+            Ok(exit.max(Exit::RunFailed))
         }
     }
 }
@@ -647,16 +664,11 @@ fn safety_distance(
 
 /// A robot run that cannot start: the robot the scenario describes, or a step too long for its
 /// gait (shown where the step was set).
-fn start_error(
-    sources: &Sources,
-    config: &Config,
-    e: &StartError,
-    refused: &mut Option<Refused>,
-) -> anyhow::Result<Exit> {
+fn start_error(sources: &Sources, config: &Config, e: &StartError) -> anyhow::Result<Started> {
     let mut r = Refused {
         code: Code::Options,
         message: e.to_string(),
-        diagnostics: String::new(),
+        diagnostics: Vec::new(),
     };
     match (e, &config.dt.origin) {
         (StartError::Step { .. }, Origin::CommandLine(flag)) => eoutln!(
@@ -671,7 +683,7 @@ fn start_error(
                 sources.render_one(&d, config, Render::Human { color: color() })
             )?;
             r.code = Code::Scenario;
-            r.diagnostics = sources.render_one(&d, config, Render::Json);
+            r.diagnostics = vec![sources.scenario_record(&d, config)];
         }
         (StartError::Robot { .. }, _) => {
             eoutln!("error: {e}")?;
@@ -679,6 +691,8 @@ fn start_error(
         }
         _ => eoutln!("error: {e}")?,
     }
-    *refused = Some(r);
-    Ok(Exit::Usage)
+    Ok(Started::Refused(Refusal {
+        refused: r,
+        exit: Exit::BadInput,
+    }))
 }

@@ -626,7 +626,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     if let Some(dir) = &args.plots {
         plots(&plan, &summary, dir, &name).map_err(after)?;
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }
 
 /// Draws the plots: the comparison, one per swept parameter, and the worst runs (run again).
@@ -781,5 +781,5 @@ fn merge(args: MergeArgs) -> anyhow::Result<Exit> {
         )?;
         return Ok(Exit::Findings);
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }

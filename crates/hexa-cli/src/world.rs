@@ -191,5 +191,5 @@ pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
             .map_err(|e| AfterWork::wrap(e, "nothing was written; give another -o"))?,
         None => outln!("{}", text.trim_end())?,
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }

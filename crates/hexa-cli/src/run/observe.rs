@@ -1,5 +1,5 @@
 //! The command line's observer of a run: it feeds the trace (`trace`), the events (`events`),
-//! the detectors' findings (`report::Findings`) and the behaviour sequence as the run goes,
+//! the detectors' findings (`hexa::report::Findings`) and the behaviour sequence as the run goes,
 //! sends the buffers to the files at row boundaries (the events first, and a block of rows to
 //! the trace's writer only once the events before it are written, so that the events are never
 //! behind the trace), moves the progress bar, answers a signal's request to stop, draws the
@@ -8,7 +8,7 @@
 use super::{interrupted, RunArgs};
 use crate::events::Events;
 use crate::output::{Output, Placed};
-use crate::report::Findings;
+use hexa::report::Findings;
 use crate::trace::Trace;
 use anyhow::bail;
 use hexa_core::ir::Compiled;
