@@ -361,12 +361,7 @@ fn finite(x: f64) -> Option<f64> {
 impl RunReport {
     /// The report of a run of `m`: its summary, the modes it `entered` (`exec::Sequence`) and
     /// the detectors' `findings` ([`Findings`]).
-    pub fn new(
-        m: &Model,
-        s: &Summary,
-        entered: &[(Mode, f64)],
-        findings: &[String],
-    ) -> RunReport {
+    pub fn new(m: &Model, s: &Summary, entered: &[(Mode, f64)], findings: &[String]) -> RunReport {
         let last = entered.last().map_or(BehaviourId(0), |(m, _)| m.behaviour);
         let mut end = EndReport {
             kind: hexa_check::confirm::run_end(&s.end),
@@ -602,9 +597,8 @@ impl RunEvent {
     /// The line of event `e` of a run of `m`, whose text is `src` (for the guards' text).
     pub fn new(m: &Model, src: &str, e: &Event) -> RunEvent {
         let names = |bs: &[BehaviourId]| bs.iter().map(|b| behaviour(m, *b).to_string()).collect();
-        let labels = |es: &[hexa_core::sema::model::EdgeId]| {
-            es.iter().map(|e| m.edge_label(*e)).collect()
-        };
+        let labels =
+            |es: &[hexa_core::sema::model::EdgeId]| es.iter().map(|e| m.edge_label(*e)).collect();
         let message = || finding_text(m, e).unwrap_or_default();
         match e {
             Event::Transition(tr) => {

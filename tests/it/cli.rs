@@ -626,6 +626,9 @@ enum How {
     /// Stdout is a regular file no byte can be written to (RLIMIT_FSIZE 0, SIGXFSZ ignored).
     #[cfg(unix)]
     StdoutFull(Vec<String>),
+    /// Stderr is such a file (nothing can be read of what was said on it).
+    #[cfg(unix)]
+    StderrFull(Vec<String>),
     /// The long robot run, sent SIGINT once its trace is past t = 25 s.
     #[cfg(unix)]
     Interrupted,
@@ -852,6 +855,11 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
             "`hexa world`'s file",
             args(&["world", "--kind", "maze", "-o", &under_a_file]),
         ),
+        (
+            1,
+            "`hexa gait --svg`'s file",
+            args(&["gait", "tripod", "--svg", &under_a_file]),
+        ),
     ];
     // The results file's lock, held as a study would hold it.
     let _held = {
@@ -896,7 +904,30 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
             &["check", "tests/ui/unused.ha", "--format", "json"],
             &["run", "automata/thermostat.ha", "--until", "10"],
         ] {
-            cases.push((1, "or stdout that cannot be written", stdout_full(a)));
+            cases.push((
+                1,
+                "or stdout or stderr that cannot be written",
+                stdout_full(a),
+            ));
+        }
+        // A run whose summary goes to stderr (its trace is on stdout), and a check's findings.
+        let stderr_full = |a: &[&str]| How::StderrFull(a.iter().map(|s| s.to_string()).collect());
+        for a in [
+            &[
+                "run",
+                "automata/thermostat.ha",
+                "--until",
+                "1",
+                "--out",
+                "-",
+            ][..],
+            &["check", "tests/ui/unused.ha"],
+        ] {
+            cases.push((
+                1,
+                "or stdout or stderr that cannot be written",
+                stderr_full(a),
+            ));
         }
         cases.push((130, "interrupted", How::Interrupted));
     }
@@ -953,6 +984,25 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
                 (out.status.code(), err)
             }
             #[cfg(unix)]
+            How::StderrFull(a) => {
+                let out = Command::new("sh")
+                    .arg("-c")
+                    .arg("trap '' XFSZ; ulimit -f 0; exec \"$@\" 2> \"$STDERR_FILE\"")
+                    .arg("sh")
+                    .arg(env!("CARGO_BIN_EXE_hexa"))
+                    .args(a)
+                    .env("STDERR_FILE", dir.join("stderr.txt"))
+                    .current_dir(root!())
+                    .output()
+                    .unwrap();
+                assert!(
+                    out.stderr.is_empty(),
+                    "{}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                (out.status.code(), String::new())
+            }
+            #[cfg(unix)]
             How::Interrupted => {
                 let sub = scratch("exit-table-int");
                 let (mut child, _, _) = long_run(&sub);
@@ -974,9 +1024,14 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         assert_eq!(status, Some(*code), "{words}: {err}");
         assert!(!err.contains("panicked"), "{words}: {err}");
         // An error after the work says what of it was kept.
+        #[cfg(unix)]
+        let said = !matches!(how, How::StderrFull(_));
+        #[cfg(not(unix))]
+        let said = true;
         if *code == 1
             && meaning.contains("an error after the work was done")
             && words.contains("cannot")
+            && said
         {
             assert!(err.contains("note: "), "{words}: {err}");
         }

@@ -7,7 +7,6 @@ use super::Exit;
 use clap::Args;
 use hexa_check::{self as analysis, Effort};
 use hexa_diag::{Code, Search, Standing};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -188,7 +187,7 @@ pub fn account(
 /// `hexa check --explain CODE` without files.
 pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     if let Some(code) = args.explain {
-        writeln!(std::io::stdout(), "{}", code.explanation())?;
+        super::write_stdout(format!("{}\n", code.explanation()).as_bytes())?;
     }
     Ok(Exit::Clean)
 }

@@ -2,7 +2,7 @@
 //! overrides of `--set` and `--scenario`), run the analysis, print the findings, and decide the
 //! exit code.
 
-use super::Exit;
+use super::{AfterWork, Exit};
 use clap::{Args, ValueEnum};
 use hexa_core::sema::Override;
 use hexa_diag::json::Finding;
@@ -31,7 +31,7 @@ pub enum Deny {
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), or the witnesses, the suggestion or stdout cannot be written after the check, 2 a file cannot be read, parsed or typed, or the command line is wrong."
+    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), or the witnesses, the suggestion, stdout or stderr cannot be written after the check, 2 a file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
@@ -104,6 +104,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     };
     let mut exit = Exit::Clean;
     let mut explained = false;
+    let mut checked = 0;
     for path in &args.files {
         let name = path.display().to_string();
         let src = match super::read_source(path) {
@@ -219,8 +220,17 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let analysed = analysed.as_ref().map_err(|e| *e);
         err.push_str(&super::analysis::account(&name, errors, warnings, analysed));
         err.push('\n');
-        // Each file's findings go out as soon as they are rendered, not at the end of the run.
-        flush(&mut out, &mut err)?;
+        // Each file's findings go out as soon as they are rendered, not at the end of the run;
+        // what cannot be written comes after the file's check.
+        flush(&mut out, &mut err).map_err(|e| {
+            let kept = format!(
+                "`{name}` is checked ({} of {} files); its findings were not all written",
+                checked + 1,
+                args.files.len()
+            );
+            AfterWork::wrap(e, kept)
+        })?;
+        checked += 1;
     }
     write_out(&mut out, &mut err, exit)
 }

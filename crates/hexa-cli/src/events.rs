@@ -21,8 +21,7 @@ impl<'a> Events<'a> {
     }
 
     fn write(&mut self, event: &RunEvent) {
-        self.output
-            .push(hexa_diag::json::line(event).as_bytes());
+        self.output.push(hexa_diag::json::line(event).as_bytes());
     }
 
     /// Writes an event into the buffer.

@@ -1,6 +1,6 @@
 //! `hexa gait tripod|diagonal|wave`: the 12-slot schedule of Fig. 4 as a table, and as an SVG file.
 
-use super::{eoutln, out, outln, Exit};
+use super::{eoutln, out, outln, AfterWork, Exit};
 use clap::Args;
 use hexa_robot::gait::schedule_table;
 use hexa_robot::{Gait, GaitPreset, Robot, RobotConfig};
@@ -54,9 +54,14 @@ pub fn run(args: GaitArgs) -> anyhow::Result<Exit> {
         robot.max_speed_mps(),
         robot.max_omega_radps()
     )?;
+    // The table is printed: an SVG that cannot be written is an error after the work.
     if let Some(path) = args.svg {
-        super::output::write_whole(&path, gait_schedule_svg(&gait).as_bytes(), false)?;
-        eoutln!("wrote {}", path.display())?;
+        super::output::write_whole(&path, gait_schedule_svg(&gait).as_bytes(), false)
+            .map_err(|e| AfterWork::wrap(e, "the schedule is printed; no SVG was written"))?;
+        eoutln!("wrote {}", path.display()).map_err(|e| {
+            let kept = format!("the schedule is printed and `{}` written", path.display());
+            AfterWork::wrap(e.into(), kept)
+        })?;
     }
     Ok(Exit::Clean)
 }

@@ -138,7 +138,10 @@ pub fn write_stdout(bytes: &[u8]) -> Result<(), StdoutError> {
 /// every error that comes after its work in an [`AfterWork`].
 pub fn error_exit(e: &anyhow::Error) -> (Exit, String) {
     if let Some(a) = e.downcast_ref::<AfterWork>() {
-        return (Exit::FailedAfterWork, format!("error: {a}\nnote: {}", a.kept));
+        return (
+            Exit::FailedAfterWork,
+            format!("error: {a}\nnote: {}", a.kept),
+        );
     }
     if e.chain().any(|c| c.is::<StdoutError>()) {
         let note = "note: the command's work is done; stdout holds only what was written before";
@@ -332,8 +335,48 @@ pub fn error_record(sources: &Sources, e: &ConfigError) -> hexa_diag::json::Find
 
 #[cfg(test)]
 mod tests {
-    use super::ColorWhen;
+    use super::{error_exit, AfterWork, ColorWhen, Exit, StdoutError};
     use std::ffi::OsStr;
+
+    #[test]
+    fn each_outcome_has_its_code_and_the_worst_of_two_wins() {
+        let codes = [
+            (Exit::Clean, 0),
+            (Exit::Findings, 1),
+            (Exit::RunFailed, 1),
+            (Exit::FailedAfterWork, 1),
+            (Exit::BadInput, 2),
+            (Exit::Interrupted, 130),
+        ];
+        for (exit, code) in codes {
+            assert_eq!(exit.code(), code, "{exit:?}");
+        }
+        // In order of codes: a part that was bad input outweighs one that failed after work.
+        for w in codes.windows(2) {
+            assert!(w[0].0 < w[1].0 && w[0].1 <= w[1].1, "{w:?}");
+        }
+        assert_eq!(Exit::Findings.max(Exit::BadInput), Exit::BadInput);
+        assert_eq!(Exit::of_run(&hexa_exec::End::TimeLimit), Exit::Clean);
+        assert_eq!(
+            Exit::of_run(&hexa_exec::End::Interrupted),
+            Exit::Interrupted
+        );
+    }
+
+    #[test]
+    fn an_error_after_the_work_exits_1_and_says_what_was_kept_any_other_2() {
+        let io = || std::io::Error::other("disk full");
+        let (exit, message) = error_exit(&AfterWork::wrap(io().into(), "the runs are kept"));
+        assert_eq!(exit, Exit::FailedAfterWork);
+        assert_eq!(message, "error: disk full\nnote: the runs are kept");
+        let stdout = anyhow::Error::new(StdoutError(io())).context("the summary");
+        assert_eq!(error_exit(&stdout).0, Exit::FailedAfterWork);
+        let (exit, message) = error_exit(&anyhow::anyhow!("--dt must be positive"));
+        assert_eq!(
+            (exit, message.as_str()),
+            (Exit::BadInput, "error: --dt must be positive")
+        );
+    }
 
     #[test]
     fn colours_follow_the_flag_then_no_color_then_the_terminal() {

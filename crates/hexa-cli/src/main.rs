@@ -4,7 +4,6 @@ use hexa_cli as cli;
 
 use clap::{Parser, Subcommand};
 use cli::Exit;
-use std::io::Write;
 use std::process::ExitCode;
 
 /// Write, check and run hybrid automata that steer a six-legged robot.
@@ -51,7 +50,7 @@ fn completions(shell: clap_complete::Shell) -> anyhow::Result<Exit> {
     use clap::CommandFactory;
     let mut text = Vec::new();
     clap_complete::generate(shell, &mut Cli::command(), "hexa", &mut text);
-    std::io::stdout().write_all(&text)?;
+    cli::write_stdout(&text)?;
     Ok(Exit::Clean)
 }
 

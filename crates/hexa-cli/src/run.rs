@@ -11,6 +11,7 @@ use super::report;
 use super::{color, eout, eoutln, out, AfterWork, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
+use hexa::report::{Phases, Refused, RunReport, Timing};
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
@@ -20,7 +21,6 @@ use hexa_exec::{
 };
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
-use hexa::report::{Phases, Refused, RunReport, Timing};
 use hexa_sim::StartError;
 use observe::{RobotRows, RunObserver, VariableTracks};
 use std::path::{Path, PathBuf};
@@ -75,7 +75,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout or stderr cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.

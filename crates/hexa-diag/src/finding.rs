@@ -222,7 +222,10 @@ impl<'de> serde::Deserialize<'de> for RunEnd {
         ];
         match plain.into_iter().find(|e| e.as_str() == s) {
             Some(e) => Ok(e),
-            None => s.parse().map(RunEnd::Error).map_err(serde::de::Error::custom),
+            None => s
+                .parse()
+                .map(RunEnd::Error)
+                .map_err(serde::de::Error::custom),
         }
     }
 }

@@ -444,9 +444,7 @@ impl Sources<'_> {
     ) -> String {
         let Render::Human { color } = how else {
             let records = self.records(config, diagnostics, keep);
-            return (records.into_iter())
-                .map(|r| json::line(&r))
-                .collect();
+            return (records.into_iter()).map(|r| json::line(&r)).collect();
         };
         let mut out = String::new();
         for Located { place, diagnostic } in config.problems.iter().filter(|l| keep(&l.diagnostic))

@@ -8,9 +8,9 @@
 use super::{interrupted, RunArgs};
 use crate::events::Events;
 use crate::output::{Output, Placed};
-use hexa::report::Findings;
 use crate::trace::Trace;
 use anyhow::bail;
+use hexa::report::Findings;
 use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{Model, Value};
 use hexa_exec::trace::Columns;
