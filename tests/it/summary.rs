@@ -262,3 +262,124 @@ fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended(
     assert!(v["goal_distance_m"].as_f64().unwrap() > 0.5);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The summary's text for people and its JSON are one value: the JSON reads back into a
+/// `hexa::report::RunReport` that writes the same JSON again, and whose text is the text `hexa
+/// run` prints (but for the wall-time line: two runs take different times). So everything the
+/// text says, the JSON holds.
+#[test]
+fn the_text_and_the_json_of_a_run_are_one_value() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let sim1 = std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap();
+    let noisy = write(
+        "noisy.toml",
+        &format!("{sim1}\n[noise]\nobstacle_sigma = 0.01\nmiss_probability = 0.2\nseed = 7\n"),
+    );
+    let nan = write(
+        "nan.ha",
+        "automaton nan\nvar x: real = 1\nbehaviour a { der x = -1 }\ninitial a\na -> a when ln(x) > 5\n",
+    );
+    let out_of_range = write(
+        "range.ha",
+        "automaton range\nvar x: real = 0 in [0, 1]\nbehaviour a { der x = 1 }\ninitial a\n",
+    );
+    let cases: [&[&str]; 7] = [
+        // A robot run that arrives, its settings from the embedded scenario.
+        &["automata/navigation.ha"],
+        // Sliding intervals.
+        &["examples/findings/hard_switch.ha", "--on-chatter", "slide"],
+        // Stopped by the Zeno detector.
+        &["examples/findings/bouncing_ball.ha"],
+        // A closed automaton, its settings from the command line.
+        &["automata/thermostat.ha", "--until", "5", "--dt", "0.02"],
+        // Noise, and a parameter set on the command line over the scenario's.
+        &[
+            "automata/navigation.ha",
+            "--scenario",
+            &noisy,
+            "--set",
+            "d_o=0.21",
+            "--until",
+            "5",
+        ],
+        // An error.
+        &[&nan],
+        // A warning.
+        &[&out_of_range, "--until", "3"],
+    ];
+    let untimed = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| !l.starts_with("  wall time"))
+            .map(str::to_string)
+            .collect()
+    };
+    for args in cases {
+        let run = |extra: &[&str]| hexa(&[&["run", "--quiet"], args, extra].concat());
+        let (text, json) = (run(&[]), run(&["--format", "json"]));
+        assert_eq!(text.status.code(), json.status.code(), "{args:?}");
+        let value: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        let report: hexa::report::RunReport = serde_json::from_value(value.clone())
+            .unwrap_or_else(|e| panic!("{args:?}: {e}: {value}"));
+        assert_eq!(serde_json::to_value(&report).unwrap(), value, "{args:?}");
+        let rendered = hexa_cli::report::text(&report);
+        let printed = String::from_utf8_lossy(&text.stdout);
+        assert_eq!(untimed(&rendered), untimed(&printed), "{args:?}");
+        // The wall-time line is the report's too.
+        let timing = report.timing.expect("hexa run measures its time");
+        let wall = format!(
+            "  wall time        {} s (",
+            hexa::exec::fmt_quantity(timing.wall_s, 3)
+        );
+        assert!(rendered.contains(&wall), "{rendered}");
+        assert!(printed.contains("  wall time        "), "{printed}");
+    }
+}
+
+/// `wall_s` is the whole command's: from its start until its files are closed, the trace
+/// drained and the plots drawn. Its phases are consecutive, each measured by the same clock,
+/// so their sum is the wall time; one taken before the files were closed would fall short of
+/// it.
+#[test]
+fn the_wall_time_runs_until_the_files_are_closed() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let out = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--format",
+        "json",
+        "--out",
+        &path("trace.csv"),
+        "--events",
+        &path("events.jsonl"),
+        "--plot",
+        &path("paths.svg"),
+        "--html",
+        &path("replay.html"),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let v = json(&out);
+    let number = |x: &serde_json::Value| x.as_f64().unwrap_or_else(|| panic!("{v}"));
+    let wall = number(&v["wall_s"]);
+    let phases = ["setup_s", "run_s", "files_s"].map(|p| number(&v["phases"][p]));
+    assert!(phases.iter().all(|&p| p > 0.0), "{phases:?}");
+    // The sum of three roundings of the same clock's differences, to 1e-9 s.
+    let sum: f64 = phases.iter().sum();
+    assert!(
+        (wall - sum).abs() <= 1e-9,
+        "wall {wall} s, phases {phases:?}"
+    );
+    let cpu = number(&v["cpu_s"]);
+    assert!(cpu.is_finite() && cpu >= 0.0, "{cpu}");
+    let steps = number(&v["steps"]);
+    assert!((number(&v["steps_per_s"]) - steps / wall).abs() <= 1e-6 * steps / wall);
+    for name in ["trace.csv", "events.jsonl", "paths.svg", "replay.html"] {
+        assert!(dir.path().join(name).is_file(), "{name}");
+    }
+}
