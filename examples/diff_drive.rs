@@ -315,10 +315,10 @@ impl<S> Observer<S> for Watch<S> {
     }
 
     fn event(&mut self, e: &Event) {
-        let names = &self.model.behaviours;
+        let name = |b| self.model.behaviour_name(b).to_string();
         match e {
             Event::Transition(t) => {
-                self.entered.push(names[t.to.index()].name.clone());
+                self.entered.push(name(t.to));
                 if self.print {
                     println!("{:8.3} s  {}", t.t_s, self.model.edge_label(t.edge));
                 }
@@ -328,7 +328,7 @@ impl<S> Observer<S> for Watch<S> {
                 behaviours: [a, b],
                 ..
             } => {
-                let mode = format!("{}|{}", names[a.index()].name, names[b.index()].name);
+                let mode = format!("{}|{}", name(*a), name(*b));
                 if self.print {
                     println!("{t_s:8.3} s  slides as {mode}");
                 }
@@ -371,7 +371,7 @@ fn drive_to_goal(print: bool) -> Result<Ran, Box<dyn std::error::Error>> {
         model: model.clone(),
         at: |s: &Pose| [s.x_m, s.y_m],
         path: Vec::new(),
-        entered: vec![model.behaviours[code.initial.index()].name.clone()],
+        entered: vec![model.behaviour_name(code.initial()).to_string()],
     };
     let options = Options {
         until_s: 60.0,
@@ -400,7 +400,7 @@ fn patrol_post(print: bool) -> Result<Ran, Box<dyn std::error::Error>> {
         model: model.clone(),
         at: |p: &[f64; 2]| *p,
         path: Vec::new(),
-        entered: vec![model.behaviours[code.initial.index()].name.clone()],
+        entered: vec![model.behaviour_name(code.initial()).to_string()],
     };
     let options = Options {
         until_s: 40.0,

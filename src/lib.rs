@@ -7,11 +7,31 @@
 //! plants), `hexa-check` (the checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim`
 //! (the robot plant and its ports, worlds, studies, plots and a run's configuration). Only the
 //! binary (`hexa-cli`) does I/O.
+//!
+//! # What is API
+//!
+//! What this crate names is the API: the functions and types at its root, and the modules it
+//! re-exports whole — `diag` (diagnostics, findings and their JSON records), `exec` (the
+//! executor, plants, observers, traces), `robot`, `sim` with `config`, `plot`, `study` and
+//! `world`, and its own `model`, `report` and `ide`. The layer crates' other modules (the
+//! syntax tree, `sema`, the compiler's `ir`, the op table) are not: they are the layers' own,
+//! and may change with them.
+//!
+//! [`Model`] and [`Compiled`] are read through their methods: a model's name, behaviours,
+//! edges, parameters and ports ([`Model::behaviour_name`], [`Model::edge_label`],
+//! [`Model::edge_ends`], [`Model::param_value`], …, with the ids and types of [`model`]), and
+//! the code's initial behaviour ([`Compiled::initial`]); a compiled automaton is otherwise handed
+//! to the executor as it is, and a value of a run is found by name ([`exec::Handle::find`]).
+//! Their fields are `pub` for the layers behind the facade (the compiler, the executor and the
+//! checker read them), and hold types this crate does not name (typed expressions, register
+//! code): they are no part of the API.
 
 pub use hexa_check::{
     analyse, Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
 };
-pub use hexa_core::graph::BehaviourGraph;
+pub use hexa_core::graph::{
+    BehaviourGraph, GraphBehaviour, GraphDocument, GraphEdge, GraphReset, GraphTransition,
+};
 pub use hexa_core::ir::{compile, CompileOptions, Compiled};
 /// Parses and checks a file against a plant's port table (the plant's [`exec::Plant::ports`]),
 /// and adds the behaviour graph's structural findings: the front end in one call.
@@ -33,6 +53,11 @@ pub use hexa_sim::{config, plot, study, world};
 /// What an editor is told about a document (the language server's answers, without I/O).
 pub mod ide;
 pub mod report;
+
+/// The ids and types an embedder reads a [`Model`] by.
+pub mod model {
+    pub use hexa_core::sema::model::{BehaviourId, EdgeId, Source, Value};
+}
 
 /// Parses and checks a robot automaton: [`load_with`] against the hexapod's ports
 /// (`sim::ports::hexapod`), the table `hexa check` and `hexa run` use.

@@ -676,6 +676,82 @@ fn tidy_the_examples_use_only_the_facade() {
     );
 }
 
+/// The `pub` fields of `pub struct NAME` in `src`.
+fn pub_fields(src: &str, name: &str) -> Vec<String> {
+    let start = src
+        .find(&format!("pub struct {name} {{"))
+        .unwrap_or_else(|| panic!("no `pub struct {name}`"));
+    let body = &src[start..];
+    let body = &body[..body.find("\n}").unwrap()];
+    body.lines()
+        .filter_map(|l| l.trim().strip_prefix("pub "))
+        .filter_map(|l| l.split_once(':').map(|(f, _)| f.trim().to_string()))
+        .collect()
+}
+
+/// What `text` reads of a `model.` or `code.` (by those names, or `self.model.`) that is no
+/// method call: the fields it reads.
+fn fields_read(text: &str, receiver: &str) -> Vec<String> {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    let mut out = Vec::new();
+    for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+        let pat = format!("{receiver}.");
+        for (i, _) in line.match_indices(&pat) {
+            if line[..i].chars().next_back().is_some_and(ident) {
+                continue;
+            }
+            let rest = &line[i + pat.len()..];
+            let name: String = rest.chars().take_while(|&c| ident(c)).collect();
+            if !name.is_empty() && !rest[name.len()..].starts_with('(') {
+                out.push(name);
+            }
+        }
+    }
+    out
+}
+
+/// src/lib.rs ("What is API"): an embedder reads a `Model` and a `Compiled` through their
+/// methods, not their fields, which are the layers' own; the examples, the allocation tests and
+/// the fuzz harness do (a model by the name `model`, its code by `code`).
+#[test]
+fn tidy_embedders_read_a_model_and_its_code_through_methods() {
+    let read = |p: &str| std::fs::read_to_string(crate::at(Path::new(ROOT).join(p))).unwrap();
+    let model = pub_fields(&read("crates/hexa-core/src/sema/model.rs"), "Model");
+    let code = pub_fields(&read("crates/hexa-core/src/ir/mod.rs"), "Compiled");
+    assert!(model.contains(&"behaviours".to_string()) && code.contains(&"initial".to_string()));
+    assert_eq!(
+        fields_read(
+            "let n = model.behaviours[code.initial().index()].name; model.edge_label(e)",
+            "model"
+        ),
+        ["behaviours"]
+    );
+    let mut files = rust_files("examples");
+    for path in [
+        "tests/alloc.rs",
+        "tests/alloc_cli.rs",
+        "tests/it/fuzz_harness.rs",
+        "tests/it/random_automaton.rs",
+    ] {
+        files.push((path.to_string(), read(path)));
+    }
+    let mut read_fields = Vec::new();
+    for (path, text) in &files {
+        for (receiver, fields) in [("model", &model), ("code", &code)] {
+            for f in fields_read(text, receiver) {
+                if fields.contains(&f) {
+                    read_fields.push(format!("{path}: {receiver}.{f}"));
+                }
+            }
+        }
+    }
+    assert!(
+        read_fields.is_empty(),
+        "fields read:\n{}",
+        read_fields.join("\n")
+    );
+}
+
 /// The repository paths that `text` cites: words with a `/` (or a top-level file's name) that
 /// end in one of the project's file kinds, without a placeholder in capitals (`FILE.csv`,
 /// `DIR/NAME.ha`), a glob or a URL. A path in double quotes is a value (a test's file that must

@@ -231,6 +231,11 @@ pub struct Compiled {
 }
 
 impl Compiled {
+    /// The behaviour a run starts in (an embedder's way in; the fields are the executor's).
+    pub fn initial(&self) -> BehaviourId {
+        self.initial
+    }
+
     /// A frame for this code: zero state, the constant region loaded.
     pub fn frame(&self) -> Vec<f64> {
         let mut f = vec![0.0; self.frame_len];

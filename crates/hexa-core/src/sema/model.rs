@@ -209,6 +209,52 @@ pub struct Model {
     pub ports: Arc<PortTable>,
 }
 
+/// What an embedder reads of a model (`hexa::Model`): its name, behaviours, edges, parameters
+/// and ports, through these methods. The fields are the layers' own (the compiler's, the
+/// executor's, the checker's).
+impl Model {
+    /// The automaton's name (`automaton NAME`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// How many behaviours it has: their ids are `BehaviourId(0)` up to this, in file order.
+    pub fn behaviour_count(&self) -> usize {
+        self.behaviours.len()
+    }
+
+    /// The name of behaviour `b`.
+    pub fn behaviour_name(&self, b: BehaviourId) -> &str {
+        &self.behaviours[b.index()].name
+    }
+
+    /// The `initial` behaviour.
+    pub fn initial(&self) -> BehaviourId {
+        self.initial
+    }
+
+    /// How many edges it has: their ids are `EdgeId(0)` up to this, in file order.
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// Where edge `e` leaves from and where it goes.
+    pub fn edge_ends(&self, e: EdgeId) -> (Source, BehaviourId) {
+        let edge = &self.edges[e.index()];
+        (edge.source, edge.target)
+    }
+
+    /// The value of parameter `name` (after `--set` and a scenario's `[params]`), if it has one.
+    pub fn param_value(&self, name: &str) -> Option<Value> {
+        self.params.iter().find(|p| p.name == name).map(|p| p.value)
+    }
+
+    /// The port table it was checked against (a plant's `Plant::ports`).
+    pub fn ports(&self) -> &PortTable {
+        &self.ports
+    }
+}
+
 impl Model {
     /// Per behaviour, the edges tried from it, in file order, `any` edges included (but not an
     /// `any` edge whose target is that behaviour). One pass over the edges, then a merge per
