@@ -26,6 +26,7 @@ mod front;
 mod fuzz_harness;
 mod fuzz_regressions;
 mod generate;
+mod json;
 mod lang;
 mod lsp;
 mod noise;
