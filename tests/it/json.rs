@@ -805,7 +805,7 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
         let run = &w["run"];
         check(
             &format!("confirmation {}", run["kind"].as_str().unwrap()),
-            &[run.clone()],
+            std::slice::from_ref(run),
             &[],
         );
     }
