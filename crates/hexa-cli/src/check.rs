@@ -104,8 +104,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     };
     let mut exit = Exit::Clean;
     let mut explained = false;
-    let mut checked = 0;
-    for path in &args.files {
+    for (i, path) in args.files.iter().enumerate() {
         let name = path.display().to_string();
         let src = match super::read_source(path) {
             Ok(s) => s,
@@ -224,13 +223,12 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         // what cannot be written comes after the file's check.
         flush(&mut out, &mut err).map_err(|e| {
             let kept = format!(
-                "`{name}` is checked ({} of {} files); its findings were not all written",
-                checked + 1,
+                "`{name}` is checked (file {} of {}); its findings were not all written",
+                i + 1,
                 args.files.len()
             );
             AfterWork::wrap(e, kept)
         })?;
-        checked += 1;
     }
     write_out(&mut out, &mut err, exit)
 }

@@ -1,8 +1,8 @@
 //! `hexa run`: resolve the run's configuration (`hexa_sim::config`), compile the automaton, run it
 //! (on its own, or driving the hexapod in a scenario's world) and print its summary. This module
 //! is the arguments and the order of things; the files are fed by `observe` (each written by its
-//! module: `trace`, `events`, `output`), the run's statistics are the library's
-//! (`hexa_sim::stats`), its summary's words `report`'s.
+//! module: `trace`, `events`, `output`), the run's statistics and its summary are the library's
+//! (`hexa_sim::stats`, `hexa::report::RunReport`), the summary's words `report`'s.
 
 mod observe;
 
