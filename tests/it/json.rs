@@ -848,6 +848,26 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
         &lines(&out.stdout),
         &[("diagnostics[]", "finding")],
     );
+    let out = run(&["graph", "automata/navigation.ha", "--format", "json"]);
+    check(
+        "graph",
+        &[serde_json::from_slice(&out.stdout).unwrap()],
+        &[],
+    );
+    for (name, args) in [
+        (
+            "leg fk",
+            &["leg", "fk", "--angles", "0,0.63,2.11", "--leg", "3"][..],
+        ),
+        ("leg ik", &["leg", "ik", "--foot", "0,0.05,-0.07"]),
+        (
+            "leg jacobian",
+            &["leg", "jacobian", "--angles", "0.1,0.6,2.1"],
+        ),
+    ] {
+        let out = run(&[args, &["--json"]].concat());
+        check(name, &lines(&out.stdout), &[]);
+    }
 }
 
 /// The objects keyed by names, and the placeholder of their keys on the page.
