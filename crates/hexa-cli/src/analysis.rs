@@ -7,7 +7,6 @@ use super::Exit;
 use clap::Args;
 use hexa_check::{self as analysis, Effort};
 use hexa_diag::{Code, Search, Standing};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -190,9 +189,9 @@ pub fn account(
 /// `hexa check --explain CODE` without files.
 pub fn explain_only(args: &AnalysisArgs) -> anyhow::Result<Exit> {
     if let Some(code) = args.explain {
-        writeln!(std::io::stdout(), "{}", code.explanation())?;
+        super::write_stdout(format!("{}\n", code.explanation()).as_bytes())?;
     }
-    Ok(Exit::Ok)
+    Ok(Exit::Clean)
 }
 
 /// Runs the analysis on a loaded file, for a run of step `dt_s`, and adds its findings, within

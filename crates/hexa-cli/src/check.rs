@@ -2,9 +2,10 @@
 //! overrides of `--set` and `--scenario`), run the analysis, print the findings, and decide the
 //! exit code.
 
-use super::Exit;
+use super::{AfterWork, Exit};
 use clap::{Args, ValueEnum};
 use hexa_core::sema::Override;
+use hexa_diag::json::Finding;
 use hexa_diag::render_json_searches;
 use hexa_sim::config::{Config, Render, Request, Setting, Sources};
 use std::io::{BufWriter, Write};
@@ -30,7 +31,7 @@ pub enum Deny {
 /// Check `.ha` files: syntax, names, types, ports, requirements and the behaviour graph.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), or the witnesses, the suggestion or stdout cannot be written after the check, 2 a file cannot be read, parsed or typed, or the command line is wrong."
+    after_help = "Each file ends with a line on stderr: its errors and warnings, and how many searches of the analysis were left open (not decided within the budget, or resting on the sampled ranges), by code; `--explain CODE FILE` lists them. With `--format json` each open search is also a line on stdout, `\"kind\": \"search\"` (findings are `\"kind\": \"finding\"`).\n\nExamples:\n  hexa check automata/navigation.ha\n  hexa check automata/*.ha --deny warnings --deny undecided\n  hexa check automata/navigation.ha --time-budget 2s\n  hexa check automata/navigation.ha --set v0=0.01 --format json\n  hexa check automata/navigation.ha --scenario examples/scenarios/sim2.toml\n\nExit codes: 0 no finding is an error, 1 one is (with `--deny undecided`, also an open search), or the witnesses, the suggestion, stdout or stderr cannot be written after the check, 2 a file cannot be read, parsed or typed, or the command line is wrong."
 )]
 pub struct CheckArgs {
     /// The `.ha` files to check.
@@ -67,7 +68,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
     if args.analysis.suggest_write.is_some() && args.files.len() > 1 {
         let msg = "`--suggest-write FILE` writes one patched automaton: check one file with it\n";
         std::io::stderr().write_all(format!("error: {msg}").as_bytes())?;
-        return Ok(Exit::Usage);
+        return Ok(Exit::BadInput);
     }
     let how = match args.format {
         Format::Human => Render::Human {
@@ -75,14 +76,13 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         },
         Format::Json => Render::Json,
     };
+    // A file that cannot be read: a finding with no place in it.
     let io_error = |name: &str, msg: &str| match args.format {
         Format::Human => format!("error: {msg}\n"),
-        Format::Json => format!(
-            "{}\n",
-            serde_json::json!({"kind": "finding", "code": hexa_diag::Code::Io, "severity": "error", "message": msg, "file": name,
-                "line": null, "column": null, "end_line": null, "end_column": null, "label": null,
-                "notes": [], "help": null, "labels": [], "standing": null, "witness": [], "certificate": null})
-        ),
+        Format::Json => {
+            let d = hexa_diag::Diagnostic::error(hexa_diag::Code::Io, Default::default(), msg);
+            hexa_diag::json::line(&Finding::unplaced(name, d))
+        }
     };
     let (mut out, mut err) = (String::new(), String::new());
     // Findings go to stderr for people, to stdout for machines.
@@ -97,14 +97,14 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(msg) => {
                 let text = io_error(scenario_name.as_deref().unwrap_or_default(), &msg);
                 findings(&mut out, &mut err, &text);
-                return write_out(&mut out, &mut err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::BadInput);
             }
         },
         None => None,
     };
-    let mut exit = Exit::Ok;
+    let mut exit = Exit::Clean;
     let mut explained = false;
-    for path in &args.files {
+    for (i, path) in args.files.iter().enumerate() {
         // A time budget counts from here: the file's front end and compile are within it.
         let started = std::time::Instant::now();
         let name = path.display().to_string();
@@ -112,7 +112,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Ok(s) => s,
             Err(msg) => {
                 findings(&mut out, &mut err, &io_error(&name, &msg));
-                exit = exit.max(Exit::Usage);
+                exit = exit.max(Exit::BadInput);
                 continue;
             }
         };
@@ -133,7 +133,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             Err(e) => {
                 // The scenario or `--dt` is wrong, for every file alike.
                 findings(&mut out, &mut err, &super::render_error(&sources, &e, how));
-                return write_out(&mut out, &mut err, Exit::Usage);
+                return write_out(&mut out, &mut err, Exit::BadInput);
             }
         };
         // Explanations and searches go where the findings do not: stdout for people, stderr for JSON.
@@ -221,8 +221,16 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let analysed = analysed.as_ref().map_err(|e| *e);
         err.push_str(&super::analysis::account(&name, errors, warnings, analysed));
         err.push('\n');
-        // Each file's findings go out as soon as they are rendered, not at the end of the run.
-        flush(&mut out, &mut err)?;
+        // Each file's findings go out as soon as they are rendered, not at the end of the run;
+        // what cannot be written comes after the file's check.
+        flush(&mut out, &mut err).map_err(|e| {
+            let kept = format!(
+                "`{name}` is checked (file {} of {}); its findings were not all written",
+                i + 1,
+                args.files.len()
+            );
+            AfterWork::wrap(e, kept)
+        })?;
     }
     write_out(&mut out, &mut err, exit)
 }
