@@ -9,7 +9,7 @@ use hexa_core::interp::{self, Dual, Hooks, Plain};
 use hexa_core::interval::{Interval, Tri};
 use hexa_core::ir::vm::{self, Cmp, Op};
 use hexa_core::ir::{compile, Code, CompileOptions, Compiled};
-use hexa_core::ops::{Class, Test};
+use hexa_core::ops::{Class, Comparison, Form, Operand, Relation, Test};
 use hexa_core::sema::model::{Model, Value};
 use proptest::prelude::*;
 use std::collections::{HashMap, HashSet};
@@ -92,22 +92,15 @@ impl Hooks<Dual<f64>> for Exact {
     }
 }
 
-/// The truth of comparison `op` on the frame `f` as the machine computes it; `None` where it
-/// traps.
+/// The truth of comparison `op` on the frame `f` as the machine computes it (`Cmp::eval`,
+/// `within`, not the surface functions the interpreters decide by); `None` where it traps.
 fn point_truth(op: &Op, f: &[f64]) -> Option<bool> {
-    let r = |s: u32| f[s as usize];
-    match *op {
-        Op::Compare(_, a, b, cmp, tol, _) | Op::Branch(a, b, cmp, tol, _, _) => {
-            cmp.eval(r(a), r(b), tol)
-        }
-        Op::Within(_, a, b, w, _) | Op::BranchWithin(a, b, w, _, _) => {
-            hexa_core::ops::within(r(a), r(b), r(w))
-        }
-        Op::TryCompare(_, a, b, cmp, tol, _) => cmp.eval(r(a), r(b), tol),
-        Op::TryWithin(_, a, b, w, _) => hexa_core::ops::within(r(a), r(b), r(w)),
-        Op::BranchK(a, cmp, bound, _, _) => cmp.eval_bound(r(a), bound),
-        Op::BranchWithinK(a, b, w, _, _) => hexa_core::ops::within(r(a), b, w),
-        _ => unreachable!("{op:?} is no comparison"),
+    let c = op.comparison().expect("a comparison");
+    let r = |o: Operand| o.value(|s| f[s as usize]);
+    let x = f[c.a as usize];
+    match c.relation {
+        Relation::Order(cmp, tol) => cmp.eval(x, r(c.b), tol),
+        Relation::Within(w) => hexa_core::ops::within(x, r(c.b), r(w)),
     }
 }
 
@@ -275,11 +268,12 @@ fn agree(
                     &fp
                 };
                 // A deferred comparison records its trap in its trap slot instead.
-                let flagged = |pc: usize| match *op {
-                    Op::TryCompare(d, ..) | Op::TryWithin(d, ..) => {
-                        let site = op.site().expect("a deferred comparison has a site");
-                        encloses(fi[d as usize + 1], hexa_core::ops::trap_code(site))
-                    }
+                let flagged = |pc: usize| match op.comparison() {
+                    Some(Comparison {
+                        form: Form::Deferred(d),
+                        site,
+                        ..
+                    }) => encloses(fi[d as usize + 1], hexa_core::ops::trap_code(site)),
                     _ => record.trapped.contains(&pc),
                 };
                 match (point_truth(op, frame), record.decided.get(&pc)) {

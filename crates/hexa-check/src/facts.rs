@@ -19,7 +19,7 @@
 use hexa_core::interp::{self, Cmp, Hooks};
 use hexa_core::interval::{next_down, next_up, Interval, Tri};
 use hexa_core::ir::Code;
-use hexa_core::ops::{Cmp as Order, Key, Op, Slot};
+use hexa_core::ops::{Cmp as Order, Comparison, Form, Key, Op, Operand, Relation, Slot};
 use std::cell::RefCell;
 use std::collections::HashMap;
 
@@ -127,19 +127,10 @@ impl Numbering {
             }
         };
         for (pc, op) in code.ops().iter().enumerate() {
-            match *op {
-                Op::Compare(_, a, b, _, tol, _)
-                | Op::Branch(a, b, _, tol, ..)
-                | Op::TryCompare(_, a, b, _, tol, _) => {
-                    compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
-                    untolerant[pc] = tol == 0.0;
-                }
-                Op::Within(_, a, b, ..)
-                | Op::BranchWithin(a, b, ..)
-                | Op::TryWithin(_, a, b, ..) => {
-                    compared[pc] = Some((vn(&cur, a), vn(&cur, b)));
-                }
-                _ => {}
+            if let Some(c) = op.comparison() {
+                // A constant operand has no number: what is learnt is of the other.
+                compared[pc] = Some((vn(&cur, c.a), c.b.slot().and_then(|b| vn(&cur, b))));
+                untolerant[pc] = matches!(c.relation, Relation::Order(_, tol) if tol == 0.0);
             }
             if op.target().is_some() {
                 jumped = true;
@@ -394,11 +385,12 @@ impl Facts {
             return;
         };
         let band = Interval::new(lo, hi);
-        match code.ops()[pc] {
-            Op::Compare(_, _, b, cmp, tol, _)
-            | Op::Branch(_, b, cmp, tol, _, _)
-            | Op::TryCompare(_, _, b, cmp, tol, _) => {
-                let y = f[b as usize];
+        let Some(c) = code.ops()[pc].comparison() else {
+            return;
+        };
+        let y = operand(c.b, f);
+        match c.relation {
+            Relation::Order(cmp, tol) => {
                 let t = Interval::point(tol);
                 match cmp {
                     Order::Lt | Order::Le => self.add(vx, y.add(t).add(band)),
@@ -407,16 +399,13 @@ impl Facts {
                     Order::Eq | Order::Ne => self.add(vx, y.add(band)),
                 }
             }
-            Op::Within(_, _, b, w, _)
-            | Op::BranchWithin(_, b, w, _, _)
-            | Op::TryWithin(_, _, b, w, _) => {
-                let (y, w) = (f[b as usize], f[w as usize]);
+            Relation::Within(w) => {
+                let w = operand(w, f);
                 if !w.maybe_nonfinite() {
                     let r = w.add(Interval::point(hi)).hi.max(0.0);
                     self.add(vx, y.add(Interval::new(-r, r)));
                 }
             }
-            _ => {}
         }
     }
 
@@ -424,20 +413,20 @@ impl Facts {
     /// operands read off `f` (the frame after the program's arithmetic).
     pub fn learn(&mut self, code: &Code, nums: &Numbers, pc: usize, f: &[Interval], holds: bool) {
         let Some(vns) = nums.compared[pc] else { return };
-        match code.ops()[pc] {
-            Op::Compare(_, a, b, cmp, tol, _)
-            | Op::Branch(a, b, cmp, tol, _, _)
-            | Op::TryCompare(_, a, b, cmp, tol, _) => {
-                self.compared(vns, f[a as usize], f[b as usize], cmp, tol, holds)
-            }
-            Op::Within(_, a, b, w, _)
-            | Op::BranchWithin(a, b, w, _, _)
-            | Op::TryWithin(_, a, b, w, _) => {
-                self.within(vns, f[a as usize], f[b as usize], f[w as usize], holds)
-            }
-            _ => {}
+        let Some(c) = code.ops()[pc].comparison() else {
+            return;
+        };
+        let (x, y) = (f[c.a as usize], operand(c.b, f));
+        match c.relation {
+            Relation::Order(cmp, tol) => self.compared(vns, x, y, cmp, tol, holds),
+            Relation::Within(w) => self.within(vns, x, y, operand(w, f), holds),
         }
     }
+}
+
+/// An operand's enclosure on the frame `f`.
+fn operand(o: Operand, f: &[Interval]) -> Interval {
+    o.value(|s| f[s as usize])
 }
 
 /// The ops before `at` that write `slot`'s value there, found backwards: the last writer, if
@@ -502,8 +491,16 @@ impl Prepared<'_> {
             let Some(w) = writer_for(self.code, slot, at, holds) else {
                 continue;
             };
+            let op = self.code.ops()[w];
+            // A comparison that writes the truth (a value, or a deferred boolean's).
+            if op.comparison().is_some() {
+                if self.kept(w) {
+                    facts.learn(self.code, &self.nums, w, f, holds);
+                }
+                continue;
+            }
             let mut then = |a: Slot, t: bool| todo.push((a, w, t, depth + 1));
-            match self.code.ops()[w] {
+            match op {
                 Op::Copy(_, a) | Op::Lift(_, a) | Op::AfterTrap(_, _, a) => then(a, holds),
                 Op::Not(_, a) | Op::NotT(_, a) => then(a, !holds),
                 Op::And(_, a, c) | Op::AndT(_, a, c) if holds => {
@@ -515,11 +512,7 @@ impl Prepared<'_> {
                     then(a, false);
                 }
                 Op::Const(_, v) if hexa_core::ops::truth(v) != holds => facts.empty = true,
-                Op::Compare(..) | Op::Within(..) | Op::TryCompare(..) | Op::TryWithin(..)
-                    if self.kept(w) =>
-                {
-                    facts.learn(self.code, &self.nums, w, f, holds)
-                }
+                // Anything else (arithmetic, a choice of `if`) says nothing of its truth here.
                 _ => {}
             }
         }
@@ -663,14 +656,16 @@ pub fn paths(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
             c.push((pc, t));
             c
         };
+        if let Some(Comparison {
+            form: Form::Branch(to),
+            ..
+        }) = op.comparison()
+        {
+            meet(&mut at[pc + 1], with(true));
+            meet(&mut at[(to as usize).min(n)], with(false));
+            continue;
+        }
         match op {
-            Op::Branch(.., to)
-            | Op::BranchWithin(.., to)
-            | Op::BranchK(.., to)
-            | Op::BranchWithinK(.., to) => {
-                meet(&mut at[pc + 1], with(true));
-                meet(&mut at[(to as usize).min(n)], with(false));
-            }
             Op::Jump(to) => meet(&mut at[(to as usize).min(n)], here),
             Op::JumpIfFalse(_, to) | Op::JumpIfTrue(_, to) => {
                 meet(&mut at[pc + 1], here.clone());

@@ -4,7 +4,9 @@
 //! behaviour's flows (outputs and `der`s) over its flow domain (ranges, invariant, no outgoing
 //! guard), its guards and invariant over its ranges and invariant, an edge's resets where its
 //! guard holds. A box where interval evaluation shows no operand can be non-finite is proved; a
-//! point where the exact machine traps (0/0, x/0, ln or sqrt of a negative, ...) is a witness.
+//! point where the exact machine traps (0/0, x/0, ln or sqrt of a negative, ...) is a witness,
+//! sampled, or solved for by Newton steps onto where an op's partiality column says it is
+//! undefined (`targets`: the thin sets samples miss).
 //!
 //! Thin fat guards: for `a == b within d` in a guard tried from B, the band |a − b| < d is 2d
 //! wide; B's flow changes a − b at most R per second (interval dual numbers over B's flow domain
@@ -19,6 +21,7 @@ use hexa_core::interp::{self, Dual};
 use hexa_core::interval::{Interval, Tri};
 use hexa_core::ir::vm::{Op, Trap};
 use hexa_core::ir::Code;
+use hexa_core::ops::{Domain, Relation, Where};
 use hexa_core::sema::model::*;
 use hexa_diag::finding::BandStep;
 use hexa_diag::{self as diag, Certificate, Diagnostic, Search, Standing, Witness};
@@ -78,36 +81,77 @@ fn find_trap(
     }
 }
 
-/// Where an op can be undefined at a single point or a thin set, which samples miss: a
-/// divisor's zero, a vector's zero (the divisor `norm(v)`, `unit(v)`), the negative side of a
-/// `sqrt` argument, the zero of an `ln` argument.
-#[derive(Debug, Clone, Copy)]
-enum Target {
-    /// The real slot must be 0.
-    Zero(u32),
-    /// Both slots of the vector must be 0.
-    ZeroVec(u32),
-    /// The real slot must be below 0.
-    Negative(u32),
+/// One equation of a thin set: the value of slot `a`, less that of `b` where given, is 0, or
+/// (`below`) negative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Equation {
+    a: u32,
+    b: Option<u32>,
+    below: bool,
 }
 
-fn targets(code: &Code) -> Vec<Target> {
-    let norm_of = |slot: u32| {
-        code.ops().iter().find_map(|op| match *op {
-            Op::Norm(d, v) if d == slot => Some(v),
-            _ => None,
-        })
+impl Equation {
+    fn zero(a: u32) -> Equation {
+        Equation {
+            a,
+            b: None,
+            below: false,
+        }
+    }
+}
+
+/// Where an op of `code` can be undefined at a single point or on a thin set, which samples
+/// miss, as equations for Newton steps: each case of each op's partiality column
+/// (`Op::undefined`: a divisor's zero, a vector's zero, a negative `sqrt` argument, an `ln`
+/// argument at 0, `clamp`'s lo above hi, `line_dist`'s a = b, `limit`'s cases, …). A real that
+/// is a norm (or a distance) is 0 where its vector is (its points are equal), which Newton steps
+/// reach and the kink of the norm at 0 hides. A condition that holds on an open set (a
+/// fraction) needs no equation; a case with none is left to the samples.
+fn targets(code: &Code) -> Vec<Vec<Equation>> {
+    let writer = |slot: u32| {
+        code.ops()
+            .iter()
+            .find(|op| op.writes().is_some_and(|(d, _)| d == slot))
     };
-    let divisor = |b: u32| norm_of(b).map_or(Target::Zero(b), Target::ZeroVec);
+    let vector_zero = |a: u32, b: Option<u32>| {
+        let c = |k: u32| Equation {
+            a: a + k,
+            b: b.map(|b| b + k),
+            below: false,
+        };
+        vec![c(0), c(1)]
+    };
+    let zero = |x: u32| match writer(x) {
+        Some(&Op::Norm(_, v)) => vector_zero(v, None),
+        Some(&Op::Dist(_, p, q)) => vector_zero(p, Some(q)),
+        _ => vec![Equation::zero(x)],
+    };
     let mut t = Vec::new();
     for op in code.ops() {
-        t.push(match *op {
-            Op::Div(_, _, b) | Op::Div2(_, _, b) => divisor(b),
-            Op::Unit(_, v) => Target::ZeroVec(v),
-            Op::Sqrt(_, x) => Target::Negative(x),
-            Op::Ln(_, x) => Target::Zero(x),
-            _ => continue,
-        });
+        for case in op.undefined().cases() {
+            let mut eqs = Vec::new();
+            for &w in case {
+                match w {
+                    Where::Zero(x) | Where::NonPositive(x) => eqs.extend(zero(x)),
+                    Where::Negative(x) => eqs.push(Equation {
+                        below: true,
+                        ..Equation::zero(x)
+                    }),
+                    Where::Fraction(_) => {}
+                    Where::ZeroVec(v) => eqs.extend(vector_zero(v, None)),
+                    Where::Equal(p, q) => eqs.extend(vector_zero(p, Some(q))),
+                    // lo > hi: hi − lo below 0.
+                    Where::Above(lo, hi) => eqs.push(Equation {
+                        a: hi,
+                        b: Some(lo),
+                        below: true,
+                    }),
+                }
+            }
+            if !eqs.is_empty() && !t.contains(&eqs) {
+                t.push(eqs);
+            }
+        }
     }
     t
 }
@@ -125,9 +169,10 @@ impl interp::Hooks<Dual<f64>> for Through {
     }
 }
 
-/// The value of `slot` after `code` at `x`, and its derivative along each free slot (by dual
-/// numbers); `None` where the value is not finite.
-fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(f64, Vec<f64>)> {
+/// The value of the equation's left side after `code` at `x`, and its derivative along each
+/// free slot (by dual numbers; NaN or infinite at a kink, such as a norm's at 0); `None` where
+/// the value is not finite.
+fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], eq: Equation) -> Option<(f64, Vec<f64>)> {
     let mut frame = vec![Dual::new(0.0, 0.0); sp.code.frame_len];
     let mut value = None;
     let mut grad = vec![0.0; sp.state_len];
@@ -139,8 +184,11 @@ fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(
             *v = Dual::new(x[k], if k == s { 1.0 } else { 0.0 });
         }
         let _ = interp::run(code.ops(), &mut frame, &mut Through);
-        let r = frame[slot as usize];
-        if !r.v.is_finite() || !r.d.is_finite() {
+        let mut r = frame[eq.a as usize];
+        if let Some(b) = eq.b {
+            r = r.sub(frame[b as usize]);
+        }
+        if !r.v.is_finite() {
             return None;
         }
         value = Some(r.v);
@@ -149,43 +197,47 @@ fn value_and_gradient(sp: &Space, code: &Code, x: &[f64], slot: u32) -> Option<(
     value.map(|v| (v, grad))
 }
 
-/// Newton steps on one slot at a time (the one the value depends on most, among those `avoid`
-/// leaves free), from `x`, until the value of `slot` is exactly 0; then, for `below`, one step
+/// Newton steps on one slot at a time (the one the value depends on most, among those `moved`
+/// leaves free), from `x`, until the equation's value is exactly 0; then, for `below`, one step
 /// past it. Moving one slot makes a difference of two slots exactly 0 within two steps
-/// (Sterbenz), where a step along the whole gradient would stop an ulp short.
-fn newton(
-    sp: &Space,
-    code: &Code,
-    x: &mut [f64],
-    slot: u32,
-    below: bool,
-    avoid: &[usize],
-) -> Option<usize> {
+/// (Sterbenz), where a step along the whole gradient would stop an ulp short. Whether it holds
+/// at the end; the slot moved last is added to `moved`, for the next equation to leave alone.
+fn newton(sp: &Space, code: &Code, x: &mut [f64], eq: Equation, moved: &mut Vec<usize>) -> bool {
     const STEPS: usize = 12;
-    for _ in 0..STEPS {
-        let (g, grad) = value_and_gradient(sp, code, x, slot)?;
-        let (s, d) = grad
+    let mut last = None;
+    for step in 0..=STEPS {
+        let Some((g, grad)) = value_and_gradient(sp, code, x, eq) else {
+            return false;
+        };
+        if (g == 0.0 && !eq.below) || (g < 0.0 && eq.below) {
+            moved.extend(last);
+            return true;
+        }
+        if step == STEPS {
+            return false;
+        }
+        let Some((s, d)) = grad
             .iter()
             .enumerate()
-            .filter(|(s, d)| **d != 0.0 && !avoid.contains(s))
+            .filter(|(s, d)| d.is_finite() && **d != 0.0 && !moved.contains(s))
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-            .map(|(s, d)| (s, *d))?;
-        if g == 0.0 || (below && g < 0.0) {
-            if below && g == 0.0 {
-                // Just past the zero, on the negative side.
-                let h = (x[s].abs() * 1e-9).max(1e-9);
-                x[s] -= h * d.signum();
-                continue;
-            }
-            return Some(s);
+            .map(|(s, d)| (s, *d))
+        else {
+            return false;
+        };
+        if g == 0.0 {
+            // Just past the zero, on the negative side.
+            let h = (x[s].abs() * 1e-9).max(1e-9);
+            x[s] -= h * d.signum();
+        } else {
+            x[s] -= g / d;
         }
-        x[s] -= g / d;
+        last = Some(s);
         if !sp.base[s].contains(x[s]) {
-            return None;
+            return false;
         }
     }
-    let (g, _) = value_and_gradient(sp, code, x, slot)?;
-    (g == 0.0 || (below && g < 0.0)).then_some(0)
+    false
 }
 
 /// A point of `pred` where `code` traps at one of its `targets`, by Newton steps from a few
@@ -204,19 +256,14 @@ fn solve_traps(
     }
     for _ in 0..samples.min(8) {
         let x0 = sp.sample(rng);
-        for &t in &targets {
+        for t in &targets {
             if sp.out_of_time() {
                 return None;
             }
+            // The equations in turn, each by a slot the ones before did not move.
             let mut x = x0.clone();
-            let reached = match t {
-                Target::Zero(slot) => newton(sp, code, &mut x, slot, false, &[]).is_some(),
-                Target::Negative(slot) => newton(sp, code, &mut x, slot, true, &[]).is_some(),
-                Target::ZeroVec(v) => newton(sp, code, &mut x, v, false, &[])
-                    .and_then(|s| newton(sp, code, &mut x, v + 1, false, &[s]))
-                    .is_some(),
-            };
-            if !reached {
+            let mut moved = Vec::new();
+            if !t.iter().all(|&eq| newton(sp, code, &mut x, eq, &mut moved)) {
                 continue;
             }
             let mut f = sp.point_frame(&x);
@@ -356,11 +403,10 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
         for &e in &sp.code.behaviours[bi].edges {
             let code = &sp.code.edges[e.index()].guard;
             for (pc, op) in code.ops().iter().enumerate() {
-                let (wslot, site) = match *op {
-                    Op::Within(_, _, _, w, site)
-                    | Op::BranchWithin(_, _, w, site, _)
-                    | Op::TryWithin(_, _, _, w, site) => (w, site),
-                    _ => continue,
+                // The bands: comparisons `within`, in any form.
+                let Some(c) = op.comparison() else { continue };
+                let (Relation::Within(width), site) = (c.relation, c.site) else {
+                    continue;
                 };
                 if done.contains(&(e, pc)) {
                     continue;
@@ -387,7 +433,7 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 // The half width over the domain (usually a constant).
                 let mut f = sp.interval_frame(&sp.base);
                 let _ = interp::run(&code.ops()[..pc], &mut f, &mut Proving::default());
-                let w = f[wslot as usize];
+                let w = width.value(|s| f[s as usize]);
                 if w.maybe_nonfinite() || w.lo <= 0.0 {
                     continue;
                 }

@@ -13,7 +13,7 @@
 //! would trap (a non-finite operand), the hook is told and decides whether to go on.
 
 use crate::interval::{Interval, Tri};
-use crate::ops::{self, Domain, Op};
+use crate::ops::{self, Domain, Form, Op};
 
 /// The sign test of a comparison's surface function (`ops::Test`).
 pub use crate::ops::Test as Cmp;
@@ -562,33 +562,6 @@ pub fn run<V: Val, H: Hooks<V>>(
         };
     }
     while pc < code.len() {
-        // The truth of a comparison with surface `s` over `operands`, or a stop at `site`.
-        macro_rules! decide {
-            ($site:expr, $test:expr, $s:expr, $operands:expr) => {{
-                let operands = $operands;
-                if operands.iter().any(|v: &V| v.maybe_nonfinite()) && !hooks.trap(pc, $site) {
-                    return Err(Stopped { pc, site: $site });
-                }
-                let scale = operands.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
-                hooks.decide(pc, $test, $s, scale)
-            }};
-        }
-        // A deferred comparison (`Op::TryCompare`): decided as every other comparison, and
-        // its trap slot, 0 or `trap_code(site)` (the hull of both where an enclosure may hold
-        // either; a point's hull is the point). It traps nowhere.
-        macro_rules! try_decide {
-            ($site:expr, $test:expr, $s:expr, $operands:expr) => {{
-                let operands = $operands;
-                let scale = operands.iter().fold(0.0f64, |m, v: &V| m.max(v.mag()));
-                let t = hooks.decide(pc, $test, $s, scale);
-                let trap = if operands.iter().any(|v: &V| v.maybe_nonfinite()) {
-                    V::konst(ops::trap_code($site)).hull(V::konst(0.0))
-                } else {
-                    V::konst(0.0)
-                };
-                (V::boolean(t), trap)
-            }};
-        }
         // A conditional jump on a truth: taken when it is `$jump` and no earlier jump was
         // uncertain, not taken when it is the other value; an unknown truth is not taken and
         // makes the rest uncertain.
@@ -605,6 +578,34 @@ pub fn run<V: Val, H: Hooks<V>>(
             }};
         }
         let op = code[pc];
+        // Every comparison, by its surface function: decided by the hooks, where its operands
+        // are finite; where one may not be, a trap (the hooks decide whether to go on), or, for a
+        // deferred comparison (`Op::TryCompare`), its trap slot 0 or `trap_code(site)` (the
+        // hull of both where an enclosure may hold either; a point's hull is the point).
+        if let Some(c) = op.comparison() {
+            let sf = c.surface(|s| f[s as usize]);
+            let operands = sf.operands();
+            let nonfinite = operands.iter().any(|v| v.maybe_nonfinite());
+            if nonfinite && !matches!(c.form, Form::Deferred(_)) && !hooks.trap(pc, c.site) {
+                return Err(Stopped { pc, site: c.site });
+            }
+            let scale = operands.iter().fold(0.0f64, |m, v| m.max(v.mag()));
+            let t = hooks.decide(pc, sf.test, sf.s, scale);
+            match c.form {
+                Form::Value(d) => r!(d) = V::boolean(t),
+                Form::Branch(to) => jump_if!(t, Tri::False, to),
+                Form::Deferred(d) => {
+                    r!(d) = V::boolean(t);
+                    r!(d + 1) = if nonfinite {
+                        V::konst(ops::trap_code(c.site)).hull(V::konst(0.0))
+                    } else {
+                        V::konst(0.0)
+                    };
+                }
+            }
+            pc += 1;
+            continue;
+        }
         match op {
             Op::Const(d, v) => r!(d) = V::konst(v),
             Op::Copy(d, a) => r!(d) = r!(a),
@@ -616,36 +617,6 @@ pub fn run<V: Val, H: Hooks<V>>(
                 let t = r!(c).truth();
                 r!(d) = V::select(t, r!(a), r!(b));
                 r!(d + 1) = V::select(t, r!(a + 1), r!(b + 1));
-            }
-            Op::Compare(d, a, c, cmp, tol, site) => {
-                let (x, y) = (r!(a), r!(c));
-                let (test, s) = cmp.surface(x, y, V::konst(tol));
-                r!(d) = V::boolean(decide!(site, test, s, [x, y]));
-            }
-            Op::Within(d, a, c, w, site) => {
-                let (x, y, wd) = (r!(a), r!(c), r!(w));
-                let s = ops::within_surface(x, y, wd);
-                r!(d) = V::boolean(decide!(site, Cmp::Neg, s, [x, y, wd]));
-            }
-            Op::Branch(a, c, cmp, tol, site, to) => {
-                let (x, y) = (r!(a), r!(c));
-                let (test, s) = cmp.surface(x, y, V::konst(tol));
-                jump_if!(decide!(site, test, s, [x, y]), Tri::False, to)
-            }
-            Op::BranchWithin(a, c, w, site, to) => {
-                let (x, y, wd) = (r!(a), r!(c), r!(w));
-                let s = ops::within_surface(x, y, wd);
-                jump_if!(decide!(site, Cmp::Neg, s, [x, y, wd]), Tri::False, to)
-            }
-            Op::BranchK(a, cmp, bound, site, to) => {
-                let (x, y) = (r!(a), V::konst(bound));
-                let (test, s) = cmp.surface(x, y, V::konst(0.0));
-                jump_if!(decide!(site, test, s, [x, y]), Tri::False, to)
-            }
-            Op::BranchWithinK(a, b, w, site, to) => {
-                let (x, y, wd) = (r!(a), V::konst(b), V::konst(w));
-                let s = ops::within_surface(x, y, wd);
-                jump_if!(decide!(site, Cmp::Neg, s, [x, y, wd]), Tri::False, to)
             }
             Op::JumpIfFalse(c, to) => jump_if!(r!(c).truth(), Tri::False, to),
             Op::JumpIfTrue(c, to) => jump_if!(r!(c).truth(), Tri::True, to),
@@ -660,20 +631,6 @@ pub fn run<V: Val, H: Hooks<V>>(
                 if r!(p).truth() != Tri::False && !hooks.trap(pc, site) {
                     return Err(Stopped { pc, site });
                 }
-            }
-            Op::TryCompare(d, a, c, cmp, tol, site) => {
-                let (x, y) = (r!(a), r!(c));
-                let (test, s) = cmp.surface(x, y, V::konst(tol));
-                let (t, trap) = try_decide!(site, test, s, [x, y]);
-                r!(d) = t;
-                r!(d + 1) = trap;
-            }
-            Op::TryWithin(d, a, c, w, site) => {
-                let (x, y, wd) = (r!(a), r!(c), r!(w));
-                let s = ops::within_surface(x, y, wd);
-                let (t, trap) = try_decide!(site, Cmp::Neg, s, [x, y, wd]);
-                r!(d) = t;
-                r!(d + 1) = trap;
             }
             Op::Lift(d, t) => {
                 r!(d) = r!(t);

@@ -15,8 +15,9 @@
 //! lands between them; a sunk op reads the values it read. Only `CBehaviour::step` is fused: the
 //! checker reads the other programs by their shapes (`analysis::interp`'s tight enclosures).
 
-use super::vm::{Cmp, Op, Slot};
+use super::vm::{Op, Slot};
 use super::{Code, Out};
+use crate::ops::{Form, Operand, Relation};
 use std::collections::{HashMap, HashSet};
 
 /// `code` with its fusable pairs fused, its branches on constants given them as immediates, its
@@ -65,38 +66,37 @@ pub fn fuse(code: &Code, fired: Slot, results: &[Out]) -> Code {
     Code::new(out, start)
 }
 
-/// What a conditional jump tests: a boolean slot's truth (`JumpIfFalse`, `JumpIfTrue`), a slot
-/// against a bound (`BranchK`), two slots (`Branch`), or a band (`BranchWithin`,
-/// `BranchWithinK`).
+/// What a conditional jump tests: a boolean slot's truth (`JumpIfFalse`, `JumpIfTrue`), or a
+/// fused branch's comparison (`Branch`, `BranchK`, `BranchWithin`, `BranchWithinK`: its
+/// operands and relation, `ops::Comparison`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Cond {
     Truth(Slot),
-    Bound(Slot, Cmp, f64),
-    Pair(Slot, Slot, Cmp, f64),
-    Within(Slot, Slot, Slot),
-    WithinK(Slot, f64, f64),
+    Test(Slot, Operand, Relation),
 }
 
 impl Cond {
     /// The test of a conditional jump, and its truth where the jump is taken.
     fn of(op: &Op) -> Option<(Cond, bool)> {
-        Some(match *op {
-            Op::JumpIfFalse(c, _) => (Cond::Truth(c), false),
-            Op::JumpIfTrue(c, _) => (Cond::Truth(c), true),
-            Op::BranchK(a, cmp, k, ..) => (Cond::Bound(a, cmp, k), false),
-            Op::Branch(a, b, cmp, tol, ..) => (Cond::Pair(a, b, cmp, tol), false),
-            Op::BranchWithin(a, b, w, ..) => (Cond::Within(a, b, w), false),
-            Op::BranchWithinK(a, y, w, ..) => (Cond::WithinK(a, y, w), false),
-            _ => return None,
-        })
+        if let Some(c) = op.comparison() {
+            // A branch jumps where its comparison is false; a comparison's value is no jump.
+            return matches!(c.form, Form::Branch(_))
+                .then_some((Cond::Test(c.a, c.b, c.relation), false));
+        }
+        match *op {
+            Op::JumpIfFalse(c, _) => Some((Cond::Truth(c), false)),
+            Op::JumpIfTrue(c, _) => Some((Cond::Truth(c), true)),
+            _ => None,
+        }
     }
 
     fn reads(&self, d: Slot, w: u8) -> bool {
         let hit = |s: Slot| d <= s && s < d + w as Slot;
+        let operand = |o: Operand| o.slot().is_some_and(hit);
         match *self {
-            Cond::Truth(a) | Cond::Bound(a, ..) | Cond::WithinK(a, ..) => hit(a),
-            Cond::Pair(a, b, ..) => hit(a) || hit(b),
-            Cond::Within(a, b, c) => hit(a) || hit(b) || hit(c),
+            Cond::Truth(a) => hit(a),
+            Cond::Test(a, b, Relation::Order(..)) => hit(a) || operand(b),
+            Cond::Test(a, b, Relation::Within(c)) => hit(a) || operand(b) || operand(c),
         }
     }
 
@@ -106,7 +106,12 @@ impl Cond {
         if *self == known {
             return Some(holds);
         }
-        let (Cond::Bound(a, c1, k1), Cond::Bound(b, c2, k2)) = (known, *self) else {
+        // Two orders of one slot and one constant bound (`BranchK`).
+        let (
+            Cond::Test(a, Operand::Imm(k1), Relation::Order(c1, 0.0)),
+            Cond::Test(b, Operand::Imm(k2), Relation::Order(c2, 0.0)),
+        ) = (known, *self)
+        else {
             return None;
         };
         if a != b || k1 != k2 {

@@ -3,12 +3,14 @@
 //! Every op is one line of the table below: its name, its destination slot and width, the slots
 //! it reads and their widths, its immediate operands, its jump target, its class, and, for
 //! arithmetic, its semantics over any [`Domain`] (the `f64` instance of which is the definition:
-//! `docs/semantics.md`). From the table come the [`Op`] enum, the slots an op reads and writes,
-//! its jump target and retargeting, its class ([`Op::is_total`], [`Op::is_comparison`]), the keys
-//! the compiler shares common subexpressions by, the language's built-in functions ([`Func`],
-//! with their signatures) and [`Op::exec`], the machine's `f64` step that `ir::vm` loops over and
-//! constant folding ([`fold`]) calls. The checker's interpreter (`analysis::interp`) runs the
-//! same arithmetic in its domains through [`Op::arith`].
+//! `docs/semantics.md`) and where it is undefined ([`Partial`]); for a comparison, what it
+//! compares ([`Comparison`]). From the table come the [`Op`] enum, the slots an op reads and
+//! writes, its jump target and retargeting, its class ([`Op::is_total`], [`Op::is_comparison`]),
+//! [`Op::undefined`] and [`Op::comparison`], the keys the compiler shares common subexpressions
+//! by, the language's built-in functions ([`Func`], with their signatures) and [`Op::exec`], the
+//! machine's `f64` step that `ir::vm` loops over and constant folding ([`fold`]) calls. The
+//! checker's interpreter (`interp`) runs the same arithmetic in its domains through
+//! [`Op::arith`], and every comparison through [`Comparison::surface`].
 //!
 //! Booleans are 0.0 and 1.0; a vec2 takes two consecutive slots (x, then y).
 
@@ -224,6 +226,216 @@ pub fn within(a: f64, b: f64, w: f64) -> Option<bool> {
     }
 }
 
+/// A comparison's second operand, or a band's half width: a slot, or a constant given as an
+/// immediate (a fused branch's).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Operand {
+    Slot(Slot),
+    Imm(f64),
+}
+
+impl Operand {
+    /// Its value, a slot's read through `read`.
+    #[inline(always)]
+    pub fn value<V: Domain>(self, read: impl Fn(Slot) -> V) -> V {
+        match self {
+            Operand::Slot(s) => read(s),
+            Operand::Imm(x) => V::konst(x),
+        }
+    }
+
+    pub fn slot(self) -> Option<Slot> {
+        match self {
+            Operand::Slot(s) => Some(s),
+            Operand::Imm(_) => None,
+        }
+    }
+}
+
+/// What a comparison tests of its operands `x` and `y`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Relation {
+    /// `x cmp y`, relaxed by the tolerance (`Cmp::bound`).
+    Order(Cmp, f64),
+    /// `|x − y| < w` (`within`).
+    Within(Operand),
+}
+
+/// What a comparison op does with the truth it finds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Form {
+    /// Writes it to the slot (0 or 1); traps where an operand is not finite.
+    Value(Slot),
+    /// Goes on where it holds and jumps to the target where it does not; traps where an operand
+    /// is not finite.
+    Branch(u32),
+    /// Writes the deferred boolean `[truth, trap]` to the slot and the next one, the trap slot
+    /// set where an operand is not finite; traps nowhere (a shared name's comparison).
+    Deferred(Slot),
+}
+
+/// A comparison of reals, as the table states it for every op that compares (a value, a fused
+/// branch, a deferred comparison; [`Op::comparison`]): its operands, what it tests, what it does
+/// with the truth, and its trap site. Its meaning in any domain is [`Comparison::surface`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Comparison {
+    /// The first operand, `x`.
+    pub a: Slot,
+    /// The second operand, `y`.
+    pub b: Operand,
+    pub relation: Relation,
+    pub form: Form,
+    pub site: Site,
+}
+
+impl Comparison {
+    /// The comparison's surface function and sign test (`Cmp::surface`, `within_surface`) over
+    /// the operands as `read` gives the slots: one meaning of every form, in any domain.
+    #[inline(always)]
+    pub fn surface<V: Domain>(&self, read: impl Fn(Slot) -> V) -> Surface<V> {
+        let (x, y) = (read(self.a), self.b.value(&read));
+        match self.relation {
+            Relation::Order(cmp, tol) => {
+                let (test, s) = cmp.surface(x, y, V::konst(tol));
+                Surface {
+                    test,
+                    s,
+                    operands: [x, y, y],
+                    n: 2,
+                }
+            }
+            Relation::Within(w) => {
+                let w = w.value(&read);
+                Surface {
+                    test: Test::Neg,
+                    s: within_surface(x, y, w),
+                    operands: [x, y, w],
+                    n: 3,
+                }
+            }
+        }
+    }
+
+    /// The slots it reads: `a`, then `b` and a band's width where they are slots.
+    pub fn slots(&self) -> impl Iterator<Item = Slot> {
+        let w = match self.relation {
+            Relation::Within(w) => w.slot(),
+            Relation::Order(..) => None,
+        };
+        std::iter::once(self.a).chain(self.b.slot()).chain(w)
+    }
+
+    /// Whether `self` and `o` test the same of the same operands (whatever their forms and
+    /// sites).
+    pub fn same_test(&self, o: &Comparison) -> bool {
+        (self.a, self.b, self.relation) == (o.a, o.b, o.relation)
+    }
+}
+
+/// A comparison's surface function `s` at its operands, with the sign test that is its truth.
+#[derive(Debug, Clone, Copy)]
+pub struct Surface<V> {
+    pub test: Test,
+    pub s: V,
+    operands: [V; 3],
+    n: usize,
+}
+
+impl<V> Surface<V> {
+    /// The operands' values (`x`, `y`, and a band's `w`): where one is not finite the comparison
+    /// has no truth (it traps, or records a deferred trap).
+    pub fn operands(&self) -> &[V] {
+        &self.operands[..self.n]
+    }
+}
+
+/// One condition of where an arithmetic op is undefined ([`Op::undefined`]), on its operands'
+/// slots (a vector's first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Where {
+    /// The real is 0 (or −0).
+    Zero(Slot),
+    /// The real is below 0.
+    Negative(Slot),
+    /// The real is 0 or below.
+    NonPositive(Slot),
+    /// The real is not an integer.
+    Fraction(Slot),
+    /// The vector is [0, 0].
+    ZeroVec(Slot),
+    /// The two vectors are equal.
+    Equal(Slot, Slot),
+    /// The first real is above the second.
+    Above(Slot, Slot),
+}
+
+impl Where {
+    /// Whether the condition holds of the operands in `f`.
+    pub fn holds(self, f: &[f64]) -> bool {
+        let r = |s: Slot| f[s as usize];
+        match self {
+            Where::Zero(x) => r(x) == 0.0,
+            Where::Negative(x) => r(x) < 0.0,
+            Where::NonPositive(x) => r(x) <= 0.0,
+            Where::Fraction(x) => r(x).fract() != 0.0,
+            Where::ZeroVec(v) => r(v) == 0.0 && r(v + 1) == 0.0,
+            Where::Equal(a, b) => r(a) == r(b) && r(a + 1) == r(b + 1),
+            Where::Above(a, b) => r(a) > r(b),
+        }
+    }
+}
+
+/// Where an arithmetic op is undefined for finite operands: its result (a component of it) is
+/// NaN or infinite exactly where one of its cases holds, each case all of its conditions. A
+/// total op has no case. Left out everywhere is overflow (a result, or a step inside an op,
+/// beyond `f64::MAX` in magnitude, and what follows from it, such as ∞ − ∞ in `dot`): it is
+/// no thin set, and interval evaluation shows it.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct Partial {
+    cases: [[Where; 2]; 2],
+    lens: [u8; 2],
+    n: u8,
+}
+
+impl std::fmt::Debug for Partial {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.cases()).finish()
+    }
+}
+
+impl Partial {
+    pub const TOTAL: Partial = Partial {
+        cases: [[Where::Zero(0); 2]; 2],
+        lens: [0; 2],
+        n: 0,
+    };
+
+    /// Undefined where any of `cases` holds (at most two, of at most two conditions each).
+    fn any(cases: &[&[Where]]) -> Partial {
+        let mut p = Partial::TOTAL;
+        for (k, case) in cases.iter().enumerate() {
+            p.cases[k][..case.len()].copy_from_slice(case);
+            p.lens[k] = case.len() as u8;
+        }
+        p.n = cases.len() as u8;
+        p
+    }
+
+    pub fn is_total(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Each case: the conditions that together make the op undefined.
+    pub fn cases(&self) -> impl Iterator<Item = &[Where]> {
+        (0..self.n as usize).map(|k| &self.cases[k][..self.lens[k] as usize])
+    }
+
+    /// Whether the op is undefined at the operands in `f` (finite ones).
+    pub fn holds(&self, f: &[f64]) -> bool {
+        self.cases().any(|c| c.iter().all(|w| w.holds(f)))
+    }
+}
+
 /// The slots an op reads: up to three, each with its width.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Reads {
@@ -420,6 +632,34 @@ macro_rules! first {
     };
 }
 
+/// The partiality column: `total`, or `undefined` and its cases, each `[Condition(slot, ...),
+/// ...]` (a `Where` of the op's operands).
+macro_rules! partiality {
+    (total) => {
+        Partial::TOTAL
+    };
+    (undefined $( [ $( $c:ident ( $( $a:expr ),+ ) ),+ ] )+) => {
+        Partial::any(&[ $( &[ $( Where::$c( $( $a ),+ ) ),+ ] ),+ ])
+    };
+}
+/// Whether an op of the class is a comparison that must state its column.
+macro_rules! compares_by_class {
+    (Compare) => {
+        true
+    };
+    ($c:ident) => {
+        false
+    };
+}
+macro_rules! present {
+    () => {
+        false
+    };
+    ($x:ident) => {
+        true
+    };
+}
+
 /// Generates everything the table defines; see the table below for its grammar.
 macro_rules! define_ops {
     (
@@ -428,7 +668,8 @@ macro_rules! define_ops {
                 $(#[doc = $adoc:literal])*
                 $aname:ident ( $ad:ident : $adw:tt ; $( $ar:ident : $arw:tt ),* ; $( $ai:ident : $ait:ident ),* )
                 $( fn $afn:ident )?
-                => $asem:expr ;
+                => $asem:expr ,
+                $partial:ident $( [ $( $pc:ident ( $( $pa:ident ),+ ) ),+ ] )* ;
             )*
         }
         other {
@@ -436,6 +677,7 @@ macro_rules! define_ops {
                 $(#[doc = $odoc:literal])*
                 $class:ident $oname:ident ( $( $od:ident : $odw:tt )? ; $( $or:ident : $orw:tt ),* ; $( $oi:ident : $oit:ident ),* )
                 $( -> $to:ident )?
+                $( compares { $ca:ident , $cb:expr , $cr:expr , $cf:expr , $cs:ident } )?
                 ;
             )*
         }
@@ -460,6 +702,21 @@ macro_rules! define_ops {
             $( $aname, )*
             $( $oname, )*
         }
+
+        // A comparison op (class `Compare`) states its comparison: nothing that traps on a
+        // comparison is left out of `Op::comparison`.
+        $(
+            const _: () = assert!(
+                !compares_by_class!($class) || present!($( $ca )?),
+                concat!(stringify!($oname), " is a comparison: give it its `compares` column"),
+            );
+        )*
+
+        /// Every arithmetic op: its kind, the count of its operand slots and of its immediates.
+        #[cfg(test)]
+        const ARITH: &[(Kind, usize, usize)] = &[
+            $( (Kind::$aname, <[&str]>::len(&[ $( stringify!($ar) ),* ]), <[&str]>::len(&[ $( stringify!($ai) ),* ])), )*
+        ];
 
         /// The arithmetic of each op over any domain: THE semantics, instantiated at `f64` for
         /// the machine and at intervals and dual numbers for the checker.
@@ -543,6 +800,40 @@ macro_rules! define_ops {
                 match *self {
                     $( Op::$aname(..) => Class::Arith, )*
                     $( Op::$oname(..) => Class::$class, )*
+                }
+            }
+
+            /// Where the op is undefined for finite operands (the table's partiality column): an
+            /// arithmetic op's cases, on its operand slots; every other op is total (only a
+            /// comparison or a check traps, on an operand that is not finite already).
+            pub fn undefined(&self) -> Partial {
+                match *self {
+                    $(
+                        Op::$aname($ad, $( $ar, )* $( $ai, )*) => {
+                            partiality!($partial $( [ $( $pc ( $( $pa ),+ ) ),+ ] )*)
+                        }
+                    )*
+                    _ => Partial::TOTAL,
+                }
+            }
+
+            /// The comparison the op makes (the table's comparison column), for every op that
+            /// compares reals: a value, a fused branch or a deferred comparison.
+            #[inline(always)]
+            pub fn comparison(&self) -> Option<Comparison> {
+                match *self {
+                    $( Op::$aname(..) => None, )*
+                    $(
+                        Op::$oname($( $od, )? $( $or, )* $( $oi, )* $( $to )?) => {
+                            None $( .or(Some(Comparison {
+                                a: $ca,
+                                b: $cb,
+                                relation: $cr,
+                                form: $cf,
+                                site: $cs,
+                            })) )?
+                        }
+                    )*
                 }
             }
 
@@ -830,84 +1121,91 @@ macro_rules! define_ops {
 
 // The table. An arithmetic op is `Name(d: W; reads: W, ...; immediates: type, ...)`, optionally
 // `fn name` (a built-in function of the language, with the signature its widths give), then
-// `=> semantics` over `V: Domain` (reads of width 2 are `[V; 2]`). Any other op is
+// `=> semantics` over `V: Domain` (reads of width 2 are `[V; 2]`), then where it is undefined
+// for finite operands: `total`, or `undefined` and its cases (`[Zero(b)]`: a case is all of its
+// conditions, each a `Where` of the operands; a unit test holds the column to the semantics on a
+// grid of operands). Any other op is
 // `Class Name(d: W; reads; immediates) -> target`, with the destination and the target optional;
-// its `f64` meaning is `Op::exec` and its meaning in the checker's domains is in
-// `analysis::interp`. A read's width may name the immediate that holds it (`CheckFinite`).
+// its `f64` meaning is `Op::exec` and its meaning in the checker's domains is in `interp`. A
+// read's width may name the immediate that holds it (`CheckFinite`). An op that compares reals
+// ends with `compares { a, b, relation, form, site }`, its `Comparison` (required of the class
+// `Compare`).
 define_ops! {
     arith {
         /// `a + b`.
-        Add(d: 1; a: 1, b: 1;) => a.add(b);
+        Add(d: 1; a: 1, b: 1;) => a.add(b), total;
         /// `a − b`.
-        Sub(d: 1; a: 1, b: 1;) => a.sub(b);
+        Sub(d: 1; a: 1, b: 1;) => a.sub(b), total;
         /// `a · b`.
-        Mul(d: 1; a: 1, b: 1;) => a.mul(b);
+        Mul(d: 1; a: 1, b: 1;) => a.mul(b), total;
         /// `a / b`.
-        Div(d: 1; a: 1, b: 1;) => a.div(b);
+        Div(d: 1; a: 1, b: 1;) => a.div(b), undefined [Zero(b)];
         /// `a ^ b`.
-        Pow(d: 1; a: 1, b: 1;) => a.pow(b);
+        Pow(d: 1; a: 1, b: 1;) => a.pow(b),
+            undefined [Negative(a), Fraction(b)] [Zero(a), Negative(b)];
         /// `−a`.
-        Neg(d: 1; a: 1;) => a.neg();
+        Neg(d: 1; a: 1;) => a.neg(), total;
         /// `a + b` on vectors.
-        Add2(d: 2; a: 2, b: 2;) => [a[0].add(b[0]), a[1].add(b[1])];
+        Add2(d: 2; a: 2, b: 2;) => [a[0].add(b[0]), a[1].add(b[1])], total;
         /// `a − b` on vectors.
-        Sub2(d: 2; a: 2, b: 2;) => [a[0].sub(b[0]), a[1].sub(b[1])];
+        Sub2(d: 2; a: 2, b: 2;) => [a[0].sub(b[0]), a[1].sub(b[1])], total;
         /// `s · v` (a real times a vector).
-        Scale2(d: 2; s: 1, v: 2;) => [s.mul(v[0]), s.mul(v[1])];
+        Scale2(d: 2; s: 1, v: 2;) => [s.mul(v[0]), s.mul(v[1])], total;
         /// `v / s`.
-        Div2(d: 2; v: 2, s: 1;) => [v[0].div(s), v[1].div(s)];
+        Div2(d: 2; v: 2, s: 1;) => [v[0].div(s), v[1].div(s)], undefined [Zero(s)];
         /// `−a` on a vector.
-        Neg2(d: 2; a: 2;) => [a[0].neg(), a[1].neg()];
-        Abs(d: 1; x: 1;) fn abs => x.abs();
-        Sqrt(d: 1; x: 1;) fn sqrt => x.sqrt();
-        Exp(d: 1; x: 1;) fn exp => x.exp();
-        Ln(d: 1; x: 1;) fn ln => x.ln();
-        Sin(d: 1; x: 1;) fn sin => x.sin();
-        Cos(d: 1; x: 1;) fn cos => x.cos();
-        Tan(d: 1; x: 1;) fn tan => x.tan();
-        Atan2(d: 1; y: 1, x: 1;) fn atan2 => y.atan2(x);
-        Min(d: 1; a: 1, b: 1;) fn min => a.min(b);
-        Max(d: 1; a: 1, b: 1;) fn max => a.max(b);
-        Clamp(d: 1; x: 1, lo: 1, hi: 1;) fn clamp => x.clamp(lo, hi);
-        Sign(d: 1; x: 1;) fn sign => x.sign();
-        Norm(d: 1; v: 2;) fn norm => v[0].hypot(v[1]);
-        Dot(d: 1; a: 2, b: 2;) fn dot => a[0].mul(b[0]).add(a[1].mul(b[1]));
+        Neg2(d: 2; a: 2;) => [a[0].neg(), a[1].neg()], total;
+        Abs(d: 1; x: 1;) fn abs => x.abs(), total;
+        Sqrt(d: 1; x: 1;) fn sqrt => x.sqrt(), undefined [Negative(x)];
+        Exp(d: 1; x: 1;) fn exp => x.exp(), total;
+        Ln(d: 1; x: 1;) fn ln => x.ln(), undefined [NonPositive(x)];
+        Sin(d: 1; x: 1;) fn sin => x.sin(), total;
+        Cos(d: 1; x: 1;) fn cos => x.cos(), total;
+        // No double is a pole of the tangent: it is finite at every finite one.
+        Tan(d: 1; x: 1;) fn tan => x.tan(), total;
+        Atan2(d: 1; y: 1, x: 1;) fn atan2 => y.atan2(x), total;
+        Min(d: 1; a: 1, b: 1;) fn min => a.min(b), total;
+        Max(d: 1; a: 1, b: 1;) fn max => a.max(b), total;
+        Clamp(d: 1; x: 1, lo: 1, hi: 1;) fn clamp => x.clamp(lo, hi), undefined [Above(lo, hi)];
+        Sign(d: 1; x: 1;) fn sign => x.sign(), total;
+        Norm(d: 1; v: 2;) fn norm => v[0].hypot(v[1]), total;
+        Dot(d: 1; a: 2, b: 2;) fn dot => a[0].mul(b[0]).add(a[1].mul(b[1])), total;
         /// The z component of the cross product.
-        Cross(d: 1; a: 2, b: 2;) fn cross => a[0].mul(b[1]).sub(a[1].mul(b[0]));
-        Dist(d: 1; a: 2, b: 2;) fn dist => a[0].sub(b[0]).hypot(a[1].sub(b[1]));
+        Cross(d: 1; a: 2, b: 2;) fn cross => a[0].mul(b[1]).sub(a[1].mul(b[0])), total;
+        Dist(d: 1; a: 2, b: 2;) fn dist => a[0].sub(b[0]).hypot(a[1].sub(b[1])), total;
         /// `v / norm(v)`.
         Unit(d: 2; v: 2;) fn unit => {
             let n = v[0].hypot(v[1]);
             [v[0].div(n), v[1].div(n)]
-        };
+        }, undefined [ZeroVec(v)];
         /// `atan2(v.y, v.x)`.
-        Angle(d: 1; v: 2;) fn angle => v[1].atan2(v[0]);
+        Angle(d: 1; v: 2;) fn angle => v[1].atan2(v[0]), total;
         /// `v` turned counter-clockwise by `a` radians.
         Rotate(d: 2; v: 2, a: 1;) fn rotate => {
             let (s, c) = a.sin_cos();
             turn(v, c, s)
-        };
+        }, total;
         /// `v` shortened to length `m` where it is longer: `v · clamp(1, 0, m / norm(v))` (NaN
         /// for m < 0, as `clamp` with lo > hi, and for `limit([0, 0], 0)`, 0/0).
         Limit(d: 2; v: 2, m: 1;) fn limit => {
             let s = V::konst(1.0).clamp(V::konst(0.0), m.div(v[0].hypot(v[1])));
             [v[0].mul(s), v[1].mul(s)]
-        };
+        }, undefined [Negative(m)] [ZeroVec(v), Zero(m)];
         /// The angle from `a` to `b`, counter-clockwise, in [−π, π]:
         /// `atan2(cross(a, b), dot(a, b))`.
         AngleBetween(d: 1; a: 2, b: 2;) fn angle_between => {
             let cross = a[0].mul(b[1]).sub(a[1].mul(b[0]));
             cross.atan2(a[0].mul(b[0]).add(a[1].mul(b[1])))
-        };
+        }, total;
         /// The distance from `p` to the line through `a` and `b`:
         /// `abs(cross(b − a, p − a)) / dist(a, b)` (NaN when a = b).
         LineDist(d: 1; p: 2, a: 2, b: 2;) fn line_dist => {
             let (ux, uy) = (b[0].sub(a[0]), b[1].sub(a[1]));
             let (wx, wy) = (p[0].sub(a[0]), p[1].sub(a[1]));
             ux.mul(wy).sub(uy.mul(wx)).abs().div(ux.hypot(uy))
-        };
+        }, undefined [Equal(a, b)];
         /// `rotate(v, a)` for a constant `a`, given by its cosine and sine.
-        RotateK(d: 2; v: 2; c: f64, s: f64) => turn(v, V::konst(c), V::konst(s));
+        RotateK(d: 2; v: 2; c: f64, s: f64) => turn(v, V::konst(c), V::konst(s)), total;
         // Superinstructions: two ops of the table in one, each result in its own slot as the
         // two ops would write it, computed by the same operations in the same order (`ir::fuse`
         // forms them in the executor's step programs).
@@ -915,39 +1213,39 @@ define_ops! {
         SubNorm(d: 3; a: 2, b: 2;) => {
             let e = [a[0].sub(b[0]), a[1].sub(b[1])];
             [e[0], e[1], e[0].hypot(e[1])]
-        };
+        }, total;
         /// `Div` into `d` then `Scale2` by it into `d + 1`: `s = k / n` and `s · v`.
         DivScale2(d: 3; k: 1, n: 1, v: 2;) => {
             let s = k.div(n);
             [s, s.mul(v[0]), s.mul(v[1])]
-        };
+        }, undefined [Zero(n)];
         // The next ones write two reals (`R2`): the first op's result into `d`, the second's
         // into `d + 1`.
         /// `Mul` then `Add` of it: `m = a · b` and `m + c`.
         MulAdd(d: R2; a: 1, b: 1, c: 1;) => {
             let m = a.mul(b);
             [m, m.add(c)]
-        };
+        }, total;
         /// `Mul` then `Mul` by it: `m = a · b` and `c · m`.
         MulMul(d: R2; a: 1, b: 1, c: 1;) => {
             let m = a.mul(b);
             [m, c.mul(m)]
-        };
+        }, total;
         /// `Sub` then `Mul` by it: `s = a − b` and `c · s`.
         SubMul(d: R2; a: 1, b: 1, c: 1;) => {
             let s = a.sub(b);
             [s, c.mul(s)]
-        };
+        }, total;
         /// `Div` then `Neg` of it: `q = a / b` and `−q`.
         DivNeg(d: R2; a: 1, b: 1;) => {
             let q = a.div(b);
             [q, q.neg()]
-        };
+        }, undefined [Zero(b)];
         /// `RotateK` into `d` then `Dot` of it with `b` into `d + 2`.
         RotateKDot(d: 3; v: 2, b: 2; c: f64, s: f64) => {
             let r = turn(v, V::konst(c), V::konst(s));
             [r[0], r[1], r[0].mul(b[0]).add(r[1].mul(b[1]))]
-        };
+        }, total;
     }
     other {
         /// `d = v`.
@@ -967,19 +1265,31 @@ define_ops! {
         Logic Select2(d: 2; c: 1, a: 2, b: 2;);
         /// `d = (a cmp b)`, relaxed by `tol` (`inv_tol` in invariants, 0 in guards); traps at
         /// `site` when an operand is not finite.
-        Compare Compare(d: 1; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site);
+        Compare Compare(d: 1; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site) compares {
+            a, Operand::Slot(b), Relation::Order(cmp, tol), Form::Value(d), site
+        };
         /// `d = |a − b| < w`; traps like `Compare`.
-        Compare Within(d: 1; a: 1, b: 1, w: 1; site: Site);
+        Compare Within(d: 1; a: 1, b: 1, w: 1; site: Site) compares {
+            a, Operand::Slot(b), Relation::Within(Operand::Slot(w)), Form::Value(d), site
+        };
         /// Jumps to `to` unless `a cmp b` (relaxed by `tol`) holds; traps like `Compare`. A
         /// guard's conjunctions compile to a row of these.
-        Compare Branch(; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site) -> to;
+        Compare Branch(; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site) -> to compares {
+            a, Operand::Slot(b), Relation::Order(cmp, tol), Form::Branch(to), site
+        };
         /// Jumps to `to` unless `|a − b| < w`; traps like `Within`.
-        Compare BranchWithin(; a: 1, b: 1, w: 1; site: Site) -> to;
+        Compare BranchWithin(; a: 1, b: 1, w: 1; site: Site) -> to compares {
+            a, Operand::Slot(b), Relation::Within(Operand::Slot(w)), Form::Branch(to), site
+        };
         /// `Branch` on `a cmp b` with `b` a finite constant, given as the bound `x` is compared
         /// with (`Cmp::bound` of `b` and the tolerance); traps when `a` is not finite.
-        Compare BranchK(; a: 1; cmp: Cmp, bound: f64, site: Site) -> to;
+        Compare BranchK(; a: 1; cmp: Cmp, bound: f64, site: Site) -> to compares {
+            a, Operand::Imm(bound), Relation::Order(cmp, 0.0), Form::Branch(to), site
+        };
         /// `BranchWithin` with `b` and `w` finite constants.
-        Compare BranchWithinK(; a: 1; b: f64, w: f64, site: Site) -> to;
+        Compare BranchWithinK(; a: 1; b: f64, w: f64, site: Site) -> to compares {
+            a, Operand::Imm(b), Relation::Within(Operand::Imm(w)), Form::Branch(to), site
+        };
         /// Jumps when the slot is 0.
         Jump JumpIfFalse(; c: 1;) -> to;
         /// Jumps when the slot is not 0.
@@ -999,9 +1309,13 @@ define_ops! {
         /// `Compare` would trap). The truth is the sign test of the comparison's surface
         /// (`Cmp::surface`), which is the comparison for finite operands and what the checker's
         /// domains enclose for any.
-        Deferred TryCompare(d: R2; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site);
+        Deferred TryCompare(d: R2; a: 1, b: 1; cmp: Cmp, tol: f64, site: Site) compares {
+            a, Operand::Slot(b), Relation::Order(cmp, tol), Form::Deferred(d), site
+        };
         /// `TryCompare` of `|a − b| < w`.
-        Deferred TryWithin(d: R2; a: 1, b: 1, w: 1; site: Site);
+        Deferred TryWithin(d: R2; a: 1, b: 1, w: 1; site: Site) compares {
+            a, Operand::Slot(b), Relation::Within(Operand::Slot(w)), Form::Deferred(d), site
+        };
         /// `d = [t, 0]`: a boolean slot as a deferred boolean.
         Deferred Lift(d: R2; t: 1;);
         /// `a and b`: a's trap, else (a true) b's.
@@ -1051,9 +1365,9 @@ impl Op {
 
     /// Whether the op compares reals: the places a guard's surface can be (class
     /// [`Class::Compare`], and the deferred comparisons [`Op::TryCompare`] and
-    /// [`Op::TryWithin`]).
+    /// [`Op::TryWithin`]): whether it has a [`Op::comparison`].
     pub fn is_comparison(&self) -> bool {
-        self.class() == Class::Compare || matches!(self, Op::TryCompare(..) | Op::TryWithin(..))
+        self.comparison().is_some()
     }
 }
 
@@ -1303,6 +1617,150 @@ mod tests {
         );
         assert!((line([1.0, 0.0], [0.0, 0.0], [1.0, 1.0]) - 0.5f64.sqrt()).abs() < 1e-15);
         assert!(line([1.0, 0.0], [2.0, 2.0], [2.0, 2.0]).is_nan(), "no line");
+    }
+
+    /// Every operand of `op`, laid out at slots 0, 2, 4 (a real's second slot unused), from the
+    /// grids: reals for a real operand, vectors of the components for a vector's.
+    fn each_operand_frame(
+        op: Op,
+        reals: &[f64],
+        components: &[f64],
+        mut visit: impl FnMut(&[f64]),
+    ) {
+        let reads: Vec<(Slot, u8)> = op.reads().iter().collect();
+        let mut frame = [0.0f64; 12];
+        let choices: Vec<usize> = reads
+            .iter()
+            .map(|&(_, w)| {
+                if w == 1 {
+                    reals.len()
+                } else {
+                    components.len().pow(2)
+                }
+            })
+            .collect();
+        let mut at = vec![0usize; reads.len()];
+        loop {
+            for (k, &(s, w)) in reads.iter().enumerate() {
+                if w == 1 {
+                    frame[s as usize] = reals[at[k]];
+                } else {
+                    frame[s as usize] = components[at[k] / components.len()];
+                    frame[s as usize + 1] = components[at[k] % components.len()];
+                }
+            }
+            visit(&frame);
+            // The next combination, or the end.
+            let mut k = 0;
+            loop {
+                if k == at.len() {
+                    return;
+                }
+                at[k] += 1;
+                if at[k] < choices[k] {
+                    break;
+                }
+                at[k] = 0;
+                k += 1;
+            }
+        }
+    }
+
+    #[test]
+    fn each_arithmetic_op_is_undefined_exactly_where_its_column_says() {
+        // Finite operands far from overflow (0, ±0, ±tiny, ±1, …, lo > hi and lo = hi among
+        // the triples, equal vectors and the zero vector among the pairs): the result (a
+        // component of it) is NaN or infinite exactly where the column says.
+        let reals = [
+            0.0, -0.0, 1e-100, -1e-100, 0.5, -0.5, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0,
+        ];
+        let components = [0.0, -0.0, 1e-100, -1.0, 0.5, 2.0];
+        let mut partial = Vec::new();
+        for &(kind, slots, imms) in ARITH {
+            let op = kind.make(6, &[0, 2, 4][..slots], &[0.6, 0.8][..imms]);
+            let (d, w) = op.writes().unwrap();
+            let undefined = op.undefined();
+            let mut cases = [0usize; 2];
+            each_operand_frame(op, &reals, &components, |operands| {
+                let mut f = operands.to_vec();
+                op.exec(&mut f, &mut 0).unwrap();
+                let bad = f[d as usize..(d + w as Slot) as usize]
+                    .iter()
+                    .any(|x| !x.is_finite());
+                assert_eq!(
+                    bad,
+                    undefined.holds(operands),
+                    "{op:?} at {:?}: the result is {:?}, the column {undefined:?}",
+                    &operands[..6],
+                    &f[d as usize..(d + w as Slot) as usize],
+                );
+                for (k, case) in undefined.cases().enumerate() {
+                    cases[k] += case.iter().all(|c| c.holds(operands)) as usize;
+                }
+            });
+            // Each case is met on the grid: none is vacuous.
+            for (k, _) in undefined.cases().enumerate() {
+                assert!(cases[k] > 0, "{op:?}: case {k} never holds on the grid");
+            }
+            if !undefined.is_total() {
+                partial.push(kind);
+            }
+        }
+        use Kind::*;
+        let functions = [Sqrt, Ln, Clamp, Unit, Limit, LineDist];
+        assert!(functions.iter().all(|k| partial.contains(k)), "{partial:?}");
+        assert_eq!(partial.len(), 11, "{partial:?}");
+    }
+
+    #[test]
+    fn each_comparison_op_states_what_it_compares() {
+        use Form::*;
+        let cases = [
+            (Op::Compare(9, 1, 2, Cmp::Le, 0.5, 3), Value(9)),
+            (Op::Within(9, 1, 2, 4, 3), Value(9)),
+            (Op::Branch(1, 2, Cmp::Le, 0.5, 3, 7), Branch(7)),
+            (Op::BranchWithin(1, 2, 4, 3, 7), Branch(7)),
+            (Op::BranchK(1, Cmp::Le, 2.5, 3, 7), Branch(7)),
+            (Op::BranchWithinK(1, 2.0, 0.25, 3, 7), Branch(7)),
+            (Op::TryCompare(9, 1, 2, Cmp::Le, 0.5, 3), Deferred(9)),
+            (Op::TryWithin(9, 1, 2, 4, 3), Deferred(9)),
+        ];
+        // Slot 1 = 2.2, 2 = 2.0, 4 = 0.25: 2.2 <= 2 + 0.5 holds, |2.2 − 2| < 0.25 holds.
+        let mut f = [0.0; 12];
+        (f[1], f[2], f[4]) = (2.2, 2.0, 0.25);
+        for (op, form) in cases {
+            let c = op.comparison().unwrap();
+            assert_eq!((c.a, c.form, c.site), (1, form, 3), "{op:?}");
+            assert!(op.is_comparison());
+            let sf = c.surface(|s| f[s as usize]);
+            assert!(sf.test.holds(sf.s), "{op:?}: {}", sf.s);
+            assert!(sf.operands().iter().all(|x| x.is_finite()));
+            // The machine agrees: a value of 1, no jump, or a true deferred boolean.
+            let mut g = f;
+            let mut pc = 0;
+            op.exec(&mut g, &mut pc).unwrap();
+            assert_eq!(pc, 1, "{op:?}");
+            if let Value(d) | Deferred(d) = form {
+                assert_eq!(g[d as usize], 1.0, "{op:?}");
+            }
+        }
+        let k = Op::BranchK(1, Cmp::Le, 2.5, 3, 7).comparison().unwrap();
+        assert_eq!(
+            (k.b, k.relation),
+            (Operand::Imm(2.5), Relation::Order(Cmp::Le, 0.0))
+        );
+        assert_eq!(k.slots().collect::<Vec<_>>(), [1]);
+        let w = Op::BranchWithin(1, 2, 4, 3, 7).comparison().unwrap();
+        assert_eq!(w.slots().collect::<Vec<_>>(), [1, 2, 4]);
+        assert!(w.same_test(&Op::TryWithin(0, 1, 2, 4, 8).comparison().unwrap()));
+        for op in [
+            Op::Add(0, 1, 2),
+            Op::JumpIfFalse(1, 3),
+            Op::CheckFinite(1, 1, 0),
+            Op::AndT(0, 2, 4),
+        ] {
+            assert!(op.comparison().is_none() && !op.is_comparison(), "{op:?}");
+        }
     }
 
     #[test]
