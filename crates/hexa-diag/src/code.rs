@@ -366,11 +366,13 @@ its ranges and invariant, resets where their edge fires, each over every value a
 (as for `dead-edge`). Proved defined by interval evaluation, which knows what the domain's
 comparisons say (where `norm(e) < r` is false, norm(e) ≥ r, so a division by it is defined) and
 that a component of e/|e| is in [-1, 1]; flagged with a point where the compiled code traps
-(0/0, x/0, ln or sqrt of a negative), sampled from the declared or default ranges or, for a
-single point such as the zero of a divisor, solved for by Newton steps from samples. Such a
-point is in the behaviour's domain; whether a run reaches it is not established: exclude it
-with an invariant or a guard if none can. Without declared ranges a sum or product of variables may overflow for huge values,
-and the proof then rests on the sampled ranges (`--explain undefined-value FILE` says so). A
+(0/0, x/0, ln or sqrt of a negative, `clamp` with lo > hi), sampled from the declared or default
+ranges or, for a single point or a thin set where an operation is undefined (the zero of a
+divisor, `unit([0, 0])`, `line_dist` with a = b, `limit([0, 0], 0)`), solved for by Newton steps
+from samples. Such a point is in the behaviour's domain; whether a run reaches it is not
+established: exclude it with an invariant or a guard if none can. Without declared ranges a sum
+or product of variables may overflow for huge values, and the proof then rests on the sampled
+ranges (`--explain undefined-value FILE` says so). A
 run stops with this code at the first value that is not a finite number.
 
     param n = ln(-1)                      // an error: no finite value
