@@ -39,8 +39,8 @@ fn a_traced_robot_runs_steps_allocate_nothing_on_its_thread_after_the_start() {
     let code = compile(model, CompileOptions::default());
     let options = config.options(Options::default()).unwrap();
     let (plant, state) = hexa::sim::prepare(scenario, options.dt_s).unwrap();
-    let path = std::env::temp_dir().join(format!("hexa-alloc-{}.csv", std::process::id()));
-    let output = Output::create(&path).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let output = Output::create(&dir.path().join("trace.csv")).unwrap();
     let trace = Trace::new(output, model, &code, (options.dt_s, 1), plant.names()).unwrap();
     let mut traced = Traced {
         trace,
@@ -53,7 +53,6 @@ fn a_traced_robot_runs_steps_allocate_nothing_on_its_thread_after_the_start() {
     assert_eq!(error, None);
     let written = output.unwrap().commit().unwrap().path;
     let text = std::fs::read_to_string(&written).unwrap();
-    std::fs::remove_file(&written).unwrap();
     // Every row is in the file, after the header.
     assert_eq!(text.lines().count() as u64, summary.steps + 2);
     assert_eq!(count.rows, summary.steps + 1);

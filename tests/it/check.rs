@@ -2,6 +2,7 @@
 //! automata in `automata/`: each case must or must not be flagged with a code. The tests read a
 //! finding's data (its standing, witness, certificate), never its notes.
 
+use crate::cli::{run as hexa, Ran};
 use hexa::diag::finding::{Certificate, Confirmation, DwellBound, RunEnd, RunResult};
 use hexa::diag::{Code, Diagnostic, Search, Standing, Witness};
 use hexa_check::{self as analysis, Options, Report};
@@ -294,7 +295,7 @@ fn check_the_behaviour_sets_decide_every_search() {
     let mut args: Vec<&str> = files.iter().map(String::as_str).collect();
     args.extend(["--deny", "warnings", "--deny", "undecided"]);
     let (code, _, err) = hexa_check(&args);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert_eq!(
         err.matches("every search decided").count(),
         files.len(),
@@ -696,7 +697,8 @@ fn check_limit_and_line_dist_are_searched_where_their_column_says_they_are_undef
     // partiality column gives: limit([0, 0], 0) at p = goal, line_dist(goal, start, p) at
     // p = start; where an edge leaves before, or an `if` reads it only apart, proved defined.
     // (the file, the point the witness's p must be: the input `goal`, the parameter `start`)
-    let cases: [(&str, fn(&Witness) -> [f64; 2]); 2] = [
+    type Point = fn(&Witness) -> [f64; 2];
+    let cases: [(&str, Point); 2] = [
         ("limit_undefined", |w| vec2(w, "goal")),
         ("line_dist_undefined", |_| [1.0, 2.0]),
     ];
@@ -884,17 +886,12 @@ fn check_proofs_over_unbounded_variables_hold_for_every_value() {
 #[test]
 fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
     // `hexa check` once hung (over 150 s, no output) on the first file.
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "tests/check/huge_trig.ha",
-            "tests/check/unbounded_far_edge.ha",
-            "tests/check/unbounded_dead_edge.ha",
-        ])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    let (code, _, err) = hexa_check(&[
+        "tests/check/huge_trig.ha",
+        "tests/check/unbounded_far_edge.ha",
+        "tests/check/unbounded_dead_edge.ha",
+    ]);
+    assert_eq!(code, 0, "{err}");
     assert!(err.contains("huge_trig.ha:20:20"), "{err}");
     assert!(
         !err.contains("--> tests/check/unbounded_far_edge.ha:"),
@@ -905,12 +902,8 @@ fn check_cli_ends_on_huge_angles_and_unbounded_variables() {
 #[test]
 fn check_nonfinite_initial_value_is_an_error_at_its_line_and_run_refuses() {
     for cmd in ["check", "run"] {
-        let out = crate::cli::hexa()
-            .args([cmd, "tests/ui/undefined_initial.ha"])
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        let (code, _, err) = hexa(&[cmd, "tests/ui/undefined_initial.ha"]);
+        assert_eq!(code, 1, "{cmd}: {err}");
         assert!(
             err.contains("error[undefined-value]: the initial value of `x` is not a finite number")
                 && err.contains("tests/ui/undefined_initial.ha:7:15"),
@@ -940,63 +933,30 @@ fn check_tiny_budgets_end_undecided_without_panicking() {
 
 #[test]
 fn check_cli_explains_codes_and_writes_witness_runs() {
-    let out = crate::cli::hexa()
-        .args(["check", "--explain", "chattering"])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8_lossy(&out.stdout);
+    let (code, text, _) = hexa_check(&["--explain", "chattering"]);
+    assert_eq!(code, 0);
     assert!(text.starts_with("chattering:") && text.contains("pos -> neg"));
-    let dir = std::env::temp_dir().join(format!("hexa-check-witness-{}", std::process::id()));
-    let out = crate::cli::hexa()
-        .args(["check", "tests/check/sign.ha", "--witness"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let csv = std::fs::read_to_string(crate::at(dir.join("sign-chattering-1.csv"))).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("witness");
+    let (code, _, err) = hexa_check(&["tests/check/sign.ha", "--witness", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(dir.join("sign-chattering-1.csv")).unwrap();
     assert!(csv.starts_with("t,behaviour,edge,x"));
     assert!(csv.lines().filter(|l| l.contains("pos -> neg")).count() >= 10);
-    let _ = std::fs::remove_dir_all(&dir);
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "tests/check/thermostat_hysteresis.ha",
-            "--explain",
-            "zeno",
-        ])
-        .output()
-        .unwrap();
-    assert!(String::from_utf8_lossy(&out.stdout).contains("non-Zeno certificate"));
+    let (_, out, _) = hexa_check(&["tests/check/thermostat_hysteresis.ha", "--explain", "zeno"]);
+    assert!(out.contains("non-Zeno certificate"), "{out}");
 }
 
 #[test]
 fn check_cli_explains_every_code_and_refuses_unknown_ones() {
     // `--explain exact-equality` once answered "no explanation": only analysis codes had one.
     for code in Code::ALL {
-        let out = crate::cli::hexa()
-            .args(["check", "--explain", code.as_str()])
-            .output()
-            .unwrap();
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert!(
-            out.status.success(),
-            "{code}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let (status, text, err) = hexa_check(&["--explain", code.as_str()]);
+        assert_eq!(status, 0, "{code}: {err}");
         assert_eq!(text.trim_end(), code.explanation(), "{code}");
     }
-    let out = crate::cli::hexa()
-        .args(["check", "--explain", "exact-equalty"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (code, _, err) = hexa_check(&["--explain", "exact-equalty"]);
+    assert_eq!(code, 2);
     assert!(
         err.contains("`exact-equalty` is not a finding code") && err.contains("exact-equality"),
         "{err}"
@@ -1005,18 +965,14 @@ fn check_cli_explains_every_code_and_refuses_unknown_ones() {
 
 #[test]
 fn check_json_carries_standing_witness_and_certificate_as_fields() {
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "--format",
-            "json",
-            "tests/check/sign.ha",
-            "tests/ui/unused.ha",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+    let (code, out, err) = hexa_check(&[
+        "--format",
+        "json",
+        "tests/check/sign.ha",
+        "tests/ui/unused.ha",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
@@ -1253,13 +1209,9 @@ fn check_more_effort_decides_what_the_default_leaves_open() {
     assert_eq!(timed.diagnostics, more.diagnostics);
 }
 
-fn hexa_check(args: &[&str]) -> (Option<i32>, String, String) {
-    let out = crate::cli::hexa().arg("check").args(args).output().unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+/// `hexa check` with `args`, by the tests' one runner.
+fn hexa_check(args: &[&str]) -> Ran {
+    hexa(&[&["check"], args].concat())
 }
 
 #[test]
@@ -1270,7 +1222,7 @@ fn check_cli_ends_each_file_with_its_account() {
         "tests/check/sliding_far_away.ha",
         "tests/ui/cycle.ha",
     ]);
-    assert_eq!(code, Some(2), "{err}");
+    assert_eq!(code, 2, "{err}");
     let accounts: Vec<&str> = err
         .lines()
         .filter(|l| l.contains(".ha: ") && l.contains(" errors, ") || l.contains(" error, "))
@@ -1292,7 +1244,7 @@ fn check_cli_ends_each_file_with_its_account() {
     );
     // Under a time budget the account says which budget the result is that of.
     let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--time-budget", "600s"]);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("every search decided (within the time budget of 600 s: the result of `--budget 16000`, round 3 of 3)"),
         "{err}"
@@ -1302,7 +1254,7 @@ fn check_cli_ends_each_file_with_its_account() {
 #[test]
 fn check_cli_deny_undecided_makes_open_searches_errors() {
     let (code, _, err) = hexa_check(&["tests/check/needs_budget.ha", "--deny", "undecided"]);
-    assert_eq!(code, Some(1), "{err}");
+    assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("error[dead-edge]: the guard of `a -> b` cannot hold in `a` [not decided within the budget]")
             && err.contains("--> tests/check/needs_budget.ha:21:13")
@@ -1317,12 +1269,12 @@ fn check_cli_deny_undecided_makes_open_searches_errors() {
         "--deny",
         "undecided",
     ];
-    assert_eq!(hexa_check(&args).0, Some(0));
+    assert_eq!(hexa_check(&args).0, 0);
     let args = [&args[..], &["--deny", "warnings"]].concat();
-    assert_eq!(hexa_check(&args).0, Some(1));
+    assert_eq!(hexa_check(&args).0, 1);
     // What rests on the sampled ranges is no proof: it counts as undecided.
     let (code, _, err) = hexa_check(&["tests/check/sliding_far_away.ha", "--deny", "undecided"]);
-    assert_eq!(code, Some(1), "{err}");
+    assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("error[chattering]") && err.contains("rests on the sampled ranges"),
         "{err}"
@@ -1330,7 +1282,7 @@ fn check_cli_deny_undecided_makes_open_searches_errors() {
     // A file where every search is decided passes.
     assert_eq!(
         hexa_check(&["tests/check/timer.ha", "--deny", "undecided"]).0,
-        Some(0)
+        0
     );
 }
 
@@ -1342,7 +1294,7 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
         "tests/check/needs_budget.ha",
         "tests/check/sliding_far_away.ha",
     ]);
-    assert_eq!(code, Some(0));
+    assert_eq!(code, 0);
     let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
@@ -1379,7 +1331,7 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
 fn check_cli_time_budget_takes_seconds_or_milliseconds() {
     for bad in ["0s", "-1s", "2x", "1e9s", "nan", "ms"] {
         let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", bad]);
-        assert_eq!(code, Some(2), "{bad}: {err}");
+        assert_eq!(code, 2, "{bad}: {err}");
         assert!(
             err.contains("--time-budget") && err.contains("`2s` or `500ms`"),
             "{bad}: {err}"
@@ -1387,11 +1339,11 @@ fn check_cli_time_budget_takes_seconds_or_milliseconds() {
     }
     // A budget too short for the first round ends it all the same, and the account says so.
     let (code, _, err) = hexa_check(&["automata/navigation.ha", "--time-budget", "1ms"]);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(err.contains("time budget of 0.001 s"), "{err}");
     // Milliseconds are read too; the budget is generous so that no load can cut round 1 short.
     let (code, _, err) = hexa_check(&["tests/check/timer.ha", "--time-budget", "600000ms"]);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(err.contains("every search decided (within the time budget of 600 s: the result of `--budget 1000`, round 1 of 1)"), "{err}");
 }
 
@@ -1670,7 +1622,7 @@ fn check_the_baselines_decide_every_search() {
         "--deny",
         "undecided",
     ]);
-    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(code, 0, "{err}");
     assert_eq!(err.matches("every search decided").count(), 4, "{err}");
     for path in ["automata/bug0.ha", "automata/wall_follower.ha"] {
         let r = analyse(path);

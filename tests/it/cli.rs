@@ -4,7 +4,7 @@
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
 use std::time::Duration;
 
 /// The `hexa` binary, to run in the repository's root (the other test modules share it).
@@ -14,15 +14,43 @@ pub fn hexa() -> Command {
     c
 }
 
-/// Runs `hexa` with `args` in the repository's root (the other test modules share it).
-pub fn run(args: &[&str]) -> Output {
-    hexa().args(args).output().expect("run hexa")
+/// What a run of the binary gave: its exit code, its stdout and its stderr, as text.
+pub type Ran = (i32, String, String);
+
+/// Runs `hexa` with `args` in the repository's root, to its end. With [`output`] (a command set
+/// up otherwise: stdin, environment, a shell around it) and [`finish`] (a child a test spawned),
+/// the one way every test reads how a run of the binary ended.
+pub fn run(args: &[&str]) -> Ran {
+    output(hexa().args(args))
+}
+
+/// Runs the command (`hexa()` with what the test gives it) to its end.
+pub fn output(command: &mut Command) -> Ran {
+    ran(command.output().expect("run hexa"))
+}
+
+/// Waits for a child the test spawned (its stdout and stderr piped, or not read) to end.
+pub fn finish(child: Child) -> Ran {
+    ran(child.wait_with_output().expect("wait for hexa"))
+}
+
+/// The exit code and the output as text; a run that a signal ended (no code) fails the test.
+fn ran(out: Output) -> Ran {
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let Some(code) = out.status.code() else {
+        panic!("hexa ended by a signal ({}): {stderr}", out.status)
+    };
+    (
+        code,
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr,
+    )
 }
 
 /// Runs `hexa` with `args` as `run` does, but kills it and fails once it has run for about
 /// `patience` (counted in the sleeps between polls, no clock read): a guard against a hang, not
 /// a timing assertion.
-pub fn run_within(args: &[&str], patience: Duration) -> Output {
+pub fn run_within(args: &[&str], patience: Duration) -> Ran {
     let mut child = hexa()
         .args(args)
         .stdout(Stdio::piped())
@@ -52,23 +80,21 @@ pub fn run_within(args: &[&str], patience: Duration) -> Output {
         std::thread::sleep(poll);
         waited += poll;
     };
-    Output {
+    ran(Output {
         status,
         stdout: stdout.join().unwrap(),
         stderr: stderr.join().unwrap(),
-    }
+    })
 }
 
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-/// A fresh, empty directory for one test.
-pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("hexa-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A file named `name` holding `bytes`, in a temporary directory of its own, and its path: the
+/// directory lasts as long as the `TempDir` returned.
+pub fn temp_file(name: &str, bytes: &[u8]) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, bytes).unwrap();
+    let path = path.to_str().unwrap().to_string();
+    (dir, path)
 }
 
 pub fn names_in(dir: &Path) -> Vec<String> {
@@ -170,44 +196,41 @@ fn numeric_options_out_of_range_are_refused_naming_the_option_and_its_range() {
         ),
     ];
     for (args, option, range) in cases {
-        let out = run(args);
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        let (code, out, err) = run(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
         assert!(
             err.contains(option) && err.contains(range),
             "{args:?}: {err}"
         );
         assert!(!err.contains("unexpected argument"), "{args:?}: {err}");
-        assert!(out.stdout.is_empty(), "{args:?}: nothing ran");
+        assert!(out.is_empty(), "{args:?}: nothing ran");
     }
 }
 
 #[test]
 fn a_scenario_step_out_of_range_is_refused_at_its_line() {
-    let dir = scratch("scenario-dt");
-    let s = dir.join("tiny.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let s = dir.path().join("tiny.toml");
     std::fs::write(&s, "name = \"tiny\"\ngoal = [0, 1]\ndt = 1e-12\n").unwrap();
-    let out = run(&[
+    let (code, _, err) = run(&[
         "run",
         "automata/navigation.ha",
         "--scenario",
         s.to_str().unwrap(),
     ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("tiny.toml:3:6") && err.contains("`dt`"),
         "{err}"
     );
     assert!(err.contains("at least 1e-9"), "{err}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_run_of_more_than_1e8_steps_is_announced_before_it_starts() {
     // At rest at once, so the run itself is short whatever its step count.
-    let dir = scratch("many-steps");
-    let src = dir.join("still.ha");
+    let dir = tempfile::tempdir().unwrap();
+    let src = dir.path().join("still.ha");
     std::fs::write(
         &src,
         "automaton still\nvar x: real = 0\nbehaviour a { der x = 0 }\ninitial a\n",
@@ -224,22 +247,21 @@ fn a_run_of_more_than_1e8_steps_is_announced_before_it_starts() {
         "--until",
         "1",
     ];
-    let out = run(&args);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
     assert!(
         err.contains("warning") && err.contains("1.0e9 steps"),
         "{err}"
     );
     // 1e6 steps: no warning.
-    let out = run(&["run", src, "--dt", "1e-3", "--until", "1000"]);
-    assert!(!stderr(&out).contains("steps"), "{}", stderr(&out));
-    std::fs::remove_dir_all(&dir).ok();
+    let (_, _, err) = run(&["run", src, "--dt", "1e-3", "--until", "1000"]);
+    assert!(!err.contains("steps"), "{err}");
 }
 
 #[test]
 fn two_outputs_naming_one_file_are_refused_before_anything_is_written() {
-    let dir = scratch("same-path");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let f = dir.join("f");
     let svg = dir.join("f.svg");
     let same_by_another_name = dir.join(".").join("f.svg");
@@ -276,27 +298,26 @@ fn two_outputs_naming_one_file_are_refused_before_anything_is_written() {
     for (extra, word) in cases {
         let mut args = vec!["run", "automata/navigation.ha", "--quiet"];
         args.extend(&extra);
-        let out = run(&args);
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(2), "{extra:?}: {err}");
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{extra:?}: {err}");
         assert!(err.contains(word), "{extra:?}: {err}");
-        assert!(names_in(&dir).is_empty(), "{extra:?}: {:?}", names_in(&dir));
+        assert!(names_in(dir).is_empty(), "{extra:?}: {:?}", names_in(dir));
     }
     // An output that is the automaton itself.
     let ha = dir.join("ball.ha");
     std::fs::copy(crate::at("examples/findings/bouncing_ball.ha"), &ha).unwrap();
     let before = std::fs::read(crate::at(&ha)).unwrap();
-    let out = run(&["run", ha.to_str().unwrap(), "--out", ha.to_str().unwrap()]);
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(stderr(&out).contains("automaton"), "{}", stderr(&out));
+    let (code, _, err) = run(&["run", ha.to_str().unwrap(), "--out", ha.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("automaton"), "{err}");
     assert_eq!(std::fs::read(crate::at(&ha)).unwrap(), before);
-    assert_eq!(names_in(&dir), ["ball.ha"]);
-    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(names_in(dir), ["ball.ha"]);
 }
 
 #[test]
 fn no_file_is_created_before_the_run_can_start() {
-    let dir = scratch("no-file");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let csv = dir.join("nav.csv");
     let events = dir.join("nav.jsonl");
     for bad in [
@@ -316,18 +337,18 @@ fn no_file_is_created_before_the_run_can_start() {
             events.to_str().unwrap(),
         ];
         args.extend(bad);
-        let out = run(&args);
-        assert_ne!(out.status.code(), Some(0), "{bad:?}");
-        assert!(names_in(&dir).is_empty(), "{bad:?}: {:?}", names_in(&dir));
+        let (code, _, _) = run(&args);
+        assert_ne!(code, 0, "{bad:?}");
+        assert!(names_in(dir).is_empty(), "{bad:?}: {:?}", names_in(dir));
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn outputs_are_put_in_place_whole_when_the_run_ends() {
     // Two runs of different lengths write the same files at the same time; each file is then
     // one run's whole output (the last to end wins), never a mixture, and no temporary is left.
-    let dir = scratch("two-writers");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let csv = dir.join("t.csv");
     let events = dir.join("t.jsonl");
     let spawn = |until: &str| {
@@ -346,10 +367,10 @@ fn outputs_are_put_in_place_whole_when_the_run_ends() {
             .unwrap()
     };
     let (a, b) = (spawn("3000"), spawn("2000"));
-    let steps = |c: std::process::Child| -> u64 {
-        let out = c.wait_with_output().unwrap();
-        assert_eq!(out.status.code(), Some(0));
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let steps = |c: Child| -> u64 {
+        let (code, out, err) = finish(c);
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         v["steps"].as_u64().unwrap()
     };
     let (sa, sb) = (steps(a), steps(b));
@@ -362,8 +383,7 @@ fn outputs_are_put_in_place_whole_when_the_run_ends() {
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
     assert_eq!(last["event"], "end");
     assert!(last["t"] == 3000.0 || last["t"] == 2000.0, "{last}");
-    assert_eq!(names_in(&dir), ["t.csv", "t.jsonl"]);
-    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(names_in(dir), ["t.csv", "t.jsonl"]);
 }
 
 /// The write end of a pipe whose read end is already closed: every write to it fails with
@@ -404,37 +424,24 @@ fn a_closed_pipe_ends_every_command_quietly() {
     ];
     for args in commands {
         // stdout closed; stderr captured.
-        let out = hexa()
-            .args(*args)
-            .stdout(closed_pipe())
-            .stderr(Stdio::piped())
-            .output()
-            .unwrap();
-        let err = stderr(&out);
+        let (code, _, err) = output(hexa().args(*args).stdout(closed_pipe()));
         assert!(
             !err.contains("panicked") && !err.contains("Broken pipe"),
             "{args:?}: {err}"
         );
-        assert!(
-            out.status.code().is_some_and(|c| c != 101),
-            "{args:?}: {:?}",
-            out.status
-        );
+        assert_ne!(code, 101, "{args:?}: {err}");
         // Both closed, as with `2>&1 | head -1`.
-        let status = hexa()
-            .args(*args)
-            .stdout(closed_pipe())
-            .stderr(closed_pipe())
-            .status()
-            .unwrap();
-        assert!(
-            status.code().is_some_and(|c| c != 101),
-            "{args:?}: {status:?}"
+        let (code, _, _) = output(
+            hexa()
+                .args(*args)
+                .stdout(closed_pipe())
+                .stderr(closed_pipe()),
         );
+        assert_ne!(code, 101, "{args:?}");
     }
     // A pipe that closes after the first line, as `head -1` does, on a large output.
-    let dir = scratch("pipe");
-    let many = dir.join("many.ha");
+    let dir = tempfile::tempdir().unwrap();
+    let many = dir.path().join("many.ha");
     let mut src = String::from("automaton many\n");
     for i in 0..4000 {
         src.push_str(&format!("param p{i} = {i}\n"));
@@ -464,11 +471,10 @@ fn a_closed_pipe_ends_every_command_quietly() {
             String::new()
         };
         assert!(!line.is_empty(), "{format}");
-        let status = child.wait().unwrap();
-        assert_eq!(status.code(), Some(0), "{format}: {err_text}");
+        let (code, _, _) = finish(child);
+        assert_eq!(code, 0, "{format}: {err_text}");
         assert!(!err_text.contains("panicked"), "{format}: {err_text}");
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A robot run that lasts: the paper's simulation I with the goal 1 km away, so that it meets
@@ -592,8 +598,9 @@ fn sigint_and_sigterm_end_the_run_after_a_whole_step_with_its_summary_and_end_ev
 
 #[cfg(unix)]
 fn interrupt_a_run(signal: &str) {
-    let dir = scratch(&format!("signal{signal}"));
-    let (mut child, csv, events) = long_run(&dir);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (mut child, csv, events) = long_run(dir);
     let pid = child.id();
     let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
     wait_for_row_past(&mut child, &partial_csv, 25.0);
@@ -602,16 +609,15 @@ fn interrupt_a_run(signal: &str) {
         .status()
         .unwrap();
     assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(130), "{signal}: {err}");
-    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (code, out, err) = finish(child);
+    assert_eq!(code, 130, "{signal}: {err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(summary["end"]["kind"], "interrupted", "{summary}");
     let steps = summary["steps"].as_u64().unwrap();
     assert!(steps > 2500, "{steps}");
     // The files are kept under names that say they are partial; none is in place.
     assert_eq!(
-        names_in(&dir),
+        names_in(dir),
         ["far.toml", "nav.csv.partial", "nav.jsonl.partial"]
     );
     assert!(!csv.exists() && !events.exists());
@@ -625,16 +631,16 @@ fn interrupt_a_run(signal: &str) {
     assert_eq!(last["event"], "end");
     assert_eq!(last["reason"], "interrupted");
     assert_eq!(last["t"], summary["t_end"]);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[cfg(unix)]
 #[test]
 fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
-    let dir = scratch("sigkill");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     // A trace of an earlier run stays as it is until the new run ends.
     std::fs::write(dir.join("nav.csv"), "an earlier run\n").unwrap();
-    let (mut child, csv, _) = long_run(&dir);
+    let (mut child, csv, _) = long_run(dir);
     let pid = child.id();
     let partial_csv = dir.join(format!("nav.csv.{pid}.partial"));
     wait_for_row_past(&mut child, &partial_csv, 25.0);
@@ -652,7 +658,6 @@ fn after_kill_9_the_files_hold_whole_rows_and_the_events_are_not_behind() {
     let events =
         std::fs::read_to_string(crate::at(dir.join(format!("nav.jsonl.{pid}.partial")))).unwrap();
     check_trace_against_events(&trace, &events, true);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// How a case of the exit-code table is run.
@@ -686,7 +691,8 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         .collect();
     assert!(rows.len() >= 4, "{rows:?}");
 
-    let dir = scratch("exit-table");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let write = |name: &str, text: &str| {
         let p = dir.join(name);
         std::fs::write(&p, text).unwrap();
@@ -949,69 +955,63 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
         );
         let (status, err) = match how {
             How::Args(a) => {
-                let out = hexa().args(a).output().unwrap();
-                (out.status.code(), stderr(&out))
+                let (code, _, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+                (code, err)
             }
             #[cfg(unix)]
             How::SmallDisk(a, says) => {
-                let out = Command::new("sh")
-                    .arg("-c")
-                    .arg("trap '' XFSZ; ulimit -f 1; exec \"$@\"")
-                    .arg("sh")
-                    .arg(env!("CARGO_BIN_EXE_hexa"))
-                    .args(a)
-                    .current_dir(root!())
-                    .output()
-                    .unwrap();
-                let err = stderr(&out);
+                let (code, out, err) = output(
+                    Command::new("sh")
+                        .arg("-c")
+                        .arg("trap '' XFSZ; ulimit -f 1; exec \"$@\"")
+                        .arg("sh")
+                        .arg(env!("CARGO_BIN_EXE_hexa"))
+                        .args(a)
+                        .current_dir(root!()),
+                );
                 assert!(err.contains(says), "{err}");
                 if a[0] == "run" {
-                    assert!(
-                        !out.stdout.is_empty(),
-                        "the run ended: its summary is printed"
-                    );
+                    assert!(!out.is_empty(), "the run ended: its summary is printed");
                 }
-                (out.status.code(), err)
+                (code, err)
             }
             #[cfg(unix)]
             How::StdoutFull(a) => {
-                let out = Command::new("sh")
-                    .arg("-c")
-                    .arg("trap '' XFSZ; ulimit -f 0; exec \"$@\" > \"$STDOUT_FILE\"")
-                    .arg("sh")
-                    .arg(env!("CARGO_BIN_EXE_hexa"))
-                    .args(a)
-                    .env("STDOUT_FILE", dir.join("stdout.txt"))
-                    .current_dir(root!())
-                    .output()
-                    .unwrap();
-                let err = stderr(&out);
+                let (code, _, err) = output(
+                    Command::new("sh")
+                        .arg("-c")
+                        .arg("trap '' XFSZ; ulimit -f 0; exec \"$@\" > \"$STDOUT_FILE\"")
+                        .arg("sh")
+                        .arg(env!("CARGO_BIN_EXE_hexa"))
+                        .args(a)
+                        .env("STDOUT_FILE", dir.join("stdout.txt"))
+                        .current_dir(root!()),
+                );
                 assert!(
                     err.contains("error: cannot write to stdout: File too large"),
                     "{err}"
                 );
-                (out.status.code(), err)
+                (code, err)
             }
             #[cfg(unix)]
             How::Interrupted => {
-                let sub = scratch("exit-table-int");
-                let (mut child, _, _) = long_run(&sub);
+                let sub = tempfile::tempdir().unwrap();
+                let (mut child, _, _) = long_run(sub.path());
                 let pid = child.id();
                 wait_for_row_past(
                     &mut child,
-                    &sub.join(format!("nav.csv.{pid}.partial")),
+                    &sub.path().join(format!("nav.csv.{pid}.partial")),
                     25.0,
                 );
                 Command::new("kill")
                     .args(["-INT", &pid.to_string()])
                     .status()
                     .unwrap();
-                let out = child.wait_with_output().unwrap();
-                std::fs::remove_dir_all(&sub).ok();
-                (out.status.code(), stderr(&out))
+                let (code, _, err) = finish(child);
+                (code, err)
             }
         };
-        assert_eq!(status, Some(*code), "{words}: {err}");
+        assert_eq!(status, *code, "{words}: {err}");
         assert!(!err.contains("panicked"), "{words}: {err}");
         // An error after the work says what of it was kept.
         if *code == 1
@@ -1028,51 +1028,48 @@ fn every_row_of_the_readmes_exit_code_table_holds() {
             "no case for row {code}"
         );
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn cli_version_and_completions_for_each_shell() {
-    let v = run(&["--version"]);
-    assert!(v.status.success());
-    let text = String::from_utf8_lossy(&v.stdout).into_owned();
+    let (code, text, _) = run(&["--version"]);
+    assert_eq!(code, 0);
     assert_eq!(text.trim(), format!("hexa {}", env!("CARGO_PKG_VERSION")));
     for (shell, mark) in [
         ("bash", "_hexa()"),
         ("zsh", "#compdef hexa"),
         ("fish", "complete -c hexa"),
     ] {
-        let out = run(&["completions", shell]);
-        assert!(out.status.success(), "{shell}: {}", stderr(&out));
-        let text = String::from_utf8_lossy(&out.stdout).into_owned();
+        let (code, text, err) = run(&["completions", shell]);
+        assert_eq!(code, 0, "{shell}: {err}");
         assert!(text.contains(mark), "{shell}: no `{mark}`");
         // The subcommands and their options are completed.
         for word in ["check", "run", "scenario", "color"] {
             assert!(text.contains(word), "{shell}: no `{word}`");
         }
     }
-    let out = run(&["completions", "tcsh"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("possible values"), "{}", stderr(&out));
+    let (code, _, err) = run(&["completions", "tcsh"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("possible values"), "{err}");
 }
 
 #[test]
 fn cli_color_follows_the_flag_in_every_position() {
     let file = "tests/ui/type_errors.ha";
-    let esc = |out: &Output| stderr(out).contains('\u{1b}');
+    let esc = |(_, _, err): Ran| err.contains('\u{1b}');
     // The tests' stderr is no terminal: `auto` does not colour; `always` does, even with
     // NO_COLOR set; `never` does not.
-    assert!(!esc(&run(&["check", file])));
-    let always = hexa()
-        .args(["--color", "always", "check", file])
-        .env("NO_COLOR", "1")
-        .output()
-        .unwrap();
-    assert!(esc(&always));
-    assert!(esc(&run(&["check", file, "--color", "always"])));
-    assert!(!esc(&run(&["check", "--color", "never", file])));
-    let run_always = run(&["run", "--color=always", "tests/ui/type_errors.ha"]);
-    assert!(esc(&run_always), "{}", stderr(&run_always));
-    let bad = run(&["--color", "sometimes", "check", file]);
-    assert_eq!(bad.status.code(), Some(2));
+    assert!(!esc(run(&["check", file])));
+    let always = output(
+        hexa()
+            .args(["--color", "always", "check", file])
+            .env("NO_COLOR", "1"),
+    );
+    assert!(esc(always));
+    assert!(esc(run(&["check", file, "--color", "always"])));
+    assert!(!esc(run(&["check", "--color", "never", file])));
+    let (_, _, err) = run(&["run", "--color=always", "tests/ui/type_errors.ha"]);
+    assert!(err.contains('\u{1b}'), "{err}");
+    let (code, _, _) = run(&["--color", "sometimes", "check", file]);
+    assert_eq!(code, 2);
 }

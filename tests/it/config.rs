@@ -2,14 +2,9 @@
 //! and the parameter overrides, each with where it came from; and the commands that use it
 //! (`hexa run`, `hexa check --scenario --dt`).
 
-use super::cli::run as hexa;
+use super::cli::{run as hexa, Ran};
 use hexa::config::{Config, ConfigError, Origin, Place, Request};
 use hexa_core::sema::model::{Model, Value};
-use std::process::Output;
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 fn text(path: &str) -> String {
     std::fs::read_to_string(crate::at(format!("{}/{path}", root!()))).unwrap()
@@ -199,10 +194,10 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
         "--scenario",
         "examples/scenarios/sim1.toml",
     ]);
-    assert_eq!(embedded.status.code(), Some(1), "{}", stderr(&embedded));
-    assert_eq!(given.status.code(), Some(1), "{}", stderr(&given));
-    let summary = |o: &Output| {
-        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(embedded.0, 1, "{}", embedded.2);
+    assert_eq!(given.0, 1, "{}", given.2);
+    let summary = |(_, out, _): &Ran| {
+        let mut v: serde_json::Value = serde_json::from_str(out).unwrap();
         v.as_object_mut().unwrap().remove("wall_s");
         v.as_object_mut().unwrap().remove("steps_per_s");
         v
@@ -215,11 +210,10 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
         .position(|l| l.starts_with("lambda"))
         .unwrap()
         + 1;
-    for (out, file) in [
+    for ((_, _, err), file) in [
         (&embedded, "examples/scenarios/sim1.toml (embedded)"),
         (&given, "examples/scenarios/sim1.toml"),
     ] {
-        let err = stderr(out);
         assert!(
             err.contains(&format!("{file}:{line}:1")) && err.contains("warning[override]"),
             "{err}"
@@ -227,17 +221,15 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
         assert!(!err.contains("--set"), "{err}");
     }
     // The robot automaton whose own v0 breaks its require runs with sim1's.
-    let dir = super::cli::scratch("config-fast");
-    let fast = dir.join("fast.ha");
-    std::fs::write(&fast, FAST).unwrap();
-    let out = hexa(&["run", fast.to_str().unwrap(), "--quiet", "--until", "1"]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
-    std::fs::remove_dir_all(&dir).ok();
+    let (_dir, fast) = super::cli::temp_file("fast.ha", FAST.as_bytes());
+    let (code, _, err) = hexa(&["run", &fast, "--quiet", "--until", "1"]);
+    assert_eq!(code, 0, "{err}");
 }
 
 #[test]
 fn an_unknown_set_is_an_error_on_the_command_line_and_a_bad_scenario_param_at_its_line() {
-    let dir = super::cli::scratch("config-errors");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let csv = dir.join("nav.csv");
     let bad = dir.join("bad.toml");
     std::fs::write(
@@ -245,7 +237,7 @@ fn an_unknown_set_is_an_error_on_the_command_line_and_a_bad_scenario_param_at_it
         "name = \"bad\"\ngoal = [0, 1]\n\n[params]\nv0 = [1, 2]\n",
     )
     .unwrap();
-    let out = hexa(&[
+    let (code, _, err) = hexa(&[
         "run",
         "automata/navigation.ha",
         "--set",
@@ -253,15 +245,14 @@ fn an_unknown_set_is_an_error_on_the_command_line_and_a_bad_scenario_param_at_it
         "--out",
         csv.to_str().unwrap(),
     ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("`--set lamda=1`: `navigation` has no parameter `lamda`")
             && err.contains("command line:1:7")
             && err.contains("did you mean `lambda`?"),
         "{err}"
     );
-    let out = hexa(&[
+    let (code, _, err) = hexa(&[
         "run",
         "automata/navigation.ha",
         "--scenario",
@@ -269,60 +260,42 @@ fn an_unknown_set_is_an_error_on_the_command_line_and_a_bad_scenario_param_at_it
         "--out",
         csv.to_str().unwrap(),
     ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("bad.toml:5:1") && err.contains("`params.v0` gives a `vec2`"),
         "{err}"
     );
     // Nothing is written for a run whose configuration is not valid.
     assert!(!csv.exists());
-    assert_eq!(super::cli::names_in(&dir), ["bad.toml"]);
-    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(super::cli::names_in(dir), ["bad.toml"]);
 }
 
 #[test]
 fn a_step_too_long_for_the_gait_is_shown_where_it_was_set() {
-    let dir = super::cli::scratch("config-dt");
-    let slow = dir.join("slow.toml");
-    std::fs::write(&slow, "name = \"slow\"\ngoal = [0, 1]\ndt = 0.9\n").unwrap();
-    let out = hexa(&["run", "automata/navigation.ha", "--dt", "0.9"]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let (_dir, slow) =
+        super::cli::temp_file("slow.toml", b"name = \"slow\"\ngoal = [0, 1]\ndt = 0.9\n");
+    let (code, _, err) = hexa(&["run", "automata/navigation.ha", "--dt", "0.9"]);
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("--dt 0.9") && err.contains("gait"), "{err}");
-    let out = hexa(&[
-        "run",
-        "automata/navigation.ha",
-        "--scenario",
-        slow.to_str().unwrap(),
-    ]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let (code, _, err) = hexa(&["run", "automata/navigation.ha", "--scenario", &slow]);
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("slow.toml:3:6") && err.contains("gait"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
-    let dir = super::cli::scratch("config-check");
-    let slow = dir.join("slow.toml");
-    std::fs::write(
-        &slow,
-        "name = \"slow\"\ngoal = [0, 1]\n\n[params]\nv0 = 0.01\nlambda = 1\nkappa = 2\n",
-    )
-    .unwrap();
-    let slow = slow.to_str().unwrap();
-    // The file's own values are clean; the scenario's v0 breaks the require.
-    assert_eq!(
-        hexa(&["check", "automata/navigation.ha"]).status.code(),
-        Some(0)
+    let (_dir, slow) = super::cli::temp_file(
+        "slow.toml",
+        b"name = \"slow\"\ngoal = [0, 1]\n\n[params]\nv0 = 0.01\nlambda = 1\nkappa = 2\n",
     );
-    let out = hexa(&["check", "automata/navigation.ha", "--scenario", slow]);
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let slow = slow.as_str();
+    // The file's own values are clean; the scenario's v0 breaks the require.
+    assert_eq!(hexa(&["check", "automata/navigation.ha"]).0, 0);
+    let (code, _, err) = hexa(&["check", "automata/navigation.ha", "--scenario", slow]);
+    assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("error[require]") && err.contains("v0 = 0.01"),
         "{err}"
@@ -334,7 +307,7 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "{err}"
     );
     // `--set` wins over the scenario.
-    let out = hexa(&[
+    let (code, _, err) = hexa(&[
         "check",
         "automata/navigation.ha",
         "--scenario",
@@ -342,9 +315,9 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "--set",
         "v0=0.05",
     ]);
-    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(code, 0, "{err}");
     // JSON: the warning names the scenario file and its line.
-    let out = hexa(&[
+    let (_, out, _) = hexa(&[
         "check",
         "automata/navigation.ha",
         "--scenario",
@@ -355,7 +328,7 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "json",
     ]);
     // The searches the analysis left open follow as lines of their own kind.
-    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+    let lines: Vec<serde_json::Value> = out
         .lines()
         .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
         .filter(|j| j["kind"] == "finding")
@@ -367,17 +340,11 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         (Some(7), Some("warning"))
     );
     // `--dt` is the checker's step: a long one can jump over navigation.ha's fat guard.
-    let out = hexa(&["check", "automata/navigation.ha", "--dt", "1"]);
-    assert!(
-        stderr(&out).contains("warning[thin-fat-guard]"),
-        "{}",
-        stderr(&out)
-    );
-    assert!(
-        !stderr(&hexa(&["check", "automata/navigation.ha"])).contains("warning[thin-fat-guard]")
-    );
-    let out = hexa(&["check", "automata/navigation.ha", "--dt", "-1"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("--dt must be"), "{}", stderr(&out));
-    std::fs::remove_dir_all(&dir).ok();
+    let (_, _, err) = hexa(&["check", "automata/navigation.ha", "--dt", "1"]);
+    assert!(err.contains("warning[thin-fat-guard]"), "{err}");
+    let (_, _, err) = hexa(&["check", "automata/navigation.ha"]);
+    assert!(!err.contains("warning[thin-fat-guard]"), "{err}");
+    let (code, _, err) = hexa(&["check", "automata/navigation.ha", "--dt", "-1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--dt must be"), "{err}");
 }

@@ -5,11 +5,11 @@
 //! file in place, keeping its inode. Each test makes its own FIFOs, links and device nodes in a
 //! temporary directory.
 
-use crate::cli::hexa;
+use crate::cli::{finish, hexa, output};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::sync::mpsc::channel;
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -67,10 +67,6 @@ fn drain(path: &Path) -> JoinHandle<Vec<u8>> {
     })
 }
 
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
 fn ball() -> PathBuf {
     Path::new(root!()).join("examples/findings/bouncing_ball.ha")
 }
@@ -105,10 +101,9 @@ fn files_an_endless_input_is_refused_at_its_kinds_limit_read_no_further() {
     ];
     for (args, limit, kind) in cases {
         let writer = endless(&fifo);
-        let out = hexa().args(*args).output().unwrap();
+        let (code, _, err) = output(hexa().args(*args));
         let sent = release(&fifo, writer);
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(code, 2, "{args:?}: {err}");
         let mib = format!("longer than {} MiB", limit >> 20);
         assert!(
             err.contains(&format!("`{f}`")) && err.contains(&mib) && err.contains(kind),
@@ -137,10 +132,9 @@ fn files_an_endless_stdin_to_fmt_is_refused_at_the_limit() {
         }
         sent
     });
-    let out = child.wait_with_output().unwrap();
+    let (code, _, err) = finish(child);
     let sent = writer.join().unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains(
             "`<stdin>` is longer than 64 MiB (67108864 bytes), the most a `.ha` file may have"
@@ -171,20 +165,14 @@ fn files_a_fifo_given_as_each_output_gets_what_a_regular_file_gets() {
     let names = ["t.csv", "e.jsonl", "p.svg", "s.svg", "r.html"];
     let files = names.map(|n| d.join(n));
     let fifos = names.map(|n| d.join(format!("fifo-{n}")));
-    let reference = hexa()
-        .args(base(files.each_ref().map(PathBuf::as_path)))
-        .output()
-        .unwrap();
-    assert!(reference.status.success(), "{}", stderr(&reference));
+    let (code, reference, err) = output(hexa().args(base(files.each_ref().map(PathBuf::as_path))));
+    assert_eq!(code, 0, "{err}");
     for f in &fifos {
         mkfifo(f);
     }
     let readers: Vec<JoinHandle<Vec<u8>>> = fifos.iter().map(|f| drain(f)).collect();
-    let out = hexa()
-        .args(base(fifos.each_ref().map(PathBuf::as_path)))
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, out, err) = output(hexa().args(base(fifos.each_ref().map(PathBuf::as_path))));
+    assert_eq!(code, 0, "{err}");
     for ((reader, file), fifo) in readers.into_iter().zip(&files).zip(&fifos) {
         let got = reader.join().unwrap();
         assert_eq!(
@@ -206,15 +194,12 @@ fn files_a_fifo_given_as_each_output_gets_what_a_regular_file_gets() {
         .collect();
     left.sort();
     assert!(left.is_empty(), "{left:?}");
-    assert_eq!(
-        without_wall_time(&out.stdout),
-        without_wall_time(&reference.stdout)
-    );
+    assert_eq!(without_wall_time(&out), without_wall_time(&reference));
 }
 
 /// A run's summary without its wall-time line, which differs between runs.
-fn without_wall_time(summary: &[u8]) -> String {
-    String::from_utf8_lossy(summary)
+fn without_wall_time(summary: &str) -> String {
+    summary
         .lines()
         .filter(|l| !l.trim_start().starts_with("wall time"))
         .collect::<Vec<_>>()
@@ -273,10 +258,9 @@ fn files_an_interrupted_run_into_a_fifo_says_how_it_ended_and_the_fifo_has_whole
         .status()
         .unwrap();
     assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(130), "{err}");
-    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (code, out, err) = finish(child);
+    assert_eq!(code, 130, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(summary["end"]["kind"], "interrupted", "{summary}");
     assert!(
         err.contains(&format!(
@@ -333,31 +317,30 @@ fn files_a_device_node_given_as_an_output_is_written_through_and_stays_a_device(
         (m.file_type().is_char_device(), m.rdev())
     };
     let (before_null, before_full) = (device(&null), device(&full));
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", null.to_str().unwrap()])
-        .args([
-            "--events",
-            null.to_str().unwrap().replace("/null", "/./null").as_str(),
-        ])
-        .output()
-        .unwrap();
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", null.to_str().unwrap()])
+            .args([
+                "--events",
+                null.to_str().unwrap().replace("/null", "/./null").as_str(),
+            ]),
+    );
     // Two spellings of one device are refused as one file.
-    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", null.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", null.to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
     // A device that refuses the text: the run failed to write its files, and says where.
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", full.to_str().unwrap()])
-        .output()
-        .unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", full.to_str().unwrap()]),
+    );
+    assert_eq!(code, 1, "{err}");
     assert!(
         err.contains("No space left on device")
             && err.contains(&format!(
@@ -377,12 +360,12 @@ fn files_an_output_through_a_symbolic_link_replaces_its_target_and_the_link_stay
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let reference = d.join("reference.csv");
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", reference.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", reference.to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
     let want = std::fs::read(crate::at(&reference)).unwrap();
     std::fs::create_dir(d.join("data")).unwrap();
     let target = d.join("data/trace.csv");
@@ -390,12 +373,12 @@ fn files_an_output_through_a_symbolic_link_replaces_its_target_and_the_link_stay
     // A chain of two links, one relative, one absolute.
     std::os::unix::fs::symlink("data/trace.csv", d.join("first")).unwrap();
     std::os::unix::fs::symlink(d.join("first"), d.join("link.csv")).unwrap();
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", d.join("link.csv").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", d.join("link.csv").to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
     assert!(std::fs::symlink_metadata(d.join("link.csv"))
         .unwrap()
         .file_type()
@@ -403,12 +386,12 @@ fn files_an_output_through_a_symbolic_link_replaces_its_target_and_the_link_stay
     assert_eq!(std::fs::read(crate::at(&target)).unwrap(), want);
     // A link to no file yet: the file it names is made.
     std::os::unix::fs::symlink("data/new.csv", d.join("dangling")).unwrap();
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", d.join("dangling").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, _, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", d.join("dangling").to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
     assert_eq!(
         std::fs::read(crate::at(d.join("data/new.csv"))).unwrap(),
         want
@@ -421,12 +404,12 @@ fn files_an_output_through_a_symbolic_link_replaces_its_target_and_the_link_stay
     let scenario = d.join("data/world.toml");
     std::os::unix::fs::symlink("data/world.toml", d.join("world-link.toml")).unwrap();
     std::fs::write(&scenario, "old").unwrap();
-    let world = hexa()
-        .args(["world", "--kind", "maze", "--seed", "2", "-o"])
-        .arg(d.join("world-link.toml"))
-        .output()
-        .unwrap();
-    assert!(world.status.success(), "{}", stderr(&world));
+    let (code, _, err) = output(
+        hexa()
+            .args(["world", "--kind", "maze", "--seed", "2", "-o"])
+            .arg(d.join("world-link.toml")),
+    );
+    assert_eq!(code, 0, "{err}");
     assert!(std::fs::read_to_string(crate::at(&scenario))
         .unwrap()
         .starts_with("# hexa world --kind maze --seed 2"));
@@ -440,46 +423,34 @@ fn files_an_output_through_a_symbolic_link_replaces_its_target_and_the_link_stay
 fn files_dash_and_dev_stdout_are_hexas_own_stdout_and_the_summary_goes_to_stderr() {
     let dir = tempfile::tempdir().unwrap();
     let reference = dir.path().join("reference.csv");
-    let out = hexa()
-        .args(ball_run())
-        .args(["--out", reference.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
-    let summary = String::from_utf8(out.stdout).unwrap();
+    let (code, summary, err) = output(
+        hexa()
+            .args(ball_run())
+            .args(["--out", reference.to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
     let first_line = summary.lines().next().unwrap().to_string();
     let want = std::fs::read(crate::at(&reference)).unwrap();
     for path in ["-", "/dev/stdout"] {
-        let out = hexa()
-            .args(ball_run())
-            .args(["--out", path])
-            .output()
-            .unwrap();
-        let err = stderr(&out);
-        assert!(out.status.success(), "{path}: {err}");
-        assert_eq!(out.stdout, want, "{path}");
+        let (code, out, err) = output(hexa().args(ball_run()).args(["--out", path]));
+        assert_eq!(code, 0, "{path}: {err}");
+        assert_eq!(out.as_bytes(), want, "{path}");
         assert!(err.contains(&first_line), "{path}: {err}");
     }
     // `hexa world -o -` is stdout, as without -o.
-    let plain = hexa().args(["world", "--kind", "rooms"]).output().unwrap();
-    let dash = hexa()
-        .args(["world", "--kind", "rooms", "-o", "-"])
-        .output()
-        .unwrap();
-    assert!(dash.status.success(), "{}", stderr(&dash));
-    assert_eq!(plain.stdout, dash.stdout);
+    let (_, plain, _) = output(hexa().args(["world", "--kind", "rooms"]));
+    let (code, dash, err) = output(hexa().args(["world", "--kind", "rooms", "-o", "-"]));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(plain, dash);
     // One stdout for two outputs is refused before anything runs.
-    let two = hexa()
-        .args(ball_run())
-        .args(["--out", "-", "--events", "/dev/stdout"])
-        .output()
-        .unwrap();
-    assert_eq!(two.status.code(), Some(2));
-    assert!(
-        stderr(&two).contains("are both hexa's standard output"),
-        "{}",
-        stderr(&two)
-    );
+    let (code, _, err) =
+        output(
+            hexa()
+                .args(ball_run())
+                .args(["--out", "-", "--events", "/dev/stdout"]),
+        );
+    assert_eq!(code, 2);
+    assert!(err.contains("are both hexa's standard output"), "{err}");
 }
 
 #[test]
@@ -494,8 +465,8 @@ fn files_fmt_rewrites_in_place_keeping_the_inode_hard_links_permissions_and_link
     std::fs::hard_link(&file, d.join("hard.ha")).unwrap();
     std::os::unix::fs::symlink("a.ha", d.join("link.ha")).unwrap();
     let inode = std::fs::metadata(crate::at(&file)).unwrap().ino();
-    let out = hexa().arg("fmt").arg(d.join("link.ha")).output().unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, _, err) = output(hexa().arg("fmt").arg(d.join("link.ha")));
+    assert_eq!(code, 0, "{err}");
     for name in ["a.ha", "hard.ha", "link.ha"] {
         assert_eq!(
             std::fs::read_to_string(crate::at(d.join(name))).unwrap(),
@@ -512,8 +483,8 @@ fn files_fmt_rewrites_in_place_keeping_the_inode_hard_links_permissions_and_link
         .is_symlink());
     // Through the hard link, a second time: the same inode again, and no copy left beside it.
     std::fs::write(d.join("hard.ha"), messy).unwrap();
-    let out = hexa().arg("fmt").arg(d.join("hard.ha")).output().unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
+    let (code, _, err) = output(hexa().arg("fmt").arg(d.join("hard.ha")));
+    assert_eq!(code, 0, "{err}");
     assert_eq!(std::fs::read_to_string(crate::at(&file)).unwrap(), tidy);
     assert_eq!(std::fs::metadata(crate::at(&file)).unwrap().ino(), inode);
     let mut names: Vec<String> = std::fs::read_dir(crate::at(d))
@@ -550,7 +521,7 @@ fn files_fmt_refuses_to_rewrite_a_fifo_without_reading_it() {
             panic!("hexa fmt waited on the FIFO");
         }
     };
-    assert_eq!(child.wait().unwrap().code(), Some(2), "{err}");
+    assert_eq!(finish(child).0, 2, "{err}");
     assert!(
         err.contains("is no regular file, and `hexa fmt` rewrites files in place"),
         "{err}"

@@ -181,11 +181,12 @@ proptest! {
     }
 }
 
-use crate::cli::hexa;
+use crate::cli::{finish, hexa, output, run};
 
 #[test]
 fn fmt_cli_check_rewrite_stdout_and_errors() {
-    let dir = crate::cli::scratch("fmt");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let messy = dir.join("messy.ha");
     let tidy = dir.join("tidy.ha");
     let broken = dir.join("broken.ha");
@@ -197,11 +198,8 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     let s = |p: &Path| p.display().to_string();
 
     // --check: the diff of each file that would change, exit 1, nothing else; no file changes.
-    let out = hexa()
-        .args(["fmt", "--check", &s(&messy), &s(&tidy)])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    let (code, out, err) = run(&["fmt", "--check", &s(&messy), &s(&tidy)]);
+    assert_eq!(code, 1);
     let diff = |path: &str| {
         format!(
             "--- a/{path}\n+++ b/{path}\n@@ -1,4 +1,4 @@\n\
@@ -209,33 +207,31 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
              +automaton a  // name\n+var x: real = 1\n+behaviour b {{ der x = -x }}\n initial b\n"
         )
     };
-    assert_eq!(String::from_utf8_lossy(&out.stdout), diff(&s(&messy)));
-    assert!(out.stderr.is_empty());
+    assert_eq!(out, diff(&s(&messy)));
+    assert!(err.is_empty(), "{err}");
     assert_eq!(
         std::fs::read_to_string(crate::at(&messy)).unwrap(),
         messy_src
     );
-    let out = hexa().args(["fmt", "--check", &s(&tidy)]).output().unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    assert!(out.stdout.is_empty() && out.stderr.is_empty());
-    // A directory: its `.ha` files, in their subdirectories too.
-    let sub = dir.join("sub");
+    let (code, out, err) = run(&["fmt", "--check", &s(&tidy)]);
+    assert_eq!(code, 0);
+    assert!(out.is_empty() && err.is_empty(), "{out}{err}");
+    // A directory: its `.ha` files, in their subdirectories too (one apart from `dir`, whose
+    // files are counted at the end).
+    let other = tempfile::tempdir().unwrap();
+    let sub = other.path().join("sub");
     std::fs::create_dir(&sub).unwrap();
     std::fs::write(sub.join("deep.ha"), messy_src).unwrap();
     std::fs::write(sub.join("notes.txt"), "not a .ha file").unwrap();
-    let out = hexa().args(["fmt", "--check", &s(&sub)]).output().unwrap();
-    assert_eq!(out.status.code(), Some(1));
+    let (code, out, _) = run(&["fmt", "--check", &s(&sub)]);
+    assert_eq!(code, 1);
     let deep = s(&sub.join("deep.ha"));
-    assert_eq!(String::from_utf8_lossy(&out.stdout), diff(&deep));
-    std::fs::remove_dir_all(&sub).unwrap();
+    assert_eq!(out, diff(&deep));
 
     // --stdout and `-` print, and change nothing.
-    let out = hexa()
-        .args(["fmt", "--stdout", &s(&messy)])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+    let (code, out, _) = run(&["fmt", "--stdout", &s(&messy)]);
+    assert_eq!(code, 0);
+    assert_eq!(out, want);
     assert_eq!(
         std::fs::read_to_string(crate::at(&messy)).unwrap(),
         messy_src
@@ -253,17 +249,13 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
         .unwrap()
         .write_all(messy_src.as_bytes())
         .unwrap();
-    let out = child.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(0));
-    assert_eq!(String::from_utf8_lossy(&out.stdout), want);
+    let (code, out, _) = finish(child);
+    assert_eq!(code, 0);
+    assert_eq!(out, want);
 
     // A syntax error: where it is, exit 2, the file untouched; the other files are formatted.
-    let out = hexa()
-        .args(["fmt", &s(&broken), &s(&messy)])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (code, _, err) = run(&["fmt", &s(&broken), &s(&messy)]);
+    assert_eq!(code, 2);
     assert!(err.contains(&format!("{}:2:11", s(&broken))), "{err}");
     assert!(err.contains("left as it is"), "{err}");
     assert_eq!(
@@ -273,10 +265,9 @@ fn fmt_cli_check_rewrite_stdout_and_errors() {
     assert_eq!(std::fs::read_to_string(crate::at(&messy)).unwrap(), want);
     // Rewritten in place, with no temporary file left beside it.
     assert_eq!(
-        crate::cli::names_in(&dir),
+        crate::cli::names_in(dir),
         ["broken.ha", "messy.ha", "tidy.ha"]
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -309,13 +300,8 @@ fn fmt_check_of_a_file_whose_every_line_changes_prints_one_hunk_of_them_all() {
         child.kill().unwrap();
         panic!("hexa fmt --check did not end within 300 s");
     };
-    assert_eq!(child.wait().unwrap().code(), Some(1));
-    let tidy = hexa()
-        .args(["fmt", "--stdout"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    let tidy = String::from_utf8(tidy.stdout).unwrap();
+    assert_eq!(finish(child).0, 1);
+    let (_, tidy, _) = output(hexa().args(["fmt", "--stdout"]).arg(&file));
     let mut lines = diff.lines();
     let name = file.display();
     assert_eq!(lines.next(), Some(format!("--- a/{name}").as_str()));

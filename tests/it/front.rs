@@ -1,6 +1,7 @@
 //! The front end: parsing, checking, diagnostics, the behaviour graph, and the CLI commands
 //! `check` and `graph`. The snapshot cases live in `tests/ui/`.
 
+use crate::cli::{run as hexa, temp_file};
 use hexa::config::{Config, Render, Request, Sources};
 use hexa::diag::Code;
 use hexa_core::sema::model::{Source, TExprKind, Value};
@@ -584,23 +585,6 @@ mod props {
 
 // ---- the commands ---------------------------------------------------------------------------------
 
-pub(crate) fn hexa(args: &[&str]) -> (i32, String, String) {
-    let out = crate::cli::hexa().args(args).output().unwrap();
-    (
-        out.status.code().expect("exited"),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-pub(crate) fn scratch(name: &str, bytes: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("hexa-front-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, bytes).unwrap();
-    path.to_str().unwrap().to_string()
-}
-
 #[test]
 fn front_check_exit_codes_follow_the_findings() {
     // No finding: each file's account only (what the analysis left open is said there).
@@ -793,7 +777,7 @@ fn front_unreadable_input_gets_its_own_message_and_exit_2() {
     let dir = hexa(&["check", "automata"]);
     assert_eq!(dir.0, 2);
     assert!(dir.2.contains("is a directory"), "{}", dir.2);
-    let binary = scratch("binary.ha", b"automaton a\n\xff\xfe\n");
+    let (_binary_dir, binary) = temp_file("binary.ha", b"automaton a\n\xff\xfe\n");
     let binary = hexa(&["check", &binary]);
     assert_eq!(binary.0, 2);
     assert!(
@@ -801,7 +785,7 @@ fn front_unreadable_input_gets_its_own_message_and_exit_2() {
         "{}",
         binary.2
     );
-    let empty = scratch("empty.ha", b"");
+    let (_empty_dir, empty) = temp_file("empty.ha", b"");
     let empty = hexa(&["check", &empty]);
     assert_eq!(empty.0, 2);
     assert!(empty.2.contains("is empty"), "{}", empty.2);

@@ -137,13 +137,14 @@ impl Session {
         );
     }
 
-    fn exit_code(mut self) -> Option<i32> {
+    /// The exit code, once the input is closed.
+    fn exit_code(self) -> i32 {
         drop(self.stdin);
-        self.child.wait().unwrap().code()
+        crate::cli::finish(self.child).0
     }
 
     /// The exit code and the server's log, once the input is closed.
-    fn log_and_exit_code(mut self) -> (String, Option<i32>) {
+    fn log_and_exit_code(mut self) -> (String, i32) {
         let log = self.log.take();
         let code = self.exit_code();
         (log.map(|l| l.join().unwrap()).unwrap_or_default(), code)
@@ -208,19 +209,15 @@ fn lsp_session_answers_what_an_editor_asks() {
         json!({"start": {"line": 1, "character": 14}, "end": {"line": 1, "character": 18}})
     );
     // The message `hexa check` gives, first.
-    let dir = crate::cli::scratch("lsp");
-    let file = dir.join("bad.ha");
-    std::fs::write(&file, bad).unwrap();
-    let check = crate::cli::run(&["check", "--format", "json", file.to_str().unwrap()]);
-    let first: Value =
-        serde_json::from_slice(check.stdout.split(|b| *b == b'\n').next().unwrap()).unwrap();
+    let (_dir, file) = crate::cli::temp_file("bad.ha", bad.as_bytes());
+    let (_, check, _) = crate::cli::run(&["check", "--format", "json", &file]);
+    let first: Value = serde_json::from_str(check.lines().next().unwrap()).unwrap();
     assert_eq!(first["code"], "type");
     let message = d[0]["message"].as_str().unwrap();
     assert!(
         message.starts_with(first["message"].as_str().unwrap()),
         "the check's message first: {message}\n{first}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
     // The fix, as an edit: no finding left, published for the new version.
     let fixed = bad.replace("true", "0");
     s.notify(
@@ -387,8 +384,8 @@ fn lsp_session_answers_what_an_editor_asks() {
         .unwrap()
         .write_all(messy.as_bytes())
         .unwrap();
-    let out = fmt.wait_with_output().unwrap();
-    assert_eq!(formatted, String::from_utf8(out.stdout).unwrap());
+    let (_, out, _) = crate::cli::finish(fmt);
+    assert_eq!(formatted, out);
     // Formatted already: no edit.
     let r = s.request(
         "textDocument/formatting",
@@ -472,7 +469,7 @@ fn lsp_session_answers_what_an_editor_asks() {
     let r = s.request("textDocument/hover", at(NAV_URI, 0, 0));
     assert_eq!(r["error"]["code"], -32600, "after shutdown: {r}");
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(0));
+    assert_eq!(s.exit_code(), 0);
 }
 
 #[test]
@@ -495,7 +492,7 @@ fn lsp_diagnostics_include_the_analysis() {
     let r = s.request("shutdown", Value::Null);
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(0));
+    assert_eq!(s.exit_code(), 0);
 }
 
 #[test]
@@ -537,7 +534,7 @@ fn lsp_bad_frames_odd_ids_and_random_bytes_are_answered_and_reading_goes_on() {
     assert!(r["error"].is_null(), "{r}");
     s.notify("exit", Value::Null);
     let (log, code) = s.log_and_exit_code();
-    assert_eq!(code, Some(0), "{log}");
+    assert_eq!(code, 0, "{log}");
     assert!(log.contains("is negative"), "{log}");
     assert!(log.contains("to the next Content-Length header"), "{log}");
 
@@ -557,7 +554,7 @@ fn lsp_bad_frames_odd_ids_and_random_bytes_are_answered_and_reading_goes_on() {
         "{e}"
     );
     let (log, code) = s.log_and_exit_code();
-    assert_eq!(code, Some(1), "{log}");
+    assert_eq!(code, 1, "{log}");
 }
 
 #[test]
@@ -565,9 +562,9 @@ fn lsp_exit_without_shutdown_or_at_the_end_of_the_input_is_1() {
     let mut s = Session::start(&["--no-analysis"]);
     s.request("initialize", json!({"capabilities": {}}));
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(1));
+    assert_eq!(s.exit_code(), 1);
     let s = Session::start(&[]);
-    assert_eq!(s.exit_code(), Some(1));
+    assert_eq!(s.exit_code(), 1);
 }
 
 #[test]
@@ -607,7 +604,7 @@ fn lsp_a_newer_edit_supersedes_the_diagnostics_of_an_older_text() {
     let r = s.request("shutdown", Value::Null);
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(0));
+    assert_eq!(s.exit_code(), 0);
 }
 
 /// `text` with LSP edits applied (those of one formatting answer: not overlapping).
@@ -652,7 +649,7 @@ fn lsp_a_chain_of_40_doubling_guards_gets_the_checks_diagnostics() {
     let r = s.request("shutdown", Value::Null);
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(0));
+    assert_eq!(s.exit_code(), 0);
 }
 
 #[test]
@@ -692,5 +689,5 @@ fn lsp_an_edit_stops_the_analysis_of_the_text_it_replaces() {
     let r = s.request("shutdown", Value::Null);
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);
-    assert_eq!(s.exit_code(), Some(0));
+    assert_eq!(s.exit_code(), 0);
 }

@@ -283,7 +283,8 @@ fn noise_origin_is_the_scenario_or_the_command_line() {
 
 #[test]
 fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
-    let dir = super::cli::scratch("noise");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let scenario = dir.join("noisy.toml");
     let sim1 = std::fs::read_to_string(crate::at(format!(
         "{}/examples/scenarios/sim1.toml",
@@ -306,10 +307,10 @@ fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
         if let Some(s) = seed {
             c.args(["--noise-seed", s]);
         }
-        let o = c.output().unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let (code, summary, err) = crate::cli::output(&mut c);
+        assert_eq!(code, 0, "{err}");
         (
-            String::from_utf8_lossy(&o.stdout).into_owned(),
+            summary,
             std::fs::read_to_string(crate::at(dir.join(out))).unwrap(),
         )
     };
@@ -329,5 +330,4 @@ fn noise_cli_runs_say_it_and_a_seed_repeats_its_trace() {
         "{summary}"
     );
     assert_ne!(a, c);
-    let _ = std::fs::remove_dir_all(&dir);
 }

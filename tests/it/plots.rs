@@ -6,7 +6,6 @@
 //! (`CI` unset), those checks are skipped with a message on stderr.
 
 use super::cli::run as hexa;
-use super::cli::scratch;
 use hexa::plot::replay::{replay_html, ReplayFrame, ReplayPage};
 use hexa::plot::{series_svg, trajectory_svg, BehaviourPath, Panel, SeriesPlot, TrajectoryPlot};
 use std::path::Path;
@@ -17,9 +16,8 @@ const MAX_SVG_BYTES: usize = 2_000_000;
 
 /// Runs hexa, checks its exit code, and returns its stderr.
 fn exits(args: &[&str], code: i32) -> String {
-    let out = hexa(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(code), "hexa {args:?}: {err}");
+    let (status, _, err) = hexa(args);
+    assert_eq!(status, code, "hexa {args:?}: {err}");
     err
 }
 
@@ -164,7 +162,8 @@ fn legend_behaviours(svg: &str) -> Vec<String> {
 /// Runs navigation.ha on a scenario with every drawing, and checks what every scenario's
 /// drawings must satisfy.
 fn check_scenario(name: &str) {
-    let dir = scratch(name);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let plot = dir.join("plot.svg");
     let series = dir.join("series.svg");
     let events = dir.join("events.jsonl");
@@ -234,7 +233,6 @@ fn check_scenario(name: &str) {
     assert_eq!(series_text.matches("<g class=\"shading\">").count(), 4);
     renders(&plot);
     renders(&series);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -362,12 +360,12 @@ fn a_long_trace_draws_under_two_megabytes_and_renders() {
     // Half a million switches: at most one tick per pixel column and panel.
     assert!(series.matches("v6").count() <= 2 * 700);
     assert_eq!(ticks_are_round(&series), 4);
-    let dir = scratch("long");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     std::fs::write(dir.join("long.svg"), &svg).unwrap();
     std::fs::write(dir.join("series.svg"), &series).unwrap();
     renders(&dir.join("long.svg"));
     renders(&dir.join("series.svg"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// A world of 1,000,000 points: a 1,000 × 1,000 grid 1 cm apart with a cross-shaped
@@ -419,10 +417,10 @@ fn a_world_of_a_million_points_draws_under_two_megabytes_and_renders() {
         ..ReplayPage::default()
     });
     assert!(page.len() < 3_000_000, "page of {} bytes", page.len());
-    let dir = scratch("million");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     std::fs::write(dir.join("world.svg"), &svg).unwrap();
     renders(&dir.join("world.svg"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -475,9 +473,10 @@ const AWAY: &str = "name = \"away\"\nduration = 2.0\ngoal = [1.0, 2.0]\nobstacle
 
 #[test]
 fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
-    let dir = scratch("t0");
-    let ha = write(&dir, "jump.ha", JUMP);
-    let scenario = write(&dir, "away.toml", AWAY);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let ha = write(dir, "jump.ha", JUMP);
+    let scenario = write(dir, "away.toml", AWAY);
     let plot = dir.join("jump.svg");
     exits(
         &[
@@ -515,7 +514,7 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         "automaton jump\nparam d_safe = 0.15\n{}",
         &JUMP["automaton jump\n".len()..]
     );
-    let ha2 = write(&dir, "jump2.ha", &with);
+    let ha2 = write(dir, "jump2.ha", &with);
     exits(
         &[
             "run",
@@ -551,7 +550,7 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
     );
     // The scenario's key naming no parameter: a warning at its line, and the run goes on.
     let keyed = write(
-        &dir,
+        dir,
         "keyed.toml",
         &format!("{AWAY}[plot]\nsafety_param = \"d_o\"\n"),
     );
@@ -570,12 +569,12 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         err.contains("plot.safety_param") && err.contains("keyed.toml:8"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn body_snapshots_are_drawn_on_request() {
-    let dir = scratch("body");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let plot = dir.join("sim1.svg");
     exits(
         &[
@@ -616,12 +615,12 @@ fn body_snapshots_are_drawn_on_request() {
         ];
         assert!(exits(&args, 2).contains("--plot-body"));
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
-    let dir = scratch("closed");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let plot = dir.join("ball.svg");
     let series = dir.join("ball-series.svg");
     exits(
@@ -685,7 +684,6 @@ fn a_closed_automaton_plots_its_variables_and_a_phase_portrait() {
         err.contains("--phase h,w") && err.contains("`w`") && err.contains("`v`"),
         "{err}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Headless Chromium with the flags that keep it off the network and out of the user's profile.
@@ -723,7 +721,8 @@ fn page_status(dir: &Path, url: &str) -> String {
 
 #[test]
 fn the_replay_page_runs_in_a_browser() {
-    let dir = scratch("replay");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let page = dir.join("replay.html");
     exits(
         &[
@@ -753,7 +752,7 @@ fn the_replay_page_runs_in_a_browser() {
     }
     let url = format!("file://{}#selftest", page.display());
     // The page moves its slider through the run, plays and pauses, and writes how it went.
-    let status = page_status(&dir, &url);
+    let status = page_status(dir, &url);
     assert!(status.starts_with("selftest ok"), "{status}");
     // A script error is what the status shows: the same page with a call of nothing.
     let broken = dir.join("broken.html");
@@ -762,7 +761,7 @@ fn the_replay_page_runs_in_a_browser() {
         html.replacen("show(0);", "show(0); noSuchFunction();", 1),
     )
     .unwrap();
-    let shown = page_status(&dir, &format!("file://{}#selftest", broken.display()));
+    let shown = page_status(dir, &format!("file://{}#selftest", broken.display()));
     assert!(
         shown.starts_with("error: ") && shown.contains("noSuchFunction"),
         "{shown}"
@@ -783,14 +782,14 @@ fn the_replay_page_runs_in_a_browser() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert!(std::fs::metadata(crate::at(&shot)).unwrap().len() > 10_000);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
     // hard_switch.ha on simulation I with `--on-chatter slide`: two slides round the safety
     // circles, goal_attraction|avoid_obstacle on the page's frames, path and graph.
-    let dir = scratch("replay-slide");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let page = dir.join("slide.html");
     exits(
         &[
@@ -842,10 +841,9 @@ fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
     if !have("chromium", "chromium") {
         return;
     }
-    let status = page_status(&dir, &format!("file://{}#selftest", page.display()));
+    let status = page_status(dir, &format!("file://{}#selftest", page.display()));
     assert!(status.starts_with("selftest ok"), "{status}");
     assert!(status.contains("2 modes (1 sliding)"), "{status}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The safety circle is the parameter a user names, never one guessed from its name: a study's

@@ -1,6 +1,7 @@
 //! Tests of the hexapod kinematic backend (`hexa::robot`) and of `hexa leg` / `hexa gait`:
 //! properties with explicit tolerances over bounded inputs, plus the CLI's outputs and exit codes.
 
+use crate::cli::run as hexa;
 use hexa::plot::gait_schedule_svg;
 use hexa::robot::gait::SLOTS;
 use hexa::robot::jacobian::{jacobian, jacobian_dot, joint_accelerations, joint_rates};
@@ -480,15 +481,6 @@ fn advance_is_exact_over_a_split_step() {
     assert!((once.position() - twice.position()).norm() < 1e-15);
 }
 
-fn hexa(args: &[&str]) -> (i32, String, String) {
-    let out = crate::cli::hexa().args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
 #[test]
 fn cli_leg_fk_ik_round_trip_in_json() {
     let (code, out, _) = hexa(&["leg", "ik", "--foot", "0.02,0.06,-0.07", "--json"]);
@@ -550,14 +542,12 @@ fn cli_gait_prints_fig_4_and_writes_svg() {
             .any(|l| l.starts_with("sup") && l.matches('5').count() == 12),
         "{out}"
     );
-    let dir = std::env::temp_dir().join(format!("hexa-robot-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("tripod.svg");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tripod.svg");
     let (code, _, _) = hexa(&["gait", "tripod", "--svg", file.to_str().unwrap()]);
     assert_eq!(code, 0);
     let svg = std::fs::read_to_string(crate::at(&file)).unwrap();
     assert_eq!(svg, gait_schedule_svg(&Gait::preset(GaitPreset::Tripod)));
     let (code, _, err) = hexa(&["gait", "diagonal", "--duty", "0.9"]);
     assert_eq!(code, 2, "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,6 +2,7 @@
 //! `hexa run` command's files.
 
 use super::exec::model_of;
+use crate::cli::run as hexa;
 use hexa::config::{Config, Request};
 use hexa::exec::{End, Event, Observer, Options, Record};
 use hexa::sim::{run_scenario, PlantState};
@@ -229,30 +230,17 @@ fn navigation_raises_no_stall_on_the_scenarios_even_with_a_short_window() {
     }
 }
 
-fn hexa(args: &[&str]) -> std::process::Output {
-    crate::cli::hexa()
-        .args(args)
-        .current_dir(root!())
-        .output()
-        .expect("run hexa")
-}
-
 #[test]
 fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
-    let out = hexa(&[
+    let (code, out, err) = hexa(&[
         "run",
         "examples/findings/hard_switch.ha",
         "--quiet",
         "--format",
         "json",
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["end"]["kind"], "chattering");
     let end = v["end"]["message"].as_str().unwrap();
     assert!(end.starts_with("chattering"), "{end}");
@@ -260,27 +248,27 @@ fn hard_switch_chatters_on_the_safety_circle_and_navigation_does_not() {
         end.contains("goal_attraction") && end.contains("avoid_obstacle"),
         "{end}"
     );
-    let out = hexa(&[
+    let (code, out, err) = hexa(&[
         "run",
         "automata/navigation.ha",
         "--quiet",
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["findings"].as_array().unwrap().is_empty(), "{v}");
 }
 
 #[test]
 fn the_trace_and_the_events_round_trip() {
-    let dir = std::env::temp_dir().join(format!("hexa-run-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let csv_path = dir.join("sim1.csv");
     let events_path = dir.join("sim1.jsonl");
     let plot = dir.join("sim1.svg");
     let series = dir.join("sim1-series.svg");
-    let out = hexa(&[
+    let (code, out, err) = hexa(&[
         "run",
         "automata/navigation.ha",
         "--quiet",
@@ -295,13 +283,8 @@ fn the_trace_and_the_events_round_trip() {
         "--plot-series",
         series.to_str().unwrap(),
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
     let mut reader = csv::Reader::from_path(&csv_path).unwrap();
     let headers = reader.headers().unwrap().clone();
     assert_eq!(&headers[0], "t_s");
@@ -360,13 +343,12 @@ fn the_trace_and_the_events_round_trip() {
         let text = std::fs::read_to_string(crate::at(svg)).unwrap();
         assert!(text.starts_with("<svg") && !text.contains("NaN"));
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
-    let dir = std::env::temp_dir().join(format!("hexa-fail-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let src = dir.join("trap.ha");
     std::fs::write(
         &src,
@@ -375,7 +357,7 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
     .unwrap();
     let csv_path = dir.join("trap.csv");
     let events_path = dir.join("trap.jsonl");
-    let out = hexa(&[
+    let (code, _, err) = hexa(&[
         "run",
         src.to_str().unwrap(),
         "--quiet",
@@ -384,7 +366,7 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
         "--events",
         events_path.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(code, 1, "{err}");
     let rows: Vec<csv::StringRecord> = csv::Reader::from_path(&csv_path)
         .unwrap()
         .records()
@@ -414,7 +396,6 @@ fn a_failed_run_keeps_its_rows_and_ends_its_events_with_the_error() {
         msg.contains("der x") && msg.contains("`b`") && msg.contains("t = 1.5"),
         "{msg}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -463,7 +444,8 @@ fn the_compiled_navigation_step_matches_a_direct_evaluation() {
 
 #[test]
 fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
-    let dir = super::cli::scratch("inf");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let src = dir.join("big.ha");
     std::fs::write(
         &src,
@@ -471,7 +453,7 @@ fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
     )
     .unwrap();
     let events = dir.join("big.jsonl");
-    let out = hexa(&[
+    let (code, out, err) = hexa(&[
         "run",
         src.to_str().unwrap(),
         "--quiet",
@@ -480,8 +462,8 @@ fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
         "--events",
         events.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(1));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["error"]["code"], "undefined-value", "{v}");
     let msg = v["error"]["message"].as_str().unwrap();
     assert!(
@@ -491,29 +473,28 @@ fn an_overflowing_state_ends_hexa_run_with_an_error_not_a_time_limit() {
     let text = std::fs::read_to_string(crate::at(&events)).unwrap();
     let last: serde_json::Value = serde_json::from_str(text.lines().last().unwrap()).unwrap();
     assert_eq!(last["event"], "error");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_command_that_overflows_eq_27_is_a_robot_error_not_a_standstill() {
     // 1e308 m/s over L = 0.1 m is an infinite turn rate; the limiter would stop the robot.
-    let dir = super::cli::scratch("fast");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let src = dir.join("fast.ha");
     std::fs::write(
         &src,
         "automaton fast\ninput p: vec2 from robot.reference\noutput velocity: vec2 to robot.reference_velocity\nbehaviour go { velocity = [1e308, 1e308] }\ninitial go\n",
     )
     .unwrap();
-    let out = hexa(&["run", src.to_str().unwrap(), "--quiet", "--format", "json"]);
-    assert_eq!(out.status.code(), Some(1));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (code, out, err) = hexa(&["run", src.to_str().unwrap(), "--quiet", "--format", "json"]);
+    assert_eq!(code, 1, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["error"]["code"], "robot", "{v}");
     let msg = v["error"]["message"].as_str().unwrap();
     assert!(
         msg.contains("Eq. 27") && msg.contains("[1e308, 1e308]") && msg.contains("inf"),
         "{msg}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// The closest approach `StatsObserver` keeps without a query at every row against the least

@@ -9,7 +9,7 @@ use hexa_check as analysis;
 use hexa_core::ir::{compile, CompileOptions, Compiled};
 use hexa_core::sema::model::Model;
 
-use crate::front::{hexa, scratch};
+use crate::cli::{run as hexa, temp_file};
 use crate::generate::{doubling_chain, endless_chain, generated, guard_chains, let_chain};
 
 /// The stack of a test thread (2 MiB), asked for explicitly so that the bound holds whatever the
@@ -180,8 +180,8 @@ fn scale_a_typo_in_a_100_000_character_name_is_an_unknown_name_with_a_suggestion
 #[test]
 fn scale_check_and_run_end_cleanly_on_deep_chains() {
     // 20,000 levels: over three times what overflowed the binary's 8 MiB main stack before.
-    let chain = scratch("chain.ha", let_chain(20_000).as_bytes());
-    let guards = scratch("guards.ha", guard_chains(6_667).as_bytes());
+    let (_chain_dir, chain) = temp_file("chain.ha", let_chain(20_000).as_bytes());
+    let (_guards_dir, guards) = temp_file("guards.ha", guard_chains(6_667).as_bytes());
     for file in [&chain, &guards] {
         let (code, _, err) = hexa(&["check", "--budget", "8", file]);
         assert_eq!(code, 0, "{file}: {err}");
@@ -198,7 +198,7 @@ fn scale_check_and_run_report_a_long_flat_expression_with_its_place() {
         "automaton flat\nvar x: real = 0\nbehaviour a {{\n    der x = {}\n}}\ninitial a\n",
         sum_of(100_000)
     );
-    let file = scratch("flat.ha", src.as_bytes());
+    let (_dir, file) = temp_file("flat.ha", src.as_bytes());
     let limit = hexa_syntax::MAX_EXPR_DEPTH;
     for args in [vec!["check", &file], vec!["run", "--until", "0.001", &file]] {
         let (code, _, err) = hexa(&args);
@@ -224,7 +224,7 @@ fn scale_check_finds_a_typo_in_a_100_000_character_name() {
     let src = format!(
         "automaton long\nvar {name}: real = 0\nbehaviour a {{\n    der {name} = {typo}\n}}\ninitial a\n"
     );
-    let file = scratch("long.ha", src.as_bytes());
+    let (_dir, file) = temp_file("long.ha", src.as_bytes());
     let (code, _, err) = hexa(&["check", &file]);
     assert_eq!(code, 2);
     assert!(err.contains("error[unknown-name]"));
@@ -253,7 +253,7 @@ fn scale_check_json_gives_one_record_per_finding_with_its_line_and_column() {
         src.push('\n');
     }
     src.push_str("behaviour a {\n    der x = 1\n}\ninitial a\n");
-    let file = scratch("many.ha", src.as_bytes());
+    let (_dir, file) = temp_file("many.ha", src.as_bytes());
     let (code, out, err) = hexa(&["check", "--format", "json", "--no-analysis", &file]);
     assert_eq!(code, 0, "{err}");
     let records: Vec<serde_json::Value> = out
@@ -366,9 +366,8 @@ fn scale_a_chain_of_40_doubling_guards_checks_and_runs_through_the_binary() {
     std::fs::write(&file, doubling_chain(40)).unwrap();
     let f = file.to_str().unwrap();
     for extra in [&[][..], &["--no-analysis"][..]] {
-        let out = crate::cli::run_within(&[&["check", f][..], extra].concat(), PATIENCE);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(0), "{extra:?}: {err}");
+        let (code, _, err) = crate::cli::run_within(&[&["check", f][..], extra].concat(), PATIENCE);
+        assert_eq!(code, 0, "{extra:?}: {err}");
         let want = if extra.is_empty() {
             "0 errors, 0 warnings; every search decided"
         } else {
@@ -385,9 +384,8 @@ fn scale_a_chain_of_40_doubling_guards_checks_and_runs_through_the_binary() {
         "--events",
         events.to_str().unwrap(),
     ];
-    let out = crate::cli::run_within(&args, PATIENCE);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    let (code, _, err) = crate::cli::run_within(&args, PATIENCE);
+    assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(crate::at(&events)).unwrap();
     let fired: Vec<serde_json::Value> = text
         .lines()
@@ -412,9 +410,8 @@ fn scale_a_time_budget_bounds_a_check_that_would_not_end_without_it() {
     std::fs::write(&file, endless_chain(200)).unwrap();
     let f = file.to_str().unwrap();
     let args = ["check", f, "--budget", "1000000000", "--time-budget", "1s"];
-    let out = crate::cli::run_within(&args, PATIENCE);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
+    let (code, _, err) = crate::cli::run_within(&args, PATIENCE);
+    assert_eq!(code, 0, "{err}");
     assert!(
         err.contains(
             "(the time budget of 1 s ran out in the first round, at `--budget 1000000000`"

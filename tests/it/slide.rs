@@ -298,33 +298,23 @@ fn hard_switch_slides_along_the_safety_circle_on_a_convex_combination() {
 
 #[test]
 fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
-    let dir = std::env::temp_dir().join(format!("hexa-slide-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let (csv, events) = (dir.join("slide.csv"), dir.join("slide.jsonl"));
-    let out = crate::cli::hexa()
-        .args([
-            "run",
-            "examples/findings/hard_switch.ha",
-            "--on-chatter",
-            "slide",
-            "--quiet",
-            "--format",
-            "json",
-            "--out",
-            csv.to_str().unwrap(),
-            "--events",
-            events.to_str().unwrap(),
-        ])
-        .current_dir(root!())
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let (csv, events) = (dir.path().join("slide.csv"), dir.path().join("slide.jsonl"));
+    let (code, out, err) = crate::cli::run(&[
+        "run",
+        "examples/findings/hard_switch.ha",
+        "--on-chatter",
+        "slide",
+        "--quiet",
+        "--format",
+        "json",
+        "--out",
+        csv.to_str().unwrap(),
+        "--events",
+        events.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let slides = v["slides"].as_array().unwrap();
     assert_eq!(slides.len(), 2, "{v}");
     assert_eq!(slides[0]["mode"], "goal_attraction|avoid_obstacle");
@@ -372,7 +362,6 @@ fn hexa_run_on_chatter_slide_names_the_mode_in_the_trace_events_and_summary() {
         n[0].as_f64().unwrap() * n[1].as_f64().unwrap() < 0.0,
         "{n:?}"
     );
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Slides on x = 0 from t = 0.5 s to t = 2 s, where `pos -> stop` fires.

@@ -2,9 +2,10 @@
 //! and orders, resumption of an interrupted results file, shards merged against the unsharded
 //! study, and the files `hexa world` and `hexa study` write.
 
+use crate::cli::{finish, output, Ran};
 use std::os::unix::fs::FileTypeExt;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
 use hexa::study::summary::{quantile, Summary};
 use hexa::study::{
@@ -383,27 +384,21 @@ fn noise_settings_reach_the_world_as_its_noise_table_with_the_runs_seed() {
 
 // ---------------------------------------------------------------- the command line
 
-fn hexa(dir: &Path, args: &[&str]) -> Output {
-    crate::cli::hexa()
-        .current_dir(dir)
-        .args(args)
-        .env_remove("JOB_COMPLETION_INDEX")
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .output()
-        .expect("run hexa")
+/// `hexa` with `args` in `dir`, no shard given by the environment.
+fn hexa(dir: &Path, args: &[&str]) -> Ran {
+    output(
+        crate::cli::hexa()
+            .current_dir(dir)
+            .args(args)
+            .env_remove("JOB_COMPLETION_INDEX")
+            .env_remove("SLURM_ARRAY_TASK_ID"),
+    )
 }
 
-fn ok(out: &Output) -> String {
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{err}");
-    err
-}
-
-/// A study directory: the worlds, navigation.ha and a study file of 6 runs.
-fn study_dir(name: &str) -> PathBuf {
-    let dir = crate::cli::scratch(&format!("study-{name}"));
-    study_files(&dir);
-    dir
+/// The stderr of a run that succeeded.
+fn ok((code, _, err): &Ran) -> String {
+    assert_eq!(*code, 0, "{err}");
+    err.clone()
 }
 
 /// A temporary study directory (see [`study_files`]), removed when dropped.
@@ -449,8 +444,9 @@ fn rows_of(path: &Path) -> Vec<String> {
 
 #[test]
 fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is_done() {
-    let dir = study_dir("shards");
-    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "all.jsonl"]));
+    let tmp = study_temp();
+    let dir = tmp.path();
+    let err = ok(&hexa(dir, &["study", "s.toml", "--out", "all.jsonl"]));
     assert!(err.contains("6 runs"), "{err}");
     let all = rows_of(&dir.join("all.jsonl"));
     assert_eq!(all.len(), 6);
@@ -458,13 +454,13 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
         let shard = format!("{k}/3");
         let out = format!("part{k}.jsonl");
         ok(&hexa(
-            &dir,
+            dir,
             &["study", "s.toml", "--shard", &shard, "--out", &out],
         ));
         assert_eq!(rows_of(&dir.join(&out)).len(), 2);
     }
     let merged = hexa(
-        &dir,
+        dir,
         &[
             "study",
             "merge",
@@ -476,7 +472,7 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
         ],
     );
     let err = ok(&merged);
-    assert!(String::from_utf8_lossy(&merged.stdout).contains("| navigation | 4 |"));
+    assert!(merged.1.contains("| navigation | 4 |"));
     assert!(
         err.contains("6 of 6 runs merged into `merged.jsonl`; none is absent"),
         "{err}"
@@ -490,14 +486,14 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
         "part1.jsonl",
         "part2.jsonl",
     ];
-    ok(&hexa(&dir, &[&parts[..], &complete].concat()));
+    ok(&hexa(dir, &[&parts[..], &complete].concat()));
 
     // Two of the three shards: the merge says which runs are absent, and which shard they
     // look like; with --complete that is an error (exit 1), the merged file written all the same.
     for (flags, code) in [(&["-o", "two.jsonl"][..], 0), (&complete[..], 1)] {
-        let two = hexa(&dir, &[&parts[..3], &parts[4..], flags].concat());
-        let err = String::from_utf8_lossy(&two.stderr);
-        assert_eq!(two.status.code(), Some(code), "{err}");
+        let two = hexa(dir, &[&parts[..3], &parts[4..], flags].concat());
+        let err = &two.2;
+        assert_eq!(two.0, code, "{err}");
         assert!(
             err.contains("4 of 6 runs merged into")
                 && err.contains("2 absent: runs 1, 4 (shard 1/3?)"),
@@ -517,29 +513,29 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
     let mut partial = std::fs::read(crate::at(dir.join("part0.jsonl"))).unwrap();
     partial.extend_from_slice(b"{\"index\":3,\"study\":\"");
     std::fs::write(dir.join("resumed.jsonl"), partial).unwrap();
-    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
+    let err = ok(&hexa(dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
     assert!(err.contains("2 done, 4 to run"), "{err}");
     assert_eq!(rows_of(&dir.join("resumed.jsonl")), all);
     // Again: nothing left to run.
-    let err = ok(&hexa(&dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
+    let err = ok(&hexa(dir, &["study", "s.toml", "--out", "resumed.jsonl"]));
     assert!(err.contains("6 done, 0 to run"), "{err}");
 
     // The shard from the environment, as a Kubernetes Indexed Job or a Slurm array sets it.
-    let env = crate::cli::hexa()
-        .current_dir(&dir)
-        .args(["study", "s.toml", "--shard", "env/3", "--out", "env1.jsonl"])
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env("JOB_COMPLETION_INDEX", "1")
-        .output()
-        .unwrap();
+    let env = output(
+        crate::cli::hexa()
+            .current_dir(dir)
+            .args(["study", "s.toml", "--shard", "env/3", "--out", "env1.jsonl"])
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env("JOB_COMPLETION_INDEX", "1"),
+    );
     ok(&env);
     assert_eq!(
         rows_of(&dir.join("env1.jsonl")),
         rows_of(&dir.join("part1.jsonl"))
     );
-    let none = hexa(&dir, &["study", "s.toml", "--shard", "env/3"]);
-    assert_eq!(none.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&none.stderr).contains("JOB_COMPLETION_INDEX"));
+    let none = hexa(dir, &["study", "s.toml", "--shard", "env/3"]);
+    assert_eq!(none.0, 2);
+    assert!(none.2.contains("JOB_COMPLETION_INDEX"));
 
     // A results file of another study is refused, not mixed in.
     std::fs::write(
@@ -549,14 +545,15 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
             .replace("seed = 5", "seed = 6"),
     )
     .unwrap();
-    let other = hexa(&dir, &["study", "s2.toml", "--out", "all.jsonl"]);
-    assert_eq!(other.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&other.stderr).contains("another study"));
+    let other = hexa(dir, &["study", "s2.toml", "--out", "all.jsonl"]);
+    assert_eq!(other.0, 2);
+    assert!(other.2.contains("another study"));
 }
 
 #[test]
 fn the_short_form_writes_csv_and_plots() {
-    let dir = study_dir("short");
+    let tmp = study_temp();
+    let dir = tmp.path();
     let args = [
         "study",
         "--automata",
@@ -568,14 +565,14 @@ fn the_short_form_writes_csv_and_plots() {
         "--out",
         "runs.csv",
     ];
-    ok(&hexa(&dir, &[&args[..], &["--plots", "plots"]].concat()));
+    ok(&hexa(dir, &[&args[..], &["--plots", "plots"]].concat()));
     let csv = std::fs::read_to_string(crate::at(dir.join("runs.csv"))).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 2, "{csv}");
     assert!(lines[0].starts_with("index,study,automaton,world,params,seed,noise,end,"));
     assert!(lines[1].contains(",navigation,worlds/near.toml,"));
     // Resumable from CSV too.
-    let again = hexa(&dir, &args);
+    let again = hexa(dir, &args);
     assert!(ok(&again).contains("1 done, 0 to run"));
     for plot in ["comparison.svg", "worst.svg"] {
         let svg = std::fs::read_to_string(crate::at(dir.join("plots").join(plot))).unwrap();
@@ -585,7 +582,7 @@ fn the_short_form_writes_csv_and_plots() {
         );
     }
     let bad = hexa(
-        &dir,
+        dir,
         &[
             "study",
             "--automata",
@@ -594,16 +591,17 @@ fn the_short_form_writes_csv_and_plots() {
             "nothing/*.toml",
         ],
     );
-    assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("names no file"));
+    assert_eq!(bad.0, 2);
+    assert!(bad.2.contains("names no file"));
 }
 
 #[test]
 fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
-    let dir = crate::cli::scratch("world");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     for (file, seed) in [("a.toml", "3"), ("b.toml", "3"), ("c.toml", "4")] {
         ok(&hexa(
-            &dir,
+            dir,
             &["world", "--kind", "maze", "--seed", seed, "-o", file],
         ));
     }
@@ -623,7 +621,7 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
     )
     .unwrap();
     ok(&hexa(
-        &dir,
+        dir,
         &[
             "world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5", "-o", "m.toml",
         ],
@@ -633,16 +631,16 @@ fn hexa_world_writes_the_same_scenario_for_the_same_seed() {
     let s = hexa::world::Scenario::from_toml(&m).unwrap();
     assert_eq!(s.goal_global, [2.25, -1.25]);
     let bad = hexa(
-        &dir,
+        dir,
         &[
             "world", "--import", "m.map", "--scen", "m.scen", "--row", "1",
         ],
     );
-    assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("--row 1"));
-    let bad = hexa(&dir, &["world", "--kind", "maze", "--size", "0.1"]);
-    assert_eq!(bad.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&bad.stderr).contains("--size"));
+    assert_eq!(bad.0, 2);
+    assert!(bad.2.contains("--row 1"));
+    let bad = hexa(dir, &["world", "--kind", "maze", "--size", "0.1"]);
+    assert_eq!(bad.0, 2);
+    assert!(bad.2.contains("--size"));
 }
 
 #[test]
@@ -677,7 +675,8 @@ fn the_example_studies_read_and_name_files_that_exist() {
 
 #[test]
 fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
-    let dir = study_dir("interrupt");
+    let tmp = study_temp();
+    let dir = tmp.path();
     // Long runs (3 m straight at most 0.06 m/s), one at a time, so that SIGINT comes while runs
     // are left.
     let args = ["study", "long.toml", "--out", "runs.jsonl"];
@@ -693,7 +692,7 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
     )
     .unwrap();
     let mut child = crate::cli::hexa()
-        .current_dir(&dir)
+        .current_dir(dir)
         .args(args)
         .env("RAYON_NUM_THREADS", "1")
         .stderr(std::process::Stdio::piped())
@@ -713,18 +712,17 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
         .status()
         .unwrap();
     assert!(kill.success());
-    let out = child.wait_with_output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
+    let (code, _, err) = finish(child);
     let kept = rows_of(&results).len();
-    if out.status.code() == Some(130) {
+    if code == 130 {
         assert!(err.contains("run the same command again"), "{err}");
         assert!(kept < 6, "{kept}");
     } else {
         // The study had ended before the signal came.
-        assert!(out.status.success(), "{err}");
+        assert_eq!(code, 0, "{err}");
     }
     // Every row whole; started again, the study runs the rest and ends with all six.
-    let again = ok(&hexa(&dir, &args));
+    let again = ok(&hexa(dir, &args));
     assert!(
         again.contains(&format!("{kept} done, {} to run", 6 - kept)),
         "{again}"
@@ -829,8 +827,8 @@ fn a_results_file_has_one_writer_and_a_second_study_names_the_first() {
         &["study", "merge", "s.toml", "-o", "runs.jsonl"],
     ] {
         let second = hexa(dir, args);
-        let err = String::from_utf8_lossy(&second.stderr);
-        assert_eq!(second.status.code(), Some(2), "{err}");
+        let err = &second.2;
+        assert_eq!(second.0, 2, "{err}");
         assert!(
             err.contains("`runs.jsonl` is being written by another study (pid 4242;")
                 && err.contains("runs.jsonl.lock")
@@ -858,7 +856,7 @@ fn a_results_file_has_one_writer_and_a_second_study_names_the_first() {
     drop(held);
     let mut rest = String::new();
     std::io::Read::read_to_string(&mut stderr, &mut rest).unwrap();
-    assert!(waiting.wait().unwrap().success(), "{rest}");
+    assert_eq!(finish(waiting).0, 0, "{rest}");
     assert_eq!(rows_of(&results).len(), 6);
     // The lock file is gone with its study.
     assert!(!dir.join("runs.jsonl.lock").exists());
@@ -903,17 +901,17 @@ fn a_study_started_twice_at_once_runs_once_and_the_second_names_the_first() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let second = hexa(dir, &args);
-    let err = String::from_utf8_lossy(&second.stderr);
-    assert_eq!(second.status.code(), Some(2), "{err}");
+    let err = &second.2;
+    assert_eq!(second.0, 2, "{err}");
     assert!(err.contains(&format!("(pid {pid};")), "{err}");
     // Another study on the same file is refused the same way (before its rows could mix in).
     let other = hexa(dir, &["study", "s.toml", "--out", "runs.jsonl"]);
-    assert_eq!(other.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&other.stderr).contains(&format!("(pid {pid};")));
+    assert_eq!(other.0, 2);
+    assert!(other.2.contains(&format!("(pid {pid};")));
     let kill = Command::new("kill").args(["-INT", &pid]).status().unwrap();
     assert!(kill.success());
-    let end = first.wait().unwrap();
-    assert!(end.code() == Some(130) || end.success(), "{end:?}");
+    let (end, _, _) = finish(first);
+    assert!(end == 130 || end == 0, "{end}");
     // Each run at most once.
     let rows = rows_of(&dir.join("runs.jsonl"));
     let indices: std::collections::BTreeSet<u64> = rows
@@ -936,8 +934,8 @@ fn a_study_naming_no_parameter_of_its_automaton_is_refused_before_any_run() {
     )
     .unwrap();
     let out = hexa(dir, &["study", "bad.toml", "--out", "runs.jsonl"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = &out.2;
+    assert_eq!(out.0, 2, "{err}");
     assert!(
         err.contains("bad.toml:4:23: automata[0].grid.nonesuch: `navigation` has no parameter `nonesuch` (its real parameters: `v0`,"),
         "{err}"
@@ -964,8 +962,8 @@ fn a_study_naming_no_parameter_of_its_automaton_is_refused_before_any_run() {
     )
     .unwrap();
     let out = hexa(dir, &["study", "typed.toml"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = &out.2;
+    assert_eq!(out.0, 2, "{err}");
     assert!(
         err.contains("typed.toml:3:10: automata[0].grid.home: `home` is a `vec2` parameter"),
         "{err}"
@@ -996,8 +994,8 @@ fn a_study_that_fails_after_its_runs_exits_1_and_keeps_its_rows_whole() {
             "afile/plots",
         ],
     );
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let err = &out.2;
+    assert_eq!(out.0, 1, "{err}");
     assert!(
         err.contains("error: cannot create `afile/plots`")
             && err
@@ -1009,21 +1007,16 @@ fn a_study_that_fails_after_its_runs_exits_1_and_keeps_its_rows_whole() {
     // The results file cannot grow past 1 KiB (a full disk, as far as the study can tell; the
     // signal the limit raises is ignored, so writes fail with EFBIG): the study stops, cuts off
     // the row written in part and says how many rows it keeps.
-    let limited = Command::new("sh")
-        .current_dir(dir)
-        .args([
-            "-c",
-            "trap '' XFSZ; ulimit -f 2; exec \"$0\" \"$@\"",
-            env!("CARGO_BIN_EXE_hexa"),
-            "study",
-            "s.toml",
-            "--out",
-            "full.jsonl",
-        ])
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&limited.stderr);
-    assert_eq!(limited.status.code(), Some(1), "{err}");
+    let (code, _, err) = output(Command::new("sh").current_dir(dir).args([
+        "-c",
+        "trap '' XFSZ; ulimit -f 2; exec \"$0\" \"$@\"",
+        env!("CARGO_BIN_EXE_hexa"),
+        "study",
+        "s.toml",
+        "--out",
+        "full.jsonl",
+    ]));
+    assert_eq!(code, 1, "{err}");
     let kept = rows_of(&dir.join("full.jsonl")).len();
     assert!((1..6).contains(&kept), "{kept}");
     assert!(
@@ -1062,8 +1055,8 @@ fn a_csv_results_file_of_other_columns_is_refused_not_appended_to() {
     assert!(old.starts_with("index,study,") && !old.lines().next().unwrap().ends_with(",runs"));
     std::fs::write(dir.join("old.csv"), &old).unwrap();
     let out = hexa(dir, &["study", "s.toml", "--out", "old.csv"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let err = &out.2;
+    assert_eq!(out.0, 2, "{err}");
     assert!(err.contains("`old.csv` has other columns"), "{err}");
     assert_eq!(
         std::fs::read_to_string(crate::at(dir.join("old.csv"))).unwrap(),
@@ -1091,8 +1084,8 @@ fn results_files_through_links_and_fifos() {
     // names the file by its link.
     let held = hold_lock(&dir.join("runs.jsonl"), "77");
     let blocked = hexa(dir, &["study", "s.toml", "--out", "link.jsonl"]);
-    assert_eq!(blocked.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&blocked.stderr).contains("(pid 77;"));
+    assert_eq!(blocked.0, 2);
+    assert!(blocked.2.contains("(pid 77;"));
     drop(held);
     // Resumed through the link: the target gets the rows, the link stays a link.
     let err = ok(&hexa(dir, &["study", "s.toml", "--out", "link.jsonl"]));
@@ -1126,8 +1119,8 @@ fn results_files_through_links_and_fifos() {
         .unwrap()
         .success());
     let refused = hexa(dir, &["study", "s.toml", "--out", "fifo"]);
-    let err = String::from_utf8_lossy(&refused.stderr);
-    assert_eq!(refused.status.code(), Some(2), "{err}");
+    let err = &refused.2;
+    assert_eq!(refused.0, 2, "{err}");
     assert!(err.contains("`fifo` is not a regular file"), "{err}");
     // The merge writes into it as it is (not replaced by a file), unlocked.
     let reader = std::thread::spawn(move || std::fs::read_to_string(crate::at(fifo)).unwrap());

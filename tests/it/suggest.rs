@@ -1,6 +1,7 @@
 //! `hexa check --suggest`: the hysteresis band suggested for each chattering automaton of
 //! `tests/check/` and `automata/`, and its check.
 
+use crate::cli::run;
 use hexa::diag::Code;
 use hexa_check::suggest::{self, MARGIN};
 use hexa_check::{self as analysis, Options};
@@ -111,51 +112,34 @@ fn a_comparison_in_a_shared_definition_is_not_edited() {
 
 #[test]
 fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
-    let dir = std::env::temp_dir().join(format!("hexa-suggest-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("sign.ha");
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "tests/check/sign.ha",
-            "--suggest",
-            "--suggest-write",
-        ])
-        .arg(&file)
-        .current_dir(root!())
-        .output()
-        .unwrap();
-    let (stdout, stderr) = (
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr),
-    );
-    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("sign.ha");
+    let file = file.to_str().unwrap();
+    let (code, stdout, stderr) = run(&[
+        "check",
+        "tests/check/sign.ha",
+        "--suggest",
+        "--suggest-write",
+        file,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("-pos -> neg when x < 0\n"), "{stdout}");
     assert!(stdout.contains("+pos -> neg when x < -0.01\n"), "{stdout}");
     assert!(stdout.contains("+neg -> pos when x > 0.01\n"), "{stdout}");
     assert!(stderr.contains("suggestion checked"), "{stderr}");
     // The written automaton checks free of chattering.
-    let out = crate::cli::hexa()
-        .args(["check", "--format", "json"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let (code, stdout, _) = run(&["check", "--format", "json", file]);
     assert!(!stdout.contains("\"chattering\""), "{stdout}");
-    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(code, 0);
     // JSON: one suggestion object with its band.
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "tests/check/sign.ha",
-            "--suggest",
-            "--format",
-            "json",
-        ])
-        .current_dir(root!())
-        .output()
-        .unwrap();
-    let line = String::from_utf8_lossy(&out.stdout)
+    let (_, stdout, _) = run(&[
+        "check",
+        "tests/check/sign.ha",
+        "--suggest",
+        "--format",
+        "json",
+    ]);
+    let line = stdout
         .lines()
         .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
         .find(|v| v["kind"] == "suggestion")
@@ -164,17 +148,12 @@ fn hexa_check_suggest_prints_the_diff_and_writes_the_patched_file() {
     assert_eq!(line["bands"][0]["delta"], 0.01);
     assert!(line["diff"].as_str().unwrap().contains("x < -0.01"));
     // Two files and one --suggest-write: refused.
-    let out = crate::cli::hexa()
-        .args([
-            "check",
-            "tests/check/sign.ha",
-            "examples/findings/hard_switch.ha",
-            "--suggest-write",
-        ])
-        .arg(&file)
-        .current_dir(root!())
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    std::fs::remove_dir_all(&dir).ok();
+    let (code, _, _) = run(&[
+        "check",
+        "tests/check/sign.ha",
+        "examples/findings/hard_switch.ha",
+        "--suggest-write",
+        file,
+    ]);
+    assert_eq!(code, 2);
 }

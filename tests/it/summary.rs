@@ -3,14 +3,11 @@
 //! notation where long, the final pose, the goal against its radius, no progress bar off a
 //! terminal).
 
-use super::cli::run as hexa;
-use super::cli::scratch;
-use std::process::Output;
+use super::cli::{run as hexa, Ran};
 
-fn json(out: &Output) -> serde_json::Value {
-    let text = String::from_utf8_lossy(&out.stdout);
+fn json((_, text, _): &Ran) -> serde_json::Value {
     assert_eq!(text.lines().count(), 1, "one object on stdout: {text}");
-    serde_json::from_str(&text).unwrap()
+    serde_json::from_str(text).unwrap()
 }
 
 #[test]
@@ -22,7 +19,7 @@ fn the_json_summary_has_the_end_the_sequence_and_the_switches_as_data() {
         "--format",
         "json",
     ]);
-    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(out.0, 0, "{}", out.2);
     let v = json(&out);
     let end = &v["end"];
     assert_eq!(end["kind"], "at-rest");
@@ -72,7 +69,8 @@ fn the_json_summary_has_the_end_the_sequence_and_the_switches_as_data() {
 
 #[test]
 fn edges_with_one_label_are_told_apart_and_zeno_ends_carry_their_times() {
-    let dir = scratch("summary-labels");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let file = dir.join("two.ha");
     std::fs::write(
         &file,
@@ -111,7 +109,6 @@ fn edges_with_one_label_are_told_apart_and_zeno_ends_carry_their_times() {
     let acc = end["accumulation_t_s"].as_f64().unwrap();
     assert!((acc - 4.0637).abs() < 1e-3, "{end}");
     assert!(end["last_switch_t_s"].as_f64().unwrap() < acc);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -142,16 +139,13 @@ fn a_run_refused_before_it_starts_is_one_json_error() {
         let mut all = args.to_vec();
         all.extend(["--format", "json"]);
         let out = hexa(&all);
-        assert_eq!(out.status.code(), Some(exit), "{args:?}");
+        assert_eq!(out.0, exit, "{args:?}: {}", out.2);
         let v = json(&out);
         assert_eq!(v["kind"], "error", "{args:?}");
         assert_eq!(v["code"], code, "{args:?}: {v}");
         assert!(!v["message"].as_str().unwrap().is_empty());
         // The human text is still on stderr.
-        assert!(
-            String::from_utf8_lossy(&out.stderr).contains("error"),
-            "{args:?}"
-        );
+        assert!(out.2.contains("error"), "{args:?}");
     }
     let out = hexa(&[
         "run",
@@ -169,8 +163,7 @@ fn a_run_refused_before_it_starts_is_one_json_error() {
 
 #[test]
 fn the_summary_for_people_lists_switches_once_and_writes_long_numbers_with_an_exponent() {
-    let out = hexa(&["run", "examples/findings/hard_switch.ha", "--quiet"]);
-    let text = String::from_utf8_lossy(&out.stdout);
+    let (_, text, _) = hexa(&["run", "examples/findings/hard_switch.ha", "--quiet"]);
     let headings = text
         .lines()
         .filter(|l| l.trim_start().starts_with("switches"))
@@ -189,14 +182,15 @@ fn the_summary_for_people_lists_switches_once_and_writes_long_numbers_with_an_ex
     );
     assert!(text.contains("final pose       x = "), "{text}");
 
-    let dir = scratch("summary-huge");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let file = dir.join("still.ha");
     std::fs::write(
         &file,
         "automaton still\nvar x: real = 0\nbehaviour a { der x = 1 }\ninitial a\n",
     )
     .unwrap();
-    let out = hexa(&[
+    let (_, text, _) = hexa(&[
         "run",
         file.to_str().unwrap(),
         "--quiet",
@@ -205,24 +199,22 @@ fn the_summary_for_people_lists_switches_once_and_writes_long_numbers_with_an_ex
         "--until",
         "1e170",
     ]);
-    let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("simulated time   1.000e170 s in "), "{text}");
     assert!(text.contains("switches         none"), "{text}");
     assert!(text.lines().all(|l| l.len() < 200), "{text}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended() {
-    let out = hexa(&["run", "automata/navigation.ha", "--quiet"]);
-    let text = String::from_utf8_lossy(&out.stdout);
+    let (_, text, _) = hexa(&["run", "automata/navigation.ha", "--quiet"]);
     assert!(text.contains("arrived: at rest in `arrived`"), "{text}");
     assert!(
         text.contains("reached: within the goal radius 0.0100 m"),
         "{text}"
     );
     // A scenario without `goal_radius`: the distance, and no verdict.
-    let dir = scratch("summary-goal");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let sim1 = std::fs::read_to_string(crate::at("examples/scenarios/sim1.toml")).unwrap();
     let scenario = dir.join("no_radius.toml");
     let text: String = sim1
@@ -231,7 +223,7 @@ fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended(
         .map(|l| format!("{l}\n"))
         .collect();
     std::fs::write(&scenario, text).unwrap();
-    let out = hexa(&[
+    let (_, text, _) = hexa(&[
         "run",
         "automata/navigation.ha",
         "--quiet",
@@ -240,7 +232,6 @@ fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended(
         "--until",
         "5",
     ]);
-    let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("time limit"), "{text}");
     assert!(
         text.contains("the scenario declares no goal_radius"),
@@ -260,5 +251,4 @@ fn the_goal_is_judged_against_the_scenarios_radius_apart_from_how_the_run_ended(
     let v = json(&out);
     assert_eq!(v["goal_reached"], serde_json::Value::Null);
     assert!(v["goal_distance_m"].as_f64().unwrap() > 0.5);
-    std::fs::remove_dir_all(&dir).ok();
 }

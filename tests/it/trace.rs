@@ -1,7 +1,6 @@
 //! `hexa run --out`: the trace's numbers, times, last row, columns and thinning.
 
 use super::cli::run as hexa;
-use super::cli::scratch;
 use std::path::Path;
 
 /// Runs `hexa run FILE ARGS --out DIR/NAME.csv --format json`: the summary and the trace's
@@ -15,13 +14,9 @@ fn traced(
     let mut all = vec!["run", file, "--quiet", "--format", "json"];
     all.extend(args);
     all.extend(["--out", csv.to_str().unwrap()]);
-    let out = hexa(&all);
-    assert!(
-        matches!(out.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let summary = serde_json::from_slice(&out.stdout).unwrap();
+    let (code, out, err) = hexa(&all);
+    assert!(matches!(code, 0 | 1), "{err}");
+    let summary = serde_json::from_str(&out).unwrap();
     let mut r = csv::Reader::from_path(&csv).unwrap();
     let header = r.headers().unwrap().iter().map(String::from).collect();
     let rows = r
@@ -39,14 +34,15 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 
 #[test]
 fn numbers_are_short_and_grid_times_exact() {
-    let dir = scratch("trace-numbers");
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let file = write(
-        &dir,
+        dir,
         "big.ha",
         "automaton big\nvar huge: real = 1e308\nvar tiny: real = 1e-300\nvar x: real = 0\n\
          behaviour a { der x = 1 }\ninitial a\n",
     );
-    let (_, header, rows) = traced(&dir, &file, &["--until", "4", "--dt", "0.01"]);
+    let (_, header, rows) = traced(dir, &file, &["--until", "4", "--dt", "0.01"]);
     assert_eq!(header, ["t_s", "behaviour", "huge", "tiny", "x"]);
     assert_eq!(rows.len(), 401);
     for (k, row) in rows.iter().enumerate() {
@@ -63,13 +59,13 @@ fn numbers_are_short_and_grid_times_exact() {
         assert!((x - k as f64 * 0.01).abs() < 1e-9, "{row:?}");
     }
     assert_eq!(rows[357][0], "3.57");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn a_zeno_end_between_grid_points_is_the_last_row() {
-    let dir = scratch("trace-zeno");
-    let (summary, _, rows) = traced(&dir, "examples/findings/bouncing_ball.ha", &[]);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (summary, _, rows) = traced(dir, "examples/findings/bouncing_ball.ha", &[]);
     let t_end = summary["t_end"].as_f64().unwrap();
     let steps = summary["steps"].as_u64().unwrap();
     // Every step's row, and the state where the detector stopped the run, inside a step.
@@ -83,17 +79,17 @@ fn a_zeno_end_between_grid_points_is_the_last_row() {
     let h: f64 = last[2].parse().unwrap();
     let v: f64 = last[3].parse().unwrap();
     assert!(h.abs() < 1e-6 && v >= 0.0, "{last:?}");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn out_every_and_out_dt_thin_the_trace_and_keep_the_last_row() {
-    let dir = scratch("trace-thin");
-    let (s, _, all) = traced(&dir, "automata/thermostat.ha", &["--until", "10.05"]);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (s, _, all) = traced(dir, "automata/thermostat.ha", &["--until", "10.05"]);
     assert_eq!(all.len() as u64, s["steps"].as_u64().unwrap() + 1);
     assert_eq!(all.last().unwrap()[0], "10.05");
     let (_, _, every) = traced(
-        &dir,
+        dir,
         "automata/thermostat.ha",
         &["--until", "10.05", "--out-every", "100"],
     );
@@ -107,20 +103,19 @@ fn out_every_and_out_dt_thin_the_trace_and_keep_the_last_row() {
         assert!(all.contains(row), "{row:?}");
     }
     let (_, _, by_dt) = traced(
-        &dir,
+        dir,
         "automata/thermostat.ha",
         &["--until", "10.05", "--out-dt", "1"],
     );
     assert_eq!(by_dt, every);
     // The last grid row is written even when the thinning would leave it out.
     let (_, _, odd) = traced(
-        &dir,
+        dir,
         "automata/thermostat.ha",
         &["--until", "2.5", "--out-every", "100"],
     );
     let times: Vec<&str> = odd.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(times, ["0", "1", "2", "2.5"]);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -139,9 +134,8 @@ fn out_dt_must_be_a_multiple_of_the_step() {
     ] {
         let mut args = vec!["run", "automata/thermostat.ha", "--quiet"];
         args.extend(bad);
-        let out = hexa(&args);
-        assert_eq!(out.status.code(), Some(2), "{bad:?}");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let (code, _, err) = hexa(&args);
+        assert_eq!(code, 2, "{bad:?}: {err}");
         assert!(err.contains(what), "{bad:?}: {err}");
     }
 }
@@ -150,9 +144,10 @@ fn out_dt_must_be_a_multiple_of_the_step() {
 /// faster (the same rows, thinned): every number within 1e-12 (absolute, the values being
 /// metres, radians and their rates of order 1), the behaviours the same.
 fn same_trace_as_recorded(scenario: &str, every: &str, recorded: &str) {
-    let dir = scratch(&format!("trace-recorded-{every}"));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
     let (_, header, rows) = traced(
-        &dir,
+        dir,
         "automata/navigation.ha",
         &["--scenario", scenario, "--out-every", every],
     );
@@ -178,7 +173,6 @@ fn same_trace_as_recorded(scenario: &str, every: &str, recorded: &str) {
             );
         }
     }
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -520,19 +520,12 @@ fn an_import_whose_walls_a_scenario_cannot_hold_is_refused_when_written() {
         "version 1\n0\tm.map\t6\t4\t1\t1\t4\t2\t4.00000000\n",
     )
     .unwrap();
-    let hexa = |args: &[&str]| {
-        crate::cli::hexa()
-            .current_dir(d)
-            .args(args)
-            .output()
-            .unwrap()
-    };
+    let hexa = |args: &[&str]| crate::cli::output(crate::cli::hexa().current_dir(d).args(args));
     let import = [
         "world", "--import", "m.map", "--scen", "m.scen", "--cell", "0.5",
     ];
-    let out = hexa(&[&import[..], &["--spacing", "1e-7", "-o", "w.toml"]].concat());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let (code, _, err) = hexa(&[&import[..], &["--spacing", "1e-7", "-o", "w.toml"]].concat());
+    assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("--spacing 1e-7: `m.map`: with a point spacing of 1e-7 m the map's walls are")
             && err.contains(&format!(
@@ -541,8 +534,8 @@ fn an_import_whose_walls_a_scenario_cannot_hold_is_refused_when_written() {
         "{err}"
     );
     assert!(!d.join("w.toml").exists());
-    let out = hexa(&[&import[..], &["--spacing", "1e-6", "-o", "w.toml"]].concat());
-    assert!(out.status.success());
+    let (code, _, err) = hexa(&[&import[..], &["--spacing", "1e-6", "-o", "w.toml"]].concat());
+    assert_eq!(code, 0, "{err}");
     hexa::world::Scenario::from_toml(
         &std::fs::read_to_string(crate::at(d.join("w.toml"))).unwrap(),
     )
@@ -555,9 +548,8 @@ fn an_import_whose_walls_a_scenario_cannot_hold_is_refused_when_written() {
         ),
     )
     .unwrap();
-    let out = hexa(&["study", "s.toml", "--out", "r.jsonl"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
+    let (code, _, err) = hexa(&["study", "s.toml", "--out", "r.jsonl"]);
+    assert_eq!(code, 2, "{err}");
     assert!(err.contains("worlds[0].spacing 1e-7: `m.map`:"), "{err}");
     assert!(!d.join("r.jsonl").exists());
 }
