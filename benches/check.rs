@@ -10,7 +10,10 @@
 
 use hexa_check::{analyse, Options};
 use hexa_core::ir::{compile, CompileOptions, Compiled};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+#[path = "shared/cpu.rs"]
+mod cpu;
 
 // The generated automata, shared with the tests (some shapes are the tests' only).
 #[allow(dead_code)]
@@ -47,26 +50,9 @@ fn chain_model(n: usize) -> hexa_core::sema::model::Model {
         .expect("the chain is well-formed")
 }
 
-/// The process's CPU time so far, user and system (getrusage).
-fn cpu_time() -> Duration {
-    // SAFETY: getrusage only writes the struct it is given, which is zeroed and ours.
-    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
-    let ok = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } == 0;
-    assert!(ok, "getrusage");
-    let tv = |t: libc::timeval| Duration::new(t.tv_sec as u64, t.tv_usec as u32 * 1000);
-    tv(u.ru_utime) + tv(u.ru_stime)
-}
-
 /// The fastest of five runs of `f`: wall and CPU time.
 fn timed(mut f: impl FnMut()) -> (Duration, Duration) {
-    (0..5)
-        .map(|_| {
-            let (w, c) = (Instant::now(), cpu_time());
-            f();
-            (w.elapsed(), cpu_time() - c)
-        })
-        .min()
-        .expect("five runs")
+    (0..5).map(|_| cpu::time(&mut f)).min().expect("five runs")
 }
 
 /// The chain's growth: ops, and compile + check (`analyse`, which compiles) per level, each

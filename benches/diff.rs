@@ -3,14 +3,17 @@
 //! Myers line diff (what it was), in the same run.
 //!
 //! Before divan's samples, `main` times each size once and prints wall and CPU time (the
-//! thread's, from `/proc/thread-self/schedstat`), the ratio of Myers to the diff, and the
+//! process's, by `getrusage`: `benches/shared/cpu.rs`), the ratio of Myers to the diff, and the
 //! diff's growth from one size to the next (linear: the ratio of the sizes). Myers is timed up
 //! to 1 MB only: its time grows with the square of the size (a minute at 1 MB).
 //!
 //! `cargo bench --bench diff`.
 
 use divan::{black_box, Bencher};
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+#[path = "shared/cpu.rs"]
+mod cpu;
 
 /// The texts' sizes `main` times, MB, and those it times Myers at too.
 const REPORT_MB: [f64; 4] = [0.25, 1.0, 5.0, 50.0];
@@ -32,24 +35,6 @@ fn texts(mb: f64) -> (String, String) {
     (old, new)
 }
 
-/// This thread's CPU time so far.
-fn cpu() -> Duration {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap_or_default();
-    let ns = text
-        .split_whitespace()
-        .next()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(0);
-    Duration::from_nanos(ns)
-}
-
-/// Wall and CPU time of one call of `f`.
-fn time(f: impl FnOnce() -> String) -> (Duration, Duration) {
-    let (wall, cpu0) = (Instant::now(), cpu());
-    black_box(f());
-    (wall.elapsed(), cpu() - cpu0)
-}
-
 fn myers(old: &str, new: &str) -> String {
     similar::TextDiff::from_lines(old, new)
         .unified_diff()
@@ -62,8 +47,10 @@ fn report() {
     let mut ours = Vec::new();
     for mb in &REPORT_MB {
         let (old, new) = texts(*mb);
-        let (wall, cpu) = time(|| hexa::diag::unified_diff("f.ha", &old, &new));
-        let theirs = MYERS_MB.contains(mb).then(|| time(|| myers(&old, &new)));
+        let (wall, cpu) = cpu::time(|| hexa::diag::unified_diff("f.ha", &old, &new));
+        let theirs = MYERS_MB
+            .contains(mb)
+            .then(|| cpu::time(|| myers(&old, &new)));
         let mut line = format!(
             "diff of {mb} MB, every line changed: {:.3} s wall, {:.3} s CPU",
             wall.as_secs_f64(),
