@@ -694,15 +694,11 @@ fn check_undefined_value_at_a_single_point_is_found_by_newton_steps() {
 #[test]
 fn check_limit_and_line_dist_are_searched_where_their_column_says_they_are_undefined() {
     // Each a single point no sample lands on, found by Newton steps onto the case its
-    // partiality column gives: limit([0, 0], 0) at p = goal, line_dist(goal, start, p) at
-    // p = start; where an edge leaves before, or an `if` reads it only apart, proved defined.
-    // (the file, the point the witness's p must be: the input `goal`, the parameter `start`)
-    type Point = fn(&Witness) -> [f64; 2];
-    let cases: [(&str, Point); 2] = [
-        ("limit_undefined", |w| vec2(w, "goal")),
-        ("line_dist_undefined", |_| [1.0, 2.0]),
-    ];
-    for (name, point) in cases {
+    // partiality column gives (before the column, each search ended undecided): limit([0, 0],
+    // 0) at p = goal, line_dist(goal, start, p) at p = start; where an edge leaves before, or
+    // an `if` reads it only apart, proved defined.
+    // The point is a parameter's (`goal`, `start`), which no sample of p lands on.
+    for name in ["limit_undefined", "line_dist_undefined"] {
         let path = format!("tests/check/{name}.ha");
         let r = analyse(&path);
         let d = with_code(&r, Code::UndefinedValue);
@@ -711,7 +707,7 @@ fn check_limit_and_line_dist_are_searched_where_their_column_says_they_are_undef
         let w = witness(d[0]);
         assert_eq!(w.behaviour.as_deref(), Some("seek"), "{path}");
         // Exactly the point: the machine's 0/0.
-        assert_eq!(vec2(w, "p"), point(w), "{path}");
+        assert_eq!(vec2(w, "p"), [1.0, 2.0], "{path}");
         // The other behaviour's program is proved defined: no search left open.
         assert!(!r.has_open_searches(), "{path}: {:#?}", r.searches);
     }
