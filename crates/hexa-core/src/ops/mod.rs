@@ -315,21 +315,6 @@ impl Comparison {
             }
         }
     }
-
-    /// The slots it reads: `a`, then `b` and a band's width where they are slots.
-    pub fn slots(&self) -> impl Iterator<Item = Slot> {
-        let w = match self.relation {
-            Relation::Within(w) => w.slot(),
-            Relation::Order(..) => None,
-        };
-        std::iter::once(self.a).chain(self.b.slot()).chain(w)
-    }
-
-    /// Whether `self` and `o` test the same of the same operands (whatever their forms and
-    /// sites).
-    pub fn same_test(&self, o: &Comparison) -> bool {
-        (self.a, self.b, self.relation) == (o.a, o.b, o.relation)
-    }
 }
 
 /// A comparison's surface function `s` at its operands, with the sign test that is its truth.
@@ -1124,12 +1109,11 @@ macro_rules! define_ops {
 // `=> semantics` over `V: Domain` (reads of width 2 are `[V; 2]`), then where it is undefined
 // for finite operands: `total`, or `undefined` and its cases (`[Zero(b)]`: a case is all of its
 // conditions, each a `Where` of the operands; a unit test holds the column to the semantics on a
-// grid of operands). Any other op is
-// `Class Name(d: W; reads; immediates) -> target`, with the destination and the target optional;
-// its `f64` meaning is `Op::exec` and its meaning in the checker's domains is in `interp`. A
-// read's width may name the immediate that holds it (`CheckFinite`). An op that compares reals
-// ends with `compares { a, b, relation, form, site }`, its `Comparison` (required of the class
-// `Compare`).
+// grid of operands). Any other op is `Class Name(d: W; reads; immediates) -> target`, with the
+// destination and the target optional; its `f64` meaning is `Op::exec` and its meaning in the
+// checker's domains is in `interp`. A read's width may name the immediate that holds it
+// (`CheckFinite`). An op that compares reals ends with `compares { a, b, relation, form, site }`,
+// its `Comparison` (required of the class `Compare`).
 define_ops! {
     arith {
         /// `a + b`.
@@ -1749,10 +1733,11 @@ mod tests {
             (k.b, k.relation),
             (Operand::Imm(2.5), Relation::Order(Cmp::Le, 0.0))
         );
-        assert_eq!(k.slots().collect::<Vec<_>>(), [1]);
-        let w = Op::BranchWithin(1, 2, 4, 3, 7).comparison().unwrap();
-        assert_eq!(w.slots().collect::<Vec<_>>(), [1, 2, 4]);
-        assert!(w.same_test(&Op::TryWithin(0, 1, 2, 4, 8).comparison().unwrap()));
+        let w = Op::BranchWithinK(1, 2.0, 0.25, 3, 7).comparison().unwrap();
+        assert_eq!(
+            (w.b, w.relation),
+            (Operand::Imm(2.0), Relation::Within(Operand::Imm(0.25)))
+        );
         for op in [
             Op::Add(0, 1, 2),
             Op::JumpIfFalse(1, 3),
