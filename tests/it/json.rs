@@ -751,9 +751,8 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
     let dir = tempfile::tempdir().unwrap();
     let events = dir.path().join("ev.jsonl");
     let run = |args: &[&str]| super::cli::run(args);
-    let lines = |bytes: &[u8]| -> Vec<Json> {
-        String::from_utf8_lossy(bytes)
-            .lines()
+    let lines = |text: &str| -> Vec<Json> {
+        text.lines()
             .map(|l| serde_json::from_str(l).unwrap())
             .collect()
     };
@@ -780,7 +779,7 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
         "--format",
         "json",
     ]);
-    let records = lines(&out.stdout);
+    let records = lines(&out.1);
     let (findings, searches): (Vec<Json>, Vec<Json>) =
         records.into_iter().partition(|r| r["kind"] == "finding");
     assert!(
@@ -820,7 +819,7 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
         "--events",
         events.to_str().unwrap(),
     ]);
-    let summary = lines(&out.stdout);
+    let summary = lines(&out.1);
     check(
         "run summary",
         &summary,
@@ -831,7 +830,7 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
             ("noise.origin", "origin"),
         ],
     );
-    for e in lines(&std::fs::read(&events).unwrap()) {
+    for e in lines(&std::fs::read_to_string(&events).unwrap()) {
         let name = format!("event {}", e["event"].as_str().unwrap());
         check(&name, &[e], &[]);
     }
@@ -845,15 +844,11 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
     ]);
     check(
         "run refused",
-        &lines(&out.stdout),
+        &lines(&out.1),
         &[("diagnostics[]", "finding")],
     );
     let out = run(&["graph", "automata/navigation.ha", "--format", "json"]);
-    check(
-        "graph",
-        &[serde_json::from_slice(&out.stdout).unwrap()],
-        &[],
-    );
+    check("graph", &[serde_json::from_str(&out.1).unwrap()], &[]);
     for (name, args) in [
         (
             "leg fk",
@@ -866,7 +861,7 @@ fn json_what_the_binary_writes_has_the_documented_fields() {
         ),
     ] {
         let out = run(&[args, &["--json"]].concat());
-        check(name, &lines(&out.stdout), &[]);
+        check(name, &lines(&out.1), &[]);
     }
 }
 
