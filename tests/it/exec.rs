@@ -156,8 +156,10 @@ fn a_ball_that_squashes_is_zeno_over_rounds_of_three_switches_at_the_closed_form
     let spread = ratios.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
         - ratios.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(spread > 3.0, "{ratios:?}");
-    // The consecutive-interval rule alone (one switch per round) does not see it; the ball
-    // then switches faster than the step and the chattering detector stops it.
+    // The consecutive-interval rule alone (one switch per round) does not see it, nor has it
+    // evidence (its intervals do not shrink by one factor). The ball then switches faster than
+    // the step, which is no chattering (at no switch does a flow point back into the surface),
+    // and the run floods with events at the accumulation point.
     let options = Options {
         zeno: ZenoOptions {
             max_period: 1,
@@ -168,11 +170,12 @@ fn a_ball_that_squashes_is_zeno_over_rounds_of_three_switches_at_the_closed_form
     let model = model_of(&corpus("squash_ball.ha"));
     let code = compile(&model, CompileOptions::default());
     let summary = run(&model, &code, options, &mut Keep::default());
-    assert!(
-        matches!(summary.end, End::Chattering(_)),
-        "{:?}",
-        summary.end
-    );
+    assert!(summary.chattering.is_empty(), "{:?}", summary.chattering);
+    let End::Error(ExecError::EventFlood { t_s, .. }) = summary.end else {
+        panic!("{:?}", summary.end)
+    };
+    // Past t* by at most the flood's 100,000 events, each located to 1e-9 s: 1e-4 s.
+    assert!((t_s - t_star).abs() < 1e-4, "{t_s} s, t* = {t_star} s");
 }
 
 #[test]

@@ -17,6 +17,7 @@ mod baselines;
 mod check;
 mod cli;
 mod config;
+mod detect;
 mod docs;
 mod editors;
 mod exec;

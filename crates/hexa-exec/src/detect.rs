@@ -1,11 +1,13 @@
-//! The run-time detectors: chattering (many switches in a row, each soon after the last, among
-//! the same few behaviours), Zeno (the rounds of a cycle of switches shrink geometrically) and
-//! stall (switching goes on while nothing moves: a livelock).
+//! The run-time detectors: chattering (a switch at which both flows push into the guard's
+//! surface, Filippov's condition, looked for when many switches come in a row, each soon after
+//! the last, among the same few behaviours), Zeno (the rounds of a cycle of switches shrink
+//! geometrically) and stall (switching goes on while nothing moves: a livelock).
 //!
-//! Chattering and Zeno look only at the stream of transitions, so they cost nothing between
-//! events; the stall detector also compares the variables and inputs at every step end.
+//! Chattering and Zeno look only at the stream of transitions (and chattering, when its count
+//! triggers, at the states of the last switches), so they cost nothing between events; the
+//! stall detector also compares the variables and inputs at every step end.
 
-use super::Transition;
+use super::{End, Transition};
 use hexa_core::sema::model::{BehaviourId, EdgeId, Model};
 
 /// The behaviours and edges a run of switches involved, each once, in order of appearance.
@@ -75,9 +77,12 @@ pub enum DetectorAction {
     Stop,
 }
 
-/// The chattering rule: `count` switches in a row, each within `window_s` of the one before,
-/// among at most `max_behaviours` behaviours. OpenModelica's rule is 100 state events closer
-/// together than the output step; the default here is 50 switches within one `dt` of each other.
+/// The chattering rule's trigger: `count` switches in a row, each within `window_s` of the one
+/// before, among at most `max_behaviours` behaviours (OpenModelica's rule is 100 state events
+/// closer together than the output step; the default here is 50 switches within one `dt` of
+/// each other). The trigger only makes the detector look: chattering is reported where
+/// Filippov's condition (`surface::filippov`, the checker's definition) holds at the state of
+/// one of the last switches; otherwise the count starts over and the run goes on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChatterOptions {
     pub count: u32,
@@ -104,32 +109,105 @@ impl Default for ChatterOptions {
     }
 }
 
-/// Switching that looks like Filippov sliding on a surface, found at run time.
+/// Switching on a surface that both flows push into (Filippov's condition), found at run time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChatterFinding {
     pub behaviours: Vec<BehaviourId>,
     pub edges: Vec<EdgeId>,
-    /// The time of the first switch of the run, s.
+    /// The time of the first switch of the run of switches, s.
     pub first_t_s: f64,
     pub count: u32,
     /// Switches per second over the run.
     pub rate_per_s: f64,
+    /// The switch at which Filippov's condition held: its time, s, and its edge A → B, whose
+    /// guard's surface both flows push into.
+    pub at_t_s: f64,
+    pub surface: EdgeId,
+    /// n·f_A and n·f_B there, n the unit normal of the surface: of opposite signs.
+    pub normal_components: [f64; 2],
     /// Why the run did not slide through it, when it was to (`ChatterOptions::slide`).
     pub no_slide: Option<&'static str>,
 }
 
 impl ChatterFinding {
     pub fn describe(&self, model: &Model) -> String {
+        let [na, nb] = self.normal_components;
         format!(
-            "chattering between {}: {} switches from t = {:.6} s ({} per second) on {}{}",
+            "chattering between {}: {} switches from t = {:.6} s ({} per second) on {}; at t = {:.6} s both flows push into the surface of `{}` (n·f = {} and {}){}",
             behaviour_list(model, &self.behaviours),
             self.count,
             self.first_t_s,
             super::fmt_quantity(self.rate_per_s, 0),
             edge_list(model, &self.edges),
+            self.at_t_s,
+            model.edge_label(self.surface),
+            super::fmt_real(na),
+            super::fmt_real(nb),
             self.no_slide
                 .map_or(String::new(), |why| format!("; it cannot slide: {why}"))
         )
+    }
+}
+
+/// Where Filippov's condition held at a switch (what [`ChatterFinding`] reports of it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SlidingAt {
+    pub t_s: f64,
+    pub edge: EdgeId,
+    pub normal_components: [f64; 2],
+}
+
+/// The most switching states the chattering detector tests Filippov's condition at when its
+/// count triggers: the last switches, most recent first.
+pub(super) const TESTED_SWITCHES: usize = 8;
+
+/// The last switches' states (the frame before the jump, the behaviour left and the edge), a
+/// ring sized once: where the chattering detector tests Filippov's condition.
+pub(super) struct SwitchStates {
+    width: usize,
+    frames: Vec<f64>,
+    at: Vec<(BehaviourId, EdgeId, f64)>,
+    next: usize,
+}
+
+impl SwitchStates {
+    /// Room for the last `keep` switches of frames `width` long.
+    pub fn new(keep: usize, width: usize) -> SwitchStates {
+        SwitchStates {
+            width,
+            frames: vec![0.0; keep * width],
+            at: Vec::with_capacity(keep),
+            next: 0,
+        }
+    }
+
+    /// The switch from `from` by `edge` at `t_s`, at the frame before its jump.
+    pub fn push(&mut self, frame: &[f64], from: BehaviourId, edge: EdgeId, t_s: f64) {
+        let keep = self.at.capacity();
+        if keep == 0 {
+            return;
+        }
+        let k = self.next;
+        self.frames[k * self.width..(k + 1) * self.width].copy_from_slice(frame);
+        if self.at.len() < keep {
+            self.at.push((from, edge, t_s));
+        } else {
+            self.at[k] = (from, edge, t_s);
+        }
+        self.next = (k + 1) % keep;
+    }
+
+    pub fn len(&self) -> usize {
+        self.at.len()
+    }
+
+    /// The switch `j` switches ago (0: the last), `j` below [`SwitchStates::len`]: the behaviour
+    /// left, the edge, the time and the frame.
+    pub fn back(&self, j: usize) -> (BehaviourId, EdgeId, f64, &[f64]) {
+        let n = self.at.len();
+        let k = (self.next + n - 1 - j) % n;
+        let (b, e, t) = self.at[k];
+        (b, e, t, &self.frames[k * self.width..(k + 1) * self.width])
     }
 }
 
@@ -156,51 +234,73 @@ impl Chatter {
         }
     }
 
-    pub fn observe(&mut self, tr: &Transition) -> Option<ChatterFinding> {
+    /// Counts the switch `tr`; returns whether the count triggers, so that the caller tests
+    /// Filippov's condition at the last switches' states ([`Chatter::run`] of them) and then
+    /// [`Chatter::report`]s or [`Chatter::rearm`]s.
+    pub fn observe(&mut self, tr: &Transition) -> bool {
         if self.reported {
-            return None;
+            return false;
         }
         let gap = tr.t_s - self.last_t;
         if gap <= 0.0 {
             // Jumps at one instant are the instantaneous-cycle rule's business.
-            return None;
+            return false;
         }
         let close = gap <= self.window_s;
         self.last_t = tr.t_s;
         if !close {
-            self.run = 1;
-            self.first_t = tr.t_s;
-            self.involved.clear();
+            self.start_over(tr);
         } else {
             self.run += 1;
-        }
-        self.involved.add(tr);
-        if self.involved.behaviours.len() > self.options.max_behaviours {
-            // Not the same few behaviours: start over from this switch.
-            self.run = 1;
-            self.first_t = tr.t_s;
-            self.involved.clear();
             self.involved.add(tr);
         }
-        if self.run >= self.options.count {
-            self.reported = true;
-            let span = (tr.t_s - self.first_t).max(f64::MIN_POSITIVE);
-            let (behaviours, edges) = self.involved.finding();
-            let many = behaviours.len() > 2;
-            return Some(ChatterFinding {
-                behaviours,
-                edges,
-                first_t_s: self.first_t,
-                count: self.run,
-                rate_per_s: self.run as f64 / span,
-                no_slide: self.options.slide.then_some(if many {
-                    "more than two behaviours meet (sliding on the intersection of surfaces is not simulated)"
-                } else {
-                    "Filippov's condition does not hold where they switch, or an edge between them has resets"
-                }),
-            });
+        if self.involved.behaviours.len() > self.options.max_behaviours {
+            // Not the same few behaviours: start over from this switch.
+            self.start_over(tr);
         }
-        None
+        self.run >= self.options.count
+    }
+
+    fn start_over(&mut self, tr: &Transition) {
+        self.run = 1;
+        self.first_t = tr.t_s;
+        self.involved.clear();
+        self.involved.add(tr);
+    }
+
+    /// The switches in the current run of them.
+    pub fn run(&self) -> usize {
+        self.run as usize
+    }
+
+    /// The trigger fired at `tr` and Filippov's condition does not hold at the switches tested:
+    /// the count starts over from this switch.
+    pub fn rearm(&mut self, tr: &Transition) {
+        self.start_over(tr);
+    }
+
+    /// The trigger fired at `tr` and Filippov's condition holds `at` a switch: the finding (once
+    /// per run).
+    pub fn report(&mut self, tr: &Transition, at: SlidingAt) -> ChatterFinding {
+        self.reported = true;
+        let span = (tr.t_s - self.first_t).max(f64::MIN_POSITIVE);
+        let (behaviours, edges) = self.involved.finding();
+        let many = behaviours.len() > 2;
+        ChatterFinding {
+            behaviours,
+            edges,
+            first_t_s: self.first_t,
+            count: self.run,
+            rate_per_s: self.run as f64 / span,
+            at_t_s: at.t_s,
+            surface: at.edge,
+            normal_components: at.normal_components,
+            no_slide: self.options.slide.then_some(if many {
+                "more than two behaviours meet (sliding on the intersection of surfaces is not simulated)"
+            } else {
+                "an edge between them has resets, or the condition does not hold at the switch it would slide from"
+            }),
+        }
     }
 }
 
@@ -255,6 +355,10 @@ pub struct ZenoFinding {
     pub events: u32,
     /// The last event time, s.
     pub last_t_s: f64,
+    /// How the run ended first, before the accumulation, when it ended by another cause (an
+    /// error, the stall detector) before the Zeno rule's evidence was complete: the run
+    /// accumulates, and is named Zeno (`Zeno::accumulating`).
+    pub instead_of: Option<Box<End>>,
 }
 
 impl ZenoFinding {
@@ -267,10 +371,48 @@ impl ZenoFinding {
             format!("rounds of {n} switches shrink by a factor {r} per round")
         };
         format!(
-            "zeno: {what} on {}; the switching times accumulate at t ≈ {:.6} s",
+            "zeno: {what} on {}; the switching times accumulate at t ≈ {:.6} s{}",
             edge_list(model, &self.edges),
-            self.accumulation_t_s
+            self.accumulation_t_s,
+            self.instead_of
+                .as_deref()
+                .map_or(String::new(), |end| format!(
+                    "; there the run ended first: {}",
+                    cut_short(model, end)
+                ))
         )
+    }
+}
+
+/// The end a Zeno run reached first, in words.
+fn cut_short(model: &Model, end: &End) -> String {
+    match end {
+        End::Error(e) => format!("error[{}]: {}", e.code(), e.message(model)),
+        End::Stall(f) => f.describe(model),
+        End::Chattering(f) => f.describe(model),
+        other => format!("{other:?}"),
+    }
+}
+
+/// The fewest ratios of rounds that are evidence of an accumulation for a run that ends by
+/// another cause ([`Zeno::accumulating`]).
+pub const EVIDENCE_RATIOS: usize = 3;
+
+/// A geometric fit of the last rounds of a cycle: `period` switches per round, the mean ratio,
+/// the last round's duration and the last switch's time.
+#[derive(Debug, Clone, Copy)]
+struct Fit {
+    period: usize,
+    ratio: f64,
+    last_round_s: f64,
+    last_t_s: f64,
+    events: u32,
+}
+
+impl Fit {
+    fn accumulation_t_s(&self) -> f64 {
+        let r = self.ratio;
+        self.last_t_s + self.last_round_s * r / (1.0 - r)
     }
 }
 
@@ -292,6 +434,12 @@ pub(super) struct Zeno {
     /// The ratios of the cycle being tried (room for `ratios`).
     ratios: Vec<f64>,
     involved: Involved,
+    /// The last fit of [`EVIDENCE_RATIOS`] ratios below 1, and its cycle's behaviours and edges:
+    /// the evidence [`Zeno::accumulating`] goes on.
+    evidence: Option<Fit>,
+    evidence_involved: Involved,
+    /// The time of the last switch, s.
+    latest_t: f64,
     events: u32,
     reported: bool,
 }
@@ -306,6 +454,9 @@ impl Zeno {
             next: 0,
             ratios: Vec::with_capacity(options.ratios),
             involved: Involved::for_model(model),
+            evidence: None,
+            evidence_involved: Involved::for_model(model),
+            latest_t: f64::NEG_INFINITY,
             events: 0,
             reported: false,
         }
@@ -335,13 +486,81 @@ impl Zeno {
         }
         self.next = (self.next + 1) % self.keep;
         // The shortest cycle that repeats and whose rounds shrink geometrically.
-        (1..=self.options.max_period).find_map(|period| self.try_period(period))
+        let (ratios, max_ratio) = (self.options.ratios, self.options.max_ratio);
+        if let Some(fit) =
+            (1..=self.options.max_period).find_map(|period| self.fit(period, ratios, max_ratio))
+        {
+            self.reported = true;
+            Zeno::cycle(&self.ring, self.next, fit.period, &mut self.involved);
+            return Some(self.finding(fit, &self.involved, None));
+        }
+        self.latest_t = tr.t_s;
+        let few = EVIDENCE_RATIOS.min(ratios);
+        if let Some(fit) =
+            (1..=self.options.max_period).find_map(|period| self.fit(period, few, max_ratio))
+        {
+            self.evidence = Some(fit);
+            Zeno::cycle(
+                &self.ring,
+                self.next,
+                fit.period,
+                &mut self.evidence_involved,
+            );
+        }
+        None
     }
 
-    /// The finding if the last rounds of `period` switches repeat one cycle and shrink
-    /// geometrically. Round q (0: the last) ends `q·period` switches ago.
-    fn try_period(&mut self, period: usize) -> Option<ZenoFinding> {
-        let rounds = self.options.ratios + 1;
+    /// For a run that ends by another cause (`end`, at `t_s`) before the rule's evidence is
+    /// complete: the finding, with that end noted, when the last switches that fitted a
+    /// geometric series of rounds ([`EVIDENCE_RATIOS`] ratios below `max_ratio` within
+    /// `spread` of each other) predict an accumulation time that every later switch and the
+    /// end come before (or within `slack_s` after: event location and the resolution of `t`
+    /// blur the last rounds): the switching accumulates there, and the run could not pass it.
+    /// `None` when the rule has reported already.
+    pub fn accumulating(&self, end: &End, t_s: f64, slack_s: f64) -> Option<ZenoFinding> {
+        let fit = self.evidence.filter(|_| !self.reported)?;
+        let t_acc = fit.accumulation_t_s() + slack_s;
+        let before = self.latest_t <= t_acc && t_s >= fit.last_t_s && t_s <= t_acc;
+        before.then(|| self.finding(fit, &self.evidence_involved, Some(Box::new(end.clone()))))
+    }
+
+    fn finding(&self, fit: Fit, involved: &Involved, instead_of: Option<Box<End>>) -> ZenoFinding {
+        let (behaviours, edges) = involved.finding();
+        ZenoFinding {
+            behaviours,
+            edges,
+            period: fit.period as u32,
+            accumulation_t_s: fit.accumulation_t_s(),
+            ratio: fit.ratio,
+            events: fit.events,
+            last_t_s: fit.last_t_s,
+            instead_of,
+        }
+    }
+
+    /// The last round's switches of the ring (`next` where its next goes) into `involved`, in
+    /// order, from the edge of least id.
+    fn cycle(ring: &[Switch], next: usize, period: usize, involved: &mut Involved) {
+        let n = ring.len();
+        let back = |j: usize| &ring[(next + n - 1 - j) % n];
+        let first = (0..period).min_by_key(|&j| back(j).edge).unwrap_or(0);
+        involved.clear();
+        for i in 0..period {
+            let s = *back((first + period - i) % period);
+            involved.add(&Transition {
+                t_s: s.t_s,
+                edge: s.edge,
+                from: s.from,
+                to: s.to,
+            });
+        }
+    }
+
+    /// The fit if the last `ratios + 1` rounds of `period` switches repeat one cycle and shrink
+    /// geometrically: every ratio below `max_ratio`, all within `spread` of each other. Round q
+    /// (0: the last) ends `q·period` switches ago.
+    fn fit(&mut self, period: usize, ratios: usize, max_ratio: f64) -> Option<Fit> {
+        let rounds = ratios + 1;
         if self.ring.len() < rounds * period + 1 {
             return None;
         }
@@ -360,7 +579,7 @@ impl Zeno {
                 return None;
             }
             let r = later / d;
-            if r >= self.options.max_ratio {
+            if r >= max_ratio {
                 return None;
             }
             self.ratios.push(r);
@@ -375,30 +594,12 @@ impl Zeno {
         if hi - lo > self.options.spread {
             return None;
         }
-        let r = self.ratios.iter().sum::<f64>() / self.ratios.len() as f64;
-        // The last round's switches in order, from the edge of least id.
-        let first = (0..period).min_by_key(|&j| self.back(j).edge).unwrap_or(0);
-        self.involved.clear();
-        for i in 0..period {
-            let s = *self.back((first + period - i) % period);
-            self.involved.add(&Transition {
-                t_s: s.t_s,
-                edge: s.edge,
-                from: s.from,
-                to: s.to,
-            });
-        }
-        self.reported = true;
-        let (behaviours, edges) = self.involved.finding();
-        let t = self.back(0).t_s;
-        Some(ZenoFinding {
-            behaviours,
-            edges,
-            period: period as u32,
-            accumulation_t_s: t + last * r / (1.0 - r),
-            ratio: r,
+        Some(Fit {
+            period,
+            ratio: self.ratios.iter().sum::<f64>() / self.ratios.len() as f64,
+            last_round_s: last,
+            last_t_s: self.back(0).t_s,
             events: self.events,
-            last_t_s: t,
         })
     }
 }

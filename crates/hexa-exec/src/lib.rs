@@ -29,7 +29,7 @@ pub use detect::{
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
 pub use record::{mode_names, modes, Discard, Handle, Mode, Observer, Record, Sequence};
 
-use detect::{Chatter, Stall, Zeno};
+use detect::{Chatter, SlidingAt, Stall, SwitchStates, Zeno, TESTED_SWITCHES};
 use hexa_core::ir::{vm, Compiled, NameValue, SiteContext};
 use hexa_core::sema::model::*;
 use hexa_syntax::ast::Span;
@@ -640,8 +640,11 @@ pub struct Executor<'m, P: Plant> {
     out_of_range_reported: Vec<bool>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
-    /// How the state moves, for the sliding mode's test (`ChatterOptions::slide` only).
-    dynamics: Option<crate::surface::Dynamics<'m>>,
+    /// How the state moves, for Filippov's test (the chattering detector's, and the sliding
+    /// mode's).
+    dynamics: crate::surface::Dynamics<'m>,
+    /// The last switches' states, where the chattering detector tests Filippov's condition.
+    switch_states: SwitchStates,
     /// The sliding mode, while the run slides.
     sliding: Option<slide::Sliding>,
     /// The time of the last record (−∞ before the first).
@@ -663,7 +666,7 @@ struct Scratch {
     kb: Vec<f64>,
     out_a: Vec<f64>,
     out_b: Vec<f64>,
-    /// Sliding: the buffers of the normal components' germs (empty unless it may slide).
+    /// The buffers of Filippov's test and of the normal components' germs, sized once.
     surface: crate::surface::Scratch,
 }
 
@@ -820,17 +823,13 @@ impl<'m, P: Plant> Executor<'m, P> {
             ranged: ranged_values(model, code),
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
-            dynamics: options
-                .chatter
-                .slide
-                .then(|| crate::surface::Dynamics::of_run(model, code)),
+            dynamics: crate::surface::Dynamics::of_run(model, code),
+            switch_states: SwitchStates::new(TESTED_SWITCHES, code.frame().len()),
             sliding: None,
             recorded_t: f64::NEG_INFINITY,
             flowing: false,
         };
-        if let Some(dy) = &ex.dynamics {
-            ex.scratch.surface = dy.scratch();
-        }
+        ex.scratch.surface = ex.dynamics.scratch();
         ex.set_clock();
         Ok(ex)
     }
@@ -960,6 +959,7 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     fn fire(&mut self, e: EdgeId, obs: &mut impl Observer<P::State>) -> Result<(), Halt> {
         let from = self.behaviour;
+        self.switch_states.push(&self.frame, from, e, self.t);
         let edge = &self.code.edges[e.index()];
         edge.resets
             .run_loaded(&mut self.frame)
@@ -978,7 +978,12 @@ impl<'m, P: Plant> Executor<'m, P> {
             to: edge.target,
         };
         obs.event(&Event::Transition(tr.clone()));
-        if let Some(f) = self.chatter.observe(&tr) {
+        if self.chatter.observe(&tr) {
+            let Some(at) = self.sliding_at_a_switch() else {
+                self.chatter.rearm(&tr);
+                return self.observe_zeno_and_stall(&tr, obs);
+            };
+            let f = self.chatter.report(&tr, at);
             self.summary.chattering.push(f.clone());
             obs.event(&Event::Chattering(f.clone()));
             match self.options.chatter.action {
@@ -986,7 +991,33 @@ impl<'m, P: Plant> Executor<'m, P> {
                 DetectorAction::Warn => self.sampled = true,
             }
         }
-        if let Some(f) = self.zeno.observe(&tr) {
+        self.observe_zeno_and_stall(&tr, obs)
+    }
+
+    /// Filippov's condition (`surface::filippov`) at the states of the last switches of the
+    /// chattering detector's run of them, most recent first: where it first holds. Allocates
+    /// nothing.
+    fn sliding_at_a_switch(&mut self) -> Option<SlidingAt> {
+        let (dy, sc) = (&self.dynamics, &mut self.scratch.surface);
+        let tested = self.chatter.run().min(self.switch_states.len());
+        (0..tested).find_map(|j| {
+            let (a, e, t_s, frame) = self.switch_states.back(j);
+            dy.switch_point(a, e, frame, sc)?;
+            let w = surface::filippov_in(dy, self.model, a, e, &sc.point, &mut sc.filippov)?;
+            Some(SlidingAt {
+                t_s,
+                edge: e,
+                normal_components: [w.normal_a, w.normal_b],
+            })
+        })
+    }
+
+    fn observe_zeno_and_stall(
+        &mut self,
+        tr: &Transition,
+        obs: &mut impl Observer<P::State>,
+    ) -> Result<(), Halt> {
+        if let Some(f) = self.zeno.observe(tr) {
             self.summary.zeno = Some(f.clone());
             obs.event(&Event::Zeno(f.clone()));
             match self.options.zeno.action {
@@ -995,7 +1026,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
         }
         let position = self.plant.position(&self.plant_state);
-        if let Some(f) = self.stall.observe(&tr, &self.frame, position) {
+        if let Some(f) = self.stall.observe(tr, &self.frame, position) {
             self.summary.stall = Some(f.clone());
             obs.event(&Event::Stall(f.clone()));
             // Slow switching: a warning needs no bound on the work.
@@ -1046,7 +1077,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 return Ok(self.load_outputs(true));
             }
             let e = b.edges[k as usize];
-            if self.dynamics.is_some() && self.sliding.is_none() && self.try_slide(e, obs)? {
+            if self.options.chatter.slide && self.sliding.is_none() && self.try_slide(e, obs)? {
                 return Ok(false);
             }
             // `fired` holds at most `max_jumps + 1` edges: its capacity, so it never grows.
@@ -1288,6 +1319,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 self.summary.end = End::Error(e);
             }
         }
+        self.zeno_first(obs);
         if let Some(sl) = self.sliding.take() {
             let (a, b) = sl.pair();
             let interval = SlideInterval {
@@ -1302,6 +1334,29 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
         self.summary.t_end_s = self.t;
         self.summary
+    }
+
+    /// A run that ended by an error or the stall detector before the accumulation time of
+    /// switching that the Zeno detector has evidence for ([`Zeno::accumulating`]; a step of
+    /// slack after it) ends as Zeno there, with the other end noted, when the Zeno detector
+    /// stops runs. Chattering is not overridden: where both flows push into the surface the
+    /// run slides, it does not accumulate.
+    fn zeno_first(&mut self, obs: &mut impl Observer<P::State>) {
+        if self.options.zeno.action != DetectorAction::Stop {
+            return;
+        }
+        let t_s = match &self.summary.end {
+            End::Error(ExecError::Options(_) | ExecError::Start(_)) => return,
+            End::Error(e) => e.t_s(),
+            End::Stall(f) => f.to_t_s,
+            _ => return,
+        };
+        let within = self.options.dt_s;
+        if let Some(f) = self.zeno.accumulating(&self.summary.end, t_s, within) {
+            self.summary.zeno = Some(f.clone());
+            obs.event(&Event::Zeno(f.clone()));
+            self.summary.end = End::Zeno(f);
+        }
     }
 
     /// A run that ends inside a step (an error or a detector between grid points) records its

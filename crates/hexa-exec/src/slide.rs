@@ -97,9 +97,10 @@ impl<P: Plant> Executor<'_, P> {
         e: EdgeId,
         obs: &mut impl Observer<P::State>,
     ) -> Result<bool, Halt> {
-        let Some(dy) = self.dynamics.as_ref() else {
+        if !self.options.chatter.slide {
             return Ok(false);
-        };
+        }
+        let dy = &self.dynamics;
         let model = self.model;
         let a = self.behaviour;
         let edge = &model.edges[e.index()];
@@ -110,42 +111,12 @@ impl<P: Plant> Executor<'_, P> {
         {
             return Ok(false);
         }
-        // The test point: the state moved back onto the surface along A's flow (the crossing
-        // is located in time to `event_tol`, not onto the surface).
+        // The test point: the state moved back onto the surface along A's flow.
         let sc = &mut self.scratch.surface;
-        sc.frame.copy_from_slice(&self.frame);
-        if dy.flow_point_into(a, &mut sc.frame, &mut sc.dir).is_none() {
+        if dy.switch_point(a, e, &self.frame, sc).is_none() {
             return Ok(false);
         }
-        let ce = &self.code.edges[e.index()];
-        if surface::germ_into(
-            dy,
-            &ce.guard,
-            ce.guard_out,
-            &self.frame,
-            &sc.dir,
-            &mut sc.germ,
-        )
-        .is_none()
-        {
-            return Ok(false);
-        }
-        let mut f = self.frame.clone();
-        // The comparison crossed: the one nearest its surface, with a derivative.
-        if let Some(at) = sc
-            .germ
-            .atoms
-            .iter()
-            .filter(|x| x.ds != 0.0 && x.ds.is_finite())
-            .min_by(|x, y| x.s.abs().total_cmp(&y.s.abs()))
-        {
-            let back = at.s / at.ds;
-            // An input whose rate is unknown (NaN) stays where it is.
-            for (i, d) in sc.dir.iter().enumerate().filter(|(_, d)| !d.is_nan()) {
-                f[i] -= back * d;
-            }
-        }
-        let Some(w) = surface::filippov(dy, model, a, e, &f) else {
+        let Some(w) = surface::filippov_in(dy, model, a, e, &sc.point, &mut sc.filippov) else {
             return Ok(false);
         };
         if !model.edges[w.e2.index()].resets.is_empty() {
@@ -233,7 +204,7 @@ impl<P: Plant> Executor<'_, P> {
     /// B's flows (the checker's directions).
     fn normals_now(&mut self) -> Option<(f64, f64)> {
         let s = self.sliding.expect("sliding");
-        let dy = self.dynamics.as_ref()?;
+        let dy = &self.dynamics;
         let sc = &mut self.scratch.surface;
         let sa = dy.rate_along(s.a, s.e1, s.pc, &self.frame, sc)?;
         let sb = dy.rate_along(s.b, s.e1, s.pc, &self.frame, sc)?;

@@ -158,10 +158,9 @@ impl<'a> Dynamics<'a> {
         Scratch {
             frame: vec![0.0; n],
             dir: vec![0.0; self.state_len],
-            germ: GermScratch {
-                dual: Vec::with_capacity(n),
-                atoms: Vec::with_capacity(comparisons),
-            },
+            germ: GermScratch::with_capacity(n, comparisons),
+            point: vec![0.0; n],
+            filippov: FilippovScratch::with_capacity(n, self.state_len, comparisons),
         }
     }
 
@@ -184,6 +183,36 @@ impl<'a> Dynamics<'a> {
         (!ds.is_nan()).then_some(ds)
     }
 
+    /// The point where the run switching from `a` by `e` at the frame `f` meets the guard's
+    /// surface, into `sc.point`: `f` moved back along `a`'s flow by the first-order distance
+    /// to the comparison nearest its surface (the run locates a crossing in time, to
+    /// `event_tol`, not onto the surface). An input whose rate is unknown stays where it is.
+    /// `None` when the code traps. Allocates nothing.
+    pub fn switch_point(
+        &self,
+        a: BehaviourId,
+        e: EdgeId,
+        f: &[f64],
+        sc: &mut Scratch,
+    ) -> Option<()> {
+        sc.frame.copy_from_slice(f);
+        self.flow_point_into(a, &mut sc.frame, &mut sc.dir)?;
+        let ce = &self.code.edges[e.index()];
+        germ_into(self, &ce.guard, ce.guard_out, f, &sc.dir, &mut sc.germ)?;
+        sc.point.clear();
+        sc.point.extend_from_slice(f);
+        let crossed = (sc.germ.atoms.iter())
+            .filter(|x| x.ds != 0.0 && x.ds.is_finite())
+            .min_by(|x, y| x.s.abs().total_cmp(&y.s.abs()));
+        if let Some(at) = crossed {
+            let back = at.s / at.ds;
+            for (i, d) in sc.dir.iter().enumerate().filter(|(_, d)| !d.is_nan()) {
+                sc.point[i] -= back * d;
+            }
+        }
+        Some(())
+    }
+
     /// Whether the invariants of `b` hold at the frame; `None` on a trap.
     pub fn invariant_holds(&self, b: BehaviourId, f: &mut [f64]) -> Option<bool> {
         let cb = &self.code.behaviours[b.index()];
@@ -194,11 +223,35 @@ impl<'a> Dynamics<'a> {
     /// The frame after the jump of `e` from the frame `f`: its resets, `dwell` 0, the `entry`
     /// values taken.
     pub fn after_jump(&self, e: EdgeId, f: &[f64]) -> Option<Vec<f64>> {
-        let mut g = f.to_vec();
-        self.code.edges[e.index()].resets.run(&mut g).ok()?;
-        g[self.code.layout.dwell as usize] = 0.0;
-        self.code.entry_capture.run(&mut g).ok()?;
+        let mut g = Vec::with_capacity(f.len());
+        self.after_jump_into(e, f, &mut g)?;
         Some(g)
+    }
+
+    /// [`Dynamics::after_jump`] into `g`, which allocates nothing once it has room for a frame.
+    pub fn after_jump_into(&self, e: EdgeId, f: &[f64], g: &mut Vec<f64>) -> Option<()> {
+        g.clear();
+        g.extend_from_slice(f);
+        self.code.edges[e.index()].resets.run(g).ok()?;
+        g[self.code.layout.dwell as usize] = 0.0;
+        self.code.entry_capture.run(g).ok()?;
+        Some(())
+    }
+
+    /// The direction `b`'s flow moves the frame `f` in, into `dir` (`state_len` long), with `run`
+    /// the frame its flows code runs on (a copy of `f`); neither allocates once it has room.
+    fn flow_at(
+        &self,
+        b: BehaviourId,
+        f: &[f64],
+        run: &mut Vec<f64>,
+        dir: &mut Vec<f64>,
+    ) -> Option<()> {
+        run.clear();
+        run.extend_from_slice(f);
+        dir.clear();
+        dir.resize(self.state_len, 0.0);
+        self.flow_point_into(b, run, dir)
     }
 }
 
@@ -218,12 +271,15 @@ pub struct Atom {
     pub on_surface: bool,
 }
 
-/// The buffers of [`Dynamics::rate_along`]: a frame, a direction, a germ's.
+/// The buffers of [`Dynamics::rate_along`] (a frame, a direction, a germ's), of a test point
+/// (`point`, a frame) and of [`filippov_in`].
 #[derive(Default)]
 pub struct Scratch {
     pub frame: Vec<f64>,
     pub dir: Vec<f64>,
     pub germ: GermScratch,
+    pub point: Vec<f64>,
+    pub filippov: FilippovScratch,
 }
 
 /// The buffers of [`germ_into`]: the dual-number frame and the comparisons met (after a call,
@@ -232,6 +288,58 @@ pub struct Scratch {
 pub struct GermScratch {
     dual: Vec<Dual<f64>>,
     pub atoms: Vec<Atom>,
+}
+
+impl GermScratch {
+    /// Room for a frame of `n` slots and `comparisons` comparisons met.
+    pub fn with_capacity(n: usize, comparisons: usize) -> GermScratch {
+        GermScratch {
+            dual: Vec::with_capacity(n),
+            atoms: Vec::with_capacity(comparisons),
+        }
+    }
+}
+
+/// The buffers of [`filippov_in`]: frames (a copy to run code on, the frames after the first
+/// and the second jump), directions (f_A, −f_A, f_B, f_A after the second jump, a gradient's
+/// pass), the gradients of the two crossings and the unit normal, and a germ's.
+#[derive(Default)]
+pub struct FilippovScratch {
+    run: Vec<f64>,
+    f2: Vec<f64>,
+    f3: Vec<f64>,
+    fa: Vec<f64>,
+    back: Vec<f64>,
+    fb: Vec<f64>,
+    fa3: Vec<f64>,
+    dir: Vec<f64>,
+    n1: Vec<f64>,
+    n2: Vec<f64>,
+    unit: Vec<f64>,
+    germ: GermScratch,
+}
+
+impl FilippovScratch {
+    /// Room for frames of `n` slots, `state_len` state slots and `comparisons` comparisons per
+    /// guard: [`filippov_in`] then allocates nothing.
+    pub fn with_capacity(n: usize, state_len: usize, comparisons: usize) -> FilippovScratch {
+        let frame = || Vec::with_capacity(n);
+        let state = || Vec::with_capacity(state_len);
+        FilippovScratch {
+            run: frame(),
+            f2: frame(),
+            f3: frame(),
+            fa: state(),
+            back: state(),
+            fb: state(),
+            fa3: state(),
+            dir: state(),
+            n1: state(),
+            n2: state(),
+            unit: state(),
+            germ: GermScratch::with_capacity(n, comparisons),
+        }
+    }
 }
 
 struct Germ<'s> {
@@ -328,31 +436,51 @@ pub fn guard_germ(dy: &Dynamics, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(b
 /// The value and the gradient (over the state slots) of the surface function of the comparison
 /// at `pc` of `code`; `None` when the comparison is not reached or the code traps.
 pub fn gradient(dy: &Dynamics, code: &Code, pc: usize, f: &[f64]) -> Option<(f64, Vec<f64>)> {
-    let mut grad = vec![0.0; dy.state_len];
+    let (mut grad, mut dir) = (Vec::new(), Vec::new());
+    let value = gradient_into(
+        dy,
+        code,
+        pc,
+        f,
+        (&mut grad, &mut dir),
+        &mut GermScratch::default(),
+    )?;
+    Some((value, grad))
+}
+
+/// [`gradient`]: the value, with the gradient into `grad` (`dir` a pass's direction); allocates
+/// nothing once the buffers have room for the state and the germ's.
+pub fn gradient_into(
+    dy: &Dynamics,
+    code: &Code,
+    pc: usize,
+    f: &[f64],
+    (grad, dir): (&mut Vec<f64>, &mut Vec<f64>),
+    sc: &mut GermScratch,
+) -> Option<f64> {
+    for v in [&mut *grad, &mut *dir] {
+        v.clear();
+        v.resize(dy.state_len, 0.0);
+    }
     let mut value = None;
-    let slots = &dy.moving;
-    let mut dir = vec![0.0; dy.state_len];
     // One pass for the value even when nothing is free.
-    let passes: Vec<Option<usize>> = if slots.is_empty() {
-        vec![None]
-    } else {
-        slots.iter().map(|&s| Some(s)).collect()
-    };
-    for s in passes {
+    let passes = dy.moving.len().max(1);
+    for k in 0..passes {
+        let s = dy.moving.get(k).copied();
         if let Some(s) = s {
             dir[s] = 1.0;
         }
-        let (_, atoms) = germ(dy, code, 0, f, &dir)?;
+        germ_into(dy, code, 0, f, dir, sc)?;
         if let Some(s) = s {
             dir[s] = 0.0;
         }
-        let a = atoms.iter().find(|a| a.pc == pc)?;
+        let a = sc.atoms.iter().find(|a| a.pc == pc)?;
         value = Some(a.s);
         if let Some(s) = s {
             grad[s] = a.ds;
         }
     }
-    Some((value?, grad))
+    value
 }
 
 /// The op indices of the comparisons in a program (value comparisons and fused branches).
@@ -386,48 +514,72 @@ pub fn first_along(
     f: &[f64],
     dir: &[f64],
 ) -> Option<Option<EdgeId>> {
+    first_along_in(dy, b, f, dir, &mut GermScratch::default())
+}
+
+/// [`first_along`] with a germ's buffers.
+pub fn first_along_in(
+    dy: &Dynamics,
+    b: BehaviourId,
+    f: &[f64],
+    dir: &[f64],
+    sc: &mut GermScratch,
+) -> Option<Option<EdgeId>> {
     for &e in &dy.code.behaviours[b.index()].edges {
-        let (holds, _) = guard_germ(dy, e, f, dir)?;
-        if holds {
+        let ce = &dy.code.edges[e.index()];
+        if germ_into(dy, &ce.guard, ce.guard_out, f, dir, sc)? {
             return Some(Some(e));
         }
     }
     Some(None)
 }
 
-fn neg(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|x| -x).collect()
-}
-
 /// The surface the guard of `e` crosses at `f` along `dir`: the comparison (op index) on its
-/// surface with the fastest non-tangent derivative, and its gradient.
-fn crossing_normal(dy: &Dynamics, e: EdgeId, f: &[f64], dir: &[f64]) -> Option<(usize, Vec<f64>)> {
-    let (_, atoms) = guard_germ(dy, e, f, dir)?;
-    let code = &dy.code.edges[e.index()].guard;
-    let a = atoms
+/// surface with the fastest non-tangent derivative, with its gradient into `grad` (`gdir` a
+/// gradient pass's direction).
+fn crossing_normal_in(
+    dy: &Dynamics,
+    e: EdgeId,
+    (f, dir): (&[f64], &[f64]),
+    (grad, gdir): (&mut Vec<f64>, &mut Vec<f64>),
+    sc: &mut GermScratch,
+) -> Option<usize> {
+    let ce = &dy.code.edges[e.index()];
+    germ_into(dy, &ce.guard, ce.guard_out, f, dir, sc)?;
+    let pc = sc
+        .atoms
         .iter()
         .filter(|a| a.on_surface && a.ds != 0.0)
-        .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?;
-    let (_, g) = gradient(dy, code, a.pc, f)?;
-    (norm(&g) > 0.0).then_some((a.pc, g))
+        .max_by(|x, y| x.ds.abs().total_cmp(&y.ds.abs()))?
+        .pc;
+    gradient_into(dy, &ce.guard, pc, f, (grad, gdir), sc)?;
+    (norm(grad) > 0.0).then_some(pc)
 }
 
 /// The unit normal within the state that moves along one of `flows` (inputs held constant do
 /// not); `None` when the gradient has no such component.
 pub fn unit_moving(grad: &[f64], flows: &[&[f64]]) -> Option<Vec<f64>> {
-    let moving: Vec<f64> = grad
-        .iter()
-        .enumerate()
-        .map(|(i, g)| {
-            if flows.iter().any(|f| f[i] != 0.0) {
-                *g
-            } else {
-                0.0
-            }
-        })
-        .collect();
-    let n = norm(&moving);
-    (n.is_finite() && n > 0.0).then(|| moving.iter().map(|g| g / n).collect())
+    let mut out = Vec::with_capacity(grad.len());
+    unit_moving_into(grad, flows, &mut out)?;
+    Some(out)
+}
+
+/// [`unit_moving`] into `out`, which allocates nothing once it has room for the gradient.
+fn unit_moving_into(grad: &[f64], flows: &[&[f64]], out: &mut Vec<f64>) -> Option<()> {
+    out.clear();
+    out.extend(grad.iter().enumerate().map(|(i, g)| {
+        if flows.iter().any(|f| f[i] != 0.0) {
+            *g
+        } else {
+            0.0
+        }
+    }));
+    let n = norm(out);
+    if !(n.is_finite() && n > 0.0) {
+        return None;
+    }
+    out.iter_mut().for_each(|g| *g /= n);
+    Some(())
 }
 
 /// Filippov's condition at a point of the guard surface of `A -> B`, as found by [`filippov`].
@@ -464,48 +616,74 @@ pub fn filippov(
     e1: EdgeId,
     f: &[f64],
 ) -> Option<Filippov> {
+    filippov_in(dy, model, a, e1, f, &mut FilippovScratch::default())
+}
+
+/// [`filippov`] with its buffers in `sc`: allocates nothing once they have room
+/// ([`FilippovScratch::with_capacity`], as [`Dynamics::scratch`] sizes them), so that the
+/// executor's chattering detector can test at a switch without allocating.
+pub fn filippov_in(
+    dy: &Dynamics,
+    model: &Model,
+    a: BehaviourId,
+    e1: EdgeId,
+    f: &[f64],
+    sc: &mut FilippovScratch,
+) -> Option<Filippov> {
     let b = model.edges[e1.index()].target;
-    if !dy.invariant_holds(a, &mut f.to_vec())? {
+    sc.run.clear();
+    sc.run.extend_from_slice(f);
+    if !dy.invariant_holds(a, &mut sc.run)? {
         return None;
     }
-    let fa = dy.flow_point(a, &mut f.to_vec())?;
+    dy.flow_at(a, f, &mut sc.run, &mut sc.fa)?;
     // 1. A flows into A -> B here.
-    if first_along(dy, a, f, &neg(&fa))?.is_some() {
+    sc.back.clear();
+    sc.back.extend(sc.fa.iter().map(|x| -x));
+    if first_along_in(dy, a, f, &sc.back, &mut sc.germ)?.is_some() {
         return None;
     }
-    if first_along(dy, a, f, &fa)? != Some(e1) {
+    if first_along_in(dy, a, f, &sc.fa, &mut sc.germ)? != Some(e1) {
         return None;
     }
     // 2. B, entered here, flows back.
-    let f2 = dy.after_jump(e1, f)?;
-    let fb = dy.flow_point(b, &mut f2.clone())?;
-    if first_along(dy, b, &f2, &fa)?.is_some() {
+    dy.after_jump_into(e1, f, &mut sc.f2)?;
+    dy.flow_at(b, &sc.f2, &mut sc.run, &mut sc.fb)?;
+    if first_along_in(dy, b, &sc.f2, &sc.fa, &mut sc.germ)?.is_some() {
         return None;
     }
-    let e2 = first_along(dy, b, &f2, &fb)??;
+    let e2 = first_along_in(dy, b, &sc.f2, &sc.fb, &mut sc.germ)??;
     if model.edges[e2.index()].target != a {
         return None;
     }
     // 3. ... into A, which flows into A -> B again.
-    let f3 = dy.after_jump(e2, &f2)?;
-    let fa3 = dy.flow_point(a, &mut f3.clone())?;
-    if first_along(dy, a, &f3, &fb)?.is_some() || first_along(dy, a, &f3, &fa3)? != Some(e1) {
+    dy.after_jump_into(e2, &sc.f2, &mut sc.f3)?;
+    dy.flow_at(a, &sc.f3, &mut sc.run, &mut sc.fa3)?;
+    if first_along_in(dy, a, &sc.f3, &sc.fb, &mut sc.germ)?.is_some()
+        || first_along_in(dy, a, &sc.f3, &sc.fa3, &mut sc.germ)? != Some(e1)
+    {
         return None;
     }
-    let (pc, n1) = crossing_normal(dy, e1, f, &fa)?;
-    let (pc2, n2) = crossing_normal(dy, e2, &f2, &fb)?;
-    let cos = dot(&n1, &n2) / (norm(&n1) * norm(&n2));
+    let pc = crossing_normal_in(dy, e1, (f, &sc.fa), (&mut sc.n1, &mut sc.dir), &mut sc.germ)?;
+    let pc2 = crossing_normal_in(
+        dy,
+        e2,
+        (&sc.f2, &sc.fb),
+        (&mut sc.n2, &mut sc.dir),
+        &mut sc.germ,
+    )?;
+    let cos = dot(&sc.n1, &sc.n2) / (norm(&sc.n1) * norm(&sc.n2));
     if cos.abs() < 0.999 {
         return None;
     }
-    let n = unit_moving(&n1, &[&fa, &fb])?;
+    unit_moving_into(&sc.n1, &[&sc.fa, &sc.fb], &mut sc.unit)?;
     Some(Filippov {
         e2,
         pc,
         pc2,
-        normal_a: dot(&n, &fa),
-        normal_b: dot(&n, &fb),
-        rate_a: dot(&n1, &fa),
-        rate_b: dot(&n1, &fb),
+        normal_a: dot(&sc.unit, &sc.fa),
+        normal_b: dot(&sc.unit, &sc.fb),
+        rate_a: dot(&sc.n1, &sc.fa),
+        rate_b: dot(&sc.n1, &sc.fb),
     })
 }
