@@ -20,9 +20,15 @@ pub fn end_text(m: &Model, end: &End) -> String {
         End::TimeLimit => "time limit".into(),
         End::AtRest(b) => format!("arrived: at rest in `{}`", behaviour(m, *b)),
         End::Zeno(z) => format!(
-            "zeno: stopped at t = {} s, accumulation at t ≈ {} s",
+            "zeno: stopped at t = {} s, accumulation at t ≈ {} s{}",
             hexa_exec::fmt_quantity(z.last_t_s, 6),
-            hexa_exec::fmt_quantity(z.accumulation_t_s, 6)
+            hexa_exec::fmt_quantity(z.accumulation_t_s, 6),
+            z.instead_of
+                .as_deref()
+                .map_or(String::new(), |first| format!(
+                    " (the run ended first there: {})",
+                    end_text(m, first)
+                ))
         ),
         End::Chattering(c) => format!("chattering: stopped ({})", c.describe(m)),
         End::Stall(f) => format!("stall: stopped ({})", f.describe(m)),

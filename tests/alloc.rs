@@ -76,6 +76,36 @@ fn a_closed_automaton_with_resets_allocates_nothing_after_the_start() {
 }
 
 #[test]
+fn the_chattering_detectors_test_allocates_nothing_where_it_finds_no_sliding() {
+    // Switching intervals of 1/k s (tests/it/detect.rs's `harmonic`): from t ≈ 5.59 s the
+    // count triggers every 50 switches, and Filippov's condition is tested at the last 8
+    // switches' states each time; it never holds, and the run goes on.
+    let src = "automaton harmonic\nvar c: real = 0\nvar k: real = 1\n\
+               behaviour up { der c = 1 }\nbehaviour down { der c = 1 }\ninitial up\n\
+               up -> down when c >= 1 / k do c := 0, k := k + 1\n\
+               down -> up when c >= 1 / k do c := 0, k := k + 1\n";
+    let loaded = hexa::load(src, &[]);
+    let model = loaded.model.unwrap();
+    let code = compile(&model, CompileOptions::default());
+    let options = Options {
+        until_s: 7.0,
+        ..Options::default()
+    };
+    let ex = Executor::new(&model, &code, &NoPlant, (), options).unwrap();
+    let mut count = Count::default();
+    let summary = ex.run(&mut count);
+    assert_eq!(summary.end, hexa::exec::End::TimeLimit);
+    assert!(summary.chattering.is_empty());
+    // About 615 switches to t = 7 s (H(615) ≈ 7.0), some 465 after the first trigger.
+    assert!(count.transitions > 600, "{}", count.transitions);
+    assert_eq!(
+        count.moved, 0,
+        "allocations in {} of {} steps, the first at t = {:?} s",
+        count.moved, summary.steps, count.moved_at_s
+    );
+}
+
+#[test]
 fn a_sliding_step_allocates_nothing_after_the_slide_starts() {
     // x' = −sign(x) from 0.7 as two behaviours, `--on-chatter slide`: it reaches the surface
     // x = 0 at t = 0.7 s and slides on it (α = 1/2) to the end, 4.3 s of sliding steps.

@@ -88,7 +88,8 @@ fn each_chattering_automaton_of_the_corpus_gets_a_band_that_checks_clean() {
 #[test]
 fn a_band_too_narrow_fails_its_check() {
     // Half the smallest half-width: a step crosses the band, and the run from the witness
-    // chatters again.
+    // switches ten times a step (a stay takes 2δ/r = dt/10). That is no chattering (the two
+    // surfaces are apart, Filippov's condition holds at no switch), but the band fails.
     let (src, mut suggestions, _, options) = suggested("tests/check/sign.ha");
     let s = &mut suggestions[0];
     let narrow = s.rate_per_s * s.dt_s / 20.0;
@@ -101,10 +102,14 @@ fn a_band_too_narrow_fails_its_check() {
     let model = hexa::load(&patched, &[]).model.unwrap();
     let why = suggest::verify(&model, &suggestions, &options).unwrap_err();
     assert!(
-        matches!(&why, Failed::RunChatters { edge, .. } if edge == "pos -> neg"),
+        matches!(&why, Failed::RunSwitchesEveryStep { edge, switches, steps }
+            if edge == "pos -> neg" && *switches >= 5 * *steps),
         "{why:?}"
     );
-    assert!(why.to_string().contains("still chatters"), "{why}");
+    assert!(
+        why.to_string().contains("narrower than one step's motion"),
+        "{why}"
+    );
 }
 
 #[test]

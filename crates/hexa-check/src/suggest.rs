@@ -14,7 +14,8 @@
 //! other expressions) or a fat guard is not edited: no suggestion then ([`Suggestion::refused`]).
 //! A suggestion is shown only when it passes its check ([`check`]: the file patched, loaded again
 //! as it was, and [`verify`]): the patched automaton has no `chattering` finding, and from each
-//! witness a confirming run does not chatter.
+//! witness a confirming run does not chatter and switches less than once a step (a band that
+//! one step crosses leaves Filippov's condition false, but not the switching).
 
 use super::space::Space;
 use hexa_core::sema::model::*;
@@ -119,6 +120,15 @@ pub enum Failed {
     RunZeno { edge: String, finding: String },
     #[error("a run of the patched automaton from the witness of `{edge}` failed: {error}")]
     RunFailed { edge: String, error: String },
+    /// A run from the witness of `edge` switches at least once a step on average: a stay is
+    /// shorter than a step, so the band is narrower than a step's motion (no chattering by
+    /// Filippov's condition, which a band leaves false, but the switching the band was to end).
+    #[error("a run of the patched automaton from the witness of `{edge}` switches {switches} times in {steps} steps: the band is narrower than one step's motion")]
+    RunSwitchesEveryStep {
+        edge: String,
+        switches: u64,
+        steps: u64,
+    },
 }
 
 /// A file's suggestions checked ([`check`]).
@@ -290,8 +300,8 @@ pub fn patch(src: &str, suggestions: &[Suggestion]) -> String {
 }
 
 /// The check of suggestions on the patched automaton `patched` (checked with `options`): no
-/// `chattering` finding there, and from each witness a confirming run that does not chatter.
-/// `Err` says why not.
+/// `chattering` finding there, and from each witness a confirming run that does not chatter,
+/// is not Zeno and switches less than once a step. `Err` says why not.
 pub fn verify(
     patched: &Model,
     suggestions: &[Suggestion],
@@ -334,6 +344,14 @@ pub fn verify(
                 return Err(Failed::RunFailed { edge, error });
             }
             _ => {}
+        }
+        let (switches, steps) = (summary.switches.iter().sum::<u64>(), summary.steps);
+        if switches > 0 && switches >= steps {
+            return Err(Failed::RunSwitchesEveryStep {
+                edge,
+                switches,
+                steps,
+            });
         }
     }
     Ok(())
