@@ -570,6 +570,10 @@ pub enum RunEvent {
         edges: Vec<String>,
         count: u32,
         rate_per_s: f64,
+        /// The edge at whose switch Filippov's condition held, and n·f of its two behaviours'
+        /// flows there.
+        surface: String,
+        normal_components: [f64; 2],
     },
     Zeno {
         t: f64,
@@ -641,6 +645,8 @@ impl RunEvent {
                 edges: labels(&f.edges),
                 count: f.count,
                 rate_per_s: f.rate_per_s,
+                surface: m.edge_label(f.surface),
+                normal_components: f.normal_components,
             },
             Event::Zeno(z) => RunEvent::Zeno {
                 t: z.last_t_s,

@@ -342,6 +342,8 @@ fn events() -> Vec<(&'static str, RunEvent)> {
                 edges: names(),
                 count: 50,
                 rate_per_s: 1.4e9,
+                surface: "b -> a".into(),
+                normal_components: [-0.05, 0.048],
             },
         ),
         (

@@ -141,8 +141,8 @@ impl ChatterFinding {
             edge_list(model, &self.edges),
             self.at_t_s,
             model.edge_label(self.surface),
-            super::fmt_real(na),
-            super::fmt_real(nb),
+            super::fmt_quantity(na, 4),
+            super::fmt_quantity(nb, 4),
             self.no_slide
                 .map_or(String::new(), |why| format!("; it cannot slide: {why}"))
         )
