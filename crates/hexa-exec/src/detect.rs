@@ -434,8 +434,8 @@ pub(super) struct Zeno {
     /// The ratios of the cycle being tried (room for `ratios`).
     ratios: Vec<f64>,
     involved: Involved,
-    /// The last fit of [`EVIDENCE_RATIOS`] ratios below 1, and its cycle's behaviours and edges:
-    /// the evidence [`Zeno::accumulating`] goes on.
+    /// The last fit of [`EVIDENCE_RATIOS`] ratios below `max_ratio`, and its cycle's
+    /// behaviours and edges: the evidence [`Zeno::accumulating`] goes on.
     evidence: Option<Fit>,
     evidence_involved: Involved,
     /// The time of the last switch, s.
