@@ -777,6 +777,42 @@ impl<'a> Space<'a> {
         self.dy.flow_dir(b, f, BOX_DIR)
     }
 
+    /// `flow_box` over the reals (`over_reals`): an input's undeclared rate is every real
+    /// rate, unbounded, not every finite one.
+    pub fn flow_box_over_reals(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
+        let cb = &self.code.behaviours[b.index()];
+        let _ = interp::run(cb.flows.ops(), f, &mut Proving::default());
+        let [zero, one, _] = BOX_DIR;
+        self.dy.flow_dir(b, f, [zero, one, Interval::ENTIRE])
+    }
+
+    /// `bx` with every end at the float range's (±f64::MAX: a slot without a declared range,
+    /// `t`, `dwell`, or a box the search cut there) taken to ±∞, for the numbers a certificate
+    /// states (a rate, a gap). Over floats such a slot is bounded by f64::MAX, and a rate
+    /// computed from it is a bound of the float format, not of the model: a value a reset
+    /// grows without limit reaches any magnitude before it overflows. Over the reals an
+    /// unbounded value gives an unbounded (or undefined) result, and no certificate.
+    pub fn over_reals(&self, bx: &[Interval]) -> Vec<Interval> {
+        (bx.iter().enumerate())
+            .map(|(s, &v)| {
+                if self.boolean.get(s).copied().unwrap_or(false) {
+                    return v;
+                }
+                let lo = if v.lo <= -f64::MAX {
+                    f64::NEG_INFINITY
+                } else {
+                    v.lo
+                };
+                let hi = if v.hi >= f64::MAX {
+                    f64::INFINITY
+                } else {
+                    v.hi
+                };
+                Interval { lo, hi, nan: v.nan }
+            })
+            .collect()
+    }
+
     /// `flow_box` over the part of the box where `pred` holds: the flows run under the facts
     /// `pred` gives (`facts`); `None` where no point of the box satisfies it.
     pub fn flow_box_where(

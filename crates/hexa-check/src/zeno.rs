@@ -258,7 +258,7 @@ fn min_dwell(
         if sp.out_of_time() {
             return None;
         }
-        let mut f = sp.interval_frame(&bx);
+        let mut f = sp.interval_frame(&sp.over_reals(&bx));
         // Loose: a gap is a distance the flow must cover, not a float's step.
         let mut facts = super::facts::Facts::loose();
         if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
@@ -304,8 +304,8 @@ fn min_dwell(
             if sp.out_of_time() {
                 return None;
             }
-            let mut f = sp.interval_frame(&bx);
-            let dir = sp.flow_box(b, &mut f);
+            let mut f = sp.interval_frame(&sp.over_reals(&bx));
+            let dir = sp.flow_box_over_reals(b, &mut f);
             let mut df: Vec<Dual<Interval>> = f
                 .iter()
                 .enumerate()
@@ -444,7 +444,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
                 if sp.out_of_time() {
                     return best;
                 }
-                let mut f = sp.interval_frame(&bx);
+                let mut f = sp.interval_frame(&sp.over_reals(&bx));
                 let _ = interp::run(
                     sp.code.behaviours[b.index()].flows.ops(),
                     &mut f,
