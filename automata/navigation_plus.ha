@@ -59,8 +59,10 @@ output velocity: vec2 to robot.reference_velocity
 var hand: real = 0 in [-1, 1]
 // The distance to the goal where the episode began, m.
 var hit_d: real = 0
-// Following since the last turn back, s, and how long to follow before the next one, s.
-var walked: real = 0 in [0, 1e6]
+// Following since the last turn back, s, and how long to follow before the next one, s (the
+// leash doubles at each turn up to 1e7 s, so that both keep their ranges, which the checker
+// holds the file to).
+var walked: real = 0 in [0, 1e7]
 var leash:  real = 80 in [1, 1e7]
 
 let e_ga = goal - p
@@ -113,4 +115,4 @@ allow overlapping-edges
 follow -> avoid_obstacle when too_close and dwell >= settle
 // Turn back: the other hand, the leash doubled; leaving the obstacle comes first.
 allow overlapping-edges
-    follow -> follow when walked >= leash do hand := -hand, walked := 0, leash := 2 * leash
+    follow -> follow when walked >= leash do hand := -hand, walked := 0, leash := min(2 * leash, 1e7)

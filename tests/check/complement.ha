@@ -6,7 +6,7 @@
 // float's step between them.
 //
 // Expected: no `overlapping-edges`, both overlap searches proved (each pair cannot hold
-// together); no `dead-edge`.
+// together); no `dead-edge`. (The flows decay toward 0, so the variables keep their ranges.)
 automaton complement
 
 var x: real = 0 in [-1, 1]
@@ -15,8 +15,8 @@ var h: real = 0 in [-1, 1]
 
 guard chosen = abs(h) < 0.5
 
-behaviour roam   { der x = 1  der y = 1  der h = 1 }
-behaviour wander { der x = -1  der y = 1 }
+behaviour roam   { der x = -x  der y = -y  der h = -h }
+behaviour wander { der x = -x  der y = -y }
 behaviour one    { }
 behaviour two    { }
 

@@ -1,7 +1,8 @@
 // Chatters, but only outside the sampled ranges: `left` and `right` push into x = 0 from both
 // sides, and `right` returns only where y > 200, outside y's sampled range [-100, 100] (y has
 // no declared range). Inside the sampled ranges no sliding point exists; over y's whole line
-// one does, so the proof fails there and the result is no proof.
+// one does, so the proof fails there and the result is no proof. (`right` slows to 0 at x = 5,
+// so x keeps its declared range.)
 //
 // Expected: no `chattering` finding (the witnesses are sampled in [-100, 100]); the search
 // `left` ⇄ `right` rests on the sampled ranges (y in [-100, 100]), and so does `dead-edge` for
@@ -14,7 +15,7 @@ var x: real = 1 in [-5, 5]
 var y: real = 0
 
 behaviour left  { der x = -1 }
-behaviour right { der x = 1 }
+behaviour right { der x = 1 - x / 5 }
 
 initial left
 

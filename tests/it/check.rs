@@ -243,6 +243,34 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::OverlappingEdges, Code::DeadEdge, Code::ShadowedEdge],
     ),
     ("apart_after_reset", &[], &[Code::Chattering, Code::Zeno]),
+    ("grow_rate", &[Code::Zeno], &[Code::InstantaneousCycle]),
+    ("grow_heating", &[Code::Zeno], &[Code::InstantaneousCycle]),
+    ("grow_clock", &[Code::Zeno], &[Code::InstantaneousCycle]),
+    (
+        "range_reset_const",
+        &[Code::RangeBroken],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "range_climb",
+        &[Code::RangeBroken],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "range_flow_out",
+        &[Code::RangeBroken],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "range_trap_entry",
+        &[Code::RangeBroken],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "range_kept",
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+        &[Code::RangeBroken],
+    ),
 ];
 
 #[test]
@@ -369,7 +397,7 @@ fn check_every_finding_says_how_it_stands() {
         for s in &r.searches {
             assert!(s.code.is_analysis(), "{name}: {s:?}");
             assert_eq!(
-                s.standing == Standing::Sampled,
+                matches!(s.standing, Standing::Sampled | Standing::Assumed),
                 !s.sampled.is_empty(),
                 "{name}: {s:?}"
             );
@@ -1653,4 +1681,74 @@ fn check_parallel_edges_are_named_apart() {
         "{:#?}",
         shadowed[0]
     );
+}
+
+#[test]
+fn check_a_rate_that_resets_grow_gives_no_certificate_and_its_zeno_is_witnessed() {
+    // Closed forms in each file's comment: t* = 1.5 s, 16 s, 4/3 s. Tolerance: the detector's
+    // estimate from a geometric series over rounds, 1 %.
+    for (name, t_star) in [
+        ("grow_rate", 1.5),
+        ("grow_heating", 16.0),
+        ("grow_clock", 4.0 / 3.0),
+    ] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        let zeno = with_code(&r, Code::Zeno);
+        assert_eq!(zeno.len(), 1, "{name}: {:#?}", r.diagnostics);
+        assert_eq!(zeno[0].standing, Some(Standing::Witnessed));
+        let acc = witness(zeno[0]).accumulation.expect("accumulation");
+        assert!(
+            (acc.t_s - t_star).abs() < 0.01 * t_star,
+            "{name}: {} s against {t_star} s",
+            acc.t_s
+        );
+        assert!(
+            !r.searches
+                .iter()
+                .any(|s| matches!(s.certificate, Some(Certificate::NonZeno { .. }))),
+            "{name}: {:#?}",
+            r.searches
+        );
+    }
+}
+
+#[test]
+fn check_a_range_the_file_breaks_is_a_finding_and_no_proof_rests_on_it() {
+    for name in [
+        "range_reset_const",
+        "range_climb",
+        "range_flow_out",
+        "range_trap_entry",
+    ] {
+        let path = format!("tests/check/{name}.ha");
+        let r = analyse(&path);
+        let broken = with_code(&r, Code::RangeBroken);
+        assert!(!broken.is_empty(), "{name}");
+        for d in &broken {
+            assert_eq!(d.standing, Some(Standing::Witnessed), "{name}: {d:#?}");
+        }
+        // The dead edge the run takes is no longer proved: its search stands on the ranges.
+        let dead = searches(&r, Code::DeadEdge);
+        assert!(
+            dead.iter()
+                .any(|s| s.standing == Standing::Assumed && !s.sampled.is_empty()),
+            "{name}: {dead:#?}"
+        );
+        // The run takes the edge into `c` and ends there.
+        let (code, out, err) = hexa(&["run", &crate::at(&path).display().to_string()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("at rest in `c`"), "{name}: {out}");
+        // The account counts what is proved only if the ranges hold, and it is open.
+        let (code, _, err) = hexa_check(&[&path, "--deny", "undecided"]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("only if the declared ranges hold"), "{err}");
+    }
+    // A range the file keeps: proved kept, and the proofs on it stand.
+    let r = analyse("tests/check/range_kept.ha");
+    let kept = searches(&r, Code::RangeBroken);
+    assert_eq!(kept.len(), 2, "{kept:#?}");
+    assert!(kept.iter().all(|s| s.standing == Standing::Proved));
+    let dead = with_code(&r, Code::DeadEdge);
+    assert_eq!(dead.len(), 1);
+    assert_eq!(dead[0].standing, Some(Standing::Proved));
 }

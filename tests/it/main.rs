@@ -33,6 +33,7 @@ mod noise;
 mod ops;
 mod plant;
 mod plots;
+mod proofs;
 mod random_automaton;
 mod robot;
 mod run;

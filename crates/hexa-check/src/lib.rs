@@ -20,6 +20,7 @@ pub mod chatter;
 pub mod confirm;
 pub mod edges;
 pub mod facts;
+pub mod ranges;
 pub mod sliding;
 pub mod space;
 pub mod suggest;
@@ -199,16 +200,19 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
 
 /// One analysis at `options.budget`, its searches stopped by `stop`.
 fn round(model: &Model, code: &ir::Compiled, options: &Options, stop: space::Stop) -> Report {
-    let sp = Space::new(model, code, options.horizon_s).with_stop(stop);
     let mut cx = Ctx {
         options: *options,
         report: Report::default(),
     };
     let mut rng = Rng::new(options.seed);
+    // The declared ranges first: what the rest may assume.
+    let broken = ranges::analyse(model, code, stop, &mut cx, &mut rng);
+    let sp = Space::with_broken(model, code, options.horizon_s, &broken).with_stop(stop);
     let live = edges::analyse(&sp, &mut cx, &mut rng);
     let pairs = chatter::analyse(&sp, &live, &mut cx, &mut rng);
     zeno::analyse(&sp, &live, &pairs, &mut cx, &mut rng);
     values::analyse(&sp, &mut cx, &mut rng);
+    ranges::assumed(&sp, &mut cx.report.searches);
     cx.report
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));

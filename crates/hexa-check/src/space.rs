@@ -219,6 +219,8 @@ pub struct Space<'a> {
     pub sampled: Vec<Interval>,
     /// Per state slot: a boolean (two values).
     pub boolean: Vec<bool>,
+    /// Per state slot: a declared range the file can break, so not its domain (`ranges`).
+    pub broken: Vec<bool>,
     /// Per state slot: a name for witnesses (`p.x`, `h`, `entry#1`, `dwell`).
     pub names: Vec<String>,
     /// The slots searched over (every state slot whose domain is not a point).
@@ -353,6 +355,19 @@ fn ordered([lo, hi]: [f64; 2]) -> Interval {
 
 impl<'a> Space<'a> {
     pub fn new(model: &'a Model, code: &'a Compiled, horizon_s: f64) -> Space<'a> {
+        let broken = vec![false; code.layout.state_len as usize];
+        Space::with_broken(model, code, horizon_s, &broken)
+    }
+
+    /// The space where the declared range of each slot marked in `broken` is no assumption
+    /// (the file can break it, `ranges`): its domain is every finite number, its range the
+    /// sample box.
+    pub fn with_broken(
+        model: &'a Model,
+        code: &'a Compiled,
+        horizon_s: f64,
+        broken: &[bool],
+    ) -> Space<'a> {
         let n = code.layout.state_len as usize;
         let mut base = vec![Interval::point(0.0); n];
         let mut sampled = vec![Interval::point(0.0); n];
@@ -399,6 +414,7 @@ impl<'a> Space<'a> {
             let parts = range_parts(range, ty, domain, default);
             let w = parts.len();
             for (k, (domain, sample)) in parts.into_iter().enumerate() {
+                let domain = if broken[s + k] { UNBOUNDED } else { domain };
                 base[s + k] = ordered(domain);
                 sampled[s + k] = ordered(sample);
                 boolean[s + k] = ty == Type::Bool;
@@ -529,6 +545,7 @@ impl<'a> Space<'a> {
             base,
             sampled,
             boolean,
+            broken: broken.to_vec(),
             names,
             free,
             state_len: n,

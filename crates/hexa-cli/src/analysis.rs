@@ -144,7 +144,8 @@ pub fn account(
     };
     let (undecided, u_codes) = by_code(a.open().filter(|s| s.standing == Standing::Undecided));
     let (sampled, s_codes) = by_code(a.open().filter(|s| s.standing == Standing::Sampled));
-    if undecided + sampled == 0 {
+    let (assumed, a_codes) = by_code(a.open().filter(|s| s.standing == Standing::Assumed));
+    if undecided + sampled + assumed == 0 {
         line.push_str("; every search decided");
     } else {
         let mut parts = Vec::new();
@@ -158,6 +159,16 @@ pub fn account(
             let verb = if sampled == 1 { "rests" } else { "rest" };
             parts.push(format!(
                 "{sampled} {verb} on the sampled ranges ({s_codes})"
+            ));
+        }
+        if assumed > 0 {
+            parts.push(format!(
+                "{} only if the declared ranges hold ({a_codes})",
+                if assumed == 1 {
+                    "1 is proved".to_string()
+                } else {
+                    format!("{assumed} are proved")
+                }
             ));
         }
         line.push_str(&format!(

@@ -378,6 +378,28 @@ run stops with this code at the first value that is not a finite number.
     param n = ln(-1)                      // an error: no finite value
     let u = (goal - p) / norm(goal - p)   // 0/0 at p = goal unless an edge leaves first";
 
+    /// A reset or a flow can take a variable outside its declared range.
+    RangeBroken = "range-broken", malformed: false, phases: [Analysis],
+    explain: "range-broken: a reset or a flow can take a variable outside its declared range.
+
+A variable declared `in [lo, hi]` is an assumption the proofs use (`dead-edge`, `shadowed-edge`,
+the certificates): the checker holds the file to it. Assuming every declared range holds, it
+searches each reset of the variable for a point where the edge fires and the new value is outside
+the range, and each behaviour that moves it for a point of the range's edge, in the behaviour's
+flow domain (no edge of it holds there), where the flow points out; the initial value is checked
+too. A point found is the finding, witnessed with the exact machine (whether a run reaches it is
+not established); a range proved kept is used as before. A range the file can break, or that is
+not proved kept, is no assumption: proofs then cover every finite value of the variable (its
+range is still where witnesses are sampled), and a proof that holds only with the range stands
+as \"proved only if the declared ranges hold\" (`proved-if-the-declared-ranges-hold`), which
+`--deny undecided` counts as open. An input's range is the plant's promise, which the automaton
+cannot break: it is used as declared, and a run reports a sensed value outside it.
+
+    var x: real = 0 in [0, 1]
+    behaviour a { der x = 1 }          // x passes 1: no edge of `a` holds there
+    behaviour b { der x = 0 }
+    a -> b when x > 2                  // not proved dead: x can exceed 1";
+
     /// A run's invariant fails and no edge is enabled.
     Blocked = "blocked", malformed: false, phases: [Run],
     explain: "blocked: a run's invariant fails and no edge is enabled.

@@ -25,6 +25,10 @@ pub enum Standing {
     /// Holds inside the sample boxes (the declared ranges, or the defaults where none is
     /// declared), but was not proved for every value a run can take: no proof.
     Sampled,
+    /// Proved over the declared ranges, but some of them the file can break (`range-broken`:
+    /// a reset or a flow can take the variable outside), and not proved without them: no
+    /// proof until the ranges are kept. Open, as `Sampled` is.
+    Assumed,
 }
 
 impl Standing {
@@ -35,6 +39,7 @@ impl Standing {
             Standing::Witnessed => "witnessed",
             Standing::Undecided => "undecided-within-budget",
             Standing::Sampled => "rests-on-sampled-ranges",
+            Standing::Assumed => "proved-if-the-declared-ranges-hold",
         }
     }
 
@@ -45,6 +50,9 @@ impl Standing {
             Standing::Witnessed => "witnessed",
             Standing::Undecided => "not decided within the budget",
             Standing::Sampled => "not proved: it rests on the sampled ranges",
+            Standing::Assumed => {
+                "proved only if the declared ranges hold, which the file can break"
+            }
         }
     }
 
@@ -231,6 +239,20 @@ impl<'de> serde::Deserialize<'de> for RunEnd {
 }
 
 /// A proof that something cannot happen, with the numbers it rests on.
+///
+/// What each rests on (every domain is the declared ranges the file keeps, `range-broken`, and
+/// every finite number elsewhere):
+/// - `NonZeno` by `Timer`: a proof over the domain that the guard is false for dwell < τ, τ on a
+///   grid of the horizon (not a number of the float range);
+/// - by `Hysteresis`: the gap at entry and the rate across the band, both bounded over the reals
+///   (a slot without a range is unbounded there, so a rate that grows with it bounds nothing and
+///   gives no certificate);
+/// - by `Clock`: the reset's constant, the rate over the reals as for `Hysteresis`, and a proof
+///   that the guard is false until the clock has travelled D;
+/// - `BandHolds`: a rate over the domain whose step must be below the band (a rate of the float
+///   range fails that, it cannot pass it);
+/// - `Cut`, `CycleTakesTime` and `NoSliding`: truths and signs over the domain, no magnitude; a
+///   run's values are finite floats, and a value that overflows stops it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Certificate {
@@ -307,7 +329,8 @@ pub struct Search {
     /// What was searched, as a clause: "the guard of `a -> b` cannot hold in `a`",
     /// "`on` ⇄ `off`: no sliding point found among 32 sampled surface points per comparison".
     pub subject: String,
-    /// For `Sampled`: the slots read whose range was sampled from defaults, not declared.
+    /// For `Sampled`: the slots read whose range was sampled from defaults, not declared; for
+    /// `Assumed`: the declared ranges it rests on that the file can break.
     pub sampled: Vec<SampledRange>,
     /// `null` where there is none, as `certificate`.
     pub witness: Option<Witness>,
@@ -347,6 +370,7 @@ impl Search {
     pub fn denied(&self) -> super::Diagnostic {
         let basis = match self.standing {
             Standing::Sampled => "no proof covers every value a run can take",
+            Standing::Assumed => "the proof rests on declared ranges the file can break",
             _ => "neither a proof nor a witness was found within the budget",
         };
         super::Diagnostic::error(self.code, self.span, self.to_string())
@@ -628,17 +652,24 @@ impl fmt::Display for Search {
         if let Some(w) = &self.witness {
             write!(f, ", e.g. at {}", w.state_text())?;
         }
-        if self.standing == Standing::Sampled {
-            let ranges: Vec<String> = self
-                .sampled
-                .iter()
+        let ranges = || -> String {
+            let r: Vec<String> = (self.sampled.iter())
                 .map(|r| format!("{} in [{}, {}]", r.name, fmt_num(r.lo), fmt_num(r.hi)))
                 .collect();
-            write!(
+            r.join(", ")
+        };
+        match self.standing {
+            Standing::Sampled => write!(
                 f,
                 " with {} (the sampled ranges), but that is not proved for every value a run can take; declare the ranges (`in [lo, hi]`) if they bound the automaton",
-                ranges.join(", ")
-            )?;
+                ranges()
+            )?,
+            Standing::Assumed => write!(
+                f,
+                " with {} (declared ranges), but the file can take them outside (`range-broken`), and without them it is not proved",
+                ranges()
+            )?,
+            _ => {}
         }
         write!(f, " [{}]", self.standing.describe())
     }
@@ -711,6 +742,7 @@ mod tests {
             Standing::Witnessed,
             Standing::Undecided,
             Standing::Sampled,
+            Standing::Assumed,
         ];
         for (i, s) in all.iter().enumerate() {
             assert!(all[..i].iter().all(|o| o.as_str() != s.as_str()));
