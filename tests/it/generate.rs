@@ -77,9 +77,10 @@ pub fn guard_chains(n: usize) -> String {
 
 /// The chain of guards that doubled the compiled code per level before shared names: `k{i}`
 /// uses `k{i-1}` in both of its branches, and is `x > i` or so (`x >= i` for i ≥ 1). A closed
-/// automaton: x flows at 1 from 0, so `a -> b when k{n}` fires at t = n. x's range, [0, 2n],
-/// holds the threshold at every length, so that the checker's searches end alike at every
-/// length (a witness of `a -> b` in the sampled range).
+/// automaton: x flows at 1 from 0, so `a -> b when k{n}` fires at t = n, and stands still in
+/// `b`. x's range, [0, 2n], holds the threshold at every length, so that the checker's searches
+/// end alike at every length (a witness of `a -> b` in the sampled range), and the flows keep
+/// it (`range-broken`).
 pub fn doubling_chain(n: usize) -> String {
     let mut s = format!(
         "automaton chain\nvar x: real = 0 in [0, {}]\nguard k0 = x > 0\n",
@@ -92,7 +93,7 @@ pub fn doubling_chain(n: usize) -> String {
         ));
     }
     s.push_str(&format!(
-        "behaviour a {{ der x = 1 }}\nbehaviour b {{ der x = 1 }}\ninitial a\na -> b when k{n}\n"
+        "behaviour a {{ der x = 1 }}\nbehaviour b {{ der x = 0 }}\ninitial a\na -> b when k{n}\n"
     ));
     s
 }

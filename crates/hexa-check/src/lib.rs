@@ -10,7 +10,8 @@
 //! writes the witness runs.
 //!
 //! One file per concern: `interval` and `interp` (the value domains and the interpreter over
-//! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `edges` (dead, shadowed,
+//! `ir::vm::Op`), `space` (the state box, predicates, branch and bound), `ranges` (the declared ranges, checked
+//! before anything assumes them), `edges` (dead, shadowed,
 //! overlapping edges and unreachable behaviours), `chatter` (Filippov sliding), `zeno`
 //! (instantaneous cycles, contracting cycles, non-Zeno certificates), `values` (undefined values
 //! and thin fat guards), `confirm` (the point-mass plant and the confirming runs), `suggest`

@@ -97,41 +97,33 @@ fn out_at_point(sp: &Space, r: &Ranged, probe: Probe, f: &mut [f64]) -> bool {
 
 /// The truth of "the probe leaves the range" over a box frame (after the predicate ran on it).
 fn out_on_box(sp: &Space, r: &Ranged, probe: Probe, f: &mut [Interval]) -> Tri {
-    let v = match probe {
+    // (every point leaves, no point does)
+    let (out, kept) = match probe {
         Probe::Value => {
             let v = f[r.slot];
-            if v.nan {
-                return Tri::Unknown;
-            }
-            return if v.lo >= r.lo && v.hi <= r.hi {
-                Tri::False
-            } else if v.hi < r.lo || v.lo > r.hi {
-                Tri::True
-            } else {
-                Tri::Unknown
-            };
+            (v.hi < r.lo || v.lo > r.hi, v.lo >= r.lo && v.hi <= r.hi)
         }
-        Probe::Rate { b, der, .. } => {
+        Probe::Rate { b, der, up } => {
             let _ = interp::run(
                 sp.code.behaviours[b.index()].flows.ops(),
                 f,
                 &mut Proving::default(),
             );
-            f[der]
+            let v = f[der];
+            if up {
+                (v.lo > 0.0, v.hi <= 0.0)
+            } else {
+                (v.hi < 0.0, v.lo >= 0.0)
+            }
         }
     };
-    let Probe::Rate { up, .. } = probe else {
-        unreachable!()
+    let nan = match probe {
+        Probe::Value => f[r.slot].nan,
+        Probe::Rate { der, .. } => f[der].nan,
     };
-    if v.nan {
-        return Tri::Unknown;
-    }
-    let (out, kept) = if up {
-        (v.lo > 0.0, v.hi <= 0.0)
-    } else {
-        (v.hi < 0.0, v.lo >= 0.0)
-    };
-    if kept {
+    if nan {
+        Tri::Unknown
+    } else if kept {
         Tri::False
     } else if out {
         Tri::True

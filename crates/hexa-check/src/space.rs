@@ -4,7 +4,8 @@
 //!
 //! A slot of the compiled frame is a dimension: each input, variable (two slots for a vec2),
 //! `entry(...)` value, `t` and `dwell`. Each slot has two ranges. Proofs cover its *domain*: the
-//! declared range, or, where none is declared, every finite number (`t` and `dwell`: every time
+//! declared range (a variable's only where the file keeps it, `ranges`), or, where none is
+//! declared or the file can break it, every finite number (`t` and `dwell`: every time
 //! from 0), since a run can take a variable anywhere. Witnesses are sampled from its *sample
 //! box*: the declared range, or the documented defaults below. A search first works inside the
 //! sample boxes (where it samples, and bisects for witnesses), and where that proves the
