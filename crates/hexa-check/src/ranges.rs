@@ -179,9 +179,8 @@ fn range_text(r: &Ranged) -> String {
     format!("[{}, {}]", fmt_num(r.lo), fmt_num(r.hi))
 }
 
-/// Checks every declared range of a variable, assuming the others hold; returns the slots whose
-/// range the file can break (or that are not proved kept), after recording the findings and
-/// searches in `cx`. `broken` holds the slots already known broken (widened in `sp`).
+/// Checks every declared range of a variable not in `broken` (the slots already known broken,
+/// widened in `sp`), assuming the others hold: how each ended, with its finding or search.
 fn check(sp: &Space, cx: &mut Ctx, rng: &mut Rng, broken: &[bool]) -> Vec<Outcome> {
     let model = sp.model;
     let mut outcomes = Vec::new();
@@ -191,7 +190,8 @@ fn check(sp: &Space, cx: &mut Ctx, rng: &mut Rng, broken: &[bool]) -> Vec<Outcom
         }
         let var = &model.vars[r.var];
         let what = range_text(&r);
-        // (span, standing, message, witness state and behaviour) of the first way out found.
+        // The first way out found: (span, message, behaviour, point); and the first question
+        // left open.
         let mut open: Option<(Span, String)> = None;
         let mut out = None;
         // The initial value, over the inputs' ranges.
