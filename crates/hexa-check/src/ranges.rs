@@ -383,6 +383,10 @@ pub fn analyse(
 ) -> Vec<bool> {
     let n = code.layout.state_len as usize;
     let mut broken = vec![false; n];
+    // No range to check: no space to build.
+    if model.vars.iter().all(|v| v.range.is_none()) {
+        return broken;
+    }
     loop {
         let sp = Space::with_broken(model, code, cx.options.horizon_s, &broken).with_stop(stop);
         let mut done = true;
