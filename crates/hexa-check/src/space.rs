@@ -4,7 +4,8 @@
 //!
 //! A slot of the compiled frame is a dimension: each input, variable (two slots for a vec2),
 //! `entry(...)` value, `t` and `dwell`. Each slot has two ranges. Proofs cover its *domain*: the
-//! declared range, or, where none is declared, every finite number (`t` and `dwell`: every time
+//! declared range (a variable's only where the file keeps it, `ranges`), or, where none is
+//! declared or the file can break it, every finite number (`t` and `dwell`: every time
 //! from 0), since a run can take a variable anywhere. Witnesses are sampled from its *sample
 //! box*: the declared range, or the documented defaults below. A search first works inside the
 //! sample boxes (where it samples, and bisects for witnesses), and where that proves the
@@ -219,6 +220,8 @@ pub struct Space<'a> {
     pub sampled: Vec<Interval>,
     /// Per state slot: a boolean (two values).
     pub boolean: Vec<bool>,
+    /// Per state slot: a declared range the file can break, so not its domain (`ranges`).
+    pub broken: Vec<bool>,
     /// Per state slot: a name for witnesses (`p.x`, `h`, `entry#1`, `dwell`).
     pub names: Vec<String>,
     /// The slots searched over (every state slot whose domain is not a point).
@@ -353,6 +356,19 @@ fn ordered([lo, hi]: [f64; 2]) -> Interval {
 
 impl<'a> Space<'a> {
     pub fn new(model: &'a Model, code: &'a Compiled, horizon_s: f64) -> Space<'a> {
+        let broken = vec![false; code.layout.state_len as usize];
+        Space::with_broken(model, code, horizon_s, &broken)
+    }
+
+    /// The space where the declared range of each slot marked in `broken` is no assumption
+    /// (the file can break it, `ranges`): its domain is every finite number, its range the
+    /// sample box.
+    pub fn with_broken(
+        model: &'a Model,
+        code: &'a Compiled,
+        horizon_s: f64,
+        broken: &[bool],
+    ) -> Space<'a> {
         let n = code.layout.state_len as usize;
         let mut base = vec![Interval::point(0.0); n];
         let mut sampled = vec![Interval::point(0.0); n];
@@ -399,6 +415,7 @@ impl<'a> Space<'a> {
             let parts = range_parts(range, ty, domain, default);
             let w = parts.len();
             for (k, (domain, sample)) in parts.into_iter().enumerate() {
+                let domain = if broken[s + k] { UNBOUNDED } else { domain };
                 base[s + k] = ordered(domain);
                 sampled[s + k] = ordered(sample);
                 boolean[s + k] = ty == Type::Bool;
@@ -529,6 +546,7 @@ impl<'a> Space<'a> {
             base,
             sampled,
             boolean,
+            broken: broken.to_vec(),
             names,
             free,
             state_len: n,
@@ -775,6 +793,42 @@ impl<'a> Space<'a> {
         let cb = &self.code.behaviours[b.index()];
         let _ = interp::run(cb.flows.ops(), f, &mut Proving::default());
         self.dy.flow_dir(b, f, BOX_DIR)
+    }
+
+    /// `flow_box` over the reals (`over_reals`): an input's undeclared rate is every real
+    /// rate, unbounded, not every finite one.
+    pub fn flow_box_over_reals(&self, b: BehaviourId, f: &mut [Interval]) -> Vec<Interval> {
+        let cb = &self.code.behaviours[b.index()];
+        let _ = interp::run(cb.flows.ops(), f, &mut Proving::default());
+        let [zero, one, _] = BOX_DIR;
+        self.dy.flow_dir(b, f, [zero, one, Interval::ENTIRE])
+    }
+
+    /// `bx` with every end at the float range's (±f64::MAX: a slot without a declared range,
+    /// `t`, `dwell`, or a box the search cut there) taken to ±∞, for the numbers a certificate
+    /// states (a rate, a gap). Over floats such a slot is bounded by f64::MAX, and a rate
+    /// computed from it is a bound of the float format, not of the model: a value a reset
+    /// grows without limit reaches any magnitude before it overflows. Over the reals an
+    /// unbounded value gives an unbounded (or undefined) result, and no certificate.
+    pub fn over_reals(&self, bx: &[Interval]) -> Vec<Interval> {
+        (bx.iter().enumerate())
+            .map(|(s, &v)| {
+                if self.boolean.get(s).copied().unwrap_or(false) {
+                    return v;
+                }
+                let lo = if v.lo <= -f64::MAX {
+                    f64::NEG_INFINITY
+                } else {
+                    v.lo
+                };
+                let hi = if v.hi >= f64::MAX {
+                    f64::INFINITY
+                } else {
+                    v.hi
+                };
+                Interval { lo, hi, nan: v.nan }
+            })
+            .collect()
     }
 
     /// `flow_box` over the part of the box where `pred` holds: the flows run under the facts
