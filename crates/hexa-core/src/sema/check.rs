@@ -1162,8 +1162,19 @@ impl<'a> Checker<'a> {
                     resets,
                     span: e.span,
                     allows,
+                    parallel: (1, 1),
                 });
             }
+        }
+        // Each edge's place among those joining the same two behaviours: one count per pair.
+        let mut count: HashMap<(Source, BehaviourId), u32> = HashMap::new();
+        for e in &mut out {
+            let k = count.entry((e.source, e.target)).or_insert(0);
+            *k += 1;
+            e.parallel.0 = *k;
+        }
+        for e in &mut out {
+            e.parallel.1 = count[&(e.source, e.target)];
         }
         out
     }

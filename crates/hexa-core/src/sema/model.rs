@@ -173,6 +173,9 @@ pub struct EdgeInfo {
     /// The findings the author states are intended for this edge (`allow CODE`), each one of
     /// `ALLOWABLE`.
     pub allows: Vec<Code>,
+    /// Its place among the edges that join the same two behaviours, in file order: `(k, of)`,
+    /// the k-th (from 1) of `of`. Counted once, when the model is made.
+    pub parallel: (u32, u32),
 }
 
 /// The codes `allow` may name before an edge: what an author can intend. An overlap of two
@@ -332,11 +335,10 @@ impl Model {
             Source::Behaviour(b) => &self.behaviours[b.index()].name,
         };
         let label = format!("{} -> {}", src, self.behaviours[edge.target.index()].name);
-        let parallel = |o: &&EdgeInfo| o.source == edge.source && o.target == edge.target;
-        if self.edges.iter().filter(parallel).count() < 2 {
+        let (k, of) = edge.parallel;
+        if of < 2 {
             return label;
         }
-        let k = 1 + self.edges[..e.index()].iter().filter(parallel).count();
         let suffix = match (k % 10, k % 100) {
             (1, 11) | (2, 12) | (3, 13) => "th",
             (1, _) => "st",
