@@ -188,3 +188,106 @@ fn sim1_and_sim2_keep_their_recorded_traces_to_1e_12() {
         "tests/data/sim2_every1000.csv",
     );
 }
+
+/// Whether `python3` imports pyarrow, pandas and polars; outside CI their absence skips the
+/// check (loudly), under CI it fails (`.ci/run` installs them).
+fn have_arrow_readers() -> bool {
+    let found = std::process::Command::new("python3")
+        .args(["-c", "import pyarrow, pandas, polars"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "python3 with pyarrow, pandas and polars is missing under CI: .ci/run installs them"
+        );
+        eprintln!(
+            "SKIPPED: python3 with pyarrow, pandas and polars is not installed \
+             (`pip install pyarrow pandas polars`); the Arrow file was not read back"
+        );
+    }
+    found
+}
+
+/// Reads FEATHER with pyarrow (validated in full), pandas' `read_feather` and polars'
+/// `read_ipc`, and compares it with CSV: the same columns and rows, the behaviours the same,
+/// every value column bit for bit (the CSV's text parsed with Python's correctly rounded
+/// `float`), and `t_s`, which the CSV writes as the grid's decimal `k·dt` and the file as the
+/// f64 the run computed, within 1e-12 relative.
+const COMPARE: &str = r#"
+import csv, math, struct, sys
+import pyarrow.feather, pyarrow.ipc, pandas, polars
+feather, text = sys.argv[1], sys.argv[2]
+table = pyarrow.ipc.open_file(feather).read_all()
+table.validate(full=True)
+with open(text, newline="") as f:
+    rows = list(csv.reader(f))
+header, rows = rows[0], rows[1:]
+assert table.column_names == header, (table.column_names, header)
+assert table.num_rows == len(rows), (table.num_rows, len(rows))
+bits = lambda x: struct.pack("<d", x)
+columns = [table.column(i).to_pylist() for i in range(len(header))]
+for i, row in enumerate(rows):
+    assert columns[1][i] == row[1], (i, columns[1][i], row[1])
+    t = float(row[0])
+    assert abs(columns[0][i] - t) <= 1e-12 * max(1.0, abs(t)), (i, columns[0][i], row[0])
+    for c in range(2, len(header)):
+        assert bits(columns[c][i]) == bits(float(row[c])), (i, header[c], columns[c][i], row[c])
+frame = pandas.read_feather(feather)
+assert list(frame.columns) == header and len(frame) == len(rows)
+assert frame[header[-1]].tolist() == columns[-1]
+lazy = polars.read_ipc(feather)
+assert lazy.columns == header and lazy.height == len(rows)
+assert lazy[header[-1]].to_list() == columns[-1]
+print(table.num_rows, len(pyarrow.ipc.open_file(feather).schema), pyarrow.ipc.open_file(feather).num_record_batches)
+"#;
+
+/// `hexa run FILE ARGS --out DIR/trace.csv`, then `--out DIR/trace.feather`; the Arrow file
+/// read back by three readers and compared with the CSV ([`COMPARE`]). Returns the rows and
+/// the record batches the readers found.
+fn feather_as_csv(file: &str, args: &[&str]) -> Option<(u64, u64)> {
+    if !have_arrow_readers() {
+        return None;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let (csv, feather) = (tmp.path().join("trace.csv"), tmp.path().join("trace.feather"));
+    for out in [&csv, &feather] {
+        let mut all = vec!["run", file, "--quiet"];
+        all.extend(args);
+        all.extend(["--out", out.to_str().unwrap()]);
+        let (code, _, err) = hexa(&all);
+        assert!(matches!(code, 0 | 1), "{err}");
+    }
+    let ran = std::process::Command::new("python3")
+        .args(["-c", COMPARE])
+        .args([&feather, &csv])
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&ran.stdout).to_string();
+    assert!(
+        ran.status.success(),
+        "{file}: {said}{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let n: Vec<u64> = said.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    Some((n[0], n[2]))
+}
+
+#[test]
+fn an_arrow_trace_holds_the_csv_values_bit_for_bit() {
+    // The robot's columns on simulation I: one record batch.
+    if let Some((rows, batches)) = feather_as_csv("automata/navigation.ha", &[]) {
+        assert_eq!((rows, batches), (3278, 1));
+    }
+    // 20,001 rows: three batches, the last partial.
+    if let Some((rows, batches)) =
+        feather_as_csv("automata/thermostat.ha", &["--until", "200"])
+    {
+        assert_eq!((rows, batches), (20_001, 3));
+    }
+    // Sliding rows (`a|b`), thinned, with the last row off the thinning.
+    feather_as_csv(
+        "examples/findings/hard_switch.ha",
+        &["--on-chatter", "slide", "--out-every", "7"],
+    );
+}

@@ -100,8 +100,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
-    /// theta_rad, v_mps, …, units in the names), the variables. `-` is stdout (as for each of
-    /// the run's files; the summary then goes to stderr).
+    /// theta_rad, v_mps, …, units in the names), the variables; as an Arrow IPC file (Feather
+    /// v2: pandas, polars, pyarrow) when the name ends in .feather, .arrow or .ipc. `-` is
+    /// stdout (as for each of the run's files; the summary then goes to stderr).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write one step's row in N to the trace (and the last row); at least 1.

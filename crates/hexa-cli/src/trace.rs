@@ -1,5 +1,6 @@
 //! `hexa run --out`: the trace as CSV (`hexa_exec::trace`, which defines the rows and their
-//! text), one row per step (and the start, and a last partial step), or one grid row in
+//! text), or as an Arrow IPC file for a `.feather`, `.arrow` or `.ipc` path
+//! (`hexa_exec::feather`), one row per step (and the start, and a last partial step), or one grid row in
 //! `--out-every`. The run's thread copies each row's values into a block ([`Capture`]); full
 //! blocks go through a bounded channel to a writer thread, which formats them ([`Text`]) into the
 //! output's buffer, a whole row at a time, writes the buffer to the file at 64 KiB or when the run
@@ -18,8 +19,10 @@
 use super::output::Output;
 use hexa_core::ir::Compiled;
 use hexa_core::sema::model::Model;
+use hexa_exec::feather::Feather;
 use hexa_exec::trace::{Capture, Columns, Rows, Text};
 use hexa_exec::Record;
+use std::path::Path;
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError};
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -33,6 +36,47 @@ const WRITE_BYTES: usize = 64 * 1024;
 /// The writer's first nap when it finds no block, and its longest.
 const NAP_MIN: Duration = Duration::from_micros(100);
 const NAP_MAX: Duration = Duration::from_millis(5);
+
+/// What the trace is written as, by the extension of the file's name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Csv,
+    /// An Arrow IPC file (Feather v2): `.feather`, `.arrow`, `.ipc`.
+    Feather,
+}
+
+impl Format {
+    pub fn of(path: &Path) -> Format {
+        let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        match ext.to_ascii_lowercase().as_str() {
+            "feather" | "arrow" | "ipc" => Format::Feather,
+            _ => Format::Csv,
+        }
+    }
+}
+
+/// The writer thread's encoder of blocks.
+enum Encoder {
+    Csv(Text),
+    Feather(Feather),
+}
+
+impl Encoder {
+    fn write(&mut self, rows: &Rows, out: &mut Vec<u8>) {
+        match self {
+            Encoder::Csv(t) => t.write(rows, out),
+            Encoder::Feather(f) => f.write(rows, out),
+        }
+    }
+
+    /// After the last block: the CSV is whole, the Arrow file gets its last batch and footer.
+    fn finish(&mut self, out: &mut Vec<u8>) {
+        match self {
+            Encoder::Csv(_) => {}
+            Encoder::Feather(f) => f.finish(out),
+        }
+    }
+}
 
 /// A block sent to the writer; `flush`: the text goes to the file once written.
 struct Block {
@@ -55,18 +99,21 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// A trace into `output` of a run with step `dt_s`, one grid row in `every`, with the
-    /// plant's columns `plant_names`, and its writer thread. When the thread cannot be started,
-    /// `output` is discarded.
+    /// A trace into `output` as `format` of a run with step `dt_s`, one grid row in `every`,
+    /// with the plant's columns `plant_names`, and its writer thread. When the thread cannot
+    /// be started, `output` is discarded.
     pub fn new(
-        output: Output,
+        (output, format): (Output, Format),
         model: &Model,
         code: &Compiled,
         (dt_s, every): (f64, u64),
         plant_names: Vec<String>,
     ) -> anyhow::Result<Trace> {
         let capture = Capture::new(model, code, dt_s, every, plant_names.len());
-        let text = Text::new(model, dt_s, plant_names);
+        let text = match format {
+            Format::Csv => Encoder::Csv(Text::new(model, dt_s, plant_names)),
+            Format::Feather => Encoder::Feather(Feather::new(model, plant_names)),
+        };
         let (full, full_rx) = sync_channel::<Block>(BLOCKS);
         let (empty_tx, empty) = sync_channel::<Rows>(BLOCKS);
         // The pool of blocks, made now: one to fill, the others ready for it.
@@ -178,10 +225,11 @@ impl Drop for Trace {
 }
 
 /// The writer thread: formats the blocks into the output's buffer and writes it to the file at
-/// `WRITE_BYTES` or a block's `flush`, until the run drops its sender, napping while there is
-/// no block; the first error stops the writing (the blocks still come back).
+/// `WRITE_BYTES` or a block's `flush`, until the run drops its sender (then the encoder's end,
+/// written to the file), napping while there is no block; the first error stops the writing
+/// (the blocks still come back).
 fn write(
-    mut text: Text,
+    mut text: Encoder,
     output: Receiver<Output>,
     full: Receiver<Block>,
     empty: SyncSender<Rows>,
@@ -197,7 +245,13 @@ fn write(
                 nap = (nap * 2).min(NAP_MAX);
                 continue;
             }
-            Err(TryRecvError::Disconnected) => break,
+            Err(TryRecvError::Disconnected) => {
+                if error.is_none() {
+                    text.finish(output.text());
+                    error = output.sync().err();
+                }
+                break;
+            }
         };
         nap = NAP_MIN;
         if error.is_none() {

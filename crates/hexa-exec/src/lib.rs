@@ -15,6 +15,7 @@
 //! ([`Executor::from_state`]). After the start, a step allocates nothing.
 
 mod detect;
+pub mod feather;
 pub mod named;
 mod plant;
 mod record;

@@ -227,7 +227,7 @@ impl Cell {
 }
 
 /// A row's mode: the behaviour, and the other one of a sliding pair.
-type Mode = (BehaviourId, Option<BehaviourId>);
+pub(crate) type Mode = (BehaviourId, Option<BehaviourId>);
 
 /// A block of rows as the run recorded them, not yet text: each row's time, mode and values
 /// (the plant's, then the variables'). [`Capture`] fills it at the steps and [`Text`] writes it,
@@ -253,6 +253,26 @@ impl Rows {
         self.t_s.is_empty()
     }
 
+    /// Values per row.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Each row's time (s).
+    pub fn times(&self) -> &[f64] {
+        &self.t_s
+    }
+
+    /// Each row's mode: the behaviour, and the other one of a sliding pair.
+    pub fn modes(&self) -> &[(BehaviourId, Option<BehaviourId>)] {
+        &self.modes
+    }
+
+    /// The rows' values, row after row, [`Rows::width`] each.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
     /// Holds the rows it was made for: the next would allocate.
     pub fn is_full(&self) -> bool {
         self.t_s.len() >= self.capacity
@@ -263,6 +283,23 @@ impl Rows {
         self.t_s.clear();
         self.modes.clear();
         self.values.clear();
+    }
+
+    /// A block of `width` values per row for `capacity` rows, for another module's tests.
+    #[cfg(test)]
+    pub(crate) fn for_test(width: usize, capacity: usize) -> Rows {
+        Rows {
+            width,
+            capacity,
+            t_s: Vec::new(),
+            modes: Vec::new(),
+            values: Vec::new(),
+        }
+    }
+
+    #[cfg(test)]
+    pub(crate) fn push_for_test(&mut self, t_s: f64, mode: Mode, values: &[f64]) {
+        self.push(t_s, mode, values);
     }
 
     fn push(&mut self, t_s: f64, mode: Mode, values: &[f64]) {
@@ -363,6 +400,22 @@ impl Capture {
     }
 }
 
+/// The trace's columns: `t_s`, `behaviour`, the plant's columns, the variables.
+pub(crate) fn header(model: &Model, plant_names: Vec<String>) -> Vec<String> {
+    let mut header = vec!["t_s".to_string(), "behaviour".to_string()];
+    header.extend(plant_names);
+    for v in &model.vars {
+        match v.ty {
+            Type::Vec2 => {
+                header.push(format!("{}.x", v.name));
+                header.push(format!("{}.y", v.name));
+            }
+            _ => header.push(v.name.clone()),
+        }
+    }
+    header
+}
+
 /// The trace's text: the header, then [`Rows`] as CSV. It owns what it needs (the names, and
 /// each value column's last value with its text, which the next block's first row may copy),
 /// so that it can write on a thread of its own; the blocks of one trace go through one `Text`,
@@ -381,17 +434,7 @@ pub struct Text {
 impl Text {
     /// The text of a run of `model` with step `dt_s`, with the plant's columns `plant_names`.
     pub fn new(model: &Model, dt_s: f64, plant_names: Vec<String>) -> Text {
-        let mut header = vec!["t_s".to_string(), "behaviour".to_string()];
-        header.extend(plant_names);
-        for v in &model.vars {
-            match v.ty {
-                Type::Vec2 => {
-                    header.push(format!("{}.x", v.name));
-                    header.push(format!("{}.y", v.name));
-                }
-                _ => header.push(v.name.clone()),
-            }
-        }
+        let header = header(model, plant_names);
         Text {
             cells: vec![Cell::new(); header.len() - 2],
             header,

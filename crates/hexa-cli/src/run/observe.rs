@@ -8,7 +8,7 @@
 use super::{interrupted, RunArgs};
 use crate::events::Events;
 use crate::output::{Output, Placed};
-use crate::trace::Trace;
+use crate::trace::{Format, Trace};
 use anyhow::bail;
 use hexa::report::Findings;
 use hexa_core::ir::Compiled;
@@ -117,7 +117,10 @@ impl<'a> RunObserver<'a> {
         let trace = files
             .next()
             .flatten()
-            .map(|f| Trace::new(f, model, code, (dt_s, out_every), columns))
+            .map(|f| {
+                let format = args.out.as_deref().map_or(Format::Csv, Format::of);
+                Trace::new((f, format), model, code, (dt_s, out_every), columns)
+            })
             .transpose();
         let trace = match trace {
             Ok(t) => t,
