@@ -250,7 +250,10 @@ fn feather_as_csv(file: &str, args: &[&str]) -> Option<(u64, u64)> {
         return None;
     }
     let tmp = tempfile::tempdir().unwrap();
-    let (csv, feather) = (tmp.path().join("trace.csv"), tmp.path().join("trace.feather"));
+    let (csv, feather) = (
+        tmp.path().join("trace.csv"),
+        tmp.path().join("trace.feather"),
+    );
     for out in [&csv, &feather] {
         let mut all = vec!["run", file, "--quiet"];
         all.extend(args);
@@ -269,7 +272,10 @@ fn feather_as_csv(file: &str, args: &[&str]) -> Option<(u64, u64)> {
         "{file}: {said}{}",
         String::from_utf8_lossy(&ran.stderr)
     );
-    let n: Vec<u64> = said.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let n: Vec<u64> = said
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
     Some((n[0], n[2]))
 }
 
@@ -280,9 +286,7 @@ fn an_arrow_trace_holds_the_csv_values_bit_for_bit() {
         assert_eq!((rows, batches), (3278, 1));
     }
     // 20,001 rows: three batches, the last partial.
-    if let Some((rows, batches)) =
-        feather_as_csv("automata/thermostat.ha", &["--until", "200"])
-    {
+    if let Some((rows, batches)) = feather_as_csv("automata/thermostat.ha", &["--until", "200"]) {
         assert_eq!((rows, batches), (20_001, 3));
     }
     // Sliding rows (`a|b`), thinned, with the last row off the thinning.

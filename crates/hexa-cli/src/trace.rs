@@ -11,7 +11,7 @@
 //! The writer is not woken at every block: waking a sleeping thread is a system call on the
 //! run's thread (several microseconds in a virtual machine, a step's time several times over).
 //! It naps instead, `NAP_MIN` at first and twice as long after each nap that found no block,
-//! up to `NAP_MAX` (a block fills in about 150 µs of a fast run), and the run wakes it only
+//! up to `NAP_MAX` (a block fills in about 600 µs of a fast run), and the run wakes it only
 //! when it must not wait: to write the file now (a flush), at the end, and when the run needs
 //! an empty block that the writer still holds (it then naps, `NAP_MIN` at a time, until the
 //! writer has sent one back).
@@ -28,13 +28,13 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 /// Rows per block.
-const BLOCK_ROWS: usize = 128;
+const BLOCK_ROWS: usize = 512;
 /// Blocks in all: one being filled, the others queued for the writer or being written.
 const BLOCKS: usize = 8;
 /// The buffered text that makes the writer write to the file, bytes.
 const WRITE_BYTES: usize = 64 * 1024;
 /// The writer's first nap when it finds no block, and its longest.
-const NAP_MIN: Duration = Duration::from_micros(100);
+const NAP_MIN: Duration = Duration::from_micros(400);
 const NAP_MAX: Duration = Duration::from_millis(5);
 
 /// What the trace is written as, by the extension of the file's name.

@@ -86,13 +86,19 @@ impl Feather {
         self.start(out);
         assert_eq!(rows.width(), self.columns.len(), "rows of another trace");
         let w = rows.width();
-        for (i, (t_s, mode)) in rows.times().iter().zip(rows.modes()).enumerate() {
-            self.t_s.push(*t_s);
-            self.push_mode(*mode);
-            let values = &rows.values()[i * w..(i + 1) * w];
-            for (column, &x) in self.columns.iter_mut().zip(values) {
-                column.push(x);
+        let mut from = 0;
+        while from < rows.len() {
+            // The rows that fit in the batch, gathered column by column.
+            let to = rows.len().min(from + BATCH_ROWS - self.t_s.len());
+            self.t_s.extend_from_slice(&rows.times()[from..to]);
+            for &mode in &rows.modes()[from..to] {
+                self.push_mode(mode);
             }
+            let values = &rows.values()[from * w..to * w];
+            for (c, column) in self.columns.iter_mut().enumerate() {
+                column.extend(values.iter().skip(c).step_by(w));
+            }
+            from = to;
             if self.t_s.len() >= BATCH_ROWS {
                 self.batch(out);
             }
@@ -281,8 +287,10 @@ impl Feather {
 
 /// `xs` as little-endian bytes.
 fn reals_le(xs: &[f64], out: &mut Vec<u8>) {
-    for x in xs {
-        out.extend_from_slice(&x.to_le_bytes());
+    let start = out.len();
+    out.resize(start + 8 * xs.len(), 0);
+    for (bytes, x) in out[start..].chunks_exact_mut(8).zip(xs) {
+        bytes.copy_from_slice(&x.to_le_bytes());
     }
 }
 
@@ -374,8 +382,10 @@ impl Fb {
                 // The table starts 8-aligned after the vtable.
                 let vtable = (self.buf.len() + vtable_len).next_multiple_of(8) - vtable_len;
                 self.buf.resize(vtable, 0);
-                self.buf.extend_from_slice(&(vtable_len as u16).to_le_bytes());
-                self.buf.extend_from_slice(&(table_len as u16).to_le_bytes());
+                self.buf
+                    .extend_from_slice(&(vtable_len as u16).to_le_bytes());
+                self.buf
+                    .extend_from_slice(&(table_len as u16).to_le_bytes());
                 for p in &place {
                     self.buf.extend_from_slice(&p.to_le_bytes());
                 }
@@ -403,8 +413,7 @@ impl Fb {
             Node::Str(s) => {
                 self.pad_to(4);
                 let at = self.buf.len();
-                self.buf
-                    .extend_from_slice(&(s.len() as u32).to_le_bytes());
+                self.buf.extend_from_slice(&(s.len() as u32).to_le_bytes());
                 self.buf.extend_from_slice(s.as_bytes());
                 self.buf.push(0);
                 self.put_u32(from, (at - from) as u32);
@@ -442,7 +451,9 @@ mod tests {
     /// A flatbuffer read: the table at `pos`, field `slot`'s position, if present.
     fn field(buf: &[u8], table: usize, slot: usize) -> Option<usize> {
         let u16_at = |at: usize| u16::from_le_bytes(buf[at..at + 2].try_into().unwrap()) as usize;
-        let vtable = (table as i64 - i32::from_le_bytes(buf[table..table + 4].try_into().unwrap()) as i64) as usize;
+        let vtable = (table as i64
+            - i32::from_le_bytes(buf[table..table + 4].try_into().unwrap()) as i64)
+            as usize;
         if 4 + 2 * slot >= u16_at(vtable) {
             return None;
         }
@@ -482,7 +493,10 @@ mod tests {
             let buffers = deref(message, field(message, batch, 2).unwrap());
             let buffer = |i: usize| {
                 let at = buffers + 4 + 16 * i;
-                let (o, l) = (i64_at(message, at) as usize, i64_at(message, at + 8) as usize);
+                let (o, l) = (
+                    i64_at(message, at) as usize,
+                    i64_at(message, at + 8) as usize,
+                );
                 &file[body + o..body + o + l]
             };
             let reals = |bytes: &[u8]| -> Vec<f64> {
@@ -498,8 +512,14 @@ mod tests {
                 .collect();
             let text = buffer(4);
             assert_eq!(ends.len(), rows + 1);
-            modes.extend(ends.windows(2).map(|w| String::from_utf8(text[w[0]..w[1]].to_vec()).unwrap()));
-            let width = (u32::from_le_bytes(message[buffers..buffers + 4].try_into().unwrap()) as usize - 5) / 2;
+            modes.extend(
+                ends.windows(2)
+                    .map(|w| String::from_utf8(text[w[0]..w[1]].to_vec()).unwrap()),
+            );
+            let width = (u32::from_le_bytes(message[buffers..buffers + 4].try_into().unwrap())
+                as usize
+                - 5)
+                / 2;
             columns.resize(width, Vec::new());
             for (c, column) in columns.iter_mut().enumerate() {
                 column.extend(reals(buffer(5 + 2 * c + 1)));
@@ -553,7 +573,11 @@ mod tests {
             let name = ["one", "two", "two|one"][k % 3];
             assert_eq!(modes[k], name);
             for (c, column) in columns.iter().enumerate() {
-                assert_eq!(column[k].to_bits(), value(k, c).to_bits(), "row {k} column {c}");
+                assert_eq!(
+                    column[k].to_bits(),
+                    value(k, c).to_bits(),
+                    "row {k} column {c}"
+                );
             }
         }
         // A trace of no rows is a file of no batch.
