@@ -14,8 +14,10 @@
 //!    and `sim1_stats_trace_threaded` write the trace as `hexa run --out` does (`cli::trace`:
 //!    the rows copied into blocks, formatted by a writer thread and written to a file in the
 //!    temporary directory, the thread started and joined and the file put in place in each
-//!    iteration; its removal after, which no run does, is not timed). On a machine whose other
-//!    cores are busy, the writer competes with the run for a core.
+//!    iteration; its removal after, which no run does, is not timed), and
+//!    `sim1_trace_threaded_feather` the same as an Arrow IPC file (`--out FILE.feather`). On a
+//!    machine whose other cores are busy, the writer competes with the run for a core. Whole
+//!    processes' CPU time: `benches/trace.sh`.
 //!
 //! Run with `cargo bench --bench exec`.
 
@@ -27,7 +29,7 @@ use hexa::exec::{Discard, Observer, Record};
 use hexa::sim::stats::StatsObserver;
 use hexa::sim::{prepare, run_scenario, PlantState, RobotPlant};
 use hexa_cli::output::Output;
-use hexa_cli::trace::Trace;
+use hexa_cli::trace::{Format, Trace};
 use hexa_core::ir::{compile, CompileOptions, Compiled};
 use hexa_core::sema::model::Model;
 use std::path::PathBuf;
@@ -359,6 +361,16 @@ impl Drop for Written {
 }
 
 fn sim1_threaded(bencher: Bencher, stats: bool) {
+    sim1_threaded_as(bencher, stats, "csv");
+}
+
+/// `sim1_trace_threaded` writing an Arrow IPC file (`--out FILE.feather`).
+#[divan::bench(sample_count = 10)]
+fn sim1_trace_threaded_feather(bencher: Bencher) {
+    sim1_threaded_as(bencher, false, "feather");
+}
+
+fn sim1_threaded_as(bencher: Bencher, stats: bool, extension: &str) {
     let (model, code) = navigation();
     let config = sim1_config();
     let options = config.options();
@@ -368,8 +380,9 @@ fn sim1_threaded(bencher: Bencher, stats: bool) {
     bencher.bench_local(|| {
         // A path of its own, so that putting it in place removes no earlier file.
         iteration += 1;
-        let name = format!("hexa-bench-{}-{iteration}.csv", std::process::id());
-        let output = Output::create(&std::env::temp_dir().join(name)).unwrap();
+        let name = format!("hexa-bench-{}-{iteration}.{extension}", std::process::id());
+        let path = std::env::temp_dir().join(name);
+        let output = (Output::create(&path).unwrap(), Format::of(&path));
         let trace = Trace::new(output, &model, &code, (options.dt_s, 1), plant.names()).unwrap();
         let mut rows = Threaded {
             trace,
