@@ -16,7 +16,7 @@ use crate::trace::{Mode, Rows};
 use hexa_core::sema::model::Model;
 
 /// Rows per record batch: the columns of one are held until it is written (8,192 rows of a
-/// robot's 60 columns, 4 MiB).
+/// robot's 52 value columns, 3.3 MiB).
 pub const BATCH_ROWS: usize = 8192;
 
 const MAGIC: &[u8; 6] = b"ARROW1";
