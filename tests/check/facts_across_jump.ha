@@ -4,7 +4,11 @@
 // meet only at the double nearest 0.19, which the first holds at and the second does not:
 // interval bounds rounded only where an operation is inexact see that.
 //
-// Expected: no `instantaneous-cycle` (both cycles proved: a round takes time); no `zeno`.
+// Expected: no `instantaneous-cycle` (both cycles proved: a round takes time); no `zeno`; no
+// `chattering`, proved for both pairs: `a` ⇄ `c` because at the band's lower edge x = 0.19
+// `c -> a` (x < 0.19, its whole guard) would need `c`, which raises x (x' = 1), to turn it
+// true. The `zeno` search of a -> b -> a stays undecided (s = x*y - 0.01 moves at -y in both
+// behaviours, so a round can be made once at most, which no certificate says yet).
 automaton facts_across_jump
 
 var x: real = 0.5 in [-1, 1]

@@ -1,11 +1,13 @@
-// Not decided: `spin` turns the state round the origin, tangent to the circle |p| = 1 that
-// `spin -> drift` switches on, and `drift` moves straight out. A comparison of |p| moved by a
-// flow tangent to its surface has a rate enclosure around 0 on every box, so first-order
-// interval evaluation proves nothing there; no sliding point is found either (none exists:
-// `drift` never comes back inside).
+// `spin` turns the state round the origin, tangent to the circle |p| = 1 that `spin -> drift`
+// switches on, and `drift` moves straight out. A comparison of |p| moved by a flow tangent to
+// its surface has a rate enclosure around 0 on every box, so the signs of the two flows'
+// rates prove nothing there; but the guard of `spin -> drift` is that one comparison, and
+// sliding on it needs `drift` to turn it false again, while `drift` moves |p| only out
+// (d|p|/dt = p·p/|p| = |p| >= 1 near the circle): no sliding point.
 //
-// Expected: no `chattering` finding; the search `spin` ⇄ `drift` undecided within the budget
-// (`--deny undecided` makes it an error).
+// Expected: no `chattering` finding; the search `spin` ⇄ `drift` proved (`no-sliding`). The
+// `zeno` search of spin -> drift -> spin stays undecided (no certificate; the run from
+// p = (1, 0) never leaves `spin`).
 automaton tangent
 
 var p: vec2 = [1, 0] in [-2, 2] [-2, 2]

@@ -8,7 +8,10 @@
 // (By the rounds: 0.714286 s in fill1, then 2.142857 s in fill2, then rounds of 2/7 of the one
 // before: 0.714286 + 2.142857 (1 + 3/7) / (1 - 2/7) = 5 s.)
 // Expected: `zeno` (witnessed, accumulation at 5 s, ratio 2/7 per round of two switches);
-// no `chattering`, no `instantaneous-cycle`.
+// `instantaneous-cycle` (witnessed at x1 = x2 = 0, where both guards hold: the accumulation
+// point, a corner of the ranges; the executor started there stops with `instantaneous-cycle`
+// at t = 0); no `chattering` (its search undecided: the accumulation point is one the
+// no-sliding proof cannot rule out).
 automaton unequal_tanks
 
 param w  = 1.0

@@ -2,6 +2,9 @@
 // w goes to one tank at a time; each drains at v; the inflow switches to the tank that reaches
 // its floor. With w < v1 + v2 the switching times accumulate: from x = (1, 1) the rounds take
 // 2, 3, 1.5, 0.75, ... s, so t* = 2 + 3 / (1 - 0.5) = 8 s.
+// Expected: `zeno` (witnessed, accumulation at 8 s); `instantaneous-cycle` (witnessed at
+// x1 = x2 = 0, the accumulation point, where both guards hold and fire in turn without end:
+// the executor started there stops with `instantaneous-cycle` at t = 0); no `chattering`.
 automaton water_tanks
 
 param w  = 0.75

@@ -93,8 +93,8 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     (
         "water_tanks",
-        &[Code::Zeno],
-        &[Code::Chattering, Code::InstantaneousCycle],
+        &[Code::Zeno, Code::InstantaneousCycle],
+        &[Code::Chattering],
     ),
     (
         "squash_ball",
@@ -103,8 +103,8 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     (
         "unequal_tanks",
-        &[Code::Zeno],
-        &[Code::Chattering, Code::InstantaneousCycle],
+        &[Code::Zeno, Code::InstantaneousCycle],
+        &[Code::Chattering],
     ),
     (
         "transversal",
@@ -571,6 +571,34 @@ fn check_two_tanks_with_unequal_rates_accumulate_at_five_seconds() {
 }
 
 #[test]
+fn check_the_tanks_both_empty_are_an_instantaneous_cycle_where_their_zeno_accumulates() {
+    // Both guards hold only where both tanks are empty, x1 = x2 = 0, a corner of their ranges
+    // and the point the Zeno run accumulates at: there `fill1 -> fill2` and `fill2 -> fill1`
+    // fire in turn without end, and the executor started there stops with
+    // `instantaneous-cycle` at t = 0. The Zeno finding of the run from the initial state stays.
+    for name in ["water_tanks", "unequal_tanks"] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        let d = with_code(&r, Code::InstantaneousCycle);
+        assert_eq!(d.len(), 1, "{name}: {:#?}", r.diagnostics);
+        assert_eq!(d[0].standing, Some(Standing::Witnessed), "{name}");
+        let w = witness(d[0]);
+        assert_eq!((real(w, "x1"), real(w, "x2")), (0.0, 0.0), "{name}: {w:?}");
+        let run = run(w);
+        assert!(run.confirmed && run.t_end_s == 0.0, "{name}: {run:?}");
+        assert_eq!(with_code(&r, Code::Zeno).len(), 1, "{name}");
+        // Its Zeno question is answered by the cycle: no search of it is left open.
+        assert!(
+            !r.searches
+                .iter()
+                .any(|s| matches!(s.code, Code::Zeno | Code::InstantaneousCycle)
+                    && !s.standing.is_decided()),
+            "{name}: {:#?}",
+            r.searches
+        );
+    }
+}
+
+#[test]
 fn check_hysteresis_and_timers_get_non_zeno_certificates() {
     for (name, tau) in [
         ("thermostat_hysteresis", 2.0 / 30.0),
@@ -995,6 +1023,25 @@ fn check_json_carries_standing_witness_and_certificate_as_fields() {
     assert_eq!(unused["witness"], serde_json::json!([]));
 }
 
+#[test]
+fn check_no_sliding_where_the_guard_back_is_one_comparison_its_flow_does_not_turn() {
+    // At the band's lower edge x = 0.19, `c -> a` (x < 0.19, its whole guard) would have to be
+    // turned true by `c`, which raises x (x' = 1): no sliding point. Both pairs are proved.
+    let path = "tests/check/facts_across_jump.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+    let s = searches(&r, Code::Chattering);
+    assert_eq!(s.len(), 2, "{s:#?}");
+    for pair in ["`a` ⇄ `b`", "`a` ⇄ `c`"] {
+        let s = s.iter().find(|s| s.subject.starts_with(pair)).expect(pair);
+        assert_eq!(s.standing, Standing::Proved, "{pair}: {s:#?}");
+        assert!(
+            matches!(&s.certificate, Some(Certificate::NoSliding { surfaces, .. }) if *surfaces >= 1),
+            "{pair}: {s:#?}"
+        );
+    }
+}
+
 /// The chattering search of a file: exactly one, for the pair `a` ⇄ `b`.
 fn chattering_search<'r>(r: &'r Report, path: &str, a: &str, b: &str) -> &'r Search {
     let s = searches(r, Code::Chattering);
@@ -1020,6 +1067,10 @@ fn check_absence_of_chattering_is_proved_with_a_certificate() {
         ("tests/check/no_sliding_still.ha", "push", "hold"),
         ("tests/check/no_sliding_unbounded.ha", "on", "off"),
         ("automata/thermostat.ha", "on", "off"),
+        // A guard that is one comparison, which the flow leaving by it does not move towards
+        // true, or the other flow not towards false: a flow tangent to the surface (`spin`
+        // keeps |p|, `drift` moves it out, d|p|/dt = |p| > 0).
+        ("tests/check/tangent.ha", "spin", "drift"),
     ] {
         let r = analyse(path);
         assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
@@ -1069,12 +1120,9 @@ fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
     assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
     let w = witness(d[0]);
     assert!(real(w, "y") > 200.0 && real(w, "x").abs() < 1e-9, "{w:?}");
-    // A flow tangent to the surface, and the water tanks' corner (where the Zeno run
-    // accumulates: a point the run approaches with dwells shrinking to 0), stay undecided.
-    for (path, a, b) in [
-        ("tests/check/tangent.ha", "spin", "drift"),
-        ("tests/check/water_tanks.ha", "fill1", "fill2"),
-    ] {
+    // The water tanks' corner (where the Zeno run accumulates: a point the run approaches
+    // with dwells shrinking to 0) stays undecided.
+    for (path, a, b) in [("tests/check/water_tanks.ha", "fill1", "fill2")] {
         let r = analyse(path);
         assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
         let s = chattering_search(&r, path, a, b);
@@ -1652,5 +1700,101 @@ fn check_parallel_edges_are_named_apart() {
             && shadowed[0].message.contains("(`a -> b`)"),
         "{:#?}",
         shadowed[0]
+    );
+}
+
+/// Whether a line of `hexa check`'s stderr is a file's account line.
+fn is_account(line: &str) -> bool {
+    line.split_once(".ha: ").is_some_and(|(_, r)| {
+        r.starts_with(|c: char| c.is_ascii_digit()) && r.contains(" warning")
+    })
+}
+
+/// The README's table of the searches left open over `automata/`, `examples/findings/` and
+/// `tests/check/`, by code, from the account lines of one `hexa check` over them.
+fn open_searches_table(err: &str) -> String {
+    use std::collections::BTreeMap;
+    // code → (not decided, sampled, file stem → count)
+    let mut by: BTreeMap<String, (usize, usize, BTreeMap<String, usize>)> = BTreeMap::new();
+    for line in err.lines().filter(|l| is_account(l)) {
+        let Some((path, rest)) = line.split_once(".ha: ") else {
+            continue;
+        };
+        let Some((_, account)) = rest.split_once("; ") else {
+            continue;
+        };
+        let stem = path.rsplit('/').next().unwrap_or(path).to_string();
+        let account = account.split(": `hexa check").next().unwrap_or(account);
+        for part in account.split("), ") {
+            let sampled = part.contains("sampled ranges");
+            let Some((_, counts)) = part.split_once(" (") else {
+                continue;
+            };
+            for c in counts.trim_end_matches(')').split(", ") {
+                let (code, n) = c.rsplit_once(' ').expect("`code count`");
+                let n: usize = n.parse().expect("a count");
+                let e = by.entry(code.to_string()).or_default();
+                if sampled {
+                    e.1 += n;
+                } else {
+                    e.0 += n;
+                }
+                *e.2.entry(stem.clone()).or_default() += n;
+            }
+        }
+    }
+    let mut out = String::from(
+        "| code | not decided within the budget | rest on the sampled ranges | in |\n\
+         |------|------:|------:|----|\n",
+    );
+    for (code, (undecided, sampled, files)) in &by {
+        let files: Vec<String> = files
+            .iter()
+            .map(|(f, n)| if *n > 1 { format!("{f} ({n})") } else { f.clone() })
+            .collect();
+        out.push_str(&format!(
+            "| `{code}` | {undecided} | {sampled} | {} |\n",
+            files.join(", ")
+        ));
+    }
+    let total: (usize, usize) = by.values().fold((0, 0), |t, v| (t.0 + v.0, t.1 + v.1));
+    out.push_str(&format!("| all | {} | {} | |\n", total.0, total.1));
+    out
+}
+
+#[test]
+fn check_readme_counts_the_open_searches() {
+    let mut files: Vec<String> = Vec::new();
+    for dir in ["automata", "examples/findings", "tests/check"] {
+        let mut here: Vec<String> = std::fs::read_dir(crate::at(dir))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".ha"))
+            .map(|n| format!("{dir}/{n}"))
+            .collect();
+        here.sort();
+        files.extend(here);
+    }
+    let args: Vec<&str> = files.iter().map(String::as_str).collect();
+    let (_, _, err) = hexa_check(&args);
+    assert_eq!(
+        err.lines().filter(|l| is_account(l)).count(),
+        files.len(),
+        "one account line per file: {err}"
+    );
+    let table = open_searches_table(&err);
+    let path = crate::at("README.md");
+    let readme = std::fs::read_to_string(&path).unwrap();
+    let (begin, end) = ("<!-- open-searches -->\n", "<!-- /open-searches -->");
+    let a = readme.find(begin).expect("the README's open-searches block") + begin.len();
+    let b = a + readme[a..].find(end).expect("its end");
+    if std::env::var_os("HEXA_BLESS").is_some_and(|v| v == "1") {
+        std::fs::write(&path, format!("{}{table}{}", &readme[..a], &readme[b..])).unwrap();
+        return;
+    }
+    assert_eq!(
+        readme[a..b],
+        table,
+        "the README's table of open searches (HEXA_BLESS=1 rewrites it)"
     );
 }

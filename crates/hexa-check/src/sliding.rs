@@ -16,6 +16,12 @@
 //!    one sign near x (either may be 0), s is monotone along the run, and the comparison
 //!    switches twice at most. So g₁ has a comparison near x that is on its surface (0 ∈ s) and
 //!    is not of that kind, and so has g₂ near x'.
+//! 5. Where g₁ is one comparison `s < 0` (or `s ≤ 0`) near x — its value whichever way the
+//!    others fall —, each of A's stays turns it true and each of B's stays before a stay of A
+//!    turns it false again (A flows only where g₁ is false, and the jumps leave s as it is): A
+//!    must move s down and B up somewhere near x. A flow that moves s only up in A (a flow
+//!    tangent to the surface, or leaving it), or only down in B, leaves no sliding point; so
+//!    for g₂ with B and A.
 //!
 //! Each is checked by interval evaluation (the gradients along the flows by interval dual
 //! numbers) on the box widened by a hair in every real slot, which holds a neighbourhood of each
@@ -166,9 +172,9 @@ impl Val for Tracked {
 }
 
 /// Per comparison met (by op index): the hull of its surface function, of its derivative along
-/// the direction, and whether it may not change continuously.
+/// the direction, whether it may not change continuously, and its sign test.
 #[derive(Default)]
-struct Rates(Vec<(usize, Interval, Interval, bool)>);
+struct Rates(Vec<(usize, Interval, Interval, bool, Cmp)>);
 
 impl Hooks<Tracked> for Rates {
     fn decide(&mut self, pc: usize, cmp: Cmp, s: Tracked, _: f64) -> Tri {
@@ -178,7 +184,7 @@ impl Hooks<Tracked> for Rates {
                 r.2 = r.2.hull(s.v.d);
                 r.3 |= s.taint;
             }
-            None => self.0.push((pc, s.v.v, s.v.d, s.taint)),
+            None => self.0.push((pc, s.v.v, s.v.d, s.taint, cmp)),
         }
         cmp.on_interval(s.v.v)
     }
@@ -209,23 +215,68 @@ fn one_way(d1: Interval, d2: Interval) -> bool {
     !d1.nan && !d2.nan && ((d1.lo >= 0.0 && d2.lo >= 0.0) || (d1.hi <= 0.0 && d2.hi <= 0.0))
 }
 
-/// Whether some comparison of `code` may switch infinitely often near the frame `f` while the
-/// run follows `dir1` and `dir2` (condition 4 of the module's header).
+/// Decides the comparison at `pc` as `to`, the others by their values.
+struct Force {
+    pc: usize,
+    to: Tri,
+}
+
+impl Hooks<Interval> for Force {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Interval, _: f64) -> Tri {
+        if pc == self.pc {
+            self.to
+        } else {
+            cmp.on_interval(s)
+        }
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// Whether the guard `code` (its truth in slot `out`) is, on the frame `f`, the comparison at
+/// `pc` itself: true where it holds and false where it does not, whatever the others are.
+fn is_the_comparison(code: &hexa_core::ir::Code, out: u32, f: &[Interval], pc: usize) -> bool {
+    [Tri::True, Tri::False].into_iter().all(|to| {
+        let mut g = f.to_vec();
+        let _ = interp::run(code.ops(), &mut g, &mut Force { pc, to });
+        g.get(out as usize).is_some_and(|v| v.truth() == to)
+    })
+}
+
+/// Whether the flow at rate `d1` may turn the comparison `test` true and the flow at rate `d2`
+/// may turn it false (condition 5 of the module's header); for `==` and `!=`, which have no
+/// sides, always.
+fn turned_both_ways(test: Cmp, d1: Interval, d2: Interval) -> bool {
+    match test {
+        // True below the surface: d1 must go down somewhere, d2 up.
+        Cmp::Neg | Cmp::NonPos => (d1.nan || d1.lo < 0.0) && (d2.nan || d2.hi > 0.0),
+        Cmp::Zero | Cmp::NonZero => true,
+    }
+}
+
+/// Whether some comparison of the guard `code` (its truth in slot `out`) may switch
+/// infinitely often near the frame `f` while the run follows `dir1` (the flow the guard's
+/// behaviour leaves by it) and `dir2` (conditions 4 and 5 of the module's header).
 fn may_switch_on(
     code: &hexa_core::ir::Code,
+    out: u32,
     f: &[Interval],
     dir1: &[Interval],
     dir2: &[Interval],
     written: &[bool],
 ) -> bool {
     let (r1, r2) = (rates(code, f, dir1, written), rates(code, f, dir2, written));
-    r1.0.iter().any(|&(pc, s, d1, t1)| {
+    r1.0.iter().any(|&(pc, s, d1, t1, test)| {
         let on = s.nan || s.contains(0.0);
         let (d2, t2) =
             r2.0.iter()
                 .find(|r| r.0 == pc)
                 .map_or((Interval::ENTIRE, true), |r| (r.2, r.3));
-        on && (t1 || t2 || !one_way(d1, d2))
+        on && (t1
+            || t2
+            || (!one_way(d1, d2)
+                && (turned_both_ways(test, d1, d2) || !is_the_comparison(code, out, f, pc))))
     })
 }
 
@@ -377,7 +428,8 @@ pub fn prove(
             }
             let fa = sp.flow_box(a, &mut f.clone());
             let fb = sp.flow_box(b, &mut f2.clone());
-            if !may_switch_on(g1, &f, &fa, &fb, &written) {
+            let out1 = sp.code.edges[e1.index()].guard_out;
+            if !may_switch_on(g1, out1, &f, &fa, &fb, &written) {
                 return Tri::False;
             }
             let back = e21.iter().any(|&e2| {
@@ -390,8 +442,8 @@ pub fn prove(
                     return false;
                 }
                 let fa3 = sp.flow_box(a, &mut f3.clone());
-                let g2 = &sp.code.edges[e2.index()].guard;
-                may_switch_on(g2, &f2, &fb, &fa3, &written)
+                let ce2 = &sp.code.edges[e2.index()];
+                may_switch_on(&ce2.guard, ce2.guard_out, &f2, &fb, &fa3, &written)
             });
             if back {
                 Tri::Unknown
@@ -459,6 +511,24 @@ mod tests {
         );
         assert!(one_way(pos, pos) && one_way(neg, zero) && one_way(zero, zero));
         assert!(!one_way(pos, neg) && !one_way(Interval::new(-0.1, 0.1), pos));
+    }
+
+    #[test]
+    fn a_sliding_turns_a_guard_true_by_one_flow_and_false_by_the_other() {
+        let (down, up, around) = (
+            Interval::new(-2.0, -0.5),
+            Interval::new(0.5, 2.0),
+            Interval::new(-0.1, 0.1),
+        );
+        // `s < 0` is true below: the flow leaving by it must go down, the other up.
+        assert!(turned_both_ways(Cmp::Neg, down, up));
+        assert!(turned_both_ways(Cmp::NonPos, around, around));
+        // A tangent flow that the other cannot undo, and one that leaves the guard's side.
+        assert!(!turned_both_ways(Cmp::Neg, around, down));
+        assert!(!turned_both_ways(Cmp::NonPos, up, around));
+        assert!(!turned_both_ways(Cmp::Neg, Interval::point(0.0), up));
+        // `==` and `!=` have no sides.
+        assert!(turned_both_ways(Cmp::Zero, up, up) && turned_both_ways(Cmp::NonZero, down, up));
     }
 
     #[test]

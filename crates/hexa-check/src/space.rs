@@ -1110,6 +1110,24 @@ impl<'a> Space<'a> {
         self.search_within(pred, start, budget, rng, |_| true)
     }
 
+    /// `search_to_the_edges` with an extra condition a witness must meet at the exact machine.
+    pub fn search_to_the_edges_with(
+        &self,
+        pred: &[Step],
+        start: &[Interval],
+        budget: usize,
+        samples: usize,
+        rng: &mut Rng,
+        accept: impl Fn(&[f64]) -> bool,
+    ) -> Found {
+        let budget = Budget {
+            boxes: budget,
+            samples,
+            corners: true,
+        };
+        self.search_within(pred, start, budget, rng, accept)
+    }
+
     /// `search` with an extra condition a witness must meet at the exact machine.
     pub fn search_with(
         &self,

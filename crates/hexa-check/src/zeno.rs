@@ -578,7 +578,13 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
         }
         true
     };
-    match sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay) {
+    let mut found = sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, &replay);
+    if !matches!(found, Found::Witness(_)) && !sp.out_of_time() {
+        // Where the guards hold together only on the edge of the domain (the water tanks,
+        // both empty: x1 = x2 = 0, a corner of their ranges), the corners of the boxes.
+        found = sp.search_to_the_edges_with(&pred, &sp.base, budget, 0, rng, &replay);
+    }
+    match found {
         Found::Witness(x) => Instant::Witness(x),
         _ => match sampled {
             Some((e, e2, reads)) => Instant::Sampled(e, e2, reads),
@@ -619,7 +625,11 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         let names = cycle_names(sp, c);
         let text = names.join(" -> ");
         let first = &model.edges[c[0].1.index()];
-        // Instantaneous cycles.
+        // Instantaneous cycles. One witnessed answers the Zeno question too (infinitely many
+        // switches at one instant); a run from the initial state may still show the switching
+        // times accumulate on the way there (the water tanks, whose accumulation point is the
+        // instantaneous cycle's witness), which is reported as well.
+        let mut instant = false;
         match instantaneous(sp, cx, rng, c) {
             Instant::TakesTime(e, next) => cx.record(
                 Search::new(Code::InstantaneousCycle, first.span, Standing::Proved, &text)
@@ -690,15 +700,19 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         "every guard holds in turn, resets applied, for 64 jumps",
                     ),
                 );
-                continue;
+                instant = true;
             }
         }
-        // Certificates.
-        // The clock argument first: it bounds a whole round; then one behaviour's dwell.
+        // Certificates, where no instantaneous cycle rules them out. The clock argument first:
+        // it bounds a whole round; then one behaviour's dwell.
         let n = c.len();
-        let mut cert = clock_bound(sp, cx, rng, c);
+        let mut cert = if instant {
+            None
+        } else {
+            clock_bound(sp, cx, rng, c)
+        };
         for i in 0..n {
-            if cert.is_some() {
+            if cert.is_some() || instant {
                 break;
             }
             let (a, cin) = c[i];
@@ -729,6 +743,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         // which the plant need not do: what it shows would rest on that.
         let undeclared = confirm::undeclared_inputs(sp);
         if !undeclared.is_empty() {
+            if instant {
+                continue;
+            }
             cx.record(Search::new(
                 Code::Zeno,
                 first.span,
@@ -780,6 +797,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             }
         };
         let Some((summary, run)) = summary else {
+            if instant {
+                continue;
+            }
             cx.record(Search::new(
                 Code::Zeno,
                 first.span,
@@ -842,6 +862,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                     .with_help("bound the number of switches (a minimum dwell, a reset that ends the cycle)"),
                 );
             }
+            _ if instant => {}
             _ => cx.record(Search::new(
                 Code::Zeno,
                 first.span,

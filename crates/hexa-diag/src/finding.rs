@@ -249,8 +249,9 @@ pub enum Certificate {
     Cut { edges: Vec<String> },
     /// No `chattering` between `behaviours` (A, B): wherever the guard of an edge of `edges`
     /// (A → B) and one back can both switch with `dwell` near 0, every comparison of one of the
-    /// two guards on its surface is moved by both flows one way (or not at all), so no run
-    /// slides there.
+    /// two guards on its surface is moved by both flows one way (or not at all), or, where it
+    /// is the whole guard, is never turned by the flows the ways a sliding turns it (true by the
+    /// flow that leaves by the guard, false by the other), so no run slides there.
     /// `surfaces`: the comparisons of those guards.
     NoSliding {
         behaviours: Vec<String>,
@@ -601,7 +602,7 @@ impl fmt::Display for Certificate {
                 let (a, b) = (&behaviours[0], &behaviours[1]);
                 write!(
                     f,
-                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it, or the guard back cannot hold where a comparison of the first is on its surface ({} of `{a} -> {b}`)",
+                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it, or is a whole guard that the flow leaving by it never turns true or the other flow never turns false there, or the guard back cannot hold where a comparison of the first is on its surface ({} of `{a} -> {b}`)",
                     names.join(" or "),
                     if *surfaces == 1 {
                         "1 comparison".to_string()
