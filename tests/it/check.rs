@@ -1705,9 +1705,8 @@ fn check_parallel_edges_are_named_apart() {
 
 /// Whether a line of `hexa check`'s stderr is a file's account line.
 fn is_account(line: &str) -> bool {
-    line.split_once(".ha: ").is_some_and(|(_, r)| {
-        r.starts_with(|c: char| c.is_ascii_digit()) && r.contains(" warning")
-    })
+    line.split_once(".ha: ")
+        .is_some_and(|(_, r)| r.starts_with(|c: char| c.is_ascii_digit()) && r.contains(" warning"))
 }
 
 /// The README's table of the searches left open over `automata/`, `examples/findings/` and
@@ -1750,7 +1749,13 @@ fn open_searches_table(err: &str) -> String {
     for (code, (undecided, sampled, files)) in &by {
         let files: Vec<String> = files
             .iter()
-            .map(|(f, n)| if *n > 1 { format!("{f} ({n})") } else { f.clone() })
+            .map(|(f, n)| {
+                if *n > 1 {
+                    format!("{f} ({n})")
+                } else {
+                    f.clone()
+                }
+            })
             .collect();
         out.push_str(&format!(
             "| `{code}` | {undecided} | {sampled} | {} |\n",
@@ -1786,7 +1791,10 @@ fn check_readme_counts_the_open_searches() {
     let path = crate::at("README.md");
     let readme = std::fs::read_to_string(&path).unwrap();
     let (begin, end) = ("<!-- open-searches -->\n", "<!-- /open-searches -->");
-    let a = readme.find(begin).expect("the README's open-searches block") + begin.len();
+    let a = readme
+        .find(begin)
+        .expect("the README's open-searches block")
+        + begin.len();
     let b = a + readme[a..].find(end).expect("its end");
     if std::env::var_os("HEXA_BLESS").is_some_and(|v| v == "1") {
         std::fs::write(&path, format!("{}{table}{}", &readme[..a], &readme[b..])).unwrap();
