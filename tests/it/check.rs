@@ -1122,13 +1122,12 @@ fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
     assert!(real(w, "y") > 200.0 && real(w, "x").abs() < 1e-9, "{w:?}");
     // The water tanks' corner (where the Zeno run accumulates: a point the run approaches
     // with dwells shrinking to 0) stays undecided.
-    for (path, a, b) in [("tests/check/water_tanks.ha", "fill1", "fill2")] {
-        let r = analyse(path);
-        assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
-        let s = chattering_search(&r, path, a, b);
-        assert_eq!(s.standing, Standing::Undecided, "{path}: {s:#?}");
-        assert!(s.certificate.is_none());
-    }
+    let path = "tests/check/water_tanks.ha";
+    let r = analyse(path);
+    assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
+    let s = chattering_search(&r, path, "fill1", "fill2");
+    assert_eq!(s.standing, Standing::Undecided, "{path}: {s:#?}");
+    assert!(s.certificate.is_none());
 }
 
 #[test]

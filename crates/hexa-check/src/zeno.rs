@@ -578,11 +578,11 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
         }
         true
     };
-    let mut found = sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, &replay);
+    let mut found = sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay);
     if !matches!(found, Found::Witness(_)) && !sp.out_of_time() {
         // Where the guards hold together only on the edge of the domain (the water tanks,
         // both empty: x1 = x2 = 0, a corner of their ranges), the corners of the boxes.
-        found = sp.search_to_the_edges_with(&pred, &sp.base, budget, 0, rng, &replay);
+        found = sp.search_to_the_edges_with(&pred, &sp.base, budget, 0, rng, replay);
     }
     match found {
         Found::Witness(x) => Instant::Witness(x),
