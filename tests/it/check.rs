@@ -107,6 +107,21 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::Chattering],
     ),
     (
+        "empty_corner",
+        &[Code::InstantaneousCycle],
+        &[Code::Chattering, Code::Zeno],
+    ),
+    (
+        "corner_round",
+        &[Code::InstantaneousCycle],
+        &[Code::Chattering, Code::Zeno],
+    ),
+    (
+        "full_corner",
+        &[Code::InstantaneousCycle],
+        &[Code::Chattering, Code::Zeno],
+    ),
+    (
         "transversal",
         &[],
         &[
@@ -594,6 +609,38 @@ fn check_the_tanks_both_empty_are_an_instantaneous_cycle_where_their_zeno_accumu
                     && !s.standing.is_decided()),
             "{name}: {:#?}",
             r.searches
+        );
+    }
+}
+
+#[test]
+fn check_guards_that_hold_together_only_at_a_corner_of_the_ranges_are_witnessed_there() {
+    // Each file's run reaches the corner at t = 2 s and stops there with `instantaneous-cycle`
+    // (the files' comments); the checker's witness is the corner, its run stops at t = 0, and
+    // nothing is left open.
+    for (name, corner) in [
+        ("empty_corner", 0.0),
+        ("corner_round", 0.0),
+        ("full_corner", 2.0),
+    ] {
+        let path = format!("tests/check/{name}.ha");
+        let r = analyse(&path);
+        let d = with_code(&r, Code::InstantaneousCycle);
+        assert_eq!(d.len(), 1, "{name}: {:#?}", r.diagnostics);
+        let w = witness(d[0]);
+        assert_eq!(
+            (real(w, "x"), real(w, "y")),
+            (corner, corner),
+            "{name}: {w:?}"
+        );
+        let run = run(w);
+        assert!(run.confirmed && run.t_end_s == 0.0, "{name}: {run:?}");
+        assert!(!r.has_open_searches(), "{name}: {:#?}", r.searches);
+        let (code, out, err) = crate::cli::run(&["run", &path]);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(
+            out.contains("instantaneous cycle at t = 2.000000 s"),
+            "{name}: {out}"
         );
     }
 }
