@@ -5,9 +5,12 @@
 // sliding on it needs `drift` to turn it false again, while `drift` moves |p| only out
 // (d|p|/dt = p·p/|p| = |p| >= 1 near the circle): no sliding point.
 //
-// Expected: no `chattering` finding; the search `spin` ⇄ `drift` proved (`no-sliding`). The
-// `zeno` search of spin -> drift -> spin stays undecided (no certificate; the run from
-// p = (1, 0) never leaves `spin`).
+// Right after `spin -> drift` (|p| > 1) the guard back needs |p| < 1, which `drift` moves
+// only away from: the cycle goes round once at most. The run from p = (1, 0) keeps |p| = 1
+// and never leaves `spin`.
+//
+// Expected: no `chattering` finding; the search `spin` ⇄ `drift` proved (`no-sliding`); no
+// `zeno`, proved (`once-at-most`).
 automaton tangent
 
 var p: vec2 = [1, 0] in [-2, 2] [-2, 2]

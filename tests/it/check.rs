@@ -107,6 +107,16 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::Chattering],
     ),
     (
+        "climb_once",
+        &[],
+        &[Code::Zeno, Code::Chattering, Code::InstantaneousCycle],
+    ),
+    (
+        "tangent_square",
+        &[],
+        &[Code::Zeno, Code::Chattering, Code::InstantaneousCycle],
+    ),
+    (
         "empty_corner",
         &[Code::InstantaneousCycle],
         &[Code::Chattering, Code::Zeno],
@@ -643,6 +653,47 @@ fn check_guards_that_hold_together_only_at_a_corner_of_the_ranges_are_witnessed_
             "{name}: {out}"
         );
     }
+}
+
+#[test]
+fn check_a_cycle_that_goes_round_once_at_most_is_proved_not_zeno() {
+    // Right after the first edge the guard back needs a comparison changed that the flow moves
+    // only away from: |p| < 1 under p' = p (d|p|/dt = |p|), x < 1 under x' = 0.5, x² + y² < 4
+    // under (x, y)' = (x, y). The runs switch once (climb_once, at t = 1 s) or never.
+    for (name, entry, edge, behaviour) in [
+        ("tangent", "spin -> drift", "drift -> spin", "drift"),
+        ("climb_once", "slow -> fast", "fast -> slow", "fast"),
+        ("tangent_square", "spin -> drift", "drift -> spin", "drift"),
+    ] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        assert!(with_code(&r, Code::Zeno).is_empty(), "{name}");
+        assert!(!r.has_open_searches(), "{name}: {:#?}", r.searches);
+        let z = searches(&r, Code::Zeno);
+        assert_eq!(z.len(), 1, "{name}: {z:#?}");
+        assert_eq!(z[0].standing, Standing::Proved, "{name}");
+        match &z[0].certificate {
+            Some(Certificate::OnceAtMost {
+                entry: e,
+                edge: g,
+                behaviour: b,
+                cycle,
+            }) => {
+                assert_eq!(
+                    (e.as_str(), g.as_str(), b.as_str()),
+                    (entry, edge, behaviour)
+                );
+                assert_eq!(cycle.len(), 3, "{name}: {cycle:?}");
+            }
+            other => panic!("{name}: {other:?}"),
+        }
+    }
+    // A cycle whose flow does bring the guard back is not so proved: the bouncing ball's
+    // reset turns v up and the flow brings h back to 0 (witnessed Zeno).
+    let r = analyse("tests/check/bouncing_ball.ha");
+    assert!(!searches(&r, Code::Zeno)
+        .iter()
+        .any(|s| matches!(s.certificate, Some(Certificate::OnceAtMost { .. }))));
+    assert_eq!(with_code(&r, Code::Zeno).len(), 1);
 }
 
 #[test]

@@ -504,6 +504,15 @@ fn shapes() -> BTreeMap<String, String> {
             },
         ),
         (
+            "once-at-most",
+            Certificate::OnceAtMost {
+                cycle: cycle(),
+                entry: "a -> b".into(),
+                edge: "b -> a".into(),
+                behaviour: "b".into(),
+            },
+        ),
+        (
             "band-holds",
             Certificate::BandHolds {
                 band: 0.05,

@@ -210,6 +210,44 @@ fn rates(code: &hexa_core::ir::Code, f: &[Interval], dir: &[Interval], written: 
     r
 }
 
+/// `Rates` that leave every comparison undecided, so that the code runs every path: each
+/// comparison is met whichever way the others fall.
+struct AllPaths(Rates);
+
+impl Hooks<Tracked> for AllPaths {
+    fn decide(&mut self, pc: usize, cmp: Cmp, s: Tracked, scale: f64) -> Tri {
+        let _ = self.0.decide(pc, cmp, s, scale);
+        Tri::Unknown
+    }
+    fn trap(&mut self, _: usize, _: u32) -> bool {
+        true
+    }
+}
+
+/// The derivative along `dir` of the surface function of the comparison at `pc` of `code` on
+/// the frame `f`, whatever the other comparisons decide; whether it may jump there (an
+/// operation with a jump: `sign`, a cut, a choice of an `if`, a value that may be infinite);
+/// and its sign test. `None` where the comparison is not in the code.
+pub fn rate_at(
+    code: &hexa_core::ir::Code,
+    f: &[Interval],
+    dir: &[Interval],
+    pc: usize,
+) -> Option<(Interval, bool, Cmp)> {
+    let zero = Interval::point(0.0);
+    let mut frame: Vec<Tracked> = f
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Tracked::of(Dual::new(v, dir.get(i).copied().unwrap_or(zero)), false))
+        .collect();
+    let mut r = AllPaths(Rates::default());
+    let _ = interp::run(code.ops(), &mut frame, &mut r);
+    r.0 .0
+        .into_iter()
+        .find(|r| r.0 == pc)
+        .map(|(_, _, d, taint, test)| (d, taint, test))
+}
+
 /// Whether `d1` and `d2` have one sign (0 included): s moves one way only.
 fn one_way(d1: Interval, d2: Interval) -> bool {
     !d1.nan && !d2.nan && ((d1.lo >= 0.0 && d2.lo >= 0.0) || (d1.hi <= 0.0 && d2.hi <= 0.0))

@@ -357,6 +357,85 @@ fn min_dwell(
     Some((bound, why))
 }
 
+/// Whether the behaviour entered by `cin` (from `a`) is never left by `cout`: right after `cin`
+/// a comparison of the guard of `cout` has a truth (at every state of the entry) that the
+/// guard cannot hold with (`needs_change`), and wherever the behaviour flows with that
+/// comparison's surface function s within a hair of 0, the flow moves s only away from the
+/// other truth, through no jump of its operations. To change its truth s would have to cross
+/// 0 the other way, moving that way at states where it is as near 0 as one likes (the mean
+/// value theorem), where the behaviour still flows: there are none. A cycle through `cin` and
+/// `cout` then goes round once at most.
+fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeId) -> bool {
+    let b = sp.model.edges[cin.index()].target;
+    let budget = cx.options.budget;
+    let entry_pred = [Step::Inv(a), Step::Guard(cin, true), Step::Jump(cin)];
+    let code = &sp.code.edges[cout.index()].guard;
+    let numbers = sp.prepared_guard(cout).numbers();
+    let mut at_entry = Hulls::default();
+    for bx in leaves(sp, &entry_pred, budget) {
+        if sp.out_of_time() {
+            return false;
+        }
+        let mut f = sp.interval_frame(&bx);
+        let mut facts = super::facts::Facts::default();
+        if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
+            continue;
+        }
+        let mut under = super::facts::Under::new(&facts, numbers);
+        under.seen = Some(Vec::new());
+        under.run(code.ops(), &mut f);
+        if under.empty {
+            continue;
+        }
+        for (pc, s, t) in under.seen.take().unwrap_or_default() {
+            at_entry.note(pc, s, t);
+        }
+    }
+    for pc in hexa_exec::surface::comparisons(code) {
+        let Some(Some(truth)) = at_entry.truth.get(&pc).copied() else {
+            continue;
+        };
+        let near = [
+            Step::Inv(b),
+            Step::Flows(b),
+            Step::Near(cout, pc, -NEAR_SURFACE, NEAR_SURFACE),
+        ];
+        let mut away = true;
+        for bx in leaves(sp, &near, budget) {
+            if sp.out_of_time() {
+                return false;
+            }
+            let mut f = sp.interval_frame(&bx);
+            let dir = sp.flow_box(b, &mut f);
+            let Some((d, jumps, test)) = super::sliding::rate_at(code, &f, &dir, pc) else {
+                return false;
+            };
+            // True below the surface (s < 0, s <= 0): from false s must go down, from true up.
+            away &= !jumps
+                && !d.nan
+                && match test {
+                    Cmp::Neg | Cmp::NonPos if truth => d.hi <= 0.0,
+                    Cmp::Neg | Cmp::NonPos => d.lo >= 0.0,
+                    Cmp::Zero | Cmp::NonZero => false,
+                };
+            if !away {
+                break;
+            }
+        }
+        if away {
+            cx.count_search();
+            if needs_change(sp, cout, pc, truth, budget) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// How near its surface a comparison is taken to be where `never_left` asks how the flow
+/// moves it (any positive width is sound).
+const NEAR_SURFACE: f64 = 1e-9;
+
 /// Decides the comparison at one op index as given, every other by interval.
 struct Forced {
     pc: usize,
@@ -726,6 +805,30 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         cycle: names.clone(),
                         min_round_s: tau,
                         dwell,
+                    },
+                ),
+            );
+            continue;
+        }
+        // A cycle that a behaviour, once entered by its edge, is never left by the next.
+        let once = (0..n).find(|&i| {
+            !instant && {
+                let (a, cin) = c[i];
+                let cout = c[(i + 1) % n].1;
+                never_left(sp, cx, a, cin, cout)
+            }
+        });
+        if let Some(i) = once {
+            let (cin, cout) = (c[i].1, c[(i + 1) % n].1);
+            cx.record(
+                Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
+                    Certificate::OnceAtMost {
+                        cycle: names.clone(),
+                        entry: model.edge_label(cin),
+                        edge: model.edge_label(cout),
+                        behaviour: model.behaviours[model.edges[cin.index()].target.index()]
+                            .name
+                            .clone(),
                     },
                 ),
             );

@@ -349,7 +349,9 @@ Three results, per cycle of the graph of live edges:
   proved false below some T), a hysteresis gap divided by the fastest rate of the guard's
   quantity (interval dual numbers), or a clock: a variable one edge of the cycle resets to a
   constant, that every behaviour of the cycle moves one way at most R per second, and that a
-  guard of the cycle needs to have moved D from there (a round takes D / R). With a file,
+  guard of the cycle needs to have moved D from there (a round takes D / R); or, for a cycle
+  that goes round once at most, that right after one edge the next guard needs a comparison
+  to change which the flow moves only away from its other truth. With a file,
   `--explain zeno FILE` lists the certificates.
 
     behaviour fall { der h = v  der v = -g  invariant h >= 0 }

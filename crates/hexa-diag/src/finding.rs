@@ -241,6 +241,16 @@ pub enum Certificate {
         min_round_s: f64,
         dwell: DwellBound,
     },
+    /// Not Zeno: `cycle` goes round once at most. Right after `entry` fires, a comparison of the
+    /// guard of `edge` has the truth the guard cannot hold with, and wherever `behaviour` flows
+    /// near that comparison's surface its flow moves it only away from the other truth: the
+    /// cycle is never left by `edge` after that entry.
+    OnceAtMost {
+        cycle: Vec<String>,
+        entry: String,
+        edge: String,
+        behaviour: String,
+    },
     /// No `thin-fat-guard`: one step of `dt_s` moves the compared quantity at most `max_step`,
     /// less than the band's width `band`.
     BandHolds { band: f64, max_step: f64, dt_s: f64 },
@@ -569,6 +579,15 @@ impl fmt::Display for Certificate {
                     fmt_num(*min_round_s)
                 )
             }
+            Certificate::OnceAtMost {
+                entry,
+                edge,
+                behaviour,
+                ..
+            } => write!(
+                f,
+                "non-Zeno certificate: the cycle goes round once at most (right after `{entry}` fires, the guard of `{edge}` needs a comparison to change that the flow of `{behaviour}` moves only away from its other truth, so `{edge}` never fires after that entry)"
+            ),
             Certificate::BandHolds {
                 band,
                 max_step,
