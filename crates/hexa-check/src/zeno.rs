@@ -357,6 +357,85 @@ fn min_dwell(
     Some((bound, why))
 }
 
+/// Whether the behaviour entered by `cin` (from `a`) is never left by `cout`: right after `cin`
+/// a comparison of the guard of `cout` has a truth (at every state of the entry) that the
+/// guard cannot hold with (`needs_change`), and wherever the behaviour flows with that
+/// comparison's surface function s within a hair of 0, the flow moves s only away from the
+/// other truth, through no jump of its operations. To change its truth s would have to cross
+/// 0 the other way, moving that way at states where it is as near 0 as one likes (the mean
+/// value theorem), where the behaviour still flows: there are none. A cycle through `cin` and
+/// `cout` then goes round once at most.
+fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeId) -> bool {
+    let b = sp.model.edges[cin.index()].target;
+    let budget = cx.options.budget;
+    let entry_pred = [Step::Inv(a), Step::Guard(cin, true), Step::Jump(cin)];
+    let code = &sp.code.edges[cout.index()].guard;
+    let numbers = sp.prepared_guard(cout).numbers();
+    let mut at_entry = Hulls::default();
+    for bx in leaves(sp, &entry_pred, budget) {
+        if sp.out_of_time() {
+            return false;
+        }
+        let mut f = sp.interval_frame(&bx);
+        let mut facts = super::facts::Facts::default();
+        if sp.eval_box_facts(&entry_pred, &mut f, &mut facts) == Tri::False {
+            continue;
+        }
+        let mut under = super::facts::Under::new(&facts, numbers);
+        under.seen = Some(Vec::new());
+        under.run(code.ops(), &mut f);
+        if under.empty {
+            continue;
+        }
+        for (pc, s, t) in under.seen.take().unwrap_or_default() {
+            at_entry.note(pc, s, t);
+        }
+    }
+    for pc in hexa_exec::surface::comparisons(code) {
+        let Some(Some(truth)) = at_entry.truth.get(&pc).copied() else {
+            continue;
+        };
+        let near = [
+            Step::Inv(b),
+            Step::Flows(b),
+            Step::Near(cout, pc, -NEAR_SURFACE, NEAR_SURFACE),
+        ];
+        let mut away = true;
+        for bx in leaves(sp, &near, budget) {
+            if sp.out_of_time() {
+                return false;
+            }
+            let mut f = sp.interval_frame(&bx);
+            let dir = sp.flow_box(b, &mut f);
+            let Some((d, jumps, test)) = super::sliding::rate_at(code, &f, &dir, pc) else {
+                return false;
+            };
+            // True below the surface (s < 0, s <= 0): from false s must go down, from true up.
+            away &= !jumps
+                && !d.nan
+                && match test {
+                    Cmp::Neg | Cmp::NonPos if truth => d.hi <= 0.0,
+                    Cmp::Neg | Cmp::NonPos => d.lo >= 0.0,
+                    Cmp::Zero | Cmp::NonZero => false,
+                };
+            if !away {
+                break;
+            }
+        }
+        if away {
+            cx.count_search();
+            if needs_change(sp, cout, pc, truth, budget) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// How near its surface a comparison is taken to be where `never_left` asks how the flow
+/// moves it (any positive width is sound).
+const NEAR_SURFACE: f64 = 1e-9;
+
 /// Decides the comparison at one op index as given, every other by interval.
 struct Forced {
     pc: usize,
@@ -578,7 +657,13 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
         }
         true
     };
-    match sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay) {
+    let mut found = sp.search_with(&pred, &sp.base, budget, cx.options.samples, rng, replay);
+    if !matches!(found, Found::Witness(_)) && !sp.out_of_time() {
+        // Where the guards hold together only on the edge of the domain (the water tanks,
+        // both empty: x1 = x2 = 0, a corner of their ranges), the corners of the boxes.
+        found = sp.search_to_the_edges_with(&pred, &sp.base, budget, 0, rng, replay);
+    }
+    match found {
         Found::Witness(x) => Instant::Witness(x),
         _ => match sampled {
             Some((e, e2, reads)) => Instant::Sampled(e, e2, reads),
@@ -619,7 +704,11 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         let names = cycle_names(sp, c);
         let text = names.join(" -> ");
         let first = &model.edges[c[0].1.index()];
-        // Instantaneous cycles.
+        // Instantaneous cycles. One witnessed answers the Zeno question too (infinitely many
+        // switches at one instant); a run from the initial state may still show the switching
+        // times accumulate on the way there (the water tanks, whose accumulation point is the
+        // instantaneous cycle's witness), which is reported as well.
+        let mut instant = false;
         match instantaneous(sp, cx, rng, c) {
             Instant::TakesTime(e, next) => cx.record(
                 Search::new(Code::InstantaneousCycle, first.span, Standing::Proved, &text)
@@ -690,15 +779,19 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         "every guard holds in turn, resets applied, for 64 jumps",
                     ),
                 );
-                continue;
+                instant = true;
             }
         }
-        // Certificates.
-        // The clock argument first: it bounds a whole round; then one behaviour's dwell.
+        // Certificates, where no instantaneous cycle rules them out. The clock argument first:
+        // it bounds a whole round; then one behaviour's dwell.
         let n = c.len();
-        let mut cert = clock_bound(sp, cx, rng, c);
+        let mut cert = if instant {
+            None
+        } else {
+            clock_bound(sp, cx, rng, c)
+        };
         for i in 0..n {
-            if cert.is_some() {
+            if cert.is_some() || instant {
                 break;
             }
             let (a, cin) = c[i];
@@ -717,6 +810,30 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             );
             continue;
         }
+        // A cycle that a behaviour, once entered by its edge, is never left by the next.
+        let once = (0..n).find(|&i| {
+            !instant && {
+                let (a, cin) = c[i];
+                let cout = c[(i + 1) % n].1;
+                never_left(sp, cx, a, cin, cout)
+            }
+        });
+        if let Some(i) = once {
+            let (cin, cout) = (c[i].1, c[(i + 1) % n].1);
+            cx.record(
+                Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
+                    Certificate::OnceAtMost {
+                        cycle: names.clone(),
+                        entry: model.edge_label(cin),
+                        edge: model.edge_label(cout),
+                        behaviour: model.behaviours[model.edges[cin.index()].target.index()]
+                            .name
+                            .clone(),
+                    },
+                ),
+            );
+            continue;
+        }
         // Chattering pairs are reported as chattering.
         let edges: Vec<EdgeId> = c.iter().map(|x| x.1).collect();
         if pairs
@@ -729,6 +846,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         // which the plant need not do: what it shows would rest on that.
         let undeclared = confirm::undeclared_inputs(sp);
         if !undeclared.is_empty() {
+            if instant {
+                continue;
+            }
             cx.record(Search::new(
                 Code::Zeno,
                 first.span,
@@ -780,6 +900,9 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             }
         };
         let Some((summary, run)) = summary else {
+            if instant {
+                continue;
+            }
             cx.record(Search::new(
                 Code::Zeno,
                 first.span,
@@ -842,6 +965,7 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                     .with_help("bound the number of switches (a minimum dwell, a reset that ends the cycle)"),
                 );
             }
+            _ if instant => {}
             _ => cx.record(Search::new(
                 Code::Zeno,
                 first.span,
