@@ -981,14 +981,96 @@ fn a_value_that_leaves_and_reenters_its_range_before_a_located_event_is_reported
     let (t, _, v) = &r.out[0];
     assert!((t - crossing).abs() < 1e-8, "{t} against {crossing}");
     assert!(real(v) > 1.0 && real(v) - 1.0 < 1e-8, "{v:?}");
-    // Without the event there is no state inside the step to see it by: the range is checked
-    // where guards are, at each interval's end.
+    // Without the event, the step's interpolated path (exact on a quadratic) has its peak of
+    // 1.2 at t = 0.5: the state flowed there is out, and the crossing is located the same way.
     let r = ranges_of(
         "automaton hump\nvar x: real = 0 in [-1, 1]\nbehaviour a { der x = 4.8 * (1 - 2 * t) }\n\
          initial a\n",
         0.9,
         0.9,
     );
+    assert_eq!(r.out.len(), 1, "{:?}", r.out);
+    let (t, _, v) = &r.out[0];
+    assert!((t - crossing).abs() < 1e-8, "{t} against {crossing}");
+    assert!(real(v) > 1.0 && real(v) - 1.0 < 1e-8, "{v:?}");
+}
+
+/// x = A sin(10 t) as `der x = v`, `der v = −100 x`, with x in [−1, 1]; and the same motion as
+/// the first component of a vec2 turning at 10 rad/s, the second's range wide.
+fn oscillator(amplitude: f64) -> String {
+    format!(
+        "automaton swing\nvar x: real = 0 in [-1, 1]\nvar v: real = {v}\n\
+         var p: vec2 = [0, -{amplitude}] in [-1, 1] [-2, 2]\n\
+         behaviour a {{ der x = v  der v = -100 * x  der p = 10 * rotate(p, pi / 2) }}\n\
+         initial a\n",
+        v = 10.0 * amplitude
+    )
+}
+
+/// The values of the real `x` at each record of a run.
+#[derive(Default)]
+struct Samples(Vec<f64>, Option<Handle>);
+
+impl Observer<()> for Samples {
+    fn record(&mut self, r: &Record<'_, ()>) {
+        if let Some(Value::Real(x)) = self.1.map(|h| r.get(h)) {
+            self.0.push(x);
+        }
+    }
+}
+
+#[test]
+fn an_oscillation_that_leaves_and_reenters_its_range_inside_one_step_is_reported() {
+    // With A = 1.0001, x is over 1 from asin(1/A)/10 ≈ 0.155665 s to ≈ 0.158494 s, inside the
+    // step from 0.15 to 0.16 at the default dt: both of its ends, like every step's end, are
+    // in range, and a check there sees nothing.
+    let a = 1.0001f64;
+    let src = oscillator(a);
+    let model = model_of(&src);
+    let code = compile(&model, CompileOptions::default());
+    let mut samples = Samples(Vec::new(), Handle::find(&model, &code, "x"));
+    let options = Options {
+        until_s: 0.3,
+        ..Options::default()
+    };
+    Executor::new(&model, &code, &NoPlant, (), options)
+        .expect("start")
+        .run(&mut samples);
+    assert_eq!(samples.0.len(), 31);
+    assert!(samples.0.iter().all(|x| x.abs() < 1.0), "{:?}", samples.0);
+
+    let r = ranges_of(&src, Options::default().dt_s, 0.3);
+    assert_eq!(r.out.len(), 2, "x and p, each once: {:?}", r.out);
+    let crossing = (1.0 / a).asin() / 10.0;
+    for (t, name, v) in &r.out {
+        // RK4 at ωh = 0.1 loses about (ωh)⁶/144 ≈ 7·10⁻⁹ of the amplitude a step: over the 15
+        // steps before, 10⁻⁷, which at the crossing's slope of 0.14 /s moves it by 7·10⁻⁷ s.
+        assert!(
+            (t - crossing).abs() < 2e-6,
+            "{name} at {t} against {crossing}"
+        );
+        // The value there, within the event tolerance at that slope.
+        let x = match v {
+            Value::Real(x) => *x,
+            Value::Vec2([x, y]) => {
+                // On its circle of radius A, less RK4's loss.
+                assert!((x.hypot(*y) - a).abs() < 1e-6 && *y < 0.0, "{v:?}");
+                *x
+            }
+            v => panic!("{v:?}"),
+        };
+        assert!(x > 1.0 && x - 1.0 < 1e-9, "{name}: {v:?}");
+    }
+    // Both at one time: the same state, located by the same bisection.
+    assert_eq!(r.out[0].0, r.out[1].0);
+
+    // With A = 0.9999 the peaks stay inside: nothing is reported over ten periods.
+    let r = ranges_of(&oscillator(0.9999), Options::default().dt_s, 6.3);
+    assert!(r.out.is_empty(), "{:?}", r.out);
+    // Nor with A = 1.0001 and a range that holds it.
+    let wide = oscillator(a).replace("in [-1, 1]\n", "in [-1.0002, 1.0002]\n");
+    let wide = wide.replace("in [-1, 1] [-2, 2]", "in [-1.0002, 1.0002] [-2, 2]");
+    let r = ranges_of(&wide, Options::default().dt_s, 6.3);
     assert!(r.out.is_empty(), "{:?}", r.out);
 }
 

@@ -15,6 +15,7 @@
 //! ([`Executor::from_state`]). After the start, a step allocates nothing.
 
 mod detect;
+mod excursion;
 pub mod named;
 mod plant;
 mod record;
@@ -638,6 +639,8 @@ pub struct Executor<'m, P: Plant> {
     /// `out_of_range_reported`, the range and the frame slot.
     ranged: Vec<(usize, Range, usize)>,
     out_of_range_reported: Vec<bool>,
+    /// The components of the ranged variables, whose path inside a step is interpolated.
+    ranged_parts: Vec<RangedPart>,
     /// The initial values, resets or `entry` captures failed: the run ends at once with this.
     start_error: Option<ExecError>,
     /// How the state moves, for Filippov's test (the chattering detector's, and the sliding
@@ -668,6 +671,22 @@ struct Scratch {
     out_b: Vec<f64>,
     /// The buffers of Filippov's test and of the normal components' germs, sized once.
     surface: crate::surface::Scratch,
+    /// Per ranged value (as `Executor::ranged`), the earliest time in the interval just flowed,
+    /// from its start, at which its interpolated path is outside its range, if any is.
+    excursions: Vec<Option<f64>>,
+    /// Whether any of `excursions` is set.
+    any_excursion: bool,
+}
+
+/// One component of a ranged variable: where it is among the ranged values (`Executor::ranged`),
+/// its variable, its offset in the variables' slots, and its bounds.
+#[derive(Debug, Clone, Copy)]
+struct RangedPart {
+    j: usize,
+    var: usize,
+    component: usize,
+    at: usize,
+    bounds: [f64; 2],
 }
 
 impl<'m, P: Plant> Executor<'m, P> {
@@ -782,6 +801,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         );
         let n = vend - vstart;
         let (in_ports, out_ports, out_len) = plant::port_slots(model, code);
+        let ranged = ranged_values(model, code);
         let mut ex = Executor {
             model,
             code,
@@ -809,6 +829,8 @@ impl<'m, P: Plant> Executor<'m, P> {
                 out_a: vec![0.0; out_len],
                 out_b: vec![0.0; out_len],
                 surface: Default::default(),
+                excursions: vec![None; ranged.len()],
+                any_excursion: false,
             },
             chatter: Chatter::new(options.chatter, options.dt_s, model),
             zeno: Zeno::new(options.zeno, model),
@@ -820,7 +842,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             ),
             sampled: false,
             summary: Summary::new(model),
-            ranged: ranged_values(model, code),
+            ranged_parts: ranged_parts(model, code, &ranged),
+            ranged,
             out_of_range_reported: vec![false; model.inputs.len() + model.vars.len()],
             start_error: None,
             dynamics: crate::surface::Dynamics::of_run(model, code),
@@ -1476,10 +1499,65 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
+    /// After an interval of `h` flowed in the current behaviour (not sliding), from
+    /// `scratch.y0` to `scratch.y_end` with the frame at its end: the ranged variables, in range
+    /// at both ends and not reported yet, whose interpolated path leaves their ranges inside it
+    /// ([`excursion::excursion`], on the values and flows at the ends), into
+    /// `scratch.excursions`. The flows at the end are the behaviour's `flows` program run there
+    /// (as the next step's first RK4 stage is), only when some such variable's RK4 stages were
+    /// not all equal (a path they all agree on is a line). A flow that cannot be evaluated at
+    /// the end (a state past the guard that protects it) leaves the interval unchecked so.
+    fn find_excursions(&mut self, h: f64) {
+        let sc = &mut self.scratch;
+        if sc.any_excursion {
+            sc.excursions.fill(None);
+            sc.any_excursion = false;
+        }
+        if self.ranged_parts.is_empty() {
+            return;
+        }
+        let code = self.code;
+        let b = &code.behaviours[self.behaviour.index()];
+        let reported = &self.out_of_range_reported;
+        let candidate = |p: &RangedPart| {
+            let (k, i) = (self.ranged[p.j].0, p.at);
+            let inside = |y: f64| y >= p.bounds[0] && y <= p.bounds[1];
+            !reported[k]
+                && b.ders[p.var].is_some()
+                && sc.k[1..].iter().any(|stage| stage[i] != sc.k[0][i])
+                && inside(sc.y0[i])
+                && inside(sc.y_end[i])
+        };
+        if !self.ranged_parts.iter().any(candidate) {
+            return;
+        }
+        if b.flows.run_loaded(&mut self.frame).is_err() {
+            return;
+        }
+        for p in &self.ranged_parts {
+            if !candidate(p) {
+                continue;
+            }
+            let Some(der) = b.ders[p.var] else { continue };
+            let ends = excursion::Ends {
+                y: [sc.y0[p.at], sc.y_end[p.at]],
+                f: [sc.k[0][p.at], self.frame[der.slot as usize + p.component]],
+            };
+            if let Some(s) = excursion::excursion(ends, h, p.bounds) {
+                let t = s * h;
+                let e = &mut sc.excursions[p.j];
+                *e = Some(e.map_or(t, |u| u.min(t)));
+                sc.any_excursion = true;
+            }
+        }
+    }
+
     /// The values out of their ranges at the end of an interval flowed from `t0` (the frame, at
     /// `t0 + h`, not committed), or at `t0 + hint` (a state before the interval's event at which
     /// the event's location found a value out of its range: one that left it and came back
-    /// inside the interval): each is reported where it left its range, located by bisection
+    /// inside the interval), or at the time of its excursion (`scratch.excursions`: where its
+    /// interpolated path is out, and the state flowed there is): each is reported where it left
+    /// its range, located by bisection
     /// as a guard's event is, re-flowing from the interval's start, with its value there. At an
     /// event located at `t0 + h` (`event_lo`: the last time before it at which no guard held),
     /// a value still in range at `event_lo` left it only in the location's last bracket: that
@@ -1491,7 +1569,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         (event_lo, hint): (Option<f64>, Option<f64>),
         obs: &mut impl Observer<P::State>,
     ) -> Result<(), ExecError> {
-        if hint.is_none() && !self.any_out_of_range() {
+        if hint.is_none() && !self.scratch.any_excursion && !self.any_out_of_range() {
             return Ok(());
         }
         // Where the frame is, as a time from t0.
@@ -1502,8 +1580,15 @@ impl<'m, P: Plant> Executor<'m, P> {
             if self.out_of_range_reported[k] {
                 continue;
             }
-            let located =
-                self.locate_range((t0, dwell0, h), &mut at, (range, slot), (event_lo, hint));
+            // One in the location's last bracket is its overshoot, as a value out at its end is.
+            let excursion =
+                (self.scratch.excursions[j]).filter(|&m| event_lo.is_none_or(|lo| m < lo));
+            let located = self.locate_range(
+                (t0, dwell0, h),
+                &mut at,
+                (range, slot),
+                (event_lo, hint, excursion),
+            );
             match located {
                 Ok(None) => {}
                 Ok(Some((t, value))) => self.report_range(k, name, t0 + t, value, obs),
@@ -1527,13 +1612,15 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     /// Where one value (`range`, `slot`) left its range in the interval of
     /// [`Executor::locate_ranges`], as a time from `t0`, and its value there; `None` when it did
-    /// not, or only in an event's overshoot. `at` is where the frame is, kept up to date.
+    /// not, or only in an event's overshoot. `at` is where the frame is, kept up to date. The
+    /// hints (the event location's and the value's excursion) are tried earliest first; one at
+    /// which the state flowed is in range is no evidence, and the interval's end decides then.
     fn locate_range(
         &mut self,
         (t0, dwell0, h): (f64, f64, f64),
         at: &mut f64,
         (range, slot): (Range, usize),
-        (event_lo, hint): (Option<f64>, Option<f64>),
+        (event_lo, hint, excursion): (Option<f64>, Option<f64>, Option<f64>),
     ) -> Result<Option<(f64, Value)>, ExecError> {
         let mut go = |ex: &mut Self, to: f64| -> Result<(bool, Value), ExecError> {
             if *at != to {
@@ -1542,10 +1629,21 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
             Ok(ex.range_value(range, slot))
         };
+        let hints = match (hint, excursion) {
+            (Some(a), Some(b)) if b < a => [Some(b), Some(a)],
+            (a, b) => [a, b],
+        };
+        let mut out_at = None;
+        for m in hints.into_iter().flatten() {
+            if !go(self, m)?.0 {
+                out_at = Some(m);
+                break;
+            }
+        }
         // The earliest time known to be out of range.
-        let mut hi = match hint {
-            Some(m) if !go(self, m)?.0 => m,
-            _ => {
+        let mut hi = match out_at {
+            Some(m) => m,
+            None => {
                 if go(self, h)?.0 {
                     return Ok(None);
                 }
@@ -1660,6 +1758,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 } else {
                     none_enabled = !self.sampled;
                 }
+                self.find_excursions(h_hi);
                 self.locate_ranges((t0, dwell0, h_hi), (event_lo, range_hint), obs)?;
                 self.plant_state = s_hi;
                 self.t = t0 + h_hi;
@@ -1713,6 +1812,33 @@ fn ranged_values(model: &Model, code: &Compiled) -> Vec<(usize, Range, usize)> {
         .chain(vars)
         .filter_map(|(k, range, slot)| Some((k, range?, slot as usize)))
         .collect()
+}
+
+/// The components of the ranged variables among `ranged` (as [`ranged_values`] lists them).
+fn ranged_parts(
+    model: &Model,
+    code: &Compiled,
+    ranged: &[(usize, Range, usize)],
+) -> Vec<RangedPart> {
+    let vars = code.layout.vars.start as usize;
+    let mut parts = Vec::new();
+    for (j, &(k, range, slot)) in ranged.iter().enumerate() {
+        let Some(var) = k.checked_sub(model.inputs.len()) else {
+            continue;
+        };
+        let part = |component: usize, bounds: [f64; 2]| RangedPart {
+            j,
+            var,
+            component,
+            at: slot - vars + component,
+            bounds,
+        };
+        match range {
+            Range::Real { lo, hi } => parts.push(part(0, [lo, hi])),
+            Range::Vec2 { x, y } => parts.extend([part(0, x), part(1, y)]),
+        }
+    }
+    parts
 }
 
 /// Why the inner loop unwinds: an error, or a detector that ended the run (the end is in the
