@@ -76,6 +76,46 @@ fn a_closed_automaton_with_resets_allocates_nothing_after_the_start() {
 }
 
 #[test]
+fn a_ranged_oscillator_whose_path_is_interpolated_each_step_allocates_only_to_report() {
+    // x = A sin(10 t) in [-1, 1] (tests/it/exec.rs's `oscillator`): every step runs the flows
+    // at its end and interpolates x. With A = 0.9999 nothing is out, over ten periods; with
+    // A = 1.0001 the peak inside the step to 0.16 s is flowed to, located and reported, and
+    // the report (once per value) is that step's one allocation.
+    let run = |amplitude: f64| {
+        let src = format!(
+            "automaton swing\nvar x: real = 0 in [-1, 1]\nvar v: real = {}\n\
+             behaviour a {{ der x = v  der v = -100 * x }}\ninitial a\n",
+            10.0 * amplitude
+        );
+        let loaded = hexa::load(&src, &[]);
+        let model = loaded.model.unwrap();
+        let code = compile(&model, CompileOptions::default());
+        let options = Options {
+            until_s: 6.3,
+            ..Options::default()
+        };
+        let ex = Executor::new(&model, &code, &NoPlant, (), options).unwrap();
+        let mut count = Count::default();
+        let summary = ex.run(&mut count);
+        assert_eq!(summary.end, hexa::exec::End::TimeLimit);
+        count
+    };
+    let inside = run(0.9999);
+    assert_eq!(
+        inside.moved, 0,
+        "allocations in {} steps, the first at t = {:?} s",
+        inside.moved, inside.moved_at_s
+    );
+    let over = run(1.0001);
+    assert_eq!(over.moved, 1, "the first at t = {:?} s", over.moved_at_s);
+    assert!(
+        (over.moved_at_s.unwrap() - 0.16).abs() < 1e-9,
+        "{:?}",
+        over.moved_at_s
+    );
+}
+
+#[test]
 fn the_chattering_detectors_test_allocates_nothing_where_it_finds_no_sliding() {
     // Switching intervals of 1/k s (tests/it/detect.rs's `harmonic`): from t ≈ 5.59 s the
     // count triggers every 50 switches, and Filippov's condition is tested at the last 8

@@ -31,6 +31,21 @@ pub(crate) fn excursion(ends: Ends, h: f64, [lo, hi]: [f64; 2]) -> Option<f64> {
     if !(margin.is_finite() && c2.is_finite() && c3.is_finite()) {
         return None;
     }
+    // The cubic lies within the hull of its Bézier control points y0, y0 + a/3, y1 − b/3, y1:
+    // where they are all inside, so is it.
+    let (p1, p2) = (y0 + a / 3.0, y1 - b / 3.0);
+    let (low, high) = (lo - margin, hi + margin);
+    if p1 >= low
+        && p1 <= high
+        && p2 >= low
+        && p2 <= high
+        && y0 >= low
+        && y0 <= high
+        && y1 >= low
+        && y1 <= high
+    {
+        return None;
+    }
     // p'(s) = 3 c3 s² + 2 c2 s + a: its roots q / (3 c3) and a / q, the stable pair. A
     // quadratic term of 0 (or a root at 0) makes one of them infinite or NaN, outside (0, 1).
     let disc = c2 * c2 - 3.0 * c3 * a;

@@ -1535,10 +1535,9 @@ impl<'m, P: Plant> Executor<'m, P> {
             return;
         }
         for p in &self.ranged_parts {
-            if !candidate(p) {
+            let Some(der) = b.ders[p.var].filter(|_| candidate(p)) else {
                 continue;
-            }
-            let Some(der) = b.ders[p.var] else { continue };
+            };
             let ends = excursion::Ends {
                 y: [sc.y0[p.at], sc.y_end[p.at]],
                 f: [sc.k[0][p.at], self.frame[der.slot as usize + p.component]],
