@@ -49,7 +49,7 @@ pub(crate) fn excursion(ends: Ends, h: f64, [lo, hi]: [f64; 2]) -> Option<f64> {
     // p'(s) = 3 c3 s² + 2 c2 s + a: its roots q / (3 c3) and a / q, the stable pair. A
     // quadratic term of 0 (or a root at 0) makes one of them infinite or NaN, outside (0, 1).
     let disc = c2 * c2 - 3.0 * c3 * a;
-    if !(disc >= 0.0) {
+    if disc.is_nan() || disc < 0.0 {
         return None;
     }
     let q = -(c2 + disc.sqrt().copysign(c2));
