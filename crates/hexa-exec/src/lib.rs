@@ -1556,8 +1556,8 @@ impl<'m, P: Plant> Executor<'m, P> {
     /// the event's location found a value out of its range: one that left it and came back
     /// inside the interval), or at the time of its excursion (`scratch.excursions`: where its
     /// interpolated path is out, and the state flowed there is): each is reported where it left
-    /// its range, located by bisection
-    /// as a guard's event is, re-flowing from the interval's start, with its value there. At an
+    /// its range, located by bisection as a guard's event is, re-flowing from the interval's
+    /// start, with its value there. At an
     /// event located at `t0 + h` (`event_lo`: the last time before it at which no guard held),
     /// a value still in range at `event_lo` left it only in the location's last bracket: that
     /// is the location's overshoot, not reported (the jump's resets are checked on their own).
