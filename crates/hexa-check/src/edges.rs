@@ -6,6 +6,7 @@
 //! The source's domain here is its declared box and its invariant; the flow-domain condition (no
 //! guard holds) is left out, since an edge is tried exactly where that condition ends.
 
+use super::recheck::{Claim, Kind, Question};
 use super::space::{Found, Rng, Space, Step};
 use super::Ctx;
 use hexa_core::sema::model::*;
@@ -49,6 +50,14 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 open_search(sp, cx, &dead, Code::DeadEdge, span, &pred, what);
             }
             if dead == Found::Never {
+                let span = model.edges[e.index()].guard.span;
+                cx.claim(
+                    sp,
+                    Kind::DeadEdge,
+                    span,
+                    Question::Empty(pred.to_vec()),
+                    None,
+                );
                 fate_here.push(Fate::Dead);
                 fates[e.index()].push((b, Fate::Dead, Vec::new()));
                 continue;
@@ -71,6 +80,8 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                     open_search(sp, cx, &sh, Code::ShadowedEdge, span, &pred, what);
                 }
                 if sh == Found::Never {
+                    let span = model.edges[e.index()].span;
+                    cx.claim(sp, Kind::ShadowedEdge, span, Question::Empty(pred), None);
                     fate_here.push(Fate::Shadowed);
                     fates[e.index()].push((b, Fate::Shadowed, earlier));
                     continue;
@@ -95,7 +106,16 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 cx.count_search();
                 match found {
                     Found::Witness(x) => overlaps.push((j, e, b, x)),
-                    Found::Never => {}
+                    Found::Never => {
+                        let span = model.edges[e.index()].guard.span;
+                        cx.claim(
+                            sp,
+                            Kind::NoOverlap,
+                            span,
+                            Question::Empty(pred.to_vec()),
+                            None,
+                        );
+                    }
                     open => {
                         let what = format!(
                             "`{}` and `{label}` cannot hold together in `{name}`",
@@ -305,6 +325,14 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
     for b in 0..n {
         if plain[b] && !proved[b] {
             let info = &model.behaviours[b];
+            cx.report.claims.push(Claim {
+                kind: Kind::Unreachable,
+                span: info.name_span,
+                question: Question::Unreached(BehaviourId(b as u32)),
+                dwell_below: None,
+                shifted: Vec::new(),
+                boxes: Vec::new(),
+            });
             let cut: Vec<String> = boundary
                 .iter()
                 .filter(|(_, onward)| onward[b])

@@ -20,6 +20,7 @@ pub mod chatter;
 pub mod confirm;
 pub mod edges;
 pub mod facts;
+pub mod recheck;
 pub mod sliding;
 pub mod space;
 pub mod suggest;
@@ -94,6 +95,10 @@ pub struct Report {
     /// Searches run (branch and bound or local search).
     pub searches_run: usize,
     pub effort: Effort,
+    /// The proofs as data: every proof of the kinds `recheck` knows, with its boxes.
+    pub claims: Vec<recheck::Claim>,
+    /// The independent re-check of `claims` (`recheck`).
+    pub recheck: recheck::Recheck,
 }
 
 /// The effort behind a report.
@@ -137,6 +142,25 @@ impl Ctx {
     pub fn count_search(&mut self) {
         self.report.searches_run += 1;
     }
+    /// Keeps the proof the search just made (`Space::take_cover`) as a claim.
+    pub fn claim(
+        &mut self,
+        sp: &Space,
+        kind: recheck::Kind,
+        span: hexa_diag::Span,
+        question: recheck::Question,
+        dwell_below: Option<f64>,
+    ) {
+        let boxes = sp.take_cover();
+        self.report.claims.push(recheck::Claim {
+            kind,
+            span,
+            question,
+            dwell_below,
+            shifted: sp.shifted().to_vec(),
+            boxes,
+        });
+    }
 }
 
 /// The analysis step of a check (`hexa check`, and the language server's diagnostics): runs
@@ -178,7 +202,9 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
     let code = ir::compile(model, CompileOptions::default());
     let stop = space::Stop { deadline, cancel };
     if deadline.is_none() {
-        return round(model, &code, options, stop);
+        let mut r = round(model, &code, options, stop);
+        r.recheck = recheck::recheck(model, &code, &r.claims);
+        return r;
     }
     let mut best = round(model, &code, options, stop);
     let mut budget = options.budget.max(1);
@@ -194,6 +220,7 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
         best.effort.round = rounds;
     }
     best.effort.rounds = rounds;
+    best.recheck = recheck::recheck(model, &code, &best.claims);
     best
 }
 

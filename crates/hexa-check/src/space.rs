@@ -255,6 +255,9 @@ pub struct Space<'a> {
     /// The sample box in the coordinates of `reduce`, where the branch and bound splits: the
     /// scale its splits are measured in.
     split_box: Vec<Interval>,
+    /// The boxes the last stage of branch and bound found empty (in the coordinates of
+    /// `reduce`): after a proof, its certificate (`take_cover`).
+    cover: RefCell<Vec<Vec<Interval>>>,
 }
 
 /// What a jump does to the facts (`Facts::after_jump`): the state slots it writes, and the
@@ -523,6 +526,7 @@ impl<'a> Space<'a> {
             scales,
             shifted,
             split_box: Vec::new(),
+            cover: RefCell::default(),
             dy: Dynamics::new(model, code, moving),
             model,
             code,
@@ -561,6 +565,21 @@ impl<'a> Space<'a> {
             self.timed_out.set(true);
         }
         late
+    }
+
+    /// The boxes the last proof rests on (`Found::Never` of the search just made): per box,
+    /// per state slot, `[lo, hi]`, in the coordinates of `reduce` (`shifted`).
+    pub fn take_cover(&self) -> Vec<Vec<[f64; 2]>> {
+        let boxes = std::mem::take(&mut *self.cover.borrow_mut());
+        boxes
+            .into_iter()
+            .map(|b| b.iter().map(|i| [i.lo, i.hi]).collect())
+            .collect()
+    }
+
+    /// The groups of vec2 slots proofs give relative to their first point (`reduce`).
+    pub fn shifted(&self) -> &[Vec<usize>] {
+        &self.shifted
     }
 
     /// Whether some search was cut short by the deadline (or a cancellation).
@@ -1305,12 +1324,14 @@ impl<'a> Space<'a> {
         let mut stack = vec![start.to_vec()];
         let mut used = 0usize;
         let mut dropped = false;
+        self.cover.borrow_mut().clear();
         while let Some(bx) = stack.pop() {
             used += 1;
             if used > budget.boxes || self.out_of_time() {
                 return Found::Budget;
             }
             if test(&bx) == Tri::False {
+                self.cover.borrow_mut().push(bx);
                 continue;
             }
             let m = self.mid(&bx);
@@ -1362,11 +1383,15 @@ impl<'a> Space<'a> {
             return Found::Budget;
         }
         let mut used = 1usize;
+        self.cover.borrow_mut().clear();
         let mut stack = vec![(start.to_vec(), test(start))];
         let mut dropped = false;
         while let Some((bx, t)) = stack.pop() {
             match t {
-                Tri::False => continue,
+                Tri::False => {
+                    self.cover.borrow_mut().push(bx);
+                    continue;
+                }
                 Tri::True => return Found::Budget,
                 Tri::Unknown => {}
             }

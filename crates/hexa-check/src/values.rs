@@ -14,6 +14,7 @@
 //! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
 
 use super::facts::{self, Facts, Prepared, Under};
+use super::recheck::{Kind, Program, Question};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::zeno::leaves;
 use super::Ctx;
@@ -303,16 +304,18 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
     for bi in 0..model.behaviours.len() {
         let b = BehaviourId(bi as u32);
         let cb = &sp.code.behaviours[bi];
-        let mut jobs: Vec<(Vec<Step>, &Code, String)> = vec![
+        let mut jobs: Vec<(Vec<Step>, &Code, String, Program)> = vec![
             (
                 vec![Step::Inv(b), Step::Flows(b)],
                 &cb.flows,
                 "its flow domain".into(),
+                Program::Flows(b),
             ),
             (
                 vec![Step::Inv(b)],
                 &cb.guards,
                 "the domain where its edges are tried".into(),
+                Program::Guards(b),
             ),
         ];
         for &e in &cb.edges {
@@ -322,10 +325,11 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                     vec![Step::Inv(b), Step::Guard(e, true)],
                     &ce.resets,
                     format!("where `{}` fires", model.edge_label(e)),
+                    Program::Resets(e),
                 ));
             }
         }
-        for (pred, code, domain) in jobs {
+        for (pred, code, domain, program) in jobs {
             cx.count_search();
             let budget = Budget {
                 boxes: cx.options.budget,
@@ -365,7 +369,11 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                         )),
                     );
                 }
-                (Found::Never, _) => {}
+                (Found::Never, _) => {
+                    let span = model.behaviours[bi].name_span;
+                    let q = Question::NoTrap(pred, program);
+                    cx.claim(sp, Kind::Defined, span, q, None);
+                }
                 (Found::Sampled, trap) => cx.record(
                     Search::new(
                         diag::Code::UndefinedValue,

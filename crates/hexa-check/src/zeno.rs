@@ -26,6 +26,7 @@
 
 use super::chatter::Pair;
 use super::confirm;
+use super::recheck::{Claim, Kind, Question};
 use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
 use super::{edges::Live, Ctx};
 use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
@@ -217,6 +218,7 @@ fn min_dwell(
     if reads_dwell(sp, cout) {
         let d = sp.code.layout.dwell as usize;
         let (mut lo, mut hi) = (0.0, cx.options.horizon_s);
+        let mut proof = None;
         for _ in 0..14 {
             let tau = 0.5 * (lo + hi);
             let mut bx = sp.base.clone();
@@ -231,11 +233,20 @@ fn min_dwell(
             );
             if f == Found::Never {
                 lo = tau;
+                proof = Some(sp.take_cover());
             } else {
                 hi = tau;
             }
         }
-        if lo > 0.0 {
+        if let (true, Some(boxes)) = (lo > 0.0, proof) {
+            cx.report.claims.push(Claim {
+                kind: Kind::DwellTimer,
+                span: sp.model.edges[cout.index()].span,
+                question: Question::Empty(vec![Step::Inv(b), Step::Guard(cout, true)]),
+                dwell_below: Some(lo),
+                shifted: sp.shifted().to_vec(),
+                boxes,
+            });
             let edge = sp.model.edge_label(cout);
             return Some((lo, DwellBound::Timer { edge }));
         }
@@ -545,7 +556,17 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
         ];
         cx.count_search();
         match sp.search(&pred, &sp.base, budget, 0, rng) {
-            Found::Never => return Instant::TakesTime(e, e2),
+            Found::Never => {
+                let span = sp.model.edges[e2.index()].span;
+                cx.claim(
+                    sp,
+                    Kind::CycleTakesTime,
+                    span,
+                    Question::Empty(pred.to_vec()),
+                    None,
+                );
+                return Instant::TakesTime(e, e2);
+            }
             Found::Sampled if sampled.is_none() => sampled = Some((e, e2, sp.relevant(&pred))),
             _ => {}
         }

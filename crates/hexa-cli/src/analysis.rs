@@ -82,6 +82,8 @@ pub struct Analysed {
     pub options: analysis::Options,
     /// `--witness DIR` could not be written: why, and what was (the findings stand).
     pub witness_error: Option<String>,
+    /// The independent re-check of the proofs.
+    pub recheck: analysis::recheck::Recheck,
 }
 
 impl Analysed {
@@ -245,7 +247,24 @@ pub fn extend(
             ..options
         },
         witness_error,
+        recheck: report.recheck,
     }))
+}
+
+/// The message of a failed re-check: a bug in hexa, with what to report.
+pub fn recheck_failures(name: &str, src: &str, recheck: &analysis::recheck::Recheck) -> String {
+    let mut s = String::new();
+    for (claim, why) in &recheck.failures {
+        let (line, col) = hexa_diag::line_col(src, claim.span.start as usize);
+        s.push_str(&format!(
+            "internal error: {name}:{line}:{col}: the independent re-check of a `{}` proof failed: {why}\n",
+            claim.kind.as_str()
+        ));
+    }
+    if !s.is_empty() {
+        s.push_str("this is a bug in hexa, not a finding about the file: the proof is not to be trusted; please report it with the file (exit code 70)\n");
+    }
+    s
 }
 
 /// Writes each confirming run into `dir` as `STEM-NAME.csv`; the error says which file failed
@@ -360,4 +379,38 @@ pub fn suggest(
     }
     let ok = verdict.is_ok();
     (out, err, ok.then_some(patched))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use analysis::recheck::{Claim, Kind, Question, Recheck};
+
+    #[test]
+    fn a_failed_recheck_is_a_bug_report_at_its_place() {
+        let src = "automaton a\n\nbehaviour b { }\n";
+        let claim = Claim {
+            kind: Kind::DeadEdge,
+            span: hexa_diag::Span::new(13, 24),
+            question: Question::Empty(Vec::new()),
+            dwell_below: None,
+            shifted: Vec::new(),
+            boxes: Vec::new(),
+        };
+        assert_eq!(recheck_failures("a.ha", src, &Recheck::default()), "");
+        let failed = Recheck {
+            counts: Vec::new(),
+            failures: vec![(claim, "its boxes do not cover the domain".into())],
+        };
+        let text = recheck_failures("a.ha", src, &failed);
+        assert!(
+            text.starts_with("internal error: a.ha:3:1: the independent re-check of a `dead-edge` proof failed: its boxes do not cover the domain\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("this is a bug in hexa, not a finding"),
+            "{text}"
+        );
+        assert_eq!(Exit::Bug.code(), 70);
+    }
 }

@@ -213,6 +213,13 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
                 }
             }
         }
+        if let Ok(a) = &analysed {
+            let bug = super::analysis::recheck_failures(&name, &src, &a.recheck);
+            if !bug.is_empty() {
+                err.push_str(&bug);
+                exit = exit.max(Exit::Bug);
+            }
+        }
         if let Ok(Some(why)) = analysed.as_ref().map(|a| a.witness_error.as_ref()) {
             // After the check: its findings are printed all the same, and it exits 1.
             err.push_str(&format!("error: {name}: --witness: {why}\n"));

@@ -45,6 +45,9 @@ pub enum Exit {
     /// 2: the input could not be read, parsed or typed, or the command line is wrong; nothing
     /// ran.
     BadInput,
+    /// 70 (`EX_SOFTWARE`): a bug in hexa: the independent re-check of a proof the checker made
+    /// failed (`hexa_check::recheck`). Never a finding about the file.
+    Bug,
     /// 130 (128 + SIGINT): interrupted (SIGINT or SIGTERM), ended after a whole step (a run)
     /// or the runs under way (a study).
     Interrupted,
@@ -57,6 +60,7 @@ impl Exit {
             Exit::Clean => 0,
             Exit::Findings | Exit::RunFailed | Exit::FailedAfterWork => 1,
             Exit::BadInput => 2,
+            Exit::Bug => 70,
             Exit::Interrupted => 130,
         }
     }
@@ -353,6 +357,7 @@ mod tests {
             (Exit::RunFailed, 1),
             (Exit::FailedAfterWork, 1),
             (Exit::BadInput, 2),
+            (Exit::Bug, 70),
             (Exit::Interrupted, 130),
         ];
         for (exit, code) in codes {

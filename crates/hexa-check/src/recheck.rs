@@ -1,0 +1,1862 @@
+//! The independent re-check of the checker's proofs.
+//!
+//! A proof that a predicate is empty is kept as a [`Claim`]: what it says (the predicate over
+//! the compiled code, as [`Step`]s, or that a program cannot trap where a predicate holds), and
+//! the boxes the search split the domain into and found empty, in its own coordinates. This
+//! module checks a claim with nothing of the search but the op table: its own interval type
+//! ([`Enc`], enclosing what the machine's `f64` computes, through `ops::Domain`), its own
+//! evaluation of the programs (forking at every undecided branch, each path narrowing the
+//! operands of the comparisons it passed), its own domain of every state slot from the model's
+//! declarations, its own check that the boxes cover that domain, and the machine itself for
+//! counterexamples. A box it cannot decide it splits further, within a budget.
+//!
+//! The verdict is `Confirmed`, `Unconfirmed` (this checker is weaker than the search on some box
+//! within its budget: counted, no bug) or `Failed` (the boxes leave part of the domain uncovered,
+//! or a point of the domain satisfies the predicate: a bug in hexa, never a finding).
+
+use crate::space::Step;
+use hexa_core::ir::{Code, Compiled};
+use hexa_core::ops::{self, Cmp, Domain, Form, Op, Operand, Relation, Slot};
+use hexa_core::sema::model::*;
+use hexa_syntax::ast::{Span, Type};
+
+/// What kind of proof a claim is, for the counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    /// `dead-edge`: the guard cannot hold in the source's domain.
+    DeadEdge,
+    /// `shadowed-edge`: the guard cannot hold where no earlier guard does.
+    ShadowedEdge,
+    /// No `overlapping-edges`: two guards cannot hold together.
+    NoOverlap,
+    /// No `undefined-value`: a program cannot trap in its domain.
+    Defined,
+    /// `unreachable-behaviour`: no path of edges that can fire reaches it.
+    Unreachable,
+    /// No `instantaneous-cycle`: right after an edge, the next guard cannot hold.
+    CycleTakesTime,
+    /// A non-Zeno certificate's timer bound: the guard cannot hold while `dwell` is below it.
+    DwellTimer,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 7] = [
+        Kind::DeadEdge,
+        Kind::ShadowedEdge,
+        Kind::NoOverlap,
+        Kind::Defined,
+        Kind::Unreachable,
+        Kind::CycleTakesTime,
+        Kind::DwellTimer,
+    ];
+
+    /// The stable name in counts and messages.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::DeadEdge => "dead-edge",
+            Kind::ShadowedEdge => "shadowed-edge",
+            Kind::NoOverlap => "no-overlap",
+            Kind::Defined => "no-undefined-value",
+            Kind::Unreachable => "unreachable-behaviour",
+            Kind::CycleTakesTime => "cycle-takes-time",
+            Kind::DwellTimer => "dwell-timer",
+        }
+    }
+}
+
+/// A program a `Defined` claim says cannot trap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Program {
+    Flows(BehaviourId),
+    Guards(BehaviourId),
+    Resets(EdgeId),
+}
+
+/// What a claim says is empty.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Question {
+    /// No state of the domain satisfies the predicate.
+    Empty(Vec<Step>),
+    /// No state of the domain that satisfies the predicate makes the program trap.
+    NoTrap(Vec<Step>, Program),
+    /// No path from the initial behaviour reaches the behaviour over the edges not claimed (by
+    /// the other claims) never to fire from their source.
+    Unreached(BehaviourId),
+}
+
+/// A proof as data: what it says, and the boxes it rests on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Claim {
+    pub kind: Kind,
+    /// Where the proof's finding or search is (for the message of a failure).
+    pub span: Span,
+    pub question: Question,
+    /// The domain restricted to `dwell` in [0, this] (a timer bound).
+    pub dwell_below: Option<f64>,
+    /// The groups of vec2 slots (each its x slot) the boxes give relative to the group's first
+    /// point, which they put at the origin.
+    pub shifted: Vec<Vec<usize>>,
+    /// The boxes the search found the question empty on: per box, per state slot, `[lo, hi]`.
+    pub boxes: Vec<Vec<[f64; 2]>>,
+}
+
+/// How the re-check of one claim went.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    Confirmed,
+    /// This checker could not decide some part of the domain within its budget.
+    Unconfirmed,
+    /// The claim is wrong or its certificate does not show it: what is wrong.
+    Failed(String),
+}
+
+/// The re-check of a report's claims.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Recheck {
+    /// Per kind that has claims: (kind, confirmed, unconfirmed).
+    pub counts: Vec<(Kind, usize, usize)>,
+    /// The claims that failed, with what is wrong.
+    pub failures: Vec<(Claim, String)>,
+}
+
+impl Recheck {
+    pub fn confirmed(&self) -> usize {
+        self.counts.iter().map(|c| c.1).sum()
+    }
+    pub fn unconfirmed(&self) -> usize {
+        self.counts.iter().map(|c| c.2).sum()
+    }
+}
+
+/// Boxes the re-check may evaluate per box of a certificate (splitting those it cannot decide).
+const BOXES_PER_LEAF: usize = 64;
+/// Paths one evaluation may fork into before it gives up on the box.
+const MAX_PATHS: usize = 256;
+
+/// Re-checks every claim.
+pub fn recheck(model: &Model, code: &Compiled, claims: &[Claim]) -> Recheck {
+    let mut out = Recheck::default();
+    let mut verdicts = Vec::with_capacity(claims.len());
+    for c in claims {
+        if matches!(c.question, Question::Unreached(_)) {
+            continue;
+        }
+        verdicts.push((c, check(model, code, c)));
+    }
+    // Unreachability rests on the edge claims: those confirmed, and (to tell a wrong claim
+    // from one this checker could not confirm) all of them.
+    let never = |all: bool| -> Vec<(BehaviourId, EdgeId)> {
+        verdicts
+            .iter()
+            .filter(|(_, v)| all || *v == Verdict::Confirmed)
+            .filter_map(|(c, _)| never_fires(code, c))
+            .collect()
+    };
+    let (confirmed, claimed) = (never(false), never(true));
+    let mut rest = Vec::new();
+    for c in claims {
+        if let Question::Unreached(b) = c.question {
+            let v = if !reaches(code, &confirmed, b) {
+                Verdict::Confirmed
+            } else if !reaches(code, &claimed, b) {
+                Verdict::Unconfirmed
+            } else {
+                Verdict::Failed(format!(
+                    "`{}` is reached over edges no claim rules out",
+                    model.behaviours[b.index()].name
+                ))
+            };
+            rest.push((c, v));
+        }
+    }
+    verdicts.extend(rest);
+    for (c, v) in verdicts {
+        let i = match out.counts.iter().position(|k| k.0 == c.kind) {
+            Some(i) => i,
+            None => {
+                out.counts.push((c.kind, 0, 0));
+                out.counts.len() - 1
+            }
+        };
+        match v {
+            Verdict::Confirmed => out.counts[i].1 += 1,
+            Verdict::Unconfirmed => out.counts[i].2 += 1,
+            Verdict::Failed(why) => out.failures.push((c.clone(), why)),
+        }
+    }
+    out.counts.sort();
+    out
+}
+
+/// The edge a confirmed claim says never fires from its source: `[Inv(b), Guard(j, false)…,
+/// Guard(e, true)]` with every `j` tried before `e` in `b`.
+fn never_fires(code: &Compiled, c: &Claim) -> Option<(BehaviourId, EdgeId)> {
+    let Question::Empty(pred) = &c.question else {
+        return None;
+    };
+    if c.dwell_below.is_some() {
+        return None;
+    }
+    let (Some(Step::Inv(b)), Some(Step::Guard(e, true))) = (pred.first(), pred.last()) else {
+        return None;
+    };
+    let order = &code.behaviours[b.index()].edges;
+    let at = order.iter().position(|x| x == e)?;
+    let earlier = pred[1..pred.len() - 1].iter().all(|s| match s {
+        Step::Guard(j, false) => order[..at].contains(j),
+        _ => false,
+    });
+    earlier.then_some((*b, *e))
+}
+
+/// Whether a path from the initial behaviour reaches `target` over the edges not in `never`.
+fn reaches(code: &Compiled, never: &[(BehaviourId, EdgeId)], target: BehaviourId) -> bool {
+    let n = code.behaviours.len();
+    let mut seen = vec![false; n];
+    let start = code.initial().index();
+    seen[start] = true;
+    let mut stack = vec![start];
+    while let Some(b) = stack.pop() {
+        for &e in &code.behaviours[b].edges {
+            if never.contains(&(BehaviourId(b as u32), e)) {
+                continue;
+            }
+            let t = code.edges[e.index()].target.index();
+            if !seen[t] {
+                seen[t] = true;
+                stack.push(t);
+            }
+        }
+    }
+    seen[target.index()]
+}
+
+// ---------------------------------------------------------------------------------------------
+// The enclosure.
+
+/// An enclosure of what the machine computes: every finite value in `[lo, hi]`, and, where
+/// `bad`, maybe a value that is not finite. The basic operations are the machine's correctly
+/// rounded ones, monotone in each operand, so their bounds are the machine's values at the
+/// corners; the library functions are widened by a few units in the last place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Enc {
+    pub lo: f64,
+    pub hi: f64,
+    pub bad: bool,
+}
+
+const TOP: Enc = Enc {
+    lo: -f64::MAX,
+    hi: f64::MAX,
+    bad: true,
+};
+
+/// Units in the last place a library function (`exp`, `sin`, `powf`, …) may be off by.
+const LIBM_ULPS: usize = 4;
+
+fn down(mut x: f64, n: usize) -> f64 {
+    for _ in 0..n {
+        x = x.next_down();
+    }
+    x
+}
+
+fn up(mut x: f64, n: usize) -> f64 {
+    for _ in 0..n {
+        x = x.next_up();
+    }
+    x
+}
+
+impl Enc {
+    pub fn point(x: f64) -> Enc {
+        Enc::of(x, x)
+    }
+
+    /// `[lo, hi]`: a bound that is NaN makes it unknown, one that is infinite makes it `bad`.
+    fn of(lo: f64, hi: f64) -> Enc {
+        if lo.is_nan() || hi.is_nan() {
+            return TOP;
+        }
+        let bad = !lo.is_finite() || !hi.is_finite();
+        Enc {
+            lo: lo.clamp(-f64::MAX, f64::MAX),
+            hi: hi.clamp(-f64::MAX, f64::MAX),
+            bad,
+        }
+    }
+
+    /// A library function's result, widened.
+    fn libm(lo: f64, hi: f64) -> Enc {
+        if lo.is_nan() || hi.is_nan() {
+            return TOP;
+        }
+        Enc::of(down(lo, LIBM_ULPS), up(hi, LIBM_ULPS))
+    }
+
+    fn hull(self, o: Enc) -> Enc {
+        Enc {
+            lo: self.lo.min(o.lo),
+            hi: self.hi.max(o.hi),
+            bad: self.bad || o.bad,
+        }
+    }
+
+    fn contains(self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// The truth of a boolean slot: `Some` where every value says the same.
+    fn truth(self) -> Option<bool> {
+        if self.bad {
+            None
+        } else if self.lo == 0.0 && self.hi == 0.0 {
+            Some(false)
+        } else if !self.contains(0.0) {
+            Some(true)
+        } else {
+            None
+        }
+    }
+
+    fn boolean(t: Option<bool>) -> Enc {
+        match t {
+            Some(b) => Enc::point(ops::boolean(b)),
+            None => Enc::of(0.0, 1.0),
+        }
+    }
+
+    fn corners(self, o: Enc, f: impl Fn(f64, f64) -> f64) -> Enc {
+        let v = [
+            f(self.lo, o.lo),
+            f(self.lo, o.hi),
+            f(self.hi, o.lo),
+            f(self.hi, o.hi),
+        ];
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if v.iter().any(|x| x.is_nan()) {
+            return TOP;
+        }
+        Enc::of(lo, hi)
+    }
+
+    fn mag(self) -> f64 {
+        self.lo.abs().max(self.hi.abs())
+    }
+
+    /// Whether `c + 2kπ` may lie in the enclosure for some integer k (with slack).
+    fn meets_period(self, c: f64, period: f64) -> bool {
+        let k = ((self.lo - c) / period).floor();
+        let x = c + k * period;
+        let slack = 1e-9 * (1.0 + self.mag());
+        [x, x + period]
+            .iter()
+            .any(|&x| x >= self.lo - slack && x <= self.hi + slack)
+    }
+
+    /// `sin` over `[lo, hi]` shifted by `shift` (cos is sin shifted by π/2).
+    fn sine(self, cos: bool) -> Enc {
+        use std::f64::consts::{FRAC_PI_2, PI, TAU};
+        if self.bad {
+            return TOP;
+        }
+        if self.hi - self.lo >= TAU || self.mag() > 1e9 {
+            return Enc::of(-1.0, 1.0);
+        }
+        let f = |x: f64| if cos { x.cos() } else { x.sin() };
+        let (a, b) = (f(self.lo), f(self.hi));
+        let (max_at, min_at) = if cos {
+            (0.0, PI)
+        } else {
+            (FRAC_PI_2, -FRAC_PI_2)
+        };
+        let hi = if self.meets_period(max_at, TAU) {
+            1.0
+        } else {
+            up(a.max(b), LIBM_ULPS)
+        };
+        let lo = if self.meets_period(min_at, TAU) {
+            -1.0
+        } else {
+            down(a.min(b), LIBM_ULPS)
+        };
+        Enc::of(lo.max(-1.0), hi.min(1.0))
+    }
+}
+
+impl Domain for Enc {
+    fn konst(x: f64) -> Enc {
+        Enc::point(x)
+    }
+    fn add(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        Enc::of(self.lo + o.lo, self.hi + o.hi)
+    }
+    fn sub(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        Enc::of(self.lo - o.hi, self.hi - o.lo)
+    }
+    fn mul(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        self.corners(o, |a, b| a * b)
+    }
+    fn div(self, o: Enc) -> Enc {
+        if self.bad || o.bad || o.contains(0.0) {
+            return TOP;
+        }
+        self.corners(o, |a, b| a / b)
+    }
+    fn pow(self, e: Enc) -> Enc {
+        if self.bad || e.bad {
+            return TOP;
+        }
+        if e.lo == 2.0 && e.hi == 2.0 {
+            return self.sqr();
+        }
+        if self.lo > 0.0 {
+            let r = self.corners(e, f64::powf);
+            return Enc::libm(r.lo, r.hi).with_bad(r.bad);
+        }
+        TOP
+    }
+    fn neg(self) -> Enc {
+        Enc {
+            lo: -self.hi,
+            hi: -self.lo,
+            bad: self.bad,
+        }
+    }
+    fn sqr(self) -> Enc {
+        if self.bad {
+            return TOP;
+        }
+        let a = self.abs();
+        Enc::of(a.lo * a.lo, a.hi * a.hi)
+    }
+    fn abs(self) -> Enc {
+        if self.bad {
+            return TOP;
+        }
+        if self.lo >= 0.0 {
+            self
+        } else if self.hi <= 0.0 {
+            self.neg()
+        } else {
+            Enc::of(0.0, self.hi.max(-self.lo))
+        }
+    }
+    fn sqrt(self) -> Enc {
+        if self.bad || self.lo < 0.0 {
+            return TOP;
+        }
+        Enc::of(self.lo.sqrt(), self.hi.sqrt())
+    }
+    fn exp(self) -> Enc {
+        if self.bad {
+            return TOP;
+        }
+        let r = Enc::libm(self.lo.exp(), self.hi.exp());
+        Enc {
+            lo: r.lo.max(0.0),
+            ..r
+        }
+    }
+    fn ln(self) -> Enc {
+        if self.bad || self.lo <= 0.0 {
+            return TOP;
+        }
+        Enc::libm(self.lo.ln(), self.hi.ln())
+    }
+    fn sin(self) -> Enc {
+        self.sine(false)
+    }
+    fn cos(self) -> Enc {
+        self.sine(true)
+    }
+    fn tan(self) -> Enc {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        if self.bad {
+            return TOP;
+        }
+        // Finite at every double, so unbounded but never bad.
+        let all = Enc::of(-f64::MAX, f64::MAX);
+        if self.hi - self.lo >= PI || self.mag() > 1e9 || self.meets_period(FRAC_PI_2, PI) {
+            return all;
+        }
+        Enc::libm(self.lo.tan(), self.hi.tan())
+    }
+    fn sign(self) -> Enc {
+        if self.bad {
+            return TOP;
+        }
+        // The machine's `sign` is monotone (0 at ±0).
+        Enc::of(
+            <f64 as Domain>::sign(self.lo),
+            <f64 as Domain>::sign(self.hi),
+        )
+    }
+    fn atan2(self, x: Enc) -> Enc {
+        use std::f64::consts::PI;
+        if self.bad || x.bad {
+            return TOP;
+        }
+        let all = Enc::of(down(-PI, LIBM_ULPS), up(PI, LIBM_ULPS));
+        // The origin, or the cut along the negative x axis (where ±0 for y gives ±π).
+        if self.contains(0.0) && x.lo <= 0.0 {
+            return all;
+        }
+        let r = self.corners(x, f64::atan2);
+        Enc::libm(r.lo, r.hi)
+    }
+    fn min(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        Enc::of(self.lo.min(o.lo), self.hi.min(o.hi))
+    }
+    fn max(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        Enc::of(self.lo.max(o.lo), self.hi.max(o.hi))
+    }
+    fn clamp(self, lo: Enc, hi: Enc) -> Enc {
+        if self.bad || lo.bad || hi.bad || lo.hi > hi.lo {
+            return TOP;
+        }
+        Enc::of(lo.lo.max(self.lo.min(hi.lo)), lo.hi.max(self.hi.min(hi.hi)))
+    }
+    fn hypot(self, o: Enc) -> Enc {
+        if self.bad || o.bad {
+            return TOP;
+        }
+        let (a, b) = (self.abs(), o.abs());
+        let r = Enc::libm(a.lo.hypot(b.lo), a.hi.hypot(b.hi));
+        Enc {
+            lo: r.lo.max(0.0),
+            ..r
+        }
+    }
+    fn maybe_nonfinite(self) -> bool {
+        self.bad
+    }
+}
+
+impl Enc {
+    fn with_bad(self, bad: bool) -> Enc {
+        Enc {
+            bad: self.bad || bad,
+            ..self
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The evaluation of programs on boxes, by paths.
+
+/// One path through the programs: the frame on the states that take it, a value number per
+/// slot (equal numbers: equal values, whatever program computed them), and what the
+/// comparisons passed say of the values by number.
+#[derive(Debug, Clone, PartialEq)]
+struct Path {
+    f: Vec<Enc>,
+    vn: Vec<u32>,
+    facts: Vec<(u32, Enc)>,
+}
+
+impl Path {
+    /// A frame whose every slot holds its own value.
+    fn new(f: Vec<Enc>, cx: &mut Cx) -> Path {
+        let vn = (0..f.len())
+            .map(|s| cx.number(Shape::Slot(s as u32)))
+            .collect();
+        Path {
+            f,
+            vn,
+            facts: Vec::new(),
+        }
+    }
+
+    fn fact(&self, v: u32) -> Option<Enc> {
+        self.facts.iter().rev().find(|x| x.0 == v).map(|x| x.1)
+    }
+
+    /// Learns that value `v` lies in `e` (met with what was known); false where nothing is
+    /// left.
+    fn learn(&mut self, v: u32, e: Enc) -> bool {
+        let e = match self.fact(v) {
+            Some(o) => Enc {
+                lo: e.lo.max(o.lo),
+                hi: e.hi.min(o.hi),
+                bad: e.bad && o.bad,
+            },
+            None => e,
+        };
+        self.facts.push((v, e));
+        e.lo <= e.hi
+    }
+}
+
+impl std::ops::Deref for Path {
+    type Target = [Enc];
+    fn deref(&self) -> &[Enc] {
+        &self.f
+    }
+}
+
+impl std::ops::DerefMut for Path {
+    fn deref_mut(&mut self) -> &mut [Enc] {
+        &mut self.f
+    }
+}
+
+/// What a value number stands for: a slot's value at the start, or an op's result (its kind,
+/// its immediates, the numbers of what it reads, and which slot of its result).
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+enum Shape {
+    Slot(u32),
+    Op(std::mem::Discriminant<Op>, [u64; 3], Vec<u32>, u8),
+    /// A comparison's truth, in any form: its relation and the numbers of its operands.
+    Truth([u64; 3], Vec<u32>),
+}
+
+/// The state of one evaluation: forks left, and the value numbers.
+struct Cx {
+    forks: usize,
+    numbers: std::collections::HashMap<Shape, u32>,
+}
+
+impl Cx {
+    fn new() -> Cx {
+        Cx {
+            forks: MAX_PATHS,
+            numbers: Default::default(),
+        }
+    }
+
+    fn number(&mut self, s: Shape) -> u32 {
+        let n = self.numbers.len() as u32;
+        *self.numbers.entry(s).or_insert(n)
+    }
+}
+
+/// The immediates of an op that change its value (the rest are slots, sites and targets).
+fn immediates(op: &Op) -> [u64; 3] {
+    match *op {
+        Op::Const(_, v) => [v.to_bits(), 0, 0],
+        Op::RotateK(_, _, c, s) | Op::RotateKDot(_, _, _, c, s) => [c.to_bits(), s.to_bits(), 0],
+        _ => match op.comparison().map(|c| (c.relation, c.b)) {
+            Some((Relation::Order(cmp, tol), b)) => [cmp as u64, tol.to_bits(), imm_bits(b)],
+            Some((Relation::Within(w), b)) => [u64::MAX, imm_bits(w), imm_bits(b)],
+            None => [0; 3],
+        },
+    }
+}
+
+fn imm_bits(o: Operand) -> u64 {
+    match o {
+        Operand::Imm(x) => x.to_bits(),
+        Operand::Slot(_) => 1,
+    }
+}
+
+/// The numbers of the values an op reads.
+fn read_numbers(op: &Op, p: &Path) -> Vec<u32> {
+    let mut v = Vec::new();
+    for (s, w) in op.reads().iter() {
+        for k in s..s + w as u32 {
+            v.push(p.vn[k as usize]);
+        }
+    }
+    v
+}
+
+/// Why an evaluation gave up on a box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum GaveUp {
+    /// More paths than `MAX_PATHS`.
+    Paths,
+    /// An op this checker does not know.
+    Op,
+}
+
+/// The paths through `ops` from `start` that end without a trap, and whether some state may
+/// trap on the way.
+fn run(ops: &[Op], start: Path, cx: &mut Cx) -> Result<(Vec<Path>, bool), GaveUp> {
+    let mut done = Vec::new();
+    let mut trapped = false;
+    let mut work = vec![(0usize, start)];
+    while let Some((mut pc, mut f)) = work.pop() {
+        loop {
+            let Some(op) = ops.get(pc) else {
+                done.push(f);
+                break;
+            };
+            match step(op, &mut f, cx)? {
+                Next::Go => pc += 1,
+                Next::To(t) => pc = t as usize,
+                Next::Trap => {
+                    trapped = true;
+                    break;
+                }
+                Next::Fork {
+                    on,
+                    off,
+                    to,
+                    maybe_trap,
+                } => {
+                    trapped |= maybe_trap;
+                    if cx.forks == 0 {
+                        return Err(GaveUp::Paths);
+                    }
+                    cx.forks -= 1;
+                    // `on` goes on at pc + 1 (or is a written truth); `off` jumps to `to`.
+                    let off_pc = to.map_or(pc + 1, |t| t as usize);
+                    if let Some(off) = off {
+                        work.push((off_pc, off));
+                    }
+                    match on {
+                        Some(on) => {
+                            f = on;
+                            pc += 1;
+                        }
+                        None => break,
+                    }
+                }
+                Next::Split { trap, go } => {
+                    trapped |= trap;
+                    match go {
+                        Some(g) => {
+                            f = g;
+                            pc += 1;
+                        }
+                        None => break,
+                    }
+                }
+            }
+        }
+    }
+    Ok((done, trapped))
+}
+
+enum Next {
+    Go,
+    To(u32),
+    /// Every state of the path traps here.
+    Trap,
+    /// The path splits on a truth: the states where it holds (going on), those where it does
+    /// not (going on at `to`, or the next op); `None` where no state does. `maybe_trap`: some
+    /// state of the path traps instead.
+    Fork {
+        on: Option<Path>,
+        off: Option<Path>,
+        to: Option<u32>,
+        maybe_trap: bool,
+    },
+    /// Some states may trap (`trap`); the others go on as `go`.
+    Split {
+        trap: bool,
+        go: Option<Path>,
+    },
+}
+
+/// The states of `x cmp bound` (bound ∈ `b`), narrowed: `x` where it holds, or where it does
+/// not. Both are floats, so a strict order leaves a float's step between them.
+fn narrow(cmp: Cmp, x: Enc, b: Enc, holds: bool) -> Option<Enc> {
+    use Cmp::*;
+    let (lo, hi) = match (cmp, holds) {
+        // x < bound ≤ b.hi, or x ≤ bound ≤ b.hi.
+        (Lt, true) | (Ge, false) => (x.lo, x.hi.min(b.hi.next_down())),
+        (Le, true) | (Gt, false) => (x.lo, x.hi.min(b.hi)),
+        // x > bound ≥ b.lo, or x ≥ bound ≥ b.lo.
+        (Gt, true) | (Le, false) => (x.lo.max(b.lo.next_up()), x.hi),
+        (Ge, true) | (Lt, false) => (x.lo.max(b.lo), x.hi),
+        (Eq, true) | (Ne, false) => (x.lo.max(b.lo), x.hi.min(b.hi)),
+        (Eq, false) | (Ne, true) => (x.lo, x.hi),
+    };
+    (lo <= hi).then_some(Enc { lo, hi, bad: false })
+}
+
+/// The truth of `x cmp bound` for every bound in `b`, where it is the same for all of `x`.
+fn decide(cmp: Cmp, x: Enc, b: Enc) -> Option<bool> {
+    use Cmp::*;
+    match cmp {
+        Lt if x.hi < b.lo => Some(true),
+        Lt if x.lo >= b.hi => Some(false),
+        Le if x.hi <= b.lo => Some(true),
+        Le if x.lo > b.hi => Some(false),
+        Gt if x.lo > b.hi => Some(true),
+        Gt if x.hi <= b.lo => Some(false),
+        Ge if x.lo >= b.hi => Some(true),
+        Ge if x.hi < b.lo => Some(false),
+        Eq | Ne => {
+            let same = x.lo == x.hi && b.lo == b.hi && x.lo == b.lo;
+            let apart = x.hi < b.lo || x.lo > b.hi;
+            let eq = if same {
+                Some(true)
+            } else if apart {
+                Some(false)
+            } else {
+                None
+            };
+            if cmp == Eq {
+                eq
+            } else {
+                eq.map(|t| !t)
+            }
+        }
+        _ => None,
+    }
+}
+
+fn first_trap(a: Enc, b: Enc) -> Enc {
+    match a.truth() {
+        Some(true) => a,
+        Some(false) => b,
+        None => a.hull(b),
+    }
+}
+
+fn choose(c: Option<bool>, a: Enc, b: Enc) -> Enc {
+    match c {
+        Some(true) => a,
+        Some(false) => b,
+        None => a.hull(b),
+    }
+}
+
+fn step(op: &Op, f: &mut Path, cx: &mut Cx) -> Result<Next, GaveUp> {
+    if let Some(c) = op.comparison() {
+        return Ok(compare(op, &c, f, cx));
+    }
+    let reads = read_numbers(op, f);
+    let next = eval(op, f)?;
+    // The values written get their numbers; what is known of a number narrows its slot.
+    if let Some((d, w)) = op.writes() {
+        let disc = std::mem::discriminant(op);
+        for k in 0..w {
+            let slot = (d + k as u32) as usize;
+            let v = match *op {
+                Op::Copy(_, a) => f.vn[a as usize],
+                _ => cx.number(Shape::Op(disc, immediates(op), reads.clone(), k)),
+            };
+            f.vn[slot] = v;
+            if let Some(e) = f.fact(v) {
+                let (lo, hi) = (f[slot].lo.max(e.lo), f[slot].hi.min(e.hi));
+                if lo > hi {
+                    return Ok(Next::Split {
+                        trap: false,
+                        go: None,
+                    });
+                }
+                if !f[slot].bad || !e.bad {
+                    f[slot] = Enc { lo, hi, bad: false };
+                }
+            }
+        }
+    }
+    Ok(next)
+}
+
+/// What an op that is no comparison does to the path.
+fn eval(op: &Op, f: &mut Path) -> Result<Next, GaveUp> {
+    if op.arith(&mut f.f) {
+        return Ok(Next::Go);
+    }
+    let g = |f: &Path, s: Slot| f[s as usize];
+    match *op {
+        Op::Const(d, v) => f[d as usize] = Enc::konst(v),
+        Op::Copy(d, a) => f[d as usize] = g(f, a),
+        Op::Not(d, a) => f[d as usize] = Enc::boolean(g(f, a).truth().map(|t| !t)),
+        Op::And(d, a, b) => {
+            let t = match (g(f, a).truth(), g(f, b).truth()) {
+                (Some(false), _) | (_, Some(false)) => Some(false),
+                (Some(true), Some(true)) => Some(true),
+                _ => None,
+            };
+            f[d as usize] = Enc::boolean(t);
+        }
+        Op::Or(d, a, b) => {
+            let t = match (g(f, a).truth(), g(f, b).truth()) {
+                (Some(true), _) | (_, Some(true)) => Some(true),
+                (Some(false), Some(false)) => Some(false),
+                _ => None,
+            };
+            f[d as usize] = Enc::boolean(t);
+        }
+        Op::Select(d, c, a, b) | Op::Pick(d, c, a, b) => {
+            f[d as usize] = choose(g(f, c).truth(), g(f, a), g(f, b));
+        }
+        Op::Select2(d, c, a, b) | Op::Pick2(d, c, a, b) => {
+            let t = g(f, c).truth();
+            for k in 0..2 {
+                f[(d + k) as usize] = choose(t, g(f, a + k), g(f, b + k));
+            }
+        }
+        Op::JumpIfFalse(c, to) | Op::JumpIfTrue(c, to) => {
+            let jump_on = matches!(op, Op::JumpIfTrue(..));
+            return Ok(match g(f, c).truth() {
+                Some(t) if t == jump_on => Next::To(to),
+                Some(_) => Next::Go,
+                None => {
+                    let (mut on, mut off) = (f.clone(), f.clone());
+                    on[c as usize] = Enc::point(ops::boolean(!jump_on));
+                    off[c as usize] = Enc::point(ops::boolean(jump_on));
+                    Next::Fork {
+                        on: Some(on),
+                        off: Some(off),
+                        to: Some(to),
+                        maybe_trap: false,
+                    }
+                }
+            });
+        }
+        Op::Jump(to) => return Ok(Next::To(to)),
+        Op::CheckFinite(a, n, _) => {
+            if (0..n as u32).any(|k| g(f, a + k).bad) {
+                let mut go = f.clone();
+                for k in 0..n as u32 {
+                    go[(a + k) as usize].bad = false;
+                }
+                return Ok(Next::Split {
+                    trap: true,
+                    go: Some(go),
+                });
+            }
+        }
+        Op::CheckTrap(p, _) => {
+            let v = g(f, p);
+            return Ok(match v.truth() {
+                Some(false) => Next::Go,
+                Some(true) => Next::Trap,
+                None => {
+                    let mut go = f.clone();
+                    go[p as usize] = Enc::point(0.0);
+                    Next::Split {
+                        trap: true,
+                        go: Some(go),
+                    }
+                }
+            });
+        }
+        Op::Lift(d, t) => {
+            f[d as usize] = g(f, t);
+            f[d as usize + 1] = Enc::point(0.0);
+        }
+        Op::AndT(d, a, b) | Op::OrT(d, a, b) => {
+            let and = matches!(op, Op::AndT(..));
+            let (at, ap, bt, bp) = (g(f, a), g(f, a + 1), g(f, b), g(f, b + 1));
+            let t = match (at.truth(), bt.truth(), and) {
+                (Some(false), _, true) | (_, Some(false), true) => Some(false),
+                (Some(true), Some(true), true) => Some(true),
+                (Some(true), _, false) | (_, Some(true), false) => Some(true),
+                (Some(false), Some(false), false) => Some(false),
+                _ => None,
+            };
+            // and: b's trap counts where a is true; or: where a is false.
+            let later = choose(at.truth().map(|x| x == and), bp, Enc::point(0.0));
+            f[d as usize] = Enc::boolean(t);
+            f[d as usize + 1] = first_trap(ap, later);
+        }
+        Op::NotT(d, a) => {
+            let (at, ap) = (g(f, a), g(f, a + 1));
+            f[d as usize] = Enc::boolean(at.truth().map(|t| !t));
+            f[d as usize + 1] = ap;
+        }
+        Op::SelectT(d, c, a, b) => {
+            let (ct, cp) = (g(f, c).truth(), g(f, c + 1));
+            let t = choose(ct, g(f, a), g(f, b));
+            let p = choose(ct, g(f, a + 1), g(f, b + 1));
+            f[d as usize] = t;
+            f[d as usize + 1] = first_trap(cp, p);
+        }
+        Op::PickTrap(d, c, a, b) => {
+            let (ct, cp) = (g(f, c).truth(), g(f, c + 1));
+            f[d as usize] = first_trap(cp, choose(ct, g(f, a), g(f, b)));
+        }
+        Op::FirstTrap(d, a, b) => f[d as usize] = first_trap(g(f, a), g(f, b)),
+        Op::AfterTrap(d, p, a) => {
+            let (p, at, ap) = (g(f, p), g(f, a), g(f, a + 1));
+            f[d as usize] = at;
+            f[d as usize + 1] = first_trap(p, ap);
+        }
+        _ => return Err(GaveUp::Op),
+    }
+    Ok(Next::Go)
+}
+
+/// A comparison in any form (`Op::comparison`): decided, or the path forked on it with the
+/// operands narrowed on each side.
+fn compare(op: &Op, c: &ops::Comparison, f: &mut Path, cx: &mut Cx) -> Next {
+    let x = f[c.a as usize];
+    let y = c.b.value(|s| f[s as usize]);
+    let reads = read_numbers(op, f);
+    let tk = cx.number(Shape::Truth(immediates(op), reads.clone()));
+    let (mut truth, bound, mut maybe_nonfinite) = match c.relation {
+        Relation::Order(cmp, tol) => {
+            // What the machine compares `x` with: `Cmp::bound`, monotone in `y`.
+            let b = Enc::of(cmp.bound(y.lo, tol), cmp.bound(y.hi, tol));
+            (
+                decide(cmp, x, b),
+                Some((cmp, b, tol)),
+                x.bad || y.bad || b.bad,
+            )
+        }
+        Relation::Within(w) => {
+            let w = w.value(|s| f[s as usize]);
+            let s = ops::within_surface(x, y, w);
+            let t = if s.bad {
+                None
+            } else if s.hi < 0.0 {
+                Some(true)
+            } else if s.lo >= 0.0 {
+                Some(false)
+            } else {
+                None
+            };
+            (t, None, x.bad || y.bad || w.bad)
+        }
+    };
+    // The same comparison of the same values passed before on this path (with finite operands,
+    // else the path would have trapped).
+    if let Some(t) = f.fact(tk).and_then(|e| e.truth()) {
+        truth = Some(t);
+        maybe_nonfinite = false;
+    }
+    // The states on one side of the comparison, its operands narrowed.
+    let side = |holds: bool| -> Option<Path> {
+        let mut p = f.clone();
+        if !p.learn(tk, Enc::point(ops::boolean(holds))) {
+            return None;
+        }
+        if let Some((cmp, b, tol)) = bound {
+            let nx = narrow(cmp, x, b, holds)?;
+            p[c.a as usize] = nx;
+            if !p.learn(p.vn[c.a as usize], nx) {
+                return None;
+            }
+            if let (Operand::Slot(s), 0.0) = (c.b, tol) {
+                let flipped = match cmp {
+                    Cmp::Lt => Cmp::Gt,
+                    Cmp::Le => Cmp::Ge,
+                    Cmp::Gt => Cmp::Lt,
+                    Cmp::Ge => Cmp::Le,
+                    other => other,
+                };
+                let xb = Enc { bad: false, ..x };
+                let ny = narrow(flipped, Enc { bad: false, ..y }, xb, holds)?;
+                p[s as usize] = ny;
+                if !p.learn(p.vn[s as usize], ny) {
+                    return None;
+                }
+            }
+        } else {
+            for s in [Some(c.a), c.b.slot()].into_iter().flatten() {
+                p[s as usize].bad = false;
+            }
+        }
+        Some(p)
+    };
+    match c.form {
+        Form::Value(d) => {
+            let write = |p: Option<Path>, t: bool| {
+                p.map(|mut p| {
+                    p[d as usize] = Enc::point(ops::boolean(t));
+                    p.vn[d as usize] = tk;
+                    p
+                })
+            };
+            match (truth, maybe_nonfinite) {
+                (Some(t), false) => {
+                    f[d as usize] = Enc::point(ops::boolean(t));
+                    f.vn[d as usize] = tk;
+                    Next::Go
+                }
+                _ => Next::Fork {
+                    on: write(side(true), true),
+                    off: write(side(false), false),
+                    to: None,
+                    maybe_trap: maybe_nonfinite,
+                },
+            }
+        }
+        Form::Branch(to) => match (truth, maybe_nonfinite) {
+            (Some(true), false) => Next::Go,
+            (Some(false), false) => Next::To(to),
+            _ => Next::Fork {
+                on: side(true),
+                off: side(false),
+                to: Some(to),
+                maybe_trap: maybe_nonfinite,
+            },
+        },
+        Form::Deferred(d) => {
+            let trap = if maybe_nonfinite {
+                Enc::of(0.0, ops::trap_code(c.site))
+            } else {
+                Enc::point(0.0)
+            };
+            // Where an operand may not be finite, the truth is of no state that goes on.
+            f[d as usize] = Enc::boolean(if maybe_nonfinite { None } else { truth });
+            f[d as usize + 1] = trap;
+            f.vn[d as usize] = tk;
+            let disc = std::mem::discriminant(op);
+            f.vn[d as usize + 1] = cx.number(Shape::Op(disc, immediates(op), reads, 1));
+            Next::Go
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Predicates on boxes and at points.
+
+/// How a question stands on a box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Tri {
+    /// No state of the box is a counterexample.
+    Empty,
+    Unknown,
+}
+
+fn eval_steps(
+    code: &Compiled,
+    pred: &[Step],
+    paths: Vec<Path>,
+    budget: &mut Cx,
+) -> Result<Vec<Path>, GaveUp> {
+    let mut paths = paths;
+    for st in pred {
+        let mut next = Vec::new();
+        for p in paths {
+            next.extend(eval_step(code, *st, p, budget)?);
+        }
+        paths = next;
+        if paths.is_empty() {
+            break;
+        }
+    }
+    Ok(paths)
+}
+
+fn keep(paths: Vec<Path>, slot: Slot, want: bool) -> Vec<Path> {
+    paths
+        .into_iter()
+        .filter(|p| p[slot as usize].truth() != Some(!want))
+        .collect()
+}
+
+fn eval_step(code: &Compiled, st: Step, p: Path, budget: &mut Cx) -> Result<Vec<Path>, GaveUp> {
+    Ok(match st {
+        Step::Inv(b) => {
+            let cb = &code.behaviours[b.index()];
+            keep(run(cb.invariant.ops(), p, budget)?.0, cb.holds, true)
+        }
+        Step::Guard(e, want) => {
+            let ce = &code.edges[e.index()];
+            keep(run(ce.guard.ops(), p, budget)?.0, ce.guard_out, want)
+        }
+        Step::Flows(b) => {
+            let mut paths = vec![p];
+            for &e in &code.behaviours[b.index()].edges {
+                let mut next = Vec::new();
+                for p in paths {
+                    next.extend(eval_step(code, Step::Guard(e, false), p, budget)?);
+                }
+                paths = next;
+            }
+            paths
+        }
+        Step::Jump(e) => {
+            let ce = &code.edges[e.index()];
+            let mut out = Vec::new();
+            for mut p in run(ce.resets.ops(), p, budget)?.0 {
+                let d = code.layout.dwell as usize;
+                p[d] = Enc::point(0.0);
+                p.vn[d] = budget.number(Shape::Op(
+                    std::mem::discriminant(&Op::Const(0, 0.0)),
+                    [0; 3],
+                    Vec::new(),
+                    0,
+                ));
+                out.extend(run(code.entry_capture.ops(), p, budget)?.0);
+            }
+            out
+        }
+        Step::Near(e, pc, lo, hi) => {
+            let ce = &code.edges[e.index()];
+            let ops = ce.guard.ops();
+            // The surface at `pc` on each path that reaches it, then the rest of the guard.
+            let (before, _) = run(&ops[..pc], p, budget)?;
+            let c = ops
+                .get(pc)
+                .and_then(|op| op.comparison())
+                .ok_or(GaveUp::Op)?;
+            let mut out = Vec::new();
+            for p in before {
+                let s = c.surface(|s| p[s as usize]).s;
+                if !s.bad && (s.hi < lo || s.lo > hi) {
+                    continue;
+                }
+                out.push(p);
+            }
+            out
+        }
+    })
+}
+
+fn program<'c>(code: &'c Compiled, p: Program) -> &'c Code {
+    match p {
+        Program::Flows(b) => &code.behaviours[b.index()].flows,
+        Program::Guards(b) => &code.behaviours[b.index()].guards,
+        Program::Resets(e) => &code.edges[e.index()].resets,
+    }
+}
+
+/// The question on a box: `Empty` when no state of it is a counterexample.
+fn on_box(code: &Compiled, q: &Question, bx: &[Enc]) -> Tri {
+    let mut frame = vec![TOP; code.frame_len];
+    for &(s, v) in &code.consts {
+        frame[s as usize] = Enc::point(v);
+    }
+    frame[..bx.len()].copy_from_slice(bx);
+    let mut budget = Cx::new();
+    let frame = Path::new(frame, &mut budget);
+    let r = match q {
+        Question::Empty(pred) => {
+            eval_steps(code, pred, vec![frame], &mut budget).map(|p| p.is_empty())
+        }
+        Question::NoTrap(pred, prog) => {
+            eval_steps(code, pred, vec![frame], &mut budget).and_then(|paths| {
+                let ops = program(code, *prog).ops();
+                for p in paths {
+                    if run(ops, p, &mut budget)?.1 {
+                        return Ok(false);
+                    }
+                }
+                Ok(true)
+            })
+        }
+        Question::Unreached(_) => Ok(false),
+    };
+    match r {
+        Ok(true) => Tri::Empty,
+        _ => Tri::Unknown,
+    }
+}
+
+/// Whether the machine makes the state `x` a counterexample.
+fn at_point(code: &Compiled, q: &Question, x: &[f64]) -> bool {
+    let mut f = code.frame();
+    f[..x.len()].copy_from_slice(x);
+    let (pred, prog) = match q {
+        Question::Empty(p) => (p, None),
+        Question::NoTrap(p, g) => (p, Some(*g)),
+        Question::Unreached(_) => return false,
+    };
+    if point_steps(code, pred, &mut f) != Some(true) {
+        return false;
+    }
+    match prog {
+        None => true,
+        Some(g) => program(code, g).run(&mut f).is_err(),
+    }
+}
+
+fn point_steps(code: &Compiled, pred: &[Step], f: &mut [f64]) -> Option<bool> {
+    let guard = |e: EdgeId, f: &mut [f64]| -> Option<bool> {
+        let ce = &code.edges[e.index()];
+        ce.guard.run(f).ok()?;
+        Some(ops::truth(f[ce.guard_out as usize]))
+    };
+    for st in pred {
+        let ok = match *st {
+            Step::Inv(b) => {
+                let cb = &code.behaviours[b.index()];
+                cb.invariant.run(f).ok()?;
+                ops::truth(f[cb.holds as usize])
+            }
+            Step::Guard(e, want) => guard(e, f)? == want,
+            Step::Flows(b) => {
+                let mut none = true;
+                for &e in &code.behaviours[b.index()].edges {
+                    if guard(e, f)? {
+                        none = false;
+                        break;
+                    }
+                }
+                none
+            }
+            Step::Jump(e) => {
+                code.edges[e.index()].resets.run(f).ok()?;
+                f[code.layout.dwell as usize] = 0.0;
+                code.entry_capture.run(f).ok()?;
+                true
+            }
+            Step::Near(e, pc, lo, hi) => {
+                let ops = code.edges[e.index()].guard.ops();
+                hexa_core::ir::vm::run(&ops[..pc], f).ok()?;
+                let c = ops.get(pc)?.comparison()?;
+                let s = c.surface(|s| f[s as usize]).s;
+                s >= lo && s <= hi
+            }
+        };
+        if !ok {
+            return Some(false);
+        }
+    }
+    Some(true)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The domain, the shifted coordinates and the cover.
+
+/// Per state slot: its domain (declared range, a port's domain, else every finite number; `t`
+/// and `dwell` every time from 0; entry values what their expressions take) and whether it is
+/// a boolean.
+fn domain(model: &Model, code: &Compiled) -> (Vec<Enc>, Vec<bool>) {
+    let l = &code.layout;
+    let n = l.state_len as usize;
+    let all = [-f64::MAX, f64::MAX];
+    let mut d = vec![Enc::point(0.0); n];
+    let mut boolean = vec![false; n];
+    let mut set = |s: u32, ty: Type, range: Option<Range>, port: Option<[f64; 2]>| {
+        let parts: Vec<[f64; 2]> = match (range, ty) {
+            (Some(Range::Real { lo, hi }), _) => vec![[lo, hi]],
+            (Some(Range::Vec2 { x, y }), _) => vec![x, y],
+            (None, Type::Bool) => vec![[0.0, 1.0]],
+            (None, Type::Vec2) => vec![port.unwrap_or(all); 2],
+            (None, Type::Real) => vec![port.unwrap_or(all)],
+        };
+        for (k, [lo, hi]) in parts.into_iter().enumerate() {
+            d[s as usize + k] = Enc::of(lo.min(hi), hi.max(lo));
+            boolean[s as usize + k] = ty == Type::Bool;
+        }
+    };
+    for (i, inp) in model.inputs.iter().enumerate() {
+        set(
+            l.input[i],
+            inp.ty,
+            inp.range,
+            model.ports.decl(inp.port).domain,
+        );
+    }
+    for (i, v) in model.vars.iter().enumerate() {
+        set(l.var[i], v.ty, v.range, None);
+    }
+    d[l.time as usize] = Enc::of(0.0, f64::MAX);
+    d[l.dwell as usize] = Enc::of(0.0, f64::MAX);
+    // Entry values: what the capture computes over the rest, finite (a run stops otherwise).
+    let mut frame = vec![TOP; code.frame_len];
+    frame[..n].copy_from_slice(&d);
+    let mut budget = Cx::new();
+    let frame = Path::new(frame, &mut budget);
+    let paths = run(code.entry_capture.ops(), frame, &mut budget).map(|r| r.0);
+    for (i, e) in model.entries.iter().enumerate() {
+        let s = l.entry[i] as usize;
+        let w = if e.expr.ty == Type::Vec2 { 2 } else { 1 };
+        for k in 0..w {
+            let v = match &paths {
+                Ok(ps) if !ps.is_empty() => {
+                    ps.iter().map(|p| p[s + k]).reduce(Enc::hull).unwrap_or(TOP)
+                }
+                _ => TOP,
+            };
+            d[s + k] = Enc::of(v.lo, v.hi);
+            boolean[s + k] = e.expr.ty == Type::Bool;
+        }
+    }
+    (d, boolean)
+}
+
+/// The programs a question runs.
+fn programs<'c>(code: &'c Compiled, q: &Question) -> Vec<&'c Code> {
+    let (pred, prog) = match q {
+        Question::Empty(p) => (p, None),
+        Question::NoTrap(p, g) => (p, Some(*g)),
+        Question::Unreached(_) => return Vec::new(),
+    };
+    let mut v = Vec::new();
+    for st in pred {
+        match *st {
+            Step::Inv(b) => v.push(&code.behaviours[b.index()].invariant),
+            Step::Guard(e, _) | Step::Near(e, ..) => v.push(&code.edges[e.index()].guard),
+            Step::Flows(b) => {
+                for &e in &code.behaviours[b.index()].edges {
+                    v.push(&code.edges[e.index()].guard);
+                }
+            }
+            Step::Jump(e) => {
+                v.push(&code.edges[e.index()].resets);
+                v.push(&code.entry_capture);
+            }
+        }
+    }
+    v.extend(prog.map(|g| program(code, g)));
+    v
+}
+
+/// The state slots the programs read.
+fn reads(code: &Compiled, progs: &[&Code]) -> Vec<bool> {
+    let n = code.layout.state_len as usize;
+    let mut r = vec![false; n];
+    for op in progs.iter().flat_map(|c| c.ops()) {
+        for (s, w) in op.reads().iter() {
+            for k in s..s + w as u32 {
+                if let Some(m) = r.get_mut(k as usize) {
+                    *m = true;
+                }
+            }
+        }
+    }
+    r
+}
+
+/// Whether the programs read the group's points only by their differences (`a − b` of two of
+/// its points, a norm of one, or a component of one), and write none of them.
+fn differences_only(progs: &[&Code], g: &[usize]) -> bool {
+    let of = |s: u32| {
+        g.iter()
+            .position(|&m| s as usize == m || s as usize == m + 1)
+    };
+    let point = |s: u32| g.contains(&(s as usize));
+    let touches = |(s, w): (u32, u8)| (s..s + w as u32).any(|k| of(k).is_some());
+    progs.iter().flat_map(|c| c.ops()).all(|op| {
+        if op.writes().is_some_and(touches) {
+            return false;
+        }
+        if !op.reads().iter().any(touches) {
+            return true;
+        }
+        match *op {
+            Op::Sub2(_, a, b) | Op::SubNorm(_, a, b) => point(a) && point(b),
+            Op::Sub(_, a, b) => {
+                let axis = |s: u32| of(s).map(|i| s as usize - g[i]);
+                of(a).is_some() && of(b).is_some() && axis(a) == axis(b)
+            }
+            _ => false,
+        }
+    })
+}
+
+/// The domain in the shifted coordinates: each group's first point at the origin and the others
+/// over the machine's differences from it.
+fn shifted_domain(d: &[Enc], groups: &[Vec<usize>]) -> Vec<Enc> {
+    let mut out = d.to_vec();
+    for g in groups {
+        let a = g[0];
+        for k in 0..2 {
+            for &m in &g[1..] {
+                out[m + k] = d[m + k].sub(d[a + k]);
+            }
+            out[a + k] = Enc::point(0.0);
+        }
+    }
+    out
+}
+
+/// A state of the domain with the shifted point `y`'s differences, where one is found.
+fn unshift(y: &[f64], d: &[Enc], groups: &[Vec<usize>]) -> Option<Vec<f64>> {
+    let mut x = y.to_vec();
+    for g in groups {
+        let a = g[0];
+        for k in 0..2 {
+            let (mut lo, mut hi) = (d[a + k].lo, d[a + k].hi);
+            for &m in &g[1..] {
+                lo = lo.max(d[m + k].lo - y[m + k]);
+                hi = hi.min(d[m + k].hi - y[m + k]);
+            }
+            if !(lo <= hi) {
+                return None;
+            }
+            let at = 0.0f64.clamp(lo, hi);
+            x[a + k] = at;
+            for &m in &g[1..] {
+                x[m + k] = at + y[m + k];
+                // The machine's difference must be the shifted coordinate.
+                if x[m + k] - at != y[m + k] {
+                    return None;
+                }
+            }
+        }
+    }
+    (0..d.len()).all(|s| d[s].contains(x[s])).then_some(x)
+}
+
+/// Whether boxes cover a domain.
+#[derive(Debug, Clone, PartialEq)]
+enum Cover {
+    Covered,
+    /// A box of the domain no box meets.
+    Gap(Vec<Enc>),
+    /// Too many pieces to tell.
+    TooMany,
+}
+
+/// Pieces of the domain `cover` may look at.
+const MAX_PIECES: usize = 200_000;
+
+/// Whether the boxes cover `dom` in the slots of `read`: the domain is cut, piece by piece,
+/// along sides of the boxes that lie strictly inside the piece (preferring a side no box meeting
+/// the piece straddles, as the splits of a bisection are), until each piece lies in one box or
+/// meets none.
+fn cover(dom: &[Enc], boolean: &[bool], read: &[bool], boxes: &[Vec<[f64; 2]>]) -> Cover {
+    let dims: Vec<usize> = (0..dom.len()).filter(|&s| read[s]).collect();
+    let all: Vec<usize> = (0..boxes.len()).collect();
+    let mut work = vec![(dom.to_vec(), all)];
+    let mut pieces = 0usize;
+    while let Some((d, near)) = work.pop() {
+        pieces += 1;
+        if pieces > MAX_PIECES {
+            return Cover::TooMany;
+        }
+        // The boxes that meet `d` in more than a face (in a slot where `d` is a point: that
+        // hold the point).
+        let meets = |b: &[[f64; 2]]| {
+            dims.iter().all(|&s| {
+                let [lo, hi] = b[s];
+                if d[s].lo == d[s].hi || (boolean[s] && lo == hi) {
+                    lo <= d[s].lo.max(lo) && d[s].contains(lo.max(d[s].lo)) && hi >= d[s].lo
+                } else {
+                    lo.max(d[s].lo) < hi.min(d[s].hi)
+                }
+            })
+        };
+        let near: Vec<usize> = near.into_iter().filter(|&i| meets(&boxes[i])).collect();
+        if near.is_empty() {
+            return Cover::Gap(d);
+        }
+        let holds = |b: &[[f64; 2]]| {
+            dims.iter()
+                .all(|&s| b[s][0] <= d[s].lo && d[s].hi <= b[s][1])
+        };
+        if near.iter().any(|&i| holds(&boxes[i])) {
+            continue;
+        }
+        // A boolean slot of `d` that some box splits: its two values.
+        if let Some(&s) = dims.iter().find(|&&s| {
+            boolean[s]
+                && d[s].lo < d[s].hi
+                && near.iter().any(|&i| boxes[i][s][0] == boxes[i][s][1])
+        }) {
+            for v in [0.0, 1.0] {
+                let mut p = d.clone();
+                p[s] = Enc::point(v);
+                work.push((p, near.clone()));
+            }
+            continue;
+        }
+        let cut = straddle_free(&d, &dims, boolean, boxes, &near).or_else(|| {
+            // Any side strictly inside `d`.
+            let b = &boxes[near[0]];
+            dims.iter().find_map(|&s| {
+                let [lo, hi] = b[s];
+                if boolean[s] || d[s].lo == d[s].hi {
+                    None
+                } else if lo > d[s].lo {
+                    Some((s, lo))
+                } else if hi < d[s].hi {
+                    Some((s, hi))
+                } else {
+                    None
+                }
+            })
+        });
+        let Some((s, c)) = cut else {
+            // Every box that meets `d` holds it in every slot but those it cannot cut.
+            return Cover::TooMany;
+        };
+        let (mut l, mut r) = (d.clone(), d.clone());
+        l[s].hi = c;
+        r[s].lo = c;
+        work.push((l, near.clone()));
+        work.push((r, near));
+    }
+    Cover::Covered
+}
+
+/// A cut of `d` at a side of a box, strictly inside `d`, that no box of `near` straddles.
+fn straddle_free(
+    d: &[Enc],
+    dims: &[usize],
+    boolean: &[bool],
+    boxes: &[Vec<[f64; 2]>],
+    near: &[usize],
+) -> Option<(usize, f64)> {
+    for &s in dims {
+        if boolean[s] || d[s].lo == d[s].hi {
+            continue;
+        }
+        let mut iv: Vec<(f64, f64)> = near
+            .iter()
+            .map(|&i| (boxes[i][s][0], boxes[i][s][1]))
+            .collect();
+        iv.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut end = f64::NEG_INFINITY;
+        for (lo, hi) in iv {
+            if lo >= end && end > d[s].lo && end < d[s].hi {
+                return Some((s, end));
+            }
+            end = end.max(hi);
+        }
+    }
+    None
+}
+
+/// `x` on a signed logarithmic scale, for splitting unbounded slots.
+fn scale(x: f64) -> f64 {
+    x.signum() * x.abs().ln_1p()
+}
+
+fn unscale(u: f64) -> f64 {
+    u.signum() * u.abs().exp_m1()
+}
+
+/// Splits a box along its widest read slot (on the logarithmic scale); `None` when it is too
+/// narrow to split.
+fn split(bx: &[Enc], read: &[bool], boolean: &[bool]) -> Option<(Vec<Enc>, Vec<Enc>)> {
+    let mut best: Option<(usize, f64)> = None;
+    for s in (0..bx.len()).filter(|&s| read[s]) {
+        let b = bx[s];
+        let w = if boolean[s] {
+            if b.lo < b.hi {
+                1.0
+            } else {
+                0.0
+            }
+        } else if b.hi - b.lo <= 1e-12 * (1.0 + b.mag()) {
+            0.0
+        } else {
+            scale(b.hi) - scale(b.lo)
+        };
+        if w > 0.0 && best.is_none_or(|(_, bw)| w > bw) {
+            best = Some((s, w));
+        }
+    }
+    let (s, _) = best?;
+    let (mut l, mut r) = (bx.to_vec(), bx.to_vec());
+    if boolean[s] {
+        l[s] = Enc::point(0.0);
+        r[s] = Enc::point(1.0);
+    } else {
+        let b = bx[s];
+        let mut m = unscale(0.5 * (scale(b.lo) + scale(b.hi)));
+        if !(m > b.lo && m < b.hi) {
+            m = 0.5 * b.lo + 0.5 * b.hi;
+        }
+        l[s].hi = m;
+        r[s].lo = m;
+    }
+    Some((l, r))
+}
+
+fn mid(bx: &[Enc], boolean: &[bool]) -> Vec<f64> {
+    bx.iter()
+        .zip(boolean)
+        .map(|(b, &is)| {
+            if is {
+                b.hi.round()
+            } else {
+                0.5 * b.lo + 0.5 * b.hi
+            }
+        })
+        .collect()
+}
+
+/// Re-checks one claim.
+pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
+    if let Question::Unreached(_) = c.question {
+        return Verdict::Unconfirmed;
+    }
+    let (mut dom, boolean) = domain(model, code);
+    if let Some(tau) = c.dwell_below {
+        let d = code.layout.dwell as usize;
+        dom[d] = Enc::of(0.0, tau);
+    }
+    let progs = programs(code, &c.question);
+    let read = reads(code, &progs);
+    for g in &c.shifted {
+        let ok = g.len() > 1 && g.iter().all(|&s| s + 1 < dom.len()) && differences_only(&progs, g);
+        if !ok {
+            return Verdict::Failed(
+                "its boxes are in coordinates relative to a group of points that a program reads otherwise".into(),
+            );
+        }
+    }
+    let sdom = shifted_domain(&dom, &c.shifted);
+    let n = dom.len();
+    if c.boxes.iter().any(|b| b.len() != n) {
+        return Verdict::Failed("a box of it has the wrong number of slots".into());
+    }
+    match cover(&sdom, &boolean, &read, &c.boxes) {
+        Cover::Covered => {}
+        Cover::TooMany => return Verdict::Unconfirmed,
+        Cover::Gap(g) => {
+            let at: Vec<String> = (0..n)
+                .filter(|&s| read[s] && g[s] != sdom[s])
+                .map(|s| format!("slot {s} in [{}, {}]", g[s].lo, g[s].hi))
+                .collect();
+            return Verdict::Failed(format!(
+                "its boxes do not cover the domain: none meets the part with {}",
+                if at.is_empty() {
+                    "every read slot in its domain".into()
+                } else {
+                    at.join(", ")
+                }
+            ));
+        }
+    }
+    let mut verdict = Verdict::Confirmed;
+    for b in &c.boxes {
+        // The box met with the domain (its unread slots: the whole domain).
+        let mut bx: Vec<Enc> = Vec::with_capacity(n);
+        for s in 0..n {
+            let d = sdom[s];
+            let (lo, hi) = if read[s] {
+                (b[s][0].max(d.lo), b[s][1].min(d.hi))
+            } else {
+                (d.lo, d.hi)
+            };
+            if !(lo <= hi) {
+                bx.clear();
+                break;
+            }
+            bx.push(Enc::of(lo, hi));
+        }
+        if bx.is_empty() {
+            continue;
+        }
+        let mut stack = vec![bx];
+        let mut used = 0;
+        while let Some(bx) = stack.pop() {
+            if on_box(code, &c.question, &bx) == Tri::Empty {
+                continue;
+            }
+            // Counterexamples: the box's midpoint and its two extreme corners.
+            let m = mid(&bx, &boolean);
+            let corner = |high: bool| -> Vec<f64> {
+                (0..n)
+                    .map(|s| match (read[s], high) {
+                        (true, false) => bx[s].lo,
+                        (true, true) => bx[s].hi,
+                        _ => m[s],
+                    })
+                    .collect()
+            };
+            for y in [m.clone(), corner(false), corner(true)] {
+                if let Some(x) = unshift(&y, &dom, &c.shifted) {
+                    if at_point(code, &c.question, &x) {
+                        return Verdict::Failed(format!(
+                            "the machine gives a counterexample at state {x:?}"
+                        ));
+                    }
+                }
+            }
+            used += 1;
+            match split(&bx, &read, &boolean) {
+                Some((l, r)) if used < BOXES_PER_LEAF => {
+                    stack.push(l);
+                    stack.push(r);
+                }
+                _ => {
+                    verdict = Verdict::Unconfirmed;
+                    break;
+                }
+            }
+        }
+    }
+    verdict
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::Rng;
+
+    /// A random interval of moderate or extreme magnitude, and a point of it.
+    fn interval(rng: &mut Rng) -> (Enc, f64) {
+        let scale = [1.0, 10.0, 1e-3, 1e6, 1e300][(rng.next_u64() % 5) as usize];
+        let a = (rng.unit() * 2.0 - 1.0) * scale;
+        let b = (rng.unit() * 2.0 - 1.0) * scale;
+        let (lo, hi) = (a.min(b), a.max(b));
+        let t = rng.unit();
+        (Enc::of(lo, hi), (lo + t * (hi - lo)).clamp(lo, hi))
+    }
+
+    #[test]
+    fn every_operation_encloses_what_the_machine_computes() {
+        type Un = fn(Enc) -> Enc;
+        type UnF = fn(f64) -> f64;
+        type Bin = fn(Enc, Enc) -> Enc;
+        type BinF = fn(f64, f64) -> f64;
+        let unary: [(&str, Un, UnF); 9] = [
+            ("neg", Domain::neg, Domain::neg),
+            ("abs", Domain::abs, Domain::abs),
+            ("sqrt", Domain::sqrt, Domain::sqrt),
+            ("exp", Domain::exp, Domain::exp),
+            ("ln", Domain::ln, Domain::ln),
+            ("sin", Domain::sin, Domain::sin),
+            ("cos", Domain::cos, Domain::cos),
+            ("tan", Domain::tan, Domain::tan),
+            ("sign", Domain::sign, Domain::sign),
+        ];
+        let binary: [(&str, Bin, BinF); 9] = [
+            ("add", Domain::add, Domain::add),
+            ("sub", Domain::sub, Domain::sub),
+            ("mul", Domain::mul, Domain::mul),
+            ("div", Domain::div, Domain::div),
+            ("pow", Domain::pow, Domain::pow),
+            ("atan2", Domain::atan2, Domain::atan2),
+            ("min", Domain::min, Domain::min),
+            ("max", Domain::max, Domain::max),
+            ("hypot", Domain::hypot, Domain::hypot),
+        ];
+        let holds = |e: Enc, v: f64| if v.is_finite() { e.contains(v) } else { e.bad };
+        let mut rng = Rng::new(24);
+        for _ in 0..20_000 {
+            let (a, x) = interval(&mut rng);
+            let (b, y) = interval(&mut rng);
+            for (name, f, g) in unary {
+                assert!(
+                    holds(f(a), g(x)),
+                    "{name}({x}) = {} not in {:?} of {a:?}",
+                    g(x),
+                    f(a)
+                );
+            }
+            for (name, f, g) in binary {
+                let (r, v) = (f(a, b), g(x, y));
+                assert!(
+                    holds(r, v),
+                    "{name}({x}, {y}) = {v} not in {r:?} of {a:?}, {b:?}"
+                );
+            }
+            let (c, z) = interval(&mut rng);
+            let (r, v) = (a.clamp(b, c), Domain::clamp(x, y, z));
+            assert!(holds(r, v), "clamp({x}, {y}, {z}) = {v} not in {r:?}");
+        }
+    }
+
+    #[test]
+    fn a_branch_forks_and_narrows_its_operand() {
+        // x in [0, 10]: `x < 3` then `x > 5` on the same path: no state takes both.
+        let mut budget = Cx::new();
+        let f = Path::new(vec![Enc::of(0.0, 10.0), Enc::point(0.0)], &mut budget);
+        let ops = [
+            Op::BranchK(0, Cmp::Lt, 3.0, 0, 3),
+            Op::BranchK(0, Cmp::Gt, 5.0, 0, 3),
+            Op::Const(1, 1.0),
+        ];
+        let (paths, trapped) = run(&ops, f, &mut budget).unwrap();
+        assert!(!trapped);
+        assert!(paths.iter().all(|p| p[1] == Enc::point(0.0)), "{paths:?}");
+        let xs: Vec<Enc> = paths.iter().map(|p| p[0]).collect();
+        assert_eq!(xs, [Enc::of(0.0, 3.0f64.next_down()), Enc::of(3.0, 10.0)]);
+    }
+}
