@@ -1211,7 +1211,7 @@ fn eval_step(code: &Compiled, st: Step, p: Path, budget: &mut Cx) -> Result<Vec<
     })
 }
 
-fn program<'c>(code: &'c Compiled, p: Program) -> &'c Code {
+fn program(code: &Compiled, p: Program) -> &Code {
     match p {
         Program::Flows(b) => &code.behaviours[b.index()].flows,
         Program::Guards(b) => &code.behaviours[b.index()].guards,
@@ -1472,7 +1472,7 @@ fn unshift(y: &[f64], d: &[Enc], groups: &[Vec<usize>]) -> Option<Vec<f64>> {
                 lo = lo.max(d[m + k].lo - y[m + k]);
                 hi = hi.min(d[m + k].hi - y[m + k]);
             }
-            if !(lo <= hi) {
+            if lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
                 return None;
             }
             let at = 0.0f64.clamp(lo, hi);
@@ -1723,7 +1723,7 @@ pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
             } else {
                 (d.lo, d.hi)
             };
-            if !(lo <= hi) {
+            if lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
                 bx.clear();
                 break;
             }
