@@ -203,7 +203,7 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
     let stop = space::Stop { deadline, cancel };
     if deadline.is_none() {
         let mut r = round(model, &code, options, stop);
-        r.recheck = recheck::recheck(model, &code, &r.claims);
+        r.recheck = recheck::recheck_until(model, &code, &r.claims, stop);
         return r;
     }
     let mut best = round(model, &code, options, stop);
@@ -220,7 +220,7 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
         best.effort.round = rounds;
     }
     best.effort.rounds = rounds;
-    best.recheck = recheck::recheck(model, &code, &best.claims);
+    best.recheck = recheck::recheck_until(model, &code, &best.claims, stop);
     best
 }
 

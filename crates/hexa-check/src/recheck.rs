@@ -14,7 +14,7 @@
 //! within its budget: counted, no bug) or `Failed` (the boxes leave part of the domain uncovered,
 //! or a point of the domain satisfies the predicate: a bug in hexa, never a finding).
 
-use crate::space::Step;
+use crate::space::{Step, Stop};
 use hexa_core::ir::{Code, Compiled};
 use hexa_core::ops::{self, Cmp, Domain, Form, Op, Operand, Relation, Slot};
 use hexa_core::sema::model::*;
@@ -132,16 +132,23 @@ impl Recheck {
 const BOXES_PER_LEAF: usize = 64;
 /// Paths one evaluation may fork into before it gives up on the box.
 const MAX_PATHS: usize = 256;
+/// Ops the re-check of one claim may run, over all its boxes: beyond, it is not confirmed.
+const MAX_OPS: usize = 2_000_000;
 
 /// Re-checks every claim.
 pub fn recheck(model: &Model, code: &Compiled, claims: &[Claim]) -> Recheck {
+    recheck_until(model, code, claims, Stop::default())
+}
+
+/// [`recheck`] within the analysis's time budget: what `stop` cuts short is not confirmed.
+pub fn recheck_until(model: &Model, code: &Compiled, claims: &[Claim], stop: Stop) -> Recheck {
     let mut out = Recheck::default();
     let mut verdicts = Vec::with_capacity(claims.len());
     for c in claims {
         if matches!(c.question, Question::Unreached(_)) {
             continue;
         }
-        verdicts.push((c, check(model, code, c)));
+        verdicts.push((c, check_until(model, code, c, stop)));
     }
     // Unreachability rests on the edge claims: those confirmed, and (to tell a wrong claim
     // from one this checker could not confirm) all of them.
@@ -574,9 +581,9 @@ struct Path {
 impl Path {
     /// A frame whose every slot holds its own value.
     fn new(f: Vec<Enc>, cx: &mut Cx) -> Path {
-        let vn = (0..f.len())
-            .map(|s| cx.number(Shape::Slot(s as u32)))
-            .collect();
+        // The numbers below the frame's length are the slots' own values.
+        cx.base = cx.base.max(f.len() as u32);
+        let vn = (0..f.len() as u32).collect();
         Path {
             f,
             vn,
@@ -617,32 +624,36 @@ impl std::ops::DerefMut for Path {
     }
 }
 
-/// What a value number stands for: a slot's value at the start, or an op's result (its kind,
-/// its immediates, the numbers of what it reads, and which slot of its result).
+/// What a value number above the frame's slots stands for: an op's result (its kind, its
+/// immediates, the numbers of what it reads, and which slot of its result), or a comparison's
+/// truth, in any form (its relation and the numbers of its operands).
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
 enum Shape {
-    Slot(u32),
     Op(std::mem::Discriminant<Op>, [u64; 3], Vec<u32>, u8),
-    /// A comparison's truth, in any form: its relation and the numbers of its operands.
     Truth([u64; 3], Vec<u32>),
 }
 
-/// The state of one evaluation: forks left, and the value numbers.
+/// The state of one evaluation: forks and ops left, and the value numbers.
 struct Cx {
     forks: usize,
+    ops: usize,
+    /// The first number that is no slot's own value.
+    base: u32,
     numbers: std::collections::HashMap<Shape, u32>,
 }
 
 impl Cx {
-    fn new() -> Cx {
+    fn new(ops: usize) -> Cx {
         Cx {
             forks: MAX_PATHS,
+            ops,
+            base: 0,
             numbers: Default::default(),
         }
     }
 
     fn number(&mut self, s: Shape) -> u32 {
-        let n = self.numbers.len() as u32;
+        let n = self.base + self.numbers.len() as u32;
         *self.numbers.entry(s).or_insert(n)
     }
 }
@@ -699,6 +710,10 @@ fn run(ops: &[Op], start: Path, cx: &mut Cx) -> Result<(Vec<Path>, bool), GaveUp
                 done.push(f);
                 break;
             };
+            if cx.ops == 0 {
+                return Err(GaveUp::Paths);
+            }
+            cx.ops -= 1;
             match step(op, &mut f, cx)? {
                 Next::Go => pc += 1,
                 Next::To(t) => pc = t as usize,
@@ -1220,13 +1235,13 @@ fn program(code: &Compiled, p: Program) -> &Code {
 }
 
 /// The question on a box: `Empty` when no state of it is a counterexample.
-fn on_box(code: &Compiled, q: &Question, bx: &[Enc]) -> Tri {
+fn on_box(code: &Compiled, q: &Question, bx: &[Enc], ops: &mut usize) -> Tri {
     let mut frame = vec![TOP; code.frame_len];
     for &(s, v) in &code.consts {
         frame[s as usize] = Enc::point(v);
     }
     frame[..bx.len()].copy_from_slice(bx);
-    let mut budget = Cx::new();
+    let mut budget = Cx::new(*ops);
     let frame = Path::new(frame, &mut budget);
     let r = match q {
         Question::Empty(pred) => {
@@ -1245,6 +1260,7 @@ fn on_box(code: &Compiled, q: &Question, bx: &[Enc]) -> Tri {
         }
         Question::Unreached(_) => Ok(false),
     };
+    *ops = budget.ops;
     match r {
         Ok(true) => Tri::Empty,
         _ => Tri::Unknown,
@@ -1355,7 +1371,7 @@ fn domain(model: &Model, code: &Compiled) -> (Vec<Enc>, Vec<bool>) {
     // Entry values: what the capture computes over the rest, finite (a run stops otherwise).
     let mut frame = vec![TOP; code.frame_len];
     frame[..n].copy_from_slice(&d);
-    let mut budget = Cx::new();
+    let mut budget = Cx::new(MAX_OPS);
     let frame = Path::new(frame, &mut budget);
     let paths = run(code.entry_capture.ops(), frame, &mut budget).map(|r| r.0);
     for (i, e) in model.entries.iter().enumerate() {
@@ -1671,6 +1687,20 @@ fn mid(bx: &[Enc], boolean: &[bool]) -> Vec<f64> {
 
 /// Re-checks one claim.
 pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
+    check_until(model, code, c, Stop::default())
+}
+
+/// Whether the re-check must stop (the analysis's deadline, or a cancellation).
+fn over(stop: Stop) -> bool {
+    stop.cancel
+        .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+        || stop
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+}
+
+/// [`check`], not confirmed where `stop` says to stop before it is done.
+fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict {
     if let Question::Unreached(_) = c.question {
         return Verdict::Unconfirmed;
     }
@@ -1713,6 +1743,7 @@ pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
         }
     }
     let mut verdict = Verdict::Confirmed;
+    let mut ops = MAX_OPS;
     for b in &c.boxes {
         // The box met with the domain (its unread slots: the whole domain).
         let mut bx: Vec<Enc> = Vec::with_capacity(n);
@@ -1735,7 +1766,10 @@ pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
         let mut stack = vec![bx];
         let mut used = 0;
         while let Some(bx) = stack.pop() {
-            if on_box(code, &c.question, &bx) == Tri::Empty {
+            if ops == 0 || over(stop) {
+                return Verdict::Unconfirmed;
+            }
+            if on_box(code, &c.question, &bx, &mut ops) == Tri::Empty {
                 continue;
             }
             // Counterexamples: the box's midpoint and its two extreme corners.
@@ -1846,7 +1880,7 @@ mod tests {
     #[test]
     fn a_branch_forks_and_narrows_its_operand() {
         // x in [0, 10]: `x < 3` then `x > 5` on the same path: no state takes both.
-        let mut budget = Cx::new();
+        let mut budget = Cx::new(MAX_OPS);
         let f = Path::new(vec![Enc::of(0.0, 10.0), Enc::point(0.0)], &mut budget);
         let ops = [
             Op::BranchK(0, Cmp::Lt, 3.0, 0, 3),
