@@ -695,7 +695,15 @@ fn check_a_cycle_that_goes_round_once_at_most_is_proved_not_zeno() {
     ] {
         let r = analyse(&format!("tests/check/{name}.ha"));
         assert!(with_code(&r, Code::Zeno).is_empty(), "{name}");
-        assert!(!r.has_open_searches(), "{name}: {:#?}", r.searches);
+        // Searches of other codes may rest on a range these files' flows break (range-broken);
+        // none is left undecided.
+        assert!(
+            r.searches
+                .iter()
+                .all(|s| matches!(s.standing, Standing::Proved | Standing::Assumed)),
+            "{name}: {:#?}",
+            r.searches
+        );
         let z = searches(&r, Code::Zeno);
         assert_eq!(z.len(), 1, "{name}: {z:#?}");
         assert_eq!(z[0].standing, Standing::Proved, "{name}");
@@ -1160,11 +1168,16 @@ fn check_no_sliding_where_the_guard_back_is_one_comparison_its_flow_does_not_tur
     assert_eq!(s.len(), 2, "{s:#?}");
     for pair in ["`a` ⇄ `b`", "`a` ⇄ `c`"] {
         let s = s.iter().find(|s| s.subject.starts_with(pair)).expect(pair);
-        assert_eq!(s.standing, Standing::Proved, "{pair}: {s:#?}");
-        assert!(
-            matches!(&s.certificate, Some(Certificate::NoSliding { surfaces, .. }) if *surfaces >= 1),
-            "{pair}: {s:#?}"
-        );
+        // `a`'s flow takes x out of [-1, 1] (range-broken), so a proof whose box is bounded by
+        // that range stands only if the ranges hold, and carries no certificate.
+        match s.standing {
+            Standing::Assumed => {}
+            Standing::Proved => assert!(
+                matches!(&s.certificate, Some(Certificate::NoSliding { surfaces, .. }) if *surfaces >= 1),
+                "{pair}: {s:#?}"
+            ),
+            _ => panic!("{pair}: {s:#?}"),
+        }
     }
 }
 
@@ -1908,8 +1921,8 @@ fn is_account(line: &str) -> bool {
 /// `tests/check/`, by code, from the account lines of one `hexa check` over them.
 fn open_searches_table(err: &str) -> String {
     use std::collections::BTreeMap;
-    // code → (not decided, sampled, file stem → count)
-    let mut by: BTreeMap<String, (usize, usize, BTreeMap<String, usize>)> = BTreeMap::new();
+    // code → ([not decided, sampled, proved only if the ranges hold], file stem → count)
+    let mut by: BTreeMap<String, ([usize; 3], BTreeMap<String, usize>)> = BTreeMap::new();
     for line in err.lines().filter(|l| is_account(l)) {
         let Some((path, rest)) = line.split_once(".ha: ") else {
             continue;
@@ -1920,7 +1933,13 @@ fn open_searches_table(err: &str) -> String {
         let stem = path.rsplit('/').next().unwrap_or(path).to_string();
         let account = account.split(": `hexa check").next().unwrap_or(account);
         for part in account.split("), ") {
-            let sampled = part.contains("sampled ranges");
+            let column = if part.contains("sampled ranges") {
+                1
+            } else if part.contains("only if the declared ranges hold") {
+                2
+            } else {
+                0
+            };
             let Some((_, counts)) = part.split_once(" (") else {
                 continue;
             };
@@ -1928,20 +1947,17 @@ fn open_searches_table(err: &str) -> String {
                 let (code, n) = c.rsplit_once(' ').expect("`code count`");
                 let n: usize = n.parse().expect("a count");
                 let e = by.entry(code.to_string()).or_default();
-                if sampled {
-                    e.1 += n;
-                } else {
-                    e.0 += n;
-                }
-                *e.2.entry(stem.clone()).or_default() += n;
+                e.0[column] += n;
+                *e.1.entry(stem.clone()).or_default() += n;
             }
         }
     }
     let mut out = String::from(
-        "| code | not decided within the budget | rest on the sampled ranges | in |\n\
-         |------|------:|------:|----|\n",
+        "| code | not decided within the budget | rest on the sampled ranges | proved only if the declared ranges hold | in |\n\
+         |------|------:|------:|------:|----|\n",
     );
-    for (code, (undecided, sampled, files)) in &by {
+    let mut total = [0; 3];
+    for (code, (counts, files)) in &by {
         let files: Vec<String> = files
             .iter()
             .map(|(f, n)| {
@@ -1952,13 +1968,19 @@ fn open_searches_table(err: &str) -> String {
                 }
             })
             .collect();
+        let [undecided, sampled, assumed] = *counts;
         out.push_str(&format!(
-            "| `{code}` | {undecided} | {sampled} | {} |\n",
+            "| `{code}` | {undecided} | {sampled} | {assumed} | {} |\n",
             files.join(", ")
         ));
+        for (t, c) in total.iter_mut().zip(counts) {
+            *t += c;
+        }
     }
-    let total: (usize, usize) = by.values().fold((0, 0), |t, v| (t.0 + v.0, t.1 + v.1));
-    out.push_str(&format!("| all | {} | {} | |\n", total.0, total.1));
+    out.push_str(&format!(
+        "| all | {} | {} | {} | |\n",
+        total[0], total[1], total[2]
+    ));
     out
 }
 
