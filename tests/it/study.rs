@@ -481,6 +481,24 @@ fn three_shards_merged_are_the_unsharded_study_and_a_resumed_study_skips_what_is
         "{err}"
     );
     assert_eq!(rows_of(&dir.join("merged.jsonl")), all);
+    // And as bytes: each merged line is its shard's line, every number's digits the same (a
+    // number read back one unit in the last place off would print differently).
+    let lines = |files: &[&str]| {
+        let mut lines: Vec<(u64, String)> = Vec::new();
+        for f in files {
+            let text = std::fs::read_to_string(crate::at(dir.join(f))).unwrap();
+            for l in text.lines() {
+                let r: Row = serde_json::from_str(l).unwrap();
+                lines.push((r.index, l.to_string()));
+            }
+        }
+        lines.sort();
+        lines
+    };
+    assert_eq!(
+        lines(&["merged.jsonl"]),
+        lines(&["part0.jsonl", "part1.jsonl", "part2.jsonl"])
+    );
     let complete = ["--complete", "-o", "complete.jsonl"];
     let parts = [
         "study",

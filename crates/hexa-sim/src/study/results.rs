@@ -349,6 +349,58 @@ mod tests {
         }
     }
 
+    /// A merge writes the rows it read: each number must read back as the bits written
+    /// (1389.3600000000001 once read back as 1389.36), in both formats, for any finite value.
+    #[test]
+    fn a_row_reads_back_bit_for_bit() {
+        let mut g = rand_pcg::Pcg64::new(0xcafe_f00d_d15e_a5e5, 0x0a02_bdbf_7bb3_c0a7);
+        let mut numbers = vec![1389.3600000000001, 0.1 + 0.2, 5e-324, f64::MAX, -0.0];
+        for _ in 0..2000 {
+            let bits: u64 = rand::RngExt::random(&mut g);
+            let x = f64::from_bits(bits);
+            if x.is_finite() {
+                numbers.push(x);
+            }
+        }
+        for format in [Format::JsonLines, Format::Csv] {
+            let mut bytes = if format == Format::Csv {
+                csv_header()
+            } else {
+                Vec::new()
+            };
+            let rows: Vec<Row> = numbers
+                .iter()
+                .enumerate()
+                .map(|(i, &x)| Row {
+                    sim_time_s: x,
+                    path_cog_m: -x,
+                    ratio: Some(x),
+                    ..row(i as u64, "s", numbers.len() as u64)
+                })
+                .collect();
+            for r in &rows {
+                bytes.extend(row_bytes(r, format));
+            }
+            let (read_back, _) = read(&bytes, format).unwrap();
+            for (a, b) in rows.iter().zip(&read_back) {
+                let bits = |r: &Row| {
+                    (
+                        r.sim_time_s.to_bits(),
+                        r.path_cog_m.to_bits(),
+                        r.ratio.map(f64::to_bits),
+                    )
+                };
+                assert_eq!(
+                    bits(a),
+                    bits(b),
+                    "{format:?}: {} read back as {}",
+                    a.sim_time_s,
+                    b.sim_time_s
+                );
+            }
+        }
+    }
+
     #[test]
     fn a_bad_line_is_named_by_its_number() {
         let mut bytes = row_bytes(&row(0, "s", 1), Format::JsonLines);
