@@ -9,7 +9,7 @@
 //! Run with `cargo bench --bench check`.
 
 use hexa_check::{analyse, Options};
-use hexa_core::ir::{compile, CompileOptions, Compiled};
+use hexa_core::ir::{compile, CompileOptions};
 use std::time::Duration;
 
 #[path = "shared/cpu.rs"]
@@ -27,21 +27,6 @@ const LEVELS: [usize; 3] = [10, 100, 1000];
 fn main() {
     chain_table();
     divan::main();
-}
-
-/// The ops of every program of `code`.
-fn ops_of(code: &Compiled) -> usize {
-    let b = code.behaviours.iter().map(|b| {
-        b.step.ops().len() + b.guards.ops().len() + b.flows.ops().len() + b.invariant.ops().len()
-    });
-    let e = code
-        .edges
-        .iter()
-        .map(|e| e.guard.ops().len() + e.resets.ops().len());
-    b.chain(e).sum::<usize>()
-        + code.var_init.ops().len()
-        + code.initial_resets.ops().len()
-        + code.entry_capture.ops().len()
 }
 
 fn chain_model(n: usize) -> hexa_core::sema::model::Model {
@@ -63,7 +48,7 @@ fn chain_table() {
     let mut last: Option<(f64, f64, f64)> = None;
     for n in LEVELS {
         let model = chain_model(n);
-        let ops = ops_of(&compile(&model, CompileOptions::default()));
+        let ops = compile(&model, CompileOptions::default()).op_count();
         let (wall, cpu) = timed(|| {
             divan::black_box(analyse(&model, &Options::default()));
         });

@@ -325,28 +325,13 @@ fn scale_the_deepest_expressions_accepted_go_through_every_phase_in_a_test_stack
     assert_eq!(loaded.outcome(false), Outcome::Malformed);
 }
 
-/// The ops of every program of `code`.
-fn ops_of(code: &Compiled) -> usize {
-    let b = code.behaviours.iter().map(|b| {
-        b.step.ops().len() + b.guards.ops().len() + b.flows.ops().len() + b.invariant.ops().len()
-    });
-    let e = code
-        .edges
-        .iter()
-        .map(|e| e.guard.ops().len() + e.resets.ops().len());
-    b.chain(e).sum::<usize>()
-        + code.var_init.ops().len()
-        + code.initial_resets.ops().len()
-        + code.entry_capture.ops().len()
-}
-
 #[test]
 fn scale_a_chain_of_guards_each_using_the_last_twice_compiles_to_code_linear_in_it() {
     // Inline, `k{i}` held two copies of `k{i-1}`: 2^n. Shared, each level adds the same ops
     // (the count per level is in `benches/check.rs`).
     let sizes: Vec<usize> = [20, 40, 80]
         .into_iter()
-        .map(|n| ops_of(&load_compile(&doubling_chain(n)).1))
+        .map(|n| load_compile(&doubling_chain(n)).1.op_count())
         .collect();
     assert_eq!(sizes[2] - sizes[1], 2 * (sizes[1] - sizes[0]), "{sizes:?}");
     assert!(sizes[2] < 40 * 80, "{sizes:?}");

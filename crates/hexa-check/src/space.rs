@@ -1175,12 +1175,7 @@ impl<'a> Space<'a> {
         samples: usize,
         rng: &mut Rng,
     ) -> Found {
-        let budget = Budget {
-            boxes: budget,
-            samples,
-            corners: true,
-        };
-        self.search_within(pred, start, budget, rng, |_| true)
+        self.search_to_the_edges_with(pred, start, budget, samples, rng, |_| true)
     }
 
     /// `search_to_the_edges` with an extra condition a witness must meet at the exact machine.

@@ -239,6 +239,24 @@ impl Compiled {
         self.initial
     }
 
+    /// The ops of every program: the compiled size that must grow linearly with the file.
+    pub fn op_count(&self) -> usize {
+        let b = self.behaviours.iter().map(|b| {
+            b.step.ops().len()
+                + b.guards.ops().len()
+                + b.flows.ops().len()
+                + b.invariant.ops().len()
+        });
+        let e = self
+            .edges
+            .iter()
+            .map(|e| e.guard.ops().len() + e.resets.ops().len());
+        b.chain(e).sum::<usize>()
+            + self.var_init.ops().len()
+            + self.initial_resets.ops().len()
+            + self.entry_capture.ops().len()
+    }
+
     /// A frame for this code: zero state, the constant region loaded.
     pub fn frame(&self) -> Vec<f64> {
         let mut f = vec![0.0; self.frame_len];
