@@ -3,8 +3,6 @@ automaton twice
 
 param x = 1
 var x: real = 0
-let t = 1
-let norm = 2
 var y: real = 0
 output u: vec2 to robot.reference_velocity
 output w: vec2 to robot.reference_velocity

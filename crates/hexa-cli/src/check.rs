@@ -161,7 +161,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             let diagnostics = config.loaded.diagnostics.iter_mut();
             let problems = config.problems.iter_mut().map(|l| &mut l.diagnostic);
             for d in diagnostics.chain(problems) {
-                if !d.is_error() {
+                if d.is_warning() {
                     d.severity = hexa_diag::Severity::Error;
                     d.notes
                         .push("`--deny warnings` makes this warning an error".into());
@@ -173,7 +173,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             config.loaded.diagnostics.iter().chain(problems)
         };
         let errors = all().filter(|d| d.is_error()).count();
-        let warnings = all().count() - errors;
+        let warnings = all().filter(|d| d.is_warning()).count();
         let text = sources.render(&config, &config.loaded.diagnostics, how, |_| true);
         findings(&mut out, &mut err, &text);
         if let (Ok(a), Format::Json) = (&analysed, args.format) {

@@ -466,6 +466,7 @@ fn diagnostic(uri: &lsp::Uri, text: &str, lines: &Lines, d: &Finding) -> lsp::Di
         severity: Some(match d.severity {
             Severity::Error => lsp::DiagnosticSeverity::ERROR,
             Severity::Warning => lsp::DiagnosticSeverity::WARNING,
+            Severity::Note => lsp::DiagnosticSeverity::INFORMATION,
         }),
         code: Some(lsp::NumberOrString::String(d.code.as_str().to_string())),
         source: Some("hexa".into()),

@@ -54,7 +54,7 @@ impl Loaded {
         } else if self
             .diagnostics
             .iter()
-            .any(|d| d.is_error() || deny_warnings)
+            .any(|d| d.is_error() || (deny_warnings && d.is_warning()))
         {
             Outcome::Findings
         } else {

@@ -121,8 +121,8 @@ Malformed (exit 2).
     Duplicate = "duplicate", malformed: true, phases: [Sema],
     explain: "duplicate: something that may exist once is given twice.
 
-A name is declared once in its one namespace (built-in functions and `t`, `dwell` included); a
-behaviour sets each output and each `der` once; an edge resets each variable once; a port is
+A name is declared once in its one namespace (a declaration may shadow a built-in:
+`shadowed-builtin`); a behaviour sets each output and each `der` once; an edge resets each variable once; a port is
 bound once; an automaton has one `initial`. Malformed (exit 2).
 
     param x = 1
@@ -228,6 +228,18 @@ and `v != 0` almost always holds. Write a one-sided comparison, or a fat compari
 warning.
 
     guard ground = h == 0                // write `h <= 0` or `h == 0 within 0.001`";
+
+    /// A declaration whose name is a built-in's, which it shadows.
+    ShadowedBuiltin = "shadowed-builtin", malformed: false, phases: [Sema],
+    explain: "shadowed-builtin: a declaration named like a built-in function or name, which it hides.
+
+A parameter, input, output, variable, definition, guard or behaviour may take the name of a
+built-in (`limit`, `norm`, `pi`, `t`, `dwell`, `entry`, ...): in this file the name means the
+declaration, everywhere, and the built-in cannot be used. So a new built-in never breaks a file
+that already uses its name. A note, not a warning: `--deny warnings` does not make it an error;
+rename the declaration to use the built-in.
+
+    param limit = 0.3        // the parameter; `limit(v, m)` is not callable in this file";
 
     /// No run from `initial` can reach this behaviour.
     UnreachableBehaviour = "unreachable-behaviour", malformed: false, phases: [Graph, Analysis],

@@ -25,6 +25,8 @@ use codespan_reporting::term;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
+    /// Information that is no problem: never an error, not even under `--deny warnings`.
+    Note,
     Warning,
     Error,
 }
@@ -32,6 +34,7 @@ pub enum Severity {
 impl Severity {
     pub fn as_str(self) -> &'static str {
         match self {
+            Severity::Note => "note",
             Severity::Warning => "warning",
             Severity::Error => "error",
         }
@@ -103,6 +106,13 @@ impl Diagnostic {
         }
     }
 
+    pub fn note(code: Code, span: Span, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Note,
+            ..Diagnostic::error(code, span, message)
+        }
+    }
+
     pub fn with_label(mut self, label: impl Into<String>) -> Diagnostic {
         self.label = Some(label.into());
         self
@@ -145,6 +155,10 @@ impl Diagnostic {
 
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
+    }
+
+    pub fn is_warning(&self) -> bool {
+        self.severity == Severity::Warning
     }
 
     /// Every note as rendered: the witnesses', the free notes, the certificate's, then the
@@ -289,6 +303,7 @@ fn to_codespan(d: &Diagnostic, at: impl Fn(Span) -> std::ops::Range<usize>) -> c
     let severity = match d.severity {
         Severity::Error => cs::Severity::Error,
         Severity::Warning => cs::Severity::Warning,
+        Severity::Note => cs::Severity::Note,
     };
     let mut primary = cs::Label::primary((), at(d.span));
     if let Some(l) = &d.label {

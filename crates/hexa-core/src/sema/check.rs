@@ -47,8 +47,27 @@ enum Ctx {
     Initial,
 }
 
-/// The built-in names (docs/language.md, "Built-in names"), which no declaration may reuse.
+/// The built-in names (docs/language.md, "Built-in names"). A declaration of the same name, or
+/// of a built-in function's, shadows it (`shadowed-builtin`).
 pub const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
+
+/// Every built-in name and function name: what a declaration can shadow.
+pub fn builtins() -> impl Iterator<Item = &'static str> {
+    BUILTIN_NAMES
+        .into_iter()
+        .chain(Func::ALL.iter().map(|f| f.name()))
+}
+
+/// What the built-in `name` is, if it is one.
+fn builtin_kind(name: &str) -> Option<&'static str> {
+    if Func::from_name(name).is_some() || name == "entry" {
+        Some("function")
+    } else if BUILTIN_NAMES.contains(&name) {
+        Some("name")
+    } else {
+        None
+    }
+}
 
 /// What a name of the one namespace is declared as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -63,8 +82,8 @@ pub enum DeclKind {
 }
 
 /// The one namespace of `file`, as the checker resolves names in it: each declared name, what it
-/// is and the span of its name where it is declared first (a later declaration of the name, or one
-/// of a built-in name, is a `duplicate` and enters nothing).
+/// is and the span of its name where it is declared first (a later declaration of the name is a
+/// `duplicate` and enters nothing; one of a built-in's name enters, and shadows the built-in).
 pub fn namespace(file: &ast::File) -> HashMap<&str, (DeclKind, Span)> {
     let mut checker = Checker::new(file, &[], PortTable::none());
     checker.declare();
@@ -228,18 +247,6 @@ impl<'a> Checker<'a> {
                 ast::Item::Behaviour(x) => (&x.name, Decl::Behaviour(self.behaviours.len())),
                 ast::Item::Require(_) | ast::Item::Initial(_) | ast::Item::Edge(_) => continue,
             };
-            if BUILTIN_NAMES.contains(&name.name.as_str()) || Func::from_name(&name.name).is_some()
-            {
-                self.error(
-                    Diagnostic::error(
-                        Code::Duplicate,
-                        name.span,
-                        format!("`{}` is a built-in name", name.name),
-                    )
-                    .with_label("choose another name"),
-                );
-                continue;
-            }
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
@@ -252,6 +259,20 @@ impl<'a> Checker<'a> {
                     .with_note("every name is declared once, in a single namespace"),
                 );
                 continue;
+            }
+            if let Some(what) = builtin_kind(&name.name) {
+                self.error(
+                    Diagnostic::note(
+                        Code::ShadowedBuiltin,
+                        name.span,
+                        format!("`{}` shadows the built-in {what} `{}`", name.name, name.name),
+                    )
+                    .with_label(format!("in this file `{}` is {}", name.name, decl.what()))
+                    .with_note(format!(
+                        "the built-in `{}` cannot be used in this file; rename the declaration to use it",
+                        name.name
+                    )),
+                );
             }
             self.scope.insert(ident_str(name), (decl, name.span));
             match item {
@@ -1561,7 +1582,9 @@ impl<'a> Checker<'a> {
 
     fn name(&mut self, i: &Ident, span: Span, ctx: Ctx) -> Option<TExpr> {
         let mk = |kind, ty| Some(TExpr { kind, ty, span });
+        let declared = self.scope.contains_key(i.name.as_str());
         match i.name.as_str() {
+            _ if declared => {}
             "pi" => {
                 return mk(
                     TExprKind::Const(Value::Real(std::f64::consts::PI)),
@@ -1665,6 +1688,25 @@ impl<'a> Checker<'a> {
     }
 
     fn call(&mut self, func: &Ident, args: &[Expr], span: Span, ctx: Ctx) -> Option<TExpr> {
+        if let Some((d, decl_span)) = self.scope.get(func.name.as_str()).copied() {
+            for a in args {
+                self.expr(a, ctx);
+            }
+            let mut diag = Diagnostic::error(
+                Code::Type,
+                func.span,
+                format!("`{}` is {}, not a function", func.name, d.what()),
+            )
+            .with_secondary(decl_span, "declared here");
+            if builtin_kind(&func.name).is_some() {
+                diag = diag.with_note(format!(
+                    "this declaration shadows the built-in `{}`; rename it to call the built-in",
+                    func.name
+                ));
+            }
+            self.error(diag);
+            return None;
+        }
         if func.name == "entry" {
             let why = match ctx {
                 Ctx::Const => Some(
@@ -1712,25 +1754,16 @@ impl<'a> Checker<'a> {
             for a in args {
                 self.expr(a, ctx);
             }
-            match self.scope.get(func.name.as_str()).copied() {
-                Some((d, _)) => self.error(Diagnostic::error(
-                    Code::Type,
-                    func.span,
-                    format!("`{}` is {}, not a function", func.name, d.what()),
-                )),
-                None => {
-                    let mut d = Diagnostic::error(
-                        Code::UnknownName,
-                        func.span,
-                        format!("there is no function named `{}`", func.name),
-                    );
-                    let names = Func::ALL.iter().map(|f| f.name()).chain(["entry"]);
-                    if let Some(s) = closest(&func.name, names) {
-                        d = d.with_help(format!("did you mean `{s}`?"));
-                    }
-                    self.error(d);
-                }
+            let mut d = Diagnostic::error(
+                Code::UnknownName,
+                func.span,
+                format!("there is no function named `{}`", func.name),
+            );
+            let names = Func::ALL.iter().map(|f| f.name()).chain(["entry"]);
+            if let Some(s) = closest(&func.name, names) {
+                d = d.with_help(format!("did you mean `{s}`?"));
             }
+            self.error(d);
             return None;
         };
         let typed: Vec<Option<TExpr>> = args.iter().map(|a| self.expr(a, ctx)).collect();

@@ -13,7 +13,7 @@ pub mod model;
 mod order;
 pub mod print;
 
-pub use check::{namespace, DeclKind, BUILTIN_NAMES};
+pub use check::{builtins, namespace, DeclKind, BUILTIN_NAMES};
 use hexa_diag::Diagnostic;
 use hexa_syntax::ast::{self, Span};
 use model::{Model, Value};

@@ -31,8 +31,9 @@ fn level(e: &TExpr) -> u8 {
     }
 }
 
-fn number(x: f64) -> String {
-    if x == std::f64::consts::PI {
+/// `x` as text: `pi` for π unless the file declares a `pi` of its own.
+fn number(x: f64, pi_declared: bool) -> String {
+    if x == std::f64::consts::PI && !pi_declared {
         "pi".to_string()
     } else {
         format!("{x}")
@@ -40,6 +41,18 @@ fn number(x: f64) -> String {
 }
 
 impl Model {
+    /// Whether the file declares `name` (which may shadow a built-in).
+    pub fn declares(&self, name: &str) -> bool {
+        let names = (self.params.iter().map(|x| x.name.as_str()))
+            .chain(self.inputs.iter().map(|x| x.name.as_str()))
+            .chain(self.outputs.iter().map(|x| x.name.as_str()))
+            .chain(self.vars.iter().map(|x| x.name.as_str()))
+            .chain(self.lets.iter().map(|x| x.name.as_str()))
+            .chain(self.guards.iter().map(|x| x.name.as_str()))
+            .chain(self.behaviours.iter().map(|x| x.name.as_str()));
+        names.into_iter().any(|n| n == name)
+    }
+
     /// `e` as `.ha` text; names (of definitions and named guards too) are printed, not expanded.
     pub fn expr_text(&self, e: &TExpr) -> String {
         let mut out = String::new();
@@ -59,10 +72,11 @@ impl Model {
 
     fn write_expr(&self, e: &TExpr, out: &mut String) {
         match &e.kind {
-            TExprKind::Const(Value::Real(x)) => out.push_str(&number(*x)),
+            TExprKind::Const(Value::Real(x)) => out.push_str(&number(*x, self.declares("pi"))),
             TExprKind::Const(Value::Bool(b)) => out.push_str(if *b { "true" } else { "false" }),
             TExprKind::Const(Value::Vec2([x, y])) => {
-                let _ = write!(out, "[{}, {}]", number(*x), number(*y));
+                let pi = self.declares("pi");
+                let _ = write!(out, "[{}, {}]", number(*x, pi), number(*y, pi));
             }
             TExprKind::Param(p) => out.push_str(&self.params[p.index()].name),
             TExprKind::Input(i) => out.push_str(&self.inputs[i.index()].name),
