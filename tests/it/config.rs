@@ -86,9 +86,10 @@ fn the_command_line_wins_over_the_scenario_and_says_so() {
 #[test]
 fn a_scenario_param_the_automaton_does_not_declare_is_a_warning_at_its_line() {
     // sim1 sets `lambda`; hard_switch has none. The run goes on in sim1 with the rest.
+    let sim1 = text("examples/scenarios/sim1.toml");
     let config = Config::resolve(&Request {
         automaton: &text("examples/findings/hard_switch.ha"),
-        default_world: true,
+        scenario: Some(&sim1),
         ..Request::default()
     })
     .unwrap();
@@ -96,6 +97,7 @@ fn a_scenario_param_the_automaton_does_not_declare_is_a_warning_at_its_line() {
     assert_eq!(config.problems.len(), 1, "{:?}", config.problems);
     let p = &config.problems[0];
     assert_eq!(p.place, Place::Scenario);
+    assert_eq!(p.unused_entry.as_deref(), Some("lambda"));
     assert!(!p.diagnostic.is_error());
     assert!(
         p.diagnostic.message.contains("`lambda`"),
@@ -106,6 +108,65 @@ fn a_scenario_param_the_automaton_does_not_declare_is_a_warning_at_its_line() {
     assert!(config.params.iter().any(|p| p.name == "v0"));
     assert_eq!(config.outcome(false), hexa::Outcome::Clean);
     assert_eq!(config.outcome(true), hexa::Outcome::Findings);
+}
+
+/// The embedded simulation I is chosen for the user: an automaton that is not the paper's is
+/// not told of the paper's parameters it does not declare.
+#[test]
+fn the_embedded_scenario_warns_of_no_param_the_automaton_does_not_declare() {
+    for file in ["examples/findings/hard_switch.ha", "tests/lang/bug2.ha"] {
+        let config = Config::resolve(&Request {
+            automaton: &text(file),
+            default_world: true,
+            ..Request::default()
+        })
+        .unwrap();
+        assert!(config.scenario.as_ref().unwrap().embedded);
+        assert!(config.problems.is_empty(), "{file}: {:?}", config.problems);
+        assert_eq!(config.outcome(true), hexa::Outcome::Clean, "{file}");
+    }
+}
+
+/// A given scenario's entries that the automaton does not declare: one line naming them all,
+/// in the order of the scenario's lines; `--verbose` shows each as a warning at its line, in
+/// that order.
+#[test]
+fn unused_scenario_params_are_one_line_and_each_at_its_line_with_verbose() {
+    // sim1's `[params]`: zeta, c, eps, lambda, v0, d_o; bug2 declares v0 and d_o only.
+    let args = [
+        "tests/lang/bug2.ha",
+        "--scenario",
+        "examples/scenarios/sim1.toml",
+    ];
+    let (code, _, err) = crate::cli::run(&[&["check"], &args[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("warning[override]"))
+        .collect();
+    assert_eq!(
+        lines,
+        [
+            "warning[override]: 4 entries of `examples/scenarios/sim1.toml`'s `[params]` are not \
+          parameters of this automaton, left out: `zeta`, `c`, `eps`, `lambda` (`--verbose` \
+          shows each)"
+        ],
+        "{err}"
+    );
+    let (code, _, err) = crate::cli::run(&[&["check"], &args[..], &["--verbose"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let at: Vec<&str> = (err.lines())
+        .filter_map(|l| l.trim().strip_prefix("--> examples/scenarios/sim1.toml:"))
+        .collect();
+    assert_eq!(at, ["28:1", "29:1", "30:1", "31:1"], "{err}");
+    assert_eq!(err.matches("warning[override]").count(), 4, "{err}");
+    // The run says the same; with the embedded scenario, nothing.
+    let (code, _, err) = crate::cli::run(&["run", args[0], args[1], args[2], "--until", "0.1"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.matches("warning[override]").count(), 1, "{err}");
+    let (code, _, err) = crate::cli::run(&["run", args[0], "--until", "0.1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("warning"), "{err}");
 }
 
 #[test]
@@ -208,20 +269,18 @@ fn hexa_run_in_the_embedded_scenario_is_the_run_with_sim1_given() {
     };
     assert_eq!(summary(&embedded), summary(&given));
     assert_eq!(summary(&given)["end"]["kind"], "chattering");
-    // Both warn that `lambda` is not used, at its line in the scenario.
-    let line = text("examples/scenarios/sim1.toml")
-        .lines()
-        .position(|l| l.starts_with("lambda"))
-        .unwrap()
-        + 1;
-    for ((_, _, err), file) in [
-        (&embedded, "examples/scenarios/sim1.toml (embedded)"),
-        (&given, "examples/scenarios/sim1.toml"),
-    ] {
-        assert!(
-            err.contains(&format!("{file}:{line}:1")) && err.contains("warning[override]"),
-            "{err}"
-        );
+    // The given scenario warns that `lambda` is not used (in one line); the embedded one,
+    // chosen for the user, does not.
+    assert!(!embedded.2.contains("warning[override]"), "{}", embedded.2);
+    assert!(
+        given
+            .2
+            .contains("warning[override]: 1 entry of `examples/scenarios/sim1.toml`'s")
+            && given.2.contains("`lambda`"),
+        "{}",
+        given.2
+    );
+    for (_, _, err) in [&embedded, &given] {
         assert!(!err.contains("--set"), "{err}");
     }
     // The robot automaton whose own v0 breaks its require runs with sim1's.
@@ -305,9 +364,19 @@ fn hexa_check_checks_the_automaton_that_runs_in_the_scenario_with_its_dt() {
         "{err}"
     );
     assert!(
-        err.contains("warning[override]")
-            && err.contains("slow.toml:7:1")
-            && err.contains("`kappa`"),
+        err.contains("warning[override]: 1 entry of") && err.contains("`kappa`"),
+        "{err}"
+    );
+    let args = [
+        "check",
+        "automata/navigation.ha",
+        "--scenario",
+        slow,
+        "--verbose",
+    ];
+    let (_, _, err) = hexa(&args);
+    assert!(
+        err.contains("warning[override]") && err.contains("slow.toml:7:1"),
         "{err}"
     );
     // `--set` wins over the scenario.

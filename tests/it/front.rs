@@ -125,6 +125,7 @@ fn front_ui_snapshots() {
         let sources = Sources {
             automaton: (&name, &src),
             scenario: None,
+            verbose: false,
         };
         let diagnostics = &config.loaded.diagnostics;
         let human = sources.render(&config, diagnostics, Render::Human { color: false }, |_| {

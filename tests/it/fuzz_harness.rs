@@ -107,6 +107,7 @@ pub fn check(data: &[u8]) {
     let sources = Sources {
         automaton: ("fuzz.ha", &src),
         scenario: None,
+        verbose: false,
     };
     config_outputs(&config, &sources);
     front_outputs(&config.loaded, &src);
@@ -162,6 +163,7 @@ pub fn run(data: &[u8]) {
         &Sources {
             automaton: ("fuzz.ha", &src),
             scenario: request.scenario.map(|s| ("fuzz.toml", s)),
+            verbose: false,
         },
     );
     if config.outcome(false) != hexa::Outcome::Clean {
@@ -222,6 +224,7 @@ pub fn scenario(data: &[u8]) {
             let sources = Sources {
                 automaton: ("navigation.ha", NAVIGATION),
                 scenario: Some(("fuzz.toml", &src)),
+                verbose: false,
             };
             if let Ok(config) = Config::resolve(&request) {
                 config_outputs(&config, &sources);

@@ -27,7 +27,7 @@ fn the_classic_algorithms_are_written_with_the_helpers_check_clean_and_arrive() 
         }
         assert_checks_clean(name, &src);
         // On the embedded scenario, simulation I. Some of its `[params]` (`c`, `zeta`, ...) are
-        // not these files' parameters: warnings at their lines, not errors.
+        // not these files' parameters: left out.
         let config = Config::resolve(&Request {
             automaton: &src,
             default_world: true,
@@ -145,7 +145,7 @@ fn lang_a_declaration_of_every_builtin_name_shadows_it_and_runs_with_its_meaning
             assert_eq!(diags[0].severity, Severity::Note, "{what}");
             let at = &src[diags[0].span.start as usize..diags[0].span.end as usize];
             assert_eq!(at, *name, "{what}");
-            assert_eq!(config.loaded.outcome(true), hexa::Outcome::Clean, "{what}");
+            assert_eq!(config.outcome(true), hexa::Outcome::Clean, "{what}");
             let model = config.model().unwrap();
             let code = hexa::compile(model, hexa::CompileOptions::default());
             let options = hexa::exec::Options {

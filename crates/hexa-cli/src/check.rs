@@ -57,6 +57,10 @@ pub struct CheckArgs {
     /// ranges, which is no proof). Repeatable.
     #[arg(long, value_enum, value_name = "warnings|undecided")]
     pub deny: Vec<Deny>,
+    /// Each scenario `[params]` entry the automaton does not declare as a warning of its own,
+    /// at its line (else one line names them all).
+    #[arg(long)]
+    pub verbose: bool,
     #[command(flatten)]
     pub analysis: super::analysis::AnalysisArgs,
 }
@@ -119,6 +123,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let sources = Sources {
             automaton: (&name, &src),
             scenario: scenario_name.as_deref().zip(scenario.as_deref()),
+            verbose: args.verbose,
         };
         let request = Request {
             automaton: &src,

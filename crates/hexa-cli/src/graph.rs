@@ -49,6 +49,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<Exit> {
     let sources = Sources {
         automaton: (&name, &src),
         scenario: None,
+        verbose: false,
     };
     let how = Render::Human {
         color: super::color(),

@@ -148,6 +148,10 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Each scenario `[params]` entry the automaton does not declare as a warning of its own,
+    /// at its line (else one line names them all).
+    #[arg(long)]
+    pub verbose: bool,
     /// The summary on stdout: human or JSON.
     #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
     pub format: SummaryFormat,
@@ -451,6 +455,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
     let sources = Sources {
         automaton: (&name, &src),
         scenario: scenario_name.as_deref().zip(scenario_text.as_deref()),
+        verbose: args.verbose,
     };
     let how = Render::Human { color: color() };
 

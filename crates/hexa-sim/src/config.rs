@@ -156,6 +156,9 @@ pub enum Place {
 pub struct Located {
     pub place: Place,
     pub diagnostic: Diagnostic,
+    /// The scenario's `[params]` entry this warning says the automaton does not declare: such
+    /// warnings are shown as one line unless `Sources::verbose`.
+    pub unused_entry: Option<String>,
 }
 
 /// A run's configuration, resolved.
@@ -365,13 +368,20 @@ impl Config {
         let mut problems = Vec::new();
         let mut given: Vec<(Override, Origin, Place)> = Vec::new();
         if let (Some(file), Some((s, text))) = (file, &scenario) {
-            for (name, value) in &s.scenario.params {
+            // In the order of the scenario's lines.
+            let mut entries: Vec<(&String, &ParamValue)> = s.scenario.params.iter().collect();
+            entries.sort_by_key(|(name, _)| s.places.params.get(*name).map(|r| r.start));
+            for (name, value) in entries {
                 if req.set.iter().any(|o| &o.name == name) {
                     continue;
                 }
                 let span = s.places.params.get(name).cloned().unwrap_or(0..0);
                 if !hexa_core::sema::param_names(file).any(|p| p == name) {
-                    problems.push(unused_scenario_param(file, name, span));
+                    // The embedded simulation I is the paper's world, chosen for the user: its
+                    // parameters are the paper's, and another automaton is not told of them.
+                    if !s.embedded {
+                        problems.push(unused_scenario_param(file, name, span));
+                    }
                     continue;
                 }
                 let value = match *value {
@@ -416,6 +426,11 @@ impl Config {
                 problems.push(override_problem(req.automaton, file, o, origin, place, e));
             }
         }
+        // The scenario's in the order of its lines, then the command line's as given.
+        problems.sort_by_key(|l| match l.place {
+            Place::Scenario => (0, l.diagnostic.span.start),
+            Place::CommandLine(_) => (1, 0),
+        });
         let params = given
             .iter()
             .enumerate()
@@ -597,6 +612,9 @@ pub struct Sources<'a> {
     pub automaton: (&'a str, &'a str),
     /// `--scenario`: its path, as shown, and its text.
     pub scenario: Option<(&'a str, &'a str)>,
+    /// `--verbose`: each scenario entry the automaton does not declare as a warning of its own,
+    /// not one line for them all.
+    pub verbose: bool,
 }
 
 impl Sources<'_> {
@@ -647,9 +665,23 @@ impl Sources<'_> {
             return (records.into_iter()).map(|r| json::line(&r)).collect();
         };
         let mut out = String::new();
-        for Located { place, diagnostic } in config.problems.iter().filter(|l| keep(&l.diagnostic))
-        {
-            out.push_str(&self.one(diagnostic, self.text_of(config, place), how));
+        let kept = config.problems.iter().filter(|l| keep(&l.diagnostic));
+        let collapse = |l: &Located| !self.verbose && l.unused_entry.is_some();
+        let unused: Vec<&str> = (kept
+            .clone()
+            .filter(|l| collapse(l) && l.diagnostic.is_warning()))
+        .filter_map(|l| l.unused_entry.as_deref())
+        .collect();
+        let mut said = false;
+        for l in kept {
+            if collapse(l) && l.diagnostic.is_warning() {
+                if !said {
+                    said = true;
+                    out.push_str(&unused_line(&unused, self.text_of(config, &l.place).0));
+                }
+                continue;
+            }
+            out.push_str(&self.one(&l.diagnostic, self.text_of(config, &l.place), how));
         }
         let kept: Vec<Diagnostic> = diagnostics.iter().filter(|d| keep(d)).cloned().collect();
         let (name, src) = self.automaton;
@@ -684,6 +716,22 @@ impl Sources<'_> {
     }
 }
 
+/// The one line that stands for the warnings of the scenario entries `unused` (`--verbose` shows
+/// each).
+fn unused_line(unused: &[&str], scenario: &str) -> String {
+    let (entries, are) = match unused.len() {
+        1 => ("entry", "is not a parameter"),
+        _ => ("entries", "are not parameters"),
+    };
+    let names: Vec<String> = unused.iter().map(|n| format!("`{n}`")).collect();
+    format!(
+        "warning[override]: {n} {entries} of `{scenario}`'s `[params]` {are} of this automaton, \
+         left out: {} (`--verbose` shows each)\n",
+        names.join(", "),
+        n = unused.len()
+    )
+}
+
 /// The warning for a scenario's `[params]` entry that the automaton does not declare.
 fn unused_scenario_param(file: &ast::File, name: &str, span: Range<usize>) -> Located {
     let mut d = Diagnostic::warning(
@@ -700,6 +748,7 @@ fn unused_scenario_param(file: &ast::File, name: &str, span: Range<usize>) -> Lo
     Located {
         place: Place::Scenario,
         diagnostic: d,
+        unused_entry: Some(name.to_string()),
     }
 }
 
@@ -716,6 +765,7 @@ fn unknown_safety_param(file: &ast::File, name: &str, span: Range<usize>) -> Loc
     Located {
         place: Place::Scenario,
         diagnostic: with_candidates(d, file, name),
+        unused_entry: None,
     }
 }
 
@@ -803,5 +853,6 @@ fn override_problem(
     Located {
         place: place.clone(),
         diagnostic: d,
+        unused_entry: None,
     }
 }
