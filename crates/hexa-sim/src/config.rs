@@ -395,7 +395,7 @@ impl Config {
                 given.push((o, Origin::in_scenario(text, span), Place::Scenario));
             }
             if let Some(name) = &s.scenario.plot.safety_param {
-                if !hexa_core::sema::param_names(file).any(|p| p == name) {
+                if !s.embedded && !hexa_core::sema::param_names(file).any(|p| p == name) {
                     let span = s.places.safety_param.clone().unwrap_or(0..0);
                     problems.push(unknown_safety_param(file, name, span));
                 }
