@@ -483,6 +483,38 @@ fn suggestion(
     found: &str,
     positives: &[Rule],
 ) -> Option<String> {
+    let before = src[..at].trim_end();
+    // `2.`: a number's `.` read as a component's.
+    if positives
+        .iter()
+        .any(|r| matches!(r, Rule::field | Rule::axis))
+    {
+        if let Some(int) = before.strip_suffix('.') {
+            let digits = int.len()
+                - int
+                    .trim_end_matches(|c: char| c.is_ascii_digit() || c == '_')
+                    .len();
+            if digits > 0 {
+                let n = &int[int.len() - digits..];
+                return Some(format!(
+                    "a number does not end with `.`: write `{n}.0` (or `{n}`); after a `.`, \
+                     a `vec2`'s component is `.x` or `.y`"
+                ));
+            }
+        }
+    }
+    // `[1, 2, 3]`: a third component.
+    if found == "," && positives.contains(&Rule::rbracket) {
+        return Some("a `vec2` has two components: `[x, y]`".to_string());
+    }
+    // `u := p` in a behaviour.
+    if found == ":=" && item_kind(src, item_start) == "behaviour" {
+        return Some(
+            "`:=` is for resets, after `do` on an edge or `initial`; in a behaviour an output is \
+             set with `OUTPUT = ...` and a variable flows with `der VAR = ...`"
+                .to_string(),
+        );
+    }
     // `behavior go {`: a word at the start of the line that is no keyword, read as an edge's
     // source.
     let line = src[..at].rfind('\n').map_or(0, |i| i + 1);

@@ -136,6 +136,8 @@ pub(super) struct Checker<'a> {
     in_entry: bool,
     /// How many "did you mean" searches are left: each looks at every name.
     suggestions_left: usize,
+    /// The names an `unknown-name` suggested, which are not also reported `unused`.
+    suggested: std::collections::HashSet<&'a str>,
     /// The variable whose initial value is being typed, for the help of a name it cannot use.
     initial_of: Option<&'a str>,
 }
@@ -173,6 +175,7 @@ impl<'a> Checker<'a> {
             entries: Vec::new(),
             in_entry: false,
             suggestions_left: 64,
+            suggested: Default::default(),
             initial_of: None,
         }
     }
@@ -1327,7 +1330,7 @@ impl<'a> Checker<'a> {
                 Decl::Guard(_) => "guard",
                 _ => continue,
             };
-            if name.starts_with('_') || written.contains(name) {
+            if name.starts_with('_') || written.contains(name) || self.suggested.contains(name) {
                 continue;
             }
             found.push((*span, kind, *name));
@@ -1350,7 +1353,15 @@ impl<'a> Checker<'a> {
     // ---- expressions ----------------------------------------------------------------------------
 
     fn unknown(&mut self, name: &Ident, what: &str) {
-        let candidates = self.scope.keys().copied().chain(["t", "dwell", "pi"]);
+        let outputs: Vec<&'a str> = (self.outputs.iter().copied())
+            .map(|o| o.name.name.as_str())
+            .collect();
+        let candidates: Vec<&'a str> = if what == "output" {
+            outputs.clone()
+        } else {
+            let builtins = ["t", "dwell", "pi"].into_iter();
+            self.scope.keys().copied().chain(builtins).collect()
+        };
         let message = if what.is_empty() {
             format!("there is no `{}` in this automaton", name.name)
         } else {
@@ -1362,8 +1373,17 @@ impl<'a> Checker<'a> {
             return;
         }
         self.suggestions_left -= 1;
-        if let Some(s) = closest(&name.name, candidates) {
+        if let Some(s) = closest(&name.name, candidates.into_iter()) {
             d = d.with_help(format!("did you mean `{s}`?"));
+            // The suggestion explains why `s` looks unused: it is not reported so.
+            self.suggested.insert(s);
+        } else if what == "output" {
+            let listed: Vec<String> = outputs.iter().map(|o| format!("`{o}`")).collect();
+            d = d.with_help(match listed.len() {
+                0 => "this automaton declares no output: `output NAME: TYPE to PORT`".to_string(),
+                1 => format!("the output is {}", listed[0]),
+                _ => format!("the outputs are {}", listed.join(", ")),
+            });
         }
         self.error(d);
     }
