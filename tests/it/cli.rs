@@ -1104,6 +1104,58 @@ fn cli_version_and_completions_for_each_shell() {
     assert!(err.contains("possible values"), "{err}");
 }
 
+/// `hexa check --explain <TAB>` offers the finding codes (every one, in each shell's script),
+/// not files: bash's completion function run as bash runs it.
+#[test]
+fn cli_completions_offer_finding_codes_after_explain() {
+    for shell in ["bash", "zsh", "fish"] {
+        let (_, text, _) = run(&["completions", shell]);
+        for code in hexa::diag::Code::ALL {
+            assert!(text.contains(code.as_str()), "{shell}: no `{code}`");
+        }
+    }
+    let (_, script, _) = run(&["completions", "bash"]);
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("hexa.bash");
+    std::fs::write(&path, script).unwrap();
+    let probe = format!(
+        "source {}; COMP_WORDS=(hexa check --explain ov); COMP_CWORD=3; \
+         _hexa hexa ov --explain; printf '%s\\n' \"${{COMPREPLY[@]}}\"",
+        path.display()
+    );
+    let out = Command::new("bash")
+        .arg("-c")
+        .arg(&probe)
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let offered = String::from_utf8(out.stdout).unwrap();
+    let offered: Vec<&str> = offered.lines().collect();
+    assert_eq!(
+        offered,
+        ["override", "overlapping-edges"],
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// `hexa run --help` groups its options, shows `--html` in an example and writes real defaults
+/// as messages do (`1e-9`).
+#[test]
+fn cli_run_help_groups_its_options_and_writes_defaults_as_numbers() {
+    let (code, text, err) = run(&["run", "--help"]);
+    assert_eq!(code, 0, "{err}");
+    let at = |s: &str| text.find(s).unwrap_or_else(|| panic!("no `{s}` in\n{text}"));
+    assert!(at("\nInputs:\n") < at("--scenario <S.toml>"));
+    assert!(at("\nOutputs:\n") < at("--out <FILE.csv>") && at("--scenario") < at("\nOutputs:"));
+    assert!(at("\nDisplay:\n") < at("--quiet"));
+    assert!(at("\nExecutor and detectors:\n") < at("--event-tol"));
+    assert!(text.contains("[default: 1e-9]"), "{text}");
+    assert!(!text.contains("0.000000001"), "{text}");
+    let examples = &text[at("Examples:")..];
+    assert!(examples.contains(" --html "), "{examples}");
+}
+
 #[test]
 fn cli_color_follows_the_flag_in_every_position() {
     let file = "tests/ui/type_errors.ha";

@@ -10,11 +10,46 @@ use hexa_diag::{Code, Search, Standing};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
+/// A finding code, parsed by `Code::from_str` (its message suggests the closest code), with the
+/// codes as the possible values the shell completions offer.
+#[derive(Debug, Clone, Copy)]
+struct CodeParser;
+
+impl clap::builder::TypedValueParser for CodeParser {
+    type Value = Code;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Code, clap::Error> {
+        let text = clap::builder::StringValueParser::new().parse_ref(cmd, arg, value)?;
+        text.parse::<Code>().map_err(|e| {
+            let name = arg.map_or("--explain".to_string(), |a| a.to_string());
+            clap::Error::raw(
+                clap::error::ErrorKind::ValueValidation,
+                format!("invalid value '{text}' for '{name}': {e}\n"),
+            )
+            .with_cmd(cmd)
+        })
+    }
+
+    fn possible_values(
+        &self,
+    ) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        let codes = Code::ALL
+            .iter()
+            .map(|c| clap::builder::PossibleValue::new(c.as_str()));
+        Some(Box::new(codes))
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct AnalysisArgs {
     /// Describe a finding code with a small example; with files, also list that code's
     /// certificates and undecided searches for them.
-    #[arg(long, value_name = "CODE")]
+    #[arg(long, value_name = "CODE", value_parser = CodeParser, hide_possible_values = true)]
     pub explain: Option<Code>,
     /// Write each confirming run of the analysis as CSV into this directory.
     #[arg(long, value_name = "DIR")]

@@ -76,7 +76,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout or stderr cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/navigation.ha --html run.html --plot-series series.svg   # the replay page\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout or stderr cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -85,33 +85,44 @@ pub struct RunArgs {
     /// A scenario (TOML): robot, goal, sensor, obstacles, walls, parameter overrides. A robot
     /// automaton without one runs on the embedded default, the paper's simulation I, its
     /// `[params]` included.
-    #[arg(long, value_name = "S.toml")]
+    #[arg(help_heading = "Inputs", long, value_name = "S.toml")]
     pub scenario: Option<PathBuf>,
     /// Override a parameter: `NAME=VALUE` (repeatable; wins over the scenario's `[params]`).
-    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
+    #[arg(help_heading = "Inputs", long = "set", value_name = "NAME=VALUE", value_parser = super::parse_override)]
     pub set: Vec<Override>,
     /// The control and output step, s (default: the scenario's, else 0.01; at least 1e-9).
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(
+        help_heading = "Inputs",
+        long,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub dt: Option<f64>,
     /// The time limit, s (default: the scenario's duration, else 60; at least 1e-9).
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(
+        help_heading = "Inputs",
+        long,
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub until: Option<f64>,
     /// The seed of the scenario's noise (its `[noise]` table; no effect without noise).
-    #[arg(long, value_name = "N")]
+    #[arg(help_heading = "Inputs", long, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
     /// theta_rad, v_mps, …, units in the names), the variables; as an Arrow IPC file (Feather
     /// v2: pandas, polars, pyarrow) when the name ends in .feather, .arrow or .ipc. `-` is
     /// stdout (as for each of the run's files; the summary then goes to stderr).
-    #[arg(long, value_name = "FILE.csv")]
+    #[arg(help_heading = "Outputs", long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
     /// Write one step's row in N to the trace (and the last row); at least 1.
-    #[arg(long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
+    #[arg(help_heading = "Outputs", long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u64).range(1..))]
     pub out_every: u64,
     /// Write a trace row every S seconds, a multiple of dt (and the last row): --out-every
     /// S/dt.
     #[arg(
+        help_heading = "Outputs",
         long,
         value_name = "S",
         conflicts_with = "out_every",
@@ -119,59 +130,74 @@ pub struct RunArgs {
     )]
     pub out_dt: Option<f64>,
     /// Write the events (transitions, detector findings, the end) as JSON lines.
-    #[arg(long, value_name = "FILE.jsonl")]
+    #[arg(help_heading = "Outputs", long, value_name = "FILE.jsonl")]
     pub events: Option<PathBuf>,
     /// Draw the paths (reference point and CoG, coloured by behaviour) as SVG; for a closed
     /// automaton, a phase portrait of two variables (`--phase`).
-    #[arg(long, value_name = "FILE.svg")]
+    #[arg(help_heading = "Outputs", long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
     /// Draw v, ω, the reference point's speed and the distance to the goal against time as
     /// SVG, shaded by behaviour; for a closed automaton, its variables.
-    #[arg(long = "plot-series", value_name = "FILE.svg")]
+    #[arg(
+        help_heading = "Outputs",
+        long = "plot-series",
+        value_name = "FILE.svg"
+    )]
     pub plot_series: Option<PathBuf>,
     /// Write the replay page: one self-contained HTML file (world, path, the hexapod and its
     /// feet, a time slider, the automaton's graph, v/ω). Robot runs.
-    #[arg(long, value_name = "FILE.html")]
+    #[arg(help_heading = "Outputs", long, value_name = "FILE.html")]
     pub html: Option<PathBuf>,
     /// The automaton's parameter (m) drawn as each obstacle's safety circle (default: the
     /// scenario's `plot.safety_param`; none: no circles).
-    #[arg(long = "safety-param", value_name = "NAME")]
+    #[arg(help_heading = "Outputs", long = "safety-param", value_name = "NAME")]
     pub safety_param: Option<String>,
     /// Draw the body and feet on the `--plot` at the start, after each transition and every S
     /// seconds (positive; at most 1000 snapshots over the run).
-    #[arg(long = "plot-body", value_name = "S", allow_negative_numbers = true)]
+    #[arg(
+        help_heading = "Outputs",
+        long = "plot-body",
+        value_name = "S",
+        allow_negative_numbers = true
+    )]
     pub plot_body: Option<f64>,
     /// The two variables of a closed automaton's `--plot` (phase portrait): `X,Y`, each a real
     /// variable or a component `p.x`, `p.y` of a vector (default: the first two).
-    #[arg(long, value_name = "X,Y")]
+    #[arg(help_heading = "Outputs", long, value_name = "X,Y")]
     pub phase: Option<String>,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(help_heading = "Display", long)]
     pub quiet: bool,
     /// Each scenario `[params]` entry the automaton does not declare as a warning of its own,
     /// at its line (else one line names them all).
-    #[arg(long)]
+    #[arg(help_heading = "Display", long)]
     pub verbose: bool,
     /// The summary on stdout: human or JSON.
-    #[arg(long, value_enum, default_value_t = SummaryFormat::Human)]
+    #[arg(help_heading = "Display", long, value_enum, default_value_t = SummaryFormat::Human)]
     pub format: SummaryFormat,
     #[command(flatten)]
     pub exec: ExecArgs,
 }
 
+/// A real default as the help shows it: as messages write numbers (`1e-9`, not `0.000000001`).
+fn real(x: f64) -> String {
+    hexa_exec::fmt_real(x)
+}
+
 /// The executor's options as flags. Their defaults are `Options::default()`'s, shown in the
 /// help; a flag given is a setting of the command line ([`ExecArgs`]).
 #[derive(Debug, Args)]
+#[command(next_help_heading = "Executor and detectors")]
 struct ExecFlags {
     /// Jumps allowed at one instant before an `instantaneous-cycle` error (1 to 1000000).
     #[arg(long, default_value_t = Options::default().max_jumps, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_JUMPS_LIMIT)))]
     max_jumps: u32,
     /// Crossing times are located to this, s (positive, below dt).
-    #[arg(long, default_value_t = Options::default().event_tol_s, allow_negative_numbers = true)]
+    #[arg(long, default_value = real(Options::default().event_tol_s), allow_negative_numbers = true)]
     event_tol: f64,
     /// How far an invariant may be violated before it fails (finite, at least 0).
-    #[arg(long, default_value_t = CompileOptions::default().inv_tol, allow_negative_numbers = true)]
+    #[arg(long, default_value = real(CompileOptions::default().inv_tol), allow_negative_numbers = true)]
     inv_tol: f64,
     /// What the chattering detector does.
     #[arg(long, value_enum, default_value_t = default_chatter())]
@@ -190,7 +216,7 @@ struct ExecFlags {
     #[arg(long, value_enum, default_value_t = Options::default().stall.action.into())]
     on_stall: Action,
     /// The stall window, s: switching over this long with nothing moving is a stall (positive).
-    #[arg(long, value_name = "S", default_value_t = Options::default().stall.window_s,
+    #[arg(long, value_name = "S", default_value = real(Options::default().stall.window_s),
           allow_negative_numbers = true)]
     stall_window: f64,
     /// The fewest switches within the window that make a stall (at least 2).
@@ -199,7 +225,7 @@ struct ExecFlags {
     stall_switches: u32,
     /// How far a value may move, relative to its magnitude (absolute below 1), and still be
     /// standing still (at least 0).
-    #[arg(long, default_value_t = Options::default().stall.tol, allow_negative_numbers = true)]
+    #[arg(long, default_value = real(Options::default().stall.tol), allow_negative_numbers = true)]
     stall_tol: f64,
 }
 
