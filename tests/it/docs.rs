@@ -175,3 +175,64 @@ fn docs_blocks_are_recognised() {
     assert_eq!(expectation(&b[0].info), Some((Severity::Error, Code::Type)));
     assert_eq!(expectation("ha"), None);
 }
+
+/// The README's tutorial as written: each ```` ```ha ```` block after a `tutorial-file: PATH`
+/// marker is a run of lines of that file (the whole file, or the lines the fix changes), and each
+/// command of the `tutorial-commands` block, run in a fresh directory with its `examples/` paths
+/// read from the repository, exits with the code its comment starts with.
+#[test]
+fn docs_the_readme_tutorial_runs_as_written() {
+    let readme = std::fs::read_to_string(crate::at("README.md")).unwrap();
+    let mut files = 0;
+    for (at, _) in readme.match_indices("<!-- tutorial-file: ") {
+        let rest = &readme[at + "<!-- tutorial-file: ".len()..];
+        let path = &rest[..rest.find(" -->").unwrap()];
+        let fence = rest.find("```ha\n").unwrap() + "```ha\n".len();
+        let shown = &rest[fence..fence + rest[fence..].find("```").unwrap()];
+        let file = std::fs::read_to_string(crate::at(path)).unwrap();
+        let lines: Vec<&str> = file.lines().collect();
+        let want: Vec<&str> = shown.lines().collect();
+        assert!(
+            lines.windows(want.len()).any(|w| w == want),
+            "README shows lines that are not {path} as it is:\n{shown}"
+        );
+        files += 1;
+    }
+    assert_eq!(files, 2);
+    let start = readme.find("<!-- tutorial-commands -->").unwrap();
+    let end = readme.find("<!-- /tutorial-commands -->").unwrap();
+    let block = &readme[start..end];
+    let block = &block[block.find("```\n").unwrap() + 4..block.rfind("```").unwrap()];
+    let tmp = tempfile::tempdir().unwrap();
+    let mut ran = 0;
+    for line in block.lines() {
+        let (command, comment) = line.split_once('#').unwrap();
+        let expected: i32 = comment.trim().split(':').next().unwrap().parse().unwrap();
+        let words: Vec<&str> = command.split_whitespace().collect();
+        assert_eq!(words[0], "hexa", "{line}");
+        let args: Vec<std::ffi::OsString> = (words[1..].iter())
+            .map(|w| match w.starts_with("examples/") {
+                true => crate::at(w).into_os_string(),
+                false => w.into(),
+            })
+            .collect();
+        let (code, _, err) = crate::cli::output(
+            crate::cli::hexa()
+                .args(&args)
+                .current_dir(tmp.path()),
+        );
+        assert_eq!(code, expected, "{line}\n{err}");
+        ran += 1;
+    }
+    assert_eq!(ran, 5);
+    let csv = std::fs::read_to_string(tmp.path().join("room.csv")).unwrap();
+    assert!(csv.starts_with("t_s,behaviour,temp\n"), "{csv:.80}");
+    // Kept between 19 °C and 21 °C once heated (within a step's rise, 0.03 °C).
+    let temps: Vec<f64> = (csv.lines().skip(1))
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    let heated = temps.iter().position(|t| *t >= 19.0).unwrap();
+    assert!(temps[heated..].iter().all(|t| (18.97..=21.03).contains(t)));
+    let svg = std::fs::read_to_string(tmp.path().join("room.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("temp"));
+}
