@@ -1917,7 +1917,7 @@ fn is_account(line: &str) -> bool {
         .is_some_and(|(_, r)| r.starts_with(|c: char| c.is_ascii_digit()) && r.contains(" warning"))
 }
 
-/// The README's table of the searches left open over `automata/`, `examples/findings/` and
+/// docs/checker.md's table of the searches left open over `automata/`, `examples/findings/` and
 /// `tests/check/`, by code, from the account lines of one `hexa check` over them.
 fn open_searches_table(err: &str) -> String {
     use std::collections::BTreeMap;
@@ -2005,12 +2005,12 @@ fn check_readme_counts_the_open_searches() {
         "one account line per file: {err}"
     );
     let table = open_searches_table(&err);
-    let path = crate::at("README.md");
+    let path = crate::at("docs/checker.md");
     let readme = std::fs::read_to_string(&path).unwrap();
     let (begin, end) = ("<!-- open-searches -->\n", "<!-- /open-searches -->");
     let a = readme
         .find(begin)
-        .expect("the README's open-searches block")
+        .expect("docs/checker.md's open-searches block")
         + begin.len();
     let b = a + readme[a..].find(end).expect("its end");
     if std::env::var_os("HEXA_BLESS").is_some_and(|v| v == "1") {
@@ -2020,6 +2020,6 @@ fn check_readme_counts_the_open_searches() {
     assert_eq!(
         readme[a..b],
         table,
-        "the README's table of open searches (HEXA_BLESS=1 rewrites it)"
+        "docs/checker.md's table of open searches (HEXA_BLESS=1 rewrites it)"
     );
 }
