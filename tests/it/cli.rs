@@ -1145,7 +1145,10 @@ fn cli_completions_offer_finding_codes_after_explain() {
 fn cli_run_help_groups_its_options_and_writes_defaults_as_numbers() {
     let (code, text, err) = run(&["run", "--help"]);
     assert_eq!(code, 0, "{err}");
-    let at = |s: &str| text.find(s).unwrap_or_else(|| panic!("no `{s}` in\n{text}"));
+    let at = |s: &str| {
+        text.find(s)
+            .unwrap_or_else(|| panic!("no `{s}` in\n{text}"))
+    };
     assert!(at("\nInputs:\n") < at("--scenario <S.toml>"));
     assert!(at("\nOutputs:\n") < at("--out <FILE.csv>") && at("--scenario") < at("\nOutputs:"));
     assert!(at("\nDisplay:\n") < at("--quiet"));

@@ -216,11 +216,8 @@ fn docs_the_readme_tutorial_runs_as_written() {
                 false => w.into(),
             })
             .collect();
-        let (code, _, err) = crate::cli::output(
-            crate::cli::hexa()
-                .args(&args)
-                .current_dir(tmp.path()),
-        );
+        let (code, _, err) =
+            crate::cli::output(crate::cli::hexa().args(&args).current_dir(tmp.path()));
         assert_eq!(code, expected, "{line}\n{err}");
         ran += 1;
     }

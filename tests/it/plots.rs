@@ -569,6 +569,27 @@ fn a_transition_at_t0_is_drawn_at_the_start_and_no_safety_circle_is_guessed() {
         err.contains("plot.safety_param") && err.contains("keyed.toml:8"),
         "{err}"
     );
+    // With `--safety-param`, the scenario's key is not used: no warning that no circles are
+    // drawn, and the circles are the flag's.
+    let err = exits(
+        &[
+            "run",
+            &ha2,
+            "--scenario",
+            &keyed,
+            "--plot",
+            plot.to_str().unwrap(),
+            "--safety-param",
+            "d_safe",
+        ],
+        0,
+    );
+    assert!(
+        !err.contains("plot.safety_param") && !err.contains("no safety circles"),
+        "{err}"
+    );
+    let svg = std::fs::read_to_string(crate::at(&plot)).unwrap();
+    assert!(svg.contains("safety-circles") && svg.contains("safety distance d_safe = 0.15 m"));
 }
 
 #[test]
@@ -860,4 +881,76 @@ fn the_safety_circle_is_the_named_real_parameter_only() {
     );
     assert_eq!(hexa::sim::stats::safety_circle(&model, "on"), None);
     assert_eq!(hexa::sim::stats::safety_circle(&model, "r"), None);
+}
+
+/// The legend is as wide as its longest text: a long safety-parameter label ends inside the
+/// document (at 0.6 em a character, 11 px text, wider than DejaVu Sans's average), where a fixed
+/// 260 px column cut it off.
+#[test]
+fn the_legend_is_sized_from_its_text() {
+    let label = "d_safety_distance_of_the_obstacle_avoidance_behaviour = 0.2 m";
+    let plot = TrajectoryPlot {
+        title: "long".into(),
+        behaviours: vec!["a".into()],
+        cog_path: BehaviourPath {
+            points_global: vec![[-1.0, 0.0], [1.0, 0.0]],
+            behaviour: vec![0, 0],
+        },
+        obstacles_global: vec![[0.0, 0.5]],
+        safety_radius: 0.2,
+        safety_label: label.into(),
+        ..TrajectoryPlot::default()
+    };
+    let svg = trajectory_svg(&plot);
+    let width: f64 = attr(&svg[..svg.find('>').unwrap()], "width")
+        .unwrap()
+        .trim_end_matches("px")
+        .parse()
+        .unwrap();
+    let text = format!("obstacle, safety distance {label}");
+    let element = svg
+        .split("<text ")
+        .find(|e| e.contains(&text))
+        .expect("the safety entry");
+    let x: f64 = attr(&format!(" {element}"), "x").unwrap().parse().unwrap();
+    let end = x + 0.6 * 11.0 * text.chars().count() as f64;
+    assert!(
+        end <= width,
+        "text from {x} to {end} in a document {width} px wide"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("long.svg");
+    std::fs::write(&path, &svg).unwrap();
+    renders(&path);
+}
+
+/// A reset is a jump, not a flow: the bouncing ball's phase portrait (h, v) is broken at each
+/// bounce, where v jumps from −v to e·v, so no drawn segment joins a falling sample to a rising
+/// one near the ground.
+#[test]
+fn the_phase_portrait_breaks_its_line_at_a_reset() {
+    let tmp = tempfile::tempdir().unwrap();
+    let plot = tmp.path().join("ball.svg");
+    let args = [
+        "run",
+        "examples/findings/bouncing_ball.ha",
+        "--quiet",
+        "--phase",
+        "h,v",
+    ];
+    exits(
+        &[&args[..], &["--plot", plot.to_str().unwrap()]].concat(),
+        1,
+    );
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    let paths: Vec<&str> = svg
+        .split("<path ")
+        .filter(|e| e.starts_with("class=\"cog\""))
+        .collect();
+    assert_eq!(paths.len(), 1, "one behaviour, one path element");
+    let d = attr(&format!(" {}", paths[0]), "d").unwrap();
+    // The run bounces 10 times before the Zeno detector stops it: 11 pieces.
+    let pieces = d.matches('M').count();
+    assert!(pieces >= 11, "{pieces} pieces: {d:.300}");
+    renders(&plot);
 }

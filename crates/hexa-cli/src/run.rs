@@ -498,6 +498,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
         exec: args.exec.given.clone(),
         set: &args.set,
         noise_seed: args.noise_seed,
+        safety_param_given: args.safety_param.is_some(),
     };
     let config = match Config::resolve(&request) {
         Ok(c) => c,

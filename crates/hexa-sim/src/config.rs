@@ -122,6 +122,9 @@ pub struct Request<'a> {
     pub set: &'a [Override],
     /// `--noise-seed`: the seed of the run's noise, over the scenario's `[noise] seed`.
     pub noise_seed: Option<u64>,
+    /// `--safety-param` is given: the plots draw its circles, and the scenario's
+    /// `plot.safety_param` is not used (nor warned about).
+    pub safety_param_given: bool,
 }
 
 /// The scenario a run uses.
@@ -395,7 +398,8 @@ impl Config {
                 given.push((o, Origin::in_scenario(text, span), Place::Scenario));
             }
             if let Some(name) = &s.scenario.plot.safety_param {
-                if !s.embedded && !hexa_core::sema::param_names(file).any(|p| p == name) {
+                let used = !s.embedded && !req.safety_param_given;
+                if used && !hexa_core::sema::param_names(file).any(|p| p == name) {
                     let span = s.places.safety_param.clone().unwrap_or(0..0);
                     problems.push(unknown_safety_param(file, name, span));
                 }

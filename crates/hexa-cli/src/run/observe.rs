@@ -326,10 +326,18 @@ impl<'a> RunObserver<'a> {
         }
         if let (Some(f), Some([x, y])) = (&mut self.plot, phase) {
             let point = |i: usize| [vars.values[x][i], vars.values[y][i]];
-            let path = plot::BehaviourPath {
-                points_global: (0..vars.time_s.len()).map(point).collect(),
-                behaviour: modes.clone(),
-            };
+            // A reset is a jump, not a flow: an unusable sample after each row a reset
+            // followed breaks the line there.
+            let mut path = plot::BehaviourPath::default();
+            let mut jumps = vars.jumps.iter().peekable();
+            for (i, b) in modes.iter().enumerate().take(vars.time_s.len()) {
+                path.points_global.push(point(i));
+                path.behaviour.push(*b);
+                if jumps.next_if(|j| **j == i).is_some() {
+                    path.points_global.push([f64::NAN; 2]);
+                    path.behaviour.push(*b);
+                }
+            }
             let name = |b: usize| &model.behaviours[b].name;
             let transitions = vars
                 .transitions
@@ -463,6 +471,11 @@ pub struct VariableTracks {
     /// and when, s.
     pub transitions: Vec<(usize, usize, usize)>,
     pub transition_times_s: Vec<f64>,
+    /// Whether each edge resets a variable (its transition is a jump of the state).
+    edge_resets: Vec<bool>,
+    /// The rows after which a transition reset a variable: the state jumped between them and
+    /// the next row.
+    pub jumps: Vec<usize>,
 }
 
 impl VariableTracks {
@@ -493,6 +506,8 @@ impl VariableTracks {
             behaviour: Vec::new(),
             transitions: Vec::new(),
             transition_times_s: Vec::new(),
+            edge_resets: model.edges.iter().map(|e| !e.resets.is_empty()).collect(),
+            jumps: Vec::new(),
         }
     }
 
@@ -548,6 +563,9 @@ impl Observer<()> for VariableTracks {
             let row = self.time_s.len().saturating_sub(1);
             self.transitions.push((row, t.from.index(), t.to.index()));
             self.transition_times_s.push(t.t_s);
+            if self.edge_resets[t.edge.index()] && self.jumps.last() != Some(&row) {
+                self.jumps.push(row);
+            }
         }
     }
 }

@@ -414,7 +414,8 @@ fn open_svg(width: f64, height: f64, title: &str) -> String {
 /// Each run also holds the first sample of the next, so that the drawn path has no gaps; a run
 /// that covers less than four tolerances when the next behaviour starts is continued instead
 /// (the switch could not be seen), so that fast switching draws in the colour of the behaviour
-/// that started it. Unusable samples are left out.
+/// that started it. Unusable samples are left out, and break the line: the samples either side
+/// of one are not joined (a phase portrait's jumps are marked so).
 fn pixel_runs(
     path: &BehaviourPath,
     map: &impl Fn([f64; 2]) -> [f64; 2],
@@ -422,12 +423,15 @@ fn pixel_runs(
 ) -> Vec<(usize, Vec<[f64; 2]>)> {
     let mut runs: Vec<(usize, Vec<[f64; 2]>)> = Vec::new();
     let min_extent = 4.0 * tol;
+    let mut broken = false;
     for (p, b) in path.points_global.iter().zip(&path.behaviour) {
         if !usable2(*p) {
+            broken = true;
             continue;
         }
         let q = map(*p);
         match runs.last_mut() {
+            _ if std::mem::take(&mut broken) => runs.push((*b, vec![q])),
             Some((last, points)) if *last == *b => points.push(q),
             Some((_, points)) => {
                 let o = points[0];
@@ -735,7 +739,14 @@ pub fn trajectory_svg(plot: &TrajectoryPlot) -> String {
     let legend_left = frame.left + pw + 30.0;
     let rows = used.len() + keyed.len() + 9;
     let legend_h = 30.0 + 20.0 * rows as f64;
-    let total_w = legend_left + 260.0;
+    let safety_text = format!("obstacle, safety distance {}", plot.safety_label);
+    let texts = (used.iter().map(|b| behaviour_name(&plot.behaviours, *b)))
+        .chain(keyed.iter().map(|(k, text)| format!("{k}  {text}")))
+        .chain([
+            safety_text,
+            "body; feet in support, in transfer".to_string(),
+        ]);
+    let total_w = legend_left + legend_width(texts);
     let total_h = (frame.top + ph + 55.0).max(frame.top + legend_h);
 
     let mut svg = open_svg(total_w, total_h, &plot.title);
@@ -921,6 +932,14 @@ fn draw_snapshots(svg: &mut String, frame: &Frame, snapshots: &[BodySnapshot]) {
         svg,
         r##"<g class="snapshots"><path d="{body}" fill="#d0d8e8" fill-opacity="0.5" stroke="#334" stroke-width="0.8"/><path d="{legs}" fill="none" stroke="#556" stroke-width="0.6"/><path class="stance" d="{stance}" stroke="#333" stroke-width="4.4" stroke-linecap="round"/><path class="swing" d="{swing}" stroke="#333" stroke-width="4.4" stroke-linecap="round"/><path d="{swing}" stroke="white" stroke-width="2.6" stroke-linecap="round"/></g>"##
     );
+}
+
+/// The width a legend of these entry texts takes, px: its symbols' column, the longest text at
+/// 11 px (a generous 0.62 em a character, so that no font's text runs past the edge) and a
+/// margin; at least 260.
+fn legend_width(texts: impl Iterator<Item = String>) -> f64 {
+    let longest = texts.map(|t| t.chars().count()).max().unwrap_or(0);
+    (30.0 + 0.62 * 11.0 * longest as f64 + 16.0).max(260.0)
 }
 
 /// A legend, a column of entries: a symbol and a text each.

@@ -1146,6 +1146,7 @@ impl Plan {
             exec: self.settings.exec.clone(),
             set,
             noise_seed: Some(seed),
+            safety_param_given: false,
         };
         let config = Config::resolve(&request).map_err(|error| RunError::Config {
             error: Box::new(error),
