@@ -41,6 +41,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sources = Sources {
         automaton: (&path, &src),
         scenario: scenario_path.as_deref().zip(scenario.as_deref()),
+        verbose: false,
     };
     let diagnostics = &config.loaded.diagnostics;
     eprint!(
