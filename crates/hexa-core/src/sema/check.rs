@@ -1353,15 +1353,6 @@ impl<'a> Checker<'a> {
     // ---- expressions ----------------------------------------------------------------------------
 
     fn unknown(&mut self, name: &Ident, what: &str) {
-        let outputs: Vec<&'a str> = (self.outputs.iter().copied())
-            .map(|o| o.name.name.as_str())
-            .collect();
-        let candidates: Vec<&'a str> = if what == "output" {
-            outputs.clone()
-        } else {
-            let builtins = ["t", "dwell", "pi"].into_iter();
-            self.scope.keys().copied().chain(builtins).collect()
-        };
         let message = if what.is_empty() {
             format!("there is no `{}` in this automaton", name.name)
         } else {
@@ -1373,13 +1364,28 @@ impl<'a> Checker<'a> {
             return;
         }
         self.suggestions_left -= 1;
+        let outputs: Vec<&'a str> = (self.outputs.iter().copied())
+            .map(|o| o.name.name.as_str())
+            .collect();
+        let candidates: Vec<&'a str> = if what == "output" {
+            outputs.clone()
+        } else {
+            let builtins = ["t", "dwell", "pi"].into_iter();
+            self.scope.keys().copied().chain(builtins).collect()
+        };
         if let Some(s) = closest(&name.name, candidates.into_iter()) {
             d = d.with_help(format!("did you mean `{s}`?"));
             // The suggestion explains why `s` looks unused: it is not reported so.
             self.suggested.insert(s);
         } else if what == "output" {
-            let listed: Vec<String> = outputs.iter().map(|o| format!("`{o}`")).collect();
-            d = d.with_help(match listed.len() {
+            // At most ten, so that the message stays short whatever the file.
+            let mut listed: Vec<String> = (outputs.iter().take(10))
+                .map(|o| format!("`{o}`"))
+                .collect();
+            if outputs.len() > 10 {
+                listed.push(format!("and {} more", outputs.len() - 10));
+            }
+            d = d.with_help(match outputs.len() {
                 0 => "this automaton declares no output: `output NAME: TYPE to PORT`".to_string(),
                 1 => format!("the output is {}", listed[0]),
                 _ => format!("the outputs are {}", listed.join(", ")),
