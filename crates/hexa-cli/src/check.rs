@@ -57,6 +57,10 @@ pub struct CheckArgs {
     /// ranges, which is no proof). Repeatable.
     #[arg(long, value_enum, value_name = "warnings|undecided")]
     pub deny: Vec<Deny>,
+    /// Each scenario `[params]` entry the automaton does not declare as a warning of its own,
+    /// at its line (else one line names them all).
+    #[arg(long)]
+    pub verbose: bool,
     #[command(flatten)]
     pub analysis: super::analysis::AnalysisArgs,
 }
@@ -119,6 +123,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
         let sources = Sources {
             automaton: (&name, &src),
             scenario: scenario_name.as_deref().zip(scenario.as_deref()),
+            verbose: args.verbose,
         };
         let request = Request {
             automaton: &src,
@@ -161,7 +166,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             let diagnostics = config.loaded.diagnostics.iter_mut();
             let problems = config.problems.iter_mut().map(|l| &mut l.diagnostic);
             for d in diagnostics.chain(problems) {
-                if !d.is_error() {
+                if d.is_warning() {
                     d.severity = hexa_diag::Severity::Error;
                     d.notes
                         .push("`--deny warnings` makes this warning an error".into());
@@ -173,7 +178,7 @@ pub fn run(args: CheckArgs) -> anyhow::Result<Exit> {
             config.loaded.diagnostics.iter().chain(problems)
         };
         let errors = all().filter(|d| d.is_error()).count();
-        let warnings = all().count() - errors;
+        let warnings = all().filter(|d| d.is_warning()).count();
         let text = sources.render(&config, &config.loaded.diagnostics, how, |_| true);
         findings(&mut out, &mut err, &text);
         if let (Ok(a), Format::Json) = (&analysed, args.format) {

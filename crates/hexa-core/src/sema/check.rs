@@ -47,8 +47,27 @@ enum Ctx {
     Initial,
 }
 
-/// The built-in names (docs/language.md, "Built-in names"), which no declaration may reuse.
+/// The built-in names (docs/language.md, "Built-in names"). A declaration of the same name, or
+/// of a built-in function's, shadows it (`shadowed-builtin`).
 pub const BUILTIN_NAMES: [&str; 4] = ["t", "dwell", "pi", "entry"];
+
+/// Every built-in name and function name: what a declaration can shadow.
+pub fn builtins() -> impl Iterator<Item = &'static str> {
+    BUILTIN_NAMES
+        .into_iter()
+        .chain(Func::ALL.iter().map(|f| f.name()))
+}
+
+/// What the built-in `name` is, if it is one.
+fn builtin_kind(name: &str) -> Option<&'static str> {
+    if Func::from_name(name).is_some() || name == "entry" {
+        Some("function")
+    } else if BUILTIN_NAMES.contains(&name) {
+        Some("name")
+    } else {
+        None
+    }
+}
 
 /// What a name of the one namespace is declared as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -63,8 +82,8 @@ pub enum DeclKind {
 }
 
 /// The one namespace of `file`, as the checker resolves names in it: each declared name, what it
-/// is and the span of its name where it is declared first (a later declaration of the name, or one
-/// of a built-in name, is a `duplicate` and enters nothing).
+/// is and the span of its name where it is declared first (a later declaration of the name is a
+/// `duplicate` and enters nothing; one of a built-in's name enters, and shadows the built-in).
 pub fn namespace(file: &ast::File) -> HashMap<&str, (DeclKind, Span)> {
     let mut checker = Checker::new(file, &[], PortTable::none());
     checker.declare();
@@ -117,6 +136,8 @@ pub(super) struct Checker<'a> {
     in_entry: bool,
     /// How many "did you mean" searches are left: each looks at every name.
     suggestions_left: usize,
+    /// The names an `unknown-name` suggested, which are not also reported `unused`.
+    suggested: std::collections::HashSet<&'a str>,
     /// The variable whose initial value is being typed, for the help of a name it cannot use.
     initial_of: Option<&'a str>,
 }
@@ -154,6 +175,7 @@ impl<'a> Checker<'a> {
             entries: Vec::new(),
             in_entry: false,
             suggestions_left: 64,
+            suggested: Default::default(),
             initial_of: None,
         }
     }
@@ -228,18 +250,6 @@ impl<'a> Checker<'a> {
                 ast::Item::Behaviour(x) => (&x.name, Decl::Behaviour(self.behaviours.len())),
                 ast::Item::Require(_) | ast::Item::Initial(_) | ast::Item::Edge(_) => continue,
             };
-            if BUILTIN_NAMES.contains(&name.name.as_str()) || Func::from_name(&name.name).is_some()
-            {
-                self.error(
-                    Diagnostic::error(
-                        Code::Duplicate,
-                        name.span,
-                        format!("`{}` is a built-in name", name.name),
-                    )
-                    .with_label("choose another name"),
-                );
-                continue;
-            }
             if let Some((prev, prev_span)) = self.scope.get(name.name.as_str()).copied() {
                 self.error(
                     Diagnostic::error(
@@ -252,6 +262,20 @@ impl<'a> Checker<'a> {
                     .with_note("every name is declared once, in a single namespace"),
                 );
                 continue;
+            }
+            if let Some(what) = builtin_kind(&name.name) {
+                self.error(
+                    Diagnostic::note(
+                        Code::ShadowedBuiltin,
+                        name.span,
+                        format!("`{}` shadows the built-in {what} `{}`", name.name, name.name),
+                    )
+                    .with_label(format!("in this file `{}` is {}", name.name, decl.what()))
+                    .with_note(format!(
+                        "the built-in `{}` cannot be used in this file; rename the declaration to use it",
+                        name.name
+                    )),
+                );
             }
             self.scope.insert(ident_str(name), (decl, name.span));
             match item {
@@ -1306,7 +1330,7 @@ impl<'a> Checker<'a> {
                 Decl::Guard(_) => "guard",
                 _ => continue,
             };
-            if name.starts_with('_') || written.contains(name) {
+            if name.starts_with('_') || written.contains(name) || self.suggested.contains(name) {
                 continue;
             }
             found.push((*span, kind, *name));
@@ -1329,7 +1353,6 @@ impl<'a> Checker<'a> {
     // ---- expressions ----------------------------------------------------------------------------
 
     fn unknown(&mut self, name: &Ident, what: &str) {
-        let candidates = self.scope.keys().copied().chain(["t", "dwell", "pi"]);
         let message = if what.is_empty() {
             format!("there is no `{}` in this automaton", name.name)
         } else {
@@ -1341,8 +1364,32 @@ impl<'a> Checker<'a> {
             return;
         }
         self.suggestions_left -= 1;
-        if let Some(s) = closest(&name.name, candidates) {
+        let outputs: Vec<&'a str> = (self.outputs.iter().copied())
+            .map(|o| o.name.name.as_str())
+            .collect();
+        let candidates: Vec<&'a str> = if what == "output" {
+            outputs.clone()
+        } else {
+            let builtins = ["t", "dwell", "pi"].into_iter();
+            self.scope.keys().copied().chain(builtins).collect()
+        };
+        if let Some(s) = closest(&name.name, candidates.into_iter()) {
             d = d.with_help(format!("did you mean `{s}`?"));
+            // The suggestion explains why `s` looks unused: it is not reported so.
+            self.suggested.insert(s);
+        } else if what == "output" {
+            // At most ten, so that the message stays short whatever the file.
+            let mut listed: Vec<String> = (outputs.iter().take(10))
+                .map(|o| format!("`{o}`"))
+                .collect();
+            if outputs.len() > 10 {
+                listed.push(format!("and {} more", outputs.len() - 10));
+            }
+            d = d.with_help(match outputs.len() {
+                0 => "this automaton declares no output: `output NAME: TYPE to PORT`".to_string(),
+                1 => format!("the output is {}", listed[0]),
+                _ => format!("the outputs are {}", listed.join(", ")),
+            });
         }
         self.error(d);
     }
@@ -1561,7 +1608,9 @@ impl<'a> Checker<'a> {
 
     fn name(&mut self, i: &Ident, span: Span, ctx: Ctx) -> Option<TExpr> {
         let mk = |kind, ty| Some(TExpr { kind, ty, span });
+        let declared = self.scope.contains_key(i.name.as_str());
         match i.name.as_str() {
+            _ if declared => {}
             "pi" => {
                 return mk(
                     TExprKind::Const(Value::Real(std::f64::consts::PI)),
@@ -1665,6 +1714,25 @@ impl<'a> Checker<'a> {
     }
 
     fn call(&mut self, func: &Ident, args: &[Expr], span: Span, ctx: Ctx) -> Option<TExpr> {
+        if let Some((d, decl_span)) = self.scope.get(func.name.as_str()).copied() {
+            for a in args {
+                self.expr(a, ctx);
+            }
+            let mut diag = Diagnostic::error(
+                Code::Type,
+                func.span,
+                format!("`{}` is {}, not a function", func.name, d.what()),
+            )
+            .with_secondary(decl_span, "declared here");
+            if builtin_kind(&func.name).is_some() {
+                diag = diag.with_note(format!(
+                    "this declaration shadows the built-in `{}`; rename it to call the built-in",
+                    func.name
+                ));
+            }
+            self.error(diag);
+            return None;
+        }
         if func.name == "entry" {
             let why = match ctx {
                 Ctx::Const => Some(
@@ -1712,25 +1780,16 @@ impl<'a> Checker<'a> {
             for a in args {
                 self.expr(a, ctx);
             }
-            match self.scope.get(func.name.as_str()).copied() {
-                Some((d, _)) => self.error(Diagnostic::error(
-                    Code::Type,
-                    func.span,
-                    format!("`{}` is {}, not a function", func.name, d.what()),
-                )),
-                None => {
-                    let mut d = Diagnostic::error(
-                        Code::UnknownName,
-                        func.span,
-                        format!("there is no function named `{}`", func.name),
-                    );
-                    let names = Func::ALL.iter().map(|f| f.name()).chain(["entry"]);
-                    if let Some(s) = closest(&func.name, names) {
-                        d = d.with_help(format!("did you mean `{s}`?"));
-                    }
-                    self.error(d);
-                }
+            let mut d = Diagnostic::error(
+                Code::UnknownName,
+                func.span,
+                format!("there is no function named `{}`", func.name),
+            );
+            let names = Func::ALL.iter().map(|f| f.name()).chain(["entry"]);
+            if let Some(s) = closest(&func.name, names) {
+                d = d.with_help(format!("did you mean `{s}`?"));
             }
+            self.error(d);
             return None;
         };
         let typed: Vec<Option<TExpr>> = args.iter().map(|a| self.expr(a, ctx)).collect();
