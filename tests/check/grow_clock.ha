@@ -4,7 +4,9 @@
 // t* = 1 / (1 − 1/4) = 4/3 s; `hexa run` stops it as Zeno there. The clock argument needs a
 // bound on the rate: w has none but the float format's, so no certificate may be given.
 //
-// Expected: `zeno` (witnessed, accumulation at t* ≈ 1.3333 s); no non-Zeno certificate.
+// Expected: `zeno` (witnessed, accumulation at t* ≈ 1.3333 s); no non-Zeno certificate;
+// `undefined-value` for each reset that multiplies `w` (witnessed: it overflows
+// where |w| > f64::MAX / 4).
 automaton grow_clock
 
 var c: real = 0

@@ -4,7 +4,9 @@
 // at t* = 8 · (1 + 1/2 + 1/4 + …) = 16 s; `hexa run` stops it as Zeno at t ≈ 16 s.
 // The rate r has no range: over floats it is below f64::MAX, which bounds nothing in the model.
 //
-// Expected: `zeno` (witnessed, accumulation at t* ≈ 16 s); no non-Zeno certificate.
+// Expected: `zeno` (witnessed, accumulation at t* ≈ 16 s); no non-Zeno certificate;
+// `undefined-value` for each reset that multiplies `r` (witnessed: it overflows
+// where |r| > f64::MAX / 2).
 automaton grow_heating
 
 var T: real = 18

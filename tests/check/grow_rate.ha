@@ -6,7 +6,9 @@
 // at least 5.5627e-309 s … at most 1.7977e308 per second"): a bound of the float format, not of
 // the model.
 //
-// Expected: `zeno` (witnessed, accumulation at t* ≈ 1.5 s); no non-Zeno certificate.
+// Expected: `zeno` (witnessed, accumulation at t* ≈ 1.5 s); no non-Zeno certificate;
+// `undefined-value` for each reset that multiplies `v` (witnessed: it overflows
+// where |v| > f64::MAX / 3).
 automaton grow_rate
 
 var x: real = 0

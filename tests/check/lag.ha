@@ -7,9 +7,8 @@
 // Expected: no `zeno` finding; the cycle rest -> work -> cool -> rest has a non-Zeno
 // certificate (proved, a clock: `lag` reset to -1 by `rest -> work`, the guard of
 // `cool -> rest` false until it has moved 2, rate at most 1 per second: min_round_s 2). No
-// `instantaneous-cycle` finding; its search is undecided within the budget (no two
-// consecutive guards exclude each other: it takes the three jumps in turn to see lag = -1
-// meet lag >= 1).
+// `instantaneous-cycle` finding, proved by a stretch of three edges (no two consecutive guards
+// exclude each other: it takes the three jumps in turn to see lag = -1 meet lag >= 1).
 automaton lag
 
 var lag: real = 0 in [-10, 10]

@@ -6,7 +6,9 @@
 //   t* = t0 + u0 (k + 2 e / g) / (1 - e) = 0.451524 + 4.429447 · 0.183099 / 0.2 = 4.506657 s
 // for g = 9.81 m/s², e = 0.8, k = 0.02 s per m/s.
 // Expected: `zeno` (witnessed, accumulation at t* ≈ 4.5067 s, ratio e = 0.8 per round of three
-// switches); no `chattering`, no `instantaneous-cycle`.
+// switches); no `chattering`, no `instantaneous-cycle` (proved by the stretch of the whole round
+// and its first guard once more: `fall -> squash` needs v < 0, and after the round v = e·u >= 0;
+// no pair of consecutive guards excludes, since at a subnormal impact speed k·u rounds to 0).
 automaton squash_ball
 
 param g = 9.81

@@ -1,6 +1,9 @@
 // Must flag `dead-edge` for `a -> never`, `shadowed-edge` for `a -> late` (then both
 // `unreachable-behaviour`), proved for every value of x and y: neither has a declared range.
-// The timer edge `a -> timer` is live: a run takes it at t = 100 s.
+// The timer edge `a -> timer` is live (t has no upper bound; a witness at t > 100, beyond t's
+// sample box of 60 s), and holds together with `a -> first` and `a -> late` there
+// (`overlapping-edges`, witnessed). `x * x` overflows for |x| > 1.3e154: the guard of
+// `a -> never` traps there (`undefined-value`, witnessed).
 automaton unbounded_dead_edge
 
 var x: real = 0

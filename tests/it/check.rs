@@ -296,6 +296,79 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[Code::DeadEdge, Code::UnreachableBehaviour],
         &[Code::RangeBroken],
     ),
+    // Rounds proved to take time by a stretch longer than two edges (`check_stretches_…`).
+    (
+        "stretch_clock",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    ("stretch_away", &[], &[Code::InstantaneousCycle, Code::Zeno]),
+    ("stretch_four", &[], &[Code::InstantaneousCycle, Code::Zeno]),
+    ("stretch_back", &[], &[Code::InstantaneousCycle, Code::Zeno]),
+    ("stretch_sign", &[], &[Code::InstantaneousCycle, Code::Zeno]),
+    (
+        "stretch_two_resets",
+        &[],
+        &[Code::InstantaneousCycle, Code::Zeno],
+    ),
+    // Answers that lie beyond the sample box (`check_witnesses_beyond_the_sample_box_…`).
+    (
+        "far_live_edge",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "far_negative",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "far_both",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "far_chain",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "far_timer",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    (
+        "far_dwell",
+        &[],
+        &[Code::DeadEdge, Code::UnreachableBehaviour, Code::Zeno],
+    ),
+    (
+        "far_vec2",
+        &[Code::UndefinedValue],
+        &[Code::DeadEdge, Code::UnreachableBehaviour],
+    ),
+    ("far_undefined", &[Code::UndefinedValue], &[Code::DeadEdge]),
+    ("far_overflow", &[Code::UndefinedValue], &[Code::Zeno]),
+    (
+        "far_overlap",
+        &[Code::OverlappingEdges],
+        &[Code::DeadEdge, Code::ShadowedEdge],
+    ),
+    (
+        "far_shadowed",
+        &[Code::OverlappingEdges],
+        &[
+            Code::DeadEdge,
+            Code::ShadowedEdge,
+            Code::UnreachableBehaviour,
+        ],
+    ),
+    ("far_sliding", &[Code::Chattering], &[Code::DeadEdge]),
+    (
+        "far_instant",
+        &[Code::InstantaneousCycle],
+        &[Code::DeadEdge],
+    ),
 ];
 
 #[test]
@@ -970,16 +1043,9 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
         r.diagnostics
     );
     assert!(with_code(&r, Code::UnreachableBehaviour).is_empty());
-    // That the guard cannot hold where x is sampled is listed, as no proof.
-    let dead = searches(&r, Code::DeadEdge);
-    assert_eq!(dead.len(), 1, "{:#?}", r.searches);
-    assert_eq!(dead[0].standing, Standing::Sampled);
-    let ranges: Vec<(&str, f64, f64)> = dead[0]
-        .sampled
-        .iter()
-        .map(|s| (s.name.as_str(), s.lo, s.hi))
-        .collect();
-    assert_eq!(ranges, [("x", -100.0, 100.0)]);
+    // The guard cannot hold where x is sampled; a point beyond, x > 1000, decides the search.
+    assert!(searches(&r, Code::DeadEdge).is_empty(), "{:#?}", r.searches);
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
     // A run takes the edge at t = 1000 s: x = t (RK4 is exact here), the crossing is located to
     // event_tol = 1e-9 s; 1e-6 s leaves room for the rounding of t.
     let src = std::fs::read_to_string(crate::at(path)).unwrap();
@@ -1236,20 +1302,14 @@ fn check_absence_of_chattering_is_proved_with_a_certificate() {
 #[test]
 fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
     // Sliding exists where y > 200, outside y's sampled range: inside it the proof holds,
-    // over the whole line it cannot; no witness is sampled there. No proof, and it says on
-    // which ranges it rests.
+    // over the whole line it cannot; the witness search widened beyond the sample box finds
+    // it there (`check_witnesses_beyond_the_sample_box_decide_what_rested_on_it`).
     let path = "tests/check/sliding_far_away.ha";
     let r = analyse(path);
-    assert!(with_code(&r, Code::Chattering).is_empty());
-    let s = chattering_search(&r, path, "left", "right");
-    assert_eq!(s.standing, Standing::Sampled, "{s:#?}");
-    let ranges: Vec<(&str, f64, f64)> = s
-        .sampled
-        .iter()
-        .map(|r| (r.name.as_str(), r.lo, r.hi))
-        .collect();
-    assert_eq!(ranges, [("y", -100.0, 100.0)]);
-    // Declared wide enough, the sliding at y > 200 is witnessed: the proof was right to fail.
+    let d = with_code(&r, Code::Chattering);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    assert!(real(witness(d[0]), "y") > 200.0, "{d:#?}");
+    // Declared wide enough, the sliding at y > 200 is witnessed the same way.
     let src = std::fs::read_to_string(crate::at(path))
         .unwrap()
         .replace("var y: real = 0\n", "var y: real = 0 in [-300, 300]\n");
@@ -1396,12 +1456,28 @@ fn hexa_check(args: &[&str]) -> Ran {
     hexa(&[&["check"], args].concat())
 }
 
+/// An automaton one of whose searches rests on the sampled ranges: `a -> b` holds only for x
+/// in (2499, 2500], beyond x's sample box [-100, 100], next to where its `sqrt` traps (x >
+/// 2500), a band too thin for the witness search widened beyond the box within the default
+/// budget; the proof over every finite x fails, since the band is there. Written into `dir`.
+fn rests_on_the_sample_box(dir: &std::path::Path) -> String {
+    let path = dir.join("thin_far_band.ha");
+    std::fs::write(
+        &path,
+        "automaton thin_far_band\n\nvar x: real = 0\n\nbehaviour a { der x = 1 }\nbehaviour b { der x = 0 }\n\ninitial a\n\na -> b when sqrt(2500 - x) < 1\n",
+    )
+    .unwrap();
+    path.display().to_string()
+}
+
 #[test]
 fn check_cli_ends_each_file_with_its_account() {
+    let dir = tempfile::tempdir().unwrap();
+    let far = rests_on_the_sample_box(dir.path());
     let (code, _, err) = hexa_check(&[
         "tests/check/needs_budget.ha",
         "tests/check/timer.ha",
-        "tests/check/sliding_far_away.ha",
+        &far,
         "tests/ui/cycle.ha",
     ]);
     assert_eq!(code, 2, "{err}");
@@ -1414,7 +1490,7 @@ fn check_cli_ends_each_file_with_its_account() {
         [
             "tests/check/needs_budget.ha: 0 errors, 0 warnings; 1 search not decided within the budget (dead-edge 1): `hexa check --explain CODE tests/check/needs_budget.ha` lists them",
             "tests/check/timer.ha: 0 errors, 0 warnings; every search decided",
-            "tests/check/sliding_far_away.ha: 0 errors, 0 warnings; 1 search not decided within the budget (zeno 1), 2 rest on the sampled ranges (dead-edge 1, chattering 1): `hexa check --explain CODE tests/check/sliding_far_away.ha` lists them",
+            &format!("{far}: 0 errors, 1 warning; 1 rests on the sampled ranges (dead-edge 1): `hexa check --explain CODE {far}` lists them"),
             "tests/ui/cycle.ha: 3 errors, 0 warnings; not analysed: the file has errors",
         ],
         "{err}"
@@ -1455,10 +1531,12 @@ fn check_cli_deny_undecided_makes_open_searches_errors() {
     let args = [&args[..], &["--deny", "warnings"]].concat();
     assert_eq!(hexa_check(&args).0, 1);
     // What rests on the sampled ranges is no proof: it counts as undecided.
-    let (code, _, err) = hexa_check(&["tests/check/sliding_far_away.ha", "--deny", "undecided"]);
+    let dir = tempfile::tempdir().unwrap();
+    let far = rests_on_the_sample_box(dir.path());
+    let (code, _, err) = hexa_check(&[&far, "--deny", "undecided"]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("error[chattering]") && err.contains("rests on the sampled ranges"),
+        err.contains("error[dead-edge]") && err.contains("rests on the sampled ranges"),
         "{err}"
     );
     // A file where every search is decided passes.
@@ -1470,12 +1548,9 @@ fn check_cli_deny_undecided_makes_open_searches_errors() {
 
 #[test]
 fn check_cli_json_carries_open_searches_as_their_own_kind() {
-    let (code, out, _) = hexa_check(&[
-        "--format",
-        "json",
-        "tests/check/needs_budget.ha",
-        "tests/check/sliding_far_away.ha",
-    ]);
+    let dir = tempfile::tempdir().unwrap();
+    let far = rests_on_the_sample_box(dir.path());
+    let (code, out, _) = hexa_check(&["--format", "json", "tests/check/needs_budget.ha", &far]);
     assert_eq!(code, 0);
     let lines: Vec<serde_json::Value> = out
         .lines()
@@ -1485,7 +1560,7 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
         .iter()
         .all(|j| j["kind"] == "search" || j["kind"] == "finding"));
     let open: Vec<&serde_json::Value> = lines.iter().filter(|j| j["kind"] == "search").collect();
-    assert_eq!(open.len(), 1 + 3, "{open:#?}");
+    assert_eq!(open.len(), 1 + 1, "{open:#?}");
     let s = open[0];
     assert_eq!(s["file"], "tests/check/needs_budget.ha");
     assert_eq!(
@@ -1498,14 +1573,12 @@ fn check_cli_json_carries_open_searches_as_their_own_kind() {
     );
     assert_eq!(s["subject"], "the guard of `a -> b` cannot hold in `a`");
     assert!(s["witness"].is_null() && s["certificate"].is_null());
-    let ch = open
-        .iter()
-        .find(|j| j["code"] == "chattering")
-        .expect("the chattering search");
-    assert_eq!(ch["standing"], "rests-on-sampled-ranges");
+    let dead = open[1];
+    assert_eq!(dead["code"], "dead-edge");
+    assert_eq!(dead["standing"], "rests-on-sampled-ranges");
     assert_eq!(
-        ch["sampled"],
-        serde_json::json!([{"name": "y", "lo": -100.0, "hi": 100.0}])
+        dead["sampled"],
+        serde_json::json!([{"name": "x", "lo": -100.0, "hi": 100.0}])
     );
 }
 
@@ -2022,4 +2095,178 @@ fn check_readme_counts_the_open_searches() {
         table,
         "the README's table of open searches (HEXA_BLESS=1 rewrites it)"
     );
+}
+
+/// The cycles whose rounds only a stretch of more than two edges proves to take time.
+const STRETCHES: &[&str] = &[
+    "stretch_clock",
+    "stretch_away",
+    "stretch_four",
+    "stretch_back",
+    "stretch_sign",
+    "stretch_two_resets",
+    "lag",
+    "squash_ball",
+];
+
+#[test]
+fn check_stretches_of_a_round_prove_it_takes_time() {
+    // No two consecutive guards exclude each other in these cycles; a longer stretch of the
+    // round does (a reset that a guard two or three edges on excludes, or the first guard once
+    // more): the certificate names the edges fired between.
+    for name in STRETCHES {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        let found = searches(&r, Code::InstantaneousCycle);
+        assert_eq!(found.len(), 1, "{name}: {found:#?}");
+        assert_eq!(found[0].standing, Standing::Proved, "{name}: {found:#?}");
+        let Some(Certificate::CycleTakesTime {
+            cycle,
+            first,
+            between,
+            next,
+        }) = &found[0].certificate
+        else {
+            panic!("{name}: {found:#?}")
+        };
+        assert!(!between.is_empty(), "{name}: {found:#?}");
+        // At most the whole round between the first edge and the last (back to the first).
+        let edges = cycle.len() - 1;
+        assert!(between.len() < edges, "{name}: {between:?}");
+        assert!(!first.is_empty() && !next.is_empty(), "{name}");
+        // Every other search decided (lag and the ball break declared ranges: those stand
+        // as witnessed `range-broken` findings or open range searches, not counted here).
+        let open: Vec<&Search> = r
+            .searches
+            .iter()
+            .filter(|s| !s.standing.is_decided() && s.code != Code::RangeBroken)
+            .collect();
+        assert!(open.is_empty(), "{name}: {open:#?}");
+    }
+    // The round back to its first guard: `a -> b` needs v < -1 and sets v := 0.
+    let r = analyse("tests/check/stretch_back.ha");
+    let s = searches(&r, Code::InstantaneousCycle);
+    assert!(
+        matches!(&s[0].certificate, Some(Certificate::CycleTakesTime { first, between, next, .. })
+            if first == "a -> b" && next == "a -> b" && between == &["b -> c", "c -> a"]),
+        "{s:#?}"
+    );
+    // The non-Zeno certificates, each a clock: (variable, reset value, least round in s).
+    for (name, var, k, round) in [
+        ("stretch_clock", "c", 0.0, 2.0),
+        ("stretch_away", "z", 5.0, 1.0),
+        ("stretch_four", "m", -3.0, 3.0),
+        ("stretch_back", "v", 0.0, 1.0),
+        ("stretch_two_resets", "w", 0.0, 1.0),
+    ] {
+        let (v, value, travel, rate, t) = clock_certificate(&format!("tests/check/{name}.ha"));
+        assert_eq!((v.as_str(), value, rate), (var, k, 1.0), "{name}");
+        // The bisection stops within 2⁻²⁰ of the room it searched (60 s at rate 1).
+        assert!(
+            (travel - round).abs() < 1e-3 && t <= round,
+            "{name}: {travel} {t}"
+        );
+    }
+}
+
+/// Every search of `tests/check/{name}.ha` decided, the report returned.
+fn decided(name: &str) -> Report {
+    let r = analyse(&format!("tests/check/{name}.ha"));
+    let open: Vec<&Search> = r
+        .searches
+        .iter()
+        .filter(|s| !s.standing.is_decided())
+        .collect();
+    assert!(open.is_empty(), "{name}: {open:#?}");
+    r
+}
+
+#[test]
+fn check_witnesses_beyond_the_sample_box_decide_what_rested_on_it() {
+    // Live edges whose guards hold only beyond the sample boxes ([-100, 100] per real,
+    // [-10, 10] per position axis, t and dwell up to the horizon, 60 s): no dead edge and no
+    // unreachable behaviour, where the search once rested on the sampled ranges.
+    for name in [
+        "far_live_edge",
+        "far_negative",
+        "far_both",
+        "far_chain",
+        "far_timer",
+        "far_dwell",
+        "far_vec2",
+        "unbounded_far_edge",
+    ] {
+        let r = decided(name);
+        for code in [Code::DeadEdge, Code::UnreachableBehaviour] {
+            assert!(
+                with_code(&r, code).is_empty(),
+                "{name}: {:#?}",
+                r.diagnostics
+            );
+        }
+    }
+    // Findings whose witnesses lie out there, each checked with the exact machine.
+    let r = decided("far_undefined");
+    let d = with_code(&r, Code::UndefinedValue);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    assert!(real(witness(d[0]), "x") > 2500.0, "{d:#?}");
+    let r = decided("far_overflow");
+    let d = with_code(&r, Code::UndefinedValue);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    // 1e300 · v overflows where |v| > f64::MAX / 1e300.
+    assert!(real(witness(d[0]), "v").abs() > f64::MAX / 1e300, "{d:#?}");
+    let r = decided("far_vec2");
+    let d = with_code(&r, Code::UndefinedValue);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    let p = vec2(witness(d[0]), "p");
+    assert!(p[0].hypot(p[1]).is_infinite(), "{p:?}");
+    let r = decided("far_overlap");
+    let d = with_code(&r, Code::OverlappingEdges);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    assert!(d[0].witnesses.iter().all(|w| {
+        let x = real(w, "x");
+        x > 200.0 && x < 300.0
+    }));
+    let r = decided("far_shadowed");
+    let d = with_code(&r, Code::OverlappingEdges);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    assert!(d[0]
+        .witnesses
+        .iter()
+        .all(|w| real(w, "x") > 800.0 && real(w, "y") < 0.0));
+    // Sliding only where z < -500, confirmed by a run from the witness.
+    for (name, var, beyond) in [
+        ("far_sliding", "z", -500.0),
+        ("sliding_far_away", "y", 200.0),
+    ] {
+        let r = decided(name);
+        let d = with_code(&r, Code::Chattering);
+        assert_eq!(d.len(), 1, "{name}: {:#?}", r.diagnostics);
+        let w = witness(d[0]);
+        let v = real(w, var);
+        assert!(
+            v.abs() > beyond.abs() && v.signum() == beyond.signum(),
+            "{name}: {w:?}"
+        );
+        assert!(real(w, "x").abs() < 1e-9, "{name}: {w:?}");
+        assert!(run(w).confirmed, "{name}: {w:?}");
+    }
+    // An instantaneous cycle where x > 1000, confirmed by a run from the witness.
+    let r = decided("far_instant");
+    let d = with_code(&r, Code::InstantaneousCycle);
+    assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
+    let w = witness(d[0]);
+    assert!(real(w, "x") > 1000.0 && run(w).confirmed, "{w:?}");
+    // The growing rates: each reset overflows far out, a point the run's Zeno approaches.
+    for (name, var) in [
+        ("grow_rate", "v"),
+        ("grow_heating", "r"),
+        ("grow_clock", "w"),
+    ] {
+        let r = decided(name);
+        let d = with_code(&r, Code::UndefinedValue);
+        assert!(!d.is_empty(), "{name}: {:#?}", r.diagnostics);
+        for d in d {
+            assert!(real(witness(d), var).abs() > 1e300, "{name}: {d:#?}");
+        }
+    }
 }

@@ -539,9 +539,10 @@ fn shapes() -> BTreeMap<String, String> {
         (
             "cycle-takes-time",
             Certificate::CycleTakesTime {
-                cycle: cycle(),
+                cycle: ["a", "b", "c", "a"].map(String::from).to_vec(),
                 first: "a -> b".into(),
-                next: "b -> a".into(),
+                between: vec!["b -> c".into()],
+                next: "c -> a".into(),
             },
         ),
     ];

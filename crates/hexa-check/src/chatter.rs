@@ -33,7 +33,14 @@ fn check(sp: &Space, a: BehaviourId, e1: EdgeId, x: &[f64]) -> Option<Sliding> {
     surface::filippov(&sp.dy, sp.model, a, e1, &f).map(|f| Sliding { x: x.to_vec(), f })
 }
 
-fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -> Option<Sliding> {
+fn search(
+    sp: &Space,
+    cx: &mut Ctx,
+    rng: &mut Rng,
+    a: BehaviourId,
+    e1: EdgeId,
+    scale: f64,
+) -> Option<Sliding> {
     let code = &sp.code.edges[e1.index()].guard;
     let atoms = comparisons(code);
     if atoms.is_empty() {
@@ -41,7 +48,11 @@ fn search(sp: &Space, cx: &mut Ctx, rng: &mut Rng, a: BehaviourId, e1: EdgeId) -
     }
     cx.count_search();
     for _ in 0..cx.options.samples {
-        let x0 = sp.sample(rng);
+        let x0 = if scale > 1.0 {
+            sp.sample_widened(rng, scale)
+        } else {
+            sp.sample(rng)
+        };
         for &pc in &atoms {
             if sp.out_of_time() {
                 return None;
@@ -138,11 +149,22 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
             );
             continue;
         }
-        let witness = e12
-            .iter()
-            .map(|&e| (a, e))
-            .chain(e21.iter().map(|&e| (b, e)))
-            .find_map(|(from, e1)| search(sp, cx, rng, from, e1).map(|w| (from, e1, w)));
+        // Inside the sample box; where the proof failed only outside it, out there too (the
+        // box widened by 10^k, k = 1, 2, 4, …, 256, then every finite number).
+        let scales: Vec<f64> = std::iter::once(1.0)
+            .chain(
+                (proof.found == Found::Sampled)
+                    .then(|| (0..=9).map(|i| 10f64.powi(1 << i)))
+                    .into_iter()
+                    .flatten(),
+            )
+            .collect();
+        let witness = scales.iter().find_map(|&scale| {
+            e12.iter()
+                .map(|&e| (a, e))
+                .chain(e21.iter().map(|&e| (b, e)))
+                .find_map(|(from, e1)| search(sp, cx, rng, from, e1, scale).map(|w| (from, e1, w)))
+        });
         let Some((from, e1, w)) = witness else {
             let subject = format!(
                 "`{an}` ⇄ `{bn}`: no sliding point found among {} sampled surface points per comparison, and none proved absent",

@@ -901,6 +901,25 @@ impl<'a> Space<'a> {
             .collect()
     }
 
+    /// A random point of the sample box widened by `scale` about its middle, within the domain,
+    /// in each slot whose domain is larger and is no broken declared range (`beyond_sample`'s
+    /// slots): where a proof over the domain failed, witnesses may lie out there.
+    pub fn sample_widened(&self, rng: &mut Rng, scale: f64) -> Vec<f64> {
+        let mut x = self.sample(rng);
+        for (s, v) in x.iter_mut().enumerate() {
+            let (b, d) = (self.sampled[s], self.base[s]);
+            if self.boolean[s] || self.broken[s] || b == d {
+                continue;
+            }
+            let (c, half) = (0.5 * b.lo + 0.5 * b.hi, (0.5 * b.width()).max(1.0) * scale);
+            let (lo, hi) = ((c - half).max(d.lo), (c + half).min(d.hi));
+            // Not lo + (hi - lo)·u: the width of every finite number overflows.
+            let u = rng.unit();
+            *v = lo * (1.0 - u) + hi * u;
+        }
+        x
+    }
+
     /// A sample where points lie near each other: guards of a robot compare distances
     /// between positions (the goal, the sensed obstacle, the reference point) with the
     /// automaton's constants, thin sets that a uniform sample of a wide box misses. The
@@ -1315,8 +1334,66 @@ impl<'a> Space<'a> {
         }
         match self.prove(start, relevant, budget.boxes, test) {
             Found::Never => Found::Never,
-            _ if local.is_some() => Found::Sampled,
-            other => other,
+            _ => match &local {
+                Some(local) => {
+                    match self.beyond_sample(start, local, relevant, budget, test, &mut moved) {
+                        Some(y) => back(&y).map_or(Found::Sampled, Found::Witness),
+                        None => Found::Sampled,
+                    }
+                }
+                None => Found::Budget,
+            },
+        }
+    }
+
+    /// A witness outside the sample box, where the proof over the whole domain did not finish:
+    /// the witness search again on the sample box widened by `10^k` (k = 1, 2, 4, …, 256) in
+    /// each relevant slot whose domain is larger and is no broken declared range (a point
+    /// outside a range the file can break is left to `ranges`), at most a quarter of the
+    /// budget each, the last pass (k = 512) over the whole domain. `None` when none finds one.
+    fn beyond_sample(
+        &self,
+        start: &[Interval],
+        local: &[Interval],
+        relevant: &[bool],
+        budget: Budget,
+        test: &mut dyn FnMut(&[Interval]) -> Tri,
+        holds: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Option<Vec<f64>> {
+        let wide: Vec<usize> = (0..local.len())
+            .filter(|&s| relevant[s] && !self.broken[s] && local[s] != start[s])
+            .collect();
+        if wide.is_empty() {
+            return None;
+        }
+        let pass = Budget {
+            boxes: (budget.boxes / 4).max(1),
+            ..budget
+        };
+        let mut k = 1i32;
+        loop {
+            let scale = 10f64.powi(k);
+            let mut bx = local.to_vec();
+            let mut whole = true;
+            for &s in &wide {
+                let (c, half) = (
+                    0.5 * local[s].lo + 0.5 * local[s].hi,
+                    (0.5 * local[s].width()).max(1.0) * scale,
+                );
+                let (lo, hi) = ((c - half).max(start[s].lo), (c + half).min(start[s].hi));
+                whole &= lo == start[s].lo && hi == start[s].hi;
+                bx[s] = Interval::new(lo, hi);
+            }
+            if self.out_of_time() {
+                return None;
+            }
+            if let Found::Witness(y) = self.witness_search(&bx, relevant, pass, test, holds) {
+                return Some(y);
+            }
+            if whole {
+                return None;
+            }
+            k *= 2;
         }
     }
 

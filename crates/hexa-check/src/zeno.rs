@@ -3,8 +3,8 @@
 //! The cycles of the graph of live edges are enumerated (at most `MAX_CYCLES`, of at most
 //! `MAX_LEN` edges). For each cycle:
 //! - *instantaneous*: if two consecutive edges cannot fire at one instant (the guard of the
-//!   second cannot hold right after the first's resets; proved by interval search), the cycle
-//!   takes time. Otherwise a point where every guard holds in turn, resets included, is searched
+//!   second cannot hold right after the first's resets; proved by interval search), or a longer
+//!   stretch of the round cannot (each guard in turn, resets applied), the cycle takes time. Otherwise a point where every guard holds in turn, resets included, is searched
 //!   for and replayed with the exact machine for `max_jumps` (64) jumps; the executor started there
 //!   confirms it with its `instantaneous-cycle` error.
 //! - *non-Zeno certificate*: a positive lower bound on the dwell in one behaviour of the cycle
@@ -547,10 +547,12 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             rate = Some(rate.map_or(r, |o| o.hull(r)));
         }
         let Some(rate) = rate else { continue };
-        if rate.maybe_nonfinite() || rate.contains(0.0) {
+        // One way: a behaviour where it holds still only slows the travel (`z := 5` … `z < 4`
+        // with z' = 0 on the way and -1 after); but it must move somewhere.
+        if rate.maybe_nonfinite() || (rate.lo < 0.0 && rate.hi > 0.0) || rate.mag() == 0.0 {
             continue;
         }
-        let up = rate.lo > 0.0;
+        let up = rate.hi > 0.0;
         let fastest = rate.mag();
         // The edges of the cycle whose guard cannot hold until v has moved D from k.
         for &(b, e) in c {
@@ -609,8 +611,9 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
 
 /// Whether cycle `c` can fire at one instant without end.
 enum Instant {
-    /// Right after the first edge fires, the second's guard cannot hold (proved).
-    TakesTime(EdgeId, EdgeId),
+    /// Right after the first edge fires, and the edges of the list after it in turn, the last
+    /// one's guard cannot hold (proved).
+    TakesTime(EdgeId, Vec<EdgeId>, EdgeId),
     /// A point where every guard holds in turn, resets applied, for 64 jumps.
     Witness(Vec<f64>),
     /// No witness, and the first edge pair that cannot fire at one instant inside the sample
@@ -644,10 +647,40 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
                     Question::Empty(pred.to_vec()),
                     None,
                 );
-                return Instant::TakesTime(e, e2);
+                return Instant::TakesTime(e, Vec::new(), e2);
             }
             Found::Sampled if sampled.is_none() => sampled = Some((e, e2, sp.relevant(&pred))),
             _ => {}
+        }
+    }
+    // Longer stretches of the round, up to the whole of it and back to the first guard: a
+    // reset whose value a guard further on excludes (`lag := -1` … `lag >= 1`, with an edge
+    // between that does not touch it).
+    for len in 3..=k + 1 {
+        for i in 0..k {
+            let (b, e) = c[i];
+            let mut pred = vec![Step::Inv(b)];
+            let mut between = Vec::new();
+            for j in 0..len {
+                let ej = c[(i + j) % k].1;
+                pred.push(Step::Guard(ej, true));
+                if j + 1 < len {
+                    pred.push(Step::Jump(ej));
+                    if j > 0 {
+                        between.push(ej);
+                    }
+                }
+            }
+            let last = c[(i + len - 1) % k].1;
+            cx.count_search();
+            if sp.search(&pred, &sp.base, budget, 0, rng) == Found::Never {
+                let span = sp.model.edges[last.index()].span;
+                cx.claim(sp, Kind::CycleTakesTime, span, Question::Empty(pred), None);
+                return Instant::TakesTime(e, between, last);
+            }
+            if sp.out_of_time() {
+                break;
+            }
         }
     }
     let mut pred = vec![Step::Inv(c[0].0)];
@@ -731,11 +764,12 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
         // instantaneous cycle's witness), which is reported as well.
         let mut instant = false;
         match instantaneous(sp, cx, rng, c) {
-            Instant::TakesTime(e, next) => cx.record(
+            Instant::TakesTime(e, between, next) => cx.record(
                 Search::new(Code::InstantaneousCycle, first.span, Standing::Proved, &text)
                     .with_certificate(Certificate::CycleTakesTime {
                         cycle: names.clone(),
                         first: model.edge_label(e),
+                        between: between.iter().map(|&b| model.edge_label(b)).collect(),
                         next: model.edge_label(next),
                     }),
             ),

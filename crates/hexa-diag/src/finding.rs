@@ -290,11 +290,13 @@ pub enum Certificate {
         edges: Vec<String>,
         surfaces: usize,
     },
-    /// No `instantaneous-cycle`: right after `first` fires, the guard of `next` cannot hold, so
-    /// a round of `cycle` takes time.
+    /// No `instantaneous-cycle`: right after `first` fires (and then the edges `between`, in
+    /// turn, at the same instant), the guard of `next` cannot hold, so a round of `cycle` takes
+    /// time.
     CycleTakesTime {
         cycle: Vec<String>,
         first: String,
+        between: Vec<String>,
         next: String,
     },
 }
@@ -654,10 +656,19 @@ impl fmt::Display for Certificate {
                     }
                 )
             }
-            Certificate::CycleTakesTime { first, next, .. } => write!(
-                f,
-                "a round takes time: right after `{first}` fires, the guard of `{next}` cannot hold"
-            ),
+            Certificate::CycleTakesTime {
+                first,
+                between,
+                next,
+                ..
+            } => {
+                write!(f, "a round takes time: right after `{first}` fires")?;
+                if !between.is_empty() {
+                    let then: Vec<String> = between.iter().map(|e| format!("`{e}`")).collect();
+                    write!(f, " and then {}", then.join(", "))?;
+                }
+                write!(f, ", the guard of `{next}` cannot hold")
+            }
         }
     }
 }

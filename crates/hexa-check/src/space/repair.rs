@@ -22,7 +22,7 @@
 
 use super::{mark_reads, Space, Step};
 use hexa_core::interp::{self, Cmp, Hooks};
-use hexa_core::interval::Tri;
+use hexa_core::interval::{Interval, Tri};
 use hexa_core::ir::{vm, Code};
 use hexa_exec::surface;
 
@@ -266,6 +266,17 @@ pub fn project_along(
     x: &[f64],
     moving: &[bool],
 ) -> Option<Vec<f64>> {
+    // Kept to the sample box, but for the slots where `x` starts outside it (a point of
+    // `Space::sample_widened`): to the domain there.
+    let keep: Vec<Interval> = (0..sp.state_len)
+        .map(|i| {
+            if sp.sampled[i].contains(x[i]) {
+                sp.sampled[i]
+            } else {
+                sp.base[i]
+            }
+        })
+        .collect();
     let mut x = x.to_vec();
     let scale = |x: &[f64]| 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for _ in 0..12 {
@@ -278,7 +289,7 @@ pub fn project_along(
             return None;
         }
         for (i, xi) in x.iter_mut().enumerate().take(sp.state_len) {
-            let b = sp.sampled[i];
+            let b = keep[i];
             *xi = (*xi - s * g[i] / g2).clamp(b.lo, b.hi);
         }
     }
