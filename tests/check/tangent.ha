@@ -9,11 +9,16 @@
 // only away from: the cycle goes round once at most. The run from p = (1, 0) keeps |p| = 1
 // and never leaves `spin`.
 //
+// p has no declared range (`drift` takes it out of any box): the proofs hold for every finite
+// p. There the norm overflows (|p| above f64::MAX, each axis beyond 1.27e308), a point where
+// both guards trap.
+//
 // Expected: no `chattering` finding; the search `spin` ⇄ `drift` proved (`no-sliding`); no
-// `zeno`, proved (`once-at-most`).
+// `zeno`, proved (`once-at-most`); `undefined-value` for both guards (witnessed, the norm
+// infinite).
 automaton tangent
 
-var p: vec2 = [1, 0] in [-2, 2] [-2, 2]
+var p: vec2 = [1, 0]
 
 behaviour spin  { der p = rotate(p, pi / 2) }
 behaviour drift { der p = p }

@@ -7,12 +7,17 @@
 // r² < 4, which `drift` moves only away from. From (1, 0) the run keeps r = 1: no switch in
 // 60 s.
 //
+// x and y have no declared range (`drift` takes them out of any box): the proofs hold for every
+// finite x and y; x² + y² overflows where |x| or |y| is beyond 1.34e154, a point where both
+// guards trap.
+//
 // Expected: no `chattering` (the search `spin` ⇄ `drift` proved, `no-sliding`); no `zeno`
-// (proved: `once-at-most`); no `instantaneous-cycle` (proved).
+// (proved: `once-at-most`); no `instantaneous-cycle` (proved); `undefined-value` for both
+// guards (witnessed, x² + y² infinite).
 automaton tangent_square
 
-var x: real = 1 in [-3, 3]
-var y: real = 0 in [-3, 3]
+var x: real = 1
+var y: real = 0
 
 behaviour spin  { der x = -y  der y = x }
 behaviour drift { der x = x   der y = y }

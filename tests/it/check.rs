@@ -113,7 +113,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     (
         "tangent_square",
-        &[],
+        &[Code::UndefinedValue],
         &[Code::Zeno, Code::Chattering, Code::InstantaneousCycle],
     ),
     (
@@ -214,7 +214,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ("no_sliding_still", &[], &[Code::Chattering, Code::Zeno]),
     ("no_sliding_unbounded", &[], &[Code::Chattering, Code::Zeno]),
     ("sliding_far_away", &[], &[Code::Chattering]),
-    ("tangent", &[], &[Code::Chattering]),
+    ("tangent", &[Code::UndefinedValue], &[Code::Chattering, Code::Zeno]),
     (
         "overlap_allowed",
         &[],
@@ -768,12 +768,10 @@ fn check_a_cycle_that_goes_round_once_at_most_is_proved_not_zeno() {
     ] {
         let r = analyse(&format!("tests/check/{name}.ha"));
         assert!(with_code(&r, Code::Zeno).is_empty(), "{name}");
-        // Searches of other codes may rest on a range these files' flows break (range-broken);
-        // none is left undecided.
+        // Every search decided: none rests on a range a flow breaks (the tangent files
+        // declare none).
         assert!(
-            r.searches
-                .iter()
-                .all(|s| matches!(s.standing, Standing::Proved | Standing::Assumed)),
+            r.searches.iter().all(|s| s.standing.is_decided()),
             "{name}: {:#?}",
             r.searches
         );
