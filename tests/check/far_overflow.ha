@@ -1,7 +1,8 @@
 // A reset that overflows only far outside the sample box: v := 1e300 · v is infinite for
 // |v| > 1.7977e308 / 1e300 ≈ 1.8e8, and v has no declared range. Each round of `a` ⇄ `b`
-// multiplies v by 1e300: from v = 1, the second reset overflows (1e300 · 1e300), which a run
-// stops as an undefined value at t = 2 s. Each behaviour holds 1 s (the timers).
+// multiplies v by 1e300 on the way to `b`: from v = 1 the second such reset overflows
+// (1e300 · 1e300), which a run stops as an undefined value at t = 3 s (each behaviour holds
+// 1 s, the timers).
 //
 // Expected: `undefined-value` (witnessed, |v| > 1.8e8); no `zeno` (timer certificates).
 automaton far_overflow

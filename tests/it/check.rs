@@ -214,7 +214,11 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ("no_sliding_still", &[], &[Code::Chattering, Code::Zeno]),
     ("no_sliding_unbounded", &[], &[Code::Chattering, Code::Zeno]),
     ("sliding_far_away", &[], &[Code::Chattering]),
-    ("tangent", &[Code::UndefinedValue], &[Code::Chattering, Code::Zeno]),
+    (
+        "tangent",
+        &[Code::UndefinedValue],
+        &[Code::Chattering, Code::Zeno],
+    ),
     (
         "overlap_allowed",
         &[],
@@ -311,6 +315,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
         &[],
         &[Code::InstantaneousCycle, Code::Zeno],
     ),
+    ("stretch_late", &[], &[Code::InstantaneousCycle, Code::Zeno]),
     // Answers that lie beyond the sample box (`check_witnesses_beyond_the_sample_box_…`).
     (
         "far_live_edge",
@@ -2103,6 +2108,7 @@ const STRETCHES: &[&str] = &[
     "stretch_back",
     "stretch_sign",
     "stretch_two_resets",
+    "stretch_late",
     "lag",
     "squash_ball",
 ];
@@ -2148,6 +2154,14 @@ fn check_stretches_of_a_round_prove_it_takes_time() {
             if first == "a -> b" && next == "a -> b" && between == &["b -> c", "c -> a"]),
         "{s:#?}"
     );
+    // A stretch from the middle of the round: `c -> d` sets q := 7, `a -> b` needs q < 6.
+    let r = analyse("tests/check/stretch_late.ha");
+    let s = searches(&r, Code::InstantaneousCycle);
+    assert!(
+        matches!(&s[0].certificate, Some(Certificate::CycleTakesTime { first, between, next, .. })
+            if first == "c -> d" && next == "a -> b" && between == &["d -> a"]),
+        "{s:#?}"
+    );
     // The non-Zeno certificates, each a clock: (variable, reset value, least round in s).
     for (name, var, k, round) in [
         ("stretch_clock", "c", 0.0, 2.0),
@@ -2155,6 +2169,7 @@ fn check_stretches_of_a_round_prove_it_takes_time() {
         ("stretch_four", "m", -3.0, 3.0),
         ("stretch_back", "v", 0.0, 1.0),
         ("stretch_two_resets", "w", 0.0, 1.0),
+        ("stretch_late", "q", 7.0, 1.0),
     ] {
         let (v, value, travel, rate, t) = clock_certificate(&format!("tests/check/{name}.ha"));
         assert_eq!((v.as_str(), value, rate), (var, k, 1.0), "{name}");

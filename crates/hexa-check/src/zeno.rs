@@ -4,8 +4,9 @@
 //! `MAX_LEN` edges). For each cycle:
 //! - *instantaneous*: if two consecutive edges cannot fire at one instant (the guard of the
 //!   second cannot hold right after the first's resets; proved by interval search), or a longer
-//!   stretch of the round cannot (each guard in turn, resets applied), the cycle takes time. Otherwise a point where every guard holds in turn, resets included, is searched
-//!   for and replayed with the exact machine for `max_jumps` (64) jumps; the executor started there
+//!   stretch of the round cannot (each guard in turn, resets applied), the cycle takes time.
+//!   Otherwise a point where every guard holds in turn, resets included, is searched for and
+//!   replayed with the exact machine for `max_jumps` (64) jumps; the executor started there
 //!   confirms it with its `instantaneous-cycle` error.
 //! - *non-Zeno certificate*: a positive lower bound on the dwell in one behaviour of the cycle
 //!   makes every round take that long. The bounds: a timer guard (the guard is proved false for
