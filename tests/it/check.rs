@@ -213,7 +213,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     ("no_sliding_still", &[], &[Code::Chattering, Code::Zeno]),
     ("no_sliding_unbounded", &[], &[Code::Chattering, Code::Zeno]),
-    ("sliding_far_away", &[], &[Code::Chattering]),
+    ("sliding_far_away", &[Code::Chattering], &[Code::DeadEdge]),
     (
         "tangent",
         &[Code::UndefinedValue],
@@ -2248,7 +2248,7 @@ fn check_witnesses_beyond_the_sample_box_decide_what_rested_on_it() {
         .all(|w| real(w, "x") > 800.0 && real(w, "y") < 0.0));
     // Sliding only where z < -500, confirmed by a run from the witness.
     for (name, var, beyond) in [
-        ("far_sliding", "z", -500.0),
+        ("far_sliding", "z", -500.0f64),
         ("sliding_far_away", "y", 200.0),
     ] {
         let r = decided(name);
