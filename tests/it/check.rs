@@ -197,6 +197,9 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
             Code::DeadEdge,
             Code::ShadowedEdge,
             Code::UnreachableBehaviour,
+            // `a -> timer` with `a -> first` and `a -> late` at t > 100; `x * x` overflowing.
+            Code::OverlappingEdges,
+            Code::UndefinedValue,
         ],
         &[],
     ),
