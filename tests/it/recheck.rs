@@ -140,3 +140,170 @@ fn an_unreachable_behaviour_rests_on_its_edge_claims() {
     let r = recheck::recheck(model, &code, &un);
     assert_eq!(r.failures.len(), 1, "{r:#?}");
 }
+
+/// A claim made wrong: what was done to it, and the claim.
+fn mutations(
+    c: &recheck::Claim,
+    code: &hexa_core::ir::Compiled,
+) -> Vec<(&'static str, recheck::Claim)> {
+    let mut out = Vec::new();
+    if !c.boxes.is_empty() {
+        // A box of the cover removed (with the boxes that differ from it in one slot only: a
+        // split in a slot no program reads leaves two boxes the same where it matters), and one
+        // side of a split (the second half of the boxes).
+        // The box nearest the origin: boxes far out may lie outside the re-check's domain (the
+        // declared ranges, where the search widened a range the file breaks).
+        let far = |b: &Vec<[f64; 2]>| {
+            b.iter()
+                .map(|&[lo, hi]| {
+                    if lo <= 0.0 && 0.0 <= hi {
+                        0.0
+                    } else {
+                        lo.abs().min(hi.abs())
+                    }
+                })
+                .fold(0.0, f64::max)
+        };
+        let mut gap = c.clone();
+        let k = c
+            .boxes
+            .iter()
+            .min_by(|a, b| far(a).total_cmp(&far(b)))
+            .unwrap();
+        gap.boxes
+            .retain(|b| b.iter().zip(k).filter(|(x, y)| x != y).count() > 1);
+        out.push(("a box removed from the cover", gap));
+        if c.boxes.len() > 1 {
+            let mut half = c.clone();
+            half.boxes.truncate(c.boxes.len() / 2);
+            out.push(("a split dropped", half));
+        }
+    }
+    // A restricted slot (a timer's dwell, a clock's travel) widened past what was proved.
+    for (i, &(s, [lo, hi])) in c.within.iter().enumerate() {
+        let mut wide = c.clone();
+        let far = if s == code.layout.dwell as usize {
+            [lo, 4.0 * hi + 1.0]
+        } else {
+            [lo - 4.0 * (hi - lo) - 1.0, hi + 4.0 * (hi - lo) + 1.0]
+        };
+        wide.within[i].1 = far;
+        out.push(("a timer or travel bound made too large", wide));
+    }
+    match &c.question {
+        Question::Bounded(pred, q, [lo, hi]) => {
+            // Bounds that exclude every value the quantity takes where the predicate holds.
+            let mut small = c.clone();
+            let w = hi - lo;
+            small.question = Question::Bounded(pred.clone(), *q, [hi + 1.0, hi + 1.0 + w]);
+            out.push(("a rate bound moved off its values", small));
+            let mut float = c.clone();
+            float.question = Question::Bounded(pred.clone(), *q, [-f64::MAX, f64::MAX]);
+            out.push(("a rate bound of the float range", float));
+        }
+        Question::ResetsTo(e, v, k, others) => {
+            let mut off = c.clone();
+            off.question = Question::ResetsTo(*e, *v, k + 1.0, others.clone());
+            out.push(("a reset's value changed", off));
+            let mut also = c.clone();
+            let mut o = others.clone();
+            o.push(*e);
+            also.question = Question::ResetsTo(*e, *v, *k, o);
+            out.push(("an edge that writes the clock counted as not", also));
+        }
+        Question::Empty(pred) => {
+            if let Some(i) = pred
+                .iter()
+                .position(|s| matches!(s, hexa_check::space::Step::Near(..)))
+            {
+                let hexa_check::space::Step::Near(e, pc, lo, hi) = pred[i] else {
+                    unreachable!()
+                };
+                let mut wide = c.clone();
+                let mut p = pred.clone();
+                let w = hi - lo;
+                p[i] = hexa_check::space::Step::Near(e, pc, lo - 8.0 * w - 1.0, hi + 8.0 * w + 1.0);
+                wide.question = Question::Empty(p);
+                out.push(("a gap made too large", wide));
+            }
+        }
+        Question::Needs(b, e, pc, t) => {
+            let mut flip = c.clone();
+            flip.question = Question::Needs(*b, *e, *pc, !t);
+            out.push(("the needed comparison's truth flipped", flip));
+        }
+        _ => {}
+    }
+    out
+}
+
+/// Files of the corpus with claims of every kind the re-check knows.
+const MUTATED: [&str; 8] = [
+    "tests/check/dead_edge.ha",
+    "tests/check/shadowed_edge.ha",
+    "tests/check/overlap.ha",
+    "automata/thermostat.ha",
+    "tests/check/timer.ha",
+    "tests/check/clock.ha",
+    "tests/check/apart_after_reset.ha",
+    "tests/check/wide_guard.ha",
+];
+
+#[test]
+fn every_kind_of_certificate_corrupted_fails_the_recheck() {
+    let mut per_kind: Vec<(Kind, usize, usize, usize)> = Vec::new();
+    let mut accepted = Vec::new();
+    for path in MUTATED {
+        let Some((loaded, report)) = analysed(&crate::at(path)) else {
+            panic!("{path} does not load")
+        };
+        let model = loaded.model.as_ref().unwrap();
+        let code = hexa_core::ir::compile(model, Default::default());
+        for c in &report.claims {
+            if matches!(c.question, Question::Unreached(_))
+                || per_kind.iter().any(|k| k.0 == c.kind && k.1 >= 3)
+                || recheck::check(model, &code, c) != Verdict::Confirmed
+            {
+                continue;
+            }
+            let row = match per_kind.iter().position(|k| k.0 == c.kind) {
+                Some(i) => i,
+                None => {
+                    per_kind.push((c.kind, 0, 0, 0));
+                    per_kind.len() - 1
+                }
+            };
+            per_kind[row].1 += 1;
+            for (what, m) in mutations(c, &code) {
+                match recheck::check(model, &code, &m) {
+                    Verdict::Failed(_) => per_kind[row].2 += 1,
+                    Verdict::Unconfirmed => per_kind[row].3 += 1,
+                    Verdict::Confirmed => {
+                        accepted.push(format!("{path}: {} {what}", c.kind.as_str()))
+                    }
+                }
+            }
+        }
+    }
+    per_kind.sort();
+    for (k, claims, failed, open) in &per_kind {
+        println!(
+            "corrupted {:>22}: {claims} claims, {} corruptions: {failed} failed, {open} not confirmed",
+            k.as_str(),
+            failed + open
+        );
+    }
+    assert!(
+        accepted.is_empty(),
+        "corrupted claims confirmed: {accepted:#?}"
+    );
+    let missing: Vec<&str> = Kind::ALL
+        .iter()
+        .filter(|k| **k != Kind::Unreachable && !per_kind.iter().any(|p| p.0 == **k))
+        .map(|k| k.as_str())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "no confirmed claim to corrupt of {missing:?}"
+    );
+}

@@ -56,7 +56,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                     Kind::DeadEdge,
                     span,
                     Question::Empty(pred.to_vec()),
-                    None,
+                    Vec::new(),
                 );
                 fate_here.push(Fate::Dead);
                 fates[e.index()].push((b, Fate::Dead, Vec::new()));
@@ -81,7 +81,13 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 }
                 if sh == Found::Never {
                     let span = model.edges[e.index()].span;
-                    cx.claim(sp, Kind::ShadowedEdge, span, Question::Empty(pred), None);
+                    cx.claim(
+                        sp,
+                        Kind::ShadowedEdge,
+                        span,
+                        Question::Empty(pred),
+                        Vec::new(),
+                    );
                     fate_here.push(Fate::Shadowed);
                     fates[e.index()].push((b, Fate::Shadowed, earlier));
                     continue;
@@ -113,7 +119,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                             Kind::NoOverlap,
                             span,
                             Question::Empty(pred.to_vec()),
-                            None,
+                            Vec::new(),
                         );
                     }
                     open => {
@@ -329,7 +335,8 @@ fn unreachable(sp: &Space, cx: &mut Ctx, live: &Live) {
                 kind: Kind::Unreachable,
                 span: info.name_span,
                 question: Question::Unreached(BehaviourId(b as u32)),
-                dwell_below: None,
+                within: Vec::new(),
+                over_reals: false,
                 shifted: Vec::new(),
                 boxes: Vec::new(),
             });

@@ -151,14 +151,15 @@ impl Ctx {
         kind: recheck::Kind,
         span: hexa_diag::Span,
         question: recheck::Question,
-        dwell_below: Option<f64>,
+        within: Vec<(usize, [f64; 2])>,
     ) {
         let boxes = sp.take_cover();
         self.report.claims.push(recheck::Claim {
             kind,
             span,
             question,
-            dwell_below,
+            within,
+            over_reals: false,
             shifted: sp.shifted().to_vec(),
             boxes,
         });

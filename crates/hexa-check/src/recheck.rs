@@ -37,10 +37,32 @@ pub enum Kind {
     CycleTakesTime,
     /// A non-Zeno certificate's timer bound: the guard cannot hold while `dwell` is below it.
     DwellTimer,
+    /// A clock bound's reset: the edge sets the variable to the constant, and no other edge of
+    /// the cycle writes it.
+    ClockReset,
+    /// A clock bound's travel: the guard cannot hold while the variable is within the travel
+    /// of the constant, on the side it moves to.
+    ClockTravel,
+    /// A clock bound's rate: a behaviour of the cycle moves the variable at a rate in the
+    /// bounds, over the reals.
+    ClockRate,
+    /// A hysteresis bound's entry: right after the edge in, the guard of the edge out is false.
+    HysteresisEntry,
+    /// A hysteresis bound's gap: right after the edge in, a comparison of the guard out is at
+    /// least the gap from its surface, over the reals.
+    HysteresisGap,
+    /// A hysteresis bound's rate: where the behaviour flows with the comparison within its gap
+    /// of the surface, the flow moves its surface function at most at the rate.
+    HysteresisRate,
+    /// A hysteresis bound's needed comparison: the guard cannot hold while the comparison keeps
+    /// its truth at entry.
+    HysteresisNeeds,
+    /// `band-holds`: near a band the flow moves its surface function at most at the rate.
+    BandRate,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 7] = [
+    pub const ALL: [Kind; 15] = [
         Kind::DeadEdge,
         Kind::ShadowedEdge,
         Kind::NoOverlap,
@@ -48,6 +70,14 @@ impl Kind {
         Kind::Unreachable,
         Kind::CycleTakesTime,
         Kind::DwellTimer,
+        Kind::ClockReset,
+        Kind::ClockTravel,
+        Kind::ClockRate,
+        Kind::HysteresisEntry,
+        Kind::HysteresisGap,
+        Kind::HysteresisRate,
+        Kind::HysteresisNeeds,
+        Kind::BandRate,
     ];
 
     /// The stable name in counts and messages.
@@ -60,6 +90,14 @@ impl Kind {
             Kind::Unreachable => "unreachable-behaviour",
             Kind::CycleTakesTime => "cycle-takes-time",
             Kind::DwellTimer => "dwell-timer",
+            Kind::ClockReset => "clock-reset",
+            Kind::ClockTravel => "clock-travel",
+            Kind::ClockRate => "clock-rate",
+            Kind::HysteresisEntry => "hysteresis-entry",
+            Kind::HysteresisGap => "hysteresis-gap",
+            Kind::HysteresisRate => "hysteresis-rate",
+            Kind::HysteresisNeeds => "hysteresis-needs",
+            Kind::BandRate => "band-rate",
         }
     }
 }
@@ -82,6 +120,25 @@ pub enum Question {
     /// No path from the initial behaviour reaches the behaviour over the edges not claimed (by
     /// the other claims) never to fire from their source.
     Unreached(BehaviourId),
+    /// At every state of the domain that satisfies the predicate (and where the behaviour's
+    /// flows do not trap), the quantity lies in `[lo, hi]`.
+    Bounded(Vec<Step>, Quantity, [f64; 2]),
+    /// The edge's resets set the variable to the constant at every state of the domain, and
+    /// none of the other edges writes it.
+    ResetsTo(EdgeId, VarId, f64, Vec<EdgeId>),
+    /// The guard of the edge cannot hold at a state of the source's domain while its
+    /// comparison at the op index has the truth given (or is not reached).
+    Needs(BehaviourId, EdgeId, usize, bool),
+}
+
+/// A real quantity of the flow that a [`Question::Bounded`] bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Quantity {
+    /// The rate the behaviour's flows give the variable (its `der`; 0 without one).
+    Der(BehaviourId, VarId),
+    /// The rate at which the behaviour's flow moves the surface function of the comparison at
+    /// the op index of the edge's guard.
+    Rate(BehaviourId, EdgeId, usize),
 }
 
 /// A proof as data: what it says, and the boxes it rests on.
@@ -91,8 +148,13 @@ pub struct Claim {
     /// Where the proof's finding or search is (for the message of a failure).
     pub span: Span,
     pub question: Question,
-    /// The domain restricted to `dwell` in [0, this] (a timer bound).
-    pub dwell_below: Option<f64>,
+    /// The domain restricted, per state slot listed, to `[lo, hi]` (a timer bound's `dwell`,
+    /// a clock's travel).
+    pub within: Vec<(usize, [f64; 2])>,
+    /// The claim is about the reals, not the machine's floats (a rate, a gap, a travel that a
+    /// certificate states): the enclosure rounds outward, and a slot whose domain reaches the
+    /// float range's end is unbounded.
+    pub over_reals: bool,
     /// The groups of vec2 slots (each its x slot) the boxes give relative to the group's first
     /// point, which they put at the origin.
     pub shifted: Vec<Vec<usize>>,
@@ -134,6 +196,9 @@ const BOXES_PER_LEAF: usize = 64;
 const MAX_PATHS: usize = 256;
 /// Ops the re-check of one claim may run, over all its boxes: beyond, it is not confirmed.
 const MAX_OPS: usize = 2_000_000;
+/// The same for a bound on a quantity of the flow, whose every path runs the flows and (for a
+/// rate) the guard again in dual numbers.
+const MAX_OPS_BOUNDED: usize = 30_000;
 
 /// Re-checks every claim.
 pub fn recheck(model: &Model, code: &Compiled, claims: &[Claim]) -> Recheck {
@@ -201,7 +266,7 @@ fn never_fires(code: &Compiled, c: &Claim) -> Option<(BehaviourId, EdgeId)> {
     let Question::Empty(pred) = &c.question else {
         return None;
     };
-    if c.dwell_below.is_some() {
+    if !c.within.is_empty() {
         return None;
     }
     let (Some(Step::Inv(b)), Some(Step::Guard(e, true))) = (pred.first(), pred.last()) else {
@@ -261,6 +326,71 @@ const TOP: Enc = Enc {
 /// Units in the last place a library function (`exp`, `sin`, `powf`, …) may be off by.
 const LIBM_ULPS: usize = 4;
 
+thread_local! {
+    /// Whether the enclosures are of the reals (`Claim::over_reals`): then each correctly
+    /// rounded operation's bounds move out by one unit in the last place, so that they hold
+    /// the exact result as well as the machine's, and a bound at the float range's end is no
+    /// bound (the value may lie beyond it).
+    static REAL: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn real() -> bool {
+    REAL.with(|r| r.get())
+}
+
+/// The enclosures are of the reals while this lives.
+struct OverReals(bool);
+
+impl OverReals {
+    fn set(on: bool) -> OverReals {
+        OverReals(REAL.with(|r| r.replace(on)))
+    }
+}
+
+impl Drop for OverReals {
+    fn drop(&mut self) {
+        REAL.with(|r| r.set(self.0));
+    }
+}
+
+/// `a + b` and the sign of its rounding error (Knuth's two-sum: exact where nothing overflows).
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `a · b` and its rounding error (by a fused multiply-add, exact where nothing under- or
+/// overflows; an underflow's error is taken as unknown).
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    let e = a.mul_add(b, -p);
+    if p != 0.0 && p.abs() < 1e-290 {
+        return (p, f64::NAN);
+    }
+    (p, e)
+}
+
+/// `a / b` and the sign of its rounding error: `a − q·b` (exact by a fused multiply-add) over b.
+fn quotient(a: f64, b: f64) -> (f64, f64) {
+    let q = a / b;
+    if q != 0.0 && q.abs() < 1e-290 || b.abs() < 1e-290 {
+        return (q, f64::NAN);
+    }
+    let r = (-q).mul_add(b, a);
+    (q, if b > 0.0 { r } else { -r })
+}
+
+/// `[lo, hi]` of finite values: over the reals, a bound at the float range's end may stand for
+/// a value beyond it, which is no finite bound.
+fn finite(lo: f64, hi: f64) -> Enc {
+    Enc {
+        lo,
+        hi,
+        bad: real() && (lo <= -f64::MAX || hi >= f64::MAX),
+    }
+}
+
 fn down(mut x: f64, n: usize) -> f64 {
     for _ in 0..n {
         x = x.next_down();
@@ -280,12 +410,14 @@ impl Enc {
         Enc::of(x, x)
     }
 
-    /// `[lo, hi]`: a bound that is NaN makes it unknown, one that is infinite makes it `bad`.
+    /// `[lo, hi]`: a bound that is NaN makes it unknown, one that is infinite makes it `bad`
+    /// (over the reals, one at the float range's end too).
     fn of(lo: f64, hi: f64) -> Enc {
         if lo.is_nan() || hi.is_nan() {
             return TOP;
         }
-        let bad = !lo.is_finite() || !hi.is_finite();
+        let bad =
+            !lo.is_finite() || !hi.is_finite() || (real() && (lo <= -f64::MAX || hi >= f64::MAX));
         Enc {
             lo: lo.clamp(-f64::MAX, f64::MAX),
             hi: hi.clamp(-f64::MAX, f64::MAX),
@@ -299,6 +431,26 @@ impl Enc {
             return TOP;
         }
         Enc::of(down(lo, LIBM_ULPS), up(hi, LIBM_ULPS))
+    }
+
+    /// The hull of a correctly rounded operation's results at the corners, each with the sign
+    /// of its rounding error (exact result minus rounded, from an error-free transformation):
+    /// over the reals a bound moves out by a unit in the last place where the exact result lies
+    /// beyond it, and stays where the operation was exact.
+    fn exact(v: &[(f64, f64)]) -> Enc {
+        if v.iter().any(|x| x.0.is_nan()) {
+            return TOP;
+        }
+        let on = real();
+        let lo = v
+            .iter()
+            .map(|&(x, e)| if on && !(e >= 0.0) { x.next_down() } else { x })
+            .fold(f64::INFINITY, f64::min);
+        let hi = v
+            .iter()
+            .map(|&(x, e)| if on && !(e <= 0.0) { x.next_up() } else { x })
+            .fold(f64::NEG_INFINITY, f64::max);
+        Enc::of(lo, hi)
     }
 
     fn hull(self, o: Enc) -> Enc {
@@ -397,28 +549,39 @@ impl Domain for Enc {
         Enc::point(x)
     }
     fn add(self, o: Enc) -> Enc {
-        if self.bad || o.bad {
-            return TOP;
-        }
-        Enc::of(self.lo + o.lo, self.hi + o.hi)
+        // A value that is not finite makes the result one that is not finite (∞ − ∞ and
+        // ∞ · 0 are NaN): the finite results are of finite operands, within these bounds.
+        let bad = self.bad || o.bad;
+        Enc::exact(&[two_sum(self.lo, o.lo), two_sum(self.hi, o.hi)]).with_bad(bad)
     }
     fn sub(self, o: Enc) -> Enc {
-        if self.bad || o.bad {
-            return TOP;
-        }
-        Enc::of(self.lo - o.hi, self.hi - o.lo)
+        // A value that is not finite makes the result one that is not finite (∞ − ∞ and
+        // ∞ · 0 are NaN): the finite results are of finite operands, within these bounds.
+        let bad = self.bad || o.bad;
+        Enc::exact(&[two_sum(self.lo, -o.hi), two_sum(self.hi, -o.lo)]).with_bad(bad)
     }
     fn mul(self, o: Enc) -> Enc {
-        if self.bad || o.bad {
-            return TOP;
-        }
-        self.corners(o, |a, b| a * b)
+        // A value that is not finite makes the result one that is not finite (∞ − ∞ and
+        // ∞ · 0 are NaN): the finite results are of finite operands, within these bounds.
+        let bad = self.bad || o.bad;
+        Enc::exact(&[
+            two_prod(self.lo, o.lo),
+            two_prod(self.lo, o.hi),
+            two_prod(self.hi, o.lo),
+            two_prod(self.hi, o.hi),
+        ])
+        .with_bad(bad)
     }
     fn div(self, o: Enc) -> Enc {
         if self.bad || o.bad || o.contains(0.0) {
             return TOP;
         }
-        self.corners(o, |a, b| a / b)
+        Enc::exact(&[
+            quotient(self.lo, o.lo),
+            quotient(self.lo, o.hi),
+            quotient(self.hi, o.lo),
+            quotient(self.hi, o.hi),
+        ])
     }
     fn pow(self, e: Enc) -> Enc {
         if self.bad || e.bad {
@@ -445,7 +608,11 @@ impl Domain for Enc {
             return TOP;
         }
         let a = self.abs();
-        Enc::of(a.lo * a.lo, a.hi * a.hi)
+        let r = Enc::exact(&[two_prod(a.lo, a.lo), two_prod(a.hi, a.hi)]);
+        Enc {
+            lo: r.lo.max(0.0),
+            ..r
+        }
     }
     fn abs(self) -> Enc {
         if self.bad {
@@ -463,7 +630,15 @@ impl Domain for Enc {
         if self.bad || self.lo < 0.0 {
             return TOP;
         }
-        Enc::of(self.lo.sqrt(), self.hi.sqrt())
+        let root = |x: f64| {
+            let r = x.sqrt();
+            (r, (-r).mul_add(r, x))
+        };
+        let r = Enc::exact(&[root(self.lo), root(self.hi)]);
+        Enc {
+            lo: r.lo.max(0.0),
+            ..r
+        }
     }
     fn exp(self) -> Enc {
         if self.bad {
@@ -637,6 +812,8 @@ enum Shape {
 struct Cx {
     forks: usize,
     ops: usize,
+    /// A comparison (by address) whose truth is taken as given (`Question::Needs`).
+    force: Option<(*const Op, bool)>,
     /// The first number that is no slot's own value.
     base: u32,
     numbers: std::collections::HashMap<Shape, u32>,
@@ -647,6 +824,7 @@ impl Cx {
         Cx {
             forks: MAX_PATHS,
             ops,
+            force: None,
             base: 0,
             numbers: Default::default(),
         }
@@ -714,6 +892,30 @@ fn run(ops: &[Op], start: Path, cx: &mut Cx) -> Result<(Vec<Path>, bool), GaveUp
                 return Err(GaveUp::Paths);
             }
             cx.ops -= 1;
+            if let Some((_, t)) = cx.force.filter(|x| std::ptr::eq(x.0, op)) {
+                if let Some(c) = op.comparison() {
+                    let v = Enc::point(ops::boolean(t));
+                    let disc = std::mem::discriminant(op);
+                    let n = cx.number(Shape::Op(disc, [u64::MAX; 3], Vec::new(), 0));
+                    match c.form {
+                        Form::Branch(to) if !t => pc = to as usize,
+                        Form::Branch(_) => pc += 1,
+                        Form::Value(d) => {
+                            (f[d as usize], f.vn[d as usize]) = (v, n);
+                            pc += 1;
+                        }
+                        Form::Deferred(d) => {
+                            (f[d as usize], f.vn[d as usize]) = (v, n);
+                            let disc = std::mem::discriminant(op);
+                            f[d as usize + 1] = Enc::point(0.0);
+                            f.vn[d as usize + 1] =
+                                cx.number(Shape::Op(disc, [u64::MAX; 3], Vec::new(), 1));
+                            pc += 1;
+                        }
+                    }
+                    continue;
+                }
+            }
             match step(op, &mut f, cx)? {
                 Next::Go => pc += 1,
                 Next::To(t) => pc = t as usize,
@@ -796,7 +998,7 @@ fn narrow(cmp: Cmp, x: Enc, b: Enc, holds: bool) -> Option<Enc> {
         (Eq, true) | (Ne, false) => (x.lo.max(b.lo), x.hi.min(b.hi)),
         (Eq, false) | (Ne, true) => (x.lo, x.hi),
     };
-    (lo <= hi).then_some(Enc { lo, hi, bad: false })
+    (lo <= hi).then_some(finite(lo, hi))
 }
 
 /// The truth of `x cmp bound` for every bound in `b`, where it is the same for all of `x`.
@@ -872,7 +1074,7 @@ fn step(op: &Op, f: &mut Path, cx: &mut Cx) -> Result<Next, GaveUp> {
                     });
                 }
                 if !f[slot].bad || !e.bad {
-                    f[slot] = Enc { lo, hi, bad: false };
+                    f[slot] = finite(lo, hi);
                 }
             }
         }
@@ -938,7 +1140,8 @@ fn eval(op: &Op, f: &mut Path) -> Result<Next, GaveUp> {
             if (0..n as u32).any(|k| g(f, a + k).bad) {
                 let mut go = f.clone();
                 for k in 0..n as u32 {
-                    go[(a + k) as usize].bad = false;
+                    let v = go[(a + k) as usize];
+                    go[(a + k) as usize] = finite(v.lo, v.hi);
                 }
                 return Ok(Next::Split {
                     trap: true,
@@ -1074,7 +1277,8 @@ fn compare(op: &Op, c: &ops::Comparison, f: &mut Path, cx: &mut Cx) -> Next {
             }
         } else {
             for s in [Some(c.a), c.b.slot()].into_iter().flatten() {
-                p[s as usize].bad = false;
+                let v = p[s as usize];
+                p[s as usize] = finite(v.lo, v.hi);
             }
         }
         Some(p)
@@ -1215,8 +1419,11 @@ fn eval_step(code: &Compiled, st: Step, p: Path, budget: &mut Cx) -> Result<Vec<
                 .ok_or(GaveUp::Op)?;
             let mut out = Vec::new();
             for p in before {
+                // Every finite value of `s` lies within its bounds (over the reals, a bound at
+                // the float range's end stands for the values beyond it): one that is not
+                // finite is no state near the surface either.
                 let s = c.surface(|s| p[s as usize]).s;
-                if !s.bad && (s.hi < lo || s.lo > hi) {
+                if s.hi < lo || s.lo > hi {
                     continue;
                 }
                 out.push(p);
@@ -1234,54 +1441,154 @@ fn program(code: &Compiled, p: Program) -> &Code {
     }
 }
 
-/// The question on a box: `Empty` when no state of it is a counterexample.
-fn on_box(code: &Compiled, q: &Question, bx: &[Enc], ops: &mut usize) -> Tri {
-    let mut frame = vec![TOP; code.frame_len];
-    for &(s, v) in &code.consts {
-        frame[s as usize] = Enc::point(v);
-    }
-    frame[..bx.len()].copy_from_slice(bx);
-    let mut budget = Cx::new(*ops);
-    let frame = Path::new(frame, &mut budget);
-    let r = match q {
-        Question::Empty(pred) => {
-            eval_steps(code, pred, vec![frame], &mut budget).map(|p| p.is_empty())
-        }
-        Question::NoTrap(pred, prog) => {
-            eval_steps(code, pred, vec![frame], &mut budget).and_then(|paths| {
-                let ops = program(code, *prog).ops();
-                for p in paths {
-                    if run(ops, p, &mut budget)?.1 {
-                        return Ok(false);
-                    }
-                }
-                Ok(true)
-            })
-        }
-        Question::Unreached(_) => Ok(false),
-    };
-    *ops = budget.ops;
-    match r {
-        Ok(true) => Tri::Empty,
-        _ => Tri::Unknown,
-    }
+/// What one claim's evaluations share: the model and code, how inputs move, which slots are
+/// booleans, and whether the claim is over the reals.
+struct On<'a> {
+    model: &'a Model,
+    code: &'a Compiled,
+    motion: Vec<Motion>,
+    boolean: Vec<bool>,
+    real: bool,
 }
 
-/// Whether the machine makes the state `x` a counterexample.
-fn at_point(code: &Compiled, q: &Question, x: &[f64]) -> bool {
-    let mut f = code.frame();
-    f[..x.len()].copy_from_slice(x);
-    let (pred, prog) = match q {
-        Question::Empty(p) => (p, None),
-        Question::NoTrap(p, g) => (p, Some(*g)),
-        Question::Unreached(_) => return false,
-    };
-    if point_steps(code, pred, &mut f) != Some(true) {
-        return false;
+impl On<'_> {
+    /// The frame of a box: over the reals a slot whose side is at the float range's end is
+    /// unbounded.
+    fn frame(&self, bx: &[Enc], budget: &mut Cx) -> Path {
+        let code = self.code;
+        let mut frame = vec![TOP; code.frame_len];
+        for &(s, v) in &code.consts {
+            frame[s as usize] = Enc::point(v);
+        }
+        frame[..bx.len()].copy_from_slice(bx);
+        if self.real {
+            for (s, v) in frame[..bx.len()].iter_mut().enumerate() {
+                if !self.boolean[s] && (v.lo <= -f64::MAX || v.hi >= f64::MAX) {
+                    v.bad = true;
+                }
+            }
+        }
+        Path::new(frame, budget)
     }
-    match prog {
-        None => true,
-        Some(g) => program(code, g).run(&mut f).is_err(),
+
+    /// The question on a box: `Empty` when no state of it is a counterexample.
+    fn on_box(&self, q: &Question, bx: &[Enc], ops: &mut usize) -> Tri {
+        let _real = OverReals::set(self.real);
+        let code = self.code;
+        let mut budget = Cx::new(*ops);
+        let frame = self.frame(bx, &mut budget);
+        let r = match q {
+            Question::Empty(pred) => {
+                eval_steps(code, pred, vec![frame], &mut budget).map(|p| p.is_empty())
+            }
+            Question::NoTrap(pred, prog) => eval_steps(code, pred, vec![frame], &mut budget)
+                .and_then(|paths| {
+                    let ops = program(code, *prog).ops();
+                    for p in paths {
+                        if run(ops, p, &mut budget)?.1 {
+                            return Ok(false);
+                        }
+                    }
+                    Ok(true)
+                }),
+            Question::Bounded(pred, quantity, bounds) => {
+                eval_steps(code, pred, vec![frame], &mut budget).and_then(|paths| {
+                    for p in paths {
+                        let m = &self.motion;
+                        if !quantity_on(
+                            self.model,
+                            code,
+                            m,
+                            *quantity,
+                            *bounds,
+                            p,
+                            &mut budget,
+                            false,
+                        )? {
+                            return Ok(false);
+                        }
+                    }
+                    Ok(true)
+                })
+            }
+            Question::ResetsTo(e, var, k, _) => {
+                let slot = code.layout.var[var.index()] as usize;
+                run(code.edges[e.index()].resets.ops(), frame, &mut budget).map(|(paths, _)| {
+                    paths
+                        .iter()
+                        .all(|p| !p[slot].bad && p[slot].lo == *k && p[slot].hi == *k)
+                })
+            }
+            Question::Needs(b, e, pc, truth) => {
+                let ce = &code.edges[e.index()];
+                budget.force = ce.guard.ops().get(*pc).map(|op| (op as *const Op, *truth));
+                eval_steps(code, &[Step::Inv(*b)], vec![frame], &mut budget).and_then(|paths| {
+                    for p in paths {
+                        let after = run(ce.guard.ops(), p, &mut budget)?.0;
+                        if !keep(after, ce.guard_out, true).is_empty() {
+                            return Ok(false);
+                        }
+                    }
+                    Ok(true)
+                })
+            }
+            Question::Unreached(_) => Ok(false),
+        };
+        *ops = budget.ops;
+        match r {
+            Ok(true) => Tri::Empty,
+            _ => Tri::Unknown,
+        }
+    }
+
+    /// Whether the machine makes the state `x` a counterexample (for a bound over the reals:
+    /// the state satisfies the predicate, and the quantity's enclosure there lies outside).
+    fn at_point(&self, q: &Question, x: &[f64]) -> bool {
+        let code = self.code;
+        let mut f = code.frame();
+        f[..x.len()].copy_from_slice(x);
+        let (pred, prog) = match q {
+            Question::Empty(p) => (p, None),
+            Question::NoTrap(p, g) => (p, Some(*g)),
+            Question::Bounded(pred, quantity, bounds) => {
+                if point_steps(code, pred, &mut f) != Some(true) {
+                    return false;
+                }
+                let _real = OverReals::set(self.real);
+                let mut budget = Cx::new(MAX_OPS);
+                let bx: Vec<Enc> = x.iter().map(|&v| Enc::point(v)).collect();
+                let frame = self.frame(&bx, &mut budget);
+                let Ok(paths) = eval_steps(code, pred, vec![frame], &mut budget) else {
+                    return false;
+                };
+                return paths.into_iter().any(|p| {
+                    let m = &self.motion;
+                    quantity_on(
+                        self.model,
+                        code,
+                        m,
+                        *quantity,
+                        *bounds,
+                        p,
+                        &mut budget,
+                        true,
+                    )
+                    .unwrap_or(false)
+                });
+            }
+            Question::ResetsTo(e, var, k, _) => {
+                let slot = code.layout.var[var.index()] as usize;
+                return code.edges[e.index()].resets.run(&mut f).is_ok() && f[slot] != *k;
+            }
+            Question::Needs(..) | Question::Unreached(_) => return false,
+        };
+        if point_steps(code, pred, &mut f) != Some(true) {
+            return false;
+        }
+        match prog {
+            None => true,
+            Some(g) => program(code, g).run(&mut f).is_err(),
+        }
     }
 }
 
@@ -1328,6 +1635,329 @@ fn point_steps(code: &Compiled, pred: &[Step], f: &mut [f64]) -> Option<bool> {
         }
     }
     Some(true)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rates along the flow: dual numbers of enclosures.
+
+/// A value and its derivative along the flow, each an enclosure, and whether the value may
+/// jump there (an operation's discontinuity: `sign` at 0, the cut of `atan2`, a pole, a
+/// divisor that may be 0, a choice that may go either way), where a derivative bounds nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Dx {
+    v: Enc,
+    d: Enc,
+    jump: bool,
+}
+
+const DX_TOP: Dx = Dx {
+    v: TOP,
+    d: TOP,
+    jump: true,
+};
+
+impl Dx {
+    fn of(v: Enc, d: Enc, jump: bool) -> Dx {
+        Dx {
+            v,
+            d,
+            jump: jump || v.bad || d.bad,
+        }
+    }
+    fn hull(self, o: Dx) -> Dx {
+        Dx::of(self.v.hull(o.v), self.d.hull(o.d), true)
+    }
+}
+
+impl Domain for Dx {
+    fn konst(x: f64) -> Dx {
+        Dx::of(Enc::point(x), Enc::point(0.0), false)
+    }
+    fn add(self, o: Dx) -> Dx {
+        Dx::of(self.v.add(o.v), self.d.add(o.d), self.jump || o.jump)
+    }
+    fn sub(self, o: Dx) -> Dx {
+        Dx::of(self.v.sub(o.v), self.d.sub(o.d), self.jump || o.jump)
+    }
+    fn mul(self, o: Dx) -> Dx {
+        let d = self.d.mul(o.v).add(self.v.mul(o.d));
+        Dx::of(self.v.mul(o.v), d, self.jump || o.jump)
+    }
+    fn div(self, o: Dx) -> Dx {
+        if o.v.bad || o.v.contains(0.0) {
+            return DX_TOP;
+        }
+        let q = self.v.div(o.v);
+        let d = self.d.sub(q.mul(o.d)).div(o.v);
+        Dx::of(q, d, self.jump || o.jump)
+    }
+    fn pow(self, e: Dx) -> Dx {
+        // A constant exponent: e·x^(e−1)·x'; x² as a square.
+        if e.jump || e.d != Enc::point(0.0) || e.v.lo != e.v.hi {
+            return DX_TOP;
+        }
+        let c = e.v.lo;
+        if c == 2.0 {
+            return self.sqr();
+        }
+        let d = Enc::point(c)
+            .mul(self.v.pow(Enc::point(c - 1.0)))
+            .mul(self.d);
+        Dx::of(self.v.pow(e.v), d, self.jump)
+    }
+    fn neg(self) -> Dx {
+        Dx::of(self.v.neg(), self.d.neg(), self.jump)
+    }
+    fn sqr(self) -> Dx {
+        let d = Enc::point(2.0).mul(self.v).mul(self.d);
+        Dx::of(self.v.sqr(), d, self.jump)
+    }
+    fn abs(self) -> Dx {
+        // Continuous, its rate between ±x' where x may be 0.
+        let d = if self.v.lo >= 0.0 {
+            self.d
+        } else if self.v.hi <= 0.0 {
+            self.d.neg()
+        } else {
+            self.d.hull(self.d.neg())
+        };
+        Dx::of(self.v.abs(), d, self.jump)
+    }
+    fn sqrt(self) -> Dx {
+        let v = self.v.sqrt();
+        if v.bad || v.lo <= 0.0 {
+            return Dx::of(v, TOP, true);
+        }
+        let d = self.d.div(Enc::point(2.0).mul(v));
+        Dx::of(v, d, self.jump)
+    }
+    fn exp(self) -> Dx {
+        let v = self.v.exp();
+        Dx::of(v, v.mul(self.d), self.jump)
+    }
+    fn ln(self) -> Dx {
+        let v = self.v.ln();
+        if v.bad {
+            return DX_TOP;
+        }
+        Dx::of(v, self.d.div(self.v), self.jump)
+    }
+    fn sin(self) -> Dx {
+        Dx::of(self.v.sin(), self.v.cos().mul(self.d), self.jump)
+    }
+    fn cos(self) -> Dx {
+        Dx::of(self.v.cos(), self.v.sin().neg().mul(self.d), self.jump)
+    }
+    fn tan(self) -> Dx {
+        let v = self.v.tan();
+        if v.lo <= -f64::MAX || v.hi >= f64::MAX {
+            return DX_TOP;
+        }
+        let d = Enc::point(1.0).add(v.sqr()).mul(self.d);
+        Dx::of(v, d, self.jump)
+    }
+    fn sign(self) -> Dx {
+        Dx::of(
+            self.v.sign(),
+            Enc::point(0.0),
+            self.jump || self.v.contains(0.0),
+        )
+    }
+    fn atan2(self, x: Dx) -> Dx {
+        let cut = self.v.contains(0.0) && x.v.lo <= 0.0;
+        let r2 = x.v.sqr().add(self.v.sqr());
+        if cut || r2.bad || r2.lo <= 0.0 {
+            return DX_TOP;
+        }
+        let d = x.v.mul(self.d).sub(self.v.mul(x.d)).div(r2);
+        Dx::of(self.v.atan2(x.v), d, self.jump || x.jump)
+    }
+    fn min(self, o: Dx) -> Dx {
+        if self.v.hi <= o.v.lo {
+            return Dx::of(self.v.min(o.v), self.d, self.jump || o.jump);
+        }
+        if o.v.hi <= self.v.lo {
+            return Dx::of(self.v.min(o.v), o.d, self.jump || o.jump);
+        }
+        Dx::of(self.v.min(o.v), self.d.hull(o.d), self.jump || o.jump)
+    }
+    fn max(self, o: Dx) -> Dx {
+        self.neg().min(o.neg()).neg()
+    }
+    fn clamp(self, lo: Dx, hi: Dx) -> Dx {
+        if lo.v.bad || hi.v.bad || lo.v.hi > hi.v.lo {
+            return DX_TOP;
+        }
+        let r = self.max(lo).min(hi);
+        Dx::of(self.v.clamp(lo.v, hi.v), r.d, r.jump)
+    }
+    fn hypot(self, o: Dx) -> Dx {
+        let v = self.v.hypot(o.v);
+        if v.bad || v.lo <= 0.0 {
+            return Dx::of(v, TOP, true);
+        }
+        let d = self.v.mul(self.d).add(o.v.mul(o.d)).div(v);
+        Dx::of(v, d, self.jump || o.jump)
+    }
+    fn maybe_nonfinite(self) -> bool {
+        self.v.bad
+    }
+}
+
+/// How each input moves along a behaviour's flow, from the port table's declarations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Motion {
+    Held,
+    /// The integral of the output (by index) the automaton sends.
+    Output(usize),
+    Unknown,
+}
+
+fn motions(model: &Model) -> Vec<Motion> {
+    use hexa_core::ports::Rate;
+    model
+        .inputs
+        .iter()
+        .map(|x| match model.ports.rate(x.port) {
+            Rate::Zero => Motion::Held,
+            Rate::Output(of) => model
+                .output_for(of)
+                .map_or(Motion::Held, |o| Motion::Output(o.index())),
+            Rate::Unknown => Motion::Unknown,
+        })
+        .collect()
+}
+
+/// The direction the state moves in `b` on a path where `b`'s flows have run: the variables
+/// at their `der`s, `t` and `dwell` at 1, each input as its port declares (an unknown rate:
+/// every real), the rest held.
+fn direction(
+    model: &Model,
+    code: &Compiled,
+    motion: &[Motion],
+    b: BehaviourId,
+    p: &Path,
+) -> Vec<Enc> {
+    let l = &code.layout;
+    let cb = &code.behaviours[b.index()];
+    let mut dir = vec![Enc::point(0.0); l.state_len as usize];
+    for (vi, d) in cb.ders.iter().enumerate() {
+        if let Some(d) = d {
+            for k in 0..d.width as usize {
+                dir[l.var[vi] as usize + k] = p[d.slot as usize + k];
+            }
+        }
+    }
+    for (i, x) in model.inputs.iter().enumerate() {
+        let w = if x.ty == Type::Vec2 { 2 } else { 1 };
+        let at = l.input[i] as usize;
+        for k in 0..w {
+            dir[at + k] = match motion[i] {
+                Motion::Held => Enc::point(0.0),
+                Motion::Output(o) => p[cb.outputs[o].slot as usize + k],
+                Motion::Unknown => TOP,
+            };
+        }
+    }
+    dir[l.time as usize] = Enc::point(1.0);
+    dir[l.dwell as usize] = Enc::point(1.0);
+    dir
+}
+
+/// The surface function of the comparison at `pc` of `ops` with its rate along `dir`, from the
+/// state slots of `p`. The ops before it run in order whatever their jumps (the code jumps only
+/// forward), and a slot written twice holds the hull of its values, which may jump: on each path
+/// a slot read holds its last write before the read, which this holds.
+fn rate_on(code: &Compiled, ops: &[Op], pc: usize, p: &Path, dir: &[Enc]) -> Option<Dx> {
+    let n = dir.len();
+    let mut fx = vec![DX_TOP; code.frame_len];
+    for s in 0..n {
+        fx[s] = Dx::of(p[s], dir[s], false);
+    }
+    for &(s, v) in &code.consts {
+        fx[s as usize] = Dx::konst(v);
+    }
+    let mut written = vec![false; code.frame_len];
+    for op in ops.get(..pc)? {
+        let Some((d, w)) = op.writes() else { continue };
+        let (d, w) = (d as usize, w as usize);
+        let old: Vec<Dx> = fx[d..d + w].to_vec();
+        if !op.arith(&mut fx) {
+            let pick = |c: Dx, a: Dx, b: Dx| match c.v.truth() {
+                Some(true) => a,
+                Some(false) => b,
+                None => a.hull(b),
+            };
+            match *op {
+                Op::Const(_, v) => fx[d] = Dx::konst(v),
+                Op::Copy(_, a) => fx[d] = fx[a as usize],
+                Op::Select(_, c, a, b) | Op::Pick(_, c, a, b) => {
+                    fx[d] = pick(fx[c as usize], fx[a as usize], fx[b as usize]);
+                }
+                Op::Select2(_, c, a, b) | Op::Pick2(_, c, a, b) => {
+                    for k in 0..2 {
+                        fx[d + k] = pick(fx[c as usize], fx[a as usize + k], fx[b as usize + k]);
+                    }
+                }
+                _ => fx[d..d + w].fill(DX_TOP),
+            }
+        }
+        for k in 0..w {
+            if written[d + k] {
+                fx[d + k] = fx[d + k].hull(old[k]);
+            }
+            written[d + k] = true;
+        }
+    }
+    let c = ops.get(pc)?.comparison()?;
+    Some(c.surface(|s| fx[s as usize]).s)
+}
+
+/// Whether the quantity on the path (after the predicate; the behaviour's flows not yet run)
+/// lies in `[lo, hi]` on every path the flows take (`Some(false)`: not shown), or, with
+/// `outside`, whether it lies outside on some path, sure (a counterexample).
+#[allow(clippy::too_many_arguments)]
+fn quantity_on(
+    model: &Model,
+    code: &Compiled,
+    motion: &[Motion],
+    q: Quantity,
+    [lo, hi]: [f64; 2],
+    p: Path,
+    budget: &mut Cx,
+    outside: bool,
+) -> Result<bool, GaveUp> {
+    let b = match q {
+        Quantity::Der(b, _) | Quantity::Rate(b, ..) => b,
+    };
+    let flows = run(code.behaviours[b.index()].flows.ops(), p, budget)?.0;
+    for p in flows {
+        let (v, jump) = match q {
+            Quantity::Der(_, var) => match code.behaviours[b.index()].ders[var.index()] {
+                Some(d) => (p[d.slot as usize], false),
+                None => (Enc::point(0.0), false),
+            },
+            Quantity::Rate(_, e, pc) => {
+                // The dual run costs the guard's ops and a frame.
+                let cost = code.edges[e.index()].guard.ops().len() + code.frame_len;
+                budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
+                let dir = direction(model, code, motion, b, &p);
+                match rate_on(code, code.edges[e.index()].guard.ops(), pc, &p, &dir) {
+                    Some(r) => (r.d, r.jump),
+                    None => (TOP, true),
+                }
+            }
+        };
+        let unbounded = v.bad || jump || v.lo <= -f64::MAX || v.hi >= f64::MAX;
+        if outside {
+            if !unbounded && (v.hi < lo || v.lo > hi) {
+                return Ok(true);
+            }
+        } else if unbounded || v.lo < lo || v.hi > hi {
+            return Ok(false);
+        }
+    }
+    Ok(!outside)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1393,12 +2023,29 @@ fn domain(model: &Model, code: &Compiled) -> (Vec<Enc>, Vec<bool>) {
 
 /// The programs a question runs.
 fn programs<'c>(code: &'c Compiled, q: &Question) -> Vec<&'c Code> {
+    let mut v = Vec::new();
     let (pred, prog) = match q {
         Question::Empty(p) => (p, None),
         Question::NoTrap(p, g) => (p, Some(*g)),
+        Question::Bounded(p, quantity, _) => {
+            match *quantity {
+                Quantity::Der(b, _) => v.push(&code.behaviours[b.index()].flows),
+                Quantity::Rate(b, e, _) => {
+                    v.push(&code.behaviours[b.index()].flows);
+                    v.push(&code.edges[e.index()].guard);
+                }
+            }
+            (p, None)
+        }
+        Question::ResetsTo(e, ..) => return vec![&code.edges[e.index()].resets],
+        Question::Needs(b, e, ..) => {
+            return vec![
+                &code.behaviours[b.index()].invariant,
+                &code.edges[e.index()].guard,
+            ]
+        }
         Question::Unreached(_) => return Vec::new(),
     };
-    let mut v = Vec::new();
     for st in pred {
         match *st {
             Step::Inv(b) => v.push(&code.behaviours[b.index()].invariant),
@@ -1705,10 +2352,54 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
         return Verdict::Unconfirmed;
     }
     let (mut dom, boolean) = domain(model, code);
-    if let Some(tau) = c.dwell_below {
-        let d = code.layout.dwell as usize;
-        dom[d] = Enc::of(0.0, tau);
+    for &(s, [lo, hi]) in &c.within {
+        let Some(d) = dom.get_mut(s) else {
+            return Verdict::Failed(format!("it restricts slot {s}, which is no state slot"));
+        };
+        let (lo, hi) = (d.lo.max(lo), d.hi.min(hi));
+        if lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
+            return Verdict::Failed(format!("it restricts slot {s} to no value"));
+        }
+        *d = Enc::of(lo, hi);
     }
+    if let Question::Bounded(_, _, [lo, hi]) = c.question {
+        // A bound of the float range is no bound of the model's reals.
+        if !c.over_reals || !(lo > -f64::MAX && hi < f64::MAX && lo <= hi) {
+            return Verdict::Failed(format!(
+                "its bound [{lo}, {hi}] is not a finite bound over the reals"
+            ));
+        }
+    }
+    if let Question::ResetsTo(e, var, _, others) = &c.question {
+        let slot = code.layout.var[var.index()];
+        let writes = |e: &EdgeId| {
+            code.edges[e.index()].resets.ops().iter().any(|op| {
+                op.writes()
+                    .is_some_and(|(d, w)| d <= slot && slot < d + w as u32)
+            })
+        };
+        if let Some(o) = others.iter().find(|o| writes(o)) {
+            return Verdict::Failed(format!(
+                "`{}` writes `{}` too",
+                model.edge_label(*o),
+                model.vars[var.index()].name
+            ));
+        }
+        if !writes(e) {
+            return Verdict::Failed(format!(
+                "`{}` does not write `{}`",
+                model.edge_label(*e),
+                model.vars[var.index()].name
+            ));
+        }
+    }
+    let on = On {
+        model,
+        code,
+        motion: motions(model),
+        boolean: boolean.clone(),
+        real: c.over_reals,
+    };
     let progs = programs(code, &c.question);
     let read = reads(code, &progs);
     for g in &c.shifted {
@@ -1743,7 +2434,10 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
         }
     }
     let mut verdict = Verdict::Confirmed;
-    let mut ops = MAX_OPS;
+    let mut ops = match c.question {
+        Question::Bounded(..) => MAX_OPS_BOUNDED,
+        _ => MAX_OPS,
+    };
     for b in &c.boxes {
         // The box met with the domain (its unread slots: the whole domain).
         let mut bx: Vec<Enc> = Vec::with_capacity(n);
@@ -1769,7 +2463,7 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
             if ops == 0 || over(stop) {
                 return Verdict::Unconfirmed;
             }
-            if on_box(code, &c.question, &bx, &mut ops) == Tri::Empty {
+            if on.on_box(&c.question, &bx, &mut ops) == Tri::Empty {
                 continue;
             }
             // Counterexamples: the box's midpoint and its two extreme corners.
@@ -1785,7 +2479,7 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
             };
             for y in [m.clone(), corner(false), corner(true)] {
                 if let Some(x) = unshift(&y, &dom, &c.shifted) {
-                    if at_point(code, &c.question, &x) {
+                    if on.at_point(&c.question, &x) {
                         return Verdict::Failed(format!(
                             "the machine gives a counterexample at state {x:?}"
                         ));

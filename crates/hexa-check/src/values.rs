@@ -14,9 +14,9 @@
 //! band's edge where |d(a − b)/dt|·dt ≥ 2d is a witness that one step can jump the band.
 
 use super::facts::{self, Facts, Prepared, Under};
-use super::recheck::{Kind, Program, Question};
+use super::recheck::{Claim, Kind, Program, Quantity, Question};
 use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
-use super::zeno::leaves;
+use super::zeno::leaves_cover;
 use super::Ctx;
 use hexa_core::interp::{self, Dual};
 use hexa_core::interval::{Interval, Tri};
@@ -372,7 +372,7 @@ fn undefined(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 (Found::Never, _) => {
                     let span = model.behaviours[bi].name_span;
                     let q = Question::NoTrap(pred, program);
-                    cx.claim(sp, Kind::Defined, span, q, None);
+                    cx.claim(sp, Kind::Defined, span, q, Vec::new());
                 }
                 (Found::Sampled, trap) => cx.record(
                     Search::new(
@@ -452,7 +452,8 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let mut near_any = false;
                 let near = [Step::Inv(b), Step::Flows(b), Step::Near(e, pc, -w.hi, band)];
                 let mut cut = false;
-                for bx in leaves(sp, &near, cx.options.budget) {
+                let (near_leaves, cover) = leaves_cover(sp, &near, cx.options.budget);
+                for bx in near_leaves {
                     // A rate over some of the boxes bounds nothing.
                     if sp.out_of_time() {
                         cut = true;
@@ -491,6 +492,20 @@ fn thin(sp: &Space, cx: &mut Ctx, rng: &mut Rng) {
                 let proved = near_any && !rate.maybe_nonfinite() && rate.hi * dt < band;
                 if proved || !near_any {
                     done.push((e, pc));
+                    let r = if near_any { rate.hi } else { 0.0 };
+                    cx.report.claims.push(Claim {
+                        kind: Kind::BandRate,
+                        span,
+                        question: Question::Bounded(
+                            near.to_vec(),
+                            Quantity::Rate(b, e, pc),
+                            [-r, r],
+                        ),
+                        within: Vec::new(),
+                        over_reals: true,
+                        shifted: sp.shifted().to_vec(),
+                        boxes: cover,
+                    });
                     cx.record(
                         Search::new(diag::Code::ThinFatGuard, span, Standing::Proved, subject)
                             .with_certificate(Certificate::BandHolds {

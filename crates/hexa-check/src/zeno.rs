@@ -26,7 +26,7 @@
 
 use super::chatter::Pair;
 use super::confirm;
-use super::recheck::{Claim, Kind, Question};
+use super::recheck::{Claim, Kind, Quantity, Question};
 use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
 use super::{edges::Live, Ctx};
 use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
@@ -166,14 +166,29 @@ impl Hooks<Dual<Interval>> for Hulls {
 /// evaluations; the undecided boxes left at the end are kept), in the coordinates of
 /// `Space::reduce`.
 pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
+    leaves_cover(sp, pred, budget).0
+}
+
+/// [`leaves`], and every box the branch and bound ended on (those proved empty too): a cover
+/// of the domain, for a claim (`recheck`), per box and slot `[lo, hi]`.
+pub fn leaves_cover(
+    sp: &Space,
+    pred: &[Step],
+    budget: usize,
+) -> (Vec<Vec<Interval>>, Vec<Vec<[f64; 2]>>) {
     let relevant = sp.relevant(pred);
     let mut queue = std::collections::VecDeque::from([sp.reduce(&sp.base)]);
     let mut used = 0;
     let mut keep = Vec::new();
+    let mut cover = Vec::new();
+    let as_box = |bx: &[Interval]| -> Vec<[f64; 2]> { bx.iter().map(|i| [i.lo, i.hi]).collect() };
     while let Some(bx) = queue.pop_front() {
         used += 1;
         match sp.eval_box(pred, &bx) {
-            Tri::False => continue,
+            Tri::False => {
+                cover.push(as_box(&bx));
+                continue;
+            }
             Tri::True => keep.push(bx),
             Tri::Unknown => {
                 if used + queue.len() >= budget || sp.out_of_time() {
@@ -190,7 +205,8 @@ pub fn leaves(sp: &Space, pred: &[Step], budget: usize) -> Vec<Vec<Interval>> {
             }
         }
     }
-    keep
+    cover.extend(keep.iter().map(|b| as_box(b)));
+    (keep, cover)
 }
 
 fn reads_dwell(sp: &Space, e: EdgeId) -> bool {
@@ -243,7 +259,8 @@ fn min_dwell(
                 kind: Kind::DwellTimer,
                 span: sp.model.edges[cout.index()].span,
                 question: Question::Empty(vec![Step::Inv(b), Step::Guard(cout, true)]),
-                dwell_below: Some(lo),
+                within: vec![(sp.code.layout.dwell as usize, [0.0, lo])],
+                over_reals: false,
                 shifted: sp.shifted().to_vec(),
                 boxes,
             });
@@ -259,12 +276,30 @@ fn min_dwell(
     if sp.search(&at_entry, &sp.base, budget, 0, rng) != Found::Never {
         return None;
     }
+    let span = sp.model.edges[cout.index()].span;
+    let claim =
+        |kind: Kind, question: Question, boxes: Vec<Vec<[f64; 2]>>, over_reals: bool| Claim {
+            kind,
+            span,
+            question,
+            within: Vec::new(),
+            over_reals,
+            shifted: sp.shifted().to_vec(),
+            boxes,
+        };
+    let entry_claim = claim(
+        Kind::HysteresisEntry,
+        Question::Empty(at_entry.clone()),
+        sp.take_cover(),
+        false,
+    );
     let code = &sp.code.edges[cout.index()].guard;
     let mut gaps = Hulls::default();
     // Under the facts of the way in: the comparisons the entry's guard passed narrow what
     // the next guard computes from the same values (`hit` says how far the obstacle is).
     let numbers = sp.prepared_guard(cout).numbers();
-    for bx in leaves(sp, &entry_pred, budget) {
+    let (entry_leaves, entry_cover) = leaves_cover(sp, &entry_pred, budget);
+    for bx in entry_leaves {
         // Every leaf or none: a gap over some of them bounds nothing.
         if sp.out_of_time() {
             return None;
@@ -292,6 +327,9 @@ fn min_dwell(
     // bounds it alone: the largest of those times does.
     let mut every = Some((f64::INFINITY, None));
     let mut needed: (f64, Option<DwellBound>) = (0.0, None);
+    // The claims the bound rests on: per comparison its gap and rate, and the needed one's.
+    let mut every_claims = vec![entry_claim];
+    let mut needed_claims = Vec::new();
     for pc in atoms {
         let gap = match gaps.s.get(&pc) {
             Some(s) if !s.nan && s.lo > 0.0 => s.lo,
@@ -311,7 +349,8 @@ fn min_dwell(
             Step::Near(cout, pc, -gap, gap),
         ];
         let mut rates = Hulls::default();
-        for bx in leaves(sp, &band, budget) {
+        let (band_leaves, band_cover) = leaves_cover(sp, &band, budget);
+        for bx in band_leaves {
             if sp.out_of_time() {
                 return None;
             }
@@ -338,6 +377,24 @@ fn min_dwell(
         } else {
             gap / rate
         };
+        let mut gap_before = entry_pred.to_vec();
+        let g = gap.next_down();
+        gap_before.push(Step::Near(cout, pc, -g, g));
+        let pair = [
+            claim(
+                Kind::HysteresisGap,
+                Question::Empty(gap_before),
+                entry_cover.clone(),
+                true,
+            ),
+            claim(
+                Kind::HysteresisRate,
+                Question::Bounded(band.to_vec(), Quantity::Rate(b, cout, pc), [-rate, rate]),
+                band_cover,
+                true,
+            ),
+        ];
+        every_claims.extend(pair.iter().cloned());
         let why = || DwellBound::Hysteresis {
             entry: sp.model.edge_label(cin),
             edge: sp.model.edge_label(cout),
@@ -354,17 +411,26 @@ fn min_dwell(
         if t > needed.0 {
             if let Some(truth) = entry_truth {
                 cx.count_search();
-                if needs_change(sp, cout, pc, truth, budget) {
+                if let Some(boxes) = needs_change(sp, cout, pc, truth, budget) {
                     needed = (t, Some(why()));
+                    needed_claims = pair.to_vec();
+                    needed_claims.push(claim(
+                        Kind::HysteresisNeeds,
+                        Question::Needs(b, cout, pc, truth),
+                        boxes,
+                        false,
+                    ));
+                    needed_claims.push(every_claims[0].clone());
                 }
             }
         }
     }
-    let (bound, why) = match every {
-        Some((t, w)) if t >= needed.0 && w.is_some() => (t, w),
-        _ => needed,
+    let (bound, why, claims) = match every {
+        Some((t, w)) if t >= needed.0 && w.is_some() => (t, w, every_claims),
+        _ => (needed.0, needed.1, needed_claims),
     };
     let why = why.filter(|_| bound > 0.0 && bound.is_finite())?;
+    cx.report.claims.extend(claims);
     Some((bound, why))
 }
 
@@ -435,7 +501,7 @@ fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeI
         }
         if away {
             cx.count_search();
-            if needs_change(sp, cout, pc, truth, budget) {
+            if needs_change(sp, cout, pc, truth, budget).is_some() {
                 return true;
             }
         }
@@ -468,7 +534,13 @@ impl Hooks<Interval> for Forced {
 
 /// Whether the guard of `e` is proved false wherever its comparison at `pc` has the truth
 /// `truth` (or is not reached): the guard needs it to change.
-fn needs_change(sp: &Space, e: EdgeId, pc: usize, truth: bool, budget: usize) -> bool {
+fn needs_change(
+    sp: &Space,
+    e: EdgeId,
+    pc: usize,
+    truth: bool,
+    budget: usize,
+) -> Option<Vec<Vec<[f64; 2]>>> {
     let ce = &sp.code.edges[e.index()];
     let relevant = sp.relevant(&[Step::Guard(e, true)]);
     let mut test = |bx: &[Interval]| {
@@ -479,7 +551,7 @@ fn needs_change(sp: &Space, e: EdgeId, pc: usize, truth: bool, budget: usize) ->
         }
     };
     let found = sp.prove_everywhere(&sp.base, &relevant, budget, &mut test);
-    found == Found::Never
+    (found == Found::Never).then(|| sp.take_cover())
 }
 
 /// The general clock argument for a cycle: a real variable `v` that one edge of the cycle
@@ -498,6 +570,21 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
         })
     };
     let mut best: Option<(f64, DwellBound)> = None;
+    let mut best_claims: Vec<Claim> = Vec::new();
+    let whole = vec![sp
+        .reduce(&sp.base)
+        .iter()
+        .map(|i| [i.lo, i.hi])
+        .collect::<Vec<_>>()];
+    let claim = |kind, span, question, within, boxes| Claim {
+        kind,
+        span,
+        question,
+        within,
+        over_reals: kind == Kind::ClockRate,
+        shifted: sp.shifted().to_vec(),
+        boxes,
+    };
     for (vi, var) in model.vars.iter().enumerate() {
         if var.ty != hexa_syntax::ast::Type::Real {
             continue;
@@ -521,17 +608,29 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             continue;
         }
         let k = k.lo;
+        let others: Vec<EdgeId> = c.iter().map(|&(_, e)| e).filter(|&e| e != reset).collect();
+        let reset_claim = claim(
+            Kind::ClockReset,
+            model.edges[reset.index()].span,
+            Question::ResetsTo(reset, VarId(vi as u32), k, others),
+            Vec::new(),
+            whole.clone(),
+        );
         // Every behaviour of the cycle moves it one way.
         let mut rate: Option<Interval> = None;
+        let mut flowing: Vec<(BehaviourId, Vec<Vec<[f64; 2]>>)> = Vec::new();
         for &(b, _) in c {
             let Some(d) = sp.code.behaviours[b.index()].ders[vi] else {
                 rate = None;
                 break;
             };
             let mut r: Option<Interval> = None;
-            for bx in leaves(sp, &[Step::Inv(b), Step::Flows(b)], budget) {
+            let (flow_leaves, cover) = leaves_cover(sp, &[Step::Inv(b), Step::Flows(b)], budget);
+            flowing.push((b, cover));
+            for bx in flow_leaves {
                 // A rate over some of the leaves bounds nothing: the bounds found so far.
                 if sp.out_of_time() {
+                    cx.report.claims.extend(best_claims);
                     return best;
                 }
                 let mut f = sp.interval_frame(&sp.over_reals(&bx));
@@ -552,6 +651,22 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
         }
         let up = rate.lo > 0.0;
         let fastest = rate.mag();
+        let rate_claims: Vec<Claim> = flowing
+            .into_iter()
+            .map(|(b, cover)| {
+                claim(
+                    Kind::ClockRate,
+                    model.behaviours[b.index()].name_span,
+                    Question::Bounded(
+                        vec![Step::Inv(b), Step::Flows(b)],
+                        Quantity::Der(b, VarId(vi as u32)),
+                        [rate.lo, rate.hi],
+                    ),
+                    Vec::new(),
+                    cover,
+                )
+            })
+            .collect();
         // The edges of the cycle whose guard cannot hold until v has moved D from k.
         for &(b, e) in c {
             // Up to what the horizon's flow or the variable's domain allows, to 2⁻²⁰ of it.
@@ -561,6 +676,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
                 k - sp.base[slot as usize].lo
             };
             let (mut lo, mut hi) = (0.0, room.min(fastest * cx.options.horizon_s));
+            let mut travel_proof = None;
             for _ in 0..20 {
                 let d = 0.5 * (lo + hi);
                 let mut bx = sp.base.clone();
@@ -583,6 +699,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
                 ) == Found::Never
                 {
                     lo = d;
+                    travel_proof = Some(((slot as usize, [m.lo, m.hi]), sp.take_cover()));
                 } else {
                     hi = d;
                 }
@@ -590,6 +707,20 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             // The bisection's box is closed at k + d: the guard is false for travel < lo.
             let t = lo / fastest;
             if lo > 0.0 && best.as_ref().is_none_or(|(b, _)| t > *b) {
+                let Some((within, boxes)) = travel_proof else {
+                    continue;
+                };
+                best_claims = vec![
+                    reset_claim.clone(),
+                    claim(
+                        Kind::ClockTravel,
+                        model.edges[e.index()].span,
+                        Question::Empty(vec![Step::Inv(b), Step::Guard(e, true)]),
+                        vec![within],
+                        boxes,
+                    ),
+                ];
+                best_claims.extend(rate_claims.iter().cloned());
                 best = Some((
                     t,
                     DwellBound::Clock {
@@ -604,6 +735,7 @@ fn clock_bound(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Option<(f6
             }
         }
     }
+    cx.report.claims.extend(best_claims);
     best
 }
 
@@ -642,7 +774,7 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
                     Kind::CycleTakesTime,
                     span,
                     Question::Empty(pred.to_vec()),
-                    None,
+                    Vec::new(),
                 );
                 return Instant::TakesTime(e, e2);
             }

@@ -404,7 +404,8 @@ mod tests {
             kind: Kind::DeadEdge,
             span: hexa_diag::Span::new(13, 24),
             question: Question::Empty(Vec::new()),
-            dwell_below: None,
+            within: Vec::new(),
+            over_reals: false,
             shifted: Vec::new(),
             boxes: Vec::new(),
         };
