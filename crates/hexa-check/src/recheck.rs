@@ -444,11 +444,23 @@ impl Enc {
         let on = real();
         let lo = v
             .iter()
-            .map(|&(x, e)| if on && !(e >= 0.0) { x.next_down() } else { x })
+            .map(|&(x, e)| {
+                if on && (e.is_nan() || e < 0.0) {
+                    x.next_down()
+                } else {
+                    x
+                }
+            })
             .fold(f64::INFINITY, f64::min);
         let hi = v
             .iter()
-            .map(|&(x, e)| if on && !(e <= 0.0) { x.next_up() } else { x })
+            .map(|&(x, e)| {
+                if on && (e.is_nan() || e > 0.0) {
+                    x.next_up()
+                } else {
+                    x
+                }
+            })
             .fold(f64::NEG_INFINITY, f64::max);
         Enc::of(lo, hi)
     }
@@ -2364,7 +2376,7 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
     }
     if let Question::Bounded(_, _, [lo, hi]) = c.question {
         // A bound of the float range is no bound of the model's reals.
-        if !c.over_reals || !(lo > -f64::MAX && hi < f64::MAX && lo <= hi) {
+        if !(c.over_reals && lo > -f64::MAX && hi < f64::MAX && lo <= hi) {
             return Verdict::Failed(format!(
                 "its bound [{lo}, {hi}] is not a finite bound over the reals"
             ));
