@@ -611,13 +611,14 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             }
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            vars.draw(obs.series.is_some(), phase.filter(|_| obs.plot.is_some()));
             let started = Instant::now();
             let summary = {
                 let mut both = (&mut obs, &mut vars);
                 ex.run(&mut both)
             };
             let ran = [started, Instant::now()];
-            obs.draw_closed(model, &vars, phase);
+            obs.draw_closed(model, &vars);
             (summary, obs, None, ran)
         }
     };

@@ -2,11 +2,13 @@
 //! runs, no I/O. [`StatsObserver`] keeps the run's statistics ([`Stats`]: path length, closest
 //! approach, stability margin, fastest joint, limited steps, distance to the goal), as `hexa run`
 //! reports them and a study would tabulate them; [`Tracks`] keeps the paths and time series the
-//! plots draw, only those asked for (a long run does not grow what is not drawn).
+//! plots draw, only those asked for, in buffers bounded whatever the run's length
+//! (`plot::stream`).
 
 use super::{PlantState, RobotPlant};
 use crate::plot::replay::{ReplayFrame, ReplayPage, MAX_FRAMES};
-use crate::plot::{BehaviourPath, BodySnapshot, TrajectoryPlot};
+use crate::plot::stream::{PathBuffer, SeriesBuffer};
+use crate::plot::{BodySnapshot, TrajectoryPlot};
 use crate::world::scenario::Scenario;
 use hexa_core::sema::model::{BehaviourId, Model, Value};
 use hexa_exec::{Event, Observer, Record};
@@ -201,24 +203,26 @@ pub struct TrackParts {
     pub snapshot_every_s: Option<f64>,
 }
 
-/// The paths and time series of a robot run, for its plots.
+/// The series of a robot run's series plot, in [`Tracks::series`]'s order.
+pub const SERIES: [&str; 4] = [
+    "v (m/s)",
+    "ω (rad/s)",
+    "reference point speed (m/s)",
+    "distance to goal (m)",
+];
+
+/// The paths and time series of a robot run, for its plots, in bounded buffers
+/// (`plot::stream`).
 pub struct Tracks<'p> {
     plant: &'p RobotPlant,
     parts: TrackParts,
     /// The CoG's and the reference point's paths, with the behaviour at each row.
-    pub cog: BehaviourPath,
-    pub reference: BehaviourPath,
+    pub cog: PathBuffer,
+    pub reference: PathBuffer,
     pub transitions: Vec<TransitionMark>,
-    /// Time, s; the behaviour; v, m/s; ω, rad/s; the reference point's speed |dX̃/dt|, m/s;
-    /// its distance to the goal, m.
-    pub time_s: Vec<f64>,
-    pub behaviour: Vec<usize>,
-    pub v_mps: Vec<f64>,
-    pub omega_radps: Vec<f64>,
-    pub reference_speed_mps: Vec<f64>,
-    pub goal_distance_m: Vec<f64>,
-    /// When each transition fired, s (with the series).
-    pub transition_times_s: Vec<f64>,
+    /// The behaviour and the [`SERIES`] against time: v, m/s; ω, rad/s; the reference point's
+    /// speed |dX̃/dt|, m/s; its distance to the goal, m; and when each transition fired.
+    pub series: SeriesBuffer,
     /// The robot's body and feet at the snapshot instants.
     pub snapshots: Vec<BodySnapshot>,
     /// The reference point at the last row; `None` before the first.
@@ -235,16 +239,10 @@ impl<'p> Tracks<'p> {
         Tracks {
             plant,
             parts,
-            cog: BehaviourPath::default(),
-            reference: BehaviourPath::default(),
+            cog: PathBuffer::default(),
+            reference: PathBuffer::default(),
             transitions: Vec::new(),
-            time_s: Vec::new(),
-            behaviour: Vec::new(),
-            v_mps: Vec::new(),
-            omega_radps: Vec::new(),
-            reference_speed_mps: Vec::new(),
-            goal_distance_m: Vec::new(),
-            transition_times_s: Vec::new(),
+            series: SeriesBuffer::new(if parts.series { SERIES.len() } else { 0 }),
             snapshots: Vec::new(),
             last_reference: None,
             early: Vec::new(),
@@ -312,7 +310,8 @@ impl Tracks<'_> {
     ) -> TrajectoryPlot {
         let (safety_radius, safety_label) = safety.unwrap_or_default();
         // The modes coloured: the behaviours and the sliding modes the run used.
-        let (mut cog_path, mut reference_path) = (self.cog.clone(), self.reference.clone());
+        let (mut cog_path, mut reference_path) =
+            (self.cog.path().clone(), self.reference.path().clone());
         let behaviours = hexa_exec::mode_names(
             model,
             &mut [&mut cog_path.behaviour, &mut reference_path.behaviour],
@@ -366,22 +365,22 @@ impl Observer<PlantState> for Tracks<'_> {
         let b = r.mode();
         if self.parts.paths {
             let pose = st.robot.pose;
-            self.cog.points_global.push([pose.x_m, pose.y_m]);
-            self.cog.behaviour.push(b);
-            self.reference.points_global.push(reference);
-            self.reference.behaviour.push(b);
+            self.cog.push([pose.x_m, pose.y_m], b);
+            self.reference.push(reference, b);
         }
         if self.parts.series {
-            self.time_s.push(r.t_s);
-            self.behaviour.push(b);
-            self.v_mps.push(st.v_mps);
-            self.omega_radps.push(st.omega_radps);
             // dX̃/dt = v h + L ω h', with h ⟂ h' unit vectors (Eq. 24).
             let l = self.plant.robot.reference_offset_m();
-            self.reference_speed_mps
-                .push(st.v_mps.hypot(l * st.omega_radps));
-            self.goal_distance_m
-                .push(goal_distance(self.plant, reference));
+            self.series.push(
+                r.t_s,
+                b,
+                [
+                    st.v_mps,
+                    st.omega_radps,
+                    st.v_mps.hypot(l * st.omega_radps),
+                    goal_distance(self.plant, reference),
+                ],
+            );
         }
         if let Some(every) = self.parts.snapshot_every_s {
             if self.snapshot_due || r.t_s >= self.next_snapshot_s {
@@ -396,7 +395,7 @@ impl Observer<PlantState> for Tracks<'_> {
         if let Event::Transition(tr) = e {
             self.snapshot_due = true;
             if self.parts.series {
-                self.transition_times_s.push(tr.t_s);
+                self.series.transition(tr.t_s);
             }
             if !self.parts.paths {
                 return;
@@ -414,8 +413,8 @@ impl Observer<PlantState> for Tracks<'_> {
 }
 
 /// The frames of a robot run's replay page (`plot::replay`): one per stride of the time limit
-/// over `plot::replay::MAX_FRAMES`, and one after each change of mode (a transition, a slide's start or end; as many again at most), and
-/// the CoG's path at every row.
+/// over `plot::replay::MAX_FRAMES`, and one after each change of mode (a transition, a slide's
+/// start or end; as many again at most), and the CoG's path (`plot::stream::PathBuffer`).
 pub struct ReplayTracks<'p> {
     plant: &'p RobotPlant,
     stride_s: f64,
@@ -423,7 +422,7 @@ pub struct ReplayTracks<'p> {
     after_transition: bool,
     transition_frames: usize,
     pub frames: Vec<ReplayFrame>,
-    pub path: BehaviourPath,
+    pub path: PathBuffer,
 }
 
 impl<'p> ReplayTracks<'p> {
@@ -436,7 +435,7 @@ impl<'p> ReplayTracks<'p> {
             after_transition: false,
             transition_frames: 0,
             frames: Vec::new(),
-            path: BehaviourPath::default(),
+            path: PathBuffer::default(),
         }
     }
 
@@ -459,7 +458,7 @@ impl<'p> ReplayTracks<'p> {
         edges.sort_unstable();
         edges.dedup();
         // The sliding modes renumbered after the behaviours, alike in the path and the frames.
-        let mut path = self.path.clone();
+        let mut path = self.path.path().clone();
         let mut frame_modes: Vec<usize> = self.frames.iter().map(|f| f.mode).collect();
         let modes = hexa_exec::modes(model, &mut [&mut path.behaviour, &mut frame_modes]);
         let mut frames = self.frames.clone();
@@ -499,8 +498,7 @@ impl Observer<PlantState> for ReplayTracks<'_> {
         let pose = st.robot.pose;
         // The mode: the behaviour, or the pair a|b while sliding (`exec::modes`).
         let b = r.mode();
-        self.path.points_global.push([pose.x_m, pose.y_m]);
-        self.path.behaviour.push(b);
+        self.path.push([pose.x_m, pose.y_m], b);
         let due = r.t_s >= self.next_s;
         let after = self.after_transition && self.transition_frames < MAX_FRAMES;
         self.after_transition = false;

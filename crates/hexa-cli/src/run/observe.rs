@@ -15,6 +15,7 @@ use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{Model, Value};
 use hexa_exec::trace::Columns;
 use hexa_exec::{Event, Handle, NoPlant, Observer, Record, Sequence, Summary};
+use hexa_sim::plot::stream::{PathBuffer, SeriesBuffer};
 use hexa_sim::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use hexa_sim::stats::{ReplayTracks, Tracks};
 use hexa_sim::world::scenario::Scenario;
@@ -246,34 +247,22 @@ impl<'a> RunObserver<'a> {
         }
         // The series' modes, the sliding ones numbered as in the paths (the same rows, in the
         // same order, record both).
-        let mut series_modes = tracks.behaviour.clone();
+        let series = &tracks.series;
+        let mut series_modes = series.behaviour.clone();
         let names = hexa_exec::mode_names(model, &mut [&mut series_modes]);
         if let Some(f) = &mut self.series {
-            let panels = [
-                Panel {
-                    label: "v (m/s)",
-                    values: &tracks.v_mps,
-                },
-                Panel {
-                    label: "ω (rad/s)",
-                    values: &tracks.omega_radps,
-                },
-                Panel {
-                    label: "reference point speed (m/s)",
-                    values: &tracks.reference_speed_mps,
-                },
-                Panel {
-                    label: "distance to goal (m)",
-                    values: &tracks.goal_distance_m,
-                },
-            ];
+            let panels: Vec<Panel<'_>> = hexa_sim::stats::SERIES
+                .iter()
+                .zip(&series.values)
+                .map(|(label, values)| Panel { label, values })
+                .collect();
             let svg = plot::series_svg(&SeriesPlot {
                 title: &title,
-                time: &tracks.time_s,
+                time: &series.time_s,
                 panels: &panels,
                 behaviour: &series_modes,
                 behaviours: &names,
-                transitions_s: &tracks.transition_times_s,
+                transitions_s: &series.transitions_s,
             });
             f.push(svg.as_bytes());
         }
@@ -303,39 +292,41 @@ impl<'a> RunObserver<'a> {
     }
 
     /// Draws the plots of a closed automaton's run: its variables against time, and the phase
-    /// portrait of the two `phase` names.
-    pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks, phase: Option<[usize; 2]>) {
-        let mut modes = vars.behaviour.clone();
-        let names = hexa_exec::mode_names(model, &mut [&mut modes]);
+    /// portrait of the two names `VariableTracks::draw` was given.
+    pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks) {
+        let series = &vars.series;
+        let mut modes = series.behaviour.clone();
+        let mut phase_modes = vars.phase_path.path().behaviour.clone();
+        let names = hexa_exec::mode_names(model, &mut [&mut modes, &mut phase_modes]);
         if let Some(f) = &mut self.series {
             let panels: Vec<Panel<'_>> = vars
                 .names
                 .iter()
-                .zip(&vars.values)
+                .zip(&series.values)
                 .map(|(label, values)| Panel { label, values })
                 .collect();
             let svg = plot::series_svg(&SeriesPlot {
                 title: &model.name,
-                time: &vars.time_s,
+                time: &series.time_s,
                 panels: &panels,
                 behaviour: &modes,
                 behaviours: &names,
-                transitions_s: &vars.transition_times_s,
+                transitions_s: &series.transitions_s,
             });
             f.push(svg.as_bytes());
         }
-        if let (Some(f), Some([x, y])) = (&mut self.plot, phase) {
-            let point = |i: usize| [vars.values[x][i], vars.values[y][i]];
+        if let (Some(f), Some([x, y])) = (&mut self.plot, vars.phase) {
             let path = plot::BehaviourPath {
-                points_global: (0..vars.time_s.len()).map(point).collect(),
-                behaviour: modes.clone(),
+                points_global: vars.phase_path.path().points_global.clone(),
+                behaviour: phase_modes,
             };
             let name = |b: usize| &model.behaviours[b].name;
             let transitions = vars
                 .transitions
                 .iter()
-                .filter(|(i, _, _)| *i < vars.time_s.len())
-                .map(|(i, from, to)| (point(*i), format!("{} -> {}", name(*from), name(*to))))
+                .filter_map(|(p, from, to)| {
+                    p.map(|p| (p, format!("{} -> {}", name(*from), name(*to))))
+                })
                 .collect();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: format!(
@@ -450,19 +441,25 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     }
 }
 
-/// The real values of a closed automaton's variables at every row (a vector's components as
-/// `p.x`, `p.y`), the behaviour, and where each transition fired, for its plots.
+/// The real values of a closed automaton's variables (a vector's components as `p.x`, `p.y`)
+/// against time and the behaviour, and the phase portrait of two of them with where each
+/// transition fired, for its plots: only what is drawn, in bounded buffers (`plot::stream`).
 pub struct VariableTracks {
     handles: Vec<(Handle, usize)>,
-    /// Each series' name, and its values at the rows' times.
+    /// Each series' name.
     pub names: Vec<String>,
-    pub values: Vec<Vec<f64>>,
-    pub time_s: Vec<f64>,
-    pub behaviour: Vec<usize>,
-    /// Each transition: the row it fired after (its values are where it is drawn), from, to;
-    /// and when, s.
-    pub transitions: Vec<(usize, usize, usize)>,
-    pub transition_times_s: Vec<f64>,
+    /// The series against time (only with `series` drawn) and the transitions' times.
+    pub series: SeriesBuffer,
+    /// The two series of the phase portrait, and their path.
+    pub phase: Option<[usize; 2]>,
+    pub phase_path: PathBuffer,
+    /// Each transition: the phase portrait's point at the row before it (`None` until the
+    /// first row, which then gives it), from, to.
+    pub transitions: Vec<(Option<[f64; 2]>, usize, usize)>,
+    draw_series: bool,
+    /// The values at the last row.
+    last: Vec<f64>,
+    rows: u64,
 }
 
 impl VariableTracks {
@@ -486,14 +483,23 @@ impl VariableTracks {
             }
         }
         VariableTracks {
-            values: vec![Vec::new(); names.len()],
+            series: SeriesBuffer::new(0),
+            last: vec![f64::NAN; names.len()],
             handles,
             names,
-            time_s: Vec::new(),
-            behaviour: Vec::new(),
+            phase: None,
+            phase_path: PathBuffer::default(),
             transitions: Vec::new(),
-            transition_times_s: Vec::new(),
+            draw_series: false,
+            rows: 0,
         }
+    }
+
+    /// Keeps what is drawn: the series against time, the phase portrait of `phase`.
+    pub fn draw(&mut self, series: bool, phase: Option<[usize; 2]>) {
+        self.draw_series = series;
+        self.series = SeriesBuffer::new(if series { self.names.len() } else { 0 });
+        self.phase = phase;
     }
 
     /// The series `X,Y` names.
@@ -532,22 +538,41 @@ impl VariableTracks {
 
 impl Observer<()> for VariableTracks {
     fn record(&mut self, r: &Record<'_, ()>) {
-        self.time_s.push(r.t_s);
-        self.behaviour.push(r.mode());
-        for ((h, k), values) in self.handles.iter().zip(&mut self.values) {
-            values.push(match r.get(*h) {
+        if !self.draw_series && self.phase.is_none() {
+            return;
+        }
+        for ((h, k), value) in self.handles.iter().zip(&mut self.last) {
+            *value = match r.get(*h) {
                 Value::Real(x) => x,
                 Value::Vec2(p) => p[*k],
                 Value::Bool(b) => f64::from(u8::from(b)),
-            });
+            };
         }
+        let mode = r.mode();
+        if self.draw_series {
+            self.series.push(r.t_s, mode, self.last.iter().copied());
+        }
+        if let Some([x, y]) = self.phase {
+            let p = [self.last[x], self.last[y]];
+            self.phase_path.push(p, mode);
+            if self.rows == 0 {
+                for t in &mut self.transitions {
+                    t.0 = Some(p);
+                }
+            }
+        }
+        self.rows += 1;
     }
 
     fn event(&mut self, e: &Event) {
         if let Event::Transition(t) = e {
-            let row = self.time_s.len().saturating_sub(1);
-            self.transitions.push((row, t.from.index(), t.to.index()));
-            self.transition_times_s.push(t.t_s);
+            if let Some([x, y]) = self.phase {
+                let at = (self.rows > 0).then(|| [self.last[x], self.last[y]]);
+                self.transitions.push((at, t.from.index(), t.to.index()));
+            }
+            if self.draw_series {
+                self.series.transition(t.t_s);
+            }
         }
     }
 }

@@ -14,13 +14,19 @@ pub const PATH_TOL_PX: f64 = 0.25;
 /// does not turn back on itself (a point nearer the anchor than the farthest seen by more than
 /// the tolerance ends the segment).
 pub fn simplify(points: &[[f64; 2]], tol_px: f64) -> Vec<[f64; 2]> {
-    let mut out = Vec::new();
+    let mut kept = Vec::new();
+    simplify_indices(points, tol_px, &mut kept);
+    kept.into_iter().map(|i| points[i]).collect()
+}
+
+/// [`simplify`], as the indices into `points` of the points kept (in order), appended to `out`.
+pub fn simplify_indices(points: &[[f64; 2]], tol_px: f64, out: &mut Vec<usize>) {
     let Some(&first) = points.first() else {
-        return out;
+        return;
     };
-    out.push(first);
+    out.push(0);
     if points.len() == 1 {
-        return out;
+        return;
     }
     let tol = tol_px.max(1e-9);
     let mut anchor = first;
@@ -28,7 +34,7 @@ pub fn simplify(points: &[[f64; 2]], tol_px: f64) -> Vec<[f64; 2]> {
     let mut dir0: Option<[f64; 2]> = None;
     let (mut lo, mut hi) = (-std::f64::consts::PI, std::f64::consts::PI);
     let mut far = 0.0f64;
-    let mut prev = first;
+    let mut prev = 0;
     let mut i = 1;
     while i < points.len() {
         let q = points[i];
@@ -48,22 +54,22 @@ pub fn simplify(points: &[[f64; 2]], tol_px: f64) -> Vec<[f64; 2]> {
             });
         if fits {
             far = far.max(r);
-            prev = q;
+            prev = i;
             i += 1;
             continue;
         }
         // `q` leaves the cone: the segment ends at the point before it, which anchors the next.
         out.push(prev);
-        anchor = prev;
+        anchor = points[prev];
         dir0 = None;
         lo = -std::f64::consts::PI;
         hi = std::f64::consts::PI;
         far = 0.0;
     }
-    if out.last() != Some(&prev) {
+    // By value, as the drawn points are: a path that ends where its last kept point is ends there.
+    if out.last().map(|&k| points[k]) != Some(points[prev]) {
         out.push(prev);
     }
-    out
 }
 
 /// A series (pixels, x increasing in time) reduced to the first, lowest, highest and last

@@ -16,6 +16,7 @@
 pub mod decimate;
 pub mod labels;
 pub mod replay;
+pub mod stream;
 pub mod study;
 
 pub use study::{comparison_svg, sweep_svg, trajectory_grid_svg, ComparisonBar, SweepSeries};

@@ -1,0 +1,520 @@
+//! What a plot draws, gathered while a run goes in buffers whose size is bounded whatever the
+//! run's length: the drawing's scale is known only at the end, so each buffer keeps every sample
+//! until it is full, then reduces what it holds at a resolution finer than any drawing of it
+//! shows, coarsening (by halves) only as far as the bound needs. The drawing then reduces again
+//! at its own resolution (`decimate`). A run short enough to fill no buffer draws exactly as if
+//! every sample were kept.
+//!
+//! - [`PathBuffer`]: a path with the behaviour at each sample (a trajectory, a phase portrait,
+//!   the replay page's path), at most [`PATH_POINTS`] points. A reduction groups the samples
+//!   into runs of one behaviour (as the drawing does: a run that covers less than four
+//!   tolerances when the next behaviour starts is continued) and simplifies each run
+//!   (`decimate::simplify`) to a tolerance that is a fraction of the path's extent on each axis:
+//!   first 2⁻¹⁴ (below 0.06 px of any plot of the path, whose area is at most 1000 px across),
+//!   doubled until the path fits in half the buffer. Each reduction moves a sample by at most its
+//!   tolerance, so the path drawn is within the sum of them (less than twice the last) of the
+//!   path at every sample.
+//! - [`SeriesBuffer`]: series sampled at the same instants with the behaviour at each, at most
+//!   [`SERIES_VALUES`] values in all. A reduction divides time into buckets of a power of two
+//!   seconds, first the finest that has at most [`BUCKETS`] across the span so far, and keeps
+//!   in each the first and last sample, each series' lowest and highest, its first unusable
+//!   sample (where the drawn line breaks) and the first sample of another behaviour than the
+//!   bucket's first: the samples a line through all of them passes at the bucket's extremes.
+//!   Buckets are nested (each a union of finer ones), so reducing what was reduced keeps what
+//!   reducing every sample keeps. With 8192 buckets across a 650 px panel a bucket is under a
+//!   sixth of a pixel while at most half the buffer holds the samples kept; a reduction that
+//!   needs coarser buckets (many series, or a buffer too small for them) says so in
+//!   [`SeriesBuffer::bucket_s`]. The transition times are thinned to the first in each bucket.
+
+use super::{usable2, BehaviourPath};
+
+/// The most points a [`PathBuffer`] holds (24 bytes each).
+pub const PATH_POINTS: usize = 1 << 16;
+/// The first tolerance of a path's reduction, as a fraction of its extent on each axis.
+const FIRST_TOL: f64 = 1.0 / 16384.0;
+/// The most values (times, behaviours and the series' values) a [`SeriesBuffer`] holds (8 bytes
+/// each).
+pub const SERIES_VALUES: usize = 1 << 20;
+/// The most buckets a series' first reduction divides its span into.
+pub const BUCKETS: f64 = 8192.0;
+
+/// A path gathered a sample at a time, in at most a given number of points (see the module's
+/// documentation for what a reduction keeps).
+#[derive(Debug, Clone)]
+pub struct PathBuffer {
+    path: BehaviourPath,
+    cap: usize,
+    /// The last reduction's tolerance, a fraction of the extent; 0 before any.
+    tol: f64,
+    /// A run's points (scaled) and their indices, and the indices a simplification keeps:
+    /// kept between reductions, so that a reduction allocates nothing.
+    run_points: Vec<[f64; 2]>,
+    run_indices: Vec<usize>,
+    kept: Vec<usize>,
+}
+
+impl Default for PathBuffer {
+    fn default() -> PathBuffer {
+        PathBuffer::with_cap(PATH_POINTS)
+    }
+}
+
+impl PathBuffer {
+    /// A buffer of at most `cap` points (at least 16).
+    pub fn with_cap(cap: usize) -> PathBuffer {
+        PathBuffer {
+            path: BehaviourPath::default(),
+            cap: cap.max(16),
+            tol: 0.0,
+            run_points: Vec::new(),
+            run_indices: Vec::new(),
+            kept: Vec::new(),
+        }
+    }
+
+    /// The path so far: every sample, or, once the buffer has filled, the samples a reduction
+    /// kept and those after it.
+    pub fn path(&self) -> &BehaviourPath {
+        &self.path
+    }
+
+    /// The last reduction's tolerance as a fraction of the path's extent on each axis; 0 while
+    /// every sample is kept.
+    pub fn tolerance(&self) -> f64 {
+        self.tol
+    }
+
+    /// Adds the sample `p` in behaviour `b`.
+    pub fn push(&mut self, p: [f64; 2], b: usize) {
+        if self.path.points_global.len() >= self.cap {
+            self.reduce();
+        }
+        self.path.points_global.push(p);
+        self.path.behaviour.push(b);
+    }
+
+    /// Reduces the path to at most half the buffer.
+    fn reduce(&mut self) {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in self.path.points_global.iter().filter(|p| usable2(**p)) {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let scale = [0, 1].map(|k| {
+            let w = hi[k] - lo[k];
+            if w > 0.0 && w.is_finite() {
+                1.0 / w
+            } else {
+                1.0
+            }
+        });
+        let mut tol = if self.tol > 0.0 { self.tol } else { FIRST_TOL };
+        // At four extents every run is one segment and fast switching one run: it fits.
+        while self.pass(tol, lo, scale, false) > self.cap / 2 && tol < 4.0 {
+            tol *= 2.0;
+        }
+        let n = self.pass(tol, lo, scale, true);
+        self.path.points_global.truncate(n);
+        self.path.behaviour.truncate(n);
+        self.tol = tol;
+    }
+
+    /// One reduction at `tol`: the number of samples it keeps, and, if `write`, the samples
+    /// moved to the front (in place: a kept sample never moves back past one still to read).
+    fn pass(&mut self, tol: f64, lo: [f64; 2], scale: [f64; 2], write: bool) -> usize {
+        let mut written = 0;
+        let mut run: Option<(usize, [f64; 2])> = None;
+        self.run_points.clear();
+        self.run_indices.clear();
+        let min_extent = 4.0 * tol;
+        for i in 0..self.path.points_global.len() {
+            let p = self.path.points_global[i];
+            if !usable2(p) {
+                continue;
+            }
+            let b = self.path.behaviour[i];
+            let q = [(p[0] - lo[0]) * scale[0], (p[1] - lo[1]) * scale[1]];
+            match run {
+                Some((rb, spread)) if rb != b => {
+                    let small = spread[0] < min_extent && spread[1] < min_extent;
+                    self.run_points.push(q);
+                    self.run_indices.push(i);
+                    if small {
+                        run = Some((rb, self.spread(spread, q)));
+                    } else {
+                        written = self.end_run(rb, tol, false, written, write);
+                        self.run_points.clear();
+                        self.run_indices.clear();
+                        self.run_points.push(q);
+                        self.run_indices.push(i);
+                        run = Some((b, [0.0; 2]));
+                    }
+                }
+                Some((rb, spread)) => {
+                    self.run_points.push(q);
+                    self.run_indices.push(i);
+                    run = Some((rb, self.spread(spread, q)));
+                }
+                None => {
+                    self.run_points.push(q);
+                    self.run_indices.push(i);
+                    run = Some((b, [0.0; 2]));
+                }
+            }
+        }
+        if let Some((rb, _)) = run {
+            written = self.end_run(rb, tol, true, written, write);
+        }
+        written
+    }
+
+    /// How far the current run reaches from its first point on each axis, with `q`.
+    fn spread(&self, spread: [f64; 2], q: [f64; 2]) -> [f64; 2] {
+        let o = self.run_points[0];
+        [
+            spread[0].max((q[0] - o[0]).abs()),
+            spread[1].max((q[1] - o[1]).abs()),
+        ]
+    }
+
+    /// Simplifies the current run (behaviour `b`) and keeps its points from `written` on; the
+    /// run's last point, unless it is the path's `last`, is the next run's first and is kept
+    /// with it.
+    fn end_run(&mut self, b: usize, tol: f64, last: bool, written: usize, write: bool) -> usize {
+        self.kept.clear();
+        super::decimate::simplify_indices(&self.run_points, tol, &mut self.kept);
+        if !last {
+            // The next run's first point (by value: `simplify` drops a repeat of its last).
+            let next = self.run_points[self.run_points.len() - 1];
+            if self.kept.last().map(|&k| self.run_points[k]) == Some(next) {
+                self.kept.pop();
+            }
+        }
+        let mut w = written;
+        for &k in &self.kept {
+            if write {
+                let i = self.run_indices[k];
+                self.path.points_global[w] = self.path.points_global[i];
+                self.path.behaviour[w] = b;
+            }
+            w += 1;
+        }
+        w
+    }
+}
+
+/// Series sampled at the same instants, with the behaviour at each and the transitions' times,
+/// gathered a sample at a time in a bounded buffer (see the module's documentation).
+#[derive(Debug, Clone)]
+pub struct SeriesBuffer {
+    /// Time, s; the behaviour; each series' values, at the samples kept.
+    pub time_s: Vec<f64>,
+    pub behaviour: Vec<usize>,
+    pub values: Vec<Vec<f64>>,
+    /// When transitions fired, s.
+    pub transitions_s: Vec<f64>,
+    cap: usize,
+    /// The last reduction's bucket, s; 0 before any.
+    bucket_s: f64,
+    /// A bucket's picks, kept between reductions.
+    picks: Vec<usize>,
+}
+
+impl SeriesBuffer {
+    /// A buffer for `series` series, in at most [`SERIES_VALUES`] values.
+    pub fn new(series: usize) -> SeriesBuffer {
+        SeriesBuffer::with_cap(series, SERIES_VALUES / (series + 2))
+    }
+
+    /// A buffer for `series` series of at most `cap` samples (at least 64).
+    pub fn with_cap(series: usize, cap: usize) -> SeriesBuffer {
+        SeriesBuffer {
+            time_s: Vec::new(),
+            behaviour: Vec::new(),
+            values: vec![Vec::new(); series],
+            transitions_s: Vec::new(),
+            cap: cap.max(64),
+            bucket_s: 0.0,
+            picks: Vec::new(),
+        }
+    }
+
+    /// The last reduction's bucket, s: 0 while every sample is kept.
+    pub fn bucket_s(&self) -> f64 {
+        self.bucket_s
+    }
+
+    /// Adds a sample: its time (s, not decreasing), behaviour and one value per series (extra
+    /// values are ignored, missing ones are NaN).
+    pub fn push(&mut self, t_s: f64, b: usize, values: impl IntoIterator<Item = f64>) {
+        if self.time_s.len() >= self.cap {
+            self.reduce();
+        }
+        self.time_s.push(t_s);
+        self.behaviour.push(b);
+        let mut values = values.into_iter();
+        for series in &mut self.values {
+            series.push(values.next().unwrap_or(f64::NAN));
+        }
+    }
+
+    /// Adds a transition's time, s.
+    pub fn transition(&mut self, t_s: f64) {
+        if self.transitions_s.len() >= self.cap {
+            self.reduce();
+        }
+        self.transitions_s.push(t_s);
+    }
+
+    /// Reduces the samples to at most half the buffer, and the transitions with them.
+    fn reduce(&mut self) {
+        let mut bucket = self.bucket_s;
+        if bucket <= 0.0 {
+            let finite = || self.time_s.iter().chain(&self.transitions_s).copied();
+            let first = finite()
+                .filter(|t| t.is_finite())
+                .fold(f64::INFINITY, f64::min);
+            let last = finite()
+                .filter(|t| t.is_finite())
+                .fold(f64::NEG_INFINITY, f64::max);
+            let span = last - first;
+            bucket = if span > 0.0 && span.is_finite() {
+                let exp = (span / BUCKETS).log2().ceil().clamp(-1000.0, 1000.0);
+                2f64.powi(exp as i32)
+            } else {
+                1.0
+            };
+        }
+        while self.pass(bucket, false) > self.cap / 2 && bucket < f64::MAX / 4.0 {
+            bucket *= 2.0;
+        }
+        let n = self.pass(bucket, true);
+        self.time_s.truncate(n);
+        self.behaviour.truncate(n);
+        for series in &mut self.values {
+            series.truncate(n);
+        }
+        self.bucket_s = bucket;
+        // The first transition in each bucket; more transitions than that need coarser
+        // buckets of their own.
+        let mut thin = bucket;
+        while {
+            thin_out(&mut self.transitions_s, thin);
+            self.transitions_s.len() > self.cap / 2 && thin < f64::MAX / 4.0
+        } {
+            thin *= 2.0;
+        }
+    }
+
+    /// One reduction with buckets of `bucket` s: the number of samples kept, and, if `write`,
+    /// the samples moved to the front (in place, in time order).
+    fn pass(&mut self, bucket: f64, write: bool) -> usize {
+        let n = self.time_s.len();
+        let mut written = 0;
+        let mut start = 0;
+        while start < n {
+            let key = (self.time_s[start] / bucket).floor();
+            let mut end = start + 1;
+            while end < n && (self.time_s[end] / bucket).floor() == key {
+                end += 1;
+            }
+            self.picks.clear();
+            self.picks.push(start);
+            self.picks.push(end - 1);
+            let b0 = self.behaviour[start];
+            if let Some(i) = (start..end).find(|&i| self.behaviour[i] != b0) {
+                self.picks.push(i);
+            }
+            for series in &self.values {
+                let (mut lo, mut hi, mut broken) = (None::<usize>, None::<usize>, None);
+                for (i, v) in series.iter().enumerate().take(end).skip(start) {
+                    if !super::usable(*v) {
+                        broken.get_or_insert(i);
+                        continue;
+                    }
+                    if lo.is_none_or(|k| *v < series[k]) {
+                        lo = Some(i);
+                    }
+                    if hi.is_none_or(|k| *v > series[k]) {
+                        hi = Some(i);
+                    }
+                }
+                self.picks.extend([lo, hi, broken].into_iter().flatten());
+            }
+            self.picks.sort_unstable();
+            self.picks.dedup();
+            for &i in &self.picks {
+                if write {
+                    self.time_s[written] = self.time_s[i];
+                    self.behaviour[written] = self.behaviour[i];
+                    for series in &mut self.values {
+                        series[written] = series[i];
+                    }
+                }
+                written += 1;
+            }
+            start = end;
+        }
+        written
+    }
+}
+
+/// Keeps the first of `times` (s, not decreasing) in each bucket of `bucket` s.
+fn thin_out(times: &mut Vec<f64>, bucket: f64) {
+    let mut kept = 0;
+    let mut last_key = f64::NAN;
+    for i in 0..times.len() {
+        let t = times[i];
+        let key = (t / bucket).floor();
+        if key != last_key {
+            times[kept] = t;
+            kept += 1;
+            last_key = key;
+        }
+    }
+    times.truncate(kept);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Distance from p to the segment a–b.
+    fn seg(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+        let (abx, aby) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = abx * abx + aby * aby;
+        let t = if len2 > 0.0 {
+            (((p[0] - a[0]) * abx + (p[1] - a[1]) * aby) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        ((p[0] - a[0] - t * abx).powi(2) + (p[1] - a[1] - t * aby).powi(2)).sqrt()
+    }
+
+    /// A spiral walked with a wobble, switching behaviour now and then (and once fast): 200,000
+    /// samples into a buffer of 4,096 points.
+    fn spiral(i: usize) -> ([f64; 2], usize) {
+        let a = i as f64 * 1e-4;
+        let r = 1.0 + 0.2 * a + 0.001 * (a * 300.0).sin();
+        let b = if (i / 37_000) % 2 == 0 || (100_000..100_050).contains(&i) && i % 2 == 0 {
+            0
+        } else {
+            1
+        };
+        ([r * a.cos(), r * a.sin()], b)
+    }
+
+    #[test]
+    fn a_path_stays_within_its_bound_and_near_every_sample() {
+        let n = 200_000;
+        let mut buf = PathBuffer::with_cap(4096);
+        for i in 0..n {
+            let (p, b) = spiral(i);
+            buf.push(p, b);
+            assert!(buf.path().points_global.len() <= 4096);
+        }
+        let path = buf.path();
+        assert_eq!(path.points_global.len(), path.behaviour.len());
+        assert!(buf.tolerance() > 0.0);
+        // A smooth path keeps the first tolerance.
+        assert_eq!(buf.tolerance(), FIRST_TOL);
+        // Extent ≈ 2 × 5 m; every sample within twice the last tolerance (of the extent), plus
+        // the cone's slack (3×, as `decimate`'s own test allows).
+        let bound = 3.0 * 2.0 * buf.tolerance() * 10.0;
+        let pts = &path.points_global;
+        let mut j = 0usize;
+        for i in (0..n).step_by(7) {
+            let (p, _) = spiral(i);
+            // The path is in time order: search near where the last sample was.
+            let near = |j: usize| seg(p, pts[j], pts[(j + 1).min(pts.len() - 1)]);
+            let from = j.saturating_sub(64);
+            let (k, d) = (from..(j + 256).min(pts.len()))
+                .map(|k| (k, near(k)))
+                .fold((j, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+            assert!(d <= bound, "sample {i} is {d} off (bound {bound})");
+            j = k;
+        }
+        // Both behaviours are still there, and the first and last samples.
+        assert!(path.behaviour.contains(&0) && path.behaviour.contains(&1));
+        assert_eq!(pts[0], spiral(0).0);
+        assert_eq!(*pts.last().unwrap(), spiral(n - 1).0);
+    }
+
+    #[test]
+    fn a_path_that_never_fills_the_buffer_is_kept_whole() {
+        let mut buf = PathBuffer::with_cap(1000);
+        for i in 0..1000 {
+            buf.push(spiral(i).0, i % 3);
+        }
+        assert_eq!(buf.path().points_global.len(), 1000);
+        assert_eq!(buf.tolerance(), 0.0);
+        // Unusable samples are dropped at a reduction, as the drawing drops them; all-equal
+        // samples collapse.
+        let mut buf = PathBuffer::with_cap(64);
+        for i in 0..10_000 {
+            let p = if i % 2 == 0 {
+                [f64::NAN, 1.0]
+            } else {
+                [1.0, 1.0]
+            };
+            buf.push(p, 0);
+        }
+        assert!(buf.path().points_global.len() <= 64);
+        // Noise at every sample: the tolerance doubles until the path fits.
+        let mut buf = PathBuffer::with_cap(256);
+        for i in 0..100_000u64 {
+            let h = i.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let p = [(h >> 40) as f64, (h >> 20 & 0xFFFFF) as f64];
+            buf.push(p, (i % 5) as usize);
+            assert!(buf.path().points_global.len() <= 256);
+        }
+        assert!(buf.tolerance() > FIRST_TOL, "{}", buf.tolerance());
+    }
+
+    #[test]
+    fn series_keep_each_buckets_extremes_and_the_behaviour_switches() {
+        let mut buf = SeriesBuffer::with_cap(2, 10_000);
+        let n = 1_000_000;
+        let value = |i: usize| ((i as f64) * 0.001).sin() + if i == 777_777 { 5.0 } else { 0.0 };
+        for i in 0..n {
+            let t = i as f64 * 0.01;
+            let b = usize::from(i == 500_001);
+            let second = if i == 300_000 { f64::NAN } else { -value(i) };
+            buf.push(t, b, [value(i), second]);
+            if i % 100_000 == 0 {
+                buf.transition(t);
+            }
+            assert!(buf.time_s.len() <= 10_000);
+        }
+        assert!(buf.bucket_s() > 0.0);
+        assert!(buf.time_s.windows(2).all(|w| w[0] < w[1]));
+        // The spike, its mirror, the one-sample behaviour and the NaN survive.
+        assert!(buf.values[0].contains(&value(777_777)));
+        assert!(buf.values[1].contains(&-value(777_777)));
+        assert!(buf.behaviour.contains(&1));
+        assert!(buf.values[1].iter().any(|v| v.is_nan()));
+        assert_eq!(buf.time_s[0], 0.0);
+        assert_eq!(*buf.time_s.last().unwrap(), (n - 1) as f64 * 0.01);
+        assert_eq!(buf.transitions_s.len(), 10);
+        // In each bucket, the lowest and highest of every sample in it are kept.
+        let w = buf.bucket_s();
+        let mut lo = std::collections::BTreeMap::<i64, f64>::new();
+        for i in 0..n {
+            let key = ((i as f64 * 0.01) / w).floor() as i64;
+            let e = lo.entry(key).or_insert(f64::INFINITY);
+            *e = e.min(value(i));
+        }
+        for (key, v) in lo {
+            let kept = buf
+                .time_s
+                .iter()
+                .zip(&buf.values[0])
+                .filter(|(t, _)| (*t / w).floor() as i64 == key)
+                .map(|(_, v)| *v)
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(kept, v, "bucket {key}");
+        }
+    }
+}
