@@ -861,3 +861,76 @@ fn the_safety_circle_is_the_named_real_parameter_only() {
     assert_eq!(hexa::sim::stats::safety_circle(&model, "on"), None);
     assert_eq!(hexa::sim::stats::safety_circle(&model, "r"), None);
 }
+
+/// The peak resident set of `hexa ARGS` (KiB, `/usr/bin/time -v`); `None` (the check skipped,
+/// loudly, outside CI) without GNU time.
+fn peak_kib(args: &[&str]) -> Option<u64> {
+    if !have("/usr/bin/time", "time") {
+        return None;
+    }
+    let (code, _, err) = super::cli::output(
+        Command::new("/usr/bin/time")
+            .arg("-v")
+            .arg(env!("CARGO_BIN_EXE_hexa"))
+            .args(args)
+            .current_dir(crate::at(".")),
+    );
+    assert_eq!(code, 0, "hexa {args:?}: {err}");
+    let line = err
+        .lines()
+        .find(|l| l.contains("Maximum resident set size (kbytes)"))
+        .unwrap_or_else(|| panic!("no peak in {err}"));
+    Some(line.rsplit(' ').next().unwrap().trim().parse().unwrap())
+}
+
+/// Memory does not grow with a run's length once the plots' buffers are full (`plot::stream`):
+/// a closed automaton's series and phase portrait at 3·10⁵ and 10⁶ steps, and a robot's
+/// trajectory, series and replay page at 2·10⁵ and 5·10⁵ steps (all buffers full from 175,000
+/// rows), each pair within 2 MiB of each other (with every row kept, the longer runs hold tens
+/// of megabytes more).
+#[test]
+fn the_plots_memory_does_not_grow_with_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let osc = dir.join("osc.ha");
+    std::fs::write(
+        &osc,
+        "automaton oscillator\nvar x: real = 1\nvar v: real = 0\n\
+         behaviour push { der x = v  der v = -x + 0.5 }\n\
+         behaviour pull { der x = v  der v = -x - 0.5 }\ninitial push\n\
+         push -> pull when v <= 0 and x > 0.5\npull -> push when v >= 0 and x < -0.5\n",
+    )
+    .unwrap();
+    let out = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (plot, series, html) = (out("p.svg"), out("s.svg"), out("r.html"));
+    let osc = osc.to_str().unwrap();
+    let closed = |until: &str| {
+        let args = ["run", "--quiet", osc, "--dt", "0.01", "--until", until];
+        peak_kib(&[&args[..], &["--plot", &plot, "--plot-series", &series]].concat())
+    };
+    let robot = |until: &str| {
+        let args = [
+            "run",
+            "--quiet",
+            "automata/navigation.ha",
+            "--scenario",
+            "benches/far_goal.toml",
+            "--until",
+            until,
+        ];
+        let outputs = ["--plot", &plot, "--plot-series", &series, "--html", &html];
+        peak_kib(&[&args[..], &outputs].concat())
+    };
+    for (name, short, long) in [
+        ("closed", closed("3000"), closed("10000")),
+        ("robot", robot("2000"), robot("5000")),
+    ] {
+        let (Some(short), Some(long)) = (short, long) else {
+            return;
+        };
+        assert!(
+            long <= short + 2048,
+            "{name}: the longer run peaks at {long} KiB, the shorter at {short} KiB"
+        );
+    }
+}

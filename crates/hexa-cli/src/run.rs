@@ -576,8 +576,10 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             let started = Instant::now();
             let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
             let ran = [started, Instant::now()];
+            tracks.finish();
             obs.draw(model, s, &tracks, safety.clone());
-            if let Some(replay) = &replay {
+            if let Some(replay) = &mut replay {
+                replay.finish();
                 obs.draw_replay(model, s, &plant, replay, safety);
             }
             (summary, obs, Some((stats.stats, s.goal_radius_m)), ran)
@@ -618,6 +620,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
                 ex.run(&mut both)
             };
             let ran = [started, Instant::now()];
+            vars.finish();
             obs.draw_closed(model, &vars);
             (summary, obs, None, ran)
         }

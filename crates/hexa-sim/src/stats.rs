@@ -251,6 +251,13 @@ impl<'p> Tracks<'p> {
         }
     }
 
+    /// At the run's end, before drawing: the buffers reduced once more (`PathBuffer::finish`).
+    pub fn finish(&mut self) {
+        self.cog.finish();
+        self.reference.finish();
+        self.series.finish();
+    }
+
     /// The robot seen from above: the hips around the body and each leg's foot.
     fn snapshot(&self, st: &PlantState) -> BodySnapshot {
         let robot = &self.plant.robot;
@@ -437,6 +444,11 @@ impl<'p> ReplayTracks<'p> {
             frames: Vec::new(),
             path: PathBuffer::default(),
         }
+    }
+
+    /// At the run's end, before drawing: the path reduced once more (`PathBuffer::finish`).
+    pub fn finish(&mut self) {
+        self.path.finish();
     }
 
     /// The page's content: the frames, the path, the world and the automaton's graph.

@@ -502,6 +502,12 @@ impl VariableTracks {
         self.phase = phase;
     }
 
+    /// At the run's end, before drawing: the buffers reduced once more (`PathBuffer::finish`).
+    pub fn finish(&mut self) {
+        self.series.finish();
+        self.phase_path.finish();
+    }
+
     /// The series `X,Y` names.
     pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
         let find = |name: &str| {

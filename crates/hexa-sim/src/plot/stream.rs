@@ -11,9 +11,9 @@
 //!   tolerances when the next behaviour starts is continued) and simplifies each run
 //!   (`decimate::simplify`) to a tolerance that is a fraction of the path's extent on each axis:
 //!   first 2⁻¹⁴ (below 0.06 px of any plot of the path, whose area is at most 1000 px across),
-//!   doubled until the path fits in half the buffer. Each reduction moves a sample by at most its
-//!   tolerance, so the path drawn is within the sum of them (less than twice the last) of the
-//!   path at every sample.
+//!   doubled until the path fits in half the buffer; what a reduction kept is reduced again only
+//!   at a coarser tolerance. Each reduction moves a sample by at most its tolerance, so the path
+//!   drawn is within the sum of them (less than twice the last) of the path at every sample.
 //! - [`SeriesBuffer`]: series sampled at the same instants with the behaviour at each, at most
 //!   [`SERIES_VALUES`] values in all. A reduction divides time into buckets of a power of two
 //!   seconds, first the finest that has at most [`BUCKETS`] across the span so far, and keeps
@@ -46,6 +46,8 @@ pub struct PathBuffer {
     cap: usize,
     /// The last reduction's tolerance, a fraction of the extent; 0 before any.
     tol: f64,
+    /// The points that reduction kept (at the front).
+    settled: usize,
     /// A run's points (scaled) and their indices, and the indices a simplification keeps:
     /// kept between reductions, so that a reduction allocates nothing.
     run_points: Vec<[f64; 2]>,
@@ -66,6 +68,7 @@ impl PathBuffer {
             path: BehaviourPath::default(),
             cap: cap.max(16),
             tol: 0.0,
+            settled: 0,
             run_points: Vec::new(),
             run_indices: Vec::new(),
             kept: Vec::new(),
@@ -84,10 +87,25 @@ impl PathBuffer {
         self.tol
     }
 
+    /// At the run's end: a path that was reduced is reduced once more, so that what is drawn
+    /// holds as few points however far the buffer had filled again (a path never reduced is
+    /// kept whole).
+    pub fn finish(&mut self) {
+        if self.tol > 0.0 {
+            self.reduce();
+        }
+    }
+
     /// Adds the sample `p` in behaviour `b`.
     pub fn push(&mut self, p: [f64; 2], b: usize) {
-        if self.path.points_global.len() >= self.cap {
+        let len = self.path.points_global.len();
+        if len >= self.cap {
             self.reduce();
+        } else if len == self.path.points_global.capacity() {
+            // Doubling, but never past the bound.
+            let more = (2 * len).max(64).min(self.cap) - len;
+            self.path.points_global.reserve_exact(more);
+            self.path.behaviour.reserve_exact(more);
         }
         self.path.points_global.push(p);
         self.path.behaviour.push(b);
@@ -110,26 +128,37 @@ impl PathBuffer {
                 1.0
             }
         });
+        // The points a reduction at this tolerance kept are not reduced again at it (each
+        // pass could move a point by another tolerance): only those after them, from the last
+        // of them on.
         let mut tol = if self.tol > 0.0 { self.tol } else { FIRST_TOL };
+        let mut from = if self.tol > 0.0 {
+            self.settled.saturating_sub(1)
+        } else {
+            0
+        };
         // At four extents every run is one segment and fast switching one run: it fits.
-        while self.pass(tol, lo, scale, false) > self.cap / 2 && tol < 4.0 {
+        while self.pass(from, tol, lo, scale, false) > self.cap / 2 && tol < 4.0 {
             tol *= 2.0;
+            from = 0;
         }
-        let n = self.pass(tol, lo, scale, true);
+        let n = self.pass(from, tol, lo, scale, true);
         self.path.points_global.truncate(n);
         self.path.behaviour.truncate(n);
         self.tol = tol;
+        self.settled = n;
     }
 
-    /// One reduction at `tol`: the number of samples it keeps, and, if `write`, the samples
-    /// moved to the front (in place: a kept sample never moves back past one still to read).
-    fn pass(&mut self, tol: f64, lo: [f64; 2], scale: [f64; 2], write: bool) -> usize {
-        let mut written = 0;
+    /// One reduction at `tol` of the samples from `from` on: the number of samples then held,
+    /// and, if `write`, the samples kept moved to follow those before `from` (in place: a kept
+    /// sample never moves back past one still to read).
+    fn pass(&mut self, from: usize, tol: f64, lo: [f64; 2], scale: [f64; 2], write: bool) -> usize {
+        let mut written = from;
         let mut run: Option<(usize, [f64; 2])> = None;
         self.run_points.clear();
         self.run_indices.clear();
         let min_extent = 4.0 * tol;
-        for i in 0..self.path.points_global.len() {
+        for i in from..self.path.points_global.len() {
             let p = self.path.points_global[i];
             if !usable2(p) {
                 continue;
@@ -246,11 +275,28 @@ impl SeriesBuffer {
         self.bucket_s
     }
 
+    /// At the run's end: series that were reduced are reduced once more (see
+    /// [`PathBuffer::finish`]).
+    pub fn finish(&mut self) {
+        if self.bucket_s > 0.0 {
+            self.reduce();
+        }
+    }
+
     /// Adds a sample: its time (s, not decreasing), behaviour and one value per series (extra
     /// values are ignored, missing ones are NaN).
     pub fn push(&mut self, t_s: f64, b: usize, values: impl IntoIterator<Item = f64>) {
-        if self.time_s.len() >= self.cap {
+        let len = self.time_s.len();
+        if len >= self.cap {
             self.reduce();
+        } else if len == self.time_s.capacity() {
+            // Doubling, but never past the bound.
+            let more = (2 * len).max(64).min(self.cap) - len;
+            self.time_s.reserve_exact(more);
+            self.behaviour.reserve_exact(more);
+            for series in &mut self.values {
+                series.reserve_exact(more);
+            }
         }
         self.time_s.push(t_s);
         self.behaviour.push(b);
@@ -398,7 +444,9 @@ mod tests {
     fn spiral(i: usize) -> ([f64; 2], usize) {
         let a = i as f64 * 1e-4;
         let r = 1.0 + 0.2 * a + 0.001 * (a * 300.0).sin();
-        let b = if (i / 37_000) % 2 == 0 || (100_000..100_050).contains(&i) && i % 2 == 0 {
+        let b = if (i / 37_000).is_multiple_of(2)
+            || (100_000..100_050).contains(&i) && i.is_multiple_of(2)
+        {
             0
         } else {
             1

@@ -1276,6 +1276,7 @@ impl Plan {
         };
         let mut tracks = Tracks::new(&plant, parts);
         ex.run(&mut (&mut tracks, &mut Stop(stop)));
+        tracks.finish();
         let title = format!(
             "#{index} {} on {}",
             self.automata[r.automaton].name, self.worlds[r.world].input.name
