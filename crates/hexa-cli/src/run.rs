@@ -608,8 +608,10 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             let started = Instant::now();
             let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
             let ran = [started, Instant::now()];
+            tracks.finish();
             obs.draw(model, s, &tracks, safety.clone());
-            if let Some(replay) = &replay {
+            if let Some(replay) = &mut replay {
+                replay.finish();
                 obs.draw_replay(model, s, &plant, replay, safety);
             }
             (summary, obs, Some((stats.stats, s.goal_radius_m)), ran)
@@ -643,13 +645,15 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             }
             install_interrupt_handler()?;
             let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            vars.draw(obs.series.is_some(), phase.filter(|_| obs.plot.is_some()));
             let started = Instant::now();
             let summary = {
                 let mut both = (&mut obs, &mut vars);
                 ex.run(&mut both)
             };
             let ran = [started, Instant::now()];
-            obs.draw_closed(model, &vars, phase);
+            vars.finish();
+            obs.draw_closed(model, &vars);
             (summary, obs, None, ran)
         }
     };
