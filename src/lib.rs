@@ -27,7 +27,8 @@
 //! code): they are no part of the API.
 
 pub use hexa_check::{
-    analyse, Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
+    analyse, extend as analyse_loaded, extend_unless as analyse_loaded_unless,
+    Effort as CheckEffort, Options as CheckOptions, Report as CheckReport, WitnessRun,
 };
 pub use hexa_core::graph::{
     BehaviourGraph, GraphBehaviour, GraphDocument, GraphEdge, GraphReset, GraphTransition,
@@ -53,6 +54,7 @@ pub use hexa_sim::{config, plot, study, world};
 /// What an editor is told about a document (the language server's answers, without I/O).
 pub mod ide;
 pub mod report;
+pub mod studies;
 
 /// The ids and types an embedder reads a [`Model`] by.
 pub mod model {

@@ -149,38 +149,6 @@ fn expand(pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-fn stem(p: &Path) -> String {
-    p.file_stem().map_or_else(
-        || p.display().to_string(),
-        |s| s.to_string_lossy().into_owned(),
-    )
-}
-
-/// Where a study file names `u` of its `automaton`-th entry: `FILE:LINE:COLUMN: ` (or
-/// `FILE: ` where the name's key cannot be found in the text).
-fn spec_place(path: &Path, text: &str, automaton: usize, u: &Unsettable) -> String {
-    match spec_key_span(text, automaton, u.table, &u.name) {
-        Some(span) => {
-            let (line, column) = hexa_diag::line_col(text, span.start);
-            format!("{}:{line}:{column}: ", path.display())
-        }
-        None => format!("{}: ", path.display()),
-    }
-}
-
-/// A study's error, at its place in the study file (`FILE:LINE:COLUMN: `) when it has one there
-/// (TOML's own errors say their line).
-fn study_error(source: Option<&(&Path, String)>, e: StudyError) -> anyhow::Error {
-    match (source, &e) {
-        (Some((path, _)), StudyError::Toml(_)) => anyhow!("{}: {e}", path.display()),
-        (Some((path, text)), _) => match e.place(text) {
-            Some((line, column)) => anyhow!("{}:{line}:{column}: {e}", path.display()),
-            None => anyhow!("{e}"),
-        },
-        (None, _) => anyhow!("{e}"),
-    }
-}
-
 /// A study file's or the short form's plan, and the study's name.
 fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     // The study file and its text, for the places of its errors.
@@ -190,7 +158,10 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             let text = read(path, &super::input::STUDY)?;
             let spec = parse_spec(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
             let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-            let name = spec.name.clone().unwrap_or_else(|| stem(path));
+            let name = spec
+                .name
+                .clone()
+                .unwrap_or_else(|| hexa::studies::stem(path));
             source = Some((path, text));
             (spec, base, name)
         }
@@ -244,113 +215,29 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
             (spec, PathBuf::new(), "study".to_string())
         }
     };
-    let error = |e| study_error(source.as_ref(), e);
-    let settings = Settings::from_spec(&spec).map_err(error)?;
-    let mut automata: Vec<AutomatonInput> = Vec::new();
-    for (i, a) in spec.automata.iter().enumerate() {
-        let path = base.join(&a.file);
-        let text = super::read_source(&path).map_err(|e| anyhow!("automata[{i}]: {e}"))?;
-        let name = a.name.clone().unwrap_or_else(|| stem(&path));
-        if automata.iter().any(|b| b.name == name) {
-            bail!("automata[{i}]: two automata are named `{name}`; give each its `name`");
-        }
-        let params = param_sets(a, spec.seed, i).map_err(error)?;
-        // A name no run could set would make every run of the entry an error: refused here,
-        // before any run, where the study file names it.
-        let unset = unsettable(a, &text);
-        if !unset.is_empty() {
-            let lines: Vec<String> = unset
-                .iter()
-                .map(|u| {
-                    let at = source
-                        .as_ref()
-                        .map_or_else(String::new, |(path, text)| spec_place(path, text, i, u));
-                    format!("{at}automata[{i}].{}.{}: {u}", u.table, u.name)
-                })
-                .collect();
-            bail!("{}", lines.join("\n"));
-        }
-        automata.push(AutomatonInput { name, text, params });
-    }
-    let mut worlds: Vec<WorldInput> = Vec::new();
-    for (i, w) in spec.worlds.iter().enumerate() {
-        match w.source(i).map_err(error)? {
-            WorldSource::Files(patterns) => {
-                for pattern in patterns {
-                    let full = base.join(&pattern);
-                    for file in expand(&full.to_string_lossy())? {
-                        let text =
-                            super::read_scenario(&file).map_err(|e| anyhow!("worlds[{i}]: {e}"))?;
-                        worlds.push(WorldInput {
-                            name: file.display().to_string(),
-                            text,
-                            published_optimal_m: None,
-                        });
-                    }
-                }
-            }
-            WorldSource::Generate(kind, w) => {
-                let size = w.size.unwrap_or(kind.default_size_m());
-                let first = w.seed.unwrap_or(0);
-                let seeds: Vec<u64> = (first..first + u64::from(w.count.unwrap_or(1))).collect();
-                let generated = seeds
-                    .par_iter()
-                    .map(|&seed| {
-                        let spec = generate::Spec {
-                            kind,
-                            seed,
-                            size_m: size,
-                        };
-                        let g = generate::generate(spec).map_err(|e| {
-                            anyhow!("worlds[{i}] ({} seed {seed}): {e}", kind.name())
-                        })?;
-                        Ok(WorldInput {
-                            name: g.scenario.name.clone(),
-                            text: g.scenario.to_toml(),
-                            published_optimal_m: None,
-                        })
-                    })
-                    .collect::<anyhow::Result<Vec<WorldInput>>>()?;
-                worlds.extend(generated);
-            }
-            WorldSource::Import { map, scen } => {
-                let (map, scen) = (base.join(map), base.join(scen));
-                let cell = positive(&format!("worlds[{i}].cell"), w.cell.unwrap_or(0.25))?;
-                let spacing = positive(
-                    &format!("worlds[{i}].spacing"),
-                    w.spacing.unwrap_or(default_spacing(cell)),
-                )?;
-                let rows = match &w.rows {
-                    Some(rows) => rows.clone(),
-                    None => {
-                        let n = hexa_sim::world::movingai::parse_scen(&read(
-                            &scen,
-                            &super::input::MOVINGAI,
-                        )?)
-                        .map_err(|e| anyhow!("{}:{e}", scen.display()))?
-                        .len();
-                        (0..n).collect()
-                    }
-                };
-                let spacing_from = format!("worlds[{i}].spacing");
-                for row in rows {
-                    let (s, optimal) = import(&map, &scen, row, cell, (spacing, &spacing_from))?;
-                    worlds.push(WorldInput {
-                        name: s.name.clone(),
-                        text: s.to_toml(),
-                        published_optimal_m: Some(optimal),
-                    });
-                }
-            }
-        }
-    }
-    let noise = Noise::from_tables(&spec.noise).map_err(error)?;
-    let plan = Plan::new(automata, worlds, noise, settings).map_err(error)?;
+    let source = source.as_ref().map(|(path, text)| (*path, text.as_str()));
+    let plan = hexa::studies::plan(&spec, source, &base, &CliFiles)?;
     Ok((plan, name))
 }
 
-/// Reads a results file's rows one by one (`f` gets each), up to a last line cut short (a
-/// killed study); returns the bytes of its whole lines.
+/// A study's files as the command line reads them: each kind with its limit (`input`).
+struct CliFiles;
+
+impl hexa::studies::Files for CliFiles {
+    fn automaton(&self, path: &Path) -> Result<String, String> {
+        super::read_source(path)
+    }
+    fn scenario(&self, path: &Path) -> Result<String, String> {
+        super::read_scenario(path)
+    }
+    fn movingai(&self, path: &Path) -> Result<String, String> {
+        super::input::read_text(path, &super::input::MOVINGAI)
+    }
+    fn expand(&self, pattern: &str) -> Result<Vec<PathBuf>, String> {
+        expand(pattern).map_err(|e| e.to_string())
+    }
+}
+
 fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyhow::Result<u64> {
     let file = File::open(path).with_context(|| format!("cannot read `{}`", path.display()))?;
     let mut reader = BufReader::new(file);

@@ -6,7 +6,6 @@ use super::{outln, AfterWork, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
 use hexa_sim::world::generate;
-use hexa_sim::world::movingai::{self, ImportSettings};
 use hexa_sim::world::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -83,70 +82,29 @@ pub fn read(path: &Path, kind: &Kind) -> anyhow::Result<String> {
 
 /// A positive, finite length option.
 pub fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        bail!("{flag} must be a finite length above 0 m, not {v}")
-    }
+    Ok(hexa::studies::positive(flag, v)?)
 }
 
-/// The default point spacing of walls imported with cells of `cell_m`.
-pub fn default_spacing(cell_m: f64) -> f64 {
-    (cell_m / 5.0).min(generate::WALL_SPACING_M)
-}
+pub use hexa::studies::default_spacing;
 
 /// The world of problem `row` of a `.scen` file on its map, with its published optimal length
-/// (m). The paths name the files in errors, and `spacing_from` the setting the spacing came
-/// from (`--spacing`, `worlds[0].spacing`): a world of more points than a scenario may have is
-/// refused here, as `hexa run` would refuse it.
+/// (m), both files read here (`hexa::studies::import`).
 pub fn import(
     map_path: &Path,
     scen_path: &Path,
     row: usize,
     cell_m: f64,
-    (spacing_m, spacing_from): (f64, &str),
+    spacing: (f64, &str),
 ) -> anyhow::Result<(Scenario, f64)> {
-    let map = movingai::parse_map(&read(map_path, &MOVINGAI)?)
-        .map_err(|e| anyhow!("{}:{e}", map_path.display()))?;
-    let problems = movingai::parse_scen(&read(scen_path, &MOVINGAI)?)
-        .map_err(|e| anyhow!("{}:{e}", scen_path.display()))?;
-    let p = problems.get(row).ok_or_else(|| {
-        anyhow!(
-            "`{}` has {} problems; --row {row} is not one of them (0-based)",
-            scen_path.display(),
-            problems.len()
-        )
-    })?;
-    movingai::check_problem(&map, p).map_err(|e| anyhow!("{}: {e}", scen_path.display()))?;
-    let optimal_m = p.optimal_cells * cell_m;
-    let stem = map_path
-        .file_stem()
-        .map_or("map".into(), |s| s.to_string_lossy().into_owned());
-    let scenario = movingai::to_scenario(
-        &map,
-        p.start,
-        p.goal,
-        ImportSettings {
-            cell_m,
-            spacing_m,
-            duration_s: generate::time_limit_s(optimal_m),
-        },
-        &format!("{stem}-{row}"),
-        &format!(
-            "imported: {} problem {row} (line {}), cell {cell_m} m; published optimal length {} cells = {optimal_m} m",
-            scen_path.display(),
-            p.line,
-            p.optimal_cells
-        ),
-    );
-    movingai::check_points(&scenario).map_err(|e| {
-        anyhow!(
-            "{spacing_from} {}: `{}`: {e}",
-            hexa_exec::fmt_real(spacing_m),
-            map_path.display()
-        )
-    })?;
-    Ok((scenario, optimal_m))
+    let map = read(map_path, &MOVINGAI)?;
+    let scen = read(scen_path, &MOVINGAI)?;
+    Ok(hexa::studies::import(
+        (map_path, &map),
+        (scen_path, &scen),
+        row,
+        cell_m,
+        spacing,
+    )?)
 }
 
 pub fn run(args: WorldArgs) -> anyhow::Result<Exit> {
