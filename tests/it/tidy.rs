@@ -94,6 +94,8 @@ const LAYERS: &[(&str, &[&str])] = &[
             "hexa-sim",
         ],
     ),
+    // The Python package: on the facade alone, no CLI crate.
+    ("hexa-py", &["hexa"]),
 ];
 
 /// What only the binary links: the command line, the language server, the progress bar, the
@@ -428,8 +430,8 @@ fn tidy_only_syntax_names_pest() {
     );
 }
 
-/// ARCHITECTURE.md: the library does no I/O; only `hexa-cli` prints, reads files, exits and
-/// looks at the environment. `std::io::Write` is not on the list: the library
+/// ARCHITECTURE.md: the library does no I/O; only `hexa-cli` (and the Python package,
+/// `hexa-py`, a front end too) prints, reads files, exits and looks at the environment. `std::io::Write` is not on the list: the library
 /// writes into in-memory buffers (`String`, `Vec<u8>`, a codespan `Buffer`) through it.
 #[test]
 fn tidy_only_the_cli_does_io() {
@@ -452,7 +454,10 @@ fn tidy_only_the_cli_does_io() {
         "std::net",
         "std::thread::sleep",
     ];
-    let found = uses(&all_sources(), |p| p.starts_with("crates/hexa-cli/"), IO);
+    // The front ends: the binary, and the Python package, which reads the files its caller
+    // names (a study's automata and worlds).
+    let front = |p: &str| p.starts_with("crates/hexa-cli/") || p.starts_with("crates/hexa-py/");
+    let found = uses(&all_sources(), front, IO);
     assert!(
         found.is_empty(),
         "I/O in the library:\n{}",
