@@ -7,17 +7,13 @@
 
 use super::lock::Lock;
 use super::run::{install_interrupt_handler, interrupted};
-use super::world::{default_spacing, import, positive, read};
+use super::world::read;
 use super::{eoutln, outln, AfterWork, Exit};
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, Subcommand};
 use hexa_sim::study::results::{self, Format, Merge, Reader, Resume};
 use hexa_sim::study::summary::Summary;
-use hexa_sim::study::{
-    param_sets, parse_spec, spec_key_span, unsettable, AutomatonInput, AutomatonSpec, Noise, Plan,
-    Row, Settings, Shard, ShardError, StudyError, StudySpec, Unsettable, WorldInput, WorldSource,
-};
-use hexa_sim::world::generate;
+use hexa_sim::study::{parse_spec, AutomatonSpec, Plan, Row, Shard, ShardError, StudySpec};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::fs::{File, OpenOptions};

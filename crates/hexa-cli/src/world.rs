@@ -81,15 +81,15 @@ pub fn read(path: &Path, kind: &Kind) -> anyhow::Result<String> {
 }
 
 /// A positive, finite length option.
-pub fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
+fn positive(flag: &str, v: f64) -> anyhow::Result<f64> {
     Ok(hexa::studies::positive(flag, v)?)
 }
 
-pub use hexa::studies::default_spacing;
+use hexa::studies::default_spacing;
 
 /// The world of problem `row` of a `.scen` file on its map, with its published optimal length
 /// (m), both files read here (`hexa::studies::import`).
-pub fn import(
+fn import(
     map_path: &Path,
     scen_path: &Path,
     row: usize,

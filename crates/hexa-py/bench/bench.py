@@ -34,9 +34,10 @@ def cpu_children():
 
 
 def trace_cost(reps):
-    """A 100,000-step robot run with and without its trace into NumPy."""
+    """A robot run of about 100,000 steps (simulation I at dt = 0.3 ms, to its end) with and
+    without its trace into NumPy."""
     nav = hexa.load(os.path.join(ROOT, "automata", "navigation.ha"))
-    args = dict(dt=0.0006, until=60.0, events=False, plots=False)
+    args = dict(dt=0.0003, until=60.0, events=False, plots=False)
     bare, full = [], []
     steps = None
     for _ in range(reps):

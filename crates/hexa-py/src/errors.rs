@@ -173,14 +173,7 @@ pub fn plain(
 
 /// A configuration that cannot be resolved: a scenario's error at its line, or a setting out of
 /// its range named where it was given (the keyword argument, the scenario's key).
-pub fn config_error(
-    py: Python<'_>,
-    name: &str,
-    src: &str,
-    scenario: Option<(&str, &str)>,
-    e: &Unresolved,
-) -> PyErr {
-    let _ = (name, src);
+pub fn config_error(py: Python<'_>, scenario: Option<(&str, &str)>, e: &Unresolved) -> PyErr {
     match e {
         Unresolved::Scenario { embedded, error } => {
             let (file, text) = match (embedded, scenario) {

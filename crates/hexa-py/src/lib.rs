@@ -148,8 +148,7 @@ impl Automaton {
             set: &set,
             ..Request::default()
         };
-        let mut config = Config::resolve(&request)
-            .map_err(|e| config_error(py, &self.name, &self.src, None, &e))?;
+        let mut config = Config::resolve(&request).map_err(|e| config_error(py, None, &e))?;
         let defaults = CheckOptions::default();
         let options = CheckOptions {
             budget: budget.unwrap_or(defaults.budget),

@@ -13,7 +13,7 @@ use hexa::exec::{Inputs, Outputs, PlantError};
 use hexa::exec::{Plant, Record};
 use hexa::{Direction, Motion, PortDecl, PortTable, Type, Value};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -239,6 +239,5 @@ pub fn run_python_plant(
         // The plant raised: that error, not the run's account of it.
         return Err(e);
     }
-    let _ = PyTuple::empty(py);
     run
 }

@@ -398,7 +398,7 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
     };
     let config = py
         .detach(|| Config::resolve(&request))
-        .map_err(|e| config_error(py, &a.name, &a.src, scenario, &e))?;
+        .map_err(|e| config_error(py, scenario, &e))?;
     let Some(model) = config
         .model()
         .filter(|_| config.outcome(false) == hexa::Outcome::Clean)
@@ -468,7 +468,6 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
             (summary, Gathered::of(gather), None, ran)
         }
     };
-    let _ = until_s;
     if let Some(e) = gather.signal {
         return Err(e);
     }
