@@ -272,11 +272,15 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
     assert_eq!(x.failures.get("stall"), Some(&1));
     assert_eq!(s.automata[1].1.failures.get("time-limit"), Some(&3));
     let table = s.table();
+    // No optimal length in these rows: no SPL and no median over all runs.
     assert!(
-        table.contains("| x | 3 | 66.7 % | 1.100 | 1.300 |"),
+        table.contains("| x | 3 | – | 66.7 % | – | 1.100 | 1.300 | 0.0 | 0 | stall 1 |"),
         "{table}"
     );
-    assert!(table.contains("time-limit 3"), "{table}");
+    assert!(
+        table.contains("| y | 4 | – | 25.0 % | – | 1.000 | 1.000 | 0.0 | 3 | – |"),
+        "{table}"
+    );
     // The two worst: failures, farthest from the goal first (equal here: by index).
     assert_eq!(s.worst.iter().map(|w| w.1).collect::<Vec<_>>(), vec![2, 4]);
     // The sweep of k: k=0 holds runs 0, 2, 4.
@@ -290,6 +294,129 @@ fn the_summary_counts_successes_ratios_and_failures_per_automaton() {
         Some(9.0)
     );
     assert_eq!(quantile(&[], 0.5), None);
+}
+
+#[test]
+fn spl_and_the_median_over_all_runs_count_failures_and_cut_runs_apart() {
+    // (automaton, end, optimal ℓ, path p): SPL's term is S·ℓ/max(p, ℓ).
+    let rows = [
+        ("x", "arrived", Some(2.0), 2.5),    // 0.8, ratio 1.25
+        ("x", "arrived", Some(1.0), 1.0),    // 1, ratio 1
+        ("x", "time-limit", Some(3.0), 9.0), // 0, ∞
+        ("x", "stall", Some(1.0), 0.2),      // 0, ∞
+        ("x", "arrived", None, 1.0),         // no optimal length: in neither
+        ("y", "arrived", Some(1.0), 0.98),   // within the arrival radius short of ℓ: 1
+        ("y", "arrived", Some(4.0), 8.0),    // 0.5, ratio 2
+        ("y", "at-rest", Some(2.0), 1.0),    // 0, ∞
+        ("z", "time-limit", Some(1.0), 5.0), // 0, ∞
+        ("z", "time-limit", Some(1.0), 5.0), // 0, ∞
+        ("z", "arrived", Some(1.0), 1.5),    // 2/3, ratio 1.5
+    ];
+    let mut s = Summary::new(0);
+    for (i, (a, end, optimal_m, path)) in rows.into_iter().enumerate() {
+        s.add(&Row {
+            index: i as u64,
+            automaton: a.into(),
+            world: format!("maze-{}", i % 2),
+            end: RunEnd::from_name(end).unwrap(),
+            optimal_m,
+            path_reference_m: path,
+            ratio: optimal_m.map(|o| path / o),
+            ..Row::default()
+        });
+    }
+    let t = |i: usize| &s.automata[i].1;
+    let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-12;
+    assert!(close(t(0).spl(), (0.8 + 1.0) / 4.0), "{:?}", t(0).spl());
+    assert!(close(t(1).spl(), 1.5 / 3.0), "{:?}", t(1).spl());
+    assert!(close(t(2).spl(), (2.0 / 3.0) / 3.0), "{:?}", t(2).spl());
+    // The nearest-rank median of [1, 1.25, ∞, ∞] is the second, of [0.98, 2, ∞] the second,
+    // and of [1.5, ∞, ∞] infinite: most of z's runs failed.
+    assert_eq!(t(0).median_all(), Some(1.25));
+    assert_eq!(t(1).median_all(), Some(2.0));
+    assert_eq!(t(2).median_all(), Some(f64::INFINITY));
+    assert_eq!((t(0).cut(), t(1).cut(), t(2).cut()), (1, 0, 2));
+    assert_eq!(t(0).stopped().collect::<Vec<_>>(), vec![("stall", 1)]);
+    assert_eq!(t(1).stopped().collect::<Vec<_>>(), vec![("at-rest", 1)]);
+    let table = s.table();
+    for line in [
+        "| x | 5 | 0.450 | 60.0 % | 1.250 | 1.000 | 2.500 | 0.0 | 1 | stall 1 |",
+        "| y | 3 | 0.500 | 66.7 % | 2.000 | 0.980 | 2.000 | 0.0 | 0 | at-rest 1 |",
+        "| z | 3 | 0.222 | 33.3 % | ∞ | 1.500 | 1.500 | 0.0 | 2 | – |",
+    ] {
+        assert!(table.contains(line), "{line}\n{table}");
+    }
+    // The time limit and how many runs it cut: 3 of the 11.
+    let report = s.report();
+    assert!(
+        report.contains("The time limit cut 3 of the 11 runs."),
+        "{report}"
+    );
+    s.time_limit = Some(hexa::study::summary::TimeLimit {
+        study_s: None,
+        least_s: 70.0,
+        greatest_s: 410.0,
+    });
+    let report = s.report();
+    assert!(
+        report.contains("The worlds' time limits (70 to 410 s) cut 3 of the 11 runs."),
+        "{report}"
+    );
+    // One kind of world: no table by kind.
+    assert_eq!(s.kinds_table(), "");
+    // The same runs in another order: the same scores, bit for bit.
+    let mut reversed = Summary::new(0);
+    for (i, (a, end, optimal_m, path)) in rows.into_iter().enumerate().rev() {
+        reversed.add(&Row {
+            index: i as u64,
+            automaton: a.into(),
+            world: format!("rooms-{i}"),
+            end: RunEnd::from_name(end).unwrap(),
+            optimal_m,
+            path_reference_m: path,
+            ratio: optimal_m.map(|o| path / o),
+            ..Row::default()
+        });
+    }
+    for i in 0..3 {
+        assert_eq!(reversed.automata[i].1.spl(), t(i).spl());
+    }
+}
+
+#[test]
+fn the_table_by_kind_of_world_groups_worlds_by_their_name_without_the_seed() {
+    use hexa::study::summary::world_kind;
+    assert_eq!(world_kind("maze-17"), "maze");
+    assert_eq!(world_kind("den009d-3"), "den009d");
+    assert_eq!(world_kind("near"), "near");
+    assert_eq!(world_kind("wall-end"), "wall-end");
+    let mut s = Summary::new(0);
+    for (i, (world, end, path)) in [
+        ("maze-1", "arrived", 2.0),
+        ("maze-2", "time-limit", 9.0),
+        ("rooms-1", "arrived", 1.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        s.add(&Row {
+            index: i as u64,
+            automaton: "x".into(),
+            world: world.into(),
+            end: RunEnd::from_name(end).unwrap(),
+            optimal_m: Some(1.0),
+            path_reference_m: path,
+            ratio: Some(path),
+            ..Row::default()
+        });
+    }
+    let table = s.kinds_table();
+    assert!(table.starts_with("| automaton | maze | rooms |"), "{table}");
+    // maze: SPL (0.5 + 0)/2, one of two arrived, nearest-rank median of [2, ∞] is 2.
+    assert!(
+        table.contains("| x | 0.250, 50.0 %, 2.000 | 1.000, 100 %, 1.000 |"),
+        "{table}"
+    );
 }
 
 #[test]
@@ -337,7 +464,7 @@ fn the_paired_comparison_is_over_the_worlds_both_solved() {
     // One automaton: no paired table.
     let mut one = Summary::new(0);
     one.add(&row("x", "w1", "arrived", 1.1, 0));
-    assert_eq!(one.report(), one.table());
+    assert!(!one.report().contains("both solved"), "{}", one.report());
 }
 
 #[test]
@@ -1426,5 +1553,99 @@ fn a_results_file_a_merge_or_a_shard_that_cannot_be_read_is_refused_at_its_place
     refused(
         &["study", "s.toml", "--shard", "x/3"],
         "error: --shard: the shard's K must be a whole number, not `x`",
+    );
+}
+
+#[test]
+fn a_study_fills_its_own_markers_of_a_markdown_file_and_keeps_the_rest() {
+    use hexa::study::summary::{fill_markdown, MarkdownError};
+    let mut s = Summary::new(0);
+    s.add(&Row {
+        automaton: "x".into(),
+        world: "examples/scenarios/sim1.toml".into(),
+        end: RunEnd::Arrived,
+        optimal_m: Some(1.0),
+        path_reference_m: 1.25,
+        path_cog_m: 1.5,
+        sim_time_s: 32.84,
+        ratio: Some(1.25),
+        ..Row::default()
+    });
+    let text = "# T\n\nbefore\n<!-- study a summary -->\nstale\n<!-- end study -->\nbetween\n<!-- study b summary -->\nother's\n<!-- end study -->\n<!-- study a runs -->\n<!-- end study -->\nafter";
+    let filled = fill_markdown(text, "a", &s).unwrap();
+    let expected = format!(
+        "# T\n\nbefore\n<!-- study a summary -->\n{}<!-- end study -->\nbetween\n<!-- study b summary -->\nother's\n<!-- end study -->\n<!-- study a runs -->\n| automaton | sim1 |\n|---|---|\n| x | arrived, 32.8 s, 1.50 m |\n<!-- end study -->\nafter",
+        s.table()
+    );
+    assert_eq!(filled, expected);
+    // Filled again: the same.
+    assert_eq!(fill_markdown(&filled, "a", &s).unwrap(), filled);
+    assert_eq!(
+        fill_markdown(text, "c", &s),
+        Err(MarkdownError::NoMarker { study: "c".into() })
+    );
+    assert_eq!(
+        fill_markdown(
+            "x\n<!-- study a nonesuch -->\n<!-- end study -->\n",
+            "a",
+            &s
+        ),
+        Err(MarkdownError::UnknownTable {
+            line: 2,
+            name: "nonesuch".into()
+        })
+    );
+    assert_eq!(
+        fill_markdown("<!-- study a summary -->\nno end\n", "a", &s),
+        Err(MarkdownError::Unclosed { line: 1 })
+    );
+}
+
+#[test]
+fn a_markdown_file_without_the_studys_markers_is_refused_before_any_run() {
+    let dir = study_temp();
+    let dir = dir.path();
+    study_files(dir);
+    std::fs::write(dir.join("notes.md"), "# Notes\n\nno markers\n").unwrap();
+    let (code, _, err) = hexa(
+        dir,
+        &["study", "s.toml", "--markdown", "notes.md", "--quiet"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--markdown `notes.md`: no marker `<!-- study s TABLE -->`"),
+        "{err}"
+    );
+    assert!(!dir.join("s.jsonl").exists(), "nothing ran");
+}
+
+#[test]
+fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
+    // The study the tables were written by (`hexa study examples/studies/baselines.toml
+    // --markdown docs/baselines.md`), run again into a copy of the page: the copy is the page.
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("baselines.md");
+    let docs = crate::at("docs/baselines.md");
+    std::fs::copy(&docs, &page).unwrap();
+    let out = dir.path().join("baselines.jsonl");
+    let (code, _, err) = crate::cli::run(&[
+        "study",
+        "examples/studies/baselines.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--markdown",
+        page.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let written = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        written.contains("<!-- study baselines summary -->"),
+        "{written}"
+    );
+    assert_eq!(
+        written,
+        std::fs::read_to_string(&docs).unwrap(),
+        "docs/baselines.md's tables are not the study's: rerun the command above"
     );
 }

@@ -23,6 +23,8 @@ pub const MAX_SCENARIO_BYTES: u64 = 256 << 20;
 pub const MAX_STUDY_BYTES: u64 = 16 << 20;
 /// A Moving AI `.map` or `.scen` file, bytes: room for a map of `MAX_MAP_CELLS` cells.
 pub const MAX_MOVINGAI_BYTES: u64 = 256 << 20;
+/// A Markdown file a study writes its tables into (`hexa study --markdown`), bytes.
+pub const MAX_MARKDOWN_BYTES: u64 = 16 << 20;
 /// One message to `hexa lsp` (its `Content-Length`), bytes.
 pub const MAX_LSP_MESSAGE_BYTES: u64 = 64 << 20;
 /// One row (line) of a study's results file, bytes.
@@ -41,6 +43,11 @@ pub const SCENARIO: Kind = Kind {
 pub const STUDY: Kind = Kind {
     what: "a study file",
     limit: MAX_STUDY_BYTES,
+    starts: None,
+};
+pub const MARKDOWN: Kind = Kind {
+    what: "a Markdown file",
+    limit: MAX_MARKDOWN_BYTES,
     starts: None,
 };
 pub const MOVINGAI: Kind = Kind {

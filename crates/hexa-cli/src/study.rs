@@ -70,6 +70,11 @@ pub struct StudyArgs {
     /// Draw the plots into this directory: comparison.svg, sweep-PARAM.svg, worst.svg.
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
+    /// Write the summary's tables into this Markdown file (again for more), between its lines
+    /// `<!-- study NAME TABLE -->` and `<!-- end study -->` (NAME the study's; TABLE summary,
+    /// kinds, paired, time-limit, arrival or runs); the rest of the file is kept.
+    #[arg(long, value_name = "FILE.md")]
+    pub markdown: Vec<PathBuf>,
     /// The worst runs drawn in worst.svg.
     #[arg(long, default_value_t = 9)]
     pub worst: usize,
@@ -470,6 +475,12 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     }
     let shard = shard(args.shard.as_deref())?;
     let (plan, name) = plan(&args)?;
+    // A Markdown file whose markers cannot be filled is refused before any run.
+    for path in &args.markdown {
+        let text = read(path, &super::input::MARKDOWN)?;
+        hexa_sim::study::summary::fill_markdown(&text, &name, &Summary::new(0))
+            .map_err(|e| anyhow!("--markdown `{}`: {e}", path.display()))?;
+    }
     let out = args.out.clone().unwrap_or_else(|| {
         PathBuf::from(if shard == Shard::ALL {
             format!("{name}.jsonl")
@@ -574,16 +585,33 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     }
     let after = |e: anyhow::Error| AfterWork::wrap(e, kept(""));
     let mut summary = Summary::new(args.worst);
+    summary.time_limit = Some(plan.time_limit());
     read_rows(&out, |row| {
         summary.add(&row);
         Ok(())
     })
     .map_err(after)?;
     outln!("{}", summary.report()).map_err(|e| after(e.into()))?;
+    for path in &args.markdown {
+        markdown(path, &name, &summary).map_err(after)?;
+    }
     if let Some(dir) = &args.plots {
         plots(&plan, &summary, dir, &name).map_err(after)?;
     }
     Ok(Exit::Clean)
+}
+
+/// Writes the summary's tables into the Markdown file `path` between its markers of study
+/// `name`.
+fn markdown(path: &Path, name: &str, summary: &Summary) -> anyhow::Result<()> {
+    let text = read(path, &super::input::MARKDOWN)?;
+    let filled = hexa_sim::study::summary::fill_markdown(&text, name, summary)
+        .map_err(|e| anyhow!("--markdown `{}`: {e}", path.display()))?;
+    if filled != text {
+        super::output::write_whole(path, filled.as_bytes(), false)?;
+    }
+    eoutln!("tables of study `{name}` in `{}`", path.display())?;
+    Ok(())
 }
 
 /// Draws the plots: the comparison, one per swept parameter, and the worst runs (run again).

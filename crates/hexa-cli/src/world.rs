@@ -34,7 +34,7 @@ impl From<WorldKind> for generate::Kind {
 /// AI benchmark map.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa world --kind maze --seed 3 -o maze3.toml\n  hexa world --kind rooms --seed 1 --size 8 -o rooms1.toml\n  hexa world --import arena.map --scen arena.scen --row 4 --cell 0.25 -o arena4.toml\n  hexa run automata/navigation.ha --scenario maze3.toml\n\nThe same kind, seed and size give the same file. Start and goal are reachable (checked on the occupancy grid with the default clearance); the time limit is 60 s plus five times the time the optimal length takes at 0.05 m/s."
+    after_help = "Examples:\n  hexa world --kind maze --seed 3 -o maze3.toml\n  hexa world --kind rooms --seed 1 --size 8 -o rooms1.toml\n  hexa world --import arena.map --scen arena.scen --row 4 --cell 0.25 -o arena4.toml\n  hexa run automata/navigation.ha --scenario maze3.toml\n\nThe same kind, seed and size give the same file. Start and goal are reachable (checked on the occupancy grid with the default clearance); the time limit is 60 s plus fifty times the time the optimal length takes at 0.05 m/s (docs/studies.md, \"The time limit\")."
 )]
 pub struct WorldArgs {
     /// The kind of world to generate.

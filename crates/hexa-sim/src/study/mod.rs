@@ -916,12 +916,14 @@ impl Settings {
     }
 }
 
-/// A world ready to run: its input and its optimal length (m; `None` when no way keeps the
-/// clearance, or the text is no scenario).
+/// A world ready to run: its input, its optimal length (m; `None` when no way keeps the
+/// clearance, or the text is no scenario) and its runs' time limit (s: the study's `until`, else
+/// the world's `duration`, else hexa's default).
 #[derive(Debug, Clone, PartialEq)]
 pub struct World {
     pub input: WorldInput,
     pub optimal_m: Option<f64>,
+    pub until_s: f64,
 }
 
 /// Every run of a study.
@@ -1008,16 +1010,19 @@ impl Plan {
                     until: settings.until.clone(),
                     exec: &settings.exec,
                 };
-                config::settings(given, Some((&scenario, &places, &input.text))).map_err(
-                    |error| StudyError::WorldSetting {
+                let run = config::settings(given, Some((&scenario, &places, &input.text)))
+                    .map_err(|error| StudyError::WorldSetting {
                         name: name(),
                         error: Box::new(error),
-                    },
-                )?;
+                    })?;
                 let optimal_m = input
                     .published_optimal_m
                     .or_else(|| world_optimal(&scenario, settings.optimal));
-                Ok(World { input, optimal_m })
+                Ok(World {
+                    input,
+                    optimal_m,
+                    until_s: run.until.value,
+                })
             })
             .collect::<Result<Vec<World>, StudyError>>()?;
         let per_set = worlds.len() as u64 * u64::from(settings.seeds) * noise.len() as u64;
@@ -1057,6 +1062,16 @@ impl Plan {
             total,
             fingerprint: format!("{h:016x}"),
         })
+    }
+
+    /// The runs' time limit: the study's, and the least and greatest of the worlds'.
+    pub fn time_limit(&self) -> summary::TimeLimit {
+        let limits = self.worlds.iter().map(|w| w.until_s);
+        summary::TimeLimit {
+            study_s: self.settings.until.as_ref().map(|u| u.value),
+            least_s: limits.clone().fold(f64::INFINITY, f64::min),
+            greatest_s: limits.fold(f64::NEG_INFINITY, f64::max),
+        }
     }
 
     /// The number of runs.

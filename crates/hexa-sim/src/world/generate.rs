@@ -17,7 +17,7 @@
 //! Start and goal are reachable: each world is checked with `grid::optimal_length` (default
 //! clearance and resolution), and a world whose goal cannot be reached is drawn again from the
 //! same generator (up to 100 times; then an error). The robot starts facing the goal. The time
-//! limit is 60 s plus five times the time the optimal length takes at 0.05 m/s (the paper's
+//! limit is 60 s plus fifty times the time the optimal length takes at 0.05 m/s (the paper's
 //! v0), rounded up to 10 s.
 
 use rand::{RngExt, SeedableRng};
@@ -170,10 +170,22 @@ pub fn generate(spec: Spec) -> Result<Generated, GenerateError> {
     Err(GenerateError::Unreachable)
 }
 
-/// The time limit of a world whose optimal length is `optimal_m` (m): 60 s plus five times the
-/// time it takes at 0.05 m/s (the paper's v0), rounded up to 10 s.
+/// The speed a world's optimal time is taken at, m/s: the paper's v0.
+pub const REFERENCE_SPEED_M_S: f64 = 0.05;
+
+/// A world's optimal time, s: its optimal length (m) at [`REFERENCE_SPEED_M_S`].
+pub fn optimal_time_s(optimal_m: f64) -> f64 {
+    optimal_m / REFERENCE_SPEED_M_S
+}
+
+/// A generated or imported world's time limit over its optimal time (docs/studies.md, "The
+/// time limit", measures the arrivals it leaves room for).
+pub const TIME_LIMIT_FACTOR: f64 = 50.0;
+
+/// The time limit of a world whose optimal length is `optimal_m` (m): 60 s plus
+/// [`TIME_LIMIT_FACTOR`] times its optimal time, rounded up to 10 s.
 pub fn time_limit_s(optimal_m: f64) -> f64 {
-    60.0 + (5.0 * optimal_m / 0.05 / 10.0).ceil() * 10.0
+    60.0 + (TIME_LIMIT_FACTOR * optimal_time_s(optimal_m) / 10.0).ceil() * 10.0
 }
 
 type Layout = (Vec<Wall>, Vec<[f64; 2]>, [f64; 2], [f64; 2]);
