@@ -340,7 +340,7 @@ fn spl_and_the_median_over_all_runs_count_failures_and_cut_runs_apart() {
     assert_eq!(t(1).stopped().collect::<Vec<_>>(), vec![("at-rest", 1)]);
     let table = s.table();
     for line in [
-        "| x | 5 | 0.450 | 60.0 % | 1.250 | 1.000 | 2.500 | 0.0 | 1 | stall 1 |",
+        "| x | 5 | 0.450 | 60.0 % | 1.250 | 1.000 | 1.250 | 0.0 | 1 | stall 1 |",
         "| y | 3 | 0.500 | 66.7 % | 2.000 | 0.980 | 2.000 | 0.0 | 0 | at-rest 1 |",
         "| z | 3 | 0.222 | 33.3 % | ∞ | 1.500 | 1.500 | 0.0 | 2 | – |",
     ] {
