@@ -683,7 +683,9 @@ enum How {
 fn every_row_of_the_readmes_exit_code_table_holds() {
     // The table: code, then what it means.
     let readme = std::fs::read_to_string(crate::at("README.md")).unwrap();
-    let table = readme.split("## Exit codes").nth(1).unwrap();
+    let section = readme.split("## Exit codes").nth(1).unwrap();
+    // The section ends at the next heading of its level (a later table is another's).
+    let table = section.split("\n## ").next().unwrap();
     let rows: Vec<(i32, String)> = table
         .lines()
         .filter_map(|l| {

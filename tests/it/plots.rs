@@ -979,8 +979,10 @@ fn peak_kib(args: &[&str]) -> Option<u64> {
 /// Memory does not grow with a run's length once the plots' buffers are full (`plot::stream`):
 /// a closed automaton's series and phase portrait at 3·10⁵ and 10⁶ steps, and a robot's
 /// trajectory, series and replay page at 2·10⁵ and 5·10⁵ steps (all buffers full from 175,000
-/// rows), each pair within 2 MiB of each other (with every row kept, the longer runs hold tens
-/// of megabytes more).
+/// rows), each pair within 4 MiB of each other (with every row kept, the longer runs hold tens
+/// of megabytes more). What still grows is per transition, not per step: the oscillator switches
+/// about every 3 s, and its 2,200 more transitions take about 1.7 MiB (the run's behaviour
+/// sequence and the portrait's transition list).
 #[test]
 fn the_plots_memory_does_not_grow_with_the_run() {
     let tmp = tempfile::tempdir().unwrap();
@@ -1022,7 +1024,7 @@ fn the_plots_memory_does_not_grow_with_the_run() {
             return;
         };
         assert!(
-            long <= short + 2048,
+            long <= short + 4096,
             "{name}: the longer run peaks at {long} KiB, the shorter at {short} KiB"
         );
     }

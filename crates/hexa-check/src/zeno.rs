@@ -808,7 +808,13 @@ fn instantaneous(sp: &Space, cx: &mut Ctx, rng: &mut Rng, c: &Cycle) -> Instant 
             cx.count_search();
             if sp.search(&pred, &sp.base, budget, 0, rng) == Found::Never {
                 let span = sp.model.edges[last.index()].span;
-                cx.claim(sp, Kind::CycleTakesTime, span, Question::Empty(pred), Vec::new());
+                cx.claim(
+                    sp,
+                    Kind::CycleTakesTime,
+                    span,
+                    Question::Empty(pred),
+                    Vec::new(),
+                );
                 return Instant::TakesTime(e, between, last);
             }
             if sp.out_of_time() {

@@ -165,7 +165,19 @@ impl PathBuffer {
             self.breaks = false;
             from = 0;
         }
-        let n = self.pass(from, tol, lo, scale, true);
+        let mut n = self.pass(from, tol, lo, scale, true);
+        // Behaviours switching at almost every sample fit no tolerance (each run is a point):
+        // every other point is dropped until the bound holds (drawn at any scale, such a stretch
+        // is a band of switches).
+        while n > self.cap / 2 {
+            let mut w = 0;
+            for i in (0..n).filter(|i| i % 2 == 0 || *i == n - 1) {
+                self.path.points_global[w] = self.path.points_global[i];
+                self.path.behaviour[w] = self.path.behaviour[i];
+                w += 1;
+            }
+            n = w;
+        }
         self.path.points_global.truncate(n);
         self.path.behaviour.truncate(n);
         self.tol = tol;
@@ -502,8 +514,9 @@ mod tests {
         let path = buf.path();
         assert_eq!(path.points_global.len(), path.behaviour.len());
         assert!(buf.tolerance() > 0.0);
-        // A smooth path keeps the first tolerance.
-        assert_eq!(buf.tolerance(), FIRST_TOL);
+        // A smooth path coarsens once at most: what a reduction kept is not reduced again at
+        // its tolerance, so the kept points fill half the buffer before the tolerance doubles.
+        assert!(buf.tolerance() <= 2.0 * FIRST_TOL, "{}", buf.tolerance());
         // Extent ≈ 2 × 5 m; every sample within twice the last tolerance (of the extent), plus
         // the cone's slack (3×, as `decimate`'s own test allows).
         let bound = 3.0 * 2.0 * buf.tolerance() * 10.0;
@@ -524,6 +537,44 @@ mod tests {
         assert!(path.behaviour.contains(&0) && path.behaviour.contains(&1));
         assert_eq!(pts[0], spiral(0).0);
         assert_eq!(*pts.last().unwrap(), spiral(n - 1).0);
+    }
+
+    /// A break after a reset (`push_break`) survives reductions while the breaks fit, and a
+    /// buffer whose breaks cannot all fit drops them and stays bounded.
+    #[test]
+    fn breaks_survive_reductions_while_they_fit() {
+        let breaks = |buf: &PathBuffer| {
+            buf.path()
+                .points_global
+                .iter()
+                .filter(|p| !usable2(**p))
+                .count()
+        };
+        // A sawtooth reset every 10,000 samples: 20 jumps in 200,000 samples, 4,096 points.
+        let mut buf = PathBuffer::with_cap(4096);
+        for i in 0..200_000 {
+            let (p, b) = spiral(i);
+            buf.push(p, b);
+            if i % 10_000 == 9_999 {
+                buf.push_break();
+                buf.push_break(); // once only
+            }
+        }
+        buf.finish();
+        assert!(buf.tolerance() > 0.0);
+        assert_eq!(breaks(&buf), 20);
+        assert!(buf.path().points_global.len() <= 4096);
+        // A jump after every other sample: more breaks than the bound; dropped, still bounded.
+        let mut buf = PathBuffer::with_cap(64);
+        for i in 0..10_000 {
+            buf.push(spiral(i).0, 0);
+            if i % 2 == 0 {
+                buf.push_break();
+            }
+            assert!(buf.path().points_global.len() <= 64);
+        }
+        buf.finish();
+        assert_eq!(breaks(&buf), 0);
     }
 
     #[test]
