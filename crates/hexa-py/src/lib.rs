@@ -192,6 +192,7 @@ impl Automaton {
         let sources = Sources {
             automaton: (&self.name, &self.src),
             scenario: None,
+            verbose: false,
         };
         let findings: Vec<String> = sources
             .records(&config, &config.loaded.diagnostics, |_| true)

@@ -395,6 +395,7 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
         exec: args.exec.clone(),
         set: &set,
         noise_seed: args.noise_seed,
+        safety_param_given: false,
     };
     let config = py
         .detach(|| Config::resolve(&request))
@@ -442,6 +443,10 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
                 let mut tracks = Tracks::new(&plant, parts);
                 let mut replay = args.replay.then(|| ReplayTracks::new(&plant, until_s));
                 let summary = ex.run(&mut (&mut gather, (&mut stats, (&mut tracks, &mut replay))));
+                tracks.finish();
+                if let Some(replay) = &mut replay {
+                    replay.finish();
+                }
                 let drawn = draw(model, s, &plant, &tracks, replay.as_ref(), args.plots);
                 (summary, gather, stats.stats, drawn)
             });
@@ -575,33 +580,21 @@ fn draw(
             title.clone(),
             safety.clone(),
         )));
-        let mut modes = tracks.behaviour.clone();
+        let series = &tracks.series;
+        let mut modes = series.behaviour.clone();
         let names = hexa::exec::mode_names(model, &mut [&mut modes]);
-        let panels = [
-            Panel {
-                label: "v (m/s)",
-                values: &tracks.v_mps,
-            },
-            Panel {
-                label: "ω (rad/s)",
-                values: &tracks.omega_radps,
-            },
-            Panel {
-                label: "reference point speed (m/s)",
-                values: &tracks.reference_speed_mps,
-            },
-            Panel {
-                label: "distance to goal (m)",
-                values: &tracks.goal_distance_m,
-            },
-        ];
+        let panels: Vec<Panel<'_>> = hexa::sim::stats::SERIES
+            .iter()
+            .zip(&series.values)
+            .map(|(label, values)| Panel { label, values })
+            .collect();
         drawn.series = Some(plot::series_svg(&SeriesPlot {
             title: &title,
-            time: &tracks.time_s,
+            time: &series.time_s,
             panels: &panels,
             behaviour: &modes,
             behaviours: &names,
-            transitions_s: &tracks.transition_times_s,
+            transitions_s: &series.transitions_s,
         }));
     }
     if let Some(replay) = replay {
