@@ -568,7 +568,7 @@ fn draw(
     replay: Option<&ReplayTracks<'_>>,
     plots: bool,
 ) -> Drawn {
-    use hexa::plot::{self, Panel, SeriesPlot};
+    use hexa::plot;
     let safety = (s.plot.safety_param.as_deref())
         .and_then(|name| hexa::sim::stats::safety_circle(model, name));
     let title = format!("{} on {}", model.name, s.name);
@@ -580,22 +580,7 @@ fn draw(
             title.clone(),
             safety.clone(),
         )));
-        let series = &tracks.series;
-        let mut modes = series.behaviour.clone();
-        let names = hexa::exec::mode_names(model, &mut [&mut modes]);
-        let panels: Vec<Panel<'_>> = hexa::sim::stats::SERIES
-            .iter()
-            .zip(&series.values)
-            .map(|(label, values)| Panel { label, values })
-            .collect();
-        drawn.series = Some(plot::series_svg(&SeriesPlot {
-            title: &title,
-            time: &series.time_s,
-            panels: &panels,
-            behaviour: &modes,
-            behaviours: &names,
-            transitions_s: &series.transitions_s,
-        }));
+        drawn.series = Some(tracks.series_svg(model, &title));
     }
     if let Some(replay) = replay {
         let (radius, label) = safety.unwrap_or_default();

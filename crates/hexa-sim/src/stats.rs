@@ -339,6 +339,28 @@ impl Tracks<'_> {
         }
     }
 
+    /// The series plot of the run (SVG): [`SERIES`] against time, coloured by mode (the sliding
+    /// modes numbered as in the paths: the same rows, in the same order, record both), with the
+    /// transitions' times.
+    pub fn series_svg(&self, model: &Model, title: &str) -> String {
+        let series = &self.series;
+        let mut modes = series.behaviour.clone();
+        let names = hexa_exec::mode_names(model, &mut [&mut modes]);
+        let panels: Vec<crate::plot::Panel<'_>> = SERIES
+            .iter()
+            .zip(&series.values)
+            .map(|(label, values)| crate::plot::Panel { label, values })
+            .collect();
+        crate::plot::series_svg(&crate::plot::SeriesPlot {
+            title,
+            time: &series.time_s,
+            panels: &panels,
+            behaviour: &modes,
+            behaviours: &names,
+            transitions_s: &series.transitions_s,
+        })
+    }
+
     /// The transitions where they fired, each labelled `from -> to` by behaviour names.
     pub fn transition_labels(&self, model: &Model) -> Vec<([f64; 2], String)> {
         let name = |b: BehaviourId| &model.behaviours[b.index()].name;

@@ -245,26 +245,8 @@ impl<'a> RunObserver<'a> {
                 plot::trajectory_svg(&tracks.trajectory_plot(model, s, title.clone(), safety));
             f.push(svg.as_bytes());
         }
-        // The series' modes, the sliding ones numbered as in the paths (the same rows, in the
-        // same order, record both).
-        let series = &tracks.series;
-        let mut series_modes = series.behaviour.clone();
-        let names = hexa_exec::mode_names(model, &mut [&mut series_modes]);
         if let Some(f) = &mut self.series {
-            let panels: Vec<Panel<'_>> = hexa_sim::stats::SERIES
-                .iter()
-                .zip(&series.values)
-                .map(|(label, values)| Panel { label, values })
-                .collect();
-            let svg = plot::series_svg(&SeriesPlot {
-                title: &title,
-                time: &series.time_s,
-                panels: &panels,
-                behaviour: &series_modes,
-                behaviours: &names,
-                transitions_s: &series.transitions_s,
-            });
-            f.push(svg.as_bytes());
+            f.push(tracks.series_svg(model, &title).as_bytes());
         }
     }
 
