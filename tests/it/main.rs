@@ -38,6 +38,7 @@ mod proofs;
 mod random_automaton;
 mod recheck;
 mod robot;
+mod robustness;
 mod run;
 mod scale;
 mod slide;

@@ -469,6 +469,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Exit> {
     let after = |e: anyhow::Error| AfterWork::wrap(e, kept(""));
     let mut summary = Summary::new(args.worst);
     summary.time_limit = Some(plan.time_limit());
+    summary.tolerance = plan.settings.tolerance;
     read_rows(&out, |row| {
         summary.add(&row);
         Ok(())

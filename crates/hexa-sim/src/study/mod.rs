@@ -44,6 +44,10 @@
 //!
 //! [[noise]]                         # optional: default one setting, no noise
 //! name = "none"
+//!
+//! [robustness]                      # optional: each world repeated moved and turned
+//! transforms = ["small", "large", { name = "mine", shift = [1.0, 0.5], turn = 0.3 }]
+//! tolerance = 0.1                   # a path ratio that moves by more than this share changed
 //! ```
 //!
 //! Runs are numbered automaton by automaton, then parameter set, world, seed number and noise
@@ -51,6 +55,12 @@
 //! so a run gives the same row whatever runs before or beside it. A noise setting's keys other
 //! than `name` are handed to the world as its `[noise]` table with `seed` the run's seed (the
 //! noise model is the scenario's).
+//!
+//! With `[robustness]`, each world is followed by its copies moved by each transform
+//! (`world::transform`: a preset, or a turn about the origin, rad, then a shift, m), named
+//! `WORLD@TRANSFORM`, with the original's optimal length; a copy's run has the seed of the
+//! original's, so that the two differ by the transform alone, and the summary counts the runs
+//! whose outcome changes (`summary::Robustness`). A study without it keeps its runs' numbers.
 //!
 //! A study's settings (`until`, `dt`, `[detectors]`) are a run's caller's, resolved with each
 //! world's by `config` as `hexa run`'s command line is: each keeps its place in the study file,
@@ -73,6 +83,7 @@ use crate::stats::{StatsObserver, Tracks};
 use crate::world::grid::{optimal_length, OptimalSettings};
 use crate::world::map::ObstacleMap;
 use crate::world::scenario::{Scenario, ScenarioError};
+use crate::world::transform::Transform;
 use crate::StartError;
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::model::{Model, Value};
@@ -154,6 +165,21 @@ pub enum StudyError {
         name: String,
         error: Box<ScenarioError>,
     },
+    #[error("robustness.transforms[{transform}]: `{name}` is no preset ({}); give `shift` (m) and `turn` (rad) for a transform of its own", transform_presets())]
+    TransformPreset { transform: usize, name: String },
+    #[error("robustness.transforms[{transform}]: {what}")]
+    TransformSpec {
+        transform: usize,
+        what: &'static str,
+    },
+    #[error("`robustness.tolerance` must be a finite share of at least 0, not {value}")]
+    Tolerance { value: f64 },
+    /// A world a transform cannot move.
+    #[error("world `{name}` cannot be moved by `robustness.transforms`: {error}")]
+    WorldTransform {
+        name: String,
+        error: crate::world::transform::TransformError,
+    },
     /// A setting out of its range in a world: the study's (`event_tol` above the world's
     /// step), or the world's own.
     #[error("world `{name}`: {error}")]
@@ -206,6 +232,11 @@ impl StudyError {
             StudyError::NoiseName { noise } => vec![k("noise"), Index(*noise)],
             StudyError::NoiseSeed { noise } => vec![k("noise"), Index(*noise), k("seed")],
             StudyError::Seeds => vec![k("seeds")],
+            StudyError::TransformPreset { transform, .. }
+            | StudyError::TransformSpec { transform, .. } => {
+                vec![k("robustness"), k("transforms"), Index(*transform)]
+            }
+            StudyError::Tolerance { .. } => vec![k("robustness"), k("tolerance")],
             StudyError::NotPositive { key, .. } => vec![k(key)],
             StudyError::UnknownOption { key } | StudyError::OptionKind { key, .. } => {
                 vec![k("detectors"), k(key)]
@@ -215,6 +246,7 @@ impl StudyError {
             | StudyError::NoAutomaton
             | StudyError::NoWorld
             | StudyError::World { .. }
+            | StudyError::WorldTransform { .. }
             | StudyError::WorldSetting { .. } => return None,
         })
     }
@@ -245,6 +277,9 @@ impl StudyError {
                 | StudyError::Seeds
                 | StudyError::NotPositive { .. }
                 | StudyError::OptionKind { .. }
+                | StudyError::TransformPreset { .. }
+                | StudyError::TransformSpec { .. }
+                | StudyError::Tolerance { .. }
         );
         let span = key_span(text, &self.path()?, at_value)?;
         Some(hexa_diag::line_col(text, span.start))
@@ -254,6 +289,10 @@ impl StudyError {
 fn robot_setting_names() -> String {
     let known: Vec<&str> = ROBOT_SETTINGS.iter().map(|r| r.name).collect();
     known.join(", ")
+}
+
+fn transform_presets() -> String {
+    crate::world::transform::PRESETS.map(|(n, _)| n).join(", ")
 }
 
 fn option_names() -> String {
@@ -324,6 +363,8 @@ pub struct StudySpec {
     /// The executor's options of every run, by key (`exec::named`).
     #[serde(default)]
     pub detectors: toml::Table,
+    /// Each world repeated moved and turned.
+    pub robustness: Option<RobustnessSpec>,
     /// Where the settings are in the study file (`until`, `dt`, `detectors.KEY`), as
     /// [`parse_spec`] found them; without, a setting comes from the command line (the short
     /// form's options).
@@ -340,6 +381,92 @@ impl StudySpec {
             .cloned()
             .unwrap_or(Origin::CommandLine(flag))
     }
+}
+
+/// The `[robustness]` table.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustnessSpec {
+    #[serde(default)]
+    pub transforms: Vec<TransformSpec>,
+    /// The share by which a path ratio may move before the run counts as changed
+    /// (default [`summary::DEFAULT_TOLERANCE`]).
+    pub tolerance: Option<f64>,
+}
+
+/// One entry of `robustness.transforms`: a preset's name, or a table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum TransformSpec {
+    Preset(String),
+    Table(TransformTable),
+}
+
+/// A transform as a table: a preset's `name` alone, or a `name` with a `turn` (rad,
+/// counter-clockwise about the origin) and a `shift` (m) after it.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformTable {
+    pub name: String,
+    pub shift: Option<[f64; 2]>,
+    pub turn: Option<f64>,
+}
+
+/// The transforms of a `[robustness]` table, checked: presets known, names distinct and usable
+/// in a world's name.
+fn transforms(spec: &RobustnessSpec) -> Result<Vec<Transform>, StudyError> {
+    use crate::world::transform::{preset, Rigid};
+    let mut out: Vec<Transform> = Vec::new();
+    for (i, t) in spec.transforms.iter().enumerate() {
+        let bad = |what| StudyError::TransformSpec { transform: i, what };
+        let (name, rigid) = match t {
+            TransformSpec::Preset(name)
+            | TransformSpec::Table(TransformTable {
+                name,
+                shift: None,
+                turn: None,
+            }) => {
+                let r = preset(name).ok_or_else(|| StudyError::TransformPreset {
+                    transform: i,
+                    name: name.clone(),
+                })?;
+                (name, r)
+            }
+            TransformSpec::Table(TransformTable {
+                name,
+                shift: Some(shift),
+                turn: Some(turn),
+            }) => {
+                if !(shift.iter().all(|x| x.is_finite()) && turn.is_finite()) {
+                    return Err(bad("`shift` and `turn` must be finite"));
+                }
+                let r = Rigid {
+                    shift_m: *shift,
+                    turn_rad: *turn,
+                };
+                (name, r)
+            }
+            TransformSpec::Table(_) => {
+                return Err(bad(
+                    "give both `shift` (m) and `turn` (rad), or neither for a preset",
+                ))
+            }
+        };
+        let usable = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+        if name.is_empty() || !name.chars().all(usable) {
+            return Err(bad(
+                "a transform's name is letters, digits, `_` and `-` (it ends its worlds' names)",
+            ));
+        }
+        if out.iter().any(|o| o.name == *name) {
+            return Err(bad("two transforms have this name"));
+        }
+        out.push(Transform {
+            name: name.clone(),
+            rigid,
+        });
+    }
+    Ok(out)
 }
 
 /// One `[[automata]]` entry.
@@ -806,6 +933,11 @@ pub struct Settings {
     pub optimal: OptimalSettings,
     /// A run has arrived if its reference point ends within this of the goal, m.
     pub arrive_m: f64,
+    /// The transforms each world is repeated under (`[robustness]`), none by default.
+    pub transforms: Vec<Transform>,
+    /// The share by which a moved world's path ratio may differ from the original's before
+    /// the run counts as changed.
+    pub tolerance: f64,
 }
 
 /// The default arrival radius, m.
@@ -854,9 +986,19 @@ impl Settings {
                 resolution_m: spec.resolution.unwrap_or(d.resolution_m),
             },
             arrive_m: spec.arrive.unwrap_or(DEFAULT_ARRIVE_M),
+            transforms: spec
+                .robustness
+                .as_ref()
+                .map_or(Ok(Vec::new()), transforms)?,
+            tolerance: (spec.robustness.as_ref())
+                .and_then(|r| r.tolerance)
+                .unwrap_or(summary::DEFAULT_TOLERANCE),
         };
         if s.seeds == 0 {
             return Err(StudyError::Seeds);
+        }
+        if !(s.tolerance.is_finite() && s.tolerance >= 0.0) {
+            return Err(StudyError::Tolerance { value: s.tolerance });
         }
         let value = |t: &Option<Setting<f64>>| t.as_ref().map_or(1.0, |t| t.value);
         for (key, v, ok) in [
@@ -924,6 +1066,9 @@ pub struct World {
     pub input: WorldInput,
     pub optimal_m: Option<f64>,
     pub until_s: f64,
+    /// For a world moved by a transform of `[robustness]`: the original's number in
+    /// [`Plan::worlds`] and the transform's in [`Settings::transforms`].
+    pub moved: Option<(usize, usize)>,
 }
 
 /// Every run of a study.
@@ -977,6 +1122,48 @@ pub fn world_optimal(s: &Scenario, settings: OptimalSettings) -> Option<f64> {
     optimal_length(&map, start_reference(s), s.goal_global, settings).ok()
 }
 
+/// The worlds of a study with their moved copies: each world, then its copy under each
+/// transform (named `WORLD@TRANSFORM`), with the original's number and the transform's.
+fn moved_worlds(
+    worlds: Vec<WorldInput>,
+    transforms: &[Transform],
+) -> Result<Vec<(WorldInput, Option<(usize, usize)>)>, StudyError> {
+    if transforms.is_empty() {
+        return Ok(worlds.into_iter().map(|w| (w, None)).collect());
+    }
+    let mut out = Vec::with_capacity(worlds.len() * (1 + transforms.len()));
+    for input in worlds {
+        let (scenario, _) =
+            config::read_scenario(&input.text).map_err(|error| StudyError::World {
+                name: input.name.clone(),
+                error: Box::new(error),
+            })?;
+        let base = out.len();
+        let copies = transforms
+            .iter()
+            .enumerate()
+            .map(|(k, t)| {
+                let moved = t.rigid.scenario(&scenario).map_err(|error| {
+                    StudyError::WorldTransform {
+                        name: input.name.clone(),
+                        error,
+                    }
+                })?;
+                let name = format!("{}@{}", input.name, t.name);
+                let copy = WorldInput {
+                    name,
+                    text: moved.to_toml(),
+                    published_optimal_m: input.published_optimal_m,
+                };
+                Ok((copy, Some((base, k))))
+            })
+            .collect::<Result<Vec<_>, StudyError>>()?;
+        out.push((input, None));
+        out.extend(copies);
+    }
+    Ok(out)
+}
+
 impl Plan {
     /// The plan of the given automata, worlds and noise settings; the worlds' optimal lengths
     /// are computed here. An error for no automaton or no world, or a world that is no scenario
@@ -993,12 +1180,14 @@ impl Plan {
         if worlds.is_empty() {
             return Err(StudyError::NoWorld);
         }
-        // The optimal lengths, one search per world, on every core; each world's settings
-        // resolved with the study's, as its runs resolve them.
+        let worlds = moved_worlds(worlds, &settings.transforms)?;
+        // The optimal lengths, one search per world (a moved world's is its original's, set
+        // below), on every core; each world's settings resolved with the study's, as its runs
+        // resolve them.
         use rayon::prelude::*;
-        let worlds = worlds
+        let mut worlds = worlds
             .into_par_iter()
-            .map(|input| {
+            .map(|(input, moved)| {
                 let name = || input.name.clone();
                 let (scenario, places) =
                     config::read_scenario(&input.text).map_err(|error| StudyError::World {
@@ -1015,16 +1204,25 @@ impl Plan {
                         name: name(),
                         error: Box::new(error),
                     })?;
-                let optimal_m = input
-                    .published_optimal_m
-                    .or_else(|| world_optimal(&scenario, settings.optimal));
+                let optimal_m = match moved {
+                    Some(_) => None,
+                    None => input
+                        .published_optimal_m
+                        .or_else(|| world_optimal(&scenario, settings.optimal)),
+                };
                 Ok(World {
                     input,
                     optimal_m,
                     until_s: run.until.value,
+                    moved,
                 })
             })
             .collect::<Result<Vec<World>, StudyError>>()?;
+        for i in 0..worlds.len() {
+            if let Some((base, _)) = worlds[i].moved {
+                worlds[i].optimal_m = worlds[base].optimal_m;
+            }
+        }
         let per_set = worlds.len() as u64 * u64::from(settings.seeds) * noise.len() as u64;
         let mut offsets = Vec::with_capacity(automata.len());
         let mut total = 0u64;
@@ -1083,6 +1281,16 @@ impl Plan {
         self.total == 0
     }
 
+    /// The number of the run of these indices (the inverse of [`Plan::spec`]).
+    fn index_of(&self, automaton: usize, params: usize, world: usize, seed_no: u32, noise: usize) -> u64 {
+        let seeds = u64::from(self.settings.seeds);
+        let per_world = seeds * self.noise.len() as u64;
+        self.offsets[automaton]
+            + (params as u64 * self.worlds.len() as u64 + world as u64) * per_world
+            + u64::from(seed_no) * self.noise.len() as u64
+            + noise as u64
+    }
+
     /// What run `index` (< `len()`) is.
     pub fn spec(&self, index: u64) -> RunSpec {
         let automaton = self.offsets.partition_point(|&o| o <= index) - 1;
@@ -1093,6 +1301,11 @@ impl Plan {
         rest /= u64::from(self.settings.seeds);
         let world = (rest % self.worlds.len() as u64) as usize;
         let params = (rest / self.worlds.len() as u64) as usize;
+        // A moved world's run has its original's seed: the two differ by the transform alone.
+        let seeded = match self.worlds[world].moved {
+            Some((base, _)) => self.index_of(automaton, params, base, seed_no, noise),
+            None => index,
+        };
         RunSpec {
             index,
             automaton,
@@ -1100,7 +1313,7 @@ impl Plan {
             world,
             seed_no,
             noise,
-            seed: run_seed(self.settings.seed, index),
+            seed: run_seed(self.settings.seed, seeded),
         }
     }
 

@@ -13,6 +13,12 @@
 //! the easy worlds has a low one). The paired comparison puts two automata on the same footing
 //! too: over the worlds (a world and a noise setting) that both solved — every run of each
 //! there arrived — each one's median ratio, with the median of its runs' ratios per world.
+//!
+//! A study with `[robustness]` runs each world again moved (`WORLD@TRANSFORM`, with the
+//! original's seed); [`Summary::robustness`] pairs each such run with its original's (the same
+//! automaton, parameters, seed and noise setting) and counts, per automaton and transform, the
+//! pairs whose outcome changed: one arrived and the other did not, or both arrived and the path
+//! ratios differ by more than the tolerance (a share of the original's).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -208,14 +214,19 @@ fn run_cell(row: &Row) -> String {
 
 /// The tables a study writes into a Markdown file ([`fill_markdown`]), by the name its marker
 /// gives.
-pub const MARKDOWN_TABLES: [&str; 6] = [
+pub const MARKDOWN_TABLES: [&str; 7] = [
     "summary",
     "kinds",
     "paired",
     "time-limit",
     "arrival",
     "runs",
+    "robustness",
 ];
+
+/// The default tolerance of [`Summary::robustness`]: a moved world's path ratio that differs
+/// from its original's by more than this share of it is a change.
+pub const DEFAULT_TOLERANCE: f64 = 0.1;
 
 /// Why a Markdown file's markers cannot be filled: the line (1-based) of the marker.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -256,6 +267,7 @@ pub fn fill_markdown(text: &str, study: &str, s: &Summary) -> Result<String, Mar
             "time-limit" => format!("{}\n", s.time_limit_text()),
             "arrival" => s.arrival_table(),
             "runs" => s.runs_table(),
+            "robustness" => s.robustness_table(),
             other => {
                 return Err(MarkdownError::UnknownTable {
                     line: i + 1,
@@ -304,6 +316,69 @@ pub struct Summary {
     /// The study's time limit, where the caller knows it (a merge of results files does not):
     /// [`Summary::report`] says it with the runs it cut.
     pub time_limit: Option<TimeLimit>,
+    /// Per automaton, per run of an original world (its world, parameters, seed and noise
+    /// setting): its outcome and its moved copies', by transform.
+    outcomes: BTreeMap<String, BTreeMap<RunKey, Pair>>,
+    /// [`Summary::robustness`]'s tolerance, a share ([`DEFAULT_TOLERANCE`] unless the caller
+    /// sets the study's).
+    pub tolerance: f64,
+}
+
+/// A run of an original world: its world, parameters, seed and noise setting.
+type RunKey = (String, String, u64, String);
+
+/// Whether a run arrived, and its path ratio.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Outcome {
+    arrived: bool,
+    ratio: Option<f64>,
+}
+
+/// A run of an original world and its moved copies'.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Pair {
+    original: Option<Outcome>,
+    moved: BTreeMap<String, Outcome>,
+}
+
+/// How often an automaton's outcome changed when its worlds were moved by one transform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robustness {
+    pub automaton: String,
+    pub transform: String,
+    /// The moved runs whose original's run is in the rows.
+    pub compared: u64,
+    /// Those of which one arrived and the other did not.
+    pub arrival_changed: u64,
+    /// Those of which both arrived and the ratios differ by more than the tolerance.
+    pub ratio_changed: u64,
+}
+
+impl Robustness {
+    /// The share of the compared runs whose outcome changed (either way).
+    pub fn changed_share(&self) -> f64 {
+        if self.compared == 0 {
+            0.0
+        } else {
+            (self.arrival_changed + self.ratio_changed) as f64 / self.compared as f64
+        }
+    }
+}
+
+/// A world's name split into its original's and the transform that moved it
+/// (`maze-3@small`: `maze-3` and `small`); the name itself and `None` for an original world.
+pub fn moved_name(name: &str) -> (&str, Option<&str>) {
+    match name.rsplit_once('@') {
+        Some((world, t))
+            if !world.is_empty()
+                && !t.is_empty()
+                && t.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') =>
+        {
+            (world, Some(t))
+        }
+        _ => (name, None),
+    }
 }
 
 /// A study's time limit: the study's `until`, or each world's own.
@@ -318,17 +393,24 @@ pub struct TimeLimit {
 
 /// A world's name as the tables show it: a scenario file's stem (`sim1` for
 /// `examples/scenarios/sim1.toml`), else the name.
-pub fn world_label(name: &str) -> &str {
-    let file = name.rsplit('/').next().unwrap_or(name);
-    file.strip_suffix(".toml").unwrap_or(file)
+pub fn world_label(name: &str) -> String {
+    let (world, moved) = moved_name(name);
+    let file = world.rsplit('/').next().unwrap_or(world);
+    let file = file.strip_suffix(".toml").unwrap_or(file);
+    match moved {
+        Some(t) => format!("{file}@{t}"),
+        None => file.to_string(),
+    }
 }
 
 /// The kind of a world for the table by kind: its name without a last `-SEED` (`maze-17` is a
-/// `maze`), else the name.
-pub fn world_kind(name: &str) -> &str {
-    let name = world_label(name);
+/// `maze`), else the name; a moved world is of its original's kind.
+pub fn world_kind(name: &str) -> String {
+    let name = world_label(moved_name(name).0);
     match name.rsplit_once('-') {
-        Some((kind, seed)) if !seed.is_empty() && seed.bytes().all(|b| b.is_ascii_digit()) => kind,
+        Some((kind, seed)) if !seed.is_empty() && seed.bytes().all(|b| b.is_ascii_digit()) => {
+            kind.to_string()
+        }
         _ => name,
     }
 }
@@ -362,6 +444,8 @@ impl Summary {
             kinds: BTreeMap::new(),
             cells: BTreeMap::new(),
             time_limit: None,
+            outcomes: BTreeMap::new(),
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 
@@ -384,9 +468,29 @@ impl Summary {
         self.kinds
             .entry(row.automaton.clone())
             .or_default()
-            .entry(world_kind(&row.world).to_string())
+            .entry(world_kind(&row.world))
             .or_default()
             .add(row);
+        let (world, moved) = moved_name(&row.world);
+        let key = (
+            world.to_string(),
+            row.params.clone(),
+            row.seed,
+            row.noise.clone(),
+        );
+        let outcome = Outcome {
+            arrived: row.end == RunEnd::Arrived,
+            ratio: row.ratio,
+        };
+        let pair = (self.outcomes.entry(row.automaton.clone()).or_default())
+            .entry(key)
+            .or_default();
+        match moved {
+            Some(t) => {
+                pair.moved.insert(t.to_string(), outcome);
+            }
+            None => pair.original = Some(outcome),
+        }
         let world = self
             .worlds
             .entry(row.automaton.clone())
@@ -542,6 +646,62 @@ impl Summary {
         out
     }
 
+    /// Per automaton (in the study's order) and transform (by name), how often the outcome
+    /// changed in the moved worlds; empty when no row is of a moved world.
+    pub fn robustness(&self) -> Vec<Robustness> {
+        let mut out = Vec::new();
+        for (name, _) in &self.automata {
+            let mut per: BTreeMap<&str, Robustness> = BTreeMap::new();
+            for pair in self.outcomes.get(name).into_iter().flat_map(|o| o.values()) {
+                for (t, m) in &pair.moved {
+                    let r = per.entry(t).or_insert_with(|| Robustness {
+                        automaton: name.clone(),
+                        transform: t.clone(),
+                        compared: 0,
+                        arrival_changed: 0,
+                        ratio_changed: 0,
+                    });
+                    let Some(o) = pair.original else { continue };
+                    r.compared += 1;
+                    if o.arrived != m.arrived {
+                        r.arrival_changed += 1;
+                    } else if let (true, Some(a), Some(b)) = (o.arrived, o.ratio, m.ratio) {
+                        if (b - a).abs() > self.tolerance * a {
+                            r.ratio_changed += 1;
+                        }
+                    }
+                }
+            }
+            out.extend(per.into_values());
+        }
+        out
+    }
+
+    /// [`Summary::robustness`] as Markdown; empty without moved worlds.
+    pub fn robustness_table(&self) -> String {
+        let rows = self.robustness();
+        if rows.is_empty() {
+            return String::new();
+        }
+        let tol = 100.0 * self.tolerance;
+        let mut out = format!(
+            "| automaton | transform | runs compared | arrival changed | ratio changed by > {tol} % | changed |\n|---|---|---:|---:|---:|---:|\n"
+        );
+        for r in rows {
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} |",
+                r.automaton,
+                r.transform,
+                r.compared,
+                r.arrival_changed,
+                r.ratio_changed,
+                percent(r.changed_share())
+            );
+        }
+        out
+    }
+
     /// The time limit and the runs it cut, in words.
     pub fn time_limit_text(&self) -> String {
         let runs: u64 = self.automata.iter().map(|(_, t)| t.runs).sum();
@@ -643,6 +803,13 @@ impl Summary {
             let _ = write!(
                 out,
                 "\nBy kind of world (SPL, success, median ratio over all runs):\n\n{kinds}"
+            );
+        }
+        let robust = self.robustness_table();
+        if !robust.is_empty() {
+            let _ = write!(
+                out,
+                "\nIn the moved worlds (each run against its original's, the same seed):\n\n{robust}"
             );
         }
         let paired = self.paired_table();

@@ -2,7 +2,7 @@
 //! spatial index (`map`), the range sensor with its small memory (`sensor`), and the seeded
 //! noise on what the robot perceives (`noise`); worlds made for studies: generated
 //! (`generate`), imported from the Moving AI benchmarks (`movingai`), and the occupancy grid
-//! that gives a world's optimal path length (`grid`).
+//! that gives a world's optimal path length (`grid`); a world moved and turned (`transform`).
 //!
 //! **Invariant:** no I/O here; the CLI reads the files and hands their text in.
 
@@ -13,6 +13,7 @@ pub mod movingai;
 pub mod noise;
 pub mod scenario;
 pub mod sensor;
+pub mod transform;
 
 pub use map::ObstacleMap;
 pub use noise::{NoiseError, NoiseSettings};
