@@ -41,6 +41,7 @@ mod robot;
 mod robustness;
 mod run;
 mod scale;
+mod sensing;
 mod slide;
 mod study;
 mod suggest;

@@ -19,6 +19,7 @@ use crate::world::map::ObstacleMap;
 use crate::world::noise::NoiseSettings;
 use crate::world::scenario::Scenario;
 use crate::world::sensor::{Query, Sensor};
+use crate::world::tangent;
 use hexa_core::ports::PortTable;
 use hexa_core::sema::model::Value;
 use hexa_exec::{fmt_real, Inputs, Outputs, Plant, PlantError};
@@ -128,29 +129,60 @@ impl Plant for RobotPlant {
             focus_global: reference,
             toward_global: self.goal_global,
         };
-        let (r, offset) = match self.noise.draws(state.tick) {
-            None => (state.sensor.sense_query(&self.map, &query), [0.0, 0.0]),
-            Some(mut draws) => {
-                let offset = draws.reference_offset();
-                let r = state
-                    .sensor
-                    .sense_noisy(&self.map, &query, |p| draws.point(p));
-                (r, offset)
-            }
-        };
-        let read = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
-        inputs.fill(|port| {
-            Some(match port {
-                ports::REFERENCE => Value::Vec2(read(reference)),
-                ports::POSITION => Value::Vec2(read(cog)),
-                ports::HEADING => Value::Real(pose.theta_rad),
-                ports::GOAL => Value::Vec2(self.goal_global),
-                ports::DETECTED => Value::Bool(r.detected),
-                ports::OBSTACLE => Value::Vec2(r.obstacle_global),
-                ports::NEAREST => Value::Vec2(r.nearest_global),
-                ports::GOAL_CLEARANCE => Value::Real(r.goal_clearance_m),
-                ports::REPULSION => Value::Vec2(r.repulsion),
-                _ => return None,
+        SEEN.with_borrow_mut(|seen| {
+            // The points in range as seen, kept for the tangents.
+            seen.points.clear();
+            let (r, offset) = match self.noise.draws(state.tick) {
+                None => {
+                    let r = state.sensor.sense_noisy(&self.map, &query, |p| {
+                        seen.points.push(p);
+                        Some(p)
+                    });
+                    (r, [0.0, 0.0])
+                }
+                Some(mut draws) => {
+                    let offset = draws.reference_offset();
+                    let r = state.sensor.sense_noisy(&self.map, &query, |p| {
+                        let s = draws.point(p);
+                        seen.points.extend(s);
+                        s
+                    });
+                    (r, offset)
+                }
+            };
+            let read = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
+            // Found only when the automaton reads one of its ports.
+            let mut tangents = None;
+            let spec = *state.sensor.spec();
+            let Seen { points, scratch } = seen;
+            inputs.fill(|port| {
+                let mut tangent = || {
+                    *tangents.get_or_insert_with(|| {
+                        tangent::tangents(
+                            points,
+                            reference,
+                            self.goal_global,
+                            spec.range,
+                            spec.block,
+                            scratch,
+                        )
+                    })
+                };
+                Some(match port {
+                    ports::REFERENCE => Value::Vec2(read(reference)),
+                    ports::POSITION => Value::Vec2(read(cog)),
+                    ports::HEADING => Value::Real(pose.theta_rad),
+                    ports::GOAL => Value::Vec2(self.goal_global),
+                    ports::DETECTED => Value::Bool(r.detected),
+                    ports::OBSTACLE => Value::Vec2(r.obstacle_global),
+                    ports::NEAREST => Value::Vec2(r.nearest_global),
+                    ports::GOAL_CLEARANCE => Value::Real(r.goal_clearance_m),
+                    ports::REPULSION => Value::Vec2(r.repulsion),
+                    ports::BLOCKED => Value::Bool(tangent().blocked),
+                    ports::TANGENT_LEFT => Value::Vec2(tangent().left_global),
+                    ports::TANGENT_RIGHT => Value::Vec2(tangent().right_global),
+                    _ => return None,
+                })
             })
         })
     }
@@ -206,6 +238,18 @@ impl Plant for RobotPlant {
             tick: state.tick.wrapping_add(1),
         })
     }
+}
+
+/// The points in range of one sensing and the tangents' buffers: per thread, reused, so that a
+/// step allocates nothing once they have grown.
+#[derive(Default)]
+struct Seen {
+    points: Vec<[f64; 2]>,
+    scratch: tangent::Scratch,
+}
+
+thread_local! {
+    static SEEN: std::cell::RefCell<Seen> = std::cell::RefCell::new(Seen::default());
 }
 
 /// Why the robot plant refused a step: its own errors, which the executor carries as

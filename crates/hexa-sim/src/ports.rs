@@ -4,7 +4,9 @@
 //!
 //! For the checker, `robot.reference` is the integral of `robot.reference_velocity` (the unicycle
 //! transform of Eq. 27 makes the reference point follow the commanded velocity); every other
-//! input is held along a flow, as the checker has always modelled the robot.
+//! input is held along a flow, as the checker has always modelled the robot (the sensor's
+//! ports, `sensor.blocked` and the tangents among them, change only as the robot moves to
+//! where other points are in range, which a flow's proof does not follow).
 
 use hexa_core::ports::{PortDecl, PortId, PortTable};
 use hexa_syntax::ast::Type;
@@ -21,6 +23,9 @@ pub const NEAREST: PortId = PortId::new(6);
 pub const GOAL_CLEARANCE: PortId = PortId::new(7);
 pub const REPULSION: PortId = PortId::new(8);
 pub const REFERENCE_VELOCITY: PortId = PortId::new(9);
+pub const BLOCKED: PortId = PortId::new(10);
+pub const TANGENT_LEFT: PortId = PortId::new(11);
+pub const TANGENT_RIGHT: PortId = PortId::new(12);
 
 static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
     let (vec2, real) = (Type::Vec2, Type::Real);
@@ -67,6 +72,17 @@ static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
         PortDecl::output("robot.reference_velocity", vec2)
             .unit("m/s, global")
             .meaning("the commanded velocity of the reference point; zero when no behaviour sets it"),
+        PortDecl::input("sensor.blocked", Type::Bool)
+            .meaning("whether the straight way from X̃ toward the goal (the segment of `sensor.goal_clearance`) passes closer than the sensor's `block` distance b (m, default 0.15, the robot's clearance) to a point in range: the robot cannot walk straight on")
+            .held(),
+        PortDecl::input("sensor.tangent_left", vec2)
+            .unit("m, global")
+            .meaning("when `sensor.blocked`, the left end of the boundary that blocks the way (TangentBug's endpoint): of the points in range joined to the point nearest the way by steps shorter than 2b, the one farthest counter-clockwise seen from X̃ (bearings within half a turn of the nearest point's; of points at one bearing, the nearer); the goal when the way is not blocked")
+            .held(),
+        PortDecl::input("sensor.tangent_right", vec2)
+            .unit("m, global")
+            .meaning("the same boundary's right end: its point farthest clockwise seen from X̃; the goal when the way is not blocked")
+            .held(),
     ];
     Arc::new(PortTable::new("the hexapod", ports).expect("the hexapod's table is valid"))
 });
@@ -94,15 +110,18 @@ mod tests {
             (GOAL_CLEARANCE, "sensor.goal_clearance"),
             (REPULSION, "sensor.repulsion"),
             (REFERENCE_VELOCITY, "robot.reference_velocity"),
+            (BLOCKED, "sensor.blocked"),
+            (TANGENT_LEFT, "sensor.tangent_left"),
+            (TANGENT_RIGHT, "sensor.tangent_right"),
         ] {
             assert_eq!(t.id(name), Some(id), "{name}");
         }
-        assert_eq!(t.len(), 10);
+        assert_eq!(t.len(), 13);
         assert_eq!(
             t.rate(REFERENCE),
             hexa_core::ports::Rate::Output(REFERENCE_VELOCITY)
         );
-        assert!((0..10)
+        assert!((0..13)
             .map(PortId::new)
             .filter(|&p| p != REFERENCE && p != REFERENCE_VELOCITY)
             .all(|p| t.rate(p) == hexa_core::ports::Rate::Zero));

@@ -25,8 +25,9 @@
 //! grid = { zeta = [1000.0, 10000.0] }   # every combination of these values
 //! samples = 4                       # and/or this many random points in `ranges`
 //! ranges = { v0 = [0.03, 0.07] }    # uniform, per automaton, from the study's seed
-//! # A name `robot.KEY` in the grid or the ranges sets the robot's KEY in every world's
-//! # scenario instead: `robot.reference_offset` (L, m, non-zero), e.g.
+//! # A name `robot.KEY` or `sensor.KEY` in the grid or the ranges sets the robot's or the
+//! # sensor's KEY in every world's scenario instead: `robot.reference_offset` (L, m,
+//! # non-zero), `sensor.range` and `sensor.block` (m, positive), e.g.
 //! # grid = { "robot.reference_offset" = [0.05, 0.1, 0.2] }
 //!
 //! [[worlds]]
@@ -618,12 +619,32 @@ struct RobotSetting {
 }
 
 /// The robot settings a study may sweep: the one table the checks and the runs read.
-const ROBOT_SETTINGS: &[RobotSetting] = &[RobotSetting {
-    name: "robot.reference_offset",
-    what: "non-zero (L, m)",
-    admits: |v| v != 0.0,
-    set: |s, v| s.robot.reference_offset = v,
-}];
+const ROBOT_SETTINGS: &[RobotSetting] = &[
+    RobotSetting {
+        name: "robot.reference_offset",
+        what: "non-zero (L, m)",
+        admits: |v| v != 0.0,
+        set: |s, v| s.robot.reference_offset = v,
+    },
+    RobotSetting {
+        name: "sensor.range",
+        what: "positive (the sensor's range, m)",
+        admits: |v| v > 0.0 && v.is_finite(),
+        set: |s, v| s.sensor.range = v,
+    },
+    RobotSetting {
+        name: "sensor.block",
+        what: "positive (b, m)",
+        admits: |v| v > 0.0 && v.is_finite(),
+        set: |s, v| s.sensor.block = v,
+    },
+];
+
+/// Whether a name of a grid or ranges is a setting of every world's robot or sensor
+/// (`robot.KEY`, `sensor.KEY`) rather than an automaton's parameter (whose names have no dot).
+fn is_world_setting(name: &str) -> bool {
+    name.starts_with("robot.") || name.starts_with("sensor.")
+}
 
 fn robot_setting(name: &str) -> Option<&'static RobotSetting> {
     ROBOT_SETTINGS.iter().find(|r| r.name == name)
@@ -637,7 +658,7 @@ fn check_robot_setting(
     name: &str,
     values: &[f64],
 ) -> Result<(), StudyError> {
-    if !name.starts_with("robot.") {
+    if !is_world_setting(name) {
         return Ok(());
     }
     let Some(r) = robot_setting(name) else {
@@ -694,7 +715,7 @@ pub fn param_sets(
             return Err(StudyError::InGridToo { automaton, name });
         }
         // A range of a robot setting must not cross a value it refuses (L = 0).
-        let crosses = name.starts_with("robot.") && *lo <= 0.0 && *hi >= 0.0;
+        let crosses = is_world_setting(name) && *lo <= 0.0 && *hi >= 0.0;
         let ends = if crosses { vec![0.0] } else { vec![*lo, *hi] };
         check_robot_setting(automaton, "ranges", name, &ends)?;
     }
@@ -796,7 +817,7 @@ impl std::fmt::Display for Unsettable {
 pub fn unsettable(spec: &AutomatonSpec, text: &str) -> Vec<Unsettable> {
     let names: Vec<(&'static str, &String)> = (spec.grid.keys().map(|n| ("grid", n)))
         .chain(spec.ranges.keys().map(|n| ("ranges", n)))
-        .filter(|(_, n)| !n.starts_with("robot."))
+        .filter(|(_, n)| !is_world_setting(n))
         .collect();
     if names.is_empty() {
         return Vec::new();
@@ -1406,7 +1427,7 @@ impl Plan {
         let (robot, params): (Vec<Override>, Vec<Override>) = set
             .iter()
             .cloned()
-            .partition(|o| o.name.starts_with("robot."));
+            .partition(|o| is_world_setting(&o.name));
         let config = self.configure(&params, text, &a.text, r.seed)?;
         let options = config.options();
         let model = config.model().expect("checked in configure");
@@ -1421,7 +1442,8 @@ impl Plan {
             apply_robot_settings(&mut s, &robot);
             std::borrow::Cow::Owned(s)
         };
-        if !robot.is_empty() && self.worlds[r.world].input.published_optimal_m.is_none() {
+        let moves_start = robot.iter().any(|o| o.name.starts_with("robot."));
+        if moves_start && self.worlds[r.world].input.published_optimal_m.is_none() {
             // Another L starts the reference point elsewhere: its own shortest way.
             row.optimal_m = world_optimal(&scenario, self.settings.optimal);
         }

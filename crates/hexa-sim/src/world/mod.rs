@@ -1,5 +1,6 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
-//! spatial index (`map`), the range sensor with its small memory (`sensor`), and the seeded
+//! spatial index (`map`), the range sensor with its small memory (`sensor`) and the ends of the
+//! boundary that blocks the way to the goal (`tangent`), and the seeded
 //! noise on what the robot perceives (`noise`); worlds made for studies: generated
 //! (`generate`), imported from the Moving AI benchmarks (`movingai`), and the occupancy grid
 //! that gives a world's optimal path length (`grid`); a world moved and turned (`transform`).
@@ -13,6 +14,7 @@ pub mod movingai;
 pub mod noise;
 pub mod scenario;
 pub mod sensor;
+pub mod tangent;
 pub mod transform;
 
 pub use map::ObstacleMap;

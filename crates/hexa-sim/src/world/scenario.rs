@@ -40,6 +40,7 @@
 //! distance_scale = 0.1           # weighted model: s, m, > 0, default 0.1
 //! rear_weight = 0.1              # weighted model: r, in (0, 1], default 0.1
 //! influence = 0.3                # sensor.repulsion: the kernel's reach rho_0, m, > 0, default 0.3
+//! block = 0.15                   # sensor.blocked and the tangents: b, m, > 0, default 0.15
 //!
 //! [[walls]]                      # any number; a row of point obstacles
 //! from = [0.0, 0.0]              # m
@@ -228,6 +229,9 @@ pub struct SensorSpec {
     pub rear_weight: f64,
     /// `sensor.repulsion`: the distance ρ₀ beyond which a point repels no more, m (> 0).
     pub influence: f64,
+    /// `sensor.blocked` and the tangents (`world::tangent`): the distance b from the way to
+    /// the goal within which a point blocks it, m (> 0).
+    pub block: f64,
 }
 
 impl Default for SensorSpec {
@@ -238,6 +242,7 @@ impl Default for SensorSpec {
             distance_scale: DEFAULT_DISTANCE_SCALE,
             rear_weight: DEFAULT_REAR_WEIGHT,
             influence: DEFAULT_INFLUENCE,
+            block: super::grid::DEFAULT_CLEARANCE_M,
         }
     }
 }
@@ -583,6 +588,7 @@ const SENSOR_KEYS: &[&str] = &[
     "distance_scale",
     "rear_weight",
     "influence",
+    "block",
 ];
 const WALL_KEYS: &[&str] = &["from", "to", "spacing"];
 const NOISE_KEYS: &[&str] = &[
@@ -1013,6 +1019,13 @@ impl Scenario {
                 ("influence", Value::Float(s.influence)),
             ])),
         );
+        // Written only where it is not the default, so that the worlds written before it was
+        // a setting keep their text.
+        if s.block != super::grid::DEFAULT_CLEARANCE_M {
+            if let Some(Value::Table(t)) = out.get_mut("sensor") {
+                t.insert("block".into(), Value::Float(s.block));
+            }
+        }
         if !self.walls.is_empty() {
             let walls = self
                 .walls
@@ -1171,6 +1184,9 @@ fn read_sensor(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<SensorSpec,
     }
     if let Some(r) = t.number("influence", positive)? {
         sensor.influence = r;
+    }
+    if let Some(b) = t.number("block", positive)? {
+        sensor.block = b;
     }
     Ok(sensor)
 }

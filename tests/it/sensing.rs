@@ -1,0 +1,77 @@
+//! The robot's sensing ports beyond the paper's: `sensor.blocked` and TangentBug's two ends of
+//! the boundary that blocks the way to the goal, read by an automaton in a run.
+
+use hexa::config::{Config, Request};
+use hexa::exec::{Observer, Record};
+use hexa::Value;
+use hexa::sim::{run_scenario, PlantState};
+use hexa::{compile, CompileOptions};
+
+const PROBE: &str = "automaton probe
+input p: vec2 from robot.reference
+input blocked: bool from sensor.blocked
+input left: vec2 from sensor.tangent_left
+input right: vec2 from sensor.tangent_right
+output velocity: vec2 to robot.reference_velocity = [0, 0]
+behaviour still { }
+initial still
+";
+
+/// The first row's values of the probe's inputs.
+struct First(Vec<Option<Value>>);
+
+impl Observer<PlantState> for First {
+    fn record(&mut self, r: &Record<'_, PlantState>) {
+        if self.0.is_empty() {
+            self.0 = ["p", "blocked", "left", "right"].map(|n| r.value(n)).into();
+        }
+    }
+}
+
+fn first(scenario: &str) -> Vec<Option<Value>> {
+    let config = Config::resolve(&Request {
+        automaton: PROBE,
+        scenario: Some(scenario),
+        default_world: true,
+        ..Request::default()
+    })
+    .unwrap();
+    let model = config.model().unwrap();
+    let code = compile(model, CompileOptions::default());
+    let mut seen = First(Vec::new());
+    let s = config.robot_scenario().unwrap();
+    run_scenario(model, &code, s, config.options(), &mut seen).unwrap();
+    seen.0
+}
+
+fn vec2(v: &Option<Value>) -> [f64; 2] {
+    match v {
+        Some(Value::Vec2(p)) => *p,
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_wall_across_the_way_blocks_it_and_its_visible_ends_are_the_tangents() {
+    // A wall across the way at y = 0.45 from x = −0.5 to 0.2: within the 0.5 m range of the
+    // CoG at the origin are its points with |x| ≤ 0.218, so its right end (0.2, 0.45) is seen
+    // and its left is cut by the range at (−0.2, 0.45).
+    let wall = "name = \"w\"\nduration = 0.05\ngoal = [0.0, 2.0]\n[[walls]]\nfrom = [-0.5, 0.45]\nto = [0.2, 0.45]\nspacing = 0.05\n";
+    let v = first(wall);
+    assert_eq!(vec2(&v[0]), [0.0, 0.1], "the reference point");
+    assert_eq!(v[1], Some(Value::Bool(true)));
+    let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-9;
+    assert!(close(vec2(&v[2]), [-0.2, 0.45]), "{:?}", v[2]);
+    assert!(close(vec2(&v[3]), [0.2, 0.45]), "{:?}", v[3]);
+    // The goal off to the side: the way keeps 0.35 m from the wall, more than b = 0.15 m: not
+    // blocked, and both ends are the goal.
+    let v = first(&wall.replace("goal = [0.0, 2.0]", "goal = [2.0, 0.1]"));
+    assert_eq!(v[1], Some(Value::Bool(false)));
+    assert_eq!((vec2(&v[2]), vec2(&v[3])), ([2.0, 0.1], [2.0, 0.1]));
+    // With b = 0.4 m the wall blocks that way too.
+    let v = first(&format!(
+        "{}\n[sensor]\nblock = 0.4\n",
+        wall.replace("goal = [0.0, 2.0]", "goal = [2.0, 0.1]")
+    ));
+    assert_eq!(v[1], Some(Value::Bool(true)));
+}
