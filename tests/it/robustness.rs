@@ -50,8 +50,18 @@ fn a_moved_world_with_a_closed_form_path_gives_the_same_run_moved() {
         assert_eq!(r.end, RunEnd::Arrived, "{}: {}", r.world, r.message);
         // The same walk moved: the path agrees to well under a millimetre (rounding only).
         let d = (r.path_reference_m - rows[0].path_reference_m).abs();
-        assert!(d < 1e-6, "{}: {} against {}", r.world, r.path_reference_m, rows[0].path_reference_m);
-        assert!((r.sim_time_s - rows[0].sim_time_s).abs() <= 0.011, "{}", r.world);
+        assert!(
+            d < 1e-6,
+            "{}: {} against {}",
+            r.world,
+            r.path_reference_m,
+            rows[0].path_reference_m
+        );
+        assert!(
+            (r.sim_time_s - rows[0].sim_time_s).abs() <= 0.011,
+            "{}",
+            r.world
+        );
         // The straight way to within the arrival radius of the goal: the path and what is left
         // of the way add up to its 0.8 m within 1 % (the gait sways the reference point).
         let left = r.goal_distance_m.unwrap();
@@ -65,12 +75,19 @@ fn a_moved_world_with_a_closed_form_path_gives_the_same_run_moved() {
     let robust = s.robustness();
     assert_eq!(robust.len(), 3);
     for r in &robust {
-        assert_eq!((r.compared, r.arrival_changed, r.ratio_changed), (1, 0, 0), "{r:?}");
+        assert_eq!(
+            (r.compared, r.arrival_changed, r.ratio_changed),
+            (1, 0, 0),
+            "{r:?}"
+        );
     }
     // One kind of world: a moved world is of its original's.
     assert_eq!(s.kinds.get("navigation").unwrap().len(), 1);
     let table = s.robustness_table();
-    assert!(table.contains("| navigation | large | 1 | 0 | 0 | 0.0 % |"), "{table}");
+    assert!(
+        table.contains("| navigation | large | 1 | 0 | 0 | 0.0 % |"),
+        "{table}"
+    );
     assert!(s.report().contains("In the moved worlds"));
 }
 
@@ -124,8 +141,14 @@ fn the_summary_counts_the_moved_runs_whose_outcome_changed() {
     assert!((large.changed_share() - 2.0 / 3.0).abs() < 1e-12);
     let table = s.robustness_table();
     assert!(table.contains("ratio changed by > 10 %"), "{table}");
-    assert!(table.contains("| a | large | 3 | 2 | 0 | 66.7 % |"), "{table}");
-    assert!(table.contains("| a | small | 3 | 0 | 1 | 33.3 % |"), "{table}");
+    assert!(
+        table.contains("| a | large | 3 | 2 | 0 | 66.7 % |"),
+        "{table}"
+    );
+    assert!(
+        table.contains("| a | small | 3 | 0 | 1 | 33.3 % |"),
+        "{table}"
+    );
     // No moved world, no table.
     let mut plain = Summary::new(0);
     plain.add(&rows[0]);
@@ -134,7 +157,10 @@ fn the_summary_counts_the_moved_runs_whose_outcome_changed() {
     assert_eq!(moved_name("maze-3@large"), ("maze-3", Some("large")));
     assert_eq!(moved_name("a@b/c.toml"), ("a@b/c.toml", None));
     assert_eq!(world_kind("maze-3@large"), "maze");
-    assert_eq!(world_label("examples/scenarios/sim1.toml@small"), "sim1@small");
+    assert_eq!(
+        world_label("examples/scenarios/sim1.toml@small"),
+        "sim1@small"
+    );
 }
 
 #[test]
@@ -145,12 +171,18 @@ fn a_bad_transform_is_refused_at_its_place_in_the_study_file() {
     };
     let (place, message) = at("[robustness]\ntransforms = [\"small\", \"huge\"]\n");
     assert_eq!(place, Some((2, 24)));
-    assert!(message.contains("`huge` is no preset (small, large)"), "{message}");
+    assert!(
+        message.contains("`huge` is no preset (small, large)"),
+        "{message}"
+    );
     let (place, message) = at("[robustness]\ntransforms = [{ name = \"x\", turn = 1.0 }]\n");
     assert_eq!(place, Some((2, 15)));
     assert!(message.contains("give both `shift`"), "{message}");
     let (_, message) = at("[robustness]\ntransforms = [\"small\", { name = \"small\" }]\n");
-    assert!(message.contains("two transforms have this name"), "{message}");
+    assert!(
+        message.contains("two transforms have this name"),
+        "{message}"
+    );
     let (place, message) = at("[robustness]\ntolerance = -0.5\n");
     assert_eq!(place, Some((2, 13)));
     assert!(message.contains("`robustness.tolerance`"), "{message}");
@@ -164,4 +196,46 @@ fn a_bad_transform_is_refused_at_its_place_in_the_study_file() {
     let p = plan("", &[("open", OPEN)]).unwrap();
     assert_eq!(p.worlds.len(), 1);
     assert_eq!(p.worlds[0].moved, None);
+}
+
+#[test]
+fn the_robustness_study_on_its_maze_scenario_changes_as_docs_studies_says() {
+    // A small case of `examples/studies/robustness.toml` (docs/studies.md, "Robustness"): its
+    // two navigation sets on `examples/scenarios/maze.toml`, where moving the world changes
+    // both: navigation.ha arrives by a path ratio of 2.02 instead of 1.14, navigation_plus.ha
+    // does not arrive.
+    let study = std::fs::read_to_string(crate::at("examples/studies/robustness.toml")).unwrap();
+    let head = &study[..study.find("[[automata]]").unwrap()];
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("maze.toml");
+    let path = |rel: &str| crate::at(rel).display().to_string();
+    std::fs::write(
+        &file,
+        format!(
+            "{head}[[automata]]\nfile = \"{}\"\n[[automata]]\nfile = \"{}\"\n[[worlds]]\nfiles = [\"{}\"]\n",
+            path("automata/navigation.ha"),
+            path("automata/navigation_plus.ha"),
+            path("examples/scenarios/maze.toml"),
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("maze.jsonl");
+    let (code, table, err) = crate::cli::run(&[
+        "study",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for row in [
+        "| navigation | large | 1 | 0 | 1 | 100 % |",
+        "| navigation | small | 1 | 0 | 1 | 100 % |",
+        "| navigation_plus | large | 1 | 1 | 0 | 100 % |",
+        "| navigation_plus | small | 1 | 1 | 0 | 100 % |",
+    ] {
+        assert!(table.contains(row), "{row}\n{table}");
+    }
+    let docs = std::fs::read_to_string(crate::at("docs/studies.md")).unwrap();
+    assert!(docs.contains("<!-- study robustness robustness -->"));
 }

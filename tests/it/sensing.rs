@@ -3,8 +3,8 @@
 
 use hexa::config::{Config, Request};
 use hexa::exec::{Observer, Record};
-use hexa::Value;
 use hexa::sim::{run_scenario, PlantState};
+use hexa::Value;
 use hexa::{compile, CompileOptions};
 
 const PROBE: &str = "automaton probe

@@ -1143,12 +1143,15 @@ pub fn world_optimal(s: &Scenario, settings: OptimalSettings) -> Option<f64> {
     optimal_length(&map, start_reference(s), s.goal_global, settings).ok()
 }
 
+/// A moved world's original's number and its transform's (`World::moved`).
+type Moved = Option<(usize, usize)>;
+
 /// The worlds of a study with their moved copies: each world, then its copy under each
 /// transform (named `WORLD@TRANSFORM`), with the original's number and the transform's.
 fn moved_worlds(
     worlds: Vec<WorldInput>,
     transforms: &[Transform],
-) -> Result<Vec<(WorldInput, Option<(usize, usize)>)>, StudyError> {
+) -> Result<Vec<(WorldInput, Moved)>, StudyError> {
     if transforms.is_empty() {
         return Ok(worlds.into_iter().map(|w| (w, None)).collect());
     }
@@ -1164,12 +1167,13 @@ fn moved_worlds(
             .iter()
             .enumerate()
             .map(|(k, t)| {
-                let moved = t.rigid.scenario(&scenario).map_err(|error| {
-                    StudyError::WorldTransform {
-                        name: input.name.clone(),
-                        error,
-                    }
-                })?;
+                let moved =
+                    t.rigid
+                        .scenario(&scenario)
+                        .map_err(|error| StudyError::WorldTransform {
+                            name: input.name.clone(),
+                            error,
+                        })?;
                 let name = format!("{}@{}", input.name, t.name);
                 let copy = WorldInput {
                     name,
@@ -1303,7 +1307,14 @@ impl Plan {
     }
 
     /// The number of the run of these indices (the inverse of [`Plan::spec`]).
-    fn index_of(&self, automaton: usize, params: usize, world: usize, seed_no: u32, noise: usize) -> u64 {
+    fn index_of(
+        &self,
+        automaton: usize,
+        params: usize,
+        world: usize,
+        seed_no: u32,
+        noise: usize,
+    ) -> u64 {
         let seeds = u64::from(self.settings.seeds);
         let per_world = seeds * self.noise.len() as u64;
         self.offsets[automaton]
@@ -1424,10 +1435,8 @@ impl Plan {
     ) -> Result<(), RowEnd> {
         let a = &self.automata[r.automaton];
         // `robot.KEY` names set the world's robot; the rest are the automaton's parameters.
-        let (robot, params): (Vec<Override>, Vec<Override>) = set
-            .iter()
-            .cloned()
-            .partition(|o| is_world_setting(&o.name));
+        let (robot, params): (Vec<Override>, Vec<Override>) =
+            set.iter().cloned().partition(|o| is_world_setting(&o.name));
         let config = self.configure(&params, text, &a.text, r.seed)?;
         let options = config.options();
         let model = config.model().expect("checked in configure");

@@ -103,8 +103,7 @@ impl Rigid {
         if !(self.shift_m.iter().all(|x| x.is_finite()) && self.turn_rad.is_finite()) {
             return Err(TransformError::NotFinite);
         }
-        if let Some((name, _)) = (s.params.iter()).find(|(_, v)| matches!(v, ParamValue::Vec2(_)))
-        {
+        if let Some((name, _)) = (s.params.iter()).find(|(_, v)| matches!(v, ParamValue::Vec2(_))) {
             return Err(TransformError::Vec2Param { name: name.clone() });
         }
         let mut out = s.clone();
