@@ -56,6 +56,10 @@ pub struct Feather {
     written: u64,
     blocks: Vec<Block>,
     started: bool,
+    /// A record batch's message, made at the first and filled in for each (its sizes do not
+    /// change), and the flatbuffer it is written into: a batch allocates nothing.
+    batch_message: Option<Node>,
+    fb: Fb,
 }
 
 impl Feather {
@@ -72,6 +76,8 @@ impl Feather {
             written: 0,
             blocks: Vec::new(),
             started: false,
+            batch_message: None,
+            fb: Fb::new(),
         }
     }
 
@@ -198,18 +204,20 @@ impl Feather {
     /// flatbuffer padded to 8 bytes; the body follows. Returns the metadata's length, prefix
     /// included.
     fn message(&mut self, out: &mut Vec<u8>, tag: u8, header: Node, body: u64) -> u32 {
-        let mut fb = Fb::new();
-        fb.root(&Node::Table(vec![
-            (0, Field::I16(V5)),
-            (1, Field::U8(tag)),
-            (2, Field::Child(header)),
-            (3, Field::I64(body as i64)),
-        ]));
+        self.write_message(out, &message(tag, header, body))
+    }
+
+    /// `message` ([`message`]) as an encapsulated message, through the reused flatbuffer.
+    fn write_message(&mut self, out: &mut Vec<u8>, message: &Node) -> u32 {
+        let mut fb = std::mem::replace(&mut self.fb, Fb { buf: Vec::new() });
+        fb.buf.clear();
+        fb.root(message);
         fb.pad_to(8);
         let len = fb.buf.len() as u32;
         self.append(out, &[0xFF, 0xFF, 0xFF, 0xFF]);
         self.append(out, &(len as i32).to_le_bytes());
         self.append(out, &fb.buf);
+        self.fb = fb;
         8 + len
     }
 
@@ -219,44 +227,33 @@ impl Feather {
         let padded = |len: usize| len.next_multiple_of(8) as i64;
         // The buffers in the body: per column, its (empty) validity and its data; the
         // behaviour's offsets and text.
-        let mut buffers: Vec<(i64, i64)> = Vec::new();
-        let mut at = 0i64;
-        let mut add = |len: usize| {
-            buffers.push((at, len as i64));
-            at += padded(len);
-        };
         let reals = 8 * self.t_s.len();
-        add(0);
-        add(reals);
-        add(0);
-        add(4 * (self.ends.len() + 1));
-        add(self.text.len());
-        for _ in &self.columns {
-            add(0);
-            add(reals);
+        let lens = [0, reals, 0, 4 * (self.ends.len() + 1), self.text.len()]
+            .into_iter()
+            .chain(self.columns.iter().flat_map(|_| [0, reals]));
+        let mut message = self
+            .batch_message
+            .take()
+            .unwrap_or_else(|| batch_message(self.names.len(), 5 + 2 * self.columns.len()));
+        let mut at = 0i64;
+        {
+            let (rows, nodes, buffers, body) = batch_fields(&mut message);
+            *rows = n;
+            for node in nodes.chunks_exact_mut(16) {
+                node[..8].copy_from_slice(&n.to_le_bytes());
+                node[8..].copy_from_slice(&0i64.to_le_bytes());
+            }
+            for (buffer, len) in buffers.chunks_exact_mut(16).zip(lens) {
+                buffer[..8].copy_from_slice(&at.to_le_bytes());
+                buffer[8..].copy_from_slice(&(len as i64).to_le_bytes());
+                at += padded(len);
+            }
+            *body = at;
         }
         let body = at as u64;
-        let structs = |pairs: &mut dyn Iterator<Item = (i64, i64)>| {
-            Node::Structs(
-                16,
-                pairs
-                    .flat_map(|(a, b)| {
-                        let mut s = [0u8; 16];
-                        s[..8].copy_from_slice(&a.to_le_bytes());
-                        s[8..].copy_from_slice(&b.to_le_bytes());
-                        s
-                    })
-                    .collect(),
-            )
-        };
-        let nodes = structs(&mut std::iter::repeat_n((n, 0), self.names.len()));
-        let header = Node::Table(vec![
-            (0, Field::I64(n)),
-            (1, Field::Child(nodes)),
-            (2, Field::Child(structs(&mut buffers.iter().copied()))),
-        ]);
         let offset = self.written;
-        let metadata = self.message(out, RECORD_BATCH, header, body);
+        let metadata = self.write_message(out, &message);
+        self.batch_message = Some(message);
         let start = out.len();
         out.reserve(body as usize);
         reals_le(&self.t_s, out);
@@ -285,6 +282,44 @@ impl Feather {
     }
 }
 
+/// A message: its version, its header's type and the header, and the length of its body.
+fn message(tag: u8, header: Node, body: u64) -> Node {
+    Node::Table(vec![
+        (0, Field::I16(V5)),
+        (1, Field::U8(tag)),
+        (2, Field::Child(header)),
+        (3, Field::I64(body as i64)),
+    ])
+}
+
+/// A record batch's message of `columns` field nodes and `buffers` buffers, to be filled in
+/// ([`batch_fields`]).
+fn batch_message(columns: usize, buffers: usize) -> Node {
+    let header = Node::Table(vec![
+        (0, Field::I64(0)),
+        (1, Field::Child(Node::Structs(16, vec![0; 16 * columns]))),
+        (2, Field::Child(Node::Structs(16, vec![0; 16 * buffers]))),
+    ]);
+    message(RECORD_BATCH, header, 0)
+}
+
+/// A record batch message's rows, field nodes' bytes, buffers' bytes and body length.
+fn batch_fields(message: &mut Node) -> (&mut i64, &mut [u8], &mut [u8], &mut i64) {
+    let Node::Table(fields) = message else {
+        unreachable!("a message is a table")
+    };
+    let [_, _, (_, Field::Child(Node::Table(header))), (_, Field::I64(body))] = &mut fields[..]
+    else {
+        unreachable!("a record batch's message")
+    };
+    let [(_, Field::I64(rows)), (_, Field::Child(Node::Structs(_, nodes))), (_, Field::Child(Node::Structs(_, buffers)))] =
+        &mut header[..]
+    else {
+        unreachable!("a record batch")
+    };
+    (rows, nodes, buffers, body)
+}
+
 /// `xs` as little-endian bytes.
 fn reals_le(xs: &[f64], out: &mut Vec<u8>) {
     let start = out.len();
@@ -300,9 +335,12 @@ fn pad(out: &mut Vec<u8>, start: usize) {
     out.resize(start + len.next_multiple_of(8), 0);
 }
 
+/// The most slots of a table [`Fb`] writes.
+const MAX_SLOTS: usize = 16;
+
 /// A flatbuffer value to write: a table (its fields by slot), a string, a vector of tables, a
 /// vector of structs (each struct's size, a multiple of 8, and their bytes).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 enum Node {
     Table(Vec<(u16, Field)>),
     Str(String),
@@ -311,7 +349,7 @@ enum Node {
 }
 
 /// A table's field: a scalar, or an offset to a node.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 enum Field {
     Bool(bool),
     U8(u8),
@@ -335,6 +373,7 @@ impl Field {
 /// A flatbuffer written front to back: the root offset, then each table after its vtable and
 /// before its children, every offset pointing forward, as the format allows. The buffer is
 /// placed at an 8-aligned offset of the file, so alignment within it is alignment in the file.
+#[derive(Debug, Clone)]
 struct Fb {
     buf: Vec<u8>,
 }
@@ -366,16 +405,16 @@ impl Fb {
                 // fields, largest first so that each is aligned.
                 self.pad_to(2);
                 let slots = fields.iter().map(|(s, _)| *s + 1).max().unwrap_or(0) as usize;
-                let mut order: Vec<&(u16, Field)> = fields.iter().collect();
-                order.sort_by_key(|(_, f)| std::cmp::Reverse(f.size()));
-                let mut place = vec![0u16; slots];
+                assert!(slots <= MAX_SLOTS, "a table of {slots} slots");
+                let mut place = [0u16; MAX_SLOTS];
                 let mut at = 4usize;
-                let mut laid = Vec::new();
-                for (slot, f) in &order {
-                    at = at.next_multiple_of(f.size());
-                    place[*slot as usize] = at as u16;
-                    laid.push((at, f));
-                    at += f.size();
+                // Largest first, so that each is aligned; in their order within a size.
+                for size in [8, 4, 2, 1] {
+                    for (slot, _) in fields.iter().filter(|(_, f)| f.size() == size) {
+                        at = at.next_multiple_of(size);
+                        place[*slot as usize] = at as u16;
+                        at += size;
+                    }
                 }
                 let table_len = at;
                 let vtable_len = 4 + 2 * slots;
@@ -386,7 +425,7 @@ impl Fb {
                     .extend_from_slice(&(vtable_len as u16).to_le_bytes());
                 self.buf
                     .extend_from_slice(&(table_len as u16).to_le_bytes());
-                for p in &place {
+                for p in &place[..slots] {
                     self.buf.extend_from_slice(&p.to_le_bytes());
                 }
                 let table = self.buf.len();
@@ -395,19 +434,21 @@ impl Fb {
                 self.buf[table..table + 4]
                     .copy_from_slice(&((table - vtable) as i32).to_le_bytes());
                 self.put_u32(from, (table - from) as u32);
-                let mut children = Vec::new();
-                for (at, f) in laid {
-                    let at = table + at;
+                for (slot, f) in fields {
+                    let at = table + place[*slot as usize] as usize;
                     match f {
                         Field::Bool(b) => self.buf[at] = u8::from(*b),
                         Field::U8(x) => self.buf[at] = *x,
                         Field::I16(x) => self.buf[at..at + 2].copy_from_slice(&x.to_le_bytes()),
                         Field::I64(x) => self.buf[at..at + 8].copy_from_slice(&x.to_le_bytes()),
-                        Field::Child(n) => children.push((at, n)),
+                        Field::Child(_) => {}
                     }
                 }
-                for (at, n) in children {
-                    self.node(n, at);
+                // The children after the table, in the fields' order.
+                for (slot, f) in fields {
+                    if let Field::Child(n) = f {
+                        self.node(n, table + place[*slot as usize] as usize);
+                    }
                 }
             }
             Node::Str(s) => {
