@@ -9,7 +9,7 @@
 use hexa_core::sema::model::{BehaviourId, Model, Source, Value};
 use hexa_diag::finding::RunEnd;
 use hexa_diag::Code;
-use hexa_exec::{End, Event, Mode, Observer, Record, SlideExit, SlideInterval, Summary};
+use hexa_exec::{End, Event, Observer, Record, Sequence, SlideExit, SlideInterval, Summary};
 use hexa_sim::config::{Config, Origin};
 use hexa_sim::stats::Stats;
 use serde::{Deserialize, Serialize};
@@ -113,8 +113,11 @@ pub struct RunReport {
     pub t_end_s: f64,
     pub steps: u64,
     /// The modes entered, in order: the behaviours, and a sliding mode `a|b` from where the
-    /// run slides to where it leaves.
+    /// run slides to where it leaves; of a run that entered more than `exec::SEQUENCE_HEAD` +
+    /// `exec::SEQUENCE_TAIL`, the first and the last, `sequence_omitted` left out between them.
     pub sequence: Vec<Entered>,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub sequence_omitted: u64,
     /// Every edge's switches, in file order; in JSON an object keyed by the edge's label.
     #[serde(with = "by_label")]
     pub switches: Vec<EdgeSwitches>,
@@ -376,6 +379,10 @@ impl Timing {
     }
 }
 
+fn is_zero(n: &u64) -> bool {
+    *n == 0
+}
+
 /// `Some(x)` where `x` is finite.
 fn finite(x: f64) -> Option<f64> {
     Some(x).filter(|x| x.is_finite())
@@ -384,7 +391,7 @@ fn finite(x: f64) -> Option<f64> {
 impl RunReport {
     /// The report of a run of `m`: its summary, the modes it `entered` (`exec::Sequence`) and
     /// the detectors' `findings` ([`Findings`]).
-    pub fn new(m: &Model, s: &Summary, entered: &[(Mode, f64)], findings: &[String]) -> RunReport {
+    pub fn new(m: &Model, s: &Summary, entered: &Sequence, findings: &[String]) -> RunReport {
         let last = entered.last().map_or(BehaviourId(0), |(m, _)| m.behaviour);
         let mut end = EndReport {
             kind: hexa_check::confirm::run_end(&s.end),
@@ -438,12 +445,13 @@ impl RunReport {
             end,
             t_end_s: s.t_end_s,
             steps: s.steps,
-            sequence: (entered.iter())
+            sequence: (entered.head().iter().chain(entered.tail()))
                 .map(|(mode, t_s)| Entered {
                     behaviour: mode.name(m),
                     t_s: *t_s,
                 })
                 .collect(),
+            sequence_omitted: entered.omitted(),
             switches,
             events: s.events,
             findings: findings.to_vec(),

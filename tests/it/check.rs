@@ -1065,8 +1065,8 @@ fn check_far_edge_of_an_unbounded_variable_is_not_proved_dead_and_a_run_takes_it
     let ex = hexa::exec::Executor::new(&model, &code, &hexa::exec::NoPlant, (), options).unwrap();
     let mut sequence = hexa::exec::Sequence::new(code.initial, 0.0);
     ex.run(&mut sequence);
-    assert_eq!(sequence.entered.len(), 2, "{:?}", sequence.entered);
-    let (b, t) = sequence.entered[1];
+    assert_eq!(sequence.head().len(), 2, "{:?}", sequence.head());
+    let (b, t) = sequence.head()[1];
     assert_eq!(model.behaviours[b.behaviour.index()].name, "b");
     assert!((t - 1000.0).abs() < 1e-6, "{t}");
 }

@@ -190,6 +190,7 @@ fn report() -> RunReport {
             behaviour: "fall".into(),
             t_s: 0.0,
         }],
+        sequence_omitted: 2,
         switches: vec![EdgeSwitches {
             edge: 0,
             label: "<label>".into(),

@@ -716,7 +716,7 @@ fn an_automaton_is_checked_and_run_against_a_plant_of_its_own_ports() {
         .run(&mut (&mut seq, &mut last));
     assert_eq!(summary.end, End::TimeLimit);
     let names: Vec<&str> = seq
-        .entered
+        .head()
         .iter()
         .map(|(m, _)| model.behaviours[m.behaviour.index()].name.as_str())
         .collect();

@@ -980,9 +980,7 @@ fn peak_kib(args: &[&str]) -> Option<u64> {
 /// a closed automaton's series and phase portrait at 3·10⁵ and 10⁶ steps, and a robot's
 /// trajectory, series and replay page at 2·10⁵ and 5·10⁵ steps (all buffers full from 175,000
 /// rows), each pair within 4 MiB of each other (with every row kept, the longer runs hold tens
-/// of megabytes more). What still grows is per transition, not per step: the oscillator switches
-/// about every 3 s, and its 2,200 more transitions take about 1.7 MiB (the run's behaviour
-/// sequence and the portrait's transition list).
+/// of megabytes more). Per transition, nothing grows either: the next test.
 #[test]
 fn the_plots_memory_does_not_grow_with_the_run() {
     let tmp = tempfile::tempdir().unwrap();
@@ -1028,4 +1026,59 @@ fn the_plots_memory_does_not_grow_with_the_run() {
             "{name}: the longer run peaks at {long} KiB, the shorter at {short} KiB"
         );
     }
+}
+
+/// Memory does not grow with a run's transitions: an oscillator that switches about 6 times a
+/// second (ω = 20 rad/s), 19,000 transitions at 3·10⁵ steps and 64,000 at 10⁶, with its series
+/// and phase portrait, peaks within 2 MiB as well; the summary's behaviour sequence keeps its
+/// first and last modes (`exec::Sequence`) and the portrait its marks in a bounded buffer
+/// (`plot::stream::MarkBuffer`), where, kept whole, the 45,000 more transitions held about
+/// 35 MiB more.
+#[test]
+fn the_plots_memory_does_not_grow_with_the_transitions() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let osc = dir.join("fast.ha");
+    std::fs::write(
+        &osc,
+        "automaton oscillator\nvar x: real = 1\nvar v: real = 0\n\
+         behaviour push { der x = v  der v = -400 * x + 200 }\n\
+         behaviour pull { der x = v  der v = -400 * x - 200 }\ninitial push\n\
+         push -> pull when v <= 0 and x > 0.5\npull -> push when v >= 0 and x < -0.5\n",
+    )
+    .unwrap();
+    let out = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (plot, series, events) = (out("p.svg"), out("s.svg"), out("e.jsonl"));
+    let osc = osc.to_str().unwrap();
+    let run = |until: &str| {
+        let args = ["run", "--quiet", osc, "--dt", "0.01", "--until", until];
+        peak_kib(&[&args[..], &["--plot", &plot, "--plot-series", &series]].concat())
+    };
+    // The transitions, counted by the events of a shorter run, whose summary keeps the first
+    // and last modes of its sequence and counts those between.
+    let (code, text, err) = crate::cli::run(&[
+        "run", osc, "--dt", "0.01", "--until", "1000", "--events", &events,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let transitions = std::fs::read_to_string(&events)
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains("\"event\":\"transition\""))
+        .count();
+    assert!(
+        (5000..8000).contains(&transitions),
+        "{transitions} transitions in 1000 s"
+    );
+    let omitted = transitions + 1 - hexa::exec::SEQUENCE_HEAD - hexa::exec::SEQUENCE_TAIL;
+    assert!(
+        text.contains(&format!(" → … {omitted} modes not kept … → ")),
+        "{text}"
+    );
+    let (Some(short), Some(long)) = (run("3000"), run("10000")) else {
+        return;
+    };
+    assert!(
+        long <= short + 2048,
+        "the longer run peaks at {long} KiB, the shorter at {short} KiB"
+    );
 }

@@ -420,7 +420,7 @@ fn sequence_of(src: &str, until_s: f64) -> Vec<(String, f64)> {
     Executor::new(&model, &code, &NoPlant, (), options)
         .expect("options")
         .run(&mut seq);
-    seq.entered
+    seq.head()
         .iter()
         .map(|(m, t)| (m.name(&model), *t))
         .collect()

@@ -43,7 +43,19 @@ pub fn text(r: &RunReport) -> String {
         r.steps
     ));
     let names: Vec<&str> = r.sequence.iter().map(|e| e.behaviour.as_str()).collect();
-    h.push_str(&format!("  behaviours       {}\n", compress(&names)));
+    let sequence = match r.sequence_omitted {
+        0 => compress(&names),
+        // The first modes and the last, the sequence's bound (`exec::SEQUENCE_HEAD`) apart.
+        n => {
+            let (head, tail) = names.split_at(names.len().min(hexa_exec::SEQUENCE_HEAD));
+            format!(
+                "{} → … {n} modes not kept … → {}",
+                compress(head),
+                compress(tail)
+            )
+        }
+    };
+    h.push_str(&format!("  behaviours       {sequence}\n"));
     let fired: Vec<_> = r.switches.iter().filter(|s| s.count > 0).collect();
     if fired.is_empty() {
         h.push_str("  switches         none\n");

@@ -661,7 +661,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
     let written = obs.finish(&summary, interrupted);
     // The files are closed: the command's time is taken now.
     let timing = clock.timing(summary.steps, ran);
-    let mut report = RunReport::new(model, &summary, &obs.sequence.entered, &obs.findings.found);
+    let mut report = RunReport::new(model, &summary, &obs.sequence, &obs.findings.found);
     if let Some((st, goal_radius)) = &stats {
         report = report.with_robot(st, *goal_radius);
     }

@@ -258,12 +258,24 @@ impl Mode {
     }
 }
 
+/// The most modes a [`Sequence`] keeps: the first [`SEQUENCE_HEAD`] a run entered and the last
+/// [`SEQUENCE_TAIL`], with the number left out between them.
+pub const SEQUENCE_HEAD: usize = 1 << 11;
+pub const SEQUENCE_TAIL: usize = 1 << 11;
+
 /// The modes in the order a run entered them (its behaviours, and the sliding modes `a|b`
 /// where it slides), with the time of entry, s: an observer, since the sequence grows with the
-/// switches (the executor's summary has a fixed size, so that a step allocates nothing).
+/// switches (the executor's summary has a fixed size, so that a step allocates nothing). It
+/// keeps the first [`SEQUENCE_HEAD`] and the last [`SEQUENCE_TAIL`] and counts those between,
+/// so that its memory is bounded however many switches a run makes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sequence {
-    pub entered: Vec<(Mode, f64)>,
+    head: Vec<(Mode, f64)>,
+    /// The modes after the head, the last [`SEQUENCE_TAIL`] of them, a ring: the oldest at
+    /// `next` once it is full.
+    tail: Vec<(Mode, f64)>,
+    next: usize,
+    omitted: u64,
 }
 
 impl Sequence {
@@ -271,7 +283,46 @@ impl Sequence {
     /// [`super::Executor::new`]).
     pub fn new(behaviour: BehaviourId, t_s: f64) -> Sequence {
         Sequence {
-            entered: vec![(Mode::of(behaviour), t_s)],
+            head: vec![(Mode::of(behaviour), t_s)],
+            tail: Vec::new(),
+            next: 0,
+            omitted: 0,
+        }
+    }
+
+    /// A mode entered at `t_s`.
+    pub fn push(&mut self, mode: Mode, t_s: f64) {
+        if self.head.len() < SEQUENCE_HEAD {
+            self.head.push((mode, t_s));
+        } else if self.tail.len() < SEQUENCE_TAIL {
+            self.tail.push((mode, t_s));
+        } else {
+            self.tail[self.next] = (mode, t_s);
+            self.next = (self.next + 1) % SEQUENCE_TAIL;
+            self.omitted += 1;
+        }
+    }
+
+    /// The first modes entered (all of them when none is left out).
+    pub fn head(&self) -> &[(Mode, f64)] {
+        &self.head
+    }
+
+    /// How many modes were entered after the head and before the tail, and left out.
+    pub fn omitted(&self) -> u64 {
+        self.omitted
+    }
+
+    /// The last modes entered after the head, in order.
+    pub fn tail(&self) -> impl Iterator<Item = &(Mode, f64)> {
+        self.tail[self.next..].iter().chain(&self.tail[..self.next])
+    }
+
+    /// The last mode entered.
+    pub fn last(&self) -> Option<&(Mode, f64)> {
+        match self.next {
+            0 => self.tail.last().or(self.head.last()),
+            n => self.tail.get(n - 1),
         }
     }
 }
@@ -279,22 +330,22 @@ impl Sequence {
 impl<S> Observer<S> for Sequence {
     fn event(&mut self, e: &Event) {
         match e {
-            Event::Transition(tr) => self.entered.push((Mode::of(tr.to), tr.t_s)),
+            Event::Transition(tr) => self.push(Mode::of(tr.to), tr.t_s),
             Event::SlideStart {
                 t_s,
                 behaviours: [a, b],
                 ..
-            } => self.entered.push((
+            } => self.push(
                 Mode {
                     behaviour: *a,
                     sliding: Some(*b),
                 },
                 *t_s,
-            )),
+            ),
             // Leaving into B, or by another edge, is a transition (its event follows); leaving
             // into A is none.
             Event::SlideEnd(sl) if sl.exit == SlideExit::Into(sl.behaviours[0]) => {
-                self.entered.push((Mode::of(sl.behaviours[0]), sl.t_end_s));
+                self.push(Mode::of(sl.behaviours[0]), sl.t_end_s);
             }
             _ => {}
         }
@@ -335,4 +386,33 @@ pub fn modes(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<(Mode, String)
 /// The names of the modes that `paths` hold, by index ([`modes`]).
 pub fn mode_names(model: &Model, paths: &mut [&mut Vec<usize>]) -> Vec<String> {
     modes(model, paths).into_iter().map(|(_, n)| n).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sequence keeps its first and last modes in order, and counts those between.
+    #[test]
+    fn a_sequence_keeps_its_head_and_tail_and_counts_the_rest() {
+        let mode = |k: usize| Mode::of(BehaviourId((k % 7) as u32));
+        let mut seq = Sequence::new(BehaviourId(0), 0.0);
+        let entered = SEQUENCE_HEAD + SEQUENCE_TAIL + 1000;
+        let mut all = vec![(Mode::of(BehaviourId(0)), 0.0)];
+        for k in 1..entered {
+            seq.push(mode(k), k as f64);
+            all.push((mode(k), k as f64));
+            assert_eq!(seq.last(), all.last());
+            if k < SEQUENCE_HEAD + SEQUENCE_TAIL {
+                let kept: Vec<_> = seq.head().iter().chain(seq.tail()).copied().collect();
+                if k % 997 == 0 {
+                    assert_eq!(kept, all);
+                }
+            }
+        }
+        assert_eq!(seq.head(), &all[..SEQUENCE_HEAD]);
+        assert_eq!(seq.omitted(), 1000);
+        let tail: Vec<_> = seq.tail().copied().collect();
+        assert_eq!(tail, all[entered - SEQUENCE_TAIL..]);
+    }
 }

@@ -485,7 +485,7 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
     };
     let cpu_s = (cpu_time().zip(cpu)).map(|(n, s)| n.saturating_sub(s).as_secs_f64());
     let timing = Timing::new(summary.steps, secs(started, now), cpu_s, phases);
-    let mut report = RunReport::new(model, &summary, &gather.entered, &gather.found);
+    let mut report = RunReport::new(model, &summary, &gather.sequence, &gather.found);
     let mut drawings = Drawn::default();
     if let Some((stats, goal_radius, drawn)) = &robot {
         report = report.with_robot(stats, *goal_radius);
@@ -514,7 +514,7 @@ struct Gathered {
     modes: Vec<String>,
     columns: Vec<Vec<f64>>,
     events: Vec<String>,
-    entered: Vec<(hexa::exec::Mode, f64)>,
+    sequence: Sequence,
     found: Vec<String>,
     signal: Option<PyErr>,
 }
@@ -529,7 +529,7 @@ impl Gathered {
             modes,
             columns: g.columns,
             events: g.events.unwrap_or_default(),
-            entered: g.sequence.entered,
+            sequence: g.sequence,
             found: g.findings.found,
             signal: g.signal,
         }
@@ -620,7 +620,7 @@ pub fn run_plant<P: Plant + Columns<P::State>>(
     if let Some(e) = g.signal {
         return Err(e);
     }
-    let report = RunReport::new(model, &summary, &g.entered, &g.found);
+    let report = RunReport::new(model, &summary, &g.sequence, &g.found);
     Ok(Run {
         summary: hexa::diag::json::line(&report),
         names: g.names,

@@ -7,7 +7,7 @@
 
 use super::{PlantState, RobotPlant};
 use crate::plot::replay::{ReplayFrame, ReplayPage, MAX_FRAMES};
-use crate::plot::stream::{PathBuffer, SeriesBuffer};
+use crate::plot::stream::{MarkBuffer, PathBuffer, SeriesBuffer};
 use crate::plot::{BodySnapshot, TrajectoryPlot};
 use crate::world::scenario::Scenario;
 use hexa_core::sema::model::{BehaviourId, Model, Value};
@@ -182,15 +182,6 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     }
 }
 
-/// A transition, where the reference point was when it fired.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TransitionMark {
-    /// The reference point, global frame, m.
-    pub reference_global: [f64; 2],
-    pub from: BehaviourId,
-    pub to: BehaviourId,
-}
-
 /// What the plots of a robot run draw; each part is kept only when asked for, so that a long run
 /// does not grow what is not drawn.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -219,7 +210,9 @@ pub struct Tracks<'p> {
     /// The CoG's and the reference point's paths, with the behaviour at each row.
     pub cog: PathBuffer,
     pub reference: PathBuffer,
-    pub transitions: Vec<TransitionMark>,
+    /// The transitions: where the reference point was when each fired (global frame, m), from,
+    /// to.
+    pub transitions: MarkBuffer,
     /// The behaviour and the [`SERIES`] against time: v, m/s; ω, rad/s; the reference point's
     /// speed |dX̃/dt|, m/s; its distance to the goal, m; and when each transition fired.
     pub series: SeriesBuffer,
@@ -241,7 +234,7 @@ impl<'p> Tracks<'p> {
             parts,
             cog: PathBuffer::default(),
             reference: PathBuffer::default(),
-            transitions: Vec::new(),
+            transitions: MarkBuffer::default(),
             series: SeriesBuffer::new(if parts.series { SERIES.len() } else { 0 }),
             snapshots: Vec::new(),
             last_reference: None,
@@ -363,15 +356,10 @@ impl Tracks<'_> {
 
     /// The transitions where they fired, each labelled `from -> to` by behaviour names.
     pub fn transition_labels(&self, model: &Model) -> Vec<([f64; 2], String)> {
-        let name = |b: BehaviourId| &model.behaviours[b.index()].name;
+        let name = |b: usize| &model.behaviours[b].name;
         self.transitions
-            .iter()
-            .map(|t| {
-                (
-                    t.reference_global,
-                    format!("{} -> {}", name(t.from), name(t.to)),
-                )
-            })
+            .marks()
+            .map(|&(p, from, to)| (p, format!("{} -> {}", name(from), name(to))))
             .collect()
     }
 }
@@ -382,11 +370,7 @@ impl Observer<PlantState> for Tracks<'_> {
         let reference = self.plant.reference_global(st);
         if self.last_reference.is_none() {
             for (from, to) in self.early.drain(..) {
-                self.transitions.push(TransitionMark {
-                    reference_global: reference,
-                    from,
-                    to,
-                });
+                self.transitions.push((reference, from.index(), to.index()));
             }
         }
         self.last_reference = Some(reference);
@@ -430,11 +414,10 @@ impl Observer<PlantState> for Tracks<'_> {
                 return;
             }
             match self.last_reference {
-                Some(reference_global) => self.transitions.push(TransitionMark {
-                    reference_global,
-                    from: tr.from,
-                    to: tr.to,
-                }),
+                Some(reference_global) => {
+                    self.transitions
+                        .push((reference_global, tr.from.index(), tr.to.index()));
+                }
                 None => self.early.push((tr.from, tr.to)),
             }
         }

@@ -15,7 +15,7 @@ use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{Model, Value};
 use hexa_exec::trace::Columns;
 use hexa_exec::{Event, Handle, NoPlant, Observer, Record, Sequence, Summary};
-use hexa_sim::plot::stream::{PathBuffer, SeriesBuffer};
+use hexa_sim::plot::stream::{MarkBuffer, PathBuffer, SeriesBuffer};
 use hexa_sim::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use hexa_sim::stats::{ReplayTracks, Tracks};
 use hexa_sim::world::scenario::Scenario;
@@ -305,10 +305,8 @@ impl<'a> RunObserver<'a> {
             let name = |b: usize| &model.behaviours[b].name;
             let transitions = vars
                 .transitions
-                .iter()
-                .filter_map(|(p, from, to)| {
-                    p.map(|p| (p, format!("{} -> {}", name(*from), name(*to))))
-                })
+                .marks()
+                .map(|&(p, from, to)| (p, format!("{} -> {}", name(from), name(to))))
                 .collect();
             let svg = plot::trajectory_svg(&TrajectoryPlot {
                 title: format!(
@@ -435,9 +433,10 @@ pub struct VariableTracks {
     /// The two series of the phase portrait, and their path.
     pub phase: Option<[usize; 2]>,
     pub phase_path: PathBuffer,
-    /// Each transition: the phase portrait's point at the row before it (`None` until the
-    /// first row, which then gives it), from, to.
-    pub transitions: Vec<(Option<[f64; 2]>, usize, usize)>,
+    /// Each transition: the phase portrait's point at the row before it, from, to.
+    pub transitions: MarkBuffer,
+    /// Transitions before the first row (at t = 0): placed at the first row's point.
+    early: Vec<(usize, usize)>,
     draw_series: bool,
     /// Whether each edge resets a variable (its transition is a jump of the state: the phase
     /// portrait breaks its line there).
@@ -474,7 +473,8 @@ impl VariableTracks {
             names,
             phase: None,
             phase_path: PathBuffer::default(),
-            transitions: Vec::new(),
+            transitions: MarkBuffer::default(),
+            early: Vec::new(),
             draw_series: false,
             edge_resets: model.edges.iter().map(|e| !e.resets.is_empty()).collect(),
             rows: 0,
@@ -548,8 +548,8 @@ impl Observer<()> for VariableTracks {
             let p = [self.last[x], self.last[y]];
             self.phase_path.push(p, mode);
             if self.rows == 0 {
-                for t in &mut self.transitions {
-                    t.0 = Some(p);
+                for (from, to) in self.early.drain(..) {
+                    self.transitions.push((p, from, to));
                 }
             }
         }
@@ -559,8 +559,13 @@ impl Observer<()> for VariableTracks {
     fn event(&mut self, e: &Event) {
         if let Event::Transition(t) = e {
             if let Some([x, y]) = self.phase {
-                let at = (self.rows > 0).then(|| [self.last[x], self.last[y]]);
-                self.transitions.push((at, t.from.index(), t.to.index()));
+                let (from, to) = (t.from.index(), t.to.index());
+                if self.rows > 0 {
+                    self.transitions
+                        .push(([self.last[x], self.last[y]], from, to));
+                } else {
+                    self.early.push((from, to));
+                }
                 if self.edge_resets[t.edge.index()] {
                     self.phase_path.push_break();
                 }

@@ -25,6 +25,12 @@
 //!   sixth of a pixel while at most half the buffer holds the samples kept; a reduction that
 //!   needs coarser buckets (many series, or a buffer too small for them) says so in
 //!   [`SeriesBuffer::bucket_s`]. The transition times are thinned to the first in each bucket.
+//! - [`MarkBuffer`]: the transitions a trajectory or a phase portrait marks (a circle at each,
+//!   the edge's label at its first), at most [`MARKS`]. A reduction divides the plane into cells
+//!   of a fraction of the marks' extent on each axis (first 2⁻¹⁴, doubled until the marks fit
+//!   in half the buffer) and keeps, of each edge's marks in a cell, the first: every mark left
+//!   out is within the sum of the reductions' cells (less than twice the last) of one drawn for
+//!   the same edge, and each edge's first mark, where its label goes, is kept.
 
 use super::{usable2, BehaviourPath};
 
@@ -37,6 +43,116 @@ const FIRST_TOL: f64 = 1.0 / 16384.0;
 pub const SERIES_VALUES: usize = 1 << 20;
 /// The most buckets a series' first reduction divides its span into.
 pub const BUCKETS: f64 = 8192.0;
+
+/// The most marks a [`MarkBuffer`] holds (40 bytes each), unless an automaton has more edges
+/// that fire (pairs of behaviours) than half of it.
+pub const MARKS: usize = 1 << 12;
+
+/// A transition to mark: where (the plot's coordinates), from, to (behaviours' indices).
+pub type Mark = ([f64; 2], usize, usize);
+
+/// Transitions' marks gathered a transition at a time in a bounded buffer (see the module's
+/// documentation), in the order they fired.
+#[derive(Debug, Clone)]
+pub struct MarkBuffer {
+    /// The marks kept, each with its place in the order (for a reduction, which sorts them).
+    marks: Vec<(Mark, u64)>,
+    cap: usize,
+    /// The last reduction's cell, a fraction of the extent; 0 before any.
+    tol: f64,
+    pushed: u64,
+}
+
+impl Default for MarkBuffer {
+    fn default() -> MarkBuffer {
+        MarkBuffer::with_cap(MARKS)
+    }
+}
+
+impl MarkBuffer {
+    /// A buffer of at most `cap` marks (at least 16).
+    pub fn with_cap(cap: usize) -> MarkBuffer {
+        MarkBuffer {
+            marks: Vec::new(),
+            cap: cap.max(16),
+            tol: 0.0,
+            pushed: 0,
+        }
+    }
+
+    /// Adds a mark.
+    pub fn push(&mut self, mark: Mark) {
+        if self.marks.len() >= self.cap {
+            self.reduce();
+        } else if self.marks.len() == self.marks.capacity() {
+            // Doubling, but never past the bound.
+            let len = self.marks.len();
+            self.marks
+                .reserve_exact((2 * len).max(16).min(self.cap) - len);
+        }
+        self.marks.push((mark, self.pushed));
+        self.pushed += 1;
+    }
+
+    /// The marks kept, in the order they fired.
+    pub fn marks(&self) -> impl Iterator<Item = &Mark> {
+        self.marks.iter().map(|(m, _)| m)
+    }
+
+    pub fn len(&self) -> usize {
+        self.marks.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.marks.is_empty()
+    }
+
+    /// The last reduction's cell as a fraction of the marks' extent on each axis; 0 while every
+    /// mark is kept.
+    pub fn tolerance(&self) -> f64 {
+        self.tol
+    }
+
+    /// Reduces the marks to at most half the buffer (or, for an automaton with more edges that
+    /// fire than that, one per edge, the buffer growing to twice that).
+    fn reduce(&mut self) {
+        // A mark that is not drawn is left out.
+        self.marks.retain(|((p, _, _), _)| usable2(*p));
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for ((p, _, _), _) in &self.marks {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let mut tol = if self.tol > 0.0 { self.tol } else { FIRST_TOL };
+        while self.marks.len() > self.cap / 2 {
+            let cell = [0, 1].map(|k| (hi[k] - lo[k]) * tol);
+            let key = |((p, from, to), _): &(Mark, u64)| {
+                let at = |k: usize| {
+                    if cell[k] > 0.0 {
+                        ((p[k] - lo[k]) / cell[k]).floor() as i64
+                    } else {
+                        0
+                    }
+                };
+                (*from, *to, at(0), at(1))
+            };
+            // The first of each edge's marks in a cell, back in the order they fired.
+            self.marks
+                .sort_unstable_by(|a, b| key(a).cmp(&key(b)).then(a.1.cmp(&b.1)));
+            self.marks.dedup_by(|a, b| key(a) == key(b));
+            self.marks.sort_unstable_by_key(|(_, i)| *i);
+            self.tol = tol;
+            if tol >= 1.0 {
+                // One cell holds every mark: one mark per edge is left.
+                self.cap = self.cap.max(2 * self.marks.len());
+                break;
+            }
+            tol *= 2.0;
+        }
+    }
+}
 
 /// A path gathered a sample at a time, in at most a given number of points (see the module's
 /// documentation for what a reduction keeps).
@@ -474,6 +590,55 @@ fn thin_out(times: &mut Vec<f64>, bucket: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Marks on a cycle (the same two places, a little apart each time) and a few edges that
+    /// fire once: the buffer stays bounded, keeps each edge's first mark, and every mark left
+    /// out is near one kept for its edge.
+    #[test]
+    fn the_marks_stay_bounded_and_near_every_transition() {
+        let mut buf = MarkBuffer::with_cap(64);
+        let mut all = Vec::new();
+        for k in 0..10_000 {
+            let wobble = (k % 97) as f64 * 1e-3;
+            let mark = if k % 2 == 0 {
+                ([1.0 + wobble, 0.0], 0, 1)
+            } else {
+                ([-1.0, wobble], 1, 0)
+            };
+            all.push(mark);
+            buf.push(mark);
+            if k % 2500 == 7 {
+                let once = ([0.5, 0.5], 2, 3 + k);
+                all.push(once);
+                buf.push(once);
+            }
+            assert!(buf.len() <= 64);
+        }
+        let kept: Vec<Mark> = buf.marks().copied().collect();
+        assert!(buf.tolerance() > 0.0);
+        // Each edge's first mark is kept, first.
+        for (from, to) in [(0, 1), (1, 0), (2, 10), (2, 2510)] {
+            let first = all.iter().find(|m| (m.1, m.2) == (from, to)).unwrap();
+            let kept_first = kept.iter().find(|m| (m.1, m.2) == (from, to)).unwrap();
+            assert_eq!(first, kept_first);
+        }
+        // Within twice the last cell (the extent is 2 on x, 1 on y) of a kept mark of its edge.
+        let tol = 2.0 * buf.tolerance() * 2.2;
+        for m in &all {
+            assert!(
+                kept.iter().any(|k| (k.1, k.2) == (m.1, m.2)
+                    && (k.0[0] - m.0[0]).abs() <= tol
+                    && (k.0[1] - m.0[1]).abs() <= tol),
+                "{m:?}"
+            );
+        }
+        // A buffer never full keeps every mark.
+        let mut whole = MarkBuffer::with_cap(64);
+        for m in &all[..40] {
+            whole.push(*m);
+        }
+        assert_eq!(whole.marks().copied().collect::<Vec<_>>(), all[..40]);
+    }
 
     /// Distance from p to the segment a–b.
     fn seg(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
