@@ -8,6 +8,7 @@
 use hexa::exec::{Event, Observer, Record};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 struct Counting;
 
@@ -15,17 +16,25 @@ thread_local! {
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
 }
 
+/// The allocations of every thread.
+static ALL: AtomicU64 = AtomicU64::new(0);
+
+fn counted() {
+    ALLOCATIONS.with(|n| n.set(n.get() + 1));
+    ALL.fetch_add(1, Ordering::Relaxed);
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        counted();
         unsafe { System.alloc(layout) }
     }
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        counted();
         unsafe { System.alloc_zeroed(layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        counted();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -36,8 +45,14 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The allocations of this thread so far.
 pub fn allocations() -> u64 {
     ALLOCATIONS.with(|n| n.get())
+}
+
+/// The allocations of every thread so far.
+pub fn all_allocations() -> u64 {
+    ALL.load(Ordering::Relaxed)
 }
 
 /// The steps that allocated: the count at each row against the row before. Keeps nothing that

@@ -17,8 +17,8 @@ use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
 use hexa_exec::named::{ChatterMode, Key, Named};
 use hexa_exec::{
-    DetectorAction, End, Executor, NoPlant, OptionError, Options, SetupError, MAX_JUMPS_LIMIT,
-    MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
+    DetectorAction, End, Executor, NoPlant, Observer, OptionError, Options, SetupError,
+    MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Setting, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
@@ -427,9 +427,35 @@ impl Clock {
     }
 }
 
+/// What a caller of [`run_probed`] sees of a run: each record's time, after every observer
+/// `hexa run` attaches has seen it (the allocation test counts a steady run's allocations by
+/// it, with every output the command line writes).
+pub trait Probe {
+    fn record(&mut self, t_s: f64);
+}
+
+/// No probe: `hexa run` itself.
+impl Probe for () {
+    fn record(&mut self, _: f64) {}
+}
+
+/// A [`Probe`] as the last of a run's observers.
+struct Probed<'p>(&'p mut dyn Probe);
+
+impl<S> Observer<S> for Probed<'_> {
+    fn record(&mut self, r: &hexa_exec::Record<'_, S>) {
+        self.0.record(r.t_s);
+    }
+}
+
 pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
+    run_probed(args, &mut ())
+}
+
+/// `hexa run` with `probe` told of every record.
+pub fn run_probed(args: RunArgs, probe: &mut dyn Probe) -> anyhow::Result<Exit> {
     let clock = Clock::start();
-    let refusal = match start(&args, clock) {
+    let refusal = match start(&args, clock, probe) {
         Ok(Started::Ran(exit)) => return Ok(exit),
         Ok(Started::Refused(r)) => r,
         // An error after the run is the run's; one before it refuses the run.
@@ -457,7 +483,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<Exit> {
 }
 
 /// The run, or why it did not start (the messages printed).
-fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
+fn start(args: &RunArgs, clock: Clock, probe: &mut dyn Probe) -> anyhow::Result<Started> {
     // The outputs must be distinct files, and none an input, before anything is read or written.
     let mut inputs = vec![("automaton", args.file.as_path())];
     if let Some(s) = &args.scenario {
@@ -606,7 +632,11 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
                 plant: &plant,
             };
             let started = Instant::now();
-            let summary = ex.run(&mut (&mut rows, (&mut stats, (&mut tracks, &mut replay))));
+            let mut probed = Probed(probe);
+            let summary = ex.run(&mut (
+                &mut rows,
+                (&mut stats, (&mut tracks, (&mut replay, &mut probed))),
+            ));
             let ran = [started, Instant::now()];
             tracks.finish();
             obs.draw(model, s, &tracks, safety.clone());
@@ -648,8 +678,8 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             vars.draw(obs.series.is_some(), phase.filter(|_| obs.plot.is_some()));
             let started = Instant::now();
             let summary = {
-                let mut both = (&mut obs, &mut vars);
-                ex.run(&mut both)
+                let mut all = (&mut obs, (&mut vars, Probed(probe)));
+                ex.run(&mut all)
             };
             let ran = [started, Instant::now()];
             vars.finish();
