@@ -1032,8 +1032,8 @@ fn the_plots_memory_does_not_grow_with_the_run() {
 /// second (ω = 20 rad/s), 19,000 transitions at 3·10⁵ steps and 64,000 at 10⁶, with its series
 /// and phase portrait, peaks within 2 MiB as well; the summary's behaviour sequence keeps its
 /// first and last modes (`exec::Sequence`) and the portrait its marks in a bounded buffer
-/// (`plot::stream::MarkBuffer`), where, kept whole, the 45,000 more transitions held about
-/// 35 MiB more.
+/// (`plot::stream::MarkBuffer`), where, kept whole, the 45,000 more transitions peaked 14 MiB
+/// higher (26.1 against 40.1 MiB, release).
 #[test]
 fn the_plots_memory_does_not_grow_with_the_transitions() {
     let tmp = tempfile::tempdir().unwrap();
