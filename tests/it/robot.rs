@@ -349,7 +349,7 @@ fn joint_rates_of_the_stepper_match_differences_of_its_angles() {
             if a.contacts[i] != b.contacts[i] || b.contacts[i] != c.contacts[i] {
                 continue;
             }
-            let fd = (c.joints_rad[i] - a.joints_rad[i]) / (2.0 * dt);
+            let fd = (c.joints_rad()[i] - a.joints_rad()[i]) / (2.0 * dt);
             let err = (b.joint_rates_radps[i] - fd).norm();
             // Central differences err by h² q‴ / 6: a few 1e-6 rad/s at the swing's ends.
             assert!(
@@ -390,7 +390,7 @@ fn changing_commands_stay_in_the_workspace() {
                 .step(&s, 0.01, v, w)
                 .unwrap_or_else(|e| panic!("duty {duty}: {e}"));
             assert!(s.limits.command);
-            assert!(s.joints_rad.iter().flatten().all(|q| q.is_finite()));
+            assert!(s.joints_rad().iter().flatten().all(|q| q.is_finite()));
             k += 1;
         }
     }

@@ -614,6 +614,8 @@ pub struct Executor<'m, P: Plant> {
     options: Options,
     frame: Vec<f64>,
     plant_state: P::State,
+    /// The plant's state at the end of the interval flowed last (`flow`), not yet committed.
+    flowed_state: P::State,
     behaviour: BehaviourId,
     t: f64,
     dwell: f64,
@@ -810,6 +812,7 @@ impl<'m, P: Plant> Executor<'m, P> {
             options,
             frame: code.frame(),
             plant_state,
+            flowed_state: plant_state,
             behaviour,
             t,
             dwell,
@@ -904,16 +907,21 @@ impl<'m, P: Plant> Executor<'m, P> {
 
     /// Senses the plant at its current state into the frame's input slots.
     fn sense(&mut self) -> Result<(), ExecError> {
-        let mut state = self.plant_state;
-        self.sense_at(&mut state, self.t)?;
-        self.plant_state = state;
-        Ok(())
+        // A sensing that fails leaves the state (the sensor's memory) as it was.
+        let before = self.plant_state;
+        self.sense_at(false, self.t)
+            .inspect_err(|_| self.plant_state = before)
     }
 
-    /// Senses the plant at `state` (time `t_s`) into the frame's input slots: every port the
-    /// automaton reads must be written.
-    fn sense_at(&mut self, state: &mut P::State, t_s: f64) -> Result<(), ExecError> {
+    /// Senses the plant at its committed state (or, `flowed`, at `flowed_state`), at time
+    /// `t_s`, into the frame's input slots: every port the automaton reads must be written.
+    fn sense_at(&mut self, flowed: bool, t_s: f64) -> Result<(), ExecError> {
         let plant = &self.plant;
+        let state = if flowed {
+            &mut self.flowed_state
+        } else {
+            &mut self.plant_state
+        };
         let mut inputs = Inputs::new(
             plant.ports(),
             &self.in_ports,
@@ -1295,10 +1303,10 @@ impl<'m, P: Plant> Executor<'m, P> {
     }
 
     /// Flows the state `h` seconds from the start-of-interval state (`scratch.y0`, the plant's
-    /// state, t0, dwell0) into `scratch.y_end` and the returned plant state, leaving the frame at
-    /// the end state (sensed), without committing `t` or the plant's state (an interval's flows
-    /// all start from it, read in place rather than copied).
-    fn flow(&mut self, t0: f64, dwell0: f64, h: f64) -> Result<P::State, ExecError> {
+    /// state, t0, dwell0) into `scratch.y_end` and the plant's `flowed_state`, leaving the frame
+    /// at the end state (sensed), without committing `t` or the plant's state (an interval's
+    /// flows all start from it, read in place rather than copied).
+    fn flow(&mut self, t0: f64, dwell0: f64, h: f64) -> Result<(), ExecError> {
         if !self.vars.is_empty() {
             let mut y = std::mem::take(&mut self.scratch.y);
             let y0 = std::mem::take(&mut self.scratch.y0);
@@ -1312,9 +1320,8 @@ impl<'m, P: Plant> Executor<'m, P> {
             }
         }
         let outputs = Outputs::new(&self.out_ports, &self.outputs);
-        let s1 = self
-            .plant
-            .advance(&self.plant_state, h, &outputs)
+        self.plant
+            .advance_into(&self.plant_state, h, &outputs, &mut self.flowed_state)
             .map_err(|error| ExecError::Plant {
                 t_s: t0 + h,
                 plant: self.plant.name().to_string(),
@@ -1323,9 +1330,7 @@ impl<'m, P: Plant> Executor<'m, P> {
         self.frame[self.vars.clone()].copy_from_slice(&self.scratch.y_end);
         self.frame[self.code.layout.time as usize] = t0 + h;
         self.frame[self.code.layout.dwell as usize] = dwell0 + h;
-        let mut s1 = s1;
-        self.sense_at(&mut s1, t0 + h)?;
-        Ok(s1)
+        self.sense_at(true, t0 + h)
     }
 
     /// Runs to the end, handing records and events to `obs`.
@@ -1723,7 +1728,7 @@ impl<'m, P: Plant> Executor<'m, P> {
                 }
                 let h = t_next - self.t;
                 let (t0, dwell0) = self.interval_start();
-                let mut s_hi = self.flow(t0, dwell0, h)?;
+                self.flow(t0, dwell0, h)?;
                 let mut h_hi = h;
                 // Whether the guards ran at the interval's end and none held: then `settle`
                 // needs only the outputs (the state does not change until it runs).
@@ -1752,15 +1757,16 @@ impl<'m, P: Plant> Executor<'m, P> {
                             }
                         }
                     }
-                    // Leave the frame at the located state.
-                    s_hi = self.flow(t0, dwell0, h_hi)?;
+                    // Leave the frame (and `flowed_state`) at the located state.
+                    self.flow(t0, dwell0, h_hi)?;
                     event_lo = Some(lo);
                 } else {
                     none_enabled = !self.sampled;
                 }
                 self.find_excursions(h_hi);
+                // It leaves the frame and `flowed_state` at `h_hi`, as it found them.
                 self.locate_ranges((t0, dwell0, h_hi), (event_lo, range_hint), obs)?;
-                self.plant_state = s_hi;
+                self.plant_state = self.flowed_state;
                 self.t = t0 + h_hi;
                 self.dwell = dwell0 + h_hi;
                 self.set_clock();

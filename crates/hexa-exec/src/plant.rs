@@ -38,6 +38,19 @@ pub trait Plant {
         dt_s: f64,
         outputs: &Outputs<'_>,
     ) -> Result<Self::State, PlantError>;
+    /// [`Plant::advance`] into `next`, which the executor calls: a plant with a large state
+    /// writes it in place rather than returning it (each copy of the robot's kilobyte of state
+    /// costs the step). On an error, `next` may hold anything; the executor does not use it.
+    fn advance_into(
+        &self,
+        state: &Self::State,
+        dt_s: f64,
+        outputs: &Outputs<'_>,
+        next: &mut Self::State,
+    ) -> Result<(), PlantError> {
+        *next = self.advance(state, dt_s, outputs)?;
+        Ok(())
+    }
     /// Where the plant is at `state`, m: what must move for a run to make progress (the stall
     /// detector). `None`, the default: the detector watches the real and vector inputs instead.
     fn position(&self, _state: &Self::State) -> Option<[f64; 2]> {

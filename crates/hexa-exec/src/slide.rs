@@ -240,7 +240,8 @@ impl<P: Plant> Executor<'_, P> {
         for _ in 0..MAX_CORRECTIONS {
             self.sliding.as_mut().expect("sliding").alpha = alpha;
             self.set_mixed_outputs();
-            let state = self.flow(t0, dwell0, h)?;
+            self.flow(t0, dwell0, h)?;
+            let state = self.flowed_state;
             let Some((s, tol)) = self.surface_now() else {
                 let a = self.sliding.expect("sliding").a;
                 self.sliding.as_mut().expect("sliding").alpha = start_alpha;

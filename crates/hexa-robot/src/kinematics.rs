@@ -214,6 +214,130 @@ pub struct IkError {
     pub reason: IkFailure,
 }
 
+/// What the angles of a leg pose are computed from, as [`ik_leg_trig`] computes them: the
+/// stepper keeps these and takes the angles (two atan2 and an acos a leg) only when they are
+/// read ([`JointAngles::rad`]), the same numbers to the bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAngles {
+    /// The foot's x and y in the leg frame: α = atan2(x, y).
+    pub foot_xy_m: [f64; 2],
+    /// sin β, cos β: β = atan2(sin β, cos β), in (−π, π].
+    pub sb: f64,
+    pub cb: f64,
+    /// cos ψ₁ of Eq. 7a: γ = π − acos(cos ψ₁) (Eq. 9).
+    pub cos_psi1: f64,
+}
+
+impl JointAngles {
+    /// The pose q = 0.
+    pub const ZERO: JointAngles = JointAngles {
+        foot_xy_m: [0.0, 1.0],
+        sb: 0.0,
+        cb: 1.0,
+        cos_psi1: -1.0,
+    };
+
+    /// q = (α, β, γ) (rad).
+    #[inline]
+    pub fn rad(&self) -> Vector3<f64> {
+        Vector3::new(self.alpha(), self.beta(), self.gamma())
+    }
+    #[inline]
+    fn alpha(&self) -> f64 {
+        self.foot_xy_m[0].atan2(self.foot_xy_m[1])
+    }
+    #[inline]
+    fn beta(&self) -> f64 {
+        let beta = self.sb.atan2(self.cb);
+        if beta <= -PI {
+            beta + 2.0 * PI
+        } else {
+            beta
+        }
+    }
+    #[inline]
+    fn gamma(&self) -> f64 {
+        PI - self.cos_psi1.acos()
+    }
+}
+
+/// One joint's range made ready for [`LimitFilter`]: the sine and cosine of its ends, when it
+/// is narrower than a half turn inside [−π, π].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum RangeTest {
+    /// No bound at all: every angle is inside.
+    All,
+    /// The ends and their sines and cosines (lo, then hi).
+    Arc { lo: (f64, f64), hi: (f64, f64) },
+    /// No quick test: the angle is computed and compared.
+    Exact,
+}
+
+/// Joint limits tested on the sines and cosines an inverse kinematics has, without its angles:
+/// an angle φ = atan2(s, c) is inside (lo, hi) when s cos lo − c sin lo and c sin hi − s cos hi
+/// (r sin(φ − lo) and r sin(hi − φ)) both exceed `ARC_MARGIN` (|s| + |c|), for a range narrower
+/// than a half turn; that leaves φ more than about 1e-9 rad inside, far more than the rounding
+/// of the sums or of atan2 and acos. Otherwise (near an end, or a range without the quick
+/// test) the angle is computed and compared with the range as [`JointLimits::violation`] does:
+/// the same verdict on every pose, the angles taken only near a limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitFilter {
+    limits: JointLimits,
+    tests: [RangeTest; 3],
+}
+
+/// The least r sin(angle to an end) / (|s| + |c|) of the quick test (see [`LimitFilter`]).
+const ARC_MARGIN: f64 = 1e-9;
+
+impl LimitFilter {
+    /// The filter of `limits`.
+    pub fn new(limits: &JointLimits) -> LimitFilter {
+        let test = |r: JointRange| {
+            let (lo, hi) = (r.min_rad, r.max_rad);
+            if lo == f64::NEG_INFINITY && hi == f64::INFINITY {
+                RangeTest::All
+            } else if lo >= -PI && hi <= PI && lo <= hi && hi - lo < PI - 1e-6 {
+                RangeTest::Arc {
+                    lo: lo.sin_cos(),
+                    hi: hi.sin_cos(),
+                }
+            } else {
+                RangeTest::Exact
+            }
+        };
+        LimitFilter {
+            limits: *limits,
+            tests: [test(limits.alpha), test(limits.beta), test(limits.gamma)],
+        }
+    }
+
+    /// The first joint of `q` outside its range, as [`JointLimits::violation`] of `q.rad()`.
+    #[inline]
+    pub fn violation(&self, q: &JointAngles) -> Option<IkFailure> {
+        if self.surely_inside(q) {
+            return None;
+        }
+        self.limits.violation(&q.rad())
+    }
+
+    /// Whether the quick test finds every joint of `q` inside its range.
+    #[inline]
+    fn surely_inside(&self, q: &JointAngles) -> bool {
+        let inside = |k: usize, (s, c): (f64, f64)| match self.tests[k] {
+            RangeTest::All => true,
+            RangeTest::Arc { lo, hi } => {
+                let m = ARC_MARGIN * (s.abs() + c.abs());
+                s * lo.1 - c * lo.0 > m && c * hi.0 - s * hi.1 > m
+            }
+            RangeTest::Exact => false,
+        };
+        let sg = ((1.0 - q.cos_psi1) * (1.0 + q.cos_psi1)).sqrt();
+        inside(0, (q.foot_xy_m[0], q.foot_xy_m[1]))
+            && inside(1, (q.sb, q.cb))
+            && inside(2, (sg, -q.cos_psi1))
+    }
+}
+
 /// The sines and cosines of a leg pose q = (α, β, γ) that the Jacobian and the singularity
 /// distance read (`robot::jacobian`): from q ([`LegTrig::of`]), or from the geometry the
 /// inverse kinematics solved ([`ik_leg_trig`]), which has them without a sine or a cosine.
@@ -296,23 +420,57 @@ pub fn ik_leg_trig(
     limits: &JointLimits,
     foot_leg_m: &Vector3<f64>,
 ) -> Result<(Vector3<f64>, LegTrig), IkError> {
-    let fail = |reason| IkError {
+    let (angles, trig) = ik_leg_solve(dims, foot_leg_m)?;
+    let q = angles.rad();
+    match limits.violation(&q) {
+        Some(reason) => Err(ik_error(foot_leg_m, reason)),
+        None => Ok((q, trig)),
+    }
+}
+
+/// [`ik_leg_trig`] with the limits of `filter`, and the angles as what they are computed from
+/// ([`JointAngles`]): a successful solve takes no atan2 and no acos unless a joint is within
+/// about 1e-9 rad of a limit.
+#[inline]
+pub fn ik_leg_filtered(
+    dims: &LegDims,
+    filter: &LimitFilter,
+    foot_leg_m: &Vector3<f64>,
+) -> Result<(JointAngles, LegTrig), IkError> {
+    let (angles, trig) = ik_leg_solve(dims, foot_leg_m)?;
+    match filter.violation(&angles) {
+        Some(reason) => Err(ik_error(foot_leg_m, reason)),
+        None => Ok((angles, trig)),
+    }
+}
+
+fn ik_error(foot_leg_m: &Vector3<f64>, reason: IkFailure) -> IkError {
+    IkError {
         leg: None,
         target_leg_m: [foot_leg_m[0], foot_leg_m[1], foot_leg_m[2]],
         reason,
-    };
+    }
+}
+
+/// The inverse kinematics without the joint limits: what the angles are computed from, and
+/// their sines and cosines (see [`ik_leg_trig`]).
+#[inline]
+fn ik_leg_solve(
+    dims: &LegDims,
+    foot_leg_m: &Vector3<f64>,
+) -> Result<(JointAngles, LegTrig), IkError> {
+    let fail = |reason| ik_error(foot_leg_m, reason);
     if !(foot_leg_m[0].is_finite() && foot_leg_m[1].is_finite() && foot_leg_m[2].is_finite()) {
         return Err(fail(IkFailure::NonFinite));
     }
     let (l2, l3) = (dims.l2_m, dims.l3_m);
-    // First loop closure (Eq. 3–4): the hip-to-foot vector gives α.
+    // First loop closure (Eq. 3–4): the hip-to-foot vector gives α = atan2(x, y).
     // sqrt, not hypot (a sixth of the IK's time): a foot the leg can reach is within a metre of
     // the hip, and one whose squares overflow is out of reach either way.
     let r = (foot_leg_m[0] * foot_leg_m[0] + foot_leg_m[1] * foot_leg_m[1]).sqrt();
     if r < 1e-12 {
         return Err(fail(IkFailure::OnHipAxis));
     }
-    let alpha = foot_leg_m[0].atan2(foot_leg_m[1]);
     // Second and third closures (Eq. 5–6): knee-to-foot vector in the leg's vertical plane,
     // u along the leg (horizontal), w vertical; the coxa is horizontal so h' = -w and φ = 0.
     let u = r - dims.l1_m;
@@ -339,17 +497,14 @@ pub fn ik_leg_trig(
     let (sr, cr) = (-w / lp, u / lp);
     // Eq. 8 with φ = 0: β = ψ₂ − ρ, by the angle-difference formulas, and β itself from them
     // (one atan2 where ψ₂ and ρ took an acos and an atan2), in (−π, π] (near ±π when the foot is
-    // inside the coxa).
+    // inside the coxa). γ = π − ψ₁ (Eq. 9).
     let (sb, cb) = (sp2 * cr - cp2 * sr, cp2 * cr + sp2 * sr);
-    let mut beta = sb.atan2(cb);
-    if beta <= -PI {
-        beta += 2.0 * PI;
-    }
-    let gamma = PI - cos_psi1.acos(); // Eq. 9
-    let q = Vector3::new(alpha, beta, gamma);
-    if let Some(reason) = limits.violation(&q) {
-        return Err(fail(reason));
-    }
+    let angles = JointAngles {
+        foot_xy_m: [foot_leg_m[0], foot_leg_m[1]],
+        sb,
+        cb,
+        cos_psi1,
+    };
     let trig = LegTrig {
         sa: foot_leg_m[0] / r,
         ca: foot_leg_m[1] / r,
@@ -359,7 +514,7 @@ pub fn ik_leg_trig(
         cgb: cg * cb + sg * sb,
         sg,
     };
-    Ok((q, trig))
+    Ok((angles, trig))
 }
 
 #[cfg(test)]
@@ -440,6 +595,61 @@ mod tests {
             }
         }
         assert!(checked > 1000, "{checked} poses");
+    }
+
+    /// The filtered limits give the verdict of the angles' on poses everywhere in reach and
+    /// on poses within 1e-7 rad of every limit (where the quick test must defer to the angles),
+    /// and the quick test passes poses well inside.
+    #[test]
+    fn the_limit_filter_agrees_with_the_angles() {
+        let dims = LegDims::TABLE_1;
+        let limits = JointLimits::default();
+        let filter = LimitFilter::new(&limits);
+        let mut poses = Vec::new();
+        for i in -12..=12 {
+            for j in -12..=12 {
+                for k in -12..=12 {
+                    let s = 0.0125;
+                    poses.push(Vector3::new(i as f64 * s, j as f64 * s, k as f64 * s));
+                }
+            }
+        }
+        let ranges = [limits.alpha, limits.beta, limits.gamma];
+        let middle = Vector3::new(0.0, 0.3, 1.6);
+        for (joint, r) in ranges.iter().enumerate() {
+            for end in [r.min_rad, r.max_rad] {
+                for d in -20..=20 {
+                    let mut q = middle;
+                    q[joint] = end + d as f64 * 5e-9;
+                    poses.push(fk_leg(&dims, &q));
+                }
+            }
+        }
+        let (mut solved, mut quick, mut refused) = (0, 0, 0);
+        for foot in &poses {
+            let Ok((angles, _)) = ik_leg_solve(&dims, foot) else {
+                continue;
+            };
+            solved += 1;
+            let want = limits.violation(&angles.rad());
+            assert_eq!(filter.violation(&angles), want, "{foot:?}");
+            if filter.surely_inside(&angles) {
+                assert!(want.is_none());
+                quick += 1;
+            }
+            refused += usize::from(want.is_some());
+            assert_eq!(
+                ik_leg_filtered(&dims, &filter, foot).map(|(a, _)| a.rad()),
+                ik_leg(&dims, &limits, foot)
+            );
+        }
+        assert!(solved > 1000 && refused > 100, "{solved} {refused}");
+        assert!(quick > solved / 4, "{quick} of {solved}");
+        // The home pose passes quickly; no bound at all passes every pose.
+        let (home, _) = ik_leg_solve(&dims, &Vector3::new(0.0, 0.05, -0.07)).unwrap();
+        assert!(filter.surely_inside(&home));
+        assert!(LimitFilter::new(&JointLimits::NONE).surely_inside(&home));
+        assert_eq!(JointAngles::ZERO.rad(), Vector3::zeros());
     }
 
     #[test]

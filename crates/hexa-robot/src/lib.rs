@@ -20,7 +20,7 @@ pub mod unicycle;
 
 pub use gait::{Gait, GaitError, GaitPreset, LegPhase};
 pub use geometry::{Geometry, GeometryError, LegModel, LegOverride, LEGS};
-pub use kinematics::{IkError, IkFailure, Joint, JointLimits, JointRange, LegDims};
+pub use kinematics::{IkError, IkFailure, Joint, JointAngles, JointLimits, JointRange, LegDims};
 pub use stepper::{LimitFlags, Limited, RobotState};
 pub use unicycle::Pose;
 
@@ -125,6 +125,8 @@ pub struct Robot {
     config: RobotConfig,
     legs: [LegModel; LEGS],
     gait: Gait,
+    /// The joint limits, made ready for the stepper's solves.
+    limit_filter: kinematics::LimitFilter,
     body_height_m: f64,
     workspace_radius_m: f64,
     stride_max_m: f64,
@@ -205,6 +207,7 @@ impl Robot {
             workspace_radius_m,
             home_radius_max_m,
             gait,
+            limit_filter: kinematics::LimitFilter::new(&config.joint_limits),
             legs,
             config,
         })
@@ -275,7 +278,11 @@ impl Robot {
     }
     /// The reference point of `state` (Eq. 24), global frame (m).
     pub fn reference_point(&self, state: &RobotState) -> nalgebra::Vector2<f64> {
-        unicycle::reference_point(&state.pose, self.config.reference_offset_m)
+        unicycle::reference_point_turned(
+            &state.pose,
+            self.config.reference_offset_m,
+            state.heading_sin_cos,
+        )
     }
     /// Eq. 27 (corrected) then `limit`: the command that moves the reference point with
     /// `dref_mps` (global, m/s) at heading `theta_rad`, as far as the gait allows.

@@ -12,7 +12,7 @@
 
 use super::geometry::{LegModel, LEGS};
 use super::jacobian::{joint_rates_away_from, singularity_distance, singularity_distance_of};
-use super::kinematics::{ik_leg, ik_leg_trig, IkError, JointLimits};
+use super::kinematics::{ik_leg, ik_leg_filtered, IkError, JointAngles, JointLimits};
 use super::stability::stability_margin;
 use super::trajectory::swing;
 use super::unicycle::{advance, Pose};
@@ -49,8 +49,8 @@ pub struct RobotState {
     pub contacts: [bool; LEGS],
     /// For a foot in transfer, where it lifted off, global frame (m).
     pub liftoff_global: [Vector3<f64>; LEGS],
-    /// Joint angles (α, β, γ) of each leg (rad).
-    pub joints_rad: [Vector3<f64>; LEGS],
+    /// What the joint angles (α, β, γ) of each leg are computed from: [`RobotState::joints_rad`].
+    pub joint_angles: [JointAngles; LEGS],
     /// Joint rates of each leg (rad/s), Eq. 11.
     pub joint_rates_radps: [Vector3<f64>; LEGS],
     /// Normalised distance of each leg to its singularities (Eq. 13), in [0, 1].
@@ -59,13 +59,23 @@ pub struct RobotState {
     pub stability_margin_m: f64,
     /// Limits hit in the last step.
     pub limits: LimitFlags,
+    /// θ's sine and cosine, `pose.theta_rad.sin_cos()`: the step computes them once, and what
+    /// reads the heading of the state (the reference point, Eq. 27, the body frame) takes them.
+    pub heading_sin_cos: (f64, f64),
 }
 
 impl RobotState {
+    /// The joint angles (α, β, γ) of each leg (rad).
+    pub fn joints_rad(&self) -> [Vector3<f64>; LEGS] {
+        self.joint_angles.map(|q| q.rad())
+    }
+
     /// The foot tips in the body frame (m).
     pub fn feet_body(&self, body_height_m: f64) -> [Vector3<f64>; LEGS] {
-        self.feet_global
-            .map(|p| self.pose.to_body(&p, body_height_m))
+        self.feet_global.map(|p| {
+            self.pose
+                .to_body_turned(&p, body_height_m, self.heading_sin_cos)
+        })
     }
 }
 
@@ -174,13 +184,16 @@ impl Robot {
             feet_vel_global: [Vector3::zeros(); LEGS],
             contacts,
             liftoff_global: home,
-            joints_rad: [Vector3::zeros(); LEGS],
+            joint_angles: [JointAngles::ZERO; LEGS],
             joint_rates_radps: [Vector3::zeros(); LEGS],
             singularity: [0.0; LEGS],
             stability_margin_m: 0.0,
             limits: LimitFlags::default(),
+            heading_sin_cos: pose.theta_rad.sin_cos(),
         };
-        self.settle(&prev, 0.0, pose, 0.0, 0.0, false)
+        let mut next = prev;
+        self.settle(&prev, (0.0, pose), (0.0, 0.0, false), &mut next)?;
+        Ok(next)
     }
 
     /// One step of `dt_s` (s) with the command (v, ω) held constant (m/s, rad/s): a pure function of
@@ -210,57 +223,76 @@ impl Robot {
         dt_s: f64,
         cmd: Limited,
     ) -> Result<RobotState, RobotError> {
+        let mut next = *state;
+        self.step_limited_into(state, dt_s, cmd, &mut next)?;
+        Ok(next)
+    }
+
+    /// [`Robot::step_limited`] into `next`, every field of which it writes (a state of about a
+    /// kilobyte, not copied). On an error `next` holds a part of the step: not a state to use.
+    pub fn step_limited_into(
+        &self,
+        state: &RobotState,
+        dt_s: f64,
+        cmd: Limited,
+        next: &mut RobotState,
+    ) -> Result<(), RobotError> {
         let max_s = self.max_dt_s();
         if !(dt_s > 0.0 && dt_s <= max_s) {
             return Err(RobotError::BadStep { dt_s, max_s });
         }
         let time_s = state.time_s + dt_s;
         let pose = advance(&state.pose, cmd.v_mps, cmd.omega_radps, dt_s);
-        self.settle(state, time_s, pose, cmd.v_mps, cmd.omega_radps, cmd.limited)
+        self.settle(
+            state,
+            (time_s, pose),
+            (cmd.v_mps, cmd.omega_radps, cmd.limited),
+            next,
+        )
     }
 
-    /// The state at `time_s` with the body at `pose` moving with (v, ω), from the previous state.
+    /// Into `next`, the state at `time_s` with the body at `pose` moving with (v, ω) (the
+    /// command `limited` or not), from the previous state.
     fn settle(
         &self,
         prev: &RobotState,
-        time_s: f64,
-        pose: Pose,
-        v_mps: f64,
-        omega_radps: f64,
-        limited: bool,
-    ) -> Result<RobotState, RobotError> {
+        (time_s, pose): (f64, Pose),
+        (v_mps, omega_radps, limited): (f64, f64, bool),
+        next: &mut RobotState,
+    ) -> Result<(), RobotError> {
         let cycle_s = self.cycle_time_s();
         let (support_s, transfer_s) = (self.support_time_s(), self.transfer_time_s());
         let h = self.body_height_m;
         let (sin_t, cos_t) = pose.theta_rad.sin_cos();
         let body_vel_global = Vector3::new(-v_mps * sin_t, v_mps * cos_t, 0.0);
-        let mut next = *prev;
         next.time_s = time_s;
         next.pose = pose;
         next.v_mps = v_mps;
         next.omega_radps = omega_radps;
+        next.heading_sin_cos = (sin_t, cos_t);
         next.limits = LimitFlags {
             command: limited,
             ..LimitFlags::default()
         };
         let mut stance = [Vector2::zeros(); LEGS];
         let mut n_stance = 0;
-        // The body's pose `ahead_s` later, for the last time asked: the legs of one group of the
-        // gait are in the same phase and ask for the same time (the arc costs a sine and a
-        // sine-cosine pair).
-        let mut ahead: Option<(f64, Pose)> = None;
+        // The body's pose `ahead_s` later and its heading's sine and cosine, for the last time
+        // asked: the legs of one group of the gait are in the same phase and ask for the same
+        // time (the arc costs a sine and a sine-cosine pair, the turn another pair).
+        let mut ahead: Option<(f64, Pose, (f64, f64))> = None;
         for (i, leg) in self.legs.iter().enumerate() {
             // Where the home foothold will be at the middle of the coming (or just begun) stance.
             let mut touchdown = |ahead_s: f64| {
-                let mid = match ahead {
-                    Some((t, mid)) if t.to_bits() == ahead_s.to_bits() => mid,
+                let (mid, turn) = match ahead {
+                    Some((t, mid, turn)) if t.to_bits() == ahead_s.to_bits() => (mid, turn),
                     _ => {
                         let mid = advance(&pose, v_mps, omega_radps, ahead_s);
-                        ahead = Some((ahead_s, mid));
-                        mid
+                        let turn = mid.theta_rad.sin_cos();
+                        ahead = Some((ahead_s, mid, turn));
+                        (mid, turn)
                     }
                 };
-                mid.to_global(&leg.home_body, h)
+                mid.to_global_turned(&leg.home_body, h, turn)
             };
             let (foot, vel) = match self.gait.phase(i, time_s, cycle_s) {
                 LegPhase::Support { progress } => {
@@ -270,6 +302,7 @@ impl Robot {
                         touchdown((0.5 - progress) * support_s)
                     };
                     next.contacts[i] = true;
+                    next.liftoff_global[i] = prev.liftoff_global[i];
                     stance[n_stance] = foot.xy();
                     n_stance += 1;
                     (foot, Vector3::zeros())
@@ -301,10 +334,10 @@ impl Robot {
             );
             let foot_leg = leg.to_leg(&foot_body);
             let vel_leg = leg.leg_from_body * vel_body;
-            // The pose and its sines and cosines (for the singularity distance and the
-            // Jacobian) from one solve.
+            // The pose (its angles taken when read) and its sines and cosines (for the
+            // singularity distance and the Jacobian) from one solve.
             let (q, trig) =
-                ik_leg_trig(&leg.dims, &self.config.joint_limits, &foot_leg).map_err(|e| {
+                ik_leg_filtered(&leg.dims, &self.limit_filter, &foot_leg).map_err(|e| {
                     RobotError::Ik {
                         time_s,
                         source: IkError {
@@ -314,20 +347,20 @@ impl Robot {
                     }
                 })?;
             let singularity = singularity_distance_of(&leg.dims, &trig).normalised;
-            let qd = joint_rates_away_from(&leg.dims, &trig, singularity, &vel_leg).ok_or(
-                RobotError::Singular {
+            let qd = joint_rates_away_from(&leg.dims, &trig, singularity, &vel_leg).ok_or_else(
+                || RobotError::Singular {
                     time_s,
                     leg: i + 1,
-                    joints_rad: [q[0], q[1], q[2]],
+                    joints_rad: q.rad().into(),
                 },
             )?;
-            next.joints_rad[i] = q;
+            next.joint_angles[i] = q;
             next.joint_rates_radps[i] = qd;
             next.singularity[i] = singularity;
             next.limits.joint_rate[i] = qd.amax() > self.config.max_joint_rate_radps;
         }
         next.stability_margin_m = stability_margin(pose.position(), &stance[..n_stance]);
         next.limits.unstable = next.stability_margin_m <= 0.0;
-        Ok(next)
+        Ok(())
     }
 }

@@ -37,7 +37,16 @@ impl Pose {
     /// A body-frame point in the global frame (m); the body origin is at height `body_height_m`.
     #[inline]
     pub fn to_global(&self, p_body: &Vector3<f64>, body_height_m: f64) -> Vector3<f64> {
-        let (s, c) = self.theta_rad.sin_cos();
+        self.to_global_turned(p_body, body_height_m, self.theta_rad.sin_cos())
+    }
+    /// [`Pose::to_global`] with θ's sine and cosine given (`theta_rad.sin_cos()`).
+    #[inline]
+    pub fn to_global_turned(
+        &self,
+        p_body: &Vector3<f64>,
+        body_height_m: f64,
+        (s, c): (f64, f64),
+    ) -> Vector3<f64> {
         Vector3::new(
             self.x_m + c * p_body.x - s * p_body.y,
             self.y_m + s * p_body.x + c * p_body.y,
@@ -69,7 +78,12 @@ impl Pose {
 /// A = [[−sin θ, −cos θ], [cos θ, −sin θ]] of Eq. 26 (orthogonal).
 #[inline]
 pub fn a_matrix(theta_rad: f64) -> Matrix2<f64> {
-    let (s, c) = theta_rad.sin_cos();
+    a_matrix_turned(theta_rad.sin_cos())
+}
+
+/// [`a_matrix`] from θ's sine and cosine.
+#[inline]
+pub fn a_matrix_turned((s, c): (f64, f64)) -> Matrix2<f64> {
     Matrix2::new(-s, -c, c, -s)
 }
 
@@ -77,7 +91,13 @@ pub fn a_matrix(theta_rad: f64) -> Matrix2<f64> {
 /// negative), global frame (m).
 #[inline]
 pub fn reference_point(pose: &Pose, l_m: f64) -> Vector2<f64> {
-    pose.position() + pose.heading() * l_m
+    reference_point_turned(pose, l_m, pose.theta_rad.sin_cos())
+}
+
+/// [`reference_point`] with θ's sine and cosine given (`theta_rad.sin_cos()`).
+#[inline]
+pub fn reference_point_turned(pose: &Pose, l_m: f64, (s, c): (f64, f64)) -> Vector2<f64> {
+    pose.position() + Vector2::new(-s, c) * l_m
 }
 
 /// Eq. 26: the reference point's velocity (m/s, global) from the unicycle's v (m/s) and ω (rad/s).
@@ -90,7 +110,17 @@ pub fn reference_velocity(theta_rad: f64, l_m: f64, v_mps: f64, omega_radps: f64
 /// `l_m` must be non-zero (with L = 0 the reference point is the CoG, which cannot turn by moving).
 #[inline]
 pub fn unicycle_from_reference(theta_rad: f64, l_m: f64, dref_mps: Vector2<f64>) -> (f64, f64) {
-    let w = a_matrix(theta_rad).transpose() * dref_mps;
+    unicycle_from_reference_turned(theta_rad.sin_cos(), l_m, dref_mps)
+}
+
+/// [`unicycle_from_reference`] with θ's sine and cosine given (`theta_rad.sin_cos()`).
+#[inline]
+pub fn unicycle_from_reference_turned(
+    sin_cos: (f64, f64),
+    l_m: f64,
+    dref_mps: Vector2<f64>,
+) -> (f64, f64) {
+    let w = a_matrix_turned(sin_cos).transpose() * dref_mps;
     (w[0], w[1] / l_m)
 }
 

@@ -100,7 +100,7 @@ impl RobotPlant {
 
     /// The reference point X̃ (Eq. 24), global frame, m.
     pub fn reference_global(&self, state: &PlantState) -> [f64; 2] {
-        let r = unicycle::reference_point(&state.robot.pose, self.robot.reference_offset_m());
+        let r = self.robot.reference_point(&state.robot);
         [r.x, r.y]
     }
 }
@@ -172,14 +172,28 @@ impl Plant for RobotPlant {
         dt_s: f64,
         outputs: &Outputs<'_>,
     ) -> Result<PlantState, PlantError> {
+        let mut next = *state;
+        self.advance_into(state, dt_s, outputs, &mut next)?;
+        Ok(next)
+    }
+
+    /// [`Plant::advance`] in place: the hexapod's state (about a kilobyte) is written into
+    /// `next` by the stepper, not copied.
+    fn advance_into(
+        &self,
+        state: &PlantState,
+        dt_s: f64,
+        outputs: &Outputs<'_>,
+        next: &mut PlantState,
+    ) -> Result<(), PlantError> {
         let [vx, vy] = outputs
             .vec2(ports::REFERENCE_VELOCITY)
             .unwrap_or([0.0, 0.0]);
         let theta = state.robot.pose.theta_rad;
         // Eq. 27 (corrected order), then the gait's bounds on (v, ω). A command so large that
         // Eq. 27 overflows would be a standstill to the limiter: it is an error instead.
-        let (v, omega) = unicycle::unicycle_from_reference(
-            theta,
+        let (v, omega) = unicycle::unicycle_from_reference_turned(
+            state.robot.heading_sin_cos,
             self.robot.reference_offset_m(),
             Vector2::new(vx, vy),
         );
@@ -193,18 +207,15 @@ impl Plant for RobotPlant {
         }
         // Limited once: the stepper takes the limited command as it is.
         let lim = self.robot.limit(v, omega);
-        let robot = self
-            .robot
-            .step_limited(&state.robot, dt_s, lim)
+        self.robot
+            .step_limited_into(&state.robot, dt_s, lim, &mut next.robot)
             .map_err(|e| PlantError::plant(RobotPlantError::Robot(e)))?;
-        Ok(PlantState {
-            robot,
-            sensor: state.sensor,
-            v_mps: lim.v_mps,
-            omega_radps: lim.omega_radps,
-            limited: lim.limited,
-            tick: state.tick.wrapping_add(1),
-        })
+        next.sensor = state.sensor;
+        next.v_mps = lim.v_mps;
+        next.omega_radps = lim.omega_radps;
+        next.limited = lim.limited;
+        next.tick = state.tick.wrapping_add(1);
+        Ok(())
     }
 }
 
@@ -349,7 +360,7 @@ impl hexa_exec::trace::Columns<PlantState> for RobotPlant {
         ]);
         for leg in 0..6 {
             let f = st.robot.feet_global[leg];
-            let q = st.robot.joints_rad[leg];
+            let q = st.robot.joint_angles[leg].rad();
             let contact = if st.robot.contacts[leg] { 1.0 } else { 0.0 };
             out.extend([f.x, f.y, f.z, contact, q.x, q.y, q.z]);
         }
