@@ -4,13 +4,16 @@
 # at `x >= 1`, driving the robot straight on), and a fan of N edges over 100 behaviours (the
 # ring of 100, each behaviour with N/100 edges to the next at `x >= 1 + j/(N/100)`: the first
 # fires, the others are never enabled, so the checker has a finding or a search for each). Per
-# shape and command, the CPU time (user + system, of the whole process, by /usr/bin/time) at
+# shape and command, the CPU time (user + system, of the whole process: its rusage, by wait4) at
 # each size and the exponent fitted to them (the least-squares slope of log CPU against log N):
 # 1.0 is linear. The study's runs (two worlds, one thread, 10 s each) are short, so that its
 # cost is the automaton's, not the robot's steps.
 #
+# SHAPES (default "ring fan") chooses the shapes.
+#
 #   benches/scaling.sh [HEXA] [SIZES...]
 #   benches/scaling.sh target/release/hexa 1000 10000 100000
+#   SHAPES=fan benches/scaling.sh target/release/hexa 1000 3000 10000
 set -eu
 hexa=$(realpath "${1:-target/release/hexa}")
 shift $(($# < 1 ? $# : 1))
@@ -45,11 +48,15 @@ fan() { # fan N: the automaton's text, N edges over 100 behaviours
         }
     }'
 }
-cpu() { # cpu COMMAND...: its CPU time in seconds (its exit code is the command's own)
-    /usr/bin/time -f "%U %S" -o "$work/time" "$@" >/dev/null 2>"$work/err" || true
-    tail -1 "$work/time" | awk '{ print $1 + $2 }'
+cpu() { # cpu COMMAND...: its CPU time in seconds, from its rusage to the microsecond (its exit code is the command's own)
+    python3 -c '
+import os, subprocess, sys
+child = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+_, _, use = os.wait4(child.pid, 0)
+print("%.6f" % (use.ru_utime + use.ru_stime))
+' "$@"
 }
-for shape in ring fan; do
+for shape in ${SHAPES:-ring fan}; do
     for n in $sizes; do
         $shape "$n" >"$work/$shape$n.ha"
         cat >"$work/study$shape$n.toml" <<TOML
@@ -76,7 +83,7 @@ TOML
             study) t=$(RAYON_NUM_THREADS=1 cpu "$hexa" study "$work/study$shape$n.toml" --out "$work/$shape$n.jsonl") ;;
             *) t=$(cpu "$hexa" $c "$work/$shape$n.ha") ;;
             esac
-            printf '%11.2fs' "$t"
+            printf '%11.3fs' "$t"
             echo "$n $t" >>"$fit"
         done
         awk '{ x = log($1); y = log($2 > 0 ? $2 : 0.005); sx += x; sy += y; sxx += x * x; sxy += x * y; k++ }
