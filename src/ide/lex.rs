@@ -41,7 +41,7 @@ fn ident(c: char) -> bool {
 
 /// Whether `word` is the first part of the name of some port of `ports` (the hexapod's:
 /// `robot`, `sensor`, `scenario`).
-fn port_root(ports: &PortTable, word: &str) -> bool {
+pub fn port_root(ports: &PortTable, word: &str) -> bool {
     ports
         .iter()
         .any(|(_, p)| p.name.split('.').next() == Some(word))

@@ -9,8 +9,13 @@
 //! resolve in the namespace of the items that parsed (`sema::namespace`, the checker's own), and
 //! types and values come from the model only when the file is well-formed.
 
+mod assist;
 mod lex;
 mod reference;
+mod refactor;
+
+pub use assist::{Fold, Inlay, InlayKind, Signature};
+pub use refactor::{Access, Fix, RenameError, Use, Uses};
 
 use hexa_core::ops::Func;
 use hexa_core::ports::{Direction, Motion, PortDecl, PortId, PortTable};
@@ -27,7 +32,7 @@ use std::time::{Duration, Instant};
 
 /// The findings of `hexa check FILE --time-budget TIME` on `text` (its own parameter values,
 /// no scenario): the front end through `Config::resolve`, then the analysis step of a check
-/// (`analysis::extend_unless`) at the check's default budget, in rounds within `time_budget` (counted
+/// (as `hexa_check::extend_unless`) at the check's default budget, in rounds within `time_budget` (counted
 /// from this call: the front end and compile are within it); with no time budget, those of
 /// `hexa check --no-analysis`. Where another thread sets `cancel` (an edit made the text
 /// stale), the analysis stops as at its deadline: what it returns then is of no use.
@@ -36,18 +41,52 @@ pub fn diagnostics(
     time_budget: Option<Duration>,
     cancel: Option<&AtomicBool>,
 ) -> Vec<Diagnostic> {
+    let mut last = Vec::new();
+    diagnostics_as_decided(text, time_budget, cancel, &mut |_, found| {
+        last = found.to_vec();
+    });
+    last
+}
+
+/// What [`diagnostics_as_decided`] reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// The front end's findings: the analysis has not begun.
+    FrontEnd,
+    /// The front end's and the analysis's findings so far.
+    Analysis,
+    /// All of them: the analysis is over (or did not run, for a file with errors or without a
+    /// time budget).
+    Done,
+}
+
+/// The findings of [`diagnostics`] as they are decided: `report` is told the front end's at
+/// once, then, while the analysis runs, the front end's and the analysis's so far after each
+/// of its analyses and rounds that changes them (in span order), and last all of them. Where
+/// `cancel` is set the analysis stops and nothing more is reported.
+pub fn diagnostics_as_decided(
+    text: &str,
+    time_budget: Option<Duration>,
+    cancel: Option<&AtomicBool>,
+    report: &mut dyn FnMut(Stage, &[Diagnostic]),
+) {
     let started = Instant::now();
     let request = Request {
         automaton: text,
         ..Request::default()
     };
-    // Without a scenario and options nothing of the configuration can be wrong; the front end
-    // alone if it were.
     let Ok(mut config) = Config::resolve(&request) else {
-        return hexa_core::load(text, &[], hexa_sim::ports::hexapod()).diagnostics;
+        let front = hexa_core::load(text, &[], hexa_sim::ports::hexapod()).diagnostics;
+        report(Stage::FrontEnd, &front);
+        report(Stage::Done, &front);
+        return;
     };
-    let Some(time_budget) = time_budget else {
-        return config.loaded.diagnostics;
+    report(Stage::FrontEnd, &config.loaded.diagnostics);
+    let loaded = &config.loaded;
+    let model = loaded.model.as_ref().filter(|_| !loaded.has_errors());
+    let (Some(time_budget), Some(model)) = (time_budget, model) else {
+        report(Stage::Done, &config.loaded.diagnostics);
+        return;
     };
     let options = hexa_check::Options {
         time_budget: Some(time_budget),
@@ -55,8 +94,27 @@ pub fn diagnostics(
         dt_s: config.dt.value,
         ..Default::default()
     };
-    hexa_check::extend_unless(&mut config.loaded, &options, cancel);
-    config.loaded.diagnostics
+    let cancelled = || cancel.is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+    let front = &config.loaded.diagnostics;
+    let mut last: Option<Vec<Diagnostic>> = None;
+    let merged = |found: &[Diagnostic]| {
+        let mut all: Vec<Diagnostic> = front.iter().chain(found).cloned().collect();
+        all.sort_by_key(|d| (d.span.start, d.span.end));
+        all
+    };
+    let whole = hexa_check::analyse_as_decided(model, &options, cancel, &mut |found| {
+        if cancelled() || found.is_empty() && last.is_none() {
+            return;
+        }
+        let all = merged(found);
+        if last.as_ref() != Some(&all) {
+            report(Stage::Analysis, &all);
+            last = Some(all);
+        }
+    });
+    if !cancelled() {
+        report(Stage::Done, &merged(&whole.diagnostics));
+    }
 }
 
 /// Hover text: markdown, and the span it is about.
@@ -94,7 +152,7 @@ pub enum SymbolKind {
 }
 
 /// An entry of the outline: the item's whole span, and the span of its name (for an edge,
-/// `SOURCE -> TARGET`).
+/// `SOURCE -> TARGET`); a behaviour's children are the edges from it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Symbol {
     pub name: String,
@@ -102,6 +160,7 @@ pub struct Symbol {
     pub detail: Option<String>,
     pub span: Span,
     pub name_span: Span,
+    pub children: Vec<Symbol>,
 }
 
 /// What a highlighted piece of text is.
@@ -183,6 +242,20 @@ enum Meaning {
 }
 
 const TYPES: [Type; 3] = [Type::Real, Type::Vec2, Type::Bool];
+
+/// Where a completion is asked for (`Document::place`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Place {
+    /// The start of an item: its keyword, or an edge's source.
+    Item,
+    /// An edge's target, or `initial`'s.
+    Behaviour,
+    /// After `der`.
+    Var,
+    /// First in a behaviour's braces: an output, `der` or `invariant`.
+    Body,
+    Expression,
+}
 
 /// Where the lines of a text start, to turn byte offsets into lines and UTF-16 columns and
 /// back.
@@ -319,6 +392,11 @@ impl Document {
         }
         if hexa_syntax::KEYWORDS.contains(&word) {
             return Some(Meaning::Keyword);
+        }
+        // The automaton's own name names nothing the file declares.
+        let i = self.pieces.partition_point(|p| p.start < piece.start);
+        if i > 0 && &self.text[self.pieces[i - 1].start..self.pieces[i - 1].end] == "automaton" {
+            return None;
         }
         // `allow` is a keyword where it stands before an edge's `allow CODE`: first on its line,
         // and not the source of an edge (`allow -> b`).
@@ -608,12 +686,21 @@ impl Document {
         } else if before.ends_with(':') {
             types().collect()
         } else {
+            let place = self.place(start, before, last_word);
             let names = self.names();
             let mut declared: Vec<(&str, DeclKind, Span)> =
                 names.iter().map(|(n, (k, s))| (*n, *k, *s)).collect();
             declared.sort_by_key(|d| d.2);
+            let fits = |kind: DeclKind| match place {
+                Place::Item => kind == DeclKind::Behaviour,
+                Place::Behaviour => kind == DeclKind::Behaviour,
+                Place::Var => kind == DeclKind::Var,
+                Place::Body => kind == DeclKind::Output,
+                Place::Expression => kind != DeclKind::Behaviour,
+            };
             let mut out: Vec<Completion> = declared
                 .into_iter()
+                .filter(|d| fits(d.1))
                 .map(|(name, kind, span)| {
                     let item = self.declaring(span);
                     let detail = match self.type_of(kind, name, item) {
@@ -628,33 +715,129 @@ impl Document {
                     }
                 })
                 .collect();
-            out.extend(Func::ALL.iter().map(|&f| Completion {
-                label: f.name().to_string(),
-                kind: CompletionKind::Function,
-                detail: signature(f),
-                documentation: reference::function(f).map(|d| d.meaning),
-            }));
-            out.extend(BUILTIN_NAMES.iter().map(|n| Completion {
-                label: n.to_string(),
-                kind: CompletionKind::BuiltinName,
-                detail: "built-in name".into(),
-                documentation: reference::builtin_name(n),
-            }));
-            out.extend(hexa_syntax::KEYWORDS.iter().map(|k| Completion {
+            let keywords: &[&str] = match place {
+                Place::Item => &[
+                    "automaton", "param", "require", "input", "output", "var", "let", "guard",
+                    "behaviour", "initial", "any", "allow",
+                ],
+                Place::Body => &["der", "invariant"],
+                Place::Behaviour | Place::Var => &[],
+                Place::Expression => &[
+                    "and", "or", "not", "if", "then", "else", "true", "false", "within", "when",
+                    "do", "in",
+                ],
+            };
+            if place == Place::Expression {
+                out.extend(Func::ALL.iter().map(|&f| Completion {
+                    label: f.name().to_string(),
+                    kind: CompletionKind::Function,
+                    detail: signature(f),
+                    documentation: reference::function(f).map(|d| d.meaning),
+                }));
+                out.extend(BUILTIN_NAMES.iter().map(|n| Completion {
+                    label: n.to_string(),
+                    kind: CompletionKind::BuiltinName,
+                    detail: "built-in name".into(),
+                    documentation: reference::builtin_name(n),
+                }));
+            }
+            out.extend(keywords.iter().map(|k| Completion {
                 label: k.to_string(),
                 kind: CompletionKind::Keyword,
                 detail: "keyword".into(),
                 documentation: None,
             }));
-            out.extend(ports(None));
-            out.extend(types());
+            if place == Place::Expression {
+                out.extend(ports(None));
+            }
             out
         };
         (replace, out)
     }
 
-    /// The outline: every declaration and edge that parsed, in file order.
+    /// What may be written at a word that starts at `start`, `before` the text before it
+    /// (trimmed) and `last_word` its last word: a behaviour after `->` and `initial`, a
+    /// variable after `der`, an expression after an operator or a keyword that an expression
+    /// follows (or after an operand on the same line), an output or `der` first in a
+    /// behaviour's braces, else an item.
+    fn place(&self, start: usize, before: &str, last_word: &str) -> Place {
+        let ends_word = |w: &str| last_word == w && before.ends_with(w);
+        if before.ends_with("->") || ends_word("initial") {
+            return Place::Behaviour;
+        }
+        if ends_word("der") {
+            return Place::Var;
+        }
+        let operator = before.ends_with(|c: char| "=+-*/^<>(,[!:".contains(c));
+        let opens = [
+            "when", "and", "or", "not", "if", "then", "else", "within", "invariant", "require",
+            "in", "do",
+        ];
+        if operator || opens.iter().any(|w| ends_word(w)) {
+            return Place::Expression;
+        }
+        // The open braces before the word, outside comments and strings.
+        let mut depth = 0i32;
+        let mut at = 0;
+        let texts = (self.pieces.iter())
+            .filter(|p| matches!(p.lex, Lex::Comment | Lex::String) && p.start < start);
+        for p in texts.chain(std::iter::once(&lex::Piece {
+            lex: Lex::Comment,
+            start,
+            end: start,
+        })) {
+            for c in self.text[at..p.start].chars() {
+                depth += i32::from(c == '{') - i32::from(c == '}');
+            }
+            at = p.end.min(start).max(at);
+        }
+        let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
+        let first_on_line = self.text[line_start..start].trim().is_empty();
+        if depth > 0 && (first_on_line || before.ends_with('{')) {
+            return Place::Body;
+        }
+        if first_on_line {
+            Place::Item
+        } else {
+            Place::Expression
+        }
+    }
+
+    /// The outline: every declaration that parsed, in file order, each edge from a behaviour
+    /// the file declares under that behaviour, and the other edges (`any -> ...`, or from a
+    /// name that is no behaviour) where they are.
     pub fn symbols(&self) -> Vec<Symbol> {
+        let flat = self.flat_symbols();
+        let behaviour = |name: &str| {
+            flat.iter().position(|s| {
+                s.kind == SymbolKind::Declared(DeclKind::Behaviour) && s.name == name
+            })
+        };
+        let source = |s: &Symbol| s.name.split(" -> ").next().unwrap_or("").to_string();
+        let owners: Vec<Option<usize>> = (flat.iter())
+            .map(|s| match s.kind {
+                SymbolKind::Edge => behaviour(&source(s)),
+                _ => None,
+            })
+            .collect();
+        let mut out: Vec<Symbol> = Vec::new();
+        let mut place: Vec<Option<usize>> = vec![None; flat.len()];
+        for (i, s) in flat.iter().enumerate() {
+            if owners[i].is_none() {
+                place[i] = Some(out.len());
+                out.push(s.clone());
+            }
+        }
+        for (i, s) in flat.into_iter().enumerate() {
+            if let Some(owner) = owners[i].and_then(|o| place[o]) {
+                out[owner].children.push(s);
+            }
+        }
+        out
+    }
+
+    /// Every declaration and edge that parsed, in file order.
+    fn flat_symbols(&self) -> Vec<Symbol> {
         let Some(tree) = &self.tree else {
             return Vec::new();
         };
@@ -684,6 +867,7 @@ impl Document {
                         ),
                         span: e.span,
                         name_span,
+                        children: Vec::new(),
                     });
                     continue;
                 }
@@ -698,6 +882,7 @@ impl Document {
                     .map(|(t, _)| t.to_string()),
                 span: item.span(),
                 name_span: name.span,
+                children: Vec::new(),
             });
         }
         out
@@ -921,7 +1106,10 @@ mod tests {
             5
         );
         let edge = symbols.iter().find(|s| s.kind == SymbolKind::Edge).unwrap();
-        assert_eq!(edge.name, "any -> arrived");
+        assert_eq!(edge.name, "any -> arrived", "an `any` edge stays at the top");
+        let cw = symbols.iter().find(|s| s.name == "follow_cw").unwrap();
+        let from: Vec<&str> = cw.children.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(from, ["follow_cw -> goal_attraction", "follow_cw -> avoid_obstacle"]);
         let hl = doc.highlights();
         let kinds = |word: &str| {
             hl.iter()
@@ -983,6 +1171,33 @@ mod tests {
     }
 
     #[test]
+    fn completions_offer_what_may_be_written_there() {
+        let text = "automaton a\n\nvar x: real = 0\noutput u: vec2 to robot.reference_velocity\nbehaviour b { der x = x + n  u = [0, 0] }\nbehaviour c { der  }\ninitial \nb -> \n";
+        let doc = Document::new(text.to_string());
+        let labels = |needle: &str, skip: usize| {
+            let (_, items) = doc.completions(text.find(needle).unwrap() + skip);
+            items.into_iter().map(|c| c.label).collect::<Vec<_>>()
+        };
+        let expression = labels("x + n", 5);
+        for want in ["norm", "x", "u", "pi", "and", "robot.reference"] {
+            assert!(expression.contains(&want.to_string()), "{want}: {expression:?}");
+        }
+        for not in ["param", "automaton", "b", "behaviour"] {
+            assert!(!expression.contains(&not.to_string()), "{not}: {expression:?}");
+        }
+        // `c` does not parse (`der` without its variable): not a behaviour the file declares.
+        assert_eq!(labels("initial ", 8), ["b"]);
+        assert_eq!(labels("b -> ", 5), ["b"]);
+        assert_eq!(labels("der  }", 4), ["x"]);
+        assert_eq!(labels("{ der x", 2), ["u", "der", "invariant"]);
+        let item = labels("a\n\n", 2);
+        for want in ["param", "behaviour", "b", "any"] {
+            assert!(item.contains(&want.to_string()), "{want}: {item:?}");
+        }
+        assert!(!item.contains(&"norm".to_string()), "{item:?}");
+    }
+
+    #[test]
     fn a_file_with_a_syntax_error_still_answers() {
         let text = "automaton a\nparam k = 2 // gain\nvar x: real = 0\nbehaviour b { der x = -k * x }\ninitial b\nb -> b when x >\n";
         let doc = Document::new(text.to_string());
@@ -998,8 +1213,10 @@ mod tests {
             Some("x")
         );
         assert!(!doc.highlights().is_empty());
-        let symbols: Vec<_> = doc.symbols().into_iter().map(|s| s.name).collect();
-        assert_eq!(symbols, ["k", "x", "b", "b -> b"]);
+        let symbols = doc.symbols();
+        let names: Vec<_> = symbols.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(names, ["k", "x", "b"]);
+        assert_eq!(symbols[2].children[0].name, "b -> b", "an edge under its behaviour");
         let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         assert!(d.iter().any(|d| d.code == hexa_diag::Code::Syntax));
         // Any text at all, and any offset.

@@ -199,27 +199,41 @@ pub fn analyse(model: &Model, options: &Options) -> Report {
 /// edit makes the text stale): every search polls it as it polls the deadline, and the report
 /// is then that of a round cut short, its open searches undecided.
 pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBool>) -> Report {
+    analyse_as_decided(model, options, cancel, &mut |_| {})
+}
+
+/// [`analyse_unless`], telling `decided` the findings as they are decided: those of the first
+/// round after each of its analyses (ranges, edges, chattering, Zeno, values), then those of
+/// each later round that replaces it (not in span order). What `decided` was told last is
+/// the report's `diagnostics`, unless the analysis was cancelled.
+pub fn analyse_as_decided(
+    model: &Model,
+    options: &Options,
+    cancel: Option<&AtomicBool>,
+    decided: &mut dyn FnMut(&[Diagnostic]),
+) -> Report {
     let deadline = options
         .time_budget
         .map(|t| options.started.unwrap_or_else(Instant::now) + t);
     let code = ir::compile(model, CompileOptions::default());
     let stop = space::Stop { deadline, cancel };
     if deadline.is_none() {
-        let mut r = round(model, &code, options, stop);
+        let mut r = round(model, &code, options, stop, decided);
         r.recheck = recheck::recheck_until(model, &code, &r.claims, stop);
         return r;
     }
-    let mut best = round(model, &code, options, stop);
+    let mut best = round(model, &code, options, stop, decided);
     let mut budget = options.budget.max(1);
     let mut rounds = 1;
     while !best.effort.cut_short && best.has_open_searches() && budget < MAX_ROUND_BUDGET {
         budget = budget.saturating_mul(4).min(MAX_ROUND_BUDGET);
         rounds += 1;
-        let next = round(model, &code, &Options { budget, ..*options }, stop);
+        let next = round(model, &code, &Options { budget, ..*options }, stop, &mut |_| {});
         if next.effort.cut_short {
             break;
         }
         best = next;
+        decided(&best.diagnostics);
         best.effort.round = rounds;
     }
     best.effort.rounds = rounds;
@@ -228,7 +242,14 @@ pub fn analyse_unless(model: &Model, options: &Options, cancel: Option<&AtomicBo
 }
 
 /// One analysis at `options.budget`, its searches stopped by `stop`.
-fn round(model: &Model, code: &ir::Compiled, options: &Options, stop: space::Stop) -> Report {
+/// `decided` is told the findings so far after each analysis.
+fn round(
+    model: &Model,
+    code: &ir::Compiled,
+    options: &Options,
+    stop: space::Stop,
+    decided: &mut dyn FnMut(&[Diagnostic]),
+) -> Report {
     let mut cx = Ctx {
         options: *options,
         report: Report::default(),
@@ -236,15 +257,20 @@ fn round(model: &Model, code: &ir::Compiled, options: &Options, stop: space::Sto
     let mut rng = Rng::new(options.seed);
     // The declared ranges first: what the rest may assume.
     let broken = ranges::analyse(model, code, stop, &mut cx, &mut rng);
+    decided(&cx.report.diagnostics);
     let sp = Space::with_broken(model, code, options.horizon_s, &broken).with_stop(stop);
     let live = edges::analyse(&sp, &mut cx, &mut rng);
+    decided(&cx.report.diagnostics);
     let pairs = chatter::analyse(&sp, &live, &mut cx, &mut rng);
+    decided(&cx.report.diagnostics);
     zeno::analyse(&sp, &live, &pairs, &mut cx, &mut rng);
+    decided(&cx.report.diagnostics);
     values::analyse(&sp, &mut cx, &mut rng);
     ranges::assumed(&sp, &mut cx.report.searches);
     cx.report
         .diagnostics
         .sort_by_key(|d| (d.span.start, d.span.end));
+    decided(&cx.report.diagnostics);
     cx.report.effort = Effort {
         budget: options.budget,
         round: 1,

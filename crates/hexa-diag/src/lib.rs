@@ -68,6 +68,10 @@ pub struct Diagnostic {
     #[serde(skip)]
     pub notes: Vec<String>,
     pub help: Option<String>,
+    /// The text the help suggests in place of the primary span's ("did you mean `speed`?"):
+    /// an editor's quick fix ([`Diagnostic::with_suggestion`]).
+    #[serde(skip)]
+    pub replacement: Option<String>,
     /// How an analysis finding stands; `None` for the front end, whose findings follow from the
     /// language's rules rather than from a search.
     pub standing: Option<Standing>,
@@ -92,6 +96,7 @@ impl Diagnostic {
             secondary: Vec::new(),
             notes: Vec::new(),
             help: None,
+            replacement: None,
             standing: None,
             basis: String::new(),
             witnesses: Vec::new(),
@@ -133,6 +138,13 @@ impl Diagnostic {
 
     pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
         self.help = Some(help.into());
+        self
+    }
+
+    /// The help "did you mean `NAME`?", where `name` is to replace the whole primary span.
+    pub fn with_suggestion(mut self, name: &str) -> Diagnostic {
+        self.help = Some(format!("did you mean `{name}`?"));
+        self.replacement = Some(name.to_string());
         self
     }
 

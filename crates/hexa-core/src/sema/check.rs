@@ -637,7 +637,7 @@ impl<'a> Checker<'a> {
                 "output"
             };
             d = match closest(&port.path, names.iter().copied()) {
-                Some(s) => d.with_help(format!("did you mean `{s}`?")),
+                Some(s) => d.with_suggestion(s),
                 None if names.is_empty() => {
                     d.with_note(format!("{} declares no {kind} ports", ports.plant()))
                 }
@@ -1217,7 +1217,7 @@ impl<'a> Checker<'a> {
                 .with_label("no such code");
                 let names = Code::ALL.iter().map(|c| c.as_str());
                 if let Some(s) = closest(&a.code, names) {
-                    d = d.with_help(format!("did you mean `{s}`?"));
+                    d = d.with_suggestion(s);
                 }
                 self.error(d);
                 continue;
@@ -1374,7 +1374,7 @@ impl<'a> Checker<'a> {
             self.scope.keys().copied().chain(builtins).collect()
         };
         if let Some(s) = closest(&name.name, candidates.into_iter()) {
-            d = d.with_help(format!("did you mean `{s}`?"));
+            d = d.with_suggestion(s);
             // The suggestion explains why `s` looks unused: it is not reported so.
             self.suggested.insert(s);
         } else if what == "output" {
@@ -1787,7 +1787,7 @@ impl<'a> Checker<'a> {
             );
             let names = Func::ALL.iter().map(|f| f.name()).chain(["entry"]);
             if let Some(s) = closest(&func.name, names) {
-                d = d.with_help(format!("did you mean `{s}`?"));
+                d = d.with_suggestion(s);
             }
             self.error(d);
             return None;
