@@ -67,9 +67,9 @@ impl Document {
             offset -= 1;
         }
         let in_text = |i: usize| {
-            self.pieces.iter().any(|p| {
-                matches!(p.lex, Lex::Comment | Lex::String) && p.start <= i && i < p.end
-            })
+            self.pieces
+                .iter()
+                .any(|p| matches!(p.lex, Lex::Comment | Lex::String) && p.start <= i && i < p.end)
         };
         let bytes = self.text.as_bytes();
         let (mut depth, mut commas) = (0usize, 0usize);
@@ -173,7 +173,8 @@ impl Document {
                 let Some(name) = params.get(i) else { break };
                 let arg = &self.text[start..];
                 let same = arg.starts_with(name.as_str())
-                    && !arg[name.len()..].starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_');
+                    && !arg[name.len()..]
+                        .starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_');
                 if within(start) && !same {
                     out.push(Inlay {
                         offset: start,
@@ -246,7 +247,10 @@ impl Document {
                 _ => {
                     if let Some((span, _)) = run.take() {
                         if line(span.start) < line(span.end) {
-                            out.push(Fold { span, comment: true });
+                            out.push(Fold {
+                                span,
+                                comment: true,
+                            });
                         }
                     }
                     run = alone.then(|| (Document::span(p), l));
@@ -255,7 +259,10 @@ impl Document {
         }
         if let Some((span, _)) = run {
             if line(span.start) < line(span.end) {
-                out.push(Fold { span, comment: true });
+                out.push(Fold {
+                    span,
+                    comment: true,
+                });
             }
         }
         out.sort_by_key(|f| f.span.start);

@@ -11,8 +11,8 @@
 
 mod assist;
 mod lex;
-mod reference;
 mod refactor;
+mod reference;
 
 pub use assist::{Fold, Inlay, InlayKind, Signature};
 pub use refactor::{Access, Fix, RenameError, Use, Uses};
@@ -42,7 +42,7 @@ pub fn diagnostics(
     cancel: Option<&AtomicBool>,
 ) -> Vec<Diagnostic> {
     let mut last = Vec::new();
-    diagnostics_as_decided(text, time_budget, cancel, &mut |_, found| {
+    diagnostics_as_decided(text, time_budget, cancel, &mut |_, found, _| {
         last = found.to_vec();
     });
     last
@@ -60,32 +60,43 @@ pub enum Stage {
     Done,
 }
 
+/// The checked fix of a `chattering` finding (that of `hexa check --suggest`): the finding's
+/// span, a title, and the edits of the hysteresis band.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    pub span: Span,
+    pub title: String,
+    pub edits: Vec<(Span, String)>,
+}
+
 /// The findings of [`diagnostics`] as they are decided: `report` is told the front end's at
 /// once, then, while the analysis runs, the front end's and the analysis's so far after each
-/// of its analyses and rounds that changes them (in span order), and last all of them. Where
-/// `cancel` is set the analysis stops and nothing more is reported.
+/// of its analyses and rounds that changes them (in span order), and last all of them, with
+/// the bands of `hexa check --suggest` for the chattering ones when they pass their check
+/// (within a time budget of their own, `time_budget`). Where `cancel` is set the analysis
+/// stops and nothing more is reported.
 pub fn diagnostics_as_decided(
     text: &str,
     time_budget: Option<Duration>,
     cancel: Option<&AtomicBool>,
-    report: &mut dyn FnMut(Stage, &[Diagnostic]),
+    report: &mut dyn FnMut(Stage, &[Diagnostic], &[Band]),
 ) {
     let started = Instant::now();
     let request = Request {
         automaton: text,
         ..Request::default()
     };
-    let Ok(mut config) = Config::resolve(&request) else {
+    let Ok(config) = Config::resolve(&request) else {
         let front = hexa_core::load(text, &[], hexa_sim::ports::hexapod()).diagnostics;
-        report(Stage::FrontEnd, &front);
-        report(Stage::Done, &front);
+        report(Stage::FrontEnd, &front, &[]);
+        report(Stage::Done, &front, &[]);
         return;
     };
-    report(Stage::FrontEnd, &config.loaded.diagnostics);
+    report(Stage::FrontEnd, &config.loaded.diagnostics, &[]);
     let loaded = &config.loaded;
     let model = loaded.model.as_ref().filter(|_| !loaded.has_errors());
     let (Some(time_budget), Some(model)) = (time_budget, model) else {
-        report(Stage::Done, &config.loaded.diagnostics);
+        report(Stage::Done, &config.loaded.diagnostics, &[]);
         return;
     };
     let options = hexa_check::Options {
@@ -108,12 +119,38 @@ pub fn diagnostics_as_decided(
         }
         let all = merged(found);
         if last.as_ref() != Some(&all) {
-            report(Stage::Analysis, &all);
+            report(Stage::Analysis, &all, &[]);
             last = Some(all);
         }
     });
+    if cancelled() {
+        return;
+    }
+    let mut bands = Vec::new();
+    if !whole.suggestions.is_empty() {
+        let own = hexa_check::Options {
+            started: None,
+            ..options
+        };
+        let checked = hexa_check::suggest::check(text, &whole.suggestions, &own, |patched| {
+            let request = Request {
+                automaton: patched,
+                ..Request::default()
+            };
+            Config::resolve(&request).ok().map(|c| c.loaded)
+        });
+        if checked.verdict.is_ok() {
+            bands = (checked.usable.iter())
+                .map(|s| Band {
+                    span: s.span,
+                    title: format!("add a hysteresis band (checked): {}", s.describe()),
+                    edits: (s.edits.iter()).map(|e| (e.span, e.text.clone())).collect(),
+                })
+                .collect();
+        }
+    }
     if !cancelled() {
-        report(Stage::Done, &merged(&whole.diagnostics));
+        report(Stage::Done, &merged(&whole.diagnostics), &bands);
     }
 }
 
@@ -717,8 +754,18 @@ impl Document {
                 .collect();
             let keywords: &[&str] = match place {
                 Place::Item => &[
-                    "automaton", "param", "require", "input", "output", "var", "let", "guard",
-                    "behaviour", "initial", "any", "allow",
+                    "automaton",
+                    "param",
+                    "require",
+                    "input",
+                    "output",
+                    "var",
+                    "let",
+                    "guard",
+                    "behaviour",
+                    "initial",
+                    "any",
+                    "allow",
                 ],
                 Place::Body => &["der", "invariant"],
                 Place::Behaviour | Place::Var => &[],
@@ -770,8 +817,18 @@ impl Document {
         }
         let operator = before.ends_with(|c: char| "=+-*/^<>(,[!:".contains(c));
         let opens = [
-            "when", "and", "or", "not", "if", "then", "else", "within", "invariant", "require",
-            "in", "do",
+            "when",
+            "and",
+            "or",
+            "not",
+            "if",
+            "then",
+            "else",
+            "within",
+            "invariant",
+            "require",
+            "in",
+            "do",
         ];
         if operator || opens.iter().any(|w| ends_word(w)) {
             return Place::Expression;
@@ -809,9 +866,8 @@ impl Document {
     pub fn symbols(&self) -> Vec<Symbol> {
         let flat = self.flat_symbols();
         let behaviour = |name: &str| {
-            flat.iter().position(|s| {
-                s.kind == SymbolKind::Declared(DeclKind::Behaviour) && s.name == name
-            })
+            flat.iter()
+                .position(|s| s.kind == SymbolKind::Declared(DeclKind::Behaviour) && s.name == name)
         };
         let source = |s: &Symbol| s.name.split(" -> ").next().unwrap_or("").to_string();
         let owners: Vec<Option<usize>> = (flat.iter())
@@ -1106,10 +1162,19 @@ mod tests {
             5
         );
         let edge = symbols.iter().find(|s| s.kind == SymbolKind::Edge).unwrap();
-        assert_eq!(edge.name, "any -> arrived", "an `any` edge stays at the top");
+        assert_eq!(
+            edge.name, "any -> arrived",
+            "an `any` edge stays at the top"
+        );
         let cw = symbols.iter().find(|s| s.name == "follow_cw").unwrap();
         let from: Vec<&str> = cw.children.iter().map(|s| s.name.as_str()).collect();
-        assert_eq!(from, ["follow_cw -> goal_attraction", "follow_cw -> avoid_obstacle"]);
+        assert_eq!(
+            from,
+            [
+                "follow_cw -> goal_attraction",
+                "follow_cw -> avoid_obstacle"
+            ]
+        );
         let hl = doc.highlights();
         let kinds = |word: &str| {
             hl.iter()
@@ -1180,10 +1245,16 @@ mod tests {
         };
         let expression = labels("x + n", 5);
         for want in ["norm", "x", "u", "pi", "and", "robot.reference"] {
-            assert!(expression.contains(&want.to_string()), "{want}: {expression:?}");
+            assert!(
+                expression.contains(&want.to_string()),
+                "{want}: {expression:?}"
+            );
         }
         for not in ["param", "automaton", "b", "behaviour"] {
-            assert!(!expression.contains(&not.to_string()), "{not}: {expression:?}");
+            assert!(
+                !expression.contains(&not.to_string()),
+                "{not}: {expression:?}"
+            );
         }
         // `c` does not parse (`der` without its variable): not a behaviour the file declares.
         assert_eq!(labels("initial ", 8), ["b"]);
@@ -1216,7 +1287,10 @@ mod tests {
         let symbols = doc.symbols();
         let names: Vec<_> = symbols.iter().map(|s| s.name.as_str()).collect();
         assert_eq!(names, ["k", "x", "b"]);
-        assert_eq!(symbols[2].children[0].name, "b -> b", "an edge under its behaviour");
+        assert_eq!(
+            symbols[2].children[0].name, "b -> b",
+            "an edge under its behaviour"
+        );
         let d = diagnostics(text, Some(Duration::from_secs(1)), None);
         assert!(d.iter().any(|d| d.code == hexa_diag::Code::Syntax));
         // Any text at all, and any offset.

@@ -84,9 +84,7 @@ impl Document {
         let word = |p: &lex::Piece| &self.text[p.start..p.end];
         let uses = (self.pieces.iter().enumerate())
             .filter(|(_, p)| p.lex == Lex::Word)
-            .filter(|(_, p)| {
-                self.meaning(p, &names) == Some(Meaning::Declared(kind, declaration))
-            })
+            .filter(|(_, p)| self.meaning(p, &names) == Some(Meaning::Declared(kind, declaration)))
             .map(|(j, p)| {
                 let span = Document::span(p);
                 let next = self.pieces.get(j + 1).map(word);
@@ -190,10 +188,14 @@ impl Document {
             });
         }
         if code == Code::OverlappingEdges {
-            let edge = self.tree.iter().flat_map(|t| &t.items).find_map(|i| match i {
-                ast::Item::Edge(e) if e.guard.span == span => Some(e),
-                _ => None,
-            });
+            let edge = self
+                .tree
+                .iter()
+                .flat_map(|t| &t.items)
+                .find_map(|i| match i {
+                    ast::Item::Edge(e) if e.guard.span == span => Some(e),
+                    _ => None,
+                });
             if let Some(e) = edge {
                 let start = e.span.start as usize;
                 let line_start = self.text[..start].rfind('\n').map_or(0, |i| i + 1);
@@ -275,7 +277,11 @@ mod tests {
             let left = Document::new(text.clone());
             assert!(left.uses(text.find(new).unwrap()).is_some());
             let loaded = hexa_core::load(&text, &[], hexa_sim::ports::hexapod());
-            assert!(!loaded.has_errors(), "{word} -> {new}: {:?}", loaded.diagnostics);
+            assert!(
+                !loaded.has_errors(),
+                "{word} -> {new}: {:?}",
+                loaded.diagnostics
+            );
             assert_eq!(
                 loaded.diagnostics.len(),
                 hexa_core::load(NAV, &[], hexa_sim::ports::hexapod())
@@ -352,11 +358,7 @@ mod tests {
         let text = "automaton a\nvar x: real = 0\nbehaviour b { der x = 1 }\nbehaviour c { der x = 1 }\ninitial b\n  b -> c when x > 1\nb -> b when x > 2 do x := 0\n";
         let doc = Document::new(text.to_string());
         let guard = text.find("x > 1").unwrap();
-        let fixes = doc.fixes(
-            Code::OverlappingEdges,
-            Span::new(guard, guard + 5),
-            None,
-        );
+        let fixes = doc.fixes(Code::OverlappingEdges, Span::new(guard, guard + 5), None);
         assert_eq!(fixes.len(), 1, "{fixes:?}");
         let (span, new) = &fixes[0].edits[0];
         let mut fixed = text.to_string();

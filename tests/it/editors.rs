@@ -103,3 +103,70 @@ fn editors_the_textmate_grammar_has_every_keyword_function_and_built_in_name() {
         }
     }
 }
+
+#[test]
+fn editors_names_take_scopes_that_themes_colour_in_declarations_edges_and_initial() {
+    for file in ["LICENSE", "LICENSE-APACHE", ".vscodeignore"] {
+        assert!(Path::new(DIR).join(file).is_file(), "{file}");
+    }
+    let ignore = std::fs::read_to_string(crate::at(Path::new(DIR).join(".vscodeignore"))).unwrap();
+    assert!(
+        !ignore
+            .lines()
+            .any(|l| ["node_modules", "node_modules/", "node_modules/**"].contains(&l.trim())),
+        "the package keeps vscode-languageclient"
+    );
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a.ha");
+    let text = "automaton bounce\nparam g = 9.81\ninput p: vec2 from robot.reference\n\
+                var h: real = 1\nlet k = g * 2\nguard ground = h <= 0\n\
+                behaviour fall { der h = -k }\nbehaviour rest { der h = 0 }\ninitial fall\n\
+                fall -> rest when ground\nany -> fall when t > 1\n";
+    std::fs::write(&file, text).unwrap();
+    let scopes = std::process::Command::new("node")
+        .arg(crate::at(
+            Path::new(root!()).join("tests/it/vscode/scopes.js"),
+        ))
+        .arg(crate::at(
+            Path::new(DIR).join("syntaxes/ha.tmLanguage.json"),
+        ))
+        .arg(&file)
+        .output();
+    let Ok(out) = scopes else {
+        println!("skipped: no `node` to apply the grammar with");
+        return;
+    };
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let pieces: Vec<(u64, String, String)> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let scope = |line: u64, text: &str| {
+        pieces
+            .iter()
+            .filter(|p| p.0 == line && p.1 == text)
+            .map(|p| p.2.as_str())
+            .collect::<Vec<_>>()
+    };
+    let behaviour = "entity.name.function.behaviour.ha";
+    assert_eq!(scope(0, "bounce"), ["entity.name.type.automaton.ha"]);
+    assert_eq!(scope(1, "g"), ["variable.other.constant.param.ha"]);
+    assert_eq!(scope(2, "p"), ["variable.other.property.port.ha"]);
+    assert_eq!(scope(3, "h"), ["variable.other.var.ha"]);
+    assert_eq!(scope(4, "k"), ["variable.other.constant.let.ha"]);
+    assert_eq!(scope(5, "ground"), ["entity.name.function.guard.ha"]);
+    assert_eq!(scope(6, "fall"), [behaviour]);
+    assert_eq!(scope(8, "fall"), [behaviour], "initial");
+    assert_eq!(scope(9, "fall"), [behaviour], "an edge's source");
+    assert_eq!(scope(9, "rest"), [behaviour], "an edge's target");
+    assert_eq!(scope(9, "when"), ["keyword.control.ha"]);
+    assert_eq!(scope(10, "any"), ["keyword.control.ha"]);
+    assert_eq!(scope(10, "fall"), [behaviour]);
+    assert_eq!(scope(2, "robot.reference"), ["support.variable.port.ha"]);
+}

@@ -138,6 +138,7 @@ fn diagnostic() -> Diagnostic {
         secondary: Vec::new(),
         notes: Vec::new(),
         help: Some("add a band".into()),
+        replacement: None,
         standing: Some(Standing::Witnessed),
         basis: "a confirming run".into(),
         witnesses: vec![witness()],

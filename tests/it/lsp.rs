@@ -120,14 +120,31 @@ impl Session {
         self.wait(&format!("answer to {method}"), |m| m["id"] == id)
     }
 
-    /// The diagnostics published for `uri` at `version`.
+    /// The diagnostics published for `uri` at `version`: the last, once the server says they
+    /// are done.
     fn diagnostics(&mut self, uri: &str, version: i64) -> Vec<Value> {
-        let msg = self.wait(&format!("diagnostics of {uri} v{version}"), |m| {
-            m["method"] == "textDocument/publishDiagnostics"
-                && m["params"]["uri"] == uri
-                && m["params"]["version"] == version
-        });
-        msg["params"]["diagnostics"].as_array().unwrap().clone()
+        self.publications(uri, version).pop().unwrap()
+    }
+
+    /// Every publication of the diagnostics of `uri` at `version`, in order, to the server's
+    /// `done` (the messages of other documents and versions passed over).
+    fn publications(&mut self, uri: &str, version: i64) -> Vec<Vec<Value>> {
+        let mut out = Vec::new();
+        loop {
+            let msg = self.wait(&format!("diagnostics of {uri} v{version}"), |m| {
+                (m["method"] == "textDocument/publishDiagnostics"
+                    || m["method"] == "hexa/diagnosticsProgress")
+                    && m["params"]["uri"] == uri
+                    && m["params"]["version"] == version
+            });
+            if msg["method"] == "hexa/diagnosticsProgress" {
+                if msg["params"]["stage"] == "done" {
+                    return out;
+                }
+                continue;
+            }
+            out.push(msg["params"]["diagnostics"].as_array().unwrap().clone());
+        }
     }
 
     fn open(&mut self, uri: &str, text: &str) {
@@ -295,7 +312,10 @@ fn lsp_session_answers_what_an_editor_asks() {
     let items = r["result"].as_array().unwrap();
     let norm = items.iter().find(|i| i["label"] == "norm").expect("norm");
     assert_eq!(norm["detail"], "norm(vec2) -> real");
-    assert!(labels(&r).contains(&"behaviour".to_string()));
+    assert!(
+        !labels(&r).contains(&"behaviour".to_string()),
+        "no item keyword in an expression"
+    );
 
     // Document symbols: behaviours, guards, parameters, edges.
     let r = s.request(
@@ -676,16 +696,444 @@ fn lsp_an_edit_stops_the_analysis_of_the_text_it_replaces() {
         "textDocument/didChange",
         json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": bad}]}),
     );
-    let m = s.wait("diagnostics of the chain's edit", |m| {
-        m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uri
-    });
-    assert_eq!(
-        m["params"]["version"], 2,
-        "the replaced text's are never published: {m}"
+    // Before the edit's: at most the chain's front end (published at once), never its end.
+    let mut before = Vec::new();
+    let m = loop {
+        let m = s.wait("diagnostics of the chain's edit", |m| {
+            (m["method"] == "textDocument/publishDiagnostics"
+                || m["method"] == "hexa/diagnosticsProgress")
+                && m["params"]["uri"] == uri
+        });
+        if m["params"]["version"] == 2 && m["method"] == "textDocument/publishDiagnostics" {
+            break m;
+        }
+        before.push(m);
+    };
+    assert!(
+        before
+            .iter()
+            .all(|m| m["params"]["version"] == 1 && m["params"]["stage"] != "done"),
+        "the replaced text's analysis is never published: {before:?}"
     );
+    let published = |m: &&Value| m["method"] == "textDocument/publishDiagnostics";
+    assert!(before.iter().filter(published).count() <= 1, "{before:?}");
     let d = m["params"]["diagnostics"].as_array().unwrap();
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0]["code"], "type");
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), 0);
+}
+
+/// The text of `range` in `text` (one line).
+fn text_at<'t>(text: &'t str, range: &Value) -> &'t str {
+    let line = text
+        .lines()
+        .nth(range["start"]["line"].as_u64().unwrap() as usize)
+        .unwrap();
+    let col = |p: &Value| {
+        let units = p["character"].as_u64().unwrap() as usize;
+        (line.char_indices().map(|(i, _)| i))
+            .chain([line.len()])
+            .nth(units)
+            .unwrap()
+    };
+    &line[col(&range["start"])..col(&range["end"])]
+}
+
+#[test]
+fn lsp_references_rename_highlights_fixes_and_assists() {
+    let nav = std::fs::read_to_string(crate::at(
+        std::path::Path::new(root!()).join("automata/navigation.ha"),
+    ))
+    .unwrap();
+    let mut s = Session::start(&["--no-analysis"]);
+    let r = s.request("initialize", json!({"capabilities": {}}));
+    let caps = &r["result"]["capabilities"];
+    for cap in [
+        "referencesProvider",
+        "documentHighlightProvider",
+        "foldingRangeProvider",
+        "inlayHintProvider",
+    ] {
+        assert_eq!(caps[cap], true, "{cap}: {caps}");
+    }
+    assert_eq!(caps["renameProvider"]["prepareProvider"], true, "{caps}");
+    assert_eq!(
+        caps["codeActionProvider"]["codeActionKinds"],
+        json!(["quickfix"])
+    );
+    assert!(caps["signatureHelpProvider"]["triggerCharacters"].is_array());
+    s.notify("initialized", json!({}));
+    s.open(NAV_URI, &nav);
+    assert_eq!(s.diagnostics(NAV_URI, 1), Vec::<Value>::new());
+
+    // References of a behaviour, from a use: every one is the name, the declaration among them.
+    let (l, c) = find(&nav, "-> follow_cw", 0, 3);
+    let with = |decl: bool| {
+        json!({"textDocument": {"uri": NAV_URI},
+        "position": {"line": l, "character": c}, "context": {"includeDeclaration": decl}})
+    };
+    let r = s.request("textDocument/references", with(true));
+    let refs = r["result"].as_array().unwrap().clone();
+    assert!(refs.len() >= 5, "{refs:?}");
+    assert!(refs
+        .iter()
+        .all(|r| text_at(&nav, &r["range"]) == "follow_cw"));
+    let (dl, _) = find(&nav, "behaviour follow_cw", 0, 0);
+    assert!(refs.iter().any(|r| r["range"]["start"]["line"] == dl));
+    let r = s.request("textDocument/references", with(false));
+    assert_eq!(r["result"].as_array().unwrap().len(), refs.len() - 1);
+    // Highlights: the same uses, the declaration a write.
+    let r = s.request("textDocument/documentHighlight", at(NAV_URI, l, c));
+    let hl = r["result"].as_array().unwrap();
+    assert_eq!(hl.len(), refs.len());
+    assert_eq!(
+        hl.iter().filter(|h| h["kind"] == 3).count(),
+        1,
+        "one write: {hl:?}"
+    );
+
+    // Rename: refused on a built-in, and to a name that is taken, with the reason.
+    let (l, c) = find(&nav, "norm(", 0, 1);
+    let r = s.request("textDocument/prepareRename", at(NAV_URI, l, c));
+    assert_eq!(r["error"]["code"], -32803, "{r}");
+    assert!(r["error"]["message"]
+        .as_str()
+        .unwrap()
+        .contains("no declared name"));
+    let (l, c) = find(&nav, "e_ga)", 0, 1);
+    let r = s.request("textDocument/prepareRename", at(NAV_URI, l, c));
+    assert_eq!(r["result"]["placeholder"], "e_ga", "{r}");
+    let rename = |to: &str| {
+        json!({"textDocument": {"uri": NAV_URI}, "position": {"line": l, "character": c},
+            "newName": to})
+    };
+    let r = s.request("textDocument/rename", rename("e_oa"));
+    let why = r["error"]["message"].as_str().unwrap();
+    assert!(
+        why.contains("already declared (let `e_oa`, line 28)"),
+        "{why}"
+    );
+    let r = s.request("textDocument/rename", rename("norm"));
+    assert!(r["error"]["message"]
+        .as_str()
+        .unwrap()
+        .contains("built-in function"));
+    let r = s.request("textDocument/rename", rename("to_goal"));
+    let edits = r["result"]["changes"][NAV_URI].as_array().unwrap().clone();
+    let renamed = apply(&nav, &edits);
+    assert_eq!(renamed.matches("to_goal").count(), edits.len());
+    assert!(!renamed.contains("e_ga"));
+    s.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": NAV_URI, "version": 2}, "contentChanges": [{"text": renamed}]}),
+    );
+    assert_eq!(
+        s.diagnostics(NAV_URI, 2),
+        Vec::<Value>::new(),
+        "it checks as before"
+    );
+
+    // Nested symbols: the edges from a behaviour under it.
+    let r = s.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": NAV_URI}}),
+    );
+    let cw = (r["result"].as_array().unwrap().iter())
+        .find(|s| s["name"] == "follow_cw")
+        .unwrap()
+        .clone();
+    let children = cw["children"].as_array().unwrap();
+    assert!(children
+        .iter()
+        .all(|c| c["name"].as_str().unwrap().starts_with("follow_cw -> ")));
+    assert_eq!(children.len(), 2, "{cw}");
+
+    // Folding: the comment run above the inputs.
+    let r = s.request(
+        "textDocument/foldingRange",
+        json!({"textDocument": {"uri": NAV_URI}}),
+    );
+    let (l, _) = find(&renamed, "// Positions are within", 0, 0);
+    assert!(
+        (r["result"].as_array().unwrap().iter())
+            .any(|f| f["startLine"] == l && f["endLine"] == l + 2 && f["kind"] == "comment"),
+        "{r}"
+    );
+
+    // Signature help in a call, at its second argument.
+    let (l, c) = find(&renamed, "rotate(u_oa, -pi", 0, 14);
+    let r = s.request("textDocument/signatureHelp", at(NAV_URI, l, c));
+    let sig = &r["result"]["signatures"][0];
+    assert_eq!(sig["label"], "rotate(v: vec2, a: real) -> vec2", "{r}");
+    assert_eq!(r["result"]["activeParameter"], 1);
+    assert_eq!(sig["parameters"][1]["label"], json!([16, 23]));
+
+    // Inlay hints: a `let`'s type, an argument's name.
+    let lines = renamed.lines().count() as u32;
+    let r = s.request(
+        "textDocument/inlayHint",
+        json!({"textDocument": {"uri": NAV_URI},
+            "range": {"start": {"line": 0, "character": 0}, "end": {"line": lines, "character": 0}}}),
+    );
+    let hints = r["result"].as_array().unwrap();
+    let (l, c) = find(&renamed, "let to_goal", 0, 11);
+    assert!(
+        hints
+            .iter()
+            .any(|h| h["position"] == json!({"line": l, "character": c})
+                && h["label"] == ": vec2"
+                && h["kind"] == 1),
+        "{hints:?}"
+    );
+    assert!(hints.iter().any(|h| h["label"] == "a:" && h["kind"] == 2));
+
+    // Completion inside an expression: names and functions, no item keyword.
+    let (l, c) = find(&renamed, "lambda * rotate", 0, 0);
+    let r = s.request("textDocument/completion", at(NAV_URI, l, c));
+    let labels: Vec<&str> = (r["result"].as_array().unwrap().iter())
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    assert!(
+        labels.contains(&"lambda") && labels.contains(&"rotate"),
+        "{labels:?}"
+    );
+    assert!(
+        !labels.contains(&"param") && !labels.contains(&"automaton"),
+        "{labels:?}"
+    );
+    assert!(
+        !labels.contains(&"follow_cw"),
+        "no behaviour in an expression"
+    );
+
+    // The quick fix of a "did you mean": the diagnostic carries it, the code action applies it.
+    let uri = "file:///work/typo.ha";
+    let typo =
+        "automaton a\nparam speed = 1\nvar x: real = 0\nbehaviour b { der x = sped }\ninitial b\n";
+    s.open(uri, typo);
+    let d = s.diagnostics(uri, 1);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0]["data"]["replacement"], "speed");
+    let r = s.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": d[0]["range"],
+            "context": {"diagnostics": d}}),
+    );
+    let actions = r["result"].as_array().unwrap();
+    assert_eq!(actions.len(), 1, "{r}");
+    assert_eq!(actions[0]["title"], "replace `sped` with `speed`");
+    assert_eq!(actions[0]["kind"], "quickfix");
+    assert_eq!(actions[0]["isPreferred"], true);
+    let fixed = apply(typo, actions[0]["edit"]["changes"][uri].as_array().unwrap());
+    s.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    );
+    assert_eq!(s.diagnostics(uri, 2), Vec::<Value>::new());
+
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), 0);
+}
+
+#[test]
+fn lsp_the_overlap_warning_has_the_allow_fix() {
+    let mut s = Session::start(&["--time-budget", "60s"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    let uri = "file:///work/overlap.ha";
+    let text =
+        "automaton a\nvar x: real = 0\nbehaviour b { der x = 1 }\nbehaviour c { der x = -1 }\n\
+                initial b\nb -> c when x > 2\nb -> c when x > 1 and x < 3\nc -> b when x < 0\n";
+    s.open(uri, text);
+    let d = s.diagnostics(uri, 1);
+    let overlap: Vec<Value> = (d.iter())
+        .filter(|d| d["code"] == "overlapping-edges")
+        .cloned()
+        .collect();
+    assert_eq!(overlap.len(), 1, "{d:?}");
+    let r = s.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": overlap[0]["range"],
+            "context": {"diagnostics": overlap}}),
+    );
+    let actions = r["result"].as_array().unwrap();
+    assert_eq!(actions.len(), 1, "{r}");
+    let fixed = apply(text, actions[0]["edit"]["changes"][uri].as_array().unwrap());
+    assert!(
+        fixed.contains("initial b\nallow overlapping-edges\nb -> c when x > 2\n"),
+        "{fixed}"
+    );
+    s.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    );
+    let d = s.diagnostics(uri, 2);
+    assert!(
+        d.iter().all(|d| d["code"] != "overlapping-edges"),
+        "the overlap is allowed: {d:?}"
+    );
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), 0);
+}
+
+#[test]
+fn lsp_the_front_end_is_published_at_once_and_the_analysis_as_it_is_decided() {
+    // The front end warns of an unused parameter; the analysis finds an overlap (its edges'
+    // search) and then an instantaneous cycle (Zeno's search, later): three publications, in
+    // that order.
+    let mut s = Session::start(&["--time-budget", "60s"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    let uri = "file:///work/ball.ha";
+    let ball = "automaton ball\nparam g = 9.81\nparam e = 0.8\nparam unused_k = 1\n\
+                var h: real = 1\nvar v: real = 0\n\
+                behaviour fall { der h = v  der v = -g  invariant h >= 0 }\ninitial fall\n\
+                fall -> fall when h <= 0 and v < 0 do v := -e * v\n\
+                fall -> fall when h <= 0 do v := 0\n";
+    s.open(uri, ball);
+    let mut sequence = Vec::new();
+    loop {
+        let m = s.wait("the ball's diagnostics", |m| m["params"]["uri"] == uri);
+        if m["method"] == "hexa/diagnosticsProgress" {
+            let stage = m["params"]["stage"].as_str().unwrap().to_string();
+            sequence.push(format!("<{stage}>"));
+            if stage == "done" {
+                break;
+            }
+            continue;
+        }
+        let codes: Vec<&str> = (m["params"]["diagnostics"].as_array().unwrap().iter())
+            .map(|d| d["code"].as_str().unwrap())
+            .collect();
+        sequence.push(codes.join(" "));
+    }
+    assert_eq!(
+        sequence,
+        [
+            "unused",
+            "<front-end>",
+            "unused overlapping-edges",
+            "unused overlapping-edges instantaneous-cycle",
+            "<done>"
+        ],
+        "the front end's alone first, then each analysis's as it is decided"
+    );
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), 0);
+}
+
+#[test]
+fn lsp_a_chattering_finding_has_the_checked_band_of_check_suggest() {
+    let mut s = Session::start(&["--time-budget", "60s"]);
+    s.request("initialize", json!({"capabilities": {}}));
+    let uri = "file:///work/hard_switch.ha";
+    let text = std::fs::read_to_string(crate::at(
+        std::path::Path::new(root!()).join("examples/findings/hard_switch.ha"),
+    ))
+    .unwrap();
+    s.open(uri, &text);
+    let d = s.diagnostics(uri, 1);
+    let chatter: Vec<Value> = (d.iter())
+        .filter(|d| d["code"] == "chattering")
+        .cloned()
+        .collect();
+    assert_eq!(chatter.len(), 1, "{d:?}");
+    let r = s.request(
+        "textDocument/codeAction",
+        json!({"textDocument": {"uri": uri}, "range": chatter[0]["range"],
+            "context": {"diagnostics": chatter}}),
+    );
+    let actions = r["result"].as_array().unwrap();
+    let band = (actions.iter())
+        .find(|a| {
+            a["title"]
+                .as_str()
+                .unwrap()
+                .starts_with("add a hysteresis band (checked)")
+        })
+        .unwrap_or_else(|| panic!("{r}"));
+    let edits = band["edit"]["changes"][uri].as_array().unwrap();
+    assert_eq!(edits.len(), 2, "one per guard: {edits:?}");
+    // The edit is `hexa check --suggest`'s own: the same patched text.
+    let fixed = apply(&text, edits);
+    let (_dir, file) = crate::cli::temp_file("hard_switch.ha", text.as_bytes());
+    let out = tempfile::tempdir().unwrap();
+    let patched = out.path().join("patched.ha");
+    crate::cli::run(&["check", &file, "--suggest-write", patched.to_str().unwrap()]);
+    assert_eq!(fixed, std::fs::read_to_string(&patched).unwrap());
+    s.notify(
+        "textDocument/didChange",
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": fixed}]}),
+    );
+    let d = s.diagnostics(uri, 2);
+    assert!(d.iter().all(|d| d["code"] != "chattering"), "{d:?}");
+    let r = s.request("shutdown", Value::Null);
+    assert!(r["error"].is_null());
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_code(), 0);
+}
+
+#[test]
+fn lsp_workspace_symbols_come_from_the_open_and_the_workspaces_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().join("my work");
+    std::fs::create_dir_all(root.join("sub")).unwrap();
+    std::fs::create_dir_all(root.join("target")).unwrap();
+    let file = |name: &str, behaviour: &str| {
+        format!("automaton {name}\nvar x: real = 0\nbehaviour {behaviour} {{ der x = 1 }}\ninitial {behaviour}\n{behaviour} -> {behaviour} when x > 1 do x := 0\n")
+    };
+    std::fs::write(root.join("sub/a.ha"), file("a", "follow_wall")).unwrap();
+    std::fs::write(root.join("target/skipped.ha"), file("s", "follow_skipped")).unwrap();
+    std::fs::write(root.join("b.ha"), file("b", "rest")).unwrap();
+    let mut s = Session::start(&["--no-analysis"]);
+    let root_uri = format!("file://{}", root.display()).replace(' ', "%20");
+    let r = s.request(
+        "initialize",
+        json!({"capabilities": {}, "rootUri": root_uri}),
+    );
+    assert_eq!(r["result"]["capabilities"]["workspaceSymbolProvider"], true);
+    // An open document, whose text is not on disk.
+    s.open("file:///elsewhere/open.ha", &file("o", "follow_open"));
+    s.diagnostics("file:///elsewhere/open.ha", 1);
+    let r = s.request("workspace/symbol", json!({"query": "folw"}));
+    let mut found: Vec<(String, String)> = (r["result"].as_array().unwrap().iter())
+        .map(|s| {
+            let uri = s["location"]["uri"].as_str().unwrap();
+            let file = uri.rsplit('/').next().unwrap().to_string();
+            (s["name"].as_str().unwrap().to_string(), file)
+        })
+        .collect();
+    found.sort();
+    let mut want: Vec<(String, String)> = [
+        ("follow_open", "open.ha"),
+        ("follow_open -> follow_open", "open.ha"),
+        ("follow_wall", "a.ha"),
+        ("follow_wall -> follow_wall", "a.ha"),
+    ]
+    .iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect();
+    want.sort();
+    assert_eq!(found, want, "not `target/`'s: {r}");
+    // The location is the file's, percent-escaped, and the range is the name's.
+    let wall = (r["result"].as_array().unwrap().iter())
+        .find(|s| s["name"] == "follow_wall")
+        .unwrap();
+    assert!(wall["location"]["uri"]
+        .as_str()
+        .unwrap()
+        .ends_with("/my%20work/sub/a.ha"));
+    assert_eq!(
+        wall["location"]["range"]["start"],
+        json!({"line": 2, "character": 10})
+    );
     let r = s.request("shutdown", Value::Null);
     assert!(r["error"].is_null());
     s.notify("exit", Value::Null);

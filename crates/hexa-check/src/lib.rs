@@ -228,7 +228,13 @@ pub fn analyse_as_decided(
     while !best.effort.cut_short && best.has_open_searches() && budget < MAX_ROUND_BUDGET {
         budget = budget.saturating_mul(4).min(MAX_ROUND_BUDGET);
         rounds += 1;
-        let next = round(model, &code, &Options { budget, ..*options }, stop, &mut |_| {});
+        let next = round(
+            model,
+            &code,
+            &Options { budget, ..*options },
+            stop,
+            &mut |_| {},
+        );
         if next.effort.cut_short {
             break;
         }

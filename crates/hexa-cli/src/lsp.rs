@@ -2,20 +2,21 @@
 //! rust-analyzer's `lsp-server` and `lsp-types`). The answers come from `hexa::ide`; here are
 //! the protocol and the threads: a reader that frames messages and answers what is not JSON-RPC
 //! with an error instead of ending, the message loop, and the checker's worker, which runs the
-//! diagnostics of the newest text of each document off the loop and never publishes those of a
-//! text an edit has replaced.
+//! diagnostics of the newest text of each document off the loop, publishes them as they are
+//! decided, and never publishes those of a text an edit has replaced.
 
 use super::Exit;
 use clap::Args;
 use crossbeam_channel::{Receiver, Sender};
-use hexa::ide::{self, CompletionKind, Document, Highlight, Lines, SymbolKind};
+use hexa::ide::{self, Access, CompletionKind, Document, Highlight, Lines, SymbolKind};
 use hexa_core::sema::DeclKind;
-use hexa_diag::{Diagnostic as Finding, Severity};
+use hexa_diag::{Code, Diagnostic as Finding, Severity};
 use hexa_syntax::ast::Span;
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
 use lsp_types as lsp;
 use std::collections::HashMap;
 use std::io::{BufRead, Read, Write};
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -23,7 +24,7 @@ use std::time::Duration;
 /// Run a language server on stdin and stdout, for an editor.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "The editor starts it; it speaks the Language Server Protocol over stdio: diagnostics as you type (those of `hexa check --time-budget T`, the analysis off the message loop), hover, go to definition, completion, document symbols, semantic tokens and formatting (`hexa fmt`'s layout). README \"Editors\" has the set-up for VS Code, Neovim and Helix.\n\nExamples:\n  hexa lsp\n  hexa lsp --time-budget 500ms\n  hexa lsp --no-analysis\n\nExit codes: 0 after `shutdown` and `exit`, 1 when the input ends or `exit` comes without `shutdown`."
+    after_help = "The editor starts it; it speaks the Language Server Protocol over stdio: diagnostics as you type (those of `hexa check --time-budget T`: the front end's at once, the analysis's as it decides them, off the message loop), quick fixes, hover, go to definition, references, highlights, rename, completion, signature help, inlay hints, folding, document symbols, semantic tokens and formatting (`hexa fmt`'s layout). README \"Editors\" has the set-up for VS Code, Neovim and Helix.\n\nExamples:\n  hexa lsp\n  hexa lsp --time-budget 500ms\n  hexa lsp --no-analysis\n\nExit codes: 0 after `shutdown` and `exit`, 1 when the input ends or `exit` comes without `shutdown`."
 )]
 pub struct LspArgs {
     /// The analysis of each edit may take up to this time (`2s`, `500ms`), at `hexa check`'s
@@ -378,14 +379,30 @@ fn current(versions: &Versions, uri: &lsp::Uri, version: i32) -> bool {
         .unwrap_or(false)
 }
 
+/// The notification that tells a client how far the diagnostics of a version are: `stage` is
+/// `front-end` once the front end's are published (the analysis, if any, runs from then on)
+/// and `done` once the last are; a text an edit replaced gets no `done`.
+const PROGRESS: &str = "hexa/diagnosticsProgress";
+
 /// The checker's worker: takes the newest job of each document (the older ones waiting are
-/// dropped), runs the diagnostics, and publishes them if no edit came meanwhile.
+/// dropped), and publishes its diagnostics as they are decided (`ide::diagnostics_as_decided`):
+/// the front end's at once, then the analysis's as it goes, each only while no edit came
+/// meanwhile.
 fn check_worker(
     jobs: Receiver<Job>,
     out: Sender<Notification>,
     versions: Versions,
     budget: Option<Duration>,
 ) {
+    let publish = |uri: &lsp::Uri, version: Option<i32>, diagnostics| {
+        let params = lsp::PublishDiagnosticsParams {
+            uri: uri.clone(),
+            diagnostics,
+            version,
+        };
+        let n = Notification::new("textDocument/publishDiagnostics".into(), params);
+        out.send(n).is_ok()
+    };
     while let Ok(first) = jobs.recv() {
         let mut newest: Vec<Job> = vec![first];
         for job in jobs.try_iter() {
@@ -393,37 +410,73 @@ fn check_worker(
             newest.push(job);
         }
         for job in newest {
-            let diagnostics = match &job.text {
-                None => Vec::new(),
-                Some(text) => {
-                    if !current(&versions, &job.uri, job.version) {
-                        continue;
-                    }
-                    let findings = std::panic::catch_unwind(|| {
-                        ide::diagnostics(text, budget, Some(&job.stale))
-                    })
-                    .unwrap_or_default();
-                    let lines = Lines::new(text);
-                    findings
-                        .iter()
-                        .map(|d| diagnostic(&job.uri, text, &lines, d))
-                        .collect()
+            let Some(text) = &job.text else {
+                if !publish(&job.uri, None, Vec::new()) {
+                    return;
                 }
+                continue;
             };
-            if job.text.is_some() && !current(&versions, &job.uri, job.version) {
+            if !current(&versions, &job.uri, job.version) {
                 continue;
             }
-            let params = lsp::PublishDiagnosticsParams {
-                uri: job.uri,
-                diagnostics,
-                version: job.text.is_some().then_some(job.version),
-            };
-            let n = Notification::new("textDocument/publishDiagnostics".into(), params);
-            if out.send(n).is_err() {
+            let lines = Lines::new(text);
+            let mut open = true;
+            // What was published last for this text: the same again is not sent.
+            let mut last: Option<(Vec<Finding>, Vec<ide::Band>)> = None;
+            let run = std::panic::AssertUnwindSafe(|| {
+                let report = &mut |stage, found: &[Finding], bands: &[ide::Band]| {
+                    if !open || !current(&versions, &job.uri, job.version) {
+                        return;
+                    }
+                    let now = (found.to_vec(), bands.to_vec());
+                    if last.as_ref() != Some(&now) {
+                        let diagnostics = (found.iter())
+                            .map(|d| {
+                                let mut lsp = diagnostic(&job.uri, text, &lines, d);
+                                let band = bands
+                                    .iter()
+                                    .find(|b| d.code == Code::Chattering && b.span == d.span);
+                                if let Some(b) = band {
+                                    lsp.data = Some(band_data(text, &lines, b));
+                                }
+                                lsp
+                            })
+                            .collect();
+                        last = Some(now);
+                        open = publish(&job.uri, Some(job.version), diagnostics);
+                    }
+                    let stage = match stage {
+                        ide::Stage::FrontEnd => "front-end",
+                        ide::Stage::Analysis => return,
+                        ide::Stage::Done => "done",
+                    };
+                    let n = Notification::new(
+                        PROGRESS.into(),
+                        serde_json::json!({"uri": job.uri.as_str(), "version": job.version,
+                            "stage": stage}),
+                    );
+                    open = open && out.send(n).is_ok();
+                };
+                ide::diagnostics_as_decided(text, budget, Some(&job.stale), report)
+            });
+            let _ = std::panic::catch_unwind(run);
+            if !open {
                 return;
             }
         }
     }
+}
+
+/// A chattering finding's checked band, as its diagnostic's `data`: the code action's title
+/// and edits.
+fn band_data(text: &str, lines: &Lines, b: &ide::Band) -> serde_json::Value {
+    let edits: Vec<lsp::TextEdit> = (b.edits.iter())
+        .map(|(s, t)| lsp::TextEdit {
+            range: range(text, lines, *s),
+            new_text: t.clone(),
+        })
+        .collect();
+    serde_json::json!({"band": {"title": b.title, "edits": edits}})
 }
 
 fn range(text: &str, lines: &Lines, span: Span) -> lsp::Range {
@@ -472,6 +525,8 @@ fn diagnostic(uri: &lsp::Uri, text: &str, lines: &Lines, d: &Finding) -> lsp::Di
         source: Some("hexa".into()),
         message,
         related_information: (!related.is_empty()).then_some(related),
+        // What the code action of a "did you mean" puts in place of the range.
+        data: (d.replacement.as_ref()).map(|r| serde_json::json!({ "replacement": r })),
         ..Default::default()
     }
 }
@@ -542,6 +597,26 @@ fn capabilities() -> lsp::ServerCapabilities {
             ..Default::default()
         }),
         document_symbol_provider: Some(lsp::OneOf::Left(true)),
+        references_provider: Some(lsp::OneOf::Left(true)),
+        folding_range_provider: Some(lsp::FoldingRangeProviderCapability::Simple(true)),
+        signature_help_provider: Some(lsp::SignatureHelpOptions {
+            trigger_characters: Some(vec!["(".into(), ",".into()]),
+            retrigger_characters: None,
+            work_done_progress_options: Default::default(),
+        }),
+        inlay_hint_provider: Some(lsp::OneOf::Left(true)),
+        workspace_symbol_provider: Some(lsp::OneOf::Left(true)),
+        document_highlight_provider: Some(lsp::OneOf::Left(true)),
+        rename_provider: Some(lsp::OneOf::Right(lsp::RenameOptions {
+            prepare_provider: Some(true),
+            work_done_progress_options: Default::default(),
+        })),
+        code_action_provider: Some(lsp::CodeActionProviderCapability::Options(
+            lsp::CodeActionOptions {
+                code_action_kinds: Some(vec![lsp::CodeActionKind::QUICKFIX]),
+                ..Default::default()
+            },
+        )),
         document_formatting_provider: Some(lsp::OneOf::Left(true)),
         semantic_tokens_provider: Some(
             lsp::SemanticTokensServerCapabilities::SemanticTokensOptions(
@@ -591,6 +666,8 @@ struct Server {
     published: Receiver<Notification>,
     initialized: bool,
     shut_down: bool,
+    /// The workspace's folders, whose `.ha` files `workspace/symbol` reads.
+    roots: Vec<PathBuf>,
 }
 
 impl Server {
@@ -609,6 +686,7 @@ impl Server {
             published,
             initialized: false,
             shut_down: false,
+            roots: Vec::new(),
         }
     }
 
@@ -658,6 +736,7 @@ impl Server {
                 ))
             } else {
                 self.initialized = true;
+                self.roots = workspace_roots(&req.params);
                 Ok(serde_json::json!({
                     "capabilities": capabilities(),
                     "serverInfo": {"name": "hexa", "version": env!("CARGO_PKG_VERSION")},
@@ -676,6 +755,18 @@ impl Server {
         } else if req.method == "shutdown" {
             self.shut_down = true;
             Ok(serde_json::Value::Null)
+        } else if req.method == "workspace/symbol" {
+            serde_json::from_value::<lsp::WorkspaceSymbolParams>(req.params)
+                .map_err(|e| {
+                    Refusal::new(
+                        ErrorCode::InvalidParams,
+                        format!("bad parameters for `workspace/symbol`: {e}"),
+                    )
+                })
+                .and_then(|p| {
+                    serde_json::to_value(workspace_symbols(&self.documents, &self.roots, &p.query))
+                        .map_err(|e| Refusal::new(ErrorCode::InternalError, e.to_string()))
+                })
         } else {
             let documents = &self.documents;
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(documents, req)))
@@ -771,6 +862,167 @@ impl Server {
     }
 }
 
+/// The folders of the workspace an `initialize` names: its `workspaceFolders`, else its
+/// `rootUri`, else its `rootPath`; `file:` URIs only.
+fn workspace_roots(params: &serde_json::Value) -> Vec<PathBuf> {
+    let folders = params["workspaceFolders"].as_array();
+    let uris: Vec<&str> = match folders {
+        Some(f) => f.iter().filter_map(|f| f["uri"].as_str()).collect(),
+        None => params["rootUri"].as_str().into_iter().collect(),
+    };
+    let mut roots: Vec<PathBuf> = uris.into_iter().filter_map(file_path).collect();
+    if roots.is_empty() {
+        roots.extend(params["rootPath"].as_str().map(PathBuf::from));
+    }
+    roots
+}
+
+/// The path of a `file:` URI (`file:///a%20b/c.ha` is `/a b/c.ha`).
+fn file_path(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file://")?;
+    let bytes = rest.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let hex = |b: u8| (b as char).to_digit(16);
+        match (
+            bytes[i],
+            bytes.get(i + 1).copied().and_then(hex),
+            bytes.get(i + 2).copied().and_then(hex),
+        ) {
+            (b'%', Some(h), Some(l)) => {
+                out.push((h * 16 + l) as u8);
+                i += 3;
+            }
+            (b, _, _) => {
+                out.push(b);
+                i += 1;
+            }
+        }
+    }
+    String::from_utf8(out).ok().map(PathBuf::from)
+}
+
+/// The `file:` URI of an absolute path, its bytes outside the unreserved ones and `/` escaped.
+fn file_uri(path: &Path) -> Option<lsp::Uri> {
+    let mut out = String::from("file://");
+    for b in path.to_str()?.bytes() {
+        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out.parse().ok()
+}
+
+/// The most `.ha` files `workspace/symbol` reads in the workspace's folders, and how deep it
+/// looks: a bound on the time one query takes.
+const MAX_WORKSPACE_FILES: usize = 2000;
+const MAX_WORKSPACE_DEPTH: usize = 8;
+
+/// The `.ha` files under `dir`, to `MAX_WORKSPACE_DEPTH` and `MAX_WORKSPACE_FILES`, in name
+/// order; hidden folders, `target` and `node_modules` are skipped, and what cannot be read is.
+fn ha_files(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    entries.sort();
+    for path in entries {
+        if out.len() >= MAX_WORKSPACE_FILES {
+            return;
+        }
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        if path.is_dir() {
+            let skipped = name.starts_with('.') || name == "target" || name == "node_modules";
+            if !skipped && depth < MAX_WORKSPACE_DEPTH {
+                ha_files(&path, depth + 1, out);
+            }
+        } else if name.ends_with(".ha") {
+            out.push(path);
+        }
+    }
+}
+
+/// The symbols of the open documents and of the workspace's other `.ha` files whose name holds
+/// `query`'s characters in order (any case), the edges under a behaviour included.
+fn workspace_symbols(
+    documents: &HashMap<String, Open>,
+    roots: &[PathBuf],
+    query: &str,
+) -> Vec<lsp::WorkspaceSymbol> {
+    let query: Vec<char> = query.to_lowercase().chars().collect();
+    let matches = |name: &str| {
+        let mut q = query.iter().peekable();
+        for c in name.to_lowercase().chars() {
+            if q.peek() == Some(&&c) {
+                q.next();
+            }
+        }
+        q.peek().is_none()
+    };
+    let mut out = Vec::new();
+    let mut add = |uri: &lsp::Uri, doc: &Document, file: &str| {
+        let mut stack: Vec<(ide::Symbol, Option<String>)> =
+            doc.symbols().into_iter().map(|s| (s, None)).collect();
+        while let Some((s, container)) = stack.pop() {
+            if matches(&s.name) {
+                let (line, character) = doc.position(s.name_span.start as usize);
+                let (end_line, end_character) = doc.position(s.name_span.end as usize);
+                out.push(lsp::WorkspaceSymbol {
+                    name: s.name.clone(),
+                    kind: symbol_kind(s.kind),
+                    tags: None,
+                    container_name: Some(container.clone().unwrap_or_else(|| file.to_string())),
+                    location: lsp::OneOf::Left(lsp::Location {
+                        uri: uri.clone(),
+                        range: lsp::Range {
+                            start: lsp::Position { line, character },
+                            end: lsp::Position {
+                                line: end_line,
+                                character: end_character,
+                            },
+                        },
+                    }),
+                    data: None,
+                });
+            }
+            let name = s.name.clone();
+            stack.extend(s.children.into_iter().map(|c| (c, Some(name.clone()))));
+        }
+    };
+    for (k, open) in documents {
+        if let Ok(uri) = k.parse::<lsp::Uri>() {
+            let file = k.rsplit('/').next().unwrap_or(k).to_string();
+            add(&uri, &open.doc, &file);
+        }
+    }
+    let mut files = Vec::new();
+    for root in roots {
+        ha_files(root, 0, &mut files);
+    }
+    for path in files {
+        let Some(uri) = file_uri(&path) else { continue };
+        if documents.contains_key(&key(&uri)) {
+            continue;
+        }
+        let Ok(text) = super::input::read_source(&path) else {
+            continue;
+        };
+        let file = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("")
+            .to_string();
+        let doc = std::panic::catch_unwind(|| Document::new(text));
+        if let Ok(doc) = doc {
+            add(&uri, &doc, &file);
+        }
+    }
+    out
+}
+
 /// The answer to a request about a document.
 fn answer(documents: &HashMap<String, Open>, req: Request) -> Result<serde_json::Value, Refusal> {
     fn params<P: serde::de::DeserializeOwned>(req: Request) -> Result<P, Refusal> {
@@ -857,22 +1109,99 @@ fn answer(documents: &HashMap<String, Open>, req: Request) -> Result<serde_json:
         "textDocument/documentSymbol" => {
             let p: lsp::DocumentSymbolParams = params(req)?;
             let doc = &open(&p.text_document.uri)?.doc;
-            #[allow(deprecated)]
-            let symbols: Vec<lsp::DocumentSymbol> = doc
-                .symbols()
-                .into_iter()
-                .map(|s| lsp::DocumentSymbol {
+            fn nested(s: ide::Symbol, range: &dyn Fn(Span) -> lsp::Range) -> lsp::DocumentSymbol {
+                #[allow(deprecated)]
+                lsp::DocumentSymbol {
                     name: s.name,
                     detail: s.detail,
                     kind: symbol_kind(s.kind),
                     tags: None,
                     deprecated: None,
-                    range: span_range(doc, s.span),
-                    selection_range: span_range(doc, s.name_span),
-                    children: None,
-                })
+                    range: range(s.span),
+                    selection_range: range(s.name_span),
+                    children: (!s.children.is_empty())
+                        .then(|| (s.children.into_iter()).map(|c| nested(c, range)).collect()),
+                }
+            }
+            let range = |s: Span| span_range(doc, s);
+            let symbols: Vec<lsp::DocumentSymbol> = (doc.symbols().into_iter())
+                .map(|s| nested(s, &range))
                 .collect();
             json(lsp::DocumentSymbolResponse::Nested(symbols))
+        }
+        "textDocument/foldingRange" => {
+            let p: lsp::FoldingRangeParams = params(req)?;
+            let doc = &open(&p.text_document.uri)?.doc;
+            let folds: Vec<lsp::FoldingRange> = (doc.folds().into_iter())
+                .map(|f| lsp::FoldingRange {
+                    start_line: doc.position(f.span.start as usize).0,
+                    end_line: doc.position(f.span.end as usize).0,
+                    kind: Some(if f.comment {
+                        lsp::FoldingRangeKind::Comment
+                    } else {
+                        lsp::FoldingRangeKind::Region
+                    }),
+                    ..Default::default()
+                })
+                .collect();
+            json(folds)
+        }
+        "textDocument/signatureHelp" => {
+            let p: lsp::SignatureHelpParams = params(req)?;
+            let tp = p.text_document_position_params;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            json(doc.signature_help(at(doc, tp.position)).map(|s| {
+                // Parameter labels as UTF-16 offsets into the label, as the protocol counts.
+                let utf16 = |b: usize| s.label[..b].encode_utf16().count() as u32;
+                lsp::SignatureHelp {
+                    signatures: vec![lsp::SignatureInformation {
+                        documentation: s.documentation.clone().map(|d| {
+                            lsp::Documentation::MarkupContent(lsp::MarkupContent {
+                                kind: lsp::MarkupKind::Markdown,
+                                value: d,
+                            })
+                        }),
+                        parameters: Some(
+                            (s.parameters.iter())
+                                .map(|&(a, b)| lsp::ParameterInformation {
+                                    label: lsp::ParameterLabel::LabelOffsets([utf16(a), utf16(b)]),
+                                    documentation: None,
+                                })
+                                .collect(),
+                        ),
+                        active_parameter: Some(s.active as u32),
+                        label: s.label.clone(),
+                    }],
+                    active_signature: Some(0),
+                    active_parameter: Some(s.active as u32),
+                }
+            }))
+        }
+        "textDocument/inlayHint" => {
+            let p: lsp::InlayHintParams = params(req)?;
+            let doc = &open(&p.text_document.uri)?.doc;
+            let range = Span::new(at(doc, p.range.start), at(doc, p.range.end));
+            let hints: Vec<lsp::InlayHint> = (doc.inlays(range).into_iter())
+                .map(|h| {
+                    let (line, character) = doc.position(h.offset);
+                    let parameter = h.kind == ide::InlayKind::Parameter;
+                    lsp::InlayHint {
+                        position: lsp::Position { line, character },
+                        label: lsp::InlayHintLabel::String(h.label),
+                        kind: Some(if parameter {
+                            lsp::InlayHintKind::PARAMETER
+                        } else {
+                            lsp::InlayHintKind::TYPE
+                        }),
+                        text_edits: None,
+                        tooltip: None,
+                        padding_left: None,
+                        padding_right: Some(parameter),
+                        data: None,
+                    }
+                })
+                .collect();
+            json(hints)
         }
         "textDocument/semanticTokens/full" => {
             let p: lsp::SemanticTokensParams = params(req)?;
@@ -912,6 +1241,130 @@ fn answer(documents: &HashMap<String, Open>, req: Request) -> Result<serde_json:
                 .into_iter()
                 .collect();
             json(edits)
+        }
+        "textDocument/references" => {
+            let p: lsp::ReferenceParams = params(req)?;
+            let tp = p.text_document_position;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            let uri = &tp.text_document.uri;
+            json(doc.uses(at(doc, tp.position)).map(|u| {
+                (u.uses.into_iter())
+                    .filter(|u| p.context.include_declaration || u.access != Access::Declaration)
+                    .map(|u| lsp::Location {
+                        uri: uri.clone(),
+                        range: span_range(doc, u.span),
+                    })
+                    .collect::<Vec<_>>()
+            }))
+        }
+        "textDocument/documentHighlight" => {
+            let p: lsp::DocumentHighlightParams = params(req)?;
+            let tp = p.text_document_position_params;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            json(doc.uses(at(doc, tp.position)).map(|u| {
+                (u.uses.into_iter())
+                    .map(|u| lsp::DocumentHighlight {
+                        range: span_range(doc, u.span),
+                        kind: Some(match u.access {
+                            Access::Declaration | Access::Write => {
+                                lsp::DocumentHighlightKind::WRITE
+                            }
+                            Access::Read => lsp::DocumentHighlightKind::READ,
+                        }),
+                    })
+                    .collect::<Vec<_>>()
+            }))
+        }
+        "textDocument/prepareRename" => {
+            let tp: lsp::TextDocumentPositionParams = params(req)?;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            let span = doc
+                .prepare_rename(at(doc, tp.position))
+                .map_err(|e| Refusal::new(ErrorCode::RequestFailed, e.to_string()))?;
+            json(lsp::PrepareRenameResponse::RangeWithPlaceholder {
+                range: span_range(doc, span),
+                placeholder: doc.text()[span.range()].to_string(),
+            })
+        }
+        "textDocument/rename" => {
+            let p: lsp::RenameParams = params(req)?;
+            let tp = p.text_document_position;
+            let doc = &open(&tp.text_document.uri)?.doc;
+            let spans = doc
+                .rename(at(doc, tp.position), &p.new_name)
+                .map_err(|e| Refusal::new(ErrorCode::RequestFailed, e.to_string()))?;
+            let edits = (spans.into_iter())
+                .map(|s| lsp::TextEdit {
+                    range: span_range(doc, s),
+                    new_text: p.new_name.clone(),
+                })
+                .collect();
+            json(lsp::WorkspaceEdit {
+                changes: Some(HashMap::from([(tp.text_document.uri, edits)])),
+                ..Default::default()
+            })
+        }
+        "textDocument/codeAction" => {
+            let p: lsp::CodeActionParams = params(req)?;
+            let uri = p.text_document.uri;
+            let doc = &open(&uri)?.doc;
+            let wanted = p.context.only.as_ref().is_none_or(|only| {
+                only.iter().any(|k| {
+                    lsp::CodeActionKind::QUICKFIX
+                        .as_str()
+                        .starts_with(k.as_str())
+                })
+            });
+            let mut actions = Vec::new();
+            for d in p.context.diagnostics.iter().filter(|_| wanted) {
+                let Some(lsp::NumberOrString::String(code)) = &d.code else {
+                    continue;
+                };
+                let Ok(code) = code.parse::<Code>() else {
+                    continue;
+                };
+                let span = Span::new(at(doc, d.range.start), at(doc, d.range.end));
+                let replacement = (d.data.as_ref()).and_then(|v| v["replacement"].as_str());
+                let band = (d.data.as_ref()).map(|v| &v["band"]);
+                let band_edits = band.and_then(|b| {
+                    serde_json::from_value::<Vec<lsp::TextEdit>>(b["edits"].clone()).ok()
+                });
+                if let (Some(edits), Some(title)) =
+                    (band_edits, band.and_then(|b| b["title"].as_str()))
+                {
+                    actions.push(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
+                        title: title.to_string(),
+                        kind: Some(lsp::CodeActionKind::QUICKFIX),
+                        diagnostics: Some(vec![d.clone()]),
+                        edit: Some(lsp::WorkspaceEdit {
+                            changes: Some(HashMap::from([(uri.clone(), edits)])),
+                            ..Default::default()
+                        }),
+                        is_preferred: Some(true),
+                        ..Default::default()
+                    }));
+                }
+                for fix in doc.fixes(code, span, replacement) {
+                    let edits = (fix.edits.into_iter())
+                        .map(|(s, new_text)| lsp::TextEdit {
+                            range: span_range(doc, s),
+                            new_text,
+                        })
+                        .collect();
+                    actions.push(lsp::CodeActionOrCommand::CodeAction(lsp::CodeAction {
+                        title: fix.title,
+                        kind: Some(lsp::CodeActionKind::QUICKFIX),
+                        diagnostics: Some(vec![d.clone()]),
+                        edit: Some(lsp::WorkspaceEdit {
+                            changes: Some(HashMap::from([(uri.clone(), edits)])),
+                            ..Default::default()
+                        }),
+                        is_preferred: Some(fix.preferred),
+                        ..Default::default()
+                    }));
+                }
+            }
+            json(actions)
         }
         other => Err(Refusal::new(
             ErrorCode::MethodNotFound,
