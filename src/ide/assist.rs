@@ -66,10 +66,11 @@ impl Document {
         while !self.text.is_char_boundary(offset) {
             offset -= 1;
         }
+        // Whether byte `i` is in a comment or a string (the pieces are in order and apart).
         let in_text = |i: usize| {
-            self.pieces
-                .iter()
-                .any(|p| matches!(p.lex, Lex::Comment | Lex::String) && p.start <= i && i < p.end)
+            let k = self.pieces.partition_point(|p| p.end <= i);
+            (self.pieces.get(k))
+                .is_some_and(|p| matches!(p.lex, Lex::Comment | Lex::String) && p.start <= i)
         };
         let bytes = self.text.as_bytes();
         let (mut depth, mut commas) = (0usize, 0usize);
@@ -199,8 +200,8 @@ impl Document {
         };
         let mut out = vec![skip(open + 1)];
         let mut depth = 0usize;
-        for i in open + 1..bytes.len() {
-            match bytes[i] {
+        for (i, &b) in bytes.iter().enumerate().skip(open + 1) {
+            match b {
                 b'(' | b'[' => depth += 1,
                 b')' | b']' if depth == 0 => {
                     if out.last() == Some(&i) {
@@ -210,7 +211,8 @@ impl Document {
                 }
                 b')' | b']' => depth -= 1,
                 b',' if depth == 0 => out.push(skip(i + 1)),
-                b'\n' if self.text[..i].ends_with('{') => return Vec::new(),
+                // A call does not reach past its item's braces.
+                b'{' | b'}' => return Vec::new(),
                 _ => {}
             }
         }

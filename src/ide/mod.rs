@@ -69,6 +69,9 @@ pub struct Band {
     pub edits: Vec<(Span, String)>,
 }
 
+/// What [`diagnostics_as_decided`] tells: how far it is, the findings so far, the bands.
+pub type Report<'a> = dyn FnMut(Stage, &[Diagnostic], &[Band]) + 'a;
+
 /// The findings of [`diagnostics`] as they are decided: `report` is told the front end's at
 /// once, then, while the analysis runs, the front end's and the analysis's so far after each
 /// of its analyses and rounds that changes them (in span order), and last all of them, with
@@ -79,7 +82,7 @@ pub fn diagnostics_as_decided(
     text: &str,
     time_budget: Option<Duration>,
     cancel: Option<&AtomicBool>,
-    report: &mut dyn FnMut(Stage, &[Diagnostic], &[Band]),
+    report: &mut Report<'_>,
 ) {
     let started = Instant::now();
     let request = Request {
@@ -1313,6 +1316,46 @@ mod tests {
             doc.highlights();
             doc.symbols();
         }
+    }
+
+    #[test]
+    fn the_diagnostics_come_as_decided_and_end_as_the_checks() {
+        let text = "automaton ball\nparam g = 9.81\nparam unused_k = 1\nvar h: real = 1\nvar v: real = 0\n\
+                    behaviour fall { der h = v  der v = -g }\ninitial fall\n\
+                    fall -> fall when h <= 0 and v < 0 do v := -0.8 * v\n\
+                    fall -> fall when h <= 0 do v := 0\n";
+        // Round 1 decides every finding here; the rounds after it, to the budget, none.
+        let mut stages = Vec::new();
+        let mut last = Vec::new();
+        diagnostics_as_decided(text, Some(Duration::from_secs(10)), None, &mut |s, d, _| {
+            stages.push(s);
+            last = d.to_vec();
+        });
+        assert_eq!(stages[0], Stage::FrontEnd);
+        assert_eq!(stages.last(), Some(&Stage::Done));
+        assert!(
+            stages.iter().filter(|s| **s == Stage::Analysis).count() >= 2,
+            "{stages:?}"
+        );
+        // The end is `hexa check`'s: the front end, then the analysis step.
+        let mut loaded = hexa_core::load(text, &[], hexa_sim::ports::hexapod());
+        let options = hexa_check::Options {
+            time_budget: Some(Duration::from_secs(10)),
+            ..Default::default()
+        };
+        hexa_check::extend(&mut loaded, &options);
+        let codes = |d: &[Diagnostic]| d.iter().map(|d| (d.code, d.span)).collect::<Vec<_>>();
+        assert_eq!(codes(&last), codes(&loaded.diagnostics));
+        // A cancelled analysis reports the front end's, and nothing after.
+        let cancel = AtomicBool::new(true);
+        let mut stages = Vec::new();
+        diagnostics_as_decided(
+            text,
+            Some(Duration::from_secs(10)),
+            Some(&cancel),
+            &mut |s, _, _| stages.push(s),
+        );
+        assert_eq!(stages, [Stage::FrontEnd]);
     }
 
     #[test]

@@ -987,7 +987,7 @@ fn lsp_the_front_end_is_published_at_once_and_the_analysis_as_it_is_decided() {
     // The front end warns of an unused parameter; the analysis finds an overlap (its edges'
     // search) and then an instantaneous cycle (Zeno's search, later): three publications, in
     // that order.
-    let mut s = Session::start(&["--time-budget", "60s"]);
+    let mut s = Session::start(&["--time-budget", "10s"]);
     s.request("initialize", json!({"capabilities": {}}));
     let uri = "file:///work/ball.ha";
     let ball = "automaton ball\nparam g = 9.81\nparam e = 0.8\nparam unused_k = 1\n\

@@ -877,7 +877,7 @@ fn workspace_roots(params: &serde_json::Value) -> Vec<PathBuf> {
     roots
 }
 
-/// The path of a `file:` URI (`file:///a%20b/c.ha` is `/a b/c.ha`).
+/// The path of a `file:` URI, its `%XX` escapes decoded.
 fn file_path(uri: &str) -> Option<PathBuf> {
     let rest = uri.strip_prefix("file://")?;
     let bytes = rest.as_bytes();
