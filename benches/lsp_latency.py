@@ -8,8 +8,11 @@ Opens FILE in `HEXA lsp` and makes EDITS edits, one at a time (a blank appended,
 version each), and for each measures the wall time from sending the edit to (a) the first
 publication of its diagnostics, the front end's, and (b) the server's `done` for that version
 (`hexa/diagnosticsProgress`): the whole analysis, which is when the diagnostics came before
-the front end's were published at once (the baseline, in the same run). Prints the median and
-the spread of both, their ratio, and the CPU time (rusage) of the server over the run.
+the front end's were published at once (the baseline, in the same run). Then EDITS pairs of
+edits 200 ms apart, the second during the first's analysis, and the time to the second's front
+end (the analysis stopped first). Prints
+the median and the spread of each, the ratio of the first two, and the CPU time (rusage) of
+the server over the run.
 """
 import json
 import os
@@ -77,6 +80,23 @@ for v in range(2, edits + 2):
     f, d = until_done(v)
     front.append(f)
     done.append(d)
+# An edit during an analysis: the one running must stop before the new text's front end.
+during = []
+for v in range(edits + 2, 2 * edits + 2):
+    text += " "
+    send({"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
+        "textDocument": {"uri": uri, "version": v}, "contentChanges": [{"text": text}]}})
+    while True:
+        m = receive()
+        p = m.get("params") or {}
+        if p.get("version") == v and p.get("stage") == "front-end":
+            break
+    time.sleep(0.2)
+    text += " "
+    send({"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
+        "textDocument": {"uri": uri, "version": v + edits}, "contentChanges": [{"text": text}]}})
+    f, _ = until_done(v + edits)
+    during.append(f)
 send({"jsonrpc": "2.0", "id": 2, "method": "shutdown", "params": None})
 send({"jsonrpc": "2.0", "method": "exit", "params": None})
 server.wait()
@@ -93,4 +113,5 @@ print(f"{path}, {edits} edits, `{hexa} lsp`")
 print(f"  front end's diagnostics published: {ms(front)}")
 print(f"  all diagnostics (done, the baseline): {ms(done)}")
 print("  ratio front end / all: %.3f" % (statistics.median(front) / statistics.median(done)))
+print(f"  front end's after an edit 200 ms into an analysis (which it stops): {ms(during)}")
 print("  server CPU time over the run: user %.2f s, system %.2f s" % (cpu.ru_utime, cpu.ru_stime))
