@@ -2,7 +2,7 @@
 //! corpus (`automata/`, `tests/check/`, `examples/findings/`) re-checked, and corrupted
 //! certificates failing it.
 
-use hexa_check::recheck::{self, Kind, Question, Verdict};
+use hexa_check::recheck::{self, Kind, Question, Verdict, Way, Why};
 use hexa_check::{self as analysis, Options, Report};
 
 fn corpus() -> Vec<std::path::PathBuf> {
@@ -32,10 +32,24 @@ fn recheck_confirms_every_claim_of_the_corpus() {
     let mut totals: Vec<(Kind, usize, usize)> = Kind::ALL.iter().map(|&k| (k, 0, 0)).collect();
     let mut failures = Vec::new();
     let mut unconfirmed = Vec::new();
+    let mut rests_on_search = 0;
     for path in corpus() {
         let Some((_, report)) = analysed(&path) else {
             continue;
         };
+        rests_on_search += (report.claims.iter())
+            .filter(|c| match &c.question {
+                Question::NoSliding(s) => s.why.iter().any(|w| match w {
+                    Why::Apart => true,
+                    Why::Still(ways) => ways.iter().any(|x| x.1 == Way::Alone),
+                    Why::NoReturn(backs) => backs.iter().any(|b| {
+                        matches!(b, recheck::Back::Still(ways) if ways.iter().any(|x| x.1 == Way::Alone))
+                    }),
+                    _ => false,
+                }),
+                _ => false,
+            })
+            .count();
         for (kind, ok, open) in &report.recheck.counts {
             let t = totals.iter_mut().find(|t| t.0 == *kind).unwrap();
             t.1 += ok;
@@ -62,6 +76,10 @@ fn recheck_confirms_every_claim_of_the_corpus() {
     for u in &unconfirmed {
         println!("not confirmed: {u}");
     }
+    println!(
+        "no-sliding claims with a box whose reason this checker does not re-check (apart, alone): {}",
+        rests_on_search
+    );
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
@@ -164,19 +182,17 @@ fn mutations(
                 })
                 .fold(0.0, f64::max)
         };
-        let mut gap = c.clone();
         let k = c
             .boxes
             .iter()
             .min_by(|a, b| far(a).total_cmp(&far(b)))
             .unwrap();
-        gap.boxes
-            .retain(|b| b.iter().zip(k).filter(|(x, y)| x != y).count() > 1);
-        out.push(("a box removed from the cover", gap));
+        let keep: Vec<bool> = (c.boxes.iter())
+            .map(|b| b.iter().zip(k).filter(|(x, y)| x != y).count() > 1)
+            .collect();
+        out.push(("a box removed from the cover", kept(c, |i| keep[i])));
         if c.boxes.len() > 1 {
-            let mut half = c.clone();
-            half.boxes.truncate(c.boxes.len() / 2);
-            out.push(("a split dropped", half));
+            out.push(("a split dropped", kept(c, |i| i < c.boxes.len() / 2)));
         }
     }
     // A restricted slot (a timer's dwell, a clock's travel) widened past what was proved.
@@ -232,9 +248,56 @@ fn mutations(
             flip.question = Question::Needs(*b, *e, *pc, !t);
             out.push(("the needed comparison's truth flipped", flip));
         }
+        Question::NoSliding(sl) => {
+            // The first way a flow moves a comparison stated the other way; and a reason
+            // that a flow stops given to a box where it flows (the first box said to hold a
+            // comparison still).
+            let flipped = |w: &Way| match w {
+                Way::Up => Some(Way::Down),
+                Way::Down => Some(Way::Up),
+                _ => None,
+            };
+            let still = sl.why.iter().position(|w| match w {
+                Why::Still(ways) => ways.iter().any(|x| flipped(&x.1).is_some()),
+                _ => false,
+            });
+            if let Some(i) = still {
+                let mut flip = c.clone();
+                let Question::NoSliding(s) = &mut flip.question else {
+                    unreachable!()
+                };
+                if let Why::Still(ways) = &mut s.why[i] {
+                    let j = ways.iter().position(|x| flipped(&x.1).is_some()).unwrap();
+                    ways[j].1 = flipped(&ways[j].1).unwrap();
+                }
+                out.push(("a sign of a flow's normal component flipped", flip));
+                let mut stops = c.clone();
+                let Question::NoSliding(s) = &mut stops.question else {
+                    unreachable!()
+                };
+                s.why[i] = Why::Stops;
+                out.push(("a box's reason replaced by one that does not hold", stops));
+            }
+        }
         _ => {}
     }
     out
+}
+
+/// `c` with only the boxes (and, of a no-sliding claim, their reasons) that `keep` keeps.
+fn kept(c: &recheck::Claim, keep: impl Fn(usize) -> bool) -> recheck::Claim {
+    let mut m = c.clone();
+    m.boxes = (c.boxes.iter().enumerate())
+        .filter(|(i, _)| keep(*i))
+        .map(|(_, b)| b.clone())
+        .collect();
+    if let Question::NoSliding(s) = &mut m.question {
+        s.why = (s.why.iter().enumerate())
+            .filter(|(i, _)| keep(*i))
+            .map(|(_, w)| w.clone())
+            .collect();
+    }
+    m
 }
 
 /// Files of the corpus with claims of every kind the re-check knows.
@@ -249,12 +312,28 @@ const MUTATED: [&str; 8] = [
     "tests/check/wide_guard.ha",
 ];
 
+/// Both behaviours move x up (x' = x (2 − x), in [0, 2], which the flow keeps) on each side of
+/// x = 1 where they switch: no sliding point, since both flows move the surface function the
+/// same way (a comparison that cannot switch twice). The range bounds the domain: over the reals
+/// an unbounded value may jump for this checker's dual numbers, which then confirm no sign.
+const ONE_WAY: &str = "automaton one_way\nvar x: real = 0.5 in [0, 2]\n\
+     behaviour a { der x = x * (2 - x) }\nbehaviour b { der x = x * (2 - x) }\ninitial a\n\
+     a -> b when x > 1\nb -> a when x < 1\n";
+
 #[test]
 fn every_kind_of_certificate_corrupted_fails_the_recheck() {
     let mut per_kind: Vec<(Kind, usize, usize, usize)> = Vec::new();
     let mut accepted = Vec::new();
-    for path in MUTATED {
-        let Some((loaded, report)) = analysed(&crate::at(path)) else {
+    // No-sliding claims whose sign of a normal component was flipped.
+    let mut flips = 0;
+    let one_way = || {
+        let loaded = hexa::load(ONE_WAY, &[]);
+        let report = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+        (loaded, report)
+    };
+    let files = MUTATED.iter().map(|p| (*p, analysed(&crate::at(p))));
+    for (path, analysed) in files.chain([("ONE_WAY", Some(one_way()))]) {
+        let Some((loaded, report)) = analysed else {
             panic!("{path} does not load")
         };
         let model = loaded.model.as_ref().unwrap();
@@ -275,6 +354,7 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
             };
             per_kind[row].1 += 1;
             for (what, m) in mutations(c, &code) {
+                flips += usize::from(what.contains("flipped") && c.kind == Kind::NoSliding);
                 match recheck::check(model, &code, &m) {
                     Verdict::Failed(_) => per_kind[row].2 += 1,
                     Verdict::Unconfirmed => per_kind[row].3 += 1,
@@ -306,4 +386,5 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
         missing.is_empty(),
         "no confirmed claim to corrupt of {missing:?}"
     );
+    assert!(flips > 0, "no no-sliding claim had a sign to flip");
 }

@@ -10,6 +10,7 @@
 //! executor, started at the witness, confirms it when its chattering detector fires.
 
 use super::confirm;
+use super::recheck::{Claim, Kind, Question, Slide};
 use super::sliding;
 use super::space::{Found, Rng, Space, Step};
 use super::{edges::Live, Ctx};
@@ -134,6 +135,27 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         cx.count_search();
         let proof = sliding::prove(sp, cx.options.budget, a, b, &e12, &e21);
         if proof.found == Found::Never {
+            // The certificate, per edge out of `a`: its cover, with why each box holds no
+            // sliding point; `dwell` is 0 at a sliding point.
+            let d = sp.code.layout.dwell as usize;
+            for (e1, boxes, why) in proof.certificate {
+                cx.report.claims.push(Claim {
+                    kind: Kind::NoSliding,
+                    span: model.edges[e1.index()].guard.span,
+                    question: Question::NoSliding(Slide {
+                        a,
+                        b,
+                        e1,
+                        e12: e12.clone(),
+                        e21: e21.clone(),
+                        why,
+                    }),
+                    within: vec![(d, [0.0, 0.0])],
+                    over_reals: true,
+                    shifted: sp.shifted().to_vec(),
+                    boxes,
+                });
+            }
             cx.record(
                 Search::new(
                     Code::Chattering,

@@ -59,10 +59,13 @@ pub enum Kind {
     HysteresisNeeds,
     /// `band-holds`: near a band the flow moves its surface function at most at the rate.
     BandRate,
+    /// No `chattering`: no point where a run could slide (Filippov) between two behaviours,
+    /// leaving the first by one edge.
+    NoSliding,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 15] = [
+    pub const ALL: [Kind; 16] = [
         Kind::DeadEdge,
         Kind::ShadowedEdge,
         Kind::NoOverlap,
@@ -78,6 +81,7 @@ impl Kind {
         Kind::HysteresisRate,
         Kind::HysteresisNeeds,
         Kind::BandRate,
+        Kind::NoSliding,
     ];
 
     /// The stable name in counts and messages.
@@ -98,6 +102,7 @@ impl Kind {
             Kind::HysteresisRate => "hysteresis-rate",
             Kind::HysteresisNeeds => "hysteresis-needs",
             Kind::BandRate => "band-rate",
+            Kind::NoSliding => "no-sliding",
         }
     }
 }
@@ -129,6 +134,66 @@ pub enum Question {
     /// The guard of the edge cannot hold at a state of the source's domain while its
     /// comparison at the op index has the truth given (or is not reached).
     Needs(BehaviourId, EdgeId, usize, bool),
+    /// No state of the domain (with `dwell` 0) is a sliding point of the pair leaving its
+    /// first behaviour by the edge; per box, why (`boxes` and `why` in one order).
+    NoSliding(Slide),
+}
+
+/// A no-sliding certificate for one edge `e1` from `a` to `b`: per box of the cover, the case
+/// of `sliding`'s argument that leaves it no sliding point, each about a neighbourhood of the
+/// box (the box widened by a hair).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Slide {
+    pub a: BehaviourId,
+    pub b: BehaviourId,
+    pub e1: EdgeId,
+    /// Every edge of the pair each way (their resets are the jumps).
+    pub e12: Vec<EdgeId>,
+    pub e21: Vec<EdgeId>,
+    pub why: Vec<Why>,
+}
+
+/// Why a box holds no sliding point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Why {
+    /// `a` does not flow near the box (its invariant or an edge of it cuts every state).
+    Stops,
+    /// The guard of `e1` is this everywhere near the box: it does not switch there.
+    Constant(bool),
+    /// Near the box the guards back cannot hold where a comparison of `e1`'s is near its
+    /// surface (not re-checked here: it rests on the search's facts).
+    Apart,
+    /// `b` does not flow near the box after the jump by `e1`.
+    StopsAfter,
+    /// Each comparison of `e1`'s guard (by op index) cannot switch infinitely often.
+    Still(Vec<(usize, Way)>),
+    /// No edge back (in `e21`'s order) can switch infinitely often.
+    NoReturn(Vec<Back>),
+}
+
+/// How a comparison keeps from switching infinitely often near a box.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Way {
+    /// Its surface function is not 0 there.
+    Off,
+    /// Both flows move its surface function up (or leave it), continuously.
+    Up,
+    /// Both move it down (or leave it), continuously.
+    Down,
+    /// The guard is that comparison alone there and a flow does not turn it (not re-checked
+    /// here).
+    Alone,
+}
+
+/// Why an edge back cannot switch infinitely often near a box (after the jump by `e1`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Back {
+    /// Its guard is this everywhere there.
+    Constant(bool),
+    /// A variable the pair's edges reset does not come back to the box after it.
+    Away,
+    /// Each comparison of its guard cannot switch (the flows of `b`, then `a` after it).
+    Still(Vec<(usize, Way)>),
 }
 
 /// A real quantity of the flow that a [`Question::Bounded`] bounds.
@@ -1349,11 +1414,13 @@ fn compare(op: &Op, c: &ops::Comparison, f: &mut Path, cx: &mut Cx) -> Next {
 // Predicates on boxes and at points.
 
 /// How a question stands on a box.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Tri {
     /// No state of the box is a counterexample.
     Empty,
     Unknown,
+    /// The certificate states something of the box that is false on all of it.
+    Wrong(String),
 }
 
 fn eval_steps(
@@ -1484,10 +1551,22 @@ impl On<'_> {
     }
 
     /// The question on a box: `Empty` when no state of it is a counterexample.
-    fn on_box(&self, q: &Question, bx: &[Enc], ops: &mut usize) -> Tri {
+    fn on_box(&self, q: &Question, i: usize, bx: &[Enc], ops: &mut usize) -> Tri {
         let _real = OverReals::set(self.real);
         let code = self.code;
         let mut budget = Cx::new(*ops);
+        if let Question::NoSliding(s) = q {
+            let r = match s.why.get(i) {
+                Some(why) => self.slide_box(s, why, bx, &mut budget),
+                None => Ok(Err("a box of it has no reason".into())),
+            };
+            *ops = budget.ops;
+            return match r {
+                Ok(Ok(true)) => Tri::Empty,
+                Ok(Err(why)) => Tri::Wrong(why),
+                _ => Tri::Unknown,
+            };
+        }
         let frame = self.frame(bx, &mut budget);
         let r = match q {
             Question::Empty(pred) => {
@@ -1544,7 +1623,7 @@ impl On<'_> {
                     Ok(true)
                 })
             }
-            Question::Unreached(_) => Ok(false),
+            Question::Unreached(_) | Question::NoSliding(_) => Ok(false),
         };
         *ops = budget.ops;
         match r {
@@ -1592,7 +1671,8 @@ impl On<'_> {
                 let slot = code.layout.var[var.index()] as usize;
                 return code.edges[e.index()].resets.run(&mut f).is_ok() && f[slot] != *k;
             }
-            Question::Needs(..) | Question::Unreached(_) => return false,
+            // A point is no sliding point, nor does it show a reason false.
+            Question::Needs(..) | Question::Unreached(_) | Question::NoSliding(_) => return false,
         };
         if point_steps(code, pred, &mut f) != Some(true) {
             return false;
@@ -1880,11 +1960,18 @@ fn direction(
 /// state slots of `p`. The ops before it run in order whatever their jumps (the code jumps only
 /// forward), and a slot written twice holds the hull of its values, which may jump: on each path
 /// a slot read holds its last write before the read, which this holds.
-fn rate_on(code: &Compiled, ops: &[Op], pc: usize, p: &Path, dir: &[Enc]) -> Option<Dx> {
+fn rate_on(
+    code: &Compiled,
+    ops: &[Op],
+    pc: usize,
+    p: &Path,
+    dir: &[Enc],
+    jumps: &[bool],
+) -> Option<Dx> {
     let n = dir.len();
     let mut fx = vec![DX_TOP; code.frame_len];
     for s in 0..n {
-        fx[s] = Dx::of(p[s], dir[s], false);
+        fx[s] = Dx::of(p[s], dir[s], jumps.get(s).copied().unwrap_or(false));
     }
     for &(s, v) in &code.consts {
         fx[s as usize] = Dx::konst(v);
@@ -1954,7 +2041,7 @@ fn quantity_on(
                 let cost = code.edges[e.index()].guard.ops().len() + code.frame_len;
                 budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
                 let dir = direction(model, code, motion, b, &p);
-                match rate_on(code, code.edges[e.index()].guard.ops(), pc, &p, &dir) {
+                match rate_on(code, code.edges[e.index()].guard.ops(), pc, &p, &dir, &[]) {
                     Some(r) => (r.d, r.jump),
                     None => (TOP, true),
                 }
@@ -1970,6 +2057,255 @@ fn quantity_on(
         }
     }
     Ok(!outside)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The no-sliding certificate.
+
+/// Whether `within` restricts `dwell` to 0 (a sliding point's: each stay shrinks to nothing).
+fn sl_dwell_zero(code: &Compiled, within: &[(usize, [f64; 2])]) -> bool {
+    within == [(code.layout.dwell as usize, [0.0, 0.0])]
+}
+
+/// The relative width of the neighbourhood a box stands for (any positive width is sound: a
+/// sliding point's neighbours come closer than any).
+const HAIR: f64 = 1e-12;
+
+/// `v` widened by at least [`HAIR`] relative, outward.
+fn widen(v: Enc) -> Enc {
+    let lo = (v.lo - HAIR * (1.0 + v.lo.abs()))
+        .next_down()
+        .max(-f64::MAX);
+    let hi = (v.hi + HAIR * (1.0 + v.hi.abs())).next_up().min(f64::MAX);
+    Enc::of(lo, hi).with_bad(v.bad)
+}
+
+/// The slots the pair's jumps write (`dwell`, the entry values, the variables the edges reset),
+/// and those the edges reset.
+fn jump_slots(model: &Model, code: &Compiled, s: &Slide) -> (Vec<bool>, Vec<bool>) {
+    let l = &code.layout;
+    let n = l.state_len as usize;
+    let width = |ty: Type| if ty == Type::Vec2 { 2 } else { 1 };
+    let (mut written, mut reset) = (vec![false; n], vec![false; n]);
+    written[l.dwell as usize] = true;
+    for (i, e) in model.entries.iter().enumerate() {
+        for k in 0..width(e.expr.ty) {
+            written[l.entry[i] as usize + k] = true;
+        }
+    }
+    for e in s.e12.iter().chain(&s.e21) {
+        for r in &model.edges[e.index()].resets {
+            for k in 0..width(model.vars[r.var.index()].ty) {
+                let at = l.var[r.var.index()] as usize + k;
+                written[at] = true;
+                reset[at] = true;
+            }
+        }
+    }
+    (written, reset)
+}
+
+impl On<'_> {
+    /// The states near those of `p` (its state slots widened), as a fresh path.
+    fn near(&self, p: &Path, budget: &mut Cx) -> Path {
+        let n = self.code.layout.state_len as usize;
+        let bx: Vec<Enc> = (0..n)
+            .map(|s| if self.boolean[s] { p[s] } else { widen(p[s]) })
+            .collect();
+        self.frame(&bx, budget)
+    }
+
+    /// The paths of `paths` after the jump by `e`, each widened to the states near it.
+    fn jump_near(&self, e: EdgeId, paths: &[Path], budget: &mut Cx) -> Result<Vec<Path>, GaveUp> {
+        let mut out = Vec::new();
+        for p in paths {
+            for q in eval_steps(self.code, &[Step::Jump(e)], vec![p.clone()], budget)? {
+                out.push(self.near(&q, budget));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Per path of `b`'s flows from each of `paths`: the path and the direction it moves in.
+    fn flows(
+        &self,
+        b: BehaviourId,
+        paths: &[Path],
+        budget: &mut Cx,
+    ) -> Result<Vec<(Path, Vec<Enc>)>, GaveUp> {
+        let mut out = Vec::new();
+        for p in paths {
+            for q in run(
+                self.code.behaviours[b.index()].flows.ops(),
+                p.clone(),
+                budget,
+            )?
+            .0
+            {
+                let dir = direction(self.model, self.code, &self.motion, b, &q);
+                out.push((q, dir));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Whether no state of `paths` satisfies `pred`.
+    fn none(&self, pred: &[Step], paths: &[Path], budget: &mut Cx) -> Result<bool, GaveUp> {
+        for p in paths {
+            if !eval_steps(self.code, pred, vec![p.clone()], budget)?.is_empty() {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Whether no comparison of the guard of `e` switches infinitely often near the states of
+    /// `at` while the run flows along `one` (the behaviour the guard leaves, on paths within
+    /// `at`'s) and `other` (the behaviour after the jump): each is off its surface, or both
+    /// flows move its surface function one way, continuously (nothing the jumps write, no
+    /// operation's jump), as `ways` states (a comparison it does not name: off its surface).
+    /// `Err`: a way stated that is false on every state there.
+    #[allow(clippy::too_many_arguments)]
+    fn still(
+        &self,
+        e: EdgeId,
+        ways: &[(usize, Way)],
+        at: &[Path],
+        one: &[(Path, Vec<Enc>)],
+        other: &[(Path, Vec<Enc>)],
+        jumps: &[bool],
+        budget: &mut Cx,
+    ) -> Result<Result<bool, String>, GaveUp> {
+        let ops = self.code.edges[e.index()].guard.ops();
+        let label = self.model.edge_label(e);
+        for (pc, op) in ops.iter().enumerate() {
+            if op.comparison().is_none() {
+                continue;
+            }
+            let way = ways.iter().find(|w| w.0 == pc).map_or(Way::Off, |w| w.1);
+            let cost = ops.len() + self.code.frame_len;
+            let mut rate = |p: &Path, dir: &[Enc]| -> Result<Option<Dx>, GaveUp> {
+                budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
+                Ok(rate_on(self.code, ops, pc, p, dir, jumps))
+            };
+            let mut rates = Vec::new();
+            for (p, dir) in one {
+                rates.push(rate(p, dir)?);
+            }
+            for p in at {
+                for (_, dir) in other {
+                    rates.push(rate(p, dir)?);
+                }
+            }
+            let Some(rates) = rates.into_iter().collect::<Option<Vec<Dx>>>() else {
+                return Ok(Ok(false));
+            };
+            let ok = match way {
+                Way::Off => rates
+                    .iter()
+                    .all(|r| !r.v.bad && (r.v.lo > 0.0 || r.v.hi < 0.0)),
+                Way::Up | Way::Down => {
+                    let up = way == Way::Up;
+                    let sure = |r: &Dx| !r.jump && !r.d.bad;
+                    // A rate sure to be the other way on every state: the stated way is false.
+                    if rates
+                        .iter()
+                        .any(|r| sure(r) && if up { r.d.hi < 0.0 } else { r.d.lo > 0.0 })
+                    {
+                        return Ok(Err(format!(
+                            "a flow moves the surface function of the comparison at op {pc} of `{label}` {} where it says {}",
+                            if up { "down" } else { "up" },
+                            if up { "up" } else { "down" }
+                        )));
+                    }
+                    rates
+                        .iter()
+                        .all(|r| sure(r) && if up { r.d.lo >= 0.0 } else { r.d.hi <= 0.0 })
+                }
+                Way::Alone => false,
+            };
+            if !ok {
+                return Ok(Ok(false));
+            }
+        }
+        Ok(Ok(true))
+    }
+
+    /// Whether the reason `why` shows the box holds no sliding point of `s` (`Err`: it states
+    /// something false there).
+    fn slide_box(
+        &self,
+        s: &Slide,
+        why: &Why,
+        bx: &[Enc],
+        budget: &mut Cx,
+    ) -> Result<Result<bool, String>, GaveUp> {
+        let n = self.code.layout.state_len as usize;
+        let wide: Vec<Enc> = (0..n)
+            .map(|k| if self.boolean[k] { bx[k] } else { widen(bx[k]) })
+            .collect();
+        let here = vec![self.frame(&wide, budget)];
+        let (jumps, reset) = jump_slots(self.model, self.code, s);
+        let ok = |b: bool| Ok(Ok(b));
+        match why {
+            Why::Stops => ok(self.none(&[Step::Inv(s.a), Step::Flows(s.a)], &here, budget)?),
+            Why::Constant(t) => ok(self.none(&[Step::Guard(s.e1, !t)], &here, budget)?),
+            Why::Apart => ok(false),
+            Why::StopsAfter => {
+                let after = self.jump_near(s.e1, &here, budget)?;
+                ok(self.none(&[Step::Inv(s.b), Step::Flows(s.b)], &after, budget)?)
+            }
+            Why::Still(ways) => {
+                let after = self.jump_near(s.e1, &here, budget)?;
+                let fa = self.flows(s.a, &here, budget)?;
+                let fb = self.flows(s.b, &after, budget)?;
+                self.still(s.e1, ways, &here, &fa, &fb, &jumps, budget)
+            }
+            Why::NoReturn(backs) => {
+                if backs.len() != s.e21.len() {
+                    return Ok(Err("it does not say why of every edge back".into()));
+                }
+                let after = self.jump_near(s.e1, &here, budget)?;
+                for (&e2, back) in s.e21.iter().zip(backs) {
+                    let shown = match back {
+                        Back::Constant(t) => self.none(&[Step::Guard(e2, !t)], &after, budget)?,
+                        Back::Away => {
+                            let mut away = true;
+                            for p in &after {
+                                let jumped = eval_steps(
+                                    self.code,
+                                    &[Step::Jump(e2)],
+                                    vec![p.clone()],
+                                    budget,
+                                )?;
+                                away &= jumped.iter().all(|q| {
+                                    (0..n).any(|k| {
+                                        reset[k]
+                                            && !q[k].bad
+                                            && (q[k].hi < wide[k].lo || q[k].lo > wide[k].hi)
+                                    })
+                                });
+                            }
+                            away
+                        }
+                        Back::Still(ways) => {
+                            let fb = self.flows(s.b, &after, budget)?;
+                            let back = self.jump_near(e2, &after, budget)?;
+                            let fa = self.flows(s.a, &back, budget)?;
+                            match self.still(e2, ways, &after, &fb, &fa, &jumps, budget)? {
+                                Ok(b) => b,
+                                Err(w) => return Ok(Err(w)),
+                            }
+                        }
+                    };
+                    if !shown {
+                        return ok(false);
+                    }
+                }
+                ok(true)
+            }
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2057,6 +2393,16 @@ fn programs<'c>(code: &'c Compiled, q: &Question) -> Vec<&'c Code> {
             ]
         }
         Question::Unreached(_) => return Vec::new(),
+        Question::NoSliding(sl) => {
+            for b in [sl.a, sl.b] {
+                let cb = &code.behaviours[b.index()];
+                v.extend([&cb.invariant, &cb.flows]);
+                v.extend(cb.edges.iter().map(|e| &code.edges[e.index()].guard));
+            }
+            v.extend((sl.e12.iter().chain(&sl.e21)).map(|e| &code.edges[e.index()].resets));
+            v.push(&code.entry_capture);
+            return v;
+        }
     };
     for st in pred {
         match *st {
@@ -2405,6 +2751,41 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
             ));
         }
     }
+    if let Question::NoSliding(sl) = &c.question {
+        // The edges tried from `from` that go to `to` (`any` edges included).
+        let from_to = |from: BehaviourId, to: BehaviourId| -> Vec<EdgeId> {
+            let tried = &code.behaviours[from.index()].edges;
+            tried
+                .iter()
+                .copied()
+                .filter(|e| code.edges[e.index()].target == to)
+                .collect()
+        };
+        let between =
+            |e: EdgeId, from: BehaviourId, to: BehaviourId| from_to(from, to).contains(&e);
+        if !sl.e12.contains(&sl.e1)
+            || !sl.e12.iter().all(|&e| between(e, sl.a, sl.b))
+            || !sl.e21.iter().all(|&e| between(e, sl.b, sl.a))
+        {
+            return Verdict::Failed("its edges are not the pair's".into());
+        }
+        if sl.why.len() != c.boxes.len() {
+            return Verdict::Failed("it gives no reason for some box, or reasons for none".into());
+        }
+        if !c.over_reals || !sl_dwell_zero(code, &c.within) {
+            return Verdict::Failed(
+                "it is not over the reals with `dwell` at 0, where sliding points are".into(),
+            );
+        }
+        // An edge of the pair left out (the search leaves out those it found dead) rests on
+        // another claim: not confirmed here.
+        let all = |from: BehaviourId, to: BehaviourId, have: &[EdgeId]| {
+            from_to(from, to).iter().all(|e| have.contains(e))
+        };
+        if !all(sl.a, sl.b, &sl.e12) || !all(sl.b, sl.a, &sl.e21) {
+            return Verdict::Unconfirmed;
+        }
+    }
     let on = On {
         model,
         code,
@@ -2450,7 +2831,7 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
         Question::Bounded(..) => MAX_OPS_BOUNDED,
         _ => MAX_OPS,
     };
-    for b in &c.boxes {
+    for (i, b) in c.boxes.iter().enumerate() {
         // The box met with the domain (its unread slots: the whole domain).
         let mut bx: Vec<Enc> = Vec::with_capacity(n);
         for s in 0..n {
@@ -2475,8 +2856,10 @@ fn check_until(model: &Model, code: &Compiled, c: &Claim, stop: Stop) -> Verdict
             if ops == 0 || over(stop) {
                 return Verdict::Unconfirmed;
             }
-            if on.on_box(&c.question, &bx, &mut ops) == Tri::Empty {
-                continue;
+            match on.on_box(&c.question, i, &bx, &mut ops) {
+                Tri::Empty => continue,
+                Tri::Wrong(why) => return Verdict::Failed(why),
+                Tri::Unknown => {}
             }
             // Counterexamples: the box's midpoint and its two extreme corners.
             let m = mid(&bx, &boolean);

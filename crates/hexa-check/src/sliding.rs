@@ -32,6 +32,7 @@
 
 use super::facts::Facts;
 use super::space::{mark_reads, Found, Space, Step};
+use crate::recheck::{Back, Way, Why};
 use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
 use hexa_core::interval::{Interval, Tri};
 use hexa_core::ops::Domain;
@@ -293,29 +294,40 @@ fn turned_both_ways(test: Cmp, d1: Interval, d2: Interval) -> bool {
     }
 }
 
-/// Whether some comparison of the guard `code` (its truth in slot `out`) may switch
-/// infinitely often near the frame `f` while the run follows `dir1` (the flow the guard's
-/// behaviour leaves by it) and `dir2` (conditions 4 and 5 of the module's header).
-fn may_switch_on(
+/// Whether no comparison of the guard `code` (its truth in slot `out`) may switch infinitely
+/// often near the frame `f` while the run follows `dir1` (the flow the guard's behaviour leaves
+/// by it) and `dir2` (conditions 4 and 5 of the module's header): per comparison met, how it
+/// keeps from switching; `None` where one may switch.
+fn still_on(
     code: &hexa_core::ir::Code,
     out: u32,
     f: &[Interval],
     dir1: &[Interval],
     dir2: &[Interval],
     written: &[bool],
-) -> bool {
+) -> Option<Vec<(usize, Way)>> {
     let (r1, r2) = (rates(code, f, dir1, written), rates(code, f, dir2, written));
-    r1.0.iter().any(|&(pc, s, d1, t1, test)| {
-        let on = s.nan || s.contains(0.0);
-        let (d2, t2) =
-            r2.0.iter()
-                .find(|r| r.0 == pc)
-                .map_or((Interval::ENTIRE, true), |r| (r.2, r.3));
-        on && (t1
-            || t2
-            || (!one_way(d1, d2)
-                && (turned_both_ways(test, d1, d2) || !is_the_comparison(code, out, f, pc))))
-    })
+    r1.0.iter()
+        .map(|&(pc, s, d1, t1, test)| {
+            let on = s.nan || s.contains(0.0);
+            let (d2, t2) =
+                r2.0.iter()
+                    .find(|r| r.0 == pc)
+                    .map_or((Interval::ENTIRE, true), |r| (r.2, r.3));
+            if !on {
+                return Some((pc, Way::Off));
+            }
+            if t1 || t2 {
+                return None;
+            }
+            if one_way(d1, d2) {
+                let up = d1.lo >= 0.0 && d2.lo >= 0.0;
+                return Some((pc, if up { Way::Up } else { Way::Down }));
+            }
+            (!turned_both_ways(test, d1, d2) && is_the_comparison(code, out, f, pc))
+                .then_some((pc, Way::Alone))
+        })
+        .collect()
 }
 
 /// How near its surface a comparison is taken to be where `prove` asks what the other guard
@@ -337,6 +349,9 @@ pub struct Proof {
     pub surfaces: usize,
     /// The slots the proof read (for the sampled ranges of a `Found::Sampled`).
     pub relevant: Vec<bool>,
+    /// Where proved: per edge of `e12`, the boxes of its cover (`Space::take_cover`) and why
+    /// each holds no sliding point.
+    pub certificate: Vec<(EdgeId, Vec<Vec<[f64; 2]>>, Vec<Why>)>,
 }
 
 /// Searches for a sliding point of `a` ⇄ `b` (`e12`: the live edges from `a` to `b`, `e21` back),
@@ -402,6 +417,7 @@ pub fn prove(
     };
     let mut surfaces = 0;
     let mut worst = Found::Never;
+    let mut certificate = Vec::new();
     let reads_written = |code: &hexa_core::ir::Code| {
         let mut r = vec![false; n];
         mark_reads(code, &mut r);
@@ -451,47 +467,83 @@ pub fn prove(
                         })
                 })
         };
-        let mut test = |bx: &[Interval]| -> Tri {
+        let why_not = |bx: &[Interval]| -> Option<Why> {
             let k = widened(bx);
             let f = sp.interval_frame(&k);
-            if truth(&[Step::Inv(a), Step::Flows(a)], &f) == Tri::False
-                || guard(e1, &f) != Tri::Unknown
-                || apart(&f)
-            {
-                return Tri::False;
+            if truth(&[Step::Inv(a), Step::Flows(a)], &f) == Tri::False {
+                return Some(Why::Stops);
+            }
+            match guard(e1, &f) {
+                Tri::True => return Some(Why::Constant(true)),
+                Tri::False => return Some(Why::Constant(false)),
+                Tri::Unknown => {}
+            }
+            if apart(&f) {
+                return Some(Why::Apart);
             }
             let f2 = after(e1, &f);
             if truth(&[Step::Inv(b), Step::Flows(b)], &f2) == Tri::False {
-                return Tri::False;
+                return Some(Why::StopsAfter);
             }
             let fa = sp.flow_box(a, &mut f.clone());
             let fb = sp.flow_box(b, &mut f2.clone());
             let out1 = sp.code.edges[e1.index()].guard_out;
-            if !may_switch_on(g1, out1, &f, &fa, &fb, &written) {
-                return Tri::False;
+            if let Some(ways) = still_on(g1, out1, &f, &fa, &fb, &written) {
+                return Some(Why::Still(ways));
             }
-            let back = e21.iter().any(|&e2| {
-                if guard(e2, &f2) != Tri::Unknown {
-                    return false;
+            let backs: Option<Vec<Back>> = e21
+                .iter()
+                .map(|&e2| {
+                    match guard(e2, &f2) {
+                        Tri::True => return Some(Back::Constant(true)),
+                        Tri::False => return Some(Back::Constant(false)),
+                        Tri::Unknown => {}
+                    }
+                    let f3 = after(e2, &f2);
+                    // A reset variable comes back to itself.
+                    if (0..n).any(|s| reset[s] && f3[s].meet(k[s]).is_none()) {
+                        return Some(Back::Away);
+                    }
+                    let fa3 = sp.flow_box(a, &mut f3.clone());
+                    let ce2 = &sp.code.edges[e2.index()];
+                    still_on(&ce2.guard, ce2.guard_out, &f2, &fb, &fa3, &written).map(Back::Still)
+                })
+                .collect();
+            backs.map(Why::NoReturn)
+        };
+        // Why each box the search found empty is: the cover's boxes are among them.
+        let mut why: std::collections::HashMap<Vec<u64>, Why> = Default::default();
+        let key = |bx: &[Interval]| -> Vec<u64> {
+            bx.iter()
+                .flat_map(|i| [i.lo.to_bits(), i.hi.to_bits()])
+                .collect()
+        };
+        let mut test = |bx: &[Interval]| -> Tri {
+            match why_not(bx) {
+                Some(w) => {
+                    why.insert(key(bx), w);
+                    Tri::False
                 }
-                let f3 = after(e2, &f2);
-                // A reset variable comes back to itself.
-                if (0..n).any(|s| reset[s] && f3[s].meet(k[s]).is_none()) {
-                    return false;
-                }
-                let fa3 = sp.flow_box(a, &mut f3.clone());
-                let ce2 = &sp.code.edges[e2.index()];
-                may_switch_on(&ce2.guard, ce2.guard_out, &f2, &fb, &fa3, &written)
-            });
-            if back {
-                Tri::Unknown
-            } else {
-                Tri::False
+                None => Tri::Unknown,
             }
         };
         // No witness is looked for (a point would be no sliding point, only undecided): the
         // branch and bound that proves, over the whole domain.
         let found = sp.prove_everywhere(&start, &relevant, budget, &mut test);
+        if found == Found::Never {
+            let boxes = sp.take_cover();
+            let whys = boxes
+                .iter()
+                .map(|b| {
+                    let k: Vec<u64> = b
+                        .iter()
+                        .flat_map(|i| [i[0].to_bits(), i[1].to_bits()])
+                        .collect();
+                    why.remove(&k).unwrap_or(Why::Apart)
+                })
+                .collect();
+            certificate.push((e1, boxes, whys));
+        }
         worst = match (worst, found) {
             (Found::Never, Found::Never) => Found::Never,
             (Found::Never | Found::Sampled, Found::Never | Found::Sampled) => Found::Sampled,
@@ -506,6 +558,7 @@ pub fn prove(
         found: worst,
         surfaces,
         relevant,
+        certificate,
     }
 }
 
