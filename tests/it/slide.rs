@@ -18,6 +18,8 @@ struct Keep {
     starts: Vec<(f64, [f64; 2])>,
     ends: Vec<f64>,
     transitions: Vec<f64>,
+    /// The out-of-range events: when, and the value then (a real).
+    out: Vec<(f64, f64)>,
 }
 
 impl<S> Observer<S> for Keep {
@@ -41,6 +43,11 @@ impl<S> Observer<S> for Keep {
             } => self.starts.push((*t_s, *normal_components)),
             Event::SlideEnd(sl) => self.ends.push(sl.t_end_s),
             Event::Transition(tr) => self.transitions.push(tr.t_s),
+            Event::OutOfRange {
+                t_s,
+                value: Value::Real(v),
+                ..
+            } => self.out.push((*t_s, *v)),
             _ => {}
         }
     }
@@ -129,6 +136,50 @@ fn the_openmodelica_example_slides_along_x_equals_y_to_31_over_34() {
         .expect("a row at t = 1");
     assert!((at1[0] - 31.0 / 34.0).abs() < 1e-9, "x(1) = {}", at1[0]);
     assert!((at1[1] - 31.0 / 34.0).abs() < 1e-9, "y(1) = {}", at1[1]);
+}
+
+#[test]
+fn a_value_that_leaves_and_reenters_its_range_inside_a_sliding_step_is_reported() {
+    // SIGN's slide on x = 0 from t = 0.7, with z' = 4.8 (1 − 2 (t − 0.9)) in both behaviours
+    // (so in their combination too) and z(0) = −8.208: z = 4.8 (u − u²), u = t − 0.9. In the
+    // sliding step from 0.9 to 1.8 z leaves [−10, 1] at u = (1 − √(1/6))/2 (z = 1) and is back
+    // at u = (1 + √(1/6))/2; z(0.9) = 0 and z(1.8) = 0.432 are inside, so a check at the steps'
+    // ends sees nothing. RK4 integrates the quadratic exactly: the crossing is located to the
+    // event tolerance (1e-9 s).
+    let src = SIGN
+        .replace(
+            "var x: real = 0.7\n",
+            "var x: real = 0.7\nvar z: real = -8.208 in [-10, 1]\n",
+        )
+        .replace(
+            "{ der x = -1 }",
+            "{ der x = -1\n der z = 4.8 * (1 - 2 * (t - 0.9)) }",
+        )
+        .replace(
+            "{ der x = 1 }",
+            "{ der x = 1\n der z = 4.8 * (1 - 2 * (t - 0.9)) }",
+        );
+    let options = Options {
+        dt_s: 0.9,
+        until_s: 1.8,
+        ..sliding()
+    };
+    let (_, keep, summary) = run_closed(&src, &["x", "z"], options);
+    assert_eq!(summary.end, End::TimeLimit);
+    assert_eq!(summary.slides.len(), 1, "{:?}", summary.slides);
+    assert!((summary.slides[0].t_start_s - 0.7).abs() < 1e-6);
+    for (t, _, v) in &keep.rows {
+        assert!(
+            v[1] <= 1.0,
+            "in range at the record at t = {t}: z = {}",
+            v[1]
+        );
+    }
+    let crossing = 0.9 + (1.0 - (1.0f64 / 6.0).sqrt()) / 2.0;
+    assert_eq!(keep.out.len(), 1, "{:?}", keep.out);
+    let (t, z) = keep.out[0];
+    assert!((t - crossing).abs() < 1e-8, "{t} against {crossing}");
+    assert!(z > 1.0 && z - 1.0 < 1e-8, "{z}");
 }
 
 /// Slides on x = 0 from t = 0.5 s to t = 2 s, and leaves into `neg` there.

@@ -1500,12 +1500,14 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
     }
 
-    /// After an interval of `h` flowed in the current behaviour (not sliding), from
+    /// After an interval of `h` flowed in the current behaviour (or sliding, in the pair's
+    /// combination with the weight the interval flowed with), from
     /// `scratch.y0` to `scratch.y_end` with the frame at its end: the ranged variables, in range
     /// at both ends and not reported yet, whose interpolated path leaves their ranges inside it
     /// ([`excursion::excursion`], on the values and flows at the ends), into
     /// `scratch.excursions`. The flows at the end are the behaviour's `flows` program run there
-    /// (as the next step's first RK4 stage is), only when some such variable's RK4 stages were
+    /// (as the next step's first RK4 stage is; sliding, the combination's slope there), only
+    /// when some such variable's RK4 stages were
     /// not all equal (a path they all agree on is a line). A flow that cannot be evaluated at
     /// the end (a state past the guard that protects it) leaves the interval unchecked so.
     fn find_excursions(&mut self, h: f64) {
@@ -1519,29 +1521,55 @@ impl<'m, P: Plant> Executor<'m, P> {
         }
         let code = self.code;
         let b = &code.behaviours[self.behaviour.index()];
-        let reported = &self.out_of_range_reported;
-        let candidate = |p: &RangedPart| {
-            let (k, i) = (self.ranged[p.j].0, p.at);
+        // Sliding, the flow is the pair's combination: a variable moves where either flows it.
+        let pair = self.sliding.map(|s| s.pair());
+        let flowed = |var: usize| match pair {
+            Some((a, bb)) => [a, bb]
+                .iter()
+                .any(|x| code.behaviours[x.index()].ders[var].is_some()),
+            None => b.ders[var].is_some(),
+        };
+        let candidate = |p: &RangedPart, sc: &Scratch, reported: &[bool], k: usize| {
+            let i = p.at;
             let inside = |y: f64| y >= p.bounds[0] && y <= p.bounds[1];
             !reported[k]
-                && b.ders[p.var].is_some()
+                && flowed(p.var)
                 && sc.k[1..].iter().any(|stage| stage[i] != sc.k[0][i])
                 && inside(sc.y0[i])
                 && inside(sc.y_end[i])
         };
-        if !self.ranged_parts.iter().any(candidate) {
+        let (ranged, reported) = (&self.ranged, &self.out_of_range_reported);
+        if !(self.ranged_parts.iter()).any(|p| candidate(p, &self.scratch, reported, ranged[p.j].0))
+        {
             return;
         }
-        if b.flows.run_loaded(&mut self.frame).is_err() {
+        if pair.is_some() {
+            // The combination's slope at the end, into the last RK4 stage (spent by now).
+            let y = std::mem::take(&mut self.scratch.y_end);
+            let l = &code.layout;
+            let (t, dwell) = (self.frame[l.time as usize], self.frame[l.dwell as usize]);
+            let ok = self.deriv(&y, t, dwell, 3).is_ok();
+            self.scratch.y_end = y;
+            if !ok {
+                return;
+            }
+        } else if b.flows.run_loaded(&mut self.frame).is_err() {
             return;
         }
+        let (ranged, reported) = (&self.ranged, &self.out_of_range_reported);
+        let sc = &mut self.scratch;
         for p in &self.ranged_parts {
-            let Some(der) = b.ders[p.var].filter(|_| candidate(p)) else {
+            if !candidate(p, sc, reported, ranged[p.j].0) {
                 continue;
+            }
+            let end = match b.ders[p.var] {
+                _ if pair.is_some() => sc.k[3][p.at],
+                Some(der) => self.frame[der.slot as usize + p.component],
+                None => continue,
             };
             let ends = excursion::Ends {
                 y: [sc.y0[p.at], sc.y_end[p.at]],
-                f: [sc.k[0][p.at], self.frame[der.slot as usize + p.component]],
+                f: [sc.k[0][p.at], end],
             };
             if let Some(s) = excursion::excursion(ends, h, p.bounds) {
                 let t = s * h;

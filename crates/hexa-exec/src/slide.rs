@@ -213,7 +213,8 @@ impl<P: Plant> Executor<'_, P> {
 
     /// Slides `h` from the step's start (`scratch.y0`, the plant's state, `t0`, `dwell0`; the outputs of A and
     /// B in `scratch`), correcting α until the step ends on the surface; leaves the frame at the
-    /// end and returns the plant's state there, and how the mode ends if it does not hold there.
+    /// end and returns the plant's state there, how the mode ends if it does not hold there, and
+    /// the weight the last flow had.
     fn slide_over(
         &mut self,
         t0: f64,
@@ -221,7 +222,7 @@ impl<P: Plant> Executor<'_, P> {
         h: f64,
         (sigma_a, sigma_b): (f64, f64),
         predict: bool,
-    ) -> Result<(P::State, Option<SlideExit>), Halt> {
+    ) -> Result<(P::State, Option<SlideExit>, f64), Halt> {
         let sl = self.sliding.expect("sliding");
         let start_alpha = sl.alpha;
         // A whole step starts from the last step's α extrapolated, and its slope.
@@ -244,7 +245,7 @@ impl<P: Plant> Executor<'_, P> {
             let Some((s, tol)) = self.surface_now() else {
                 let a = self.sliding.expect("sliding").a;
                 self.sliding.as_mut().expect("sliding").alpha = start_alpha;
-                return Ok((state, Some(SlideExit::Into(a))));
+                return Ok((state, Some(SlideExit::Into(a)), alpha));
             };
             result = Some((state, alpha, s, tol));
             if s.abs() <= tol {
@@ -279,7 +280,7 @@ impl<P: Plant> Executor<'_, P> {
         } else {
             next.alpha = start_alpha;
         }
-        Ok((state, exit))
+        Ok((state, exit, alpha))
     }
 
     /// Whether the sliding mode holds at the current frame (the end of a slide with weight
@@ -340,8 +341,10 @@ impl<P: Plant> Executor<'_, P> {
         // end), and so are σ_A and σ_B when the last step ended here.
         let cached = self.sliding.expect("sliding").sigma;
         let sigma = cached.or_else(|| self.normals_now()).unwrap_or((-1.0, 1.0));
-        let (mut s_hi, mut exit) = self.slide_over(t0, dwell0, h, sigma, true)?;
+        let (mut s_hi, mut exit, mut used) = self.slide_over(t0, dwell0, h, sigma, true)?;
         let mut h_hi = h;
+        // The last time before the step's end at which the mode held, when it ends there.
+        let mut event_lo = None;
         if exit.is_some() {
             let mut lo = 0.0;
             while h_hi - lo > tol {
@@ -349,7 +352,7 @@ impl<P: Plant> Executor<'_, P> {
                 if mid <= lo || mid >= h_hi {
                     break;
                 }
-                let (_, ex) = self.slide_over(t0, dwell0, mid, sigma, false)?;
+                let (_, ex, _) = self.slide_over(t0, dwell0, mid, sigma, false)?;
                 if ex.is_some() {
                     h_hi = mid;
                     exit = ex;
@@ -357,10 +360,19 @@ impl<P: Plant> Executor<'_, P> {
                     lo = mid;
                 }
             }
-            let (s, ex) = self.slide_over(t0, dwell0, h_hi, sigma, false)?;
-            s_hi = s;
+            let (s, ex, a) = self.slide_over(t0, dwell0, h_hi, sigma, false)?;
+            (s_hi, used) = (s, a);
             exit = ex.or(exit);
+            event_lo = Some(lo);
         }
+        // Ranges along the step's path: flowed again (to locate a value that left its range)
+        // with the weight its last flow had, then back to the weight the next step starts from.
+        let next = self.sliding.expect("sliding").alpha;
+        self.sliding.as_mut().expect("sliding").alpha = used;
+        self.find_excursions(h_hi);
+        let located = self.locate_ranges((t0, dwell0, h_hi), (event_lo, None), obs);
+        self.sliding.as_mut().expect("sliding").alpha = next;
+        located?;
         self.plant_state = s_hi;
         self.t = t0 + h_hi;
         self.dwell = dwell0 + h_hi;
