@@ -351,8 +351,11 @@ pub struct Proof {
     pub relevant: Vec<bool>,
     /// Where proved: per edge of `e12`, the boxes of its cover (`Space::take_cover`) and why
     /// each holds no sliding point.
-    pub certificate: Vec<(EdgeId, Vec<Vec<[f64; 2]>>, Vec<Why>)>,
+    pub certificate: Vec<(EdgeId, Cover, Vec<Why>)>,
 }
+
+/// Boxes as `Space::take_cover` gives them: per box, per state slot, `[lo, hi]`.
+pub type Cover = Vec<Vec<[f64; 2]>>;
 
 /// Searches for a sliding point of `a` ⇄ `b` (`e12`: the live edges from `a` to `b`, `e21` back),
 /// within `budget` boxes per edge of `e12` and stage; `Found::Never` proves there is none.
