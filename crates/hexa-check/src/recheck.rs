@@ -59,10 +59,19 @@ pub enum Kind {
     HysteresisNeeds,
     /// `band-holds`: near a band the flow moves its surface function at most at the rate.
     BandRate,
+    /// A once-at-most bound's entry: right after the edge in, a comparison of the guard out
+    /// does not have the other truth.
+    OnceEntry,
+    /// A once-at-most bound's way: where the behaviour flows with the comparison a hair from
+    /// its surface, the flow moves its surface function only one way.
+    OnceAway,
+    /// A once-at-most bound's needed comparison: the guard cannot hold while the comparison
+    /// keeps its truth at entry.
+    OnceNeeds,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 15] = [
+    pub const ALL: [Kind; 18] = [
         Kind::DeadEdge,
         Kind::ShadowedEdge,
         Kind::NoOverlap,
@@ -78,6 +87,9 @@ impl Kind {
         Kind::HysteresisRate,
         Kind::HysteresisNeeds,
         Kind::BandRate,
+        Kind::OnceEntry,
+        Kind::OnceAway,
+        Kind::OnceNeeds,
     ];
 
     /// The stable name in counts and messages.
@@ -98,6 +110,9 @@ impl Kind {
             Kind::HysteresisRate => "hysteresis-rate",
             Kind::HysteresisNeeds => "hysteresis-needs",
             Kind::BandRate => "band-rate",
+            Kind::OnceEntry => "once-entry",
+            Kind::OnceAway => "once-away",
+            Kind::OnceNeeds => "once-needs",
         }
     }
 }
