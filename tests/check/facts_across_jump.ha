@@ -7,8 +7,11 @@
 // Expected: no `instantaneous-cycle` (both cycles proved: a round takes time); no `zeno`; no
 // `chattering`, proved for both pairs: `a` ⇄ `c` because at the band's lower edge x = 0.19
 // `c -> a` (x < 0.19, its whole guard) would need `c`, which raises x (x' = 1), to turn it
-// true. The `zeno` search of a -> b -> a stays undecided (s = x*y - 0.01 moves at -y in both
-// behaviours, so a round can be made once at most, which no certificate says yet).
+// true. The `zeno` search of a -> b -> a is proved by cases on y, which no edge sets and no
+// behaviour moves (`once-at-most-by-cases`): s = x*y - 0.01 moves at -y in both behaviours, so
+// for y in [-1, 0] `b` (entered with s > 0) is never left by `b -> a` (s <= 0), and for y in
+// [0, 1] `a` (entered with s <= 0) is never left by `a -> b` (s > 0). The run from
+// (x, y) = (0.5, 0.1) switches twice: `a -> b` at t = 0, `b -> a` at t = 0.4 s (x·y = 0.01).
 automaton facts_across_jump
 
 var x: real = 0.5 in [-1, 1]

@@ -812,6 +812,69 @@ fn check_a_cycle_that_goes_round_once_at_most_is_proved_not_zeno() {
 }
 
 #[test]
+fn check_a_cycle_that_goes_round_once_at_most_by_cases_is_proved_not_zeno() {
+    // A variable no edge of the cycle sets and no behaviour moves keeps its value while the run
+    // goes round: over each part of its domain one behaviour, once entered, is never left. In
+    // facts_across_jump s = x·y − 0.01 moves at −y in both behaviours. The parts are cut at 0.
+    for (name, variable, low, high) in [(
+        "facts_across_jump",
+        "y",
+        ("a -> b", "b -> a", "b"),
+        ("b -> a", "a -> b", "a"),
+    )] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        assert!(with_code(&r, Code::Zeno).is_empty(), "{name}");
+        let z = searches(&r, Code::Zeno);
+        let s = z
+            .iter()
+            .find(|s| s.subject.starts_with("a -> b -> a"))
+            .unwrap_or_else(|| panic!("{name}: {z:#?}"));
+        assert_eq!(s.standing, Standing::Proved, "{name}: {s:#?}");
+        let Some(Certificate::OnceAtMostByCases {
+            variable: v, cases, ..
+        }) = &s.certificate
+        else {
+            panic!("{name}: {s:#?}")
+        };
+        assert_eq!(v, variable, "{name}");
+        let got: Vec<(f64, f64, &str, &str, &str)> = cases
+            .iter()
+            .map(|c| {
+                (
+                    c.lo,
+                    c.hi,
+                    c.entry.as_str(),
+                    c.edge.as_str(),
+                    c.behaviour.as_str(),
+                )
+            })
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (-1.0, 0.0, low.0, low.1, low.2),
+                (0.0, 1.0, high.0, high.1, high.2)
+            ],
+            "{name}"
+        );
+        // Its claims are re-checked: none fails.
+        assert!(
+            r.recheck.failures.is_empty(),
+            "{name}: {:#?}",
+            r.recheck.failures
+        );
+    }
+    // The run that confirms the comment: from (0.5, 0.1) it switches twice (`b -> a` at
+    // t = 0.4 s, where x·y = 0.01) and never again.
+    let (code, out, err) = crate::cli::run(&["run", "tests/check/facts_across_jump.ha"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("1 × a -> b") && out.contains("1 × b -> a"),
+        "{out}"
+    );
+}
+
+#[test]
 fn check_hysteresis_and_timers_get_non_zeno_certificates() {
     for (name, tau) in [
         ("thermostat_hysteresis", 2.0 / 30.0),

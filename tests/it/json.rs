@@ -9,8 +9,8 @@
 //! not expanded.
 
 use hexa::diag::finding::{
-    Accumulation, BandStep, Certificate, Confirmation, Corner, DwellBound, RunEnd, RunResult,
-    SampledRange, Search, Standing, Witness,
+    Accumulation, BandStep, Certificate, Confirmation, Corner, DwellBound, OnceCase, RunEnd,
+    RunResult, SampledRange, Search, Standing, Witness,
 };
 use hexa::diag::json::{Finding, LabelAt, Place, SearchAt};
 use hexa::diag::{Code, Diagnostic, Severity, Span, Value};
@@ -512,6 +512,20 @@ fn shapes() -> BTreeMap<String, String> {
                 entry: "a -> b".into(),
                 edge: "b -> a".into(),
                 behaviour: "b".into(),
+            },
+        ),
+        (
+            "once-at-most-by-cases",
+            Certificate::OnceAtMostByCases {
+                cycle: cycle(),
+                variable: "y".into(),
+                cases: vec![OnceCase {
+                    lo: -1.0,
+                    hi: 0.0,
+                    entry: "a -> b".into(),
+                    edge: "b -> a".into(),
+                    behaviour: "b".into(),
+                }],
             },
         ),
         (

@@ -33,7 +33,7 @@ use super::{edges::Live, Ctx};
 use hexa_core::interp::{self, Cmp, Dual, Hooks, Val};
 use hexa_core::interval::{Interval, Tri};
 use hexa_core::sema::model::*;
-use hexa_diag::finding::{Accumulation, Confirmation, DwellBound, RunEnd, RunResult};
+use hexa_diag::finding::{Accumulation, Confirmation, DwellBound, OnceCase, RunEnd, RunResult};
 use hexa_diag::{Certificate, Code, Diagnostic, Search, Standing, Witness};
 use hexa_exec::{self as exec, DetectorAction, End, Summary};
 use std::collections::HashMap;
@@ -177,8 +177,18 @@ pub fn leaves_cover(
     pred: &[Step],
     budget: usize,
 ) -> (Vec<Vec<Interval>>, Vec<Vec<[f64; 2]>>) {
+    leaves_cover_in(sp, pred, budget, &sp.base)
+}
+
+/// [`leaves_cover`] over the part `from` of the domain.
+fn leaves_cover_in(
+    sp: &Space,
+    pred: &[Step],
+    budget: usize,
+    from: &[Interval],
+) -> (Vec<Vec<Interval>>, Vec<Vec<[f64; 2]>>) {
     let relevant = sp.relevant(pred);
-    let mut queue = std::collections::VecDeque::from([sp.reduce(&sp.base)]);
+    let mut queue = std::collections::VecDeque::from([sp.reduce(from)]);
     let mut used = 0;
     let mut keep = Vec::new();
     let mut cover = Vec::new();
@@ -435,24 +445,34 @@ fn min_dwell(
     Some((bound, why))
 }
 
-/// Whether the behaviour entered by `cin` (from `a`) is never left by `cout`: right after `cin`
-/// a comparison of the guard of `cout` has a truth (at every state of the entry) that the
-/// guard cannot hold with (`needs_change`), and wherever the behaviour flows with that
-/// comparison's surface function s within a hair of 0, the flow moves s only away from the
-/// other truth, through no jump of its operations. To change its truth s would have to cross
-/// 0 the other way, moving that way at states where it is as near 0 as one likes (the mean
-/// value theorem), where the behaviour still flows: there are none. A cycle through `cin` and
-/// `cout` then goes round once at most.
-fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeId) -> bool {
+/// Whether the behaviour entered by `cin` (from `a`) is never left by `cout`, at the states of
+/// `within` (a part of the domain that the cycle's runs cannot leave, or the whole): right after
+/// `cin` a comparison of the guard of `cout` that every path of the guard reaches has a truth
+/// (at every state of the entry) that the guard cannot hold with (`needs_change`), and wherever
+/// the behaviour flows with that comparison's surface function s within a hair of 0, the flow
+/// moves s only away from the other truth, through no jump of its operations. To change its
+/// truth s would have to cross 0 the other way, moving that way at states where it is as near 0
+/// as one likes (the mean value theorem), where the behaviour still flows: there are none. A
+/// cycle through `cin` and `cout` then goes round once at most. The claims it rests on, for the
+/// re-check, where it holds.
+fn never_left(
+    sp: &Space,
+    cx: &mut Ctx,
+    a: BehaviourId,
+    cin: EdgeId,
+    cout: EdgeId,
+    within: &[Interval],
+) -> Option<Vec<Claim>> {
     let b = sp.model.edges[cin.index()].target;
     let budget = cx.options.budget;
     let entry_pred = [Step::Inv(a), Step::Guard(cin, true), Step::Jump(cin)];
     let code = &sp.code.edges[cout.index()].guard;
     let numbers = sp.prepared_guard(cout).numbers();
     let mut at_entry = Hulls::default();
-    for bx in leaves(sp, &entry_pred, budget) {
+    let (entry_leaves, entry_cover) = leaves_cover_in(sp, &entry_pred, budget, within);
+    for bx in entry_leaves {
         if sp.out_of_time() {
-            return false;
+            return None;
         }
         let mut f = sp.interval_frame(&bx);
         let mut facts = super::facts::Facts::default();
@@ -469,29 +489,64 @@ fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeI
             at_entry.note(pc, s, t);
         }
     }
+    // Only a comparison every path of the guard reaches: one a path jumps over at entry may
+    // already have the other truth there.
+    let ops = code.ops();
+    let reached = |pc: usize| {
+        !ops[..pc].iter().any(|op| {
+            matches!(
+                op,
+                hexa_core::ops::Op::JumpIfFalse(..)
+                    | hexa_core::ops::Op::JumpIfTrue(..)
+                    | hexa_core::ops::Op::Jump(_)
+            ) || op
+                .comparison()
+                .is_some_and(|c| matches!(c.form, hexa_core::ops::Form::Branch(_)))
+        })
+    };
+    let span = sp.model.edges[cout.index()].span;
+    let part: Vec<(usize, [f64; 2])> = (0..within.len())
+        .filter(|&s| within[s] != sp.base[s])
+        .map(|s| (s, [within[s].lo, within[s].hi]))
+        .collect();
+    let claim = |kind, question, within, over_reals, boxes| Claim {
+        kind,
+        span,
+        question,
+        within,
+        over_reals,
+        shifted: sp.shifted().to_vec(),
+        boxes,
+    };
     for pc in hexa_exec::surface::comparisons(code) {
         let Some(Some(truth)) = at_entry.truth.get(&pc).copied() else {
             continue;
         };
+        if !reached(pc) {
+            continue;
+        }
         let near = [
             Step::Inv(b),
             Step::Flows(b),
             Step::Near(cout, pc, -NEAR_SURFACE, NEAR_SURFACE),
         ];
         let mut away = true;
-        for bx in leaves(sp, &near, budget) {
+        let mut test = None;
+        let mut hull: Option<Interval> = None;
+        let (near_leaves, near_cover) = leaves_cover_in(sp, &near, budget, within);
+        for bx in near_leaves {
             if sp.out_of_time() {
-                return false;
+                return None;
             }
             let mut f = sp.interval_frame(&bx);
             let dir = sp.flow_box(b, &mut f);
-            let Some((d, jumps, test)) = super::sliding::rate_at(code, &f, &dir, pc) else {
-                return false;
-            };
+            let (d, jumps, cmp) = super::sliding::rate_at(code, &f, &dir, pc)?;
+            test = Some(cmp);
+            hull = Some(hull.map_or(d, |h| h.hull(d)));
             // True below the surface (s < 0, s <= 0): from false s must go down, from true up.
             away &= !jumps
                 && !d.nan
-                && match test {
+                && match cmp {
                     Cmp::Neg | Cmp::NonPos if truth => d.hi <= 0.0,
                     Cmp::Neg | Cmp::NonPos => d.lo >= 0.0,
                     Cmp::Zero | Cmp::NonZero => false,
@@ -500,15 +555,160 @@ fn never_left(sp: &Space, cx: &mut Ctx, a: BehaviourId, cin: EdgeId, cout: EdgeI
                 break;
             }
         }
-        if away {
-            cx.count_search();
-            if needs_change(sp, cout, pc, truth, budget).is_some() {
-                return true;
-            }
+        if !away {
+            continue;
+        }
+        let test = match test {
+            Some(t) => t,
+            None => match ops.get(pc).and_then(|op| op.comparison()) {
+                Some(c) => c.surface(|_| Interval::point(0.0)).test,
+                None => continue,
+            },
+        };
+        // The other truth at entry, and the way the flow may move s near the surface: the
+        // sign is what the argument needs; the claim states it with a finite bound on the far
+        // side (twice the search's, at least 1), which the re-check holds over the reals.
+        let tiny = 0.0f64.next_up();
+        let h = hull.unwrap_or(Interval::point(0.0));
+        if h.maybe_nonfinite() {
+            continue;
+        }
+        let down = [(2.0 * h.lo).min(-1.0), 0.0];
+        let up = [0.0, (2.0 * h.hi).max(1.0)];
+        let (other, rate) = match (test, truth) {
+            (Cmp::Neg, true) => ([0.0, f64::MAX], down),
+            (Cmp::NonPos, true) => ([tiny, f64::MAX], down),
+            (Cmp::Neg, false) => ([-f64::MAX, -tiny], up),
+            (Cmp::NonPos, false) => ([-f64::MAX, 0.0], up),
+            _ => continue,
+        };
+        cx.count_search();
+        if let Some(boxes) = needs_change(sp, cout, pc, truth, budget) {
+            let mut entry_other = entry_pred.to_vec();
+            entry_other.push(Step::Near(cout, pc, other[0], other[1]));
+            return Some(vec![
+                claim(
+                    Kind::OnceEntry,
+                    Question::Empty(entry_other),
+                    part.clone(),
+                    false,
+                    entry_cover,
+                ),
+                claim(
+                    Kind::OnceAway,
+                    Question::Bounded(near.to_vec(), Quantity::Rate(b, cout, pc), rate),
+                    part,
+                    true,
+                    near_cover,
+                ),
+                claim(
+                    Kind::OnceNeeds,
+                    Question::Needs(b, cout, pc, truth),
+                    Vec::new(),
+                    false,
+                    boxes,
+                ),
+            ]);
         }
     }
-    false
+    None
 }
+
+/// The cases of a cycle that goes round once at most only by cases: a real variable that no
+/// edge of the cycle writes and no behaviour of it moves keeps its value while the run goes
+/// round, so its domain may be cut into parts, each proved by [`never_left`] on its own (a
+/// quantity that moves one way in both behaviours, the way its sign says: s = x·y − 0.01 under
+/// x' = −1 moves at −y). Parts are cut at 0, else in the middle, to `CASE_DEPTH` halvings.
+/// The variable, and per part its interval, the pair of edges (as the cycle's index) and the
+/// claims.
+#[allow(clippy::type_complexity)]
+fn once_by_cases(
+    sp: &Space,
+    cx: &mut Ctx,
+    c: &Cycle,
+) -> Option<(VarId, Vec<([f64; 2], usize)>, Vec<Claim>)> {
+    let n = c.len();
+    let grouped = |slot: usize| {
+        sp.shifted()
+            .iter()
+            .any(|g| g.iter().any(|&x| slot == x || slot == x + 1))
+    };
+    for (vi, var) in sp.model.vars.iter().enumerate() {
+        if var.ty != hexa_syntax::ast::Type::Real {
+            continue;
+        }
+        let slot = sp.code.layout.var[vi] as usize;
+        let whole = sp.base[slot];
+        if grouped(slot) || whole.lo == whole.hi || whole.nan {
+            continue;
+        }
+        let written = c.iter().any(|&(_, e)| {
+            sp.code.edges[e.index()].resets.ops().iter().any(|op| {
+                op.writes()
+                    .is_some_and(|(d, w)| d as usize <= slot && slot < d as usize + w as usize)
+            })
+        });
+        if written {
+            continue;
+        }
+        let still = c.iter().all(|&(b, _)| {
+            let Some(d) = sp.code.behaviours[b.index()].ders[vi] else {
+                return true;
+            };
+            let mut f = sp.interval_frame(&sp.base);
+            let _ = interp::run(
+                sp.code.behaviours[b.index()].flows.ops(),
+                &mut f,
+                &mut Proving::default(),
+            );
+            let v = f[d.slot as usize];
+            !v.nan && v.lo == 0.0 && v.hi == 0.0
+        });
+        if !still {
+            continue;
+        }
+        let mut parts = Vec::new();
+        let mut claims = Vec::new();
+        let mut todo = vec![(whole, 0usize)];
+        let mut ok = true;
+        while let Some((iv, depth)) = todo.pop() {
+            if sp.out_of_time() {
+                return None;
+            }
+            let mut within = sp.base.clone();
+            within[slot] = iv;
+            let found = (0..n).find_map(|i| {
+                let (a, cin) = c[i];
+                let cout = c[(i + 1) % n].1;
+                never_left(sp, cx, a, cin, cout, &within).map(|cl| (i, cl))
+            });
+            if let Some((i, cl)) = found {
+                parts.push(([iv.lo, iv.hi], i));
+                claims.extend(cl);
+                continue;
+            }
+            let cut = if iv.lo < 0.0 && 0.0 < iv.hi {
+                0.0
+            } else {
+                iv.lo + 0.5 * (iv.hi - iv.lo)
+            };
+            if depth >= CASE_DEPTH || !cut.is_finite() || cut <= iv.lo || cut >= iv.hi {
+                ok = false;
+                break;
+            }
+            todo.push((Interval::new(cut, iv.hi), depth + 1));
+            todo.push((Interval::new(iv.lo, cut), depth + 1));
+        }
+        if ok && parts.len() > 1 {
+            parts.sort_by(|x, y| x.0[0].total_cmp(&y.0[0]));
+            return Some((VarId(vi as u32), parts, claims));
+        }
+    }
+    None
+}
+
+/// How many times [`once_by_cases`] halves a part of the variable's domain.
+const CASE_DEPTH: usize = 2;
 
 /// How near its surface a comparison is taken to be where `never_left` asks how the flow
 /// moves it (any positive width is sound).
@@ -1005,14 +1205,16 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             continue;
         }
         // A cycle that a behaviour, once entered by its edge, is never left by the next.
-        let once = (0..n).find(|&i| {
-            !instant && {
-                let (a, cin) = c[i];
-                let cout = c[(i + 1) % n].1;
-                never_left(sp, cx, a, cin, cout)
+        let once = (0..n).find_map(|i| {
+            if instant {
+                return None;
             }
+            let (a, cin) = c[i];
+            let cout = c[(i + 1) % n].1;
+            never_left(sp, cx, a, cin, cout, &sp.base).map(|claims| (i, claims))
         });
-        if let Some(i) = once {
+        if let Some((i, claims)) = once {
+            cx.report.claims.extend(claims);
             let (cin, cout) = (c[i].1, c[(i + 1) % n].1);
             cx.record(
                 Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
@@ -1023,6 +1225,35 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
                         behaviour: model.behaviours[model.edges[cin.index()].target.index()]
                             .name
                             .clone(),
+                    },
+                ),
+            );
+            continue;
+        }
+        // Or so by cases on a value the cycle keeps.
+        if let Some((var, parts, claims)) = (!instant).then(|| once_by_cases(sp, cx, c)).flatten() {
+            cx.report.claims.extend(claims);
+            let cases = parts
+                .iter()
+                .map(|&([lo, hi], i)| {
+                    let (cin, cout) = (c[i].1, c[(i + 1) % n].1);
+                    OnceCase {
+                        lo,
+                        hi,
+                        entry: model.edge_label(cin),
+                        edge: model.edge_label(cout),
+                        behaviour: model.behaviours[model.edges[cin.index()].target.index()]
+                            .name
+                            .clone(),
+                    }
+                })
+                .collect();
+            cx.record(
+                Search::new(Code::Zeno, first.span, Standing::Proved, &text).with_certificate(
+                    Certificate::OnceAtMostByCases {
+                        cycle: names.clone(),
+                        variable: model.vars[var.index()].name.clone(),
+                        cases,
                     },
                 ),
             );

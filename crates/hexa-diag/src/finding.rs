@@ -273,6 +273,14 @@ pub enum Certificate {
         edge: String,
         behaviour: String,
     },
+    /// Not Zeno: `cycle` goes round once at most, by cases on `variable`, which no edge of the
+    /// cycle sets and no behaviour of it moves: over each case's part of its domain, the
+    /// argument of `OnceAtMost` for the case's edges.
+    OnceAtMostByCases {
+        cycle: Vec<String>,
+        variable: String,
+        cases: Vec<OnceCase>,
+    },
     /// No `thin-fat-guard`: one step of `dt_s` moves the compared quantity at most `max_step`,
     /// less than the band's width `band`.
     BandHolds { band: f64, max_step: f64, dt_s: f64 },
@@ -299,6 +307,17 @@ pub enum Certificate {
         between: Vec<String>,
         next: String,
     },
+}
+
+/// One case of [`Certificate::OnceAtMostByCases`]: while the variable lies in `[lo, hi]`, right
+/// after `entry` fires `behaviour` is never left by `edge`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OnceCase {
+    pub lo: f64,
+    pub hi: f64,
+    pub entry: String,
+    pub edge: String,
+    pub behaviour: String,
 }
 
 /// Why a behaviour of a cycle is left no sooner than some time after it is entered.
@@ -614,6 +633,27 @@ impl fmt::Display for Certificate {
                 f,
                 "non-Zeno certificate: the cycle goes round once at most (right after `{entry}` fires, the guard of `{edge}` needs a comparison to change that the flow of `{behaviour}` moves only away from its other truth, so `{edge}` never fires after that entry)"
             ),
+            Certificate::OnceAtMostByCases {
+                variable, cases, ..
+            } => {
+                write!(
+                    f,
+                    "non-Zeno certificate: the cycle goes round once at most, by cases on `{variable}`, which the cycle neither sets nor moves:"
+                )?;
+                for (i, c) in cases.iter().enumerate() {
+                    write!(
+                        f,
+                        "{} for {variable} in [{}, {}], right after `{}` fires, the guard of `{}` needs a comparison to change that the flow of `{}` moves only away from its other truth",
+                        if i == 0 { "" } else { ";" },
+                        fmt_num(c.lo),
+                        fmt_num(c.hi),
+                        c.entry,
+                        c.edge,
+                        c.behaviour
+                    )?;
+                }
+                Ok(())
+            }
             Certificate::BandHolds {
                 band,
                 max_step,
