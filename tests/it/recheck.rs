@@ -238,7 +238,7 @@ fn mutations(
 }
 
 /// Files of the corpus with claims of every kind the re-check knows.
-const MUTATED: [&str; 8] = [
+const MUTATED: [&str; 9] = [
     "tests/check/dead_edge.ha",
     "tests/check/shadowed_edge.ha",
     "tests/check/overlap.ha",
@@ -247,6 +247,7 @@ const MUTATED: [&str; 8] = [
     "tests/check/clock.ha",
     "tests/check/apart_after_reset.ha",
     "tests/check/wide_guard.ha",
+    "tests/check/climb_once.ha",
 ];
 
 #[test]
