@@ -816,12 +816,13 @@ fn check_a_cycle_that_goes_round_once_at_most_by_cases_is_proved_not_zeno() {
     // A variable no edge of the cycle sets and no behaviour moves keeps its value while the run
     // goes round: over each part of its domain one behaviour, once entered, is never left. In
     // facts_across_jump s = x·y − 0.01 moves at −y in both behaviours. The parts are cut at 0.
-    for (name, variable, low, high) in [(
+    let (name, variable, low, high) = (
         "facts_across_jump",
         "y",
         ("a -> b", "b -> a", "b"),
         ("b -> a", "a -> b", "a"),
-    )] {
+    );
+    {
         let r = analyse(&format!("tests/check/{name}.ha"));
         assert!(with_code(&r, Code::Zeno).is_empty(), "{name}");
         let z = searches(&r, Code::Zeno);
