@@ -301,7 +301,7 @@ fn kept(c: &recheck::Claim, keep: impl Fn(usize) -> bool) -> recheck::Claim {
 }
 
 /// Files of the corpus with claims of every kind the re-check knows.
-const MUTATED: [&str; 8] = [
+const MUTATED: [&str; 9] = [
     "tests/check/dead_edge.ha",
     "tests/check/shadowed_edge.ha",
     "tests/check/overlap.ha",
@@ -310,6 +310,7 @@ const MUTATED: [&str; 8] = [
     "tests/check/clock.ha",
     "tests/check/apart_after_reset.ha",
     "tests/check/wide_guard.ha",
+    "tests/check/climb_once.ha",
 ];
 
 /// Both behaviours move x up (x' = x (2 − x), in [0, 2], which the flow keeps) on each side of

@@ -62,10 +62,19 @@ pub enum Kind {
     /// No `chattering`: no point where a run could slide (Filippov) between two behaviours,
     /// leaving the first by one edge.
     NoSliding,
+    /// A once-at-most bound's entry: right after the edge in, a comparison of the guard out
+    /// does not have the other truth.
+    OnceEntry,
+    /// A once-at-most bound's way: where the behaviour flows with the comparison a hair from
+    /// its surface, the flow moves its surface function only one way.
+    OnceAway,
+    /// A once-at-most bound's needed comparison: the guard cannot hold while the comparison
+    /// keeps its truth at entry.
+    OnceNeeds,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 16] = [
+    pub const ALL: [Kind; 19] = [
         Kind::DeadEdge,
         Kind::ShadowedEdge,
         Kind::NoOverlap,
@@ -82,6 +91,9 @@ impl Kind {
         Kind::HysteresisNeeds,
         Kind::BandRate,
         Kind::NoSliding,
+        Kind::OnceEntry,
+        Kind::OnceAway,
+        Kind::OnceNeeds,
     ];
 
     /// The stable name in counts and messages.
@@ -103,6 +115,9 @@ impl Kind {
             Kind::HysteresisNeeds => "hysteresis-needs",
             Kind::BandRate => "band-rate",
             Kind::NoSliding => "no-sliding",
+            Kind::OnceEntry => "once-entry",
+            Kind::OnceAway => "once-away",
+            Kind::OnceNeeds => "once-needs",
         }
     }
 }
