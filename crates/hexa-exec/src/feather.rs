@@ -75,7 +75,17 @@ impl Feather {
         }
     }
 
-    /// The columns' names: `t_s`, `behaviour`, the plant's columns, the variables.
+    /// The same file with the recorded columns `columns` after the variables (as
+    /// [`crate::trace::Text::recording`]).
+    pub fn recording(mut self, columns: Vec<String>) -> Feather {
+        self.columns
+            .extend(columns.iter().map(|_| Vec::with_capacity(BATCH_ROWS)));
+        self.names.extend(columns);
+        self
+    }
+
+    /// The columns' names: `t_s`, `behaviour`, the plant's columns, the variables, the recorded
+    /// names.
     pub fn header(&self) -> &[String] {
         &self.names
     }

@@ -29,7 +29,7 @@ pub use detect::{
     ZenoOptions, MAX_ZENO_PERIOD, MAX_ZENO_RATIOS, MIN_STALL_SWITCHES,
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
-pub use record::{mode_names, modes, Discard, Handle, Mode, Observer, Record, Sequence};
+pub use record::{mode_names, modes, Discard, Handle, Mode, Observer, Probe, Record, Sequence};
 
 use detect::{Chatter, SlidingAt, Stall, SwitchStates, Zeno, TESTED_SWITCHES};
 use hexa_core::ir::{vm, Compiled, NameValue, SiteContext};

@@ -4,7 +4,10 @@
 use super::plant::{output_offset, read_value, width, Outputs};
 use super::{Event, SlideExit};
 use hexa_core::ir::Compiled;
-use hexa_core::sema::model::{BehaviourId, InputId, Model, OutputId, Value, VarId};
+use hexa_core::sema::eval::{eval_with, finite};
+use hexa_core::sema::model::{
+    BehaviourId, GuardId, InputId, LetId, Model, OutputId, TExpr, TExprKind, Value, VarId,
+};
 use hexa_syntax::ast::Type;
 
 /// One row of the trace: the state at a multiple of `dt` (from the run's start).
@@ -23,7 +26,7 @@ pub struct Record<'a, S> {
     outputs: Outputs<'a>,
     /// The frame's state part; see `Compiled::layout`.
     frame: &'a [f64],
-    model: &'a Model,
+    pub(crate) model: &'a Model,
     code: &'a Compiled,
 }
 
@@ -91,6 +94,44 @@ impl<'a, S> Record<'a, S> {
     /// every row finds its [`Handle`] once.
     pub fn value(&self, name: &str) -> Option<Value> {
         Handle::find(self.model, self.code, name).map(|h| self.get(h))
+    }
+
+    /// The value of a recorded name ([`Probe`]) at this record: an input's or output's as it is,
+    /// a `let`'s or named guard's evaluated on this record's state with the machine's ops (the
+    /// value the run's code computes from the same state). `None` when it has no finite value
+    /// here (a `let` that divides by zero in a behaviour that does not use it, say).
+    pub fn probe(&self, probe: Probe) -> Option<Value> {
+        let value = match probe {
+            Probe::Value(h) => self.get(h),
+            Probe::Let(l) => self.eval(&self.model.lets[l.index()].value)?,
+            Probe::Guard(g) => self.eval(&self.model.guards[g.index()].value)?,
+        };
+        finite(value).then_some(value)
+    }
+
+    /// `e` at this record's state.
+    fn eval(&self, e: &TExpr) -> Option<Value> {
+        eval_with(e, &|x| self.leaf(x))
+    }
+
+    /// The value of a name an expression reads, at this record.
+    fn leaf(&self, e: &TExpr) -> Option<Value> {
+        let m = self.model;
+        Some(match &e.kind {
+            TExprKind::Param(p) => m.params[p.index()].value,
+            TExprKind::Input(i) => self.get(Handle::input(m, self.code, *i)),
+            TExprKind::Var(v) => self.get(Handle::var(m, self.code, *v)),
+            TExprKind::Let(l) => self.eval(&m.lets[l.index()].value)?,
+            TExprKind::Guard(g) => self.eval(&m.guards[g.index()].value)?,
+            TExprKind::Time => Value::Real(self.t_s),
+            TExprKind::Dwell => Value::Real(self.dwell_s),
+            TExprKind::Entry(id) => {
+                let slot = *self.code.layout.entry.get(id.index())? as usize;
+                let ty = m.entries[id.index()].expr.ty;
+                (slot + width(ty) <= self.frame.len()).then(|| read_value(self.frame, slot, ty))?
+            }
+            _ => return None,
+        })
     }
 
     /// The state slots of the frame as the compiled code lays them out (`Compiled::layout`):
@@ -162,6 +203,68 @@ impl Handle {
     /// The number of components: 2 for a vec2, else 1.
     pub fn width(&self) -> usize {
         width(self.ty)
+    }
+}
+
+/// A name a run records besides its variables (`hexa run --record`): an input (by its name or
+/// its port's), an output, a `let` or a named guard.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Probe {
+    /// An input or output, read as it is.
+    Value(Handle),
+    /// A `let`, evaluated at each record.
+    Let(LetId),
+    /// A named guard, evaluated at each record.
+    Guard(GuardId),
+}
+
+impl Probe {
+    /// The input (named, or by its port: `sensor.detected`), output, `let` or named guard
+    /// called `name`; `None` for any other name, a variable's among them (the trace has them).
+    pub fn find(model: &Model, code: &Compiled, name: &str) -> Option<Probe> {
+        if let Some(l) = model.lets.iter().position(|x| x.name == name) {
+            return Some(Probe::Let(LetId(l as u32)));
+        }
+        if let Some(g) = model.guards.iter().position(|x| x.name == name) {
+            return Some(Probe::Guard(GuardId(g as u32)));
+        }
+        if let Some(port) = model.ports.id(name) {
+            if let Some(i) = model.inputs.iter().position(|x| x.port == port) {
+                return Some(Probe::Value(Handle::input(model, code, InputId(i as u32))));
+            }
+        }
+        if model.vars.iter().any(|v| v.name == name) {
+            return None;
+        }
+        Handle::find(model, code, name).map(Probe::Value)
+    }
+
+    /// The names [`Probe::find`] takes, in file order by kind (inputs, outputs, lets, guards):
+    /// what an error offers instead of a name it does not know.
+    pub fn names(model: &Model) -> Vec<&str> {
+        let inputs = model.inputs.iter().map(|x| x.name.as_str());
+        let outputs = model.outputs.iter().map(|x| x.name.as_str());
+        let lets = model.lets.iter().map(|x| x.name.as_str());
+        let guards = model.guards.iter().map(|x| x.name.as_str());
+        inputs.chain(outputs).chain(lets).chain(guards).collect()
+    }
+
+    /// The value's type.
+    pub fn ty(&self, model: &Model) -> Type {
+        match self {
+            Probe::Value(h) => h.ty(),
+            Probe::Let(l) => model.lets[l.index()].value.ty,
+            Probe::Guard(_) => Type::Bool,
+        }
+    }
+
+    /// The trace's columns of the probe recorded as `name`: `name`, or `name.x` and `name.y`
+    /// for a vec2.
+    pub fn columns(&self, model: &Model, name: &str) -> Vec<String> {
+        match self.ty(model) {
+            Type::Vec2 => vec![format!("{name}.x"), format!("{name}.y")],
+            _ => vec![name.to_string()],
+        }
     }
 }
 

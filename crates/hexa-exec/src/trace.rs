@@ -1,5 +1,7 @@
 //! A run's trace as CSV text, one row per [`Record`]: `t_s`, `behaviour`, the plant's columns
-//! ([`Columns`]), then the automaton's variables (a vec2 `p` is `p.x`, `p.y`; a bool is 0 or 1).
+//! ([`Columns`]), then the automaton's variables (a vec2 `p` is `p.x`, `p.y`; a bool is 0 or 1),
+//! then the names recorded besides them, if any ([`Probe`]s: [`Capture::recording`],
+//! [`Text::recording`]), alike; a recorded value with no finite value at a row is `NaN`.
 //! Numbers are written straight into a byte buffer in their shortest round-trip form (`itoa` for
 //! integral values, `zmij` for the others, with an exponent for very large or small ones: `1e308`,
 //! `1e-7`); `t_s` on the grid is the decimal product of the step's index and `dt` (`3.57`, not
@@ -13,7 +15,7 @@
 //! block ([`Rows`]), and [`Text`] writes a block as CSV, wherever the block was sent. [`Csv`] does
 //! both on the caller's thread.
 
-use super::{Handle, NoPlant, Record};
+use super::{Handle, NoPlant, Probe, Record};
 use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{BehaviourId, Model, Value, VarId};
 use hexa_syntax::ast::Type;
@@ -326,6 +328,10 @@ pub struct Capture {
     /// `kept`, until a row is written: the run's last row is always written (`finish`).
     skipped: Option<(f64, Mode)>,
     kept: Vec<f64>,
+    /// The names recorded after the variables, and the first one with no finite value at a
+    /// row, with the row's time.
+    probes: Vec<Probe>,
+    undefined: Option<(usize, f64)>,
 }
 
 impl Capture {
@@ -355,7 +361,33 @@ impl Capture {
             values: Vec::with_capacity(width),
             skipped: None,
             kept: Vec::with_capacity(width),
+            probes: Vec::new(),
+            undefined: None,
         }
+    }
+
+    /// The same rows with `probes` recorded after the variables, in order (`hexa run --record`).
+    pub fn recording(mut self, model: &Model, probes: &[Probe]) -> Capture {
+        self.width += probes
+            .iter()
+            .map(|p| {
+                if matches!(p.ty(model), Type::Vec2) {
+                    2
+                } else {
+                    1
+                }
+            })
+            .sum::<usize>();
+        self.values.reserve(self.width);
+        self.kept.reserve(self.width);
+        self.probes.extend_from_slice(probes);
+        self
+    }
+
+    /// The first recorded name (its index among the probes) with no finite value at a row, and
+    /// the row's time, s: its columns hold `NaN` there.
+    pub fn undefined(&self) -> Option<(usize, f64)> {
+        self.undefined
     }
 
     /// An empty block for `rows` rows of this trace.
@@ -379,6 +411,22 @@ impl Capture {
                 Value::Real(x) => self.values.push(x),
                 Value::Vec2([x, y]) => self.values.extend([x, y]),
                 Value::Bool(b) => self.values.push(if b { 1.0 } else { 0.0 }),
+            }
+        }
+        for (k, p) in self.probes.iter().enumerate() {
+            match r.probe(*p) {
+                Some(Value::Real(x)) => self.values.push(x),
+                Some(Value::Vec2([x, y])) => self.values.extend([x, y]),
+                Some(Value::Bool(b)) => self.values.push(if b { 1.0 } else { 0.0 }),
+                None => {
+                    let w = if matches!(p.ty(r.model), Type::Vec2) {
+                        2
+                    } else {
+                        1
+                    };
+                    self.values.extend(std::iter::repeat_n(f64::NAN, w));
+                    self.undefined.get_or_insert((k, r.t_s));
+                }
             }
         }
         let index = self.grid.and_then(|g| g.index(r.t_s));
@@ -444,7 +492,15 @@ impl Text {
         }
     }
 
-    /// The header: `t_s`, `behaviour`, the plant's columns, the variables.
+    /// The same text with the recorded columns `columns` after the variables
+    /// ([`Probe::columns`], in the order of [`Capture::recording`]'s probes).
+    pub fn recording(mut self, columns: Vec<String>) -> Text {
+        self.cells.extend(columns.iter().map(|_| Cell::new()));
+        self.header.extend(columns);
+        self
+    }
+
+    /// The header: `t_s`, `behaviour`, the plant's columns, the variables, the recorded names.
     pub fn header(&self) -> &[String] {
         &self.header
     }

@@ -1,5 +1,5 @@
-//! Constant evaluation: the value of an expression over parameters only (parameter values,
-//! `require`s and ranges). Each operator and function is the machine's op, run on the constants
+//! Evaluation of an expression on values: over parameters only (constant evaluation: parameter
+//! values, `require`s and ranges), or at a run's state (`eval_with`, for `hexa run --record`). Each operator and function is the machine's op, run on the constants
 //! (`model::fold_value`, `crate::ops`), so a constant has the value a run would compute; where the
 //! machine would trap (a comparison of a NaN), there is no value.
 
@@ -11,44 +11,55 @@ use hexa_syntax::ast::{Axis, BinaryOp, Type, UnaryOp};
 /// constants and parameters, a parameter it uses has no value, or its value is undefined where
 /// the machine would trap ([`undefined`] tells these apart).
 pub fn eval_const(e: &TExpr, params: &[Option<Value>]) -> Option<Value> {
+    eval_with(e, &|x: &TExpr| match &x.kind {
+        TExprKind::Param(p) => params.get(p.index()).copied().flatten(),
+        _ => None,
+    })
+}
+
+/// Evaluates `e` with the machine's ops, asking `leaf` for the value of every name (a
+/// parameter, input, variable, `let`, guard, `t`, `dwell` or `entry(...)`): a caller that
+/// knows a run's state evaluates any expression of the model at it. `None` where `leaf` has no
+/// value or the machine would trap.
+pub fn eval_with(e: &TExpr, leaf: &dyn Fn(&TExpr) -> Option<Value>) -> Option<Value> {
     use Value::*;
     Some(match &e.kind {
         TExprKind::Const(v) => *v,
-        TExprKind::Param(p) => params.get(p.index()).copied().flatten()?,
-        TExprKind::Vec2(a, b) => Vec2([real(a, params)?, real(b, params)?]),
+        TExprKind::Vec2(a, b) => Vec2([real(a, leaf)?, real(b, leaf)?]),
         TExprKind::Field(a, axis) => {
-            let v = vec2(a, params)?;
+            let v = vec2(a, leaf)?;
             Real(match axis {
                 Axis::X => v[0],
                 Axis::Y => v[1],
             })
         }
-        TExprKind::Unary(op, a) => unary(*op, eval_const(a, params)?)?,
-        TExprKind::Binary(op, a, b) => binary(*op, a, b, params)?,
+        TExprKind::Unary(op, a) => unary(*op, eval_with(a, leaf)?)?,
+        TExprKind::Binary(op, a, b) => binary(*op, a, b, leaf)?,
         TExprKind::Within(a, b, tol) => within(
-            eval_const(a, params)?,
-            eval_const(b, params)?,
-            eval_const(tol, params)?,
+            eval_with(a, leaf)?,
+            eval_with(b, leaf)?,
+            eval_with(tol, leaf)?,
         )?,
         // Only the branch the condition picks, as at run time.
         TExprKind::If(c, a, b) => {
-            if boolean(c, params)? {
-                eval_const(a, params)?
+            if boolean(c, leaf)? {
+                eval_with(a, leaf)?
             } else {
-                eval_const(b, params)?
+                eval_with(b, leaf)?
             }
         }
         TExprKind::Call(f, args) => {
-            let vals: Option<Vec<Value>> = args.iter().map(|a| eval_const(a, params)).collect();
+            let vals: Option<Vec<Value>> = args.iter().map(|a| eval_with(a, leaf)).collect();
             call(*f, &vals?)?
         }
-        TExprKind::Input(_)
+        TExprKind::Param(_)
+        | TExprKind::Input(_)
         | TExprKind::Var(_)
         | TExprKind::Let(_)
         | TExprKind::Guard(_)
         | TExprKind::Time
         | TExprKind::Dwell
-        | TExprKind::Entry(_) => return None,
+        | TExprKind::Entry(_) => leaf(e)?,
     })
 }
 
@@ -101,36 +112,39 @@ pub fn finite(v: Value) -> bool {
     }
 }
 
-fn real(e: &TExpr, params: &[Option<Value>]) -> Option<f64> {
-    match eval_const(e, params)? {
+/// What names evaluate to ([`eval_with`]).
+type Leaf<'a> = &'a dyn Fn(&TExpr) -> Option<Value>;
+
+fn real(e: &TExpr, leaf: Leaf<'_>) -> Option<f64> {
+    match eval_with(e, leaf)? {
         Value::Real(x) => Some(x),
         _ => None,
     }
 }
 
-fn vec2(e: &TExpr, params: &[Option<Value>]) -> Option<[f64; 2]> {
-    match eval_const(e, params)? {
+fn vec2(e: &TExpr, leaf: Leaf<'_>) -> Option<[f64; 2]> {
+    match eval_with(e, leaf)? {
         Value::Vec2(v) => Some(v),
         _ => None,
     }
 }
 
-fn boolean(e: &TExpr, params: &[Option<Value>]) -> Option<bool> {
-    match eval_const(e, params)? {
+fn boolean(e: &TExpr, leaf: Leaf<'_>) -> Option<bool> {
+    match eval_with(e, leaf)? {
         Value::Bool(b) => Some(b),
         _ => None,
     }
 }
 
-fn binary(op: BinaryOp, a: &TExpr, b: &TExpr, params: &[Option<Value>]) -> Option<Value> {
+fn binary(op: BinaryOp, a: &TExpr, b: &TExpr, leaf: Leaf<'_>) -> Option<Value> {
     use Value::*;
     // `and` and `or` stop early, as at run time.
     match op {
-        BinaryOp::And => return Some(Bool(boolean(a, params)? && boolean(b, params)?)),
-        BinaryOp::Or => return Some(Bool(boolean(a, params)? || boolean(b, params)?)),
+        BinaryOp::And => return Some(Bool(boolean(a, leaf)? && boolean(b, leaf)?)),
+        BinaryOp::Or => return Some(Bool(boolean(a, leaf)? || boolean(b, leaf)?)),
         _ => {}
     }
-    let (x, y) = (eval_const(a, params)?, eval_const(b, params)?);
+    let (x, y) = (eval_with(a, leaf)?, eval_with(b, leaf)?);
     match ops::binary(op, x.ty(), y.ty())? {
         Binary::Arith { kind, swap, ty } => {
             let args = if swap { [y, x] } else { [x, y] };
