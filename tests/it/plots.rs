@@ -805,6 +805,121 @@ fn the_replay_page_runs_in_a_browser() {
     assert!(std::fs::metadata(crate::at(&shot)).unwrap().len() > 10_000);
 }
 
+/// The page's DOM once Chromium has loaded `url` (its scripts run for up to 5 s of virtual time).
+fn page_dom(dir: &Path, url: &str) -> String {
+    let out = chromium(&dir.join("profile"))
+        .args(["--virtual-time-budget=5000", "--dump-dom", url])
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout).to_string()
+}
+
+/// The page explains a run: at a time asked for (`#at=T`), what it shows (`#readout`, which
+/// the page fills from the frame it draws) is the trace's row at that frame's time, the
+/// recorded guard, let and input (`--record`) among it; the self-test drives the keyboard, the
+/// wheel and the slider and checks the axes' round ticks, the scale bar and the fired edge, with
+/// no console error; and screenshots of the page, whole and zoomed, go to the tests' output
+/// directory (`CARGO_TARGET_TMPDIR/replay/`) to look at.
+#[test]
+fn the_replay_page_shows_what_the_trace_says() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let page = dir.join("replay.html");
+    let csv = dir.join("trace.csv");
+    exits(
+        &[
+            "run",
+            "automata/navigation.ha",
+            "--quiet",
+            "--record",
+            "on_boundary,e_oa,sensed",
+            "--html",
+            page.to_str().unwrap(),
+            "--out",
+            csv.to_str().unwrap(),
+        ],
+        0,
+    );
+    let mut r = csv::Reader::from_path(crate::at(&csv)).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let status = page_status(dir, &format!("file://{}#selftest", page.display()));
+    assert!(status.starts_with("selftest ok"), "{status}");
+    assert!(status.contains("4 signals"), "{status}");
+    // Times across the run (it arrives at 32.77 s): in goal attraction, following the
+    // boundary, near the end.
+    for asked in [3.0, 14.37, 20.0, 27.5, 32.5] {
+        let dom = page_dom(dir, &format!("file://{}#at={asked}", page.display()));
+        let shown = dom
+            .split("<div id=\"readout\" hidden=\"\">")
+            .nth(1)
+            .and_then(|s| s.split("</div>").next())
+            .unwrap_or_else(|| panic!("no readout at {asked} s: {dom}"));
+        let shown: serde_json::Value = serde_json::from_str(shown).unwrap();
+        let t = shown["t"].as_f64().unwrap();
+        // The frame at or before the time asked, within the frames' stride (60 s / 3000).
+        assert!(
+            t <= asked + 1e-9 && asked - t <= 0.02 + 1e-9,
+            "{asked} s: frame at {t}"
+        );
+        let row = rows
+            .iter()
+            .find(|row| (row[0].parse::<f64>().unwrap() - t).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no row at t = {t}"));
+        let value = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        assert_eq!(shown["behaviour"], row[1], "{asked} s");
+        // The page keeps 5 decimals of a length or speed (1e-5 m), 4 of an angle.
+        for (key, name, tol) in [
+            ("x", "cog_x_m", 1e-5),
+            ("y", "cog_y_m", 1e-5),
+            ("theta", "theta_rad", 1e-4),
+            ("v", "v_mps", 1e-5),
+            ("omega", "omega_radps", 1e-5),
+        ] {
+            let got = shown[key].as_f64().unwrap();
+            assert!(
+                (got - value(name)).abs() <= tol,
+                "{asked} s, {key}: {got} against {}",
+                value(name)
+            );
+        }
+        // Recorded values in full: 1e-12 relative.
+        for name in ["on_boundary", "e_oa.x", "e_oa.y", "sensed"] {
+            let got = shown["signals"][name].as_f64().unwrap();
+            let want = value(name);
+            assert!(
+                (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{asked} s, {name}: {got} against {want}"
+            );
+        }
+    }
+    // Screenshots: the whole run at 20 s, and zoomed in on the robot there.
+    let shots = Path::new(env!("CARGO_TARGET_TMPDIR")).join("replay");
+    std::fs::create_dir_all(&shots).unwrap();
+    for (name, hash) in [("whole", "at=20"), ("zoomed", "at=20&zoom=6")] {
+        let shot = shots.join(format!("replay_{name}.png"));
+        let _ = std::fs::remove_file(&shot);
+        let out = chromium(&dir.join("profile"))
+            .args([
+                "--window-size=1120,1360",
+                &format!("--screenshot={}", shot.display()),
+                &format!("file://{}#{hash}", page.display()),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(std::fs::metadata(&shot).unwrap().len() > 10_000, "{name}");
+    }
+}
+
 #[test]
 fn the_replay_page_of_a_sliding_run_shows_the_sliding_mode() {
     // hard_switch.ha on simulation I with `--on-chatter slide`: two slides round the safety

@@ -295,3 +295,147 @@ fn an_arrow_trace_holds_the_csv_values_bit_for_bit() {
         &["--on-chatter", "slide", "--out-every", "7"],
     );
 }
+
+/// `--record`: lets, named guards, inputs (by name or port) and outputs after the variables,
+/// each value what the automaton computes from the row's state; the columns before them are
+/// those of a run without `--record`, text for text.
+#[test]
+fn record_adds_lets_guards_inputs_and_outputs_after_the_variables() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let (_, plain_header, plain) = traced(dir, "automata/navigation.ha", &[]);
+    let record = "on_boundary,e_oa,sensed,sensor.obstacle,velocity,at_goal,on_boundary";
+    let (_, header, rows) = traced(dir, "automata/navigation.ha", &["--record", record]);
+    let added = [
+        "on_boundary",
+        "e_oa.x",
+        "e_oa.y",
+        "sensed",
+        "sensor.obstacle.x",
+        "sensor.obstacle.y",
+        "velocity.x",
+        "velocity.y",
+        "at_goal",
+    ];
+    assert_eq!(header[..plain_header.len()], plain_header[..]);
+    assert_eq!(header[plain_header.len()..], added.map(String::from)[..]);
+    assert_eq!(rows.len(), plain.len());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let num = |row: &[String], name: &str| -> f64 { row[col(name)].parse().unwrap() };
+    let mut sensed = 0;
+    for (row, plain) in rows.iter().zip(&plain) {
+        assert_eq!(row[..plain.len()], plain[..]);
+        // e_oa = obstacle - p, p the reference point (no noise on simulation I).
+        let e = [
+            num(row, "sensor.obstacle.x") - num(row, "ref_x_m"),
+            num(row, "sensor.obstacle.y") - num(row, "ref_y_m"),
+        ];
+        assert!((num(row, "e_oa.x") - e[0]).abs() <= 1e-12, "{row:?}");
+        assert!((num(row, "e_oa.y") - e[1]).abs() <= 1e-12, "{row:?}");
+        // on_boundary = sensed and norm(e_oa) == d_o within delta (0.2 m, 0.01 m), 0 or 1;
+        // away from the band's edges, by 1e-9 m, it agrees with the formula.
+        let g = num(row, "on_boundary");
+        let s = num(row, "sensed");
+        assert!(g == 0.0 || g == 1.0, "{row:?}");
+        assert!(s == 0.0 || s == 1.0, "{row:?}");
+        let gap = ((e[0].hypot(e[1]) - 0.2).abs() - 0.01).abs();
+        if gap > 1e-9 {
+            let want = s == 1.0 && (e[0].hypot(e[1]) - 0.2).abs() < 0.01;
+            assert_eq!(g == 1.0, want, "{row:?}");
+        }
+        sensed += usize::from(s == 1.0);
+    }
+    assert!(sensed > 1000, "{sensed} rows sensed");
+    // The guard of `any -> arrived`: false until the row the run enters `arrived`, true from
+    // there on (it rests at the goal).
+    let b = col("behaviour");
+    let first = rows
+        .iter()
+        .position(|r| r[b] == "arrived")
+        .expect("it arrives");
+    assert!(rows[..first].iter().all(|r| r[col("at_goal")] == "0"));
+    assert!(rows[first..].iter().all(|r| r[col("at_goal")] == "1"));
+}
+
+/// A name `--record` does not know is refused before anything runs (exit 2), naming the option,
+/// a close name and the names there are; a variable is already in the trace.
+#[test]
+fn record_refuses_a_name_that_is_no_input_output_let_or_guard() {
+    let (code, _, err) = hexa(&[
+        "run",
+        "automata/navigation.ha",
+        "--quiet",
+        "--record",
+        "e_oa,on_bondary",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--record on_bondary"), "{err}");
+    assert!(err.contains("did you mean `on_boundary`?"), "{err}");
+    for name in ["`p`", "`velocity`", "`u_ga`", "`at_goal`", "`clear_shot`"] {
+        assert!(err.contains(name), "{name}: {err}");
+    }
+    let (code, _, err) = hexa(&[
+        "run",
+        "examples/findings/bouncing_ball.ha",
+        "--quiet",
+        "--record",
+        "h",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--record h") && err.contains("is a variable"),
+        "{err}"
+    );
+}
+
+/// A recorded `let` with no finite value at a row is NaN there, with a warning that names it
+/// and the first such time; the series plot draws it as a panel of its own.
+#[test]
+fn record_warns_of_a_value_that_is_not_finite() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let file = write(
+        dir,
+        "inverse.ha",
+        "automaton inverse\nvar x: real = 0\nlet r = 1 / x\nguard big = x > 0.5\n\
+         behaviour a { der x = 1 }\ninitial a\n",
+    );
+    let csv = dir.join("t.csv");
+    let svg = dir.join("s.svg");
+    let (code, _, err) = hexa(&[
+        "run",
+        &file,
+        "--quiet",
+        "--until",
+        "1",
+        "--dt",
+        "0.25",
+        "--record",
+        "r,big",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot-series",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: --record r: it has no finite value at t = 0 s"),
+        "{err}"
+    );
+    let text = std::fs::read_to_string(crate::at(&csv)).unwrap();
+    let want = "t_s,behaviour,x,r,big\n0,a,0,NaN,0\n0.25,a,0.25,4,0\n0.5,a,0.5,2,0\n\
+                0.75,a,0.75,1.3333333333333333,1\n1,a,1,1,1\n";
+    assert_eq!(text, want);
+    let drawn = std::fs::read_to_string(crate::at(&svg)).unwrap();
+    assert!(drawn.contains(">r<") && drawn.contains(">big<"), "{drawn}");
+}
+
+#[test]
+fn an_arrow_trace_holds_the_recorded_columns_as_the_csv() {
+    if let Some((rows, _)) = feather_as_csv(
+        "automata/navigation.ha",
+        &["--until", "20", "--record", "on_boundary,e_oa,sensed"],
+    ) {
+        assert_eq!(rows, 2001);
+    }
+}

@@ -17,8 +17,8 @@ use hexa_core::sema::Override;
 use hexa_diag::{Code, Diagnostic};
 use hexa_exec::named::{ChatterMode, Key, Named};
 use hexa_exec::{
-    DetectorAction, End, Executor, NoPlant, OptionError, Options, SetupError, MAX_JUMPS_LIMIT,
-    MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
+    DetectorAction, End, Executor, NoPlant, OptionError, Options, Probe, SetupError,
+    MAX_JUMPS_LIMIT, MIN_CHATTER_COUNT, MIN_STALL_SWITCHES,
 };
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Setting, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
@@ -76,7 +76,7 @@ pub enum SummaryFormat {
 /// Run an automaton: on its own, or driving the hexapod through a scenario's world.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/navigation.ha --html run.html --plot-series series.svg   # the replay page\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout or stderr cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
+    after_help = "Examples:\n  hexa run automata/navigation.ha                      # the paper's simulation I (embedded)\n  hexa run automata/navigation.ha --scenario examples/scenarios/sim2.toml --plot sim2.svg\n  hexa run automata/navigation.ha --html run.html --plot-series series.svg   # the replay page\n  hexa run automata/navigation.ha --html run.html --out run.csv --record on_boundary,blocked   # why a guard fired\n  hexa run examples/findings/bouncing_ball.ha --out ball.csv --events ball.jsonl\n  hexa run examples/findings/hard_switch.ha --on-chatter warn --until 30\n  hexa run examples/findings/hard_switch.ha --on-chatter slide --plot slide.svg\n\nFiles are written as FILE.PID.partial and renamed to FILE when the run ends (through a symbolic link, its target); an interrupted run keeps them as FILE.partial. A FIFO, a device and `-` (stdout; the summary then goes to stderr) are written straight through.\n\nExit codes: 0 the run reached its time limit or came to rest, 1 it stopped on an error or a detector, or its files could not be written whole, or stdout or stderr cannot be written after it, 2 the automaton or the scenario cannot be read, parsed or typed, or the command line is wrong (nothing ran), 130 interrupted (SIGINT, SIGTERM) after a whole step, with its summary and end event."
 )]
 pub struct RunArgs {
     /// The `.ha` file to run.
@@ -110,11 +110,22 @@ pub struct RunArgs {
     #[arg(help_heading = "Inputs", long, value_name = "N")]
     pub noise_seed: Option<u64>,
     /// Write the trace as CSV, one row per step: t_s, behaviour, the robot's columns (cog_x_m,
-    /// theta_rad, v_mps, …, units in the names), the variables; as an Arrow IPC file (Feather
-    /// v2: pandas, polars, pyarrow) when the name ends in .feather, .arrow or .ipc. `-` is
-    /// stdout (as for each of the run's files; the summary then goes to stderr).
+    /// theta_rad, v_mps, …, units in the names), the variables, the names of --record; as an
+    /// Arrow IPC file (Feather v2: pandas, polars, pyarrow) when the name ends in .feather,
+    /// .arrow or .ipc. `-` is stdout (as for each of the run's files; the summary then goes to
+    /// stderr).
     #[arg(help_heading = "Outputs", long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Record these inputs (by name or port), outputs, lets and named guards too: extra columns
+    /// after the variables in the trace (a guard 0 or 1, a vec2 `NAME.x`, `NAME.y`), panels
+    /// under the series plot and plots under the replay page's timeline.
+    #[arg(
+        help_heading = "Outputs",
+        long,
+        value_name = "NAME,…",
+        value_delimiter = ','
+    )]
+    pub record: Vec<String>,
     /// Write one step's row in N to the trace (and the last row); at least 1.
     #[arg(help_heading = "Outputs", long, value_name = "N", default_value_t = 1, allow_negative_numbers = true,
           value_parser = clap::value_parser!(u64).range(1..))]
@@ -145,7 +156,8 @@ pub struct RunArgs {
     )]
     pub plot_series: Option<PathBuf>,
     /// Write the replay page: one self-contained HTML file (world, path, the hexapod and its
-    /// feet, a time slider, the automaton's graph, v/ω). Robot runs.
+    /// feet, the sensor, a time slider, the automaton's graph with its guards, v/ω, the names
+    /// of --record; zoom, pan and keys). Robot runs.
     #[arg(help_heading = "Outputs", long, value_name = "FILE.html")]
     pub html: Option<PathBuf>,
     /// The automaton's parameter (m) drawn as each obstacle's safety circle (default: the
@@ -341,6 +353,47 @@ impl RunArgs {
         .filter_map(|(opt, p)| p.as_deref().map(|p| (opt, p)))
         .collect()
     }
+}
+
+/// The names of `--record`, each with what it is: an input (by name or port), output, `let` or
+/// named guard of `model`, each once.
+fn recorded(
+    args: &RunArgs,
+    model: &hexa_core::sema::model::Model,
+    code: &hexa_core::ir::Compiled,
+) -> anyhow::Result<Vec<(String, Probe)>> {
+    let mut recorded: Vec<(String, Probe)> = Vec::new();
+    for name in &args.record {
+        let name = name.trim();
+        if let Some(probe) = Probe::find(model, code, name) {
+            if !recorded.iter().any(|(n, _)| n == name) {
+                recorded.push((name.to_string(), probe));
+            }
+            continue;
+        }
+        if model.vars.iter().any(|v| v.name == name) {
+            bail!(
+                "--record {name}: `{name}` is a variable of `{}`, and the trace has its column already; --record takes its inputs, outputs, lets and named guards",
+                model.name
+            );
+        }
+        let names = Probe::names(model);
+        let hint = match hexa_diag::closest(name, names.iter().copied()) {
+            Some(n) => format!("did you mean `{n}`? "),
+            None => String::new(),
+        };
+        let there = if names.is_empty() {
+            "it has none".to_string()
+        } else {
+            let listed: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+            format!("it has {}", listed.join(", "))
+        };
+        bail!(
+            "--record {name}: `{}` has no input, output, let or named guard `{name}`; {hint}({there})",
+            model.name
+        );
+    }
+    Ok(recorded)
 }
 
 /// One grid row in how many the trace writes: `--out-every`, or `--out-dt` over the step.
@@ -563,6 +616,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             );
         }
     }
+    let recorded = recorded(args, model, &code)?;
     let (dt, until) = (options.dt_s, options.until_s);
     let times = (dt, until, out_every(args, dt)?);
     if options.steps() > MANY_STEPS {
@@ -592,15 +646,19 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
             }
             install_interrupt_handler()?;
             let columns = hexa_exec::trace::Columns::names(&plant);
-            let mut obs = RunObserver::create(args, model, &code, &src, times, Some(columns))?;
+            let mut obs =
+                RunObserver::create(args, model, &code, &src, times, (Some(columns), &recorded))?;
             let mut stats = StatsObserver::new(&plant);
             let parts = TrackParts {
                 paths: obs.plot.is_some(),
                 series: obs.series.is_some(),
                 snapshot_every_s: args.plot_body.filter(|_| obs.plot.is_some()),
             };
-            let mut tracks = Tracks::new(&plant, parts);
-            let mut replay = obs.html.is_some().then(|| ReplayTracks::new(&plant, until));
+            let mut tracks = Tracks::new(&plant, parts).recording(model, &recorded);
+            let mut replay = obs
+                .html
+                .is_some()
+                .then(|| ReplayTracks::new(&plant, until).recording(model, &recorded));
             let mut rows = RobotRows {
                 obs: &mut obs,
                 plant: &plant,
@@ -618,7 +676,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
         }
         None => {
             let ex = Executor::new(model, &code, &NoPlant, (), options).map_err(setup_error)?;
-            let mut vars = VariableTracks::new(model, &code);
+            let mut vars = VariableTracks::new(model, &code, &recorded);
             let phase = match &args.phase {
                 Some(spec) => Some(
                     vars.phase(spec)
@@ -644,7 +702,7 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
                 }
             }
             install_interrupt_handler()?;
-            let mut obs = RunObserver::create(args, model, &code, &src, times, None)?;
+            let mut obs = RunObserver::create(args, model, &code, &src, times, (None, &recorded))?;
             vars.draw(obs.series.is_some(), phase.filter(|_| obs.plot.is_some()));
             let started = Instant::now();
             let summary = {
@@ -658,7 +716,15 @@ fn start(args: &RunArgs, clock: Clock) -> anyhow::Result<Started> {
         }
     };
     let interrupted = summary.end == End::Interrupted;
+    let undefined = obs.undefined();
     let written = obs.finish(&summary, interrupted);
+    if let Some((k, t_s)) = undefined {
+        eoutln!(
+            "warning: --record {}: it has no finite value at t = {} s (its columns hold NaN where it has none)",
+            recorded[k].0,
+            hexa_exec::fmt_real(t_s)
+        )?;
+    }
     // The files are closed: the command's time is taken now.
     let timing = clock.timing(summary.steps, ran);
     let mut report = RunReport::new(model, &summary, &obs.sequence.entered, &obs.findings.found);

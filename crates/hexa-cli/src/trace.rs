@@ -21,7 +21,7 @@ use hexa_core::ir::Compiled;
 use hexa_core::sema::model::Model;
 use hexa_exec::feather::Feather;
 use hexa_exec::trace::{Capture, Columns, Rows, Text};
-use hexa_exec::Record;
+use hexa_exec::{Probe, Record};
 use std::path::Path;
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError};
 use std::thread::JoinHandle;
@@ -100,7 +100,8 @@ pub struct Trace {
 
 impl Trace {
     /// A trace into `output` as `format` of a run with step `dt_s`, one grid row in `every`,
-    /// with the plant's columns `plant_names`, and its writer thread. When the thread cannot
+    /// with the plant's columns `plant_names` and the names `recorded` after the variables
+    /// (`--record`: each as given, and what it is), and its writer thread. When the thread cannot
     /// be started, `output` is discarded.
     pub fn new(
         (output, format): (Output, Format),
@@ -108,11 +109,20 @@ impl Trace {
         code: &Compiled,
         (dt_s, every): (f64, u64),
         plant_names: Vec<String>,
+        recorded: &[(String, Probe)],
     ) -> anyhow::Result<Trace> {
-        let capture = Capture::new(model, code, dt_s, every, plant_names.len());
+        let probes: Vec<Probe> = recorded.iter().map(|(_, p)| *p).collect();
+        let capture =
+            Capture::new(model, code, dt_s, every, plant_names.len()).recording(model, &probes);
+        let columns: Vec<String> = recorded
+            .iter()
+            .flat_map(|(name, p)| p.columns(model, name))
+            .collect();
         let text = match format {
-            Format::Csv => Encoder::Csv(Text::new(model, dt_s, plant_names)),
-            Format::Feather => Encoder::Feather(Feather::new(model, plant_names)),
+            Format::Csv => Encoder::Csv(Text::new(model, dt_s, plant_names).recording(columns)),
+            Format::Feather => {
+                Encoder::Feather(Feather::new(model, plant_names).recording(columns))
+            }
         };
         let (full, full_rx) = sync_channel::<Block>(BLOCKS);
         let (empty_tx, empty) = sync_channel::<Rows>(BLOCKS);
@@ -151,6 +161,11 @@ impl Trace {
     pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>) -> bool {
         self.capture.row(r, plant, &mut self.rows);
         self.rows.is_full()
+    }
+
+    /// The first recorded name (by index) with no finite value at a row, and the row's time.
+    pub fn undefined(&self) -> Option<(usize, f64)> {
+        self.capture.undefined()
     }
 
     /// Sends the rows taken so far to the writer, which writes them to the file at once if

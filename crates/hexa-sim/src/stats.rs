@@ -11,7 +11,7 @@ use crate::plot::stream::{PathBuffer, SeriesBuffer};
 use crate::plot::{BodySnapshot, TrajectoryPlot};
 use crate::world::scenario::Scenario;
 use hexa_core::sema::model::{BehaviourId, Model, Value};
-use hexa_exec::{Event, Observer, Record};
+use hexa_exec::{Event, Observer, Probe, Record};
 
 /// The fastest joint of a run: its rate, which joint, and when.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -231,6 +231,9 @@ pub struct Tracks<'p> {
     early: Vec<(BehaviourId, BehaviourId)>,
     next_snapshot_s: f64,
     snapshot_due: bool,
+    /// The names recorded besides [`SERIES`] (`hexa run --record`), and their panels' labels.
+    recorded: Vec<(Probe, usize)>,
+    recorded_labels: Vec<String>,
 }
 
 impl<'p> Tracks<'p> {
@@ -248,7 +251,23 @@ impl<'p> Tracks<'p> {
             early: Vec::new(),
             next_snapshot_s: 0.0,
             snapshot_due: true,
+            recorded: Vec::new(),
+            recorded_labels: Vec::new(),
         }
+    }
+
+    /// The same tracks with the names `recorded` (each as given, and what it is) drawn in the
+    /// series plot under [`SERIES`], a panel per column (`Probe::columns`; a guard 0 or 1).
+    pub fn recording(mut self, model: &Model, recorded: &[(String, Probe)]) -> Tracks<'p> {
+        self.recorded = probes(model, recorded);
+        self.recorded_labels = recorded
+            .iter()
+            .flat_map(|(name, p)| p.columns(model, name))
+            .collect();
+        if self.parts.series {
+            self.series = SeriesBuffer::new(SERIES.len() + self.recorded_labels.len());
+        }
+        self
     }
 
     /// At the run's end, before drawing: the buffers reduced once more (`PathBuffer::finish`).
@@ -348,6 +367,8 @@ impl Tracks<'_> {
         let names = hexa_exec::mode_names(model, &mut [&mut modes]);
         let panels: Vec<crate::plot::Panel<'_>> = SERIES
             .iter()
+            .copied()
+            .chain(self.recorded_labels.iter().map(String::as_str))
             .zip(&series.values)
             .map(|(label, values)| crate::plot::Panel { label, values })
             .collect();
@@ -400,16 +421,17 @@ impl Observer<PlantState> for Tracks<'_> {
         if self.parts.series {
             // dX̃/dt = v h + L ω h', with h ⟂ h' unit vectors (Eq. 24).
             let l = self.plant.robot.reference_offset_m();
-            self.series.push(
-                r.t_s,
-                b,
-                [
-                    st.v_mps,
-                    st.omega_radps,
-                    st.v_mps.hypot(l * st.omega_radps),
-                    goal_distance(self.plant, reference),
-                ],
-            );
+            let base = [
+                st.v_mps,
+                st.omega_radps,
+                st.v_mps.hypot(l * st.omega_radps),
+                goal_distance(self.plant, reference),
+            ];
+            let recorded = self
+                .recorded
+                .iter()
+                .flat_map(|&(p, w)| probe_columns(r.probe(p), w));
+            self.series.push(r.t_s, b, base.into_iter().chain(recorded));
         }
         if let Some(every) = self.parts.snapshot_every_s {
             if self.snapshot_due || r.t_s >= self.next_snapshot_s {
@@ -450,8 +472,15 @@ pub struct ReplayTracks<'p> {
     next_s: f64,
     after_transition: bool,
     transition_frames: usize,
+    /// The last transition: its edge, by index of `Model::edges`, from, to.
+    last_edge: Option<[usize; 3]>,
     pub frames: Vec<ReplayFrame>,
     pub path: PathBuffer,
+    /// The names recorded besides (`hexa run --record`), their columns, and their values at
+    /// each frame, frame after frame.
+    recorded: Vec<(Probe, usize)>,
+    recorded_columns: Vec<String>,
+    pub signals: Vec<f64>,
 }
 
 impl<'p> ReplayTracks<'p> {
@@ -463,9 +492,24 @@ impl<'p> ReplayTracks<'p> {
             next_s: 0.0,
             after_transition: false,
             transition_frames: 0,
+            last_edge: None,
             frames: Vec::new(),
             path: PathBuffer::default(),
+            recorded: Vec::new(),
+            recorded_columns: Vec::new(),
+            signals: Vec::new(),
         }
+    }
+
+    /// The same frames with the names `recorded` (each as given, and what it is) at each, for
+    /// the page's plots under its timeline.
+    pub fn recording(mut self, model: &Model, recorded: &[(String, Probe)]) -> ReplayTracks<'p> {
+        self.recorded = probes(model, recorded);
+        self.recorded_columns = recorded
+            .iter()
+            .flat_map(|(name, p)| p.columns(model, name))
+            .collect();
+        self
     }
 
     /// At the run's end, before drawing: the path reduced once more (`PathBuffer::finish`).
@@ -491,6 +535,36 @@ impl<'p> ReplayTracks<'p> {
             .collect();
         edges.sort_unstable();
         edges.dedup();
+        // Each edge of the file on the page's edge that draws it (an `any` edge on each other
+        // behaviour's), and what the page says of it.
+        let name = |b: BehaviourId| model.behaviours[b.index()].name.as_str();
+        let guard_of = |e: &hexa_core::sema::model::EdgeInfo| match &e.guard.kind {
+            hexa_core::sema::model::TExprKind::Guard(g) => model.guards[g.index()].name.clone(),
+            _ => model.expr_text(&e.guard),
+        };
+        let mut edge_guards = vec![Vec::<String>::new(); edges.len()];
+        let mut edge_texts = Vec::with_capacity(model.edges.len());
+        for e in &model.edges {
+            let sources: Vec<usize> = match e.source {
+                hexa_core::sema::model::Source::Behaviour(b) => vec![b.index()],
+                hexa_core::sema::model::Source::Any => (0..model.behaviours.len())
+                    .filter(|&b| b != e.target.index())
+                    .collect(),
+            };
+            let guard = guard_of(e);
+            for a in sources {
+                if let Ok(k) = edges.binary_search(&(a, e.target.index())) {
+                    if !edge_guards[k].contains(&guard) {
+                        edge_guards[k].push(guard.clone());
+                    }
+                }
+            }
+            let from = match e.source {
+                hexa_core::sema::model::Source::Behaviour(b) => name(b),
+                hexa_core::sema::model::Source::Any => "any",
+            };
+            edge_texts.push(format!("{from} -> {} when {guard}", name(e.target)));
+        }
         // The sliding modes renumbered after the behaviours, alike in the path and the frames.
         let mut path = self.path.path().clone();
         let mut frame_modes: Vec<usize> = self.frames.iter().map(|f| f.mode).collect();
@@ -522,6 +596,11 @@ impl<'p> ReplayTracks<'p> {
                 .collect(),
             path,
             frames,
+            edge_guards: edge_guards.into_iter().map(|g| g.join(", ")).collect(),
+            edge_texts,
+            sensor_range_m: plant.sensor.spec().range,
+            signal_names: self.recorded_columns.clone(),
+            signals: self.signals.clone(),
         }
     }
 }
@@ -551,7 +630,17 @@ impl Observer<PlantState> for ReplayTracks<'_> {
         }
         let mut contacts = [false; 6];
         contacts.copy_from_slice(&st.robot.contacts[..6]);
+        let nearest = st.sensor.nearest_global();
+        let cog = [pose.x_m, pose.y_m];
+        let range = st.sensor.spec().range;
+        let in_range = nearest.is_some_and(|p| (p[0] - cog[0]).hypot(p[1] - cog[1]) <= range);
+        for &(p, w) in &self.recorded {
+            self.signals.extend(probe_columns(r.probe(p), w));
+        }
         self.frames.push(ReplayFrame {
+            nearest_global: nearest,
+            nearest_in_range: in_range,
+            edge: self.last_edge,
             t_s: r.t_s,
             mode: b,
             pose: [pose.x_m, pose.y_m, pose.theta_rad],
@@ -569,5 +658,27 @@ impl Observer<PlantState> for ReplayTracks<'_> {
         if let Event::Transition(_) | Event::SlideStart { .. } | Event::SlideEnd(_) = e {
             self.after_transition = true;
         }
+        if let Event::Transition(tr) = e {
+            self.last_edge = Some([tr.edge.index(), tr.from.index(), tr.to.index()]);
+        }
     }
+}
+
+/// A recorded name's columns at a record: its value's numbers (a bool 0 or 1), or NaN for each
+/// of its `width` columns where it has no finite value.
+fn probe_columns(value: Option<Value>, width: usize) -> Vec<f64> {
+    match value {
+        Some(Value::Real(x)) => vec![x],
+        Some(Value::Vec2([x, y])) => vec![x, y],
+        Some(Value::Bool(b)) => vec![f64::from(u8::from(b))],
+        None => vec![f64::NAN; width],
+    }
+}
+
+/// The probes of `recorded`, each with its number of columns.
+fn probes(model: &Model, recorded: &[(String, Probe)]) -> Vec<(Probe, usize)> {
+    recorded
+        .iter()
+        .map(|(name, p)| (*p, p.columns(model, name).len()))
+        .collect()
 }

@@ -14,7 +14,7 @@ use hexa::report::Findings;
 use hexa_core::ir::Compiled;
 use hexa_core::sema::model::{Model, Value};
 use hexa_exec::trace::Columns;
-use hexa_exec::{Event, Handle, NoPlant, Observer, Record, Sequence, Summary};
+use hexa_exec::{Event, Handle, NoPlant, Observer, Probe, Record, Sequence, Summary};
 use hexa_sim::plot::stream::{PathBuffer, SeriesBuffer};
 use hexa_sim::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
 use hexa_sim::stats::{ReplayTracks, Tracks};
@@ -91,7 +91,7 @@ impl<'a> RunObserver<'a> {
         code: &'a Compiled,
         src: &'a str,
         (dt_s, until_s, out_every): (f64, f64, u64),
-        plant_columns: Option<Vec<String>>,
+        (plant_columns, recorded): (Option<Vec<String>>, &[(String, Probe)]),
     ) -> anyhow::Result<Self> {
         let robot = plant_columns.is_some();
         let drawn = |p: &Option<PathBuf>| p.clone().filter(|_| robot);
@@ -120,7 +120,14 @@ impl<'a> RunObserver<'a> {
             .flatten()
             .map(|f| {
                 let format = args.out.as_deref().map_or(Format::Csv, Format::of);
-                Trace::new((f, format), model, code, (dt_s, out_every), columns)
+                Trace::new(
+                    (f, format),
+                    model,
+                    code,
+                    (dt_s, out_every),
+                    columns,
+                    recorded,
+                )
             })
             .transpose();
         let trace = match trace {
@@ -148,6 +155,12 @@ impl<'a> RunObserver<'a> {
             until_s,
             records: 0,
         })
+    }
+
+    /// The first recorded name (by index) with no finite value at a row of the trace, and the
+    /// row's time, s.
+    pub fn undefined(&self) -> Option<(usize, f64)> {
+        self.trace.as_ref().and_then(Trace::undefined)
     }
 
     fn failed(&mut self, e: impl std::fmt::Display) {
@@ -428,6 +441,9 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
 /// transition fired, for its plots: only what is drawn, in bounded buffers (`plot::stream`).
 pub struct VariableTracks {
     handles: Vec<(Handle, usize)>,
+    /// The names recorded besides (`--record`): drawn in the series plot after the variables,
+    /// each column (a guard 0 or 1); never in the phase portrait.
+    recorded: Vec<(Probe, usize)>,
     /// Each series' name.
     pub names: Vec<String>,
     /// The series against time (only with `series` drawn) and the transitions' times.
@@ -445,10 +461,12 @@ pub struct VariableTracks {
     /// The values at the last row.
     last: Vec<f64>,
     rows: u64,
+    /// How many of `names` are variables' (the phase portrait's choice); recorded ones follow.
+    phase_names: usize,
 }
 
 impl VariableTracks {
-    pub fn new(model: &Model, code: &Compiled) -> VariableTracks {
+    pub fn new(model: &Model, code: &Compiled, recorded: &[(String, Probe)]) -> VariableTracks {
         let mut handles = Vec::new();
         let mut names = Vec::new();
         for (i, v) in model.vars.iter().enumerate() {
@@ -467,10 +485,19 @@ impl VariableTracks {
                 Type::Bool => {}
             }
         }
+        let phase_names = names.len();
+        let mut probes = Vec::new();
+        for (name, p) in recorded {
+            let columns = p.columns(model, name);
+            probes.push((*p, columns.len()));
+            names.extend(columns);
+        }
         VariableTracks {
             series: SeriesBuffer::new(0),
             last: vec![f64::NAN; names.len()],
             handles,
+            recorded: probes,
+            phase_names,
             names,
             phase: None,
             phase_path: PathBuffer::default(),
@@ -497,17 +524,17 @@ impl VariableTracks {
     /// The series `X,Y` names.
     pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
         let find = |name: &str| {
-            self.names
+            self.names[..self.phase_names]
                 .iter()
                 .position(|n| n == name.trim())
                 .ok_or_else(|| {
                     format!(
                         "`{}` is no real variable or vector component (the automaton has {})",
                         name.trim(),
-                        if self.names.is_empty() {
+                        if self.phase_names == 0 {
                             "none".to_string()
                         } else {
-                            self.names
+                            self.names[..self.phase_names]
                                 .iter()
                                 .map(|n| format!("`{n}`"))
                                 .collect::<Vec<_>>()
@@ -524,7 +551,7 @@ impl VariableTracks {
 
     /// The first two series, if there are two.
     pub fn default_phase(&self) -> Option<[usize; 2]> {
-        (self.names.len() >= 2).then_some([0, 1])
+        (self.phase_names >= 2).then_some([0, 1])
     }
 }
 
@@ -539,6 +566,19 @@ impl Observer<()> for VariableTracks {
                 Value::Vec2(p) => p[*k],
                 Value::Bool(b) => f64::from(u8::from(b)),
             };
+        }
+        let mut at = self.handles.len();
+        for &(p, w) in &self.recorded {
+            let value = r.probe(p);
+            for (k, slot) in self.last[at..at + w].iter_mut().enumerate() {
+                *slot = match value {
+                    Some(Value::Real(x)) => x,
+                    Some(Value::Vec2(v)) => v[k],
+                    Some(Value::Bool(b)) => f64::from(u8::from(b)),
+                    None => f64::NAN,
+                };
+            }
+            at += w;
         }
         let mode = r.mode();
         if self.draw_series {

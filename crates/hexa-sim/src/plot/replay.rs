@@ -1,8 +1,11 @@
 //! The replay page of a robot run: one self-contained HTML file (no network, no other file) that
-//! shows the world, the path coloured by behaviour, the hexapod from above (body, legs, stance and
-//! swing feet, the support polygon and the stability margin) at the time a slider picks, with
-//! play/pause and speed, the current behaviour highlighted on the automaton's graph, and v/ω
-//! against time with a cursor.
+//! shows the world on axes with round ticks and a scale bar (zoom and pan), the whole path faded
+//! and the path so far over it, coloured by behaviour, the hexapod from above (body, legs, stance
+//! and swing feet, the support polygon and the stability margin) and the sensor's range and
+//! nearest point at the time a slider (or a key) picks, with play/pause and speed, the
+//! automaton's graph with its guards on the edges, the current behaviour and the edge that fired
+//! last highlighted, v/ω against time with a cursor, and the recorded names (`--record`) under
+//! them.
 //!
 //! The page's data is bounded whatever the run's length: at most `MAX_FRAMES` frames (the
 //! observer that gathers them, `sim::stats::ReplayTracks`, keeps one per stride and one after
@@ -10,9 +13,12 @@
 //! runs of cells (`decimate`). No I/O: `replay_html` returns the text.
 //!
 //! The page reports how it stands in `#status` (and the title): `ok` once drawn, `error: …`
-//! on a script error. Opened as `FILE.html#selftest`, it moves its own slider through the run
-//! (the events a user's drag sends), checks that the time, the behaviour and the graph follow,
-//! plays and pauses, and writes `selftest ok` or what failed: the browser test reads that.
+//! on a script error or a `console.error`. Opened as `FILE.html#selftest`, it moves its own
+//! slider through the run (the events a user's drag sends), presses its keys and turns the
+//! wheel, checks that the time, the behaviour, the graph, the fired edge and the view follow and
+//! that the axes' ticks and the scale bar are round, plays and pauses, and writes `selftest ok`
+//! or what failed; `FILE.html#at=T` shows the frame at T s and writes what it shows, as JSON,
+//! into `#readout`: the browser test reads both.
 
 use super::decimate;
 use super::{behaviour_colour, BehaviourPath};
@@ -44,6 +50,13 @@ pub struct ReplayFrame {
     pub margin_m: f64,
     pub v_mps: f64,
     pub omega_radps: f64,
+    /// The sensor's nearest point (noise included; `None` before it saw one), global frame, m,
+    /// and whether it is in range of the CoG now (else it is the last one seen).
+    pub nearest_global: Option<[f64; 2]>,
+    pub nearest_in_range: bool,
+    /// The last transition before this frame: its edge, by index of `Model::edges`, and the
+    /// behaviours it went from and to, by index.
+    pub edge: Option<[usize; 3]>,
 }
 
 /// Everything the page shows.
@@ -71,6 +84,16 @@ pub struct ReplayPage {
     /// The CoG's path at every row, by mode.
     pub path: BehaviourPath,
     pub frames: Vec<ReplayFrame>,
+    /// The guards of each of `edges` (named guards by name, others as text), `, `-joined.
+    pub edge_guards: Vec<String>,
+    /// Each edge of the file, `a -> b when GUARD`, by index of `Model::edges`.
+    pub edge_texts: Vec<String>,
+    /// The sensor's range around the CoG, m.
+    pub sensor_range_m: f64,
+    /// The recorded columns (`hexa run --record`), and their values at each frame, frame after
+    /// frame (`signal_names.len()` each; NaN where one has no finite value).
+    pub signal_names: Vec<String>,
+    pub signals: Vec<f64>,
 }
 
 #[derive(Serialize)]
@@ -96,9 +119,16 @@ struct Data<'a> {
     /// The path: runs of one mode, `[mode, x0, y0, x1, y1, ...]`.
     path: Vec<Vec<f64>>,
     /// Frames as flat rows: t, mode, x, y, θ, rx, ry, 12 foot coordinates, contact bits,
-    /// margin, v, ω.
-    frames: Vec<Vec<f64>>,
+    /// margin, v, ω, the sensor's nearest point (x, y, and 1 in range, 0 the last seen, −1 none),
+    /// the last transition's edge of the file and edge of the page (−1 none), then the recorded
+    /// columns (null for no value).
+    frames: Vec<Vec<Option<f64>>>,
     view: [f64; 4],
+    /// The graph's edges' guards, and each edge of the file as text.
+    edge_guards: &'a [String],
+    edge_texts: &'a [String],
+    sensor_m: f64,
+    signal_names: &'a [String],
 }
 
 /// A number rounded to `digits` decimals, for the page's JSON.
@@ -196,7 +226,8 @@ pub fn replay_html(page: &ReplayPage) -> String {
     let frames = page
         .frames
         .iter()
-        .map(|f| {
+        .enumerate()
+        .map(|(i, f)| {
             let mut row = vec![
                 round(f.t_s, 4),
                 f.mode as f64,
@@ -219,9 +250,28 @@ pub fn replay_html(page: &ReplayPage) -> String {
             row.push(round(f.margin_m, 5));
             row.push(round(f.v_mps, 5));
             row.push(round(f.omega_radps, 5));
+            match f.nearest_global.filter(|p| finite2(*p)) {
+                Some(p) => row.extend([
+                    round(p[0], 5),
+                    round(p[1], 5),
+                    f64::from(u8::from(f.nearest_in_range)),
+                ]),
+                None => row.extend([0.0, 0.0, -1.0]),
+            }
+            // The file's edge, and the page's edge that draws it.
+            let on_page = |[_, a, b]: [usize; 3]| page.edges.iter().position(|&e| e == (a, b));
+            row.push(f.edge.map_or(-1.0, |e| e[0] as f64));
+            row.push(f.edge.and_then(on_page).map_or(-1.0, |k| k as f64));
+            let mut row: Vec<Option<f64>> = row.into_iter().map(Some).collect();
+            let w = page.signal_names.len();
+            if let Some(values) = page.signals.get(i * w..(i + 1) * w) {
+                // Full precision: the page's readout is compared with the trace.
+                row.extend(values.iter().map(|x| x.is_finite().then_some(*x)));
+            }
             row
         })
         .collect();
+
     let (modes, mode_nodes) = if page.modes.is_empty() {
         (
             &page.behaviours,
@@ -256,6 +306,14 @@ pub fn replay_html(page: &ReplayPage) -> String {
         path,
         frames,
         view: [lo[0], lo[1], hi[0], hi[1]],
+        edge_guards: &page.edge_guards,
+        edge_texts: &page.edge_texts,
+        sensor_m: if page.sensor_range_m.is_finite() && page.sensor_range_m > 0.0 {
+            page.sensor_range_m
+        } else {
+            0.0
+        },
+        signal_names: &page.signal_names,
     };
     // `</` cannot end the script early: JSON escapes it.
     let json = serde_json::to_string(&data)

@@ -291,6 +291,12 @@ impl Sensor {
         &self.spec
     }
 
+    /// The nearest point in range at the last reading that had one (noise included), global
+    /// frame, m; `None` before the first.
+    pub fn nearest_global(&self) -> Option<[f64; 2]> {
+        self.last_nearest_global
+    }
+
     /// Forgets the points seen, as at the start of a run.
     pub fn reset(&mut self) {
         self.last_obstacle_global = None;
