@@ -383,7 +383,8 @@ fn sim1_threaded_as(bencher: Bencher, stats: bool, extension: &str) {
         let name = format!("hexa-bench-{}-{iteration}.{extension}", std::process::id());
         let path = std::env::temp_dir().join(name);
         let output = (Output::create(&path).unwrap(), Format::of(&path));
-        let trace = Trace::new(output, &model, &code, (options.dt_s, 1), plant.names()).unwrap();
+        let trace =
+            Trace::new(output, &model, &code, (options.dt_s, 1), plant.names(), &[]).unwrap();
         let mut rows = Threaded {
             trace,
             plant: &plant,

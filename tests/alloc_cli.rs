@@ -51,7 +51,7 @@ fn traced_run_allocates_nothing(name: &str) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join(name);
     let output = (Output::create(&path).unwrap(), Format::of(&path));
-    let trace = Trace::new(output, model, &code, (options.dt_s, 1), plant.names()).unwrap();
+    let trace = Trace::new(output, model, &code, (options.dt_s, 1), plant.names(), &[]).unwrap();
     let mut traced = Traced {
         trace,
         plant: &plant,
