@@ -59,7 +59,7 @@ fn traced_run_allocates_nothing(name: &str) {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join(name);
     let output = (Output::create(&path).unwrap(), Format::of(&path));
-    let trace = Trace::new(output, model, &code, (options.dt_s, 1), plant.names()).unwrap();
+    let trace = Trace::new(output, model, &code, (options.dt_s, 1), plant.names(), &[]).unwrap();
     let mut traced = Traced {
         trace,
         plant: &plant,
@@ -102,7 +102,7 @@ struct Windows {
     moves: usize,
 }
 
-impl hexa_cli::run::Probe for Windows {
+impl hexa_cli::run::Tap for Windows {
     fn record(&mut self, t_s: f64) {
         self.records += 1;
         let now = counting::all_allocations();
@@ -173,7 +173,7 @@ fn a_long_run_with_every_output_allocates_only_its_buffers_growth_when_steady(ou
         moved: [(0.0, 0); 8],
         moves: 0,
     };
-    let exit = hexa_cli::run::run_probed(args, &mut windows).unwrap();
+    let exit = hexa_cli::run::run_tapped(args, &mut windows).unwrap();
     assert_eq!(exit, hexa_cli::Exit::Clean);
     assert!(windows.records > 20_000, "{} records", windows.records);
     let [Some(a), Some(b), Some(c)] = windows.at else {

@@ -30,7 +30,7 @@ pub use detect::{
 };
 pub use plant::{Inputs, NoPlant, Outputs, Plant, PlantError};
 pub use record::{
-    mode_names, modes, Discard, Handle, Mode, Observer, Record, Sequence, SEQUENCE_HEAD,
+    mode_names, modes, Discard, Handle, Mode, Observer, Probe, Record, Sequence, SEQUENCE_HEAD,
     SEQUENCE_TAIL,
 };
 
