@@ -292,8 +292,13 @@ fn a_plant_that_gives_no_value_or_a_wrong_one_or_fails_stops_the_run_with_a_type
         "the plant gives `scenario.goal` a real, but the port carries a vec2"
     );
     // An id past the table's end.
-    let (_, e) = run(&Wrong(|i| i.set(hexa::PortId::new(10), Value::Real(1.0))));
-    assert_eq!(e, PlantError::NoSuchPort { index: 10, len: 10 });
+    // (Its length from the table, so that a port added to the hexapod does not move the test.)
+    let len = hexapod::hexapod().len();
+    let (_, e) = run(&Wrong(|i| {
+        let past = u32::try_from(hexapod::hexapod().len()).unwrap();
+        i.set(hexa::PortId::new(past), Value::Real(1.0))
+    }));
+    assert_eq!(e, PlantError::NoSuchPort { index: len, len });
     // Sensing works; the step fails in the plant's own words, after the first step's flow.
     let (t, e) = run(&Wrong(|i| {
         i.set(REFERENCE, Value::Vec2([0.0; 2]))?;
