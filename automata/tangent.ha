@@ -12,9 +12,19 @@
 // - Skirt: head for the chosen end, passing it at the following distance (the tangent from p to
 //   the circle of radius d_o round it), until the way is free again or the robot comes close
 //   to the obstacle.
-// - Follow the boundary with that hand, at d_o, until the way to the goal is free and the robot
-//   is nearer the goal than where the episode began (Bug2's and TangentBug's leaving rule
-//   without the m-line: the distance to the goal where it leaves drops at every episode).
+// - Follow the boundary with that hand, at d_o, when the way via the chosen end grows by `rise`
+//   (the boundary leads away from the goal: TangentBug's local minimum) or the robot comes
+//   within d_o − delta_hit of it, until the way to the goal is free and the robot is nearer the
+//   goal than where the episode began (Bug2's leaving rule without the m-line: the distance to
+//   the goal where an episode ends drops at every episode). Blocked again before that, the
+//   episode goes on as following, with its hand.
+// - Turn back once: where following has taken the robot `leash` farther from the goal than
+//   where the episode began, the other hand is taken, once per episode. The ends the sensor sees
+//   at 0.5 m seldom show the door of a room, and the hand chosen at the wall is then a guess;
+//   a wrong one walked round the whole building (44 times the optimal in a generated rooms
+//   world). The leash is a distance, not a time, so that a long corridor that keeps the goal
+//   near is walked to its end (turning back on time is what navigation_plus.ha does, and it
+//   turns back down corridors of mazes).
 automaton tangent
 
 param v0          = 0.05  // speed of the reference point, m/s
@@ -26,6 +36,7 @@ param gain        = 10    // distance regulation while following, 1/m
 param closer      = 0.05  // following ends only this much nearer the goal than the episode began, m
 param tie         = 0.05  // two ways round that differ by less are a tie, m
 param rise        = 0.1   // skirting turns into following when the way via the end grows by this, m
+param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
 param arrive      = 0.01  // stop radius, m
 
@@ -48,11 +59,13 @@ output velocity: vec2 to robot.reference_velocity = [0, 0]
 // The episode's way round: 1 by the left end (clockwise round the obstacle, which stays on the
 // right), −1 by the right end (counter-clockwise).
 var side: real = 1 in [-1, 1]
-// The distance to the goal where the episode began, m.
-// (3e4 m, beyond any distance in range, before the first episode).
-// The way via the chosen end where skirting began, m.
-var via0:  real = 0 in [0, 1e5]
+// The distance to the goal where the episode began, m (3e4 m, beyond any distance in range,
+// before the first episode).
 var hit_d: real = 3e4 in [0, 3e4]
+// The way via the chosen end where skirting began, m.
+var via0: real = 0 in [0, 1e5]
+// Whether the episode has turned back (0 no, 1 yes).
+var flipped: real = 0 in [0, 1]
 
 let e_ga = goal - p
 let u_ga = v0 * e_ga / max(norm(e_ga), d_slow)
@@ -81,7 +94,11 @@ let u_follow = v0 * rotate(n, -side * (pi / 2 - atan2(g, 1)))
 guard at_goal  = norm(e_ga) < arrive
 guard close    = sensed and rho < d_o - delta_hit
 guard way_free = not blocked and rho > d_o - delta_leave
-guard progress = norm(e_ga) < hit_d - closer
+// How much nearer the goal than where the episode began, m (one expression for the two guards
+// that compare it, so that the checker sees at once that they exclude each other).
+let gained = hit_d - norm(e_ga)
+guard progress = gained > closer
+guard strayed  = gained < -leash
 // The way via the chosen end (the straight way where it is free, both ends then being the goal)
 // has grown since skirting began: the boundary leads away from the goal (TangentBug's local
 // minimum).
@@ -96,7 +113,7 @@ initial to_goal
 
 any -> arrived when at_goal
 // A new episode where the last one made progress (the first always): the way round is chosen.
-to_goal -> skirt when blocked and progress do side := choice, hit_d := norm(e_ga), via0 := if choice > 0 then via_left else via_right
+to_goal -> skirt when blocked and progress do side := choice, flipped := 0, hit_d := norm(e_ga), via0 := if choice > 0 then via_left else via_right
 // Blocked again before the episode made progress: it goes on as boundary following (the second
 // edge is the first one's otherwise, so they overlap on purpose).
 allow overlapping-edges
@@ -106,3 +123,4 @@ allow overlapping-edges
     skirt -> follow when close or receding
 skirt  -> to_goal when way_free and dwell >= settle
 follow -> to_goal when way_free and progress and dwell >= settle
+follow -> follow  when flipped < 0.5 and strayed do side := -side, flipped := 1

@@ -1649,3 +1649,36 @@ fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
         "docs/baselines.md's tables are not the study's: rerun the command above"
     );
 }
+
+#[test]
+fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
+    // The small study of docs/reactive.md (`hexa study examples/studies/reactive_robustness.toml
+    // --markdown docs/reactive.md`: automata/tangent.ha on ten worlds, each also moved and
+    // turned), run again into a copy of the page: the copy is the page. The full comparison's
+    // tables (`reactive`, 2,400 runs) are left as they are by this study.
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("reactive.md");
+    let docs = crate::at("docs/reactive.md");
+    std::fs::copy(&docs, &page).unwrap();
+    let out = dir.path().join("reactive_robustness.jsonl");
+    let (code, _, err) = crate::cli::run(&[
+        "study",
+        "examples/studies/reactive_robustness.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--markdown",
+        page.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let written = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        written.contains("<!-- study reactive_robustness robustness -->"),
+        "{written}"
+    );
+    assert_eq!(
+        written,
+        std::fs::read_to_string(&docs).unwrap(),
+        "docs/reactive.md's tables are not the study's: rerun the command above"
+    );
+}
