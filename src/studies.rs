@@ -6,7 +6,7 @@
 //! column where the study file names the key.
 
 use hexa_sim::study::{
-    param_sets, spec_key_span, unsettable, AutomatonInput, Noise, Plan, Settings, StudyError,
+    param_sets, spec_key_span, unsettable, AutomatonInput, AutomatonSource, Noise, Plan, Settings, StudyError,
     StudySpec, Unsettable, WorldInput, WorldSource,
 };
 use hexa_sim::world::generate;
@@ -151,11 +151,17 @@ pub fn plan(
     let settings = Settings::from_spec(spec).map_err(error)?;
     let mut automata: Vec<AutomatonInput> = Vec::new();
     for (i, a) in spec.automata.iter().enumerate() {
-        let path = base.join(&a.file);
-        let text = files
-            .automaton(&path)
-            .map_err(|e| err(format!("automata[{i}]: {e}")))?;
-        let name = a.name.clone().unwrap_or_else(|| stem(&path));
+        let (text, stem_name) = match a.source(i).map_err(error)? {
+            AutomatonSource::File(file) => {
+                let path = base.join(file);
+                let text = files
+                    .automaton(&path)
+                    .map_err(|e| err(format!("automata[{i}]: {e}")))?;
+                (text, stem(&path))
+            }
+            AutomatonSource::Reference(name, text) => (text.to_string(), name.to_string()),
+        };
+        let name = a.name.clone().unwrap_or(stem_name);
         if automata.iter().any(|b| b.name == name) {
             return Err(err(format!(
                 "automata[{i}]: two automata are named `{name}`; give each its `name`"

@@ -49,7 +49,7 @@ fn worlds() -> Vec<WorldInput> {
 /// navigation.ha with v0 at two values, and once with its own values.
 fn automata() -> Vec<AutomatonInput> {
     let grid = AutomatonSpec {
-        file: "navigation.ha".into(),
+        file: Some("navigation.ha".into()),
         grid: [("v0".to_string(), vec![0.05, 0.06])].into(),
         ..AutomatonSpec::default()
     };
@@ -106,7 +106,7 @@ fn runs_are_numbered_by_automaton_parameters_world_seed_and_noise() {
 #[test]
 fn parameter_sets_are_the_grid_crossed_with_reproducible_samples() {
     let spec = AutomatonSpec {
-        file: "a.ha".into(),
+        file: Some("a.ha".into()),
         grid: [
             ("a".to_string(), vec![1.0, 2.0]),
             ("b".to_string(), vec![3.0, 4.0, 5.0]),
@@ -827,12 +827,13 @@ fn the_example_studies_read_and_name_files_that_exist() {
         Settings::from_spec(&spec).unwrap();
         let base = path.parent().unwrap();
         for (i, a) in spec.automata.iter().enumerate() {
-            assert!(
-                base.join(&a.file).is_file(),
-                "{}: {}",
-                path.display(),
-                a.file
-            );
+            if let hexa::study::AutomatonSource::File(file) = a.source(i).unwrap() {
+                assert!(
+                    base.join(file).is_file(),
+                    "{}: {file}",
+                    path.display(),
+                );
+            }
             param_sets(a, spec.seed, i).unwrap();
         }
         for (i, w) in spec.worlds.iter().enumerate() {
@@ -902,7 +903,7 @@ fn an_interrupted_study_keeps_whole_rows_and_goes_on_when_started_again() {
 #[test]
 fn the_reference_offset_is_swept_as_a_robot_setting_of_every_world() {
     let spec = AutomatonSpec {
-        file: "navigation.ha".into(),
+        file: Some("navigation.ha".into()),
         grid: [("robot.reference_offset".to_string(), vec![0.05, 0.2])].into(),
         ..AutomatonSpec::default()
     };

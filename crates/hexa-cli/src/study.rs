@@ -178,7 +178,7 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
                     .automata
                     .iter()
                     .map(|p| AutomatonSpec {
-                        file: p.display().to_string(),
+                        file: Some(p.display().to_string()),
                         ..AutomatonSpec::default()
                     })
                     .collect(),

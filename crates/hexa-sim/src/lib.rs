@@ -16,6 +16,7 @@ pub mod study;
 pub mod world;
 
 use crate::world::map::ObstacleMap;
+use crate::world::memory::{Memory, MemoryError};
 use crate::world::noise::NoiseSettings;
 use crate::world::scenario::Scenario;
 use crate::world::sensor::{Query, Sensor};
@@ -35,6 +36,11 @@ pub struct RobotPlant {
     /// (a study, `hexa run --noise-seed`) may replace before the run.
     pub noise: NoiseSettings,
     sensor: Sensor,
+    /// The robot's memory of what it has sensed (`world::memory`), for an automaton that reads
+    /// a `map.` port: made at the run's first sensing, forgotten by [`RobotPlant::initial_state`].
+    /// Not in the `Copy` state: it is the run's, grown by every sensing in order (one run at a
+    /// time per plant).
+    memory: std::sync::Mutex<Option<Memory>>,
 }
 
 /// The plant's state: the hexapod's, the sensor's memory, and the last command after limiting.
@@ -83,11 +89,14 @@ impl RobotPlant {
             goal_global: s.goal_global,
             noise: s.noise,
             sensor: Sensor::new(s.sensor),
+            memory: std::sync::Mutex::new(None),
         })
     }
 
-    /// The state at the scenario's start pose, feet at their home footholds.
+    /// The state at the scenario's start pose, feet at their home footholds. The robot's
+    /// memory of a run before is forgotten.
     pub fn initial_state(&self, s: &Scenario) -> Result<PlantState, RobotError> {
+        *self.memory_lock() = None;
         let p = s.robot.start;
         Ok(PlantState {
             robot: self.robot.initial_state(Pose::new(p.x, p.y, p.theta))?,
@@ -97,6 +106,17 @@ impl RobotPlant {
             limited: false,
             tick: 0,
         })
+    }
+
+    fn memory_lock(&self) -> std::sync::MutexGuard<'_, Option<Memory>> {
+        // A panic while it was held leaves a memory as good as any: marks are whole cells.
+        self.memory.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The robot's memory of this run so far (`None` before a sensing that kept one), given to
+    /// `f`.
+    pub fn with_memory<T>(&self, f: impl FnOnce(Option<&Memory>) -> T) -> T {
+        f(self.memory_lock().as_ref())
     }
 
     /// The reference point X̃ (Eq. 24), global frame, m.
@@ -118,7 +138,9 @@ impl Plant for RobotPlant {
     /// ports (its range around the CoG, the points in range ranked and measured from X̃, the
     /// clearance toward the goal: `world::sensor`), under the plant's noise (`world::noise`).
     /// The sensor is read at every call, whether the automaton reads its ports or not (its memory
-    /// is part of the state).
+    /// is part of the state). For an automaton that reads `map.waypoint` or `map.unreachable`,
+    /// every call marks the robot's memory with what the sensor saw and plans from X̃ as read
+    /// (`world::memory`).
     fn sense(&self, state: &mut PlantState, inputs: &mut Inputs<'_>) -> Result<(), PlantError> {
         let pose = state.robot.pose;
         let cog = [pose.x_m, pose.y_m];
@@ -155,6 +177,27 @@ impl Plant for RobotPlant {
             let mut tangents = None;
             let spec = *state.sensor.spec();
             let Seen { points, scratch } = seen;
+            // The memory, kept only for an automaton that reads it; the plan is from X̃ as the
+            // automaton reads it.
+            let mut memory = None;
+            if inputs.reads(ports::WAYPOINT) || inputs.reads(ports::UNREACHABLE) {
+                let mut guard = self.memory_lock();
+                if guard.is_none() {
+                    let made = Memory::new(
+                        self.map.points(),
+                        reference,
+                        self.goal_global,
+                        spec.cell,
+                        spec.range,
+                        spec.block,
+                    )
+                    .map_err(|e| PlantError::plant(RobotPlantError::Memory(e)))?;
+                    *guard = Some(made);
+                }
+                let m = guard.as_mut().expect("made above");
+                m.mark(cog, spec.range, points);
+                memory = Some(m.plan(read(reference)));
+            }
             inputs.fill(|port| {
                 let mut tangent = || {
                     *tangents.get_or_insert_with(|| {
@@ -181,6 +224,8 @@ impl Plant for RobotPlant {
                     ports::BLOCKED => Value::Bool(tangent().blocked),
                     ports::TANGENT_LEFT => Value::Vec2(tangent().left_global),
                     ports::TANGENT_RIGHT => Value::Vec2(tangent().right_global),
+                    ports::WAYPOINT => Value::Vec2(memory?.waypoint_global),
+                    ports::UNREACHABLE => Value::Bool(memory?.unreachable),
                     _ => return None,
                 })
             })
@@ -283,6 +328,9 @@ pub enum RobotPlantError {
     /// The hexapod model refused the step.
     #[error(transparent)]
     Robot(#[from] RobotError),
+    /// The robot's memory cannot be kept for this world (`world::memory`).
+    #[error(transparent)]
+    Memory(#[from] MemoryError),
 }
 
 /// Why a robot run could not start.

@@ -6,7 +6,9 @@
 //! transform of Eq. 27 makes the reference point follow the commanded velocity); every other
 //! input is held along a flow, as the checker has always modelled the robot (the sensor's
 //! ports, `sensor.blocked` and the tangents among them, change only as the robot moves to
-//! where other points are in range, which a flow's proof does not follow).
+//! where other points are in range, which a flow's proof does not follow; so do the map's,
+//! `map.waypoint` and `map.unreachable`, which change as the robot's memory grows or its cell
+//! changes).
 
 use hexa_core::ports::{PortDecl, PortId, PortTable};
 use hexa_syntax::ast::Type;
@@ -26,6 +28,8 @@ pub const REFERENCE_VELOCITY: PortId = PortId::new(9);
 pub const BLOCKED: PortId = PortId::new(10);
 pub const TANGENT_LEFT: PortId = PortId::new(11);
 pub const TANGENT_RIGHT: PortId = PortId::new(12);
+pub const WAYPOINT: PortId = PortId::new(13);
+pub const UNREACHABLE: PortId = PortId::new(14);
 
 static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
     let (vec2, real) = (Type::Vec2, Type::Real);
@@ -83,6 +87,13 @@ static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
             .unit("m, global")
             .meaning("the same boundary's right end: its point farthest clockwise seen from X̃; the goal when the way is not blocked")
             .held(),
+        PortDecl::input("map.waypoint", vec2)
+            .unit("m, global")
+            .meaning("the next waypoint of a free-space replanner over the robot's memory: an occupancy grid (cells of the sensor's `cell`, default 0.25 m) of what the sensor has seen this run, a cell occupied where a point was seen, free where the whole cell was in range and empty, else unknown. It is the goal when the straight segment from X̃ to it crosses no blocked cell (occupied, or its centre nearer than b to a point seen); otherwise the centre of the farthest cell a straight segment from X̃ reaches so along a shortest 8-connected way from X̃'s cell to the goal's, unknown cells taken as free; X̃ itself when `map.unreachable`")
+            .held(),
+        PortDecl::input("map.unreachable", Type::Bool)
+            .meaning("whether no 8-connected way joins X̃'s cell to the goal's over the memory's grid even with unknown cells taken as free: what has been seen walls the goal off")
+            .held(),
     ];
     Arc::new(PortTable::new("the hexapod", ports).expect("the hexapod's table is valid"))
 });
@@ -113,15 +124,17 @@ mod tests {
             (BLOCKED, "sensor.blocked"),
             (TANGENT_LEFT, "sensor.tangent_left"),
             (TANGENT_RIGHT, "sensor.tangent_right"),
+            (WAYPOINT, "map.waypoint"),
+            (UNREACHABLE, "map.unreachable"),
         ] {
             assert_eq!(t.id(name), Some(id), "{name}");
         }
-        assert_eq!(t.len(), 13);
+        assert_eq!(t.len(), 15);
         assert_eq!(
             t.rate(REFERENCE),
             hexa_core::ports::Rate::Output(REFERENCE_VELOCITY)
         );
-        assert!((0..13)
+        assert!((0..15)
             .map(PortId::new)
             .filter(|&p| p != REFERENCE && p != REFERENCE_VELOCITY)
             .all(|p| t.rate(p) == hexa_core::ports::Rate::Zero));

@@ -27,7 +27,7 @@
 //! ranges = { v0 = [0.03, 0.07] }    # uniform, per automaton, from the study's seed
 //! # A name `robot.KEY` or `sensor.KEY` in the grid or the ranges sets the robot's or the
 //! # sensor's KEY in every world's scenario instead: `robot.reference_offset` (L, m,
-//! # non-zero), `sensor.range` and `sensor.block` (m, positive), e.g.
+//! # non-zero), `sensor.range`, `sensor.block` and `sensor.cell` (m, positive), e.g.
 //! # grid = { "robot.reference_offset" = [0.05, 0.1, 0.2] }
 //!
 //! [[worlds]]
@@ -109,6 +109,10 @@ pub enum StudyError {
     WorldKind { world: usize, kind: String },
     #[error("worlds[{world}]: an imported map needs its `scen` file (the problems)")]
     NoScen { world: usize },
+    #[error("automata[{automaton}]: give exactly one of `file` (an automaton) and `reference` (a controller of hexa's own: {})", reference_names())]
+    AutomatonKinds { automaton: usize },
+    #[error("automata[{automaton}].reference: `{name}` is no reference controller (known: {})", reference_names())]
+    Reference { automaton: usize, name: String },
     #[error("automata[{automaton}].grid.{name}: give one finite value at least")]
     EmptyGrid { automaton: usize, name: String },
     #[error(
@@ -210,6 +214,10 @@ impl StudyError {
             StudyError::StrayKey { world, key } => vec![k("worlds"), Index(*world), k(key)],
             StudyError::WorldKind { world, .. } => {
                 vec![k("worlds"), Index(*world), k("generate")]
+            }
+            StudyError::AutomatonKinds { automaton } => vec![k("automata"), Index(*automaton)],
+            StudyError::Reference { automaton, .. } => {
+                vec![k("automata"), Index(*automaton), k("reference")]
             }
             StudyError::EmptyGrid { automaton, name } => {
                 vec![k("automata"), Index(*automaton), k("grid"), k(name)]
@@ -470,11 +478,13 @@ fn transforms(spec: &RobustnessSpec) -> Result<Vec<Transform>, StudyError> {
     Ok(out)
 }
 
-/// One `[[automata]]` entry.
+/// One `[[automata]]` entry: an automaton's `file`, or a `reference` controller of hexa's own
+/// ([`REFERENCES`]).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AutomatonSpec {
-    pub file: String,
+    pub file: Option<String>,
+    pub reference: Option<String>,
     pub name: Option<String>,
     #[serde(default)]
     pub grid: BTreeMap<String, Vec<f64>>,
@@ -482,6 +492,42 @@ pub struct AutomatonSpec {
     pub samples: u32,
     #[serde(default)]
     pub ranges: BTreeMap<String, [f64; 2]>,
+}
+
+/// The reference controllers a study may list beside its automata (`reference = "NAME"`), each
+/// an automaton of hexa's own: its name and its text.
+pub const REFERENCES: &[(&str, &str)] = &[("replanner", include_str!("replanner.ha"))];
+
+/// What an `[[automata]]` entry runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AutomatonSource<'a> {
+    /// An automaton's file, as written (relative to the study file).
+    File(&'a str),
+    /// A reference controller: its name and its automaton's text.
+    Reference(&'static str, &'static str),
+}
+
+impl AutomatonSpec {
+    /// What the `i`-th entry runs: exactly one of `file` and `reference`, a reference known.
+    pub fn source(&self, i: usize) -> Result<AutomatonSource<'_>, StudyError> {
+        match (&self.file, &self.reference) {
+            (Some(f), None) => Ok(AutomatonSource::File(f)),
+            (None, Some(r)) => REFERENCES
+                .iter()
+                .find(|(name, _)| name == r)
+                .map(|&(name, text)| AutomatonSource::Reference(name, text))
+                .ok_or_else(|| StudyError::Reference {
+                    automaton: i,
+                    name: r.clone(),
+                }),
+            _ => Err(StudyError::AutomatonKinds { automaton: i }),
+        }
+    }
+}
+
+fn reference_names() -> String {
+    let names: Vec<String> = REFERENCES.iter().map(|(n, _)| format!("`{n}`")).collect();
+    names.join(", ")
 }
 
 /// One path or several.
@@ -637,6 +683,12 @@ const ROBOT_SETTINGS: &[RobotSetting] = &[
         what: "positive (b, m)",
         admits: |v| v > 0.0 && v.is_finite(),
         set: |s, v| s.sensor.block = v,
+    },
+    RobotSetting {
+        name: "sensor.cell",
+        what: "positive (the map's cell, m)",
+        admits: |v| v > 0.0 && v.is_finite(),
+        set: |s, v| s.sensor.cell = v,
     },
 ];
 

@@ -91,59 +91,117 @@ impl Grid {
         start: (usize, usize),
         goal: (usize, usize),
     ) -> Option<(f64, Vec<(usize, usize)>)> {
-        let (sx, sy) = (start.0 as i64, start.1 as i64);
-        let (gx, gy) = (goal.0 as i64, goal.1 as i64);
-        if !self.is_free(sx, sy) || !self.is_free(gx, gy) {
+        if !self.is_free(start.0 as i64, start.1 as i64) || !self.is_free(goal.0 as i64, goal.1 as i64)
+        {
             return None;
         }
         let w = self.width;
+        let mut search = Search::default();
+        let length = search.run(
+            (self.width, self.height),
+            start,
+            goal,
+            |_, next| !self.blocked[next],
+        )?;
+        let mut way = Vec::new();
+        search.way(goal.1 * w + goal.0, &mut way);
+        Some((length, way.iter().map(|&c| (c % w, c / w)).collect()))
+    }
+}
+
+/// A* over the 8-connected cells of a `width` × `height` rectangle, with buffers kept between
+/// searches (sized once per rectangle, so a search allocates only when its open list outgrows
+/// the last one's). Which moves are allowed is the caller's: `passable(from, to)` on cell
+/// indices (y·width + x), asked of each straight move and of both straight moves beside a
+/// diagonal one (no cut corners); outside the rectangle nothing is. A straight step costs 1, a
+/// diagonal √2; the octile heuristic never overestimates, so the length found is the least.
+/// Ties are broken by the least cell index, so a search is deterministic.
+#[derive(Debug, Clone, Default)]
+pub struct Search {
+    best: Vec<f64>,
+    parent: Vec<u32>,
+    /// The search that last reached a cell (`stamp`), so that nothing is cleared between
+    /// searches; `closed` the one that closed it.
+    reached: Vec<u32>,
+    closed: Vec<u32>,
+    stamp: u32,
+    open: BinaryHeap<Open>,
+}
+
+impl Search {
+    /// The length of the shortest way from `start` to `goal` (cells (x, y)) in cells, `None`
+    /// when none joins them or either is outside. The start itself is never asked about.
+    pub fn run(
+        &mut self,
+        (width, height): (usize, usize),
+        start: (usize, usize),
+        goal: (usize, usize),
+        passable: impl Fn(usize, usize) -> bool,
+    ) -> Option<f64> {
+        let cells = width.saturating_mul(height);
+        if start.0 >= width || start.1 >= height || goal.0 >= width || goal.1 >= height {
+            return None;
+        }
+        if self.best.len() != cells {
+            self.best = vec![f64::INFINITY; cells];
+            self.parent = vec![u32::MAX; cells];
+            self.reached = vec![0; cells];
+            self.closed = vec![0; cells];
+            self.stamp = 0;
+        }
+        if self.stamp == u32::MAX {
+            self.reached.iter_mut().for_each(|r| *r = 0);
+            self.closed.iter_mut().for_each(|r| *r = 0);
+            self.stamp = 0;
+        }
+        self.stamp += 1;
+        let stamp = self.stamp;
+        let (sx, sy) = (start.0 as i64, start.1 as i64);
+        let (gx, gy) = (goal.0 as i64, goal.1 as i64);
+        let w = width;
         let index = |x: i64, y: i64| y as usize * w + x as usize;
+        let inside = |x: i64, y: i64| x >= 0 && y >= 0 && (x as usize) < width && (y as usize) < height;
         let heuristic = |x: i64, y: i64| {
             let (dx, dy) = ((x - gx).abs() as f64, (y - gy).abs() as f64);
             dx.max(dy) + (DIAGONAL - 1.0) * dx.min(dy)
         };
-        let mut best = vec![f64::INFINITY; self.blocked.len()];
-        let mut closed = vec![false; self.blocked.len()];
-        let mut parent = vec![usize::MAX; self.blocked.len()];
-        let mut open = BinaryHeap::new();
-        best[index(sx, sy)] = 0.0;
-        open.push(Open {
+        self.open.clear();
+        let s = index(sx, sy);
+        self.best[s] = 0.0;
+        self.parent[s] = u32::MAX;
+        self.reached[s] = stamp;
+        self.open.push(Open {
             f: heuristic(sx, sy),
             g: 0.0,
-            cell: index(sx, sy),
+            cell: s,
         });
-        while let Some(Open { g, cell, .. }) = open.pop() {
-            if closed[cell] {
+        while let Some(Open { g, cell, .. }) = self.open.pop() {
+            if self.closed[cell] == stamp {
                 continue;
             }
-            closed[cell] = true;
+            self.closed[cell] = stamp;
             let (x, y) = ((cell % w) as i64, (cell / w) as i64);
             if (x, y) == (gx, gy) {
-                let mut way = vec![(x as usize, y as usize)];
-                let mut at = cell;
-                while parent[at] != usize::MAX {
-                    at = parent[at];
-                    way.push((at % w, at / w));
-                }
-                way.reverse();
-                return Some((g, way));
+                return Some(g);
             }
+            let step_ok = |nx: i64, ny: i64| inside(nx, ny) && passable(cell, index(nx, ny));
             for (dx, dy) in NEIGHBOURS {
                 let (nx, ny) = (x + dx, y + dy);
-                if !self.is_free(nx, ny) {
+                if !step_ok(nx, ny) {
                     continue;
                 }
                 let diagonal = dx != 0 && dy != 0;
-                if diagonal && !(self.is_free(x + dx, y) && self.is_free(x, y + dy)) {
+                if diagonal && !(step_ok(x + dx, y) && step_ok(x, y + dy)) {
                     continue;
                 }
                 let step = if diagonal { DIAGONAL } else { 1.0 };
                 let next = index(nx, ny);
                 let g_next = g + step;
-                if g_next < best[next] {
-                    best[next] = g_next;
-                    parent[next] = cell;
-                    open.push(Open {
+                if self.reached[next] != stamp || g_next < self.best[next] {
+                    self.reached[next] = stamp;
+                    self.best[next] = g_next;
+                    self.parent[next] = cell as u32;
+                    self.open.push(Open {
                         f: g_next + heuristic(nx, ny),
                         g: g_next,
                         cell: next,
@@ -152,6 +210,18 @@ impl Grid {
             }
         }
         None
+    }
+
+    /// The cells of the way the last [`Search::run`] found, from its start to `goal` (its goal's
+    /// index), into `out` (cleared first).
+    pub fn way(&self, goal: usize, out: &mut Vec<usize>) {
+        out.clear();
+        let mut at = goal as u32;
+        while at != u32::MAX {
+            out.push(at as usize);
+            at = self.parent[at as usize];
+        }
+        out.reverse();
     }
 }
 

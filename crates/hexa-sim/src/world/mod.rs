@@ -1,6 +1,7 @@
 //! The world the robot walks in: scenario files (`scenario`), the obstacle points and their
 //! spatial index (`map`), the range sensor with its small memory (`sensor`) and the ends of the
-//! boundary that blocks the way to the goal (`tangent`), and the seeded
+//! boundary that blocks the way to the goal (`tangent`), the robot's memory of what it has
+//! sensed and the free-space replanner over it (`memory`), and the seeded
 //! noise on what the robot perceives (`noise`); worlds made for studies: generated
 //! (`generate`), imported from the Moving AI benchmarks (`movingai`), and the occupancy grid
 //! that gives a world's optimal path length (`grid`); a world moved and turned (`transform`).
@@ -10,6 +11,7 @@
 pub mod generate;
 pub mod grid;
 pub mod map;
+pub mod memory;
 pub mod movingai;
 pub mod noise;
 pub mod scenario;

@@ -41,6 +41,7 @@
 //! rear_weight = 0.1              # weighted model: r, in (0, 1], default 0.1
 //! influence = 0.3                # sensor.repulsion: the kernel's reach rho_0, m, > 0, default 0.3
 //! block = 0.15                   # sensor.blocked and the tangents: b, m, > 0, default 0.15
+//! cell = 0.25                    # map.waypoint: the occupancy grid's cell, m, > 0, default 0.25
 //!
 //! [[walls]]                      # any number; a row of point obstacles
 //! from = [0.0, 0.0]              # m
@@ -232,6 +233,9 @@ pub struct SensorSpec {
     /// `sensor.blocked` and the tangents (`world::tangent`): the distance b from the way to
     /// the goal within which a point blocks it, m (> 0).
     pub block: f64,
+    /// `map.waypoint` and `map.unreachable` (`world::memory`): the side of the occupancy grid's
+    /// cells, m (> 0).
+    pub cell: f64,
 }
 
 impl Default for SensorSpec {
@@ -243,6 +247,7 @@ impl Default for SensorSpec {
             rear_weight: DEFAULT_REAR_WEIGHT,
             influence: DEFAULT_INFLUENCE,
             block: super::grid::DEFAULT_CLEARANCE_M,
+            cell: super::memory::DEFAULT_CELL_M,
         }
     }
 }
@@ -589,6 +594,7 @@ const SENSOR_KEYS: &[&str] = &[
     "rear_weight",
     "influence",
     "block",
+    "cell",
 ];
 const WALL_KEYS: &[&str] = &["from", "to", "spacing"];
 const NOISE_KEYS: &[&str] = &[
@@ -1026,6 +1032,11 @@ impl Scenario {
                 t.insert("block".into(), Value::Float(s.block));
             }
         }
+        if s.cell != super::memory::DEFAULT_CELL_M {
+            if let Some(Value::Table(t)) = out.get_mut("sensor") {
+                t.insert("cell".into(), Value::Float(s.cell));
+            }
+        }
         if !self.walls.is_empty() {
             let walls = self
                 .walls
@@ -1187,6 +1198,9 @@ fn read_sensor(ctx: &Ctx<'_>, t: &TableReader<'_, '_, '_>) -> Result<SensorSpec,
     }
     if let Some(b) = t.number("block", positive)? {
         sensor.block = b;
+    }
+    if let Some(c) = t.number("cell", positive)? {
+        sensor.cell = c;
     }
     Ok(sensor)
 }
