@@ -6,8 +6,8 @@
 //! column where the study file names the key.
 
 use hexa_sim::study::{
-    param_sets, spec_key_span, unsettable, AutomatonInput, AutomatonSource, Noise, Plan, Settings, StudyError,
-    StudySpec, Unsettable, WorldInput, WorldSource,
+    param_sets, spec_key_span, unsettable, AutomatonInput, AutomatonSource, Noise, Plan, Settings,
+    StudyError, StudySpec, Unsettable, WorldInput, WorldSource,
 };
 use hexa_sim::world::generate;
 use hexa_sim::world::movingai::{self, ImportSettings};

@@ -30,6 +30,7 @@ mod generate;
 mod json;
 mod lang;
 mod lsp;
+mod memory;
 mod noise;
 mod ops;
 mod plant;

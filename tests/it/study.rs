@@ -828,11 +828,7 @@ fn the_example_studies_read_and_name_files_that_exist() {
         let base = path.parent().unwrap();
         for (i, a) in spec.automata.iter().enumerate() {
             if let hexa::study::AutomatonSource::File(file) = a.source(i).unwrap() {
-                assert!(
-                    base.join(file).is_file(),
-                    "{}: {file}",
-                    path.display(),
-                );
+                assert!(base.join(file).is_file(), "{}: {file}", path.display(),);
             }
             param_sets(a, spec.seed, i).unwrap();
         }

@@ -158,7 +158,8 @@ Inputs are bound `from` the input ports of the plant the automaton is checked ag
 outputs `to` its output ports, each with its type. The hexapod's (`hexa check`, `hexa run`):
 inputs `robot.reference`, `robot.position`, `robot.heading`, `scenario.goal`,
 `sensor.detected`, `sensor.obstacle`, `sensor.nearest`, `sensor.goal_clearance`,
-`sensor.repulsion`, `sensor.blocked`, `sensor.tangent_left`, `sensor.tangent_right`; output
+`sensor.repulsion`, `sensor.blocked`, `sensor.tangent_left`, `sensor.tangent_right`,
+`map.waypoint`, `map.unreachable`; output
 `robot.reference_velocity`. Malformed (exit 2).
 
     output o: vec2 to sensor.obstacle   // a sensor port is read, not written";

@@ -89,7 +89,7 @@ static HEXAPOD: LazyLock<Arc<PortTable>> = LazyLock::new(|| {
             .held(),
         PortDecl::input("map.waypoint", vec2)
             .unit("m, global")
-            .meaning("the next waypoint of a free-space replanner over the robot's memory: an occupancy grid (cells of the sensor's `cell`, default 0.25 m) of what the sensor has seen this run, a cell occupied where a point was seen, free where the whole cell was in range and empty, else unknown. It is the goal when the straight segment from X̃ to it crosses no blocked cell (occupied, or its centre nearer than b to a point seen); otherwise the centre of the farthest cell a straight segment from X̃ reaches so along a shortest 8-connected way from X̃'s cell to the goal's, unknown cells taken as free; X̃ itself when `map.unreachable`")
+            .meaning("the next waypoint of a free-space replanner over the robot's memory: an occupancy grid (cells of the sensor's `cell`, default 0.25 m) of what the sensor has seen this run, a cell occupied where a point was seen, free where the whole cell was in range and empty, else unknown. It is the goal when the straight segment from X̃ to it crosses no blocked cell (occupied, or its centre nearer than b to a point seen); otherwise the centre of the farthest of the next 32 cells that a straight segment from X̃ reaches so along a shortest 8-connected way from X̃'s cell to the goal's, unknown cells taken as free; X̃ itself when `map.unreachable`")
             .held(),
         PortDecl::input("map.unreachable", Type::Bool)
             .meaning("whether no 8-connected way joins X̃'s cell to the goal's over the memory's grid even with unknown cells taken as free: what has been seen walls the goal off")

@@ -21,7 +21,8 @@
 //!
 //! [[automata]]
 //! file = "automata/navigation.ha"   # relative to the study file
-//! name = "navigation"               # optional: the file's stem
+//! # reference = "replanner"         # or, instead of `file`, a controller of hexa's own
+//! name = "navigation"               # optional: the file's stem (a reference's own name)
 //! grid = { zeta = [1000.0, 10000.0] }   # every combination of these values
 //! samples = 4                       # and/or this many random points in `ranges`
 //! ranges = { v0 = [0.03, 0.07] }    # uniform, per automaton, from the study's seed
@@ -62,6 +63,11 @@
 //! `WORLD@TRANSFORM`, with the original's optimal length; a copy's run has the seed of the
 //! original's, so that the two differ by the transform alone, and the summary counts the runs
 //! whose outcome changes (`summary::Robustness`). A study without it keeps its runs' numbers.
+//!
+//! A `reference` entry is an automaton of hexa's own ([`REFERENCES`]): `replanner`, the robot
+//! driven straight toward `map.waypoint` (`world::memory`), the anchor a study sets its
+//! automata beside. It runs as any entry does (the same robot, sensor, time limit and rows),
+//! and a `grid` or `ranges` may set its parameters.
 //!
 //! A study's settings (`until`, `dt`, `[detectors]`) are a run's caller's, resolved with each
 //! world's by `config` as `hexa run`'s command line is: each keeps its place in the study file,
@@ -111,7 +117,10 @@ pub enum StudyError {
     NoScen { world: usize },
     #[error("automata[{automaton}]: give exactly one of `file` (an automaton) and `reference` (a controller of hexa's own: {})", reference_names())]
     AutomatonKinds { automaton: usize },
-    #[error("automata[{automaton}].reference: `{name}` is no reference controller (known: {})", reference_names())]
+    #[error(
+        "automata[{automaton}].reference: `{name}` is no reference controller (known: {})",
+        reference_names()
+    )]
     Reference { automaton: usize, name: String },
     #[error("automata[{automaton}].grid.{name}: give one finite value at least")]
     EmptyGrid { automaton: usize, name: String },

@@ -91,18 +91,16 @@ impl Grid {
         start: (usize, usize),
         goal: (usize, usize),
     ) -> Option<(f64, Vec<(usize, usize)>)> {
-        if !self.is_free(start.0 as i64, start.1 as i64) || !self.is_free(goal.0 as i64, goal.1 as i64)
+        if !self.is_free(start.0 as i64, start.1 as i64)
+            || !self.is_free(goal.0 as i64, goal.1 as i64)
         {
             return None;
         }
         let w = self.width;
         let mut search = Search::default();
-        let length = search.run(
-            (self.width, self.height),
-            start,
-            goal,
-            |_, next| !self.blocked[next],
-        )?;
+        let length = search.run((self.width, self.height), start, goal, |_, next| {
+            !self.blocked[next]
+        })?;
         let mut way = Vec::new();
         search.way(goal.1 * w + goal.0, &mut way);
         Some((length, way.iter().map(|&c| (c % w, c / w)).collect()))
@@ -160,7 +158,8 @@ impl Search {
         let (gx, gy) = (goal.0 as i64, goal.1 as i64);
         let w = width;
         let index = |x: i64, y: i64| y as usize * w + x as usize;
-        let inside = |x: i64, y: i64| x >= 0 && y >= 0 && (x as usize) < width && (y as usize) < height;
+        let inside =
+            |x: i64, y: i64| x >= 0 && y >= 0 && (x as usize) < width && (y as usize) < height;
         let heuristic = |x: i64, y: i64| {
             let (dx, dy) = ((x - gx).abs() as f64, (y - gy).abs() as f64);
             dx.max(dy) + (DIAGONAL - 1.0) * dx.min(dy)

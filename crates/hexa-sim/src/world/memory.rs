@@ -25,7 +25,8 @@
 //! or a cell holds the wall and the robot): the way may leave the blocked cells around its start
 //! (moving from blocked cell to blocked cell, never into an occupied one) but, once on a free
 //! cell, enters no blocked cell again but the goal's. The way is kept and searched again only
-//! when a cell on it turns blocked or the robot's cell is not on it (a free-space replanner,
+//! when a cell on it turns blocked or the robot's cell is not on it (with no way, when the
+//! robot's cell changes: cells only turn blocked) (a free-space replanner,
 //! as D* Lite is, with A* recomputed on change rather than repaired).
 //!
 //! The waypoint is the goal when the straight segment from the reference point to it crosses
@@ -98,8 +99,9 @@ pub struct Memory {
     /// No way was found at the last search (until the next one).
     unreachable: bool,
     search: grid::Search,
-    /// How many searches this memory has made.
+    /// How many searches this memory has made, and the cell the last started from.
     searches: u64,
+    searched_from: usize,
 }
 
 impl Memory {
@@ -138,8 +140,16 @@ impl Memory {
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        let range = if range_m.is_finite() { range_m.max(0.0) } else { 0.0 };
-        let clearance = if clearance_m.is_finite() { clearance_m.max(0.0) } else { 0.0 };
+        let range = if range_m.is_finite() {
+            range_m.max(0.0)
+        } else {
+            0.0
+        };
+        let clearance = if clearance_m.is_finite() {
+            clearance_m.max(0.0)
+        } else {
+            0.0
+        };
         let margin = MARGIN_M + range + clearance;
         let origin = [lo[0] - margin, lo[1] - margin];
         let cols = ((hi[0] + margin - origin[0]) / cell_m).ceil() + 1.0;
@@ -164,6 +174,7 @@ impl Memory {
             unreachable: false,
             search: grid::Search::default(),
             searches: 0,
+            searched_from: usize::MAX,
         })
     }
 
@@ -298,9 +309,7 @@ impl Memory {
 
     /// Whether a way may step from cell `from` onto cell `to`, `goal` the goal's cell.
     fn passable(&self, from: usize, to: usize, goal: usize) -> bool {
-        to == goal
-            || !self.blocked[to]
-            || (self.blocked[from] && self.cells[to] != Cell::Occupied)
+        to == goal || !self.blocked[to] || (self.blocked[from] && self.cells[to] != Cell::Occupied)
     }
 
     /// The waypoint and whether the goal is unreachable, the reference point at `reference_global`
@@ -308,7 +317,13 @@ impl Memory {
     pub fn plan(&mut self, reference_global: [f64; 2]) -> Plan {
         let here = self.clamped_index(reference_global);
         let goal = self.clamped_index(self.goal_global);
-        if self.stale || self.on_way[here] == 0 {
+        // Cells only ever turn blocked, so a goal unreachable from a cell stays so from it.
+        let lost = if self.unreachable {
+            here != self.searched_from
+        } else {
+            self.on_way[here] == 0
+        };
+        if self.stale || lost {
             self.replan(here, goal);
         }
         if self.unreachable {
@@ -349,6 +364,7 @@ impl Memory {
             self.on_way[c] = 0;
         }
         self.searches += 1;
+        self.searched_from = here;
         let size = (self.cols, self.rows);
         let cols = self.cols;
         let xy = |i: usize| (i % cols, i / cols);
@@ -399,8 +415,16 @@ impl Memory {
         let mut tx = next(ax, dx, x);
         let mut ty = next(ay, dy, y);
         let (step_x, step_y) = (
-            if dx != 0.0 { 1.0 / dx.abs() } else { f64::INFINITY },
-            if dy != 0.0 { 1.0 / dy.abs() } else { f64::INFINITY },
+            if dx != 0.0 {
+                1.0 / dx.abs()
+            } else {
+                f64::INFINITY
+            },
+            if dy != 0.0 {
+                1.0 / dy.abs()
+            } else {
+                f64::INFINITY
+            },
         );
         let inside = |x: i64, y: i64| {
             x >= 0 && y >= 0 && (x as usize) < self.cols && (y as usize) < self.rows
@@ -531,6 +555,12 @@ mod tests {
         let p = m.plan([0.0, 0.0]);
         assert!(p.unreachable);
         assert_eq!(p.waypoint_global, [0.0, 0.0]);
+        // Standing still, the robot is not searched for again; from another cell it is.
+        let searches = m.searches();
+        assert!(m.plan([0.0, 0.0]).unreachable);
+        assert_eq!(m.searches(), searches);
+        assert!(m.plan([0.5, 0.0]).unreachable);
+        assert_eq!(m.searches(), searches + 1);
     }
 
     #[test]
