@@ -140,17 +140,17 @@ fn memory_a_study_runs_the_reference_beside_the_automata_and_refuses_bad_entries
     for (entry, line, says) in [
         (
             "[[automata]]\nreference = \"replanner\"\nfile = \"a.ha\"\n",
-            2,
+            1,
             "give exactly one of `file`",
         ),
         (
             "[[automata]]\nreference = \"oracle\"\n",
-            3,
+            2,
             "`oracle` is no reference",
         ),
         (
             "[[automata]]\nname = \"x\"\n",
-            2,
+            1,
             "give exactly one of `file`",
         ),
     ] {
@@ -184,7 +184,7 @@ fn memory_bad_cells_are_refused_naming_the_key_and_the_replanner_checks_clean() 
     let zero = write(
         dir.path(),
         "zero.toml",
-        "goal = [0.0, 1.0]\n[sensor]\ncell = 0.0\n",
+        "name = \"zero\"\ngoal = [0.0, 1.0]\n[sensor]\ncell = 0.0\n",
     );
     let (code, _, stderr) = run(&[
         "run",
@@ -194,15 +194,16 @@ fn memory_bad_cells_are_refused_naming_the_key_and_the_replanner_checks_clean() 
     ]);
     assert_eq!(code, 2, "{stderr}");
     assert!(
-        stderr.contains("zero.toml:3:") && stderr.contains("cell"),
+        stderr.contains("zero.toml:4:8") && stderr.contains("`sensor.cell` must be positive"),
         "{stderr}"
     );
     let fine = write(
         dir.path(),
         "fine.toml",
-        "goal = [0.0, 1.0]\nduration = 1.0\nobstacles = [[500.0, 500.0]]\n[sensor]\ncell = 0.01\n",
+        "name = \"fine\"\ngoal = [0.0, 1.0]\nduration = 1.0\nobstacles = [[500.0, 500.0]]\n[sensor]\ncell = 0.01\n",
     );
-    let (code, _, stderr) = run(&[
+    // The run fails at its start, and its summary says why.
+    let (code, stdout, stderr) = run(&[
         "run",
         ha.to_str().unwrap(),
         "--scenario",
@@ -210,7 +211,7 @@ fn memory_bad_cells_are_refused_naming_the_key_and_the_replanner_checks_clean() 
     ]);
     assert_eq!(code, 1, "{stderr}");
     assert!(
-        stderr.contains("sensor.cell") && stderr.contains("coarser"),
-        "{stderr}"
+        stdout.contains("sensor.cell: the world's map needs") && stdout.contains("coarser `cell`"),
+        "{stdout}"
     );
 }
