@@ -456,8 +456,8 @@ fn generated_worlds_stay_what_they_were() {
 }
 
 /// The FNV-1a hashes of the scenarios (their `Debug` text) of rooms, clutter and maze of seed 1,
-/// default sizes (the time limit at 50 × the optimal time).
-const GOLDEN: [u64; 3] = [0xca40bce67a5c60d0, 0x4d90346c71316e53, 0xcb70e8d26f9dc066];
+/// default sizes (the time limit at 50 × the optimal time; the sensor with its map's `cell`).
+const GOLDEN: [u64; 3] = [0xde907bad641b22ca, 0xda1b4b3aae053651, 0x8d8e6a9f8376f41c];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
