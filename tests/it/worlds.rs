@@ -456,9 +456,9 @@ fn generated_worlds_stay_what_they_were() {
 }
 
 /// The FNV-1a hashes of the scenarios (their `Debug` text) of rooms, clutter and maze of seed 1,
-/// default sizes (the time limit at 50 × the optimal time; the sensor's `block` distance in the
-/// text since it became a scenario setting).
-const GOLDEN: [u64; 3] = [0x11801bf39008cb27, 0x40a773fd62468ee4, 0x27ae71be3580b4b1];
+/// default sizes (the time limit at 50 × the optimal time; the sensor's `block` distance and
+/// its map's `cell` in the text since they became scenario settings).
+const GOLDEN: [u64; 3] = [0xde907bad641b22ca, 0xda1b4b3aae053651, 0x8d8e6a9f8376f41c];
 
 #[test]
 fn generated_worlds_have_a_reachable_goal_and_keep_clear_of_start_and_goal() {
