@@ -4,7 +4,9 @@
 // point. The jump's reset does not touch x, so what the surface says of it holds after it.
 //
 // Expected: no `chattering` (the absence proved), no `zeno` (a hysteresis gap of 0.5 at rate 1:
-// every round takes 0.5 s at least).
+// every round takes 0.5 s at least). `range-broken` twice (witnessed): the flow of `b` at
+// x = -10 where mark = -10 (so `back` is false), and then, x's range no assumption, `a -> b`
+// at x = 100 sets mark := 100, outside [-10, 10].
 automaton apart_after_reset
 
 var x: real = 0 in [-10, 10]

@@ -4,8 +4,10 @@
 // up across x = 1 (x = 1 - t, y = t - t²/2 in `up`).
 //
 // Expected: no `chattering`; the search `up` ⇄ `down` proved, with a `no-sliding` certificate
-// (`--explain chattering FILE`); no `zeno` and no `instantaneous-cycle` findings (the `zeno`
-// search is undecided: no certificate, and a run shows no accumulation).
+// (`--explain chattering FILE`); no `zeno` and no `instantaneous-cycle` findings: a non-Zeno
+// certificate by hysteresis, though a short circuit skips it at entry: `down -> up` needs
+// x > 0.5, which right after `up -> down` (x < -0.5) is at least 1 from its surface, and the
+// flow of `down` moves x at 1 per second, so every round takes 1 s at least.
 automaton no_sliding_apart
 
 var x: real = 1 in [-3, 3]

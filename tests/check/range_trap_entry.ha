@@ -4,9 +4,10 @@
 // proof of `b -> c when y > 1.5` rests on: it holds only while x keeps its range. The run takes
 // `b -> c`: x reaches 2 at t = 2 s, y := 2 > 1.5 (`hexa run` ends in `c` at t = 2 s).
 //
-// Expected: `range-broken` at x's flow (witnessed: x = 1, rate 1); y's reset then not proved to
-// keep y's range (an open `range-broken` search: x ≥ 2 lies outside x's sample box), so y's
-// range is no assumption either; no `dead-edge`, no `unreachable-behaviour`.
+// Expected: `range-broken` at x's flow (witnessed: x = 1, rate 1); then, x's range no
+// assumption, `range-broken` at y's reset (witnessed outside x's sample box: x ≥ 2 gives
+// y := x > 1), so y's range is no assumption either; no `dead-edge`, no
+// `unreachable-behaviour`.
 automaton range_trap_entry
 
 var x: real = 0 in [0, 1]

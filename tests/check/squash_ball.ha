@@ -9,6 +9,9 @@
 // switches); no `chattering`, no `instantaneous-cycle` (proved by the stretch of the whole round
 // and its first guard once more: `fall -> squash` needs v < 0, and after the round v = e·u >= 0;
 // no pair of consecutive guards excludes, since at a subnormal impact speed k·u rounds to 0).
+// `range-broken` (witnessed) for h and v, whose flows in `fall` leave their ranges at h = 2 and
+// v = -10, and then for u: v's range no assumption, `fall -> squash` at v < -10 sets u := -v
+// above 10.
 automaton squash_ball
 
 param g = 9.81

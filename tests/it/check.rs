@@ -2350,3 +2350,51 @@ fn check_witnesses_beyond_the_sample_box_decide_what_rested_on_it() {
         }
     }
 }
+
+#[test]
+fn check_a_range_broken_through_a_broken_one_is_witnessed_outside_its_sample_box() {
+    // A reset that reads a variable whose range the file breaks: that range is no assumption,
+    // so the witness may lie outside it, beyond the sample box. (file, the read variable and
+    // the side of its range the witness must be past: a reset needing x ≥ 2 to set y := x > 1;
+    // `mark := x` above 10; `u := -v` above 10.)
+    for (name, read, past) in [
+        ("range_trap_entry", "x", 2.0),
+        ("apart_after_reset", "x", 10.0),
+        ("squash_ball", "v", -10.0),
+    ] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        let broken = with_code(&r, Code::RangeBroken);
+        assert!(
+            broken.iter().any(|d| {
+                let x = real(witness(d), read);
+                d.standing == Some(Standing::Witnessed)
+                    && if past > 0.0 { x >= past } else { x < past }
+            }),
+            "{name}: {broken:#?}"
+        );
+        let open = searches(&r, Code::RangeBroken);
+        assert!(
+            open.iter().all(|s| s.standing != Standing::Undecided),
+            "{name}: {open:#?}"
+        );
+    }
+}
+
+#[test]
+fn check_a_hysteresis_gap_a_short_circuit_skips_at_entry_still_bounds_the_round() {
+    // `down -> up when y > 0 and x > 0.5`, entered where x < -0.5 and y < 0: the short circuit
+    // does not reach x > 0.5 at entry, but x must still cross the band from -0.5 to 0.5 at
+    // rate 1 (der x = 1 in `down`): every round takes 1 s at least (closed form: 1 s exactly).
+    let r = analyse("tests/check/no_sliding_apart.ha");
+    let zeno = searches(&r, Code::Zeno);
+    assert_eq!(zeno.len(), 1, "{zeno:#?}");
+    assert_eq!(zeno[0].standing, Standing::Proved, "{zeno:#?}");
+    assert!(
+        matches!(
+            &zeno[0].certificate,
+            Some(Certificate::NonZeno { dwell: DwellBound::Hysteresis { .. }, min_round_s, .. })
+                if (0.999..=1.0).contains(min_round_s)
+        ),
+        "{zeno:#?}"
+    );
+}

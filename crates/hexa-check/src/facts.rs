@@ -531,6 +531,10 @@ pub struct Under<'a> {
     /// When set, each comparison met: its op index, its surface function under the facts and
     /// its truth.
     pub seen: Option<Vec<(usize, Interval, Tri)>>,
+    /// Every comparison is reached: each is noted as it decides, and then taken as
+    /// undecided, so that the run goes down every path (a gap of a comparison that a
+    /// short circuit skips at entry, `zeno`'s hysteresis bound).
+    pub reach_all: bool,
 }
 
 impl<'a> Under<'a> {
@@ -541,6 +545,7 @@ impl<'a> Under<'a> {
             empty: facts.empty,
             traps: Vec::new(),
             seen: None,
+            reach_all: false,
         }
     }
 
@@ -587,7 +592,11 @@ impl Hooks<Interval> for Under<'_> {
         if let Some(seen) = &mut self.seen {
             seen.push((pc, s, t));
         }
-        t
+        if self.reach_all {
+            Tri::Unknown
+        } else {
+            t
+        }
     }
     fn trap(&mut self, pc: usize, _: u32) -> bool {
         self.traps.push(pc);

@@ -8,7 +8,10 @@
 //! point out (Nagumo's condition for the exact flow). A point where one fails is the finding,
 //! checked with the exact machine; a range with no such point and no proof either is treated as
 //! broken too. The induction assumed the broken ranges as well, so the check runs again with
-//! them widened until no other range breaks.
+//! them widened until no other range breaks. A broken range is assumed no more, so a witness
+//! may lie outside it, beyond the sample box (`Space::past_broken`: `y := x` where x's range
+//! is broken and y's is not). Where a reset's value or a rate is undefined the run stops
+//! there, so only its defined values need stay inside.
 //!
 //! A broken range is no assumption: the rest of the analysis runs on a space whose domain for
 //! that slot is every finite number (`Space::with_broken`), its range still the sample box, so
@@ -121,10 +124,12 @@ fn out_on_box(sp: &Space, r: &Ranged, probe: Probe, f: &mut [Interval]) -> Tri {
         Probe::Value => f[r.slot].nan,
         Probe::Rate { der, .. } => f[der].nan,
     };
-    if nan {
-        Tri::Unknown
-    } else if kept {
+    // Where the reset's value or the rate is undefined the run stops (no non-finite value
+    // passes), so only the defined values, which the enclosure bounds, can leave the range.
+    if kept {
         Tri::False
+    } else if nan {
+        Tri::Unknown
     } else if out {
         Tri::True
     } else {
@@ -332,7 +337,7 @@ fn check(sp: &Space, cx: &mut Ctx, rng: &mut Rng, broken: &[bool]) -> Vec<Outcom
                         .with_witness(sp.witness(&x, b, None))
                         .with_standing(
                             Standing::Witnessed,
-                            "a point where every other declared range holds, checked with the exact machine; whether a run reaches it is not established",
+                            "a point where every other declared range not found broken holds, checked with the exact machine; whether a run reaches it is not established",
                         )
                         .with_note(
                             "proofs do not assume this range: a proof that needs it is \"proved only if the declared ranges hold\"",
@@ -388,7 +393,9 @@ pub fn analyse(
         return broken;
     }
     loop {
-        let sp = Space::with_broken(model, code, cx.options.horizon_s, &broken).with_stop(stop);
+        let sp = Space::with_broken(model, code, cx.options.horizon_s, &broken)
+            .with_stop(stop)
+            .past_broken();
         let mut done = true;
         let mut kept = Vec::new();
         for o in check(&sp, cx, rng, &broken) {

@@ -123,6 +123,9 @@ fn cycle_names(sp: &Space, c: &Cycle) -> Vec<String> {
 struct Hulls {
     s: HashMap<usize, Interval>,
     truth: HashMap<usize, Option<bool>>,
+    /// In dual numbers, every comparison is taken as undecided once noted, so that the run
+    /// goes down every path and notes each comparison wherever it is evaluated.
+    reach_all: bool,
 }
 
 impl Hooks<Interval> for Hulls {
@@ -156,7 +159,11 @@ impl Hooks<Dual<Interval>> for Hulls {
             .entry(pc)
             .and_modify(|h| *h = h.hull(s.d))
             .or_insert(s.d);
-        cmp.on_interval(s.v)
+        if self.reach_all {
+            Tri::Unknown
+        } else {
+            cmp.on_interval(s.v)
+        }
     }
     fn trap(&mut self, _: usize, _: u32) -> bool {
         true
@@ -323,6 +330,10 @@ fn min_dwell(
         }
         let mut under = super::facts::Under::new(&facts, numbers);
         under.seen = Some(Vec::new());
+        // A comparison that a short circuit skips at entry still has a surface there, which
+        // must cross its band before the guard can need it (`y > 0 and x > 0.5` entered
+        // where y < 0 and x < -0.5).
+        under.reach_all = true;
         under.run(code.ops(), &mut f);
         if under.empty {
             continue;
@@ -352,14 +363,19 @@ fn min_dwell(
         };
         let entry_truth = gaps.truth.get(&pc).copied().flatten();
         // To change its truth the comparison's surface function must cross the band |s| ≤ gap
-        // while `b` flows: its rate there bounds the time it takes. Leaves where the
-        // comparison is not reached leave it out (it does not decide the guard there).
+        // while `b` flows: its rate there bounds the time it takes, wherever in the band the
+        // state is (the comparison reached there or not).
         let band = [
             Step::Inv(b),
             Step::Flows(b),
             Step::Near(cout, pc, -gap, gap),
         ];
-        let mut rates = Hulls::default();
+        // The rate wherever the flow crosses the band, on every path of the guard: a
+        // comparison the guard does not reach there still moves towards its surface.
+        let mut rates = Hulls {
+            reach_all: true,
+            ..Hulls::default()
+        };
         let (band_leaves, band_cover) = leaves_cover(sp, &band, budget);
         for bx in band_leaves {
             if sp.out_of_time() {
