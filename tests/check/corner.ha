@@ -8,6 +8,8 @@
 // - `chattering` (witnessed) for the corner: `a`, `b` and `c` meet at x = 0, y = 0, where every
 //   flow leaves its behaviour at once; the normal components along (x, y) are
 //   f_a = (-1, 0), f_b = (1, -1), f_c = (1, 1), confirmed by a run;
+// - no `zeno`: the cycles a -> b -> c -> a and a -> c -> b -> a go round through the corner,
+//   each edge one of the chattering pairs', and are reported as the corner's chattering;
 // - no `overlapping-edges`: the overlaps of `b -> a` with `b -> c` and of `c -> a` with
 //   `c -> b` are allowed (listed by `--explain overlapping-edges`, witnessed).
 automaton corner

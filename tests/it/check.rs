@@ -2398,3 +2398,22 @@ fn check_a_hysteresis_gap_a_short_circuit_skips_at_entry_still_bounds_the_round(
         "{zeno:#?}"
     );
 }
+
+#[test]
+fn check_the_cycles_through_a_chattering_corner_are_its_chattering() {
+    // corner.ha: a, b and c chatter pairwise into the corner x = y = 0 (witnessed, confirmed
+    // by runs). The rounds a -> b -> c -> a and a -> c -> b -> a take only edges of those
+    // pairs: they are the corner's chattering, neither a Zeno finding nor an open search.
+    let r = analyse("tests/check/corner.ha");
+    let corner = with_code(&r, Code::Chattering)
+        .into_iter()
+        .filter(|d| witness(d).corner.is_some())
+        .count();
+    assert_eq!(corner, 1, "{:#?}", r.diagnostics);
+    assert!(with_code(&r, Code::Zeno).is_empty(), "{:#?}", r.diagnostics);
+    let zeno = searches(&r, Code::Zeno);
+    assert!(
+        zeno.iter().all(|s| s.standing == Standing::Proved),
+        "{zeno:#?}"
+    );
+}

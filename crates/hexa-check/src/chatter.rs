@@ -23,6 +23,13 @@ use hexa_exec::End;
 /// A pair found chattering: (A, B, A → B, B → A).
 pub type Pair = (BehaviourId, BehaviourId, EdgeId, EdgeId);
 
+/// What was found chattering: the pairs, and the three behaviours of each corner.
+#[derive(Default)]
+pub struct Chattering {
+    pub pairs: Vec<Pair>,
+    pub corners: Vec<[BehaviourId; 3]>,
+}
+
 struct Sliding {
     x: Vec<f64>,
     /// The test's result there.
@@ -120,7 +127,7 @@ fn edges_between(sp: &Space, live: &Live, a: BehaviourId, b: BehaviourId) -> Vec
         .collect()
 }
 
-pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair> {
+pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Chattering {
     let model = sp.model;
     let mut found: Vec<Pair> = Vec::new();
     let mut slid: Vec<(BehaviourId, EdgeId, Sliding)> = Vec::new();
@@ -251,13 +258,21 @@ pub fn analyse(sp: &Space, live: &Live, cx: &mut Ctx, rng: &mut Rng) -> Vec<Pair
         cx.report.suggestions.push(band);
         slid.push((from, e1, w));
     }
-    corners(sp, cx, &slid);
-    found
+    let corners = corners(sp, cx, &slid);
+    Chattering {
+        pairs: found,
+        corners,
+    }
 }
 
 /// Three behaviours that chatter pairwise: where two of their surfaces meet, if all three flows
-/// leave their behaviours there at once, one finding for the corner.
-fn corners(sp: &Space, cx: &mut Ctx, slid: &[(BehaviourId, EdgeId, Sliding)]) {
+/// leave their behaviours there at once, one finding for the corner. The corners found.
+fn corners(
+    sp: &Space,
+    cx: &mut Ctx,
+    slid: &[(BehaviourId, EdgeId, Sliding)],
+) -> Vec<[BehaviourId; 3]> {
+    let mut out = Vec::new();
     let model = sp.model;
     let target = |e: EdgeId| model.edges[e.index()].target;
     let pair = |p: BehaviourId, q: BehaviourId| {
@@ -289,6 +304,7 @@ fn corners(sp: &Space, cx: &mut Ctx, slid: &[(BehaviourId, EdgeId, Sliding)]) {
                     continue;
                 };
                 k += 1;
+                out.push([a, b, c]);
                 let run = if cx.options.confirm {
                     confirm_run(sp, cx, &x, a, format!("corner-{k}"))
                 } else {
@@ -332,6 +348,7 @@ fn corners(sp: &Space, cx: &mut Ctx, slid: &[(BehaviourId, EdgeId, Sliding)]) {
             }
         }
     }
+    out
 }
 
 /// A point on the surfaces of two comparisons (edge, op index) near `x0`: Gauss–Newton steps

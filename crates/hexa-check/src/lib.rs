@@ -267,9 +267,9 @@ fn round(
     let sp = Space::with_broken(model, code, options.horizon_s, &broken).with_stop(stop);
     let live = edges::analyse(&sp, &mut cx, &mut rng);
     decided(&cx.report.diagnostics);
-    let pairs = chatter::analyse(&sp, &live, &mut cx, &mut rng);
+    let chattering = chatter::analyse(&sp, &live, &mut cx, &mut rng);
     decided(&cx.report.diagnostics);
-    zeno::analyse(&sp, &live, &pairs, &mut cx, &mut rng);
+    zeno::analyse(&sp, &live, &chattering, &mut cx, &mut rng);
     decided(&cx.report.diagnostics);
     values::analyse(&sp, &mut cx, &mut rng);
     ranges::assumed(&sp, &mut cx.report.searches);

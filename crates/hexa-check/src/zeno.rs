@@ -25,7 +25,7 @@
 //!   estimated accumulation time (the geometric series over rounds) and the state near the
 //!   accumulation point.
 
-use super::chatter::Pair;
+use super::chatter;
 use super::confirm;
 use super::recheck::{Claim, Kind, Quantity, Question};
 use super::space::{fmt_num, Found, Proving, Rng, Space, Step};
@@ -1103,7 +1103,13 @@ fn run_options(cx: &Ctx) -> exec::Options {
     }
 }
 
-pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut Rng) {
+pub fn analyse(
+    sp: &Space,
+    live: &Live,
+    chattering: &chatter::Chattering,
+    cx: &mut Ctx,
+    rng: &mut Rng,
+) {
     let model = sp.model;
     let all = cycles(sp, live);
     let mut reported: Vec<Vec<EdgeId>> = Vec::new();
@@ -1275,12 +1281,21 @@ pub fn analyse(sp: &Space, live: &Live, pairs: &[Pair], cx: &mut Ctx, rng: &mut 
             );
             continue;
         }
-        // Chattering pairs are reported as chattering.
+        // Chattering pairs are reported as chattering; so is a cycle through the three
+        // behaviours of a corner found chattering whose every edge is one of their pairs'
+        // (its rounds are the switches into the corner, which the corner's witness shows).
         let edges: Vec<EdgeId> = c.iter().map(|x| x.1).collect();
+        let pairs = &chattering.pairs;
         if pairs
             .iter()
             .any(|p| edges.iter().all(|e| *e == p.2 || *e == p.3))
         {
+            continue;
+        }
+        let in_pairs = edges
+            .iter()
+            .all(|e| pairs.iter().any(|p| *e == p.2 || *e == p.3));
+        if in_pairs && (chattering.corners.iter()).any(|k| c.iter().all(|(b, _)| k.contains(b))) {
             continue;
         }
         // A run that may show contraction. It holds an input whose port declares no motion,
