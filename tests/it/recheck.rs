@@ -32,12 +32,16 @@ fn recheck_confirms_every_claim_of_the_corpus() {
     let mut totals: Vec<(Kind, usize, usize)> = Kind::ALL.iter().map(|&k| (k, 0, 0)).collect();
     let mut failures = Vec::new();
     let mut unconfirmed = Vec::new();
-    let mut rests_on_search = 0;
+    // No-sliding claims with a box whose reason is that the guards back are apart from the
+    // surface or that a guard is its one comparison, and those of them confirmed.
+    let (mut apart_alone, mut apart_alone_confirmed) = (0, 0);
     for path in corpus() {
-        let Some((_, report)) = analysed(&path) else {
+        let Some((loaded, report)) = analysed(&path) else {
             continue;
         };
-        rests_on_search += (report.claims.iter())
+        let model = loaded.model.as_ref().unwrap();
+        let code = hexa_core::ir::compile(model, Default::default());
+        for c in (report.claims.iter())
             .filter(|c| match &c.question {
                 Question::NoSliding(s) => s.why.iter().any(|w| match w {
                     Why::Apart => true,
@@ -49,7 +53,10 @@ fn recheck_confirms_every_claim_of_the_corpus() {
                 }),
                 _ => false,
             })
-            .count();
+        {
+            apart_alone += 1;
+            apart_alone_confirmed += usize::from(recheck::check(model, &code, c) == Verdict::Confirmed);
+        }
         for (kind, ok, open) in &report.recheck.counts {
             let t = totals.iter_mut().find(|t| t.0 == *kind).unwrap();
             t.1 += ok;
@@ -77,8 +84,7 @@ fn recheck_confirms_every_claim_of_the_corpus() {
         println!("not confirmed: {u}");
     }
     println!(
-        "no-sliding claims with a box whose reason this checker does not re-check (apart, alone): {}",
-        rests_on_search
+        "no-sliding claims with a box whose reason is apart or alone: {apart_alone}, {apart_alone_confirmed} confirmed"
     );
     assert!(failures.is_empty(), "{failures:#?}");
 }
@@ -321,6 +327,11 @@ const ONE_WAY: &str = "automaton one_way\nvar x: real = 0.5 in [0, 2]\n\
      behaviour a { der x = x * (2 - x) }\nbehaviour b { der x = x * (2 - x) }\ninitial a\n\
      a -> b when x > 1\nb -> a when x < 1\n";
 
+/// `ONE_WAY` with flows that push x into x = 1 from both sides: it slides there.
+const SLIDES: &str = "automaton one_way\nvar x: real = 0.5 in [0, 2]\n\
+     behaviour a { der x = 1 }\nbehaviour b { der x = -1 }\ninitial a\n\
+     a -> b when x > 1\nb -> a when x < 1\n";
+
 #[test]
 fn every_kind_of_certificate_corrupted_fails_the_recheck() {
     let mut per_kind: Vec<(Kind, usize, usize, usize)> = Vec::new();
@@ -364,6 +375,57 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
                     }
                 }
             }
+        }
+    }
+    // The reasons that rest on the guards back (apart from the surface) and on a guard that is
+    // its one comparison (alone), given where they are false: `x > 1` and `x < 1` hold
+    // together near x = 1 (so they are not apart), and where the flows push x into x = 1 from
+    // both sides (`SLIDES`, the same file but for them) a sliding turns the guard both ways.
+    let (loaded, report) = one_way();
+    let model = loaded.model.as_ref().unwrap();
+    let code = hexa_core::ir::compile(model, Default::default());
+    let slides = hexa::load(SLIDES, &[]);
+    let slides_model = slides.model.as_ref().unwrap();
+    let slides_code = hexa_core::ir::compile(slides_model, Default::default());
+    let claim = (report.claims.iter())
+        .find(|c| c.kind == Kind::NoSliding)
+        .expect("ONE_WAY's no-sliding claim");
+    let with_reasons = |f: &dyn Fn(&Why) -> Why| {
+        let mut m = claim.clone();
+        let Question::NoSliding(s) = &mut m.question else {
+            unreachable!()
+        };
+        s.why = s.why.iter().map(f).collect();
+        m
+    };
+    let apart = with_reasons(&|_| Why::Apart);
+    let alone = with_reasons(&|w| match w {
+        Why::Still(ways) => Why::Still(ways.iter().map(|x| (x.0, Way::Alone)).collect()),
+        other => other.clone(),
+    });
+    assert!(
+        alone != *claim,
+        "ONE_WAY's claim has no comparison held still"
+    );
+    // Where both flows move x up, a guard alone is not turned both ways: that reason holds.
+    assert_eq!(recheck::check(model, &code, &alone), Verdict::Confirmed);
+    let row = per_kind
+        .iter()
+        .position(|k| k.0 == Kind::NoSliding)
+        .unwrap();
+    for (what, m, model, code) in [
+        ("every box's reason made apart", &apart, model, &code),
+        (
+            "a comparison said alone where the flows slide",
+            &alone,
+            slides_model,
+            &slides_code,
+        ),
+    ] {
+        match recheck::check(model, code, m) {
+            Verdict::Failed(_) => per_kind[row].2 += 1,
+            Verdict::Unconfirmed => per_kind[row].3 += 1,
+            Verdict::Confirmed => accepted.push(format!("ONE_WAY: no-sliding {what}")),
         }
     }
     per_kind.sort();

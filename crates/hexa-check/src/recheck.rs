@@ -176,7 +176,7 @@ pub enum Why {
     /// The guard of `e1` is this everywhere near the box: it does not switch there.
     Constant(bool),
     /// Near the box the guards back cannot hold where a comparison of `e1`'s is near its
-    /// surface (not re-checked here: it rests on the search's facts).
+    /// surface (each comparison continuous along the flows, reading nothing the jumps write).
     Apart,
     /// `b` does not flow near the box after the jump by `e1`.
     StopsAfter,
@@ -195,8 +195,9 @@ pub enum Way {
     Up,
     /// Both move it down (or leave it), continuously.
     Down,
-    /// The guard is that comparison alone there and a flow does not turn it (not re-checked
-    /// here).
+    /// The guard is that comparison alone there, continuous along the flows, and a flow does
+    /// not turn it the way a sliding needs (true by the flow that leaves by it, false by the
+    /// other).
     Alone,
 }
 
@@ -1520,11 +1521,44 @@ fn eval_step(code: &Compiled, st: Step, p: Path, budget: &mut Cx) -> Result<Vec<
                 if s.hi < lo || s.lo > hi {
                     continue;
                 }
-                out.push(p);
+                out.extend(near_operand(&c, p, lo, hi));
             }
             out
         }
     })
+}
+
+/// The path with the compared operand narrowed to where the surface function can lie in
+/// `[lo, hi]` (`x − bound` or `bound − x` there, the subtraction's rounding allowed for), and
+/// the fact learnt of its value number, so that later programs computing the same value see
+/// it; `None` where no value is left. A band's comparison is left as it is.
+fn near_operand(c: &ops::Comparison, mut p: Path, lo: f64, hi: f64) -> Option<Path> {
+    let Relation::Order(cmp, tol) = c.relation else {
+        return Some(p);
+    };
+    let (x, y) = (p[c.a as usize], c.b.value(|s| p[s as usize]));
+    if x.bad || y.bad || !lo.is_finite() || !hi.is_finite() {
+        return Some(p);
+    }
+    let b = Enc::of(cmp.bound(y.lo, tol), cmp.bound(y.hi, tol));
+    if b.bad {
+        return Some(p);
+    }
+    // A rounded difference in [lo, hi] is a real one within an ulp of the larger end more.
+    let d = lo.abs().max(hi.abs()) * f64::EPSILON + f64::MIN_POSITIVE;
+    let (s_lo, s_hi) = (lo - d, hi + d);
+    let (xl, xh) = match cmp {
+        Cmp::Gt | Cmp::Ge => (b.lo - s_hi, b.hi - s_lo),
+        _ => (b.lo + s_lo, b.hi + s_hi),
+    };
+    let (xl, xh) = (down(xl, 2).max(x.lo), up(xh, 2).min(x.hi));
+    if xl > xh {
+        return None;
+    }
+    let nx = finite(xl, xh);
+    p[c.a as usize] = nx;
+    let v = p.vn[c.a as usize];
+    p.learn(v, nx).then_some(p)
 }
 
 fn program(code: &Compiled, p: Program) -> &Code {
@@ -2174,6 +2208,89 @@ impl On<'_> {
         Ok(true)
     }
 
+    /// Whether, on every path of `at`, the guard of `e` is the comparison at op `pc` itself:
+    /// true wherever it holds and false wherever it does not, whatever the others are.
+    fn is_alone(&self, e: EdgeId, pc: usize, at: &[Path], budget: &mut Cx) -> Result<bool, GaveUp> {
+        let ce = &self.code.edges[e.index()];
+        let ops = ce.guard.ops();
+        let Some(op) = ops.get(pc).filter(|op| op.comparison().is_some()) else {
+            return Ok(false);
+        };
+        let before = budget.force;
+        let mut alone = true;
+        for t in [true, false] {
+            budget.force = Some((op as *const Op, t));
+            for p in at {
+                let r = run(ops, p.clone(), budget);
+                let done = match r {
+                    Ok((done, _)) => done,
+                    Err(g) => {
+                        budget.force = before;
+                        return Err(g);
+                    }
+                };
+                alone &= keep(done, ce.guard_out, !t).is_empty();
+            }
+        }
+        budget.force = before;
+        Ok(alone)
+    }
+
+    /// Whether, near the states of `here`, no guard back can hold where a comparison of the
+    /// guard of `s.e1` is near its surface. A run that slides at x switches A → B where a
+    /// comparison of that guard (one of finitely many, continuous: it reads nothing the jumps
+    /// write and passes through no operation's jump) crosses its surface, and B → A at states
+    /// that come to x (to the state after the jump, where a guard back reads what the jumps
+    /// write), where that comparison's surface function comes as near 0 as one likes.
+    fn apart(
+        &self,
+        s: &Slide,
+        here: &[Path],
+        jumps: &[bool],
+        budget: &mut Cx,
+    ) -> Result<bool, GaveUp> {
+        /// How near its surface a comparison is taken to be (any positive width is sound).
+        const NEAR: f64 = 1e-9;
+        let g1 = &self.code.edges[s.e1.index()].guard;
+        let reads_jumps =
+            |c: &Code| (reads(self.code, &[c]).iter().zip(jumps)).any(|(r, j)| *r && *j);
+        if reads_jumps(g1) {
+            return Ok(false);
+        }
+        let n = self.code.layout.state_len as usize;
+        let still = vec![Enc::point(0.0); n];
+        for (pc, op) in g1.ops().iter().enumerate() {
+            if op.comparison().is_none() {
+                continue;
+            }
+            for p in here {
+                budget.ops = (budget.ops)
+                    .checked_sub(g1.ops().len() + self.code.frame_len)
+                    .ok_or(GaveUp::Paths)?;
+                match rate_on(self.code, g1.ops(), pc, p, &still, jumps) {
+                    Some(r) if !r.jump => {}
+                    _ => return Ok(false),
+                }
+            }
+            let near = Step::Near(s.e1, pc, -NEAR, NEAR);
+            for &e2 in &s.e21 {
+                let back = Step::Guard(e2, true);
+                let shown = if !reads_jumps(&self.code.edges[e2.index()].guard) {
+                    self.none(&[near, back], here, budget)?
+                } else {
+                    self.none(&[near, Step::Jump(s.e1)], here, budget)? || {
+                        let after = self.jump_near(s.e1, here, budget)?;
+                        self.none(&[near, back], &after, budget)?
+                    }
+                };
+                if !shown {
+                    return Ok(false);
+                }
+            }
+        }
+        Ok(true)
+    }
+
     /// Whether no comparison of the guard of `e` switches infinitely often near the states of
     /// `at` while the run flows along `one` (the behaviour the guard leaves, on paths within
     /// `at`'s) and `other` (the behaviour after the jump): each is off its surface, or both
@@ -2207,6 +2324,7 @@ impl On<'_> {
             for (p, dir) in one {
                 rates.push(rate(p, dir)?);
             }
+            let ones = rates.len();
             for p in at {
                 for (_, dir) in other {
                     rates.push(rate(p, dir)?);
@@ -2215,6 +2333,7 @@ impl On<'_> {
             let Some(rates) = rates.into_iter().collect::<Option<Vec<Dx>>>() else {
                 return Ok(Ok(false));
             };
+            let (by_one, by_other) = rates.split_at(ones);
             let ok = match way {
                 Way::Off => rates
                     .iter()
@@ -2237,7 +2356,20 @@ impl On<'_> {
                         .iter()
                         .all(|r| sure(r) && if up { r.d.lo >= 0.0 } else { r.d.hi <= 0.0 })
                 }
-                Way::Alone => false,
+                Way::Alone => {
+                    // Continuous along both flows, the guard that comparison alone, and a
+                    // flow that never turns it the way a sliding needs: `s < 0` (or `≤`)
+                    // turned true by the flow that leaves by it (s down) and false by the
+                    // other (s up).
+                    let sure = |r: &Dx| !r.jump && !r.d.bad;
+                    let test = op.comparison().map(|c| c.surface(|_| Enc::point(0.0)).test);
+                    let sides = matches!(test, Some(ops::Test::Neg | ops::Test::NonPos));
+                    sides
+                        && rates.iter().all(sure)
+                        && (by_one.iter().all(|r| r.d.lo >= 0.0)
+                            || by_other.iter().all(|r| r.d.hi <= 0.0))
+                        && self.is_alone(e, pc, at, budget)?
+                }
             };
             if !ok {
                 return Ok(Ok(false));
@@ -2265,7 +2397,7 @@ impl On<'_> {
         match why {
             Why::Stops => ok(self.none(&[Step::Inv(s.a), Step::Flows(s.a)], &here, budget)?),
             Why::Constant(t) => ok(self.none(&[Step::Guard(s.e1, !t)], &here, budget)?),
-            Why::Apart => ok(false),
+            Why::Apart => ok(self.apart(s, &here, &jumps, budget)?),
             Why::StopsAfter => {
                 let after = self.jump_near(s.e1, &here, budget)?;
                 ok(self.none(&[Step::Inv(s.b), Step::Flows(s.b)], &after, budget)?)
@@ -2708,6 +2840,41 @@ fn mid(bx: &[Enc], boolean: &[bool]) -> Vec<f64> {
 /// Re-checks one claim.
 pub fn check(model: &Model, code: &Compiled, c: &Claim) -> Verdict {
     check_until(model, code, c, Stop::default())
+}
+
+/// The first of `states` (each a frame's state part, as a run reaches it) that lies in the
+/// claim's domain (the declared ranges, its restriction of a slot) and that the machine makes a
+/// counterexample to it: a run's states held against a proof. A state outside the domain
+/// says nothing of the claim, and a no-sliding or needed-comparison claim has no
+/// counterexample at a single state.
+pub fn first_counterexample(
+    model: &Model,
+    code: &Compiled,
+    c: &Claim,
+    states: &[Vec<f64>],
+) -> Option<usize> {
+    let (mut dom, boolean) = domain(model, code);
+    for &(s, [lo, hi]) in &c.within {
+        let d = dom.get_mut(s)?;
+        let (lo, hi) = (d.lo.max(lo), d.hi.min(hi));
+        if lo.partial_cmp(&hi).is_none_or(|o| o.is_gt()) {
+            return None;
+        }
+        *d = Enc::of(lo, hi);
+    }
+    let inside = |x: &[f64]| {
+        x.len() == dom.len() && (x.iter().zip(&dom)).all(|(v, d)| d.lo <= *v && *v <= d.hi)
+    };
+    let on = On {
+        model,
+        code,
+        motion: motions(model),
+        boolean,
+        real: c.over_reals,
+    };
+    states
+        .iter()
+        .position(|x| inside(x) && on.at_point(&c.question, x))
 }
 
 /// Whether the re-check must stop (the analysis's deadline, or a cancellation).
