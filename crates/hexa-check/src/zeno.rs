@@ -360,6 +360,10 @@ fn min_dwell(
             Step::Near(cout, pc, -gap, gap),
         ];
         let mut rates = Hulls::default();
+        // A surface function that may jump across the band (through `sign`, a cut, an `if`
+        // that may choose either branch) is not bounded by its rate: its derivative is 0
+        // wherever it is defined, yet it changes at once.
+        let mut jumps = false;
         let (band_leaves, band_cover) = leaves_cover(sp, &band, budget);
         for bx in band_leaves {
             if sp.out_of_time() {
@@ -367,6 +371,7 @@ fn min_dwell(
             }
             let mut f = sp.interval_frame(&sp.over_reals(&bx));
             let dir = sp.flow_box_over_reals(b, &mut f);
+            jumps |= super::sliding::rate_at(code, &f, &dir, pc).is_some_and(|r| r.1);
             let mut df: Vec<Dual<Interval>> = f
                 .iter()
                 .enumerate()
@@ -377,6 +382,10 @@ fn min_dwell(
         // No state of the flow domain near the band: the comparison never changes there.
         let rate = match rates.s.get(&pc) {
             None => 0.0,
+            Some(_) if jumps => {
+                every = None;
+                continue;
+            }
             Some(r) if r.maybe_nonfinite() => {
                 every = None;
                 continue;
