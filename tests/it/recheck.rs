@@ -352,7 +352,8 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
         let code = hexa_core::ir::compile(model, Default::default());
         for c in &report.claims {
             if matches!(c.question, Question::Unreached(_))
-                || per_kind.iter().any(|k| k.0 == c.kind && k.1 >= 3)
+                // ONE_WAY is there for its signs to flip: its claims are always corrupted.
+                || (path != "ONE_WAY" && per_kind.iter().any(|k| k.0 == c.kind && k.1 >= 3))
                 || recheck::check(model, &code, c) != Verdict::Confirmed
             {
                 continue;
