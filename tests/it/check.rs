@@ -2350,3 +2350,134 @@ fn check_witnesses_beyond_the_sample_box_decide_what_rested_on_it() {
         }
     }
 }
+
+/// Each edge finding (`dead-edge`, `shadowed-edge`, `overlapping-edges`,
+/// `unreachable-behaviour`) of `r` on `src`, and each of their open searches: the code, the
+/// line and column it points at (1-based), the standing, and for a finding the edges it names
+/// besides its own (its secondary labels, as line numbers).
+fn edge_findings(src: &str, r: &Report) -> Vec<(Code, usize, usize, Standing, Vec<usize>)> {
+    let at = |offset: u32| {
+        let before = &src[..offset as usize];
+        let line = before.matches('\n').count() + 1;
+        (
+            line,
+            before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1,
+        )
+    };
+    let codes = [
+        Code::DeadEdge,
+        Code::ShadowedEdge,
+        Code::OverlappingEdges,
+        Code::UnreachableBehaviour,
+    ];
+    let mut out: Vec<_> = r
+        .diagnostics
+        .iter()
+        .filter(|d| codes.contains(&d.code))
+        .map(|d| {
+            let (line, column) = at(d.span.start);
+            let named = d.secondary.iter().map(|l| at(l.span.start).0).collect();
+            (d.code, line, column, d.standing.unwrap(), named)
+        })
+        .chain(
+            r.searches
+                .iter()
+                .filter(|s| codes.contains(&s.code) && s.standing != Standing::Proved)
+                .map(|s| {
+                    let (line, column) = at(s.span.start);
+                    (s.code, line, column, s.standing, Vec::new())
+                }),
+        )
+        .collect();
+    out.sort_by_key(|f| (f.1, f.2, f.0.as_str()));
+    out
+}
+
+fn analyse_text(src: &str) -> Report {
+    let loaded = hexa::load(src, &[]);
+    assert!(!loaded.has_errors(), "{:#?}", loaded.diagnostics);
+    analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default())
+}
+
+/// The edge findings the search over every pair of edges (and every earlier edge in a shadowing
+/// predicate) made on a small fan, on the bench's fan of 300 edges over 100 behaviours and on
+/// its ring of 10: the same now that a shadowing predicate negates only the live edges before
+/// and a shadowed edge is named by those (the only ones that can fire first).
+#[test]
+fn check_edge_findings_on_a_fan_and_a_ring_are_those_of_every_pair() {
+    use Standing::{Proved, Witnessed};
+    let src = std::fs::read_to_string(crate::at("tests/check/fan_small.ha")).unwrap();
+    let (shadowed, dead, overlap) = (Code::ShadowedEdge, Code::DeadEdge, Code::OverlappingEdges);
+    // Lines 16 to 21 are the edges out of `a`; 20 is `a -> c when y > 1`, which every `a -> b`
+    // overlaps (at 16, 17 and 18: the secondary label on 20).
+    assert_eq!(
+        edge_findings(&src, &analyse_text(&src)),
+        vec![
+            (overlap, 16, 13, Witnessed, vec![20]),
+            (shadowed, 17, 1, Proved, vec![16]),
+            (overlap, 17, 13, Witnessed, vec![20]),
+            (shadowed, 18, 1, Proved, vec![16]),
+            (overlap, 18, 13, Witnessed, vec![20]),
+            (dead, 19, 13, Proved, vec![]),
+            (shadowed, 21, 1, Proved, vec![16, 20]),
+        ]
+    );
+    // The fan: out of each behaviour, every edge after the first is shadowed by the first
+    // (edge e on line 206 + e; behaviour e mod 100's first edge on line 206 + e mod 100).
+    let src = crate::generate::fan(300);
+    let expected: Vec<_> = (100..300)
+        .map(|e| (shadowed, 206 + e, 1, Proved, vec![206 + e % 100]))
+        .collect();
+    assert_eq!(edge_findings(&src, &analyse_text(&src)), expected);
+    let src = crate::generate::ring(10);
+    assert_eq!(edge_findings(&src, &analyse_text(&src)), vec![]);
+}
+
+/// A behaviour whose edges all hold together at one state has as many pairs to search as the
+/// square of its edges: beyond `PAIRS_PER_EDGE` searches per edge the nearest earlier partners
+/// are searched and a search record, undecided, counts the pairs left out (none below it).
+#[test]
+fn check_overlap_pairs_over_the_bound_are_counted_undecided() {
+    let per_edge = hexa_check::edges::PAIRS_PER_EDGE;
+    // n edges, n·(n−1)/2 pairs: the most within the bound, then one edge more.
+    let n = 2 * per_edge + 1;
+    for (edges, cut) in [(n, 0), (n + 1, (n + 1) * n / 2 - per_edge * (n + 1))] {
+        let src = crate::generate::ladder(edges);
+        let r = analyse_text(&src);
+        let findings = edge_findings(&src, &r);
+        let undecided: Vec<_> = findings
+            .iter()
+            .filter(|f| f.3 == Standing::Undecided)
+            .collect();
+        let witnessed: usize = r
+            .diagnostics
+            .iter()
+            .filter(|d| d.code == Code::OverlappingEdges)
+            .map(|d| d.witnesses.len())
+            .sum();
+        assert_eq!(witnessed, edges * (edges - 1) / 2 - cut, "{edges} edges");
+        if cut == 0 {
+            assert!(undecided.is_empty(), "{undecided:?}");
+            continue;
+        }
+        // At `a`'s name, line 3.
+        assert_eq!(undecided.len(), 1, "{findings:?}");
+        assert_eq!(
+            (undecided[0].0, undecided[0].1),
+            (Code::OverlappingEdges, 3)
+        );
+        let subject = &r
+            .searches
+            .iter()
+            .find(|s| s.standing == Standing::Undecided)
+            .unwrap()
+            .subject;
+        assert!(subject.starts_with(&format!("{cut} pairs ")), "{subject}");
+        assert!(
+            r.diagnostics
+                .iter()
+                .all(|d| d.code != Code::ShadowedEdge && d.code != Code::DeadEdge),
+            "every edge of the ladder fires somewhere"
+        );
+    }
+}

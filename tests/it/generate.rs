@@ -145,3 +145,66 @@ pub fn endless_chain(n: usize) -> String {
         doubling_chain(n)
     )
 }
+
+/// The shapes of `benches/scaling.sh`: a ring of `n` behaviours, each moving `x` up and
+/// stepping to the next at `x >= 1`.
+pub fn ring(n: usize) -> String {
+    let mut s = scaling_head("ring");
+    for i in 0..n {
+        s.push_str(&format!(
+            "behaviour b{i} {{ der x = {}\n u = [0.05, 0] }}\n",
+            1 + i % 3
+        ));
+    }
+    s.push_str("initial b0\n");
+    for i in 0..n {
+        s.push_str(&format!("b{i} -> b{} when x >= 1 do x := 0\n", (i + 1) % n));
+    }
+    s
+}
+
+/// The bench's fan: `n` edges over a ring of 100 behaviours, each behaviour's `j`-th edge to
+/// the next at `x >= 1 + j/(n/100)`: the first fires wherever the others hold.
+pub fn fan(n: usize) -> String {
+    let (m, k) = (100, n as f64 / 100.0);
+    let mut s = scaling_head("fan");
+    for i in 0..m {
+        s.push_str(&format!(
+            "behaviour b{i} {{ der x = {}\n u = [0.05, 0] }}\n",
+            1 + i % 3
+        ));
+    }
+    s.push_str("initial b0\n");
+    for e in 0..n {
+        let (i, j) = (e % m, e / m);
+        s.push_str(&format!(
+            "b{i} -> b{} when x >= {:.6} do x := 0\n",
+            (i + 1) % m,
+            1.0 + j as f64 / k
+        ));
+    }
+    s
+}
+
+fn scaling_head(name: &str) -> String {
+    format!(
+        "automaton {name}\ninput p: vec2 from robot.reference\n\
+         output u: vec2 to robot.reference_velocity = [0, 0]\nvar x: real = 0 in [0, 2]\n"
+    )
+}
+
+/// `n` edges out of one behaviour, each live (the `i`-th fires for x in [2 − i/n, 2 − (i−1)/n))
+/// and every two holding together at x = 2.
+pub fn ladder(n: usize) -> String {
+    let mut s = String::from(
+        "automaton ladder\nvar x: real = 0 in [0, 2]\nbehaviour a { der x = 1 }\n\
+         behaviour b { der x = 0 }\ninitial a\n",
+    );
+    for i in 1..=n {
+        s.push_str(&format!(
+            "a -> b when x >= {:.6}\n",
+            2.0 - i as f64 / n as f64
+        ));
+    }
+    s
+}

@@ -5,6 +5,15 @@
 //!
 //! The source's domain here is its declared box and its invariant; the flow-domain condition (no
 //! guard holds) is left out, since an edge is tried exactly where that condition ends.
+//!
+//! An edge is shadowed when its guard cannot hold where no earlier *live* edge's does: an edge
+//! proved shadowed holds only where an earlier one does, so leaving it out of the later
+//! predicates changes no set, and keeps them as short as the live edges before. Only when that
+//! search stays open is the longer predicate with every earlier edge not proved dead tried too
+//! (interval evaluation may prune on it where it cannot on the shorter). The overlap searches
+//! of one behaviour are at most `PAIRS_PER_EDGE` times its edges, the earlier partners of each
+//! edge nearest first; a behaviour whose pairs the bound cuts gets a search record, undecided,
+//! that counts the pairs left out.
 
 use super::recheck::{Claim, Kind, Question};
 use super::space::{Found, Rng, Space, Step};
@@ -20,6 +29,9 @@ pub struct Live {
     pub from: Vec<Vec<EdgeId>>,
 }
 
+/// Overlap searches per edge out of a behaviour, on average, that its pairs may take.
+pub const PAIRS_PER_EDGE: usize = 32;
+
 #[derive(Clone, Copy, PartialEq)]
 enum Fate {
     Dead,
@@ -31,14 +43,21 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     let model = sp.model;
     let nb = model.behaviours.len();
     let mut from = vec![Vec::new(); nb];
-    // fate[edge] per source behaviour
-    let mut fates: Vec<Vec<(BehaviourId, Fate, Vec<EdgeId>)>> = vec![Vec::new(); model.edges.len()];
+    // Per edge, per source behaviour: its fate, and for a shadowed edge how many of the
+    // source's live edges (`from`, in file order) come before it.
+    let mut fates: Vec<Vec<(BehaviourId, Fate, usize)>> = vec![Vec::new(); model.edges.len()];
     let mut overlaps: Vec<(EdgeId, EdgeId, BehaviourId, Vec<f64>)> = Vec::new();
+    // The pairs in `overlaps`: an `any` edge's pair is tried from every behaviour it leaves.
+    let mut overlapping = std::collections::HashSet::new();
     for (bi, from_b) in from.iter_mut().enumerate() {
         let b = BehaviourId(bi as u32);
         let edges = sp.code.behaviours[bi].edges.clone();
-        let mut fate_here = Vec::with_capacity(edges.len());
-        for (k, &e) in edges.iter().enumerate() {
+        // The earlier edges not proved dead; those of them not proved shadowed either are
+        // `from_b`.
+        let mut earlier: Vec<EdgeId> = Vec::new();
+        let mut pairs_left = PAIRS_PER_EDGE * edges.len();
+        let mut pairs_cut = 0usize;
+        for &e in edges.iter() {
             let (label, name) = (model.edge_label(e), &model.behaviours[bi].name);
             let pred = [Step::Inv(b), Step::Guard(e, true)];
             let dead =
@@ -58,22 +77,24 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                     Question::Empty(pred.to_vec()),
                     Vec::new(),
                 );
-                fate_here.push(Fate::Dead);
-                fates[e.index()].push((b, Fate::Dead, Vec::new()));
+                fates[e.index()].push((b, Fate::Dead, 0));
                 continue;
             }
-            let earlier: Vec<EdgeId> = edges[..k]
-                .iter()
-                .zip(&fate_here)
-                .filter(|(_, f)| **f != Fate::Dead)
-                .map(|(e, _)| *e)
-                .collect();
             if !earlier.is_empty() {
-                let mut pred = vec![Step::Inv(b)];
-                pred.extend(earlier.iter().map(|&j| Step::Guard(j, false)));
-                pred.push(Step::Guard(e, true));
-                let sh = sp.search_to_the_edges(&pred, &sp.base, cx.options.budget, 0, rng);
+                let shadow_pred = |by: &[EdgeId]| {
+                    let mut pred = vec![Step::Inv(b)];
+                    pred.extend(by.iter().map(|&j| Step::Guard(j, false)));
+                    pred.push(Step::Guard(e, true));
+                    pred
+                };
+                let mut pred = shadow_pred(from_b);
+                let mut sh = sp.search_to_the_edges(&pred, &sp.base, cx.options.budget, 0, rng);
                 cx.count_search();
+                if sh != Found::Never && from_b.len() < earlier.len() {
+                    pred = shadow_pred(&earlier);
+                    sh = sp.search_to_the_edges(&pred, &sp.base, cx.options.budget, 0, rng);
+                    cx.count_search();
+                }
                 if matches!(sh, Found::Sampled | Found::Budget) {
                     let what = format!("`{label}` is shadowed by earlier edges in `{name}`");
                     let span = model.edges[e.index()].span;
@@ -88,17 +109,21 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                         Question::Empty(pred),
                         Vec::new(),
                     );
-                    fate_here.push(Fate::Shadowed);
-                    fates[e.index()].push((b, Fate::Shadowed, earlier));
+                    // Named: the live edges before it, the ones that can fire first.
+                    fates[e.index()].push((b, Fate::Shadowed, from_b.len()));
+                    earlier.push(e);
                     continue;
                 }
             }
-            fate_here.push(Fate::Live);
-            fates[e.index()].push((b, Fate::Live, Vec::new()));
+            fates[e.index()].push((b, Fate::Live, 0));
             from_b.push(e);
-            // Overlaps with earlier live edges: a witness only (sampling, then a short search).
-            for &j in &earlier {
-                if overlaps.iter().any(|o| o.0 == j && o.1 == e) {
+            // Overlaps with earlier edges not proved dead: a witness only (sampling, then a
+            // short search), nearest first, within the behaviour's bound.
+            let searched = earlier.len().min(pairs_left);
+            pairs_left -= searched;
+            pairs_cut += earlier.len() - searched;
+            for &j in &earlier[earlier.len() - searched..] {
+                if overlapping.contains(&(j, e)) {
                     continue;
                 }
                 let pred = [Step::Inv(b), Step::Guard(j, true), Step::Guard(e, true)];
@@ -111,7 +136,10 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 );
                 cx.count_search();
                 match found {
-                    Found::Witness(x) => overlaps.push((j, e, b, x)),
+                    Found::Witness(x) => {
+                        overlapping.insert((j, e));
+                        overlaps.push((j, e, b, x));
+                    }
                     Found::Never => {
                         let span = model.edges[e.index()].guard.span;
                         cx.claim(
@@ -132,6 +160,19 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                     }
                 }
             }
+            earlier.push(e);
+        }
+        if pairs_cut > 0 {
+            let name = &model.behaviours[bi].name;
+            cx.record(Search::new(
+                Code::OverlappingEdges,
+                model.behaviours[bi].name_span,
+                Standing::Undecided,
+                format!(
+                    "{pairs_cut} pairs of edges out of `{name}` were not searched for a state where \
+                     both hold: over the bound of {PAIRS_PER_EDGE} searches per edge"
+                ),
+            ));
         }
     }
     // One finding per earlier edge, naming every later edge it overlaps.
@@ -176,17 +217,14 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
         if later.is_empty() {
             continue;
         }
-        let names: Vec<String> = later
-            .iter()
-            .map(|o| format!("`{}`", model.edge_label(o.1)))
-            .collect();
+        let names: Vec<EdgeId> = later.iter().map(|o| o.1).collect();
         let mut d = Diagnostic::warning(
             Code::OverlappingEdges,
             ej.guard.span,
             format!(
                 "`{}` can hold together with {}; file order makes `{}` fire",
                 model.edge_label(j),
-                names.join(", "),
+                some_names(model, &names),
                 model.edge_label(j)
             ),
         )
@@ -232,20 +270,19 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 ),
             );
         } else if none_live {
-            let mut by: Vec<EdgeId> = list.iter().flat_map(|(_, _, v)| v.clone()).collect();
+            let mut by: Vec<EdgeId> = list
+                .iter()
+                .flat_map(|&(b, _, n)| from[b.index()][..n].iter().copied())
+                .collect();
             by.sort();
             by.dedup();
-            let names: Vec<String> = by
-                .iter()
-                .map(|j| format!("`{}`", model.edge_label(*j)))
-                .collect();
             let mut d = Diagnostic::warning(
                 Code::ShadowedEdge,
                 edge.span,
                 format!(
                     "`{}` never fires: wherever its guard holds, an earlier edge ({}) fires first",
                     model.edge_label(e),
-                    names.join(", ")
+                    some_names(model, &by)
                 ),
             )
             .with_label("never fires")
@@ -253,7 +290,7 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
                 Standing::Proved,
                 "interval evaluation: the guard and no earlier guard cannot hold together",
             );
-            for j in &by {
+            for j in by.iter().take(NAMED) {
                 d = d.with_secondary(model.edges[j.index()].span, "fires first");
             }
             cx.push(d);
@@ -262,6 +299,22 @@ pub fn analyse(sp: &Space, cx: &mut Ctx, rng: &mut Rng) -> Live {
     let live = Live { from };
     unreachable(sp, cx, &live);
     live
+}
+
+/// The edges a message names, at most: the others are counted.
+const NAMED: usize = 8;
+
+/// `edges` as a message names them: the first `NAMED`, then how many more.
+fn some_names(model: &Model, edges: &[EdgeId]) -> String {
+    let mut names: Vec<String> = edges
+        .iter()
+        .take(NAMED)
+        .map(|&e| format!("`{}`", model.edge_label(e)))
+        .collect();
+    if edges.len() > NAMED {
+        names.push(format!("{} more", edges.len() - NAMED));
+    }
+    names.join(", ")
 }
 
 /// The record of a search of `pred` that ended open: undecided within the budget, or found
