@@ -3,7 +3,7 @@
 //! (`hexa_exec::feather`), one row per step (and the start, and a last partial step), or one grid row in
 //! `--out-every`. The run's thread copies each row's values into a block ([`Capture`]); full
 //! blocks go through a bounded channel to a writer thread, which formats them ([`Text`]) into the
-//! output's buffer, a whole row at a time, writes the buffer to the file at 64 KiB or when the run
+//! output's buffer, a whole row at a time, writes the buffer to the file at 1 MiB or when the run
 //! says so, and sends the blocks back: the formatting, most of a step, is off the run's thread,
 //! and a run in its steps allocates nothing for its trace. When the writer is behind by every
 //! block, the run waits for it.
@@ -32,7 +32,7 @@ const BLOCK_ROWS: usize = 512;
 /// Blocks in all: one being filled, the others queued for the writer or being written.
 const BLOCKS: usize = 8;
 /// The buffered text that makes the writer write to the file, bytes.
-const WRITE_BYTES: usize = 64 * 1024;
+const WRITE_BYTES: usize = 1 << 20;
 /// The writer's first nap when it finds no block, and its longest.
 const NAP_MIN: Duration = Duration::from_micros(400);
 const NAP_MAX: Duration = Duration::from_millis(5);

@@ -110,9 +110,11 @@ impl Feather {
             for &mode in &rows.modes()[from..to] {
                 self.push_mode(mode);
             }
-            let values = &rows.values()[from * w..to * w];
-            for (c, column) in self.columns.iter_mut().enumerate() {
-                column.extend(values.iter().skip(c).step_by(w));
+            // Row by row: each value goes to the end of its column, read in order.
+            for row in rows.values()[from * w..to * w].chunks_exact(w) {
+                for (column, &x) in self.columns.iter_mut().zip(row) {
+                    column.push(x);
+                }
             }
             from = to;
             if self.t_s.len() >= BATCH_ROWS {
@@ -332,10 +334,9 @@ fn batch_fields(message: &mut Node) -> (&mut i64, &mut [u8], &mut [u8], &mut i64
 
 /// `xs` as little-endian bytes.
 fn reals_le(xs: &[f64], out: &mut Vec<u8>) {
-    let start = out.len();
-    out.resize(start + 8 * xs.len(), 0);
-    for (bytes, x) in out[start..].chunks_exact_mut(8).zip(xs) {
-        bytes.copy_from_slice(&x.to_le_bytes());
+    out.reserve(8 * xs.len());
+    for x in xs {
+        out.extend_from_slice(&x.to_le_bytes());
     }
 }
 
