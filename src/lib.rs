@@ -5,8 +5,9 @@
 //! the only crate that links pest), `hexa-core` (the op table, the port tables plants declare,
 //! names and types, the behaviour graph, the compiled form), `hexa-exec` (the executor and its
 //! plants), `hexa-check` (the checker), `hexa-robot` (the hexapod's kinematics) and `hexa-sim`
-//! (the robot plant and its ports, worlds, studies, plots and a run's configuration). Only the
-//! binary (`hexa-cli`) does I/O.
+//! (the robot plant and its ports, worlds, studies, plots and a run's configuration). Of the
+//! library only [`input`] touches the file system: it reads what a front end (the binary
+//! `hexa-cli`, the Python package `hexa-py`) is given, within each kind's limit.
 //!
 //! # What is API
 //!
@@ -52,7 +53,10 @@ pub use hexa_sim as sim;
 pub use hexa_sim::{config, plot, study, world};
 
 /// What an editor is told about a document (the language server's answers, without I/O).
+pub mod closed;
 pub mod ide;
+pub mod input;
+pub mod probes;
 pub mod report;
 pub mod studies;
 

@@ -431,7 +431,8 @@ fn tidy_only_syntax_names_pest() {
 }
 
 /// ARCHITECTURE.md: the library does no I/O; only `hexa-cli` (and the Python package,
-/// `hexa-py`, a front end too) prints, reads files, exits and looks at the environment. `std::io::Write` is not on the list: the library
+/// `hexa-py`, a front end too) prints, reads files, exits and looks at the environment, and the
+/// facade's `input` reads the files the two are given, each kind within its limit. `std::io::Write` is not on the list: the library
 /// writes into in-memory buffers (`String`, `Vec<u8>`, a codespan `Buffer`) through it.
 #[test]
 fn tidy_only_the_cli_does_io() {
@@ -455,8 +456,10 @@ fn tidy_only_the_cli_does_io() {
         "std::thread::sleep",
     ];
     // The front ends: the binary, and the Python package, which reads the files its caller
-    // names (a study's automata and worlds).
-    let front = |p: &str| p.starts_with("crates/hexa-cli/") || p.starts_with("crates/hexa-py/");
+    // names (a study's automata and worlds); and the reader both read them through.
+    let front = |p: &str| {
+        p.starts_with("crates/hexa-cli/") || p.starts_with("crates/hexa-py/") || p == "src/input.rs"
+    };
     let found = uses(&all_sources(), front, IO);
     assert!(
         found.is_empty(),

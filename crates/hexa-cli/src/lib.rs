@@ -1,6 +1,7 @@
 //! The command-line interface: one module per subcommand, each handing the work to the library,
 //! and one per file a run writes (`trace`, `events`, through `output`) and its summary (`report`);
-//! here, what they share. Only this part of hexa prints, reads files and decides exit codes.
+//! here, what they share. Only this part of hexa prints and decides exit codes; it reads files
+//! through the facade's `input`, as the Python package does.
 
 pub mod analysis;
 pub mod check;
@@ -8,7 +9,6 @@ pub mod events;
 pub mod fmt;
 pub mod gait;
 pub mod graph;
-pub mod input;
 pub mod leg;
 pub mod lock;
 pub mod lsp;
@@ -24,7 +24,7 @@ use hexa_diag::{Code, Diagnostic};
 use hexa_sim::config::{ConfigError, Origin, Render, Sources, COMMAND_LINE};
 use std::io::IsTerminal;
 
-pub use input::{read_scenario, read_source};
+pub use hexa::input::{self, read_scenario, read_source};
 
 /// How a command ended. Each command decides it (`Ok` of its result, or [`error_exit`] for an
 /// error), the worst of several parts wins (`max`), and [`Exit::code`] is the one place that

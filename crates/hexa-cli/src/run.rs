@@ -11,6 +11,7 @@ use super::report;
 use super::{color, eout, eoutln, out, AfterWork, Exit};
 use anyhow::{anyhow, bail};
 use clap::{Args, ValueEnum};
+use hexa::closed::VariableTracks;
 use hexa::report::{Phases, Refused, RunReport, Timing};
 use hexa_core::ir::{compile, CompileOptions};
 use hexa_core::sema::Override;
@@ -23,7 +24,7 @@ use hexa_exec::{
 use hexa_sim::config::{Config, ConfigError, Origin, Render, Request, Setting, Sources};
 use hexa_sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa_sim::StartError;
-use observe::{RobotRows, RunObserver, VariableTracks};
+use observe::{RobotRows, RunObserver};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -356,44 +357,14 @@ impl RunArgs {
 }
 
 /// The names of `--record`, each with what it is: an input (by name or port), output, `let` or
-/// named guard of `model`, each once.
+/// named guard of `model`, each once (`hexa::probes`).
 fn recorded(
     args: &RunArgs,
     model: &hexa_core::sema::model::Model,
     code: &hexa_core::ir::Compiled,
 ) -> anyhow::Result<Vec<(String, Probe)>> {
-    let mut recorded: Vec<(String, Probe)> = Vec::new();
-    for name in &args.record {
-        let name = name.trim();
-        if let Some(probe) = Probe::find(model, code, name) {
-            if !recorded.iter().any(|(n, _)| n == name) {
-                recorded.push((name.to_string(), probe));
-            }
-            continue;
-        }
-        if model.vars.iter().any(|v| v.name == name) {
-            bail!(
-                "--record {name}: `{name}` is a variable of `{}`, and the trace has its column already; --record takes its inputs, outputs, lets and named guards",
-                model.name
-            );
-        }
-        let names = Probe::names(model);
-        let hint = match hexa_diag::closest(name, names.iter().copied()) {
-            Some(n) => format!("did you mean `{n}`? "),
-            None => String::new(),
-        };
-        let there = if names.is_empty() {
-            "it has none".to_string()
-        } else {
-            let listed: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
-            format!("it has {}", listed.join(", "))
-        };
-        bail!(
-            "--record {name}: `{}` has no input, output, let or named guard `{name}`; {hint}({there})",
-            model.name
-        );
-    }
-    Ok(recorded)
+    hexa::probes::resolve(model, code, &args.record)
+        .map_err(|e| anyhow!("--record {}: {e}", e.name))
 }
 
 /// One grid row in how many the trace writes: `--out-every`, or `--out-dt` over the step.

@@ -136,20 +136,6 @@ fn shard(arg: Option<&str>) -> anyhow::Result<Shard> {
         .map_err(|e: ShardError| anyhow!("--shard: {e}"))
 }
 
-/// The files a glob names, sorted; an error when it names none.
-fn expand(pattern: &str) -> anyhow::Result<Vec<PathBuf>> {
-    let mut files: Vec<PathBuf> = glob::glob(pattern)
-        .map_err(|e| anyhow!("`{pattern}` is no glob: {e}"))?
-        .filter_map(Result::ok)
-        .filter(|p| p.is_file())
-        .collect();
-    if files.is_empty() {
-        bail!("`{pattern}` names no file");
-    }
-    files.sort();
-    Ok(files)
-}
-
 /// A study file's or the short form's plan, and the study's name.
 fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
     // The study file and its text, for the places of its errors.
@@ -217,26 +203,8 @@ fn plan(args: &StudyArgs) -> anyhow::Result<(Plan, String)> {
         }
     };
     let source = source.as_ref().map(|(path, text)| (*path, text.as_str()));
-    let plan = hexa::studies::plan(&spec, source, &base, &CliFiles)?;
+    let plan = hexa::studies::plan(&spec, source, &base, &hexa::input::Disk)?;
     Ok((plan, name))
-}
-
-/// A study's files as the command line reads them: each kind with its limit (`input`).
-struct CliFiles;
-
-impl hexa::studies::Files for CliFiles {
-    fn automaton(&self, path: &Path) -> Result<String, String> {
-        super::read_source(path)
-    }
-    fn scenario(&self, path: &Path) -> Result<String, String> {
-        super::read_scenario(path)
-    }
-    fn movingai(&self, path: &Path) -> Result<String, String> {
-        super::input::read_text(path, &super::input::MOVINGAI)
-    }
-    fn expand(&self, pattern: &str) -> Result<Vec<PathBuf>, String> {
-        expand(pattern).map_err(|e| e.to_string())
-    }
 }
 
 fn read_rows(path: &Path, mut f: impl FnMut(Row) -> anyhow::Result<()>) -> anyhow::Result<u64> {

@@ -10,17 +10,16 @@ use crate::events::Events;
 use crate::output::{Output, Placed};
 use crate::trace::{Format, Trace};
 use anyhow::bail;
+use hexa::closed::VariableTracks;
 use hexa::report::Findings;
 use hexa_core::ir::Compiled;
-use hexa_core::sema::model::{Model, Value};
+use hexa_core::sema::model::Model;
 use hexa_exec::trace::Columns;
-use hexa_exec::{Event, Handle, NoPlant, Observer, Probe, Record, Sequence, Summary};
-use hexa_sim::plot::stream::{MarkBuffer, PathBuffer, SeriesBuffer};
-use hexa_sim::plot::{self, Panel, SeriesPlot, TrajectoryPlot};
+use hexa_exec::{Event, NoPlant, Observer, Probe, Record, Sequence, Summary};
+use hexa_sim::plot;
 use hexa_sim::stats::{ReplayTracks, Tracks};
 use hexa_sim::world::scenario::Scenario;
 use hexa_sim::{PlantState, RobotPlant};
-use hexa_syntax::ast::Type;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -289,53 +288,11 @@ impl<'a> RunObserver<'a> {
     /// Draws the plots of a closed automaton's run: its variables against time, and the phase
     /// portrait of the two names `VariableTracks::draw` was given.
     pub fn draw_closed(&mut self, model: &Model, vars: &VariableTracks) {
-        let series = &vars.series;
-        let mut modes = series.behaviour.clone();
-        let mut phase_modes = vars.phase_path.path().behaviour.clone();
-        let names = hexa_exec::mode_names(model, &mut [&mut modes, &mut phase_modes]);
-        if let Some(f) = &mut self.series {
-            let panels: Vec<Panel<'_>> = vars
-                .names
-                .iter()
-                .zip(&series.values)
-                .map(|(label, values)| Panel { label, values })
-                .collect();
-            let svg = plot::series_svg(&SeriesPlot {
-                title: &model.name,
-                time: &series.time_s,
-                panels: &panels,
-                behaviour: &modes,
-                behaviours: &names,
-                transitions_s: &series.transitions_s,
-            });
+        let (series, phase) = vars.svgs(model, self.series.is_some(), self.plot.is_some());
+        if let (Some(f), Some(svg)) = (&mut self.series, series) {
             f.push(svg.as_bytes());
         }
-        if let (Some(f), Some([x, y])) = (&mut self.plot, vars.phase) {
-            let path = plot::BehaviourPath {
-                points_global: vars.phase_path.path().points_global.clone(),
-                behaviour: phase_modes,
-            };
-            let name = |b: usize| &model.behaviours[b].name;
-            let transitions = vars
-                .transitions
-                .marks()
-                .map(|&(p, from, to)| (p, format!("{} -> {}", name(from), name(to))))
-                .collect();
-            let svg = plot::trajectory_svg(&TrajectoryPlot {
-                title: format!(
-                    "{}: {} against {}",
-                    model.name, vars.names[y], vars.names[x]
-                ),
-                behaviours: names,
-                cog_path: path,
-                transitions,
-                start_global: None,
-                goal_global: None,
-                x_label: vars.names[x].clone(),
-                y_label: vars.names[y].clone(),
-                free_aspect: true,
-                ..TrajectoryPlot::default()
-            });
+        if let (Some(f), Some(svg)) = (&mut self.plot, phase) {
             f.push(svg.as_bytes());
         }
     }
@@ -431,189 +388,6 @@ impl Observer<PlantState> for RobotRows<'_, '_, '_> {
     }
     fn stop_requested(&mut self) -> bool {
         Observer::<()>::stop_requested(self.obs)
-    }
-}
-
-/// The real values of a closed automaton's variables (a vector's components as `p.x`, `p.y`)
-/// against time and the behaviour, and the phase portrait of two of them with where each
-/// transition fired, for its plots: only what is drawn, in bounded buffers (`plot::stream`).
-pub struct VariableTracks {
-    handles: Vec<(Handle, usize)>,
-    /// The names recorded besides (`--record`): drawn in the series plot after the variables,
-    /// each column (a guard 0 or 1); never in the phase portrait.
-    recorded: Vec<(Probe, usize)>,
-    /// Each series' name.
-    pub names: Vec<String>,
-    /// The series against time (only with `series` drawn) and the transitions' times.
-    pub series: SeriesBuffer,
-    /// The two series of the phase portrait, and their path.
-    pub phase: Option<[usize; 2]>,
-    pub phase_path: PathBuffer,
-    /// Each transition: the phase portrait's point at the row before it, from, to.
-    pub transitions: MarkBuffer,
-    /// Transitions before the first row (at t = 0): placed at the first row's point.
-    early: Vec<(usize, usize)>,
-    draw_series: bool,
-    /// Whether each edge resets a variable (its transition is a jump of the state: the phase
-    /// portrait breaks its line there).
-    edge_resets: Vec<bool>,
-    /// The values at the last row.
-    last: Vec<f64>,
-    rows: u64,
-    /// How many of `names` are variables' (the phase portrait's choice); recorded ones follow.
-    phase_names: usize,
-}
-
-impl VariableTracks {
-    pub fn new(model: &Model, code: &Compiled, recorded: &[(String, Probe)]) -> VariableTracks {
-        let mut handles = Vec::new();
-        let mut names = Vec::new();
-        for (i, v) in model.vars.iter().enumerate() {
-            let h = Handle::var(model, code, hexa_core::sema::model::VarId(i as u32));
-            match v.ty {
-                Type::Real => {
-                    handles.push((h, 0));
-                    names.push(v.name.clone());
-                }
-                Type::Vec2 => {
-                    for (k, c) in ["x", "y"].iter().enumerate() {
-                        handles.push((h, k));
-                        names.push(format!("{}.{c}", v.name));
-                    }
-                }
-                Type::Bool => {}
-            }
-        }
-        let phase_names = names.len();
-        let mut probes = Vec::new();
-        for (name, p) in recorded {
-            let columns = p.columns(model, name);
-            probes.push((*p, columns.len()));
-            names.extend(columns);
-        }
-        VariableTracks {
-            series: SeriesBuffer::new(0),
-            last: vec![f64::NAN; names.len()],
-            handles,
-            recorded: probes,
-            phase_names,
-            names,
-            phase: None,
-            phase_path: PathBuffer::default(),
-            transitions: MarkBuffer::default(),
-            early: Vec::new(),
-            draw_series: false,
-            edge_resets: model.edges.iter().map(|e| !e.resets.is_empty()).collect(),
-            rows: 0,
-        }
-    }
-
-    /// Keeps what is drawn: the series against time, the phase portrait of `phase`.
-    pub fn draw(&mut self, series: bool, phase: Option<[usize; 2]>) {
-        self.draw_series = series;
-        self.series = SeriesBuffer::new(if series { self.names.len() } else { 0 });
-        self.phase = phase;
-    }
-
-    /// At the run's end, before drawing: the buffers reduced once more (`PathBuffer::finish`).
-    pub fn finish(&mut self) {
-        self.series.finish();
-        self.phase_path.finish();
-    }
-
-    /// The series `X,Y` names.
-    pub fn phase(&self, spec: &str) -> Result<[usize; 2], String> {
-        let find = |name: &str| {
-            self.names[..self.phase_names]
-                .iter()
-                .position(|n| n == name.trim())
-                .ok_or_else(|| {
-                    format!(
-                        "`{}` is no real variable or vector component (the automaton has {})",
-                        name.trim(),
-                        if self.phase_names == 0 {
-                            "none".to_string()
-                        } else {
-                            self.names[..self.phase_names]
-                                .iter()
-                                .map(|n| format!("`{n}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        }
-                    )
-                })
-        };
-        match spec.split(',').collect::<Vec<_>>().as_slice() {
-            [x, y] => Ok([find(x)?, find(y)?]),
-            _ => Err("give two names, `X,Y`".to_string()),
-        }
-    }
-
-    /// The first two series, if there are two.
-    pub fn default_phase(&self) -> Option<[usize; 2]> {
-        (self.phase_names >= 2).then_some([0, 1])
-    }
-}
-
-impl Observer<()> for VariableTracks {
-    fn record(&mut self, r: &Record<'_, ()>) {
-        if !self.draw_series && self.phase.is_none() {
-            return;
-        }
-        for ((h, k), value) in self.handles.iter().zip(&mut self.last) {
-            *value = match r.get(*h) {
-                Value::Real(x) => x,
-                Value::Vec2(p) => p[*k],
-                Value::Bool(b) => f64::from(u8::from(b)),
-            };
-        }
-        let mut at = self.handles.len();
-        for &(p, w) in &self.recorded {
-            let value = r.probe(p);
-            for (k, slot) in self.last[at..at + w].iter_mut().enumerate() {
-                *slot = match value {
-                    Some(Value::Real(x)) => x,
-                    Some(Value::Vec2(v)) => v[k],
-                    Some(Value::Bool(b)) => f64::from(u8::from(b)),
-                    None => f64::NAN,
-                };
-            }
-            at += w;
-        }
-        let mode = r.mode();
-        if self.draw_series {
-            self.series.push(r.t_s, mode, self.last.iter().copied());
-        }
-        if let Some([x, y]) = self.phase {
-            let p = [self.last[x], self.last[y]];
-            self.phase_path.push(p, mode);
-            if self.rows == 0 {
-                for (from, to) in self.early.drain(..) {
-                    self.transitions.push((p, from, to));
-                }
-            }
-        }
-        self.rows += 1;
-    }
-
-    fn event(&mut self, e: &Event) {
-        if let Event::Transition(t) = e {
-            if let Some([x, y]) = self.phase {
-                let (from, to) = (t.from.index(), t.to.index());
-                if self.rows > 0 {
-                    self.transitions
-                        .push(([self.last[x], self.last[y]], from, to));
-                } else {
-                    self.early.push((from, to));
-                }
-                if self.edge_resets[t.edge.index()] {
-                    self.phase_path.push_break();
-                }
-            }
-            if self.draw_series {
-                self.series.transition(t.t_s);
-            }
-        }
     }
 }
 

@@ -1,10 +1,12 @@
-//! What hexa reads from a user: every file and stream goes through here, each kind of input with
-//! its one limit on size ([`Kind`]). Reading stops one byte past the limit, so a device that never
-//! ends (`/dev/zero`), a FIFO or a file far too long costs at most the limit in memory, and is
-//! refused with the file's name and the limit.
+//! What hexa's front ends (the binary and the Python package) read from a user: every file and
+//! stream goes through here, each kind of input with its one limit on size ([`Kind`]), and the
+//! files a glob names ([`expand`]); [`Disk`] is a study's files read so. Reading stops one byte
+//! past the limit, so a device that never ends (`/dev/zero`), a FIFO or a file far too long costs
+//! at most the limit in memory, and is refused with the file's name and the limit. The one module
+//! of the library that touches the file system: the layers behind it do no I/O.
 
 use std::io::{BufRead, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A kind of input: what it is called in messages, the most bytes it may have, and what it begins
 /// with (for the message about an empty one; `None`: an empty one is the parser's business).
@@ -154,6 +156,39 @@ pub fn read_source(path: &Path) -> Result<String, String> {
 /// A scenario file's text (see [`read_text`]).
 pub fn read_scenario(path: &Path) -> Result<String, String> {
     read_text(path, &SCENARIO)
+}
+
+/// The files `pattern` (a glob) names, sorted; an error when it names none.
+pub fn expand(pattern: &str) -> Result<Vec<PathBuf>, String> {
+    let mut files: Vec<PathBuf> = glob::glob(pattern)
+        .map_err(|e| format!("`{pattern}` is no glob: {e}"))?
+        .filter_map(Result::ok)
+        .filter(|p| p.is_file())
+        .collect();
+    if files.is_empty() {
+        return Err(format!("`{pattern}` names no file"));
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// A study's files read from the disk, each kind within its limit, and its globs expanded.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Disk;
+
+impl crate::studies::Files for Disk {
+    fn automaton(&self, path: &Path) -> Result<String, String> {
+        read_source(path)
+    }
+    fn scenario(&self, path: &Path) -> Result<String, String> {
+        read_scenario(path)
+    }
+    fn movingai(&self, path: &Path) -> Result<String, String> {
+        read_text(path, &MOVINGAI)
+    }
+    fn expand(&self, pattern: &str) -> Result<Vec<PathBuf>, String> {
+        expand(pattern)
+    }
 }
 
 #[cfg(test)]
