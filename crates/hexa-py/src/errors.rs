@@ -52,6 +52,12 @@ create_exception!(
 );
 create_exception!(
     hexa,
+    ReadError,
+    Error,
+    "A file cannot be read as its kind: a directory, longer than the kind's limit, or not UTF-8."
+);
+create_exception!(
+    hexa,
     InternalError,
     Error,
     "A bug in hexa (a failed re-check of a proof): please report it."
@@ -66,6 +72,7 @@ pub enum Kind {
     Run,
     World,
     Study,
+    Read,
     Internal,
 }
 
@@ -77,6 +84,7 @@ fn new(kind: Kind, message: String) -> PyErr {
         Kind::Run => RunError::new_err(message),
         Kind::World => WorldError::new_err(message),
         Kind::Study => StudyError::new_err(message),
+        Kind::Read => ReadError::new_err(message),
         Kind::Internal => InternalError::new_err(message),
     }
 }
@@ -159,6 +167,7 @@ pub fn plain(
         Kind::Config => "options",
         Kind::World => "world",
         Kind::Study => "study",
+        Kind::Read => "read",
         Kind::Internal => "internal",
         _ => "error",
     };
@@ -221,6 +230,7 @@ pub fn add(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RunError", py.get_type::<RunError>())?;
     m.add("WorldError", py.get_type::<WorldError>())?;
     m.add("StudyError", py.get_type::<StudyError>())?;
+    m.add("ReadError", py.get_type::<ReadError>())?;
     m.add("InternalError", py.get_type::<InternalError>())?;
     Ok(())
 }

@@ -53,6 +53,31 @@ fn loads(py: Python<'_>, text: String, name: String) -> PyResult<Automaton> {
     })
 }
 
+/// The text of the file at `path` of the input kind `kind` (`ha`, `scenario` or `study`), read
+/// as the CLI reads it (`hexa::input`: within the kind's limit, UTF-8). A file that cannot be
+/// opened raises Python's `OSError` (`FileNotFoundError`, …); one that is a directory, too long
+/// or not UTF-8 raises `hexa.ReadError` naming the file (and the limit).
+#[pyfunction]
+fn read_input(py: Python<'_>, path: std::path::PathBuf, kind: &str) -> PyResult<String> {
+    use hexa::input;
+    let kind = match kind {
+        "ha" => input::HA,
+        "scenario" => input::SCENARIO,
+        "study" => input::STUDY,
+        _ => {
+            let message = format!("`{kind}` is no kind of input (ha, scenario, study)");
+            return Err(errors::plain(py, Kind::Internal, &message, "kind", None));
+        }
+    };
+    // Python's own error for a file that cannot be opened, as `open` raises it.
+    if let Err(e) = std::fs::metadata(&path) {
+        return Err(e.into());
+    }
+    let shown = path.display().to_string();
+    py.detach(|| input::read_text(&path, &kind))
+        .map_err(|e| errors::plain(py, Kind::Read, &e, &shown, None))
+}
+
 /// The overrides `NAME=VALUE` as `--set` reads them, each error naming its text.
 pub(crate) fn overrides(py: Python<'_>, set: &[String]) -> PyResult<Vec<Override>> {
     set.iter()
@@ -245,6 +270,7 @@ fn _hexa(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Automaton>()?;
     m.add_class::<run::Run>()?;
     m.add_function(wrap_pyfunction!(loads, m)?)?;
+    m.add_function(wrap_pyfunction!(read_input, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(study::generate, m)?)?;
     m.add_function(wrap_pyfunction!(study::import_movingai, m)?)?;

@@ -3,16 +3,18 @@
 //! gathered by column instead of written as text: `exec::trace::Capture` takes each row, as it
 //! does for `--out`, into a block, and full blocks are turned into one `Vec<f64>` per column,
 //! the behaviour a code per row with the names by code (a sliding pair is `a|b`, as in the
-//! CSV). While it runs the GIL is released; every `SIGNAL_STEPS` steps the run takes it back
+//! CSV), and the names of `record=` after the variables, as `--record` writes them. A closed
+//! automaton's drawings are `hexa::closed`'s, a robot run's `sim::stats`'. While it runs the GIL is released; every `SIGNAL_STEPS` steps the run takes it back
 //! for Python's signal handlers, and a `KeyboardInterrupt` (or any error they raise) ends the
 //! run after that step and is raised.
 
 use crate::errors::{self, config_error, fail, Kind};
 use crate::Automaton;
+use hexa::closed::VariableTracks;
 use hexa::config::{Config, Request, Setting};
 use hexa::exec::named::{Key, Named, Raw};
 use hexa::exec::trace::{Capture, Columns, Rows};
-use hexa::exec::{Event, Executor, NoPlant, Observer, Plant, Record, Sequence, Summary};
+use hexa::exec::{Event, Executor, NoPlant, Observer, Plant, Probe, Record, Sequence, Summary};
 use hexa::model::BehaviourId;
 use hexa::report::{Findings, Phases, RunEvent, RunReport, Timing};
 use hexa::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
@@ -41,10 +43,19 @@ pub struct Run {
     paths_svg: Option<String>,
     series_svg: Option<String>,
     replay_html: Option<String>,
+    /// The first recorded name with no finite value at a row, and the row's time, as a
+    /// warning's text.
+    undefined: Option<String>,
 }
 
-fn bytes_of(values: &[f64]) -> Vec<u8> {
-    values.iter().flat_map(|x| x.to_ne_bytes()).collect()
+/// The values as a Python `bytes` of native-endian `f64`s, written into it in one pass.
+fn bytes_of<'py>(py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyBytes>> {
+    PyBytes::new_with(py, std::mem::size_of_val(values), |bytes| {
+        for (b, x) in bytes.chunks_exact_mut(8).zip(values) {
+            b.copy_from_slice(&x.to_ne_bytes());
+        }
+        Ok(())
+    })
 }
 
 #[pymethods]
@@ -55,7 +66,8 @@ impl Run {
         self.summary.clone()
     }
 
-    /// The trace's column names: `t_s`, `behaviour`, the plant's columns, the variables.
+    /// The trace's column names: `t_s`, `behaviour`, the plant's columns, the variables, the
+    /// recorded names.
     #[getter]
     fn column_names(&self) -> Vec<String> {
         let mut names = vec!["t_s".to_string(), "behaviour".to_string()];
@@ -75,12 +87,16 @@ impl Run {
         &self,
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyBytes>, Bound<'py, PyBytes>, Bound<'py, PyList>)> {
-        let t = PyBytes::new(py, &bytes_of(&self.t_s));
-        let codes: Vec<u8> = self.codes.iter().flat_map(|c| c.to_ne_bytes()).collect();
-        let codes = PyBytes::new(py, &codes);
+        let t = bytes_of(py, &self.t_s)?;
+        let codes = PyBytes::new_with(py, std::mem::size_of_val(&self.codes[..]), |bytes| {
+            for (b, c) in bytes.chunks_exact_mut(4).zip(&self.codes) {
+                b.copy_from_slice(&c.to_ne_bytes());
+            }
+            Ok(())
+        })?;
         let cols = (self.columns.iter())
-            .map(|c| PyBytes::new(py, &bytes_of(c)))
-            .collect::<Vec<_>>();
+            .map(|c| bytes_of(py, c))
+            .collect::<PyResult<Vec<_>>>()?;
         Ok((t, codes, PyList::new(py, cols)?))
     }
 
@@ -92,14 +108,16 @@ impl Run {
     }
 
     /// The paths (reference point and CoG, coloured by behaviour) as SVG, as `--plot` draws
-    /// them: robot runs.
+    /// them; a closed automaton's phase portrait of its first two real variables (or vector
+    /// components).
     #[getter]
     fn paths_svg(&self) -> Option<String> {
         self.paths_svg.clone()
     }
 
-    /// v, ω, the reference point's speed and the distance to the goal against time, as
-    /// `--plot-series` draws them: robot runs.
+    /// The series against time as `--plot-series` draws them: a robot run's v, ω, the
+    /// reference point's speed and the distance to the goal, a closed automaton's variables;
+    /// then the recorded names.
     #[getter]
     fn series_svg(&self) -> Option<String> {
         self.series_svg.clone()
@@ -109,6 +127,12 @@ impl Run {
     #[getter]
     fn replay_html(&self) -> Option<String> {
         self.replay_html.clone()
+    }
+
+    /// Why a recorded column holds NaN (its first row with no finite value), if one does.
+    #[getter]
+    fn undefined(&self) -> Option<String> {
+        self.undefined.clone()
     }
 }
 
@@ -126,6 +150,8 @@ pub struct Gather<'a, P> {
     findings: Findings<'a>,
     sequence: Sequence,
     events: Option<Vec<String>>,
+    /// The recorded names' columns.
+    recorded: Vec<String>,
     /// Whether the rows are kept.
     trace: bool,
     steps: u64,
@@ -138,11 +164,14 @@ impl<'a, P> Gather<'a, P> {
         (model, code, src): (&'a Model, &'a hexa::Compiled, &'a str),
         dt_s: f64,
         (events, trace): (bool, bool),
+        recorded: &[(String, Probe)],
     ) -> Gather<'a, P>
     where
         P: Columns<S>,
     {
-        let capture = Capture::new(model, code, dt_s, 1, plant.names().len());
+        let probes: Vec<Probe> = recorded.iter().map(|(_, p)| *p).collect();
+        let capture =
+            Capture::new(model, code, dt_s, 1, plant.names().len()).recording(model, &probes);
         let width = capture.block(1).width();
         Gather {
             plant,
@@ -156,6 +185,7 @@ impl<'a, P> Gather<'a, P> {
             findings: Findings::new(model),
             sequence: Sequence::new(code.initial, 0.0),
             events: events.then(Vec::new),
+            recorded: hexa::probes::columns(model, recorded),
             trace,
             steps: 0,
             signal: None,
@@ -333,6 +363,7 @@ pub struct RunArgs {
     pub until: Option<f64>,
     pub noise_seed: Option<u64>,
     pub exec: Vec<Setting<Named>>,
+    pub record: Vec<String>,
     pub events: bool,
     pub trace: bool,
     pub plots: bool,
@@ -344,7 +375,7 @@ pub struct RunArgs {
 #[pyfunction]
 #[pyo3(signature = (automaton, scenario = None, set = Vec::new(), dt = None, until = None,
     noise_seed = None, options = Vec::new(), events = true, trace = true, plots = true,
-    replay = false))]
+    replay = false, record = Vec::new()))]
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
@@ -359,6 +390,7 @@ pub fn run(
     trace: bool,
     plots: bool,
     replay: bool,
+    record: Vec<String>,
 ) -> PyResult<Run> {
     let exec = (options.iter())
         .map(|(k, v)| option(py, k, v))
@@ -370,6 +402,7 @@ pub fn run(
         until,
         noise_seed,
         exec,
+        record,
         events,
         trace,
         plots,
@@ -418,6 +451,15 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
         ));
     };
     let code = compile(model, CompileOptions::default());
+    let recorded = hexa::probes::resolve(model, &code, &args.record).map_err(|e| {
+        errors::plain(
+            py,
+            Kind::Config,
+            &format!("record {}: {e}", e.name),
+            "record",
+            None,
+        )
+    })?;
     let options = config.options();
     let (dt_s, until_s) = (options.dt_s, options.until_s);
     let setup_error = |py: Python<'_>, e: hexa::exec::SetupError| {
@@ -433,15 +475,17 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
                 .map_err(|e| setup_error(py, e))?;
             let run_started = Instant::now();
             let (summary, mut gather, stats, drawn) = py.detach(|| {
-                let mut gather = Gather::new(&plant, ctx, dt_s, (args.events, args.trace));
+                let mut gather =
+                    Gather::new(&plant, ctx, dt_s, (args.events, args.trace), &recorded);
                 let mut stats = StatsObserver::new(&plant);
                 let parts = TrackParts {
                     paths: args.plots,
                     series: args.plots,
                     snapshot_every_s: None,
                 };
-                let mut tracks = Tracks::new(&plant, parts);
-                let mut replay = args.replay.then(|| ReplayTracks::new(&plant, until_s));
+                let mut tracks = Tracks::new(&plant, parts).recording(model, &recorded);
+                let mut replay = (args.replay)
+                    .then(|| ReplayTracks::new(&plant, until_s).recording(model, &recorded));
                 let summary = ex.run(&mut (&mut gather, (&mut stats, (&mut tracks, &mut replay))));
                 tracks.finish();
                 if let Some(replay) = &mut replay {
@@ -455,7 +499,7 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
             (
                 summary,
                 Gathered::of(gather),
-                Some((stats, s.goal_radius_m, drawn)),
+                Ok((stats, s.goal_radius_m, drawn)),
                 ran,
             )
         }
@@ -463,14 +507,25 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
             let ex = Executor::new(model, &code, &NoPlant, (), options)
                 .map_err(|e| setup_error(py, e))?;
             let run_started = Instant::now();
-            let (summary, mut gather) = py.detach(|| {
-                let mut gather = Gather::new(&NoPlant, ctx, dt_s, (args.events, args.trace));
-                let summary = ex.run(&mut gather);
-                (summary, gather)
+            let (summary, mut gather, drawn) = py.detach(|| {
+                let mut gather =
+                    Gather::new(&NoPlant, ctx, dt_s, (args.events, args.trace), &recorded);
+                let mut vars = VariableTracks::new(model, &code, &recorded);
+                let phase = vars.default_phase().filter(|_| args.plots);
+                vars.draw(args.plots, phase);
+                let summary = ex.run(&mut (&mut gather, &mut vars));
+                vars.finish();
+                let (series, paths) = vars.svgs(model, args.plots, args.plots);
+                let drawn = Drawn {
+                    paths,
+                    series,
+                    replay: None,
+                };
+                (summary, gather, drawn)
             });
             let ran = [run_started, Instant::now()];
             gather.finish(&summary);
-            (summary, Gathered::of(gather), None, ran)
+            (summary, Gathered::of(gather), Err(drawn), ran)
         }
     };
     if let Some(e) = gather.signal {
@@ -486,11 +541,20 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
     let cpu_s = (cpu_time().zip(cpu)).map(|(n, s)| n.saturating_sub(s).as_secs_f64());
     let timing = Timing::new(summary.steps, secs(started, now), cpu_s, phases);
     let mut report = RunReport::new(model, &summary, &gather.sequence, &gather.found);
-    let mut drawings = Drawn::default();
-    if let Some((stats, goal_radius, drawn)) = &robot {
-        report = report.with_robot(stats, *goal_radius);
-        drawings = drawn.clone();
-    }
+    let drawings = match robot {
+        Ok((stats, goal_radius, drawn)) => {
+            report = report.with_robot(&stats, goal_radius);
+            drawn
+        }
+        Err(drawn) => drawn,
+    };
+    let undefined = gather.undefined.map(|(k, t_s)| {
+        format!(
+            "record {}: it has no finite value at t = {} s (its columns hold NaN where it has none)",
+            recorded[k].0,
+            hexa::exec::fmt_real(t_s)
+        )
+    });
     let report = report.with_config(&config).with_timing(timing);
     Ok(Run {
         summary: hexa::diag::json::line(&report),
@@ -503,6 +567,7 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
         paths_svg: drawings.paths,
         series_svg: drawings.series,
         replay_html: drawings.replay,
+        undefined,
     })
 }
 
@@ -517,13 +582,17 @@ struct Gathered {
     sequence: Sequence,
     found: Vec<String>,
     signal: Option<PyErr>,
+    undefined: Option<(usize, f64)>,
 }
 
 impl Gathered {
     fn of<S, P: Columns<S>>(g: Gather<'_, P>) -> Gathered {
         let (codes, modes) = g.codes();
+        let mut names = column_names(g.model, g.plant.names());
+        names.extend(g.recorded);
         Gathered {
-            names: column_names(g.model, g.plant.names()),
+            undefined: g.capture.undefined(),
+            names,
             t_s: g.t_s,
             codes,
             modes,
@@ -612,7 +681,8 @@ pub fn run_plant<P: Plant + Columns<P::State>>(
     };
     let ex = Executor::new(model, &code, plant, state, options)
         .map_err(|e| errors::plain(py, Kind::Run, &e.to_string(), &a.name, None))?;
-    let mut gather = Gather::new(plant, (model, &code, a.src.as_str()), dt_s, (true, true));
+    let ctx = (model, &code, a.src.as_str());
+    let mut gather = Gather::new(plant, ctx, dt_s, (true, true), &[]);
     // The plant calls Python at every step: the GIL stays held, and it looks at signals itself.
     let summary = ex.run(&mut gather);
     gather.finish(&summary);
@@ -632,5 +702,6 @@ pub fn run_plant<P: Plant + Columns<P::State>>(
         paths_svg: None,
         series_svg: None,
         replay_html: None,
+        undefined: None,
     })
 }

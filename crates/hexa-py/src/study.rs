@@ -4,6 +4,7 @@
 //! JSON lines.
 
 use crate::errors::{self, Kind};
+use hexa::input::Disk;
 use hexa::studies::{self, Files};
 use hexa::study::results::{self, Format, Reader, Resume};
 use hexa::study::summary::Summary;
@@ -11,7 +12,7 @@ use hexa::study::{parse_spec, Plan, Row, Shard, StudySpec};
 use hexa::world::generate as worlds;
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A generated world: `(name, scenario TOML, optimal length m)`. `kind`: rooms, clutter or
@@ -67,38 +68,6 @@ pub fn import_movingai(
     )
     .map_err(|e| world(e.0, &scen))?;
     Ok((s.name.clone(), s.to_toml(), optimal))
-}
-
-/// A study's files read from the disk (the package reads what its caller names, as the CLI
-/// does).
-struct Disk;
-
-fn read(path: &Path) -> Result<String, String> {
-    std::fs::read_to_string(path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))
-}
-
-impl Files for Disk {
-    fn automaton(&self, path: &Path) -> Result<String, String> {
-        read(path)
-    }
-    fn scenario(&self, path: &Path) -> Result<String, String> {
-        read(path)
-    }
-    fn movingai(&self, path: &Path) -> Result<String, String> {
-        read(path)
-    }
-    fn expand(&self, pattern: &str) -> Result<Vec<PathBuf>, String> {
-        let mut files: Vec<PathBuf> = glob::glob(pattern)
-            .map_err(|e| format!("`{pattern}` is no glob: {e}"))?
-            .filter_map(Result::ok)
-            .filter(|p| p.is_file())
-            .collect();
-        if files.is_empty() {
-            return Err(format!("`{pattern}` names no file"));
-        }
-        files.sort();
-        Ok(files)
-    }
 }
 
 /// A study's spec: the study file's text (`toml`, with its path `file` for the places of its

@@ -163,7 +163,8 @@ def test_a_closed_automaton_runs_without_a_plant(cli, root, tmp_path):
     assert run.trace.keys() == rows[0]
     for j, name in enumerate(rows[0][2:], start=2):
         assert np.array_equal(bits(run.trace[name]), bits([float(r[j]) for r in rows[1:]])), name
-    assert run._repr_svg_() is None
+    # Its drawing is the phase portrait of h and v (`--plot`): test_record.py compares it.
+    assert "<svg" in run._repr_svg_()[:200]
 
 
 def test_bad_options_are_config_errors(root):

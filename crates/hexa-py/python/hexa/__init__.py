@@ -25,6 +25,7 @@ from ._hexa import (
     InternalError,
     ModelError,
     ParseError,
+    ReadError,
     RunError,
     StudyError,
     WorldError,
@@ -53,6 +54,7 @@ __all__ = [
     "RunError",
     "WorldError",
     "StudyError",
+    "ReadError",
     "InternalError",
 ]
 
@@ -91,11 +93,11 @@ def loads(text: str, name: str = "<string>", plant: Any = None) -> "Automaton":
 
 
 def load(path: Union[str, "_os.PathLike[str]"], plant: Any = None) -> "Automaton":
-    """Reads and loads a `.ha` file (see `loads`); the file names it in messages."""
+    """Reads and loads a `.ha` file (see `loads`); the file names it in messages. It is read as
+    `hexa` reads it: a file that cannot be opened raises `OSError`; a directory, one longer than
+    a `.ha` file may be (64 MiB) or one that is not UTF-8 raises `ReadError`."""
     path = _os.fspath(path)
-    with open(path, encoding="utf-8") as f:
-        text = f.read()
-    return loads(text, name=path, plant=plant)
+    return loads(_hexa.read_input(path, "ha"), name=path, plant=plant)
 
 
 class Finding:
@@ -194,8 +196,9 @@ class Html:
 
 class Trace:
     """A run's trace by column: `t_s`, `behaviour` (integer codes, names in
-    `behaviour_names`), the plant's columns (`cog_x_m`, …) and the variables, each a NumPy
-    array (read-only: a view of the buffer the run filled)."""
+    `behaviour_names`), the plant's columns (`cog_x_m`, …), the variables and the names the run
+    recorded (`record=`: a vec2 `p` as `p.x`, `p.y`, a guard as 0 or 1), each a NumPy array
+    (read-only: a view of the buffer the run filled)."""
 
     def __init__(self, raw: Any):
         import numpy as np
@@ -260,6 +263,11 @@ class Run:
         self._raw = raw
         self.summary: Dict[str, Any] = _json.loads(raw.summary_json)
         self._trace: Optional[Trace] = None
+        undefined = getattr(raw, "undefined", None)
+        if undefined is not None:
+            import warnings
+
+            warnings.warn(undefined, RuntimeWarning, stacklevel=3)
 
     @property
     def trace(self) -> Trace:
@@ -277,17 +285,24 @@ class Run:
         return self.summary["end"]["kind"]
 
     def plot(self) -> Svg:
-        """The paths (reference point and CoG by behaviour), as `hexa run --plot` draws them."""
+        """As `hexa run --plot` draws it: a robot run's paths (reference point and CoG by
+        behaviour); a closed automaton's phase portrait of its first two real variables (or
+        vector components), the transitions marked."""
         svg = self._raw.paths_svg
         if svg is None:
-            raise RunError("this run has no drawing: a robot run with plots=True has one")
+            raise RunError(
+                "this run has no drawing: a run with plots=True has one (a closed automaton's "
+                "needs two real variables or vector components)"
+            )
         return Svg(svg)
 
     def series(self) -> Svg:
-        """v, ω, the reference point's speed and the distance to the goal against time."""
+        """As `hexa run --plot-series` draws them, against time: a robot run's v, ω, the
+        reference point's speed and the distance to the goal; a closed automaton's variables;
+        then the names recorded (`record=`)."""
         svg = self._raw.series_svg
         if svg is None:
-            raise RunError("this run has no series: a robot run with plots=True has them")
+            raise RunError("this run has no series: a run with plots=True has them")
         return Svg(svg)
 
     def replay(self) -> Html:
@@ -311,8 +326,18 @@ class Run:
         )
 
 
+def _record_names(record: Any) -> List[str]:
+    """The names of `record=`: a list, or one text of names separated by commas (as `--record`)."""
+    if record is None:
+        return []
+    if isinstance(record, str):
+        return record.split(",")
+    return [str(n) for n in record]
+
+
 def _scenario(scenario: Any) -> Optional[Tuple[str, str]]:
-    """A scenario as `(name, TOML text)`: a path, a `hexa.world.World`, or TOML text."""
+    """A scenario as `(name, TOML text)`: a path (read within a scenario's limit), a
+    `hexa.world.World`, or TOML text."""
     if scenario is None:
         return None
     toml = getattr(scenario, "toml", None)
@@ -322,8 +347,7 @@ def _scenario(scenario: Any) -> Optional[Tuple[str, str]]:
         return (str(scenario[0]), str(scenario[1]))
     text = _os.fspath(scenario)
     if "\n" not in text and _os.path.exists(text):
-        with open(text, encoding="utf-8") as f:
-            return (text, f.read())
+        return (text, _hexa.read_input(text, "scenario"))
     if "\n" in text or "=" in text:
         return ("<scenario>", text)
     raise ConfigError("scenario: `{}` is no file (give a path, TOML text or a hexa.world.World)".format(text))
@@ -390,6 +414,7 @@ class Automaton:
         trace: bool = True,
         plots: bool = True,
         replay: bool = False,
+        record: Optional[Sequence[str]] = None,
         **options: Any,
     ) -> Run:
         """Runs the automaton as `hexa run` does: in `scenario` (a path, TOML text or a
@@ -398,13 +423,18 @@ class Automaton:
         seed, and the executor's options by their study-file keys (`on_chatter`, `max_jumps`,
         `event_tol`, `chatter_count`, `chatter_window`, `on_zeno`, `on_stall`, …). `events`
         keeps the events, `trace` the rows, `plots` the drawings, `replay` the replay page.
+        `record` (a list, or one text of names separated by commas) names inputs (by name or port: `sensor.goal_distance`), outputs, lets and
+        named guards to add to the trace, the series plot and the replay page, as `hexa run
+        --record` does (a vec2 `p` as the columns `p.x` and `p.y`, a guard as 0 or 1); a name
+        that is none of them raises `ConfigError` with the closest one, and a recorded column
+        with no finite value at some row warns (`RuntimeWarning`).
 
         An automaton loaded with a Python `plant` runs against it from `plant.initial()`
         (`dt` and `until` default to 0.01 s and 60 s)."""
         if on_chatter is not None:
             options["on_chatter"] = on_chatter
         if self.plant is not None:
-            if scenario is not None or set or options:
+            if scenario is not None or set or options or record:
                 raise ConfigError("a run against a Python plant takes only dt and until")
             return Run(
                 _hexa.run_python_plant(
@@ -428,6 +458,7 @@ class Automaton:
                 trace,
                 plots,
                 replay,
+                _record_names(record),
             )
         )
 

@@ -65,8 +65,7 @@ def _spec(spec: Any) -> Tuple[Optional[str], Optional[str], str, str]:
         return (None, json.dumps(spec), "<study>", base)
     path = os.fspath(spec)
     if "\n" not in path and os.path.exists(path):
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        text = _hexa.read_input(path, "study")
         return (text, None, path, os.path.dirname(path) or ".")
     if "\n" in path or "=" in path:
         return (path, None, "<study>", ".")
