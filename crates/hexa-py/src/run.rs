@@ -4,9 +4,10 @@
 //! does for `--out`, into a block, and full blocks are turned into one `Vec<f64>` per column,
 //! the behaviour a code per row with the names by code (a sliding pair is `a|b`, as in the
 //! CSV), and the names of `record=` after the variables, as `--record` writes them. A closed
-//! automaton's drawings are `hexa::closed`'s, a robot run's `sim::stats`'. While it runs the GIL is released; every `SIGNAL_STEPS` steps the run takes it back
-//! for Python's signal handlers, and a `KeyboardInterrupt` (or any error they raise) ends the
-//! run after that step and is raised.
+//! automaton's drawings are `hexa::closed`'s, a robot run's `sim::stats`'. While it runs the
+//! GIL is released; every `SIGNAL_STEPS` steps the run takes it back for Python's signal
+//! handlers, and a `KeyboardInterrupt` (or any error they raise) ends the run after that step
+//! and is raised.
 
 use crate::errors::{self, config_error, fail, Kind};
 use crate::Automaton;
