@@ -164,9 +164,10 @@ def main():
     runs, until_s, reps = (10, 0.3, 1) if args.small else (200, 60.0, args.reps)
     study = study_cost(reps, args.hexa, runs)
     trace = trace_cost(reps, until_s)
-    text = table((runs,) + tuple(study), trace)
+    text = "{}\n\nMedians of {} alternate runs of each side.".format(
+        table((runs,) + tuple(study), trace), reps
+    )
     print(text)
-    print("medians of {} alternate runs of each side".format(reps))
     if args.write and not args.small:
         write(text)
 
