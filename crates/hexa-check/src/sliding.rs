@@ -235,6 +235,16 @@ pub fn rate_at(
     dir: &[Interval],
     pc: usize,
 ) -> Option<(Interval, bool, Cmp)> {
+    surface_at(code, f, dir, pc).map(|(_, d, taint, test)| (d, taint, test))
+}
+
+/// [`rate_at`] with the hull of the surface function's value on `f` first.
+pub fn surface_at(
+    code: &hexa_core::ir::Code,
+    f: &[Interval],
+    dir: &[Interval],
+    pc: usize,
+) -> Option<(Interval, Interval, bool, Cmp)> {
     let zero = Interval::point(0.0);
     let mut frame: Vec<Tracked> = f
         .iter()
@@ -246,7 +256,7 @@ pub fn rate_at(
     r.0 .0
         .into_iter()
         .find(|r| r.0 == pc)
-        .map(|(_, _, d, taint, test)| (d, taint, test))
+        .map(|(_, s, d, taint, test)| (s, d, taint, test))
 }
 
 /// Whether `d1` and `d2` have one sign (0 included): s moves one way only.

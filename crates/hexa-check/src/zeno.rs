@@ -387,7 +387,11 @@ fn min_dwell(
             }
             let mut f = sp.interval_frame(&sp.over_reals(&bx));
             let dir = sp.flow_box_over_reals(b, &mut f);
-            jumps |= super::sliding::rate_at(code, &f, &dir, pc).is_some_and(|r| r.1);
+            // A leaf of the cover whose surface values all lie off the band (one the cover
+            // keeps only because its flows or invariant are undecided there, at the far ends
+            // of a domain widened past a broken range) holds no state of the band.
+            jumps |= super::sliding::surface_at(code, &f, &dir, pc)
+                .is_some_and(|(s, _, jump, _)| jump && (s.nan || (s.lo <= gap && s.hi >= -gap)));
             let mut df: Vec<Dual<Interval>> = f
                 .iter()
                 .enumerate()
