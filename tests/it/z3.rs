@@ -191,10 +191,27 @@ fn z3_decides_the_polynomial_queries_as_hexa_does() {
                 // Shadowed by the earlier edges not proved dead.
                 let mut shadowed = false;
                 if !earlier.is_empty() {
-                    let mut pred = vec![Step::Inv(b)];
-                    pred.extend(earlier.iter().map(|&j| Step::Guard(j, false)));
-                    pred.push(Step::Guard(e, true));
-                    shadowed = claimed(&pred);
+                    // The proof may rule out only the earlier edges that can still fire (one
+                    // shadowed itself holds only where an edge before it does): the claim's
+                    // own edges, then, each of them earlier; z3 is asked about those.
+                    let by = report.claims.iter().find_map(|c| match &c.question {
+                        Question::Empty(steps)
+                            if steps.len() >= 2
+                                && steps[0] == Step::Inv(b)
+                                && steps[steps.len() - 1] == Step::Guard(e, true) =>
+                        {
+                            steps[1..steps.len() - 1]
+                                .iter()
+                                .map(|s| match s {
+                                    Step::Guard(j, false) if earlier.contains(j) => Some(*j),
+                                    _ => None,
+                                })
+                                .collect::<Option<Vec<EdgeId>>>()
+                                .filter(|by| !by.is_empty())
+                        }
+                        _ => None,
+                    });
+                    shadowed = by.is_some();
                     let answer = if shadowed {
                         "proved"
                     } else if open(Code::ShadowedEdge, ed.span) {
@@ -202,9 +219,13 @@ fn z3_decides_the_polynomial_queries_as_hexa_does() {
                     } else {
                         "witnessed"
                     };
-                    let formula = earlier.iter().fold(f.clone(), |acc, j| {
-                        and(acc, not(formulas[j.index()].clone()))
-                    });
+                    let formula = by
+                        .as_ref()
+                        .unwrap_or(&earlier)
+                        .iter()
+                        .fold(f.clone(), |acc, j| {
+                            and(acc, not(formulas[j.index()].clone()))
+                        });
                     push("shadowed-edge", label.clone(), formula, answer, Json::Null);
                 }
                 if !shadowed {
