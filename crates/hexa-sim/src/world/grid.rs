@@ -293,6 +293,68 @@ impl Default for OptimalSettings {
     }
 }
 
+/// Where a grid lies: its lower-left corner (m, global frame) and its columns and rows.
+pub(crate) struct Extent {
+    pub origin: [f64; 2],
+    pub cols: usize,
+    pub rows: usize,
+}
+
+/// Why a world has no grid.
+pub(crate) enum ExtentError {
+    /// A point, the start or the goal is not finite.
+    NotFinite,
+    /// The grid would need this many cells (NaN: too many to count), more than allowed.
+    TooManyCells(f64),
+}
+
+/// The grid of square cells of side `cell_m` (m, > 0) over the box that holds the start, the
+/// goal and every point (m, global frame), widened by `margin_m` on every side: at most
+/// `max_cells` cells.
+pub(crate) fn extent<'p>(
+    points_global: impl Iterator<Item = &'p [f64; 2]>,
+    start_global: [f64; 2],
+    goal_global: [f64; 2],
+    margin_m: f64,
+    cell_m: f64,
+    max_cells: usize,
+) -> Result<Extent, ExtentError> {
+    let finite = |p: [f64; 2]| p[0].is_finite() && p[1].is_finite();
+    if !finite(start_global) || !finite(goal_global) {
+        return Err(ExtentError::NotFinite);
+    }
+    let mut lo = [
+        start_global[0].min(goal_global[0]),
+        start_global[1].min(goal_global[1]),
+    ];
+    let mut hi = [
+        start_global[0].max(goal_global[0]),
+        start_global[1].max(goal_global[1]),
+    ];
+    for p in points_global {
+        if !finite(*p) {
+            return Err(ExtentError::NotFinite);
+        }
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let origin = [lo[0] - margin_m, lo[1] - margin_m];
+    let cols = ((hi[0] + margin_m - origin[0]) / cell_m).ceil() + 1.0;
+    let rows = ((hi[1] + margin_m - origin[1]) / cell_m).ceil() + 1.0;
+    let cells = cols * rows;
+    // NaN (a span too wide to count) is refused too.
+    if cells.is_nan() || cells > max_cells as f64 {
+        return Err(ExtentError::TooManyCells(cells));
+    }
+    Ok(Extent {
+        origin,
+        cols: cols as usize,
+        rows: rows as usize,
+    })
+}
+
 /// Why there is no optimal length.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OptimalError {
@@ -324,36 +386,21 @@ pub fn optimal_length(
             resolution_m: res,
         });
     }
-    let finite = |p: [f64; 2]| p[0].is_finite() && p[1].is_finite();
-    if !finite(start_global) || !finite(goal_global) {
-        return Err(OptimalError::NotFinite);
-    }
-    let mut lo = [
-        start_global[0].min(goal_global[0]),
-        start_global[1].min(goal_global[1]),
-    ];
-    let mut hi = [
-        start_global[0].max(goal_global[0]),
-        start_global[1].max(goal_global[1]),
-    ];
-    for p in obstacles.points() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
-    let margin = clearance_m + 2.0 * res;
-    let origin = [lo[0] - margin, lo[1] - margin];
-    let cols = ((hi[0] + margin - origin[0]) / res).ceil() + 1.0;
-    let rows = ((hi[1] + margin - origin[1]) / res).ceil() + 1.0;
-    // NaN (a span too wide to count) is refused too.
-    if cols * rows > MAX_CELLS as f64 || (cols * rows).is_nan() {
-        return Err(OptimalError::TooManyCells {
-            cells: cols * rows,
+    let Extent { origin, cols, rows } = extent(
+        obstacles.points(),
+        start_global,
+        goal_global,
+        clearance_m + 2.0 * res,
+        res,
+        MAX_CELLS,
+    )
+    .map_err(|e| match e {
+        ExtentError::NotFinite => OptimalError::NotFinite,
+        ExtentError::TooManyCells(cells) => OptimalError::TooManyCells {
+            cells,
             resolution_m: res,
-        });
-    }
-    let (cols, rows) = (cols as usize, rows as usize);
+        },
+    })?;
     let centre = |x: usize, y: usize| {
         [
             origin[0] + (x as f64 + 0.5) * res,

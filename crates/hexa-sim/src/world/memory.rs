@@ -119,27 +119,6 @@ impl Memory {
         if !(cell_m.is_finite() && cell_m > 0.0) {
             return Err(MemoryError::Cell { cell_m });
         }
-        let finite = |p: [f64; 2]| p[0].is_finite() && p[1].is_finite();
-        if !finite(start_global) || !finite(goal_global) {
-            return Err(MemoryError::NotFinite);
-        }
-        let mut lo = [
-            start_global[0].min(goal_global[0]),
-            start_global[1].min(goal_global[1]),
-        ];
-        let mut hi = [
-            start_global[0].max(goal_global[0]),
-            start_global[1].max(goal_global[1]),
-        ];
-        for p in points_global {
-            if !finite(*p) {
-                return Err(MemoryError::NotFinite);
-            }
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
         let range = if range_m.is_finite() {
             range_m.max(0.0)
         } else {
@@ -150,20 +129,24 @@ impl Memory {
         } else {
             0.0
         };
-        let margin = MARGIN_M + range + clearance;
-        let origin = [lo[0] - margin, lo[1] - margin];
-        let cols = ((hi[0] + margin - origin[0]) / cell_m).ceil() + 1.0;
-        let rows = ((hi[1] + margin - origin[1]) / cell_m).ceil() + 1.0;
-        let cells = cols * rows;
-        if cells.is_nan() || cells > MAX_CELLS as f64 {
-            return Err(MemoryError::TooManyCells { cells, cell_m });
-        }
-        let n = cells as usize;
+        let grid::Extent { origin, cols, rows } = grid::extent(
+            points_global,
+            start_global,
+            goal_global,
+            MARGIN_M + range + clearance,
+            cell_m,
+            MAX_CELLS,
+        )
+        .map_err(|e| match e {
+            grid::ExtentError::NotFinite => MemoryError::NotFinite,
+            grid::ExtentError::TooManyCells(cells) => MemoryError::TooManyCells { cells, cell_m },
+        })?;
+        let n = cols * rows;
         Ok(Memory {
             origin,
             cell: cell_m,
-            cols: cols as usize,
-            rows: rows as usize,
+            cols,
+            rows,
             clearance,
             goal_global,
             cells: vec![Cell::Unknown; n],
