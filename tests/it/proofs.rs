@@ -12,8 +12,7 @@
 //! against the states the run reaches (the trace's rows, each a state of the run in its
 //! behaviour; only those inside the claim's domain — the declared ranges — say anything of it),
 //! by the machine (`recheck::first_counterexample`). The counts are printed (`--nocapture`);
-//! `HEXA_PROOF_CASES` sets the cases per class (by default 4 of the first class, whose analysis
-//! takes long in a debug build, and 16 of the others) for a longer fuzz.
+//! `HEXA_PROOF_CASES` sets the cases per class (16 by default) for a longer fuzz.
 
 use hexa::diag::finding::Certificate;
 use hexa::diag::{Code, Standing};
@@ -69,6 +68,11 @@ impl Observer<()> for Seen {
             Event::OutOfRange { name, .. } => self.out_of_range.push(name.clone()),
             _ => {}
         }
+    }
+    /// A run whose switches grow without end (a shuttle whose reset adds to its speed) is held
+    /// as far as the checker's own runs go.
+    fn stop_requested(&mut self) -> bool {
+        self.fired.len() as u64 >= hexa_check::confirm::MAX_RUN_SWITCHES
     }
 }
 
@@ -415,9 +419,7 @@ fn fuzz(name: &str, class: impl Strategy<Value = String>, default_cases: u32) {
 
 #[test]
 fn proofs_of_automata_whose_resets_grow_a_rate_hold_in_runs() {
-    // The checker's analysis of some of these takes long in a debug build (the shuttle whose
-    // resets add 1 to v): few cases by default.
-    fuzz("resets that grow a rate", growth(), 4);
+    fuzz("resets that grow a rate", growth(), 16);
 }
 
 #[test]

@@ -429,3 +429,64 @@ fn scale_a_cancelled_analysis_stops_at_once() {
     assert_eq!((report.effort.round, report.effort.rounds), (1, 1));
     assert!(report.has_open_searches());
 }
+
+/// A shuttle whose reset adds 1 to its speed every round: round n takes 2/n s, so the switching
+/// times do not accumulate (the sum diverges), but a minute of its run takes ~10¹³ switches.
+const GROWING_SHUTTLE: &str = "automaton g\nvar x: real = 0\nvar v: real = 1\n\
+     behaviour up { der x = v }\nbehaviour down { der x = -v }\ninitial up\n\
+     up -> down when x >= 1 do v := v\ndown -> up when x <= 0 do v := v + 1\n";
+
+#[test]
+fn scale_a_run_whose_switches_grow_without_end_is_stopped_by_the_checker() {
+    // The checker's run for the Zeno question stops at its switch budget and says so; without
+    // it the check took as long as its events took to locate (minutes, even under a time
+    // budget). Waited for with the test's patience.
+    let (model, _) = load_compile(GROWING_SHUTTLE);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(analysis::analyse(&model, &analysis::Options::default()));
+    });
+    let report = rx.recv_timeout(PATIENCE).expect("the analysis ends");
+    let zeno: Vec<_> = (report.searches.iter())
+        .filter(|s| s.code == hexa::diag::Code::Zeno)
+        .collect();
+    assert_eq!(zeno.len(), 1, "{:#?}", report.searches);
+    assert_eq!(zeno[0].standing, hexa::diag::Standing::Undecided);
+    assert!(
+        zeno[0].subject.contains("where the checker stops a run"),
+        "{}",
+        zeno[0].subject
+    );
+    assert!(report.runs.iter().all(|r| r.rows.len() <= 5000));
+}
+
+#[test]
+fn scale_a_time_budget_stops_the_checkers_own_runs() {
+    // The same shuttle under a time budget that has already run out: the confirming run stops
+    // after its first step (cancelled here, so that no clock decides), and the search stays
+    // open, saying why.
+    let (model, _) = load_compile(GROWING_SHUTTLE);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let options = analysis::Options {
+            time_budget: Some(std::time::Duration::from_secs(3600)),
+            ..analysis::Options::default()
+        };
+        let cancel = std::sync::atomic::AtomicBool::new(true);
+        let _ = tx.send(analysis::analyse_unless(&model, &options, Some(&cancel)));
+    });
+    let report = rx
+        .recv_timeout(PATIENCE)
+        .expect("the cancelled analysis ends");
+    assert!(report.effort.cut_short, "{:?}", report.effort);
+    let zeno: Vec<_> = (report.searches.iter())
+        .filter(|s| s.code == hexa::diag::Code::Zeno)
+        .collect();
+    assert_eq!(zeno.len(), 1, "{:#?}", report.searches);
+    assert_eq!(zeno[0].standing, hexa::diag::Standing::Undecided);
+    assert!(
+        zeno[0].subject.contains("stopped by the time budget"),
+        "{}",
+        zeno[0].subject
+    );
+}

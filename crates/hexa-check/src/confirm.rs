@@ -268,8 +268,18 @@ pub fn start_from(
     }
 }
 
+/// The switches one confirming run may take before the checker stops it (after the step in
+/// which it reached them): a run that does not show its finding by then is no evidence either
+/// way, and says so (`End::Interrupted`, its time and switches as they stood). Every finding's
+/// evidence takes far fewer (a Zeno fit, 55 switches; the chattering rule, 100); a run whose
+/// switches grow without end within finite time (a rate that each round's reset grows) would
+/// otherwise take as long as its events take to locate.
+pub const MAX_RUN_SWITCHES: u64 = 50_000;
+
 struct Table<'a> {
+    sp: &'a Space<'a>,
     model: &'a Model,
+    switches: u64,
     slots: Vec<usize>,
     rows: Vec<WitnessRow>,
     max_rows: usize,
@@ -301,6 +311,9 @@ impl<S> Observer<S> for Table<'_> {
         });
     }
     fn event(&mut self, e: &Event) {
+        if matches!(e, Event::Transition(_)) {
+            self.switches += 1;
+        }
         if self.rows.len() >= self.max_rows {
             return;
         }
@@ -312,6 +325,10 @@ impl<S> Observer<S> for Table<'_> {
                 values: Vec::new(),
             });
         }
+    }
+    /// The checker's budget of switches, and its time budget or cancellation.
+    fn stop_requested(&mut self) -> bool {
+        self.switches >= MAX_RUN_SWITCHES || self.sp.out_of_time()
     }
 }
 
@@ -328,7 +345,9 @@ pub fn run_from(
     let mut columns = vec!["t".to_string(), "behaviour".into(), "edge".into()];
     columns.extend(slots.iter().map(|&s| sp.names[s].clone()));
     let mut table = Table {
+        sp,
         model: sp.model,
+        switches: 0,
         slots,
         rows: Vec::new(),
         max_rows: 5000,

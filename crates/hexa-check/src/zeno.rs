@@ -1440,9 +1440,16 @@ pub fn analyse(
                 first.span,
                 Standing::Undecided,
                 format!(
-                    "{text}: no certificate, and a run of {} s shows no accumulation ({} switches)",
+                    "{text}: no certificate, and a run of {} s shows no accumulation ({} switches{})",
                     fmt_num(summary.t_end_s),
-                    summary.events
+                    summary.events,
+                    match summary.end {
+                        End::Interrupted if summary.events >= confirm::MAX_RUN_SWITCHES => {
+                            ", where the checker stops a run: its switches may grow without end"
+                        }
+                        End::Interrupted => ", stopped by the time budget",
+                        _ => "",
+                    }
                 ),
             )),
         }
