@@ -1679,3 +1679,35 @@ fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
         "docs/reactive.md's tables are not the study's: rerun the command above"
     );
 }
+
+#[test]
+fn the_anchor_tables_of_docs_studies_are_the_anchor_study_rerun() {
+    // `hexa study examples/studies/anchor.toml --markdown docs/studies.md` (the replanner, the
+    // paper's automaton and Bug2 on 10 mazes and 10 rooms, 60 runs) run again into a copy of
+    // the page: the copy is the page, so the anchor's figures cannot go stale.
+    let dir = tempfile::tempdir().unwrap();
+    let page = dir.path().join("studies.md");
+    let docs = crate::at("docs/studies.md");
+    std::fs::copy(&docs, &page).unwrap();
+    let out = dir.path().join("anchor.jsonl");
+    let (code, _, err) = crate::cli::run(&[
+        "study",
+        "examples/studies/anchor.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--markdown",
+        page.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let written = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        written.contains("<!-- study anchor summary -->"),
+        "{written}"
+    );
+    assert_eq!(
+        written,
+        std::fs::read_to_string(&docs).unwrap(),
+        "docs/studies.md's anchor tables are not the study's: rerun the command above"
+    );
+}
