@@ -1682,9 +1682,10 @@ fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
 
 #[test]
 fn the_anchor_tables_of_docs_studies_are_the_anchor_study_rerun() {
-    // `hexa study examples/studies/anchor.toml --markdown docs/studies.md` (the replanner, the
-    // paper's automaton and Bug2 on 10 mazes and 10 rooms, 60 runs) run again into a copy of
-    // the page: the copy is the page, so the anchor's figures cannot go stale.
+    // `hexa study examples/studies/anchor.toml --markdown docs/studies.md` (the replanner,
+    // automata/memory.ha, the paper's automaton and Bug2 on 10 mazes and 10 rooms, 80 runs) run
+    // again into a copy of the page: the copy is the page, so the anchor's figures cannot go
+    // stale.
     let dir = tempfile::tempdir().unwrap();
     let page = dir.path().join("studies.md");
     let docs = crate::at("docs/studies.md");
