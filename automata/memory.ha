@@ -13,7 +13,7 @@ param zeta   = 10000
 param c      = 0.5
 param eps    = 10
 param lambda = 1
-param d_o    = 0.2   // safety distance, m
+param d_o    = 0.15  // safety distance, m: the sensor's `block`, the clearance the memory plans with
 param delta  = 0.01  // fat-guard half width, m
 param arrive = 0.01  // stop radius, m
 param settle = 0.5   // boundary following before it may end, s
@@ -31,7 +31,10 @@ input sensed:      bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity
 
-// The paper's attraction, to the waypoint; the rest as in navigation.ha.
+// The paper's attraction, to the waypoint; the rest as in navigation.ha. Its safety distance
+// d_o is the memory's clearance (the sensor's `block`, 0.15 m by default): with the paper's
+// 0.2 m the memory sent the robot into gaps that the obstacle avoidance would not let it
+// through, and the two took turns there.
 let e_ga  = waypoint - p
 let e_oa  = obstacle - p
 let u_ga  = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
@@ -90,10 +93,9 @@ avoid_obstacle  -> follow_cw      when on_boundary and dot(u_cw, u_ga) > 0
 allow overlapping-edges
     avoid_obstacle -> follow_ccw when on_boundary
 // Back to the waypoint as soon as the way to it leads off the obstacle, after `settle`. The
-// paper's automaton also asks for progress to the goal since boundary following began (its
-// termination argument, a Bug algorithm's); here the memory's shortest way gives the progress,
-// and with the condition the robot circled an obstacle again and again in 4 of the 20 worlds
-// of examples/studies/anchor.toml whenever the waypoint moved behind it.
+// paper's automaton also asks for progress to the goal since boundary following began (a Bug
+// algorithm's termination argument); here the memory's shortest way is the progress, and a
+// distance to a waypoint that moves on says nothing of it.
 allow overlapping-edges
     follow_cw -> goal_attraction when clear_shot and dwell >= settle
 allow overlapping-edges
