@@ -13,7 +13,7 @@ param zeta   = 10000
 param c      = 0.5
 param eps    = 10
 param lambda = 1
-param d_o    = 0.15  // safety distance, m: the sensor's `block`, the clearance the memory plans with
+param d_o    = 0.14  // safety distance, m: inside the clearance the memory plans with
 param delta  = 0.01  // fat-guard half width, m
 param arrive = 0.01  // stop radius, m
 param settle = 0.5   // boundary following before it may end, s
@@ -31,10 +31,11 @@ input sensed:      bool from sensor.detected
 
 output velocity: vec2 to robot.reference_velocity
 
-// The paper's attraction, to the waypoint; the rest as in navigation.ha. Its safety distance
-// d_o is the memory's clearance (the sensor's `block`, 0.15 m by default): with the paper's
-// 0.2 m the memory sent the robot into gaps that the obstacle avoidance would not let it
-// through, and the two took turns there.
+// The paper's attraction, to the waypoint; the rest as in navigation.ha. The safety distance
+// d_o lies inside the clearance the memory plans with (the sensor's `block`, 0.15 m by default,
+// to a cell's centre): at or above it, the memory sent the robot into gaps that the obstacle
+// avoidance would not let it through, and the two took turns there. Below it, the avoidance
+// acts only where the memory has not seen what is there.
 let e_ga  = waypoint - p
 let e_oa  = obstacle - p
 let u_ga  = v0 * (1 - exp(-zeta * norm(e_ga)^2)) / norm(e_ga) * e_ga
