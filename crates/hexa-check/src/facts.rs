@@ -646,52 +646,131 @@ impl Hooks<hexa_core::interp::Dual<Interval>> for Under<'_> {
     }
 }
 
-/// The conditions known on every path to each op of `code`: (the comparison's index, its
-/// truth). Compiled code jumps only forward, so one pass in order finds them: what holds at an
-/// op is what holds on every edge into it.
-pub fn paths(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
+/// The conditions known on every path to each op of a program: (the comparison's index, its
+/// truth), as nodes of a tree. A node adds one condition to its parent's; each comparison's two
+/// outcomes are made once (compiled code jumps only forward, so every edge into an op is seen
+/// before the op), so the conditions that two paths share are those of their deepest common
+/// ancestor, and meeting two paths costs O(log depth), not the length of their lists (a fan of
+/// k guards in one behaviour had k² of them).
+pub struct Paths {
+    /// Per node: its condition (the root's is unused), its depth, and its 2^j-th ancestors.
+    cond: Vec<(usize, bool)>,
+    depth: Vec<u32>,
+    up: Vec<Vec<u32>>,
+    /// Per op: the node of what holds there, `None` where no path reaches it.
+    at: Vec<Option<u32>>,
+}
+
+impl Paths {
+    fn new(levels: usize) -> Paths {
+        Paths {
+            cond: vec![(0, false)],
+            depth: vec![0],
+            up: vec![vec![0]; levels],
+            at: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, parent: u32, cond: (usize, bool)) -> u32 {
+        let id = self.cond.len() as u32;
+        self.cond.push(cond);
+        self.depth.push(self.depth[parent as usize] + 1);
+        let mut a = parent;
+        for j in 0..self.up.len() {
+            self.up[j].push(a);
+            a = self.up[j][a as usize];
+        }
+        id
+    }
+
+    /// The deepest common ancestor of nodes `a` and `b`.
+    fn meet(&self, mut a: u32, mut b: u32) -> u32 {
+        if self.depth[a as usize] < self.depth[b as usize] {
+            std::mem::swap(&mut a, &mut b);
+        }
+        let rise = self.depth[a as usize] - self.depth[b as usize];
+        for (j, up) in self.up.iter().enumerate() {
+            if rise >> j & 1 == 1 {
+                a = up[a as usize];
+            }
+        }
+        if a == b {
+            return a;
+        }
+        for up in self.up.iter().rev() {
+            if up[a as usize] != up[b as usize] {
+                a = up[a as usize];
+                b = up[b as usize];
+            }
+        }
+        self.up[0][a as usize]
+    }
+
+    /// The conditions on every path to op `pc`, in program order; `None` where no path reaches
+    /// it.
+    pub fn at(&self, pc: usize) -> Option<Vec<(usize, bool)>> {
+        let mut node = (*self.at.get(pc)?)?;
+        let mut out = Vec::with_capacity(self.depth[node as usize] as usize);
+        while node != 0 {
+            out.push(self.cond[node as usize]);
+            node = self.up[0][node as usize];
+        }
+        out.reverse();
+        Some(out)
+    }
+}
+
+/// The conditions known on every path to each op of `code` ([`Paths`]): one pass in order,
+/// since what holds at an op is what holds on every edge into it.
+pub fn paths(code: &Code) -> Paths {
     let n = code.ops().len();
-    let mut at: Vec<Option<Vec<(usize, bool)>>> = vec![None; n + 1];
-    at[0] = Some(Vec::new());
-    let meet = |slot: &mut Option<Vec<(usize, bool)>>, c: Vec<(usize, bool)>| match slot {
-        None => *slot = Some(c),
-        Some(old) => old.retain(|x| c.contains(x)),
-    };
+    let comparisons = (code.ops().iter())
+        .filter(|op| op.comparison().is_some())
+        .count();
+    // Enough levels that 2^levels exceeds the deepest node (one per comparison outcome kept).
+    let levels = (usize::BITS - (comparisons + 1).leading_zeros()) as usize;
+    let mut t = Paths::new(levels.max(1));
+    let mut at: Vec<Option<u32>> = vec![None; n + 1];
+    at[0] = Some(0);
+    fn meet(t: &Paths, slot: &mut Option<u32>, c: u32) {
+        *slot = Some(match *slot {
+            None => c,
+            Some(old) => t.meet(old, c),
+        });
+    }
     for pc in 0..n {
-        let Some(here) = at[pc].clone() else { continue };
+        let Some(here) = at[pc] else { continue };
         let op = code.ops()[pc];
-        let with = |t: bool| {
-            let mut c = here.clone();
-            c.push((pc, t));
-            c
-        };
         if let Some(Comparison {
             form: Form::Branch(to),
             ..
         }) = op.comparison()
         {
-            meet(&mut at[pc + 1], with(true));
-            meet(&mut at[(to as usize).min(n)], with(false));
+            let yes = t.push(here, (pc, true));
+            let no = t.push(here, (pc, false));
+            meet(&t, &mut at[pc + 1], yes);
+            meet(&t, &mut at[(to as usize).min(n)], no);
             continue;
         }
         match op {
-            Op::Jump(to) => meet(&mut at[(to as usize).min(n)], here),
+            Op::Jump(to) => meet(&t, &mut at[(to as usize).min(n)], here),
             Op::JumpIfFalse(_, to) | Op::JumpIfTrue(_, to) => {
-                meet(&mut at[pc + 1], here.clone());
-                meet(&mut at[(to as usize).min(n)], here);
+                meet(&t, &mut at[pc + 1], here);
+                meet(&t, &mut at[(to as usize).min(n)], here);
             }
-            _ => meet(&mut at[pc + 1], here),
+            _ => meet(&t, &mut at[pc + 1], here),
         }
     }
     at.truncate(n);
-    at
+    t.at = at;
+    t
 }
 
 /// A program with its value numbers and the conditions on the paths to each op.
 pub struct Prepared<'c> {
     pub code: &'c Code,
     nums: Numbers,
-    paths: Vec<Option<Vec<(usize, bool)>>>,
+    paths: Paths,
 }
 
 impl<'c> Prepared<'c> {
@@ -739,11 +818,11 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
     for pc in traps {
         let op = code.ops()[pc];
         let site = op.site();
-        let Some(conds) = &paths[pc] else {
+        let Some(conds) = paths.at(pc) else {
             return site;
         };
         let mut facts = given.clone();
-        for &(c, t) in conds {
+        for (c, t) in conds {
             if p.kept(c) {
                 facts.learn(code, nums, c, &after, t);
             }
@@ -799,7 +878,64 @@ mod tests {
         ]);
         let p = Prepared::new(&numbering, &bare);
         assert_eq!(may_trap(&p, &f, &Facts::default()), Some(1));
-        assert_eq!(paths(&c)[4], Some(vec![(3, true)]));
+        assert_eq!(paths(&c).at(4), Some(vec![(3, true)]));
+    }
+
+    /// The conditions on every path to each op, as lists intersected at every meet: what
+    /// `paths` computes, the slow way.
+    fn paths_by_lists(code: &Code) -> Vec<Option<Vec<(usize, bool)>>> {
+        let n = code.ops().len();
+        let mut at: Vec<Option<Vec<(usize, bool)>>> = vec![None; n + 1];
+        at[0] = Some(Vec::new());
+        let meet = |slot: &mut Option<Vec<(usize, bool)>>, c: Vec<(usize, bool)>| match slot {
+            None => *slot = Some(c),
+            Some(old) => old.retain(|x| c.contains(x)),
+        };
+        for pc in 0..n {
+            let Some(here) = at[pc].clone() else { continue };
+            let with = |t: bool| [here.clone(), vec![(pc, t)]].concat();
+            match code.ops()[pc] {
+                Op::Branch(_, _, _, _, _, to) => {
+                    meet(&mut at[pc + 1], with(true));
+                    meet(&mut at[(to as usize).min(n)], with(false));
+                }
+                Op::Jump(to) => meet(&mut at[(to as usize).min(n)], here),
+                _ => meet(&mut at[pc + 1], here),
+            }
+        }
+        at.truncate(n);
+        at
+    }
+
+    #[test]
+    fn the_path_tree_meets_paths_as_their_lists_intersect() {
+        // Random forward-jumping programs of branches, jumps and constants (a fixed generator):
+        // at every op the tree gives the lists' intersection.
+        let mut state: u64 = 0x9e3779b97f4a7c15;
+        let mut next = |m: usize| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state % m as u64) as usize
+        };
+        for _ in 0..300 {
+            let n = 1 + next(40);
+            let ops: Vec<Op> = (0..n)
+                .map(|pc| {
+                    let to = (pc + 1 + next(n - pc)) as u32;
+                    match next(4) {
+                        0 | 1 => Op::Branch(0, 0, Order::Gt, 0.0, 0, to),
+                        2 => Op::Jump(to),
+                        _ => Op::Const(1, 0.0),
+                    }
+                })
+                .collect();
+            let c = code(ops);
+            let (tree, lists) = (paths(&c), paths_by_lists(&c));
+            for (pc, list) in lists.iter().enumerate() {
+                assert_eq!(&tree.at(pc), list, "op {pc} of {:?}", c.ops());
+            }
+        }
     }
 
     #[test]
