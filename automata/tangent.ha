@@ -25,6 +25,8 @@
 //   world). The leash is a distance, not a time, so that a long corridor that keeps the goal
 //   near is walked to its end (turning back on time is what navigation_plus.ha does, and it
 //   turns back down corridors of mazes).
+// - Start again after a lap: following that has lasted `lap` while nearer the goal than where
+//   the episode began starts a new episode.
 automaton tangent
 
 param v0          = 0.05  // speed of the reference point, m/s
@@ -38,6 +40,7 @@ param tie         = 0.05  // two ways round that differ by less are a tie, m
 param rise        = 0.1   // skirting turns into following when the way via the end grows by this, m
 param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
+param lap         = 200   // following this long, nearer the goal, starts a new episode, s
 param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0 and closer > 0 and tie >= 0, "speeds, distances and gains are positive"
@@ -124,3 +127,10 @@ allow overlapping-edges
 skirt  -> to_goal when way_free and dwell >= settle
 follow -> to_goal when way_free and progress and dwell >= settle
 follow -> follow  when flipped < 0.5 and strayed do side := -side, flipped := 1
+// Following that has gone on for `lap` ends the episode where it is nearer the goal than where
+// the episode began (where the way is free, `follow -> to_goal` comes first): a new episode
+// chooses a way round what blocks now. Each starts `closer` nearer the goal than the last, so
+// there are finitely many. Without it the robot circled a small block inside a pocket whose
+// walls kept the way blocked, never straying.
+allow overlapping-edges
+    follow -> skirt when progress and dwell >= lap do side := choice, flipped := 0, hit_d := norm(e_ga), via0 := if choice > 0 then via_left else via_right
