@@ -271,7 +271,7 @@ pub fn start_from(
 /// The switches one confirming run may take before the checker stops it (after the step in
 /// which it reached them): a run that does not show its finding by then is no evidence either
 /// way, and says so (`End::Interrupted`, its time and switches as they stood). Every finding's
-/// evidence takes far fewer (a Zeno fit, 55 switches; the chattering rule, 100); a run whose
+/// evidence takes far fewer (a Zeno fit, 55 switches; the chattering rule, 50); a run whose
 /// switches grow without end within finite time (a rate that each round's reset grows) would
 /// otherwise take as long as its events take to locate.
 pub const MAX_RUN_SWITCHES: u64 = 50_000;
