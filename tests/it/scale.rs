@@ -341,6 +341,17 @@ fn scale_a_chain_of_guards_each_using_the_last_twice_compiles_to_code_linear_in_
 /// assertion.
 const PATIENCE: std::time::Duration = std::time::Duration::from_secs(60);
 
+/// The analysis of `model` with `options` (cancelled before it starts, with `cancelled`), in a
+/// thread waited for with the test's patience: a hang fails the test instead of stalling it.
+fn analyse_within(model: Model, options: analysis::Options, cancelled: bool) -> analysis::Report {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let cancel = std::sync::atomic::AtomicBool::new(cancelled);
+        let _ = tx.send(analysis::analyse_unless(&model, &options, Some(&cancel)));
+    });
+    rx.recv_timeout(PATIENCE).expect("the analysis ends")
+}
+
 /// The 40-level chain through the binary: `check` with and without the analysis, `run` to the
 /// edge at t = 40 (every level's guard evaluated at every step). Before shared names each of
 /// these took longer than a test may (the compiled code doubled per level); here they end.
@@ -412,19 +423,12 @@ fn scale_a_cancelled_analysis_stops_at_once() {
     // every search polls the flag as it polls the deadline, so the analysis ends (in a thread,
     // waited for with the test's patience) with its first round cut short.
     let (model, _) = load_compile(&endless_chain(200));
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let options = analysis::Options {
-            budget: 1_000_000_000,
-            time_budget: Some(std::time::Duration::from_secs(3600)),
-            ..analysis::Options::default()
-        };
-        let cancel = std::sync::atomic::AtomicBool::new(true);
-        let _ = tx.send(analysis::analyse_unless(&model, &options, Some(&cancel)));
-    });
-    let report = rx
-        .recv_timeout(PATIENCE)
-        .expect("the cancelled analysis ends");
+    let options = analysis::Options {
+        budget: 1_000_000_000,
+        time_budget: Some(std::time::Duration::from_secs(3600)),
+        ..analysis::Options::default()
+    };
+    let report = analyse_within(model, options, true);
     assert!(report.effort.cut_short, "{:?}", report.effort);
     assert_eq!((report.effort.round, report.effort.rounds), (1, 1));
     assert!(report.has_open_searches());
@@ -436,26 +440,27 @@ const GROWING_SHUTTLE: &str = "automaton g\nvar x: real = 0\nvar v: real = 1\n\
      behaviour up { der x = v }\nbehaviour down { der x = -v }\ninitial up\n\
      up -> down when x >= 1 do v := v\ndown -> up when x <= 0 do v := v + 1\n";
 
-#[test]
-fn scale_a_run_whose_switches_grow_without_end_is_stopped_by_the_checker() {
-    // The checker's run for the Zeno question stops at its switch budget and says so; without
-    // it the check took as long as its events took to locate (minutes, even under a time
-    // budget). Waited for with the test's patience.
-    let (model, _) = load_compile(GROWING_SHUTTLE);
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(analysis::analyse(&model, &analysis::Options::default()));
-    });
-    let report = rx.recv_timeout(PATIENCE).expect("the analysis ends");
+/// The report's one Zeno search, undecided, and what it says.
+fn open_zeno_search(report: &analysis::Report) -> &str {
     let zeno: Vec<_> = (report.searches.iter())
         .filter(|s| s.code == hexa::diag::Code::Zeno)
         .collect();
     assert_eq!(zeno.len(), 1, "{:#?}", report.searches);
     assert_eq!(zeno[0].standing, hexa::diag::Standing::Undecided);
+    &zeno[0].subject
+}
+
+#[test]
+fn scale_a_run_whose_switches_grow_without_end_is_stopped_by_the_checker() {
+    // The checker's run for the Zeno question stops at its switch budget and says so; without
+    // it the check took as long as its events took to locate (minutes, even under a time
+    // budget).
+    let (model, _) = load_compile(GROWING_SHUTTLE);
+    let report = analyse_within(model, analysis::Options::default(), false);
+    let subject = open_zeno_search(&report);
     assert!(
-        zeno[0].subject.contains("where the checker stops a run"),
-        "{}",
-        zeno[0].subject
+        subject.contains("where the checker stops a run"),
+        "{subject}"
     );
     assert!(report.runs.iter().all(|r| r.rows.len() <= 5000));
 }
@@ -466,27 +471,12 @@ fn scale_a_time_budget_stops_the_checkers_own_runs() {
     // after its first step (cancelled here, so that no clock decides), and the search stays
     // open, saying why.
     let (model, _) = load_compile(GROWING_SHUTTLE);
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let options = analysis::Options {
-            time_budget: Some(std::time::Duration::from_secs(3600)),
-            ..analysis::Options::default()
-        };
-        let cancel = std::sync::atomic::AtomicBool::new(true);
-        let _ = tx.send(analysis::analyse_unless(&model, &options, Some(&cancel)));
-    });
-    let report = rx
-        .recv_timeout(PATIENCE)
-        .expect("the cancelled analysis ends");
+    let options = analysis::Options {
+        time_budget: Some(std::time::Duration::from_secs(3600)),
+        ..analysis::Options::default()
+    };
+    let report = analyse_within(model, options, true);
     assert!(report.effort.cut_short, "{:?}", report.effort);
-    let zeno: Vec<_> = (report.searches.iter())
-        .filter(|s| s.code == hexa::diag::Code::Zeno)
-        .collect();
-    assert_eq!(zeno.len(), 1, "{:#?}", report.searches);
-    assert_eq!(zeno[0].standing, hexa::diag::Standing::Undecided);
-    assert!(
-        zeno[0].subject.contains("stopped by the time budget"),
-        "{}",
-        zeno[0].subject
-    );
+    let subject = open_zeno_search(&report);
+    assert!(subject.contains("stopped by the time budget"), "{subject}");
 }

@@ -1616,18 +1616,18 @@ fn a_markdown_file_without_the_studys_markers_is_refused_before_any_run() {
     assert!(!dir.join("s.jsonl").exists(), "nothing ran");
 }
 
-#[test]
-fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
-    // The study the tables were written by (`hexa study examples/studies/baselines.toml
-    // --markdown docs/baselines.md`), run again into a copy of the page: the copy is the page.
+/// Runs `study` (a file of examples/studies/) with `--markdown` into a copy of the page `docs`
+/// and holds the copy to the page: the page's tables between `marker` and the rest are what the
+/// study writes, so its figures cannot go stale.
+fn assert_the_page_is_the_study_rerun(study: &str, docs: &str, marker: &str) {
     let dir = tempfile::tempdir().unwrap();
-    let page = dir.path().join("baselines.md");
-    let docs = crate::at("docs/baselines.md");
+    let docs = crate::at(docs);
+    let page = dir.path().join(docs.file_name().unwrap());
     std::fs::copy(&docs, &page).unwrap();
-    let out = dir.path().join("baselines.jsonl");
+    let out = dir.path().join("rows.jsonl");
     let (code, _, err) = crate::cli::run(&[
         "study",
-        "examples/studies/baselines.toml",
+        study,
         "--out",
         out.to_str().unwrap(),
         "--markdown",
@@ -1636,79 +1636,43 @@ fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
     ]);
     assert_eq!(code, 0, "{err}");
     let written = std::fs::read_to_string(&page).unwrap();
-    assert!(
-        written.contains("<!-- study baselines summary -->"),
-        "{written}"
-    );
+    assert!(written.contains(marker), "{written}");
     assert_eq!(
         written,
         std::fs::read_to_string(&docs).unwrap(),
-        "docs/baselines.md's tables are not the study's: rerun the command above"
+        "{}'s tables are not the study's: rerun `hexa study {study} --markdown` into it",
+        docs.display()
+    );
+}
+
+#[test]
+fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
+    assert_the_page_is_the_study_rerun(
+        "examples/studies/baselines.toml",
+        "docs/baselines.md",
+        "<!-- study baselines summary -->",
     );
 }
 
 #[test]
 fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
-    // The small study of docs/reactive.md (`hexa study examples/studies/reactive_robustness.toml
-    // --markdown docs/reactive.md`: automata/tangent.ha on ten worlds, each also moved and
-    // turned), run again into a copy of the page: the copy is the page. The full comparison's
-    // tables (`reactive`, 2,400 runs) are left as they are by this study.
-    let dir = tempfile::tempdir().unwrap();
-    let page = dir.path().join("reactive.md");
-    let docs = crate::at("docs/reactive.md");
-    std::fs::copy(&docs, &page).unwrap();
-    let out = dir.path().join("reactive_robustness.jsonl");
-    let (code, _, err) = crate::cli::run(&[
-        "study",
+    // The small study of docs/reactive.md (automata/tangent.ha on ten worlds, each also moved
+    // and turned). The full comparison's tables (`reactive`, 1,800 runs) are left as they are
+    // by this study.
+    assert_the_page_is_the_study_rerun(
         "examples/studies/reactive_robustness.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--markdown",
-        page.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let written = std::fs::read_to_string(&page).unwrap();
-    assert!(
-        written.contains("<!-- study reactive_robustness robustness -->"),
-        "{written}"
-    );
-    assert_eq!(
-        written,
-        std::fs::read_to_string(&docs).unwrap(),
-        "docs/reactive.md's tables are not the study's: rerun the command above"
+        "docs/reactive.md",
+        "<!-- study reactive_robustness robustness -->",
     );
 }
 
 #[test]
 fn the_anchor_tables_of_docs_studies_are_the_anchor_study_rerun() {
-    // `hexa study examples/studies/anchor.toml --markdown docs/studies.md` (the replanner,
-    // automata/memory.ha, the paper's automaton and Bug2 on 10 mazes and 10 rooms, 80 runs) run
-    // again into a copy of the page: the copy is the page, so the anchor's figures cannot go
-    // stale.
-    let dir = tempfile::tempdir().unwrap();
-    let page = dir.path().join("studies.md");
-    let docs = crate::at("docs/studies.md");
-    std::fs::copy(&docs, &page).unwrap();
-    let out = dir.path().join("anchor.jsonl");
-    let (code, _, err) = crate::cli::run(&[
-        "study",
+    // The replanner, automata/memory.ha, the paper's automaton and Bug2 on 10 mazes and 10
+    // rooms: 80 runs.
+    assert_the_page_is_the_study_rerun(
         "examples/studies/anchor.toml",
-        "--out",
-        out.to_str().unwrap(),
-        "--markdown",
-        page.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let written = std::fs::read_to_string(&page).unwrap();
-    assert!(
-        written.contains("<!-- study anchor summary -->"),
-        "{written}"
-    );
-    assert_eq!(
-        written,
-        std::fs::read_to_string(&docs).unwrap(),
-        "docs/studies.md's anchor tables are not the study's: rerun the command above"
+        "docs/studies.md",
+        "<!-- study anchor summary -->",
     );
 }
