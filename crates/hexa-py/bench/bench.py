@@ -73,7 +73,11 @@ def trace_cost(reps, until_s):
         columns = [t[n] for n in t.keys()]
         full.append((cpu_self() - c, time.perf_counter() - w))
     steps = r.summary["steps"]
-    return steps, len(columns), [med(full, i) for i in (0, 1)], [med(bare, i) for i in (0, 1)]
+    # The cost is the median of each pair's difference: a pair's two runs are next to each
+    # other in time, so a change in the machine's load moves both.
+    cost = [statistics.median(f[i] - b[i] for f, b in zip(full, bare)) for i in (0, 1)]
+    sides = [med(full, i) for i in (0, 1)], [med(bare, i) for i in (0, 1)]
+    return (steps, len(columns)) + sides + (cost,)
 
 
 STUDY = """name = "bench"
@@ -115,7 +119,7 @@ def study_cost(reps, binary, runs):
 def table(study, trace):
     """The README's table of the two cases' medians."""
     runs, (pc, pw), (cc, cw) = study
-    steps, cols, (fc, fw), (bc, bw) = trace
+    steps, cols, (fc, fw), (bc, bw), (dc, dw) = trace
     rows = [
         HEADER,
         ["---", "---", "---:", "---:", "---:", "---:", "---:", "---"],
@@ -136,7 +140,7 @@ def table(study, trace):
             "{:.3f}".format(fw),
             "{:.3f}".format(bc),
             "{:.3f}".format(bw),
-            "CPU +{:.1f} ms, wall +{:.1f} ms".format((fc - bc) * 1e3, (fw - bw) * 1e3),
+            "CPU +{:.1f} ms, wall +{:.1f} ms".format(dc * 1e3, dw * 1e3),
             "under 50 ms of CPU",
         ],
     ]
@@ -164,7 +168,7 @@ def main():
     runs, until_s, reps = (10, 0.3, 1) if args.small else (200, 60.0, args.reps)
     study = study_cost(reps, args.hexa, runs)
     trace = trace_cost(reps, until_s)
-    text = "{}\n\nMedians of {} alternate runs of each side.".format(
+    text = "{}\n\nMedians of {} alternate runs of each side; the trace's cost is the median of\nthe differences within each pair.".format(
         table((runs,) + tuple(study), trace), reps
     )
     print(text)

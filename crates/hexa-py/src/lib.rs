@@ -2,9 +2,10 @@
 //! in `python/hexa/`): an automaton loaded from text, its check, its run with the trace as
 //! column buffers, worlds and studies, all through the facade `hexa`. Records go to Python as
 //! the JSON lines `hexa` writes (`diag::json::line`), so a summary, a finding or a study's row
-//! is the CLI's own value; the trace's columns go as bytes of `f64`s, which NumPy reads without
-//! a Python object per value. The GIL is released while Rust works.
+//! is the CLI's own value; the trace's columns go as `column::Column`s, which NumPy reads in
+//! place, without a copy or a Python object per value. The GIL is released while Rust works.
 
+mod column;
 mod errors;
 mod plant;
 mod run;
@@ -269,6 +270,7 @@ fn _hexa(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<Automaton>()?;
     m.add_class::<run::Run>()?;
+    m.add_class::<column::Column>()?;
     m.add_function(wrap_pyfunction!(loads, m)?)?;
     m.add_function(wrap_pyfunction!(read_input, m)?)?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;

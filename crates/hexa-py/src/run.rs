@@ -1,7 +1,8 @@
 //! `Automaton.run`: the run `hexa run` makes — the same configuration (`config::Config::resolve`
 //! with the caller's settings), the same plant, executor and observers — with the trace
 //! gathered by column instead of written as text: `exec::trace::Capture` takes each row, as it
-//! does for `--out`, into a block, and full blocks are turned into one `Vec<f64>` per column,
+//! does for `--out`, into a block, and full blocks are turned into one `Vec<f64>` per column
+//! (a `column::Column` each, which NumPy reads in place),
 //! the behaviour a code per row with the names by code (a sliding pair is `a|b`, as in the
 //! CSV), and the names of `record=` after the variables, as `--record` writes them. A closed
 //! automaton's drawings are `hexa::closed`'s, a robot run's `sim::stats`'. While it runs the
@@ -9,6 +10,7 @@
 //! handlers, and a `KeyboardInterrupt` (or any error they raise) ends the run after that step
 //! and is raised.
 
+use crate::column::Column;
 use crate::errors::{self, config_error, fail, Kind};
 use crate::Automaton;
 use hexa::closed::VariableTracks;
@@ -21,25 +23,27 @@ use hexa::report::{Findings, Phases, RunEvent, RunReport, Timing};
 use hexa::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa::{compile, CompileOptions, Model};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyList};
+
+/// A row's mode: the behaviour, and the other one of a sliding pair.
+type Mode = (BehaviourId, Option<BehaviourId>);
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// Steps between two looks at Python's signals (a look takes the GIL: well under a
 /// microsecond when no other thread holds it, against a step's few microseconds).
 const SIGNAL_STEPS: u64 = 1024;
-/// Rows per block taken from the run before they go into the columns.
-const BLOCK_ROWS: usize = 4096;
+/// Rows per block taken from the run before they go into the columns: small enough that a
+/// block (about 100 KiB of a robot run) stays in cache while it is read by column.
+const BLOCK_ROWS: usize = 256;
 
 /// A run: its summary, its trace by column, its events and its drawings.
 #[pyclass(module = "hexa._hexa", frozen)]
 pub struct Run {
     summary: String,
     names: Vec<String>,
-    t_s: Vec<f64>,
-    codes: Vec<u32>,
+    /// `t_s`, the behaviour codes, then the value columns, in `names`' order.
+    columns: Vec<Py<Column>>,
     modes: Vec<String>,
-    columns: Vec<Vec<f64>>,
     events: Vec<String>,
     paths_svg: Option<String>,
     series_svg: Option<String>,
@@ -47,16 +51,6 @@ pub struct Run {
     /// The first recorded name with no finite value at a row, and the row's time, as a
     /// warning's text.
     undefined: Option<String>,
-}
-
-/// The values as a Python `bytes` of native-endian `f64`s, written into it in one pass.
-fn bytes_of<'py>(py: Python<'py>, values: &[f64]) -> PyResult<Bound<'py, PyBytes>> {
-    PyBytes::new_with(py, std::mem::size_of_val(values), |bytes| {
-        for (b, x) in bytes.chunks_exact_mut(8).zip(values) {
-            b.copy_from_slice(&x.to_ne_bytes());
-        }
-        Ok(())
-    })
 }
 
 #[pymethods]
@@ -82,23 +76,10 @@ impl Run {
         self.modes.clone()
     }
 
-    /// The trace as buffers: `t_s` (f64 bytes), the behaviour codes (u32 bytes), and each
-    /// other column's f64 bytes, in `column_names`' order after `behaviour`.
-    fn buffers<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyBytes>, Bound<'py, PyBytes>, Bound<'py, PyList>)> {
-        let t = bytes_of(py, &self.t_s)?;
-        let codes = PyBytes::new_with(py, std::mem::size_of_val(&self.codes[..]), |bytes| {
-            for (b, c) in bytes.chunks_exact_mut(4).zip(&self.codes) {
-                b.copy_from_slice(&c.to_ne_bytes());
-            }
-            Ok(())
-        })?;
-        let cols = (self.columns.iter())
-            .map(|c| bytes_of(py, c))
-            .collect::<PyResult<Vec<_>>>()?;
-        Ok((t, codes, PyList::new(py, cols)?))
+    /// The trace's columns in `column_names`' order, each for `numpy.asarray`: `t_s`
+    /// (float64), the behaviour codes (uint32), the others (float64).
+    fn buffers(&self, py: Python<'_>) -> Vec<Py<Column>> {
+        self.columns.iter().map(|c| c.clone_ref(py)).collect()
     }
 
     /// The events as `hexa run --events` writes them (JSON lines): transitions, detector
@@ -146,7 +127,7 @@ pub struct Gather<'a, P> {
     capture: Capture,
     block: Rows,
     t_s: Vec<f64>,
-    modes: Vec<(BehaviourId, Option<BehaviourId>)>,
+    modes: Vec<Mode>,
     columns: Vec<Vec<f64>>,
     findings: Findings<'a>,
     sequence: Sequence,
@@ -560,16 +541,31 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
     Ok(Run {
         summary: hexa::diag::json::line(&report),
         names: gather.names,
-        t_s: gather.t_s,
-        codes: gather.codes,
+        columns: columns(py, gather.t_s, gather.codes, gather.columns)?,
         modes: gather.modes,
-        columns: gather.columns,
         events: gather.events,
         paths_svg: drawings.paths,
         series_svg: drawings.series,
         replay_html: drawings.replay,
         undefined,
     })
+}
+
+/// The columns of `Run::buffers`, as Python objects.
+fn columns(
+    py: Python<'_>,
+    t_s: Vec<f64>,
+    codes: Vec<u32>,
+    values: Vec<Vec<f64>>,
+) -> PyResult<Vec<Py<Column>>> {
+    let mut out = vec![
+        Py::new(py, Column::f64(t_s))?,
+        Py::new(py, Column::u32(codes))?,
+    ];
+    for v in values {
+        out.push(Py::new(py, Column::f64(v))?);
+    }
+    Ok(out)
 }
 
 /// What a run's observer leaves, without its borrows.
@@ -695,10 +691,8 @@ pub fn run_plant<P: Plant + Columns<P::State>>(
     Ok(Run {
         summary: hexa::diag::json::line(&report),
         names: g.names,
-        t_s: g.t_s,
-        codes: g.codes,
+        columns: columns(py, g.t_s, g.codes, g.columns)?,
         modes: g.modes,
-        columns: g.columns,
         events: g.events,
         paths_svg: None,
         series_svg: None,

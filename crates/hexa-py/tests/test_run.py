@@ -70,6 +70,32 @@ def test_the_trace_is_numpy_arrays(sim1):
     assert t["cog_x_m"].shape == t["t_s"].shape
 
 
+def test_a_trace_column_is_a_read_only_view_that_outlives_its_run(root):
+    import gc
+
+    run = hexa.load(root / "automata" / "navigation.ha").run(until=2.0)
+    t = run.trace
+    x, codes = t["cog_x_m"], t["behaviour"]
+    # A view of the run's memory (NumPy's array interface), not a copy of it.
+    assert x.base is not None and not x.flags.owndata
+    assert not x.flags.writeable and not codes.flags.writeable
+    with pytest.raises(ValueError):
+        x[0] = 1.0
+    expected, expected_codes = x.copy(), codes.copy()
+    del run, t
+    gc.collect()
+    # Memory freed too early would be reused by these.
+    junk = [np.full(len(expected), 7.0) for _ in range(200)]
+    assert np.array_equal(bits(x), bits(expected)) and np.array_equal(codes, expected_codes)
+    assert len(junk) == 200
+
+
+def test_a_run_without_its_trace_has_empty_columns(root):
+    t = hexa.load(root / "automata" / "navigation.ha").run(until=0.5, trace=False).trace
+    assert len(t) == 0 and t["t_s"].dtype == np.float64 and t["behaviour"].dtype == np.uint32
+    assert all(t[n].shape == (0,) for n in t.keys())
+
+
 TIMING = ("wall_s", "cpu_s", "steps_per_s", "phases")
 
 

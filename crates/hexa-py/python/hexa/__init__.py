@@ -198,19 +198,17 @@ class Trace:
     """A run's trace by column: `t_s`, `behaviour` (integer codes, names in
     `behaviour_names`), the plant's columns (`cog_x_m`, …), the variables and the names the run
     recorded (`record=`: a vec2 `p` as `p.x`, `p.y`, a guard as 0 or 1), each a NumPy array
-    (read-only: a view of the buffer the run filled)."""
+    (read-only: a view of the memory the run filled, kept while any view of it lives)."""
 
     def __init__(self, raw: Any):
         import numpy as np
 
-        t, codes, cols = raw.buffers()
         names = raw.column_names
         self.names: List[str] = list(names)
         self.behaviour_names: List[str] = list(raw.behaviour_names)
-        self.columns: Dict[str, Any] = {"t_s": np.frombuffer(t, dtype=np.float64)}
-        self.columns["behaviour"] = np.frombuffer(codes, dtype=np.uint32)
-        for name, buf in zip(names[2:], cols):
-            self.columns[name] = np.frombuffer(buf, dtype=np.float64)
+        self.columns: Dict[str, Any] = {
+            name: np.asarray(column) for name, column in zip(names, raw.buffers())
+        }
 
     def __getitem__(self, name: str):
         return self.columns[name]
