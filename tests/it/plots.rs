@@ -805,6 +805,44 @@ fn the_replay_page_runs_in_a_browser() {
     assert!(std::fs::metadata(crate::at(&shot)).unwrap().len() > 10_000);
 }
 
+/// Every robot automaton of `automata/` on simulation I: its page passes its self-test in a
+/// browser, which among the rest checks that each guard on the graph is drawn inside the box it
+/// was placed in (the boxes are apart by construction, `replay::graph_layout`) and covers no
+/// behaviour's name, and that each value axis has more than one round tick.
+#[test]
+fn the_replay_page_of_every_robot_automaton_passes_its_self_test() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let mut seen = 0;
+    for entry in std::fs::read_dir(crate::at(Path::new("automata"))).unwrap() {
+        let path = entry.unwrap().path();
+        let src = std::fs::read_to_string(&path).unwrap();
+        // The closed automata (no robot ports) have no replay page.
+        if path.extension().is_none_or(|e| e != "ha") || !src.contains("robot.") {
+            continue;
+        }
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let page = dir.join(format!("{name}.html"));
+        exits(
+            &[
+                "run",
+                path.to_str().unwrap(),
+                "--quiet",
+                "--html",
+                page.to_str().unwrap(),
+            ],
+            0,
+        );
+        let status = page_status(dir, &format!("file://{}#selftest", page.display()));
+        assert!(status.starts_with("selftest ok"), "{name}: {status}");
+        seen += 1;
+    }
+    assert!(seen >= 8, "{seen} robot automata");
+}
+
 /// The page's DOM once Chromium has loaded `url` (its scripts run for up to 5 s of virtual time).
 fn page_dom(dir: &Path, url: &str) -> String {
     let out = chromium(&dir.join("profile"))

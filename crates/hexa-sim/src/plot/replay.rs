@@ -124,11 +124,171 @@ struct Data<'a> {
     /// columns (null for no value).
     frames: Vec<Vec<Option<f64>>>,
     view: [f64; 4],
+    /// Where the graph's nodes, edges and guards are drawn.
+    graph: Graph,
     /// The graph's edges' guards, and each edge of the file as text.
     edge_guards: &'a [String],
     edge_texts: &'a [String],
     sensor_m: f64,
     signal_names: &'a [String],
+}
+
+/// The graph's box on the page, px.
+const GRAPH_W: f64 = 420.0;
+const GRAPH_H: f64 = 320.0;
+/// A node's radius, and the font sizes of its name and of a guard, px.
+const NODE_R: f64 = 26.0;
+const NODE_PX: f64 = 11.0;
+const GUARD_PX: f64 = 8.0;
+/// The longest guard text drawn on an edge, in characters; a longer one is cut with `…` (the
+/// whole text is its tooltip, and the key's when it goes there).
+const GUARD_CHARS: usize = 22;
+
+/// The automaton's graph as the page draws it, px in its box: the behaviours on a circle, each
+/// edge a curve (a loop for a self edge), and each edge's guard placed by `labels::place` clear
+/// of the nodes, their names and the other guards; a guard with no room is a number on its
+/// edge and its text goes to the key under the graph.
+#[derive(Debug, Serialize)]
+struct Graph {
+    nodes: Vec<[f64; 2]>,
+    node_r: f64,
+    /// Where each node's name is drawn (its baseline's middle), and the guards' font size, px.
+    names: Vec<[f64; 2]>,
+    guard_px: f64,
+    edges: Vec<GraphEdge>,
+    /// The guards shown as numbers: the number and the guard.
+    key: Vec<(usize, String)>,
+}
+
+#[derive(Debug, Serialize)]
+struct GraphEdge {
+    /// The SVG path.
+    path: String,
+    /// The guard's box (x, y, width, height) and what it shows: the guard, or its number.
+    label: [f64; 4],
+    shown: String,
+    /// The point on the edge a label set off from it points at.
+    leader: Option<[f64; 2]>,
+}
+
+fn graph_layout(page: &ReplayPage) -> Graph {
+    use super::labels::{self, Label, LabelBox};
+    let n = page.behaviours.len();
+    let (cx, cy) = (GRAPH_W / 2.0, GRAPH_H / 2.0);
+    // An ellipse as wide as the box allows: room for the names at the sides and under.
+    let (rx, ry) = if n > 1 { (155.0, 115.0) } else { (0.0, 0.0) };
+    let nodes: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let a = -std::f64::consts::FRAC_PI_2
+                + 2.0 * std::f64::consts::PI * i as f64 / n.max(1) as f64;
+            [round(cx + rx * a.cos(), 2), round(cy + ry * a.sin(), 2)]
+        })
+        .collect();
+    // The nodes and their names (drawn centred under each) are what no guard may cover.
+    let mut markers: Vec<LabelBox> = Vec::new();
+    let mut names = Vec::with_capacity(n);
+    for (i, name) in page.behaviours.iter().enumerate() {
+        let [x, y] = nodes[i];
+        markers.push(LabelBox::around([x, y], NODE_R));
+        let shown = if i == page.initial {
+            format!("{name} (initial)")
+        } else {
+            name.clone()
+        };
+        let [w, h] = labels::text_box_size(&shown, NODE_PX);
+        let baseline = y + NODE_R + 13.0;
+        names.push([x, baseline]);
+        markers.push(LabelBox {
+            x: x - w / 2.0,
+            y: baseline - 0.95 * NODE_PX,
+            w,
+            h,
+        });
+    }
+    let mut paths = Vec::with_capacity(page.edges.len());
+    let mut wanted = Vec::with_capacity(page.edges.len());
+    for (k, &(a, b)) in page.edges.iter().enumerate() {
+        let at = |i: usize| nodes.get(i).copied().unwrap_or([cx, cy]);
+        let ([x0, y0], [x1, y1]) = (at(a), at(b));
+        let (path, anchor) = if a == b {
+            let top = y0 - NODE_R;
+            (
+                format!(
+                    "M{} {} C{} {} {} {} {} {}",
+                    x0 - 10.0,
+                    top + 2.0,
+                    x0 - 30.0,
+                    top - 40.0,
+                    x0 + 30.0,
+                    top - 40.0,
+                    x0 + 10.0,
+                    top + 2.0
+                ),
+                [x0, top - 30.0],
+            )
+        } else {
+            let len = (x1 - x0).hypot(y1 - y0).max(1e-9);
+            let (ux, uy) = ((x1 - x0) / len, (y1 - y0) / len);
+            // Each direction bends to its own side, so that a -> b and b -> a do not overlap.
+            let (mx, my) = ((x0 + x1) / 2.0 - uy * 18.0, (y0 + y1) / 2.0 + ux * 18.0);
+            (
+                format!(
+                    "M{} {} Q{} {} {} {}",
+                    round(x0 + ux * NODE_R, 2),
+                    round(y0 + uy * NODE_R, 2),
+                    round(mx, 2),
+                    round(my, 2),
+                    round(x1 - ux * NODE_R, 2),
+                    round(y1 - uy * NODE_R, 2)
+                ),
+                // The curve's middle.
+                [(x0 + x1) / 4.0 + mx / 2.0, (y0 + y1) / 4.0 + my / 2.0],
+            )
+        };
+        let full = page.edge_guards.get(k).map_or("", String::as_str);
+        let text = if full.chars().count() > GUARD_CHARS {
+            let cut: String = full.chars().take(GUARD_CHARS - 1).collect();
+            format!("{cut}…")
+        } else {
+            full.to_string()
+        };
+        paths.push(path);
+        wanted.push(Label {
+            anchor,
+            text,
+            size: GUARD_PX,
+        });
+    }
+    let area = LabelBox {
+        x: 2.0,
+        y: 2.0,
+        w: GRAPH_W - 4.0,
+        h: GRAPH_H - 4.0,
+    };
+    let placed = labels::place(&wanted, &area, &markers);
+    let mut key = Vec::new();
+    let edges = (paths.into_iter().zip(placed).enumerate())
+        .map(|(k, (path, p))| {
+            if let Some(number) = p.key {
+                key.push((number, page.edge_guards.get(k).cloned().unwrap_or_default()));
+            }
+            let b = p.bbox;
+            GraphEdge {
+                path,
+                label: [round(b.x, 2), round(b.y, 2), round(b.w, 2), round(b.h, 2)],
+                shown: p.shown,
+                leader: p.leader.map(|a| [round(a[0], 2), round(a[1], 2)]),
+            }
+        })
+        .collect();
+    Graph {
+        nodes,
+        node_r: NODE_R,
+        names,
+        guard_px: GUARD_PX,
+        edges,
+        key,
+    }
 }
 
 /// A number rounded to `digits` decimals, for the page's JSON.
@@ -306,6 +466,7 @@ pub fn replay_html(page: &ReplayPage) -> String {
         path,
         frames,
         view: [lo[0], lo[1], hi[0], hi[1]],
+        graph: graph_layout(page),
         edge_guards: &page.edge_guards,
         edge_texts: &page.edge_texts,
         sensor_m: if page.sensor_range_m.is_finite() && page.sensor_range_m > 0.0 {
@@ -334,3 +495,114 @@ fn escape(s: &str) -> String {
 
 /// The page: markup, style and script; the data goes where `/*DATA*/` is.
 const PAGE: &str = include_str!("replay.html");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::labels::{text_box_size, LabelBox};
+
+    /// Eight behaviours, every one joined to every other both ways and to itself, with guards
+    /// long and short: more than the box can hold as text.
+    fn crowded() -> ReplayPage {
+        let n = 8;
+        let behaviours: Vec<String> = (0..n).map(|i| format!("behaviour_{i}")).collect();
+        let mut edges = Vec::new();
+        let mut edge_guards = Vec::new();
+        for a in 0..n {
+            for b in 0..n {
+                edges.push((a, b));
+                edge_guards.push(if (a + b) % 3 == 0 {
+                    format!("g{a}{b}")
+                } else {
+                    format!("on_boundary_{a} and clear_of_{b} and dwell > {}", a * b)
+                });
+            }
+        }
+        ReplayPage {
+            behaviours,
+            edges,
+            edge_guards,
+            initial: 2,
+            ..ReplayPage::default()
+        }
+    }
+
+    #[test]
+    fn the_graphs_guards_stay_apart_inside_its_box_and_off_the_nodes() {
+        let page = crowded();
+        let g = graph_layout(&page);
+        assert_eq!(g.edges.len(), page.edges.len());
+        let area = LabelBox {
+            x: 0.0,
+            y: 0.0,
+            w: GRAPH_W,
+            h: GRAPH_H,
+        };
+        let boxes: Vec<LabelBox> = (g.edges.iter())
+            .map(|e| LabelBox {
+                x: e.label[0],
+                y: e.label[1],
+                w: e.label[2],
+                h: e.label[3],
+            })
+            .collect();
+        // Rounding to 0.01 px may make two touching boxes share a sliver.
+        let shrunk = |b: &LabelBox| LabelBox {
+            x: b.x + 0.02,
+            y: b.y + 0.02,
+            w: b.w - 0.04,
+            h: b.h - 0.04,
+        };
+        for (k, b) in boxes.iter().enumerate() {
+            assert!(b.inside(&area), "guard {k}: {b:?}");
+            for (i, at) in g.nodes.iter().enumerate() {
+                let node = LabelBox::around(*at, NODE_R);
+                assert!(!shrunk(b).overlaps(&node), "guard {k} on node {i}");
+                let shown = match i == page.initial {
+                    true => format!("{} (initial)", page.behaviours[i]),
+                    false => page.behaviours[i].clone(),
+                };
+                let [w, h] = text_box_size(&shown, NODE_PX);
+                let name = LabelBox {
+                    x: g.names[i][0] - w / 2.0,
+                    y: g.names[i][1] - 0.95 * NODE_PX,
+                    w,
+                    h,
+                };
+                assert!(!shrunk(b).overlaps(&name), "guard {k} on the name of {i}");
+            }
+            for (j, c) in boxes.iter().enumerate().skip(k + 1) {
+                assert!(!shrunk(b).overlaps(c), "guards {k} and {j}: {b:?} {c:?}");
+            }
+        }
+        // What did not fit is a number whose guard, whole, is in the key.
+        assert!(!g.key.is_empty(), "a crowded graph keys some guards");
+        for (number, guard) in &g.key {
+            let k = (g.edges.iter())
+                .position(|e| e.shown == number.to_string())
+                .expect("the number is on an edge");
+            assert_eq!(guard, &page.edge_guards[k]);
+        }
+        // A guard shown as text is the guard, or its first characters and `…`.
+        for (e, full) in g.edges.iter().zip(&page.edge_guards) {
+            if e.shown.parse::<usize>().is_err() {
+                let cut = e.shown.trim_end_matches('…');
+                assert!(full.starts_with(cut) && cut.chars().count() < GUARD_CHARS + 1);
+            }
+        }
+    }
+
+    #[test]
+    fn a_graph_of_one_behaviour_or_none_is_laid_out() {
+        let mut page = crowded();
+        page.behaviours.truncate(1);
+        page.edges = vec![(0, 0)];
+        page.edge_guards = vec!["tick".into()];
+        page.initial = 0;
+        let g = graph_layout(&page);
+        assert_eq!(g.nodes, vec![[GRAPH_W / 2.0, GRAPH_H / 2.0]]);
+        assert_eq!(g.edges[0].shown, "tick");
+        let empty = graph_layout(&ReplayPage::default());
+        assert!(empty.nodes.is_empty() && empty.edges.is_empty());
+    }
+}
