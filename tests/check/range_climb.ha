@@ -5,7 +5,9 @@
 // ends in `c`).
 //
 // Expected: `range-broken` at the reset of n (witnessed); no `dead-edge`, no
-// `unreachable-behaviour`.
+// `unreachable-behaviour` (the guard n > 5 holds past the broken bound); `overlapping-edges`
+// of `a -> b` and `a -> c` witnessed there (x = 1 with n > 5, a point the run does not pass:
+// it takes `a -> c` as soon as it enters `a` with n = 6).
 automaton range_climb
 
 var x: real = 0 in [0, 1]

@@ -2028,21 +2028,25 @@ fn check_a_range_the_file_breaks_is_a_finding_and_no_proof_rests_on_it() {
         for d in &broken {
             assert_eq!(d.standing, Some(Standing::Witnessed), "{name}: {d:#?}");
         }
-        // The dead edge the run takes is no longer proved: its search stands on the ranges.
-        let dead = searches(&r, Code::DeadEdge);
+        // The dead edge the run takes is no longer proved, nor said to be on the ranges: its
+        // guard holds at a witness outside the broken range, so it is not dead.
         assert!(
-            dead.iter()
-                .any(|s| s.standing == Standing::Assumed && !s.sampled.is_empty()),
-            "{name}: {dead:#?}"
+            with_code(&r, Code::DeadEdge).is_empty(),
+            "{name}: {:#?}",
+            r.diagnostics
         );
+        let open = (r.searches.iter())
+            .filter(|s| matches!(s.standing, Standing::Assumed | Standing::Sampled))
+            .collect::<Vec<_>>();
+        assert!(open.is_empty(), "{name}: {open:#?}");
         // The run takes the edge into `c` and ends there.
         let (code, out, err) = hexa(&["run", &crate::at(&path).display().to_string()]);
         assert_eq!(code, 0, "{err}");
         assert!(out.contains("at rest in `c`"), "{name}: {out}");
-        // The account counts what is proved only if the ranges hold, and it is open.
+        // Every search is decided: none rests on the broken ranges.
         let (code, _, err) = hexa_check(&[&path, "--deny", "undecided"]);
-        assert_eq!(code, 1, "{err}");
-        assert!(err.contains("only if the declared ranges hold"), "{err}");
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains("every search decided"), "{err}");
     }
     // A range the file keeps: proved kept, and the proofs on it stand.
     let r = analyse("tests/check/range_kept.ha");

@@ -9,9 +9,10 @@
 //! checked with the exact machine; a range with no such point and no proof either is treated as
 //! broken too. The induction assumed the broken ranges as well, so the check runs again with
 //! them widened until no other range breaks. A broken range is assumed no more, so a witness
-//! may lie outside it, beyond the sample box (`Space::past_broken`: `y := x` where x's range
-//! is broken and y's is not). Where a reset's value or a rate is undefined the run stops
-//! there, so only its defined values need stay inside.
+//! may lie outside it, beyond the sample box (`y := x` where x's range is broken and y's is
+//! not), here and in every later analysis: a guard the run takes past a broken bound is
+//! witnessed there, not left resting on the range. Where a reset's value or a rate is
+//! undefined the run stops there, so only its defined values need stay inside.
 //!
 //! A broken range is no assumption: the rest of the analysis runs on a space whose domain for
 //! that slot is every finite number (`Space::with_broken`), its range still the sample box, so
@@ -393,9 +394,7 @@ pub fn analyse(
         return broken;
     }
     loop {
-        let sp = Space::with_broken(model, code, cx.options.horizon_s, &broken)
-            .with_stop(stop)
-            .past_broken();
+        let sp = Space::with_broken(model, code, cx.options.horizon_s, &broken).with_stop(stop);
         let mut done = true;
         let mut kept = Vec::new();
         for o in check(&sp, cx, rng, &broken) {

@@ -222,8 +222,6 @@ pub struct Space<'a> {
     pub boolean: Vec<bool>,
     /// Per state slot: a declared range the file can break, so not its domain (`ranges`).
     pub broken: Vec<bool>,
-    /// Whether witnesses are looked for outside the broken ranges too (`past_broken`).
-    past_broken: bool,
     /// Per state slot: a name for witnesses (`p.x`, `h`, `entry#1`, `dwell`).
     pub names: Vec<String>,
     /// The slots searched over (every state slot whose domain is not a point).
@@ -553,7 +551,6 @@ impl<'a> Space<'a> {
             sampled,
             boolean,
             broken: broken.to_vec(),
-            past_broken: false,
             names,
             free,
             state_len: n,
@@ -564,20 +561,6 @@ impl<'a> Space<'a> {
         };
         sp.split_box = sp.reduce(&sp.sampled);
         sp
-    }
-
-    /// The space whose witness searches beyond the sample box (`beyond_sample`,
-    /// `sample_widened`) widen the broken ranges' slots too. Elsewhere a point outside a range
-    /// the file can break is left to `ranges`; `ranges` itself assumes only the ranges not
-    /// broken, so a point outside a broken one is a witness there.
-    pub fn past_broken(mut self) -> Space<'a> {
-        self.past_broken = true;
-        self
-    }
-
-    /// Whether slot `s` is a broken range that witness searches stay inside.
-    fn stays_in(&self, s: usize) -> bool {
-        self.broken[s] && !self.past_broken
     }
 
     /// The space with searches stopped by `stop`.
@@ -919,13 +902,13 @@ impl<'a> Space<'a> {
     }
 
     /// A random point of the sample box widened by `scale` about its middle, within the domain,
-    /// in each slot whose domain is larger and is no broken declared range (but with
-    /// `past_broken`: `beyond_sample`'s slots): where a proof over the domain failed, witnesses may lie out there.
+    /// in each slot whose domain is larger (a broken declared range's among them): where a
+    /// proof over the domain failed, witnesses may lie out there.
     pub fn sample_widened(&self, rng: &mut Rng, scale: f64) -> Vec<f64> {
         let mut x = self.sample(rng);
         for (s, v) in x.iter_mut().enumerate() {
             let (b, d) = (self.sampled[s], self.base[s]);
-            if self.boolean[s] || self.stays_in(s) || b == d {
+            if self.boolean[s] || b == d {
                 continue;
             }
             let (c, half) = (0.5 * b.lo + 0.5 * b.hi, (0.5 * b.width()).max(1.0) * scale);
@@ -1365,9 +1348,9 @@ impl<'a> Space<'a> {
 
     /// A witness outside the sample box, where the proof over the whole domain did not finish:
     /// the witness search again on the sample box widened by `10^k` (k = 1, 2, 4, …, 256) in
-    /// each relevant slot whose domain is larger and is no broken declared range (a point
-    /// outside a range the file can break is left to `ranges`, whose space is `past_broken`), at most a quarter of the
-    /// budget each, the last pass (k = 512) over the whole domain. `None` when none finds one.
+    /// each relevant slot whose domain is larger (a declared range the file breaks is no
+    /// domain: a witness may lie outside it), at most a quarter of the budget each, the last
+    /// pass (k = 512) over the whole domain. `None` when none finds one.
     fn beyond_sample(
         &self,
         start: &[Interval],
@@ -1378,7 +1361,7 @@ impl<'a> Space<'a> {
         holds: &mut dyn FnMut(&[f64]) -> bool,
     ) -> Option<Vec<f64>> {
         let wide: Vec<usize> = (0..local.len())
-            .filter(|&s| relevant[s] && !self.stays_in(s) && local[s] != start[s])
+            .filter(|&s| relevant[s] && local[s] != start[s])
             .collect();
         if wide.is_empty() {
             return None;
