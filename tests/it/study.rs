@@ -1657,7 +1657,7 @@ fn the_tables_of_docs_baselines_are_the_baselines_study_rerun() {
 #[test]
 fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
     // The small study of docs/reactive.md (automata/tangent.ha on ten worlds, each also moved
-    // and turned). The full comparison's tables (`reactive`, 1,800 runs) are left as they are
+    // and turned). The full comparison's tables (`reactive`, 2,700 runs) are left as they are
     // by this study.
     assert_the_page_is_the_study_rerun(
         "examples/studies/reactive_robustness.toml",
