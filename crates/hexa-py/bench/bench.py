@@ -8,7 +8,8 @@ alternately in one process, medians. Build both in release first:
     python3 crates/hexa-py/bench/bench.py [--reps N] [--write]
 
 It prints the README's table (README "Python"); `--write` also puts it there, between the
-markers. `--small` runs a small case of each (a test compares its table's shape with the
+markers. `--against DIR` compares the trace's cost with another build's instead (DIR a copy
+of that build's installed `hexa` directory), the two alternately in one process. `--small` runs a small case of each (a test compares its table's shape with the
 README's).
 """
 
@@ -57,27 +58,64 @@ def med(xs, i):
     return statistics.median(x[i] for x in xs)
 
 
-def trace_cost(reps, until_s):
-    """Simulation I at dt = 0.3 ms (about 100,000 steps to its goal) with and without its trace
-    into NumPy (every column taken as an array)."""
-    nav = hexa.load(os.path.join(ROOT, "automata", "navigation.ha"))
+def trace_pair(module, until_s):
+    """One pair: simulation I at dt = 0.3 ms (about 100,000 steps to its goal) without its trace
+    and with it into NumPy (every column taken as an array), each (CPU s, wall s); and the run.
+    The caller keeps the run until the next pair's runs are done, as a notebook that runs a
+    cell again does (`r = nav.run(...)` frees the old run only once the new one is there)."""
+    nav = module.load(os.path.join(ROOT, "automata", "navigation.ha"))
     args = dict(dt=0.0003, until=until_s, events=False, plots=False)
+    w, c = time.perf_counter(), cpu_self()
+    nav.run(trace=False, **args)
+    bare = (cpu_self() - c, time.perf_counter() - w)
+    w, c = time.perf_counter(), cpu_self()
+    r = nav.run(trace=True, **args)
+    t = r.trace
+    columns = [t[n] for n in t.keys()]
+    full = (cpu_self() - c, time.perf_counter() - w)
+    return bare, full, r
+
+
+def trace_cost(reps, until_s):
     bare, full = [], []
     for _ in range(reps):
-        w, c = time.perf_counter(), cpu_self()
-        r = nav.run(trace=False, **args)
-        bare.append((cpu_self() - c, time.perf_counter() - w))
-        w, c = time.perf_counter(), cpu_self()
-        r = nav.run(trace=True, **args)
-        t = r.trace
-        columns = [t[n] for n in t.keys()]
-        full.append((cpu_self() - c, time.perf_counter() - w))
-    steps = r.summary["steps"]
+        b, f, r = trace_pair(hexa, until_s)
+        bare.append(b)
+        full.append(f)
+    steps, cols = r.summary["steps"], len(r.trace.keys())
     # The cost is the median of each pair's difference: a pair's two runs are next to each
     # other in time, so a change in the machine's load moves both.
     cost = [statistics.median(f[i] - b[i] for f, b in zip(full, bare)) for i in (0, 1)]
     sides = [med(full, i) for i in (0, 1)], [med(bare, i) for i in (0, 1)]
-    return (steps, len(columns)) + sides + (cost,)
+    return (steps, cols) + sides + (cost,)
+
+
+def against(reps, until_s, other):
+    """The trace's cost of the installed package and of another build's (`other`: a copy of
+    that build's installed `hexa` directory), their pairs alternating in one process, so that
+    the machine's changing speed moves both alike."""
+    import importlib
+    import shutil
+
+    d = tempfile.mkdtemp(prefix="hexa-against-")
+    shutil.copytree(other, os.path.join(d, "hexa_against"))
+    sys.path.insert(0, d)
+    builds = [("installed", hexa), (other, importlib.import_module("hexa_against"))]
+    costs = {name: [] for name, _ in builds}
+    kept = {}
+    for _ in range(reps):
+        for name, module in builds:
+            b, f, kept[name] = trace_pair(module, until_s)
+            costs[name].append(f[0] - b[0])
+    lines = []
+    for name, _ in builds:
+        c = sorted(costs[name])
+        lines.append(
+            "{}: the trace costs +{:.1f} ms of CPU (median of {} pairs; quartiles {:.1f} to {:.1f})".format(
+                name, 1e3 * statistics.median(c), reps, 1e3 * c[len(c) // 4], 1e3 * c[(3 * len(c)) // 4]
+            )
+        )
+    return "\n".join(lines)
 
 
 STUDY = """name = "bench"
@@ -164,13 +202,23 @@ def main():
     ap.add_argument("--hexa", default=os.path.join(ROOT, "target", "release", "hexa"))
     ap.add_argument("--small", action="store_true", help="10 runs and 1,000 steps, once")
     ap.add_argument("--write", action="store_true", help="put the table in README.md")
+    ap.add_argument(
+        "--against",
+        metavar="DIR",
+        help="compare the trace's cost with another build's package (a copy of its installed"
+        " hexa directory), alternately in this process; no table",
+    )
     args = ap.parse_args()
     runs, until_s, reps = (10, 0.3, 1) if args.small else (200, 60.0, args.reps)
+    if args.against:
+        print(against(reps, until_s, args.against))
+        return
     study = study_cost(reps, args.hexa, runs)
     trace = trace_cost(reps, until_s)
-    text = "{}\n\nMedians of {} alternate runs of each side; the trace's cost is the median of\nthe differences within each pair.".format(
-        table((runs,) + tuple(study), trace), reps
-    )
+    text = (
+        "{}\n\nMedians of {} alternate runs of each side; the trace's cost is the median of\n"
+        "the differences within each pair."
+    ).format(table((runs,) + tuple(study), trace), reps)
     print(text)
     if args.write and not args.small:
         write(text)
