@@ -174,9 +174,10 @@ struct GraphEdge {
 fn graph_layout(page: &ReplayPage) -> Graph {
     use super::labels::{self, Label, LabelBox};
     let n = page.behaviours.len();
-    let (cx, cy) = (GRAPH_W / 2.0, GRAPH_H / 2.0);
-    // An ellipse as wide as the box allows: room for the names at the sides and under.
-    let (rx, ry) = if n > 1 { (155.0, 115.0) } else { (0.0, 0.0) };
+    // An ellipse as wide as the box allows, its middle a little low: room for a self edge's
+    // loop above the top node and for the names under the nodes.
+    let (cx, cy) = (GRAPH_W / 2.0, GRAPH_H / 2.0 + 10.0);
+    let (rx, ry) = if n > 1 { (155.0, 100.0) } else { (0.0, 0.0) };
     let nodes: Vec<[f64; 2]> = (0..n)
         .map(|i| {
             let a = -std::f64::consts::FRAC_PI_2
@@ -197,7 +198,9 @@ fn graph_layout(page: &ReplayPage) -> Graph {
         };
         let [w, h] = labels::text_box_size(&shown, NODE_PX);
         let baseline = y + NODE_R + 13.0;
-        names.push([x, baseline]);
+        // Centred under the node, moved in where that would cross the box's side.
+        let x = x.clamp(w / 2.0 + 2.0, (GRAPH_W - w / 2.0 - 2.0).max(w / 2.0 + 2.0));
+        names.push([round(x, 2), baseline]);
         markers.push(LabelBox {
             x: x - w / 2.0,
             y: baseline - 0.95 * NODE_PX,
@@ -570,10 +573,16 @@ mod tests {
                     h,
                 };
                 assert!(!shrunk(b).overlaps(&name), "guard {k} on the name of {i}");
+                assert!(shrunk(&name).inside(&area), "the name of {i}: {name:?}");
             }
             for (j, c) in boxes.iter().enumerate().skip(k + 1) {
                 assert!(!shrunk(b).overlaps(c), "guards {k} and {j}: {b:?} {c:?}");
             }
+        }
+        // Every self edge's loop, the top node's too, lies inside the box (its top is 40 px
+        // above the node's).
+        for (i, at) in g.nodes.iter().enumerate() {
+            assert!(at[1] - NODE_R - 40.0 >= 0.0, "the loop of {i} at {at:?}");
         }
         // What did not fit is a number whose guard, whole, is in the key.
         assert!(!g.key.is_empty(), "a crowded graph keys some guards");
@@ -593,15 +602,21 @@ mod tests {
     }
 
     #[test]
-    fn a_graph_of_one_behaviour_or_none_is_laid_out() {
+    fn a_graph_of_one_behaviour_none_or_an_edge_to_no_behaviour_is_drawn_without_a_panic() {
         let mut page = crowded();
         page.behaviours.truncate(1);
         page.edges = vec![(0, 0)];
         page.edge_guards = vec!["tick".into()];
         page.initial = 0;
         let g = graph_layout(&page);
-        assert_eq!(g.nodes, vec![[GRAPH_W / 2.0, GRAPH_H / 2.0]]);
+        assert_eq!(g.nodes, vec![[GRAPH_W / 2.0, GRAPH_H / 2.0 + 10.0]]);
         assert_eq!(g.edges[0].shown, "tick");
+        // An edge naming a behaviour the page does not have, and one with no guard text.
+        page.edges = vec![(0, 5), (7, 0)];
+        page.edge_guards = vec!["far".into()];
+        let g = graph_layout(&page);
+        assert_eq!(g.edges.len(), 2);
+        assert_eq!(g.edges[1].shown, "");
         let empty = graph_layout(&ReplayPage::default());
         assert!(empty.nodes.is_empty() && empty.edges.is_empty());
     }
