@@ -5,8 +5,7 @@
 // for x at t = 1 s).
 //
 // Expected: `range-broken` at the reset (witnessed: x set to 3); no `dead-edge`, no
-// `unreachable-behaviour`; the dead-edge search of `b -> c` proved only if the declared ranges
-// hold.
+// `unreachable-behaviour`: the guard of `b -> c` holds past the broken range (x > 2).
 automaton range_reset_const
 
 var x: real = 0 in [0, 1]

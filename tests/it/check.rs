@@ -285,7 +285,7 @@ const CORPUS: &[(&str, &[Code], &[Code])] = &[
     ),
     (
         "range_climb",
-        &[Code::RangeBroken],
+        &[Code::RangeBroken, Code::OverlappingEdges],
         &[Code::DeadEdge, Code::UnreachableBehaviour],
     ),
     (
@@ -2028,8 +2028,8 @@ fn check_a_range_the_file_breaks_is_a_finding_and_no_proof_rests_on_it() {
         for d in &broken {
             assert_eq!(d.standing, Some(Standing::Witnessed), "{name}: {d:#?}");
         }
-        // The dead edge the run takes is no longer proved, nor said to be on the ranges: its
-        // guard holds at a witness outside the broken range, so it is not dead.
+        // The edge the run takes is not dead, nor said to be dead on the ranges: its guard
+        // holds at a witness outside the broken range.
         assert!(
             with_code(&r, Code::DeadEdge).is_empty(),
             "{name}: {:#?}",

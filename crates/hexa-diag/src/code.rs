@@ -406,7 +406,7 @@ flow domain (no edge of it holds there), where the flow points out; the initial 
 too. A point found is the finding, witnessed with the exact machine (whether a run reaches it is
 not established); a range proved kept is used as before. A range the file can break, or that is
 not proved kept, is no assumption: proofs then cover every finite value of the variable (its
-range is still where witnesses are sampled), and a proof that holds only with the range stands
+range is where witnesses are sampled first; a witness may lie past it), and a proof that holds only with the range stands
 as \"proved only if the declared ranges hold\" (`proved-if-the-declared-ranges-hold`), which
 `--deny undecided` counts as open. An input's range is the plant's promise, which the automaton
 cannot break: it is used as declared, and a run reports a sensed value outside it.

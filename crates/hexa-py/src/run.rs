@@ -23,17 +23,17 @@ use hexa::report::{Findings, Phases, RunEvent, RunReport, Timing};
 use hexa::sim::stats::{ReplayTracks, StatsObserver, TrackParts, Tracks};
 use hexa::{compile, CompileOptions, Model};
 use pyo3::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// A row's mode: the behaviour, and the other one of a sliding pair.
 type Mode = (BehaviourId, Option<BehaviourId>);
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
 
 /// Steps between two looks at Python's signals (a look takes the GIL: well under a
 /// microsecond when no other thread holds it, against a step's few microseconds).
 const SIGNAL_STEPS: u64 = 1024;
-/// Rows per block taken from the run before they go into the columns: small enough that a
-/// block (about 100 KiB of a robot run) stays in cache while it is read by column.
+/// Rows per block taken from the run before they go into the columns: few enough that a block
+/// stays in cache while it is read by column.
 const BLOCK_ROWS: usize = 256;
 
 /// A run: its summary, its trace by column, its events and its drawings.
