@@ -264,7 +264,14 @@ pub fn with_signals<R: Send>(
     let mut signal = None;
     let result = py.detach(|| {
         std::thread::scope(|s| {
-            let worker = s.spawn(f);
+            // The worker wakes this thread when it is done: else the result waits for the next
+            // look at the signals, up to 50 ms of wall time on every call.
+            let waiter = std::thread::current();
+            let worker = s.spawn(move || {
+                let r = f();
+                waiter.unpark();
+                r
+            });
             while !worker.is_finished() {
                 std::thread::park_timeout(Duration::from_millis(50));
                 if signal.is_none() {
