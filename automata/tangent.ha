@@ -40,7 +40,7 @@ param tie         = 0.05  // two ways round that differ by less are a tie, m
 param rise        = 0.1   // skirting turns into following when the way via the end grows by this, m
 param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
-param lap         = 200   // following this long, nearer the goal, starts a new episode, s
+param lap         = 400   // following this long, nearer the goal, starts a new episode, s
 param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0 and closer > 0 and tie >= 0, "speeds, distances and gains are positive"
