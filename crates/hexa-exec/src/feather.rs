@@ -67,7 +67,10 @@ impl Feather {
     pub fn new(model: &Model, plant_names: Vec<String>) -> Feather {
         let names = crate::trace::header(model, plant_names);
         Feather {
-            columns: vec![Vec::with_capacity(BATCH_ROWS); names.len() - 2],
+            // Each made anew: a clone (as `vec![v; n]` makes) has no spare capacity.
+            columns: (2..names.len())
+                .map(|_| Vec::with_capacity(BATCH_ROWS))
+                .collect(),
             names,
             behaviours: model.behaviours.iter().map(|b| b.name.clone()).collect(),
             t_s: Vec::with_capacity(BATCH_ROWS),
@@ -591,8 +594,12 @@ mod tests {
         .model
         .unwrap();
         let plant: Vec<String> = (0..2).map(|i| format!("c{i}")).collect();
-        let mut feather = Feather::new(&model, plant);
-        assert_eq!(feather.header().len(), 2 + 6);
+        let mut feather = Feather::new(&model, plant).recording(vec!["r".to_string()]);
+        assert_eq!(feather.header().len(), 2 + 7);
+        // A batch's columns are made whole at once: none grows while the first batch fills.
+        for column in &feather.columns {
+            assert!(column.capacity() >= BATCH_ROWS, "{}", column.capacity());
+        }
         let total = 2 * BATCH_ROWS + 300;
         let value = |k: usize, c: usize| match c {
             0 => -0.0,
@@ -607,9 +614,9 @@ mod tests {
         let mut out = Vec::new();
         let mut k = 0;
         while k < total {
-            let mut rows = Rows::for_test(6, 100);
+            let mut rows = Rows::for_test(7, 100);
             for _ in 0..100.min(total - k) {
-                let values: Vec<f64> = (0..6).map(|c| value(k, c)).collect();
+                let values: Vec<f64> = (0..7).map(|c| value(k, c)).collect();
                 rows.push_for_test(k as f64 * 0.01, mode(k), &values);
                 k += 1;
             }
