@@ -9,10 +9,6 @@
 //   once per episode and with a margin: where the two ways differ by less than `tie` the
 //   counter-clockwise way (the right end, the obstacle on the left) is taken, a rule that does
 //   not depend on the last bits of the two lengths, and is the same in a world moved and turned.
-//   A tie waits, heading on toward the goal, until the two ends are `spread` apart or the
-//   boundary is `near`: when a boundary comes into range its two ends are one point, and the
-//   tie rule then chose blind (in a generated rooms world it sent the robot away from a door
-//   0.3 m off, 12 times the optimal way).
 // - Skirt: head for the chosen end, passing it at the following distance (the tangent from p to
 //   the circle of radius d_o round it), until the way is free again or the robot comes close
 //   to the obstacle.
@@ -45,8 +41,6 @@ param rise        = 0.1   // skirting turns into following when the way via the 
 param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
 param lap         = 400   // following this long, nearer the goal, starts a new episode, s
-param spread      = 0.2   // a tie waits until the two ends are this far apart, m
-param near        = 0.25  // or until the boundary is this near, m
 param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0 and closer > 0 and tie >= 0, "speeds, distances and gains are positive"
@@ -112,9 +106,6 @@ guard strayed  = gained < -leash
 // has grown since skirting began: the boundary leads away from the goal (TangentBug's local
 // minimum).
 guard receding = via > via0 + rise
-// The way round is chosen where the two ways differ by `tie`, the ends are `spread` apart or
-// the boundary is `near`.
-guard decided = abs(via_left - via_right) >= tie or dist(left, right) >= spread or rho < near
 
 behaviour to_goal { velocity = u_ga }
 behaviour skirt   { velocity = u_skirt }
@@ -125,9 +116,11 @@ initial to_goal
 
 any -> arrived when at_goal
 // A new episode where the last one made progress (the first always): the way round is chosen.
-to_goal -> skirt when blocked and progress and decided do side := choice, flipped := 0, hit_d := norm(e_ga), via0 := if choice > 0 then via_left else via_right
-// Blocked again before the episode made progress: it goes on as boundary following.
-to_goal -> follow when blocked and not progress
+to_goal -> skirt when blocked and progress do side := choice, flipped := 0, hit_d := norm(e_ga), via0 := if choice > 0 then via_left else via_right
+// Blocked again before the episode made progress: it goes on as boundary following (the second
+// edge is the first one's otherwise, so they overlap on purpose).
+allow overlapping-edges
+    to_goal -> follow when blocked
 // Following comes first where the way has grown, also where it is free.
 allow overlapping-edges
     skirt -> follow when close or receding
