@@ -11,7 +11,9 @@
 //   not depend on the last bits of the two lengths, and is the same in a world moved and turned.
 // - Skirt: head for the chosen end, passing it at the following distance (the tangent from p to
 //   the circle of radius d_o round it), until the way is free again or the robot comes close
-//   to the obstacle.
+//   to the obstacle, for at most `skirt_max`: an end the sensor reports can jump between two
+//   points as the robot moves, and heading for each in turn held the robot in place, its
+//   command reversed at every step (a random map with 20 % of its 0.5 m cells blocked).
 // - Follow the boundary with that hand, at d_o, when the way via the chosen end grows by `rise`
 //   (the boundary leads away from the goal: TangentBug's local minimum) or the robot comes
 //   within d_o − delta_hit of it, until the way to the goal is free and the robot is nearer the
@@ -41,6 +43,7 @@ param rise        = 0.1   // skirting turns into following when the way via the 
 param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
 param lap         = 400   // following this long, nearer the goal, starts a new episode, s
+param skirt_max   = 60    // skirting that lasts this long turns into following, s
 param arrive      = 0.01  // stop radius, m
 
 require v0 > 0 and d_slow > 0 and gain >= 0 and closer > 0 and tie >= 0, "speeds, distances and gains are positive"
@@ -121,9 +124,10 @@ to_goal -> skirt when blocked and progress do side := choice, flipped := 0, hit_
 // edge is the first one's otherwise, so they overlap on purpose).
 allow overlapping-edges
     to_goal -> follow when blocked
-// Following comes first where the way has grown, also where it is free.
+// Following comes first where the way has grown or skirting has gone on too long, also where
+// the way is free.
 allow overlapping-edges
-    skirt -> follow when close or receding
+    skirt -> follow when close or receding or dwell >= skirt_max
 skirt  -> to_goal when way_free and dwell >= settle
 follow -> to_goal when way_free and progress and dwell >= settle
 follow -> follow  when flipped < 0.5 and strayed do side := -side, flipped := 1

@@ -75,3 +75,53 @@ fn a_wall_across_the_way_blocks_it_and_its_visible_ends_are_the_tangents() {
     ));
     assert_eq!(v[1], Some(Value::Bool(true)));
 }
+
+/// tangent.ha on a random map (20 % of its 0.5 m cells blocked, written for this test): at
+/// about t = 80 s the right end the sensor reports jumps between two points at every step, and
+/// skirting toward each in turn holds the robot in place, its command reversed at every step.
+/// Skirting that lasts `skirt_max` turns into following, and the robot arrives (in 419 s);
+/// without that bound the run is still there at 600 s.
+#[test]
+fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("random20.toml");
+    let world = world.to_str().unwrap();
+    let (code, _, err) = crate::cli::run(&[
+        "world",
+        "--import",
+        "tests/data/maps/random20.map",
+        "--scen",
+        "tests/data/maps/random20.scen",
+        "--cell",
+        "0.5",
+        "-o",
+        world,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let run = |set: &[&str]| {
+        let args = [
+            &[
+                "run",
+                "automata/tangent.ha",
+                "--scenario",
+                world,
+                "--until",
+                "600",
+            ][..],
+            set,
+        ]
+        .concat();
+        let (_, out, err) = crate::cli::run(&args);
+        format!("{out}{err}")
+    };
+    let bounded = run(&[]);
+    assert!(
+        bounded.contains("arrived: at rest in `arrived`"),
+        "{bounded}"
+    );
+    let unbounded = run(&["--set", "skirt_max=1e9"]);
+    assert!(
+        unbounded.contains("time limit") && unbounded.contains("→ skirt\n"),
+        "{unbounded}"
+    );
+}
