@@ -20,13 +20,15 @@
 //   goal than where the episode began (Bug2's leaving rule without the m-line: the distance to
 //   the goal where an episode ends drops at every episode). Blocked again before that, the
 //   episode goes on as following, with its hand.
-// - Turn back once: where following has taken the robot `leash` farther from the goal than
+// - Turn back once: where following has taken the robot `leash` (or `leash_share` of the
+//   distance to the goal where the episode began, if that is longer) farther from the goal than
 //   where the episode began, the other hand is taken, once per episode. The ends the sensor sees
 //   at 0.5 m seldom show the door of a room, and the hand chosen at the wall is then a guess;
 //   a wrong one walked round the whole building (44 times the optimal in a generated rooms
 //   world). The leash is a distance, not a time, so that a long corridor that keeps the goal
 //   near is walked to its end (turning back on time is what navigation_plus.ha does, and it
-//   turns back down corridors of mazes).
+//   turns back down corridors of mazes). It grows with the goal's distance: in a larger maze
+//   the way round leads farther away before it comes back.
 // - Start again after a lap: following that has lasted `lap` while nearer the goal than where
 //   the episode began starts a new episode.
 automaton tangent
@@ -43,6 +45,7 @@ param rise        = 0.1   // skirting turns into following when the way via the 
 param leash       = 1.5   // following turns back once this much farther from the goal than the start, m
 param settle      = 0.5   // skirting and following last at least this, s
 param lap         = 400   // following this long, nearer the goal, starts a new episode, s
+param leash_share = 0.35  // or, if longer, this share of the goal's distance where the episode began
 param skirt_max   = 60    // skirting that lasts this long turns into following, s
 param arrive      = 0.01  // stop radius, m
 
@@ -104,7 +107,7 @@ guard way_free = not blocked and rho > d_o - delta_leave
 // that compare it, so that the checker sees at once that they exclude each other).
 let gained = hit_d - norm(e_ga)
 guard progress = gained > closer
-guard strayed  = gained < -leash
+guard strayed  = gained < -max(leash, leash_share * hit_d)
 // The way via the chosen end (the straight way where it is free, both ends then being the goal)
 // has grown since skirting began: the boundary leads away from the goal (TangentBug's local
 // minimum).

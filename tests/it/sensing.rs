@@ -1,5 +1,7 @@
 //! The robot's sensing ports beyond the paper's: `sensor.blocked` and TangentBug's two ends of
-//! the boundary that blocks the way to the goal, read by an automaton in a run.
+//! the boundary that blocks the way to the goal, read by an automaton in a run; and
+//! automata/tangent.ha, which reads them, on two imported maps (`tests/data/maps/`) where an
+//! end that jumps and a maze's long way round once stopped it.
 
 use hexa::config::{Config, Request};
 use hexa::exec::{Observer, Record};
@@ -76,6 +78,38 @@ fn a_wall_across_the_way_blocks_it_and_its_visible_ends_are_the_tangents() {
     assert_eq!(v[1], Some(Value::Bool(true)));
 }
 
+/// The scenario of the one problem of `tests/data/maps/NAME.map` (and `NAME.scen`), at 0.5 m a
+/// cell, written into `dir`.
+fn imported(dir: &std::path::Path, name: &str) -> String {
+    let world = dir.join(format!("{name}.toml")).display().to_string();
+    let map = format!("tests/data/maps/{name}.map");
+    let scen = format!("tests/data/maps/{name}.scen");
+    let (code, _, err) = crate::cli::run(&[
+        "world", "--import", &map, "--scen", &scen, "--cell", "0.5", "-o", &world,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    world
+}
+
+/// `hexa run automata/tangent.ha` on `world` for at most `until_s`, with the overrides `set`:
+/// its report.
+fn tangent(world: &str, until_s: &str, set: &[&str]) -> String {
+    let args = [
+        &[
+            "run",
+            "automata/tangent.ha",
+            "--scenario",
+            world,
+            "--until",
+            until_s,
+        ][..],
+        set,
+    ]
+    .concat();
+    let (_, out, err) = crate::cli::run(&args);
+    format!("{out}{err}")
+}
+
 /// tangent.ha on a random map (20 % of its 0.5 m cells blocked, written for this test): at
 /// about t = 80 s the right end the sensor reports jumps between two points at every step, and
 /// skirting toward each in turn holds the robot in place, its command reversed at every step.
@@ -84,44 +118,37 @@ fn a_wall_across_the_way_blocks_it_and_its_visible_ends_are_the_tangents() {
 #[test]
 fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() {
     let dir = tempfile::tempdir().unwrap();
-    let world = dir.path().join("random20.toml");
-    let world = world.to_str().unwrap();
-    let (code, _, err) = crate::cli::run(&[
-        "world",
-        "--import",
-        "tests/data/maps/random20.map",
-        "--scen",
-        "tests/data/maps/random20.scen",
-        "--cell",
-        "0.5",
-        "-o",
-        world,
-    ]);
-    assert_eq!(code, 0, "{err}");
-    let run = |set: &[&str]| {
-        let args = [
-            &[
-                "run",
-                "automata/tangent.ha",
-                "--scenario",
-                world,
-                "--until",
-                "600",
-            ][..],
-            set,
-        ]
-        .concat();
-        let (_, out, err) = crate::cli::run(&args);
-        format!("{out}{err}")
-    };
-    let bounded = run(&[]);
+    let world = imported(dir.path(), "random20");
+    let bounded = tangent(&world, "600", &[]);
     assert!(
         bounded.contains("arrived: at rest in `arrived`"),
         "{bounded}"
     );
-    let unbounded = run(&["--set", "skirt_max=1e9"]);
+    let unbounded = tangent(&world, "600", &["--set", "skirt_max=1e9"]);
     assert!(
         unbounded.contains("time limit") && unbounded.contains("→ skirt\n"),
         "{unbounded}"
     );
+}
+
+/// tangent.ha in a 16 m maze of 1 m corridors (written for this test), 15.8 m from start to
+/// goal the shortest way: the way round leads more than 1.5 m farther from the goal than where
+/// following began, and a leash of 1.5 m alone turned back there (the run had not arrived at
+/// 1,000 s; it takes 4,091 s, 12.6 times the optimal). The leash's share of the goal's distance
+/// (`leash_share`) lets it walk on: it arrives in under 1.5 times the optimal.
+#[test]
+fn tangent_walks_on_where_the_way_round_a_larger_maze_leads_away_for_a_while() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = imported(dir.path(), "maze_corridors2");
+    let shared = tangent(&world, "1000", &[]);
+    assert!(shared.contains("arrived: at rest in `arrived`"), "{shared}");
+    let path_m: f64 = shared
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("path length"))
+        .and_then(|l| l.split_whitespace().next())
+        .and_then(|x| x.parse().ok())
+        .unwrap_or_else(|| panic!("no path length: {shared}"));
+    assert!(path_m < 1.5 * 15.828, "{path_m} m");
+    let fixed = tangent(&world, "1000", &["--set", "leash_share=0"]);
+    assert!(fixed.contains("time limit"), "{fixed}");
 }
