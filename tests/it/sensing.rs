@@ -1,7 +1,7 @@
 //! The robot's sensing ports beyond the paper's: `sensor.blocked` and TangentBug's two ends of
 //! the boundary that blocks the way to the goal, read by an automaton in a run; and
-//! automata/tangent.ha, which reads them, on two imported maps (`tests/data/maps/`) where an
-//! end that jumps and a maze's long way round once stopped it.
+//! automata/tangent.ha, which reads them, on two imported maps (`examples/maps/`,
+//! `tests/data/maps/`) where an end that jumps and a maze's long way round once stopped it.
 
 use hexa::config::{Config, Request};
 use hexa::exec::{Observer, Record};
@@ -78,14 +78,12 @@ fn a_wall_across_the_way_blocks_it_and_its_visible_ends_are_the_tangents() {
     assert_eq!(v[1], Some(Value::Bool(true)));
 }
 
-/// The scenario of the one problem of `tests/data/maps/NAME.map` (and `NAME.scen`), at 0.5 m a
-/// cell, written into `dir`.
-fn imported(dir: &std::path::Path, name: &str) -> String {
-    let world = dir.join(format!("{name}.toml")).display().to_string();
-    let map = format!("tests/data/maps/{name}.map");
-    let scen = format!("tests/data/maps/{name}.scen");
+/// The scenario of problem `row` of the Moving AI-format map `MAP` (and `MAP.scen`), at 0.5 m
+/// a cell, written into `dir`.
+fn imported(dir: &std::path::Path, map: &str, scen: &str, row: &str) -> String {
+    let world = dir.join("world.toml").display().to_string();
     let (code, _, err) = crate::cli::run(&[
-        "world", "--import", &map, "--scen", &scen, "--cell", "0.5", "-o", &world,
+        "world", "--import", map, "--scen", scen, "--row", row, "--cell", "0.5", "-o", &world,
     ]);
     assert_eq!(code, 0, "{err}");
     world
@@ -110,7 +108,7 @@ fn tangent(world: &str, until_s: &str, set: &[&str]) -> String {
     format!("{out}{err}")
 }
 
-/// tangent.ha on a random map (20 % of its 0.5 m cells blocked, written for this test): at
+/// tangent.ha on problem 9 of examples/maps/random.map (20 % of its 0.5 m cells blocked): at
 /// about t = 80 s the right end the sensor reports jumps between two points at every step, and
 /// skirting toward each in turn holds the robot in place, its command reversed at every step.
 /// Skirting that lasts `skirt_max` turns into following, and the robot arrives (in 419 s);
@@ -118,7 +116,12 @@ fn tangent(world: &str, until_s: &str, set: &[&str]) -> String {
 #[test]
 fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() {
     let dir = tempfile::tempdir().unwrap();
-    let world = imported(dir.path(), "random20");
+    let world = imported(
+        dir.path(),
+        "examples/maps/random.map",
+        "examples/maps/random.map.scen",
+        "9",
+    );
     let bounded = tangent(&world, "600", &[]);
     assert!(
         bounded.contains("arrived: at rest in `arrived`"),
@@ -139,7 +142,12 @@ fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() 
 #[test]
 fn tangent_walks_on_where_the_way_round_a_larger_maze_leads_away_for_a_while() {
     let dir = tempfile::tempdir().unwrap();
-    let world = imported(dir.path(), "maze_corridors2");
+    let world = imported(
+        dir.path(),
+        "tests/data/maps/maze_corridors2.map",
+        "tests/data/maps/maze_corridors2.scen",
+        "0",
+    );
     let shared = tangent(&world, "1000", &[]);
     assert!(shared.contains("arrived: at rest in `arrived`"), "{shared}");
     let path_m: f64 = shared

@@ -578,3 +578,38 @@ fn an_import_whose_walls_a_scenario_cannot_hold_is_refused_when_written() {
     assert!(err.contains("worlds[0].spacing 1e-7: `m.map`:"), "{err}");
     assert!(!d.join("r.jsonl").exists());
 }
+
+/// The Moving AI-format maps of `examples/maps/` (docs/reactive.md, "Larger worlds") are what
+/// `examples/maps/generate.py` writes, byte for byte, 48 problems each that the importer accepts.
+#[test]
+fn the_example_maps_are_what_their_generator_writes() {
+    let root = std::path::Path::new(root!());
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new("python3")
+        .arg(root.join("examples/maps/generate.py"))
+        .arg(dir.path())
+        .output()
+        .expect("python3 runs examples/maps/generate.py");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in ["random", "maze", "rooms"] {
+        for file in [format!("{name}.map"), format!("{name}.map.scen")] {
+            let written = std::fs::read(dir.path().join(&file)).unwrap();
+            let kept = std::fs::read(root.join("examples/maps").join(&file)).unwrap();
+            assert!(
+                written == kept,
+                "examples/maps/{file} is not what generate.py writes"
+            );
+        }
+        let read = |file: String| std::fs::read_to_string(root.join("examples/maps").join(file));
+        let map = parse_map(&read(format!("{name}.map")).unwrap()).unwrap();
+        let problems = parse_scen(&read(format!("{name}.map.scen")).unwrap()).unwrap();
+        assert_eq!(problems.len(), 48, "{name}");
+        for p in &problems {
+            check_problem(&map, p).unwrap();
+        }
+    }
+}
