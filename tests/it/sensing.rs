@@ -134,11 +134,12 @@ fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() 
     );
 }
 
-/// tangent.ha in a 16 m maze of 1 m corridors (written for this test), 15.8 m from start to
-/// goal the shortest way: the way round leads more than 1.5 m farther from the goal than where
-/// following began, and a leash of 1.5 m alone turned back there (the run had not arrived at
-/// 1,000 s; it takes 4,091 s, 12.6 times the optimal). The leash's share of the goal's distance
-/// (`leash_share`) lets it walk on: it arrives in under 1.5 times the optimal.
+/// tangent.ha in a 16 m maze of 1 m corridors (the maze of `examples/maps/generate.py` at seed
+/// 101), 15.8 m from start to goal the shortest way: the way round leads more than 1.5 m
+/// farther from the goal than where following began, and a leash of 1.5 m alone turned back
+/// there (the run had not arrived at 1,000 s; it takes 4,091 s, 12.6 times the optimal). The
+/// leash's share of the goal's distance (`leash_share`) lets it walk on: it arrives in under
+/// 1.5 times the optimal.
 #[test]
 fn tangent_walks_on_where_the_way_round_a_larger_maze_leads_away_for_a_while() {
     let dir = tempfile::tempdir().unwrap();
