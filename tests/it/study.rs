@@ -1666,6 +1666,68 @@ fn the_tables_of_docs_reactive_are_the_reactive_robustness_study_rerun() {
     );
 }
 
+/// Three problems of the study of larger worlds (`examples/studies/moving_ai.toml`, 864 runs:
+/// docs/reactive.md, "Larger worlds"), one on each map, run again: each of its 18 runs ends as
+/// the study's did, at the same time, with the same path and switches
+/// (`tests/data/study/moving_ai_three.jsonl`, those rows of the study behind the page). A
+/// change to a behaviour set or the plant that moves them leaves the page's tables stale: rerun
+/// the study into it and these rows from it.
+#[test]
+fn three_problems_of_the_larger_worlds_study_run_as_the_page_s_study_ran_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(root!());
+    let full = std::fs::read_to_string(crate::at("examples/studies/moving_ai.toml")).unwrap();
+    let automata = &full[full.find("[[automata]]").unwrap()..full.find("[[worlds]]").unwrap()];
+    let mut spec = format!(
+        "name = \"three\"\nseed = 1\n{}",
+        automata.replace("../../", &format!("{}/", root.display()))
+    );
+    for (map, row) in [("random", 0), ("maze", 37), ("rooms", 0)] {
+        let maps = root.join("examples/maps");
+        spec += &format!(
+            "[[worlds]]\nimport = \"{0}/{map}.map\"\nscen = \"{0}/{map}.map.scen\"\n\
+             rows = [{row}]\ncell = 0.5\n",
+            maps.display()
+        );
+    }
+    std::fs::write(dir.path().join("three.toml"), spec).unwrap();
+    let out = dir.path().join("rows.jsonl");
+    let (code, _, err) = crate::cli::run(&[
+        "study",
+        dir.path().join("three.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let key = |r: &serde_json::Value| {
+        [
+            "automaton",
+            "world",
+            "end",
+            "sim_time_s",
+            "path_cog_m",
+            "switches",
+        ]
+        .map(|k| r[k].clone())
+    };
+    let read = |text: String| {
+        let mut rows: Vec<_> = text
+            .lines()
+            .map(|l| key(&serde_json::from_str(l).unwrap()))
+            .collect();
+        rows.sort_by_key(|r| (r[1].to_string(), r[0].to_string()));
+        rows
+    };
+    let ran = read(std::fs::read_to_string(&out).unwrap());
+    let kept =
+        read(std::fs::read_to_string(crate::at("tests/data/study/moving_ai_three.jsonl")).unwrap());
+    assert_eq!(ran.len(), 18);
+    for (r, k) in ran.iter().zip(&kept) {
+        assert_eq!(r, k, "a run of examples/studies/moving_ai.toml ends otherwise than the study behind docs/reactive.md");
+    }
+}
+
 #[test]
 fn the_anchor_tables_of_docs_studies_are_the_anchor_study_rerun() {
     // The replanner, automata/memory.ha, the paper's automaton and Bug2 on 10 mazes and 10
