@@ -90,8 +90,8 @@ fn imported(dir: &std::path::Path, map: &str, scen: &str, row: &str) -> String {
 }
 
 /// `hexa run automata/tangent.ha` on `world` for at most `until_s`, with the overrides `set`:
-/// its report.
-fn tangent(world: &str, until_s: &str, set: &[&str]) -> String {
+/// its summary (`--format json`), and how it ended (`end.kind`, `end.behaviour`).
+fn tangent(world: &str, until_s: &str, set: &[&str]) -> (serde_json::Value, [String; 2]) {
     let args = [
         &[
             "run",
@@ -100,19 +100,25 @@ fn tangent(world: &str, until_s: &str, set: &[&str]) -> String {
             world,
             "--until",
             until_s,
+            "--quiet",
+            "--format",
+            "json",
         ][..],
         set,
     ]
     .concat();
-    let (_, out, err) = crate::cli::run(&args);
-    format!("{out}{err}")
+    let (code, out, err) = crate::cli::run(&args);
+    assert_eq!(code, 0, "{err}");
+    let summary: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let end = ["kind", "behaviour"].map(|k| summary["end"][k].as_str().unwrap().to_string());
+    (summary, end)
 }
 
 /// tangent.ha on problem 9 of examples/maps/random.map (20 % of its 0.5 m cells blocked): at
 /// about t = 80 s the right end the sensor reports jumps between two points at every step, and
 /// skirting toward each in turn holds the robot in place, its command reversed at every step.
 /// Skirting that lasts `skirt_max` turns into following, and the robot arrives (in 419 s);
-/// without that bound the run is still there at 600 s.
+/// without that bound the run is still skirting at 600 s.
 #[test]
 fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() {
     let dir = tempfile::tempdir().unwrap();
@@ -122,16 +128,9 @@ fn tangent_skirting_an_end_that_jumps_between_two_points_turns_into_following() 
         "examples/maps/random.map.scen",
         "9",
     );
-    let bounded = tangent(&world, "600", &[]);
-    assert!(
-        bounded.contains("arrived: at rest in `arrived`"),
-        "{bounded}"
-    );
-    let unbounded = tangent(&world, "600", &["--set", "skirt_max=1e9"]);
-    assert!(
-        unbounded.contains("time limit") && unbounded.contains("→ skirt\n"),
-        "{unbounded}"
-    );
+    assert_eq!(tangent(&world, "600", &[]).1, ["at-rest", "arrived"]);
+    let unbounded = tangent(&world, "600", &["--set", "skirt_max=1e9"]).1;
+    assert_eq!(unbounded, ["time-limit", "skirt"]);
 }
 
 /// tangent.ha in a 16 m maze of 1 m corridors (the maze of `examples/maps/generate.py` at seed
@@ -149,15 +148,10 @@ fn tangent_walks_on_where_the_way_round_a_larger_maze_leads_away_for_a_while() {
         "tests/data/maps/maze_corridors2.scen",
         "0",
     );
-    let shared = tangent(&world, "1000", &[]);
-    assert!(shared.contains("arrived: at rest in `arrived`"), "{shared}");
-    let path_m: f64 = shared
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("path length"))
-        .and_then(|l| l.split_whitespace().next())
-        .and_then(|x| x.parse().ok())
-        .unwrap_or_else(|| panic!("no path length: {shared}"));
+    let (shared, end) = tangent(&world, "1000", &[]);
+    assert_eq!(end, ["at-rest", "arrived"]);
+    let path_m = shared["path_length_m"].as_f64().unwrap();
     assert!(path_m < 1.5 * 15.828, "{path_m} m");
-    let fixed = tangent(&world, "1000", &["--set", "leash_share=0"]);
-    assert!(fixed.contains("time limit"), "{fixed}");
+    let fixed = tangent(&world, "1000", &["--set", "leash_share=0"]).1;
+    assert_eq!(fixed[0], "time-limit");
 }

@@ -229,7 +229,7 @@ impl Cell {
 }
 
 /// A row's mode: the behaviour, and the other one of a sliding pair.
-pub(crate) type Mode = (BehaviourId, Option<BehaviourId>);
+pub type Mode = (BehaviourId, Option<BehaviourId>);
 
 /// A block of rows as the run recorded them, not yet text: each row's time, mode and values
 /// (the plant's, then the variables'). [`Capture`] fills it at the steps and [`Text`] writes it,
@@ -266,7 +266,7 @@ impl Rows {
     }
 
     /// Each row's mode: the behaviour, and the other one of a sliding pair.
-    pub fn modes(&self) -> &[(BehaviourId, Option<BehaviourId>)] {
+    pub fn modes(&self) -> &[Mode] {
         &self.modes
     }
 

@@ -9,8 +9,8 @@ alternately in one process, medians. Build both in release first:
 
 It prints the README's table (README "Python"); `--write` also puts it there, between the
 markers. `--against DIR` compares the trace's cost with another build's instead (DIR a copy
-of that build's installed `hexa` directory), the two alternately in one process. `--small` runs a small case of each (a test compares its table's shape with the
-README's).
+of that build's installed `hexa` directory), the two alternately in one process. `--small`
+runs a small case of each (a test compares its table's shape with the README's).
 """
 
 import argparse

@@ -16,7 +16,7 @@ use crate::Automaton;
 use hexa::closed::VariableTracks;
 use hexa::config::{Config, Request, Setting};
 use hexa::exec::named::{Key, Named, Raw};
-use hexa::exec::trace::{Capture, Columns, Rows};
+use hexa::exec::trace::{Capture, Columns, Mode, Rows};
 use hexa::exec::{Event, Executor, NoPlant, Observer, Plant, Probe, Record, Sequence, Summary};
 use hexa::model::BehaviourId;
 use hexa::report::{Findings, Phases, RunEvent, RunReport, Timing};
@@ -25,9 +25,6 @@ use hexa::{compile, CompileOptions, Model};
 use pyo3::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-
-/// A row's mode: the behaviour, and the other one of a sliding pair.
-type Mode = (BehaviourId, Option<BehaviourId>);
 
 /// Steps between two looks at Python's signals (a look takes the GIL: well under a
 /// microsecond when no other thread holds it, against a step's few microseconds).
