@@ -312,6 +312,12 @@ impl Rows {
     }
 }
 
+/// Where [`Capture::fill`] writes a row's values.
+enum Out<'a> {
+    Kept,
+    Block(&'a mut Vec<f64>),
+}
+
 /// The trace's rows as a run records them: every `every`-th grid row (and every row off the
 /// grid, and the last one: [`Capture::finish`]) into [`Rows`].
 #[derive(Debug, Clone)]
@@ -322,8 +328,6 @@ pub struct Capture {
     width: usize,
     grid: Option<Grid>,
     every: u64,
-    /// The row being gathered: the plant's values, then the variables'.
-    values: Vec<f64>,
     /// The time and mode of the last grid row the thinning left out, its values in
     /// `kept`, until a row is written: the run's last row is always written (`finish`).
     skipped: Option<(f64, Mode)>,
@@ -358,7 +362,6 @@ impl Capture {
             width,
             grid: Grid::new(dt_s),
             every: every.max(1),
-            values: Vec::with_capacity(width),
             skipped: None,
             kept: Vec::with_capacity(width),
             probes: Vec::new(),
@@ -378,7 +381,6 @@ impl Capture {
                 }
             })
             .sum::<usize>();
-        self.values.reserve(self.width);
         self.kept.reserve(self.width);
         self.probes.extend_from_slice(probes);
         self
@@ -403,41 +405,54 @@ impl Capture {
     }
 
     /// Puts the row of `r` into `rows`, or keeps it for later if the thinning leaves it out.
+    /// The values are written where they stay: into the block, or into the kept row.
     pub fn row<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, rows: &mut Rows) {
-        self.values.clear();
-        plant.values(r, &mut self.values);
+        let mode = (r.behaviour, r.sliding());
+        let index = self.grid.and_then(|g| g.index(r.t_s));
+        if index.is_some_and(|k| k % self.every != 0) {
+            // Kept until a row is written: the run's last row is always written.
+            self.kept.clear();
+            self.fill(r, plant, Out::Kept);
+            self.skipped = Some((r.t_s, mode));
+            return;
+        }
+        self.skipped = None;
+        self.fill(r, plant, Out::Block(&mut rows.values));
+        rows.t_s.push(r.t_s);
+        rows.modes.push(mode);
+        debug_assert_eq!(rows.values.len(), rows.t_s.len() * self.width);
+    }
+
+    /// Appends the values of `r`'s row: the plant's columns, the variables, the probes.
+    fn fill<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: Out<'_>) {
+        let out = match out {
+            Out::Kept => &mut self.kept,
+            Out::Block(values) => values,
+        };
+        plant.values(r, out);
         for h in &self.vars {
             match r.get(*h) {
-                Value::Real(x) => self.values.push(x),
-                Value::Vec2([x, y]) => self.values.extend([x, y]),
-                Value::Bool(b) => self.values.push(if b { 1.0 } else { 0.0 }),
+                Value::Real(x) => out.push(x),
+                Value::Vec2([x, y]) => out.extend([x, y]),
+                Value::Bool(b) => out.push(if b { 1.0 } else { 0.0 }),
             }
         }
         for (k, p) in self.probes.iter().enumerate() {
             match r.probe(*p) {
-                Some(Value::Real(x)) => self.values.push(x),
-                Some(Value::Vec2([x, y])) => self.values.extend([x, y]),
-                Some(Value::Bool(b)) => self.values.push(if b { 1.0 } else { 0.0 }),
+                Some(Value::Real(x)) => out.push(x),
+                Some(Value::Vec2([x, y])) => out.extend([x, y]),
+                Some(Value::Bool(b)) => out.push(if b { 1.0 } else { 0.0 }),
                 None => {
                     let w = if matches!(p.ty(r.model), Type::Vec2) {
                         2
                     } else {
                         1
                     };
-                    self.values.extend(std::iter::repeat_n(f64::NAN, w));
+                    out.extend(std::iter::repeat_n(f64::NAN, w));
                     self.undefined.get_or_insert((k, r.t_s));
                 }
             }
         }
-        let index = self.grid.and_then(|g| g.index(r.t_s));
-        if index.is_some_and(|k| k % self.every != 0) {
-            // Kept until a row is written: the run's last row is always written.
-            std::mem::swap(&mut self.values, &mut self.kept);
-            self.skipped = Some((r.t_s, (r.behaviour, r.sliding())));
-            return;
-        }
-        self.skipped = None;
-        rows.push(r.t_s, (r.behaviour, r.sliding()), &self.values);
     }
 
     /// The run has ended: the last row, if the thinning left it out, goes into `rows`.
