@@ -10,7 +10,7 @@
 //! handlers, and a `KeyboardInterrupt` (or any error they raise) ends the run after that step
 //! and is raised.
 
-use crate::column::Column;
+use crate::column::{self, Column};
 use crate::errors::{self, config_error, fail, Kind};
 use crate::Automaton;
 use hexa::closed::VariableTracks;
@@ -31,7 +31,10 @@ use std::time::{Duration, Instant};
 const SIGNAL_STEPS: u64 = 1024;
 /// Rows per block taken from the run before they go into the columns: few enough that a block
 /// stays in cache while it is read by column.
-const BLOCK_ROWS: usize = 256;
+const BLOCK_ROWS: usize = 64;
+/// The most rows a trace's columns are made for before the run (8 MiB of address space a
+/// column): past it they grow as they fill.
+const RESERVE_ROWS: usize = 1 << 20;
 
 /// A run: its summary, its trace by column, its events and its drawings.
 #[pyclass(module = "hexa._hexa", frozen)]
@@ -141,13 +144,21 @@ impl<'a, P> Gather<'a, P> {
     pub fn new<S>(
         plant: &'a P,
         (model, code, src): (&'a Model, &'a hexa::Compiled, &'a str),
-        dt_s: f64,
+        (dt_s, until_s): (f64, f64),
         (events, trace): (bool, bool),
         recorded: &[(String, Probe)],
     ) -> Gather<'a, P>
     where
         P: Columns<S>,
     {
+        // The columns are made for the rows on the grid to the time limit (address space that
+        // the rows not taken never touch), so that they are not copied as they grow; from the
+        // memory of freed columns where there is some.
+        let rows = if trace {
+            ((until_s / dt_s).min(RESERVE_ROWS as f64) as usize).saturating_add(2)
+        } else {
+            0
+        };
         let probes: Vec<Probe> = recorded.iter().map(|(_, p)| *p).collect();
         let capture =
             Capture::new(model, code, dt_s, 1, plant.names().len()).recording(model, &probes);
@@ -158,9 +169,14 @@ impl<'a, P> Gather<'a, P> {
             src,
             block: capture.block(BLOCK_ROWS),
             capture,
-            t_s: Vec::new(),
-            modes: Vec::new(),
-            columns: vec![Vec::new(); width],
+            t_s: column::take(usize::from(trace), rows)
+                .pop()
+                .unwrap_or_default(),
+            modes: Vec::with_capacity(rows),
+            columns: match trace {
+                true => column::take(width, rows),
+                false => vec![Vec::new(); width],
+            },
             findings: Findings::new(model),
             sequence: Sequence::new(code.initial, 0.0),
             events: events.then(Vec::new),
@@ -178,7 +194,7 @@ impl<'a, P> Gather<'a, P> {
         self.modes.extend_from_slice(self.block.modes());
         let values = self.block.values();
         for (j, column) in self.columns.iter_mut().enumerate() {
-            column.extend((0..self.block.len()).map(|i| values[i * w + j]));
+            column.extend(values.chunks_exact(w).map(|row| row[j]));
         }
         self.block.clear();
     }
@@ -461,8 +477,13 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
                 .map_err(|e| setup_error(py, e))?;
             let run_started = Instant::now();
             let (summary, mut gather, stats, drawn) = py.detach(|| {
-                let mut gather =
-                    Gather::new(&plant, ctx, dt_s, (args.events, args.trace), &recorded);
+                let mut gather = Gather::new(
+                    &plant,
+                    ctx,
+                    (dt_s, until_s),
+                    (args.events, args.trace),
+                    &recorded,
+                );
                 let mut stats = StatsObserver::new(&plant);
                 let parts = TrackParts {
                     paths: args.plots,
@@ -494,8 +515,13 @@ fn run_with(py: Python<'_>, a: &Automaton, args: &RunArgs) -> PyResult<Run> {
                 .map_err(|e| setup_error(py, e))?;
             let run_started = Instant::now();
             let (summary, mut gather, drawn) = py.detach(|| {
-                let mut gather =
-                    Gather::new(&NoPlant, ctx, dt_s, (args.events, args.trace), &recorded);
+                let mut gather = Gather::new(
+                    &NoPlant,
+                    ctx,
+                    (dt_s, until_s),
+                    (args.events, args.trace),
+                    &recorded,
+                );
                 let mut vars = VariableTracks::new(model, &code, &recorded);
                 let phase = vars.default_phase().filter(|_| args.plots);
                 vars.draw(args.plots, phase);
@@ -683,7 +709,7 @@ pub fn run_plant<P: Plant + Columns<P::State>>(
     let ex = Executor::new(model, &code, plant, state, options)
         .map_err(|e| errors::plain(py, Kind::Run, &e.to_string(), &a.name, None))?;
     let ctx = (model, &code, a.src.as_str());
-    let mut gather = Gather::new(plant, ctx, dt_s, (true, true), &[]);
+    let mut gather = Gather::new(plant, ctx, (dt_s, until_s), (true, true), &[]);
     // The plant calls Python at every step: the GIL stays held, and it looks at signals itself.
     let summary = ex.run(&mut gather);
     gather.finish(&summary);

@@ -90,6 +90,29 @@ def test_a_trace_column_is_a_read_only_view_that_outlives_its_run(root):
     assert len(junk) == 200
 
 
+def test_a_run_made_in_a_freed_runs_memory_holds_only_its_own_values(root):
+    import gc
+
+    nav = hexa.load(root / "automata" / "navigation.ha")
+    # Columns of at least 64 KiB (8,192 rows) go back to the pool when freed.
+    first = nav.run(dt=0.001, until=9.0).trace
+    expected = {n: first[n].copy() for n in first.keys()}
+    del first
+    gc.collect()
+    longer = nav.run(dt=0.001, until=12.0).trace
+    assert len(longer) > len(expected["t_s"])
+    used = {longer[n].ctypes.data for n in longer.keys()}
+    del longer
+    gc.collect()
+    again = nav.run(dt=0.001, until=9.0).trace
+    # The case this test is for: columns in the memory the longer run left (past their end,
+    # its values), as the pool of freed columns makes them.
+    assert len({again[n].ctypes.data for n in again.keys()} & used) > len(used) // 2
+    assert again.keys() == list(expected)
+    for n, values in expected.items():
+        assert np.array_equal(bits(again[n]), bits(values)), n
+
+
 def test_a_run_without_its_trace_has_empty_columns(root):
     t = hexa.load(root / "automata" / "navigation.ha").run(until=0.5, trace=False).trace
     assert len(t) == 0 and t["t_s"].dtype == np.float64 and t["behaviour"].dtype == np.uint32
