@@ -5,15 +5,15 @@
 //! A column's memory goes back to a small pool when the column is freed, and the next run's
 //! columns are made from it ([`take`]): a notebook that runs a cell again, or a sweep, then
 //! writes its trace into memory the process already has, instead of asking the system for fresh
-//! pages (a page fault for every 4 KiB, a third of the trace's cost on a 100,000-step run). The
-//! pool keeps at most [`POOL_BYTES`] of capacity; the rest is freed as usual.
+//! pages (a page fault for every 4 KiB). The pool keeps at most [`POOL_BYTES`] of capacity; the
+//! rest is freed as usual.
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::Mutex;
 
 /// The most capacity (bytes) the pool keeps.
-pub const POOL_BYTES: usize = 128 << 20;
+const POOL_BYTES: usize = 128 << 20;
 /// Columns smaller than this (bytes) are not kept: their pages are cheap to get again.
 const POOL_MIN_BYTES: usize = 64 << 10;
 
