@@ -237,18 +237,19 @@ impl JointAngles {
         cos_psi1: -1.0,
     };
 
-    /// q = (α, β, γ) (rad).
+    /// q = (α, β, γ) (rad), each correctly rounded (pxfm's atan2 and acos: the same bits on every
+    /// platform, where the system's libm may be a unit in the last place off).
     #[inline]
     pub fn rad(&self) -> Vector3<f64> {
         Vector3::new(self.alpha(), self.beta(), self.gamma())
     }
     #[inline]
     fn alpha(&self) -> f64 {
-        self.foot_xy_m[0].atan2(self.foot_xy_m[1])
+        pxfm::f_atan2(self.foot_xy_m[0], self.foot_xy_m[1])
     }
     #[inline]
     fn beta(&self) -> f64 {
-        let beta = self.sb.atan2(self.cb);
+        let beta = pxfm::f_atan2(self.sb, self.cb);
         if beta <= -PI {
             beta + 2.0 * PI
         } else {
@@ -257,7 +258,7 @@ impl JointAngles {
     }
     #[inline]
     fn gamma(&self) -> f64 {
-        PI - self.cos_psi1.acos()
+        PI - pxfm::f_acos(self.cos_psi1)
     }
 }
 
@@ -650,6 +651,43 @@ mod tests {
         assert!(filter.surely_inside(&home));
         assert!(LimitFilter::new(&JointLimits::NONE).surely_inside(&home));
         assert_eq!(JointAngles::ZERO.rad(), Vector3::zeros());
+    }
+
+    #[test]
+    fn joint_angles_are_correctly_rounded() {
+        // Arguments where glibc 2.36's atan2 or acos is a unit in the last place off; each
+        // expected value is the exact one rounded to the nearest double (mpmath at 200 bits).
+        let b = f64::from_bits;
+        for (y, x, want) in [
+            (0xbfa9eec18c8ba5a1, 0x3fc920d1e99e74d5, 0xbfd028e8d1ed89da),
+            (0x3f9e519c8760ecbd, 0x3fc16bec3b473bb2, 0x3fcb6aebeb99bedb),
+            (0xbfb105acd4486714, 0x3fc7d82172f725bf, 0xbfd5f139d041eed1),
+        ] {
+            let q = JointAngles {
+                foot_xy_m: [b(y), b(x)],
+                sb: b(y),
+                cb: b(x),
+                cos_psi1: -1.0,
+            }
+            .rad();
+            assert_eq!(
+                (q.x.to_bits(), q.y.to_bits()),
+                (want, want),
+                "atan2({y:#x}, {x:#x})"
+            );
+        }
+        for (c, acos) in [
+            (0xbfb8cc463ea8fc20_u64, 0x3ffaaf5f3d65442f_u64),
+            (0x3fc399440d3c9fd0, 0x3ff6ac58c649a383),
+            (0x3fe49f0bc78e7202, 0x3febdb73bcc9b853),
+        ] {
+            let q = JointAngles {
+                cos_psi1: b(c),
+                ..JointAngles::ZERO
+            }
+            .rad();
+            assert_eq!(q.z.to_bits(), (PI - b(acos)).to_bits(), "acos({c:#x})");
+        }
     }
 
     #[test]
