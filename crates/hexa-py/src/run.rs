@@ -32,9 +32,9 @@ const SIGNAL_STEPS: u64 = 1024;
 /// Rows per block taken from the run before they go into the columns: few enough that a block
 /// stays in cache while it is read by column.
 const BLOCK_ROWS: usize = 64;
-/// The most rows a trace's columns are made for before the run (8 MiB of address space a
-/// column): past it they grow as they fill.
-const RESERVE_ROWS: usize = 1 << 20;
+/// The most rows a trace's columns are made for before the run (2 MiB of address space a
+/// column, which a system that commits memory strictly counts): past it they grow as they fill.
+const RESERVE_ROWS: usize = 1 << 18;
 
 /// A run: its summary, its trace by column, its events and its drawings.
 #[pyclass(module = "hexa._hexa", frozen)]
