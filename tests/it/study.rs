@@ -1722,7 +1722,7 @@ fn three_problems_of_the_larger_worlds_study_run_as_the_page_s_study_ran_them() 
     let ran = read(std::fs::read_to_string(&out).unwrap());
     let kept =
         read(std::fs::read_to_string(crate::at("tests/data/study/moving_ai_three.jsonl")).unwrap());
-    assert_eq!(ran.len(), 18);
+    assert_eq!((ran.len(), kept.len()), (18, 18));
     for (r, k) in ran.iter().zip(&kept) {
         assert_eq!(r, k, "a run of examples/studies/moving_ai.toml ends otherwise than the study behind docs/reactive.md");
     }

@@ -312,12 +312,6 @@ impl Rows {
     }
 }
 
-/// Where [`Capture::fill`] writes a row's values.
-enum Out<'a> {
-    Kept,
-    Block(&'a mut Vec<f64>),
-}
-
 /// The trace's rows as a run records them: every `every`-th grid row (and every row off the
 /// grid, and the last one: [`Capture::finish`]) into [`Rows`].
 #[derive(Debug, Clone)]
@@ -411,24 +405,22 @@ impl Capture {
         let index = self.grid.and_then(|g| g.index(r.t_s));
         if index.is_some_and(|k| k % self.every != 0) {
             // Kept until a row is written: the run's last row is always written.
-            self.kept.clear();
-            self.fill(r, plant, Out::Kept);
+            let mut kept = std::mem::take(&mut self.kept);
+            kept.clear();
+            self.fill(r, plant, &mut kept);
+            self.kept = kept;
             self.skipped = Some((r.t_s, mode));
             return;
         }
         self.skipped = None;
-        self.fill(r, plant, Out::Block(&mut rows.values));
+        self.fill(r, plant, &mut rows.values);
         rows.t_s.push(r.t_s);
         rows.modes.push(mode);
         debug_assert_eq!(rows.values.len(), rows.t_s.len() * self.width);
     }
 
     /// Appends the values of `r`'s row: the plant's columns, the variables, the probes.
-    fn fill<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: Out<'_>) {
-        let out = match out {
-            Out::Kept => &mut self.kept,
-            Out::Block(values) => values,
-        };
+    fn fill<S>(&mut self, r: &Record<'_, S>, plant: &impl Columns<S>, out: &mut Vec<f64>) {
         plant.values(r, out);
         for h in &self.vars {
             match r.get(*h) {

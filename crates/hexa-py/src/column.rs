@@ -20,9 +20,14 @@ const POOL_MIN_BYTES: usize = 64 << 10;
 /// Freed columns' buffers, empty, with their capacity, and the sum of their capacities (bytes).
 static POOL: Mutex<(Vec<Vec<f64>>, usize)> = Mutex::new((Vec::new(), 0));
 
-/// `n` empty buffers with room for `rows` values each, from the pool while it has some.
+/// `n` empty buffers with room for `rows` values each, from the pool while it has some (none
+/// is taken for no rows: a run without its trace).
 pub fn take(n: usize, rows: usize) -> Vec<Vec<f64>> {
     let mut out = Vec::with_capacity(n);
+    if rows == 0 {
+        out.resize_with(n, Vec::new);
+        return out;
+    }
     if let Ok(mut pool) = POOL.lock() {
         let (buffers, bytes) = &mut *pool;
         while out.len() < n {

@@ -169,14 +169,9 @@ impl<'a, P> Gather<'a, P> {
             src,
             block: capture.block(BLOCK_ROWS),
             capture,
-            t_s: column::take(usize::from(trace), rows)
-                .pop()
-                .unwrap_or_default(),
+            t_s: column::take(1, rows).pop().unwrap_or_default(),
             modes: Vec::with_capacity(rows),
-            columns: match trace {
-                true => column::take(width, rows),
-                false => vec![Vec::new(); width],
-            },
+            columns: column::take(width, rows),
             findings: Findings::new(model),
             sequence: Sequence::new(code.initial, 0.0),
             events: events.then(Vec::new),
