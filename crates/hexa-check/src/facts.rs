@@ -16,7 +16,7 @@
 //! the undefined value of a compared expression made possible is refuted where the facts of
 //! the domain and of the path to it exclude it.
 
-use hexa_core::interp::{self, Cmp, Hooks};
+use hexa_core::interp::{self, Cmp, Hooks, Val};
 use hexa_core::interval::{next_down, next_up, Interval, Tri};
 use hexa_core::ir::Code;
 use hexa_core::ops::{Cmp as Order, Comparison, Form, Key, Op, Operand, Relation, Slot};
@@ -431,8 +431,10 @@ fn operand(o: Operand, f: &[Interval]) -> Interval {
 
 /// The ops before `at` that write `slot`'s value there, found backwards: the last writer, if
 /// every path to `at` that skips it leaves `slot` with the other truth than `holds` (a
-/// short-circuit jump on `slot` itself), so that where `slot` is `holds` the writer ran.
-fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> {
+/// short-circuit jump on `slot` itself), or is not taken anywhere on the box (its condition's
+/// truth there is known, from `f`, the frame after the program), so that where `slot` is
+/// `holds` the writer ran.
+fn writer_for(code: &Code, f: &[Interval], slot: Slot, at: usize, holds: bool) -> Option<usize> {
     let w = (0..at).rev().find(|&i| {
         code.ops()[i]
             .writes()
@@ -442,6 +444,15 @@ fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> 
         let Some(t) = op.target() else { continue };
         let t = t as usize;
         if t <= w || t > at {
+            continue;
+        }
+        // A jump not taken anywhere on the box skips nothing.
+        let taken = match *op {
+            Op::JumpIfFalse(c, _) => known_at(code, f, c, j, 0) != Tri::True,
+            Op::JumpIfTrue(c, _) => known_at(code, f, c, j, 0) != Tri::False,
+            _ => true,
+        };
+        if !taken {
             continue;
         }
         let excluded = match *op {
@@ -458,6 +469,73 @@ fn writer_for(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<usize> 
         }
     }
     Some(w)
+}
+
+/// Where `slot` at `at` is the result of `slot and c` (for `holds` false) or `slot or c` (for
+/// `holds` true) whose left side may have short-circuited past it: the `And`/`Or` op and `c`,
+/// when the only jump that skips the op is the short circuit on `slot` itself and nothing
+/// writes `slot` between the two. On both paths the left side had the truth `holds` or `c` had.
+fn short_circuit(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<(usize, Slot)> {
+    let ops = code.ops();
+    let w = (0..at).rev().find(|&i| {
+        ops[i]
+            .writes()
+            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
+    })?;
+    let c = match ops[w] {
+        Op::And(d, a, c) | Op::AndT(d, a, c) if !holds && d == slot && a == slot => c,
+        Op::Or(d, a, c) | Op::OrT(d, a, c) if holds && d == slot && a == slot => c,
+        _ => return None,
+    };
+    let mut skips = ops[..w].iter().enumerate().filter(|(_, op)| {
+        op.target()
+            .is_some_and(|t| t as usize > w && t as usize <= at)
+    });
+    let (j, jump) = skips.next()?;
+    let short = match *jump {
+        Op::JumpIfFalse(d, _) => d == slot && !holds,
+        Op::JumpIfTrue(d, _) => d == slot && holds,
+        _ => false,
+    };
+    let quiet = !ops[j + 1..w].iter().any(|o| {
+        o.writes()
+            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
+    });
+    (short && quiet && skips.next().is_none()).then_some((w, c))
+}
+
+/// The truth over the box of the boolean `slot` as op `at` reads it, where the frame after the
+/// program (`f`) still shows it: the value its last writer before `at` gave, when every path to
+/// `at` runs that writer and nothing writes the value it holds after it (through copies).
+/// Unknown otherwise.
+fn known_at(code: &Code, f: &[Interval], slot: Slot, at: usize, depth: u32) -> Tri {
+    let ops = code.ops();
+    let Some(w) = (0..at).rev().find(|&i| {
+        ops[i]
+            .writes()
+            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
+    }) else {
+        return Tri::Unknown;
+    };
+    // A jump from before the writer into (w, at] could skip it.
+    let skipped = ops[..w]
+        .iter()
+        .filter_map(|op| op.target())
+        .any(|t| t as usize > w && t as usize <= at);
+    let written_after = |s: Slot, from: usize| {
+        ops[from..]
+            .iter()
+            .filter_map(|op| op.writes())
+            .any(|(d, n)| d <= s && s < d + n as u32)
+    };
+    if skipped || depth > 32 {
+        return Tri::Unknown;
+    }
+    match ops[w] {
+        Op::Copy(_, a) => known_at(code, f, a, w, depth + 1),
+        _ if !written_after(slot, w + 1) => f[slot as usize].truth(),
+        _ => Tri::Unknown,
+    }
 }
 
 impl Prepared<'_> {
@@ -488,7 +566,14 @@ impl Prepared<'_> {
             if depth > 32 || !seen.insert((slot, at, holds)) {
                 continue;
             }
-            let Some(w) = writer_for(self.code, slot, at, holds) else {
+            let Some(w) = writer_for(self.code, f, slot, at, holds) else {
+                // `a and c` false where c is true on the box, whether or not `a` short-circuited:
+                // `a` is false on both paths (`or` the same with the truths swapped).
+                if let Some((w, c)) = short_circuit(self.code, slot, at, holds) {
+                    if known_at(self.code, f, c, w, 0) == Tri::from_bool(!holds) {
+                        todo.push((slot, w, holds, depth + 1));
+                    }
+                }
                 continue;
             };
             let op = self.code.ops()[w];
@@ -510,6 +595,17 @@ impl Prepared<'_> {
                 Op::Or(_, a, c) | Op::OrT(_, a, c) if !holds => {
                     then(c, false);
                     then(a, false);
+                }
+                // `a and c` false where one side is true on the box: the other is false; `or`
+                // the same with the truths swapped.
+                Op::And(_, a, c) | Op::AndT(_, a, c) | Op::Or(_, a, c) | Op::OrT(_, a, c) => {
+                    let other = !holds;
+                    if known_at(self.code, f, a, w, 0) == Tri::from_bool(other) {
+                        then(c, holds);
+                    }
+                    if known_at(self.code, f, c, w, 0) == Tri::from_bool(other) {
+                        then(a, holds);
+                    }
                 }
                 Op::Const(_, v) if hexa_core::ops::truth(v) != holds => facts.empty = true,
                 // Anything else (arithmetic, a choice of `if`) says nothing of its truth here.
@@ -1016,5 +1112,77 @@ mod tests {
         let p = Prepared::new(&numbering, &le);
         p.learn_truth_after(&mut above, &g, 2, false);
         assert_eq!(above.get(0).map(|i| i.lo), Some(next_up(0.5)), "{above:?}");
+    }
+
+    #[test]
+    fn a_false_and_with_one_side_true_on_the_box_makes_the_other_false() {
+        // x in slot 0, y in slot 1; `L and R` false where x < 0 holds on the whole box, laid
+        // out as the compiler does (`d = L; if not d skip; d = d and R`): R false gives y < 0
+        // whichever side x < 0 is on, and so does the same with `or` true and the truths
+        // swapped (`x >= 0 or y >= 0` true).
+        let numbering = Numbering::new(2);
+        let lt = |d, a| Op::Compare(d, a, 2, Order::Lt, 0.0, 0);
+        let ge = |d, a| Op::Compare(d, a, 2, Order::Ge, 0.0, 1);
+        // (the two comparisons, `and` (else `or`))
+        let layouts = [
+            (vec![lt(3, 0), ge(4, 1)], true),
+            (vec![ge(3, 1), lt(4, 0)], true),
+            (vec![ge(3, 0), ge(4, 1)], false),
+            (vec![ge(3, 1), ge(4, 0)], false),
+        ];
+        for (cmps, and) in layouts {
+            // The result's truth: `and` false, `or` true.
+            let holds = !and;
+            let jump = if and {
+                Op::JumpIfFalse(5, 7)
+            } else {
+                Op::JumpIfTrue(5, 7)
+            };
+            let join = if and {
+                Op::And(5, 5, 4)
+            } else {
+                Op::Or(5, 5, 4)
+            };
+            let (l, r) = (cmps[0], cmps[1]);
+            let c = code(vec![
+                Op::Const(2, 0.0),
+                l,
+                Op::Copy(5, 3),
+                jump,
+                Op::Const(6, 0.0),
+                r,
+                join,
+            ]);
+            let p = Prepared::new(&numbering, &c);
+            let mut f = vec![Interval::point(0.0); 7];
+            // x < 0 (and x >= 0 false) on the box; y either side of 0.
+            f[0] = Interval::new(-2.0, -1.0);
+            f[1] = Interval::new(-2.0, 2.0);
+            interp::run(
+                c.ops(),
+                &mut f,
+                &mut super::super::space::Proving::default(),
+            )
+            .unwrap();
+            let mut facts = Facts::default();
+            p.learn_truth_after(&mut facts, &f, 5, holds);
+            let y = facts.get(1).expect("a fact of y");
+            if and {
+                assert_eq!(y.hi, next_down(0.0), "{:?}: {facts:?}", c.ops());
+            } else {
+                assert_eq!(y.lo, 0.0, "{:?}: {facts:?}", c.ops());
+            }
+            // With y's side unknown and x's too, nothing is learnt of y.
+            f[0] = Interval::new(-2.0, 2.0);
+            interp::run(
+                c.ops(),
+                &mut f,
+                &mut super::super::space::Proving::default(),
+            )
+            .unwrap();
+            let mut none = Facts::default();
+            p.learn_truth_after(&mut none, &f, 5, holds);
+            assert_eq!(none.get(1), None, "{:?}: {none:?}", c.ops());
+        }
     }
 }
