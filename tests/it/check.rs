@@ -943,6 +943,16 @@ fn check_undefined_value_witness_traps_and_guarded_one_is_proved() {
     assert_eq!(d.len(), 1);
     assert_eq!(d[0].standing, Some(Standing::Witnessed));
     assert!(real(witness(d[0]), "x") <= 0.0);
+    // y's range: broken at -100 (ln 0.5 < 0 there), and decided at 100, where ln x, at most 0
+    // where it is defined, is undefined throughout the boxes of negative x.
+    let broken = with_code(&r, Code::RangeBroken);
+    assert_eq!(broken.len(), 1, "{broken:#?}");
+    assert!(
+        broken[0].message.contains("at y = -100"),
+        "{}",
+        broken[0].message
+    );
+    assert!(!r.has_open_searches(), "{:#?}", r.searches);
     let r = analyse("tests/check/undefined_guarded.ha");
     // Proved defined: no finding, and no search left open.
     assert!(

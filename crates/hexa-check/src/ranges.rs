@@ -27,7 +27,8 @@ use super::space::{fmt_num, Budget, Found, Proving, Rng, Space, Step};
 use super::Ctx;
 use hexa_core::interp;
 use hexa_core::interval::{Interval, Tri};
-use hexa_core::ir::Compiled;
+use hexa_core::ir::{Code as Program, Compiled};
+use hexa_core::ops::{Op, Slot};
 use hexa_core::sema::model::*;
 use hexa_diag::{Code, Diagnostic, Search, Standing};
 use hexa_syntax::ast::Span;
@@ -121,10 +122,14 @@ fn out_on_box(sp: &Space, r: &Ranged, probe: Probe, f: &mut [Interval]) -> Tri {
             }
         }
     };
-    let nan = match probe {
-        Probe::Value => f[r.slot].nan,
-        Probe::Rate { der, .. } => f[der].nan,
+    let (nan, code, at) = match probe {
+        Probe::Value => (f[r.slot].nan, None, r.slot),
+        Probe::Rate { b, der, .. } => (f[der].nan, Some(&sp.code.behaviours[b.index()].flows), der),
     };
+    // A rate undefined at every point of the box stops every run there.
+    if nan && code.is_some_and(|c| undefined_throughout(c, f, at as Slot, c.ops().len(), 0)) {
+        return Tri::False;
+    }
     // Where the reset's value or the rate is undefined the run stops (no non-finite value
     // passes), so only the defined values, which the enclosure bounds, can leave the range.
     if kept {
@@ -136,6 +141,56 @@ fn out_on_box(sp: &Space, r: &Ranged, probe: Probe, f: &mut [Interval]) -> Tri {
     } else {
         Tri::Unknown
     }
+}
+
+/// Whether the value `code` leaves in `slot` (as op `at` reads it) is undefined at every
+/// point of the box whose frame after the program is `f`: its writer, on every path, is
+/// undefined throughout its operands' enclosures (`interval::undefined_throughout`), or is
+/// arithmetic that is NaN wherever an operand is, one operand undefined throughout.
+fn undefined_throughout(code: &Program, f: &[Interval], slot: Slot, at: usize, depth: u32) -> bool {
+    let ops = code.ops();
+    let writes = |op: &Op, s: Slot| op.writes().is_some_and(|(d, n)| d <= s && s < d + n as u32);
+    let Some(w) = (0..at).rev().find(|&i| writes(&ops[i], slot)) else {
+        return false;
+    };
+    let op = ops[w];
+    // Every path to `at` runs the writer, and its operands still hold in `f` what it read.
+    let skipped = ops[..w]
+        .iter()
+        .filter_map(Op::target)
+        .any(|t| t as usize > w && t as usize <= at);
+    let reads = op.reads();
+    let kept = !ops[w + 1..].iter().any(|o| {
+        reads
+            .iter()
+            .any(|(s, n)| (s..s + n as u32).any(|k| writes(o, k)))
+    });
+    if skipped || !kept || depth > 16 {
+        return false;
+    }
+    if hexa_core::interval::undefined_throughout(&op.undefined(), f) {
+        return true;
+    }
+    let nan_in_nan_out = matches!(
+        op,
+        Op::Add(..)
+            | Op::Sub(..)
+            | Op::Mul(..)
+            | Op::Div(..)
+            | Op::Neg(..)
+            | Op::Abs(..)
+            | Op::Sqrt(..)
+            | Op::Exp(..)
+            | Op::Ln(..)
+            | Op::Sin(..)
+            | Op::Cos(..)
+            | Op::Tan(..)
+            | Op::Copy(..)
+    );
+    nan_in_nan_out
+        && reads
+            .iter()
+            .any(|(s, _)| undefined_throughout(code, f, s, w, depth + 1))
 }
 
 /// Searches `start` for a point of `pred` where the probe leaves the range.

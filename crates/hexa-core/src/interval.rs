@@ -730,9 +730,55 @@ pub fn eq(a: Interval, b: Interval) -> Tri {
     }
 }
 
+/// Whether the op of partiality `p` is undefined at every point of its operands' enclosures in
+/// `f` (`Partial::holds` over a box: each condition of some case holds throughout; a point an
+/// enclosure leaves undefined is undefined already).
+pub fn undefined_throughout(p: &crate::ops::Partial, f: &[Interval]) -> bool {
+    use crate::ops::Where;
+    let r = |s: u32| f[s as usize];
+    let point = |s: u32| (r(s).lo == r(s).hi).then_some(r(s).lo);
+    let zero = |s: u32| r(s).lo == 0.0 && r(s).hi == 0.0;
+    let holds = |w: Where| match w {
+        Where::Zero(x) => zero(x),
+        Where::Negative(x) => r(x).hi < 0.0,
+        Where::NonPositive(x) => r(x).hi <= 0.0,
+        Where::Fraction(x) => point(x).is_some_and(|v| v.fract() != 0.0),
+        Where::ZeroVec(v) => zero(v) && zero(v + 1),
+        Where::Equal(a, b) => {
+            point(a).is_some()
+                && point(a) == point(b)
+                && point(a + 1).is_some()
+                && point(a + 1) == point(b + 1)
+        }
+        Where::Above(a, b) => r(a).lo > r(b).hi,
+    };
+    p.cases().any(|c| c.iter().all(|&w| holds(w)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_op_is_undefined_throughout_a_box_only_where_every_point_is() {
+        use crate::ops::Op;
+        let f = |x: [f64; 2], y: [f64; 2]| [Interval::new(x[0], x[1]), Interval::new(y[0], y[1])];
+        let ln = Op::Ln(2, 0).undefined();
+        assert!(undefined_throughout(&ln, &f([-2.0, -1.0], [0.0, 0.0])));
+        assert!(undefined_throughout(&ln, &f([-2.0, 0.0], [0.0, 0.0])));
+        assert!(!undefined_throughout(&ln, &f([-2.0, 1e-300], [0.0, 0.0])));
+        let sqrt = Op::Sqrt(2, 0).undefined();
+        assert!(!undefined_throughout(&sqrt, &f([-2.0, 0.0], [0.0, 0.0])));
+        let div = Op::Div(2, 1, 0).undefined();
+        assert!(undefined_throughout(&div, &f([0.0, 0.0], [1.0, 2.0])));
+        assert!(!undefined_throughout(&div, &f([-0.0, 1e-300], [1.0, 2.0])));
+        // pow: a negative base to a fractional point power, not to a box of powers.
+        let pow = Op::Pow(2, 0, 1).undefined();
+        assert!(undefined_throughout(&pow, &f([-2.0, -1.0], [0.5, 0.5])));
+        assert!(!undefined_throughout(&pow, &f([-2.0, -1.0], [0.5, 2.0])));
+        let add = Op::Add(2, 0, 1).undefined();
+        assert!(!undefined_throughout(&add, &f([0.0, 0.0], [0.0, 0.0])));
+    }
 
     fn encloses(i: Interval, x: f64) -> bool {
         i.lo <= x && x <= i.hi
