@@ -10,8 +10,9 @@
 // Expected: `zeno` (witnessed, accumulation at 5 s, ratio 2/7 per round of two switches);
 // `instantaneous-cycle` (witnessed at x1 = x2 = 0, where both guards hold: the accumulation
 // point, a corner of the ranges; the executor started there stops with `instantaneous-cycle`
-// at t = 0); no `chattering` (its search undecided: the accumulation point is one the
-// no-sliding proof cannot rule out).
+// at t = 0); no `chattering` (proved: near the corner `x2 <= 0` is held on its surface only
+// with the share α = (w - v2)/w = 0.3 of the time in fill1, `x1 <= 0` only with α = v1/w =
+// 0.6, so no run slides there for a time; the switching only accumulates).
 automaton unequal_tanks
 
 param w  = 1.0

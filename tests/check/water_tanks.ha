@@ -4,7 +4,9 @@
 // 2, 3, 1.5, 0.75, ... s, so t* = 2 + 3 / (1 - 0.5) = 8 s.
 // Expected: `zeno` (witnessed, accumulation at 8 s); `instantaneous-cycle` (witnessed at
 // x1 = x2 = 0, the accumulation point, where both guards hold and fire in turn without end:
-// the executor started there stops with `instantaneous-cycle` at t = 0); no `chattering`.
+// the executor started there stops with `instantaneous-cycle` at t = 0); no `chattering`
+// (proved: near the corner `x2 <= 0` is held on its surface only with the share α = 1/3 of
+// the time in fill1, `x1 <= 0` only with α = 2/3; the switching only accumulates).
 automaton water_tanks
 
 param w  = 0.75

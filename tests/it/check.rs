@@ -733,6 +733,43 @@ fn check_the_tanks_both_empty_are_an_instantaneous_cycle_where_their_zeno_accumu
 }
 
 #[test]
+fn check_the_tanks_do_not_chatter_where_their_switching_accumulates() {
+    // Near the corner x1 = x2 = 0, where the switching accumulates, `x2 <= 0` is held on its
+    // surface only with the share of time in `fill1` α where 0 = α·(−v2) + (1 − α)·(w − v2),
+    // α = (w − v2)/w, and `x1 <= 0` only where 0 = α·(w − v1) + (1 − α)·(−v1), α = v1/w: 1/3
+    // and 2/3 for the water tanks, 0.3 and 0.6 for the unequal ones. No one share does both: no
+    // sliding, proved (the switching only accumulates, as Zeno), and the proof's claims are
+    // re-checked.
+    for name in ["water_tanks", "unequal_tanks"] {
+        let r = analyse(&format!("tests/check/{name}.ha"));
+        assert!(with_code(&r, Code::Chattering).is_empty(), "{name}");
+        let s = searches(&r, Code::Chattering);
+        assert_eq!(s.len(), 1, "{name}: {s:#?}");
+        assert_eq!(s[0].standing, Standing::Proved, "{name}: {s:#?}");
+        assert!(!r.has_open_searches(), "{name}: {:#?}", r.searches);
+        let slides = r
+            .claims
+            .iter()
+            .filter(|c| c.kind == analysis::recheck::Kind::NoSliding)
+            .count();
+        assert!(slides >= 1, "{name}");
+        assert!(
+            r.recheck.failures.is_empty(),
+            "{name}: {:#?}",
+            r.recheck.failures
+        );
+        let (_, confirmed, _) = r
+            .recheck
+            .counts
+            .iter()
+            .find(|c| c.0 == analysis::recheck::Kind::NoSliding)
+            .copied()
+            .unwrap_or_else(|| panic!("{name}: {:?}", r.recheck.counts));
+        assert_eq!(confirmed, slides, "{name}: {:?}", r.recheck.counts);
+    }
+}
+
+#[test]
 fn check_guards_that_hold_together_only_at_a_corner_of_the_ranges_are_witnessed_there() {
     // Each file's run reaches the corner at t = 2 s and stops there with `instantaneous-cycle`
     // (the files' comments); the checker's witness is the corner, its run stops at t = 0, and
@@ -1399,13 +1436,19 @@ fn check_chattering_proof_that_fails_says_so_and_the_search_goes_on() {
     assert_eq!(d.len(), 1, "{:#?}", r.diagnostics);
     let w = witness(d[0]);
     assert!(real(w, "y") > 200.0 && real(w, "x").abs() < 1e-9, "{w:?}");
-    // The water tanks' corner (where the Zeno run accumulates: a point the run approaches
-    // with dwells shrinking to 0) stays undecided.
-    let path = "tests/check/water_tanks.ha";
-    let r = analyse(path);
-    assert!(with_code(&r, Code::Chattering).is_empty(), "{path}");
-    let s = chattering_search(&r, path, "fill1", "fill2");
-    assert_eq!(s.standing, Standing::Undecided, "{path}: {s:#?}");
+    // Two tanks whose flows hold both floors with half the time in each (`x2 <= 0` and
+    // `x1 <= 0` each held by α = 1/2): near the corner the run goes round in rounds of twice
+    // the distance from it, neither accumulating nor shown to slide, and the corner itself is
+    // an instantaneous cycle. The search stays undecided.
+    let src = "automaton balanced_tanks\nvar x1: real = 1 in [0, 5]\nvar x2: real = 1 in [0, 5]\n\
+        behaviour fill1 { der x1 = 1  der x2 = -1  invariant x2 >= 0 }\n\
+        behaviour fill2 { der x1 = -1  der x2 = 1  invariant x1 >= 0 }\n\
+        initial fill1\nfill1 -> fill2 when x2 <= 0\nfill2 -> fill1 when x1 <= 0\n";
+    let loaded = hexa::load(src, &[]);
+    let r = analysis::analyse(loaded.model.as_ref().unwrap(), &Options::default());
+    assert!(with_code(&r, Code::Chattering).is_empty());
+    let s = chattering_search(&r, "balanced_tanks", "fill1", "fill2");
+    assert_eq!(s.standing, Standing::Undecided, "{s:#?}");
     assert!(s.certificate.is_none());
 }
 

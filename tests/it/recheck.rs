@@ -378,10 +378,11 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
             }
         }
     }
-    // The reasons that rest on the guards back (apart from the surface) and on a guard that is
-    // its one comparison (alone), given where they are false: `x > 1` and `x < 1` hold
-    // together near x = 1 (so they are not apart), and where the flows push x into x = 1 from
-    // both sides (`SLIDES`, the same file but for them) a sliding turns the guard both ways.
+    // The reasons that rest on the guards back (apart from the surface), on a guard that is
+    // its one comparison (alone) and on the shares of time (unbalanced), given where they are
+    // false: `x > 1` and `x < 1` hold together near x = 1 (so they are not apart), and where
+    // the flows push x into x = 1 from both sides (`SLIDES`, the same file but for them) a
+    // sliding turns the guard both ways, with half the time in each behaviour.
     let (loaded, report) = one_way();
     let model = loaded.model.as_ref().unwrap();
     let code = hexa_core::ir::compile(model, Default::default());
@@ -400,6 +401,7 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
         m
     };
     let apart = with_reasons(&|_| Why::Apart);
+    let unbalanced = with_reasons(&|_| Why::Unbalanced);
     let alone = with_reasons(&|w| match w {
         Why::Still(ways) => Why::Still(ways.iter().map(|x| (x.0, Way::Alone)).collect()),
         other => other.clone(),
@@ -419,6 +421,12 @@ fn every_kind_of_certificate_corrupted_fails_the_recheck() {
         (
             "a comparison said alone where the flows slide",
             &alone,
+            slides_model,
+            &slides_code,
+        ),
+        (
+            "every box's reason made unbalanced where the flows slide (with α = 1/2)",
+            &unbalanced,
             slides_model,
             &slides_code,
         ),

@@ -184,6 +184,9 @@ pub enum Why {
     Still(Vec<(usize, Way)>),
     /// No edge back (in `e21`'s order) can switch infinitely often.
     NoReturn(Vec<Back>),
+    /// No one share of the time in `a` holds a comparison of `e1`'s guard and one of a guard
+    /// back on their surfaces (a sliding goes on for a time: an accumulation is Zeno).
+    Unbalanced,
 }
 
 /// How a comparison keeps from switching infinitely often near a box.
@@ -2378,6 +2381,79 @@ impl On<'_> {
         Ok(Ok(true))
     }
 
+    /// The bins of the shares α of the time in `a` (64 of [0, 1]) at which some comparison of
+    /// `e`'s guard that may be on its surface on the paths `at` is held there: 0 in α·d_a +
+    /// (1 − α)·d_b, its surface function's rates along `by_a` (each path with its direction)
+    /// and along `by_b`'s directions from `at`, or, with `a_from_at` false, the other way
+    /// round. `None` where one may jump or reads what the jumps write.
+    #[allow(clippy::too_many_arguments)]
+    fn shares(
+        &self,
+        e: EdgeId,
+        at: &[Path],
+        own: &[(Path, Vec<Enc>)],
+        from_at: &[(Path, Vec<Enc>)],
+        own_is_a: bool,
+        jumps: &[bool],
+        budget: &mut Cx,
+    ) -> Result<Option<u64>, GaveUp> {
+        let ops = self.code.edges[e.index()].guard.ops();
+        let cost = ops.len() + self.code.frame_len;
+        let mut bins = 0u64;
+        for (pc, op) in ops.iter().enumerate() {
+            if op.comparison().is_none() {
+                continue;
+            }
+            let mut rate = |p: &Path, dir: &[Enc]| -> Result<Option<Dx>, GaveUp> {
+                budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
+                Ok(rate_on(self.code, ops, pc, p, dir, jumps))
+            };
+            let mut by_own = Vec::new();
+            for (p, dir) in own {
+                by_own.push(rate(p, dir)?);
+            }
+            let mut by_other = Vec::new();
+            for p in at {
+                for (_, dir) in from_at {
+                    by_other.push(rate(p, dir)?);
+                }
+            }
+            let (Some(by_own), Some(by_other)) = (
+                by_own.into_iter().collect::<Option<Vec<Dx>>>(),
+                by_other.into_iter().collect::<Option<Vec<Dx>>>(),
+            ) else {
+                return Ok(None);
+            };
+            let all = by_own.iter().chain(&by_other);
+            if all
+                .clone()
+                .all(|r| !r.v.bad && (r.v.lo > 0.0 || r.v.hi < 0.0))
+            {
+                continue;
+            }
+            if all.clone().any(|r| r.jump || r.d.bad) {
+                return Ok(None);
+            }
+            let hull = |rs: &[Dx]| rs.iter().map(|r| r.d).reduce(Enc::hull);
+            let (Some(d_own), Some(d_other)) = (hull(&by_own), hull(&by_other)) else {
+                continue;
+            };
+            let (da, db) = if own_is_a {
+                (d_own, d_other)
+            } else {
+                (d_other, d_own)
+            };
+            for k in 0..64u32 {
+                let share = Enc::of(f64::from(k) / 64.0, f64::from(k + 1) / 64.0);
+                let moved = share.mul(da).add(Enc::point(1.0).sub(share).mul(db));
+                if moved.bad || moved.contains(0.0) {
+                    bins |= 1 << k;
+                }
+            }
+        }
+        Ok(Some(bins))
+    }
+
     /// Whether the reason `why` shows the box holds no sliding point of `s` (`Err`: it states
     /// something false there).
     fn slide_box(
@@ -2407,6 +2483,25 @@ impl On<'_> {
                 let fa = self.flows(s.a, &here, budget)?;
                 let fb = self.flows(s.b, &after, budget)?;
                 self.still(s.e1, ways, &here, &fa, &fb, &jumps, budget)
+            }
+            Why::Unbalanced => {
+                let after = self.jump_near(s.e1, &here, budget)?;
+                let fa = self.flows(s.a, &here, budget)?;
+                let fb = self.flows(s.b, &after, budget)?;
+                let Some(by1) = self.shares(s.e1, &here, &fa, &fb, true, &jumps, budget)? else {
+                    return ok(false);
+                };
+                let mut by2 = 0u64;
+                for &e2 in &s.e21 {
+                    let back = self.jump_near(e2, &after, budget)?;
+                    let fa3 = self.flows(s.a, &back, budget)?;
+                    let Some(bins) = self.shares(e2, &after, &fb, &fa3, false, &jumps, budget)?
+                    else {
+                        return ok(false);
+                    };
+                    by2 |= bins;
+                }
+                ok(by1 & by2 == 0)
             }
             Why::NoReturn(backs) => {
                 if backs.len() != s.e21.len() {

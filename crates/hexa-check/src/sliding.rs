@@ -2,7 +2,9 @@
 //! (Filippov) between them.
 //!
 //! A *sliding point* of A ⇄ B is a state x that a run approaches while it switches A → B → A …
-//! without end, flowing in both behaviours for times that shrink to 0. Near x then:
+//! without end, flowing in both behaviours for times that shrink to 0, and goes on switching
+//! so for a time (a Filippov sliding motion; switching times that accumulate at x are Zeno, a
+//! finding of their own). Near x then:
 //! 1. A's invariant holds and A flows (no edge of A holds), B's likewise after the jump;
 //! 2. the guard g₁ of the edge A → B is false where A is entered and true where it fires: it
 //!    switches in every neighbourhood of x, and so does the guard g₂ of B → A near x' = J₁(x)
@@ -22,6 +24,15 @@
 //!    must move s down and B up somewhere near x. A flow that moves s only up in A (a flow
 //!    tangent to the surface, or leaving it), or only down in B, leaves no sliding point; so
 //!    for g₂ with B and A.
+//!
+//! 6. A run that chatters goes on for a time (switching times that accumulate are Zeno, a
+//!    finding of their own): over it, the state moves on the slots the jumps do not write at a
+//!    velocity α·f_A + (1 − α)·f_B, α its share of the time in A, while some comparison of g₁
+//!    and some of g₂ are held on their surfaces, each of the kind of 4 (their surface functions'
+//!    rates along that velocity are 0 almost everywhere on the times they are held). A box
+//!    where no one α ∈ [0, 1] does that for a comparison of each has no sliding point: the two
+//!    water tanks, whose guards `x2 <= 0` and `x1 <= 0` would hold x2 with α = 1/3 and x1
+//!    with α = 2/3, only accumulate into their corner.
 //!
 //! Each is checked by interval evaluation (the gradients along the flows by interval dual
 //! numbers) on the box widened by a hair in every real slot, which holds a neighbourhood of each
@@ -340,6 +351,46 @@ fn still_on(
         .collect()
 }
 
+/// The shares α of the time in A (condition 6 of the module's header) in `SHARES` bins of
+/// [0, 1], bit k for [k, k + 1]/SHARES.
+const SHARES: u32 = 64;
+
+/// The bins of the shares α of the time in A at which some comparison of the guard `code` on
+/// the frame `f` that may be on its surface is held there: 0 ∈ α·d_A + (1 − α)·d_B, its
+/// surface function's rates along A's flow `dir_a` and B's `dir_b`. `None` where such a
+/// comparison may jump or reads what the jumps write (no share is excluded).
+fn shares(
+    code: &hexa_core::ir::Code,
+    f: &[Interval],
+    dir_a: &[Interval],
+    dir_b: &[Interval],
+    written: &[bool],
+) -> Option<u64> {
+    let (ra, rb) = (
+        rates(code, f, dir_a, written),
+        rates(code, f, dir_b, written),
+    );
+    let mut bins = 0u64;
+    for &(pc, v, da, ta, _) in &ra.0 {
+        if !v.nan && !v.contains(0.0) {
+            continue;
+        }
+        let &(_, _, db, tb, _) = rb.0.iter().find(|r| r.0 == pc)?;
+        if ta || tb || da.nan || db.nan {
+            return None;
+        }
+        for k in 0..SHARES {
+            let share = Interval::new(k as f64 / SHARES as f64, (k + 1) as f64 / SHARES as f64);
+            let rest = Interval::point(1.0).sub(share);
+            let moved = share.mul(da).add(rest.mul(db));
+            if moved.nan || moved.contains(0.0) {
+                bins |= 1 << k;
+            }
+        }
+    }
+    Some(bins)
+}
+
 /// How near its surface a comparison is taken to be where `prove` asks what the other guard
 /// can do there (any positive width is sound: a sliding point's neighbours come closer).
 const NEAR: f64 = 1e-9;
@@ -522,7 +573,19 @@ pub fn prove(
                     still_on(&ce2.guard, ce2.guard_out, &f2, &fb, &fa3, &written).map(Back::Still)
                 })
                 .collect();
-            backs.map(Why::NoReturn)
+            if let Some(backs) = backs {
+                return Some(Why::NoReturn(backs));
+            }
+            // Condition 6: one share of the time in `a` that holds a comparison of g₁ and one
+            // of g₂ on their surfaces.
+            let by1 = shares(g1, &f, &fa, &fb, &written)?;
+            let mut by2 = 0u64;
+            for &e2 in e21 {
+                let f3 = after(e2, &f2);
+                let fa3 = sp.flow_box(a, &mut f3.clone());
+                by2 |= shares(&sp.code.edges[e2.index()].guard, &f2, &fa3, &fb, &written)?;
+            }
+            (by1 & by2 == 0).then_some(Why::Unbalanced)
         };
         // Why each box the search found empty is: the cover's boxes are among them.
         let mut why: std::collections::HashMap<Vec<u64>, Why> = Default::default();

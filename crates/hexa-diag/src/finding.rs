@@ -687,7 +687,7 @@ impl fmt::Display for Certificate {
                 let (a, b) = (&behaviours[0], &behaviours[1]);
                 write!(
                     f,
-                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it, or is a whole guard that the flow leaving by it never turns true or the other flow never turns false there, or the guard back cannot hold where a comparison of the first is on its surface ({} of `{a} -> {b}`)",
+                    "no sliding point: wherever {} and an edge back can both switch with dwell near 0, every comparison of one of the two guards that is on its surface there is moved by the flows of `{a}` and `{b}` one way (or not at all), so a run crosses each surface at most once instead of sliding on it, or is a whole guard that the flow leaving by it never turns true or the other flow never turns false there, or the guard back cannot hold where a comparison of the first is on its surface, or no one share of the time in `{a}` holds a comparison of each guard on its surface (the switching then accumulates, as Zeno, and does not slide) ({} of `{a} -> {b}`)",
                     names.join(" or "),
                     if *surfaces == 1 {
                         "1 comparison".to_string()
