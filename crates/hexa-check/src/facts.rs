@@ -429,23 +429,55 @@ fn operand(o: Operand, f: &[Interval]) -> Interval {
     o.value(|s| f[s as usize])
 }
 
+/// Whether `op` writes `slot` (among the slots it writes).
+fn writes_slot(op: &Op, slot: Slot) -> bool {
+    op.writes()
+        .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
+}
+
+/// The last op before `at` that writes `slot`.
+pub fn last_writer(code: &Code, slot: Slot, at: usize) -> Option<usize> {
+    (0..at).rev().find(|&i| writes_slot(&code.ops()[i], slot))
+}
+
+/// Whether `op` jumps past op `w` to at most op `at`.
+fn jumps_past(op: &Op, w: usize, at: usize) -> bool {
+    op.target()
+        .is_some_and(|t| t as usize > w && t as usize <= at)
+}
+
+/// The jumps before op `w` that land after it, up to `at`: the paths to `at` that skip `w`.
+pub fn skips(code: &Code, w: usize, at: usize) -> impl Iterator<Item = (usize, &Op)> {
+    (code.ops()[..w].iter().enumerate()).filter(move |(_, op)| jumps_past(op, w, at))
+}
+
+/// Whether every path to op `at` runs op `w` (no jump skips it).
+pub fn on_every_path(code: &Code, w: usize, at: usize) -> bool {
+    !code.ops()[..w].iter().any(|op| jumps_past(op, w, at))
+}
+
+/// Whether the operands of the op at `c` still hold their values at the program's end.
+pub fn reads_kept(code: &Code, c: usize) -> bool {
+    let ops = code.ops();
+    let reads = ops[c].reads();
+    !ops[c + 1..]
+        .iter()
+        .filter_map(|op| op.writes())
+        .any(|(d, w)| {
+            reads
+                .iter()
+                .any(|(s, v)| d < s + v as u32 && s < d + w as u32)
+        })
+}
+
 /// The ops before `at` that write `slot`'s value there, found backwards: the last writer, if
 /// every path to `at` that skips it leaves `slot` with the other truth than `holds` (a
 /// short-circuit jump on `slot` itself), or is not taken anywhere on the box (its condition's
 /// truth there is known, from `f`, the frame after the program), so that where `slot` is
 /// `holds` the writer ran.
 fn writer_for(code: &Code, f: &[Interval], slot: Slot, at: usize, holds: bool) -> Option<usize> {
-    let w = (0..at).rev().find(|&i| {
-        code.ops()[i]
-            .writes()
-            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
-    })?;
-    for (j, op) in code.ops()[..w].iter().enumerate() {
-        let Some(t) = op.target() else { continue };
-        let t = t as usize;
-        if t <= w || t > at {
-            continue;
-        }
+    let w = last_writer(code, slot, at)?;
+    for (j, op) in skips(code, w, at) {
         // A jump not taken anywhere on the box skips nothing.
         let taken = match *op {
             Op::JumpIfFalse(c, _) => known_at(code, f, c, j, 0) != Tri::True,
@@ -461,9 +493,7 @@ fn writer_for(code: &Code, f: &[Interval], slot: Slot, at: usize, holds: bool) -
             _ => false,
         };
         // Nothing may write the slot between the jump and its target on the skipping path.
-        let quiet = !code.ops()[j + 1..w]
-            .iter()
-            .any(|o| o.writes().is_some_and(|(d, _)| d == slot));
+        let quiet = !code.ops()[j + 1..w].iter().any(|o| writes_slot(o, slot));
         if !(excluded && quiet) {
             return None;
         }
@@ -477,31 +507,21 @@ fn writer_for(code: &Code, f: &[Interval], slot: Slot, at: usize, holds: bool) -
 /// writes `slot` between the two. On both paths the left side had the truth `holds` or `c` had.
 fn short_circuit(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<(usize, Slot)> {
     let ops = code.ops();
-    let w = (0..at).rev().find(|&i| {
-        ops[i]
-            .writes()
-            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
-    })?;
+    let w = last_writer(code, slot, at)?;
     let c = match ops[w] {
         Op::And(d, a, c) | Op::AndT(d, a, c) if !holds && d == slot && a == slot => c,
         Op::Or(d, a, c) | Op::OrT(d, a, c) if holds && d == slot && a == slot => c,
         _ => return None,
     };
-    let mut skips = ops[..w].iter().enumerate().filter(|(_, op)| {
-        op.target()
-            .is_some_and(|t| t as usize > w && t as usize <= at)
-    });
-    let (j, jump) = skips.next()?;
+    let mut skipping = skips(code, w, at);
+    let (j, jump) = skipping.next()?;
     let short = match *jump {
         Op::JumpIfFalse(d, _) => d == slot && !holds,
         Op::JumpIfTrue(d, _) => d == slot && holds,
         _ => false,
     };
-    let quiet = !ops[j + 1..w].iter().any(|o| {
-        o.writes()
-            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
-    });
-    (short && quiet && skips.next().is_none()).then_some((w, c))
+    let quiet = !ops[j + 1..w].iter().any(|o| writes_slot(o, slot));
+    (short && quiet && skipping.next().is_none()).then_some((w, c))
 }
 
 /// The truth over the box of the boolean `slot` as op `at` reads it, where the frame after the
@@ -509,49 +529,20 @@ fn short_circuit(code: &Code, slot: Slot, at: usize, holds: bool) -> Option<(usi
 /// `at` runs that writer and nothing writes the value it holds after it (through copies).
 /// Unknown otherwise.
 fn known_at(code: &Code, f: &[Interval], slot: Slot, at: usize, depth: u32) -> Tri {
-    let ops = code.ops();
-    let Some(w) = (0..at).rev().find(|&i| {
-        ops[i]
-            .writes()
-            .is_some_and(|(d, n)| d <= slot && slot < d + n as u32)
-    }) else {
+    let Some(w) = last_writer(code, slot, at) else {
         return Tri::Unknown;
     };
-    // A jump from before the writer into (w, at] could skip it.
-    let skipped = ops[..w]
-        .iter()
-        .filter_map(|op| op.target())
-        .any(|t| t as usize > w && t as usize <= at);
-    let written_after = |s: Slot, from: usize| {
-        ops[from..]
-            .iter()
-            .filter_map(|op| op.writes())
-            .any(|(d, n)| d <= s && s < d + n as u32)
-    };
-    if skipped || depth > 32 {
+    if !on_every_path(code, w, at) || depth > 32 {
         return Tri::Unknown;
     }
-    match ops[w] {
+    match code.ops()[w] {
         Op::Copy(_, a) => known_at(code, f, a, w, depth + 1),
-        _ if !written_after(slot, w + 1) => f[slot as usize].truth(),
+        _ if last_writer(code, slot, code.ops().len()) == Some(w) => f[slot as usize].truth(),
         _ => Tri::Unknown,
     }
 }
 
 impl Prepared<'_> {
-    /// Whether the operands of the op at `c` still hold their values at the program's end.
-    fn kept(&self, c: usize) -> bool {
-        let reads = self.code.ops()[c].reads();
-        !self.code.ops()[c + 1..]
-            .iter()
-            .filter_map(|op| op.writes())
-            .any(|(d, w)| {
-                reads
-                    .iter()
-                    .any(|(s, v)| d < s + v as u32 && s < d + w as u32)
-            })
-    }
-
     /// The facts that the boolean `slot` having the truth `holds` at op `at` gives, through
     /// the copies, `not`, `and` (true) and `or` (false) that made it, down to comparisons;
     /// `f` is the frame after the program. The same through the deferred booleans of shared
@@ -579,7 +570,7 @@ impl Prepared<'_> {
             let op = self.code.ops()[w];
             // A comparison that writes the truth (a value, or a deferred boolean's).
             if op.comparison().is_some() {
-                if self.kept(w) {
+                if reads_kept(self.code, w) {
                     facts.learn(self.code, &self.nums, w, f, holds);
                 }
                 continue;
@@ -885,7 +876,7 @@ impl<'c> Prepared<'c> {
     /// The facts that the surface function at `pc` lies in `[lo, hi]` gives, the program run
     /// on `f`.
     pub fn learn_near_after(&self, facts: &mut Facts, f: &[Interval], pc: usize, lo: f64, hi: f64) {
-        if self.kept(pc) {
+        if reads_kept(self.code, pc) {
             facts.learn_near(self.code, &self.nums, pc, f, lo, hi);
         }
     }
@@ -919,7 +910,7 @@ pub fn may_trap(p: &Prepared, f: &[Interval], given: &Facts) -> Option<u32> {
         };
         let mut facts = given.clone();
         for (c, t) in conds {
-            if p.kept(c) {
+            if reads_kept(p.code, c) {
                 facts.learn(code, nums, c, &after, t);
             }
         }
@@ -1158,12 +1149,10 @@ mod tests {
             // x < 0 (and x >= 0 false) on the box; y either side of 0.
             f[0] = Interval::new(-2.0, -1.0);
             f[1] = Interval::new(-2.0, 2.0);
-            interp::run(
-                c.ops(),
-                &mut f,
-                &mut super::super::space::Proving::default(),
-            )
-            .unwrap();
+            let eval = |f: &mut Vec<Interval>| {
+                interp::run(c.ops(), f, &mut super::super::space::Proving::default()).unwrap()
+            };
+            eval(&mut f);
             let mut facts = Facts::default();
             p.learn_truth_after(&mut facts, &f, 5, holds);
             let y = facts.get(1).expect("a fact of y");
@@ -1174,12 +1163,7 @@ mod tests {
             }
             // With y's side unknown and x's too, nothing is learnt of y.
             f[0] = Interval::new(-2.0, 2.0);
-            interp::run(
-                c.ops(),
-                &mut f,
-                &mut super::super::space::Proving::default(),
-            )
-            .unwrap();
+            eval(&mut f);
             let mut none = Facts::default();
             p.learn_truth_after(&mut none, &f, 5, holds);
             assert_eq!(none.get(1), None, "{:?}: {none:?}", c.ops());

@@ -148,24 +148,13 @@ fn out_on_box(sp: &Space, r: &Ranged, probe: Probe, f: &mut [Interval]) -> Tri {
 /// undefined throughout its operands' enclosures (`interval::undefined_throughout`), or is
 /// arithmetic that is NaN wherever an operand is, one operand undefined throughout.
 fn undefined_throughout(code: &Program, f: &[Interval], slot: Slot, at: usize, depth: u32) -> bool {
-    let ops = code.ops();
-    let writes = |op: &Op, s: Slot| op.writes().is_some_and(|(d, n)| d <= s && s < d + n as u32);
-    let Some(w) = (0..at).rev().find(|&i| writes(&ops[i], slot)) else {
+    use super::facts::{last_writer, on_every_path, reads_kept};
+    let Some(w) = last_writer(code, slot, at) else {
         return false;
     };
-    let op = ops[w];
+    let op = code.ops()[w];
     // Every path to `at` runs the writer, and its operands still hold in `f` what it read.
-    let skipped = ops[..w]
-        .iter()
-        .filter_map(Op::target)
-        .any(|t| t as usize > w && t as usize <= at);
-    let reads = op.reads();
-    let kept = !ops[w + 1..].iter().any(|o| {
-        reads
-            .iter()
-            .any(|(s, n)| (s..s + n as u32).any(|k| writes(o, k)))
-    });
-    if skipped || !kept || depth > 16 {
+    if !on_every_path(code, w, at) || !reads_kept(code, w) || depth > 16 {
         return false;
     }
     if hexa_core::interval::undefined_throughout(&op.undefined(), f) {
@@ -188,9 +177,7 @@ fn undefined_throughout(code: &Program, f: &[Interval], slot: Slot, at: usize, d
             | Op::Copy(..)
     );
     nan_in_nan_out
-        && reads
-            .iter()
-            .any(|(s, _)| undefined_throughout(code, f, s, w, depth + 1))
+        && (op.reads().iter()).any(|(s, _)| undefined_throughout(code, f, s, w, depth + 1))
 }
 
 /// Searches `start` for a point of `pred` where the probe leaves the range.

@@ -2318,22 +2318,8 @@ impl On<'_> {
                 continue;
             }
             let way = ways.iter().find(|w| w.0 == pc).map_or(Way::Off, |w| w.1);
-            let cost = ops.len() + self.code.frame_len;
-            let mut rate = |p: &Path, dir: &[Enc]| -> Result<Option<Dx>, GaveUp> {
-                budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
-                Ok(rate_on(self.code, ops, pc, p, dir, jumps))
-            };
-            let mut rates = Vec::new();
-            for (p, dir) in one {
-                rates.push(rate(p, dir)?);
-            }
-            let ones = rates.len();
-            for p in at {
-                for (_, dir) in other {
-                    rates.push(rate(p, dir)?);
-                }
-            }
-            let Some(rates) = rates.into_iter().collect::<Option<Vec<Dx>>>() else {
+            let Some((rates, ones)) = self.rates_both(ops, pc, at, one, other, jumps, budget)?
+            else {
                 return Ok(Ok(false));
             };
             let (by_one, by_other) = rates.split_at(ones);
@@ -2381,6 +2367,40 @@ impl On<'_> {
         Ok(Ok(true))
     }
 
+    /// The rates of the surface function of the comparison at `pc` of `ops`: first along each
+    /// of `one`'s directions from its own path, then along each of `other`'s from each path of
+    /// `at`, with how many the first are. `None` where one is not defined.
+    #[allow(clippy::too_many_arguments)]
+    fn rates_both(
+        &self,
+        ops: &[Op],
+        pc: usize,
+        at: &[Path],
+        one: &[(Path, Vec<Enc>)],
+        other: &[(Path, Vec<Enc>)],
+        jumps: &[bool],
+        budget: &mut Cx,
+    ) -> Result<Option<(Vec<Dx>, usize)>, GaveUp> {
+        let cost = ops.len() + self.code.frame_len;
+        let mut rate = |p: &Path, dir: &[Enc]| -> Result<Option<Dx>, GaveUp> {
+            budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
+            Ok(rate_on(self.code, ops, pc, p, dir, jumps))
+        };
+        let mut rates = Vec::new();
+        for (p, dir) in one {
+            rates.push(rate(p, dir)?);
+        }
+        for p in at {
+            for (_, dir) in other {
+                rates.push(rate(p, dir)?);
+            }
+        }
+        Ok(rates
+            .into_iter()
+            .collect::<Option<Vec<Dx>>>()
+            .map(|r| (r, one.len())))
+    }
+
     /// The bins of the shares α of the time in `a` (64 of [0, 1]) at which some comparison of
     /// `e`'s guard that may be on its surface on the paths `at` is held there: 0 in α·d_a +
     /// (1 − α)·d_b, its surface function's rates along `by_a` (each path with its direction)
@@ -2398,44 +2418,27 @@ impl On<'_> {
         budget: &mut Cx,
     ) -> Result<Option<u64>, GaveUp> {
         let ops = self.code.edges[e.index()].guard.ops();
-        let cost = ops.len() + self.code.frame_len;
         let mut bins = 0u64;
         for (pc, op) in ops.iter().enumerate() {
             if op.comparison().is_none() {
                 continue;
             }
-            let mut rate = |p: &Path, dir: &[Enc]| -> Result<Option<Dx>, GaveUp> {
-                budget.ops = budget.ops.checked_sub(cost).ok_or(GaveUp::Paths)?;
-                Ok(rate_on(self.code, ops, pc, p, dir, jumps))
-            };
-            let mut by_own = Vec::new();
-            for (p, dir) in own {
-                by_own.push(rate(p, dir)?);
-            }
-            let mut by_other = Vec::new();
-            for p in at {
-                for (_, dir) in from_at {
-                    by_other.push(rate(p, dir)?);
-                }
-            }
-            let (Some(by_own), Some(by_other)) = (
-                by_own.into_iter().collect::<Option<Vec<Dx>>>(),
-                by_other.into_iter().collect::<Option<Vec<Dx>>>(),
-            ) else {
+            let Some((rates, owns)) = self.rates_both(ops, pc, at, own, from_at, jumps, budget)?
+            else {
                 return Ok(None);
             };
-            let all = by_own.iter().chain(&by_other);
-            if all
-                .clone()
+            let (by_own, by_other) = rates.split_at(owns);
+            if rates
+                .iter()
                 .all(|r| !r.v.bad && (r.v.lo > 0.0 || r.v.hi < 0.0))
             {
                 continue;
             }
-            if all.clone().any(|r| r.jump || r.d.bad) {
+            if rates.iter().any(|r| r.jump || r.d.bad) {
                 return Ok(None);
             }
             let hull = |rs: &[Dx]| rs.iter().map(|r| r.d).reduce(Enc::hull);
-            let (Some(d_own), Some(d_other)) = (hull(&by_own), hull(&by_other)) else {
+            let (Some(d_own), Some(d_other)) = (hull(by_own), hull(by_other)) else {
                 continue;
             };
             let (da, db) = if own_is_a {

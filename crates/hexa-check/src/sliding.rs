@@ -555,9 +555,12 @@ pub fn prove(
             if let Some(ways) = still_on(g1, out1, &f, &fa, &fb, &written) {
                 return Some(Why::Still(ways));
             }
+            // A's flow after each edge back, where it was needed (again by condition 6).
+            let mut back_flows: Vec<Option<Vec<Interval>>> = vec![None; e21.len()];
             let backs: Option<Vec<Back>> = e21
                 .iter()
-                .map(|&e2| {
+                .zip(&mut back_flows)
+                .map(|(&e2, back_flow)| {
                     match guard(e2, &f2) {
                         Tri::True => return Some(Back::Constant(true)),
                         Tri::False => return Some(Back::Constant(false)),
@@ -568,9 +571,9 @@ pub fn prove(
                     if (0..n).any(|s| reset[s] && f3[s].meet(k[s]).is_none()) {
                         return Some(Back::Away);
                     }
-                    let fa3 = sp.flow_box(a, &mut f3.clone());
+                    let fa3 = back_flow.insert(sp.flow_box(a, &mut f3.clone()));
                     let ce2 = &sp.code.edges[e2.index()];
-                    still_on(&ce2.guard, ce2.guard_out, &f2, &fb, &fa3, &written).map(Back::Still)
+                    still_on(&ce2.guard, ce2.guard_out, &f2, &fb, fa3, &written).map(Back::Still)
                 })
                 .collect();
             if let Some(backs) = backs {
@@ -580,9 +583,8 @@ pub fn prove(
             // of g₂ on their surfaces.
             let by1 = shares(g1, &f, &fa, &fb, &written)?;
             let mut by2 = 0u64;
-            for &e2 in e21 {
-                let f3 = after(e2, &f2);
-                let fa3 = sp.flow_box(a, &mut f3.clone());
+            for (&e2, back_flow) in e21.iter().zip(back_flows) {
+                let fa3 = back_flow.unwrap_or_else(|| sp.flow_box(a, &mut after(e2, &f2)));
                 by2 |= shares(&sp.code.edges[e2.index()].guard, &f2, &fa3, &fb, &written)?;
             }
             (by1 & by2 == 0).then_some(Why::Unbalanced)
